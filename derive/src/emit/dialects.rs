@@ -1,0 +1,150 @@
+//! The three spellings of an expression: Rust, C99 and LaTeX.
+
+use symbolica::atom::Symbol;
+use symbolica::domains::integer::Integer;
+
+use super::expr::{Dialect, Prec};
+use crate::model::{INTERMEDIATES, symbols};
+use crate::params::PARAMETERS;
+
+/// What a symbol stands for in the generated code.
+enum Named {
+    Parameter(usize),
+    Intermediate(usize),
+}
+
+fn lookup(s: Symbol) -> Result<Named, String> {
+    let syms = symbols();
+    if let Some(i) = syms.parameters.iter().position(|&x| x == s) {
+        return Ok(Named::Parameter(i));
+    }
+    if let Some(i) = syms.intermediates.iter().position(|&x| x == s) {
+        return Ok(Named::Intermediate(i));
+    }
+    Err(format!(
+        "cannot print `{}`: it is neither a parameter nor an intermediate quantity",
+        s.get_stripped_name()
+    ))
+}
+
+/// Rust or C: the two differ only in a few spellings.
+pub struct Code {
+    /// C instead of Rust.
+    pub c: bool,
+    /// How parameters are reached (`p.`, `p->`).
+    pub parameters: &'static str,
+    /// How intermediate quantities are reached (`q.`, `q->`, or locals).
+    pub intermediates: &'static str,
+}
+
+impl Code {
+    pub const fn rust(intermediates: &'static str) -> Self {
+        Code {
+            c: false,
+            parameters: "p.",
+            intermediates,
+        }
+    }
+
+    pub const fn c(intermediates: &'static str) -> Self {
+        Code {
+            c: true,
+            parameters: "p->",
+            intermediates,
+        }
+    }
+}
+
+impl Dialect for Code {
+    fn name(&self, s: Symbol) -> Result<String, String> {
+        Ok(match lookup(s)? {
+            Named::Parameter(i) => format!("{}{}", self.parameters, PARAMETERS[i].field),
+            Named::Intermediate(i) => format!("{}{}", self.intermediates, INTERMEDIATES[i].field),
+        })
+    }
+
+    fn trig_of_lambda(&self, f: &str) -> String {
+        format!("{}{f}_lambda", self.intermediates)
+    }
+
+    fn integer(&self, n: &Integer) -> String {
+        format!("{n}.0")
+    }
+
+    fn product(&self, factors: &[String]) -> String {
+        factors.join(" * ")
+    }
+
+    fn quotient(&self, num: &str, num_prec: Prec, den: &str, den_prec: Prec) -> String {
+        let num = if num_prec < Prec::Product {
+            self.group(num)
+        } else {
+            num.to_string()
+        };
+        let den = if den_prec < Prec::Atom {
+            self.group(den)
+        } else {
+            den.to_string()
+        };
+        format!("{num} / {den}")
+    }
+
+    fn power(&self, base: &str, _base_prec: Prec, n: u64) -> String {
+        if self.c {
+            format!("pow({base}, {n})")
+        } else {
+            format!("{base}.powi({n})")
+        }
+    }
+
+    fn group(&self, s: &str) -> String {
+        format!("({s})")
+    }
+}
+
+/// The paper's notation in LaTeX.
+pub struct Latex;
+
+impl Dialect for Latex {
+    fn name(&self, s: Symbol) -> Result<String, String> {
+        Ok(match lookup(s)? {
+            Named::Parameter(i) => PARAMETERS[i].latex.to_string(),
+            Named::Intermediate(i) => INTERMEDIATES[i].latex.to_string(),
+        })
+    }
+
+    fn trig_of_lambda(&self, f: &str) -> String {
+        format!(r"\{f}\lambda")
+    }
+
+    fn integer(&self, n: &Integer) -> String {
+        n.to_string()
+    }
+
+    fn product(&self, factors: &[String]) -> String {
+        let mut out = factors[0].clone();
+        for f in &factors[1..] {
+            let numeric = f.starts_with(|c: char| c.is_ascii_digit());
+            out += if numeric { r" \cdot " } else { " " };
+            out += f;
+        }
+        out
+    }
+
+    fn quotient(&self, num: &str, _num_prec: Prec, den: &str, _den_prec: Prec) -> String {
+        format!(r"\frac{{{num}}}{{{den}}}")
+    }
+
+    fn power(&self, base: &str, _base_prec: Prec, n: u64) -> String {
+        for f in [r"\sin", r"\cos"] {
+            if let Some(arg) = base.strip_prefix(f) {
+                return format!("{f}^{{{n}}}{arg}");
+            }
+        }
+        format!("{base}^{{{n}}}")
+    }
+
+    fn group(&self, s: &str) -> String {
+        format!(r"\left({s}\right)")
+    }
+}

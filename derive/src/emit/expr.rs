@@ -1,0 +1,253 @@
+//! The one expression printer behind all three languages.
+//!
+//! It walks symbolica's tree (sums, products, integer powers, sin λ and
+//! cos λ, rational numbers) and leaves the spelling to a [`Dialect`]. Any
+//! other node (a float, a fractional power, an unknown function) is an
+//! error, never something plausible.
+
+use symbolica::atom::{Atom, AtomView, Symbol};
+use symbolica::domains::integer::Integer;
+use symbolica::domains::rational::Rational;
+
+use crate::model::symbols;
+
+/// Binding strength of a printed expression.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Prec {
+    Sum,
+    Product,
+    Atom,
+}
+
+/// How one language spells the pieces of an expression.
+pub trait Dialect {
+    /// A parameter or intermediate quantity.
+    fn name(&self, s: Symbol) -> Result<String, String>;
+    /// `sin λ` or `cos λ` (`f` is "sin" or "cos").
+    fn trig_of_lambda(&self, f: &str) -> String;
+    /// A positive integer.
+    fn integer(&self, n: &Integer) -> String;
+    /// A product of already printed factors (at least one).
+    fn product(&self, factors: &[String]) -> String;
+    /// `num / den`, each given with its precedence.
+    fn quotient(&self, num: &str, num_prec: Prec, den: &str, den_prec: Prec) -> String;
+    /// `base^n`, n ≥ 2.
+    fn power(&self, base: &str, base_prec: Prec, n: u64) -> String;
+    /// Parentheses.
+    fn group(&self, s: &str) -> String;
+}
+
+/// A printed expression with its sign pulled out.
+struct Printed {
+    negative: bool,
+    text: String,
+    prec: Prec,
+}
+
+/// Prints `e` in `dialect`.
+pub fn print(e: &Atom, dialect: &dyn Dialect) -> Result<String, String> {
+    let p = signed(e.as_view(), dialect)?;
+    Ok(if p.negative {
+        format!("-{}", wrap(&p.text, p.prec, Prec::Product, dialect))
+    } else {
+        p.text
+    })
+}
+
+/// The top-level terms of `e`, each as (negative, text without sign), for
+/// emitters that break long sums over lines.
+pub fn terms(e: &Atom, dialect: &dyn Dialect) -> Result<Vec<(bool, String)>, String> {
+    let view = e.as_view();
+    let parts: Vec<AtomView> = match view {
+        AtomView::Add(a) => a.iter().collect(),
+        _ => vec![view],
+    };
+    parts
+        .into_iter()
+        .map(|t| {
+            let p = signed(t, dialect)?;
+            let text = if p.prec == Prec::Sum {
+                dialect.group(&p.text)
+            } else {
+                p.text
+            };
+            Ok((p.negative, text))
+        })
+        .collect()
+}
+
+fn wrap(text: &str, prec: Prec, at_least: Prec, dialect: &dyn Dialect) -> String {
+    if prec < at_least {
+        dialect.group(text)
+    } else {
+        text.to_string()
+    }
+}
+
+/// The product of `factors` (1 when there are none), with its precedence;
+/// a lone factor keeps its own.
+fn joined(factors: &[(String, Prec)], dialect: &dyn Dialect) -> (String, Prec) {
+    match factors {
+        [] => (dialect.integer(&Integer::from(1)), Prec::Atom),
+        [(text, prec)] => (text.clone(), *prec),
+        _ => {
+            let wrapped: Vec<String> = factors
+                .iter()
+                .map(|(t, p)| wrap(t, *p, Prec::Product, dialect))
+                .collect();
+            (dialect.product(&wrapped), Prec::Product)
+        }
+    }
+}
+
+/// Prints `a` as a factor that binds at least as tightly as `at_least`.
+fn operand(a: AtomView, at_least: Prec, dialect: &dyn Dialect) -> Result<(String, Prec), String> {
+    let p = signed(a, dialect)?;
+    if p.negative {
+        let inner = wrap(&p.text, p.prec, Prec::Product, dialect);
+        return Ok((dialect.group(&format!("-{inner}")), Prec::Atom));
+    }
+    if p.prec < at_least {
+        Ok((dialect.group(&p.text), Prec::Atom))
+    } else {
+        Ok((p.text, p.prec))
+    }
+}
+
+/// A real rational number as (negative, |numerator|, denominator).
+fn rational(a: AtomView) -> Result<(bool, Integer, Integer), String> {
+    let r = Rational::try_from(a)
+        .map_err(|_| format!("cannot print the number `{a}`: only real rationals are supported"))?;
+    Ok((r.is_negative(), r.numerator().abs(), r.denominator()))
+}
+
+fn signed(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
+    let s = symbols();
+    let positive = |text: String, prec: Prec| Printed {
+        negative: false,
+        text,
+        prec,
+    };
+    match a {
+        AtomView::Num(_) => {
+            let (negative, num, den) = rational(a)?;
+            let text = if den.is_one() {
+                dialect.integer(&num)
+            } else {
+                dialect.quotient(
+                    &dialect.integer(&num),
+                    Prec::Atom,
+                    &dialect.integer(&den),
+                    Prec::Atom,
+                )
+            };
+            let prec = if den.is_one() {
+                Prec::Atom
+            } else {
+                Prec::Product
+            };
+            Ok(Printed {
+                negative,
+                text,
+                prec,
+            })
+        }
+        AtomView::Var(v) => Ok(positive(dialect.name(v.get_symbol())?, Prec::Atom)),
+        AtomView::Fun(f) => {
+            let lambda = Atom::var(s.lambda);
+            let name = if f.get_symbol() == Symbol::SIN {
+                "sin"
+            } else if f.get_symbol() == Symbol::COS {
+                "cos"
+            } else {
+                ""
+            };
+            if name.is_empty() || f.get_nargs() != 1 || f.iter().next() != Some(lambda.as_view()) {
+                return Err(format!(
+                    "cannot print `{a}`: the only functions supported are sin λ and cos λ"
+                ));
+            }
+            Ok(positive(dialect.trig_of_lambda(name), Prec::Atom))
+        }
+        AtomView::Pow(p) => {
+            let (base, exp) = p.get_base_exp();
+            let n = i64::try_from(exp)
+                .map_err(|_| format!("cannot print `{a}`: only integer powers are supported"))?;
+            let (b, bp) = operand(base, Prec::Atom, dialect)?;
+            let up = if n.unsigned_abs() == 1 {
+                b
+            } else {
+                dialect.power(&b, bp, n.unsigned_abs())
+            };
+            if n > 0 {
+                Ok(positive(up, Prec::Atom))
+            } else {
+                let one = dialect.integer(&Integer::from(1));
+                Ok(positive(
+                    dialect.quotient(&one, Prec::Atom, &up, Prec::Atom),
+                    Prec::Product,
+                ))
+            }
+        }
+        AtomView::Mul(m) => {
+            // Factors above and below the fraction bar, each unwrapped with
+            // its precedence, so that a lone sum over a bar needs no
+            // parentheses where the dialect draws the bar (LaTeX).
+            let (mut negative, mut up, mut down) = (false, Vec::new(), Vec::new());
+            for f in m.iter() {
+                match f {
+                    AtomView::Num(_) => {
+                        let (neg, num, den) = rational(f)?;
+                        negative ^= neg;
+                        if !num.is_one() {
+                            up.insert(0, (dialect.integer(&num), Prec::Atom));
+                        }
+                        if !den.is_one() {
+                            down.insert(0, (dialect.integer(&den), Prec::Atom));
+                        }
+                    }
+                    AtomView::Pow(p) if i64::try_from(p.get_base_exp().1).is_ok_and(|n| n < 0) => {
+                        let (base, exp) = p.get_base_exp();
+                        let n = i64::try_from(exp).unwrap_or_default().unsigned_abs();
+                        if n == 1 {
+                            down.push(operand(base, Prec::Sum, dialect)?);
+                        } else {
+                            let (b, bp) = operand(base, Prec::Atom, dialect)?;
+                            down.push((dialect.power(&b, bp, n), Prec::Atom));
+                        }
+                    }
+                    _ => up.push(operand(f, Prec::Sum, dialect)?),
+                }
+            }
+            let text = if down.is_empty() {
+                joined(&up, dialect).0
+            } else {
+                let (num, num_prec) = joined(&up, dialect);
+                let (den, den_prec) = joined(&down, dialect);
+                dialect.quotient(&num, num_prec, &den, den_prec)
+            };
+            Ok(Printed {
+                negative,
+                text,
+                prec: Prec::Product,
+            })
+        }
+        AtomView::Add(sum) => {
+            let mut text = String::new();
+            for (i, t) in sum.iter().enumerate() {
+                let (s, p) = {
+                    let p = signed(t, dialect)?;
+                    (p.negative, wrap(&p.text, p.prec, Prec::Product, dialect))
+                };
+                text += match (i, s) {
+                    (0, false) => "",
+                    (0, true) => "-",
+                    (_, false) => " + ",
+                    (_, true) => " - ",
+                };
+                text += &p;
+            }
+            Ok(positive(text, Prec::Sum))
+        }
+    }
+}

@@ -1,0 +1,331 @@
+//! Rendering the derivation as Rust, C and LaTeX through the tera
+//! templates in `templates/`.
+
+mod dialects;
+pub mod expr;
+
+use serde::Serialize;
+use symbolica::atom::Atom;
+use tera::{Context, Tera};
+
+use crate::Derivation;
+use crate::elimination::{COORDINATES, MATRICES, Matrix};
+use crate::model::INTERMEDIATES;
+use crate::params::{PARAMETERS, Value};
+use dialects::{Code, Latex};
+use expr::{print, terms};
+
+/// The command that regenerates every file, named in each header.
+pub const COMMAND: &str = "cargo run -p derive";
+
+/// One generated file: its path relative to the workspace root.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct File {
+    pub path: &'static str,
+    pub contents: String,
+}
+
+/// Each template and the file it renders.
+const TEMPLATES: [(&str, &str, &str); 5] = [
+    (
+        "parameters.rs.tera",
+        include_str!("../../../templates/parameters.rs.tera"),
+        "generated/src/parameters.rs",
+    ),
+    (
+        "closed_forms.rs.tera",
+        include_str!("../../../templates/closed_forms.rs.tera"),
+        "generated/src/closed_forms.rs",
+    ),
+    (
+        "whipple.h.tera",
+        include_str!("../../../templates/whipple.h.tera"),
+        "generated/c/whipple.h",
+    ),
+    (
+        "whipple.c.tera",
+        include_str!("../../../templates/whipple.c.tera"),
+        "generated/c/whipple.c",
+    ),
+    (
+        "whipple.tex.tera",
+        include_str!("../../../templates/whipple.tex.tera"),
+        "generated/tex/whipple.tex",
+    ),
+];
+
+#[derive(Serialize)]
+struct ParameterContext {
+    field: &'static str,
+    unicode: &'static str,
+    latex: &'static str,
+    unit: &'static str,
+    unit_latex: &'static str,
+    description: &'static str,
+    rust_value: String,
+    c_value: String,
+    latex_value: String,
+}
+
+#[derive(Serialize)]
+struct IntermediateContext {
+    field: &'static str,
+    unicode: &'static str,
+    latex: &'static str,
+    equation: &'static str,
+    /// The equation tag in the LaTeX appendix (A.6a where A.6 has two).
+    tag: String,
+    description: &'static str,
+    /// Expression with parameters as `p.x` and earlier quantities as locals.
+    rust: String,
+    /// Expression with parameters as `p->x` and earlier quantities as `q->x`.
+    c: String,
+    /// The definition in LaTeX, broken into lines.
+    definition: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct EntryContext {
+    /// `m_phi_delta`
+    function: String,
+    /// `M_φδ`
+    unicode: String,
+    /// `M_{\phi\delta}`
+    latex_name: String,
+    equation: &'static str,
+    /// Expression over `q.x` (intermediates) and `p.x` (parameters).
+    rust: String,
+    /// Expression over `q.x` and `p->x`.
+    c: String,
+    latex: Vec<String>,
+    /// The entry is identically zero.
+    zero: bool,
+}
+
+#[derive(Serialize)]
+struct MatrixContext {
+    name: &'static str,
+    text: &'static str,
+    latex: &'static str,
+    equation: &'static str,
+    entries: Vec<EntryContext>,
+}
+
+/// Renders every generated file from a finished derivation.
+/// Call on the symbolica worker.
+pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
+    let mut context = Context::new();
+    context.insert("command", COMMAND);
+    context.insert("parameters", &parameters());
+    context.insert("intermediates", &intermediates(d)?);
+    context.insert("matrices", &matrices(d)?);
+    context.insert(
+        "forward",
+        &entry(
+            "forward_inertia",
+            "m_θR".into(),
+            r"m_{\theta_R}".into(),
+            "5.2",
+            &d.simplified.forward_inertia,
+        )?,
+    );
+    let mut tera = Tera::default();
+    for (name, text, _) in TEMPLATES {
+        tera.add_raw_template(name, text)
+            .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
+    }
+    TEMPLATES
+        .iter()
+        .map(|&(name, _, path)| {
+            let mut context = context.clone();
+            context.insert("template", &format!("templates/{name}"));
+            let contents = tera
+                .render(name, &context)
+                .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
+            Ok(File { path, contents })
+        })
+        .collect()
+}
+
+/// A tera error with its causes.
+fn describe(e: &tera::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(s) = source {
+        text += &format!(": {s}");
+        source = s.source();
+    }
+    text
+}
+
+fn parameters() -> Vec<ParameterContext> {
+    PARAMETERS
+        .iter()
+        .map(|p| {
+            let (rust_value, c_value, latex_value) = match p.benchmark {
+                Value::Decimal(d) if d.contains('.') => (d.into(), d.into(), d.into()),
+                Value::Decimal(d) => (format!("{d}.0"), format!("{d}.0"), d.into()),
+                Value::PiOver(n) => (
+                    format!("std::f64::consts::PI / {n}.0"),
+                    format!("WHIPPLE_PI / {n}.0"),
+                    format!(r"\pi/{n}"),
+                ),
+            };
+            ParameterContext {
+                field: p.field,
+                unicode: p.unicode,
+                latex: p.latex,
+                unit: p.unit.text(),
+                unit_latex: p.unit.latex(),
+                description: p.description,
+                rust_value,
+                c_value,
+                latex_value,
+            }
+        })
+        .collect()
+}
+
+fn intermediates(d: &Derivation) -> Result<Vec<IntermediateContext>, String> {
+    INTERMEDIATES
+        .iter()
+        .zip(&d.definitions)
+        .map(|(q, (_, def))| {
+            let shared = INTERMEDIATES
+                .iter()
+                .filter(|o| o.equation == q.equation)
+                .position(|o| o.symbol == q.symbol)
+                .filter(|_| {
+                    INTERMEDIATES
+                        .iter()
+                        .filter(|o| o.equation == q.equation)
+                        .count()
+                        > 1
+                });
+            let tag = match shared {
+                Some(i) => format!("{}{}", q.equation, (b'a' + i as u8) as char),
+                None => q.equation.to_string(),
+            };
+            let wrap = |e: String| format!("({}) {}: {e}", q.equation, q.symbol);
+            Ok(IntermediateContext {
+                field: q.field,
+                unicode: q.unicode,
+                latex: q.latex,
+                equation: q.equation,
+                tag,
+                description: q.description,
+                rust: print(def, &Code::rust("")).map_err(wrap)?,
+                c: print(def, &Code::c("q->")).map_err(wrap)?,
+                definition: latex_lines(q.latex, def).map_err(wrap)?,
+            })
+        })
+        .collect()
+}
+
+fn matrices(d: &Derivation) -> Result<Vec<MatrixContext>, String> {
+    const GREEK: [(&str, &str); 2] = [("φ", r"\phi"), ("δ", r"\delta")];
+    MATRICES
+        .iter()
+        .zip(&d.simplified.entries)
+        .map(|(&m, row)| {
+            let entries = (0..4)
+                .map(|k| {
+                    let (r, c) = (k / 2, k % 2);
+                    let sub = format!("{}{}", GREEK[r].0, GREEK[c].0);
+                    let latex_sub = format!("{}{}", GREEK[r].1, GREEK[c].1);
+                    // The paper writes M_φδ, C_1φδ, K_0φδ, K_2φδ.
+                    let latex_name = match m {
+                        Matrix::M => format!("M_{{{latex_sub}}}"),
+                        _ => format!("{}_{{{}{latex_sub}}}", &m.text()[..1], &m.text()[1..]),
+                    };
+                    entry(
+                        &format!("{}_{}_{}", m.name(), COORDINATES[r], COORDINATES[c]),
+                        format!("{}_{sub}", m.text()),
+                        latex_name,
+                        m.equation(),
+                        &row[k],
+                    )
+                })
+                .collect::<Result<_, _>>()?;
+            Ok(MatrixContext {
+                name: m.name(),
+                text: m.text(),
+                latex: m.latex(),
+                equation: m.equation(),
+                entries,
+            })
+        })
+        .collect()
+}
+
+fn entry(
+    function: &str,
+    unicode: String,
+    latex_name: String,
+    equation: &'static str,
+    e: &Atom,
+) -> Result<EntryContext, String> {
+    let wrap = |err: String| format!("{unicode}: {err}");
+    Ok(EntryContext {
+        function: function.to_string(),
+        rust: print(e, &Code::rust("q.")).map_err(wrap)?,
+        c: print(e, &Code::c("q.")).map_err(wrap)?,
+        latex: latex_lines(&latex_name, e).map_err(wrap)?,
+        unicode,
+        latex_name,
+        equation,
+        zero: e.is_zero(),
+    })
+}
+
+/// Visible width of LaTeX math, roughly in characters.
+fn width(latex: &str) -> usize {
+    let mut n = 0;
+    let mut chars = latex.chars().peekable();
+    while let Some(ch) = chars.next() {
+        match ch {
+            '\\' => {
+                let mut word = String::new();
+                while let Some(&c) = chars.peek().filter(|c| c.is_ascii_alphabetic()) {
+                    word.push(c);
+                    chars.next();
+                }
+                n += usize::from(!matches!(word.as_str(), "left" | "right" | "frac" | ""));
+            }
+            '{' | '}' | '^' | '_' => {}
+            ' ' => {}
+            _ => n += 1,
+        }
+    }
+    n
+}
+
+/// `lhs = e` in LaTeX, broken at top-level signs into lines that fit the
+/// page (multline in the template when there is more than one).
+fn latex_lines(lhs: &str, e: &Atom) -> Result<Vec<String>, String> {
+    const LINE: usize = 44;
+    let mut lines = vec![format!("{lhs} = ")];
+    if e.is_zero() {
+        lines[0] += "0";
+        return Ok(lines);
+    }
+    for (i, (negative, term)) in terms(e, &Latex)?.into_iter().enumerate() {
+        let sign = match (i, negative) {
+            (0, false) => "",
+            (0, true) => "-",
+            (_, false) => "+ ",
+            (_, true) => "- ",
+        };
+        let piece = format!("{sign}{term}");
+        let last = lines.last_mut().expect("at least one line");
+        if i > 0 && width(last) + width(&piece) > LINE {
+            lines.push(piece);
+        } else {
+            if i > 0 {
+                last.push(' ');
+            }
+            last.push_str(&piece);
+        }
+    }
+    Ok(lines)
+}

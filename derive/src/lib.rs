@@ -1,0 +1,64 @@
+//! whipple's build-time tool: derives the linearized equations of motion of
+//! the Whipple bicycle (Meijaard et al. 2007, Appendix B) symbolically and
+//! emits their closed forms as Rust, C and LaTeX.
+//!
+//! The modules follow the derivation: [`params`] and [`model`] (Table 1 and
+//! Appendix A's intermediate quantities), [`balances`] (B.1)–(B.3),
+//! [`constraints`] (B.4)–(B.7), [`elimination`] (to the canonical form
+//! (5.3)), [`simplify`], then [`emit`] for the three target languages and
+//! [`output`] for writing or checking the files.
+//!
+//! All symbolica work must run on one thread: call [`sym`].
+
+pub mod algebra;
+pub mod balances;
+pub mod constraints;
+pub mod elimination;
+pub mod emit;
+pub mod model;
+pub mod output;
+pub mod params;
+pub mod simplify;
+mod worker;
+
+pub use symbolica;
+pub use worker::sym;
+
+use symbolica::atom::{Atom, Symbol};
+
+/// Everything the derivation produces, ready for the emitters.
+#[derive(Debug, Clone)]
+pub struct Derivation {
+    /// Appendix A's intermediate quantities, (A.1)–(A.19).
+    pub definitions: Vec<(Symbol, Atom)>,
+    /// The entries of M, C1, K0, K2 as they come out of the elimination.
+    pub raw: elimination::Canonical,
+    /// The same entries simplified to compact closed forms.
+    pub simplified: elimination::Canonical,
+}
+
+/// Runs the whole derivation. Call on the symbolica worker ([`sym`]).
+pub fn derive() -> Result<Derivation, String> {
+    let definitions = model::definitions()?;
+    let kinematics = constraints::derive()?;
+    let equations = elimination::eliminate(&kinematics)?;
+    let raw = elimination::collect(&equations)?;
+    let rewrites = simplify::rewrites(&definitions);
+    let simplified = elimination::Canonical {
+        entries: raw
+            .entries
+            .clone()
+            .map(|row| row.map(|e| simplify::simplify(&e, &rewrites))),
+        forward_inertia: simplify::simplify(&raw.forward_inertia, &rewrites),
+    };
+    Ok(Derivation {
+        definitions,
+        raw,
+        simplified,
+    })
+}
+
+/// Derives and renders every generated file. Safe to call from any thread.
+pub fn generate() -> Result<Vec<emit::File>, String> {
+    sym(|| emit::render(&derive()?))
+}

@@ -1,0 +1,63 @@
+//! `cargo run -p derive`: regenerates the closed forms in Rust, C and LaTeX.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+
+/// Derive the Whipple bicycle's linearized equations of motion from
+/// Appendix B of Meijaard et al. (2007) and write their closed forms as
+/// Rust, C and LaTeX.
+#[derive(Parser)]
+#[command(version, about)]
+struct Cli {
+    /// Write nothing; list the generated files that are stale and exit 1
+    /// if there are any.
+    #[arg(long)]
+    check: bool,
+    /// Write (or check) the generated tree under DIR instead of the
+    /// workspace.
+    #[arg(long, value_name = "DIR")]
+    out_dir: Option<PathBuf>,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let root = cli.out_dir.unwrap_or_else(derive::output::workspace_root);
+    let files = match derive::generate() {
+        Ok(files) => files,
+        Err(e) => {
+            eprintln!("error: derivation failed: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if cli.check {
+        let stale = derive::output::stale(&root, &files);
+        if stale.is_empty() {
+            println!("all {} generated files are up to date", files.len());
+            return ExitCode::SUCCESS;
+        }
+        for path in &stale {
+            println!("stale: {path}");
+        }
+        eprintln!("run `cargo run -p derive` and commit the result");
+        return ExitCode::from(1);
+    }
+    match derive::output::write(&root, &files) {
+        Ok(changed) => {
+            for path in &changed {
+                println!("wrote {}", root.join(path).display());
+            }
+            println!(
+                "{} of {} generated files changed",
+                changed.len(),
+                files.len()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

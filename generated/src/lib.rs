@@ -1,0 +1,58 @@
+//! Closed-form linearized equations of motion of the Whipple bicycle.
+//!
+//! The benchmark of Meijaard, Papadopoulos, Ruina & Schwab (2007),
+//! *Linearized dynamics equations for the balance and steer of a bicycle:
+//! a benchmark and review*, Proc. R. Soc. A 463, 1955–1982:
+//!
+//! M q̈ + v C1 q̇ + (g K0 + v² K2) q = f, with q = (φ, δ) and f = (T_φ, T_δ).
+//!
+//! Every entry was derived symbolically from the paper's Appendix B by
+//! whipple's `derive` tool and is proven equal to its Appendix A; the
+//! modules [`closed_forms`] and the parameter struct are generated
+//! (`cargo run -p derive`), this file is written by hand.
+//!
+//! ```
+//! use whipple_generated::{Canonical, Parameters};
+//! let p = Parameters::benchmark();
+//! let k: Canonical = p.canonical();
+//! assert!((k.m[(0, 0)] - 80.81722).abs() < 1e-12);
+//! ```
+
+#[rustfmt::skip]
+pub mod closed_forms;
+#[rustfmt::skip]
+mod parameters;
+
+pub use closed_forms::Intermediates;
+pub use nalgebra;
+pub use parameters::Parameters;
+
+use nalgebra::Matrix2;
+
+/// The four matrices of the linearized equations of motion (5.3), rows
+/// (lean, steer) and columns (φ, δ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Canonical {
+    /// Mass matrix M, (A.20).
+    pub m: Matrix2<f64>,
+    /// Velocity-dependent damping-like matrix C1, (A.26); multiplied by v.
+    pub c1: Matrix2<f64>,
+    /// Gravity-dependent stiffness matrix K0, (A.22); multiplied by g.
+    pub k0: Matrix2<f64>,
+    /// Velocity-dependent stiffness matrix K2, (A.24); multiplied by v².
+    pub k2: Matrix2<f64>,
+}
+
+impl Parameters {
+    /// M, C1, K0 and K2 of this bicycle.
+    pub fn canonical(&self) -> Canonical {
+        let [m, c1, k0, k2] = closed_forms::canonical(self).map(|e| Matrix2::from_row_slice(&e));
+        Canonical { m, c1, k0, k2 }
+    }
+
+    /// The inertia of the forward-speed equation (5.2),
+    /// [r_R² m_T + I_Ryy + (r_R/r_F)² I_Fyy] θ̈_R = T_θR.
+    pub fn forward_inertia(&self) -> f64 {
+        closed_forms::forward_inertia(self)
+    }
+}
