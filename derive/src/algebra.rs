@@ -23,7 +23,7 @@ pub fn d_dt(e: &Atom) -> Result<Atom, String> {
                 q_dd.get_stripped_name()
             ));
         }
-        out = out + e.derivative(q) * Atom::var(q_d) + e.derivative(q_d) * Atom::var(q_dd);
+        out += e.derivative(q) * Atom::var(q_d) + e.derivative(q_d) * Atom::var(q_dd);
     }
     Ok(out.expand())
 }

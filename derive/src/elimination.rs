@@ -152,7 +152,7 @@ pub fn collect(eqs: &Equations) -> Result<Canonical, String> {
                 let key = matrix.key(col);
                 let entry = coefficient(eq, &key);
                 check_entry(&entry, *matrix, row, col)?;
-                rebuilt = rebuilt + &entry * &key;
+                rebuilt += &entry * &key;
                 entries[m][2 * row + col] = entry;
             }
         }

@@ -1,1 +1,165 @@
+//! Shared pieces of whipple's checks: the hand-written Appendix A, random
+//! physically valid bicycles, and comparison helpers.
 
+pub mod appendix_a;
+
+use rand::rngs::SmallRng;
+use rand::{Rng, SeedableRng};
+use whipple_generated::Parameters;
+
+/// Appendix A's matrix entries, (A.20)–(A.26), transcribed for symbolica in
+/// terms of the intermediate quantities: `[M, C1, K0, K2]`, each row-major.
+pub const APPENDIX_A_SYMBOLIC: [[&str; 4]; 4] = [
+    [
+        "I_Txx",
+        "I_Alx + mu*I_Txz",
+        "I_Alx + mu*I_Txz",
+        "I_All + 2*mu*I_Alz + mu^2*I_Tzz",
+    ],
+    [
+        "0",
+        "mu*S_T + S_F*cos(lambda) + I_Txz/w*cos(lambda) - mu*m_T*z_T",
+        "-(mu*S_T + S_F*cos(lambda))",
+        "I_Alz/w*cos(lambda) + mu*(S_A + I_Tzz/w*cos(lambda))",
+    ],
+    ["m_T*z_T", "-S_A", "-S_A", "-S_A*sin(lambda)"],
+    [
+        "0",
+        "(S_T - m_T*z_T)*cos(lambda)/w",
+        "0",
+        "(S_A + S_F*sin(lambda))*cos(lambda)/w",
+    ],
+];
+
+/// (5.2) transcribed for symbolica.
+pub const FORWARD_INERTIA_SYMBOLIC: &str = "r_R^2*m_T + I_Ryy + (r_R/r_F)^2*I_Fyy";
+
+/// Entry names in the order of [`APPENDIX_A_SYMBOLIC`].
+pub const ENTRY_NAMES: [[&str; 4]; 4] = [
+    ["M_φφ", "M_φδ", "M_δφ", "M_δδ"],
+    ["C1_φφ", "C1_φδ", "C1_δφ", "C1_δδ"],
+    ["K0_φφ", "K0_φδ", "K0_δφ", "K0_δδ"],
+    ["K2_φφ", "K2_φδ", "K2_δφ", "K2_δδ"],
+];
+
+/// How far random bicycles stray from ordinary ones.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Space {
+    /// Bicycles like the ones people ride and measure: head angles 60–87°,
+    /// positive trail, rider above and ahead of the rear wheel.
+    Typical,
+    /// Anything physically valid: negative trail and steer axis tilt,
+    /// inertia axes at any angle, light riders, low and high gravity.
+    Extreme,
+}
+
+/// Physically valid random bicycles (spec §2): positive masses, radii and
+/// wheelbase, |λ| < π/2, positive definite frame inertias whose principal
+/// moments obey the triangle inequality, wheels with I_yy ≤ 2 I_xx, and
+/// frames above the ground. Deterministic for a given seed.
+pub struct RandomBicycles {
+    rng: SmallRng,
+    space: Space,
+}
+
+impl RandomBicycles {
+    pub fn new(space: Space, seed: u64) -> Self {
+        RandomBicycles {
+            rng: SmallRng::seed_from_u64(seed),
+            space,
+        }
+    }
+
+    fn pick(&mut self, typical: std::ops::Range<f64>, extreme: std::ops::Range<f64>) -> f64 {
+        match self.space {
+            Space::Typical => self.rng.random_range(typical),
+            Space::Extreme => self.rng.random_range(extreme),
+        }
+    }
+
+    /// (I_xx, I_yy, I_zz, I_xz) of a body symmetric about the x–z plane:
+    /// principal moments in the plane rotated by a random angle.
+    fn frame_inertia(&mut self, scale: f64) -> (f64, f64, f64, f64) {
+        let a = scale * self.rng.random_range(0.05..1.0);
+        let b = scale * self.rng.random_range(0.05..1.0);
+        let yy = self
+            .rng
+            .random_range((a - b).abs()..=(a + b))
+            .max(1e-3 * scale);
+        let t: f64 = self.pick(-0.8..0.8, -1.5..1.5);
+        let (s, c) = t.sin_cos();
+        (
+            a * c * c + b * s * s,
+            yy,
+            a * s * s + b * c * c,
+            (a - b) * s * c,
+        )
+    }
+
+    /// (I_xx, I_yy) of a wheel of mass `m` and radius `r`.
+    fn wheel_inertia(&mut self, m: f64, r: f64) -> (f64, f64) {
+        let xx = m * r * r * self.rng.random_range(0.15..0.6);
+        (xx, xx * self.rng.random_range(1.0..=2.0))
+    }
+}
+
+impl Iterator for RandomBicycles {
+    type Item = Parameters;
+
+    fn next(&mut self) -> Option<Parameters> {
+        let w = self.pick(0.7..1.5, 0.5..1.8);
+        let (r_r, r_f) = (self.pick(0.2..0.4, 0.1..0.6), self.pick(0.2..0.4, 0.1..0.6));
+        let (m_r, m_f) = (self.pick(1.0..5.0, 0.3..8.0), self.pick(1.0..5.0, 0.3..8.0));
+        let (i_rxx, i_ryy) = self.wheel_inertia(m_r, r_r);
+        let (i_fxx, i_fyy) = self.wheel_inertia(m_f, r_f);
+        let (i_bxx, i_byy, i_bzz, i_bxz) = self.frame_inertia(15.0);
+        let (i_hxx, i_hyy, i_hzz, i_hxz) = self.frame_inertia(0.5);
+        Some(Parameters {
+            w,
+            c: self.pick(0.0..0.2, -0.1..0.4),
+            lambda: self.pick(0.05..0.5, -1.3..1.3),
+            g: self.pick(9.7..9.9, 1.0..25.0),
+            r_r,
+            m_r,
+            i_rxx,
+            i_ryy,
+            x_b: self.pick(0.2 * w..0.6 * w, -0.2 * w..w),
+            z_b: -self.pick(0.6..1.3, 0.2..1.6),
+            m_b: self.pick(40.0..120.0, 5.0..150.0),
+            i_bxx,
+            i_byy,
+            i_bzz,
+            i_bxz,
+            x_h: self.pick(0.8 * w..w, 0.5 * w..1.2 * w),
+            z_h: -self.pick(0.5..1.0, 0.2..1.4),
+            m_h: self.pick(1.0..8.0, 0.5..15.0),
+            i_hxx,
+            i_hyy,
+            i_hzz,
+            i_hxz,
+            r_f,
+            m_f,
+            i_fxx,
+            i_fyy,
+        })
+    }
+}
+
+/// |a − b| relative to the larger magnitude; 0 when both are 0.
+pub fn relative_difference(a: f64, b: f64) -> f64 {
+    let scale = a.abs().max(b.abs());
+    if scale == 0.0 {
+        0.0
+    } else {
+        (a - b).abs() / scale
+    }
+}
+
+/// The parameters in the struct's field order, for feeding other programs.
+pub fn fields(p: &Parameters) -> [f64; 26] {
+    [
+        p.w, p.c, p.lambda, p.g, p.r_r, p.m_r, p.i_rxx, p.i_ryy, p.x_b, p.z_b, p.m_b, p.i_bxx,
+        p.i_byy, p.i_bzz, p.i_bxz, p.x_h, p.z_h, p.m_h, p.i_hxx, p.i_hyy, p.i_hzz, p.i_hxz, p.r_f,
+        p.m_f, p.i_fxx, p.i_fyy,
+    ]
+}

@@ -1,0 +1,116 @@
+//! The command-line interface: regenerate, --check, --out-dir, errors.
+//!
+//! Each test runs the derive binary, which uses symbolica; symbolica allows
+//! one process at a time per user, so the tests take turns.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::Mutex;
+
+static TURN: Mutex<()> = Mutex::new(());
+
+fn derive(args: &[&str]) -> Output {
+    let _turn = TURN.lock().unwrap_or_else(|e| e.into_inner());
+    Command::new(env!("CARGO_BIN_EXE_derive"))
+        .args(args)
+        .env("SYMBOLICA_HIDE_BANNER", "1")
+        .output()
+        .expect("run derive")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("whipple-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+const FILES: [&str; 5] = [
+    "generated/src/parameters.rs",
+    "generated/src/closed_forms.rs",
+    "generated/c/whipple.h",
+    "generated/c/whipple.c",
+    "generated/tex/whipple.tex",
+];
+
+#[test]
+fn out_dir_writes_the_tree_and_check_accepts_it() {
+    let dir = scratch("out");
+    let d = dir.to_str().unwrap();
+    let o = derive(&["--out-dir", d]);
+    assert!(o.status.success(), "{}", text(&o));
+    for f in FILES {
+        assert!(dir.join(f).is_file(), "{f} missing");
+    }
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    for f in FILES {
+        assert_eq!(
+            std::fs::read(dir.join(f)).unwrap(),
+            std::fs::read(committed.join(f)).unwrap(),
+            "{f}: --out-dir output differs from the committed file"
+        );
+    }
+    let o = derive(&["--check", "--out-dir", d]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    // No temporary files are left behind.
+    for sub in ["generated/src", "generated/c", "generated/tex"] {
+        for e in std::fs::read_dir(dir.join(sub)).unwrap() {
+            let name = e.unwrap().file_name();
+            assert!(!name.to_string_lossy().ends_with(".tmp"), "{name:?} left behind");
+        }
+    }
+}
+
+#[test]
+fn check_lists_stale_files_and_exits_1_without_writing() {
+    let dir = scratch("stale");
+    let d = dir.to_str().unwrap();
+    assert!(derive(&["--out-dir", d]).status.success());
+    let edited = dir.join("generated/c/whipple.h");
+    std::fs::write(&edited, "/* edited by hand */\n").unwrap();
+    std::fs::remove_file(dir.join("generated/tex/whipple.tex")).unwrap();
+    let o = derive(&["--check", "--out-dir", d]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let out = text(&o);
+    assert!(out.contains("stale: generated/c/whipple.h"), "{out}");
+    assert!(out.contains("stale: generated/tex/whipple.tex"), "{out}");
+    assert!(!out.contains("closed_forms.rs"), "{out}");
+    // --check wrote nothing.
+    assert_eq!(std::fs::read_to_string(&edited).unwrap(), "/* edited by hand */\n");
+    assert!(!dir.join("generated/tex/whipple.tex").exists());
+    // Regenerating repairs exactly those two.
+    let o = derive(&["--out-dir", d]);
+    assert!(text(&o).contains("2 of 5 generated files changed"), "{}", text(&o));
+}
+
+#[test]
+fn bad_arguments_exit_2_with_a_message() {
+    let o = derive(&["--no-such-flag"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("--no-such-flag"), "{}", text(&o));
+}
+
+#[test]
+fn unwritable_out_dir_exits_2_and_names_the_path() {
+    let dir = scratch("blocked");
+    std::fs::create_dir_all(&dir).unwrap();
+    // A file where the `generated` directory should go.
+    std::fs::write(dir.join("generated"), "not a directory").unwrap();
+    let o = derive(&["--out-dir", dir.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("generated"), "{}", text(&o));
+}
+
+#[test]
+fn output_is_free_of_the_banner() {
+    let dir = scratch("banner");
+    let o = derive(&["--out-dir", dir.to_str().unwrap()]);
+    assert!(!text(&o).contains("Symbolica"), "{}", text(&o));
+}

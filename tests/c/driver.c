@@ -1,0 +1,53 @@
+/* Test driver for the generated C: reads one bicycle per line (the 26
+ * parameters in struct order) and prints M, C1, K0, K2 from
+ * whipple_canonical, then the 16 per-entry functions and (5.2), all %.17g.
+ * With the argument "benchmark" it prints whipple_benchmark() instead. */
+#include <stdio.h>
+#include <string.h>
+
+#include "whipple.h"
+
+typedef double (*entry_fn)(const whipple_parameters *);
+
+static const entry_fn entries[16] = {
+    whipple_m_phi_phi,   whipple_m_phi_delta,   whipple_m_delta_phi,   whipple_m_delta_delta,
+    whipple_c1_phi_phi,  whipple_c1_phi_delta,  whipple_c1_delta_phi,  whipple_c1_delta_delta,
+    whipple_k0_phi_phi,  whipple_k0_phi_delta,  whipple_k0_delta_phi,  whipple_k0_delta_delta,
+    whipple_k2_phi_phi,  whipple_k2_phi_delta,  whipple_k2_delta_phi,  whipple_k2_delta_delta,
+};
+
+int main(int argc, char **argv)
+{
+    whipple_parameters p;
+    double *f[26];
+    double m[4], c1[4], k0[4], k2[4];
+    int i;
+
+    f[0] = &p.w; f[1] = &p.c; f[2] = &p.lambda; f[3] = &p.g; f[4] = &p.r_r; f[5] = &p.m_r;
+    f[6] = &p.i_rxx; f[7] = &p.i_ryy; f[8] = &p.x_b; f[9] = &p.z_b; f[10] = &p.m_b;
+    f[11] = &p.i_bxx; f[12] = &p.i_byy; f[13] = &p.i_bzz; f[14] = &p.i_bxz; f[15] = &p.x_h;
+    f[16] = &p.z_h; f[17] = &p.m_h; f[18] = &p.i_hxx; f[19] = &p.i_hyy; f[20] = &p.i_hzz;
+    f[21] = &p.i_hxz; f[22] = &p.r_f; f[23] = &p.m_f; f[24] = &p.i_fxx; f[25] = &p.i_fyy;
+
+    if (argc > 1 && strcmp(argv[1], "benchmark") == 0) {
+        p = whipple_benchmark();
+        for (i = 0; i < 26; i++) {
+            printf("%.17g%c", *f[i], i == 25 ? '\n' : ' ');
+        }
+        return 0;
+    }
+    for (;;) {
+        for (i = 0; i < 26; i++) {
+            if (scanf("%lf", f[i]) != 1) {
+                return i == 0 ? 0 : 1;
+            }
+        }
+        whipple_canonical(&p, m, c1, k0, k2);
+        for (i = 0; i < 4; i++) printf("%.17g ", m[i]);
+        for (i = 0; i < 4; i++) printf("%.17g ", c1[i]);
+        for (i = 0; i < 4; i++) printf("%.17g ", k0[i]);
+        for (i = 0; i < 4; i++) printf("%.17g ", k2[i]);
+        for (i = 0; i < 16; i++) printf("%.17g ", entries[i](&p));
+        printf("%.17g\n", whipple_forward_inertia(&p));
+    }
+}

@@ -1,0 +1,180 @@
+//! The generated C compiles cleanly and agrees with the Rust closed forms.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use whipple_generated::{Parameters, closed_forms};
+use whipple_tests::{RandomBicycles, Space, fields, relative_difference};
+
+const TOLERANCE: f64 = 1e-14;
+const BICYCLES: usize = 10_000;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+/// A fresh scratch directory for this test process.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("whipple-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs a compiler and fails with its full output if it does not succeed.
+fn compile(program: &str, args: &[&str]) {
+    let out = Command::new(program)
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {program}: {e}"));
+    let talk = format!(
+        "{program} {}\n{}{}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    println!("{talk}");
+    assert!(out.status.success(), "compilation failed:\n{talk}");
+}
+
+fn build_driver(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    let exe = dir.join("driver");
+    let root = root();
+    let c = root.join("generated/c");
+    compile(
+        "cc",
+        &[
+            "-std=c99",
+            "-pedantic",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-O2",
+            "-I",
+            c.to_str().unwrap(),
+            c.join("whipple.c").to_str().unwrap(),
+            root.join("tests/c/driver.c").to_str().unwrap(),
+            "-lm",
+            "-o",
+            exe.to_str().unwrap(),
+        ],
+    );
+    exe
+}
+
+fn numbers(text: &str) -> Vec<f64> {
+    text.split_whitespace().map(|t| t.parse().expect("a number")).collect()
+}
+
+#[test]
+fn c_matches_rust_on_random_bicycles() {
+    let exe = build_driver("c-random");
+    let bicycles: Vec<Parameters> = RandomBicycles::new(Space::Typical, 1)
+        .take(BICYCLES / 2)
+        .chain(RandomBicycles::new(Space::Extreme, 2).take(BICYCLES / 2))
+        .chain([Parameters::benchmark()])
+        .collect();
+    let mut input = String::new();
+    for p in &bicycles {
+        for v in fields(p) {
+            input += &format!("{v:e} ");
+        }
+        input += "\n";
+    }
+    let mut child = Command::new(&exe)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Feed stdin from another thread while stdout is drained here.
+    let mut stdin = child.stdin.take().unwrap();
+    let feeder = std::thread::spawn(move || stdin.write_all(input.as_bytes()));
+    let out = child.wait_with_output().unwrap();
+    feeder.join().unwrap().unwrap();
+    assert!(out.status.success(), "driver failed");
+    let lines: Vec<&str> = std::str::from_utf8(&out.stdout).unwrap().lines().collect();
+    assert_eq!(lines.len(), bicycles.len());
+    let mut worst = 0.0f64;
+    for (p, line) in bicycles.iter().zip(lines) {
+        let c = numbers(line);
+        let rust: Vec<f64> = closed_forms::canonical(p).into_iter().flatten().collect();
+        for (k, &r) in rust.iter().enumerate() {
+            worst = worst.max(relative_difference(c[k], r));
+            // The per-entry functions compute exactly what whipple_canonical does.
+            assert_eq!(c[16 + k].to_bits(), c[k].to_bits(), "entry {k}");
+        }
+        worst = worst.max(relative_difference(c[32], p.forward_inertia()));
+    }
+    println!("C vs Rust on {} bicycles: max relative difference {worst:.3e}", bicycles.len());
+    assert!(worst <= TOLERANCE, "C and Rust differ by {worst:e}");
+}
+
+#[test]
+fn c_benchmark_is_table_1() {
+    let exe = build_driver("c-benchmark");
+    let out = Command::new(&exe).arg("benchmark").output().unwrap();
+    assert!(out.status.success());
+    let c = numbers(std::str::from_utf8(&out.stdout).unwrap());
+    assert_eq!(c, fields(&Parameters::benchmark()));
+}
+
+#[test]
+fn header_works_from_cplusplus() {
+    let dir = scratch("cxx");
+    let root = root();
+    let c = root.join("generated/c");
+    let obj = dir.join("whipple.o");
+    compile(
+        "cc",
+        &[
+            "-std=c99",
+            "-pedantic",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-c",
+            c.join("whipple.c").to_str().unwrap(),
+            "-o",
+            obj.to_str().unwrap(),
+        ],
+    );
+    let exe = dir.join("cxx");
+    compile(
+        "c++",
+        &[
+            "-std=c++11",
+            "-pedantic",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-I",
+            c.to_str().unwrap(),
+            root.join("tests/c/cplusplus.cpp").to_str().unwrap(),
+            obj.to_str().unwrap(),
+            "-lm",
+            "-o",
+            exe.to_str().unwrap(),
+        ],
+    );
+    assert!(Command::new(&exe).status().unwrap().success());
+}
+
+#[test]
+fn every_exported_symbol_is_prefixed() {
+    let dir = scratch("nm");
+    let obj = dir.join("whipple.o");
+    let c = root().join("generated/c");
+    compile(
+        "cc",
+        &["-std=c99", "-c", c.join("whipple.c").to_str().unwrap(), "-o", obj.to_str().unwrap()],
+    );
+    let out = Command::new("nm").args(["-g", "--defined-only"]).arg(&obj).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let names: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
+    assert!(names.len() >= 20, "{names:?}");
+    for name in names {
+        assert!(name.starts_with("whipple_"), "exported C symbol without prefix: {name}");
+    }
+}

@@ -1,0 +1,160 @@
+//! Exact checks on the derivation itself, run through derive's symbolica
+//! worker: the closed forms equal Appendix A identically, the structure
+//! comes out exact, leftovers are refused, and the committed files are
+//! fresh.
+
+use derive::symbolica::atom::{Atom, AtomCore};
+use derive::{elimination, model, sym};
+use whipple_tests::{APPENDIX_A_SYMBOLIC, ENTRY_NAMES, FORWARD_INERTIA_SYMBOLIC};
+
+/// Whether `a − b` vanishes identically once every intermediate quantity is
+/// replaced by its definition in the parameters.
+fn identical(a: &Atom, b: &Atom, defs: &[(derive::symbolica::atom::Symbol, Atom)]) -> bool {
+    let difference = model::in_parameters(&(a - b), defs);
+    difference.together().expand().is_zero()
+}
+
+#[test]
+fn derived_entries_equal_appendix_a_exactly() {
+    let verdicts = sym(|| {
+        let d = derive::derive().expect("derivation");
+        let mut out = Vec::new();
+        for m in 0..4 {
+            for k in 0..4 {
+                let paper = model::expr(APPENDIX_A_SYMBOLIC[m][k]).expect("transcription");
+                let simplified = &d.simplified.entries[m][k];
+                let raw = &d.raw.entries[m][k];
+                out.push((
+                    ENTRY_NAMES[m][k],
+                    identical(simplified, &paper, &d.definitions),
+                    identical(raw, simplified, &d.definitions),
+                ));
+            }
+        }
+        let paper = model::expr(FORWARD_INERTIA_SYMBOLIC).expect("transcription");
+        out.push((
+            "m_θR (5.2)",
+            identical(&d.simplified.forward_inertia, &paper, &d.definitions),
+            identical(&d.raw.forward_inertia, &d.simplified.forward_inertia, &d.definitions),
+        ));
+        out
+    });
+    for (name, paper, raw) in &verdicts {
+        println!("{name:12} closed form − Appendix A = 0: {paper}; simplified = derived: {raw}");
+    }
+    assert_eq!(verdicts.len(), 17);
+    for (name, paper, raw) in verdicts {
+        assert!(paper, "{name}: the closed form differs from Appendix A");
+        assert!(raw, "{name}: simplification changed the derived entry");
+    }
+}
+
+#[test]
+fn a_wrong_transcription_is_caught() {
+    // The exact check must be able to fail: a paper entry with one sign
+    // flipped is not identical to the derived one.
+    let caught = sym(|| {
+        let d = derive::derive().expect("derivation");
+        let wrong = model::expr("I_Alx - mu*I_Txz").expect("parse");
+        !identical(&d.simplified.entries[0][1], &wrong, &d.definitions)
+    });
+    assert!(caught);
+}
+
+#[test]
+fn structural_zeros_and_symmetric_pairs_are_exact() {
+    let (zeros, pairs) = sym(|| {
+        let d = derive::derive().expect("derivation");
+        let e = &d.simplified.entries;
+        // C1_φφ, K2_φφ, K2_δφ
+        let zeros = [e[1][0].is_zero(), e[3][0].is_zero(), e[3][2].is_zero()];
+        // M_φδ = M_δφ and K0_φδ = K0_δφ as expressions, not just in value.
+        let pairs = [e[0][1] == e[0][2], e[2][1] == e[2][2]];
+        (zeros, pairs)
+    });
+    assert_eq!(zeros, [true; 3], "C1_φφ, K2_φφ, K2_δφ must be exact zeros");
+    assert_eq!(pairs, [true; 2], "M and K0 must be symmetric as expressions");
+}
+
+#[test]
+fn kinematics_are_b6_and_b7() {
+    let ok = sym(|| {
+        let k = derive::constraints::derive().expect("constraints");
+        let b6 = model::expr("(v*delta + c*delta_d)*cos(lambda)/w").unwrap();
+        let b6_dd = model::expr("(v*delta_d + c*delta_dd)*cos(lambda)/w").unwrap();
+        let b7 = model::expr("(v^2*delta + v*c*delta_d)*cos(lambda)/w").unwrap();
+        [
+            (&k.psi_d - b6).together().is_zero(),
+            (&k.psi_dd - b6_dd).together().is_zero(),
+            (&k.y_p_dd - b7).together().is_zero(),
+        ]
+    });
+    assert_eq!(ok, [true; 3], "(B.6) ψ̇, ψ̈ and (B.7) ÿ_P");
+}
+
+/// Runs the collection on the real equations with `extra` added to the
+/// lean equation and returns the error.
+fn leftover(extra: &'static str) -> String {
+    sym(move || {
+        let k = derive::constraints::derive().expect("constraints");
+        let mut eqs = elimination::eliminate(&k).expect("elimination");
+        eqs.lean = (&eqs.lean + model::expr(extra).expect("parse")).expand();
+        match elimination::collect(&eqs) {
+            Ok(_) => String::new(),
+            Err(e) => e,
+        }
+    })
+}
+
+#[test]
+fn leftovers_are_refused() {
+    let cases = [
+        ("F_Fy", "F_Fy"),
+        ("m_T*psi", "psi"),
+        ("y_P_d", "y_P_d"),
+        ("phi*phi_d", "outside the canonical form"),
+        ("v^3*phi", "outside the canonical form"),
+        ("g*v*phi", "neither parameters nor intermediate"),
+        ("T_delta", "outside the canonical form"),
+    ];
+    for (extra, expected) in cases {
+        let error = leftover(extra);
+        println!("+ {extra:10} -> {error}");
+        assert!(error.contains(expected), "adding {extra}: got {error:?}");
+    }
+}
+
+#[test]
+fn undeclared_symbols_are_refused() {
+    let error = sym(|| model::expr("m_T + m_X").unwrap_err());
+    assert!(error.contains("undeclared symbol `m_X`"), "{error}");
+}
+
+/// The committed generated files are what derive produces now. This reads
+/// them and compares; it never rewrites the working tree.
+#[test]
+fn generated_files_are_fresh() {
+    let files = derive::generate().expect("generate");
+    let stale = derive::output::stale(&derive::output::workspace_root(), &files);
+    assert!(
+        stale.is_empty(),
+        "stale generated files (run `cargo run -p derive` and commit): {stale:?}"
+    );
+}
+
+#[test]
+fn generation_is_deterministic() {
+    assert_eq!(derive::generate().unwrap(), derive::generate().unwrap());
+}
+
+#[test]
+fn generated_files_have_the_do_not_edit_header() {
+    for f in derive::generate().unwrap() {
+        let first = f.contents.lines().next().unwrap_or_default();
+        assert!(
+            first.contains("@generated by `cargo run -p derive`") && first.contains("Do not edit"),
+            "{}: {first}",
+            f.path
+        );
+    }
+}
