@@ -63,7 +63,10 @@ fn out_dir_writes_the_tree_and_check_accepts_it() {
     for sub in ["generated/src", "generated/c", "generated/tex"] {
         for e in std::fs::read_dir(dir.join(sub)).unwrap() {
             let name = e.unwrap().file_name();
-            assert!(!name.to_string_lossy().ends_with(".tmp"), "{name:?} left behind");
+            assert!(
+                !name.to_string_lossy().ends_with(".tmp"),
+                "{name:?} left behind"
+            );
         }
     }
 }
@@ -83,11 +86,18 @@ fn check_lists_stale_files_and_exits_1_without_writing() {
     assert!(out.contains("stale: generated/tex/whipple.tex"), "{out}");
     assert!(!out.contains("closed_forms.rs"), "{out}");
     // --check wrote nothing.
-    assert_eq!(std::fs::read_to_string(&edited).unwrap(), "/* edited by hand */\n");
+    assert_eq!(
+        std::fs::read_to_string(&edited).unwrap(),
+        "/* edited by hand */\n"
+    );
     assert!(!dir.join("generated/tex/whipple.tex").exists());
     // Regenerating repairs exactly those two.
     let o = derive(&["--out-dir", d]);
-    assert!(text(&o).contains("2 of 5 generated files changed"), "{}", text(&o));
+    assert!(
+        text(&o).contains("2 of 5 generated files changed"),
+        "{}",
+        text(&o)
+    );
 }
 
 #[test]

@@ -11,7 +11,10 @@ const TOLERANCE: f64 = 1e-14;
 const BICYCLES: usize = 10_000;
 
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 /// A fresh scratch directory for this test process.
@@ -64,7 +67,9 @@ fn build_driver(name: &str) -> PathBuf {
 }
 
 fn numbers(text: &str) -> Vec<f64> {
-    text.split_whitespace().map(|t| t.parse().expect("a number")).collect()
+    text.split_whitespace()
+        .map(|t| t.parse().expect("a number"))
+        .collect()
 }
 
 #[test]
@@ -106,7 +111,10 @@ fn c_matches_rust_on_random_bicycles() {
         }
         worst = worst.max(relative_difference(c[32], p.forward_inertia()));
     }
-    println!("C vs Rust on {} bicycles: max relative difference {worst:.3e}", bicycles.len());
+    println!(
+        "C vs Rust on {} bicycles: max relative difference {worst:.3e}",
+        bicycles.len()
+    );
     assert!(worst <= TOLERANCE, "C and Rust differ by {worst:e}");
 }
 
@@ -167,14 +175,30 @@ fn every_exported_symbol_is_prefixed() {
     let c = root().join("generated/c");
     compile(
         "cc",
-        &["-std=c99", "-c", c.join("whipple.c").to_str().unwrap(), "-o", obj.to_str().unwrap()],
+        &[
+            "-std=c99",
+            "-c",
+            c.join("whipple.c").to_str().unwrap(),
+            "-o",
+            obj.to_str().unwrap(),
+        ],
     );
-    let out = Command::new("nm").args(["-g", "--defined-only"]).arg(&obj).output().unwrap();
+    let out = Command::new("nm")
+        .args(["-g", "--defined-only"])
+        .arg(&obj)
+        .output()
+        .unwrap();
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    let names: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
+    let names: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().nth(2))
+        .collect();
     assert!(names.len() >= 20, "{names:?}");
     for name in names {
-        assert!(name.starts_with("whipple_"), "exported C symbol without prefix: {name}");
+        assert!(
+            name.starts_with("whipple_"),
+            "exported C symbol without prefix: {name}"
+        );
     }
 }

@@ -5,7 +5,10 @@ use std::path::Path;
 use std::process::Command;
 
 fn have_pdflatex() -> bool {
-    Command::new("pdflatex").arg("--version").output().is_ok_and(|o| o.status.success())
+    Command::new("pdflatex")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
 }
 
 #[test]
@@ -37,10 +40,17 @@ fn appendix_compiles_with_pdflatex() {
     }
     let log = std::fs::read_to_string(dir.join("whipple.log")).unwrap();
     let overfull: Vec<&str> = log.lines().filter(|l| l.starts_with("Overfull")).collect();
-    assert!(overfull.is_empty(), "overfull boxes:\n{}", overfull.join("\n"));
+    assert!(
+        overfull.is_empty(),
+        "overfull boxes:\n{}",
+        overfull.join("\n")
+    );
     for warning in ["Undefined", "undefined references", "Missing character"] {
         assert!(!log.contains(warning), "pdflatex warns: {warning}\n{log}");
     }
     assert!(dir.join("whipple.pdf").exists());
-    println!("pdflatex: {} compiled, no overfull boxes", dir.join("whipple.pdf").display());
+    println!(
+        "pdflatex: {} compiled, no overfull boxes",
+        dir.join("whipple.pdf").display()
+    );
 }

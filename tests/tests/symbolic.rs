@@ -35,7 +35,11 @@ fn derived_entries_equal_appendix_a_exactly() {
         out.push((
             "m_θR (5.2)",
             identical(&d.simplified.forward_inertia, &paper, &d.definitions),
-            identical(&d.raw.forward_inertia, &d.simplified.forward_inertia, &d.definitions),
+            identical(
+                &d.raw.forward_inertia,
+                &d.simplified.forward_inertia,
+                &d.definitions,
+            ),
         ));
         out
     });
@@ -73,7 +77,10 @@ fn structural_zeros_and_symmetric_pairs_are_exact() {
         (zeros, pairs)
     });
     assert_eq!(zeros, [true; 3], "C1_φφ, K2_φφ, K2_δφ must be exact zeros");
-    assert_eq!(pairs, [true; 2], "M and K0 must be symmetric as expressions");
+    assert_eq!(
+        pairs, [true; 2],
+        "M and K0 must be symmetric as expressions"
+    );
 }
 
 #[test]
