@@ -64,9 +64,36 @@ pub fn simplify(entry: &Atom, rewrites: &[Rewrite]) -> Atom {
             .min_by_key(cost);
         match improved {
             Some(better) => best = better,
-            None => return best,
+            None => return absorb_sign(best),
         }
     }
+}
+
+/// −(a − b)·x reads better as (b − a)·x: a product with the factor −1 and
+/// exactly one sum takes the sign into the sum. The cost is the same.
+fn absorb_sign(e: Atom) -> Atom {
+    let AtomView::Mul(m) = e.as_view() else {
+        return e;
+    };
+    let minus_one = Atom::num(-1);
+    let factors: Vec<AtomView> = m.iter().collect();
+    let sums: Vec<usize> = (0..factors.len())
+        .filter(|&i| matches!(factors[i], AtomView::Add(_)))
+        .collect();
+    if !factors.contains(&minus_one.as_view()) || sums.len() != 1 {
+        return e;
+    }
+    factors
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| **f != minus_one.as_view())
+        .fold(Atom::num(1), |acc, (i, f)| {
+            if i == sums[0] {
+                acc * (-f.to_owned()).expand()
+            } else {
+                acc * f.to_owned()
+            }
+        })
 }
 
 /// The cheapest of the expanded, the factored and the Horner form of `e`

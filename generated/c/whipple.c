@@ -42,9 +42,9 @@ void whipple_intermediates_compute(const whipple_parameters *p, whipple_intermed
     q->cos_lambda = cos(p->lambda);
     q->m_t = p->m_r + p->m_b + p->m_h + p->m_f; /* (A.1) */
     q->x_t = (p->w * p->m_f + p->x_b * p->m_b + p->x_h * p->m_h) / q->m_t; /* (A.2) */
-    q->z_t = (-p->r_r * p->m_r + p->z_b * p->m_b + p->z_h * p->m_h - p->r_f * p->m_f) / q->m_t; /* (A.3) */
+    q->z_t = (p->z_b * p->m_b + p->z_h * p->m_h - p->r_r * p->m_r - p->r_f * p->m_f) / q->m_t; /* (A.3) */
     q->i_txx = p->i_rxx + p->i_bxx + p->i_hxx + p->i_fxx + pow(p->r_r, 2) * p->m_r + pow(p->z_b, 2) * p->m_b + pow(p->z_h, 2) * p->m_h + pow(p->r_f, 2) * p->m_f; /* (A.4) */
-    q->i_txz = p->w * p->r_f * p->m_f - p->x_b * p->z_b * p->m_b + p->i_bxz - p->x_h * p->z_h * p->m_h + p->i_hxz; /* (A.5) */
+    q->i_txz = p->w * p->r_f * p->m_f + p->i_bxz + p->i_hxz - p->x_b * p->z_b * p->m_b - p->x_h * p->z_h * p->m_h; /* (A.5) */
     q->i_rzz = p->i_rxx; /* (A.6) */
     q->i_fzz = p->i_fxx; /* (A.6) */
     q->i_tzz = p->i_bzz + p->i_hzz + q->i_rzz + q->i_fzz + pow(p->w, 2) * p->m_f + pow(p->x_b, 2) * p->m_b + pow(p->x_h, 2) * p->m_h; /* (A.7) */
@@ -52,11 +52,11 @@ void whipple_intermediates_compute(const whipple_parameters *p, whipple_intermed
     q->x_a = (p->w * p->m_f + p->x_h * p->m_h) / q->m_a; /* (A.9) */
     q->z_a = (p->z_h * p->m_h - p->r_f * p->m_f) / q->m_a; /* (A.9) */
     q->i_axx = p->m_h * pow((p->z_h - q->z_a), 2) + p->i_hxx + p->m_f * pow((p->r_f + q->z_a), 2) + p->i_fxx; /* (A.10) */
-    q->i_axz = -p->m_h * (p->x_h - q->x_a) * (p->z_h - q->z_a) + p->i_hxz + p->m_f * (p->w - q->x_a) * (p->r_f + q->z_a); /* (A.11) */
+    q->i_axz = p->i_hxz + p->m_f * (p->w - q->x_a) * (p->r_f + q->z_a) - p->m_h * (p->x_h - q->x_a) * (p->z_h - q->z_a); /* (A.11) */
     q->i_azz = p->m_h * pow((p->x_h - q->x_a), 2) + p->i_hzz + p->m_f * pow((p->w - q->x_a), 2) + q->i_fzz; /* (A.12) */
-    q->u_a = -q->z_a * q->sin_lambda + (-p->w - p->c + q->x_a) * q->cos_lambda; /* (A.13) */
+    q->u_a = (q->x_a - p->w - p->c) * q->cos_lambda - q->z_a * q->sin_lambda; /* (A.13) */
     q->i_a_lambda_lambda = q->m_a * pow(q->u_a, 2) + q->i_axx * pow(q->sin_lambda, 2) + 2.0 * q->i_axz * q->sin_lambda * q->cos_lambda + q->i_azz * pow(q->cos_lambda, 2); /* (A.14) */
-    q->i_a_lambda_x = -q->m_a * q->z_a * q->u_a + q->i_axx * q->sin_lambda + q->i_axz * q->cos_lambda; /* (A.15) */
+    q->i_a_lambda_x = q->i_axx * q->sin_lambda + q->i_axz * q->cos_lambda - q->m_a * q->z_a * q->u_a; /* (A.15) */
     q->i_a_lambda_z = q->m_a * q->x_a * q->u_a + q->i_axz * q->sin_lambda + q->i_azz * q->cos_lambda; /* (A.16) */
     q->mu = p->c * q->cos_lambda / p->w; /* (A.17) */
     q->s_r = p->i_ryy / p->r_r; /* (A.18) */
@@ -77,7 +77,7 @@ void whipple_canonical(const whipple_parameters *p,
     m[3] = q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z);
     /* C1 (A.26) */
     c1[0] = 0.0;
-    c1[1] = q.mu * (-q.m_t * q.z_t + q.s_t) + (q.s_f + q.i_txz / p->w) * q.cos_lambda;
+    c1[1] = q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p->w) * q.cos_lambda;
     c1[2] = -q.mu * q.s_t - q.s_f * q.cos_lambda;
     c1[3] = q.mu * (q.s_a + q.i_tzz * q.cos_lambda / p->w) + q.i_a_lambda_z * q.cos_lambda / p->w;
     /* K0 (A.22) */
@@ -87,7 +87,7 @@ void whipple_canonical(const whipple_parameters *p,
     k0[3] = -q.s_a * q.sin_lambda;
     /* K2 (A.24) */
     k2[0] = 0.0;
-    k2[1] = -(q.m_t * q.z_t - q.s_t) * q.cos_lambda / p->w;
+    k2[1] = (q.s_t - q.m_t * q.z_t) * q.cos_lambda / p->w;
     k2[2] = 0.0;
     k2[3] = (q.s_f * q.sin_lambda + q.s_a) * q.cos_lambda / p->w;
 }
@@ -136,7 +136,7 @@ double whipple_c1_phi_delta(const whipple_parameters *p)
 {
     whipple_intermediates q;
     whipple_intermediates_compute(p, &q);
-    return q.mu * (-q.m_t * q.z_t + q.s_t) + (q.s_f + q.i_txz / p->w) * q.cos_lambda;
+    return q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p->w) * q.cos_lambda;
 }
 
 /* c1_delta_phi (A.26) */
@@ -199,7 +199,7 @@ double whipple_k2_phi_delta(const whipple_parameters *p)
 {
     whipple_intermediates q;
     whipple_intermediates_compute(p, &q);
-    return -(q.m_t * q.z_t - q.s_t) * q.cos_lambda / p->w;
+    return (q.s_t - q.m_t * q.z_t) * q.cos_lambda / p->w;
 }
 
 /* k2_delta_phi (A.24) */

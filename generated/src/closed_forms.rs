@@ -71,11 +71,11 @@ impl Intermediates {
         // (A.2)
         let x_t = (p.w * p.m_f + p.x_b * p.m_b + p.x_h * p.m_h) / m_t;
         // (A.3)
-        let z_t = (-p.r_r * p.m_r + p.z_b * p.m_b + p.z_h * p.m_h - p.r_f * p.m_f) / m_t;
+        let z_t = (p.z_b * p.m_b + p.z_h * p.m_h - p.r_r * p.m_r - p.r_f * p.m_f) / m_t;
         // (A.4)
         let i_txx = p.i_rxx + p.i_bxx + p.i_hxx + p.i_fxx + p.r_r.powi(2) * p.m_r + p.z_b.powi(2) * p.m_b + p.z_h.powi(2) * p.m_h + p.r_f.powi(2) * p.m_f;
         // (A.5)
-        let i_txz = p.w * p.r_f * p.m_f - p.x_b * p.z_b * p.m_b + p.i_bxz - p.x_h * p.z_h * p.m_h + p.i_hxz;
+        let i_txz = p.w * p.r_f * p.m_f + p.i_bxz + p.i_hxz - p.x_b * p.z_b * p.m_b - p.x_h * p.z_h * p.m_h;
         // (A.6)
         let i_rzz = p.i_rxx;
         // (A.6)
@@ -91,15 +91,15 @@ impl Intermediates {
         // (A.10)
         let i_axx = p.m_h * (p.z_h - z_a).powi(2) + p.i_hxx + p.m_f * (p.r_f + z_a).powi(2) + p.i_fxx;
         // (A.11)
-        let i_axz = -p.m_h * (p.x_h - x_a) * (p.z_h - z_a) + p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a);
+        let i_axz = p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a);
         // (A.12)
         let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz;
         // (A.13)
-        let u_a = -z_a * sin_lambda + (-p.w - p.c + x_a) * cos_lambda;
+        let u_a = (x_a - p.w - p.c) * cos_lambda - z_a * sin_lambda;
         // (A.14)
         let i_a_lambda_lambda = m_a * u_a.powi(2) + i_axx * sin_lambda.powi(2) + 2.0 * i_axz * sin_lambda * cos_lambda + i_azz * cos_lambda.powi(2);
         // (A.15)
-        let i_a_lambda_x = -m_a * z_a * u_a + i_axx * sin_lambda + i_axz * cos_lambda;
+        let i_a_lambda_x = i_axx * sin_lambda + i_axz * cos_lambda - m_a * z_a * u_a;
         // (A.16)
         let i_a_lambda_z = m_a * x_a * u_a + i_axz * sin_lambda + i_azz * cos_lambda;
         // (A.17)
@@ -180,7 +180,7 @@ pub fn c1_phi_phi(_p: &Parameters) -> f64 {
 #[inline]
 pub fn c1_phi_delta(p: &Parameters) -> f64 {
     let q = Intermediates::new(p);
-    q.mu * (-q.m_t * q.z_t + q.s_t) + (q.s_f + q.i_txz / p.w) * q.cos_lambda
+    q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p.w) * q.cos_lambda
 }
 
 /// C1_δφ, (A.26).
@@ -235,7 +235,7 @@ pub fn k2_phi_phi(_p: &Parameters) -> f64 {
 #[inline]
 pub fn k2_phi_delta(p: &Parameters) -> f64 {
     let q = Intermediates::new(p);
-    -(q.m_t * q.z_t - q.s_t) * q.cos_lambda / p.w
+    (q.s_t - q.m_t * q.z_t) * q.cos_lambda / p.w
 }
 
 /// K2_δφ, (A.24).
@@ -275,7 +275,7 @@ pub fn canonical(p: &Parameters) -> [[f64; 4]; 4] {
         // C1, (A.26)
         [
             0.0,
-            q.mu * (-q.m_t * q.z_t + q.s_t) + (q.s_f + q.i_txz / p.w) * q.cos_lambda,
+            q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p.w) * q.cos_lambda,
             -q.mu * q.s_t - q.s_f * q.cos_lambda,
             q.mu * (q.s_a + q.i_tzz * q.cos_lambda / p.w) + q.i_a_lambda_z * q.cos_lambda / p.w,
         ],
@@ -289,7 +289,7 @@ pub fn canonical(p: &Parameters) -> [[f64; 4]; 4] {
         // K2, (A.24)
         [
             0.0,
-            -(q.m_t * q.z_t - q.s_t) * q.cos_lambda / p.w,
+            (q.s_t - q.m_t * q.z_t) * q.cos_lambda / p.w,
             0.0,
             (q.s_f * q.sin_lambda + q.s_a) * q.cos_lambda / p.w,
         ],

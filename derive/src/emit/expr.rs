@@ -233,12 +233,15 @@ fn signed(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
             })
         }
         AtomView::Add(sum) => {
+            // Positive terms first: `S_T - m_T z_T` rather than `-m_T z_T + S_T`.
+            let mut printed = sum
+                .iter()
+                .map(|t| signed(t, dialect))
+                .collect::<Result<Vec<_>, _>>()?;
+            printed.sort_by_key(|p| p.negative);
             let mut text = String::new();
-            for (i, t) in sum.iter().enumerate() {
-                let (s, p) = {
-                    let p = signed(t, dialect)?;
-                    (p.negative, wrap(&p.text, p.prec, Prec::Product, dialect))
-                };
+            for (i, p) in printed.into_iter().enumerate() {
+                let (s, p) = (p.negative, wrap(&p.text, p.prec, Prec::Product, dialect));
                 text += match (i, s) {
                     (0, false) => "",
                     (0, true) => "-",
