@@ -68,6 +68,30 @@ impl Matrix {
         }
     }
 
+    /// Identifier of entry `k` (row-major), e.g. `m_phi_delta`.
+    pub fn entry_name(self, k: usize) -> String {
+        format!(
+            "{}_{}_{}",
+            self.name(),
+            COORDINATES[k / 2],
+            COORDINATES[k % 2]
+        )
+    }
+
+    /// Entry `k` in the paper's notation: M_φδ, C1_φδ, ...
+    pub fn entry_unicode(self, k: usize) -> String {
+        const GREEK: [&str; 2] = ["φ", "δ"];
+        format!("{}_{}{}", self.text(), GREEK[k / 2], GREEK[k % 2])
+    }
+
+    /// Entry `k` in LaTeX as the paper writes it: M_{φδ}, C_{1φδ}, K_{0φδ}.
+    pub fn entry_latex(self, k: usize) -> String {
+        const GREEK: [&str; 2] = [r"\phi", r"\delta"];
+        let sub = format!("{}{}", GREEK[k / 2], GREEK[k % 2]);
+        let (letter, index) = self.text().split_at(1);
+        format!("{letter}_{{{index}{sub}}}")
+    }
+
     /// The monomial whose coefficient is the entry in column `col`.
     fn key(self, col: usize) -> Atom {
         let s = symbols();

@@ -12,6 +12,7 @@
 
 pub mod algebra;
 pub mod balances;
+pub mod characteristic;
 pub mod constraints;
 pub mod elimination;
 pub mod emit;
@@ -35,6 +36,8 @@ pub struct Derivation {
     pub raw: elimination::Canonical,
     /// The same entries simplified to compact closed forms.
     pub simplified: elimination::Canonical,
+    /// The characteristic polynomial (6.5) and the capsize speed.
+    pub characteristic: characteristic::Characteristic,
 }
 
 /// Runs the whole derivation. Call on the symbolica worker ([`sym`]).
@@ -51,10 +54,12 @@ pub fn derive() -> Result<Derivation, String> {
             .map(|row| row.map(|e| simplify::simplify(&e, &rewrites))),
         forward_inertia: simplify::simplify(&raw.forward_inertia, &rewrites),
     };
+    let characteristic = characteristic::derive(&simplified)?;
     Ok(Derivation {
         definitions,
         raw,
         simplified,
+        characteristic,
     })
 }
 

@@ -267,7 +267,7 @@ pub const INTERMEDIATES: [Intermediate; 23] = [
 
 /// The kinematic and force symbols of Appendix B, in creation order.
 /// Suffix `_d` is a time derivative, `_dd` a second one.
-pub const KINEMATICS: [&str; 20] = [
+pub const KINEMATICS: [&str; 21] = [
     "v",
     "phi",
     "phi_d",
@@ -288,6 +288,16 @@ pub const KINEMATICS: [&str; 20] = [
     "T_delta",
     "theta_R_d",
     "theta_R_dd",
+    "s",
+];
+
+/// Symbols standing for the 16 matrix entries in the characteristic
+/// polynomial, `[M, C1, K0, K2]`, each row-major (p = φ, d = δ).
+pub const ENTRIES: [[&str; 4]; 4] = [
+    ["M_pp", "M_pd", "M_dp", "M_dd"],
+    ["C1_pp", "C1_pd", "C1_dp", "C1_dd"],
+    ["K0_pp", "K0_pd", "K0_dp", "K0_dd"],
+    ["K2_pp", "K2_pd", "K2_dp", "K2_dd"],
 ];
 
 /// All symbols of the derivation, created once on the symbolica worker.
@@ -311,6 +321,10 @@ pub struct Symbols {
     pub t_phi: Symbol,
     pub t_delta: Symbol,
     pub theta_r: [Symbol; 2],
+    /// The Laplace variable of the characteristic polynomial.
+    pub s: Symbol,
+    /// The matrix entries as symbols, laid out as [`ENTRIES`].
+    pub entries: [[Symbol; 4]; 4],
 }
 
 fn named(name: &str) -> Symbol {
@@ -342,6 +356,8 @@ pub fn symbols() -> &'static Symbols {
             t_phi: k[16],
             t_delta: k[17],
             theta_r: [k[18], k[19]],
+            s: k[20],
+            entries: ENTRIES.map(|row| row.map(named)),
         }
     })
 }
@@ -368,6 +384,7 @@ impl Symbols {
     pub fn is_declared(&self, sym: Symbol) -> bool {
         self.is_parameter(sym)
             || self.is_intermediate(sym)
+            || self.entries.iter().flatten().any(|&e| e == sym)
             || KINEMATICS
                 .iter()
                 .any(|n| sym.get_name() == format!("{NAMESPACE}::{n}"))

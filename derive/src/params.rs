@@ -49,6 +49,8 @@ pub enum Value {
 pub struct Parameter {
     /// Field name in the generated Rust and C structs (`i_bxx`).
     pub field: &'static str,
+    /// The name BicycleParameters gives it in its parameter files (`IBxx`).
+    pub bicycle_parameters: &'static str,
     /// Symbol name in the derivation (`I_Bxx`).
     pub symbol: &'static str,
     /// The paper's notation in LaTeX (`I_{Bxx}`).
@@ -61,8 +63,10 @@ pub struct Parameter {
     pub benchmark: Value,
 }
 
+#[allow(clippy::too_many_arguments)]
 const fn p(
     field: &'static str,
+    bicycle_parameters: &'static str,
     symbol: &'static str,
     latex: &'static str,
     unicode: &'static str,
@@ -72,6 +76,7 @@ const fn p(
 ) -> Parameter {
     Parameter {
         field,
+        bicycle_parameters,
         symbol,
         latex,
         unicode,
@@ -88,10 +93,11 @@ use Value::Decimal as D;
 /// 25 parameters; gravity `g` is listed with them because the equations
 /// depend on it.
 pub const PARAMETERS: [Parameter; 26] = [
-    p("w", "w", "w", "w", M, "wheelbase", D("1.02")),
-    p("c", "c", "c", "c", M, "trail", D("0.08")),
+    p("w", "w", "w", "w", "w", M, "wheelbase", D("1.02")),
+    p("c", "c", "c", "c", "c", M, "trail", D("0.08")),
     p(
         "lambda",
+        "lam",
         "lambda",
         r"\lambda",
         "λ",
@@ -104,14 +110,34 @@ pub const PARAMETERS: [Parameter; 26] = [
         "g",
         "g",
         "g",
+        "g",
         Unit::NewtonPerKilogram,
         "gravity",
         D("9.81"),
     ),
-    p("r_r", "r_R", "r_R", "r_R", M, "rear wheel radius", D("0.3")),
-    p("m_r", "m_R", "m_R", "m_R", KG, "rear wheel mass", D("2")),
+    p(
+        "r_r",
+        "rR",
+        "r_R",
+        "r_R",
+        "r_R",
+        M,
+        "rear wheel radius",
+        D("0.3"),
+    ),
+    p(
+        "m_r",
+        "mR",
+        "m_R",
+        "m_R",
+        "m_R",
+        KG,
+        "rear wheel mass",
+        D("2"),
+    ),
     p(
         "i_rxx",
+        "IRxx",
         "I_Rxx",
         "I_{Rxx}",
         "I_Rxx",
@@ -121,6 +147,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "i_ryy",
+        "IRyy",
         "I_Ryy",
         "I_{Ryy}",
         "I_Ryy",
@@ -130,6 +157,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "x_b",
+        "xB",
         "x_B",
         "x_B",
         "x_B",
@@ -139,6 +167,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "z_b",
+        "zB",
         "z_B",
         "z_B",
         "z_B",
@@ -148,6 +177,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "m_b",
+        "mB",
         "m_B",
         "m_B",
         "m_B",
@@ -157,6 +187,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "i_bxx",
+        "IBxx",
         "I_Bxx",
         "I_{Bxx}",
         "I_Bxx",
@@ -166,6 +197,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "i_byy",
+        "IByy",
         "I_Byy",
         "I_{Byy}",
         "I_Byy",
@@ -175,6 +207,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "i_bzz",
+        "IBzz",
         "I_Bzz",
         "I_{Bzz}",
         "I_Bzz",
@@ -184,6 +217,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "i_bxz",
+        "IBxz",
         "I_Bxz",
         "I_{Bxz}",
         "I_Bxz",
@@ -193,6 +227,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "x_h",
+        "xH",
         "x_H",
         "x_H",
         "x_H",
@@ -202,6 +237,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "z_h",
+        "zH",
         "z_H",
         "z_H",
         "z_H",
@@ -209,9 +245,19 @@ pub const PARAMETERS: [Parameter; 26] = [
         "front frame centre of mass, z (down)",
         D("-0.7"),
     ),
-    p("m_h", "m_H", "m_H", "m_H", KG, "front frame mass", D("4")),
+    p(
+        "m_h",
+        "mH",
+        "m_H",
+        "m_H",
+        "m_H",
+        KG,
+        "front frame mass",
+        D("4"),
+    ),
     p(
         "i_hxx",
+        "IHxx",
         "I_Hxx",
         "I_{Hxx}",
         "I_Hxx",
@@ -221,6 +267,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "i_hyy",
+        "IHyy",
         "I_Hyy",
         "I_{Hyy}",
         "I_Hyy",
@@ -230,6 +277,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "i_hzz",
+        "IHzz",
         "I_Hzz",
         "I_{Hzz}",
         "I_Hzz",
@@ -239,6 +287,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "i_hxz",
+        "IHxz",
         "I_Hxz",
         "I_{Hxz}",
         "I_Hxz",
@@ -248,6 +297,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "r_f",
+        "rF",
         "r_F",
         "r_F",
         "r_F",
@@ -255,9 +305,19 @@ pub const PARAMETERS: [Parameter; 26] = [
         "front wheel radius",
         D("0.35"),
     ),
-    p("m_f", "m_F", "m_F", "m_F", KG, "front wheel mass", D("3")),
+    p(
+        "m_f",
+        "mF",
+        "m_F",
+        "m_F",
+        "m_F",
+        KG,
+        "front wheel mass",
+        D("3"),
+    ),
     p(
         "i_fxx",
+        "IFxx",
         "I_Fxx",
         "I_{Fxx}",
         "I_Fxx",
@@ -267,6 +327,7 @@ pub const PARAMETERS: [Parameter; 26] = [
     ),
     p(
         "i_fyy",
+        "IFyy",
         "I_Fyy",
         "I_{Fyy}",
         "I_Fyy",

@@ -78,7 +78,7 @@ void whipple_canonical(const whipple_parameters *p,
     /* C1 (A.26) */
     c1[0] = 0.0;
     c1[1] = q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p->w) * q.cos_lambda;
-    c1[2] = -q.mu * q.s_t - q.s_f * q.cos_lambda;
+    c1[2] = -(q.mu * q.s_t + q.s_f * q.cos_lambda);
     c1[3] = q.mu * (q.s_a + q.i_tzz * q.cos_lambda / p->w) + q.i_a_lambda_z * q.cos_lambda / p->w;
     /* K0 (A.22) */
     k0[0] = q.m_t * q.z_t;
@@ -144,7 +144,7 @@ double whipple_c1_delta_phi(const whipple_parameters *p)
 {
     whipple_intermediates q;
     whipple_intermediates_compute(p, &q);
-    return -q.mu * q.s_t - q.s_f * q.cos_lambda;
+    return -(q.mu * q.s_t + q.s_f * q.cos_lambda);
 }
 
 /* c1_delta_delta (A.26) */
@@ -223,4 +223,32 @@ double whipple_forward_inertia(const whipple_parameters *p)
     whipple_intermediates q;
     whipple_intermediates_compute(p, &q);
     return p->i_ryy + pow(p->r_r, 2) * (q.m_t + q.s_f / p->r_f);
+}
+
+/* (6.5) */
+void whipple_characteristic(const whipple_parameters *p, double a[5][5])
+{
+    double m[4], c1[4], k0[4], k2[4];
+    int k, j;
+    whipple_canonical(p, m, c1, k0, k2);
+    for (k = 0; k < 5; k++) {
+        for (j = 0; j < 5; j++) {
+            a[k][j] = 0.0;
+        }
+    }
+    a[4][0] = m[0] * m[3] - pow(m[1], 2);
+    a[3][1] = m[0] * c1[3] - m[1] * (c1[1] + c1[2]);
+    a[2][0] = p->g * (m[0] * k0[3] + m[3] * k0[0] - 2.0 * m[1] * k0[1]);
+    a[2][2] = m[0] * k2[3] - m[1] * k2[1] - c1[1] * c1[2];
+    a[1][1] = p->g * (c1[3] * k0[0] - k0[1] * (c1[1] + c1[2]));
+    a[1][3] = -c1[2] * k2[1];
+    a[0][0] = pow(p->g, 2) * (k0[0] * k0[3] - pow(k0[1], 2));
+    a[0][2] = p->g * (k0[0] * k2[3] - k0[1] * k2[1]);
+}
+
+double whipple_capsize_speed_squared(const whipple_parameters *p)
+{
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return p->g * (pow(k0[1], 2) - k0[0] * k0[3]) / (k0[0] * k2[3] - k0[1] * k2[1]);
 }

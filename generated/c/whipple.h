@@ -108,6 +108,14 @@ double whipple_k2_phi_delta(const whipple_parameters *p); /* (A.24) */
 double whipple_k2_delta_phi(const whipple_parameters *p); /* (A.24) */
 double whipple_k2_delta_delta(const whipple_parameters *p); /* (A.24) */
 
+/* The characteristic polynomial (6.5), det(M s^2 + v C1 s + g K0 + v^2 K2):
+ * a[k][j] is the coefficient of s^k v^j. */
+void whipple_characteristic(const whipple_parameters *p, double a[5][5]);
+
+/* The capsize speed squared, the root of a0(v) = 0 in v^2; not positive when
+ * the bicycle has no capsize speed. */
+double whipple_capsize_speed_squared(const whipple_parameters *p);
+
 /* The inertia of the forward-speed equation (5.2), m_thetaR thetaR'' = T_thetaR. */
 double whipple_forward_inertia(const whipple_parameters *p);
 

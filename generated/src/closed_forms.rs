@@ -187,7 +187,7 @@ pub fn c1_phi_delta(p: &Parameters) -> f64 {
 #[inline]
 pub fn c1_delta_phi(p: &Parameters) -> f64 {
     let q = Intermediates::new(p);
-    -q.mu * q.s_t - q.s_f * q.cos_lambda
+    -(q.mu * q.s_t + q.s_f * q.cos_lambda)
 }
 
 /// C1_δδ, (A.26).
@@ -276,7 +276,7 @@ pub fn canonical(p: &Parameters) -> [[f64; 4]; 4] {
         [
             0.0,
             q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p.w) * q.cos_lambda,
-            -q.mu * q.s_t - q.s_f * q.cos_lambda,
+            -(q.mu * q.s_t + q.s_f * q.cos_lambda),
             q.mu * (q.s_a + q.i_tzz * q.cos_lambda / p.w) + q.i_a_lambda_z * q.cos_lambda / p.w,
         ],
         // K0, (A.22)
@@ -294,4 +294,33 @@ pub fn canonical(p: &Parameters) -> [[f64; 4]; 4] {
             (q.s_f * q.sin_lambda + q.s_a) * q.cos_lambda / p.w,
         ],
     ]
+}
+
+/// The characteristic polynomial (6.5),
+/// det(M s² + v C1 s + g K0 + v² K2) = Σ_k Σ_j a[k][j] sᵏ vʲ:
+/// `a[k][j]` is the coefficient of sᵏ vʲ (a4 = det M is constant, a3 and
+/// a1 are odd in v, a2 and a0 even).
+#[inline]
+pub fn characteristic(p: &Parameters) -> [[f64; 5]; 5] {
+    let [[m_phi_phi, m_phi_delta, _, m_delta_delta], [_, c1_phi_delta, c1_delta_phi, c1_delta_delta], [k0_phi_phi, k0_phi_delta, _, k0_delta_delta], [_, k2_phi_delta, _, k2_delta_delta]] = canonical(p);
+    let mut a = [[0.0; 5]; 5];
+    a[4][0] = m_phi_phi * m_delta_delta - m_phi_delta.powi(2);
+    a[3][1] = m_phi_phi * c1_delta_delta - m_phi_delta * (c1_phi_delta + c1_delta_phi);
+    a[2][0] = p.g * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi - 2.0 * m_phi_delta * k0_phi_delta);
+    a[2][2] = m_phi_phi * k2_delta_delta - m_phi_delta * k2_phi_delta - c1_phi_delta * c1_delta_phi;
+    a[1][1] = p.g * (c1_delta_delta * k0_phi_phi - k0_phi_delta * (c1_phi_delta + c1_delta_phi));
+    a[1][3] = -c1_delta_phi * k2_phi_delta;
+    a[0][0] = p.g.powi(2) * (k0_phi_phi * k0_delta_delta - k0_phi_delta.powi(2));
+    a[0][2] = p.g * (k0_phi_phi * k2_delta_delta - k0_phi_delta * k2_phi_delta);
+    a
+}
+
+/// The capsize speed squared, v_c², the root of a0(v) = 0 in v²: a0 is
+/// quadratic in v² in general, but its v⁴ coefficient det K2 vanishes
+/// identically (K2_φφ = K2_δφ = 0), which leaves v_c² = −a00 / a02.
+/// Not positive when the bicycle has no capsize speed.
+#[inline]
+pub fn capsize_speed_squared(p: &Parameters) -> f64 {
+    let [[_, _, _, _], [_, _, _, _], [k0_phi_phi, k0_phi_delta, _, k0_delta_delta], [_, k2_phi_delta, _, k2_delta_delta]] = canonical(p);
+    p.g * (k0_phi_delta.powi(2) - k0_phi_phi * k0_delta_delta) / (k0_phi_phi * k2_delta_delta - k0_phi_delta * k2_phi_delta)
 }

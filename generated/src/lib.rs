@@ -22,10 +22,16 @@
 pub mod closed_forms;
 #[rustfmt::skip]
 mod parameters;
+pub mod files;
+pub mod poly;
+mod quartic;
+pub mod stability;
 
 pub use closed_forms::Intermediates;
+pub use files::{ErrorKind, ParameterError, ParameterSet};
 pub use nalgebra;
 pub use parameters::Parameters;
+pub use stability::{Complex64, Mode, SweepPoint};
 
 use nalgebra::Matrix2;
 

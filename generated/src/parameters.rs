@@ -60,6 +60,161 @@ pub struct Parameters {
 }
 
 impl Parameters {
+    /// The field names, in the order of Table 1.
+    pub const FIELDS: [&'static str; 26] = [
+        "w",
+        "c",
+        "lambda",
+        "g",
+        "r_r",
+        "m_r",
+        "i_rxx",
+        "i_ryy",
+        "x_b",
+        "z_b",
+        "m_b",
+        "i_bxx",
+        "i_byy",
+        "i_bzz",
+        "i_bxz",
+        "x_h",
+        "z_h",
+        "m_h",
+        "i_hxx",
+        "i_hyy",
+        "i_hzz",
+        "i_hxz",
+        "r_f",
+        "m_f",
+        "i_fxx",
+        "i_fyy",
+    ];
+
+    /// The same parameters as BicycleParameters names them in its files.
+    pub const BICYCLE_PARAMETERS_NAMES: [&'static str; 26] = [
+        "w",
+        "c",
+        "lam",
+        "g",
+        "rR",
+        "mR",
+        "IRxx",
+        "IRyy",
+        "xB",
+        "zB",
+        "mB",
+        "IBxx",
+        "IByy",
+        "IBzz",
+        "IBxz",
+        "xH",
+        "zH",
+        "mH",
+        "IHxx",
+        "IHyy",
+        "IHzz",
+        "IHxz",
+        "rF",
+        "mF",
+        "IFxx",
+        "IFyy",
+    ];
+
+    /// The units, in the order of [`Parameters::FIELDS`].
+    pub const UNITS: [&'static str; 26] = [
+        "m",
+        "m",
+        "rad",
+        "N/kg",
+        "m",
+        "kg",
+        "kg m^2",
+        "kg m^2",
+        "m",
+        "m",
+        "kg",
+        "kg m^2",
+        "kg m^2",
+        "kg m^2",
+        "kg m^2",
+        "m",
+        "m",
+        "kg",
+        "kg m^2",
+        "kg m^2",
+        "kg m^2",
+        "kg m^2",
+        "m",
+        "kg",
+        "kg m^2",
+        "kg m^2",
+    ];
+
+    /// The values in the order of [`Parameters::FIELDS`].
+    pub fn to_array(&self) -> [f64; 26] {
+        [
+            self.w,
+            self.c,
+            self.lambda,
+            self.g,
+            self.r_r,
+            self.m_r,
+            self.i_rxx,
+            self.i_ryy,
+            self.x_b,
+            self.z_b,
+            self.m_b,
+            self.i_bxx,
+            self.i_byy,
+            self.i_bzz,
+            self.i_bxz,
+            self.x_h,
+            self.z_h,
+            self.m_h,
+            self.i_hxx,
+            self.i_hyy,
+            self.i_hzz,
+            self.i_hxz,
+            self.r_f,
+            self.m_f,
+            self.i_fxx,
+            self.i_fyy,
+        ]
+    }
+
+    /// Parameters from values in the order of [`Parameters::FIELDS`].
+    pub fn from_array(values: [f64; 26]) -> Self {
+        let [w, c, lambda, g, r_r, m_r, i_rxx, i_ryy, x_b, z_b, m_b, i_bxx, i_byy, i_bzz, i_bxz, x_h, z_h, m_h, i_hxx, i_hyy, i_hzz, i_hxz, r_f, m_f, i_fxx, i_fyy] = values;
+        Self {
+            w,
+            c,
+            lambda,
+            g,
+            r_r,
+            m_r,
+            i_rxx,
+            i_ryy,
+            x_b,
+            z_b,
+            m_b,
+            i_bxx,
+            i_byy,
+            i_bzz,
+            i_bxz,
+            x_h,
+            z_h,
+            m_h,
+            i_hxx,
+            i_hyy,
+            i_hzz,
+            i_hxz,
+            r_f,
+            m_f,
+            i_fxx,
+            i_fyy,
+        }
+    }
+
     /// The benchmark bicycle of Table 1, exact values.
     pub fn benchmark() -> Self {
         Self {

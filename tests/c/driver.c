@@ -1,6 +1,7 @@
 /* Test driver for the generated C: reads one bicycle per line (the 26
  * parameters in struct order) and prints M, C1, K0, K2 from
- * whipple_canonical, then the 16 per-entry functions and (5.2), all %.17g.
+ * whipple_canonical, then the 16 per-entry functions, (5.2), the 25
+ * characteristic coefficients a[k][j] and the capsize speed squared, all %.17g.
  * With the argument "benchmark" it prints whipple_benchmark() instead. */
 #include <stdio.h>
 #include <string.h>
@@ -20,8 +21,8 @@ int main(int argc, char **argv)
 {
     whipple_parameters p;
     double *f[26];
-    double m[4], c1[4], k0[4], k2[4];
-    int i;
+    double m[4], c1[4], k0[4], k2[4], a[5][5];
+    int i, j;
 
     f[0] = &p.w; f[1] = &p.c; f[2] = &p.lambda; f[3] = &p.g; f[4] = &p.r_r; f[5] = &p.m_r;
     f[6] = &p.i_rxx; f[7] = &p.i_ryy; f[8] = &p.x_b; f[9] = &p.z_b; f[10] = &p.m_b;
@@ -48,6 +49,13 @@ int main(int argc, char **argv)
         for (i = 0; i < 4; i++) printf("%.17g ", k0[i]);
         for (i = 0; i < 4; i++) printf("%.17g ", k2[i]);
         for (i = 0; i < 16; i++) printf("%.17g ", entries[i](&p));
-        printf("%.17g\n", whipple_forward_inertia(&p));
+        printf("%.17g ", whipple_forward_inertia(&p));
+        whipple_characteristic(&p, a);
+        for (i = 0; i < 5; i++) {
+            for (j = 0; j < 5; j++) {
+                printf("%.17g ", a[i][j]);
+            }
+        }
+        printf("%.17g\n", whipple_capsize_speed_squared(&p));
     }
 }

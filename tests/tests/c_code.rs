@@ -110,6 +110,17 @@ fn c_matches_rust_on_random_bicycles() {
             assert_eq!(c[16 + k].to_bits(), c[k].to_bits(), "entry {k}");
         }
         worst = worst.max(relative_difference(c[32], p.forward_inertia()));
+        let a: Vec<f64> = closed_forms::characteristic(p)
+            .into_iter()
+            .flatten()
+            .collect();
+        for (k, &r) in a.iter().enumerate() {
+            worst = worst.max(relative_difference(c[33 + k], r));
+        }
+        worst = worst.max(relative_difference(
+            c[58],
+            closed_forms::capsize_speed_squared(p),
+        ));
     }
     println!(
         "C vs Rust on {} bicycles: max relative difference {worst:.3e}",

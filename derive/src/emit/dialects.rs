@@ -4,6 +4,7 @@ use symbolica::atom::Symbol;
 use symbolica::domains::integer::Integer;
 
 use super::expr::{Dialect, Prec};
+use crate::elimination::MATRICES;
 use crate::model::{INTERMEDIATES, symbols};
 use crate::params::PARAMETERS;
 
@@ -11,6 +12,8 @@ use crate::params::PARAMETERS;
 enum Named {
     Parameter(usize),
     Intermediate(usize),
+    /// Entry `k` (row-major) of matrix `m` of [`MATRICES`].
+    Entry(usize, usize),
 }
 
 fn lookup(s: Symbol) -> Result<Named, String> {
@@ -20,6 +23,11 @@ fn lookup(s: Symbol) -> Result<Named, String> {
     }
     if let Some(i) = syms.intermediates.iter().position(|&x| x == s) {
         return Ok(Named::Intermediate(i));
+    }
+    for (m, row) in syms.entries.iter().enumerate() {
+        if let Some(k) = row.iter().position(|&x| x == s) {
+            return Ok(Named::Entry(m, k));
+        }
     }
     Err(format!(
         "cannot print `{}`: it is neither a parameter nor an intermediate quantity",
@@ -60,6 +68,9 @@ impl Dialect for Code {
         Ok(match lookup(s)? {
             Named::Parameter(i) => format!("{}{}", self.parameters, PARAMETERS[i].field),
             Named::Intermediate(i) => format!("{}{}", self.intermediates, INTERMEDIATES[i].field),
+            // Rust binds entries to locals; C keeps them in the four arrays.
+            Named::Entry(m, k) if self.c => format!("{}[{k}]", MATRICES[m].name()),
+            Named::Entry(m, k) => MATRICES[m].entry_name(k),
         })
     }
 
@@ -110,6 +121,7 @@ impl Dialect for Latex {
         Ok(match lookup(s)? {
             Named::Parameter(i) => PARAMETERS[i].latex.to_string(),
             Named::Intermediate(i) => INTERMEDIATES[i].latex.to_string(),
+            Named::Entry(m, k) => MATRICES[m].entry_latex(k),
         })
     }
 

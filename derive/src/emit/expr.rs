@@ -216,7 +216,12 @@ fn signed(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
                             down.push((dialect.power(&b, bp, n), Prec::Atom));
                         }
                     }
-                    _ => up.push(operand(f, Prec::Sum, dialect)?),
+                    _ => {
+                        // A factor's sign joins the product's: −a·(−b − c) is a·(b + c).
+                        let p = signed(f, dialect)?;
+                        negative ^= p.negative;
+                        up.push((p.text, p.prec));
+                    }
                 }
             }
             let text = if down.is_empty() {
@@ -239,6 +244,13 @@ fn signed(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
                 .map(|t| signed(t, dialect))
                 .collect::<Result<Vec<_>, _>>()?;
             printed.sort_by_key(|p| p.negative);
+            // −a − b prints as −(a + b).
+            let negative = printed.iter().all(|p| p.negative);
+            if negative {
+                for p in &mut printed {
+                    p.negative = false;
+                }
+            }
             let mut text = String::new();
             for (i, p) in printed.into_iter().enumerate() {
                 let (s, p) = (p.negative, wrap(&p.text, p.prec, Prec::Product, dialect));
@@ -250,7 +262,11 @@ fn signed(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
                 };
                 text += &p;
             }
-            Ok(positive(text, Prec::Sum))
+            Ok(Printed {
+                negative,
+                text,
+                prec: Prec::Sum,
+            })
         }
     }
 }

@@ -5,11 +5,11 @@ mod dialects;
 pub mod expr;
 
 use serde::Serialize;
-use symbolica::atom::Atom;
+use symbolica::atom::{Atom, AtomCore};
 use tera::{Context, Tera};
 
 use crate::Derivation;
-use crate::elimination::{COORDINATES, MATRICES, Matrix};
+use crate::elimination::MATRICES;
 use crate::model::INTERMEDIATES;
 use crate::params::{PARAMETERS, Value};
 use dialects::{Code, Latex};
@@ -57,6 +57,7 @@ const TEMPLATES: [(&str, &str, &str); 5] = [
 #[derive(Serialize)]
 struct ParameterContext {
     field: &'static str,
+    bicycle_parameters: &'static str,
     unicode: &'static str,
     latex: &'static str,
     unit: &'static str,
@@ -119,6 +120,7 @@ pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
     context.insert("parameters", &parameters());
     context.insert("intermediates", &intermediates(d)?);
     context.insert("matrices", &matrices(d)?);
+    context.insert("characteristic", &characteristic(d)?);
     context.insert(
         "forward",
         &entry(
@@ -173,6 +175,7 @@ fn parameters() -> Vec<ParameterContext> {
             };
             ParameterContext {
                 field: p.field,
+                bicycle_parameters: p.bicycle_parameters,
                 unicode: p.unicode,
                 latex: p.latex,
                 unit: p.unit.text(),
@@ -223,25 +226,16 @@ fn intermediates(d: &Derivation) -> Result<Vec<IntermediateContext>, String> {
 }
 
 fn matrices(d: &Derivation) -> Result<Vec<MatrixContext>, String> {
-    const GREEK: [(&str, &str); 2] = [("φ", r"\phi"), ("δ", r"\delta")];
     MATRICES
         .iter()
         .zip(&d.simplified.entries)
         .map(|(&m, row)| {
             let entries = (0..4)
                 .map(|k| {
-                    let (r, c) = (k / 2, k % 2);
-                    let sub = format!("{}{}", GREEK[r].0, GREEK[c].0);
-                    let latex_sub = format!("{}{}", GREEK[r].1, GREEK[c].1);
-                    // The paper writes M_φδ, C_1φδ, K_0φδ, K_2φδ.
-                    let latex_name = match m {
-                        Matrix::M => format!("M_{{{latex_sub}}}"),
-                        _ => format!("{}_{{{}{latex_sub}}}", &m.text()[..1], &m.text()[1..]),
-                    };
                     entry(
-                        &format!("{}_{}_{}", m.name(), COORDINATES[r], COORDINATES[c]),
-                        format!("{}_{sub}", m.text()),
-                        latex_name,
+                        &m.entry_name(k),
+                        m.entry_unicode(k),
+                        m.entry_latex(k),
                         m.equation(),
                         &row[k],
                     )
@@ -256,6 +250,84 @@ fn matrices(d: &Derivation) -> Result<Vec<MatrixContext>, String> {
             })
         })
         .collect()
+}
+
+#[derive(Serialize)]
+struct CoefficientContext {
+    /// Power of s.
+    k: usize,
+    /// Power of v.
+    j: usize,
+    rust: String,
+    c: String,
+    latex: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct CharacteristicContext {
+    /// The non-zero a_kj.
+    coefficients: Vec<CoefficientContext>,
+    /// Rust pattern that binds the entries the coefficients use.
+    rust_bindings: String,
+    /// The same for the capsize speed.
+    capsize_bindings: String,
+    capsize_rust: String,
+    capsize_c: String,
+    capsize_latex: Vec<String>,
+}
+
+fn characteristic(d: &Derivation) -> Result<CharacteristicContext, String> {
+    let ch = &d.characteristic;
+    let wrap = |k: usize, j: usize| move |e: String| format!("a_{k}{j} of (6.5): {e}");
+    let mut coefficients = Vec::new();
+    for (k, row) in ch.coefficients.iter().enumerate().rev() {
+        for (j, a) in row.iter().enumerate() {
+            if a.is_zero() {
+                continue;
+            }
+            coefficients.push(CoefficientContext {
+                k,
+                j,
+                rust: print(a, &Code::rust("")).map_err(wrap(k, j))?,
+                c: print(a, &Code::c("")).map_err(wrap(k, j))?,
+                latex: latex_lines(&format!("a_{{{k}{j}}}"), a).map_err(wrap(k, j))?,
+            });
+        }
+    }
+    let everything: Vec<&Atom> = ch.coefficients.iter().flatten().collect();
+    let capsize = |e: String| format!("capsize speed: {e}");
+    Ok(CharacteristicContext {
+        coefficients,
+        rust_bindings: bindings(&everything),
+        capsize_bindings: bindings(&[&ch.capsize_speed_squared]),
+        capsize_rust: print(&ch.capsize_speed_squared, &Code::rust("")).map_err(capsize)?,
+        capsize_c: print(&ch.capsize_speed_squared, &Code::c("")).map_err(capsize)?,
+        capsize_latex: latex_lines("v_c^2", &ch.capsize_speed_squared).map_err(capsize)?,
+    })
+}
+
+/// A Rust pattern over `canonical(p)` that binds the entries `uses` holds,
+/// so the generated code has no unused variables.
+fn bindings(uses: &[&Atom]) -> String {
+    let syms = crate::model::symbols();
+    let rows: Vec<String> = MATRICES
+        .iter()
+        .enumerate()
+        .map(|(m, matrix)| {
+            let names: Vec<String> = (0..4)
+                .map(|k| {
+                    let used = uses.iter().any(|a| a.contains_symbol(syms.entries[m][k]));
+                    if used {
+                        matrix.entry_name(k)
+                    } else {
+                        "_".into()
+                    }
+                })
+                .collect();
+            format!("[{}]", names.join(", "))
+        })
+        .collect();
+    format!("[{}]", rows.join(", "))
 }
 
 fn entry(

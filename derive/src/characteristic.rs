@@ -1,0 +1,87 @@
+//! The characteristic polynomial (6.5), det(M s² + v C1 s + g K0 + v² K2),
+//! in terms of the matrix entries, and the capsize speed from a0(v) = 0.
+//!
+//! Entries that the derivation found identically zero enter as 0, and the
+//! second of an identical symmetric pair enters as the first, so the
+//! coefficients come out as short as the structure allows.
+
+use symbolica::atom::{Atom, AtomCore};
+
+use crate::algebra::coefficient;
+use crate::elimination::Canonical;
+use crate::model::symbols;
+use crate::simplify::simplify;
+
+/// The characteristic polynomial as a4 s⁴ + a3 s³ + a2 s² + a1 s + a0 with
+/// each a_k = Σ_j a_kj v^j.
+#[derive(Debug, Clone)]
+pub struct Characteristic {
+    /// `coefficients[k][j]` is a_kj, in terms of the entry symbols of
+    /// [`crate::model::ENTRIES`] (and g).
+    pub coefficients: [[Atom; 5]; 5],
+    /// The capsize speed squared, v_c² = −a00 / a02: a0(v) is quadratic in
+    /// v² in general, but its v⁴ coefficient det K2 vanishes identically
+    /// because K2_φφ = K2_δφ = 0.
+    pub capsize_speed_squared: Atom,
+}
+
+pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
+    let s = symbols();
+    let entry = |m: usize, k: usize| -> Atom {
+        let e = &canonical.entries[m][k];
+        if e.is_zero() {
+            return Atom::num(0);
+        }
+        let twin = (0..k).find(|&j| canonical.entries[m][j] == *e);
+        Atom::var(s.entries[m][twin.unwrap_or(k)])
+    };
+    let (sv, v, g) = (Atom::var(s.s), Atom::var(s.v), Atom::var(s.g));
+    let element = |k: usize| {
+        entry(0, k) * sv.pow(2) + &v * entry(1, k) * &sv + &g * entry(2, k) + v.pow(2) * entry(3, k)
+    };
+    let det = (element(0) * element(3) - element(1) * element(2)).expand();
+
+    let mut coefficients: [[Atom; 5]; 5] = Default::default();
+    let mut rebuilt = Atom::num(0);
+    for (k, row) in coefficients.iter_mut().enumerate() {
+        let in_s = power_coefficient(&det, &sv, k);
+        for (j, c) in row.iter_mut().enumerate() {
+            *c = power_coefficient(&in_s, &v, j);
+            if c.contains_symbol(s.s) || c.contains_symbol(s.v) {
+                return Err(format!("a_{k}{j} of (6.5) still holds s or v: {c}"));
+            }
+            rebuilt += &*c * sv.pow(k as i64) * v.pow(j as i64);
+        }
+    }
+    let rest = (&det - rebuilt).expand();
+    if !rest.is_zero() {
+        return Err(format!("(6.5) has terms beyond s⁴ or v⁴: {rest}"));
+    }
+
+    let a0 = &coefficients[0];
+    if !a0[1].is_zero() || !a0[3].is_zero() {
+        return Err("a0(v) is not even in v".into());
+    }
+    if !a0[4].is_zero() {
+        return Err(format!(
+            "a0(v) is quadratic in v² (det K2 = {} ≠ 0): the capsize closed form here assumes it is linear",
+            a0[4]
+        ));
+    }
+    let capsize_speed_squared = simplify(&(-(&a0[0]) / &a0[2]), &[]);
+    for a in coefficients.iter_mut().flatten() {
+        *a = simplify(a, &[]);
+    }
+    Ok(Characteristic {
+        coefficients,
+        capsize_speed_squared,
+    })
+}
+
+/// The coefficient of x^k in the expanded `e`.
+fn power_coefficient(e: &Atom, x: &Atom, k: usize) -> Atom {
+    match k {
+        0 => e.replace(x.clone()).with(Atom::num(0)).expand(),
+        _ => coefficient(e, &x.pow(k as i64)),
+    }
+}

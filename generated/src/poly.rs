@@ -1,0 +1,178 @@
+//! Real polynomials: the little arithmetic and root finding the stability
+//! analysis needs (coefficients in ascending powers).
+
+/// A real polynomial Σ cᵢ xⁱ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Poly(pub Vec<f64>);
+
+impl Poly {
+    /// Horner evaluation.
+    pub fn eval(&self, x: f64) -> f64 {
+        self.0.iter().rev().fold(0.0, |acc, &c| acc * x + c)
+    }
+
+    pub fn derivative(&self) -> Poly {
+        Poly(
+            self.0
+                .iter()
+                .enumerate()
+                .skip(1)
+                .map(|(i, &c)| i as f64 * c)
+                .collect(),
+        )
+    }
+
+    pub fn mul(&self, other: &Poly) -> Poly {
+        if self.0.is_empty() || other.0.is_empty() {
+            return Poly(Vec::new());
+        }
+        let mut out = vec![0.0; self.0.len() + other.0.len() - 1];
+        for (i, &a) in self.0.iter().enumerate() {
+            for (j, &b) in other.0.iter().enumerate() {
+                out[i + j] += a * b;
+            }
+        }
+        Poly(out)
+    }
+
+    pub fn add(&self, other: &Poly) -> Poly {
+        let n = self.0.len().max(other.0.len());
+        Poly(
+            (0..n)
+                .map(|i| self.0.get(i).unwrap_or(&0.0) + other.0.get(i).unwrap_or(&0.0))
+                .collect(),
+        )
+    }
+
+    pub fn scale(&self, k: f64) -> Poly {
+        Poly(self.0.iter().map(|c| c * k).collect())
+    }
+
+    /// The product of all `factors` times `k`.
+    pub fn product(k: f64, factors: &[&Poly]) -> Poly {
+        factors.iter().fold(Poly(vec![k]), |acc, f| acc.mul(f))
+    }
+
+    /// Without trailing zero coefficients.
+    fn trimmed(&self) -> Poly {
+        let mut c = self.0.clone();
+        while c.last() == Some(&0.0) {
+            c.pop();
+        }
+        Poly(c)
+    }
+
+    /// q(x) with q(x²) = self(x), for an even polynomial (odd coefficients
+    /// exactly zero, as products of odd and even polynomials are).
+    pub fn even_part_in_square(&self) -> Poly {
+        Poly(self.0.iter().step_by(2).copied().collect())
+    }
+
+    /// An upper bound on the magnitude of every root (Cauchy).
+    pub fn root_bound(&self) -> f64 {
+        let p = self.trimmed();
+        match p.0.split_last() {
+            None | Some((_, [])) => 0.0,
+            Some((lead, rest)) => 1.0 + rest.iter().fold(0.0f64, |m, c| m.max((c / lead).abs())),
+        }
+    }
+
+    /// The real roots in [lo, hi], ascending, each to full precision: the
+    /// roots of the derivative split the interval into monotonic pieces,
+    /// and each piece with a sign change holds exactly one root, found by
+    /// safeguarded Newton iteration.
+    pub fn real_roots_in(&self, lo: f64, hi: f64) -> Vec<f64> {
+        let p = self.trimmed();
+        if p.0.len() <= 1 || lo > hi {
+            return Vec::new();
+        }
+        let mut cuts = vec![lo];
+        cuts.extend(p.derivative().real_roots_in(lo, hi));
+        cuts.push(hi);
+        let d = p.derivative();
+        let mut roots: Vec<f64> = Vec::new();
+        for w in cuts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let (fa, fb) = (p.eval(a), p.eval(b));
+            let root = if fa == 0.0 {
+                Some(a)
+            } else if fb == 0.0 {
+                Some(b)
+            } else if (fa < 0.0) != (fb < 0.0) {
+                Some(refine(&p, &d, a, b, fa))
+            } else {
+                None
+            };
+            if let Some(r) = root
+                && roots.last().is_none_or(|&last| r > last)
+            {
+                roots.push(r);
+            }
+        }
+        roots
+    }
+}
+
+/// The root of `p` in [a, b], where p changes sign, by Newton steps kept
+/// inside a shrinking bracket (bisection when a step would leave it).
+fn refine(p: &Poly, d: &Poly, mut a: f64, mut b: f64, fa: f64) -> f64 {
+    let negative_at_a = fa < 0.0;
+    let mut x = 0.5 * (a + b);
+    for _ in 0..200 {
+        let fx = p.eval(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx < 0.0) == negative_at_a {
+            a = x;
+        } else {
+            b = x;
+        }
+        let step = fx / d.eval(x);
+        let newton = x - step;
+        let next = if newton > a && newton < b && step.is_finite() {
+            newton
+        } else {
+            0.5 * (a + b)
+        };
+        if next == x || b - a <= f64::EPSILON * x.abs().max(f64::MIN_POSITIVE) {
+            return next;
+        }
+        x = next;
+    }
+    x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Poly;
+
+    #[test]
+    fn roots_of_a_cubic() {
+        // (x − 1)(x − 2)(x + 3) = x³ − 7x + 6
+        let p = Poly(vec![6.0, -7.0, 0.0, 1.0]);
+        let r = p.real_roots_in(-10.0, 10.0);
+        assert_eq!(r.len(), 3);
+        for (got, want) in r.iter().zip([-3.0, 1.0, 2.0]) {
+            assert!((got - want).abs() < 1e-14, "{got} vs {want}");
+        }
+        assert_eq!(p.real_roots_in(1.5, 10.0).len(), 1);
+        assert!(
+            Poly(vec![1.0, 0.0, 1.0])
+                .real_roots_in(-5.0, 5.0)
+                .is_empty()
+        );
+    }
+
+    #[test]
+    fn arithmetic() {
+        let p = Poly(vec![1.0, 1.0]);
+        assert_eq!(p.mul(&p).0, vec![1.0, 2.0, 1.0]);
+        assert_eq!(p.add(&Poly(vec![0.0, 0.0, 3.0])).0, vec![1.0, 1.0, 3.0]);
+        assert_eq!(
+            Poly(vec![1.0, 0.0, 2.0, 0.0, 3.0]).even_part_in_square().0,
+            vec![1.0, 2.0, 3.0]
+        );
+        assert!(Poly(vec![2.0, 0.0, -1.0]).root_bound() >= 2f64.sqrt());
+    }
+}

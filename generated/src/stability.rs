@@ -1,0 +1,416 @@
+//! Stability analysis over the derived closed forms: eigenvalues, the
+//! critical speeds of Table 2 (a), self-stable speed ranges and mode labels.
+//!
+//! Everything starts from the characteristic polynomial (6.5), whose
+//! coefficients `closed_forms::characteristic` gives as polynomials in v.
+//! Critical speeds are roots of polynomials in v built from them:
+//! a0(v) (capsize, in closed form), the Hurwitz determinant
+//! a3·a2·a1 − a4·a1² − a3²·a0 (weave) and the discriminant in s (double
+//! roots). By Orlando's formula the Hurwitz determinant is a4² ∏(sᵢ + sⱼ)
+//! over pairs, so with a4 = det M > 0 the real part of a root can change
+//! sign only where a0 or that determinant vanishes: those speeds bound
+//! the stable ranges exactly.
+
+use nalgebra::Complex;
+
+use crate::poly::Poly;
+use crate::{Parameters, closed_forms};
+
+/// A complex number of f64.
+pub type Complex64 = Complex<f64>;
+
+/// The name of an eigenmode, the way Meijaard et al. (2007) name them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Mode {
+    /// The oscillatory pair (lean and steer out of phase).
+    Weave,
+    /// The lean-dominated real root, slowly unstable above the capsize speed.
+    Capsize,
+    /// The large negative real root, steer-dominated.
+    Castering,
+    /// A second oscillatory pair, which some unusual bicycles have.
+    Oscillatory,
+}
+
+impl Mode {
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Weave => "weave",
+            Mode::Capsize => "capsize",
+            Mode::Castering => "castering",
+            Mode::Oscillatory => "oscillatory",
+        }
+    }
+}
+
+/// One speed of a sweep: eigenvalues sorted as by
+/// [`Parameters::eigenvalues`] and each one's mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepPoint {
+    pub speed: f64,
+    pub eigenvalues: [Complex64; 4],
+    pub modes: [Mode; 4],
+    /// Which continuous root branch (0–3, the same across the sweep) each
+    /// eigenvalue lies on, for drawing root loci.
+    pub branches: [usize; 4],
+}
+
+/// The coefficients a0..a4 of (6.5), each a polynomial in v.
+fn in_speed(p: &Parameters) -> [Poly; 5] {
+    let a = closed_forms::characteristic(p);
+    [0, 1, 2, 3, 4].map(|k| Poly(a[k].to_vec()))
+}
+
+/// Roots of a4 s⁴ + a3 s³ + a2 s² + a1 s + a0 (`a` ascending), conjugate
+/// pairs exact, sorted by real part and then imaginary part.
+pub fn quartic_roots(a: [f64; 5]) -> [Complex64; 4] {
+    let mut roots = crate::quartic::roots(a);
+    sort(&mut roots);
+    roots
+}
+
+fn sort(roots: &mut [Complex64; 4]) {
+    roots.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+}
+
+/// How many of `roots` are real.
+fn real_count(roots: &[Complex64; 4]) -> usize {
+    roots.iter().filter(|z| z.im == 0.0).count()
+}
+
+impl Parameters {
+    /// The coefficients [a0, a1, a2, a3, a4] of the characteristic
+    /// polynomial (6.5) at forward speed `v`.
+    pub fn characteristic_at(&self, v: f64) -> [f64; 5] {
+        in_speed(self).map(|a| a.eval(v))
+    }
+
+    /// The four eigenvalues at forward speed `v`, sorted by real part, then
+    /// imaginary part; conjugate pairs are exact conjugates.
+    pub fn eigenvalues(&self, v: f64) -> [Complex64; 4] {
+        quartic_roots(self.characteristic_at(v))
+    }
+
+    /// The capsize speed: where a real root crosses zero, the positive
+    /// root of a0(v) = 0, from its closed form.
+    pub fn capsize_speed(&self) -> Option<f64> {
+        let v2 = closed_forms::capsize_speed_squared(self);
+        (v2 > 0.0 && v2.is_finite()).then(|| v2.sqrt())
+    }
+
+    /// Every positive speed where a complex pair crosses the imaginary
+    /// axis: the roots of the Hurwitz determinant at which the roots
+    /// nearest the axis really are a complex pair (it also vanishes where
+    /// two real roots are opposite, ±σ).
+    pub fn weave_speeds(&self) -> Vec<f64> {
+        hurwitz_roots(self)
+            .into_iter()
+            .filter(|&v| {
+                let roots = self.eigenvalues(v);
+                let nearest = roots
+                    .iter()
+                    .min_by(|x, y| x.re.abs().total_cmp(&y.re.abs()))
+                    .expect("four roots");
+                let scale = roots.iter().fold(1.0f64, |m, z| m.max(z.norm()));
+                nearest.im != 0.0 && nearest.re.abs() <= 1e-6 * scale
+            })
+            .collect()
+    }
+
+    /// The weave speed v_w: the lowest speed where the weave pair crosses
+    /// the imaginary axis.
+    pub fn weave_speed(&self) -> Option<f64> {
+        self.weave_speeds().first().copied()
+    }
+
+    /// The speeds where two real roots merge into a complex pair as the
+    /// speed increases (the paper's v_d), with the double root there.
+    pub fn double_root_speeds(&self) -> Vec<(f64, f64)> {
+        let a = in_speed(self);
+        let disc = discriminant(&a).even_part_in_square();
+        let mut out: Vec<(f64, f64)> = Vec::new();
+        for v2 in disc.real_roots_in(0.0, disc.root_bound()) {
+            let v = v2.sqrt();
+            if v == 0.0 {
+                continue;
+            }
+            let Some((v, s)) = double_root(&a, v, self.eigenvalues(v)) else {
+                continue;
+            };
+            let eps = 1e-6 * v.max(1.0);
+            let below = real_count(&self.eigenvalues(v - eps));
+            let above = real_count(&self.eigenvalues(v + eps));
+            if below == above + 2 && out.last().is_none_or(|&(last, _)| v > last) {
+                out.push((v, s));
+            }
+        }
+        out
+    }
+
+    /// Every interval of forward speed in [0, v_max] on which all
+    /// eigenvalues have negative real parts (self-stable), in order.
+    pub fn stable_speeds(&self, v_max: f64) -> Vec<(f64, f64)> {
+        let mut cuts = vec![0.0];
+        cuts.extend(self.capsize_speed().into_iter().filter(|&v| v < v_max));
+        cuts.extend(hurwitz_roots(self).into_iter().filter(|&v| v < v_max));
+        cuts.push(v_max);
+        stable_intervals(cuts, |v| self.eigenvalues(v).iter().all(|z| z.re < 0.0))
+    }
+
+    /// The eigenvalues at `v` with their modes, by the paper's naming: a
+    /// complex pair is the weave; of the real roots the most negative is
+    /// castering and the other capsize. Below v_d, where all four are real
+    /// and come in a stable and an unstable pair, each pair has a capsize
+    /// root (the smaller) and a castering root (the larger in magnitude).
+    pub fn modes(&self, v: f64) -> [(Complex64, Mode); 4] {
+        let roots = self.eigenvalues(v);
+        let modes = label(&roots);
+        [0, 1, 2, 3].map(|i| (roots[i], modes[i]))
+    }
+
+    /// Eigenvalues and modes across `speeds` (in the order given), with
+    /// labels carried along continuous root branches: a root keeps its
+    /// label while it stays real or stays complex, so labels do not jump
+    /// where roots cross; two real roots that merge become the weave.
+    pub fn sweep(&self, speeds: &[f64]) -> Vec<SweepPoint> {
+        let mut out: Vec<SweepPoint> = Vec::with_capacity(speeds.len());
+        for &speed in speeds {
+            let eigenvalues = self.eigenvalues(speed);
+            let mut modes = label(&eigenvalues);
+            let mut branches = [0, 1, 2, 3];
+            if let Some(prev) = out.last() {
+                let matched = match_roots(&prev.eigenvalues, &eigenvalues);
+                for (new, &old) in matched.iter().enumerate() {
+                    branches[new] = prev.branches[old];
+                    let kept = (prev.eigenvalues[old].im == 0.0) == (eigenvalues[new].im == 0.0);
+                    if kept {
+                        modes[new] = prev.modes[old];
+                    }
+                }
+                make_pairs_agree(&eigenvalues, &mut modes);
+            }
+            out.push(SweepPoint {
+                speed,
+                eigenvalues,
+                modes,
+                branches,
+            });
+        }
+        out
+    }
+}
+
+/// The maximal intervals between consecutive `cuts` (the first and last
+/// are the ends of the range) on which `stable` holds at the midpoint;
+/// neighbours that are both stable are joined.
+fn stable_intervals(mut cuts: Vec<f64>, stable: impl Fn(f64) -> bool) -> Vec<(f64, f64)> {
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for w in cuts.windows(2) {
+        if !stable(0.5 * (w[0] + w[1])) {
+            continue;
+        }
+        match out.last_mut() {
+            Some(last) if last.1 == w[0] => last.1 = w[1],
+            _ => out.push((w[0], w[1])),
+        }
+    }
+    out
+}
+
+/// The paper's names for sorted roots at one speed.
+fn label(roots: &[Complex64; 4]) -> [Mode; 4] {
+    let mut modes = [Mode::Capsize; 4];
+    let mut pairs = 0;
+    for i in 0..4 {
+        if roots[i].im > 0.0 {
+            let m = if pairs == 0 {
+                Mode::Weave
+            } else {
+                Mode::Oscillatory
+            };
+            pairs += 1;
+            modes[i] = m;
+            // Its conjugate sits just before it in the sorted order.
+            if let Some(j) = (0..4).find(|&j| roots[j] == roots[i].conj()) {
+                modes[j] = m;
+            }
+        }
+    }
+    let real: Vec<usize> = (0..4).filter(|&i| roots[i].im == 0.0).collect();
+    let negative: Vec<usize> = real
+        .iter()
+        .copied()
+        .filter(|&i| roots[i].re < 0.0)
+        .collect();
+    let positive: Vec<usize> = real
+        .iter()
+        .copied()
+        .filter(|&i| roots[i].re >= 0.0)
+        .collect();
+    if real.len() == 4 && negative.len() == 2 {
+        // Below v_d: ±capsize and ±castering; the larger magnitude casters.
+        for group in [&negative, &positive] {
+            let (a, b) = (group[0], group[1]);
+            let big = if roots[a].re.abs() >= roots[b].re.abs() {
+                a
+            } else {
+                b
+            };
+            modes[big] = Mode::Castering;
+        }
+    } else if let Some(&most_negative) = real.first()
+        && roots[most_negative].re < 0.0
+        && real.len() >= 2
+    {
+        modes[most_negative] = Mode::Castering;
+    }
+    modes
+}
+
+/// For each new root, the index of the old root it continues: the
+/// assignment with the least total distance (4! = 24 candidates).
+fn match_roots(old: &[Complex64; 4], new: &[Complex64; 4]) -> [usize; 4] {
+    let mut best = ([0, 1, 2, 3], f64::INFINITY);
+    let mut perm = [0, 1, 2, 3];
+    permutations(&mut perm, 0, &mut |p| {
+        let cost: f64 = (0..4).map(|i| (new[i] - old[p[i]]).norm()).sum();
+        if cost < best.1 {
+            best = (*p, cost);
+        }
+    });
+    best.0
+}
+
+fn permutations(p: &mut [usize; 4], k: usize, visit: &mut impl FnMut(&[usize; 4])) {
+    if k == 4 {
+        visit(p);
+        return;
+    }
+    for i in k..4 {
+        p.swap(k, i);
+        permutations(p, k + 1, visit);
+        p.swap(k, i);
+    }
+}
+
+/// Both members of a conjugate pair carry the same label (the weave if
+/// either was), and a pair never carries a real root's label.
+fn make_pairs_agree(roots: &[Complex64; 4], modes: &mut [Mode; 4]) {
+    for i in 0..4 {
+        if roots[i].im <= 0.0 {
+            continue;
+        }
+        let Some(j) = (0..4).find(|&j| j != i && roots[j] == roots[i].conj()) else {
+            continue;
+        };
+        let oscillatory = |m: Mode| matches!(m, Mode::Weave | Mode::Oscillatory);
+        let m = match (modes[i], modes[j]) {
+            (a, _) if oscillatory(a) => a,
+            (_, b) if oscillatory(b) => b,
+            _ => Mode::Weave,
+        };
+        modes[i] = m;
+        modes[j] = m;
+    }
+}
+
+/// The positive roots of the Hurwitz determinant a3·a2·a1 − a4·a1² − a3²·a0.
+fn hurwitz_roots(p: &Parameters) -> Vec<f64> {
+    let [a0, a1, a2, a3, a4] = in_speed(p);
+    let h = Poly::product(1.0, &[&a3, &a2, &a1])
+        .add(&Poly::product(-1.0, &[&a4, &a1, &a1]))
+        .add(&Poly::product(-1.0, &[&a3, &a3, &a0]))
+        .even_part_in_square();
+    h.real_roots_in(0.0, h.root_bound())
+        .into_iter()
+        .filter(|&v2| v2 > 0.0)
+        .map(f64::sqrt)
+        .collect()
+}
+
+/// The discriminant in s of the quartic with coefficients `a` (ascending),
+/// as a polynomial in v.
+fn discriminant(a: &[Poly; 5]) -> Poly {
+    let [e, d, c, b, a] = [&a[0], &a[1], &a[2], &a[3], &a[4]];
+    let terms: [(f64, [&Poly; 6]); 16] = [
+        (256.0, [a, a, a, e, e, e]),
+        (-192.0, [a, a, b, d, e, e]),
+        (-128.0, [a, a, c, c, e, e]),
+        (144.0, [a, a, c, d, d, e]),
+        (-27.0, [a, a, d, d, d, d]),
+        (144.0, [a, b, b, c, e, e]),
+        (-6.0, [a, b, b, d, d, e]),
+        (-80.0, [a, b, c, c, d, e]),
+        (18.0, [a, b, c, d, d, d]),
+        (16.0, [a, c, c, c, c, e]),
+        (-4.0, [a, c, c, c, d, d]),
+        (-27.0, [b, b, b, b, e, e]),
+        (18.0, [b, b, b, c, d, e]),
+        (-4.0, [b, b, b, d, d, d]),
+        (-4.0, [b, b, c, c, c, e]),
+        (1.0, [b, b, c, c, d, d]),
+    ];
+    terms.iter().fold(Poly(vec![0.0]), |acc, (k, f)| {
+        acc.add(&Poly::product(*k, f))
+    })
+}
+
+/// Refines a double root near speed `v`: Newton's method on P = ∂P/∂s = 0
+/// in (s, v), from the closest pair of roots at `v`.
+fn double_root(a: &[Poly; 5], v: f64, roots: [Complex64; 4]) -> Option<(f64, f64)> {
+    let mut pair = (0, 1);
+    for i in 0..4 {
+        for j in i + 1..4 {
+            if (roots[i] - roots[j]).norm() < (roots[pair.0] - roots[pair.1]).norm() {
+                pair = (i, j);
+            }
+        }
+    }
+    let mut s = 0.5 * (roots[pair.0].re + roots[pair.1].re);
+    let mut v = v;
+    let da: Vec<Poly> = a.iter().map(Poly::derivative).collect();
+    for _ in 0..50 {
+        let ak: Vec<f64> = a.iter().map(|p| p.eval(v)).collect();
+        let dak: Vec<f64> = da.iter().map(|p| p.eval(v)).collect();
+        let pw = |k: usize| s.powi(k as i32);
+        let p: f64 = (0..5).map(|k| ak[k] * pw(k)).sum();
+        let ps: f64 = (1..5).map(|k| k as f64 * ak[k] * pw(k - 1)).sum();
+        let pss: f64 = (2..5)
+            .map(|k| (k * (k - 1)) as f64 * ak[k] * pw(k - 2))
+            .sum();
+        let pv: f64 = (0..5).map(|k| dak[k] * pw(k)).sum();
+        let psv: f64 = (1..5).map(|k| k as f64 * dak[k] * pw(k - 1)).sum();
+        let det = ps * psv - pv * pss;
+        if det == 0.0 {
+            return None;
+        }
+        let ds = (p * psv - pv * ps) / det;
+        let dv = (ps * ps - p * pss) / det;
+        s -= ds;
+        v -= dv;
+        if ds.abs() <= 1e-15 * s.abs().max(1.0) && dv.abs() <= 1e-15 * v.abs().max(1.0) {
+            return (v > 0.0).then_some((v, s));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::stable_intervals;
+
+    #[test]
+    fn several_stable_intervals() {
+        // Stable on (1, 2) and (3, 5); the cut at 4 is not a crossing.
+        let stable = |v: f64| (1.0..2.0).contains(&v) || (3.0..5.0).contains(&v);
+        let cuts = vec![0.0, 2.0, 1.0, 3.0, 4.0, 5.0, 6.0];
+        assert_eq!(stable_intervals(cuts, stable), vec![(1.0, 2.0), (3.0, 5.0)]);
+        assert!(stable_intervals(vec![0.0, 6.0], |_| false).is_empty());
+        assert_eq!(
+            stable_intervals(vec![0.0, 2.5, 6.0], |v| v > 2.5),
+            vec![(2.5, 6.0)]
+        );
+    }
+}

@@ -1,0 +1,32 @@
+# The benchmark bicycle, nested YAML.
+name: Benchmark
+model: Whipple
+parameterization: benchmark
+values:
+  IBxx: 9.2
+  IBxz: 2.4
+  IByy: 11.0
+  IBzz: 2.8
+  IFxx: 0.1405
+  IFyy: 0.28
+  IHxx: 0.05892
+  IHxz: -0.00756
+  IHyy: 0.06
+  IHzz: 0.00708
+  IRxx: 0.0603
+  IRyy: 0.12
+  c: 0.08
+  g: 9.81
+  lam: 0.3141592653589793
+  mB: 85.0
+  mF: 3.0
+  mH: 4.0
+  mR: 2.0
+  rF: 0.35
+  rR: 0.3
+  v: 5.0
+  w: 1.02
+  xB: 0.3
+  xH: 0.9
+  zB: -0.9
+  zH: -0.7

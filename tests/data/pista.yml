@@ -1,0 +1,29 @@
+# A Bianchi Pista track bicycle without rider, as measured by Moore (2012)
+# and published with BicycleParameters (tests/parameter_sets/benchmark-pista.yml).
+IBxx: 0.289968529291
+IBxz: 0.0502317583637
+IByy: 0.475817094274
+IBzz: 0.249418014295
+IFxx: 0.0553476418952
+IFyy: 0.106185287785
+IHxx: 0.0979884309288
+IHxz: -0.00440828467861
+IHyy: 0.0691907586693
+IHzz: 0.0396107377431
+IRxx: 0.0552268228143
+IRyy: 0.0764034890242
+c: 0.0617300113263
+g: 9.81
+lam: 0.275762021815
+mB: 4.49
+mF: 1.58
+mH: 2.27
+mR: 1.38
+rF: 0.333838861345
+rR: 0.332088156971
+v: 3.0
+w: 0.989
+xB: 0.382963782674
+xH: 0.906321313298
+zB: -0.476798507146
+zH: -0.732376356772

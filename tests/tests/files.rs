@@ -1,0 +1,308 @@
+//! Parameter files: BicycleParameters' text and YAML formats, and every
+//! validation rule, each error naming the file, line, parameter and rule.
+
+use std::path::{Path, PathBuf};
+
+use whipple_generated::{ErrorKind, ParameterError, ParameterSet, Parameters};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("data")
+        .join(name)
+}
+
+#[test]
+fn all_three_formats_give_the_benchmark() {
+    let benchmark = Parameters::benchmark();
+    for name in [
+        "benchmark.txt",
+        "benchmark-flat.yml",
+        "benchmark-nested.yml",
+    ] {
+        let set = ParameterSet::from_path(data(name)).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(set.parameters, benchmark, "{name}");
+        assert_eq!(set.speed, Some(5.0), "{name}");
+        assert_eq!(Parameters::from_path(data(name)).unwrap(), benchmark);
+    }
+}
+
+#[test]
+fn uncertainties_are_kept() {
+    let set = ParameterSet::from_path(data("benchmark.txt")).unwrap();
+    let i = Parameters::FIELDS
+        .iter()
+        .position(|&f| f == "i_bxx")
+        .unwrap();
+    assert_eq!(set.uncertainties[i], Some(0.1));
+    assert!(set.uncertainties.iter().all(Option::is_some));
+    assert_eq!(set.speed_uncertainty, None);
+    let flat = ParameterSet::from_path(data("benchmark-flat.yml")).unwrap();
+    assert!(flat.uncertainties.iter().all(Option::is_none));
+    let text = "IBxx: 9.2+/-0.25\n".to_string()
+        + &std::fs::read_to_string(data("benchmark-flat.yml"))
+            .unwrap()
+            .replace("IBxx: 9.2\n", "");
+    let set = ParameterSet::parse_yaml(&text, None).unwrap();
+    assert_eq!(set.uncertainties[i], Some(0.25));
+}
+
+#[test]
+fn real_bicycles_load_and_analyse() {
+    // The Bianchi Pista without rider: self-stable from its weave speed to
+    // its capsize speed, like the benchmark but lower.
+    let p = Parameters::from_path(data("pista.yml")).unwrap_or_else(|e| panic!("{e}"));
+    let (v_w, v_c) = (p.weave_speed().unwrap(), p.capsize_speed().unwrap());
+    println!(
+        "pista: weave {v_w}, capsize {v_c}, stable {:?}",
+        p.stable_speeds(10.0)
+    );
+    assert!(3.0 < v_w && v_w < v_c && v_c < 6.0);
+    assert_eq!(p.stable_speeds(10.0), vec![(v_w, v_c)]);
+}
+
+#[test]
+fn a_measured_bicycle_that_breaks_the_triangle_inequality_is_refused() {
+    // The Batavus Browser's published rear frame inertia (BicycleParameters'
+    // benchmark-browser.yml) has principal moments 0.806, 1.316, 0.481:
+    // 1.316 > 0.806 + 0.481, which no rigid body can have.
+    let e = Parameters::from_path(data("browser.yml")).unwrap_err();
+    println!("{e}");
+    assert_eq!(
+        (e.kind, e.parameter.as_deref()),
+        (ErrorKind::Physical, Some("IByy"))
+    );
+    assert!(e.rule.contains("triangle inequality"), "{e}");
+    assert_eq!(e.line, Some(5));
+}
+
+/// The benchmark text file with one line replaced (or appended).
+fn broken(replace: &str, with: &str) -> String {
+    let text = std::fs::read_to_string(data("benchmark.txt")).unwrap();
+    if replace.is_empty() {
+        return text + with + "\n";
+    }
+    assert!(text.contains(replace), "{replace}");
+    text.replace(replace, with)
+}
+
+fn error(text: &str) -> ParameterError {
+    let file = Path::new("bike.txt");
+    ParameterSet::parse_text(text, Some(file)).expect_err("must be refused")
+}
+
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.starts_with(needle)).unwrap() + 1
+}
+
+#[test]
+fn every_rule_is_enforced_with_file_line_parameter_and_rule() {
+    let cases: [(&str, &str, ErrorKind, &str, &str); 16] = [
+        (
+            "mB = 85.0+/-0.1",
+            "mB = -85.0",
+            ErrorKind::Physical,
+            "mB",
+            "must be positive",
+        ),
+        (
+            "mF = 3.0+/-0.01",
+            "mF = 0",
+            ErrorKind::Physical,
+            "mF",
+            "must be positive",
+        ),
+        (
+            "rR = 0.3+/-0.001",
+            "rR = -0.3",
+            ErrorKind::Physical,
+            "rR",
+            "must be positive",
+        ),
+        (
+            "w = 1.02+/-0.001",
+            "w = 0.0",
+            ErrorKind::Physical,
+            "w",
+            "must be positive",
+        ),
+        (
+            "lam = 0.3141592653589793+/-0.0001",
+            "lam = 1.6",
+            ErrorKind::Physical,
+            "lam",
+            "(−π/2, π/2)",
+        ),
+        (
+            "IBxz = 2.4+/-0.1",
+            "IBxz = 6.0",
+            ErrorKind::Physical,
+            "IBxz",
+            "not positive definite",
+        ),
+        (
+            "IHzz = 0.00708+/-0.0001",
+            "IHzz = -0.00708",
+            ErrorKind::Physical,
+            "IHzz",
+            "not positive definite",
+        ),
+        (
+            "IByy = 11.0+/-0.1",
+            "IByy = 30.0",
+            ErrorKind::Physical,
+            "IByy",
+            "triangle inequality",
+        ),
+        (
+            "IRyy = 0.12+/-0.0001",
+            "IRyy = 0.13",
+            ErrorKind::Physical,
+            "IRyy",
+            "I_yy ≤ 2 I_xx",
+        ),
+        (
+            "IFyy = 0.28+/-0.0001",
+            "IFyy = 0.3",
+            ErrorKind::Physical,
+            "IFyy",
+            "I_yy ≤ 2 I_xx",
+        ),
+        (
+            "zB = -0.9+/-0.01",
+            "zB = 0.9",
+            ErrorKind::Physical,
+            "zB",
+            "above the ground",
+        ),
+        (
+            "c = 0.08+/-0.001",
+            "c = 0.08+/-oops",
+            ErrorKind::Value,
+            "c",
+            "not a number",
+        ),
+        (
+            "c = 0.08+/-0.001",
+            "c = eighty",
+            ErrorKind::Value,
+            "c",
+            "not a number",
+        ),
+        (
+            "c = 0.08+/-0.001",
+            "c = NaN",
+            ErrorKind::NotFinite,
+            "c",
+            "not finite",
+        ),
+        (
+            "g = 9.81+/-0.01",
+            "g = inf",
+            ErrorKind::NotFinite,
+            "g",
+            "not finite",
+        ),
+        (
+            "",
+            "IQxx = 1.0",
+            ErrorKind::Unknown,
+            "IQxx",
+            "unknown parameter",
+        ),
+    ];
+    for (replace, with, kind, parameter, rule) in cases {
+        let text = broken(replace, with);
+        let e = error(&text);
+        println!("{with:36} -> {e}");
+        assert_eq!(e.kind, kind, "{with}: {e}");
+        assert_eq!(e.parameter.as_deref(), Some(parameter), "{with}: {e}");
+        assert_eq!(
+            e.file.as_deref(),
+            Some(Path::new("bike.txt")),
+            "{with}: {e}"
+        );
+        assert_eq!(e.line, Some(line_of(&text, with)), "{with}: {e}");
+        assert!(e.rule.contains(rule), "{with}: {e}");
+        let shown = e.to_string();
+        assert!(
+            shown.starts_with(&format!("bike.txt:{}: {parameter}: ", line_of(&text, with))),
+            "{shown}"
+        );
+    }
+}
+
+#[test]
+fn missing_duplicate_and_malformed() {
+    let e = error(&broken("IHxx = 0.05892+/-0.0001\n", ""));
+    assert_eq!(
+        (e.kind, e.parameter.as_deref(), e.line),
+        (ErrorKind::Missing, Some("IHxx"), None)
+    );
+    assert_eq!(e.to_string(), "bike.txt: IHxx: missing");
+
+    let e = error(&broken("", "w = 1.1"));
+    assert_eq!(e.kind, ErrorKind::Duplicate);
+    assert!(e.rule.contains("first on line"), "{e}");
+
+    let e = error(&broken("", "just words"));
+    assert_eq!(e.kind, ErrorKind::Syntax);
+
+    let e = ParameterSet::from_path("/no/such/bike.txt").unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Io);
+    assert!(
+        e.to_string().starts_with("/no/such/bike.txt: cannot read"),
+        "{e}"
+    );
+}
+
+#[test]
+fn yaml_errors_name_file_and_line() {
+    let text = std::fs::read_to_string(data("benchmark-nested.yml")).unwrap();
+    let e = ParameterSet::parse_yaml(
+        &text.replace("  mB: 85.0", "  mB: -1"),
+        Some(Path::new("b.yml")),
+    )
+    .unwrap_err();
+    assert_eq!(
+        (e.kind, e.parameter.as_deref()),
+        (ErrorKind::Physical, Some("mB"))
+    );
+    assert_eq!(
+        e.line,
+        Some(text.lines().position(|l| l == "  mB: 85.0").unwrap() + 1)
+    );
+    let e =
+        ParameterSet::parse_yaml(&text.replace("benchmark\n", "principal\n"), None).unwrap_err();
+    assert_eq!(e.parameter.as_deref(), Some("parameterization"));
+    let e = ParameterSet::parse_yaml(&text.replace("  IBxx:", "  IBqq:"), None).unwrap_err();
+    assert_eq!(
+        (e.kind, e.parameter.as_deref()),
+        (ErrorKind::Unknown, Some("IBqq"))
+    );
+}
+
+#[test]
+fn validate_names_fields_for_parameters_built_in_code() {
+    assert!(Parameters::benchmark().validate().is_ok());
+    let mut p = Parameters::benchmark();
+    p.i_bxz = f64::NAN;
+    let e = p.validate().unwrap_err();
+    assert_eq!(
+        (e.kind, e.parameter.as_deref()),
+        (ErrorKind::NotFinite, Some("i_bxz"))
+    );
+    let mut p = Parameters::benchmark();
+    p.lambda = -std::f64::consts::FRAC_PI_2;
+    assert_eq!(
+        p.validate().unwrap_err().parameter.as_deref(),
+        Some("lambda")
+    );
+}
+
+#[test]
+fn random_bicycles_pass_validation() {
+    use whipple_tests::{RandomBicycles, Space};
+    for p in RandomBicycles::new(Space::Extreme, 8).take(2000) {
+        p.validate().unwrap_or_else(|e| panic!("{e}: {p:?}"));
+    }
+}

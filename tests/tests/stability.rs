@@ -1,0 +1,297 @@
+//! Stability analysis against Table 2 of the paper: eigenvalues, critical
+//! speeds and mode labels, on the derived closed forms.
+
+use whipple_generated::{Complex64, Mode, Parameters};
+use whipple_tests::{RandomBicycles, Space};
+
+const TABLE: f64 = 1e-13;
+const SPEED: f64 = 1e-12;
+
+/// Table 2 (b): weave pair Re ± i Im at v = 1..10 (v = 2 corrected).
+const WEAVE: [(f64, f64); 10] = [
+    (3.52696170990070, 0.80774027519930),
+    (2.68234517512745, 1.68066296590675),
+    (1.70675605663975, 2.31582447384325),
+    (0.41325331521125, 3.07910818603206),
+    (-0.77534188219585, 4.46486771378823),
+    (-1.52644486584142, 5.87673060598709),
+    (-2.13875644258362, 7.19525913329805),
+    (-2.69348683581097, 8.46037971396931),
+    (-3.21675402252485, 9.69377351531791),
+    (-3.72016840437287, 10.90681139476287),
+];
+
+/// Table 2 (c): capsize and castering roots at v = 0..10 (v = 7 corrected).
+const REAL: [(f64, f64); 11] = [
+    (-3.13164324790656, -5.53094371765393),
+    (-3.13423125066578, -7.11008014637442),
+    (-3.07158645641514, -8.67387984831735),
+    (-2.63366137253667, -10.351_014_672_459_2),
+    (-1.42944427361326, -12.15861426576447),
+    (-0.32286642900409, -14.07838969279822),
+    (-0.00406690076970, -16.08537123098026),
+    (0.10268170574766, -18.15788466125202),
+    (0.14327879765713, -20.27940894394569),
+    (0.15790184030917, -22.43788559040858),
+    (0.16105338653172, -24.62459635017404),
+];
+
+fn close(got: f64, want: f64, tol: f64, what: &str) {
+    let d = (got - want).abs();
+    assert!(
+        d <= tol,
+        "{what}: {got:.15} vs {want:.15} (|diff| {d:.1e} > {tol:.0e})"
+    );
+}
+
+fn find(modes: &[(Complex64, Mode); 4], mode: Mode) -> Vec<Complex64> {
+    modes
+        .iter()
+        .filter(|(_, m)| *m == mode)
+        .map(|(z, _)| *z)
+        .collect()
+}
+
+#[test]
+fn table_2a_critical_speeds() {
+    let p = Parameters::benchmark();
+    let v_w = p.weave_speed().expect("weave speed");
+    let v_c = p.capsize_speed().expect("capsize speed");
+    let v_d = p.double_root_speeds();
+    println!("v_w = {v_w:.15}, v_c = {v_c:.15}, v_d = {v_d:?}");
+    close(v_w, 4.29238253634111, SPEED, "v_w");
+    close(v_c, 6.02426201538837, SPEED, "v_c");
+    assert_eq!(v_d.len(), 1, "{v_d:?}");
+    close(v_d[0].0, 0.68428307889246, SPEED, "v_d");
+    close(v_d[0].1, 3.78290405129320, TABLE, "double root at v_d");
+    // At v_w the weave pair is ±3.43503384866144 i; at v_c a root is 0.
+    let weave = find(&p.modes(v_w), Mode::Weave);
+    assert_eq!(weave.len(), 2);
+    close(weave[0].re, 0.0, TABLE, "Re weave at v_w");
+    close(weave[1].im, 3.43503384866144, TABLE, "Im weave at v_w");
+    close(
+        find(&p.modes(v_c), Mode::Capsize)[0].re,
+        0.0,
+        TABLE,
+        "capsize root at v_c",
+    );
+}
+
+#[test]
+fn table_2_at_rest() {
+    let z = Parameters::benchmark().eigenvalues(0.0);
+    let want = [
+        -5.53094371765393,
+        -3.13164324790656,
+        3.13164324790656,
+        5.53094371765393,
+    ];
+    for (got, want) in z.iter().zip(want) {
+        close(got.re, want, TABLE, "root at v = 0");
+        assert_eq!(got.im, 0.0);
+    }
+}
+
+#[test]
+fn table_2b_and_2c_every_entry() {
+    let p = Parameters::benchmark();
+    let mut worst = 0.0f64;
+    for (v, &(capsize, castering)) in REAL.iter().enumerate() {
+        let modes = p.modes(v as f64);
+        let c = find(&modes, Mode::Capsize);
+        let k = find(&modes, Mode::Castering);
+        // At rest the stable member of each ± pair comes first.
+        let (c, k) = (c[0], k[0]);
+        close(c.re, capsize, TABLE, &format!("capsize at v = {v}"));
+        close(k.re, castering, TABLE, &format!("castering at v = {v}"));
+        worst = worst
+            .max((c.re - capsize).abs())
+            .max((k.re - castering).abs());
+        if v > 0 {
+            let (re, im) = WEAVE[v - 1];
+            let w = find(&modes, Mode::Weave);
+            assert_eq!(w.len(), 2, "weave pair at v = {v}");
+            close(w[1].re, re, TABLE, &format!("Re weave at v = {v}"));
+            close(w[1].im, im, TABLE, &format!("Im weave at v = {v}"));
+            close(w[0].im, -im, TABLE, &format!("conjugate at v = {v}"));
+            worst = worst.max((w[1].re - re).abs()).max((w[1].im - im).abs());
+        }
+    }
+    println!("Table 2 (b), (c): max |difference| {worst:.2e}");
+}
+
+#[test]
+fn eigenvalues_are_sorted_and_satisfy_the_characteristic_equation() {
+    for p in RandomBicycles::new(Space::Typical, 3).take(300) {
+        for v in [0.0, 0.7, 3.0, 8.0] {
+            let z = p.eigenvalues(v);
+            for w in z.windows(2) {
+                assert!(w[0].re < w[1].re || (w[0].re == w[1].re && w[0].im <= w[1].im));
+            }
+            let a = p.characteristic_at(v);
+            for s in z {
+                let value = a
+                    .iter()
+                    .rev()
+                    .fold(Complex64::new(0.0, 0.0), |acc, &c| acc * s + c);
+                let scale: f64 = a
+                    .iter()
+                    .enumerate()
+                    .map(|(k, c)| (c * s.norm().powi(k as i32)).abs())
+                    .sum();
+                assert!(value.norm() <= 1e-12 * scale, "residual {value} at v = {v}");
+            }
+        }
+    }
+}
+
+#[test]
+fn stable_speeds_of_the_benchmark() {
+    let p = Parameters::benchmark();
+    let ranges = p.stable_speeds(10.0);
+    assert_eq!(ranges.len(), 1, "{ranges:?}");
+    close(ranges[0].0, 4.29238253634111, SPEED, "stable from");
+    close(ranges[0].1, 6.02426201538837, SPEED, "stable to");
+    // Entirely below or above: none; and the upper bound clips.
+    assert!(p.stable_speeds(4.0).is_empty());
+    let clipped = p.stable_speeds(5.0);
+    assert_eq!(clipped.len(), 1);
+    assert_eq!(clipped[0].1, 5.0);
+}
+
+/// Each stable range really is stable inside and unstable just outside.
+#[test]
+fn stable_speeds_are_exact_on_random_bicycles() {
+    let mut seen = [0usize; 4];
+    for p in RandomBicycles::new(Space::Typical, 11)
+        .take(200)
+        .chain(RandomBicycles::new(Space::Extreme, 12).take(200))
+    {
+        let ranges = p.stable_speeds(15.0);
+        seen[ranges.len().min(3)] += 1;
+        for &(lo, hi) in &ranges {
+            let stable = |v: f64| p.eigenvalues(v).iter().all(|z| z.re < 0.0);
+            assert!(stable(0.5 * (lo + hi)), "{ranges:?}");
+            let eps = 1e-6 * hi.max(1.0);
+            if lo > 0.0 {
+                assert!(!stable(lo - eps), "not unstable below {lo}: {ranges:?}");
+            }
+            if hi < 15.0 {
+                assert!(!stable(hi + eps), "not unstable above {hi}: {ranges:?}");
+            }
+        }
+    }
+    println!("bicycles with 0, 1, 2, 3+ stable ranges: {seen:?}");
+    assert!(seen[0] > 0 && seen[1] > 0, "{seen:?}");
+}
+
+/// Never a weave labelled capsize (or the other way round): over the whole
+/// 0–10 m/s of the benchmark, complex roots are the weave and real roots
+/// are capsize or castering, and each keeps its label along its branch.
+#[test]
+fn labels_across_the_benchmark_sweep() {
+    let p = Parameters::benchmark();
+    let speeds: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.01).collect();
+    let sweep = p.sweep(&speeds);
+    check_labels(&sweep);
+    for point in &sweep {
+        assert_eq!(
+            p.modes(point.speed).map(|(_, m)| m),
+            point.modes,
+            "sweep and single-speed labels differ at v = {}",
+            point.speed
+        );
+    }
+}
+
+#[test]
+fn labels_across_sweeps_of_other_bicycles() {
+    for p in RandomBicycles::new(Space::Typical, 21).take(50) {
+        let speeds: Vec<f64> = (0..=500).map(|i| i as f64 * 0.02).collect();
+        check_labels(&p.sweep(&speeds));
+    }
+}
+
+fn check_labels(sweep: &[whipple_generated::SweepPoint]) {
+    for point in sweep {
+        for (z, m) in point.eigenvalues.iter().zip(point.modes) {
+            let oscillatory = matches!(m, Mode::Weave | Mode::Oscillatory);
+            assert_eq!(
+                z.im != 0.0,
+                oscillatory,
+                "{z} labelled {m:?} at v = {}",
+                point.speed
+            );
+        }
+        let castering = point
+            .modes
+            .iter()
+            .filter(|&&m| m == Mode::Castering)
+            .count();
+        assert!(castering <= 2, "{:?}", point.modes);
+    }
+    // Along a branch that stays real, the label stays.
+    for w in sweep.windows(2) {
+        for (i, z) in w[1].eigenvalues.iter().enumerate() {
+            if z.im != 0.0 {
+                continue;
+            }
+            let nearest = (0..4)
+                .min_by(|&a, &b| {
+                    (w[0].eigenvalues[a] - z)
+                        .norm()
+                        .total_cmp(&(w[0].eigenvalues[b] - z).norm())
+                })
+                .unwrap();
+            if w[0].eigenvalues[nearest].im == 0.0 {
+                let gap = (w[0].eigenvalues[nearest] - z).norm();
+                let others = (0..4)
+                    .filter(|&j| j != nearest)
+                    .map(|j| (w[0].eigenvalues[j] - z).norm())
+                    .fold(f64::INFINITY, f64::min);
+                // Only where the branch is unambiguous.
+                if gap * 4.0 < others {
+                    assert_eq!(
+                        w[0].modes[nearest], w[1].modes[i],
+                        "label jumps between v = {} and {}",
+                        w[0].speed, w[1].speed
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The generated characteristic coefficients are det(M s² + v C1 s + g K0
+/// + v² K2) of the generated matrices, at arbitrary s and v.
+#[test]
+fn characteristic_is_the_determinant() {
+    for (n, p) in RandomBicycles::new(Space::Extreme, 31)
+        .take(500)
+        .enumerate()
+    {
+        let k = p.canonical();
+        let (s, v) = (-3.0 + 0.013 * n as f64, 0.5 + 0.021 * n as f64);
+        let e = k.m * (s * s) + k.c1 * (v * s) + k.k0 * p.g + k.k2 * (v * v);
+        let det = e.determinant();
+        let a = p.characteristic_at(v);
+        let poly = a.iter().rev().fold(0.0, |acc, &c| acc * s + c);
+        let scale: f64 = a
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c * s.powi(i as i32)).abs())
+            .sum();
+        assert!((det - poly).abs() <= 1e-12 * scale, "{det} vs {poly}");
+    }
+}
+
+#[test]
+fn capsize_closed_form_is_a_root_of_a0() {
+    for p in RandomBicycles::new(Space::Typical, 41).take(500) {
+        if let Some(v_c) = p.capsize_speed() {
+            let a = p.characteristic_at(v_c);
+            let a_rest = p.characteristic_at(0.0)[0].abs();
+            assert!(a[0].abs() <= 1e-10 * a_rest.max(1.0), "a0(v_c) = {}", a[0]);
+        }
+    }
+}
