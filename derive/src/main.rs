@@ -22,6 +22,11 @@ struct Cli {
 }
 
 fn main() -> ExitCode {
+    if std::env::var_os("SYMBOLICA_HIDE_BANNER").is_none() {
+        // SAFETY: nothing else runs yet; the variable keeps symbolica's
+        // licence banner off stdout when the binary is run directly.
+        unsafe { std::env::set_var("SYMBOLICA_HIDE_BANNER", "1") };
+    }
     let cli = Cli::parse();
     let root = cli.out_dir.unwrap_or_else(derive::output::workspace_root);
     let files = match derive::generate() {

@@ -18,6 +18,9 @@ use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 
 use crate::model::symbols;
 
+/// The longest right-hand side a rewrite may have, in operations.
+const MAX_REWRITE_COST: usize = 6;
+
 /// A rewrite `from → to` that follows from one definition.
 #[derive(Debug, Clone)]
 pub struct Rewrite {
@@ -46,7 +49,11 @@ pub fn rewrites(defs: &[(Symbol, Atom)]) -> Vec<Rewrite> {
             }
             let rest = def.replace(Atom::var(x)).with(Atom::num(0));
             let to = ((Atom::var(*quantity) - rest) / slope).expand();
-            out.push(Rewrite { from: x, to });
+            // A rewrite into a long expression never shortens an entry;
+            // leaving those out keeps the search small.
+            if cost(&to) <= MAX_REWRITE_COST {
+                out.push(Rewrite { from: x, to });
+            }
         }
     }
     out

@@ -153,19 +153,31 @@ fn polish_all(a: &[f64; 5], roots: &mut [C64; 4]) {
 fn polish(a: &[f64; 5], mut s: C64) -> C64 {
     let real = s.im == 0.0;
     let (mut value, mut slope) = horner(a, s);
+    // Rounding alone makes |P(s)| about ε Σ|a_k||s|^k: below a few times
+    // that, Newton cannot improve the root.
+    let r = s.norm();
+    let noise = 8.0 * f64::EPSILON * a.iter().rev().fold(0.0, |acc, c| acc * r + c.abs());
+    if value.norm_sqr() <= noise * noise {
+        return s;
+    }
     for _ in 0..4 {
-        if value.norm() == 0.0 || slope.norm() == 0.0 {
+        if slope.norm_sqr() == 0.0 {
             break;
         }
-        let mut next = s - value / slope;
+        let step = value / slope;
+        let mut next = s - step;
         if real {
             next.im = 0.0;
         }
         let (nv, ns) = horner(a, next);
-        if nv.norm().partial_cmp(&value.norm()) != Some(std::cmp::Ordering::Less) {
+        if nv.norm_sqr().partial_cmp(&value.norm_sqr()) != Some(std::cmp::Ordering::Less) {
             break;
         }
         (s, value, slope) = (next, nv, ns);
+        // Converged: the correction no longer moves the root.
+        if step.norm_sqr() <= 1e-30 * s.norm_sqr() {
+            break;
+        }
     }
     s
 }

@@ -82,7 +82,7 @@ impl Parameters {
     /// The coefficients [a0, a1, a2, a3, a4] of the characteristic
     /// polynomial (6.5) at forward speed `v`.
     pub fn characteristic_at(&self, v: f64) -> [f64; 5] {
-        in_speed(self).map(|a| a.eval(v))
+        closed_forms::characteristic(self).map(|a| a.iter().rev().fold(0.0, |acc, &c| acc * v + c))
     }
 
     /// The four eigenvalues at forward speed `v`, sorted by real part, then

@@ -165,3 +165,28 @@ fn generated_files_have_the_do_not_edit_header() {
         );
     }
 }
+
+/// Common subexpressions: `canonical()` computes each Appendix A quantity
+/// once (named temporaries) and the entries over them; written out in the
+/// parameters, every entry would recompute its quantities.
+#[test]
+fn shared_pieces_are_computed_once() {
+    let (shared, inlined) = sym(|| {
+        let d = derive::derive().expect("derivation");
+        let cost = derive::simplify::cost;
+        let quantities: usize = d.definitions.iter().map(|(_, e)| cost(e)).sum();
+        let entries: usize = d.simplified.entries.iter().flatten().map(cost).sum();
+        let inlined: usize = d
+            .simplified
+            .entries
+            .iter()
+            .flatten()
+            .map(|e| cost(&model::in_parameters(e, &d.definitions)))
+            .sum();
+        (quantities + entries, inlined)
+    });
+    println!(
+        "canonical(): {shared} operations with shared quantities, {inlined} with every entry written out"
+    );
+    assert!(shared * 3 < inlined, "{shared} vs {inlined}");
+}

@@ -1,0 +1,185 @@
+//! Whole-program figures, each beside its anchor measured in the same run:
+//! regeneration by `derive` against SymPy doing the same derivation,
+//! BicycleParameters against the generated code, and a clean build of
+//! `whipple-generated`. Run (after `cargo build -p derive`, which is what
+//! `cargo run -p derive` runs):
+//!
+//! ```text
+//! cargo build -p derive && cargo bench -p whipple-bench --bench regenerate
+//! ```
+
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+use whipple_generated::Parameters;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root().join("target"), PathBuf::from)
+}
+
+fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(f64::total_cmp);
+    xs[xs.len() / 2]
+}
+
+/// Seconds per call of `f`, median of 7 batches of `n`.
+fn per_call(n: usize, mut f: impl FnMut()) -> f64 {
+    median(
+        (0..7)
+            .map(|_| {
+                let start = Instant::now();
+                for _ in 0..n {
+                    f();
+                }
+                start.elapsed().as_secs_f64() / n as f64
+            })
+            .collect(),
+    )
+}
+
+fn python(script: &str) -> Result<String, String> {
+    let out = Command::new("python3")
+        .arg(root().join("bench/python").join(script))
+        .output()
+        .map_err(|e| format!("cannot run python3: {e}"))?;
+    if !out.status.success() {
+        return Err(String::from_utf8_lossy(&out.stderr)
+            .lines()
+            .last()
+            .unwrap_or("failed")
+            .to_string());
+    }
+    Ok(String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+fn json_number(text: &str, key: &str) -> Option<f64> {
+    let rest = &text[text.find(&format!("\"{key}\""))? + key.len() + 2..];
+    let rest = rest.trim_start_matches([':', ' ']);
+    let end = rest.find([',', '}']).unwrap_or(rest.len());
+    rest[..end].trim().parse().ok()
+}
+
+fn main() {
+    println!("whipple whole-program benchmarks\n");
+
+    // 1. Regeneration: the binary `cargo run -p derive` runs, build excluded.
+    let derive = target_dir()
+        .join("debug")
+        .join(format!("derive{}", std::env::consts::EXE_SUFFIX));
+    let derive_s = if derive.exists() {
+        let out = std::env::temp_dir().join(format!("whipple-bench-derive-{}", std::process::id()));
+        let runs: Vec<f64> = (0..5)
+            .map(|_| {
+                let start = Instant::now();
+                let status = Command::new(&derive)
+                    .arg("--out-dir")
+                    .arg(&out)
+                    .env("SYMBOLICA_HIDE_BANNER", "1")
+                    .output()
+                    .expect("run derive")
+                    .status;
+                assert!(status.success(), "derive failed");
+                start.elapsed().as_secs_f64()
+            })
+            .collect();
+        let s = median(runs);
+        println!(
+            "derive (dev profile, as `cargo run -p derive`): full regeneration in {s:.3} s (median of 5)"
+        );
+        Some(s)
+    } else {
+        println!(
+            "derive: {} missing; build it first with `cargo build -p derive`",
+            derive.display()
+        );
+        None
+    };
+    match python("sympy_appendix_b.py") {
+        Ok(text) => {
+            let sympy: f64 = text
+                .lines()
+                .last()
+                .and_then(|l| l.parse().ok())
+                .expect("seconds");
+            println!(
+                "SymPy, same Appendix-B derivation, simplification, C and LaTeX printing: {sympy:.2} s"
+            );
+            if let Some(d) = derive_s {
+                println!(
+                    "  derive is {:.0}x faster than SymPy (target ≥ 100x)",
+                    sympy / d
+                );
+            }
+        }
+        Err(e) => println!("SymPy not run ({e}); `pip install sympy` to measure the anchor"),
+    }
+
+    // 2. BicycleParameters on the same work.
+    let p = Parameters::benchmark();
+    let canonical = per_call(200_000, || {
+        black_box(black_box(&p).canonical());
+    });
+    let speeds: Vec<f64> = (0..=100).map(|i| i as f64 * 0.1).collect();
+    let eig = per_call(2_000, || {
+        for &v in &speeds {
+            black_box(black_box(&p).eigenvalues(v));
+        }
+    }) / speeds.len() as f64;
+    match python("bicycleparameters_bench.py") {
+        Ok(text) => {
+            let bp_canonical = json_number(&text, "canonical_s").expect("canonical_s");
+            let bp_eig =
+                json_number(&text, "eigenvalues_per_speed_s").expect("eigenvalues_per_speed_s");
+            println!(
+                "\nBicycleParameters benchmark_par_to_canonical: {:.2} µs; whipple canonical(): {:.1} ns ({:.0}x faster)",
+                bp_canonical * 1e6,
+                canonical * 1e9,
+                bp_canonical / canonical
+            );
+            println!(
+                "BicycleParameters eigenvalue sweep, per speed: {:.2} µs; whipple eigenvalues(): {:.1} ns ({:.0}x faster)",
+                bp_eig * 1e6,
+                eig * 1e9,
+                bp_eig / eig
+            );
+        }
+        Err(e) => println!(
+            "\nBicycleParameters not run ({e}); `pip install bicycleparameters` to compare"
+        ),
+    }
+
+    // 3. A clean build of the crate users depend on, in a fresh target dir.
+    let fresh = std::env::temp_dir().join(format!("whipple-clean-build-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&fresh);
+    let start = Instant::now();
+    let status = Command::new(env!("CARGO"))
+        .args([
+            "build",
+            "--offline",
+            "-p",
+            "whipple-generated",
+            "--target-dir",
+        ])
+        .arg(&fresh)
+        .current_dir(root())
+        .status()
+        .expect("run cargo");
+    let build = start.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&fresh);
+    if status.success() {
+        println!(
+            "\nclean build of whipple-generated (dev profile, fresh target dir): {build:.1} s (target ≤ 30 s)"
+        );
+    } else {
+        println!("\nclean build of whipple-generated failed");
+    }
+}
