@@ -9,7 +9,10 @@
 //! Every entry was derived symbolically from the paper's Appendix B by
 //! whipple's `derive` tool and is proven equal to its Appendix A; the
 //! modules [`closed_forms`] and the parameter struct are generated
-//! (`cargo run -p derive`), this file is written by hand.
+//! (`cargo run -p derive`); this file, [`stability`] (eigenvalues,
+//! critical speeds, stable ranges, mode labels over the generated
+//! characteristic polynomial), [`files`] (BicycleParameters' parameter
+//! files and validation) and [`poly`] are written by hand.
 //!
 //! ```
 //! use whipple_generated::{Canonical, Parameters};

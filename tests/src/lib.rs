@@ -154,12 +154,3 @@ pub fn relative_difference(a: f64, b: f64) -> f64 {
         (a - b).abs() / scale
     }
 }
-
-/// The parameters in the struct's field order, for feeding other programs.
-pub fn fields(p: &Parameters) -> [f64; 26] {
-    [
-        p.w, p.c, p.lambda, p.g, p.r_r, p.m_r, p.i_rxx, p.i_ryy, p.x_b, p.z_b, p.m_b, p.i_bxx,
-        p.i_byy, p.i_bzz, p.i_bxz, p.x_h, p.z_h, p.m_h, p.i_hxx, p.i_hyy, p.i_hzz, p.i_hxz, p.r_f,
-        p.m_f, p.i_fxx, p.i_fyy,
-    ]
-}

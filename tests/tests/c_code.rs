@@ -5,9 +5,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use whipple_generated::{Parameters, closed_forms};
-use whipple_tests::{RandomBicycles, Space, fields, relative_difference};
+use whipple_tests::{RandomBicycles, Space, relative_difference};
 
 const TOLERANCE: f64 = 1e-14;
+
+/// What the generated C must compile cleanly under.
+const STRICT: [&str; 5] = ["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror"];
 const BICYCLES: usize = 10_000;
 
 fn root() -> PathBuf {
@@ -40,29 +43,27 @@ fn compile(program: &str, args: &[&str]) {
     assert!(out.status.success(), "compilation failed:\n{talk}");
 }
 
+/// `cc` with the strict flags in front of `args`.
+fn cc(args: &[&str]) {
+    let all: Vec<&str> = STRICT.iter().chain(args).copied().collect();
+    compile("cc", &all);
+}
+
 fn build_driver(name: &str) -> PathBuf {
     let dir = scratch(name);
     let exe = dir.join("driver");
     let root = root();
     let c = root.join("generated/c");
-    compile(
-        "cc",
-        &[
-            "-std=c99",
-            "-pedantic",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
-            "-O2",
-            "-I",
-            c.to_str().unwrap(),
-            c.join("whipple.c").to_str().unwrap(),
-            root.join("tests/c/driver.c").to_str().unwrap(),
-            "-lm",
-            "-o",
-            exe.to_str().unwrap(),
-        ],
-    );
+    cc(&[
+        "-O2",
+        "-I",
+        c.to_str().unwrap(),
+        c.join("whipple.c").to_str().unwrap(),
+        root.join("tests/c/driver.c").to_str().unwrap(),
+        "-lm",
+        "-o",
+        exe.to_str().unwrap(),
+    ]);
     exe
 }
 
@@ -82,7 +83,8 @@ fn c_matches_rust_on_random_bicycles() {
         .collect();
     let mut input = String::new();
     for p in &bicycles {
-        for v in fields(p) {
+        // The driver reads the fields in struct order, which is FIELDS order.
+        for v in p.to_array() {
             input += &format!("{v:e} ");
         }
         input += "\n";
@@ -135,7 +137,7 @@ fn c_benchmark_is_table_1() {
     let out = Command::new(&exe).arg("benchmark").output().unwrap();
     assert!(out.status.success());
     let c = numbers(std::str::from_utf8(&out.stdout).unwrap());
-    assert_eq!(c, fields(&Parameters::benchmark()));
+    assert_eq!(c, Parameters::benchmark().to_array());
 }
 
 #[test]
@@ -144,20 +146,12 @@ fn header_works_from_cplusplus() {
     let root = root();
     let c = root.join("generated/c");
     let obj = dir.join("whipple.o");
-    compile(
-        "cc",
-        &[
-            "-std=c99",
-            "-pedantic",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
-            "-c",
-            c.join("whipple.c").to_str().unwrap(),
-            "-o",
-            obj.to_str().unwrap(),
-        ],
-    );
+    cc(&[
+        "-c",
+        c.join("whipple.c").to_str().unwrap(),
+        "-o",
+        obj.to_str().unwrap(),
+    ]);
     let exe = dir.join("cxx");
     compile(
         "c++",
@@ -184,16 +178,12 @@ fn every_exported_symbol_is_prefixed() {
     let dir = scratch("nm");
     let obj = dir.join("whipple.o");
     let c = root().join("generated/c");
-    compile(
-        "cc",
-        &[
-            "-std=c99",
-            "-c",
-            c.join("whipple.c").to_str().unwrap(),
-            "-o",
-            obj.to_str().unwrap(),
-        ],
-    );
+    cc(&[
+        "-c",
+        c.join("whipple.c").to_str().unwrap(),
+        "-o",
+        obj.to_str().unwrap(),
+    ]);
     let out = Command::new("nm")
         .args(["-g", "--defined-only"])
         .arg(&obj)
