@@ -1,6 +1,11 @@
 //! Real polynomials: the little arithmetic and root finding the stability
 //! analysis needs (coefficients in ascending powers).
 
+/// Σ cᵢ xⁱ by Horner's rule, for coefficients in ascending powers.
+pub fn horner(c: &[f64], x: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, &c| acc * x + c)
+}
+
 /// A real polynomial Σ cᵢ xⁱ.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Poly(pub Vec<f64>);
@@ -8,7 +13,7 @@ pub struct Poly(pub Vec<f64>);
 impl Poly {
     /// Horner evaluation.
     pub fn eval(&self, x: f64) -> f64 {
-        self.0.iter().rev().fold(0.0, |acc, &c| acc * x + c)
+        horner(&self.0, x)
     }
 
     pub fn derivative(&self) -> Poly {
@@ -42,10 +47,6 @@ impl Poly {
                 .map(|i| self.0.get(i).unwrap_or(&0.0) + other.0.get(i).unwrap_or(&0.0))
                 .collect(),
         )
-    }
-
-    pub fn scale(&self, k: f64) -> Poly {
-        Poly(self.0.iter().map(|c| c * k).collect())
     }
 
     /// The product of all `factors` times `k`.

@@ -13,7 +13,7 @@
 
 use nalgebra::Complex;
 
-use crate::poly::Poly;
+use crate::poly::{Poly, horner};
 use crate::{Parameters, closed_forms};
 
 /// A complex number of f64.
@@ -82,7 +82,7 @@ impl Parameters {
     /// The coefficients [a0, a1, a2, a3, a4] of the characteristic
     /// polynomial (6.5) at forward speed `v`.
     pub fn characteristic_at(&self, v: f64) -> [f64; 5] {
-        closed_forms::characteristic(self).map(|a| a.iter().rev().fold(0.0, |acc, &c| acc * v + c))
+        closed_forms::characteristic(self).map(|a| horner(&a, v))
     }
 
     /// The four eigenvalues at forward speed `v`, sorted by real part, then
