@@ -325,6 +325,8 @@ pub struct Symbols {
     pub s: Symbol,
     /// The matrix entries as symbols, laid out as [`ENTRIES`].
     pub entries: [[Symbol; 4]; 4],
+    /// One per entry of [`KINEMATICS`], same order.
+    pub kinematics: Vec<Symbol>,
 }
 
 fn named(name: &str) -> Symbol {
@@ -358,6 +360,7 @@ pub fn symbols() -> &'static Symbols {
             theta_r: [k[18], k[19]],
             s: k[20],
             entries: ENTRIES.map(|row| row.map(named)),
+            kinematics: k,
         }
     })
 }
@@ -385,9 +388,7 @@ impl Symbols {
         self.is_parameter(sym)
             || self.is_intermediate(sym)
             || self.entries.iter().flatten().any(|&e| e == sym)
-            || KINEMATICS
-                .iter()
-                .any(|n| sym.get_name() == format!("{NAMESPACE}::{n}"))
+            || self.kinematics.contains(&sym)
     }
 
     pub fn is_parameter(&self, sym: Symbol) -> bool {
