@@ -1,6 +1,7 @@
 //! Whole-program figures, each beside its anchor measured in the same run:
 //! regeneration by `derive` against SymPy doing the same derivation,
-//! BicycleParameters against the generated code, and a clean build of
+//! `derive verify` (first-principles derivation and exact proof) against
+//! SymPy's Kane's-method bicycle, BicycleParameters against the generated code, and a clean build of
 //! `whipple-generated`. Run (after `cargo build -p derive`, which is what
 //! `cargo run -p derive` runs):
 //!
@@ -68,6 +69,33 @@ fn json_number(text: &str, key: &str) -> Option<f64> {
     rest[..end].trim().parse().ok()
 }
 
+/// The wall time a Python anchor prints on its last line.
+fn python_seconds(script: &str) -> Result<f64, String> {
+    let text = python(script)?;
+    text.lines()
+        .last()
+        .and_then(|l| l.parse().ok())
+        .ok_or_else(|| format!("{script} printed no time: {text}"))
+}
+
+/// Median wall time of 5 runs of the derive binary with `args`.
+fn time_derive(derive: &Path, args: &[&std::ffi::OsStr]) -> f64 {
+    median(
+        (0..5)
+            .map(|_| {
+                let start = Instant::now();
+                let out = Command::new(derive)
+                    .args(args)
+                    .env("SYMBOLICA_HIDE_BANNER", "1")
+                    .output()
+                    .expect("run derive");
+                assert!(out.status.success(), "derive {args:?} failed");
+                start.elapsed().as_secs_f64()
+            })
+            .collect(),
+    )
+}
+
 fn main() {
     println!("whipple whole-program benchmarks\n");
 
@@ -75,41 +103,22 @@ fn main() {
     let derive = target_dir()
         .join("debug")
         .join(format!("derive{}", std::env::consts::EXE_SUFFIX));
-    let derive_s = if derive.exists() {
-        let out = std::env::temp_dir().join(format!("whipple-bench-derive-{}", std::process::id()));
-        let runs: Vec<f64> = (0..5)
-            .map(|_| {
-                let start = Instant::now();
-                let status = Command::new(&derive)
-                    .arg("--out-dir")
-                    .arg(&out)
-                    .env("SYMBOLICA_HIDE_BANNER", "1")
-                    .output()
-                    .expect("run derive")
-                    .status;
-                assert!(status.success(), "derive failed");
-                start.elapsed().as_secs_f64()
-            })
-            .collect();
-        let s = median(runs);
-        println!(
-            "derive (dev profile, as `cargo run -p derive`): full regeneration in {s:.3} s (median of 5)"
-        );
-        Some(s)
-    } else {
+    if !derive.exists() {
         println!(
             "derive: {} missing; build it first with `cargo build -p derive`",
             derive.display()
         );
-        None
-    };
-    match python("sympy_appendix_b.py") {
-        Ok(text) => {
-            let sympy: f64 = text
-                .lines()
-                .last()
-                .and_then(|l| l.parse().ok())
-                .expect("seconds");
+    }
+    let derive_s = derive.exists().then(|| {
+        let out = std::env::temp_dir().join(format!("whipple-bench-derive-{}", std::process::id()));
+        let s = time_derive(&derive, &["--out-dir".as_ref(), out.as_os_str()]);
+        println!(
+            "derive (dev profile, as `cargo run -p derive`): full regeneration in {s:.3} s (median of 5)"
+        );
+        s
+    });
+    match python_seconds("sympy_appendix_b.py") {
+        Ok(sympy) => {
             println!(
                 "SymPy, same Appendix-B derivation, simplification, C and LaTeX printing: {sympy:.2} s"
             );
@@ -123,7 +132,26 @@ fn main() {
         Err(e) => println!("SymPy not run ({e}); `pip install sympy` to measure the anchor"),
     }
 
-    // 2. BicycleParameters on the same work.
+    // 2. The first-principles derivation and proof, against SymPy's own
+    //    Kane's-method bicycle.
+    let verify_s = derive.exists().then(|| {
+        let s = time_derive(&derive, &["verify".as_ref()]);
+        println!(
+            "\nderive verify (both derivations, four-body Kane's method, 24 exact checks): {s:.3} s (median of 5; target < 2 s)"
+        );
+        s
+    });
+    match python_seconds("sympy_kane3.py") {
+        Ok(sympy) => {
+            println!("SymPy test_kane3.test_bicycle (Kane's method, linearized): {sympy:.1} s");
+            if let Some(v) = verify_s {
+                println!("  derive verify is {:.0}x faster", sympy / v);
+            }
+        }
+        Err(e) => println!("SymPy test_kane3 not run ({e}); `pip install sympy` to measure it"),
+    }
+
+    // 3. BicycleParameters on the same work.
     let p = Parameters::benchmark();
     let canonical = per_call(200_000, || {
         black_box(black_box(&p).canonical());
@@ -157,7 +185,7 @@ fn main() {
         ),
     }
 
-    // 3. A clean build of the crate users depend on, in a fresh target dir.
+    // 4. A clean build of the crate users depend on, in a fresh target dir.
     let fresh = std::env::temp_dir().join(format!("whipple-clean-build-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&fresh);
     let start = Instant::now();

@@ -152,6 +152,15 @@ pub struct Canonical {
 /// left over: no F_Fy, ψ or y_P, no term outside (5.3), and entries that
 /// hold parameters and intermediate quantities only.
 pub fn collect(eqs: &Equations) -> Result<Canonical, String> {
+    Ok(Canonical {
+        entries: collect_entries(eqs)?,
+        forward_inertia: forward_inertia()?,
+    })
+}
+
+/// The 16 entries of the lean and steer equations, checked as [`collect`]
+/// describes.
+pub fn collect_entries(eqs: &Equations) -> Result<[[Atom; 4]; 4], String> {
     let s = symbols();
     let rows = [
         ("lean", &eqs.lean, s.t_phi),
@@ -187,10 +196,7 @@ pub fn collect(eqs: &Equations) -> Result<Canonical, String> {
             ));
         }
     }
-    Ok(Canonical {
-        entries,
-        forward_inertia: forward_inertia()?,
-    })
+    Ok(entries)
 }
 
 fn check_entry(entry: &Atom, matrix: Matrix, row: usize, col: usize) -> Result<(), String> {

@@ -8,10 +8,16 @@
 //! (5.3)), [`simplify`], then [`emit`] for the three target languages and
 //! [`output`] for writing or checking the files.
 //!
+//! [`bodies`] is the second, independent derivation, from the four rigid
+//! bodies by Kane's method; [`verify`] proves both equal to each other and
+//! to Appendix A ([`appendix_a`]).
+//!
 //! All symbolica work must run on one thread: call [`sym`].
 
 pub mod algebra;
+pub mod appendix_a;
 pub mod balances;
+pub mod bodies;
 pub mod characteristic;
 pub mod constraints;
 pub mod elimination;
@@ -20,6 +26,7 @@ pub mod model;
 pub mod output;
 pub mod params;
 pub mod simplify;
+pub mod verify;
 mod worker;
 
 pub use symbolica;
@@ -38,6 +45,9 @@ pub struct Derivation {
     pub simplified: elimination::Canonical,
     /// The characteristic polynomial (6.5) and the capsize speed.
     pub characteristic: characteristic::Characteristic,
+    /// The rear-frame pitch θ_B to second order in φ and δ, from the
+    /// four-body geometry of [`bodies`], simplified like the entries.
+    pub pitch: Atom,
 }
 
 /// Runs the whole derivation. Call on the symbolica worker ([`sym`]).
@@ -55,11 +65,13 @@ pub fn derive() -> Result<Derivation, String> {
         forward_inertia: simplify::simplify(&raw.forward_inertia, &rewrites),
     };
     let characteristic = characteristic::derive(&simplified)?;
+    let pitch = simplify::simplify(&bodies::pitch()?, &rewrites);
     Ok(Derivation {
         definitions,
         raw,
         simplified,
         characteristic,
+        pitch,
     })
 }
 

@@ -1,16 +1,20 @@
 //! `cargo run -p derive`: regenerates the closed forms in Rust, C and LaTeX.
+//! `cargo run -p derive -- verify`: proves them equal to a first-principles
+//! derivation and to Appendix A.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::Parser;
+use clap::{Parser, Subcommand};
 
 /// Derive the Whipple bicycle's linearized equations of motion from
 /// Appendix B of Meijaard et al. (2007) and write their closed forms as
 /// Rust, C and LaTeX.
 #[derive(Parser)]
-#[command(version, about)]
+#[command(version, about, args_conflicts_with_subcommands = true)]
 struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
     /// Write nothing; list the generated files that are stale and exit 1
     /// if there are any.
     #[arg(long)]
@@ -21,6 +25,15 @@ struct Cli {
     out_dir: Option<PathBuf>,
 }
 
+#[derive(Subcommand)]
+enum Command {
+    /// Derive M, C1, K0, K2 a second time from the four rigid bodies
+    /// (Kane's method, no-slip constraints, contact forces eliminated) and
+    /// prove exactly that both derivations and Appendix A agree, one line
+    /// per entry. Exits 1 if any check differs, 2 if a derivation fails.
+    Verify,
+}
+
 fn main() -> ExitCode {
     if std::env::var_os("SYMBOLICA_HIDE_BANNER").is_none() {
         // SAFETY: nothing else runs yet; the variable keeps symbolica's
@@ -28,6 +41,9 @@ fn main() -> ExitCode {
         unsafe { std::env::set_var("SYMBOLICA_HIDE_BANNER", "1") };
     }
     let cli = Cli::parse();
+    if let Some(Command::Verify) = cli.command {
+        return verify();
+    }
     let root = cli.out_dir.unwrap_or_else(derive::output::workspace_root);
     let files = match derive::generate() {
         Ok(files) => files,
@@ -62,6 +78,23 @@ fn main() -> ExitCode {
         }
         Err(e) => {
             eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn verify() -> ExitCode {
+    match derive::sym(|| derive::verify::run().map(|r| (r.render(), r.failures().is_empty()))) {
+        Ok((text, agree)) => {
+            print!("{text}");
+            if agree {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }
+        Err(e) => {
+            eprintln!("error: derivation failed: {e}");
             ExitCode::from(2)
         }
     }

@@ -329,7 +329,7 @@ pub struct Symbols {
     pub kinematics: Vec<Symbol>,
 }
 
-fn named(name: &str) -> Symbol {
+pub(crate) fn named(name: &str) -> Symbol {
     symbol!(&format!("{NAMESPACE}::{name}"))
 }
 

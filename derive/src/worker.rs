@@ -17,6 +17,7 @@ static WORKER: LazyLock<Mutex<mpsc::Sender<Job>>> = LazyLock::new(|| {
         .spawn(move || {
             // Create every symbol in a fixed order before any job runs.
             crate::model::symbols();
+            crate::bodies::symbols();
             for job in rx {
                 job();
             }

@@ -1,4 +1,5 @@
-//! The command-line interface: regenerate, --check, --out-dir, errors.
+//! The command-line interface: regenerate, --check, --out-dir, verify,
+//! errors.
 //!
 //! Each test runs the derive binary, which uses symbolica; symbolica allows
 //! one process at a time per user, so the tests take turns.
@@ -123,4 +124,35 @@ fn output_is_free_of_the_banner() {
     let dir = scratch("banner");
     let o = derive(&["--out-dir", dir.to_str().unwrap()]);
     assert!(!text(&o).contains("Symbolica"), "{}", text(&o));
+}
+
+#[test]
+fn verify_prints_one_line_per_entry_and_exits_0() {
+    let o = derive(&["verify"]);
+    let out = text(&o);
+    assert!(o.status.success(), "{out}");
+    for matrix in ["M", "C1", "K0", "K2"] {
+        for (row, col) in [("φ", "φ"), ("φ", "δ"), ("δ", "φ"), ("δ", "δ")] {
+            let entry = format!("{matrix}_{row}{col} ");
+            let line = out
+                .lines()
+                .find(|l| l.contains(&entry))
+                .unwrap_or_else(|| panic!("no line for {entry}: {out}"));
+            assert!(
+                line.trim_start().starts_with("agree")
+                    && line.contains("first principles = Appendix A")
+                    && line.contains("Appendix B = Appendix A"),
+                "{line}"
+            );
+        }
+    }
+    assert!(!out.contains("DIFFER"), "{out}");
+    assert!(out.contains("all 24 checks agree exactly"), "{out}");
+}
+
+#[test]
+fn verify_takes_no_generation_flags() {
+    let o = derive(&["--check", "verify"]);
+    assert!(!o.status.success());
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
 }

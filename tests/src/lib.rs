@@ -7,34 +7,7 @@ use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 use whipple_generated::Parameters;
 
-/// Appendix A's matrix entries, (A.20)–(A.26), transcribed for symbolica in
-/// terms of the intermediate quantities: `[M, C1, K0, K2]`, each row-major.
-pub const APPENDIX_A_SYMBOLIC: [[&str; 4]; 4] = [
-    [
-        "I_Txx",
-        "I_Alx + mu*I_Txz",
-        "I_Alx + mu*I_Txz",
-        "I_All + 2*mu*I_Alz + mu^2*I_Tzz",
-    ],
-    [
-        "0",
-        "mu*S_T + S_F*cos(lambda) + I_Txz/w*cos(lambda) - mu*m_T*z_T",
-        "-(mu*S_T + S_F*cos(lambda))",
-        "I_Alz/w*cos(lambda) + mu*(S_A + I_Tzz/w*cos(lambda))",
-    ],
-    ["m_T*z_T", "-S_A", "-S_A", "-S_A*sin(lambda)"],
-    [
-        "0",
-        "(S_T - m_T*z_T)*cos(lambda)/w",
-        "0",
-        "(S_A + S_F*sin(lambda))*cos(lambda)/w",
-    ],
-];
-
-/// (5.2) transcribed for symbolica.
-pub const FORWARD_INERTIA_SYMBOLIC: &str = "r_R^2*m_T + I_Ryy + (r_R/r_F)^2*I_Fyy";
-
-/// Entry names in the order of [`APPENDIX_A_SYMBOLIC`].
+/// Entry names, `[M, C1, K0, K2]`, each row-major.
 pub const ENTRY_NAMES: [[&str; 4]; 4] = [
     ["M_φφ", "M_φδ", "M_δφ", "M_δδ"],
     ["C1_φφ", "C1_φδ", "C1_δφ", "C1_δδ"],

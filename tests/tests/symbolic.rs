@@ -3,15 +3,14 @@
 //! comes out exact, leftovers are refused, and the committed files are
 //! fresh.
 
-use derive::symbolica::atom::{Atom, AtomCore};
-use derive::{elimination, model, sym};
-use whipple_tests::{APPENDIX_A_SYMBOLIC, ENTRY_NAMES, FORWARD_INERTIA_SYMBOLIC};
+use derive::symbolica::atom::{Atom, AtomCore, Symbol};
+use derive::{appendix_a, elimination, model, sym};
+use whipple_tests::ENTRY_NAMES;
 
 /// Whether `a − b` vanishes identically once every intermediate quantity is
 /// replaced by its definition in the parameters.
-fn identical(a: &Atom, b: &Atom, defs: &[(derive::symbolica::atom::Symbol, Atom)]) -> bool {
-    let difference = model::in_parameters(&(a - b), defs);
-    difference.together().expand().is_zero()
+fn identical(a: &Atom, b: &Atom, defs: &[(Symbol, Atom)]) -> bool {
+    derive::verify::identical(a, b, defs).expect("identity test")
 }
 
 #[test]
@@ -19,19 +18,22 @@ fn derived_entries_equal_appendix_a_exactly() {
     let verdicts = sym(|| {
         let d = derive::derive().expect("derivation");
         let mut out = Vec::new();
-        for m in 0..4 {
+        let rows = appendix_a::ENTRIES
+            .iter()
+            .zip(&ENTRY_NAMES)
+            .zip(d.simplified.entries.iter().zip(&d.raw.entries));
+        for ((paper_row, names), (simplified_row, raw_row)) in rows {
             for k in 0..4 {
-                let paper = model::expr(APPENDIX_A_SYMBOLIC[m][k]).expect("transcription");
-                let simplified = &d.simplified.entries[m][k];
-                let raw = &d.raw.entries[m][k];
+                let paper = model::expr(paper_row[k]).expect("transcription");
+                let simplified = &simplified_row[k];
                 out.push((
-                    ENTRY_NAMES[m][k],
+                    names[k],
                     identical(simplified, &paper, &d.definitions),
-                    identical(raw, simplified, &d.definitions),
+                    identical(&raw_row[k], simplified, &d.definitions),
                 ));
             }
         }
-        let paper = model::expr(FORWARD_INERTIA_SYMBOLIC).expect("transcription");
+        let paper = model::expr(appendix_a::FORWARD_INERTIA).expect("transcription");
         out.push((
             "m_θR (5.2)",
             identical(&d.simplified.forward_inertia, &paper, &d.definitions),

@@ -14,6 +14,9 @@ enum Named {
     Intermediate(usize),
     /// Entry `k` (row-major) of matrix `m` of [`MATRICES`].
     Entry(usize, usize),
+    /// Lean φ or steer δ, in LaTeX: only the appendix's prose formulas
+    /// (the pitch θ_B) hold them; generated code never does.
+    Coordinate(&'static str),
 }
 
 fn lookup(s: Symbol) -> Result<Named, String> {
@@ -23,6 +26,12 @@ fn lookup(s: Symbol) -> Result<Named, String> {
     }
     if let Some(i) = syms.intermediates.iter().position(|&x| x == s) {
         return Ok(Named::Intermediate(i));
+    }
+    if s == syms.phi[0] {
+        return Ok(Named::Coordinate(r"\phi"));
+    }
+    if s == syms.delta[0] {
+        return Ok(Named::Coordinate(r"\delta"));
     }
     for (m, row) in syms.entries.iter().enumerate() {
         if let Some(k) = row.iter().position(|&x| x == s) {
@@ -71,6 +80,12 @@ impl Dialect for Code {
             // Rust binds entries to locals; C keeps them in the four arrays.
             Named::Entry(m, k) if self.c => format!("{}[{k}]", MATRICES[m].name()),
             Named::Entry(m, k) => MATRICES[m].entry_name(k),
+            Named::Coordinate(_) => {
+                return Err(format!(
+                    "cannot print `{}` in code: generated code holds no coordinates",
+                    s.get_stripped_name()
+                ));
+            }
         })
     }
 
@@ -122,6 +137,7 @@ impl Dialect for Latex {
             Named::Parameter(i) => PARAMETERS[i].latex.to_string(),
             Named::Intermediate(i) => INTERMEDIATES[i].latex.to_string(),
             Named::Entry(m, k) => MATRICES[m].entry_latex(k),
+            Named::Coordinate(latex) => latex.to_string(),
         })
     }
 

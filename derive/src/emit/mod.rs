@@ -131,6 +131,10 @@ pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
             &d.simplified.forward_inertia,
         )?,
     );
+    context.insert(
+        "pitch",
+        &latex_lines(r"\theta_B", &d.pitch).map_err(|e| format!("the pitch θ_B: {e}"))?,
+    );
     let mut tera = Tera::default();
     for (name, text, _) in TEMPLATES {
         tera.add_raw_template(name, text)

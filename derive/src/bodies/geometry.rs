@@ -1,0 +1,323 @@
+//! The four rigid bodies and their configuration: orientations, centres of
+//! mass and contact points, expanded to second order, with the rear-frame
+//! pitch fixed by the front wheel touching the ground.
+//!
+//! Frames (spec §1): inertial axes x forward, y right, z down, origin at
+//! the rear contact point P. The rear frame B is yawed by ψ about z, leaned
+//! by φ about the new x (the line where the rear frame plane meets the
+//! ground) and pitched by θ_B about the rear axle; the front frame H turns
+//! by δ about the steer axis λ̂ = (sin λ, 0, cos λ) of B, which meets the
+//! ground a trail c ahead of the front contact in the reference
+//! configuration. The wheels spin about their axles; being axisymmetric,
+//! their inertia in their carrier frame (B or H) does not depend on the
+//! spin angle, so θ_R and θ_F themselves never appear, only their rates.
+
+use symbolica::atom::{Atom, AtomCore};
+
+use super::series::Series;
+use super::symbols;
+use super::vector::{self as vec, Matrix, Vector};
+use crate::algebra::solve_linear;
+use crate::model::expr;
+
+/// One rigid body: its mass, centre of mass in the reference configuration
+/// (relative to P) and inertia tensor about the centre of mass in its own
+/// frame.
+#[derive(Debug, Clone)]
+pub struct Body {
+    pub name: &'static str,
+    pub mass: Atom,
+    pub centre: Vector,
+    pub inertia: Matrix,
+}
+
+/// The Whipple bicycle as four bodies and its geometry, from Table 1.
+#[derive(Debug, Clone)]
+pub struct Bicycle {
+    pub rear_wheel: Body,
+    pub rear_frame: Body,
+    pub front_frame: Body,
+    pub front_wheel: Body,
+    pub w: Atom,
+    pub c: Atom,
+    pub r_r: Atom,
+    pub r_f: Atom,
+    pub g: Atom,
+}
+
+/// A frame's inertia tensor, symmetric about the x–z plane.
+fn frame_inertia(xx: &str, yy: &str, zz: &str, xz: &str) -> Result<Matrix, String> {
+    let z = || Atom::num(0);
+    Ok([
+        [expr(xx)?, z(), expr(xz)?],
+        [z(), expr(yy)?, z()],
+        [expr(xz)?, z(), expr(zz)?],
+    ])
+}
+
+/// A wheel's inertia: axisymmetric about its axle y, so I_zz = I_xx.
+fn wheel_inertia(xx: &str, yy: &str) -> Result<Matrix, String> {
+    let z = || Atom::num(0);
+    Ok([
+        [expr(xx)?, z(), z()],
+        [z(), expr(yy)?, z()],
+        [z(), z(), expr(xx)?],
+    ])
+}
+
+fn point(x: &str, z: &str) -> Result<Vector, String> {
+    Ok([expr(x)?, Atom::num(0), expr(z)?])
+}
+
+impl Bicycle {
+    /// The benchmark bicycle's bodies, in the symbols of Table 1.
+    pub fn from_parameters() -> Result<Bicycle, String> {
+        Ok(Bicycle {
+            rear_wheel: Body {
+                name: "rear wheel R",
+                mass: expr("m_R")?,
+                centre: point("0", "-r_R")?,
+                inertia: wheel_inertia("I_Rxx", "I_Ryy")?,
+            },
+            rear_frame: Body {
+                name: "rear frame B",
+                mass: expr("m_B")?,
+                centre: point("x_B", "z_B")?,
+                inertia: frame_inertia("I_Bxx", "I_Byy", "I_Bzz", "I_Bxz")?,
+            },
+            front_frame: Body {
+                name: "front frame H",
+                mass: expr("m_H")?,
+                centre: point("x_H", "z_H")?,
+                inertia: frame_inertia("I_Hxx", "I_Hyy", "I_Hzz", "I_Hxz")?,
+            },
+            front_wheel: Body {
+                name: "front wheel F",
+                mass: expr("m_F")?,
+                centre: point("w", "-r_F")?,
+                inertia: wheel_inertia("I_Fxx", "I_Fyy")?,
+            },
+            w: expr("w")?,
+            c: expr("c")?,
+            r_r: expr("r_R")?,
+            r_f: expr("r_F")?,
+            g: expr("g")?,
+        })
+    }
+
+    /// The bodies in the order R, B, H, F.
+    pub fn bodies(&self) -> [&Body; 4] {
+        [
+            &self.rear_wheel,
+            &self.rear_frame,
+            &self.front_frame,
+            &self.front_wheel,
+        ]
+    }
+}
+
+/// Whether `wheel`'s inertia tensor is the same after any spin θ about its
+/// axle: R_y(θ) I R_y(θ)ᵀ = I, exactly, modulo sin²θ + cos²θ = 1. This is
+/// why the spin angles θ_R, θ_F never enter, only their rates.
+pub fn spin_invariant(wheel: &Body) -> bool {
+    let s = symbols();
+    let (sin, cos) = (Atom::var(s.sin_spin), Atom::var(s.cos_spin));
+    let z = || Atom::num(0);
+    let spin: Matrix = [
+        [cos.clone(), z(), sin.clone()],
+        [z(), Atom::num(1), z()],
+        [-&sin, z(), cos.clone()],
+    ];
+    let turned = vec::mul(&vec::mul(&spin, &wheel.inertia), &vec::transpose(&spin));
+    let unit_circle = Atom::num(1) - sin.pow(Atom::num(2));
+    turned
+        .iter()
+        .flatten()
+        .zip(wheel.inertia.iter().flatten())
+        .all(|(a, b)| {
+            (a - b)
+                .expand()
+                .replace(cos.pow(Atom::num(2)))
+                .with(unit_circle.clone())
+                .expand()
+                .is_zero()
+        })
+}
+
+/// The rotation by `angle` about the unit vector `axis`, Rodrigues'
+/// formula to second order: I + a K + a²/2 K².
+fn rotation(axis: &Vector, angle: &Atom) -> Matrix {
+    let k = vec::skew(axis);
+    let k2 = vec::mul(&k, &k);
+    vec::mat_add(
+        &vec::mat_add(&vec::identity(), &vec::mat_scale(angle, &k)),
+        &vec::mat_scale(&(angle.pow(Atom::num(2)) / 2), &k2),
+    )
+}
+
+/// The lowest point of a disc of radius `r` centred at `centre` whose axle
+/// is the unit vector `axle`: centre + r ĝ, with ĝ the unit vector in the
+/// wheel plane closest to straight down,
+/// ĝ = (ẑ − (ẑ·â) â) / √(1 − (ẑ·â)²), the root to second order.
+pub fn lowest_point(
+    series: &Series,
+    centre: &Vector,
+    axle: &Vector,
+    r: &Atom,
+) -> Result<Vector, String> {
+    let down = vec::unit(2);
+    let tilt = vec::dot(&down, axle);
+    let in_plane = vec::sub(&down, &vec::scale(&tilt, axle));
+    let inverse_norm = Atom::num(1) + tilt.pow(Atom::num(2)) / 2;
+    vec::trunc(
+        series,
+        &vec::add(centre, &vec::scale(&(r * inverse_norm), &in_plane)),
+        2,
+    )
+}
+
+/// The horizontal unit vector in a wheel's plane, pointing forward:
+/// (â × ẑ) / |â × ẑ|, the norm to second order.
+pub fn heading(series: &Series, axle: &Vector) -> Result<Vector, String> {
+    let down = vec::unit(2);
+    let tilt = vec::dot(&down, axle);
+    let inverse_norm = Atom::num(1) + tilt.pow(Atom::num(2)) / 2;
+    vec::trunc(
+        series,
+        &vec::scale(&inverse_norm, &vec::cross(axle, &down)),
+        2,
+    )
+}
+
+/// The configuration of the bicycle to second order in φ, δ, ψ.
+#[derive(Debug, Clone)]
+pub struct Configuration {
+    /// Yaw then lean, R_z(ψ) R_x(φ): the orientation of the rear wheel's
+    /// plane.
+    pub lean_frame: Matrix,
+    /// R_B = R_z(ψ) R_x(φ) R_y(θ_B).
+    pub rear_frame: Matrix,
+    /// R_H = R_B R_λ̂(δ).
+    pub front_frame: Matrix,
+    /// The steer axis in inertial axes, R_B λ̂.
+    pub steer_axis: Vector,
+    /// Centres of mass relative to P, in the order R, B, H, F.
+    pub centres: [Vector; 4],
+    /// The lowest point of the rear wheel (P itself) and of the front
+    /// wheel (Q), relative to P.
+    pub rear_contact: Vector,
+    pub front_contact: Vector,
+    /// θ_B from the front-contact condition, to second order in φ and δ.
+    pub pitch: Atom,
+}
+
+/// Builds the configuration and solves the holonomic constraint: Q on the
+/// ground (z_Q = 0) fixes the pitch θ_B.
+pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration, String> {
+    let s = symbols();
+    let m = crate::model::symbols();
+    let (phi, delta, psi) = (
+        Atom::var(m.phi[0]),
+        Atom::var(m.delta[0]),
+        Atom::var(m.psi[0]),
+    );
+    let theta_b = Atom::var(s.theta_b);
+    let lambda_hat: Vector = [
+        Atom::var(s.sin_lambda),
+        Atom::num(0),
+        Atom::var(s.cos_lambda),
+    ];
+    let trunc = |a: &Matrix| vec::mat_trunc(series, a, 2);
+
+    let build = |pitch: &Atom| -> Result<Configuration, String> {
+        let lean_frame = trunc(&vec::mul(
+            &rotation(&vec::unit(2), &psi),
+            &rotation(&vec::unit(0), &phi),
+        ))?;
+        let rear_frame = trunc(&vec::mul(&lean_frame, &rotation(&vec::unit(1), pitch)))?;
+        let front_frame = trunc(&vec::mul(&rear_frame, &rotation(&lambda_hat, &delta)))?;
+        let steer_axis = vec::trunc(series, &vec::apply(&rear_frame, &lambda_hat), 2)?;
+
+        // The rear wheel stands on P: its centre is r_R up the wheel plane.
+        let rear_centre = vec::scale(
+            &-&bicycle.r_r,
+            &[
+                lean_frame[0][2].clone(),
+                lean_frame[1][2].clone(),
+                lean_frame[2][2].clone(),
+            ],
+        );
+        let rear_centre_ref = &bicycle.rear_wheel.centre;
+        // Points of B turn with B about the rear axle.
+        let in_rear_frame = |p: &Vector| -> Result<Vector, String> {
+            vec::trunc(
+                series,
+                &vec::add(
+                    &rear_centre,
+                    &vec::apply(&rear_frame, &vec::sub(p, rear_centre_ref)),
+                ),
+                2,
+            )
+        };
+        // The steer axis meets the ground at (w + c, 0, 0) in the reference
+        // configuration; points of H turn with H about it.
+        let axis_ref: Vector = [&bicycle.w + &bicycle.c, Atom::num(0), Atom::num(0)];
+        let axis_point = in_rear_frame(&axis_ref)?;
+        let in_front_frame = |p: &Vector| -> Result<Vector, String> {
+            vec::trunc(
+                series,
+                &vec::add(
+                    &axis_point,
+                    &vec::apply(&front_frame, &vec::sub(p, &axis_ref)),
+                ),
+                2,
+            )
+        };
+        let front_centre = in_front_frame(&bicycle.front_wheel.centre)?;
+        let centres = [
+            vec::trunc(series, &rear_centre, 2)?,
+            in_rear_frame(&bicycle.rear_frame.centre)?,
+            in_front_frame(&bicycle.front_frame.centre)?,
+            front_centre.clone(),
+        ];
+        let column = |r: &Matrix, j: usize| -> Vector {
+            [r[0][j].clone(), r[1][j].clone(), r[2][j].clone()]
+        };
+        let rear_contact =
+            lowest_point(series, &centres[0], &column(&rear_frame, 1), &bicycle.r_r)?;
+        let front_contact = lowest_point(
+            series,
+            &front_centre,
+            &column(&front_frame, 1),
+            &bicycle.r_f,
+        )?;
+        Ok(Configuration {
+            lean_frame,
+            rear_frame,
+            front_frame,
+            steer_axis,
+            centres,
+            rear_contact,
+            front_contact,
+            pitch: pitch.clone(),
+        })
+    };
+
+    // First with θ_B free, to read the front-contact condition.
+    let free = build(&theta_b)?;
+    let height = &free.front_contact[2];
+    for order in [0, 1] {
+        let part = series.part(height, order)?;
+        if !part.is_zero() {
+            return Err(format!(
+                "the front contact height has a term of degree {order}: {part}"
+            ));
+        }
+    }
+    let second = series.part(height, 2)?;
+    let pitch = solve_linear(&second, s.theta_b)?;
+    if pitch.contains_symbol(s.theta_b) || !series.part(&pitch, 2)?.eq(&pitch) {
+        return Err(format!("the pitch θ_B is not of second order: {pitch}"));
+    }
+    build(&pitch)
+}

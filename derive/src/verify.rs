@@ -1,0 +1,267 @@
+//! `derive verify`: the two derivations and Appendix A, proven equal.
+//!
+//! The first-principles route ([`crate::bodies`]) and the Appendix B route
+//! ([`crate::derive`]) are run, Appendix A is read from its transcription
+//! ([`crate::appendix_a`]), and every pair that should be identical is
+//! compared exactly: the difference, with each intermediate quantity
+//! replaced by its definition and sin λ, cos λ by their rational forms in
+//! t = tan(λ/2), is brought over a common denominator and must be 0. That
+//! test is complete: a rational function is zero exactly when its
+//! numerator is, and the substitution turns sin² + cos² = 1 into an
+//! algebraic identity.
+
+use std::time::Instant;
+
+use symbolica::atom::{Atom, AtomCore, Symbol};
+use symbolica::id::Replacement;
+
+use crate::bodies::{self, FirstPrinciples};
+use crate::elimination::{Canonical, MATRICES};
+use crate::model::{self, expr};
+use crate::{appendix_a, balances, constraints};
+
+/// Whether `a − b` is identically zero, once every intermediate quantity
+/// is written in the parameters.
+pub fn identical(a: &Atom, b: &Atom, definitions: &[(Symbol, Atom)]) -> Result<bool, String> {
+    let t = Atom::var(bodies::symbols().tan_half_lambda);
+    let one_plus = Atom::num(1) + t.pow(Atom::num(2));
+    let rational = [
+        (expr("sin(lambda)")?, Atom::num(2) * &t / &one_plus),
+        (
+            expr("cos(lambda)")?,
+            (Atom::num(1) - t.pow(Atom::num(2))) / &one_plus,
+        ),
+    ];
+    let replacements: Vec<Replacement> = rational
+        .iter()
+        .map(|(from, to)| Replacement::new(from.to_pattern(), to.to_pattern()))
+        .collect();
+    let difference = model::in_parameters(&(a - b), definitions).replace_multiple(&replacements);
+    Ok(difference.together().expand().is_zero())
+}
+
+/// One comparison and its outcome.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Check {
+    /// What is compared, in the paper's notation: `M_φδ`, `(B.2) yaw`.
+    pub name: String,
+    /// The pairs compared, e.g. "first principles = Appendix A".
+    pub pairs: Vec<(String, bool)>,
+}
+
+impl Check {
+    pub fn agrees(&self) -> bool {
+        self.pairs.iter().all(|(_, ok)| *ok)
+    }
+}
+
+/// Everything `verify` compared, in order, with the derived pitch.
+#[derive(Debug, Clone)]
+pub struct Report {
+    /// Kinematics, balances and the work of the contact forces: first
+    /// principles against Appendix B.
+    pub kinematics: Vec<Check>,
+    /// The 16 entries and (5.2): first principles, Appendix B, Appendix A.
+    pub entries: Vec<Check>,
+    /// θ_B to second order, from the front-contact condition.
+    pub pitch: Atom,
+    /// Run time of both derivations and all comparisons.
+    pub seconds: f64,
+}
+
+impl Report {
+    pub fn checks(&self) -> impl Iterator<Item = &Check> {
+        self.kinematics.iter().chain(&self.entries)
+    }
+
+    /// The checks that do not agree.
+    pub fn failures(&self) -> Vec<&Check> {
+        self.checks().filter(|c| !c.agrees()).collect()
+    }
+
+    /// The report as `derive verify` prints it.
+    pub fn render(&self) -> String {
+        let mut out = String::new();
+        let line = |out: &mut String, c: &Check| {
+            let verdict = if c.agrees() { "agree " } else { "DIFFER" };
+            let pairs: Vec<String> = c
+                .pairs
+                .iter()
+                .map(|(p, ok)| {
+                    if *ok {
+                        p.clone()
+                    } else {
+                        p.replace(" = ", " ≠ ")
+                    }
+                })
+                .collect();
+            out.push_str(&format!(
+                "  {verdict}  {} {}\n",
+                padded(&c.name, 26),
+                pairs.join(", ")
+            ));
+        };
+        out.push_str("Kinematics and balances, from the four bodies, against Appendix B:\n");
+        for c in &self.kinematics {
+            line(&mut out, c);
+        }
+        out.push_str("\nM, C1, K0, K2 and (5.2), all three routes, exact:\n");
+        for c in &self.entries {
+            line(&mut out, c);
+        }
+        let total = self.checks().count();
+        let failures = self.failures();
+        out.push_str(&format!(
+            "\nrear-frame pitch from the front contact: θ_B = {}\n",
+            self.pitch
+        ));
+        if failures.is_empty() {
+            out.push_str(&format!(
+                "all {total} checks agree exactly ({:.2} s)\n",
+                self.seconds
+            ));
+        } else {
+            let names: Vec<&str> = failures.iter().map(|c| c.name.as_str()).collect();
+            out.push_str(&format!(
+                "{} of {total} checks DIFFER: {} ({:.2} s)\n",
+                failures.len(),
+                names.join(", "),
+                self.seconds
+            ));
+        }
+        out
+    }
+}
+
+/// `text` padded with spaces to `width` columns; combining marks (the
+/// dot of ψ̇) take no column.
+fn padded(text: &str, width: usize) -> String {
+    let columns = text
+        .chars()
+        .filter(|c| !('\u{300}'..='\u{36f}').contains(c))
+        .count();
+    format!("{text}{}", " ".repeat(width.saturating_sub(columns)))
+}
+
+const FIRST: &str = "first principles";
+const B: &str = "Appendix B";
+const A: &str = "Appendix A";
+
+/// Runs both derivations and compares them with each other and with
+/// Appendix A. Call on the symbolica worker.
+pub fn run() -> Result<Report, String> {
+    let start = Instant::now();
+    let first = bodies::derive()?;
+    let paper = crate::derive()?;
+    let mut report = compare(&first, &paper.simplified, &paper.definitions)?;
+    report.pitch = paper.pitch.clone();
+    report.seconds = start.elapsed().as_secs_f64();
+    Ok(report)
+}
+
+/// The comparisons of [`run`], on given results (the tests tamper with
+/// them to see each check fail).
+pub fn compare(
+    first: &FirstPrinciples,
+    appendix_b: &Canonical,
+    definitions: &[(Symbol, Atom)],
+) -> Result<Report, String> {
+    let same = |a: &Atom, b: &Atom| identical(a, b, definitions);
+    let pair = |a: &Atom, b: &Atom, x: &str, y: &str| -> Result<(String, bool), String> {
+        Ok((format!("{x} = {y}"), same(a, b)?))
+    };
+    let s = model::symbols();
+    let kinematics = constraints::derive()?;
+    let mut checks = Vec::new();
+
+    // (B.4) as the paper states it, ẏ_P − v ψ = 0, solved for ẏ_P.
+    let rear = crate::algebra::solve_linear(&expr(constraints::REAR_CONTACT)?, s.y_p[1])?;
+    checks.push(Check {
+        name: "(B.4) ẏ_P".into(),
+        pairs: vec![pair(&first.rear_lateral_speed, &rear, FIRST, B)?],
+    });
+    let front = expr(constraints::FRONT_CONTACT_POSITION)? - Atom::var(s.y_p[0]);
+    checks.push(Check {
+        name: "(B.5) y_Q − y_P".into(),
+        pairs: vec![pair(&first.front_contact_lateral, &front, FIRST, B)?],
+    });
+    checks.push(Check {
+        name: "(B.6) ψ̇".into(),
+        pairs: vec![pair(&first.yaw_rate, &kinematics.psi_d, FIRST, B)?],
+    });
+    for (balance, derived) in [balances::LEAN, balances::YAW, balances::STEER]
+        .iter()
+        .zip(&first.balances)
+    {
+        checks.push(Check {
+            name: format!("({}) {} balance", balance.equation, balance.name),
+            pairs: vec![pair(derived, &balance.residual()?, FIRST, B)?],
+        });
+    }
+    checks.push(Check {
+        name: "contact forces do no work".into(),
+        pairs: vec![(
+            if first.working_contact_forces.is_empty() {
+                "none in the constrained equations".to_string()
+            } else {
+                format!(
+                    "constrained equations = {} (should be none)",
+                    first.working_contact_forces.join(", ")
+                )
+            },
+            first.working_contact_forces.is_empty(),
+        )],
+    });
+
+    let mut entries = Vec::new();
+    for (m, matrix) in MATRICES.iter().enumerate() {
+        for k in 0..4 {
+            let paper = expr(appendix_a::ENTRIES[m][k])
+                .map_err(|e| format!("({}) {}: {e}", matrix.equation(), matrix.entry_unicode(k)))?;
+            entries.push(Check {
+                name: matrix.entry_unicode(k),
+                pairs: three_ways(
+                    &first.canonical.entries[m][k],
+                    &appendix_b.entries[m][k],
+                    &paper,
+                    &same,
+                )?,
+            });
+        }
+    }
+    let paper = expr(appendix_a::FORWARD_INERTIA)?;
+    entries.push(Check {
+        name: "(5.2) forward inertia".into(),
+        pairs: three_ways(
+            &first.canonical.forward_inertia,
+            &appendix_b.forward_inertia,
+            &paper,
+            &same,
+        )?,
+    });
+    Ok(Report {
+        kinematics: checks,
+        entries,
+        pitch: first.pitch.clone(),
+        seconds: 0.0,
+    })
+}
+
+/// First principles = Appendix A and Appendix B = Appendix A (which
+/// together make all three equal); first principles = Appendix B too
+/// when one of those fails, to say which route is off.
+fn three_ways(
+    first: &Atom,
+    appendix_b: &Atom,
+    appendix_a: &Atom,
+    same: &dyn Fn(&Atom, &Atom) -> Result<bool, String>,
+) -> Result<Vec<(String, bool)>, String> {
+    let mut pairs = vec![
+        (format!("{FIRST} = {A}"), same(first, appendix_a)?),
+        (format!("{B} = {A}"), same(appendix_b, appendix_a)?),
+    ];
+    if !(pairs[0].1 && pairs[1].1) {
+        pairs.push((format!("{FIRST} = {B}"), same(first, appendix_b)?));
+    }
+    Ok(pairs)
+}

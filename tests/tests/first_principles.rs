@@ -1,0 +1,154 @@
+//! The first-principles derivation (the four rigid bodies, Kane's method)
+//! and the exact comparisons of `derive verify`: they agree, and they fail,
+//! naming the entry, when either route is wrong.
+
+use derive::bodies::{self, geometry::Bicycle};
+use derive::symbolica::atom::{Atom, AtomCore};
+use derive::verify::{self, Report};
+use derive::{model, sym};
+
+fn failing(report: &Report) -> Vec<String> {
+    report.failures().iter().map(|c| c.name.clone()).collect()
+}
+
+#[test]
+fn both_derivations_and_appendix_a_agree_exactly() {
+    let report = sym(|| verify::run().expect("verify"));
+    print!("{}", report.render());
+    assert_eq!(report.entries.len(), 17, "16 entries and (5.2)");
+    assert_eq!(report.kinematics.len(), 7);
+    assert!(failing(&report).is_empty(), "{:?}", failing(&report));
+}
+
+#[test]
+fn a_wrong_body_is_caught_and_named() {
+    // The front frame's product of inertia with the wrong sign: every entry
+    // that holds I_Hxz (through I_Txz, I_Axz) must differ, and only those.
+    let failures = sym(|| {
+        let mut bicycle = Bicycle::from_parameters().expect("bicycle");
+        let xz = -&bicycle.front_frame.inertia[0][2];
+        bicycle.front_frame.inertia[0][2] = xz.clone();
+        bicycle.front_frame.inertia[2][0] = xz;
+        let first = bodies::derive_for(&bicycle).expect("first principles");
+        let paper = derive::derive().expect("Appendix B");
+        failing(&verify::compare(&first, &paper.simplified, &paper.definitions).expect("compare"))
+    });
+    assert_eq!(
+        failures,
+        [
+            "(B.1) lean balance",
+            "(B.2) yaw balance",
+            "(B.3) steer balance",
+            "M_φδ",
+            "M_δφ",
+            "M_δδ",
+            "C1_φδ",
+            "C1_δδ"
+        ]
+    );
+}
+
+#[test]
+fn a_wrong_appendix_b_entry_is_caught_and_named() {
+    let report = sym(|| {
+        let first = bodies::derive().expect("first principles");
+        let mut paper = derive::derive().expect("Appendix B");
+        paper.simplified.entries[1][2] = -&paper.simplified.entries[1][2];
+        verify::compare(&first, &paper.simplified, &paper.definitions).expect("compare")
+    });
+    assert_eq!(failing(&report), ["C1_δφ"]);
+    let check = report.failures()[0];
+    let verdicts: Vec<(&str, bool)> = check
+        .pairs
+        .iter()
+        .map(|(p, ok)| (p.as_str(), *ok))
+        .collect();
+    assert_eq!(
+        verdicts,
+        [
+            ("first principles = Appendix A", true),
+            ("Appendix B = Appendix A", false),
+            ("first principles = Appendix B", false)
+        ]
+    );
+    let text = report.render();
+    assert!(text.contains("DIFFER  C1_δφ"), "{text}");
+    assert!(text.contains("1 of 24 checks DIFFER: C1_δφ"), "{text}");
+}
+
+#[test]
+fn a_wrong_balance_is_caught() {
+    let failures = sym(|| {
+        let mut first = bodies::derive().expect("first principles");
+        first.balances[2] = &first.balances[2] + model::expr("c*F_Fy*cos(lambda)").unwrap();
+        let paper = derive::derive().expect("Appendix B");
+        failing(&verify::compare(&first, &paper.simplified, &paper.definitions).expect("compare"))
+    });
+    assert_eq!(failures, ["(B.3) steer balance"]);
+}
+
+#[test]
+fn the_identity_test_knows_trigonometry_and_nothing_more() {
+    let verdicts = sym(|| {
+        let defs = model::definitions().unwrap();
+        let same = |a: &str, b: &str| {
+            verify::identical(&model::expr(a).unwrap(), &model::expr(b).unwrap(), &defs).unwrap()
+        };
+        [
+            same("sin(lambda)^2 + cos(lambda)^2", "1"),
+            same("cos(lambda)^3", "cos(lambda) - cos(lambda)*sin(lambda)^2"),
+            same("S_A", "m_A*u_A + c/w*cos(lambda)*m_T*x_T"),
+            same("sin(lambda)", "cos(lambda)"),
+            same("sin(lambda)^2", "1 + cos(lambda)^2"),
+            same("m_T", "m_R + m_B + m_H"),
+        ]
+    });
+    assert_eq!(verdicts, [true, true, true, false, false, false]);
+}
+
+#[test]
+fn lateral_contact_forces_work_only_where_the_wheels_may_slip() {
+    let (constrained, yaw, steer, lean) = sym(|| {
+        let first = bodies::derive().expect("first principles");
+        let f_fy = model::symbols().f_fy;
+        (
+            first.working_contact_forces.clone(),
+            first.balances[1].contains_symbol(f_fy),
+            first.balances[2].contains_symbol(f_fy),
+            first.balances[0].contains_symbol(f_fy),
+        )
+    });
+    assert!(constrained.is_empty(), "{constrained:?}");
+    assert!(yaw && steer, "F_Fy must enter (B.2) and (B.3)");
+    assert!(
+        !lean,
+        "F_Fy acts on the lean axis to first order: it must not"
+    );
+}
+
+#[test]
+fn the_pitch_is_second_order_and_needs_trail() {
+    // Leaning alone does not pitch the rear frame, and without trail the
+    // front wheel's lowest point stays on the ground as it steers.
+    let (phi_squared, zero_trail) = sym(|| {
+        let first = bodies::derive().expect("first principles");
+        let pitch = first.pitch.expand();
+        let phi2 = pitch.coefficient(model::expr("phi^2").unwrap().as_view());
+        let no_trail = pitch.replace(model::expr("c").unwrap()).with(Atom::num(0));
+        (phi2.is_zero(), no_trail.expand().is_zero())
+    });
+    assert!(phi_squared && zero_trail);
+}
+
+#[test]
+fn a_wheel_that_is_not_axisymmetric_is_refused() {
+    let error = sym(|| {
+        let mut bicycle = Bicycle::from_parameters().expect("bicycle");
+        bicycle.front_wheel.inertia[2][2] = model::expr("I_Fyy").unwrap();
+        bodies::derive_for(&bicycle).unwrap_err()
+    });
+    assert!(
+        error.contains("front wheel F's inertia depends on its spin angle"),
+        "{error}"
+    );
+}
