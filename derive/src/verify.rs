@@ -65,8 +65,30 @@ pub struct Report {
     pub entries: Vec<Check>,
     /// θ_B to second order, from the front-contact condition.
     pub pitch: Atom,
-    /// Run time of both derivations and all comparisons.
-    pub seconds: f64,
+    /// Run time, seconds: the first-principles derivation, the Appendix-B
+    /// derivation, and the comparisons (zero when not timed).
+    pub seconds: Timing,
+}
+
+/// Where `verify`'s run time goes, in seconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Timing {
+    pub first_principles: f64,
+    pub appendix_b: f64,
+    pub proof: f64,
+}
+
+impl std::fmt::Display for Timing {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{:.3} s: first principles {:.3} s, Appendix B {:.3} s, proof {:.3} s",
+            self.first_principles + self.appendix_b + self.proof,
+            self.first_principles,
+            self.appendix_b,
+            self.proof
+        )
+    }
 }
 
 impl Report {
@@ -117,13 +139,13 @@ impl Report {
         ));
         if failures.is_empty() {
             out.push_str(&format!(
-                "all {total} checks agree exactly ({:.2} s)\n",
+                "all {total} checks agree exactly ({})\n",
                 self.seconds
             ));
         } else {
             let names: Vec<&str> = failures.iter().map(|c| c.name.as_str()).collect();
             out.push_str(&format!(
-                "{} of {total} checks DIFFER: {} ({:.2} s)\n",
+                "{} of {total} checks DIFFER: {} ({})\n",
                 failures.len(),
                 names.join(", "),
                 self.seconds
@@ -150,12 +172,20 @@ const A: &str = "Appendix A";
 /// Runs both derivations and compares them with each other and with
 /// Appendix A. Call on the symbolica worker.
 pub fn run() -> Result<Report, String> {
-    let start = Instant::now();
+    let clock = Instant::now();
     let first = bodies::derive()?;
+    let first_principles = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
     let paper = crate::derive()?;
+    let appendix_b = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
     let mut report = compare(&first, &paper.simplified, &paper.definitions)?;
+    report.seconds = Timing {
+        first_principles,
+        appendix_b,
+        proof: clock.elapsed().as_secs_f64(),
+    };
     report.pitch = paper.pitch.clone();
-    report.seconds = start.elapsed().as_secs_f64();
     Ok(report)
 }
 
@@ -243,7 +273,7 @@ pub fn compare(
         kinematics: checks,
         entries,
         pitch: first.pitch.clone(),
-        seconds: 0.0,
+        seconds: Timing::default(),
     })
 }
 
