@@ -158,7 +158,8 @@ fn rotation(axis: &Vector, angle: &Atom) -> Matrix {
 /// The lowest point of a disc of radius `r` centred at `centre` whose axle
 /// is the unit vector `axle`: centre + r ĝ, with ĝ the unit vector in the
 /// wheel plane closest to straight down,
-/// ĝ = (ẑ − (ẑ·â) â) / √(1 − (ẑ·â)²), the root to second order.
+/// ĝ = (ẑ − (ẑ·â) â) / √(1 − (ẑ·â)²); the tilt ẑ·â is of first order,
+/// so 1/√(1 − x²) = 1 + x²/2 to second order.
 pub fn lowest_point(
     series: &Series,
     centre: &Vector,
@@ -177,7 +178,8 @@ pub fn lowest_point(
 }
 
 /// The horizontal unit vector in a wheel's plane, pointing forward:
-/// (â × ẑ) / |â × ẑ|, the norm to second order.
+/// (â × ẑ) / |â × ẑ|, with |â × ẑ| = √(1 − (ẑ·â)²) to second order as in
+/// [`lowest_point`].
 pub fn heading(series: &Series, axle: &Vector) -> Result<Vector, String> {
     let down = vec::unit(2);
     let tilt = vec::dot(&down, axle);
