@@ -15,17 +15,31 @@ fn chains() -> [[Symbol; 3]; 4] {
 /// Total time derivative of `e`, by the chain rule over [`chains`].
 /// Fails when `e` already holds a second derivative (it would need a third).
 pub fn d_dt(e: &Atom) -> Result<Atom, String> {
-    let mut out = Atom::num(0);
-    for [q, q_d, q_dd] in chains() {
+    for [_, _, q_dd] in chains() {
         if e.contains_symbol(q_dd) {
             return Err(format!(
                 "cannot differentiate `{e}` in time: it holds the second derivative `{}`",
                 q_dd.get_stripped_name()
             ));
         }
-        out += e.derivative(q) * Atom::var(q_d) + e.derivative(q_d) * Atom::var(q_dd);
     }
-    Ok(out.expand())
+    let rates: Vec<(Symbol, Atom)> = chains()
+        .into_iter()
+        .flat_map(|[q, q_d, q_dd]| [(q, Atom::var(q_d)), (q_d, Atom::var(q_dd))])
+        .collect();
+    Ok(chain_rule(e, &rates).expand())
+}
+
+/// Total time derivative of `e` by the chain rule over `rates`, each a
+/// time-varying symbol with its rate; every other symbol is constant.
+pub fn chain_rule(e: &Atom, rates: &[(Symbol, Atom)]) -> Atom {
+    let mut out = Atom::num(0);
+    for (x, rate) in rates {
+        if e.contains_symbol(*x) {
+            out += e.derivative(*x) * rate;
+        }
+    }
+    out
 }
 
 /// Solves `e = 0` for `x`, which must appear linearly in `e`.

@@ -15,8 +15,9 @@ use std::time::Instant;
 use symbolica::atom::{Atom, AtomCore, Symbol};
 use symbolica::id::Replacement;
 
+use crate::Derivation;
 use crate::bodies::{self, FirstPrinciples};
-use crate::elimination::{Canonical, MATRICES};
+use crate::elimination::MATRICES;
 use crate::model::{self, expr};
 use crate::{appendix_a, balances, constraints};
 
@@ -63,7 +64,8 @@ pub struct Report {
     pub kinematics: Vec<Check>,
     /// The 16 entries and (5.2): first principles, Appendix B, Appendix A.
     pub entries: Vec<Check>,
-    /// θ_B to second order, from the front-contact condition.
+    /// θ_B to second order, from the front-contact condition, simplified
+    /// as the LaTeX appendix prints it.
     pub pitch: Atom,
     /// Run time, seconds: the first-principles derivation, the Appendix-B
     /// derivation, and the comparisons (zero when not timed).
@@ -179,24 +181,20 @@ pub fn run() -> Result<Report, String> {
     let paper = crate::derive()?;
     let appendix_b = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
-    let mut report = compare(&first, &paper.simplified, &paper.definitions)?;
+    let mut report = compare(&first, &paper)?;
     report.seconds = Timing {
         first_principles,
         appendix_b,
         proof: clock.elapsed().as_secs_f64(),
     };
-    report.pitch = paper.pitch.clone();
     Ok(report)
 }
 
 /// The comparisons of [`run`], on given results (the tests tamper with
 /// them to see each check fail).
-pub fn compare(
-    first: &FirstPrinciples,
-    appendix_b: &Canonical,
-    definitions: &[(Symbol, Atom)],
-) -> Result<Report, String> {
-    let same = |a: &Atom, b: &Atom| identical(a, b, definitions);
+pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, String> {
+    let appendix_b = &paper.simplified;
+    let same = |a: &Atom, b: &Atom| identical(a, b, &paper.definitions);
     let pair = |a: &Atom, b: &Atom, x: &str, y: &str| -> Result<(String, bool), String> {
         Ok((format!("{x} = {y}"), same(a, b)?))
     };
@@ -246,33 +244,33 @@ pub fn compare(
     let mut entries = Vec::new();
     for (m, matrix) in MATRICES.iter().enumerate() {
         for k in 0..4 {
-            let paper = expr(appendix_a::ENTRIES[m][k])
+            let transcribed = expr(appendix_a::ENTRIES[m][k])
                 .map_err(|e| format!("({}) {}: {e}", matrix.equation(), matrix.entry_unicode(k)))?;
             entries.push(Check {
                 name: matrix.entry_unicode(k),
                 pairs: three_ways(
                     &first.canonical.entries[m][k],
                     &appendix_b.entries[m][k],
-                    &paper,
+                    &transcribed,
                     &same,
                 )?,
             });
         }
     }
-    let paper = expr(appendix_a::FORWARD_INERTIA)?;
+    let transcribed = expr(appendix_a::FORWARD_INERTIA)?;
     entries.push(Check {
         name: "(5.2) forward inertia".into(),
         pairs: three_ways(
             &first.canonical.forward_inertia,
             &appendix_b.forward_inertia,
-            &paper,
+            &transcribed,
             &same,
         )?,
     });
     Ok(Report {
         kinematics: checks,
         entries,
-        pitch: first.pitch.clone(),
+        pitch: paper.pitch.clone(),
         seconds: Timing::default(),
     })
 }

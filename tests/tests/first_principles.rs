@@ -31,7 +31,7 @@ fn a_wrong_body_is_caught_and_named() {
         bicycle.front_frame.inertia[2][0] = xz;
         let first = bodies::derive_for(&bicycle).expect("first principles");
         let paper = derive::derive().expect("Appendix B");
-        failing(&verify::compare(&first, &paper.simplified, &paper.definitions).expect("compare"))
+        failing(&verify::compare(&first, &paper).expect("compare"))
     });
     assert_eq!(
         failures,
@@ -54,7 +54,7 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
         let first = bodies::derive().expect("first principles");
         let mut paper = derive::derive().expect("Appendix B");
         paper.simplified.entries[1][2] = -&paper.simplified.entries[1][2];
-        verify::compare(&first, &paper.simplified, &paper.definitions).expect("compare")
+        verify::compare(&first, &paper).expect("compare")
     });
     assert_eq!(failing(&report), ["C1_δφ"]);
     let check = report.failures()[0];
@@ -82,7 +82,7 @@ fn a_wrong_balance_is_caught() {
         let mut first = bodies::derive().expect("first principles");
         first.balances[2] = &first.balances[2] + model::expr("c*F_Fy*cos(lambda)").unwrap();
         let paper = derive::derive().expect("Appendix B");
-        failing(&verify::compare(&first, &paper.simplified, &paper.definitions).expect("compare"))
+        failing(&verify::compare(&first, &paper).expect("compare"))
     });
     assert_eq!(failures, ["(B.3) steer balance"]);
 }

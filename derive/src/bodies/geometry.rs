@@ -14,7 +14,7 @@
 
 use symbolica::atom::{Atom, AtomCore};
 
-use super::series::Series;
+use super::series::{Series, reduce_unit_circle};
 use super::symbols;
 use super::vector::{self as vec, Matrix, Vector};
 use crate::algebra::solve_linear;
@@ -129,19 +129,11 @@ pub fn spin_invariant(wheel: &Body) -> bool {
         [-&sin, z(), cos.clone()],
     ];
     let turned = vec::mul(&vec::mul(&spin, &wheel.inertia), &vec::transpose(&spin));
-    let unit_circle = Atom::num(1) - sin.pow(Atom::num(2));
     turned
         .iter()
         .flatten()
         .zip(wheel.inertia.iter().flatten())
-        .all(|(a, b)| {
-            (a - b)
-                .expand()
-                .replace(cos.pow(Atom::num(2)))
-                .with(unit_circle.clone())
-                .expand()
-                .is_zero()
-        })
+        .all(|(a, b)| reduce_unit_circle(&(a - b).expand(), s.sin_spin, s.cos_spin).is_zero())
 }
 
 /// The rotation by `angle` about the unit vector `axis`, Rodrigues'
@@ -155,21 +147,27 @@ fn rotation(axis: &Vector, angle: &Atom) -> Matrix {
     )
 }
 
+/// A wheel's tilt ẑ·â (of first order) and 1/√(1 − (ẑ·â)²) to second
+/// order, 1 + (ẑ·â)²/2: the norm shared by the downward and the forward
+/// direction in the wheel's plane.
+fn tilt(axle: &Vector) -> (Atom, Atom) {
+    let tilt = vec::dot(&vec::unit(2), axle);
+    let inverse_norm = Atom::num(1) + tilt.pow(Atom::num(2)) / 2;
+    (tilt, inverse_norm)
+}
+
 /// The lowest point of a disc of radius `r` centred at `centre` whose axle
 /// is the unit vector `axle`: centre + r ĝ, with ĝ the unit vector in the
 /// wheel plane closest to straight down,
-/// ĝ = (ẑ − (ẑ·â) â) / √(1 − (ẑ·â)²); the tilt ẑ·â is of first order,
-/// so 1/√(1 − x²) = 1 + x²/2 to second order.
+/// ĝ = (ẑ − (ẑ·â) â) / √(1 − (ẑ·â)²), the root to second order ([`tilt`]).
 pub fn lowest_point(
     series: &Series,
     centre: &Vector,
     axle: &Vector,
     r: &Atom,
 ) -> Result<Vector, String> {
-    let down = vec::unit(2);
-    let tilt = vec::dot(&down, axle);
-    let in_plane = vec::sub(&down, &vec::scale(&tilt, axle));
-    let inverse_norm = Atom::num(1) + tilt.pow(Atom::num(2)) / 2;
+    let (tilt, inverse_norm) = tilt(axle);
+    let in_plane = vec::sub(&vec::unit(2), &vec::scale(&tilt, axle));
     vec::trunc(
         series,
         &vec::add(centre, &vec::scale(&(r * inverse_norm), &in_plane)),
@@ -178,15 +176,12 @@ pub fn lowest_point(
 }
 
 /// The horizontal unit vector in a wheel's plane, pointing forward:
-/// (â × ẑ) / |â × ẑ|, with |â × ẑ| = √(1 − (ẑ·â)²) to second order as in
-/// [`lowest_point`].
+/// (â × ẑ) / |â × ẑ|, with |â × ẑ| = √(1 − (ẑ·â)²) ([`tilt`]).
 pub fn heading(series: &Series, axle: &Vector) -> Result<Vector, String> {
-    let down = vec::unit(2);
-    let tilt = vec::dot(&down, axle);
-    let inverse_norm = Atom::num(1) + tilt.pow(Atom::num(2)) / 2;
+    let (_, inverse_norm) = tilt(axle);
     vec::trunc(
         series,
-        &vec::scale(&inverse_norm, &vec::cross(axle, &down)),
+        &vec::scale(&inverse_norm, &vec::cross(axle, &vec::unit(2))),
         2,
     )
 }
@@ -211,6 +206,23 @@ pub struct Configuration {
     pub front_contact: Vector,
     /// θ_B from the front-contact condition, to second order in φ and δ.
     pub pitch: Atom,
+}
+
+impl Configuration {
+    /// The lean axis R_z(ψ) x̂: where the rear frame plane meets the ground.
+    pub fn lean_axis(&self) -> Vector {
+        vec::column(&self.lean_frame, 0)
+    }
+
+    /// The rear axle R_B ŷ (the rear frame's y axis).
+    pub fn rear_axle(&self) -> Vector {
+        vec::column(&self.rear_frame, 1)
+    }
+
+    /// The front axle R_H ŷ (the front frame's y axis).
+    pub fn front_axle(&self) -> Vector {
+        vec::column(&self.front_frame, 1)
+    }
 }
 
 /// Builds the configuration and solves the holonomic constraint: Q on the
@@ -241,14 +253,7 @@ pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration
         let steer_axis = vec::trunc(series, &vec::apply(&rear_frame, &lambda_hat), 2)?;
 
         // The rear wheel stands on P: its centre is r_R up the wheel plane.
-        let rear_centre = vec::scale(
-            &-&bicycle.r_r,
-            &[
-                lean_frame[0][2].clone(),
-                lean_frame[1][2].clone(),
-                lean_frame[2][2].clone(),
-            ],
-        );
+        let rear_centre = vec::scale(&-&bicycle.r_r, &vec::column(&lean_frame, 2));
         let rear_centre_ref = &bicycle.rear_wheel.centre;
         // Points of B turn with B about the rear axle.
         let in_rear_frame = |p: &Vector| -> Result<Vector, String> {
@@ -282,15 +287,16 @@ pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration
             in_front_frame(&bicycle.front_frame.centre)?,
             front_centre.clone(),
         ];
-        let column = |r: &Matrix, j: usize| -> Vector {
-            [r[0][j].clone(), r[1][j].clone(), r[2][j].clone()]
-        };
-        let rear_contact =
-            lowest_point(series, &centres[0], &column(&rear_frame, 1), &bicycle.r_r)?;
+        let rear_contact = lowest_point(
+            series,
+            &centres[0],
+            &vec::column(&rear_frame, 1),
+            &bicycle.r_r,
+        )?;
         let front_contact = lowest_point(
             series,
             &front_centre,
-            &column(&front_frame, 1),
+            &vec::column(&front_frame, 1),
             &bicycle.r_f,
         )?;
         Ok(Configuration {

@@ -15,6 +15,7 @@ use super::geometry::{Bicycle, Configuration, heading};
 use super::series::Series;
 use super::symbols;
 use super::vector::{self as vec, Vector};
+use crate::algebra::chain_rule;
 
 /// Which no-slip constraints hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -84,23 +85,12 @@ pub struct Kane {
     pub contact_velocities: [Vector; 2],
 }
 
-/// Total time derivative, by the chain rule over `rates` (symbol, rate).
-fn d_dt(e: &Atom, rates: &[(Symbol, Atom)]) -> Atom {
-    let mut out = Atom::num(0);
-    for (x, rate) in rates {
-        if e.contains_symbol(*x) {
-            out += e.derivative(*x) * rate;
-        }
-    }
-    out
-}
-
 fn d_dt_vector(a: &Vector, rates: &[(Symbol, Atom)]) -> Vector {
-    [d_dt(&a[0], rates), d_dt(&a[1], rates), d_dt(&a[2], rates)]
-}
-
-fn column(r: &vec::Matrix, j: usize) -> Vector {
-    [r[0][j].clone(), r[1][j].clone(), r[2][j].clone()]
+    [
+        chain_rule(&a[0], rates),
+        chain_rule(&a[1], rates),
+        chain_rule(&a[2], rates),
+    ]
 }
 
 /// Solves the equations `eqs = 0`, linear in `unknowns`, as power series to
@@ -252,10 +242,9 @@ fn velocities(config: &Configuration, series: &Series) -> Result<Motion, String>
     let centres = map_each(&moving, &|x| series.trunc(x, 2))?;
     // R_B = R_z(ψ) R_x(φ) R_y(θ_B): ω_B = ψ̇ ẑ + φ̇ R_z x̂ + θ̇_B R_L ŷ, then
     // the steer and the spins about their axes.
-    let pitch_rate = d_dt(&config.pitch, &position_rates);
-    let lean_axis = column(&config.lean_frame, 0);
-    let rear_axle = column(&config.rear_frame, 1);
-    let front_axle = column(&config.front_frame, 1);
+    let pitch_rate = chain_rule(&config.pitch, &position_rates);
+    let (lean_axis, rear_axle, front_axle) =
+        (config.lean_axis(), config.rear_axle(), config.front_axle());
     let omega_b = vec::add(
         &vec::add(
             &vec::scale(&var(m.psi[1]), &vec::unit(2)),
@@ -294,8 +283,8 @@ fn no_slip(
     motion: &Motion,
     system: System,
 ) -> Result<Vec<(Symbol, Atom)>, String> {
-    let rear = heading(series, &column(&config.rear_frame, 1))?;
-    let front = heading(series, &column(&config.front_frame, 1))?;
+    let rear = heading(series, &config.rear_axle())?;
+    let front = heading(series, &config.front_axle())?;
     let sideways = |h: &Vector| vec::cross(&vec::unit(2), h);
     let [at_p, at_q] = &motion.contacts;
     let mut constraints = vec![vec::dot(&rear, at_p), vec::dot(&front, at_q)];
@@ -314,8 +303,8 @@ fn moments(config: &Configuration, system: System) -> [Vector; 4] {
     let (lean, steer) = system.torques();
     let hub = symbols().t_theta_r;
     let steer = vec::scale(&Atom::var(steer), &config.steer_axis);
-    let hub = vec::scale(&Atom::var(hub), &column(&config.rear_frame, 1));
-    let lean = vec::scale(&Atom::var(lean), &column(&config.lean_frame, 0));
+    let hub = vec::scale(&Atom::var(hub), &config.rear_axle());
+    let lean = vec::scale(&Atom::var(lean), &config.lean_axis());
     [
         hub.clone(),
         vec::sub(&vec::sub(&lean, &steer), &hub),

@@ -102,28 +102,32 @@ impl Series {
         Ok(Atom::add_many(kept))
     }
 
-    /// Replaces c^k, k ≥ 2, by c^(k mod 2) (1 − s²)^(k div 2) in the
-    /// expanded `e`, and expands again.
     fn reduce_trig(&self, e: &Atom) -> Atom {
-        if !e.contains_symbol(self.cos) {
-            return e.clone();
-        }
-        let (sin, cos) = (self.sin, self.cos);
-        let mut changed = false;
-        let reduced = e.replace_map(|a, _ctx, out| {
-            if let AtomView::Pow(p) = a {
-                let (base, exp) = p.get_base_exp();
-                if let (AtomView::Var(v), Ok(n)) = (base, i64::try_from(exp))
-                    && v.get_symbol() == cos
-                    && n >= 2
-                {
-                    let one_minus_s2 = Atom::num(1) - Atom::var(sin).pow(Atom::num(2));
-                    **out =
-                        Atom::var(cos).pow(Atom::num(n % 2)) * one_minus_s2.pow(Atom::num(n / 2));
-                    changed = true;
-                }
-            }
-        });
-        if changed { reduced.expand() } else { e.clone() }
+        reduce_unit_circle(e, self.sin, self.cos)
     }
+}
+
+/// Reduces the expanded `e` modulo sin² + cos² = 1 for the angle whose sine
+/// and cosine are the symbols `sin` and `cos`: replaces cos^k, k ≥ 2, by
+/// cos^(k mod 2) (1 − sin²)^(k div 2), and expands again. The result is
+/// the normal form, at most linear in `cos`.
+pub fn reduce_unit_circle(e: &Atom, sin: Symbol, cos: Symbol) -> Atom {
+    if !e.contains_symbol(cos) {
+        return e.clone();
+    }
+    let mut changed = false;
+    let reduced = e.replace_map(|a, _ctx, out| {
+        if let AtomView::Pow(p) = a {
+            let (base, exp) = p.get_base_exp();
+            if let (AtomView::Var(v), Ok(n)) = (base, i64::try_from(exp))
+                && v.get_symbol() == cos
+                && n >= 2
+            {
+                let one_minus_s2 = Atom::num(1) - Atom::var(sin).pow(Atom::num(2));
+                **out = Atom::var(cos).pow(Atom::num(n % 2)) * one_minus_s2.pow(Atom::num(n / 2));
+                changed = true;
+            }
+        }
+    });
+    if changed { reduced.expand() } else { e.clone() }
 }

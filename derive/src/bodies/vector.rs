@@ -61,6 +61,11 @@ pub fn apply(m: &Matrix, a: &Vector) -> Vector {
     [dot(&m[0], a), dot(&m[1], a), dot(&m[2], a)]
 }
 
+/// Column `j` of `m`: the image of axis `j` under a rotation.
+pub fn column(m: &Matrix, j: usize) -> Vector {
+    [m[0][j].clone(), m[1][j].clone(), m[2][j].clone()]
+}
+
 pub fn transpose(m: &Matrix) -> Matrix {
     std::array::from_fn(|i| std::array::from_fn(|j| m[j][i].clone()))
 }
