@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use nalgebra::{Matrix2, Matrix4};
 use rayon::prelude::*;
-use whipple_generated::{Parameters, closed_forms};
+use whipple::{Bicycle, Parameters, closed_forms};
 use whipple_tests::{RandomBicycles, Space, appendix_a};
 
 /// Median nanoseconds per call of `f` over the pool of inputs.
@@ -131,8 +131,9 @@ fn main() {
         "≤ 1.0x",
     );
 
-    let ours = per_call(&pool, |p| {
-        black_box(p.eigenvalues(5.0));
+    let bicycles: Vec<Bicycle> = pool.iter().copied().map(Bicycle::from).collect();
+    let ours = per_call(&bicycles, |b| {
+        black_box(b.eigenvalues(5.0));
     });
     let anchor = per_call(&pool, |p| {
         black_box(nalgebra_eigenvalues(p, 5.0));
@@ -145,12 +146,12 @@ fn main() {
         "≤ 0.3 µs",
     );
 
-    let benchmark = [Parameters::benchmark()];
-    let ours = per_call(&benchmark, |p| {
-        black_box((p.weave_speed(), p.capsize_speed()));
+    let benchmark = [Bicycle::benchmark()];
+    let ours = per_call(&benchmark, |b| {
+        black_box((b.weave_speed(), b.capsize_speed()));
     });
-    let anchor = per_call(&benchmark, |p| {
-        black_box(bisection_speeds(p));
+    let anchor = per_call(&benchmark, |b| {
+        black_box(bisection_speeds(&b.parameters));
     });
     row(
         "weave + capsize speeds (benchmark)",
@@ -159,7 +160,7 @@ fn main() {
         anchor,
         "≤ 20 µs",
     );
-    let (v_w, v_c) = bisection_speeds(&benchmark[0]);
+    let (v_w, v_c) = bisection_speeds(&benchmark[0].parameters);
     let b = &benchmark[0];
     println!(
         "  agreement: v_w {:.1e}, v_c {:.1e} m/s",
@@ -169,7 +170,10 @@ fn main() {
 
     println!("\nparameter study: stable speed range of N random bicycles, rayon across cores");
     // Warm the thread pool up first, so that N = 1e3 does not pay for it.
-    let warm: Vec<Parameters> = RandomBicycles::new(Space::Typical, 9).take(1000).collect();
+    let warm: Vec<Bicycle> = RandomBicycles::new(Space::Typical, 9)
+        .take(1000)
+        .map(Bicycle::from)
+        .collect();
     black_box(
         warm.par_iter()
             .map(|p| p.stable_speeds(10.0).len())
@@ -177,8 +181,9 @@ fn main() {
     );
     let mut per_bicycle = Vec::new();
     for n in [1_000usize, 10_000, 100_000, 1_000_000] {
-        let bicycles: Vec<Parameters> = RandomBicycles::new(Space::Typical, n as u64)
+        let bicycles: Vec<Bicycle> = RandomBicycles::new(Space::Typical, n as u64)
             .take(n)
+            .map(Bicycle::from)
             .collect();
         // Small studies run repeatedly (the median run counts), so every N
         // does about a million bicycles of work.

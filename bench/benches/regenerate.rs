@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-use whipple_generated::Parameters;
+use whipple::{Bicycle, Parameters};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -110,8 +110,8 @@ fn main() {
         );
     }
     let derive_s = derive.exists().then(|| {
-        let out = std::env::temp_dir().join(format!("whipple-bench-derive-{}", std::process::id()));
-        let s = time_derive(&derive, &["--out-dir".as_ref(), out.as_os_str()]);
+        let out = tempfile::tempdir().expect("a temporary directory");
+        let s = time_derive(&derive, &["--out-dir".as_ref(), out.path().as_os_str()]);
         println!(
             "derive (dev profile, as `cargo run -p derive`): full regeneration in {s:.3} s (median of 5)"
         );
@@ -157,9 +157,10 @@ fn main() {
         black_box(black_box(&p).canonical());
     });
     let speeds: Vec<f64> = (0..=100).map(|i| i as f64 * 0.1).collect();
+    let bicycle = Bicycle::from(p);
     let eig = per_call(2_000, || {
         for &v in &speeds {
-            black_box(black_box(&p).eigenvalues(v));
+            black_box(black_box(&bicycle).eigenvalues(v));
         }
     }) / speeds.len() as f64;
     match python("bicycleparameters_bench.py") {
@@ -186,8 +187,7 @@ fn main() {
     }
 
     // 4. A clean build of the crate users depend on, in a fresh target dir.
-    let fresh = std::env::temp_dir().join(format!("whipple-clean-build-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&fresh);
+    let fresh = tempfile::tempdir().expect("a temporary directory");
     let start = Instant::now();
     let status = Command::new(env!("CARGO"))
         .args([
@@ -197,12 +197,11 @@ fn main() {
             "whipple-generated",
             "--target-dir",
         ])
-        .arg(&fresh)
+        .arg(fresh.path())
         .current_dir(root())
         .status()
         .expect("run cargo");
     let build = start.elapsed().as_secs_f64();
-    let _ = std::fs::remove_dir_all(&fresh);
     if status.success() {
         println!(
             "\nclean build of whipple-generated (dev profile, fresh target dir): {build:.1} s (target ≤ 30 s)"

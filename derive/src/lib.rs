@@ -1,79 +1,37 @@
 //! whipple's build-time tool: derives the linearized equations of motion of
-//! the Whipple bicycle (Meijaard et al. 2007, Appendix B) symbolically and
-//! emits their closed forms as Rust, C and LaTeX.
+//! the Whipple bicycle (Meijaard et al. 2007) symbolically and emits their
+//! closed forms as Rust, C and LaTeX.
 //!
-//! The modules follow the derivation: [`params`] and [`model`] (Table 1 and
-//! Appendix A's intermediate quantities), [`balances`] (B.1)–(B.3),
-//! [`constraints`] (B.4)–(B.7), [`elimination`] (to the canonical form
-//! (5.3)), [`simplify`], then [`emit`] for the three target languages and
-//! [`output`] for writing or checking the files.
+//! The folders tell the story:
 //!
-//! [`bodies`] is the second, independent derivation, from the four rigid
-//! bodies by Kane's method; [`verify`] proves both equal to each other and
-//! to Appendix A ([`appendix_a`]).
+//! * [`model`]: Table 1's parameters and Appendix A's intermediate
+//!   quantities (A.1)–(A.19);
+//! * [`appendix_b`]: the paper's route, the balances (B.1)–(B.3) and
+//!   constraints (B.4)–(B.7) eliminated down to the canonical form (5.3);
+//! * [`closed_forms`]: what is emitted, the entries simplified and the
+//!   characteristic polynomial ([`derive()`] runs it all);
+//! * [`bodies`]: the second, independent route, from the four rigid bodies
+//!   by Kane's method;
+//! * [`verify`]: the proofs, both routes and the Appendix A transcription
+//!   equal entry by entry;
+//! * [`emit`]: one expression printer in three dialects, through the tera
+//!   templates;
+//! * [`tools`]: the one symbol table, algebra helpers, the symbolica worker
+//!   thread and the writing of files.
 //!
 //! All symbolica work must run on one thread: call [`sym`].
 
-pub mod algebra;
-pub mod appendix_a;
-pub mod balances;
+pub mod appendix_b;
 pub mod bodies;
-pub mod characteristic;
-pub mod constraints;
-pub mod elimination;
+pub mod closed_forms;
 pub mod emit;
 pub mod model;
-pub mod output;
-pub mod params;
-pub mod simplify;
+pub mod tools;
 pub mod verify;
-mod worker;
 
+pub use closed_forms::{Derivation, derive};
 pub use symbolica;
-pub use worker::sym;
-
-use symbolica::atom::{Atom, Symbol};
-
-/// Everything the derivation produces, ready for the emitters.
-#[derive(Debug, Clone)]
-pub struct Derivation {
-    /// Appendix A's intermediate quantities, (A.1)–(A.19).
-    pub definitions: Vec<(Symbol, Atom)>,
-    /// The entries of M, C1, K0, K2 as they come out of the elimination.
-    pub raw: elimination::Canonical,
-    /// The same entries simplified to compact closed forms.
-    pub simplified: elimination::Canonical,
-    /// The characteristic polynomial (6.5) and the capsize speed.
-    pub characteristic: characteristic::Characteristic,
-    /// The rear-frame pitch θ_B to second order in φ and δ, from the
-    /// four-body geometry of [`bodies`], simplified like the entries.
-    pub pitch: Atom,
-}
-
-/// Runs the whole derivation. Call on the symbolica worker ([`sym`]).
-pub fn derive() -> Result<Derivation, String> {
-    let definitions = model::definitions()?;
-    let kinematics = constraints::derive()?;
-    let equations = elimination::eliminate(&kinematics)?;
-    let raw = elimination::collect(&equations)?;
-    let rewrites = simplify::rewrites(&definitions);
-    let simplified = elimination::Canonical {
-        entries: raw
-            .entries
-            .clone()
-            .map(|row| row.map(|e| simplify::simplify(&e, &rewrites))),
-        forward_inertia: simplify::simplify(&raw.forward_inertia, &rewrites),
-    };
-    let characteristic = characteristic::derive(&simplified)?;
-    let pitch = simplify::simplify(&bodies::pitch()?, &rewrites);
-    Ok(Derivation {
-        definitions,
-        raw,
-        simplified,
-        characteristic,
-        pitch,
-    })
-}
+pub use tools::worker::sym;
 
 /// Derives and renders every generated file. Safe to call from any thread.
 pub fn generate() -> Result<Vec<emit::File>, String> {

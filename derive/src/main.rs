@@ -44,7 +44,9 @@ fn main() -> ExitCode {
     if let Some(Command::Verify) = cli.command {
         return verify();
     }
-    let root = cli.out_dir.unwrap_or_else(derive::output::workspace_root);
+    let root = cli
+        .out_dir
+        .unwrap_or_else(derive::tools::output::workspace_root);
     let files = match derive::generate() {
         Ok(files) => files,
         Err(e) => {
@@ -53,7 +55,7 @@ fn main() -> ExitCode {
         }
     };
     if cli.check {
-        let stale = derive::output::stale(&root, &files);
+        let stale = derive::tools::output::stale(&root, &files);
         if stale.is_empty() {
             println!("all {} generated files are up to date", files.len());
             return ExitCode::SUCCESS;
@@ -64,7 +66,7 @@ fn main() -> ExitCode {
         eprintln!("run `cargo run -p derive` and commit the result");
         return ExitCode::from(1);
     }
-    match derive::output::write(&root, &files) {
+    match derive::tools::output::write(&root, &files) {
         Ok(changed) => {
             for path in &changed {
                 println!("wrote {}", root.join(path).display());

@@ -7,6 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::Mutex;
+use tempfile::TempDir;
 
 static TURN: Mutex<()> = Mutex::new(());
 
@@ -19,10 +20,12 @@ fn derive(args: &[&str]) -> Output {
         .expect("run derive")
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("whipple-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+/// A directory `name` that does not exist yet, inside a scratch directory
+/// that is removed when the returned guard is dropped.
+fn scratch(name: &str) -> (TempDir, PathBuf) {
+    let guard = tempfile::tempdir().expect("a temporary directory");
+    let dir = guard.path().join(name);
+    (guard, dir)
 }
 
 fn text(o: &Output) -> String {
@@ -43,7 +46,7 @@ const FILES: [&str; 5] = [
 
 #[test]
 fn out_dir_writes_the_tree_and_check_accepts_it() {
-    let dir = scratch("out");
+    let (_guard, dir) = scratch("out");
     let d = dir.to_str().unwrap();
     let o = derive(&["--out-dir", d]);
     assert!(o.status.success(), "{}", text(&o));
@@ -74,7 +77,7 @@ fn out_dir_writes_the_tree_and_check_accepts_it() {
 
 #[test]
 fn check_lists_stale_files_and_exits_1_without_writing() {
-    let dir = scratch("stale");
+    let (_guard, dir) = scratch("stale");
     let d = dir.to_str().unwrap();
     assert!(derive(&["--out-dir", d]).status.success());
     let edited = dir.join("generated/c/whipple.h");
@@ -110,7 +113,7 @@ fn bad_arguments_exit_2_with_a_message() {
 
 #[test]
 fn unwritable_out_dir_exits_2_and_names_the_path() {
-    let dir = scratch("blocked");
+    let (_guard, dir) = scratch("blocked");
     std::fs::create_dir_all(&dir).unwrap();
     // A file where the `generated` directory should go.
     std::fs::write(dir.join("generated"), "not a directory").unwrap();
@@ -121,7 +124,7 @@ fn unwritable_out_dir_exits_2_and_names_the_path() {
 
 #[test]
 fn output_is_free_of_the_banner() {
-    let dir = scratch("banner");
+    let (_guard, dir) = scratch("banner");
     let o = derive(&["--out-dir", dir.to_str().unwrap()]);
     assert!(!text(&o).contains("Symbolica"), "{}", text(&o));
 }

@@ -4,6 +4,12 @@
 
 #include <math.h>
 
+/* x², exactly as x * x (pow(x, 2) may round differently on some libms). */
+static double whipple_sq(double x)
+{
+    return x * x;
+}
+
 whipple_parameters whipple_benchmark(void)
 {
     whipple_parameters p;
@@ -43,19 +49,19 @@ void whipple_intermediates_compute(const whipple_parameters *p, whipple_intermed
     q->m_t = p->m_r + p->m_b + p->m_h + p->m_f; /* (A.1) */
     q->x_t = (p->w * p->m_f + p->x_b * p->m_b + p->x_h * p->m_h) / q->m_t; /* (A.2) */
     q->z_t = (p->z_b * p->m_b + p->z_h * p->m_h - p->r_r * p->m_r - p->r_f * p->m_f) / q->m_t; /* (A.3) */
-    q->i_txx = p->i_rxx + p->i_bxx + p->i_hxx + p->i_fxx + pow(p->r_r, 2) * p->m_r + pow(p->z_b, 2) * p->m_b + pow(p->z_h, 2) * p->m_h + pow(p->r_f, 2) * p->m_f; /* (A.4) */
+    q->i_txx = p->i_rxx + p->i_bxx + p->i_hxx + p->i_fxx + whipple_sq(p->r_r) * p->m_r + whipple_sq(p->z_b) * p->m_b + whipple_sq(p->z_h) * p->m_h + whipple_sq(p->r_f) * p->m_f; /* (A.4) */
     q->i_txz = p->w * p->r_f * p->m_f + p->i_bxz + p->i_hxz - p->x_b * p->z_b * p->m_b - p->x_h * p->z_h * p->m_h; /* (A.5) */
     q->i_rzz = p->i_rxx; /* (A.6) */
     q->i_fzz = p->i_fxx; /* (A.6) */
-    q->i_tzz = p->i_bzz + p->i_hzz + q->i_rzz + q->i_fzz + pow(p->w, 2) * p->m_f + pow(p->x_b, 2) * p->m_b + pow(p->x_h, 2) * p->m_h; /* (A.7) */
+    q->i_tzz = p->i_bzz + p->i_hzz + q->i_rzz + q->i_fzz + whipple_sq(p->w) * p->m_f + whipple_sq(p->x_b) * p->m_b + whipple_sq(p->x_h) * p->m_h; /* (A.7) */
     q->m_a = p->m_h + p->m_f; /* (A.8) */
     q->x_a = (p->w * p->m_f + p->x_h * p->m_h) / q->m_a; /* (A.9) */
     q->z_a = (p->z_h * p->m_h - p->r_f * p->m_f) / q->m_a; /* (A.9) */
-    q->i_axx = p->m_h * pow((p->z_h - q->z_a), 2) + p->i_hxx + p->m_f * pow((p->r_f + q->z_a), 2) + p->i_fxx; /* (A.10) */
+    q->i_axx = p->m_h * whipple_sq(p->z_h - q->z_a) + p->i_hxx + p->m_f * whipple_sq(p->r_f + q->z_a) + p->i_fxx; /* (A.10) */
     q->i_axz = p->i_hxz + p->m_f * (p->w - q->x_a) * (p->r_f + q->z_a) - p->m_h * (p->x_h - q->x_a) * (p->z_h - q->z_a); /* (A.11) */
-    q->i_azz = p->m_h * pow((p->x_h - q->x_a), 2) + p->i_hzz + p->m_f * pow((p->w - q->x_a), 2) + q->i_fzz; /* (A.12) */
+    q->i_azz = p->m_h * whipple_sq(p->x_h - q->x_a) + p->i_hzz + p->m_f * whipple_sq(p->w - q->x_a) + q->i_fzz; /* (A.12) */
     q->u_a = (q->x_a - p->w - p->c) * q->cos_lambda - q->z_a * q->sin_lambda; /* (A.13) */
-    q->i_a_lambda_lambda = q->m_a * pow(q->u_a, 2) + q->i_axx * pow(q->sin_lambda, 2) + 2.0 * q->i_axz * q->sin_lambda * q->cos_lambda + q->i_azz * pow(q->cos_lambda, 2); /* (A.14) */
+    q->i_a_lambda_lambda = q->m_a * whipple_sq(q->u_a) + q->i_axx * whipple_sq(q->sin_lambda) + 2.0 * q->i_axz * q->sin_lambda * q->cos_lambda + q->i_azz * whipple_sq(q->cos_lambda); /* (A.14) */
     q->i_a_lambda_x = q->i_axx * q->sin_lambda + q->i_axz * q->cos_lambda - q->m_a * q->z_a * q->u_a; /* (A.15) */
     q->i_a_lambda_z = q->m_a * q->x_a * q->u_a + q->i_axz * q->sin_lambda + q->i_azz * q->cos_lambda; /* (A.16) */
     q->mu = p->c * q->cos_lambda / p->w; /* (A.17) */
@@ -222,7 +228,7 @@ double whipple_forward_inertia(const whipple_parameters *p)
 {
     whipple_intermediates q;
     whipple_intermediates_compute(p, &q);
-    return p->i_ryy + pow(p->r_r, 2) * (q.m_t + q.s_f / p->r_f);
+    return p->i_ryy + whipple_sq(p->r_r) * (q.m_t + q.s_f / p->r_f);
 }
 
 /* (6.5) */
@@ -236,13 +242,13 @@ void whipple_characteristic(const whipple_parameters *p, double a[5][5])
             a[k][j] = 0.0;
         }
     }
-    a[4][0] = m[0] * m[3] - pow(m[1], 2);
+    a[4][0] = m[0] * m[3] - whipple_sq(m[1]);
     a[3][1] = m[0] * c1[3] - m[1] * (c1[1] + c1[2]);
     a[2][0] = p->g * (m[0] * k0[3] + m[3] * k0[0] - 2.0 * m[1] * k0[1]);
     a[2][2] = m[0] * k2[3] - m[1] * k2[1] - c1[1] * c1[2];
     a[1][1] = p->g * (c1[3] * k0[0] - k0[1] * (c1[1] + c1[2]));
     a[1][3] = -c1[2] * k2[1];
-    a[0][0] = pow(p->g, 2) * (k0[0] * k0[3] - pow(k0[1], 2));
+    a[0][0] = whipple_sq(p->g) * (k0[0] * k0[3] - whipple_sq(k0[1]));
     a[0][2] = p->g * (k0[0] * k2[3] - k0[1] * k2[1]);
 }
 
@@ -250,5 +256,5 @@ double whipple_capsize_speed_squared(const whipple_parameters *p)
 {
     double m[4], c1[4], k0[4], k2[4];
     whipple_canonical(p, m, c1, k0, k2);
-    return p->g * (pow(k0[1], 2) - k0[0] * k0[3]) / (k0[0] * k2[3] - k0[1] * k2[1]);
+    return p->g * (whipple_sq(k0[1]) - k0[0] * k0[3]) / (k0[0] * k2[3] - k0[1] * k2[1]);
 }

@@ -73,15 +73,29 @@ impl Intermediates {
         // (A.3)
         let z_t = (p.z_b * p.m_b + p.z_h * p.m_h - p.r_r * p.m_r - p.r_f * p.m_f) / m_t;
         // (A.4)
-        let i_txx = p.i_rxx + p.i_bxx + p.i_hxx + p.i_fxx + p.r_r.powi(2) * p.m_r + p.z_b.powi(2) * p.m_b + p.z_h.powi(2) * p.m_h + p.r_f.powi(2) * p.m_f;
+        let i_txx = p.i_rxx
+            + p.i_bxx
+            + p.i_hxx
+            + p.i_fxx
+            + p.r_r.powi(2) * p.m_r
+            + p.z_b.powi(2) * p.m_b
+            + p.z_h.powi(2) * p.m_h
+            + p.r_f.powi(2) * p.m_f;
         // (A.5)
-        let i_txz = p.w * p.r_f * p.m_f + p.i_bxz + p.i_hxz - p.x_b * p.z_b * p.m_b - p.x_h * p.z_h * p.m_h;
+        let i_txz =
+            p.w * p.r_f * p.m_f + p.i_bxz + p.i_hxz - p.x_b * p.z_b * p.m_b - p.x_h * p.z_h * p.m_h;
         // (A.6)
         let i_rzz = p.i_rxx;
         // (A.6)
         let i_fzz = p.i_fxx;
         // (A.7)
-        let i_tzz = p.i_bzz + p.i_hzz + i_rzz + i_fzz + p.w.powi(2) * p.m_f + p.x_b.powi(2) * p.m_b + p.x_h.powi(2) * p.m_h;
+        let i_tzz = p.i_bzz
+            + p.i_hzz
+            + i_rzz
+            + i_fzz
+            + p.w.powi(2) * p.m_f
+            + p.x_b.powi(2) * p.m_b
+            + p.x_h.powi(2) * p.m_h;
         // (A.8)
         let m_a = p.m_h + p.m_f;
         // (A.9)
@@ -89,15 +103,20 @@ impl Intermediates {
         // (A.9)
         let z_a = (p.z_h * p.m_h - p.r_f * p.m_f) / m_a;
         // (A.10)
-        let i_axx = p.m_h * (p.z_h - z_a).powi(2) + p.i_hxx + p.m_f * (p.r_f + z_a).powi(2) + p.i_fxx;
+        let i_axx =
+            p.m_h * (p.z_h - z_a).powi(2) + p.i_hxx + p.m_f * (p.r_f + z_a).powi(2) + p.i_fxx;
         // (A.11)
-        let i_axz = p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a);
+        let i_axz =
+            p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a);
         // (A.12)
         let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz;
         // (A.13)
         let u_a = (x_a - p.w - p.c) * cos_lambda - z_a * sin_lambda;
         // (A.14)
-        let i_a_lambda_lambda = m_a * u_a.powi(2) + i_axx * sin_lambda.powi(2) + 2.0 * i_axz * sin_lambda * cos_lambda + i_azz * cos_lambda.powi(2);
+        let i_a_lambda_lambda = m_a * u_a.powi(2)
+            + i_axx * sin_lambda.powi(2)
+            + 2.0 * i_axz * sin_lambda * cos_lambda
+            + i_azz * cos_lambda.powi(2);
         // (A.15)
         let i_a_lambda_x = i_axx * sin_lambda + i_axz * cos_lambda - m_a * z_a * u_a;
         // (A.16)
@@ -264,49 +283,50 @@ pub fn forward_inertia(p: &Parameters) -> f64 {
 #[inline]
 pub fn canonical(p: &Parameters) -> [[f64; 4]; 4] {
     let q = Intermediates::new(p);
-    [
-        // M, (A.20)
-        [
-            q.i_txx,
-            q.i_txz * q.mu + q.i_a_lambda_x,
-            q.i_txz * q.mu + q.i_a_lambda_x,
-            q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z),
-        ],
-        // C1, (A.26)
-        [
-            0.0,
-            q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p.w) * q.cos_lambda,
-            -(q.mu * q.s_t + q.s_f * q.cos_lambda),
-            q.mu * (q.s_a + q.i_tzz * q.cos_lambda / p.w) + q.i_a_lambda_z * q.cos_lambda / p.w,
-        ],
-        // K0, (A.22)
-        [
-            q.m_t * q.z_t,
-            -q.s_a,
-            -q.s_a,
-            -q.s_a * q.sin_lambda,
-        ],
-        // K2, (A.24)
-        [
-            0.0,
-            (q.s_t - q.m_t * q.z_t) * q.cos_lambda / p.w,
-            0.0,
-            (q.s_f * q.sin_lambda + q.s_a) * q.cos_lambda / p.w,
-        ],
-    ]
+    // M, (A.20)
+    let m = [
+        q.i_txx,
+        q.i_txz * q.mu + q.i_a_lambda_x,
+        q.i_txz * q.mu + q.i_a_lambda_x,
+        q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z),
+    ];
+    // C1, (A.26)
+    let c1 = [
+        0.0,
+        q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p.w) * q.cos_lambda,
+        -(q.mu * q.s_t + q.s_f * q.cos_lambda),
+        q.mu * (q.s_a + q.i_tzz * q.cos_lambda / p.w) + q.i_a_lambda_z * q.cos_lambda / p.w,
+    ];
+    // K0, (A.22)
+    let k0 = [q.m_t * q.z_t, -q.s_a, -q.s_a, -q.s_a * q.sin_lambda];
+    // K2, (A.24)
+    let k2 = [
+        0.0,
+        (q.s_t - q.m_t * q.z_t) * q.cos_lambda / p.w,
+        0.0,
+        (q.s_f * q.sin_lambda + q.s_a) * q.cos_lambda / p.w,
+    ];
+    [m, c1, k0, k2]
 }
 
 /// The characteristic polynomial (6.5),
-/// det(M s² + v C1 s + g K0 + v² K2) = Σ_k Σ_j a[k][j] sᵏ vʲ:
+/// det(M s² + v C1 s + g K0 + v² K2) = Σ_k Σ_j `a[k][j]` sᵏ vʲ:
 /// `a[k][j]` is the coefficient of sᵏ vʲ (a4 = det M is constant, a3 and
 /// a1 are odd in v, a2 and a0 even).
 #[inline]
 pub fn characteristic(p: &Parameters) -> [[f64; 5]; 5] {
-    let [[m_phi_phi, m_phi_delta, _, m_delta_delta], [_, c1_phi_delta, c1_delta_phi, c1_delta_delta], [k0_phi_phi, k0_phi_delta, _, k0_delta_delta], [_, k2_phi_delta, _, k2_delta_delta]] = canonical(p);
+    let [
+        [m_phi_phi, m_phi_delta, _, m_delta_delta],
+        [_, c1_phi_delta, c1_delta_phi, c1_delta_delta],
+        [k0_phi_phi, k0_phi_delta, _, k0_delta_delta],
+        [_, k2_phi_delta, _, k2_delta_delta],
+    ] = canonical(p);
     let mut a = [[0.0; 5]; 5];
     a[4][0] = m_phi_phi * m_delta_delta - m_phi_delta.powi(2);
     a[3][1] = m_phi_phi * c1_delta_delta - m_phi_delta * (c1_phi_delta + c1_delta_phi);
-    a[2][0] = p.g * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi - 2.0 * m_phi_delta * k0_phi_delta);
+    a[2][0] = p.g
+        * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi
+            - 2.0 * m_phi_delta * k0_phi_delta);
     a[2][2] = m_phi_phi * k2_delta_delta - m_phi_delta * k2_phi_delta - c1_phi_delta * c1_delta_phi;
     a[1][1] = p.g * (c1_delta_delta * k0_phi_phi - k0_phi_delta * (c1_phi_delta + c1_delta_phi));
     a[1][3] = -c1_delta_phi * k2_phi_delta;
@@ -321,6 +341,12 @@ pub fn characteristic(p: &Parameters) -> [[f64; 5]; 5] {
 /// Not positive when the bicycle has no capsize speed.
 #[inline]
 pub fn capsize_speed_squared(p: &Parameters) -> f64 {
-    let [[_, _, _, _], [_, _, _, _], [k0_phi_phi, k0_phi_delta, _, k0_delta_delta], [_, k2_phi_delta, _, k2_delta_delta]] = canonical(p);
-    p.g * (k0_phi_delta.powi(2) - k0_phi_phi * k0_delta_delta) / (k0_phi_phi * k2_delta_delta - k0_phi_delta * k2_phi_delta)
+    let [
+        [_, _, _, _],
+        [_, _, _, _],
+        [k0_phi_phi, k0_phi_delta, _, k0_delta_delta],
+        [_, k2_phi_delta, _, k2_delta_delta],
+    ] = canonical(p);
+    p.g * (k0_phi_delta.powi(2) - k0_phi_phi * k0_delta_delta)
+        / (k0_phi_phi * k2_delta_delta - k0_phi_delta * k2_phi_delta)
 }

@@ -7,12 +7,15 @@
 //! M q̈ + v C1 q̇ + (g K0 + v² K2) q = f, with q = (φ, δ) and f = (T_φ, T_δ).
 //!
 //! Every entry was derived symbolically from the paper's Appendix B by
-//! whipple's `derive` tool and is proven equal to its Appendix A; the
-//! modules [`closed_forms`] and the parameter struct are generated
-//! (`cargo run -p derive`); this file, [`stability`] (eigenvalues,
-//! critical speeds, stable ranges, mode labels over the generated
-//! characteristic polynomial), [`files`] (BicycleParameters' parameter
-//! files and validation) and [`poly`] are written by hand.
+//! whipple's `derive` tool and is proven equal to its Appendix A. The
+//! modules [`closed_forms`] and the [`Parameters`] struct are generated
+//! (`cargo run -p derive`); this file only gives them types: [`Canonical`]
+//! and two methods on [`Parameters`]. The same closed forms are in C
+//! (`c/whipple.h`, `c/whipple.c`) and LaTeX (`tex/whipple.tex`) beside this
+//! crate's sources.
+//!
+//! The analysis on top of them (eigenvalues, weave and capsize speeds,
+//! self-stable ranges, parameter files, plots) is the `whipple` crate.
 //!
 //! ```
 //! use whipple_generated::{Canonical, Parameters};
@@ -21,20 +24,14 @@
 //! assert!((k.m[(0, 0)] - 80.81722).abs() < 1e-12);
 //! ```
 
-#[rustfmt::skip]
+#![forbid(unsafe_code)]
+
 pub mod closed_forms;
-#[rustfmt::skip]
 mod parameters;
-pub mod files;
-pub mod poly;
-mod quartic;
-pub mod stability;
 
 pub use closed_forms::Intermediates;
-pub use files::{ErrorKind, ParameterError, ParameterSet};
 pub use nalgebra;
 pub use parameters::Parameters;
-pub use stability::{Complex64, Mode, SweepPoint};
 
 use nalgebra::Matrix2;
 

@@ -3,6 +3,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use tempfile::TempDir;
 
 use whipple_generated::{Parameters, closed_forms};
 use whipple_tests::{RandomBicycles, Space, relative_difference};
@@ -20,11 +21,9 @@ fn root() -> PathBuf {
         .to_path_buf()
 }
 
-/// A fresh scratch directory for this test process.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("whipple-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh scratch directory, removed when it is dropped.
+fn scratch() -> TempDir {
+    tempfile::tempdir().expect("a temporary directory")
 }
 
 /// Runs a compiler and fails with its full output if it does not succeed.
@@ -49,9 +48,9 @@ fn cc(args: &[&str]) {
     compile("cc", &all);
 }
 
-fn build_driver(name: &str) -> PathBuf {
-    let dir = scratch(name);
-    let exe = dir.join("driver");
+/// The C driver, built in `dir`.
+fn build_driver(dir: &TempDir) -> PathBuf {
+    let exe = dir.path().join("driver");
     let root = root();
     let c = root.join("generated/c");
     cc(&[
@@ -75,7 +74,8 @@ fn numbers(text: &str) -> Vec<f64> {
 
 #[test]
 fn c_matches_rust_on_random_bicycles() {
-    let exe = build_driver("c-random");
+    let dir = scratch();
+    let exe = build_driver(&dir);
     let bicycles: Vec<Parameters> = RandomBicycles::new(Space::Typical, 1)
         .take(BICYCLES / 2)
         .chain(RandomBicycles::new(Space::Extreme, 2).take(BICYCLES / 2))
@@ -133,7 +133,8 @@ fn c_matches_rust_on_random_bicycles() {
 
 #[test]
 fn c_benchmark_is_table_1() {
-    let exe = build_driver("c-benchmark");
+    let dir = scratch();
+    let exe = build_driver(&dir);
     let out = Command::new(&exe).arg("benchmark").output().unwrap();
     assert!(out.status.success());
     let c = numbers(std::str::from_utf8(&out.stdout).unwrap());
@@ -142,7 +143,8 @@ fn c_benchmark_is_table_1() {
 
 #[test]
 fn header_works_from_cplusplus() {
-    let dir = scratch("cxx");
+    let dir = scratch();
+    let dir = dir.path();
     let root = root();
     let c = root.join("generated/c");
     let obj = dir.join("whipple.o");
@@ -175,7 +177,8 @@ fn header_works_from_cplusplus() {
 
 #[test]
 fn every_exported_symbol_is_prefixed() {
-    let dir = scratch("nm");
+    let dir = scratch();
+    let dir = dir.path();
     let obj = dir.join("whipple.o");
     let c = root().join("generated/c");
     cc(&[

@@ -3,11 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
-use whipple_generated::{ErrorKind, ParameterError, ParameterSet, Parameters};
+use whipple::files::{parse_text, parse_yaml};
+use whipple::{Bicycle, ErrorKind, ParameterError, Parameters};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("data")
+        .join("../whipple/tests/data")
         .join(name)
 }
 
@@ -19,16 +20,17 @@ fn all_three_formats_give_the_benchmark() {
         "benchmark-flat.yml",
         "benchmark-nested.yml",
     ] {
-        let set = ParameterSet::from_path(data(name)).unwrap_or_else(|e| panic!("{e}"));
+        let set = Bicycle::from_path(data(name)).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(set.parameters, benchmark, "{name}");
         assert_eq!(set.speed, Some(5.0), "{name}");
-        assert_eq!(Parameters::from_path(data(name)).unwrap(), benchmark);
+        assert_eq!(set.name.as_deref(), Some(name.split('.').next().unwrap()));
+        assert_eq!(set.source, Some(data(name)));
     }
 }
 
 #[test]
 fn uncertainties_are_kept() {
-    let set = ParameterSet::from_path(data("benchmark.txt")).unwrap();
+    let set = Bicycle::from_path(data("benchmark.txt")).unwrap();
     let i = Parameters::FIELDS
         .iter()
         .position(|&f| f == "i_bxx")
@@ -36,13 +38,13 @@ fn uncertainties_are_kept() {
     assert_eq!(set.uncertainties[i], Some(0.1));
     assert!(set.uncertainties.iter().all(Option::is_some));
     assert_eq!(set.speed_uncertainty, None);
-    let flat = ParameterSet::from_path(data("benchmark-flat.yml")).unwrap();
+    let flat = Bicycle::from_path(data("benchmark-flat.yml")).unwrap();
     assert!(flat.uncertainties.iter().all(Option::is_none));
     let text = "IBxx: 9.2+/-0.25\n".to_string()
         + &std::fs::read_to_string(data("benchmark-flat.yml"))
             .unwrap()
             .replace("IBxx: 9.2\n", "");
-    let set = ParameterSet::parse_yaml(&text, None).unwrap();
+    let set = parse_yaml(&text, None).unwrap();
     assert_eq!(set.uncertainties[i], Some(0.25));
 }
 
@@ -50,7 +52,7 @@ fn uncertainties_are_kept() {
 fn real_bicycles_load_and_analyse() {
     // The Bianchi Pista without rider: self-stable from its weave speed to
     // its capsize speed, like the benchmark but lower.
-    let p = Parameters::from_path(data("pista.yml")).unwrap_or_else(|e| panic!("{e}"));
+    let p = Bicycle::from_path(data("pista.yml")).unwrap_or_else(|e| panic!("{e}"));
     let (v_w, v_c) = (p.weave_speed().unwrap(), p.capsize_speed().unwrap());
     println!(
         "pista: weave {v_w}, capsize {v_c}, stable {:?}",
@@ -65,7 +67,7 @@ fn a_measured_bicycle_that_breaks_the_triangle_inequality_is_refused() {
     // The Batavus Browser's published rear frame inertia (BicycleParameters'
     // benchmark-browser.yml) has principal moments 0.806, 1.316, 0.481:
     // 1.316 > 0.806 + 0.481, which no rigid body can have.
-    let e = Parameters::from_path(data("browser.yml")).unwrap_err();
+    let e = Bicycle::from_path(data("browser.yml")).unwrap_err();
     println!("{e}");
     assert_eq!(
         (e.kind, e.parameter.as_deref()),
@@ -87,7 +89,7 @@ fn broken(replace: &str, with: &str) -> String {
 
 fn error(text: &str) -> ParameterError {
     let file = Path::new("bike.txt");
-    ParameterSet::parse_text(text, Some(file)).expect_err("must be refused")
+    parse_text(text, Some(file)).expect_err("must be refused")
 }
 
 fn line_of(text: &str, needle: &str) -> usize {
@@ -247,7 +249,7 @@ fn missing_duplicate_and_malformed() {
     let e = error(&broken("", "just words"));
     assert_eq!(e.kind, ErrorKind::Syntax);
 
-    let e = ParameterSet::from_path("/no/such/bike.txt").unwrap_err();
+    let e = Bicycle::from_path("/no/such/bike.txt").unwrap_err();
     assert_eq!(e.kind, ErrorKind::Io);
     assert!(
         e.to_string().starts_with("/no/such/bike.txt: cannot read"),
@@ -258,7 +260,7 @@ fn missing_duplicate_and_malformed() {
 #[test]
 fn yaml_errors_name_file_and_line() {
     let text = std::fs::read_to_string(data("benchmark-nested.yml")).unwrap();
-    let e = ParameterSet::parse_yaml(
+    let e = parse_yaml(
         &text.replace("  mB: 85.0", "  mB: -1"),
         Some(Path::new("b.yml")),
     )
@@ -271,10 +273,9 @@ fn yaml_errors_name_file_and_line() {
         e.line,
         Some(text.lines().position(|l| l == "  mB: 85.0").unwrap() + 1)
     );
-    let e =
-        ParameterSet::parse_yaml(&text.replace("benchmark\n", "principal\n"), None).unwrap_err();
+    let e = parse_yaml(&text.replace("benchmark\n", "principal\n"), None).unwrap_err();
     assert_eq!(e.parameter.as_deref(), Some("parameterization"));
-    let e = ParameterSet::parse_yaml(&text.replace("  IBxx:", "  IBqq:"), None).unwrap_err();
+    let e = parse_yaml(&text.replace("  IBxx:", "  IBqq:"), None).unwrap_err();
     assert_eq!(
         (e.kind, e.parameter.as_deref()),
         (ErrorKind::Unknown, Some("IBqq"))
@@ -283,10 +284,10 @@ fn yaml_errors_name_file_and_line() {
 
 #[test]
 fn validate_names_fields_for_parameters_built_in_code() {
-    assert!(Parameters::benchmark().validate().is_ok());
+    assert!(Bicycle::benchmark().validate().is_ok());
     let mut p = Parameters::benchmark();
     p.i_bxz = f64::NAN;
-    let e = p.validate().unwrap_err();
+    let e = Bicycle::from(p).validate().unwrap_err();
     assert_eq!(
         (e.kind, e.parameter.as_deref()),
         (ErrorKind::NotFinite, Some("i_bxz"))
@@ -294,7 +295,11 @@ fn validate_names_fields_for_parameters_built_in_code() {
     let mut p = Parameters::benchmark();
     p.lambda = -std::f64::consts::FRAC_PI_2;
     assert_eq!(
-        p.validate().unwrap_err().parameter.as_deref(),
+        Bicycle::from(p)
+            .validate()
+            .unwrap_err()
+            .parameter
+            .as_deref(),
         Some("lambda")
     );
 }
@@ -303,6 +308,8 @@ fn validate_names_fields_for_parameters_built_in_code() {
 fn random_bicycles_pass_validation() {
     use whipple_tests::{RandomBicycles, Space};
     for p in RandomBicycles::new(Space::Extreme, 8).take(2000) {
-        p.validate().unwrap_or_else(|e| panic!("{e}: {p:?}"));
+        Bicycle::from(p)
+            .validate()
+            .unwrap_or_else(|e| panic!("{e}: {p:?}"));
     }
 }

@@ -3,9 +3,11 @@
 //! naming the entry, when either route is wrong.
 
 use derive::bodies::{self, geometry::Bicycle};
+use derive::model::intermediates;
+use derive::sym;
 use derive::symbolica::atom::{Atom, AtomCore};
+use derive::tools::symbols;
 use derive::verify::{self, Report};
-use derive::{model, sym};
 
 fn failing(report: &Report) -> Vec<String> {
     report.failures().iter().map(|c| c.name.clone()).collect()
@@ -80,7 +82,7 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
 fn a_wrong_balance_is_caught() {
     let failures = sym(|| {
         let mut first = bodies::derive().expect("first principles");
-        first.balances[2] = &first.balances[2] + model::expr("c*F_Fy*cos(lambda)").unwrap();
+        first.balances[2] = &first.balances[2] + symbols::expr("c*F_Fy*cos(lambda)").unwrap();
         let paper = derive::derive().expect("Appendix B");
         failing(&verify::compare(&first, &paper).expect("compare"))
     });
@@ -90,9 +92,14 @@ fn a_wrong_balance_is_caught() {
 #[test]
 fn the_identity_test_knows_trigonometry_and_nothing_more() {
     let verdicts = sym(|| {
-        let defs = model::definitions().unwrap();
+        let defs = intermediates::definitions().unwrap();
         let same = |a: &str, b: &str| {
-            verify::identical(&model::expr(a).unwrap(), &model::expr(b).unwrap(), &defs).unwrap()
+            verify::identical(
+                &symbols::expr(a).unwrap(),
+                &symbols::expr(b).unwrap(),
+                &defs,
+            )
+            .unwrap()
         };
         [
             same("sin(lambda)^2 + cos(lambda)^2", "1"),
@@ -110,7 +117,7 @@ fn the_identity_test_knows_trigonometry_and_nothing_more() {
 fn lateral_contact_forces_work_only_where_the_wheels_may_slip() {
     let (constrained, yaw, steer, lean) = sym(|| {
         let first = bodies::derive().expect("first principles");
-        let f_fy = model::symbols().f_fy;
+        let f_fy = symbols::symbols().f_fy;
         (
             first.working_contact_forces.clone(),
             first.balances[1].contains_symbol(f_fy),
@@ -133,8 +140,10 @@ fn the_pitch_is_second_order_and_needs_trail() {
     let (phi_squared, zero_trail) = sym(|| {
         let first = bodies::derive().expect("first principles");
         let pitch = first.pitch.expand();
-        let phi2 = pitch.coefficient(model::expr("phi^2").unwrap().as_view());
-        let no_trail = pitch.replace(model::expr("c").unwrap()).with(Atom::num(0));
+        let phi2 = pitch.coefficient(symbols::expr("phi^2").unwrap().as_view());
+        let no_trail = pitch
+            .replace(symbols::expr("c").unwrap())
+            .with(Atom::num(0));
         (phi2.is_zero(), no_trail.expand().is_zero())
     });
     assert!(phi_squared && zero_trail);
@@ -144,7 +153,7 @@ fn the_pitch_is_second_order_and_needs_trail() {
 fn a_wheel_that_is_not_axisymmetric_is_refused() {
     let error = sym(|| {
         let mut bicycle = Bicycle::from_parameters().expect("bicycle");
-        bicycle.front_wheel.inertia[2][2] = model::expr("I_Fyy").unwrap();
+        bicycle.front_wheel.inertia[2][2] = symbols::expr("I_Fyy").unwrap();
         bodies::derive_for(&bicycle).unwrap_err()
     });
     assert!(

@@ -22,14 +22,14 @@ fn appendix_compiles_with_pdflatex() {
         return;
     }
     let source = Path::new(env!("CARGO_MANIFEST_DIR")).join("../generated/tex/whipple.tex");
-    let dir = std::env::temp_dir().join(format!("whipple-tex-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().expect("a temporary directory");
+    let dir = scratch.path();
     std::fs::copy(&source, dir.join("whipple.tex")).unwrap();
     // Twice, so that cross-references settle.
     for _ in 0..2 {
         let out = Command::new("pdflatex")
             .args(["-halt-on-error", "-interaction=nonstopmode", "whipple.tex"])
-            .current_dir(&dir)
+            .current_dir(dir)
             .output()
             .unwrap();
         assert!(
@@ -49,8 +49,5 @@ fn appendix_compiles_with_pdflatex() {
         assert!(!log.contains(warning), "pdflatex warns: {warning}\n{log}");
     }
     assert!(dir.join("whipple.pdf").exists());
-    println!(
-        "pdflatex: {} compiled, no overfull boxes",
-        dir.join("whipple.pdf").display()
-    );
+    println!("pdflatex: the appendix compiled, no overfull boxes");
 }

@@ -1,7 +1,7 @@
 //! Stability analysis against Table 2 of the paper: eigenvalues, critical
 //! speeds and mode labels, on the derived closed forms.
 
-use whipple_generated::{Complex64, Mode, Parameters};
+use whipple::{Bicycle, Complex64, Mode};
 use whipple_tests::{RandomBicycles, Space};
 
 const TABLE: f64 = 1e-13;
@@ -54,7 +54,7 @@ fn find(modes: &[(Complex64, Mode); 4], mode: Mode) -> Vec<Complex64> {
 
 #[test]
 fn table_2a_critical_speeds() {
-    let p = Parameters::benchmark();
+    let p = Bicycle::benchmark();
     let v_w = p.weave_speed().expect("weave speed");
     let v_c = p.capsize_speed().expect("capsize speed");
     let v_d = p.double_root_speeds();
@@ -79,7 +79,7 @@ fn table_2a_critical_speeds() {
 
 #[test]
 fn table_2_at_rest() {
-    let z = Parameters::benchmark().eigenvalues(0.0);
+    let z = Bicycle::benchmark().eigenvalues(0.0);
     let want = [
         -5.53094371765393,
         -3.13164324790656,
@@ -94,7 +94,7 @@ fn table_2_at_rest() {
 
 #[test]
 fn table_2b_and_2c_every_entry() {
-    let p = Parameters::benchmark();
+    let p = Bicycle::benchmark();
     let mut worst = 0.0f64;
     for (v, &(capsize, castering)) in REAL.iter().enumerate() {
         let modes = p.modes(v as f64);
@@ -122,7 +122,10 @@ fn table_2b_and_2c_every_entry() {
 
 #[test]
 fn eigenvalues_are_sorted_and_satisfy_the_characteristic_equation() {
-    for p in RandomBicycles::new(Space::Typical, 3).take(300) {
+    for p in RandomBicycles::new(Space::Typical, 3)
+        .take(300)
+        .map(Bicycle::from)
+    {
         for v in [0.0, 0.7, 3.0, 8.0] {
             let z = p.eigenvalues(v);
             for w in z.windows(2) {
@@ -147,7 +150,7 @@ fn eigenvalues_are_sorted_and_satisfy_the_characteristic_equation() {
 
 #[test]
 fn stable_speeds_of_the_benchmark() {
-    let p = Parameters::benchmark();
+    let p = Bicycle::benchmark();
     let ranges = p.stable_speeds(10.0);
     assert_eq!(ranges.len(), 1, "{ranges:?}");
     close(ranges[0].0, 4.29238253634111, SPEED, "stable from");
@@ -166,6 +169,7 @@ fn stable_speeds_are_exact_on_random_bicycles() {
     for p in RandomBicycles::new(Space::Typical, 11)
         .take(200)
         .chain(RandomBicycles::new(Space::Extreme, 12).take(200))
+        .map(Bicycle::from)
     {
         let ranges = p.stable_speeds(15.0);
         seen[ranges.len().min(3)] += 1;
@@ -190,7 +194,7 @@ fn stable_speeds_are_exact_on_random_bicycles() {
 /// are capsize or castering, and each keeps its label along its branch.
 #[test]
 fn labels_across_the_benchmark_sweep() {
-    let p = Parameters::benchmark();
+    let p = Bicycle::benchmark();
     let speeds: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.01).collect();
     let sweep = p.sweep(&speeds);
     check_labels(&sweep);
@@ -206,13 +210,16 @@ fn labels_across_the_benchmark_sweep() {
 
 #[test]
 fn labels_across_sweeps_of_other_bicycles() {
-    for p in RandomBicycles::new(Space::Typical, 21).take(50) {
+    for p in RandomBicycles::new(Space::Typical, 21)
+        .take(50)
+        .map(Bicycle::from)
+    {
         let speeds: Vec<f64> = (0..=500).map(|i| i as f64 * 0.02).collect();
         check_labels(&p.sweep(&speeds));
     }
 }
 
-fn check_labels(sweep: &[whipple_generated::SweepPoint]) {
+fn check_labels(sweep: &[whipple::SweepPoint]) {
     for point in sweep {
         for (z, m) in point.eigenvalues.iter().zip(point.modes) {
             let oscillatory = matches!(m, Mode::Weave | Mode::Oscillatory);
@@ -268,11 +275,12 @@ fn check_labels(sweep: &[whipple_generated::SweepPoint]) {
 fn characteristic_is_the_determinant() {
     for (n, p) in RandomBicycles::new(Space::Extreme, 31)
         .take(500)
+        .map(Bicycle::from)
         .enumerate()
     {
         let k = p.canonical();
         let (s, v) = (-3.0 + 0.013 * n as f64, 0.5 + 0.021 * n as f64);
-        let e = k.m * (s * s) + k.c1 * (v * s) + k.k0 * p.g + k.k2 * (v * v);
+        let e = k.m * (s * s) + k.c1 * (v * s) + k.k0 * p.parameters.g + k.k2 * (v * v);
         let det = e.determinant();
         let a = p.characteristic_at(v);
         let poly = a.iter().rev().fold(0.0, |acc, &c| acc * s + c);
@@ -287,7 +295,10 @@ fn characteristic_is_the_determinant() {
 
 #[test]
 fn capsize_closed_form_is_a_root_of_a0() {
-    for p in RandomBicycles::new(Space::Typical, 41).take(500) {
+    for p in RandomBicycles::new(Space::Typical, 41)
+        .take(500)
+        .map(Bicycle::from)
+    {
         if let Some(v_c) = p.capsize_speed() {
             let a = p.characteristic_at(v_c);
             let a_rest = p.characteristic_at(0.0)[0].abs();

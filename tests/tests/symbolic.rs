@@ -3,8 +3,12 @@
 //! comes out exact, leftovers are refused, and the committed files are
 //! fresh.
 
+use derive::appendix_b::elimination;
+use derive::model::intermediates;
+use derive::sym;
 use derive::symbolica::atom::{Atom, AtomCore, Symbol};
-use derive::{appendix_a, elimination, model, sym};
+use derive::tools::symbols;
+use derive::verify::appendix_a;
 use whipple_tests::ENTRY_NAMES;
 
 /// Whether `a − b` vanishes identically once every intermediate quantity is
@@ -24,7 +28,7 @@ fn derived_entries_equal_appendix_a_exactly() {
             .zip(d.simplified.entries.iter().zip(&d.raw.entries));
         for ((paper_row, names), (simplified_row, raw_row)) in rows {
             for k in 0..4 {
-                let paper = model::expr(paper_row[k]).expect("transcription");
+                let paper = symbols::expr(paper_row[k]).expect("transcription");
                 let simplified = &simplified_row[k];
                 out.push((
                     names[k],
@@ -33,7 +37,7 @@ fn derived_entries_equal_appendix_a_exactly() {
                 ));
             }
         }
-        let paper = model::expr(appendix_a::FORWARD_INERTIA).expect("transcription");
+        let paper = symbols::expr(appendix_a::FORWARD_INERTIA).expect("transcription");
         out.push((
             "m_θR (5.2)",
             identical(&d.simplified.forward_inertia, &paper, &d.definitions),
@@ -61,7 +65,7 @@ fn a_wrong_transcription_is_caught() {
     // flipped is not identical to the derived one.
     let caught = sym(|| {
         let d = derive::derive().expect("derivation");
-        let wrong = model::expr("I_Alx - mu*I_Txz").expect("parse");
+        let wrong = symbols::expr("I_Alx - mu*I_Txz").expect("parse");
         !identical(&d.simplified.entries[0][1], &wrong, &d.definitions)
     });
     assert!(caught);
@@ -88,10 +92,10 @@ fn structural_zeros_and_symmetric_pairs_are_exact() {
 #[test]
 fn kinematics_are_b6_and_b7() {
     let ok = sym(|| {
-        let k = derive::constraints::derive().expect("constraints");
-        let b6 = model::expr("(v*delta + c*delta_d)*cos(lambda)/w").unwrap();
-        let b6_dd = model::expr("(v*delta_d + c*delta_dd)*cos(lambda)/w").unwrap();
-        let b7 = model::expr("(v^2*delta + v*c*delta_d)*cos(lambda)/w").unwrap();
+        let k = derive::appendix_b::constraints::derive().expect("constraints");
+        let b6 = symbols::expr("(v*delta + c*delta_d)*cos(lambda)/w").unwrap();
+        let b6_dd = symbols::expr("(v*delta_d + c*delta_dd)*cos(lambda)/w").unwrap();
+        let b7 = symbols::expr("(v^2*delta + v*c*delta_d)*cos(lambda)/w").unwrap();
         [
             (&k.psi_d - b6).together().is_zero(),
             (&k.psi_dd - b6_dd).together().is_zero(),
@@ -105,9 +109,9 @@ fn kinematics_are_b6_and_b7() {
 /// lean equation and returns the error.
 fn leftover(extra: &'static str) -> String {
     sym(move || {
-        let k = derive::constraints::derive().expect("constraints");
+        let k = derive::appendix_b::constraints::derive().expect("constraints");
         let mut eqs = elimination::eliminate(&k).expect("elimination");
-        eqs.lean = (&eqs.lean + model::expr(extra).expect("parse")).expand();
+        eqs.lean = (&eqs.lean + symbols::expr(extra).expect("parse")).expand();
         match elimination::collect(&eqs) {
             Ok(_) => String::new(),
             Err(e) => e,
@@ -135,7 +139,7 @@ fn leftovers_are_refused() {
 
 #[test]
 fn undeclared_symbols_are_refused() {
-    let error = sym(|| model::expr("m_T + m_X").unwrap_err());
+    let error = sym(|| symbols::expr("m_T + m_X").unwrap_err());
     assert!(error.contains("undeclared symbol `m_X`"), "{error}");
 }
 
@@ -144,7 +148,7 @@ fn undeclared_symbols_are_refused() {
 #[test]
 fn generated_files_are_fresh() {
     let files = derive::generate().expect("generate");
-    let stale = derive::output::stale(&derive::output::workspace_root(), &files);
+    let stale = derive::tools::output::stale(&derive::tools::output::workspace_root(), &files);
     assert!(
         stale.is_empty(),
         "stale generated files (run `cargo run -p derive` and commit): {stale:?}"
@@ -175,7 +179,7 @@ fn generated_files_have_the_do_not_edit_header() {
 fn shared_pieces_are_computed_once() {
     let (shared, inlined) = sym(|| {
         let d = derive::derive().expect("derivation");
-        let cost = derive::simplify::cost;
+        let cost = derive::closed_forms::simplify::cost;
         let quantities: usize = d.definitions.iter().map(|(_, e)| cost(e)).sum();
         let entries: usize = d.simplified.entries.iter().flatten().map(cost).sum();
         let inlined: usize = d
@@ -183,7 +187,7 @@ fn shared_pieces_are_computed_once() {
             .entries
             .iter()
             .flatten()
-            .map(|e| cost(&model::in_parameters(e, &d.definitions)))
+            .map(|e| cost(&intermediates::in_parameters(e, &d.definitions)))
             .sum();
         (quantities + entries, inlined)
     });

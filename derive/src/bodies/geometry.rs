@@ -17,8 +17,8 @@ use symbolica::atom::{Atom, AtomCore};
 use super::series::{Series, reduce_unit_circle};
 use super::symbols;
 use super::vector::{self as vec, Matrix, Vector};
-use crate::algebra::solve_linear;
-use crate::model::expr;
+use crate::tools::algebra::solve_linear;
+use crate::tools::symbols::expr;
 
 /// One rigid body: its mass, centre of mass in the reference configuration
 /// (relative to P) and inertia tensor about the centre of mass in its own
@@ -159,7 +159,7 @@ fn tilt(axle: &Vector) -> (Atom, Atom) {
 /// The lowest point of a disc of radius `r` centred at `centre` whose axle
 /// is the unit vector `axle`: centre + r ĝ, with ĝ the unit vector in the
 /// wheel plane closest to straight down,
-/// ĝ = (ẑ − (ẑ·â) â) / √(1 − (ẑ·â)²), the root to second order ([`tilt`]).
+/// ĝ = (ẑ − (ẑ·â) â) / √(1 − (ẑ·â)²), the root to second order (see `tilt`).
 pub fn lowest_point(
     series: &Series,
     centre: &Vector,
@@ -176,7 +176,7 @@ pub fn lowest_point(
 }
 
 /// The horizontal unit vector in a wheel's plane, pointing forward:
-/// (â × ẑ) / |â × ẑ|, with |â × ẑ| = √(1 − (ẑ·â)²) ([`tilt`]).
+/// (â × ẑ) / |â × ẑ|, with |â × ẑ| = √(1 − (ẑ·â)²) (see `tilt`).
 pub fn heading(series: &Series, axle: &Vector) -> Result<Vector, String> {
     let (_, inverse_norm) = tilt(axle);
     vec::trunc(
@@ -229,7 +229,7 @@ impl Configuration {
 /// ground (z_Q = 0) fixes the pitch θ_B.
 pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration, String> {
     let s = symbols();
-    let m = crate::model::symbols();
+    let m = crate::tools::symbols::symbols();
     let (phi, delta, psi) = (
         Atom::var(m.phi[0]),
         Atom::var(m.delta[0]),

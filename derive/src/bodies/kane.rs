@@ -15,7 +15,7 @@ use super::geometry::{Bicycle, Configuration, heading};
 use super::series::Series;
 use super::symbols;
 use super::vector::{self as vec, Vector};
-use crate::algebra::chain_rule;
+use crate::tools::algebra::chain_rule;
 
 /// Which no-slip constraints hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,7 +37,7 @@ struct Speeds {
 
 impl System {
     fn speeds(self) -> Speeds {
-        let m = crate::model::symbols();
+        let m = crate::tools::symbols::symbols();
         let s = symbols();
         match self {
             System::Constrained => Speeds {
@@ -64,7 +64,7 @@ impl System {
     /// The applied lean and steer torques: T_φ, T_δ on the constrained
     /// system; the paper's T_Bφ, T_Hδ on the relaxed one.
     fn torques(self) -> (Symbol, Symbol) {
-        let m = crate::model::symbols();
+        let m = crate::tools::symbols::symbols();
         match self {
             System::Constrained => (m.t_phi, m.t_delta),
             System::Relaxed => (m.t_bphi, m.t_hdelta),
@@ -228,7 +228,7 @@ fn map_each<const N: usize>(
 /// The velocities to second order, with the dependent speeds ẋ_P, ẏ_P,
 /// ψ̇, θ̇_F still unknown symbols.
 fn velocities(config: &Configuration, series: &Series) -> Result<Motion, String> {
-    let m = crate::model::symbols();
+    let m = crate::tools::symbols::symbols();
     let s = symbols();
     let var = Atom::var;
     let position_rates = [
@@ -320,7 +320,7 @@ pub fn equations(
     series: &Series,
     system: System,
 ) -> Result<Kane, String> {
-    let m = crate::model::symbols();
+    let m = crate::tools::symbols::symbols();
     let s = symbols();
     let speeds = system.speeds();
     let var = Atom::var;

@@ -7,7 +7,7 @@
 //! velocities, solves the four no-slip constraints of the knife-edge
 //! wheels for the dependent speeds and forms Kane's equations with the
 //! contact forces as applied forces. Everything is a power series in the
-//! lateral motion ([`series`]), truncated at first order in the equations
+//! lateral motion ([`mod@series`]), truncated at first order in the equations
 //! (second order in the configuration, where gravity needs it), with
 //! θ̇_R = −v / r_R for upright straight running.
 //!
@@ -21,68 +21,23 @@ pub mod kane;
 pub mod series;
 pub mod vector;
 
-use std::sync::OnceLock;
-
 use symbolica::atom::{Atom, AtomCore, Symbol};
 use symbolica::id::Replacement;
 
-use crate::elimination::{Canonical, Equations, collect_entries};
-use crate::model::{self, expr, named};
+use crate::appendix_b::elimination::{Canonical, Equations, collect_entries};
+use crate::tools::symbols::{self, BodySymbols, expr};
 use geometry::{Bicycle, Configuration};
 use kane::System;
 use series::Series;
 
-/// The symbols only this derivation uses, created on the symbolica worker
-/// after [`model::symbols`].
-#[derive(Debug)]
-pub struct Symbols {
-    /// sin λ and cos λ as plain symbols, reduced modulo sin² + cos² = 1.
-    pub sin_lambda: Symbol,
-    pub cos_lambda: Symbol,
-    /// Rear-frame pitch θ_B.
-    pub theta_b: Symbol,
-    /// Forward speed of P, ẋ_P, and the front wheel's spin rate θ̇_F.
-    pub x_p_d: Symbol,
-    pub theta_f_d: Symbol,
-    /// Ground forces on the rear and front wheel, (x, y, z); `f_f[1]` is
-    /// Appendix B's F_Fy.
-    pub f_r: [Symbol; 3],
-    pub f_f: [Symbol; 3],
-    /// Torque of the rear frame on the rear wheel about the axle.
-    pub t_theta_r: Symbol,
-    /// sin and cos of a wheel's spin angle, to show that it drops out.
-    pub sin_spin: Symbol,
-    pub cos_spin: Symbol,
-    /// t = tan(λ/2), for exact identity tests: sin λ = 2t/(1+t²),
-    /// cos λ = (1−t²)/(1+t²) make every expression rational.
-    pub tan_half_lambda: Symbol,
+/// This derivation's symbols, from the one symbol table.
+pub(crate) fn symbols() -> &'static BodySymbols {
+    &crate::tools::symbols::symbols().bodies
 }
 
-static SYMBOLS: OnceLock<Symbols> = OnceLock::new();
-
-/// This derivation's symbols. Only call this on the symbolica worker.
-pub fn symbols() -> &'static Symbols {
-    SYMBOLS.get_or_init(|| {
-        let m = model::symbols();
-        Symbols {
-            sin_lambda: named("sin_lambda"),
-            cos_lambda: named("cos_lambda"),
-            theta_b: named("theta_B"),
-            x_p_d: named("x_P_d"),
-            theta_f_d: named("theta_F_d"),
-            f_r: [named("F_Rx"), named("F_Ry"), named("F_Rz")],
-            f_f: [named("F_Fx"), m.f_fy, named("F_Fz")],
-            t_theta_r: named("T_thetaR"),
-            sin_spin: named("sin_theta"),
-            cos_spin: named("cos_theta"),
-            tan_half_lambda: named("tan_half_lambda"),
-        }
-    })
-}
-
-/// The grading of [`series`]: every small quantity with its degree.
+/// The grading of [`mod@series`]: every small quantity with its degree.
 pub fn series() -> Series {
-    let m = model::symbols();
+    let m = symbols::symbols();
     let s = symbols();
     let mut weights: Vec<(Symbol, u32)> = [m.phi, m.delta, m.psi]
         .into_iter()
@@ -125,7 +80,7 @@ pub struct FirstPrinciples {
 /// Back to the paper's variables: θ̇_R = −v / r_R, sin λ and cos λ as
 /// functions.
 fn in_paper_terms(e: &Atom) -> Result<Atom, String> {
-    let m = model::symbols();
+    let m = symbols::symbols();
     let s = symbols();
     let back = [
         (Atom::var(m.theta_r[0]), expr("-v/r_R")?),
@@ -141,7 +96,7 @@ fn in_paper_terms(e: &Atom) -> Result<Atom, String> {
 
 /// Runs the derivation for `bicycle`. Call on the symbolica worker.
 pub fn derive_for(bicycle: &Bicycle) -> Result<FirstPrinciples, String> {
-    let m = model::symbols();
+    let m = symbols::symbols();
     let s = symbols();
     let series = series();
     for wheel in [&bicycle.rear_wheel, &bicycle.front_wheel] {

@@ -4,9 +4,10 @@ use symbolica::atom::Symbol;
 use symbolica::domains::integer::Integer;
 
 use super::expr::{Dialect, Prec};
-use crate::elimination::MATRICES;
-use crate::model::{INTERMEDIATES, symbols};
-use crate::params::PARAMETERS;
+use crate::appendix_b::elimination::MATRICES;
+use crate::model::intermediates::INTERMEDIATES;
+use crate::model::parameters::PARAMETERS;
+use crate::tools::symbols::symbols;
 
 /// What a symbol stands for in the generated code.
 enum Named {
@@ -116,7 +117,10 @@ impl Dialect for Code {
     }
 
     fn power(&self, base: &str, _base_prec: Prec, n: u64) -> String {
-        if self.c {
+        if self.c && n == 2 {
+            // A function call brackets its argument: no second parentheses.
+            format!("whipple_sq({})", ungroup(base))
+        } else if self.c {
             format!("pow({base}, {n})")
         } else {
             format!("{base}.powi({n})")
@@ -175,4 +179,23 @@ impl Dialect for Latex {
     fn group(&self, s: &str) -> String {
         format!(r"\left({s}\right)")
     }
+}
+
+/// `s` without one pair of parentheses that encloses all of it.
+fn ungroup(s: &str) -> &str {
+    let Some(inner) = s.strip_prefix('(').and_then(|r| r.strip_suffix(')')) else {
+        return s;
+    };
+    let mut depth = 0i32;
+    for c in inner.chars() {
+        depth += match c {
+            '(' => 1,
+            ')' => -1,
+            _ => 0,
+        };
+        if depth < 0 {
+            return s; // `(a) * (b)`: the outer parentheses are not one group
+        }
+    }
+    inner
 }

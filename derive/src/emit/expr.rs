@@ -9,7 +9,7 @@ use symbolica::atom::{Atom, AtomView, Symbol};
 use symbolica::domains::integer::Integer;
 use symbolica::domains::rational::Rational;
 
-use crate::model::symbols;
+use crate::tools::symbols::symbols;
 
 /// Binding strength of a printed expression.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]

@@ -3,15 +3,16 @@
 
 mod dialects;
 pub mod expr;
+mod format;
 
 use serde::Serialize;
 use symbolica::atom::{Atom, AtomCore};
 use tera::{Context, Tera};
 
-use crate::Derivation;
-use crate::elimination::MATRICES;
-use crate::model::INTERMEDIATES;
-use crate::params::{PARAMETERS, Value};
+use crate::appendix_b::elimination::MATRICES;
+use crate::closed_forms::Derivation;
+use crate::model::intermediates::INTERMEDIATES;
+use crate::model::parameters::{PARAMETERS, Value};
 use dialects::{Code, Latex};
 use expr::{print, terms};
 
@@ -148,6 +149,11 @@ pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
             let contents = tera
                 .render(name, &context)
                 .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
+            let contents = if path.ends_with(".rs") {
+                format::rust(&contents).map_err(|e| format!("templates/{name}: {e}"))?
+            } else {
+                contents
+            };
             Ok(File { path, contents })
         })
         .collect()
@@ -313,7 +319,7 @@ fn characteristic(d: &Derivation) -> Result<CharacteristicContext, String> {
 /// A Rust pattern over `canonical(p)` that binds the entries `uses` holds,
 /// so the generated code has no unused variables.
 fn bindings(uses: &[&Atom]) -> String {
-    let syms = crate::model::symbols();
+    let syms = crate::tools::symbols::symbols();
     let rows: Vec<String> = MATRICES
         .iter()
         .enumerate()

@@ -5,7 +5,7 @@
 
 use symbolica::atom::Atom;
 
-use crate::model::expr;
+use crate::tools::symbols::expr;
 
 /// One balance as `lhs = rhs`.
 pub struct Balance {

@@ -1,8 +1,8 @@
 //! `derive verify`: the two derivations and Appendix A, proven equal.
 //!
 //! The first-principles route ([`crate::bodies`]) and the Appendix B route
-//! ([`crate::derive`]) are run, Appendix A is read from its transcription
-//! ([`crate::appendix_a`]), and every pair that should be identical is
+//! ([`crate::closed_forms::derive`]) are run, Appendix A is read from its transcription
+//! ([`appendix_a`]), and every pair that should be identical is
 //! compared exactly: the difference, with each intermediate quantity
 //! replaced by its definition and sin λ, cos λ by their rational forms in
 //! t = tan(λ/2), is brought over a common denominator and must be 0. That
@@ -10,16 +10,19 @@
 //! numerator is, and the substitution turns sin² + cos² = 1 into an
 //! algebraic identity.
 
+pub mod appendix_a;
+
 use std::time::Instant;
 
 use symbolica::atom::{Atom, AtomCore, Symbol};
 use symbolica::id::Replacement;
 
-use crate::Derivation;
+use crate::appendix_b::elimination::MATRICES;
+use crate::appendix_b::{balances, constraints};
 use crate::bodies::{self, FirstPrinciples};
-use crate::elimination::MATRICES;
-use crate::model::{self, expr};
-use crate::{appendix_a, balances, constraints};
+use crate::closed_forms::Derivation;
+use crate::model::intermediates::in_parameters;
+use crate::tools::symbols::{self, expr};
 
 /// Whether `a − b` is identically zero, once every intermediate quantity
 /// is written in the parameters.
@@ -37,7 +40,7 @@ pub fn identical(a: &Atom, b: &Atom, definitions: &[(Symbol, Atom)]) -> Result<b
         .iter()
         .map(|(from, to)| Replacement::new(from.to_pattern(), to.to_pattern()))
         .collect();
-    let difference = model::in_parameters(&(a - b), definitions).replace_multiple(&replacements);
+    let difference = in_parameters(&(a - b), definitions).replace_multiple(&replacements);
     Ok(difference.together().expand().is_zero())
 }
 
@@ -178,7 +181,7 @@ pub fn run() -> Result<Report, String> {
     let first = bodies::derive()?;
     let first_principles = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
-    let paper = crate::derive()?;
+    let paper = crate::closed_forms::derive()?;
     let appendix_b = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let mut report = compare(&first, &paper)?;
@@ -198,12 +201,12 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
     let pair = |a: &Atom, b: &Atom, x: &str, y: &str| -> Result<(String, bool), String> {
         Ok((format!("{x} = {y}"), same(a, b)?))
     };
-    let s = model::symbols();
+    let s = symbols::symbols();
     let kinematics = constraints::derive()?;
     let mut checks = Vec::new();
 
     // (B.4) as the paper states it, ẏ_P − v ψ = 0, solved for ẏ_P.
-    let rear = crate::algebra::solve_linear(&expr(constraints::REAR_CONTACT)?, s.y_p[1])?;
+    let rear = crate::tools::algebra::solve_linear(&expr(constraints::REAR_CONTACT)?, s.y_p[1])?;
     checks.push(Check {
         name: "(B.4) ẏ_P".into(),
         pairs: vec![pair(&first.rear_lateral_speed, &rear, FIRST, B)?],

@@ -1,22 +1,24 @@
 //! Real polynomials: the little arithmetic and root finding the stability
 //! analysis needs (coefficients in ascending powers).
 
+use crate::tolerances::POLY_ROOT_MAX_ITERATIONS;
+
 /// Σ cᵢ xⁱ by Horner's rule, for coefficients in ascending powers.
-pub fn horner(c: &[f64], x: f64) -> f64 {
+pub(crate) fn horner(c: &[f64], x: f64) -> f64 {
     c.iter().rev().fold(0.0, |acc, &c| acc * x + c)
 }
 
 /// A real polynomial Σ cᵢ xⁱ.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Poly(pub Vec<f64>);
+pub(crate) struct Poly(pub(crate) Vec<f64>);
 
 impl Poly {
     /// Horner evaluation.
-    pub fn eval(&self, x: f64) -> f64 {
+    pub(crate) fn eval(&self, x: f64) -> f64 {
         horner(&self.0, x)
     }
 
-    pub fn derivative(&self) -> Poly {
+    pub(crate) fn derivative(&self) -> Poly {
         Poly(
             self.0
                 .iter()
@@ -27,7 +29,7 @@ impl Poly {
         )
     }
 
-    pub fn mul(&self, other: &Poly) -> Poly {
+    pub(crate) fn mul(&self, other: &Poly) -> Poly {
         if self.0.is_empty() || other.0.is_empty() {
             return Poly(Vec::new());
         }
@@ -40,7 +42,7 @@ impl Poly {
         Poly(out)
     }
 
-    pub fn add(&self, other: &Poly) -> Poly {
+    pub(crate) fn add(&self, other: &Poly) -> Poly {
         let n = self.0.len().max(other.0.len());
         Poly(
             (0..n)
@@ -50,7 +52,7 @@ impl Poly {
     }
 
     /// The product of all `factors` times `k`.
-    pub fn product(k: f64, factors: &[&Poly]) -> Poly {
+    pub(crate) fn product(k: f64, factors: &[&Poly]) -> Poly {
         factors.iter().fold(Poly(vec![k]), |acc, f| acc.mul(f))
     }
 
@@ -65,12 +67,12 @@ impl Poly {
 
     /// q(x) with q(x²) = self(x), for an even polynomial (odd coefficients
     /// exactly zero, as products of odd and even polynomials are).
-    pub fn even_part_in_square(&self) -> Poly {
+    pub(crate) fn even_part_in_square(&self) -> Poly {
         Poly(self.0.iter().step_by(2).copied().collect())
     }
 
     /// An upper bound on the magnitude of every root (Cauchy).
-    pub fn root_bound(&self) -> f64 {
+    pub(crate) fn root_bound(&self) -> f64 {
         let p = self.trimmed();
         match p.0.split_last() {
             None | Some((_, [])) => 0.0,
@@ -82,7 +84,7 @@ impl Poly {
     /// roots of the derivative split the interval into monotonic pieces,
     /// and each piece with a sign change holds exactly one root, found by
     /// safeguarded Newton iteration.
-    pub fn real_roots_in(&self, lo: f64, hi: f64) -> Vec<f64> {
+    pub(crate) fn real_roots_in(&self, lo: f64, hi: f64) -> Vec<f64> {
         let p = self.trimmed();
         if p.0.len() <= 1 || lo > hi {
             return Vec::new();
@@ -119,7 +121,7 @@ impl Poly {
 fn refine(p: &Poly, d: &Poly, mut a: f64, mut b: f64, fa: f64) -> f64 {
     let negative_at_a = fa < 0.0;
     let mut x = 0.5 * (a + b);
-    for _ in 0..200 {
+    for _ in 0..POLY_ROOT_MAX_ITERATIONS {
         let fx = p.eval(x);
         if fx == 0.0 {
             return x;

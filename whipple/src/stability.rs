@@ -14,7 +14,10 @@
 use nalgebra::Complex;
 
 use crate::poly::{Poly, horner};
-use crate::{Parameters, closed_forms};
+use crate::tolerances::{
+    DOUBLE_ROOT_MAX_ITERATIONS, DOUBLE_ROOT_RELATIVE, DOUBLE_ROOT_SIDE_STEP, WEAVE_AXIS_RELATIVE,
+};
+use crate::{Bicycle, Parameters, closed_forms};
 
 /// A complex number of f64.
 pub type Complex64 = Complex<f64>;
@@ -44,7 +47,7 @@ impl Mode {
 }
 
 /// One speed of a sweep: eigenvalues sorted as by
-/// [`Parameters::eigenvalues`] and each one's mode.
+/// [`Bicycle::eigenvalues`] and each one's mode.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepPoint {
     pub speed: f64,
@@ -63,7 +66,7 @@ fn in_speed(p: &Parameters) -> [Poly; 5] {
 
 /// Roots of a4 s⁴ + a3 s³ + a2 s² + a1 s + a0 (`a` ascending), conjugate
 /// pairs exact, sorted by real part and then imaginary part.
-pub fn quartic_roots(a: [f64; 5]) -> [Complex64; 4] {
+pub(crate) fn quartic_roots(a: [f64; 5]) -> [Complex64; 4] {
     let mut roots = crate::quartic::roots(a);
     sort(&mut roots);
     roots
@@ -78,11 +81,11 @@ fn real_count(roots: &[Complex64; 4]) -> usize {
     roots.iter().filter(|z| z.im == 0.0).count()
 }
 
-impl Parameters {
+impl Bicycle {
     /// The coefficients [a0, a1, a2, a3, a4] of the characteristic
     /// polynomial (6.5) at forward speed `v`.
     pub fn characteristic_at(&self, v: f64) -> [f64; 5] {
-        closed_forms::characteristic(self).map(|a| horner(&a, v))
+        closed_forms::characteristic(&self.parameters).map(|a| horner(&a, v))
     }
 
     /// The four eigenvalues at forward speed `v`, sorted by real part, then
@@ -94,7 +97,7 @@ impl Parameters {
     /// The capsize speed: where a real root crosses zero, the positive
     /// root of a0(v) = 0, from its closed form.
     pub fn capsize_speed(&self) -> Option<f64> {
-        let v2 = closed_forms::capsize_speed_squared(self);
+        let v2 = closed_forms::capsize_speed_squared(&self.parameters);
         (v2 > 0.0 && v2.is_finite()).then(|| v2.sqrt())
     }
 
@@ -103,7 +106,7 @@ impl Parameters {
     /// nearest the axis really are a complex pair (it also vanishes where
     /// two real roots are opposite, ±σ).
     pub fn weave_speeds(&self) -> Vec<f64> {
-        hurwitz_roots(self)
+        hurwitz_roots(&self.parameters)
             .into_iter()
             .filter(|&v| {
                 let roots = self.eigenvalues(v);
@@ -112,7 +115,7 @@ impl Parameters {
                     .min_by(|x, y| x.re.abs().total_cmp(&y.re.abs()))
                     .expect("four roots");
                 let scale = roots.iter().fold(1.0f64, |m, z| m.max(z.norm()));
-                nearest.im != 0.0 && nearest.re.abs() <= 1e-6 * scale
+                nearest.im != 0.0 && nearest.re.abs() <= WEAVE_AXIS_RELATIVE * scale
             })
             .collect()
     }
@@ -126,7 +129,7 @@ impl Parameters {
     /// The speeds where two real roots merge into a complex pair as the
     /// speed increases (the paper's v_d), with the double root there.
     pub fn double_root_speeds(&self) -> Vec<(f64, f64)> {
-        let a = in_speed(self);
+        let a = in_speed(&self.parameters);
         let disc = discriminant(&a).even_part_in_square();
         let mut out: Vec<(f64, f64)> = Vec::new();
         for v2 in disc.real_roots_in(0.0, disc.root_bound()) {
@@ -137,7 +140,7 @@ impl Parameters {
             let Some((v, s)) = double_root(&a, v, self.eigenvalues(v)) else {
                 continue;
             };
-            let eps = 1e-6 * v.max(1.0);
+            let eps = DOUBLE_ROOT_SIDE_STEP * v.max(1.0);
             let below = real_count(&self.eigenvalues(v - eps));
             let above = real_count(&self.eigenvalues(v + eps));
             if below == above + 2 && out.last().is_none_or(|&(last, _)| v > last) {
@@ -152,7 +155,11 @@ impl Parameters {
     pub fn stable_speeds(&self, v_max: f64) -> Vec<(f64, f64)> {
         let mut cuts = vec![0.0];
         cuts.extend(self.capsize_speed().into_iter().filter(|&v| v < v_max));
-        cuts.extend(hurwitz_roots(self).into_iter().filter(|&v| v < v_max));
+        cuts.extend(
+            hurwitz_roots(&self.parameters)
+                .into_iter()
+                .filter(|&v| v < v_max),
+        );
         cuts.push(v_max);
         stable_intervals(cuts, |v| self.eigenvalues(v).iter().all(|z| z.re < 0.0))
     }
@@ -371,7 +378,7 @@ fn double_root(a: &[Poly; 5], v: f64, roots: [Complex64; 4]) -> Option<(f64, f64
     let mut s = 0.5 * (roots[pair.0].re + roots[pair.1].re);
     let mut v = v;
     let da: Vec<Poly> = a.iter().map(Poly::derivative).collect();
-    for _ in 0..50 {
+    for _ in 0..DOUBLE_ROOT_MAX_ITERATIONS {
         let ak: Vec<f64> = a.iter().map(|p| p.eval(v)).collect();
         let dak: Vec<f64> = da.iter().map(|p| p.eval(v)).collect();
         let pw = |k: usize| s.powi(k as i32);
@@ -390,7 +397,9 @@ fn double_root(a: &[Poly; 5], v: f64, roots: [Complex64; 4]) -> Option<(f64, f64
         let dv = (ps * ps - p * pss) / det;
         s -= ds;
         v -= dv;
-        if ds.abs() <= 1e-15 * s.abs().max(1.0) && dv.abs() <= 1e-15 * v.abs().max(1.0) {
+        if ds.abs() <= DOUBLE_ROOT_RELATIVE * s.abs().max(1.0)
+            && dv.abs() <= DOUBLE_ROOT_RELATIVE * v.abs().max(1.0)
+        {
             return (v > 0.0).then_some((v, s));
         }
     }

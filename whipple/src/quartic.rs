@@ -6,11 +6,15 @@
 
 use nalgebra::Complex;
 
+use crate::tolerances::{
+    CUBIC_NEWTON_STEPS, QUARTIC_NOISE_ULPS, QUARTIC_POLISH_STEP_SQUARED, QUARTIC_POLISH_STEPS,
+};
+
 type C64 = Complex<f64>;
 
 /// The roots of a4 s⁴ + a3 s³ + a2 s² + a1 s + a0 with `a` ascending and
 /// a4 ≠ 0, unsorted.
-pub fn roots(a: [f64; 5]) -> [C64; 4] {
+pub(crate) fn roots(a: [f64; 5]) -> [C64; 4] {
     let n = a[4];
     let (b, c, d, e) = (a[3] / n, a[2] / n, a[1] / n, a[0] / n);
     // Depressed quartic y⁴ + p y² + q y + r with s = y − b/4.
@@ -106,7 +110,7 @@ fn largest_cubic_root(a: f64, b: f64, c: f64) -> f64 {
         0.0
     };
     let mut m = t - third;
-    for _ in 0..3 {
+    for _ in 0..CUBIC_NEWTON_STEPS {
         let f = ((m + a) * m + b) * m + c;
         let df = (3.0 * m + 2.0 * a) * m + b;
         if df == 0.0 {
@@ -156,11 +160,12 @@ fn polish(a: &[f64; 5], mut s: C64) -> C64 {
     // Rounding alone makes |P(s)| about ε Σ|a_k||s|^k: below a few times
     // that, Newton cannot improve the root.
     let r = s.norm();
-    let noise = 8.0 * f64::EPSILON * a.iter().rev().fold(0.0, |acc, c| acc * r + c.abs());
+    let noise =
+        QUARTIC_NOISE_ULPS * f64::EPSILON * a.iter().rev().fold(0.0, |acc, c| acc * r + c.abs());
     if value.norm_sqr() <= noise * noise {
         return s;
     }
-    for _ in 0..4 {
+    for _ in 0..QUARTIC_POLISH_STEPS {
         if slope.norm_sqr() == 0.0 {
             break;
         }
@@ -175,7 +180,7 @@ fn polish(a: &[f64; 5], mut s: C64) -> C64 {
         }
         (s, value, slope) = (next, nv, ns);
         // Converged: the correction no longer moves the root.
-        if step.norm_sqr() <= 1e-30 * s.norm_sqr() {
+        if step.norm_sqr() <= QUARTIC_POLISH_STEP_SQUARED * s.norm_sqr() {
             break;
         }
     }

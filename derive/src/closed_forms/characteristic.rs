@@ -7,17 +7,17 @@
 
 use symbolica::atom::{Atom, AtomCore};
 
-use crate::algebra::coefficient;
-use crate::elimination::Canonical;
-use crate::model::symbols;
-use crate::simplify::simplify;
+use crate::appendix_b::elimination::Canonical;
+use crate::closed_forms::simplify::simplify;
+use crate::tools::algebra::coefficient;
+use crate::tools::symbols::symbols;
 
 /// The characteristic polynomial as a4 s⁴ + a3 s³ + a2 s² + a1 s + a0 with
 /// each a_k = Σ_j a_kj v^j.
 #[derive(Debug, Clone)]
 pub struct Characteristic {
     /// `coefficients[k][j]` is a_kj, in terms of the entry symbols of
-    /// [`crate::model::ENTRIES`] (and g).
+    /// [`crate::tools::symbols::ENTRIES`] (and g).
     pub coefficients: [[Atom; 5]; 5],
     /// The capsize speed squared, v_c² = −a00 / a02: a0(v) is quadratic in
     /// v² in general, but its v⁴ coefficient det K2 vanishes identically

@@ -3,7 +3,7 @@
 
 use symbolica::atom::{Atom, AtomCore, Symbol};
 
-use crate::model::symbols;
+use crate::tools::symbols::symbols;
 
 /// The chains (q, q̇, q̈) of the generalized coordinates that vary in time.
 /// Forward speed v and all parameters are constant.
@@ -12,7 +12,7 @@ fn chains() -> [[Symbol; 3]; 4] {
     [s.phi, s.delta, s.psi, s.y_p]
 }
 
-/// Total time derivative of `e`, by the chain rule over [`chains`].
+/// Total time derivative of `e`, by the chain rule over the time derivatives of the kinematic symbols.
 /// Fails when `e` already holds a second derivative (it would need a third).
 pub fn d_dt(e: &Atom) -> Result<Atom, String> {
     for [_, _, q_dd] in chains() {

@@ -16,8 +16,7 @@ static WORKER: LazyLock<Mutex<mpsc::Sender<Job>>> = LazyLock::new(|| {
         .name("symbolica".into())
         .spawn(move || {
             // Create every symbol in a fixed order before any job runs.
-            crate::model::symbols();
-            crate::bodies::symbols();
+            crate::tools::symbols::symbols();
             for job in rx {
                 job();
             }

@@ -8,10 +8,10 @@
 use symbolica::atom::{Atom, AtomCore, Symbol};
 use symbolica::id::Replacement;
 
-use crate::algebra::{coefficient, solve_linear};
-use crate::balances::{LEAN, STEER, YAW};
-use crate::constraints::Kinematics;
-use crate::model::{expr, symbols};
+use crate::appendix_b::balances::{LEAN, STEER, YAW};
+use crate::appendix_b::constraints::Kinematics;
+use crate::tools::algebra::{coefficient, solve_linear};
+use crate::tools::symbols::{expr, symbols};
 
 /// The four matrices of (5.3), in this order everywhere.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

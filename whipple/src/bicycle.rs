@@ -1,0 +1,81 @@
+//! The bicycle the analysis works on: a parameter set, the standard
+//! uncertainties a measurement file gives, and where it came from.
+
+use std::path::{Path, PathBuf};
+
+use crate::files::{self, ParameterError};
+use crate::{Canonical, Parameters};
+
+/// A bicycle: the 26 benchmark parameters (Table 1 of Meijaard et al.
+/// 2007), optionally the standard uncertainty of each and a forward speed,
+/// and a name.
+///
+/// Build one from a parameter file ([`Bicycle::from_path`]), from
+/// [`Bicycle::benchmark`], or from any [`Parameters`] with `From` (which
+/// does not check them; call [`Bicycle::validate`]). The stability
+/// analysis is in [`crate::stability`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bicycle {
+    pub parameters: Parameters,
+    /// Standard uncertainty per parameter, in the order of
+    /// [`Parameters::FIELDS`]; `None` where the source gives none.
+    pub uncertainties: [Option<f64>; 26],
+    /// The forward speed `v` the source names, if any.
+    pub speed: Option<f64>,
+    /// The standard uncertainty of [`Bicycle::speed`], if given.
+    pub speed_uncertainty: Option<f64>,
+    /// A short name: the file's stem, or `benchmark`.
+    pub name: Option<String>,
+    /// The file the parameters were read from.
+    pub source: Option<PathBuf>,
+}
+
+impl Bicycle {
+    /// The benchmark bicycle of Table 1, exact values, no uncertainties.
+    pub fn benchmark() -> Self {
+        Bicycle {
+            name: Some("benchmark".into()),
+            ..Parameters::benchmark().into()
+        }
+    }
+
+    /// Reads and validates a parameter file: BicycleParameters' text format
+    /// (`IBxx = 9.2+/-0.1`) or its YAML sets, flat or nested (see
+    /// [`crate::files`]). Every error names the file, the line where there
+    /// is one, the parameter and the rule it broke.
+    pub fn from_path(path: impl AsRef<Path>) -> Result<Self, ParameterError> {
+        files::read(path.as_ref())
+    }
+
+    /// Checks the physical rules of a standing bicycle (spec §2): finite
+    /// values, positive wheelbase, radii and masses, |λ| < π/2, frame
+    /// inertia tensors positive definite with principal moments that obey
+    /// the triangle inequality, wheels with positive inertias and
+    /// I_yy ≤ 2 I_xx, and both frames' centres of mass above the ground.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        files::check(&self.parameters, |i| (Parameters::FIELDS[i], None)).map_err(|mut e| {
+            e.file.clone_from(&self.source);
+            e
+        })
+    }
+
+    /// M, C1, K0 and K2 of this bicycle, from the generated closed forms.
+    pub fn canonical(&self) -> Canonical {
+        self.parameters.canonical()
+    }
+}
+
+impl From<Parameters> for Bicycle {
+    /// A bicycle with these parameters, no uncertainties, name or source.
+    /// The parameters are not checked: see [`Bicycle::validate`].
+    fn from(parameters: Parameters) -> Self {
+        Bicycle {
+            parameters,
+            uncertainties: [None; 26],
+            speed: None,
+            speed_uncertainty: None,
+            name: None,
+            source: None,
+        }
+    }
+}

@@ -1,0 +1,67 @@
+//! The `whipple` command: the analysis of the `whipple` crate on a
+//! parameter file.
+//!
+//! ```text
+//! whipple analyze FILE [--speeds START:STOP:STEP] [--json] [--plot OUT.svg|OUT.png]
+//! ```
+//!
+//! Exit codes: 0 success (a closed output pipe counts as success), 1 a bad
+//! input file or an output that cannot be written, 2 a usage error.
+
+#![forbid(unsafe_code)]
+
+mod analyze;
+
+use std::io::{self, Write};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Linearized dynamics of the Whipple bicycle (Meijaard et al. 2007) from
+/// derived closed forms.
+#[derive(Parser)]
+#[command(name = "whipple", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Stability of one bicycle: weave, capsize and double-root speeds,
+    /// self-stable ranges, and eigenvalues with their modes over a speed grid.
+    Analyze(analyze::Args),
+}
+
+/// How a command failed.
+enum Failure {
+    /// Bad input or unwritable output: exit 1 with this message.
+    Input(String),
+    /// The reader of our output went away: not an error.
+    ClosedPipe,
+}
+
+impl From<io::Error> for Failure {
+    fn from(e: io::Error) -> Self {
+        if e.kind() == io::ErrorKind::BrokenPipe {
+            Failure::ClosedPipe
+        } else {
+            Failure::Input(format!("cannot write the output: {e}"))
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let mut out = io::stdout().lock();
+    let result = match &cli.command {
+        Command::Analyze(args) => analyze::run(args, &mut out),
+    };
+    match result.and_then(|()| out.flush().map_err(Failure::from)) {
+        Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
+        Err(Failure::Input(message)) => {
+            eprintln!("whipple: {message}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,43 @@
+//! Stability of the Whipple bicycle from its derived closed forms.
+//!
+//! The linearized equations of motion of Meijaard, Papadopoulos, Ruina &
+//! Schwab (2007), M q̈ + v C1 q̇ + (g K0 + v² K2) q = f, come from
+//! [`whipple_generated`] (re-exported here as [`generated`]), whose closed
+//! forms whipple's `derive` tool derived symbolically and proved equal to
+//! the paper's Appendix A. This crate is the hand-written analysis on top:
+//!
+//! * [`Bicycle`]: a parameter set with its uncertainties and where it came
+//!   from, read from BicycleParameters' text and YAML files ([`files`]) and
+//!   checked against the physical rules;
+//! * eigenvalues, the weave, capsize and double-root speeds, self-stable
+//!   speed ranges and mode labels ([`stability`]);
+//! * Figure 3 of the paper for any bicycle ([`plot`]);
+//! * the tolerances all of this uses ([`tolerances`]).
+//!
+//! The `whipple` command (`cargo install --path whipple`) runs the same
+//! analysis on a file: `whipple analyze bike.txt`.
+//!
+//! ```
+//! use whipple::Bicycle;
+//! let bike = Bicycle::benchmark();
+//! let v_w = bike.weave_speed().unwrap();
+//! let v_c = bike.capsize_speed().unwrap();
+//! assert!((v_w - 4.29238253634110).abs() < 1e-12);
+//! assert_eq!(bike.stable_speeds(10.0), vec![(v_w, v_c)]);
+//! ```
+
+#![forbid(unsafe_code)]
+
+mod bicycle;
+pub mod files;
+pub mod plot;
+mod poly;
+mod quartic;
+pub mod stability;
+pub mod tolerances;
+
+pub use bicycle::Bicycle;
+pub use files::{ErrorKind, ParameterError};
+pub use stability::{Complex64, Mode, SweepPoint};
+pub use whipple_generated as generated;
+pub use whipple_generated::{Canonical, Intermediates, Parameters, closed_forms, nalgebra};

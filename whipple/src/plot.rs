@@ -1,0 +1,342 @@
+//! Figure 3 of Meijaard et al. (2007) for any bicycle: the eigenvalues
+//! against forward speed, real parts solid and imaginary parts dashed,
+//! coloured by mode, with the self-stable range shaded and the weave and
+//! capsize speeds marked.
+//!
+//! Drawn with plotters' SVG backend; [`png`] rasterizes the SVG with resvg.
+//! The axes fit the data of the bicycle (every real part and every
+//! positive imaginary part of the sweep), and the legend stands beside the
+//! plot, never over a branch.
+
+use std::fmt;
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::{Bicycle, Mode, SweepPoint};
+
+/// Pixels per point: plotters places every vertex on a whole pixel, so the
+/// figure is drawn at twice its nominal size to keep curves smooth.
+const PX: u32 = 2;
+/// Width and height of the figure in SVG user units (pixels).
+const SIZE: (u32, u32) = (860 * PX, 500 * PX);
+/// Width of the legend column on the right.
+const LEGEND_WIDTH: u32 = 150 * PX;
+/// Points per curve: the sweep the figure is drawn from.
+const SAMPLES: usize = 801;
+/// The typeface, as a CSS font list: what viewers and resvg pick from.
+const FONT: &str = "DejaVu Sans, Helvetica, Arial, sans-serif";
+
+/// Why a plot could not be made or written.
+#[derive(Debug)]
+pub struct PlotError(String);
+
+impl fmt::Display for PlotError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for PlotError {}
+
+fn error(e: impl fmt::Display) -> PlotError {
+    PlotError(format!("plot: {e}"))
+}
+
+/// What Figure 3 shows of one bicycle over a range of speeds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// The eigenvalues, finely sampled, with their modes and branches.
+    pub sweep: Vec<SweepPoint>,
+    pub weave_speed: Option<f64>,
+    pub capsize_speed: Option<f64>,
+    /// Self-stable speed ranges within the plotted range.
+    pub stable_speeds: Vec<(f64, f64)>,
+}
+
+impl Figure {
+    /// Samples `bicycle` on [`v_min`, `v_max`] (`v_max > v_min ≥ 0`).
+    pub fn new(bicycle: &Bicycle, v_min: f64, v_max: f64) -> Figure {
+        let step = (v_max - v_min) / (SAMPLES - 1) as f64;
+        let speeds: Vec<f64> = (0..SAMPLES).map(|i| v_min + i as f64 * step).collect();
+        Figure {
+            sweep: bicycle.sweep(&speeds),
+            weave_speed: bicycle.weave_speed(),
+            capsize_speed: bicycle.capsize_speed(),
+            stable_speeds: bicycle
+                .stable_speeds(v_max)
+                .into_iter()
+                .filter_map(|(a, b)| (b > v_min).then_some((a.max(v_min), b)))
+                .collect(),
+        }
+    }
+
+    /// The figure as an SVG document.
+    pub fn svg(&self) -> Result<String, PlotError> {
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, SIZE).into_drawing_area();
+            root.fill(&WHITE).map_err(error)?;
+            let (chart_area, legend_area) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+            self.draw_chart(&chart_area)?;
+            self.draw_legend(&legend_area)?;
+            root.present().map_err(error)?;
+        }
+        Ok(out)
+    }
+
+    /// The speed axis: the sampled range.
+    fn speed_range(&self) -> (f64, f64) {
+        let first = self.sweep.first().map_or(0.0, |p| p.speed);
+        let last = self.sweep.last().map_or(1.0, |p| p.speed);
+        (first, last.max(first + 1e-9))
+    }
+
+    /// The eigenvalue axis: every real part and positive imaginary part,
+    /// with zero, padded by 5 % and rounded out to the tick step.
+    fn eigenvalue_range(&self) -> (f64, f64) {
+        let values = self.sweep.iter().flat_map(|p| {
+            p.eigenvalues
+                .iter()
+                .flat_map(|z| [z.re, z.im.max(0.0)])
+                .filter(|x| x.is_finite())
+        });
+        let (lo, hi) = values.fold((0.0f64, 0.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
+        let pad = 0.05 * (hi - lo).max(1.0);
+        let step = nice_step(hi - lo + 2.0 * pad);
+        (
+            ((lo - pad) / step).floor() * step,
+            ((hi + pad) / step).ceil() * step,
+        )
+    }
+
+    fn draw_chart(&self, area: &DrawingArea<SVGBackend, Shift>) -> Result<(), PlotError> {
+        let (v0, v1) = self.speed_range();
+        let (y0, y1) = self.eigenvalue_range();
+        let mut chart = ChartBuilder::on(area)
+            .margin(12 * PX)
+            .margin_top(28 * PX)
+            .x_label_area_size(44 * PX)
+            .y_label_area_size(56 * PX)
+            .build_cartesian_2d(v0..v1, y0..y1)
+            .map_err(error)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("forward speed v [m/s]")
+            .y_desc("eigenvalue λ [1/s]: Re λ solid, Im λ dashed")
+            .label_style((FONT, 13 * PX))
+            .axis_desc_style((FONT, 14 * PX))
+            .draw()
+            .map_err(error)?;
+        let shade = RGBColor(0xe3, 0xef, 0xe3).filled();
+        for &(a, b) in &self.stable_speeds {
+            chart
+                .draw_series([Rectangle::new([(a, y0), (b.min(v1), y1)], shade)])
+                .map_err(error)?;
+        }
+        chart
+            .draw_series([PathElement::new(
+                [(v0, 0.0), (v1, 0.0)],
+                RGBColor(0x88, 0x88, 0x88).stroke_width(PX),
+            )])
+            .map_err(error)?;
+        for run in self.runs() {
+            let style = colour(run.mode).stroke_width(2 * PX);
+            if run.imaginary {
+                chart
+                    .draw_series(DashedLineSeries::new(run.points, 6 * PX, 4 * PX, style))
+                    .map_err(error)?;
+            } else {
+                chart
+                    .draw_series(LineSeries::new(run.points, style))
+                    .map_err(error)?;
+            }
+        }
+        let marks = [(self.weave_speed, "v_w"), (self.capsize_speed, "v_c")];
+        for (v, name) in marks {
+            let Some(v) = v.filter(|v| (v0..=v1).contains(v)) else {
+                continue;
+            };
+            let style = RGBColor(0x44, 0x44, 0x44).stroke_width(PX);
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(v, y0), (v, y1)],
+                    2 * PX,
+                    3 * PX,
+                    style,
+                ))
+                .map_err(error)?;
+            let label = Text::new(
+                format!("{name} = {v:.3}"),
+                (v, y1),
+                (FONT, 13 * PX)
+                    .into_font()
+                    .into_text_style(area)
+                    .pos(Pos::new(HPos::Center, VPos::Bottom)),
+            );
+            chart.plotting_area().draw(&label).map_err(error)?;
+        }
+        Ok(())
+    }
+
+    /// One legend entry per mode that appears, then the shading.
+    fn draw_legend(&self, area: &DrawingArea<SVGBackend, Shift>) -> Result<(), PlotError> {
+        let modes = [
+            Mode::Weave,
+            Mode::Capsize,
+            Mode::Castering,
+            Mode::Oscillatory,
+        ]
+        .into_iter()
+        .filter(|m| self.sweep.iter().any(|p| p.modes.contains(m)));
+        let font = (FONT, 13 * PX).into_font();
+        let px = PX as i32;
+        let mut y = 48 * px;
+        for m in modes {
+            area.draw(&PathElement::new(
+                [(8 * px, y), (36 * px, y)],
+                colour(m).stroke_width(2 * PX),
+            ))
+            .map_err(error)?;
+            area.draw(&Text::new(m.name(), (44 * px, y - 7 * px), font.clone()))
+                .map_err(error)?;
+            y += 22 * px;
+        }
+        if !self.stable_speeds.is_empty() {
+            let shade = RGBColor(0xe3, 0xef, 0xe3).filled();
+            area.draw(&Rectangle::new(
+                [(8 * px, y - 5 * px), (36 * px, y + 5 * px)],
+                shade,
+            ))
+            .map_err(error)?;
+            area.draw(&Text::new("self-stable", (44 * px, y - 7 * px), font))
+                .map_err(error)?;
+        }
+        Ok(())
+    }
+
+    /// The curves: for each root branch, its real part and (where
+    /// positive) its imaginary part, cut where the branch's mode changes.
+    /// Where two roots merge, a new run starts where the old one ended.
+    fn runs(&self) -> Vec<Run> {
+        let mut out = Vec::new();
+        for branch in 0..4 {
+            for imaginary in [false, true] {
+                let mut run: Option<Run> = None;
+                for point in &self.sweep {
+                    let Some(i) = point.branches.iter().position(|&b| b == branch) else {
+                        continue;
+                    };
+                    let (z, mode) = (point.eigenvalues[i], point.modes[i]);
+                    let y = if imaginary { z.im } else { z.re };
+                    if imaginary && z.im <= 0.0 {
+                        out.extend(run.take());
+                        continue;
+                    }
+                    let xy = (point.speed, y);
+                    match &mut run {
+                        Some(r) if r.mode == mode => r.points.push(xy),
+                        _ => {
+                            let joint = run.take().map(|r| {
+                                let last = r.points.last().copied();
+                                out.push(r);
+                                last
+                            });
+                            let mut points: Vec<(f64, f64)> = joint.flatten().into_iter().collect();
+                            points.push(xy);
+                            run = Some(Run {
+                                mode,
+                                imaginary,
+                                points,
+                            });
+                        }
+                    }
+                }
+                out.extend(run);
+            }
+        }
+        out.retain(|r| r.points.len() > 1);
+        out
+    }
+}
+
+/// One polyline of the figure.
+struct Run {
+    mode: Mode,
+    imaginary: bool,
+    points: Vec<(f64, f64)>,
+}
+
+fn colour(m: Mode) -> RGBColor {
+    match m {
+        Mode::Weave => RGBColor(0x1f, 0x5f, 0xbf),
+        Mode::Capsize => RGBColor(0xc0, 0x39, 0x2b),
+        Mode::Castering => RGBColor(0x2e, 0x8b, 0x3e),
+        Mode::Oscillatory => RGBColor(0x8e, 0x44, 0xad),
+    }
+}
+
+/// A 1, 2 or 5 times a power of ten that cuts `span` into about ten.
+fn nice_step(span: f64) -> f64 {
+    let raw = span / 10.0;
+    let base = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|k| k * base)
+        .find(|&s| s >= raw)
+        .unwrap_or(base * 10.0)
+}
+
+/// Rasterizes an SVG figure to PNG at its size, with the system's fonts
+/// (the figure asks for DejaVu Sans or another sans-serif face).
+pub fn png(svg: &str) -> Result<Vec<u8>, PlotError> {
+    use resvg::{tiny_skia, usvg};
+    let mut options = usvg::Options::default();
+    options.fontdb_mut().load_system_fonts();
+    let tree = usvg::Tree::from_str(svg, &options).map_err(error)?;
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
+        .ok_or_else(|| PlotError("plot: empty image".into()))?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(
+        &tree,
+        tiny_skia::Transform::identity(),
+        &mut pixmap.as_mut(),
+    );
+    pixmap.encode_png().map_err(error)
+}
+
+/// Writes `figure` to `path`: PNG when the name ends in `.png` (any case),
+/// SVG otherwise. The file is written beside its destination and renamed
+/// into place, so a failure leaves no half-written plot.
+pub fn write(figure: &Figure, path: &Path) -> Result<(), PlotError> {
+    let svg = figure.svg()?;
+    let png_wanted = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let bytes = if png_wanted {
+        png(&svg)?
+    } else {
+        svg.into_bytes()
+    };
+    let cannot = |e: &dyn fmt::Display| PlotError(format!("{}: cannot write: {e}", path.display()));
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path.file_name().ok_or_else(|| cannot(&"not a file name"))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, &bytes)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            cannot(&e)
+        })
+}

@@ -1,0 +1,46 @@
+//! Every tolerance and iteration cap of the numerics, in one place.
+//!
+//! The stability analysis works in f64 from the generated closed forms;
+//! these constants say how close is close enough and how long an iteration
+//! may run. They are documented here so that a result can be judged by
+//! what it was asked to meet.
+
+/// A root of the Hurwitz determinant is a weave speed when the eigenvalue
+/// nearest the imaginary axis there is complex and its real part is at
+/// most this, relative to the largest eigenvalue magnitude (at least 1).
+/// The determinant also vanishes where two real roots are opposite (±σ);
+/// this tells the two apart.
+pub const WEAVE_AXIS_RELATIVE: f64 = 1e-6;
+
+/// Newton's method on P = ∂P/∂s = 0 for a double root (s, v) stops when
+/// both steps are below this, relative to |s| and |v| (at least 1).
+pub const DOUBLE_ROOT_RELATIVE: f64 = 1e-15;
+
+/// Newton steps allowed for a double root before it is given up.
+pub const DOUBLE_ROOT_MAX_ITERATIONS: usize = 50;
+
+/// Where a double root is confirmed, the real roots are counted at
+/// v ± this step, relative to v (at least 1 m/s).
+pub const DOUBLE_ROOT_SIDE_STEP: f64 = 1e-6;
+
+/// Safeguarded Newton steps allowed when refining a bracketed real root of
+/// a polynomial in the speed; the bracket shrinks to one ulp first.
+pub const POLY_ROOT_MAX_ITERATIONS: usize = 200;
+
+/// Newton's method on the resolvent cubic of the quartic: steps taken.
+pub const CUBIC_NEWTON_STEPS: usize = 3;
+
+/// Newton steps allowed to polish each eigenvalue on the quartic itself.
+pub const QUARTIC_POLISH_STEPS: usize = 4;
+
+/// An eigenvalue is polished only where the quartic's residual exceeds
+/// this many ulps of the sum of |a_k| |s|^k (rounding noise).
+pub const QUARTIC_NOISE_ULPS: f64 = 8.0;
+
+/// Polishing stops when |step|² is below this times |s|².
+pub const QUARTIC_POLISH_STEP_SQUARED: f64 = 1e-30;
+
+/// The inertia rules of validation (triangle inequality, I_yy ≤ 2 I_xx)
+/// allow this relative slack, so that a flat disc or a rod measured in
+/// round numbers is accepted.
+pub const VALIDATION_RELATIVE: f64 = 1e-12;

@@ -1,0 +1,251 @@
+//! The `whipple` command, run as users run it.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use tempfile::TempDir;
+
+fn whipple(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_whipple"))
+        .args(args)
+        .output()
+        .expect("run whipple")
+}
+
+/// `whipple analyze ARGS`.
+fn analyze(args: &[&str]) -> Output {
+    let mut all = vec!["analyze"];
+    all.extend_from_slice(args);
+    whipple(&all)
+}
+
+fn data(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+        .to_string_lossy()
+        .into_owned()
+}
+
+/// A scratch directory, removed when the test ends.
+fn scratch() -> TempDir {
+    tempfile::tempdir().expect("a temporary directory")
+}
+
+fn path(dir: &TempDir, name: &str) -> PathBuf {
+    dir.path().join(name)
+}
+
+#[test]
+fn plain_output_has_critical_speeds_and_modes() {
+    let o = analyze(&[&data("benchmark.txt"), "--speeds", "0:10:1"]);
+    assert!(o.status.success());
+    let out = String::from_utf8(o.stdout).unwrap();
+    println!("{out}");
+    assert!(out.contains("v_w = 4.292382536341 m/s"), "{out}");
+    assert!(out.contains("v_c = 6.024262015388 m/s"), "{out}");
+    assert!(out.contains("v_d = 0.684283078892 m/s"), "{out}");
+    assert!(
+        out.contains("4.292382536341 < v < 6.024262015388 m/s"),
+        "{out}"
+    );
+    assert_eq!(out.lines().filter(|l| l.contains("castering")).count(), 11);
+}
+
+#[test]
+fn json_output() {
+    let o = analyze(&[
+        &data("benchmark-nested.yml"),
+        "--speeds",
+        "0:10:0.5",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["weave_speed"].as_f64().unwrap() - 4.29238253634110).abs() < 1e-12);
+    assert!((v["capsize_speed"].as_f64().unwrap() - 6.02426201538837).abs() < 1e-12);
+    assert_eq!(v["stable_speeds"].as_array().unwrap().len(), 1);
+    assert_eq!(v["parameters"]["w"].as_f64(), Some(1.02));
+    let sweep = v["sweep"].as_array().unwrap();
+    assert_eq!(sweep.len(), 21);
+    assert_eq!(sweep[0]["v"].as_f64(), Some(0.0));
+    let modes: Vec<&str> = sweep[0]["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m.as_str().unwrap())
+        .collect();
+    assert_eq!(modes, ["castering", "capsize", "capsize", "castering"]);
+    let first = &sweep[0]["eigenvalues"][0];
+    assert!((first[0].as_f64().unwrap() + 5.53094371765393).abs() < 1e-12);
+    assert_eq!(first[1].as_f64(), Some(0.0));
+}
+
+#[test]
+fn json_nulls_where_a_speed_does_not_exist() {
+    // Gravity off: nothing falls over, so there is no capsize speed.
+    let text = std::fs::read_to_string(data("benchmark-flat.yml"))
+        .unwrap()
+        .replace("g: 9.81", "g: 0.0");
+    let dir = scratch();
+    let file = path(&dir, "nogravity.yml");
+    std::fs::write(&file, text).unwrap();
+    let o = analyze(&[file.to_str().unwrap(), "--json", "--speeds", "0:2:1"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["capsize_speed"].is_null(), "{v}");
+}
+
+#[test]
+fn plots_svg_and_png() {
+    let dir = scratch();
+    let svg = path(&dir, "fig3.svg");
+    let o = analyze(&[&data("benchmark.txt"), "--plot", svg.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("forward speed v [m/s]"));
+    assert!(text.contains("v_w = 4.292") && text.contains("v_c = 6.024"));
+    for mode in ["weave", "capsize", "castering", "self-stable"] {
+        assert!(text.contains(mode), "the legend names {mode}");
+    }
+    let png = path(&dir, "fig3.png");
+    let o = analyze(&[
+        &data("benchmark.txt"),
+        "--plot",
+        png.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(bytes.len() > 10_000);
+}
+
+#[test]
+fn usage_errors_exit_2_and_bad_files_exit_1() {
+    for (args, expected) in [
+        (vec![], "FILE"),
+        (vec!["x.txt", "--speeds", "10:0:1"], "START:STOP:STEP"),
+        (vec!["x.txt", "--bogus"], "--bogus"),
+    ] {
+        let o = analyze(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(expected), "{args:?}: {err}");
+        assert!(o.stdout.is_empty(), "{args:?}");
+    }
+    let o = analyze(&["/no/such/file.txt"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("/no/such/file.txt: cannot read"), "{err}");
+    let dir = scratch();
+    let broken = path(&dir, "broken.txt");
+    std::fs::write(&broken, "w = 1.0\nmB = -3\n").unwrap();
+    let o = analyze(&[broken.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        err.contains("broken.txt") && err.contains("missing"),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty());
+}
+
+#[test]
+fn a_plot_that_cannot_be_written_leaves_nothing_behind() {
+    let dir = scratch();
+    let target = path(&dir, "no-such-dir/fig.svg");
+    let o = analyze(&[
+        &data("benchmark.txt"),
+        "--json",
+        "--plot",
+        target.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("fig.svg: cannot write"), "{err}");
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn help_and_version() {
+    for args in [
+        vec!["--help"],
+        vec!["analyze", "--help"],
+        vec!["help", "analyze"],
+    ] {
+        let o = whipple(&args);
+        assert_eq!(o.status.code(), Some(0), "{args:?}");
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(out.contains("Usage: whipple"), "{args:?}: {out}");
+    }
+    let out = String::from_utf8(whipple(&["analyze", "--help"]).stdout).unwrap();
+    for flag in ["--speeds", "--json", "--plot"] {
+        assert!(out.contains(flag), "{out}");
+    }
+    let o = whipple(&["--version"]);
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).trim(),
+        format!("whipple {}", env!("CARGO_PKG_VERSION"))
+    );
+    assert_eq!(
+        whipple(&[]).status.code(),
+        Some(2),
+        "a subcommand is required"
+    );
+}
+
+#[test]
+fn a_closed_pipe_is_not_an_error() {
+    // `whipple analyze FILE | head -1`: the reader leaves after one line.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_whipple"))
+        .args(["analyze", &data("benchmark.txt"), "--speeds", "0:10:0.0001"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run whipple");
+    let mut first = [0u8; 64];
+    let mut stdout = child.stdout.take().unwrap();
+    stdout.read_exact(&mut first).unwrap();
+    drop(stdout);
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{:?}", o.status);
+    assert!(
+        o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn json_for_every_bicycle_file() {
+    for name in [
+        "benchmark.txt",
+        "benchmark-flat.yml",
+        "benchmark-nested.yml",
+        "pista.yml",
+    ] {
+        let o = analyze(&[&data(name), "--json", "--speeds", "0:10:1"]);
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+        assert_eq!(
+            keys,
+            [
+                "capsize_speed",
+                "double_root_speeds",
+                "parameters",
+                "stable_speeds",
+                "sweep",
+                "weave_speed"
+            ],
+            "{name}"
+        );
+        assert_eq!(v["parameters"].as_object().unwrap().len(), 26, "{name}");
+    }
+}
