@@ -2,11 +2,13 @@
 //! regeneration by `derive` against SymPy doing the same derivation,
 //! `derive verify` (first-principles derivation and exact proof) against
 //! SymPy's Kane's-method bicycle, BicycleParameters against the generated code, and a clean build of
-//! `whipple-generated`. Run (after `cargo build -p derive`, which is what
-//! `cargo run -p derive` runs):
+//! `whipple-generated`. Run after building the derive binaries it times
+//! (the dev one is what `cargo run -p derive` runs; the release one is the
+//! fast path, with symbolica optimized):
 //!
 //! ```text
-//! cargo build -p derive && cargo bench -p whipple-bench --bench regenerate
+//! cargo build -p derive && cargo build --release -p derive
+//! cargo bench -p whipple-bench --bench regenerate
 //! ```
 
 use std::hint::black_box;
@@ -99,32 +101,49 @@ fn time_derive(derive: &Path, args: &[&std::ffi::OsStr]) -> f64 {
 fn main() {
     println!("whipple whole-program benchmarks\n");
 
-    // 1. Regeneration: the binary `cargo run -p derive` runs, build excluded.
-    let derive = target_dir()
-        .join("debug")
-        .join(format!("derive{}", std::env::consts::EXE_SUFFIX));
-    if !derive.exists() {
-        println!(
-            "derive: {} missing; build it first with `cargo build -p derive`",
-            derive.display()
-        );
-    }
-    let derive_s = derive.exists().then(|| {
-        let out = tempfile::tempdir().expect("a temporary directory");
-        let s = time_derive(&derive, &["--out-dir".as_ref(), out.path().as_os_str()]);
-        println!(
-            "derive (dev profile, as `cargo run -p derive`): full regeneration in {s:.3} s (median of 5)"
-        );
-        s
-    });
+    // 1. Regeneration, build excluded: the binary `cargo run -p derive`
+    //    runs (dev profile, symbolica unoptimized for a quick first build)
+    //    and the fast path `cargo run --release -p derive`.
+    let binaries: Vec<(&str, PathBuf)> = [
+        ("dev profile, `cargo run -p derive`", "debug"),
+        (
+            "release profile, `cargo run --release -p derive`",
+            "release",
+        ),
+    ]
+    .into_iter()
+    .map(|(what, dir)| {
+        let exe = format!("derive{}", std::env::consts::EXE_SUFFIX);
+        (what, target_dir().join(dir).join(exe))
+    })
+    .filter(|(what, path)| {
+        let built = path.exists();
+        if !built {
+            println!(
+                "derive ({what}): {} missing; build it first",
+                path.display()
+            );
+        }
+        built
+    })
+    .collect();
+    let regenerate: Vec<(&str, f64)> = binaries
+        .iter()
+        .map(|(what, derive)| {
+            let out = tempfile::tempdir().expect("a temporary directory");
+            let s = time_derive(derive, &["--out-dir".as_ref(), out.path().as_os_str()]);
+            println!("derive ({what}): full regeneration in {s:.3} s (median of 5)");
+            (*what, s)
+        })
+        .collect();
     match python_seconds("sympy_appendix_b.py") {
         Ok(sympy) => {
             println!(
                 "SymPy, same Appendix-B derivation, simplification, C and LaTeX printing: {sympy:.2} s"
             );
-            if let Some(d) = derive_s {
+            for (what, d) in &regenerate {
                 println!(
-                    "  derive is {:.0}x faster than SymPy (target ≥ 100x)",
+                    "  derive ({what}) is {:.0}x faster than SymPy (target ≥ 100x)",
                     sympy / d
                 );
             }
@@ -134,18 +153,21 @@ fn main() {
 
     // 2. The first-principles derivation and proof, against SymPy's own
     //    Kane's-method bicycle.
-    let verify_s = derive.exists().then(|| {
-        let s = time_derive(&derive, &["verify".as_ref()]);
-        println!(
-            "\nderive verify (both derivations, four-body Kane's method, 24 exact checks): {s:.3} s (median of 5; target < 2 s)"
-        );
-        s
-    });
+    let verify: Vec<(&str, f64)> = binaries
+        .iter()
+        .map(|(what, derive)| {
+            let s = time_derive(derive, &["verify".as_ref()]);
+            println!(
+                "\nderive verify ({what}; both derivations, four-body Kane's method, 24 exact checks): {s:.3} s (median of 5; target < 2 s)"
+            );
+            (*what, s)
+        })
+        .collect();
     match python_seconds("sympy_kane3.py") {
         Ok(sympy) => {
             println!("SymPy test_kane3.test_bicycle (Kane's method, linearized): {sympy:.1} s");
-            if let Some(v) = verify_s {
-                println!("  derive verify is {:.0}x faster", sympy / v);
+            for (what, v) in &verify {
+                println!("  derive verify ({what}) is {:.0}x faster", sympy / v);
             }
         }
         Err(e) => println!("SymPy test_kane3 not run ({e}); `pip install sympy` to measure it"),
