@@ -87,6 +87,11 @@ impl Figure {
         Ok(out)
     }
 
+    /// The ranges of the two axes, speed and eigenvalue.
+    pub fn axes(&self) -> ((f64, f64), (f64, f64)) {
+        (self.speed_range(), self.eigenvalue_range())
+    }
+
     /// The speed axis: the sampled range.
     fn speed_range(&self) -> (f64, f64) {
         let first = self.sweep.first().map_or(0.0, |p| p.speed);

@@ -28,7 +28,8 @@ pub struct Derivation {
     pub pitch: Atom,
 }
 
-/// Runs the whole derivation. Call on the symbolica worker ([`crate::sym`]).
+/// Runs the whole derivation. Call on the symbolica worker
+/// ([`crate::tools::worker::sym`]).
 pub fn derive() -> Result<Derivation, String> {
     let definitions = intermediates::definitions()?;
     let kinematics = constraints::derive()?;
