@@ -313,3 +313,84 @@ fn random_bicycles_pass_validation() {
             .unwrap_or_else(|e| panic!("{e}: {p:?}"));
     }
 }
+
+/// Hostile inputs, now that a full YAML parser reads the files: each is
+/// refused quickly, with a message, instead of hanging or exhausting memory.
+mod hostile {
+    use std::time::{Duration, Instant};
+
+    use super::*;
+
+    fn refused_quickly(e: impl FnOnce() -> ParameterError) -> ParameterError {
+        let start = Instant::now();
+        let e = e();
+        assert!(
+            start.elapsed() < Duration::from_secs(2),
+            "took {:?}",
+            start.elapsed()
+        );
+        e
+    }
+
+    #[test]
+    fn an_alias_bomb() {
+        let mut text = String::from("a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n");
+        for i in 1..10 {
+            let p = i - 1;
+            text += &format!(
+                "a{i}: &a{i} [*a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}]\n"
+            );
+        }
+        let e = refused_quickly(|| parse_yaml(&text, None).unwrap_err());
+        assert_eq!((e.kind, e.line), (ErrorKind::Syntax, Some(2)), "{e}");
+        assert!(e.rule.contains("aliases"), "{e}");
+    }
+
+    #[test]
+    fn deep_nesting() {
+        // Flow style: the YAML scanner's own recursion limit refuses it.
+        let text = "[".repeat(100_000) + &"]".repeat(100_000);
+        let e = refused_quickly(|| parse_yaml(&text, None).unwrap_err());
+        assert_eq!(e.kind, ErrorKind::Syntax);
+        assert!(e.rule.contains("recursion limit"), "{e}");
+        // Block style, within the scanner's limit: refused beyond eight levels.
+        let text: String = (0..20).map(|i| format!("{}a:\n", "  ".repeat(i))).collect();
+        let e = refused_quickly(|| parse_yaml(&text, None).unwrap_err());
+        assert_eq!((e.kind, e.line), (ErrorKind::Syntax, Some(9)), "{e}");
+        assert!(e.rule.contains("nested deeper than 8 levels"), "{e}");
+    }
+
+    #[test]
+    fn a_huge_file_and_an_endless_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let big = dir.path().join("big.txt");
+        std::fs::write(&big, "w = 1.02 ".repeat(400_000)).unwrap();
+        let e = refused_quickly(|| Bicycle::from_path(&big).unwrap_err());
+        assert_eq!(e.kind, ErrorKind::Io);
+        assert!(e.to_string().contains("not a parameter file"), "{e}");
+    }
+
+    #[test]
+    fn devices_and_fifos() {
+        let e = refused_quickly(|| Bicycle::from_path("/dev/zero").unwrap_err());
+        assert!(e.to_string().contains("not a regular file"), "{e}");
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("bike.yml");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let e = refused_quickly(|| Bicycle::from_path(&fifo).unwrap_err());
+            assert!(e.to_string().contains("not a regular file"), "{e}");
+        } else {
+            assert!(std::env::var_os("CI").is_none(), "mkfifo is missing");
+        }
+    }
+
+    #[test]
+    fn binary_garbage() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("bike.txt");
+        std::fs::write(&file, [0xff, 0xfe, 0x00, 0x41]).unwrap();
+        let e = refused_quickly(|| Bicycle::from_path(&file).unwrap_err());
+        assert!(e.to_string().contains("not UTF-8"), "{e}");
+    }
+}

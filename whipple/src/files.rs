@@ -12,9 +12,11 @@
 //! keeps where each node was, so errors can name the line.
 
 use std::fmt;
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use saphyr::{LoadableYamlNode, MarkedYaml, Scalar, YamlData};
+use saphyr_parser::{Event, Parser};
 
 use crate::tolerances::VALIDATION_RELATIVE;
 use crate::{Bicycle, Parameters};
@@ -79,15 +81,26 @@ struct Entry {
     line: usize,
 }
 
+/// The largest parameter file read. BicycleParameters' files are a few
+/// kilobytes; anything this size is not one, and is refused before it is
+/// parsed.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
+/// The deepest nesting of YAML mappings and sequences a parameter file may
+/// have (the nested format needs two).
+pub const MAX_YAML_DEPTH: usize = 8;
+
 /// Reads and validates a parameter file: `.yml`/`.yaml` as YAML, `.txt` as
-/// text, anything else by its content (`=` text, `:` YAML).
+/// text, anything else by its content (`=` text, `:` YAML). Only regular
+/// files of at most [`MAX_FILE_BYTES`] are read, so a FIFO, a device or a
+/// huge file is an error, not a hang.
 pub(crate) fn read(path: &Path) -> Result<Bicycle, ParameterError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ParameterError {
+    let text = read_text(path).map_err(|rule| ParameterError {
         kind: ErrorKind::Io,
         file: Some(path.to_path_buf()),
         line: None,
         parameter: None,
-        rule: format!("cannot read the file: {e}"),
+        rule,
     })?;
     let yaml = match path.extension().and_then(|e| e.to_str()) {
         Some("yml" | "yaml") => true,
@@ -102,6 +115,26 @@ pub(crate) fn read(path: &Path) -> Result<Bicycle, ParameterError> {
     bicycle.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
     bicycle.source = Some(path.to_path_buf());
     Ok(bicycle)
+}
+
+/// The file's text, or why it cannot be a parameter file.
+fn read_text(path: &Path) -> Result<String, String> {
+    let cannot = |e: std::io::Error| format!("cannot read the file: {e}");
+    let metadata = std::fs::metadata(path).map_err(cannot)?;
+    if !metadata.is_file() {
+        return Err("cannot read the file: not a regular file".into());
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(cannot)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(format!(
+            "larger than {} KiB: not a parameter file",
+            MAX_FILE_BYTES / 1024
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text: {e}"))
 }
 
 /// Parses BicycleParameters' text format, one `name = value` or
@@ -129,6 +162,7 @@ pub fn parse_text(text: &str, file: Option<&Path>) -> Result<Bicycle, ParameterE
 /// `"9.2+/-0.1"`; `file` only names the source in errors.
 pub fn parse_yaml(text: &str, file: Option<&Path>) -> Result<Bicycle, ParameterError> {
     let err = Errors { file };
+    check_shape(text, &err)?;
     let documents = MarkedYaml::load_from_str(text).map_err(|e| err.scan(text, &e))?;
     let root = match documents.as_slice() {
         [root] => root,
@@ -178,6 +212,34 @@ pub fn parse_yaml(text: &str, file: Option<&Path>) -> Result<Bicycle, ParameterE
         })
         .collect::<Result<Vec<_>, _>>()?;
     assemble(entries, &err)
+}
+
+/// Refuses, before anything is built, what no parameter file needs and a
+/// hostile one would use: aliases (an alias bomb expands a few lines into
+/// billions of nodes) and nesting deeper than [`MAX_YAML_DEPTH`].
+fn check_shape(text: &str, err: &Errors) -> Result<(), ParameterError> {
+    let mut depth = 0usize;
+    for event in Parser::new_from_str(text) {
+        let (event, span) = event.map_err(|e| err.scan(text, &e))?;
+        let line = span.start.line();
+        match event {
+            Event::Alias(_) => {
+                let rule = "YAML aliases (`*name`) are not allowed in a parameter file";
+                return Err(err.at(ErrorKind::Syntax, line, None, rule));
+            }
+            Event::MappingStart(..) | Event::SequenceStart(..) => {
+                depth += 1;
+                if depth > MAX_YAML_DEPTH {
+                    let rule =
+                        format!("nested deeper than {MAX_YAML_DEPTH} levels: not a parameter file");
+                    return Err(err.at(ErrorKind::Syntax, line, None, &rule));
+                }
+            }
+            Event::MappingEnd | Event::SequenceEnd => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 type Mapping<'a, 'input> = &'a saphyr::AnnotatedMapping<'input, MarkedYaml<'input>>;
