@@ -314,18 +314,41 @@ pub fn png(svg: &str) -> Result<Vec<u8>, PlotError> {
     pixmap.encode_png().map_err(error)
 }
 
-/// Writes `figure` to `path`: PNG when the name ends in `.png` (any case),
-/// SVG otherwise. The file is written beside its destination and renamed
-/// into place, so a failure leaves no half-written plot.
+/// The file formats a figure is written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Svg,
+    Png,
+}
+
+impl Format {
+    /// The format a file name asks for by its extension (any case), if it
+    /// is one of ours.
+    pub fn of(path: &Path) -> Option<Format> {
+        let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+        match extension.as_str() {
+            "svg" => Some(Format::Svg),
+            "png" => Some(Format::Png),
+            _ => None,
+        }
+    }
+}
+
+/// Writes `figure` to `path` as SVG or PNG, by the name's extension
+/// ([`Format::of`]; any other is an error). The file is written beside
+/// its destination and renamed into place, so a failure leaves no
+/// half-written plot.
 pub fn write(figure: &Figure, path: &Path) -> Result<(), PlotError> {
+    let format = Format::of(path).ok_or_else(|| {
+        PlotError(format!(
+            "{}: a plot is written as .svg or .png, not as this",
+            path.display()
+        ))
+    })?;
     let svg = figure.svg()?;
-    let png_wanted = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    let bytes = if png_wanted {
-        png(&svg)?
-    } else {
-        svg.into_bytes()
+    let bytes = match format {
+        Format::Png => png(&svg)?,
+        Format::Svg => svg.into_bytes(),
     };
     let cannot = |e: &dyn fmt::Display| PlotError(format!("{}: cannot write: {e}", path.display()));
     let dir = match path.parent() {

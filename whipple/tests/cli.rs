@@ -128,6 +128,9 @@ fn usage_errors_exit_2_and_bad_files_exit_1() {
         (vec![], "FILE"),
         (vec!["x.txt", "--speeds", "10:0:1"], "START:STOP:STEP"),
         (vec!["x.txt", "--bogus"], "--bogus"),
+        (vec!["x.txt", "--speeds", "0:10:inf"], "START:STOP:STEP"),
+        (vec!["x.txt", "--speeds", "nan:10:1"], "START:STOP:STEP"),
+        (vec!["x.txt", "--plot", "out.jpg"], ".svg or .png"),
     ] {
         let o = analyze(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");

@@ -21,9 +21,9 @@ pub struct Args {
     /// Print one JSON object instead of the report.
     #[arg(long)]
     json: bool,
-    /// Draw Figure 3 (eigenvalues against speed) over the speed range: PNG
-    /// when the name ends in `.png`, SVG otherwise.
-    #[arg(long, value_name = "OUT.svg|OUT.png")]
+    /// Draw Figure 3 (eigenvalues against speed) over the speed range, as
+    /// SVG or PNG by the file name's extension.
+    #[arg(long, value_name = "OUT.svg|OUT.png", value_parser = parse_plot)]
     plot: Option<PathBuf>,
 }
 
@@ -47,12 +47,21 @@ fn parse_speeds(text: &str) -> Result<Speeds, String> {
     let [start, stop, step] = parts[..] else {
         return Err(bad());
     };
-    if !(start >= 0.0 && stop >= start && step > 0.0 && stop.is_finite())
+    let finite = [start, stop, step].iter().all(|x| x.is_finite());
+    if !(finite && start >= 0.0 && stop >= start && step > 0.0)
         || (stop - start) / step > MAX_SPEEDS
     {
         return Err(bad());
     }
     Ok(Speeds { start, stop, step })
+}
+
+fn parse_plot(text: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(text);
+    match plot::Format::of(&path) {
+        Some(_) => Ok(path),
+        None => Err("expected a file name ending in .svg or .png".into()),
+    }
 }
 
 impl Speeds {
