@@ -306,3 +306,28 @@ fn capsize_closed_form_is_a_root_of_a0() {
         }
     }
 }
+
+/// Double roots that Newton's method cannot refine to one ulp (its
+/// iterates cycle at the rounding floor) or that sit among roots of a
+/// discriminant with a tiny leading coefficient are still found. The true
+/// speeds are from a 50-digit evaluation (issue #10, finding 1).
+#[test]
+fn double_roots_at_the_rounding_floor_are_kept() {
+    let mut zero_trail = whipple::Parameters::benchmark();
+    zero_trail.c = 0.0;
+    let mut no_gyro = whipple::Parameters::benchmark();
+    no_gyro.i_ryy = 1e-15;
+    no_gyro.i_fyy = 1e-15;
+    for (p, v_d, digits) in [(zero_trail, 0.0333785, 1e-6), (no_gyro, 0.85874, 1e-5)] {
+        let found = Bicycle::from(p).double_root_speeds();
+        println!("{found:?}");
+        let lowest = found
+            .first()
+            .unwrap_or_else(|| panic!("v_d ≈ {v_d} m/s lost"));
+        assert!(
+            (lowest.0 - v_d).abs() <= digits * v_d,
+            "v_d = {} m/s, want {v_d}",
+            lowest.0
+        );
+    }
+}

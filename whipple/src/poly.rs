@@ -117,33 +117,59 @@ impl Poly {
 }
 
 /// The root of `p` in [a, b], where p changes sign, by Newton steps kept
-/// inside a shrinking bracket (bisection when a step would leave it).
+/// inside a shrinking bracket, with a bisection whenever a step leaves the
+/// bracket or fails to halve it. Bisection splits the bracket in the
+/// middle of its floating-point numbers ([`split`]), not of its length, so
+/// that a bracket spanning many orders of magnitude (a polynomial with a
+/// tiny leading coefficient has a root bound like 1e36) still closes to
+/// adjacent floats within [`POLY_ROOT_MAX_ITERATIONS`].
 fn refine(p: &Poly, d: &Poly, mut a: f64, mut b: f64, fa: f64) -> f64 {
     let negative_at_a = fa < 0.0;
-    let mut x = 0.5 * (a + b);
+    let mut x = split(a, b);
     for _ in 0..POLY_ROOT_MAX_ITERATIONS {
         let fx = p.eval(x);
         if fx == 0.0 {
             return x;
         }
+        let width = b - a;
         if (fx < 0.0) == negative_at_a {
             a = x;
         } else {
             b = x;
         }
+        let middle = split(a, b);
+        if middle == a || middle == b {
+            return x; // a and b are adjacent floats
+        }
         let step = fx / d.eval(x);
         let newton = x - step;
-        let next = if newton > a && newton < b && step.is_finite() {
+        let halved = b - a <= 0.5 * width;
+        let next = if step.is_finite() && newton > a && newton < b && halved {
             newton
         } else {
-            0.5 * (a + b)
+            middle
         };
-        if next == x || b - a <= f64::EPSILON * x.abs().max(f64::MIN_POSITIVE) {
-            return next;
+        if next == x {
+            return x;
         }
         x = next;
     }
     x
+}
+
+/// The float halfway between `a` < `b` in their ordering as floats: for
+/// non-negative numbers the bit patterns are in the same order as the
+/// values, so the mean of the patterns halves the count of floats between.
+fn split(a: f64, b: f64) -> f64 {
+    if a >= 0.0 {
+        // `+ 0.0` turns −0.0 into 0.0, whose pattern is the smallest.
+        let (lo, hi) = ((a + 0.0).to_bits(), b.to_bits());
+        f64::from_bits(lo + (hi - lo) / 2)
+    } else if b <= 0.0 {
+        -split(-b, -a)
+    } else {
+        0.0
+    }
 }
 
 #[cfg(test)]
@@ -165,6 +191,34 @@ mod tests {
                 .real_roots_in(-5.0, 5.0)
                 .is_empty()
         );
+    }
+
+    #[test]
+    fn a_tiny_leading_coefficient_neither_hides_roots_nor_invents_them() {
+        // (x − 0.5)(x − 2)(x − 3)(1 + 1e-40 x): three roots near the origin
+        // and one at −1e40, so the root bound is about 1e40.
+        let p = Poly(vec![-3.0, 8.5, -5.5, 1.0]).mul(&Poly(vec![1.0, 1e-40]));
+        let bound = p.root_bound();
+        assert!(bound > 1e39, "{bound}");
+        let r = p.real_roots_in(0.0, bound);
+        assert_eq!(r.len(), 3, "{r:?}");
+        for (got, want) in r.iter().zip([0.5, 2.0, 3.0]) {
+            assert!((got - want).abs() < 1e-14, "{got} vs {want}");
+        }
+        let r = p.real_roots_in(-bound, 0.0);
+        assert_eq!(r.len(), 1, "{r:?}");
+        assert!((r[0] + 1e40).abs() < 1e26, "{}", r[0]);
+    }
+
+    #[test]
+    fn split_halves_the_floats_between() {
+        use super::split;
+        assert_eq!(split(1.0, 2.0), 1.5);
+        assert_eq!(split(-2.0, -1.0), -1.5);
+        assert_eq!(split(-1.0, 1.0), 0.0);
+        let m = split(0.0, 1e300);
+        assert_eq!(m.to_bits(), 1e300f64.to_bits() / 2);
+        assert_eq!(split(1.0, f64::from_bits(1f64.to_bits() + 1)), 1.0);
     }
 
     #[test]

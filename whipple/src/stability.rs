@@ -15,7 +15,8 @@ use nalgebra::Complex;
 
 use crate::poly::{Poly, horner};
 use crate::tolerances::{
-    DOUBLE_ROOT_MAX_ITERATIONS, DOUBLE_ROOT_RELATIVE, DOUBLE_ROOT_SIDE_STEP, WEAVE_AXIS_RELATIVE,
+    DOUBLE_ROOT_FLOOR_RELATIVE, DOUBLE_ROOT_MAX_ITERATIONS, DOUBLE_ROOT_RELATIVE,
+    DOUBLE_ROOT_SIDE_STEP, WEAVE_AXIS_RELATIVE,
 };
 use crate::{Bicycle, Parameters, closed_forms};
 
@@ -137,9 +138,7 @@ impl Bicycle {
             if v == 0.0 {
                 continue;
             }
-            let Some((v, s)) = double_root(&a, v, self.eigenvalues(v)) else {
-                continue;
-            };
+            let (v, s) = double_root(&a, v, self.eigenvalues(v));
             let eps = DOUBLE_ROOT_SIDE_STEP * v.max(1.0);
             let below = real_count(&self.eigenvalues(v - eps));
             let above = real_count(&self.eigenvalues(v + eps));
@@ -364,9 +363,16 @@ fn discriminant(a: &[Poly; 5]) -> Poly {
     })
 }
 
-/// Refines a double root near speed `v`: Newton's method on P = ∂P/∂s = 0
-/// in (s, v), from the closest pair of roots at `v`.
-fn double_root(a: &[Poly; 5], v: f64, roots: [Complex64; 4]) -> Option<(f64, f64)> {
+/// Refines a double root near speed `v` (a root of the discriminant):
+/// Newton's method on P = ∂P/∂s = 0 in (s, v), from the closest pair of
+/// roots at `v`. Newton converges quadratically until rounding stops it,
+/// so an iterate is accepted when its step is below
+/// [`DOUBLE_ROOT_RELATIVE`], or when the step has stopped shrinking (the
+/// rounding floor) while below [`DOUBLE_ROOT_FLOOR_RELATIVE`]. Where
+/// Newton cannot be used (a singular Jacobian, no convergence, a step to
+/// v ≤ 0), the discriminant's root and the pair's mean are kept as they
+/// are: a double root is never dropped for want of refinement.
+fn double_root(a: &[Poly; 5], v: f64, roots: [Complex64; 4]) -> (f64, f64) {
     let mut pair = (0, 1);
     for i in 0..4 {
         for j in i + 1..4 {
@@ -375,9 +381,10 @@ fn double_root(a: &[Poly; 5], v: f64, roots: [Complex64; 4]) -> Option<(f64, f64
             }
         }
     }
-    let mut s = 0.5 * (roots[pair.0].re + roots[pair.1].re);
-    let mut v = v;
+    let start = (v, 0.5 * (roots[pair.0].re + roots[pair.1].re));
+    let (mut v, mut s) = start;
     let da: Vec<Poly> = a.iter().map(Poly::derivative).collect();
+    let mut last_step = f64::INFINITY;
     for _ in 0..DOUBLE_ROOT_MAX_ITERATIONS {
         let ak: Vec<f64> = a.iter().map(|p| p.eval(v)).collect();
         let dak: Vec<f64> = da.iter().map(|p| p.eval(v)).collect();
@@ -390,20 +397,27 @@ fn double_root(a: &[Poly; 5], v: f64, roots: [Complex64; 4]) -> Option<(f64, f64
         let pv: f64 = (0..5).map(|k| dak[k] * pw(k)).sum();
         let psv: f64 = (1..5).map(|k| k as f64 * dak[k] * pw(k - 1)).sum();
         let det = ps * psv - pv * pss;
-        if det == 0.0 {
-            return None;
-        }
         let ds = (p * psv - pv * ps) / det;
         let dv = (ps * ps - p * pss) / det;
+        if !(ds.is_finite() && dv.is_finite()) {
+            break;
+        }
+        // The step relative to the size of the root, the larger of the two.
+        let step = (ds.abs() / s.abs().max(1.0)).max(dv.abs() / v.abs().max(1.0));
+        if step <= DOUBLE_ROOT_RELATIVE
+            || (step >= 0.5 * last_step && step <= DOUBLE_ROOT_FLOOR_RELATIVE)
+        {
+            return if v - dv > 0.0 {
+                (v - dv, s - ds)
+            } else {
+                start
+            };
+        }
+        last_step = step;
         s -= ds;
         v -= dv;
-        if ds.abs() <= DOUBLE_ROOT_RELATIVE * s.abs().max(1.0)
-            && dv.abs() <= DOUBLE_ROOT_RELATIVE * v.abs().max(1.0)
-        {
-            return (v > 0.0).then_some((v, s));
-        }
     }
-    None
+    start
 }
 
 #[cfg(test)]

@@ -16,7 +16,16 @@ pub const WEAVE_AXIS_RELATIVE: f64 = 1e-6;
 /// both steps are below this, relative to |s| and |v| (at least 1).
 pub const DOUBLE_ROOT_RELATIVE: f64 = 1e-15;
 
-/// Newton steps allowed for a double root before it is given up.
+/// Where rounding stops Newton's method short of [`DOUBLE_ROOT_RELATIVE`]
+/// (a step no smaller than half the one before: the iterates cycle at the
+/// rounding floor), the double root is accepted when the step is below
+/// this, relative as above. A double root is ill-conditioned (a square-root
+/// singularity), so its floor can lie well above one ulp: 6e-14 for the
+/// benchmark bicycle with zero trail.
+pub const DOUBLE_ROOT_FLOOR_RELATIVE: f64 = 1e-10;
+
+/// Newton steps allowed for a double root; without convergence by then
+/// the discriminant's root is kept unrefined.
 pub const DOUBLE_ROOT_MAX_ITERATIONS: usize = 50;
 
 /// Where a double root is confirmed, the real roots are counted at
