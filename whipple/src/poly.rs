@@ -117,21 +117,22 @@ impl Poly {
 }
 
 /// The root of `p` in [a, b], where p changes sign, by Newton steps kept
-/// inside a shrinking bracket, with a bisection whenever a step leaves the
-/// bracket or fails to halve it. Bisection splits the bracket in the
-/// middle of its floating-point numbers ([`split`]), not of its length, so
-/// that a bracket spanning many orders of magnitude (a polynomial with a
-/// tiny leading coefficient has a root bound like 1e36) still closes to
-/// adjacent floats within [`POLY_ROOT_MAX_ITERATIONS`].
+/// inside a shrinking bracket, with a bisection whenever a step would
+/// leave the bracket or is not at most half the step before it (the
+/// safeguard of Numerical Recipes' `rtsafe`). Bisection splits the bracket
+/// in the middle of its floating-point numbers ([`split`]), not of its
+/// length, so that a bracket spanning many orders of magnitude (a
+/// polynomial with a tiny leading coefficient has a root bound like 1e36)
+/// still closes to adjacent floats within [`POLY_ROOT_MAX_ITERATIONS`].
 fn refine(p: &Poly, d: &Poly, mut a: f64, mut b: f64, fa: f64) -> f64 {
     let negative_at_a = fa < 0.0;
-    let mut x = split(a, b);
+    let mut x = 0.5 * (a + b);
+    let mut previous_step = b - a;
     for _ in 0..POLY_ROOT_MAX_ITERATIONS {
         let fx = p.eval(x);
         if fx == 0.0 {
             return x;
         }
-        let width = b - a;
         if (fx < 0.0) == negative_at_a {
             a = x;
         } else {
@@ -143,12 +144,13 @@ fn refine(p: &Poly, d: &Poly, mut a: f64, mut b: f64, fa: f64) -> f64 {
         }
         let step = fx / d.eval(x);
         let newton = x - step;
-        let halved = b - a <= 0.5 * width;
-        let next = if step.is_finite() && newton > a && newton < b && halved {
-            newton
-        } else {
-            middle
-        };
+        let next =
+            if step.is_finite() && newton > a && newton < b && step.abs() <= 0.5 * previous_step {
+                newton
+            } else {
+                middle
+            };
+        previous_step = (next - x).abs();
         if next == x {
             return x;
         }
