@@ -89,10 +89,10 @@ impl Poly {
         if p.0.len() <= 1 || lo > hi {
             return Vec::new();
         }
-        let mut cuts = vec![lo];
-        cuts.extend(p.derivative().real_roots_in(lo, hi));
-        cuts.push(hi);
         let d = p.derivative();
+        let mut cuts = vec![lo];
+        cuts.extend(d.real_roots_in(lo, hi));
+        cuts.push(hi);
         let mut roots: Vec<f64> = Vec::new();
         for w in cuts.windows(2) {
             let (a, b) = (w[0], w[1]);
