@@ -254,7 +254,13 @@ void whipple_characteristic(const whipple_parameters *p, double a[5][5])
 
 double whipple_capsize_speed_squared(const whipple_parameters *p)
 {
-    double m[4], c1[4], k0[4], k2[4];
-    whipple_canonical(p, m, c1, k0, k2);
-    return p->g * (whipple_sq(k0[1]) - k0[0] * k0[3]) / (k0[0] * k2[3] - k0[1] * k2[1]);
+    whipple_intermediates q;
+    double numerator, denominator;
+    whipple_intermediates_compute(p, &q);
+    denominator = (q.m_t * q.z_t * q.s_f * q.sin_lambda + q.s_t * q.s_a) * q.cos_lambda / p->w;
+    if (denominator == 0.0) {
+        return NAN; /* a0 does not depend on v: no capsize speed */
+    }
+    numerator = p->g * q.s_a * (q.m_t * q.z_t * q.sin_lambda + q.s_a);
+    return numerator / denominator;
 }

@@ -112,8 +112,10 @@ double whipple_k2_delta_delta(const whipple_parameters *p); /* (A.24) */
  * a[k][j] is the coefficient of s^k v^j. */
 void whipple_characteristic(const whipple_parameters *p, double a[5][5]);
 
-/* The capsize speed squared, the root of a0(v) = 0 in v^2; not positive when
- * the bicycle has no capsize speed. */
+/* The capsize speed squared, the root of a0(v) = 0 in v^2, written so that
+ * it keeps its relative accuracy however small the gyroscopic effect. Not
+ * positive when the bicycle has no capsize speed; NaN when a0 does not
+ * depend on v (no gyroscopic effect), where there is none either. */
 double whipple_capsize_speed_squared(const whipple_parameters *p);
 
 /* The inertia of the forward-speed equation (5.2), m_thetaR thetaR'' = T_thetaR. */

@@ -337,16 +337,21 @@ pub fn characteristic(p: &Parameters) -> [[f64; 5]; 5] {
 
 /// The capsize speed squared, v_c², the root of a0(v) = 0 in v²: a0 is
 /// quadratic in v² in general, but its v⁴ coefficient det K2 vanishes
-/// identically (K2_φφ = K2_δφ = 0), which leaves v_c² = −a00 / a02.
-/// Not positive when the bicycle has no capsize speed.
+/// identically (K2_φφ = K2_δφ = 0), which leaves v_c² = −a00 / a02. Both
+/// are written in the intermediates with the terms that cancel between
+/// the entries removed, so v_c² keeps its relative accuracy however small
+/// the gyroscopic effect.
+///
+/// Not positive when the bicycle has no capsize speed, and NaN when a0
+/// does not depend on v at all (a02 = 0: no gyroscopic effect), where
+/// there is none either.
 #[inline]
 pub fn capsize_speed_squared(p: &Parameters) -> f64 {
-    let [
-        [_, _, _, _],
-        [_, _, _, _],
-        [k0_phi_phi, k0_phi_delta, _, k0_delta_delta],
-        [_, k2_phi_delta, _, k2_delta_delta],
-    ] = canonical(p);
-    p.g * (k0_phi_delta.powi(2) - k0_phi_phi * k0_delta_delta)
-        / (k0_phi_phi * k2_delta_delta - k0_phi_delta * k2_phi_delta)
+    let q = Intermediates::new(p);
+    let denominator = (q.m_t * q.z_t * q.s_f * q.sin_lambda + q.s_t * q.s_a) * q.cos_lambda / p.w;
+    if denominator == 0.0 {
+        return f64::NAN;
+    }
+    let numerator = p.g * q.s_a * (q.m_t * q.z_t * q.sin_lambda + q.s_a);
+    numerator / denominator
 }

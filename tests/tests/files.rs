@@ -63,18 +63,28 @@ fn real_bicycles_load_and_analyse() {
 }
 
 #[test]
-fn a_measured_bicycle_that_breaks_the_triangle_inequality_is_refused() {
+fn measurement_noise_in_the_triangle_inequality_is_a_warning_with_its_margin() {
     // The Batavus Browser's published rear frame inertia (BicycleParameters'
     // benchmark-browser.yml) has principal moments 0.806, 1.316, 0.481:
-    // 1.316 > 0.806 + 0.481, which no rigid body can have.
-    let e = Bicycle::from_path(data("browser.yml")).unwrap_err();
-    println!("{e}");
+    // 1.316 > 0.806 + 0.481 by 2.3 %, measurement noise.
+    let b = Bicycle::from_path(data("browser.yml")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(b.warnings.len(), 1, "{:?}", b.warnings);
+    let w = &b.warnings[0];
+    println!("{w}");
+    assert_eq!((w.parameter.as_deref(), w.line), (Some("IByy"), Some(5)));
+    assert!(w.message.contains("triangle inequality by 2.33 %"), "{w}");
+    assert!(
+        w.to_string()
+            .starts_with(&format!("{}:5: IByy: ", data("browser.yml").display()))
+    );
+    // Beyond the noise it is an error.
+    let text = std::fs::read_to_string(data("browser.yml")).unwrap();
+    let e = parse_yaml(&text.replace("IByy: 1.3163960125", "IByy: 1.4"), None).unwrap_err();
     assert_eq!(
         (e.kind, e.parameter.as_deref()),
         (ErrorKind::Physical, Some("IByy"))
     );
-    assert!(e.rule.contains("triangle inequality"), "{e}");
-    assert_eq!(e.line, Some(5));
+    assert!(e.rule.contains("by 8.8"), "{e}");
 }
 
 /// The benchmark text file with one line replaced (or appended).
@@ -98,26 +108,33 @@ fn line_of(text: &str, needle: &str) -> usize {
 
 #[test]
 fn every_rule_is_enforced_with_file_line_parameter_and_rule() {
-    let cases: [(&str, &str, ErrorKind, &str, &str); 16] = [
+    let cases: [(&str, &str, ErrorKind, &str, &str); 17] = [
         (
             "mB = 85.0+/-0.1",
             "mB = -85.0",
             ErrorKind::Physical,
             "mB",
-            "must be positive",
+            "must not be negative",
         ),
         (
             "mF = 3.0+/-0.01",
-            "mF = 0",
+            "mF = -3",
             ErrorKind::Physical,
             "mF",
-            "must be positive",
+            "must not be negative",
         ),
         (
             "rR = 0.3+/-0.001",
             "rR = -0.3",
             ErrorKind::Physical,
             "rR",
+            "must not be negative",
+        ),
+        (
+            "g = 9.81+/-0.01",
+            "g = -9.81",
+            ErrorKind::Physical,
+            "g",
             "must be positive",
         ),
         (
@@ -139,14 +156,14 @@ fn every_rule_is_enforced_with_file_line_parameter_and_rule() {
             "IBxz = 6.0",
             ErrorKind::Physical,
             "IBxz",
-            "not positive definite",
+            "not positive semidefinite",
         ),
         (
             "IHzz = 0.00708+/-0.0001",
             "IHzz = -0.00708",
             ErrorKind::Physical,
             "IHzz",
-            "not positive definite",
+            "not positive semidefinite",
         ),
         (
             "IByy = 11.0+/-0.1",
@@ -206,9 +223,9 @@ fn every_rule_is_enforced_with_file_line_parameter_and_rule() {
         ),
         (
             "",
-            "IQxx = 1.0",
+            "IBzx = 1.0",
             ErrorKind::Unknown,
-            "IQxx",
+            "IBzx",
             "unknown parameter",
         ),
     ];
@@ -240,7 +257,10 @@ fn missing_duplicate_and_malformed() {
         (e.kind, e.parameter.as_deref(), e.line),
         (ErrorKind::Missing, Some("IHxx"), None)
     );
-    assert_eq!(e.to_string(), "bike.txt: IHxx: missing");
+    assert_eq!(
+        e.to_string(),
+        "bike.txt: IHxx: missing (the file gives 25 of the 26 benchmark parameters)"
+    );
 
     let e = error(&broken("", "w = 1.1"));
     assert_eq!(e.kind, ErrorKind::Duplicate);
@@ -279,6 +299,183 @@ fn yaml_errors_name_file_and_line() {
     assert_eq!(
         (e.kind, e.parameter.as_deref()),
         (ErrorKind::Unknown, Some("IBqq"))
+    );
+}
+
+/// BicycleParameters 1.5.2's published parameter files (copied into
+/// `whipple/tests/data/bicycleparameters/` with its licence), each with
+/// what reading it must give: the warnings, or the error and why.
+#[test]
+fn bicycleparameters_published_files() {
+    use ErrorKind::*;
+    // (file, Ok(warnings on these parameters) or Err((kind, parameter, rule)))
+    type Expected = Result<&'static [&'static str], (ErrorKind, &'static str, &'static str)>;
+    let cases: [(&str, Expected); 24] = [
+        ("Balanceassistv1Benchmark.txt", Ok(&[])),
+        ("BenchmarkBenchmark.txt", Ok(&[])),
+        ("BrowserBenchmark.txt", Ok(&["IByy"])),
+        ("BrowserinsBenchmark.txt", Ok(&[])),
+        ("CrescendoBenchmark.txt", Ok(&[])),
+        ("FisherBenchmark.txt", Ok(&[])),
+        ("PistaBenchmark.txt", Ok(&[])),
+        ("SilverBenchmark.txt", Ok(&[])), // IRzz, IFzz, yB, yH: consistent
+        ("TmsBenchmark.txt", Ok(&[])),    // the two-mass skate: r = 0, point masses
+        ("YellowBenchmark.txt", Ok(&["IHxz"])),
+        ("YellowrevBenchmark.txt", Ok(&["IHxz"])),
+        ("benchmark-benchmark.yml", Ok(&[])), // a `description: |` block
+        ("benchmark-browser.yml", Ok(&["IByy"])),
+        ("benchmark-pista.yml", Ok(&[])),
+        ("benchmark-pistarider.yml", Ok(&[])),
+        ("benchmark-pistarideroptimized3ms.yml", Ok(&[])),
+        (
+            "RigidBenchmark.txt",
+            Err((Unsupported, "IGxx", "rigid body `G`")),
+        ),
+        ("JasonBrowserBenchmark.txt", Err((Missing, "w", "rider"))),
+        ("JasonRigidBenchmark.txt", Err((Missing, "w", "rider"))),
+        (
+            "JasonBalanceassistv1Benchmark.txt",
+            Err((Missing, "w", "rider")),
+        ),
+        (
+            "principal-browserjason.yml",
+            Err((Unsupported, "parameterization", "principal")),
+        ),
+        (
+            "principal-extendedoptf.yml",
+            Err((Unsupported, "alphaD", "principal")),
+        ),
+        // Optimization results that no rigid body can have: I_Hyy = 0 with
+        // I_Hxx, I_Hzz > 0, and a rear wheel with I_yy = 5 I_xx.
+        (
+            "benchmark-extendedoptc.yml",
+            Err((Physical, "IHxz", "triangle inequality by 831")),
+        ),
+        (
+            "benchmark-realizedopttwo.yml",
+            Err((Physical, "IRyy", "I_yy ≤ 2 I_xx")),
+        ),
+    ];
+    for (file, expected) in cases {
+        let path = data(&format!("bicycleparameters/{file}"));
+        match (Bicycle::from_path(&path), expected) {
+            (Ok(b), Ok(warned)) => {
+                let got: Vec<_> = b
+                    .warnings
+                    .iter()
+                    .map(|w| w.parameter.as_deref().unwrap())
+                    .collect();
+                assert_eq!(got, warned, "{file}: {:?}", b.warnings);
+                assert!(b.capsize_speed().is_none_or(|v| v > 0.0));
+                println!("{file}: loads; v_w {:?}", b.weave_speed());
+            }
+            (Err(e), Err((kind, parameter, rule))) => {
+                println!("{file}: {e}");
+                assert_eq!(
+                    (e.kind, e.parameter.as_deref()),
+                    (kind, Some(parameter)),
+                    "{e}"
+                );
+                assert!(e.rule.contains(rule), "{e}");
+                assert!(
+                    e.to_string().starts_with(&path.display().to_string()),
+                    "{e}"
+                );
+            }
+            (got, want) => panic!("{file}: {got:?}, expected {want:?}"),
+        }
+    }
+    // The physically impossible ones load when validation is waived, with
+    // every broken rule as a warning.
+    let path = data("bicycleparameters/benchmark-realizedopttwo.yml");
+    let b = Bicycle::from_path_with(&path, whipple::Validation::WarnOnly).unwrap();
+    assert_eq!(b.warnings.len(), 1, "{:?}", b.warnings);
+    assert!(
+        b.weave_speed().is_some()
+            || b.capsize_speed().is_some()
+            || b.stable_speeds(10.0).is_empty()
+    );
+}
+
+#[test]
+fn constructs_bicycleparameters_writes() {
+    let nested = std::fs::read_to_string(data("benchmark-nested.yml")).unwrap();
+    let text = std::fs::read_to_string(data("benchmark.txt")).unwrap();
+    let benchmark = Parameters::benchmark();
+    // A byte order mark, `±` with and without spaces, a document end marker.
+    let b = parse_yaml(&format!("\u{feff}{nested}"), None).unwrap();
+    assert_eq!(b.parameters, benchmark);
+    let b = parse_text(&format!("\u{feff}{text}"), None).unwrap();
+    assert_eq!(b.parameters, benchmark);
+    let b = parse_text(&text.replace("+/-", " ± "), None).unwrap();
+    assert_eq!(
+        b.uncertainties,
+        parse_text(&text, None).unwrap().uncertainties
+    );
+    let b = parse_text(&text.replace("+/-", "±"), None).unwrap();
+    assert_eq!(
+        b.uncertainties,
+        parse_text(&text, None).unwrap().uncertainties
+    );
+    let b = parse_yaml(&format!("{nested}...\n"), None).unwrap();
+    assert_eq!(b.parameters, benchmark);
+    let b = parse_yaml(&format!("---\n{nested}...\n"), None).unwrap();
+    assert_eq!(b.parameters, benchmark);
+    // Implied keys: read and checked.
+    let flat = std::fs::read_to_string(data("benchmark-flat.yml")).unwrap();
+    let ok = format!("{flat}IRzz: 0.0603\nIFzz: 0.1405\nyB: 0.0\nyH: 0\n");
+    assert!(parse_yaml(&ok, None).unwrap().warnings.is_empty());
+    let e = parse_yaml(&format!("{flat}IRzz: 0.09\n"), None).unwrap_err();
+    assert_eq!(
+        (e.kind, e.parameter.as_deref()),
+        (ErrorKind::Physical, Some("IRzz"))
+    );
+    assert!(
+        e.rule.contains("must be equal to IRxx (0.0603), not 0.09"),
+        "{e}"
+    );
+    let b = parse_yaml(&format!("{flat}IRzz: 0.061\n"), None).unwrap();
+    assert!(
+        b.warnings[0].message.contains("measurement noise"),
+        "{:?}",
+        b.warnings
+    );
+    let e = parse_yaml(&format!("{flat}yB: 0.1\n"), None).unwrap_err();
+    assert_eq!(e.parameter.as_deref(), Some("yB"));
+    // What is not BicycleParameters' format: errors.
+    let e = parse_yaml(&format!("{nested}speed: 5\n"), None).unwrap_err();
+    assert_eq!(
+        (e.kind, e.parameter.as_deref()),
+        (ErrorKind::Unknown, Some("speed"))
+    );
+    assert!(e.rule.contains("outside `values:`"), "{e}");
+    let e = parse_yaml(&format!("{nested}---\n{nested}"), None).unwrap_err();
+    assert!(e.rule.contains("several"), "{e}");
+    let e = parse_yaml(&flat.replace("g: 9.81", "g: 0"), None).unwrap_err();
+    assert_eq!(
+        (e.kind, e.parameter.as_deref()),
+        (ErrorKind::Physical, Some("g"))
+    );
+}
+
+#[test]
+fn bicycles_users_bring_at_the_edges_of_validity() {
+    // A massless fork, no gyroscopic effect, skates (r = 0): valid.
+    let mut p = Parameters::benchmark();
+    p.m_h = 0.0;
+    (p.i_hxx, p.i_hyy, p.i_hzz, p.i_hxz) = (0.0, 0.0, 0.0, 0.0);
+    assert_eq!(Bicycle::from(p).validate(), Ok(vec![]));
+    let mut p = Parameters::benchmark();
+    (p.i_ryy, p.i_fyy) = (0.0, 0.0);
+    assert_eq!(Bicycle::from(p).validate(), Ok(vec![]));
+    // Nothing resists steering: a singular mass matrix.
+    let mut p = Parameters::benchmark();
+    (p.m_h, p.m_f, p.i_fxx, p.i_fyy) = (0.0, 0.0, 0.0, 0.0);
+    (p.i_hxx, p.i_hyy, p.i_hzz, p.i_hxz) = (0.0, 0.0, 0.0, 0.0);
+    let e = Bicycle::from(p).validate().unwrap_err();
+    assert!(
+        e.rule.contains("mass matrix M is not positive definite"),
+        "{e}"
     );
 }
 

@@ -17,7 +17,7 @@ fn failing(report: &Report) -> Vec<String> {
 fn both_derivations_and_appendix_a_agree_exactly() {
     let report = sym(|| verify::run().expect("verify"));
     print!("{}", report.render());
-    assert_eq!(report.entries.len(), 17, "16 entries and (5.2)");
+    assert_eq!(report.entries.len(), 18, "16 entries, v_c² and (5.2)");
     assert_eq!(report.kinematics.len(), 7);
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));
 }
@@ -75,7 +75,22 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
     );
     let text = report.render();
     assert!(text.contains("DIFFER  C1_δφ"), "{text}");
-    assert!(text.contains("1 of 24 checks DIFFER: C1_δφ"), "{text}");
+    assert!(text.contains("1 of 25 checks DIFFER: C1_δφ"), "{text}");
+}
+
+#[test]
+fn a_wrong_capsize_speed_is_caught() {
+    // The cancellation-free v_c² with the m_T z_T S_A terms put back in
+    // only one place (as a slip in the algebra would): caught.
+    let failures = sym(|| {
+        let first = bodies::derive().expect("first principles");
+        let mut paper = derive::derive().expect("Appendix B");
+        let extra = symbols::expr("m_T*z_T*S_A*cos(lambda)/w").unwrap();
+        paper.characteristic.capsize_denominator =
+            &paper.characteristic.capsize_denominator + extra;
+        failing(&verify::compare(&first, &paper).expect("compare"))
+    });
+    assert_eq!(failures, ["capsize v_c²"]);
 }
 
 #[test]

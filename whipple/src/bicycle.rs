@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::files::{self, ParameterError};
+use crate::files::{self, ParameterError, ParameterWarning, Validation};
 use crate::{Canonical, Parameters};
 
 /// A bicycle: the 26 benchmark parameters (Table 1 of Meijaard et al.
@@ -28,6 +28,10 @@ pub struct Bicycle {
     pub name: Option<String>,
     /// The file the parameters were read from.
     pub source: Option<PathBuf>,
+    /// What reading the file found but did not refuse: rules broken within
+    /// measurement noise, or every broken rule under
+    /// [`Validation::WarnOnly`]. Show them to the user.
+    pub warnings: Vec<ParameterWarning>,
 }
 
 impl Bicycle {
@@ -43,17 +47,37 @@ impl Bicycle {
     /// (`IBxx = 9.2+/-0.1`) or its YAML sets, flat or nested (see
     /// [`crate::files`]). Every error names the file, the line where there
     /// is one, the parameter and the rule it broke.
+    /// Rules broken within measurement noise are kept in
+    /// [`Bicycle::warnings`].
     pub fn from_path(path: impl AsRef<Path>) -> Result<Self, ParameterError> {
-        files::read(path.as_ref())
+        files::read(path.as_ref(), Validation::Strict)
+    }
+
+    /// [`Bicycle::from_path`] with the physical rules applied as
+    /// `validation` says: [`Validation::WarnOnly`] turns every broken rule
+    /// into a warning (the command's `--no-validate`).
+    pub fn from_path_with(
+        path: impl AsRef<Path>,
+        validation: Validation,
+    ) -> Result<Self, ParameterError> {
+        files::read(path.as_ref(), validation)
     }
 
     /// Checks the physical rules of a standing bicycle (spec §2): finite
-    /// values, positive wheelbase, radii and masses, |λ| < π/2, frame
-    /// inertia tensors positive definite with principal moments that obey
-    /// the triangle inequality, wheels with positive inertias and
-    /// I_yy ≤ 2 I_xx, and both frames' centres of mass above the ground.
-    pub fn validate(&self) -> Result<(), ParameterError> {
-        files::check(&self.parameters, |i| (Parameters::FIELDS[i], None)).map_err(|mut e| {
+    /// values, positive wheelbase and gravity, radii and masses not
+    /// negative with some mass in all, |λ| < π/2, frame inertia tensors
+    /// positive semidefinite with principal moments that obey the triangle
+    /// inequality, wheels with I_yy ≤ 2 I_xx, both frames' centres of mass
+    /// above the ground, and a positive definite mass matrix. Returns the
+    /// rules broken within measurement noise
+    /// ([`crate::tolerances::MEASUREMENT_NOISE_RELATIVE`]) as warnings.
+    pub fn validate(&self) -> Result<Vec<ParameterWarning>, ParameterError> {
+        files::check(
+            &self.parameters,
+            |i| (Parameters::FIELDS[i], None),
+            Validation::Strict,
+        )
+        .map_err(|mut e| {
             e.file.clone_from(&self.source);
             e
         })
@@ -76,6 +100,7 @@ impl From<Parameters> for Bicycle {
             speed_uncertainty: None,
             name: None,
             source: None,
+            warnings: Vec::new(),
         }
     }
 }

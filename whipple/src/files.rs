@@ -10,6 +10,14 @@
 //! IByy IBzz IBxz xH zH mH IHxx IHyy IHzz IHxz rF mF IFxx IFyy`, and an
 //! optional speed `v`). YAML is read with saphyr, a YAML 1.2 parser that
 //! keeps where each node was, so errors can name the line.
+//!
+//! BicycleParameters' files also carry keys the 26 parameters imply:
+//! `IRzz` and `IFzz` (a wheel is symmetric about its axle, so they equal
+//! `IRxx` and `IFxx`) and `yB`, `yH` (the frames are symmetric about the
+//! x–z plane, so they are 0). They are read and checked against what they
+//! must be. Files with more rigid bodies than the four of the Whipple
+//! model (`IGxx`, `mS`, ...) are refused, saying so. A UTF-8 byte order
+//! mark is skipped and `±` is read like `+/-`.
 
 use std::fmt;
 use std::io::Read;
@@ -18,7 +26,7 @@ use std::path::{Path, PathBuf};
 use saphyr::{LoadableYamlNode, MarkedYaml, Scalar, YamlData};
 use saphyr_parser::{Event, Parser};
 
-use crate::tolerances::VALIDATION_RELATIVE;
+use crate::tolerances::{MEASUREMENT_NOISE_RELATIVE, VALIDATION_RELATIVE};
 use crate::{Bicycle, Parameters};
 
 /// What rule a parameter set broke.
@@ -40,6 +48,9 @@ pub enum ErrorKind {
     NotFinite,
     /// A physical rule of spec §2 (mass, radius, angle, inertia, ...).
     Physical,
+    /// Something the benchmark parameterization cannot represent (more
+    /// rigid bodies, another parameterization).
+    Unsupported,
 }
 
 /// A bad parameter set: the file (and line, where there is one), the
@@ -56,21 +67,86 @@ pub struct ParameterError {
 
 impl fmt::Display for ParameterError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if let Some(file) = &self.file {
-            write!(f, "{}", file.display())?;
-            if let Some(line) = self.line {
-                write!(f, ":{line}")?;
-            }
-            write!(f, ": ")?;
-        }
-        if let Some(p) = &self.parameter {
-            write!(f, "{p}: ")?;
-        }
+        locate(
+            f,
+            self.file.as_deref(),
+            self.line,
+            self.parameter.as_deref(),
+        )?;
         write!(f, "{}", self.rule)
     }
 }
 
 impl std::error::Error for ParameterError {}
+
+/// A rule a parameter set breaks by no more than measurement noise (see
+/// [`crate::tolerances::MEASUREMENT_NOISE_RELATIVE`]), or any rule it
+/// breaks when read with [`Validation::WarnOnly`]. Displayed like
+/// [`ParameterError`]: `file:line: parameter: message`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParameterWarning {
+    pub file: Option<PathBuf>,
+    pub line: Option<usize>,
+    pub parameter: Option<String>,
+    pub message: String,
+}
+
+impl fmt::Display for ParameterWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        locate(
+            f,
+            self.file.as_deref(),
+            self.line,
+            self.parameter.as_deref(),
+        )?;
+        write!(f, "{}", self.message)
+    }
+}
+
+impl From<ParameterError> for ParameterWarning {
+    fn from(e: ParameterError) -> Self {
+        ParameterWarning {
+            file: e.file,
+            line: e.line,
+            parameter: e.parameter,
+            message: e.rule,
+        }
+    }
+}
+
+/// `file:line: parameter: `, as much of it as is known.
+fn locate(
+    f: &mut fmt::Formatter<'_>,
+    file: Option<&Path>,
+    line: Option<usize>,
+    parameter: Option<&str>,
+) -> fmt::Result {
+    if let Some(file) = file {
+        write!(f, "{}", file.display())?;
+        if let Some(line) = line {
+            write!(f, ":{line}")?;
+        }
+        write!(f, ": ")?;
+    }
+    if let Some(p) = parameter {
+        write!(f, "{p}: ")?;
+    }
+    Ok(())
+}
+
+/// How the physical rules are applied to a parameter set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Validation {
+    /// A broken rule is an error, except a triangle inequality or
+    /// consistency rule broken by no more than measurement noise, which is
+    /// a warning.
+    #[default]
+    Strict,
+    /// Every broken physical rule is a warning (`--no-validate`), for
+    /// users who know better. Values that are not finite numbers, and
+    /// what the model cannot represent, are still errors.
+    WarnOnly,
+}
 
 /// One value read from a file, with where it was.
 #[derive(Clone)]
@@ -90,11 +166,12 @@ pub const MAX_FILE_BYTES: u64 = 1 << 20;
 /// have (the nested format needs two).
 pub const MAX_YAML_DEPTH: usize = 8;
 
-/// Reads and validates a parameter file: `.yml`/`.yaml` as YAML, `.txt` as
-/// text, anything else by its content (`=` text, `:` YAML). Only regular
-/// files of at most [`MAX_FILE_BYTES`] are read, so a FIFO, a device or a
-/// huge file is an error, not a hang.
-pub(crate) fn read(path: &Path) -> Result<Bicycle, ParameterError> {
+/// Reads a parameter file and applies the physical rules as `validation`
+/// says: `.yml`/`.yaml` as YAML, `.txt` as text, anything else by its
+/// content (`=` text, `:` YAML). Only regular files of at most
+/// [`MAX_FILE_BYTES`] are read, so a FIFO, a device or a huge file is an
+/// error, not a hang.
+pub(crate) fn read(path: &Path, validation: Validation) -> Result<Bicycle, ParameterError> {
     let text = read_text(path).map_err(|rule| ParameterError {
         kind: ErrorKind::Io,
         file: Some(path.to_path_buf()),
@@ -107,14 +184,25 @@ pub(crate) fn read(path: &Path) -> Result<Bicycle, ParameterError> {
         Some("txt") => false,
         _ => first_content_line(&text).is_some_and(|l| !l.contains('=') && l.contains(':')),
     };
+    let err = Errors {
+        file: Some(path),
+        validation,
+    };
     let mut bicycle = if yaml {
-        parse_yaml(&text, Some(path))
+        yaml_entries(without_bom(&text), &err)
     } else {
-        parse_text(&text, Some(path))
-    }?;
+        text_entries(without_bom(&text), &err)
+    }
+    .and_then(|entries| assemble(entries, &err))?;
     bicycle.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
     bicycle.source = Some(path.to_path_buf());
     Ok(bicycle)
+}
+
+/// `text` without a leading UTF-8 byte order mark, which some editors on
+/// Windows write.
+fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 /// The file's text, or why it cannot be a parameter file.
@@ -138,10 +226,24 @@ fn read_text(path: &Path) -> Result<String, String> {
 }
 
 /// Parses BicycleParameters' text format, one `name = value` or
-/// `name = value+/-uncertainty` per line; `file` only names the source in
-/// errors.
+/// `name = value+/-uncertainty` per line, and validates it strictly;
+/// `file` only names the source in errors.
 pub fn parse_text(text: &str, file: Option<&Path>) -> Result<Bicycle, ParameterError> {
-    let err = Errors { file };
+    let err = Errors::strict(file);
+    text_entries(without_bom(text), &err).and_then(|entries| assemble(entries, &err))
+}
+
+/// Parses a BicycleParameters YAML parameter set, flat (`IBxx: 9.2`) or
+/// nested (`values:` beside `parameterization: benchmark` and the
+/// metadata keys `parameters`, `rider`, `description`), and validates it
+/// strictly. A value may be a number or a string `"9.2+/-0.1"`; `file`
+/// only names the source in errors.
+pub fn parse_yaml(text: &str, file: Option<&Path>) -> Result<Bicycle, ParameterError> {
+    let err = Errors::strict(file);
+    yaml_entries(without_bom(text), &err).and_then(|entries| assemble(entries, &err))
+}
+
+fn text_entries(text: &str, err: &Errors) -> Result<Vec<Entry>, ParameterError> {
     let mut entries = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let line = strip_comment(raw).trim();
@@ -153,16 +255,14 @@ pub fn parse_text(text: &str, file: Option<&Path>) -> Result<Bicycle, ParameterE
         };
         entries.push(err.entry(name.trim(), value.trim(), i + 1)?);
     }
-    assemble(entries, &err)
+    Ok(entries)
 }
 
-/// Parses a BicycleParameters YAML parameter set, flat (`IBxx: 9.2`) or
-/// nested (`values:` beside `parameterization: benchmark`; other keys are
-/// metadata and ignored). A value may be a number or a string
-/// `"9.2+/-0.1"`; `file` only names the source in errors.
-pub fn parse_yaml(text: &str, file: Option<&Path>) -> Result<Bicycle, ParameterError> {
-    let err = Errors { file };
-    check_shape(text, &err)?;
+/// The top-level keys of BicycleParameters' nested YAML besides `values`.
+const METADATA_KEYS: [&str; 4] = ["parameterization", "parameters", "rider", "description"];
+
+fn yaml_entries(text: &str, err: &Errors) -> Result<Vec<Entry>, ParameterError> {
+    check_shape(text, err)?;
     let documents = MarkedYaml::load_from_str(text).map_err(|e| err.scan(text, &e))?;
     let root = match documents.as_slice() {
         [root] => root,
@@ -187,17 +287,27 @@ pub fn parse_yaml(text: &str, file: Option<&Path>) -> Result<Bicycle, ParameterE
             {
                 let kind = scalar_text(kind).unwrap_or_default();
                 return Err(err.at(
-                    ErrorKind::Value,
+                    ErrorKind::Unsupported,
                     key.span.start.line(),
                     Some("parameterization"),
                     &format!("`{kind}` is not supported: only the benchmark parameterization is"),
                 ));
             }
+            if let Some((key, _)) = top.iter().find(|(key, _)| {
+                key_text(key).is_none_or(|k| k != "values" && !METADATA_KEYS.contains(&k))
+            }) {
+                let rule = format!(
+                    "a key outside `values:`; a nested parameter file has only `values` and {}",
+                    METADATA_KEYS.map(|k| format!("`{k}`")).join(", ")
+                );
+                let name = key_text(key).unwrap_or("?");
+                return Err(err.at(ErrorKind::Unknown, key.span.start.line(), Some(name), &rule));
+            }
             err.mapping(values)?
         }
         None => top,
     };
-    let entries = pairs
+    pairs
         .iter()
         .map(|(key, value)| {
             let line = key.span.start.line();
@@ -210,8 +320,7 @@ pub fn parse_yaml(text: &str, file: Option<&Path>) -> Result<Bicycle, ParameterE
             };
             err.entry(name, &value, line)
         })
-        .collect::<Result<Vec<_>, _>>()?;
-    assemble(entries, &err)
+        .collect()
 }
 
 /// Refuses, before anything is built, what no parameter file needs and a
@@ -264,22 +373,91 @@ fn scalar_text(node: &MarkedYaml<'_>) -> Option<String> {
     }
 }
 
+/// Keys BicycleParameters' benchmark files carry that the 26 parameters
+/// imply: each with the parameter it must equal (`None`: it must be 0) and
+/// why.
+const IMPLIED: [(&str, Option<&str>, &str); 4] = [
+    (
+        "IRzz",
+        Some("IRxx"),
+        "the rear wheel is symmetric about its axle",
+    ),
+    (
+        "IFzz",
+        Some("IFxx"),
+        "the front wheel is symmetric about its axle",
+    ),
+    (
+        "yB",
+        None,
+        "the rear frame is symmetric about the x–z plane",
+    ),
+    (
+        "yH",
+        None,
+        "the front frame is symmetric about the x–z plane",
+    ),
+];
+
+/// Names only BicycleParameters' principal parameterization uses (the
+/// ones it shares with the benchmark, like `c` and `w`, are left out).
+const PRINCIPAL_ONLY: [&str; 16] = [
+    "alphaD", "alphaH", "alphaP", "kDaa", "kDbb", "kDyy", "kFaa", "kFbb", "kFyy", "kHaa", "kHbb",
+    "kHyy", "kPaa", "kPbb", "kPyy", "lP",
+];
+
+/// The body a name like `IGxx`, `mS` or `zG` belongs to, if it names one
+/// the Whipple model does not have (its bodies are R, B, H and F).
+fn extra_body(name: &str) -> Option<char> {
+    let mut chars = name.chars();
+    let body = match chars.next()? {
+        'I' => {
+            let body = chars.next()?;
+            let axes = chars.as_str();
+            ["xx", "yy", "zz", "xy", "xz", "yz"]
+                .contains(&axes)
+                .then_some(body)?
+        }
+        'm' | 'x' | 'y' | 'z' => {
+            let body = chars.next()?;
+            chars.next().is_none().then_some(body)?
+        }
+        _ => return None,
+    };
+    (body.is_ascii_uppercase() && !"RBHF".contains(body)).then_some(body)
+}
+
 fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError> {
     let names = Parameters::BICYCLE_PARAMETERS_NAMES;
     let mut found: [Option<Entry>; 26] = Default::default();
+    let mut implied: [Option<Entry>; IMPLIED.len()] = Default::default();
     let mut speed: Option<Entry> = None;
     for e in entries {
         let slot = if e.name == "v" {
             &mut speed
-        } else {
-            let Some(i) = names.iter().position(|&n| n == e.name) else {
-                let rule = format!(
-                    "unknown parameter; expected one of {} (or v)",
-                    names.join(" ")
-                );
-                return Err(err.at(ErrorKind::Unknown, e.line, Some(&e.name), &rule));
-            };
+        } else if let Some(i) = names.iter().position(|&n| n == e.name) {
             &mut found[i]
+        } else if let Some(i) = IMPLIED.iter().position(|(n, ..)| *n == e.name) {
+            &mut implied[i]
+        } else if let Some(body) = extra_body(&e.name) {
+            let rule = format!(
+                "a parameter of a rigid body `{body}`, which the Whipple model does not have: \
+                 its four bodies are the rear wheel R, rear frame B, front frame H and front \
+                 wheel F; combine the extra bodies into B and H first (BicycleParameters' \
+                 `Bicycle` does this) and write the benchmark parameters"
+            );
+            return Err(err.at(ErrorKind::Unsupported, e.line, Some(&e.name), &rule));
+        } else if PRINCIPAL_ONLY.contains(&e.name.as_str()) {
+            let rule = "a parameter of BicycleParameters' principal parameterization, \
+                        which is not supported: only the benchmark parameterization is";
+            return Err(err.at(ErrorKind::Unsupported, e.line, Some(&e.name), rule));
+        } else {
+            let rule = format!(
+                "unknown parameter; expected one of {} (or v, or {})",
+                names.join(" "),
+                IMPLIED.map(|(n, ..)| n).join(" ")
+            );
+            return Err(err.at(ErrorKind::Unknown, e.line, Some(&e.name), &rule));
         };
         if let Some(first) = slot {
             let rule = format!("given twice (first on line {})", first.line);
@@ -290,37 +468,95 @@ fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError
     let mut values = [0.0; 26];
     let mut uncertainties = [None; 26];
     let mut lines = [0usize; 26];
+    let given = found.iter().flatten().count();
     for (i, slot) in found.iter().enumerate() {
         let Some(e) = slot else {
+            let rider = given > 0
+                && found.iter().zip(names).all(|(f, n)| {
+                    f.is_none()
+                        || matches!(n, "xB" | "zB" | "mB" | "IBxx" | "IByy" | "IBzz" | "IBxz")
+                });
+            let rule = if rider {
+                "missing: the file gives only rear-frame parameters, as a rider's file \
+                 (BicycleParameters' riders/ folder) does; a rider is not a bicycle: \
+                 combine it with one in BicycleParameters first"
+                    .to_string()
+            } else {
+                format!("missing (the file gives {given} of the 26 benchmark parameters)")
+            };
             return Err(ParameterError {
                 kind: ErrorKind::Missing,
                 file: err.file.map(Path::to_path_buf),
                 line: None,
                 parameter: Some(names[i].to_string()),
-                rule: "missing".into(),
+                rule,
             });
         };
         (values[i], uncertainties[i], lines[i]) = (e.value, e.uncertainty, e.line);
     }
     let parameters = Parameters::from_array(values);
-    check(&parameters, |i| (names[i], Some(lines[i]))).map_err(|mut e| {
-        e.file = err.file.map(Path::to_path_buf);
-        e
-    })?;
+    let mut warnings = check(&parameters, |i| (names[i], Some(lines[i])), err.validation)
+        .map_err(|e| err.placed(e))?;
+    for w in &mut warnings {
+        w.file = err.file.map(Path::to_path_buf);
+    }
+    for ((name, equal_to, why), e) in IMPLIED.iter().zip(&implied) {
+        let Some(e) = e else { continue };
+        let (expected, what) = match equal_to {
+            Some(other) => {
+                let i = names.iter().position(|n| n == other).expect("a parameter");
+                (values[i], format!("equal to {other} ({})", values[i]))
+            }
+            None => (0.0, "0".to_string()),
+        };
+        let allowed = MEASUREMENT_NOISE_RELATIVE * expected.abs();
+        if (e.value - expected).abs() <= VALIDATION_RELATIVE * expected.abs() {
+            continue;
+        }
+        let rule = format!("{why}, so {name} must be {what}, not {}", e.value);
+        let finding = err.at(ErrorKind::Physical, e.line, Some(name), &rule);
+        if err.validation == Validation::WarnOnly || (e.value - expected).abs() <= allowed {
+            let mut w = ParameterWarning::from(finding);
+            if err.validation == Validation::Strict {
+                w.message += &format!(
+                    "; accepted as measurement noise (at most {} %), {name} is not used",
+                    MEASUREMENT_NOISE_RELATIVE * 100.0
+                );
+            }
+            warnings.push(w);
+        } else {
+            return Err(finding);
+        }
+    }
     Ok(Bicycle {
         uncertainties,
         speed: speed.as_ref().map(|e| e.value),
         speed_uncertainty: speed.and_then(|e| e.uncertainty),
+        warnings,
         ..Bicycle::from(parameters)
     })
 }
 
-/// Builds errors that name the file.
+/// Builds errors that name the file, and says how strictly to validate.
 struct Errors<'a> {
     file: Option<&'a Path>,
+    validation: Validation,
 }
 
-impl Errors<'_> {
+impl<'a> Errors<'a> {
+    fn strict(file: Option<&'a Path>) -> Self {
+        Errors {
+            file,
+            validation: Validation::Strict,
+        }
+    }
+
+    /// `e` with the file named.
+    fn placed(&self, mut e: ParameterError) -> ParameterError {
+        e.file = self.file.map(Path::to_path_buf);
+        e
+    }
+
     /// An error about the whole file.
     fn whole(&self, kind: ErrorKind, rule: &str) -> ParameterError {
         ParameterError {
@@ -364,10 +600,10 @@ impl Errors<'_> {
     }
 
     /// `node` as a mapping of names to values.
-    fn mapping<'a, 'input>(
+    fn mapping<'n, 'input>(
         &self,
-        node: &'a MarkedYaml<'input>,
-    ) -> Result<Mapping<'a, 'input>, ParameterError> {
+        node: &'n MarkedYaml<'input>,
+    ) -> Result<Mapping<'n, 'input>, ParameterError> {
         match &node.data {
             YamlData::Mapping(m) => Ok(m),
             _ => Err(self.at(
@@ -400,7 +636,7 @@ impl Errors<'_> {
         if name.is_empty() {
             return Err(self.at(ErrorKind::Syntax, line, None, "a value without a name"));
         }
-        let (value, uncertainty) = match text.split_once("+/-") {
+        let (value, uncertainty) = match text.split_once("+/-").or(text.split_once('±')) {
             Some((v, u)) => (v.trim(), Some(u.trim())),
             None => (text.trim(), None),
         };
@@ -468,12 +704,17 @@ fn first_content_line(text: &str) -> Option<&str> {
 }
 
 /// The physical rules of [`Bicycle::validate`], naming parameter `i` as
-/// `name(i)` says (a field name, or a file's spelling and line). Each rule
-/// is one step; the first broken one is reported.
+/// `name(i)` says (a field name, or a file's spelling and line). Values
+/// that are not finite are an error whatever `validation` says; of the
+/// other rules, the first broken one is the error under
+/// [`Validation::Strict`] (rules broken within measurement noise are
+/// warnings), and every broken one a warning under
+/// [`Validation::WarnOnly`].
 pub(crate) fn check(
     p: &Parameters,
     name: impl Fn(usize) -> (&'static str, Option<usize>),
-) -> Result<(), ParameterError> {
+    validation: Validation,
+) -> Result<Vec<ParameterWarning>, ParameterError> {
     let fail = |field: &str, kind: ErrorKind, rule: String| {
         let index = Parameters::FIELDS.iter().position(|&f| f == field);
         let (parameter, line) = name(index.expect("a field of Parameters"));
@@ -485,19 +726,77 @@ pub(crate) fn check(
             rule,
         }
     };
-    let physical = |(field, rule): (&str, String)| fail(field, ErrorKind::Physical, rule);
     finite(p).map_err(|(field, rule)| fail(field, ErrorKind::NotFinite, rule))?;
-    positive(p).map_err(physical)?;
-    steer_axis(p).map_err(physical)?;
-    above_ground(p).map_err(physical)?;
-    frame_inertias(p).map_err(physical)?;
-    wheel_inertias(p).map_err(physical)
+    let mut findings = Vec::new();
+    for rule in [
+        positive,
+        steer_axis,
+        above_ground,
+        frame_inertias,
+        wheel_inertias,
+        mass_matrix,
+    ] {
+        rule(p, &mut findings);
+    }
+    let mut warnings = Vec::new();
+    for f in findings {
+        let e = fail(f.field, ErrorKind::Physical, f.rule);
+        if f.within_noise || validation == Validation::WarnOnly {
+            warnings.push(e.into());
+        } else {
+            return Err(e);
+        }
+    }
+    Ok(warnings)
 }
 
-/// A broken rule: the field it names and what is wrong.
-type Broken = (&'static str, String);
+/// A broken rule: the field it names, what is wrong, and whether it is
+/// broken by no more than measurement noise (a warning, not an error).
+struct Finding {
+    field: &'static str,
+    rule: String,
+    within_noise: bool,
+}
 
-fn finite(p: &Parameters) -> Result<(), Broken> {
+impl Finding {
+    fn broken(field: &'static str, rule: String) -> Self {
+        Finding {
+            field,
+            rule,
+            within_noise: false,
+        }
+    }
+}
+
+/// Checks `value ≤ limit` (both non-negative sums of measured moments):
+/// within rounding it holds, within [`MEASUREMENT_NOISE_RELATIVE`] of
+/// `limit` it is a warning that states the margin, beyond that an error.
+/// `what` says which inequality, as `value > limit` would read.
+fn at_most(value: f64, limit: f64, field: &'static str, what: &str) -> Option<Finding> {
+    if value <= limit + VALIDATION_RELATIVE * (value.abs() + limit.abs()) {
+        return None;
+    }
+    let excess = (value - limit) / limit.abs();
+    let within_noise = excess <= MEASUREMENT_NOISE_RELATIVE;
+    let verdict = if within_noise {
+        format!(
+            "; accepted as measurement noise (at most {} %)",
+            MEASUREMENT_NOISE_RELATIVE * 100.0
+        )
+    } else {
+        String::new()
+    };
+    Some(Finding {
+        field,
+        rule: format!(
+            "{what} by {:.2} %: {value} > {limit}{verdict}",
+            100.0 * excess
+        ),
+        within_noise,
+    })
+}
+
+fn finite(p: &Parameters) -> Result<(), (&'static str, String)> {
     match Parameters::FIELDS
         .iter()
         .zip(p.to_array())
@@ -508,9 +807,21 @@ fn finite(p: &Parameters) -> Result<(), Broken> {
     }
 }
 
-fn positive(p: &Parameters) -> Result<(), Broken> {
+/// Wheelbase and gravity positive; radii and masses not negative (a skate
+/// has radius 0, a massless fork mass 0), with some mass in all.
+fn positive(p: &Parameters, out: &mut Vec<Finding>) {
     for (field, what, v) in [
         ("w", "the wheelbase", p.w),
+        ("g", "gravity (g > 0 points down, along z)", p.g),
+    ] {
+        if v <= 0.0 {
+            out.push(Finding::broken(
+                field,
+                format!("{what} must be positive, not {v}"),
+            ));
+        }
+    }
+    for (field, what, v) in [
         ("r_r", "the rear wheel radius", p.r_r),
         ("r_f", "the front wheel radius", p.r_f),
         ("m_r", "the rear wheel mass", p.m_r),
@@ -518,40 +829,47 @@ fn positive(p: &Parameters) -> Result<(), Broken> {
         ("m_h", "the front frame mass", p.m_h),
         ("m_f", "the front wheel mass", p.m_f),
     ] {
-        if v <= 0.0 {
-            return Err((field, format!("{what} must be positive, not {v}")));
+        if v < 0.0 {
+            out.push(Finding::broken(
+                field,
+                format!("{what} must not be negative, not {v}"),
+            ));
         }
     }
-    Ok(())
-}
-
-fn steer_axis(p: &Parameters) -> Result<(), Broken> {
-    let half_pi = std::f64::consts::FRAC_PI_2;
-    if p.lambda > -half_pi && p.lambda < half_pi {
-        return Ok(());
+    if p.m_r + p.m_b + p.m_h + p.m_f <= 0.0 {
+        out.push(Finding::broken(
+            "m_b",
+            "the bicycle has no mass: m_R + m_B + m_H + m_F must be positive".into(),
+        ));
     }
-    let rule = format!(
-        "the steer axis tilt must lie in (−π/2, π/2), not {}",
-        p.lambda
-    );
-    Err(("lambda", rule))
 }
 
-fn above_ground(p: &Parameters) -> Result<(), Broken> {
+fn steer_axis(p: &Parameters, out: &mut Vec<Finding>) {
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    if !(p.lambda > -half_pi && p.lambda < half_pi) {
+        let rule = format!(
+            "the steer axis tilt must lie in (−π/2, π/2), not {}",
+            p.lambda
+        );
+        out.push(Finding::broken("lambda", rule));
+    }
+}
+
+fn above_ground(p: &Parameters, out: &mut Vec<Finding>) {
     for (field, z, what) in [("z_b", p.z_b, "rear frame"), ("z_h", p.z_h, "front frame")] {
         if z >= 0.0 {
             let rule = format!(
                 "the {what} centre of mass must be above the ground (z < 0, z down), not {z}"
             );
-            return Err((field, rule));
+            out.push(Finding::broken(field, rule));
         }
     }
-    Ok(())
 }
 
 /// The frames' inertia tensors (in the x–z plane of symmetry): positive
-/// definite, and principal moments that obey the triangle inequality.
-fn frame_inertias(p: &Parameters) -> Result<(), Broken> {
+/// semidefinite (a point mass has none), and principal moments that obey
+/// the triangle inequality, within measurement noise.
+fn frame_inertias(p: &Parameters, out: &mut Vec<Finding>) {
     let frames = [
         (
             ["i_bxx", "i_byy", "i_bzz", "i_bxz"],
@@ -565,61 +883,66 @@ fn frame_inertias(p: &Parameters) -> Result<(), Broken> {
         ),
     ];
     for ([fxx, fyy, fzz, fxz], what, [xx, yy, zz, xz]) in frames {
-        for (field, axes, v) in [(fxx, "xx", xx), (fyy, "yy", yy), (fzz, "zz", zz)] {
-            if v <= 0.0 {
-                let rule = format!(
-                    "the {what} inertia tensor is not positive definite: I_{axes} = {v} ≤ 0"
-                );
-                return Err((field, rule));
-            }
+        let negative = [(fxx, "xx", xx), (fyy, "yy", yy), (fzz, "zz", zz)]
+            .into_iter()
+            .find(|&(_, _, v)| v < 0.0);
+        if let Some((field, axes, v)) = negative {
+            let rule = format!(
+                "the {what} inertia tensor is not positive semidefinite: I_{axes} = {v} < 0"
+            );
+            out.push(Finding::broken(field, rule));
+            continue;
         }
         let det = xx * zz - xz * xz;
-        if det <= 0.0 {
+        if det < -VALIDATION_RELATIVE * (xx * zz + xz * xz) {
             let rule = format!(
-                "the {what} inertia tensor is not positive definite: I_xx I_zz − I_xz² = {det:.4e} ≤ 0"
+                "the {what} inertia tensor is not positive semidefinite: I_xx I_zz − I_xz² = {det:.4e} < 0"
             );
-            return Err((fxz, rule));
+            out.push(Finding::broken(fxz, rule));
+            continue;
         }
         let mean = 0.5 * (xx + zz);
         let radius = (0.25 * (xx - zz) * (xx - zz) + xz * xz).sqrt();
         let (a, b) = (mean + radius, mean - radius);
-        let tol = VALIDATION_RELATIVE * (a + b + yy);
+        let broken =
+            format!("the {what} principal moments ({a}, {yy}, {b}) break the triangle inequality");
         for (m, others, field) in [(a, b + yy, fxz), (b, a + yy, fxz), (yy, a + b, fyy)] {
-            if m > others + tol {
-                let rule = format!(
-                    "the {what} principal moments ({a}, {yy}, {b}) break the triangle inequality: {m} > {others}"
-                );
-                return Err((field, rule));
-            }
+            out.extend(at_most(m, others, field, &broken));
         }
     }
-    Ok(())
 }
 
-/// The wheels: positive inertias and I_yy ≤ 2 I_xx (a flat disc has equality).
-fn wheel_inertias(p: &Parameters) -> Result<(), Broken> {
+/// The wheels: inertias not negative and I_yy ≤ 2 I_xx (a wheel symmetric
+/// about its axle has I_zz = I_xx, and a flat disc equality), within
+/// measurement noise.
+fn wheel_inertias(p: &Parameters, out: &mut Vec<Finding>) {
     for (xx_field, yy_field, what, xx, yy) in [
         ("i_rxx", "i_ryy", "rear wheel", p.i_rxx, p.i_ryy),
         ("i_fxx", "i_fyy", "front wheel", p.i_fxx, p.i_fyy),
     ] {
-        if xx <= 0.0 {
-            return Err((
-                xx_field,
-                format!("the {what} inertia I_xx must be positive, not {xx}"),
-            ));
+        for (field, axes, v) in [(xx_field, "xx", xx), (yy_field, "yy", yy)] {
+            if v < 0.0 {
+                let rule = format!("the {what} inertia I_{axes} must not be negative, not {v}");
+                out.push(Finding::broken(field, rule));
+            }
         }
-        if yy <= 0.0 {
-            return Err((
-                yy_field,
-                format!("the {what} inertia I_yy must be positive, not {yy}"),
-            ));
-        }
-        if yy > 2.0 * xx * (1.0 + VALIDATION_RELATIVE) {
-            return Err((
-                yy_field,
-                format!("the {what} breaks I_yy ≤ 2 I_xx: {yy} > 2 × {xx}"),
-            ));
-        }
+        let broken = format!("the {what} breaks I_yy ≤ 2 I_xx (2 × {xx})");
+        out.extend(at_most(yy, 2.0 * xx, yy_field, &broken));
     }
-    Ok(())
+}
+
+/// The mass matrix M must be positive definite, or the equations of
+/// motion have no solution for the accelerations (a bicycle with no mass
+/// or inertia that resists lean or steer).
+fn mass_matrix(p: &Parameters, out: &mut Vec<Finding>) {
+    let m = p.canonical().m;
+    let (lean, det) = (m[(0, 0)], m.determinant());
+    let scale = m[(0, 0)].abs() * m[(1, 1)].abs();
+    if !(lean > 0.0 && det > VALIDATION_RELATIVE * scale) {
+        let rule = format!(
+            "the mass matrix M is not positive definite (M_φφ = {lean:.4e}, det M = {det:.4e}): \
+             nothing resists lean or steer"
+        );
+        out.push(Finding::broken("m_h", rule));
+    }
 }

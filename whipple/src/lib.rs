@@ -37,7 +37,7 @@ pub mod stability;
 pub mod tolerances;
 
 pub use bicycle::Bicycle;
-pub use files::{ErrorKind, ParameterError};
+pub use files::{ErrorKind, ParameterError, ParameterWarning, Validation};
 pub use stability::{Complex64, Mode, SweepPoint};
 pub use whipple_generated as generated;
 pub use whipple_generated::{Canonical, Intermediates, Parameters, closed_forms, nalgebra};

@@ -53,3 +53,10 @@ pub const QUARTIC_POLISH_STEP_SQUARED: f64 = 1e-30;
 /// allow this relative slack, so that a flat disc or a rod measured in
 /// round numbers is accepted.
 pub const VALIDATION_RELATIVE: f64 = 1e-12;
+
+/// Measured inertias break the triangle inequality (and a wheel's
+/// I_yy ≤ 2 I_xx, or I_zz = I_xx) by a few percent through measurement
+/// noise: BicycleParameters' Browser by 2.3 %, Yellow by 1.6 %. A rule
+/// broken by at most this, relative to its limit, is a warning that states
+/// the margin; beyond it, an error.
+pub const MEASUREMENT_NOISE_RELATIVE: f64 = 0.05;

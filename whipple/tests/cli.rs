@@ -84,12 +84,14 @@ fn json_output() {
 
 #[test]
 fn json_nulls_where_a_speed_does_not_exist() {
-    // Gravity off: nothing falls over, so there is no capsize speed.
+    // No gyroscopic effect (wheels with no spin inertia): a0 does not
+    // depend on the speed, so there is no capsize speed.
     let text = std::fs::read_to_string(data("benchmark-flat.yml"))
         .unwrap()
-        .replace("g: 9.81", "g: 0.0");
+        .replace("IRyy: 0.12", "IRyy: 0")
+        .replace("IFyy: 0.28", "IFyy: 0");
     let dir = scratch();
-    let file = path(&dir, "nogravity.yml");
+    let file = path(&dir, "nogyro.yml");
     std::fs::write(&file, text).unwrap();
     let o = analyze(&[file.to_str().unwrap(), "--json", "--speeds", "0:2:1"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -251,4 +253,25 @@ fn json_for_every_bicycle_file() {
         );
         assert_eq!(v["parameters"].as_object().unwrap().len(), 26, "{name}");
     }
+}
+
+#[test]
+fn warnings_go_to_stderr_and_no_validate_waives_the_rules() {
+    // Measurement noise: analysed, with a warning on stderr.
+    let o = analyze(&[&data("bicycleparameters/BrowserBenchmark.txt")]);
+    assert!(o.status.success());
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        err.starts_with("whipple: warning: ") && err.contains("IByy") && err.contains("2.33 %"),
+        "{err}"
+    );
+    // A real violation: refused, then analysed with --no-validate.
+    let file = data("bicycleparameters/benchmark-realizedopttwo.yml");
+    let o = analyze(&[&file]);
+    assert_eq!(o.status.code(), Some(1));
+    let o = analyze(&[&file, "--no-validate"]);
+    assert!(o.status.success());
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(err.contains("warning") && err.contains("IRyy"), "{err}");
+    assert!(String::from_utf8(o.stdout).unwrap().contains("weave speed"));
 }

@@ -1,6 +1,13 @@
 //! The characteristic polynomial (6.5), det(M s² + v C1 s + g K0 + v² K2),
 //! in terms of the matrix entries, and the capsize speed from a0(v) = 0.
 //!
+//! The capsize speed is not left in terms of the entries: its denominator
+//! K0_φφ K2_δδ − K0_φδ K2_φδ holds m_T z_T S_A twice with opposite signs,
+//! which cancel in the algebra but not in floating point, so with little
+//! gyroscopic effect (S_T → 0) the entry form loses every digit and with
+//! none returns rounding noise instead of "no capsize speed". Written in
+//! the intermediates and expanded, the cancellation happens symbolically.
+//!
 //! Entries that the derivation found identically zero enter as 0, and the
 //! second of an identical symmetric pair enters as the first, so the
 //! coefficients come out as short as the structure allows.
@@ -19,10 +26,27 @@ pub struct Characteristic {
     /// `coefficients[k][j]` is a_kj, in terms of the entry symbols of
     /// [`crate::tools::symbols::ENTRIES`] (and g).
     pub coefficients: [[Atom; 5]; 5],
-    /// The capsize speed squared, v_c² = −a00 / a02: a0(v) is quadratic in
-    /// v² in general, but its v⁴ coefficient det K2 vanishes identically
-    /// because K2_φφ = K2_δφ = 0.
-    pub capsize_speed_squared: Atom,
+    /// The capsize speed squared is v_c² = −a00 / a02 (a0(v) is quadratic
+    /// in v² in general, but its v⁴ coefficient det K2 vanishes identically
+    /// because K2_φφ = K2_δφ = 0): this is −a00 / g in the intermediates,
+    /// with the common terms of the entries cancelled.
+    pub capsize_numerator: Atom,
+    /// a02 / g in the intermediates, cancelled like the numerator: zero
+    /// exactly when a0 does not depend on v (no gyroscopic effect), where
+    /// there is no capsize speed.
+    pub capsize_denominator: Atom,
+}
+
+/// `e` with every entry symbol replaced by the entry itself.
+pub fn substitute_entries(e: &Atom, entries: &[[Atom; 4]; 4]) -> Atom {
+    let s = symbols();
+    let mut out = e.clone();
+    for (m, row) in entries.iter().enumerate() {
+        for (k, entry) in row.iter().enumerate() {
+            out = out.replace(Atom::var(s.entries[m][k])).with(entry.clone());
+        }
+    }
+    out
 }
 
 pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
@@ -68,13 +92,24 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
             a0[4]
         ));
     }
-    let capsize_speed_squared = simplify(&(-(&a0[0]) / &a0[2]), &[]);
+    let in_intermediates = |a: &Atom| {
+        let e = (substitute_entries(a, &canonical.entries) / &g).expand();
+        simplify(&e, &[])
+    };
+    let capsize_numerator = in_intermediates(&-(&a0[0]));
+    let capsize_denominator = in_intermediates(&a0[2]);
+    if capsize_denominator.contains_symbol(s.g) {
+        return Err(format!(
+            "a02 / g of (6.5) still holds g: {capsize_denominator}"
+        ));
+    }
     for a in coefficients.iter_mut().flatten() {
         *a = simplify(a, &[]);
     }
     Ok(Characteristic {
         coefficients,
-        capsize_speed_squared,
+        capsize_numerator,
+        capsize_denominator,
     })
 }
 

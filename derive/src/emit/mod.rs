@@ -279,10 +279,10 @@ struct CharacteristicContext {
     coefficients: Vec<CoefficientContext>,
     /// Rust pattern that binds the entries the coefficients use.
     rust_bindings: String,
-    /// The same for the capsize speed.
-    capsize_bindings: String,
-    capsize_rust: String,
-    capsize_c: String,
+    /// The capsize speed squared as numerator / denominator, over the
+    /// intermediates like the entries.
+    capsize_numerator: EntryContext,
+    capsize_denominator: EntryContext,
     capsize_latex: Vec<String>,
 }
 
@@ -306,13 +306,14 @@ fn characteristic(d: &Derivation) -> Result<CharacteristicContext, String> {
     }
     let everything: Vec<&Atom> = ch.coefficients.iter().flatten().collect();
     let capsize = |e: String| format!("capsize speed: {e}");
+    let part = |name: &str, a: &Atom| entry(name, String::new(), String::new(), "", a);
     Ok(CharacteristicContext {
         coefficients,
         rust_bindings: bindings(&everything),
-        capsize_bindings: bindings(&[&ch.capsize_speed_squared]),
-        capsize_rust: print(&ch.capsize_speed_squared, &Code::rust("")).map_err(capsize)?,
-        capsize_c: print(&ch.capsize_speed_squared, &Code::c("")).map_err(capsize)?,
-        capsize_latex: latex_lines("v_c^2", &ch.capsize_speed_squared).map_err(capsize)?,
+        capsize_numerator: part("capsize_numerator", &ch.capsize_numerator)?,
+        capsize_denominator: part("capsize_denominator", &ch.capsize_denominator)?,
+        capsize_latex: latex_lines("v_c^2", &(&ch.capsize_numerator / &ch.capsize_denominator))
+            .map_err(capsize)?,
     })
 }
 

@@ -21,6 +21,7 @@ use crate::appendix_b::elimination::MATRICES;
 use crate::appendix_b::{balances, constraints};
 use crate::bodies::{self, FirstPrinciples};
 use crate::closed_forms::Derivation;
+use crate::closed_forms::characteristic::substitute_entries;
 use crate::model::intermediates::in_parameters;
 use crate::tools::symbols::{self, expr};
 
@@ -260,6 +261,25 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
             });
         }
     }
+    // The cancellation-free capsize speed against −a00 / a02 built from the
+    // transcribed Appendix A entries.
+    let mut transcribed_entries: [[Atom; 4]; 4] = Default::default();
+    for (m, row) in transcribed_entries.iter_mut().enumerate() {
+        for (k, e) in row.iter_mut().enumerate() {
+            *e = expr(appendix_a::ENTRIES[m][k])?;
+        }
+    }
+    let ch = &paper.characteristic;
+    let a0 = |j: usize| substitute_entries(&ch.coefficients[0][j], &transcribed_entries);
+    entries.push(Check {
+        name: "capsize v_c²".into(),
+        pairs: vec![pair(
+            &(&ch.capsize_numerator / &ch.capsize_denominator),
+            &(-a0(0) / a0(2)),
+            B,
+            &format!("−a00 / a02 of {A}"),
+        )?],
+    });
     let transcribed = expr(appendix_a::FORWARD_INERTIA)?;
     entries.push(Check {
         name: "(5.2) forward inertia".into(),

@@ -1,7 +1,10 @@
 # The benchmark bicycle, nested YAML.
-name: Benchmark
-model: Whipple
 parameterization: benchmark
+parameters: benchmark
+rider: False
+description: |
+  The benchmark bicycle of Meijaard et al. (2007), Table 1, in the layout
+  of BicycleParameters' parameter_sets/.
 values:
   IBxx: 9.2
   IBxz: 2.4

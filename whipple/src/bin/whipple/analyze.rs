@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::json;
 use whipple::plot::{self, Figure};
-use whipple::{Bicycle, Parameters, SweepPoint};
+use whipple::{Bicycle, Parameters, SweepPoint, Validation};
 
 use crate::Failure;
 
@@ -21,6 +21,10 @@ pub struct Args {
     /// Print one JSON object instead of the report.
     #[arg(long)]
     json: bool,
+    /// Read the file without the physical rules (a negative mass, a broken
+    /// triangle inequality...): every broken rule is printed as a warning.
+    #[arg(long)]
+    no_validate: bool,
     /// Draw Figure 3 (eigenvalues against speed) over the speed range, as
     /// SVG or PNG by the file name's extension.
     #[arg(long, value_name = "OUT.svg|OUT.png", value_parser = parse_plot)]
@@ -82,7 +86,16 @@ struct Analysis {
 }
 
 pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
-    let bicycle = Bicycle::from_path(&args.file).map_err(|e| Failure::Input(e.to_string()))?;
+    let validation = if args.no_validate {
+        Validation::WarnOnly
+    } else {
+        Validation::Strict
+    };
+    let bicycle = Bicycle::from_path_with(&args.file, validation)
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    for warning in &bicycle.warnings {
+        eprintln!("whipple: warning: {warning}");
+    }
     let analysis = Analysis {
         weave_speed: bicycle.weave_speed(),
         capsize_speed: bicycle.capsize_speed(),
