@@ -312,26 +312,44 @@ pub fn canonical(p: &Parameters) -> [[f64; 4]; 4] {
 /// The characteristic polynomial (6.5),
 /// det(M s² + v C1 s + g K0 + v² K2) = Σ_k Σ_j `a[k][j]` sᵏ vʲ:
 /// `a[k][j]` is the coefficient of sᵏ vʲ (a4 = det M is constant, a3 and
-/// a1 are odd in v, a2 and a0 even).
+/// a1 are odd in v, a2 and a0 even). Each is written in the intermediate
+/// quantities with the terms that cancel between products of entries
+/// removed, so each keeps its relative accuracy (a02 is proportional to
+/// the gyroscopic coefficients, and exactly 0 without them).
 #[inline]
 pub fn characteristic(p: &Parameters) -> [[f64; 5]; 5] {
-    let [
-        [m_phi_phi, m_phi_delta, _, m_delta_delta],
-        [_, c1_phi_delta, c1_delta_phi, c1_delta_delta],
-        [k0_phi_phi, k0_phi_delta, _, k0_delta_delta],
-        [_, k2_phi_delta, _, k2_delta_delta],
-    ] = canonical(p);
+    let q = Intermediates::new(p);
     let mut a = [[0.0; 5]; 5];
-    a[4][0] = m_phi_phi * m_delta_delta - m_phi_delta.powi(2);
-    a[3][1] = m_phi_phi * c1_delta_delta - m_phi_delta * (c1_phi_delta + c1_delta_phi);
+    a[4][0] = q.i_txx * q.i_a_lambda_lambda
+        + q.mu
+            * (2.0 * q.i_txx * q.i_a_lambda_z + q.mu * (q.i_txx * q.i_tzz - q.i_txz.powi(2))
+                - 2.0 * q.i_txz * q.i_a_lambda_x)
+        - q.i_a_lambda_x.powi(2);
+    a[3][1] = q.mu
+        * (q.m_t * q.z_t * q.i_txz * q.mu
+            + q.m_t * q.z_t * q.i_a_lambda_x
+            + q.i_txx * q.s_a
+            + (q.i_txx * q.i_tzz / p.w - q.i_txz.powi(2) / p.w) * q.cos_lambda)
+        + (q.i_txx * q.i_a_lambda_z / p.w - q.i_txz * q.i_a_lambda_x / p.w) * q.cos_lambda;
     a[2][0] = p.g
-        * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi
-            - 2.0 * m_phi_delta * k0_phi_delta);
-    a[2][2] = m_phi_phi * k2_delta_delta - m_phi_delta * k2_phi_delta - c1_phi_delta * c1_delta_phi;
-    a[1][1] = p.g * (c1_delta_delta * k0_phi_phi - k0_phi_delta * (c1_phi_delta + c1_delta_phi));
-    a[1][3] = -c1_delta_phi * k2_phi_delta;
-    a[0][0] = p.g.powi(2) * (k0_phi_phi * k0_delta_delta - k0_phi_delta.powi(2));
-    a[0][2] = p.g * (k0_phi_phi * k2_delta_delta - k0_phi_delta * k2_phi_delta);
+        * (q.m_t * q.z_t * (q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z))
+            + 2.0 * q.i_txz * q.mu * q.s_a
+            + q.s_a * (2.0 * q.i_a_lambda_x - q.i_txx * q.sin_lambda));
+    a[2][2] = (q.mu * (q.s_f * (2.0 * q.s_t - q.m_t * q.z_t) + q.m_t * q.z_t * q.i_txz / p.w)
+        + q.s_f * (q.s_f + q.i_txz / p.w) * q.cos_lambda
+        + q.m_t * q.z_t * q.i_a_lambda_x / p.w
+        + q.i_txx * q.s_f * q.sin_lambda / p.w
+        + q.i_txx * q.s_a / p.w
+        - q.i_a_lambda_x * q.s_t / p.w)
+        * q.cos_lambda
+        + q.mu.powi(2) * (q.s_t.powi(2) - q.m_t * q.z_t * q.s_t);
+    a[1][1] = p.g
+        * (q.m_t * q.z_t * q.i_tzz * q.mu + q.m_t * q.z_t * q.i_a_lambda_z + q.i_txz * q.s_a)
+        * q.cos_lambda
+        / p.w;
+    a[1][3] = -(q.m_t * q.z_t - q.s_t) * (q.mu * q.s_t + q.s_f * q.cos_lambda) * q.cos_lambda / p.w;
+    a[0][0] = -p.g.powi(2) * q.s_a * (q.m_t * q.z_t * q.sin_lambda + q.s_a);
+    a[0][2] = p.g * (q.m_t * q.z_t * q.s_f * q.sin_lambda + q.s_t * q.s_a) * q.cos_lambda / p.w;
     a
 }
 

@@ -17,7 +17,11 @@ fn failing(report: &Report) -> Vec<String> {
 fn both_derivations_and_appendix_a_agree_exactly() {
     let report = sym(|| verify::run().expect("verify"));
     print!("{}", report.render());
-    assert_eq!(report.entries.len(), 18, "16 entries, v_c² and (5.2)");
+    assert_eq!(
+        report.entries.len(),
+        26,
+        "16 entries, v_c², 8 a_kj and (5.2)"
+    );
     assert_eq!(report.kinematics.len(), 7);
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));
 }
@@ -75,7 +79,7 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
     );
     let text = report.render();
     assert!(text.contains("DIFFER  C1_δφ"), "{text}");
-    assert!(text.contains("1 of 25 checks DIFFER: C1_δφ"), "{text}");
+    assert!(text.contains("1 of 33 checks DIFFER: C1_δφ"), "{text}");
 }
 
 #[test]

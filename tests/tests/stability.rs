@@ -4,6 +4,12 @@
 use whipple::{Bicycle, Complex64, Mode};
 use whipple_tests::{RandomBicycles, Space};
 
+fn data(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../whipple/tests/data")
+        .join(name)
+}
+
 const TABLE: f64 = 1e-13;
 const SPEED: f64 = 1e-12;
 
@@ -198,6 +204,7 @@ fn labels_across_the_benchmark_sweep() {
     let speeds: Vec<f64> = (0..=1000).map(|i| i as f64 * 0.01).collect();
     let sweep = p.sweep(&speeds);
     check_labels(&sweep);
+    check_continuity(&sweep);
     for point in &sweep {
         assert_eq!(
             p.modes(point.speed).map(|(_, m)| m),
@@ -208,19 +215,74 @@ fn labels_across_the_benchmark_sweep() {
     }
 }
 
+/// Labels come from the eigenvalues at each speed alone: the same in a
+/// 21-point sweep, a 2001-point sweep of the same range and the reversed
+/// sweep, and the same as `modes(v)`; at most one weave pair, and real
+/// roots split evenly between castering and capsize.
 #[test]
-fn labels_across_sweeps_of_other_bicycles() {
-    for p in RandomBicycles::new(Space::Typical, 21)
-        .take(50)
+fn labels_depend_on_the_eigenvalues_alone() {
+    let bicycles = RandomBicycles::new(Space::Typical, 21)
+        .take(200)
+        .chain(RandomBicycles::new(Space::Extreme, 22).take(217))
         .map(Bicycle::from)
-    {
-        let speeds: Vec<f64> = (0..=500).map(|i| i as f64 * 0.02).collect();
-        check_labels(&p.sweep(&speeds));
+        .chain([Bicycle::from_path(data("bicycleparameters/PistaBenchmark.txt")).unwrap()]);
+    for p in bicycles {
+        let fine: Vec<f64> = (0..=2000).map(|i| i as f64 * 0.005).collect();
+        let coarse: Vec<f64> = fine.iter().step_by(100).copied().collect();
+        let fine_sweep = p.sweep(&fine);
+        check_labels(&fine_sweep);
+        let reversed: Vec<f64> = coarse.iter().rev().copied().collect();
+        let backwards = p.sweep(&reversed);
+        for (i, point) in p.sweep(&coarse).iter().enumerate() {
+            assert_eq!(
+                point.modes,
+                fine_sweep[100 * i].modes,
+                "v = {}",
+                point.speed
+            );
+            assert_eq!(point.modes, backwards[coarse.len() - 1 - i].modes);
+            assert_eq!(point.modes, p.modes(point.speed).map(|(_, m)| m));
+        }
+    }
+}
+
+/// The Bianchi Pista (BicycleParameters' PistaBenchmark.txt) has two
+/// complex pairs between about 1.2 and 2.5 m/s; the one that crosses the
+/// imaginary axis at v_w is the weave all the way through the stable range.
+#[test]
+fn the_pista_weave_is_the_pair_that_crosses() {
+    let p = Bicycle::from_path(data("bicycleparameters/PistaBenchmark.txt")).unwrap();
+    let (v_w, v_c) = (p.weave_speed().unwrap(), p.capsize_speed().unwrap());
+    let speeds: Vec<f64> = (0..=200).map(|i| 1.0 + i as f64 * 0.025).collect();
+    let mut two_pairs = 0;
+    for point in p.sweep(&speeds) {
+        let pairs = point.eigenvalues.iter().filter(|z| z.im > 0.0).count();
+        two_pairs += usize::from(pairs == 2);
+        if pairs > 0 {
+            // The weave is the least damped pair.
+            let weave = (0..4)
+                .filter(|&i| point.modes[i] == Mode::Weave)
+                .map(|i| point.eigenvalues[i].re)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let most = point
+                .eigenvalues
+                .iter()
+                .filter(|z| z.im != 0.0)
+                .map(|z| z.re)
+                .fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!(weave, most, "v = {}", point.speed);
+        }
+    }
+    assert!(two_pairs > 10, "{two_pairs}");
+    for v in [v_w, 0.5 * (v_w + v_c), v_c] {
+        let crossing = p.modes(v).into_iter().find(|(z, _)| z.im > 0.0).unwrap();
+        assert_eq!(crossing.1, Mode::Weave, "v = {v}");
     }
 }
 
 fn check_labels(sweep: &[whipple::SweepPoint]) {
     for point in sweep {
+        let count = |mode: Mode| point.modes.iter().filter(|&&m| m == mode).count();
         for (z, m) in point.eigenvalues.iter().zip(point.modes) {
             let oscillatory = matches!(m, Mode::Weave | Mode::Oscillatory);
             assert_eq!(
@@ -230,14 +292,25 @@ fn check_labels(sweep: &[whipple::SweepPoint]) {
                 point.speed
             );
         }
-        let castering = point
-            .modes
-            .iter()
-            .filter(|&&m| m == Mode::Castering)
-            .count();
-        assert!(castering <= 2, "{:?}", point.modes);
+        let real = point.eigenvalues.iter().filter(|z| z.im == 0.0).count();
+        assert_eq!(
+            count(Mode::Weave),
+            if real == 4 { 0 } else { 2 },
+            "{point:?}"
+        );
+        assert_eq!(
+            count(Mode::Oscillatory),
+            if real == 0 { 2 } else { 0 },
+            "{point:?}"
+        );
+        assert_eq!(count(Mode::Castering), real / 2, "{point:?}");
+        assert_eq!(count(Mode::Capsize), real / 2, "{point:?}");
     }
-    // Along a branch that stays real, the label stays.
+}
+
+/// Along the benchmark's branches that stay real, the label stays (the
+/// rule gives Figure 3's labels without tracking them).
+fn check_continuity(sweep: &[whipple::SweepPoint]) {
     for w in sweep.windows(2) {
         for (i, z) in w[1].eigenvalues.iter().enumerate() {
             if z.im != 0.0 {

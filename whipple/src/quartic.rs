@@ -7,7 +7,8 @@
 use nalgebra::Complex;
 
 use crate::tolerances::{
-    CUBIC_NEWTON_STEPS, QUARTIC_NOISE_ULPS, QUARTIC_POLISH_STEP_SQUARED, QUARTIC_POLISH_STEPS,
+    CUBIC_NEWTON_STEPS, DEFLATION_GAP, QUARTIC_NOISE_ULPS, QUARTIC_POLISH_STEP_SQUARED,
+    QUARTIC_POLISH_STEPS,
 };
 
 type C64 = Complex<f64>;
@@ -70,12 +71,41 @@ pub(crate) fn roots(a: [f64; 5]) -> [C64; 4] {
         y.re += shift;
     }
     polish_all(&a, &mut out);
+    deflate_small_pair(&a, &mut out);
     for z in &mut out {
         if z.im == 0.0 {
             z.im = 0.0; // never −0
         }
     }
     out
+}
+
+/// Where two roots are much smaller than the other two, Ferrari's formulas
+/// (and Newton near a close pair) leave the small ones with an error of
+/// order √ε times the large ones: at 1e10 m/s with wheels of I_yy = 1e-20
+/// a complex pair of size 1e-7 comes out as real roots ±9. The large pair
+/// is accurate to its own size; the small pair is then found from the
+/// quadratic factor that remains, divided out from the low powers up
+/// (a0 and a1 fix it), which is accurate to the small roots' own size.
+fn deflate_small_pair(a: &[f64; 5], roots: &mut [C64; 4]) {
+    let mut order = [0, 1, 2, 3];
+    order.sort_by(|&i, &j| roots[i].norm().total_cmp(&roots[j].norm()));
+    let [s0, s1, l0, l1] = order;
+    let (large0, large1) = (roots[l0], roots[l1]);
+    let real_pair = large0.im == 0.0 && large1.im == 0.0;
+    let conjugates = large0.im != 0.0 && large0 == large1.conj();
+    if !(real_pair || conjugates) || !(roots[s1].norm() < DEFLATION_GAP * large0.norm()) {
+        return;
+    }
+    // P = a4 (s² − σ s + π)(s² + b s + c): the low powers give c and b.
+    let sum = (large0 + large1).re;
+    let product = (large0 * large1).re;
+    let c = a[0] / (a[4] * product);
+    let b = (a[1] / a[4] + sum * c) / product;
+    let [z0, z1] = quadratic(b, c);
+    if z0.is_finite() && z1.is_finite() {
+        (roots[s0], roots[s1]) = (z0, z1);
+    }
 }
 
 /// The roots of y² + b y + c, stably.

@@ -91,8 +91,23 @@ impl Bicycle {
 
     /// The four eigenvalues at forward speed `v`, sorted by real part, then
     /// imaginary part; conjugate pairs are exact conjugates.
+    ///
+    /// Above 1 m/s they are found as s = v t from the quartic in t whose
+    /// coefficients are a_k(v) / v^(4−k) (each a_k has degree at most
+    /// 4 − k in v), which stay of order one however large v is: the
+    /// coefficients of (6.5) themselves overflow near 1e77 m/s.
     pub fn eigenvalues(&self, v: f64) -> [Complex64; 4] {
-        quartic_roots(self.characteristic_at(v))
+        if v.abs() <= 1.0 {
+            return quartic_roots(self.characteristic_at(v));
+        }
+        let a = closed_forms::characteristic(&self.parameters);
+        let u = 1.0 / v;
+        // a_k(v) / v^(4−k) = Σ_j a_kj u^(4−k−j), by Horner's rule in u.
+        let scaled: [f64; 5] =
+            std::array::from_fn(|k| a[k][..=4 - k].iter().fold(0.0, |acc, &c| acc * u + c));
+        let mut roots = crate::quartic::roots(scaled).map(|t| t * v);
+        sort(&mut roots);
+        roots
     }
 
     /// The capsize speed: where a real root crosses zero, the positive
@@ -151,6 +166,10 @@ impl Bicycle {
 
     /// Every interval of forward speed in [0, v_max] on which all
     /// eigenvalues have negative real parts (self-stable), in order.
+    /// `v_max` may be `f64::INFINITY`: a bicycle stable for all speeds
+    /// above some v then has the range (v, ∞). An interval that ends at a
+    /// finite `v_max` ends there because the examined speeds do, not at a
+    /// stability boundary; ask with `f64::INFINITY` to know where it ends.
     pub fn stable_speeds(&self, v_max: f64) -> Vec<(f64, f64)> {
         let mut cuts = vec![0.0];
         cuts.extend(self.capsize_speed().into_iter().filter(|&v| v < v_max));
@@ -163,42 +182,49 @@ impl Bicycle {
         stable_intervals(cuts, |v| self.eigenvalues(v).iter().all(|z| z.re < 0.0))
     }
 
-    /// The eigenvalues at `v` with their modes, by the paper's naming: a
-    /// complex pair is the weave; of the real roots the most negative is
-    /// castering and the other capsize. Below v_d, where all four are real
-    /// and come in a stable and an unstable pair, each pair has a capsize
-    /// root (the smaller) and a castering root (the larger in magnitude).
+    /// The eigenvalues at `v` with their modes, by a rule that looks at
+    /// these four eigenvalues alone (stated at [`Bicycle::sweep`]), so a
+    /// label is the same whatever other speeds are asked for.
     pub fn modes(&self, v: f64) -> [(Complex64, Mode); 4] {
         let roots = self.eigenvalues(v);
         let modes = label(&roots);
         [0, 1, 2, 3].map(|i| (roots[i], modes[i]))
     }
 
-    /// Eigenvalues and modes across `speeds` (in the order given), with
-    /// labels carried along continuous root branches: a root keeps its
-    /// label while it stays real or stays complex, so labels do not jump
-    /// where roots cross; two real roots that merge become the weave.
+    /// Eigenvalues and modes across `speeds` (in the order given). Each
+    /// speed's modes are those of [`Bicycle::modes`], from its eigenvalues
+    /// alone:
+    ///
+    /// * a complex pair is the weave; where there are two, the weave is the
+    ///   pair with the larger real part (the one whose crossing of the
+    ///   imaginary axis makes the weave speed) and the other is
+    ///   [`Mode::Oscillatory`];
+    /// * of two real roots beside a pair, the one larger in magnitude is
+    ///   castering and the other capsize (the castering root is the fast
+    ///   one: large and negative at speed, and below v_d the larger of
+    ///   the unstable pair, as in Figure 3);
+    /// * of four real roots, two are castering and two capsize: where two
+    ///   are negative and two positive (below v_d), the larger in magnitude
+    ///   of each sign casters; otherwise the two largest in magnitude do.
+    ///
+    /// The branches (which continuous root locus each eigenvalue lies on,
+    /// by least total distance from the speed before) are for drawing
+    /// only, and do depend on the speeds given.
     pub fn sweep(&self, speeds: &[f64]) -> Vec<SweepPoint> {
         let mut out: Vec<SweepPoint> = Vec::with_capacity(speeds.len());
         for &speed in speeds {
             let eigenvalues = self.eigenvalues(speed);
-            let mut modes = label(&eigenvalues);
             let mut branches = [0, 1, 2, 3];
             if let Some(prev) = out.last() {
                 let matched = match_roots(&prev.eigenvalues, &eigenvalues);
                 for (new, &old) in matched.iter().enumerate() {
                     branches[new] = prev.branches[old];
-                    let kept = (prev.eigenvalues[old].im == 0.0) == (eigenvalues[new].im == 0.0);
-                    if kept {
-                        modes[new] = prev.modes[old];
-                    }
                 }
-                make_pairs_agree(&eigenvalues, &mut modes);
             }
             out.push(SweepPoint {
                 speed,
                 eigenvalues,
-                modes,
+                modes: label(&eigenvalues),
                 branches,
             });
         }
@@ -214,7 +240,13 @@ fn stable_intervals(mut cuts: Vec<f64>, stable: impl Fn(f64) -> bool) -> Vec<(f6
     cuts.dedup();
     let mut out: Vec<(f64, f64)> = Vec::new();
     for w in cuts.windows(2) {
-        if !stable(0.5 * (w[0] + w[1])) {
+        // An unbounded last interval is tested beyond its lower end.
+        let inside = if w[1].is_finite() {
+            0.5 * (w[0] + w[1])
+        } else {
+            2.0 * w[0] + 1.0
+        };
+        if !stable(inside) {
             continue;
         }
         match out.last_mut() {
@@ -225,52 +257,64 @@ fn stable_intervals(mut cuts: Vec<f64>, stable: impl Fn(f64) -> bool) -> Vec<(f6
     out
 }
 
-/// The paper's names for sorted roots at one speed.
+/// The modes of four eigenvalues (sorted as [`quartic_roots`] sorts
+/// them), by the rule [`Bicycle::sweep`] states.
 fn label(roots: &[Complex64; 4]) -> [Mode; 4] {
     let mut modes = [Mode::Capsize; 4];
-    let mut pairs = 0;
-    for i in 0..4 {
-        if roots[i].im > 0.0 {
-            let m = if pairs == 0 {
-                Mode::Weave
-            } else {
-                Mode::Oscillatory
-            };
-            pairs += 1;
-            modes[i] = m;
-            // Its conjugate sits just before it in the sorted order.
-            if let Some(j) = (0..4).find(|&j| roots[j] == roots[i].conj()) {
-                modes[j] = m;
-            }
+    // Conjugate pairs, the one with the larger real part first.
+    let mut pairs: Vec<usize> = (0..4).filter(|&i| roots[i].im > 0.0).collect();
+    pairs.sort_by(|&i, &j| {
+        (roots[j].re.total_cmp(&roots[i].re)).then(roots[i].im.total_cmp(&roots[j].im))
+    });
+    for (n, &i) in pairs.iter().enumerate() {
+        let m = if n == 0 {
+            Mode::Weave
+        } else {
+            Mode::Oscillatory
+        };
+        modes[i] = m;
+        if let Some(j) = (0..4).find(|&j| roots[j].im < 0.0 && roots[j] == roots[i].conj()) {
+            modes[j] = m;
         }
     }
+    // Real roots, ascending.
     let real: Vec<usize> = (0..4).filter(|&i| roots[i].im == 0.0).collect();
-    let negative: Vec<usize> = real
-        .iter()
-        .copied()
-        .filter(|&i| roots[i].re < 0.0)
-        .collect();
-    let positive: Vec<usize> = real
-        .iter()
-        .copied()
-        .filter(|&i| roots[i].re >= 0.0)
-        .collect();
-    if real.len() == 4 && negative.len() == 2 {
-        // Below v_d: ±capsize and ±castering; the larger magnitude casters.
-        for group in [&negative, &positive] {
-            let (a, b) = (group[0], group[1]);
-            let big = if roots[a].re.abs() >= roots[b].re.abs() {
+    match real[..] {
+        [a, b] => {
+            let larger = if roots[a].re.abs() >= roots[b].re.abs() {
                 a
             } else {
                 b
             };
-            modes[big] = Mode::Castering;
+            modes[larger] = Mode::Castering;
         }
-    } else if let Some(&most_negative) = real.first()
-        && roots[most_negative].re < 0.0
-        && real.len() >= 2
-    {
-        modes[most_negative] = Mode::Castering;
+        [_, _, _, _] => {
+            let negative: Vec<usize> = real
+                .iter()
+                .copied()
+                .filter(|&i| roots[i].re < 0.0)
+                .collect();
+            let positive: Vec<usize> = real
+                .iter()
+                .copied()
+                .filter(|&i| roots[i].re >= 0.0)
+                .collect();
+            let larger = |group: &[usize]| -> Vec<usize> {
+                let mut g = group.to_vec();
+                g.sort_by(|&i, &j| roots[j].re.abs().total_cmp(&roots[i].re.abs()));
+                g.truncate(if group.len() == 2 { 1 } else { 2 });
+                g
+            };
+            let castering = if negative.len() == 2 {
+                [larger(&negative), larger(&positive)].concat()
+            } else {
+                larger(&real)
+            };
+            for i in castering {
+                modes[i] = Mode::Castering;
+            }
+        }
+        _ => {}
     }
     modes
 }
@@ -298,27 +342,6 @@ fn permutations(p: &mut [usize; 4], k: usize, visit: &mut impl FnMut(&[usize; 4]
         p.swap(k, i);
         permutations(p, k + 1, visit);
         p.swap(k, i);
-    }
-}
-
-/// Both members of a conjugate pair carry the same label (the weave if
-/// either was), and a pair never carries a real root's label.
-fn make_pairs_agree(roots: &[Complex64; 4], modes: &mut [Mode; 4]) {
-    for i in 0..4 {
-        if roots[i].im <= 0.0 {
-            continue;
-        }
-        let Some(j) = (0..4).find(|&j| j != i && roots[j] == roots[i].conj()) else {
-            continue;
-        };
-        let oscillatory = |m: Mode| matches!(m, Mode::Weave | Mode::Oscillatory);
-        let m = match (modes[i], modes[j]) {
-            (a, _) if oscillatory(a) => a,
-            (_, b) if oscillatory(b) => b,
-            _ => Mode::Weave,
-        };
-        modes[i] = m;
-        modes[j] = m;
     }
 }
 
@@ -434,6 +457,10 @@ mod tests {
         assert_eq!(
             stable_intervals(vec![0.0, 2.5, 6.0], |v| v > 2.5),
             vec![(2.5, 6.0)]
+        );
+        assert_eq!(
+            stable_intervals(vec![0.0, 2.5, f64::INFINITY], |v| v > 2.5),
+            vec![(2.5, f64::INFINITY)]
         );
     }
 }

@@ -39,6 +39,11 @@ pub const POLY_ROOT_MAX_ITERATIONS: usize = 200;
 /// Newton's method on the resolvent cubic of the quartic: steps taken.
 pub const CUBIC_NEWTON_STEPS: usize = 3;
 
+/// Two eigenvalues smaller than this times the other two are recomputed
+/// from the quadratic factor that remains when the large pair is divided
+/// out (the quartic's closed form loses them to rounding).
+pub const DEFLATION_GAP: f64 = 1e-3;
+
 /// Newton steps allowed to polish each eigenvalue on the quartic itself.
 pub const QUARTIC_POLISH_STEPS: usize = 4;
 

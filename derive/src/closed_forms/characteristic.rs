@@ -24,8 +24,12 @@ use crate::tools::symbols::symbols;
 #[derive(Debug, Clone)]
 pub struct Characteristic {
     /// `coefficients[k][j]` is a_kj, in terms of the entry symbols of
-    /// [`crate::tools::symbols::ENTRIES`] (and g).
+    /// [`crate::tools::symbols::ENTRIES`] (and g): the form the LaTeX shows.
     pub coefficients: [[Atom; 5]; 5],
+    /// The same a_kj in the intermediates and parameters, expanded so that
+    /// terms which cancel between products of entries (as m_T z_T S_A does
+    /// in a02) cancel exactly, then simplified: the form the code evaluates.
+    pub evaluated: [[Atom; 5]; 5],
     /// The capsize speed squared is v_c² = −a00 / a02 (a0(v) is quadratic
     /// in v² in general, but its v⁴ coefficient det K2 vanishes identically
     /// because K2_φφ = K2_δφ = 0): this is −a00 / g in the intermediates,
@@ -106,8 +110,12 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
     for a in coefficients.iter_mut().flatten() {
         *a = simplify(a, &[]);
     }
+    let evaluated = coefficients.clone().map(|row| {
+        row.map(|a| simplify(&substitute_entries(&a, &canonical.entries).expand(), &[]))
+    });
     Ok(Characteristic {
         coefficients,
+        evaluated,
         capsize_numerator,
         capsize_denominator,
     })

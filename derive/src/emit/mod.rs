@@ -6,7 +6,7 @@ pub mod expr;
 mod format;
 
 use serde::Serialize;
-use symbolica::atom::{Atom, AtomCore};
+use symbolica::atom::Atom;
 use tera::{Context, Tera};
 
 use crate::appendix_b::elimination::MATRICES;
@@ -277,8 +277,6 @@ struct CoefficientContext {
 struct CharacteristicContext {
     /// The non-zero a_kj.
     coefficients: Vec<CoefficientContext>,
-    /// Rust pattern that binds the entries the coefficients use.
-    rust_bindings: String,
     /// The capsize speed squared as numerator / denominator, over the
     /// intermediates like the entries.
     capsize_numerator: EntryContext,
@@ -290,55 +288,29 @@ fn characteristic(d: &Derivation) -> Result<CharacteristicContext, String> {
     let ch = &d.characteristic;
     let wrap = |k: usize, j: usize| move |e: String| format!("a_{k}{j} of (6.5): {e}");
     let mut coefficients = Vec::new();
-    for (k, row) in ch.coefficients.iter().enumerate().rev() {
-        for (j, a) in row.iter().enumerate() {
+    for (k, (row, evaluated)) in ch.coefficients.iter().zip(&ch.evaluated).enumerate().rev() {
+        for (j, (a, e)) in row.iter().zip(evaluated).enumerate() {
             if a.is_zero() {
                 continue;
             }
             coefficients.push(CoefficientContext {
                 k,
                 j,
-                rust: print(a, &Code::rust("")).map_err(wrap(k, j))?,
-                c: print(a, &Code::c("")).map_err(wrap(k, j))?,
+                rust: print(e, &Code::rust("q.")).map_err(wrap(k, j))?,
+                c: print(e, &Code::c("q.")).map_err(wrap(k, j))?,
                 latex: latex_lines(&format!("a_{{{k}{j}}}"), a).map_err(wrap(k, j))?,
             });
         }
     }
-    let everything: Vec<&Atom> = ch.coefficients.iter().flatten().collect();
     let capsize = |e: String| format!("capsize speed: {e}");
     let part = |name: &str, a: &Atom| entry(name, String::new(), String::new(), "", a);
     Ok(CharacteristicContext {
         coefficients,
-        rust_bindings: bindings(&everything),
         capsize_numerator: part("capsize_numerator", &ch.capsize_numerator)?,
         capsize_denominator: part("capsize_denominator", &ch.capsize_denominator)?,
         capsize_latex: latex_lines("v_c^2", &(&ch.capsize_numerator / &ch.capsize_denominator))
             .map_err(capsize)?,
     })
-}
-
-/// A Rust pattern over `canonical(p)` that binds the entries `uses` holds,
-/// so the generated code has no unused variables.
-fn bindings(uses: &[&Atom]) -> String {
-    let syms = crate::tools::symbols::symbols();
-    let rows: Vec<String> = MATRICES
-        .iter()
-        .enumerate()
-        .map(|(m, matrix)| {
-            let names: Vec<String> = (0..4)
-                .map(|k| {
-                    let used = uses.iter().any(|a| a.contains_symbol(syms.entries[m][k]));
-                    if used {
-                        matrix.entry_name(k)
-                    } else {
-                        "_".into()
-                    }
-                })
-                .collect();
-            format!("[{}]", names.join(", "))
-        })
-        .collect();
-    format!("[{}]", rows.join(", "))
 }
 
 fn entry(

@@ -10,10 +10,17 @@ use std::sync::{LazyLock, Mutex, mpsc};
 
 type Job = Box<dyn FnOnce() + Send>;
 
+/// The worker's stack.
+const WORKER_STACK_BYTES: usize = 256 << 20;
+
 static WORKER: LazyLock<Mutex<mpsc::Sender<Job>>> = LazyLock::new(|| {
     let (tx, rx) = mpsc::channel::<Job>();
     std::thread::Builder::new()
         .name("symbolica".into())
+        // symbolica recurses over expression trees; unoptimized (the dev
+        // profile), bringing the characteristic coefficients over a common
+        // denominator needs more than the default 2 MiB.
+        .stack_size(WORKER_STACK_BYTES)
         .spawn(move || {
             // Create every symbol in a fixed order before any job runs.
             crate::tools::symbols::symbols();

@@ -280,6 +280,22 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
             &format!("−a00 / a02 of {A}"),
         )?],
     });
+    for (k, (row, evaluated)) in ch.coefficients.iter().zip(&ch.evaluated).enumerate().rev() {
+        for (j, (a, e)) in row.iter().zip(evaluated).enumerate() {
+            if a.is_zero() {
+                continue;
+            }
+            entries.push(Check {
+                name: format!("(6.5) a_{k}{j}"),
+                pairs: vec![pair(
+                    e,
+                    &substitute_entries(a, &transcribed_entries),
+                    B,
+                    &format!("det of {A}"),
+                )?],
+            });
+        }
+    }
     let transcribed = expr(appendix_a::FORWARD_INERTIA)?;
     entries.push(Check {
         name: "(5.2) forward inertia".into(),
