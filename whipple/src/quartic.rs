@@ -94,7 +94,8 @@ fn deflate_small_pair(a: &[f64; 5], roots: &mut [C64; 4]) {
     let (large0, large1) = (roots[l0], roots[l1]);
     let real_pair = large0.im == 0.0 && large1.im == 0.0;
     let conjugates = large0.im != 0.0 && large0 == large1.conj();
-    if !(real_pair || conjugates) || !(roots[s1].norm() < DEFLATION_GAP * large0.norm()) {
+    let separated = roots[s1].norm() < DEFLATION_GAP * large0.norm();
+    if !((real_pair || conjugates) && separated) {
         return;
     }
     // P = a4 (s² − σ s + π)(s² + b s + c): the low powers give c and b.
