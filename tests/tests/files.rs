@@ -128,7 +128,7 @@ fn every_rule_is_enforced_with_file_line_parameter_and_rule() {
             "rR = -0.3",
             ErrorKind::Physical,
             "rR",
-            "must not be negative",
+            "must be positive",
         ),
         (
             "g = 9.81+/-0.01",
@@ -319,7 +319,6 @@ fn bicycleparameters_published_files() {
         ("FisherBenchmark.txt", Ok(&[])),
         ("PistaBenchmark.txt", Ok(&[])),
         ("SilverBenchmark.txt", Ok(&[])), // IRzz, IFzz, yB, yH: consistent
-        ("TmsBenchmark.txt", Ok(&[])),    // the two-mass skate: r = 0, point masses
         ("YellowBenchmark.txt", Ok(&["IHxz"])),
         ("YellowrevBenchmark.txt", Ok(&["IHxz"])),
         ("benchmark-benchmark.yml", Ok(&[])), // a `description: |` block
@@ -331,6 +330,8 @@ fn bicycleparameters_published_files() {
             "RigidBenchmark.txt",
             Err((Unsupported, "IGxx", "rigid body `G`")),
         ),
+        // The two-mass skate: wheels of radius 0, which S = I_yy / r cannot take.
+        ("TmsBenchmark.txt", Err((Physical, "rR", "skate"))),
         ("JasonBrowserBenchmark.txt", Err((Missing, "w", "rider"))),
         ("JasonRigidBenchmark.txt", Err((Missing, "w", "rider"))),
         (
@@ -460,7 +461,7 @@ fn constructs_bicycleparameters_writes() {
 
 #[test]
 fn bicycles_users_bring_at_the_edges_of_validity() {
-    // A massless fork, no gyroscopic effect, skates (r = 0): valid.
+    // A massless fork, no gyroscopic effect: valid.
     let mut p = Parameters::benchmark();
     p.m_h = 0.0;
     (p.i_hxx, p.i_hyy, p.i_hzz, p.i_hxz) = (0.0, 0.0, 0.0, 0.0);

@@ -51,3 +51,71 @@ fn the_png_is_a_png_of_the_figure() {
     let height = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
     assert_eq!((width, height), (1720, 1000));
 }
+
+fn data(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../whipple/tests/data")
+        .join(name)
+}
+
+/// The `<text>` elements of an SVG: their x, y and content.
+fn labels(svg: &str) -> Vec<(f64, f64, String)> {
+    let attribute = |tag: &str, name: &str| -> f64 {
+        let start = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        tag[start..].split('"').next().unwrap().parse().unwrap()
+    };
+    svg.split("<text")
+        .skip(1)
+        .map(|t| {
+            let (tag, rest) = t.split_once('>').unwrap();
+            let text = rest.split("</text>").next().unwrap().trim().to_string();
+            (attribute(tag, "x"), attribute(tag, "y"), text)
+        })
+        .collect()
+}
+
+/// v_d is marked; speed labels never overprint one another, even where
+/// v_w and v_c lie close (BicycleParameters' Browserins: 4.03 and 4.29);
+/// every mode drawn is in the legend; nothing non-finite reaches the SVG.
+#[test]
+fn speed_marks_and_legend() {
+    for (file, marks) in [
+        ("bicycleparameters/BrowserinsBenchmark.txt", 4),
+        ("bicycleparameters/PistaBenchmark.txt", 4),
+        ("toy.yml", 3),
+        ("benchmark.txt", 3),
+    ] {
+        let bicycle = Bicycle::from_path(data(file)).unwrap();
+        let figure = Figure::new(&bicycle, 0.0, 10.0);
+        let svg = figure.svg().unwrap();
+        let speed_labels: Vec<_> = labels(&svg)
+            .into_iter()
+            .filter(|(_, _, t)| t.starts_with("v_"))
+            .collect();
+        assert_eq!(speed_labels.len(), marks, "{file}: {speed_labels:?}");
+        assert!(
+            speed_labels.iter().any(|(_, _, t)| t.starts_with("v_d = ")),
+            "{file}"
+        );
+        for (i, a) in speed_labels.iter().enumerate() {
+            for b in &speed_labels[i + 1..] {
+                // 13 pt at 2×: a label is about 2 × 13 × 0.6 × 12 characters wide.
+                let apart = (a.0 - b.0).abs() > 200.0 || (a.1 - b.1).abs() >= 26.0;
+                assert!(apart, "{file}: {a:?} overprints {b:?}");
+            }
+        }
+        for mode in figure.sweep.iter().flat_map(|p| p.modes) {
+            assert!(
+                labels(&svg).iter().any(|(_, _, t)| t == mode.name()),
+                "{file}: {} drawn but not in the legend",
+                mode.name()
+            );
+        }
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{file}");
+    }
+    // Huge speeds: finite coordinates throughout.
+    let svg = Figure::new(&Bicycle::benchmark(), 0.0, 1e200)
+        .svg()
+        .unwrap();
+    assert!(!svg.contains("NaN") && !svg.contains("inf"));
+}

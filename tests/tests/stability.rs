@@ -391,7 +391,12 @@ fn double_roots_at_the_rounding_floor_are_kept() {
     let mut no_gyro = whipple::Parameters::benchmark();
     no_gyro.i_ryy = 1e-15;
     no_gyro.i_fyy = 1e-15;
-    for (p, v_d, digits) in [(zero_trail, 0.0333785, 1e-6), (no_gyro, 0.85874, 1e-5)] {
+    let browser = Bicycle::from_path(data("bicycleparameters/BrowserBenchmark.txt")).unwrap();
+    for (p, v_d, digits) in [
+        (zero_trail, 0.0333785, 1e-6),
+        (no_gyro, 0.85874, 1e-5),
+        (browser.parameters, 0.516531, 1e-6),
+    ] {
         let found = Bicycle::from(p).double_root_speeds();
         println!("{found:?}");
         let lowest = found
@@ -403,4 +408,65 @@ fn double_roots_at_the_rounding_floor_are_kept() {
             lowest.0
         );
     }
+}
+
+/// The capsize speed at every gyroscopic scale: a02 (the denominator of
+/// v_c²) is linear in the wheels' I_yy, so scaling both by k scales v_c²
+/// by 1/k exactly. The entry form K0_φφ K2_δδ − K0_φδ K2_φδ cancelled
+/// m_T z_T S_A in floating point: 1e-9 off at k = 1e-6, 2e-5 at 1e-10,
+/// and ±2e16 instead of "none" at k = 0.
+#[test]
+fn capsize_speed_at_every_gyroscopic_scale() {
+    use whipple::Parameters;
+    use whipple::closed_forms::capsize_speed_squared;
+    for p in std::iter::once(Parameters::benchmark())
+        .chain(RandomBicycles::new(Space::Extreme, 31).take(200))
+    {
+        let v2 = capsize_speed_squared(&p);
+        for k in [1e-3, 1e-6, 1e-10, 1e-20, 1e-100, 1e-300] {
+            let mut q = p;
+            (q.i_ryy, q.i_fyy) = (p.i_ryy * k, p.i_fyy * k);
+            let scaled = capsize_speed_squared(&q) * k;
+            assert!(
+                (scaled - v2).abs() <= 1e-13 * v2.abs(),
+                "k = {k}: {scaled} vs {v2}"
+            );
+        }
+        let mut q = p;
+        (q.i_ryy, q.i_fyy) = (0.0, 0.0);
+        assert!(capsize_speed_squared(&q).is_nan());
+        assert_eq!(Bicycle::from(q).capsize_speed(), None);
+    }
+}
+
+/// Beyond everyday speeds: a range stable at every higher speed is
+/// (v, ∞); eigenvalues stay finite at any speed; the weave crossing of a
+/// bicycle with wheels of I_yy = 1e-20 at 1.4e10 m/s is found (there the
+/// small pair is 1e-7 against roots of 1e10).
+#[test]
+fn unbounded_ranges_and_huge_speeds() {
+    let above = Bicycle::from_path(data("stable-above.yml")).unwrap();
+    let ranges = above.stable_speeds(f64::INFINITY);
+    assert_eq!(ranges.len(), 1, "{ranges:?}");
+    assert!((ranges[0].0 - 2.7463550092652036).abs() < 1e-12 && ranges[0].1 == f64::INFINITY);
+    assert_eq!(above.stable_speeds(5.0), vec![(ranges[0].0, 5.0)]);
+    let benchmark = Bicycle::benchmark();
+    assert_eq!(
+        benchmark.stable_speeds(f64::INFINITY),
+        benchmark.stable_speeds(1e300)
+    );
+    for v in [1e100, 1e153, 1e200, 1e300] {
+        for (z, _) in benchmark.modes(v) {
+            assert!(z.re.is_finite() && z.im.is_finite(), "v = {v}: {z}");
+        }
+    }
+    let mut p = whipple::Parameters::benchmark();
+    (p.i_ryy, p.i_fyy) = (1e-20, 1e-20);
+    let tiny = Bicycle::from(p);
+    let v_w = tiny.weave_speed().expect("a weave speed");
+    assert!((1.4e10..1.5e10).contains(&v_w), "{v_w}");
+    assert_eq!(
+        tiny.stable_speeds(f64::INFINITY).first().map(|r| r.0),
+        Some(v_w)
+    );
 }

@@ -64,7 +64,7 @@ impl Bicycle {
     }
 
     /// Checks the physical rules of a standing bicycle (spec §2): finite
-    /// values, positive wheelbase and gravity, radii and masses not
+    /// values, positive wheelbase, gravity and wheel radii, masses not
     /// negative with some mass in all, |λ| < π/2, frame inertia tensors
     /// positive semidefinite with principal moments that obey the triangle
     /// inequality, wheels with I_yy ≤ 2 I_xx, both frames' centres of mass

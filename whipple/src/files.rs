@@ -807,8 +807,8 @@ fn finite(p: &Parameters) -> Result<(), (&'static str, String)> {
     }
 }
 
-/// Wheelbase and gravity positive; radii and masses not negative (a skate
-/// has radius 0, a massless fork mass 0), with some mass in all.
+/// Wheelbase, gravity and wheel radii positive; masses not negative (a
+/// massless fork has mass 0), with some mass in all.
 fn positive(p: &Parameters, out: &mut Vec<Finding>) {
     for (field, what, v) in [
         ("w", "the wheelbase", p.w),
@@ -824,6 +824,19 @@ fn positive(p: &Parameters, out: &mut Vec<Finding>) {
     for (field, what, v) in [
         ("r_r", "the rear wheel radius", p.r_r),
         ("r_f", "the front wheel radius", p.r_f),
+    ] {
+        if v <= 0.0 {
+            out.push(Finding::broken(
+                field,
+                format!(
+                    "{what} must be positive, not {v}: the equations divide by it \
+                     (S = I_yy / r, the wheel's gyrostatic coefficient); a skate (as in \
+                     the two-mass-skate bicycle) is the limit of a small radius with I_yy = 0"
+                ),
+            ));
+        }
+    }
+    for (field, what, v) in [
         ("m_r", "the rear wheel mass", p.m_r),
         ("m_b", "the rear frame mass", p.m_b),
         ("m_h", "the front frame mass", p.m_h),

@@ -1,7 +1,8 @@
 //! Figure 3 of Meijaard et al. (2007) for any bicycle: the eigenvalues
 //! against forward speed, real parts solid and imaginary parts dashed,
-//! coloured by mode, with the self-stable range shaded and the weave and
-//! capsize speeds marked.
+//! coloured by mode, with the self-stable range shaded and the weave,
+//! capsize and double-root speeds marked (labels that would overprint are
+//! stacked in rows above the plot).
 //!
 //! Drawn with plotters' SVG backend; [`png`] rasterizes the SVG with resvg.
 //! The axes fit the data of the bicycle (every real part and every
@@ -12,6 +13,7 @@ use std::fmt;
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -24,6 +26,11 @@ const PX: u32 = 2;
 const SIZE: (u32, u32) = (860 * PX, 500 * PX);
 /// Width of the legend column on the right.
 const LEGEND_WIDTH: u32 = 150 * PX;
+/// Room above the plot for the speed labels: [`LABEL_ROWS`] rows.
+const TOP_MARGIN: u32 = 8 + LABEL_ROWS * LABEL_ROW;
+/// Rows of speed labels, and the height of each.
+const LABEL_ROWS: u32 = 3;
+const LABEL_ROW: u32 = 17;
 /// Points per curve: the sweep the figure is drawn from.
 const SAMPLES: usize = 801;
 /// The typeface, as a CSS font list: what viewers and resvg pick from.
@@ -52,6 +59,8 @@ pub struct Figure {
     pub sweep: Vec<SweepPoint>,
     pub weave_speed: Option<f64>,
     pub capsize_speed: Option<f64>,
+    /// The double roots (v_d, s) where two real roots become the weave.
+    pub double_roots: Vec<(f64, f64)>,
     /// Self-stable speed ranges within the plotted range.
     pub stable_speeds: Vec<(f64, f64)>,
 }
@@ -65,6 +74,7 @@ impl Figure {
             sweep: bicycle.sweep(&speeds),
             weave_speed: bicycle.weave_speed(),
             capsize_speed: bicycle.capsize_speed(),
+            double_roots: bicycle.double_root_speeds(),
             stable_speeds: bicycle
                 .stable_speeds(v_max)
                 .into_iter()
@@ -122,7 +132,7 @@ impl Figure {
         let (y0, y1) = self.eigenvalue_range();
         let mut chart = ChartBuilder::on(area)
             .margin(12 * PX)
-            .margin_top(28 * PX)
+            .margin_top(TOP_MARGIN * PX)
             .x_label_area_size(44 * PX)
             .y_label_area_size(56 * PX)
             .build_cartesian_2d(v0..v1, y0..y1)
@@ -160,29 +170,73 @@ impl Figure {
                     .map_err(error)?;
             }
         }
-        let marks = [(self.weave_speed, "v_w"), (self.capsize_speed, "v_c")];
-        for (v, name) in marks {
+        let grey = RGBColor(0x44, 0x44, 0x44);
+        let mut marks: Vec<(f64, String)> = Vec::new();
+        for (v, name) in [(self.weave_speed, "v_w"), (self.capsize_speed, "v_c")] {
             let Some(v) = v.filter(|v| (v0..=v1).contains(v)) else {
                 continue;
             };
-            let style = RGBColor(0x44, 0x44, 0x44).stroke_width(PX);
             chart
                 .draw_series(DashedLineSeries::new(
                     [(v, y0), (v, y1)],
                     2 * PX,
                     3 * PX,
-                    style,
+                    grey.stroke_width(PX),
                 ))
                 .map_err(error)?;
+            marks.push((v, format!("{name} = {v:.3}")));
+        }
+        for &(v, s) in self
+            .double_roots
+            .iter()
+            .filter(|(v, _)| (v0..=v1).contains(v))
+        {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    [(v, y0), (v, y1)],
+                    PX,
+                    5 * PX,
+                    RGBColor(0x99, 0x99, 0x99).stroke_width(PX),
+                ))
+                .map_err(error)?;
+            if (y0..=y1).contains(&s) {
+                chart
+                    .draw_series([Circle::new((v, s), 4 * PX, grey.stroke_width(PX))])
+                    .map_err(error)?;
+            }
+            marks.push((v, format!("v_d = {v:.3}")));
+        }
+        self.draw_labels(&chart, area, marks)
+    }
+
+    /// The speed labels above the plot, each centred on its speed; one
+    /// that would overprint the label before it in a row goes to the next
+    /// row (after [`LABEL_ROWS`], labels start again at the first).
+    fn draw_labels(
+        &self,
+        chart: &ChartContext<SVGBackend, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+        area: &DrawingArea<SVGBackend, Shift>,
+        mut marks: Vec<(f64, String)>,
+    ) -> Result<(), PlotError> {
+        marks.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let (_, y1) = self.eigenvalue_range();
+        let style = (FONT, 13 * PX).into_font().into_text_style(area);
+        let mut row_ends = [i32::MIN; LABEL_ROWS as usize];
+        for (k, (v, text)) in marks.into_iter().enumerate() {
+            let (x, top) = chart.backend_coord(&(v, y1));
+            let (width, _) = area.estimate_text_size(&text, &style).map_err(error)?;
+            let half = width as i32 / 2 + 4 * PX as i32;
+            let row = (0..LABEL_ROWS as usize)
+                .find(|&r| row_ends[r] <= x - half)
+                .unwrap_or(k % LABEL_ROWS as usize);
+            row_ends[row] = x + half;
+            let y = top - 4 * PX as i32 - (row as u32 * LABEL_ROW * PX) as i32;
             let label = Text::new(
-                format!("{name} = {v:.3}"),
-                (v, y1),
-                (FONT, 13 * PX)
-                    .into_font()
-                    .into_text_style(area)
-                    .pos(Pos::new(HPos::Center, VPos::Bottom)),
+                text,
+                (x, y),
+                style.pos(Pos::new(HPos::Center, VPos::Bottom)),
             );
-            chart.plotting_area().draw(&label).map_err(error)?;
+            area.draw(&label).map_err(error)?;
         }
         Ok(())
     }
@@ -237,7 +291,8 @@ impl Figure {
                     };
                     let (z, mode) = (point.eigenvalues[i], point.modes[i]);
                     let y = if imaginary { z.im } else { z.re };
-                    if imaginary && z.im <= 0.0 {
+                    // Never a non-finite coordinate in the SVG.
+                    if (imaginary && z.im <= 0.0) || !(y.is_finite() && point.speed.is_finite()) {
                         out.extend(run.take());
                         continue;
                     }

@@ -80,10 +80,29 @@ impl Poly {
         }
     }
 
+    /// p(x) / max(1, |x|)ⁿ for degree n: the sign of p(x), and a value that
+    /// stays finite however large x is (Horner's rule in 1/x beyond 1).
+    fn eval_scaled(&self, x: f64) -> f64 {
+        if x.abs() <= 1.0 {
+            return self.eval(x);
+        }
+        let u = 1.0 / x;
+        let n = self.0.len().saturating_sub(1) as i32;
+        let scaled = self.0.iter().fold(0.0, |acc, &c| acc * u + c);
+        // Σ cᵢ x^(i−n) = p(x)/xⁿ; p(x)/|x|ⁿ has the sign of p(x).
+        if x < 0.0 && n % 2 == 1 {
+            -scaled
+        } else {
+            scaled
+        }
+    }
+
     /// The real roots in [lo, hi], ascending, each to full precision: the
     /// roots of the derivative split the interval into monotonic pieces,
-    /// and each piece with a sign change holds exactly one root, found by
-    /// safeguarded Newton iteration.
+    /// and each piece with a sign change holds exactly one root, bracketed
+    /// to adjacent floats (see [`refine`]). Signs are taken from
+    /// [`Poly::eval_scaled`], so a root bound like 1e50 (a tiny leading
+    /// coefficient) neither overflows nor hides a root.
     pub(crate) fn real_roots_in(&self, lo: f64, hi: f64) -> Vec<f64> {
         let p = self.trimmed();
         if p.0.len() <= 1 || lo > hi {
@@ -96,7 +115,7 @@ impl Poly {
         let mut roots: Vec<f64> = Vec::new();
         for w in cuts.windows(2) {
             let (a, b) = (w[0], w[1]);
-            let (fa, fb) = (p.eval(a), p.eval(b));
+            let (fa, fb) = (p.eval_scaled(a), p.eval_scaled(b));
             let root = if fa == 0.0 {
                 Some(a)
             } else if fb == 0.0 {
@@ -116,20 +135,21 @@ impl Poly {
     }
 }
 
-/// The root of `p` in [a, b], where p changes sign, by Newton steps kept
-/// inside a shrinking bracket, with a bisection whenever a step would
-/// leave the bracket or is not at most half the step before it (the
-/// safeguard of Numerical Recipes' `rtsafe`). Bisection splits the bracket
-/// in the middle of its floating-point numbers ([`split`]), not of its
-/// length, so that a bracket spanning many orders of magnitude (a
-/// polynomial with a tiny leading coefficient has a root bound like 1e36)
-/// still closes to adjacent floats within [`POLY_ROOT_MAX_ITERATIONS`].
+/// The root of `p` in [a, b], where p changes sign (`fa` is the sign at
+/// a). Newton steps are taken while they stay inside the shrinking
+/// bracket and are at most half the step before (the safeguard of
+/// Numerical Recipes' `rtsafe`), for at most [`POLY_ROOT_MAX_ITERATIONS`]
+/// steps; otherwise the bracket is bisected in the middle of its
+/// floating-point numbers ([`split`]), which closes any bracket, even one
+/// spanning many orders of magnitude, to adjacent floats within 64 more
+/// steps. So the answer is always a root bracketed to one ulp (or an exact
+/// zero): refinement cannot end on an unconverged iterate.
 fn refine(p: &Poly, d: &Poly, mut a: f64, mut b: f64, fa: f64) -> f64 {
     let negative_at_a = fa < 0.0;
     let mut x = 0.5 * (a + b);
     let mut previous_step = b - a;
-    for _ in 0..POLY_ROOT_MAX_ITERATIONS {
-        let fx = p.eval(x);
+    for iteration in 0.. {
+        let fx = p.eval_scaled(x);
         if fx == 0.0 {
             return x;
         }
@@ -142,21 +162,30 @@ fn refine(p: &Poly, d: &Poly, mut a: f64, mut b: f64, fa: f64) -> f64 {
         if middle == a || middle == b {
             return x; // a and b are adjacent floats
         }
-        let step = fx / d.eval(x);
+        // p/p′ from the scaled values: p(x)/xⁿ over p′(x)/xⁿ⁻¹, times x.
+        let step = if x.abs() <= 1.0 {
+            p.eval(x) / d.eval(x)
+        } else {
+            x.abs() * fx / d.eval_scaled(x)
+        };
         let newton = x - step;
-        let next =
-            if step.is_finite() && newton > a && newton < b && step.abs() <= 0.5 * previous_step {
-                newton
-            } else {
-                middle
-            };
+        let next = if iteration < POLY_ROOT_MAX_ITERATIONS
+            && step.is_finite()
+            && newton > a
+            && newton < b
+            && step.abs() <= 0.5 * previous_step
+        {
+            newton
+        } else {
+            middle
+        };
         previous_step = (next - x).abs();
         if next == x {
             return x;
         }
         x = next;
     }
-    x
+    unreachable!("the loop returns once the bracket is one ulp wide")
 }
 
 /// The float halfway between `a` < `b` in their ordering as floats: for
@@ -210,6 +239,27 @@ mod tests {
         let r = p.real_roots_in(-bound, 0.0);
         assert_eq!(r.len(), 1, "{r:?}");
         assert!((r[0] + 1e40).abs() < 1e26, "{}", r[0]);
+    }
+
+    #[test]
+    fn a_root_bound_beyond_overflow_still_brackets_every_root() {
+        // (x − 1)(x − 2)(x − 3)(x − 4)(x − 5)(1 + 1e-70 x): p(bound) would be
+        // 1e350, past f64; the scaled evaluation keeps the signs.
+        let mut p = Poly(vec![1.0]);
+        for r in 1..=5 {
+            p = p.mul(&Poly(vec![-(r as f64), 1.0]));
+        }
+        let p = p.mul(&Poly(vec![1.0, 1e-70]));
+        let bound = p.root_bound();
+        assert!(bound > 1e69 && p.eval(bound).is_infinite(), "{bound}");
+        let r = p.real_roots_in(0.0, bound);
+        assert_eq!(r.len(), 5, "{r:?}");
+        for (got, want) in r.iter().zip(1..=5) {
+            assert!((got - want as f64).abs() < 1e-12, "{got} vs {want}");
+        }
+        let r = p.real_roots_in(-bound, 0.0);
+        assert_eq!(r.len(), 1, "{r:?}");
+        assert!((r[0] / -1e70 - 1.0).abs() < 1e-12, "{}", r[0]);
     }
 
     #[test]

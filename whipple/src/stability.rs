@@ -16,7 +16,7 @@ use nalgebra::Complex;
 use crate::poly::{Poly, horner};
 use crate::tolerances::{
     DOUBLE_ROOT_FLOOR_RELATIVE, DOUBLE_ROOT_MAX_ITERATIONS, DOUBLE_ROOT_RELATIVE,
-    DOUBLE_ROOT_SIDE_STEP, WEAVE_AXIS_RELATIVE,
+    DOUBLE_ROOT_SCAN_FROM, DOUBLE_ROOT_SCAN_POINTS, DOUBLE_ROOT_SIDE_STEP, WEAVE_AXIS_RELATIVE,
 };
 use crate::{Bicycle, Parameters, closed_forms};
 
@@ -144,21 +144,62 @@ impl Bicycle {
 
     /// The speeds where two real roots merge into a complex pair as the
     /// speed increases (the paper's v_d), with the double root there.
+    ///
+    /// A v_d is where the number of real eigenvalues drops by two. The
+    /// roots of the discriminant of (6.5) in s say where to look, but its
+    /// coefficients can lose every digit to cancellation (a bicycle whose
+    /// four eigenvalues nearly coincide), so the count of real eigenvalues
+    /// is what decides: it is taken just below and above each root of the
+    /// discriminant and on a logarithmic scan of
+    /// [`DOUBLE_ROOT_SCAN_POINTS`] speeds up to well beyond every critical
+    /// speed, and each drop is located by bisection on the count and then
+    /// refined by Newton's method on P = ∂P/∂s = 0.
     pub fn double_root_speeds(&self) -> Vec<(f64, f64)> {
         let a = in_speed(&self.parameters);
         let disc = discriminant(&a).even_part_in_square();
+        let candidates: Vec<f64> = disc
+            .real_roots_in(0.0, disc.root_bound())
+            .into_iter()
+            .map(f64::sqrt)
+            .filter(|&v| v > 0.0 && v.is_finite())
+            .collect();
+        let count = |v: f64| real_count(&self.eigenvalues(v));
+        let mut top = candidates
+            .iter()
+            .copied()
+            .fold(DOUBLE_ROOT_SCAN_FROM * 1e5, f64::max);
+        top = top.max(self.capsize_speed().unwrap_or(0.0));
+        top = self.weave_speeds().into_iter().fold(top, f64::max);
+        let top = 4.0 * top;
+        let mut points = vec![0.0, top];
+        for &v in &candidates {
+            let side = DOUBLE_ROOT_SIDE_STEP * v.max(1.0);
+            points.extend([v - side, v + side].into_iter().filter(|&u| u > 0.0));
+        }
+        let ratio = (top / DOUBLE_ROOT_SCAN_FROM).powf(1.0 / DOUBLE_ROOT_SCAN_POINTS as f64);
+        points.extend(
+            (0..DOUBLE_ROOT_SCAN_POINTS).map(|k| DOUBLE_ROOT_SCAN_FROM * ratio.powi(k as i32)),
+        );
+        points.retain(|&v| v <= top);
+        points.sort_by(f64::total_cmp);
+        points.dedup();
+        let counts: Vec<usize> = points.iter().map(|&v| count(v)).collect();
         let mut out: Vec<(f64, f64)> = Vec::new();
-        for v2 in disc.real_roots_in(0.0, disc.root_bound()) {
-            let v = v2.sqrt();
-            if v == 0.0 {
-                continue;
-            }
-            let (v, s) = double_root(&a, v, self.eigenvalues(v));
-            let eps = DOUBLE_ROOT_SIDE_STEP * v.max(1.0);
-            let below = real_count(&self.eigenvalues(v - eps));
-            let above = real_count(&self.eigenvalues(v + eps));
-            if below == above + 2 && out.last().is_none_or(|&(last, _)| v > last) {
-                out.push((v, s));
+        for k in 1..points.len() {
+            let (mut lo, hi) = (points[k - 1], points[k]);
+            let mut n = counts[k - 1];
+            // Each drop of two inside (lo, hi] is one v_d.
+            while n > counts[k] {
+                let v = drop_below(&count, lo, hi, n);
+                let (v_refined, s) = double_root(&a, v, self.eigenvalues(v));
+                let v_d = if (v_refined - v).abs() <= DOUBLE_ROOT_SIDE_STEP * v {
+                    v_refined
+                } else {
+                    v
+                };
+                out.push((v_d, s));
+                lo = v;
+                n = count(next_up(v)).min(n - 2);
             }
         }
         out
@@ -384,6 +425,27 @@ fn discriminant(a: &[Poly; 5]) -> Poly {
     terms.iter().fold(Poly(vec![0.0]), |acc, (k, f)| {
         acc.add(&Poly::product(*k, f))
     })
+}
+
+/// The first speed in (lo, hi] where `count` falls below `n` (it is `n` at
+/// `lo` and less at `hi`), by bisection to adjacent floats.
+fn drop_below(count: &impl Fn(f64) -> usize, mut lo: f64, mut hi: f64, n: usize) -> f64 {
+    loop {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            return hi;
+        }
+        if count(mid) < n {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+}
+
+/// The next float above a positive `v`.
+fn next_up(v: f64) -> f64 {
+    f64::from_bits(v.to_bits() + 1)
 }
 
 /// Refines a double root near speed `v` (a root of the discriminant):

@@ -28,12 +28,23 @@ pub const DOUBLE_ROOT_FLOOR_RELATIVE: f64 = 1e-10;
 /// the discriminant's root is kept unrefined.
 pub const DOUBLE_ROOT_MAX_ITERATIONS: usize = 50;
 
-/// Where a double root is confirmed, the real roots are counted at
-/// v ± this step, relative to v (at least 1 m/s).
+/// The real eigenvalues are counted at v ± this step around each root v
+/// of the discriminant, relative to v (at least 1 m/s), and a refined
+/// double root is kept when Newton moved it by less than this relative.
 pub const DOUBLE_ROOT_SIDE_STEP: f64 = 1e-6;
 
+/// Besides the discriminant's roots, the real eigenvalues are counted at
+/// this many speeds spaced logarithmically from [`DOUBLE_ROOT_SCAN_FROM`]
+/// to four times the largest critical speed (at least 400 m/s), so that a
+/// v_d the discriminant loses to cancellation is still found.
+pub const DOUBLE_ROOT_SCAN_POINTS: usize = 256;
+
+/// The lowest speed of that scan, m/s.
+pub const DOUBLE_ROOT_SCAN_FROM: f64 = 1e-3;
+
 /// Safeguarded Newton steps allowed when refining a bracketed real root of
-/// a polynomial in the speed; the bracket shrinks to one ulp first.
+/// a polynomial in the speed; after them the bracket is only bisected,
+/// which closes it to one ulp within 64 steps, so every root is resolved.
 pub const POLY_ROOT_MAX_ITERATIONS: usize = 200;
 
 /// Newton's method on the resolvent cubic of the quartic: steps taken.

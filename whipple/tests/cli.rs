@@ -275,3 +275,38 @@ fn warnings_go_to_stderr_and_no_validate_waives_the_rules() {
     assert!(err.contains("warning") && err.contains("IRyy"), "{err}");
     assert!(String::from_utf8(o.stdout).unwrap().contains("weave speed"));
 }
+
+#[test]
+fn a_range_stable_at_every_higher_speed_is_reported_as_unbounded() {
+    // Stable for every v above 2.7464 m/s: the end of the examined speeds
+    // (5 m/s) is not a boundary, and JSON says `null`.
+    let file = data("stable-above.yml");
+    let o = analyze(&[&file, "--speeds", "0:5:0.5"]);
+    assert!(o.status.success());
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        out.contains("self-stable    v > 2.746355009265 m/s (at every higher speed)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("weave crossing v   = 2.746355009265 m/s"),
+        "{out}"
+    );
+    assert!(!out.contains("< v < 5"), "{out}");
+    let o = analyze(&[&file, "--speeds", "0:5:0.5", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let range = &v["stable_speeds"][0];
+    assert!(
+        (range[0].as_f64().unwrap() - 2.746355009265).abs() < 1e-9,
+        "{v}"
+    );
+    assert!(range[1].is_null(), "{v}");
+    assert_eq!(v["weave_speeds"].as_array().unwrap().len(), 2, "{v}");
+    // The benchmark's range is bounded whatever the examined speeds.
+    let o = analyze(&[&data("benchmark.txt"), "--speeds", "0:5:0.5"]);
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        out.contains("4.292382536341 < v < 6.024262015388 m/s"),
+        "{out}"
+    );
+}

@@ -78,7 +78,9 @@ impl Speeds {
 /// What the report and the JSON both show.
 struct Analysis {
     bicycle: Bicycle,
-    weave_speed: Option<f64>,
+    /// Every speed where a complex pair crosses the imaginary axis; the
+    /// first is v_w.
+    weave_speeds: Vec<f64>,
     capsize_speed: Option<f64>,
     double_roots: Vec<(f64, f64)>,
     stable: Vec<(f64, f64)>,
@@ -97,23 +99,27 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
         eprintln!("whipple: warning: {warning}");
     }
     let analysis = Analysis {
-        weave_speed: bicycle.weave_speed(),
+        weave_speeds: bicycle.weave_speeds(),
         capsize_speed: bicycle.capsize_speed(),
         double_roots: bicycle.double_root_speeds(),
-        stable: bicycle.stable_speeds(args.speeds.stop),
+        // Over all speeds, so that a range's ends are stability boundaries
+        // and never the end of the examined grid.
+        stable: bicycle.stable_speeds(f64::INFINITY),
         sweep: bicycle.sweep(&args.speeds.grid()),
         bicycle,
     };
-    if args.json {
-        writeln!(out, "{}", to_json(&analysis))?;
-    } else {
-        report(&args.file, args.speeds.stop, &analysis, out)?;
-    }
+    // The plot first: a reader that stops reading the report early (`| head`)
+    // must not cost the user the plot.
     if let Some(path) = &args.plot {
         let (v_min, v_max) = (args.speeds.start, args.speeds.stop);
         let figure = Figure::new(&analysis.bicycle, v_min, v_max.max(v_min + 1e-6));
         plot::write(&figure, path).map_err(|e| Failure::Input(e.to_string()))?;
-        if !args.json {
+    }
+    if args.json {
+        writeln!(out, "{}", to_json(&analysis))?;
+    } else {
+        report(&args.file, &analysis, out)?;
+        if let Some(path) = &args.plot {
             writeln!(out, "\nplot written to {}", path.display())?;
         }
     }
@@ -139,10 +145,16 @@ fn to_json(a: &Analysis) -> serde_json::Value {
         .collect();
     json!({
         "parameters": parameters,
-        "weave_speed": a.weave_speed,
+        "weave_speed": a.weave_speeds.first(),
+        "weave_speeds": a.weave_speeds,
         "capsize_speed": a.capsize_speed,
         "double_root_speeds": a.double_roots.iter().map(|d| d.0).collect::<Vec<_>>(),
-        "stable_speeds": a.stable.iter().map(|&(lo, hi)| [lo, hi]).collect::<Vec<_>>(),
+        // An unbounded range has `null` as its upper end.
+        "stable_speeds": a
+            .stable
+            .iter()
+            .map(|&(lo, hi)| json!([lo, hi.is_finite().then_some(hi)]))
+            .collect::<Vec<_>>(),
         "sweep": points,
     })
 }
@@ -151,18 +163,35 @@ fn speed(v: Option<f64>) -> String {
     v.map_or("none".into(), |v| format!("{v:.12} m/s"))
 }
 
-fn report(file: &Path, v_max: f64, a: &Analysis, out: &mut impl Write) -> std::io::Result<()> {
+fn report(file: &Path, a: &Analysis, out: &mut impl Write) -> std::io::Result<()> {
     writeln!(out, "bicycle        {}", file.display())?;
-    writeln!(out, "weave speed    v_w = {}", speed(a.weave_speed))?;
+    writeln!(
+        out,
+        "weave speed    v_w = {}",
+        speed(a.weave_speeds.first().copied())
+    )?;
+    for v in a.weave_speeds.iter().skip(1) {
+        writeln!(
+            out,
+            "weave crossing v   = {v:.12} m/s (a complex pair crosses again)"
+        )?;
+    }
     writeln!(out, "capsize speed  v_c = {}", speed(a.capsize_speed))?;
     for (v, s) in &a.double_roots {
         writeln!(out, "double root    v_d = {v:.12} m/s (s = {s:.12} 1/s)")?;
     }
     if a.stable.is_empty() {
-        writeln!(out, "self-stable    nowhere in [0, {v_max}] m/s")?;
+        writeln!(out, "self-stable    at no speed")?;
     }
-    for (lo, hi) in &a.stable {
-        writeln!(out, "self-stable    {lo:.12} < v < {hi:.12} m/s")?;
+    for &(lo, hi) in &a.stable {
+        if hi.is_finite() {
+            writeln!(out, "self-stable    {lo:.12} < v < {hi:.12} m/s")?;
+        } else {
+            writeln!(
+                out,
+                "self-stable    v > {lo:.12} m/s (at every higher speed)"
+            )?;
+        }
     }
     writeln!(out, "\n  v [m/s]  eigenvalues [1/s] (mode)")?;
     for s in &a.sweep {

@@ -1,0 +1,29 @@
+# A toy bicycle: the benchmark at a tenth of its size (lengths x0.1, masses
+# x1e-3, inertias x1e-5, as a uniformly scaled solid), for the plot checks.
+IBxx: 9.2e-05
+IBxz: 2.4e-05
+IByy: 0.00011
+IBzz: 2.8e-05
+IFxx: 1.4050000000000003e-06
+IFyy: 2.8000000000000003e-06
+IHxx: 5.892e-07
+IHxz: -7.56e-08
+IHyy: 6.000000000000001e-07
+IHzz: 7.080000000000001e-08
+IRxx: 6.030000000000001e-07
+IRyy: 1.2000000000000002e-06
+c: 0.008
+g: 9.81
+lam: 0.3141592653589793
+mB: 0.085
+mF: 0.003
+mH: 0.004
+mR: 0.002
+rF: 0.034999999999999996
+rR: 0.03
+v: 0.5
+w: 0.10200000000000001
+xB: 0.03
+xH: 0.09000000000000001
+zB: -0.09000000000000001
+zH: -0.06999999999999999
