@@ -68,7 +68,7 @@ void whipple_intermediates_compute(const whipple_parameters *p, whipple_intermed
     q->s_r = p->i_ryy / p->r_r; /* (A.18) */
     q->s_f = p->i_fyy / p->r_f; /* (A.18) */
     q->s_t = q->s_r + q->s_f; /* (A.18) */
-    q->s_a = q->m_t * q->x_t * q->mu + q->m_a * q->u_a; /* (A.19) */
+    q->s_a = p->m_h * ((p->c * (p->x_h / p->w - 1.0) + p->x_h - p->w) * q->cos_lambda - p->z_h * q->sin_lambda) + p->r_f * p->m_f * q->sin_lambda + p->c * p->x_b * p->m_b * q->cos_lambda / p->w; /* (A.19) */
 }
 
 void whipple_canonical(const whipple_parameters *p,

@@ -130,7 +130,10 @@ impl Intermediates {
         // (A.18)
         let s_t = s_r + s_f;
         // (A.19)
-        let s_a = m_t * x_t * mu + m_a * u_a;
+        let s_a = p.m_h
+            * ((p.c * (p.x_h / p.w - 1.0) + p.x_h - p.w) * cos_lambda - p.z_h * sin_lambda)
+            + p.r_f * p.m_f * sin_lambda
+            + p.c * p.x_b * p.m_b * cos_lambda / p.w;
         Self {
             sin_lambda,
             cos_lambda,

@@ -79,7 +79,7 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
     );
     let text = report.render();
     assert!(text.contains("DIFFER  C1_δφ"), "{text}");
-    assert!(text.contains("1 of 33 checks DIFFER: C1_δφ"), "{text}");
+    assert!(text.contains("1 of 34 checks DIFFER: C1_δφ"), "{text}");
 }
 
 #[test]

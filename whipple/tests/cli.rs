@@ -247,7 +247,8 @@ fn json_for_every_bicycle_file() {
                 "parameters",
                 "stable_speeds",
                 "sweep",
-                "weave_speed"
+                "weave_speed",
+                "weave_speeds"
             ],
             "{name}"
         );

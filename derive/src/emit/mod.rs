@@ -202,8 +202,8 @@ fn parameters() -> Vec<ParameterContext> {
 fn intermediates(d: &Derivation) -> Result<Vec<IntermediateContext>, String> {
     INTERMEDIATES
         .iter()
-        .zip(&d.definitions)
-        .map(|(q, (_, def))| {
+        .zip(d.definitions.iter().zip(&d.evaluated))
+        .map(|(q, ((_, def), (_, code)))| {
             let shared = INTERMEDIATES
                 .iter()
                 .filter(|o| o.equation == q.equation)
@@ -227,8 +227,8 @@ fn intermediates(d: &Derivation) -> Result<Vec<IntermediateContext>, String> {
                 equation: q.equation,
                 tag,
                 description: q.description,
-                rust: print(def, &Code::rust("")).map_err(wrap)?,
-                c: print(def, &Code::c("q->")).map_err(wrap)?,
+                rust: print(code, &Code::rust("")).map_err(wrap)?,
+                c: print(code, &Code::c("q->")).map_err(wrap)?,
                 definition: latex_lines(q.latex, def).map_err(wrap)?,
             })
         })

@@ -261,6 +261,17 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
             });
         }
     }
+    // The intermediates the code computes from their expansion.
+    let quantities = crate::model::intermediates::INTERMEDIATES.iter();
+    for (q, ((_, def), (_, code))) in quantities.zip(paper.definitions.iter().zip(&paper.evaluated))
+    {
+        if def != code {
+            entries.push(Check {
+                name: format!("({}) {} as evaluated", q.equation, q.unicode),
+                pairs: vec![pair(code, def, B, "its definition")?],
+            });
+        }
+    }
     // The cancellation-free capsize speed against −a00 / a02 built from the
     // transcribed Appendix A entries.
     let mut transcribed_entries: [[Atom; 4]; 4] = Default::default();
