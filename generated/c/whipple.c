@@ -3,6 +3,9 @@
 #include "whipple.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 /* x², exactly as x * x (pow(x, 2) may round differently on some libms). */
 static double whipple_sq(double x)
@@ -10,35 +13,45 @@ static double whipple_sq(double x)
     return x * x;
 }
 
+const char *whipple_version(void)
+{
+    return WHIPPLE_VERSION;
+}
+
+void whipple_benchmark_parameters(whipple_parameters *out)
+{
+    out->w = 1.02;
+    out->c = 0.08;
+    out->lambda = WHIPPLE_PI / 10.0;
+    out->g = 9.81;
+    out->r_r = 0.3;
+    out->m_r = 2.0;
+    out->i_rxx = 0.0603;
+    out->i_ryy = 0.12;
+    out->x_b = 0.3;
+    out->z_b = -0.9;
+    out->m_b = 85.0;
+    out->i_bxx = 9.2;
+    out->i_byy = 11.0;
+    out->i_bzz = 2.8;
+    out->i_bxz = 2.4;
+    out->x_h = 0.9;
+    out->z_h = -0.7;
+    out->m_h = 4.0;
+    out->i_hxx = 0.05892;
+    out->i_hyy = 0.06;
+    out->i_hzz = 0.00708;
+    out->i_hxz = -0.00756;
+    out->r_f = 0.35;
+    out->m_f = 3.0;
+    out->i_fxx = 0.1405;
+    out->i_fyy = 0.28;
+}
+
 whipple_parameters whipple_benchmark(void)
 {
     whipple_parameters p;
-    p.w = 1.02;
-    p.c = 0.08;
-    p.lambda = WHIPPLE_PI / 10.0;
-    p.g = 9.81;
-    p.r_r = 0.3;
-    p.m_r = 2.0;
-    p.i_rxx = 0.0603;
-    p.i_ryy = 0.12;
-    p.x_b = 0.3;
-    p.z_b = -0.9;
-    p.m_b = 85.0;
-    p.i_bxx = 9.2;
-    p.i_byy = 11.0;
-    p.i_bzz = 2.8;
-    p.i_bxz = 2.4;
-    p.x_h = 0.9;
-    p.z_h = -0.7;
-    p.m_h = 4.0;
-    p.i_hxx = 0.05892;
-    p.i_hyy = 0.06;
-    p.i_hzz = 0.00708;
-    p.i_hxz = -0.00756;
-    p.r_f = 0.35;
-    p.m_f = 3.0;
-    p.i_fxx = 0.1405;
-    p.i_fyy = 0.28;
+    whipple_benchmark_parameters(&p);
     return p;
 }
 
@@ -263,4 +276,379 @@ double whipple_capsize_speed_squared(const whipple_parameters *p)
     }
     numerator = p->g * q.s_a * (q.m_t * q.z_t * q.sin_lambda + q.s_a);
     return numerator / denominator;
+}
+
+/* ---- Validation: the rules and messages of the Rust crate's
+ * Bicycle::validate (whipple/src/files.rs), numbers printed as Rust prints
+ * them, so that both say the same words about the same bicycle. ---- */
+
+/* The rules' relative slack and the measurement noise allowed in the
+ * triangle inequality (whipple::tolerances::VALIDATION_RELATIVE and
+ * MEASUREMENT_NOISE_RELATIVE). */
+#define WHIPPLE_VALIDATION_RELATIVE 1e-12
+#define WHIPPLE_MEASUREMENT_NOISE_RELATIVE 0.05
+
+/* Room for any double as Rust prints it (1e308 has 309 digits). */
+#define WHIPPLE_NUMBER 340
+
+/* x as Rust's `{}` prints an f64: the shortest digits that read back to
+ * x, in positional notation (1e-15 is 0.000000000000001). */
+static void whipple_display(double x, char *out)
+{
+    char buf[40], digits[20];
+    int precision, exponent, n = 0, i, k = 0;
+    if (x != x) {
+        strcpy(out, "NaN");
+        return;
+    }
+    if (x == HUGE_VAL || x == -HUGE_VAL) {
+        strcpy(out, x > 0 ? "inf" : "-inf");
+        return;
+    }
+    if (x < 0 || (x == 0 && 1.0 / x < 0)) {
+        out[k++] = '-';
+        x = -x;
+    }
+    if (x == 0) {
+        strcpy(out + k, "0");
+        return;
+    }
+    for (precision = 0; precision < 17; precision++) {
+        snprintf(buf, sizeof buf, "%.*e", precision, x);
+        if (strtod(buf, NULL) == x) {
+            break;
+        }
+    }
+    for (i = 0; buf[i] != 'e'; i++) {
+        if (buf[i] != '.') {
+            digits[n++] = buf[i];
+        }
+    }
+    exponent = atoi(buf + i + 1);
+    while (n > 1 && digits[n - 1] == '0') {
+        n--;
+    }
+    if (exponent < 0) {
+        out[k++] = '0';
+        out[k++] = '.';
+        for (i = 0; i < -exponent - 1; i++) {
+            out[k++] = '0';
+        }
+        for (i = 0; i < n; i++) {
+            out[k++] = digits[i];
+        }
+    } else {
+        for (i = 0; i < n || i <= exponent; i++) {
+            if (i == exponent + 1) {
+                out[k++] = '.';
+            }
+            out[k++] = i < n ? digits[i] : '0';
+        }
+    }
+    out[k] = '\0';
+}
+
+/* x as Rust's `{:.4e}` prints it: -1.0240e1, 3.0000e-5. */
+static void whipple_exp4(double x, char *out)
+{
+    char buf[40];
+    char *e;
+    int exponent;
+    if (x != x || x == HUGE_VAL || x == -HUGE_VAL) {
+        whipple_display(x, out);
+        return;
+    }
+    snprintf(buf, sizeof buf, "%.4e", x);
+    e = strchr(buf, 'e');
+    if (e == NULL) {
+        strcpy(out, buf);
+        return;
+    }
+    exponent = atoi(e + 1);
+    *e = '\0';
+    sprintf(out, "%se%d", buf, exponent);
+}
+
+/* What validation found first: an error ends it; a rule broken within
+ * measurement noise is remembered as a warning. */
+typedef struct whipple_findings {
+    int error;
+    int warning;
+    char error_text[2048];
+    char warning_text[2048];
+} whipple_findings;
+
+static void whipple_found(whipple_findings *f, int within_noise, const char *field, const char *rule)
+{
+    if (f->error) {
+        return;
+    }
+    if (within_noise) {
+        if (!f->warning) {
+            f->warning = 1;
+            snprintf(f->warning_text, sizeof f->warning_text, "%s: %s", field, rule);
+        }
+        return;
+    }
+    f->error = 1;
+    snprintf(f->error_text, sizeof f->error_text, "%s: %s", field, rule);
+}
+
+/* value <= limit within rounding; within measurement noise a warning that
+ * states the margin; beyond it an error. */
+static void whipple_at_most(whipple_findings *f, double value, double limit, const char *field,
+                            const char *what)
+{
+    char rule[1600], v[WHIPPLE_NUMBER], l[WHIPPLE_NUMBER], noise[WHIPPLE_NUMBER];
+    double excess;
+    int within;
+    if (value <= limit + WHIPPLE_VALIDATION_RELATIVE * (fabs(value) + fabs(limit))) {
+        return;
+    }
+    excess = (value - limit) / fabs(limit);
+    within = excess <= WHIPPLE_MEASUREMENT_NOISE_RELATIVE;
+    whipple_display(value, v);
+    whipple_display(limit, l);
+    whipple_display(WHIPPLE_MEASUREMENT_NOISE_RELATIVE * 100.0, noise);
+    snprintf(rule, sizeof rule, "%s by %.2f %%: %s > %s%s%s%s", what, 100.0 * excess, v, l,
+            within ? "; accepted as measurement noise (at most " : "", within ? noise : "",
+            within ? " %)" : "");
+    whipple_found(f, within, field, rule);
+}
+
+static void whipple_frame(whipple_findings *f, const char *what, const char *const fields[4],
+                          double xx, double yy, double zz, double xz)
+{
+    static const char *const axes[3] = {"xx", "yy", "zz"};
+    char rule[1600], n[WHIPPLE_NUMBER], a_text[WHIPPLE_NUMBER], b_text[WHIPPLE_NUMBER],
+        yy_text[WHIPPLE_NUMBER], broken[1200];
+    double diagonal[3], det, mean, radius, a, b;
+    int i;
+    diagonal[0] = xx;
+    diagonal[1] = yy;
+    diagonal[2] = zz;
+    for (i = 0; i < 3; i++) {
+        if (diagonal[i] < 0) {
+            whipple_display(diagonal[i], n);
+            snprintf(rule, sizeof rule, "the %s inertia tensor is not positive semidefinite: I_%s = %s < 0",
+                    what, axes[i], n);
+            whipple_found(f, 0, fields[i], rule);
+            return;
+        }
+    }
+    det = xx * zz - xz * xz;
+    if (det < -WHIPPLE_VALIDATION_RELATIVE * (xx * zz + xz * xz)) {
+        whipple_exp4(det, n);
+        sprintf(rule,
+                "the %s inertia tensor is not positive semidefinite: I_xx I_zz \xe2\x88\x92 "
+                "I_xz\xc2\xb2 = %s < 0",
+                what, n);
+        whipple_found(f, 0, fields[3], rule);
+        return;
+    }
+    mean = 0.5 * (xx + zz);
+    radius = sqrt(0.25 * (xx - zz) * (xx - zz) + xz * xz);
+    a = mean + radius;
+    b = mean - radius;
+    whipple_display(a, a_text);
+    whipple_display(b, b_text);
+    whipple_display(yy, yy_text);
+    snprintf(broken, sizeof broken, "the %s principal moments (%s, %s, %s) break the triangle inequality",
+            what, a_text, yy_text, b_text);
+    whipple_at_most(f, a, b + yy, fields[3], broken);
+    whipple_at_most(f, b, a + yy, fields[3], broken);
+    whipple_at_most(f, yy, a + b, fields[1], broken);
+}
+
+static void whipple_wheel(whipple_findings *f, const char *what, const char *xx_field,
+                          const char *yy_field, double xx, double yy)
+{
+    char rule[1600], n[WHIPPLE_NUMBER], broken[600];
+    if (xx < 0) {
+        whipple_display(xx, n);
+        snprintf(rule, sizeof rule, "the %s inertia I_xx must not be negative, not %s", what, n);
+        whipple_found(f, 0, xx_field, rule);
+    }
+    if (yy < 0) {
+        whipple_display(yy, n);
+        snprintf(rule, sizeof rule, "the %s inertia I_yy must not be negative, not %s", what, n);
+        whipple_found(f, 0, yy_field, rule);
+    }
+    whipple_display(xx, n);
+    snprintf(broken, sizeof broken, "the %s breaks I_yy \xe2\x89\xa4 2 I_xx (2 \xc3\x97 %s)", what, n);
+    whipple_at_most(f, yy, 2.0 * xx, yy_field, broken);
+}
+
+int whipple_validate(const whipple_parameters *p, char *message, size_t size)
+{
+    static const char *const names[26] = {
+        "w",
+        "c",
+        "lambda",
+        "g",
+        "r_r",
+        "m_r",
+        "i_rxx",
+        "i_ryy",
+        "x_b",
+        "z_b",
+        "m_b",
+        "i_bxx",
+        "i_byy",
+        "i_bzz",
+        "i_bxz",
+        "x_h",
+        "z_h",
+        "m_h",
+        "i_hxx",
+        "i_hyy",
+        "i_hzz",
+        "i_hxz",
+        "r_f",
+        "m_f",
+        "i_fxx",
+        "i_fyy",
+    };
+    static const char *const rear[4] = {"i_bxx", "i_byy", "i_bzz", "i_bxz"};
+    static const char *const front[4] = {"i_hxx", "i_hyy", "i_hzz", "i_hxz"};
+    const double values[26] = {
+        p->w,
+        p->c,
+        p->lambda,
+        p->g,
+        p->r_r,
+        p->m_r,
+        p->i_rxx,
+        p->i_ryy,
+        p->x_b,
+        p->z_b,
+        p->m_b,
+        p->i_bxx,
+        p->i_byy,
+        p->i_bzz,
+        p->i_bxz,
+        p->x_h,
+        p->z_h,
+        p->m_h,
+        p->i_hxx,
+        p->i_hyy,
+        p->i_hzz,
+        p->i_hxz,
+        p->r_f,
+        p->m_f,
+        p->i_fxx,
+        p->i_fyy,
+    };
+    whipple_findings f;
+    char rule[1600], n[WHIPPLE_NUMBER];
+    double m[4], c1[4], k0[4], k2[4], det, scale;
+    int i;
+    const char *text = "";
+    int status = WHIPPLE_VALID;
+
+    f.error = 0;
+    f.warning = 0;
+    for (i = 0; i < 26; i++) {
+        if (!(values[i] - values[i] == 0)) {
+            whipple_display(values[i], n);
+            snprintf(rule, sizeof rule, "%s is not finite", n);
+            whipple_found(&f, 0, names[i], rule);
+            break;
+        }
+    }
+    if (!f.error) {
+        if (p->w <= 0) {
+            whipple_display(p->w, n);
+            snprintf(rule, sizeof rule, "the wheelbase must be positive, not %s", n);
+            whipple_found(&f, 0, "w", rule);
+        }
+        if (p->g <= 0) {
+            whipple_display(p->g, n);
+            snprintf(rule, sizeof rule, "gravity (g > 0 points down, along z) must be positive, not %s", n);
+            whipple_found(&f, 0, "g", rule);
+        }
+        if (p->r_r <= 0 || p->r_f <= 0) {
+            for (i = 0; i < 2; i++) {
+                double r = i == 0 ? p->r_r : p->r_f;
+                if (r > 0) {
+                    continue;
+                }
+                whipple_display(r, n);
+                sprintf(rule,
+                        "the %s wheel radius must be positive, not %s: the equations divide "
+                        "by it (S = I_yy / r, the wheel's gyrostatic coefficient); a skate (as in "
+                        "the two-mass-skate bicycle) is the limit of a small radius with I_yy = 0",
+                        i == 0 ? "rear" : "front", n);
+                whipple_found(&f, 0, i == 0 ? "r_r" : "r_f", rule);
+            }
+        }
+        {
+            static const char *const fields[4] = {"m_r", "m_b", "m_h", "m_f"};
+            static const char *const what[4] = {"rear wheel", "rear frame", "front frame",
+                                                "front wheel"};
+            const double masses[4] = {p->m_r, p->m_b, p->m_h, p->m_f};
+            for (i = 0; i < 4; i++) {
+                if (masses[i] < 0) {
+                    whipple_display(masses[i], n);
+                    snprintf(rule, sizeof rule, "the %s mass must not be negative, not %s", what[i], n);
+                    whipple_found(&f, 0, fields[i], rule);
+                }
+            }
+            if (p->m_r + p->m_b + p->m_h + p->m_f <= 0) {
+                whipple_found(&f, 0, "m_b",
+                              "the bicycle has no mass: m_R + m_B + m_H + m_F must be positive");
+            }
+        }
+        if (!(p->lambda > -WHIPPLE_PI / 2 && p->lambda < WHIPPLE_PI / 2)) {
+            whipple_display(p->lambda, n);
+            sprintf(rule,
+                    "the steer axis tilt must lie in (\xe2\x88\x92\xcf\x80/2, \xcf\x80/2), "
+                    "not %s",
+                    n);
+            whipple_found(&f, 0, "lambda", rule);
+        }
+        for (i = 0; i < 2; i++) {
+            double z = i == 0 ? p->z_b : p->z_h;
+            if (z >= 0) {
+                whipple_display(z, n);
+                sprintf(rule,
+                        "the %s centre of mass must be above the ground (z < 0, z down), not %s",
+                        i == 0 ? "rear frame" : "front frame", n);
+                whipple_found(&f, 0, i == 0 ? "z_b" : "z_h", rule);
+            }
+        }
+        whipple_frame(&f, "rear frame", rear, p->i_bxx, p->i_byy, p->i_bzz, p->i_bxz);
+        whipple_frame(&f, "front frame", front, p->i_hxx, p->i_hyy, p->i_hzz, p->i_hxz);
+        whipple_wheel(&f, "rear wheel", "i_rxx", "i_ryy", p->i_rxx, p->i_ryy);
+        whipple_wheel(&f, "front wheel", "i_fxx", "i_fyy", p->i_fxx, p->i_fyy);
+        whipple_canonical(p, m, c1, k0, k2);
+        det = m[0] * m[3] - m[2] * m[1];
+        scale = fabs(m[0]) * fabs(m[3]);
+        if (!(m[0] > 0 && det > WHIPPLE_VALIDATION_RELATIVE * scale)) {
+            char lean[WHIPPLE_NUMBER];
+            whipple_exp4(m[0], lean);
+            whipple_exp4(det, n);
+            sprintf(rule,
+                    "the mass matrix M is not positive definite (M_\xcf\x86\xcf\x86 = %s, "
+                    "det M = %s): nothing resists lean or steer",
+                    lean, n);
+            whipple_found(&f, 0, "m_h", rule);
+        }
+    }
+    if (f.error) {
+        status = WHIPPLE_INVALID;
+        text = f.error_text;
+    } else if (f.warning) {
+        status = WHIPPLE_WARNING;
+        text = f.warning_text;
+    }
+    if (message != NULL && size > 0) {
+        size_t length = strlen(text);
+        if (length > size - 1) {
+            length = size - 1;
+        }
+        memcpy(message, text, length);
+        message[length] = '\0';
+    }
+    return status;
 }

@@ -5,15 +5,57 @@
  * Whipple bicycle, Meijaard, Papadopoulos, Ruina & Schwab (2007),
  *
  *     M q'' + v C1 q' + (g K0 + v^2 K2) q = f,   q = (phi, delta),
+ *     f = (T_phi, T_delta),
  *
  * derived symbolically from the paper's Appendix B. C99; link with -lm.
+ *
+ * Matrices: every 2x2 matrix is a double[4] in ROW-MAJOR order,
+ *
+ *     { X[phi][phi], X[phi][delta], X[delta][phi], X[delta][delta] }.
+ *
+ * Row 0 is the lean equation (the moment balance about the rear frame's
+ * line of contact, which T_phi drives), row 1 the steer equation (about
+ * the steer axis, which T_delta drives); column 0 multiplies phi (or its
+ * rates), column 1 delta. M and K0 are symmetric; C1 and K2 are NOT, so a
+ * column-major consumer must transpose: in MATLAB or Octave,
+ * reshape(c1, 2, 2).' (note the transpose), never reshape(c1, 2, 2).
+ *
+ * Units: SI throughout. Angles in rad, speeds in m/s, torques in N m.
+ * M [kg m^2], C1 [kg m] (times v [m/s]), K0 [kg m] (times g [m/s^2]),
+ * K2 [kg] (times v^2); a[k][j] of (6.5) in the units that make each term
+ * of det(M s^2 + v C1 s + g K0 + v^2 K2) [kg^2 m^4 / s^4].
+ *
+ * Windows DLLs: define WHIPPLE_BUILD_DLL when building the DLL and
+ * WHIPPLE_USE_DLL when using it; WHIPPLE_API then exports and imports.
  */
 
 #ifndef WHIPPLE_H
 #define WHIPPLE_H
 
+#include <stddef.h>
+
 #ifdef __cplusplus
 extern "C" {
+#endif
+
+/* The version of whipple-generated these closed forms come from. */
+#define WHIPPLE_VERSION_MAJOR 0
+#define WHIPPLE_VERSION_MINOR 1
+#define WHIPPLE_VERSION_PATCH 0
+#define WHIPPLE_VERSION "0.1.0"
+
+#if defined(_WIN32) || defined(__CYGWIN__)
+#if defined(WHIPPLE_BUILD_DLL)
+#define WHIPPLE_API __declspec(dllexport)
+#elif defined(WHIPPLE_USE_DLL)
+#define WHIPPLE_API __declspec(dllimport)
+#else
+#define WHIPPLE_API
+#endif
+#elif defined(__GNUC__) && __GNUC__ >= 4
+#define WHIPPLE_API __attribute__((visibility("default")))
+#else
+#define WHIPPLE_API
 #endif
 
 /* pi, which strict C99 <math.h> does not define. */
@@ -80,46 +122,74 @@ typedef struct whipple_intermediates {
     double s_a; /* (A.19) frequently appearing static moment term */
 } whipple_intermediates;
 
-/* The benchmark bicycle of Table 1, exact values. */
-whipple_parameters whipple_benchmark(void);
+/* WHIPPLE_VERSION, for a consumer that loads the library at run time. */
+WHIPPLE_API const char *whipple_version(void);
+
+/* The benchmark bicycle of Table 1, exact values, written into *out (for
+ * consumers that cannot take a struct by value, as MATLAB's calllib). */
+WHIPPLE_API void whipple_benchmark_parameters(whipple_parameters *out);
+
+/* The same, returned by value. */
+WHIPPLE_API whipple_parameters whipple_benchmark(void);
+
+/* What whipple_validate returns. */
+#define WHIPPLE_VALID 0   /* every rule holds; message is empty */
+#define WHIPPLE_WARNING 1 /* a rule is broken within measurement noise (a
+                           * triangle inequality by at most 5 %): usable;
+                           * message says which and by how much */
+#define WHIPPLE_INVALID 2 /* message names the field and the rule it breaks */
+
+/* Checks the physical rules of a standing bicycle, with the rules and
+ * messages of the Rust crate's Bicycle::validate: finite values; positive
+ * wheelbase, gravity and wheel radii; masses not negative, with some mass;
+ * |lambda| < pi/2; frame inertia tensors positive semidefinite whose
+ * principal moments obey the triangle inequality (within 5 % measurement
+ * noise: a warning); wheels with I_yy <= 2 I_xx; both frames' centres of
+ * mass above the ground (z < 0); a positive definite mass matrix. Writes
+ * "field: rule" (UTF-8, at most size bytes with the terminating 0) into
+ * message unless it is NULL. The closed forms are meaningless for an
+ * invalid bicycle (w = 0 gives inf). */
+WHIPPLE_API int whipple_validate(const whipple_parameters *p, char *message, size_t size);
 
 /* Computes every intermediate quantity of p into q. */
-void whipple_intermediates_compute(const whipple_parameters *p, whipple_intermediates *q);
+WHIPPLE_API void whipple_intermediates_compute(const whipple_parameters *p,
+                                               whipple_intermediates *q);
 
-/* M, C1, K0 and K2, each row-major (phi-phi, phi-delta, delta-phi, delta-delta). */
-void whipple_canonical(const whipple_parameters *p,
-                       double m[4], double c1[4], double k0[4], double k2[4]);
+/* M, C1, K0 and K2, each row-major (phi-phi, phi-delta, delta-phi,
+ * delta-delta): see the top of this file. */
+WHIPPLE_API void whipple_canonical(const whipple_parameters *p,
+                                   double m[4], double c1[4], double k0[4], double k2[4]);
 
 /* One entry at a time. */
-double whipple_m_phi_phi(const whipple_parameters *p); /* (A.20) */
-double whipple_m_phi_delta(const whipple_parameters *p); /* (A.20) */
-double whipple_m_delta_phi(const whipple_parameters *p); /* (A.20) */
-double whipple_m_delta_delta(const whipple_parameters *p); /* (A.20) */
-double whipple_c1_phi_phi(const whipple_parameters *p); /* (A.26) */
-double whipple_c1_phi_delta(const whipple_parameters *p); /* (A.26) */
-double whipple_c1_delta_phi(const whipple_parameters *p); /* (A.26) */
-double whipple_c1_delta_delta(const whipple_parameters *p); /* (A.26) */
-double whipple_k0_phi_phi(const whipple_parameters *p); /* (A.22) */
-double whipple_k0_phi_delta(const whipple_parameters *p); /* (A.22) */
-double whipple_k0_delta_phi(const whipple_parameters *p); /* (A.22) */
-double whipple_k0_delta_delta(const whipple_parameters *p); /* (A.22) */
-double whipple_k2_phi_phi(const whipple_parameters *p); /* (A.24) */
-double whipple_k2_phi_delta(const whipple_parameters *p); /* (A.24) */
-double whipple_k2_delta_phi(const whipple_parameters *p); /* (A.24) */
-double whipple_k2_delta_delta(const whipple_parameters *p); /* (A.24) */
+WHIPPLE_API double whipple_m_phi_phi(const whipple_parameters *p); /* (A.20) */
+WHIPPLE_API double whipple_m_phi_delta(const whipple_parameters *p); /* (A.20) */
+WHIPPLE_API double whipple_m_delta_phi(const whipple_parameters *p); /* (A.20) */
+WHIPPLE_API double whipple_m_delta_delta(const whipple_parameters *p); /* (A.20) */
+WHIPPLE_API double whipple_c1_phi_phi(const whipple_parameters *p); /* (A.26) */
+WHIPPLE_API double whipple_c1_phi_delta(const whipple_parameters *p); /* (A.26) */
+WHIPPLE_API double whipple_c1_delta_phi(const whipple_parameters *p); /* (A.26) */
+WHIPPLE_API double whipple_c1_delta_delta(const whipple_parameters *p); /* (A.26) */
+WHIPPLE_API double whipple_k0_phi_phi(const whipple_parameters *p); /* (A.22) */
+WHIPPLE_API double whipple_k0_phi_delta(const whipple_parameters *p); /* (A.22) */
+WHIPPLE_API double whipple_k0_delta_phi(const whipple_parameters *p); /* (A.22) */
+WHIPPLE_API double whipple_k0_delta_delta(const whipple_parameters *p); /* (A.22) */
+WHIPPLE_API double whipple_k2_phi_phi(const whipple_parameters *p); /* (A.24) */
+WHIPPLE_API double whipple_k2_phi_delta(const whipple_parameters *p); /* (A.24) */
+WHIPPLE_API double whipple_k2_delta_phi(const whipple_parameters *p); /* (A.24) */
+WHIPPLE_API double whipple_k2_delta_delta(const whipple_parameters *p); /* (A.24) */
 
 /* The characteristic polynomial (6.5), det(M s^2 + v C1 s + g K0 + v^2 K2):
  * a[k][j] is the coefficient of s^k v^j. */
-void whipple_characteristic(const whipple_parameters *p, double a[5][5]);
+WHIPPLE_API void whipple_characteristic(const whipple_parameters *p, double a[5][5]);
 
 /* The capsize speed squared, the root of a0(v) = 0 in v^2, written so that
  * it keeps its relative accuracy however small the gyroscopic effect. Not
  * positive when the bicycle has no capsize speed; NaN when a0 does not
  * depend on v (no gyroscopic effect), where there is none either. */
-double whipple_capsize_speed_squared(const whipple_parameters *p);
+WHIPPLE_API double whipple_capsize_speed_squared(const whipple_parameters *p);
 
 /* The inertia of the forward-speed equation (5.2), m_thetaR thetaR'' = T_thetaR. */
-double whipple_forward_inertia(const whipple_parameters *p);
+WHIPPLE_API double whipple_forward_inertia(const whipple_parameters *p);
 
 #ifdef __cplusplus
 }

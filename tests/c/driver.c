@@ -2,7 +2,9 @@
  * parameters in struct order) and prints M, C1, K0, K2 from
  * whipple_canonical, then the 16 per-entry functions, (5.2), the 25
  * characteristic coefficients a[k][j] and the capsize speed squared, all %.17g.
- * With the argument "benchmark" it prints whipple_benchmark() instead. */
+ * With the argument "benchmark" it prints whipple_benchmark() and
+ * whipple_benchmark_parameters() instead; with "validate", for each bicycle
+ * read, the status of whipple_validate, a tab and its message. */
 #include <stdio.h>
 #include <string.h>
 
@@ -35,7 +37,22 @@ int main(int argc, char **argv)
         for (i = 0; i < 26; i++) {
             printf("%.17g%c", *f[i], i == 25 ? '\n' : ' ');
         }
+        whipple_benchmark_parameters(&p);
+        for (i = 0; i < 26; i++) {
+            printf("%.17g%c", *f[i], i == 25 ? '\n' : ' ');
+        }
         return 0;
+    }
+    if (argc > 1 && strcmp(argv[1], "validate") == 0) {
+        char message[2048];
+        for (;;) {
+            for (i = 0; i < 26; i++) {
+                if (scanf("%lf", f[i]) != 1) {
+                    return i == 0 ? 0 : 1;
+                }
+            }
+            printf("%d\t%s\n", whipple_validate(&p, message, sizeof message), message);
+        }
     }
     for (;;) {
         for (i = 0; i < 26; i++) {

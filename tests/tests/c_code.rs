@@ -137,8 +137,108 @@ fn c_benchmark_is_table_1() {
     let exe = build_driver(&dir);
     let out = Command::new(&exe).arg("benchmark").output().unwrap();
     assert!(out.status.success());
-    let c = numbers(std::str::from_utf8(&out.stdout).unwrap());
-    assert_eq!(c, Parameters::benchmark().to_array());
+    let lines: Vec<Vec<f64>> = std::str::from_utf8(&out.stdout)
+        .unwrap()
+        .lines()
+        .map(numbers)
+        .collect();
+    assert_eq!(lines.len(), 2, "by value and through a pointer");
+    for c in lines {
+        assert_eq!(c, Parameters::benchmark().to_array());
+    }
+}
+
+/// Runs the driver with `mode`, one bicycle per input line, and returns
+/// its output lines.
+fn run_driver(exe: &Path, mode: &str, bicycles: &[Parameters]) -> Vec<String> {
+    let mut input = String::new();
+    for p in bicycles {
+        for v in p.to_array() {
+            input += &format!("{v:e} ");
+        }
+        input += "\n";
+    }
+    let mut child = Command::new(exe)
+        .arg(mode)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let feeder = std::thread::spawn(move || stdin.write_all(input.as_bytes()));
+    let out = child.wait_with_output().unwrap();
+    feeder.join().unwrap().unwrap();
+    assert!(out.status.success(), "driver {mode} failed");
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect()
+}
+
+/// whipple_validate says what Bicycle::validate says, word for word and
+/// number for number: every rule broken (one at a time, and within and
+/// beyond measurement noise), valid random bicycles, and the edges.
+#[test]
+fn c_validation_matches_rust() {
+    use whipple::Bicycle;
+    let dir = scratch();
+    let exe = build_driver(&dir);
+    let b = Parameters::benchmark();
+    let mut cases: Vec<Parameters> = vec![b];
+    let mut edit = |f: &dyn Fn(&mut Parameters)| {
+        let mut p = b;
+        f(&mut p);
+        cases.push(p);
+    };
+    edit(&|p| p.w = 0.0);
+    edit(&|p| p.g = -9.81);
+    edit(&|p| p.r_r = 0.0);
+    edit(&|p| p.r_f = -0.35);
+    edit(&|p| p.m_b = -85.0);
+    edit(&|p| p.m_h = -1e-300);
+    edit(&|p| (p.m_r, p.m_b, p.m_h, p.m_f) = (0.0, 0.0, 0.0, 0.0));
+    edit(&|p| p.lambda = 1.6);
+    edit(&|p| p.lambda = -std::f64::consts::FRAC_PI_2);
+    edit(&|p| p.z_b = 0.9);
+    edit(&|p| p.z_h = 0.0);
+    edit(&|p| p.i_bxz = 6.0);
+    edit(&|p| p.i_hzz = -0.00708);
+    edit(&|p| p.i_byy = 30.0);
+    edit(&|p| p.i_byy = 12.3); // 2.5 % over I_1 + I_3 = 12: a warning
+    edit(&|p| p.i_byy = 12.9); // 7.5 % over: an error
+    edit(&|p| p.i_hyy = 0.0675); // the front frame, 2.3 % over: a warning
+    edit(&|p| p.i_ryy = 0.122); // 1.2 % over 2 I_xx: a warning
+    edit(&|p| p.i_fyy = 0.3);
+    edit(&|p| p.i_rxx = -0.0603);
+    edit(&|p| p.c = f64::NAN);
+    edit(&|p| p.i_bxx = f64::INFINITY);
+    edit(&|p| p.x_h = 1e-15);
+    edit(&|p| p.m_h = 1e300);
+    edit(&|p| {
+        (p.m_h, p.m_f, p.i_fxx, p.i_fyy) = (0.0, 0.0, 0.0, 0.0);
+        (p.i_hxx, p.i_hyy, p.i_hzz, p.i_hxz) = (0.0, 0.0, 0.0, 0.0);
+    });
+    cases.extend(RandomBicycles::new(Space::Extreme, 5).take(500));
+    let lines = run_driver(&exe, "validate", &cases);
+    assert_eq!(lines.len(), cases.len());
+    let mut seen = [0usize; 3];
+    for (p, line) in cases.iter().zip(&lines) {
+        let (status, message) = line.split_once('\t').unwrap();
+        let want = match Bicycle::from(*p).validate() {
+            Err(e) => ("2".to_string(), e.to_string()),
+            Ok(w) if !w.is_empty() => ("1".to_string(), w[0].to_string()),
+            Ok(_) => ("0".to_string(), String::new()),
+        };
+        assert_eq!(
+            (status, message),
+            (want.0.as_str(), want.1.as_str()),
+            "{p:?}"
+        );
+        seen[status.parse::<usize>().unwrap()] += 1;
+    }
+    println!("valid, warned, invalid: {seen:?}");
+    assert!(seen.iter().all(|&n| n >= 3), "{seen:?}");
 }
 
 #[test]

@@ -19,8 +19,8 @@ fn both_derivations_and_appendix_a_agree_exactly() {
     print!("{}", report.render());
     assert_eq!(
         report.entries.len(),
-        26,
-        "16 entries, v_c², 8 a_kj and (5.2)"
+        27,
+        "16 entries, S_A, v_c², 8 a_kj and (5.2)"
     );
     assert_eq!(report.kinematics.len(), 7);
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));

@@ -118,6 +118,7 @@ struct MatrixContext {
 pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
     let mut context = Context::new();
     context.insert("command", COMMAND);
+    context.insert("version", &version()?);
     context.insert("parameters", &parameters());
     context.insert("intermediates", &intermediates(d)?);
     context.insert("matrices", &matrices(d)?);
@@ -157,6 +158,40 @@ pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
             Ok(File { path, contents })
         })
         .collect()
+}
+
+#[derive(Serialize)]
+struct Version {
+    major: u64,
+    minor: u64,
+    patch: u64,
+    text: String,
+}
+
+/// whipple-generated's version, from its Cargo.toml, for the C header.
+fn version() -> Result<Version, String> {
+    let manifest = include_str!("../../../generated/Cargo.toml");
+    let text = manifest
+        .lines()
+        .find_map(|l| l.strip_prefix("version = \""))
+        .and_then(|l| l.strip_suffix('"'))
+        .ok_or("generated/Cargo.toml: no `version = \"...\"` line")?;
+    let parts: Vec<u64> = text
+        .split('.')
+        .map(str::parse)
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("generated/Cargo.toml: version {text}: {e}"))?;
+    let [major, minor, patch] = parts[..] else {
+        return Err(format!(
+            "generated/Cargo.toml: version {text} is not MAJOR.MINOR.PATCH"
+        ));
+    };
+    Ok(Version {
+        major,
+        minor,
+        patch,
+        text: text.to_string(),
+    })
 }
 
 /// A tera error with its causes.
