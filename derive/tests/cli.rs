@@ -36,12 +36,13 @@ fn text(o: &Output) -> String {
     )
 }
 
-const FILES: [&str; 5] = [
+const FILES: [&str; 6] = [
     "generated/src/parameters.rs",
     "generated/src/closed_forms.rs",
     "generated/c/whipple.h",
     "generated/c/whipple.c",
     "generated/tex/whipple.tex",
+    "generated/tex/whipple.bib",
 ];
 
 #[test]
@@ -98,7 +99,7 @@ fn check_lists_stale_files_and_exits_1_without_writing() {
     // Regenerating repairs exactly those two.
     let o = derive(&["--out-dir", d]);
     assert!(
-        text(&o).contains("2 of 5 generated files changed"),
+        text(&o).contains("2 of 6 generated files changed"),
         "{}",
         text(&o)
     );
@@ -155,7 +156,7 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
             .any(|l| l.contains("capsize v_c²") && l.trim_start().starts_with("agree")),
         "{out}"
     );
-    assert!(out.contains("all 34 checks agree exactly"), "{out}");
+    assert!(out.contains("all 37 checks agree exactly"), "{out}");
 }
 
 #[test]

@@ -19,8 +19,8 @@ fn both_derivations_and_appendix_a_agree_exactly() {
     print!("{}", report.render());
     assert_eq!(
         report.entries.len(),
-        27,
-        "16 entries, S_A, v_c², 8 a_kj and (5.2)"
+        30,
+        "16 entries, S_A, v_c², 8 a_kj, (5.2) and 3 groups of LaTeX forms"
     );
     assert_eq!(report.kinematics.len(), 7);
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));
@@ -79,7 +79,7 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
     );
     let text = report.render();
     assert!(text.contains("DIFFER  C1_δφ"), "{text}");
-    assert!(text.contains("1 of 34 checks DIFFER: C1_δφ"), "{text}");
+    assert!(text.contains("1 of 37 checks DIFFER: C1_δφ"), "{text}");
 }
 
 #[test]
@@ -179,4 +179,30 @@ fn a_wheel_that_is_not_axisymmetric_is_refused() {
         error.contains("front wheel F's inertia depends on its spin angle"),
         "{error}"
     );
+}
+
+/// The LaTeX forms are proven against what they display: a display with
+/// one sign wrong is caught.
+#[test]
+fn a_wrong_display_is_caught() {
+    use derive::emit::presentation::{Presented, expanded, signed_atom};
+    let caught = sym(|| {
+        let paper = derive::derive().expect("Appendix B");
+        let m_dd = &paper.simplified.entries[0][3];
+        let (negative, shown) = expanded(m_dd).expect("a presentation");
+        let same = verify::identical(
+            &signed_atom(&(negative, shown.clone())),
+            m_dd,
+            &paper.definitions,
+        )
+        .expect("a comparison");
+        let Presented::Sum(mut terms) = shown else {
+            panic!("M_δδ is a sum")
+        };
+        terms[1].0 = !terms[1].0;
+        let wrong = signed_atom(&(negative, Presented::Sum(terms)));
+        let caught = !verify::identical(&wrong, m_dd, &paper.definitions).expect("a comparison");
+        same && caught
+    });
+    assert!(caught);
 }

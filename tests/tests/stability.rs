@@ -423,13 +423,19 @@ fn capsize_speed_at_every_gyroscopic_scale() {
         .chain(RandomBicycles::new(Space::Extreme, 31).take(200))
     {
         let v2 = capsize_speed_squared(&p);
+        // The denominator's two terms, m_T z_T S_F sin λ and S_T S_A, may
+        // cancel for a particular bicycle; that genuine loss scales the
+        // tolerance (it is 1 where they do not).
+        let q = whipple::Intermediates::new(&p);
+        let (t1, t2) = (q.m_t * q.z_t * q.s_f * q.sin_lambda, q.s_t * q.s_a);
+        let condition = (t1.abs() + t2.abs()) / (t1 + t2).abs();
         for k in [1e-3, 1e-6, 1e-10, 1e-20, 1e-100, 1e-300] {
             let mut q = p;
             (q.i_ryy, q.i_fyy) = (p.i_ryy * k, p.i_fyy * k);
             let scaled = capsize_speed_squared(&q) * k;
             assert!(
-                (scaled - v2).abs() <= 1e-13 * v2.abs(),
-                "k = {k}: {scaled} vs {v2}"
+                (scaled - v2).abs() <= 1e-13 * condition * v2.abs(),
+                "k = {k}: {scaled} vs {v2} (condition {condition:.1})"
             );
         }
         let mut q = p;

@@ -4,6 +4,7 @@
 mod dialects;
 pub mod expr;
 mod format;
+pub mod presentation;
 
 use serde::Serialize;
 use symbolica::atom::Atom;
@@ -14,7 +15,7 @@ use crate::closed_forms::Derivation;
 use crate::model::intermediates::INTERMEDIATES;
 use crate::model::parameters::{PARAMETERS, Value};
 use dialects::{Code, Latex};
-use expr::{print, terms};
+use expr::print;
 
 /// The command that regenerates every file, named in each header.
 pub const COMMAND: &str = "cargo run -p derive";
@@ -27,7 +28,7 @@ pub struct File {
 }
 
 /// Each template and the file it renders.
-const TEMPLATES: [(&str, &str, &str); 5] = [
+const TEMPLATES: [(&str, &str, &str); 6] = [
     (
         "parameters.rs.tera",
         include_str!("../../../templates/parameters.rs.tera"),
@@ -53,6 +54,11 @@ const TEMPLATES: [(&str, &str, &str); 5] = [
         include_str!("../../../templates/whipple.tex.tera"),
         "generated/tex/whipple.tex",
     ),
+    (
+        "whipple.bib.tera",
+        include_str!("../../../templates/whipple.bib.tera"),
+        "generated/tex/whipple.bib",
+    ),
 ];
 
 #[derive(Serialize)]
@@ -77,6 +83,9 @@ struct IntermediateContext {
     equation: &'static str,
     /// The equation tag in the LaTeX appendix (A.6a where A.6 has two).
     tag: String,
+    /// Which display of the appendix shows it: 0 the whole bicycle
+    /// (A.1)–(A.7), 1 the front assembly (A.8)–(A.16), 2 the rest.
+    block: usize,
     description: &'static str,
     /// Expression with parameters as `p.x` and earlier quantities as locals.
     rust: String,
@@ -106,6 +115,9 @@ struct EntryContext {
 
 #[derive(Serialize)]
 struct MatrixContext {
+    /// The align rows of the whole matrix: equal entries share a row
+    /// (`M_φδ = M_δφ &= …`, `K_2φφ = K_2δφ &= 0`).
+    rows: Vec<String>,
     name: &'static str,
     text: &'static str,
     latex: &'static str,
@@ -135,7 +147,8 @@ pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
     );
     context.insert(
         "pitch",
-        &latex_lines(r"\theta_B", &d.pitch).map_err(|e| format!("the pitch θ_B: {e}"))?,
+        &latex_lines(r"\theta_B", &presentation::expanded(&d.pitch)?)
+            .map_err(|e| format!("the pitch θ_B: {e}"))?,
     );
     let mut tera = Tera::default();
     for (name, text, _) in TEMPLATES {
@@ -255,7 +268,17 @@ fn intermediates(d: &Derivation) -> Result<Vec<IntermediateContext>, String> {
                 None => q.equation.to_string(),
             };
             let wrap = |e: String| format!("({}) {}: {e}", q.equation, q.symbol);
+            let number: usize = q
+                .equation
+                .trim_start_matches("A.")
+                .parse()
+                .map_err(|_| format!("{}: equation {} is not A.n", q.symbol, q.equation))?;
             Ok(IntermediateContext {
+                block: match number {
+                    ..=7 => 0,
+                    8..=16 => 1,
+                    _ => 2,
+                },
                 field: q.field,
                 unicode: q.unicode,
                 latex: q.latex,
@@ -264,7 +287,9 @@ fn intermediates(d: &Derivation) -> Result<Vec<IntermediateContext>, String> {
                 description: q.description,
                 rust: print(code, &Code::rust("")).map_err(wrap)?,
                 c: print(code, &Code::c("q->")).map_err(wrap)?,
-                definition: latex_lines(q.latex, def).map_err(wrap)?,
+                definition: presentation::structural(def)
+                    .and_then(|p| latex_lines(q.latex, &p))
+                    .map_err(wrap)?,
             })
         })
         .collect()
@@ -275,7 +300,7 @@ fn matrices(d: &Derivation) -> Result<Vec<MatrixContext>, String> {
         .iter()
         .zip(&d.simplified.entries)
         .map(|(&m, row)| {
-            let entries = (0..4)
+            let entries: Vec<EntryContext> = (0..4)
                 .map(|k| {
                     entry(
                         &m.entry_name(k),
@@ -286,7 +311,22 @@ fn matrices(d: &Derivation) -> Result<Vec<MatrixContext>, String> {
                     )
                 })
                 .collect::<Result<_, _>>()?;
+            // Entries equal to an earlier one join its row.
+            let mut groups: Vec<(Vec<usize>, &Atom)> = Vec::new();
+            for (k, e) in row.iter().enumerate() {
+                match groups.iter_mut().find(|(_, first)| *first == e) {
+                    Some((members, _)) => members.push(k),
+                    None => groups.push((vec![k], e)),
+                }
+            }
+            let mut rows = Vec::new();
+            for (members, e) in groups {
+                let names: Vec<String> = members.iter().map(|&k| m.entry_latex(k)).collect();
+                let presented = presentation::expanded(e)?;
+                rows.extend(latex_lines(&names.join(" = "), &presented)?);
+            }
             Ok(MatrixContext {
+                rows,
                 name: m.name(),
                 text: m.text(),
                 latex: m.latex(),
@@ -333,7 +373,9 @@ fn characteristic(d: &Derivation) -> Result<CharacteristicContext, String> {
                 j,
                 rust: print(e, &Code::rust("q.")).map_err(wrap(k, j))?,
                 c: print(e, &Code::c("q.")).map_err(wrap(k, j))?,
-                latex: latex_lines(&format!("a_{{{k}{j}}}"), a).map_err(wrap(k, j))?,
+                latex: presentation::expanded(a)
+                    .and_then(|p| latex_lines(&format!("a_{{{k}{j}}}"), &p))
+                    .map_err(wrap(k, j))?,
             });
         }
     }
@@ -343,7 +385,8 @@ fn characteristic(d: &Derivation) -> Result<CharacteristicContext, String> {
         coefficients,
         capsize_numerator: part("capsize_numerator", &ch.capsize_numerator)?,
         capsize_denominator: part("capsize_denominator", &ch.capsize_denominator)?,
-        capsize_latex: latex_lines("v_c^2", &(&ch.capsize_numerator / &ch.capsize_denominator))
+        capsize_latex: presentation::structural(&(&ch.capsize_numerator / &ch.capsize_denominator))
+            .and_then(|p| latex_lines("v_c^2", &p))
             .map_err(capsize)?,
     })
 }
@@ -360,7 +403,9 @@ fn entry(
         function: function.to_string(),
         rust: print(e, &Code::rust("q.")).map_err(wrap)?,
         c: print(e, &Code::c("q.")).map_err(wrap)?,
-        latex: latex_lines(&latex_name, e).map_err(wrap)?,
+        latex: presentation::expanded(e)
+            .and_then(|p| latex_lines(&latex_name, &p))
+            .map_err(wrap)?,
         unicode,
         latex_name,
         equation,
@@ -390,16 +435,17 @@ fn width(latex: &str) -> usize {
     n
 }
 
-/// `lhs = e` in LaTeX, broken at top-level signs into lines that fit the
-/// page (multline in the template when there is more than one).
-fn latex_lines(lhs: &str, e: &Atom) -> Result<Vec<String>, String> {
-    const LINE: usize = 44;
-    let mut lines = vec![format!("{lhs} = ")];
-    if e.is_zero() {
-        lines[0] += "0";
-        return Ok(lines);
-    }
-    for (i, (negative, term)) in terms(e, &Latex)?.into_iter().enumerate() {
+/// The longest line of a display, in [`width`]'s characters: what fits a
+/// two-column page (about 240 pt) beside an equation number.
+const LINE: usize = 28;
+
+/// `lhs = e` in LaTeX from its presentation form, as rows of an amsmath
+/// `align`: `lhs &= …` and then `&\quad {}+ …`, broken before a `+` or
+/// `−` so that no row is longer than [`LINE`].
+fn latex_lines(lhs: &str, e: &presentation::Signed) -> Result<Vec<String>, String> {
+    let (negative, p) = e;
+    let mut lines = vec![format!("{lhs} &= ")];
+    for (i, (negative, term)) in p.pieces(*negative, &Latex)?.into_iter().enumerate() {
         let sign = match (i, negative) {
             (0, false) => "",
             (0, true) => "-",
@@ -409,7 +455,7 @@ fn latex_lines(lhs: &str, e: &Atom) -> Result<Vec<String>, String> {
         let piece = format!("{sign}{term}");
         let last = lines.last_mut().expect("at least one line");
         if i > 0 && width(last) + width(&piece) > LINE {
-            lines.push(piece);
+            lines.push(format!(r"&\quad {{}}{piece}"));
         } else {
             if i > 0 {
                 last.push(' ');

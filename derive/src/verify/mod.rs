@@ -307,6 +307,7 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
             });
         }
     }
+    entries.extend(displayed(paper, &same)?);
     let transcribed = expr(appendix_a::FORWARD_INERTIA)?;
     entries.push(Check {
         name: "(5.2) forward inertia".into(),
@@ -323,6 +324,69 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
         pitch: paper.pitch.clone(),
         seconds: Timing::default(),
     })
+}
+
+/// The LaTeX appendix's forms (the presentation rules of
+/// [`crate::emit::presentation`]) against the derived expressions they
+/// display: the definitions, the entries, and the rest.
+fn displayed(
+    paper: &Derivation,
+    same: &dyn Fn(&Atom, &Atom) -> Result<bool, String>,
+) -> Result<Vec<Check>, String> {
+    use crate::emit::presentation::{expanded, signed_atom, structural};
+    let ch = &paper.characteristic;
+    let entries: Vec<&Atom> = paper.simplified.entries.iter().flatten().collect();
+    let rest: Vec<(Atom, bool)> = ch
+        .coefficients
+        .iter()
+        .flatten()
+        .map(|a| (a.clone(), true))
+        .chain([
+            (&ch.capsize_numerator / &ch.capsize_denominator, false),
+            (paper.simplified.forward_inertia.clone(), true),
+            (paper.pitch.clone(), true),
+        ])
+        .collect();
+    let groups: [(&str, Vec<(Atom, bool)>); 3] = [
+        (
+            "LaTeX (A.1)–(A.19)",
+            paper
+                .definitions
+                .iter()
+                .map(|(_, d)| (d.clone(), false))
+                .collect(),
+        ),
+        (
+            "LaTeX M, K0, K2, C1",
+            entries.into_iter().map(|e| (e.clone(), true)).collect(),
+        ),
+        ("LaTeX a_kj and the rest", rest),
+    ];
+    groups
+        .into_iter()
+        .map(|(name, forms)| {
+            let mut wrong = Vec::new();
+            for (k, (e, expand)) in forms.iter().enumerate() {
+                let shown = if *expand {
+                    expanded(e)?
+                } else {
+                    structural(e)?
+                };
+                if !same(&signed_atom(&shown), e)? {
+                    wrong.push(k);
+                }
+            }
+            let verdict = if wrong.is_empty() {
+                format!("displayed = derived ({} forms)", forms.len())
+            } else {
+                format!("displayed = derived, except forms {wrong:?}")
+            };
+            Ok(Check {
+                name: name.into(),
+                pairs: vec![(verdict, wrong.is_empty())],
+            })
+        })
+        .collect()
 }
 
 /// First principles = Appendix A and Appendix B = Appendix A (which
