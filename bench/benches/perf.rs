@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use nalgebra::{Matrix2, Matrix4};
 use rayon::prelude::*;
-use whipple::{Bicycle, Parameters, closed_forms};
+use whipple::{Bicycle, Input, Output, Parameters, closed_forms};
 use whipple_tests::{RandomBicycles, Space, appendix_a};
 
 /// Median nanoseconds per call of `f` over the pool of inputs.
@@ -109,6 +109,52 @@ fn bisection_speeds(p: &Parameters) -> (f64, f64) {
     (bisect(1.0, 10.0, &weave), bisect(4.5, 10.0, &capsize))
 }
 
+/// ss→tf as a user without closed forms would: Faddeev–LeVerrier on the
+/// state matrix for det(sI − A) and adj(sI − A), times B (here the steer
+/// column), the lean row.
+fn faddeev_leverrier(p: &Parameters, v: f64) -> ([f64; 5], [f64; 4]) {
+    let a = state_matrix(p, v);
+    let m_inv = p
+        .canonical()
+        .m
+        .try_inverse()
+        .expect("M is positive definite");
+    let mut b = nalgebra::Vector4::zeros();
+    b[2] = m_inv[(0, 1)];
+    b[3] = m_inv[(1, 1)];
+    let mut c = [0.0; 5];
+    c[4] = 1.0;
+    let mut n = Matrix4::<f64>::identity();
+    let mut numerator = [0.0; 4];
+    numerator[3] = (n * b)[0];
+    for k in 1..=4 {
+        let an = a * n;
+        let ck = -an.trace() / k as f64;
+        c[4 - k] = ck;
+        n = an + Matrix4::identity() * ck;
+        if k < 4 {
+            numerator[3 - k] = (n * b)[0];
+        }
+    }
+    (c, numerator)
+}
+
+/// The frequency response by a complex 2 × 2 inverse of P(iω) at each ω.
+fn direct_response(p: &Parameters, v: f64, omegas: &[f64]) -> Vec<(f64, f64)> {
+    use nalgebra::Complex;
+    let k = p.canonical();
+    let c = |m: Matrix2<f64>, f: f64| m.map(|x| Complex::new(x * f, 0.0));
+    omegas
+        .iter()
+        .map(|&w| {
+            let s = Complex::new(0.0, w);
+            let pm = c(k.m, 1.0) * (s * s) + c(k.c1, v) * s + c(k.k0, p.g) + c(k.k2, v * v);
+            let g = pm.try_inverse().expect("regular")[(0, 1)];
+            (20.0 * g.norm().log10(), g.arg().to_degrees())
+        })
+        .collect()
+}
+
 fn main() {
     let pool: Vec<Parameters> = RandomBicycles::new(Space::Typical, 1).take(1024).collect();
     println!(
@@ -166,6 +212,38 @@ fn main() {
         "  agreement: v_w {:.1e}, v_c {:.1e} m/s",
         (v_w - b.weave_speed().unwrap()).abs(),
         (v_c - b.capsize_speed().unwrap()).abs()
+    );
+
+    // Control: one transfer function, and a 1000-point frequency response.
+    let ours = per_call(&bicycles, |b| {
+        black_box(b.transfer_function(Input::Steer, Output::Lean, 5.0));
+    });
+    let anchor = per_call(&pool, |p| {
+        black_box(faddeev_leverrier(p, 5.0));
+    });
+    row(
+        "transfer function T_δ→φ (closed form)",
+        ours,
+        "ss→tf: Faddeev–LeVerrier on A(v), B",
+        anchor,
+        "≤ 1 µs",
+    );
+    let omegas: Vec<f64> = (0..1000)
+        .map(|k| 0.1 * 1000f64.powf(k as f64 / 999.0))
+        .collect();
+    let few = &bicycles[..64];
+    let ours = per_call(few, |b| {
+        black_box(b.frequency_response(Input::Steer, Output::Lean, 5.0, &omegas));
+    });
+    let anchor = per_call(&pool[..64], |p| {
+        black_box(direct_response(p, 5.0, &omegas));
+    });
+    row(
+        "frequency response, 1000 ω",
+        ours,
+        "P(iω)⁻¹ by nalgebra at each ω",
+        anchor,
+        "≤ 50 µs",
     );
 
     println!("\nparameter study: stable speed range of N random bicycles, rayon across cores");

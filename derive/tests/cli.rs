@@ -156,7 +156,7 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
             .any(|l| l.contains("capsize v_c²") && l.trim_start().starts_with("agree")),
         "{out}"
     );
-    assert!(out.contains("all 37 checks agree exactly"), "{out}");
+    assert!(out.contains("all 39 checks agree exactly"), "{out}");
 }
 
 #[test]

@@ -248,16 +248,18 @@ double whipple_forward_inertia(const whipple_parameters *p)
 void whipple_characteristic(const whipple_parameters *p, double a[5][5])
 {
     whipple_intermediates q;
+    double m[4], c1[4], k0[4], k2[4];
     int k, j;
     whipple_intermediates_compute(p, &q);
+    whipple_canonical(p, m, c1, k0, k2);
     for (k = 0; k < 5; k++) {
         for (j = 0; j < 5; j++) {
             a[k][j] = 0.0;
         }
     }
-    a[4][0] = q.i_txx * q.i_a_lambda_lambda + q.mu * (2.0 * q.i_txx * q.i_a_lambda_z + q.mu * (q.i_txx * q.i_tzz - whipple_sq(q.i_txz)) - 2.0 * q.i_txz * q.i_a_lambda_x) - whipple_sq(q.i_a_lambda_x);
+    a[4][0] = m[0] * m[3] - whipple_sq(m[1]);
     a[3][1] = q.mu * (q.m_t * q.z_t * q.i_txz * q.mu + q.m_t * q.z_t * q.i_a_lambda_x + q.i_txx * q.s_a + (q.i_txx * q.i_tzz / p->w - whipple_sq(q.i_txz) / p->w) * q.cos_lambda) + (q.i_txx * q.i_a_lambda_z / p->w - q.i_txz * q.i_a_lambda_x / p->w) * q.cos_lambda;
-    a[2][0] = p->g * (q.m_t * q.z_t * (q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z)) + 2.0 * q.i_txz * q.mu * q.s_a + q.s_a * (2.0 * q.i_a_lambda_x - q.i_txx * q.sin_lambda));
+    a[2][0] = p->g * (m[0] * k0[3] + m[3] * k0[0] - 2.0 * m[1] * k0[1]);
     a[2][2] = (q.mu * (q.s_f * (2.0 * q.s_t - q.m_t * q.z_t) + q.m_t * q.z_t * q.i_txz / p->w) + q.s_f * (q.s_f + q.i_txz / p->w) * q.cos_lambda + q.m_t * q.z_t * q.i_a_lambda_x / p->w + q.i_txx * q.s_f * q.sin_lambda / p->w + q.i_txx * q.s_a / p->w - q.i_a_lambda_x * q.s_t / p->w) * q.cos_lambda + whipple_sq(q.mu) * (whipple_sq(q.s_t) - q.m_t * q.z_t * q.s_t);
     a[1][1] = p->g * (q.m_t * q.z_t * q.i_tzz * q.mu + q.m_t * q.z_t * q.i_a_lambda_z + q.i_txz * q.s_a) * q.cos_lambda / p->w;
     a[1][3] = -(q.m_t * q.z_t - q.s_t) * (q.mu * q.s_t + q.s_f * q.cos_lambda) * q.cos_lambda / p->w;
@@ -276,6 +278,83 @@ double whipple_capsize_speed_squared(const whipple_parameters *p)
     }
     numerator = p->g * q.s_a * (q.m_t * q.z_t * q.sin_lambda + q.s_a);
     return numerator / denominator;
+}
+
+/* Transfer-function numerators, n[2 o + i][k][j] (see whipple.h). */
+void whipple_transfer_numerators(const whipple_parameters *p, double n[4][3][3])
+{
+    double m[4], c1[4], k0[4], k2[4];
+    int i, k, j;
+    whipple_canonical(p, m, c1, k0, k2);
+    for (i = 0; i < 4; i++) {
+        for (k = 0; k < 3; k++) {
+            for (j = 0; j < 3; j++) {
+                n[i][k][j] = 0.0;
+            }
+        }
+    }
+    n[0][0][0] = p->g * k0[3];
+    n[0][0][2] = k2[3];
+    n[0][1][1] = c1[3];
+    n[0][2][0] = m[3];
+    n[1][0][0] = -p->g * k0[1];
+    n[1][0][2] = -k2[1];
+    n[1][1][1] = -c1[1];
+    n[1][2][0] = -m[1];
+    n[2][0][0] = -p->g * k0[1];
+    n[2][1][1] = -c1[2];
+    n[2][2][0] = -m[1];
+    n[3][0][0] = p->g * k0[0];
+    n[3][2][0] = m[0];
+    (void)k2;
+}
+
+/* The steer-controllability resultant, r[j] the coefficient of v^j. */
+void whipple_steer_controllability(const whipple_parameters *p, double r[5])
+{
+    double m[4], c1[4], k0[4], k2[4];
+    int j;
+    whipple_canonical(p, m, c1, k0, k2);
+    for (j = 0; j < 5; j++) {
+        r[j] = 0.0;
+    }
+    r[0] = whipple_sq(p->g) * whipple_sq(m[0] * k0[1] - m[1] * k0[0]);
+    r[2] = p->g * m[0] * (2.0 * m[0] * k0[1] * k2[1] + k0[0] * (whipple_sq(c1[1]) - 2.0 * m[1] * k2[1]));
+    r[4] = whipple_sq(m[0]) * whipple_sq(k2[1]);
+}
+
+/* x' = A x + B u with x = (phi, delta, phi', delta'), u = (T_phi, T_delta):
+ * A = [0 I; -M^-1 (g K0 + v^2 K2)  -M^-1 v C1], B = [0; M^-1]. */
+void whipple_state_space(const whipple_parameters *p, double v, double a[16], double b[8])
+{
+    double m[4], c1[4], k0[4], k2[4], inv[4], det;
+    int r, c, i;
+    whipple_canonical(p, m, c1, k0, k2);
+    det = m[0] * m[3] - m[1] * m[2];
+    inv[0] = m[3] / det;
+    inv[1] = -m[1] / det;
+    inv[2] = -m[2] / det;
+    inv[3] = m[0] / det;
+    for (i = 0; i < 16; i++) {
+        a[i] = 0.0;
+    }
+    for (i = 0; i < 8; i++) {
+        b[i] = 0.0;
+    }
+    a[0 * 4 + 2] = 1.0;
+    a[1 * 4 + 3] = 1.0;
+    for (r = 0; r < 2; r++) {
+        for (c = 0; c < 2; c++) {
+            double stiffness = 0.0, damping = 0.0;
+            for (i = 0; i < 2; i++) {
+                stiffness += inv[r * 2 + i] * (p->g * k0[i * 2 + c] + v * v * k2[i * 2 + c]);
+                damping += inv[r * 2 + i] * v * c1[i * 2 + c];
+            }
+            a[(r + 2) * 4 + c] = -stiffness;
+            a[(r + 2) * 4 + c + 2] = -damping;
+            b[(r + 2) * 2 + c] = inv[r * 2 + c];
+        }
+    }
 }
 
 /* ---- Validation: the rules and messages of the Rust crate's

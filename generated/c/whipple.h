@@ -188,6 +188,23 @@ WHIPPLE_API void whipple_characteristic(const whipple_parameters *p, double a[5]
  * depend on v (no gyroscopic effect), where there is none either. */
 WHIPPLE_API double whipple_capsize_speed_squared(const whipple_parameters *p);
 
+/* The numerators of the transfer functions. With P(s, v) = M s^2 + v C1 s
+ * + g K0 + v^2 K2, output o (0 lean phi, 1 steer delta) responds to input
+ * torque i (0 T_phi, 1 T_delta) as adj(P)[o][i] / det P(s), det P the
+ * characteristic polynomial: n[2 o + i][k][j] is the coefficient of
+ * s^k v^j of adj(P)[o][i]. */
+WHIPPLE_API void whipple_transfer_numerators(const whipple_parameters *p, double n[4][3][3]);
+
+/* The resultant in s of the lean row of P, P_phiphi(s) and P_phidelta(s):
+ * r[j] is its coefficient of v^j. Its positive roots are the speeds where
+ * the steer torque alone loses controllability of lean and steer. */
+WHIPPLE_API void whipple_steer_controllability(const whipple_parameters *p, double r[5]);
+
+/* The state space x' = A x + B u at forward speed v, x = (phi, delta,
+ * phi', delta'), u = (T_phi, T_delta): a is 4x4 and b 4x2, ROW-MAJOR. */
+WHIPPLE_API void whipple_state_space(const whipple_parameters *p, double v, double a[16],
+                                     double b[8]);
+
 /* The inertia of the forward-speed equation (5.2), m_thetaR thetaR'' = T_thetaR. */
 WHIPPLE_API double whipple_forward_inertia(const whipple_parameters *p);
 

@@ -315,19 +315,22 @@ pub fn canonical(p: &Parameters) -> [[f64; 4]; 4] {
 /// The characteristic polynomial (6.5),
 /// det(M s² + v C1 s + g K0 + v² K2) = Σ_k Σ_j `a[k][j]` sᵏ vʲ:
 /// `a[k][j]` is the coefficient of sᵏ vʲ (a4 = det M is constant, a3 and
-/// a1 are odd in v, a2 and a0 even). Each is written in the intermediate
-/// quantities with the terms that cancel between products of entries
-/// removed, so each keeps its relative accuracy (a02 is proportional to
-/// the gyroscopic coefficients, and exactly 0 without them).
+/// a1 are odd in v, a2 and a0 even). Each is a product of entries, except
+/// where that form cancels exactly (a02: m_T z_T S_A twice), which is
+/// written in the intermediates with the cancelling terms removed, so every
+/// coefficient keeps its relative accuracy (a02 is proportional to the
+/// gyroscopic coefficients, and exactly 0 without them).
 #[inline]
 pub fn characteristic(p: &Parameters) -> [[f64; 5]; 5] {
     let q = Intermediates::new(p);
+    let m_phi_phi = q.i_txx;
+    let m_phi_delta = q.i_txz * q.mu + q.i_a_lambda_x;
+    let m_delta_delta = q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z);
+    let k0_phi_phi = q.m_t * q.z_t;
+    let k0_phi_delta = -q.s_a;
+    let k0_delta_delta = -q.s_a * q.sin_lambda;
     let mut a = [[0.0; 5]; 5];
-    a[4][0] = q.i_txx * q.i_a_lambda_lambda
-        + q.mu
-            * (2.0 * q.i_txx * q.i_a_lambda_z + q.mu * (q.i_txx * q.i_tzz - q.i_txz.powi(2))
-                - 2.0 * q.i_txz * q.i_a_lambda_x)
-        - q.i_a_lambda_x.powi(2);
+    a[4][0] = m_phi_phi * m_delta_delta - m_phi_delta.powi(2);
     a[3][1] = q.mu
         * (q.m_t * q.z_t * q.i_txz * q.mu
             + q.m_t * q.z_t * q.i_a_lambda_x
@@ -335,9 +338,8 @@ pub fn characteristic(p: &Parameters) -> [[f64; 5]; 5] {
             + (q.i_txx * q.i_tzz / p.w - q.i_txz.powi(2) / p.w) * q.cos_lambda)
         + (q.i_txx * q.i_a_lambda_z / p.w - q.i_txz * q.i_a_lambda_x / p.w) * q.cos_lambda;
     a[2][0] = p.g
-        * (q.m_t * q.z_t * (q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z))
-            + 2.0 * q.i_txz * q.mu * q.s_a
-            + q.s_a * (2.0 * q.i_a_lambda_x - q.i_txx * q.sin_lambda));
+        * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi
+            - 2.0 * m_phi_delta * k0_phi_delta);
     a[2][2] = (q.mu * (q.s_f * (2.0 * q.s_t - q.m_t * q.z_t) + q.m_t * q.z_t * q.i_txz / p.w)
         + q.s_f * (q.s_f + q.i_txz / p.w) * q.cos_lambda
         + q.m_t * q.z_t * q.i_a_lambda_x / p.w
@@ -375,4 +377,58 @@ pub fn capsize_speed_squared(p: &Parameters) -> f64 {
     }
     let numerator = p.g * q.s_a * (q.m_t * q.z_t * q.sin_lambda + q.s_a);
     numerator / denominator
+}
+
+/// The numerators of the transfer functions. With
+/// P(s, v) = M s² + v C1 s + g K0 + v² K2, the Laplace transform of output
+/// o (0 lean φ, 1 steer δ) for input torque i (0 lean T_φ, 1 steer T_δ)
+/// is `adj(P)[o][i] / det P`, det P the characteristic polynomial
+/// ([`characteristic`]).
+/// `n[2 o + i][k][j]` is the coefficient of sᵏ vʲ of `adj(P)[o][i]`.
+#[inline]
+pub fn transfer_numerators(p: &Parameters) -> [[[f64; 3]; 3]; 4] {
+    let [
+        [m_phi_phi, m_phi_delta, _, m_delta_delta],
+        [_, c1_phi_delta, c1_delta_phi, c1_delta_delta],
+        [k0_phi_phi, k0_phi_delta, _, k0_delta_delta],
+        [_, k2_phi_delta, _, k2_delta_delta],
+    ] = canonical(p);
+    let mut n = [[[0.0; 3]; 3]; 4];
+    n[0][0][0] = p.g * k0_delta_delta;
+    n[0][0][2] = k2_delta_delta;
+    n[0][1][1] = c1_delta_delta;
+    n[0][2][0] = m_delta_delta;
+    n[1][0][0] = -p.g * k0_phi_delta;
+    n[1][0][2] = -k2_phi_delta;
+    n[1][1][1] = -c1_phi_delta;
+    n[1][2][0] = -m_phi_delta;
+    n[2][0][0] = -p.g * k0_phi_delta;
+    n[2][1][1] = -c1_delta_phi;
+    n[2][2][0] = -m_phi_delta;
+    n[3][0][0] = p.g * k0_phi_phi;
+    n[3][2][0] = m_phi_phi;
+    n
+}
+
+/// The steer torque alone cannot control lean and steer exactly where the
+/// lean row of P, P_φφ(s) and P_φδ(s), has a common root s (the
+/// Popov–Belevitch–Hautus test on the second-order form), that is where
+/// their resultant in s vanishes: `r[j]` is its coefficient of vʲ (even in
+/// v). Its positive roots are the speeds where T_δ loses controllability.
+#[inline]
+pub fn steer_controllability(p: &Parameters) -> [f64; 5] {
+    let [
+        [m_phi_phi, m_phi_delta, _, _],
+        [_, c1_phi_delta, _, _],
+        [k0_phi_phi, k0_phi_delta, _, _],
+        [_, k2_phi_delta, _, _],
+    ] = canonical(p);
+    let mut r = [0.0; 5];
+    r[0] = p.g.powi(2) * (m_phi_phi * k0_phi_delta - m_phi_delta * k0_phi_phi).powi(2);
+    r[2] = p.g
+        * m_phi_phi
+        * (2.0 * m_phi_phi * k0_phi_delta * k2_phi_delta
+            + k0_phi_phi * (c1_phi_delta.powi(2) - 2.0 * m_phi_delta * k2_phi_delta));
+    r[4] = m_phi_phi.powi(2) * k2_phi_delta.powi(2);
+    r
 }

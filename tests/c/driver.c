@@ -43,6 +43,26 @@ int main(int argc, char **argv)
         }
         return 0;
     }
+    if (argc > 1 && strcmp(argv[1], "control") == 0) {
+        double n[4][3][3], r[5], a16[16], b8[8];
+        int k;
+        for (;;) {
+            for (i = 0; i < 26; i++) {
+                if (scanf("%lf", f[i]) != 1) {
+                    return i == 0 ? 0 : 1;
+                }
+            }
+            whipple_transfer_numerators(&p, n);
+            whipple_steer_controllability(&p, r);
+            whipple_state_space(&p, 3.0, a16, b8);
+            for (i = 0; i < 4; i++)
+                for (j = 0; j < 3; j++)
+                    for (k = 0; k < 3; k++) printf("%.17g ", n[i][j][k]);
+            for (i = 0; i < 5; i++) printf("%.17g ", r[i]);
+            for (i = 0; i < 16; i++) printf("%.17g ", a16[i]);
+            for (i = 0; i < 8; i++) printf("%.17g%c", b8[i], i == 7 ? '\n' : ' ');
+        }
+    }
     if (argc > 1 && strcmp(argv[1], "validate") == 0) {
         char message[2048];
         for (;;) {

@@ -306,3 +306,44 @@ fn every_exported_symbol_is_prefixed() {
         );
     }
 }
+
+/// The C transfer numerators, controllability resultant and state space
+/// agree with the Rust ones.
+#[test]
+fn c_control_matches_rust() {
+    use whipple::Bicycle;
+    let dir = scratch();
+    let exe = build_driver(&dir);
+    let bicycles: Vec<Parameters> = RandomBicycles::new(Space::Extreme, 9)
+        .take(300)
+        .chain([Parameters::benchmark()])
+        .collect();
+    let lines = run_driver(&exe, "control", &bicycles);
+    assert_eq!(lines.len(), bicycles.len());
+    let mut worst = 0.0f64;
+    for (p, line) in bicycles.iter().zip(&lines) {
+        let c = numbers(line);
+        let n: Vec<f64> = closed_forms::transfer_numerators(p)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .collect();
+        let r = closed_forms::steer_controllability(p);
+        let (a, b) = Bicycle::from(*p).state_space(3.0).unwrap();
+        let a: Vec<f64> = (0..4)
+            .flat_map(|i| (0..4).map(move |j| (i, j)))
+            .map(|(i, j)| a[(i, j)])
+            .collect();
+        let b: Vec<f64> = (0..4)
+            .flat_map(|i| (0..2).map(move |j| (i, j)))
+            .map(|(i, j)| b[(i, j)])
+            .collect();
+        let rust: Vec<f64> = n.into_iter().chain(r).chain(a).chain(b).collect();
+        assert_eq!(c.len(), rust.len());
+        for (x, y) in c.iter().zip(&rust) {
+            worst = worst.max(relative_difference(*x, *y));
+        }
+    }
+    println!("C vs Rust control forms: {worst:.2e}");
+    assert!(worst <= 1e-12, "{worst:e}");
+}

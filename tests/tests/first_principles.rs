@@ -19,8 +19,8 @@ fn both_derivations_and_appendix_a_agree_exactly() {
     print!("{}", report.render());
     assert_eq!(
         report.entries.len(),
-        30,
-        "16 entries, S_A, v_c², 8 a_kj, (5.2) and 3 groups of LaTeX forms"
+        32,
+        "16 entries, S_A, v_c², 8 a_kj, (5.2), numerators, resultant and 3 groups of LaTeX forms"
     );
     assert_eq!(report.kinematics.len(), 7);
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));
@@ -79,7 +79,7 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
     );
     let text = report.render();
     assert!(text.contains("DIFFER  C1_δφ"), "{text}");
-    assert!(text.contains("1 of 37 checks DIFFER: C1_δφ"), "{text}");
+    assert!(text.contains("1 of 39 checks DIFFER: C1_δφ"), "{text}");
 }
 
 #[test]

@@ -29,6 +29,7 @@
 #![forbid(unsafe_code)]
 
 mod bicycle;
+pub mod control;
 pub mod files;
 pub mod plot;
 mod poly;
@@ -37,6 +38,7 @@ pub mod stability;
 pub mod tolerances;
 
 pub use bicycle::Bicycle;
+pub use control::{FrequencyResponse, Input, Output, TransferFunction};
 pub use files::{ErrorKind, ParameterError, ParameterWarning, Validation};
 pub use stability::{Complex64, Mode, SweepPoint};
 pub use whipple_generated as generated;

@@ -389,11 +389,22 @@ impl Format {
     }
 }
 
+/// A figure that can be drawn as SVG: [`Figure`] and [`Bode`].
+pub trait Drawing {
+    fn svg(&self) -> Result<String, PlotError>;
+}
+
+impl Drawing for Figure {
+    fn svg(&self) -> Result<String, PlotError> {
+        Figure::svg(self)
+    }
+}
+
 /// Writes `figure` to `path` as SVG or PNG, by the name's extension
 /// ([`Format::of`]; any other is an error). The file is written beside
 /// its destination and renamed into place, so a failure leaves no
 /// half-written plot.
-pub fn write(figure: &Figure, path: &Path) -> Result<(), PlotError> {
+pub fn write(figure: &impl Drawing, path: &Path) -> Result<(), PlotError> {
     let format = Format::of(path).ok_or_else(|| {
         PlotError(format!(
             "{}: a plot is written as .svg or .png, not as this",
@@ -422,4 +433,146 @@ pub fn write(figure: &Figure, path: &Path) -> Result<(), PlotError> {
             let _ = std::fs::remove_file(&tmp);
             cannot(&e)
         })
+}
+
+/// A Bode diagram: magnitude (dB) above phase (degrees) against the
+/// frequency on a logarithmic axis, one curve per speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bode {
+    /// What is plotted, for the title: "steer torque → lean".
+    pub title: String,
+    /// Each speed (m/s) with its response.
+    pub curves: Vec<(f64, crate::FrequencyResponse)>,
+}
+
+/// Colours of successive curves.
+const CURVE_COLOURS: [RGBColor; 6] = [
+    RGBColor(0x1f, 0x5f, 0xbf),
+    RGBColor(0xc0, 0x39, 0x2b),
+    RGBColor(0x2e, 0x8b, 0x3e),
+    RGBColor(0x8e, 0x44, 0xad),
+    RGBColor(0xd3, 0x84, 0x00),
+    RGBColor(0x33, 0x33, 0x33),
+];
+
+impl Drawing for Bode {
+    fn svg(&self) -> Result<String, PlotError> {
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, SIZE).into_drawing_area();
+            root.fill(&WHITE).map_err(error)?;
+            let (plots, legend) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+            let (top, bottom) = plots.split_vertically(SIZE.1 / 2);
+            let finite = |x: &f64| x.is_finite();
+            let omegas = self
+                .curves
+                .iter()
+                .flat_map(|(_, r)| r.omega.iter().copied());
+            let (w0, w1) = omegas
+                .filter(|w| *w > 0.0)
+                .fold((f64::INFINITY, 0.0f64), |(a, b), w| (a.min(w), b.max(w)));
+            if !(w0.is_finite() && w1 > w0) {
+                return Err(PlotError("plot: no frequency range to draw".into()));
+            }
+            let range = |values: Vec<f64>| {
+                let (lo, hi) = values
+                    .iter()
+                    .filter(|x| finite(x))
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                        (a.min(x), b.max(x))
+                    });
+                if lo.is_finite() && hi > lo {
+                    let pad = 0.05 * (hi - lo);
+                    (lo - pad, hi + pad)
+                } else {
+                    (lo - 1.0, lo + 1.0)
+                }
+            };
+            let magnitude: Vec<f64> = self
+                .curves
+                .iter()
+                .flat_map(|(_, r)| r.magnitude_db.clone())
+                .collect();
+            let phase: Vec<f64> = self
+                .curves
+                .iter()
+                .flat_map(|(_, r)| r.phase_deg.clone())
+                .collect();
+            let panels = [
+                (&top, range(magnitude), "magnitude [dB]", true),
+                (&bottom, range(phase), "phase [deg]", false),
+            ];
+            for (area, (y0, y1), label, is_magnitude) in panels {
+                let mut chart = ChartBuilder::on(area)
+                    .margin(12 * PX)
+                    .margin_top(if is_magnitude { 28 * PX } else { 8 * PX })
+                    .x_label_area_size(40 * PX)
+                    .y_label_area_size(64 * PX)
+                    .build_cartesian_2d((w0..w1).log_scale(), y0..y1)
+                    .map_err(error)?;
+                chart
+                    .configure_mesh()
+                    .disable_mesh()
+                    .x_desc(if is_magnitude {
+                        ""
+                    } else {
+                        "frequency ω [rad/s]"
+                    })
+                    .y_desc(label)
+                    .label_style((FONT, 13 * PX))
+                    .axis_desc_style((FONT, 14 * PX))
+                    .draw()
+                    .map_err(error)?;
+                for (k, (_, response)) in self.curves.iter().enumerate() {
+                    let values = if is_magnitude {
+                        &response.magnitude_db
+                    } else {
+                        &response.phase_deg
+                    };
+                    let points: Vec<(f64, f64)> = response
+                        .omega
+                        .iter()
+                        .copied()
+                        .zip(values.iter().copied())
+                        .filter(|(w, y)| *w > 0.0 && y.is_finite())
+                        .collect();
+                    let style = CURVE_COLOURS[k % CURVE_COLOURS.len()].stroke_width(2 * PX);
+                    chart
+                        .draw_series(LineSeries::new(points, style))
+                        .map_err(error)?;
+                }
+                if is_magnitude {
+                    let title = Text::new(
+                        self.title.clone(),
+                        (w0, y1),
+                        (FONT, 14 * PX)
+                            .into_font()
+                            .into_text_style(area)
+                            .pos(Pos::new(HPos::Left, VPos::Bottom)),
+                    );
+                    chart.plotting_area().draw(&title).map_err(error)?;
+                }
+            }
+            let font = (FONT, 13 * PX).into_font();
+            let px = PX as i32;
+            for (k, (speed, _)) in self.curves.iter().enumerate() {
+                let y = (48 + 22 * k as i32) * px;
+                legend
+                    .draw(&PathElement::new(
+                        [(8 * px, y), (36 * px, y)],
+                        CURVE_COLOURS[k % CURVE_COLOURS.len()].stroke_width(2 * PX),
+                    ))
+                    .map_err(error)?;
+                legend
+                    .draw(&Text::new(
+                        format!("v = {speed} m/s"),
+                        (44 * px, y - 7 * px),
+                        font.clone(),
+                    ))
+                    .map_err(error)?;
+            }
+            root.present().map_err(error)?;
+        }
+        Ok(out)
+    }
 }

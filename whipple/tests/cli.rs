@@ -247,6 +247,8 @@ fn json_for_every_bicycle_file() {
                 "parameters",
                 "stable_speeds",
                 "sweep",
+                "transfer_zeros",
+                "uncontrollable_speeds",
                 "weave_speed",
                 "weave_speeds"
             ],
@@ -309,5 +311,135 @@ fn a_range_stable_at_every_higher_speed_is_reported_as_unbounded() {
     assert!(
         out.contains("4.292382536341 < v < 6.024262015388 m/s"),
         "{out}"
+    );
+}
+
+#[test]
+fn bode_json_table_and_plot() {
+    let bench = data("benchmark.txt");
+    let o = whipple(&[
+        "bode",
+        &bench,
+        "--input",
+        "steer",
+        "--output",
+        "lean",
+        "--speed",
+        "5",
+        "--speed",
+        "6.5",
+        "--omega",
+        "0.1:10:50",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        (v["input"].as_str(), v["output"].as_str()),
+        (Some("steer"), Some("lean"))
+    );
+    let curves = v["curves"].as_array().unwrap();
+    assert_eq!(curves.len(), 2);
+    let bike = whipple::Bicycle::benchmark();
+    for (curve, speed) in curves.iter().zip([5.0, 6.5]) {
+        assert_eq!(curve["speed"].as_f64(), Some(speed));
+        let omega: Vec<f64> = curve["omega"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert_eq!(omega.len(), 50);
+        assert_eq!((omega[0], omega[49]), (0.1, 10.0));
+        let want =
+            bike.frequency_response(whipple::Input::Steer, whipple::Output::Lean, speed, &omega);
+        // JSON numbers (ω among them) read back to within an ulp.
+        for (k, m) in curve["magnitude_db"].as_array().unwrap().iter().enumerate() {
+            let (got, want) = (m.as_f64().unwrap(), want.magnitude_db[k]);
+            assert!(
+                (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "{got} vs {want}"
+            );
+        }
+        assert_eq!(curve["phase_deg"].as_array().unwrap().len(), 50);
+    }
+    let dir = scratch();
+    for name in ["bode.svg", "bode.png"] {
+        let out = path(&dir, name);
+        let o = whipple(&[
+            "bode",
+            &bench,
+            "--speed",
+            "4",
+            "--plot",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let bytes = std::fs::read(&out).unwrap();
+        assert!(bytes.len() > 1000, "{name}");
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            text.contains("steer torque → lean") && text.contains("zeros"),
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn bode_usage_errors_exit_2_with_a_message() {
+    let bench = data("benchmark.txt");
+    for (args, says) in [
+        (
+            vec!["--speed", "5", "--input", "roll"],
+            "neither `lean` nor `steer`",
+        ),
+        (
+            vec!["--speed", "5", "--output", "yaw"],
+            "neither `lean` nor `steer`",
+        ),
+        (vec!["--speed", "5", "--omega", "0:10:5"], "0 < LO < HI"),
+        (vec!["--speed", "5", "--omega=-1:10:5"], "0 < LO < HI"),
+        (vec!["--speed", "5", "--omega", "10:1:5"], "0 < LO < HI"),
+        (vec!["--speed", "5", "--omega", "1:10:1"], "2 ≤ N"),
+        (vec!["--speed", "5", "--omega", "1:10"], "LO:HI:N"),
+        (vec!["--speed", "nan"], "finite speed"),
+        (vec!["--speed=-2"], "finite speed"),
+        (vec![], "--speed"),
+    ] {
+        let mut all = vec!["bode", bench.as_str()];
+        all.extend(args.iter().copied());
+        let o = whipple(&all);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn analyze_reports_zeros_and_uncontrollable_speeds() {
+    let o = analyze(&[&data("benchmark.txt"), "--speeds", "0:4:2", "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let speeds = v["uncontrollable_speeds"].as_array().unwrap();
+    let bike = whipple::Bicycle::benchmark();
+    let want = bike.uncontrollable_speeds().unwrap();
+    assert_eq!(speeds.len(), want.len());
+    assert!(!want.is_empty());
+    let zeros = v["transfer_zeros"].as_array().unwrap();
+    assert_eq!(zeros.len(), 3);
+    let at_2 = &zeros[1];
+    assert_eq!(at_2["v"].as_f64(), Some(2.0));
+    let z = bike.zeros(whipple::Input::Steer, whipple::Output::Lean, 2.0);
+    let got = at_2["steer->lean"][0][0].as_f64().unwrap();
+    assert!(
+        (got - z[0].re).abs() <= 1e-15 * z[0].re.abs(),
+        "{got} vs {}",
+        z[0].re
+    );
+    let o = analyze(&[&data("benchmark.txt"), "--speeds", "0:4:2"]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        text.contains("uncontrollable v = ") && text.contains("zeros of steer torque -> lean"),
+        "{text}"
     );
 }

@@ -15,7 +15,7 @@
 use symbolica::atom::{Atom, AtomCore};
 
 use crate::appendix_b::elimination::Canonical;
-use crate::closed_forms::simplify::simplify;
+use crate::closed_forms::simplify::{cost, simplify};
 use crate::tools::algebra::coefficient;
 use crate::tools::symbols::symbols;
 
@@ -39,6 +39,17 @@ pub struct Characteristic {
     /// exactly when a0 does not depend on v (no gyroscopic effect), where
     /// there is no capsize speed.
     pub capsize_denominator: Atom,
+    /// The transfer-function numerators: with P(s, v) = M s² + v C1 s +
+    /// g K0 + v² K2, the response of output o (φ, δ) to input i (T_φ, T_δ)
+    /// is `adj(P)[o][i] / det P`. `numerators[2 o + i][k][j]` is the
+    /// coefficient of sᵏ vʲ of `adj(P)[o][i]`, over the entry symbols.
+    pub numerators: [[[Atom; 3]; 3]; 4],
+    /// The steer torque T_δ alone cannot control the bicycle exactly where
+    /// the lean row of P, P_φφ(s) and P_φδ(s), has a common root s (the
+    /// Popov–Belevitch–Hautus test on the second-order form): where their
+    /// resultant in s vanishes. `steer_controllability[j]` is its
+    /// coefficient of vʲ, over the entry symbols.
+    pub steer_controllability: [Atom; 5],
 }
 
 /// `e` with every entry symbol replaced by the entry itself.
@@ -68,6 +79,51 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
         entry(0, k) * sv.pow(2) + &v * entry(1, k) * &sv + &g * entry(2, k) + v.pow(2) * entry(3, k)
     };
     let det = (element(0) * element(3) - element(1) * element(2)).expand();
+    let adjugate = [element(3), -element(1), -element(2), element(0)];
+    let mut numerators: [[[Atom; 3]; 3]; 4] = Default::default();
+    for (pair, n) in numerators.iter_mut().enumerate() {
+        let e = adjugate[pair].expand();
+        let mut rebuilt = Atom::num(0);
+        for (k, row) in n.iter_mut().enumerate() {
+            let in_s = power_coefficient(&e, &sv, k);
+            for (j, c) in row.iter_mut().enumerate() {
+                *c = simplify(&power_coefficient(&in_s, &v, j), &[]);
+                rebuilt += &*c * sv.pow(k as i64) * v.pow(j as i64);
+            }
+        }
+        if !(&e - rebuilt).expand().is_zero() {
+            return Err(format!(
+                "adj(P)[{}][{}] has terms beyond s² or v²",
+                pair / 2,
+                pair % 2
+            ));
+        }
+    }
+    // Res_s(a1 s² + b1 s + c1, a2 s² + b2 s + c2) of the lean row.
+    let part = |e: &Atom, k: usize| power_coefficient(&e.expand(), &sv, k);
+    let (row_phi_phi, row_phi_delta) = (element(0), element(1));
+    let (a1, b1, c1) = (
+        part(&row_phi_phi, 2),
+        part(&row_phi_phi, 1),
+        part(&row_phi_phi, 0),
+    );
+    let (a2, b2, c2) = (
+        part(&row_phi_delta, 2),
+        part(&row_phi_delta, 1),
+        part(&row_phi_delta, 0),
+    );
+    let resultant = ((&a1 * &c2 - &a2 * &c1).pow(2)
+        - (&a1 * &b2 - &a2 * &b1) * (&b1 * &c2 - &b2 * &c1))
+        .expand();
+    let mut steer_controllability: [Atom; 5] = Default::default();
+    let mut rebuilt = Atom::num(0);
+    for (j, c) in steer_controllability.iter_mut().enumerate() {
+        *c = simplify(&power_coefficient(&resultant, &v, j), &[]);
+        rebuilt += &*c * v.pow(j as i64);
+    }
+    if !(&resultant - rebuilt).expand().is_zero() {
+        return Err("the steer controllability resultant has terms beyond v⁴".into());
+    }
 
     let mut coefficients: [[Atom; 5]; 5] = Default::default();
     let mut rebuilt = Atom::num(0);
@@ -110,14 +166,39 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
     for a in coefficients.iter_mut().flatten() {
         *a = simplify(a, &[]);
     }
+    // A coefficient is evaluated in the intermediates only where its entry
+    // form cancels: where substituting the entries and expanding loses
+    // monomials that the same expansion with every coefficient made
+    // positive keeps (no monomial can vanish there, so each one lost
+    // cancelled exactly: m_T z_T S_A in a02), or where that form costs no
+    // more operations than the entry form with its entries written out.
+    // Elsewhere the entry form, cheaper from the entries computed once.
+    let positive_entries = canonical
+        .entries
+        .clone()
+        .map(|row| row.map(|e| absolute(&e)));
     let evaluated = coefficients.clone().map(|row| {
-        row.map(|a| simplify(&substitute_entries(&a, &canonical.entries).expand(), &[]))
+        row.map(|a| {
+            let substituted = substitute_entries(&a, &canonical.entries);
+            let expanded = substituted.expand();
+            let bound = substitute_entries(&absolute(&a), &positive_entries).expand();
+            let in_intermediates = simplify(&expanded, &[]);
+            // Where nothing cancels, the shorter of the two.
+            let cancels = terms(&expanded) < terms(&bound);
+            if cancels || cost(&in_intermediates) <= cost(&substituted) {
+                in_intermediates
+            } else {
+                a.clone()
+            }
+        })
     });
     Ok(Characteristic {
         coefficients,
         evaluated,
         capsize_numerator,
         capsize_denominator,
+        numerators,
+        steer_controllability,
     })
 }
 
@@ -126,5 +207,40 @@ fn power_coefficient(e: &Atom, x: &Atom, k: usize) -> Atom {
     match k {
         0 => e.replace(x.clone()).with(Atom::num(0)).expand(),
         _ => coefficient(e, &x.pow(k as i64)),
+    }
+}
+
+/// `e` expanded with every numerical coefficient made positive.
+fn absolute(e: &Atom) -> Atom {
+    use symbolica::atom::AtomView;
+    let e = e.expand();
+    use symbolica::domains::rational::Rational;
+    let is_negative = |n: AtomView| Rational::try_from(n).is_ok_and(|r| r.is_negative());
+    let positive = |t: AtomView| -> Atom {
+        let negative = match t {
+            AtomView::Num(_) => is_negative(t),
+            AtomView::Mul(m) => m
+                .iter()
+                .filter(|f| matches!(f, AtomView::Num(_)))
+                .any(is_negative),
+            _ => false,
+        };
+        if negative {
+            -t.to_owned()
+        } else {
+            t.to_owned()
+        }
+    };
+    match e.as_view() {
+        AtomView::Add(sum) => sum.iter().fold(Atom::num(0), |acc, t| acc + positive(t)),
+        other => positive(other),
+    }
+}
+
+/// The number of terms of an expanded expression.
+fn terms(e: &Atom) -> usize {
+    match e.as_view() {
+        symbolica::atom::AtomView::Add(sum) => sum.iter().count(),
+        _ => usize::from(!e.is_zero()),
     }
 }

@@ -34,6 +34,12 @@ fn lookup(s: Symbol) -> Result<Named, String> {
     if s == syms.delta[0] {
         return Ok(Named::Coordinate(r"\delta"));
     }
+    if s == syms.s {
+        return Ok(Named::Coordinate("s"));
+    }
+    if s == syms.v {
+        return Ok(Named::Coordinate("v"));
+    }
     for (m, row) in syms.entries.iter().enumerate() {
         if let Some(k) = row.iter().position(|&x| x == s) {
             return Ok(Named::Entry(m, k));

@@ -7,7 +7,7 @@ mod format;
 pub mod presentation;
 
 use serde::Serialize;
-use symbolica::atom::Atom;
+use symbolica::atom::{Atom, AtomCore};
 use tera::{Context, Tera};
 
 use crate::appendix_b::elimination::MATRICES;
@@ -135,6 +135,7 @@ pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
     context.insert("intermediates", &intermediates(d)?);
     context.insert("matrices", &matrices(d)?);
     context.insert("characteristic", &characteristic(d)?);
+    context.insert("control", &control(d)?);
     context.insert(
         "forward",
         &entry(
@@ -337,6 +338,156 @@ fn matrices(d: &Derivation) -> Result<Vec<MatrixContext>, String> {
         .collect()
 }
 
+/// The pairs of [`ControlContext`], output then input, as the LaTeX names them.
+const PAIRS: [(&str, &str, &str); 4] = [
+    (r"\phi", r"T_\phi", "lean from lean torque"),
+    (r"\phi", r"T_\delta", "lean from steer torque"),
+    (r"\delta", r"T_\phi", "steer from lean torque"),
+    (r"\delta", r"T_\delta", "steer from steer torque"),
+];
+
+#[derive(Serialize)]
+struct ControlTerm {
+    /// Index of the pair, 2 × output + input.
+    pair: usize,
+    /// Power of s (0 for the controllability resultant).
+    k: usize,
+    /// Power of v.
+    j: usize,
+    rust: String,
+    c: String,
+}
+
+#[derive(Serialize)]
+struct ControlDisplay {
+    description: &'static str,
+    label: String,
+    rows: Vec<String>,
+}
+
+#[derive(Serialize)]
+struct ControlContext {
+    /// Rust pattern that binds the entries the numerators use.
+    numerator_bindings: String,
+    numerators: Vec<ControlTerm>,
+    /// The same for the controllability resultant.
+    controllability_bindings: String,
+    controllability: Vec<ControlTerm>,
+    numerator_latex: Vec<ControlDisplay>,
+    controllability_latex: Vec<String>,
+}
+
+fn control(d: &Derivation) -> Result<ControlContext, String> {
+    let ch = &d.characteristic;
+    let syms = crate::tools::symbols::symbols();
+    let wrap = |what: String| move |e: String| format!("{what}: {e}");
+    let mut numerators = Vec::new();
+    for (pair, n) in ch.numerators.iter().enumerate() {
+        for (k, row) in n.iter().enumerate() {
+            for (j, a) in row.iter().enumerate() {
+                if a.is_zero() {
+                    continue;
+                }
+                let what = format!("numerator {pair}, s^{k} v^{j}");
+                numerators.push(ControlTerm {
+                    pair,
+                    k,
+                    j,
+                    rust: print(a, &Code::rust("")).map_err(wrap(what.clone()))?,
+                    c: print(a, &Code::c("")).map_err(wrap(what))?,
+                });
+            }
+        }
+    }
+    let mut controllability = Vec::new();
+    for (j, a) in ch.steer_controllability.iter().enumerate() {
+        if a.is_zero() {
+            continue;
+        }
+        let what = format!("steer controllability, v^{j}");
+        controllability.push(ControlTerm {
+            pair: 0,
+            k: 0,
+            j,
+            rust: print(a, &Code::rust("")).map_err(wrap(what.clone()))?,
+            c: print(a, &Code::c("")).map_err(wrap(what))?,
+        });
+    }
+    let numerator_latex = PAIRS
+        .iter()
+        .enumerate()
+        .map(|(pair, (output, input, description))| {
+            let e = numerator_polynomial(&ch.numerators[pair]);
+            let shown = presentation::polynomial_in(&e, syms.s, 2)?;
+            Ok(ControlDisplay {
+                description,
+                label: format!("whipple:numerator-{}", pair),
+                rows: latex_lines(&format!(r"N_{{{output} {input}}}"), &shown)?,
+            })
+        })
+        .collect::<Result<_, String>>()?;
+    let resultant = controllability_polynomial(&ch.steer_controllability);
+    let controllability_latex = latex_lines(
+        r"R_\delta",
+        &presentation::polynomial_in(&resultant, syms.v, 4)?,
+    )?;
+    let numerator_uses: Vec<&Atom> = ch.numerators.iter().flatten().flatten().collect();
+    let controllability_uses: Vec<&Atom> = ch.steer_controllability.iter().collect();
+    Ok(ControlContext {
+        numerator_bindings: bindings(&numerator_uses),
+        numerators,
+        controllability_bindings: bindings(&controllability_uses),
+        controllability,
+        numerator_latex,
+        controllability_latex,
+    })
+}
+
+/// Σ_kj `n[k][j]` sᵏ vʲ.
+pub fn numerator_polynomial(n: &[[Atom; 3]; 3]) -> Atom {
+    let syms = crate::tools::symbols::symbols();
+    let (s, v) = (Atom::var(syms.s), Atom::var(syms.v));
+    let mut out = Atom::num(0);
+    for (k, row) in n.iter().enumerate() {
+        for (j, a) in row.iter().enumerate() {
+            out += a * s.pow(Atom::num(k as i64)) * v.pow(Atom::num(j as i64));
+        }
+    }
+    out
+}
+
+/// Σ_j `r[j]` vʲ.
+pub fn controllability_polynomial(r: &[Atom; 5]) -> Atom {
+    let v = Atom::var(crate::tools::symbols::symbols().v);
+    r.iter().enumerate().fold(Atom::num(0), |acc, (j, a)| {
+        acc + a * v.pow(Atom::num(j as i64))
+    })
+}
+
+/// A Rust pattern over `canonical(p)` that binds the entries `uses` holds,
+/// so the generated code has no unused variables.
+fn bindings(uses: &[&Atom]) -> String {
+    let syms = crate::tools::symbols::symbols();
+    let rows: Vec<String> = MATRICES
+        .iter()
+        .enumerate()
+        .map(|(m, matrix)| {
+            let names: Vec<String> = (0..4)
+                .map(|k| {
+                    let used = uses.iter().any(|a| a.contains_symbol(syms.entries[m][k]));
+                    if used {
+                        matrix.entry_name(k)
+                    } else {
+                        "_".into()
+                    }
+                })
+                .collect();
+            format!("[{}]", names.join(", "))
+        })
+        .collect();
+    format!("[{}]", rows.join(", "))
+}
+
 #[derive(Serialize)]
 struct CoefficientContext {
     /// Power of s.
@@ -349,9 +500,19 @@ struct CoefficientContext {
 }
 
 #[derive(Serialize)]
+struct EntryLocal {
+    /// The local's name, `m_phi_delta`.
+    name: String,
+    /// Its value over `q.x` and `p.x`.
+    rust: String,
+}
+
+#[derive(Serialize)]
 struct CharacteristicContext {
     /// The non-zero a_kj.
     coefficients: Vec<CoefficientContext>,
+    /// The entries the coefficients' code uses, computed from `q`.
+    entries: Vec<EntryLocal>,
     /// The capsize speed squared as numerator / denominator, over the
     /// intermediates like the entries.
     capsize_numerator: EntryContext,
@@ -381,8 +542,27 @@ fn characteristic(d: &Derivation) -> Result<CharacteristicContext, String> {
     }
     let capsize = |e: String| format!("capsize speed: {e}");
     let part = |name: &str, a: &Atom| entry(name, String::new(), String::new(), "", a);
+    let syms = crate::tools::symbols::symbols();
+    let mut entries = Vec::new();
+    for (m, matrix) in MATRICES.iter().enumerate() {
+        for k in 0..4 {
+            let used = ch
+                .evaluated
+                .iter()
+                .flatten()
+                .any(|a| a.contains_symbol(syms.entries[m][k]));
+            if used {
+                entries.push(EntryLocal {
+                    name: matrix.entry_name(k),
+                    rust: print(&d.simplified.entries[m][k], &Code::rust("q."))
+                        .map_err(|e| format!("{}: {e}", matrix.entry_unicode(k)))?,
+                });
+            }
+        }
+    }
     Ok(CharacteristicContext {
         coefficients,
+        entries,
         capsize_numerator: part("capsize_numerator", &ch.capsize_numerator)?,
         capsize_denominator: part("capsize_denominator", &ch.capsize_denominator)?,
         capsize_latex: presentation::structural(&(&ch.capsize_numerator / &ch.capsize_denominator))

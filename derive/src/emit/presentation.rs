@@ -147,6 +147,75 @@ pub fn expanded(e: &Atom) -> Result<Signed, String> {
     Ok((all_negative, body))
 }
 
+/// `e` as a polynomial in `x`, highest power first, each coefficient
+/// presented by [`expanded`] and its terms written out
+/// (`M_δδ s² + v C1_δδ s + g K0_δδ + v² K2_δδ`), so a long one breaks
+/// between any two terms.
+pub fn polynomial_in(e: &Atom, x: Symbol, degree: usize) -> Result<Signed, String> {
+    let e = e.expand();
+    let xa = Atom::var(x);
+    let mut terms: Vec<(bool, Presented)> = Vec::new();
+    for k in (0..=degree).rev() {
+        let c = match k {
+            0 => e.replace(xa.clone()).with(Atom::num(0)).expand(),
+            _ => crate::tools::algebra::coefficient(&e, &xa.pow(Atom::num(k as i64))),
+        };
+        if c.is_zero() {
+            continue;
+        }
+        let (negative, shown) = convert(c.expand().as_view())?;
+        let shown = order(shown);
+        let parts: Vec<(bool, Presented)> = match shown {
+            Presented::Sum(inner) => inner.into_iter().map(|(n, t)| (n ^ negative, t)).collect(),
+            other => vec![(negative, other)],
+        };
+        for (n, t) in parts {
+            let term = match k {
+                0 => t,
+                _ => {
+                    let power = if k == 1 {
+                        Presented::Symbol(x)
+                    } else {
+                        Presented::Power(Box::new(Presented::Symbol(x)), k as u32)
+                    };
+                    match t {
+                        Presented::Product {
+                            coefficient,
+                            mut up,
+                            down,
+                        } => {
+                            up.push(power);
+                            Presented::Product {
+                                coefficient,
+                                up,
+                                down,
+                            }
+                        }
+                        leaf => Presented::Product {
+                            coefficient: Rational::one(),
+                            up: vec![leaf, power],
+                            down: vec![],
+                        },
+                    }
+                }
+            };
+            terms.push((n, term));
+        }
+    }
+    Ok(match terms.len() {
+        0 => (
+            false,
+            Presented::Product {
+                coefficient: Rational::zero(),
+                up: vec![],
+                down: vec![],
+            },
+        ),
+        1 => terms.pop().expect("one term"),
+        _ => (false, Presented::Sum(terms)),
+    })
+}
+
 /// `a · b` as one product.
 fn multiply(a: Presented, b: Presented) -> Presented {
     let (mut coefficient, mut up, mut down) = (Rational::one(), Vec::new(), Vec::new());

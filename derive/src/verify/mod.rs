@@ -299,7 +299,8 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
             entries.push(Check {
                 name: format!("(6.5) a_{k}{j}"),
                 pairs: vec![pair(
-                    e,
+                    // The code's form, over the derived entries where it uses them.
+                    &substitute_entries(e, &appendix_b.entries),
                     &substitute_entries(a, &transcribed_entries),
                     B,
                     &format!("det of {A}"),
@@ -307,6 +308,60 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
             });
         }
     }
+    // The transfer-function numerators against adj(P) of the transcribed
+    // entries, and the controllability resultant against the Sylvester
+    // determinant of the lean row.
+    let syms = symbols::symbols();
+    let (sv, v, g) = (Atom::var(syms.s), Atom::var(syms.v), Atom::var(syms.g));
+    let element = |k: usize| {
+        let e = |m: usize| transcribed_entries[m][k].clone();
+        e(0) * sv.pow(Atom::num(2)) + &v * e(1) * &sv + &g * e(2) + v.pow(Atom::num(2)) * e(3)
+    };
+    let adjugate = [element(3), -element(1), -element(2), element(0)];
+    let numerators_agree = ch
+        .numerators
+        .iter()
+        .zip(&adjugate)
+        .map(|(n, adj)| {
+            let derived =
+                substitute_entries(&crate::emit::numerator_polynomial(n), &transcribed_entries);
+            same(&derived, adj)
+        })
+        .collect::<Result<Vec<bool>, String>>()?;
+    entries.push(Check {
+        name: "transfer numerators".into(),
+        pairs: vec![(
+            format!("Appendix B = adj(M s² + v C1 s + g K0 + v² K2) of {A}"),
+            numerators_agree.iter().all(|&ok| ok),
+        )],
+    });
+    let coefficient = |e: &Atom, k: i64| match k {
+        0 => e.expand().replace(sv.clone()).with(Atom::num(0)).expand(),
+        _ => crate::tools::algebra::coefficient(&e.expand(), &sv.pow(Atom::num(k))),
+    };
+    let (p, q) = (element(0), element(1));
+    let (a1, b1, c1) = (coefficient(&p, 2), coefficient(&p, 1), coefficient(&p, 0));
+    let (a2, b2, c2) = (coefficient(&q, 2), coefficient(&q, 1), coefficient(&q, 0));
+    let z = Atom::num(0);
+    let sylvester = [
+        [&a1, &b1, &c1, &z],
+        [&z, &a1, &b1, &c1],
+        [&a2, &b2, &c2, &z],
+        [&z, &a2, &b2, &c2],
+    ];
+    let resultant = substitute_entries(
+        &crate::emit::controllability_polynomial(&ch.steer_controllability),
+        &transcribed_entries,
+    );
+    entries.push(Check {
+        name: "steer controllability".into(),
+        pairs: vec![pair(
+            &resultant,
+            &determinant4(&sylvester),
+            B,
+            &format!("Sylvester resultant of the lean row of {A}"),
+        )?],
+    });
     entries.extend(displayed(paper, &same)?);
     let transcribed = expr(appendix_a::FORWARD_INERTIA)?;
     entries.push(Check {
@@ -324,6 +379,24 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
         pitch: paper.pitch.clone(),
         seconds: Timing::default(),
     })
+}
+
+/// The determinant of a 4 × 4 matrix of expressions (Laplace expansion
+/// along the first row).
+fn determinant4(m: &[[&Atom; 4]; 4]) -> Atom {
+    let minor3 = |cols: [usize; 3]| -> Atom {
+        let e = |r: usize, c: usize| m[r + 1][cols[c]];
+        e(0, 0) * (e(1, 1) * e(2, 2) - e(1, 2) * e(2, 1))
+            - e(0, 1) * (e(1, 0) * e(2, 2) - e(1, 2) * e(2, 0))
+            + e(0, 2) * (e(1, 0) * e(2, 1) - e(1, 1) * e(2, 0))
+    };
+    let mut out = Atom::num(0);
+    for (c, &first) in m[0].iter().enumerate() {
+        let cols: Vec<usize> = (0..4).filter(|&x| x != c).collect();
+        let term = first * minor3([cols[0], cols[1], cols[2]]);
+        out = if c % 2 == 0 { out + term } else { out - term };
+    }
+    out
 }
 
 /// The LaTeX appendix's forms (the presentation rules of
@@ -347,6 +420,17 @@ fn displayed(
             (paper.pitch.clone(), true),
         ])
         .collect();
+    let syms = symbols::symbols();
+    let mut polynomials: Vec<(Atom, Symbol, usize)> = ch
+        .numerators
+        .iter()
+        .map(|n| (crate::emit::numerator_polynomial(n), syms.s, 2))
+        .collect();
+    polynomials.push((
+        crate::emit::controllability_polynomial(&ch.steer_controllability),
+        syms.v,
+        4,
+    ));
     let groups: [(&str, Vec<(Atom, bool)>); 3] = [
         (
             "LaTeX (A.1)–(A.19)",
@@ -376,8 +460,18 @@ fn displayed(
                     wrong.push(k);
                 }
             }
+            let mut count = forms.len();
+            if name == "LaTeX a_kj and the rest" {
+                for (k, (e, x, degree)) in polynomials.iter().enumerate() {
+                    let shown = crate::emit::presentation::polynomial_in(e, *x, *degree)?;
+                    if !same(&signed_atom(&shown), e)? {
+                        wrong.push(forms.len() + k);
+                    }
+                }
+                count += polynomials.len();
+            }
             let verdict = if wrong.is_empty() {
-                format!("displayed = derived ({} forms)", forms.len())
+                format!("displayed = derived ({count} forms)")
             } else {
                 format!("displayed = derived, except forms {wrong:?}")
             };

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::json;
 use whipple::plot::{self, Figure};
-use whipple::{Bicycle, Parameters, SweepPoint, Validation};
+use whipple::{Bicycle, Input, Output, Parameters, SweepPoint, Validation};
 
 use crate::Failure;
 
@@ -85,7 +85,17 @@ struct Analysis {
     double_roots: Vec<(f64, f64)>,
     stable: Vec<(f64, f64)>,
     sweep: Vec<SweepPoint>,
+    /// Where the steer torque alone loses control (`None`: everywhere).
+    uncontrollable: Option<Vec<f64>>,
 }
+
+/// The four input–output pairs, as JSON names them.
+const PAIRS: [(Input, Output, &str); 4] = [
+    (Input::Lean, Output::Lean, "lean->lean"),
+    (Input::Lean, Output::Steer, "lean->steer"),
+    (Input::Steer, Output::Lean, "steer->lean"),
+    (Input::Steer, Output::Steer, "steer->steer"),
+];
 
 pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
     let validation = if args.no_validate {
@@ -106,6 +116,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
         // and never the end of the examined grid.
         stable: bicycle.stable_speeds(f64::INFINITY),
         sweep: bicycle.sweep(&args.speeds.grid()),
+        uncontrollable: bicycle.uncontrollable_speeds(),
         bicycle,
     };
     // The plot first: a reader that stops reading the report early (`| head`)
@@ -156,6 +167,18 @@ fn to_json(a: &Analysis) -> serde_json::Value {
             .map(|&(lo, hi)| json!([lo, hi.is_finite().then_some(hi)]))
             .collect::<Vec<_>>(),
         "sweep": points,
+        // Per sweep speed, the zeros of each input->output transfer function.
+        "transfer_zeros": a.sweep.iter().map(|s| {
+            let mut zeros = serde_json::Map::new();
+            zeros.insert("v".into(), json!(s.speed));
+            for (input, output, name) in PAIRS {
+                let z: Vec<[f64; 2]> = a.bicycle.zeros(input, output, s.speed).iter().map(|z| [z.re, z.im]).collect();
+                zeros.insert(name.into(), json!(z));
+            }
+            serde_json::Value::Object(zeros)
+        }).collect::<Vec<_>>(),
+        // Where the steer torque alone loses control; null: at every speed.
+        "uncontrollable_speeds": a.uncontrollable,
     })
 }
 
@@ -193,6 +216,24 @@ fn report(file: &Path, a: &Analysis, out: &mut impl Write) -> std::io::Result<()
             )?;
         }
     }
+    match &a.uncontrollable {
+        None => writeln!(
+            out,
+            "uncontrollable at every speed by the steer torque alone"
+        )?,
+        Some(speeds) if speeds.is_empty() => writeln!(
+            out,
+            "controllable   by the steer torque alone at every speed"
+        )?,
+        Some(speeds) => {
+            for v in speeds {
+                writeln!(
+                    out,
+                    "uncontrollable v = {v:.12} m/s (by the steer torque alone)"
+                )?;
+            }
+        }
+    }
     writeln!(out, "\n  v [m/s]  eigenvalues [1/s] (mode)")?;
     for s in &a.sweep {
         write!(out, "{:9.3}", s.speed)?;
@@ -201,6 +242,15 @@ fn report(file: &Path, a: &Analysis, out: &mut impl Write) -> std::io::Result<()
             write!(out, "  {z:>22} {:<9}", m.name())?;
         }
         writeln!(out)?;
+    }
+    writeln!(out, "\n  v [m/s]  zeros of steer torque -> lean [1/s]")?;
+    for s in &a.sweep {
+        let zeros = a.bicycle.zeros(Input::Steer, Output::Lean, s.speed);
+        let zeros: Vec<String> = zeros
+            .iter()
+            .map(|z| format!("{:.6}{:+.6}i", z.re, z.im))
+            .collect();
+        writeln!(out, "{:9.3}  {}", s.speed, zeros.join("  "))?;
     }
     Ok(())
 }

@@ -3,6 +3,7 @@
 //!
 //! ```text
 //! whipple analyze FILE [--speeds START:STOP:STEP] [--json] [--plot OUT.svg|OUT.png]
+//! whipple bode FILE --input steer --output lean --speed V [--speed …] [--omega LO:HI:N] [--json] [--plot OUT]
 //! ```
 //!
 //! Exit codes: 0 success (a closed output pipe counts as success), 1 a bad
@@ -11,6 +12,7 @@
 #![forbid(unsafe_code)]
 
 mod analyze;
+mod bode;
 
 use std::io::{self, Write};
 use std::process::ExitCode;
@@ -31,6 +33,9 @@ enum Command {
     /// Stability of one bicycle: weave, capsize and double-root speeds,
     /// self-stable ranges, and eigenvalues with their modes over a speed grid.
     Analyze(analyze::Args),
+    /// Frequency response (Bode diagram) of one input torque to one output
+    /// angle at one or more speeds.
+    Bode(bode::Args),
 }
 
 /// How a command failed.
@@ -56,6 +61,7 @@ fn main() -> ExitCode {
     let mut out = io::stdout().lock();
     let result = match &cli.command {
         Command::Analyze(args) => analyze::run(args, &mut out),
+        Command::Bode(args) => bode::run(args, &mut out),
     };
     match result.and_then(|()| out.flush().map_err(Failure::from)) {
         Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
