@@ -258,10 +258,10 @@ void whipple_characteristic(const whipple_parameters *p, double a[5][5])
         }
     }
     a[4][0] = m[0] * m[3] - whipple_sq(m[1]);
-    a[3][1] = q.mu * (q.m_t * q.z_t * q.i_txz * q.mu + q.m_t * q.z_t * q.i_a_lambda_x + q.i_txx * q.s_a + (q.i_txx * q.i_tzz / p->w - whipple_sq(q.i_txz) / p->w) * q.cos_lambda) + (q.i_txx * q.i_a_lambda_z / p->w - q.i_txz * q.i_a_lambda_x / p->w) * q.cos_lambda;
+    a[3][1] = (q.mu * (p->w * q.m_t * q.z_t * q.i_txz * q.mu + p->w * (q.m_t * q.z_t * q.i_a_lambda_x + q.i_txx * q.s_a) + (q.i_txx * q.i_tzz - whipple_sq(q.i_txz)) * q.cos_lambda) + (q.i_txx * q.i_a_lambda_z - q.i_txz * q.i_a_lambda_x) * q.cos_lambda) / p->w;
     a[2][0] = p->g * (m[0] * k0[3] + m[3] * k0[0] - 2.0 * m[1] * k0[1]);
     a[2][2] = (q.mu * (q.s_f * (2.0 * q.s_t - q.m_t * q.z_t) + q.m_t * q.z_t * q.i_txz / p->w) + q.s_f * (q.s_f + q.i_txz / p->w) * q.cos_lambda + q.m_t * q.z_t * q.i_a_lambda_x / p->w + q.i_txx * q.s_f * q.sin_lambda / p->w + q.i_txx * q.s_a / p->w - q.i_a_lambda_x * q.s_t / p->w) * q.cos_lambda + whipple_sq(q.mu) * (whipple_sq(q.s_t) - q.m_t * q.z_t * q.s_t);
-    a[1][1] = p->g * (q.m_t * q.z_t * q.i_tzz * q.mu + q.m_t * q.z_t * q.i_a_lambda_z + q.i_txz * q.s_a) * q.cos_lambda / p->w;
+    a[1][1] = p->g * (q.m_t * q.z_t * (q.i_tzz * q.mu + q.i_a_lambda_z) + q.i_txz * q.s_a) * q.cos_lambda / p->w;
     a[1][3] = -(q.m_t * q.z_t - q.s_t) * (q.mu * q.s_t + q.s_f * q.cos_lambda) * q.cos_lambda / p->w;
     a[0][0] = -whipple_sq(p->g) * q.s_a * (q.m_t * q.z_t * q.sin_lambda + q.s_a);
     a[0][2] = p->g * (q.m_t * q.z_t * q.s_f * q.sin_lambda + q.s_t * q.s_a) * q.cos_lambda / p->w;

@@ -331,12 +331,12 @@ pub fn characteristic(p: &Parameters) -> [[f64; 5]; 5] {
     let k0_delta_delta = -q.s_a * q.sin_lambda;
     let mut a = [[0.0; 5]; 5];
     a[4][0] = m_phi_phi * m_delta_delta - m_phi_delta.powi(2);
-    a[3][1] = q.mu
-        * (q.m_t * q.z_t * q.i_txz * q.mu
-            + q.m_t * q.z_t * q.i_a_lambda_x
-            + q.i_txx * q.s_a
-            + (q.i_txx * q.i_tzz / p.w - q.i_txz.powi(2) / p.w) * q.cos_lambda)
-        + (q.i_txx * q.i_a_lambda_z / p.w - q.i_txz * q.i_a_lambda_x / p.w) * q.cos_lambda;
+    a[3][1] = (q.mu
+        * (p.w * q.m_t * q.z_t * q.i_txz * q.mu
+            + p.w * (q.m_t * q.z_t * q.i_a_lambda_x + q.i_txx * q.s_a)
+            + (q.i_txx * q.i_tzz - q.i_txz.powi(2)) * q.cos_lambda)
+        + (q.i_txx * q.i_a_lambda_z - q.i_txz * q.i_a_lambda_x) * q.cos_lambda)
+        / p.w;
     a[2][0] = p.g
         * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi
             - 2.0 * m_phi_delta * k0_phi_delta);
@@ -348,10 +348,9 @@ pub fn characteristic(p: &Parameters) -> [[f64; 5]; 5] {
         - q.i_a_lambda_x * q.s_t / p.w)
         * q.cos_lambda
         + q.mu.powi(2) * (q.s_t.powi(2) - q.m_t * q.z_t * q.s_t);
-    a[1][1] = p.g
-        * (q.m_t * q.z_t * q.i_tzz * q.mu + q.m_t * q.z_t * q.i_a_lambda_z + q.i_txz * q.s_a)
-        * q.cos_lambda
-        / p.w;
+    a[1][1] =
+        p.g * (q.m_t * q.z_t * (q.i_tzz * q.mu + q.i_a_lambda_z) + q.i_txz * q.s_a) * q.cos_lambda
+            / p.w;
     a[1][3] = -(q.m_t * q.z_t - q.s_t) * (q.mu * q.s_t + q.s_f * q.cos_lambda) * q.cos_lambda / p.w;
     a[0][0] = -p.g.powi(2) * q.s_a * (q.m_t * q.z_t * q.sin_lambda + q.s_a);
     a[0][2] = p.g * (q.m_t * q.z_t * q.s_f * q.sin_lambda + q.s_t * q.s_a) * q.cos_lambda / p.w;

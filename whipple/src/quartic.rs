@@ -88,13 +88,23 @@ pub(crate) fn roots(a: [f64; 5]) -> [C64; 4] {
 /// quadratic factor that remains, divided out from the low powers up
 /// (a0 and a1 fix it), which is accurate to the small roots' own size.
 fn deflate_small_pair(a: &[f64; 5], roots: &mut [C64; 4]) {
+    // Squared magnitudes: no square roots on the common path, where the
+    // roots are of comparable size and nothing is done.
+    let size = roots.map(|z| z.norm_sqr());
+    let (lo, hi) = size
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    let gap = lo < DEFLATION_GAP * DEFLATION_GAP * hi;
+    if !gap {
+        return;
+    }
     let mut order = [0, 1, 2, 3];
-    order.sort_by(|&i, &j| roots[i].norm().total_cmp(&roots[j].norm()));
+    order.sort_by(|&i, &j| size[i].total_cmp(&size[j]));
     let [s0, s1, l0, l1] = order;
     let (large0, large1) = (roots[l0], roots[l1]);
     let real_pair = large0.im == 0.0 && large1.im == 0.0;
     let conjugates = large0.im != 0.0 && large0 == large1.conj();
-    let separated = roots[s1].norm() < DEFLATION_GAP * large0.norm();
+    let separated = size[s1] < DEFLATION_GAP * DEFLATION_GAP * size[l0];
     if !((real_pair || conjugates) && separated) {
         return;
     }

@@ -182,7 +182,7 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
             let substituted = substitute_entries(&a, &canonical.entries);
             let expanded = substituted.expand();
             let bound = substitute_entries(&absolute(&a), &positive_entries).expand();
-            let in_intermediates = simplify(&expanded, &[]);
+            let in_intermediates = over_w(&expanded);
             // Where nothing cancels, the shorter of the two.
             let cancels = terms(&expanded) < terms(&bound);
             if cancels || cost(&in_intermediates) <= cost(&substituted) {
@@ -242,5 +242,23 @@ fn terms(e: &Atom) -> usize {
     match e.as_view() {
         symbolica::atom::AtomView::Add(sum) => sum.iter().count(),
         _ => usize::from(!e.is_zero()),
+    }
+}
+
+/// The cheaper of `e` simplified and (`e w` simplified) / w: the
+/// cancellation-free coefficients carry 1/w in many terms, and one
+/// division beats several.
+fn over_w(e: &Atom) -> Atom {
+    let at = crate::model::parameters::PARAMETERS
+        .iter()
+        .position(|p| p.field == "w")
+        .expect("w is a parameter");
+    let w = Atom::var(symbols().parameters[at]);
+    let plain = simplify(e, &[]);
+    let times_w = simplify(&(e * &w).expand(), &[]) / &w;
+    if cost(&times_w) < cost(&plain) {
+        times_w
+    } else {
+        plain
     }
 }
