@@ -118,6 +118,27 @@ impl Iterator for RandomBicycles {
     }
 }
 
+/// The workspace root.
+pub fn workspace_root() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("the tests crate lies in the workspace")
+        .to_path_buf()
+}
+
+/// A parameter file of `whipple/tests/data`.
+pub fn data(name: &str) -> std::path::PathBuf {
+    workspace_root().join("whipple/tests/data").join(name)
+}
+
+/// Whether `program --version` runs and succeeds.
+pub fn have(program: &str) -> bool {
+    std::process::Command::new(program)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
 /// |a − b| relative to the larger magnitude; 0 when both are 0.
 pub fn relative_difference(a: f64, b: f64) -> f64 {
     let scale = a.abs().max(b.abs());

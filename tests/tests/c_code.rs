@@ -6,20 +6,13 @@ use std::process::{Command, Stdio};
 use tempfile::TempDir;
 
 use whipple_generated::{Parameters, closed_forms};
-use whipple_tests::{RandomBicycles, Space, relative_difference};
+use whipple_tests::{RandomBicycles, Space, relative_difference, workspace_root};
 
 const TOLERANCE: f64 = 1e-14;
 
 /// What the generated C must compile cleanly under.
 const STRICT: [&str; 5] = ["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror"];
 const BICYCLES: usize = 10_000;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
 
 /// A fresh scratch directory, removed when it is dropped.
 fn scratch() -> TempDir {
@@ -51,7 +44,7 @@ fn cc(args: &[&str]) {
 /// The C driver, built in `dir`.
 fn build_driver(dir: &TempDir) -> PathBuf {
     let exe = dir.path().join("driver");
-    let root = root();
+    let root = workspace_root();
     let c = root.join("generated/c");
     cc(&[
         "-O2",
@@ -81,30 +74,11 @@ fn c_matches_rust_on_random_bicycles() {
         .chain(RandomBicycles::new(Space::Extreme, 2).take(BICYCLES / 2))
         .chain([Parameters::benchmark()])
         .collect();
-    let mut input = String::new();
-    for p in &bicycles {
-        // The driver reads the fields in struct order, which is FIELDS order.
-        for v in p.to_array() {
-            input += &format!("{v:e} ");
-        }
-        input += "\n";
-    }
-    let mut child = Command::new(&exe)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Feed stdin from another thread while stdout is drained here.
-    let mut stdin = child.stdin.take().unwrap();
-    let feeder = std::thread::spawn(move || stdin.write_all(input.as_bytes()));
-    let out = child.wait_with_output().unwrap();
-    feeder.join().unwrap().unwrap();
-    assert!(out.status.success(), "driver failed");
-    let lines: Vec<&str> = std::str::from_utf8(&out.stdout).unwrap().lines().collect();
+    let lines = run_driver(&exe, &[], &bicycles);
     assert_eq!(lines.len(), bicycles.len());
     let mut worst = 0.0f64;
     for (p, line) in bicycles.iter().zip(lines) {
-        let c = numbers(line);
+        let c = numbers(&line);
         let rust: Vec<f64> = closed_forms::canonical(p).into_iter().flatten().collect();
         for (k, &r) in rust.iter().enumerate() {
             worst = worst.max(relative_difference(c[k], r));
@@ -148,9 +122,9 @@ fn c_benchmark_is_table_1() {
     }
 }
 
-/// Runs the driver with `mode`, one bicycle per input line, and returns
-/// its output lines.
-fn run_driver(exe: &Path, mode: &str, bicycles: &[Parameters]) -> Vec<String> {
+/// Runs the driver with `args`, one bicycle per input line (the fields in
+/// struct order, which is FIELDS order), and returns its output lines.
+fn run_driver(exe: &Path, args: &[&str], bicycles: &[Parameters]) -> Vec<String> {
     let mut input = String::new();
     for p in bicycles {
         for v in p.to_array() {
@@ -159,16 +133,17 @@ fn run_driver(exe: &Path, mode: &str, bicycles: &[Parameters]) -> Vec<String> {
         input += "\n";
     }
     let mut child = Command::new(exe)
-        .arg(mode)
+        .args(args)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
+    // Feed stdin from another thread while stdout is drained here.
     let mut stdin = child.stdin.take().unwrap();
     let feeder = std::thread::spawn(move || stdin.write_all(input.as_bytes()));
     let out = child.wait_with_output().unwrap();
     feeder.join().unwrap().unwrap();
-    assert!(out.status.success(), "driver {mode} failed");
+    assert!(out.status.success(), "driver {args:?} failed");
     String::from_utf8(out.stdout)
         .unwrap()
         .lines()
@@ -220,7 +195,7 @@ fn c_validation_matches_rust() {
         (p.i_hxx, p.i_hyy, p.i_hzz, p.i_hxz) = (0.0, 0.0, 0.0, 0.0);
     });
     cases.extend(RandomBicycles::new(Space::Extreme, 5).take(500));
-    let lines = run_driver(&exe, "validate", &cases);
+    let lines = run_driver(&exe, &["validate"], &cases);
     assert_eq!(lines.len(), cases.len());
     let mut seen = [0usize; 3];
     for (p, line) in cases.iter().zip(&lines) {
@@ -245,7 +220,7 @@ fn c_validation_matches_rust() {
 fn header_works_from_cplusplus() {
     let dir = scratch();
     let dir = dir.path();
-    let root = root();
+    let root = workspace_root();
     let c = root.join("generated/c");
     let obj = dir.join("whipple.o");
     cc(&[
@@ -280,7 +255,7 @@ fn every_exported_symbol_is_prefixed() {
     let dir = scratch();
     let dir = dir.path();
     let obj = dir.join("whipple.o");
-    let c = root().join("generated/c");
+    let c = workspace_root().join("generated/c");
     cc(&[
         "-c",
         c.join("whipple.c").to_str().unwrap(),
@@ -318,7 +293,7 @@ fn c_control_matches_rust() {
         .take(300)
         .chain([Parameters::benchmark()])
         .collect();
-    let lines = run_driver(&exe, "control", &bicycles);
+    let lines = run_driver(&exe, &["control"], &bicycles);
     assert_eq!(lines.len(), bicycles.len());
     let mut worst = 0.0f64;
     for (p, line) in bicycles.iter().zip(&lines) {

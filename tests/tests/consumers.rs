@@ -2,22 +2,10 @@
 //! through a MEX gateway (`examples/`), each built from the generated C and
 //! checked against (6.1)–(6.4) of the paper by the example itself.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
-fn have(program: &str) -> bool {
-    Command::new(program)
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
+use whipple_tests::{have, workspace_root};
 
 /// Whether `program` is there; when it is not, CI fails and a developer's
 /// machine skips with a note.
@@ -66,7 +54,7 @@ fn python_ctypes_reproduces_the_paper() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let root = root();
+    let root = workspace_root();
     let lib = dir.path().join("libwhipple.so");
     run(
         "cc",
@@ -105,7 +93,7 @@ fn octave_mex_reproduces_the_paper() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let root = root();
+    let root = workspace_root();
     let c = root.join("generated/c");
     let include = format!("-I{}", c.display());
     run(

@@ -1,16 +1,11 @@
 //! Parameter files: BicycleParameters' text and YAML formats, and every
 //! validation rule, each error naming the file, line, parameter and rule.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use whipple::files::{parse_text, parse_yaml};
 use whipple::{Bicycle, ErrorKind, ParameterError, Parameters};
-
-fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../whipple/tests/data")
-        .join(name)
-}
+use whipple_tests::data;
 
 #[test]
 fn all_three_formats_give_the_benchmark() {

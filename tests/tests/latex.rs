@@ -6,15 +6,10 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn tex_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../generated/tex")
-}
+use whipple_tests::{have, workspace_root};
 
-fn have(program: &str) -> bool {
-    Command::new(program)
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success())
+fn tex_dir() -> PathBuf {
+    workspace_root().join("generated/tex")
 }
 
 /// Whether TeX is there (and, with `class`, that class); CI fails without.

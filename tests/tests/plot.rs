@@ -3,7 +3,7 @@
 
 use whipple::Bicycle;
 use whipple::plot::{Figure, png};
-use whipple_tests::{RandomBicycles, Space};
+use whipple_tests::{RandomBicycles, Space, data};
 
 fn check(bicycle: &Bicycle, v_max: f64) {
     let figure = Figure::new(bicycle, 0.0, v_max);
@@ -50,12 +50,6 @@ fn the_png_is_a_png_of_the_figure() {
     let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
     let height = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
     assert_eq!((width, height), (1720, 1000));
-}
-
-fn data(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../whipple/tests/data")
-        .join(name)
 }
 
 /// The `<text>` elements of an SVG: their x, y and content.

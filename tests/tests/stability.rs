@@ -2,13 +2,7 @@
 //! speeds and mode labels, on the derived closed forms.
 
 use whipple::{Bicycle, Complex64, Mode};
-use whipple_tests::{RandomBicycles, Space};
-
-fn data(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../whipple/tests/data")
-        .join(name)
-}
+use whipple_tests::{RandomBicycles, Space, data};
 
 const TABLE: f64 = 1e-13;
 const SPEED: f64 = 1e-12;

@@ -169,7 +169,11 @@ impl Bicycle {
             .copied()
             .fold(DOUBLE_ROOT_SCAN_FROM * 1e5, f64::max);
         top = top.max(self.capsize_speed().unwrap_or(0.0));
-        top = self.weave_speeds().into_iter().fold(top, f64::max);
+        // Every root of the Hurwitz determinant, weave or not: a bound, so
+        // no need to classify them as weave_speeds does.
+        top = hurwitz_roots(&self.parameters)
+            .into_iter()
+            .fold(top, f64::max);
         let top = 4.0 * top;
         let mut points = vec![0.0, top];
         for &v in &candidates {

@@ -75,9 +75,8 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
         Atom::var(s.entries[m][twin.unwrap_or(k)])
     };
     let (sv, v, g) = (Atom::var(s.s), Atom::var(s.v), Atom::var(s.g));
-    let element = |k: usize| {
-        entry(0, k) * sv.pow(2) + &v * entry(1, k) * &sv + &g * entry(2, k) + v.pow(2) * entry(3, k)
-    };
+    let p = pencil(entry);
+    let element = |k: usize| p[k].clone();
     let det = (element(0) * element(3) - element(1) * element(2)).expand();
     let adjugate = [element(3), -element(1), -element(2), element(0)];
     let mut numerators: [[[Atom; 3]; 3]; 4] = Default::default();
@@ -202,8 +201,19 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
     })
 }
 
+/// The elements of P(s, v) = M s² + v C1 s + g K0 + v² K2, row-major
+/// (φφ, φδ, δφ, δδ), with `entry(m, k)` entry k of matrix m of M, C1, K0,
+/// K2.
+pub fn pencil(entry: impl Fn(usize, usize) -> Atom) -> [Atom; 4] {
+    let s = symbols();
+    let (sv, v, g) = (Atom::var(s.s), Atom::var(s.v), Atom::var(s.g));
+    std::array::from_fn(|k| {
+        entry(0, k) * sv.pow(2) + &v * entry(1, k) * &sv + &g * entry(2, k) + v.pow(2) * entry(3, k)
+    })
+}
+
 /// The coefficient of x^k in the expanded `e`.
-fn power_coefficient(e: &Atom, x: &Atom, k: usize) -> Atom {
+pub fn power_coefficient(e: &Atom, x: &Atom, k: usize) -> Atom {
     match k {
         0 => e.replace(x.clone()).with(Atom::num(0)).expand(),
         _ => coefficient(e, &x.pow(k as i64)),

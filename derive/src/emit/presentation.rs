@@ -156,10 +156,7 @@ pub fn polynomial_in(e: &Atom, x: Symbol, degree: usize) -> Result<Signed, Strin
     let xa = Atom::var(x);
     let mut terms: Vec<(bool, Presented)> = Vec::new();
     for k in (0..=degree).rev() {
-        let c = match k {
-            0 => e.replace(xa.clone()).with(Atom::num(0)).expand(),
-            _ => crate::tools::algebra::coefficient(&e, &xa.pow(Atom::num(k as i64))),
-        };
+        let c = crate::closed_forms::characteristic::power_coefficient(&e, &xa, k);
         if c.is_zero() {
             continue;
         }
@@ -218,8 +215,13 @@ pub fn polynomial_in(e: &Atom, x: Symbol, degree: usize) -> Result<Signed, Strin
 
 /// `a · b` as one product.
 fn multiply(a: Presented, b: Presented) -> Presented {
+    product([a, b])
+}
+
+/// The product of `factors`, nested products flattened into one.
+fn product(factors: impl IntoIterator<Item = Presented>) -> Presented {
     let (mut coefficient, mut up, mut down) = (Rational::one(), Vec::new(), Vec::new());
-    for p in [a, b] {
+    for p in factors {
         match p {
             Presented::Product {
                 coefficient: c,
@@ -422,32 +424,14 @@ fn convert(a: AtomView) -> Result<Signed, String> {
             }
         }
         AtomView::Mul(m) => {
-            let (mut negative, mut coefficient) = (false, Rational::one());
-            let (mut up, mut down) = (Vec::new(), Vec::new());
+            let mut negative = false;
+            let mut factors = Vec::new();
             for f in m.iter() {
                 let (n, p) = convert(f)?;
                 negative ^= n;
-                match p {
-                    Presented::Product {
-                        coefficient: c,
-                        up: u,
-                        down: d,
-                    } => {
-                        coefficient = &coefficient * &c;
-                        up.extend(u);
-                        down.extend(d);
-                    }
-                    other => up.push(other),
-                }
+                factors.push(p);
             }
-            Ok((
-                negative,
-                Presented::Product {
-                    coefficient,
-                    up,
-                    down,
-                },
-            ))
+            Ok((negative, product(factors)))
         }
         AtomView::Add(sum) => {
             let terms = sum.iter().map(convert).collect::<Result<Vec<_>, _>>()?;

@@ -21,7 +21,7 @@ use crate::appendix_b::elimination::MATRICES;
 use crate::appendix_b::{balances, constraints};
 use crate::bodies::{self, FirstPrinciples};
 use crate::closed_forms::Derivation;
-use crate::closed_forms::characteristic::substitute_entries;
+use crate::closed_forms::characteristic::{pencil, power_coefficient, substitute_entries};
 use crate::model::intermediates::in_parameters;
 use crate::tools::symbols::{self, expr};
 
@@ -311,13 +311,9 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
     // The transfer-function numerators against adj(P) of the transcribed
     // entries, and the controllability resultant against the Sylvester
     // determinant of the lean row.
-    let syms = symbols::symbols();
-    let (sv, v, g) = (Atom::var(syms.s), Atom::var(syms.v), Atom::var(syms.g));
-    let element = |k: usize| {
-        let e = |m: usize| transcribed_entries[m][k].clone();
-        e(0) * sv.pow(Atom::num(2)) + &v * e(1) * &sv + &g * e(2) + v.pow(Atom::num(2)) * e(3)
-    };
-    let adjugate = [element(3), -element(1), -element(2), element(0)];
+    let sv = Atom::var(symbols::symbols().s);
+    let p = pencil(|m, k| transcribed_entries[m][k].clone());
+    let adjugate = [p[3].clone(), -&p[1], -&p[2], p[0].clone()];
     let numerators_agree = ch
         .numerators
         .iter()
@@ -335,13 +331,17 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
             numerators_agree.iter().all(|&ok| ok),
         )],
     });
-    let coefficient = |e: &Atom, k: i64| match k {
-        0 => e.expand().replace(sv.clone()).with(Atom::num(0)).expand(),
-        _ => crate::tools::algebra::coefficient(&e.expand(), &sv.pow(Atom::num(k))),
-    };
-    let (p, q) = (element(0), element(1));
-    let (a1, b1, c1) = (coefficient(&p, 2), coefficient(&p, 1), coefficient(&p, 0));
-    let (a2, b2, c2) = (coefficient(&q, 2), coefficient(&q, 1), coefficient(&q, 0));
+    let coefficient = |e: &Atom, k: usize| power_coefficient(&e.expand(), &sv, k);
+    let (a1, b1, c1) = (
+        coefficient(&p[0], 2),
+        coefficient(&p[0], 1),
+        coefficient(&p[0], 0),
+    );
+    let (a2, b2, c2) = (
+        coefficient(&p[1], 2),
+        coefficient(&p[1], 1),
+        coefficient(&p[1], 0),
+    );
     let z = Atom::num(0);
     let sylvester = [
         [&a1, &b1, &c1, &z],

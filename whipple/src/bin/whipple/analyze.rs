@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::json;
 use whipple::plot::{self, Figure};
-use whipple::{Bicycle, Input, Output, Parameters, SweepPoint, Validation};
+use whipple::{Bicycle, Input, Output, Parameters, SweepPoint};
 
 use crate::Failure;
 
@@ -27,7 +27,7 @@ pub struct Args {
     no_validate: bool,
     /// Draw Figure 3 (eigenvalues against speed) over the speed range, as
     /// SVG or PNG by the file name's extension.
-    #[arg(long, value_name = "OUT.svg|OUT.png", value_parser = parse_plot)]
+    #[arg(long, value_name = "OUT.svg|OUT.png", value_parser = crate::parse_plot)]
     plot: Option<PathBuf>,
 }
 
@@ -60,14 +60,6 @@ fn parse_speeds(text: &str) -> Result<Speeds, String> {
     Ok(Speeds { start, stop, step })
 }
 
-fn parse_plot(text: &str) -> Result<PathBuf, String> {
-    let path = PathBuf::from(text);
-    match plot::Format::of(&path) {
-        Some(_) => Ok(path),
-        None => Err("expected a file name ending in .svg or .png".into()),
-    }
-}
-
 impl Speeds {
     fn grid(self) -> Vec<f64> {
         let n = ((self.stop - self.start) / self.step + 1e-9).floor() as usize;
@@ -98,16 +90,7 @@ const PAIRS: [(Input, Output, &str); 4] = [
 ];
 
 pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
-    let validation = if args.no_validate {
-        Validation::WarnOnly
-    } else {
-        Validation::Strict
-    };
-    let bicycle = Bicycle::from_path_with(&args.file, validation)
-        .map_err(|e| Failure::Input(e.to_string()))?;
-    for warning in &bicycle.warnings {
-        eprintln!("whipple: warning: {warning}");
-    }
+    let bicycle = crate::load(&args.file, args.no_validate)?;
     let analysis = Analysis {
         weave_speeds: bicycle.weave_speeds(),
         capsize_speed: bicycle.capsize_speed(),

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use serde_json::json;
 use whipple::plot::{self, Bode};
-use whipple::{Bicycle, Input, Output, Validation};
+use whipple::{Input, Output};
 
 use crate::Failure;
 
@@ -30,7 +30,7 @@ pub struct Args {
     #[arg(long)]
     json: bool,
     /// Draw the Bode diagram, SVG or PNG by the file name's extension.
-    #[arg(long, value_name = "OUT.svg|OUT.png", value_parser = parse_plot)]
+    #[arg(long, value_name = "OUT.svg|OUT.png", value_parser = crate::parse_plot)]
     plot: Option<PathBuf>,
     /// Read the file without the physical rules (see `whipple analyze`).
     #[arg(long)]
@@ -82,14 +82,6 @@ fn parse_omega(text: &str) -> Result<Omegas, String> {
     Ok(Omegas { lo, hi, n })
 }
 
-fn parse_plot(text: &str) -> Result<PathBuf, String> {
-    let path = PathBuf::from(text);
-    match plot::Format::of(&path) {
-        Some(_) => Ok(path),
-        None => Err("expected a file name ending in .svg or .png".into()),
-    }
-}
-
 impl Omegas {
     fn grid(self) -> Vec<f64> {
         let ratio = (self.hi / self.lo).ln() / (self.n - 1) as f64;
@@ -104,16 +96,7 @@ impl Omegas {
 }
 
 pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
-    let validation = if args.no_validate {
-        Validation::WarnOnly
-    } else {
-        Validation::Strict
-    };
-    let bicycle = Bicycle::from_path_with(&args.file, validation)
-        .map_err(|e| Failure::Input(e.to_string()))?;
-    for warning in &bicycle.warnings {
-        eprintln!("whipple: warning: {warning}");
-    }
+    let bicycle = crate::load(&args.file, args.no_validate)?;
     let omegas = args.omega.grid();
     let curves: Vec<_> = args
         .speeds

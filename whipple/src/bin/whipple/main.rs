@@ -15,9 +15,11 @@ mod analyze;
 mod bode;
 
 use std::io::{self, Write};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use whipple::{Bicycle, Validation};
 
 /// Linearized dynamics of the Whipple bicycle (Meijaard et al. 2007) from
 /// derived closed forms.
@@ -54,6 +56,31 @@ impl From<io::Error> for Failure {
             Failure::Input(format!("cannot write the output: {e}"))
         }
     }
+}
+
+/// A plot file name ending in .svg or .png (clap value parser).
+fn parse_plot(text: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(text);
+    match whipple::plot::Format::of(&path) {
+        Some(_) => Ok(path),
+        None => Err("expected a file name ending in .svg or .png".into()),
+    }
+}
+
+/// Reads the bicycle of `file`, with the physical rules waived when
+/// `no_validate`, and prints its warnings on stderr.
+fn load(file: &Path, no_validate: bool) -> Result<Bicycle, Failure> {
+    let validation = if no_validate {
+        Validation::WarnOnly
+    } else {
+        Validation::Strict
+    };
+    let bicycle =
+        Bicycle::from_path_with(file, validation).map_err(|e| Failure::Input(e.to_string()))?;
+    for warning in &bicycle.warnings {
+        eprintln!("whipple: warning: {warning}");
+    }
+    Ok(bicycle)
 }
 
 fn main() -> ExitCode {
