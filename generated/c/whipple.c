@@ -13,6 +13,38 @@ static double whipple_sq(double x)
     return x * x;
 }
 
+/* (sin x, cos x) within an ulp or so of the correctly rounded values: for
+ * |x| <= 3 pi/4 (every valid lambda) fdlibm's polynomial kernels on
+ * [-pi/4, pi/4], taken at pi/2 - |x| (pi/2 in two parts) above pi/4;
+ * elsewhere, and for NaN and infinities, the C library's. The same
+ * computation as whipple-generated's lanes::sin_cos, operation for
+ * operation. */
+static void whipple_sin_cos(double x, double *s, double *c)
+{
+    static const double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                        S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                        S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+    static const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                        C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                        C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+    double a = fabs(x), r, z, ks, kc, hz, w;
+    int folded;
+    if (!(a <= 2.356194490192345)) {
+        *s = sin(x);
+        *c = cos(x);
+        return;
+    }
+    folded = a > 0.78539816339744830962;
+    r = folded ? (1.5707963267948966 - a) + 6.123233995736766e-17 : a;
+    z = r * r;
+    ks = r + z * r * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+    hz = 0.5 * z;
+    w = 1.0 - hz;
+    kc = w + (((1.0 - w) - hz) + z * (z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))))));
+    *s = copysign(folded ? kc : ks, x);
+    *c = folded ? ks : kc;
+}
+
 const char *whipple_version(void)
 {
     return WHIPPLE_VERSION;
@@ -57,8 +89,7 @@ whipple_parameters whipple_benchmark(void)
 
 void whipple_intermediates_compute(const whipple_parameters *p, whipple_intermediates *q)
 {
-    q->sin_lambda = sin(p->lambda);
-    q->cos_lambda = cos(p->lambda);
+    whipple_sin_cos(p->lambda, &q->sin_lambda, &q->cos_lambda);
     q->m_t = p->m_r + p->m_b + p->m_h + p->m_f; /* (A.1) */
     q->x_t = (p->w * p->m_f + p->x_b * p->m_b + p->x_h * p->m_h) / q->m_t; /* (A.2) */
     q->z_t = (p->z_b * p->m_b + p->z_h * p->m_h - p->r_r * p->m_r - p->r_f * p->m_f) / q->m_t; /* (A.3) */
@@ -84,156 +115,499 @@ void whipple_intermediates_compute(const whipple_parameters *p, whipple_intermed
     q->s_a = p->m_h * ((p->c * (p->x_h / p->w - 1.0) + p->x_h - p->w) * q->cos_lambda - p->z_h * q->sin_lambda) + p->r_f * p->m_f * q->sin_lambda + p->c * p->x_b * p->m_b * q->cos_lambda / p->w; /* (A.19) */
 }
 
+/* 67 additions, 72 multiplications, 4 divisions, one sine and cosine. */
 void whipple_canonical(const whipple_parameters *p,
                        double m[4], double c1[4], double k0[4], double k2[4])
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    /* M (A.20) */
-    m[0] = q.i_txx;
-    m[1] = q.i_txz * q.mu + q.i_a_lambda_x;
-    m[2] = q.i_txz * q.mu + q.i_a_lambda_x;
-    m[3] = q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z);
-    /* C1 (A.26) */
-    c1[0] = 0.0;
-    c1[1] = q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p->w) * q.cos_lambda;
-    c1[2] = -(q.mu * q.s_t + q.s_f * q.cos_lambda);
-    c1[3] = q.mu * (q.s_a + q.i_tzz * q.cos_lambda / p->w) + q.i_a_lambda_z * q.cos_lambda / p->w;
-    /* K0 (A.22) */
-    k0[0] = q.m_t * q.z_t;
-    k0[1] = -q.s_a;
-    k0[2] = -q.s_a;
-    k0[3] = -q.s_a * q.sin_lambda;
-    /* K2 (A.24) */
-    k2[0] = 0.0;
-    k2[1] = (q.s_t - q.m_t * q.z_t) * q.cos_lambda / p->w;
-    k2[2] = 0.0;
-    k2[3] = (q.s_f * q.sin_lambda + q.s_a) * q.cos_lambda / p->w;
+    double sin_lambda, cos_lambda;
+    double *const out[4] = {m, c1, k0, k2};
+    whipple_sin_cos(p->lambda, &sin_lambda, &cos_lambda);
+    {
+        const double m_r_r_r = p->r_r * p->m_r;
+        const double m_h_x_h = p->x_h * p->m_h;
+        const double m_f_w = p->w * p->m_f;
+        const double m_b_z_b = p->z_b * p->m_b;
+        const double m_b_x_b = p->x_b * p->m_b;
+        const double m_h_z_h = p->z_h * p->m_h;
+        const double m_f_r_f = p->r_f * p->m_f;
+        const double inv_r_f = 1.0 / p->r_f;
+        const double inv_r_r = 1.0 / p->r_r;
+        const double inv_w = 1.0 / p->w;
+        const double cos_lambda_over_w = inv_w * cos_lambda;
+        const double mu = p->c * cos_lambda_over_w; /* (A.17) */
+        const double m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+        const double i_txx = p->r_r * m_r_r_r + p->i_rxx + p->z_b * m_b_z_b + p->i_bxx + p->z_h * m_h_z_h + p->i_hxx + p->r_f * m_f_r_f + p->i_fxx; /* (A.4) */
+        const double i_txz = p->w * m_f_r_f + p->i_bxz + p->i_hxz - p->z_b * m_b_x_b - p->x_h * m_h_z_h; /* (A.5) */
+        const double i_rzz = p->i_rxx; /* (A.6) */
+        const double i_fzz = p->i_fxx; /* (A.6) */
+        const double i_tzz = p->w * m_f_w + p->x_b * m_b_x_b + p->i_bzz + p->x_h * m_h_x_h + p->i_hzz + i_rzz + i_fzz; /* (A.7) */
+        const double m_a = p->m_h + p->m_f; /* (A.8) */
+        const double inv_m_a = 1.0 / m_a;
+        const double m_a_x_a = m_f_w + m_h_x_h;
+        const double x_a = inv_m_a * m_a_x_a; /* (A.9) */
+        const double m_a_z_a = m_h_z_h - m_f_r_f;
+        const double z_a = inv_m_a * m_a_z_a; /* (A.9) */
+        const double i_axx = p->m_h * whipple_sq(p->z_h - z_a) + p->i_hxx + p->m_f * whipple_sq(p->r_f + z_a) + p->i_fxx; /* (A.10) */
+        const double i_axx_sin_lambda = i_axx * sin_lambda;
+        const double i_axz = p->i_hxz + p->m_f * (p->w - x_a) * (p->r_f + z_a) - p->m_h * (p->x_h - x_a) * (p->z_h - z_a); /* (A.11) */
+        const double i_axz_cos_lambda = i_axz * cos_lambda;
+        const double i_azz = p->m_h * whipple_sq(p->x_h - x_a) + p->i_hzz + p->m_f * whipple_sq(p->w - x_a) + i_fzz; /* (A.12) */
+        const double i_azz_cos_lambda = i_azz * cos_lambda;
+        const double u_a = (x_a - p->w - p->c) * cos_lambda - z_a * sin_lambda; /* (A.13) */
+        const double i_a_lambda_lambda = m_a * whipple_sq(u_a) + i_axx_sin_lambda * sin_lambda + 2.0 * i_axz_cos_lambda * sin_lambda + i_azz_cos_lambda * cos_lambda; /* (A.14) */
+        const double i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a; /* (A.15) */
+        const double i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda; /* (A.16) */
+        const double s_r = p->i_ryy * inv_r_r; /* (A.18) */
+        const double s_f = p->i_fyy * inv_r_f; /* (A.18) */
+        const double s_t = s_r + s_f; /* (A.18) */
+        const double s_a = p->m_h * ((p->c * (p->x_h * inv_w - 1.0) + p->x_h - p->w) * cos_lambda - p->z_h * sin_lambda) + mu * m_b_x_b + m_f_r_f * sin_lambda; /* (A.19) */
+        const double m_phi_phi = i_txx;
+        const double m_phi_delta = i_txz * mu + i_a_lambda_x;
+        const double m_delta_delta = i_a_lambda_lambda + mu * (i_tzz * mu + 2.0 * i_a_lambda_z);
+        const double c1_phi_delta = mu * (s_t - m_t_z_t) + (i_txz * inv_w + s_f) * cos_lambda;
+        const double c1_delta_phi = -(mu * s_t + s_f * cos_lambda);
+        const double c1_delta_delta = i_a_lambda_z * cos_lambda_over_w + mu * (i_tzz * cos_lambda_over_w + s_a);
+        const double k0_phi_phi = m_t_z_t;
+        const double k0_phi_delta = -s_a;
+        const double k0_delta_delta = -s_a * sin_lambda;
+        const double k2_phi_delta = cos_lambda_over_w * (s_t - m_t_z_t);
+        const double k2_delta_delta = cos_lambda_over_w * (s_f * sin_lambda + s_a);
+        out[0][0] = m_phi_phi;
+        out[0][1] = m_phi_delta;
+        out[0][2] = m_phi_delta;
+        out[0][3] = m_delta_delta;
+        out[1][0] = 0.0;
+        out[1][1] = c1_phi_delta;
+        out[1][2] = c1_delta_phi;
+        out[1][3] = c1_delta_delta;
+        out[2][0] = k0_phi_phi;
+        out[2][1] = k0_phi_delta;
+        out[2][2] = k0_phi_delta;
+        out[2][3] = k0_delta_delta;
+        out[3][0] = 0.0;
+        out[3][1] = k2_phi_delta;
+        out[3][2] = 0.0;
+        out[3][3] = k2_delta_delta;
+    }
 }
 
-/* m_phi_phi (A.20) */
+/* whipple_canonical of WHIPPLE_LANES bicycles, each statement a loop over
+ * them that the compiler can vectorize. */
+static void whipple_canonical_lanes(const whipple_parameters *p, double out[][4][4])
+{
+    double sin_lambda[WHIPPLE_LANES], cos_lambda[WHIPPLE_LANES];
+    double p_w[WHIPPLE_LANES];
+    double p_c[WHIPPLE_LANES];
+    double p_lambda[WHIPPLE_LANES];
+    double p_r_r[WHIPPLE_LANES];
+    double p_m_r[WHIPPLE_LANES];
+    double p_i_rxx[WHIPPLE_LANES];
+    double p_i_ryy[WHIPPLE_LANES];
+    double p_x_b[WHIPPLE_LANES];
+    double p_z_b[WHIPPLE_LANES];
+    double p_m_b[WHIPPLE_LANES];
+    double p_i_bxx[WHIPPLE_LANES];
+    double p_i_bzz[WHIPPLE_LANES];
+    double p_i_bxz[WHIPPLE_LANES];
+    double p_x_h[WHIPPLE_LANES];
+    double p_z_h[WHIPPLE_LANES];
+    double p_m_h[WHIPPLE_LANES];
+    double p_i_hxx[WHIPPLE_LANES];
+    double p_i_hzz[WHIPPLE_LANES];
+    double p_i_hxz[WHIPPLE_LANES];
+    double p_r_f[WHIPPLE_LANES];
+    double p_m_f[WHIPPLE_LANES];
+    double p_i_fxx[WHIPPLE_LANES];
+    double p_i_fyy[WHIPPLE_LANES];
+    double m_r_r_r[WHIPPLE_LANES];
+    double m_h_x_h[WHIPPLE_LANES];
+    double m_f_w[WHIPPLE_LANES];
+    double m_b_z_b[WHIPPLE_LANES];
+    double m_b_x_b[WHIPPLE_LANES];
+    double m_h_z_h[WHIPPLE_LANES];
+    double m_f_r_f[WHIPPLE_LANES];
+    double inv_r_f[WHIPPLE_LANES];
+    double inv_r_r[WHIPPLE_LANES];
+    double inv_w[WHIPPLE_LANES];
+    double cos_lambda_over_w[WHIPPLE_LANES];
+    double mu[WHIPPLE_LANES];
+    double m_t_z_t[WHIPPLE_LANES];
+    double i_txx[WHIPPLE_LANES];
+    double i_txz[WHIPPLE_LANES];
+    double i_rzz[WHIPPLE_LANES];
+    double i_fzz[WHIPPLE_LANES];
+    double i_tzz[WHIPPLE_LANES];
+    double m_a[WHIPPLE_LANES];
+    double inv_m_a[WHIPPLE_LANES];
+    double m_a_x_a[WHIPPLE_LANES];
+    double x_a[WHIPPLE_LANES];
+    double m_a_z_a[WHIPPLE_LANES];
+    double z_a[WHIPPLE_LANES];
+    double i_axx[WHIPPLE_LANES];
+    double i_axx_sin_lambda[WHIPPLE_LANES];
+    double i_axz[WHIPPLE_LANES];
+    double i_axz_cos_lambda[WHIPPLE_LANES];
+    double i_azz[WHIPPLE_LANES];
+    double i_azz_cos_lambda[WHIPPLE_LANES];
+    double u_a[WHIPPLE_LANES];
+    double i_a_lambda_lambda[WHIPPLE_LANES];
+    double i_a_lambda_x[WHIPPLE_LANES];
+    double i_a_lambda_z[WHIPPLE_LANES];
+    double s_r[WHIPPLE_LANES];
+    double s_f[WHIPPLE_LANES];
+    double s_t[WHIPPLE_LANES];
+    double s_a[WHIPPLE_LANES];
+    double m_phi_phi[WHIPPLE_LANES];
+    double m_phi_delta[WHIPPLE_LANES];
+    double m_delta_delta[WHIPPLE_LANES];
+    double c1_phi_delta[WHIPPLE_LANES];
+    double c1_delta_phi[WHIPPLE_LANES];
+    double c1_delta_delta[WHIPPLE_LANES];
+    double k0_phi_phi[WHIPPLE_LANES];
+    double k0_phi_delta[WHIPPLE_LANES];
+    double k0_delta_delta[WHIPPLE_LANES];
+    double k2_phi_delta[WHIPPLE_LANES];
+    double k2_delta_delta[WHIPPLE_LANES];
+    int i;
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        p_w[i] = p[i].w;
+        p_c[i] = p[i].c;
+        p_lambda[i] = p[i].lambda;
+        p_r_r[i] = p[i].r_r;
+        p_m_r[i] = p[i].m_r;
+        p_i_rxx[i] = p[i].i_rxx;
+        p_i_ryy[i] = p[i].i_ryy;
+        p_x_b[i] = p[i].x_b;
+        p_z_b[i] = p[i].z_b;
+        p_m_b[i] = p[i].m_b;
+        p_i_bxx[i] = p[i].i_bxx;
+        p_i_bzz[i] = p[i].i_bzz;
+        p_i_bxz[i] = p[i].i_bxz;
+        p_x_h[i] = p[i].x_h;
+        p_z_h[i] = p[i].z_h;
+        p_m_h[i] = p[i].m_h;
+        p_i_hxx[i] = p[i].i_hxx;
+        p_i_hzz[i] = p[i].i_hzz;
+        p_i_hxz[i] = p[i].i_hxz;
+        p_r_f[i] = p[i].r_f;
+        p_m_f[i] = p[i].m_f;
+        p_i_fxx[i] = p[i].i_fxx;
+        p_i_fyy[i] = p[i].i_fyy;
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        whipple_sin_cos(p_lambda[i], &sin_lambda[i], &cos_lambda[i]);
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_r_r_r[i] = p_r_r[i] * p_m_r[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_h_x_h[i] = p_x_h[i] * p_m_h[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_f_w[i] = p_w[i] * p_m_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_b_z_b[i] = p_z_b[i] * p_m_b[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_b_x_b[i] = p_x_b[i] * p_m_b[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_h_z_h[i] = p_z_h[i] * p_m_h[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_f_r_f[i] = p_r_f[i] * p_m_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        inv_r_f[i] = 1.0 / p_r_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        inv_r_r[i] = 1.0 / p_r_r[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        inv_w[i] = 1.0 / p_w[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        cos_lambda_over_w[i] = inv_w[i] * cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        mu[i] = p_c[i] * cos_lambda_over_w[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_t_z_t[i] = m_h_z_h[i] + m_b_z_b[i] - m_f_r_f[i] - m_r_r_r[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_txx[i] = p_r_r[i] * m_r_r_r[i] + p_i_rxx[i] + p_z_b[i] * m_b_z_b[i] + p_i_bxx[i] + p_z_h[i] * m_h_z_h[i] + p_i_hxx[i] + p_r_f[i] * m_f_r_f[i] + p_i_fxx[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_txz[i] = p_w[i] * m_f_r_f[i] + p_i_bxz[i] + p_i_hxz[i] - p_z_b[i] * m_b_x_b[i] - p_x_h[i] * m_h_z_h[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_rzz[i] = p_i_rxx[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_fzz[i] = p_i_fxx[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_tzz[i] = p_w[i] * m_f_w[i] + p_x_b[i] * m_b_x_b[i] + p_i_bzz[i] + p_x_h[i] * m_h_x_h[i] + p_i_hzz[i] + i_rzz[i] + i_fzz[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_a[i] = p_m_h[i] + p_m_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        inv_m_a[i] = 1.0 / m_a[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_a_x_a[i] = m_f_w[i] + m_h_x_h[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        x_a[i] = inv_m_a[i] * m_a_x_a[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_a_z_a[i] = m_h_z_h[i] - m_f_r_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        z_a[i] = inv_m_a[i] * m_a_z_a[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_axx[i] = p_m_h[i] * whipple_sq(p_z_h[i] - z_a[i]) + p_i_hxx[i] + p_m_f[i] * whipple_sq(p_r_f[i] + z_a[i]) + p_i_fxx[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_axx_sin_lambda[i] = i_axx[i] * sin_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_axz[i] = p_i_hxz[i] + p_m_f[i] * (p_w[i] - x_a[i]) * (p_r_f[i] + z_a[i]) - p_m_h[i] * (p_x_h[i] - x_a[i]) * (p_z_h[i] - z_a[i]);
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_axz_cos_lambda[i] = i_axz[i] * cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_azz[i] = p_m_h[i] * whipple_sq(p_x_h[i] - x_a[i]) + p_i_hzz[i] + p_m_f[i] * whipple_sq(p_w[i] - x_a[i]) + i_fzz[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_azz_cos_lambda[i] = i_azz[i] * cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        u_a[i] = (x_a[i] - p_w[i] - p_c[i]) * cos_lambda[i] - z_a[i] * sin_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_a_lambda_lambda[i] = m_a[i] * whipple_sq(u_a[i]) + i_axx_sin_lambda[i] * sin_lambda[i] + 2.0 * i_axz_cos_lambda[i] * sin_lambda[i] + i_azz_cos_lambda[i] * cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_a_lambda_x[i] = i_axx_sin_lambda[i] + i_axz_cos_lambda[i] - u_a[i] * m_a_z_a[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_a_lambda_z[i] = i_axz[i] * sin_lambda[i] + u_a[i] * m_a_x_a[i] + i_azz_cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        s_r[i] = p_i_ryy[i] * inv_r_r[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        s_f[i] = p_i_fyy[i] * inv_r_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        s_t[i] = s_r[i] + s_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        s_a[i] = p_m_h[i] * ((p_c[i] * (p_x_h[i] * inv_w[i] - 1.0) + p_x_h[i] - p_w[i]) * cos_lambda[i] - p_z_h[i] * sin_lambda[i]) + mu[i] * m_b_x_b[i] + m_f_r_f[i] * sin_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_phi_phi[i] = i_txx[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_phi_delta[i] = i_txz[i] * mu[i] + i_a_lambda_x[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_delta_delta[i] = i_a_lambda_lambda[i] + mu[i] * (i_tzz[i] * mu[i] + 2.0 * i_a_lambda_z[i]);
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        c1_phi_delta[i] = mu[i] * (s_t[i] - m_t_z_t[i]) + (i_txz[i] * inv_w[i] + s_f[i]) * cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        c1_delta_phi[i] = -(mu[i] * s_t[i] + s_f[i] * cos_lambda[i]);
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        c1_delta_delta[i] = i_a_lambda_z[i] * cos_lambda_over_w[i] + mu[i] * (i_tzz[i] * cos_lambda_over_w[i] + s_a[i]);
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        k0_phi_phi[i] = m_t_z_t[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        k0_phi_delta[i] = -s_a[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        k0_delta_delta[i] = -s_a[i] * sin_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        k2_phi_delta[i] = cos_lambda_over_w[i] * (s_t[i] - m_t_z_t[i]);
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        k2_delta_delta[i] = cos_lambda_over_w[i] * (s_f[i] * sin_lambda[i] + s_a[i]);
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        out[i][0][0] = m_phi_phi[i];
+        out[i][0][1] = m_phi_delta[i];
+        out[i][0][2] = m_phi_delta[i];
+        out[i][0][3] = m_delta_delta[i];
+        out[i][1][0] = 0.0;
+        out[i][1][1] = c1_phi_delta[i];
+        out[i][1][2] = c1_delta_phi[i];
+        out[i][1][3] = c1_delta_delta[i];
+        out[i][2][0] = k0_phi_phi[i];
+        out[i][2][1] = k0_phi_delta[i];
+        out[i][2][2] = k0_phi_delta[i];
+        out[i][2][3] = k0_delta_delta[i];
+        out[i][3][0] = 0.0;
+        out[i][3][1] = k2_phi_delta[i];
+        out[i][3][2] = 0.0;
+        out[i][3][3] = k2_delta_delta[i];
+    }
+}
+
+void whipple_canonical_many(size_t n, const whipple_parameters p[], double out[][4][4])
+{
+    whipple_parameters pad[WHIPPLE_LANES];
+    double tail[WHIPPLE_LANES][4][4];
+    size_t k = 0, i;
+    for (; k + WHIPPLE_LANES <= n; k += WHIPPLE_LANES) {
+        whipple_canonical_lanes(p + k, out + k);
+    }
+    if (k == n) {
+        return;
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        pad[i] = p[k + i < n ? k + i : n - 1];
+    }
+    whipple_canonical_lanes(pad, tail);
+    memcpy(out + k, tail, (n - k) * sizeof tail[0]);
+}
+
+/* m_phi_phi (A.20): entry of whipple_canonical */
 double whipple_m_phi_phi(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return q.i_txx;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return m[0];
 }
 
-/* m_phi_delta (A.20) */
+/* m_phi_delta (A.20): entry of whipple_canonical */
 double whipple_m_phi_delta(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return q.i_txz * q.mu + q.i_a_lambda_x;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return m[1];
 }
 
-/* m_delta_phi (A.20) */
+/* m_delta_phi (A.20): entry of whipple_canonical */
 double whipple_m_delta_phi(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return q.i_txz * q.mu + q.i_a_lambda_x;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return m[2];
 }
 
-/* m_delta_delta (A.20) */
+/* m_delta_delta (A.20): entry of whipple_canonical */
 double whipple_m_delta_delta(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z);
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return m[3];
 }
 
-/* c1_phi_phi (A.26) */
+/* c1_phi_phi (A.26): entry of whipple_canonical */
 double whipple_c1_phi_phi(const whipple_parameters *p)
 {
-    (void)p;
-    return 0.0;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return c1[0];
 }
 
-/* c1_phi_delta (A.26) */
+/* c1_phi_delta (A.26): entry of whipple_canonical */
 double whipple_c1_phi_delta(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p->w) * q.cos_lambda;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return c1[1];
 }
 
-/* c1_delta_phi (A.26) */
+/* c1_delta_phi (A.26): entry of whipple_canonical */
 double whipple_c1_delta_phi(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return -(q.mu * q.s_t + q.s_f * q.cos_lambda);
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return c1[2];
 }
 
-/* c1_delta_delta (A.26) */
+/* c1_delta_delta (A.26): entry of whipple_canonical */
 double whipple_c1_delta_delta(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return q.mu * (q.s_a + q.i_tzz * q.cos_lambda / p->w) + q.i_a_lambda_z * q.cos_lambda / p->w;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return c1[3];
 }
 
-/* k0_phi_phi (A.22) */
+/* k0_phi_phi (A.22): entry of whipple_canonical */
 double whipple_k0_phi_phi(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return q.m_t * q.z_t;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return k0[0];
 }
 
-/* k0_phi_delta (A.22) */
+/* k0_phi_delta (A.22): entry of whipple_canonical */
 double whipple_k0_phi_delta(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return -q.s_a;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return k0[1];
 }
 
-/* k0_delta_phi (A.22) */
+/* k0_delta_phi (A.22): entry of whipple_canonical */
 double whipple_k0_delta_phi(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return -q.s_a;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return k0[2];
 }
 
-/* k0_delta_delta (A.22) */
+/* k0_delta_delta (A.22): entry of whipple_canonical */
 double whipple_k0_delta_delta(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return -q.s_a * q.sin_lambda;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return k0[3];
 }
 
-/* k2_phi_phi (A.24) */
+/* k2_phi_phi (A.24): entry of whipple_canonical */
 double whipple_k2_phi_phi(const whipple_parameters *p)
 {
-    (void)p;
-    return 0.0;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return k2[0];
 }
 
-/* k2_phi_delta (A.24) */
+/* k2_phi_delta (A.24): entry of whipple_canonical */
 double whipple_k2_phi_delta(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return (q.s_t - q.m_t * q.z_t) * q.cos_lambda / p->w;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return k2[1];
 }
 
-/* k2_delta_phi (A.24) */
+/* k2_delta_phi (A.24): entry of whipple_canonical */
 double whipple_k2_delta_phi(const whipple_parameters *p)
 {
-    (void)p;
-    return 0.0;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return k2[2];
 }
 
-/* k2_delta_delta (A.24) */
+/* k2_delta_delta (A.24): entry of whipple_canonical */
 double whipple_k2_delta_delta(const whipple_parameters *p)
 {
-    whipple_intermediates q;
-    whipple_intermediates_compute(p, &q);
-    return (q.s_f * q.sin_lambda + q.s_a) * q.cos_lambda / p->w;
+    double m[4], c1[4], k0[4], k2[4];
+    whipple_canonical(p, m, c1, k0, k2);
+    return k2[3];
 }
 
 /* (5.2) */
@@ -244,27 +618,404 @@ double whipple_forward_inertia(const whipple_parameters *p)
     return p->i_ryy + whipple_sq(p->r_r) * (q.m_t + q.s_f / p->r_f);
 }
 
-/* (6.5) */
+/* (6.5): 84 additions, 116 multiplications, 4 divisions, one sine and cosine. */
 void whipple_characteristic(const whipple_parameters *p, double a[5][5])
 {
-    whipple_intermediates q;
-    double m[4], c1[4], k0[4], k2[4];
-    int k, j;
-    whipple_intermediates_compute(p, &q);
-    whipple_canonical(p, m, c1, k0, k2);
-    for (k = 0; k < 5; k++) {
-        for (j = 0; j < 5; j++) {
-            a[k][j] = 0.0;
-        }
+    double sin_lambda, cos_lambda;
+    whipple_sin_cos(p->lambda, &sin_lambda, &cos_lambda);
+    {
+        const double m_r_r_r = p->r_r * p->m_r;
+        const double m_h_x_h = p->x_h * p->m_h;
+        const double m_f_w = p->w * p->m_f;
+        const double m_b_z_b = p->z_b * p->m_b;
+        const double m_b_x_b = p->x_b * p->m_b;
+        const double m_h_z_h = p->z_h * p->m_h;
+        const double m_f_r_f = p->r_f * p->m_f;
+        const double inv_r_f = 1.0 / p->r_f;
+        const double inv_r_r = 1.0 / p->r_r;
+        const double inv_w = 1.0 / p->w;
+        const double cos_lambda_over_w = inv_w * cos_lambda;
+        const double cos_lambda_over_w_g = p->g * cos_lambda_over_w;
+        const double m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+        const double i_txx = p->r_r * m_r_r_r + p->i_rxx + p->z_b * m_b_z_b + p->i_bxx + p->z_h * m_h_z_h + p->i_hxx + p->r_f * m_f_r_f + p->i_fxx; /* (A.4) */
+        const double i_txz = p->w * m_f_r_f + p->i_bxz + p->i_hxz - p->z_b * m_b_x_b - p->x_h * m_h_z_h; /* (A.5) */
+        const double i_txz_over_w = i_txz * inv_w;
+        const double i_rzz = p->i_rxx; /* (A.6) */
+        const double i_fzz = p->i_fxx; /* (A.6) */
+        const double i_tzz = p->w * m_f_w + p->x_b * m_b_x_b + p->i_bzz + p->x_h * m_h_x_h + p->i_hzz + i_rzz + i_fzz; /* (A.7) */
+        const double m_a = p->m_h + p->m_f; /* (A.8) */
+        const double inv_m_a = 1.0 / m_a;
+        const double m_a_x_a = m_f_w + m_h_x_h;
+        const double x_a = inv_m_a * m_a_x_a; /* (A.9) */
+        const double m_a_z_a = m_h_z_h - m_f_r_f;
+        const double z_a = inv_m_a * m_a_z_a; /* (A.9) */
+        const double i_axx = p->m_h * whipple_sq(p->z_h - z_a) + p->i_hxx + p->m_f * whipple_sq(p->r_f + z_a) + p->i_fxx; /* (A.10) */
+        const double i_axx_sin_lambda = i_axx * sin_lambda;
+        const double i_axz = p->i_hxz + p->m_f * (p->w - x_a) * (p->r_f + z_a) - p->m_h * (p->x_h - x_a) * (p->z_h - z_a); /* (A.11) */
+        const double i_axz_cos_lambda = i_axz * cos_lambda;
+        const double i_azz = p->m_h * whipple_sq(p->x_h - x_a) + p->i_hzz + p->m_f * whipple_sq(p->w - x_a) + i_fzz; /* (A.12) */
+        const double i_azz_cos_lambda = i_azz * cos_lambda;
+        const double u_a = (x_a - p->w - p->c) * cos_lambda - z_a * sin_lambda; /* (A.13) */
+        const double i_a_lambda_lambda = m_a * whipple_sq(u_a) + i_axx_sin_lambda * sin_lambda + 2.0 * i_axz_cos_lambda * sin_lambda + i_azz_cos_lambda * cos_lambda; /* (A.14) */
+        const double i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a; /* (A.15) */
+        const double i_a_lambda_x_over_w = i_a_lambda_x * inv_w;
+        const double i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda; /* (A.16) */
+        const double w_mu = p->c * cos_lambda;
+        const double mu = inv_w * w_mu; /* (A.17) */
+        const double i_tzz_mu = i_tzz * mu;
+        const double s_r = p->i_ryy * inv_r_r; /* (A.18) */
+        const double s_f = p->i_fyy * inv_r_f; /* (A.18) */
+        const double s_f_sin_lambda = s_f * sin_lambda;
+        const double s_f_cos_lambda = s_f * cos_lambda;
+        const double s_t = s_r + s_f; /* (A.18) */
+        const double s_a = p->c * cos_lambda_over_w * m_b_x_b + p->m_h * ((p->c * (p->x_h * inv_w - 1.0) + p->x_h - p->w) * cos_lambda - p->z_h * sin_lambda) + m_f_r_f * sin_lambda; /* (A.19) */
+        const double i_txx_s_a = i_txx * s_a;
+        const double m_phi_phi = i_txx;
+        const double m_phi_delta = i_txz * mu + i_a_lambda_x;
+        const double m_delta_delta = i_a_lambda_lambda + mu * (2.0 * i_a_lambda_z + i_tzz_mu);
+        const double k0_phi_phi = m_t_z_t;
+        const double k0_phi_delta = -s_a;
+        const double k0_delta_delta = -s_a * sin_lambda;
+        a[0][0] = -whipple_sq(p->g) * s_a * (s_a + m_t_z_t * sin_lambda);
+        a[0][1] = 0.0;
+        a[0][2] = cos_lambda_over_w_g * (s_t * s_a + m_t_z_t * s_f_sin_lambda);
+        a[0][3] = 0.0;
+        a[0][4] = 0.0;
+        a[1][0] = 0.0;
+        a[1][1] = cos_lambda_over_w_g * (i_txz * s_a + m_t_z_t * (i_a_lambda_z + i_tzz_mu));
+        a[1][2] = 0.0;
+        a[1][3] = -cos_lambda_over_w * (m_t_z_t - s_t) * (mu * s_t + s_f_cos_lambda);
+        a[1][4] = 0.0;
+        a[2][0] = p->g * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi - 2.0 * m_phi_delta * k0_phi_delta);
+        a[2][1] = 0.0;
+        a[2][2] = (i_txx * inv_w * s_f_sin_lambda + mu * (s_f * (2.0 * s_t - m_t_z_t) + m_t_z_t * i_txz_over_w) + inv_w * i_txx_s_a + m_t_z_t * i_a_lambda_x_over_w + s_f_cos_lambda * (s_f + i_txz_over_w) - s_t * i_a_lambda_x_over_w) * cos_lambda + whipple_sq(mu) * (whipple_sq(s_t) - s_t * m_t_z_t);
+        a[2][3] = 0.0;
+        a[2][4] = 0.0;
+        a[3][0] = 0.0;
+        a[3][1] = inv_w * (mu * (p->w * (i_a_lambda_x * m_t_z_t + i_txx_s_a) + i_txz * m_t_z_t * w_mu + (i_txx * i_tzz - whipple_sq(i_txz)) * cos_lambda) + (i_txx * i_a_lambda_z - i_txz * i_a_lambda_x) * cos_lambda);
+        a[3][2] = 0.0;
+        a[3][3] = 0.0;
+        a[3][4] = 0.0;
+        a[4][0] = m_phi_phi * m_delta_delta - whipple_sq(m_phi_delta);
+        a[4][1] = 0.0;
+        a[4][2] = 0.0;
+        a[4][3] = 0.0;
+        a[4][4] = 0.0;
     }
-    a[4][0] = m[0] * m[3] - whipple_sq(m[1]);
-    a[3][1] = (q.mu * (p->w * q.m_t * q.z_t * q.i_txz * q.mu + p->w * (q.m_t * q.z_t * q.i_a_lambda_x + q.i_txx * q.s_a) + (q.i_txx * q.i_tzz - whipple_sq(q.i_txz)) * q.cos_lambda) + (q.i_txx * q.i_a_lambda_z - q.i_txz * q.i_a_lambda_x) * q.cos_lambda) / p->w;
-    a[2][0] = p->g * (m[0] * k0[3] + m[3] * k0[0] - 2.0 * m[1] * k0[1]);
-    a[2][2] = (q.mu * (q.s_f * (2.0 * q.s_t - q.m_t * q.z_t) + q.m_t * q.z_t * q.i_txz / p->w) + q.s_f * (q.s_f + q.i_txz / p->w) * q.cos_lambda + q.m_t * q.z_t * q.i_a_lambda_x / p->w + q.i_txx * q.s_f * q.sin_lambda / p->w + q.i_txx * q.s_a / p->w - q.i_a_lambda_x * q.s_t / p->w) * q.cos_lambda + whipple_sq(q.mu) * (whipple_sq(q.s_t) - q.m_t * q.z_t * q.s_t);
-    a[1][1] = p->g * (q.m_t * q.z_t * (q.i_tzz * q.mu + q.i_a_lambda_z) + q.i_txz * q.s_a) * q.cos_lambda / p->w;
-    a[1][3] = -(q.m_t * q.z_t - q.s_t) * (q.mu * q.s_t + q.s_f * q.cos_lambda) * q.cos_lambda / p->w;
-    a[0][0] = -whipple_sq(p->g) * q.s_a * (q.m_t * q.z_t * q.sin_lambda + q.s_a);
-    a[0][2] = p->g * (q.m_t * q.z_t * q.s_f * q.sin_lambda + q.s_t * q.s_a) * q.cos_lambda / p->w;
+}
+
+/* whipple_characteristic of WHIPPLE_LANES bicycles, like
+ * whipple_canonical_lanes. */
+static void whipple_characteristic_lanes(const whipple_parameters *p, double out[][5][5])
+{
+    double sin_lambda[WHIPPLE_LANES], cos_lambda[WHIPPLE_LANES];
+    double p_w[WHIPPLE_LANES];
+    double p_c[WHIPPLE_LANES];
+    double p_lambda[WHIPPLE_LANES];
+    double p_g[WHIPPLE_LANES];
+    double p_r_r[WHIPPLE_LANES];
+    double p_m_r[WHIPPLE_LANES];
+    double p_i_rxx[WHIPPLE_LANES];
+    double p_i_ryy[WHIPPLE_LANES];
+    double p_x_b[WHIPPLE_LANES];
+    double p_z_b[WHIPPLE_LANES];
+    double p_m_b[WHIPPLE_LANES];
+    double p_i_bxx[WHIPPLE_LANES];
+    double p_i_bzz[WHIPPLE_LANES];
+    double p_i_bxz[WHIPPLE_LANES];
+    double p_x_h[WHIPPLE_LANES];
+    double p_z_h[WHIPPLE_LANES];
+    double p_m_h[WHIPPLE_LANES];
+    double p_i_hxx[WHIPPLE_LANES];
+    double p_i_hzz[WHIPPLE_LANES];
+    double p_i_hxz[WHIPPLE_LANES];
+    double p_r_f[WHIPPLE_LANES];
+    double p_m_f[WHIPPLE_LANES];
+    double p_i_fxx[WHIPPLE_LANES];
+    double p_i_fyy[WHIPPLE_LANES];
+    double m_r_r_r[WHIPPLE_LANES];
+    double m_h_x_h[WHIPPLE_LANES];
+    double m_f_w[WHIPPLE_LANES];
+    double m_b_z_b[WHIPPLE_LANES];
+    double m_b_x_b[WHIPPLE_LANES];
+    double m_h_z_h[WHIPPLE_LANES];
+    double m_f_r_f[WHIPPLE_LANES];
+    double inv_r_f[WHIPPLE_LANES];
+    double inv_r_r[WHIPPLE_LANES];
+    double inv_w[WHIPPLE_LANES];
+    double cos_lambda_over_w[WHIPPLE_LANES];
+    double cos_lambda_over_w_g[WHIPPLE_LANES];
+    double m_t_z_t[WHIPPLE_LANES];
+    double i_txx[WHIPPLE_LANES];
+    double i_txz[WHIPPLE_LANES];
+    double i_txz_over_w[WHIPPLE_LANES];
+    double i_rzz[WHIPPLE_LANES];
+    double i_fzz[WHIPPLE_LANES];
+    double i_tzz[WHIPPLE_LANES];
+    double m_a[WHIPPLE_LANES];
+    double inv_m_a[WHIPPLE_LANES];
+    double m_a_x_a[WHIPPLE_LANES];
+    double x_a[WHIPPLE_LANES];
+    double m_a_z_a[WHIPPLE_LANES];
+    double z_a[WHIPPLE_LANES];
+    double i_axx[WHIPPLE_LANES];
+    double i_axx_sin_lambda[WHIPPLE_LANES];
+    double i_axz[WHIPPLE_LANES];
+    double i_axz_cos_lambda[WHIPPLE_LANES];
+    double i_azz[WHIPPLE_LANES];
+    double i_azz_cos_lambda[WHIPPLE_LANES];
+    double u_a[WHIPPLE_LANES];
+    double i_a_lambda_lambda[WHIPPLE_LANES];
+    double i_a_lambda_x[WHIPPLE_LANES];
+    double i_a_lambda_x_over_w[WHIPPLE_LANES];
+    double i_a_lambda_z[WHIPPLE_LANES];
+    double w_mu[WHIPPLE_LANES];
+    double mu[WHIPPLE_LANES];
+    double i_tzz_mu[WHIPPLE_LANES];
+    double s_r[WHIPPLE_LANES];
+    double s_f[WHIPPLE_LANES];
+    double s_f_sin_lambda[WHIPPLE_LANES];
+    double s_f_cos_lambda[WHIPPLE_LANES];
+    double s_t[WHIPPLE_LANES];
+    double s_a[WHIPPLE_LANES];
+    double i_txx_s_a[WHIPPLE_LANES];
+    double m_phi_phi[WHIPPLE_LANES];
+    double m_phi_delta[WHIPPLE_LANES];
+    double m_delta_delta[WHIPPLE_LANES];
+    double k0_phi_phi[WHIPPLE_LANES];
+    double k0_phi_delta[WHIPPLE_LANES];
+    double k0_delta_delta[WHIPPLE_LANES];
+    int i;
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        p_w[i] = p[i].w;
+        p_c[i] = p[i].c;
+        p_lambda[i] = p[i].lambda;
+        p_g[i] = p[i].g;
+        p_r_r[i] = p[i].r_r;
+        p_m_r[i] = p[i].m_r;
+        p_i_rxx[i] = p[i].i_rxx;
+        p_i_ryy[i] = p[i].i_ryy;
+        p_x_b[i] = p[i].x_b;
+        p_z_b[i] = p[i].z_b;
+        p_m_b[i] = p[i].m_b;
+        p_i_bxx[i] = p[i].i_bxx;
+        p_i_bzz[i] = p[i].i_bzz;
+        p_i_bxz[i] = p[i].i_bxz;
+        p_x_h[i] = p[i].x_h;
+        p_z_h[i] = p[i].z_h;
+        p_m_h[i] = p[i].m_h;
+        p_i_hxx[i] = p[i].i_hxx;
+        p_i_hzz[i] = p[i].i_hzz;
+        p_i_hxz[i] = p[i].i_hxz;
+        p_r_f[i] = p[i].r_f;
+        p_m_f[i] = p[i].m_f;
+        p_i_fxx[i] = p[i].i_fxx;
+        p_i_fyy[i] = p[i].i_fyy;
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        whipple_sin_cos(p_lambda[i], &sin_lambda[i], &cos_lambda[i]);
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_r_r_r[i] = p_r_r[i] * p_m_r[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_h_x_h[i] = p_x_h[i] * p_m_h[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_f_w[i] = p_w[i] * p_m_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_b_z_b[i] = p_z_b[i] * p_m_b[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_b_x_b[i] = p_x_b[i] * p_m_b[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_h_z_h[i] = p_z_h[i] * p_m_h[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_f_r_f[i] = p_r_f[i] * p_m_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        inv_r_f[i] = 1.0 / p_r_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        inv_r_r[i] = 1.0 / p_r_r[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        inv_w[i] = 1.0 / p_w[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        cos_lambda_over_w[i] = inv_w[i] * cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        cos_lambda_over_w_g[i] = p_g[i] * cos_lambda_over_w[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_t_z_t[i] = m_h_z_h[i] + m_b_z_b[i] - m_f_r_f[i] - m_r_r_r[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_txx[i] = p_r_r[i] * m_r_r_r[i] + p_i_rxx[i] + p_z_b[i] * m_b_z_b[i] + p_i_bxx[i] + p_z_h[i] * m_h_z_h[i] + p_i_hxx[i] + p_r_f[i] * m_f_r_f[i] + p_i_fxx[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_txz[i] = p_w[i] * m_f_r_f[i] + p_i_bxz[i] + p_i_hxz[i] - p_z_b[i] * m_b_x_b[i] - p_x_h[i] * m_h_z_h[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_txz_over_w[i] = i_txz[i] * inv_w[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_rzz[i] = p_i_rxx[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_fzz[i] = p_i_fxx[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_tzz[i] = p_w[i] * m_f_w[i] + p_x_b[i] * m_b_x_b[i] + p_i_bzz[i] + p_x_h[i] * m_h_x_h[i] + p_i_hzz[i] + i_rzz[i] + i_fzz[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_a[i] = p_m_h[i] + p_m_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        inv_m_a[i] = 1.0 / m_a[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_a_x_a[i] = m_f_w[i] + m_h_x_h[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        x_a[i] = inv_m_a[i] * m_a_x_a[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_a_z_a[i] = m_h_z_h[i] - m_f_r_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        z_a[i] = inv_m_a[i] * m_a_z_a[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_axx[i] = p_m_h[i] * whipple_sq(p_z_h[i] - z_a[i]) + p_i_hxx[i] + p_m_f[i] * whipple_sq(p_r_f[i] + z_a[i]) + p_i_fxx[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_axx_sin_lambda[i] = i_axx[i] * sin_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_axz[i] = p_i_hxz[i] + p_m_f[i] * (p_w[i] - x_a[i]) * (p_r_f[i] + z_a[i]) - p_m_h[i] * (p_x_h[i] - x_a[i]) * (p_z_h[i] - z_a[i]);
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_axz_cos_lambda[i] = i_axz[i] * cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_azz[i] = p_m_h[i] * whipple_sq(p_x_h[i] - x_a[i]) + p_i_hzz[i] + p_m_f[i] * whipple_sq(p_w[i] - x_a[i]) + i_fzz[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_azz_cos_lambda[i] = i_azz[i] * cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        u_a[i] = (x_a[i] - p_w[i] - p_c[i]) * cos_lambda[i] - z_a[i] * sin_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_a_lambda_lambda[i] = m_a[i] * whipple_sq(u_a[i]) + i_axx_sin_lambda[i] * sin_lambda[i] + 2.0 * i_axz_cos_lambda[i] * sin_lambda[i] + i_azz_cos_lambda[i] * cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_a_lambda_x[i] = i_axx_sin_lambda[i] + i_axz_cos_lambda[i] - u_a[i] * m_a_z_a[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_a_lambda_x_over_w[i] = i_a_lambda_x[i] * inv_w[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_a_lambda_z[i] = i_axz[i] * sin_lambda[i] + u_a[i] * m_a_x_a[i] + i_azz_cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        w_mu[i] = p_c[i] * cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        mu[i] = inv_w[i] * w_mu[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_tzz_mu[i] = i_tzz[i] * mu[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        s_r[i] = p_i_ryy[i] * inv_r_r[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        s_f[i] = p_i_fyy[i] * inv_r_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        s_f_sin_lambda[i] = s_f[i] * sin_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        s_f_cos_lambda[i] = s_f[i] * cos_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        s_t[i] = s_r[i] + s_f[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        s_a[i] = p_c[i] * cos_lambda_over_w[i] * m_b_x_b[i] + p_m_h[i] * ((p_c[i] * (p_x_h[i] * inv_w[i] - 1.0) + p_x_h[i] - p_w[i]) * cos_lambda[i] - p_z_h[i] * sin_lambda[i]) + m_f_r_f[i] * sin_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        i_txx_s_a[i] = i_txx[i] * s_a[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_phi_phi[i] = i_txx[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_phi_delta[i] = i_txz[i] * mu[i] + i_a_lambda_x[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        m_delta_delta[i] = i_a_lambda_lambda[i] + mu[i] * (2.0 * i_a_lambda_z[i] + i_tzz_mu[i]);
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        k0_phi_phi[i] = m_t_z_t[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        k0_phi_delta[i] = -s_a[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        k0_delta_delta[i] = -s_a[i] * sin_lambda[i];
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        out[i][0][0] = -whipple_sq(p_g[i]) * s_a[i] * (s_a[i] + m_t_z_t[i] * sin_lambda[i]);
+        out[i][0][1] = 0.0;
+        out[i][0][2] = cos_lambda_over_w_g[i] * (s_t[i] * s_a[i] + m_t_z_t[i] * s_f_sin_lambda[i]);
+        out[i][0][3] = 0.0;
+        out[i][0][4] = 0.0;
+        out[i][1][0] = 0.0;
+        out[i][1][1] = cos_lambda_over_w_g[i] * (i_txz[i] * s_a[i] + m_t_z_t[i] * (i_a_lambda_z[i] + i_tzz_mu[i]));
+        out[i][1][2] = 0.0;
+        out[i][1][3] = -cos_lambda_over_w[i] * (m_t_z_t[i] - s_t[i]) * (mu[i] * s_t[i] + s_f_cos_lambda[i]);
+        out[i][1][4] = 0.0;
+        out[i][2][0] = p_g[i] * (m_phi_phi[i] * k0_delta_delta[i] + m_delta_delta[i] * k0_phi_phi[i] - 2.0 * m_phi_delta[i] * k0_phi_delta[i]);
+        out[i][2][1] = 0.0;
+        out[i][2][2] = (i_txx[i] * inv_w[i] * s_f_sin_lambda[i] + mu[i] * (s_f[i] * (2.0 * s_t[i] - m_t_z_t[i]) + m_t_z_t[i] * i_txz_over_w[i]) + inv_w[i] * i_txx_s_a[i] + m_t_z_t[i] * i_a_lambda_x_over_w[i] + s_f_cos_lambda[i] * (s_f[i] + i_txz_over_w[i]) - s_t[i] * i_a_lambda_x_over_w[i]) * cos_lambda[i] + whipple_sq(mu[i]) * (whipple_sq(s_t[i]) - s_t[i] * m_t_z_t[i]);
+        out[i][2][3] = 0.0;
+        out[i][2][4] = 0.0;
+        out[i][3][0] = 0.0;
+        out[i][3][1] = inv_w[i] * (mu[i] * (p_w[i] * (i_a_lambda_x[i] * m_t_z_t[i] + i_txx_s_a[i]) + i_txz[i] * m_t_z_t[i] * w_mu[i] + (i_txx[i] * i_tzz[i] - whipple_sq(i_txz[i])) * cos_lambda[i]) + (i_txx[i] * i_a_lambda_z[i] - i_txz[i] * i_a_lambda_x[i]) * cos_lambda[i]);
+        out[i][3][2] = 0.0;
+        out[i][3][3] = 0.0;
+        out[i][3][4] = 0.0;
+        out[i][4][0] = m_phi_phi[i] * m_delta_delta[i] - whipple_sq(m_phi_delta[i]);
+        out[i][4][1] = 0.0;
+        out[i][4][2] = 0.0;
+        out[i][4][3] = 0.0;
+        out[i][4][4] = 0.0;
+    }
+}
+
+void whipple_characteristic_many(size_t n, const whipple_parameters p[], double out[][5][5])
+{
+    whipple_parameters pad[WHIPPLE_LANES];
+    double tail[WHIPPLE_LANES][5][5];
+    size_t k = 0, i;
+    for (; k + WHIPPLE_LANES <= n; k += WHIPPLE_LANES) {
+        whipple_characteristic_lanes(p + k, out + k);
+    }
+    if (k == n) {
+        return;
+    }
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        pad[i] = p[k + i < n ? k + i : n - 1];
+    }
+    whipple_characteristic_lanes(pad, tail);
+    memcpy(out + k, tail, (n - k) * sizeof tail[0]);
 }
 
 double whipple_capsize_speed_squared(const whipple_parameters *p)

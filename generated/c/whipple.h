@@ -160,6 +160,14 @@ WHIPPLE_API void whipple_intermediates_compute(const whipple_parameters *p,
 WHIPPLE_API void whipple_canonical(const whipple_parameters *p,
                                    double m[4], double c1[4], double k0[4], double k2[4]);
 
+/* How many bicycles the batch functions compute at once. */
+#define WHIPPLE_LANES 8
+
+/* whipple_canonical of n bicycles, out[b] = {M, C1, K0, K2} of p[b], each
+ * row-major, WHIPPLE_LANES at a time (the same results as one at a time). */
+WHIPPLE_API void whipple_canonical_many(size_t n, const whipple_parameters p[],
+                                        double out[][4][4]);
+
 /* One entry at a time. */
 WHIPPLE_API double whipple_m_phi_phi(const whipple_parameters *p); /* (A.20) */
 WHIPPLE_API double whipple_m_phi_delta(const whipple_parameters *p); /* (A.20) */
@@ -181,6 +189,10 @@ WHIPPLE_API double whipple_k2_delta_delta(const whipple_parameters *p); /* (A.24
 /* The characteristic polynomial (6.5), det(M s^2 + v C1 s + g K0 + v^2 K2):
  * a[k][j] is the coefficient of s^k v^j. */
 WHIPPLE_API void whipple_characteristic(const whipple_parameters *p, double a[5][5]);
+
+/* whipple_characteristic of n bicycles, WHIPPLE_LANES at a time. */
+WHIPPLE_API void whipple_characteristic_many(size_t n, const whipple_parameters p[],
+                                             double out[][5][5]);
 
 /* The capsize speed squared, the root of a0(v) = 0 in v^2, written so that
  * it keeps its relative accuracy however small the gyroscopic effect. Not

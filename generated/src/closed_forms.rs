@@ -4,7 +4,8 @@
 //! M q̈ + v C1 q̇ + (g K0 + v² K2) q = f with q = (φ, δ), derived from
 //! Appendix B of Meijaard et al. (2007).
 
-use crate::Parameters;
+use crate::lanes::{LANES, Lanes, Real};
+use crate::{ParameterLanes, Parameters};
 
 /// The intermediate quantities of Appendix A, (A.1)–(A.19), and sin λ, cos λ.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,7 +66,7 @@ impl Intermediates {
     /// Computes every intermediate quantity once.
     #[inline]
     pub fn new(p: &Parameters) -> Self {
-        let (sin_lambda, cos_lambda) = p.lambda.sin_cos();
+        let (sin_lambda, cos_lambda) = crate::lanes::sin_cos(p.lambda);
         // (A.1)
         let m_t = p.m_r + p.m_b + p.m_h + p.m_f;
         // (A.2)
@@ -164,113 +165,116 @@ impl Intermediates {
     }
 }
 
-/// M_φφ, (A.20).
+/// M_φφ, (A.20): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn m_phi_phi(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    q.i_txx
+    canonical(p)[0][0]
 }
 
-/// M_φδ, (A.20).
+/// M_φδ, (A.20): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn m_phi_delta(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    q.i_txz * q.mu + q.i_a_lambda_x
+    canonical(p)[0][1]
 }
 
-/// M_δφ, (A.20).
+/// M_δφ, (A.20): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn m_delta_phi(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    q.i_txz * q.mu + q.i_a_lambda_x
+    canonical(p)[0][2]
 }
 
-/// M_δδ, (A.20).
+/// M_δδ, (A.20): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn m_delta_delta(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z)
+    canonical(p)[0][3]
 }
 
-/// C1_φφ, (A.26).
+/// C1_φφ, (A.26): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
-pub fn c1_phi_phi(_p: &Parameters) -> f64 {
-    0.0
+pub fn c1_phi_phi(p: &Parameters) -> f64 {
+    canonical(p)[1][0]
 }
 
-/// C1_φδ, (A.26).
+/// C1_φδ, (A.26): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn c1_phi_delta(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p.w) * q.cos_lambda
+    canonical(p)[1][1]
 }
 
-/// C1_δφ, (A.26).
+/// C1_δφ, (A.26): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn c1_delta_phi(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    -(q.mu * q.s_t + q.s_f * q.cos_lambda)
+    canonical(p)[1][2]
 }
 
-/// C1_δδ, (A.26).
+/// C1_δδ, (A.26): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn c1_delta_delta(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    q.mu * (q.s_a + q.i_tzz * q.cos_lambda / p.w) + q.i_a_lambda_z * q.cos_lambda / p.w
+    canonical(p)[1][3]
 }
 
-/// K0_φφ, (A.22).
+/// K0_φφ, (A.22): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn k0_phi_phi(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    q.m_t * q.z_t
+    canonical(p)[2][0]
 }
 
-/// K0_φδ, (A.22).
+/// K0_φδ, (A.22): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn k0_phi_delta(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    -q.s_a
+    canonical(p)[2][1]
 }
 
-/// K0_δφ, (A.22).
+/// K0_δφ, (A.22): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn k0_delta_phi(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    -q.s_a
+    canonical(p)[2][2]
 }
 
-/// K0_δδ, (A.22).
+/// K0_δδ, (A.22): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn k0_delta_delta(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    -q.s_a * q.sin_lambda
+    canonical(p)[2][3]
 }
 
-/// K2_φφ, (A.24).
+/// K2_φφ, (A.24): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
-pub fn k2_phi_phi(_p: &Parameters) -> f64 {
-    0.0
+pub fn k2_phi_phi(p: &Parameters) -> f64 {
+    canonical(p)[3][0]
 }
 
-/// K2_φδ, (A.24).
+/// K2_φδ, (A.24): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn k2_phi_delta(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    (q.s_t - q.m_t * q.z_t) * q.cos_lambda / p.w
+    canonical(p)[3][1]
 }
 
-/// K2_δφ, (A.24).
+/// K2_δφ, (A.24): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
-pub fn k2_delta_phi(_p: &Parameters) -> f64 {
-    0.0
+pub fn k2_delta_phi(p: &Parameters) -> f64 {
+    canonical(p)[3][2]
 }
 
-/// K2_δδ, (A.24).
+/// K2_δδ, (A.24): entry of [`canonical`] (the
+/// compiler drops the rest of it).
 #[inline]
 pub fn k2_delta_delta(p: &Parameters) -> f64 {
-    let q = Intermediates::new(p);
-    (q.s_f * q.sin_lambda + q.s_a) * q.cos_lambda / p.w
+    canonical(p)[3][3]
 }
 
 /// The inertia of the forward-speed equation (5.2),
@@ -281,35 +285,164 @@ pub fn forward_inertia(p: &Parameters) -> f64 {
     p.i_ryy + p.r_r.powi(2) * (q.m_t + q.s_f / p.r_f)
 }
 
-/// M, C1, K0 and K2, each row-major (φφ, φδ, δφ, δδ), sharing one
-/// computation of the intermediate quantities.
+/// The straight-line program of [`canonical`], written once for `f64` and
+/// for [`Lanes`] (`p` a [`Parameters`] or a [`ParameterLanes`]).
+/// 67 additions, 72 multiplications, 4 divisions, 3 negations
+/// and one sine and cosine of λ ([`Real::sin_cos`]).
+macro_rules! canonical_program {
+    ($p:expr) => { {
+        let p = $p;
+        let (sin_lambda, cos_lambda) = Real::sin_cos(p.lambda);
+        let m_r_r_r = p.r_r * p.m_r;
+        let m_h_x_h = p.x_h * p.m_h;
+        let m_f_w = p.w * p.m_f;
+        let m_b_z_b = p.z_b * p.m_b;
+        let m_b_x_b = p.x_b * p.m_b;
+        let m_h_z_h = p.z_h * p.m_h;
+        let m_f_r_f = p.r_f * p.m_f;
+        let inv_r_f = 1.0 / p.r_f;
+        let inv_r_r = 1.0 / p.r_r;
+        let inv_w = 1.0 / p.w;
+        let cos_lambda_over_w = inv_w * cos_lambda;
+        let mu = p.c * cos_lambda_over_w; // (A.17)
+        let m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+        let i_txx = p.r_r * m_r_r_r + p.i_rxx + p.z_b * m_b_z_b + p.i_bxx + p.z_h * m_h_z_h + p.i_hxx + p.r_f * m_f_r_f + p.i_fxx; // (A.4)
+        let i_txz = p.w * m_f_r_f + p.i_bxz + p.i_hxz - p.z_b * m_b_x_b - p.x_h * m_h_z_h; // (A.5)
+        let i_rzz = p.i_rxx; // (A.6)
+        let i_fzz = p.i_fxx; // (A.6)
+        let i_tzz = p.w * m_f_w + p.x_b * m_b_x_b + p.i_bzz + p.x_h * m_h_x_h + p.i_hzz + i_rzz + i_fzz; // (A.7)
+        let m_a = p.m_h + p.m_f; // (A.8)
+        let inv_m_a = 1.0 / m_a;
+        let m_a_x_a = m_f_w + m_h_x_h;
+        let x_a = inv_m_a * m_a_x_a; // (A.9)
+        let m_a_z_a = m_h_z_h - m_f_r_f;
+        let z_a = inv_m_a * m_a_z_a; // (A.9)
+        let i_axx = p.m_h * (p.z_h - z_a).powi(2) + p.i_hxx + p.m_f * (p.r_f + z_a).powi(2) + p.i_fxx; // (A.10)
+        let i_axx_sin_lambda = i_axx * sin_lambda;
+        let i_axz = p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a); // (A.11)
+        let i_axz_cos_lambda = i_axz * cos_lambda;
+        let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz; // (A.12)
+        let i_azz_cos_lambda = i_azz * cos_lambda;
+        let u_a = (x_a - p.w - p.c) * cos_lambda - z_a * sin_lambda; // (A.13)
+        let i_a_lambda_lambda = m_a * u_a.powi(2) + i_axx_sin_lambda * sin_lambda + 2.0 * i_axz_cos_lambda * sin_lambda + i_azz_cos_lambda * cos_lambda; // (A.14)
+        let i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a; // (A.15)
+        let i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda; // (A.16)
+        let s_r = p.i_ryy * inv_r_r; // (A.18)
+        let s_f = p.i_fyy * inv_r_f; // (A.18)
+        let s_t = s_r + s_f; // (A.18)
+        let s_a = p.m_h * ((p.c * (p.x_h * inv_w - 1.0) + p.x_h - p.w) * cos_lambda - p.z_h * sin_lambda) + mu * m_b_x_b + m_f_r_f * sin_lambda; // (A.19)
+        let m_phi_phi = i_txx;
+        let m_phi_delta = i_txz * mu + i_a_lambda_x;
+        let m_delta_delta = i_a_lambda_lambda + mu * (i_tzz * mu + 2.0 * i_a_lambda_z);
+        let c1_phi_delta = mu * (s_t - m_t_z_t) + (i_txz * inv_w + s_f) * cos_lambda;
+        let c1_delta_phi = -(mu * s_t + s_f * cos_lambda);
+        let c1_delta_delta = i_a_lambda_z * cos_lambda_over_w + mu * (i_tzz * cos_lambda_over_w + s_a);
+        let k0_phi_phi = m_t_z_t;
+        let k0_phi_delta = -s_a;
+        let k0_delta_delta = -s_a * sin_lambda;
+        let k2_phi_delta = cos_lambda_over_w * (s_t - m_t_z_t);
+        let k2_delta_delta = cos_lambda_over_w * (s_f * sin_lambda + s_a);
+        [
+            [m_phi_phi, m_phi_delta, m_phi_delta, m_delta_delta],
+            [Real::splat(0.0), c1_phi_delta, c1_delta_phi, c1_delta_delta],
+            [k0_phi_phi, k0_phi_delta, k0_phi_delta, k0_delta_delta],
+            [Real::splat(0.0), k2_phi_delta, Real::splat(0.0), k2_delta_delta],
+        ]
+    } };
+}
+
+/// The straight-line program of [`characteristic`], like
+/// [`canonical_program`]: 84 additions, 116 multiplications,
+/// 4 divisions, 4 negations and one sine and cosine of λ.
+macro_rules! characteristic_program {
+    ($p:expr) => { {
+        let p = $p;
+        let (sin_lambda, cos_lambda) = Real::sin_cos(p.lambda);
+        let m_r_r_r = p.r_r * p.m_r;
+        let m_h_x_h = p.x_h * p.m_h;
+        let m_f_w = p.w * p.m_f;
+        let m_b_z_b = p.z_b * p.m_b;
+        let m_b_x_b = p.x_b * p.m_b;
+        let m_h_z_h = p.z_h * p.m_h;
+        let m_f_r_f = p.r_f * p.m_f;
+        let inv_r_f = 1.0 / p.r_f;
+        let inv_r_r = 1.0 / p.r_r;
+        let inv_w = 1.0 / p.w;
+        let cos_lambda_over_w = inv_w * cos_lambda;
+        let cos_lambda_over_w_g = p.g * cos_lambda_over_w;
+        let m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+        let i_txx = p.r_r * m_r_r_r + p.i_rxx + p.z_b * m_b_z_b + p.i_bxx + p.z_h * m_h_z_h + p.i_hxx + p.r_f * m_f_r_f + p.i_fxx; // (A.4)
+        let i_txz = p.w * m_f_r_f + p.i_bxz + p.i_hxz - p.z_b * m_b_x_b - p.x_h * m_h_z_h; // (A.5)
+        let i_txz_over_w = i_txz * inv_w;
+        let i_rzz = p.i_rxx; // (A.6)
+        let i_fzz = p.i_fxx; // (A.6)
+        let i_tzz = p.w * m_f_w + p.x_b * m_b_x_b + p.i_bzz + p.x_h * m_h_x_h + p.i_hzz + i_rzz + i_fzz; // (A.7)
+        let m_a = p.m_h + p.m_f; // (A.8)
+        let inv_m_a = 1.0 / m_a;
+        let m_a_x_a = m_f_w + m_h_x_h;
+        let x_a = inv_m_a * m_a_x_a; // (A.9)
+        let m_a_z_a = m_h_z_h - m_f_r_f;
+        let z_a = inv_m_a * m_a_z_a; // (A.9)
+        let i_axx = p.m_h * (p.z_h - z_a).powi(2) + p.i_hxx + p.m_f * (p.r_f + z_a).powi(2) + p.i_fxx; // (A.10)
+        let i_axx_sin_lambda = i_axx * sin_lambda;
+        let i_axz = p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a); // (A.11)
+        let i_axz_cos_lambda = i_axz * cos_lambda;
+        let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz; // (A.12)
+        let i_azz_cos_lambda = i_azz * cos_lambda;
+        let u_a = (x_a - p.w - p.c) * cos_lambda - z_a * sin_lambda; // (A.13)
+        let i_a_lambda_lambda = m_a * u_a.powi(2) + i_axx_sin_lambda * sin_lambda + 2.0 * i_axz_cos_lambda * sin_lambda + i_azz_cos_lambda * cos_lambda; // (A.14)
+        let i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a; // (A.15)
+        let i_a_lambda_x_over_w = i_a_lambda_x * inv_w;
+        let i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda; // (A.16)
+        let w_mu = p.c * cos_lambda;
+        let mu = inv_w * w_mu; // (A.17)
+        let i_tzz_mu = i_tzz * mu;
+        let s_r = p.i_ryy * inv_r_r; // (A.18)
+        let s_f = p.i_fyy * inv_r_f; // (A.18)
+        let s_f_sin_lambda = s_f * sin_lambda;
+        let s_f_cos_lambda = s_f * cos_lambda;
+        let s_t = s_r + s_f; // (A.18)
+        let s_a = p.c * cos_lambda_over_w * m_b_x_b + p.m_h * ((p.c * (p.x_h * inv_w - 1.0) + p.x_h - p.w) * cos_lambda - p.z_h * sin_lambda) + m_f_r_f * sin_lambda; // (A.19)
+        let i_txx_s_a = i_txx * s_a;
+        let m_phi_phi = i_txx;
+        let m_phi_delta = i_txz * mu + i_a_lambda_x;
+        let m_delta_delta = i_a_lambda_lambda + mu * (2.0 * i_a_lambda_z + i_tzz_mu);
+        let k0_phi_phi = m_t_z_t;
+        let k0_phi_delta = -s_a;
+        let k0_delta_delta = -s_a * sin_lambda;
+        [
+            [-p.g.powi(2) * s_a * (s_a + m_t_z_t * sin_lambda), Real::splat(0.0), cos_lambda_over_w_g * (s_t * s_a + m_t_z_t * s_f_sin_lambda), Real::splat(0.0), Real::splat(0.0)],
+            [Real::splat(0.0), cos_lambda_over_w_g * (i_txz * s_a + m_t_z_t * (i_a_lambda_z + i_tzz_mu)), Real::splat(0.0), -cos_lambda_over_w * (m_t_z_t - s_t) * (mu * s_t + s_f_cos_lambda), Real::splat(0.0)],
+            [p.g * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi - 2.0 * m_phi_delta * k0_phi_delta), Real::splat(0.0), (i_txx * inv_w * s_f_sin_lambda + mu * (s_f * (2.0 * s_t - m_t_z_t) + m_t_z_t * i_txz_over_w) + inv_w * i_txx_s_a + m_t_z_t * i_a_lambda_x_over_w + s_f_cos_lambda * (s_f + i_txz_over_w) - s_t * i_a_lambda_x_over_w) * cos_lambda + mu.powi(2) * (s_t.powi(2) - s_t * m_t_z_t), Real::splat(0.0), Real::splat(0.0)],
+            [Real::splat(0.0), inv_w * (mu * (p.w * (i_a_lambda_x * m_t_z_t + i_txx_s_a) + i_txz * m_t_z_t * w_mu + (i_txx * i_tzz - i_txz.powi(2)) * cos_lambda) + (i_txx * i_a_lambda_z - i_txz * i_a_lambda_x) * cos_lambda), Real::splat(0.0), Real::splat(0.0), Real::splat(0.0)],
+            [m_phi_phi * m_delta_delta - m_phi_delta.powi(2), Real::splat(0.0), Real::splat(0.0), Real::splat(0.0), Real::splat(0.0)],
+        ]
+    } };
+}
+
+/// M, C1, K0 and K2, each row-major (φφ, φδ, δφ, δδ), from one
+/// straight-line program: each quantity of Appendix A that the entries
+/// need computed once, each division a multiplication by a reciprocal
+/// computed once, and products that several entries share computed once
+/// (67 additions, 72 multiplications, 4 divisions, and
+/// sin λ, cos λ by an inlined kernel, [`crate::lanes::sin_cos`]).
 #[inline]
 pub fn canonical(p: &Parameters) -> [[f64; 4]; 4] {
-    let q = Intermediates::new(p);
-    // M, (A.20)
-    let m = [
-        q.i_txx,
-        q.i_txz * q.mu + q.i_a_lambda_x,
-        q.i_txz * q.mu + q.i_a_lambda_x,
-        q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z),
-    ];
-    // C1, (A.26)
-    let c1 = [
-        0.0,
-        q.mu * (q.s_t - q.m_t * q.z_t) + (q.s_f + q.i_txz / p.w) * q.cos_lambda,
-        -(q.mu * q.s_t + q.s_f * q.cos_lambda),
-        q.mu * (q.s_a + q.i_tzz * q.cos_lambda / p.w) + q.i_a_lambda_z * q.cos_lambda / p.w,
-    ];
-    // K0, (A.22)
-    let k0 = [q.m_t * q.z_t, -q.s_a, -q.s_a, -q.s_a * q.sin_lambda];
-    // K2, (A.24)
-    let k2 = [
-        0.0,
-        (q.s_t - q.m_t * q.z_t) * q.cos_lambda / p.w,
-        0.0,
-        (q.s_f * q.sin_lambda + q.s_a) * q.cos_lambda / p.w,
-    ];
-    [m, c1, k0, k2]
+    canonical_program!(p)
+}
+
+/// [`canonical`] of every bicycle of `p`, [`LANES`] at a time: the same
+/// program on [`Lanes`], vectorized across bicycles (with AVX-512 or AVX2
+/// where the processor has them), each result identical to
+/// [`canonical`]'s, bit for bit.
+pub fn canonical_many(p: &[Parameters]) -> Vec<[[f64; 4]; 4]> {
+    many(p, canonical_lanes)
+}
+
+/// [`canonical`] of the [`LANES`] bicycles of `p`.
+#[inline(always)]
+pub fn canonical_lanes(p: &ParameterLanes) -> [[Lanes; 4]; 4] {
+    canonical_program!(p)
 }
 
 /// The characteristic polynomial (6.5),
@@ -322,39 +455,74 @@ pub fn canonical(p: &Parameters) -> [[f64; 4]; 4] {
 /// gyroscopic coefficients, and exactly 0 without them).
 #[inline]
 pub fn characteristic(p: &Parameters) -> [[f64; 5]; 5] {
-    let q = Intermediates::new(p);
-    let m_phi_phi = q.i_txx;
-    let m_phi_delta = q.i_txz * q.mu + q.i_a_lambda_x;
-    let m_delta_delta = q.i_a_lambda_lambda + q.mu * (q.i_tzz * q.mu + 2.0 * q.i_a_lambda_z);
-    let k0_phi_phi = q.m_t * q.z_t;
-    let k0_phi_delta = -q.s_a;
-    let k0_delta_delta = -q.s_a * q.sin_lambda;
-    let mut a = [[0.0; 5]; 5];
-    a[4][0] = m_phi_phi * m_delta_delta - m_phi_delta.powi(2);
-    a[3][1] = (q.mu
-        * (p.w * q.m_t * q.z_t * q.i_txz * q.mu
-            + p.w * (q.m_t * q.z_t * q.i_a_lambda_x + q.i_txx * q.s_a)
-            + (q.i_txx * q.i_tzz - q.i_txz.powi(2)) * q.cos_lambda)
-        + (q.i_txx * q.i_a_lambda_z - q.i_txz * q.i_a_lambda_x) * q.cos_lambda)
-        / p.w;
-    a[2][0] = p.g
-        * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi
-            - 2.0 * m_phi_delta * k0_phi_delta);
-    a[2][2] = (q.mu * (q.s_f * (2.0 * q.s_t - q.m_t * q.z_t) + q.m_t * q.z_t * q.i_txz / p.w)
-        + q.s_f * (q.s_f + q.i_txz / p.w) * q.cos_lambda
-        + q.m_t * q.z_t * q.i_a_lambda_x / p.w
-        + q.i_txx * q.s_f * q.sin_lambda / p.w
-        + q.i_txx * q.s_a / p.w
-        - q.i_a_lambda_x * q.s_t / p.w)
-        * q.cos_lambda
-        + q.mu.powi(2) * (q.s_t.powi(2) - q.m_t * q.z_t * q.s_t);
-    a[1][1] =
-        p.g * (q.m_t * q.z_t * (q.i_tzz * q.mu + q.i_a_lambda_z) + q.i_txz * q.s_a) * q.cos_lambda
-            / p.w;
-    a[1][3] = -(q.m_t * q.z_t - q.s_t) * (q.mu * q.s_t + q.s_f * q.cos_lambda) * q.cos_lambda / p.w;
-    a[0][0] = -p.g.powi(2) * q.s_a * (q.m_t * q.z_t * q.sin_lambda + q.s_a);
-    a[0][2] = p.g * (q.m_t * q.z_t * q.s_f * q.sin_lambda + q.s_t * q.s_a) * q.cos_lambda / p.w;
-    a
+    characteristic_program!(p)
+}
+
+/// [`characteristic`] of every bicycle of `p`, vectorized like
+/// [`canonical_many`], each result identical to [`characteristic`]'s.
+pub fn characteristic_many(p: &[Parameters]) -> Vec<[[f64; 5]; 5]> {
+    many(p, characteristic_lanes)
+}
+
+/// [`characteristic`] of the [`LANES`] bicycles of `p`.
+#[inline(always)]
+pub fn characteristic_lanes(p: &ParameterLanes) -> [[Lanes; 5]; 5] {
+    characteristic_program!(p)
+}
+
+/// Runs `program` on `p`, [`LANES`] bicycles at a time (the last chunk
+/// padded with its last bicycle), with the widest vector instructions the
+/// processor has.
+#[allow(unsafe_code)]
+fn many<const N: usize, F>(p: &[Parameters], program: F) -> Vec<[[f64; N]; N]>
+where
+    F: Fn(&ParameterLanes) -> [[Lanes; N]; N],
+{
+    let mut out = Vec::with_capacity(p.len());
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the processor has AVX-512F, checked just above.
+            unsafe { chunks_avx512(p, program, &mut out) };
+            return out;
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2, checked just above.
+            unsafe { chunks_avx2(p, program, &mut out) };
+            return out;
+        }
+    }
+    chunks(p, program, &mut out);
+    out
+}
+
+#[inline(always)]
+fn chunks<const N: usize, F>(p: &[Parameters], program: F, out: &mut Vec<[[f64; N]; N]>)
+where
+    F: Fn(&ParameterLanes) -> [[Lanes; N]; N],
+{
+    for chunk in p.chunks(LANES) {
+        let k = program(&ParameterLanes::gather(chunk));
+        out.extend((0..chunk.len()).map(|i| k.map(|row| row.map(|x| x.0[i]))));
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn chunks_avx512<const N: usize, F>(p: &[Parameters], program: F, out: &mut Vec<[[f64; N]; N]>)
+where
+    F: Fn(&ParameterLanes) -> [[Lanes; N]; N],
+{
+    chunks(p, program, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn chunks_avx2<const N: usize, F>(p: &[Parameters], program: F, out: &mut Vec<[[f64; N]; N]>)
+where
+    F: Fn(&ParameterLanes) -> [[Lanes; N]; N],
+{
+    chunks(p, program, out)
 }
 
 /// The capsize speed squared, v_c², the root of a0(v) = 0 in v²: a0 is

@@ -24,14 +24,17 @@
 //! assert!((k.m[(0, 0)] - 80.81722).abs() < 1e-12);
 //! ```
 
-#![forbid(unsafe_code)]
+// The only unsafe code calls the vectorized closed forms compiled for
+// AVX2 or AVX-512 once the processor is known to have them.
+#![deny(unsafe_code)]
 
 pub mod closed_forms;
+pub mod lanes;
 mod parameters;
 
 pub use closed_forms::Intermediates;
 pub use nalgebra;
-pub use parameters::Parameters;
+pub use parameters::{ParameterLanes, Parameters};
 
 use nalgebra::Matrix2;
 

@@ -2,6 +2,7 @@
 //! physically valid bicycles, and comparison helpers.
 
 pub mod appendix_a;
+pub mod careful;
 
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};

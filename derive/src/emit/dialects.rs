@@ -205,3 +205,60 @@ fn ungroup(s: &str) -> &str {
     }
     inner
 }
+
+/// Rust or C over the locals of a straight-line program
+/// ([`super::program::Program`]): its statements by their names, the rest
+/// as [`Code`] spells it. In `lanes` form (C only) every local is an array
+/// over the bicycles of a chunk and parameters are `p[i].x`: the statement
+/// is the body of a loop over `i`.
+pub struct Local<'a> {
+    pub code: Code,
+    pub names: &'a std::collections::HashMap<Symbol, String>,
+    pub lanes: bool,
+}
+
+impl Local<'_> {
+    fn indexed(&self, name: &str) -> String {
+        if self.lanes {
+            format!("{name}[i]")
+        } else {
+            name.to_string()
+        }
+    }
+}
+
+impl Dialect for Local<'_> {
+    fn name(&self, s: Symbol) -> Result<String, String> {
+        if let Some(n) = self.names.get(&s) {
+            return Ok(self.indexed(n));
+        }
+        match lookup(s)? {
+            Named::Parameter(i) if self.lanes => Ok(format!("p_{}[i]", PARAMETERS[i].field)),
+            _ => self.code.name(s),
+        }
+    }
+
+    fn trig_of_lambda(&self, f: &str) -> String {
+        self.indexed(&format!("{f}_lambda"))
+    }
+
+    fn integer(&self, n: &Integer) -> String {
+        self.code.integer(n)
+    }
+
+    fn product(&self, factors: &[String]) -> String {
+        self.code.product(factors)
+    }
+
+    fn quotient(&self, num: &str, num_prec: Prec, den: &str, den_prec: Prec) -> String {
+        self.code.quotient(num, num_prec, den, den_prec)
+    }
+
+    fn power(&self, base: &str, base_prec: Prec, n: u64) -> String {
+        self.code.power(base, base_prec, n)
+    }
+
+    fn group(&self, s: &str) -> String {
+        self.code.group(s)
+    }
+}

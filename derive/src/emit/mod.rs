@@ -5,6 +5,7 @@ mod dialects;
 pub mod expr;
 mod format;
 pub mod presentation;
+pub mod program;
 
 use serde::Serialize;
 use symbolica::atom::{Atom, AtomCore};
@@ -14,7 +15,7 @@ use crate::appendix_b::elimination::MATRICES;
 use crate::closed_forms::Derivation;
 use crate::model::intermediates::INTERMEDIATES;
 use crate::model::parameters::{PARAMETERS, Value};
-use dialects::{Code, Latex};
+use dialects::{Code, Latex, Local};
 use expr::print;
 
 /// The command that regenerates every file, named in each header.
@@ -136,6 +137,7 @@ pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
     context.insert("matrices", &matrices(d)?);
     context.insert("characteristic", &characteristic(d)?);
     context.insert("control", &control(d)?);
+    context.insert("programs", &programs(d)?);
     context.insert(
         "forward",
         &entry(
@@ -644,4 +646,162 @@ fn latex_lines(lhs: &str, e: &presentation::Signed) -> Result<Vec<String>, Strin
         }
     }
     Ok(lines)
+}
+
+#[derive(Serialize)]
+struct StatementContext {
+    name: String,
+    /// The Appendix A equation the statement computes, if it is one.
+    equation: Option<&'static str>,
+    rust: String,
+    c: String,
+    /// The C statement over arrays of a chunk of bicycles, indexed by `i`.
+    c_lanes: String,
+}
+
+#[derive(Serialize)]
+struct ProgramContext {
+    statements: Vec<StatementContext>,
+    /// The outputs, row by row.
+    rust: Vec<Vec<String>>,
+    c: Vec<Vec<String>>,
+    c_lanes: Vec<Vec<String>>,
+    operations: program::Operations,
+    /// The fields of the parameters it reads, in the order of Table 1.
+    parameters: Vec<&'static str>,
+}
+
+#[derive(Serialize)]
+struct ProgramsContext {
+    canonical: ProgramContext,
+    characteristic: ProgramContext,
+}
+
+/// The straight-line programs of `canonical()` and `characteristic()`.
+fn programs(d: &Derivation) -> Result<ProgramsContext, String> {
+    let syms = crate::tools::symbols::symbols();
+    let mut definitions: Vec<(symbolica::atom::Symbol, String, Atom)> = INTERMEDIATES
+        .iter()
+        .zip(&d.evaluated)
+        .map(|(q, (sym, code))| (*sym, q.field.to_string(), code.clone()))
+        .collect();
+    let mut entries = Vec::new();
+    for (m, matrix) in MATRICES.iter().enumerate() {
+        for k in 0..4 {
+            let e = &d.simplified.entries[m][k];
+            let sym = syms.entries[m][k];
+            // An entry equal to an earlier one is that one.
+            let earlier = entries
+                .iter()
+                .position(|(_, v): &(Atom, Atom)| v == e)
+                .map(|i| entries[i].0.clone());
+            entries.push((
+                if e.is_zero() {
+                    Atom::num(0)
+                } else {
+                    earlier.unwrap_or_else(|| Atom::var(sym))
+                },
+                e.clone(),
+            ));
+            definitions.push((sym, matrix.entry_name(k), e.clone()));
+        }
+    }
+    let parameter = |s: symbolica::atom::Symbol| {
+        syms.parameters
+            .iter()
+            .position(|&p| p == s)
+            .map(|i| PARAMETERS[i].field.to_string())
+    };
+    let canonical: Vec<Atom> = entries.into_iter().map(|(out, _)| out).collect();
+    let characteristic: Vec<Atom> = d
+        .characteristic
+        .evaluated
+        .iter()
+        .flatten()
+        .cloned()
+        .collect();
+    Ok(ProgramsContext {
+        canonical: program_context(
+            &program::Program::lower(&definitions, &canonical, &parameter)
+                .map_err(|e| format!("canonical(): {e}"))?,
+            4,
+        )?,
+        characteristic: program_context(
+            &program::Program::lower(&definitions, &characteristic, &parameter)
+                .map_err(|e| format!("characteristic(): {e}"))?,
+            5,
+        )?,
+    })
+}
+
+fn program_context(p: &program::Program, width: usize) -> Result<ProgramContext, String> {
+    let names: std::collections::HashMap<_, _> = p
+        .statements
+        .iter()
+        .map(|s| (s.symbol, s.name.clone()))
+        .collect();
+    let rust = Local {
+        code: Code::rust(""),
+        names: &names,
+        lanes: false,
+    };
+    let c = Local {
+        code: Code::c(""),
+        names: &names,
+        lanes: false,
+    };
+    let c_lanes = Local {
+        code: Code::c(""),
+        names: &names,
+        lanes: true,
+    };
+    let syms = crate::tools::symbols::symbols();
+    let statements = p
+        .statements
+        .iter()
+        .map(|s| {
+            let wrap = |e: String| format!("{}: {e}", s.name);
+            Ok(StatementContext {
+                name: s.name.clone(),
+                equation: syms.intermediate(s.symbol).map(|q| q.equation),
+                rust: print(&s.value, &rust).map_err(wrap)?,
+                c: print(&s.value, &c).map_err(wrap)?,
+                c_lanes: print(&s.value, &c_lanes).map_err(wrap)?,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    let rows = |dialect: &Local, rust: bool| -> Result<Vec<Vec<String>>, String> {
+        p.outputs
+            .chunks(width)
+            .map(|row| {
+                row.iter()
+                    .map(|o| match o.as_view() {
+                        symbolica::atom::AtomView::Num(_) if rust => {
+                            Ok(format!("Real::splat({})", print(o, dialect)?))
+                        }
+                        _ => print(o, dialect),
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    Ok(ProgramContext {
+        statements,
+        rust: rows(&rust, true)?,
+        c: rows(&c, false)?,
+        c_lanes: rows(&c_lanes, false)?,
+        operations: p.operations(),
+        parameters: PARAMETERS
+            .iter()
+            .zip(&syms.parameters)
+            .filter(|(_, sym)| {
+                p.statements
+                    .iter()
+                    .map(|s| &s.value)
+                    .chain(&p.outputs)
+                    .any(|e| e.contains_symbol(**sym))
+            })
+            .map(|(q, _)| q.field)
+            .collect(),
+    })
 }

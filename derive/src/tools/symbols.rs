@@ -87,6 +87,12 @@ pub(crate) fn named(name: &str) -> Symbol {
     symbol!(&format!("{NAMESPACE}::{name}"))
 }
 
+/// A quantity the generated code computes on the way (`inv_w`), named
+/// apart from the derivation's own symbols.
+pub fn temporary(name: &str) -> Symbol {
+    named(&format!("code_{name}"))
+}
+
 static SYMBOLS: OnceLock<Symbols> = OnceLock::new();
 
 /// The symbols of the derivation. Only call this on the symbolica worker.

@@ -1,0 +1,562 @@
+//! Straight-line programs: what the generated `canonical()` and
+//! `characteristic()` compute, as a list of named statements.
+//!
+//! The derivation gives each output over Appendix A's quantities, and
+//! each quantity over the parameters and earlier ones. [`Program::lower`]
+//! turns that into code that does less work, keeping Appendix A's names:
+//!
+//! 1. only the quantities the outputs need;
+//! 2. every division by a quantity x becomes a multiplication by
+//!    `inv_x = 1 / x`, computed once;
+//! 3. a quotient q = N / D that the outputs only need multiplied by D
+//!    (m_T z_T, m_A x_A) is computed as N, without the division;
+//! 4. a product of two factors that several statements share is computed
+//!    once (`cos_lambda_over_w`), the most frequent pair first, until no
+//!    pair is shared.
+//!
+//! [`Program::operations`] counts what is left.
+
+use std::collections::{BTreeMap, HashSet};
+
+use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
+
+use crate::tools::symbols::temporary;
+
+/// One `let name = value;` of a program.
+#[derive(Debug, Clone)]
+pub struct Statement {
+    pub symbol: Symbol,
+    pub name: String,
+    pub value: Atom,
+}
+
+/// Statements in the order they are computed, then the outputs over them.
+#[derive(Debug, Clone)]
+pub struct Program {
+    pub statements: Vec<Statement>,
+    pub outputs: Vec<Atom>,
+    /// The shared products [`Program::lower`] introduced.
+    shared: Vec<Symbol>,
+}
+
+/// Operation counts of a program, as the printed code does them.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Operations {
+    /// Additions and subtractions.
+    pub adds: usize,
+    pub multiplies: usize,
+    pub divides: usize,
+    /// Sign flips of a whole term or sum.
+    pub negations: usize,
+}
+
+/// A product as (base, exponent) factors; numbers have exponent 1.
+type Factors = Vec<(Atom, i64)>;
+
+fn factors(a: AtomView) -> Factors {
+    let one = |f: AtomView| match f {
+        AtomView::Pow(p) => {
+            let (base, exp) = p.get_base_exp();
+            match i64::try_from(exp) {
+                Ok(n) => (base.to_owned(), n),
+                Err(_) => (f.to_owned(), 1),
+            }
+        }
+        _ => (f.to_owned(), 1),
+    };
+    match a {
+        AtomView::Mul(m) => m.iter().map(one).collect(),
+        _ => vec![one(a)],
+    }
+}
+
+fn product(f: &Factors) -> Atom {
+    f.iter()
+        .filter(|(_, n)| *n != 0)
+        .fold(Atom::num(1), |acc, (b, n)| {
+            if *n == 1 {
+                acc * b
+            } else {
+                acc * b.pow(Atom::num(*n))
+            }
+        })
+}
+
+/// `a` with every product (and lone power) rewritten by `f`, innermost
+/// first. Function arguments (sin λ, cos λ) are left alone.
+fn map_products(a: AtomView, f: &mut dyn FnMut(&mut Factors)) -> Atom {
+    match a {
+        AtomView::Add(s) => s
+            .iter()
+            .fold(Atom::num(0), |acc, t| acc + map_products(t, f)),
+        AtomView::Mul(_) | AtomView::Pow(_) => {
+            let mut fs: Factors = factors(a)
+                .into_iter()
+                .map(|(b, n)| (map_products(b.as_view(), f), n))
+                .collect();
+            f(&mut fs);
+            product(&fs)
+        }
+        _ => a.to_owned(),
+    }
+}
+
+/// Every product of `a` (and lone power), as factors.
+fn visit_products(a: AtomView, f: &mut dyn FnMut(&Factors)) {
+    match a {
+        AtomView::Add(s) => s.iter().for_each(|t| visit_products(t, f)),
+        AtomView::Mul(_) | AtomView::Pow(_) => {
+            let fs = factors(a);
+            for (b, _) in &fs {
+                visit_products(b.as_view(), f);
+            }
+            f(&fs);
+        }
+        _ => {}
+    }
+}
+
+fn is_number(a: &Atom) -> bool {
+    matches!(a.as_view(), AtomView::Num(_))
+}
+
+fn var(a: &Atom) -> Option<Symbol> {
+    match a.as_view() {
+        AtomView::Var(v) => Some(v.get_symbol()),
+        _ => None,
+    }
+}
+
+impl Program {
+    /// The program for `outputs`, given the quantities they are written in
+    /// (`definitions`, in an order where each uses only earlier ones, with
+    /// the names the code gives them). Parameters are named by
+    /// `parameter_name`. Fails on a division by anything but a quantity or
+    /// a parameter.
+    pub fn lower(
+        definitions: &[(Symbol, String, Atom)],
+        outputs: &[Atom],
+        parameter_name: &dyn Fn(Symbol) -> Option<String>,
+    ) -> Result<Program, String> {
+        let mut p = Program {
+            statements: definitions
+                .iter()
+                .map(|(symbol, name, value)| Statement {
+                    symbol: *symbol,
+                    name: name.clone(),
+                    value: value.clone(),
+                })
+                .collect(),
+            outputs: outputs.to_vec(),
+            shared: Vec::new(),
+        };
+        p.propagate_constants();
+        p.prune();
+        p.reciprocals(parameter_name)?;
+        p.fold_quotients(parameter_name);
+        p.prune();
+        p.share_products(parameter_name);
+        p.name_shared();
+        p.prune();
+        Ok(p)
+    }
+
+    fn expressions(&self) -> impl Iterator<Item = &Atom> {
+        self.statements
+            .iter()
+            .map(|s| &s.value)
+            .chain(self.outputs.iter())
+    }
+
+    fn rewrite(&mut self, f: &mut dyn FnMut(&mut Factors)) {
+        for s in &mut self.statements {
+            s.value = map_products(s.value.as_view(), f);
+        }
+        for o in &mut self.outputs {
+            *o = map_products(o.as_view(), f);
+        }
+    }
+
+    fn position(&self, sym: Symbol) -> Option<usize> {
+        self.statements.iter().position(|s| s.symbol == sym)
+    }
+
+    /// Statements that are a number (the zero entries) are that number
+    /// wherever they are used.
+    fn propagate_constants(&mut self) {
+        while let Some(i) = self
+            .statements
+            .iter()
+            .position(|s| matches!(s.value.as_view(), AtomView::Num(_)))
+        {
+            let s = self.statements.remove(i);
+            let x = Atom::var(s.symbol);
+            for t in &mut self.statements {
+                t.value = t.value.replace(x.clone()).with(s.value.clone());
+            }
+            for o in &mut self.outputs {
+                *o = o.replace(x.clone()).with(s.value.clone());
+            }
+        }
+    }
+
+    /// Drops the statements no output needs.
+    fn prune(&mut self) {
+        let mut needed: HashSet<Symbol> = HashSet::new();
+        for o in &self.outputs {
+            needed.extend(o.get_all_symbols(false));
+        }
+        for s in self.statements.iter().rev() {
+            if needed.contains(&s.symbol) {
+                needed.extend(s.value.get_all_symbols(false));
+            }
+        }
+        self.statements.retain(|s| needed.contains(&s.symbol));
+    }
+
+    fn name_of(&self, a: &Atom, parameter_name: &dyn Fn(Symbol) -> Option<String>) -> String {
+        if let Some(sym) = var(a) {
+            if let Some(i) = self.position(sym) {
+                return self.statements[i].name.clone();
+            }
+            if let Some(n) = parameter_name(sym) {
+                return n;
+            }
+            return sym.get_stripped_name().to_lowercase();
+        }
+        let text = a.to_string();
+        if text.contains("sin(") {
+            "sin_lambda".into()
+        } else if text.contains("cos(") {
+            "cos_lambda".into()
+        } else {
+            "t".into()
+        }
+    }
+
+    /// Where a statement over `deps` can go: after the last of them.
+    fn insertion_point(&self, deps: &[Symbol]) -> usize {
+        deps.iter()
+            .filter_map(|&d| self.position(d))
+            .map(|i| i + 1)
+            .max()
+            .unwrap_or(0)
+    }
+
+    fn unique(&self, name: String) -> String {
+        let taken = |n: &str| self.statements.iter().any(|s| s.name == n);
+        if !taken(&name) {
+            return name;
+        }
+        (2..)
+            .map(|k| format!("{name}_{k}"))
+            .find(|n| !taken(n))
+            .expect("some suffix is free")
+    }
+
+    fn insert(&mut self, at: usize, name: String, value: Atom) -> Symbol {
+        let name = self.unique(name);
+        let symbol = temporary(&name);
+        self.statements.insert(
+            at,
+            Statement {
+                symbol,
+                name,
+                value,
+            },
+        );
+        symbol
+    }
+
+    /// x⁻ⁿ → inv_xⁿ with inv_x = 1 / x computed once.
+    fn reciprocals(
+        &mut self,
+        parameter_name: &dyn Fn(Symbol) -> Option<String>,
+    ) -> Result<(), String> {
+        let mut bases: Vec<Atom> = Vec::new();
+        let mut bad = None;
+        for e in self.expressions() {
+            visit_products(e.as_view(), &mut |fs| {
+                for (b, n) in fs {
+                    if *n < 0 && !is_number(b) {
+                        if var(b).is_none() {
+                            bad = Some(b.to_string());
+                        } else if !bases.contains(b) {
+                            bases.push(b.clone());
+                        }
+                    }
+                }
+            });
+        }
+        if let Some(b) = bad {
+            return Err(format!(
+                "cannot lower a division by `{b}`: only quantities and parameters can be divided by"
+            ));
+        }
+        for b in bases {
+            let sym = var(&b).expect("checked");
+            let at = self.insertion_point(&[sym]);
+            let name = format!("inv_{}", self.name_of(&b, parameter_name));
+            let inv = Atom::var(self.insert(at, name, b.pow(Atom::num(-1))));
+            let own = self
+                .position(var(&inv).expect("a symbol"))
+                .expect("inserted");
+            for (i, s) in self.statements.iter_mut().enumerate() {
+                if i != own {
+                    s.value = map_products(s.value.as_view(), &mut |fs| invert(fs, &b, &inv));
+                }
+            }
+            for o in &mut self.outputs {
+                *o = map_products(o.as_view(), &mut |fs| invert(fs, &b, &inv));
+            }
+        }
+        Ok(())
+    }
+
+    /// q = N · inv_D used only as D · q: compute N instead.
+    fn fold_quotients(&mut self, parameter_name: &dyn Fn(Symbol) -> Option<String>) {
+        let mut k = 0;
+        while k < self.statements.len() {
+            let s = self.statements[k].clone();
+            k += 1;
+            let fs = factors(s.value.as_view());
+            let Some((inv, d)) = fs.iter().find_map(|(b, n)| {
+                let sym = var(b)?;
+                let i = self.position(sym)?;
+                let def = factors(self.statements[i].value.as_view());
+                match def.as_slice() {
+                    [(d, -1)] if *n == 1 && var(d).is_some() => Some((b.clone(), d.clone())),
+                    _ => None,
+                }
+            }) else {
+                continue;
+            };
+            let q = Atom::var(s.symbol);
+            let mut used_with_d = false;
+            for e in self.expressions() {
+                visit_products(e.as_view(), &mut |fs| {
+                    used_with_d |= has(fs, &q) && has(fs, &d);
+                });
+            }
+            if !used_with_d {
+                continue;
+            }
+            let numerator: Factors = fs.iter().filter(|(b, _)| *b != inv).cloned().collect();
+            let d_name = self.name_of(&d, parameter_name);
+            let at = k - 1;
+            let num =
+                Atom::var(self.insert(at, format!("{d_name}_{}", s.name), product(&numerator)));
+            k += 1;
+            let qi = self.position(s.symbol).expect("still there");
+            self.statements[qi].value = &num * &inv;
+            self.rewrite(&mut |fs| {
+                while has(fs, &q) && has(fs, &d) {
+                    take(fs, &q);
+                    take(fs, &d);
+                    fs.push((num.clone(), 1));
+                }
+            });
+            // The rewrite also reached q's own definition: restore it.
+            let qi = self.position(s.symbol).expect("still there");
+            self.statements[qi].value = &num * &inv;
+        }
+    }
+
+    /// The most frequent pair of factors shared by products, computed once,
+    /// until no pair is shared.
+    fn share_products(&mut self, parameter_name: &dyn Fn(Symbol) -> Option<String>) {
+        loop {
+            let mut counts: BTreeMap<(String, String), (usize, Atom, Atom)> = BTreeMap::new();
+            for e in self.expressions() {
+                visit_products(e.as_view(), &mut |fs| {
+                    let mut present: Vec<&Atom> = fs
+                        .iter()
+                        .filter(|(b, n)| {
+                            *n >= 1 && matches!(b.as_view(), AtomView::Var(_) | AtomView::Fun(_))
+                        })
+                        .map(|(b, _)| b)
+                        .collect();
+                    present.sort_by_key(|a| a.to_string());
+                    present.dedup();
+                    for i in 0..present.len() {
+                        for j in i + 1..present.len() {
+                            let key = (present[i].to_string(), present[j].to_string());
+                            counts
+                                .entry(key)
+                                .or_insert((0, present[i].clone(), present[j].clone()))
+                                .0 += 1;
+                        }
+                    }
+                });
+            }
+            let Some((_, (n, a, b))) = counts
+                .into_iter()
+                .max_by(|x, y| x.1.0.cmp(&y.1.0).then(y.0.cmp(&x.0)))
+            else {
+                return;
+            };
+            if n < 2 {
+                return;
+            }
+            let (na, nb) = (
+                self.name_of(&a, parameter_name),
+                self.name_of(&b, parameter_name),
+            );
+            let name = match (na.strip_prefix("inv_"), nb.strip_prefix("inv_")) {
+                (None, Some(den)) => format!("{na}_over_{den}"),
+                (Some(den), None) => format!("{nb}_over_{den}"),
+                _ => format!("{na}_{nb}"),
+            };
+            let deps: Vec<Symbol> = [&a, &b]
+                .iter()
+                .flat_map(|x| x.get_all_symbols(false))
+                .collect();
+            let at = self.insertion_point(&deps);
+            let t = Atom::var(self.insert(at, name, &a * &b));
+            self.shared.extend(var(&t));
+            let own = self.position(var(&t).expect("a symbol")).expect("inserted");
+            let mut pair = |fs: &mut Factors| {
+                while has(fs, &a) && has(fs, &b) {
+                    take(fs, &a);
+                    take(fs, &b);
+                    fs.push((t.clone(), 1));
+                }
+            };
+            for (i, s) in self.statements.iter_mut().enumerate() {
+                if i != own {
+                    s.value = map_products(s.value.as_view(), &mut pair);
+                }
+            }
+            for o in &mut self.outputs {
+                *o = map_products(o.as_view(), &mut pair);
+            }
+        }
+    }
+
+    /// A quantity that is exactly a shared product (μ = c · cos_lambda_over_w
+    /// would be `mu = c_cos_lambda_over_w`) is that product, under its own
+    /// name.
+    fn name_shared(&mut self) {
+        let mut k = 0;
+        while k < self.statements.len() {
+            let s = self.statements[k].clone();
+            k += 1;
+            let Some(t) = var(&s.value) else { continue };
+            let Some(ti) = self.position(t) else { continue };
+            if !self.shared.contains(&t) {
+                continue;
+            }
+            let (from, to) = (Atom::var(t), Atom::var(s.symbol));
+            let value = self.statements[ti].value.clone();
+            self.statements.remove(k - 1);
+            self.statements[ti] = Statement { value, ..s };
+            for u in &mut self.statements {
+                u.value = u.value.replace(from.clone()).with(to.clone());
+            }
+            for o in &mut self.outputs {
+                *o = o.replace(from.clone()).with(to.clone());
+            }
+            k = 0;
+        }
+    }
+
+    /// The operations of every statement and output.
+    pub fn operations(&self) -> Operations {
+        let mut ops = Operations::default();
+        for e in self.expressions() {
+            count(e.as_view(), &mut ops);
+        }
+        ops
+    }
+}
+
+fn has(fs: &Factors, x: &Atom) -> bool {
+    fs.iter().any(|(b, n)| b == x && *n >= 1)
+}
+
+fn take(fs: &mut Factors, x: &Atom) {
+    if let Some(f) = fs.iter_mut().find(|(b, n)| b == x && *n >= 1) {
+        f.1 -= 1;
+    }
+    fs.retain(|(_, n)| *n != 0);
+}
+
+fn invert(fs: &mut Factors, base: &Atom, inv: &Atom) {
+    for f in fs.iter_mut() {
+        if f.0 == *base && f.1 < 0 {
+            *f = (inv.clone(), -f.1);
+        }
+    }
+}
+
+/// Whether a number prints with a minus sign.
+fn negative(a: AtomView) -> bool {
+    match a {
+        AtomView::Num(_) => a.to_string().starts_with('-'),
+        AtomView::Mul(m) => m
+            .iter()
+            .any(|f| matches!(f, AtomView::Num(_)) && negative(f)),
+        _ => false,
+    }
+}
+
+/// The operations the printer spells for `a` (see `expr::print`): a sum
+/// of n terms is n − 1 additions or subtractions (and one negation when
+/// every term is negative), a product of n factors n − 1 multiplications
+/// (a coefficient ±1 is no factor), xⁿ is n − 1 multiplications, x⁻¹ a
+/// division.
+fn count(a: AtomView, ops: &mut Operations) {
+    match a {
+        AtomView::Add(s) => {
+            let terms: Vec<AtomView> = s.iter().collect();
+            ops.adds += terms.len() - 1;
+            if terms.iter().all(|t| negative(*t)) {
+                ops.negations += 1;
+            }
+            for t in terms {
+                count_term(t, ops);
+            }
+        }
+        _ => {
+            if negative(a) {
+                ops.negations += 1;
+            }
+            count_term(a, ops);
+        }
+    }
+}
+
+fn count_term(a: AtomView, ops: &mut Operations) {
+    match a {
+        AtomView::Add(_) => count(a, ops),
+        AtomView::Mul(_) | AtomView::Pow(_) => {
+            let fs = factors(a);
+            let mut n = 0usize;
+            for (b, e) in &fs {
+                if is_number(b) {
+                    let t = b.to_string();
+                    if t != "1" && t != "-1" {
+                        n += 1;
+                    }
+                    continue;
+                }
+                match e {
+                    e if *e > 0 => {
+                        n += 1;
+                        ops.multiplies += (*e - 1) as usize;
+                    }
+                    -1 => {
+                        ops.divides += 1;
+                    }
+                    e => {
+                        ops.divides += 1;
+                        ops.multiplies += (-*e - 1) as usize;
+                    }
+                }
+                count(b.as_view(), ops);
+            }
+            ops.multiplies += n.saturating_sub(1);
+        }
+        _ => {}
+    }
+}
