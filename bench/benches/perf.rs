@@ -7,8 +7,10 @@ use std::time::Instant;
 
 use nalgebra::{Matrix2, Matrix4};
 use rayon::prelude::*;
+use whipple::generated::ParameterLanes;
+use whipple::generated::lanes::LANES;
 use whipple::{Bicycle, Input, Output, Parameters, closed_forms};
-use whipple_tests::{RandomBicycles, Space, appendix_a};
+use whipple_tests::{RandomBicycles, Space, appendix_a, careful};
 
 /// Median nanoseconds per call of `f` over the pool of inputs.
 fn per_call<T>(inputs: &[T], mut f: impl FnMut(&T)) -> f64 {
@@ -31,6 +33,133 @@ fn per_call<T>(inputs: &[T], mut f: impl FnMut(&T)) -> f64 {
     }
     samples.sort_by(f64::total_cmp);
     samples[samples.len() / 2]
+}
+
+/// Nanoseconds per item of each case, measured in interleaved rounds (each
+/// case for about 5 ms per round, 41 rounds): the median of the first
+/// case's times, and for every case the median of its ratio to the first
+/// in the same round, so that the machine's drift cancels.
+fn interleaved(items: usize, cases: &mut [&mut dyn FnMut()]) -> (f64, Vec<f64>) {
+    let time = |f: &mut dyn FnMut()| {
+        let start = Instant::now();
+        let mut n = 0usize;
+        while start.elapsed().as_micros() < 5000 {
+            f();
+            n += items;
+        }
+        start.elapsed().as_nanos() as f64 / n as f64
+    };
+    for f in cases.iter_mut() {
+        time(&mut **f);
+    }
+    let mut base = Vec::new();
+    let mut ratios = vec![Vec::new(); cases.len()];
+    for _ in 0..41 {
+        let b = time(&mut *cases[0]);
+        base.push(b);
+        for (k, f) in cases.iter_mut().enumerate() {
+            ratios[k].push(if k == 0 { 1.0 } else { time(&mut **f) / b });
+        }
+    }
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    (median(base), ratios.into_iter().map(median).collect())
+}
+
+/// A row whose ratio is a median of same-round ratios (see [`interleaved`]).
+fn ratio_row(what: &str, ratio: f64, anchor_name: &str, anchor: f64, target: &str) {
+    println!(
+        "{what:34} {:>10}   {anchor_name:42} {:>10}   ratio {ratio:6.3}x   target {target}",
+        human(ratio * anchor),
+        human(anchor),
+    );
+}
+
+/// The C rows: bench/c/canonical.c, compiled with the system's C compiler
+/// at -O2 beside whipple.c and the careful anchor in C, run on `pool`.
+fn c_rows(pool: &[Parameters]) -> Result<(), String> {
+    let root = whipple_tests::workspace_root();
+    let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
+    let data = dir.path().join("bicycles.bin");
+    let bytes: Vec<u8> = pool
+        .iter()
+        .flat_map(|p| p.to_array())
+        .flat_map(f64::to_ne_bytes)
+        .collect();
+    std::fs::write(&data, bytes).map_err(|e| e.to_string())?;
+    let exe = dir.path().join("canonical");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let built = std::process::Command::new(&cc)
+        .args(["-std=c99", "-O2", "-I"])
+        .arg(root.join("generated/c"))
+        .arg(root.join("bench/c/canonical.c"))
+        .arg(root.join("bench/c/careful.c"))
+        .arg(root.join("generated/c/whipple.c"))
+        .args(["-lm", "-o"])
+        .arg(&exe)
+        .status()
+        .map_err(|e| format!("{cc}: {e}"))?;
+    if !built.success() {
+        return Err(format!("{cc} failed"));
+    }
+    let out = std::process::Command::new(&exe)
+        .arg(&data)
+        .output()
+        .map_err(|e| e.to_string())?;
+    if !out.status.success() {
+        return Err(String::from_utf8_lossy(&out.stderr).into_owned());
+    }
+    let v: Vec<f64> = String::from_utf8_lossy(&out.stdout)
+        .split_whitespace()
+        .map(|x| x.parse().map_err(|_| format!("bad output `{x}`")))
+        .collect::<Result<_, _>>()?;
+    let [
+        anchor,
+        scalar,
+        s_lo,
+        s_hi,
+        many,
+        m_lo,
+        m_hi,
+        chunks,
+        c_lo,
+        c_hi,
+        worst,
+    ] = v[..]
+    else {
+        return Err("bad output".into());
+    };
+    ratio_row(
+        "C whipple_canonical (-O2)",
+        scalar,
+        "careful Appendix A in C (-O2)",
+        anchor,
+        "≤ 0.9x",
+    );
+    println!(
+        "  quartiles of the ratio {s_lo:.3}–{s_hi:.3}; largest relative difference {worst:.1e}"
+    );
+    ratio_row(
+        "C whipple_canonical_many / bicycle",
+        many,
+        "careful Appendix A in C (-O2)",
+        anchor,
+        "—",
+    );
+    println!("  quartiles {m_lo:.3}–{m_hi:.3}");
+    ratio_row(
+        "C whipple_canonical_chunks / bicycle",
+        chunks,
+        "careful Appendix A in C (-O2)",
+        anchor,
+        "—",
+    );
+    println!(
+        "  quartiles {c_lo:.3}–{c_hi:.3}; both batch paths equal whipple_canonical bit for bit (checked)"
+    );
+    Ok(())
 }
 
 fn row(what: &str, ours: f64, anchor_name: &str, anchor: f64, target: &str) {
@@ -163,19 +292,109 @@ fn main() {
         pool.len()
     );
 
-    let ours = per_call(&pool, |p| {
-        black_box(closed_forms::canonical(p));
+    // canonical(): against the careful anchor (the target) and the naive
+    // transcription; the batch paths against the scalar one.
+    let n = pool.len();
+    let lanes = ParameterLanes::chunks(&pool);
+    let mut chunk_out = Vec::new();
+    closed_forms::canonical_chunks_into(&lanes, &mut chunk_out);
+    let bit_for_bit = pool.iter().enumerate().all(|(b, p)| {
+        let one = closed_forms::canonical(p);
+        (0..16).all(|e| {
+            one[e / 4][e % 4].to_bits() == chunk_out[b / LANES][e / 4][e % 4].0[b % LANES].to_bits()
+        })
     });
-    let anchor = per_call(&pool, |p| {
-        black_box(appendix_a::canonical(p));
-    });
-    row(
-        "canonical() for one bicycle",
-        ours,
-        "hand-written Appendix A (tests crate)",
-        anchor,
-        "≤ 1.0x",
+    assert!(bit_for_bit, "canonical_chunks differs from canonical");
+    let mut sink = [[[0.0f64; 4]; 4]; 1];
+    let (careful_ns, r) = interleaved(
+        n,
+        &mut [
+            &mut || {
+                for p in &pool {
+                    black_box(careful::canonical::<f64>(black_box(p)));
+                }
+            },
+            &mut || {
+                for p in &pool {
+                    black_box(closed_forms::canonical(black_box(p)));
+                }
+            },
+            &mut || {
+                for p in &pool {
+                    black_box(appendix_a::canonical(black_box(p)));
+                }
+            },
+            &mut || {
+                closed_forms::canonical_chunks_into(black_box(&lanes), &mut chunk_out);
+                black_box(&chunk_out);
+            },
+            &mut || {
+                sink[0] = closed_forms::canonical_many(black_box(&pool))[n - 1];
+            },
+        ],
     );
+    black_box(sink);
+    ratio_row(
+        "canonical() for one bicycle",
+        r[1],
+        "careful hand-written Appendix A (honest)",
+        careful_ns,
+        "≤ 0.9x",
+    );
+    ratio_row(
+        "canonical() for one bicycle",
+        r[1] / r[2],
+        "naive transcription (tests crate)",
+        r[2] * careful_ns,
+        "—",
+    );
+    ratio_row(
+        "canonical_chunks, per bicycle",
+        r[3] / r[1],
+        "canonical() one at a time",
+        r[1] * careful_ns,
+        "≤ 0.333x (≥ 3x)",
+    );
+    println!(
+        "  chunks of {LANES} bicycles, structure of arrays in and out; the same bits as canonical() (checked)"
+    );
+    ratio_row(
+        "canonical_many (slice of Parameters)",
+        r[4] / r[1],
+        "canonical() one at a time",
+        r[1] * careful_ns,
+        "—",
+    );
+    let (_, ops) = careful::Counted::count(|| careful::canonical::<careful::Counted>(&pool[0]));
+    println!(
+        "  careful anchor, counted by running it: {} adds, {} multiplies, {} divides, {} negations, {} calls (sin, cos)",
+        ops.adds, ops.multiplies, ops.divides, ops.negations, ops.calls
+    );
+    let mut chunk_out = Vec::new();
+    let (scalar_ns, r) = interleaved(
+        n,
+        &mut [
+            &mut || {
+                for p in &pool {
+                    black_box(closed_forms::characteristic(black_box(p)));
+                }
+            },
+            &mut || {
+                closed_forms::characteristic_chunks_into(black_box(&lanes), &mut chunk_out);
+                black_box(&chunk_out);
+            },
+        ],
+    );
+    ratio_row(
+        "characteristic_chunks, per bicycle",
+        r[1],
+        "characteristic() one at a time",
+        scalar_ns,
+        "≤ 0.333x (≥ 3x)",
+    );
+    if let Err(e) = c_rows(&pool) {
+        println!("C rows skipped: {e}");
+    }
 
     let bicycles: Vec<Bicycle> = pool.iter().copied().map(Bicycle::from).collect();
     let ours = per_call(&bicycles, |b| {
@@ -246,43 +465,44 @@ fn main() {
         "≤ 50 µs",
     );
 
-    println!("\nparameter study: stable speed range of N random bicycles, rayon across cores");
-    // Warm the thread pool up first, so that N = 1e3 does not pay for it.
-    let warm: Vec<Bicycle> = RandomBicycles::new(Space::Typical, 9)
-        .take(1000)
-        .map(Bicycle::from)
-        .collect();
-    black_box(
-        warm.par_iter()
-            .map(|p| p.stable_speeds(10.0).len())
-            .sum::<usize>(),
+    println!(
+        "\nparameter study: stable speed ranges below 10 m/s of N random bicycles, on every core"
     );
+    // Warm the thread pool up first, so that N = 1e3 does not pay for it.
+    let warm: Vec<Parameters> = RandomBicycles::new(Space::Typical, 9).take(1000).collect();
+    black_box(whipple::stable_speeds_many(&warm, 10.0));
     let mut per_bicycle = Vec::new();
     for n in [1_000usize, 10_000, 100_000, 1_000_000] {
-        let bicycles: Vec<Bicycle> = RandomBicycles::new(Space::Typical, n as u64)
+        let pool: Vec<Parameters> = RandomBicycles::new(Space::Typical, n as u64)
             .take(n)
-            .map(Bicycle::from)
             .collect();
-        // Small studies run repeatedly (the median run counts), so every N
-        // does about a million bicycles of work.
-        let runs = (2_000_000 / n).clamp(3, 1001);
-        let mut samples = Vec::with_capacity(runs);
+        let bicycles: Vec<Bicycle> = pool.iter().copied().map(Bicycle::from).collect();
         let mut stable = 0;
-        for _ in 0..runs {
-            let start = Instant::now();
-            stable = bicycles
-                .par_iter()
-                .filter(|p| !p.stable_speeds(10.0).is_empty())
-                .count();
-            samples.push(start.elapsed().as_nanos() as f64);
-        }
-        samples.sort_by(f64::total_cmp);
-        let ns = samples[runs / 2];
-        per_bicycle.push(ns / n as f64);
+        let (one_at_a_time, r) = interleaved(
+            n,
+            &mut [
+                &mut || {
+                    black_box(
+                        bicycles
+                            .par_iter()
+                            .filter(|b| !b.stable_speeds(10.0).is_empty())
+                            .count(),
+                    );
+                },
+                &mut || {
+                    stable = whipple::stable_speeds_many(black_box(&pool), 10.0)
+                        .iter()
+                        .filter(|r| !r.is_empty())
+                        .count();
+                },
+            ],
+        );
+        per_bicycle.push(r[1] * one_at_a_time);
         println!(
-            "  N = {n:>9}   {:>10} per study (median of {runs:>4})   {:>10} per bicycle   {:5.1}% self-stable below 10 m/s",
-            human(ns),
-            human(ns / n as f64),
+            "  N = {n:>9}   stable_speeds_many {:>10} per bicycle   Bicycle::stable_speeds in par_iter {:>10}   ratio {:.3}x   {:5.1}% self-stable",
+            human(r[1] * one_at_a_time),
+            human(one_at_a_time),
+            r[1],
             100.0 * stable as f64 / n as f64
         );
     }
@@ -293,4 +513,56 @@ fn main() {
         "  time per bicycle from N = 1e3 to 1e6 varies by {:.2}x",
         hi / lo
     );
+
+    println!(
+        "\ndesign atlas: N random bicycles generated and studied in chunks of {ATLAS_CHUNK} on every core (memory flat in N)"
+    );
+    let mut per_bicycle = Vec::new();
+    for n in [100_000usize, 1_000_000, 10_000_000] {
+        let start = Instant::now();
+        let (stable, width) = atlas(n);
+        let t = start.elapsed().as_secs_f64();
+        per_bicycle.push(t / n as f64);
+        println!(
+            "  N = {n:>10}   {:>8.2} s   {:>10} per bicycle   {:5.1}% self-stable, mean stable width {:.3} m/s   target for 1e7: < 30 s",
+            t,
+            human(t * 1e9 / n as f64),
+            100.0 * stable as f64 / n as f64,
+            width / n as f64
+        );
+    }
+    let (lo, hi) = per_bicycle
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    println!(
+        "  time per bicycle from N = 1e5 to 1e7 varies by {:.2}x",
+        hi / lo
+    );
+}
+
+/// Bicycles per chunk of the atlas.
+const ATLAS_CHUNK: usize = 4096;
+
+/// The stable speed ranges below 10 m/s of `n` random typical bicycles,
+/// each chunk generated from its own seed and studied where it is made:
+/// how many are self-stable somewhere, and the sum of the widths.
+fn atlas(n: usize) -> (usize, f64) {
+    (0..n.div_ceil(ATLAS_CHUNK))
+        .into_par_iter()
+        .map(|k| {
+            let m = ATLAS_CHUNK.min(n - k * ATLAS_CHUNK);
+            let bicycles: Vec<Parameters> = RandomBicycles::new(Space::Typical, 1 << 40 | k as u64)
+                .take(m)
+                .collect();
+            whipple::stable_speeds_many(&bicycles, 10.0).iter().fold(
+                (0, 0.0),
+                |(stable, width), r| {
+                    (
+                        stable + usize::from(!r.is_empty()),
+                        width + r.iter().map(|(a, b)| b - a).sum::<f64>(),
+                    )
+                },
+            )
+        })
+        .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1))
 }

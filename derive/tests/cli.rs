@@ -156,7 +156,14 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
             .any(|l| l.contains("capsize v_c²") && l.trim_start().starts_with("agree")),
         "{out}"
     );
-    assert!(out.contains("all 39 checks agree exactly"), "{out}");
+    for program in ["canonical() code", "characteristic() code"] {
+        assert!(
+            out.lines()
+                .any(|l| l.contains(program) && l.trim_start().starts_with("agree")),
+            "{out}"
+        );
+    }
+    assert!(out.contains("all 41 checks agree exactly"), "{out}");
 }
 
 #[test]

@@ -19,7 +19,15 @@ static double whipple_sq(double x)
  * elsewhere, and for NaN and infinities, the C library's. The same
  * computation as whipple-generated's lanes::sin_cos, operation for
  * operation. */
-static void whipple_sin_cos(double x, double *s, double *c)
+static void whipple_sin_cos_libm(double x, double *s, double *c)
+{
+    *s = sin(x);
+    *c = cos(x);
+}
+
+/* The kernel alone, for |x| <= 3 pi/4 (wrong beyond): no branch, so that
+ * a loop over bicycles that calls it vectorizes. */
+static inline void whipple_sin_cos_kernel(double x, double *s, double *c)
 {
     static const double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
                         S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
@@ -27,13 +35,9 @@ static void whipple_sin_cos(double x, double *s, double *c)
     static const double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
                         C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                         C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-    double a = fabs(x), r, z, ks, kc, hz, w;
+    const double a = fabs(x);
+    double r, z, ks, kc, hz, w;
     int folded;
-    if (!(a <= 2.356194490192345)) {
-        *s = sin(x);
-        *c = cos(x);
-        return;
-    }
     folded = a > 0.78539816339744830962;
     r = folded ? (1.5707963267948966 - a) + 6.123233995736766e-17 : a;
     z = r * r;
@@ -43,6 +47,85 @@ static void whipple_sin_cos(double x, double *s, double *c)
     kc = w + (((1.0 - w) - hz) + z * (z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))))));
     *s = copysign(folded ? kc : ks, x);
     *c = folded ? ks : kc;
+}
+
+static inline int whipple_in_kernel(double x)
+{
+    return fabs(x) <= 2.356194490192345;
+}
+
+static inline void whipple_sin_cos(double x, double *s, double *c)
+{
+    if (whipple_in_kernel(x)) {
+        whipple_sin_cos_kernel(x, s, c);
+    } else {
+        whipple_sin_cos_libm(x, s, c);
+    }
+}
+
+void whipple_lane(const whipple_parameter_lanes *p, int i, whipple_parameters *out)
+{
+    out->w = p->w[i];
+    out->c = p->c[i];
+    out->lambda = p->lambda[i];
+    out->g = p->g[i];
+    out->r_r = p->r_r[i];
+    out->m_r = p->m_r[i];
+    out->i_rxx = p->i_rxx[i];
+    out->i_ryy = p->i_ryy[i];
+    out->x_b = p->x_b[i];
+    out->z_b = p->z_b[i];
+    out->m_b = p->m_b[i];
+    out->i_bxx = p->i_bxx[i];
+    out->i_byy = p->i_byy[i];
+    out->i_bzz = p->i_bzz[i];
+    out->i_bxz = p->i_bxz[i];
+    out->x_h = p->x_h[i];
+    out->z_h = p->z_h[i];
+    out->m_h = p->m_h[i];
+    out->i_hxx = p->i_hxx[i];
+    out->i_hyy = p->i_hyy[i];
+    out->i_hzz = p->i_hzz[i];
+    out->i_hxz = p->i_hxz[i];
+    out->r_f = p->r_f[i];
+    out->m_f = p->m_f[i];
+    out->i_fxx = p->i_fxx[i];
+    out->i_fyy = p->i_fyy[i];
+}
+
+void whipple_gather(const whipple_parameters p[], size_t n, whipple_parameter_lanes *out)
+{
+    int i;
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        /* Lanes beyond n repeat the last bicycle (NaN when n is 0). */
+        const whipple_parameters *const b = n == 0 ? NULL : &p[(size_t)i < n ? (size_t)i : n - 1];
+        out->w[i] = b ? b->w : NAN;
+        out->c[i] = b ? b->c : NAN;
+        out->lambda[i] = b ? b->lambda : NAN;
+        out->g[i] = b ? b->g : NAN;
+        out->r_r[i] = b ? b->r_r : NAN;
+        out->m_r[i] = b ? b->m_r : NAN;
+        out->i_rxx[i] = b ? b->i_rxx : NAN;
+        out->i_ryy[i] = b ? b->i_ryy : NAN;
+        out->x_b[i] = b ? b->x_b : NAN;
+        out->z_b[i] = b ? b->z_b : NAN;
+        out->m_b[i] = b ? b->m_b : NAN;
+        out->i_bxx[i] = b ? b->i_bxx : NAN;
+        out->i_byy[i] = b ? b->i_byy : NAN;
+        out->i_bzz[i] = b ? b->i_bzz : NAN;
+        out->i_bxz[i] = b ? b->i_bxz : NAN;
+        out->x_h[i] = b ? b->x_h : NAN;
+        out->z_h[i] = b ? b->z_h : NAN;
+        out->m_h[i] = b ? b->m_h : NAN;
+        out->i_hxx[i] = b ? b->i_hxx : NAN;
+        out->i_hyy[i] = b ? b->i_hyy : NAN;
+        out->i_hzz[i] = b ? b->i_hzz : NAN;
+        out->i_hxz[i] = b ? b->i_hxz : NAN;
+        out->r_f[i] = b ? b->r_f : NAN;
+        out->m_f[i] = b ? b->m_f : NAN;
+        out->i_fxx[i] = b ? b->i_fxx : NAN;
+        out->i_fyy[i] = b ? b->i_fyy : NAN;
+    }
 }
 
 const char *whipple_version(void)
@@ -191,296 +274,133 @@ void whipple_canonical(const whipple_parameters *p,
     }
 }
 
-/* whipple_canonical of WHIPPLE_LANES bicycles, each statement a loop over
- * them that the compiler can vectorize. */
-static void whipple_canonical_lanes(const whipple_parameters *p, double out[][4][4])
+/* The lanes of a chunk whose lambda the kernel does not cover, one at a
+ * time with the C library's sine and cosine. */
+static void whipple_canonical_redo(const whipple_parameter_lanes *p, double out[4][4][WHIPPLE_LANES])
 {
-    double sin_lambda[WHIPPLE_LANES], cos_lambda[WHIPPLE_LANES];
-    double p_w[WHIPPLE_LANES];
-    double p_c[WHIPPLE_LANES];
-    double p_lambda[WHIPPLE_LANES];
-    double p_r_r[WHIPPLE_LANES];
-    double p_m_r[WHIPPLE_LANES];
-    double p_i_rxx[WHIPPLE_LANES];
-    double p_i_ryy[WHIPPLE_LANES];
-    double p_x_b[WHIPPLE_LANES];
-    double p_z_b[WHIPPLE_LANES];
-    double p_m_b[WHIPPLE_LANES];
-    double p_i_bxx[WHIPPLE_LANES];
-    double p_i_bzz[WHIPPLE_LANES];
-    double p_i_bxz[WHIPPLE_LANES];
-    double p_x_h[WHIPPLE_LANES];
-    double p_z_h[WHIPPLE_LANES];
-    double p_m_h[WHIPPLE_LANES];
-    double p_i_hxx[WHIPPLE_LANES];
-    double p_i_hzz[WHIPPLE_LANES];
-    double p_i_hxz[WHIPPLE_LANES];
-    double p_r_f[WHIPPLE_LANES];
-    double p_m_f[WHIPPLE_LANES];
-    double p_i_fxx[WHIPPLE_LANES];
-    double p_i_fyy[WHIPPLE_LANES];
-    double m_r_r_r[WHIPPLE_LANES];
-    double m_h_x_h[WHIPPLE_LANES];
-    double m_f_w[WHIPPLE_LANES];
-    double m_b_z_b[WHIPPLE_LANES];
-    double m_b_x_b[WHIPPLE_LANES];
-    double m_h_z_h[WHIPPLE_LANES];
-    double m_f_r_f[WHIPPLE_LANES];
-    double inv_r_f[WHIPPLE_LANES];
-    double inv_r_r[WHIPPLE_LANES];
-    double inv_w[WHIPPLE_LANES];
-    double cos_lambda_over_w[WHIPPLE_LANES];
-    double mu[WHIPPLE_LANES];
-    double m_t_z_t[WHIPPLE_LANES];
-    double i_txx[WHIPPLE_LANES];
-    double i_txz[WHIPPLE_LANES];
-    double i_rzz[WHIPPLE_LANES];
-    double i_fzz[WHIPPLE_LANES];
-    double i_tzz[WHIPPLE_LANES];
-    double m_a[WHIPPLE_LANES];
-    double inv_m_a[WHIPPLE_LANES];
-    double m_a_x_a[WHIPPLE_LANES];
-    double x_a[WHIPPLE_LANES];
-    double m_a_z_a[WHIPPLE_LANES];
-    double z_a[WHIPPLE_LANES];
-    double i_axx[WHIPPLE_LANES];
-    double i_axx_sin_lambda[WHIPPLE_LANES];
-    double i_axz[WHIPPLE_LANES];
-    double i_axz_cos_lambda[WHIPPLE_LANES];
-    double i_azz[WHIPPLE_LANES];
-    double i_azz_cos_lambda[WHIPPLE_LANES];
-    double u_a[WHIPPLE_LANES];
-    double i_a_lambda_lambda[WHIPPLE_LANES];
-    double i_a_lambda_x[WHIPPLE_LANES];
-    double i_a_lambda_z[WHIPPLE_LANES];
-    double s_r[WHIPPLE_LANES];
-    double s_f[WHIPPLE_LANES];
-    double s_t[WHIPPLE_LANES];
-    double s_a[WHIPPLE_LANES];
-    double m_phi_phi[WHIPPLE_LANES];
-    double m_phi_delta[WHIPPLE_LANES];
-    double m_delta_delta[WHIPPLE_LANES];
-    double c1_phi_delta[WHIPPLE_LANES];
-    double c1_delta_phi[WHIPPLE_LANES];
-    double c1_delta_delta[WHIPPLE_LANES];
-    double k0_phi_phi[WHIPPLE_LANES];
-    double k0_phi_delta[WHIPPLE_LANES];
-    double k0_delta_delta[WHIPPLE_LANES];
-    double k2_phi_delta[WHIPPLE_LANES];
-    double k2_delta_delta[WHIPPLE_LANES];
+    int i, r, k;
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        if (!whipple_in_kernel(p->lambda[i])) {
+            whipple_parameters one;
+            double m[4][4];
+            whipple_lane(p, i, &one);
+            whipple_canonical(&one, m[0], m[1], m[2], m[3]);
+            for (r = 0; r < 4; r++) {
+                for (k = 0; k < 4; k++) {
+                    out[r][k][i] = m[r][k];
+                }
+            }
+        }
+    }
+}
+
+void whipple_canonical_chunks(size_t n, const whipple_parameter_lanes lanes[],
+                        double out[][4][4][WHIPPLE_LANES])
+{
+    size_t c;
     int i;
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        p_w[i] = p[i].w;
-        p_c[i] = p[i].c;
-        p_lambda[i] = p[i].lambda;
-        p_r_r[i] = p[i].r_r;
-        p_m_r[i] = p[i].m_r;
-        p_i_rxx[i] = p[i].i_rxx;
-        p_i_ryy[i] = p[i].i_ryy;
-        p_x_b[i] = p[i].x_b;
-        p_z_b[i] = p[i].z_b;
-        p_m_b[i] = p[i].m_b;
-        p_i_bxx[i] = p[i].i_bxx;
-        p_i_bzz[i] = p[i].i_bzz;
-        p_i_bxz[i] = p[i].i_bxz;
-        p_x_h[i] = p[i].x_h;
-        p_z_h[i] = p[i].z_h;
-        p_m_h[i] = p[i].m_h;
-        p_i_hxx[i] = p[i].i_hxx;
-        p_i_hzz[i] = p[i].i_hzz;
-        p_i_hxz[i] = p[i].i_hxz;
-        p_r_f[i] = p[i].r_f;
-        p_m_f[i] = p[i].m_f;
-        p_i_fxx[i] = p[i].i_fxx;
-        p_i_fyy[i] = p[i].i_fyy;
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        whipple_sin_cos(p_lambda[i], &sin_lambda[i], &cos_lambda[i]);
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_r_r_r[i] = p_r_r[i] * p_m_r[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_h_x_h[i] = p_x_h[i] * p_m_h[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_f_w[i] = p_w[i] * p_m_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_b_z_b[i] = p_z_b[i] * p_m_b[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_b_x_b[i] = p_x_b[i] * p_m_b[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_h_z_h[i] = p_z_h[i] * p_m_h[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_f_r_f[i] = p_r_f[i] * p_m_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        inv_r_f[i] = 1.0 / p_r_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        inv_r_r[i] = 1.0 / p_r_r[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        inv_w[i] = 1.0 / p_w[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        cos_lambda_over_w[i] = inv_w[i] * cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        mu[i] = p_c[i] * cos_lambda_over_w[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_t_z_t[i] = m_h_z_h[i] + m_b_z_b[i] - m_f_r_f[i] - m_r_r_r[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_txx[i] = p_r_r[i] * m_r_r_r[i] + p_i_rxx[i] + p_z_b[i] * m_b_z_b[i] + p_i_bxx[i] + p_z_h[i] * m_h_z_h[i] + p_i_hxx[i] + p_r_f[i] * m_f_r_f[i] + p_i_fxx[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_txz[i] = p_w[i] * m_f_r_f[i] + p_i_bxz[i] + p_i_hxz[i] - p_z_b[i] * m_b_x_b[i] - p_x_h[i] * m_h_z_h[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_rzz[i] = p_i_rxx[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_fzz[i] = p_i_fxx[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_tzz[i] = p_w[i] * m_f_w[i] + p_x_b[i] * m_b_x_b[i] + p_i_bzz[i] + p_x_h[i] * m_h_x_h[i] + p_i_hzz[i] + i_rzz[i] + i_fzz[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_a[i] = p_m_h[i] + p_m_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        inv_m_a[i] = 1.0 / m_a[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_a_x_a[i] = m_f_w[i] + m_h_x_h[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        x_a[i] = inv_m_a[i] * m_a_x_a[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_a_z_a[i] = m_h_z_h[i] - m_f_r_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        z_a[i] = inv_m_a[i] * m_a_z_a[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_axx[i] = p_m_h[i] * whipple_sq(p_z_h[i] - z_a[i]) + p_i_hxx[i] + p_m_f[i] * whipple_sq(p_r_f[i] + z_a[i]) + p_i_fxx[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_axx_sin_lambda[i] = i_axx[i] * sin_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_axz[i] = p_i_hxz[i] + p_m_f[i] * (p_w[i] - x_a[i]) * (p_r_f[i] + z_a[i]) - p_m_h[i] * (p_x_h[i] - x_a[i]) * (p_z_h[i] - z_a[i]);
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_axz_cos_lambda[i] = i_axz[i] * cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_azz[i] = p_m_h[i] * whipple_sq(p_x_h[i] - x_a[i]) + p_i_hzz[i] + p_m_f[i] * whipple_sq(p_w[i] - x_a[i]) + i_fzz[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_azz_cos_lambda[i] = i_azz[i] * cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        u_a[i] = (x_a[i] - p_w[i] - p_c[i]) * cos_lambda[i] - z_a[i] * sin_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_a_lambda_lambda[i] = m_a[i] * whipple_sq(u_a[i]) + i_axx_sin_lambda[i] * sin_lambda[i] + 2.0 * i_axz_cos_lambda[i] * sin_lambda[i] + i_azz_cos_lambda[i] * cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_a_lambda_x[i] = i_axx_sin_lambda[i] + i_axz_cos_lambda[i] - u_a[i] * m_a_z_a[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_a_lambda_z[i] = i_axz[i] * sin_lambda[i] + u_a[i] * m_a_x_a[i] + i_azz_cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        s_r[i] = p_i_ryy[i] * inv_r_r[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        s_f[i] = p_i_fyy[i] * inv_r_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        s_t[i] = s_r[i] + s_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        s_a[i] = p_m_h[i] * ((p_c[i] * (p_x_h[i] * inv_w[i] - 1.0) + p_x_h[i] - p_w[i]) * cos_lambda[i] - p_z_h[i] * sin_lambda[i]) + mu[i] * m_b_x_b[i] + m_f_r_f[i] * sin_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_phi_phi[i] = i_txx[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_phi_delta[i] = i_txz[i] * mu[i] + i_a_lambda_x[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_delta_delta[i] = i_a_lambda_lambda[i] + mu[i] * (i_tzz[i] * mu[i] + 2.0 * i_a_lambda_z[i]);
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        c1_phi_delta[i] = mu[i] * (s_t[i] - m_t_z_t[i]) + (i_txz[i] * inv_w[i] + s_f[i]) * cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        c1_delta_phi[i] = -(mu[i] * s_t[i] + s_f[i] * cos_lambda[i]);
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        c1_delta_delta[i] = i_a_lambda_z[i] * cos_lambda_over_w[i] + mu[i] * (i_tzz[i] * cos_lambda_over_w[i] + s_a[i]);
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        k0_phi_phi[i] = m_t_z_t[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        k0_phi_delta[i] = -s_a[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        k0_delta_delta[i] = -s_a[i] * sin_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        k2_phi_delta[i] = cos_lambda_over_w[i] * (s_t[i] - m_t_z_t[i]);
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        k2_delta_delta[i] = cos_lambda_over_w[i] * (s_f[i] * sin_lambda[i] + s_a[i]);
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        out[i][0][0] = m_phi_phi[i];
-        out[i][0][1] = m_phi_delta[i];
-        out[i][0][2] = m_phi_delta[i];
-        out[i][0][3] = m_delta_delta[i];
-        out[i][1][0] = 0.0;
-        out[i][1][1] = c1_phi_delta[i];
-        out[i][1][2] = c1_delta_phi[i];
-        out[i][1][3] = c1_delta_delta[i];
-        out[i][2][0] = k0_phi_phi[i];
-        out[i][2][1] = k0_phi_delta[i];
-        out[i][2][2] = k0_phi_delta[i];
-        out[i][2][3] = k0_delta_delta[i];
-        out[i][3][0] = 0.0;
-        out[i][3][1] = k2_phi_delta[i];
-        out[i][3][2] = 0.0;
-        out[i][3][3] = k2_delta_delta[i];
+    for (c = 0; c < n; c++) {
+        const whipple_parameter_lanes *const p = &lanes[c];
+        for (i = 0; i < WHIPPLE_LANES; i++) {
+            double sin_lambda, cos_lambda;
+            whipple_sin_cos_kernel(p->lambda[i], &sin_lambda, &cos_lambda);
+            {
+                const double m_r_r_r = p->r_r[i] * p->m_r[i];
+                const double m_h_x_h = p->x_h[i] * p->m_h[i];
+                const double m_f_w = p->w[i] * p->m_f[i];
+                const double m_b_z_b = p->z_b[i] * p->m_b[i];
+                const double m_b_x_b = p->x_b[i] * p->m_b[i];
+                const double m_h_z_h = p->z_h[i] * p->m_h[i];
+                const double m_f_r_f = p->r_f[i] * p->m_f[i];
+                const double inv_r_f = 1.0 / p->r_f[i];
+                const double inv_r_r = 1.0 / p->r_r[i];
+                const double inv_w = 1.0 / p->w[i];
+                const double cos_lambda_over_w = inv_w * cos_lambda;
+                const double mu = p->c[i] * cos_lambda_over_w;
+                const double m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+                const double i_txx = p->r_r[i] * m_r_r_r + p->i_rxx[i] + p->z_b[i] * m_b_z_b + p->i_bxx[i] + p->z_h[i] * m_h_z_h + p->i_hxx[i] + p->r_f[i] * m_f_r_f + p->i_fxx[i];
+                const double i_txz = p->w[i] * m_f_r_f + p->i_bxz[i] + p->i_hxz[i] - p->z_b[i] * m_b_x_b - p->x_h[i] * m_h_z_h;
+                const double i_rzz = p->i_rxx[i];
+                const double i_fzz = p->i_fxx[i];
+                const double i_tzz = p->w[i] * m_f_w + p->x_b[i] * m_b_x_b + p->i_bzz[i] + p->x_h[i] * m_h_x_h + p->i_hzz[i] + i_rzz + i_fzz;
+                const double m_a = p->m_h[i] + p->m_f[i];
+                const double inv_m_a = 1.0 / m_a;
+                const double m_a_x_a = m_f_w + m_h_x_h;
+                const double x_a = inv_m_a * m_a_x_a;
+                const double m_a_z_a = m_h_z_h - m_f_r_f;
+                const double z_a = inv_m_a * m_a_z_a;
+                const double i_axx = p->m_h[i] * whipple_sq(p->z_h[i] - z_a) + p->i_hxx[i] + p->m_f[i] * whipple_sq(p->r_f[i] + z_a) + p->i_fxx[i];
+                const double i_axx_sin_lambda = i_axx * sin_lambda;
+                const double i_axz = p->i_hxz[i] + p->m_f[i] * (p->w[i] - x_a) * (p->r_f[i] + z_a) - p->m_h[i] * (p->x_h[i] - x_a) * (p->z_h[i] - z_a);
+                const double i_axz_cos_lambda = i_axz * cos_lambda;
+                const double i_azz = p->m_h[i] * whipple_sq(p->x_h[i] - x_a) + p->i_hzz[i] + p->m_f[i] * whipple_sq(p->w[i] - x_a) + i_fzz;
+                const double i_azz_cos_lambda = i_azz * cos_lambda;
+                const double u_a = (x_a - p->w[i] - p->c[i]) * cos_lambda - z_a * sin_lambda;
+                const double i_a_lambda_lambda = m_a * whipple_sq(u_a) + i_axx_sin_lambda * sin_lambda + 2.0 * i_axz_cos_lambda * sin_lambda + i_azz_cos_lambda * cos_lambda;
+                const double i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a;
+                const double i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda;
+                const double s_r = p->i_ryy[i] * inv_r_r;
+                const double s_f = p->i_fyy[i] * inv_r_f;
+                const double s_t = s_r + s_f;
+                const double s_a = p->m_h[i] * ((p->c[i] * (p->x_h[i] * inv_w - 1.0) + p->x_h[i] - p->w[i]) * cos_lambda - p->z_h[i] * sin_lambda) + mu * m_b_x_b + m_f_r_f * sin_lambda;
+                const double m_phi_phi = i_txx;
+                const double m_phi_delta = i_txz * mu + i_a_lambda_x;
+                const double m_delta_delta = i_a_lambda_lambda + mu * (i_tzz * mu + 2.0 * i_a_lambda_z);
+                const double c1_phi_delta = mu * (s_t - m_t_z_t) + (i_txz * inv_w + s_f) * cos_lambda;
+                const double c1_delta_phi = -(mu * s_t + s_f * cos_lambda);
+                const double c1_delta_delta = i_a_lambda_z * cos_lambda_over_w + mu * (i_tzz * cos_lambda_over_w + s_a);
+                const double k0_phi_phi = m_t_z_t;
+                const double k0_phi_delta = -s_a;
+                const double k0_delta_delta = -s_a * sin_lambda;
+                const double k2_phi_delta = cos_lambda_over_w * (s_t - m_t_z_t);
+                const double k2_delta_delta = cos_lambda_over_w * (s_f * sin_lambda + s_a);
+                out[c][0][0][i] = m_phi_phi;
+                out[c][0][1][i] = m_phi_delta;
+                out[c][0][2][i] = m_phi_delta;
+                out[c][0][3][i] = m_delta_delta;
+                out[c][1][0][i] = 0.0;
+                out[c][1][1][i] = c1_phi_delta;
+                out[c][1][2][i] = c1_delta_phi;
+                out[c][1][3][i] = c1_delta_delta;
+                out[c][2][0][i] = k0_phi_phi;
+                out[c][2][1][i] = k0_phi_delta;
+                out[c][2][2][i] = k0_phi_delta;
+                out[c][2][3][i] = k0_delta_delta;
+                out[c][3][0][i] = 0.0;
+                out[c][3][1][i] = k2_phi_delta;
+                out[c][3][2][i] = 0.0;
+                out[c][3][3][i] = k2_delta_delta;
+            }
+        }
+        for (i = 0; i < WHIPPLE_LANES; i++) {
+            if (!whipple_in_kernel(p->lambda[i])) {
+                whipple_canonical_redo(p, out[c]);
+                break;
+            }
+        }
     }
 }
 
 void whipple_canonical_many(size_t n, const whipple_parameters p[], double out[][4][4])
 {
-    whipple_parameters pad[WHIPPLE_LANES];
-    double tail[WHIPPLE_LANES][4][4];
-    size_t k = 0, i;
-    for (; k + WHIPPLE_LANES <= n; k += WHIPPLE_LANES) {
-        whipple_canonical_lanes(p + k, out + k);
+    size_t k, i;
+    for (k = 0; k < n; k += WHIPPLE_LANES) {
+        whipple_parameter_lanes lanes;
+        double chunk[1][4][4][WHIPPLE_LANES];
+        const size_t m = n - k < WHIPPLE_LANES ? n - k : WHIPPLE_LANES;
+        int r, j;
+        whipple_gather(p + k, m, &lanes);
+        whipple_canonical_chunks(1, &lanes, chunk);
+        for (i = 0; i < m; i++) {
+            for (r = 0; r < 4; r++) {
+                for (j = 0; j < 4; j++) {
+                    out[k + i][r][j] = chunk[0][r][j][i];
+                }
+            }
+        }
     }
-    if (k == n) {
-        return;
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        pad[i] = p[k + i < n ? k + i : n - 1];
-    }
-    whipple_canonical_lanes(pad, tail);
-    memcpy(out + k, tail, (n - k) * sizeof tail[0]);
 }
+
 
 /* m_phi_phi (A.20): entry of whipple_canonical */
 double whipple_m_phi_phi(const whipple_parameters *p)
@@ -704,318 +624,143 @@ void whipple_characteristic(const whipple_parameters *p, double a[5][5])
     }
 }
 
-/* whipple_characteristic of WHIPPLE_LANES bicycles, like
- * whipple_canonical_lanes. */
-static void whipple_characteristic_lanes(const whipple_parameters *p, double out[][5][5])
+/* The lanes of a chunk whose lambda the kernel does not cover, one at a
+ * time with the C library's sine and cosine. */
+static void whipple_characteristic_redo(const whipple_parameter_lanes *p, double out[5][5][WHIPPLE_LANES])
 {
-    double sin_lambda[WHIPPLE_LANES], cos_lambda[WHIPPLE_LANES];
-    double p_w[WHIPPLE_LANES];
-    double p_c[WHIPPLE_LANES];
-    double p_lambda[WHIPPLE_LANES];
-    double p_g[WHIPPLE_LANES];
-    double p_r_r[WHIPPLE_LANES];
-    double p_m_r[WHIPPLE_LANES];
-    double p_i_rxx[WHIPPLE_LANES];
-    double p_i_ryy[WHIPPLE_LANES];
-    double p_x_b[WHIPPLE_LANES];
-    double p_z_b[WHIPPLE_LANES];
-    double p_m_b[WHIPPLE_LANES];
-    double p_i_bxx[WHIPPLE_LANES];
-    double p_i_bzz[WHIPPLE_LANES];
-    double p_i_bxz[WHIPPLE_LANES];
-    double p_x_h[WHIPPLE_LANES];
-    double p_z_h[WHIPPLE_LANES];
-    double p_m_h[WHIPPLE_LANES];
-    double p_i_hxx[WHIPPLE_LANES];
-    double p_i_hzz[WHIPPLE_LANES];
-    double p_i_hxz[WHIPPLE_LANES];
-    double p_r_f[WHIPPLE_LANES];
-    double p_m_f[WHIPPLE_LANES];
-    double p_i_fxx[WHIPPLE_LANES];
-    double p_i_fyy[WHIPPLE_LANES];
-    double m_r_r_r[WHIPPLE_LANES];
-    double m_h_x_h[WHIPPLE_LANES];
-    double m_f_w[WHIPPLE_LANES];
-    double m_b_z_b[WHIPPLE_LANES];
-    double m_b_x_b[WHIPPLE_LANES];
-    double m_h_z_h[WHIPPLE_LANES];
-    double m_f_r_f[WHIPPLE_LANES];
-    double inv_r_f[WHIPPLE_LANES];
-    double inv_r_r[WHIPPLE_LANES];
-    double inv_w[WHIPPLE_LANES];
-    double cos_lambda_over_w[WHIPPLE_LANES];
-    double cos_lambda_over_w_g[WHIPPLE_LANES];
-    double m_t_z_t[WHIPPLE_LANES];
-    double i_txx[WHIPPLE_LANES];
-    double i_txz[WHIPPLE_LANES];
-    double i_txz_over_w[WHIPPLE_LANES];
-    double i_rzz[WHIPPLE_LANES];
-    double i_fzz[WHIPPLE_LANES];
-    double i_tzz[WHIPPLE_LANES];
-    double m_a[WHIPPLE_LANES];
-    double inv_m_a[WHIPPLE_LANES];
-    double m_a_x_a[WHIPPLE_LANES];
-    double x_a[WHIPPLE_LANES];
-    double m_a_z_a[WHIPPLE_LANES];
-    double z_a[WHIPPLE_LANES];
-    double i_axx[WHIPPLE_LANES];
-    double i_axx_sin_lambda[WHIPPLE_LANES];
-    double i_axz[WHIPPLE_LANES];
-    double i_axz_cos_lambda[WHIPPLE_LANES];
-    double i_azz[WHIPPLE_LANES];
-    double i_azz_cos_lambda[WHIPPLE_LANES];
-    double u_a[WHIPPLE_LANES];
-    double i_a_lambda_lambda[WHIPPLE_LANES];
-    double i_a_lambda_x[WHIPPLE_LANES];
-    double i_a_lambda_x_over_w[WHIPPLE_LANES];
-    double i_a_lambda_z[WHIPPLE_LANES];
-    double w_mu[WHIPPLE_LANES];
-    double mu[WHIPPLE_LANES];
-    double i_tzz_mu[WHIPPLE_LANES];
-    double s_r[WHIPPLE_LANES];
-    double s_f[WHIPPLE_LANES];
-    double s_f_sin_lambda[WHIPPLE_LANES];
-    double s_f_cos_lambda[WHIPPLE_LANES];
-    double s_t[WHIPPLE_LANES];
-    double s_a[WHIPPLE_LANES];
-    double i_txx_s_a[WHIPPLE_LANES];
-    double m_phi_phi[WHIPPLE_LANES];
-    double m_phi_delta[WHIPPLE_LANES];
-    double m_delta_delta[WHIPPLE_LANES];
-    double k0_phi_phi[WHIPPLE_LANES];
-    double k0_phi_delta[WHIPPLE_LANES];
-    double k0_delta_delta[WHIPPLE_LANES];
+    int i, r, k;
+    for (i = 0; i < WHIPPLE_LANES; i++) {
+        if (!whipple_in_kernel(p->lambda[i])) {
+            whipple_parameters one;
+            double m[5][5];
+            whipple_lane(p, i, &one);
+            whipple_characteristic(&one, m);
+            for (r = 0; r < 5; r++) {
+                for (k = 0; k < 5; k++) {
+                    out[r][k][i] = m[r][k];
+                }
+            }
+        }
+    }
+}
+
+void whipple_characteristic_chunks(size_t n, const whipple_parameter_lanes lanes[],
+                        double out[][5][5][WHIPPLE_LANES])
+{
+    size_t c;
     int i;
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        p_w[i] = p[i].w;
-        p_c[i] = p[i].c;
-        p_lambda[i] = p[i].lambda;
-        p_g[i] = p[i].g;
-        p_r_r[i] = p[i].r_r;
-        p_m_r[i] = p[i].m_r;
-        p_i_rxx[i] = p[i].i_rxx;
-        p_i_ryy[i] = p[i].i_ryy;
-        p_x_b[i] = p[i].x_b;
-        p_z_b[i] = p[i].z_b;
-        p_m_b[i] = p[i].m_b;
-        p_i_bxx[i] = p[i].i_bxx;
-        p_i_bzz[i] = p[i].i_bzz;
-        p_i_bxz[i] = p[i].i_bxz;
-        p_x_h[i] = p[i].x_h;
-        p_z_h[i] = p[i].z_h;
-        p_m_h[i] = p[i].m_h;
-        p_i_hxx[i] = p[i].i_hxx;
-        p_i_hzz[i] = p[i].i_hzz;
-        p_i_hxz[i] = p[i].i_hxz;
-        p_r_f[i] = p[i].r_f;
-        p_m_f[i] = p[i].m_f;
-        p_i_fxx[i] = p[i].i_fxx;
-        p_i_fyy[i] = p[i].i_fyy;
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        whipple_sin_cos(p_lambda[i], &sin_lambda[i], &cos_lambda[i]);
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_r_r_r[i] = p_r_r[i] * p_m_r[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_h_x_h[i] = p_x_h[i] * p_m_h[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_f_w[i] = p_w[i] * p_m_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_b_z_b[i] = p_z_b[i] * p_m_b[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_b_x_b[i] = p_x_b[i] * p_m_b[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_h_z_h[i] = p_z_h[i] * p_m_h[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_f_r_f[i] = p_r_f[i] * p_m_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        inv_r_f[i] = 1.0 / p_r_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        inv_r_r[i] = 1.0 / p_r_r[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        inv_w[i] = 1.0 / p_w[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        cos_lambda_over_w[i] = inv_w[i] * cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        cos_lambda_over_w_g[i] = p_g[i] * cos_lambda_over_w[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_t_z_t[i] = m_h_z_h[i] + m_b_z_b[i] - m_f_r_f[i] - m_r_r_r[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_txx[i] = p_r_r[i] * m_r_r_r[i] + p_i_rxx[i] + p_z_b[i] * m_b_z_b[i] + p_i_bxx[i] + p_z_h[i] * m_h_z_h[i] + p_i_hxx[i] + p_r_f[i] * m_f_r_f[i] + p_i_fxx[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_txz[i] = p_w[i] * m_f_r_f[i] + p_i_bxz[i] + p_i_hxz[i] - p_z_b[i] * m_b_x_b[i] - p_x_h[i] * m_h_z_h[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_txz_over_w[i] = i_txz[i] * inv_w[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_rzz[i] = p_i_rxx[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_fzz[i] = p_i_fxx[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_tzz[i] = p_w[i] * m_f_w[i] + p_x_b[i] * m_b_x_b[i] + p_i_bzz[i] + p_x_h[i] * m_h_x_h[i] + p_i_hzz[i] + i_rzz[i] + i_fzz[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_a[i] = p_m_h[i] + p_m_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        inv_m_a[i] = 1.0 / m_a[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_a_x_a[i] = m_f_w[i] + m_h_x_h[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        x_a[i] = inv_m_a[i] * m_a_x_a[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_a_z_a[i] = m_h_z_h[i] - m_f_r_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        z_a[i] = inv_m_a[i] * m_a_z_a[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_axx[i] = p_m_h[i] * whipple_sq(p_z_h[i] - z_a[i]) + p_i_hxx[i] + p_m_f[i] * whipple_sq(p_r_f[i] + z_a[i]) + p_i_fxx[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_axx_sin_lambda[i] = i_axx[i] * sin_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_axz[i] = p_i_hxz[i] + p_m_f[i] * (p_w[i] - x_a[i]) * (p_r_f[i] + z_a[i]) - p_m_h[i] * (p_x_h[i] - x_a[i]) * (p_z_h[i] - z_a[i]);
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_axz_cos_lambda[i] = i_axz[i] * cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_azz[i] = p_m_h[i] * whipple_sq(p_x_h[i] - x_a[i]) + p_i_hzz[i] + p_m_f[i] * whipple_sq(p_w[i] - x_a[i]) + i_fzz[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_azz_cos_lambda[i] = i_azz[i] * cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        u_a[i] = (x_a[i] - p_w[i] - p_c[i]) * cos_lambda[i] - z_a[i] * sin_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_a_lambda_lambda[i] = m_a[i] * whipple_sq(u_a[i]) + i_axx_sin_lambda[i] * sin_lambda[i] + 2.0 * i_axz_cos_lambda[i] * sin_lambda[i] + i_azz_cos_lambda[i] * cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_a_lambda_x[i] = i_axx_sin_lambda[i] + i_axz_cos_lambda[i] - u_a[i] * m_a_z_a[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_a_lambda_x_over_w[i] = i_a_lambda_x[i] * inv_w[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_a_lambda_z[i] = i_axz[i] * sin_lambda[i] + u_a[i] * m_a_x_a[i] + i_azz_cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        w_mu[i] = p_c[i] * cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        mu[i] = inv_w[i] * w_mu[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_tzz_mu[i] = i_tzz[i] * mu[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        s_r[i] = p_i_ryy[i] * inv_r_r[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        s_f[i] = p_i_fyy[i] * inv_r_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        s_f_sin_lambda[i] = s_f[i] * sin_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        s_f_cos_lambda[i] = s_f[i] * cos_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        s_t[i] = s_r[i] + s_f[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        s_a[i] = p_c[i] * cos_lambda_over_w[i] * m_b_x_b[i] + p_m_h[i] * ((p_c[i] * (p_x_h[i] * inv_w[i] - 1.0) + p_x_h[i] - p_w[i]) * cos_lambda[i] - p_z_h[i] * sin_lambda[i]) + m_f_r_f[i] * sin_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        i_txx_s_a[i] = i_txx[i] * s_a[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_phi_phi[i] = i_txx[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_phi_delta[i] = i_txz[i] * mu[i] + i_a_lambda_x[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        m_delta_delta[i] = i_a_lambda_lambda[i] + mu[i] * (2.0 * i_a_lambda_z[i] + i_tzz_mu[i]);
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        k0_phi_phi[i] = m_t_z_t[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        k0_phi_delta[i] = -s_a[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        k0_delta_delta[i] = -s_a[i] * sin_lambda[i];
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        out[i][0][0] = -whipple_sq(p_g[i]) * s_a[i] * (s_a[i] + m_t_z_t[i] * sin_lambda[i]);
-        out[i][0][1] = 0.0;
-        out[i][0][2] = cos_lambda_over_w_g[i] * (s_t[i] * s_a[i] + m_t_z_t[i] * s_f_sin_lambda[i]);
-        out[i][0][3] = 0.0;
-        out[i][0][4] = 0.0;
-        out[i][1][0] = 0.0;
-        out[i][1][1] = cos_lambda_over_w_g[i] * (i_txz[i] * s_a[i] + m_t_z_t[i] * (i_a_lambda_z[i] + i_tzz_mu[i]));
-        out[i][1][2] = 0.0;
-        out[i][1][3] = -cos_lambda_over_w[i] * (m_t_z_t[i] - s_t[i]) * (mu[i] * s_t[i] + s_f_cos_lambda[i]);
-        out[i][1][4] = 0.0;
-        out[i][2][0] = p_g[i] * (m_phi_phi[i] * k0_delta_delta[i] + m_delta_delta[i] * k0_phi_phi[i] - 2.0 * m_phi_delta[i] * k0_phi_delta[i]);
-        out[i][2][1] = 0.0;
-        out[i][2][2] = (i_txx[i] * inv_w[i] * s_f_sin_lambda[i] + mu[i] * (s_f[i] * (2.0 * s_t[i] - m_t_z_t[i]) + m_t_z_t[i] * i_txz_over_w[i]) + inv_w[i] * i_txx_s_a[i] + m_t_z_t[i] * i_a_lambda_x_over_w[i] + s_f_cos_lambda[i] * (s_f[i] + i_txz_over_w[i]) - s_t[i] * i_a_lambda_x_over_w[i]) * cos_lambda[i] + whipple_sq(mu[i]) * (whipple_sq(s_t[i]) - s_t[i] * m_t_z_t[i]);
-        out[i][2][3] = 0.0;
-        out[i][2][4] = 0.0;
-        out[i][3][0] = 0.0;
-        out[i][3][1] = inv_w[i] * (mu[i] * (p_w[i] * (i_a_lambda_x[i] * m_t_z_t[i] + i_txx_s_a[i]) + i_txz[i] * m_t_z_t[i] * w_mu[i] + (i_txx[i] * i_tzz[i] - whipple_sq(i_txz[i])) * cos_lambda[i]) + (i_txx[i] * i_a_lambda_z[i] - i_txz[i] * i_a_lambda_x[i]) * cos_lambda[i]);
-        out[i][3][2] = 0.0;
-        out[i][3][3] = 0.0;
-        out[i][3][4] = 0.0;
-        out[i][4][0] = m_phi_phi[i] * m_delta_delta[i] - whipple_sq(m_phi_delta[i]);
-        out[i][4][1] = 0.0;
-        out[i][4][2] = 0.0;
-        out[i][4][3] = 0.0;
-        out[i][4][4] = 0.0;
+    for (c = 0; c < n; c++) {
+        const whipple_parameter_lanes *const p = &lanes[c];
+        for (i = 0; i < WHIPPLE_LANES; i++) {
+            double sin_lambda, cos_lambda;
+            whipple_sin_cos_kernel(p->lambda[i], &sin_lambda, &cos_lambda);
+            {
+                const double m_r_r_r = p->r_r[i] * p->m_r[i];
+                const double m_h_x_h = p->x_h[i] * p->m_h[i];
+                const double m_f_w = p->w[i] * p->m_f[i];
+                const double m_b_z_b = p->z_b[i] * p->m_b[i];
+                const double m_b_x_b = p->x_b[i] * p->m_b[i];
+                const double m_h_z_h = p->z_h[i] * p->m_h[i];
+                const double m_f_r_f = p->r_f[i] * p->m_f[i];
+                const double inv_r_f = 1.0 / p->r_f[i];
+                const double inv_r_r = 1.0 / p->r_r[i];
+                const double inv_w = 1.0 / p->w[i];
+                const double cos_lambda_over_w = inv_w * cos_lambda;
+                const double cos_lambda_over_w_g = p->g[i] * cos_lambda_over_w;
+                const double m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+                const double i_txx = p->r_r[i] * m_r_r_r + p->i_rxx[i] + p->z_b[i] * m_b_z_b + p->i_bxx[i] + p->z_h[i] * m_h_z_h + p->i_hxx[i] + p->r_f[i] * m_f_r_f + p->i_fxx[i];
+                const double i_txz = p->w[i] * m_f_r_f + p->i_bxz[i] + p->i_hxz[i] - p->z_b[i] * m_b_x_b - p->x_h[i] * m_h_z_h;
+                const double i_txz_over_w = i_txz * inv_w;
+                const double i_rzz = p->i_rxx[i];
+                const double i_fzz = p->i_fxx[i];
+                const double i_tzz = p->w[i] * m_f_w + p->x_b[i] * m_b_x_b + p->i_bzz[i] + p->x_h[i] * m_h_x_h + p->i_hzz[i] + i_rzz + i_fzz;
+                const double m_a = p->m_h[i] + p->m_f[i];
+                const double inv_m_a = 1.0 / m_a;
+                const double m_a_x_a = m_f_w + m_h_x_h;
+                const double x_a = inv_m_a * m_a_x_a;
+                const double m_a_z_a = m_h_z_h - m_f_r_f;
+                const double z_a = inv_m_a * m_a_z_a;
+                const double i_axx = p->m_h[i] * whipple_sq(p->z_h[i] - z_a) + p->i_hxx[i] + p->m_f[i] * whipple_sq(p->r_f[i] + z_a) + p->i_fxx[i];
+                const double i_axx_sin_lambda = i_axx * sin_lambda;
+                const double i_axz = p->i_hxz[i] + p->m_f[i] * (p->w[i] - x_a) * (p->r_f[i] + z_a) - p->m_h[i] * (p->x_h[i] - x_a) * (p->z_h[i] - z_a);
+                const double i_axz_cos_lambda = i_axz * cos_lambda;
+                const double i_azz = p->m_h[i] * whipple_sq(p->x_h[i] - x_a) + p->i_hzz[i] + p->m_f[i] * whipple_sq(p->w[i] - x_a) + i_fzz;
+                const double i_azz_cos_lambda = i_azz * cos_lambda;
+                const double u_a = (x_a - p->w[i] - p->c[i]) * cos_lambda - z_a * sin_lambda;
+                const double i_a_lambda_lambda = m_a * whipple_sq(u_a) + i_axx_sin_lambda * sin_lambda + 2.0 * i_axz_cos_lambda * sin_lambda + i_azz_cos_lambda * cos_lambda;
+                const double i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a;
+                const double i_a_lambda_x_over_w = i_a_lambda_x * inv_w;
+                const double i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda;
+                const double w_mu = p->c[i] * cos_lambda;
+                const double mu = inv_w * w_mu;
+                const double i_tzz_mu = i_tzz * mu;
+                const double s_r = p->i_ryy[i] * inv_r_r;
+                const double s_f = p->i_fyy[i] * inv_r_f;
+                const double s_f_sin_lambda = s_f * sin_lambda;
+                const double s_f_cos_lambda = s_f * cos_lambda;
+                const double s_t = s_r + s_f;
+                const double s_a = p->c[i] * cos_lambda_over_w * m_b_x_b + p->m_h[i] * ((p->c[i] * (p->x_h[i] * inv_w - 1.0) + p->x_h[i] - p->w[i]) * cos_lambda - p->z_h[i] * sin_lambda) + m_f_r_f * sin_lambda;
+                const double i_txx_s_a = i_txx * s_a;
+                const double m_phi_phi = i_txx;
+                const double m_phi_delta = i_txz * mu + i_a_lambda_x;
+                const double m_delta_delta = i_a_lambda_lambda + mu * (2.0 * i_a_lambda_z + i_tzz_mu);
+                const double k0_phi_phi = m_t_z_t;
+                const double k0_phi_delta = -s_a;
+                const double k0_delta_delta = -s_a * sin_lambda;
+                out[c][0][0][i] = -whipple_sq(p->g[i]) * s_a * (s_a + m_t_z_t * sin_lambda);
+                out[c][0][1][i] = 0.0;
+                out[c][0][2][i] = cos_lambda_over_w_g * (s_t * s_a + m_t_z_t * s_f_sin_lambda);
+                out[c][0][3][i] = 0.0;
+                out[c][0][4][i] = 0.0;
+                out[c][1][0][i] = 0.0;
+                out[c][1][1][i] = cos_lambda_over_w_g * (i_txz * s_a + m_t_z_t * (i_a_lambda_z + i_tzz_mu));
+                out[c][1][2][i] = 0.0;
+                out[c][1][3][i] = -cos_lambda_over_w * (m_t_z_t - s_t) * (mu * s_t + s_f_cos_lambda);
+                out[c][1][4][i] = 0.0;
+                out[c][2][0][i] = p->g[i] * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi - 2.0 * m_phi_delta * k0_phi_delta);
+                out[c][2][1][i] = 0.0;
+                out[c][2][2][i] = (i_txx * inv_w * s_f_sin_lambda + mu * (s_f * (2.0 * s_t - m_t_z_t) + m_t_z_t * i_txz_over_w) + inv_w * i_txx_s_a + m_t_z_t * i_a_lambda_x_over_w + s_f_cos_lambda * (s_f + i_txz_over_w) - s_t * i_a_lambda_x_over_w) * cos_lambda + whipple_sq(mu) * (whipple_sq(s_t) - s_t * m_t_z_t);
+                out[c][2][3][i] = 0.0;
+                out[c][2][4][i] = 0.0;
+                out[c][3][0][i] = 0.0;
+                out[c][3][1][i] = inv_w * (mu * (p->w[i] * (i_a_lambda_x * m_t_z_t + i_txx_s_a) + i_txz * m_t_z_t * w_mu + (i_txx * i_tzz - whipple_sq(i_txz)) * cos_lambda) + (i_txx * i_a_lambda_z - i_txz * i_a_lambda_x) * cos_lambda);
+                out[c][3][2][i] = 0.0;
+                out[c][3][3][i] = 0.0;
+                out[c][3][4][i] = 0.0;
+                out[c][4][0][i] = m_phi_phi * m_delta_delta - whipple_sq(m_phi_delta);
+                out[c][4][1][i] = 0.0;
+                out[c][4][2][i] = 0.0;
+                out[c][4][3][i] = 0.0;
+                out[c][4][4][i] = 0.0;
+            }
+        }
+        for (i = 0; i < WHIPPLE_LANES; i++) {
+            if (!whipple_in_kernel(p->lambda[i])) {
+                whipple_characteristic_redo(p, out[c]);
+                break;
+            }
+        }
     }
 }
 
 void whipple_characteristic_many(size_t n, const whipple_parameters p[], double out[][5][5])
 {
-    whipple_parameters pad[WHIPPLE_LANES];
-    double tail[WHIPPLE_LANES][5][5];
-    size_t k = 0, i;
-    for (; k + WHIPPLE_LANES <= n; k += WHIPPLE_LANES) {
-        whipple_characteristic_lanes(p + k, out + k);
+    size_t k, i;
+    for (k = 0; k < n; k += WHIPPLE_LANES) {
+        whipple_parameter_lanes lanes;
+        double chunk[1][5][5][WHIPPLE_LANES];
+        const size_t m = n - k < WHIPPLE_LANES ? n - k : WHIPPLE_LANES;
+        int r, j;
+        whipple_gather(p + k, m, &lanes);
+        whipple_characteristic_chunks(1, &lanes, chunk);
+        for (i = 0; i < m; i++) {
+            for (r = 0; r < 5; r++) {
+                for (j = 0; j < 5; j++) {
+                    out[k + i][r][j] = chunk[0][r][j][i];
+                }
+            }
+        }
     }
-    if (k == n) {
-        return;
-    }
-    for (i = 0; i < WHIPPLE_LANES; i++) {
-        pad[i] = p[k + i < n ? k + i : n - 1];
-    }
-    whipple_characteristic_lanes(pad, tail);
-    memcpy(out + k, tail, (n - k) * sizeof tail[0]);
 }
 
 double whipple_capsize_speed_squared(const whipple_parameters *p)

@@ -92,6 +92,40 @@ typedef struct whipple_parameters {
     double i_fyy; /* front wheel moment of inertia about its axle [kg m^2] */
 } whipple_parameters;
 
+/* How many bicycles the batch functions compute at once. */
+#define WHIPPLE_LANES 8
+
+/* The parameters of WHIPPLE_LANES bicycles, structure of arrays: the
+ * layout of the batch functions (whipple_canonical_chunks). */
+typedef struct whipple_parameter_lanes {
+    double w[WHIPPLE_LANES];
+    double c[WHIPPLE_LANES];
+    double lambda[WHIPPLE_LANES];
+    double g[WHIPPLE_LANES];
+    double r_r[WHIPPLE_LANES];
+    double m_r[WHIPPLE_LANES];
+    double i_rxx[WHIPPLE_LANES];
+    double i_ryy[WHIPPLE_LANES];
+    double x_b[WHIPPLE_LANES];
+    double z_b[WHIPPLE_LANES];
+    double m_b[WHIPPLE_LANES];
+    double i_bxx[WHIPPLE_LANES];
+    double i_byy[WHIPPLE_LANES];
+    double i_bzz[WHIPPLE_LANES];
+    double i_bxz[WHIPPLE_LANES];
+    double x_h[WHIPPLE_LANES];
+    double z_h[WHIPPLE_LANES];
+    double m_h[WHIPPLE_LANES];
+    double i_hxx[WHIPPLE_LANES];
+    double i_hyy[WHIPPLE_LANES];
+    double i_hzz[WHIPPLE_LANES];
+    double i_hxz[WHIPPLE_LANES];
+    double r_f[WHIPPLE_LANES];
+    double m_f[WHIPPLE_LANES];
+    double i_fxx[WHIPPLE_LANES];
+    double i_fyy[WHIPPLE_LANES];
+} whipple_parameter_lanes;
+
 /* The intermediate quantities of Appendix A, (A.1)-(A.19), and sin, cos of
  * the steer axis tilt. */
 typedef struct whipple_intermediates {
@@ -151,6 +185,14 @@ WHIPPLE_API whipple_parameters whipple_benchmark(void);
  * invalid bicycle (w = 0 gives inf). */
 WHIPPLE_API int whipple_validate(const whipple_parameters *p, char *message, size_t size);
 
+/* Bicycle i of a chunk. */
+WHIPPLE_API void whipple_lane(const whipple_parameter_lanes *p, int i, whipple_parameters *out);
+
+/* The first n (at most WHIPPLE_LANES) bicycles of p as a chunk, the last
+ * one repeated in the lanes beyond n (NaN everywhere when n is 0). */
+WHIPPLE_API void whipple_gather(const whipple_parameters p[], size_t n,
+                                whipple_parameter_lanes *out);
+
 /* Computes every intermediate quantity of p into q. */
 WHIPPLE_API void whipple_intermediates_compute(const whipple_parameters *p,
                                                whipple_intermediates *q);
@@ -160,11 +202,16 @@ WHIPPLE_API void whipple_intermediates_compute(const whipple_parameters *p,
 WHIPPLE_API void whipple_canonical(const whipple_parameters *p,
                                    double m[4], double c1[4], double k0[4], double k2[4]);
 
-/* How many bicycles the batch functions compute at once. */
-#define WHIPPLE_LANES 8
+/* whipple_canonical of n chunks of WHIPPLE_LANES bicycles, structure of
+ * arrays in and out: out[c][m][k][i] is entry k of matrix m (M, C1, K0,
+ * K2) of bicycle i of chunk c. The loop over a chunk's bicycles is what the
+ * compiler vectorizes; the results are whipple_canonical's, bit for bit
+ * (with the same compiler and flags). */
+WHIPPLE_API void whipple_canonical_chunks(size_t n, const whipple_parameter_lanes lanes[],
+                                          double out[][4][4][WHIPPLE_LANES]);
 
 /* whipple_canonical of n bicycles, out[b] = {M, C1, K0, K2} of p[b], each
- * row-major, WHIPPLE_LANES at a time (the same results as one at a time). */
+ * row-major, through whipple_canonical_chunks. */
 WHIPPLE_API void whipple_canonical_many(size_t n, const whipple_parameters p[],
                                         double out[][4][4]);
 
@@ -190,7 +237,11 @@ WHIPPLE_API double whipple_k2_delta_delta(const whipple_parameters *p); /* (A.24
  * a[k][j] is the coefficient of s^k v^j. */
 WHIPPLE_API void whipple_characteristic(const whipple_parameters *p, double a[5][5]);
 
-/* whipple_characteristic of n bicycles, WHIPPLE_LANES at a time. */
+/* whipple_characteristic of n chunks, like whipple_canonical_chunks. */
+WHIPPLE_API void whipple_characteristic_chunks(size_t n, const whipple_parameter_lanes lanes[],
+                                               double out[][5][5][WHIPPLE_LANES]);
+
+/* whipple_characteristic of n bicycles, through whipple_characteristic_chunks. */
 WHIPPLE_API void whipple_characteristic_many(size_t n, const whipple_parameters p[],
                                              double out[][5][5]);
 

@@ -4,7 +4,7 @@
 //! M q̈ + v C1 q̇ + (g K0 + v² K2) q = f with q = (φ, δ), derived from
 //! Appendix B of Meijaard et al. (2007).
 
-use crate::lanes::{LANES, Lanes, Real};
+use crate::lanes::{LANES, Lanes};
 use crate::{ParameterLanes, Parameters};
 
 /// The intermediate quantities of Appendix A, (A.1)–(A.19), and sin λ, cos λ.
@@ -285,139 +285,350 @@ pub fn forward_inertia(p: &Parameters) -> f64 {
     p.i_ryy + p.r_r.powi(2) * (q.m_t + q.s_f / p.r_f)
 }
 
-/// The straight-line program of [`canonical`], written once for `f64` and
-/// for [`Lanes`] (`p` a [`Parameters`] or a [`ParameterLanes`]).
-/// 67 additions, 72 multiplications, 4 divisions, 3 negations
-/// and one sine and cosine of λ ([`Real::sin_cos`]).
-macro_rules! canonical_program {
-    ($p:expr) => { {
-        let p = $p;
-        let (sin_lambda, cos_lambda) = Real::sin_cos(p.lambda);
-        let m_r_r_r = p.r_r * p.m_r;
-        let m_h_x_h = p.x_h * p.m_h;
-        let m_f_w = p.w * p.m_f;
-        let m_b_z_b = p.z_b * p.m_b;
-        let m_b_x_b = p.x_b * p.m_b;
-        let m_h_z_h = p.z_h * p.m_h;
-        let m_f_r_f = p.r_f * p.m_f;
-        let inv_r_f = 1.0 / p.r_f;
-        let inv_r_r = 1.0 / p.r_r;
-        let inv_w = 1.0 / p.w;
-        let cos_lambda_over_w = inv_w * cos_lambda;
-        let mu = p.c * cos_lambda_over_w; // (A.17)
-        let m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
-        let i_txx = p.r_r * m_r_r_r + p.i_rxx + p.z_b * m_b_z_b + p.i_bxx + p.z_h * m_h_z_h + p.i_hxx + p.r_f * m_f_r_f + p.i_fxx; // (A.4)
-        let i_txz = p.w * m_f_r_f + p.i_bxz + p.i_hxz - p.z_b * m_b_x_b - p.x_h * m_h_z_h; // (A.5)
-        let i_rzz = p.i_rxx; // (A.6)
-        let i_fzz = p.i_fxx; // (A.6)
-        let i_tzz = p.w * m_f_w + p.x_b * m_b_x_b + p.i_bzz + p.x_h * m_h_x_h + p.i_hzz + i_rzz + i_fzz; // (A.7)
-        let m_a = p.m_h + p.m_f; // (A.8)
-        let inv_m_a = 1.0 / m_a;
-        let m_a_x_a = m_f_w + m_h_x_h;
-        let x_a = inv_m_a * m_a_x_a; // (A.9)
-        let m_a_z_a = m_h_z_h - m_f_r_f;
-        let z_a = inv_m_a * m_a_z_a; // (A.9)
-        let i_axx = p.m_h * (p.z_h - z_a).powi(2) + p.i_hxx + p.m_f * (p.r_f + z_a).powi(2) + p.i_fxx; // (A.10)
-        let i_axx_sin_lambda = i_axx * sin_lambda;
-        let i_axz = p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a); // (A.11)
-        let i_axz_cos_lambda = i_axz * cos_lambda;
-        let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz; // (A.12)
-        let i_azz_cos_lambda = i_azz * cos_lambda;
-        let u_a = (x_a - p.w - p.c) * cos_lambda - z_a * sin_lambda; // (A.13)
-        let i_a_lambda_lambda = m_a * u_a.powi(2) + i_axx_sin_lambda * sin_lambda + 2.0 * i_axz_cos_lambda * sin_lambda + i_azz_cos_lambda * cos_lambda; // (A.14)
-        let i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a; // (A.15)
-        let i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda; // (A.16)
-        let s_r = p.i_ryy * inv_r_r; // (A.18)
-        let s_f = p.i_fyy * inv_r_f; // (A.18)
-        let s_t = s_r + s_f; // (A.18)
-        let s_a = p.m_h * ((p.c * (p.x_h * inv_w - 1.0) + p.x_h - p.w) * cos_lambda - p.z_h * sin_lambda) + mu * m_b_x_b + m_f_r_f * sin_lambda; // (A.19)
-        let m_phi_phi = i_txx;
-        let m_phi_delta = i_txz * mu + i_a_lambda_x;
-        let m_delta_delta = i_a_lambda_lambda + mu * (i_tzz * mu + 2.0 * i_a_lambda_z);
-        let c1_phi_delta = mu * (s_t - m_t_z_t) + (i_txz * inv_w + s_f) * cos_lambda;
-        let c1_delta_phi = -(mu * s_t + s_f * cos_lambda);
-        let c1_delta_delta = i_a_lambda_z * cos_lambda_over_w + mu * (i_tzz * cos_lambda_over_w + s_a);
-        let k0_phi_phi = m_t_z_t;
-        let k0_phi_delta = -s_a;
-        let k0_delta_delta = -s_a * sin_lambda;
-        let k2_phi_delta = cos_lambda_over_w * (s_t - m_t_z_t);
-        let k2_delta_delta = cos_lambda_over_w * (s_f * sin_lambda + s_a);
-        [
-            [m_phi_phi, m_phi_delta, m_phi_delta, m_delta_delta],
-            [Real::splat(0.0), c1_phi_delta, c1_delta_phi, c1_delta_delta],
-            [k0_phi_phi, k0_phi_delta, k0_phi_delta, k0_delta_delta],
-            [Real::splat(0.0), k2_phi_delta, Real::splat(0.0), k2_delta_delta],
-        ]
-    } };
+/// The straight-line program of [`canonical`], with sin λ and cos λ from
+/// `trig`: 67 additions, 72 multiplications, 4 divisions and 3 negations.
+#[inline(always)]
+fn canonical_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [[f64; 4]; 4] {
+    let (sin_lambda, cos_lambda) = trig(p.lambda);
+    let m_r_r_r = p.r_r * p.m_r;
+    let m_h_x_h = p.x_h * p.m_h;
+    let m_f_w = p.w * p.m_f;
+    let m_b_z_b = p.z_b * p.m_b;
+    let m_b_x_b = p.x_b * p.m_b;
+    let m_h_z_h = p.z_h * p.m_h;
+    let m_f_r_f = p.r_f * p.m_f;
+    let inv_r_f = 1.0 / p.r_f;
+    let inv_r_r = 1.0 / p.r_r;
+    let inv_w = 1.0 / p.w;
+    let cos_lambda_over_w = inv_w * cos_lambda;
+    // (A.17)
+    let mu = p.c * cos_lambda_over_w;
+    let m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+    // (A.4)
+    let i_txx = p.r_r * m_r_r_r
+        + p.i_rxx
+        + p.z_b * m_b_z_b
+        + p.i_bxx
+        + p.z_h * m_h_z_h
+        + p.i_hxx
+        + p.r_f * m_f_r_f
+        + p.i_fxx;
+    // (A.5)
+    let i_txz = p.w * m_f_r_f + p.i_bxz + p.i_hxz - p.z_b * m_b_x_b - p.x_h * m_h_z_h;
+    // (A.6)
+    let i_rzz = p.i_rxx;
+    // (A.6)
+    let i_fzz = p.i_fxx;
+    // (A.7)
+    let i_tzz = p.w * m_f_w + p.x_b * m_b_x_b + p.i_bzz + p.x_h * m_h_x_h + p.i_hzz + i_rzz + i_fzz;
+    // (A.8)
+    let m_a = p.m_h + p.m_f;
+    let inv_m_a = 1.0 / m_a;
+    let m_a_x_a = m_f_w + m_h_x_h;
+    // (A.9)
+    let x_a = inv_m_a * m_a_x_a;
+    let m_a_z_a = m_h_z_h - m_f_r_f;
+    // (A.9)
+    let z_a = inv_m_a * m_a_z_a;
+    // (A.10)
+    let i_axx = p.m_h * (p.z_h - z_a).powi(2) + p.i_hxx + p.m_f * (p.r_f + z_a).powi(2) + p.i_fxx;
+    let i_axx_sin_lambda = i_axx * sin_lambda;
+    // (A.11)
+    let i_axz =
+        p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a);
+    let i_axz_cos_lambda = i_axz * cos_lambda;
+    // (A.12)
+    let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz;
+    let i_azz_cos_lambda = i_azz * cos_lambda;
+    // (A.13)
+    let u_a = (x_a - p.w - p.c) * cos_lambda - z_a * sin_lambda;
+    // (A.14)
+    let i_a_lambda_lambda = m_a * u_a.powi(2)
+        + i_axx_sin_lambda * sin_lambda
+        + 2.0 * i_axz_cos_lambda * sin_lambda
+        + i_azz_cos_lambda * cos_lambda;
+    // (A.15)
+    let i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a;
+    // (A.16)
+    let i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda;
+    // (A.18)
+    let s_r = p.i_ryy * inv_r_r;
+    // (A.18)
+    let s_f = p.i_fyy * inv_r_f;
+    // (A.18)
+    let s_t = s_r + s_f;
+    // (A.19)
+    let s_a = p.m_h
+        * ((p.c * (p.x_h * inv_w - 1.0) + p.x_h - p.w) * cos_lambda - p.z_h * sin_lambda)
+        + mu * m_b_x_b
+        + m_f_r_f * sin_lambda;
+    let m_phi_phi = i_txx;
+    let m_phi_delta = i_txz * mu + i_a_lambda_x;
+    let m_delta_delta = i_a_lambda_lambda + mu * (i_tzz * mu + 2.0 * i_a_lambda_z);
+    let c1_phi_delta = mu * (s_t - m_t_z_t) + (i_txz * inv_w + s_f) * cos_lambda;
+    let c1_delta_phi = -(mu * s_t + s_f * cos_lambda);
+    let c1_delta_delta = i_a_lambda_z * cos_lambda_over_w + mu * (i_tzz * cos_lambda_over_w + s_a);
+    let k0_phi_phi = m_t_z_t;
+    let k0_phi_delta = -s_a;
+    let k0_delta_delta = -s_a * sin_lambda;
+    let k2_phi_delta = cos_lambda_over_w * (s_t - m_t_z_t);
+    let k2_delta_delta = cos_lambda_over_w * (s_f * sin_lambda + s_a);
+    [
+        [m_phi_phi, m_phi_delta, m_phi_delta, m_delta_delta],
+        [0.0, c1_phi_delta, c1_delta_phi, c1_delta_delta],
+        [k0_phi_phi, k0_phi_delta, k0_phi_delta, k0_delta_delta],
+        [0.0, k2_phi_delta, 0.0, k2_delta_delta],
+    ]
 }
 
 /// The straight-line program of [`characteristic`], like
 /// [`canonical_program`]: 84 additions, 116 multiplications,
-/// 4 divisions, 4 negations and one sine and cosine of λ.
-macro_rules! characteristic_program {
-    ($p:expr) => { {
-        let p = $p;
-        let (sin_lambda, cos_lambda) = Real::sin_cos(p.lambda);
-        let m_r_r_r = p.r_r * p.m_r;
-        let m_h_x_h = p.x_h * p.m_h;
-        let m_f_w = p.w * p.m_f;
-        let m_b_z_b = p.z_b * p.m_b;
-        let m_b_x_b = p.x_b * p.m_b;
-        let m_h_z_h = p.z_h * p.m_h;
-        let m_f_r_f = p.r_f * p.m_f;
-        let inv_r_f = 1.0 / p.r_f;
-        let inv_r_r = 1.0 / p.r_r;
-        let inv_w = 1.0 / p.w;
-        let cos_lambda_over_w = inv_w * cos_lambda;
-        let cos_lambda_over_w_g = p.g * cos_lambda_over_w;
-        let m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
-        let i_txx = p.r_r * m_r_r_r + p.i_rxx + p.z_b * m_b_z_b + p.i_bxx + p.z_h * m_h_z_h + p.i_hxx + p.r_f * m_f_r_f + p.i_fxx; // (A.4)
-        let i_txz = p.w * m_f_r_f + p.i_bxz + p.i_hxz - p.z_b * m_b_x_b - p.x_h * m_h_z_h; // (A.5)
-        let i_txz_over_w = i_txz * inv_w;
-        let i_rzz = p.i_rxx; // (A.6)
-        let i_fzz = p.i_fxx; // (A.6)
-        let i_tzz = p.w * m_f_w + p.x_b * m_b_x_b + p.i_bzz + p.x_h * m_h_x_h + p.i_hzz + i_rzz + i_fzz; // (A.7)
-        let m_a = p.m_h + p.m_f; // (A.8)
-        let inv_m_a = 1.0 / m_a;
-        let m_a_x_a = m_f_w + m_h_x_h;
-        let x_a = inv_m_a * m_a_x_a; // (A.9)
-        let m_a_z_a = m_h_z_h - m_f_r_f;
-        let z_a = inv_m_a * m_a_z_a; // (A.9)
-        let i_axx = p.m_h * (p.z_h - z_a).powi(2) + p.i_hxx + p.m_f * (p.r_f + z_a).powi(2) + p.i_fxx; // (A.10)
-        let i_axx_sin_lambda = i_axx * sin_lambda;
-        let i_axz = p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a); // (A.11)
-        let i_axz_cos_lambda = i_axz * cos_lambda;
-        let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz; // (A.12)
-        let i_azz_cos_lambda = i_azz * cos_lambda;
-        let u_a = (x_a - p.w - p.c) * cos_lambda - z_a * sin_lambda; // (A.13)
-        let i_a_lambda_lambda = m_a * u_a.powi(2) + i_axx_sin_lambda * sin_lambda + 2.0 * i_axz_cos_lambda * sin_lambda + i_azz_cos_lambda * cos_lambda; // (A.14)
-        let i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a; // (A.15)
-        let i_a_lambda_x_over_w = i_a_lambda_x * inv_w;
-        let i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda; // (A.16)
-        let w_mu = p.c * cos_lambda;
-        let mu = inv_w * w_mu; // (A.17)
-        let i_tzz_mu = i_tzz * mu;
-        let s_r = p.i_ryy * inv_r_r; // (A.18)
-        let s_f = p.i_fyy * inv_r_f; // (A.18)
-        let s_f_sin_lambda = s_f * sin_lambda;
-        let s_f_cos_lambda = s_f * cos_lambda;
-        let s_t = s_r + s_f; // (A.18)
-        let s_a = p.c * cos_lambda_over_w * m_b_x_b + p.m_h * ((p.c * (p.x_h * inv_w - 1.0) + p.x_h - p.w) * cos_lambda - p.z_h * sin_lambda) + m_f_r_f * sin_lambda; // (A.19)
-        let i_txx_s_a = i_txx * s_a;
-        let m_phi_phi = i_txx;
-        let m_phi_delta = i_txz * mu + i_a_lambda_x;
-        let m_delta_delta = i_a_lambda_lambda + mu * (2.0 * i_a_lambda_z + i_tzz_mu);
-        let k0_phi_phi = m_t_z_t;
-        let k0_phi_delta = -s_a;
-        let k0_delta_delta = -s_a * sin_lambda;
+/// 4 divisions and 4 negations.
+#[inline(always)]
+fn characteristic_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [[f64; 5]; 5] {
+    let (sin_lambda, cos_lambda) = trig(p.lambda);
+    let m_r_r_r = p.r_r * p.m_r;
+    let m_h_x_h = p.x_h * p.m_h;
+    let m_f_w = p.w * p.m_f;
+    let m_b_z_b = p.z_b * p.m_b;
+    let m_b_x_b = p.x_b * p.m_b;
+    let m_h_z_h = p.z_h * p.m_h;
+    let m_f_r_f = p.r_f * p.m_f;
+    let inv_r_f = 1.0 / p.r_f;
+    let inv_r_r = 1.0 / p.r_r;
+    let inv_w = 1.0 / p.w;
+    let cos_lambda_over_w = inv_w * cos_lambda;
+    let cos_lambda_over_w_g = p.g * cos_lambda_over_w;
+    let m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+    // (A.4)
+    let i_txx = p.r_r * m_r_r_r
+        + p.i_rxx
+        + p.z_b * m_b_z_b
+        + p.i_bxx
+        + p.z_h * m_h_z_h
+        + p.i_hxx
+        + p.r_f * m_f_r_f
+        + p.i_fxx;
+    // (A.5)
+    let i_txz = p.w * m_f_r_f + p.i_bxz + p.i_hxz - p.z_b * m_b_x_b - p.x_h * m_h_z_h;
+    let i_txz_over_w = i_txz * inv_w;
+    // (A.6)
+    let i_rzz = p.i_rxx;
+    // (A.6)
+    let i_fzz = p.i_fxx;
+    // (A.7)
+    let i_tzz = p.w * m_f_w + p.x_b * m_b_x_b + p.i_bzz + p.x_h * m_h_x_h + p.i_hzz + i_rzz + i_fzz;
+    // (A.8)
+    let m_a = p.m_h + p.m_f;
+    let inv_m_a = 1.0 / m_a;
+    let m_a_x_a = m_f_w + m_h_x_h;
+    // (A.9)
+    let x_a = inv_m_a * m_a_x_a;
+    let m_a_z_a = m_h_z_h - m_f_r_f;
+    // (A.9)
+    let z_a = inv_m_a * m_a_z_a;
+    // (A.10)
+    let i_axx = p.m_h * (p.z_h - z_a).powi(2) + p.i_hxx + p.m_f * (p.r_f + z_a).powi(2) + p.i_fxx;
+    let i_axx_sin_lambda = i_axx * sin_lambda;
+    // (A.11)
+    let i_axz =
+        p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a);
+    let i_axz_cos_lambda = i_axz * cos_lambda;
+    // (A.12)
+    let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz;
+    let i_azz_cos_lambda = i_azz * cos_lambda;
+    // (A.13)
+    let u_a = (x_a - p.w - p.c) * cos_lambda - z_a * sin_lambda;
+    // (A.14)
+    let i_a_lambda_lambda = m_a * u_a.powi(2)
+        + i_axx_sin_lambda * sin_lambda
+        + 2.0 * i_axz_cos_lambda * sin_lambda
+        + i_azz_cos_lambda * cos_lambda;
+    // (A.15)
+    let i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a;
+    let i_a_lambda_x_over_w = i_a_lambda_x * inv_w;
+    // (A.16)
+    let i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda;
+    let w_mu = p.c * cos_lambda;
+    // (A.17)
+    let mu = inv_w * w_mu;
+    let i_tzz_mu = i_tzz * mu;
+    // (A.18)
+    let s_r = p.i_ryy * inv_r_r;
+    // (A.18)
+    let s_f = p.i_fyy * inv_r_f;
+    let s_f_sin_lambda = s_f * sin_lambda;
+    let s_f_cos_lambda = s_f * cos_lambda;
+    // (A.18)
+    let s_t = s_r + s_f;
+    // (A.19)
+    let s_a = p.c * cos_lambda_over_w * m_b_x_b
+        + p.m_h * ((p.c * (p.x_h * inv_w - 1.0) + p.x_h - p.w) * cos_lambda - p.z_h * sin_lambda)
+        + m_f_r_f * sin_lambda;
+    let i_txx_s_a = i_txx * s_a;
+    let m_phi_phi = i_txx;
+    let m_phi_delta = i_txz * mu + i_a_lambda_x;
+    let m_delta_delta = i_a_lambda_lambda + mu * (2.0 * i_a_lambda_z + i_tzz_mu);
+    let k0_phi_phi = m_t_z_t;
+    let k0_phi_delta = -s_a;
+    let k0_delta_delta = -s_a * sin_lambda;
+    [
         [
-            [-p.g.powi(2) * s_a * (s_a + m_t_z_t * sin_lambda), Real::splat(0.0), cos_lambda_over_w_g * (s_t * s_a + m_t_z_t * s_f_sin_lambda), Real::splat(0.0), Real::splat(0.0)],
-            [Real::splat(0.0), cos_lambda_over_w_g * (i_txz * s_a + m_t_z_t * (i_a_lambda_z + i_tzz_mu)), Real::splat(0.0), -cos_lambda_over_w * (m_t_z_t - s_t) * (mu * s_t + s_f_cos_lambda), Real::splat(0.0)],
-            [p.g * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi - 2.0 * m_phi_delta * k0_phi_delta), Real::splat(0.0), (i_txx * inv_w * s_f_sin_lambda + mu * (s_f * (2.0 * s_t - m_t_z_t) + m_t_z_t * i_txz_over_w) + inv_w * i_txx_s_a + m_t_z_t * i_a_lambda_x_over_w + s_f_cos_lambda * (s_f + i_txz_over_w) - s_t * i_a_lambda_x_over_w) * cos_lambda + mu.powi(2) * (s_t.powi(2) - s_t * m_t_z_t), Real::splat(0.0), Real::splat(0.0)],
-            [Real::splat(0.0), inv_w * (mu * (p.w * (i_a_lambda_x * m_t_z_t + i_txx_s_a) + i_txz * m_t_z_t * w_mu + (i_txx * i_tzz - i_txz.powi(2)) * cos_lambda) + (i_txx * i_a_lambda_z - i_txz * i_a_lambda_x) * cos_lambda), Real::splat(0.0), Real::splat(0.0), Real::splat(0.0)],
-            [m_phi_phi * m_delta_delta - m_phi_delta.powi(2), Real::splat(0.0), Real::splat(0.0), Real::splat(0.0), Real::splat(0.0)],
-        ]
-    } };
+            -p.g.powi(2) * s_a * (s_a + m_t_z_t * sin_lambda),
+            0.0,
+            cos_lambda_over_w_g * (s_t * s_a + m_t_z_t * s_f_sin_lambda),
+            0.0,
+            0.0,
+        ],
+        [
+            0.0,
+            cos_lambda_over_w_g * (i_txz * s_a + m_t_z_t * (i_a_lambda_z + i_tzz_mu)),
+            0.0,
+            -cos_lambda_over_w * (m_t_z_t - s_t) * (mu * s_t + s_f_cos_lambda),
+            0.0,
+        ],
+        [
+            p.g * (m_phi_phi * k0_delta_delta + m_delta_delta * k0_phi_phi
+                - 2.0 * m_phi_delta * k0_phi_delta),
+            0.0,
+            (i_txx * inv_w * s_f_sin_lambda
+                + mu * (s_f * (2.0 * s_t - m_t_z_t) + m_t_z_t * i_txz_over_w)
+                + inv_w * i_txx_s_a
+                + m_t_z_t * i_a_lambda_x_over_w
+                + s_f_cos_lambda * (s_f + i_txz_over_w)
+                - s_t * i_a_lambda_x_over_w)
+                * cos_lambda
+                + mu.powi(2) * (s_t.powi(2) - s_t * m_t_z_t),
+            0.0,
+            0.0,
+        ],
+        [
+            0.0,
+            inv_w
+                * (mu
+                    * (p.w * (i_a_lambda_x * m_t_z_t + i_txx_s_a)
+                        + i_txz * m_t_z_t * w_mu
+                        + (i_txx * i_tzz - i_txz.powi(2)) * cos_lambda)
+                    + (i_txx * i_a_lambda_z - i_txz * i_a_lambda_x) * cos_lambda),
+            0.0,
+            0.0,
+            0.0,
+        ],
+        [
+            m_phi_phi * m_delta_delta - m_phi_delta.powi(2),
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+    ]
+}
+
+/// Defines `$chunks(p)`, `$program` on every chunk of [`LANES`] bicycles
+/// of `p` (structure of arrays in and out), and `$many(p)`, the same on a
+/// slice of bicycles. The loop over the lanes of a chunk is what the
+/// compiler vectorizes: it is compiled three times, for AVX-512, for AVX2
+/// and for any processor, and run with the widest vector instructions the
+/// processor has. Inside the loop sin λ and cos λ come from the kernel
+/// alone (no branch); a lane whose λ the kernel does not cover is computed
+/// again afterwards by the program with the standard library's sine and
+/// cosine, as the one-bicycle function does, so every result is the
+/// one-bicycle function's, bit for bit.
+macro_rules! many {
+    (
+        $(#[$chunks_doc:meta])* $chunks:ident,
+        $(#[$into_doc:meta])* $into:ident,
+        $(#[$many_doc:meta])* $many:ident,
+        $program:ident,
+        $n:literal
+    ) => {
+        $(#[$chunks_doc])*
+        pub fn $chunks(p: &[ParameterLanes]) -> Vec<[[Lanes; $n]; $n]> {
+            let mut out = Vec::new();
+            $into(p, &mut out);
+            out
+        }
+
+        $(#[$into_doc])*
+        #[allow(unsafe_code)]
+        pub fn $into(p: &[ParameterLanes], out: &mut Vec<[[Lanes; $n]; $n]>) {
+            #[inline(always)]
+            fn run(p: &[ParameterLanes], out: &mut [[[Lanes; $n]; $n]]) {
+                for (l, k) in p.iter().zip(out.iter_mut()) {
+                    for i in 0..LANES {
+                        let e = $program(&l.lane(i), crate::lanes::kernel);
+                        for (row, lanes) in e.iter().zip(k.iter_mut()) {
+                            for (x, lane) in row.iter().zip(lanes.iter_mut()) {
+                                lane.0[i] = *x;
+                            }
+                        }
+                    }
+                    if !l.lambda.0.into_iter().all(crate::lanes::in_kernel) {
+                        redo(l, k);
+                    }
+                }
+            }
+            /// The lanes whose λ the kernel does not cover, with the
+            /// standard library's sine and cosine. Out of line: inlined,
+            /// the compiler would compute them for every lane.
+            #[inline(never)]
+            fn redo(l: &ParameterLanes, k: &mut [[Lanes; $n]; $n]) {
+                for i in 0..LANES {
+                    if !crate::lanes::in_kernel(l.lambda.0[i]) {
+                        let e = $program(&l.lane(i), crate::lanes::sin_cos);
+                        for (row, lanes) in e.iter().zip(k.iter_mut()) {
+                            for (x, lane) in row.iter().zip(lanes.iter_mut()) {
+                                lane.0[i] = *x;
+                            }
+                        }
+                    }
+                }
+            }
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx512f")]
+            fn run_avx512(p: &[ParameterLanes], out: &mut [[[Lanes; $n]; $n]]) {
+                run(p, out)
+            }
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = "avx2")]
+            fn run_avx2(p: &[ParameterLanes], out: &mut [[[Lanes; $n]; $n]]) {
+                run(p, out)
+            }
+            out.clear();
+            out.resize(p.len(), [[Lanes::splat(0.0); $n]; $n]);
+            #[cfg(target_arch = "x86_64")]
+            {
+                if std::arch::is_x86_feature_detected!("avx512f") {
+                    // SAFETY: the processor has AVX-512F, checked just above.
+                    unsafe { run_avx512(p, out) };
+                    return;
+                }
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the processor has AVX2, checked just above.
+                    unsafe { run_avx2(p, out) };
+                    return;
+                }
+            }
+            run(p, out);
+        }
+
+        $(#[$many_doc])*
+        pub fn $many(p: &[Parameters]) -> Vec<[[f64; $n]; $n]> {
+            let mut out = vec![[[0.0; $n]; $n]; p.len()];
+            let mut k = Vec::with_capacity(1);
+            for (bicycles, results) in p.chunks(LANES).zip(out.chunks_mut(LANES)) {
+                $into(&[ParameterLanes::gather(bicycles)], &mut k);
+                for (i, result) in results.iter_mut().enumerate() {
+                    for (row, lanes) in result.iter_mut().zip(&k[0]) {
+                        for (x, lane) in row.iter_mut().zip(lanes) {
+                            *x = lane.0[i];
+                        }
+                    }
+                }
+            }
+            out
+        }
+    };
 }
 
 /// M, C1, K0 and K2, each row-major (φφ, φδ, δφ, δδ), from one
@@ -428,22 +639,24 @@ macro_rules! characteristic_program {
 /// sin λ, cos λ by an inlined kernel, [`crate::lanes::sin_cos`]).
 #[inline]
 pub fn canonical(p: &Parameters) -> [[f64; 4]; 4] {
-    canonical_program!(p)
+    canonical_program(p, crate::lanes::sin_cos)
 }
 
-/// [`canonical`] of every bicycle of `p`, [`LANES`] at a time: the same
-/// program on [`Lanes`], vectorized across bicycles (with AVX-512 or AVX2
-/// where the processor has them), each result identical to
-/// [`canonical`]'s, bit for bit.
-pub fn canonical_many(p: &[Parameters]) -> Vec<[[f64; 4]; 4]> {
-    many(p, canonical_lanes)
-}
-
-/// [`canonical`] of the [`LANES`] bicycles of `p`.
-#[inline(always)]
-pub fn canonical_lanes(p: &ParameterLanes) -> [[Lanes; 4]; 4] {
-    canonical_program!(p)
-}
+many!(
+    /// [`canonical`] of [`LANES`] bicycles at a time, each chunk's results
+    /// lane by lane (`out[c][m][k].0[i]` is entry k of matrix m of bicycle
+    /// i of chunk c): the layout a parameter study should keep its
+    /// bicycles in, for the vectorized loop reads and writes whole vectors.
+    canonical_chunks,
+    /// [`canonical_chunks`] into `out` (cleared first), which a study can
+    /// reuse from one call to the next.
+    canonical_chunks_into,
+    /// [`canonical`] of every bicycle of `p`, through [`canonical_chunks`]
+    /// (the bicycles gathered into chunks and the results scattered back).
+    canonical_many,
+    canonical_program,
+    4
+);
 
 /// The characteristic polynomial (6.5),
 /// det(M s² + v C1 s + g K0 + v² K2) = Σ_k Σ_j `a[k][j]` sᵏ vʲ:
@@ -455,75 +668,21 @@ pub fn canonical_lanes(p: &ParameterLanes) -> [[Lanes; 4]; 4] {
 /// gyroscopic coefficients, and exactly 0 without them).
 #[inline]
 pub fn characteristic(p: &Parameters) -> [[f64; 5]; 5] {
-    characteristic_program!(p)
+    characteristic_program(p, crate::lanes::sin_cos)
 }
 
-/// [`characteristic`] of every bicycle of `p`, vectorized like
-/// [`canonical_many`], each result identical to [`characteristic`]'s.
-pub fn characteristic_many(p: &[Parameters]) -> Vec<[[f64; 5]; 5]> {
-    many(p, characteristic_lanes)
-}
-
-/// [`characteristic`] of the [`LANES`] bicycles of `p`.
-#[inline(always)]
-pub fn characteristic_lanes(p: &ParameterLanes) -> [[Lanes; 5]; 5] {
-    characteristic_program!(p)
-}
-
-/// Runs `program` on `p`, [`LANES`] bicycles at a time (the last chunk
-/// padded with its last bicycle), with the widest vector instructions the
-/// processor has.
-#[allow(unsafe_code)]
-fn many<const N: usize, F>(p: &[Parameters], program: F) -> Vec<[[f64; N]; N]>
-where
-    F: Fn(&ParameterLanes) -> [[Lanes; N]; N],
-{
-    let mut out = Vec::with_capacity(p.len());
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the processor has AVX-512F, checked just above.
-            unsafe { chunks_avx512(p, program, &mut out) };
-            return out;
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2, checked just above.
-            unsafe { chunks_avx2(p, program, &mut out) };
-            return out;
-        }
-    }
-    chunks(p, program, &mut out);
-    out
-}
-
-#[inline(always)]
-fn chunks<const N: usize, F>(p: &[Parameters], program: F, out: &mut Vec<[[f64; N]; N]>)
-where
-    F: Fn(&ParameterLanes) -> [[Lanes; N]; N],
-{
-    for chunk in p.chunks(LANES) {
-        let k = program(&ParameterLanes::gather(chunk));
-        out.extend((0..chunk.len()).map(|i| k.map(|row| row.map(|x| x.0[i]))));
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn chunks_avx512<const N: usize, F>(p: &[Parameters], program: F, out: &mut Vec<[[f64; N]; N]>)
-where
-    F: Fn(&ParameterLanes) -> [[Lanes; N]; N],
-{
-    chunks(p, program, out)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn chunks_avx2<const N: usize, F>(p: &[Parameters], program: F, out: &mut Vec<[[f64; N]; N]>)
-where
-    F: Fn(&ParameterLanes) -> [[Lanes; N]; N],
-{
-    chunks(p, program, out)
-}
+many!(
+    /// [`characteristic`] of [`LANES`] bicycles at a time, like
+    /// [`canonical_chunks`].
+    characteristic_chunks,
+    /// [`characteristic_chunks`] into `out` (cleared first).
+    characteristic_chunks_into,
+    /// [`characteristic`] of every bicycle of `p`, through
+    /// [`characteristic_chunks`].
+    characteristic_many,
+    characteristic_program,
+    5
+);
 
 /// The capsize speed squared, v_c², the root of a0(v) = 0 in v²: a0 is
 /// quadratic in v² in general, but its v⁴ coefficient det K2 vanishes

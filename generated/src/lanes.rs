@@ -1,13 +1,9 @@
-//! The arithmetic the generated straight-line programs run on: `f64` for
-//! one bicycle, [`Lanes`] for [`LANES`] bicycles at once, and the sine and
-//! cosine of the steer axis tilt for both.
+//! What the generated closed forms compute with besides arithmetic: the
+//! sine and cosine of the steer axis tilt, and [`Lanes`], one number for
+//! each of [`LANES`] bicycles, the layout of the vectorized functions
+//! (`closed_forms::canonical_chunks`).
 //!
-//! Written by hand (it is not derived). [`Lanes`] is a plain array whose
-//! operations are loops over its elements, which the compiler turns into
-//! vector instructions; the generated `*_many` functions gather bicycles
-//! into it.
-
-use std::ops::{Add, Div, Mul, Neg, Sub};
+//! Written by hand (it is not derived).
 
 /// How many bicycles one [`Lanes`] holds: 8, one AVX-512 register or two
 /// AVX2 registers of `f64`.
@@ -19,114 +15,8 @@ pub struct Lanes(pub [f64; LANES]);
 
 impl Lanes {
     /// Every lane `x`.
-    #[inline(always)]
     pub fn splat(x: f64) -> Self {
         Lanes([x; LANES])
-    }
-
-    #[inline(always)]
-    fn map(self, f: impl Fn(f64) -> f64) -> Self {
-        let mut out = self.0;
-        for x in &mut out {
-            *x = f(*x);
-        }
-        Lanes(out)
-    }
-
-    #[inline(always)]
-    fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
-        let mut out = self.0;
-        for (x, y) in out.iter_mut().zip(other.0) {
-            *x = f(*x, y);
-        }
-        Lanes(out)
-    }
-
-    /// Each lane to the integer power `n` (the programs use `n = 2`).
-    #[inline(always)]
-    pub fn powi(self, n: i32) -> Self {
-        self.map(|x| x.powi(n))
-    }
-}
-
-macro_rules! lanes_op {
-    ($trait:ident, $method:ident, $op:tt) => {
-        impl $trait for Lanes {
-            type Output = Lanes;
-            #[inline(always)]
-            fn $method(self, rhs: Lanes) -> Lanes {
-                self.zip(rhs, |a, b| a $op b)
-            }
-        }
-        impl $trait<f64> for Lanes {
-            type Output = Lanes;
-            #[inline(always)]
-            fn $method(self, rhs: f64) -> Lanes {
-                self.map(|a| a $op rhs)
-            }
-        }
-        impl $trait<Lanes> for f64 {
-            type Output = Lanes;
-            #[inline(always)]
-            fn $method(self, rhs: Lanes) -> Lanes {
-                rhs.map(|b| self $op b)
-            }
-        }
-    };
-}
-lanes_op!(Add, add, +);
-lanes_op!(Sub, sub, -);
-lanes_op!(Mul, mul, *);
-lanes_op!(Div, div, /);
-
-impl Neg for Lanes {
-    type Output = Lanes;
-    #[inline(always)]
-    fn neg(self) -> Lanes {
-        self.map(|a| -a)
-    }
-}
-
-/// What the generated programs need of a number besides arithmetic.
-pub trait Real: Copy {
-    /// The constant `x` (every lane).
-    fn splat(x: f64) -> Self;
-    /// (sin x, cos x), see [`sin_cos`].
-    fn sin_cos(self) -> (Self, Self);
-}
-
-impl Real for f64 {
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        x
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        sin_cos(self)
-    }
-}
-
-impl Real for Lanes {
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        Lanes::splat(x)
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        let mut s = [0.0; LANES];
-        let mut c = [0.0; LANES];
-        for ((s, c), x) in s.iter_mut().zip(&mut c).zip(self.0) {
-            (*s, *c) = kernel(x);
-        }
-        // Rare: an angle outside the kernel's range, or not finite.
-        if !self.0.into_iter().all(in_kernel) {
-            for ((s, c), x) in s.iter_mut().zip(&mut c).zip(self.0) {
-                if !in_kernel(x) {
-                    (*s, *c) = x.sin_cos();
-                }
-            }
-        }
-        (Lanes(s), Lanes(c))
     }
 }
 
@@ -147,13 +37,21 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if in_kernel(x) {
         kernel(x)
     } else {
-        x.sin_cos()
+        std_sin_cos(x)
     }
+}
+
+/// The standard library's, out of line: inlined, the compiler may compute
+/// it on every call (it has no side effects) and then choose.
+#[cold]
+#[inline(never)]
+fn std_sin_cos(x: f64) -> (f64, f64) {
+    x.sin_cos()
 }
 
 /// Whether [`sin_cos`] computes `x` by its own kernel (false for NaN).
 #[inline(always)]
-fn in_kernel(x: f64) -> bool {
+pub fn in_kernel(x: f64) -> bool {
     x.abs() <= KERNEL_RANGE
 }
 
@@ -161,9 +59,10 @@ fn in_kernel(x: f64) -> bool {
 const PIO2_HI: f64 = std::f64::consts::FRAC_PI_2;
 const PIO2_LO: f64 = 6.123233995736766e-17;
 
-/// The kernel of [`sin_cos`], for |x| ≤ [`KERNEL_RANGE`].
+/// The kernel of [`sin_cos`], for |x| ≤ [`KERNEL_RANGE`] (wrong beyond
+/// it): no branch, so that a loop over bicycles that calls it vectorizes.
 #[inline(always)]
-fn kernel(x: f64) -> (f64, f64) {
+pub fn kernel(x: f64) -> (f64, f64) {
     let a = x.abs();
     let folded = a > std::f64::consts::FRAC_PI_4;
     // PIO2_HI − a is exact (Sterbenz) for a in [π/4, 3π/4].
@@ -259,22 +158,7 @@ mod tests {
             let (s, c) = sin_cos(x);
             let (s0, c0) = x.sin_cos();
             assert!(s.to_bits() == s0.to_bits() && c.to_bits() == c0.to_bits());
-            let (ls, lc) = Lanes::splat(x).sin_cos();
-            assert!(ls.0[3].to_bits() == s0.to_bits() && lc.0[7].to_bits() == c0.to_bits());
+            assert!(!in_kernel(x));
         }
-    }
-
-    #[test]
-    fn lanes_compute_lane_by_lane() {
-        let x = Lanes(std::array::from_fn(|i| i as f64 * 0.3 - 1.1));
-        let y = Lanes(std::array::from_fn(|i| 2.0 + i as f64));
-        let (s, c) = x.sin_cos();
-        let z = (x * y - 1.5) / (0.5 + y) + (-x) * 2.0 - 3.0 / y;
-        for i in 0..LANES {
-            let (a, b) = (x.0[i], y.0[i]);
-            assert_eq!((s.0[i], c.0[i]), sin_cos(a));
-            assert_eq!(z.0[i], (a * b - 1.5) / (0.5 + b) + (-a) * 2.0 - 3.0 / b);
-        }
-        assert_eq!(x.powi(2).0[1], x.0[1] * x.0[1]);
     }
 }

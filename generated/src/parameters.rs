@@ -267,39 +267,85 @@ pub struct ParameterLanes {
 }
 
 impl ParameterLanes {
-    /// The parameters of `chunk` (at most [`LANES`] bicycles, at least
-    /// one), its last bicycle repeated in the lanes beyond it.
-    #[inline(always)]
+    /// The parameters of `chunk`, up to [`LANES`] bicycles, its last
+    /// bicycle repeated in the lanes beyond it (NaN everywhere when it is
+    /// empty).
     pub fn gather(chunk: &[Parameters]) -> Self {
-        let last = chunk.len().clamp(1, LANES) - 1;
-        let lane = |i: usize| &chunk[i.min(last)];
+        let Some(last) = chunk.get(..LANES.min(chunk.len())).and_then(|c| c.last()) else {
+            return Self::from(&[Parameters::from_array([f64::NAN; 26]); LANES]);
+        };
+        Self::from(&std::array::from_fn(|i| *chunk.get(i).unwrap_or(last)))
+    }
+
+    /// `bicycles` in chunks of [`LANES`], the last one padded by
+    /// [`ParameterLanes::gather`].
+    pub fn chunks(bicycles: &[Parameters]) -> Vec<Self> {
+        bicycles.chunks(LANES).map(Self::gather).collect()
+    }
+
+    /// The bicycle in lane `i` (below [`LANES`]).
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> Parameters {
+        Parameters {
+            w: self.w.0[i],
+            c: self.c.0[i],
+            lambda: self.lambda.0[i],
+            g: self.g.0[i],
+            r_r: self.r_r.0[i],
+            m_r: self.m_r.0[i],
+            i_rxx: self.i_rxx.0[i],
+            i_ryy: self.i_ryy.0[i],
+            x_b: self.x_b.0[i],
+            z_b: self.z_b.0[i],
+            m_b: self.m_b.0[i],
+            i_bxx: self.i_bxx.0[i],
+            i_byy: self.i_byy.0[i],
+            i_bzz: self.i_bzz.0[i],
+            i_bxz: self.i_bxz.0[i],
+            x_h: self.x_h.0[i],
+            z_h: self.z_h.0[i],
+            m_h: self.m_h.0[i],
+            i_hxx: self.i_hxx.0[i],
+            i_hyy: self.i_hyy.0[i],
+            i_hzz: self.i_hzz.0[i],
+            i_hxz: self.i_hxz.0[i],
+            r_f: self.r_f.0[i],
+            m_f: self.m_f.0[i],
+            i_fxx: self.i_fxx.0[i],
+            i_fyy: self.i_fyy.0[i],
+        }
+    }
+}
+
+impl From<&[Parameters; LANES]> for ParameterLanes {
+    fn from(c: &[Parameters; LANES]) -> Self {
         Self {
-            w: Lanes(std::array::from_fn(|i| lane(i).w)),
-            c: Lanes(std::array::from_fn(|i| lane(i).c)),
-            lambda: Lanes(std::array::from_fn(|i| lane(i).lambda)),
-            g: Lanes(std::array::from_fn(|i| lane(i).g)),
-            r_r: Lanes(std::array::from_fn(|i| lane(i).r_r)),
-            m_r: Lanes(std::array::from_fn(|i| lane(i).m_r)),
-            i_rxx: Lanes(std::array::from_fn(|i| lane(i).i_rxx)),
-            i_ryy: Lanes(std::array::from_fn(|i| lane(i).i_ryy)),
-            x_b: Lanes(std::array::from_fn(|i| lane(i).x_b)),
-            z_b: Lanes(std::array::from_fn(|i| lane(i).z_b)),
-            m_b: Lanes(std::array::from_fn(|i| lane(i).m_b)),
-            i_bxx: Lanes(std::array::from_fn(|i| lane(i).i_bxx)),
-            i_byy: Lanes(std::array::from_fn(|i| lane(i).i_byy)),
-            i_bzz: Lanes(std::array::from_fn(|i| lane(i).i_bzz)),
-            i_bxz: Lanes(std::array::from_fn(|i| lane(i).i_bxz)),
-            x_h: Lanes(std::array::from_fn(|i| lane(i).x_h)),
-            z_h: Lanes(std::array::from_fn(|i| lane(i).z_h)),
-            m_h: Lanes(std::array::from_fn(|i| lane(i).m_h)),
-            i_hxx: Lanes(std::array::from_fn(|i| lane(i).i_hxx)),
-            i_hyy: Lanes(std::array::from_fn(|i| lane(i).i_hyy)),
-            i_hzz: Lanes(std::array::from_fn(|i| lane(i).i_hzz)),
-            i_hxz: Lanes(std::array::from_fn(|i| lane(i).i_hxz)),
-            r_f: Lanes(std::array::from_fn(|i| lane(i).r_f)),
-            m_f: Lanes(std::array::from_fn(|i| lane(i).m_f)),
-            i_fxx: Lanes(std::array::from_fn(|i| lane(i).i_fxx)),
-            i_fyy: Lanes(std::array::from_fn(|i| lane(i).i_fyy)),
+            w: Lanes(std::array::from_fn(|i| c[i].w)),
+            c: Lanes(std::array::from_fn(|i| c[i].c)),
+            lambda: Lanes(std::array::from_fn(|i| c[i].lambda)),
+            g: Lanes(std::array::from_fn(|i| c[i].g)),
+            r_r: Lanes(std::array::from_fn(|i| c[i].r_r)),
+            m_r: Lanes(std::array::from_fn(|i| c[i].m_r)),
+            i_rxx: Lanes(std::array::from_fn(|i| c[i].i_rxx)),
+            i_ryy: Lanes(std::array::from_fn(|i| c[i].i_ryy)),
+            x_b: Lanes(std::array::from_fn(|i| c[i].x_b)),
+            z_b: Lanes(std::array::from_fn(|i| c[i].z_b)),
+            m_b: Lanes(std::array::from_fn(|i| c[i].m_b)),
+            i_bxx: Lanes(std::array::from_fn(|i| c[i].i_bxx)),
+            i_byy: Lanes(std::array::from_fn(|i| c[i].i_byy)),
+            i_bzz: Lanes(std::array::from_fn(|i| c[i].i_bzz)),
+            i_bxz: Lanes(std::array::from_fn(|i| c[i].i_bxz)),
+            x_h: Lanes(std::array::from_fn(|i| c[i].x_h)),
+            z_h: Lanes(std::array::from_fn(|i| c[i].z_h)),
+            m_h: Lanes(std::array::from_fn(|i| c[i].m_h)),
+            i_hxx: Lanes(std::array::from_fn(|i| c[i].i_hxx)),
+            i_hyy: Lanes(std::array::from_fn(|i| c[i].i_hyy)),
+            i_hzz: Lanes(std::array::from_fn(|i| c[i].i_hzz)),
+            i_hxz: Lanes(std::array::from_fn(|i| c[i].i_hxz)),
+            r_f: Lanes(std::array::from_fn(|i| c[i].r_f)),
+            m_f: Lanes(std::array::from_fn(|i| c[i].m_f)),
+            i_fxx: Lanes(std::array::from_fn(|i| c[i].i_fxx)),
+            i_fyy: Lanes(std::array::from_fn(|i| c[i].i_fyy)),
         }
     }
 }

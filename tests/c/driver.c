@@ -4,7 +4,9 @@
  * characteristic coefficients a[k][j] and the capsize speed squared, all %.17g.
  * With the argument "benchmark" it prints whipple_benchmark() and
  * whipple_benchmark_parameters() instead; with "validate", for each bicycle
- * read, the status of whipple_validate, a tab and its message. */
+ * read, the status of whipple_validate, a tab and its message; with
+ * "batch", all bicycles read (at most 4096) through whipple_canonical_many
+ * and whipple_characteristic_many, their 16 + 25 numbers per line. */
 #include <stdio.h>
 #include <string.h>
 
@@ -62,6 +64,29 @@ int main(int argc, char **argv)
             for (i = 0; i < 16; i++) printf("%.17g ", a16[i]);
             for (i = 0; i < 8; i++) printf("%.17g%c", b8[i], i == 7 ? '\n' : ' ');
         }
+    }
+    if (argc > 1 && strcmp(argv[1], "batch") == 0) {
+        static whipple_parameters all[4096];
+        static double k4[4096][4][4], k5[4096][5][5];
+        size_t n = 0, b;
+        for (;;) {
+            for (i = 0; i < 26; i++) {
+                if (scanf("%lf", f[i]) != 1) {
+                    break;
+                }
+            }
+            if (i < 26 || n == 4096) {
+                break;
+            }
+            all[n++] = p;
+        }
+        whipple_canonical_many(n, all, k4);
+        whipple_characteristic_many(n, all, k5);
+        for (b = 0; b < n; b++) {
+            for (i = 0; i < 16; i++) printf("%.17g ", k4[b][i / 4][i % 4]);
+            for (i = 0; i < 25; i++) printf("%.17g%c", k5[b][i / 5][i % 5], i == 24 ? '\n' : ' ');
+        }
+        return 0;
     }
     if (argc > 1 && strcmp(argv[1], "validate") == 0) {
         char message[2048];

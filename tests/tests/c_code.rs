@@ -105,6 +105,40 @@ fn c_matches_rust_on_random_bicycles() {
     assert!(worst <= TOLERANCE, "C and Rust differ by {worst:e}");
 }
 
+/// Bicycles for the batch paths: random ones in a number that is no
+/// multiple of the chunk width, and some with λ beyond the sine kernel's
+/// range or not a number (computed, as one at a time, with the C library's).
+fn batch_bicycles() -> Vec<Parameters> {
+    let mut bicycles: Vec<Parameters> = RandomBicycles::new(Space::Typical, 11)
+        .take(300)
+        .chain(RandomBicycles::new(Space::Extreme, 12).take(301))
+        .collect();
+    for (k, lambda) in [(5, 2.5), (17, -3.0), (40, f64::NAN), (41, 1e6)] {
+        bicycles[k].lambda = lambda;
+    }
+    bicycles
+}
+
+#[test]
+fn c_batch_is_one_at_a_time_bit_for_bit() {
+    let dir = scratch();
+    let exe = build_driver(&dir);
+    let bicycles = batch_bicycles();
+    let one = run_driver(&exe, &[], &bicycles);
+    let batch = run_driver(&exe, &["batch"], &bicycles);
+    assert_eq!(batch.len(), bicycles.len());
+    for (k, (one, batch)) in one.iter().zip(&batch).enumerate() {
+        let (one, batch) = (numbers(one), numbers(batch));
+        let one: Vec<f64> = one[..16].iter().chain(&one[33..58]).copied().collect();
+        for (i, (a, b)) in one.iter().zip(&batch).enumerate() {
+            assert!(
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                "bicycle {k}, number {i}: {a} vs {b}"
+            );
+        }
+    }
+}
+
 #[test]
 fn c_benchmark_is_table_1() {
     let dir = scratch();

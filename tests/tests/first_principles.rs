@@ -19,8 +19,9 @@ fn both_derivations_and_appendix_a_agree_exactly() {
     print!("{}", report.render());
     assert_eq!(
         report.entries.len(),
-        32,
-        "16 entries, S_A, v_c², 8 a_kj, (5.2), numerators, resultant and 3 groups of LaTeX forms"
+        34,
+        "16 entries, S_A, v_c², 8 a_kj, (5.2), numerators, resultant, the two programs of the code \
+         and 3 groups of LaTeX forms"
     );
     assert_eq!(report.kinematics.len(), 7);
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));
@@ -62,7 +63,10 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
         paper.simplified.entries[1][2] = -&paper.simplified.entries[1][2];
         verify::compare(&first, &paper).expect("compare")
     });
-    assert_eq!(failing(&report), ["C1_δφ"]);
+    // The code built from the wrong entry is caught too: its canonical()
+    // no longer equals Appendix A (the characteristic() program computes
+    // the a_kj that involve C1 from the intermediates, not the entries).
+    assert_eq!(failing(&report), ["C1_δφ", "canonical() code"]);
     let check = report.failures()[0];
     let verdicts: Vec<(&str, bool)> = check
         .pairs
@@ -79,7 +83,10 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
     );
     let text = report.render();
     assert!(text.contains("DIFFER  C1_δφ"), "{text}");
-    assert!(text.contains("1 of 39 checks DIFFER: C1_δφ"), "{text}");
+    assert!(
+        text.contains("2 of 41 checks DIFFER: C1_δφ, canonical() code"),
+        "{text}"
+    );
 }
 
 #[test]

@@ -40,6 +40,6 @@ pub mod tolerances;
 pub use bicycle::Bicycle;
 pub use control::{FrequencyResponse, Input, Output, TransferFunction};
 pub use files::{ErrorKind, ParameterError, ParameterWarning, Validation};
-pub use stability::{Complex64, Mode, SweepPoint};
+pub use stability::{Complex64, Mode, SweepPoint, stable_speeds_many};
 pub use whipple_generated as generated;
 pub use whipple_generated::{Canonical, Intermediates, Parameters, closed_forms, nalgebra};

@@ -61,8 +61,65 @@ pub struct SweepPoint {
 
 /// The coefficients a0..a4 of (6.5), each a polynomial in v.
 fn in_speed(p: &Parameters) -> [Poly; 5] {
-    let a = closed_forms::characteristic(p);
+    polynomials(&closed_forms::characteristic(p))
+}
+
+/// The coefficients a0..a4 of (6.5) from `a[k][j]`, each a polynomial in v.
+fn polynomials(a: &[[f64; 5]; 5]) -> [Poly; 5] {
     [0, 1, 2, 3, 4].map(|k| Poly(a[k].to_vec()))
+}
+
+/// The four eigenvalues at `v` of the bicycle whose characteristic
+/// coefficients are `a`: see [`Bicycle::eigenvalues`].
+fn eigenvalues_of(a: &[[f64; 5]; 5], v: f64) -> [Complex64; 4] {
+    if v.abs() <= 1.0 {
+        return quartic_roots(a.map(|a| horner(&a, v)));
+    }
+    let u = 1.0 / v;
+    // a_k(v) / v^(4−k) = Σ_j a_kj u^(4−k−j), by Horner's rule in u.
+    let scaled: [f64; 5] =
+        std::array::from_fn(|k| a[k][..=4 - k].iter().fold(0.0, |acc, &c| acc * u + c));
+    let mut roots = crate::quartic::roots(scaled).map(|t| t * v);
+    sort(&mut roots);
+    roots
+}
+
+/// [`Bicycle::stable_speeds`] of `p`, whose characteristic coefficients
+/// are `a`.
+fn stable_speeds_of(p: &Parameters, a: &[[f64; 5]; 5], v_max: f64) -> Vec<(f64, f64)> {
+    let mut cuts = vec![0.0];
+    let v2 = closed_forms::capsize_speed_squared(p);
+    cuts.extend(
+        (v2 > 0.0 && v2.is_finite())
+            .then(|| v2.sqrt())
+            .filter(|&v| v < v_max),
+    );
+    cuts.extend(hurwitz_roots_of(a).into_iter().filter(|&v| v < v_max));
+    cuts.push(v_max);
+    stable_intervals(cuts, |v| eigenvalues_of(a, v).iter().all(|z| z.re < 0.0))
+}
+
+/// [`Bicycle::stable_speeds`] of many bicycles, in parallel over the
+/// processor's cores, the characteristic coefficients of each chunk of
+/// bicycles computed together by
+/// [`closed_forms::characteristic_many`] (vectorized across bicycles).
+/// The same ranges as one bicycle at a time, exactly.
+pub fn stable_speeds_many(bicycles: &[Parameters], v_max: f64) -> Vec<Vec<(f64, f64)>> {
+    use rayon::prelude::*;
+    /// Bicycles per task: enough to amortize the scheduling, few enough
+    /// that both cores stay busy on small studies.
+    const CHUNK: usize = 256;
+    bicycles
+        .par_chunks(CHUNK)
+        .flat_map_iter(|chunk| {
+            let a = closed_forms::characteristic_many(chunk);
+            chunk
+                .iter()
+                .zip(a)
+                .map(move |(p, a)| stable_speeds_of(p, &a, v_max))
+                .collect::<Vec<_>>()
+        })
+        .collect()
 }
 
 /// Roots of a4 s⁴ + a3 s³ + a2 s² + a1 s + a0 (`a` ascending), conjugate
@@ -97,17 +154,7 @@ impl Bicycle {
     /// 4 − k in v), which stay of order one however large v is: the
     /// coefficients of (6.5) themselves overflow near 1e77 m/s.
     pub fn eigenvalues(&self, v: f64) -> [Complex64; 4] {
-        if v.abs() <= 1.0 {
-            return quartic_roots(self.characteristic_at(v));
-        }
-        let a = closed_forms::characteristic(&self.parameters);
-        let u = 1.0 / v;
-        // a_k(v) / v^(4−k) = Σ_j a_kj u^(4−k−j), by Horner's rule in u.
-        let scaled: [f64; 5] =
-            std::array::from_fn(|k| a[k][..=4 - k].iter().fold(0.0, |acc, &c| acc * u + c));
-        let mut roots = crate::quartic::roots(scaled).map(|t| t * v);
-        sort(&mut roots);
-        roots
+        eigenvalues_of(&closed_forms::characteristic(&self.parameters), v)
     }
 
     /// The capsize speed: where a real root crosses zero, the positive
@@ -216,15 +263,8 @@ impl Bicycle {
     /// finite `v_max` ends there because the examined speeds do, not at a
     /// stability boundary; ask with `f64::INFINITY` to know where it ends.
     pub fn stable_speeds(&self, v_max: f64) -> Vec<(f64, f64)> {
-        let mut cuts = vec![0.0];
-        cuts.extend(self.capsize_speed().into_iter().filter(|&v| v < v_max));
-        cuts.extend(
-            hurwitz_roots(&self.parameters)
-                .into_iter()
-                .filter(|&v| v < v_max),
-        );
-        cuts.push(v_max);
-        stable_intervals(cuts, |v| self.eigenvalues(v).iter().all(|z| z.re < 0.0))
+        let a = closed_forms::characteristic(&self.parameters);
+        stable_speeds_of(&self.parameters, &a, v_max)
     }
 
     /// The eigenvalues at `v` with their modes, by a rule that looks at
@@ -392,7 +432,12 @@ fn permutations(p: &mut [usize; 4], k: usize, visit: &mut impl FnMut(&[usize; 4]
 
 /// The positive roots of the Hurwitz determinant a3·a2·a1 − a4·a1² − a3²·a0.
 fn hurwitz_roots(p: &Parameters) -> Vec<f64> {
-    let [a0, a1, a2, a3, a4] = in_speed(p);
+    hurwitz_roots_of(&closed_forms::characteristic(p))
+}
+
+/// [`hurwitz_roots`] from the characteristic coefficients.
+fn hurwitz_roots_of(a: &[[f64; 5]; 5]) -> Vec<f64> {
+    let [a0, a1, a2, a3, a4] = polynomials(a);
     let h = Poly::product(1.0, &[&a3, &a2, &a1])
         .add(&Poly::product(-1.0, &[&a4, &a1, &a1]))
         .add(&Poly::product(-1.0, &[&a3, &a3, &a0]))

@@ -208,38 +208,28 @@ fn ungroup(s: &str) -> &str {
 
 /// Rust or C over the locals of a straight-line program
 /// ([`super::program::Program`]): its statements by their names, the rest
-/// as [`Code`] spells it. In `lanes` form (C only) every local is an array
-/// over the bicycles of a chunk and parameters are `p[i].x`: the statement
-/// is the body of a loop over `i`.
+/// as [`Code`] spells it. In `lanes` form (C only) parameters are lane `i`
+/// of a `whipple_parameter_lanes`, `p->x[i]`: the program is the body of a
+/// loop over the bicycles of a chunk.
 pub struct Local<'a> {
     pub code: Code,
     pub names: &'a std::collections::HashMap<Symbol, String>,
     pub lanes: bool,
 }
 
-impl Local<'_> {
-    fn indexed(&self, name: &str) -> String {
-        if self.lanes {
-            format!("{name}[i]")
-        } else {
-            name.to_string()
-        }
-    }
-}
-
 impl Dialect for Local<'_> {
     fn name(&self, s: Symbol) -> Result<String, String> {
         if let Some(n) = self.names.get(&s) {
-            return Ok(self.indexed(n));
+            return Ok(n.clone());
         }
         match lookup(s)? {
-            Named::Parameter(i) if self.lanes => Ok(format!("p_{}[i]", PARAMETERS[i].field)),
+            Named::Parameter(i) if self.lanes => Ok(format!("p->{}[i]", PARAMETERS[i].field)),
             _ => self.code.name(s),
         }
     }
 
     fn trig_of_lambda(&self, f: &str) -> String {
-        self.indexed(&format!("{f}_lambda"))
+        format!("{f}_lambda")
     }
 
     fn integer(&self, n: &Integer) -> String {

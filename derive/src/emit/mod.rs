@@ -677,8 +677,9 @@ struct ProgramsContext {
     characteristic: ProgramContext,
 }
 
-/// The straight-line programs of `canonical()` and `characteristic()`.
-fn programs(d: &Derivation) -> Result<ProgramsContext, String> {
+/// The straight-line programs of `canonical()` (its outputs the 16
+/// entries, row-major) and `characteristic()` (the 25 a_kj, row-major).
+pub fn lowered(d: &Derivation) -> Result<(program::Program, program::Program), String> {
     let syms = crate::tools::symbols::symbols();
     let mut definitions: Vec<(symbolica::atom::Symbol, String, Atom)> = INTERMEDIATES
         .iter()
@@ -720,17 +721,19 @@ fn programs(d: &Derivation) -> Result<ProgramsContext, String> {
         .flatten()
         .cloned()
         .collect();
+    Ok((
+        program::Program::lower(&definitions, &canonical, &parameter)
+            .map_err(|e| format!("canonical(): {e}"))?,
+        program::Program::lower(&definitions, &characteristic, &parameter)
+            .map_err(|e| format!("characteristic(): {e}"))?,
+    ))
+}
+
+fn programs(d: &Derivation) -> Result<ProgramsContext, String> {
+    let (canonical, characteristic) = lowered(d)?;
     Ok(ProgramsContext {
-        canonical: program_context(
-            &program::Program::lower(&definitions, &canonical, &parameter)
-                .map_err(|e| format!("canonical(): {e}"))?,
-            4,
-        )?,
-        characteristic: program_context(
-            &program::Program::lower(&definitions, &characteristic, &parameter)
-                .map_err(|e| format!("characteristic(): {e}"))?,
-            5,
-        )?,
+        canonical: program_context(&canonical, 4)?,
+        characteristic: program_context(&characteristic, 5)?,
     })
 }
 
@@ -770,26 +773,17 @@ fn program_context(p: &program::Program, width: usize) -> Result<ProgramContext,
             })
         })
         .collect::<Result<Vec<_>, String>>()?;
-    let rows = |dialect: &Local, rust: bool| -> Result<Vec<Vec<String>>, String> {
+    let rows = |dialect: &Local| -> Result<Vec<Vec<String>>, String> {
         p.outputs
             .chunks(width)
-            .map(|row| {
-                row.iter()
-                    .map(|o| match o.as_view() {
-                        symbolica::atom::AtomView::Num(_) if rust => {
-                            Ok(format!("Real::splat({})", print(o, dialect)?))
-                        }
-                        _ => print(o, dialect),
-                    })
-                    .collect()
-            })
+            .map(|row| row.iter().map(|o| print(o, dialect)).collect())
             .collect()
     };
     Ok(ProgramContext {
         statements,
-        rust: rows(&rust, true)?,
-        c: rows(&c, false)?,
-        c_lanes: rows(&c_lanes, false)?,
+        rust: rows(&rust)?,
+        c: rows(&c)?,
+        c_lanes: rows(&c_lanes)?,
         operations: p.operations(),
         parameters: PARAMETERS
             .iter()

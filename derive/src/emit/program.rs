@@ -460,6 +460,21 @@ impl Program {
         }
     }
 
+    /// The outputs with every statement substituted: over the parameters
+    /// and sin λ, cos λ alone.
+    pub fn inlined(&self) -> Vec<Atom> {
+        let mut out = self.outputs.clone();
+        for s in self.statements.iter().rev() {
+            let x = Atom::var(s.symbol);
+            for o in &mut out {
+                if o.contains_symbol(s.symbol) {
+                    *o = o.replace(x.clone()).with(s.value.clone());
+                }
+            }
+        }
+        out
+    }
+
     /// The operations of every statement and output.
     pub fn operations(&self) -> Operations {
         let mut ops = Operations::default();

@@ -362,6 +362,35 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
             &format!("Sylvester resultant of the lean row of {A}"),
         )?],
     });
+    // The straight-line programs the code runs, every statement inlined,
+    // against the transcribed entries and the a_kj built from them.
+    let (canonical, characteristic) = crate::emit::lowered(paper)?;
+    let emitted = canonical
+        .inlined()
+        .iter()
+        .zip(transcribed_entries.iter().flatten())
+        .map(|(code, a)| same(code, a))
+        .collect::<Result<Vec<bool>, String>>()?;
+    entries.push(Check {
+        name: "canonical() code".into(),
+        pairs: vec![(
+            format!("the program, inlined = the 16 entries of {A}"),
+            emitted.iter().all(|&ok| ok),
+        )],
+    });
+    let emitted = characteristic
+        .inlined()
+        .iter()
+        .zip(ch.coefficients.iter().flatten())
+        .map(|(code, a)| same(code, &substitute_entries(a, &transcribed_entries)))
+        .collect::<Result<Vec<bool>, String>>()?;
+    entries.push(Check {
+        name: "characteristic() code".into(),
+        pairs: vec![(
+            format!("the program, inlined = the 25 a_kj of {A}"),
+            emitted.iter().all(|&ok| ok),
+        )],
+    });
     entries.extend(displayed(paper, &same)?);
     let transcribed = expr(appendix_a::FORWARD_INERTIA)?;
     entries.push(Check {
