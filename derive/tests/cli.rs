@@ -156,14 +156,19 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
             .any(|l| l.contains("capsize v_c²") && l.trim_start().starts_with("agree")),
         "{out}"
     );
-    for program in ["canonical() code", "characteristic() code"] {
+    for program in [
+        "canonical() code",
+        "characteristic() code",
+        "canonical_gradient() code",
+        "characteristic_gradient() code",
+    ] {
         assert!(
             out.lines()
                 .any(|l| l.contains(program) && l.trim_start().starts_with("agree")),
             "{out}"
         );
     }
-    assert!(out.contains("all 41 checks agree exactly"), "{out}");
+    assert!(out.contains("all 43 checks agree exactly"), "{out}");
 }
 
 #[test]

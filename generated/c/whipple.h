@@ -237,6 +237,14 @@ WHIPPLE_API double whipple_k2_delta_delta(const whipple_parameters *p); /* (A.24
  * a[k][j] is the coefficient of s^k v^j. */
 WHIPPLE_API void whipple_characteristic(const whipple_parameters *p, double a[5][5]);
 
+/* The derivatives of whipple_canonical and whipple_characteristic with
+ * respect to every parameter: g[j] is d/dp_j, p_j the j-th field of
+ * whipple_parameters (w, c, lambda, g, r_r, ...), laid out as the function's
+ * result (M, C1, K0, K2 row-major; a[k][j]). Derived symbolically. */
+WHIPPLE_API void whipple_canonical_gradient(const whipple_parameters *p, double g[26][4][4]);
+WHIPPLE_API void whipple_characteristic_gradient(const whipple_parameters *p,
+                                                 double g[26][5][5]);
+
 /* whipple_characteristic of n chunks, like whipple_canonical_chunks. */
 WHIPPLE_API void whipple_characteristic_chunks(size_t n, const whipple_parameter_lanes lanes[],
                                                double out[][5][5][WHIPPLE_LANES]);

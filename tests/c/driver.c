@@ -6,7 +6,10 @@
  * whipple_benchmark_parameters() instead; with "validate", for each bicycle
  * read, the status of whipple_validate, a tab and its message; with
  * "batch", all bicycles read (at most 4096) through whipple_canonical_many
- * and whipple_characteristic_many, their 16 + 25 numbers per line. */
+ * and whipple_characteristic_many, their 16 + 25 numbers per line; with
+ * "gradient", for each bicycle the 26 x 16 numbers of
+ * whipple_canonical_gradient and the 26 x 25 of
+ * whipple_characteristic_gradient. */
 #include <stdio.h>
 #include <string.h>
 
@@ -87,6 +90,20 @@ int main(int argc, char **argv)
             for (i = 0; i < 25; i++) printf("%.17g%c", k5[b][i / 5][i % 5], i == 24 ? '\n' : ' ');
         }
         return 0;
+    }
+    if (argc > 1 && strcmp(argv[1], "gradient") == 0) {
+        static double g4[26][4][4], g5[26][5][5];
+        for (;;) {
+            for (i = 0; i < 26; i++) {
+                if (scanf("%lf", f[i]) != 1) {
+                    return i == 0 ? 0 : 1;
+                }
+            }
+            whipple_canonical_gradient(&p, g4);
+            whipple_characteristic_gradient(&p, g5);
+            for (i = 0; i < 26 * 16; i++) printf("%.17g ", g4[i / 16][i / 4 % 4][i % 4]);
+            for (i = 0; i < 26 * 25; i++) printf("%.17g%c", g5[i / 25][i / 5 % 5][i % 5], i == 26 * 25 - 1 ? '\n' : ' ');
+        }
     }
     if (argc > 1 && strcmp(argv[1], "validate") == 0) {
         char message[2048];

@@ -140,6 +140,43 @@ fn c_batch_is_one_at_a_time_bit_for_bit() {
 }
 
 #[test]
+fn c_gradients_match_rust() {
+    let dir = scratch();
+    let exe = build_driver(&dir);
+    let bicycles: Vec<Parameters> = RandomBicycles::new(Space::Typical, 13)
+        .take(200)
+        .chain(RandomBicycles::new(Space::Extreme, 14).take(200))
+        .chain([Parameters::benchmark()])
+        .collect();
+    let lines = run_driver(&exe, &["gradient"], &bicycles);
+    assert_eq!(lines.len(), bicycles.len());
+    let mut worst = 0.0f64;
+    for (p, line) in bicycles.iter().zip(lines) {
+        let c = numbers(&line);
+        let rust: Vec<f64> = closed_forms::canonical_gradient(p)
+            .iter()
+            .flatten()
+            .flatten()
+            .chain(
+                closed_forms::characteristic_gradient(p)
+                    .iter()
+                    .flatten()
+                    .flatten(),
+            )
+            .copied()
+            .collect();
+        assert_eq!(c.len(), rust.len());
+        for (a, b) in c.iter().zip(&rust) {
+            worst = worst.max(relative_difference(*a, *b));
+        }
+    }
+    assert!(
+        worst <= TOLERANCE,
+        "C and Rust gradients differ by {worst:e}"
+    );
+}
+
+#[test]
 fn c_benchmark_is_table_1() {
     let dir = scratch();
     let exe = build_driver(&dir);

@@ -19,9 +19,9 @@ fn both_derivations_and_appendix_a_agree_exactly() {
     print!("{}", report.render());
     assert_eq!(
         report.entries.len(),
-        34,
+        36,
         "16 entries, S_A, v_c², 8 a_kj, (5.2), numerators, resultant, the two programs of the code \
-         and 3 groups of LaTeX forms"
+         and their gradients, and 3 groups of LaTeX forms"
     );
     assert_eq!(report.kinematics.len(), 7);
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));

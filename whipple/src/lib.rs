@@ -34,12 +34,14 @@ pub mod files;
 pub mod plot;
 mod poly;
 mod quartic;
+pub mod sensitivity;
 pub mod stability;
 pub mod tolerances;
 
 pub use bicycle::Bicycle;
 pub use control::{FrequencyResponse, Input, Output, TransferFunction};
 pub use files::{ErrorKind, ParameterError, ParameterWarning, Validation};
+pub use sensitivity::{SpeedGradients, Undifferentiable};
 pub use stability::{Complex64, Mode, SweepPoint, stable_speeds_many};
 pub use whipple_generated as generated;
 pub use whipple_generated::{Canonical, Intermediates, Parameters, closed_forms, nalgebra};

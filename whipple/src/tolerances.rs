@@ -76,3 +76,12 @@ pub const VALIDATION_RELATIVE: f64 = 1e-12;
 /// broken by at most this, relative to its limit, is a warning that states
 /// the margin; beyond it, an error.
 pub const MEASUREMENT_NOISE_RELATIVE: f64 = 0.05;
+
+/// A speed or an eigenvalue is refused a derivative (it is a multiple
+/// root, where the derivative is unbounded) when the terms of the
+/// polynomial that defines it exceed its slope there, times the root, by
+/// more than this. The quotient of the implicit-function theorem then
+/// carries a relative error of about this times 1e-16, and it blows up
+/// as the roots merge: for the benchmark bicycle the condition is below
+/// 11 for every eigenvalue from 1 % above v_d on and 2.2e7 at v_d.
+pub const SENSITIVITY_CONDITION_LIMIT: f64 = 1e6;

@@ -662,10 +662,14 @@ struct StatementContext {
 #[derive(Serialize)]
 struct ProgramContext {
     statements: Vec<StatementContext>,
-    /// The outputs, row by row.
+    /// The outputs, row by row (the first group's: a gradient's outputs
+    /// come in one group per parameter, in [`groups_rust`]).
     rust: Vec<Vec<String>>,
     c: Vec<Vec<String>>,
     c_lanes: Vec<Vec<String>>,
+    /// Every group of outputs, row by row.
+    groups_rust: Vec<Vec<Vec<String>>>,
+    groups_c: Vec<Vec<Vec<String>>>,
     operations: program::Operations,
     /// The fields of the parameters it reads, in the order of Table 1.
     parameters: Vec<&'static str>,
@@ -675,6 +679,10 @@ struct ProgramContext {
 struct ProgramsContext {
     canonical: ProgramContext,
     characteristic: ProgramContext,
+    /// ∂/∂p of canonical() and characteristic(), one group per parameter
+    /// in the order of Table 1.
+    canonical_gradient: ProgramContext,
+    characteristic_gradient: ProgramContext,
 }
 
 /// The straight-line programs of `canonical()` (its outputs the 16
@@ -729,11 +737,45 @@ pub fn lowered(d: &Derivation) -> Result<(program::Program, program::Program), S
     ))
 }
 
+/// The gradients of [`lowered`]'s programs with respect to every
+/// parameter: outputs ∂/∂p of each output, p in the order of Table 1.
+pub fn gradients(
+    canonical: &program::Program,
+    characteristic: &program::Program,
+) -> Result<(program::Program, program::Program), String> {
+    let syms = crate::tools::symbols::symbols();
+    let wrt: Vec<(symbolica::atom::Symbol, String)> = syms
+        .parameters
+        .iter()
+        .zip(PARAMETERS.iter())
+        .map(|(s, q)| (*s, q.field.to_string()))
+        .collect();
+    Ok((
+        canonical
+            .gradient(&wrt, &parameter_field)
+            .map_err(|e| format!("canonical_gradient(): {e}"))?,
+        characteristic
+            .gradient(&wrt, &parameter_field)
+            .map_err(|e| format!("characteristic_gradient(): {e}"))?,
+    ))
+}
+
+fn parameter_field(s: symbolica::atom::Symbol) -> Option<String> {
+    crate::tools::symbols::symbols()
+        .parameters
+        .iter()
+        .position(|&p| p == s)
+        .map(|i| PARAMETERS[i].field.to_string())
+}
+
 fn programs(d: &Derivation) -> Result<ProgramsContext, String> {
     let (canonical, characteristic) = lowered(d)?;
+    let (canonical_gradient, characteristic_gradient) = gradients(&canonical, &characteristic)?;
     Ok(ProgramsContext {
         canonical: program_context(&canonical, 4)?,
         characteristic: program_context(&characteristic, 5)?,
+        canonical_gradient: program_context(&canonical_gradient, 4)?,
+        characteristic_gradient: program_context(&characteristic_gradient, 5)?,
     })
 }
 
@@ -773,17 +815,27 @@ fn program_context(p: &program::Program, width: usize) -> Result<ProgramContext,
             })
         })
         .collect::<Result<Vec<_>, String>>()?;
-    let rows = |dialect: &Local| -> Result<Vec<Vec<String>>, String> {
+    let groups = |dialect: &Local| -> Result<Vec<Vec<Vec<String>>>, String> {
         p.outputs
-            .chunks(width)
-            .map(|row| row.iter().map(|o| print(o, dialect)).collect())
+            .chunks(width * width)
+            .map(|group| {
+                group
+                    .chunks(width)
+                    .map(|row| row.iter().map(|o| print(o, dialect)).collect())
+                    .collect()
+            })
             .collect()
+    };
+    let rows = |dialect: &Local| -> Result<Vec<Vec<String>>, String> {
+        Ok(groups(dialect)?.into_iter().next().unwrap_or_default())
     };
     Ok(ProgramContext {
         statements,
         rust: rows(&rust)?,
         c: rows(&c)?,
         c_lanes: rows(&c_lanes)?,
+        groups_rust: groups(&rust)?,
+        groups_c: groups(&c)?,
         operations: p.operations(),
         parameters: PARAMETERS
             .iter()

@@ -53,6 +53,10 @@ pub struct Operations {
 /// A product as (base, exponent) factors; numbers have exponent 1.
 type Factors = Vec<(Atom, i64)>;
 
+/// How often a pair of factors occurs together, keyed by their printed
+/// forms (sorted), with the two factors.
+type PairCounts = BTreeMap<(String, String), (usize, Atom, Atom)>;
+
 fn factors(a: AtomView) -> Factors {
     let one = |f: AtomView| match f {
         AtomView::Pow(p) => {
@@ -295,12 +299,20 @@ impl Program {
         }
         for b in bases {
             let sym = var(&b).expect("checked");
-            let at = self.insertion_point(&[sym]);
-            let name = format!("inv_{}", self.name_of(&b, parameter_name));
-            let inv = Atom::var(self.insert(at, name, b.pow(Atom::num(-1))));
-            let own = self
-                .position(var(&inv).expect("a symbol"))
-                .expect("inserted");
+            let reciprocal = b.pow(Atom::num(-1));
+            // A program lowered before (a gradient's) has its reciprocals.
+            let (inv, own) = match self.statements.iter().position(|s| s.value == reciprocal) {
+                Some(i) => (Atom::var(self.statements[i].symbol), i),
+                None => {
+                    let at = self.insertion_point(&[sym]);
+                    let name = format!("inv_{}", self.name_of(&b, parameter_name));
+                    let inv = Atom::var(self.insert(at, name, reciprocal));
+                    let own = self
+                        .position(var(&inv).expect("a symbol"))
+                        .expect("inserted");
+                    (inv, own)
+                }
+            };
             for (i, s) in self.statements.iter_mut().enumerate() {
                 if i != own {
                     s.value = map_products(s.value.as_view(), &mut |fs| invert(fs, &b, &inv));
@@ -363,67 +375,83 @@ impl Program {
     }
 
     /// The most frequent pair of factors shared by products, computed once,
-    /// until no pair is shared.
+    /// until no pair is shared. Each round counts every pair once and
+    /// takes, most frequent first, every pair that shares no factor with
+    /// one taken before it in the round (taking one changes the counts of
+    /// those only).
     fn share_products(&mut self, parameter_name: &dyn Fn(Symbol) -> Option<String>) {
         loop {
-            let mut counts: BTreeMap<(String, String), (usize, Atom, Atom)> = BTreeMap::new();
+            let mut counts = PairCounts::new();
             for e in self.expressions() {
                 visit_products(e.as_view(), &mut |fs| {
-                    let mut present: Vec<&Atom> = fs
+                    let mut present: Vec<(String, &Atom)> = fs
                         .iter()
                         .filter(|(b, n)| {
                             *n >= 1 && matches!(b.as_view(), AtomView::Var(_) | AtomView::Fun(_))
                         })
-                        .map(|(b, _)| b)
+                        .map(|(b, _)| (b.to_string(), b))
                         .collect();
-                    present.sort_by_key(|a| a.to_string());
-                    present.dedup();
+                    present.sort_by(|x, y| x.0.cmp(&y.0));
+                    present.dedup_by(|x, y| x.0 == y.0);
                     for i in 0..present.len() {
                         for j in i + 1..present.len() {
-                            let key = (present[i].to_string(), present[j].to_string());
+                            let key = (present[i].0.clone(), present[j].0.clone());
                             counts
                                 .entry(key)
-                                .or_insert((0, present[i].clone(), present[j].clone()))
+                                .or_insert((0, present[i].1.clone(), present[j].1.clone()))
                                 .0 += 1;
                         }
                     }
                 });
             }
-            let Some((_, (n, a, b))) = counts
+            let mut ranked: Vec<_> = counts
                 .into_iter()
-                .max_by(|x, y| x.1.0.cmp(&y.1.0).then(y.0.cmp(&x.0)))
-            else {
-                return;
-            };
-            if n < 2 {
+                .filter(|(_, (n, _, _))| *n >= 2)
+                .collect();
+            if ranked.is_empty() {
                 return;
             }
-            let (na, nb) = (
-                self.name_of(&a, parameter_name),
-                self.name_of(&b, parameter_name),
-            );
-            let name = match (na.strip_prefix("inv_"), nb.strip_prefix("inv_")) {
-                (None, Some(den)) => format!("{na}_over_{den}"),
-                (Some(den), None) => format!("{nb}_over_{den}"),
-                _ => format!("{na}_{nb}"),
-            };
-            let deps: Vec<Symbol> = [&a, &b]
-                .iter()
-                .flat_map(|x| x.get_all_symbols(false))
-                .collect();
-            let at = self.insertion_point(&deps);
-            let t = Atom::var(self.insert(at, name, &a * &b));
-            self.shared.extend(var(&t));
-            let own = self.position(var(&t).expect("a symbol")).expect("inserted");
+            // Most frequent first, ties by name.
+            ranked.sort_by(|x, y| y.1.0.cmp(&x.1.0).then(x.0.cmp(&y.0)));
+            let mut used: HashSet<String> = HashSet::new();
+            let mut round: Vec<(Atom, Atom, Atom)> = Vec::new();
+            for ((ka, kb), (_, a, b)) in ranked {
+                if used.contains(&ka) || used.contains(&kb) {
+                    continue;
+                }
+                used.insert(ka);
+                used.insert(kb);
+                let (na, nb) = (
+                    self.name_of(&a, parameter_name),
+                    self.name_of(&b, parameter_name),
+                );
+                let name = match (na.strip_prefix("inv_"), nb.strip_prefix("inv_")) {
+                    (None, Some(den)) => format!("{na}_over_{den}"),
+                    (Some(den), None) => format!("{nb}_over_{den}"),
+                    _ => format!("{na}_{nb}"),
+                };
+                let deps: Vec<Symbol> = [&a, &b]
+                    .iter()
+                    .flat_map(|x| x.get_all_symbols(false))
+                    .collect();
+                let at = self.insertion_point(&deps);
+                let t = Atom::var(self.insert(at, name, &a * &b));
+                self.shared.extend(var(&t));
+                round.push((a, b, t));
+            }
+            let temporaries: HashSet<Symbol> =
+                round.iter().filter_map(|(_, _, t)| var(t)).collect();
             let mut pair = |fs: &mut Factors| {
-                while has(fs, &a) && has(fs, &b) {
-                    take(fs, &a);
-                    take(fs, &b);
-                    fs.push((t.clone(), 1));
+                for (a, b, t) in &round {
+                    while has(fs, a) && has(fs, b) {
+                        take(fs, a);
+                        take(fs, b);
+                        fs.push((t.clone(), 1));
+                    }
                 }
             };
-            for (i, s) in self.statements.iter_mut().enumerate() {
-                if i != own {
+            for s in self.statements.iter_mut() {
+                if !temporaries.contains(&s.symbol) {
                     s.value = map_products(s.value.as_view(), &mut pair);
                 }
             }
@@ -458,6 +486,50 @@ impl Program {
             }
             k = 0;
         }
+    }
+
+    /// The program of the derivatives of every output with respect to each
+    /// of `wrt` (parameters), by the chain rule through the statements
+    /// (forward mode, symbolically): its outputs are ∂output/∂p for each p
+    /// of `wrt` in turn, each the length of [`Program::outputs`]. Every
+    /// derivative of a statement that is not zero becomes a statement
+    /// `d_{name}_d_{p}`; the result is lowered again like a program.
+    pub fn gradient(
+        &self,
+        wrt: &[(Symbol, String)],
+        parameter_name: &dyn Fn(Symbol) -> Option<String>,
+    ) -> Result<Program, String> {
+        let mut definitions: Vec<(Symbol, String, Atom)> = self
+            .statements
+            .iter()
+            .map(|s| (s.symbol, s.name.clone(), s.value.clone()))
+            .collect();
+        let mut outputs = Vec::new();
+        for (p, p_name) in wrt {
+            // d[statement] = its derivative's symbol, where not zero.
+            let mut d: Vec<(Symbol, Atom)> = Vec::new();
+            let chain = |e: &Atom, d: &[(Symbol, Atom)]| -> Atom {
+                let mut out = e.derivative(*p);
+                for (t, dt) in d {
+                    if e.contains_symbol(*t) {
+                        out += e.derivative(*t) * dt;
+                    }
+                }
+                out
+            };
+            for s in &self.statements {
+                let value = chain(&s.value, &d);
+                if value.is_zero() {
+                    continue;
+                }
+                let name = format!("d_{}_d_{p_name}", s.name);
+                let symbol = temporary(&name);
+                definitions.push((symbol, name, value));
+                d.push((s.symbol, Atom::var(symbol)));
+            }
+            outputs.extend(self.outputs.iter().map(|o| chain(o, &d)));
+        }
+        Program::lower(&definitions, &outputs, parameter_name)
     }
 
     /// The outputs with every statement substituted: over the parameters

@@ -186,6 +186,13 @@ pub fn run() -> Result<Report, String> {
     let appendix_b = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let mut report = compare(&first, &paper)?;
+    let at = report
+        .entries
+        .iter()
+        .position(|c| c.name.starts_with("LaTeX"))
+        .unwrap_or(report.entries.len());
+    let gradients = gradients(&paper)?;
+    report.entries.splice(at..at, gradients);
     report.seconds = Timing {
         first_principles,
         appendix_b,
@@ -408,6 +415,74 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
         pitch: paper.pitch.clone(),
         seconds: Timing::default(),
     })
+}
+
+/// The emitted gradients, each derivative inlined, against the derivative
+/// of Appendix A's form in the parameters. The slowest proofs (about 1100
+/// identities, 13 s of the dev build), so [`compare`] leaves them to
+/// [`run`].
+pub fn gradients(paper: &Derivation) -> Result<Vec<Check>, String> {
+    let same = |a: &Atom, b: &Atom| identical(a, b, &paper.definitions);
+    let mut transcribed_entries: [[Atom; 4]; 4] = Default::default();
+    for (m, row) in transcribed_entries.iter_mut().enumerate() {
+        for (k, e) in row.iter_mut().enumerate() {
+            *e = expr(appendix_a::ENTRIES[m][k])?;
+        }
+    }
+    let ch = &paper.characteristic;
+    let (canonical, characteristic) = crate::emit::lowered(paper)?;
+    let mut entries = Vec::new();
+    let (canonical_gradient, characteristic_gradient) =
+        crate::emit::gradients(&canonical, &characteristic)?;
+    let parameters = &symbols::symbols().parameters;
+    let derivatives = |program: &crate::emit::program::Program,
+                       forms: &[Atom]|
+     -> Result<(usize, usize), String> {
+        let emitted = program.inlined();
+        let in_p: Vec<Atom> = forms
+            .iter()
+            .map(|f| in_parameters(f, &paper.definitions))
+            .collect();
+        let (mut agree, mut nonzero) = (0, 0);
+        for (j, p) in parameters.iter().enumerate() {
+            for (k, f) in in_p.iter().enumerate() {
+                let code = &emitted[j * forms.len() + k];
+                nonzero += usize::from(!code.is_zero());
+                agree += usize::from(same(code, &f.derivative(*p))?);
+            }
+        }
+        Ok((agree, nonzero))
+    };
+    let forms: Vec<Atom> = transcribed_entries.iter().flatten().cloned().collect();
+    let (agree, nonzero) = derivatives(&canonical_gradient, &forms)?;
+    entries.push(Check {
+        name: "canonical_gradient() code".into(),
+        pairs: vec![(
+            format!(
+                "∂/∂p of the program = ∂/∂p of {A} ({nonzero} of {} not 0)",
+                forms.len() * parameters.len()
+            ),
+            agree == forms.len() * parameters.len(),
+        )],
+    });
+    let forms: Vec<Atom> = ch
+        .coefficients
+        .iter()
+        .flatten()
+        .map(|a| substitute_entries(a, &transcribed_entries))
+        .collect();
+    let (agree, nonzero) = derivatives(&characteristic_gradient, &forms)?;
+    entries.push(Check {
+        name: "characteristic_gradient() code".into(),
+        pairs: vec![(
+            format!(
+                "∂/∂p of the program = ∂/∂p of the a_kj of {A} ({nonzero} of {} not 0)",
+                forms.len() * parameters.len()
+            ),
+            agree == forms.len() * parameters.len(),
+        )],
+    });
+    Ok(entries)
 }
 
 /// The determinant of a 4 × 4 matrix of expressions (Laplace expansion

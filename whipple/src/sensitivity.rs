@@ -1,0 +1,233 @@
+//! Exact sensitivities of the critical speeds and the eigenvalues to every
+//! parameter, and the uncertainty they carry from measured parameters.
+//!
+//! The derivatives of the characteristic coefficients a_kj with respect
+//! to each parameter are derived symbolically and emitted
+//! (`closed_forms::characteristic_gradient`). The speeds are roots of
+//! polynomials in v built from the a_kj, so the implicit-function theorem
+//! gives their derivatives exactly:
+//!
+//! - capsize, v_c² = −a00 / a02: ∂v_c/∂p = −(∂a00 + v_c² ∂a02) / (2 v_c a02);
+//! - weave, a root of the Hurwitz determinant
+//!   H(v) = a3 a2 a1 − a4 a1² − a3² a0: ∂v_w/∂p = −(∂H/∂p) / (∂H/∂v);
+//! - an eigenvalue s at speed v, a root of P(s) = Σ a_k(v) sᵏ:
+//!   ∂s/∂p = −(∂P/∂p) / (∂P/∂s).
+//!
+//! Each is refused (an [`Undifferentiable`]) where the root is multiple:
+//! there the derivative is infinite, and a number would be noise.
+
+use std::fmt;
+
+use crate::stability::Complex64;
+use crate::tolerances::SENSITIVITY_CONDITION_LIMIT;
+use crate::{Bicycle, Parameters, closed_forms};
+
+/// The number of parameters, Table 1.
+pub const PARAMETERS: usize = 26;
+
+/// Why a derivative is not given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Undifferentiable {
+    /// The bicycle has no such speed.
+    NoSuchSpeed,
+    /// The speed is a multiple root (two crossings meet): the derivative
+    /// is unbounded. `condition` is the ratio of the size of the terms of
+    /// the defining polynomial to its slope there.
+    MultipleRoot { condition: f64 },
+    /// An eigenvalue is (nearly) a multiple root of the characteristic
+    /// polynomial at this speed.
+    MultipleEigenvalue { condition: f64 },
+}
+
+impl fmt::Display for Undifferentiable {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Undifferentiable::NoSuchSpeed => write!(f, "the bicycle has no such speed"),
+            Undifferentiable::MultipleRoot { condition } => write!(
+                f,
+                "the speed is a multiple root (condition {condition:.1e}): its derivative is unbounded"
+            ),
+            Undifferentiable::MultipleEigenvalue { condition } => write!(
+                f,
+                "an eigenvalue is a multiple root here (condition {condition:.1e}): its derivative is unbounded"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Undifferentiable {}
+
+/// ∂v_w/∂p and ∂v_c/∂p, each shaped like the parameters (field `w` holds
+/// the derivative with respect to w, and so on), in (m/s) per unit of the
+/// parameter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpeedGradients {
+    pub weave: Parameters,
+    pub capsize: Parameters,
+}
+
+/// ∂a_kj/∂p for every parameter, as polynomials in v: `da[j][k](v)`.
+fn coefficient_gradients(p: &Parameters) -> [[[f64; 5]; 5]; PARAMETERS] {
+    closed_forms::characteristic_gradient(p)
+}
+
+/// Σ_j a[k][j] vʲ for each k, and its derivative in v.
+fn at_speed(a: &[[f64; 5]; 5], v: f64) -> ([f64; 5], [f64; 5]) {
+    let mut value = [0.0; 5];
+    let mut slope = [0.0; 5];
+    for k in 0..5 {
+        for j in (0..5).rev() {
+            slope[k] = slope[k] * v + value[k];
+            value[k] = value[k] * v + a[k][j];
+        }
+    }
+    (value, slope)
+}
+
+/// H = a3 a2 a1 − a4 a1² − a3² a0 and its directional derivative for
+/// coefficient changes `d`, with the sum of the magnitudes of its terms.
+fn hurwitz(a: &[f64; 5], d: &[f64; 5]) -> (f64, f64, f64) {
+    let [a0, a1, a2, a3, a4] = *a;
+    let [d0, d1, d2, d3, d4] = *d;
+    let h = a3 * a2 * a1 - a4 * a1 * a1 - a3 * a3 * a0;
+    let dh = d3 * a2 * a1 + a3 * d2 * a1 + a3 * a2 * d1
+        - d4 * a1 * a1
+        - 2.0 * a4 * a1 * d1
+        - 2.0 * a3 * d3 * a0
+        - a3 * a3 * d0;
+    let size = (a3 * a2 * a1).abs() + (a4 * a1 * a1).abs() + (a3 * a3 * a0).abs();
+    (h, dh, size)
+}
+
+impl Bicycle {
+    /// ∂v_c/∂p for every parameter (see the module documentation).
+    pub fn capsize_speed_gradient(&self) -> Result<Parameters, Undifferentiable> {
+        let v_c = self.capsize_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
+        let a = closed_forms::characteristic(&self.parameters);
+        let da = coefficient_gradients(&self.parameters);
+        let v2 = v_c * v_c;
+        // a0(v) = a00 + a02 v² (+ a04 v⁴ ≡ 0): its slope in v² must not vanish.
+        let slope = a[0][2];
+        let condition = (a[0][0].abs() + (a[0][2] * v2).abs()) / (slope * v2).abs();
+        if !condition.is_finite() || condition > SENSITIVITY_CONDITION_LIMIT {
+            return Err(Undifferentiable::MultipleRoot { condition });
+        }
+        let g: [f64; PARAMETERS] =
+            std::array::from_fn(|j| -(da[j][0][0] + v2 * da[j][0][2]) / (2.0 * v_c * slope));
+        Ok(Parameters::from_array(g))
+    }
+
+    /// ∂v_w/∂p for every parameter, v_w the lowest weave speed.
+    pub fn weave_speed_gradient(&self) -> Result<Parameters, Undifferentiable> {
+        let v_w = self.weave_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
+        Ok(Parameters::from_array(self.hurwitz_root_gradient(v_w)?))
+    }
+
+    /// ∂v/∂p for a root v of the Hurwitz determinant.
+    pub(crate) fn hurwitz_root_gradient(
+        &self,
+        v: f64,
+    ) -> Result<[f64; PARAMETERS], Undifferentiable> {
+        let a = closed_forms::characteristic(&self.parameters);
+        let da = coefficient_gradients(&self.parameters);
+        let (value, slope) = at_speed(&a, v);
+        let (_, dh_dv, size) = hurwitz(&value, &slope);
+        let condition = size / (dh_dv * v.max(1.0)).abs();
+        if !condition.is_finite() || condition > SENSITIVITY_CONDITION_LIMIT {
+            return Err(Undifferentiable::MultipleRoot { condition });
+        }
+        Ok(std::array::from_fn(|j| {
+            let (d, _) = at_speed(&da[j], v);
+            let (_, dh_dp, _) = hurwitz(&value, &d);
+            -dh_dp / dh_dv
+        }))
+    }
+
+    /// Both speed gradients, when the bicycle has both speeds and each is
+    /// a simple root; [`Bicycle::weave_speed_gradient`] and
+    /// [`Bicycle::capsize_speed_gradient`] say why not.
+    pub fn speed_gradients(&self) -> Option<SpeedGradients> {
+        Some(SpeedGradients {
+            weave: self.weave_speed_gradient().ok()?,
+            capsize: self.capsize_speed_gradient().ok()?,
+        })
+    }
+
+    /// ∂s/∂p of the four eigenvalues at speed `v`, in the order of
+    /// [`Bicycle::eigenvalues`]: `g[i][j]` for eigenvalue i and parameter j.
+    pub fn eigenvalue_gradients(
+        &self,
+        v: f64,
+    ) -> Result<[[Complex64; PARAMETERS]; 4], Undifferentiable> {
+        let a = closed_forms::characteristic(&self.parameters);
+        let da = coefficient_gradients(&self.parameters);
+        let (value, _) = at_speed(&a, v);
+        let d: Vec<[f64; 5]> = da.iter().map(|g| at_speed(g, v).0).collect();
+        let roots = self.eigenvalues(v);
+        let scale = roots.iter().fold(f64::MIN_POSITIVE, |m, z| m.max(z.norm()));
+        let mut out = [[Complex64::new(0.0, 0.0); PARAMETERS]; 4];
+        for (i, &s) in roots.iter().enumerate() {
+            // P(s) and ∂P/∂s by Horner's rule, with the size of P's terms.
+            let (mut p, mut dp, mut size) =
+                (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0), 0.0);
+            for k in (0..5).rev() {
+                dp = dp * s + p;
+                p = p * s + value[k];
+                size += (value[k] * s.norm().powi(k as i32)).abs();
+            }
+            let condition = size / (dp.norm() * s.norm().max(scale));
+            if !condition.is_finite() || condition > SENSITIVITY_CONDITION_LIMIT {
+                return Err(Undifferentiable::MultipleEigenvalue { condition });
+            }
+            for (j, dj) in d.iter().enumerate() {
+                let mut dp_dp = Complex64::new(0.0, 0.0);
+                for k in (0..5).rev() {
+                    dp_dp = dp_dp * s + dj[k];
+                }
+                out[i][j] = -dp_dp / dp;
+            }
+        }
+        Ok(out)
+    }
+
+    /// σ(v_w) to first order, from the parameters' standard uncertainties
+    /// (independent): √Σ (∂v_w/∂p σ_p)². `None` when no parameter has an
+    /// uncertainty, or the weave speed has no gradient.
+    pub fn weave_speed_uncertainty(&self) -> Option<f64> {
+        self.propagate(&self.weave_speed_gradient().ok()?)
+    }
+
+    /// σ(v_c) to first order, like [`Bicycle::weave_speed_uncertainty`].
+    pub fn capsize_speed_uncertainty(&self) -> Option<f64> {
+        self.propagate(&self.capsize_speed_gradient().ok()?)
+    }
+
+    /// σ of the real and imaginary parts of each eigenvalue at `v`, to
+    /// first order, in the order of [`Bicycle::eigenvalues`].
+    pub fn eigenvalue_uncertainties(&self, v: f64) -> Option<[(f64, f64); 4]> {
+        let g = self.eigenvalue_gradients(v).ok()?;
+        let re = |i: usize| self.propagate(&Parameters::from_array(g[i].map(|z| z.re)));
+        let im = |i: usize| self.propagate(&Parameters::from_array(g[i].map(|z| z.im)));
+        let mut out = [(0.0, 0.0); 4];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = (re(i)?, im(i)?);
+        }
+        Some(out)
+    }
+
+    /// √Σ (g_p σ_p)² over the parameters with an uncertainty.
+    fn propagate(&self, gradient: &Parameters) -> Option<f64> {
+        if self.uncertainties.iter().all(Option::is_none) {
+            return None;
+        }
+        let g = gradient.to_array();
+        Some(
+            self.uncertainties
+                .iter()
+                .zip(g)
+                .filter_map(|(s, g)| s.map(|s| (s * g).powi(2)))
+                .sum::<f64>()
+                .sqrt(),
+        )
+    }
+}
