@@ -227,3 +227,66 @@ fn a_double_root_is_refused_not_differentiated() {
         other => panic!("at v_d = {v_d}: {other:?}"),
     }
 }
+
+/// The measured bicycles of BicycleParameters that carry uncertainties.
+const MEASURED: [&str; 8] = [
+    "BenchmarkBenchmark.txt",
+    "BrowserBenchmark.txt",
+    "CrescendoBenchmark.txt",
+    "FisherBenchmark.txt",
+    "PistaBenchmark.txt",
+    "SilverBenchmark.txt",
+    "YellowBenchmark.txt",
+    "YellowrevBenchmark.txt",
+];
+
+#[test]
+fn first_order_uncertainty_against_monte_carlo() {
+    use whipple::sensitivity::LINEAR_UNCERTAINTY_RELATIVE as WITHIN;
+    let mut agreed = 0;
+    for name in MEASURED {
+        let b = Bicycle::from_path_with(
+            data(&format!("bicycleparameters/{name}")),
+            Validation::WarnOnly,
+        )
+        .expect(name);
+        let mc = b
+            .monte_carlo(100_000, 7)
+            .expect("the file has uncertainties");
+        for (what, s) in [("v_w", mc.weave), ("v_c", mc.capsize)] {
+            println!(
+                "{name:28} {what}: linear σ {:?}  sampled σ {:.5} (mean {:.4}, {} without)  error {:?}",
+                s.linear,
+                s.sampled,
+                s.mean,
+                s.missing,
+                s.linear_error()
+            );
+            match s.linear_holds(WITHIN) {
+                Some(true) => agreed += 1,
+                // Yellowrev has no capsize speed, yet 14 % of its samples
+                // do: no first-order σ, and the samples say why.
+                None => assert!(name == "YellowrevBenchmark.txt" && what == "v_c" && s.missing > 0),
+                Some(false) => panic!("{name} {what}: {s:?}"),
+            }
+        }
+    }
+    assert_eq!(agreed, 15);
+    // Uncertainties twenty times the measured ones: the speeds respond
+    // nonlinearly, and the check says so.
+    let mut b = Bicycle::from_path(data("bicycleparameters/FisherBenchmark.txt")).expect("Fisher");
+    for s in b.uncertainties.iter_mut().flatten() {
+        *s *= 20.0;
+    }
+    let mc = b.monte_carlo(100_000, 8).expect("uncertainties");
+    println!("Fisher, σ × 20: {mc:?}");
+    assert_eq!(mc.capsize.linear_holds(WITHIN), Some(false), "{mc:?}");
+}
+
+#[test]
+fn no_uncertainties_means_no_sigma() {
+    let b = Bicycle::benchmark();
+    assert_eq!(b.weave_speed_uncertainty(), None);
+    assert_eq!(b.capsize_speed_uncertainty(), None);
+    assert!(b.monte_carlo(10, 1).is_none());
+}

@@ -30,6 +30,7 @@
 
 mod bicycle;
 pub mod control;
+pub mod design;
 pub mod files;
 pub mod plot;
 mod poly;

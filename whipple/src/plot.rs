@@ -576,3 +576,127 @@ impl Drawing for Bode {
         Ok(out)
     }
 }
+
+/// A tornado chart: the change of the weave and capsize speeds that a
+/// +1 % change of each parameter makes, one row per parameter, the
+/// largest effect at the top.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tornado {
+    /// What is plotted, for the title.
+    pub title: String,
+    /// (parameter, Δv_w, Δv_c) in m/s, `None` where the speed has no
+    /// derivative; in the order drawn, top first.
+    pub rows: Vec<(String, Option<f64>, Option<f64>)>,
+}
+
+/// The colours of the weave and capsize bars.
+const TORNADO_COLOURS: [RGBColor; 2] = [RGBColor(0x1f, 0x5f, 0xbf), RGBColor(0xc0, 0x39, 0x2b)];
+
+impl Drawing for Tornado {
+    fn svg(&self) -> Result<String, PlotError> {
+        let n = self.rows.len();
+        if n == 0 {
+            return Err(PlotError("plot: no parameters to draw".into()));
+        }
+        let largest = self
+            .rows
+            .iter()
+            .flat_map(|(_, w, c)| [w, c])
+            .flatten()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let half = if largest > 0.0 && largest.is_finite() {
+            1.1 * largest
+        } else {
+            1.0
+        };
+        let size = (SIZE.0, (110 + 26 * n as u32) * PX);
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, size).into_drawing_area();
+            root.fill(&WHITE).map_err(error)?;
+            let (plot, legend) = root.split_horizontally(size.0 - LEGEND_WIDTH);
+            let mut chart = ChartBuilder::on(&plot)
+                .margin(12 * PX)
+                .margin_top(30 * PX)
+                .x_label_area_size(40 * PX)
+                .y_label_area_size(90 * PX)
+                .build_cartesian_2d(-half..half, 0.0..n as f64)
+                .map_err(error)?;
+            let names: Vec<&str> = self.rows.iter().map(|(p, _, _)| p.as_str()).collect();
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .y_labels(0)
+                .x_label_formatter(&|x| format!("{}", x + 0.0))
+                .x_desc("change of the speed for a +1 % change of the parameter [m/s]")
+                .label_style((FONT, 13 * PX))
+                .axis_desc_style((FONT, 14 * PX))
+                .draw()
+                .map_err(error)?;
+            for (i, (_, w, c)) in self.rows.iter().enumerate() {
+                let y = (n - i) as f64;
+                for (k, (effect, (top, bottom))) in
+                    [(w, (y - 0.12, y - 0.48)), (c, (y - 0.52, y - 0.88))]
+                        .into_iter()
+                        .enumerate()
+                {
+                    if let Some(e) = effect.filter(|e| e.is_finite()) {
+                        chart
+                            .draw_series([Rectangle::new(
+                                [(0.0, top), (e, bottom)],
+                                TORNADO_COLOURS[k].filled(),
+                            )])
+                            .map_err(error)?;
+                    }
+                }
+            }
+            chart
+                .draw_series([PathElement::new(
+                    [(0.0, 0.0), (0.0, n as f64)],
+                    BLACK.stroke_width(PX),
+                )])
+                .map_err(error)?;
+            let font = (FONT, 13 * PX).into_font();
+            for (i, name) in names.iter().enumerate() {
+                let (x, y) = chart.backend_coord(&(-half, (n - i) as f64 - 0.5));
+                root.draw(&Text::new(
+                    name.to_string(),
+                    (x - 8 * PX as i32, y),
+                    font.clone()
+                        .into_text_style(&root)
+                        .pos(Pos::new(HPos::Right, VPos::Center)),
+                ))
+                .map_err(error)?;
+            }
+            let (x, y) = chart.backend_coord(&(-half, n as f64));
+            root.draw(&Text::new(
+                self.title.clone(),
+                (x, y - 10 * PX as i32),
+                (FONT, 14 * PX)
+                    .into_font()
+                    .into_text_style(&root)
+                    .pos(Pos::new(HPos::Left, VPos::Bottom)),
+            ))
+            .map_err(error)?;
+            let px = PX as i32;
+            for (k, label) in ["weave speed v_w", "capsize speed v_c"].iter().enumerate() {
+                let y = (48 + 22 * k as i32) * px;
+                legend
+                    .draw(&Rectangle::new(
+                        [(8 * px, y - 6 * px), (36 * px, y + 6 * px)],
+                        TORNADO_COLOURS[k].filled(),
+                    ))
+                    .map_err(error)?;
+                legend
+                    .draw(&Text::new(
+                        label.to_string(),
+                        (44 * px, y - 7 * px),
+                        font.clone(),
+                    ))
+                    .map_err(error)?;
+            }
+            root.present().map_err(error)?;
+        }
+        Ok(out)
+    }
+}

@@ -231,3 +231,158 @@ impl Bicycle {
         )
     }
 }
+
+/// The spread of a critical speed over parameters drawn at random with
+/// the file's uncertainties, beside its first-order estimate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spread {
+    /// σ to first order ([`Bicycle::weave_speed_uncertainty`] or
+    /// [`Bicycle::capsize_speed_uncertainty`]).
+    pub linear: Option<f64>,
+    /// The standard deviation over the samples that have the speed.
+    pub sampled: f64,
+    /// Their mean.
+    pub mean: f64,
+    /// How many samples had no such speed (or it was not finite).
+    pub missing: usize,
+}
+
+impl Spread {
+    /// |linear / sampled − 1|, the first-order estimate's relative error.
+    pub fn linear_error(&self) -> Option<f64> {
+        self.linear.map(|l| {
+            if l == self.sampled {
+                0.0 // both 0 where every σ is 0
+            } else {
+                (l / self.sampled - 1.0).abs()
+            }
+        })
+    }
+
+    /// Whether the first-order σ is within `relative` of the sampled one,
+    /// and every sample had the speed; `None` without a first-order σ.
+    pub fn linear_holds(&self, relative: f64) -> Option<bool> {
+        self.linear_error()
+            .map(|e| e <= relative && self.missing == 0)
+    }
+}
+
+/// A Monte Carlo check of the first-order uncertainties.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MonteCarlo {
+    pub samples: usize,
+    pub weave: Spread,
+    pub capsize: Spread,
+}
+
+/// How closely the first-order σ must match the sampled one to be called
+/// good (5 %).
+pub const LINEAR_UNCERTAINTY_RELATIVE: f64 = 0.05;
+
+impl Bicycle {
+    /// Draws `samples` bicycles with every parameter normal about its value
+    /// with its standard uncertainty (independent; parameters without one
+    /// stay fixed) and gives the spread of v_w and v_c, beside the
+    /// first-order σ. `None` when no parameter has an uncertainty.
+    /// Deterministic for a given `seed`; runs on every core.
+    pub fn monte_carlo(&self, samples: usize, seed: u64) -> Option<MonteCarlo> {
+        use rand::SeedableRng;
+        use rand_distr::{Distribution, StandardNormal};
+        use rayon::prelude::*;
+        if self.uncertainties.iter().all(Option::is_none) {
+            return None;
+        }
+        const CHUNK: usize = 1024;
+        let base = self.parameters.to_array();
+        let sums = (0..samples.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let mut rng = rand::rngs::SmallRng::seed_from_u64(
+                    seed ^ (c as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
+                );
+                let mut acc = [Moments::default(); 2];
+                for _ in 0..CHUNK.min(samples - c * CHUNK) {
+                    let mut x = base;
+                    for (x, s) in x.iter_mut().zip(&self.uncertainties) {
+                        if let Some(s) = s {
+                            let z: f64 = StandardNormal.sample(&mut rng);
+                            *x += s * z;
+                        }
+                    }
+                    let b = Bicycle::from(Parameters::from_array(x));
+                    acc[0].add(b.weave_speed());
+                    acc[1].add(b.capsize_speed());
+                }
+                acc
+            })
+            .reduce(
+                || [Moments::default(); 2],
+                |a, b| [a[0].merge(b[0]), a[1].merge(b[1])],
+            );
+        let spread = |m: Moments, linear: Option<f64>| Spread {
+            linear,
+            sampled: m.std(),
+            mean: m.mean,
+            missing: m.missing,
+        };
+        Some(MonteCarlo {
+            samples,
+            weave: spread(sums[0], self.weave_speed_uncertainty()),
+            capsize: spread(sums[1], self.capsize_speed_uncertainty()),
+        })
+    }
+}
+
+/// Running mean and variance (Welford), mergeable across threads (Chan).
+#[derive(Debug, Clone, Copy, Default)]
+struct Moments {
+    n: usize,
+    mean: f64,
+    m2: f64,
+    missing: usize,
+}
+
+impl Moments {
+    fn add(&mut self, x: Option<f64>) {
+        match x.filter(|x| x.is_finite()) {
+            None => self.missing += 1,
+            Some(x) => {
+                self.n += 1;
+                let d = x - self.mean;
+                self.mean += d / self.n as f64;
+                self.m2 += d * (x - self.mean);
+            }
+        }
+    }
+
+    fn merge(self, o: Moments) -> Moments {
+        if self.n == 0 {
+            return Moments {
+                missing: self.missing + o.missing,
+                ..o
+            };
+        }
+        if o.n == 0 {
+            return Moments {
+                missing: self.missing + o.missing,
+                ..self
+            };
+        }
+        let n = self.n + o.n;
+        let d = o.mean - self.mean;
+        Moments {
+            n,
+            mean: self.mean + d * o.n as f64 / n as f64,
+            m2: self.m2 + o.m2 + d * d * (self.n * o.n) as f64 / n as f64,
+            missing: self.missing + o.missing,
+        }
+    }
+
+    fn std(&self) -> f64 {
+        if self.n < 2 {
+            f64::NAN
+        } else {
+            (self.m2 / (self.n - 1) as f64).sqrt()
+        }
+    }
+}

@@ -85,3 +85,16 @@ pub const MEASUREMENT_NOISE_RELATIVE: f64 = 0.05;
 /// as the roots merge: for the benchmark bicycle the condition is below
 /// 11 for every eigenvalue from 1 % above v_d on and 2.2e7 at v_d.
 pub const SENSITIVITY_CONDITION_LIMIT: f64 = 1e6;
+
+/// The design ascent takes at most this many steps.
+pub const DESIGN_MAX_ITERATIONS: usize = 500;
+
+/// Its first step, as a fraction of the bounds' width; each accepted step
+/// doubles the next (to at most half the width), each rejected one halves
+/// it, and the ascent stops when no step above 1e-12 of the width improves
+/// the objective.
+pub const DESIGN_STEP_RELATIVE: f64 = 0.05;
+
+/// While a design is nowhere self-stable, its margin is taken at the best
+/// of this many speeds evenly spread up to the largest speed of interest.
+pub const DESIGN_SPEEDS: usize = 40;

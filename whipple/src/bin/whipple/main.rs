@@ -4,6 +4,7 @@
 //! ```text
 //! whipple analyze FILE [--speeds START:STOP:STEP] [--json] [--plot OUT.svg|OUT.png]
 //! whipple bode FILE --input steer --output lean --speed V [--speed …] [--omega LO:HI:N] [--json] [--plot OUT]
+//! whipple sensitivity FILE [--json] [--plot OUT.svg|OUT.png] [--monte-carlo N]
 //! ```
 //!
 //! Exit codes: 0 success (a closed output pipe counts as success), 1 a bad
@@ -13,6 +14,7 @@
 
 mod analyze;
 mod bode;
+mod sensitivity;
 
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -38,6 +40,10 @@ enum Command {
     /// Frequency response (Bode diagram) of one input torque to one output
     /// angle at one or more speeds.
     Bode(bode::Args),
+    /// The weave and capsize speeds' exact gradients with respect to every
+    /// parameter, sorted by the effect of a 1 % change, and their
+    /// uncertainties from the file's.
+    Sensitivity(sensitivity::Args),
 }
 
 /// How a command failed.
@@ -89,6 +95,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Analyze(args) => analyze::run(args, &mut out),
         Command::Bode(args) => bode::run(args, &mut out),
+        Command::Sensitivity(args) => sensitivity::run(args, &mut out),
     };
     match result.and_then(|()| out.flush().map_err(Failure::from)) {
         Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,

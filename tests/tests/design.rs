@@ -1,0 +1,165 @@
+//! Design for self-stability (issue #12): a wider stable range for the
+//! benchmark, and the myths of §8 of Meijaard et al. (2007) dispelled by a
+//! design that is self-stable with no gyroscopic effect and negative trail.
+
+use whipple::design::{Bound, DesignError, Objective, Variable, evaluate, optimize};
+use whipple::{Bicycle, Parameters};
+
+fn index(name: &str) -> usize {
+    Parameters::FIELDS
+        .iter()
+        .position(|f| *f == name)
+        .expect(name)
+}
+
+fn vary(list: &[(&str, f64, f64)]) -> Vec<Variable> {
+    list.iter()
+        .map(|&(n, lo, hi)| Variable {
+            index: index(n),
+            lo,
+            hi,
+        })
+        .collect()
+}
+
+fn width(p: &Parameters, v_max: f64) -> f64 {
+    Bicycle::from(*p)
+        .stable_speeds(v_max)
+        .iter()
+        .map(|(a, b)| b - a)
+        .sum()
+}
+
+/// A two-mass-skate-like bicycle (Kooijman et al. 2011, BicycleParameters'
+/// Tms file) with wheels of 1 mm radius and no mass: no gyroscopic effect
+/// at all, zero trail.
+fn skate() -> Parameters {
+    let mut t = Parameters::benchmark();
+    (t.w, t.c, t.lambda) = (1.0, 0.0, 0.0872664626);
+    (t.r_r, t.m_r, t.i_rxx, t.i_ryy) = (0.001, 0.0, 0.0, 0.0);
+    (t.x_b, t.z_b, t.m_b) = (1.2, -0.4, 10.0);
+    (t.i_bxx, t.i_byy, t.i_bzz, t.i_bxz) = (0.0, 0.0, 0.0, 0.0);
+    (t.x_h, t.z_h, t.m_h) = (1.02, -0.2, 1.0);
+    (t.i_hxx, t.i_hyy, t.i_hzz, t.i_hxz) = (0.0, 0.0, 0.0, 0.0);
+    (t.r_f, t.m_f, t.i_fxx, t.i_fyy) = (0.001, 0.0, 0.0, 0.0);
+    t
+}
+
+#[test]
+fn the_benchmark_gets_a_wider_stable_range() {
+    let start = Parameters::benchmark();
+    let vars = vary(&[
+        ("c", 0.0, 0.2),
+        ("lambda", 0.1, 0.5),
+        ("x_h", 0.6, 1.1),
+        ("z_h", -1.0, -0.5),
+    ]);
+    let d = optimize(&start, &vars, Objective::Width { v_max: 10.0 }).expect("a design");
+    let (before, after) = (width(&start, 10.0), width(&d.optimum, 10.0));
+    println!(
+        "{before} -> {after} m/s in {} steps, active {:?}",
+        d.iterations, d.active
+    );
+    assert!(d.converged);
+    assert_eq!(d.before, before);
+    assert_eq!(d.after, after);
+    assert!(after > before + 3.0, "{before} -> {after}");
+    // No nearby design within the bounds is wider: a local optimum.
+    for (j, v) in vars.iter().enumerate() {
+        for delta in [-1e-3, 1e-3] {
+            let mut x = d.optimum.to_array();
+            x[v.index] = (x[v.index] + delta * (v.hi - v.lo)).clamp(v.lo, v.hi);
+            let near = Parameters::from_array(x);
+            assert!(
+                width(&near, 10.0) <= after + 1e-9,
+                "variable {j}, step {delta}"
+            );
+        }
+    }
+    assert!(
+        d.active
+            .iter()
+            .any(|&(i, b)| i == index("c") && b == Bound::Upper)
+    );
+}
+
+#[test]
+fn no_gyroscopic_effect_and_negative_trail_still_self_stable() {
+    let start = skate();
+    // Trail held negative: the start, clamped to c = −0.01, is nowhere
+    // self-stable, and the design finds a range.
+    let vars = vary(&[
+        ("c", -0.1, -0.01),
+        ("lambda", -0.2, 0.4),
+        ("x_h", 0.8, 1.3),
+        ("z_h", -0.6, -0.05),
+        ("m_h", 0.2, 5.0),
+    ]);
+    let d = optimize(&start, &vars, Objective::Width { v_max: 10.0 }).expect("a design");
+    let p = d.optimum;
+    println!("{:?} -> {:?}: {p:?}", d.before, d.after);
+    assert!(d.before < 0.0, "the clamped start is nowhere self-stable");
+    assert!(p.c < 0.0 && p.i_ryy == 0.0 && p.i_fyy == 0.0);
+    let b = Bicycle::from(p);
+    assert!(b.validate().is_ok());
+    let ranges = b.stable_speeds(f64::INFINITY);
+    assert!(!ranges.is_empty(), "{ranges:?}");
+    // Self-stable at 5 m/s: every eigenvalue in the left half-plane.
+    assert!(b.eigenvalues(5.0).iter().all(|z| z.re < 0.0));
+}
+
+#[test]
+fn target_and_weave_objectives() {
+    let start = Parameters::benchmark();
+    let vars = vary(&[("c", 0.02, 0.15), ("x_h", 0.7, 1.0)]);
+    let d = optimize(&start, &vars, Objective::Target(5.0)).expect("a design");
+    let (lo, hi) = Bicycle::from(d.optimum)
+        .stable_speeds(f64::INFINITY)
+        .into_iter()
+        .find(|(lo, hi)| *lo < 5.0 && 5.0 < *hi)
+        .expect("5 m/s self-stable");
+    assert!((5.0 - lo).min(hi - 5.0) >= d.before, "{lo} {hi}");
+    let d = optimize(&start, &vars, Objective::Weave).expect("a design");
+    let v_w = Bicycle::from(d.optimum)
+        .weave_speed()
+        .expect("a weave speed");
+    assert!(
+        v_w < Bicycle::benchmark().weave_speed().unwrap() - 0.1,
+        "{v_w}"
+    );
+}
+
+#[test]
+fn the_objective_gradient_is_the_objective_slope() {
+    let p = Parameters::benchmark();
+    let (f, g) = evaluate(&p, Objective::Width { v_max: 10.0 }).expect("defined");
+    for name in ["c", "lambda", "x_h", "m_h"] {
+        let j = index(name);
+        let h = 1e-6;
+        let mut x = p.to_array();
+        x[j] += h;
+        let (f1, _) =
+            evaluate(&Parameters::from_array(x), Objective::Width { v_max: 10.0 }).unwrap();
+        x[j] -= 2.0 * h;
+        let (f0, _) =
+            evaluate(&Parameters::from_array(x), Objective::Width { v_max: 10.0 }).unwrap();
+        assert!(
+            ((f1 - f0) / (2.0 * h) - g[j]).abs() <= 1e-5 * g[j].abs().max(1.0),
+            "{name}"
+        );
+    }
+    assert_eq!(f, width(&p, 10.0));
+}
+
+#[test]
+fn bad_bounds_are_refused_with_a_reason() {
+    let p = Parameters::benchmark();
+    let refuse = |vars: Vec<Variable>| match optimize(&p, &vars, Objective::Width { v_max: 10.0 }) {
+        Err(DesignError::Bounds(m)) => m,
+        other => panic!("{other:?}"),
+    };
+    assert!(refuse(vary(&[("c", 0.2, 0.1)])).contains("LO < HI"));
+    assert!(refuse(vary(&[("m_h", -5.0, 1.0)])).contains("m_h = -5"));
+    assert!(refuse(vary(&[("lambda", 0.0, 2.0)])).contains("lambda = 2"));
+    assert!(refuse(vec![]).contains("no parameter"));
+}
