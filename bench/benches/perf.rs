@@ -433,6 +433,86 @@ fn main() {
         (v_c - b.capsize_speed().unwrap()).abs()
     );
 
+    // Sensitivity: both speed gradients exactly, against central finite
+    // differences over the 26 parameters with the critical-speed code.
+    let fd_gradients = |b: &Bicycle| {
+        let x = b.parameters.to_array();
+        let mut g = [[0.0; 26]; 2];
+        for j in 0..26 {
+            let h = 1e-6 * x[j].abs().max(1e-3);
+            let at = |d: f64| {
+                let mut y = x;
+                y[j] += d;
+                let b = Bicycle::from(Parameters::from_array(y));
+                (b.weave_speed(), b.capsize_speed())
+            };
+            let ((w1, c1), (w0, c0)) = (at(h), at(-h));
+            g[0][j] = (w1.unwrap_or(f64::NAN) - w0.unwrap_or(f64::NAN)) / (2.0 * h);
+            g[1][j] = (c1.unwrap_or(f64::NAN) - c0.unwrap_or(f64::NAN)) / (2.0 * h);
+        }
+        g
+    };
+    let ours = per_call(&benchmark, |b| {
+        black_box(b.speed_gradients());
+    });
+    let anchor = per_call(&benchmark, |b| {
+        black_box(fd_gradients(b));
+    });
+    row(
+        "∂v_w/∂p and ∂v_c/∂p (benchmark)",
+        ours,
+        "central differences, 26 parameters",
+        anchor,
+        "≤ 10 µs, ≥ 10x",
+    );
+    let design_vars: Vec<whipple::design::Variable> = [
+        ("c", 0.0, 0.2),
+        ("lambda", 0.1, 0.5),
+        ("x_h", 0.6, 1.1),
+        ("z_h", -1.0, -0.5),
+    ]
+    .iter()
+    .map(|&(n, lo, hi)| whipple::design::Variable {
+        index: Parameters::FIELDS
+            .iter()
+            .position(|f| *f == n)
+            .expect("a field"),
+        lo,
+        hi,
+    })
+    .collect();
+    let objective = whipple::design::Objective::Width { v_max: 10.0 };
+    let start = Parameters::benchmark();
+    let mut best = 0.0;
+    let ours = per_call(&[()], |_| {
+        best = whipple::design::optimize(&start, &design_vars, objective)
+            .expect("a design")
+            .after;
+    });
+    // What a user without gradients might do: a grid, 8 points a variable.
+    let mut grid_best = 0.0f64;
+    let anchor = per_call(&[()], |_| {
+        grid_best = 0.0;
+        for k in 0..8usize.pow(4) {
+            let mut x = start.to_array();
+            for (i, v) in design_vars.iter().enumerate() {
+                let step = (k / 8usize.pow(i as u32)) % 8;
+                x[v.index] = v.lo + (v.hi - v.lo) * step as f64 / 7.0;
+            }
+            let b = Bicycle::from(Parameters::from_array(x));
+            let w: f64 = b.stable_speeds(10.0).iter().map(|(a, b)| b - a).sum();
+            grid_best = grid_best.max(w);
+        }
+    });
+    row(
+        "design: widest range, 4 variables",
+        ours,
+        "grid search, 8⁴ designs",
+        anchor,
+        "≤ 50 ms",
+    );
+    println!("  stable width: ascent {best:.4} m/s, grid {grid_best:.4} m/s");
+
     // Control: one transfer function, and a 1000-point frequency response.
     let ours = per_call(&bicycles, |b| {
         black_box(b.transfer_function(Input::Steer, Output::Lean, 5.0));

@@ -594,8 +594,12 @@ macro_rules! many {
             fn run_avx2(p: &[ParameterLanes], out: &mut [[[Lanes; $n]; $n]]) {
                 run(p, out)
             }
-            out.clear();
-            out.resize(p.len(), [[Lanes::splat(0.0); $n]; $n]);
+            // Every element is written below: resize only when the length
+            // differs (a study reusing `out` pays no second pass over it).
+            if out.len() != p.len() {
+                out.clear();
+                out.resize(p.len(), [[Lanes::splat(0.0); $n]; $n]);
+            }
             #[cfg(target_arch = "x86_64")]
             {
                 if std::arch::is_x86_feature_detected!("avx512f") {
@@ -648,8 +652,9 @@ many!(
     /// i of chunk c): the layout a parameter study should keep its
     /// bicycles in, for the vectorized loop reads and writes whole vectors.
     canonical_chunks,
-    /// [`canonical_chunks`] into `out` (cleared first), which a study can
-    /// reuse from one call to the next.
+    /// [`canonical_chunks`] into `out` (resized to one element per chunk,
+    /// every element overwritten), which a study can reuse from one call
+    /// to the next.
     canonical_chunks_into,
     /// [`canonical`] of every bicycle of `p`, through [`canonical_chunks`]
     /// (the bicycles gathered into chunks and the results scattered back).
@@ -675,7 +680,7 @@ many!(
     /// [`characteristic`] of [`LANES`] bicycles at a time, like
     /// [`canonical_chunks`].
     characteristic_chunks,
-    /// [`characteristic_chunks`] into `out` (cleared first).
+    /// [`characteristic_chunks`] into `out`, like [`canonical_chunks_into`].
     characteristic_chunks_into,
     /// [`characteristic`] of every bicycle of `p`, through
     /// [`characteristic_chunks`].

@@ -163,3 +163,55 @@ fn bad_bounds_are_refused_with_a_reason() {
     assert!(refuse(vary(&[("lambda", 0.0, 2.0)])).contains("lambda = 2"));
     assert!(refuse(vec![]).contains("no parameter"));
 }
+
+#[test]
+fn the_ascent_does_as_well_as_cobyla() {
+    // COBYLA (Powell's derivative-free method, the cobyla crate) on the
+    // same problem from the same start: the ascent's optimum is no worse.
+    let start = Parameters::benchmark();
+    let vars = vary(&[
+        ("c", 0.0, 0.2),
+        ("lambda", 0.1, 0.5),
+        ("x_h", 0.6, 1.1),
+        ("z_h", -1.0, -0.5),
+    ]);
+    let ours = optimize(&start, &vars, Objective::Width { v_max: 10.0 }).expect("a design");
+    let negative_width = |u: &[f64], _: &mut ()| {
+        let mut x = start.to_array();
+        for (v, u) in vars.iter().zip(u) {
+            x[v.index] = *u;
+        }
+        -width(&Parameters::from_array(x), 10.0)
+    };
+    let x0: Vec<f64> = vars.iter().map(|v| start.to_array()[v.index]).collect();
+    let bounds: Vec<(f64, f64)> = vars.iter().map(|v| (v.lo, v.hi)).collect();
+    let cons: Vec<&dyn cobyla::Func<()>> = vec![];
+    // It ends on "roundoff limited" when its trust region reaches rounding:
+    // the point is its answer either way.
+    let (x, y) = match cobyla::minimize(
+        negative_width,
+        &x0,
+        &bounds,
+        &cons,
+        (),
+        4000,
+        cobyla::RhoBeg::All(0.05),
+        None,
+    ) {
+        Ok((_, x, y)) => (x, y),
+        Err((cobyla::FailStatus::RoundoffLimited, x, y)) => (x, y),
+        Err((e, _, _)) => panic!("cobyla: {e:?}"),
+    };
+    println!("ascent {} vs cobyla {} at {x:?}", ours.after, -y);
+    assert!(
+        ours.after >= -y - 1e-6,
+        "ascent {} < cobyla {}",
+        ours.after,
+        -y
+    );
+    assert!(-y > 3.0, "cobyla found a wider range too");
+    // Here both find the same design.
+    for (v, x) in vars.iter().zip(&x) {
+        assert!((ours.optimum.to_array()[v.index] - x).abs() <= 1e-6 * (v.hi - v.lo));
+    }
+}

@@ -959,3 +959,83 @@ fn mass_matrix(p: &Parameters, out: &mut Vec<Finding>) {
         out.push(Finding::broken("m_h", rule));
     }
 }
+
+/// `text`, a parameter file as BicycleParameters writes it (text or YAML,
+/// flat or nested), with the values of `changes` (field index into
+/// [`Parameters::FIELDS`], new value) put in place of the old: every other
+/// character is kept, uncertainties and comments included, and keys that
+/// mirror a changed one (IRzz = IRxx, IFzz = IFxx) change with it. Fails,
+/// naming the key, when a changed key is not in the text exactly once.
+pub fn rewrite(text: &str, changes: &[(usize, f64)]) -> Result<String, String> {
+    let mut keys: Vec<(&str, f64)> = Vec::new();
+    for &(j, value) in changes {
+        let key = Parameters::BICYCLE_PARAMETERS_NAMES[j];
+        keys.push((key, value));
+        for (mirror, of) in [("IRzz", "IRxx"), ("IFzz", "IFxx")] {
+            if key == of {
+                keys.push((mirror, value));
+            }
+        }
+    }
+    let mut found = vec![0usize; keys.len()];
+    let mut out = String::with_capacity(text.len() + 64);
+    for line in text.split_inclusive('\n') {
+        let indent = line.len() - line.trim_start().len();
+        let rest = &line[indent..];
+        let hit = keys.iter().enumerate().find_map(|(k, &(key, value))| {
+            let after = rest.strip_prefix(key)?;
+            let gap = after.len() - after.trim_start_matches([' ', '\t']).len();
+            let sep = after[gap..]
+                .chars()
+                .next()
+                .filter(|c| *c == '=' || *c == ':')?;
+            let value_at = indent + key.len() + gap + sep.len_utf8();
+            Some((k, value_at, value))
+        });
+        let Some((k, value_at, value)) = hit else {
+            out.push_str(line);
+            continue;
+        };
+        found[k] += 1;
+        // The number: after spaces and an optional quote, digits, a point,
+        // an exponent, and a sign only first or after the exponent.
+        let tail = &line[value_at..];
+        let lead = tail.len() - tail.trim_start_matches([' ', '\t', '"', '\'']).len();
+        let number = &tail[lead..];
+        let mut end = 0;
+        for (i, c) in number.char_indices() {
+            let sign_ok = i == 0 || matches!(number[..i].chars().last(), Some('e' | 'E'));
+            if c.is_ascii_digit()
+                || c == '.'
+                || c == 'e'
+                || c == 'E'
+                || (sign_ok && (c == '+' || c == '-'))
+            {
+                end = i + c.len_utf8();
+            } else {
+                break;
+            }
+        }
+        if number[..end].parse::<f64>().is_err() {
+            return Err(format!("{}: no number to replace", keys[k].0));
+        }
+        out.push_str(&line[..value_at + lead]);
+        out.push_str(&format!("{value:?}"));
+        out.push_str(&number[end..]);
+    }
+    for (k, n) in found.iter().enumerate() {
+        let (key, _) = keys[k];
+        let mirror = key == "IRzz" || key == "IFzz";
+        match n {
+            1 => {}
+            0 if mirror => {}
+            0 => {
+                return Err(format!(
+                    "{key}: not in the file, so its new value cannot be written"
+                ));
+            }
+            _ => return Err(format!("{key}: in the file {n} times")),
+        }
+    }
+    Ok(out)
+}

@@ -443,3 +443,160 @@ fn analyze_reports_zeros_and_uncontrollable_speeds() {
         "{text}"
     );
 }
+
+#[test]
+fn sensitivity_json_report_and_tornado() {
+    let file = data("bicycleparameters/BrowserBenchmark.txt");
+    let o = whipple(&["sensitivity", &file, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["weave_speed"].as_f64().unwrap() - 4.1953756).abs() < 1e-6);
+    for speed in ["weave_speed", "capsize_speed"] {
+        let g = v["gradients"][speed].as_object().expect("a gradient");
+        assert_eq!(g.len(), 26);
+        for f in whipple::Parameters::FIELDS {
+            assert!(g[f].is_f64(), "{speed}: {f}");
+        }
+        assert!(v["uncertainty"][speed].as_f64().unwrap() > 0.0);
+    }
+    // The benchmark file has no uncertainties: σ is absent, not zero.
+    let o = whipple(&["sensitivity", &data("benchmark-nested.yml"), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["uncertainty"]["weave_speed"].is_null(), "{v}");
+    let o = whipple(&["sensitivity", &data("benchmark-nested.yml")]);
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        out.contains("σ absent (the file gives no uncertainties)"),
+        "{out}"
+    );
+    // Sorted by the effect of a 1 % change: w first for Browser.
+    let o = whipple(&["sensitivity", &file, "--monte-carlo", "2000"]);
+    let out = String::from_utf8(o.stdout).unwrap();
+    let first = out
+        .lines()
+        .skip_while(|l| !l.contains("∂v_w/∂p"))
+        .nth(1)
+        .unwrap();
+    assert!(first.trim_start().starts_with("w "), "{out}");
+    assert!(out.contains("the first-order σ holds"), "{out}");
+    let dir = scratch();
+    let svg = path(&dir, "tornado.svg");
+    let o = whipple(&["sensitivity", &file, "--plot", svg.to_str().unwrap()]);
+    assert!(o.status.success());
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("x_h") && text.contains("capsize speed v_c"));
+}
+
+#[test]
+fn design_writes_a_wider_bicycle_in_the_input_format() {
+    let dir = scratch();
+    let input = path(&dir, "browser.txt");
+    std::fs::copy(data("bicycleparameters/BrowserBenchmark.txt"), &input).unwrap();
+    let output = path(&dir, "wider.txt");
+    let o = whipple(&[
+        "design",
+        input.to_str().unwrap(),
+        "--vary",
+        "c=0.0:0.15",
+        "--vary",
+        "lam=0.2:0.45",
+        "--vary",
+        "x_h=0.7:1.0",
+        "--output",
+        output.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(
+        v["after"].as_f64().unwrap() > v["before"].as_f64().unwrap() + 1.0,
+        "{v}"
+    );
+    // The written file keeps its format (uncertainties included) and reads
+    // back, through `whipple analyze`, with the wider range.
+    let text = std::fs::read_to_string(&output).unwrap();
+    assert!(
+        text.contains("IBxx = 0.52962890621+/-0.00247550148476"),
+        "{text}"
+    );
+    let o = analyze(&[output.to_str().unwrap(), "--json", "--no-validate"]);
+    assert!(o.status.success());
+    let a: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let ranges = a["stable_speeds"].as_array().unwrap();
+    let width: f64 = ranges
+        .iter()
+        .map(|r| r[1].as_f64().unwrap_or(10.0).min(10.0) - r[0].as_f64().unwrap().min(10.0))
+        .sum();
+    assert!((width - v["after"].as_f64().unwrap()).abs() < 1e-9, "{a}");
+}
+
+#[test]
+fn design_refuses_bad_requests_with_a_message() {
+    let file = data("benchmark.txt");
+    let dir = scratch();
+    let out = path(&dir, "out.txt");
+    let run = |vary: &str| {
+        whipple(&[
+            "design",
+            &file,
+            "--vary",
+            vary,
+            "--output",
+            out.to_str().unwrap(),
+        ])
+    };
+    let o = run("trail=0:1");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("`trail` is not a parameter"));
+    let o = run("c=0.2:0.1");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("LO must be below HI"));
+    let o = run("mH=-1:5");
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("m_h = -1 (a bound) breaks the physical rules"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing written");
+}
+
+#[test]
+fn design_finds_a_self_stable_bicycle_without_gyroscopic_effect_or_positive_trail() {
+    // BicycleParameters' two-mass skate with 1 mm massless wheels: no
+    // gyroscopic effect; trail held negative by the bounds.
+    let dir = scratch();
+    let input = path(&dir, "skate.txt");
+    let text = std::fs::read_to_string(data("bicycleparameters/TmsBenchmark.txt"))
+        .unwrap()
+        .replace("rR = 0.0", "rR = 0.001")
+        .replace("rF = 0.0", "rF = 0.001");
+    std::fs::write(&input, text).unwrap();
+    let output = path(&dir, "skate-negative-trail.txt");
+    let o = whipple(&[
+        "design",
+        input.to_str().unwrap(),
+        "--vary",
+        "c=-0.1:-0.01",
+        "--vary",
+        "lam=-0.2:0.4",
+        "--vary",
+        "xH=0.8:1.3",
+        "--vary",
+        "zH=-0.6:-0.05",
+        "--vary",
+        "mH=0.2:5",
+        "--output",
+        output.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    println!("{}", String::from_utf8_lossy(&o.stdout));
+    let o = analyze(&[output.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let a: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let c = a["parameters"]["c"].as_f64().unwrap();
+    assert!(c < 0.0);
+    assert_eq!(a["parameters"]["i_ryy"].as_f64(), Some(0.0));
+    assert_eq!(a["parameters"]["i_fyy"].as_f64(), Some(0.0));
+    assert!(!a["stable_speeds"].as_array().unwrap().is_empty(), "{a}");
+}

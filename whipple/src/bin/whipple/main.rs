@@ -5,6 +5,7 @@
 //! whipple analyze FILE [--speeds START:STOP:STEP] [--json] [--plot OUT.svg|OUT.png]
 //! whipple bode FILE --input steer --output lean --speed V [--speed …] [--omega LO:HI:N] [--json] [--plot OUT]
 //! whipple sensitivity FILE [--json] [--plot OUT.svg|OUT.png] [--monte-carlo N]
+//! whipple design FILE --vary NAME=LO:HI [--vary …] [--objective width|weave|target=V] [--output OUT] [--json]
 //! ```
 //!
 //! Exit codes: 0 success (a closed output pipe counts as success), 1 a bad
@@ -14,6 +15,7 @@
 
 mod analyze;
 mod bode;
+mod design;
 mod sensitivity;
 
 use std::io::{self, Write};
@@ -44,6 +46,10 @@ enum Command {
     /// parameter, sorted by the effect of a 1 % change, and their
     /// uncertainties from the file's.
     Sensitivity(sensitivity::Args),
+    /// The parameters, within bounds, that make the self-stable speed
+    /// range widest (or the weave speed lowest, or the range centred on a
+    /// target speed); writes the optimized file in the input's format.
+    Design(design::Args),
 }
 
 /// How a command failed.
@@ -96,6 +102,7 @@ fn main() -> ExitCode {
         Command::Analyze(args) => analyze::run(args, &mut out),
         Command::Bode(args) => bode::run(args, &mut out),
         Command::Sensitivity(args) => sensitivity::run(args, &mut out),
+        Command::Design(args) => design::run(args, &mut out),
     };
     match result.and_then(|()| out.flush().map_err(Failure::from)) {
         Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
