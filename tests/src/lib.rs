@@ -149,3 +149,18 @@ pub fn relative_difference(a: f64, b: f64) -> f64 {
         (a - b).abs() / scale
     }
 }
+
+/// Bicycles for the batch paths: random ones in a number that is no
+/// multiple of the chunk width, and some with λ beyond the sine kernel's
+/// range or not a number (computed, as one at a time, with the library's
+/// sine and cosine).
+pub fn batch_bicycles() -> Vec<Parameters> {
+    let mut bicycles: Vec<Parameters> = RandomBicycles::new(Space::Typical, 11)
+        .take(300)
+        .chain(RandomBicycles::new(Space::Extreme, 12).take(301))
+        .collect();
+    for (k, lambda) in [(5, 2.5), (17, -3.0), (40, f64::NAN), (41, 1e6)] {
+        bicycles[k].lambda = lambda;
+    }
+    bicycles
+}

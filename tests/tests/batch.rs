@@ -5,20 +5,7 @@
 use whipple::Bicycle;
 use whipple_generated::lanes::{LANES, Lanes};
 use whipple_generated::{ParameterLanes, Parameters, closed_forms};
-use whipple_tests::{RandomBicycles, Space};
-
-/// Random bicycles in a number that is no multiple of the chunk width, and
-/// some with λ beyond the sine kernel's range or not a number.
-fn bicycles() -> Vec<Parameters> {
-    let mut bicycles: Vec<Parameters> = RandomBicycles::new(Space::Typical, 11)
-        .take(300)
-        .chain(RandomBicycles::new(Space::Extreme, 12).take(301))
-        .collect();
-    for (k, lambda) in [(5, 2.5), (17, -3.0), (40, f64::NAN), (41, 1e6)] {
-        bicycles[k].lambda = lambda;
-    }
-    bicycles
-}
+use whipple_tests::{RandomBicycles, Space, batch_bicycles};
 
 fn same(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
@@ -26,7 +13,7 @@ fn same(a: f64, b: f64) -> bool {
 
 #[test]
 fn vectorized_closed_forms_are_the_scalar_ones_bit_for_bit() {
-    let p = bicycles();
+    let p = batch_bicycles();
     let canonical = closed_forms::canonical_many(&p);
     let characteristic = closed_forms::characteristic_many(&p);
     assert_eq!((canonical.len(), characteristic.len()), (p.len(), p.len()));

@@ -6,7 +6,7 @@ use std::process::{Command, Stdio};
 use tempfile::TempDir;
 
 use whipple_generated::{Parameters, closed_forms};
-use whipple_tests::{RandomBicycles, Space, relative_difference, workspace_root};
+use whipple_tests::{RandomBicycles, Space, batch_bicycles, relative_difference, workspace_root};
 
 const TOLERANCE: f64 = 1e-14;
 
@@ -103,20 +103,6 @@ fn c_matches_rust_on_random_bicycles() {
         bicycles.len()
     );
     assert!(worst <= TOLERANCE, "C and Rust differ by {worst:e}");
-}
-
-/// Bicycles for the batch paths: random ones in a number that is no
-/// multiple of the chunk width, and some with λ beyond the sine kernel's
-/// range or not a number (computed, as one at a time, with the C library's).
-fn batch_bicycles() -> Vec<Parameters> {
-    let mut bicycles: Vec<Parameters> = RandomBicycles::new(Space::Typical, 11)
-        .take(300)
-        .chain(RandomBicycles::new(Space::Extreme, 12).take(301))
-        .collect();
-    for (k, lambda) in [(5, 2.5), (17, -3.0), (40, f64::NAN), (41, 1e6)] {
-        bicycles[k].lambda = lambda;
-    }
-    bicycles
 }
 
 #[test]

@@ -30,6 +30,17 @@ fn width(p: &Parameters, v_max: f64) -> f64 {
         .sum()
 }
 
+/// The benchmark with trail, steer axis tilt and the front frame's centre
+/// of mass free within plausible bounds.
+fn benchmark_problem() -> Vec<Variable> {
+    vary(&[
+        ("c", 0.0, 0.2),
+        ("lambda", 0.1, 0.5),
+        ("x_h", 0.6, 1.1),
+        ("z_h", -1.0, -0.5),
+    ])
+}
+
 /// A two-mass-skate-like bicycle (Kooijman et al. 2011, BicycleParameters'
 /// Tms file) with wheels of 1 mm radius and no mass: no gyroscopic effect
 /// at all, zero trail.
@@ -48,12 +59,7 @@ fn skate() -> Parameters {
 #[test]
 fn the_benchmark_gets_a_wider_stable_range() {
     let start = Parameters::benchmark();
-    let vars = vary(&[
-        ("c", 0.0, 0.2),
-        ("lambda", 0.1, 0.5),
-        ("x_h", 0.6, 1.1),
-        ("z_h", -1.0, -0.5),
-    ]);
+    let vars = benchmark_problem();
     let d = optimize(&start, &vars, Objective::Width { v_max: 10.0 }).expect("a design");
     let (before, after) = (width(&start, 10.0), width(&d.optimum, 10.0));
     println!(
@@ -169,12 +175,7 @@ fn the_ascent_does_as_well_as_cobyla() {
     // COBYLA (Powell's derivative-free method, the cobyla crate) on the
     // same problem from the same start: the ascent's optimum is no worse.
     let start = Parameters::benchmark();
-    let vars = vary(&[
-        ("c", 0.0, 0.2),
-        ("lambda", 0.1, 0.5),
-        ("x_h", 0.6, 1.1),
-        ("z_h", -1.0, -0.5),
-    ]);
+    let vars = benchmark_problem();
     let ours = optimize(&start, &vars, Objective::Width { v_max: 10.0 }).expect("a design");
     let negative_width = |u: &[f64], _: &mut ()| {
         let mut x = start.to_array();

@@ -134,16 +134,7 @@ fn speed_gradients_match_finite_differences_on_random_bicycles() {
 #[test]
 fn speed_gradients_match_finite_differences_on_measured_bicycles() {
     let mut n = 0;
-    for name in [
-        "BenchmarkBenchmark.txt",
-        "BrowserBenchmark.txt",
-        "CrescendoBenchmark.txt",
-        "FisherBenchmark.txt",
-        "PistaBenchmark.txt",
-        "SilverBenchmark.txt",
-        "YellowBenchmark.txt",
-        "YellowrevBenchmark.txt",
-    ] {
+    for name in MEASURED {
         let b = Bicycle::from_path_with(
             data(&format!("bicycleparameters/{name}")),
             Validation::WarnOnly,

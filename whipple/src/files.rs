@@ -1039,3 +1039,26 @@ pub fn rewrite(text: &str, changes: &[(usize, f64)]) -> Result<String, String> {
     }
     Ok(out)
 }
+
+/// Writes `bytes` to `path` through a file beside it, renamed into place,
+/// so that a failure leaves neither a half-written file nor the temporary
+/// one. The error names the path.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
+    let cannot = |e: &dyn fmt::Display| format!("{}: cannot write: {e}", path.display());
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let name = path.file_name().ok_or_else(|| cannot(&"not a file name"))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, bytes)
+        .and_then(|()| std::fs::rename(&tmp, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            cannot(&e)
+        })
+}

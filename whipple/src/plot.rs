@@ -416,23 +416,7 @@ pub fn write(figure: &impl Drawing, path: &Path) -> Result<(), PlotError> {
         Format::Png => png(&svg)?,
         Format::Svg => svg.into_bytes(),
     };
-    let cannot = |e: &dyn fmt::Display| PlotError(format!("{}: cannot write: {e}", path.display()));
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = path.file_name().ok_or_else(|| cannot(&"not a file name"))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, &bytes)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            cannot(&e)
-        })
+    crate::files::write_atomically(path, &bytes).map_err(PlotError)
 }
 
 /// A Bode diagram: magnitude (dB) above phase (degrees) against the

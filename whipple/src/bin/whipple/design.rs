@@ -110,26 +110,6 @@ fn default_output(file: &Path) -> PathBuf {
     file.with_file_name(name)
 }
 
-/// Writes `text` to `path` beside it first and renames it into place.
-fn write_atomically(path: &Path, text: &str) -> Result<(), String> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let name = path.file_name().ok_or("not a file name")?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, text)
-        .and_then(|()| std::fs::rename(&tmp, path))
-        .map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            format!("{}: cannot write: {e}", path.display())
-        })
-}
-
 fn ranges(b: &Bicycle) -> Vec<(f64, f64)> {
     b.stable_speeds(f64::INFINITY)
 }
@@ -176,7 +156,7 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
         .output
         .clone()
         .unwrap_or_else(|| default_output(&args.file));
-    write_atomically(&output, &written).map_err(Failure::Input)?;
+    whipple::files::write_atomically(&output, written.as_bytes()).map_err(Failure::Input)?;
     // What was written reads back as the optimum.
     let back = Bicycle::from_path_with(&output, Validation::WarnOnly)
         .map_err(|e| Failure::Input(e.to_string()))?;
