@@ -290,44 +290,44 @@ pub fn forward_inertia(p: &Parameters) -> f64 {
 #[inline(always)]
 fn canonical_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [[f64; 4]; 4] {
     let (sin_lambda, cos_lambda) = trig(p.lambda);
-    let m_h_x_h = p.x_h * p.m_h;
-    let m_f_w = p.w * p.m_f;
-    let m_b_z_b = p.z_b * p.m_b;
-    let m_r_r_r = p.r_r * p.m_r;
-    let m_b_x_b = p.x_b * p.m_b;
-    let m_h_z_h = p.z_h * p.m_h;
-    let m_f_r_f = p.r_f * p.m_f;
+    let x_h_m_h = p.x_h * p.m_h;
+    let z_b_m_b = p.z_b * p.m_b;
+    let w_m_f = p.w * p.m_f;
+    let r_r_m_r = p.r_r * p.m_r;
+    let x_b_m_b = p.x_b * p.m_b;
+    let z_h_m_h = p.z_h * p.m_h;
+    let r_f_m_f = p.r_f * p.m_f;
     let inv_r_f = 1.0 / p.r_f;
     let inv_r_r = 1.0 / p.r_r;
     let inv_w = 1.0 / p.w;
     let cos_lambda_over_w = inv_w * cos_lambda;
     // (A.17)
     let mu = p.c * cos_lambda_over_w;
-    let m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+    let m_t_z_t = z_h_m_h + z_b_m_b - r_f_m_f - r_r_m_r;
     // (A.4)
-    let i_txx = p.r_r * m_r_r_r
+    let i_txx = p.r_r * r_r_m_r
         + p.i_rxx
-        + p.z_b * m_b_z_b
+        + p.z_b * z_b_m_b
         + p.i_bxx
-        + p.z_h * m_h_z_h
+        + p.z_h * z_h_m_h
         + p.i_hxx
-        + p.r_f * m_f_r_f
+        + p.r_f * r_f_m_f
         + p.i_fxx;
     // (A.5)
-    let i_txz = p.w * m_f_r_f + p.i_bxz + p.i_hxz - p.z_b * m_b_x_b - p.x_h * m_h_z_h;
+    let i_txz = p.w * r_f_m_f + p.i_bxz + p.i_hxz - p.z_b * x_b_m_b - p.x_h * z_h_m_h;
     // (A.6)
     let i_rzz = p.i_rxx;
     // (A.6)
     let i_fzz = p.i_fxx;
     // (A.7)
-    let i_tzz = p.w * m_f_w + p.x_b * m_b_x_b + p.i_bzz + p.x_h * m_h_x_h + p.i_hzz + i_rzz + i_fzz;
+    let i_tzz = p.w * w_m_f + p.x_b * x_b_m_b + p.i_bzz + p.x_h * x_h_m_h + p.i_hzz + i_rzz + i_fzz;
     // (A.8)
     let m_a = p.m_h + p.m_f;
     let inv_m_a = 1.0 / m_a;
-    let m_a_x_a = m_f_w + m_h_x_h;
+    let m_a_x_a = w_m_f + x_h_m_h;
     // (A.9)
     let x_a = inv_m_a * m_a_x_a;
-    let m_a_z_a = m_h_z_h - m_f_r_f;
+    let m_a_z_a = z_h_m_h - r_f_m_f;
     // (A.9)
     let z_a = inv_m_a * m_a_z_a;
     // (A.10)
@@ -336,7 +336,7 @@ fn canonical_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [[f64;
     // (A.11)
     let i_axz =
         p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a);
-    let i_axz_cos_lambda = i_axz * cos_lambda;
+    let i_axz_sin_lambda = i_axz * sin_lambda;
     // (A.12)
     let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz;
     let i_azz_cos_lambda = i_azz * cos_lambda;
@@ -345,12 +345,12 @@ fn canonical_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [[f64;
     // (A.14)
     let i_a_lambda_lambda = m_a * u_a.powi(2)
         + i_axx_sin_lambda * sin_lambda
-        + 2.0 * i_axz_cos_lambda * sin_lambda
+        + 2.0 * i_axz_sin_lambda * cos_lambda
         + i_azz_cos_lambda * cos_lambda;
     // (A.15)
-    let i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a;
+    let i_a_lambda_x = i_axz * cos_lambda + i_axx_sin_lambda - u_a * m_a_z_a;
     // (A.16)
-    let i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda;
+    let i_a_lambda_z = u_a * m_a_x_a + i_axz_sin_lambda + i_azz_cos_lambda;
     // (A.18)
     let s_r = p.i_ryy * inv_r_r;
     // (A.18)
@@ -360,8 +360,8 @@ fn canonical_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [[f64;
     // (A.19)
     let s_a = p.m_h
         * ((p.c * (p.x_h * inv_w - 1.0) + p.x_h - p.w) * cos_lambda - p.z_h * sin_lambda)
-        + mu * m_b_x_b
-        + m_f_r_f * sin_lambda;
+        + mu * x_b_m_b
+        + r_f_m_f * sin_lambda;
     let m_phi_phi = i_txx;
     let m_phi_delta = i_txz * mu + i_a_lambda_x;
     let m_delta_delta = i_a_lambda_lambda + mu * (i_tzz * mu + 2.0 * i_a_lambda_z);
@@ -387,44 +387,44 @@ fn canonical_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [[f64;
 #[inline(always)]
 fn characteristic_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [[f64; 5]; 5] {
     let (sin_lambda, cos_lambda) = trig(p.lambda);
-    let m_h_x_h = p.x_h * p.m_h;
-    let m_f_w = p.w * p.m_f;
-    let m_b_z_b = p.z_b * p.m_b;
-    let m_r_r_r = p.r_r * p.m_r;
-    let m_b_x_b = p.x_b * p.m_b;
-    let m_h_z_h = p.z_h * p.m_h;
-    let m_f_r_f = p.r_f * p.m_f;
+    let x_h_m_h = p.x_h * p.m_h;
+    let z_b_m_b = p.z_b * p.m_b;
+    let w_m_f = p.w * p.m_f;
+    let r_r_m_r = p.r_r * p.m_r;
+    let x_b_m_b = p.x_b * p.m_b;
+    let z_h_m_h = p.z_h * p.m_h;
+    let r_f_m_f = p.r_f * p.m_f;
     let inv_r_f = 1.0 / p.r_f;
     let inv_r_r = 1.0 / p.r_r;
     let inv_w = 1.0 / p.w;
     let cos_lambda_over_w = inv_w * cos_lambda;
-    let cos_lambda_over_w_g = p.g * cos_lambda_over_w;
-    let m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+    let g_cos_lambda_over_w = p.g * cos_lambda_over_w;
+    let m_t_z_t = z_h_m_h + z_b_m_b - r_f_m_f - r_r_m_r;
     // (A.4)
-    let i_txx = p.r_r * m_r_r_r
+    let i_txx = p.r_r * r_r_m_r
         + p.i_rxx
-        + p.z_b * m_b_z_b
+        + p.z_b * z_b_m_b
         + p.i_bxx
-        + p.z_h * m_h_z_h
+        + p.z_h * z_h_m_h
         + p.i_hxx
-        + p.r_f * m_f_r_f
+        + p.r_f * r_f_m_f
         + p.i_fxx;
     // (A.5)
-    let i_txz = p.w * m_f_r_f + p.i_bxz + p.i_hxz - p.z_b * m_b_x_b - p.x_h * m_h_z_h;
-    let i_txz_over_w = i_txz * inv_w;
+    let i_txz = p.w * r_f_m_f + p.i_bxz + p.i_hxz - p.z_b * x_b_m_b - p.x_h * z_h_m_h;
+    let i_txz_m_t_z_t = i_txz * m_t_z_t;
     // (A.6)
     let i_rzz = p.i_rxx;
     // (A.6)
     let i_fzz = p.i_fxx;
     // (A.7)
-    let i_tzz = p.w * m_f_w + p.x_b * m_b_x_b + p.i_bzz + p.x_h * m_h_x_h + p.i_hzz + i_rzz + i_fzz;
+    let i_tzz = p.w * w_m_f + p.x_b * x_b_m_b + p.i_bzz + p.x_h * x_h_m_h + p.i_hzz + i_rzz + i_fzz;
     // (A.8)
     let m_a = p.m_h + p.m_f;
     let inv_m_a = 1.0 / m_a;
-    let m_a_x_a = m_f_w + m_h_x_h;
+    let m_a_x_a = w_m_f + x_h_m_h;
     // (A.9)
     let x_a = inv_m_a * m_a_x_a;
-    let m_a_z_a = m_h_z_h - m_f_r_f;
+    let m_a_z_a = z_h_m_h - r_f_m_f;
     // (A.9)
     let z_a = inv_m_a * m_a_z_a;
     // (A.10)
@@ -433,7 +433,7 @@ fn characteristic_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [
     // (A.11)
     let i_axz =
         p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a);
-    let i_axz_cos_lambda = i_axz * cos_lambda;
+    let i_axz_sin_lambda = i_axz * sin_lambda;
     // (A.12)
     let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz;
     let i_azz_cos_lambda = i_azz * cos_lambda;
@@ -442,13 +442,13 @@ fn characteristic_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [
     // (A.14)
     let i_a_lambda_lambda = m_a * u_a.powi(2)
         + i_axx_sin_lambda * sin_lambda
-        + 2.0 * i_axz_cos_lambda * sin_lambda
+        + 2.0 * i_axz_sin_lambda * cos_lambda
         + i_azz_cos_lambda * cos_lambda;
     // (A.15)
-    let i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a;
-    let i_a_lambda_x_m_t_z_t = i_a_lambda_x * m_t_z_t;
+    let i_a_lambda_x = i_axz * cos_lambda + i_axx_sin_lambda - u_a * m_a_z_a;
+    let i_a_lambda_x_over_w = i_a_lambda_x * inv_w;
     // (A.16)
-    let i_a_lambda_z = i_axz * sin_lambda + u_a * m_a_x_a + i_azz_cos_lambda;
+    let i_a_lambda_z = u_a * m_a_x_a + i_axz_sin_lambda + i_azz_cos_lambda;
     let w_mu = p.c * cos_lambda;
     // (A.17)
     let mu = inv_w * w_mu;
@@ -462,9 +462,9 @@ fn characteristic_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [
     // (A.18)
     let s_t = s_r + s_f;
     // (A.19)
-    let s_a = p.c * cos_lambda_over_w * m_b_x_b
+    let s_a = p.c * cos_lambda_over_w * x_b_m_b
         + p.m_h * ((p.c * (p.x_h * inv_w - 1.0) + p.x_h - p.w) * cos_lambda - p.z_h * sin_lambda)
-        + m_f_r_f * sin_lambda;
+        + r_f_m_f * sin_lambda;
     let i_txx_s_a = i_txx * s_a;
     let m_phi_phi = i_txx;
     let m_phi_delta = i_txz * mu + i_a_lambda_x;
@@ -476,13 +476,13 @@ fn characteristic_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [
         [
             -p.g.powi(2) * s_a * (s_a + m_t_z_t * sin_lambda),
             0.0,
-            cos_lambda_over_w_g * (s_t * s_a + m_t_z_t * s_f_sin_lambda),
+            g_cos_lambda_over_w * (s_t * s_a + m_t_z_t * s_f_sin_lambda),
             0.0,
             0.0,
         ],
         [
             0.0,
-            cos_lambda_over_w_g * (i_txz * s_a + m_t_z_t * (i_a_lambda_z + i_tzz_mu)),
+            g_cos_lambda_over_w * (i_txz * s_a + m_t_z_t * (i_a_lambda_z + i_tzz_mu)),
             0.0,
             -cos_lambda_over_w * (m_t_z_t - s_t) * (mu * s_t + s_f_cos_lambda),
             0.0,
@@ -492,11 +492,11 @@ fn characteristic_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [
                 - 2.0 * m_phi_delta * k0_phi_delta),
             0.0,
             (i_txx * inv_w * s_f_sin_lambda
-                + mu * (s_f * (2.0 * s_t - m_t_z_t) + m_t_z_t * i_txz_over_w)
-                + inv_w * i_a_lambda_x_m_t_z_t
+                + mu * (s_f * (2.0 * s_t - m_t_z_t) + inv_w * i_txz_m_t_z_t)
                 + inv_w * i_txx_s_a
-                + s_f_cos_lambda * (s_f + i_txz_over_w)
-                - i_a_lambda_x * s_t * inv_w)
+                + m_t_z_t * i_a_lambda_x_over_w
+                + s_f_cos_lambda * (i_txz * inv_w + s_f)
+                - s_t * i_a_lambda_x_over_w)
                 * cos_lambda
                 + mu.powi(2) * (s_t.powi(2) - s_t * m_t_z_t),
             0.0,
@@ -506,8 +506,8 @@ fn characteristic_program(p: &Parameters, trig: impl Fn(f64) -> (f64, f64)) -> [
             0.0,
             inv_w
                 * (mu
-                    * (p.w * (i_a_lambda_x_m_t_z_t + i_txx_s_a)
-                        + i_txz * m_t_z_t * w_mu
+                    * (p.w * (i_a_lambda_x * m_t_z_t + i_txx_s_a)
+                        + w_mu * i_txz_m_t_z_t
                         + (i_txx * i_tzz - i_txz.powi(2)) * cos_lambda)
                     + (i_txx * i_a_lambda_z - i_txz * i_a_lambda_x) * cos_lambda),
             0.0,
@@ -692,20 +692,20 @@ many!(
 /// ∂/∂p of [`canonical`] for every parameter p: `g[j]` is the derivative with
 /// respect to the parameter `Parameters::FIELDS[j]`, laid out as
 /// [`canonical`]'s result. Derived symbolically by the chain rule through
-/// [`canonical`]'s program and lowered like it (345 statements:
+/// [`canonical`]'s program and lowered like it (344 statements:
 /// 301 additions, 469 multiplications, 4 divisions); `derive verify`
 /// proves each equal to the derivative of Appendix A's form.
 pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let (sin_lambda, cos_lambda) = crate::lanes::sin_cos(p.lambda);
-    let sin_lambda_z_h = p.z_h * sin_lambda;
-    let cos_lambda_m_h = p.m_h * cos_lambda;
-    let m_h_x_h = p.x_h * p.m_h;
-    let m_f_w = p.w * p.m_f;
-    let m_b_z_b = p.z_b * p.m_b;
-    let m_r_r_r = p.r_r * p.m_r;
-    let m_b_x_b = p.x_b * p.m_b;
-    let m_h_z_h = p.z_h * p.m_h;
-    let m_f_r_f = p.r_f * p.m_f;
+    let z_h_sin_lambda = p.z_h * sin_lambda;
+    let m_h_cos_lambda = p.m_h * cos_lambda;
+    let x_h_m_h = p.x_h * p.m_h;
+    let z_b_m_b = p.z_b * p.m_b;
+    let w_m_f = p.w * p.m_f;
+    let r_r_m_r = p.r_r * p.m_r;
+    let x_b_m_b = p.x_b * p.m_b;
+    let z_h_m_h = p.z_h * p.m_h;
+    let r_f_m_f = p.r_f * p.m_f;
     let inv_r_f = 1.0 / p.r_f;
     let inv_r_r = 1.0 / p.r_r;
     let inv_w = 1.0 / p.w;
@@ -715,24 +715,24 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     // (A.17)
     let mu = p.c * cos_lambda_over_w;
     let d_c1_delta_delta_d_i_rxx = mu * cos_lambda_over_w;
-    let m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+    let m_t_z_t = z_h_m_h + z_b_m_b - r_f_m_f - r_r_m_r;
     // (A.5)
-    let i_txz = p.w * m_f_r_f + p.i_bxz + p.i_hxz - p.z_b * m_b_x_b - p.x_h * m_h_z_h;
+    let i_txz = p.w * r_f_m_f + p.i_bxz + p.i_hxz - p.z_b * x_b_m_b - p.x_h * z_h_m_h;
     // (A.6)
     let i_rzz = p.i_rxx;
     // (A.6)
     let i_fzz = p.i_fxx;
     // (A.7)
-    let i_tzz = p.w * m_f_w + p.x_b * m_b_x_b + p.i_bzz + p.x_h * m_h_x_h + p.i_hzz + i_rzz + i_fzz;
+    let i_tzz = p.w * w_m_f + p.x_b * x_b_m_b + p.i_bzz + p.x_h * x_h_m_h + p.i_hzz + i_rzz + i_fzz;
     let i_tzz_cos_lambda_over_w = i_tzz * cos_lambda_over_w;
     let i_tzz_mu = i_tzz * mu;
     // (A.8)
     let m_a = p.m_h + p.m_f;
     let inv_m_a = 1.0 / m_a;
-    let m_a_x_a = m_f_w + m_h_x_h;
+    let m_a_x_a = w_m_f + x_h_m_h;
     // (A.9)
     let x_a = inv_m_a * m_a_x_a;
-    let m_a_z_a = m_h_z_h - m_f_r_f;
+    let m_a_z_a = z_h_m_h - r_f_m_f;
     // (A.9)
     let z_a = inv_m_a * m_a_z_a;
     // (A.10)
@@ -741,7 +741,6 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     // (A.11)
     let i_axz =
         p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a);
-    let i_axz_cos_lambda = i_axz * cos_lambda;
     let i_axz_sin_lambda = i_axz * sin_lambda;
     // (A.12)
     let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz;
@@ -750,7 +749,7 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let u_a = (x_a - p.w - p.c) * cos_lambda - z_a * sin_lambda;
     let m_a_u_a = m_a * u_a;
     // (A.16)
-    let i_a_lambda_z = u_a * m_a_x_a + i_azz_cos_lambda + i_axz_sin_lambda;
+    let i_a_lambda_z = u_a * m_a_x_a + i_axz_sin_lambda + i_azz_cos_lambda;
     // (A.18)
     let s_r = p.i_ryy * inv_r_r;
     // (A.18)
@@ -759,33 +758,31 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     // (A.18)
     let s_t = s_r + s_f;
     // (A.19)
-    let s_a = p.m_h * ((p.c * (x_h_over_w - 1.0) + p.x_h - p.w) * cos_lambda - sin_lambda_z_h)
-        + mu * m_b_x_b
-        + m_f_r_f * sin_lambda;
-    let d_m_f_w_d_w = p.m_f;
+    let s_a = p.m_h * ((p.c * (x_h_over_w - 1.0) + p.x_h - p.w) * cos_lambda - z_h_sin_lambda)
+        + mu * x_b_m_b
+        + r_f_m_f * sin_lambda;
+    let d_w_m_f_d_w = p.m_f;
     let d_inv_w_d_w = -inv_w.powi(2);
     let d_cos_lambda_over_w_d_w = d_inv_w_d_w * cos_lambda;
     let d_mu_d_w = p.c * d_cos_lambda_over_w_d_w;
-    let d_i_txz_d_w = m_f_r_f;
-    let d_i_tzz_d_w = p.w * d_m_f_w_d_w + m_f_w;
-    let d_m_a_x_a_d_w = d_m_f_w_d_w;
+    let d_i_txz_d_w = r_f_m_f;
+    let d_i_tzz_d_w = p.w * d_w_m_f_d_w + w_m_f;
+    let d_m_a_x_a_d_w = d_w_m_f_d_w;
     let d_x_a_d_w = inv_m_a * d_m_a_x_a_d_w;
     let d_i_axz_d_w =
         p.m_f * (p.r_f + z_a) + d_x_a_d_w * (p.m_h * (p.z_h - z_a) - p.m_f * (p.r_f + z_a));
-    let d_i_axz_cos_lambda_d_w = d_i_axz_d_w * cos_lambda;
+    let d_i_axz_sin_lambda_d_w = d_i_axz_d_w * sin_lambda;
     let d_i_azz_d_w = 2.0 * p.m_f * (p.w - x_a)
         - d_x_a_d_w * (2.0 * p.m_h * (p.x_h - x_a) + 2.0 * p.m_f * (p.w - x_a));
     let d_i_azz_cos_lambda_d_w = d_i_azz_d_w * cos_lambda;
     let d_u_a_d_w = d_x_a_d_w * cos_lambda - cos_lambda;
-    let d_i_a_lambda_lambda_d_w = 2.0 * d_i_axz_cos_lambda_d_w * sin_lambda
+    let d_i_a_lambda_lambda_d_w = 2.0 * d_i_axz_sin_lambda_d_w * cos_lambda
         + d_i_azz_cos_lambda_d_w * cos_lambda
         + 2.0 * d_u_a_d_w * m_a_u_a;
-    let d_i_a_lambda_x_d_w = d_i_axz_cos_lambda_d_w - m_a_z_a * d_u_a_d_w;
-    let d_i_a_lambda_z_d_w = u_a * d_m_a_x_a_d_w
-        + m_a_x_a * d_u_a_d_w
-        + d_i_axz_d_w * sin_lambda
-        + d_i_azz_cos_lambda_d_w;
-    let d_s_a_d_w = p.c * m_h_x_h * d_cos_lambda_over_w_d_w + m_b_x_b * d_mu_d_w - cos_lambda_m_h;
+    let d_i_a_lambda_x_d_w = d_i_axz_d_w * cos_lambda - m_a_z_a * d_u_a_d_w;
+    let d_i_a_lambda_z_d_w =
+        u_a * d_m_a_x_a_d_w + m_a_x_a * d_u_a_d_w + d_i_axz_sin_lambda_d_w + d_i_azz_cos_lambda_d_w;
+    let d_s_a_d_w = p.c * x_h_m_h * d_cos_lambda_over_w_d_w + x_b_m_b * d_mu_d_w - m_h_cos_lambda;
     let d_m_phi_delta_d_w = i_txz * d_mu_d_w + mu * d_i_txz_d_w + d_i_a_lambda_x_d_w;
     let d_m_delta_delta_d_w = 2.0 * mu * d_i_a_lambda_z_d_w
         + d_mu_d_w * (2.0 * i_a_lambda_z + 2.0 * i_tzz_mu)
@@ -810,7 +807,7 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_i_a_lambda_lambda_d_c = 2.0 * d_u_a_d_c * m_a_u_a;
     let d_i_a_lambda_x_d_c = -m_a_z_a * d_u_a_d_c;
     let d_i_a_lambda_z_d_c = m_a_x_a * d_u_a_d_c;
-    let d_s_a_d_c = m_b_x_b * d_mu_d_c + cos_lambda_m_h * (x_h_over_w - 1.0);
+    let d_s_a_d_c = x_b_m_b * d_mu_d_c + m_h_cos_lambda * (x_h_over_w - 1.0);
     let d_m_phi_delta_d_c = i_txz * d_mu_d_c + d_i_a_lambda_x_d_c;
     let d_m_delta_delta_d_c = 2.0 * mu * d_i_a_lambda_z_d_c
         + d_mu_d_c * (2.0 * i_a_lambda_z + 2.0 * i_tzz_mu)
@@ -826,21 +823,21 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_cos_lambda_over_w_d_lambda = -inv_w * sin_lambda;
     let d_mu_d_lambda = p.c * d_cos_lambda_over_w_d_lambda;
     let d_i_axx_sin_lambda_d_lambda = i_axx * cos_lambda;
-    let d_i_axz_cos_lambda_d_lambda = -i_axz_sin_lambda;
+    let d_i_axz_sin_lambda_d_lambda = i_axz * cos_lambda;
     let d_i_azz_cos_lambda_d_lambda = -i_azz * sin_lambda;
     let d_u_a_d_lambda = -(z_a * cos_lambda + (x_a - p.w - p.c) * sin_lambda);
     let d_i_a_lambda_lambda_d_lambda = i_axx_sin_lambda * cos_lambda
-        + 2.0 * i_axz_cos_lambda * cos_lambda
         + d_i_axx_sin_lambda_d_lambda * sin_lambda
-        + 2.0 * d_i_axz_cos_lambda_d_lambda * sin_lambda
+        + 2.0 * d_i_axz_sin_lambda_d_lambda * cos_lambda
         + d_i_azz_cos_lambda_d_lambda * cos_lambda
         + 2.0 * d_u_a_d_lambda * m_a_u_a
+        - 2.0 * i_axz_sin_lambda * sin_lambda
         - i_azz_cos_lambda * sin_lambda;
     let d_i_a_lambda_x_d_lambda =
-        d_i_axx_sin_lambda_d_lambda + d_i_axz_cos_lambda_d_lambda - m_a_z_a * d_u_a_d_lambda;
+        d_i_axx_sin_lambda_d_lambda - m_a_z_a * d_u_a_d_lambda - i_axz_sin_lambda;
     let d_i_a_lambda_z_d_lambda =
-        m_a_x_a * d_u_a_d_lambda + i_axz_cos_lambda + d_i_azz_cos_lambda_d_lambda;
-    let d_s_a_d_lambda = m_f_r_f * cos_lambda + m_b_x_b * d_mu_d_lambda
+        m_a_x_a * d_u_a_d_lambda + d_i_axz_sin_lambda_d_lambda + d_i_azz_cos_lambda_d_lambda;
+    let d_s_a_d_lambda = r_f_m_f * cos_lambda + x_b_m_b * d_mu_d_lambda
         - p.m_h * (p.z_h * cos_lambda + (p.c * (x_h_over_w - 1.0) + p.x_h - p.w) * sin_lambda);
     let d_m_phi_delta_d_lambda = i_txz * d_mu_d_lambda + d_i_a_lambda_x_d_lambda;
     let d_m_delta_delta_d_lambda = 2.0 * mu * d_i_a_lambda_z_d_lambda
@@ -859,22 +856,22 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_k2_delta_delta_d_lambda = s_f * cos_lambda_over_w * cos_lambda
         + cos_lambda_over_w * d_s_a_d_lambda
         + d_cos_lambda_over_w_d_lambda * (s_a + s_f_sin_lambda);
-    let d_m_r_r_r_d_r_r = p.m_r;
+    let d_r_r_m_r_d_r_r = p.m_r;
     let d_inv_r_r_d_r_r = -inv_r_r.powi(2);
-    let d_m_t_z_t_d_r_r = -d_m_r_r_r_d_r_r;
-    let d_i_txx_d_r_r = p.r_r * d_m_r_r_r_d_r_r + m_r_r_r;
+    let d_m_t_z_t_d_r_r = -d_r_r_m_r_d_r_r;
+    let d_i_txx_d_r_r = p.r_r * d_r_r_m_r_d_r_r + r_r_m_r;
     let d_s_r_d_r_r = p.i_ryy * d_inv_r_r_d_r_r;
     let d_s_t_d_r_r = d_s_r_d_r_r;
-    let d_s_t_d_r_r_mu = mu * d_s_t_d_r_r;
+    let mu_d_s_t_d_r_r = mu * d_s_t_d_r_r;
     let d_m_phi_phi_d_r_r = d_i_txx_d_r_r;
-    let d_c1_phi_delta_d_r_r = d_s_t_d_r_r_mu - mu * d_m_t_z_t_d_r_r;
-    let d_c1_delta_phi_d_r_r = -d_s_t_d_r_r_mu;
+    let d_c1_phi_delta_d_r_r = mu_d_s_t_d_r_r - mu * d_m_t_z_t_d_r_r;
+    let d_c1_delta_phi_d_r_r = -mu_d_s_t_d_r_r;
     let d_k0_phi_phi_d_r_r = d_m_t_z_t_d_r_r;
     let d_k2_phi_delta_d_r_r =
         cos_lambda_over_w * d_s_t_d_r_r - cos_lambda_over_w * d_m_t_z_t_d_r_r;
-    let d_m_r_r_r_d_m_r = p.r_r;
-    let d_m_t_z_t_d_m_r = -d_m_r_r_r_d_m_r;
-    let d_i_txx_d_m_r = p.r_r * d_m_r_r_r_d_m_r;
+    let d_r_r_m_r_d_m_r = p.r_r;
+    let d_m_t_z_t_d_m_r = -d_r_r_m_r_d_m_r;
+    let d_i_txx_d_m_r = p.r_r * d_r_r_m_r_d_m_r;
     let d_m_phi_phi_d_m_r = d_i_txx_d_m_r;
     let d_c1_phi_delta_d_m_r = -mu * d_m_t_z_t_d_m_r;
     let d_k0_phi_phi_d_m_r = d_m_t_z_t_d_m_r;
@@ -885,10 +882,10 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_c1_phi_delta_d_i_ryy = mu * d_s_t_d_i_ryy;
     let d_c1_delta_phi_d_i_ryy = -d_c1_phi_delta_d_i_ryy;
     let d_k2_phi_delta_d_i_ryy = cos_lambda_over_w * d_s_t_d_i_ryy;
-    let d_m_b_x_b_d_x_b = p.m_b;
-    let d_i_txz_d_x_b = -p.z_b * d_m_b_x_b_d_x_b;
-    let d_i_tzz_d_x_b = p.x_b * d_m_b_x_b_d_x_b + m_b_x_b;
-    let d_s_a_d_x_b = mu * d_m_b_x_b_d_x_b;
+    let d_x_b_m_b_d_x_b = p.m_b;
+    let d_i_txz_d_x_b = -p.z_b * d_x_b_m_b_d_x_b;
+    let d_i_tzz_d_x_b = p.x_b * d_x_b_m_b_d_x_b + x_b_m_b;
+    let d_s_a_d_x_b = mu * d_x_b_m_b_d_x_b;
     let d_m_phi_delta_d_x_b = mu * d_i_txz_d_x_b;
     let d_m_delta_delta_d_x_b = mu.powi(2) * d_i_tzz_d_x_b;
     let d_c1_phi_delta_d_x_b = cos_lambda_over_w * d_i_txz_d_x_b;
@@ -896,22 +893,22 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_k0_phi_delta_d_x_b = -d_s_a_d_x_b;
     let d_k0_delta_delta_d_x_b = -d_s_a_d_x_b * sin_lambda;
     let d_k2_delta_delta_d_x_b = cos_lambda_over_w * d_s_a_d_x_b;
-    let d_m_b_z_b_d_z_b = p.m_b;
-    let d_m_t_z_t_d_z_b = d_m_b_z_b_d_z_b;
-    let d_i_txx_d_z_b = p.z_b * d_m_b_z_b_d_z_b + m_b_z_b;
-    let d_i_txz_d_z_b = -m_b_x_b;
+    let d_z_b_m_b_d_z_b = p.m_b;
+    let d_m_t_z_t_d_z_b = d_z_b_m_b_d_z_b;
+    let d_i_txx_d_z_b = p.z_b * d_z_b_m_b_d_z_b + z_b_m_b;
+    let d_i_txz_d_z_b = -x_b_m_b;
     let d_m_phi_phi_d_z_b = d_i_txx_d_z_b;
     let d_m_phi_delta_d_z_b = mu * d_i_txz_d_z_b;
     let d_c1_phi_delta_d_z_b = cos_lambda_over_w * d_i_txz_d_z_b - mu * d_m_t_z_t_d_z_b;
     let d_k0_phi_phi_d_z_b = d_m_t_z_t_d_z_b;
     let d_k2_phi_delta_d_z_b = -cos_lambda_over_w * d_m_t_z_t_d_z_b;
-    let d_m_b_z_b_d_m_b = p.z_b;
-    let d_m_b_x_b_d_m_b = p.x_b;
-    let d_m_t_z_t_d_m_b = d_m_b_z_b_d_m_b;
-    let d_i_txx_d_m_b = p.z_b * d_m_b_z_b_d_m_b;
-    let d_i_txz_d_m_b = -p.z_b * d_m_b_x_b_d_m_b;
-    let d_i_tzz_d_m_b = p.x_b * d_m_b_x_b_d_m_b;
-    let d_s_a_d_m_b = mu * d_m_b_x_b_d_m_b;
+    let d_z_b_m_b_d_m_b = p.z_b;
+    let d_x_b_m_b_d_m_b = p.x_b;
+    let d_m_t_z_t_d_m_b = d_z_b_m_b_d_m_b;
+    let d_i_txx_d_m_b = p.z_b * d_z_b_m_b_d_m_b;
+    let d_i_txz_d_m_b = -p.z_b * d_x_b_m_b_d_m_b;
+    let d_i_tzz_d_m_b = p.x_b * d_x_b_m_b_d_m_b;
+    let d_s_a_d_m_b = mu * d_x_b_m_b_d_m_b;
     let d_m_phi_phi_d_m_b = d_i_txx_d_m_b;
     let d_m_phi_delta_d_m_b = mu * d_i_txz_d_m_b;
     let d_m_delta_delta_d_m_b = mu.powi(2) * d_i_tzz_d_m_b;
@@ -926,27 +923,27 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_c1_delta_delta_d_i_bzz = d_c1_delta_delta_d_i_rxx;
     let d_m_phi_delta_d_i_bxz = mu;
     let d_c1_phi_delta_d_i_bxz = cos_lambda_over_w;
-    let d_m_h_x_h_d_x_h = p.m_h;
-    let d_i_txz_d_x_h = -m_h_z_h;
-    let d_i_tzz_d_x_h = p.x_h * d_m_h_x_h_d_x_h + m_h_x_h;
-    let d_m_a_x_a_d_x_h = d_m_h_x_h_d_x_h;
+    let d_x_h_m_h_d_x_h = p.m_h;
+    let d_i_txz_d_x_h = -z_h_m_h;
+    let d_i_tzz_d_x_h = p.x_h * d_x_h_m_h_d_x_h + x_h_m_h;
+    let d_m_a_x_a_d_x_h = d_x_h_m_h_d_x_h;
     let d_x_a_d_x_h = inv_m_a * d_m_a_x_a_d_x_h;
     let d_i_axz_d_x_h =
         d_x_a_d_x_h * (p.m_h * (p.z_h - z_a) - p.m_f * (p.r_f + z_a)) - p.m_h * (p.z_h - z_a);
-    let d_i_axz_cos_lambda_d_x_h = d_i_axz_d_x_h * cos_lambda;
+    let d_i_axz_sin_lambda_d_x_h = d_i_axz_d_x_h * sin_lambda;
     let d_i_azz_d_x_h = 2.0 * p.m_h * (p.x_h - x_a)
         - d_x_a_d_x_h * (2.0 * p.m_h * (p.x_h - x_a) + 2.0 * p.m_f * (p.w - x_a));
     let d_i_azz_cos_lambda_d_x_h = d_i_azz_d_x_h * cos_lambda;
     let d_u_a_d_x_h = d_x_a_d_x_h * cos_lambda;
-    let d_i_a_lambda_lambda_d_x_h = 2.0 * d_i_axz_cos_lambda_d_x_h * sin_lambda
+    let d_i_a_lambda_lambda_d_x_h = 2.0 * d_i_axz_sin_lambda_d_x_h * cos_lambda
         + d_i_azz_cos_lambda_d_x_h * cos_lambda
         + 2.0 * d_u_a_d_x_h * m_a_u_a;
-    let d_i_a_lambda_x_d_x_h = d_i_axz_cos_lambda_d_x_h - m_a_z_a * d_u_a_d_x_h;
+    let d_i_a_lambda_x_d_x_h = d_i_axz_d_x_h * cos_lambda - m_a_z_a * d_u_a_d_x_h;
     let d_i_a_lambda_z_d_x_h = u_a * d_m_a_x_a_d_x_h
         + m_a_x_a * d_u_a_d_x_h
-        + d_i_axz_d_x_h * sin_lambda
+        + d_i_axz_sin_lambda_d_x_h
         + d_i_azz_cos_lambda_d_x_h;
-    let d_s_a_d_x_h = cos_lambda_m_h * (1.0 + p.c * inv_w);
+    let d_s_a_d_x_h = m_h_cos_lambda * (1.0 + p.c * inv_w);
     let d_m_phi_delta_d_x_h = mu * d_i_txz_d_x_h + d_i_a_lambda_x_d_x_h;
     let d_m_delta_delta_d_x_h =
         2.0 * mu * d_i_a_lambda_z_d_x_h + d_i_a_lambda_lambda_d_x_h + mu.powi(2) * d_i_tzz_d_x_h;
@@ -957,26 +954,26 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_k0_phi_delta_d_x_h = -d_s_a_d_x_h;
     let d_k0_delta_delta_d_x_h = -d_s_a_d_x_h * sin_lambda;
     let d_k2_delta_delta_d_x_h = cos_lambda_over_w * d_s_a_d_x_h;
-    let d_m_h_z_h_d_z_h = p.m_h;
-    let d_m_t_z_t_d_z_h = d_m_h_z_h_d_z_h;
-    let d_i_txx_d_z_h = p.z_h * d_m_h_z_h_d_z_h + m_h_z_h;
-    let d_i_txz_d_z_h = -p.x_h * d_m_h_z_h_d_z_h;
-    let d_m_a_z_a_d_z_h = d_m_h_z_h_d_z_h;
+    let d_z_h_m_h_d_z_h = p.m_h;
+    let d_m_t_z_t_d_z_h = d_z_h_m_h_d_z_h;
+    let d_i_txx_d_z_h = p.z_h * d_z_h_m_h_d_z_h + z_h_m_h;
+    let d_i_txz_d_z_h = -p.x_h * d_z_h_m_h_d_z_h;
+    let d_m_a_z_a_d_z_h = d_z_h_m_h_d_z_h;
     let d_z_a_d_z_h = inv_m_a * d_m_a_z_a_d_z_h;
     let d_i_axx_d_z_h = 2.0 * p.m_h * (p.z_h - z_a)
         + d_z_a_d_z_h * (2.0 * p.m_f * (p.r_f + z_a) - 2.0 * p.m_h * (p.z_h - z_a));
     let d_i_axx_sin_lambda_d_z_h = d_i_axx_d_z_h * sin_lambda;
     let d_i_axz_d_z_h =
         d_z_a_d_z_h * (p.m_h * (p.x_h - x_a) + p.m_f * (p.w - x_a)) - p.m_h * (p.x_h - x_a);
-    let d_i_axz_cos_lambda_d_z_h = d_i_axz_d_z_h * cos_lambda;
+    let d_i_axz_sin_lambda_d_z_h = d_i_axz_d_z_h * sin_lambda;
     let d_u_a_d_z_h = -d_z_a_d_z_h * sin_lambda;
     let d_i_a_lambda_lambda_d_z_h = d_i_axx_sin_lambda_d_z_h * sin_lambda
-        + 2.0 * d_i_axz_cos_lambda_d_z_h * sin_lambda
+        + 2.0 * d_i_axz_sin_lambda_d_z_h * cos_lambda
         + 2.0 * d_u_a_d_z_h * m_a_u_a;
-    let d_i_a_lambda_x_d_z_h = d_i_axx_sin_lambda_d_z_h + d_i_axz_cos_lambda_d_z_h
+    let d_i_a_lambda_x_d_z_h = d_i_axx_sin_lambda_d_z_h + d_i_axz_d_z_h * cos_lambda
         - u_a * d_m_a_z_a_d_z_h
         - m_a_z_a * d_u_a_d_z_h;
-    let d_i_a_lambda_z_d_z_h = m_a_x_a * d_u_a_d_z_h + d_i_axz_d_z_h * sin_lambda;
+    let d_i_a_lambda_z_d_z_h = m_a_x_a * d_u_a_d_z_h + d_i_axz_sin_lambda_d_z_h;
     let d_s_a_d_z_h = -p.m_h * sin_lambda;
     let d_m_phi_phi_d_z_h = d_i_txx_d_z_h;
     let d_m_phi_delta_d_z_h = mu * d_i_txz_d_z_h + d_i_a_lambda_x_d_z_h;
@@ -988,16 +985,16 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_k0_delta_delta_d_z_h = -d_s_a_d_z_h * sin_lambda;
     let d_k2_phi_delta_d_z_h = -cos_lambda_over_w * d_m_t_z_t_d_z_h;
     let d_k2_delta_delta_d_z_h = cos_lambda_over_w * d_s_a_d_z_h;
-    let d_m_h_x_h_d_m_h = p.x_h;
-    let d_m_h_z_h_d_m_h = p.z_h;
-    let d_m_t_z_t_d_m_h = d_m_h_z_h_d_m_h;
-    let d_i_txx_d_m_h = p.z_h * d_m_h_z_h_d_m_h;
-    let d_i_txz_d_m_h = -p.x_h * d_m_h_z_h_d_m_h;
-    let d_i_tzz_d_m_h = p.x_h * d_m_h_x_h_d_m_h;
+    let d_x_h_m_h_d_m_h = p.x_h;
+    let d_z_h_m_h_d_m_h = p.z_h;
+    let d_m_t_z_t_d_m_h = d_z_h_m_h_d_m_h;
+    let d_i_txx_d_m_h = p.z_h * d_z_h_m_h_d_m_h;
+    let d_i_txz_d_m_h = -p.x_h * d_z_h_m_h_d_m_h;
+    let d_i_tzz_d_m_h = p.x_h * d_x_h_m_h_d_m_h;
     let d_inv_m_a_d_m_h = -inv_m_a.powi(2);
-    let d_m_a_x_a_d_m_h = d_m_h_x_h_d_m_h;
+    let d_m_a_x_a_d_m_h = d_x_h_m_h_d_m_h;
     let d_x_a_d_m_h = inv_m_a * d_m_a_x_a_d_m_h + m_a_x_a * d_inv_m_a_d_m_h;
-    let d_m_a_z_a_d_m_h = d_m_h_z_h_d_m_h;
+    let d_m_a_z_a_d_m_h = d_z_h_m_h_d_m_h;
     let d_z_a_d_m_h = inv_m_a * d_m_a_z_a_d_m_h + m_a_z_a * d_inv_m_a_d_m_h;
     let d_i_axx_d_m_h = d_z_a_d_m_h * (2.0 * p.m_f * (p.r_f + z_a) - 2.0 * p.m_h * (p.z_h - z_a))
         + (p.z_h - z_a).powi(2);
@@ -1005,24 +1002,24 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_i_axz_d_m_h = d_x_a_d_m_h * (p.m_h * (p.z_h - z_a) - p.m_f * (p.r_f + z_a))
         + d_z_a_d_m_h * (p.m_h * (p.x_h - x_a) + p.m_f * (p.w - x_a))
         - (p.x_h - x_a) * (p.z_h - z_a);
-    let d_i_axz_cos_lambda_d_m_h = d_i_axz_d_m_h * cos_lambda;
+    let d_i_axz_sin_lambda_d_m_h = d_i_axz_d_m_h * sin_lambda;
     let d_i_azz_d_m_h = (p.x_h - x_a).powi(2)
         - d_x_a_d_m_h * (2.0 * p.m_h * (p.x_h - x_a) + 2.0 * p.m_f * (p.w - x_a));
     let d_i_azz_cos_lambda_d_m_h = d_i_azz_d_m_h * cos_lambda;
     let d_u_a_d_m_h = d_x_a_d_m_h * cos_lambda - d_z_a_d_m_h * sin_lambda;
     let d_i_a_lambda_lambda_d_m_h = d_i_axx_sin_lambda_d_m_h * sin_lambda
-        + 2.0 * d_i_axz_cos_lambda_d_m_h * sin_lambda
+        + 2.0 * d_i_axz_sin_lambda_d_m_h * cos_lambda
         + d_i_azz_cos_lambda_d_m_h * cos_lambda
         + 2.0 * d_u_a_d_m_h * m_a_u_a
         + u_a.powi(2);
-    let d_i_a_lambda_x_d_m_h = d_i_axx_sin_lambda_d_m_h + d_i_axz_cos_lambda_d_m_h
+    let d_i_a_lambda_x_d_m_h = d_i_axx_sin_lambda_d_m_h + d_i_axz_d_m_h * cos_lambda
         - u_a * d_m_a_z_a_d_m_h
         - m_a_z_a * d_u_a_d_m_h;
     let d_i_a_lambda_z_d_m_h = u_a * d_m_a_x_a_d_m_h
         + m_a_x_a * d_u_a_d_m_h
-        + d_i_axz_d_m_h * sin_lambda
+        + d_i_axz_sin_lambda_d_m_h
         + d_i_azz_cos_lambda_d_m_h;
-    let d_s_a_d_m_h = (p.c * (x_h_over_w - 1.0) + p.x_h - p.w) * cos_lambda - sin_lambda_z_h;
+    let d_s_a_d_m_h = (p.c * (x_h_over_w - 1.0) + p.x_h - p.w) * cos_lambda - z_h_sin_lambda;
     let d_m_phi_phi_d_m_h = d_i_txx_d_m_h;
     let d_m_phi_delta_d_m_h = mu * d_i_txz_d_m_h + d_i_a_lambda_x_d_m_h;
     let d_m_delta_delta_d_m_h =
@@ -1048,47 +1045,47 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
         2.0 * mu * d_i_a_lambda_z_d_i_hzz + d_i_a_lambda_lambda_d_i_hzz + mu.powi(2);
     let d_c1_delta_delta_d_i_hzz =
         cos_lambda_over_w * d_i_a_lambda_z_d_i_hzz + d_c1_delta_delta_d_i_rxx;
-    let d_i_axz_cos_lambda_d_i_hxz = cos_lambda;
-    let d_i_a_lambda_lambda_d_i_hxz = 2.0 * d_i_axz_cos_lambda_d_i_hxz * sin_lambda;
-    let d_i_a_lambda_x_d_i_hxz = d_i_axz_cos_lambda_d_i_hxz;
-    let d_i_a_lambda_z_d_i_hxz = sin_lambda;
+    let d_i_axz_sin_lambda_d_i_hxz = sin_lambda;
+    let d_i_a_lambda_lambda_d_i_hxz = 2.0 * d_i_axz_sin_lambda_d_i_hxz * cos_lambda;
+    let d_i_a_lambda_x_d_i_hxz = cos_lambda;
+    let d_i_a_lambda_z_d_i_hxz = d_i_axz_sin_lambda_d_i_hxz;
     let d_m_phi_delta_d_i_hxz = mu + d_i_a_lambda_x_d_i_hxz;
     let d_m_delta_delta_d_i_hxz = 2.0 * mu * d_i_a_lambda_z_d_i_hxz + d_i_a_lambda_lambda_d_i_hxz;
     let d_c1_phi_delta_d_i_hxz = cos_lambda_over_w;
     let d_c1_delta_delta_d_i_hxz = cos_lambda_over_w * d_i_a_lambda_z_d_i_hxz;
-    let d_m_f_r_f_d_r_f = p.m_f;
+    let d_r_f_m_f_d_r_f = p.m_f;
     let d_inv_r_f_d_r_f = -inv_r_f.powi(2);
-    let d_m_t_z_t_d_r_f = -d_m_f_r_f_d_r_f;
-    let d_i_txx_d_r_f = p.r_f * d_m_f_r_f_d_r_f + m_f_r_f;
-    let d_i_txz_d_r_f = p.w * d_m_f_r_f_d_r_f;
-    let d_m_a_z_a_d_r_f = -d_m_f_r_f_d_r_f;
+    let d_m_t_z_t_d_r_f = -d_r_f_m_f_d_r_f;
+    let d_i_txx_d_r_f = p.r_f * d_r_f_m_f_d_r_f + r_f_m_f;
+    let d_i_txz_d_r_f = p.w * d_r_f_m_f_d_r_f;
+    let d_m_a_z_a_d_r_f = -d_r_f_m_f_d_r_f;
     let d_z_a_d_r_f = inv_m_a * d_m_a_z_a_d_r_f;
     let d_i_axx_d_r_f = 2.0 * p.m_f * (p.r_f + z_a)
         + d_z_a_d_r_f * (2.0 * p.m_f * (p.r_f + z_a) - 2.0 * p.m_h * (p.z_h - z_a));
     let d_i_axx_sin_lambda_d_r_f = d_i_axx_d_r_f * sin_lambda;
     let d_i_axz_d_r_f =
         p.m_f * (p.w - x_a) + d_z_a_d_r_f * (p.m_h * (p.x_h - x_a) + p.m_f * (p.w - x_a));
-    let d_i_axz_cos_lambda_d_r_f = d_i_axz_d_r_f * cos_lambda;
+    let d_i_axz_sin_lambda_d_r_f = d_i_axz_d_r_f * sin_lambda;
     let d_u_a_d_r_f = -d_z_a_d_r_f * sin_lambda;
     let d_i_a_lambda_lambda_d_r_f = d_i_axx_sin_lambda_d_r_f * sin_lambda
-        + 2.0 * d_i_axz_cos_lambda_d_r_f * sin_lambda
+        + 2.0 * d_i_axz_sin_lambda_d_r_f * cos_lambda
         + 2.0 * d_u_a_d_r_f * m_a_u_a;
-    let d_i_a_lambda_x_d_r_f = d_i_axx_sin_lambda_d_r_f + d_i_axz_cos_lambda_d_r_f
+    let d_i_a_lambda_x_d_r_f = d_i_axx_sin_lambda_d_r_f + d_i_axz_d_r_f * cos_lambda
         - u_a * d_m_a_z_a_d_r_f
         - m_a_z_a * d_u_a_d_r_f;
-    let d_i_a_lambda_z_d_r_f = m_a_x_a * d_u_a_d_r_f + d_i_axz_d_r_f * sin_lambda;
+    let d_i_a_lambda_z_d_r_f = m_a_x_a * d_u_a_d_r_f + d_i_axz_sin_lambda_d_r_f;
     let d_s_f_d_r_f = p.i_fyy * d_inv_r_f_d_r_f;
     let d_s_f_d_r_f_cos_lambda = d_s_f_d_r_f * cos_lambda;
     let d_s_t_d_r_f = d_s_f_d_r_f;
-    let d_s_t_d_r_f_mu = mu * d_s_t_d_r_f;
-    let d_s_a_d_r_f = d_m_f_r_f_d_r_f * sin_lambda;
+    let mu_d_s_t_d_r_f = mu * d_s_t_d_r_f;
+    let d_s_a_d_r_f = d_r_f_m_f_d_r_f * sin_lambda;
     let d_m_phi_phi_d_r_f = d_i_txx_d_r_f;
     let d_m_phi_delta_d_r_f = mu * d_i_txz_d_r_f + d_i_a_lambda_x_d_r_f;
     let d_m_delta_delta_d_r_f = 2.0 * mu * d_i_a_lambda_z_d_r_f + d_i_a_lambda_lambda_d_r_f;
     let d_c1_phi_delta_d_r_f =
-        cos_lambda_over_w * d_i_txz_d_r_f + d_s_t_d_r_f_mu + d_s_f_d_r_f_cos_lambda
+        cos_lambda_over_w * d_i_txz_d_r_f + mu_d_s_t_d_r_f + d_s_f_d_r_f_cos_lambda
             - mu * d_m_t_z_t_d_r_f;
-    let d_c1_delta_phi_d_r_f = -(d_s_t_d_r_f_mu + d_s_f_d_r_f_cos_lambda);
+    let d_c1_delta_phi_d_r_f = -(mu_d_s_t_d_r_f + d_s_f_d_r_f_cos_lambda);
     let d_c1_delta_delta_d_r_f = mu * d_s_a_d_r_f + cos_lambda_over_w * d_i_a_lambda_z_d_r_f;
     let d_k0_phi_phi_d_r_f = d_m_t_z_t_d_r_f;
     let d_k0_phi_delta_d_r_f = -d_s_a_d_r_f;
@@ -1097,16 +1094,16 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
         cos_lambda_over_w * d_s_t_d_r_f - cos_lambda_over_w * d_m_t_z_t_d_r_f;
     let d_k2_delta_delta_d_r_f =
         cos_lambda_over_w * d_s_a_d_r_f + d_s_f_d_r_f * cos_lambda_over_w_sin_lambda;
-    let d_m_f_w_d_m_f = p.w;
-    let d_m_f_r_f_d_m_f = p.r_f;
-    let d_m_t_z_t_d_m_f = -d_m_f_r_f_d_m_f;
-    let d_i_txx_d_m_f = p.r_f * d_m_f_r_f_d_m_f;
-    let d_i_txz_d_m_f = p.w * d_m_f_r_f_d_m_f;
-    let d_i_tzz_d_m_f = p.w * d_m_f_w_d_m_f;
+    let d_w_m_f_d_m_f = p.w;
+    let d_r_f_m_f_d_m_f = p.r_f;
+    let d_m_t_z_t_d_m_f = -d_r_f_m_f_d_m_f;
+    let d_i_txx_d_m_f = p.r_f * d_r_f_m_f_d_m_f;
+    let d_i_txz_d_m_f = p.w * d_r_f_m_f_d_m_f;
+    let d_i_tzz_d_m_f = p.w * d_w_m_f_d_m_f;
     let d_inv_m_a_d_m_f = -inv_m_a.powi(2);
-    let d_m_a_x_a_d_m_f = d_m_f_w_d_m_f;
+    let d_m_a_x_a_d_m_f = d_w_m_f_d_m_f;
     let d_x_a_d_m_f = inv_m_a * d_m_a_x_a_d_m_f + m_a_x_a * d_inv_m_a_d_m_f;
-    let d_m_a_z_a_d_m_f = -d_m_f_r_f_d_m_f;
+    let d_m_a_z_a_d_m_f = -d_r_f_m_f_d_m_f;
     let d_z_a_d_m_f = inv_m_a * d_m_a_z_a_d_m_f + m_a_z_a * d_inv_m_a_d_m_f;
     let d_i_axx_d_m_f = d_z_a_d_m_f * (2.0 * p.m_f * (p.r_f + z_a) - 2.0 * p.m_h * (p.z_h - z_a))
         + (p.r_f + z_a).powi(2);
@@ -1114,24 +1111,24 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_i_axz_d_m_f = d_x_a_d_m_f * (p.m_h * (p.z_h - z_a) - p.m_f * (p.r_f + z_a))
         + d_z_a_d_m_f * (p.m_h * (p.x_h - x_a) + p.m_f * (p.w - x_a))
         + (p.w - x_a) * (p.r_f + z_a);
-    let d_i_axz_cos_lambda_d_m_f = d_i_axz_d_m_f * cos_lambda;
+    let d_i_axz_sin_lambda_d_m_f = d_i_axz_d_m_f * sin_lambda;
     let d_i_azz_d_m_f = (p.w - x_a).powi(2)
         - d_x_a_d_m_f * (2.0 * p.m_h * (p.x_h - x_a) + 2.0 * p.m_f * (p.w - x_a));
     let d_i_azz_cos_lambda_d_m_f = d_i_azz_d_m_f * cos_lambda;
     let d_u_a_d_m_f = d_x_a_d_m_f * cos_lambda - d_z_a_d_m_f * sin_lambda;
     let d_i_a_lambda_lambda_d_m_f = d_i_axx_sin_lambda_d_m_f * sin_lambda
-        + 2.0 * d_i_axz_cos_lambda_d_m_f * sin_lambda
+        + 2.0 * d_i_axz_sin_lambda_d_m_f * cos_lambda
         + d_i_azz_cos_lambda_d_m_f * cos_lambda
         + 2.0 * d_u_a_d_m_f * m_a_u_a
         + u_a.powi(2);
-    let d_i_a_lambda_x_d_m_f = d_i_axx_sin_lambda_d_m_f + d_i_axz_cos_lambda_d_m_f
+    let d_i_a_lambda_x_d_m_f = d_i_axx_sin_lambda_d_m_f + d_i_axz_d_m_f * cos_lambda
         - u_a * d_m_a_z_a_d_m_f
         - m_a_z_a * d_u_a_d_m_f;
     let d_i_a_lambda_z_d_m_f = u_a * d_m_a_x_a_d_m_f
         + m_a_x_a * d_u_a_d_m_f
-        + d_i_axz_d_m_f * sin_lambda
+        + d_i_axz_sin_lambda_d_m_f
         + d_i_azz_cos_lambda_d_m_f;
-    let d_s_a_d_m_f = d_m_f_r_f_d_m_f * sin_lambda;
+    let d_s_a_d_m_f = d_r_f_m_f_d_m_f * sin_lambda;
     let d_m_phi_phi_d_m_f = d_i_txx_d_m_f;
     let d_m_phi_delta_d_m_f = mu * d_i_txz_d_m_f + d_i_a_lambda_x_d_m_f;
     let d_m_delta_delta_d_m_f =
@@ -1159,9 +1156,9 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_s_f_d_i_fyy = inv_r_f;
     let d_s_f_d_i_fyy_cos_lambda = d_s_f_d_i_fyy * cos_lambda;
     let d_s_t_d_i_fyy = d_s_f_d_i_fyy;
-    let d_s_t_d_i_fyy_mu = mu * d_s_t_d_i_fyy;
-    let d_c1_phi_delta_d_i_fyy = d_s_f_d_i_fyy_cos_lambda + d_s_t_d_i_fyy_mu;
-    let d_c1_delta_phi_d_i_fyy = -(d_s_f_d_i_fyy_cos_lambda + d_s_t_d_i_fyy_mu);
+    let mu_d_s_t_d_i_fyy = mu * d_s_t_d_i_fyy;
+    let d_c1_phi_delta_d_i_fyy = d_s_f_d_i_fyy_cos_lambda + mu_d_s_t_d_i_fyy;
+    let d_c1_delta_phi_d_i_fyy = -(d_s_f_d_i_fyy_cos_lambda + mu_d_s_t_d_i_fyy);
     let d_k2_phi_delta_d_i_fyy = cos_lambda_over_w * d_s_t_d_i_fyy;
     let d_k2_delta_delta_d_i_fyy = d_s_f_d_i_fyy * cos_lambda_over_w_sin_lambda;
     [
@@ -1467,62 +1464,62 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
 /// ∂/∂p of [`characteristic`] for every parameter p: `g[j]` is the derivative with
 /// respect to the parameter `Parameters::FIELDS[j]`, laid out as
 /// [`characteristic`]'s result. Derived symbolically by the chain rule through
-/// [`characteristic`]'s program and lowered like it (408 statements:
-/// 752 additions, 1137 multiplications, 4 divisions); `derive verify`
+/// [`characteristic`]'s program and lowered like it (407 statements:
+/// 750 additions, 1131 multiplications, 4 divisions); `derive verify`
 /// proves each equal to the derivative of Appendix A's form.
 pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let (sin_lambda, cos_lambda) = crate::lanes::sin_cos(p.lambda);
-    let cos_lambda_m_h = p.m_h * cos_lambda;
-    let sin_lambda_z_h = p.z_h * sin_lambda;
-    let m_h_x_h = p.x_h * p.m_h;
-    let m_f_w = p.w * p.m_f;
-    let m_b_z_b = p.z_b * p.m_b;
-    let m_r_r_r = p.r_r * p.m_r;
-    let m_b_x_b = p.x_b * p.m_b;
-    let c_m_b_x_b = p.c * m_b_x_b;
-    let m_h_z_h = p.z_h * p.m_h;
-    let m_f_r_f = p.r_f * p.m_f;
+    let m_h_cos_lambda = p.m_h * cos_lambda;
+    let z_h_sin_lambda = p.z_h * sin_lambda;
+    let x_h_m_h = p.x_h * p.m_h;
+    let z_b_m_b = p.z_b * p.m_b;
+    let w_m_f = p.w * p.m_f;
+    let r_r_m_r = p.r_r * p.m_r;
+    let x_b_m_b = p.x_b * p.m_b;
+    let c_x_b_m_b = p.c * x_b_m_b;
+    let z_h_m_h = p.z_h * p.m_h;
+    let r_f_m_f = p.r_f * p.m_f;
     let inv_r_f = 1.0 / p.r_f;
     let inv_r_r = 1.0 / p.r_r;
     let inv_w = 1.0 / p.w;
     let x_h_over_w = p.x_h * inv_w;
     let cos_lambda_over_w = inv_w * cos_lambda;
     let c_cos_lambda_over_w = p.c * cos_lambda_over_w;
-    let cos_lambda_over_w_g = p.g * cos_lambda_over_w;
-    let m_t_z_t = m_h_z_h + m_b_z_b - m_f_r_f - m_r_r_r;
+    let g_cos_lambda_over_w = p.g * cos_lambda_over_w;
+    let m_t_z_t = z_h_m_h + z_b_m_b - r_f_m_f - r_r_m_r;
     let m_t_z_t_sin_lambda = m_t_z_t * sin_lambda;
-    let cos_lambda_over_w_g_m_t_z_t = m_t_z_t * cos_lambda_over_w_g;
+    let m_t_z_t_g_cos_lambda_over_w = m_t_z_t * g_cos_lambda_over_w;
     // (A.4)
-    let i_txx = p.r_r * m_r_r_r
+    let i_txx = p.r_r * r_r_m_r
         + p.i_rxx
-        + p.z_b * m_b_z_b
+        + p.z_b * z_b_m_b
         + p.i_bxx
-        + p.z_h * m_h_z_h
+        + p.z_h * z_h_m_h
         + p.i_hxx
-        + p.r_f * m_f_r_f
+        + p.r_f * r_f_m_f
         + p.i_fxx;
     let i_txx_cos_lambda_over_w_2 = i_txx * cos_lambda_over_w;
     // (A.5)
-    let i_txz = p.w * m_f_r_f + p.i_bxz + p.i_hxz - p.z_b * m_b_x_b - p.x_h * m_h_z_h;
+    let i_txz = p.w * r_f_m_f + p.i_bxz + p.i_hxz - p.z_b * x_b_m_b - p.x_h * z_h_m_h;
     let i_txz_over_w = i_txz * inv_w;
     let i_txz_cos_lambda = i_txz * cos_lambda;
-    let i_txz_cos_lambda_over_w_2 = i_txz * cos_lambda_over_w;
-    let i_txz_cos_lambda_over_w_g = i_txz * cos_lambda_over_w_g;
-    let i_txz_over_w_m_t_z_t = m_t_z_t * i_txz_over_w;
+    let i_txz_g_cos_lambda_over_w = i_txz * g_cos_lambda_over_w;
+    let i_txz_m_t_z_t = i_txz * m_t_z_t;
+    let i_txz_m_t_z_t_over_w = inv_w * i_txz_m_t_z_t;
     // (A.6)
     let i_rzz = p.i_rxx;
     // (A.6)
     let i_fzz = p.i_fxx;
     // (A.7)
-    let i_tzz = p.w * m_f_w + p.x_b * m_b_x_b + p.i_bzz + p.x_h * m_h_x_h + p.i_hzz + i_rzz + i_fzz;
+    let i_tzz = p.w * w_m_f + p.x_b * x_b_m_b + p.i_bzz + p.x_h * x_h_m_h + p.i_hzz + i_rzz + i_fzz;
     let i_txx_i_tzz = i_txx * i_tzz;
     // (A.8)
     let m_a = p.m_h + p.m_f;
     let inv_m_a = 1.0 / m_a;
-    let m_a_x_a = m_f_w + m_h_x_h;
+    let m_a_x_a = w_m_f + x_h_m_h;
     // (A.9)
     let x_a = inv_m_a * m_a_x_a;
-    let m_a_z_a = m_h_z_h - m_f_r_f;
+    let m_a_z_a = z_h_m_h - r_f_m_f;
     // (A.9)
     let z_a = inv_m_a * m_a_z_a;
     // (A.10)
@@ -1531,7 +1528,7 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     // (A.11)
     let i_axz =
         p.i_hxz + p.m_f * (p.w - x_a) * (p.r_f + z_a) - p.m_h * (p.x_h - x_a) * (p.z_h - z_a);
-    let i_axz_cos_lambda = i_axz * cos_lambda;
+    let d_i_axz_sin_lambda_d_lambda = i_axz * cos_lambda;
     let i_axz_sin_lambda = i_axz * sin_lambda;
     // (A.12)
     let i_azz = p.m_h * (p.x_h - x_a).powi(2) + p.i_hzz + p.m_f * (p.w - x_a).powi(2) + i_fzz;
@@ -1542,106 +1539,106 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     // (A.14)
     let i_a_lambda_lambda = u_a * m_a_u_a
         + i_axx_sin_lambda * sin_lambda
-        + 2.0 * i_axz_cos_lambda * sin_lambda
+        + 2.0 * i_axz_sin_lambda * cos_lambda
         + i_azz_cos_lambda * cos_lambda;
     // (A.15)
-    let i_a_lambda_x = i_axx_sin_lambda + i_axz_cos_lambda - u_a * m_a_z_a;
-    let i_a_lambda_x_over_w = i_a_lambda_x * inv_w;
-    let i_a_lambda_x_cos_lambda = i_a_lambda_x * cos_lambda;
-    let i_a_lambda_x_i_txz = i_txz * i_a_lambda_x;
+    let i_a_lambda_x = i_axx_sin_lambda + d_i_axz_sin_lambda_d_lambda - u_a * m_a_z_a;
     let i_a_lambda_x_m_t_z_t = i_a_lambda_x * m_t_z_t;
+    let i_a_lambda_x_cos_lambda = i_a_lambda_x * cos_lambda;
+    let i_txz_i_a_lambda_x = i_txz * i_a_lambda_x;
+    let i_a_lambda_x_over_w = i_a_lambda_x * inv_w;
     // (A.16)
-    let i_a_lambda_z = u_a * m_a_x_a + i_azz_cos_lambda + i_axz_sin_lambda;
-    let i_a_lambda_z_i_txx = i_txx * i_a_lambda_z;
+    let i_a_lambda_z = u_a * m_a_x_a + i_axz_sin_lambda + i_azz_cos_lambda;
+    let i_txx_i_a_lambda_z = i_txx * i_a_lambda_z;
     let i_a_lambda_z_cos_lambda = i_a_lambda_z * cos_lambda;
     let w_mu = p.c * cos_lambda;
-    let m_t_z_t_w_mu = m_t_z_t * w_mu;
-    let i_txz_w_mu = i_txz * w_mu;
-    let i_txz_w_mu_m_t_z_t = m_t_z_t * i_txz_w_mu;
-    let i_txz_w_mu_over_w = inv_w * i_txz_w_mu;
+    let w_mu_i_txz_m_t_z_t = w_mu * i_txz_m_t_z_t;
     let w_mu_2 = w_mu;
+    let m_t_z_t_w_mu_2 = m_t_z_t * w_mu_2;
     // (A.17)
     let mu = inv_w * w_mu_2;
-    let cos_lambda_over_w_mu = mu * cos_lambda_over_w;
-    let i_txz_w_mu_over_w_mu = mu * i_txz_w_mu_over_w;
-    let i_txx_cos_lambda_over_w_2_mu = mu * i_txx_cos_lambda_over_w_2;
-    let m_t_z_t_mu = mu * m_t_z_t;
-    let i_txz_over_w_2_m_t_z_t_mu = i_txz_over_w * m_t_z_t_mu;
-    let cos_lambda_mu = mu * cos_lambda;
-    let i_tzz_cos_lambda_mu = i_tzz * cos_lambda_mu;
+    let i_a_lambda_x_w_mu_2 = i_a_lambda_x * w_mu_2;
+    let i_a_lambda_x_w_mu_2_over_w = inv_w * i_a_lambda_x_w_mu_2;
+    let mu_cos_lambda_over_w = mu * cos_lambda_over_w;
+    let mu_i_txx_cos_lambda_over_w_2 = mu * i_txx_cos_lambda_over_w_2;
+    let mu_cos_lambda_over_w_2 = mu * cos_lambda_over_w;
+    let mu_over_w = mu * inv_w;
+    let i_txz_m_t_z_t_mu_over_w = i_txz_m_t_z_t * mu_over_w;
+    let w_mu_mu_over_w = w_mu * mu_over_w;
+    let mu_cos_lambda = mu * cos_lambda;
+    let i_txz_mu_cos_lambda = i_txz * mu_cos_lambda;
+    let i_tzz_mu_cos_lambda = i_tzz * mu_cos_lambda;
     let i_tzz_mu = i_tzz * mu;
     // (A.18)
     let s_r = p.i_ryy * inv_r_r;
     // (A.18)
     let s_f = p.i_fyy * inv_r_f;
     let s_f_cos_lambda = s_f * cos_lambda;
-    let s_f_mu = mu * s_f;
     let s_f_sin_lambda = s_f * sin_lambda;
-    let m_t_z_t_s_f_sin_lambda = m_t_z_t * s_f_sin_lambda;
+    let mu_s_f = mu * s_f;
+    let s_f_cos_lambda_cos_lambda_over_w_2 = cos_lambda_over_w * s_f_cos_lambda;
     let i_txx_s_f_sin_lambda = i_txx * s_f_sin_lambda;
-    let cos_lambda_over_w_g_s_f_sin_lambda = s_f_sin_lambda * cos_lambda_over_w_g;
-    let cos_lambda_over_w_2_s_f_sin_lambda = cos_lambda_over_w * s_f_sin_lambda;
+    let g_cos_lambda_over_w_s_f_sin_lambda = g_cos_lambda_over_w * s_f_sin_lambda;
+    let m_t_z_t_s_f_sin_lambda = m_t_z_t * s_f_sin_lambda;
+    let s_f_sin_lambda_cos_lambda_over_w_2 = cos_lambda_over_w * s_f_sin_lambda;
     // (A.18)
     let s_t = s_r + s_f;
     let s_t_m_t_z_t = s_t * m_t_z_t;
-    let s_t_cos_lambda_over_w_2 = s_t * cos_lambda_over_w;
-    let s_t_cos_lambda_over_w_g = s_t * cos_lambda_over_w_g;
+    let s_t_g_cos_lambda_over_w = s_t * g_cos_lambda_over_w;
     let s_t_cos_lambda_over_w = s_t * cos_lambda_over_w;
-    let s_t_mu = mu * s_t;
-    let s_t_mu_mu = mu * s_t_mu;
+    let mu_s_t = mu * s_t;
+    let mu_mu_s_t = mu * mu_s_t;
     // (A.19)
-    let s_a = p.m_h * ((p.c * (x_h_over_w - 1.0) + p.x_h - p.w) * cos_lambda - sin_lambda_z_h)
-        + m_f_r_f * sin_lambda
-        + m_b_x_b * c_cos_lambda_over_w;
+    let s_a = p.m_h * ((p.c * (x_h_over_w - 1.0) + p.x_h - p.w) * cos_lambda - z_h_sin_lambda)
+        + r_f_m_f * sin_lambda
+        + x_b_m_b * c_cos_lambda_over_w;
     let i_txz_s_a = i_txz * s_a;
-    let s_a_s_t = s_t * s_a;
-    let s_a_cos_lambda_over_w_g = s_a * cos_lambda_over_w_g;
-    let s_a_g = p.g * s_a;
-    let s_a_g_g = p.g * s_a_g;
-    let s_a_g_g_sin_lambda = s_a_g_g * sin_lambda;
+    let s_t_s_a = s_t * s_a;
+    let s_a_g_cos_lambda_over_w = s_a * g_cos_lambda_over_w;
+    let g_s_a = p.g * s_a;
+    let g_g_s_a = p.g * g_s_a;
+    let g_g_s_a_sin_lambda = g_g_s_a * sin_lambda;
     let i_txx_s_a = i_txx * s_a;
     let m_phi_phi = i_txx;
-    let m_phi_phi_g = p.g * m_phi_phi;
+    let g_m_phi_phi = p.g * m_phi_phi;
     let m_phi_delta = i_txz * mu + i_a_lambda_x;
-    let m_phi_delta_g = p.g * m_phi_delta;
+    let g_m_phi_delta = p.g * m_phi_delta;
     let m_delta_delta = i_a_lambda_lambda + mu * (2.0 * i_a_lambda_z + i_tzz_mu);
-    let m_delta_delta_g = p.g * m_delta_delta;
+    let g_m_delta_delta = p.g * m_delta_delta;
     let k0_phi_phi = m_t_z_t;
-    let k0_phi_phi_g = p.g * k0_phi_phi;
+    let g_k0_phi_phi = p.g * k0_phi_phi;
     let k0_phi_delta = -s_a;
-    let k0_phi_delta_g = p.g * k0_phi_delta;
+    let g_k0_phi_delta = p.g * k0_phi_delta;
     let k0_delta_delta = -s_a * sin_lambda;
-    let k0_delta_delta_g = p.g * k0_delta_delta;
-    let d_m_f_w_d_w = p.m_f;
+    let g_k0_delta_delta = p.g * k0_delta_delta;
+    let d_w_m_f_d_w = p.m_f;
     let d_inv_w_d_w = -inv_w.powi(2);
     let d_cos_lambda_over_w_d_w = d_inv_w_d_w * cos_lambda;
-    let d_cos_lambda_over_w_g_d_w = p.g * d_cos_lambda_over_w_d_w;
-    let d_i_txz_d_w = m_f_r_f;
-    let d_i_txz_d_w_over_w = inv_w * d_i_txz_d_w;
-    let d_i_txz_over_w_d_w = i_txz * d_inv_w_d_w + d_i_txz_d_w_over_w;
-    let d_i_tzz_d_w = p.w * d_m_f_w_d_w + m_f_w;
-    let d_m_a_x_a_d_w = d_m_f_w_d_w;
+    let d_g_cos_lambda_over_w_d_w = p.g * d_cos_lambda_over_w_d_w;
+    let d_i_txz_d_w = r_f_m_f;
+    let d_i_txz_m_t_z_t_d_w = m_t_z_t * d_i_txz_d_w;
+    let d_i_tzz_d_w = p.w * d_w_m_f_d_w + w_m_f;
+    let d_m_a_x_a_d_w = d_w_m_f_d_w;
     let d_x_a_d_w = inv_m_a * d_m_a_x_a_d_w;
     let d_i_axz_d_w =
         p.m_f * (p.r_f + z_a) + d_x_a_d_w * (p.m_h * (p.z_h - z_a) - p.m_f * (p.r_f + z_a));
-    let d_i_axz_cos_lambda_d_w = d_i_axz_d_w * cos_lambda;
+    let d_i_axz_sin_lambda_d_w = d_i_axz_d_w * sin_lambda;
     let d_i_azz_d_w = 2.0 * p.m_f * (p.w - x_a)
         - d_x_a_d_w * (2.0 * p.m_h * (p.x_h - x_a) + 2.0 * p.m_f * (p.w - x_a));
     let d_i_azz_cos_lambda_d_w = d_i_azz_d_w * cos_lambda;
     let d_u_a_d_w = d_x_a_d_w * cos_lambda - cos_lambda;
-    let d_i_a_lambda_lambda_d_w = 2.0 * d_i_axz_cos_lambda_d_w * sin_lambda
+    let d_i_a_lambda_lambda_d_w = 2.0 * d_i_axz_sin_lambda_d_w * cos_lambda
         + d_i_azz_cos_lambda_d_w * cos_lambda
         + 2.0 * d_u_a_d_w * m_a_u_a;
-    let d_i_a_lambda_x_d_w = d_i_axz_cos_lambda_d_w - m_a_z_a * d_u_a_d_w;
-    let d_i_a_lambda_x_m_t_z_t_d_w = m_t_z_t * d_i_a_lambda_x_d_w;
-    let d_i_a_lambda_z_d_w = u_a * d_m_a_x_a_d_w
-        + m_a_x_a * d_u_a_d_w
-        + d_i_axz_d_w * sin_lambda
-        + d_i_azz_cos_lambda_d_w;
+    let d_i_a_lambda_x_d_w = d_i_axz_d_w * cos_lambda - m_a_z_a * d_u_a_d_w;
+    let d_i_a_lambda_x_d_w_over_w = inv_w * d_i_a_lambda_x_d_w;
+    let d_i_a_lambda_x_over_w_d_w = i_a_lambda_x * d_inv_w_d_w + d_i_a_lambda_x_d_w_over_w;
+    let d_i_a_lambda_z_d_w =
+        u_a * d_m_a_x_a_d_w + m_a_x_a * d_u_a_d_w + d_i_axz_sin_lambda_d_w + d_i_azz_cos_lambda_d_w;
     let d_mu_d_w = w_mu * d_inv_w_d_w;
     let d_i_tzz_mu_d_w = i_tzz * d_mu_d_w + mu * d_i_tzz_d_w;
-    let d_s_a_d_w = p.c * m_h_x_h * d_cos_lambda_over_w_d_w + d_cos_lambda_over_w_d_w * c_m_b_x_b
-        - cos_lambda_m_h;
+    let d_s_a_d_w = p.c * x_h_m_h * d_cos_lambda_over_w_d_w + d_cos_lambda_over_w_d_w * c_x_b_m_b
+        - m_h_cos_lambda;
     let d_i_txx_s_a_d_w = i_txx * d_s_a_d_w;
     let d_m_phi_delta_d_w = i_txz * d_mu_d_w + mu * d_i_txz_d_w + d_i_a_lambda_x_d_w;
     let d_m_delta_delta_d_w = 2.0 * mu * d_i_a_lambda_z_d_w
@@ -1653,12 +1650,12 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_u_a_d_c = -cos_lambda;
     let d_i_a_lambda_lambda_d_c = 2.0 * d_u_a_d_c * m_a_u_a;
     let d_i_a_lambda_x_d_c = -m_a_z_a * d_u_a_d_c;
-    let d_i_a_lambda_x_m_t_z_t_d_c = m_t_z_t * d_i_a_lambda_x_d_c;
+    let d_i_a_lambda_x_over_w_d_c = inv_w * d_i_a_lambda_x_d_c;
     let d_i_a_lambda_z_d_c = m_a_x_a * d_u_a_d_c;
     let d_w_mu_d_c = cos_lambda;
     let d_mu_d_c = inv_w * d_w_mu_d_c;
     let d_i_tzz_mu_d_c = i_tzz * d_mu_d_c;
-    let d_s_a_d_c = cos_lambda_over_w * m_b_x_b + cos_lambda_m_h * (x_h_over_w - 1.0);
+    let d_s_a_d_c = cos_lambda_over_w * x_b_m_b + m_h_cos_lambda * (x_h_over_w - 1.0);
     let d_i_txx_s_a_d_c = i_txx * d_s_a_d_c;
     let d_m_phi_delta_d_c = i_txz * d_mu_d_c + d_i_a_lambda_x_d_c;
     let d_m_delta_delta_d_c = 2.0 * mu * d_i_a_lambda_z_d_c
@@ -1668,29 +1665,28 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_k0_phi_delta_d_c = -d_s_a_d_c;
     let d_k0_delta_delta_d_c = -d_s_a_d_c * sin_lambda;
     let d_cos_lambda_over_w_d_lambda = -inv_w * sin_lambda;
-    let d_cos_lambda_over_w_g_d_lambda = p.g * d_cos_lambda_over_w_d_lambda;
+    let d_g_cos_lambda_over_w_d_lambda = p.g * d_cos_lambda_over_w_d_lambda;
     let d_i_axx_sin_lambda_d_lambda = i_axx * cos_lambda;
-    let d_i_axz_cos_lambda_d_lambda = -i_axz_sin_lambda;
     let d_i_azz_cos_lambda_d_lambda = -i_azz * sin_lambda;
     let d_u_a_d_lambda = -(z_a * cos_lambda + (x_a - p.w - p.c) * sin_lambda);
     let d_i_a_lambda_lambda_d_lambda = i_axx_sin_lambda * cos_lambda
-        + 2.0 * i_axz_cos_lambda * cos_lambda
         + d_i_axx_sin_lambda_d_lambda * sin_lambda
-        + 2.0 * d_i_axz_cos_lambda_d_lambda * sin_lambda
+        + 2.0 * d_i_axz_sin_lambda_d_lambda * cos_lambda
         + d_i_azz_cos_lambda_d_lambda * cos_lambda
         + 2.0 * d_u_a_d_lambda * m_a_u_a
+        - 2.0 * i_axz_sin_lambda * sin_lambda
         - i_azz_cos_lambda * sin_lambda;
     let d_i_a_lambda_x_d_lambda =
-        d_i_axx_sin_lambda_d_lambda + d_i_axz_cos_lambda_d_lambda - m_a_z_a * d_u_a_d_lambda;
-    let d_i_a_lambda_x_m_t_z_t_d_lambda = m_t_z_t * d_i_a_lambda_x_d_lambda;
+        d_i_axx_sin_lambda_d_lambda - m_a_z_a * d_u_a_d_lambda - i_axz_sin_lambda;
+    let d_i_a_lambda_x_over_w_d_lambda = inv_w * d_i_a_lambda_x_d_lambda;
     let d_i_a_lambda_z_d_lambda =
-        m_a_x_a * d_u_a_d_lambda + i_axz_cos_lambda + d_i_azz_cos_lambda_d_lambda;
+        m_a_x_a * d_u_a_d_lambda + d_i_axz_sin_lambda_d_lambda + d_i_azz_cos_lambda_d_lambda;
     let d_w_mu_d_lambda = -p.c * sin_lambda;
     let d_mu_d_lambda = inv_w * d_w_mu_d_lambda;
     let d_i_tzz_mu_d_lambda = i_tzz * d_mu_d_lambda;
     let d_s_f_cos_lambda_d_lambda = -s_f_sin_lambda;
     let d_s_f_sin_lambda_d_lambda = s_f_cos_lambda;
-    let d_s_a_d_lambda = m_f_r_f * cos_lambda + d_cos_lambda_over_w_d_lambda * c_m_b_x_b
+    let d_s_a_d_lambda = r_f_m_f * cos_lambda + d_cos_lambda_over_w_d_lambda * c_x_b_m_b
         - p.m_h * (p.z_h * cos_lambda + (p.c * (x_h_over_w - 1.0) + p.x_h - p.w) * sin_lambda);
     let d_i_txx_s_a_d_lambda = i_txx * d_s_a_d_lambda;
     let d_m_phi_delta_d_lambda = i_txz * d_mu_d_lambda + d_i_a_lambda_x_d_lambda;
@@ -1700,21 +1696,21 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         + d_i_a_lambda_lambda_d_lambda;
     let d_k0_phi_delta_d_lambda = -d_s_a_d_lambda;
     let d_k0_delta_delta_d_lambda = -(s_a * cos_lambda + d_s_a_d_lambda * sin_lambda);
-    let d_cos_lambda_over_w_g_d_g = cos_lambda_over_w;
-    let d_m_r_r_r_d_r_r = p.m_r;
+    let d_g_cos_lambda_over_w_d_g = cos_lambda_over_w;
+    let d_r_r_m_r_d_r_r = p.m_r;
     let d_inv_r_r_d_r_r = -inv_r_r.powi(2);
-    let d_m_t_z_t_d_r_r = -d_m_r_r_r_d_r_r;
-    let d_i_txx_d_r_r = p.r_r * d_m_r_r_r_d_r_r + m_r_r_r;
-    let d_i_a_lambda_x_m_t_z_t_d_r_r = i_a_lambda_x * d_m_t_z_t_d_r_r;
+    let d_m_t_z_t_d_r_r = -d_r_r_m_r_d_r_r;
+    let d_i_txx_d_r_r = p.r_r * d_r_r_m_r_d_r_r + r_r_m_r;
+    let d_i_txz_m_t_z_t_d_r_r = i_txz * d_m_t_z_t_d_r_r;
     let d_s_r_d_r_r = p.i_ryy * d_inv_r_r_d_r_r;
     let d_s_t_d_r_r = d_s_r_d_r_r;
     let d_i_txx_s_a_d_r_r = s_a * d_i_txx_d_r_r;
     let d_m_phi_phi_d_r_r = d_i_txx_d_r_r;
     let d_k0_phi_phi_d_r_r = d_m_t_z_t_d_r_r;
-    let d_m_r_r_r_d_m_r = p.r_r;
-    let d_m_t_z_t_d_m_r = -d_m_r_r_r_d_m_r;
-    let d_i_txx_d_m_r = p.r_r * d_m_r_r_r_d_m_r;
-    let d_i_a_lambda_x_m_t_z_t_d_m_r = i_a_lambda_x * d_m_t_z_t_d_m_r;
+    let d_r_r_m_r_d_m_r = p.r_r;
+    let d_m_t_z_t_d_m_r = -d_r_r_m_r_d_m_r;
+    let d_i_txx_d_m_r = p.r_r * d_r_r_m_r_d_m_r;
+    let d_i_txz_m_t_z_t_d_m_r = i_txz * d_m_t_z_t_d_m_r;
     let d_i_txx_s_a_d_m_r = s_a * d_i_txx_d_m_r;
     let d_m_phi_phi_d_m_r = d_i_txx_d_m_r;
     let d_k0_phi_phi_d_m_r = d_m_t_z_t_d_m_r;
@@ -1723,37 +1719,35 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_m_delta_delta_d_i_rxx = mu * d_i_tzz_mu_d_i_rxx;
     let d_s_r_d_i_ryy = inv_r_r;
     let d_s_t_d_i_ryy = d_s_r_d_i_ryy;
-    let d_m_b_x_b_d_x_b = p.m_b;
-    let d_i_txz_d_x_b = -p.z_b * d_m_b_x_b_d_x_b;
-    let d_i_txz_over_w_d_x_b = inv_w * d_i_txz_d_x_b;
-    let d_i_tzz_d_x_b = p.x_b * d_m_b_x_b_d_x_b + m_b_x_b;
+    let d_x_b_m_b_d_x_b = p.m_b;
+    let d_i_txz_d_x_b = -p.z_b * d_x_b_m_b_d_x_b;
+    let d_i_txz_m_t_z_t_d_x_b = m_t_z_t * d_i_txz_d_x_b;
+    let d_i_tzz_d_x_b = p.x_b * d_x_b_m_b_d_x_b + x_b_m_b;
     let d_i_tzz_mu_d_x_b = mu * d_i_tzz_d_x_b;
-    let d_s_a_d_x_b = c_cos_lambda_over_w * d_m_b_x_b_d_x_b;
+    let d_s_a_d_x_b = c_cos_lambda_over_w * d_x_b_m_b_d_x_b;
     let d_i_txx_s_a_d_x_b = i_txx * d_s_a_d_x_b;
     let d_m_phi_delta_d_x_b = mu * d_i_txz_d_x_b;
     let d_m_delta_delta_d_x_b = mu * d_i_tzz_mu_d_x_b;
     let d_k0_phi_delta_d_x_b = -d_s_a_d_x_b;
     let d_k0_delta_delta_d_x_b = -d_s_a_d_x_b * sin_lambda;
-    let d_m_b_z_b_d_z_b = p.m_b;
-    let d_m_t_z_t_d_z_b = d_m_b_z_b_d_z_b;
-    let d_i_txx_d_z_b = p.z_b * d_m_b_z_b_d_z_b + m_b_z_b;
-    let d_i_txz_d_z_b = -m_b_x_b;
-    let d_i_txz_over_w_d_z_b = inv_w * d_i_txz_d_z_b;
-    let d_i_a_lambda_x_m_t_z_t_d_z_b = i_a_lambda_x * d_m_t_z_t_d_z_b;
+    let d_z_b_m_b_d_z_b = p.m_b;
+    let d_m_t_z_t_d_z_b = d_z_b_m_b_d_z_b;
+    let d_i_txx_d_z_b = p.z_b * d_z_b_m_b_d_z_b + z_b_m_b;
+    let d_i_txz_d_z_b = -x_b_m_b;
+    let d_i_txz_m_t_z_t_d_z_b = i_txz * d_m_t_z_t_d_z_b + m_t_z_t * d_i_txz_d_z_b;
     let d_i_txx_s_a_d_z_b = s_a * d_i_txx_d_z_b;
     let d_m_phi_phi_d_z_b = d_i_txx_d_z_b;
     let d_m_phi_delta_d_z_b = mu * d_i_txz_d_z_b;
     let d_k0_phi_phi_d_z_b = d_m_t_z_t_d_z_b;
-    let d_m_b_z_b_d_m_b = p.z_b;
-    let d_m_b_x_b_d_m_b = p.x_b;
-    let d_m_t_z_t_d_m_b = d_m_b_z_b_d_m_b;
-    let d_i_txx_d_m_b = p.z_b * d_m_b_z_b_d_m_b;
-    let d_i_txz_d_m_b = -p.z_b * d_m_b_x_b_d_m_b;
-    let d_i_txz_over_w_d_m_b = inv_w * d_i_txz_d_m_b;
-    let d_i_tzz_d_m_b = p.x_b * d_m_b_x_b_d_m_b;
-    let d_i_a_lambda_x_m_t_z_t_d_m_b = i_a_lambda_x * d_m_t_z_t_d_m_b;
+    let d_z_b_m_b_d_m_b = p.z_b;
+    let d_x_b_m_b_d_m_b = p.x_b;
+    let d_m_t_z_t_d_m_b = d_z_b_m_b_d_m_b;
+    let d_i_txx_d_m_b = p.z_b * d_z_b_m_b_d_m_b;
+    let d_i_txz_d_m_b = -p.z_b * d_x_b_m_b_d_m_b;
+    let d_i_txz_m_t_z_t_d_m_b = i_txz * d_m_t_z_t_d_m_b + m_t_z_t * d_i_txz_d_m_b;
+    let d_i_tzz_d_m_b = p.x_b * d_x_b_m_b_d_m_b;
     let d_i_tzz_mu_d_m_b = mu * d_i_tzz_d_m_b;
-    let d_s_a_d_m_b = c_cos_lambda_over_w * d_m_b_x_b_d_m_b;
+    let d_s_a_d_m_b = c_cos_lambda_over_w * d_x_b_m_b_d_m_b;
     let d_i_txx_s_a_d_m_b = i_txx * d_s_a_d_m_b + s_a * d_i_txx_d_m_b;
     let d_m_phi_phi_d_m_b = d_i_txx_d_m_b;
     let d_m_phi_delta_d_m_b = mu * d_i_txz_d_m_b;
@@ -1764,61 +1758,60 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_i_txx_s_a_d_i_bxx = s_a;
     let d_i_tzz_mu_d_i_bzz = mu;
     let d_m_delta_delta_d_i_bzz = mu * d_i_tzz_mu_d_i_bzz;
-    let d_i_txz_over_w_d_i_bxz = inv_w;
+    let d_i_txz_m_t_z_t_d_i_bxz = m_t_z_t;
     let d_m_phi_delta_d_i_bxz = mu;
-    let d_m_h_x_h_d_x_h = p.m_h;
-    let d_i_txz_d_x_h = -m_h_z_h;
-    let d_i_txz_over_w_d_x_h = inv_w * d_i_txz_d_x_h;
-    let d_i_tzz_d_x_h = p.x_h * d_m_h_x_h_d_x_h + m_h_x_h;
-    let d_m_a_x_a_d_x_h = d_m_h_x_h_d_x_h;
+    let d_x_h_m_h_d_x_h = p.m_h;
+    let d_i_txz_d_x_h = -z_h_m_h;
+    let d_i_txz_m_t_z_t_d_x_h = m_t_z_t * d_i_txz_d_x_h;
+    let d_i_tzz_d_x_h = p.x_h * d_x_h_m_h_d_x_h + x_h_m_h;
+    let d_m_a_x_a_d_x_h = d_x_h_m_h_d_x_h;
     let d_x_a_d_x_h = inv_m_a * d_m_a_x_a_d_x_h;
     let d_i_axz_d_x_h =
         d_x_a_d_x_h * (p.m_h * (p.z_h - z_a) - p.m_f * (p.r_f + z_a)) - p.m_h * (p.z_h - z_a);
-    let d_i_axz_cos_lambda_d_x_h = d_i_axz_d_x_h * cos_lambda;
+    let d_i_axz_sin_lambda_d_x_h = d_i_axz_d_x_h * sin_lambda;
     let d_i_azz_d_x_h = 2.0 * p.m_h * (p.x_h - x_a)
         - d_x_a_d_x_h * (2.0 * p.m_h * (p.x_h - x_a) + 2.0 * p.m_f * (p.w - x_a));
     let d_i_azz_cos_lambda_d_x_h = d_i_azz_d_x_h * cos_lambda;
     let d_u_a_d_x_h = d_x_a_d_x_h * cos_lambda;
-    let d_i_a_lambda_lambda_d_x_h = 2.0 * d_i_axz_cos_lambda_d_x_h * sin_lambda
+    let d_i_a_lambda_lambda_d_x_h = 2.0 * d_i_axz_sin_lambda_d_x_h * cos_lambda
         + d_i_azz_cos_lambda_d_x_h * cos_lambda
         + 2.0 * d_u_a_d_x_h * m_a_u_a;
-    let d_i_a_lambda_x_d_x_h = d_i_axz_cos_lambda_d_x_h - m_a_z_a * d_u_a_d_x_h;
-    let d_i_a_lambda_x_m_t_z_t_d_x_h = m_t_z_t * d_i_a_lambda_x_d_x_h;
+    let d_i_a_lambda_x_d_x_h = d_i_axz_d_x_h * cos_lambda - m_a_z_a * d_u_a_d_x_h;
+    let d_i_a_lambda_x_over_w_d_x_h = inv_w * d_i_a_lambda_x_d_x_h;
     let d_i_a_lambda_z_d_x_h = u_a * d_m_a_x_a_d_x_h
         + m_a_x_a * d_u_a_d_x_h
-        + d_i_axz_d_x_h * sin_lambda
+        + d_i_axz_sin_lambda_d_x_h
         + d_i_azz_cos_lambda_d_x_h;
     let d_i_tzz_mu_d_x_h = mu * d_i_tzz_d_x_h;
-    let d_s_a_d_x_h = cos_lambda_m_h * (1.0 + p.c * inv_w);
+    let d_s_a_d_x_h = m_h_cos_lambda * (1.0 + p.c * inv_w);
     let d_i_txx_s_a_d_x_h = i_txx * d_s_a_d_x_h;
     let d_m_phi_delta_d_x_h = mu * d_i_txz_d_x_h + d_i_a_lambda_x_d_x_h;
     let d_m_delta_delta_d_x_h =
         mu * d_i_tzz_mu_d_x_h + 2.0 * mu * d_i_a_lambda_z_d_x_h + d_i_a_lambda_lambda_d_x_h;
     let d_k0_phi_delta_d_x_h = -d_s_a_d_x_h;
     let d_k0_delta_delta_d_x_h = -d_s_a_d_x_h * sin_lambda;
-    let d_m_h_z_h_d_z_h = p.m_h;
-    let d_m_t_z_t_d_z_h = d_m_h_z_h_d_z_h;
-    let d_i_txx_d_z_h = p.z_h * d_m_h_z_h_d_z_h + m_h_z_h;
-    let d_i_txz_d_z_h = -p.x_h * d_m_h_z_h_d_z_h;
-    let d_i_txz_over_w_d_z_h = inv_w * d_i_txz_d_z_h;
-    let d_m_a_z_a_d_z_h = d_m_h_z_h_d_z_h;
+    let d_z_h_m_h_d_z_h = p.m_h;
+    let d_m_t_z_t_d_z_h = d_z_h_m_h_d_z_h;
+    let d_i_txx_d_z_h = p.z_h * d_z_h_m_h_d_z_h + z_h_m_h;
+    let d_i_txz_d_z_h = -p.x_h * d_z_h_m_h_d_z_h;
+    let d_i_txz_m_t_z_t_d_z_h = i_txz * d_m_t_z_t_d_z_h + m_t_z_t * d_i_txz_d_z_h;
+    let d_m_a_z_a_d_z_h = d_z_h_m_h_d_z_h;
     let d_z_a_d_z_h = inv_m_a * d_m_a_z_a_d_z_h;
     let d_i_axx_d_z_h = 2.0 * p.m_h * (p.z_h - z_a)
         + d_z_a_d_z_h * (2.0 * p.m_f * (p.r_f + z_a) - 2.0 * p.m_h * (p.z_h - z_a));
     let d_i_axx_sin_lambda_d_z_h = d_i_axx_d_z_h * sin_lambda;
     let d_i_axz_d_z_h =
         d_z_a_d_z_h * (p.m_h * (p.x_h - x_a) + p.m_f * (p.w - x_a)) - p.m_h * (p.x_h - x_a);
-    let d_i_axz_cos_lambda_d_z_h = d_i_axz_d_z_h * cos_lambda;
+    let d_i_axz_sin_lambda_d_z_h = d_i_axz_d_z_h * sin_lambda;
     let d_u_a_d_z_h = -d_z_a_d_z_h * sin_lambda;
     let d_i_a_lambda_lambda_d_z_h = d_i_axx_sin_lambda_d_z_h * sin_lambda
-        + 2.0 * d_i_axz_cos_lambda_d_z_h * sin_lambda
+        + 2.0 * d_i_axz_sin_lambda_d_z_h * cos_lambda
         + 2.0 * d_u_a_d_z_h * m_a_u_a;
-    let d_i_a_lambda_x_d_z_h = d_i_axx_sin_lambda_d_z_h + d_i_axz_cos_lambda_d_z_h
+    let d_i_a_lambda_x_d_z_h = d_i_axx_sin_lambda_d_z_h + d_i_axz_d_z_h * cos_lambda
         - u_a * d_m_a_z_a_d_z_h
         - m_a_z_a * d_u_a_d_z_h;
-    let d_i_a_lambda_x_m_t_z_t_d_z_h =
-        i_a_lambda_x * d_m_t_z_t_d_z_h + m_t_z_t * d_i_a_lambda_x_d_z_h;
-    let d_i_a_lambda_z_d_z_h = m_a_x_a * d_u_a_d_z_h + d_i_axz_d_z_h * sin_lambda;
+    let d_i_a_lambda_x_over_w_d_z_h = inv_w * d_i_a_lambda_x_d_z_h;
+    let d_i_a_lambda_z_d_z_h = m_a_x_a * d_u_a_d_z_h + d_i_axz_sin_lambda_d_z_h;
     let d_s_a_d_z_h = -p.m_h * sin_lambda;
     let d_i_txx_s_a_d_z_h = i_txx * d_s_a_d_z_h + s_a * d_i_txx_d_z_h;
     let d_m_phi_phi_d_z_h = d_i_txx_d_z_h;
@@ -1827,17 +1820,17 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_k0_phi_phi_d_z_h = d_m_t_z_t_d_z_h;
     let d_k0_phi_delta_d_z_h = -d_s_a_d_z_h;
     let d_k0_delta_delta_d_z_h = -d_s_a_d_z_h * sin_lambda;
-    let d_m_h_x_h_d_m_h = p.x_h;
-    let d_m_h_z_h_d_m_h = p.z_h;
-    let d_m_t_z_t_d_m_h = d_m_h_z_h_d_m_h;
-    let d_i_txx_d_m_h = p.z_h * d_m_h_z_h_d_m_h;
-    let d_i_txz_d_m_h = -p.x_h * d_m_h_z_h_d_m_h;
-    let d_i_txz_over_w_d_m_h = inv_w * d_i_txz_d_m_h;
-    let d_i_tzz_d_m_h = p.x_h * d_m_h_x_h_d_m_h;
+    let d_x_h_m_h_d_m_h = p.x_h;
+    let d_z_h_m_h_d_m_h = p.z_h;
+    let d_m_t_z_t_d_m_h = d_z_h_m_h_d_m_h;
+    let d_i_txx_d_m_h = p.z_h * d_z_h_m_h_d_m_h;
+    let d_i_txz_d_m_h = -p.x_h * d_z_h_m_h_d_m_h;
+    let d_i_txz_m_t_z_t_d_m_h = i_txz * d_m_t_z_t_d_m_h + m_t_z_t * d_i_txz_d_m_h;
+    let d_i_tzz_d_m_h = p.x_h * d_x_h_m_h_d_m_h;
     let d_inv_m_a_d_m_h = -inv_m_a.powi(2);
-    let d_m_a_x_a_d_m_h = d_m_h_x_h_d_m_h;
+    let d_m_a_x_a_d_m_h = d_x_h_m_h_d_m_h;
     let d_x_a_d_m_h = inv_m_a * d_m_a_x_a_d_m_h + m_a_x_a * d_inv_m_a_d_m_h;
-    let d_m_a_z_a_d_m_h = d_m_h_z_h_d_m_h;
+    let d_m_a_z_a_d_m_h = d_z_h_m_h_d_m_h;
     let d_z_a_d_m_h = inv_m_a * d_m_a_z_a_d_m_h + m_a_z_a * d_inv_m_a_d_m_h;
     let d_i_axx_d_m_h = d_z_a_d_m_h * (2.0 * p.m_f * (p.r_f + z_a) - 2.0 * p.m_h * (p.z_h - z_a))
         + (p.z_h - z_a).powi(2);
@@ -1845,27 +1838,26 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_i_axz_d_m_h = d_x_a_d_m_h * (p.m_h * (p.z_h - z_a) - p.m_f * (p.r_f + z_a))
         + d_z_a_d_m_h * (p.m_h * (p.x_h - x_a) + p.m_f * (p.w - x_a))
         - (p.x_h - x_a) * (p.z_h - z_a);
-    let d_i_axz_cos_lambda_d_m_h = d_i_axz_d_m_h * cos_lambda;
+    let d_i_axz_sin_lambda_d_m_h = d_i_axz_d_m_h * sin_lambda;
     let d_i_azz_d_m_h = (p.x_h - x_a).powi(2)
         - d_x_a_d_m_h * (2.0 * p.m_h * (p.x_h - x_a) + 2.0 * p.m_f * (p.w - x_a));
     let d_i_azz_cos_lambda_d_m_h = d_i_azz_d_m_h * cos_lambda;
     let d_u_a_d_m_h = d_x_a_d_m_h * cos_lambda - d_z_a_d_m_h * sin_lambda;
     let d_i_a_lambda_lambda_d_m_h = d_i_axx_sin_lambda_d_m_h * sin_lambda
-        + 2.0 * d_i_axz_cos_lambda_d_m_h * sin_lambda
+        + 2.0 * d_i_axz_sin_lambda_d_m_h * cos_lambda
         + d_i_azz_cos_lambda_d_m_h * cos_lambda
         + 2.0 * d_u_a_d_m_h * m_a_u_a
         + u_a.powi(2);
-    let d_i_a_lambda_x_d_m_h = d_i_axx_sin_lambda_d_m_h + d_i_axz_cos_lambda_d_m_h
+    let d_i_a_lambda_x_d_m_h = d_i_axx_sin_lambda_d_m_h + d_i_axz_d_m_h * cos_lambda
         - u_a * d_m_a_z_a_d_m_h
         - m_a_z_a * d_u_a_d_m_h;
-    let d_i_a_lambda_x_m_t_z_t_d_m_h =
-        i_a_lambda_x * d_m_t_z_t_d_m_h + m_t_z_t * d_i_a_lambda_x_d_m_h;
+    let d_i_a_lambda_x_over_w_d_m_h = inv_w * d_i_a_lambda_x_d_m_h;
     let d_i_a_lambda_z_d_m_h = u_a * d_m_a_x_a_d_m_h
         + m_a_x_a * d_u_a_d_m_h
-        + d_i_axz_d_m_h * sin_lambda
+        + d_i_axz_sin_lambda_d_m_h
         + d_i_azz_cos_lambda_d_m_h;
     let d_i_tzz_mu_d_m_h = mu * d_i_tzz_d_m_h;
-    let d_s_a_d_m_h = (p.c * (x_h_over_w - 1.0) + p.x_h - p.w) * cos_lambda - sin_lambda_z_h;
+    let d_s_a_d_m_h = (p.c * (x_h_over_w - 1.0) + p.x_h - p.w) * cos_lambda - z_h_sin_lambda;
     let d_i_txx_s_a_d_m_h = i_txx * d_s_a_d_m_h + s_a * d_i_txx_d_m_h;
     let d_m_phi_phi_d_m_h = d_i_txx_d_m_h;
     let d_m_phi_delta_d_m_h = mu * d_i_txz_d_m_h + d_i_a_lambda_x_d_m_h;
@@ -1877,7 +1869,7 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_i_axx_sin_lambda_d_i_hxx = sin_lambda;
     let d_i_a_lambda_lambda_d_i_hxx = d_i_axx_sin_lambda_d_i_hxx * sin_lambda;
     let d_i_a_lambda_x_d_i_hxx = d_i_axx_sin_lambda_d_i_hxx;
-    let d_i_a_lambda_x_m_t_z_t_d_i_hxx = m_t_z_t * d_i_a_lambda_x_d_i_hxx;
+    let d_i_a_lambda_x_over_w_d_i_hxx = inv_w * d_i_a_lambda_x_d_i_hxx;
     let d_i_txx_s_a_d_i_hxx = s_a;
     let d_m_phi_delta_d_i_hxx = d_i_a_lambda_x_d_i_hxx;
     let d_m_delta_delta_d_i_hxx = d_i_a_lambda_lambda_d_i_hxx;
@@ -1887,43 +1879,42 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_i_tzz_mu_d_i_hzz = mu;
     let d_m_delta_delta_d_i_hzz =
         mu * d_i_tzz_mu_d_i_hzz + 2.0 * mu * d_i_a_lambda_z_d_i_hzz + d_i_a_lambda_lambda_d_i_hzz;
-    let d_i_txz_over_w_d_i_hxz = inv_w;
-    let d_i_axz_cos_lambda_d_i_hxz = cos_lambda;
-    let d_i_a_lambda_lambda_d_i_hxz = 2.0 * d_i_axz_cos_lambda_d_i_hxz * sin_lambda;
-    let d_i_a_lambda_x_d_i_hxz = d_i_axz_cos_lambda_d_i_hxz;
-    let d_i_a_lambda_x_m_t_z_t_d_i_hxz = m_t_z_t * d_i_a_lambda_x_d_i_hxz;
-    let d_i_a_lambda_z_d_i_hxz = sin_lambda;
+    let d_i_txz_m_t_z_t_d_i_hxz = m_t_z_t;
+    let d_i_axz_sin_lambda_d_i_hxz = sin_lambda;
+    let d_i_a_lambda_lambda_d_i_hxz = 2.0 * d_i_axz_sin_lambda_d_i_hxz * cos_lambda;
+    let d_i_a_lambda_x_d_i_hxz = cos_lambda;
+    let d_i_a_lambda_x_over_w_d_i_hxz = inv_w * d_i_a_lambda_x_d_i_hxz;
+    let d_i_a_lambda_z_d_i_hxz = d_i_axz_sin_lambda_d_i_hxz;
     let d_m_phi_delta_d_i_hxz = mu + d_i_a_lambda_x_d_i_hxz;
     let d_m_delta_delta_d_i_hxz = 2.0 * mu * d_i_a_lambda_z_d_i_hxz + d_i_a_lambda_lambda_d_i_hxz;
-    let d_m_f_r_f_d_r_f = p.m_f;
+    let d_r_f_m_f_d_r_f = p.m_f;
     let d_inv_r_f_d_r_f = -inv_r_f.powi(2);
-    let d_m_t_z_t_d_r_f = -d_m_f_r_f_d_r_f;
-    let d_i_txx_d_r_f = p.r_f * d_m_f_r_f_d_r_f + m_f_r_f;
-    let d_i_txz_d_r_f = p.w * d_m_f_r_f_d_r_f;
-    let d_i_txz_over_w_d_r_f = inv_w * d_i_txz_d_r_f;
-    let d_m_a_z_a_d_r_f = -d_m_f_r_f_d_r_f;
+    let d_m_t_z_t_d_r_f = -d_r_f_m_f_d_r_f;
+    let d_i_txx_d_r_f = p.r_f * d_r_f_m_f_d_r_f + r_f_m_f;
+    let d_i_txz_d_r_f = p.w * d_r_f_m_f_d_r_f;
+    let d_i_txz_m_t_z_t_d_r_f = i_txz * d_m_t_z_t_d_r_f + m_t_z_t * d_i_txz_d_r_f;
+    let d_m_a_z_a_d_r_f = -d_r_f_m_f_d_r_f;
     let d_z_a_d_r_f = inv_m_a * d_m_a_z_a_d_r_f;
     let d_i_axx_d_r_f = 2.0 * p.m_f * (p.r_f + z_a)
         + d_z_a_d_r_f * (2.0 * p.m_f * (p.r_f + z_a) - 2.0 * p.m_h * (p.z_h - z_a));
     let d_i_axx_sin_lambda_d_r_f = d_i_axx_d_r_f * sin_lambda;
     let d_i_axz_d_r_f =
         p.m_f * (p.w - x_a) + d_z_a_d_r_f * (p.m_h * (p.x_h - x_a) + p.m_f * (p.w - x_a));
-    let d_i_axz_cos_lambda_d_r_f = d_i_axz_d_r_f * cos_lambda;
+    let d_i_axz_sin_lambda_d_r_f = d_i_axz_d_r_f * sin_lambda;
     let d_u_a_d_r_f = -d_z_a_d_r_f * sin_lambda;
     let d_i_a_lambda_lambda_d_r_f = d_i_axx_sin_lambda_d_r_f * sin_lambda
-        + 2.0 * d_i_axz_cos_lambda_d_r_f * sin_lambda
+        + 2.0 * d_i_axz_sin_lambda_d_r_f * cos_lambda
         + 2.0 * d_u_a_d_r_f * m_a_u_a;
-    let d_i_a_lambda_x_d_r_f = d_i_axx_sin_lambda_d_r_f + d_i_axz_cos_lambda_d_r_f
+    let d_i_a_lambda_x_d_r_f = d_i_axx_sin_lambda_d_r_f + d_i_axz_d_r_f * cos_lambda
         - u_a * d_m_a_z_a_d_r_f
         - m_a_z_a * d_u_a_d_r_f;
-    let d_i_a_lambda_x_m_t_z_t_d_r_f =
-        i_a_lambda_x * d_m_t_z_t_d_r_f + m_t_z_t * d_i_a_lambda_x_d_r_f;
-    let d_i_a_lambda_z_d_r_f = m_a_x_a * d_u_a_d_r_f + d_i_axz_d_r_f * sin_lambda;
+    let d_i_a_lambda_x_over_w_d_r_f = inv_w * d_i_a_lambda_x_d_r_f;
+    let d_i_a_lambda_z_d_r_f = m_a_x_a * d_u_a_d_r_f + d_i_axz_sin_lambda_d_r_f;
     let d_s_f_d_r_f = p.i_fyy * d_inv_r_f_d_r_f;
     let d_s_f_cos_lambda_d_r_f = d_s_f_d_r_f * cos_lambda;
     let d_s_f_sin_lambda_d_r_f = d_s_f_d_r_f * sin_lambda;
     let d_s_t_d_r_f = d_s_f_d_r_f;
-    let d_s_a_d_r_f = d_m_f_r_f_d_r_f * sin_lambda;
+    let d_s_a_d_r_f = d_r_f_m_f_d_r_f * sin_lambda;
     let d_i_txx_s_a_d_r_f = i_txx * d_s_a_d_r_f + s_a * d_i_txx_d_r_f;
     let d_m_phi_phi_d_r_f = d_i_txx_d_r_f;
     let d_m_phi_delta_d_r_f = mu * d_i_txz_d_r_f + d_i_a_lambda_x_d_r_f;
@@ -1931,17 +1922,17 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_k0_phi_phi_d_r_f = d_m_t_z_t_d_r_f;
     let d_k0_phi_delta_d_r_f = -d_s_a_d_r_f;
     let d_k0_delta_delta_d_r_f = -d_s_a_d_r_f * sin_lambda;
-    let d_m_f_w_d_m_f = p.w;
-    let d_m_f_r_f_d_m_f = p.r_f;
-    let d_m_t_z_t_d_m_f = -d_m_f_r_f_d_m_f;
-    let d_i_txx_d_m_f = p.r_f * d_m_f_r_f_d_m_f;
-    let d_i_txz_d_m_f = p.w * d_m_f_r_f_d_m_f;
-    let d_i_txz_over_w_d_m_f = inv_w * d_i_txz_d_m_f;
-    let d_i_tzz_d_m_f = p.w * d_m_f_w_d_m_f;
+    let d_w_m_f_d_m_f = p.w;
+    let d_r_f_m_f_d_m_f = p.r_f;
+    let d_m_t_z_t_d_m_f = -d_r_f_m_f_d_m_f;
+    let d_i_txx_d_m_f = p.r_f * d_r_f_m_f_d_m_f;
+    let d_i_txz_d_m_f = p.w * d_r_f_m_f_d_m_f;
+    let d_i_txz_m_t_z_t_d_m_f = i_txz * d_m_t_z_t_d_m_f + m_t_z_t * d_i_txz_d_m_f;
+    let d_i_tzz_d_m_f = p.w * d_w_m_f_d_m_f;
     let d_inv_m_a_d_m_f = -inv_m_a.powi(2);
-    let d_m_a_x_a_d_m_f = d_m_f_w_d_m_f;
+    let d_m_a_x_a_d_m_f = d_w_m_f_d_m_f;
     let d_x_a_d_m_f = inv_m_a * d_m_a_x_a_d_m_f + m_a_x_a * d_inv_m_a_d_m_f;
-    let d_m_a_z_a_d_m_f = -d_m_f_r_f_d_m_f;
+    let d_m_a_z_a_d_m_f = -d_r_f_m_f_d_m_f;
     let d_z_a_d_m_f = inv_m_a * d_m_a_z_a_d_m_f + m_a_z_a * d_inv_m_a_d_m_f;
     let d_i_axx_d_m_f = d_z_a_d_m_f * (2.0 * p.m_f * (p.r_f + z_a) - 2.0 * p.m_h * (p.z_h - z_a))
         + (p.r_f + z_a).powi(2);
@@ -1949,27 +1940,26 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_i_axz_d_m_f = d_x_a_d_m_f * (p.m_h * (p.z_h - z_a) - p.m_f * (p.r_f + z_a))
         + d_z_a_d_m_f * (p.m_h * (p.x_h - x_a) + p.m_f * (p.w - x_a))
         + (p.w - x_a) * (p.r_f + z_a);
-    let d_i_axz_cos_lambda_d_m_f = d_i_axz_d_m_f * cos_lambda;
+    let d_i_axz_sin_lambda_d_m_f = d_i_axz_d_m_f * sin_lambda;
     let d_i_azz_d_m_f = (p.w - x_a).powi(2)
         - d_x_a_d_m_f * (2.0 * p.m_h * (p.x_h - x_a) + 2.0 * p.m_f * (p.w - x_a));
     let d_i_azz_cos_lambda_d_m_f = d_i_azz_d_m_f * cos_lambda;
     let d_u_a_d_m_f = d_x_a_d_m_f * cos_lambda - d_z_a_d_m_f * sin_lambda;
     let d_i_a_lambda_lambda_d_m_f = d_i_axx_sin_lambda_d_m_f * sin_lambda
-        + 2.0 * d_i_axz_cos_lambda_d_m_f * sin_lambda
+        + 2.0 * d_i_axz_sin_lambda_d_m_f * cos_lambda
         + d_i_azz_cos_lambda_d_m_f * cos_lambda
         + 2.0 * d_u_a_d_m_f * m_a_u_a
         + u_a.powi(2);
-    let d_i_a_lambda_x_d_m_f = d_i_axx_sin_lambda_d_m_f + d_i_axz_cos_lambda_d_m_f
+    let d_i_a_lambda_x_d_m_f = d_i_axx_sin_lambda_d_m_f + d_i_axz_d_m_f * cos_lambda
         - u_a * d_m_a_z_a_d_m_f
         - m_a_z_a * d_u_a_d_m_f;
-    let d_i_a_lambda_x_m_t_z_t_d_m_f =
-        i_a_lambda_x * d_m_t_z_t_d_m_f + m_t_z_t * d_i_a_lambda_x_d_m_f;
+    let d_i_a_lambda_x_over_w_d_m_f = inv_w * d_i_a_lambda_x_d_m_f;
     let d_i_a_lambda_z_d_m_f = u_a * d_m_a_x_a_d_m_f
         + m_a_x_a * d_u_a_d_m_f
-        + d_i_axz_d_m_f * sin_lambda
+        + d_i_axz_sin_lambda_d_m_f
         + d_i_azz_cos_lambda_d_m_f;
     let d_i_tzz_mu_d_m_f = mu * d_i_tzz_d_m_f;
-    let d_s_a_d_m_f = d_m_f_r_f_d_m_f * sin_lambda;
+    let d_s_a_d_m_f = d_r_f_m_f_d_m_f * sin_lambda;
     let d_i_txx_s_a_d_m_f = i_txx * d_s_a_d_m_f + s_a * d_i_txx_d_m_f;
     let d_m_phi_phi_d_m_f = d_i_txx_d_m_f;
     let d_m_phi_delta_d_m_f = mu * d_i_txz_d_m_f + d_i_a_lambda_x_d_m_f;
@@ -1983,7 +1973,7 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_i_a_lambda_lambda_d_i_fxx =
         d_i_axx_sin_lambda_d_i_fxx * sin_lambda + d_i_azz_cos_lambda_d_i_fxx * cos_lambda;
     let d_i_a_lambda_x_d_i_fxx = d_i_axx_sin_lambda_d_i_fxx;
-    let d_i_a_lambda_x_m_t_z_t_d_i_fxx = m_t_z_t * d_i_a_lambda_x_d_i_fxx;
+    let d_i_a_lambda_x_over_w_d_i_fxx = inv_w * d_i_a_lambda_x_d_i_fxx;
     let d_i_a_lambda_z_d_i_fxx = d_i_azz_cos_lambda_d_i_fxx;
     let d_i_tzz_mu_d_i_fxx = mu;
     let d_i_txx_s_a_d_i_fxx = s_a;
@@ -1997,64 +1987,65 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     [
         [
             [
-                -d_s_a_d_w * (s_a_g_g + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda)),
+                -d_s_a_d_w * (g_g_s_a + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda)),
                 0.0,
-                d_s_a_d_w * s_t_cos_lambda_over_w_g
-                    + d_cos_lambda_over_w_g_d_w * (s_a_s_t + m_t_z_t_s_f_sin_lambda),
+                d_s_a_d_w * s_t_g_cos_lambda_over_w
+                    + d_g_cos_lambda_over_w_d_w * (s_t_s_a + m_t_z_t_s_f_sin_lambda),
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                d_i_txz_d_w * s_a_cos_lambda_over_w_g
-                    + d_i_a_lambda_z_d_w * cos_lambda_over_w_g_m_t_z_t
-                    + d_s_a_d_w * i_txz_cos_lambda_over_w_g
-                    + d_cos_lambda_over_w_g_d_w * (m_t_z_t * (i_a_lambda_z + i_tzz_mu) + i_txz_s_a)
-                    + d_i_tzz_mu_d_w * cos_lambda_over_w_g_m_t_z_t,
+                d_i_txz_d_w * s_a_g_cos_lambda_over_w
+                    + d_i_a_lambda_z_d_w * m_t_z_t_g_cos_lambda_over_w
+                    + d_s_a_d_w * i_txz_g_cos_lambda_over_w
+                    + d_g_cos_lambda_over_w_d_w * (m_t_z_t * (i_a_lambda_z + i_tzz_mu) + i_txz_s_a)
+                    + d_i_tzz_mu_d_w * m_t_z_t_g_cos_lambda_over_w,
                 0.0,
-                -(d_cos_lambda_over_w_d_w * (s_f_cos_lambda + s_t_mu) * (m_t_z_t - s_t)
+                -(d_cos_lambda_over_w_d_w * (s_f_cos_lambda + mu_s_t) * (m_t_z_t - s_t)
                     + d_mu_d_w * s_t_cos_lambda_over_w * (m_t_z_t - s_t)),
                 0.0,
             ],
             [
-                d_m_delta_delta_d_w * k0_phi_phi_g + d_k0_delta_delta_d_w * m_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_w * k0_phi_delta_g
-                    - 2.0 * d_k0_phi_delta_d_w * m_phi_delta_g,
+                d_m_delta_delta_d_w * g_k0_phi_phi + d_k0_delta_delta_d_w * g_m_phi_phi
+                    - 2.0 * d_m_phi_delta_d_w * g_k0_phi_delta
+                    - 2.0 * d_k0_phi_delta_d_w * g_m_phi_delta,
                 0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_w
-                    + cos_lambda_over_w * d_i_txx_s_a_d_w
+                cos_lambda_over_w * d_i_txx_s_a_d_w
                     + d_cos_lambda_over_w_d_w
-                        * (i_a_lambda_x_m_t_z_t + i_txx_s_a + i_txx_s_f_sin_lambda
-                            - i_a_lambda_x * s_t)
+                        * (i_txz * s_f_cos_lambda
+                            + mu * i_txz_m_t_z_t
+                            + i_txx_s_a
+                            + i_txx_s_f_sin_lambda)
                     + d_mu_d_w
                         * (2.0 * mu * (s_t.powi(2) - s_t_m_t_z_t)
-                            + (s_f * (2.0 * s_t - m_t_z_t) + i_txz_over_w_m_t_z_t) * cos_lambda)
-                    + d_i_txz_over_w_d_w * (s_f_cos_lambda + m_t_z_t_mu) * cos_lambda
-                    - d_i_a_lambda_x_d_w * s_t_cos_lambda_over_w_2,
+                            + (s_f * (2.0 * s_t - m_t_z_t) + i_txz_m_t_z_t_over_w) * cos_lambda)
+                    + d_i_txz_d_w * s_f_cos_lambda_cos_lambda_over_w_2
+                    + d_i_txz_m_t_z_t_d_w * mu_cos_lambda_over_w_2
+                    + d_i_a_lambda_x_over_w_d_w * (m_t_z_t - s_t) * cos_lambda,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * inv_w * (i_a_lambda_x_m_t_z_t + i_txx_s_a)
-                    + mu * d_i_a_lambda_x_m_t_z_t_d_w
-                    + mu * d_i_txx_s_a_d_w
+                mu * d_i_txx_s_a_d_w
                     + inv_w
                         * d_mu_d_w
-                        * (p.w * (i_a_lambda_x_m_t_z_t + i_txx_s_a)
-                            + i_txz_w_mu_m_t_z_t
+                        * (p.w * (i_txx_s_a + i_a_lambda_x_m_t_z_t)
+                            + w_mu_i_txz_m_t_z_t
                             + (i_txx_i_tzz - i_txz.powi(2)) * cos_lambda)
                     + d_inv_w_d_w
                         * (mu
-                            * (p.w * (i_a_lambda_x_m_t_z_t + i_txx_s_a)
-                                + i_txz_w_mu_m_t_z_t
+                            * (p.w * (i_txx_s_a + i_a_lambda_x_m_t_z_t)
+                                + w_mu_i_txz_m_t_z_t
                                 + (i_txx_i_tzz - i_txz.powi(2)) * cos_lambda)
-                            + (i_a_lambda_z_i_txx - i_a_lambda_x_i_txz) * cos_lambda)
-                    + d_i_tzz_d_w * i_txx_cos_lambda_over_w_2_mu
+                            + (i_txx_i_a_lambda_z - i_txz_i_a_lambda_x) * cos_lambda)
+                    + d_i_tzz_d_w * mu_i_txx_cos_lambda_over_w_2
                     + d_i_a_lambda_z_d_w * i_txx_cos_lambda_over_w_2
-                    + d_i_txz_d_w_over_w
-                        * (mu * (m_t_z_t_w_mu - 2.0 * i_txz_cos_lambda) - i_a_lambda_x_cos_lambda)
-                    - d_i_a_lambda_x_d_w * i_txz_cos_lambda_over_w_2,
+                    + d_i_txz_m_t_z_t_d_w * w_mu_mu_over_w
+                    + mu_over_w * (i_txx_s_a + i_a_lambda_x_m_t_z_t)
+                    + d_i_a_lambda_x_d_w_over_w * (m_t_z_t_w_mu_2 - i_txz_cos_lambda)
+                    - inv_w * d_i_txz_d_w * (2.0 * i_txz_mu_cos_lambda + i_a_lambda_x_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2069,47 +2060,45 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -d_s_a_d_c * (s_a_g_g + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda)),
+                -d_s_a_d_c * (g_g_s_a + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda)),
                 0.0,
-                d_s_a_d_c * s_t_cos_lambda_over_w_g,
+                d_s_a_d_c * s_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                d_i_a_lambda_z_d_c * cos_lambda_over_w_g_m_t_z_t
-                    + d_s_a_d_c * i_txz_cos_lambda_over_w_g
-                    + d_i_tzz_mu_d_c * cos_lambda_over_w_g_m_t_z_t,
+                d_i_a_lambda_z_d_c * m_t_z_t_g_cos_lambda_over_w
+                    + d_s_a_d_c * i_txz_g_cos_lambda_over_w
+                    + d_i_tzz_mu_d_c * m_t_z_t_g_cos_lambda_over_w,
                 0.0,
                 -d_mu_d_c * s_t_cos_lambda_over_w * (m_t_z_t - s_t),
                 0.0,
             ],
             [
-                d_m_delta_delta_d_c * k0_phi_phi_g + d_k0_delta_delta_d_c * m_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_c * k0_phi_delta_g
-                    - 2.0 * d_k0_phi_delta_d_c * m_phi_delta_g,
+                d_m_delta_delta_d_c * g_k0_phi_phi + d_k0_delta_delta_d_c * g_m_phi_phi
+                    - 2.0 * d_m_phi_delta_d_c * g_k0_phi_delta
+                    - 2.0 * d_k0_phi_delta_d_c * g_m_phi_delta,
                 0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_c
-                    + cos_lambda_over_w * d_i_txx_s_a_d_c
+                cos_lambda_over_w * d_i_txx_s_a_d_c
                     + d_mu_d_c
                         * (2.0 * mu * (s_t.powi(2) - s_t_m_t_z_t)
-                            + (s_f * (2.0 * s_t - m_t_z_t) + i_txz_over_w_m_t_z_t) * cos_lambda)
-                    - d_i_a_lambda_x_d_c * s_t_cos_lambda_over_w_2,
+                            + (s_f * (2.0 * s_t - m_t_z_t) + i_txz_m_t_z_t_over_w) * cos_lambda)
+                    + d_i_a_lambda_x_over_w_d_c * (m_t_z_t - s_t) * cos_lambda,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_c
-                    + mu * d_i_txx_s_a_d_c
+                mu * d_i_txx_s_a_d_c
                     + inv_w
                         * d_mu_d_c
-                        * (p.w * (i_a_lambda_x_m_t_z_t + i_txx_s_a)
-                            + i_txz_w_mu_m_t_z_t
+                        * (p.w * (i_txx_s_a + i_a_lambda_x_m_t_z_t)
+                            + w_mu_i_txz_m_t_z_t
                             + (i_txx_i_tzz - i_txz.powi(2)) * cos_lambda)
                     + d_i_a_lambda_z_d_c * i_txx_cos_lambda_over_w_2
-                    + d_w_mu_d_c * i_txz_over_w_2_m_t_z_t_mu
-                    - d_i_a_lambda_x_d_c * i_txz_cos_lambda_over_w_2,
+                    + d_i_a_lambda_x_over_w_d_c * (m_t_z_t_w_mu_2 - i_txz_cos_lambda)
+                    + d_w_mu_d_c * i_txz_m_t_z_t_mu_over_w,
                 0.0,
                 0.0,
                 0.0,
@@ -2124,45 +2113,44 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -(m_t_z_t * s_a_g_g * cos_lambda
-                    + d_s_a_d_lambda * (s_a_g_g + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
+                -(m_t_z_t * g_g_s_a * cos_lambda
+                    + d_s_a_d_lambda * (g_g_s_a + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
                 0.0,
-                d_s_a_d_lambda * s_t_cos_lambda_over_w_g
-                    + d_cos_lambda_over_w_g_d_lambda * (s_a_s_t + m_t_z_t_s_f_sin_lambda)
-                    + d_s_f_sin_lambda_d_lambda * cos_lambda_over_w_g_m_t_z_t,
+                d_s_a_d_lambda * s_t_g_cos_lambda_over_w
+                    + d_g_cos_lambda_over_w_d_lambda * (s_t_s_a + m_t_z_t_s_f_sin_lambda)
+                    + d_s_f_sin_lambda_d_lambda * m_t_z_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                d_i_a_lambda_z_d_lambda * cos_lambda_over_w_g_m_t_z_t
-                    + d_s_a_d_lambda * i_txz_cos_lambda_over_w_g
-                    + d_cos_lambda_over_w_g_d_lambda
+                d_i_a_lambda_z_d_lambda * m_t_z_t_g_cos_lambda_over_w
+                    + d_s_a_d_lambda * i_txz_g_cos_lambda_over_w
+                    + d_g_cos_lambda_over_w_d_lambda
                         * (m_t_z_t * (i_a_lambda_z + i_tzz_mu) + i_txz_s_a)
-                    + d_i_tzz_mu_d_lambda * cos_lambda_over_w_g_m_t_z_t,
+                    + d_i_tzz_mu_d_lambda * m_t_z_t_g_cos_lambda_over_w,
                 0.0,
                 -(cos_lambda_over_w * d_s_f_cos_lambda_d_lambda * (m_t_z_t - s_t)
-                    + d_cos_lambda_over_w_d_lambda * (s_f_cos_lambda + s_t_mu) * (m_t_z_t - s_t)
+                    + d_cos_lambda_over_w_d_lambda * (s_f_cos_lambda + mu_s_t) * (m_t_z_t - s_t)
                     + d_mu_d_lambda * s_t_cos_lambda_over_w * (m_t_z_t - s_t)),
                 0.0,
             ],
             [
-                d_m_delta_delta_d_lambda * k0_phi_phi_g + d_k0_delta_delta_d_lambda * m_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_lambda * k0_phi_delta_g
-                    - 2.0 * d_k0_phi_delta_d_lambda * m_phi_delta_g,
+                d_m_delta_delta_d_lambda * g_k0_phi_phi + d_k0_delta_delta_d_lambda * g_m_phi_phi
+                    - 2.0 * d_m_phi_delta_d_lambda * g_k0_phi_delta
+                    - 2.0 * d_k0_phi_delta_d_lambda * g_m_phi_delta,
                 0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_lambda
-                    + cos_lambda_over_w * d_i_txx_s_a_d_lambda
+                cos_lambda_over_w * d_i_txx_s_a_d_lambda
                     + d_mu_d_lambda
                         * (2.0 * mu * (s_t.powi(2) - s_t_m_t_z_t)
-                            + (s_f * (2.0 * s_t - m_t_z_t) + i_txz_over_w_m_t_z_t) * cos_lambda)
+                            + (s_f * (2.0 * s_t - m_t_z_t) + i_txz_m_t_z_t_over_w) * cos_lambda)
+                    + d_i_a_lambda_x_over_w_d_lambda * (m_t_z_t - s_t) * cos_lambda
                     + d_s_f_cos_lambda_d_lambda * (s_f + i_txz_over_w) * cos_lambda
                     + d_s_f_sin_lambda_d_lambda * i_txx_cos_lambda_over_w_2
-                    - d_i_a_lambda_x_d_lambda * s_t_cos_lambda_over_w_2
-                    - (mu * (s_f * (2.0 * s_t - m_t_z_t) + i_txz_over_w_m_t_z_t)
-                        + inv_w * i_a_lambda_x_m_t_z_t
+                    - (mu * (s_f * (2.0 * s_t - m_t_z_t) + i_txz_m_t_z_t_over_w)
                         + inv_w * i_txx_s_a
                         + inv_w * i_txx_s_f_sin_lambda
+                        + m_t_z_t * i_a_lambda_x_over_w
                         + s_f_cos_lambda * (s_f + i_txz_over_w)
                         - s_t * i_a_lambda_x_over_w)
                         * sin_lambda,
@@ -2171,19 +2159,18 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_lambda
-                    + mu * d_i_txx_s_a_d_lambda
+                mu * d_i_txx_s_a_d_lambda
                     + inv_w
                         * d_mu_d_lambda
-                        * (p.w * (i_a_lambda_x_m_t_z_t + i_txx_s_a)
-                            + i_txz_w_mu_m_t_z_t
+                        * (p.w * (i_txx_s_a + i_a_lambda_x_m_t_z_t)
+                            + w_mu_i_txz_m_t_z_t
                             + (i_txx_i_tzz - i_txz.powi(2)) * cos_lambda)
                     + d_i_a_lambda_z_d_lambda * i_txx_cos_lambda_over_w_2
-                    + d_w_mu_d_lambda * i_txz_over_w_2_m_t_z_t_mu
+                    + d_i_a_lambda_x_over_w_d_lambda * (m_t_z_t_w_mu_2 - i_txz_cos_lambda)
+                    + d_w_mu_d_lambda * i_txz_m_t_z_t_mu_over_w
                     - inv_w
                         * (mu * (i_txx_i_tzz - i_txz.powi(2)) * sin_lambda
-                            + (i_a_lambda_z_i_txx - i_a_lambda_x_i_txz) * sin_lambda)
-                    - d_i_a_lambda_x_d_lambda * i_txz_cos_lambda_over_w_2,
+                            + (i_txx_i_a_lambda_z - i_txz_i_a_lambda_x) * sin_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2198,15 +2185,15 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -2.0 * s_a_g * (s_a + m_t_z_t_sin_lambda),
+                -2.0 * g_s_a * (s_a + m_t_z_t_sin_lambda),
                 0.0,
-                d_cos_lambda_over_w_g_d_g * (s_a_s_t + m_t_z_t_s_f_sin_lambda),
+                d_g_cos_lambda_over_w_d_g * (s_t_s_a + m_t_z_t_s_f_sin_lambda),
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                d_cos_lambda_over_w_g_d_g * (m_t_z_t * (i_a_lambda_z + i_tzz_mu) + i_txz_s_a),
+                d_g_cos_lambda_over_w_d_g * (m_t_z_t * (i_a_lambda_z + i_tzz_mu) + i_txz_s_a),
                 0.0,
                 0.0,
                 0.0,
@@ -2224,42 +2211,42 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -d_m_t_z_t_d_r_r * s_a_g_g_sin_lambda,
+                -d_m_t_z_t_d_r_r * g_g_s_a_sin_lambda,
                 0.0,
-                d_m_t_z_t_d_r_r * cos_lambda_over_w_g_s_f_sin_lambda
-                    + d_s_t_d_r_r * s_a_cos_lambda_over_w_g,
+                d_m_t_z_t_d_r_r * g_cos_lambda_over_w_s_f_sin_lambda
+                    + d_s_t_d_r_r * s_a_g_cos_lambda_over_w,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                cos_lambda_over_w_g * d_m_t_z_t_d_r_r * (i_a_lambda_z + i_tzz_mu),
+                g_cos_lambda_over_w * d_m_t_z_t_d_r_r * (i_a_lambda_z + i_tzz_mu),
                 0.0,
                 d_s_t_d_r_r
-                    * (cos_lambda_over_w * (s_f_cos_lambda + s_t_mu)
-                        - cos_lambda_over_w_mu * (m_t_z_t - s_t))
-                    - cos_lambda_over_w * d_m_t_z_t_d_r_r * (s_f_cos_lambda + s_t_mu),
+                    * (cos_lambda_over_w * (s_f_cos_lambda + mu_s_t)
+                        - mu_cos_lambda_over_w * (m_t_z_t - s_t))
+                    - cos_lambda_over_w * d_m_t_z_t_d_r_r * (s_f_cos_lambda + mu_s_t),
                 0.0,
             ],
             [
-                d_m_phi_phi_d_r_r * k0_delta_delta_g + d_k0_phi_phi_d_r_r * m_delta_delta_g,
+                d_m_phi_phi_d_r_r * g_k0_delta_delta + d_k0_phi_phi_d_r_r * g_m_delta_delta,
                 0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_r_r
-                    + cos_lambda_over_w * d_i_txx_s_a_d_r_r
-                    + d_m_t_z_t_d_r_r * (cos_lambda_mu * (i_txz_over_w - s_f) - s_t_mu_mu)
-                    + d_i_txx_d_r_r * cos_lambda_over_w_2_s_f_sin_lambda
+                cos_lambda_over_w * d_i_txx_s_a_d_r_r
+                    + d_m_t_z_t_d_r_r * ((i_a_lambda_x_over_w - mu_s_f) * cos_lambda - mu_mu_s_t)
+                    + d_i_txx_d_r_r * s_f_sin_lambda_cos_lambda_over_w_2
                     + d_s_t_d_r_r
-                        * ((2.0 * s_f_mu - i_a_lambda_x_over_w) * cos_lambda
-                            + mu.powi(2) * (2.0 * s_t - m_t_z_t)),
+                        * ((2.0 * mu_s_f - i_a_lambda_x_over_w) * cos_lambda
+                            + mu.powi(2) * (2.0 * s_t - m_t_z_t))
+                    + d_i_txz_m_t_z_t_d_r_r * mu_cos_lambda_over_w_2,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_r_r
-                    + mu * d_i_txx_s_a_d_r_r
-                    + inv_w * d_i_txx_d_r_r * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu)
-                    + d_m_t_z_t_d_r_r * i_txz_w_mu_over_w_mu,
+                mu * d_i_txx_s_a_d_r_r
+                    + inv_w * d_i_txx_d_r_r * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda)
+                    + d_m_t_z_t_d_r_r * i_a_lambda_x_w_mu_2_over_w
+                    + d_i_txz_m_t_z_t_d_r_r * w_mu_mu_over_w,
                 0.0,
                 0.0,
                 0.0,
@@ -2268,35 +2255,35 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -d_m_t_z_t_d_m_r * s_a_g_g_sin_lambda,
+                -d_m_t_z_t_d_m_r * g_g_s_a_sin_lambda,
                 0.0,
-                d_m_t_z_t_d_m_r * cos_lambda_over_w_g_s_f_sin_lambda,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0,
-                cos_lambda_over_w_g * d_m_t_z_t_d_m_r * (i_a_lambda_z + i_tzz_mu),
-                0.0,
-                -cos_lambda_over_w * d_m_t_z_t_d_m_r * (s_f_cos_lambda + s_t_mu),
-                0.0,
-            ],
-            [
-                d_m_phi_phi_d_m_r * k0_delta_delta_g + d_k0_phi_phi_d_m_r * m_delta_delta_g,
-                0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_m_r
-                    + cos_lambda_over_w * d_i_txx_s_a_d_m_r
-                    + d_m_t_z_t_d_m_r * (cos_lambda_mu * (i_txz_over_w - s_f) - s_t_mu_mu)
-                    + d_i_txx_d_m_r * cos_lambda_over_w_2_s_f_sin_lambda,
+                d_m_t_z_t_d_m_r * g_cos_lambda_over_w_s_f_sin_lambda,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_m_r
-                    + mu * d_i_txx_s_a_d_m_r
-                    + inv_w * d_i_txx_d_m_r * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu)
-                    + d_m_t_z_t_d_m_r * i_txz_w_mu_over_w_mu,
+                g_cos_lambda_over_w * d_m_t_z_t_d_m_r * (i_a_lambda_z + i_tzz_mu),
+                0.0,
+                -cos_lambda_over_w * d_m_t_z_t_d_m_r * (s_f_cos_lambda + mu_s_t),
+                0.0,
+            ],
+            [
+                d_m_phi_phi_d_m_r * g_k0_delta_delta + d_k0_phi_phi_d_m_r * g_m_delta_delta,
+                0.0,
+                cos_lambda_over_w * d_i_txx_s_a_d_m_r
+                    + d_m_t_z_t_d_m_r * ((i_a_lambda_x_over_w - mu_s_f) * cos_lambda - mu_mu_s_t)
+                    + d_i_txx_d_m_r * s_f_sin_lambda_cos_lambda_over_w_2
+                    + d_i_txz_m_t_z_t_d_m_r * mu_cos_lambda_over_w_2,
+                0.0,
+                0.0,
+            ],
+            [
+                0.0,
+                mu * d_i_txx_s_a_d_m_r
+                    + inv_w * d_i_txx_d_m_r * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda)
+                    + d_m_t_z_t_d_m_r * i_a_lambda_x_w_mu_2_over_w
+                    + d_i_txz_m_t_z_t_d_m_r * w_mu_mu_over_w,
                 0.0,
                 0.0,
                 0.0,
@@ -2307,23 +2294,23 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
             [0.0, 0.0, 0.0, 0.0, 0.0],
             [
                 0.0,
-                d_i_tzz_mu_d_i_rxx * cos_lambda_over_w_g_m_t_z_t,
+                d_i_tzz_mu_d_i_rxx * m_t_z_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
                 0.0,
             ],
             [
-                d_m_delta_delta_d_i_rxx * k0_phi_phi_g + k0_delta_delta_g,
+                d_m_delta_delta_d_i_rxx * g_k0_phi_phi + g_k0_delta_delta,
                 0.0,
-                cos_lambda_over_w * d_i_txx_s_a_d_i_rxx + cos_lambda_over_w_2_s_f_sin_lambda,
+                cos_lambda_over_w * d_i_txx_s_a_d_i_rxx + s_f_sin_lambda_cos_lambda_over_w_2,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
                 mu * d_i_txx_s_a_d_i_rxx
-                    + inv_w * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu)
-                    + i_txx_cos_lambda_over_w_2_mu,
+                    + inv_w * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda)
+                    + mu_i_txx_cos_lambda_over_w_2,
                 0.0,
                 0.0,
                 0.0,
@@ -2337,21 +2324,21 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
             ],
         ],
         [
-            [0.0, 0.0, d_s_t_d_i_ryy * s_a_cos_lambda_over_w_g, 0.0, 0.0],
+            [0.0, 0.0, d_s_t_d_i_ryy * s_a_g_cos_lambda_over_w, 0.0, 0.0],
             [
                 0.0,
                 0.0,
                 0.0,
                 d_s_t_d_i_ryy
-                    * (cos_lambda_over_w * (s_f_cos_lambda + s_t_mu)
-                        - cos_lambda_over_w_mu * (m_t_z_t - s_t)),
+                    * (cos_lambda_over_w * (s_f_cos_lambda + mu_s_t)
+                        - mu_cos_lambda_over_w * (m_t_z_t - s_t)),
                 0.0,
             ],
             [
                 0.0,
                 0.0,
                 d_s_t_d_i_ryy
-                    * ((2.0 * s_f_mu - i_a_lambda_x_over_w) * cos_lambda
+                    * ((2.0 * mu_s_f - i_a_lambda_x_over_w) * cos_lambda
                         + mu.powi(2) * (2.0 * s_t - m_t_z_t)),
                 0.0,
                 0.0,
@@ -2361,37 +2348,38 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -d_s_a_d_x_b * (s_a_g_g + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda)),
+                -d_s_a_d_x_b * (g_g_s_a + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda)),
                 0.0,
-                d_s_a_d_x_b * s_t_cos_lambda_over_w_g,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0,
-                d_i_txz_d_x_b * s_a_cos_lambda_over_w_g
-                    + d_s_a_d_x_b * i_txz_cos_lambda_over_w_g
-                    + d_i_tzz_mu_d_x_b * cos_lambda_over_w_g_m_t_z_t,
-                0.0,
+                d_s_a_d_x_b * s_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
             ],
             [
-                d_m_delta_delta_d_x_b * k0_phi_phi_g + d_k0_delta_delta_d_x_b * m_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_x_b * k0_phi_delta_g
-                    - 2.0 * d_k0_phi_delta_d_x_b * m_phi_delta_g,
+                0.0,
+                d_i_txz_d_x_b * s_a_g_cos_lambda_over_w
+                    + d_s_a_d_x_b * i_txz_g_cos_lambda_over_w
+                    + d_i_tzz_mu_d_x_b * m_t_z_t_g_cos_lambda_over_w,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                d_m_delta_delta_d_x_b * g_k0_phi_phi + d_k0_delta_delta_d_x_b * g_m_phi_phi
+                    - 2.0 * d_m_phi_delta_d_x_b * g_k0_phi_delta
+                    - 2.0 * d_k0_phi_delta_d_x_b * g_m_phi_delta,
                 0.0,
                 cos_lambda_over_w * d_i_txx_s_a_d_x_b
-                    + d_i_txz_over_w_d_x_b * (s_f_cos_lambda + m_t_z_t_mu) * cos_lambda,
+                    + d_i_txz_d_x_b * s_f_cos_lambda_cos_lambda_over_w_2
+                    + d_i_txz_m_t_z_t_d_x_b * mu_cos_lambda_over_w_2,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
                 mu * d_i_txx_s_a_d_x_b
-                    + d_i_tzz_d_x_b * i_txx_cos_lambda_over_w_2_mu
-                    + d_i_txz_over_w_d_x_b
-                        * (mu * (m_t_z_t_w_mu - 2.0 * i_txz_cos_lambda) - i_a_lambda_x_cos_lambda),
+                    + d_i_tzz_d_x_b * mu_i_txx_cos_lambda_over_w_2
+                    + d_i_txz_m_t_z_t_d_x_b * w_mu_mu_over_w
+                    - inv_w * d_i_txz_d_x_b * (2.0 * i_txz_mu_cos_lambda + i_a_lambda_x_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2406,40 +2394,39 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -d_m_t_z_t_d_z_b * s_a_g_g_sin_lambda,
+                -d_m_t_z_t_d_z_b * g_g_s_a_sin_lambda,
                 0.0,
-                d_m_t_z_t_d_z_b * cos_lambda_over_w_g_s_f_sin_lambda,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0,
-                cos_lambda_over_w_g * d_m_t_z_t_d_z_b * (i_a_lambda_z + i_tzz_mu)
-                    + d_i_txz_d_z_b * s_a_cos_lambda_over_w_g,
-                0.0,
-                -cos_lambda_over_w * d_m_t_z_t_d_z_b * (s_f_cos_lambda + s_t_mu),
-                0.0,
-            ],
-            [
-                d_m_phi_phi_d_z_b * k0_delta_delta_g + d_k0_phi_phi_d_z_b * m_delta_delta_g
-                    - 2.0 * d_m_phi_delta_d_z_b * k0_phi_delta_g,
-                0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_z_b
-                    + cos_lambda_over_w * d_i_txx_s_a_d_z_b
-                    + d_m_t_z_t_d_z_b * (cos_lambda_mu * (i_txz_over_w - s_f) - s_t_mu_mu)
-                    + d_i_txx_d_z_b * cos_lambda_over_w_2_s_f_sin_lambda
-                    + d_i_txz_over_w_d_z_b * (s_f_cos_lambda + m_t_z_t_mu) * cos_lambda,
+                d_m_t_z_t_d_z_b * g_cos_lambda_over_w_s_f_sin_lambda,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_z_b
-                    + mu * d_i_txx_s_a_d_z_b
-                    + inv_w * d_i_txx_d_z_b * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu)
-                    + d_m_t_z_t_d_z_b * i_txz_w_mu_over_w_mu
-                    + d_i_txz_over_w_d_z_b
-                        * (mu * (m_t_z_t_w_mu - 2.0 * i_txz_cos_lambda) - i_a_lambda_x_cos_lambda),
+                g_cos_lambda_over_w * d_m_t_z_t_d_z_b * (i_a_lambda_z + i_tzz_mu)
+                    + d_i_txz_d_z_b * s_a_g_cos_lambda_over_w,
+                0.0,
+                -cos_lambda_over_w * d_m_t_z_t_d_z_b * (s_f_cos_lambda + mu_s_t),
+                0.0,
+            ],
+            [
+                d_m_phi_phi_d_z_b * g_k0_delta_delta + d_k0_phi_phi_d_z_b * g_m_delta_delta
+                    - 2.0 * d_m_phi_delta_d_z_b * g_k0_phi_delta,
+                0.0,
+                cos_lambda_over_w * d_i_txx_s_a_d_z_b
+                    + d_m_t_z_t_d_z_b * ((i_a_lambda_x_over_w - mu_s_f) * cos_lambda - mu_mu_s_t)
+                    + d_i_txx_d_z_b * s_f_sin_lambda_cos_lambda_over_w_2
+                    + d_i_txz_d_z_b * s_f_cos_lambda_cos_lambda_over_w_2
+                    + d_i_txz_m_t_z_t_d_z_b * mu_cos_lambda_over_w_2,
+                0.0,
+                0.0,
+            ],
+            [
+                0.0,
+                mu * d_i_txx_s_a_d_z_b
+                    + inv_w * d_i_txx_d_z_b * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda)
+                    + d_m_t_z_t_d_z_b * i_a_lambda_x_w_mu_2_over_w
+                    + d_i_txz_m_t_z_t_d_z_b * w_mu_mu_over_w
+                    - inv_w * d_i_txz_d_z_b * (2.0 * i_txz_mu_cos_lambda + i_a_lambda_x_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2454,49 +2441,48 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -(d_m_t_z_t_d_m_b * s_a_g_g_sin_lambda
-                    + d_s_a_d_m_b * (s_a_g_g + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
+                -(d_m_t_z_t_d_m_b * g_g_s_a_sin_lambda
+                    + d_s_a_d_m_b * (g_g_s_a + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
                 0.0,
-                d_m_t_z_t_d_m_b * cos_lambda_over_w_g_s_f_sin_lambda
-                    + d_s_a_d_m_b * s_t_cos_lambda_over_w_g,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0,
-                cos_lambda_over_w_g * d_m_t_z_t_d_m_b * (i_a_lambda_z + i_tzz_mu)
-                    + d_i_txz_d_m_b * s_a_cos_lambda_over_w_g
-                    + d_i_tzz_mu_d_m_b * cos_lambda_over_w_g_m_t_z_t
-                    + d_s_a_d_m_b * i_txz_cos_lambda_over_w_g,
-                0.0,
-                -cos_lambda_over_w * d_m_t_z_t_d_m_b * (s_f_cos_lambda + s_t_mu),
-                0.0,
-            ],
-            [
-                d_m_phi_phi_d_m_b * k0_delta_delta_g
-                    + d_m_delta_delta_d_m_b * k0_phi_phi_g
-                    + d_k0_phi_phi_d_m_b * m_delta_delta_g
-                    + d_k0_delta_delta_d_m_b * m_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_m_b * k0_phi_delta_g
-                    - 2.0 * d_k0_phi_delta_d_m_b * m_phi_delta_g,
-                0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_m_b
-                    + cos_lambda_over_w * d_i_txx_s_a_d_m_b
-                    + d_m_t_z_t_d_m_b * (cos_lambda_mu * (i_txz_over_w - s_f) - s_t_mu_mu)
-                    + d_i_txz_over_w_d_m_b * (s_f_cos_lambda + m_t_z_t_mu) * cos_lambda
-                    + d_i_txx_d_m_b * cos_lambda_over_w_2_s_f_sin_lambda,
+                d_m_t_z_t_d_m_b * g_cos_lambda_over_w_s_f_sin_lambda
+                    + d_s_a_d_m_b * s_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_m_b
-                    + mu * d_i_txx_s_a_d_m_b
-                    + inv_w * d_i_txx_d_m_b * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu)
-                    + d_m_t_z_t_d_m_b * i_txz_w_mu_over_w_mu
-                    + d_i_txz_over_w_d_m_b
-                        * (mu * (m_t_z_t_w_mu - 2.0 * i_txz_cos_lambda) - i_a_lambda_x_cos_lambda)
-                    + d_i_tzz_d_m_b * i_txx_cos_lambda_over_w_2_mu,
+                g_cos_lambda_over_w * d_m_t_z_t_d_m_b * (i_a_lambda_z + i_tzz_mu)
+                    + d_i_tzz_mu_d_m_b * m_t_z_t_g_cos_lambda_over_w
+                    + d_i_txz_d_m_b * s_a_g_cos_lambda_over_w
+                    + d_s_a_d_m_b * i_txz_g_cos_lambda_over_w,
+                0.0,
+                -cos_lambda_over_w * d_m_t_z_t_d_m_b * (s_f_cos_lambda + mu_s_t),
+                0.0,
+            ],
+            [
+                d_m_phi_phi_d_m_b * g_k0_delta_delta
+                    + d_m_delta_delta_d_m_b * g_k0_phi_phi
+                    + d_k0_phi_phi_d_m_b * g_m_delta_delta
+                    + d_k0_delta_delta_d_m_b * g_m_phi_phi
+                    - 2.0 * d_m_phi_delta_d_m_b * g_k0_phi_delta
+                    - 2.0 * d_k0_phi_delta_d_m_b * g_m_phi_delta,
+                0.0,
+                cos_lambda_over_w * d_i_txx_s_a_d_m_b
+                    + d_i_txz_m_t_z_t_d_m_b * mu_cos_lambda_over_w_2
+                    + d_m_t_z_t_d_m_b * ((i_a_lambda_x_over_w - mu_s_f) * cos_lambda - mu_mu_s_t)
+                    + d_i_txx_d_m_b * s_f_sin_lambda_cos_lambda_over_w_2
+                    + d_i_txz_d_m_b * s_f_cos_lambda_cos_lambda_over_w_2,
+                0.0,
+                0.0,
+            ],
+            [
+                0.0,
+                mu * d_i_txx_s_a_d_m_b
+                    + inv_w * d_i_txx_d_m_b * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda)
+                    + d_i_txz_m_t_z_t_d_m_b * w_mu_mu_over_w
+                    + d_m_t_z_t_d_m_b * i_a_lambda_x_w_mu_2_over_w
+                    + d_i_tzz_d_m_b * mu_i_txx_cos_lambda_over_w_2
+                    - inv_w * d_i_txz_d_m_b * (2.0 * i_txz_mu_cos_lambda + i_a_lambda_x_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2514,15 +2500,15 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
             [0.0, 0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0, 0.0],
             [
-                k0_delta_delta_g,
+                g_k0_delta_delta,
                 0.0,
-                cos_lambda_over_w * d_i_txx_s_a_d_i_bxx + cos_lambda_over_w_2_s_f_sin_lambda,
+                cos_lambda_over_w * d_i_txx_s_a_d_i_bxx + s_f_sin_lambda_cos_lambda_over_w_2,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_txx_s_a_d_i_bxx + inv_w * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu),
+                mu * d_i_txx_s_a_d_i_bxx + inv_w * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2540,28 +2526,30 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
             [0.0, 0.0, 0.0, 0.0, 0.0],
             [
                 0.0,
-                d_i_tzz_mu_d_i_bzz * cos_lambda_over_w_g_m_t_z_t,
+                d_i_tzz_mu_d_i_bzz * m_t_z_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [d_m_delta_delta_d_i_bzz * k0_phi_phi_g, 0.0, 0.0, 0.0, 0.0],
-            [0.0, i_txx_cos_lambda_over_w_2_mu, 0.0, 0.0, 0.0],
+            [d_m_delta_delta_d_i_bzz * g_k0_phi_phi, 0.0, 0.0, 0.0, 0.0],
+            [0.0, mu_i_txx_cos_lambda_over_w_2, 0.0, 0.0, 0.0],
             [m_phi_phi * d_m_delta_delta_d_i_bzz, 0.0, 0.0, 0.0, 0.0],
         ],
         [
             [0.0, 0.0, 0.0, 0.0, 0.0],
-            [0.0, s_a_cos_lambda_over_w_g, 0.0, 0.0, 0.0],
+            [0.0, s_a_g_cos_lambda_over_w, 0.0, 0.0, 0.0],
             [
-                -2.0 * d_m_phi_delta_d_i_bxz * k0_phi_delta_g,
+                -2.0 * d_m_phi_delta_d_i_bxz * g_k0_phi_delta,
                 0.0,
-                d_i_txz_over_w_d_i_bxz * (s_f_cos_lambda + m_t_z_t_mu) * cos_lambda,
+                d_i_txz_m_t_z_t_d_i_bxz * mu_cos_lambda_over_w_2
+                    + s_f_cos_lambda_cos_lambda_over_w_2,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                inv_w * (mu * (m_t_z_t_w_mu - 2.0 * i_txz_cos_lambda) - i_a_lambda_x_cos_lambda),
+                d_i_txz_m_t_z_t_d_i_bxz * w_mu_mu_over_w
+                    - inv_w * (2.0 * i_txz_mu_cos_lambda + i_a_lambda_x_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2576,43 +2564,42 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -d_s_a_d_x_h * (s_a_g_g + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda)),
+                -d_s_a_d_x_h * (g_g_s_a + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda)),
                 0.0,
-                d_s_a_d_x_h * s_t_cos_lambda_over_w_g,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0,
-                d_i_tzz_mu_d_x_h * cos_lambda_over_w_g_m_t_z_t
-                    + d_i_txz_d_x_h * s_a_cos_lambda_over_w_g
-                    + d_i_a_lambda_z_d_x_h * cos_lambda_over_w_g_m_t_z_t
-                    + d_s_a_d_x_h * i_txz_cos_lambda_over_w_g,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                d_m_delta_delta_d_x_h * k0_phi_phi_g + d_k0_delta_delta_d_x_h * m_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_x_h * k0_phi_delta_g
-                    - 2.0 * d_k0_phi_delta_d_x_h * m_phi_delta_g,
-                0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_x_h
-                    + cos_lambda_over_w * d_i_txx_s_a_d_x_h
-                    + d_i_txz_over_w_d_x_h * (s_f_cos_lambda + m_t_z_t_mu) * cos_lambda
-                    - d_i_a_lambda_x_d_x_h * s_t_cos_lambda_over_w_2,
+                d_s_a_d_x_h * s_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_x_h
-                    + mu * d_i_txx_s_a_d_x_h
-                    + d_i_txz_over_w_d_x_h
-                        * (mu * (m_t_z_t_w_mu - 2.0 * i_txz_cos_lambda) - i_a_lambda_x_cos_lambda)
-                    + d_i_tzz_d_x_h * i_txx_cos_lambda_over_w_2_mu
+                d_i_tzz_mu_d_x_h * m_t_z_t_g_cos_lambda_over_w
+                    + d_i_txz_d_x_h * s_a_g_cos_lambda_over_w
+                    + d_i_a_lambda_z_d_x_h * m_t_z_t_g_cos_lambda_over_w
+                    + d_s_a_d_x_h * i_txz_g_cos_lambda_over_w,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                d_m_delta_delta_d_x_h * g_k0_phi_phi + d_k0_delta_delta_d_x_h * g_m_phi_phi
+                    - 2.0 * d_m_phi_delta_d_x_h * g_k0_phi_delta
+                    - 2.0 * d_k0_phi_delta_d_x_h * g_m_phi_delta,
+                0.0,
+                cos_lambda_over_w * d_i_txx_s_a_d_x_h
+                    + d_i_txz_m_t_z_t_d_x_h * mu_cos_lambda_over_w_2
+                    + d_i_a_lambda_x_over_w_d_x_h * (m_t_z_t - s_t) * cos_lambda
+                    + d_i_txz_d_x_h * s_f_cos_lambda_cos_lambda_over_w_2,
+                0.0,
+                0.0,
+            ],
+            [
+                0.0,
+                mu * d_i_txx_s_a_d_x_h
+                    + d_i_txz_m_t_z_t_d_x_h * w_mu_mu_over_w
+                    + d_i_a_lambda_x_over_w_d_x_h * (m_t_z_t_w_mu_2 - i_txz_cos_lambda)
+                    + d_i_tzz_d_x_h * mu_i_txx_cos_lambda_over_w_2
                     + d_i_a_lambda_z_d_x_h * i_txx_cos_lambda_over_w_2
-                    - d_i_a_lambda_x_d_x_h * i_txz_cos_lambda_over_w_2,
+                    - inv_w * d_i_txz_d_x_h * (2.0 * i_txz_mu_cos_lambda + i_a_lambda_x_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2627,51 +2614,50 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -(d_m_t_z_t_d_z_h * s_a_g_g_sin_lambda
-                    + d_s_a_d_z_h * (s_a_g_g + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
+                -(d_m_t_z_t_d_z_h * g_g_s_a_sin_lambda
+                    + d_s_a_d_z_h * (g_g_s_a + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
                 0.0,
-                d_m_t_z_t_d_z_h * cos_lambda_over_w_g_s_f_sin_lambda
-                    + d_s_a_d_z_h * s_t_cos_lambda_over_w_g,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0,
-                cos_lambda_over_w_g * d_m_t_z_t_d_z_h * (i_a_lambda_z + i_tzz_mu)
-                    + d_i_txz_d_z_h * s_a_cos_lambda_over_w_g
-                    + d_i_a_lambda_z_d_z_h * cos_lambda_over_w_g_m_t_z_t
-                    + d_s_a_d_z_h * i_txz_cos_lambda_over_w_g,
-                0.0,
-                -cos_lambda_over_w * d_m_t_z_t_d_z_h * (s_f_cos_lambda + s_t_mu),
-                0.0,
-            ],
-            [
-                d_m_phi_phi_d_z_h * k0_delta_delta_g
-                    + d_m_delta_delta_d_z_h * k0_phi_phi_g
-                    + d_k0_phi_phi_d_z_h * m_delta_delta_g
-                    + d_k0_delta_delta_d_z_h * m_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_z_h * k0_phi_delta_g
-                    - 2.0 * d_k0_phi_delta_d_z_h * m_phi_delta_g,
-                0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_z_h
-                    + cos_lambda_over_w * d_i_txx_s_a_d_z_h
-                    + d_i_txz_over_w_d_z_h * (s_f_cos_lambda + m_t_z_t_mu) * cos_lambda
-                    + d_m_t_z_t_d_z_h * (cos_lambda_mu * (i_txz_over_w - s_f) - s_t_mu_mu)
-                    + d_i_txx_d_z_h * cos_lambda_over_w_2_s_f_sin_lambda
-                    - d_i_a_lambda_x_d_z_h * s_t_cos_lambda_over_w_2,
+                d_m_t_z_t_d_z_h * g_cos_lambda_over_w_s_f_sin_lambda
+                    + d_s_a_d_z_h * s_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_z_h
-                    + mu * d_i_txx_s_a_d_z_h
-                    + inv_w * d_i_txx_d_z_h * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu)
-                    + d_i_txz_over_w_d_z_h
-                        * (mu * (m_t_z_t_w_mu - 2.0 * i_txz_cos_lambda) - i_a_lambda_x_cos_lambda)
-                    + d_m_t_z_t_d_z_h * i_txz_w_mu_over_w_mu
+                g_cos_lambda_over_w * d_m_t_z_t_d_z_h * (i_a_lambda_z + i_tzz_mu)
+                    + d_i_txz_d_z_h * s_a_g_cos_lambda_over_w
+                    + d_i_a_lambda_z_d_z_h * m_t_z_t_g_cos_lambda_over_w
+                    + d_s_a_d_z_h * i_txz_g_cos_lambda_over_w,
+                0.0,
+                -cos_lambda_over_w * d_m_t_z_t_d_z_h * (s_f_cos_lambda + mu_s_t),
+                0.0,
+            ],
+            [
+                d_m_phi_phi_d_z_h * g_k0_delta_delta
+                    + d_m_delta_delta_d_z_h * g_k0_phi_phi
+                    + d_k0_phi_phi_d_z_h * g_m_delta_delta
+                    + d_k0_delta_delta_d_z_h * g_m_phi_phi
+                    - 2.0 * d_m_phi_delta_d_z_h * g_k0_phi_delta
+                    - 2.0 * d_k0_phi_delta_d_z_h * g_m_phi_delta,
+                0.0,
+                cos_lambda_over_w * d_i_txx_s_a_d_z_h
+                    + d_i_txz_m_t_z_t_d_z_h * mu_cos_lambda_over_w_2
+                    + d_i_a_lambda_x_over_w_d_z_h * (m_t_z_t - s_t) * cos_lambda
+                    + d_m_t_z_t_d_z_h * ((i_a_lambda_x_over_w - mu_s_f) * cos_lambda - mu_mu_s_t)
+                    + d_i_txx_d_z_h * s_f_sin_lambda_cos_lambda_over_w_2
+                    + d_i_txz_d_z_h * s_f_cos_lambda_cos_lambda_over_w_2,
+                0.0,
+                0.0,
+            ],
+            [
+                0.0,
+                mu * d_i_txx_s_a_d_z_h
+                    + inv_w * d_i_txx_d_z_h * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda)
+                    + d_i_txz_m_t_z_t_d_z_h * w_mu_mu_over_w
+                    + d_i_a_lambda_x_over_w_d_z_h * (m_t_z_t_w_mu_2 - i_txz_cos_lambda)
+                    + d_m_t_z_t_d_z_h * i_a_lambda_x_w_mu_2_over_w
                     + d_i_a_lambda_z_d_z_h * i_txx_cos_lambda_over_w_2
-                    - d_i_a_lambda_x_d_z_h * i_txz_cos_lambda_over_w_2,
+                    - inv_w * d_i_txz_d_z_h * (2.0 * i_txz_mu_cos_lambda + i_a_lambda_x_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2687,53 +2673,52 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -(d_m_t_z_t_d_m_h * s_a_g_g_sin_lambda
-                    + d_s_a_d_m_h * (s_a_g_g + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
+                -(d_m_t_z_t_d_m_h * g_g_s_a_sin_lambda
+                    + d_s_a_d_m_h * (g_g_s_a + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
                 0.0,
-                d_m_t_z_t_d_m_h * cos_lambda_over_w_g_s_f_sin_lambda
-                    + d_s_a_d_m_h * s_t_cos_lambda_over_w_g,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0,
-                cos_lambda_over_w_g * d_m_t_z_t_d_m_h * (i_a_lambda_z + i_tzz_mu)
-                    + d_i_tzz_mu_d_m_h * cos_lambda_over_w_g_m_t_z_t
-                    + d_i_txz_d_m_h * s_a_cos_lambda_over_w_g
-                    + d_i_a_lambda_z_d_m_h * cos_lambda_over_w_g_m_t_z_t
-                    + d_s_a_d_m_h * i_txz_cos_lambda_over_w_g,
-                0.0,
-                -cos_lambda_over_w * d_m_t_z_t_d_m_h * (s_f_cos_lambda + s_t_mu),
-                0.0,
-            ],
-            [
-                d_m_phi_phi_d_m_h * k0_delta_delta_g
-                    + d_m_delta_delta_d_m_h * k0_phi_phi_g
-                    + d_k0_phi_phi_d_m_h * m_delta_delta_g
-                    + d_k0_delta_delta_d_m_h * m_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_m_h * k0_phi_delta_g
-                    - 2.0 * d_k0_phi_delta_d_m_h * m_phi_delta_g,
-                0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_m_h
-                    + cos_lambda_over_w * d_i_txx_s_a_d_m_h
-                    + d_i_txz_over_w_d_m_h * (s_f_cos_lambda + m_t_z_t_mu) * cos_lambda
-                    + d_m_t_z_t_d_m_h * (cos_lambda_mu * (i_txz_over_w - s_f) - s_t_mu_mu)
-                    + d_i_txx_d_m_h * cos_lambda_over_w_2_s_f_sin_lambda
-                    - d_i_a_lambda_x_d_m_h * s_t_cos_lambda_over_w_2,
+                d_m_t_z_t_d_m_h * g_cos_lambda_over_w_s_f_sin_lambda
+                    + d_s_a_d_m_h * s_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_m_h
-                    + mu * d_i_txx_s_a_d_m_h
-                    + inv_w * d_i_txx_d_m_h * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu)
-                    + d_i_txz_over_w_d_m_h
-                        * (mu * (m_t_z_t_w_mu - 2.0 * i_txz_cos_lambda) - i_a_lambda_x_cos_lambda)
-                    + d_m_t_z_t_d_m_h * i_txz_w_mu_over_w_mu
-                    + d_i_tzz_d_m_h * i_txx_cos_lambda_over_w_2_mu
+                g_cos_lambda_over_w * d_m_t_z_t_d_m_h * (i_a_lambda_z + i_tzz_mu)
+                    + d_i_tzz_mu_d_m_h * m_t_z_t_g_cos_lambda_over_w
+                    + d_i_txz_d_m_h * s_a_g_cos_lambda_over_w
+                    + d_i_a_lambda_z_d_m_h * m_t_z_t_g_cos_lambda_over_w
+                    + d_s_a_d_m_h * i_txz_g_cos_lambda_over_w,
+                0.0,
+                -cos_lambda_over_w * d_m_t_z_t_d_m_h * (s_f_cos_lambda + mu_s_t),
+                0.0,
+            ],
+            [
+                d_m_phi_phi_d_m_h * g_k0_delta_delta
+                    + d_m_delta_delta_d_m_h * g_k0_phi_phi
+                    + d_k0_phi_phi_d_m_h * g_m_delta_delta
+                    + d_k0_delta_delta_d_m_h * g_m_phi_phi
+                    - 2.0 * d_m_phi_delta_d_m_h * g_k0_phi_delta
+                    - 2.0 * d_k0_phi_delta_d_m_h * g_m_phi_delta,
+                0.0,
+                cos_lambda_over_w * d_i_txx_s_a_d_m_h
+                    + d_i_txz_m_t_z_t_d_m_h * mu_cos_lambda_over_w_2
+                    + d_i_a_lambda_x_over_w_d_m_h * (m_t_z_t - s_t) * cos_lambda
+                    + d_m_t_z_t_d_m_h * ((i_a_lambda_x_over_w - mu_s_f) * cos_lambda - mu_mu_s_t)
+                    + d_i_txx_d_m_h * s_f_sin_lambda_cos_lambda_over_w_2
+                    + d_i_txz_d_m_h * s_f_cos_lambda_cos_lambda_over_w_2,
+                0.0,
+                0.0,
+            ],
+            [
+                0.0,
+                mu * d_i_txx_s_a_d_m_h
+                    + inv_w * d_i_txx_d_m_h * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda)
+                    + d_i_txz_m_t_z_t_d_m_h * w_mu_mu_over_w
+                    + d_i_a_lambda_x_over_w_d_m_h * (m_t_z_t_w_mu_2 - i_txz_cos_lambda)
+                    + d_m_t_z_t_d_m_h * i_a_lambda_x_w_mu_2_over_w
+                    + d_i_tzz_d_m_h * mu_i_txx_cos_lambda_over_w_2
                     + d_i_a_lambda_z_d_m_h * i_txx_cos_lambda_over_w_2
-                    - d_i_a_lambda_x_d_m_h * i_txz_cos_lambda_over_w_2,
+                    - inv_w * d_i_txz_d_m_h * (2.0 * i_txz_mu_cos_lambda + i_a_lambda_x_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2751,22 +2736,20 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
             [0.0, 0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0, 0.0],
             [
-                k0_delta_delta_g + d_m_delta_delta_d_i_hxx * k0_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_i_hxx * k0_phi_delta_g,
+                g_k0_delta_delta + d_m_delta_delta_d_i_hxx * g_k0_phi_phi
+                    - 2.0 * d_m_phi_delta_d_i_hxx * g_k0_phi_delta,
                 0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_i_hxx
-                    + cos_lambda_over_w * d_i_txx_s_a_d_i_hxx
-                    + cos_lambda_over_w_2_s_f_sin_lambda
-                    - d_i_a_lambda_x_d_i_hxx * s_t_cos_lambda_over_w_2,
+                cos_lambda_over_w * d_i_txx_s_a_d_i_hxx
+                    + d_i_a_lambda_x_over_w_d_i_hxx * (m_t_z_t - s_t) * cos_lambda
+                    + s_f_sin_lambda_cos_lambda_over_w_2,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_i_hxx
-                    + mu * d_i_txx_s_a_d_i_hxx
-                    + inv_w * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu)
-                    - d_i_a_lambda_x_d_i_hxx * i_txz_cos_lambda_over_w_2,
+                mu * d_i_txx_s_a_d_i_hxx
+                    + inv_w * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda)
+                    + d_i_a_lambda_x_over_w_d_i_hxx * (m_t_z_t_w_mu_2 - i_txz_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2791,16 +2774,16 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
             [0.0, 0.0, 0.0, 0.0, 0.0],
             [
                 0.0,
-                d_i_tzz_mu_d_i_hzz * cos_lambda_over_w_g_m_t_z_t
-                    + d_i_a_lambda_z_d_i_hzz * cos_lambda_over_w_g_m_t_z_t,
+                d_i_tzz_mu_d_i_hzz * m_t_z_t_g_cos_lambda_over_w
+                    + d_i_a_lambda_z_d_i_hzz * m_t_z_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [d_m_delta_delta_d_i_hzz * k0_phi_phi_g, 0.0, 0.0, 0.0, 0.0],
+            [d_m_delta_delta_d_i_hzz * g_k0_phi_phi, 0.0, 0.0, 0.0, 0.0],
             [
                 0.0,
-                i_txx_cos_lambda_over_w_2_mu + d_i_a_lambda_z_d_i_hzz * i_txx_cos_lambda_over_w_2,
+                mu_i_txx_cos_lambda_over_w_2 + d_i_a_lambda_z_d_i_hzz * i_txx_cos_lambda_over_w_2,
                 0.0,
                 0.0,
                 0.0,
@@ -2811,28 +2794,27 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
             [0.0, 0.0, 0.0, 0.0, 0.0],
             [
                 0.0,
-                s_a_cos_lambda_over_w_g + d_i_a_lambda_z_d_i_hxz * cos_lambda_over_w_g_m_t_z_t,
+                s_a_g_cos_lambda_over_w + d_i_a_lambda_z_d_i_hxz * m_t_z_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
                 0.0,
             ],
             [
-                d_m_delta_delta_d_i_hxz * k0_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_i_hxz * k0_phi_delta_g,
+                d_m_delta_delta_d_i_hxz * g_k0_phi_phi
+                    - 2.0 * d_m_phi_delta_d_i_hxz * g_k0_phi_delta,
                 0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_i_hxz
-                    + d_i_txz_over_w_d_i_hxz * (s_f_cos_lambda + m_t_z_t_mu) * cos_lambda
-                    - d_i_a_lambda_x_d_i_hxz * s_t_cos_lambda_over_w_2,
+                d_i_txz_m_t_z_t_d_i_hxz * mu_cos_lambda_over_w_2
+                    + d_i_a_lambda_x_over_w_d_i_hxz * (m_t_z_t - s_t) * cos_lambda
+                    + s_f_cos_lambda_cos_lambda_over_w_2,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_i_hxz
-                    + inv_w
-                        * (mu * (m_t_z_t_w_mu - 2.0 * i_txz_cos_lambda) - i_a_lambda_x_cos_lambda)
+                d_i_txz_m_t_z_t_d_i_hxz * w_mu_mu_over_w
+                    + d_i_a_lambda_x_over_w_d_i_hxz * (m_t_z_t_w_mu_2 - i_txz_cos_lambda)
                     + d_i_a_lambda_z_d_i_hxz * i_txx_cos_lambda_over_w_2
-                    - d_i_a_lambda_x_d_i_hxz * i_txz_cos_lambda_over_w_2,
+                    - inv_w * (2.0 * i_txz_mu_cos_lambda + i_a_lambda_x_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2847,63 +2829,62 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -(d_m_t_z_t_d_r_f * s_a_g_g_sin_lambda
-                    + d_s_a_d_r_f * (s_a_g_g + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
+                -(d_m_t_z_t_d_r_f * g_g_s_a_sin_lambda
+                    + d_s_a_d_r_f * (g_g_s_a + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
                 0.0,
-                d_s_f_sin_lambda_d_r_f * cos_lambda_over_w_g_m_t_z_t
-                    + d_m_t_z_t_d_r_f * cos_lambda_over_w_g_s_f_sin_lambda
-                    + d_s_t_d_r_f * s_a_cos_lambda_over_w_g
-                    + d_s_a_d_r_f * s_t_cos_lambda_over_w_g,
+                d_s_f_sin_lambda_d_r_f * m_t_z_t_g_cos_lambda_over_w
+                    + d_m_t_z_t_d_r_f * g_cos_lambda_over_w_s_f_sin_lambda
+                    + d_s_t_d_r_f * s_a_g_cos_lambda_over_w
+                    + d_s_a_d_r_f * s_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                cos_lambda_over_w_g * d_m_t_z_t_d_r_f * (i_a_lambda_z + i_tzz_mu)
-                    + d_i_txz_d_r_f * s_a_cos_lambda_over_w_g
-                    + d_i_a_lambda_z_d_r_f * cos_lambda_over_w_g_m_t_z_t
-                    + d_s_a_d_r_f * i_txz_cos_lambda_over_w_g,
+                g_cos_lambda_over_w * d_m_t_z_t_d_r_f * (i_a_lambda_z + i_tzz_mu)
+                    + d_i_txz_d_r_f * s_a_g_cos_lambda_over_w
+                    + d_i_a_lambda_z_d_r_f * m_t_z_t_g_cos_lambda_over_w
+                    + d_s_a_d_r_f * i_txz_g_cos_lambda_over_w,
                 0.0,
                 d_s_t_d_r_f
-                    * (cos_lambda_over_w * (s_f_cos_lambda + s_t_mu)
-                        - cos_lambda_over_w_mu * (m_t_z_t - s_t))
+                    * (cos_lambda_over_w * (s_f_cos_lambda + mu_s_t)
+                        - mu_cos_lambda_over_w * (m_t_z_t - s_t))
                     - cos_lambda_over_w * d_s_f_cos_lambda_d_r_f * (m_t_z_t - s_t)
-                    - cos_lambda_over_w * d_m_t_z_t_d_r_f * (s_f_cos_lambda + s_t_mu),
+                    - cos_lambda_over_w * d_m_t_z_t_d_r_f * (s_f_cos_lambda + mu_s_t),
                 0.0,
             ],
             [
-                d_m_phi_phi_d_r_f * k0_delta_delta_g
-                    + d_m_delta_delta_d_r_f * k0_phi_phi_g
-                    + d_k0_phi_phi_d_r_f * m_delta_delta_g
-                    + d_k0_delta_delta_d_r_f * m_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_r_f * k0_phi_delta_g
-                    - 2.0 * d_k0_phi_delta_d_r_f * m_phi_delta_g,
+                d_m_phi_phi_d_r_f * g_k0_delta_delta
+                    + d_m_delta_delta_d_r_f * g_k0_phi_phi
+                    + d_k0_phi_phi_d_r_f * g_m_delta_delta
+                    + d_k0_delta_delta_d_r_f * g_m_phi_phi
+                    - 2.0 * d_m_phi_delta_d_r_f * g_k0_phi_delta
+                    - 2.0 * d_k0_phi_delta_d_r_f * g_m_phi_delta,
                 0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_r_f
-                    + cos_lambda_over_w * d_i_txx_s_a_d_r_f
-                    + d_i_txz_over_w_d_r_f * (s_f_cos_lambda + m_t_z_t_mu) * cos_lambda
+                cos_lambda_over_w * d_i_txx_s_a_d_r_f
+                    + d_i_txz_m_t_z_t_d_r_f * mu_cos_lambda_over_w_2
+                    + d_i_a_lambda_x_over_w_d_r_f * (m_t_z_t - s_t) * cos_lambda
                     + d_s_f_cos_lambda_d_r_f * (s_f + i_txz_over_w) * cos_lambda
                     + d_s_f_cos_lambda_d_r_f * (mu * (2.0 * s_t - m_t_z_t) + s_f_cos_lambda)
                     + d_s_f_sin_lambda_d_r_f * i_txx_cos_lambda_over_w_2
-                    + d_m_t_z_t_d_r_f * (cos_lambda_mu * (i_txz_over_w - s_f) - s_t_mu_mu)
-                    + d_i_txx_d_r_f * cos_lambda_over_w_2_s_f_sin_lambda
+                    + d_m_t_z_t_d_r_f * ((i_a_lambda_x_over_w - mu_s_f) * cos_lambda - mu_mu_s_t)
+                    + d_i_txx_d_r_f * s_f_sin_lambda_cos_lambda_over_w_2
+                    + d_i_txz_d_r_f * s_f_cos_lambda_cos_lambda_over_w_2
                     + d_s_t_d_r_f
-                        * ((2.0 * s_f_mu - i_a_lambda_x_over_w) * cos_lambda
-                            + mu.powi(2) * (2.0 * s_t - m_t_z_t))
-                    - d_i_a_lambda_x_d_r_f * s_t_cos_lambda_over_w_2,
+                        * ((2.0 * mu_s_f - i_a_lambda_x_over_w) * cos_lambda
+                            + mu.powi(2) * (2.0 * s_t - m_t_z_t)),
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_r_f
-                    + mu * d_i_txx_s_a_d_r_f
-                    + inv_w * d_i_txx_d_r_f * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu)
-                    + d_i_txz_over_w_d_r_f
-                        * (mu * (m_t_z_t_w_mu - 2.0 * i_txz_cos_lambda) - i_a_lambda_x_cos_lambda)
-                    + d_m_t_z_t_d_r_f * i_txz_w_mu_over_w_mu
+                mu * d_i_txx_s_a_d_r_f
+                    + inv_w * d_i_txx_d_r_f * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda)
+                    + d_i_txz_m_t_z_t_d_r_f * w_mu_mu_over_w
+                    + d_i_a_lambda_x_over_w_d_r_f * (m_t_z_t_w_mu_2 - i_txz_cos_lambda)
+                    + d_m_t_z_t_d_r_f * i_a_lambda_x_w_mu_2_over_w
                     + d_i_a_lambda_z_d_r_f * i_txx_cos_lambda_over_w_2
-                    - d_i_a_lambda_x_d_r_f * i_txz_cos_lambda_over_w_2,
+                    - inv_w * d_i_txz_d_r_f * (2.0 * i_txz_mu_cos_lambda + i_a_lambda_x_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2919,53 +2900,52 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
         ],
         [
             [
-                -(d_m_t_z_t_d_m_f * s_a_g_g_sin_lambda
-                    + d_s_a_d_m_f * (s_a_g_g + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
+                -(d_m_t_z_t_d_m_f * g_g_s_a_sin_lambda
+                    + d_s_a_d_m_f * (g_g_s_a + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda))),
                 0.0,
-                d_m_t_z_t_d_m_f * cos_lambda_over_w_g_s_f_sin_lambda
-                    + d_s_a_d_m_f * s_t_cos_lambda_over_w_g,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0,
-                cos_lambda_over_w_g * d_m_t_z_t_d_m_f * (i_a_lambda_z + i_tzz_mu)
-                    + d_i_tzz_mu_d_m_f * cos_lambda_over_w_g_m_t_z_t
-                    + d_i_txz_d_m_f * s_a_cos_lambda_over_w_g
-                    + d_i_a_lambda_z_d_m_f * cos_lambda_over_w_g_m_t_z_t
-                    + d_s_a_d_m_f * i_txz_cos_lambda_over_w_g,
-                0.0,
-                -cos_lambda_over_w * d_m_t_z_t_d_m_f * (s_f_cos_lambda + s_t_mu),
-                0.0,
-            ],
-            [
-                d_m_phi_phi_d_m_f * k0_delta_delta_g
-                    + d_m_delta_delta_d_m_f * k0_phi_phi_g
-                    + d_k0_phi_phi_d_m_f * m_delta_delta_g
-                    + d_k0_delta_delta_d_m_f * m_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_m_f * k0_phi_delta_g
-                    - 2.0 * d_k0_phi_delta_d_m_f * m_phi_delta_g,
-                0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_m_f
-                    + cos_lambda_over_w * d_i_txx_s_a_d_m_f
-                    + d_i_txz_over_w_d_m_f * (s_f_cos_lambda + m_t_z_t_mu) * cos_lambda
-                    + d_m_t_z_t_d_m_f * (cos_lambda_mu * (i_txz_over_w - s_f) - s_t_mu_mu)
-                    + d_i_txx_d_m_f * cos_lambda_over_w_2_s_f_sin_lambda
-                    - d_i_a_lambda_x_d_m_f * s_t_cos_lambda_over_w_2,
+                d_m_t_z_t_d_m_f * g_cos_lambda_over_w_s_f_sin_lambda
+                    + d_s_a_d_m_f * s_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_m_f
-                    + mu * d_i_txx_s_a_d_m_f
-                    + inv_w * d_i_txx_d_m_f * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu)
-                    + d_i_txz_over_w_d_m_f
-                        * (mu * (m_t_z_t_w_mu - 2.0 * i_txz_cos_lambda) - i_a_lambda_x_cos_lambda)
-                    + d_m_t_z_t_d_m_f * i_txz_w_mu_over_w_mu
-                    + d_i_tzz_d_m_f * i_txx_cos_lambda_over_w_2_mu
+                g_cos_lambda_over_w * d_m_t_z_t_d_m_f * (i_a_lambda_z + i_tzz_mu)
+                    + d_i_tzz_mu_d_m_f * m_t_z_t_g_cos_lambda_over_w
+                    + d_i_txz_d_m_f * s_a_g_cos_lambda_over_w
+                    + d_i_a_lambda_z_d_m_f * m_t_z_t_g_cos_lambda_over_w
+                    + d_s_a_d_m_f * i_txz_g_cos_lambda_over_w,
+                0.0,
+                -cos_lambda_over_w * d_m_t_z_t_d_m_f * (s_f_cos_lambda + mu_s_t),
+                0.0,
+            ],
+            [
+                d_m_phi_phi_d_m_f * g_k0_delta_delta
+                    + d_m_delta_delta_d_m_f * g_k0_phi_phi
+                    + d_k0_phi_phi_d_m_f * g_m_delta_delta
+                    + d_k0_delta_delta_d_m_f * g_m_phi_phi
+                    - 2.0 * d_m_phi_delta_d_m_f * g_k0_phi_delta
+                    - 2.0 * d_k0_phi_delta_d_m_f * g_m_phi_delta,
+                0.0,
+                cos_lambda_over_w * d_i_txx_s_a_d_m_f
+                    + d_i_txz_m_t_z_t_d_m_f * mu_cos_lambda_over_w_2
+                    + d_i_a_lambda_x_over_w_d_m_f * (m_t_z_t - s_t) * cos_lambda
+                    + d_m_t_z_t_d_m_f * ((i_a_lambda_x_over_w - mu_s_f) * cos_lambda - mu_mu_s_t)
+                    + d_i_txx_d_m_f * s_f_sin_lambda_cos_lambda_over_w_2
+                    + d_i_txz_d_m_f * s_f_cos_lambda_cos_lambda_over_w_2,
+                0.0,
+                0.0,
+            ],
+            [
+                0.0,
+                mu * d_i_txx_s_a_d_m_f
+                    + inv_w * d_i_txx_d_m_f * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda)
+                    + d_i_txz_m_t_z_t_d_m_f * w_mu_mu_over_w
+                    + d_i_a_lambda_x_over_w_d_m_f * (m_t_z_t_w_mu_2 - i_txz_cos_lambda)
+                    + d_m_t_z_t_d_m_f * i_a_lambda_x_w_mu_2_over_w
+                    + d_i_tzz_d_m_f * mu_i_txx_cos_lambda_over_w_2
                     + d_i_a_lambda_z_d_m_f * i_txx_cos_lambda_over_w_2
-                    - d_i_a_lambda_x_d_m_f * i_txz_cos_lambda_over_w_2,
+                    - inv_w * d_i_txz_d_m_f * (2.0 * i_txz_mu_cos_lambda + i_a_lambda_x_cos_lambda),
                 0.0,
                 0.0,
                 0.0,
@@ -2983,31 +2963,29 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
             [0.0, 0.0, 0.0, 0.0, 0.0],
             [
                 0.0,
-                d_i_tzz_mu_d_i_fxx * cos_lambda_over_w_g_m_t_z_t
-                    + d_i_a_lambda_z_d_i_fxx * cos_lambda_over_w_g_m_t_z_t,
+                d_i_tzz_mu_d_i_fxx * m_t_z_t_g_cos_lambda_over_w
+                    + d_i_a_lambda_z_d_i_fxx * m_t_z_t_g_cos_lambda_over_w,
                 0.0,
                 0.0,
                 0.0,
             ],
             [
-                k0_delta_delta_g + d_m_delta_delta_d_i_fxx * k0_phi_phi_g
-                    - 2.0 * d_m_phi_delta_d_i_fxx * k0_phi_delta_g,
+                g_k0_delta_delta + d_m_delta_delta_d_i_fxx * g_k0_phi_phi
+                    - 2.0 * d_m_phi_delta_d_i_fxx * g_k0_phi_delta,
                 0.0,
-                cos_lambda_over_w * d_i_a_lambda_x_m_t_z_t_d_i_fxx
-                    + cos_lambda_over_w * d_i_txx_s_a_d_i_fxx
-                    + cos_lambda_over_w_2_s_f_sin_lambda
-                    - d_i_a_lambda_x_d_i_fxx * s_t_cos_lambda_over_w_2,
+                cos_lambda_over_w * d_i_txx_s_a_d_i_fxx
+                    + d_i_a_lambda_x_over_w_d_i_fxx * (m_t_z_t - s_t) * cos_lambda
+                    + s_f_sin_lambda_cos_lambda_over_w_2,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                mu * d_i_a_lambda_x_m_t_z_t_d_i_fxx
-                    + mu * d_i_txx_s_a_d_i_fxx
-                    + inv_w * (i_a_lambda_z_cos_lambda + i_tzz_cos_lambda_mu)
-                    + i_txx_cos_lambda_over_w_2_mu
-                    + d_i_a_lambda_z_d_i_fxx * i_txx_cos_lambda_over_w_2
-                    - d_i_a_lambda_x_d_i_fxx * i_txz_cos_lambda_over_w_2,
+                mu * d_i_txx_s_a_d_i_fxx
+                    + inv_w * (i_tzz_mu_cos_lambda + i_a_lambda_z_cos_lambda)
+                    + d_i_a_lambda_x_over_w_d_i_fxx * (m_t_z_t_w_mu_2 - i_txz_cos_lambda)
+                    + mu_i_txx_cos_lambda_over_w_2
+                    + d_i_a_lambda_z_d_i_fxx * i_txx_cos_lambda_over_w_2,
                 0.0,
                 0.0,
                 0.0,
@@ -3025,8 +3003,8 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
             [
                 0.0,
                 0.0,
-                d_s_f_sin_lambda_d_i_fyy * cos_lambda_over_w_g_m_t_z_t
-                    + d_s_t_d_i_fyy * s_a_cos_lambda_over_w_g,
+                d_s_f_sin_lambda_d_i_fyy * m_t_z_t_g_cos_lambda_over_w
+                    + d_s_t_d_i_fyy * s_a_g_cos_lambda_over_w,
                 0.0,
                 0.0,
             ],
@@ -3035,8 +3013,8 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
                 0.0,
                 0.0,
                 d_s_t_d_i_fyy
-                    * (cos_lambda_over_w * (s_f_cos_lambda + s_t_mu)
-                        - cos_lambda_over_w_mu * (m_t_z_t - s_t))
+                    * (cos_lambda_over_w * (s_f_cos_lambda + mu_s_t)
+                        - mu_cos_lambda_over_w * (m_t_z_t - s_t))
                     - cos_lambda_over_w * d_s_f_cos_lambda_d_i_fyy * (m_t_z_t - s_t),
                 0.0,
             ],
@@ -3047,7 +3025,7 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
                     + d_s_f_cos_lambda_d_i_fyy * (mu * (2.0 * s_t - m_t_z_t) + s_f_cos_lambda)
                     + d_s_f_sin_lambda_d_i_fyy * i_txx_cos_lambda_over_w_2
                     + d_s_t_d_i_fyy
-                        * ((2.0 * s_f_mu - i_a_lambda_x_over_w) * cos_lambda
+                        * ((2.0 * mu_s_f - i_a_lambda_x_over_w) * cos_lambda
                             + mu.powi(2) * (2.0 * s_t - m_t_z_t)),
                 0.0,
                 0.0,

@@ -772,14 +772,20 @@ fn programs(d: &Derivation) -> Result<ProgramsContext, String> {
     let (canonical, characteristic) = lowered(d)?;
     let (canonical_gradient, characteristic_gradient) = gradients(&canonical, &characteristic)?;
     Ok(ProgramsContext {
-        canonical: program_context(&canonical, 4)?,
-        characteristic: program_context(&characteristic, 5)?,
-        canonical_gradient: program_context(&canonical_gradient, 4)?,
-        characteristic_gradient: program_context(&characteristic_gradient, 5)?,
+        canonical: program_context(&canonical, 4, true)?,
+        characteristic: program_context(&characteristic, 5, true)?,
+        canonical_gradient: program_context(&canonical_gradient, 4, false)?,
+        characteristic_gradient: program_context(&characteristic_gradient, 5, false)?,
     })
 }
 
-fn program_context(p: &program::Program, width: usize) -> Result<ProgramContext, String> {
+/// What the templates print of `p`, its outputs `width` × `width` per
+/// group; the C lane form only where `lanes` (the batch functions).
+fn program_context(
+    p: &program::Program,
+    width: usize,
+    lanes: bool,
+) -> Result<ProgramContext, String> {
     let names: std::collections::HashMap<_, _> = p
         .statements
         .iter()
@@ -811,7 +817,11 @@ fn program_context(p: &program::Program, width: usize) -> Result<ProgramContext,
                 equation: syms.intermediate(s.symbol).map(|q| q.equation),
                 rust: print(&s.value, &rust).map_err(wrap)?,
                 c: print(&s.value, &c).map_err(wrap)?,
-                c_lanes: print(&s.value, &c_lanes).map_err(wrap)?,
+                c_lanes: if lanes {
+                    print(&s.value, &c_lanes).map_err(wrap)?
+                } else {
+                    String::new()
+                },
             })
         })
         .collect::<Result<Vec<_>, String>>()?;
@@ -826,16 +836,19 @@ fn program_context(p: &program::Program, width: usize) -> Result<ProgramContext,
             })
             .collect()
     };
-    let rows = |dialect: &Local| -> Result<Vec<Vec<String>>, String> {
-        Ok(groups(dialect)?.into_iter().next().unwrap_or_default())
-    };
+    let (groups_rust, groups_c) = (groups(&rust)?, groups(&c)?);
+    let first = |g: &[Vec<Vec<String>>]| g.first().cloned().unwrap_or_default();
     Ok(ProgramContext {
         statements,
-        rust: rows(&rust)?,
-        c: rows(&c)?,
-        c_lanes: rows(&c_lanes)?,
-        groups_rust: groups(&rust)?,
-        groups_c: groups(&c)?,
+        rust: first(&groups_rust),
+        c: first(&groups_c),
+        c_lanes: if lanes {
+            first(&groups(&c_lanes)?)
+        } else {
+            Vec::new()
+        },
+        groups_rust,
+        groups_c,
         operations: p.operations(),
         parameters: PARAMETERS
             .iter()

@@ -19,6 +19,7 @@
 use std::collections::{BTreeMap, HashSet};
 
 use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
+use symbolica::id::Replacement;
 
 use crate::tools::symbols::temporary;
 
@@ -53,9 +54,8 @@ pub struct Operations {
 /// A product as (base, exponent) factors; numbers have exponent 1.
 type Factors = Vec<(Atom, i64)>;
 
-/// How often a pair of factors occurs together, keyed by their printed
-/// forms (sorted), with the two factors.
-type PairCounts = BTreeMap<(String, String), (usize, Atom, Atom)>;
+/// How often a pair of factors occurs together, the pair in order.
+type PairCounts = BTreeMap<(Atom, Atom), usize>;
 
 fn factors(a: AtomView) -> Factors {
     let one = |f: AtomView| match f {
@@ -188,18 +188,24 @@ impl Program {
     /// Statements that are a number (the zero entries) are that number
     /// wherever they are used.
     fn propagate_constants(&mut self) {
-        while let Some(i) = self
-            .statements
-            .iter()
-            .position(|s| matches!(s.value.as_view(), AtomView::Num(_)))
-        {
-            let s = self.statements.remove(i);
-            let x = Atom::var(s.symbol);
+        loop {
+            let (constants, rest): (Vec<Statement>, Vec<Statement>) =
+                std::mem::take(&mut self.statements)
+                    .into_iter()
+                    .partition(|s| matches!(s.value.as_view(), AtomView::Num(_)));
+            self.statements = rest;
+            if constants.is_empty() {
+                return;
+            }
+            let replacements: Vec<Replacement> = constants
+                .iter()
+                .map(|c| Replacement::new(Atom::var(c.symbol).to_pattern(), c.value.to_pattern()))
+                .collect();
             for t in &mut self.statements {
-                t.value = t.value.replace(x.clone()).with(s.value.clone());
+                t.value = t.value.replace_multiple(&replacements);
             }
             for o in &mut self.outputs {
-                *o = o.replace(x.clone()).with(s.value.clone());
+                *o = o.replace_multiple(&replacements);
             }
         }
     }
@@ -384,43 +390,39 @@ impl Program {
             let mut counts = PairCounts::new();
             for e in self.expressions() {
                 visit_products(e.as_view(), &mut |fs| {
-                    let mut present: Vec<(String, &Atom)> = fs
+                    let mut present: Vec<&Atom> = fs
                         .iter()
                         .filter(|(b, n)| {
                             *n >= 1 && matches!(b.as_view(), AtomView::Var(_) | AtomView::Fun(_))
                         })
-                        .map(|(b, _)| (b.to_string(), b))
+                        .map(|(b, _)| b)
                         .collect();
-                    present.sort_by(|x, y| x.0.cmp(&y.0));
-                    present.dedup_by(|x, y| x.0 == y.0);
+                    present.sort();
+                    present.dedup();
                     for i in 0..present.len() {
                         for j in i + 1..present.len() {
-                            let key = (present[i].0.clone(), present[j].0.clone());
-                            counts
-                                .entry(key)
-                                .or_insert((0, present[i].1.clone(), present[j].1.clone()))
-                                .0 += 1;
+                            *counts
+                                .entry((present[i].clone(), present[j].clone()))
+                                .or_insert(0) += 1;
                         }
                     }
                 });
             }
-            let mut ranked: Vec<_> = counts
-                .into_iter()
-                .filter(|(_, (n, _, _))| *n >= 2)
-                .collect();
+            let mut ranked: Vec<((Atom, Atom), usize)> =
+                counts.into_iter().filter(|(_, n)| *n >= 2).collect();
             if ranked.is_empty() {
                 return;
             }
-            // Most frequent first, ties by name.
-            ranked.sort_by(|x, y| y.1.0.cmp(&x.1.0).then(x.0.cmp(&y.0)));
-            let mut used: HashSet<String> = HashSet::new();
+            // Most frequent first, ties in the order of the pairs.
+            ranked.sort_by(|x, y| y.1.cmp(&x.1).then(x.0.cmp(&y.0)));
+            let mut used: HashSet<Atom> = HashSet::new();
             let mut round: Vec<(Atom, Atom, Atom)> = Vec::new();
-            for ((ka, kb), (_, a, b)) in ranked {
-                if used.contains(&ka) || used.contains(&kb) {
+            for ((a, b), _) in ranked {
+                if used.contains(&a) || used.contains(&b) {
                     continue;
                 }
-                used.insert(ka);
-                used.insert(kb);
+                used.insert(a.clone());
+                used.insert(b.clone());
                 let (na, nb) = (
                     self.name_of(&a, parameter_name),
                     self.name_of(&b, parameter_name),
@@ -465,26 +467,38 @@ impl Program {
     /// would be `mu = c_cos_lambda_over_w`) is that product, under its own
     /// name.
     fn name_shared(&mut self) {
-        let mut k = 0;
-        while k < self.statements.len() {
-            let s = self.statements[k].clone();
-            k += 1;
-            let Some(t) = var(&s.value) else { continue };
-            let Some(ti) = self.position(t) else { continue };
-            if !self.shared.contains(&t) {
-                continue;
+        // (the shared product, the quantity that is exactly it)
+        let mut renames: Vec<(Symbol, Symbol)> = Vec::new();
+        for s in &self.statements {
+            if let Some(t) = var(&s.value)
+                && self.shared.contains(&t)
+                && self.position(t).is_some()
+                && !renames.iter().any(|(x, _)| *x == t)
+            {
+                renames.push((t, s.symbol));
             }
-            let (from, to) = (Atom::var(t), Atom::var(s.symbol));
+        }
+        if renames.is_empty() {
+            return;
+        }
+        for &(t, named) in &renames {
+            let at = self.position(named).expect("a statement");
+            let statement = self.statements.remove(at);
+            let ti = self.position(t).expect("a statement");
             let value = self.statements[ti].value.clone();
-            self.statements.remove(k - 1);
-            self.statements[ti] = Statement { value, ..s };
-            for u in &mut self.statements {
-                u.value = u.value.replace(from.clone()).with(to.clone());
-            }
-            for o in &mut self.outputs {
-                *o = o.replace(from.clone()).with(to.clone());
-            }
-            k = 0;
+            self.statements[ti] = Statement { value, ..statement };
+        }
+        let replacements: Vec<Replacement> = renames
+            .iter()
+            .map(|(t, named)| {
+                Replacement::new(Atom::var(*t).to_pattern(), Atom::var(*named).to_pattern())
+            })
+            .collect();
+        for u in &mut self.statements {
+            u.value = u.value.replace_multiple(&replacements);
+        }
+        for o in &mut self.outputs {
+            *o = o.replace_multiple(&replacements);
         }
     }
 
