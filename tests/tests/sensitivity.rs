@@ -135,11 +135,7 @@ fn speed_gradients_match_finite_differences_on_random_bicycles() {
 fn speed_gradients_match_finite_differences_on_measured_bicycles() {
     let mut n = 0;
     for name in MEASURED {
-        let b = Bicycle::from_path_with(
-            data(&format!("bicycleparameters/{name}")),
-            Validation::WarnOnly,
-        )
-        .expect(name);
+        let b = measured(name);
         n += check(&b.parameters, name);
     }
     assert!(n >= 10, "{n}");
@@ -231,16 +227,21 @@ const MEASURED: [&str; 8] = [
     "YellowrevBenchmark.txt",
 ];
 
+/// One of [`MEASURED`], read as `whipple analyze --no-validate` would.
+fn measured(name: &str) -> Bicycle {
+    Bicycle::from_path_with(
+        data(&format!("bicycleparameters/{name}")),
+        Validation::WarnOnly,
+    )
+    .expect(name)
+}
+
 #[test]
 fn first_order_uncertainty_against_monte_carlo() {
     use whipple::sensitivity::LINEAR_UNCERTAINTY_RELATIVE as WITHIN;
     let mut agreed = 0;
     for name in MEASURED {
-        let b = Bicycle::from_path_with(
-            data(&format!("bicycleparameters/{name}")),
-            Validation::WarnOnly,
-        )
-        .expect(name);
+        let b = measured(name);
         let mc = b
             .monte_carlo(100_000, 7)
             .expect("the file has uncertainties");

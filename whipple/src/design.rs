@@ -11,7 +11,8 @@
 
 use std::fmt;
 
-use crate::sensitivity::PARAMETERS;
+use crate::sensitivity::{Coefficients, PARAMETERS};
+use crate::stability::{Complex64, eigenvalues_of};
 use crate::tolerances::{DESIGN_MAX_ITERATIONS, DESIGN_SPEEDS, DESIGN_STEP_RELATIVE};
 use crate::{Bicycle, Parameters};
 
@@ -83,21 +84,28 @@ impl std::error::Error for DesignError {}
 pub fn evaluate(p: &Parameters, objective: Objective) -> Option<(f64, [f64; PARAMETERS])> {
     let b = Bicycle::from(*p);
     b.validate().ok()?;
+    // The coefficients and their gradients, once for every derivative below.
+    let c = Coefficients::of(p);
     match objective {
         Objective::Weave => {
-            let g = b.weave_speed_gradient().ok()?;
-            Some((-b.weave_speed()?, g.to_array().map(|x| -x)))
+            let v_w = b.weave_speed()?;
+            let g = c.hurwitz_root_gradient(v_w).ok()?;
+            Some((-v_w, g.map(|x| -x)))
         }
         Objective::Width { v_max } => {
             let ranges = b.stable_speeds(v_max);
             if ranges.is_empty() {
-                return margin(&b, &speed_grid(v_max));
+                return margin(&c, &speed_grid(v_max));
             }
+            let v_c = b.capsize_speed();
             let mut value = 0.0;
             let mut gradient = [0.0; PARAMETERS];
             for (lo, hi) in ranges {
                 value += hi - lo;
-                let (glo, ghi) = (end_gradient(&b, lo, v_max)?, end_gradient(&b, hi, v_max)?);
+                let (glo, ghi) = (
+                    end_gradient(&c, v_c, lo, v_max)?,
+                    end_gradient(&c, v_c, hi, v_max)?,
+                );
                 for j in 0..PARAMETERS {
                     gradient[j] += ghi[j] - glo[j];
                 }
@@ -106,14 +114,15 @@ pub fn evaluate(p: &Parameters, objective: Objective) -> Option<(f64, [f64; PARA
         }
         Objective::Target(v) => {
             let ranges = b.stable_speeds(f64::INFINITY);
+            let v_c = b.capsize_speed();
             match ranges.iter().find(|(lo, hi)| *lo < v && v < *hi) {
-                None => margin(&b, &[v]),
+                None => margin(&c, &[v]),
                 Some(&(lo, hi)) => {
                     if v - lo <= hi - v {
-                        let g = end_gradient(&b, lo, f64::INFINITY)?;
+                        let g = end_gradient(&c, v_c, lo, f64::INFINITY)?;
                         Some((v - lo, g.map(|x| -x)))
                     } else {
-                        Some((hi - v, end_gradient(&b, hi, f64::INFINITY)?))
+                        Some((hi - v, end_gradient(&c, v_c, hi, f64::INFINITY)?))
                     }
                 }
             }
@@ -129,32 +138,34 @@ fn speed_grid(v_max: f64) -> Vec<f64> {
         .collect()
 }
 
+/// The soft maximum of the real parts of `roots` and the weight of each
+/// in it (see [`margin`]).
+fn soft_maximum(roots: &[Complex64; 4]) -> (f64, [f64; 4]) {
+    let size = roots.iter().fold(1.0f64, |m, z| m.max(z.norm()));
+    let kappa = SOFT_MAX_SHARPNESS / size;
+    let top = roots.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+    let weights = roots.map(|z| (kappa * (z.re - top)).exp());
+    let total: f64 = weights.iter().sum();
+    (top + total.ln() / kappa, weights.map(|w| w / total))
+}
+
 /// −α and its gradient, α a smooth largest real part of the eigenvalues
 /// (the soft maximum (1/κ) ln Σ exp(κ Re sᵢ), κ = [`SOFT_MAX_SHARPNESS`]
 /// over the size of the eigenvalues, within ln 4 / κ of the largest: the
 /// largest itself has kinks where two eigenvalues trade places, at which
 /// an ascent stalls) at the speed of `speeds` where it is smallest.
-fn margin(b: &Bicycle, speeds: &[f64]) -> Option<(f64, [f64; PARAMETERS])> {
-    let soft = |v: f64| {
-        let roots = b.eigenvalues(v);
-        let size = roots.iter().fold(1.0f64, |m, z| m.max(z.norm()));
-        let kappa = SOFT_MAX_SHARPNESS / size;
-        let top = roots.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
-        let weights: Vec<f64> = roots.iter().map(|z| (kappa * (z.re - top)).exp()).collect();
-        let total: f64 = weights.iter().sum();
-        (
-            top + total.ln() / kappa,
-            weights.iter().map(|w| w / total).collect::<Vec<f64>>(),
-        )
-    };
-    let mut order: Vec<(f64, f64)> = speeds.iter().map(|&v| (soft(v).0, v)).collect();
+fn margin(c: &Coefficients, speeds: &[f64]) -> Option<(f64, [f64; PARAMETERS])> {
+    let mut order: Vec<(f64, f64)> = speeds
+        .iter()
+        .map(|&v| (soft_maximum(&eigenvalues_of(&c.a, v)).0, v))
+        .collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0));
     // The best speed whose eigenvalues are simple.
     for (alpha, v) in order {
-        let Ok(g) = b.eigenvalue_gradients(v) else {
+        let Ok((roots, g)) = c.eigenvalue_gradients(v) else {
             continue;
         };
-        let (_, w) = soft(v);
+        let (_, w) = soft_maximum(&roots);
         let mut gradient = [0.0; PARAMETERS];
         for (gi, wi) in g.iter().zip(&w) {
             for (x, z) in gradient.iter_mut().zip(gi) {
@@ -171,15 +182,20 @@ fn margin(b: &Bicycle, speeds: &[f64]) -> Option<(f64, [f64; PARAMETERS])> {
 const SOFT_MAX_SHARPNESS: f64 = 20.0;
 
 /// ∂e/∂p for an end e of a stable range: 0 for 0 and `v_max`, the
-/// capsize speed's or a Hurwitz root's gradient otherwise.
-fn end_gradient(b: &Bicycle, e: f64, v_max: f64) -> Option<[f64; PARAMETERS]> {
+/// capsize speed's (`v_c`) or a Hurwitz root's gradient otherwise.
+fn end_gradient(
+    c: &Coefficients,
+    v_c: Option<f64>,
+    e: f64,
+    v_max: f64,
+) -> Option<[f64; PARAMETERS]> {
     if e == 0.0 || e == v_max || !e.is_finite() {
         return Some([0.0; PARAMETERS]);
     }
-    if b.capsize_speed() == Some(e) {
-        return b.capsize_speed_gradient().ok().map(|g| g.to_array());
+    if v_c == Some(e) {
+        return c.capsize_gradient(e).ok();
     }
-    b.hurwitz_root_gradient(e).ok()
+    c.hurwitz_root_gradient(e).ok()
 }
 
 /// Maximizes `objective` over `variables` (each within its bounds, the

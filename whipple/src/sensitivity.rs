@@ -66,9 +66,12 @@ pub struct SpeedGradients {
     pub capsize: Parameters,
 }
 
-/// ∂a_kj/∂p for every parameter, as polynomials in v: `da[j][k](v)`.
-fn coefficient_gradients(p: &Parameters) -> [[[f64; 5]; 5]; PARAMETERS] {
-    closed_forms::characteristic_gradient(p)
+/// The characteristic coefficients a_kj of a bicycle and their gradients
+/// ∂a_kj/∂p, computed once for all the derivatives asked of them.
+pub(crate) struct Coefficients {
+    pub(crate) a: [[f64; 5]; 5],
+    /// `da[j]` is ∂a/∂p_j.
+    da: [[[f64; 5]; 5]; PARAMETERS],
 }
 
 /// Σ_j a[k][j] vʲ for each k, and its derivative in v.
@@ -99,12 +102,17 @@ fn hurwitz(a: &[f64; 5], d: &[f64; 5]) -> (f64, f64, f64) {
     (h, dh, size)
 }
 
-impl Bicycle {
-    /// ∂v_c/∂p for every parameter (see the module documentation).
-    pub fn capsize_speed_gradient(&self) -> Result<Parameters, Undifferentiable> {
-        let v_c = self.capsize_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
-        let a = closed_forms::characteristic(&self.parameters);
-        let da = coefficient_gradients(&self.parameters);
+impl Coefficients {
+    pub(crate) fn of(p: &Parameters) -> Self {
+        Coefficients {
+            a: closed_forms::characteristic(p),
+            da: closed_forms::characteristic_gradient(p),
+        }
+    }
+
+    /// ∂v_c/∂p at the capsize speed `v_c`.
+    pub(crate) fn capsize_gradient(&self, v_c: f64) -> Result<[f64; PARAMETERS], Undifferentiable> {
+        let (a, da) = (&self.a, &self.da);
         let v2 = v_c * v_c;
         // a0(v) = a00 + a02 v² (+ a04 v⁴ ≡ 0): its slope in v² must not vanish.
         let slope = a[0][2];
@@ -112,15 +120,9 @@ impl Bicycle {
         if !condition.is_finite() || condition > SENSITIVITY_CONDITION_LIMIT {
             return Err(Undifferentiable::MultipleRoot { condition });
         }
-        let g: [f64; PARAMETERS] =
-            std::array::from_fn(|j| -(da[j][0][0] + v2 * da[j][0][2]) / (2.0 * v_c * slope));
-        Ok(Parameters::from_array(g))
-    }
-
-    /// ∂v_w/∂p for every parameter, v_w the lowest weave speed.
-    pub fn weave_speed_gradient(&self) -> Result<Parameters, Undifferentiable> {
-        let v_w = self.weave_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
-        Ok(Parameters::from_array(self.hurwitz_root_gradient(v_w)?))
+        Ok(std::array::from_fn(|j| {
+            -(da[j][0][0] + v2 * da[j][0][2]) / (2.0 * v_c * slope)
+        }))
     }
 
     /// ∂v/∂p for a root v of the Hurwitz determinant.
@@ -128,42 +130,28 @@ impl Bicycle {
         &self,
         v: f64,
     ) -> Result<[f64; PARAMETERS], Undifferentiable> {
-        let a = closed_forms::characteristic(&self.parameters);
-        let da = coefficient_gradients(&self.parameters);
-        let (value, slope) = at_speed(&a, v);
+        let (value, slope) = at_speed(&self.a, v);
         let (_, dh_dv, size) = hurwitz(&value, &slope);
         let condition = size / (dh_dv * v.max(1.0)).abs();
         if !condition.is_finite() || condition > SENSITIVITY_CONDITION_LIMIT {
             return Err(Undifferentiable::MultipleRoot { condition });
         }
         Ok(std::array::from_fn(|j| {
-            let (d, _) = at_speed(&da[j], v);
+            let (d, _) = at_speed(&self.da[j], v);
             let (_, dh_dp, _) = hurwitz(&value, &d);
             -dh_dp / dh_dv
         }))
     }
 
-    /// Both speed gradients, when the bicycle has both speeds and each is
-    /// a simple root; [`Bicycle::weave_speed_gradient`] and
-    /// [`Bicycle::capsize_speed_gradient`] say why not.
-    pub fn speed_gradients(&self) -> Option<SpeedGradients> {
-        Some(SpeedGradients {
-            weave: self.weave_speed_gradient().ok()?,
-            capsize: self.capsize_speed_gradient().ok()?,
-        })
-    }
-
-    /// ∂s/∂p of the four eigenvalues at speed `v`, in the order of
-    /// [`Bicycle::eigenvalues`]: `g[i][j]` for eigenvalue i and parameter j.
-    pub fn eigenvalue_gradients(
+    /// The eigenvalues at `v` (as [`Bicycle::eigenvalues`]) and their
+    /// gradients.
+    pub(crate) fn eigenvalue_gradients(
         &self,
         v: f64,
-    ) -> Result<[[Complex64; PARAMETERS]; 4], Undifferentiable> {
-        let a = closed_forms::characteristic(&self.parameters);
-        let da = coefficient_gradients(&self.parameters);
-        let (value, _) = at_speed(&a, v);
-        let d: Vec<[f64; 5]> = da.iter().map(|g| at_speed(g, v).0).collect();
-        let roots = self.eigenvalues(v);
+    ) -> Result<([Complex64; 4], [[Complex64; PARAMETERS]; 4]), Undifferentiable> {
+        let (value, _) = at_speed(&self.a, v);
+        let d: Vec<[f64; 5]> = self.da.iter().map(|g| at_speed(g, v).0).collect();
+        let roots = crate::stability::eigenvalues_of(&self.a, v);
         let scale = roots.iter().fold(f64::MIN_POSITIVE, |m, z| m.max(z.norm()));
         let mut out = [[Complex64::new(0.0, 0.0); PARAMETERS]; 4];
         for (i, &s) in roots.iter().enumerate() {
@@ -187,7 +175,48 @@ impl Bicycle {
                 out[i][j] = -dp_dp / dp;
             }
         }
-        Ok(out)
+        Ok((roots, out))
+    }
+}
+
+impl Bicycle {
+    /// ∂v_c/∂p for every parameter (see the module documentation).
+    pub fn capsize_speed_gradient(&self) -> Result<Parameters, Undifferentiable> {
+        let v_c = self.capsize_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
+        Coefficients::of(&self.parameters)
+            .capsize_gradient(v_c)
+            .map(Parameters::from_array)
+    }
+
+    /// ∂v_w/∂p for every parameter, v_w the lowest weave speed.
+    pub fn weave_speed_gradient(&self) -> Result<Parameters, Undifferentiable> {
+        let v_w = self.weave_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
+        Coefficients::of(&self.parameters)
+            .hurwitz_root_gradient(v_w)
+            .map(Parameters::from_array)
+    }
+
+    /// Both speed gradients, when the bicycle has both speeds and each is
+    /// a simple root; [`Bicycle::weave_speed_gradient`] and
+    /// [`Bicycle::capsize_speed_gradient`] say why not.
+    pub fn speed_gradients(&self) -> Option<SpeedGradients> {
+        let (v_w, v_c) = (self.weave_speed()?, self.capsize_speed()?);
+        let c = Coefficients::of(&self.parameters);
+        Some(SpeedGradients {
+            weave: Parameters::from_array(c.hurwitz_root_gradient(v_w).ok()?),
+            capsize: Parameters::from_array(c.capsize_gradient(v_c).ok()?),
+        })
+    }
+
+    /// ∂s/∂p of the four eigenvalues at speed `v`, in the order of
+    /// [`Bicycle::eigenvalues`]: `g[i][j]` for eigenvalue i and parameter j.
+    pub fn eigenvalue_gradients(
+        &self,
+        v: f64,
+    ) -> Result<[[Complex64; PARAMETERS]; 4], Undifferentiable> {
+        Coefficients::of(&self.parameters)
+            .eigenvalue_gradients(v)
+            .map(|(_, g)| g)
     }
 
     /// σ(v_w) to first order, from the parameters' standard uncertainties

@@ -71,7 +71,7 @@ fn polynomials(a: &[[f64; 5]; 5]) -> [Poly; 5] {
 
 /// The four eigenvalues at `v` of the bicycle whose characteristic
 /// coefficients are `a`: see [`Bicycle::eigenvalues`].
-fn eigenvalues_of(a: &[[f64; 5]; 5], v: f64) -> [Complex64; 4] {
+pub(crate) fn eigenvalues_of(a: &[[f64; 5]; 5], v: f64) -> [Complex64; 4] {
     if v.abs() <= 1.0 {
         return quartic_roots(a.map(|a| horner(&a, v)));
     }
@@ -84,16 +84,17 @@ fn eigenvalues_of(a: &[[f64; 5]; 5], v: f64) -> [Complex64; 4] {
     roots
 }
 
+/// [`Bicycle::capsize_speed`] of `p`.
+fn capsize_speed_of(p: &Parameters) -> Option<f64> {
+    let v2 = closed_forms::capsize_speed_squared(p);
+    (v2 > 0.0 && v2.is_finite()).then(|| v2.sqrt())
+}
+
 /// [`Bicycle::stable_speeds`] of `p`, whose characteristic coefficients
 /// are `a`.
 fn stable_speeds_of(p: &Parameters, a: &[[f64; 5]; 5], v_max: f64) -> Vec<(f64, f64)> {
     let mut cuts = vec![0.0];
-    let v2 = closed_forms::capsize_speed_squared(p);
-    cuts.extend(
-        (v2 > 0.0 && v2.is_finite())
-            .then(|| v2.sqrt())
-            .filter(|&v| v < v_max),
-    );
+    cuts.extend(capsize_speed_of(p).filter(|&v| v < v_max));
     cuts.extend(hurwitz_roots_of(a).into_iter().filter(|&v| v < v_max));
     cuts.push(v_max);
     stable_intervals(cuts, |v| eigenvalues_of(a, v).iter().all(|z| z.re < 0.0))
@@ -160,8 +161,7 @@ impl Bicycle {
     /// The capsize speed: where a real root crosses zero, the positive
     /// root of a0(v) = 0, from its closed form.
     pub fn capsize_speed(&self) -> Option<f64> {
-        let v2 = closed_forms::capsize_speed_squared(&self.parameters);
-        (v2 > 0.0 && v2.is_finite()).then(|| v2.sqrt())
+        capsize_speed_of(&self.parameters)
     }
 
     /// Every positive speed where a complex pair crosses the imaginary

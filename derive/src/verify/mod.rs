@@ -453,35 +453,36 @@ pub fn gradients(paper: &Derivation) -> Result<Vec<Check>, String> {
         }
         Ok((agree, nonzero))
     };
+    let check = |name: &str, of: &str, program, forms: &[Atom]| -> Result<Check, String> {
+        let (agree, nonzero) = derivatives(program, forms)?;
+        let all = forms.len() * parameters.len();
+        Ok(Check {
+            name: name.into(),
+            pairs: vec![(
+                format!("∂/∂p of the program = ∂/∂p of {of} ({nonzero} of {all} not 0)"),
+                agree == all,
+            )],
+        })
+    };
     let forms: Vec<Atom> = transcribed_entries.iter().flatten().cloned().collect();
-    let (agree, nonzero) = derivatives(&canonical_gradient, &forms)?;
-    entries.push(Check {
-        name: "canonical_gradient() code".into(),
-        pairs: vec![(
-            format!(
-                "∂/∂p of the program = ∂/∂p of {A} ({nonzero} of {} not 0)",
-                forms.len() * parameters.len()
-            ),
-            agree == forms.len() * parameters.len(),
-        )],
-    });
+    entries.push(check(
+        "canonical_gradient() code",
+        A,
+        &canonical_gradient,
+        &forms,
+    )?);
     let forms: Vec<Atom> = ch
         .coefficients
         .iter()
         .flatten()
         .map(|a| substitute_entries(a, &transcribed_entries))
         .collect();
-    let (agree, nonzero) = derivatives(&characteristic_gradient, &forms)?;
-    entries.push(Check {
-        name: "characteristic_gradient() code".into(),
-        pairs: vec![(
-            format!(
-                "∂/∂p of the program = ∂/∂p of the a_kj of {A} ({nonzero} of {} not 0)",
-                forms.len() * parameters.len()
-            ),
-            agree == forms.len() * parameters.len(),
-        )],
-    });
+    entries.push(check(
+        "characteristic_gradient() code",
+        &format!("the a_kj of {A}"),
+        &characteristic_gradient,
+        &forms,
+    )?);
     Ok(entries)
 }
 
