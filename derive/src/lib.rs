@@ -26,6 +26,7 @@ pub mod bodies;
 pub mod closed_forms;
 pub mod emit;
 pub mod model;
+pub mod nonlinear;
 pub mod tools;
 pub mod verify;
 

@@ -279,6 +279,35 @@ WHIPPLE_API void whipple_state_space(const whipple_parameters *p, double v, doub
 /* The inertia of the forward-speed equation (5.2), m_thetaR thetaR'' = T_thetaR. */
 WHIPPLE_API double whipple_forward_inertia(const whipple_parameters *p);
 
+/* The full nonlinear equations of motion (no small-angle truncation).
+ * State, in this order: x_P, y_P, psi, phi, theta_B, delta, theta_R,
+ * theta_F (rear contact point, yaw, lean, rear-frame pitch, steer, wheel
+ * rotations relative to their frames), phi', delta', theta_R'; torques
+ * (T_phi, T_delta, T_thetaR): lean on the rear frame, steer between rear
+ * and front frame, rear hub. The paper's axes and signs: x forward, y
+ * right, z down; forward rolling has theta_R' < 0. */
+#define WHIPPLE_STATE_LEN 11
+
+/* The front contact point's height below the ground, z_Q (0 on the
+ * ground), and its slopes d z_Q / d(phi, theta_B, delta) in gradient. */
+WHIPPLE_API double whipple_front_contact(const whipple_parameters *p, double phi, double theta_b,
+                                         double delta, double gradient[3]);
+
+/* The rear-frame pitch that puts the front wheel on the ground at lean phi
+ * and steer delta, by Newton's method from guess, in *theta_b. Returns 0 on
+ * success, nonzero (and leaves *theta_b alone) when Newton does not
+ * converge: no such pitch, or a non-finite input. */
+WHIPPLE_API int whipple_pitch(const whipple_parameters *p, double phi, double delta, double guess,
+                              double *theta_b);
+
+/* The time derivative of every state variable, in the state's order. The
+ * state's theta_B must satisfy the front contact constraint (whipple_pitch). */
+WHIPPLE_API void whipple_state_rate(const whipple_parameters *p, const double state[11],
+                                    const double torques[3], double rate[11]);
+
+/* Kinetic plus gravitational potential energy, heights from the ground. */
+WHIPPLE_API double whipple_energy(const whipple_parameters *p, const double state[11]);
+
 #ifdef __cplusplus
 }
 #endif

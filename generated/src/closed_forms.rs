@@ -1083,9 +1083,9 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_m_phi_delta_d_r_f = mu * d_i_txz_d_r_f + d_i_a_lambda_x_d_r_f;
     let d_m_delta_delta_d_r_f = 2.0 * mu * d_i_a_lambda_z_d_r_f + d_i_a_lambda_lambda_d_r_f;
     let d_c1_phi_delta_d_r_f =
-        cos_lambda_over_w * d_i_txz_d_r_f + mu_d_s_t_d_r_f + d_s_f_d_r_f_cos_lambda
+        cos_lambda_over_w * d_i_txz_d_r_f + d_s_f_d_r_f_cos_lambda + mu_d_s_t_d_r_f
             - mu * d_m_t_z_t_d_r_f;
-    let d_c1_delta_phi_d_r_f = -(mu_d_s_t_d_r_f + d_s_f_d_r_f_cos_lambda);
+    let d_c1_delta_phi_d_r_f = -(d_s_f_d_r_f_cos_lambda + mu_d_s_t_d_r_f);
     let d_c1_delta_delta_d_r_f = mu * d_s_a_d_r_f + cos_lambda_over_w * d_i_a_lambda_z_d_r_f;
     let d_k0_phi_phi_d_r_f = d_m_t_z_t_d_r_f;
     let d_k0_phi_delta_d_r_f = -d_s_a_d_r_f;

@@ -30,6 +30,7 @@
 
 pub mod closed_forms;
 pub mod lanes;
+pub mod nonlinear;
 mod parameters;
 
 pub use closed_forms::Intermediates;

@@ -136,6 +136,16 @@ impl Dialect for Code {
     fn group(&self, s: &str) -> String {
         format!("({s})")
     }
+
+    fn root(&self, radicand: &str, prec: Prec) -> String {
+        if self.c {
+            format!("sqrt({radicand})")
+        } else if prec < Prec::Atom {
+            format!("({radicand}).sqrt()")
+        } else {
+            format!("{radicand}.sqrt()")
+        }
+    }
 }
 
 /// The paper's notation in LaTeX.
@@ -184,6 +194,10 @@ impl Dialect for Latex {
 
     fn group(&self, s: &str) -> String {
         format!(r"\left({s}\right)")
+    }
+
+    fn root(&self, radicand: &str, _prec: Prec) -> String {
+        format!(r"\sqrt{{{radicand}}}")
     }
 }
 
@@ -250,5 +264,53 @@ impl Dialect for Local<'_> {
 
     fn group(&self, s: &str) -> String {
         self.code.group(s)
+    }
+
+    fn root(&self, radicand: &str, prec: Prec) -> String {
+        self.code.root(radicand, prec)
+    }
+}
+
+/// LaTeX over named quantities of a program (the nonlinear equations'
+/// intermediate quantities): those by their LaTeX names, the rest as
+/// [`Latex`] spells it.
+pub struct LatexLocal<'a> {
+    pub names: &'a std::collections::HashMap<Symbol, String>,
+}
+
+impl Dialect for LatexLocal<'_> {
+    fn name(&self, s: Symbol) -> Result<String, String> {
+        match self.names.get(&s) {
+            Some(n) => Ok(n.clone()),
+            None => Latex.name(s),
+        }
+    }
+
+    fn trig_of_lambda(&self, f: &str) -> String {
+        Latex.trig_of_lambda(f)
+    }
+
+    fn integer(&self, n: &Integer) -> String {
+        Latex.integer(n)
+    }
+
+    fn product(&self, factors: &[String]) -> String {
+        Latex.product(factors)
+    }
+
+    fn quotient(&self, num: &str, num_prec: Prec, den: &str, den_prec: Prec) -> String {
+        Latex.quotient(num, num_prec, den, den_prec)
+    }
+
+    fn power(&self, base: &str, base_prec: Prec, n: u64) -> String {
+        Latex.power(base, base_prec, n)
+    }
+
+    fn group(&self, s: &str) -> String {
+        Latex.group(s)
+    }
+
+    fn root(&self, radicand: &str, prec: Prec) -> String {
+        Latex.root(radicand, prec)
     }
 }

@@ -35,6 +35,8 @@ pub trait Dialect {
     fn power(&self, base: &str, base_prec: Prec, n: u64) -> String;
     /// Parentheses.
     fn group(&self, s: &str) -> String;
+    /// `√x`, the radicand printed at precedence `prec`.
+    fn root(&self, radicand: &str, prec: Prec) -> String;
 }
 
 /// A printed expression with its sign pulled out.
@@ -168,6 +170,17 @@ fn signed(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
                 ));
             }
             Ok(positive(dialect.trig_of_lambda(name), Prec::Atom))
+        }
+        AtomView::Pow(_) if crate::emit::program::root_of(a).is_some() => {
+            let base = crate::emit::program::root_of(a).unwrap_or(a);
+            let p = signed(base, dialect)?;
+            let text = if p.negative {
+                format!("-{}", wrap(&p.text, p.prec, Prec::Product, dialect))
+            } else {
+                p.text
+            };
+            let prec = if p.negative { Prec::Sum } else { p.prec };
+            Ok(positive(dialect.root(&text, prec), Prec::Atom))
         }
         AtomView::Pow(p) => {
             let (base, exp) = p.get_base_exp();

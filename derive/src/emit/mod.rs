@@ -4,6 +4,7 @@
 mod dialects;
 pub mod expr;
 mod format;
+mod nonlinear;
 pub mod presentation;
 pub mod program;
 
@@ -29,7 +30,7 @@ pub struct File {
 }
 
 /// Each template and the file it renders.
-const TEMPLATES: [(&str, &str, &str); 6] = [
+const TEMPLATES: [(&str, &str, &str); 8] = [
     (
         "parameters.rs.tera",
         include_str!("../../../templates/parameters.rs.tera"),
@@ -39,6 +40,16 @@ const TEMPLATES: [(&str, &str, &str); 6] = [
         "closed_forms.rs.tera",
         include_str!("../../../templates/closed_forms.rs.tera"),
         "generated/src/closed_forms.rs",
+    ),
+    (
+        "nonlinear.rs.tera",
+        include_str!("../../../templates/nonlinear.rs.tera"),
+        "generated/src/nonlinear.rs",
+    ),
+    (
+        "whipple-nonlinear.tex.tera",
+        include_str!("../../../templates/whipple-nonlinear.tex.tera"),
+        "generated/tex/whipple-nonlinear.tex",
     ),
     (
         "whipple.h.tera",
@@ -138,6 +149,13 @@ pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
     context.insert("characteristic", &characteristic(d)?);
     context.insert("control", &control(d)?);
     context.insert("programs", &programs(d)?);
+    // After the linear programs: the symbols lowering creates are ordered
+    // by creation, and the linear files must not depend on the nonlinear
+    // derivation.
+    context.insert(
+        "nonlinear",
+        &nonlinear::context(&crate::nonlinear::derive()?)?,
+    );
     context.insert(
         "forward",
         &entry(

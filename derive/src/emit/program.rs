@@ -38,6 +38,9 @@ pub struct Program {
     pub outputs: Vec<Atom>,
     /// The shared products [`Program::lower`] introduced.
     shared: Vec<Symbol>,
+    /// Prefixed to the symbols (not the names) of the statements lowering
+    /// introduces, so that programs lowered apart never share one.
+    namespace: String,
 }
 
 /// Operation counts of a program, as the printed code does them.
@@ -49,6 +52,8 @@ pub struct Operations {
     pub divides: usize,
     /// Sign flips of a whole term or sum.
     pub negations: usize,
+    /// Square roots.
+    pub roots: usize,
 }
 
 /// A product as (base, exponent) factors; numbers have exponent 1.
@@ -93,6 +98,10 @@ fn map_products(a: AtomView, f: &mut dyn FnMut(&mut Factors)) -> Atom {
         AtomView::Add(s) => s
             .iter()
             .fold(Atom::num(0), |acc, t| acc + map_products(t, f)),
+        AtomView::Pow(p) if root_of(a).is_some() => {
+            let (base, exp) = p.get_base_exp();
+            map_products(base, f).pow(exp.to_owned())
+        }
         AtomView::Mul(_) | AtomView::Pow(_) => {
             let mut fs: Factors = factors(a)
                 .into_iter()
@@ -109,6 +118,11 @@ fn map_products(a: AtomView, f: &mut dyn FnMut(&mut Factors)) -> Atom {
 fn visit_products(a: AtomView, f: &mut dyn FnMut(&Factors)) {
     match a {
         AtomView::Add(s) => s.iter().for_each(|t| visit_products(t, f)),
+        AtomView::Pow(_) if root_of(a).is_some() => {
+            if let Some(base) = root_of(a) {
+                visit_products(base, f);
+            }
+        }
         AtomView::Mul(_) | AtomView::Pow(_) => {
             let fs = factors(a);
             for (b, _) in &fs {
@@ -118,6 +132,14 @@ fn visit_products(a: AtomView, f: &mut dyn FnMut(&Factors)) {
         }
         _ => {}
     }
+}
+
+/// The radicand of a square root `x^(1/2)` (the only fractional power a
+/// program holds; a factor of its own, whose radicand is a program too).
+pub(crate) fn root_of(a: AtomView) -> Option<AtomView> {
+    let AtomView::Pow(p) = a else { return None };
+    let (base, exp) = p.get_base_exp();
+    (i64::try_from(exp).is_err() && exp == Atom::num((1, 2)).as_view()).then_some(base)
 }
 
 fn is_number(a: &Atom) -> bool {
@@ -142,7 +164,18 @@ impl Program {
         outputs: &[Atom],
         parameter_name: &dyn Fn(Symbol) -> Option<String>,
     ) -> Result<Program, String> {
+        Program::lower_in("", definitions, outputs, parameter_name)
+    }
+
+    /// [`Program::lower`] with the symbols it introduces in `namespace`.
+    pub fn lower_in(
+        namespace: &str,
+        definitions: &[(Symbol, String, Atom)],
+        outputs: &[Atom],
+        parameter_name: &dyn Fn(Symbol) -> Option<String>,
+    ) -> Result<Program, String> {
         let mut p = Program {
+            namespace: namespace.to_string(),
             statements: definitions
                 .iter()
                 .map(|(symbol, name, value)| Statement {
@@ -266,7 +299,7 @@ impl Program {
 
     fn insert(&mut self, at: usize, name: String, value: Atom) -> Symbol {
         let name = self.unique(name);
-        let symbol = temporary(&name);
+        let symbol = temporary(&format!("{}{name}", self.namespace));
         self.statements.insert(
             at,
             Statement {
@@ -628,6 +661,11 @@ fn count(a: AtomView, ops: &mut Operations) {
 }
 
 fn count_term(a: AtomView, ops: &mut Operations) {
+    if let Some(base) = root_of(a) {
+        ops.roots += 1;
+        count(base, ops);
+        return;
+    }
     match a {
         AtomView::Add(_) => count(a, ops),
         AtomView::Mul(_) | AtomView::Pow(_) => {

@@ -81,6 +81,8 @@ pub struct Symbols {
     pub kinematics: Vec<Symbol>,
     /// The first-principles derivation's own symbols.
     pub bodies: BodySymbols,
+    /// The nonlinear equations' own symbols.
+    pub nonlinear: NonlinearSymbols,
 }
 
 pub(crate) fn named(name: &str) -> Symbol {
@@ -132,6 +134,16 @@ pub fn symbols() -> &'static Symbols {
                 sin_spin: named("sin_theta"),
                 cos_spin: named("cos_theta"),
                 tan_half_lambda: named("tan_half_lambda"),
+            },
+            nonlinear: NonlinearSymbols {
+                sin_phi: named("sin_phi"),
+                cos_phi: named("cos_phi"),
+                sin_theta_b: named("sin_theta_B"),
+                cos_theta_b: named("cos_theta_B"),
+                sin_delta: named("sin_delta"),
+                cos_delta: named("cos_delta"),
+                sin_psi: named("sin_psi"),
+                cos_psi: named("cos_psi"),
             },
             kinematics: k,
         }
@@ -205,4 +217,19 @@ pub struct BodySymbols {
     /// t = tan(λ/2), for exact identity tests: sin λ = 2t/(1+t²),
     /// cos λ = (1−t²)/(1+t²) make every expression rational.
     pub tan_half_lambda: Symbol,
+}
+
+/// The symbols only the nonlinear equations ([`crate::nonlinear`]) use:
+/// the sines and cosines of the configuration angles, which the generated
+/// code computes once from the state.
+#[derive(Debug)]
+pub struct NonlinearSymbols {
+    pub sin_phi: Symbol,
+    pub cos_phi: Symbol,
+    pub sin_theta_b: Symbol,
+    pub cos_theta_b: Symbol,
+    pub sin_delta: Symbol,
+    pub cos_delta: Symbol,
+    pub sin_psi: Symbol,
+    pub cos_psi: Symbol,
 }

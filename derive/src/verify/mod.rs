@@ -68,6 +68,9 @@ pub struct Report {
     pub kinematics: Vec<Check>,
     /// The 16 entries and (5.2): first principles, Appendix B, Appendix A.
     pub entries: Vec<Check>,
+    /// The nonlinear equations linearized about upright straight running,
+    /// against Appendix A and Appendix B: the third route.
+    pub nonlinear: Vec<Check>,
     /// θ_B to second order, from the front-contact condition, simplified
     /// as the LaTeX appendix prints it.
     pub pitch: Atom,
@@ -81,6 +84,8 @@ pub struct Report {
 pub struct Timing {
     pub first_principles: f64,
     pub appendix_b: f64,
+    /// Deriving and lowering the nonlinear equations.
+    pub nonlinear: f64,
     pub proof: f64,
 }
 
@@ -88,10 +93,11 @@ impl std::fmt::Display for Timing {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "{:.3} s: first principles {:.3} s, Appendix B {:.3} s, proof {:.3} s",
-            self.first_principles + self.appendix_b + self.proof,
+            "{:.3} s: first principles {:.3} s, Appendix B {:.3} s, nonlinear {:.3} s, proof {:.3} s",
+            self.first_principles + self.appendix_b + self.nonlinear + self.proof,
             self.first_principles,
             self.appendix_b,
+            self.nonlinear,
             self.proof
         )
     }
@@ -99,7 +105,10 @@ impl std::fmt::Display for Timing {
 
 impl Report {
     pub fn checks(&self) -> impl Iterator<Item = &Check> {
-        self.kinematics.iter().chain(&self.entries)
+        self.kinematics
+            .iter()
+            .chain(&self.entries)
+            .chain(&self.nonlinear)
     }
 
     /// The checks that do not agree.
@@ -136,6 +145,14 @@ impl Report {
         out.push_str("\nM, C1, K0, K2 and (5.2), all three routes, exact:\n");
         for c in &self.entries {
             line(&mut out, c);
+        }
+        if !self.nonlinear.is_empty() {
+            out.push_str(
+                "\nThe nonlinear equations (the emitted programs), linearized exactly about upright straight running:\n",
+            );
+            for c in &self.nonlinear {
+                line(&mut out, c);
+            }
         }
         let total = self.checks().count();
         let failures = self.failures();
@@ -193,10 +210,18 @@ pub fn run() -> Result<Report, String> {
         .unwrap_or(report.entries.len());
     let gradients = gradients(&paper)?;
     report.entries.splice(at..at, gradients);
+    let proof = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let derived = crate::nonlinear::derive()?;
+    let nonlinear = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let linearized = crate::nonlinear::linearize::linearize(&derived)?;
+    report.nonlinear = nonlinear_checks(&linearized, &paper)?;
     report.seconds = Timing {
         first_principles,
         appendix_b,
-        proof: clock.elapsed().as_secs_f64(),
+        nonlinear,
+        proof: proof + clock.elapsed().as_secs_f64(),
     };
     Ok(report)
 }
@@ -412,9 +437,72 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
     Ok(Report {
         kinematics: checks,
         entries,
+        nonlinear: Vec::new(),
         pitch: paper.pitch.clone(),
         seconds: Timing::default(),
     })
+}
+
+/// The linearized nonlinear equations against Appendix A's transcription
+/// and the Appendix B route, entry by entry, and what must vanish at
+/// upright: the front contact's height, the pitch to first order, the
+/// forward equation beyond m_θR θ̈_R = T_θR.
+pub fn nonlinear_checks(
+    linearized: &crate::nonlinear::linearize::Linearized,
+    paper: &Derivation,
+) -> Result<Vec<Check>, String> {
+    const NL: &str = "nonlinear, linearized";
+    let same = |a: &Atom, b: &Atom| identical(a, b, &paper.definitions);
+    let mut checks = vec![Check {
+        name: "upright straight running".into(),
+        pairs: vec![
+            (
+                format!("z_Q = {} (0)", linearized.residual),
+                linearized.residual.is_zero(),
+            ),
+            (
+                format!("θ_B to first order = {} (0)", linearized.pitch),
+                linearized.pitch.is_zero(),
+            ),
+            (
+                "forward equation = m_θR θ̈_R − T_θR".into(),
+                linearized.forward_rest.is_zero(),
+            ),
+        ],
+    }];
+    for (m, matrix) in MATRICES.iter().enumerate() {
+        for k in 0..4 {
+            let transcribed = expr(appendix_a::ENTRIES[m][k])?;
+            let derived = &linearized.canonical.entries[m][k];
+            let mut pairs = vec![(format!("{NL} = {A}"), same(derived, &transcribed)?)];
+            pairs.push((
+                format!("{NL} = {B}"),
+                same(derived, &paper.simplified.entries[m][k])?,
+            ));
+            checks.push(Check {
+                name: format!("{} (nonlinear)", matrix.entry_unicode(k)),
+                pairs,
+            });
+        }
+    }
+    let transcribed = expr(appendix_a::FORWARD_INERTIA)?;
+    checks.push(Check {
+        name: "(5.2) (nonlinear)".into(),
+        pairs: vec![
+            (
+                format!("{NL} = {A}"),
+                same(&linearized.canonical.forward_inertia, &transcribed)?,
+            ),
+            (
+                format!("{NL} = {B}"),
+                same(
+                    &linearized.canonical.forward_inertia,
+                    &paper.simplified.forward_inertia,
+                )?,
+            ),
+        ],
+    });
+    Ok(checks)
 }
 
 /// The emitted gradients, each derivative inlined, against the derivative

@@ -1,0 +1,197 @@
+//! What the templates print of the nonlinear equations: the three
+//! programs (front contact, state rate, energy) in Rust and C, and the
+//! model's named quantities in LaTeX.
+
+use std::collections::HashMap;
+
+use serde::Serialize;
+use symbolica::atom::{AtomCore, Symbol};
+
+use super::dialects::{Code, LatexLocal, Local};
+use super::expr::print;
+use super::program::{Operations, Program, root_of};
+use crate::nonlinear::Nonlinear;
+use crate::nonlinear::model::Inputs;
+
+#[derive(Serialize)]
+struct Line {
+    name: String,
+    rust: String,
+    c: String,
+}
+
+#[derive(Serialize)]
+struct NonlinearProgram {
+    /// `let (sin_phi, cos_phi) = …` for the angles the program reads.
+    angles: Vec<&'static str>,
+    /// The state and torque arrays destructured into what the program
+    /// reads (`_` for the rest).
+    state_pattern: String,
+    torque_pattern: String,
+    statements: Vec<Line>,
+    outputs_rust: Vec<String>,
+    outputs_c: Vec<String>,
+    operations: Operations,
+    count: usize,
+}
+
+#[derive(Serialize)]
+struct LatexQuantity {
+    latex: String,
+    definition: String,
+    terms: usize,
+}
+
+#[derive(Serialize)]
+pub(super) struct NonlinearContext {
+    contact: NonlinearProgram,
+    state: NonlinearProgram,
+    energy: NonlinearProgram,
+    /// The model's quantities defined by a formula, in order.
+    quantities: Vec<LatexQuantity>,
+    /// Quantities defined by the chain rule (time derivatives, slopes).
+    derived: usize,
+    /// Terms over all displayed definitions.
+    terms: usize,
+}
+
+fn terms(e: &symbolica::atom::Atom) -> usize {
+    let e = root_of(e.as_view()).map_or_else(|| e.clone(), |r| r.to_owned());
+    match e.as_view() {
+        symbolica::atom::AtomView::Add(a) => a.get_nargs(),
+        _ => 1,
+    }
+}
+
+fn program(p: &Program, inputs: &Inputs) -> Result<NonlinearProgram, String> {
+    let mut names: HashMap<Symbol, String> = p
+        .statements
+        .iter()
+        .map(|s| (s.symbol, s.name.clone()))
+        .collect();
+    for (s, name, _) in inputs.names() {
+        names.insert(s, name.to_string());
+    }
+    let rust = Local {
+        code: Code::rust(""),
+        names: &names,
+        lanes: false,
+    };
+    let c = Local {
+        code: Code::c(""),
+        names: &names,
+        lanes: false,
+    };
+    let reads = |s: Symbol| {
+        p.statements
+            .iter()
+            .map(|x| &x.value)
+            .chain(&p.outputs)
+            .any(|e| e.contains_symbol(s))
+    };
+    let angles = [
+        ("phi", inputs.sin_phi, inputs.cos_phi),
+        ("theta_b", inputs.sin_theta_b, inputs.cos_theta_b),
+        ("delta", inputs.sin_delta, inputs.cos_delta),
+        ("psi", inputs.sin_psi, inputs.cos_psi),
+        ("lambda", inputs.sin_lambda, inputs.cos_lambda),
+    ]
+    .into_iter()
+    .filter(|(_, s, c)| reads(*s) || reads(*c))
+    .map(|(name, _, _)| name)
+    .collect::<Vec<_>>();
+    let state_names = [
+        ("x_p", None),
+        ("y_p", None),
+        ("psi", Some(inputs.sin_psi)),
+        ("phi", Some(inputs.sin_phi)),
+        ("theta_b", Some(inputs.sin_theta_b)),
+        ("delta", Some(inputs.sin_delta)),
+        ("theta_r", None),
+        ("theta_f", None),
+    ];
+    let mut state: Vec<String> = state_names
+        .iter()
+        .map(|(n, _)| {
+            if angles.contains(n) {
+                n.to_string()
+            } else {
+                "_".into()
+            }
+        })
+        .collect();
+    for (s, name) in inputs.speeds.iter().zip(["phi_d", "delta_d", "theta_r_d"]) {
+        state.push(if reads(*s) { name.into() } else { "_".into() });
+    }
+    let torques: Vec<String> = inputs
+        .torques
+        .iter()
+        .zip(["t_phi", "t_delta", "t_theta_r"])
+        .map(|(s, name)| if reads(*s) { name.into() } else { "_".into() })
+        .collect();
+    let statements = p
+        .statements
+        .iter()
+        .map(|s| {
+            let wrap = |e: String| format!("{}: {e}", s.name);
+            Ok(Line {
+                name: s.name.clone(),
+                rust: print(&s.value, &rust).map_err(wrap)?,
+                c: print(&s.value, &c).map_err(wrap)?,
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok(NonlinearProgram {
+        state_pattern: format!("[{}]", state.join(", ")),
+        torque_pattern: format!("[{}]", torques.join(", ")),
+        angles,
+        count: statements.len(),
+        statements,
+        outputs_rust: p
+            .outputs
+            .iter()
+            .map(|o| print(o, &rust))
+            .collect::<Result<_, _>>()?,
+        outputs_c: p
+            .outputs
+            .iter()
+            .map(|o| print(o, &c))
+            .collect::<Result<_, _>>()?,
+        operations: p.operations(),
+    })
+}
+
+pub(super) fn context(nl: &Nonlinear) -> Result<NonlinearContext, String> {
+    let inputs = Inputs::new();
+    let mut names: HashMap<Symbol, String> = nl
+        .builder
+        .quantities
+        .iter()
+        .map(|q| (q.symbol, q.latex.clone()))
+        .collect();
+    for (s, _, latex) in inputs.names() {
+        names.insert(s, latex.to_string());
+    }
+    let latex = LatexLocal { names: &names };
+    let mut quantities = Vec::new();
+    let mut derived = 0;
+    for q in &nl.builder.quantities {
+        if q.derived {
+            derived += 1;
+            continue;
+        }
+        quantities.push(LatexQuantity {
+            latex: q.latex.clone(),
+            definition: print(&q.value, &latex).map_err(|e| format!("{}: {e}", q.name))?,
+            terms: terms(&q.value),
+        });
+    }
+    Ok(NonlinearContext {
+        terms: quantities.iter().map(|q| q.terms).sum(),
+        contact: program(&nl.contact, &inputs)?,
+        state: program(&nl.state, &inputs)?,
+        energy: program(&nl.energy, &inputs)?,
+        quantities,
+        derived,
+    })
+}

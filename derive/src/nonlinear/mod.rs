@@ -1,0 +1,60 @@
+//! The full nonlinear equations of motion of the Whipple bicycle, derived
+//! from the four rigid bodies without small-angle truncation ([`model`]),
+//! as straight-line programs for the generated code, and linearized
+//! exactly about upright straight running for the third proof
+//! ([`linearize`]).
+
+pub mod builder;
+pub mod linearize;
+pub mod model;
+
+use builder::Builder;
+use model::{Inputs, Model};
+
+use crate::emit::program::Program;
+
+/// The derived nonlinear equations and the programs that evaluate them.
+#[derive(Debug)]
+pub struct Nonlinear {
+    pub builder: Builder,
+    pub model: Model,
+    /// z_Q and ∂z_Q/∂(φ, θ_B, δ).
+    pub contact: Program,
+    /// ẋ_P, ẏ_P, ψ̇, θ̇_B, θ̇_F, then M row-major (all nine), then F.
+    pub state: Program,
+    /// The total energy.
+    pub energy: Program,
+}
+
+fn parameter_name(s: symbolica::atom::Symbol) -> Option<String> {
+    let syms = crate::tools::symbols::symbols();
+    syms.parameters
+        .iter()
+        .position(|&p| p == s)
+        .map(|i| crate::model::parameters::PARAMETERS[i].field.to_string())
+}
+
+/// Derives the nonlinear equations and lowers them to programs. Call on
+/// the symbolica worker.
+pub fn derive() -> Result<Nonlinear, String> {
+    let inputs = Inputs::new();
+    let mut builder = Builder::default();
+    let model = model::build(&mut builder, &inputs)?;
+    let definitions = builder.definitions();
+    let lower = |what: &str, namespace: &str, outputs: Vec<symbolica::atom::Atom>| {
+        Program::lower_in(namespace, &definitions, &outputs, &parameter_name)
+            .map_err(|e| format!("{what}: {e}"))
+    };
+    let mut contact = vec![model.residual.clone()];
+    contact.extend(model.residual_gradient.iter().cloned());
+    let mut state: Vec<_> = model.rates.to_vec();
+    state.extend(model.mass.iter().flatten().cloned());
+    state.extend(model.forcing.iter().cloned());
+    Ok(Nonlinear {
+        contact: lower("the front contact", "nl_contact_", contact)?,
+        state: lower("the state rate", "nl_state_", state)?,
+        energy: lower("the energy", "nl_energy_", vec![model.energy.clone()])?,
+        builder,
+        model,
+    })
+}

@@ -1,0 +1,631 @@
+//! The Whipple bicycle without small-angle truncation: configuration,
+//! constraints and Kane's equations as one straight-line program.
+//!
+//! Axes (spec §1): x forward, y right, z down; everything is written in
+//! the yaw frame A (the inertial axes turned by ψ about z), with the rear
+//! contact point P as origin. The rear frame B is leaned by φ about A's x
+//! axis and pitched by θ_B about its own y axis, R_B = R_x(φ) R_y(θ_B); the
+//! front frame H turns by δ about the steer axis λ̂ = (sin λ, 0, cos λ) of B,
+//! R_H = R_B R_λ̂(δ); the wheels spin by θ_R, θ_F relative to their frames.
+//! The reference configuration (all angles zero) is Table 1's.
+//!
+//! Speeds: the six rates ψ̇, φ̇, θ̇_B, δ̇, θ̇_R, θ̇_F. Every velocity is built
+//! from its partial velocities with respect to them by the rigid-body
+//! rule v_Y = v_X + ω × (Y − X), starting from the rear wheel, whose
+//! material contact point does not move (rear no-slip, both directions).
+//! The front wheel's material contact point must not move either: its
+//! vertical component is the time derivative of the holonomic constraint
+//! z_Q = 0, which gives θ̇_B; the horizontal ones give ψ̇ and θ̇_F. With
+//! those, every velocity is linear in the independent speeds
+//! u = (φ̇, δ̇, θ̇_R), and Kane's equations, M u̇ = F, follow:
+//!
+//! M_rs = Σ m V_r·V_s + W_r·I W_s,
+//! F_r = Σ m g ẑ·V_r + T_r − Σ [m a⁰·V_r + (I α⁰ + ω × I ω)·W_r],
+//!
+//! where V_r, W_r are the partial velocities of a body's centre of mass
+//! and its angular velocity with respect to u_r, a⁰ and α⁰ the
+//! accelerations with u̇ = 0 (the time derivative of the A-frame
+//! components by the chain rule, plus ψ̇ ẑ × for the turning of A), and the
+//! torques' generalized forces T_r = (T_φ, T_δ, T_θR): the lean torque acts
+//! on B about A's x axis, whose partial angular velocity of B is 1 for φ̇
+//! and 0 otherwise; the steer and hub torques act between two bodies whose
+//! relative angular velocities are δ̇ λ̂ and θ̇_R ŷ_B, unit axes.
+
+use symbolica::atom::{Atom, AtomCore, Symbol};
+
+use super::builder::Builder;
+use crate::bodies::vector::{self as vec, Matrix, Vector};
+use crate::tools::symbols::{self, expr};
+
+/// What the program computes, as expressions over its quantities.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// The front contact point's height below the ground, z_Q (0 on the
+    /// ground).
+    pub residual: Atom,
+    /// ∂z_Q / ∂(φ, θ_B, δ).
+    pub residual_gradient: [Atom; 3],
+    /// ẋ_P, ẏ_P, ψ̇, θ̇_B, θ̇_F.
+    pub rates: [Atom; 5],
+    /// The mass matrix of u̇ = (φ̈, δ̈, θ̈_R), symmetric.
+    pub mass: [[Atom; 3]; 3],
+    pub forcing: [Atom; 3],
+    /// Kinetic plus gravitational potential energy, heights from the
+    /// ground.
+    pub energy: Atom,
+    /// The velocity of the front wheel's material contact point, which the
+    /// constraints make zero (kept for the tests).
+    pub front_contact_velocity: Vector,
+    /// The velocity of the rear contact point P, in A's axes.
+    pub rear_contact_velocity: Vector,
+}
+
+/// The six rates in the order of the partial velocities.
+const RATES: [&str; 6] = ["psi", "phi", "theta_b", "delta", "theta_r", "theta_f"];
+const RATES_LATEX: [&str; 6] = [
+    r"\psi",
+    r"\phi",
+    r"\theta_B",
+    r"\delta",
+    r"\theta_R",
+    r"\theta_F",
+];
+/// Indices into [`RATES`].
+const PSI: usize = 0;
+const PHI: usize = 1;
+const THETA_B: usize = 2;
+const DELTA: usize = 3;
+const THETA_R: usize = 4;
+const THETA_F: usize = 5;
+/// The independent speeds among them.
+const INDEPENDENT: [usize; 3] = [PHI, DELTA, THETA_R];
+
+type Partials = [Vector; 6];
+
+fn zeros() -> Partials {
+    std::array::from_fn(|_| vec::zero())
+}
+
+fn v(x: Atom, y: Atom, z: Atom) -> Vector {
+    [x, y, z]
+}
+
+fn rot_x(s: &Atom, c: &Atom) -> Matrix {
+    let (o, l) = (|| Atom::num(0), || Atom::num(1));
+    [
+        [l(), o(), o()],
+        [o(), c.clone(), -s],
+        [o(), s.clone(), c.clone()],
+    ]
+}
+
+fn rot_y(s: &Atom, c: &Atom) -> Matrix {
+    let (o, l) = (|| Atom::num(0), || Atom::num(1));
+    [
+        [c.clone(), o(), s.clone()],
+        [o(), l(), o()],
+        [-s, o(), c.clone()],
+    ]
+}
+
+/// The rotation by the angle (sin, cos) about the unit vector `k`:
+/// cos I + sin [k]× + (1 − cos) k kᵀ.
+fn rot_axis(k: &Vector, s: &Atom, c: &Atom) -> Matrix {
+    let skew = vec::skew(k);
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let id = Atom::num(i64::from(i == j));
+            c * id + s * &skew[i][j] + (Atom::num(1) - c) * &k[i] * &k[j]
+        })
+    })
+}
+
+/// The symbols the program reads besides the parameters.
+pub struct Inputs {
+    pub sin_phi: Symbol,
+    pub cos_phi: Symbol,
+    pub sin_theta_b: Symbol,
+    pub cos_theta_b: Symbol,
+    pub sin_delta: Symbol,
+    pub cos_delta: Symbol,
+    pub sin_psi: Symbol,
+    pub cos_psi: Symbol,
+    pub sin_lambda: Symbol,
+    pub cos_lambda: Symbol,
+    /// φ̇, δ̇, θ̇_R.
+    pub speeds: [Symbol; 3],
+    /// T_φ, T_δ, T_θR.
+    pub torques: [Symbol; 3],
+}
+
+impl Inputs {
+    pub fn new() -> Inputs {
+        let m = symbols::symbols();
+        let n = &m.nonlinear;
+        let b = &m.bodies;
+        Inputs {
+            sin_phi: n.sin_phi,
+            cos_phi: n.cos_phi,
+            sin_theta_b: n.sin_theta_b,
+            cos_theta_b: n.cos_theta_b,
+            sin_delta: n.sin_delta,
+            cos_delta: n.cos_delta,
+            sin_psi: n.sin_psi,
+            cos_psi: n.cos_psi,
+            sin_lambda: b.sin_lambda,
+            cos_lambda: b.cos_lambda,
+            speeds: [m.phi[1], m.delta[1], m.theta_r[0]],
+            torques: [m.t_phi, m.t_delta, b.t_theta_r],
+        }
+    }
+
+    /// Each input symbol with its name in the generated code and in LaTeX.
+    pub fn names(&self) -> Vec<(Symbol, &'static str, &'static str)> {
+        vec![
+            (self.sin_phi, "sin_phi", r"\sin\phi"),
+            (self.cos_phi, "cos_phi", r"\cos\phi"),
+            (self.sin_theta_b, "sin_theta_b", r"\sin\theta_B"),
+            (self.cos_theta_b, "cos_theta_b", r"\cos\theta_B"),
+            (self.sin_delta, "sin_delta", r"\sin\delta"),
+            (self.cos_delta, "cos_delta", r"\cos\delta"),
+            (self.sin_psi, "sin_psi", r"\sin\psi"),
+            (self.cos_psi, "cos_psi", r"\cos\psi"),
+            (self.sin_lambda, "sin_lambda", r"\sin\lambda"),
+            (self.cos_lambda, "cos_lambda", r"\cos\lambda"),
+            (self.speeds[0], "phi_d", r"\dot\phi"),
+            (self.speeds[1], "delta_d", r"\dot\delta"),
+            (self.speeds[2], "theta_r_d", r"\dot\theta_R"),
+            (self.torques[0], "t_phi", r"T_\phi"),
+            (self.torques[1], "t_delta", r"T_\delta"),
+            (self.torques[2], "t_theta_r", r"T_{\theta_R}"),
+        ]
+    }
+
+    /// The seeds of ∂/∂φ, ∂/∂θ_B, ∂/∂δ.
+    fn angle_seeds(&self) -> [Vec<(Symbol, Atom)>; 3] {
+        let pair = |s: Symbol, c: Symbol| vec![(s, Atom::var(c)), (c, -Atom::var(s))];
+        [
+            pair(self.sin_phi, self.cos_phi),
+            pair(self.sin_theta_b, self.cos_theta_b),
+            pair(self.sin_delta, self.cos_delta),
+        ]
+    }
+}
+
+impl Default for Inputs {
+    fn default() -> Self {
+        Inputs::new()
+    }
+}
+
+/// One rigid body: mass, inertia about its centre in its own axes, the
+/// orientation of those axes in A, and its centre's position in A.
+struct Body {
+    name: &'static str,
+    latex: &'static str,
+    mass: Atom,
+    inertia: Matrix,
+    orientation: Matrix,
+    centre: Vector,
+}
+
+impl Body {
+    /// I x in A's axes: R (I (Rᵀ x)); `x_latex` names x.
+    fn inertia_times(&self, b: &mut Builder, name: &str, x_latex: &str, x: &Vector) -> Vector {
+        let frame = if matches!(self.name, "R" | "B") {
+            "B"
+        } else {
+            "H"
+        };
+        let local = vec::apply(&vec::transpose(&self.orientation), x);
+        let local = b.vector(
+            &format!("{name}_local"),
+            &format!(r"\left(R^{{{frame}\top}} {x_latex}\right)_{{#}}"),
+            local,
+        );
+        let turned = vec::apply(&self.inertia, &local);
+        let turned = b.vector(
+            &format!("{name}_body"),
+            &format!(
+                r"\left(I^{} R^{{{frame}\top}} {x_latex}\right)_{{#}}",
+                self.latex
+            ),
+            turned,
+        );
+        b.vector(
+            name,
+            &format!(r"\left(I^{} {x_latex}\right)_{{#}}", self.latex),
+            vec::apply(&self.orientation, &turned),
+        )
+    }
+}
+
+fn frame_inertia(xx: &str, yy: &str, zz: &str, xz: &str) -> Result<Matrix, String> {
+    let z = || Atom::num(0);
+    Ok([
+        [expr(xx)?, z(), expr(xz)?],
+        [z(), expr(yy)?, z()],
+        [expr(xz)?, z(), expr(zz)?],
+    ])
+}
+
+/// Builds the program.
+pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
+    let var = Atom::var;
+    let (sp, cp) = (var(inputs.sin_phi), var(inputs.cos_phi));
+    let (st, ct) = (var(inputs.sin_theta_b), var(inputs.cos_theta_b));
+    let (sd, cd) = (var(inputs.sin_delta), var(inputs.cos_delta));
+    let (sl, cl) = (var(inputs.sin_lambda), var(inputs.cos_lambda));
+    let u = inputs.speeds.map(var);
+    let p = |name: &str| expr(name);
+    let (w, c, r_r, r_f, g) = (p("w")?, p("c")?, p("r_R")?, p("r_F")?, p("g")?);
+
+    // Orientations.
+    let lean = rot_x(&sp, &cp);
+    let rear = b.matrix("rb", "R^B", vec::mul(&lean, &rot_y(&st, &ct)));
+    let axis_b: Vector = [sl.clone(), Atom::num(0), cl.clone()];
+    let steer = b.matrix("rs", r"R^{\lambda}", rot_axis(&axis_b, &sd, &cd));
+    let front = b.matrix("rh", "R^H", vec::mul(&rear, &steer));
+    let steer_axis = b.vector("lam", r"\hat\lambda", vec::apply(&rear, &axis_b));
+    let rear_axle = v(Atom::num(0), cp.clone(), sp.clone());
+    let front_axle = vec::column(&front, 1);
+    let e_x = vec::unit(0);
+    let e_z = vec::unit(2);
+
+    // Positions relative to P.
+    let rear_centre = v(Atom::num(0), &r_r * &sp, -(&r_r * &cp));
+    let rear_centre_ref = v(Atom::num(0), Atom::num(0), -&r_r);
+    let in_rear = |b: &mut Builder, name: &str, latex: &str, p0: &Vector| {
+        let turned = vec::apply(&rear, &vec::sub(p0, &rear_centre_ref));
+        b.vector(name, latex, vec::add(&rear_centre, &turned))
+    };
+    let steer_ref = v(&w + &c, Atom::num(0), Atom::num(0));
+    let steer_point = in_rear(b, "s", "S", &steer_ref);
+    let frame_centre = in_rear(b, "b", "B", &v(p("x_B")?, Atom::num(0), p("z_B")?));
+    let in_front = |b: &mut Builder, name: &str, latex: &str, p0: &Vector| {
+        let turned = vec::apply(&front, &vec::sub(p0, &steer_ref));
+        b.vector(name, latex, vec::add(&steer_point, &turned))
+    };
+    let fork_centre = in_front(b, "h", "H", &v(p("x_H")?, Atom::num(0), p("z_H")?));
+    let front_centre = in_front(b, "f", "F", &v(w.clone(), Atom::num(0), -&r_f));
+    // The front wheel's lowest point: the unit vector in its plane closest
+    // to straight down, ĝ = (ẑ − a_z â) / n with n = |â × ẑ| = √(a_x² + a_y²);
+    // its z component (1 − a_z²) / n is n itself, â being a unit vector.
+    let [ax, ay, az] = front_axle.clone();
+    let n = b.root("n_f", "n_F", ax.pow(Atom::num(2)) + ay.pow(Atom::num(2)));
+    let inv_n = n.pow(Atom::num(-1));
+    let down = b.vector(
+        "down_f",
+        r"\hat g",
+        v(-(&az * &ax * &inv_n), -(&az * &ay * &inv_n), n.clone()),
+    );
+    let to_contact = vec::scale(&r_f, &down);
+    let contact = b.vector("q", "Q", vec::add(&front_centre, &to_contact));
+    let residual = contact[2].clone();
+
+    // The holonomic constraint's slopes ∂z_Q / ∂(φ, θ_B, δ).
+    let seeds = inputs.angle_seeds();
+    let mut gradient = Vec::new();
+    for (seed, (tag, latex)) in seeds.iter().zip([
+        ("dphi", r"\partial_\phi"),
+        ("dtheta", r"\partial_{\theta_B}"),
+        ("ddelta", r"\partial_\delta"),
+    ]) {
+        let d = b.derivative(tag, latex, seed, std::slice::from_ref(&residual));
+        gradient.push(b.named(&format!("g_{tag}"), &format!("{latex} z_Q"), d[0].clone()));
+    }
+    let residual_gradient: [Atom; 3] = [
+        gradient[0].clone(),
+        gradient[1].clone(),
+        gradient[2].clone(),
+    ];
+
+    // Partial angular velocities with respect to the six rates.
+    let mut w_b = zeros();
+    w_b[PSI] = e_z.clone();
+    w_b[PHI] = e_x.clone();
+    w_b[THETA_B] = rear_axle.clone();
+    let mut w_r = w_b.clone();
+    w_r[THETA_R] = rear_axle.clone();
+    let mut w_h = w_b.clone();
+    w_h[DELTA] = steer_axis.clone();
+    let mut w_f = w_h.clone();
+    w_f[THETA_F] = front_axle.clone();
+
+    // Partial velocities by v_Y = v_X + ω × (Y − X).
+    let partials =
+        |b: &mut Builder, name: &str, from: &Partials, omega: &Partials, lever: &Vector| {
+            let mut out = zeros();
+            for k in 0..6 {
+                let moved = vec::add(&from[k], &vec::cross(&omega[k], lever));
+                out[k] = b.vector(
+                    &format!("v{name}_{}", RATES[k]),
+                    &format!(r"v^{{{name}}}_{{{} #}}", RATES_LATEX[k]),
+                    moved,
+                );
+            }
+            out
+        };
+    let at_p = zeros();
+    let v_rc = partials(b, "R", &at_p, &w_r, &rear_centre);
+    let v_bc = partials(b, "B", &v_rc, &w_b, &vec::sub(&frame_centre, &rear_centre));
+    let v_s = partials(b, "S", &v_rc, &w_b, &vec::sub(&steer_point, &rear_centre));
+    let v_hc = partials(b, "H", &v_s, &w_h, &vec::sub(&fork_centre, &steer_point));
+    let v_fc = partials(b, "F", &v_s, &w_h, &vec::sub(&front_centre, &steer_point));
+    let v_q = partials(b, "Q", &v_fc, &w_f, &to_contact);
+
+    // The constraints, solved for the dependent rates per independent one:
+    // θ̇_B from the holonomic constraint, ψ̇ and θ̇_F from the horizontal
+    // components of the front contact's velocity (Cramer's rule).
+    let inv_slope = residual_gradient[1].pow(Atom::num(-1));
+    let mut pitch_coefficient = Vec::new();
+    for (r, &k) in INDEPENDENT.iter().enumerate() {
+        let slope = match k {
+            PHI => -(&residual_gradient[0] * &inv_slope),
+            DELTA => -(&residual_gradient[2] * &inv_slope),
+            _ => Atom::num(0),
+        };
+        pitch_coefficient.push(b.named(
+            &format!("pitch_{}", RATES[k]),
+            &format!(r"\Theta_{{{}}}", RATES_LATEX[k]),
+            slope,
+        ));
+        let _ = r;
+    }
+    let det = b.named(
+        "det",
+        r"\Delta",
+        &v_q[PSI][0] * &v_q[THETA_F][1] - &v_q[PSI][1] * &v_q[THETA_F][0],
+    );
+    let inv_det = det.pow(Atom::num(-1));
+    let mut yaw_coefficient = Vec::new();
+    let mut spin_coefficient = Vec::new();
+    for (r, &k) in INDEPENDENT.iter().enumerate() {
+        let known = vec::add(&v_q[k], &vec::scale(&pitch_coefficient[r], &v_q[THETA_B]));
+        let known = b.vector(
+            &format!("vq_known_{}", RATES[k]),
+            &format!(r"\bar v^Q_{{{} #}}", RATES_LATEX[k]),
+            known,
+        );
+        let (a, f) = (&v_q[PSI], &v_q[THETA_F]);
+        yaw_coefficient.push(b.named(
+            &format!("yaw_{}", RATES[k]),
+            &format!(r"\Psi_{{{}}}", RATES_LATEX[k]),
+            (-(&known[0] * &f[1]) + &known[1] * &f[0]) * &inv_det,
+        ));
+        spin_coefficient.push(b.named(
+            &format!("spin_{}", RATES[k]),
+            &format!(r"\Phi_{{{}}}", RATES_LATEX[k]),
+            (-(&a[0] * &known[1]) + &a[1] * &known[0]) * &inv_det,
+        ));
+    }
+    let dependent_rate = |b: &mut Builder, name: &str, latex: &str, coefficients: &[Atom]| {
+        let sum = coefficients
+            .iter()
+            .zip(&u)
+            .fold(Atom::num(0), |acc, (k, x)| acc + k * x);
+        b.named(name, latex, sum)
+    };
+    let pitch_rate = dependent_rate(b, "theta_b_d", r"\dot\theta_B", &pitch_coefficient);
+    let yaw_rate = dependent_rate(b, "psi_d", r"\dot\psi", &yaw_coefficient);
+    let spin_rate = dependent_rate(b, "theta_f_d", r"\dot\theta_F", &spin_coefficient);
+
+    // Partial velocities with respect to the independent speeds.
+    let independent = |b: &mut Builder, name: &str, latex: &str, all: &Partials| -> [Vector; 3] {
+        std::array::from_fn(|r| {
+            let k = INDEPENDENT[r];
+            let mut x = all[k].clone();
+            for (dep, coefficients) in [
+                (PSI, &yaw_coefficient),
+                (THETA_B, &pitch_coefficient),
+                (THETA_F, &spin_coefficient),
+            ] {
+                x = vec::add(&x, &vec::scale(&coefficients[r], &all[dep]));
+            }
+            b.vector(
+                &format!("{name}_{}", RATES[k]),
+                &format!(r"{latex}_{{{} #}}", RATES_LATEX[k]),
+                x,
+            )
+        })
+    };
+    let total = |b: &mut Builder, name: &str, latex: &str, partial: &[Vector; 3]| {
+        let sum = (0..3).fold(vec::zero(), |acc, r| {
+            vec::add(&acc, &vec::scale(&u[r], &partial[r]))
+        });
+        b.vector(name, latex, sum)
+    };
+
+    let m = |s: &str| expr(s);
+    let bodies = [
+        Body {
+            name: "R",
+            latex: "R",
+            mass: m("m_R")?,
+            inertia: frame_inertia("I_Rxx", "I_Ryy", "I_Rxx", "0")?,
+            orientation: rear.clone(),
+            centre: rear_centre.clone(),
+        },
+        Body {
+            name: "B",
+            latex: "B",
+            mass: m("m_B")?,
+            inertia: frame_inertia("I_Bxx", "I_Byy", "I_Bzz", "I_Bxz")?,
+            orientation: rear.clone(),
+            centre: frame_centre.clone(),
+        },
+        Body {
+            name: "H",
+            latex: "H",
+            mass: m("m_H")?,
+            inertia: frame_inertia("I_Hxx", "I_Hyy", "I_Hzz", "I_Hxz")?,
+            orientation: front.clone(),
+            centre: fork_centre.clone(),
+        },
+        Body {
+            name: "F",
+            latex: "F",
+            mass: m("m_F")?,
+            inertia: frame_inertia("I_Fxx", "I_Fyy", "I_Fxx", "0")?,
+            orientation: front.clone(),
+            centre: front_centre.clone(),
+        },
+    ];
+    let linear = [&v_rc, &v_bc, &v_hc, &v_fc];
+    let angular = [&w_r, &w_b, &w_h, &w_f];
+    let mut v_ind = Vec::new();
+    let mut w_ind = Vec::new();
+    let mut velocity = Vec::new();
+    let mut omega = Vec::new();
+    for (i, body) in bodies.iter().enumerate() {
+        let vn = format!("vi{}", body.name);
+        let wn = format!("wi{}", body.name);
+        let vi = independent(b, &vn, &format!("V^{}", body.latex), linear[i]);
+        let wi = independent(b, &wn, &format!("W^{}", body.latex), angular[i]);
+        velocity.push(total(
+            b,
+            &format!("vel{}", body.name),
+            &format!("v^{}", body.latex),
+            &vi,
+        ));
+        omega.push(total(
+            b,
+            &format!("omega{}", body.name),
+            &format!(r"\omega^{}", body.latex),
+            &wi,
+        ));
+        v_ind.push(vi);
+        w_ind.push(wi);
+    }
+
+    // The rear contact point moves with the wheel centre minus the turning
+    // of the lever P → centre: v_P = v_R + r_R (ω_L × ẑ_L), ω_L = ψ̇ ẑ + φ̇ x̂.
+    let lean_rate_vector = v(var(inputs.speeds[0]), Atom::num(0), yaw_rate.clone());
+    let down_lean = v(Atom::num(0), -sp.clone(), cp.clone());
+    let v_p = b.vector(
+        "vp",
+        "v^P",
+        vec::add(
+            &velocity[0],
+            &vec::scale(&r_r, &vec::cross(&lean_rate_vector, &down_lean)),
+        ),
+    );
+    let (sy, cy) = (var(inputs.sin_psi), var(inputs.cos_psi));
+    let x_p_d = b.named("x_p_d", r"\dot x_P", &cy * &v_p[0] - &sy * &v_p[1]);
+    let y_p_d = b.named("y_p_d", r"\dot y_P", &sy * &v_p[0] + &cy * &v_p[1]);
+    let vq_independent = independent(b, "viQ", "V^Q", &v_q);
+    let front_contact_velocity = total(b, "velQ", "v^Q", &vq_independent);
+
+    // Accelerations with u̇ = 0: the chain rule in time on the A-frame
+    // components, plus ψ̇ ẑ × for the turning of A.
+    let time_seeds: Vec<(Symbol, Atom)> = vec![
+        (inputs.sin_phi, &cp * &u[0]),
+        (inputs.cos_phi, -(&sp * &u[0])),
+        (inputs.sin_theta_b, &ct * &pitch_rate),
+        (inputs.cos_theta_b, -(&st * &pitch_rate)),
+        (inputs.sin_delta, &cd * &u[1]),
+        (inputs.cos_delta, -(&sd * &u[1])),
+    ];
+    let yaw_vector = v(Atom::num(0), Atom::num(0), yaw_rate.clone());
+    let mut flat: Vec<Atom> = Vec::new();
+    for i in 0..4 {
+        flat.extend(velocity[i].iter().cloned());
+        flat.extend(omega[i].iter().cloned());
+    }
+    let rates_of = b.derivative("dt", r"\frac{d}{dt}", &time_seeds, &flat);
+    let mut forcing: [Atom; 3] = Default::default();
+    let mut mass: [[Atom; 3]; 3] = Default::default();
+    let mut energy = Atom::num(0);
+    for (i, body) in bodies.iter().enumerate() {
+        let dv = v(
+            rates_of[6 * i].clone(),
+            rates_of[6 * i + 1].clone(),
+            rates_of[6 * i + 2].clone(),
+        );
+        let dw = v(
+            rates_of[6 * i + 3].clone(),
+            rates_of[6 * i + 4].clone(),
+            rates_of[6 * i + 5].clone(),
+        );
+        let accel = b.vector(
+            &format!("acc{}", body.name),
+            &format!("a^{}", body.latex),
+            vec::add(&dv, &vec::cross(&yaw_vector, &velocity[i])),
+        );
+        let alpha = b.vector(
+            &format!("alpha{}", body.name),
+            &format!(r"\alpha^{}", body.latex),
+            vec::add(&dw, &vec::cross(&yaw_vector, &omega[i])),
+        );
+        let i_omega = body.inertia_times(
+            b,
+            &format!("iw{}", body.name),
+            &format!(r"\omega^{}", body.latex),
+            &omega[i],
+        );
+        let i_alpha = body.inertia_times(
+            b,
+            &format!("ia{}", body.name),
+            &format!(r"\alpha^{}", body.latex),
+            &alpha,
+        );
+        let moment = b.vector(
+            &format!("hdot{}", body.name),
+            &format!(r"\dot H^{}", body.latex),
+            vec::add(&i_alpha, &vec::cross(&omega[i], &i_omega)),
+        );
+        let mut i_w = Vec::new();
+        for r in 0..3 {
+            let k = INDEPENDENT[r];
+            let name = format!("iW{}_{}", body.name, RATES[k]);
+            let latex = format!("W^{}_{{{}}}", body.latex, RATES_LATEX[k]);
+            i_w.push(body.inertia_times(b, &name, &latex, &w_ind[i][r]));
+        }
+        for r in 0..3 {
+            let vr = &v_ind[i][r];
+            let wr = &w_ind[i][r];
+            forcing[r] += &body.mass * &g * &vr[2]
+                - &body.mass * vec::dot(&accel, vr)
+                - vec::dot(&moment, wr);
+            for s in r..3 {
+                mass[r][s] += &body.mass * vec::dot(vr, &v_ind[i][s]) + vec::dot(wr, &i_w[s]);
+            }
+        }
+        energy += &body.mass * vec::dot(&velocity[i], &velocity[i]) / Atom::num(2)
+            + vec::dot(&omega[i], &i_omega) / Atom::num(2)
+            - &body.mass * &g * &body.centre[2];
+    }
+    for (r, t) in inputs.torques.iter().enumerate() {
+        forcing[r] += var(*t);
+    }
+    let mut named_mass: [[Atom; 3]; 3] = Default::default();
+    for r in 0..3 {
+        for s in r..3 {
+            let e = b.named(
+                &format!("m{}{}", r + 1, s + 1),
+                &format!("M_{{{}{}}}", r + 1, s + 1),
+                mass[r][s].clone(),
+            );
+            named_mass[r][s] = e.clone();
+            named_mass[s][r] = e;
+        }
+    }
+    let forcing = [0, 1, 2].map(|r| {
+        b.named(
+            &format!("f{}", r + 1),
+            &format!("F_{{{}}}", r + 1),
+            forcing[r].clone(),
+        )
+    });
+    let energy = b.named("energy", "E", energy);
+    Ok(Model {
+        residual,
+        residual_gradient,
+        rates: [x_p_d, y_p_d, yaw_rate, pitch_rate, spin_rate],
+        mass: named_mass,
+        forcing,
+        energy,
+        front_contact_velocity,
+        rear_contact_velocity: v_p,
+    })
+}
