@@ -3065,7 +3065,7 @@ int whipple_validate(const whipple_parameters *p, char *message, size_t size)
     return status;
 }
 
-/* The nonlinear equations: 63 statements for the front contact,
+/* The nonlinear equations: 81 statements for the front contact,
  * 783 for the state rate (1165 additions, 1465 multiplications,
  * 3 divisions, 1 square root), 280 for the energy. */
 double whipple_front_contact(const whipple_parameters *p, double phi, double theta_b, double delta,
@@ -3075,6 +3075,8 @@ double whipple_front_contact(const whipple_parameters *p, double phi, double the
     const double sin_theta_b = sin(theta_b), cos_theta_b = cos(theta_b);
     const double sin_delta = sin(delta), cos_delta = cos(delta);
     const double sin_lambda = sin(p->lambda), cos_lambda = cos(p->lambda);
+    const double sin_phi_cos_delta = sin_phi * cos_delta;
+    const double r_r_sin_phi = p->r_r * sin_phi;
     const double rs_21 = cos_lambda * sin_delta;
     const double ddelta_rs_32 = sin_lambda * cos_delta;
     const double dphi_rb_21 = cos_phi * sin_theta_b;
@@ -3091,29 +3093,45 @@ double whipple_front_contact(const whipple_parameters *p, double phi, double the
     const double rs_11 = cos_delta + whipple_sq(sin_lambda) - sin_lambda * ddelta_rs_32;
     const double rs_12 = -rs_21;
     const double rs_13 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
+    const double cos_phi_rs_21 = cos_phi * rs_21;
     const double rs_23 = -rs_32;
+    const double cos_phi_rs_23 = cos_phi * rs_23;
     const double rs_31 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
     const double rs_33 = cos_delta + whipple_sq(cos_lambda) - cos_lambda * ddelta_rs_21;
+    const double rh_11 = sin_theta_b * rs_31 + cos_theta_b * rs_11;
     const double rh_12 = sin_theta_b * rs_32 + cos_theta_b * rs_12;
+    const double rh_13 = sin_theta_b * rs_33 + cos_theta_b * rs_13;
+    const double rh_21 = cos_phi_rs_21 + rb_21 * rs_11 + rb_23 * rs_31;
     const double rh_22 = cos_phi * cos_delta + rb_21 * rs_12 + rb_23 * rs_32;
+    const double rh_23 = cos_phi_rs_23 + rb_21 * rs_13 + rb_23 * rs_33;
     const double rh_31 = sin_phi * rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
+    const double rh_32 = sin_phi_cos_delta + rb_31 * rs_12 + rb_33 * rs_32;
     const double rh_33 = sin_phi * rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
+    const double s_x = p->w * cos_theta_b + p->c * cos_theta_b + p->r_r * sin_theta_b;
+    const double s_y = p->w * rb_21 + p->c * rb_21 + p->r_r * rb_23 + r_r_sin_phi;
     const double s_z = p->w * rb_31 + p->c * rb_31 + p->r_r * rb_33 - p->r_r * cos_phi;
+    const double f_x = s_x - p->c * rh_11 - p->r_f * rh_13;
+    const double f_y = s_y - p->c * rh_21 - p->r_f * rh_23;
     const double f_z = s_z - p->c * rh_31 - p->r_f * rh_33;
     const double n_f = sqrt(whipple_sq(rh_12) + whipple_sq(rh_22));
     const double inv_n_f = 1.0 / n_f;
     const double rh_12_over_n_f = rh_12 * inv_n_f;
-    const double rh_22_over_n_f = rh_22 * inv_n_f;
+    const double heading_x = rh_22 * inv_n_f;
+    const double down_f_x = -rh_32 * rh_12_over_n_f;
+    const double down_f_y = -rh_32 * heading_x;
+    const double q_x = p->r_f * down_f_x + f_x;
+    const double q_y = p->r_f * down_f_y + f_y;
     const double q_z = p->r_f * n_f + f_z;
+    const double heading_y = -rh_12_over_n_f;
     const double dphi_rb_23 = -rb_33;
     const double dphi_rb_31 = rb_21;
     const double dphi_rb_33 = -dtheta_rb_21;
-    const double dphi_rh_22 = rs_12 * dphi_rb_21 + rs_32 * dphi_rb_23 - sin_phi * cos_delta;
-    const double dphi_rh_31 = cos_phi * rs_21 + rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33;
-    const double dphi_rh_33 = cos_phi * rs_23 + rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33;
-    const double dphi_s_z = p->w * dphi_rb_31 + p->c * dphi_rb_31 + p->r_r * sin_phi + p->r_r * dphi_rb_33;
+    const double dphi_rh_22 = rs_12 * dphi_rb_21 + rs_32 * dphi_rb_23 - sin_phi_cos_delta;
+    const double dphi_rh_31 = cos_phi_rs_21 + rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33;
+    const double dphi_rh_33 = cos_phi_rs_23 + rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33;
+    const double dphi_s_z = p->w * dphi_rb_31 + p->c * dphi_rb_31 + p->r_r * dphi_rb_33 + r_r_sin_phi;
     const double dphi_f_z = dphi_s_z - p->c * dphi_rh_31 - p->r_f * dphi_rh_33;
-    const double dphi_n_f = dphi_rh_22 * rh_22_over_n_f;
+    const double dphi_n_f = heading_x * dphi_rh_22;
     const double dphi_q_z = p->r_f * dphi_n_f + dphi_f_z;
     const double dtheta_rb_23 = rb_21;
     const double dtheta_rb_31 = -rb_33;
@@ -3124,7 +3142,7 @@ double whipple_front_contact(const whipple_parameters *p, double phi, double the
     const double dtheta_rh_33 = rs_13 * dtheta_rb_31 + rs_33 * dtheta_rb_33;
     const double dtheta_s_z = p->w * dtheta_rb_31 + p->c * dtheta_rb_31 + p->r_r * dtheta_rb_33;
     const double dtheta_f_z = dtheta_s_z - p->c * dtheta_rh_31 - p->r_f * dtheta_rh_33;
-    const double dtheta_n_f = dtheta_rh_12 * rh_12_over_n_f + dtheta_rh_22 * rh_22_over_n_f;
+    const double dtheta_n_f = heading_x * dtheta_rh_22 + dtheta_rh_12 * rh_12_over_n_f;
     const double dtheta_q_z = p->r_f * dtheta_n_f + dtheta_f_z;
     const double ddelta_rs_11 = sin_lambda * rs_32 - sin_delta;
     const double ddelta_rs_12 = -ddelta_rs_21;
@@ -3136,7 +3154,7 @@ double whipple_front_contact(const whipple_parameters *p, double phi, double the
     const double ddelta_rh_31 = sin_phi * ddelta_rs_21 + rb_31 * ddelta_rs_11 + rb_33 * ddelta_rs_31;
     const double ddelta_rh_33 = sin_phi * ddelta_rs_23 + rb_31 * ddelta_rs_13 + rb_33 * ddelta_rs_33;
     const double ddelta_f_z = -(p->c * ddelta_rh_31 + p->r_f * ddelta_rh_33);
-    const double ddelta_n_f = ddelta_rh_12 * rh_12_over_n_f + ddelta_rh_22 * rh_22_over_n_f;
+    const double ddelta_n_f = heading_x * ddelta_rh_22 + ddelta_rh_12 * rh_12_over_n_f;
     const double ddelta_q_z = p->r_f * ddelta_n_f + ddelta_f_z;
     gradient[0] = dphi_q_z;
     gradient[1] = dtheta_q_z;
@@ -3491,7 +3509,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double m_f_vif_delta_x = p->m_f * vif_delta_x;
         const double vif_delta_y = f_x * yaw_delta + vf_theta_b_y * pitch_delta + vf_delta_y;
         const double m_f_vif_delta_y = p->m_f * vif_delta_y;
-        const double vif_delta_z = vf_theta_b_z * pitch_delta + vf_delta_z;
+        const double vif_delta_z = vf_delta_z + vf_theta_b_z * pitch_delta;
         const double m_f_vif_delta_z = p->m_f * vif_delta_z;
         const double vif_theta_r_x = vr_theta_r_x + vf_psi_x * yaw_theta_r;
         const double m_f_vif_theta_r_x = p->m_f * vif_theta_r_x;
@@ -3635,18 +3653,18 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double dt_vh_psi_x = dt_s_y + dt_vs_psi_x - dt_h_y;
         const double dt_vh_phi_y = dt_s_z + dt_vs_phi_y - dt_h_z;
         const double dt_vh_phi_z = dt_h_y + dt_vs_phi_z - dt_s_y;
-        const double dt_vh_theta_b_x = cos_phi * dt_h_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + sin_phi_dt_s_y + dt_vs_theta_b_x - sin_phi * dt_h_y - h_y * phi_d_cos_phi - h_z * phi_d_sin_phi - cos_phi_dt_s_z;
+        const double dt_vh_theta_b_x = cos_phi * dt_h_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + dt_vs_theta_b_x + sin_phi_dt_s_y - sin_phi * dt_h_y - h_y * phi_d_cos_phi - h_z * phi_d_sin_phi - cos_phi_dt_s_z;
         const double dt_vh_theta_b_y = sin_phi * dt_h_x + h_x * phi_d_cos_phi + dt_vs_theta_b_y - s_x_phi_d_cos_phi - sin_phi_dt_s_x;
-        const double dt_vh_theta_b_z = h_x * phi_d_sin_phi + cos_phi_dt_s_x + dt_vs_theta_b_z - cos_phi * dt_h_x - s_x_phi_d_sin_phi;
+        const double dt_vh_theta_b_z = h_x * phi_d_sin_phi + dt_vs_theta_b_z + cos_phi_dt_s_x - cos_phi * dt_h_x - s_x_phi_d_sin_phi;
         const double dt_vh_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_h_z + h_z * dt_lam_y - s_z_dt_lam_y - lam_y_dt_s_z - lam_z * dt_h_y - h_y * dt_lam_z;
         const double dt_vh_delta_y = s_z_dt_lam_x + lam_x_dt_s_z + lam_z * dt_h_x + h_x * dt_lam_z - lam_z_dt_s_x - s_x_dt_lam_z - lam_x * dt_h_z - h_z * dt_lam_x;
         const double dt_vh_delta_z = lam_y_dt_s_x + s_x_dt_lam_y + lam_x * dt_h_y + h_y * dt_lam_x - s_y_dt_lam_x - lam_x_dt_s_y - lam_y * dt_h_x - h_x * dt_lam_y;
         const double dt_vf_psi_x = dt_s_y + dt_vs_psi_x - dt_f_y;
         const double dt_vf_phi_y = dt_s_z + dt_vs_phi_y - dt_f_z;
         const double dt_vf_phi_z = dt_f_y + dt_vs_phi_z - dt_s_y;
-        const double dt_vf_theta_b_x = cos_phi * dt_f_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + sin_phi_dt_s_y + dt_vs_theta_b_x - sin_phi * dt_f_y - f_y * phi_d_cos_phi - f_z * phi_d_sin_phi - cos_phi_dt_s_z;
+        const double dt_vf_theta_b_x = cos_phi * dt_f_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + dt_vs_theta_b_x + sin_phi_dt_s_y - sin_phi * dt_f_y - f_y * phi_d_cos_phi - f_z * phi_d_sin_phi - cos_phi_dt_s_z;
         const double dt_vf_theta_b_y = sin_phi * dt_f_x + f_x * phi_d_cos_phi + dt_vs_theta_b_y - s_x_phi_d_cos_phi - sin_phi_dt_s_x;
-        const double dt_vf_theta_b_z = f_x * phi_d_sin_phi + cos_phi_dt_s_x + dt_vs_theta_b_z - cos_phi * dt_f_x - s_x_phi_d_sin_phi;
+        const double dt_vf_theta_b_z = f_x * phi_d_sin_phi + dt_vs_theta_b_z + cos_phi_dt_s_x - cos_phi * dt_f_x - s_x_phi_d_sin_phi;
         const double dt_vf_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_f_z + f_z * dt_lam_y - s_z_dt_lam_y - lam_y_dt_s_z - lam_z * dt_f_y - f_y * dt_lam_z;
         const double dt_vf_delta_y = s_z_dt_lam_x + lam_x_dt_s_z + lam_z * dt_f_x + f_x * dt_lam_z - lam_z_dt_s_x - s_x_dt_lam_z - lam_x * dt_f_z - f_z * dt_lam_x;
         const double dt_vf_delta_z = lam_y_dt_s_x + s_x_dt_lam_y + lam_x * dt_f_y + f_y * dt_lam_x - s_y_dt_lam_x - lam_x_dt_s_y - lam_y * dt_f_x - f_x * dt_lam_y;
@@ -3665,7 +3683,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double dt_pitch_delta = ddelta_q_z_over_dtheta_q_z * dt_dtheta_q_z_over_dtheta_q_z - dt_ddelta_q_z * inv_dtheta_q_z;
         const double cos_phi_dt_pitch_delta = cos_phi * dt_pitch_delta;
         const double sin_phi_dt_pitch_delta = sin_phi * dt_pitch_delta;
-        const double dt_det = vq_theta_f_y * dt_vq_psi_x + vq_psi_x * dt_vq_theta_f_y - vq_psi_y * dt_vq_theta_f_x - vq_theta_f_x * dt_vq_psi_y;
+        const double dt_det = vq_psi_x * dt_vq_theta_f_y + vq_theta_f_y * dt_vq_psi_x - vq_psi_y * dt_vq_theta_f_x - vq_theta_f_x * dt_vq_psi_y;
         const double dt_det_over_det = dt_det * inv_det;
         const double dt_det_over_det_over_det = inv_det * dt_det_over_det;
         const double vq_known_delta_x_dt_det_over_det_over_det = vq_known_delta_x * dt_det_over_det_over_det;
@@ -3741,7 +3759,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double dt_wif_phi_z = spin_phi * dt_rh_32 + pitch_phi_phi_d_cos_phi + sin_phi_dt_pitch_phi + rh_32 * dt_spin_phi + dt_yaw_phi;
         const double dt_wif_delta_x = spin_delta * dt_rh_12 + dt_lam_x + rh_12 * dt_spin_delta;
         const double dt_wif_delta_y = spin_delta * dt_rh_22 + dt_lam_y + rh_22 * dt_spin_delta + cos_phi_dt_pitch_delta - pitch_delta_phi_d_sin_phi;
-        const double dt_wif_delta_z = spin_delta * dt_rh_32 + pitch_delta_phi_d_cos_phi + dt_lam_z + sin_phi_dt_pitch_delta + rh_32 * dt_spin_delta + dt_yaw_delta;
+        const double dt_wif_delta_z = spin_delta * dt_rh_32 + pitch_delta_phi_d_cos_phi + dt_lam_z + rh_32 * dt_spin_delta + sin_phi_dt_pitch_delta + dt_yaw_delta;
         const double dt_wif_theta_r_x = spin_theta_r * dt_rh_12 + rh_12 * dt_spin_theta_r;
         const double dt_wif_theta_r_y = spin_theta_r * dt_rh_22 + rh_22 * dt_spin_theta_r;
         const double dt_wif_theta_r_z = spin_theta_r * dt_rh_32 + rh_32 * dt_spin_theta_r + dt_yaw_theta_r;
@@ -4075,7 +4093,7 @@ double whipple_energy(const whipple_parameters *p, const double state[11])
         const double cos_phi_s_x = cos_phi * s_x;
         const double lam_z_s_x = lam_z * s_x;
         const double lam_y_s_x = lam_y * s_x;
-        const double s_y = p->w * rb_21 + p->c * rb_21 + vr_phi_z + r_r_rb_23;
+        const double s_y = p->w * rb_21 + p->c * rb_21 + r_r_rb_23 + vr_phi_z;
         const double sin_phi_s_y = sin_phi * s_y;
         const double lam_z_s_y = lam_z * s_y;
         const double lam_x_s_y = lam_x * s_y;
@@ -4084,7 +4102,7 @@ double whipple_energy(const whipple_parameters *p, const double state[11])
         const double lam_y_s_z = lam_y * s_z;
         const double lam_x_s_z = lam_x * s_z;
         const double b_x = p->x_b * cos_theta_b + p->z_b * sin_theta_b + r_r_sin_theta_b;
-        const double b_y = p->x_b * rb_21 + p->z_b * rb_23 + vr_phi_z + r_r_rb_23;
+        const double b_y = p->x_b * rb_21 + p->z_b * rb_23 + r_r_rb_23 + vr_phi_z;
         const double b_z = p->x_b * rb_31 + p->z_b * rb_33 + r_r_rb_33 - vr_phi_y;
         const double h_x = p->x_h * rh_11 + p->z_h * rh_13 + s_x - p->w * rh_11 - c_rh_11;
         const double h_y = p->x_h * rh_21 + p->z_h * rh_23 + s_y - p->w * rh_21 - c_rh_21;
@@ -4136,18 +4154,18 @@ double whipple_energy(const whipple_parameters *p, const double state[11])
         const double ddelta_n_f = ddelta_rh_12 * rh_12_over_n_f + ddelta_rh_22 * rh_22_over_n_f;
         const double ddelta_q_z = p->r_f * ddelta_n_f + ddelta_f_z;
         const double vr_psi_x = -vr_phi_z;
-        const double vr_theta_b_x = -(cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi);
-        const double vr_theta_r_x = -(cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi);
+        const double vr_theta_b_x = -(sin_phi_r_r_sin_phi + cos_phi_r_r_cos_phi);
+        const double vr_theta_r_x = -(sin_phi_r_r_sin_phi + cos_phi_r_r_cos_phi);
         const double vb_psi_x = vr_psi_x + vr_phi_z - b_y;
         const double vb_phi_y = -b_z;
         const double vb_phi_z = b_y;
-        const double vb_theta_b_x = cos_phi * b_z + vr_theta_b_x + cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi - sin_phi * b_y;
+        const double vb_theta_b_x = cos_phi * b_z + sin_phi_r_r_sin_phi + vr_theta_b_x + cos_phi_r_r_cos_phi - sin_phi * b_y;
         const double vb_theta_b_y = sin_phi * b_x;
         const double vb_theta_b_z = -cos_phi * b_x;
         const double vs_psi_x = vr_psi_x + vr_phi_z - s_y;
         const double vs_phi_y = -s_z;
         const double vs_phi_z = s_y;
-        const double vs_theta_b_x = cos_phi_s_z + vr_theta_b_x + cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi - sin_phi_s_y;
+        const double vs_theta_b_x = sin_phi_r_r_sin_phi + cos_phi_s_z + vr_theta_b_x + cos_phi_r_r_cos_phi - sin_phi_s_y;
         const double vs_theta_b_z = -cos_phi_s_x;
         const double vh_psi_x = s_y + vs_psi_x - h_y;
         const double vh_phi_y = s_z + vs_phi_y - h_z;
@@ -4155,7 +4173,7 @@ double whipple_energy(const whipple_parameters *p, const double state[11])
         const double vh_theta_b_x = cos_phi * h_z + sin_phi_s_y + vs_theta_b_x - sin_phi * h_y - cos_phi_s_z;
         const double vh_theta_b_y = sin_phi * h_x;
         const double vh_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * h_x;
-        const double vh_delta_x = lam_y * h_z + lam_z_s_y - lam_z * h_y - lam_y_s_z;
+        const double vh_delta_x = lam_z_s_y + lam_y * h_z - lam_y_s_z - lam_z * h_y;
         const double vh_delta_y = lam_z * h_x + lam_x_s_z - lam_x * h_z - lam_z_s_x;
         const double vh_delta_z = lam_x * h_y + lam_y_s_x - lam_y * h_x - lam_x_s_y;
         const double vf_psi_x = s_y + vs_psi_x - f_y;
@@ -4164,7 +4182,7 @@ double whipple_energy(const whipple_parameters *p, const double state[11])
         const double vf_theta_b_x = cos_phi * f_z + sin_phi_s_y + vs_theta_b_x - sin_phi * f_y - cos_phi_s_z;
         const double vf_theta_b_y = sin_phi * f_x;
         const double vf_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * f_x;
-        const double vf_delta_x = lam_y * f_z + lam_z_s_y - lam_z * f_y - lam_y_s_z;
+        const double vf_delta_x = lam_z_s_y + lam_y * f_z - lam_y_s_z - lam_z * f_y;
         const double vf_delta_y = lam_z * f_x + lam_x_s_z - lam_x * f_z - lam_z_s_x;
         const double vf_delta_z = lam_x * f_y + lam_y_s_x - lam_y * f_x - lam_x_s_y;
         const double vq_psi_x = vf_psi_x - r_f_down_f_y;
@@ -4250,7 +4268,7 @@ double whipple_energy(const whipple_parameters *p, const double state[11])
         const double vif_phi_z = vf_phi_z + vf_theta_b_z * pitch_phi;
         const double vif_delta_x = vf_psi_x * yaw_delta + vf_theta_b_x * pitch_delta + vf_delta_x;
         const double vif_delta_y = f_x * yaw_delta + vf_theta_b_y * pitch_delta + vf_delta_y;
-        const double vif_delta_z = vf_theta_b_z * pitch_delta + vf_delta_z;
+        const double vif_delta_z = vf_delta_z + vf_theta_b_z * pitch_delta;
         const double vif_theta_r_x = vr_theta_r_x + vf_psi_x * yaw_theta_r;
         const double vif_theta_r_y = f_x * yaw_theta_r;
         const double wif_phi_x = 1.0 + rh_12 * spin_phi;

@@ -21,15 +21,42 @@ pub const STATE_LEN: usize = 11;
 /// Newton's iterations for the pitch before it gives up.
 pub const PITCH_ITERATIONS: usize = 50;
 
-/// The front contact point's height below the ground, z_Q (0 when the
-/// front wheel touches it), and its slopes ∂z_Q/∂(φ, θ_B, δ):
-/// 63 statements, 54 additions, 88 multiplications,
+/// The front wheel's contact with the ground at a configuration, in the
+/// yaw frame with the rear contact point P as origin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrontContact {
+    /// The lowest point Q's height below the ground, z_Q: 0 when the front
+    /// wheel touches it.
+    pub height: f64,
+    /// ∂z_Q/∂(φ, θ_B, δ).
+    pub slope: [f64; 3],
+    /// Q's x and y.
+    pub point: [f64; 2],
+    /// The front wheel's heading, a horizontal unit vector (x, y).
+    pub heading: [f64; 2],
+}
+
+impl FrontContact {
+    /// The cosine of the angle between the front wheel's heading and the
+    /// line P→Q: where it is 0 (the front wheel turned across that line)
+    /// the no-slip constraints do not determine the yaw rate, and the
+    /// equations are singular.
+    pub fn heading_cosine(&self) -> f64 {
+        let [qx, qy] = self.point;
+        (qx * self.heading[0] + qy * self.heading[1]) / qx.hypot(qy)
+    }
+}
+
+/// The front wheel's contact at lean `phi`, pitch `theta_b` and steer
+/// `delta`: 81 statements, 73 additions, 112 multiplications,
 /// 1 divisions, 1 square root.
-pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> (f64, [f64; 3]) {
+pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> FrontContact {
     let (sin_phi, cos_phi) = phi.sin_cos();
     let (sin_theta_b, cos_theta_b) = theta_b.sin_cos();
     let (sin_delta, cos_delta) = delta.sin_cos();
     let (sin_lambda, cos_lambda) = p.lambda.sin_cos();
+    let sin_phi_cos_delta = sin_phi * cos_delta;
+    let r_r_sin_phi = p.r_r * sin_phi;
     let rs_21 = cos_lambda * sin_delta;
     let ddelta_rs_32 = sin_lambda * cos_delta;
     let dphi_rb_21 = cos_phi * sin_theta_b;
@@ -46,29 +73,45 @@ pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> (f64
     let rs_11 = cos_delta + sin_lambda.powi(2) - sin_lambda * ddelta_rs_32;
     let rs_12 = -rs_21;
     let rs_13 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
+    let cos_phi_rs_21 = cos_phi * rs_21;
     let rs_23 = -rs_32;
+    let cos_phi_rs_23 = cos_phi * rs_23;
     let rs_31 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
     let rs_33 = cos_delta + cos_lambda.powi(2) - cos_lambda * ddelta_rs_21;
+    let rh_11 = sin_theta_b * rs_31 + cos_theta_b * rs_11;
     let rh_12 = sin_theta_b * rs_32 + cos_theta_b * rs_12;
+    let rh_13 = sin_theta_b * rs_33 + cos_theta_b * rs_13;
+    let rh_21 = cos_phi_rs_21 + rb_21 * rs_11 + rb_23 * rs_31;
     let rh_22 = cos_phi * cos_delta + rb_21 * rs_12 + rb_23 * rs_32;
+    let rh_23 = cos_phi_rs_23 + rb_21 * rs_13 + rb_23 * rs_33;
     let rh_31 = sin_phi * rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
+    let rh_32 = sin_phi_cos_delta + rb_31 * rs_12 + rb_33 * rs_32;
     let rh_33 = sin_phi * rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
+    let s_x = p.w * cos_theta_b + p.c * cos_theta_b + p.r_r * sin_theta_b;
+    let s_y = p.w * rb_21 + p.c * rb_21 + p.r_r * rb_23 + r_r_sin_phi;
     let s_z = p.w * rb_31 + p.c * rb_31 + p.r_r * rb_33 - p.r_r * cos_phi;
+    let f_x = s_x - p.c * rh_11 - p.r_f * rh_13;
+    let f_y = s_y - p.c * rh_21 - p.r_f * rh_23;
     let f_z = s_z - p.c * rh_31 - p.r_f * rh_33;
     let n_f = (rh_12.powi(2) + rh_22.powi(2)).sqrt();
     let inv_n_f = 1.0 / n_f;
     let rh_12_over_n_f = rh_12 * inv_n_f;
-    let rh_22_over_n_f = rh_22 * inv_n_f;
+    let heading_x = rh_22 * inv_n_f;
+    let down_f_x = -rh_32 * rh_12_over_n_f;
+    let down_f_y = -rh_32 * heading_x;
+    let q_x = p.r_f * down_f_x + f_x;
+    let q_y = p.r_f * down_f_y + f_y;
     let q_z = p.r_f * n_f + f_z;
+    let heading_y = -rh_12_over_n_f;
     let dphi_rb_23 = -rb_33;
     let dphi_rb_31 = rb_21;
     let dphi_rb_33 = -dtheta_rb_21;
-    let dphi_rh_22 = rs_12 * dphi_rb_21 + rs_32 * dphi_rb_23 - sin_phi * cos_delta;
-    let dphi_rh_31 = cos_phi * rs_21 + rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33;
-    let dphi_rh_33 = cos_phi * rs_23 + rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33;
-    let dphi_s_z = p.w * dphi_rb_31 + p.c * dphi_rb_31 + p.r_r * sin_phi + p.r_r * dphi_rb_33;
+    let dphi_rh_22 = rs_12 * dphi_rb_21 + rs_32 * dphi_rb_23 - sin_phi_cos_delta;
+    let dphi_rh_31 = cos_phi_rs_21 + rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33;
+    let dphi_rh_33 = cos_phi_rs_23 + rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33;
+    let dphi_s_z = p.w * dphi_rb_31 + p.c * dphi_rb_31 + p.r_r * dphi_rb_33 + r_r_sin_phi;
     let dphi_f_z = dphi_s_z - p.c * dphi_rh_31 - p.r_f * dphi_rh_33;
-    let dphi_n_f = dphi_rh_22 * rh_22_over_n_f;
+    let dphi_n_f = heading_x * dphi_rh_22;
     let dphi_q_z = p.r_f * dphi_n_f + dphi_f_z;
     let dtheta_rb_23 = rb_21;
     let dtheta_rb_31 = -rb_33;
@@ -79,7 +122,7 @@ pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> (f64
     let dtheta_rh_33 = rs_13 * dtheta_rb_31 + rs_33 * dtheta_rb_33;
     let dtheta_s_z = p.w * dtheta_rb_31 + p.c * dtheta_rb_31 + p.r_r * dtheta_rb_33;
     let dtheta_f_z = dtheta_s_z - p.c * dtheta_rh_31 - p.r_f * dtheta_rh_33;
-    let dtheta_n_f = dtheta_rh_12 * rh_12_over_n_f + dtheta_rh_22 * rh_22_over_n_f;
+    let dtheta_n_f = heading_x * dtheta_rh_22 + dtheta_rh_12 * rh_12_over_n_f;
     let dtheta_q_z = p.r_f * dtheta_n_f + dtheta_f_z;
     let ddelta_rs_11 = sin_lambda * rs_32 - sin_delta;
     let ddelta_rs_12 = -ddelta_rs_21;
@@ -91,9 +134,14 @@ pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> (f64
     let ddelta_rh_31 = sin_phi * ddelta_rs_21 + rb_31 * ddelta_rs_11 + rb_33 * ddelta_rs_31;
     let ddelta_rh_33 = sin_phi * ddelta_rs_23 + rb_31 * ddelta_rs_13 + rb_33 * ddelta_rs_33;
     let ddelta_f_z = -(p.c * ddelta_rh_31 + p.r_f * ddelta_rh_33);
-    let ddelta_n_f = ddelta_rh_12 * rh_12_over_n_f + ddelta_rh_22 * rh_22_over_n_f;
+    let ddelta_n_f = heading_x * ddelta_rh_22 + ddelta_rh_12 * rh_12_over_n_f;
     let ddelta_q_z = p.r_f * ddelta_n_f + ddelta_f_z;
-    (q_z, [dphi_q_z, dtheta_q_z, ddelta_q_z])
+    FrontContact {
+        height: q_z,
+        slope: [dphi_q_z, dtheta_q_z, ddelta_q_z],
+        point: [q_x, q_y],
+        heading: [heading_x, heading_y],
+    }
 }
 
 /// The rear-frame pitch θ_B that puts the front wheel on the ground at
@@ -104,14 +152,14 @@ pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> (f64
 pub fn pitch(p: &Parameters, phi: f64, delta: f64, guess: f64) -> Option<f64> {
     let mut theta = guess;
     for _ in 0..PITCH_ITERATIONS {
-        let (z, slope) = front_contact(p, phi, theta, delta);
-        let step = z / slope[1];
+        let contact = front_contact(p, phi, theta, delta);
+        let step = contact.height / contact.slope[1];
         if !step.is_finite() {
             return None;
         }
         theta -= step;
         if step.abs() <= 1e-14 * (1.0 + theta.abs()) {
-            let (z, _) = front_contact(p, phi, theta, delta);
+            let z = front_contact(p, phi, theta, delta).height;
             return (z.abs() <= 1e-12 * (p.r_r + p.r_f + p.w)).then_some(theta);
         }
     }
@@ -462,7 +510,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let m_f_vif_delta_x = p.m_f * vif_delta_x;
     let vif_delta_y = f_x * yaw_delta + vf_theta_b_y * pitch_delta + vf_delta_y;
     let m_f_vif_delta_y = p.m_f * vif_delta_y;
-    let vif_delta_z = vf_theta_b_z * pitch_delta + vf_delta_z;
+    let vif_delta_z = vf_delta_z + vf_theta_b_z * pitch_delta;
     let m_f_vif_delta_z = p.m_f * vif_delta_z;
     let vif_theta_r_x = vr_theta_r_x + vf_psi_x * yaw_theta_r;
     let m_f_vif_theta_r_x = p.m_f * vif_theta_r_x;
@@ -701,7 +749,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_vh_phi_y = dt_s_z + dt_vs_phi_y - dt_h_z;
     let dt_vh_phi_z = dt_h_y + dt_vs_phi_z - dt_s_y;
     let dt_vh_theta_b_x =
-        cos_phi * dt_h_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + sin_phi_dt_s_y + dt_vs_theta_b_x
+        cos_phi * dt_h_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + dt_vs_theta_b_x + sin_phi_dt_s_y
             - sin_phi * dt_h_y
             - h_y * phi_d_cos_phi
             - h_z * phi_d_sin_phi
@@ -709,7 +757,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_vh_theta_b_y = sin_phi * dt_h_x + h_x * phi_d_cos_phi + dt_vs_theta_b_y
         - s_x_phi_d_cos_phi
         - sin_phi_dt_s_x;
-    let dt_vh_theta_b_z = h_x * phi_d_sin_phi + cos_phi_dt_s_x + dt_vs_theta_b_z
+    let dt_vh_theta_b_z = h_x * phi_d_sin_phi + dt_vs_theta_b_z + cos_phi_dt_s_x
         - cos_phi * dt_h_x
         - s_x_phi_d_sin_phi;
     let dt_vh_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_h_z + h_z * dt_lam_y
@@ -731,7 +779,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_vf_phi_y = dt_s_z + dt_vs_phi_y - dt_f_z;
     let dt_vf_phi_z = dt_f_y + dt_vs_phi_z - dt_s_y;
     let dt_vf_theta_b_x =
-        cos_phi * dt_f_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + sin_phi_dt_s_y + dt_vs_theta_b_x
+        cos_phi * dt_f_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + dt_vs_theta_b_x + sin_phi_dt_s_y
             - sin_phi * dt_f_y
             - f_y * phi_d_cos_phi
             - f_z * phi_d_sin_phi
@@ -739,7 +787,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_vf_theta_b_y = sin_phi * dt_f_x + f_x * phi_d_cos_phi + dt_vs_theta_b_y
         - s_x_phi_d_cos_phi
         - sin_phi_dt_s_x;
-    let dt_vf_theta_b_z = f_x * phi_d_sin_phi + cos_phi_dt_s_x + dt_vs_theta_b_z
+    let dt_vf_theta_b_z = f_x * phi_d_sin_phi + dt_vs_theta_b_z + cos_phi_dt_s_x
         - cos_phi * dt_f_x
         - s_x_phi_d_sin_phi;
     let dt_vf_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_f_z + f_z * dt_lam_y
@@ -785,7 +833,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         ddelta_q_z_over_dtheta_q_z * dt_dtheta_q_z_over_dtheta_q_z - dt_ddelta_q_z * inv_dtheta_q_z;
     let cos_phi_dt_pitch_delta = cos_phi * dt_pitch_delta;
     let sin_phi_dt_pitch_delta = sin_phi * dt_pitch_delta;
-    let dt_det = vq_theta_f_y * dt_vq_psi_x + vq_psi_x * dt_vq_theta_f_y
+    let dt_det = vq_psi_x * dt_vq_theta_f_y + vq_theta_f_y * dt_vq_psi_x
         - vq_psi_y * dt_vq_theta_f_x
         - vq_theta_f_x * dt_vq_psi_y;
     let dt_det_over_det = dt_det * inv_det;
@@ -945,8 +993,8 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_wif_delta_z = spin_delta * dt_rh_32
         + pitch_delta_phi_d_cos_phi
         + dt_lam_z
-        + sin_phi_dt_pitch_delta
         + rh_32 * dt_spin_delta
+        + sin_phi_dt_pitch_delta
         + dt_yaw_delta;
     let dt_wif_theta_r_x = spin_theta_r * dt_rh_12 + rh_12 * dt_spin_theta_r;
     let dt_wif_theta_r_y = spin_theta_r * dt_rh_22 + rh_22 * dt_spin_theta_r;
@@ -1489,7 +1537,7 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let cos_phi_s_x = cos_phi * s_x;
     let lam_z_s_x = lam_z * s_x;
     let lam_y_s_x = lam_y * s_x;
-    let s_y = p.w * rb_21 + p.c * rb_21 + vr_phi_z + r_r_rb_23;
+    let s_y = p.w * rb_21 + p.c * rb_21 + r_r_rb_23 + vr_phi_z;
     let sin_phi_s_y = sin_phi * s_y;
     let lam_z_s_y = lam_z * s_y;
     let lam_x_s_y = lam_x * s_y;
@@ -1498,7 +1546,7 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let lam_y_s_z = lam_y * s_z;
     let lam_x_s_z = lam_x * s_z;
     let b_x = p.x_b * cos_theta_b + p.z_b * sin_theta_b + r_r_sin_theta_b;
-    let b_y = p.x_b * rb_21 + p.z_b * rb_23 + vr_phi_z + r_r_rb_23;
+    let b_y = p.x_b * rb_21 + p.z_b * rb_23 + r_r_rb_23 + vr_phi_z;
     let b_z = p.x_b * rb_31 + p.z_b * rb_33 + r_r_rb_33 - vr_phi_y;
     let h_x = p.x_h * rh_11 + p.z_h * rh_13 + s_x - p.w * rh_11 - c_rh_11;
     let h_y = p.x_h * rh_21 + p.z_h * rh_23 + s_y - p.w * rh_21 - c_rh_21;
@@ -1550,20 +1598,20 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let ddelta_n_f = ddelta_rh_12 * rh_12_over_n_f + ddelta_rh_22 * rh_22_over_n_f;
     let ddelta_q_z = p.r_f * ddelta_n_f + ddelta_f_z;
     let vr_psi_x = -vr_phi_z;
-    let vr_theta_b_x = -(cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi);
-    let vr_theta_r_x = -(cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi);
+    let vr_theta_b_x = -(sin_phi_r_r_sin_phi + cos_phi_r_r_cos_phi);
+    let vr_theta_r_x = -(sin_phi_r_r_sin_phi + cos_phi_r_r_cos_phi);
     let vb_psi_x = vr_psi_x + vr_phi_z - b_y;
     let vb_phi_y = -b_z;
     let vb_phi_z = b_y;
     let vb_theta_b_x =
-        cos_phi * b_z + vr_theta_b_x + cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi - sin_phi * b_y;
+        cos_phi * b_z + sin_phi_r_r_sin_phi + vr_theta_b_x + cos_phi_r_r_cos_phi - sin_phi * b_y;
     let vb_theta_b_y = sin_phi * b_x;
     let vb_theta_b_z = -cos_phi * b_x;
     let vs_psi_x = vr_psi_x + vr_phi_z - s_y;
     let vs_phi_y = -s_z;
     let vs_phi_z = s_y;
     let vs_theta_b_x =
-        cos_phi_s_z + vr_theta_b_x + cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi - sin_phi_s_y;
+        sin_phi_r_r_sin_phi + cos_phi_s_z + vr_theta_b_x + cos_phi_r_r_cos_phi - sin_phi_s_y;
     let vs_theta_b_z = -cos_phi_s_x;
     let vh_psi_x = s_y + vs_psi_x - h_y;
     let vh_phi_y = s_z + vs_phi_y - h_z;
@@ -1571,7 +1619,7 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let vh_theta_b_x = cos_phi * h_z + sin_phi_s_y + vs_theta_b_x - sin_phi * h_y - cos_phi_s_z;
     let vh_theta_b_y = sin_phi * h_x;
     let vh_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * h_x;
-    let vh_delta_x = lam_y * h_z + lam_z_s_y - lam_z * h_y - lam_y_s_z;
+    let vh_delta_x = lam_z_s_y + lam_y * h_z - lam_y_s_z - lam_z * h_y;
     let vh_delta_y = lam_z * h_x + lam_x_s_z - lam_x * h_z - lam_z_s_x;
     let vh_delta_z = lam_x * h_y + lam_y_s_x - lam_y * h_x - lam_x_s_y;
     let vf_psi_x = s_y + vs_psi_x - f_y;
@@ -1580,7 +1628,7 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let vf_theta_b_x = cos_phi * f_z + sin_phi_s_y + vs_theta_b_x - sin_phi * f_y - cos_phi_s_z;
     let vf_theta_b_y = sin_phi * f_x;
     let vf_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * f_x;
-    let vf_delta_x = lam_y * f_z + lam_z_s_y - lam_z * f_y - lam_y_s_z;
+    let vf_delta_x = lam_z_s_y + lam_y * f_z - lam_y_s_z - lam_z * f_y;
     let vf_delta_y = lam_z * f_x + lam_x_s_z - lam_x * f_z - lam_z_s_x;
     let vf_delta_z = lam_x * f_y + lam_y_s_x - lam_y * f_x - lam_x_s_y;
     let vq_psi_x = vf_psi_x - r_f_down_f_y;
@@ -1667,7 +1715,7 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let vif_phi_z = vf_phi_z + vf_theta_b_z * pitch_phi;
     let vif_delta_x = vf_psi_x * yaw_delta + vf_theta_b_x * pitch_delta + vf_delta_x;
     let vif_delta_y = f_x * yaw_delta + vf_theta_b_y * pitch_delta + vf_delta_y;
-    let vif_delta_z = vf_theta_b_z * pitch_delta + vf_delta_z;
+    let vif_delta_z = vf_delta_z + vf_theta_b_z * pitch_delta;
     let vif_theta_r_x = vr_theta_r_x + vf_psi_x * yaw_theta_r;
     let vif_theta_r_y = f_x * yaw_theta_r;
     let wif_phi_x = 1.0 + rh_12 * spin_phi;

@@ -32,6 +32,7 @@ mod bicycle;
 pub mod control;
 pub mod design;
 pub mod files;
+pub mod nonlinear;
 pub mod plot;
 mod poly;
 mod quartic;

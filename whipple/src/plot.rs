@@ -684,3 +684,160 @@ impl Drawing for Tornado {
         Ok(out)
     }
 }
+
+/// Figure 4 of Meijaard et al. (2007) for a simulation: the lean rate φ̇
+/// and the steer rate δ̇ (left axis, rad/s) and the forward speed v (right
+/// axis, m/s) against time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    /// What is plotted, for the title.
+    pub title: String,
+    /// (t, φ̇, δ̇, v) per sample; non-finite values are not drawn.
+    pub samples: Vec<(f64, f64, f64, f64)>,
+}
+
+impl Simulation {
+    /// The figure of a trajectory.
+    pub fn of(title: String, run: &crate::nonlinear::Trajectory) -> Simulation {
+        Simulation {
+            title,
+            samples: run
+                .samples
+                .iter()
+                .map(|s| (s.t, s.state.phi_dot, s.state.delta_dot, s.v))
+                .collect(),
+        }
+    }
+}
+
+/// The range of `values` (finite ones) padded by 5 %, or ±`least`/2 about
+/// their middle where they span less than `least`.
+fn padded_range(values: impl Iterator<Item = f64>, least: f64) -> Option<(f64, f64)> {
+    let (lo, hi) = values
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+    if !lo.is_finite() {
+        return None;
+    }
+    let (lo, hi) = if hi - lo < least {
+        let mid = 0.5 * (lo + hi);
+        (mid - 0.5 * least, mid + 0.5 * least)
+    } else {
+        (lo, hi)
+    };
+    let pad = 0.05 * (hi - lo);
+    Some((lo - pad, hi + pad))
+}
+
+impl Drawing for Simulation {
+    fn svg(&self) -> Result<String, PlotError> {
+        let finite = |x: &f64| x.is_finite();
+        let (t0, t1) = padded_range(self.samples.iter().map(|s| s.0), 1e-6)
+            .ok_or_else(|| PlotError("plot: no samples to draw".into()))?;
+        let (t0, t1) = (t0.max(0.0), t1);
+        let (r0, r1) = padded_range(self.samples.iter().flat_map(|s| [s.1, s.2]), 0.1)
+            .ok_or_else(|| PlotError("plot: no finite rates to draw".into()))?;
+        let (v0, v1) = padded_range(self.samples.iter().map(|s| s.3), 0.01)
+            .ok_or_else(|| PlotError("plot: no finite speeds to draw".into()))?;
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, SIZE).into_drawing_area();
+            root.fill(&WHITE).map_err(error)?;
+            let (plot, legend) = root.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+            let mut chart = ChartBuilder::on(&plot)
+                .margin(12 * PX)
+                .margin_top(30 * PX)
+                .x_label_area_size(40 * PX)
+                .y_label_area_size(64 * PX)
+                .right_y_label_area_size(72 * PX)
+                .build_cartesian_2d(t0..t1, r0..r1)
+                .map_err(error)?
+                .set_secondary_coord(t0..t1, v0..v1);
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_desc("time t [s]")
+                .y_desc("angular rate [rad/s]")
+                .label_style((FONT, 13 * PX))
+                .axis_desc_style((FONT, 14 * PX))
+                .draw()
+                .map_err(error)?;
+            chart
+                .configure_secondary_axes()
+                .y_desc("forward speed v [m/s]")
+                .label_style((FONT, 13 * PX))
+                .axis_desc_style((FONT, 14 * PX))
+                .draw()
+                .map_err(error)?;
+            let colours = [CURVE_COLOURS[0], CURVE_COLOURS[1], CURVE_COLOURS[5]];
+            let series = |pick: fn(&(f64, f64, f64, f64)) -> f64| -> Vec<(f64, f64)> {
+                self.samples
+                    .iter()
+                    .map(|s| (s.0, pick(s)))
+                    .filter(|(t, y)| finite(t) && finite(y))
+                    .collect()
+            };
+            chart
+                .draw_series(LineSeries::new(
+                    series(|s| s.1),
+                    colours[0].stroke_width(2 * PX),
+                ))
+                .map_err(error)?;
+            chart
+                .draw_series(DashedLineSeries::new(
+                    series(|s| s.2),
+                    (6 * PX) as i32,
+                    (4 * PX) as i32,
+                    colours[1].stroke_width(2 * PX),
+                ))
+                .map_err(error)?;
+            chart
+                .draw_secondary_series(LineSeries::new(
+                    series(|s| s.3),
+                    colours[2].stroke_width(2 * PX),
+                ))
+                .map_err(error)?;
+            let title = Text::new(
+                self.title.clone(),
+                (t0, r1),
+                (FONT, 14 * PX)
+                    .into_font()
+                    .into_text_style(&plot)
+                    .pos(Pos::new(HPos::Left, VPos::Bottom)),
+            );
+            chart.plotting_area().draw(&title).map_err(error)?;
+            let font = (FONT, 13 * PX).into_font();
+            let px = PX as i32;
+            for (k, label) in ["lean rate φ̇", "steer rate δ̇", "speed v (right)"]
+                .iter()
+                .enumerate()
+            {
+                let y = (48 + 22 * k as i32) * px;
+                let style = colours[k].stroke_width(2 * PX);
+                if k == 1 {
+                    legend
+                        .draw(&PathElement::new([(8 * px, y), (18 * px, y)], style))
+                        .map_err(error)?;
+                    legend
+                        .draw(&PathElement::new([(26 * px, y), (36 * px, y)], style))
+                        .map_err(error)?;
+                } else {
+                    legend
+                        .draw(&PathElement::new([(8 * px, y), (36 * px, y)], style))
+                        .map_err(error)?;
+                }
+                legend
+                    .draw(&Text::new(
+                        label.to_string(),
+                        (44 * px, y - 7 * px),
+                        font.clone(),
+                    ))
+                    .map_err(error)?;
+            }
+            root.present().map_err(error)?;
+        }
+        Ok(out)
+    }
+}

@@ -18,7 +18,7 @@ use crate::emit::program::Program;
 pub struct Nonlinear {
     pub builder: Builder,
     pub model: Model,
-    /// z_Q and ∂z_Q/∂(φ, θ_B, δ).
+    /// z_Q, ∂z_Q/∂(φ, θ_B, δ), Q_x, Q_y and the front heading h_x, h_y.
     pub contact: Program,
     /// ẋ_P, ẏ_P, ψ̇, θ̇_B, θ̇_F, then M row-major (all nine), then F.
     pub state: Program,
@@ -47,6 +47,8 @@ pub fn derive() -> Result<Nonlinear, String> {
     };
     let mut contact = vec![model.residual.clone()];
     contact.extend(model.residual_gradient.iter().cloned());
+    contact.extend(model.front_point.iter().cloned());
+    contact.extend(model.front_heading.iter().cloned());
     let mut state: Vec<_> = model.rates.to_vec();
     state.extend(model.mass.iter().flatten().cloned());
     state.extend(model.forcing.iter().cloned());

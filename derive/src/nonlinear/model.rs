@@ -45,6 +45,11 @@ pub struct Model {
     pub residual: Atom,
     /// ∂z_Q / ∂(φ, θ_B, δ).
     pub residual_gradient: [Atom; 3],
+    /// The front contact point Q and the front wheel's heading (unit,
+    /// horizontal), x and y in A's axes: where the heading is
+    /// perpendicular to P→Q the constraints do not determine the yaw rate.
+    pub front_point: [Atom; 2],
+    pub front_heading: [Atom; 2],
     /// ẋ_P, ẏ_P, ψ̇, θ̇_B, θ̇_F.
     pub rates: [Atom; 5],
     /// The mass matrix of u̇ = (φ̈, δ̈, θ̈_R), symmetric.
@@ -302,6 +307,10 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
     let to_contact = vec::scale(&r_f, &down);
     let contact = b.vector("q", "Q", vec::add(&front_centre, &to_contact));
     let residual = contact[2].clone();
+    let heading = [
+        b.named("heading_x", r"h_{x}", &ay * &inv_n),
+        b.named("heading_y", r"h_{y}", -(&ax * &inv_n)),
+    ];
 
     // The holonomic constraint's slopes ∂z_Q / ∂(φ, θ_B, δ).
     let seeds = inputs.angle_seeds();
@@ -621,6 +630,8 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
     Ok(Model {
         residual,
         residual_gradient,
+        front_point: [contact[0].clone(), contact[1].clone()],
+        front_heading: heading,
         rates: [x_p_d, y_p_d, yaw_rate, pitch_rate, spin_rate],
         mass: named_mass,
         forcing,

@@ -17,6 +17,7 @@ mod analyze;
 mod bode;
 mod design;
 mod sensitivity;
+mod simulate;
 
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -50,6 +51,10 @@ enum Command {
     /// range widest (or the weave speed lowest, or the range centred on a
     /// target speed); writes the optimized file in the input's format.
     Design(design::Args),
+    /// The full nonlinear equations of motion integrated from upright (or
+    /// a given lean, steer and rates): a table, JSON, or the paper's
+    /// Figure 4.
+    Simulate(simulate::Args),
 }
 
 /// How a command failed.
@@ -103,6 +108,7 @@ fn main() -> ExitCode {
         Command::Bode(args) => bode::run(args, &mut out),
         Command::Sensitivity(args) => sensitivity::run(args, &mut out),
         Command::Design(args) => design::run(args, &mut out),
+        Command::Simulate(args) => simulate::run(args, &mut out),
     };
     match result.and_then(|()| out.flush().map_err(Failure::from)) {
         Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
