@@ -3066,7 +3066,7 @@ int whipple_validate(const whipple_parameters *p, char *message, size_t size)
 }
 
 /* The nonlinear equations: 81 statements for the front contact,
- * 783 for the state rate (1165 additions, 1465 multiplications,
+ * 787 for the state rate (1168 additions, 1465 multiplications,
  * 3 divisions, 1 square root), 280 for the energy. */
 double whipple_front_contact(const whipple_parameters *p, double phi, double theta_b, double delta,
                              double gradient[3])
@@ -3300,11 +3300,15 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double inv_n_f = 1.0 / n_f;
         const double rh_32_over_n_f = rh_32 * inv_n_f;
         const double rh_12_over_n_f = rh_12 * inv_n_f;
-        const double rh_22_over_n_f = rh_22 * inv_n_f;
+        const double heading_x = rh_22 * inv_n_f;
         const double down_f_x = -rh_32 * rh_12_over_n_f;
         const double r_f_down_f_x = p->r_f * down_f_x;
-        const double down_f_y = -rh_32 * rh_22_over_n_f;
+        const double down_f_y = -rh_32 * heading_x;
         const double r_f_down_f_y = p->r_f * down_f_y;
+        const double q_x = r_f_down_f_x + f_x;
+        const double q_y = r_f_down_f_y + f_y;
+        const double q_z = r_f_n_f + f_z;
+        const double heading_y = -rh_12_over_n_f;
         const double dphi_rb_23 = -rb_33;
         const double dphi_rb_31 = rb_21;
         const double dphi_rb_33 = -dtheta_rb_21;
@@ -3313,7 +3317,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double dphi_rh_33 = rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33 + cos_phi_rs_23;
         const double dphi_s_z = p->w * dphi_rb_31 + p->c * dphi_rb_31 + p->r_r * dphi_rb_33 + vr_phi_z;
         const double dphi_f_z = dphi_s_z - p->c * dphi_rh_31 - p->r_f * dphi_rh_33;
-        const double dphi_n_f = dphi_rh_22 * rh_22_over_n_f;
+        const double dphi_n_f = heading_x * dphi_rh_22;
         const double dphi_q_z = p->r_f * dphi_n_f + dphi_f_z;
         const double dtheta_rb_23 = rb_21;
         const double dtheta_rb_31 = -rb_33;
@@ -3325,7 +3329,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double dtheta_rh_33 = rs_13 * dtheta_rb_31 + rs_33 * dtheta_rb_33;
         const double dtheta_s_z = p->w * dtheta_rb_31 + p->c * dtheta_rb_31 + p->r_r * dtheta_rb_33;
         const double dtheta_f_z = dtheta_s_z - p->c * dtheta_rh_31 - p->r_f * dtheta_rh_33;
-        const double dtheta_n_f = dtheta_rh_12 * rh_12_over_n_f + dtheta_rh_22 * rh_22_over_n_f;
+        const double dtheta_n_f = heading_x * dtheta_rh_22 + dtheta_rh_12 * rh_12_over_n_f;
         const double dtheta_q_z = p->r_f * dtheta_n_f + dtheta_f_z;
         const double inv_dtheta_q_z = 1.0 / dtheta_q_z;
         const double dphi_q_z_over_dtheta_q_z = dphi_q_z * inv_dtheta_q_z;
@@ -3340,7 +3344,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double ddelta_rh_31 = sin_phi * ddelta_rs_21 + rb_31 * ddelta_rs_11 + rb_33 * ddelta_rs_31;
         const double ddelta_rh_33 = sin_phi * ddelta_rs_23 + rb_31 * ddelta_rs_13 + rb_33 * ddelta_rs_33;
         const double ddelta_f_z = -(p->c * ddelta_rh_31 + p->r_f * ddelta_rh_33);
-        const double ddelta_n_f = ddelta_rh_12 * rh_12_over_n_f + ddelta_rh_22 * rh_22_over_n_f;
+        const double ddelta_n_f = heading_x * ddelta_rh_22 + ddelta_rh_12 * rh_12_over_n_f;
         const double ddelta_q_z = p->r_f * ddelta_n_f + ddelta_f_z;
         const double ddelta_q_z_over_dtheta_q_z = ddelta_q_z * inv_dtheta_q_z;
         const double vr_psi_x = -vr_phi_z;
@@ -3590,15 +3594,15 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double dt_f_x = dt_s_x - p->r_f * dt_rh_13 - c_dt_rh_11;
         const double dt_f_y = dt_s_y - p->r_f * dt_rh_23 - c_dt_rh_21;
         const double dt_f_z = dt_s_z - p->r_f * dt_rh_33 - c_dt_rh_31;
-        const double dt_n_f = dt_rh_12 * rh_12_over_n_f + dt_rh_22 * rh_22_over_n_f;
+        const double dt_n_f = dt_rh_12 * rh_12_over_n_f + heading_x * dt_rh_22;
         const double r_f_dt_n_f = p->r_f * dt_n_f;
-        const double dt_n_f_rh_22_over_n_f = dt_n_f * rh_22_over_n_f;
+        const double dt_n_f_rh_22_over_n_f = heading_x * dt_n_f;
         const double dt_n_f_rh_22_over_n_f_over_n_f = inv_n_f * dt_n_f_rh_22_over_n_f;
         const double rh_12_dt_n_f = rh_12 * dt_n_f;
         const double rh_12_dt_n_f_over_n_f = inv_n_f * rh_12_dt_n_f;
         const double dt_down_f_x = rh_32_over_n_f * rh_12_dt_n_f_over_n_f - dt_rh_12 * rh_32_over_n_f - dt_rh_32 * rh_12_over_n_f;
         const double r_f_dt_down_f_x = p->r_f * dt_down_f_x;
-        const double dt_down_f_y = dt_n_f_rh_22_over_n_f * rh_32_over_n_f - dt_rh_22 * rh_32_over_n_f - dt_rh_32 * rh_22_over_n_f;
+        const double dt_down_f_y = dt_n_f_rh_22_over_n_f * rh_32_over_n_f - dt_rh_22 * rh_32_over_n_f - heading_x * dt_rh_32;
         const double r_f_dt_down_f_y = p->r_f * dt_down_f_y;
         const double dt_dphi_rb_21 = cos_phi_cos_theta_b_theta_b_d - sin_theta_b_phi_d_sin_phi;
         const double dt_dphi_rb_23 = cos_theta_b_phi_d_sin_phi + cos_phi_sin_theta_b_theta_b_d;
@@ -3609,7 +3613,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double dt_dphi_rh_33 = rs_13 * dt_dphi_rb_31 + rs_33 * dt_dphi_rb_33 + dphi_rb_31 * dt_rs_13 + dphi_rb_33 * dt_rs_33 + cos_phi_dt_rs_23 - rs_23_phi_d_sin_phi;
         const double dt_dphi_s_z = p->w * dt_dphi_rb_31 + p->c * dt_dphi_rb_31 + p->r_r * dt_dphi_rb_33 + dt_vr_phi_z;
         const double dt_dphi_f_z = dt_dphi_s_z - p->c * dt_dphi_rh_31 - p->r_f * dt_dphi_rh_33;
-        const double dt_dphi_n_f = dt_dphi_rh_22 * rh_22_over_n_f + dphi_rh_22 * dt_rh_22_over_n_f - dphi_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
+        const double dt_dphi_n_f = heading_x * dt_dphi_rh_22 + dphi_rh_22 * dt_rh_22_over_n_f - dphi_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
         const double dt_dphi_q_z = p->r_f * dt_dphi_n_f + dt_dphi_f_z;
         const double dt_dtheta_rb_21 = cos_theta_b_phi_d_cos_phi - sin_phi_sin_theta_b_theta_b_d;
         const double dt_dtheta_rb_23 = sin_theta_b_phi_d_cos_phi + sin_phi_cos_theta_b_theta_b_d;
@@ -3621,7 +3625,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double dt_dtheta_rh_33 = rs_13 * dt_dtheta_rb_31 + rs_33 * dt_dtheta_rb_33 + dtheta_rb_31 * dt_rs_13 + dtheta_rb_33 * dt_rs_33;
         const double dt_dtheta_s_z = p->w * dt_dtheta_rb_31 + p->c * dt_dtheta_rb_31 + p->r_r * dt_dtheta_rb_33;
         const double dt_dtheta_f_z = dt_dtheta_s_z - p->c * dt_dtheta_rh_31 - p->r_f * dt_dtheta_rh_33;
-        const double dt_dtheta_n_f = dt_rh_12 * dtheta_rh_12_over_n_f + dt_dtheta_rh_12 * rh_12_over_n_f + dt_dtheta_rh_22 * rh_22_over_n_f + dtheta_rh_22 * dt_rh_22_over_n_f - rh_12_dt_n_f_over_n_f * dtheta_rh_12_over_n_f - dtheta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
+        const double dt_dtheta_n_f = dt_rh_12 * dtheta_rh_12_over_n_f + dt_dtheta_rh_12 * rh_12_over_n_f + heading_x * dt_dtheta_rh_22 + dtheta_rh_22 * dt_rh_22_over_n_f - rh_12_dt_n_f_over_n_f * dtheta_rh_12_over_n_f - dtheta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
         const double dt_dtheta_q_z = p->r_f * dt_dtheta_n_f + dt_dtheta_f_z;
         const double dt_dtheta_q_z_over_dtheta_q_z = dt_dtheta_q_z * inv_dtheta_q_z;
         const double dt_ddelta_rs_11 = sin_lambda * dt_rs_32 - delta_d_cos_delta;
@@ -3634,7 +3638,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double dt_ddelta_rh_31 = sin_phi * dt_ddelta_rs_21 + rb_31 * dt_ddelta_rs_11 + rb_33 * dt_ddelta_rs_31 + ddelta_rs_11 * dt_rb_31 + ddelta_rs_21 * phi_d_cos_phi + ddelta_rs_31 * dt_rb_33;
         const double dt_ddelta_rh_33 = sin_phi * dt_ddelta_rs_23 + rb_31 * dt_ddelta_rs_13 + rb_33 * dt_ddelta_rs_33 + ddelta_rs_13 * dt_rb_31 + ddelta_rs_23 * phi_d_cos_phi + ddelta_rs_33 * dt_rb_33;
         const double dt_ddelta_f_z = -(p->c * dt_ddelta_rh_31 + p->r_f * dt_ddelta_rh_33);
-        const double dt_ddelta_n_f = dt_rh_12 * ddelta_rh_12_over_n_f + dt_ddelta_rh_12 * rh_12_over_n_f + dt_ddelta_rh_22 * rh_22_over_n_f + ddelta_rh_22 * dt_rh_22_over_n_f - rh_12_dt_n_f_over_n_f * ddelta_rh_12_over_n_f - ddelta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
+        const double dt_ddelta_n_f = dt_rh_12 * ddelta_rh_12_over_n_f + heading_x * dt_ddelta_rh_22 + dt_ddelta_rh_12 * rh_12_over_n_f + ddelta_rh_22 * dt_rh_22_over_n_f - rh_12_dt_n_f_over_n_f * ddelta_rh_12_over_n_f - ddelta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
         const double dt_ddelta_q_z = p->r_f * dt_ddelta_n_f + dt_ddelta_f_z;
         const double dt_vr_psi_x = -dt_vr_phi_z;
         const double dt_vr_phi_y = -phi_d_r_r_sin_phi;

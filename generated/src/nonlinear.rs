@@ -34,6 +34,9 @@ pub struct FrontContact {
     pub point: [f64; 2],
     /// The front wheel's heading, a horizontal unit vector (x, y).
     pub heading: [f64; 2],
+    /// The cosine of the front wheel's tilt from the vertical: 0 where it
+    /// lies on the ground.
+    pub upright: f64,
 }
 
 impl FrontContact {
@@ -141,6 +144,7 @@ pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> Fron
         slope: [dphi_q_z, dtheta_q_z, ddelta_q_z],
         point: [q_x, q_y],
         heading: [heading_x, heading_y],
+        upright: n_f,
     }
 }
 
@@ -168,16 +172,17 @@ pub fn pitch(p: &Parameters, phi: f64, delta: f64, guess: f64) -> Option<f64> {
 
 /// What Kane's equations give at a state: the dependent rates
 /// (ẋ_P, ẏ_P, ψ̇, θ̇_B, θ̇_F), the mass matrix M and the forcing F of
-/// M (φ̈, δ̈, θ̈_R) = F.
+/// M (φ̈, δ̈, θ̈_R) = F, and the front contact (as [`front_contact`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dynamics {
     pub rates: [f64; 5],
     pub mass: [[f64; 3]; 3],
     pub forcing: [f64; 3],
+    pub front: FrontContact,
 }
 
 /// The dependent rates, M and F at `state` under `torques`:
-/// 783 statements, 1165 additions, 1465 multiplications,
+/// 787 statements, 1168 additions, 1465 multiplications,
 /// 3 divisions and 1 square root, after four sines and cosines.
 /// `state[4]` must be the pitch that satisfies the constraint
 /// ([`pitch`]); the equations hold on it only.
@@ -298,11 +303,15 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let inv_n_f = 1.0 / n_f;
     let rh_32_over_n_f = rh_32 * inv_n_f;
     let rh_12_over_n_f = rh_12 * inv_n_f;
-    let rh_22_over_n_f = rh_22 * inv_n_f;
+    let heading_x = rh_22 * inv_n_f;
     let down_f_x = -rh_32 * rh_12_over_n_f;
     let r_f_down_f_x = p.r_f * down_f_x;
-    let down_f_y = -rh_32 * rh_22_over_n_f;
+    let down_f_y = -rh_32 * heading_x;
     let r_f_down_f_y = p.r_f * down_f_y;
+    let q_x = r_f_down_f_x + f_x;
+    let q_y = r_f_down_f_y + f_y;
+    let q_z = r_f_n_f + f_z;
+    let heading_y = -rh_12_over_n_f;
     let dphi_rb_23 = -rb_33;
     let dphi_rb_31 = rb_21;
     let dphi_rb_33 = -dtheta_rb_21;
@@ -311,7 +320,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dphi_rh_33 = rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33 + cos_phi_rs_23;
     let dphi_s_z = p.w * dphi_rb_31 + p.c * dphi_rb_31 + p.r_r * dphi_rb_33 + vr_phi_z;
     let dphi_f_z = dphi_s_z - p.c * dphi_rh_31 - p.r_f * dphi_rh_33;
-    let dphi_n_f = dphi_rh_22 * rh_22_over_n_f;
+    let dphi_n_f = heading_x * dphi_rh_22;
     let dphi_q_z = p.r_f * dphi_n_f + dphi_f_z;
     let dtheta_rb_23 = rb_21;
     let dtheta_rb_31 = -rb_33;
@@ -323,7 +332,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dtheta_rh_33 = rs_13 * dtheta_rb_31 + rs_33 * dtheta_rb_33;
     let dtheta_s_z = p.w * dtheta_rb_31 + p.c * dtheta_rb_31 + p.r_r * dtheta_rb_33;
     let dtheta_f_z = dtheta_s_z - p.c * dtheta_rh_31 - p.r_f * dtheta_rh_33;
-    let dtheta_n_f = dtheta_rh_12 * rh_12_over_n_f + dtheta_rh_22 * rh_22_over_n_f;
+    let dtheta_n_f = heading_x * dtheta_rh_22 + dtheta_rh_12 * rh_12_over_n_f;
     let dtheta_q_z = p.r_f * dtheta_n_f + dtheta_f_z;
     let inv_dtheta_q_z = 1.0 / dtheta_q_z;
     let dphi_q_z_over_dtheta_q_z = dphi_q_z * inv_dtheta_q_z;
@@ -338,7 +347,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let ddelta_rh_31 = sin_phi * ddelta_rs_21 + rb_31 * ddelta_rs_11 + rb_33 * ddelta_rs_31;
     let ddelta_rh_33 = sin_phi * ddelta_rs_23 + rb_31 * ddelta_rs_13 + rb_33 * ddelta_rs_33;
     let ddelta_f_z = -(p.c * ddelta_rh_31 + p.r_f * ddelta_rh_33);
-    let ddelta_n_f = ddelta_rh_12 * rh_12_over_n_f + ddelta_rh_22 * rh_22_over_n_f;
+    let ddelta_n_f = heading_x * ddelta_rh_22 + ddelta_rh_12 * rh_12_over_n_f;
     let ddelta_q_z = p.r_f * ddelta_n_f + ddelta_f_z;
     let ddelta_q_z_over_dtheta_q_z = ddelta_q_z * inv_dtheta_q_z;
     let vr_psi_x = -vr_phi_z;
@@ -623,9 +632,9 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_f_x = dt_s_x - p.r_f * dt_rh_13 - c_dt_rh_11;
     let dt_f_y = dt_s_y - p.r_f * dt_rh_23 - c_dt_rh_21;
     let dt_f_z = dt_s_z - p.r_f * dt_rh_33 - c_dt_rh_31;
-    let dt_n_f = dt_rh_12 * rh_12_over_n_f + dt_rh_22 * rh_22_over_n_f;
+    let dt_n_f = dt_rh_12 * rh_12_over_n_f + heading_x * dt_rh_22;
     let r_f_dt_n_f = p.r_f * dt_n_f;
-    let dt_n_f_rh_22_over_n_f = dt_n_f * rh_22_over_n_f;
+    let dt_n_f_rh_22_over_n_f = heading_x * dt_n_f;
     let dt_n_f_rh_22_over_n_f_over_n_f = inv_n_f * dt_n_f_rh_22_over_n_f;
     let rh_12_dt_n_f = rh_12 * dt_n_f;
     let rh_12_dt_n_f_over_n_f = inv_n_f * rh_12_dt_n_f;
@@ -633,9 +642,8 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         - dt_rh_12 * rh_32_over_n_f
         - dt_rh_32 * rh_12_over_n_f;
     let r_f_dt_down_f_x = p.r_f * dt_down_f_x;
-    let dt_down_f_y = dt_n_f_rh_22_over_n_f * rh_32_over_n_f
-        - dt_rh_22 * rh_32_over_n_f
-        - dt_rh_32 * rh_22_over_n_f;
+    let dt_down_f_y =
+        dt_n_f_rh_22_over_n_f * rh_32_over_n_f - dt_rh_22 * rh_32_over_n_f - heading_x * dt_rh_32;
     let r_f_dt_down_f_y = p.r_f * dt_down_f_y;
     let dt_dphi_rb_21 = cos_phi_cos_theta_b_theta_b_d - sin_theta_b_phi_d_sin_phi;
     let dt_dphi_rb_23 = cos_theta_b_phi_d_sin_phi + cos_phi_sin_theta_b_theta_b_d;
@@ -662,7 +670,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_dphi_s_z =
         p.w * dt_dphi_rb_31 + p.c * dt_dphi_rb_31 + p.r_r * dt_dphi_rb_33 + dt_vr_phi_z;
     let dt_dphi_f_z = dt_dphi_s_z - p.c * dt_dphi_rh_31 - p.r_f * dt_dphi_rh_33;
-    let dt_dphi_n_f = dt_dphi_rh_22 * rh_22_over_n_f + dphi_rh_22 * dt_rh_22_over_n_f
+    let dt_dphi_n_f = heading_x * dt_dphi_rh_22 + dphi_rh_22 * dt_rh_22_over_n_f
         - dphi_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
     let dt_dphi_q_z = p.r_f * dt_dphi_n_f + dt_dphi_f_z;
     let dt_dtheta_rb_21 = cos_theta_b_phi_d_cos_phi - sin_phi_sin_theta_b_theta_b_d;
@@ -689,7 +697,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_dtheta_f_z = dt_dtheta_s_z - p.c * dt_dtheta_rh_31 - p.r_f * dt_dtheta_rh_33;
     let dt_dtheta_n_f = dt_rh_12 * dtheta_rh_12_over_n_f
         + dt_dtheta_rh_12 * rh_12_over_n_f
-        + dt_dtheta_rh_22 * rh_22_over_n_f
+        + heading_x * dt_dtheta_rh_22
         + dtheta_rh_22 * dt_rh_22_over_n_f
         - rh_12_dt_n_f_over_n_f * dtheta_rh_12_over_n_f
         - dtheta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
@@ -724,8 +732,8 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         + ddelta_rs_33 * dt_rb_33;
     let dt_ddelta_f_z = -(p.c * dt_ddelta_rh_31 + p.r_f * dt_ddelta_rh_33);
     let dt_ddelta_n_f = dt_rh_12 * ddelta_rh_12_over_n_f
+        + heading_x * dt_ddelta_rh_22
         + dt_ddelta_rh_12 * rh_12_over_n_f
-        + dt_ddelta_rh_22 * rh_22_over_n_f
         + ddelta_rh_22 * dt_rh_22_over_n_f
         - rh_12_dt_n_f_over_n_f * ddelta_rh_12_over_n_f
         - ddelta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
@@ -1419,7 +1427,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         - accf_y * m_f_vif_theta_r_y;
     let o = [
         x_p_d, y_p_d, psi_d, theta_b_d, theta_f_d, m11, m12, m13, m12, m22, m23, m13, m23, m33, f1,
-        f2, f3,
+        f2, f3, q_z, dphi_q_z, dtheta_q_z, ddelta_q_z, q_x, q_y, heading_x, heading_y, n_f,
     ];
     Dynamics {
         rates: [o[0], o[1], o[2], o[3], o[4]],
@@ -1429,6 +1437,13 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
             [o[11], o[12], o[13]],
         ],
         forcing: [o[14], o[15], o[16]],
+        front: FrontContact {
+            height: o[17],
+            slope: [o[18], o[19], o[20]],
+            point: [o[21], o[22]],
+            heading: [o[23], o[24]],
+            upright: o[25],
+        },
     }
 }
 
@@ -1457,7 +1472,12 @@ pub fn state_rate(
     state: &[f64; STATE_LEN],
     torques: &[f64; 3],
 ) -> [f64; STATE_LEN] {
-    let d = dynamics(p, state, torques);
+    rate_of(state, &dynamics(p, state, torques))
+}
+
+/// [`state_rate`] from the [`dynamics`] at `state`.
+#[inline]
+pub fn rate_of(state: &[f64; STATE_LEN], d: &Dynamics) -> [f64; STATE_LEN] {
     let [phi_dd, delta_dd, theta_r_dd] = solve3(&d.mass, &d.forcing);
     let [x_p_d, y_p_d, psi_d, theta_b_d, theta_f_d] = d.rates;
     [

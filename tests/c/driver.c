@@ -10,6 +10,7 @@
  * "gradient", for each bicycle the 26 x 16 numbers of
  * whipple_canonical_gradient and the 26 x 25 of
  * whipple_characteristic_gradient. */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -103,6 +104,32 @@ int main(int argc, char **argv)
             whipple_characteristic_gradient(&p, g5);
             for (i = 0; i < 26 * 16; i++) printf("%.17g ", g4[i / 16][i / 4 % 4][i % 4]);
             for (i = 0; i < 26 * 25; i++) printf("%.17g%c", g5[i / 25][i / 5 % 5][i % 5], i == 26 * 25 - 1 ? '\n' : ' ');
+        }
+    }
+    if (argc > 1 && strcmp(argv[1], "nonlinear") == 0) {
+        /* Per line: the 26 parameters, the 11 state variables, the 3
+         * torques. Prints the 11 rates, the energy, the front contact's
+         * height and slopes, and the pitch at the state's lean and steer
+         * (NaN when whipple_pitch fails). */
+        double state[11], torques[3], rate[11], slope[3], height, theta_b;
+        for (;;) {
+            for (i = 0; i < 26; i++) {
+                if (scanf("%lf", f[i]) != 1) {
+                    return i == 0 ? 0 : 1;
+                }
+            }
+            for (i = 0; i < 11; i++) {
+                if (scanf("%lf", &state[i]) != 1) return 1;
+            }
+            for (i = 0; i < 3; i++) {
+                if (scanf("%lf", &torques[i]) != 1) return 1;
+            }
+            whipple_state_rate(&p, state, torques, rate);
+            height = whipple_front_contact(&p, state[3], state[4], state[5], slope);
+            if (whipple_pitch(&p, state[3], state[5], 0.0, &theta_b) != 0) theta_b = NAN;
+            for (i = 0; i < 11; i++) printf("%.17g ", rate[i]);
+            printf("%.17g %.17g %.17g %.17g %.17g %.17g\n", whipple_energy(&p, state), height, slope[0],
+                   slope[1], slope[2], theta_b);
         }
     }
     if (argc > 1 && strcmp(argv[1], "validate") == 0) {

@@ -120,8 +120,8 @@ impl State {
 /// How [`Bicycle::simulate`] integrates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
-    /// The output step: a sample every `step` seconds from 0 (and one at
-    /// the end).
+    /// The output step: a sample at every multiple of `step` seconds up to
+    /// the duration.
     pub step: f64,
     /// The integrator's relative and absolute error tolerances per step
     /// (Dormand–Prince 8(5,3), the `ode_solvers` crate).
@@ -162,20 +162,29 @@ pub struct Sample {
 pub enum Ending {
     /// It ran for the whole duration.
     Completed,
-    /// The lean reached ±(π/2 − 0.05) at `t`: the bicycle lies on the
-    /// ground, where the model stops being a bicycle.
+    /// At `t` the lean, or the front wheel's tilt, reached π/2 − 0.05:
+    /// the bicycle lies on the ground, where the model stops being a
+    /// bicycle.
     Fell { t: f64 },
-    /// At `t` the front wheel turned to within [`SINGULAR_COSINE`] of
-    /// across the line from the rear to the front contact, where the
-    /// no-slip constraints stop determining the yaw rate (the equations are
-    /// singular there, the rates unbounded).
+    /// At `t` the constraints came within [`SINGULAR`] of losing rank:
+    /// the front wheel turned nearly across the line from the rear to the
+    /// front contact (the no-slip constraints stop determining the yaw
+    /// rate), or the front contact's height nearly stopped depending on
+    /// the pitch (the holonomic constraint stops determining θ_B). The
+    /// equations are singular there, the rates unbounded.
     Singular { t: f64 },
 }
 
-/// How close to perpendicular to P→Q the front wheel's heading may turn
-/// (the cosine of the angle between them, about 87°) before a simulation
-/// stops.
-pub const SINGULAR_COSINE: f64 = 0.05;
+/// How near a singular configuration a simulation may come: the cosine
+/// of the angle between the front wheel's heading and P→Q (about 87°),
+/// and |∂z_Q/∂θ_B| in wheelbases (about w for an ordinary bicycle).
+pub const SINGULAR: f64 = 0.05;
+
+/// Whether the constraints at `front` are within [`SINGULAR`] of losing
+/// rank.
+fn singular(p: &Parameters, front: &eom::FrontContact) -> bool {
+    !(front.heading_cosine().abs() >= SINGULAR && front.slope[1].abs() >= SINGULAR * p.w)
+}
 
 /// A simulated trajectory.
 #[derive(Debug, Clone, PartialEq)]
@@ -248,26 +257,23 @@ type Vector = SVector<f64, 11>;
 const FALLEN: f64 = std::f64::consts::FRAC_PI_2 - 0.05;
 
 impl System<f64, Vector> for Rhs<'_> {
-    fn system(&self, _t: f64, y: &Vector, dy: &mut Vector) {
+    /// The state rate; where the state evaluated lies down or is nearly
+    /// singular the step it belongs to is the last ([`Rhs::solout`]).
+    fn system(&self, t: f64, y: &Vector, dy: &mut Vector) {
         let s: [f64; 11] = (*y).into();
-        let r = eom::state_rate(self.p, &s, &self.torques);
-        dy.copy_from_slice(&r);
+        let d = eom::dynamics(self.p, &s, &self.torques);
+        dy.copy_from_slice(&eom::rate_of(&s, &d));
+        if self.stopped.get().is_none() {
+            if s[3].abs() >= FALLEN || d.front.upright <= FALLEN.cos() {
+                self.stopped.set(Some(Ending::Fell { t }));
+            } else if singular(self.p, &d.front) {
+                self.stopped.set(Some(Ending::Singular { t }));
+            }
+        }
     }
 
-    fn solout(&mut self, t: f64, y: &Vector, _dy: &Vector) -> bool {
-        let ending = if y[3].abs() >= FALLEN {
-            Ending::Fell { t }
-        } else if eom::front_contact(self.p, y[3], y[4], y[5])
-            .heading_cosine()
-            .abs()
-            < SINGULAR_COSINE
-        {
-            Ending::Singular { t }
-        } else {
-            return false;
-        };
-        self.stopped.set(Some(ending));
-        true
+    fn solout(&mut self, _t: f64, _y: &Vector, _dy: &Vector) -> bool {
+        self.stopped.get().is_some()
     }
 }
 
@@ -293,7 +299,8 @@ impl Bicycle {
     }
 
     /// Upright straight running at forward speed `v`: everything zero but
-    /// θ̇_R = −v / r_R.
+    /// θ̇_R = −v / r_R (infinite for a bicycle without a rear wheel,
+    /// r_R = 0, which [`Bicycle::simulate`] refuses).
     pub fn upright(&self, v: f64) -> State {
         State {
             theta_r_dot: -v / self.parameters.r_r,
@@ -339,6 +346,13 @@ impl Bicycle {
                 options.step
             )));
         }
+        let p = &self.parameters;
+        if !(p.r_r > 0.0 && p.r_f > 0.0) {
+            return Err(SimulationError::Invalid(format!(
+                "the nonlinear equations need wheels: r_R = {} m and r_F = {} m must be positive (the forward speed is −θ̇_R r_R)",
+                p.r_r, p.r_f
+            )));
+        }
         if start.phi.abs() >= FALLEN {
             return Err(SimulationError::Invalid(format!(
                 "the start's lean {} rad lays the bicycle on the ground",
@@ -351,10 +365,10 @@ impl Bicycle {
                 residual: contact.height,
             });
         }
-        if !(contact.heading_cosine().abs() >= SINGULAR_COSINE) {
+        if singular(p, &contact) {
             return Err(SimulationError::Invalid(format!(
-                "at the start the front wheel is turned across the line from the rear to the front contact (steer {} rad): the equations are singular there",
-                start.delta
+                "the start (lean {} rad, steer {} rad) is where the constraints are singular: the front wheel turned across the line of the contacts, or the pitch not fixing the front contact's height",
+                start.phi, start.delta
             )));
         }
         let stopped = std::cell::Cell::new(None);
@@ -363,10 +377,16 @@ impl Bicycle {
             torques,
             stopped: &stopped,
         };
+        // Integrated one output step beyond the end: ode_solvers 0.6
+        // interpolates its final point from stale coefficients (4e-7 off
+        // on y'' = −2500 y over 3 s, where the grid points before it are
+        // within 4e-12), so the samples kept are grid points from the
+        // interpolation inside a step only.
+        let last = (duration / options.step + 1e-9).floor();
         let mut solver = Dop853::new(
             rhs,
             0.0,
-            duration,
+            (last + 1.0) * options.step,
             options.step,
             Vector::from(start.to_array()),
             options.relative_tolerance,
@@ -378,7 +398,8 @@ impl Bicycle {
         let e0 = self.energy(&start);
         let mut samples = Vec::with_capacity(solver.x_out().len());
         let (mut max_residual, mut energy_drift) = (0.0f64, 0.0f64);
-        for (&t, y) in solver.x_out().iter().zip(solver.y_out()) {
+        for (k, y) in solver.y_out().iter().enumerate().take(last as usize + 1) {
+            let t = k as f64 * options.step;
             let state = State::from_array((*y).into());
             let residual = self.front_contact_residual(&state);
             let energy = self.energy(&state);

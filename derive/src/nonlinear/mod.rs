@@ -18,9 +18,11 @@ use crate::emit::program::Program;
 pub struct Nonlinear {
     pub builder: Builder,
     pub model: Model,
-    /// z_Q, ∂z_Q/∂(φ, θ_B, δ), Q_x, Q_y and the front heading h_x, h_y.
+    /// z_Q, ∂z_Q/∂(φ, θ_B, δ), Q_x, Q_y, the front heading h_x, h_y and
+    /// the cosine of the front wheel's tilt.
     pub contact: Program,
-    /// ẋ_P, ẏ_P, ψ̇, θ̇_B, θ̇_F, then M row-major (all nine), then F.
+    /// ẋ_P, ẏ_P, ψ̇, θ̇_B, θ̇_F, then M row-major (all nine), then F, then
+    /// the contact program's outputs.
     pub state: Program,
     /// The total energy.
     pub energy: Program,
@@ -49,9 +51,13 @@ pub fn derive() -> Result<Nonlinear, String> {
     contact.extend(model.residual_gradient.iter().cloned());
     contact.extend(model.front_point.iter().cloned());
     contact.extend(model.front_heading.iter().cloned());
+    contact.push(model.front_upright.clone());
     let mut state: Vec<_> = model.rates.to_vec();
+    // The contact's outputs go last in the state program too, for the
+    // simulation's checks.
     state.extend(model.mass.iter().flatten().cloned());
     state.extend(model.forcing.iter().cloned());
+    state.extend(contact.iter().cloned());
     Ok(Nonlinear {
         contact: lower("the front contact", "nl_contact_", contact)?,
         state: lower("the state rate", "nl_state_", state)?,

@@ -50,6 +50,9 @@ pub struct Model {
     /// perpendicular to P→Q the constraints do not determine the yaw rate.
     pub front_point: [Atom; 2],
     pub front_heading: [Atom; 2],
+    /// |â × ẑ| of the front axle â: the cosine of the front wheel's tilt
+    /// from the vertical (0 where it lies on the ground).
+    pub front_upright: Atom,
     /// ẋ_P, ẏ_P, ψ̇, θ̇_B, θ̇_F.
     pub rates: [Atom; 5],
     /// The mass matrix of u̇ = (φ̈, δ̈, θ̈_R), symmetric.
@@ -632,6 +635,7 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
         residual_gradient,
         front_point: [contact[0].clone(), contact[1].clone()],
         front_heading: heading,
+        front_upright: n.clone(),
         rates: [x_p_d, y_p_d, yaw_rate, pitch_rate, spin_rate],
         mass: named_mass,
         forcing,
