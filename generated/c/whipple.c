@@ -3068,9 +3068,10 @@ int whipple_validate(const whipple_parameters *p, char *message, size_t size)
 /* The nonlinear equations: 81 statements for the front contact,
  * 787 for the state rate (1168 additions, 1465 multiplications,
  * 3 divisions, 1 square root), 280 for the energy. */
-double whipple_front_contact(const whipple_parameters *p, double phi, double theta_b, double delta,
-                             double gradient[3])
+whipple_front whipple_front_contact(const whipple_parameters *p, double phi, double theta_b,
+                                    double delta)
 {
+    whipple_front out;
     const double sin_phi = sin(phi), cos_phi = cos(phi);
     const double sin_theta_b = sin(theta_b), cos_theta_b = cos(theta_b);
     const double sin_delta = sin(delta), cos_delta = cos(delta);
@@ -3156,26 +3157,32 @@ double whipple_front_contact(const whipple_parameters *p, double phi, double the
     const double ddelta_f_z = -(p->c * ddelta_rh_31 + p->r_f * ddelta_rh_33);
     const double ddelta_n_f = heading_x * ddelta_rh_22 + ddelta_rh_12 * rh_12_over_n_f;
     const double ddelta_q_z = p->r_f * ddelta_n_f + ddelta_f_z;
-    gradient[0] = dphi_q_z;
-    gradient[1] = dtheta_q_z;
-    gradient[2] = ddelta_q_z;
-    return q_z;
+    out.height = q_z;
+    out.slope[0] = dphi_q_z;
+    out.slope[1] = dtheta_q_z;
+    out.slope[2] = ddelta_q_z;
+    out.point[0] = q_x;
+    out.point[1] = q_y;
+    out.heading[0] = heading_x;
+    out.heading[1] = heading_y;
+    out.upright = n_f;
+    return out;
 }
 
 int whipple_pitch(const whipple_parameters *p, double phi, double delta, double guess,
                   double *theta_b)
 {
-    double theta = guess, slope[3];
+    double theta = guess;
     int i;
     for (i = 0; i < 50; i++) {
-        const double z = whipple_front_contact(p, phi, theta, delta, slope);
-        const double step = z / slope[1];
+        const whipple_front front = whipple_front_contact(p, phi, theta, delta);
+        const double step = front.height / front.slope[1];
         if (!isfinite(step)) {
             return 1;
         }
         theta -= step;
         if (fabs(step) <= 1e-14 * (1.0 + fabs(theta))) {
-            if (fabs(whipple_front_contact(p, phi, theta, delta, slope)) >
+            if (fabs(whipple_front_contact(p, phi, theta, delta).height) >
                 1e-12 * (p->r_r + p->r_f + p->w)) {
                 return 1;
             }
@@ -3192,7 +3199,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
     const double psi = state[2], phi = state[3], theta_b = state[4], delta = state[5];
     const double phi_d = state[8], delta_d = state[9], theta_r_d = state[10];
     const double t_phi = torques[0], t_delta = torques[1], t_theta_r = torques[2];
-    double m[3][3], f[3], c00, c01, c02, c11, c12, c22, inv;
+    double m[3][3], f[3], front[9], c00, c01, c02, c11, c12, c22, inv;
     const double sin_phi = sin(phi), cos_phi = cos(phi);
     const double sin_theta_b = sin(theta_b), cos_theta_b = cos(theta_b);
     const double sin_delta = sin(delta), cos_delta = cos(delta);
@@ -4008,7 +4015,18 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         f[0] = f1;
         f[1] = f2;
         f[2] = f3;
+        /* The front contact, which the state rate does not need. */
+        front[0] = q_z;
+        front[1] = dphi_q_z;
+        front[2] = dtheta_q_z;
+        front[3] = ddelta_q_z;
+        front[4] = q_x;
+        front[5] = q_y;
+        front[6] = heading_x;
+        front[7] = heading_y;
+        front[8] = n_f;
     }
+    (void)front;
     (void)phi_d;
     (void)delta_d;
     (void)theta_r_d;

@@ -288,10 +288,19 @@ WHIPPLE_API double whipple_forward_inertia(const whipple_parameters *p);
  * right, z down; forward rolling has theta_R' < 0. */
 #define WHIPPLE_STATE_LEN 11
 
-/* The front contact point's height below the ground, z_Q (0 on the
- * ground), and its slopes d z_Q / d(phi, theta_B, delta) in gradient. */
-WHIPPLE_API double whipple_front_contact(const whipple_parameters *p, double phi, double theta_b,
-                                         double delta, double gradient[3]);
+/* The front wheel's contact with the ground at a configuration, in the
+ * yaw frame with the rear contact point P as origin. */
+typedef struct whipple_front {
+    double height;     /* the lowest point Q's height below the ground, z_Q: 0 on it */
+    double slope[3];   /* d z_Q / d(phi, theta_B, delta) */
+    double point[2];   /* Q's x and y */
+    double heading[2]; /* the front wheel's heading, a horizontal unit vector */
+    double upright;    /* the cosine of the front wheel's tilt from the vertical */
+} whipple_front;
+
+/* The front contact at lean phi, pitch theta_b and steer delta. */
+WHIPPLE_API whipple_front whipple_front_contact(const whipple_parameters *p, double phi,
+                                                double theta_b, double delta);
 
 /* The rear-frame pitch that puts the front wheel on the ground at lean phi
  * and steer delta, by Newton's method from guess, in *theta_b. Returns 0 on

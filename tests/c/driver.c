@@ -111,7 +111,8 @@ int main(int argc, char **argv)
          * torques. Prints the 11 rates, the energy, the front contact's
          * height and slopes, and the pitch at the state's lean and steer
          * (NaN when whipple_pitch fails). */
-        double state[11], torques[3], rate[11], slope[3], height, theta_b;
+        double state[11], torques[3], rate[11], theta_b;
+        whipple_front front;
         for (;;) {
             for (i = 0; i < 26; i++) {
                 if (scanf("%lf", f[i]) != 1) {
@@ -125,11 +126,11 @@ int main(int argc, char **argv)
                 if (scanf("%lf", &torques[i]) != 1) return 1;
             }
             whipple_state_rate(&p, state, torques, rate);
-            height = whipple_front_contact(&p, state[3], state[4], state[5], slope);
+            front = whipple_front_contact(&p, state[3], state[4], state[5]);
             if (whipple_pitch(&p, state[3], state[5], 0.0, &theta_b) != 0) theta_b = NAN;
             for (i = 0; i < 11; i++) printf("%.17g ", rate[i]);
-            printf("%.17g %.17g %.17g %.17g %.17g %.17g\n", whipple_energy(&p, state), height, slope[0],
-                   slope[1], slope[2], theta_b);
+            printf("%.17g %.17g %.17g %.17g %.17g %.17g\n", whipple_energy(&p, state), front.height,
+                   front.slope[0], front.slope[1], front.slope[2], theta_b);
         }
     }
     if (argc > 1 && strcmp(argv[1], "validate") == 0) {

@@ -379,3 +379,95 @@ fn c_control_matches_rust() {
     println!("C vs Rust control forms: {worst:.2e}");
     assert!(worst <= 1e-12, "{worst:e}");
 }
+
+/// whipple_state_rate, whipple_energy, whipple_front_contact and
+/// whipple_pitch agree with the Rust closed forms to 1e-13 relative on
+/// random bicycles at random large-angle states with torques.
+#[test]
+fn c_nonlinear_matches_rust() {
+    use rand::{Rng, SeedableRng};
+    use whipple_generated::nonlinear as eom;
+    let dir = scratch();
+    let exe = build_driver(&dir);
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(51);
+    let mut cases = Vec::new();
+    for p in RandomBicycles::new(Space::Typical, 52)
+        .take(150)
+        .chain(RandomBicycles::new(Space::Extreme, 53).take(150))
+        .chain([Parameters::benchmark()])
+    {
+        let phi = rng.random_range(-0.8..0.8);
+        let delta = rng.random_range(-0.5..0.5);
+        let Some(theta_b) = eom::pitch(&p, phi, delta, 0.0) else {
+            continue;
+        };
+        let state = [
+            rng.random_range(-5.0..5.0),
+            rng.random_range(-5.0..5.0),
+            rng.random_range(-3.0..3.0),
+            phi,
+            theta_b,
+            delta,
+            rng.random_range(-10.0..10.0),
+            rng.random_range(-10.0..10.0),
+            rng.random_range(-2.0..2.0),
+            rng.random_range(-2.0..2.0),
+            rng.random_range(-30.0..0.0),
+        ];
+        let torques = [
+            rng.random_range(-5.0..5.0),
+            rng.random_range(-5.0..5.0),
+            rng.random_range(-5.0..5.0),
+        ];
+        cases.push((p, state, torques));
+    }
+    assert!(cases.len() >= 280, "{} cases", cases.len());
+    let mut input = String::new();
+    for (p, state, torques) in &cases {
+        for v in p.to_array().iter().chain(state).chain(torques) {
+            input += &format!("{v:.17e} ");
+        }
+        input += "\n";
+    }
+    let mut child = Command::new(&exe)
+        .arg("nonlinear")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let feeder = std::thread::spawn(move || stdin.write_all(input.as_bytes()));
+    let out = child.wait_with_output().unwrap();
+    feeder.join().unwrap().unwrap();
+    assert!(out.status.success(), "driver nonlinear failed");
+    let lines: Vec<Vec<f64>> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(numbers)
+        .collect();
+    assert_eq!(lines.len(), cases.len());
+    let mut worst = 0.0f64;
+    for ((p, state, torques), c) in cases.iter().zip(&lines) {
+        let rate = eom::state_rate(p, state, torques);
+        let front = eom::front_contact(p, state[3], state[4], state[5]);
+        let theta_b = eom::pitch(p, state[3], state[5], 0.0).expect("pitch");
+        let rust: Vec<f64> = rate
+            .iter()
+            .copied()
+            .chain([eom::energy(p, state), front.height])
+            .chain(front.slope)
+            .chain([theta_b])
+            .collect();
+        assert_eq!(c.len(), rust.len());
+        for (k, (a, b)) in c.iter().zip(&rust).enumerate() {
+            // The height is 0 to rounding: compare it absolutely.
+            let d = if k == 12 {
+                (a - b).abs() / p.w
+            } else {
+                relative_difference(*a, *b)
+            };
+            worst = worst.max(d);
+        }
+    }
+    assert!(worst <= 1e-13, "C and Rust nonlinear differ by {worst:e}");
+}

@@ -24,7 +24,56 @@ fn both_derivations_and_appendix_a_agree_exactly() {
          and their gradients, and 3 groups of LaTeX forms"
     );
     assert_eq!(report.kinematics.len(), 7);
+    assert_eq!(
+        report.nonlinear.len(),
+        18,
+        "upright straight running, the 16 entries and (5.2) from the nonlinear equations"
+    );
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));
+}
+
+/// The third route fails, naming the entries, when the emitted nonlinear
+/// program is wrong: I_Hxz with the wrong sign in the state program, and
+/// a front contact that is off the ground.
+#[test]
+fn a_wrong_nonlinear_program_is_caught_and_named() {
+    let (entries, upright) = sym(|| {
+        let paper = derive::derive().expect("Appendix B");
+        let mut nl = derive::nonlinear::derive().expect("nonlinear");
+        let xz = symbols::expr("I_Hxz").expect("I_Hxz");
+        for s in &mut nl.state.statements {
+            s.value = s.value.replace(xz.clone()).with(-&xz);
+        }
+        let lin = derive::nonlinear::linearize::linearize(&nl).expect("linearize");
+        let entries: Vec<String> = verify::nonlinear_checks(&lin, &paper)
+            .expect("checks")
+            .into_iter()
+            .filter(|c| !c.agrees())
+            .map(|c| c.name)
+            .collect();
+        let mut nl = derive::nonlinear::derive().expect("nonlinear");
+        nl.contact.outputs[0] =
+            &nl.contact.outputs[0] + symbols::expr("r_F").expect("r_F") / Atom::num(100);
+        let lin = derive::nonlinear::linearize::linearize(&nl).expect("linearize");
+        let upright: Vec<String> = verify::nonlinear_checks(&lin, &paper)
+            .expect("checks")
+            .into_iter()
+            .filter(|c| !c.agrees())
+            .map(|c| c.name)
+            .collect();
+        (entries, upright)
+    });
+    assert_eq!(
+        entries,
+        [
+            "M_φδ (nonlinear)",
+            "M_δφ (nonlinear)",
+            "M_δδ (nonlinear)",
+            "C1_φδ (nonlinear)",
+            "C1_δδ (nonlinear)"
+        ]
+    );
+    assert_eq!(upright, ["upright straight running"]);
 }
 
 #[test]

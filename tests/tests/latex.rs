@@ -261,3 +261,40 @@ fn entries_print_in_the_papers_form() {
     let at = |label: &str| text.find(&format!(r"\label{{whipple:{label}}}")).unwrap();
     assert!(at("m") < at("k0") && at("k0") < at("k2") && at("k2") < at("c1"));
 }
+
+/// The nonlinear equations' document compiles on its own without a
+/// warning or an overfull line, and says how many quantities and terms it
+/// prints (the counts it states are the document's own).
+#[test]
+fn the_nonlinear_document_compiles_without_a_warning() {
+    if !tex_available(None) {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(tex_dir().join("whipple-nonlinear.tex")).unwrap();
+    std::fs::write(dir.path().join("main.tex"), &text).unwrap();
+    let out = Command::new("pdflatex")
+        .args(["-halt-on-error", "-interaction=nonstopmode", "main"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let log = std::fs::read_to_string(dir.path().join("main.log")).unwrap();
+    let problems = problems(&log);
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+    // "Below are the N quantities defined by a formula, T terms in all":
+    // N rows start with a name, and the terms are there.
+    let rows = text.lines().filter(|l| l.contains(" &= ")).count();
+    let stated = text
+        .split("Below are the ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|n| n.parse::<usize>().ok())
+        .expect("the count of quantities");
+    assert_eq!(rows, stated);
+    assert!(text.contains("terms in all"));
+}

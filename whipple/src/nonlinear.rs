@@ -324,6 +324,13 @@ impl Bicycle {
         duration: f64,
         options: &Options,
     ) -> Result<Trajectory, SimulationError> {
+        let p = &self.parameters;
+        if !(p.r_r > 0.0 && p.r_f > 0.0) {
+            return Err(SimulationError::Invalid(format!(
+                "the nonlinear equations need wheels: r_R = {} m and r_F = {} m must be positive (the forward speed is −θ̇_R r_R)",
+                p.r_r, p.r_f
+            )));
+        }
         if let Some(field) = start.non_finite() {
             return Err(SimulationError::Invalid(format!(
                 "the start's {field} is not a finite number"
@@ -344,13 +351,6 @@ impl Bicycle {
             return Err(SimulationError::Invalid(format!(
                 "the output step must be a positive number of seconds (got {})",
                 options.step
-            )));
-        }
-        let p = &self.parameters;
-        if !(p.r_r > 0.0 && p.r_f > 0.0) {
-            return Err(SimulationError::Invalid(format!(
-                "the nonlinear equations need wheels: r_R = {} m and r_F = {} m must be positive (the forward speed is −θ̇_R r_R)",
-                p.r_r, p.r_f
             )));
         }
         if start.phi.abs() >= FALLEN {

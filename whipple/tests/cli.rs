@@ -600,3 +600,127 @@ fn design_finds_a_self_stable_bicycle_without_gyroscopic_effect_or_positive_trai
     assert_eq!(a["parameters"]["i_fyy"].as_f64(), Some(0.0));
     assert!(!a["stable_speeds"].as_array().unwrap().is_empty(), "{a}");
 }
+
+#[test]
+fn simulate_json_table_and_figure_4() {
+    let dir = scratch();
+    let png = path(&dir, "figure4.png");
+    let o = whipple(&[
+        "simulate",
+        &data("benchmark.txt"),
+        "--speed",
+        "4.6",
+        "--lean-rate",
+        "0.5",
+        "--json",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["parameters"]["w"], 1.02);
+    let samples = v["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 501);
+    for key in [
+        "t",
+        "x_p",
+        "y_p",
+        "psi",
+        "phi",
+        "theta_b",
+        "delta",
+        "theta_r",
+        "theta_f",
+        "phi_dot",
+        "delta_dot",
+        "theta_r_dot",
+        "v",
+        "energy",
+    ] {
+        assert!(samples[250][key].is_f64(), "{key}");
+    }
+    assert_eq!(samples[0]["phi_dot"], 0.5);
+    assert_eq!(samples[0]["v"], 4.6);
+    let last = &samples[500];
+    assert!((last["t"].as_f64().unwrap() - 5.0).abs() < 1e-12);
+    let dv = last["v"].as_f64().unwrap() - 4.6;
+    assert!((dv - 0.022).abs() < 0.002, "{dv}");
+    let r_r = v["parameters"]["r_r"].as_f64().unwrap();
+    let v_end = -last["theta_r_dot"].as_f64().unwrap() * r_r;
+    assert!((last["v"].as_f64().unwrap() - v_end).abs() < 1e-14);
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+
+    // The table, at a coarser step.
+    let o = whipple(&[
+        "simulate",
+        &data("benchmark.txt"),
+        "--lean-rate",
+        "0.5",
+        "--step",
+        "0.5",
+    ]);
+    assert!(o.status.success());
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        out.contains("start          v = 5 m/s"),
+        "the file's speed: {out}"
+    );
+    assert!(out.contains("energy drift"), "{out}");
+    assert_eq!(
+        out.lines().filter(|l| l.starts_with("   ")).count(),
+        12,
+        "{out}"
+    );
+}
+
+#[test]
+fn simulate_refuses_impossible_starts_and_bad_numbers() {
+    // No pitch puts the front wheel on the ground: the bicycle lies down.
+    let o = whipple(&["simulate", &data("benchmark.txt"), "--lean", "1.6"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        err.contains("benchmark.txt") && err.contains("on the ground"),
+        "{err}"
+    );
+    for (flag, value) in [
+        ("--lean-rate", "nan"),
+        ("--steer-rate", "inf"),
+        ("--lean", "-inf"),
+        ("--speed", "NaN"),
+        ("--duration", "-1"),
+        ("--step", "0"),
+    ] {
+        let o = whipple(&["simulate", &data("benchmark.txt"), flag, value]);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}");
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert!(err.contains(flag) && err.contains("finite"), "{err}");
+    }
+    // A fall is reported, not an error.
+    let o = whipple(&[
+        "simulate",
+        &data("benchmark.txt"),
+        "--speed",
+        "1",
+        "--lean-rate",
+        "0.5",
+        "--duration",
+        "10",
+    ]);
+    assert!(o.status.success());
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        out.contains("stopped") || out.contains("fell over"),
+        "{out}"
+    );
+    // The skate has no wheels to roll on.
+    let o = whipple(&[
+        "simulate",
+        &data("bicycleparameters/TmsBenchmark.txt"),
+        "--no-validate",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(err.contains("r_R"), "{err}");
+}

@@ -281,6 +281,8 @@ pub struct LatexLocal<'a> {
 impl Dialect for LatexLocal<'_> {
     fn name(&self, s: Symbol) -> Result<String, String> {
         match self.names.get(&s) {
+            // Braced, so that a power of `R^H_{12}` is `{R^H_{12}}^{2}`.
+            Some(n) if n.contains(['^', '_']) => Ok(format!("{{{n}}}")),
             Some(n) => Ok(n.clone()),
             None => Latex.name(s),
         }

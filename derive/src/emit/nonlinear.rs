@@ -38,8 +38,43 @@ struct NonlinearProgram {
 #[derive(Serialize)]
 struct LatexQuantity {
     latex: String,
-    definition: String,
+    /// The definition, broken before a `+` or `−` into rows no wider than
+    /// [`LATEX_LINE`].
+    definition: Vec<String>,
     terms: usize,
+}
+
+/// The widest row of a definition, in [`super::width`]'s characters: what
+/// fits a one-column page in the small font beside the name.
+const LATEX_LINE: usize = 72;
+
+/// `e` in `dialect` as rows broken before a `+` or `−`.
+fn rows(
+    e: &symbolica::atom::Atom,
+    dialect: &dyn super::expr::Dialect,
+) -> Result<Vec<String>, String> {
+    if root_of(e.as_view()).is_some() {
+        return Ok(vec![print(e, dialect)?]);
+    }
+    let mut rows: Vec<String> = vec![String::new()];
+    for (i, (negative, term)) in super::expr::terms(e, dialect)?.into_iter().enumerate() {
+        let piece = match (i, negative) {
+            (0, false) => term,
+            (0, true) => format!("-{term}"),
+            (_, false) => format!("+ {term}"),
+            (_, true) => format!("- {term}"),
+        };
+        let last = rows.last_mut().expect("a row");
+        if !last.is_empty() && super::width(last) + super::width(&piece) > LATEX_LINE {
+            rows.push(format!("{{}}{piece}"));
+        } else {
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(&piece);
+        }
+    }
+    Ok(rows)
 }
 
 #[derive(Serialize)]
@@ -182,7 +217,7 @@ pub(super) fn context(nl: &Nonlinear) -> Result<NonlinearContext, String> {
         }
         quantities.push(LatexQuantity {
             latex: q.latex.clone(),
-            definition: print(&q.value, &latex).map_err(|e| format!("{}: {e}", q.name))?,
+            definition: rows(&q.value, &latex).map_err(|e| format!("{}: {e}", q.name))?,
             terms: terms(&q.value),
         });
     }

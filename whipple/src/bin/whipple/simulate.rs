@@ -19,7 +19,7 @@ pub struct Args {
     /// A parameter file (see `whipple analyze --help`).
     file: PathBuf,
     /// The forward speed at the start, m/s [default: the file's v, else 4.6].
-    #[arg(long, value_name = "V", value_parser = parse_finite)]
+    #[arg(long, value_name = "V", value_parser = parse_finite, allow_hyphen_values = true)]
     speed: Option<f64>,
     /// The lean rate φ̇ at the start, rad/s.
     #[arg(long, value_name = "R", default_value = "0", value_parser = parse_finite, allow_hyphen_values = true)]
@@ -35,10 +35,10 @@ pub struct Args {
     #[arg(long, value_name = "A", default_value = "0", value_parser = parse_finite, allow_hyphen_values = true)]
     steer: f64,
     /// How long to simulate, s.
-    #[arg(long, value_name = "T", default_value = "5", value_parser = parse_duration)]
+    #[arg(long, value_name = "T", default_value = "5", value_parser = parse_duration, allow_hyphen_values = true)]
     duration: f64,
     /// The output step, s.
-    #[arg(long, value_name = "DT", default_value = "0.01", value_parser = parse_step)]
+    #[arg(long, value_name = "DT", default_value = "0.01", value_parser = parse_step, allow_hyphen_values = true)]
     step: f64,
     /// Print one JSON object instead of the table.
     #[arg(long)]
