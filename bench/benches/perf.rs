@@ -284,6 +284,37 @@ fn direct_response(p: &Parameters, v: f64, omegas: &[f64]) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Figure 4's run by ode_solvers' Dopri5 at the tolerances of `options`,
+/// sampled like [`Bicycle::simulate`]: the right-hand sides it needed.
+fn dopri5_figure_4(
+    p: &Parameters,
+    start: &[f64; 11],
+    options: &whipple::nonlinear::Options,
+) -> u32 {
+    use ode_solvers::{Dopri5, SVector, System};
+    struct Rhs<'a>(&'a Parameters);
+    impl System<f64, SVector<f64, 11>> for Rhs<'_> {
+        fn system(&self, _t: f64, y: &SVector<f64, 11>, dy: &mut SVector<f64, 11>) {
+            let s: [f64; 11] = (*y).into();
+            dy.copy_from_slice(&whipple::generated::nonlinear::state_rate(
+                self.0, &s, &[0.0; 3],
+            ));
+        }
+    }
+    let mut solver = Dopri5::new(
+        Rhs(p),
+        0.0,
+        5.0 + options.step,
+        options.step,
+        SVector::from(*start),
+        options.relative_tolerance,
+        options.absolute_tolerance,
+    );
+    let stats = solver.integrate().expect("Dopri5 runs");
+    black_box(solver.y_out().len());
+    stats.num_eval
+}
+
 fn main() {
     let pool: Vec<Parameters> = RandomBicycles::new(Space::Typical, 1).take(1024).collect();
     println!(
@@ -543,6 +574,100 @@ fn main() {
         "P(iω)⁻¹ by nalgebra at each ω",
         anchor,
         "≤ 50 µs",
+    );
+
+    // The nonlinear equations: one state rate at random large-angle states,
+    // beside the linear model's rate (its state matrix from canonical()
+    // times the state), and Figure 4's 5 s simulation beside the same run
+    // by a lower-order integrator.
+    let states: Vec<(Parameters, [f64; 11])> = pool
+        .iter()
+        .enumerate()
+        .filter_map(|(k, p)| {
+            let phi = 0.6 * ((k as f64) * 0.37).sin();
+            let delta = 0.4 * ((k as f64) * 0.71).cos();
+            let theta_b = whipple::generated::nonlinear::pitch(p, phi, delta, 0.0)?;
+            Some((
+                *p,
+                [
+                    0.0,
+                    0.0,
+                    0.1,
+                    phi,
+                    theta_b,
+                    delta,
+                    0.0,
+                    0.0,
+                    0.3,
+                    -0.2,
+                    -5.0 / p.r_r,
+                ],
+            ))
+        })
+        .collect();
+    let mut rate_sink = 0.0;
+    let mut linear_sink = 0.0;
+    let (rate, ratios) = interleaved(
+        states.len(),
+        &mut [
+            &mut || {
+                for (p, s) in &states {
+                    rate_sink += whipple::generated::nonlinear::state_rate(
+                        black_box(p),
+                        black_box(s),
+                        &[0.0; 3],
+                    )[8];
+                }
+            },
+            &mut || {
+                for (p, s) in &states {
+                    let a = state_matrix(black_box(p), 5.0);
+                    let x = nalgebra::Vector4::new(s[3], s[5], s[8], s[9]);
+                    linear_sink += (a * x)[2];
+                }
+            },
+        ],
+    );
+    black_box((rate_sink, linear_sink));
+    row(
+        "nonlinear state_rate()",
+        rate,
+        "linear model's rate A(v) x, A from canonical()",
+        rate * ratios[1],
+        "≤ 1 µs",
+    );
+    let ops = whipple::generated::nonlinear::STATE_OPERATIONS;
+    println!(
+        "  the state program: {} additions, {} multiplications, {} divisions, {} square root, 4 sin_cos",
+        ops[0], ops[1], ops[2], ops[3]
+    );
+    let bike = Bicycle::benchmark();
+    let start = whipple::nonlinear::State {
+        phi_dot: 0.5,
+        ..bike.upright(4.6)
+    };
+    let options = whipple::nonlinear::Options::default();
+    let mut evaluations = 0;
+    let figure4 = per_call(&[()], |_| {
+        let run = bike
+            .simulate(start, [0.0; 3], 5.0, &options)
+            .expect("Figure 4 runs");
+        evaluations = run.evaluations;
+    });
+    let mut dopri5_evaluations = 0;
+    let dopri5 = per_call(&[()], |_| {
+        dopri5_evaluations = dopri5_figure_4(&bike.parameters, &start.to_array(), &options);
+    });
+    row(
+        "Figure 4: 5 s simulated (DOP853)",
+        figure4,
+        "the same by Dormand–Prince 5(4), same tol.",
+        dopri5,
+        "≤ 5 ms",
+    );
+    println!(
+        "  right-hand sides: {evaluations} (DOP853), {dopri5_evaluations} (Dopri5); tolerances {:e} relative, {:e} absolute",
+        options.relative_tolerance, options.absolute_tolerance
     );
 
     println!(

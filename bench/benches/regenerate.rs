@@ -163,11 +163,43 @@ fn main() {
             (*what, s)
         })
         .collect();
+    // The nonlinear equations alone: derived from the four bodies and
+    // lowered to programs, as `derive verify` times it; emitted with every
+    // other file in the full regeneration above.
+    let nonlinear: Vec<(&str, f64)> = binaries
+        .iter()
+        .filter_map(|(what, derive)| {
+            let out = Command::new(derive)
+                .arg("verify")
+                .env("SYMBOLICA_HIDE_BANNER", "1")
+                .output()
+                .expect("run derive verify");
+            let text = String::from_utf8_lossy(&out.stdout);
+            let s: f64 = text
+                .split("nonlinear ")
+                .last()?
+                .split(' ')
+                .next()?
+                .parse()
+                .ok()?;
+            let full = regenerate.iter().find(|(w, _)| w == what).map(|r| r.1)?;
+            println!(
+                "nonlinear equations ({what}): derived and lowered in {s:.3} s; with every file emitted (full regeneration) {full:.3} s (target ≤ 2 s in release)"
+            );
+            Some((*what, full))
+        })
+        .collect();
     match python_seconds("sympy_kane3.py") {
         Ok(sympy) => {
             println!("SymPy test_kane3.test_bicycle (Kane's method, linearized): {sympy:.1} s");
             for (what, v) in &verify {
                 println!("  derive verify ({what}) is {:.0}x faster", sympy / v);
+            }
+            for (what, v) in &nonlinear {
+                println!(
+                    "  the nonlinear equations, closed forms emitted ({what}), are {:.0}x faster than SymPy's Kane's method (numbers only)",
+                    sympy / v
+                );
             }
         }
         Err(e) => println!("SymPy test_kane3 not run ({e}); `pip install sympy` to measure it"),

@@ -18,6 +18,10 @@ use crate::Parameters;
 /// The number of state variables.
 pub const STATE_LEN: usize = 11;
 
+/// The operations of [`dynamics`]' program: additions, multiplications,
+/// divisions and square roots (after four sines and cosines).
+pub const STATE_OPERATIONS: [usize; 4] = [1168, 1465, 3, 1];
+
 /// Newton's iterations for the pitch before it gives up.
 pub const PITCH_ITERATIONS: usize = 50;
 
@@ -52,7 +56,7 @@ impl FrontContact {
 
 /// The front wheel's contact at lean `phi`, pitch `theta_b` and steer
 /// `delta`: 81 statements, 73 additions, 112 multiplications,
-/// 1 divisions, 1 square root.
+/// 1 division(s), 1 square root.
 pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> FrontContact {
     let (sin_phi, cos_phi) = phi.sin_cos();
     let (sin_theta_b, cos_theta_b) = theta_b.sin_cos();

@@ -84,3 +84,33 @@ fn canonical_does_less_than_the_careful_anchor() {
     );
     assert!(multiplies < anchor.multiplies);
 }
+
+/// The nonlinear `dynamics` program spells the operations that
+/// `nonlinear::STATE_OPERATIONS` (and its doc comment) state.
+#[test]
+fn the_nonlinear_counts_are_the_code() {
+    let text = std::fs::read_to_string(workspace_root().join("generated/src/nonlinear.rs"))
+        .expect("the generated nonlinear equations");
+    let start = text.find("pub fn dynamics(").expect("dynamics");
+    let end = start + text[start..].find("\n}\n").expect("its end");
+    let body: String = text[start..end]
+        .lines()
+        .skip(1)
+        .filter(|l| !l.contains("sin_cos()"))
+        .map(|l| l.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert_eq!(
+        body.matches("powi(").count(),
+        body.matches(".powi(2)").count()
+    );
+    let spelled = [
+        body.matches(" + ").count() + body.matches(" - ").count(),
+        body.matches(" * ").count() + body.matches(".powi(2)").count(),
+        body.matches(" / ").count(),
+        body.matches(".sqrt()").count(),
+    ];
+    assert_eq!(spelled, whipple_generated::nonlinear::STATE_OPERATIONS);
+    let doc = format!("{} additions, {} multiplications,", spelled[0], spelled[1]);
+    assert!(text.contains(&doc), "the doc comment states {doc}");
+}
