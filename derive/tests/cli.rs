@@ -99,7 +99,7 @@ fn check_lists_stale_files_and_exits_1_without_writing() {
     // Regenerating repairs exactly those two.
     let o = derive(&["--out-dir", d]);
     assert!(
-        text(&o).contains("2 of 6 generated files changed"),
+        text(&o).contains("2 of 8 generated files changed"),
         "{}",
         text(&o)
     );
@@ -168,7 +168,15 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
             "{out}"
         );
     }
-    assert!(out.contains("all 43 checks agree exactly"), "{out}");
+    // The third route: the nonlinear equations, linearized.
+    for line in ["upright straight running", "M_φφ (nonlinear)", "(5.2) (nonlinear)"] {
+        assert!(
+            out.lines()
+                .any(|l| l.contains(line) && l.trim_start().starts_with("agree")),
+            "{out}"
+        );
+    }
+    assert!(out.contains("all 61 checks agree exactly"), "{out}");
 }
 
 #[test]

@@ -1493,6 +1493,8 @@ pub fn rate_of(state: &[f64; STATE_LEN], d: &Dynamics) -> [f64; STATE_LEN] {
 /// Kinetic plus gravitational potential energy at `state`, heights from
 /// the ground: 280 statements, 328 additions, 459 multiplications,
 /// 3 divisions, 1 square root.
+// The program's last statement is the energy, under its name.
+#[allow(clippy::let_and_return)]
 pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let [
         _,

@@ -180,6 +180,11 @@ pub enum Ending {
 /// and |∂z_Q/∂θ_B| in wheelbases (about w for an ordinary bicycle).
 pub const SINGULAR: f64 = 0.05;
 
+/// |x| ≤ limit, false for NaN.
+fn within(x: f64, limit: f64) -> bool {
+    x.abs() <= limit
+}
+
 /// Whether the constraints at `front` are within [`SINGULAR`] of losing
 /// rank.
 fn singular(p: &Parameters, front: &eom::FrontContact) -> bool {
@@ -360,7 +365,7 @@ impl Bicycle {
             )));
         }
         let contact = eom::front_contact(&self.parameters, start.phi, start.theta_b, start.delta);
-        if !(contact.height.abs() <= 1e-9) {
+        if !within(contact.height, 1e-9) {
             return Err(SimulationError::OffGround {
                 residual: contact.height,
             });
@@ -403,7 +408,7 @@ impl Bicycle {
             let state = State::from_array((*y).into());
             let residual = self.front_contact_residual(&state);
             let energy = self.energy(&state);
-            if !(residual.abs() <= options.residual_limit) {
+            if !within(residual, options.residual_limit) {
                 return Err(SimulationError::Drift { t, residual });
             }
             max_residual = max_residual.max(residual.abs());

@@ -153,10 +153,7 @@ impl Builder {
                 stack.extend(self.quantities[i].value.get_all_symbols(false));
             }
         }
-        for i in 0..needed.len() {
-            if !needed[i] {
-                continue;
-            }
+        for (i, _) in needed.iter().enumerate().filter(|(_, n)| **n) {
             let q = self.quantities[i].clone();
             let rate = match root_of(q.value.as_view()) {
                 // d√x = dx / (2 √x)

@@ -371,7 +371,7 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
     // components of the front contact's velocity (Cramer's rule).
     let inv_slope = residual_gradient[1].pow(Atom::num(-1));
     let mut pitch_coefficient = Vec::new();
-    for (r, &k) in INDEPENDENT.iter().enumerate() {
+    for &k in &INDEPENDENT {
         let slope = match k {
             PHI => -(&residual_gradient[0] * &inv_slope),
             DELTA => -(&residual_gradient[2] * &inv_slope),
@@ -382,7 +382,6 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
             &format!(r"\Theta_{{{}}}", RATES_LATEX[k]),
             slope,
         ));
-        let _ = r;
     }
     let det = b.named(
         "det",
