@@ -169,7 +169,11 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
         );
     }
     // The third route: the nonlinear equations, linearized.
-    for line in ["upright straight running", "M_φφ (nonlinear)", "(5.2) (nonlinear)"] {
+    for line in [
+        "upright straight running",
+        "M_φφ (nonlinear)",
+        "(5.2) (nonlinear)",
+    ] {
         assert!(
             out.lines()
                 .any(|l| l.contains(line) && l.trim_start().starts_with("agree")),
