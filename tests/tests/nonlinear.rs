@@ -527,3 +527,37 @@ fn falls_stop_with_a_reason() {
     }
     assert!(run.energy_drift <= 1e-9, "{:e}", run.energy_drift);
 }
+
+/// The pitch is the root of the front contact's height nearest 0: no sign
+/// change lies between 0 and it (scanned on 2000 points), and it puts the
+/// front wheel on the ground; a lean that lays the rear wheel down has
+/// none.
+#[test]
+fn the_pitch_is_the_root_nearest_zero() {
+    let mut rng = SmallRng::seed_from_u64(61);
+    let mut checked = 0;
+    for p in RandomBicycles::new(Space::Extreme, 62).take(300) {
+        let bike = Bicycle::from(p);
+        let phi = rng.random_range(-1.4..1.4);
+        let delta = rng.random_range(-1.5..1.5);
+        let Some(theta) = bike.pitch(phi, delta) else {
+            continue;
+        };
+        let z = |t: f64| eom::front_contact(&p, phi, t, delta).height;
+        assert!(z(theta).abs() <= 1e-12 * p.w, "z_Q = {}", z(theta));
+        let z0 = z(0.0);
+        for k in 1..2000 {
+            let t = theta * k as f64 / 2000.0 * (1.0 - 1e-9);
+            assert!(
+                z(t).signum() == z0.signum() || z(t) == 0.0,
+                "a root between 0 and θ_B = {theta} near {t} (φ = {phi}, δ = {delta})"
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked >= 250, "{checked}");
+    let bike = Bicycle::benchmark();
+    assert_eq!(bike.pitch(1.6, 0.0), None);
+    assert_eq!(bike.pitch(-std::f64::consts::FRAC_PI_2, 0.0), None);
+    assert_eq!(bike.pitch(0.0, f64::INFINITY), None);
+}

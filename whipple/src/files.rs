@@ -233,6 +233,49 @@ pub fn parse_text(text: &str, file: Option<&Path>) -> Result<Bicycle, ParameterE
     text_entries(without_bom(text), &err).and_then(|entries| assemble(entries, &err))
 }
 
+/// A parameter set given as (name, value, standard uncertainty) in
+/// BicycleParameters' names (`w`, `lam`, `IRxx`, …, and optionally `v`),
+/// read and checked as a text file's lines would be (unknown, missing and
+/// repeated names, non-finite values, and the physical rules as
+/// `validation` says). Errors name the parameter, not a line.
+pub fn from_values(
+    values: &[(&str, f64, Option<f64>)],
+    validation: Validation,
+) -> Result<Bicycle, ParameterError> {
+    let err = Errors {
+        file: None,
+        validation,
+    };
+    let mut entries = Vec::with_capacity(values.len());
+    for &(name, value, uncertainty) in values {
+        if !value.is_finite() {
+            return Err(ParameterError {
+                kind: ErrorKind::NotFinite,
+                file: None,
+                line: None,
+                parameter: Some(name.to_string()),
+                rule: format!("{value} is not a finite number"),
+            });
+        }
+        if let Some(u) = uncertainty.filter(|u| !(u.is_finite() && *u >= 0.0)) {
+            return Err(ParameterError {
+                kind: ErrorKind::Value,
+                file: None,
+                line: None,
+                parameter: Some(name.to_string()),
+                rule: format!("the uncertainty {u} is not a finite number ≥ 0"),
+            });
+        }
+        entries.push(Entry {
+            name: name.to_string(),
+            value,
+            uncertainty,
+            line: 0,
+        });
+    }
+    assemble(entries, &err)
+}
+
 /// Parses a BicycleParameters YAML parameter set, flat (`IBxx: 9.2`) or
 /// nested (`values:` beside `parameterization: benchmark` and the
 /// metadata keys `parameters`, `rider`, `description`), and validates it

@@ -24,7 +24,7 @@ use ode_solvers::{Dop853, SVector, System};
 use whipple_generated::Parameters;
 use whipple_generated::nonlinear as eom;
 
-use crate::Bicycle;
+use crate::{Bicycle, tolerances};
 
 /// The state of the nonlinear bicycle; see the [module](self) for the
 /// variables. Angles in radians, positions in metres, rates per second.
@@ -284,10 +284,50 @@ impl System<f64, Vector> for Rhs<'_> {
 
 impl Bicycle {
     /// The rear-frame pitch θ_B that puts the front wheel on the ground at
-    /// lean `phi` and steer `delta`, the solution nearest 0 (Newton's
-    /// method from 0); `None` where there is none.
+    /// lean `phi` and steer `delta`, the solution nearest 0: Newton's
+    /// method from 0, and where it stepped past a nearer root (a sign
+    /// change of z_Q between 0 and its answer, looked for on
+    /// [`tolerances::PITCH_SCAN_STEPS`] points), that one. `None` where
+    /// there is none, or the lean lays the rear wheel down (|φ| ≥ π/2).
     pub fn pitch(&self, phi: f64, delta: f64) -> Option<f64> {
-        eom::pitch(&self.parameters, phi, delta, 0.0)
+        if !(phi.abs() < std::f64::consts::FRAC_PI_2 && delta.is_finite()) {
+            return None;
+        }
+        let p = &self.parameters;
+        let theta = eom::pitch(p, phi, delta, 0.0)?;
+        // Newton from 0 can step past a root nearer 0: the first sign change
+        // of z_Q on the way from 0 to θ brackets the nearest.
+        let z = |t: f64| eom::front_contact(p, phi, t, delta).height;
+        let steps = tolerances::PITCH_SCAN_STEPS;
+        let (mut a, mut za) = (0.0, z(0.0));
+        for k in 1..=steps {
+            let b = theta * k as f64 / steps as f64;
+            let zb = if k == steps { 0.0 } else { z(b) };
+            if za == 0.0 {
+                return Some(a);
+            }
+            if za.signum() != zb.signum() {
+                if k == steps {
+                    return Some(theta);
+                }
+                // Bisect the bracket, then polish by Newton inside it.
+                let (mut lo, mut hi, mut zlo) = (a, b, za);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    let zm = z(mid);
+                    if zm.signum() == zlo.signum() {
+                        (lo, zlo) = (mid, zm);
+                    } else {
+                        hi = mid;
+                    }
+                }
+                return eom::pitch(p, phi, delta, 0.5 * (lo + hi))
+                    .filter(|t| (t - 0.5 * (lo + hi)).abs() <= (hi - lo).abs() + 1e-15)
+                    .or(Some(0.5 * (lo + hi)));
+            }
+            (a, za) = (b, zb);
+        }
+        Some(theta)
     }
 
     /// The time derivative of every field of `s` (`rate.phi` = φ̇, …,

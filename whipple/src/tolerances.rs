@@ -98,3 +98,8 @@ pub const DESIGN_STEP_RELATIVE: f64 = 0.05;
 /// While a design is nowhere self-stable, its margin is taken at the best
 /// of this many speeds evenly spread up to the largest speed of interest.
 pub const DESIGN_SPEEDS: usize = 40;
+
+/// Points on the way from 0 to Newton's pitch at which
+/// [`crate::Bicycle::pitch`] looks for a sign change of the front contact's
+/// height (a root nearer 0 that Newton stepped past).
+pub const PITCH_SCAN_STEPS: usize = 64;

@@ -1,0 +1,724 @@
+//! `whipple` for Python: thin bindings of the `whipple` crate.
+//!
+//! Every method converts its arguments, calls the crate, and converts the
+//! result to numpy arrays, floats, dicts and lists; the analysis itself is
+//! the crate's. Parameters use BicycleParameters' names (`w c lam g rR mR
+//! IRxx …`); the 26 columns of the batch functions are in that order, as
+//! `whipple.PARAMETER_NAMES` lists them.
+
+use numpy::ndarray::{Array1, Array2, Array3, Array4};
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyArray3, PyArray4, PyArrayMethods, PyReadonlyArray1,
+    PyReadonlyArray2,
+};
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use rayon::prelude::*;
+use whipple::files::{ErrorKind, ParameterError, Validation};
+use whipple::nonlinear::{Ending, Options, State};
+use whipple::{Parameters, closed_forms};
+
+const NAMES: [&str; 26] = Parameters::BICYCLE_PARAMETERS_NAMES;
+
+/// A 2-D float array handed to Python.
+type Matrix<'py> = Bound<'py, PyArray2<f64>>;
+/// A 1-D float array handed to Python.
+type Vector<'py> = Bound<'py, PyArray1<f64>>;
+
+/// A ParameterError as the Python exception of its kind, with the crate's
+/// message.
+fn parameter_error(e: ParameterError) -> PyErr {
+    let message = e.to_string();
+    match e.kind {
+        ErrorKind::Io => match &e.file {
+            Some(path) if !path.exists() => PyFileNotFoundError::new_err(message),
+            _ => PyOSError::new_err(message),
+        },
+        _ => PyValueError::new_err(message),
+    }
+}
+
+fn validation(validate: bool) -> Validation {
+    if validate {
+        Validation::Strict
+    } else {
+        Validation::WarnOnly
+    }
+}
+
+/// A speed grid from a float or anything numpy reads as a 1-D array of
+/// floats.
+fn speeds(value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(v) = value.extract::<f64>() {
+        return Ok(vec![v]);
+    }
+    let bad = || PyValueError::new_err("speeds: expected a float or a 1-D array of floats (m/s)");
+    let numpy = value.py().import("numpy")?;
+    let array = numpy
+        .getattr("asarray")?
+        .call1((value, "float64"))
+        .map_err(|_| bad())?;
+    let array = array.cast_into::<PyArray1<f64>>().map_err(|_| bad())?;
+    let v = array.readonly().as_array().to_vec();
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "speeds: {x} is not a finite number"
+        )));
+    }
+    Ok(v)
+}
+
+/// (name, nominal value, standard deviation) of every entry of `d` whose
+/// name `keep` accepts: a value is a number or an `uncertainties` ufloat.
+fn values_of(
+    d: &Bound<'_, PyDict>,
+    keep: impl Fn(&str) -> bool,
+) -> PyResult<Vec<(String, f64, Option<f64>)>> {
+    let mut out = Vec::new();
+    for (key, value) in d.iter() {
+        let name: String = key.extract().map_err(|_| {
+            PyValueError::new_err(format!("{key}: a parameter's name must be a string"))
+        })?;
+        if !keep(&name) {
+            continue;
+        }
+        let number = |v: Bound<'_, PyAny>| -> PyResult<f64> {
+            v.extract().map_err(|_| {
+                PyValueError::new_err(format!(
+                    "{name}: expected a number or a ufloat, not {value}"
+                ))
+            })
+        };
+        if value.hasattr("nominal_value")? && value.hasattr("std_dev")? {
+            let n = number(value.getattr("nominal_value")?)?;
+            let s = number(value.getattr("std_dev")?)?;
+            out.push((name, n, Some(s)));
+        } else {
+            let n = number(value.clone())?;
+            out.push((name, n, None));
+        }
+    }
+    Ok(out)
+}
+
+/// The 26 columns of a (n, 26) array as parameter sets, every value finite.
+fn parameter_rows(array: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Parameters>> {
+    let a = array.as_array();
+    if a.ncols() != 26 {
+        return Err(PyValueError::new_err(format!(
+            "expected an array of shape (n, 26), one bicycle per row in the order of whipple.PARAMETER_NAMES, not (n, {})",
+            a.ncols()
+        )));
+    }
+    a.rows()
+        .into_iter()
+        .enumerate()
+        .map(|(i, row)| {
+            let mut x = [0.0; 26];
+            for (j, v) in row.iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(PyValueError::new_err(format!(
+                        "row {i}, column {j} ({}): {v} is not a finite number",
+                        NAMES[j]
+                    )));
+                }
+                x[j] = *v;
+            }
+            Ok(Parameters::from_array(x))
+        })
+        .collect()
+}
+
+/// A state from a sequence of 11 floats in the order of
+/// `whipple.STATE_FIELDS`.
+fn state(value: &Bound<'_, PyAny>) -> PyResult<State> {
+    let a: Vec<f64> = value.extract().map_err(|_| {
+        PyValueError::new_err("state: expected 11 floats in the order of whipple.STATE_FIELDS")
+    })?;
+    let a: [f64; 11] = a.try_into().map_err(|v: Vec<f64>| {
+        PyValueError::new_err(format!(
+            "state: expected 11 floats in the order of whipple.STATE_FIELDS, not {}",
+            v.len()
+        ))
+    })?;
+    let s = State::from_array(a);
+    if let Some(field) = s.non_finite() {
+        return Err(PyValueError::new_err(format!(
+            "state: {field} is not a finite number"
+        )));
+    }
+    Ok(s)
+}
+
+fn finite(name: &str, x: f64) -> PyResult<f64> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(PyValueError::new_err(format!(
+            "{name}: {x} is not a finite number"
+        )))
+    }
+}
+
+/// The input torque and output angle named "lean" or "steer".
+fn channels(input: &str, output: &str) -> PyResult<(whipple::Input, whipple::Output)> {
+    let i = input.parse().map_err(|e| {
+        PyValueError::new_err(format!("input: {e}: `lean` (T_phi) or `steer` (T_delta)"))
+    })?;
+    let o = output.parse().map_err(|e| {
+        PyValueError::new_err(format!("output: {e}: `lean` (phi) or `steer` (delta)"))
+    })?;
+    Ok((i, o))
+}
+
+fn torques(value: Option<&Bound<'_, PyAny>>) -> PyResult<[f64; 3]> {
+    let Some(value) = value else {
+        return Ok([0.0; 3]);
+    };
+    let t: Vec<f64> = value
+        .extract()
+        .map_err(|_| PyValueError::new_err("torques: expected (T_phi, T_delta, T_thetaR)"))?;
+    let t: [f64; 3] = t
+        .try_into()
+        .map_err(|_| PyValueError::new_err("torques: expected (T_phi, T_delta, T_thetaR)"))?;
+    if let Some(i) = t.iter().position(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "torques: {} is not a finite number",
+            ["T_phi", "T_delta", "T_thetaR"][i]
+        )));
+    }
+    Ok(t)
+}
+
+fn matrix2<'py>(py: Python<'py>, m: &whipple::nalgebra::Matrix2<f64>) -> Matrix<'py> {
+    Array2::from_shape_fn((2, 2), |(i, j)| m[(i, j)]).into_pyarray(py)
+}
+
+/// A parameter set in BicycleParameters' names: `{"w": 1.02, …}`.
+fn parameter_dict<'py>(py: Python<'py>, p: &Parameters) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, v) in NAMES.iter().zip(p.to_array()) {
+        d.set_item(name, v)?;
+    }
+    Ok(d)
+}
+
+/// A bicycle: the 26 benchmark parameters of Meijaard et al. (2007), with
+/// their standard uncertainties where the source gives them.
+#[pyclass(name = "Bicycle", module = "whipple", frozen)]
+struct Bicycle {
+    inner: whipple::Bicycle,
+}
+
+#[pymethods]
+impl Bicycle {
+    /// The benchmark bicycle of Table 1.
+    #[staticmethod]
+    fn benchmark() -> Bicycle {
+        Bicycle {
+            inner: whipple::Bicycle::benchmark(),
+        }
+    }
+
+    /// Reads a BicycleParameters text or YAML file. `validate=False`
+    /// turns the physical rules into warnings.
+    #[staticmethod]
+    #[pyo3(signature = (path, validate = true))]
+    fn from_path(path: std::path::PathBuf, validate: bool) -> PyResult<Bicycle> {
+        whipple::Bicycle::from_path_with(&path, validation(validate))
+            .map(|inner| Bicycle { inner })
+            .map_err(parameter_error)
+    }
+
+    /// From a dict in BicycleParameters' names (`w c lam g rR mR IRxx …`,
+    /// and optionally `v`); a value may be a float or an `uncertainties`
+    /// ufloat, whose standard deviation is kept.
+    #[staticmethod]
+    #[pyo3(signature = (parameters, validate = true))]
+    fn from_dict(parameters: &Bound<'_, PyDict>, validate: bool) -> PyResult<Bicycle> {
+        let values = values_of(parameters, |_| true)?;
+        let borrowed: Vec<(&str, f64, Option<f64>)> = values
+            .iter()
+            .map(|(n, v, s)| (n.as_str(), *v, *s))
+            .collect();
+        whipple::files::from_values(&borrowed, validation(validate))
+            .map(|inner| Bicycle { inner })
+            .map_err(parameter_error)
+    }
+
+    /// From a BicycleParameters `Bicycle`: its parameter set `name`
+    /// (`"Benchmark"`), uncertainties kept. Like BicycleParameters' own
+    /// `canonical()`, it reads the 26 parameters of the four bodies and
+    /// leaves out any others the set has (Rigid's rider bodies G and S),
+    /// naming them in `warnings`.
+    #[staticmethod]
+    #[pyo3(signature = (bicycle, name = "Benchmark", validate = true))]
+    fn from_bicycleparameters(
+        bicycle: &Bound<'_, PyAny>,
+        name: &str,
+        validate: bool,
+    ) -> PyResult<Bicycle> {
+        let sets = bicycle.getattr("parameters").map_err(|_| {
+            PyValueError::new_err("expected a bicycleparameters.Bicycle (it has no `parameters`)")
+        })?;
+        let set = sets.get_item(name).map_err(|_| {
+            PyValueError::new_err(format!(
+                "the BicycleParameters bicycle has no `{name}` parameter set (calculate it first)"
+            ))
+        })?;
+        let set = set.cast_into::<PyDict>().map_err(|_| {
+            PyValueError::new_err(format!("the `{name}` parameter set is not a dict"))
+        })?;
+        let keep = |n: &str| NAMES.contains(&n) || n == "v";
+        let left_out: Vec<String> = set
+            .keys()
+            .iter()
+            .filter_map(|k| k.extract::<String>().ok())
+            .filter(|k| !keep(k))
+            .collect();
+        let values = values_of(&set, keep)?;
+        let borrowed: Vec<(&str, f64, Option<f64>)> = values
+            .iter()
+            .map(|(n, v, s)| (n.as_str(), *v, *s))
+            .collect();
+        let mut inner = whipple::files::from_values(&borrowed, validation(validate))
+            .map_err(parameter_error)?;
+        if let Some(n) = bicycle
+            .getattr("bicycleName")
+            .ok()
+            .and_then(|n| n.extract::<String>().ok())
+        {
+            inner.name = Some(n);
+        }
+        if !left_out.is_empty() {
+            inner.warnings.push(whipple::ParameterWarning {
+                file: None,
+                line: None,
+                parameter: Some(left_out.join(", ")),
+                message: "left out: not a parameter of the four bodies of the Whipple model (BicycleParameters' canonical() leaves them out too)".into(),
+            });
+        }
+        Ok(Bicycle { inner })
+    }
+
+    /// The parameters in BicycleParameters' names.
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        parameter_dict(py, &self.inner.parameters)
+    }
+
+    /// The standard uncertainty of each parameter, `None` where the source
+    /// gives none.
+    #[getter]
+    fn uncertainties<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (name, s) in NAMES.iter().zip(self.inner.uncertainties) {
+            d.set_item(name, s)?;
+        }
+        Ok(d)
+    }
+
+    /// What reading the parameters found but did not refuse.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.inner.warnings.iter().map(|w| w.to_string()).collect()
+    }
+
+    #[getter]
+    fn name(&self) -> Option<String> {
+        self.inner.name.clone()
+    }
+
+    /// The forward speed the source names, if any.
+    #[getter]
+    fn speed(&self) -> Option<f64> {
+        self.inner.speed
+    }
+
+    /// (M, C1, K0, K2), each a 2×2 array, rows (lean, steer).
+    fn canonical<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Matrix<'py>, Matrix<'py>, Matrix<'py>, Matrix<'py>) {
+        let k = self.inner.canonical();
+        (
+            matrix2(py, &k.m),
+            matrix2(py, &k.c1),
+            matrix2(py, &k.k0),
+            matrix2(py, &k.k2),
+        )
+    }
+
+    /// The eigenvalues at each speed: a complex array of shape (n, 4), in
+    /// the crate's order.
+    fn eigenvalues<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<numpy::Complex64>>> {
+        let v = self::speeds(speeds)?;
+        let bike = &self.inner;
+        let rows: Vec<[whipple::Complex64; 4]> =
+            py.detach(|| v.iter().map(|&v| bike.eigenvalues(v)).collect());
+        Ok(Array2::from_shape_fn((rows.len(), 4), |(i, j)| {
+            numpy::Complex64::new(rows[i][j].re, rows[i][j].im)
+        })
+        .into_pyarray(py))
+    }
+
+    /// The mode of each eigenvalue at each speed (`"weave"`, `"capsize"`,
+    /// `"castering"`, `"oscillatory"`), in the order of `eigenvalues`.
+    fn modes(&self, speeds: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<&'static str>>> {
+        Ok(self::speeds(speeds)?
+            .iter()
+            .map(|&v| self.inner.modes(v).iter().map(|(_, m)| m.name()).collect())
+            .collect())
+    }
+
+    /// The weave speed v_w (m/s), `None` where there is none.
+    #[getter]
+    fn weave_speed(&self) -> Option<f64> {
+        self.inner.weave_speed()
+    }
+
+    /// The capsize speed v_c (m/s), `None` where there is none.
+    #[getter]
+    fn capsize_speed(&self) -> Option<f64> {
+        self.inner.capsize_speed()
+    }
+
+    /// The self-stable speed ranges below `v_max`, as (low, high) pairs;
+    /// `high` is `v_max` where the range goes on.
+    #[pyo3(signature = (v_max = 10.0))]
+    fn stable_speeds(&self, v_max: f64) -> PyResult<Vec<(f64, f64)>> {
+        if !(v_max.is_finite() && v_max > 0.0) {
+            return Err(PyValueError::new_err("v_max: expected a finite speed > 0"));
+        }
+        Ok(self.inner.stable_speeds(v_max))
+    }
+
+    /// The state space x' = A x + B u at speed v, x = (φ, δ, φ̇, δ̇),
+    /// u = (T_φ, T_δ): A (4×4) and B (4×2).
+    fn state_space<'py>(&self, py: Python<'py>, v: f64) -> PyResult<(Matrix<'py>, Matrix<'py>)> {
+        let (a, b) = self
+            .inner
+            .state_space(v)
+            .ok_or_else(|| PyValueError::new_err("the mass matrix is singular: no state space"))?;
+        Ok((
+            Array2::from_shape_fn((4, 4), |(i, j)| a[(i, j)]).into_pyarray(py),
+            Array2::from_shape_fn((4, 2), |(i, j)| b[(i, j)]).into_pyarray(py),
+        ))
+    }
+
+    /// ∂v_w/∂p and ∂v_c/∂p for every parameter (BicycleParameters' names),
+    /// exact: `{"weave": {...}, "capsize": {...}}`, a speed `None` where it
+    /// does not exist or has no derivative.
+    fn speed_gradients<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let weave = self.inner.weave_speed_gradient().ok();
+        let capsize = self.inner.capsize_speed_gradient().ok();
+        for (key, g) in [("weave", weave), ("capsize", capsize)] {
+            match g {
+                Some(g) => d.set_item(key, parameter_dict(py, &g)?)?,
+                None => d.set_item(key, py.None())?,
+            }
+        }
+        Ok(d)
+    }
+
+    /// The first-order standard uncertainty of v_w and v_c from the
+    /// parameters' (`None` where the source gives none or the speed has
+    /// no derivative).
+    #[getter]
+    fn weave_speed_uncertainty(&self) -> Option<f64> {
+        self.inner.weave_speed_uncertainty()
+    }
+
+    #[getter]
+    fn capsize_speed_uncertainty(&self) -> Option<f64> {
+        self.inner.capsize_speed_uncertainty()
+    }
+
+    /// The transfer function from torque `input` ("lean" T_φ or "steer"
+    /// T_δ) to angle `output` ("lean" φ or "steer" δ) at speed v:
+    /// (numerator, denominator) coefficients, ascending powers of s.
+    fn transfer_function<'py>(
+        &self,
+        py: Python<'py>,
+        input: &str,
+        output: &str,
+        v: f64,
+    ) -> PyResult<(Vector<'py>, Vector<'py>)> {
+        let (i, o) = channels(input, output)?;
+        let tf = self.inner.transfer_function(i, o, finite("v", v)?);
+        Ok((
+            Array1::from(tf.numerator).into_pyarray(py),
+            Array1::from(tf.denominator.to_vec()).into_pyarray(py),
+        ))
+    }
+
+    /// |G(iω)| in dB and arg G(iω) in degrees (unwrapped) at each ω
+    /// (rad/s): a dict of arrays `omega`, `magnitude_db`, `phase_deg`.
+    fn frequency_response<'py>(
+        &self,
+        py: Python<'py>,
+        input: &str,
+        output: &str,
+        v: f64,
+        omegas: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let (i, o) = channels(input, output)?;
+        let w = speeds(omegas)?;
+        let r = self.inner.frequency_response(i, o, finite("v", v)?, &w);
+        let d = PyDict::new(py);
+        d.set_item("omega", Array1::from(r.omega).into_pyarray(py))?;
+        d.set_item(
+            "magnitude_db",
+            Array1::from(r.magnitude_db).into_pyarray(py),
+        )?;
+        d.set_item("phase_deg", Array1::from(r.phase_deg).into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// The positive speeds where the steer torque alone loses
+    /// controllability; `None` when it controls at no speed.
+    fn uncontrollable_speeds(&self) -> Option<Vec<f64>> {
+        self.inner.uncontrollable_speeds()
+    }
+
+    /// The weave and capsize speeds' spread over `samples` bicycles drawn
+    /// from the parameters' uncertainties (normal, independent; seeded):
+    /// `{"weave": {...}, "capsize": {...}}` with `linear` (first-order σ or
+    /// `None`), `sampled`, `mean`, `missing`; `None` without uncertainties.
+    #[pyo3(signature = (samples = 100_000, seed = 0))]
+    fn monte_carlo<'py>(
+        &self,
+        py: Python<'py>,
+        samples: usize,
+        seed: u64,
+    ) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let bike = &self.inner;
+        let Some(mc) = py.detach(|| bike.monte_carlo(samples, seed)) else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        for (key, s) in [("weave", mc.weave), ("capsize", mc.capsize)] {
+            let e = PyDict::new(py);
+            e.set_item("linear", s.linear)?;
+            e.set_item("sampled", s.sampled)?;
+            e.set_item("mean", s.mean)?;
+            e.set_item("missing", s.missing)?;
+            d.set_item(key, e)?;
+        }
+        d.set_item("samples", mc.samples)?;
+        Ok(Some(d))
+    }
+
+    /// Figure 3: the eigenvalues against speed on a matplotlib axis (a new
+    /// figure's without `ax`); needs matplotlib.
+    #[pyo3(signature = (speeds = None, ax = None))]
+    fn plot_eigenvalues<'py>(
+        slf: &Bound<'py, Self>,
+        speeds: Option<&Bound<'py, PyAny>>,
+        ax: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let helper = py.import("whipple._plot")?.getattr("plot_eigenvalues")?;
+        helper.call1((slf, speeds, ax))
+    }
+
+    /// The rear-frame pitch θ_B that puts the front wheel on the ground at
+    /// lean `phi` and steer `delta` (rad); `None` where there is none.
+    fn pitch(&self, phi: f64, delta: f64) -> Option<f64> {
+        self.inner.pitch(phi, delta)
+    }
+
+    /// Upright straight running at speed v: the nonlinear state, an array
+    /// in the order of `whipple.STATE_FIELDS`.
+    fn upright<'py>(&self, py: Python<'py>, v: f64) -> Bound<'py, PyArray1<f64>> {
+        Array1::from(self.inner.upright(v).to_array().to_vec()).into_pyarray(py)
+    }
+
+    /// The time derivative of every field of the nonlinear `state`
+    /// (`whipple.STATE_FIELDS` order) under (T_φ, T_δ, T_θR).
+    #[pyo3(signature = (state, torques = None))]
+    fn state_rate<'py>(
+        &self,
+        py: Python<'py>,
+        state: &Bound<'py, PyAny>,
+        torques: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let s = self::state(state)?;
+        let t = self::torques(torques)?;
+        Ok(Array1::from(self.inner.state_rate(&s, t).to_array().to_vec()).into_pyarray(py))
+    }
+
+    /// Kinetic plus gravitational potential energy of the nonlinear state.
+    fn energy(&self, state: &Bound<'_, PyAny>) -> PyResult<f64> {
+        Ok(self.inner.energy(&self::state(state)?))
+    }
+
+    /// Integrates the nonlinear equations from `start` for `duration` s
+    /// under constant torques: a dict of arrays, `t` (n,), `state` (n, 11),
+    /// `v`, `energy`, `residual` (n,), and `ending` ("completed", "fell",
+    /// "singular"), `ended_at`, `energy_drift`, `max_residual`.
+    #[pyo3(signature = (start, duration = 5.0, torques = None, step = 0.01))]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        start: &Bound<'py, PyAny>,
+        duration: f64,
+        torques: Option<&Bound<'py, PyAny>>,
+        step: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let s = self::state(start)?;
+        let t = self::torques(torques)?;
+        let options = Options {
+            step,
+            ..Options::default()
+        };
+        let bike = &self.inner;
+        let run = py
+            .detach(|| bike.simulate(s, t, duration, &options))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let n = run.samples.len();
+        let d = PyDict::new(py);
+        let column = |f: &dyn Fn(&whipple::nonlinear::Sample) -> f64| -> Vec<f64> {
+            run.samples.iter().map(f).collect()
+        };
+        d.set_item("t", Array1::from(column(&|s| s.t)).into_pyarray(py))?;
+        d.set_item(
+            "state",
+            Array2::from_shape_fn((n, 11), |(i, j)| run.samples[i].state.to_array()[j])
+                .into_pyarray(py),
+        )?;
+        d.set_item("v", Array1::from(column(&|s| s.v)).into_pyarray(py))?;
+        d.set_item(
+            "energy",
+            Array1::from(column(&|s| s.energy)).into_pyarray(py),
+        )?;
+        d.set_item(
+            "residual",
+            Array1::from(column(&|s| s.residual)).into_pyarray(py),
+        )?;
+        let (ending, at) = match run.ending {
+            Ending::Completed => ("completed", None),
+            Ending::Fell { t } => ("fell", Some(t)),
+            Ending::Singular { t } => ("singular", Some(t)),
+        };
+        d.set_item("ending", ending)?;
+        d.set_item("ended_at", at)?;
+        d.set_item("energy_drift", run.energy_drift)?;
+        d.set_item("max_residual", run.max_residual)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "whipple.Bicycle({})",
+            self.inner
+                .name
+                .as_deref()
+                .map_or("unnamed".to_string(), |n| format!("{n:?}"))
+        )
+    }
+}
+
+/// M, C1, K0, K2 of every row of a (n, 26) array of parameter sets
+/// (columns in the order of `whipple.PARAMETER_NAMES`): an array of shape
+/// (n, 4, 2, 2), on every core, the GIL released. The rows are not
+/// checked against the physical rules (only for finite values).
+#[pyfunction]
+fn canonical_many<'py>(
+    py: Python<'py>,
+    parameters: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray4<f64>>> {
+    let rows = parameter_rows(&parameters)?;
+    let n = rows.len();
+    let out: Vec<[[f64; 4]; 4]> = py.detach(|| {
+        let mut out = vec![[[0.0; 4]; 4]; n];
+        let chunk = 4096;
+        out.par_chunks_mut(chunk)
+            .zip(rows.par_chunks(chunk))
+            .for_each(|(o, p)| {
+                let lanes = whipple::generated::ParameterLanes::chunks(p);
+                let k = closed_forms::canonical_chunks(&lanes);
+                for (i, slot) in o.iter_mut().enumerate() {
+                    let (c, l) = (
+                        i / whipple::generated::lanes::LANES,
+                        i % whipple::generated::lanes::LANES,
+                    );
+                    for m in 0..4 {
+                        for e in 0..4 {
+                            slot[m][e] = k[c][m][e].0[l];
+                        }
+                    }
+                }
+            });
+        out
+    });
+    Ok(Array4::from_shape_fn((n, 4, 2, 2), |(i, m, r, c)| out[i][m][2 * r + c]).into_pyarray(py))
+}
+
+/// The weave and capsize speeds of every row of a (n, 26) array: an array
+/// of shape (n, 2), NaN where a speed does not exist; on every core, the
+/// GIL released.
+#[pyfunction]
+fn critical_speeds_many<'py>(
+    py: Python<'py>,
+    parameters: PyReadonlyArray2<'py, f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let rows = parameter_rows(&parameters)?;
+    let out: Vec<[f64; 2]> = py.detach(|| {
+        rows.par_iter()
+            .map(|p| {
+                let b = whipple::Bicycle::from(*p);
+                [
+                    b.weave_speed().unwrap_or(f64::NAN),
+                    b.capsize_speed().unwrap_or(f64::NAN),
+                ]
+            })
+            .collect()
+    });
+    Ok(Array2::from_shape_fn((out.len(), 2), |(i, j)| out[i][j]).into_pyarray(py))
+}
+
+/// The eigenvalues of every row at every speed: (n, m, 4) complex, on every
+/// core, the GIL released.
+#[pyfunction]
+fn eigenvalues_many<'py>(
+    py: Python<'py>,
+    parameters: PyReadonlyArray2<'py, f64>,
+    speeds: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArray3<numpy::Complex64>>> {
+    let rows = parameter_rows(&parameters)?;
+    let v = speeds.as_array().to_vec();
+    let out: Vec<Vec<[whipple::Complex64; 4]>> = py.detach(|| {
+        rows.par_iter()
+            .map(|p| {
+                let b = whipple::Bicycle::from(*p);
+                v.iter().map(|&v| b.eigenvalues(v)).collect()
+            })
+            .collect()
+    });
+    Ok(Array3::from_shape_fn((out.len(), v.len(), 4), |(i, j, k)| {
+        numpy::Complex64::new(out[i][j][k].re, out[i][j][k].im)
+    })
+    .into_pyarray(py))
+}
+
+#[pymodule]
+fn _whipple(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Bicycle>()?;
+    m.add_function(wrap_pyfunction!(canonical_many, m)?)?;
+    m.add_function(wrap_pyfunction!(critical_speeds_many, m)?)?;
+    m.add_function(wrap_pyfunction!(eigenvalues_many, m)?)?;
+    m.add("PARAMETER_NAMES", PyList::new(m.py(), NAMES)?)?;
+    m.add(
+        "STATE_FIELDS",
+        PyList::new(m.py(), whipple::nonlinear::FIELDS)?,
+    )?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,260 @@
+"""whipple from Python: against BicycleParameters on its own bicycles, ufloat
+inputs, shapes and dtypes, the batch functions, the nonlinear equations,
+and errors."""
+
+import math
+import os
+import pathlib
+
+import numpy as np
+import pytest
+
+import whipple
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+DATA = REPO / "whipple" / "tests" / "data"
+
+
+def bicycleparameters_data():
+    bp = pytest.importorskip("bicycleparameters")
+    return pathlib.Path(bp.__file__).parent / "app-data"
+
+
+def bp_bicycles():
+    """BicycleParameters' bundled bicycles that are Whipple bicycles (Rigid
+    carries a rider as an extra body in its raw data, but its benchmark set
+    is fine; every one has a Benchmark parameter file)."""
+    data = bicycleparameters_data()
+    names = sorted(p.name for p in (data / "bicycles").iterdir() if p.is_dir())
+    assert len(names) >= 8, names
+    return data, names
+
+
+def nominal(x):
+    from uncertainties import unumpy
+
+    return unumpy.nominal_values(np.asarray(x))
+
+
+def test_weave_speed_of_the_benchmark():
+    bike = whipple.Bicycle.benchmark()
+    assert abs(bike.weave_speed - 4.29238253634110) < 1e-12
+    assert abs(bike.capsize_speed - 6.02426201538837) < 1e-12
+    assert bike.stable_speeds(10.0) == [(bike.weave_speed, bike.capsize_speed)]
+
+
+def test_parameters_round_trip_in_bicycleparameters_names():
+    bike = whipple.Bicycle.benchmark()
+    p = bike.parameters
+    assert list(p) == whipple.PARAMETER_NAMES
+    assert p["lam"] == math.pi / 10 and p["IBxx"] == 9.2 and p["rR"] == 0.3
+    again = whipple.Bicycle.from_dict(p)
+    assert again.parameters == p
+    assert all(s is None for s in again.uncertainties.values())
+
+
+def test_canonical_shapes_and_the_paper():
+    M, C1, K0, K2 = whipple.Bicycle.benchmark().canonical()
+    for m in (M, C1, K0, K2):
+        assert m.shape == (2, 2) and m.dtype == np.float64
+    assert abs(M[0, 0] - 80.81722) < 1e-12
+    assert abs(K0[1, 1] - (-0.80329488458618)) < 1e-12
+    assert abs(C1[0, 1] - 33.86641391492494) < 1e-11
+
+
+def test_eigenvalues_shapes_and_dtypes():
+    bike = whipple.Bicycle.benchmark()
+    one = bike.eigenvalues(5.0)
+    assert one.shape == (1, 4) and one.dtype == np.complex128
+    many = bike.eigenvalues(np.linspace(0, 10, 11))
+    assert many.shape == (11, 4)
+    np.testing.assert_array_equal(many[5], one[0])
+    modes = bike.modes([1.0, 5.0])
+    assert len(modes) == 2 and all(len(m) == 4 for m in modes)
+    assert "weave" in modes[1]
+    with pytest.raises(ValueError, match="speeds"):
+        bike.eigenvalues(np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="speeds"):
+        bike.eigenvalues("fast")
+
+
+def test_against_bicycleparameters_on_its_bicycles():
+    bp = pytest.importorskip("bicycleparameters")
+    data, names = bp_bicycles()
+    speeds = np.linspace(0.0, 10.0, 21)
+    compared = 0
+    for name in names:
+        theirs = bp.Bicycle(name, pathToData=str(data))
+        ours = whipple.Bicycle.from_bicycleparameters(theirs, validate=False)
+        for a, b in zip(ours.canonical(), theirs.canonical()):
+            b = nominal(b)
+            scale = np.abs(b).max()
+            np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * scale, err_msg=name)
+        bp_eig, _ = theirs.eig(speeds)
+        our_eig = ours.eigenvalues(speeds)
+        for v, e1, e2 in zip(speeds, our_eig, bp_eig):
+            key = lambda z: (round(z.real, 6), round(z.imag, 6))  # noqa: E731
+            e1 = sorted(e1, key=key)
+            e2 = sorted(np.asarray(e2, dtype=complex), key=key)
+            scale = max(1.0, max(abs(z) for z in e2))
+            for z1, z2 in zip(e1, e2):
+                assert abs(z1 - z2) <= 1e-10 * scale, (name, v, e1, e2)
+        compared += 1
+    assert compared >= 8
+
+
+def test_ufloat_inputs_keep_their_sigma():
+    uncertainties = pytest.importorskip("uncertainties")
+    p = whipple.Bicycle.benchmark().parameters
+    d = {k: uncertainties.ufloat(v, 0.01 * abs(v)) if k != "g" else v for k, v in p.items()}
+    bike = whipple.Bicycle.from_dict(d)
+    sigma = bike.uncertainties
+    assert sigma["g"] is None
+    assert abs(sigma["IBxx"] - 0.092) < 1e-15
+    assert bike.parameters == p
+    s_w = bike.weave_speed_uncertainty
+    assert s_w is not None and 0 < s_w < 1
+    grads = bike.speed_gradients()
+    assert set(grads) == {"weave", "capsize"}
+    assert set(grads["weave"]) == set(whipple.PARAMETER_NAMES)
+
+
+def test_from_path_and_its_errors(tmp_path):
+    bike = whipple.Bicycle.from_path(DATA / "benchmark.txt")
+    assert abs(bike.weave_speed - 4.29238253634110) < 1e-12
+    assert bike.speed == 5.0
+    with pytest.raises(FileNotFoundError, match="no-such-file"):
+        whipple.Bicycle.from_path(tmp_path / "no-such-file.txt")
+    bad = tmp_path / "bad.txt"
+    bad.write_text((DATA / "benchmark.txt").read_text().replace("mR = 2", "mR = -2"))
+    with pytest.raises(ValueError, match=r"bad\.txt.*mR"):
+        whipple.Bicycle.from_path(bad)
+    # Without the rules, the same file reads, with warnings.
+    assert whipple.Bicycle.from_path(bad, validate=False).warnings
+
+
+def test_bad_dicts_raise_clear_value_errors():
+    p = whipple.Bicycle.benchmark().parameters
+    missing = dict(p)
+    del missing["mB"]
+    with pytest.raises(ValueError, match="mB"):
+        whipple.Bicycle.from_dict(missing)
+    with pytest.raises(ValueError, match="mR"):
+        whipple.Bicycle.from_dict({**p, "mR": -1.0})
+    with pytest.raises(ValueError, match="w"):
+        whipple.Bicycle.from_dict({**p, "w": float("nan")})
+    with pytest.raises(ValueError, match="lam"):
+        whipple.Bicycle.from_dict({**p, "lam": 2.0})
+    with pytest.raises(ValueError, match="xyz"):
+        whipple.Bicycle.from_dict({**p, "xyz": 1.0})
+    with pytest.raises(ValueError, match="IBxx"):
+        whipple.Bicycle.from_dict({**p, "IBxx": "heavy"})
+    with pytest.raises(ValueError):
+        whipple.Bicycle.from_bicycleparameters(object())
+
+
+def test_canonical_many_matches_one_at_a_time():
+    rng = np.random.default_rng(1)
+    base = np.array(list(whipple.Bicycle.benchmark().parameters.values()))
+    rows = base * rng.uniform(0.9, 1.1, size=(1001, 26))
+    out = whipple.canonical_many(rows)
+    assert out.shape == (1001, 4, 2, 2) and out.dtype == np.float64
+    for i in (0, 7, 8, 500, 1000):
+        bike = whipple.Bicycle.from_dict(dict(zip(whipple.PARAMETER_NAMES, rows[i])), validate=False)
+        for m, a in enumerate(bike.canonical()):
+            np.testing.assert_array_equal(out[i, m], a)
+    speeds = whipple.critical_speeds_many(rows[:50])
+    assert speeds.shape == (50, 2)
+    for i in range(50):
+        bike = whipple.Bicycle.from_dict(dict(zip(whipple.PARAMETER_NAMES, rows[i])), validate=False)
+        w, c = bike.weave_speed, bike.capsize_speed
+        assert (w is None and np.isnan(speeds[i, 0])) or speeds[i, 0] == w
+        assert (c is None and np.isnan(speeds[i, 1])) or speeds[i, 1] == c
+    eig = whipple.eigenvalues_many(rows[:3], np.array([1.0, 5.0]))
+    assert eig.shape == (3, 2, 4) and eig.dtype == np.complex128
+
+
+def test_batch_shape_and_value_errors():
+    with pytest.raises(ValueError, match=r"\(n, 26\)"):
+        whipple.canonical_many(np.zeros((3, 25)))
+    rows = np.tile(np.array(list(whipple.Bicycle.benchmark().parameters.values())), (2, 1))
+    rows[1, 5] = np.inf
+    with pytest.raises(ValueError, match="row 1, column 5 \\(mR\\)"):
+        whipple.critical_speeds_many(rows)
+    with pytest.raises(TypeError):
+        whipple.canonical_many(np.zeros(26))
+    assert whipple.canonical_many(np.zeros((0, 26))).shape == (0, 4, 2, 2)
+
+
+def test_nonlinear_figure_4():
+    bike = whipple.Bicycle.benchmark()
+    start = bike.upright(4.6)
+    assert list(start) == [0.0] * 10 + [-4.6 / 0.3]
+    start[whipple.STATE_FIELDS.index("phi_dot")] = 0.5
+    run = bike.simulate(start, duration=5.0)
+    assert run["state"].shape == (501, 11) and run["t"].shape == (501,)
+    assert run["ending"] == "completed" and run["ended_at"] is None
+    assert abs(run["v"][-1] - 4.6 - 0.022) < 0.002
+    assert run["energy_drift"] < 1e-9 and run["max_residual"] < 1e-10
+    rate = bike.state_rate(start, torques=(0.0, 1.0, 0.0))
+    assert rate.shape == (11,)
+    theta_b = bike.pitch(0.3, 0.2)
+    assert theta_b is not None and abs(theta_b) < 0.05
+    assert bike.pitch(1.6, 0.0) is None
+    with pytest.raises(ValueError, match="11 floats"):
+        bike.state_rate([0.0] * 10)
+    with pytest.raises(ValueError, match="phi is not a finite"):
+        bike.energy([0, 0, 0, float("nan")] + [0.0] * 7)
+    with pytest.raises(ValueError, match="T_delta"):
+        bike.state_rate(start, torques=(0.0, float("inf"), 0.0))
+    off = np.array(start)
+    off[whipple.STATE_FIELDS.index("theta_b")] = 0.01
+    with pytest.raises(ValueError, match="above the ground"):
+        bike.simulate(off)
+
+
+def test_plot_eigenvalues(tmp_path):
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots()
+    out = whipple.Bicycle.benchmark().plot_eigenvalues(np.linspace(0, 10, 201), ax=ax)
+    assert out is ax
+    assert len(ax.lines) >= 4
+    path = tmp_path / "figure3.png"
+    fig.savefig(path)
+    assert path.stat().st_size > 10_000
+    if os.environ.get("WHIPPLE_KEEP_PLOTS"):
+        fig.savefig(os.environ["WHIPPLE_KEEP_PLOTS"])
+
+
+def test_typing_files_ship():
+    root = pathlib.Path(whipple.__file__).parent
+    assert (root / "py.typed").exists()
+    assert (root / "_whipple.pyi").exists()
+
+
+def test_control_and_monte_carlo():
+    bike = whipple.Bicycle.benchmark()
+    num, den = bike.transfer_function("steer", "lean", 5.0)
+    assert den.shape == (5,) and num.ndim == 1
+    A, B = bike.state_space(5.0)
+    assert A.shape == (4, 4) and B.shape == (4, 2)
+    # The denominator is det(sI − A) up to det M: same roots.
+    np.testing.assert_allclose(
+        np.sort_complex(np.roots(den[::-1])), np.sort_complex(np.linalg.eigvals(A)), rtol=1e-9
+    )
+    r = bike.frequency_response("steer", "lean", 5.0, np.logspace(-1, 2, 50))
+    assert r["magnitude_db"].shape == (50,) and r["phase_deg"].shape == (50,)
+    with pytest.raises(ValueError, match="input"):
+        bike.transfer_function("hub", "lean", 5.0)
+    assert bike.monte_carlo(100) is None  # the benchmark has no uncertainties
+    uncertainties = pytest.importorskip("uncertainties")
+    p = bike.parameters
+    noisy = whipple.Bicycle.from_dict(
+        {k: uncertainties.ufloat(v, 0.005 * abs(v)) for k, v in p.items()}
+    )
+    mc = noisy.monte_carlo(20_000, seed=3)
+    assert mc["samples"] == 20_000
+    assert abs(mc["weave"]["sampled"] - mc["weave"]["linear"]) < 0.1 * mc["weave"]["linear"]
