@@ -20,7 +20,7 @@ pub const STATE_LEN: usize = 11;
 
 /// The operations of [`dynamics`]' program: additions, multiplications,
 /// divisions and square roots (after four sines and cosines).
-pub const STATE_OPERATIONS: [usize; 4] = [1168, 1465, 3, 1];
+pub const STATE_OPERATIONS: [usize; 4] = [1081, 1314, 3, 1];
 
 /// Newton's iterations for the pitch before it gives up.
 pub const PITCH_ITERATIONS: usize = 50;
@@ -88,11 +88,11 @@ pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> Fron
     let rh_11 = sin_theta_b * rs_31 + cos_theta_b * rs_11;
     let rh_12 = sin_theta_b * rs_32 + cos_theta_b * rs_12;
     let rh_13 = sin_theta_b * rs_33 + cos_theta_b * rs_13;
-    let rh_21 = cos_phi_rs_21 + rb_21 * rs_11 + rb_23 * rs_31;
+    let rh_21 = rb_21 * rs_11 + rb_23 * rs_31 + cos_phi_rs_21;
     let rh_22 = cos_phi * cos_delta + rb_21 * rs_12 + rb_23 * rs_32;
-    let rh_23 = cos_phi_rs_23 + rb_21 * rs_13 + rb_23 * rs_33;
+    let rh_23 = rb_21 * rs_13 + rb_23 * rs_33 + cos_phi_rs_23;
     let rh_31 = sin_phi * rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
-    let rh_32 = sin_phi_cos_delta + rb_31 * rs_12 + rb_33 * rs_32;
+    let rh_32 = rb_31 * rs_12 + rb_33 * rs_32 + sin_phi_cos_delta;
     let rh_33 = sin_phi * rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
     let s_x = p.w * cos_theta_b + p.c * cos_theta_b + p.r_r * sin_theta_b;
     let s_y = p.w * rb_21 + p.c * rb_21 + p.r_r * rb_23 + r_r_sin_phi;
@@ -114,8 +114,8 @@ pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> Fron
     let dphi_rb_31 = rb_21;
     let dphi_rb_33 = -dtheta_rb_21;
     let dphi_rh_22 = rs_12 * dphi_rb_21 + rs_32 * dphi_rb_23 - sin_phi_cos_delta;
-    let dphi_rh_31 = cos_phi_rs_21 + rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33;
-    let dphi_rh_33 = cos_phi_rs_23 + rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33;
+    let dphi_rh_31 = rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33 + cos_phi_rs_21;
+    let dphi_rh_33 = rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33 + cos_phi_rs_23;
     let dphi_s_z = p.w * dphi_rb_31 + p.c * dphi_rb_31 + p.r_r * dphi_rb_33 + r_r_sin_phi;
     let dphi_f_z = dphi_s_z - p.c * dphi_rh_31 - p.r_f * dphi_rh_33;
     let dphi_n_f = heading_x * dphi_rh_22;
@@ -186,7 +186,7 @@ pub struct Dynamics {
 }
 
 /// The dependent rates, M and F at `state` under `torques`:
-/// 787 statements, 1168 additions, 1465 multiplications,
+/// 702 statements, 1081 additions, 1314 multiplications,
 /// 3 divisions and 1 square root, after four sines and cosines.
 /// `state[4]` must be the pitch that satisfies the constraint
 /// ([`pitch`]); the equations hold on it only.
@@ -215,14 +215,15 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dtheta_rb_21 = sin_phi * cos_theta_b;
     let rb_33 = cos_phi * cos_theta_b;
     let rb_21 = sin_phi * sin_theta_b;
-    let phi_d_sin_theta_b = phi_d * sin_theta_b;
-    let phi_d_cos_theta_b = phi_d * cos_theta_b;
+    let sin_phi_cos_phi = sin_phi * cos_phi;
     let r_r_sin_theta_b = p.r_r * sin_theta_b;
     let ddelta_rs_21 = cos_lambda * cos_delta;
     let rs_21 = cos_lambda * sin_delta;
     let ddelta_rs_32 = sin_lambda * cos_delta;
+    let i_bxz_cos_theta_b = p.i_bxz * cos_theta_b;
     let vr_phi_y = p.r_r * cos_phi;
     let cos_phi_r_r_cos_phi = cos_phi * vr_phi_y;
+    let i_bzz_sin_theta_b = p.i_bzz * sin_theta_b;
     let rs_32 = sin_lambda * sin_delta;
     let delta_d_cos_delta = delta_d * cos_delta;
     let dt_rs_21 = cos_lambda * delta_d_cos_delta;
@@ -230,6 +231,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let phi_d_sin_phi = phi_d * sin_phi;
     let cos_theta_b_phi_d_sin_phi = cos_theta_b * phi_d_sin_phi;
     let sin_theta_b_phi_d_sin_phi = sin_theta_b * phi_d_sin_phi;
+    let i_bxx_cos_theta_b = p.i_bxx * cos_theta_b;
     let sin_lambda_cos_lambda = sin_lambda * cos_lambda;
     let dt_ddelta_rs_13 = sin_lambda_cos_lambda * delta_d_cos_delta;
     let cos_delta_sin_lambda_cos_lambda = cos_delta * sin_lambda_cos_lambda;
@@ -247,13 +249,16 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let cos_theta_b_phi_d_cos_phi = cos_theta_b * phi_d_cos_phi;
     let sin_theta_b_phi_d_cos_phi = sin_theta_b * phi_d_cos_phi;
     let dt_vr_phi_z = p.r_r * phi_d_cos_phi;
+    let i_bxx_rb_21 = p.i_bxx * rb_21;
+    let i_bxz_rb_21 = p.i_bxz * rb_21;
     let rb_23 = -dtheta_rb_21;
     let r_r_rb_23 = p.r_r * rb_23;
+    let i_bzz_rb_23 = p.i_bzz * rb_23;
     let rb_31 = -dphi_rb_21;
+    let i_bxz_rb_31 = p.i_bxz * rb_31;
     let r_r_rb_33 = p.r_r * rb_33;
     let rs_11 = cos_delta + sin_lambda.powi(2) - sin_lambda * ddelta_rs_32;
     let rs_12 = -rs_21;
-    let cos_theta_b_rs_12 = cos_theta_b * rs_12;
     let rs_13 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
     let cos_phi_rs_21 = cos_phi * rs_21;
     let rs_21_phi_d_sin_phi = rs_21 * phi_d_sin_phi;
@@ -264,15 +269,27 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let rs_33 = cos_delta + cos_lambda.powi(2) - cos_lambda * ddelta_rs_21;
     let rh_11 = sin_theta_b * rs_31 + cos_theta_b * rs_11;
     let c_rh_11 = p.c * rh_11;
-    let rh_12 = sin_theta_b * rs_32 + cos_theta_b_rs_12;
+    let i_hxz_rh_11 = p.i_hxz * rh_11;
+    let i_hxx_rh_11 = p.i_hxx * rh_11;
+    let rh_12 = sin_theta_b * rs_32 + cos_theta_b * rs_12;
+    let i_fxx_rh_12 = p.i_fxx * rh_12;
     let rh_13 = sin_theta_b * rs_33 + cos_theta_b * rs_13;
-    let rh_21 = rb_21 * rs_11 + rb_23 * rs_31 + cos_phi_rs_21;
+    let i_hzz_rh_13 = p.i_hzz * rh_13;
+    let rh_21 = cos_phi_rs_21 + rb_21 * rs_11 + rb_23 * rs_31;
     let c_rh_21 = p.c * rh_21;
+    let i_hxz_rh_21 = p.i_hxz * rh_21;
     let rh_22 = cos_phi * cos_delta + rb_21 * rs_12 + rb_23 * rs_32;
-    let rh_23 = rb_21 * rs_13 + rb_23 * rs_33 + cos_phi_rs_23;
+    let i_fyy_rh_22 = p.i_fyy * rh_22;
+    let i_hyy_rh_22 = p.i_hyy * rh_22;
+    let rh_23 = cos_phi_rs_23 + rb_21 * rs_13 + rb_23 * rs_33;
+    let i_hzz_rh_23 = p.i_hzz * rh_23;
     let rh_31 = sin_phi * rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
+    let i_hxz_rh_31 = p.i_hxz * rh_31;
+    let i_hxx_rh_31 = p.i_hxx * rh_31;
     let c_rh_31 = p.c * rh_31;
-    let rh_32 = rb_31 * rs_12 + rb_33 * rs_32 + sin_phi_cos_delta;
+    let rh_32 = sin_phi_cos_delta + rb_31 * rs_12 + rb_33 * rs_32;
+    let i_fxx_rh_32 = p.i_fxx * rh_32;
+    let rh_12_rh_32 = rh_12 * rh_32;
     let rh_33 = sin_phi * rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
     let lam_x = sin_lambda * cos_theta_b + cos_lambda * sin_theta_b;
     let lam_y = sin_lambda * rb_21 + cos_lambda * rb_23;
@@ -305,23 +322,23 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let n_f = (rh_12.powi(2) + rh_22.powi(2)).sqrt();
     let r_f_n_f = p.r_f * n_f;
     let inv_n_f = 1.0 / n_f;
-    let rh_32_over_n_f = rh_32 * inv_n_f;
+    let rh_12_rh_32_over_n_f = inv_n_f * rh_12_rh_32;
     let rh_12_over_n_f = rh_12 * inv_n_f;
     let heading_x = rh_22 * inv_n_f;
-    let down_f_x = -rh_32 * rh_12_over_n_f;
+    let down_f_x = -rh_12_rh_32_over_n_f;
     let r_f_down_f_x = p.r_f * down_f_x;
     let down_f_y = -rh_32 * heading_x;
     let r_f_down_f_y = p.r_f * down_f_y;
-    let q_x = r_f_down_f_x + f_x;
+    let q_x = f_x + r_f_down_f_x;
     let q_y = r_f_down_f_y + f_y;
-    let q_z = r_f_n_f + f_z;
+    let q_z = f_z + r_f_n_f;
     let heading_y = -rh_12_over_n_f;
     let dphi_rb_23 = -rb_33;
     let dphi_rb_31 = rb_21;
     let dphi_rb_33 = -dtheta_rb_21;
     let dphi_rh_22 = rs_12 * dphi_rb_21 + rs_32 * dphi_rb_23 - sin_phi_cos_delta;
-    let dphi_rh_31 = rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33 + cos_phi_rs_21;
-    let dphi_rh_33 = rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33 + cos_phi_rs_23;
+    let dphi_rh_31 = cos_phi_rs_21 + rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33;
+    let dphi_rh_33 = cos_phi_rs_23 + rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33;
     let dphi_s_z = p.w * dphi_rb_31 + p.c * dphi_rb_31 + p.r_r * dphi_rb_33 + vr_phi_z;
     let dphi_f_z = dphi_s_z - p.c * dphi_rh_31 - p.r_f * dphi_rh_33;
     let dphi_n_f = heading_x * dphi_rh_22;
@@ -330,13 +347,13 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dtheta_rb_31 = -rb_33;
     let dtheta_rb_33 = -dphi_rb_21;
     let dtheta_rh_12 = cos_theta_b * rs_32 - sin_theta_b * rs_12;
-    let dtheta_rh_12_over_n_f = dtheta_rh_12 * inv_n_f;
+    let dtheta_rh_12_rh_12_over_n_f = dtheta_rh_12 * rh_12_over_n_f;
     let dtheta_rh_22 = rs_12 * dtheta_rb_21 + rs_32 * dtheta_rb_23;
     let dtheta_rh_31 = rs_11 * dtheta_rb_31 + rs_31 * dtheta_rb_33;
     let dtheta_rh_33 = rs_13 * dtheta_rb_31 + rs_33 * dtheta_rb_33;
     let dtheta_s_z = p.w * dtheta_rb_31 + p.c * dtheta_rb_31 + p.r_r * dtheta_rb_33;
     let dtheta_f_z = dtheta_s_z - p.c * dtheta_rh_31 - p.r_f * dtheta_rh_33;
-    let dtheta_n_f = heading_x * dtheta_rh_22 + dtheta_rh_12 * rh_12_over_n_f;
+    let dtheta_n_f = dtheta_rh_12_rh_12_over_n_f + heading_x * dtheta_rh_22;
     let dtheta_q_z = p.r_f * dtheta_n_f + dtheta_f_z;
     let inv_dtheta_q_z = 1.0 / dtheta_q_z;
     let dphi_q_z_over_dtheta_q_z = dphi_q_z * inv_dtheta_q_z;
@@ -346,12 +363,12 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let ddelta_rs_31 = ddelta_rs_13;
     let ddelta_rs_33 = cos_lambda * rs_21 - sin_delta;
     let ddelta_rh_12 = sin_theta_b * ddelta_rs_32 + cos_theta_b * ddelta_rs_12;
-    let ddelta_rh_12_over_n_f = ddelta_rh_12 * inv_n_f;
+    let ddelta_rh_12_rh_12_over_n_f = ddelta_rh_12 * rh_12_over_n_f;
     let ddelta_rh_22 = rb_21 * ddelta_rs_12 + rb_23 * ddelta_rs_32 - cos_phi * sin_delta;
     let ddelta_rh_31 = sin_phi * ddelta_rs_21 + rb_31 * ddelta_rs_11 + rb_33 * ddelta_rs_31;
     let ddelta_rh_33 = sin_phi * ddelta_rs_23 + rb_31 * ddelta_rs_13 + rb_33 * ddelta_rs_33;
     let ddelta_f_z = -(p.c * ddelta_rh_31 + p.r_f * ddelta_rh_33);
-    let ddelta_n_f = heading_x * ddelta_rh_22 + ddelta_rh_12 * rh_12_over_n_f;
+    let ddelta_n_f = ddelta_rh_12_rh_12_over_n_f + heading_x * ddelta_rh_22;
     let ddelta_q_z = p.r_f * ddelta_n_f + ddelta_f_z;
     let ddelta_q_z_over_dtheta_q_z = ddelta_q_z * inv_dtheta_q_z;
     let vr_psi_x = -vr_phi_z;
@@ -380,7 +397,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let vh_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * h_x;
     let vh_delta_x = lam_z_s_y + lam_y * h_z - lam_y_s_z - lam_z * h_y;
     let vh_delta_y = lam_x_s_z + lam_z * h_x - lam_z_s_x - lam_x * h_z;
-    let vh_delta_z = lam_y_s_x + lam_x * h_y - lam_x_s_y - lam_y * h_x;
+    let vh_delta_z = lam_x * h_y + lam_y_s_x - lam_y * h_x - lam_x_s_y;
     let vf_psi_x = s_y + vs_psi_x - f_y;
     let vf_phi_y = s_z + vs_phi_y - f_z;
     let vf_phi_z = f_y + vs_phi_z - s_y;
@@ -389,9 +406,9 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let vf_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * f_x;
     let vf_delta_x = lam_z_s_y + lam_y * f_z - lam_y_s_z - lam_z * f_y;
     let vf_delta_y = lam_x_s_z + lam_z * f_x - lam_z_s_x - lam_x * f_z;
-    let vf_delta_z = lam_y_s_x + lam_x * f_y - lam_x_s_y - lam_y * f_x;
+    let vf_delta_z = lam_x * f_y + lam_y_s_x - lam_y * f_x - lam_x_s_y;
     let vq_psi_x = vf_psi_x - r_f_down_f_y;
-    let vq_psi_y = r_f_down_f_x + f_x;
+    let vq_psi_y = f_x + r_f_down_f_x;
     let vr_theta_r_x_vq_psi_y = vr_theta_r_x * vq_psi_y;
     let vq_phi_y = vf_phi_y - r_f_n_f;
     let vq_theta_b_x = cos_phi * r_f_n_f + vf_theta_b_x - sin_phi * r_f_down_f_y;
@@ -451,13 +468,73 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let psi_d = phi_d * yaw_phi + delta_d * yaw_delta + theta_r_d_yaw_theta_r;
     let phi_d_psi_d = phi_d * psi_d;
     let theta_f_d = phi_d * spin_phi + delta_d * spin_delta + theta_r_d * spin_theta_r;
+    let i_r_22 = p.i_rxx + p.i_ryy * cos_phi.powi(2) - p.i_rxx * cos_phi.powi(2);
+    let i_r_23 = p.i_ryy * sin_phi_cos_phi - p.i_rxx * sin_phi_cos_phi;
+    let i_r_33 = p.i_rxx + p.i_ryy * sin_phi.powi(2) - p.i_rxx * sin_phi.powi(2);
+    let i_b_11 = 2.0 * sin_theta_b * i_bxz_cos_theta_b
+        + sin_theta_b * i_bzz_sin_theta_b
+        + cos_theta_b * i_bxx_cos_theta_b;
+    let i_b_12 = sin_theta_b * i_bzz_rb_23
+        + sin_theta_b * i_bxz_rb_21
+        + rb_21 * i_bxx_cos_theta_b
+        + rb_23 * i_bxz_cos_theta_b;
+    let i_b_13 = sin_theta_b * i_bxz_rb_31
+        + rb_31 * i_bxx_cos_theta_b
+        + rb_33 * i_bxz_cos_theta_b
+        + rb_33 * i_bzz_sin_theta_b;
+    let i_b_22 = p.i_byy * cos_phi.powi(2)
+        + rb_21 * i_bxx_rb_21
+        + rb_23 * i_bzz_rb_23
+        + 2.0 * rb_23 * i_bxz_rb_21;
+    let i_b_23 = p.i_byy * sin_phi_cos_phi
+        + rb_23 * i_bxz_rb_31
+        + rb_31 * i_bxx_rb_21
+        + rb_33 * i_bzz_rb_23
+        + rb_33 * i_bxz_rb_21;
+    let i_b_33 = p.i_bxx * rb_31.powi(2)
+        + p.i_byy * sin_phi.powi(2)
+        + p.i_bzz * rb_33.powi(2)
+        + 2.0 * rb_33 * i_bxz_rb_31;
+    let i_h_11 = p.i_hyy * rh_12.powi(2)
+        + rh_11 * i_hxx_rh_11
+        + rh_13 * i_hzz_rh_13
+        + 2.0 * rh_13 * i_hxz_rh_11;
+    let i_h_12 = rh_12 * i_hyy_rh_22
+        + rh_13 * i_hxz_rh_21
+        + rh_21 * i_hxx_rh_11
+        + rh_23 * i_hzz_rh_13
+        + rh_23 * i_hxz_rh_11;
+    let i_h_13 = p.i_hyy * rh_12_rh_32
+        + rh_13 * i_hxz_rh_31
+        + rh_31 * i_hxx_rh_11
+        + rh_33 * i_hzz_rh_13
+        + rh_33 * i_hxz_rh_11;
+    let i_h_22 = p.i_hxx * rh_21.powi(2)
+        + rh_22 * i_hyy_rh_22
+        + rh_23 * i_hzz_rh_23
+        + 2.0 * rh_23 * i_hxz_rh_21;
+    let i_h_23 = rh_21 * i_hxx_rh_31
+        + rh_23 * i_hxz_rh_31
+        + rh_32 * i_hyy_rh_22
+        + rh_33 * i_hzz_rh_23
+        + rh_33 * i_hxz_rh_21;
+    let i_h_33 = p.i_hyy * rh_32.powi(2)
+        + p.i_hzz * rh_33.powi(2)
+        + rh_31 * i_hxx_rh_31
+        + 2.0 * rh_33 * i_hxz_rh_31;
+    let i_f_11 = p.i_fxx + p.i_fyy * rh_12.powi(2) - rh_12 * i_fxx_rh_12;
+    let i_f_12 = rh_12 * i_fyy_rh_22 - rh_22 * i_fxx_rh_12;
+    let i_f_13 = p.i_fyy * rh_12_rh_32 - p.i_fxx * rh_12_rh_32;
+    let i_f_22 = p.i_fxx + rh_22 * i_fyy_rh_22 - p.i_fxx * rh_22.powi(2);
+    let i_f_23 = rh_32 * i_fyy_rh_22 - rh_22 * i_fxx_rh_32;
+    let i_f_33 = p.i_fxx + p.i_fyy * rh_32.powi(2) - rh_32 * i_fxx_rh_32;
     let vir_phi_x = vr_psi_x * yaw_phi + vr_theta_b_x * pitch_phi;
     let m_r_vir_phi_x = p.m_r * vir_phi_x;
     let vir_delta_x = vr_psi_x * yaw_delta + vr_theta_b_x * pitch_delta;
     let m_r_vir_delta_x = p.m_r * vir_delta_x;
     let vir_theta_r_x = vr_psi_x * yaw_theta_r + vr_theta_r_x;
     let m_r_vir_theta_r_x = p.m_r * vir_theta_r_x;
-    let wir_phi_z = yaw_phi + sin_phi_pitch_phi;
+    let wir_phi_z = sin_phi_pitch_phi + yaw_phi;
     let wir_delta_z = yaw_delta + sin_phi_pitch_delta;
     let wir_theta_r_z = sin_phi + yaw_theta_r;
     let velr_x = phi_d * vir_phi_x + delta_d * vir_delta_x + theta_r_d * vir_theta_r_x;
@@ -481,7 +558,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let vib_theta_r_y = b_x * yaw_theta_r;
     let m_b_vib_theta_r_y = p.m_b * vib_theta_r_y;
     let wib_phi_y = wir_phi_y;
-    let wib_phi_z = yaw_phi + sin_phi_pitch_phi;
+    let wib_phi_z = sin_phi_pitch_phi + yaw_phi;
     let wib_delta_y = wir_delta_y;
     let wib_delta_z = yaw_delta + sin_phi_pitch_delta;
     let velb_x = phi_d * vib_phi_x + delta_d * vib_delta_x + theta_r_d * vib_theta_r_x;
@@ -505,7 +582,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let vih_theta_r_y = h_x * yaw_theta_r;
     let m_h_vih_theta_r_y = p.m_h * vih_theta_r_y;
     let wih_phi_y = wir_phi_y;
-    let wih_phi_z = yaw_phi + sin_phi_pitch_phi;
+    let wih_phi_z = sin_phi_pitch_phi + yaw_phi;
     let wih_delta_y = wir_delta_y + lam_y;
     let wih_delta_z = yaw_delta + sin_phi_pitch_delta + lam_z;
     let velh_x = phi_d * vih_phi_x + delta_d * vih_delta_x + theta_r_d * vih_theta_r_x;
@@ -531,7 +608,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let m_f_vif_theta_r_y = p.m_f * vif_theta_r_y;
     let wif_phi_x = 1.0 + rh_12 * spin_phi;
     let wif_phi_y = wir_phi_y + rh_22 * spin_phi;
-    let wif_phi_z = yaw_phi + sin_phi_pitch_phi + rh_32 * spin_phi;
+    let wif_phi_z = sin_phi_pitch_phi + yaw_phi + rh_32 * spin_phi;
     let wif_delta_x = rh_12 * spin_delta + lam_x;
     let wif_delta_y = wir_delta_y + rh_22 * spin_delta + lam_y;
     let wif_delta_z = yaw_delta + sin_phi_pitch_delta + rh_32 * spin_delta + lam_z;
@@ -565,24 +642,25 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let c_dt_rh_11 = p.c * dt_rh_11;
     let dt_rh_12 = sin_theta_b * dt_rs_32 + cos_theta_b * dt_rs_12 + rs_32 * cos_theta_b_theta_b_d
         - rs_12 * sin_theta_b_theta_b_d;
+    let dt_rh_12_over_n_f = dt_rh_12 * inv_n_f;
     let dt_rh_13 = sin_theta_b * dt_rs_33 + cos_theta_b * dt_rs_13 + rs_33 * cos_theta_b_theta_b_d
         - rs_13 * sin_theta_b_theta_b_d;
-    let dt_rh_21 = rb_21 * dt_rs_11
+    let dt_rh_21 = cos_phi_dt_rs_21
+        + rb_21 * dt_rs_11
         + rb_23 * dt_rs_31
         + rs_11 * dt_rb_21
         + rs_31 * dt_rb_23
-        + cos_phi_dt_rs_21
         - rs_21_phi_d_sin_phi;
     let c_dt_rh_21 = p.c * dt_rh_21;
     let dt_rh_22 = rb_21 * dt_rs_12 + rb_23 * dt_rs_32 + rs_12 * dt_rb_21 + rs_32 * dt_rb_23
         - cos_phi * delta_d_sin_delta
         - cos_delta * phi_d_sin_phi;
     let dt_rh_22_over_n_f = dt_rh_22 * inv_n_f;
-    let dt_rh_23 = rb_21 * dt_rs_13
+    let dt_rh_23 = cos_phi_dt_rs_23
+        + rb_21 * dt_rs_13
         + rb_23 * dt_rs_33
         + rs_13 * dt_rb_21
         + rs_33 * dt_rb_23
-        + cos_phi_dt_rs_23
         - rs_23_phi_d_sin_phi;
     let dt_rh_31 = sin_phi * dt_rs_21
         + rb_31 * dt_rs_11
@@ -591,11 +669,11 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         + rs_21 * phi_d_cos_phi
         + rs_31 * dt_rb_33;
     let c_dt_rh_31 = p.c * dt_rh_31;
-    let dt_rh_32 = rb_31 * dt_rs_12
+    let dt_rh_32 = cos_delta_phi_d_cos_phi
+        + rb_31 * dt_rs_12
         + rb_33 * dt_rs_32
         + rs_12 * dt_rb_31
         + rs_32 * dt_rb_33
-        + cos_delta_phi_d_cos_phi
         - sin_phi_delta_d_sin_delta;
     let dt_rh_33 = sin_phi * dt_rs_23
         + rb_31 * dt_rs_13
@@ -637,39 +715,38 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_f_y = dt_s_y - p.r_f * dt_rh_23 - c_dt_rh_21;
     let dt_f_z = dt_s_z - p.r_f * dt_rh_33 - c_dt_rh_31;
     let dt_n_f = dt_rh_12 * rh_12_over_n_f + heading_x * dt_rh_22;
+    let dt_n_f_over_n_f = dt_n_f * inv_n_f;
     let r_f_dt_n_f = p.r_f * dt_n_f;
     let dt_n_f_rh_22_over_n_f = heading_x * dt_n_f;
     let dt_n_f_rh_22_over_n_f_over_n_f = inv_n_f * dt_n_f_rh_22_over_n_f;
-    let rh_12_dt_n_f = rh_12 * dt_n_f;
-    let rh_12_dt_n_f_over_n_f = inv_n_f * rh_12_dt_n_f;
-    let dt_down_f_x = rh_32_over_n_f * rh_12_dt_n_f_over_n_f
-        - dt_rh_12 * rh_32_over_n_f
+    let dt_down_f_x = dt_n_f_over_n_f * rh_12_rh_32_over_n_f
+        - rh_32 * dt_rh_12_over_n_f
         - dt_rh_32 * rh_12_over_n_f;
     let r_f_dt_down_f_x = p.r_f * dt_down_f_x;
     let dt_down_f_y =
-        dt_n_f_rh_22_over_n_f * rh_32_over_n_f - dt_rh_22 * rh_32_over_n_f - heading_x * dt_rh_32;
+        rh_32 * dt_n_f_rh_22_over_n_f_over_n_f - rh_32 * dt_rh_22_over_n_f - heading_x * dt_rh_32;
     let r_f_dt_down_f_y = p.r_f * dt_down_f_y;
     let dt_dphi_rb_21 = cos_phi_cos_theta_b_theta_b_d - sin_theta_b_phi_d_sin_phi;
     let dt_dphi_rb_23 = cos_theta_b_phi_d_sin_phi + cos_phi_sin_theta_b_theta_b_d;
     let dt_dphi_rb_31 = sin_theta_b_phi_d_cos_phi + sin_phi_cos_theta_b_theta_b_d;
     let dt_dphi_rb_33 = sin_phi_sin_theta_b_theta_b_d - cos_theta_b_phi_d_cos_phi;
-    let dt_dphi_rh_22 = rs_12 * dt_dphi_rb_21
+    let dt_dphi_rh_22 = sin_phi_delta_d_sin_delta
+        + rs_12 * dt_dphi_rb_21
         + rs_32 * dt_dphi_rb_23
         + dphi_rb_21 * dt_rs_12
         + dphi_rb_23 * dt_rs_32
-        + sin_phi_delta_d_sin_delta
         - cos_delta_phi_d_cos_phi;
-    let dt_dphi_rh_31 = rs_11 * dt_dphi_rb_31
+    let dt_dphi_rh_31 = cos_phi_dt_rs_21
+        + rs_11 * dt_dphi_rb_31
         + rs_31 * dt_dphi_rb_33
         + dphi_rb_31 * dt_rs_11
         + dphi_rb_33 * dt_rs_31
-        + cos_phi_dt_rs_21
         - rs_21_phi_d_sin_phi;
-    let dt_dphi_rh_33 = rs_13 * dt_dphi_rb_31
+    let dt_dphi_rh_33 = cos_phi_dt_rs_23
+        + rs_13 * dt_dphi_rb_31
         + rs_33 * dt_dphi_rb_33
         + dphi_rb_31 * dt_rs_13
         + dphi_rb_33 * dt_rs_33
-        + cos_phi_dt_rs_23
         - rs_23_phi_d_sin_phi;
     let dt_dphi_s_z =
         p.w * dt_dphi_rb_31 + p.c * dt_dphi_rb_31 + p.r_r * dt_dphi_rb_33 + dt_vr_phi_z;
@@ -683,7 +760,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_dtheta_rb_33 = sin_theta_b_phi_d_sin_phi - cos_phi_cos_theta_b_theta_b_d;
     let dt_dtheta_rh_12 = cos_theta_b * dt_rs_32
         - sin_theta_b * dt_rs_12
-        - theta_b_d * cos_theta_b_rs_12
+        - rs_12 * cos_theta_b_theta_b_d
         - rs_32 * sin_theta_b_theta_b_d;
     let dt_dtheta_rh_22 = rs_12 * dt_dtheta_rb_21
         + rs_32 * dt_dtheta_rb_23
@@ -699,11 +776,11 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         + dtheta_rb_33 * dt_rs_33;
     let dt_dtheta_s_z = p.w * dt_dtheta_rb_31 + p.c * dt_dtheta_rb_31 + p.r_r * dt_dtheta_rb_33;
     let dt_dtheta_f_z = dt_dtheta_s_z - p.c * dt_dtheta_rh_31 - p.r_f * dt_dtheta_rh_33;
-    let dt_dtheta_n_f = dt_rh_12 * dtheta_rh_12_over_n_f
+    let dt_dtheta_n_f = heading_x * dt_dtheta_rh_22
         + dt_dtheta_rh_12 * rh_12_over_n_f
-        + heading_x * dt_dtheta_rh_22
+        + dtheta_rh_12 * dt_rh_12_over_n_f
         + dtheta_rh_22 * dt_rh_22_over_n_f
-        - rh_12_dt_n_f_over_n_f * dtheta_rh_12_over_n_f
+        - dtheta_rh_12_rh_12_over_n_f * dt_n_f_over_n_f
         - dtheta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
     let dt_dtheta_q_z = p.r_f * dt_dtheta_n_f + dt_dtheta_f_z;
     let dt_dtheta_q_z_over_dtheta_q_z = dt_dtheta_q_z * inv_dtheta_q_z;
@@ -735,11 +812,11 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         + ddelta_rs_23 * phi_d_cos_phi
         + ddelta_rs_33 * dt_rb_33;
     let dt_ddelta_f_z = -(p.c * dt_ddelta_rh_31 + p.r_f * dt_ddelta_rh_33);
-    let dt_ddelta_n_f = dt_rh_12 * ddelta_rh_12_over_n_f
-        + heading_x * dt_ddelta_rh_22
+    let dt_ddelta_n_f = heading_x * dt_ddelta_rh_22
         + dt_ddelta_rh_12 * rh_12_over_n_f
+        + ddelta_rh_12 * dt_rh_12_over_n_f
         + ddelta_rh_22 * dt_rh_22_over_n_f
-        - rh_12_dt_n_f_over_n_f * ddelta_rh_12_over_n_f
+        - ddelta_rh_12_rh_12_over_n_f * dt_n_f_over_n_f
         - ddelta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
     let dt_ddelta_q_z = p.r_f * dt_ddelta_n_f + dt_ddelta_f_z;
     let dt_vr_psi_x = -dt_vr_phi_z;
@@ -761,15 +838,15 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_vh_phi_y = dt_s_z + dt_vs_phi_y - dt_h_z;
     let dt_vh_phi_z = dt_h_y + dt_vs_phi_z - dt_s_y;
     let dt_vh_theta_b_x =
-        cos_phi * dt_h_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + dt_vs_theta_b_x + sin_phi_dt_s_y
+        cos_phi * dt_h_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + sin_phi_dt_s_y + dt_vs_theta_b_x
             - sin_phi * dt_h_y
+            - cos_phi_dt_s_z
             - h_y * phi_d_cos_phi
-            - h_z * phi_d_sin_phi
-            - cos_phi_dt_s_z;
+            - h_z * phi_d_sin_phi;
     let dt_vh_theta_b_y = sin_phi * dt_h_x + h_x * phi_d_cos_phi + dt_vs_theta_b_y
         - s_x_phi_d_cos_phi
         - sin_phi_dt_s_x;
-    let dt_vh_theta_b_z = h_x * phi_d_sin_phi + dt_vs_theta_b_z + cos_phi_dt_s_x
+    let dt_vh_theta_b_z = cos_phi_dt_s_x + h_x * phi_d_sin_phi + dt_vs_theta_b_z
         - cos_phi * dt_h_x
         - s_x_phi_d_sin_phi;
     let dt_vh_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_h_z + h_z * dt_lam_y
@@ -777,11 +854,11 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         - lam_y_dt_s_z
         - lam_z * dt_h_y
         - h_y * dt_lam_z;
-    let dt_vh_delta_y = s_z_dt_lam_x + lam_x_dt_s_z + lam_z * dt_h_x + h_x * dt_lam_z
-        - lam_z_dt_s_x
+    let dt_vh_delta_y = lam_x_dt_s_z + lam_z * dt_h_x + h_x * dt_lam_z + s_z_dt_lam_x
         - s_x_dt_lam_z
         - lam_x * dt_h_z
-        - h_z * dt_lam_x;
+        - h_z * dt_lam_x
+        - lam_z_dt_s_x;
     let dt_vh_delta_z = lam_y_dt_s_x + s_x_dt_lam_y + lam_x * dt_h_y + h_y * dt_lam_x
         - s_y_dt_lam_x
         - lam_x_dt_s_y
@@ -791,15 +868,15 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_vf_phi_y = dt_s_z + dt_vs_phi_y - dt_f_z;
     let dt_vf_phi_z = dt_f_y + dt_vs_phi_z - dt_s_y;
     let dt_vf_theta_b_x =
-        cos_phi * dt_f_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + dt_vs_theta_b_x + sin_phi_dt_s_y
+        cos_phi * dt_f_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + sin_phi_dt_s_y + dt_vs_theta_b_x
             - sin_phi * dt_f_y
+            - cos_phi_dt_s_z
             - f_y * phi_d_cos_phi
-            - f_z * phi_d_sin_phi
-            - cos_phi_dt_s_z;
+            - f_z * phi_d_sin_phi;
     let dt_vf_theta_b_y = sin_phi * dt_f_x + f_x * phi_d_cos_phi + dt_vs_theta_b_y
         - s_x_phi_d_cos_phi
         - sin_phi_dt_s_x;
-    let dt_vf_theta_b_z = f_x * phi_d_sin_phi + dt_vs_theta_b_z + cos_phi_dt_s_x
+    let dt_vf_theta_b_z = cos_phi_dt_s_x + f_x * phi_d_sin_phi + dt_vs_theta_b_z
         - cos_phi * dt_f_x
         - s_x_phi_d_sin_phi;
     let dt_vf_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_f_z + f_z * dt_lam_y
@@ -807,11 +884,11 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         - lam_y_dt_s_z
         - lam_z * dt_f_y
         - f_y * dt_lam_z;
-    let dt_vf_delta_y = s_z_dt_lam_x + lam_x_dt_s_z + lam_z * dt_f_x + f_x * dt_lam_z
-        - lam_z_dt_s_x
+    let dt_vf_delta_y = lam_x_dt_s_z + lam_z * dt_f_x + f_x * dt_lam_z + s_z_dt_lam_x
         - s_x_dt_lam_z
         - lam_x * dt_f_z
-        - f_z * dt_lam_x;
+        - f_z * dt_lam_x
+        - lam_z_dt_s_x;
     let dt_vf_delta_z = lam_y_dt_s_x + s_x_dt_lam_y + lam_x * dt_f_y + f_y * dt_lam_x
         - s_y_dt_lam_x
         - lam_x_dt_s_y
@@ -826,17 +903,16 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         - r_f_n_f * phi_d_sin_phi;
     let dt_vq_theta_b_y =
         sin_phi * r_f_dt_down_f_x + phi_d_cos_phi * r_f_down_f_x + dt_vf_theta_b_y;
-    let dt_vq_delta_x = dt_lam_y * r_f_n_f + lam_y * r_f_dt_n_f + dt_vf_delta_x
-        - dt_lam_z * r_f_down_f_y
-        - lam_z * r_f_dt_down_f_y;
-    let dt_vq_delta_y = dt_lam_z * r_f_down_f_x + lam_z * r_f_dt_down_f_x + dt_vf_delta_y
-        - dt_lam_x * r_f_n_f
-        - lam_x * r_f_dt_n_f;
+    let dt_vq_delta_x = lam_y * r_f_dt_n_f + dt_lam_y * r_f_n_f + dt_vf_delta_x
+        - lam_z * r_f_dt_down_f_y
+        - dt_lam_z * r_f_down_f_y;
+    let dt_vq_delta_y = lam_z * r_f_dt_down_f_x + dt_lam_z * r_f_down_f_x + dt_vf_delta_y
+        - lam_x * r_f_dt_n_f
+        - dt_lam_x * r_f_n_f;
     let dt_vq_theta_f_x =
-        dt_rh_22 * r_f_n_f + rh_22 * r_f_dt_n_f - dt_rh_32 * r_f_down_f_y - rh_32 * r_f_dt_down_f_y;
-    let dt_vq_theta_f_y = dt_rh_32 * r_f_down_f_x + rh_32 * r_f_dt_down_f_x
-        - p.r_f * rh_12_dt_n_f
-        - dt_rh_12 * r_f_n_f;
+        rh_22 * r_f_dt_n_f + dt_rh_22 * r_f_n_f - rh_32 * r_f_dt_down_f_y - dt_rh_32 * r_f_down_f_y;
+    let dt_vq_theta_f_y =
+        rh_32 * r_f_dt_down_f_x + dt_rh_32 * r_f_down_f_x - rh_12 * r_f_dt_n_f - dt_rh_12 * r_f_n_f;
     let dt_pitch_phi =
         dphi_q_z_over_dtheta_q_z * dt_dtheta_q_z_over_dtheta_q_z - dt_dphi_q_z * inv_dtheta_q_z;
     let sin_phi_dt_pitch_phi = sin_phi * dt_pitch_phi;
@@ -853,34 +929,34 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let vq_known_delta_x_dt_det_over_det_over_det = vq_known_delta_x * dt_det_over_det_over_det;
     let dt_vq_known_phi_x = vq_theta_b_x * dt_pitch_phi + pitch_phi * dt_vq_theta_b_x;
     let dt_vq_known_phi_y = vq_theta_b_y * dt_pitch_phi + pitch_phi * dt_vq_theta_b_y + dt_vq_phi_y;
-    let dt_yaw_phi = vq_theta_f_y_vq_known_phi_x * dt_det_over_det_over_det
-        + dt_vq_theta_f_x * vq_known_phi_y_over_det
+    let dt_yaw_phi = dt_vq_theta_f_x * vq_known_phi_y_over_det
         + dt_vq_known_phi_y * vq_theta_f_x_over_det
-        - dt_det_over_det_over_det * vq_theta_f_x_vq_known_phi_y
+        + vq_theta_f_y_vq_known_phi_x * dt_det_over_det_over_det
         - dt_vq_theta_f_y * vq_known_phi_x_over_det
-        - dt_vq_known_phi_x * vq_theta_f_y_over_det;
-    let dt_spin_phi = vq_psi_x_vq_known_phi_y * dt_det_over_det_over_det
+        - dt_vq_known_phi_x * vq_theta_f_y_over_det
+        - dt_det_over_det_over_det * vq_theta_f_x_vq_known_phi_y;
+    let dt_spin_phi = dt_vq_known_phi_x * vq_psi_y_over_det
+        + vq_psi_x_vq_known_phi_y * dt_det_over_det_over_det
         + dt_vq_psi_y * vq_known_phi_x_over_det
-        + dt_vq_known_phi_x * vq_psi_y_over_det
+        - dt_vq_known_phi_y * vq_psi_x_over_det
         - dt_det_over_det_over_det * vq_psi_y_vq_known_phi_x
-        - dt_vq_psi_x * vq_known_phi_y_over_det
-        - dt_vq_known_phi_y * vq_psi_x_over_det;
+        - dt_vq_psi_x * vq_known_phi_y_over_det;
     let dt_vq_known_delta_x =
-        vq_theta_b_x * dt_pitch_delta + pitch_delta * dt_vq_theta_b_x + dt_vq_delta_x;
+        dt_vq_delta_x + vq_theta_b_x * dt_pitch_delta + pitch_delta * dt_vq_theta_b_x;
     let dt_vq_known_delta_y =
-        vq_theta_b_y * dt_pitch_delta + pitch_delta * dt_vq_theta_b_y + dt_vq_delta_y;
-    let dt_yaw_delta = vq_theta_f_y * vq_known_delta_x_dt_det_over_det_over_det
-        + dt_vq_theta_f_x * vq_known_delta_y_over_det
+        dt_vq_delta_y + vq_theta_b_y * dt_pitch_delta + pitch_delta * dt_vq_theta_b_y;
+    let dt_yaw_delta = dt_vq_theta_f_x * vq_known_delta_y_over_det
+        + vq_theta_f_y * vq_known_delta_x_dt_det_over_det_over_det
         + dt_vq_known_delta_y * vq_theta_f_x_over_det
-        - vq_theta_f_x_vq_known_delta_y * dt_det_over_det_over_det
         - dt_vq_theta_f_y * vq_known_delta_x_over_det
-        - dt_vq_known_delta_x * vq_theta_f_y_over_det;
-    let dt_spin_delta = dt_det_over_det_over_det * vq_psi_x_vq_known_delta_y
+        - dt_vq_known_delta_x * vq_theta_f_y_over_det
+        - vq_theta_f_x_vq_known_delta_y * dt_det_over_det_over_det;
+    let dt_spin_delta = dt_vq_known_delta_x * vq_psi_y_over_det
+        + dt_det_over_det_over_det * vq_psi_x_vq_known_delta_y
         + dt_vq_psi_y * vq_known_delta_x_over_det
-        + dt_vq_known_delta_x * vq_psi_y_over_det
         - vq_psi_y * vq_known_delta_x_dt_det_over_det_over_det
-        - dt_vq_psi_x * vq_known_delta_y_over_det
-        - dt_vq_known_delta_y * vq_psi_x_over_det;
+        - dt_vq_known_delta_y * vq_psi_x_over_det
+        - dt_vq_psi_x * vq_known_delta_y_over_det;
     let dt_yaw_theta_r = dt_det_over_det_over_det * vr_theta_r_x_vq_theta_f_y
         - dt_vq_theta_f_y * vr_theta_r_x_over_det;
     let theta_r_d_dt_yaw_theta_r = theta_r_d * dt_yaw_theta_r;
@@ -891,10 +967,10 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         yaw_delta * dt_vr_psi_x + vr_psi_x * dt_yaw_delta + vr_theta_b_x * dt_pitch_delta;
     let dt_vir_theta_r_x = yaw_theta_r * dt_vr_psi_x + vr_psi_x * dt_yaw_theta_r;
     let dt_wir_phi_y = cos_phi_dt_pitch_phi - pitch_phi_phi_d_sin_phi;
-    let dt_wir_phi_z = pitch_phi_phi_d_cos_phi + sin_phi_dt_pitch_phi + dt_yaw_phi;
+    let dt_wir_phi_z = dt_yaw_phi + pitch_phi_phi_d_cos_phi + sin_phi_dt_pitch_phi;
     let dt_wir_delta_y = cos_phi_dt_pitch_delta - pitch_delta_phi_d_sin_phi;
-    let dt_wir_delta_z = pitch_delta_phi_d_cos_phi + sin_phi_dt_pitch_delta + dt_yaw_delta;
-    let dt_wir_theta_r_z = phi_d_cos_phi + dt_yaw_theta_r;
+    let dt_wir_delta_z = dt_yaw_delta + pitch_delta_phi_d_cos_phi + sin_phi_dt_pitch_delta;
+    let dt_wir_theta_r_z = dt_yaw_theta_r + phi_d_cos_phi;
     let dt_velr_x = phi_d * dt_vir_phi_x + delta_d * dt_vir_delta_x + theta_r_d * dt_vir_theta_r_x;
     let dt_velr_y = phi_d * dt_vr_phi_y;
     let dt_velr_z = phi_d * dt_vr_phi_z;
@@ -923,9 +999,9 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_vib_theta_r_x = yaw_theta_r * dt_vb_psi_x + vb_psi_x * dt_yaw_theta_r;
     let dt_vib_theta_r_y = yaw_theta_r * dt_b_x + b_x * dt_yaw_theta_r;
     let dt_wib_phi_y = cos_phi_dt_pitch_phi - pitch_phi_phi_d_sin_phi;
-    let dt_wib_phi_z = pitch_phi_phi_d_cos_phi + sin_phi_dt_pitch_phi + dt_yaw_phi;
+    let dt_wib_phi_z = dt_yaw_phi + pitch_phi_phi_d_cos_phi + sin_phi_dt_pitch_phi;
     let dt_wib_delta_y = cos_phi_dt_pitch_delta - pitch_delta_phi_d_sin_phi;
-    let dt_wib_delta_z = pitch_delta_phi_d_cos_phi + sin_phi_dt_pitch_delta + dt_yaw_delta;
+    let dt_wib_delta_z = dt_yaw_delta + pitch_delta_phi_d_cos_phi + sin_phi_dt_pitch_delta;
     let dt_velb_x = phi_d * dt_vib_phi_x + delta_d * dt_vib_delta_x + theta_r_d * dt_vib_theta_r_x;
     let dt_velb_y = phi_d * dt_vib_phi_y + delta_d * dt_vib_delta_y + theta_r_d * dt_vib_theta_r_y;
     let dt_velb_z = phi_d * dt_vib_phi_z + delta_d * dt_vib_delta_z;
@@ -943,8 +1019,8 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_vih_phi_z = pitch_phi * dt_vh_theta_b_z + dt_vh_phi_z + vh_theta_b_z * dt_pitch_phi;
     let dt_vih_delta_x = pitch_delta * dt_vh_theta_b_x
         + yaw_delta * dt_vh_psi_x
-        + dt_vh_delta_x
         + vh_psi_x * dt_yaw_delta
+        + dt_vh_delta_x
         + vh_theta_b_x * dt_pitch_delta;
     let dt_vih_delta_y = pitch_delta * dt_vh_theta_b_y
         + yaw_delta * dt_h_x
@@ -956,10 +1032,10 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_vih_theta_r_x = yaw_theta_r * dt_vh_psi_x + vh_psi_x * dt_yaw_theta_r;
     let dt_vih_theta_r_y = yaw_theta_r * dt_h_x + h_x * dt_yaw_theta_r;
     let dt_wih_phi_y = cos_phi_dt_pitch_phi - pitch_phi_phi_d_sin_phi;
-    let dt_wih_phi_z = pitch_phi_phi_d_cos_phi + sin_phi_dt_pitch_phi + dt_yaw_phi;
-    let dt_wih_delta_y = dt_lam_y + cos_phi_dt_pitch_delta - pitch_delta_phi_d_sin_phi;
+    let dt_wih_phi_z = dt_yaw_phi + pitch_phi_phi_d_cos_phi + sin_phi_dt_pitch_phi;
+    let dt_wih_delta_y = cos_phi_dt_pitch_delta + dt_lam_y - pitch_delta_phi_d_sin_phi;
     let dt_wih_delta_z =
-        pitch_delta_phi_d_cos_phi + dt_lam_z + sin_phi_dt_pitch_delta + dt_yaw_delta;
+        dt_yaw_delta + pitch_delta_phi_d_cos_phi + sin_phi_dt_pitch_delta + dt_lam_z;
     let dt_velh_x = phi_d * dt_vih_phi_x + delta_d * dt_vih_delta_x + theta_r_d * dt_vih_theta_r_x;
     let dt_velh_y = phi_d * dt_vih_phi_y + delta_d * dt_vih_delta_y + theta_r_d * dt_vih_theta_r_y;
     let dt_velh_z = phi_d * dt_vih_phi_z + delta_d * dt_vih_delta_z;
@@ -978,8 +1054,8 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_vif_phi_z = pitch_phi * dt_vf_theta_b_z + dt_vf_phi_z + vf_theta_b_z * dt_pitch_phi;
     let dt_vif_delta_x = pitch_delta * dt_vf_theta_b_x
         + yaw_delta * dt_vf_psi_x
-        + dt_vf_delta_x
         + vf_psi_x * dt_yaw_delta
+        + dt_vf_delta_x
         + vf_theta_b_x * dt_pitch_delta;
     let dt_vif_delta_y = pitch_delta * dt_vf_theta_b_y
         + yaw_delta * dt_f_x
@@ -993,24 +1069,24 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let dt_wif_phi_x = spin_phi * dt_rh_12 + rh_12 * dt_spin_phi;
     let dt_wif_phi_y =
         spin_phi * dt_rh_22 + cos_phi_dt_pitch_phi + rh_22 * dt_spin_phi - pitch_phi_phi_d_sin_phi;
-    let dt_wif_phi_z = spin_phi * dt_rh_32
+    let dt_wif_phi_z = dt_yaw_phi
+        + spin_phi * dt_rh_32
         + pitch_phi_phi_d_cos_phi
         + sin_phi_dt_pitch_phi
-        + rh_32 * dt_spin_phi
-        + dt_yaw_phi;
-    let dt_wif_delta_x = spin_delta * dt_rh_12 + dt_lam_x + rh_12 * dt_spin_delta;
+        + rh_32 * dt_spin_phi;
+    let dt_wif_delta_x = spin_delta * dt_rh_12 + rh_12 * dt_spin_delta + dt_lam_x;
     let dt_wif_delta_y =
-        spin_delta * dt_rh_22 + dt_lam_y + rh_22 * dt_spin_delta + cos_phi_dt_pitch_delta
+        spin_delta * dt_rh_22 + cos_phi_dt_pitch_delta + rh_22 * dt_spin_delta + dt_lam_y
             - pitch_delta_phi_d_sin_phi;
-    let dt_wif_delta_z = spin_delta * dt_rh_32
+    let dt_wif_delta_z = dt_yaw_delta
         + pitch_delta_phi_d_cos_phi
-        + dt_lam_z
-        + rh_32 * dt_spin_delta
+        + spin_delta * dt_rh_32
         + sin_phi_dt_pitch_delta
-        + dt_yaw_delta;
+        + rh_32 * dt_spin_delta
+        + dt_lam_z;
     let dt_wif_theta_r_x = spin_theta_r * dt_rh_12 + rh_12 * dt_spin_theta_r;
     let dt_wif_theta_r_y = spin_theta_r * dt_rh_22 + rh_22 * dt_spin_theta_r;
-    let dt_wif_theta_r_z = spin_theta_r * dt_rh_32 + rh_32 * dt_spin_theta_r + dt_yaw_theta_r;
+    let dt_wif_theta_r_z = dt_yaw_theta_r + spin_theta_r * dt_rh_32 + rh_32 * dt_spin_theta_r;
     let dt_velf_x = phi_d * dt_vif_phi_x + delta_d * dt_vif_delta_x + theta_r_d * dt_vif_theta_r_x;
     let dt_velf_y = phi_d * dt_vif_phi_y + delta_d * dt_vif_delta_y + theta_r_d * dt_vif_theta_r_y;
     let dt_velf_z = phi_d * dt_vif_phi_z + delta_d * dt_vif_delta_z;
@@ -1024,231 +1100,89 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let accr_y = dt_velr_y + psi_d * velr_x;
     let alphar_x = -psi_d * omegar_y;
     let alphar_y = dt_omegar_y + phi_d_psi_d;
-    let iwr_local_x = rb_21 * omegar_y + rb_31 * omegar_z + phi_d_cos_theta_b;
-    let iwr_local_y = sin_phi * omegar_z + cos_phi * omegar_y;
-    let iwr_local_z = rb_23 * omegar_y + rb_33 * omegar_z + phi_d_sin_theta_b;
-    let iwr_body_x = p.i_rxx * iwr_local_x;
-    let iwr_body_y = p.i_ryy * iwr_local_y;
-    let iwr_body_z = p.i_rxx * iwr_local_z;
-    let iwr_x = sin_theta_b * iwr_body_z + cos_theta_b * iwr_body_x;
-    let iwr_y = cos_phi * iwr_body_y + rb_21 * iwr_body_x + rb_23 * iwr_body_z;
-    let iwr_z = sin_phi * iwr_body_y + rb_31 * iwr_body_x + rb_33 * iwr_body_z;
-    let iar_local_x = cos_theta_b * alphar_x + rb_21 * alphar_y + rb_31 * dt_omegar_z;
-    let iar_local_y = sin_phi * dt_omegar_z + cos_phi * alphar_y;
-    let iar_local_z = sin_theta_b * alphar_x + rb_23 * alphar_y + rb_33 * dt_omegar_z;
-    let iar_body_x = p.i_rxx * iar_local_x;
-    let iar_body_y = p.i_ryy * iar_local_y;
-    let iar_body_z = p.i_rxx * iar_local_z;
-    let iar_x = sin_theta_b * iar_body_z + cos_theta_b * iar_body_x;
-    let iar_y = cos_phi * iar_body_y + rb_21 * iar_body_x + rb_23 * iar_body_z;
-    let iar_z = sin_phi * iar_body_y + rb_31 * iar_body_x + rb_33 * iar_body_z;
+    let iwr_x = p.i_rxx * phi_d;
+    let iwr_y = i_r_22 * omegar_y + i_r_23 * omegar_z;
+    let iwr_z = i_r_23 * omegar_y + i_r_33 * omegar_z;
+    let iar_x = p.i_rxx * alphar_x;
+    let iar_y = i_r_22 * alphar_y + i_r_23 * dt_omegar_z;
+    let iar_z = i_r_23 * alphar_y + i_r_33 * dt_omegar_z;
     let hdotr_x = omegar_y * iwr_z + iar_x - omegar_z * iwr_y;
     let hdotr_y = omegar_z * iwr_x + iar_y - phi_d * iwr_z;
     let hdotr_z = phi_d * iwr_y + iar_z - omegar_y * iwr_x;
-    let iwr_phi_local_x = cos_theta_b + rb_21 * wir_phi_y + rb_31 * wir_phi_z;
-    let iwr_phi_local_y = sin_phi * wir_phi_z + cos_phi * wir_phi_y;
-    let iwr_phi_local_z = sin_theta_b + rb_23 * wir_phi_y + rb_33 * wir_phi_z;
-    let iwr_phi_body_x = p.i_rxx * iwr_phi_local_x;
-    let iwr_phi_body_y = p.i_ryy * iwr_phi_local_y;
-    let iwr_phi_body_z = p.i_rxx * iwr_phi_local_z;
-    let iwr_phi_x = sin_theta_b * iwr_phi_body_z + cos_theta_b * iwr_phi_body_x;
-    let iwr_phi_y = cos_phi * iwr_phi_body_y + rb_21 * iwr_phi_body_x + rb_23 * iwr_phi_body_z;
-    let iwr_phi_z = sin_phi * iwr_phi_body_y + rb_31 * iwr_phi_body_x + rb_33 * iwr_phi_body_z;
-    let iwr_delta_local_x = rb_21 * wir_delta_y + rb_31 * wir_delta_z;
-    let iwr_delta_local_y = sin_phi * wir_delta_z + cos_phi * wir_delta_y;
-    let iwr_delta_local_z = rb_23 * wir_delta_y + rb_33 * wir_delta_z;
-    let iwr_delta_body_x = p.i_rxx * iwr_delta_local_x;
-    let iwr_delta_body_y = p.i_ryy * iwr_delta_local_y;
-    let iwr_delta_body_z = p.i_rxx * iwr_delta_local_z;
-    let iwr_delta_x = sin_theta_b * iwr_delta_body_z + cos_theta_b * iwr_delta_body_x;
-    let iwr_delta_y =
-        cos_phi * iwr_delta_body_y + rb_21 * iwr_delta_body_x + rb_23 * iwr_delta_body_z;
-    let iwr_delta_z =
-        sin_phi * iwr_delta_body_y + rb_31 * iwr_delta_body_x + rb_33 * iwr_delta_body_z;
-    let iwr_theta_r_local_x = cos_phi * rb_21 + rb_31 * wir_theta_r_z;
-    let iwr_theta_r_local_y = sin_phi * wir_theta_r_z + cos_phi.powi(2);
-    let iwr_theta_r_local_z = cos_phi * rb_23 + rb_33 * wir_theta_r_z;
-    let iwr_theta_r_body_x = p.i_rxx * iwr_theta_r_local_x;
-    let iwr_theta_r_body_y = p.i_ryy * iwr_theta_r_local_y;
-    let iwr_theta_r_body_z = p.i_rxx * iwr_theta_r_local_z;
-    let iwr_theta_r_x = sin_theta_b * iwr_theta_r_body_z + cos_theta_b * iwr_theta_r_body_x;
-    let iwr_theta_r_y =
-        cos_phi * iwr_theta_r_body_y + rb_21 * iwr_theta_r_body_x + rb_23 * iwr_theta_r_body_z;
-    let iwr_theta_r_z =
-        sin_phi * iwr_theta_r_body_y + rb_31 * iwr_theta_r_body_x + rb_33 * iwr_theta_r_body_z;
+    let iwr_phi_y = i_r_22 * wir_phi_y + i_r_23 * wir_phi_z;
+    let iwr_phi_z = i_r_23 * wir_phi_y + i_r_33 * wir_phi_z;
+    let iwr_delta_y = i_r_22 * wir_delta_y + i_r_23 * wir_delta_z;
+    let iwr_delta_z = i_r_23 * wir_delta_y + i_r_33 * wir_delta_z;
+    let iwr_theta_r_y = cos_phi * i_r_22 + i_r_23 * wir_theta_r_z;
+    let iwr_theta_r_z = cos_phi * i_r_23 + i_r_33 * wir_theta_r_z;
     let accb_x = dt_velb_x - psi_d * velb_y;
-    let accb_y = dt_velb_y + psi_d * velb_x;
+    let accb_y = psi_d * velb_x + dt_velb_y;
     let alphab_x = -psi_d * omegab_y;
     let alphab_y = dt_omegab_y + phi_d_psi_d;
-    let iwb_local_x = rb_21 * omegab_y + rb_31 * omegab_z + phi_d_cos_theta_b;
-    let iwb_local_y = sin_phi * omegab_z + cos_phi * omegab_y;
-    let iwb_local_z = rb_23 * omegab_y + rb_33 * omegab_z + phi_d_sin_theta_b;
-    let iwb_body_x = p.i_bxx * iwb_local_x + p.i_bxz * iwb_local_z;
-    let iwb_body_y = p.i_byy * iwb_local_y;
-    let iwb_body_z = p.i_bzz * iwb_local_z + p.i_bxz * iwb_local_x;
-    let iwb_x = sin_theta_b * iwb_body_z + cos_theta_b * iwb_body_x;
-    let iwb_y = cos_phi * iwb_body_y + rb_21 * iwb_body_x + rb_23 * iwb_body_z;
-    let iwb_z = sin_phi * iwb_body_y + rb_31 * iwb_body_x + rb_33 * iwb_body_z;
-    let iab_local_x = cos_theta_b * alphab_x + rb_21 * alphab_y + rb_31 * dt_omegab_z;
-    let iab_local_y = sin_phi * dt_omegab_z + cos_phi * alphab_y;
-    let iab_local_z = sin_theta_b * alphab_x + rb_23 * alphab_y + rb_33 * dt_omegab_z;
-    let iab_body_x = p.i_bxx * iab_local_x + p.i_bxz * iab_local_z;
-    let iab_body_y = p.i_byy * iab_local_y;
-    let iab_body_z = p.i_bzz * iab_local_z + p.i_bxz * iab_local_x;
-    let iab_x = sin_theta_b * iab_body_z + cos_theta_b * iab_body_x;
-    let iab_y = cos_phi * iab_body_y + rb_21 * iab_body_x + rb_23 * iab_body_z;
-    let iab_z = sin_phi * iab_body_y + rb_31 * iab_body_x + rb_33 * iab_body_z;
+    let iwb_x = phi_d * i_b_11 + i_b_12 * omegab_y + i_b_13 * omegab_z;
+    let iwb_y = phi_d * i_b_12 + i_b_22 * omegab_y + i_b_23 * omegab_z;
+    let iwb_z = phi_d * i_b_13 + i_b_23 * omegab_y + i_b_33 * omegab_z;
+    let iab_x = i_b_11 * alphab_x + i_b_12 * alphab_y + i_b_13 * dt_omegab_z;
+    let iab_y = i_b_12 * alphab_x + i_b_22 * alphab_y + i_b_23 * dt_omegab_z;
+    let iab_z = i_b_13 * alphab_x + i_b_23 * alphab_y + i_b_33 * dt_omegab_z;
     let hdotb_x = omegab_y * iwb_z + iab_x - omegab_z * iwb_y;
     let hdotb_y = omegab_z * iwb_x + iab_y - phi_d * iwb_z;
     let hdotb_z = phi_d * iwb_y + iab_z - omegab_y * iwb_x;
-    let iwb_phi_local_x = cos_theta_b + rb_21 * wib_phi_y + rb_31 * wib_phi_z;
-    let iwb_phi_local_y = sin_phi * wib_phi_z + cos_phi * wib_phi_y;
-    let iwb_phi_local_z = sin_theta_b + rb_23 * wib_phi_y + rb_33 * wib_phi_z;
-    let iwb_phi_body_x = p.i_bxx * iwb_phi_local_x + p.i_bxz * iwb_phi_local_z;
-    let iwb_phi_body_y = p.i_byy * iwb_phi_local_y;
-    let iwb_phi_body_z = p.i_bzz * iwb_phi_local_z + p.i_bxz * iwb_phi_local_x;
-    let iwb_phi_x = sin_theta_b * iwb_phi_body_z + cos_theta_b * iwb_phi_body_x;
-    let iwb_phi_y = cos_phi * iwb_phi_body_y + rb_21 * iwb_phi_body_x + rb_23 * iwb_phi_body_z;
-    let iwb_phi_z = sin_phi * iwb_phi_body_y + rb_31 * iwb_phi_body_x + rb_33 * iwb_phi_body_z;
-    let iwb_delta_local_x = rb_21 * wib_delta_y + rb_31 * wib_delta_z;
-    let iwb_delta_local_y = sin_phi * wib_delta_z + cos_phi * wib_delta_y;
-    let iwb_delta_local_z = rb_23 * wib_delta_y + rb_33 * wib_delta_z;
-    let iwb_delta_body_x = p.i_bxx * iwb_delta_local_x + p.i_bxz * iwb_delta_local_z;
-    let iwb_delta_body_y = p.i_byy * iwb_delta_local_y;
-    let iwb_delta_body_z = p.i_bzz * iwb_delta_local_z + p.i_bxz * iwb_delta_local_x;
-    let iwb_delta_x = sin_theta_b * iwb_delta_body_z + cos_theta_b * iwb_delta_body_x;
-    let iwb_delta_y =
-        cos_phi * iwb_delta_body_y + rb_21 * iwb_delta_body_x + rb_23 * iwb_delta_body_z;
-    let iwb_delta_z =
-        sin_phi * iwb_delta_body_y + rb_31 * iwb_delta_body_x + rb_33 * iwb_delta_body_z;
-    let iwb_theta_r_local_x = rb_31 * yaw_theta_r;
-    let iwb_theta_r_local_y = sin_phi * yaw_theta_r;
-    let iwb_theta_r_local_z = rb_33 * yaw_theta_r;
-    let iwb_theta_r_body_x = p.i_bxx * iwb_theta_r_local_x + p.i_bxz * iwb_theta_r_local_z;
-    let iwb_theta_r_body_y = p.i_byy * iwb_theta_r_local_y;
-    let iwb_theta_r_body_z = p.i_bzz * iwb_theta_r_local_z + p.i_bxz * iwb_theta_r_local_x;
-    let iwb_theta_r_x = sin_theta_b * iwb_theta_r_body_z + cos_theta_b * iwb_theta_r_body_x;
-    let iwb_theta_r_y =
-        cos_phi * iwb_theta_r_body_y + rb_21 * iwb_theta_r_body_x + rb_23 * iwb_theta_r_body_z;
-    let iwb_theta_r_z =
-        sin_phi * iwb_theta_r_body_y + rb_31 * iwb_theta_r_body_x + rb_33 * iwb_theta_r_body_z;
+    let iwb_phi_x = i_b_11 + i_b_12 * wib_phi_y + i_b_13 * wib_phi_z;
+    let iwb_phi_y = i_b_12 + i_b_22 * wib_phi_y + i_b_23 * wib_phi_z;
+    let iwb_phi_z = i_b_13 + i_b_23 * wib_phi_y + i_b_33 * wib_phi_z;
+    let iwb_delta_x = i_b_12 * wib_delta_y + i_b_13 * wib_delta_z;
+    let iwb_delta_y = i_b_22 * wib_delta_y + i_b_23 * wib_delta_z;
+    let iwb_delta_z = i_b_23 * wib_delta_y + i_b_33 * wib_delta_z;
+    let iwb_theta_r_x = yaw_theta_r * i_b_13;
+    let iwb_theta_r_y = yaw_theta_r * i_b_23;
+    let iwb_theta_r_z = yaw_theta_r * i_b_33;
     let acch_x = dt_velh_x - psi_d * velh_y;
     let acch_y = psi_d * velh_x + dt_velh_y;
     let alphah_x = dt_omegah_x - psi_d * omegah_y;
     let alphah_y = psi_d * omegah_x + dt_omegah_y;
-    let iwh_local_x = rh_11 * omegah_x + rh_21 * omegah_y + rh_31 * omegah_z;
-    let iwh_local_y = rh_12 * omegah_x + rh_22 * omegah_y + rh_32 * omegah_z;
-    let iwh_local_z = rh_13 * omegah_x + rh_23 * omegah_y + rh_33 * omegah_z;
-    let iwh_body_x = p.i_hxx * iwh_local_x + p.i_hxz * iwh_local_z;
-    let iwh_body_y = p.i_hyy * iwh_local_y;
-    let iwh_body_z = p.i_hzz * iwh_local_z + p.i_hxz * iwh_local_x;
-    let iwh_x = rh_11 * iwh_body_x + rh_12 * iwh_body_y + rh_13 * iwh_body_z;
-    let iwh_y = rh_21 * iwh_body_x + rh_22 * iwh_body_y + rh_23 * iwh_body_z;
-    let iwh_z = rh_31 * iwh_body_x + rh_32 * iwh_body_y + rh_33 * iwh_body_z;
-    let iah_local_x = rh_11 * alphah_x + rh_21 * alphah_y + rh_31 * dt_omegah_z;
-    let iah_local_y = rh_12 * alphah_x + rh_22 * alphah_y + rh_32 * dt_omegah_z;
-    let iah_local_z = rh_13 * alphah_x + rh_23 * alphah_y + rh_33 * dt_omegah_z;
-    let iah_body_x = p.i_hxx * iah_local_x + p.i_hxz * iah_local_z;
-    let iah_body_y = p.i_hyy * iah_local_y;
-    let iah_body_z = p.i_hzz * iah_local_z + p.i_hxz * iah_local_x;
-    let iah_x = rh_11 * iah_body_x + rh_12 * iah_body_y + rh_13 * iah_body_z;
-    let iah_y = rh_21 * iah_body_x + rh_22 * iah_body_y + rh_23 * iah_body_z;
-    let iah_z = rh_31 * iah_body_x + rh_32 * iah_body_y + rh_33 * iah_body_z;
+    let iwh_x = i_h_11 * omegah_x + i_h_12 * omegah_y + i_h_13 * omegah_z;
+    let iwh_y = i_h_12 * omegah_x + i_h_22 * omegah_y + i_h_23 * omegah_z;
+    let iwh_z = i_h_13 * omegah_x + i_h_23 * omegah_y + i_h_33 * omegah_z;
+    let iah_x = i_h_11 * alphah_x + i_h_12 * alphah_y + i_h_13 * dt_omegah_z;
+    let iah_y = i_h_12 * alphah_x + i_h_22 * alphah_y + i_h_23 * dt_omegah_z;
+    let iah_z = i_h_13 * alphah_x + i_h_23 * alphah_y + i_h_33 * dt_omegah_z;
     let hdoth_x = omegah_y * iwh_z + iah_x - omegah_z * iwh_y;
     let hdoth_y = omegah_z * iwh_x + iah_y - omegah_x * iwh_z;
     let hdoth_z = omegah_x * iwh_y + iah_z - omegah_y * iwh_x;
-    let iwh_phi_local_x = rh_11 + rh_21 * wih_phi_y + rh_31 * wih_phi_z;
-    let iwh_phi_local_y = rh_12 + rh_22 * wih_phi_y + rh_32 * wih_phi_z;
-    let iwh_phi_local_z = rh_13 + rh_23 * wih_phi_y + rh_33 * wih_phi_z;
-    let iwh_phi_body_x = p.i_hxx * iwh_phi_local_x + p.i_hxz * iwh_phi_local_z;
-    let iwh_phi_body_y = p.i_hyy * iwh_phi_local_y;
-    let iwh_phi_body_z = p.i_hzz * iwh_phi_local_z + p.i_hxz * iwh_phi_local_x;
-    let iwh_phi_x = rh_11 * iwh_phi_body_x + rh_12 * iwh_phi_body_y + rh_13 * iwh_phi_body_z;
-    let iwh_phi_y = rh_21 * iwh_phi_body_x + rh_22 * iwh_phi_body_y + rh_23 * iwh_phi_body_z;
-    let iwh_phi_z = rh_31 * iwh_phi_body_x + rh_32 * iwh_phi_body_y + rh_33 * iwh_phi_body_z;
-    let iwh_delta_local_x = rh_11 * lam_x + rh_21 * wih_delta_y + rh_31 * wih_delta_z;
-    let iwh_delta_local_y = rh_12 * lam_x + rh_22 * wih_delta_y + rh_32 * wih_delta_z;
-    let iwh_delta_local_z = rh_13 * lam_x + rh_23 * wih_delta_y + rh_33 * wih_delta_z;
-    let iwh_delta_body_x = p.i_hxx * iwh_delta_local_x + p.i_hxz * iwh_delta_local_z;
-    let iwh_delta_body_y = p.i_hyy * iwh_delta_local_y;
-    let iwh_delta_body_z = p.i_hzz * iwh_delta_local_z + p.i_hxz * iwh_delta_local_x;
-    let iwh_delta_x =
-        rh_11 * iwh_delta_body_x + rh_12 * iwh_delta_body_y + rh_13 * iwh_delta_body_z;
-    let iwh_delta_y =
-        rh_21 * iwh_delta_body_x + rh_22 * iwh_delta_body_y + rh_23 * iwh_delta_body_z;
-    let iwh_delta_z =
-        rh_31 * iwh_delta_body_x + rh_32 * iwh_delta_body_y + rh_33 * iwh_delta_body_z;
-    let iwh_theta_r_local_x = rh_31 * yaw_theta_r;
-    let iwh_theta_r_local_y = rh_32 * yaw_theta_r;
-    let iwh_theta_r_local_z = rh_33 * yaw_theta_r;
-    let iwh_theta_r_body_x = p.i_hxx * iwh_theta_r_local_x + p.i_hxz * iwh_theta_r_local_z;
-    let iwh_theta_r_body_y = p.i_hyy * iwh_theta_r_local_y;
-    let iwh_theta_r_body_z = p.i_hzz * iwh_theta_r_local_z + p.i_hxz * iwh_theta_r_local_x;
-    let iwh_theta_r_x =
-        rh_11 * iwh_theta_r_body_x + rh_12 * iwh_theta_r_body_y + rh_13 * iwh_theta_r_body_z;
-    let iwh_theta_r_y =
-        rh_21 * iwh_theta_r_body_x + rh_22 * iwh_theta_r_body_y + rh_23 * iwh_theta_r_body_z;
-    let iwh_theta_r_z =
-        rh_31 * iwh_theta_r_body_x + rh_32 * iwh_theta_r_body_y + rh_33 * iwh_theta_r_body_z;
+    let iwh_phi_x = i_h_11 + i_h_12 * wih_phi_y + i_h_13 * wih_phi_z;
+    let iwh_phi_y = i_h_12 + i_h_22 * wih_phi_y + i_h_23 * wih_phi_z;
+    let iwh_phi_z = i_h_13 + i_h_23 * wih_phi_y + i_h_33 * wih_phi_z;
+    let iwh_delta_x = i_h_12 * wih_delta_y + i_h_13 * wih_delta_z + lam_x * i_h_11;
+    let iwh_delta_y = i_h_22 * wih_delta_y + i_h_23 * wih_delta_z + lam_x * i_h_12;
+    let iwh_delta_z = i_h_23 * wih_delta_y + i_h_33 * wih_delta_z + lam_x * i_h_13;
+    let iwh_theta_r_x = yaw_theta_r * i_h_13;
+    let iwh_theta_r_y = yaw_theta_r * i_h_23;
+    let iwh_theta_r_z = yaw_theta_r * i_h_33;
     let accf_x = dt_velf_x - psi_d * velf_y;
     let accf_y = psi_d * velf_x + dt_velf_y;
     let alphaf_x = dt_omegaf_x - psi_d * omegaf_y;
     let alphaf_y = psi_d * omegaf_x + dt_omegaf_y;
-    let iwf_local_x = rh_11 * omegaf_x + rh_21 * omegaf_y + rh_31 * omegaf_z;
-    let iwf_local_y = rh_12 * omegaf_x + rh_22 * omegaf_y + rh_32 * omegaf_z;
-    let iwf_local_z = rh_13 * omegaf_x + rh_23 * omegaf_y + rh_33 * omegaf_z;
-    let iwf_body_x = p.i_fxx * iwf_local_x;
-    let iwf_body_y = p.i_fyy * iwf_local_y;
-    let iwf_body_z = p.i_fxx * iwf_local_z;
-    let iwf_x = rh_11 * iwf_body_x + rh_12 * iwf_body_y + rh_13 * iwf_body_z;
-    let iwf_y = rh_21 * iwf_body_x + rh_22 * iwf_body_y + rh_23 * iwf_body_z;
-    let iwf_z = rh_31 * iwf_body_x + rh_32 * iwf_body_y + rh_33 * iwf_body_z;
-    let iaf_local_x = rh_11 * alphaf_x + rh_21 * alphaf_y + rh_31 * dt_omegaf_z;
-    let iaf_local_y = rh_12 * alphaf_x + rh_22 * alphaf_y + rh_32 * dt_omegaf_z;
-    let iaf_local_z = rh_13 * alphaf_x + rh_23 * alphaf_y + rh_33 * dt_omegaf_z;
-    let iaf_body_x = p.i_fxx * iaf_local_x;
-    let iaf_body_y = p.i_fyy * iaf_local_y;
-    let iaf_body_z = p.i_fxx * iaf_local_z;
-    let iaf_x = rh_11 * iaf_body_x + rh_12 * iaf_body_y + rh_13 * iaf_body_z;
-    let iaf_y = rh_21 * iaf_body_x + rh_22 * iaf_body_y + rh_23 * iaf_body_z;
-    let iaf_z = rh_31 * iaf_body_x + rh_32 * iaf_body_y + rh_33 * iaf_body_z;
+    let iwf_x = i_f_11 * omegaf_x + i_f_12 * omegaf_y + i_f_13 * omegaf_z;
+    let iwf_y = i_f_12 * omegaf_x + i_f_22 * omegaf_y + i_f_23 * omegaf_z;
+    let iwf_z = i_f_13 * omegaf_x + i_f_23 * omegaf_y + i_f_33 * omegaf_z;
+    let iaf_x = i_f_11 * alphaf_x + i_f_12 * alphaf_y + i_f_13 * dt_omegaf_z;
+    let iaf_y = i_f_12 * alphaf_x + i_f_22 * alphaf_y + i_f_23 * dt_omegaf_z;
+    let iaf_z = i_f_13 * alphaf_x + i_f_23 * alphaf_y + i_f_33 * dt_omegaf_z;
     let hdotf_x = omegaf_y * iwf_z + iaf_x - omegaf_z * iwf_y;
     let hdotf_y = omegaf_z * iwf_x + iaf_y - omegaf_x * iwf_z;
     let hdotf_z = omegaf_x * iwf_y + iaf_z - omegaf_y * iwf_x;
-    let iwf_phi_local_x = rh_11 * wif_phi_x + rh_21 * wif_phi_y + rh_31 * wif_phi_z;
-    let iwf_phi_local_y = rh_12 * wif_phi_x + rh_22 * wif_phi_y + rh_32 * wif_phi_z;
-    let iwf_phi_local_z = rh_13 * wif_phi_x + rh_23 * wif_phi_y + rh_33 * wif_phi_z;
-    let iwf_phi_body_x = p.i_fxx * iwf_phi_local_x;
-    let iwf_phi_body_y = p.i_fyy * iwf_phi_local_y;
-    let iwf_phi_body_z = p.i_fxx * iwf_phi_local_z;
-    let iwf_phi_x = rh_11 * iwf_phi_body_x + rh_12 * iwf_phi_body_y + rh_13 * iwf_phi_body_z;
-    let iwf_phi_y = rh_21 * iwf_phi_body_x + rh_22 * iwf_phi_body_y + rh_23 * iwf_phi_body_z;
-    let iwf_phi_z = rh_31 * iwf_phi_body_x + rh_32 * iwf_phi_body_y + rh_33 * iwf_phi_body_z;
-    let iwf_delta_local_x = rh_11 * wif_delta_x + rh_21 * wif_delta_y + rh_31 * wif_delta_z;
-    let iwf_delta_local_y = rh_12 * wif_delta_x + rh_22 * wif_delta_y + rh_32 * wif_delta_z;
-    let iwf_delta_local_z = rh_13 * wif_delta_x + rh_23 * wif_delta_y + rh_33 * wif_delta_z;
-    let iwf_delta_body_x = p.i_fxx * iwf_delta_local_x;
-    let iwf_delta_body_y = p.i_fyy * iwf_delta_local_y;
-    let iwf_delta_body_z = p.i_fxx * iwf_delta_local_z;
-    let iwf_delta_x =
-        rh_11 * iwf_delta_body_x + rh_12 * iwf_delta_body_y + rh_13 * iwf_delta_body_z;
-    let iwf_delta_y =
-        rh_21 * iwf_delta_body_x + rh_22 * iwf_delta_body_y + rh_23 * iwf_delta_body_z;
-    let iwf_delta_z =
-        rh_31 * iwf_delta_body_x + rh_32 * iwf_delta_body_y + rh_33 * iwf_delta_body_z;
-    let iwf_theta_r_local_x = rh_11 * wif_theta_r_x + rh_21 * wif_theta_r_y + rh_31 * wif_theta_r_z;
-    let iwf_theta_r_local_y = rh_12 * wif_theta_r_x + rh_22 * wif_theta_r_y + rh_32 * wif_theta_r_z;
-    let iwf_theta_r_local_z = rh_13 * wif_theta_r_x + rh_23 * wif_theta_r_y + rh_33 * wif_theta_r_z;
-    let iwf_theta_r_body_x = p.i_fxx * iwf_theta_r_local_x;
-    let iwf_theta_r_body_y = p.i_fyy * iwf_theta_r_local_y;
-    let iwf_theta_r_body_z = p.i_fxx * iwf_theta_r_local_z;
-    let iwf_theta_r_x =
-        rh_11 * iwf_theta_r_body_x + rh_12 * iwf_theta_r_body_y + rh_13 * iwf_theta_r_body_z;
-    let iwf_theta_r_y =
-        rh_21 * iwf_theta_r_body_x + rh_22 * iwf_theta_r_body_y + rh_23 * iwf_theta_r_body_z;
-    let iwf_theta_r_z =
-        rh_31 * iwf_theta_r_body_x + rh_32 * iwf_theta_r_body_y + rh_33 * iwf_theta_r_body_z;
-    let m11 = vir_phi_x * m_r_vir_phi_x
+    let iwf_phi_x = i_f_11 * wif_phi_x + i_f_12 * wif_phi_y + i_f_13 * wif_phi_z;
+    let iwf_phi_y = i_f_12 * wif_phi_x + i_f_22 * wif_phi_y + i_f_23 * wif_phi_z;
+    let iwf_phi_z = i_f_13 * wif_phi_x + i_f_23 * wif_phi_y + i_f_33 * wif_phi_z;
+    let iwf_delta_x = i_f_11 * wif_delta_x + i_f_12 * wif_delta_y + i_f_13 * wif_delta_z;
+    let iwf_delta_y = i_f_12 * wif_delta_x + i_f_22 * wif_delta_y + i_f_23 * wif_delta_z;
+    let iwf_delta_z = i_f_13 * wif_delta_x + i_f_23 * wif_delta_y + i_f_33 * wif_delta_z;
+    let iwf_theta_r_x = i_f_11 * wif_theta_r_x + i_f_12 * wif_theta_r_y + i_f_13 * wif_theta_r_z;
+    let iwf_theta_r_y = i_f_12 * wif_theta_r_x + i_f_22 * wif_theta_r_y + i_f_23 * wif_theta_r_z;
+    let iwf_theta_r_z = i_f_13 * wif_theta_r_x + i_f_23 * wif_theta_r_y + i_f_33 * wif_theta_r_z;
+    let m11 = p.i_rxx
+        + vir_phi_x * m_r_vir_phi_x
         + wir_phi_y * iwr_phi_y
         + wir_phi_z * iwr_phi_z
         + vib_phi_x * m_b_vib_phi_x
@@ -1267,7 +1201,6 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         + wif_phi_x * iwf_phi_x
         + wif_phi_y * iwf_phi_y
         + wif_phi_z * iwf_phi_z
-        + iwr_phi_x
         + iwb_phi_x
         + iwh_phi_x
         + vr_phi_y * m_r_vr_phi_y
@@ -1291,7 +1224,6 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         + wif_phi_x * iwf_delta_x
         + wif_phi_y * iwf_delta_y
         + wif_phi_z * iwf_delta_z
-        + iwr_delta_x
         + iwb_delta_x
         + iwh_delta_x;
     let m13 = vir_theta_r_x * m_r_vir_phi_x
@@ -1310,7 +1242,6 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         + wif_phi_x * iwf_theta_r_x
         + wif_phi_y * iwf_theta_r_y
         + wif_phi_z * iwf_theta_r_z
-        + iwr_theta_r_x
         + iwb_theta_r_x
         + iwh_theta_r_x;
     let m22 = vir_delta_x * m_r_vir_delta_x
@@ -1364,10 +1295,10 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         + wif_theta_r_x * iwf_theta_r_x
         + wif_theta_r_y * iwf_theta_r_y
         + wif_theta_r_z * iwf_theta_r_z;
-    let f1 = p.g * m_r_vr_phi_z
-        + p.g * m_b_vib_phi_z
+    let f1 = p.g * m_b_vib_phi_z
         + p.g * m_h_vih_phi_z
         + p.g * m_f_vif_phi_z
+        + p.g * m_r_vr_phi_z
         + t_phi
         - dt_velr_z * m_r_vr_phi_z
         - dt_velb_z * m_b_vib_phi_z
@@ -1381,12 +1312,12 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         - accr_y * m_r_vr_phi_y
         - wih_phi_y * hdoth_y
         - wih_phi_z * hdoth_z
-        - wif_phi_x * hdotf_x
-        - wif_phi_y * hdotf_y
         - hdotr_x
-        - wif_phi_z * hdotf_z
         - accb_x * m_b_vib_phi_x
         - accb_y * m_b_vib_phi_y
+        - wif_phi_x * hdotf_x
+        - wif_phi_y * hdotf_y
+        - wif_phi_z * hdotf_z
         - hdotb_x
         - acch_x * m_h_vih_phi_x
         - acch_y * m_h_vih_phi_y
@@ -1404,27 +1335,27 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         - accr_x * m_r_vir_delta_x
         - wih_delta_y * hdoth_y
         - wih_delta_z * hdoth_z
+        - accb_x * m_b_vib_delta_x
+        - accb_y * m_b_vib_delta_y
         - wif_delta_x * hdotf_x
         - wif_delta_y * hdotf_y
         - wif_delta_z * hdotf_z
-        - accb_x * m_b_vib_delta_x
-        - accb_y * m_b_vib_delta_y
-        - lam_x * hdoth_x
         - acch_x * m_h_vih_delta_x
         - acch_y * m_h_vih_delta_y
         - accf_x * m_f_vif_delta_x
-        - accf_y * m_f_vif_delta_y;
+        - accf_y * m_f_vif_delta_y
+        - lam_x * hdoth_x;
     let f3 = t_theta_r
         - cos_phi * hdotr_y
         - yaw_theta_r * hdotb_z
         - yaw_theta_r * hdoth_z
         - wir_theta_r_z * hdotr_z
         - accr_x * m_r_vir_theta_r_x
+        - accb_x * m_b_vib_theta_r_x
+        - accb_y * m_b_vib_theta_r_y
         - wif_theta_r_x * hdotf_x
         - wif_theta_r_y * hdotf_y
         - wif_theta_r_z * hdotf_z
-        - accb_x * m_b_vib_theta_r_x
-        - accb_y * m_b_vib_theta_r_y
         - acch_x * m_h_vih_theta_r_x
         - acch_y * m_h_vih_theta_r_y
         - accf_x * m_f_vif_theta_r_x
@@ -1491,7 +1422,7 @@ pub fn rate_of(state: &[f64; STATE_LEN], d: &Dynamics) -> [f64; STATE_LEN] {
 }
 
 /// Kinetic plus gravitational potential energy at `state`, heights from
-/// the ground: 280 statements, 328 additions, 459 multiplications,
+/// the ground: 296 statements, 353 additions, 519 multiplications,
 /// 3 divisions, 1 square root.
 // The program's last statement is the energy, under its name.
 #[allow(clippy::let_and_return)]
@@ -1518,23 +1449,29 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let dtheta_rb_21 = sin_phi * cos_theta_b;
     let rb_33 = cos_phi * cos_theta_b;
     let rb_21 = sin_phi * sin_theta_b;
+    let sin_phi_cos_phi = sin_phi * cos_phi;
     let r_r_sin_theta_b = p.r_r * sin_theta_b;
     let rs_21 = cos_lambda * sin_delta;
     let ddelta_rs_32 = sin_lambda * cos_delta;
-    let phi_d_cos_theta_b = phi_d * cos_theta_b;
     let ddelta_rs_21 = cos_lambda * cos_delta;
     let rs_32 = sin_lambda * sin_delta;
+    let i_bxz_cos_theta_b = p.i_bxz * cos_theta_b;
     let vr_phi_y = p.r_r * cos_phi;
     let cos_phi_r_r_cos_phi = cos_phi * vr_phi_y;
-    let phi_d_sin_theta_b = phi_d * sin_theta_b;
+    let i_bzz_sin_theta_b = p.i_bzz * sin_theta_b;
+    let i_bxx_cos_theta_b = p.i_bxx * cos_theta_b;
     let sin_lambda_cos_lambda = sin_lambda * cos_lambda;
     let cos_delta_sin_lambda_cos_lambda = cos_delta * sin_lambda_cos_lambda;
     let ddelta_rs_13 = sin_delta * sin_lambda_cos_lambda;
     let vr_phi_z = p.r_r * sin_phi;
     let sin_phi_r_r_sin_phi = sin_phi * vr_phi_z;
+    let i_bxx_rb_21 = p.i_bxx * rb_21;
+    let i_bxz_rb_21 = p.i_bxz * rb_21;
     let rb_23 = -dtheta_rb_21;
     let r_r_rb_23 = p.r_r * rb_23;
+    let i_bzz_rb_23 = p.i_bzz * rb_23;
     let rb_31 = -dphi_rb_21;
+    let i_bxz_rb_31 = p.i_bxz * rb_31;
     let r_r_rb_33 = p.r_r * rb_33;
     let rs_11 = cos_delta + sin_lambda.powi(2) - sin_lambda * ddelta_rs_32;
     let rs_12 = -rs_21;
@@ -1546,15 +1483,28 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let rs_33 = cos_delta + cos_lambda.powi(2) - cos_lambda * ddelta_rs_21;
     let rh_11 = sin_theta_b * rs_31 + cos_theta_b * rs_11;
     let c_rh_11 = p.c * rh_11;
+    let i_hxz_rh_11 = p.i_hxz * rh_11;
+    let i_hxx_rh_11 = p.i_hxx * rh_11;
     let rh_12 = sin_theta_b * rs_32 + cos_theta_b * rs_12;
+    let i_fyy_rh_12 = p.i_fyy * rh_12;
+    let i_fxx_rh_12 = p.i_fxx * rh_12;
     let rh_13 = sin_theta_b * rs_33 + cos_theta_b * rs_13;
-    let rh_21 = cos_phi_rs_21 + rb_21 * rs_11 + rb_23 * rs_31;
+    let i_hzz_rh_13 = p.i_hzz * rh_13;
+    let rh_21 = rb_21 * rs_11 + rb_23 * rs_31 + cos_phi_rs_21;
     let c_rh_21 = p.c * rh_21;
+    let i_hxz_rh_21 = p.i_hxz * rh_21;
     let rh_22 = cos_phi * cos_delta + rb_21 * rs_12 + rb_23 * rs_32;
-    let rh_23 = cos_phi_rs_23 + rb_21 * rs_13 + rb_23 * rs_33;
+    let i_fxx_rh_22 = p.i_fxx * rh_22;
+    let i_hyy_rh_22 = p.i_hyy * rh_22;
+    let rh_23 = rb_21 * rs_13 + rb_23 * rs_33 + cos_phi_rs_23;
+    let i_hzz_rh_23 = p.i_hzz * rh_23;
     let rh_31 = sin_phi * rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
+    let i_hxz_rh_31 = p.i_hxz * rh_31;
+    let i_hxx_rh_31 = p.i_hxx * rh_31;
     let c_rh_31 = p.c * rh_31;
-    let rh_32 = sin_phi_cos_delta + rb_31 * rs_12 + rb_33 * rs_32;
+    let rh_32 = rb_31 * rs_12 + rb_33 * rs_32 + sin_phi_cos_delta;
+    let i_fyy_rh_32 = p.i_fyy * rh_32;
+    let rh_12_rh_32 = rh_12 * rh_32;
     let rh_33 = sin_phi * rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
     let lam_x = sin_lambda * cos_theta_b + cos_lambda * sin_theta_b;
     let lam_y = sin_lambda * rb_21 + cos_lambda * rb_23;
@@ -1585,7 +1535,7 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let inv_n_f = 1.0 / n_f;
     let rh_12_over_n_f = rh_12 * inv_n_f;
     let rh_22_over_n_f = rh_22 * inv_n_f;
-    let down_f_x = -rh_32 * rh_12_over_n_f;
+    let down_f_x = -inv_n_f * rh_12_rh_32;
     let r_f_down_f_x = p.r_f * down_f_x;
     let down_f_y = -rh_32 * rh_22_over_n_f;
     let r_f_down_f_y = p.r_f * down_f_y;
@@ -1593,8 +1543,8 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let dphi_rb_31 = rb_21;
     let dphi_rb_33 = -dtheta_rb_21;
     let dphi_rh_22 = rs_12 * dphi_rb_21 + rs_32 * dphi_rb_23 - sin_phi_cos_delta;
-    let dphi_rh_31 = cos_phi_rs_21 + rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33;
-    let dphi_rh_33 = cos_phi_rs_23 + rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33;
+    let dphi_rh_31 = rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33 + cos_phi_rs_21;
+    let dphi_rh_33 = rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33 + cos_phi_rs_23;
     let dphi_s_z = p.w * dphi_rb_31 + p.c * dphi_rb_31 + p.r_r * dphi_rb_33 + vr_phi_z;
     let dphi_f_z = dphi_s_z - p.c * dphi_rh_31 - p.r_f * dphi_rh_33;
     let dphi_n_f = dphi_rh_22 * rh_22_over_n_f;
@@ -1624,20 +1574,20 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let ddelta_n_f = ddelta_rh_12 * rh_12_over_n_f + ddelta_rh_22 * rh_22_over_n_f;
     let ddelta_q_z = p.r_f * ddelta_n_f + ddelta_f_z;
     let vr_psi_x = -vr_phi_z;
-    let vr_theta_b_x = -(sin_phi_r_r_sin_phi + cos_phi_r_r_cos_phi);
-    let vr_theta_r_x = -(sin_phi_r_r_sin_phi + cos_phi_r_r_cos_phi);
+    let vr_theta_b_x = -(cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi);
+    let vr_theta_r_x = -(cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi);
     let vb_psi_x = vr_psi_x + vr_phi_z - b_y;
     let vb_phi_y = -b_z;
     let vb_phi_z = b_y;
     let vb_theta_b_x =
-        cos_phi * b_z + sin_phi_r_r_sin_phi + vr_theta_b_x + cos_phi_r_r_cos_phi - sin_phi * b_y;
+        cos_phi * b_z + cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi + vr_theta_b_x - sin_phi * b_y;
     let vb_theta_b_y = sin_phi * b_x;
     let vb_theta_b_z = -cos_phi * b_x;
     let vs_psi_x = vr_psi_x + vr_phi_z - s_y;
     let vs_phi_y = -s_z;
     let vs_phi_z = s_y;
     let vs_theta_b_x =
-        sin_phi_r_r_sin_phi + cos_phi_s_z + vr_theta_b_x + cos_phi_r_r_cos_phi - sin_phi_s_y;
+        cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi + cos_phi_s_z + vr_theta_b_x - sin_phi_s_y;
     let vs_theta_b_z = -cos_phi_s_x;
     let vh_psi_x = s_y + vs_psi_x - h_y;
     let vh_phi_y = s_z + vs_phi_y - h_z;
@@ -1645,20 +1595,20 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let vh_theta_b_x = cos_phi * h_z + sin_phi_s_y + vs_theta_b_x - sin_phi * h_y - cos_phi_s_z;
     let vh_theta_b_y = sin_phi * h_x;
     let vh_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * h_x;
-    let vh_delta_x = lam_z_s_y + lam_y * h_z - lam_y_s_z - lam_z * h_y;
+    let vh_delta_x = lam_y * h_z + lam_z_s_y - lam_z * h_y - lam_y_s_z;
     let vh_delta_y = lam_z * h_x + lam_x_s_z - lam_x * h_z - lam_z_s_x;
-    let vh_delta_z = lam_x * h_y + lam_y_s_x - lam_y * h_x - lam_x_s_y;
+    let vh_delta_z = lam_y_s_x + lam_x * h_y - lam_x_s_y - lam_y * h_x;
     let vf_psi_x = s_y + vs_psi_x - f_y;
     let vf_phi_y = s_z + vs_phi_y - f_z;
     let vf_phi_z = f_y + vs_phi_z - s_y;
     let vf_theta_b_x = cos_phi * f_z + sin_phi_s_y + vs_theta_b_x - sin_phi * f_y - cos_phi_s_z;
     let vf_theta_b_y = sin_phi * f_x;
     let vf_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * f_x;
-    let vf_delta_x = lam_z_s_y + lam_y * f_z - lam_y_s_z - lam_z * f_y;
+    let vf_delta_x = lam_y * f_z + lam_z_s_y - lam_z * f_y - lam_y_s_z;
     let vf_delta_y = lam_z * f_x + lam_x_s_z - lam_x * f_z - lam_z_s_x;
-    let vf_delta_z = lam_x * f_y + lam_y_s_x - lam_y * f_x - lam_x_s_y;
+    let vf_delta_z = lam_y_s_x + lam_x * f_y - lam_x_s_y - lam_y * f_x;
     let vq_psi_x = vf_psi_x - r_f_down_f_y;
-    let vq_psi_y = f_x + r_f_down_f_x;
+    let vq_psi_y = r_f_down_f_x + f_x;
     let vq_phi_y = vf_phi_y - r_f_n_f;
     let vq_theta_b_x = cos_phi * r_f_n_f + vf_theta_b_x - sin_phi * r_f_down_f_y;
     let vq_theta_b_y = sin_phi * r_f_down_f_x + vf_theta_b_y;
@@ -1690,6 +1640,66 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let yaw_theta_r = -vr_theta_r_x * vq_theta_f_y_over_det;
     let theta_r_d_yaw_theta_r = theta_r_d * yaw_theta_r;
     let spin_theta_r = vr_theta_r_x * vq_psi_y_over_det;
+    let i_r_22 = p.i_rxx + p.i_ryy * cos_phi.powi(2) - p.i_rxx * cos_phi.powi(2);
+    let i_r_23 = p.i_ryy * sin_phi_cos_phi - p.i_rxx * sin_phi_cos_phi;
+    let i_r_33 = p.i_rxx + p.i_ryy * sin_phi.powi(2) - p.i_rxx * sin_phi.powi(2);
+    let i_b_11 = sin_theta_b * i_bzz_sin_theta_b
+        + 2.0 * sin_theta_b * i_bxz_cos_theta_b
+        + cos_theta_b * i_bxx_cos_theta_b;
+    let i_b_12 = sin_theta_b * i_bxz_rb_21
+        + rb_21 * i_bxx_cos_theta_b
+        + rb_23 * i_bzz_sin_theta_b
+        + rb_23 * i_bxz_cos_theta_b;
+    let i_b_13 = sin_theta_b * i_bxz_rb_31
+        + rb_31 * i_bxx_cos_theta_b
+        + rb_33 * i_bzz_sin_theta_b
+        + rb_33 * i_bxz_cos_theta_b;
+    let i_b_22 = p.i_byy * cos_phi.powi(2)
+        + rb_21 * i_bxx_rb_21
+        + 2.0 * rb_23 * i_bxz_rb_21
+        + rb_23 * i_bzz_rb_23;
+    let i_b_23 = p.i_byy * sin_phi_cos_phi
+        + rb_23 * i_bxz_rb_31
+        + rb_31 * i_bxx_rb_21
+        + rb_33 * i_bxz_rb_21
+        + rb_33 * i_bzz_rb_23;
+    let i_b_33 = p.i_bxx * rb_31.powi(2)
+        + p.i_byy * sin_phi.powi(2)
+        + p.i_bzz * rb_33.powi(2)
+        + 2.0 * rb_33 * i_bxz_rb_31;
+    let i_h_11 = p.i_hyy * rh_12.powi(2)
+        + rh_11 * i_hxx_rh_11
+        + rh_13 * i_hzz_rh_13
+        + 2.0 * rh_13 * i_hxz_rh_11;
+    let i_h_12 = rh_12 * i_hyy_rh_22
+        + rh_13 * i_hxz_rh_21
+        + rh_21 * i_hxx_rh_11
+        + rh_23 * i_hzz_rh_13
+        + rh_23 * i_hxz_rh_11;
+    let i_h_13 = p.i_hyy * rh_12_rh_32
+        + rh_13 * i_hxz_rh_31
+        + rh_31 * i_hxx_rh_11
+        + rh_33 * i_hzz_rh_13
+        + rh_33 * i_hxz_rh_11;
+    let i_h_22 = p.i_hxx * rh_21.powi(2)
+        + rh_22 * i_hyy_rh_22
+        + 2.0 * rh_23 * i_hxz_rh_21
+        + rh_23 * i_hzz_rh_23;
+    let i_h_23 = rh_21 * i_hxx_rh_31
+        + rh_23 * i_hxz_rh_31
+        + rh_32 * i_hyy_rh_22
+        + rh_33 * i_hxz_rh_21
+        + rh_33 * i_hzz_rh_23;
+    let i_h_33 = p.i_hyy * rh_32.powi(2)
+        + p.i_hzz * rh_33.powi(2)
+        + rh_31 * i_hxx_rh_31
+        + 2.0 * rh_33 * i_hxz_rh_31;
+    let i_f_11 = p.i_fxx + rh_12 * i_fyy_rh_12 - rh_12 * i_fxx_rh_12;
+    let i_f_12 = rh_22 * i_fyy_rh_12 - rh_22 * i_fxx_rh_12;
+    let i_f_13 = p.i_fyy * rh_12_rh_32 - p.i_fxx * rh_12_rh_32;
+    let i_f_22 = p.i_fxx + p.i_fyy * rh_22.powi(2) - rh_22 * i_fxx_rh_22;
+    let i_f_23 = rh_22 * i_fyy_rh_32 - rh_32 * i_fxx_rh_22;
+    let i_f_33 = p.i_fxx + rh_32 * i_fyy_rh_32 - p.i_fxx * rh_32.powi(2);
     let vir_phi_x = vr_psi_x * yaw_phi + vr_theta_b_x * pitch_phi;
     let vir_delta_x = vr_psi_x * yaw_delta + vr_theta_b_x * pitch_delta;
     let vir_theta_r_x = vr_psi_x * yaw_theta_r + vr_theta_r_x;
@@ -1759,42 +1769,18 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let omegaf_x = phi_d * wif_phi_x + delta_d * wif_delta_x + theta_r_d * wif_theta_r_x;
     let omegaf_y = phi_d * wif_phi_y + delta_d * wif_delta_y + theta_r_d * wif_theta_r_y;
     let omegaf_z = phi_d * wif_phi_z + delta_d * wif_delta_z + theta_r_d * wif_theta_r_z;
-    let iwr_local_x = rb_21 * omegar_y + rb_31 * omegar_z + phi_d_cos_theta_b;
-    let iwr_local_y = sin_phi * omegar_z + cos_phi * omegar_y;
-    let iwr_local_z = rb_23 * omegar_y + rb_33 * omegar_z + phi_d_sin_theta_b;
-    let iwr_body_x = p.i_rxx * iwr_local_x;
-    let iwr_body_y = p.i_ryy * iwr_local_y;
-    let iwr_body_z = p.i_rxx * iwr_local_z;
-    let iwr_x = sin_theta_b * iwr_body_z + cos_theta_b * iwr_body_x;
-    let iwr_y = cos_phi * iwr_body_y + rb_21 * iwr_body_x + rb_23 * iwr_body_z;
-    let iwr_z = sin_phi * iwr_body_y + rb_31 * iwr_body_x + rb_33 * iwr_body_z;
-    let iwb_local_x = rb_21 * omegab_y + rb_31 * omegab_z + phi_d_cos_theta_b;
-    let iwb_local_y = sin_phi * omegab_z + cos_phi * omegab_y;
-    let iwb_local_z = rb_23 * omegab_y + rb_33 * omegab_z + phi_d_sin_theta_b;
-    let iwb_body_x = p.i_bxx * iwb_local_x + p.i_bxz * iwb_local_z;
-    let iwb_body_y = p.i_byy * iwb_local_y;
-    let iwb_body_z = p.i_bzz * iwb_local_z + p.i_bxz * iwb_local_x;
-    let iwb_x = sin_theta_b * iwb_body_z + cos_theta_b * iwb_body_x;
-    let iwb_y = cos_phi * iwb_body_y + rb_21 * iwb_body_x + rb_23 * iwb_body_z;
-    let iwb_z = sin_phi * iwb_body_y + rb_31 * iwb_body_x + rb_33 * iwb_body_z;
-    let iwh_local_x = rh_11 * omegah_x + rh_21 * omegah_y + rh_31 * omegah_z;
-    let iwh_local_y = rh_12 * omegah_x + rh_22 * omegah_y + rh_32 * omegah_z;
-    let iwh_local_z = rh_13 * omegah_x + rh_23 * omegah_y + rh_33 * omegah_z;
-    let iwh_body_x = p.i_hxx * iwh_local_x + p.i_hxz * iwh_local_z;
-    let iwh_body_y = p.i_hyy * iwh_local_y;
-    let iwh_body_z = p.i_hzz * iwh_local_z + p.i_hxz * iwh_local_x;
-    let iwh_x = rh_11 * iwh_body_x + rh_12 * iwh_body_y + rh_13 * iwh_body_z;
-    let iwh_y = rh_21 * iwh_body_x + rh_22 * iwh_body_y + rh_23 * iwh_body_z;
-    let iwh_z = rh_31 * iwh_body_x + rh_32 * iwh_body_y + rh_33 * iwh_body_z;
-    let iwf_local_x = rh_11 * omegaf_x + rh_21 * omegaf_y + rh_31 * omegaf_z;
-    let iwf_local_y = rh_12 * omegaf_x + rh_22 * omegaf_y + rh_32 * omegaf_z;
-    let iwf_local_z = rh_13 * omegaf_x + rh_23 * omegaf_y + rh_33 * omegaf_z;
-    let iwf_body_x = p.i_fxx * iwf_local_x;
-    let iwf_body_y = p.i_fyy * iwf_local_y;
-    let iwf_body_z = p.i_fxx * iwf_local_z;
-    let iwf_x = rh_11 * iwf_body_x + rh_12 * iwf_body_y + rh_13 * iwf_body_z;
-    let iwf_y = rh_21 * iwf_body_x + rh_22 * iwf_body_y + rh_23 * iwf_body_z;
-    let iwf_z = rh_31 * iwf_body_x + rh_32 * iwf_body_y + rh_33 * iwf_body_z;
+    let iwr_x = p.i_rxx * phi_d;
+    let iwr_y = i_r_22 * omegar_y + i_r_23 * omegar_z;
+    let iwr_z = i_r_23 * omegar_y + i_r_33 * omegar_z;
+    let iwb_x = phi_d * i_b_11 + i_b_12 * omegab_y + i_b_13 * omegab_z;
+    let iwb_y = phi_d * i_b_12 + i_b_22 * omegab_y + i_b_23 * omegab_z;
+    let iwb_z = phi_d * i_b_13 + i_b_23 * omegab_y + i_b_33 * omegab_z;
+    let iwh_x = i_h_11 * omegah_x + i_h_12 * omegah_y + i_h_13 * omegah_z;
+    let iwh_y = i_h_12 * omegah_x + i_h_22 * omegah_y + i_h_23 * omegah_z;
+    let iwh_z = i_h_13 * omegah_x + i_h_23 * omegah_y + i_h_33 * omegah_z;
+    let iwf_x = i_f_11 * omegaf_x + i_f_12 * omegaf_y + i_f_13 * omegaf_z;
+    let iwf_y = i_f_12 * omegaf_x + i_f_22 * omegaf_y + i_f_23 * omegaf_z;
+    let iwf_z = i_f_13 * omegaf_x + i_f_23 * omegaf_y + i_f_33 * omegaf_z;
     let energy = p.g * p.m_r * vr_phi_y
         + p.m_r * velr_x.powi(2) / 2.0
         + p.m_r * velr_y.powi(2) / 2.0

@@ -206,46 +206,59 @@ impl Default for Inputs {
     }
 }
 
-/// One rigid body: mass, inertia about its centre in its own axes, the
-/// orientation of those axes in A, and its centre's position in A.
+/// One rigid body: mass, inertia about its centre in A's axes, and its
+/// centre's position in A.
 struct Body {
     name: &'static str,
     latex: &'static str,
     mass: Atom,
     inertia: Matrix,
-    orientation: Matrix,
     centre: Vector,
 }
 
 impl Body {
-    /// I x in A's axes: R (I (Rᵀ x)); `x_latex` names x.
+    /// I x in A's axes; `x_latex` names x.
     fn inertia_times(&self, b: &mut Builder, name: &str, x_latex: &str, x: &Vector) -> Vector {
-        let frame = if matches!(self.name, "R" | "B") {
-            "B"
-        } else {
-            "H"
-        };
-        let local = vec::apply(&vec::transpose(&self.orientation), x);
-        let local = b.vector(
-            &format!("{name}_local"),
-            &format!(r"\left(R^{{{frame}\top}} {x_latex}\right)_{{#}}"),
-            local,
-        );
-        let turned = vec::apply(&self.inertia, &local);
-        let turned = b.vector(
-            &format!("{name}_body"),
-            &format!(
-                r"\left(I^{} R^{{{frame}\top}} {x_latex}\right)_{{#}}",
-                self.latex
-            ),
-            turned,
-        );
         b.vector(
             name,
             &format!(r"\left(I^{} {x_latex}\right)_{{#}}", self.latex),
-            vec::apply(&self.orientation, &turned),
+            vec::apply(&self.inertia, x),
         )
     }
+}
+
+/// A symmetric matrix of quantities `name_ij`, i ≤ j, mirrored.
+fn symmetric(b: &mut Builder, name: &str, latex: &str, m: &Matrix) -> Matrix {
+    let mut out: Matrix = Default::default();
+    for i in 0..3 {
+        for j in i..3 {
+            let e = b.named(
+                &format!("{name}_{}{}", i + 1, j + 1),
+                &format!("{latex}_{{{}{}}}", i + 1, j + 1),
+                m[i][j].clone(),
+            );
+            out[i][j] = e.clone();
+            out[j][i] = e;
+        }
+    }
+    out
+}
+
+/// A frame's inertia tensor in A's axes, R I Rᵀ, from its own (`xx`, `yy`,
+/// `zz`, `xz`; symmetric about its x–z plane) and its orientation R.
+fn frame_in_a(b: &mut Builder, name: &str, latex: &str, own: &Matrix, r: &Matrix) -> Matrix {
+    let turned = vec::mul(&vec::mul(r, own), &vec::transpose(r));
+    symmetric(b, name, latex, &turned)
+}
+
+/// An axisymmetric wheel's inertia tensor in A's axes: I_xx about every
+/// axis normal to its axle `a`, I_yy about the axle,
+/// I_xx 1 + (I_yy − I_xx) a aᵀ; the spin angle does not enter.
+fn wheel_in_a(b: &mut Builder, name: &str, latex: &str, xx: &Atom, yy: &Atom, a: &Vector) -> Matrix {
+    let m: Matrix = std::array::from_fn(|i| {
+        std::array::from_fn(|j| xx * Atom::num(i64::from(i == j)) + (yy - xx) * &a[i] * &a[j])
+    });
+    symmetric(b, name, latex, &m)
 }
 
 fn frame_inertia(xx: &str, yy: &str, zz: &str, xz: &str) -> Result<Matrix, String> {
@@ -453,32 +466,34 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
             name: "R",
             latex: "R",
             mass: m("m_R")?,
-            inertia: frame_inertia("I_Rxx", "I_Ryy", "I_Rxx", "0")?,
-            orientation: rear.clone(),
+            inertia: wheel_in_a(b, "i_r", "I^R", &m("I_Rxx")?, &m("I_Ryy")?, &rear_axle),
             centre: rear_centre.clone(),
         },
         Body {
             name: "B",
             latex: "B",
             mass: m("m_B")?,
-            inertia: frame_inertia("I_Bxx", "I_Byy", "I_Bzz", "I_Bxz")?,
-            orientation: rear.clone(),
+            inertia: {
+                let own = frame_inertia("I_Bxx", "I_Byy", "I_Bzz", "I_Bxz")?;
+                frame_in_a(b, "i_b", "I^B", &own, &rear)
+            },
             centre: frame_centre.clone(),
         },
         Body {
             name: "H",
             latex: "H",
             mass: m("m_H")?,
-            inertia: frame_inertia("I_Hxx", "I_Hyy", "I_Hzz", "I_Hxz")?,
-            orientation: front.clone(),
+            inertia: {
+                let own = frame_inertia("I_Hxx", "I_Hyy", "I_Hzz", "I_Hxz")?;
+                frame_in_a(b, "i_h", "I^H", &own, &front)
+            },
             centre: fork_centre.clone(),
         },
         Body {
             name: "F",
             latex: "F",
             mass: m("m_F")?,
-            inertia: frame_inertia("I_Fxx", "I_Fyy", "I_Fxx", "0")?,
-            orientation: front.clone(),
+            inertia: wheel_in_a(b, "i_f", "I^F", &m("I_Fxx")?, &m("I_Fyy")?, &front_axle),
             centre: front_centre.clone(),
         },
     ];
