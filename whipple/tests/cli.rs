@@ -691,12 +691,27 @@ fn simulate_refuses_impossible_starts_and_bad_numbers() {
         ("--speed", "NaN"),
         ("--duration", "-1"),
         ("--step", "0"),
+        ("--steer-torque", "nan"),
+        ("--hub-torque", "-inf"),
     ] {
         let o = whipple(&["simulate", &data("benchmark.txt"), flag, value]);
         assert_eq!(o.status.code(), Some(2), "{flag} {value}");
         let err = String::from_utf8(o.stderr).unwrap();
         assert!(err.contains(flag) && err.contains("finite"), "{err}");
     }
+    // A steer torque steers.
+    let o = whipple(&[
+        "simulate",
+        &data("benchmark.txt"),
+        "--steer-torque",
+        "1",
+        "--duration",
+        "0.5",
+        "--json",
+    ]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["samples"][50]["delta"].as_f64().unwrap() > 0.0);
     // A fall is reported, not an error.
     let o = whipple(&[
         "simulate",

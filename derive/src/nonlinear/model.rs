@@ -254,7 +254,14 @@ fn frame_in_a(b: &mut Builder, name: &str, latex: &str, own: &Matrix, r: &Matrix
 /// An axisymmetric wheel's inertia tensor in A's axes: I_xx about every
 /// axis normal to its axle `a`, I_yy about the axle,
 /// I_xx 1 + (I_yy − I_xx) a aᵀ; the spin angle does not enter.
-fn wheel_in_a(b: &mut Builder, name: &str, latex: &str, xx: &Atom, yy: &Atom, a: &Vector) -> Matrix {
+fn wheel_in_a(
+    b: &mut Builder,
+    name: &str,
+    latex: &str,
+    xx: &Atom,
+    yy: &Atom,
+    a: &Vector,
+) -> Matrix {
     let m: Matrix = std::array::from_fn(|i| {
         std::array::from_fn(|j| xx * Atom::num(i64::from(i == j)) + (yy - xx) * &a[i] * &a[j])
     });

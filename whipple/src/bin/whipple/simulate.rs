@@ -34,6 +34,15 @@ pub struct Args {
     /// The steer δ at the start, rad.
     #[arg(long, value_name = "A", default_value = "0", value_parser = parse_finite, allow_hyphen_values = true)]
     steer: f64,
+    /// A constant lean torque T_φ on the rear frame, N m.
+    #[arg(long, value_name = "T", default_value = "0", value_parser = parse_finite, allow_hyphen_values = true)]
+    lean_torque: f64,
+    /// A constant steer torque T_δ between rear and front frame, N m.
+    #[arg(long, value_name = "T", default_value = "0", value_parser = parse_finite, allow_hyphen_values = true)]
+    steer_torque: f64,
+    /// A constant rear hub torque T_θR, N m (negative drives forward).
+    #[arg(long, value_name = "T", default_value = "0", value_parser = parse_finite, allow_hyphen_values = true)]
+    hub_torque: f64,
     /// How long to simulate, s.
     #[arg(long, value_name = "T", default_value = "5", value_parser = parse_duration, allow_hyphen_values = true)]
     duration: f64,
@@ -105,7 +114,12 @@ pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
         ..Options::default()
     };
     let run = bicycle
-        .simulate(start, [0.0; 3], args.duration, &options)
+        .simulate(
+            start,
+            [args.lean_torque, args.steer_torque, args.hub_torque],
+            args.duration,
+            &options,
+        )
         .map_err(|e| Failure::Input(format!("{}: {e}", args.file.display())))?;
     if let Some(path) = &args.plot {
         let title = format!(
