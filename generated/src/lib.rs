@@ -14,6 +14,11 @@
 //! (`c/whipple.h`, `c/whipple.c`) and LaTeX (`tex/whipple.tex`) beside this
 //! crate's sources.
 //!
+//! [`nonlinear`] has the full nonlinear equations of motion (no
+//! small-angle truncation), derived from the four rigid bodies and proven,
+//! linearized, equal to the same Appendix A: the front contact, the pitch,
+//! the state rate and the energy.
+//!
 //! The analysis on top of them (eigenvalues, weave and capsize speeds,
 //! self-stable ranges, parameter files, plots) is the `whipple` crate.
 //!

@@ -11,7 +11,12 @@
 //!   checked against the physical rules;
 //! * eigenvalues, the weave, capsize and double-root speeds, self-stable
 //!   speed ranges and mode labels ([`stability`]);
-//! * Figure 3 of the paper for any bicycle ([`plot`]);
+//! * exact sensitivities, uncertainty and design ([`sensitivity`],
+//!   [`design`]), state space and transfer functions ([`control`]);
+//! * the full nonlinear equations and their simulation, the paper's
+//!   Figure 4 ([`nonlinear`]);
+//! * Figures 3 and 4 of the paper, Bode diagrams and tornado charts
+//!   ([`plot`]);
 //! * the tolerances all of this uses ([`tolerances`]).
 //!
 //! The `whipple` command (`cargo install --path whipple`) runs the same
