@@ -79,7 +79,7 @@ pub struct FirstPrinciples {
 
 /// Back to the paper's variables: θ̇_R = −v / r_R, sin λ and cos λ as
 /// functions.
-fn in_paper_terms(e: &Atom) -> Result<Atom, String> {
+pub(crate) fn in_paper_terms(e: &Atom) -> Result<Atom, String> {
     let m = symbols::symbols();
     let s = symbols();
     let back = [

@@ -644,8 +644,21 @@ const LINE: usize = 28;
 /// `−` so that no row is longer than [`LINE`].
 fn latex_lines(lhs: &str, e: &presentation::Signed) -> Result<Vec<String>, String> {
     let (negative, p) = e;
-    let mut lines = vec![format!("{lhs} &= ")];
-    for (i, (negative, term)) in p.pieces(*negative, &Latex)?.into_iter().enumerate() {
+    Ok(rows(
+        format!("{lhs} &= "),
+        r"&\quad ",
+        p.pieces(*negative, &Latex)?,
+        LINE,
+    ))
+}
+
+/// The signed terms `pieces` as rows broken before a `+` or `−`, each no
+/// wider than `limit` ([`width`]) unless one term is: the first row starts
+/// with `first` (counted in its width), every further one with `next` and
+/// `{}` (so that its sign is binary).
+fn rows(first: String, next: &str, pieces: Vec<(bool, String)>, limit: usize) -> Vec<String> {
+    let mut lines = vec![first];
+    for (i, (negative, term)) in pieces.into_iter().enumerate() {
         let sign = match (i, negative) {
             (0, false) => "",
             (0, true) => "-",
@@ -654,8 +667,8 @@ fn latex_lines(lhs: &str, e: &presentation::Signed) -> Result<Vec<String>, Strin
         };
         let piece = format!("{sign}{term}");
         let last = lines.last_mut().expect("at least one line");
-        if i > 0 && width(last) + width(&piece) > LINE {
-            lines.push(format!(r"&\quad {{}}{piece}"));
+        if i > 0 && width(last) + width(&piece) > limit {
+            lines.push(format!("{next}{{}}{piece}"));
         } else {
             if i > 0 {
                 last.push(' ');
@@ -663,7 +676,7 @@ fn latex_lines(lhs: &str, e: &presentation::Signed) -> Result<Vec<String>, Strin
             last.push_str(&piece);
         }
     }
-    Ok(lines)
+    lines
 }
 
 #[derive(Serialize)]
@@ -733,12 +746,6 @@ pub fn lowered(d: &Derivation) -> Result<(program::Program, program::Program), S
             definitions.push((sym, matrix.entry_name(k), e.clone()));
         }
     }
-    let parameter = |s: symbolica::atom::Symbol| {
-        syms.parameters
-            .iter()
-            .position(|&p| p == s)
-            .map(|i| PARAMETERS[i].field.to_string())
-    };
     let canonical: Vec<Atom> = entries.into_iter().map(|(out, _)| out).collect();
     let characteristic: Vec<Atom> = d
         .characteristic
@@ -748,9 +755,9 @@ pub fn lowered(d: &Derivation) -> Result<(program::Program, program::Program), S
         .cloned()
         .collect();
     Ok((
-        program::Program::lower(&definitions, &canonical, &parameter)
+        program::Program::lower(&definitions, &canonical, &parameter_field)
             .map_err(|e| format!("canonical(): {e}"))?,
-        program::Program::lower(&definitions, &characteristic, &parameter)
+        program::Program::lower(&definitions, &characteristic, &parameter_field)
             .map_err(|e| format!("characteristic(): {e}"))?,
     ))
 }
@@ -778,7 +785,8 @@ pub fn gradients(
     ))
 }
 
-fn parameter_field(s: symbolica::atom::Symbol) -> Option<String> {
+/// The field of the parameter `s` (`m_r`), if it is one.
+pub(crate) fn parameter_field(s: symbolica::atom::Symbol) -> Option<String> {
     crate::tools::symbols::symbols()
         .parameters
         .iter()

@@ -56,25 +56,12 @@ fn rows(
     if root_of(e.as_view()).is_some() {
         return Ok(vec![print(e, dialect)?]);
     }
-    let mut rows: Vec<String> = vec![String::new()];
-    for (i, (negative, term)) in super::expr::terms(e, dialect)?.into_iter().enumerate() {
-        let piece = match (i, negative) {
-            (0, false) => term,
-            (0, true) => format!("-{term}"),
-            (_, false) => format!("+ {term}"),
-            (_, true) => format!("- {term}"),
-        };
-        let last = rows.last_mut().expect("a row");
-        if !last.is_empty() && super::width(last) + super::width(&piece) > LATEX_LINE {
-            rows.push(format!("{{}}{piece}"));
-        } else {
-            if !last.is_empty() {
-                last.push(' ');
-            }
-            last.push_str(&piece);
-        }
-    }
-    Ok(rows)
+    Ok(super::rows(
+        String::new(),
+        "",
+        super::expr::terms(e, dialect)?,
+        LATEX_LINE,
+    ))
 }
 
 #[derive(Serialize)]

@@ -18,9 +18,10 @@ use symbolica::id::Replacement;
 use super::Nonlinear;
 use super::model::Inputs;
 use crate::appendix_b::elimination::{Canonical, Equations, collect_entries};
+use crate::bodies::in_paper_terms;
 use crate::bodies::series::Series;
 use crate::emit::program::{Program, root_of};
-use crate::tools::symbols::{self, expr};
+use crate::tools::symbols;
 
 /// What linearizing the nonlinear equations gives.
 #[derive(Debug, Clone)]
@@ -237,24 +238,4 @@ pub fn linearize(nonlinear: &Nonlinear) -> Result<Linearized, String> {
         pitch,
         forward_rest,
     })
-}
-
-/// θ̇_R = −v / r_R, sin λ and cos λ as functions.
-fn in_paper_terms(e: &Atom) -> Result<Atom, String> {
-    let m = symbols::symbols();
-    let b = &m.bodies;
-    let back = [
-        (var_pattern(m.theta_r[0]), expr("-v/r_R")?),
-        (var_pattern(b.sin_lambda), expr("sin(lambda)")?),
-        (var_pattern(b.cos_lambda), expr("cos(lambda)")?),
-    ];
-    let reps: Vec<Replacement> = back
-        .iter()
-        .map(|(from, to)| Replacement::new(from.to_pattern(), to.to_pattern()))
-        .collect();
-    Ok(e.replace_multiple(&reps).expand())
-}
-
-fn var_pattern(s: Symbol) -> Atom {
-    Atom::var(s)
 }

@@ -28,14 +28,6 @@ pub struct Nonlinear {
     pub energy: Program,
 }
 
-fn parameter_name(s: symbolica::atom::Symbol) -> Option<String> {
-    let syms = crate::tools::symbols::symbols();
-    syms.parameters
-        .iter()
-        .position(|&p| p == s)
-        .map(|i| crate::model::parameters::PARAMETERS[i].field.to_string())
-}
-
 /// Derives the nonlinear equations and lowers them to programs. Call on
 /// the symbolica worker.
 pub fn derive() -> Result<Nonlinear, String> {
@@ -44,8 +36,13 @@ pub fn derive() -> Result<Nonlinear, String> {
     let model = model::build(&mut builder, &inputs)?;
     let definitions = builder.definitions();
     let lower = |what: &str, namespace: &str, outputs: Vec<symbolica::atom::Atom>| {
-        Program::lower_in(namespace, &definitions, &outputs, &parameter_name)
-            .map_err(|e| format!("{what}: {e}"))
+        Program::lower_in(
+            namespace,
+            &definitions,
+            &outputs,
+            &crate::emit::parameter_field,
+        )
+        .map_err(|e| format!("{what}: {e}"))
     };
     let mut contact = vec![model.residual.clone()];
     contact.extend(model.residual_gradient.iter().cloned());
