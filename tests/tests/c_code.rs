@@ -189,6 +189,11 @@ fn run_driver(exe: &Path, args: &[&str], bicycles: &[Parameters]) -> Vec<String>
         }
         input += "\n";
     }
+    run_driver_on(exe, args, input)
+}
+
+/// Runs the driver with `args` on `input` and returns its output lines.
+fn run_driver_on(exe: &Path, args: &[&str], input: String) -> Vec<String> {
     let mut child = Command::new(exe)
         .args(args)
         .stdin(Stdio::piped())
@@ -429,21 +434,9 @@ fn c_nonlinear_matches_rust() {
         }
         input += "\n";
     }
-    let mut child = Command::new(&exe)
-        .arg("nonlinear")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    let feeder = std::thread::spawn(move || stdin.write_all(input.as_bytes()));
-    let out = child.wait_with_output().unwrap();
-    feeder.join().unwrap().unwrap();
-    assert!(out.status.success(), "driver nonlinear failed");
-    let lines: Vec<Vec<f64>> = String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(numbers)
+    let lines: Vec<Vec<f64>> = run_driver_on(&exe, &["nonlinear"], input)
+        .iter()
+        .map(|l| numbers(l))
         .collect();
     assert_eq!(lines.len(), cases.len());
     let mut worst = 0.0f64;
