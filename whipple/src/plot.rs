@@ -400,6 +400,24 @@ impl Drawing for Figure {
     }
 }
 
+/// Writes legend row `k`'s label in the legend column `area` and returns
+/// the height at which its key is drawn (left of the label).
+fn legend_label(
+    area: &DrawingArea<SVGBackend, Shift>,
+    k: usize,
+    label: &str,
+) -> Result<i32, PlotError> {
+    let px = PX as i32;
+    let y = (48 + 22 * k as i32) * px;
+    area.draw(&Text::new(
+        label.to_string(),
+        (44 * px, y - 7 * px),
+        (FONT, 13 * PX).into_font(),
+    ))
+    .map_err(error)?;
+    Ok(y)
+}
+
 /// Writes `figure` to `path` as SVG or PNG, by the name's extension
 /// ([`Format::of`]; any other is an error). The file is written beside
 /// its destination and renamed into place, so a failure leaves no
@@ -537,21 +555,13 @@ impl Drawing for Bode {
                     chart.plotting_area().draw(&title).map_err(error)?;
                 }
             }
-            let font = (FONT, 13 * PX).into_font();
             let px = PX as i32;
             for (k, (speed, _)) in self.curves.iter().enumerate() {
-                let y = (48 + 22 * k as i32) * px;
+                let y = legend_label(&legend, k, &format!("v = {speed} m/s"))?;
                 legend
                     .draw(&PathElement::new(
                         [(8 * px, y), (36 * px, y)],
                         CURVE_COLOURS[k % CURVE_COLOURS.len()].stroke_width(2 * PX),
-                    ))
-                    .map_err(error)?;
-                legend
-                    .draw(&Text::new(
-                        format!("v = {speed} m/s"),
-                        (44 * px, y - 7 * px),
-                        font.clone(),
                     ))
                     .map_err(error)?;
             }
@@ -664,18 +674,11 @@ impl Drawing for Tornado {
             .map_err(error)?;
             let px = PX as i32;
             for (k, label) in ["weave speed v_w", "capsize speed v_c"].iter().enumerate() {
-                let y = (48 + 22 * k as i32) * px;
+                let y = legend_label(&legend, k, label)?;
                 legend
                     .draw(&Rectangle::new(
                         [(8 * px, y - 6 * px), (36 * px, y + 6 * px)],
                         TORNADO_COLOURS[k].filled(),
-                    ))
-                    .map_err(error)?;
-                legend
-                    .draw(&Text::new(
-                        label.to_string(),
-                        (44 * px, y - 7 * px),
-                        font.clone(),
                     ))
                     .map_err(error)?;
             }
@@ -808,13 +811,12 @@ impl Drawing for Simulation {
                     .pos(Pos::new(HPos::Left, VPos::Bottom)),
             );
             chart.plotting_area().draw(&title).map_err(error)?;
-            let font = (FONT, 13 * PX).into_font();
             let px = PX as i32;
             for (k, label) in ["lean rate φ̇", "steer rate δ̇", "speed v (right)"]
                 .iter()
                 .enumerate()
             {
-                let y = (48 + 22 * k as i32) * px;
+                let y = legend_label(&legend, k, label)?;
                 let style = colours[k].stroke_width(2 * PX);
                 if k == 1 {
                     legend
@@ -828,13 +830,6 @@ impl Drawing for Simulation {
                         .draw(&PathElement::new([(8 * px, y), (36 * px, y)], style))
                         .map_err(error)?;
                 }
-                legend
-                    .draw(&Text::new(
-                        label.to_string(),
-                        (44 * px, y - 7 * px),
-                        font.clone(),
-                    ))
-                    .map_err(error)?;
             }
             root.present().map_err(error)?;
         }
