@@ -69,12 +69,15 @@ fn speeds(value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     Ok(v)
 }
 
-/// (name, nominal value, standard deviation) of every entry of `d` whose
-/// name `keep` accepts: a value is a number or an `uncertainties` ufloat.
-fn values_of(
+/// The bicycle of the entries of `d` whose name `keep` accepts, read by
+/// the crate's reader ([`whipple::files::from_values`]): a value is a
+/// number or an `uncertainties` ufloat (nominal value and standard
+/// deviation).
+fn bicycle_of(
     d: &Bound<'_, PyDict>,
     keep: impl Fn(&str) -> bool,
-) -> PyResult<Vec<(String, f64, Option<f64>)>> {
+    validate: bool,
+) -> PyResult<whipple::Bicycle> {
     let mut out = Vec::new();
     for (key, value) in d.iter() {
         let name: String = key.extract().map_err(|_| {
@@ -99,7 +102,9 @@ fn values_of(
             out.push((name, n, None));
         }
     }
-    Ok(out)
+    let borrowed: Vec<(&str, f64, Option<f64>)> =
+        out.iter().map(|(n, v, s)| (n.as_str(), *v, *s)).collect();
+    whipple::files::from_values(&borrowed, validation(validate)).map_err(parameter_error)
 }
 
 /// The 26 columns of a (n, 26) array as parameter sets, every value finite.
@@ -237,14 +242,7 @@ impl Bicycle {
     #[staticmethod]
     #[pyo3(signature = (parameters, validate = true))]
     fn from_dict(parameters: &Bound<'_, PyDict>, validate: bool) -> PyResult<Bicycle> {
-        let values = values_of(parameters, |_| true)?;
-        let borrowed: Vec<(&str, f64, Option<f64>)> = values
-            .iter()
-            .map(|(n, v, s)| (n.as_str(), *v, *s))
-            .collect();
-        whipple::files::from_values(&borrowed, validation(validate))
-            .map(|inner| Bicycle { inner })
-            .map_err(parameter_error)
+        bicycle_of(parameters, |_| true, validate).map(|inner| Bicycle { inner })
     }
 
     /// From a BicycleParameters `Bicycle`: its parameter set `name`
@@ -277,13 +275,7 @@ impl Bicycle {
             .filter_map(|k| k.extract::<String>().ok())
             .filter(|k| !keep(k))
             .collect();
-        let values = values_of(&set, keep)?;
-        let borrowed: Vec<(&str, f64, Option<f64>)> = values
-            .iter()
-            .map(|(n, v, s)| (n.as_str(), *v, *s))
-            .collect();
-        let mut inner = whipple::files::from_values(&borrowed, validation(validate))
-            .map_err(parameter_error)?;
+        let mut inner = bicycle_of(&set, keep, validate)?;
         if let Some(n) = bicycle
             .getattr("bicycleName")
             .ok()
