@@ -58,10 +58,7 @@ fn parse_output(text: &str) -> Result<Output, String> {
 }
 
 fn parse_speed(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
-        _ => Err("expected a finite speed ≥ 0 in m/s".into()),
-    }
+    crate::number(text, |v| v >= 0.0, "expected a finite speed ≥ 0 in m/s")
 }
 
 fn parse_omega(text: &str) -> Result<Omegas, String> {

@@ -50,10 +50,7 @@ enum Choice {
 }
 
 fn parse_speed(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
-        _ => Err("expected a positive speed in m/s".into()),
-    }
+    crate::number(text, |v| v > 0.0, "expected a positive speed in m/s")
 }
 
 fn parse_objective(text: &str) -> Result<Choice, String> {

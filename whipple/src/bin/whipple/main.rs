@@ -75,6 +75,15 @@ impl From<io::Error> for Failure {
     }
 }
 
+/// A finite number that `accept` takes, or `message` (for clap value
+/// parsers).
+fn number(text: &str, accept: impl Fn(f64) -> bool, message: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && accept(x) => Ok(x),
+        _ => Err(message.into()),
+    }
+}
+
 /// A plot file name ending in .svg or .png (clap value parser).
 fn parse_plot(text: &str) -> Result<PathBuf, String> {
     let path = PathBuf::from(text);

@@ -65,24 +65,19 @@ pub struct Args {
 const MAX_SAMPLES: f64 = 10_000_000.0;
 
 fn parse_finite(text: &str) -> Result<f64, String> {
-    match text.trim().parse::<f64>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        _ => Err("expected a finite number".into()),
-    }
+    crate::number(text, |_| true, "expected a finite number")
 }
 
 fn parse_duration(text: &str) -> Result<f64, String> {
-    match parse_finite(text) {
-        Ok(x) if x >= 0.0 => Ok(x),
-        _ => Err("expected a finite duration ≥ 0 in seconds".into()),
-    }
+    crate::number(
+        text,
+        |x| x >= 0.0,
+        "expected a finite duration ≥ 0 in seconds",
+    )
 }
 
 fn parse_step(text: &str) -> Result<f64, String> {
-    match parse_finite(text) {
-        Ok(x) if x > 0.0 => Ok(x),
-        _ => Err("expected a finite step > 0 in seconds".into()),
-    }
+    crate::number(text, |x| x > 0.0, "expected a finite step > 0 in seconds")
 }
 
 pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
