@@ -503,13 +503,10 @@ fn main() {
         ("z_h", -1.0, -0.5),
     ]
     .iter()
-    .map(|&(n, lo, hi)| whipple::design::Variable {
-        index: Parameters::FIELDS
-            .iter()
-            .position(|f| *f == n)
-            .expect("a field"),
-        lo,
-        hi,
+    .map(|&(n, low, high)| whipple::design::Variable {
+        parameter: n.parse().expect("a parameter"),
+        low,
+        high,
     })
     .collect();
     let objective = whipple::design::Objective::Width { v_max: 10.0 };
@@ -518,20 +515,21 @@ fn main() {
     let ours = per_call(&[()], |_| {
         best = whipple::design::optimize(&start, &design_vars, objective)
             .expect("a design")
-            .after;
+            .after
+            .value();
     });
     // What a user without gradients might do: a grid, 8 points a variable.
     let mut grid_best = 0.0f64;
     let anchor = per_call(&[()], |_| {
         grid_best = 0.0;
         for k in 0..8usize.pow(4) {
-            let mut x = start.to_array();
+            let mut x = start;
             for (i, v) in design_vars.iter().enumerate() {
                 let step = (k / 8usize.pow(i as u32)) % 8;
-                x[v.index] = v.lo + (v.hi - v.lo) * step as f64 / 7.0;
+                x[v.parameter] = v.low + (v.high - v.low) * step as f64 / 7.0;
             }
-            let b = Bicycle::from(Parameters::from_array(x));
-            let w: f64 = b.stable_speeds(10.0).iter().map(|(a, b)| b - a).sum();
+            let b = Bicycle::from(x);
+            let w: f64 = b.stable_speeds(10.0).iter().map(|r| r.width()).sum();
             grid_best = grid_best.max(w);
         }
     });
@@ -764,7 +762,7 @@ fn atlas(n: usize) -> (usize, f64) {
                 |(stable, width), r| {
                     (
                         stable + usize::from(!r.is_empty()),
-                        width + r.iter().map(|(a, b)| b - a).sum::<f64>(),
+                        width + r.iter().map(|r| r.width()).sum::<f64>(),
                     )
                 },
             )

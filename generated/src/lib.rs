@@ -40,7 +40,7 @@ mod parameters;
 
 pub use closed_forms::Intermediates;
 pub use nalgebra;
-pub use parameters::{ParameterLanes, Parameters};
+pub use parameters::{ByParameter, Parameter, ParameterLanes, Parameters, UnknownParameter};
 
 use nalgebra::Matrix2;
 

@@ -2,6 +2,10 @@
 
 use crate::lanes::{LANES, Lanes};
 
+use std::fmt;
+use std::ops::{Index, IndexMut};
+use std::str::FromStr;
+
 /// The parameters of the Whipple bicycle, Table 1 of Meijaard et al. (2007),
 /// in SI units. Axes: x forward, y right, z down, origin at the rear contact
 /// point P, upright with zero steer.
@@ -203,6 +207,320 @@ impl Parameters {
             m_f: 3.0,
             i_fxx: 0.1405,
             i_fyy: 0.28,
+        }
+    }
+}
+
+/// One of the 26 parameters of Table 1, named as
+/// BicycleParameters' files name it (`IBxx`, `lam`, `rR`) with the first
+/// letter in upper case. `Display` prints the file's name (`IBxx`);
+/// `FromStr` reads that name or the Rust field name (`i_bxx`).
+#[allow(clippy::upper_case_acronyms)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Parameter {
+    /// w: wheelbase, in m.
+    W,
+    /// c: trail, in m.
+    C,
+    /// λ: steer axis tilt (from the vertical), in rad.
+    Lam,
+    /// g: gravity, in N/kg.
+    G,
+    /// r_R: rear wheel radius, in m.
+    RR,
+    /// m_R: rear wheel mass, in kg.
+    MR,
+    /// I_Rxx: rear wheel moment of inertia about its diameter, in kg m^2.
+    IRxx,
+    /// I_Ryy: rear wheel moment of inertia about its axle, in kg m^2.
+    IRyy,
+    /// x_B: rear frame centre of mass, x, in m.
+    XB,
+    /// z_B: rear frame centre of mass, z (down), in m.
+    ZB,
+    /// m_B: rear frame mass (with rider), in kg.
+    MB,
+    /// I_Bxx: rear frame inertia, xx, in kg m^2.
+    IBxx,
+    /// I_Byy: rear frame inertia, yy, in kg m^2.
+    IByy,
+    /// I_Bzz: rear frame inertia, zz, in kg m^2.
+    IBzz,
+    /// I_Bxz: rear frame inertia, xz, in kg m^2.
+    IBxz,
+    /// x_H: front frame centre of mass, x, in m.
+    XH,
+    /// z_H: front frame centre of mass, z (down), in m.
+    ZH,
+    /// m_H: front frame mass, in kg.
+    MH,
+    /// I_Hxx: front frame inertia, xx, in kg m^2.
+    IHxx,
+    /// I_Hyy: front frame inertia, yy, in kg m^2.
+    IHyy,
+    /// I_Hzz: front frame inertia, zz, in kg m^2.
+    IHzz,
+    /// I_Hxz: front frame inertia, xz, in kg m^2.
+    IHxz,
+    /// r_F: front wheel radius, in m.
+    RF,
+    /// m_F: front wheel mass, in kg.
+    MF,
+    /// I_Fxx: front wheel moment of inertia about its diameter, in kg m^2.
+    IFxx,
+    /// I_Fyy: front wheel moment of inertia about its axle, in kg m^2.
+    IFyy,
+}
+
+impl Parameter {
+    /// Every parameter, in the order of Table 1.
+    pub const ALL: [Parameter; 26] = [
+        Parameter::W,
+        Parameter::C,
+        Parameter::Lam,
+        Parameter::G,
+        Parameter::RR,
+        Parameter::MR,
+        Parameter::IRxx,
+        Parameter::IRyy,
+        Parameter::XB,
+        Parameter::ZB,
+        Parameter::MB,
+        Parameter::IBxx,
+        Parameter::IByy,
+        Parameter::IBzz,
+        Parameter::IBxz,
+        Parameter::XH,
+        Parameter::ZH,
+        Parameter::MH,
+        Parameter::IHxx,
+        Parameter::IHyy,
+        Parameter::IHzz,
+        Parameter::IHxz,
+        Parameter::RF,
+        Parameter::MF,
+        Parameter::IFxx,
+        Parameter::IFyy,
+    ];
+
+    /// The position in [`Parameter::ALL`] (and in [`Parameters::to_array`]).
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The name BicycleParameters' files give it (`IBxx`), which `Display`
+    /// prints.
+    pub const fn file_name(self) -> &'static str {
+        Parameters::BICYCLE_PARAMETERS_NAMES[self as usize]
+    }
+
+    /// The field of [`Parameters`] (`i_bxx`).
+    pub const fn field(self) -> &'static str {
+        Parameters::FIELDS[self as usize]
+    }
+
+    /// The paper's symbol in Unicode (`I_Bxx`, `λ`).
+    pub const fn symbol(self) -> &'static str {
+        [
+            "w", "c", "λ", "g", "r_R", "m_R", "I_Rxx", "I_Ryy", "x_B", "z_B", "m_B", "I_Bxx",
+            "I_Byy", "I_Bzz", "I_Bxz", "x_H", "z_H", "m_H", "I_Hxx", "I_Hyy", "I_Hzz", "I_Hxz",
+            "r_F", "m_F", "I_Fxx", "I_Fyy",
+        ][self as usize]
+    }
+
+    /// The SI unit (`kg m^2`).
+    pub const fn unit(self) -> &'static str {
+        Parameters::UNITS[self as usize]
+    }
+
+    /// What it is (`rear frame inertia, xx`).
+    pub const fn description(self) -> &'static str {
+        [
+            "wheelbase",
+            "trail",
+            "steer axis tilt (from the vertical)",
+            "gravity",
+            "rear wheel radius",
+            "rear wheel mass",
+            "rear wheel moment of inertia about its diameter",
+            "rear wheel moment of inertia about its axle",
+            "rear frame centre of mass, x",
+            "rear frame centre of mass, z (down)",
+            "rear frame mass (with rider)",
+            "rear frame inertia, xx",
+            "rear frame inertia, yy",
+            "rear frame inertia, zz",
+            "rear frame inertia, xz",
+            "front frame centre of mass, x",
+            "front frame centre of mass, z (down)",
+            "front frame mass",
+            "front frame inertia, xx",
+            "front frame inertia, yy",
+            "front frame inertia, zz",
+            "front frame inertia, xz",
+            "front wheel radius",
+            "front wheel mass",
+            "front wheel moment of inertia about its diameter",
+            "front wheel moment of inertia about its axle",
+        ][self as usize]
+    }
+}
+
+impl fmt::Display for Parameter {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.file_name())
+    }
+}
+
+/// A name that is no parameter's.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UnknownParameter(pub String);
+
+impl fmt::Display for UnknownParameter {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "`{}` is not a parameter; the parameters are {}",
+            self.0,
+            Parameters::BICYCLE_PARAMETERS_NAMES.join(", ")
+        )
+    }
+}
+
+impl std::error::Error for UnknownParameter {}
+
+impl FromStr for Parameter {
+    type Err = UnknownParameter;
+
+    /// BicycleParameters' name (`IBxx`, `lam`) or the Rust field name
+    /// (`i_bxx`, `lambda`), exactly.
+    fn from_str(name: &str) -> Result<Self, Self::Err> {
+        Parameter::ALL
+            .into_iter()
+            .find(|p| p.file_name() == name || p.field() == name)
+            .ok_or_else(|| UnknownParameter(name.to_string()))
+    }
+}
+
+/// A value for each parameter, indexed by [`Parameter`]: the vocabulary
+/// for anything given per parameter (gradients, uncertainties, bounds,
+/// design variables).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ByParameter<T>(pub [T; 26]);
+
+impl<T> ByParameter<T> {
+    /// The value `f(p)` for each parameter `p`.
+    pub fn from_fn(mut f: impl FnMut(Parameter) -> T) -> Self {
+        ByParameter(std::array::from_fn(|i| f(Parameter::ALL[i])))
+    }
+
+    /// Each parameter with its value, in the order of Table 1.
+    pub fn iter(&self) -> impl Iterator<Item = (Parameter, &T)> {
+        Parameter::ALL.into_iter().zip(self.0.iter())
+    }
+
+    /// `f` applied to every value.
+    pub fn map<U>(self, f: impl FnMut(T) -> U) -> ByParameter<U> {
+        ByParameter(self.0.map(f))
+    }
+}
+
+impl<T: Default> Default for ByParameter<T> {
+    fn default() -> Self {
+        ByParameter::from_fn(|_| T::default())
+    }
+}
+
+impl<T> Index<Parameter> for ByParameter<T> {
+    type Output = T;
+
+    fn index(&self, p: Parameter) -> &T {
+        &self.0[p.index()]
+    }
+}
+
+impl<T> IndexMut<Parameter> for ByParameter<T> {
+    fn index_mut(&mut self, p: Parameter) -> &mut T {
+        &mut self.0[p.index()]
+    }
+}
+
+impl From<Parameters> for ByParameter<f64> {
+    fn from(p: Parameters) -> Self {
+        ByParameter(p.to_array())
+    }
+}
+
+impl From<ByParameter<f64>> for Parameters {
+    fn from(values: ByParameter<f64>) -> Self {
+        Parameters::from_array(values.0)
+    }
+}
+
+impl Index<Parameter> for Parameters {
+    type Output = f64;
+
+    fn index(&self, p: Parameter) -> &f64 {
+        match p {
+            Parameter::W => &self.w,
+            Parameter::C => &self.c,
+            Parameter::Lam => &self.lambda,
+            Parameter::G => &self.g,
+            Parameter::RR => &self.r_r,
+            Parameter::MR => &self.m_r,
+            Parameter::IRxx => &self.i_rxx,
+            Parameter::IRyy => &self.i_ryy,
+            Parameter::XB => &self.x_b,
+            Parameter::ZB => &self.z_b,
+            Parameter::MB => &self.m_b,
+            Parameter::IBxx => &self.i_bxx,
+            Parameter::IByy => &self.i_byy,
+            Parameter::IBzz => &self.i_bzz,
+            Parameter::IBxz => &self.i_bxz,
+            Parameter::XH => &self.x_h,
+            Parameter::ZH => &self.z_h,
+            Parameter::MH => &self.m_h,
+            Parameter::IHxx => &self.i_hxx,
+            Parameter::IHyy => &self.i_hyy,
+            Parameter::IHzz => &self.i_hzz,
+            Parameter::IHxz => &self.i_hxz,
+            Parameter::RF => &self.r_f,
+            Parameter::MF => &self.m_f,
+            Parameter::IFxx => &self.i_fxx,
+            Parameter::IFyy => &self.i_fyy,
+        }
+    }
+}
+
+impl IndexMut<Parameter> for Parameters {
+    fn index_mut(&mut self, p: Parameter) -> &mut f64 {
+        match p {
+            Parameter::W => &mut self.w,
+            Parameter::C => &mut self.c,
+            Parameter::Lam => &mut self.lambda,
+            Parameter::G => &mut self.g,
+            Parameter::RR => &mut self.r_r,
+            Parameter::MR => &mut self.m_r,
+            Parameter::IRxx => &mut self.i_rxx,
+            Parameter::IRyy => &mut self.i_ryy,
+            Parameter::XB => &mut self.x_b,
+            Parameter::ZB => &mut self.z_b,
+            Parameter::MB => &mut self.m_b,
+            Parameter::IBxx => &mut self.i_bxx,
+            Parameter::IByy => &mut self.i_byy,
+            Parameter::IBzz => &mut self.i_bzz,
+            Parameter::IBxz => &mut self.i_bxz,
+            Parameter::XH => &mut self.x_h,
+            Parameter::ZH => &mut self.z_h,
+            Parameter::MH => &mut self.m_h,
+            Parameter::IHxx => &mut self.i_hxx,
+            Parameter::IHyy => &mut self.i_hyy,
+            Parameter::IHzz => &mut self.i_hzz,
+            Parameter::IHxz => &mut self.i_hxz,
+            Parameter::RF => &mut self.r_f,
+            Parameter::MF => &mut self.m_f,
+            Parameter::IFxx => &mut self.i_fxx,
+            Parameter::IFyy => &mut self.i_fyy,
         }
     }
 }

@@ -200,6 +200,11 @@ fn matrix2<'py>(py: Python<'py>, m: &whipple::nalgebra::Matrix2<f64>) -> Matrix<
     Array2::from_shape_fn((2, 2), |(i, j)| m[(i, j)]).into_pyarray(py)
 }
 
+/// A mode's name, as the crate prints it.
+fn mode_name(m: whipple::Mode) -> String {
+    m.to_string()
+}
+
 /// A parameter set in BicycleParameters' names: `{"w": 1.02, …}`.
 fn parameter_dict<'py>(py: Python<'py>, p: &Parameters) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -246,10 +251,9 @@ impl Bicycle {
     }
 
     /// From a BicycleParameters `Bicycle`: its parameter set `name`
-    /// (`"Benchmark"`), uncertainties kept. Like BicycleParameters' own
-    /// `canonical()`, it reads the 26 parameters of the four bodies and
-    /// leaves out any others the set has (Rigid's rider bodies G and S),
-    /// naming them in `warnings`.
+    /// (`"Benchmark"`), uncertainties kept, read by the same rules as a
+    /// file: a front frame given with its parts (Rigid's handlebar G and
+    /// fork S) is checked against them, with a warning where they disagree.
     #[staticmethod]
     #[pyo3(signature = (bicycle, name = "Benchmark", validate = true))]
     fn from_bicycleparameters(
@@ -268,28 +272,13 @@ impl Bicycle {
         let set = set.cast_into::<PyDict>().map_err(|_| {
             PyValueError::new_err(format!("the `{name}` parameter set is not a dict"))
         })?;
-        let keep = |n: &str| NAMES.contains(&n) || n == "v";
-        let left_out: Vec<String> = set
-            .keys()
-            .iter()
-            .filter_map(|k| k.extract::<String>().ok())
-            .filter(|k| !keep(k))
-            .collect();
-        let mut inner = bicycle_of(&set, keep, validate)?;
+        let mut inner = bicycle_of(&set, |_| true, validate)?;
         if let Some(n) = bicycle
             .getattr("bicycleName")
             .ok()
             .and_then(|n| n.extract::<String>().ok())
         {
             inner.name = Some(n);
-        }
-        if !left_out.is_empty() {
-            inner.warnings.push(whipple::ParameterWarning {
-                file: None,
-                line: None,
-                parameter: Some(left_out.join(", ")),
-                message: "left out: not a parameter of the four bodies of the Whipple model (BicycleParameters' canonical() leaves them out too)".into(),
-            });
         }
         Ok(Bicycle { inner })
     }
@@ -361,10 +350,16 @@ impl Bicycle {
 
     /// The mode of each eigenvalue at each speed (`"weave"`, `"capsize"`,
     /// `"castering"`, `"oscillatory"`), in the order of `eigenvalues`.
-    fn modes(&self, speeds: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<&'static str>>> {
+    fn modes(&self, speeds: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<String>>> {
         Ok(self::speeds(speeds)?
             .iter()
-            .map(|&v| self.inner.modes(v).iter().map(|(_, m)| m.name()).collect())
+            .map(|&v| {
+                self.inner
+                    .modes(v)
+                    .iter()
+                    .map(|(_, m)| mode_name(*m))
+                    .collect()
+            })
             .collect())
     }
 
@@ -387,7 +382,12 @@ impl Bicycle {
         if !(v_max.is_finite() && v_max > 0.0) {
             return Err(PyValueError::new_err("v_max: expected a finite speed > 0"));
         }
-        Ok(self.inner.stable_speeds(v_max))
+        Ok(self
+            .inner
+            .stable_speeds(v_max)
+            .into_iter()
+            .map(|r| (r.low, r.high))
+            .collect())
     }
 
     /// The state space x' = A x + B u at speed v, x = (φ, δ, φ̇, δ̇),
@@ -476,24 +476,28 @@ impl Bicycle {
     /// The positive speeds where the steer torque alone loses
     /// controllability; `None` when it controls at no speed.
     fn uncontrollable_speeds(&self) -> Option<Vec<f64>> {
-        self.inner.uncontrollable_speeds()
+        match self.inner.steer_controllability() {
+            whipple::SteerControllability::LostAt(speeds) => Some(speeds),
+            _ => None,
+        }
     }
 
     /// The weave and capsize speeds' spread over `samples` bicycles drawn
     /// from the parameters' uncertainties (normal, independent; seeded):
     /// `{"weave": {...}, "capsize": {...}}` with `linear` (first-order σ or
-    /// `None`), `sampled`, `mean`, `missing`; `None` without uncertainties.
+    /// `None`), `sampled`, `mean`, `missing`. Raises `ValueError` without
+    /// uncertainties or with fewer than two samples.
     #[pyo3(signature = (samples = 100_000, seed = 0))]
     fn monte_carlo<'py>(
         &self,
         py: Python<'py>,
         samples: usize,
         seed: u64,
-    ) -> PyResult<Option<Bound<'py, PyDict>>> {
+    ) -> PyResult<Bound<'py, PyDict>> {
         let bike = &self.inner;
-        let Some(mc) = py.detach(|| bike.monte_carlo(samples, seed)) else {
-            return Ok(None);
-        };
+        let mc = py
+            .detach(|| bike.monte_carlo(samples, seed))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let d = PyDict::new(py);
         for (key, s) in [("weave", mc.weave), ("capsize", mc.capsize)] {
             let e = PyDict::new(py);
@@ -504,7 +508,7 @@ impl Bicycle {
             d.set_item(key, e)?;
         }
         d.set_item("samples", mc.samples)?;
-        Ok(Some(d))
+        Ok(d)
     }
 
     /// Figure 3: the eigenvalues against speed on a matplotlib axis (a new
@@ -585,7 +589,7 @@ impl Bicycle {
             Array2::from_shape_fn((n, 11), |(i, j)| run.samples[i].state.to_array()[j])
                 .into_pyarray(py),
         )?;
-        d.set_item("v", Array1::from(column(&|s| s.v)).into_pyarray(py))?;
+        d.set_item("v", Array1::from(column(&|s| s.speed)).into_pyarray(py))?;
         d.set_item(
             "energy",
             Array1::from(column(&|s| s.energy)).into_pyarray(py),
@@ -595,9 +599,9 @@ impl Bicycle {
             Array1::from(column(&|s| s.residual)).into_pyarray(py),
         )?;
         let (ending, at) = match run.ending {
-            Ending::Completed => ("completed", None),
-            Ending::Fell { t } => ("fell", Some(t)),
+            Ending::Fell { t, .. } => ("fell", Some(t)),
             Ending::Singular { t } => ("singular", Some(t)),
+            _ => ("completed", None),
         };
         d.set_item("ending", ending)?;
         d.set_item("ended_at", at)?;

@@ -249,7 +249,8 @@ def test_control_and_monte_carlo():
     assert r["magnitude_db"].shape == (50,) and r["phase_deg"].shape == (50,)
     with pytest.raises(ValueError, match="input"):
         bike.transfer_function("hub", "lean", 5.0)
-    assert bike.monte_carlo(100) is None  # the benchmark has no uncertainties
+    with pytest.raises(ValueError, match="no parameter has an uncertainty"):
+        bike.monte_carlo(100)  # the benchmark of the paper has none
     uncertainties = pytest.importorskip("uncertainties")
     p = bike.parameters
     noisy = whipple.Bicycle.from_dict(
@@ -258,3 +259,80 @@ def test_control_and_monte_carlo():
     mc = noisy.monte_carlo(20_000, seed=3)
     assert mc["samples"] == 20_000
     assert abs(mc["weave"]["sampled"] - mc["weave"]["linear"]) < 0.1 * mc["weave"]["linear"]
+
+
+def whipple_command():
+    """The `whipple` command to compare with: $WHIPPLE_BIN (which .ci/run
+    sets to the installed one) or the one on PATH."""
+    import shutil
+
+    command = os.environ.get("WHIPPLE_BIN") or shutil.which("whipple")
+    if command is None:
+        if os.environ.get("CI"):
+            pytest.fail("CI is set but no whipple command: set WHIPPLE_BIN")
+        pytest.skip("no whipple command to compare with")
+    return command
+
+
+def bundled_files():
+    root = DATA / "bicycleparameters"
+    files = sorted(
+        p for folder in ("repository", "app-data", "parameter-sets")
+        for p in (root / folder).iterdir()
+    )
+    assert len(files) >= 34, files
+    return files
+
+
+def test_the_command_and_the_package_agree_on_every_bundled_file():
+    import json
+    import subprocess
+
+    command = whipple_command()
+    speeds = "0:10:11"
+    for path in bundled_files():
+        run = subprocess.run(
+            [command, "analyze", str(path), "--json", "--speeds", speeds],
+            capture_output=True, text=True,
+        )
+        try:
+            bike = whipple.Bicycle.from_path(path)
+        except ValueError as e:
+            assert run.returncode == 1, (path, run.stdout)
+            # The same refusal, word for word (the command adds a hint).
+            assert str(e) in run.stderr, (path, str(e), run.stderr)
+            continue
+        assert run.returncode == 0, (path, run.stderr)
+        report = json.loads(run.stdout)
+        assert report["weave_speed"] == bike.weave_speed, path
+        assert report["capsize_speed"] == bike.capsize_speed, path
+        ranges = [(r["low"], r["high"] if r["high"] is not None else 1e6)
+                  for r in report["stable_speeds"]]
+        assert ranges == bike.stable_speeds(1e6), (path, ranges)
+        warnings = [l for l in run.stderr.splitlines() if l.startswith("whipple: warning: ")]
+        assert [w.removeprefix("whipple: warning: ") for w in warnings] == bike.warnings, path
+        eig = bike.eigenvalues(np.linspace(0, 10, 11))
+        for point, row in zip(report["sweep"], eig):
+            assert [complex(*z) for z in point["eigenvalues"]] == list(row), path
+
+
+def test_bicycleparameters_objects_read_like_its_files():
+    """BicycleParameters' own Bicycle objects (its app-data files) give what
+    the command gives on the same files, Rigid's front-frame check
+    included."""
+    import json
+    import subprocess
+
+    bp = pytest.importorskip("bicycleparameters")
+    command = whipple_command()
+    data, names = bp_bicycles()
+    for name in names:
+        ours = whipple.Bicycle.from_bicycleparameters(bp.Bicycle(name, pathToData=str(data)))
+        path = DATA / "bicycleparameters" / "app-data" / f"{name}Benchmark.txt"
+        run = subprocess.run([command, "analyze", str(path), "--json"], capture_output=True, text=True)
+        assert run.returncode == 0, (name, run.stderr)
+        report = json.loads(run.stdout)
+        assert report["weave_speed"] == pytest.approx(ours.weave_speed, rel=1e-12, abs=0), name
+        assert len(ours.warnings) == run.stderr.count("whipple: warning: "), (name, ours.warnings)
+        if name == "Rigid":
+            assert any("mH" in w and "m_G + m_S is 5.7" in w for w in ours.warnings), ours.warnings

@@ -11,8 +11,10 @@ Rust code and of tests/src/appendix_a.rs):
 * the capsize speed, from a0(v) = 0;
 * every weave speed: positive roots of the Hurwitz determinant at which
   a complex pair lies on the imaginary axis;
-* every double-root speed v_d: positive roots of the discriminant in s
-  where two real roots become a complex pair as v increases, with s there;
+* every double root: positive roots of the discriminant in s where the
+  number of real eigenvalues changes as v increases, with s there and
+  which way it changes ("merge": two real roots become a complex pair,
+  the paper's v_d; "split": a pair becomes two real roots);
 * the self-stable speed ranges on (0, ∞);
 * the eigenvalues at a few speeds;
 * every closed form whipple-generated emits (the entries of M, C1, K0, K2,
@@ -351,13 +353,14 @@ def analyse(p):
         step = min(gaps) / 4
         below = real_count(eigenvalues(a, v * (1 - step)))
         above = real_count(eigenvalues(a, v * (1 + step)))
-        if below == above + 2:
+        if below != above:
             roots = eigenvalues(a, v)
             pair = min(
                 ((x, y) for i1, x in enumerate(roots) for y in roots[i1 + 1:]),
                 key=lambda xy: abs(xy[0] - xy[1]),
             )
-            doubles.append((v, ((pair[0] + pair[1]) / 2).real))
+            kind = "merge" if below > above else "split"
+            doubles.append((v, ((pair[0] + pair[1]) / 2).real, kind))
 
     cuts = sorted(set([mp.mpf(0)] + ([capsize] if capsize else []) + crossings))
     ranges = []
@@ -378,7 +381,7 @@ def analyse(p):
     return {
         "capsize_speed": f(capsize) if capsize else None,
         "weave_speeds": [f(v) for v in weave],
-        "double_roots": [[f(v), f(s)] for v, s in doubles],
+        "double_roots": [[f(v), f(s), kind] for v, s, kind in doubles],
         "stable_speeds": [[f(lo), None if hi == mp.inf else f(hi)] for lo, hi in ranges],
         "eigenvalues": spectra,
         "closed_forms": closed_forms(p),

@@ -1,5 +1,5 @@
 //! A hand-written transcription of Appendix A of Meijaard et al. (2007),
-//! (A.1)–(A.26), typed from the paper (as corrected in the spec) and
+//! (A.1)–(A.26), typed from the paper (its OCR errors corrected) and
 //! independent of the derivation: the reference the generated closed forms
 //! are compared with.
 

@@ -27,7 +27,7 @@ pub enum Space {
     Extreme,
 }
 
-/// Physically valid random bicycles (spec §2): positive masses, radii and
+/// Physically valid random bicycles: positive masses, radii and
 /// wheelbase, |λ| < π/2, positive definite frame inertias whose principal
 /// moments obey the triangle inequality, wheels with I_yy ≤ 2 I_xx, and
 /// frames above the ground. Deterministic for a given seed.

@@ -5,7 +5,7 @@
 //! controllability matrix's smallest singular value.
 
 use nalgebra::{Complex, Matrix2, Matrix4, Matrix4x2, SMatrix};
-use whipple::{Bicycle, Input, Output, Parameters};
+use whipple::{Bicycle, Input, Output, Parameters, SteerControllability};
 use whipple_tests::{RandomBicycles, Space};
 
 type C64 = Complex<f64>;
@@ -224,7 +224,9 @@ fn zeros_are_roots_of_the_numerators() {
 fn uncontrollable_speeds_against_a_dense_scan() {
     let mut found = 0;
     for b in bicycles(1000) {
-        let speeds = b.uncontrollable_speeds().expect("controllable somewhere");
+        let SteerControllability::LostAt(speeds) = b.steer_controllability() else {
+            panic!("controllable somewhere")
+        };
         let conditioning = |v: f64| b.steer_controllability_conditioning(v).unwrap();
         let top = 12.0;
         for &v in speeds.iter().filter(|&&v| v <= top) {

@@ -1,23 +1,20 @@
-//! Design for self-stability (issue #12): a wider stable range for the
-//! benchmark, and the myths of §8 of Meijaard et al. (2007) dispelled by a
-//! design that is self-stable with no gyroscopic effect and negative trail.
+//! Design for self-stability: a wider stable range for the benchmark, and
+//! the myths of §8 of Meijaard et al. (2007) dispelled by a design that is
+//! self-stable with no gyroscopic effect and negative trail.
 
-use whipple::design::{Bound, DesignError, Objective, Variable, evaluate, optimize};
-use whipple::{Bicycle, Parameters};
+use whipple::design::{Bound, DesignError, Objective, Score, Variable, evaluate, optimize};
+use whipple::{Bicycle, Parameter, Parameters};
 
-fn index(name: &str) -> usize {
-    Parameters::FIELDS
-        .iter()
-        .position(|f| *f == name)
-        .expect(name)
+fn parameter(name: &str) -> Parameter {
+    name.parse().expect(name)
 }
 
 fn vary(list: &[(&str, f64, f64)]) -> Vec<Variable> {
     list.iter()
-        .map(|&(n, lo, hi)| Variable {
-            index: index(n),
-            lo,
-            hi,
+        .map(|&(n, low, high)| Variable {
+            parameter: parameter(n),
+            low,
+            high,
         })
         .collect()
 }
@@ -26,7 +23,7 @@ fn width(p: &Parameters, v_max: f64) -> f64 {
     Bicycle::from(*p)
         .stable_speeds(v_max)
         .iter()
-        .map(|(a, b)| b - a)
+        .map(|r| r.width())
         .sum()
 }
 
@@ -67,15 +64,16 @@ fn the_benchmark_gets_a_wider_stable_range() {
         d.iterations, d.active
     );
     assert!(d.converged);
-    assert_eq!(d.before, before);
-    assert_eq!(d.after, after);
+    assert_eq!(d.before, Score::Objective(before));
+    assert_eq!(d.after, Score::Objective(after));
+    assert!(d.clamped.is_empty() && d.narrowed.is_empty());
     assert!(after > before + 3.0, "{before} -> {after}");
     // No nearby design within the bounds is wider: a local optimum.
     for (j, v) in vars.iter().enumerate() {
         for delta in [-1e-3, 1e-3] {
-            let mut x = d.optimum.to_array();
-            x[v.index] = (x[v.index] + delta * (v.hi - v.lo)).clamp(v.lo, v.hi);
-            let near = Parameters::from_array(x);
+            let mut near = d.optimum;
+            let p = v.parameter;
+            near[p] = (near[p] + delta * (v.high - v.low)).clamp(v.low, v.high);
             assert!(
                 width(&near, 10.0) <= after + 1e-9,
                 "variable {j}, step {delta}"
@@ -85,7 +83,7 @@ fn the_benchmark_gets_a_wider_stable_range() {
     assert!(
         d.active
             .iter()
-            .any(|&(i, b)| i == index("c") && b == Bound::Upper)
+            .any(|&(i, b)| i == Parameter::C && b == Bound::Upper)
     );
 }
 
@@ -104,7 +102,11 @@ fn no_gyroscopic_effect_and_negative_trail_still_self_stable() {
     let d = optimize(&start, &vars, Objective::Width { v_max: 10.0 }).expect("a design");
     let p = d.optimum;
     println!("{:?} -> {:?}: {p:?}", d.before, d.after);
-    assert!(d.before < 0.0, "the clamped start is nowhere self-stable");
+    assert!(
+        matches!(d.before, Score::Margin(m) if m < 0.0),
+        "the clamped start is nowhere self-stable"
+    );
+    assert_eq!(d.clamped, [Parameter::C]);
     assert!(p.c < 0.0 && p.i_ryy == 0.0 && p.i_fyy == 0.0);
     let b = Bicycle::from(p);
     assert!(b.validate().is_ok());
@@ -119,12 +121,12 @@ fn target_and_weave_objectives() {
     let start = Parameters::benchmark();
     let vars = vary(&[("c", 0.02, 0.15), ("x_h", 0.7, 1.0)]);
     let d = optimize(&start, &vars, Objective::Target(5.0)).expect("a design");
-    let (lo, hi) = Bicycle::from(d.optimum)
+    let r = Bicycle::from(d.optimum)
         .stable_speeds(f64::INFINITY)
         .into_iter()
-        .find(|(lo, hi)| *lo < 5.0 && 5.0 < *hi)
+        .find(|r| r.contains(5.0))
         .expect("5 m/s self-stable");
-    assert!((5.0 - lo).min(hi - 5.0) >= d.before, "{lo} {hi}");
+    assert!((5.0 - r.low).min(r.high - 5.0) >= d.before.value(), "{r:?}");
     let d = optimize(&start, &vars, Objective::Weave).expect("a design");
     let v_w = Bicycle::from(d.optimum)
         .weave_speed()
@@ -140,21 +142,19 @@ fn the_objective_gradient_is_the_objective_slope() {
     let p = Parameters::benchmark();
     let (f, g) = evaluate(&p, Objective::Width { v_max: 10.0 }).expect("defined");
     for name in ["c", "lambda", "x_h", "m_h"] {
-        let j = index(name);
+        let j = parameter(name);
         let h = 1e-6;
-        let mut x = p.to_array();
+        let mut x = p;
         x[j] += h;
-        let (f1, _) =
-            evaluate(&Parameters::from_array(x), Objective::Width { v_max: 10.0 }).unwrap();
+        let (f1, _) = evaluate(&x, Objective::Width { v_max: 10.0 }).unwrap();
         x[j] -= 2.0 * h;
-        let (f0, _) =
-            evaluate(&Parameters::from_array(x), Objective::Width { v_max: 10.0 }).unwrap();
+        let (f0, _) = evaluate(&x, Objective::Width { v_max: 10.0 }).unwrap();
         assert!(
-            ((f1 - f0) / (2.0 * h) - g[j]).abs() <= 1e-5 * g[j].abs().max(1.0),
+            ((f1.value() - f0.value()) / (2.0 * h) - g[j]).abs() <= 1e-5 * g[j].abs().max(1.0),
             "{name}"
         );
     }
-    assert_eq!(f, width(&p, 10.0));
+    assert_eq!(f, Score::Objective(width(&p, 10.0)));
 }
 
 #[test]
@@ -165,9 +165,35 @@ fn bad_bounds_are_refused_with_a_reason() {
         other => panic!("{other:?}"),
     };
     assert!(refuse(vary(&[("c", 0.2, 0.1)])).contains("LO < HI"));
-    assert!(refuse(vary(&[("m_h", -5.0, 1.0)])).contains("m_h = -5"));
-    assert!(refuse(vary(&[("lambda", 0.0, 2.0)])).contains("lambda = 2"));
     assert!(refuse(vec![]).contains("no parameter"));
+    assert!(refuse(vary(&[("c", 0.0, 0.1), ("c", 0.0, 0.2)])).contains("varied twice"));
+    // A negative front frame mass above −1 kg... no bound of m_H at all
+    // holds a valid bicycle when every value is negative.
+    assert!(refuse(vary(&[("mH", -5.0, -1.0)])).contains("no value in [-5, -1]"));
+}
+
+/// Bounds that reach where no bicycle is valid are narrowed to the valid
+/// values, saying which rule the asked bound broke, and the run goes on.
+#[test]
+fn bounds_beyond_the_rules_are_narrowed() {
+    let p = Parameters::benchmark();
+    let vars = vary(&[("m_h", -5.0, 10.0), ("lam", 0.0, 2.0)]);
+    let d = optimize(&p, &vars, Objective::Width { v_max: 10.0 }).expect("a design");
+    let narrowed: Vec<Parameter> = d.narrowed.iter().map(|n| n.parameter).collect();
+    assert_eq!(narrowed, [Parameter::MH, Parameter::Lam]);
+    let m_h = &d.narrowed[0];
+    assert_eq!(m_h.asked, (-5.0, 10.0));
+    assert!(
+        m_h.used.0 >= 0.0 && m_h.used.0 < 1e-9 && m_h.used.1 == 10.0,
+        "{m_h:?}"
+    );
+    assert!(m_h.rule.contains("must not be negative"), "{}", m_h.rule);
+    let lam = &d.narrowed[1];
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    assert!(lam.used.0 == 0.0 && lam.used.1 < half_pi && lam.used.1 > half_pi - 1e-9);
+    assert!(lam.rule.contains("steer axis tilt"), "{}", lam.rule);
+    assert!(Bicycle::from(d.optimum).validate().is_ok());
+    assert!(d.after.value() >= d.before.value());
 }
 
 #[test]
@@ -178,14 +204,14 @@ fn the_ascent_does_as_well_as_cobyla() {
     let vars = benchmark_problem();
     let ours = optimize(&start, &vars, Objective::Width { v_max: 10.0 }).expect("a design");
     let negative_width = |u: &[f64], _: &mut ()| {
-        let mut x = start.to_array();
+        let mut x = start;
         for (v, u) in vars.iter().zip(u) {
-            x[v.index] = *u;
+            x[v.parameter] = *u;
         }
-        -width(&Parameters::from_array(x), 10.0)
+        -width(&x, 10.0)
     };
-    let x0: Vec<f64> = vars.iter().map(|v| start.to_array()[v.index]).collect();
-    let bounds: Vec<(f64, f64)> = vars.iter().map(|v| (v.lo, v.hi)).collect();
+    let x0: Vec<f64> = vars.iter().map(|v| start[v.parameter]).collect();
+    let bounds: Vec<(f64, f64)> = vars.iter().map(|v| (v.low, v.high)).collect();
     let cons: Vec<&dyn cobyla::Func<()>> = vec![];
     // It ends on "roundoff limited" when its trust region reaches rounding:
     // the point is its answer either way.
@@ -203,16 +229,16 @@ fn the_ascent_does_as_well_as_cobyla() {
         Err((cobyla::FailStatus::RoundoffLimited, x, y)) => (x, y),
         Err((e, _, _)) => panic!("cobyla: {e:?}"),
     };
-    println!("ascent {} vs cobyla {} at {x:?}", ours.after, -y);
+    let ours_width = ours.after.value();
+    println!("ascent {ours_width} vs cobyla {} at {x:?}", -y);
     assert!(
-        ours.after >= -y - 1e-6,
-        "ascent {} < cobyla {}",
-        ours.after,
+        ours_width >= -y - 1e-6,
+        "ascent {ours_width} < cobyla {}",
         -y
     );
     assert!(-y > 3.0, "cobyla found a wider range too");
     // Here both find the same design.
     for (v, x) in vars.iter().zip(&x) {
-        assert!((ours.optimum.to_array()[v.index] - x).abs() <= 1e-6 * (v.hi - v.lo));
+        assert!((ours.optimum[v.parameter] - x).abs() <= 1e-6 * (v.high - v.low));
     }
 }

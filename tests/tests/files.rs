@@ -54,7 +54,13 @@ fn real_bicycles_load_and_analyse() {
         p.stable_speeds(10.0)
     );
     assert!(3.0 < v_w && v_w < v_c && v_c < 6.0);
-    assert_eq!(p.stable_speeds(10.0), vec![(v_w, v_c)]);
+    assert_eq!(
+        p.stable_speeds(10.0),
+        vec![whipple::SpeedRange {
+            low: v_w,
+            high: v_c
+        }]
+    );
 }
 
 #[test]
@@ -297,61 +303,97 @@ fn yaml_errors_name_file_and_line() {
     );
 }
 
-/// BicycleParameters 1.5.2's published parameter files (copied into
-/// `whipple/tests/data/bicycleparameters/` with its licence), each with
-/// what reading it must give: the warnings, or the error and why.
+/// BicycleParameters' published parameter files (copied into
+/// `whipple/tests/data/bicycleparameters/` with its licence, by source:
+/// see its README), each with what reading it must give: the warnings, or
+/// the error and why.
 #[test]
 fn bicycleparameters_published_files() {
     use ErrorKind::*;
     // (file, Ok(warnings on these parameters) or Err((kind, parameter, rule)))
     type Expected = Result<&'static [&'static str], (ErrorKind, &'static str, &'static str)>;
-    let cases: [(&str, Expected); 24] = [
-        ("Balanceassistv1Benchmark.txt", Ok(&[])),
-        ("BenchmarkBenchmark.txt", Ok(&[])),
-        ("BrowserBenchmark.txt", Ok(&["IByy"])),
-        ("BrowserinsBenchmark.txt", Ok(&[])),
-        ("CrescendoBenchmark.txt", Ok(&[])),
-        ("FisherBenchmark.txt", Ok(&[])),
-        ("PistaBenchmark.txt", Ok(&[])),
-        ("SilverBenchmark.txt", Ok(&[])), // IRzz, IFzz, yB, yH: consistent
-        ("YellowBenchmark.txt", Ok(&["IHxz"])),
-        ("YellowrevBenchmark.txt", Ok(&["IHxz"])),
-        ("benchmark-benchmark.yml", Ok(&[])), // a `description: |` block
-        ("benchmark-browser.yml", Ok(&["IByy"])),
-        ("benchmark-pista.yml", Ok(&[])),
-        ("benchmark-pistarider.yml", Ok(&[])),
-        ("benchmark-pistarideroptimized3ms.yml", Ok(&[])),
+    const FRONT: &[&str] = &["mH", "xH", "zH", "IHxx", "IHyy", "IHzz", "IHxz"];
+    let cases: [(&str, Expected); 34] = [
+        ("repository/Balanceassistv1Benchmark.txt", Ok(&[])),
+        ("repository/BenchmarkBenchmark.txt", Ok(&[])),
+        ("repository/BrowserBenchmark.txt", Ok(&["IByy"])),
+        ("repository/BrowserinsBenchmark.txt", Ok(&[])),
+        ("repository/CrescendoBenchmark.txt", Ok(&[])),
+        ("repository/FisherBenchmark.txt", Ok(&[])),
+        ("repository/PistaBenchmark.txt", Ok(&[])),
+        // The handlebar G and the fork S measured apart: H is them combined.
+        ("repository/RigidBenchmark.txt", Ok(&[])),
+        ("repository/SilverBenchmark.txt", Ok(&[])), // IRzz, IFzz, yB, yH: consistent
+        ("repository/YellowBenchmark.txt", Ok(&["IHxz"])),
+        ("repository/YellowrevBenchmark.txt", Ok(&["IHxz"])),
+        ("app-data/BenchmarkBenchmark.txt", Ok(&[])),
+        ("app-data/BrowserBenchmark.txt", Ok(&["IByy"])),
+        ("app-data/BrowserinsBenchmark.txt", Ok(&[])),
+        ("app-data/CrescendoBenchmark.txt", Ok(&[])),
+        ("app-data/FisherBenchmark.txt", Ok(&[])),
+        ("app-data/PistaBenchmark.txt", Ok(&[])),
+        // Rounded to three digits, G and S no longer combine to H.
+        ("app-data/RigidBenchmark.txt", Ok(FRONT)),
+        ("app-data/SilverBenchmark.txt", Ok(&[])),
+        ("app-data/YellowBenchmark.txt", Ok(&["IHxz"])),
+        ("app-data/YellowrevBenchmark.txt", Ok(&["IHxz"])),
+        ("parameter-sets/benchmark-benchmark.yml", Ok(&[])), // a `description: |` block
+        ("parameter-sets/benchmark-browser.yml", Ok(&["IByy"])),
+        ("parameter-sets/benchmark-pista.yml", Ok(&[])),
+        ("parameter-sets/benchmark-pistarider.yml", Ok(&[])),
         (
-            "RigidBenchmark.txt",
-            Err((Unsupported, "IGxx", "rigid body `G`")),
+            "parameter-sets/benchmark-pistarideroptimized3ms.yml",
+            Ok(&[]),
         ),
         // The two-mass skate: wheels of radius 0, which S = I_yy / r cannot take.
-        ("TmsBenchmark.txt", Err((Physical, "rR", "skate"))),
-        ("JasonBrowserBenchmark.txt", Err((Missing, "w", "rider"))),
-        ("JasonRigidBenchmark.txt", Err((Missing, "w", "rider"))),
         (
-            "JasonBalanceassistv1Benchmark.txt",
+            "repository/TmsBenchmark.txt",
+            Err((Physical, "rR", "skate")),
+        ),
+        (
+            "repository/JasonBrowserBenchmark.txt",
             Err((Missing, "w", "rider")),
         ),
         (
-            "principal-browserjason.yml",
+            "repository/JasonRigidBenchmark.txt",
+            Err((Missing, "w", "rider")),
+        ),
+        (
+            "repository/JasonBalanceassistv1Benchmark.txt",
+            Err((Missing, "w", "rider")),
+        ),
+        (
+            "parameter-sets/principal-browserjason.yml",
             Err((Unsupported, "parameterization", "principal")),
         ),
         (
-            "principal-extendedoptf.yml",
+            "parameter-sets/principal-extendedoptf.yml",
             Err((Unsupported, "alphaD", "principal")),
         ),
         // Optimization results that no rigid body can have: I_Hyy = 0 with
         // I_Hxx, I_Hzz > 0, and a rear wheel with I_yy = 5 I_xx.
         (
-            "benchmark-extendedoptc.yml",
+            "parameter-sets/benchmark-extendedoptc.yml",
             Err((Physical, "IHxz", "triangle inequality by 831")),
         ),
         (
-            "benchmark-realizedopttwo.yml",
+            "parameter-sets/benchmark-realizedopttwo.yml",
             Err((Physical, "IRyy", "I_yy ≤ 2 I_xx")),
         ),
     ];
+    // Every bundled file has its case.
+    let mut bundled: Vec<String> = ["repository", "app-data", "parameter-sets"]
+        .iter()
+        .flat_map(|folder| {
+            std::fs::read_dir(data(&format!("bicycleparameters/{folder}")))
+                .unwrap()
+                .map(move |e| format!("{folder}/{}", e.unwrap().file_name().to_string_lossy()))
+        })
+        .collect();
+    bundled.sort();
+    let mut listed: Vec<String> = cases.iter().map(|(f, _)| f.to_string()).collect();
+    listed.sort();
+    assert_eq!(bundled, listed);
     for (file, expected) in cases {
         let path = data(&format!("bicycleparameters/{file}"));
         match (Bicycle::from_path(&path), expected) {
@@ -383,7 +425,7 @@ fn bicycleparameters_published_files() {
     }
     // The physically impossible ones load when validation is waived, with
     // every broken rule as a warning.
-    let path = data("bicycleparameters/benchmark-realizedopttwo.yml");
+    let path = data("bicycleparameters/parameter-sets/benchmark-realizedopttwo.yml");
     let b = Bicycle::from_path_with(&path, whipple::Validation::WarnOnly).unwrap();
     assert_eq!(b.warnings.len(), 1, "{:?}", b.warnings);
     assert!(
@@ -586,4 +628,84 @@ mod hostile {
         let e = refused_quickly(|| Bicycle::from_path(&file).unwrap_err());
         assert!(e.to_string().contains("not UTF-8"), "{e}");
     }
+}
+
+/// The front frame measured as its parts: a file that gives some of G's
+/// or S's quantities but not all is refused naming the first one missing;
+/// bodies other than G and S are still refused as bodies the model lacks.
+#[test]
+fn front_frame_parts_must_be_whole() {
+    let rigid =
+        std::fs::read_to_string(data("bicycleparameters/repository/RigidBenchmark.txt")).unwrap();
+    let without_zs: String = rigid
+        .lines()
+        .filter(|l| !l.starts_with("zS"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let e = parse_text(&without_zs, None).unwrap_err();
+    assert_eq!(
+        (e.kind, e.parameter.as_deref()),
+        (ErrorKind::Missing, Some("zS")),
+        "{e}"
+    );
+    assert!(e.rule.contains("handlebar G and the fork S"), "{e}");
+    let e = parse_text(&format!("{rigid}IDxx = 1.0\n"), None).unwrap_err();
+    assert_eq!(
+        (e.kind, e.parameter.as_deref()),
+        (ErrorKind::Unsupported, Some("IDxx")),
+        "{e}"
+    );
+    let e = parse_text(&format!("{rigid}mG = 1.0\n"), None).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Duplicate, "{e}");
+    // Moving S's mass centre breaks the combination: warned, H is used.
+    let moved = rigid.replace("xS = 0.892294163528", "xS = 0.95");
+    let b = parse_text(&moved, None).unwrap();
+    let warned: Vec<_> = b
+        .warnings
+        .iter()
+        .filter_map(|w| w.parameter.as_deref())
+        .collect();
+    assert!(
+        warned.contains(&"xH") && warned.contains(&"IHzz"),
+        "{warned:?}"
+    );
+    assert!(!warned.contains(&"mH"), "{warned:?}");
+    assert_eq!(b.parameters.x_h, 0.818396445062);
+}
+
+/// Files written by whipple in either format read back as what was
+/// written; a text that would not read back is never written.
+#[test]
+fn writing_files_reads_back_or_writes_nothing() {
+    use whipple::files::{FileFormat, save, to_string};
+    let b = Bicycle::from_path(data("bicycleparameters/repository/BrowserBenchmark.txt")).unwrap();
+    for format in [FileFormat::Text, FileFormat::Yaml] {
+        let text = to_string(&b, format);
+        let back = match format {
+            FileFormat::Text => parse_text(&text, None),
+            _ => parse_yaml(&text, None),
+        }
+        .unwrap();
+        assert_eq!(back.parameters, b.parameters, "{text}");
+        if format == FileFormat::Text {
+            assert_eq!(back.uncertainties, b.uncertainties);
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("out.txt");
+    let text = to_string(&b, FileFormat::Text);
+    // Not what it claims to be: refused, nothing written.
+    let mut other = b.parameters;
+    other.c += 0.01;
+    let e = save(&target, &text, FileFormat::Text, &other).unwrap_err();
+    assert!(
+        e.contains("would not read back") && e.contains("nothing written"),
+        "{e}"
+    );
+    let e = save(&target, "w = oops\n", FileFormat::Text, &b.parameters).unwrap_err();
+    assert!(e.contains("w: the value `oops` is not a number"), "{e}");
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    save(&target, &text, FileFormat::Text, &b.parameters).unwrap();
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), text);
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
 }

@@ -172,21 +172,21 @@ fn unplaced(problem: &str) -> String {
         .to_string()
 }
 
-#[test]
-fn the_pasted_appendix_compiles_without_a_warning_in_every_class() {
-    let classes = [
-        ("article", "10pt"),
-        ("article", "10pt,twocolumn"),
-        ("IEEEtran", "journal"),
-        ("revtex4-2", "aps,prl,twocolumn,10pt"),
-        ("elsarticle", "preprint,12pt"),
-        ("elsarticle", "final,5p,twocolumn"),
-    ];
-    let block = block();
+/// Compiles `block` pasted into each class (with and without hyperref)
+/// and returns the problems it causes beyond the class's own, and the
+/// classes skipped because `available` says they are missing (the rest
+/// are compiled still).
+fn problems_in_classes(
+    classes: &[(&str, &str)],
+    block: &str,
+    available: impl Fn(&str) -> bool,
+) -> (Vec<String>, Vec<String>) {
     let mut failures = Vec::new();
-    for (class, options) in classes {
-        if !tex_available(Some(class)) {
-            return;
+    let mut skipped = Vec::new();
+    for &(class, options) in classes {
+        if !available(class) {
+            skipped.push(class.to_string());
+            continue;
         }
         for hyperref in [false, true] {
             // What the class says of the host alone (elsarticle's footline is
@@ -204,7 +204,7 @@ fn the_pasted_appendix_compiles_without_a_warning_in_every_class() {
             let dir = tempfile::tempdir().unwrap();
             std::fs::write(
                 dir.path().join("main.tex"),
-                host(class, options, hyperref, &block),
+                host(class, options, hyperref, block),
             )
             .unwrap();
             let log = compile(dir.path());
@@ -227,7 +227,44 @@ fn the_pasted_appendix_compiles_without_a_warning_in_every_class() {
             }
         }
     }
+    (failures, skipped)
+}
+
+#[test]
+fn the_pasted_appendix_compiles_without_a_warning_in_every_class() {
+    let classes = [
+        ("article", "10pt"),
+        ("article", "10pt,twocolumn"),
+        ("IEEEtran", "journal"),
+        ("revtex4-2", "aps,prl,twocolumn,10pt"),
+        ("elsarticle", "preprint,12pt"),
+        ("elsarticle", "final,5p,twocolumn"),
+    ];
+    let (failures, skipped) =
+        problems_in_classes(&classes, &block(), |class| tex_available(Some(class)));
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+    println!("skipped (not installed): {skipped:?}");
+}
+
+/// A class that is missing skips itself only: the classes after it are
+/// still compiled and their problems still reported (the loop once
+/// returned at the first missing class, dropping what it had found).
+#[test]
+fn a_missing_class_skips_only_itself() {
+    if !tex_available(Some("article")) {
+        return;
+    }
+    let overfull = "\\noindent\\hbox to 2\\textwidth{x\\hfil}\n";
+    let classes = [("nosuchclass", ""), ("article", "10pt")];
+    let (failures, skipped) =
+        problems_in_classes(&classes, overfull, |class| class != "nosuchclass");
+    assert_eq!(skipped, ["nosuchclass"]);
+    assert!(
+        failures
+            .iter()
+            .any(|f| f.contains("article") && f.contains("Overfull")),
+        "{failures:?}"
+    );
 }
 
 /// The LaTeX shows the paper's forms (from the presentation rules), not

@@ -8,7 +8,7 @@ use nalgebra::{DMatrix, DVector, Matrix4};
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 use whipple::files::Validation;
-use whipple::nonlinear::{Ending, Options, State};
+use whipple::nonlinear::{Ending, FALLING, Options, State};
 use whipple::{Bicycle, Parameters};
 use whipple_generated::nonlinear as eom;
 use whipple_tests::{RandomBicycles, Space, data, relative_difference};
@@ -16,7 +16,7 @@ use whipple_tests::{RandomBicycles, Space, data, relative_difference};
 /// Every BicycleParameters bicycle shipped in the test data (the riders'
 /// files, which are not bicycles, left out).
 fn measured() -> Vec<Bicycle> {
-    let dir = data("bicycleparameters");
+    let dir = data("bicycleparameters/repository");
     let mut names: Vec<_> = std::fs::read_dir(&dir)
         .expect("the test data")
         .map(|e| {
@@ -188,7 +188,7 @@ fn figure_4() {
     assert_eq!(run.samples.len(), 501);
     let last = run.samples.last().expect("samples");
     assert!((last.t - 5.0).abs() < 1e-9);
-    let dv = last.v - v0;
+    let dv = last.speed - v0;
     assert!((dv - 0.022).abs() <= 0.002, "v rose by {dv} m/s");
     assert!(last.state.phi_dot.abs() < 0.07, "{:?}", last.state);
     let crossings = downward_crossings(&run);
@@ -226,10 +226,9 @@ fn figure_4() {
         .map(|m| m.1.abs())
         .fold(0.0, f64::max);
     let nonlinear = 2.0 * std::f64::consts::PI / omega;
-    let four = |x: f64| (x * 1000.0).round() / 1000.0;
-    assert_eq!(
-        four(nonlinear),
-        four(linear),
+    // Within 0.05 % of the linear period (1.62198 against 1.62237 s).
+    assert!(
+        (nonlinear - linear).abs() <= 5e-4 * linear,
         "period {nonlinear} s against the linear {linear} s"
     );
     assert!(
@@ -522,10 +521,54 @@ fn falls_stop_with_a_reason() {
         .simulate(start, [0.0; 3], 10.0, &Options::default())
         .expect("a run");
     match run.ending {
-        Ending::Singular { t } | Ending::Fell { t } => assert!(t > 0.3 && t < 2.0, "{t}"),
-        Ending::Completed => panic!("the benchmark bicycle at 1 m/s does not fall"),
+        Ending::Fell { t, lean } => assert!(t > 0.3 && t < 2.0 && lean.abs() > FALLING, "{t}"),
+        other => panic!("the benchmark bicycle at 1 m/s falls, not {other:?}"),
     }
     assert!(run.energy_drift <= 1e-9, "{:e}", run.energy_drift);
+}
+
+/// A run that stops where the equations turn singular while the bicycle
+/// leans beyond 30° and further still has fallen: the benchmark from a
+/// lean of 0.1 rad at 2 m/s lies down within 2.4 s (φ = −1.47 rad there),
+/// and is reported so, not as a singularity.
+#[test]
+fn a_bicycle_that_falls_is_said_to_fall() {
+    let bike = Bicycle::benchmark();
+    let start = State {
+        phi: 0.1,
+        theta_b: bike.pitch(0.1, 0.0).unwrap(),
+        ..bike.upright(2.0)
+    };
+    let options = Options {
+        step: 0.1,
+        ..Options::default()
+    };
+    let run = bike
+        .simulate(start, [0.0; 3], 5.0, &options)
+        .expect("a run");
+    match run.ending {
+        Ending::Fell { t, lean } => {
+            assert!((2.0..2.6).contains(&t), "t = {t}");
+            assert!(lean < -FALLING, "lean = {lean}");
+        }
+        other => panic!("it fell, but the run says {other:?}"),
+    }
+    // A steer torque that turns the front wheel across the bicycle's path
+    // while it barely leans: singular, not a fall.
+    let run = bike
+        .simulate(bike.upright(0.5), [0.0, 5.0, 0.0], 3.0, &options)
+        .expect("a run");
+    match run.ending {
+        Ending::Singular { t } => assert!(t < 1.0, "t = {t}"),
+        other => panic!("the front wheel turned across: {other:?}"),
+    }
+    let last = run.samples.last().unwrap().state;
+    assert!(last.phi.abs() < FALLING && last.delta > 1.0, "{last:?}");
+    // An upright run that completes says so.
+    let run = bike
+        .simulate(bike.upright(5.0), [0.0; 3], 1.0, &Options::default())
+        .unwrap();
+    assert_eq!(run.ending, Ending::Completed);
 }
 
 /// The pitch is the root of the front contact's height nearest 0: no sign

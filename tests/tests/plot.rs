@@ -1,16 +1,24 @@
-//! Figure 3 for bicycles of every kind: the axes hold all of the data and
-//! little more, and the figure renders.
+//! The figures for bicycles of every kind: axes that hold the data and
+//! little more, tick labels at round numbers that never overprint, the
+//! bicycle's name in every title, a grid, every decade of a Bode diagram
+//! labelled, every double root marked, several bicycles in one Figure 3,
+//! and PNGs of the SVGs.
 
-use whipple::Bicycle;
-use whipple::plot::{Figure, png};
+use whipple::plot::{Bode, Drawing, Eigenvalues, Simulation, Tornado, png};
+use whipple::report::Sensitivity;
+use whipple::{Bicycle, Input, Output};
 use whipple_tests::{RandomBicycles, Space, data};
 
+fn figure(bicycle: &Bicycle, v_max: f64) -> Eigenvalues {
+    Eigenvalues::new(&[bicycle], 0.0, v_max)
+}
+
 fn check(bicycle: &Bicycle, v_max: f64) {
-    let figure = Figure::new(bicycle, 0.0, v_max);
+    let figure = figure(bicycle, v_max);
     let ((v0, v1), (y0, y1)) = figure.axes();
     assert_eq!((v0, v1), (0.0, v_max));
     let (mut lo, mut hi) = (0.0f64, 0.0f64);
-    for point in &figure.sweep {
+    for point in &figure.loci[0].sweep {
         for z in point.eigenvalues {
             lo = lo.min(z.re);
             hi = hi.max(z.re).max(z.im);
@@ -27,6 +35,7 @@ fn check(bicycle: &Bicycle, v_max: f64) {
     );
     let svg = figure.svg().expect("an SVG");
     assert!(svg.contains("forward speed v [m/s]"));
+    ticks_are_round(&svg);
 }
 
 #[test]
@@ -43,8 +52,8 @@ fn axes_fit_the_data_of_any_bicycle() {
 
 #[test]
 fn the_png_is_a_png_of_the_figure() {
-    let figure = Figure::new(&Bicycle::benchmark(), 0.0, 10.0);
-    let bytes = png(&figure.svg().unwrap()).unwrap();
+    let svg = figure(&Bicycle::benchmark(), 10.0).svg().unwrap();
+    let bytes = png(&svg).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
     // Width and height from the IHDR chunk: the SVG's size.
     let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
@@ -68,29 +77,113 @@ fn labels(svg: &str) -> Vec<(f64, f64, String)> {
         .collect()
 }
 
-/// v_d is marked; speed labels never overprint one another, even where
-/// v_w and v_c lie close (BicycleParameters' Browserins: 4.03 and 4.29);
-/// every mode drawn is in the legend; nothing non-finite reaches the SVG.
+/// The labels that are numbers: the tick labels.
+fn numbers(svg: &str) -> Vec<(f64, f64, String)> {
+    labels(svg)
+        .into_iter()
+        .filter(|(_, _, t)| t.parse::<f64>().is_ok())
+        .collect()
+}
+
+/// Every tick label is a short round number (no `0.1500000000000001`),
+/// and the labels of one axis (one row or one column) never repeat and
+/// are evenly spaced in value.
+fn ticks_are_round(svg: &str) {
+    let ticks = numbers(svg);
+    assert!(ticks.len() >= 6, "{ticks:?}");
+    for (_, _, t) in &ticks {
+        let digits = t.trim_start_matches('-').replace('.', "");
+        let significant = digits
+            .trim_start_matches('0')
+            .split('e')
+            .next()
+            .unwrap()
+            .len();
+        assert!(significant <= 4, "tick label `{t}` is not a round number");
+    }
+    // Group by row (the same y) and by column (the same x); along each,
+    // in order of position, no label repeats its neighbour, and the steps
+    // between neighbours are equal within each monotonic run (a column
+    // may hold two panels' axes, one above the other).
+    for by_row in [true, false] {
+        let mut groups: std::collections::BTreeMap<i64, Vec<(f64, f64)>> = Default::default();
+        for (x, y, t) in &ticks {
+            let (key, at) = if by_row { (*y, *x) } else { (*x, *y) };
+            groups
+                .entry(key as i64)
+                .or_default()
+                .push((at, t.parse().unwrap()));
+        }
+        for mut line in groups.into_values().filter(|v| v.len() >= 3) {
+            line.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let values: Vec<f64> = line.iter().map(|p| p.1).collect();
+            let steps: Vec<f64> = values.windows(2).map(|w| w[1] - w[0]).collect();
+            assert!(
+                steps.iter().all(|&d| d != 0.0),
+                "repeated tick labels {values:?}"
+            );
+            for run in steps.chunk_by(|a, b| a.signum() == b.signum()) {
+                let logarithmic = values.iter().all(|&v| v > 0.0)
+                    && run
+                        .iter()
+                        .any(|&d| (d - run[0]).abs() > 1e-9 * run[0].abs());
+                if !logarithmic {
+                    assert!(
+                        run.iter()
+                            .all(|&d| (d - run[0]).abs() <= 1e-9 * run[0].abs()),
+                        "uneven tick labels {values:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Every v_d is marked, of both kinds; speed labels never overprint one
+/// another, even where v_w and v_c lie close (BicycleParameters'
+/// Browserins: 4.03 and 4.29); every mode drawn is in the legend; the
+/// title names the bicycle; nothing non-finite reaches the SVG.
 #[test]
 fn speed_marks_and_legend() {
-    for (file, marks) in [
-        ("bicycleparameters/BrowserinsBenchmark.txt", 4),
-        ("bicycleparameters/PistaBenchmark.txt", 4),
-        ("toy.yml", 3),
-        ("benchmark.txt", 3),
+    for file in [
+        "bicycleparameters/repository/BrowserinsBenchmark.txt",
+        "bicycleparameters/repository/BrowserBenchmark.txt",
+        "bicycleparameters/repository/PistaBenchmark.txt",
+        "bicycleparameters/parameter-sets/benchmark-pistarideroptimized3ms.yml",
+        "toy.yml",
+        "benchmark.txt",
     ] {
         let bicycle = Bicycle::from_path(data(file)).unwrap();
-        let figure = Figure::new(&bicycle, 0.0, 10.0);
+        let v_max = 12.0;
+        let figure = figure(&bicycle, v_max);
         let svg = figure.svg().unwrap();
-        let speed_labels: Vec<_> = labels(&svg)
-            .into_iter()
-            .filter(|(_, _, t)| t.starts_with("v_"))
-            .collect();
-        assert_eq!(speed_labels.len(), marks, "{file}: {speed_labels:?}");
+        let all = labels(&svg);
+        let name = bicycle.name.clone().unwrap();
         assert!(
-            speed_labels.iter().any(|(_, _, t)| t.starts_with("v_d = ")),
-            "{file}"
+            all.iter()
+                .any(|(_, _, t)| t.contains(&name) && t.contains("Eigenvalues")),
+            "{file}: no title naming {name}"
         );
+        let speed_labels: Vec<_> = all
+            .iter()
+            .filter(|(_, _, t)| t.starts_with("v_") && t.contains(" = "))
+            .collect();
+        let roots = bicycle.double_roots();
+        let marks = roots.iter().filter(|d| d.speed <= v_max).count()
+            + [bicycle.weave_speed(), bicycle.capsize_speed()]
+                .iter()
+                .flatten()
+                .filter(|&&v| v <= v_max)
+                .count();
+        assert_eq!(speed_labels.len(), marks, "{file}: {speed_labels:?}");
+        for d in roots.iter().filter(|d| d.speed <= v_max) {
+            let label = format!("v_d = {:.3}", d.speed);
+            assert!(
+                speed_labels.iter().any(|(_, _, t)| *t == label),
+                "{file}: {label} ({:?}) not marked",
+                d.kind
+            );
+        }
         for (i, a) in speed_labels.iter().enumerate() {
             for b in &speed_labels[i + 1..] {
                 // 13 pt at 2×: a label is about 2 × 13 × 0.6 × 12 characters wide.
@@ -98,18 +191,164 @@ fn speed_marks_and_legend() {
                 assert!(apart, "{file}: {a:?} overprints {b:?}");
             }
         }
-        for mode in figure.sweep.iter().flat_map(|p| p.modes) {
+        for mode in figure.loci[0].sweep.iter().flat_map(|p| p.modes) {
             assert!(
-                labels(&svg).iter().any(|(_, _, t)| t == mode.name()),
-                "{file}: {} drawn but not in the legend",
-                mode.name()
+                all.iter().any(|(_, _, t)| *t == mode.to_string()),
+                "{file}: {mode} drawn but not in the legend"
             );
         }
+        assert!(
+            svg.contains("<line") || svg.contains("<polyline"),
+            "{file}: no grid"
+        );
         assert!(!svg.contains("NaN") && !svg.contains("inf"), "{file}");
+        ticks_are_round(&svg);
     }
+    // Browser's pair that splits near 1.96 m/s: marked as a split.
+    let browser = Bicycle::from_path(data("bicycleparameters/repository/BrowserBenchmark.txt"));
+    let svg = figure(&browser.unwrap(), 10.0).svg().unwrap();
+    assert!(
+        labels(&svg)
+            .iter()
+            .any(|(_, _, t)| t == "v_d: a pair splits")
+    );
+    assert!(labels(&svg).iter().any(|(_, _, t)| t == "v_d = 1.962"));
     // Huge speeds: finite coordinates throughout.
-    let svg = Figure::new(&Bicycle::benchmark(), 0.0, 1e200)
+    let svg = figure(&Bicycle::benchmark(), 1e200).svg().unwrap();
+    assert!(!svg.contains("NaN") && !svg.contains("inf"));
+}
+
+/// `--ylim`: the paper's −10..10 1/s, ticks at round numbers, nothing
+/// drawn outside it.
+#[test]
+fn a_fixed_eigenvalue_axis() {
+    let figure = figure(&Bicycle::benchmark(), 10.0).with_ylim(-10.0, 10.0);
+    assert_eq!(figure.axes().1, (-10.0, 10.0));
+    let svg = figure.svg().unwrap();
+    let left: Vec<String> = {
+        let ticks = numbers(&svg);
+        let x0 = ticks.iter().map(|t| t.0).fold(f64::INFINITY, f64::min);
+        ticks
+            .into_iter()
+            .filter(|t| t.0 == x0)
+            .map(|t| t.2)
+            .collect()
+    };
+    assert!(
+        left.contains(&"-10".to_string()) && left.contains(&"10".to_string()),
+        "{left:?}"
+    );
+    ticks_are_round(&svg);
+}
+
+/// Several bicycles in one Figure 3: a legend row and marks for each.
+#[test]
+fn several_bicycles_in_one_figure() {
+    let a = Bicycle::benchmark();
+    let b = Bicycle::from_path(data("bicycleparameters/repository/BrowserBenchmark.txt")).unwrap();
+    let c = Bicycle::from_path(data("bicycleparameters/repository/PistaBenchmark.txt")).unwrap();
+    let figure = Eigenvalues::new(&[&a, &b, &c], 0.0, 10.0);
+    let svg = figure.svg().unwrap();
+    let all = labels(&svg);
+    for name in ["benchmark", "BrowserBenchmark", "PistaBenchmark"] {
+        assert!(
+            all.iter().any(|(_, _, t)| t == name),
+            "{name} not in the legend"
+        );
+        assert!(
+            all.iter()
+                .any(|(_, _, t)| t.starts_with("Eigenvalues") && t.contains(name))
+        );
+    }
+    let weave_marks = all
+        .iter()
+        .filter(|(_, _, t)| t.starts_with("v_w = "))
+        .count();
+    assert_eq!(weave_marks, 3);
+    ticks_are_round(&svg);
+}
+
+/// The tornado chart of Browser: its tick labels were raw floats that
+/// overprinted (`-0.049999999999999996`).
+#[test]
+fn tornado_ticks_are_round_numbers() {
+    let bike =
+        Bicycle::from_path(data("bicycleparameters/repository/BrowserBenchmark.txt")).unwrap();
+    let report = Sensitivity::new(&bike, None);
+    let tornado = Tornado {
+        title: format!("{}: +1 % effects", report.subject.bicycle),
+        rows: report
+            .effects
+            .iter()
+            .filter(|e| e.largest() > 0.0)
+            .map(|e| {
+                (
+                    e.parameter.to_string(),
+                    e.weave_speed_change,
+                    e.capsize_speed_change,
+                )
+            })
+            .collect(),
+    };
+    let svg = tornado.svg().unwrap();
+    ticks_are_round(&svg);
+    // The rows are named as the user's file names them.
+    assert!(
+        labels(&svg)
+            .iter()
+            .any(|(_, _, t)| t == "IHxz" || t == "lam")
+    );
+}
+
+/// Every decade of a Bode diagram's frequency axis is labelled.
+#[test]
+fn bode_labels_every_decade() {
+    let bike = Bicycle::benchmark();
+    let omegas: Vec<f64> = (0..=300)
+        .map(|k| 0.01 * 10f64.powf(k as f64 / 75.0))
+        .collect();
+    let bode = Bode {
+        title: "benchmark: steer torque → lean angle".into(),
+        curves: [2.0, 5.0]
+            .iter()
+            .map(|&v| {
+                (
+                    v,
+                    bike.frequency_response(Input::Steer, Output::Lean, v, &omegas),
+                )
+            })
+            .collect(),
+    };
+    let svg = bode.svg().unwrap();
+    let ticks: Vec<String> = numbers(&svg).into_iter().map(|t| t.2).collect();
+    for decade in ["0.01", "0.1", "1", "10", "100"] {
+        let n = ticks.iter().filter(|t| *t == decade).count();
+        assert!(
+            n >= 2,
+            "decade {decade} labelled {n} times, not once per panel: {ticks:?}"
+        );
+    }
+    ticks_are_round(&svg);
+}
+
+/// Figure 4's axes: round ticks on both y axes and the bicycle named.
+#[test]
+fn figure_4_ticks_and_title() {
+    let bike = Bicycle::benchmark();
+    let start = whipple::nonlinear::State {
+        phi_dot: 0.5,
+        ..bike.upright(4.6)
+    };
+    let run = bike
+        .simulate(start, [0.0; 3], 5.0, &Default::default())
+        .unwrap();
+    let svg = Simulation::of("benchmark: Figure 4".into(), &run)
         .svg()
         .unwrap();
-    assert!(!svg.contains("NaN") && !svg.contains("inf"));
+    ticks_are_round(&svg);
+    assert!(
+        labels(&svg)
+            .iter()
+            .any(|(_, _, t)| t == "benchmark: Figure 4")
+    );
 }

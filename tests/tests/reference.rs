@@ -7,7 +7,7 @@
 //! speeds a sweep samples or their order.
 
 use serde_json::Value;
-use whipple::{Bicycle, Complex64, Parameters};
+use whipple::{Bicycle, Complex64, DoubleRootKind, Parameters, SpeedRange};
 
 /// Relative accuracy of v_c and v_w (roots of polynomials whose
 /// coefficients are accurate to a few ulps), and of the stable ranges'
@@ -138,31 +138,44 @@ fn two_thousand_random_bicycles_against_fifty_digits() {
         counts[1] += want.len();
 
         let want = r["double_roots"].as_array().unwrap();
-        let got = bicycle.double_root_speeds();
+        let got = bicycle.double_roots();
         let want_v: Vec<f64> = want.iter().map(|d| number(&d[0])).collect();
-        let got_v: Vec<f64> = got.iter().map(|d| d.0).collect();
+        let got_v: Vec<f64> = got.iter().map(|d| d.speed).collect();
         match same_speeds(&got_v, &want_v, DOUBLE_ROOT_SPEED, "double roots") {
             Ok(e) => worst[2].see(e, i),
             Err(e) => fail(e),
         }
         counts[2] += want.len();
-        for ((_, s), d) in got.iter().zip(want) {
-            let s_want = number(&d[1]);
+        for (got, d) in got.iter().zip(want) {
+            let (s, s_want) = (got.root, number(&d[1]));
             let e = (s - s_want).abs() / s_want.abs().max(1.0);
             if !within(e, DOUBLE_ROOT) {
                 fail(format!("s = {s} vs {s_want}"));
+            }
+            let kind = match got.kind {
+                DoubleRootKind::Merge => "merge",
+                _ => "split",
+            };
+            if d[2].as_str() != Some(kind) {
+                fail(format!(
+                    "v_d = {}: {kind}, the reference {}",
+                    got.speed, d[2]
+                ));
             }
             worst[3].see(e, i);
         }
 
         let want = r["stable_speeds"].as_array().unwrap();
         let got = bicycle.stable_speeds(f64::INFINITY);
-        let flat = |ranges: Vec<(f64, f64)>| -> Vec<f64> {
-            ranges.into_iter().flat_map(|(lo, hi)| [lo, hi]).collect()
+        let flat = |ranges: Vec<SpeedRange>| -> Vec<f64> {
+            ranges.into_iter().flat_map(|r| [r.low, r.high]).collect()
         };
-        let want: Vec<(f64, f64)> = want
+        let want: Vec<SpeedRange> = want
             .iter()
-            .map(|w| (number(&w[0]), w[1].as_f64().unwrap_or(f64::INFINITY)))
+            .map(|w| SpeedRange {
+                low: number(&w[0]),
+                high: w[1].as_f64().unwrap_or(f64::INFINITY),
+            })
             .collect();
         counts[3] += want.len();
         if let Err(e) = same_speeds(&flat(got), &flat(want), SPEED, "stable ranges") {

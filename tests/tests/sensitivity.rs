@@ -3,6 +3,7 @@
 //! parameter; on the benchmark, random bicycles and BicycleParameters'
 //! measured ones.
 
+use whipple::sensitivity::MonteCarloError;
 use whipple::{Bicycle, Parameters, Undifferentiable, Validation};
 use whipple_tests::{RandomBicycles, Space, data};
 
@@ -208,7 +209,7 @@ fn a_double_root_is_refused_not_differentiated() {
     assert!(Bicycle::from(p).speed_gradients().is_none());
     // At v_d two real eigenvalues merge: their derivative is unbounded.
     let b = Bicycle::benchmark();
-    let (v_d, _) = b.double_root_speeds()[0];
+    let v_d = b.double_roots()[0].speed;
     match b.eigenvalue_gradients(v_d) {
         Err(Undifferentiable::MultipleEigenvalue { condition }) => assert!(condition > 1e6),
         other => panic!("at v_d = {v_d}: {other:?}"),
@@ -230,7 +231,7 @@ const MEASURED: [&str; 8] = [
 /// One of [`MEASURED`], read as `whipple analyze --no-validate` would.
 fn measured(name: &str) -> Bicycle {
     Bicycle::from_path_with(
-        data(&format!("bicycleparameters/{name}")),
+        data(&format!("bicycleparameters/repository/{name}")),
         Validation::WarnOnly,
     )
     .expect(name)
@@ -266,7 +267,8 @@ fn first_order_uncertainty_against_monte_carlo() {
     assert_eq!(agreed, 15);
     // Uncertainties twenty times the measured ones: the speeds respond
     // nonlinearly, and the check says so.
-    let mut b = Bicycle::from_path(data("bicycleparameters/FisherBenchmark.txt")).expect("Fisher");
+    let mut b = Bicycle::from_path(data("bicycleparameters/repository/FisherBenchmark.txt"))
+        .expect("Fisher");
     for s in b.uncertainties.iter_mut().flatten() {
         *s *= 20.0;
     }
@@ -280,5 +282,13 @@ fn no_uncertainties_means_no_sigma() {
     let b = Bicycle::benchmark();
     assert_eq!(b.weave_speed_uncertainty(), None);
     assert_eq!(b.capsize_speed_uncertainty(), None);
-    assert!(b.monte_carlo(10, 1).is_none());
+    assert_eq!(
+        b.monte_carlo(10, 1).unwrap_err(),
+        MonteCarloError::NoUncertainties
+    );
+    let measured = measured("FisherBenchmark.txt");
+    assert_eq!(
+        measured.monte_carlo(1, 1).unwrap_err(),
+        MonteCarloError::TooFewSamples(1)
+    );
 }

@@ -57,13 +57,14 @@ fn table_2a_critical_speeds() {
     let p = Bicycle::benchmark();
     let v_w = p.weave_speed().expect("weave speed");
     let v_c = p.capsize_speed().expect("capsize speed");
-    let v_d = p.double_root_speeds();
+    let v_d = p.double_roots();
     println!("v_w = {v_w:.15}, v_c = {v_c:.15}, v_d = {v_d:?}");
     close(v_w, 4.29238253634111, SPEED, "v_w");
     close(v_c, 6.02426201538837, SPEED, "v_c");
     assert_eq!(v_d.len(), 1, "{v_d:?}");
-    close(v_d[0].0, 0.68428307889246, SPEED, "v_d");
-    close(v_d[0].1, 3.78290405129320, TABLE, "double root at v_d");
+    close(v_d[0].speed, 0.68428307889246, SPEED, "v_d");
+    close(v_d[0].root, 3.78290405129320, TABLE, "double root at v_d");
+    assert_eq!(v_d[0].kind, whipple::DoubleRootKind::Merge);
     // At v_w the weave pair is ±3.43503384866144 i; at v_c a root is 0.
     let weave = find(&p.modes(v_w), Mode::Weave);
     assert_eq!(weave.len(), 2);
@@ -153,13 +154,13 @@ fn stable_speeds_of_the_benchmark() {
     let p = Bicycle::benchmark();
     let ranges = p.stable_speeds(10.0);
     assert_eq!(ranges.len(), 1, "{ranges:?}");
-    close(ranges[0].0, 4.29238253634111, SPEED, "stable from");
-    close(ranges[0].1, 6.02426201538837, SPEED, "stable to");
+    close(ranges[0].low, 4.29238253634111, SPEED, "stable from");
+    close(ranges[0].high, 6.02426201538837, SPEED, "stable to");
     // Entirely below or above: none; and the upper bound clips.
     assert!(p.stable_speeds(4.0).is_empty());
     let clipped = p.stable_speeds(5.0);
     assert_eq!(clipped.len(), 1);
-    assert_eq!(clipped[0].1, 5.0);
+    assert_eq!(clipped[0].high, 5.0);
 }
 
 /// Each stable range really is stable inside and unstable just outside.
@@ -173,7 +174,7 @@ fn stable_speeds_are_exact_on_random_bicycles() {
     {
         let ranges = p.stable_speeds(15.0);
         seen[ranges.len().min(3)] += 1;
-        for &(lo, hi) in &ranges {
+        for &whipple::SpeedRange { low: lo, high: hi } in &ranges {
             let stable = |v: f64| p.eigenvalues(v).iter().all(|z| z.re < 0.0);
             assert!(stable(0.5 * (lo + hi)), "{ranges:?}");
             let eps = 1e-6 * hi.max(1.0);
@@ -219,7 +220,9 @@ fn labels_depend_on_the_eigenvalues_alone() {
         .take(200)
         .chain(RandomBicycles::new(Space::Extreme, 22).take(217))
         .map(Bicycle::from)
-        .chain([Bicycle::from_path(data("bicycleparameters/PistaBenchmark.txt")).unwrap()]);
+        .chain([
+            Bicycle::from_path(data("bicycleparameters/repository/PistaBenchmark.txt")).unwrap(),
+        ]);
     for p in bicycles {
         let fine: Vec<f64> = (0..=2000).map(|i| i as f64 * 0.005).collect();
         let coarse: Vec<f64> = fine.iter().step_by(100).copied().collect();
@@ -245,7 +248,7 @@ fn labels_depend_on_the_eigenvalues_alone() {
 /// imaginary axis at v_w is the weave all the way through the stable range.
 #[test]
 fn the_pista_weave_is_the_pair_that_crosses() {
-    let p = Bicycle::from_path(data("bicycleparameters/PistaBenchmark.txt")).unwrap();
+    let p = Bicycle::from_path(data("bicycleparameters/repository/PistaBenchmark.txt")).unwrap();
     let (v_w, v_c) = (p.weave_speed().unwrap(), p.capsize_speed().unwrap());
     let speeds: Vec<f64> = (0..=200).map(|i| 1.0 + i as f64 * 0.025).collect();
     let mut two_pairs = 0;
@@ -377,7 +380,7 @@ fn capsize_closed_form_is_a_root_of_a0() {
 /// Double roots that Newton's method cannot refine to one ulp (its
 /// iterates cycle at the rounding floor) or that sit among roots of a
 /// discriminant with a tiny leading coefficient are still found. The true
-/// speeds are from a 50-digit evaluation (issue #10, finding 1).
+/// speeds are from a 50-digit evaluation .
 #[test]
 fn double_roots_at_the_rounding_floor_are_kept() {
     let mut zero_trail = whipple::Parameters::benchmark();
@@ -385,21 +388,22 @@ fn double_roots_at_the_rounding_floor_are_kept() {
     let mut no_gyro = whipple::Parameters::benchmark();
     no_gyro.i_ryy = 1e-15;
     no_gyro.i_fyy = 1e-15;
-    let browser = Bicycle::from_path(data("bicycleparameters/BrowserBenchmark.txt")).unwrap();
+    let browser =
+        Bicycle::from_path(data("bicycleparameters/repository/BrowserBenchmark.txt")).unwrap();
     for (p, v_d, digits) in [
         (zero_trail, 0.0333785, 1e-6),
         (no_gyro, 0.85874, 1e-5),
         (browser.parameters, 0.516531, 1e-6),
     ] {
-        let found = Bicycle::from(p).double_root_speeds();
+        let found = Bicycle::from(p).double_roots();
         println!("{found:?}");
         let lowest = found
             .first()
             .unwrap_or_else(|| panic!("v_d ≈ {v_d} m/s lost"));
         assert!(
-            (lowest.0 - v_d).abs() <= digits * v_d,
+            (lowest.speed - v_d).abs() <= digits * v_d,
             "v_d = {} m/s, want {v_d}",
-            lowest.0
+            lowest.speed
         );
     }
 }
@@ -448,8 +452,14 @@ fn unbounded_ranges_and_huge_speeds() {
     let above = Bicycle::from_path(data("stable-above.yml")).unwrap();
     let ranges = above.stable_speeds(f64::INFINITY);
     assert_eq!(ranges.len(), 1, "{ranges:?}");
-    assert!((ranges[0].0 - 2.7463550092652036).abs() < 1e-12 && ranges[0].1 == f64::INFINITY);
-    assert_eq!(above.stable_speeds(5.0), vec![(ranges[0].0, 5.0)]);
+    assert!((ranges[0].low - 2.7463550092652036).abs() < 1e-12 && !ranges[0].is_bounded());
+    assert_eq!(
+        above.stable_speeds(5.0),
+        vec![whipple::SpeedRange {
+            low: ranges[0].low,
+            high: 5.0
+        }]
+    );
     let benchmark = Bicycle::benchmark();
     assert_eq!(
         benchmark.stable_speeds(f64::INFINITY),
@@ -466,7 +476,7 @@ fn unbounded_ranges_and_huge_speeds() {
     let v_w = tiny.weave_speed().expect("a weave speed");
     assert!((1.4e10..1.5e10).contains(&v_w), "{v_w}");
     assert_eq!(
-        tiny.stable_speeds(f64::INFINITY).first().map(|r| r.0),
+        tiny.stable_speeds(f64::INFINITY).first().map(|r| r.low),
         Some(v_w)
     );
 }

@@ -63,7 +63,7 @@ impl Bicycle {
         files::read(path.as_ref(), validation)
     }
 
-    /// Checks the physical rules of a standing bicycle (spec §2): finite
+    /// Checks the physical rules of a standing bicycle: finite
     /// values, positive wheelbase, gravity and wheel radii, masses not
     /// negative with some mass in all, |λ| < π/2, frame inertia tensors
     /// positive semidefinite with principal moments that obey the triangle

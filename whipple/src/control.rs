@@ -12,13 +12,16 @@ use std::fmt;
 use std::str::FromStr;
 
 use nalgebra::{Matrix2, Matrix4, Matrix4x2, SMatrix};
+use serde::Serialize;
 
 use crate::poly::{Poly, horner};
 use crate::stability::Complex64;
 use crate::{Bicycle, closed_forms};
 
-/// An input torque.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// An input torque. `Display` and `FromStr`: `lean`, `steer`.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Input {
     /// T_φ, the lean torque (on the rear frame).
     Lean,
@@ -26,8 +29,10 @@ pub enum Input {
     Steer,
 }
 
-/// An output angle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// An output angle. `Display` and `FromStr`: `lean`, `steer`.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Output {
     /// φ, the lean angle.
     Lean,
@@ -69,22 +74,35 @@ impl FromStr for Output {
     }
 }
 
-impl Input {
-    pub fn name(self) -> &'static str {
-        match self {
+impl fmt::Display for Input {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
             Input::Lean => "lean",
             Input::Steer => "steer",
-        }
+        })
     }
 }
 
-impl Output {
-    pub fn name(self) -> &'static str {
-        match self {
+impl fmt::Display for Output {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
             Output::Lean => "lean",
             Output::Steer => "steer",
-        }
+        })
     }
+}
+
+/// Where the steer torque T_δ alone loses control of the lean and steer.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SteerControllability {
+    /// T_δ controls at every positive speed but these (m/s, in increasing
+    /// order; none where it controls at every speed).
+    LostAt(Vec<f64>),
+    /// T_δ alone controls at no speed: the lean row of P(s) and its steer
+    /// column share a root at every speed.
+    Nowhere,
 }
 
 /// A transfer function numerator(s) / denominator(s), coefficients in
@@ -110,7 +128,7 @@ impl TransferFunction {
 }
 
 /// Magnitude and phase of a transfer function at real frequencies.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FrequencyResponse {
     /// rad/s, as given.
     pub omega: Vec<f64>,
@@ -205,18 +223,19 @@ impl Bicycle {
         }
     }
 
-    /// The positive speeds at which the steer torque T_δ alone loses
-    /// controllability of (A(v), B_δ): the positive roots of the
-    /// resultant [`closed_forms::steer_controllability`] (exact; the lean
-    /// row of P and its steer column have a common root there). `None`
-    /// when the resultant vanishes identically: T_δ controls at no speed.
-    pub fn uncontrollable_speeds(&self) -> Option<Vec<f64>> {
+    /// Where the steer torque T_δ alone loses controllability of
+    /// (A(v), B_δ): the positive roots of the resultant
+    /// [`closed_forms::steer_controllability`] (exact; the lean row of P
+    /// and its steer column have a common root there), or
+    /// [`SteerControllability::Nowhere`] when the resultant vanishes
+    /// identically.
+    pub fn steer_controllability(&self) -> SteerControllability {
         let r = closed_forms::steer_controllability(&self.parameters);
         if r.iter().all(|&c| c == 0.0) {
-            return None;
+            return SteerControllability::Nowhere;
         }
         let in_square = Poly(vec![r[0], r[2], r[4]]);
-        Some(
+        SteerControllability::LostAt(
             in_square
                 .real_roots_in(0.0, in_square.root_bound())
                 .into_iter()

@@ -27,7 +27,7 @@ use saphyr::{LoadableYamlNode, MarkedYaml, Scalar, YamlData};
 use saphyr_parser::{Event, Parser};
 
 use crate::tolerances::{MEASUREMENT_NOISE_RELATIVE, VALIDATION_RELATIVE};
-use crate::{Bicycle, Parameters};
+use crate::{Bicycle, Parameter, Parameters};
 
 /// What rule a parameter set broke.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -46,7 +46,7 @@ pub enum ErrorKind {
     Value,
     /// NaN or infinity.
     NotFinite,
-    /// A physical rule of spec §2 (mass, radius, angle, inertia, ...).
+    /// A physical rule (mass, radius, angle, inertia, ...).
     Physical,
     /// Something the benchmark parameterization cannot represent (more
     /// rigid bodies, another parameterization).
@@ -157,6 +157,41 @@ struct Entry {
     line: usize,
 }
 
+/// The two formats of BicycleParameters' parameter files.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileFormat {
+    /// `IBxx = 9.2+/-0.1`, one per line.
+    Text,
+    /// YAML, flat or nested under `values:`.
+    Yaml,
+}
+
+impl FileFormat {
+    /// The format a file name asks for by its extension: `.txt` text,
+    /// `.yml` or `.yaml` YAML (any case); `None` for any other.
+    pub fn of(path: &Path) -> Option<FileFormat> {
+        let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+        match extension.as_str() {
+            "txt" => Some(FileFormat::Text),
+            "yml" | "yaml" => Some(FileFormat::Yaml),
+            _ => None,
+        }
+    }
+}
+
+/// The format of the file `path` whose text is `text`: by its extension,
+/// else by its first line (`=` text, `:` YAML).
+pub fn format_of(path: &Path, text: &str) -> FileFormat {
+    FileFormat::of(path).unwrap_or_else(|| {
+        if first_content_line(text).is_some_and(|l| !l.contains('=') && l.contains(':')) {
+            FileFormat::Yaml
+        } else {
+            FileFormat::Text
+        }
+    })
+}
+
 /// The largest parameter file read. BicycleParameters' files are a few
 /// kilobytes; anything this size is not one, and is refused before it is
 /// parsed.
@@ -179,11 +214,7 @@ pub(crate) fn read(path: &Path, validation: Validation) -> Result<Bicycle, Param
         parameter: None,
         rule,
     })?;
-    let yaml = match path.extension().and_then(|e| e.to_str()) {
-        Some("yml" | "yaml") => true,
-        Some("txt") => false,
-        _ => first_content_line(&text).is_some_and(|l| !l.contains('=') && l.contains(':')),
-    };
+    let yaml = format_of(path, &text) == FileFormat::Yaml;
     let err = Errors {
         file: Some(path),
         validation,
@@ -450,24 +481,173 @@ const PRINCIPAL_ONLY: [&str; 16] = [
 ];
 
 /// The body a name like `IGxx`, `mS` or `zG` belongs to, if it names one
-/// the Whipple model does not have (its bodies are R, B, H and F).
-fn extra_body(name: &str) -> Option<char> {
+/// the Whipple model does not have (its bodies are R, B, H and F), and
+/// which of the body's quantities it is (`xx`, `m`, `z`).
+fn extra_body(name: &str) -> Option<(char, &str)> {
     let mut chars = name.chars();
-    let body = match chars.next()? {
+    let (body, quantity) = match chars.next()? {
         'I' => {
             let body = chars.next()?;
             let axes = chars.as_str();
             ["xx", "yy", "zz", "xy", "xz", "yz"]
                 .contains(&axes)
-                .then_some(body)?
+                .then_some((body, axes))?
         }
         'm' | 'x' | 'y' | 'z' => {
             let body = chars.next()?;
-            chars.next().is_none().then_some(body)?
+            chars.next().is_none().then_some((body, &name[..1]))?
         }
         _ => return None,
     };
-    (body.is_ascii_uppercase() && !"RBHF".contains(body)).then_some(body)
+    (body.is_ascii_uppercase() && !"RBHF".contains(body)).then_some((body, quantity))
+}
+
+/// The bodies a front frame H may be measured as apart: BicycleParameters
+/// measures the handlebar G and the fork S separately when the fork is
+/// split, and its benchmark parameters give H as their combination.
+const FRONT_PARTS: [char; 2] = ['G', 'S'];
+
+/// The quantities of each of [`FRONT_PARTS`], as the benchmark files give
+/// them, and the front frame's parameter each is compared with.
+const PART_QUANTITIES: [(&str, &str); 7] = [
+    ("m", "mH"),
+    ("x", "xH"),
+    ("z", "zH"),
+    ("xx", "IHxx"),
+    ("yy", "IHyy"),
+    ("zz", "IHzz"),
+    ("xz", "IHxz"),
+];
+
+/// How far the combination of G and S may differ from H (relative to the
+/// size of the quantity) before it is a warning: the files print 12
+/// digits.
+const PARTS_AGREE_RELATIVE: f64 = 1e-9;
+
+/// One rigid body in the x–z plane: mass, mass centre and inertia tensor
+/// (I_xx, I_yy, I_zz, I_xz) about it.
+#[derive(Clone, Copy)]
+struct Body {
+    m: f64,
+    x: f64,
+    z: f64,
+    inertia: [f64; 4],
+}
+
+impl Body {
+    /// The two bodies as one: the mass centre of both, and each inertia
+    /// moved to it by the parallel-axis theorem,
+    /// I_ij += m (|d|² δ_ij − d_i d_j).
+    fn combined(a: Body, b: Body) -> Body {
+        let m = a.m + b.m;
+        let (x, z) = if m > 0.0 {
+            ((a.m * a.x + b.m * b.x) / m, (a.m * a.z + b.m * b.z) / m)
+        } else {
+            (0.5 * (a.x + b.x), 0.5 * (a.z + b.z))
+        };
+        let mut inertia = [0.0; 4];
+        for body in [a, b] {
+            let (dx, dz) = (body.x - x, body.z - z);
+            let moved = [
+                body.inertia[0] + body.m * dz * dz,
+                body.inertia[1] + body.m * (dx * dx + dz * dz),
+                body.inertia[2] + body.m * dx * dx,
+                body.inertia[3] - body.m * dx * dz,
+            ];
+            for (total, part) in inertia.iter_mut().zip(moved) {
+                *total += part;
+            }
+        }
+        Body { m, x, z, inertia }
+    }
+
+    fn values(&self) -> [f64; 7] {
+        let [xx, yy, zz, xz] = self.inertia;
+        [self.m, self.x, self.z, xx, yy, zz, xz]
+    }
+}
+
+/// The front frame's parts G and S, read from the entries of `parts`, as
+/// one body: an error names the first quantity missing.
+fn front_parts(parts: &[Entry], err: &Errors) -> Result<Option<Body>, ParameterError> {
+    if parts.is_empty() {
+        return Ok(None);
+    }
+    let mut bodies = Vec::new();
+    for body in FRONT_PARTS {
+        let mut values = [0.0; 7];
+        for (k, (quantity, _)) in PART_QUANTITIES.iter().enumerate() {
+            let name = match quantity.len() {
+                1 => format!("{quantity}{body}"),
+                _ => format!("I{body}{quantity}"),
+            };
+            let Some(e) = parts.iter().find(|e| e.name == name) else {
+                let rule = format!(
+                    "missing: the file measures the front frame as the handlebar G and the \
+                     fork S apart, and gives {} but not {name}",
+                    parts[0].name
+                );
+                return Err(ParameterError {
+                    kind: ErrorKind::Missing,
+                    file: err.file.map(Path::to_path_buf),
+                    line: None,
+                    parameter: Some(name),
+                    rule,
+                });
+            };
+            values[k] = e.value;
+        }
+        let [m, x, z, xx, yy, zz, xz] = values;
+        bodies.push(Body {
+            m,
+            x,
+            z,
+            inertia: [xx, yy, zz, xz],
+        });
+    }
+    Ok(Some(Body::combined(bodies[0], bodies[1])))
+}
+
+/// Where the front frame H differs from its parts G and S combined: one
+/// warning per quantity, with the margin; H is what the model uses.
+fn compare_front(
+    combined: &Body,
+    values: &[f64; 26],
+    lines: &[usize; 26],
+    err: &Errors,
+) -> Vec<ParameterWarning> {
+    let names = Parameters::BICYCLE_PARAMETERS_NAMES;
+    let given: [f64; 7] = PART_QUANTITIES
+        .map(|(_, h)| values[names.iter().position(|n| *n == h).expect("a parameter")]);
+    let scale = |k: usize| match k {
+        0 => combined.m.abs(),
+        1 | 2 => combined.x.abs().max(combined.z.abs()),
+        _ => combined.inertia.iter().fold(0.0f64, |m, i| m.max(i.abs())),
+    };
+    let mut out = Vec::new();
+    for (k, (quantity, h)) in PART_QUANTITIES.iter().enumerate() {
+        let (want, got) = (combined.values()[k], given[k]);
+        if (want - got).abs() <= PARTS_AGREE_RELATIVE * scale(k).max(f64::MIN_POSITIVE) {
+            continue;
+        }
+        let what = match quantity.len() {
+            1 if *quantity == "m" => "m_G + m_S".to_string(),
+            1 => format!("the mass centre of G and S, {quantity},"),
+            _ => format!("I_G{quantity} + I_S{quantity} about H's mass centre (parallel axes)"),
+        };
+        let i = names.iter().position(|n| n == h).expect("a parameter");
+        let margin = 100.0 * (got - want).abs() / got.abs().max(f64::MIN_POSITIVE);
+        out.push(ParameterWarning {
+            file: err.file.map(Path::to_path_buf),
+            line: Some(lines[i]).filter(|&l| l > 0),
+            parameter: Some(h.to_string()),
+            message: format!(
+                "the front frame H is the handlebar G and the fork S combined, but {what} \
+                 is {want} against {h} = {got} ({margin:.2} % apart); {h} is used"
+            ),
+        });
+    }
+    out
 }
 
 fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError> {
@@ -475,6 +655,7 @@ fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError
     let mut found: [Option<Entry>; 26] = Default::default();
     let mut implied: [Option<Entry>; IMPLIED.len()] = Default::default();
     let mut speed: Option<Entry> = None;
+    let mut parts: Vec<Entry> = Vec::new();
     for e in entries {
         let slot = if e.name == "v" {
             &mut speed
@@ -482,12 +663,22 @@ fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError
             &mut found[i]
         } else if let Some(i) = IMPLIED.iter().position(|(n, ..)| *n == e.name) {
             &mut implied[i]
-        } else if let Some(body) = extra_body(&e.name) {
+        } else if extra_body(&e.name).is_some_and(|(b, q)| {
+            FRONT_PARTS.contains(&b) && PART_QUANTITIES.iter().any(|(p, _)| *p == q)
+        }) {
+            if let Some(first) = parts.iter().find(|p| p.name == e.name) {
+                let rule = format!("given twice (first on line {})", first.line);
+                return Err(err.at(ErrorKind::Duplicate, e.line, Some(&e.name), &rule));
+            }
+            parts.push(e);
+            continue;
+        } else if let Some((body, _)) = extra_body(&e.name) {
             let rule = format!(
                 "a parameter of a rigid body `{body}`, which the Whipple model does not have: \
-                 its four bodies are the rear wheel R, rear frame B, front frame H and front \
-                 wheel F; combine the extra bodies into B and H first (BicycleParameters' \
-                 `Bicycle` does this) and write the benchmark parameters"
+                 its four bodies are the rear wheel R, rear frame B, front frame H (or its \
+                 parts, the handlebar G and the fork S) and front wheel F; combine the extra \
+                 bodies into B and H first (BicycleParameters' `Bicycle` does this) and write \
+                 the benchmark parameters"
             );
             return Err(err.at(ErrorKind::Unsupported, e.line, Some(&e.name), &rule));
         } else if PRINCIPAL_ONLY.contains(&e.name.as_str()) {
@@ -537,11 +728,15 @@ fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError
         };
         (values[i], uncertainties[i], lines[i]) = (e.value, e.uncertainty, e.line);
     }
+    let combined = front_parts(&parts, err)?;
     let parameters = Parameters::from_array(values);
     let mut warnings = check(&parameters, |i| (names[i], Some(lines[i])), err.validation)
         .map_err(|e| err.placed(e))?;
     for w in &mut warnings {
         w.file = err.file.map(Path::to_path_buf);
+    }
+    if let Some(combined) = &combined {
+        warnings.extend(compare_front(combined, &values, &lines, err));
     }
     for ((name, equal_to, why), e) in IMPLIED.iter().zip(&implied) {
         let Some(e) = e else { continue };
@@ -1003,16 +1198,89 @@ fn mass_matrix(p: &Parameters, out: &mut Vec<Finding>) {
     }
 }
 
+/// A parameter file of `bicycle` in `format`, as BicycleParameters
+/// writes them: text, one `name = value+/-uncertainty` per line in the
+/// order of Table 1 (with `v` last where the bicycle has a speed), or YAML
+/// nested under `values:` with `parameterization: benchmark` (YAML
+/// values are plain numbers, as BicycleParameters writes them: the
+/// uncertainties are left out). Values print exactly (they read back as
+/// the same floats).
+pub fn to_string(bicycle: &Bicycle, format: FileFormat) -> String {
+    let mut entries: Vec<(&str, f64, Option<f64>)> = Parameter::ALL
+        .iter()
+        .map(|&p| {
+            (
+                p.file_name(),
+                bicycle.parameters[p],
+                bicycle.uncertainties[p.index()],
+            )
+        })
+        .collect();
+    if let Some(v) = bicycle.speed {
+        entries.push(("v", v, bicycle.speed_uncertainty));
+    }
+    let mut out = String::new();
+    match format {
+        FileFormat::Text => {
+            for (name, value, sigma) in entries {
+                out += &match sigma {
+                    Some(s) => format!("{name} = {value:?}+/-{s:?}\n"),
+                    None => format!("{name} = {value:?}\n"),
+                };
+            }
+        }
+        FileFormat::Yaml => {
+            out += "parameterization: benchmark\nvalues:\n";
+            for (name, value, _) in entries {
+                out += &format!("  {name}: {value:?}\n");
+            }
+        }
+    }
+    out
+}
+
+/// Writes the parameter file `text` of `format` to `path`, after checking
+/// that it reads back as `expected` (nothing is written when it does not):
+/// through a temporary file beside `path`, renamed into place, so that a
+/// failure leaves neither a half-written file nor the temporary one.
+pub fn save(
+    path: &Path,
+    text: &str,
+    format: FileFormat,
+    expected: &Parameters,
+) -> Result<(), String> {
+    let err = Errors {
+        file: Some(path),
+        validation: Validation::WarnOnly,
+    };
+    let back = match format {
+        FileFormat::Text => text_entries(text, &err),
+        FileFormat::Yaml => yaml_entries(text, &err),
+    }
+    .and_then(|entries| assemble(entries, &err));
+    match back {
+        Ok(b) if b.parameters == *expected => write_atomically(path, text.as_bytes()),
+        Ok(_) => Err(format!(
+            "{}: the file would not read back as these parameters; nothing written",
+            path.display()
+        )),
+        Err(e) => Err(format!(
+            "{}: the file would not read back ({e}); nothing written",
+            path.display()
+        )),
+    }
+}
+
 /// `text`, a parameter file as BicycleParameters writes it (text or YAML,
-/// flat or nested), with the values of `changes` (field index into
-/// [`Parameters::FIELDS`], new value) put in place of the old: every other
-/// character is kept, uncertainties and comments included, and keys that
-/// mirror a changed one (IRzz = IRxx, IFzz = IFxx) change with it. Fails,
-/// naming the key, when a changed key is not in the text exactly once.
-pub fn rewrite(text: &str, changes: &[(usize, f64)]) -> Result<String, String> {
+/// flat or nested), with the values of `changes` put in place of the old:
+/// every other character is kept, uncertainties and comments included,
+/// and keys that mirror a changed one (IRzz = IRxx, IFzz = IFxx) change
+/// with it. Fails, naming the key, when a changed key is not in the text
+/// exactly once.
+pub fn rewrite(text: &str, changes: &[(Parameter, f64)]) -> Result<String, String> {
     let mut keys: Vec<(&str, f64)> = Vec::new();
-    for &(j, value) in changes {
-        let key = Parameters::BICYCLE_PARAMETERS_NAMES[j];
+    for &(parameter, value) in changes {
+        let key = parameter.file_name();
         keys.push((key, value));
         for (mirror, of) in [("IRzz", "IRxx"), ("IFzz", "IFxx")] {
             if key == of {
@@ -1086,7 +1354,7 @@ pub fn rewrite(text: &str, changes: &[(usize, f64)]) -> Result<String, String> {
 /// Writes `bytes` to `path` through a file beside it, renamed into place,
 /// so that a failure leaves neither a half-written file nor the temporary
 /// one. The error names the path.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
+pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
     let cannot = |e: &dyn fmt::Display| format!("{}: cannot write: {e}", path.display());
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,

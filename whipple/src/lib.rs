@@ -28,27 +28,40 @@
 //! let v_w = bike.weave_speed().unwrap();
 //! let v_c = bike.capsize_speed().unwrap();
 //! assert!((v_w - 4.29238253634110).abs() < 1e-12);
-//! assert_eq!(bike.stable_speeds(10.0), vec![(v_w, v_c)]);
+//! let ranges = bike.stable_speeds(10.0);
+//! assert_eq!((ranges[0].low, ranges[0].high), (v_w, v_c));
 //! ```
 
 #![forbid(unsafe_code)]
 
 mod bicycle;
+#[cfg(feature = "cli")]
+pub mod command;
 pub mod control;
 pub mod design;
 pub mod files;
+mod json;
 pub mod nonlinear;
+#[cfg(feature = "plot")]
 pub mod plot;
 mod poly;
+pub mod progress;
 mod quartic;
+pub mod report;
 pub mod sensitivity;
 pub mod stability;
 pub mod tolerances;
 
 pub use bicycle::Bicycle;
-pub use control::{FrequencyResponse, Input, Output, TransferFunction};
+pub use control::{FrequencyResponse, Input, Output, SteerControllability, TransferFunction};
 pub use files::{ErrorKind, ParameterError, ParameterWarning, Validation};
+pub use progress::Progress;
 pub use sensitivity::{SpeedGradients, Undifferentiable};
-pub use stability::{Complex64, Mode, SweepPoint, stable_speeds_many};
+pub use stability::{
+    Complex64, DoubleRoot, DoubleRootKind, Mode, SpeedRange, SweepPoint, stable_speeds_many,
+};
 pub use whipple_generated as generated;
-pub use whipple_generated::{Canonical, Intermediates, Parameters, closed_forms, nalgebra};
+pub use whipple_generated::{
+    ByParameter, Canonical, Intermediates, Parameter, Parameters, UnknownParameter, closed_forms,
+    nalgebra,
+};

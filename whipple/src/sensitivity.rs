@@ -20,7 +20,7 @@ use std::fmt;
 
 use crate::stability::Complex64;
 use crate::tolerances::SENSITIVITY_CONDITION_LIMIT;
-use crate::{Bicycle, Parameters, closed_forms};
+use crate::{Bicycle, Parameters, Progress, closed_forms};
 
 /// The number of parameters, Table 1.
 pub const PARAMETERS: usize = 26;
@@ -304,6 +304,33 @@ pub struct MonteCarlo {
     pub capsize: Spread,
 }
 
+/// Why a Monte Carlo check cannot be run.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MonteCarloError {
+    /// No parameter has a standard uncertainty to draw from.
+    NoUncertainties,
+    /// Fewer than two samples give no standard deviation.
+    TooFewSamples(usize),
+}
+
+impl fmt::Display for MonteCarloError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MonteCarloError::NoUncertainties => write!(
+                f,
+                "no parameter has an uncertainty to sample (a file gives them as `IBxx = 9.2+/-0.1`)"
+            ),
+            MonteCarloError::TooFewSamples(n) => write!(
+                f,
+                "{n} samples give no standard deviation: at least 2 are needed"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for MonteCarloError {}
+
 /// How closely the first-order σ must match the sampled one to be called
 /// good (5 %).
 pub const LINEAR_UNCERTAINTY_RELATIVE: f64 = 0.05;
@@ -312,16 +339,30 @@ impl Bicycle {
     /// Draws `samples` bicycles with every parameter normal about its value
     /// with its standard uncertainty (independent; parameters without one
     /// stay fixed) and gives the spread of v_w and v_c, beside the
-    /// first-order σ. `None` when no parameter has an uncertainty.
-    /// Deterministic for a given `seed`; runs on every core.
-    pub fn monte_carlo(&self, samples: usize, seed: u64) -> Option<MonteCarlo> {
+    /// first-order σ. Refused without uncertainties or with fewer than two
+    /// samples. Deterministic for a given `seed`; runs on every core.
+    pub fn monte_carlo(&self, samples: usize, seed: u64) -> Result<MonteCarlo, MonteCarloError> {
+        self.monte_carlo_with(samples, seed, &())
+    }
+
+    /// [`Bicycle::monte_carlo`], telling `progress` of every sample drawn.
+    pub fn monte_carlo_with(
+        &self,
+        samples: usize,
+        seed: u64,
+        progress: &dyn Progress,
+    ) -> Result<MonteCarlo, MonteCarloError> {
         use rand::SeedableRng;
         use rand_distr::{Distribution, StandardNormal};
         use rayon::prelude::*;
         if self.uncertainties.iter().all(Option::is_none) {
-            return None;
+            return Err(MonteCarloError::NoUncertainties);
+        }
+        if samples < 2 {
+            return Err(MonteCarloError::TooFewSamples(samples));
         }
         const CHUNK: usize = 1024;
+        progress.start(samples as u64);
         let base = self.parameters.to_array();
         let sums = (0..samples.div_ceil(CHUNK))
             .into_par_iter()
@@ -330,7 +371,8 @@ impl Bicycle {
                     seed ^ (c as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
                 );
                 let mut acc = [Moments::default(); 2];
-                for _ in 0..CHUNK.min(samples - c * CHUNK) {
+                let n = CHUNK.min(samples - c * CHUNK);
+                for _ in 0..n {
                     let mut x = base;
                     for (x, s) in x.iter_mut().zip(&self.uncertainties) {
                         if let Some(s) = s {
@@ -342,6 +384,7 @@ impl Bicycle {
                     acc[0].add(b.weave_speed());
                     acc[1].add(b.capsize_speed());
                 }
+                progress.advance(n as u64);
                 acc
             })
             .reduce(
@@ -354,7 +397,7 @@ impl Bicycle {
             mean: m.mean,
             missing: m.missing,
         };
-        Some(MonteCarlo {
+        Ok(MonteCarlo {
             samples,
             weave: spread(sums[0], self.weave_speed_uncertainty()),
             capsize: spread(sums[1], self.capsize_speed_uncertainty()),

@@ -12,6 +12,7 @@
 //! the stable ranges exactly.
 
 use nalgebra::Complex;
+use serde::Serialize;
 
 use crate::poly::{Poly, horner};
 use crate::tolerances::{
@@ -24,7 +25,10 @@ use crate::{Bicycle, Parameters, closed_forms};
 pub type Complex64 = Complex<f64>;
 
 /// The name of an eigenmode, the way Meijaard et al. (2007) name them.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// `Display` prints it in lower case (`weave`).
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Mode {
     /// The oscillatory pair (lean and steer out of phase).
     Weave,
@@ -36,26 +40,104 @@ pub enum Mode {
     Oscillatory,
 }
 
-impl Mode {
-    pub fn name(self) -> &'static str {
-        match self {
+impl std::fmt::Display for Mode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
             Mode::Weave => "weave",
             Mode::Capsize => "capsize",
             Mode::Castering => "castering",
             Mode::Oscillatory => "oscillatory",
+        })
+    }
+}
+
+/// A range of forward speed on which something holds, `low < v < high`;
+/// `high` is `f64::INFINITY` for a range that never ends (in JSON,
+/// `null`). `Display` prints `4.29 < v < 6.02 m/s` or `v > 2.75 m/s`, to
+/// the precision asked (`{:.6}`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpeedRange {
+    /// The lower end, m/s.
+    pub low: f64,
+    /// The upper end, m/s, or `f64::INFINITY`.
+    #[serde(serialize_with = "crate::json::finite_or_null")]
+    pub high: f64,
+}
+
+impl SpeedRange {
+    /// Whether `low < v < high`.
+    pub fn contains(&self, v: f64) -> bool {
+        self.low < v && v < self.high
+    }
+
+    /// Whether the range ends at a finite speed.
+    pub fn is_bounded(&self) -> bool {
+        self.high.is_finite()
+    }
+
+    /// `high − low` (infinite for a range that never ends).
+    pub fn width(&self) -> f64 {
+        self.high - self.low
+    }
+}
+
+impl std::fmt::Display for SpeedRange {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let p = f.precision().unwrap_or(6);
+        if self.is_bounded() {
+            write!(f, "{:.p$} < v < {:.p$} m/s", self.low, self.high)
+        } else {
+            write!(f, "v > {:.p$} m/s", self.low)
         }
     }
 }
 
+/// Which way the number of real eigenvalues changes at a double root, as
+/// the speed increases.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DoubleRootKind {
+    /// Two real roots merge into a complex pair (two real roots fewer):
+    /// the paper's v_d, where the weave appears.
+    Merge,
+    /// A complex pair splits into two real roots (two real roots more).
+    Split,
+}
+
+impl std::fmt::Display for DoubleRootKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            DoubleRootKind::Merge => "two real roots merge into a complex pair",
+            DoubleRootKind::Split => "a complex pair splits into two real roots",
+        })
+    }
+}
+
+/// A speed where two eigenvalues coincide on the real axis and the number
+/// of real eigenvalues changes by two.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DoubleRoot {
+    /// The forward speed, m/s.
+    pub speed: f64,
+    /// The double eigenvalue there, 1/s (real).
+    pub root: f64,
+    /// Which way the count of real eigenvalues changes.
+    pub kind: DoubleRootKind,
+}
+
 /// One speed of a sweep: eigenvalues sorted as by
 /// [`Bicycle::eigenvalues`] and each one's mode.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// In JSON: `speed`, `eigenvalues` as `[re, im]` pairs and `modes`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SweepPoint {
     pub speed: f64,
+    #[serde(serialize_with = "crate::json::complex_pairs")]
     pub eigenvalues: [Complex64; 4],
     pub modes: [Mode; 4],
     /// Which continuous root branch (0–3, the same across the sweep) each
     /// eigenvalue lies on, for drawing root loci.
+    #[serde(skip)]
     pub branches: [usize; 4],
 }
 
@@ -92,7 +174,7 @@ fn capsize_speed_of(p: &Parameters) -> Option<f64> {
 
 /// [`Bicycle::stable_speeds`] of `p`, whose characteristic coefficients
 /// are `a`.
-fn stable_speeds_of(p: &Parameters, a: &[[f64; 5]; 5], v_max: f64) -> Vec<(f64, f64)> {
+fn stable_speeds_of(p: &Parameters, a: &[[f64; 5]; 5], v_max: f64) -> Vec<SpeedRange> {
     let mut cuts = vec![0.0];
     cuts.extend(capsize_speed_of(p).filter(|&v| v < v_max));
     cuts.extend(hurwitz_roots_of(a).into_iter().filter(|&v| v < v_max));
@@ -105,7 +187,7 @@ fn stable_speeds_of(p: &Parameters, a: &[[f64; 5]; 5], v_max: f64) -> Vec<(f64, 
 /// bicycles computed together by
 /// [`closed_forms::characteristic_many`] (vectorized across bicycles).
 /// The same ranges as one bicycle at a time, exactly.
-pub fn stable_speeds_many(bicycles: &[Parameters], v_max: f64) -> Vec<Vec<(f64, f64)>> {
+pub fn stable_speeds_many(bicycles: &[Parameters], v_max: f64) -> Vec<Vec<SpeedRange>> {
     use rayon::prelude::*;
     /// Bicycles per task: enough to amortize the scheduling, few enough
     /// that both cores stay busy on small studies.
@@ -189,28 +271,68 @@ impl Bicycle {
         self.weave_speeds().first().copied()
     }
 
-    /// The speeds where two real roots merge into a complex pair as the
-    /// speed increases (the paper's v_d), with the double root there.
+    /// Every speed where two eigenvalues coincide and the number of real
+    /// eigenvalues changes: where two real roots merge into a complex pair
+    /// as the speed increases (the paper's v_d, [`DoubleRootKind::Merge`])
+    /// and where a complex pair splits into two real roots
+    /// ([`DoubleRootKind::Split`]), in increasing speed.
     ///
-    /// A v_d is where the number of real eigenvalues drops by two. The
-    /// roots of the discriminant of (6.5) in s say where to look, but its
-    /// coefficients can lose every digit to cancellation (a bicycle whose
-    /// four eigenvalues nearly coincide), so the count of real eigenvalues
-    /// is what decides: it is taken just below and above each root of the
-    /// discriminant and on a logarithmic scan of
+    /// The roots of the discriminant of (6.5) in s say where to look, but
+    /// its coefficients can lose every digit to cancellation (a bicycle
+    /// whose four eigenvalues nearly coincide), so the count of real
+    /// eigenvalues is what decides: it is taken just below and above each
+    /// root of the discriminant and on a logarithmic scan of
     /// [`DOUBLE_ROOT_SCAN_POINTS`] speeds up to well beyond every critical
-    /// speed, and each drop is located by bisection on the count and then
-    /// refined by Newton's method on P = ∂P/∂s = 0.
-    pub fn double_root_speeds(&self) -> Vec<(f64, f64)> {
+    /// speed, and each change of two is located by bisection on the count
+    /// and then refined by Newton's method on P = ∂P/∂s = 0.
+    pub fn double_roots(&self) -> Vec<DoubleRoot> {
         let a = in_speed(&self.parameters);
-        let disc = discriminant(&a).even_part_in_square();
+        let points = self.double_root_scan(&a);
+        let count = |v: f64| real_count(&self.eigenvalues(v));
+        let counts: Vec<usize> = points.iter().map(|&v| count(v)).collect();
+        let mut out = Vec::new();
+        for k in 1..points.len() {
+            let (mut lo, hi) = (points[k - 1], points[k]);
+            let mut n = counts[k - 1];
+            // Each change of two inside (lo, hi] is one double root.
+            while n != counts[k] {
+                let v = change_from(&count, lo, hi, n);
+                let after = count(v);
+                let kind = if after < n {
+                    DoubleRootKind::Merge
+                } else {
+                    DoubleRootKind::Split
+                };
+                let (v_refined, s) = double_root(&a, v, self.eigenvalues(v));
+                let speed = if (v_refined - v).abs() <= DOUBLE_ROOT_SIDE_STEP * v {
+                    v_refined
+                } else {
+                    v
+                };
+                out.push(DoubleRoot {
+                    speed,
+                    root: s,
+                    kind,
+                });
+                lo = v;
+                n = after;
+            }
+        }
+        out
+    }
+
+    /// The speeds at which [`Bicycle::double_roots`] counts the real
+    /// eigenvalues: 0, both sides of each positive root of the
+    /// discriminant, a logarithmic scan, and a top beyond every critical
+    /// speed, in increasing order.
+    fn double_root_scan(&self, a: &[Poly; 5]) -> Vec<f64> {
+        let disc = discriminant(a).even_part_in_square();
         let candidates: Vec<f64> = disc
             .real_roots_in(0.0, disc.root_bound())
             .into_iter()
             .map(f64::sqrt)
             .filter(|&v| v > 0.0 && v.is_finite())
             .collect();
-        let count = |v: f64| real_count(&self.eigenvalues(v));
         let mut top = candidates
             .iter()
             .copied()
@@ -234,26 +356,7 @@ impl Bicycle {
         points.retain(|&v| v <= top);
         points.sort_by(f64::total_cmp);
         points.dedup();
-        let counts: Vec<usize> = points.iter().map(|&v| count(v)).collect();
-        let mut out: Vec<(f64, f64)> = Vec::new();
-        for k in 1..points.len() {
-            let (mut lo, hi) = (points[k - 1], points[k]);
-            let mut n = counts[k - 1];
-            // Each drop of two inside (lo, hi] is one v_d.
-            while n > counts[k] {
-                let v = drop_below(&count, lo, hi, n);
-                let (v_refined, s) = double_root(&a, v, self.eigenvalues(v));
-                let v_d = if (v_refined - v).abs() <= DOUBLE_ROOT_SIDE_STEP * v {
-                    v_refined
-                } else {
-                    v
-                };
-                out.push((v_d, s));
-                lo = v;
-                n = count(next_up(v)).min(n - 2);
-            }
-        }
-        out
+        points
     }
 
     /// Every interval of forward speed in [0, v_max] on which all
@@ -262,7 +365,7 @@ impl Bicycle {
     /// above some v then has the range (v, ∞). An interval that ends at a
     /// finite `v_max` ends there because the examined speeds do, not at a
     /// stability boundary; ask with `f64::INFINITY` to know where it ends.
-    pub fn stable_speeds(&self, v_max: f64) -> Vec<(f64, f64)> {
+    pub fn stable_speeds(&self, v_max: f64) -> Vec<SpeedRange> {
         let a = closed_forms::characteristic(&self.parameters);
         stable_speeds_of(&self.parameters, &a, v_max)
     }
@@ -320,10 +423,10 @@ impl Bicycle {
 /// The maximal intervals between consecutive `cuts` (the first and last
 /// are the ends of the range) on which `stable` holds at the midpoint;
 /// neighbours that are both stable are joined.
-fn stable_intervals(mut cuts: Vec<f64>, stable: impl Fn(f64) -> bool) -> Vec<(f64, f64)> {
+fn stable_intervals(mut cuts: Vec<f64>, stable: impl Fn(f64) -> bool) -> Vec<SpeedRange> {
     cuts.sort_by(f64::total_cmp);
     cuts.dedup();
-    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut out: Vec<SpeedRange> = Vec::new();
     for w in cuts.windows(2) {
         // An unbounded last interval is tested beyond its lower end.
         let inside = if w[1].is_finite() {
@@ -335,8 +438,11 @@ fn stable_intervals(mut cuts: Vec<f64>, stable: impl Fn(f64) -> bool) -> Vec<(f6
             continue;
         }
         match out.last_mut() {
-            Some(last) if last.1 == w[0] => last.1 = w[1],
-            _ => out.push((w[0], w[1])),
+            Some(last) if last.high == w[0] => last.high = w[1],
+            _ => out.push(SpeedRange {
+                low: w[0],
+                high: w[1],
+            }),
         }
     }
     out
@@ -476,25 +582,20 @@ fn discriminant(a: &[Poly; 5]) -> Poly {
     })
 }
 
-/// The first speed in (lo, hi] where `count` falls below `n` (it is `n` at
-/// `lo` and less at `hi`), by bisection to adjacent floats.
-fn drop_below(count: &impl Fn(f64) -> usize, mut lo: f64, mut hi: f64, n: usize) -> f64 {
+/// The first speed in (lo, hi] where `count` is no longer `n` (it is `n`
+/// at `lo` and not at `hi`), by bisection to adjacent floats.
+fn change_from(count: &impl Fn(f64) -> usize, mut lo: f64, mut hi: f64, n: usize) -> f64 {
     loop {
         let mid = 0.5 * (lo + hi);
         if mid <= lo || mid >= hi {
             return hi;
         }
-        if count(mid) < n {
+        if count(mid) != n {
             hi = mid;
         } else {
             lo = mid;
         }
     }
-}
-
-/// The next float above a positive `v`.
-fn next_up(v: f64) -> f64 {
-    f64::from_bits(v.to_bits() + 1)
 }
 
 /// Refines a double root near speed `v` (a root of the discriminant):
@@ -556,22 +657,31 @@ fn double_root(a: &[Poly; 5], v: f64, roots: [Complex64; 4]) -> (f64, f64) {
 
 #[cfg(test)]
 mod tests {
-    use super::stable_intervals;
+    use super::{SpeedRange, stable_intervals};
+
+    fn ranges(r: &[(f64, f64)]) -> Vec<SpeedRange> {
+        r.iter()
+            .map(|&(low, high)| SpeedRange { low, high })
+            .collect()
+    }
 
     #[test]
     fn several_stable_intervals() {
         // Stable on (1, 2) and (3, 5); the cut at 4 is not a crossing.
         let stable = |v: f64| (1.0..2.0).contains(&v) || (3.0..5.0).contains(&v);
         let cuts = vec![0.0, 2.0, 1.0, 3.0, 4.0, 5.0, 6.0];
-        assert_eq!(stable_intervals(cuts, stable), vec![(1.0, 2.0), (3.0, 5.0)]);
+        assert_eq!(
+            stable_intervals(cuts, stable),
+            ranges(&[(1.0, 2.0), (3.0, 5.0)])
+        );
         assert!(stable_intervals(vec![0.0, 6.0], |_| false).is_empty());
         assert_eq!(
             stable_intervals(vec![0.0, 2.5, 6.0], |v| v > 2.5),
-            vec![(2.5, 6.0)]
+            ranges(&[(2.5, 6.0)])
         );
         assert_eq!(
             stable_intervals(vec![0.0, 2.5, f64::INFINITY], |v| v > 2.5),
-            vec![(2.5, f64::INFINITY)]
+            ranges(&[(2.5, f64::INFINITY)])
         );
     }
 }

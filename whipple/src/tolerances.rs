@@ -103,3 +103,11 @@ pub const DESIGN_SPEEDS: usize = 40;
 /// [`crate::Bicycle::pitch`] looks for a sign change of the front contact's
 /// height (a root nearer 0 that Newton stepped past).
 pub const PITCH_SCAN_STEPS: usize = 64;
+
+/// How many values across a design variable's bounds are checked against
+/// the physical rules before the bounds are narrowed to the valid ones.
+pub const DESIGN_BOUND_SAMPLES: usize = 256;
+
+/// Bisections that locate the end of a design variable's valid values
+/// (2⁻⁶⁰ of the sample spacing).
+pub const DESIGN_BOUND_BISECTIONS: usize = 60;

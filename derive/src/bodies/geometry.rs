@@ -2,7 +2,7 @@
 //! mass and contact points, expanded to second order, with the rear-frame
 //! pitch fixed by the front wheel touching the ground.
 //!
-//! Frames (spec §1): inertial axes x forward, y right, z down, origin at
+//! Frames (the paper's): inertial axes x forward, y right, z down, origin at
 //! the rear contact point P. The rear frame B is yawed by ψ about z, leaned
 //! by φ about the new x (the line where the rear frame plane meets the
 //! ground) and pitched by θ_B about the rear axle; the front frame H turns

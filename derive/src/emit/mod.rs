@@ -77,6 +77,9 @@ const TEMPLATES: [(&str, &str, &str); 8] = [
 struct ParameterContext {
     field: &'static str,
     bicycle_parameters: &'static str,
+    /// The `Parameter` variant: BicycleParameters' name, first letter
+    /// upper case (`IBxx`, `Lam`, `RR`).
+    variant: String,
     unicode: &'static str,
     latex: &'static str,
     unit: &'static str,
@@ -252,9 +255,15 @@ fn parameters() -> Vec<ParameterContext> {
                     format!(r"\pi/{n}"),
                 ),
             };
+            let mut name = p.bicycle_parameters.chars();
+            let variant = name
+                .next()
+                .map(|first| first.to_ascii_uppercase().to_string() + name.as_str())
+                .unwrap_or_default();
             ParameterContext {
                 field: p.field,
                 bicycle_parameters: p.bicycle_parameters,
+                variant,
                 unicode: p.unicode,
                 latex: p.latex,
                 unit: p.unit.text(),

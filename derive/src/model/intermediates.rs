@@ -264,7 +264,7 @@ pub fn definitions() -> Result<Vec<(Symbol, Atom)>, String> {
         .map(|(q, &sym)| {
             expr(q.definition)
                 .map(|d| (sym, d))
-                .map_err(|e| format!("(${}) {}: {e}", q.equation, q.symbol))
+                .map_err(|e| format!("({}) {}: {e}", q.equation, q.symbol))
         })
         .collect()
 }

@@ -1,7 +1,7 @@
 //! The Whipple bicycle without small-angle truncation: configuration,
 //! constraints and Kane's equations as one straight-line program.
 //!
-//! Axes (spec §1): x forward, y right, z down; everything is written in
+//! Axes (the paper's): x forward, y right, z down; everything is written in
 //! the yaw frame A (the inertial axes turned by ψ about z), with the rear
 //! contact point P as origin. The rear frame B is leaned by φ about A's x
 //! axis and pitched by θ_B about its own y axis, R_B = R_x(φ) R_y(θ_B); the

@@ -1,5 +1,5 @@
 //! Appendix A's matrix entries, (A.20)–(A.26), and the forward-speed
-//! inertia (5.2), transcribed from the paper (spec §3) in terms of the
+//! inertia (5.2), transcribed from the paper's Appendix A in terms of the
 //! intermediate quantities (A.1)–(A.19) of [`crate::model::intermediates::INTERMEDIATES`].
 //! They are what both derivations are proven equal to; nothing is derived
 //! from them.

@@ -1,7 +1,7 @@
 //! The full nonlinear Whipple bicycle: its state, the derived equations of
 //! motion ([`whipple_generated::nonlinear`]), and simulation.
 //!
-//! The state is the paper's (spec §1): the rear contact point (x_P, y_P),
+//! The state, in the paper's variables: the rear contact point (x_P, y_P),
 //! yaw ψ, lean φ, rear-frame pitch θ_B, steer δ, the wheel rotations θ_R,
 //! θ_F relative to their frames, and the independent speeds φ̇, δ̇, θ̇_R.
 //! The pitch is not free: the front wheel must touch the ground
@@ -20,15 +20,17 @@
 //! assert!(last.state.phi_dot.abs() < 0.1); // the weave has died out
 //! ```
 
-use ode_solvers::{Dop853, SVector, System};
-use whipple_generated::Parameters;
+use serde::Serialize;
 use whipple_generated::nonlinear as eom;
 
 use crate::{Bicycle, tolerances};
 
+#[cfg(feature = "simulate")]
+mod simulate;
+
 /// The state of the nonlinear bicycle; see the [module](self) for the
 /// variables. Angles in radians, positions in metres, rates per second.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct State {
     pub x_p: f64,
     pub y_p: f64,
@@ -144,13 +146,15 @@ impl Default for Options {
     }
 }
 
-/// One output sample of a simulation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// One output sample of a simulation. In JSON the state's fields stand
+/// beside `t`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Sample {
     pub t: f64,
+    #[serde(flatten)]
     pub state: State,
     /// Forward speed v = −θ̇_R r_R.
-    pub v: f64,
+    pub speed: f64,
     pub energy: f64,
     /// The front contact point's height below the ground, z_Q (0 on the
     /// constraint).
@@ -158,38 +162,41 @@ pub struct Sample {
 }
 
 /// How a simulation ended.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// In JSON: `"completed"`, `{"fell": {"t": …, "lean": …}}` or
+/// `{"singular": {"t": …}}`.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Ending {
     /// It ran for the whole duration.
     Completed,
-    /// At `t` the lean, or the front wheel's tilt, reached π/2 − 0.05:
-    /// the bicycle lies on the ground, where the model stops being a
-    /// bicycle.
-    Fell { t: f64 },
-    /// At `t` the constraints came within [`SINGULAR`] of losing rank:
-    /// the front wheel turned nearly across the line from the rear to the
-    /// front contact (the no-slip constraints stop determining the yaw
-    /// rate), or the front contact's height nearly stopped depending on
-    /// the pitch (the holonomic constraint stops determining θ_B). The
-    /// equations are singular there, the rates unbounded.
+    /// It fell over and stopped at `t` with lean `lean`: either the lean,
+    /// or the front wheel's tilt, reached π/2 − 0.05 (the bicycle lies on
+    /// the ground, where the model stops being a bicycle), or the
+    /// equations became singular (see [`Ending::Singular`]) while the
+    /// bicycle leaned beyond [`FALLING`] (30°) and further still.
+    Fell { t: f64, lean: f64 },
+    /// At `t` the constraints came within [`SINGULAR`] of losing rank
+    /// while the bicycle was not falling: the front wheel turned nearly
+    /// across the line from the rear to the front contact (the no-slip
+    /// constraints stop determining the yaw rate), or the front contact's
+    /// height nearly stopped depending on the pitch (the holonomic
+    /// constraint stops determining θ_B). The equations are singular
+    /// there, the rates unbounded.
     Singular { t: f64 },
 }
+
+/// The lean (rad) beyond which a run that a singularity stops, with the
+/// lean still growing, has fallen: the singularity is the front wheel
+/// turned across the bicycle's path (or the pitch no longer fixing the
+/// front's height), and a bicycle leaning past 30° and further with its
+/// front wheel across its path does not recover.
+pub const FALLING: f64 = std::f64::consts::FRAC_PI_6;
 
 /// How near a singular configuration a simulation may come: the cosine
 /// of the angle between the front wheel's heading and P→Q (about 87°),
 /// and |∂z_Q/∂θ_B| in wheelbases (about w for an ordinary bicycle).
 pub const SINGULAR: f64 = 0.05;
-
-/// |x| ≤ limit, false for NaN.
-fn within(x: f64, limit: f64) -> bool {
-    x.abs() <= limit
-}
-
-/// Whether the constraints at `front` are within [`SINGULAR`] of losing
-/// rank.
-fn singular(p: &Parameters, front: &eom::FrontContact) -> bool {
-    !(front.heading_cosine().abs() >= SINGULAR && front.slope[1].abs() >= SINGULAR * p.w)
-}
 
 /// A simulated trajectory.
 #[derive(Debug, Clone, PartialEq)]
@@ -247,40 +254,6 @@ impl std::fmt::Display for SimulationError {
 }
 
 impl std::error::Error for SimulationError {}
-
-/// The right-hand side for the integrator.
-struct Rhs<'a> {
-    p: &'a Parameters,
-    torques: [f64; 3],
-    /// Why and when the integration stopped early.
-    stopped: &'a std::cell::Cell<Option<Ending>>,
-}
-
-type Vector = SVector<f64, 11>;
-
-/// The lean at which a simulation stops: the bicycle lies on the ground.
-const FALLEN: f64 = std::f64::consts::FRAC_PI_2 - 0.05;
-
-impl System<f64, Vector> for Rhs<'_> {
-    /// The state rate; where the state evaluated lies down or is nearly
-    /// singular the step it belongs to is the last ([`Rhs::solout`]).
-    fn system(&self, t: f64, y: &Vector, dy: &mut Vector) {
-        let s: [f64; 11] = (*y).into();
-        let d = eom::dynamics(self.p, &s, &self.torques);
-        dy.copy_from_slice(&eom::rate_of(&s, &d));
-        if self.stopped.get().is_none() {
-            if s[3].abs() >= FALLEN || d.front.upright <= FALLEN.cos() {
-                self.stopped.set(Some(Ending::Fell { t }));
-            } else if singular(self.p, &d.front) {
-                self.stopped.set(Some(Ending::Singular { t }));
-            }
-        }
-    }
-
-    fn solout(&mut self, _t: f64, _y: &Vector, _dy: &Vector) -> bool {
-        self.stopped.get().is_some()
-    }
-}
 
 impl Bicycle {
     /// The rear-frame pitch θ_B that puts the front wheel on the ground at
@@ -356,119 +329,5 @@ impl Bicycle {
     /// The front contact point's height below the ground at `s`, z_Q.
     pub fn front_contact_residual(&self, s: &State) -> f64 {
         eom::front_contact(&self.parameters, s.phi, s.theta_b, s.delta).height
-    }
-
-    /// Integrates the nonlinear equations from `start` for `duration`
-    /// seconds under constant torques, with output every `options.step`.
-    /// The start's pitch must put the front wheel on the ground (to
-    /// 1e-9 m); a start with a non-finite field is refused.
-    pub fn simulate(
-        &self,
-        start: State,
-        torques: [f64; 3],
-        duration: f64,
-        options: &Options,
-    ) -> Result<Trajectory, SimulationError> {
-        let p = &self.parameters;
-        if !(p.r_r > 0.0 && p.r_f > 0.0) {
-            return Err(SimulationError::Invalid(format!(
-                "the nonlinear equations need wheels: r_R = {} m and r_F = {} m must be positive (the forward speed is −θ̇_R r_R)",
-                p.r_r, p.r_f
-            )));
-        }
-        if let Some(field) = start.non_finite() {
-            return Err(SimulationError::Invalid(format!(
-                "the start's {field} is not a finite number"
-            )));
-        }
-        if let Some(i) = torques.iter().position(|t| !t.is_finite()) {
-            let name = ["T_phi", "T_delta", "T_thetaR"][i];
-            return Err(SimulationError::Invalid(format!(
-                "the torque {name} is not a finite number"
-            )));
-        }
-        if !(duration.is_finite() && duration >= 0.0) {
-            return Err(SimulationError::Invalid(format!(
-                "the duration must be a finite number of seconds, at least 0 (got {duration})"
-            )));
-        }
-        if !(options.step.is_finite() && options.step > 0.0) {
-            return Err(SimulationError::Invalid(format!(
-                "the output step must be a positive number of seconds (got {})",
-                options.step
-            )));
-        }
-        if start.phi.abs() >= FALLEN {
-            return Err(SimulationError::Invalid(format!(
-                "the start's lean {} rad lays the bicycle on the ground",
-                start.phi
-            )));
-        }
-        let contact = eom::front_contact(&self.parameters, start.phi, start.theta_b, start.delta);
-        if !within(contact.height, 1e-9) {
-            return Err(SimulationError::OffGround {
-                residual: contact.height,
-            });
-        }
-        if singular(p, &contact) {
-            return Err(SimulationError::Invalid(format!(
-                "the start (lean {} rad, steer {} rad) is where the constraints are singular: the front wheel turned across the line of the contacts, or the pitch not fixing the front contact's height",
-                start.phi, start.delta
-            )));
-        }
-        let stopped = std::cell::Cell::new(None);
-        let rhs = Rhs {
-            p: &self.parameters,
-            torques,
-            stopped: &stopped,
-        };
-        // Integrated one output step beyond the end: ode_solvers 0.6
-        // interpolates its final point from stale coefficients (4e-7 off
-        // on y'' = −2500 y over 3 s, where the grid points before it are
-        // within 4e-12), so the samples kept are grid points from the
-        // interpolation inside a step only.
-        let last = (duration / options.step + 1e-9).floor();
-        let mut solver = Dop853::new(
-            rhs,
-            0.0,
-            (last + 1.0) * options.step,
-            options.step,
-            Vector::from(start.to_array()),
-            options.relative_tolerance,
-            options.absolute_tolerance,
-        );
-        let stats = solver
-            .integrate()
-            .map_err(|e| SimulationError::Integration(e.to_string()))?;
-        let e0 = self.energy(&start);
-        let mut samples = Vec::with_capacity(solver.x_out().len());
-        let (mut max_residual, mut energy_drift) = (0.0f64, 0.0f64);
-        for (k, y) in solver.y_out().iter().enumerate().take(last as usize + 1) {
-            let t = k as f64 * options.step;
-            let state = State::from_array((*y).into());
-            let residual = self.front_contact_residual(&state);
-            let energy = self.energy(&state);
-            if !within(residual, options.residual_limit) {
-                return Err(SimulationError::Drift { t, residual });
-            }
-            max_residual = max_residual.max(residual.abs());
-            energy_drift = energy_drift.max(((energy - e0) / e0).abs());
-            samples.push(Sample {
-                t,
-                v: -state.theta_r_dot * self.parameters.r_r,
-                state,
-                energy,
-                residual,
-            });
-        }
-        let ending = stopped.get().unwrap_or(Ending::Completed);
-        Ok(Trajectory {
-            samples,
-            ending,
-            max_residual,
-            energy_drift,
-            evaluations: stats.num_eval,
-            steps: stats.accepted_steps,
-        })
     }
 }

@@ -1,0 +1,166 @@
+//! `whipple analyze`: critical speeds, self-stable ranges and an eigenvalue
+//! table (or JSON) for one or more parameter files, and Figure 3 of all of
+//! them.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use crate::plot::Eigenvalues;
+use crate::report::{Analysis, TransferZeros};
+use crate::{Bicycle, SteerControllability};
+
+use super::Failure;
+use super::args::{FILE_HELP, Grid, Plot, Shared, parse_limits};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[arg(help = FILE_HELP, value_name = "FILE", required = true)]
+    files: Vec<PathBuf>,
+    /// The speeds of the eigenvalue table and of Figure 3, m/s: N speeds
+    /// from LO to HI (LO:HI:N), LO:HI with 21, or one speed.
+    #[arg(long, value_name = "LO:HI:N", default_value = "0:10:21", value_parser = parse_speeds, allow_hyphen_values = true)]
+    speeds: Grid,
+    /// Also report the zeros of each torque-to-angle transfer function at
+    /// every speed of the table.
+    #[arg(long)]
+    zeros: bool,
+    /// The eigenvalue axis of Figure 3, 1/s (the paper's is -10:10);
+    /// by default it fits the eigenvalues.
+    #[arg(long, value_name = "LO:HI", value_parser = parse_limits, allow_hyphen_values = true)]
+    ylim: Option<(f64, f64)>,
+    #[command(flatten)]
+    plot: Plot,
+    #[command(flatten)]
+    shared: Shared,
+}
+
+fn parse_speeds(text: &str) -> Result<Grid, String> {
+    Grid::parse(text, "speeds in m/s", 0.0, false, 21)
+}
+
+pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
+    let bicycles: Vec<Bicycle> = args
+        .files
+        .iter()
+        .map(|f| super::load(f, &args.shared))
+        .collect::<Result<_, _>>()?;
+    let speeds = args.speeds.linear();
+    let reports: Vec<Analysis> = bicycles
+        .iter()
+        .map(|b| Analysis::new(b, &speeds, args.zeros))
+        .collect();
+    // The plot first: a reader that stops reading the report early (`| head`)
+    // must not cost the user the plot.
+    if let Some(path) = &args.plot.plot {
+        let (lo, hi) = (args.speeds.lo, args.speeds.hi.max(args.speeds.lo + 1e-6));
+        let all: Vec<&Bicycle> = bicycles.iter().collect();
+        let mut figure = Eigenvalues::new(&all, lo, hi);
+        if let Some((y0, y1)) = args.ylim {
+            figure = figure.with_ylim(y0, y1);
+        }
+        super::draw(&figure, path)?;
+    }
+    if args.shared.json {
+        return match &reports[..] {
+            [one] => super::print_json(out, one),
+            many => super::print_json(out, &many),
+        };
+    }
+    for (k, report) in reports.iter().enumerate() {
+        if k > 0 {
+            writeln!(out)?;
+        }
+        write_report(report, out)?;
+    }
+    if let Some(path) = &args.plot.plot {
+        writeln!(out, "\nplot written to {}", path.display())?;
+    }
+    Ok(())
+}
+
+/// `z` as `re±imi`, 6 decimals.
+fn complex(z: [f64; 2]) -> String {
+    format!("{:.6}{:+.6}i", z[0], z[1])
+}
+
+fn write_report(a: &Analysis, out: &mut impl Write) -> std::io::Result<()> {
+    let speed = |v: Option<f64>| v.map_or("none".into(), |v| format!("{v:.12} m/s"));
+    let source = a.subject.file.as_deref().unwrap_or("built in");
+    writeln!(out, "bicycle        {} ({source})", a.subject.bicycle)?;
+    writeln!(out, "weave speed    v_w = {}", speed(a.weave_speed))?;
+    for v in a.weave_speeds.iter().skip(1) {
+        writeln!(
+            out,
+            "weave crossing v   = {v:.12} m/s (a complex pair crosses again)"
+        )?;
+    }
+    writeln!(out, "capsize speed  v_c = {}", speed(a.capsize_speed))?;
+    for d in &a.double_roots {
+        writeln!(
+            out,
+            "double root    v_d = {:.12} m/s (s = {:.12} 1/s): {}",
+            d.speed, d.root, d.kind
+        )?;
+    }
+    if a.stable_speeds.is_empty() {
+        writeln!(out, "self-stable    at no speed")?;
+    }
+    for r in &a.stable_speeds {
+        let ever = if r.is_bounded() {
+            ""
+        } else {
+            " (at every higher speed)"
+        };
+        writeln!(out, "self-stable    {r:.12}{ever}")?;
+    }
+    match &a.steer_controllability {
+        SteerControllability::LostAt(speeds) if speeds.is_empty() => {
+            writeln!(out, "steer torque   controls lean and steer at every speed")?
+        }
+        SteerControllability::LostAt(speeds) => {
+            for v in speeds {
+                writeln!(out, "steer torque   loses control at v = {v:.12} m/s")?;
+            }
+        }
+        SteerControllability::Nowhere => {
+            writeln!(out, "steer torque   controls lean and steer at no speed")?
+        }
+    }
+    writeln!(out, "\n  v [m/s]  eigenvalues [1/s] (mode)")?;
+    for s in &a.sweep {
+        write!(out, "{:9.3}", s.speed)?;
+        for (z, m) in s.eigenvalues.iter().zip(s.modes) {
+            write!(out, "  {:>22} {:<11}", complex([z.re, z.im]), m.to_string())?;
+        }
+        writeln!(out)?;
+    }
+    if let Some(zeros) = &a.transfer_zeros {
+        write_zeros(zeros, out)?;
+    }
+    Ok(())
+}
+
+/// Which zeros of a [`TransferZeros`] a table shows.
+type Pick = fn(&TransferZeros) -> &Vec<[f64; 2]>;
+
+fn write_zeros(zeros: &[TransferZeros], out: &mut impl Write) -> std::io::Result<()> {
+    let pairs: [(&str, Pick); 4] = [
+        ("lean torque -> lean", |z| &z.lean_to_lean),
+        ("lean torque -> steer", |z| &z.lean_to_steer),
+        ("steer torque -> lean", |z| &z.steer_to_lean),
+        ("steer torque -> steer", |z| &z.steer_to_steer),
+    ];
+    for (name, pick) in pairs {
+        writeln!(out, "\n  v [m/s]  zeros of {name} [1/s]")?;
+        for z in zeros {
+            let list: Vec<String> = pick(z).iter().map(|&z| complex(z)).collect();
+            let list = if list.is_empty() {
+                "none".into()
+            } else {
+                list.join("  ")
+            };
+            writeln!(out, "{:9.3}  {list}", z.speed)?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,49 @@
+//! How the library's results are written as JSON (serde): complex numbers
+//! as `[re, im]` pairs, a value per parameter as an object keyed by
+//! BicycleParameters' names in the order of Table 1, and an infinite
+//! speed (a range that never ends) as `null`.
+
+use serde::Serializer;
+use serde::ser::{SerializeMap, SerializeSeq};
+
+use crate::{ByParameter, Complex64, Parameter, Parameters};
+
+/// `x`, or `null` where it is not finite.
+pub(crate) fn finite_or_null<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if x.is_finite() {
+        s.serialize_f64(*x)
+    } else {
+        s.serialize_none()
+    }
+}
+
+/// Complex numbers as `[re, im]` pairs.
+pub(crate) fn complex_pairs<S: Serializer>(z: &[Complex64], s: S) -> Result<S::Ok, S::Error> {
+    let mut seq = s.serialize_seq(Some(z.len()))?;
+    for z in z {
+        seq.serialize_element(&[z.re, z.im])?;
+    }
+    seq.end()
+}
+
+/// The parameters as `{"w": 1.02, "c": 0.08, "lam": …}`.
+pub(crate) fn parameters<S: Serializer>(p: &Parameters, s: S) -> Result<S::Ok, S::Error> {
+    by_parameter(&ByParameter::from(*p), s)
+}
+
+/// A value per parameter as an object in BicycleParameters' names.
+pub(crate) fn by_parameter<T: serde::Serialize, S: Serializer>(
+    values: &ByParameter<T>,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    let mut map = s.serialize_map(Some(Parameter::ALL.len()))?;
+    for (p, v) in values.iter() {
+        map.serialize_entry(p.file_name(), v)?;
+    }
+    map.end()
+}
+
+/// A parameter by BicycleParameters' name: `"IBxx"`.
+pub(crate) fn parameter<S: Serializer>(p: &Parameter, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(p.file_name())
+}
