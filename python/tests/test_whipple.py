@@ -335,4 +335,4 @@ def test_bicycleparameters_objects_read_like_its_files():
         assert report["weave_speed"] == pytest.approx(ours.weave_speed, rel=1e-12, abs=0), name
         assert len(ours.warnings) == run.stderr.count("whipple: warning: "), (name, ours.warnings)
         if name == "Rigid":
-            assert any("mH" in w and "m_G + m_S is 5.7" in w for w in ours.warnings), ours.warnings
+            assert any("mH" in w and "m_G + m_S is 5.7, not" in w for w in ours.warnings), ours.warnings

@@ -132,3 +132,42 @@ fn octave_mex_reproduces_the_paper() {
         "{out}"
     );
 }
+
+/// The C program of the guide's C page, compiled as a user would (C99,
+/// warnings as errors) and run: it prints the paper's numbers.
+#[test]
+fn the_guides_c_example_compiles_and_runs() {
+    let root = workspace_root();
+    let page = std::fs::read_to_string(root.join("docs/c.md")).unwrap();
+    let program = page
+        .split("```c\n")
+        .nth(1)
+        .and_then(|rest| rest.split("```").next())
+        .expect("a C example");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("example.c"), program).unwrap();
+    let include = format!("-I{}", root.join("generated/c").display());
+    let source = root.join("generated/c/whipple.c");
+    run(
+        "cc",
+        &[
+            "-std=c99",
+            "-pedantic",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            &include,
+            "example.c",
+            source.to_str().unwrap(),
+            "-lm",
+            "-o",
+            "example",
+        ],
+        dir.path(),
+    );
+    let out = run("./example", &[], dir.path());
+    assert!(
+        out.starts_with("M_φφ = 80.81722, M_δδ = 0.29784, v_c² = 36.291733"),
+        "{out}"
+    );
+}

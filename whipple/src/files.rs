@@ -524,6 +524,15 @@ const PART_QUANTITIES: [(&str, &str); 7] = [
 /// digits.
 const PARTS_AGREE_RELATIVE: f64 = 1e-9;
 
+/// `x` with at most 7 significant digits, trailing zeros dropped.
+fn significant(x: f64) -> String {
+    let text = format!("{:.6e}", x);
+    let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+    let exponent: i32 = exponent.parse().unwrap_or(0);
+    let value: f64 = format!("{mantissa}e{exponent}").parse().unwrap_or(x);
+    format!("{value}")
+}
+
 /// One rigid body in the x–z plane: mass, mass centre and inertia tensor
 /// (I_xx, I_yy, I_zz, I_xz) about it.
 #[derive(Clone, Copy)]
@@ -630,10 +639,10 @@ fn compare_front(
         if (want - got).abs() <= PARTS_AGREE_RELATIVE * scale(k).max(f64::MIN_POSITIVE) {
             continue;
         }
-        let what = match quantity.len() {
-            1 if *quantity == "m" => "m_G + m_S".to_string(),
-            1 => format!("the mass centre of G and S, {quantity},"),
-            _ => format!("I_G{quantity} + I_S{quantity} about H's mass centre (parallel axes)"),
+        let what = match *quantity {
+            "m" => "m_G + m_S".to_string(),
+            "x" | "z" => format!("their mass centre's {quantity}"),
+            axes => format!("their I_{axes} about H's mass centre (parallel axes)"),
         };
         let i = names.iter().position(|n| n == h).expect("a parameter");
         let margin = 100.0 * (got - want).abs() / got.abs().max(f64::MIN_POSITIVE);
@@ -642,8 +651,9 @@ fn compare_front(
             line: Some(lines[i]).filter(|&l| l > 0),
             parameter: Some(h.to_string()),
             message: format!(
-                "the front frame H is the handlebar G and the fork S combined, but {what} \
-                 is {want} against {h} = {got} ({margin:.2} % apart); {h} is used"
+                "H should be the handlebar G and the fork S combined, but {what} is {}, \
+                 not {h} = {got} ({margin:.2} % apart); {h} is used",
+                significant(want)
             ),
         });
     }

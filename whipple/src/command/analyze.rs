@@ -128,11 +128,11 @@ fn write_report(a: &Analysis, out: &mut impl Write) -> std::io::Result<()> {
     }
     writeln!(out, "\n  v [m/s]  eigenvalues [1/s] (mode)")?;
     for s in &a.sweep {
-        write!(out, "{:9.3}", s.speed)?;
+        let mut line = format!("{:9.3}", s.speed);
         for (z, m) in s.eigenvalues.iter().zip(s.modes) {
-            write!(out, "  {:>22} {:<11}", complex([z.re, z.im]), m.to_string())?;
+            line += &format!("  {:>20} {:<11}", complex([z.re, z.im]), m.to_string());
         }
-        writeln!(out)?;
+        writeln!(out, "{}", line.trim_end())?;
     }
     if let Some(zeros) = &a.transfer_zeros {
         write_zeros(zeros, out)?;
