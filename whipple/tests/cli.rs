@@ -290,7 +290,7 @@ fn usage_errors_exit_2_and_bad_files_exit_1() {
         ),
         (
             vec!["x.txt", "--speeds", "0:1e6:1e7"],
-            "at most 1000000 points",
+            "at most 100000 points",
         ),
         (vec!["x.txt", "--speeds", "-1:5:5"], "must be ≥ 0, not -1"),
         (vec!["x.txt", "--plot", "out.jpg"], ".svg or .png"),
@@ -405,7 +405,7 @@ fn help_and_version() {
 fn a_closed_pipe_is_not_an_error() {
     // `whipple analyze FILE | head -1`: the reader leaves after one line.
     let mut child = Command::new(env!("CARGO_BIN_EXE_whipple"))
-        .args(["analyze", &data("benchmark.txt"), "--speeds", "0:10:100001"])
+        .args(["analyze", &data("benchmark.txt"), "--speeds", "0:10:100000"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()

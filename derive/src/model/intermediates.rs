@@ -264,9 +264,14 @@ pub fn definitions() -> Result<Vec<(Symbol, Atom)>, String> {
         .map(|(q, &sym)| {
             expr(q.definition)
                 .map(|d| (sym, d))
-                .map_err(|e| format!("({}) {}: {e}", q.equation, q.symbol))
+                .map_err(|e| named(q, e))
         })
         .collect()
+}
+
+/// An error about quantity `q`, named by its equation and symbol.
+fn named(q: &Intermediate, e: impl std::fmt::Display) -> String {
+    format!("({}) {}: {e}", q.equation, q.symbol)
 }
 
 /// Replaces every intermediate quantity in `e` by its definition,
@@ -280,4 +285,19 @@ pub fn in_parameters(e: &Atom, defs: &[(Symbol, Atom)]) -> Atom {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{INTERMEDIATES, named};
+
+    #[test]
+    fn errors_name_the_equation_and_the_quantity() {
+        let q = &INTERMEDIATES[0];
+        assert_eq!(
+            named(q, "not an expression"),
+            format!("({}) {}: not an expression", q.equation, q.symbol)
+        );
+        assert!(!named(q, "x").contains('$'));
+    }
 }

@@ -55,7 +55,7 @@ pub fn number(text: &str, accept: impl Fn(f64) -> bool, message: &str) -> Result
 }
 
 /// The most points a grid (`LO:HI:N`) may have.
-pub const MAX_POINTS: usize = 1_000_000;
+pub const MAX_POINTS: usize = 100_000;
 
 /// `N` points from `LO` to `HI` (both included): `LO:HI:N`, or `LO:HI`
 /// with the default count, or one value `V`.
@@ -192,7 +192,7 @@ mod tests {
         let e = Grid::parse("0:1e6:0.1", "speeds", 0.0, false, 21).unwrap_err();
         assert!(e.contains("whole number ≥ 2, not 0.1"), "{e}");
         let e = Grid::parse("0:1e6:1e7", "speeds", 0.0, false, 21).unwrap_err();
-        assert!(e.contains("at most 1000000 points"), "{e}");
+        assert!(e.contains("at most 100000 points"), "{e}");
         let e = Grid::parse("0:-1:5", "speeds", 0.0, false, 21).unwrap_err();
         assert!(e.contains("≥ 0, not -1"), "{e}");
         let g = Grid::parse("0.1:100:4", "frequencies", 0.0, true, 200).unwrap();
