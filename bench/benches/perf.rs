@@ -484,7 +484,7 @@ fn main() {
         g
     };
     let ours = per_call(&benchmark, |b| {
-        black_box(b.speed_gradients());
+        let _ = black_box(b.speed_gradients());
     });
     let anchor = per_call(&benchmark, |b| {
         black_box(fd_gradients(b));

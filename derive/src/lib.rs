@@ -4,8 +4,8 @@
 //!
 //! The folders tell the story:
 //!
-//! * [`model`]: Table 1's parameters and Appendix A's intermediate
-//!   quantities (A.1)–(A.19);
+//! * [`model`]: Table 1's parameters, Appendix A's intermediate
+//!   quantities (A.1)–(A.19), the four bodies, and the one symbol table;
 //! * [`appendix_b`]: the paper's route, the balances (B.1)–(B.3) and
 //!   constraints (B.4)–(B.7) eliminated down to the canonical form (5.3);
 //! * [`closed_forms`]: what is emitted, the entries simplified and the
@@ -23,10 +23,12 @@
 
 pub mod appendix_b;
 pub mod bodies;
+pub mod canonical;
 pub mod closed_forms;
 pub mod emit;
 pub mod model;
 pub mod nonlinear;
+pub mod program;
 pub mod tools;
 pub mod verify;
 
@@ -34,7 +36,37 @@ pub use closed_forms::{Derivation, derive};
 pub use symbolica;
 pub use tools::worker::sym;
 
+use closed_forms::programs::Programs;
+use nonlinear::Nonlinear;
+use tools::output::File;
+
+/// Everything the generated files print: the linear closed forms, their
+/// straight-line programs, and the nonlinear equations.
+#[derive(Debug)]
+pub struct Derived {
+    pub linear: Derivation,
+    pub programs: Programs,
+    pub nonlinear: Nonlinear,
+}
+
+/// Runs every derivation, in the one order that keeps the generated files
+/// reproducible: lowering a program creates symbols, and symbolica orders
+/// the terms of an expression by the creation of their symbols, so the
+/// linear programs are lowered before the nonlinear derivation creates
+/// its own (the linear files then do not depend on it). Call on the
+/// symbolica worker.
+pub fn derive_all() -> Result<Derived, String> {
+    let linear = derive()?;
+    let programs = Programs::of(&linear)?;
+    let nonlinear = nonlinear::derive()?;
+    Ok(Derived {
+        linear,
+        programs,
+        nonlinear,
+    })
+}
+
 /// Derives and renders every generated file. Safe to call from any thread.
-pub fn generate() -> Result<Vec<emit::File>, String> {
-    sym(|| emit::render(&derive()?))
+pub fn generate() -> Result<Vec<File>, String> {
+    sym(|| emit::render(&derive_all()?))
 }

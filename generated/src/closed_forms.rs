@@ -5,7 +5,7 @@
 //! Appendix B of Meijaard et al. (2007).
 
 use crate::lanes::{LANES, Lanes};
-use crate::{ParameterLanes, Parameters};
+use crate::{ByParameter, ParameterLanes, Parameters};
 
 /// The intermediate quantities of Appendix A, (A.1)–(A.19), and sin λ, cos λ.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -689,13 +689,13 @@ many!(
     5
 );
 
-/// ∂/∂p of [`canonical`] for every parameter p: `g[j]` is the derivative with
-/// respect to the parameter `Parameters::FIELDS[j]`, laid out as
+/// ∂/∂p of [`canonical`] for every parameter p: `g[p]` (a
+/// [`crate::Parameter`]) is the derivative with respect to p, laid out as
 /// [`canonical`]'s result. Derived symbolically by the chain rule through
 /// [`canonical`]'s program and lowered like it (344 statements:
 /// 301 additions, 469 multiplications, 4 divisions); `derive verify`
 /// proves each equal to the derivative of Appendix A's form.
-pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
+pub fn canonical_gradient(p: &Parameters) -> ByParameter<[[f64; 4]; 4]> {
     let (sin_lambda, cos_lambda) = crate::lanes::sin_cos(p.lambda);
     let z_h_sin_lambda = p.z_h * sin_lambda;
     let m_h_cos_lambda = p.m_h * cos_lambda;
@@ -1161,7 +1161,7 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
     let d_c1_delta_phi_d_i_fyy = -(d_s_f_d_i_fyy_cos_lambda + mu_d_s_t_d_i_fyy);
     let d_k2_phi_delta_d_i_fyy = cos_lambda_over_w * d_s_t_d_i_fyy;
     let d_k2_delta_delta_d_i_fyy = d_s_f_d_i_fyy * cos_lambda_over_w_sin_lambda;
-    [
+    ByParameter([
         [
             [
                 0.0,
@@ -1458,16 +1458,16 @@ pub fn canonical_gradient(p: &Parameters) -> [[[f64; 4]; 4]; 26] {
             [0.0, 0.0, 0.0, 0.0],
             [0.0, d_k2_phi_delta_d_i_fyy, 0.0, d_k2_delta_delta_d_i_fyy],
         ],
-    ]
+    ])
 }
 
-/// ∂/∂p of [`characteristic`] for every parameter p: `g[j]` is the derivative with
-/// respect to the parameter `Parameters::FIELDS[j]`, laid out as
+/// ∂/∂p of [`characteristic`] for every parameter p: `g[p]` (a
+/// [`crate::Parameter`]) is the derivative with respect to p, laid out as
 /// [`characteristic`]'s result. Derived symbolically by the chain rule through
 /// [`characteristic`]'s program and lowered like it (407 statements:
 /// 750 additions, 1131 multiplications, 4 divisions); `derive verify`
 /// proves each equal to the derivative of Appendix A's form.
-pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
+pub fn characteristic_gradient(p: &Parameters) -> ByParameter<[[f64; 5]; 5]> {
     let (sin_lambda, cos_lambda) = crate::lanes::sin_cos(p.lambda);
     let m_h_cos_lambda = p.m_h * cos_lambda;
     let z_h_sin_lambda = p.z_h * sin_lambda;
@@ -1984,7 +1984,7 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
     let d_s_f_cos_lambda_d_i_fyy = d_s_f_d_i_fyy * cos_lambda;
     let d_s_f_sin_lambda_d_i_fyy = d_s_f_d_i_fyy * sin_lambda;
     let d_s_t_d_i_fyy = d_s_f_d_i_fyy;
-    [
+    ByParameter([
         [
             [
                 -d_s_a_d_w * (g_g_s_a + p.g.powi(2) * (s_a + m_t_z_t_sin_lambda)),
@@ -3033,7 +3033,7 @@ pub fn characteristic_gradient(p: &Parameters) -> [[[f64; 5]; 5]; 26] {
             [0.0, 0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0, 0.0],
         ],
-    ]
+    ])
 }
 
 /// The capsize speed squared, v_c², the root of a0(v) = 0 in v²: a0 is

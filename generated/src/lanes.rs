@@ -51,7 +51,7 @@ fn std_sin_cos(x: f64) -> (f64, f64) {
 
 /// Whether [`sin_cos`] computes `x` by its own kernel (false for NaN).
 #[inline(always)]
-pub fn in_kernel(x: f64) -> bool {
+pub(crate) fn in_kernel(x: f64) -> bool {
     x.abs() <= KERNEL_RANGE
 }
 
@@ -62,7 +62,7 @@ const PIO2_LO: f64 = 6.123233995736766e-17;
 /// The kernel of [`sin_cos`], for |x| ≤ [`KERNEL_RANGE`] (wrong beyond
 /// it): no branch, so that a loop over bicycles that calls it vectorizes.
 #[inline(always)]
-pub fn kernel(x: f64) -> (f64, f64) {
+pub(crate) fn kernel(x: f64) -> (f64, f64) {
     let a = x.abs();
     let folded = a > std::f64::consts::FRAC_PI_4;
     // PIO2_HI − a is exact (Sterbenz) for a in [π/4, 3π/4].

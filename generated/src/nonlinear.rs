@@ -18,6 +18,108 @@ use crate::Parameters;
 /// The number of state variables.
 pub const STATE_LEN: usize = 11;
 
+/// The state of the nonlinear bicycle. Angles in radians, positions in
+/// metres, rates per second; `to_array` gives the order of the state
+/// arrays of [`state_rate`] and the C functions.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct State {
+    /// x_P: the rear contact point's x, m.
+    pub x_p: f64,
+    /// y_P: the rear contact point's y, m.
+    pub y_p: f64,
+    /// ψ: yaw, rad.
+    pub psi: f64,
+    /// φ: lean, rad.
+    pub phi: f64,
+    /// θ_B: rear-frame pitch, rad (fixed by the front wheel touching the ground).
+    pub theta_b: f64,
+    /// δ: steer, rad.
+    pub delta: f64,
+    /// θ_R: the rear wheel's rotation relative to the rear frame, rad.
+    pub theta_r: f64,
+    /// θ_F: the front wheel's rotation relative to the front frame, rad.
+    pub theta_f: f64,
+    /// φ̇: lean rate, rad/s.
+    pub phi_dot: f64,
+    /// δ̇: steer rate, rad/s.
+    pub delta_dot: f64,
+    /// θ̇_R: the rear wheel's rate, rad/s (forward rolling: negative; v = −θ̇_R r_R).
+    pub theta_r_dot: f64,
+}
+
+impl State {
+    /// The field names, in the state's order.
+    pub const FIELDS: [&'static str; STATE_LEN] = [
+        "x_p",
+        "y_p",
+        "psi",
+        "phi",
+        "theta_b",
+        "delta",
+        "theta_r",
+        "theta_f",
+        "phi_dot",
+        "delta_dot",
+        "theta_r_dot",
+    ];
+
+    /// The fields in the state's order.
+    pub fn to_array(&self) -> [f64; STATE_LEN] {
+        [
+            self.x_p,
+            self.y_p,
+            self.psi,
+            self.phi,
+            self.theta_b,
+            self.delta,
+            self.theta_r,
+            self.theta_f,
+            self.phi_dot,
+            self.delta_dot,
+            self.theta_r_dot,
+        ]
+    }
+
+    /// The inverse of [`State::to_array`].
+    pub fn from_array(values: [f64; STATE_LEN]) -> State {
+        let [
+            x_p,
+            y_p,
+            psi,
+            phi,
+            theta_b,
+            delta,
+            theta_r,
+            theta_f,
+            phi_dot,
+            delta_dot,
+            theta_r_dot,
+        ] = values;
+        State {
+            x_p,
+            y_p,
+            psi,
+            phi,
+            theta_b,
+            delta,
+            theta_r,
+            theta_f,
+            phi_dot,
+            delta_dot,
+            theta_r_dot,
+        }
+    }
+
+    /// The first field that is NaN or infinite, if any.
+    pub fn non_finite(&self) -> Option<&'static str> {
+        Self::FIELDS
+            .iter()
+            .zip(self.to_array())
+            .find(|(_, x)| !x.is_finite())
+            .map(|(name, _)| *name)
+    }
+}
+
 /// The operations of [`dynamics`]' program: additions, multiplications,
 /// divisions and square roots (after four sines and cosines).
 pub const STATE_OPERATIONS: [usize; 4] = [1081, 1314, 3, 1];
@@ -1385,7 +1487,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
 /// The solution x of the symmetric 3 × 3 system m x = f, by Cramer's rule
 /// (M is positive definite for a physical bicycle).
 #[inline]
-pub fn solve3(m: &[[f64; 3]; 3], f: &[f64; 3]) -> [f64; 3] {
+fn solve3(m: &[[f64; 3]; 3], f: &[f64; 3]) -> [f64; 3] {
     let c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
     let c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
     let c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];

@@ -419,6 +419,11 @@ impl<T> ByParameter<T> {
         Parameter::ALL.into_iter().zip(self.0.iter())
     }
 
+    /// Each parameter with its value, to change.
+    pub fn iter_mut(&mut self) -> impl Iterator<Item = (Parameter, &mut T)> {
+        Parameter::ALL.into_iter().zip(self.0.iter_mut())
+    }
+
     /// `f` applied to every value.
     pub fn map<U>(self, f: impl FnMut(T) -> U) -> ByParameter<U> {
         ByParameter(self.0.map(f))

@@ -294,7 +294,7 @@ impl Bicycle {
     #[getter]
     fn uncertainties<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (name, s) in NAMES.iter().zip(self.inner.uncertainties) {
+        for (name, s) in NAMES.iter().zip(self.inner.uncertainties.0) {
             d.set_item(name, s)?;
         }
         Ok(d)
@@ -396,7 +396,7 @@ impl Bicycle {
         let (a, b) = self
             .inner
             .state_space(v)
-            .ok_or_else(|| PyValueError::new_err("the mass matrix is singular: no state space"))?;
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok((
             Array2::from_shape_fn((4, 4), |(i, j)| a[(i, j)]).into_pyarray(py),
             Array2::from_shape_fn((4, 2), |(i, j)| b[(i, j)]).into_pyarray(py),
@@ -412,7 +412,7 @@ impl Bicycle {
         let capsize = self.inner.capsize_speed_gradient().ok();
         for (key, g) in [("weave", weave), ("capsize", capsize)] {
             match g {
-                Some(g) => d.set_item(key, parameter_dict(py, &g)?)?,
+                Some(g) => d.set_item(key, parameter_dict(py, &Parameters::from(g))?)?,
                 None => d.set_item(key, py.None())?,
             }
         }
@@ -424,12 +424,12 @@ impl Bicycle {
     /// no derivative).
     #[getter]
     fn weave_speed_uncertainty(&self) -> Option<f64> {
-        self.inner.weave_speed_uncertainty()
+        self.inner.weave_speed_uncertainty().ok()
     }
 
     #[getter]
     fn capsize_speed_uncertainty(&self) -> Option<f64> {
-        self.inner.capsize_speed_uncertainty()
+        self.inner.capsize_speed_uncertainty().ok()
     }
 
     /// The transfer function from torque `input` ("lean" T_φ or "steer"
@@ -527,7 +527,7 @@ impl Bicycle {
     /// The rear-frame pitch θ_B that puts the front wheel on the ground at
     /// lean `phi` and steer `delta` (rad); `None` where there is none.
     fn pitch(&self, phi: f64, delta: f64) -> Option<f64> {
-        self.inner.pitch(phi, delta)
+        self.inner.pitch(phi, delta).ok()
     }
 
     /// Upright straight running at speed v: the nonlinear state, an array

@@ -140,11 +140,13 @@ fn c_gradients_match_rust() {
     for (p, line) in bicycles.iter().zip(lines) {
         let c = numbers(&line);
         let rust: Vec<f64> = closed_forms::canonical_gradient(p)
+            .0
             .iter()
             .flatten()
             .flatten()
             .chain(
                 closed_forms::characteristic_gradient(p)
+                    .0
                     .iter()
                     .flatten()
                     .flatten(),

@@ -26,15 +26,12 @@ fn all_three_formats_give_the_benchmark() {
 #[test]
 fn uncertainties_are_kept() {
     let set = Bicycle::from_path(data("benchmark.txt")).unwrap();
-    let i = Parameters::FIELDS
-        .iter()
-        .position(|&f| f == "i_bxx")
-        .unwrap();
+    let i = whipple::Parameter::IBxx;
     assert_eq!(set.uncertainties[i], Some(0.1));
-    assert!(set.uncertainties.iter().all(Option::is_some));
+    assert!(set.uncertainties.0.iter().all(Option::is_some));
     assert_eq!(set.speed_uncertainty, None);
     let flat = Bicycle::from_path(data("benchmark-flat.yml")).unwrap();
-    assert!(flat.uncertainties.iter().all(Option::is_none));
+    assert!(flat.uncertainties.0.iter().all(Option::is_none));
     let text = "IBxx: 9.2+/-0.25\n".to_string()
         + &std::fs::read_to_string(data("benchmark-flat.yml"))
             .unwrap()

@@ -3,10 +3,11 @@
 //! naming the entry, when either route is wrong.
 
 use derive::bodies::{self, geometry::Bicycle};
-use derive::model::intermediates;
+use derive::closed_forms::programs::Programs;
+use derive::model::definitions;
+use derive::model::symbols;
 use derive::sym;
 use derive::symbolica::atom::{Atom, AtomCore};
-use derive::tools::symbols;
 use derive::verify::{self, Report};
 
 fn failing(report: &Report) -> Vec<String> {
@@ -87,7 +88,10 @@ fn a_wrong_body_is_caught_and_named() {
         bicycle.front_frame.inertia[2][0] = xz;
         let first = bodies::derive_for(&bicycle).expect("first principles");
         let paper = derive::derive().expect("Appendix B");
-        failing(&verify::compare(&first, &paper).expect("compare"))
+        failing(
+            &verify::compare(&first, &paper, &Programs::of(&paper).expect("programs"))
+                .expect("compare"),
+        )
     });
     assert_eq!(
         failures,
@@ -110,7 +114,7 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
         let first = bodies::derive().expect("first principles");
         let mut paper = derive::derive().expect("Appendix B");
         paper.simplified.entries[1][2] = -&paper.simplified.entries[1][2];
-        verify::compare(&first, &paper).expect("compare")
+        verify::compare(&first, &paper, &Programs::of(&paper).expect("programs")).expect("compare")
     });
     // The code built from the wrong entry is caught too: its canonical()
     // no longer equals Appendix A (the characteristic() program computes
@@ -148,7 +152,10 @@ fn a_wrong_capsize_speed_is_caught() {
         let extra = symbols::expr("m_T*z_T*S_A*cos(lambda)/w").unwrap();
         paper.characteristic.capsize_denominator =
             &paper.characteristic.capsize_denominator + extra;
-        failing(&verify::compare(&first, &paper).expect("compare"))
+        failing(
+            &verify::compare(&first, &paper, &Programs::of(&paper).expect("programs"))
+                .expect("compare"),
+        )
     });
     assert_eq!(failures, ["capsize v_c²"]);
 }
@@ -159,7 +166,10 @@ fn a_wrong_balance_is_caught() {
         let mut first = bodies::derive().expect("first principles");
         first.balances[2] = &first.balances[2] + symbols::expr("c*F_Fy*cos(lambda)").unwrap();
         let paper = derive::derive().expect("Appendix B");
-        failing(&verify::compare(&first, &paper).expect("compare"))
+        failing(
+            &verify::compare(&first, &paper, &Programs::of(&paper).expect("programs"))
+                .expect("compare"),
+        )
     });
     assert_eq!(failures, ["(B.3) steer balance"]);
 }
@@ -167,7 +177,7 @@ fn a_wrong_balance_is_caught() {
 #[test]
 fn the_identity_test_knows_trigonometry_and_nothing_more() {
     let verdicts = sym(|| {
-        let defs = intermediates::definitions().unwrap();
+        let defs = definitions::definitions().unwrap();
         let same = |a: &str, b: &str| {
             verify::identical(
                 &symbols::expr(a).unwrap(),

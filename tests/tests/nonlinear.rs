@@ -326,7 +326,7 @@ fn random_start(bike: &Bicycle, rng: &mut SmallRng) -> Option<State> {
     let phi = rng.random_range(-std::f64::consts::FRAC_PI_4..std::f64::consts::FRAC_PI_4);
     let delta = rng.random_range(-std::f64::consts::FRAC_PI_6..std::f64::consts::FRAC_PI_6);
     let size = (bike.parameters.w / 1.02).sqrt();
-    let theta_b = bike.pitch(phi, delta)?;
+    let theta_b = bike.pitch(phi, delta).ok()?;
     Some(State {
         phi,
         delta,
@@ -504,7 +504,7 @@ fn bad_starts_are_refused() {
         let e = bike.simulate(start, torques, duration, &o).unwrap_err();
         assert!(e.to_string().contains(needle), "{e}");
     }
-    assert_eq!(bike.pitch(f64::NAN, 0.0), None);
+    assert!(bike.pitch(f64::NAN, 0.0).is_err());
 }
 
 /// A bicycle that falls is stopped where it lies on the ground or where
@@ -583,7 +583,7 @@ fn the_pitch_is_the_root_nearest_zero() {
         let bike = Bicycle::from(p);
         let phi = rng.random_range(-1.4..1.4);
         let delta = rng.random_range(-1.5..1.5);
-        let Some(theta) = bike.pitch(phi, delta) else {
+        let Ok(theta) = bike.pitch(phi, delta) else {
             continue;
         };
         let z = |t: f64| eom::front_contact(&p, phi, t, delta).height;
@@ -600,7 +600,7 @@ fn the_pitch_is_the_root_nearest_zero() {
     }
     assert!(checked >= 250, "{checked}");
     let bike = Bicycle::benchmark();
-    assert_eq!(bike.pitch(1.6, 0.0), None);
-    assert_eq!(bike.pitch(-std::f64::consts::FRAC_PI_2, 0.0), None);
-    assert_eq!(bike.pitch(0.0, f64::INFINITY), None);
+    assert!(bike.pitch(1.6, 0.0).is_err());
+    assert!(bike.pitch(-std::f64::consts::FRAC_PI_2, 0.0).is_err());
+    assert!(bike.pitch(0.0, f64::INFINITY).is_err());
 }

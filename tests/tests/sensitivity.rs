@@ -3,8 +3,8 @@
 //! parameter; on the benchmark, random bicycles and BicycleParameters'
 //! measured ones.
 
-use whipple::sensitivity::MonteCarloError;
-use whipple::{Bicycle, Parameters, Undifferentiable, Validation};
+use whipple::sensitivity::{MonteCarloError, UncertaintyError};
+use whipple::{Bicycle, ByParameter, Parameter, Parameters, Undifferentiable, Validation};
 use whipple_tests::{RandomBicycles, Space, data};
 
 /// The size of parameter j of `p`, or of its kind (lengths, masses,
@@ -55,10 +55,10 @@ fn central(
 /// well conditioned).
 fn worst(
     p: &Parameters,
-    exact: &Parameters,
+    exact: &ByParameter<f64>,
     f: &dyn Fn(&Parameters) -> Option<f64>,
 ) -> Option<f64> {
-    let g = exact.to_array();
+    let g = exact.0;
     let scale = (0..26)
         .map(|j| (g[j] * size(p, j)).abs())
         .fold(0.0, f64::max);
@@ -111,7 +111,10 @@ fn speed_gradients_match_finite_differences_on_the_benchmark() {
     assert_eq!(check(&p, "benchmark"), 2);
     let g = Bicycle::benchmark().speed_gradients().expect("both speeds");
     // Parameters the linear equations do not contain have no effect.
-    assert_eq!((g.weave.i_byy, g.weave.i_hyy), (0.0, 0.0));
+    assert_eq!(
+        (g.weave[Parameter::IByy], g.weave[Parameter::IHyy]),
+        (0.0, 0.0)
+    );
 }
 
 #[test]
@@ -183,10 +186,10 @@ fn eigenvalue_gradients_match_finite_differences() {
                     let fd = (4.0 * d(h / 2.0) - d(h)) / 3.0;
                     let per = scale / size(&p, j);
                     assert!(
-                        (fd - g[i][j]).norm() <= 1e-7 * per,
+                        (fd - g[i].0[j]).norm() <= 1e-7 * per,
                         "v = {v}, eigenvalue {i}, {}: {} vs {}",
                         Parameters::FIELDS[j],
-                        g[i][j],
+                        g[i].0[j],
                         fd
                     );
                 }
@@ -206,7 +209,10 @@ fn a_double_root_is_refused_not_differentiated() {
         Bicycle::from(p).capsize_speed_gradient(),
         Err(Undifferentiable::NoSuchSpeed)
     );
-    assert!(Bicycle::from(p).speed_gradients().is_none());
+    assert_eq!(
+        Bicycle::from(p).speed_gradients(),
+        Err(Undifferentiable::NoSuchSpeed)
+    );
     // At v_d two real eigenvalues merge: their derivative is unbounded.
     let b = Bicycle::benchmark();
     let v_d = b.double_roots()[0].speed;
@@ -269,8 +275,10 @@ fn first_order_uncertainty_against_monte_carlo() {
     // nonlinearly, and the check says so.
     let mut b = Bicycle::from_path(data("bicycleparameters/repository/FisherBenchmark.txt"))
         .expect("Fisher");
-    for s in b.uncertainties.iter_mut().flatten() {
-        *s *= 20.0;
+    for (_, s) in b.uncertainties.iter_mut() {
+        if let Some(s) = s {
+            *s *= 20.0;
+        }
     }
     let mc = b.monte_carlo(100_000, 8).expect("uncertainties");
     println!("Fisher, σ × 20: {mc:?}");
@@ -280,8 +288,14 @@ fn first_order_uncertainty_against_monte_carlo() {
 #[test]
 fn no_uncertainties_means_no_sigma() {
     let b = Bicycle::benchmark();
-    assert_eq!(b.weave_speed_uncertainty(), None);
-    assert_eq!(b.capsize_speed_uncertainty(), None);
+    assert_eq!(
+        b.weave_speed_uncertainty(),
+        Err(UncertaintyError::NoUncertainties)
+    );
+    assert_eq!(
+        b.capsize_speed_uncertainty(),
+        Err(UncertaintyError::NoUncertainties)
+    );
     assert_eq!(
         b.monte_carlo(10, 1).unwrap_err(),
         MonteCarloError::NoUncertainties

@@ -4,10 +4,10 @@
 //! fresh.
 
 use derive::appendix_b::elimination;
-use derive::model::intermediates;
+use derive::model::definitions;
+use derive::model::symbols;
 use derive::sym;
 use derive::symbolica::atom::{Atom, AtomCore, Symbol};
-use derive::tools::symbols;
 use derive::verify::appendix_a;
 use whipple_tests::ENTRY_NAMES;
 
@@ -194,7 +194,7 @@ fn shared_pieces_are_computed_once() {
             .entries
             .iter()
             .flatten()
-            .map(|e| cost(&intermediates::in_parameters(e, &d.definitions)))
+            .map(|e| cost(&definitions::in_parameters(e, &d.definitions)))
             .sum();
         (quantities + entries, inlined)
     });

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::files::{self, ParameterError, ParameterWarning, Validation};
-use crate::{Canonical, Parameters};
+use crate::{ByParameter, Canonical, Parameters};
 
 /// A bicycle: the 26 benchmark parameters (Table 1 of Meijaard et al.
 /// 2007), optionally the standard uncertainty of each and a forward speed,
@@ -17,9 +17,9 @@ use crate::{Canonical, Parameters};
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bicycle {
     pub parameters: Parameters,
-    /// Standard uncertainty per parameter, in the order of
-    /// [`Parameters::FIELDS`]; `None` where the source gives none.
-    pub uncertainties: [Option<f64>; 26],
+    /// The standard uncertainty of each parameter; `None` where the
+    /// source gives none.
+    pub uncertainties: ByParameter<Option<f64>>,
     /// The forward speed `v` the source names, if any.
     pub speed: Option<f64>,
     /// The standard uncertainty of [`Bicycle::speed`], if given.
@@ -95,7 +95,7 @@ impl From<Parameters> for Bicycle {
     fn from(parameters: Parameters) -> Self {
         Bicycle {
             parameters,
-            uncertainties: [None; 26],
+            uncertainties: ByParameter([None; 26]),
             speed: None,
             speed_uncertainty: None,
             name: None,

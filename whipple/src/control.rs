@@ -92,6 +92,20 @@ impl fmt::Display for Output {
     }
 }
 
+/// The mass matrix M is singular: the equations of motion do not give the
+/// accelerations (nothing resists lean or steer), so there is no state
+/// space.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SingularMass;
+
+impl fmt::Display for SingularMass {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "the mass matrix M is singular: there is no state space")
+    }
+}
+
+impl std::error::Error for SingularMass {}
+
 /// Where the steer torque T_δ alone loses control of the lean and steer.
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -142,10 +156,10 @@ pub struct FrequencyResponse {
 impl Bicycle {
     /// The state space ẋ = A x + B u at speed `v`, with x = (φ, δ, φ̇, δ̇)
     /// and u = (T_φ, T_δ): A = [0 I; −M⁻¹(g K0 + v² K2) −v M⁻¹ C1],
-    /// B = [0; M⁻¹]. `None` where M is singular.
-    pub fn state_space(&self, v: f64) -> Option<(Matrix4<f64>, Matrix4x2<f64>)> {
+    /// B = [0; M⁻¹]. There is none where M is singular.
+    pub fn state_space(&self, v: f64) -> Result<(Matrix4<f64>, Matrix4x2<f64>), SingularMass> {
         let k = self.canonical();
-        let m_inv = k.m.try_inverse()?;
+        let m_inv = k.m.try_inverse().ok_or(SingularMass)?;
         let stiffness = -m_inv * (k.k0 * self.parameters.g + k.k2 * (v * v));
         let damping = -m_inv * (k.c1 * v);
         let mut a = Matrix4::zeros();
@@ -155,7 +169,7 @@ impl Bicycle {
         a.fixed_view_mut::<2, 2>(2, 2).copy_from(&damping);
         let mut b = Matrix4x2::zeros();
         b.fixed_view_mut::<2, 2>(2, 0).copy_from(&m_inv);
-        Some((a, b))
+        Ok((a, b))
     }
 
     /// The transfer function from `input` to `output` at speed `v`, from
@@ -249,8 +263,8 @@ impl Bicycle {
     /// value of the controllability matrix [B_δ, A B_δ, A² B_δ, A³ B_δ]
     /// over its largest, with time scaled by √(I_Txx / (m_T g |z_T|)) (the
     /// rear frame's pendulum time) so that the columns are comparable.
-    /// 0 where controllability is lost; `None` where M is singular.
-    pub fn steer_controllability_conditioning(&self, v: f64) -> Option<f64> {
+    /// 0 where controllability is lost; none where M is singular.
+    pub fn steer_controllability_conditioning(&self, v: f64) -> Result<f64, SingularMass> {
         let (a, b) = self.state_space(v)?;
         let q = crate::Intermediates::new(&self.parameters);
         let time = (q.i_txx / (q.m_t * self.parameters.g * q.z_t.abs())).sqrt();
@@ -264,7 +278,7 @@ impl Bicycle {
         }
         let s = c.singular_values();
         let (lo, hi) = (s.min(), s.max());
-        Some(if hi > 0.0 { lo / hi } else { 0.0 })
+        Ok(if hi > 0.0 { lo / hi } else { 0.0 })
     }
 }
 

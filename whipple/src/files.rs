@@ -27,7 +27,7 @@ use saphyr::{LoadableYamlNode, MarkedYaml, Scalar, YamlData};
 use saphyr_parser::{Event, Parser};
 
 use crate::tolerances::{MEASUREMENT_NOISE_RELATIVE, VALIDATION_RELATIVE};
-use crate::{Bicycle, Parameter, Parameters};
+use crate::{Bicycle, ByParameter, Parameter, Parameters};
 
 /// What rule a parameter set broke.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -660,48 +660,70 @@ fn compare_front(
     out
 }
 
+/// A file's entries, each where it belongs.
+struct Sorted {
+    /// The 26 parameters, in the order of Table 1.
+    found: [Option<Entry>; 26],
+    /// The keys the parameters imply ([`IMPLIED`]).
+    implied: [Option<Entry>; IMPLIED.len()],
+    speed: Option<Entry>,
+    /// The front frame's parts G and S.
+    parts: Vec<Entry>,
+}
+
 fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError> {
     let names = Parameters::BICYCLE_PARAMETERS_NAMES;
-    let mut found: [Option<Entry>; 26] = Default::default();
-    let mut implied: [Option<Entry>; IMPLIED.len()] = Default::default();
-    let mut speed: Option<Entry> = None;
-    let mut parts: Vec<Entry> = Vec::new();
+    let sorted = sort(entries, err)?;
+    let (values, uncertainties, lines) = given(&sorted.found, err)?;
+    let combined = front_parts(&sorted.parts, err)?;
+    let parameters = Parameters::from_array(values);
+    let mut warnings = check(&parameters, |i| (names[i], Some(lines[i])), err.validation)
+        .map_err(|e| err.placed(e))?;
+    for w in &mut warnings {
+        w.file = err.file.map(Path::to_path_buf);
+    }
+    if let Some(combined) = &combined {
+        warnings.extend(compare_front(combined, &values, &lines, err));
+    }
+    warnings.extend(implied(&sorted.implied, &values, err)?);
+    let speed = sorted.speed;
+    Ok(Bicycle {
+        uncertainties,
+        speed: speed.as_ref().map(|e| e.value),
+        speed_uncertainty: speed.and_then(|e| e.uncertainty),
+        warnings,
+        ..Bicycle::from(parameters)
+    })
+}
+
+/// Puts each entry where it belongs, refusing names given twice, bodies
+/// the model does not have, another parameterization, and unknown names.
+fn sort(entries: Vec<Entry>, err: &Errors) -> Result<Sorted, ParameterError> {
+    let names = Parameters::BICYCLE_PARAMETERS_NAMES;
+    let mut sorted = Sorted {
+        found: Default::default(),
+        implied: Default::default(),
+        speed: None,
+        parts: Vec::new(),
+    };
     for e in entries {
         let slot = if e.name == "v" {
-            &mut speed
+            &mut sorted.speed
         } else if let Some(i) = names.iter().position(|&n| n == e.name) {
-            &mut found[i]
+            &mut sorted.found[i]
         } else if let Some(i) = IMPLIED.iter().position(|(n, ..)| *n == e.name) {
-            &mut implied[i]
+            &mut sorted.implied[i]
         } else if extra_body(&e.name).is_some_and(|(b, q)| {
             FRONT_PARTS.contains(&b) && PART_QUANTITIES.iter().any(|(p, _)| *p == q)
         }) {
-            if let Some(first) = parts.iter().find(|p| p.name == e.name) {
+            if let Some(first) = sorted.parts.iter().find(|p| p.name == e.name) {
                 let rule = format!("given twice (first on line {})", first.line);
                 return Err(err.at(ErrorKind::Duplicate, e.line, Some(&e.name), &rule));
             }
-            parts.push(e);
+            sorted.parts.push(e);
             continue;
-        } else if let Some((body, _)) = extra_body(&e.name) {
-            let rule = format!(
-                "a parameter of a rigid body `{body}`, which the Whipple model does not have: \
-                 its four bodies are the rear wheel R, rear frame B, front frame H (or its \
-                 parts, the handlebar G and the fork S) and front wheel F; combine the extra \
-                 bodies into B and H first (BicycleParameters' `Bicycle` does this) and write \
-                 the benchmark parameters"
-            );
-            return Err(err.at(ErrorKind::Unsupported, e.line, Some(&e.name), &rule));
-        } else if PRINCIPAL_ONLY.contains(&e.name.as_str()) {
-            let rule = "a parameter of BicycleParameters' principal parameterization, \
-                        which is not supported: only the benchmark parameterization is";
-            return Err(err.at(ErrorKind::Unsupported, e.line, Some(&e.name), rule));
         } else {
-            let rule = format!(
-                "unknown parameter; expected one of {} (or v, or {})",
-                names.join(" "),
-                IMPLIED.map(|(n, ..)| n).join(" ")
-            );
-            return Err(err.at(ErrorKind::Unknown, e.line, Some(&e.name), &rule));
+            return Err(refused(&e, err));
         };
         if let Some(first) = slot {
             let rule = format!("given twice (first on line {})", first.line);
@@ -709,8 +731,45 @@ fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError
         }
         *slot = Some(e);
     }
+    Ok(sorted)
+}
+
+/// Why a name that is no parameter's is refused: a body the model does
+/// not have, the principal parameterization, or an unknown name.
+fn refused(e: &Entry, err: &Errors) -> ParameterError {
+    if let Some((body, _)) = extra_body(&e.name) {
+        let rule = format!(
+            "a parameter of a rigid body `{body}`, which the Whipple model does not have: \
+             its four bodies are the rear wheel R, rear frame B, front frame H (or its \
+             parts, the handlebar G and the fork S) and front wheel F; combine the extra \
+             bodies into B and H first (BicycleParameters' `Bicycle` does this) and write \
+             the benchmark parameters"
+        );
+        err.at(ErrorKind::Unsupported, e.line, Some(&e.name), &rule)
+    } else if PRINCIPAL_ONLY.contains(&e.name.as_str()) {
+        let rule = "a parameter of BicycleParameters' principal parameterization, \
+                    which is not supported: only the benchmark parameterization is";
+        err.at(ErrorKind::Unsupported, e.line, Some(&e.name), rule)
+    } else {
+        let rule = format!(
+            "unknown parameter; expected one of {} (or v, or {})",
+            Parameters::BICYCLE_PARAMETERS_NAMES.join(" "),
+            IMPLIED.map(|(n, ..)| n).join(" ")
+        );
+        err.at(ErrorKind::Unknown, e.line, Some(&e.name), &rule)
+    }
+}
+
+/// The values, uncertainties and lines of the 26 parameters, or the first
+/// one missing (a rider's file, which has only the rear frame's, says so).
+#[allow(clippy::type_complexity)]
+fn given(
+    found: &[Option<Entry>; 26],
+    err: &Errors,
+) -> Result<([f64; 26], ByParameter<Option<f64>>, [usize; 26]), ParameterError> {
+    let names = Parameters::BICYCLE_PARAMETERS_NAMES;
     let mut values = [0.0; 26];
-    let mut uncertainties = [None; 26];
+    let mut uncertainties = ByParameter([None; 26]);
     let mut lines = [0usize; 26];
     let given = found.iter().flatten().count();
     for (i, slot) in found.iter().enumerate() {
@@ -736,19 +795,22 @@ fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError
                 rule,
             });
         };
-        (values[i], uncertainties[i], lines[i]) = (e.value, e.uncertainty, e.line);
+        (values[i], uncertainties.0[i], lines[i]) = (e.value, e.uncertainty, e.line);
     }
-    let combined = front_parts(&parts, err)?;
-    let parameters = Parameters::from_array(values);
-    let mut warnings = check(&parameters, |i| (names[i], Some(lines[i])), err.validation)
-        .map_err(|e| err.placed(e))?;
-    for w in &mut warnings {
-        w.file = err.file.map(Path::to_path_buf);
-    }
-    if let Some(combined) = &combined {
-        warnings.extend(compare_front(combined, &values, &lines, err));
-    }
-    for ((name, equal_to, why), e) in IMPLIED.iter().zip(&implied) {
+    Ok((values, uncertainties, lines))
+}
+
+/// The keys the parameters imply, checked against what they must be: a
+/// warning within measurement noise (or under [`Validation::WarnOnly`]),
+/// an error beyond it.
+fn implied(
+    implied: &[Option<Entry>; IMPLIED.len()],
+    values: &[f64; 26],
+    err: &Errors,
+) -> Result<Vec<ParameterWarning>, ParameterError> {
+    let names = Parameters::BICYCLE_PARAMETERS_NAMES;
+    let mut warnings = Vec::new();
+    for ((name, equal_to, why), e) in IMPLIED.iter().zip(implied) {
         let Some(e) = e else { continue };
         let (expected, what) = match equal_to {
             Some(other) => {
@@ -776,13 +838,7 @@ fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError
             return Err(finding);
         }
     }
-    Ok(Bicycle {
-        uncertainties,
-        speed: speed.as_ref().map(|e| e.value),
-        speed_uncertainty: speed.and_then(|e| e.uncertainty),
-        warnings,
-        ..Bicycle::from(parameters)
-    })
+    Ok(warnings)
 }
 
 /// Builds errors that name the file, and says how strictly to validate.
@@ -1222,7 +1278,7 @@ pub fn to_string(bicycle: &Bicycle, format: FileFormat) -> String {
             (
                 p.file_name(),
                 bicycle.parameters[p],
-                bicycle.uncertainties[p.index()],
+                bicycle.uncertainties[p],
             )
         })
         .collect();

@@ -47,3 +47,19 @@ pub(crate) fn by_parameter<T: serde::Serialize, S: Serializer>(
 pub(crate) fn parameter<S: Serializer>(p: &Parameter, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(p.file_name())
 }
+
+/// A nonlinear state as its named fields: `{"x_p": …, …, "theta_r_dot": …}`.
+pub(crate) mod state {
+    use serde::Serializer;
+    use serde::ser::SerializeMap;
+
+    use crate::nonlinear::State;
+
+    pub(crate) fn serialize<S: Serializer>(state: &State, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(State::FIELDS.len()))?;
+        for (name, value) in State::FIELDS.iter().zip(state.to_array()) {
+            map.serialize_entry(name, &value)?;
+        }
+        map.end()
+    }
+}

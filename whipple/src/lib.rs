@@ -53,7 +53,9 @@ pub mod stability;
 pub mod tolerances;
 
 pub use bicycle::Bicycle;
-pub use control::{FrequencyResponse, Input, Output, SteerControllability, TransferFunction};
+pub use control::{
+    FrequencyResponse, Input, Output, SingularMass, SteerControllability, TransferFunction,
+};
 pub use files::{ErrorKind, ParameterError, ParameterWarning, Validation};
 pub use progress::Progress;
 pub use sensitivity::{SpeedGradients, Undifferentiable};

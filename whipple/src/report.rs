@@ -261,10 +261,7 @@ impl Sensitivity {
             bicycle.weave_speed_gradient(),
             bicycle.capsize_speed_gradient(),
         );
-        let per = |g: &Result<Parameters, Undifferentiable>| {
-            g.as_ref().ok().map(|g| ByParameter::from(*g))
-        };
-        let (gw, gc) = (per(&weave), per(&capsize));
+        let (gw, gc) = (weave.as_ref().ok(), capsize.as_ref().ok());
         let mut effects: Vec<Effect> = Parameter::ALL
             .into_iter()
             .map(|p| {
@@ -281,8 +278,9 @@ impl Sensitivity {
             })
             .collect();
         effects.sort_by(|a, b| b.largest().total_cmp(&a.largest()));
-        let why =
-            |g: &Result<Parameters, Undifferentiable>| g.as_ref().err().map(|e| e.to_string());
+        let why = |g: &Result<ByParameter<f64>, Undifferentiable>| {
+            g.as_ref().err().map(|e| e.to_string())
+        };
         Sensitivity {
             subject: Subject::of(bicycle),
             weave_speed: bicycle.weave_speed(),
@@ -293,8 +291,8 @@ impl Sensitivity {
             },
             effects,
             uncertainty: Speeds {
-                weave_speed: bicycle.weave_speed_uncertainty(),
-                capsize_speed: bicycle.capsize_speed_uncertainty(),
+                weave_speed: bicycle.weave_speed_uncertainty().ok(),
+                capsize_speed: bicycle.capsize_speed_uncertainty().ok(),
             },
             monte_carlo: monte_carlo.map(|mc| Sampled {
                 samples: mc.samples,
@@ -402,6 +400,7 @@ pub struct Torques {
 pub struct SimulationReport {
     #[serde(flatten)]
     pub subject: Subject,
+    #[serde(with = "crate::json::state")]
     pub start: State,
     pub torques: Torques,
     pub samples: Vec<Sample>,

@@ -20,12 +20,13 @@ use std::fmt;
 
 use crate::stability::Complex64;
 use crate::tolerances::SENSITIVITY_CONDITION_LIMIT;
-use crate::{Bicycle, Parameters, Progress, closed_forms};
+use crate::{Bicycle, ByParameter, Parameters, Progress, closed_forms};
 
 /// The number of parameters, Table 1.
 pub const PARAMETERS: usize = 26;
 
 /// Why a derivative is not given.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Undifferentiable {
     /// The bicycle has no such speed.
@@ -57,13 +58,12 @@ impl fmt::Display for Undifferentiable {
 
 impl std::error::Error for Undifferentiable {}
 
-/// ∂v_w/∂p and ∂v_c/∂p, each shaped like the parameters (field `w` holds
-/// the derivative with respect to w, and so on), in (m/s) per unit of the
-/// parameter.
+/// ∂v_w/∂p and ∂v_c/∂p for every parameter, in (m/s) per unit of the
+/// parameter: `weave[Parameter::C]` is ∂v_w/∂c.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpeedGradients {
-    pub weave: Parameters,
-    pub capsize: Parameters,
+    pub weave: ByParameter<f64>,
+    pub capsize: ByParameter<f64>,
 }
 
 /// The characteristic coefficients a_kj of a bicycle and their gradients
@@ -106,7 +106,7 @@ impl Coefficients {
     pub(crate) fn of(p: &Parameters) -> Self {
         Coefficients {
             a: closed_forms::characteristic(p),
-            da: closed_forms::characteristic_gradient(p),
+            da: closed_forms::characteristic_gradient(p).0,
         }
     }
 
@@ -181,83 +181,116 @@ impl Coefficients {
 
 impl Bicycle {
     /// ∂v_c/∂p for every parameter (see the module documentation).
-    pub fn capsize_speed_gradient(&self) -> Result<Parameters, Undifferentiable> {
+    pub fn capsize_speed_gradient(&self) -> Result<ByParameter<f64>, Undifferentiable> {
         let v_c = self.capsize_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
         Coefficients::of(&self.parameters)
             .capsize_gradient(v_c)
-            .map(Parameters::from_array)
+            .map(ByParameter)
     }
 
     /// ∂v_w/∂p for every parameter, v_w the lowest weave speed.
-    pub fn weave_speed_gradient(&self) -> Result<Parameters, Undifferentiable> {
+    pub fn weave_speed_gradient(&self) -> Result<ByParameter<f64>, Undifferentiable> {
         let v_w = self.weave_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
         Coefficients::of(&self.parameters)
             .hurwitz_root_gradient(v_w)
-            .map(Parameters::from_array)
+            .map(ByParameter)
     }
 
     /// Both speed gradients, when the bicycle has both speeds and each is
-    /// a simple root; [`Bicycle::weave_speed_gradient`] and
-    /// [`Bicycle::capsize_speed_gradient`] say why not.
-    pub fn speed_gradients(&self) -> Option<SpeedGradients> {
-        let (v_w, v_c) = (self.weave_speed()?, self.capsize_speed()?);
+    /// a simple root; else why the first has none.
+    pub fn speed_gradients(&self) -> Result<SpeedGradients, Undifferentiable> {
+        let v_w = self.weave_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
+        let v_c = self.capsize_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
         let c = Coefficients::of(&self.parameters);
-        Some(SpeedGradients {
-            weave: Parameters::from_array(c.hurwitz_root_gradient(v_w).ok()?),
-            capsize: Parameters::from_array(c.capsize_gradient(v_c).ok()?),
+        Ok(SpeedGradients {
+            weave: ByParameter(c.hurwitz_root_gradient(v_w)?),
+            capsize: ByParameter(c.capsize_gradient(v_c)?),
         })
     }
 
     /// ∂s/∂p of the four eigenvalues at speed `v`, in the order of
-    /// [`Bicycle::eigenvalues`]: `g[i][j]` for eigenvalue i and parameter j.
+    /// [`Bicycle::eigenvalues`]: `g[i][p]` for eigenvalue i and parameter p.
     pub fn eigenvalue_gradients(
         &self,
         v: f64,
-    ) -> Result<[[Complex64; PARAMETERS]; 4], Undifferentiable> {
+    ) -> Result<[ByParameter<Complex64>; 4], Undifferentiable> {
         Coefficients::of(&self.parameters)
             .eigenvalue_gradients(v)
-            .map(|(_, g)| g)
+            .map(|(_, g)| g.map(ByParameter))
     }
 
     /// σ(v_w) to first order, from the parameters' standard uncertainties
-    /// (independent): √Σ (∂v_w/∂p σ_p)². `None` when no parameter has an
-    /// uncertainty, or the weave speed has no gradient.
-    pub fn weave_speed_uncertainty(&self) -> Option<f64> {
-        self.propagate(&self.weave_speed_gradient().ok()?)
+    /// (independent): √Σ (∂v_w/∂p σ_p)².
+    pub fn weave_speed_uncertainty(&self) -> Result<f64, UncertaintyError> {
+        self.propagate(&self.weave_speed_gradient()?)
     }
 
     /// σ(v_c) to first order, like [`Bicycle::weave_speed_uncertainty`].
-    pub fn capsize_speed_uncertainty(&self) -> Option<f64> {
-        self.propagate(&self.capsize_speed_gradient().ok()?)
+    pub fn capsize_speed_uncertainty(&self) -> Result<f64, UncertaintyError> {
+        self.propagate(&self.capsize_speed_gradient()?)
     }
 
     /// σ of the real and imaginary parts of each eigenvalue at `v`, to
     /// first order, in the order of [`Bicycle::eigenvalues`].
-    pub fn eigenvalue_uncertainties(&self, v: f64) -> Option<[(f64, f64); 4]> {
-        let g = self.eigenvalue_gradients(v).ok()?;
-        let re = |i: usize| self.propagate(&Parameters::from_array(g[i].map(|z| z.re)));
-        let im = |i: usize| self.propagate(&Parameters::from_array(g[i].map(|z| z.im)));
+    pub fn eigenvalue_uncertainties(&self, v: f64) -> Result<[(f64, f64); 4], UncertaintyError> {
+        let g = self.eigenvalue_gradients(v)?;
         let mut out = [(0.0, 0.0); 4];
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = (re(i)?, im(i)?);
+        for (o, g) in out.iter_mut().zip(&g) {
+            *o = (
+                self.propagate(&g.map(|z| z.re))?,
+                self.propagate(&g.map(|z| z.im))?,
+            );
         }
-        Some(out)
+        Ok(out)
     }
 
     /// √Σ (g_p σ_p)² over the parameters with an uncertainty.
-    fn propagate(&self, gradient: &Parameters) -> Option<f64> {
-        if self.uncertainties.iter().all(Option::is_none) {
-            return None;
+    fn propagate(&self, gradient: &ByParameter<f64>) -> Result<f64, UncertaintyError> {
+        if self.uncertainties.0.iter().all(Option::is_none) {
+            return Err(UncertaintyError::NoUncertainties);
         }
-        let g = gradient.to_array();
-        Some(
-            self.uncertainties
-                .iter()
-                .zip(g)
-                .filter_map(|(s, g)| s.map(|s| (s * g).powi(2)))
-                .sum::<f64>()
-                .sqrt(),
-        )
+        Ok(self
+            .uncertainties
+            .iter()
+            .filter_map(|(p, s)| s.map(|s| (s * gradient[p]).powi(2)))
+            .sum::<f64>()
+            .sqrt())
+    }
+}
+
+/// Why an uncertainty cannot be given.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum UncertaintyError {
+    /// No parameter has a standard uncertainty.
+    NoUncertainties,
+    /// The quantity has no derivative to propagate them through.
+    NoGradient(Undifferentiable),
+}
+
+impl From<Undifferentiable> for UncertaintyError {
+    fn from(e: Undifferentiable) -> Self {
+        UncertaintyError::NoGradient(e)
+    }
+}
+
+impl fmt::Display for UncertaintyError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            UncertaintyError::NoUncertainties => {
+                write!(f, "the parameters have no uncertainties")
+            }
+            UncertaintyError::NoGradient(e) => write!(f, "no gradient: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for UncertaintyError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            UncertaintyError::NoGradient(e) => Some(e),
+            UncertaintyError::NoUncertainties => None,
+        }
     }
 }
 
@@ -355,7 +388,7 @@ impl Bicycle {
         use rand::SeedableRng;
         use rand_distr::{Distribution, StandardNormal};
         use rayon::prelude::*;
-        if self.uncertainties.iter().all(Option::is_none) {
+        if self.uncertainties.0.iter().all(Option::is_none) {
             return Err(MonteCarloError::NoUncertainties);
         }
         if samples < 2 {
@@ -374,7 +407,7 @@ impl Bicycle {
                 let n = CHUNK.min(samples - c * CHUNK);
                 for _ in 0..n {
                     let mut x = base;
-                    for (x, s) in x.iter_mut().zip(&self.uncertainties) {
+                    for (x, s) in x.iter_mut().zip(&self.uncertainties.0) {
                         if let Some(s) = s {
                             let z: f64 = StandardNormal.sample(&mut rng);
                             *x += s * z;
@@ -399,8 +432,8 @@ impl Bicycle {
         };
         Ok(MonteCarlo {
             samples,
-            weave: spread(sums[0], self.weave_speed_uncertainty()),
-            capsize: spread(sums[1], self.capsize_speed_uncertainty()),
+            weave: spread(sums[0], self.weave_speed_uncertainty().ok()),
+            capsize: spread(sums[1], self.capsize_speed_uncertainty().ok()),
         })
     }
 }

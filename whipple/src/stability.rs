@@ -11,7 +11,6 @@
 //! sign only where a0 or that determinant vanishes: those speeds bound
 //! the stable ranges exactly.
 
-use nalgebra::Complex;
 use serde::Serialize;
 
 use crate::poly::{Poly, horner};
@@ -21,8 +20,7 @@ use crate::tolerances::{
 };
 use crate::{Bicycle, Parameters, closed_forms};
 
-/// A complex number of f64.
-pub type Complex64 = Complex<f64>;
+pub use num_complex::Complex64;
 
 /// The name of an eigenmode, the way Meijaard et al. (2007) name them.
 /// `Display` prints it in lower case (`weave`).

@@ -5,7 +5,7 @@
 
 use symbolica::atom::Atom;
 
-use crate::tools::symbols::expr;
+use crate::model::symbols::expr;
 
 /// One balance as `lhs = rhs`.
 pub struct Balance {

@@ -5,8 +5,8 @@
 
 use symbolica::atom::{Atom, AtomCore};
 
+use crate::model::symbols::{expr, symbols};
 use crate::tools::algebra::{d_dt, solve_linear};
-use crate::tools::symbols::{expr, symbols};
 
 /// (B.4) the rear contact P moves along the rear wheel's heading ψ.
 pub const REAR_CONTACT: &str = "y_P_d - v*psi";

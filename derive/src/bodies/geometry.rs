@@ -16,9 +16,10 @@ use symbolica::atom::{Atom, AtomCore};
 
 use super::series::{Series, reduce_unit_circle};
 use super::symbols;
-use super::vector::{self as vec, Matrix, Vector};
+use crate::model::bodies::{self as model, BODIES};
+use crate::model::symbols::expr;
 use crate::tools::algebra::solve_linear;
-use crate::tools::symbols::expr;
+use crate::tools::vector::{self as vec, Matrix, Vector};
 
 /// One rigid body: its mass, centre of mass in the reference configuration
 /// (relative to P) and inertia tensor about the centre of mass in its own
@@ -45,58 +46,24 @@ pub struct Bicycle {
     pub g: Atom,
 }
 
-/// A frame's inertia tensor, symmetric about the x–z plane.
-fn frame_inertia(xx: &str, yy: &str, zz: &str, xz: &str) -> Result<Matrix, String> {
-    let z = || Atom::num(0);
-    Ok([
-        [expr(xx)?, z(), expr(xz)?],
-        [z(), expr(yy)?, z()],
-        [expr(xz)?, z(), expr(zz)?],
-    ])
-}
-
-/// A wheel's inertia: axisymmetric about its axle y, so I_zz = I_xx.
-fn wheel_inertia(xx: &str, yy: &str) -> Result<Matrix, String> {
-    let z = || Atom::num(0);
-    Ok([
-        [expr(xx)?, z(), z()],
-        [z(), expr(yy)?, z()],
-        [z(), z(), expr(xx)?],
-    ])
-}
-
-fn point(x: &str, z: &str) -> Result<Vector, String> {
-    Ok([expr(x)?, Atom::num(0), expr(z)?])
-}
-
 impl Bicycle {
-    /// The benchmark bicycle's bodies, in the symbols of Table 1.
+    /// The benchmark bicycle's bodies, in the symbols of Table 1
+    /// ([`crate::model::bodies::BODIES`]).
     pub fn from_parameters() -> Result<Bicycle, String> {
+        let body = |b: &model::Body| -> Result<Body, String> {
+            Ok(Body {
+                name: b.name,
+                mass: b.mass()?,
+                centre: b.centre()?,
+                inertia: b.inertia()?,
+            })
+        };
+        let [rear_wheel, rear_frame, front_frame, front_wheel] = &BODIES;
         Ok(Bicycle {
-            rear_wheel: Body {
-                name: "rear wheel R",
-                mass: expr("m_R")?,
-                centre: point("0", "-r_R")?,
-                inertia: wheel_inertia("I_Rxx", "I_Ryy")?,
-            },
-            rear_frame: Body {
-                name: "rear frame B",
-                mass: expr("m_B")?,
-                centre: point("x_B", "z_B")?,
-                inertia: frame_inertia("I_Bxx", "I_Byy", "I_Bzz", "I_Bxz")?,
-            },
-            front_frame: Body {
-                name: "front frame H",
-                mass: expr("m_H")?,
-                centre: point("x_H", "z_H")?,
-                inertia: frame_inertia("I_Hxx", "I_Hyy", "I_Hzz", "I_Hxz")?,
-            },
-            front_wheel: Body {
-                name: "front wheel F",
-                mass: expr("m_F")?,
-                centre: point("w", "-r_F")?,
-                inertia: wheel_inertia("I_Fxx", "I_Fyy")?,
-            },
+            rear_wheel: body(rear_wheel)?,
+            rear_frame: body(rear_frame)?,
+            front_frame: body(front_frame)?,
+            front_wheel: body(front_wheel)?,
             w: expr("w")?,
             c: expr("c")?,
             r_r: expr("r_R")?,
@@ -168,8 +135,7 @@ pub fn lowest_point(
 ) -> Result<Vector, String> {
     let (tilt, inverse_norm) = tilt(axle);
     let in_plane = vec::sub(&vec::unit(2), &vec::scale(&tilt, axle));
-    vec::trunc(
-        series,
+    series.vector(
         &vec::add(centre, &vec::scale(&(r * inverse_norm), &in_plane)),
         2,
     )
@@ -179,8 +145,7 @@ pub fn lowest_point(
 /// (â × ẑ) / |â × ẑ|, with |â × ẑ| = √(1 − (ẑ·â)²) (see `tilt`).
 pub fn heading(series: &Series, axle: &Vector) -> Result<Vector, String> {
     let (_, inverse_norm) = tilt(axle);
-    vec::trunc(
-        series,
+    series.vector(
         &vec::scale(&inverse_norm, &vec::cross(axle, &vec::unit(2))),
         2,
     )
@@ -229,7 +194,7 @@ impl Configuration {
 /// ground (z_Q = 0) fixes the pitch θ_B.
 pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration, String> {
     let s = symbols();
-    let m = crate::tools::symbols::symbols();
+    let m = crate::model::symbols::symbols();
     let (phi, delta, psi) = (
         Atom::var(m.phi[0]),
         Atom::var(m.delta[0]),
@@ -241,7 +206,7 @@ pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration
         Atom::num(0),
         Atom::var(s.cos_lambda),
     ];
-    let trunc = |a: &Matrix| vec::mat_trunc(series, a, 2);
+    let trunc = |a: &Matrix| series.matrix(a, 2);
 
     let build = |pitch: &Atom| -> Result<Configuration, String> {
         let lean_frame = trunc(&vec::mul(
@@ -250,15 +215,14 @@ pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration
         ))?;
         let rear_frame = trunc(&vec::mul(&lean_frame, &rotation(&vec::unit(1), pitch)))?;
         let front_frame = trunc(&vec::mul(&rear_frame, &rotation(&lambda_hat, &delta)))?;
-        let steer_axis = vec::trunc(series, &vec::apply(&rear_frame, &lambda_hat), 2)?;
+        let steer_axis = series.vector(&vec::apply(&rear_frame, &lambda_hat), 2)?;
 
         // The rear wheel stands on P: its centre is r_R up the wheel plane.
         let rear_centre = vec::scale(&-&bicycle.r_r, &vec::column(&lean_frame, 2));
         let rear_centre_ref = &bicycle.rear_wheel.centre;
         // Points of B turn with B about the rear axle.
         let in_rear_frame = |p: &Vector| -> Result<Vector, String> {
-            vec::trunc(
-                series,
+            series.vector(
                 &vec::add(
                     &rear_centre,
                     &vec::apply(&rear_frame, &vec::sub(p, rear_centre_ref)),
@@ -271,8 +235,7 @@ pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration
         let axis_ref: Vector = [&bicycle.w + &bicycle.c, Atom::num(0), Atom::num(0)];
         let axis_point = in_rear_frame(&axis_ref)?;
         let in_front_frame = |p: &Vector| -> Result<Vector, String> {
-            vec::trunc(
-                series,
+            series.vector(
                 &vec::add(
                     &axis_point,
                     &vec::apply(&front_frame, &vec::sub(p, &axis_ref)),
@@ -282,7 +245,7 @@ pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration
         };
         let front_centre = in_front_frame(&bicycle.front_wheel.centre)?;
         let centres = [
-            vec::trunc(series, &rear_centre, 2)?,
+            series.vector(&rear_centre, 2)?,
             in_rear_frame(&bicycle.rear_frame.centre)?,
             in_front_frame(&bicycle.front_frame.centre)?,
             front_centre.clone(),
@@ -313,7 +276,14 @@ pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration
 
     // First with θ_B free, to read the front-contact condition.
     let free = build(&theta_b)?;
-    let height = &free.front_contact[2];
+    build(&pitch_from_contact(series, &free.front_contact[2])?)
+}
+
+/// θ_B from the front contact's height with θ_B free: the height has no
+/// term of degree 0 or 1, and its second-order part, linear in θ_B,
+/// vanishes for the pitch of second order this returns.
+fn pitch_from_contact(series: &Series, height: &Atom) -> Result<Atom, String> {
+    let s = symbols();
     for order in [0, 1] {
         let part = series.part(height, order)?;
         if !part.is_zero() {
@@ -327,5 +297,5 @@ pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration
     if pitch.contains_symbol(s.theta_b) || !series.part(&pitch, 2)?.eq(&pitch) {
         return Err(format!("the pitch θ_B is not of second order: {pitch}"));
     }
-    build(&pitch)
+    Ok(pitch)
 }

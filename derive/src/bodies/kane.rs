@@ -14,8 +14,8 @@ use symbolica::id::Replacement;
 use super::geometry::{Bicycle, Configuration, heading};
 use super::series::Series;
 use super::symbols;
-use super::vector::{self as vec, Vector};
 use crate::tools::algebra::chain_rule;
+use crate::tools::vector::{self as vec, Vector};
 
 /// Which no-slip constraints hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,7 +37,7 @@ struct Speeds {
 
 impl System {
     fn speeds(self) -> Speeds {
-        let m = crate::tools::symbols::symbols();
+        let m = crate::model::symbols::symbols();
         let s = symbols();
         match self {
             System::Constrained => Speeds {
@@ -64,7 +64,7 @@ impl System {
     /// The applied lean and steer torques: T_φ, T_δ on the constrained
     /// system; the paper's T_Bφ, T_Hδ on the relaxed one.
     fn torques(self) -> (Symbol, Symbol) {
-        let m = crate::tools::symbols::symbols();
+        let m = crate::model::symbols::symbols();
         match self {
             System::Constrained => (m.t_phi, m.t_delta),
             System::Relaxed => (m.t_bphi, m.t_hdelta),
@@ -228,7 +228,7 @@ fn map_each<const N: usize>(
 /// The velocities to second order, with the dependent speeds ẋ_P, ẏ_P,
 /// ψ̇, θ̇_F still unknown symbols.
 fn velocities(config: &Configuration, series: &Series) -> Result<Motion, String> {
-    let m = crate::tools::symbols::symbols();
+    let m = crate::model::symbols::symbols();
     let s = symbols();
     let var = Atom::var;
     let position_rates = [
@@ -261,7 +261,7 @@ fn velocities(config: &Configuration, series: &Series) -> Result<Motion, String>
     let material = |wheel: usize, contact: &Vector| -> Result<Vector, String> {
         let lever = vec::sub(contact, &config.centres[wheel]);
         let v = vec::add(&centres[wheel], &vec::cross(&angular[wheel], &lever));
-        vec::trunc(series, &v, 2)
+        series.vector(&v, 2)
     };
     let contacts = [
         material(0, &config.rear_contact)?,
@@ -320,7 +320,7 @@ pub fn equations(
     series: &Series,
     system: System,
 ) -> Result<Kane, String> {
-    let m = crate::tools::symbols::symbols();
+    let m = crate::model::symbols::symbols();
     let s = symbols();
     let speeds = system.speeds();
     let var = Atom::var;
@@ -354,11 +354,11 @@ pub fn equations(
     let mut momentum_rates = Vec::with_capacity(4);
     for (i, body) in bicycle.bodies().into_iter().enumerate() {
         let a = d_dt_vector(&motion.centres[i], &rates);
-        accelerations.push(vec::trunc(series, &a, 1)?);
+        accelerations.push(series.vector(&a, 1)?);
         let r = frames[i];
         let inertia = vec::mul(&vec::mul(r, &body.inertia), &vec::transpose(r));
-        let momentum = vec::trunc(series, &vec::apply(&inertia, &motion.angular[i]), 1)?;
-        momentum_rates.push(vec::trunc(series, &d_dt_vector(&momentum, &rates), 1)?);
+        let momentum = series.vector(&vec::apply(&inertia, &motion.angular[i]), 1)?;
+        momentum_rates.push(series.vector(&d_dt_vector(&momentum, &rates), 1)?);
     }
 
     // F_r + F_r*: gravity at the centres of mass, the moments, the ground

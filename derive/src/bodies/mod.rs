@@ -19,20 +19,19 @@
 pub mod geometry;
 pub mod kane;
 pub mod series;
-pub mod vector;
 
 use symbolica::atom::{Atom, AtomCore, Symbol};
 use symbolica::id::Replacement;
 
-use crate::appendix_b::elimination::{Canonical, Equations, collect_entries};
-use crate::tools::symbols::{self, BodySymbols, expr};
+use crate::canonical::{Canonical, Equations, collect_entries};
+use crate::model::symbols::{self, BodySymbols, expr};
 use geometry::{Bicycle, Configuration};
 use kane::System;
 use series::Series;
 
 /// This derivation's symbols, from the one symbol table.
 pub(crate) fn symbols() -> &'static BodySymbols {
-    &crate::tools::symbols::symbols().bodies
+    &crate::model::symbols::symbols().bodies
 }
 
 /// The grading of [`mod@series`]: every small quantity with its degree.
@@ -94,6 +93,28 @@ pub(crate) fn in_paper_terms(e: &Atom) -> Result<Atom, String> {
     Ok(e.replace_multiple(&replacements).expand())
 }
 
+/// Upright straight running solves the equations of `kane`, and neither
+/// wheel's contact point moves vertically.
+fn check_straight_running(name: &str, kane: &kane::Kane, series: &Series) -> Result<(), String> {
+    for e in &kane.equations {
+        let nominal = series.part(e, 0)?;
+        if !nominal.is_zero() {
+            return Err(format!(
+                "upright straight running does not solve the {name} equations: {nominal}"
+            ));
+        }
+    }
+    for (wheel, v) in ["rear", "front"].iter().zip(&kane.contact_velocities) {
+        if !v[2].is_zero() {
+            return Err(format!(
+                "the {wheel} wheel's contact point moves vertically ({name} system): {}",
+                v[2]
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Runs the derivation for `bicycle`. Call on the symbolica worker.
 pub fn derive_for(bicycle: &Bicycle) -> Result<FirstPrinciples, String> {
     let m = symbols::symbols();
@@ -121,22 +142,7 @@ pub fn derive_for(bicycle: &Bicycle) -> Result<FirstPrinciples, String> {
     let constrained = kane::equations(bicycle, &config, &series, System::Constrained)?;
     let relaxed = kane::equations(bicycle, &config, &series, System::Relaxed)?;
     for (name, kane) in [("constrained", &constrained), ("relaxed", &relaxed)] {
-        for e in &kane.equations {
-            let nominal = series.part(e, 0)?;
-            if !nominal.is_zero() {
-                return Err(format!(
-                    "upright straight running does not solve the {name} equations: {nominal}"
-                ));
-            }
-        }
-        for (wheel, v) in ["rear", "front"].iter().zip(&kane.contact_velocities) {
-            if !v[2].is_zero() {
-                return Err(format!(
-                    "the {wheel} wheel's contact point moves vertically ({name} system): {}",
-                    v[2]
-                ));
-            }
-        }
+        check_straight_running(name, kane, &series)?;
     }
     let dependent = |x: Symbol| -> Result<Atom, String> {
         let (_, e) = constrained

@@ -14,6 +14,8 @@
 
 use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 
+use crate::tools::vector::{self as vec, Matrix, Vector};
+
 /// The grading of the small quantities and the trigonometric reduction.
 #[derive(Debug, Clone)]
 pub struct Series {
@@ -74,6 +76,16 @@ impl Series {
                 "`{term}` holds a small quantity in a form that is not a monomial"
             )),
         }
+    }
+
+    /// [`Series::trunc`] of each component of a vector.
+    pub fn vector(&self, a: &Vector, order: u32) -> Result<Vector, String> {
+        vec::try_map(a, |x| self.trunc(x, order))
+    }
+
+    /// [`Series::trunc`] of each entry of a matrix.
+    pub fn matrix(&self, m: &Matrix, order: u32) -> Result<Matrix, String> {
+        vec::try_map_matrix(m, |x| self.trunc(x, order))
     }
 
     /// `e` expanded, reduced modulo s² + c² = 1, with every term of degree

@@ -14,17 +14,17 @@
 
 use symbolica::atom::{Atom, AtomCore};
 
-use crate::appendix_b::elimination::Canonical;
+use crate::canonical::Canonical;
 use crate::closed_forms::simplify::{cost, simplify};
+use crate::model::symbols::symbols;
 use crate::tools::algebra::coefficient;
-use crate::tools::symbols::symbols;
 
 /// The characteristic polynomial as a4 s⁴ + a3 s³ + a2 s² + a1 s + a0 with
 /// each a_k = Σ_j a_kj v^j.
 #[derive(Debug, Clone)]
 pub struct Characteristic {
     /// `coefficients[k][j]` is a_kj, in terms of the entry symbols of
-    /// [`crate::tools::symbols::ENTRIES`] (and g): the form the LaTeX shows.
+    /// [`crate::model::symbols::ENTRIES`] (and g): the form the LaTeX shows.
     pub coefficients: [[Atom; 5]; 5],
     /// The same a_kj in the intermediates and parameters, expanded so that
     /// terms which cancel between products of entries (as m_T z_T S_A does
@@ -74,23 +74,53 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
         let twin = (0..k).find(|&j| canonical.entries[m][j] == *e);
         Atom::var(s.entries[m][twin.unwrap_or(k)])
     };
-    let (sv, v, g) = (Atom::var(s.s), Atom::var(s.v), Atom::var(s.g));
     let p = pencil(entry);
-    let element = |k: usize| p[k].clone();
-    let det = (element(0) * element(3) - element(1) * element(2)).expand();
-    let adjugate = [element(3), -element(1), -element(2), element(0)];
+    let numerators = numerators(&p)?;
+    let steer_controllability = steer_controllability(&p)?;
+    let mut coefficients = coefficients(&p)?;
+    let (capsize_numerator, capsize_denominator) = capsize(canonical, &coefficients)?;
+    for a in coefficients.iter_mut().flatten() {
+        *a = simplify(a, &[]);
+    }
+    let evaluated = evaluated(canonical, &coefficients);
+    Ok(Characteristic {
+        coefficients,
+        evaluated,
+        capsize_numerator,
+        capsize_denominator,
+        numerators,
+        steer_controllability,
+    })
+}
+
+/// Σ_kj `c[k][j]` sᵏ vʲ.
+fn in_s_and_v<const K: usize, const J: usize>(c: &[[Atom; J]; K]) -> Atom {
+    let s = symbols();
+    let (sv, v) = (Atom::var(s.s), Atom::var(s.v));
+    let mut out = Atom::num(0);
+    for (k, row) in c.iter().enumerate() {
+        for (j, a) in row.iter().enumerate() {
+            out += a * sv.pow(k as i64) * v.pow(j as i64);
+        }
+    }
+    out
+}
+
+/// The transfer numerators adj(P)[o][i] as coefficients of sᵏ vʲ.
+fn numerators(p: &[Atom; 4]) -> Result<[[[Atom; 3]; 3]; 4], String> {
+    let s = symbols();
+    let (sv, v) = (Atom::var(s.s), Atom::var(s.v));
+    let adjugate = [p[3].clone(), -&p[1], -&p[2], p[0].clone()];
     let mut numerators: [[[Atom; 3]; 3]; 4] = Default::default();
     for (pair, n) in numerators.iter_mut().enumerate() {
         let e = adjugate[pair].expand();
-        let mut rebuilt = Atom::num(0);
         for (k, row) in n.iter_mut().enumerate() {
             let in_s = power_coefficient(&e, &sv, k);
             for (j, c) in row.iter_mut().enumerate() {
                 *c = simplify(&power_coefficient(&in_s, &v, j), &[]);
-                rebuilt += &*c * sv.pow(k as i64) * v.pow(j as i64);
             }
         }
-        if !(&e - rebuilt).expand().is_zero() {
+        if !(&e - in_s_and_v(n)).expand().is_zero() {
             return Err(format!(
                 "adj(P)[{}][{}] has terms beyond s² or v²",
                 pair / 2,
@@ -98,34 +128,37 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
             ));
         }
     }
-    // Res_s(a1 s² + b1 s + c1, a2 s² + b2 s + c2) of the lean row.
-    let part = |e: &Atom, k: usize| power_coefficient(&e.expand(), &sv, k);
-    let (row_phi_phi, row_phi_delta) = (element(0), element(1));
-    let (a1, b1, c1) = (
-        part(&row_phi_phi, 2),
-        part(&row_phi_phi, 1),
-        part(&row_phi_phi, 0),
-    );
-    let (a2, b2, c2) = (
-        part(&row_phi_delta, 2),
-        part(&row_phi_delta, 1),
-        part(&row_phi_delta, 0),
-    );
+    Ok(numerators)
+}
+
+/// Res_s(a1 s² + b1 s + c1, a2 s² + b2 s + c2) of the lean row
+/// (P_φφ, P_φδ), as coefficients of vʲ.
+fn steer_controllability(p: &[Atom; 4]) -> Result<[Atom; 5], String> {
+    let s = symbols();
+    let (sv, v) = (Atom::var(s.s), Atom::var(s.v));
+    let part = |e: &Atom| [2, 1, 0].map(|k| power_coefficient(&e.expand(), &sv, k));
+    let ([a1, b1, c1], [a2, b2, c2]) = (part(&p[0]), part(&p[1]));
     let resultant = ((&a1 * &c2 - &a2 * &c1).pow(2)
         - (&a1 * &b2 - &a2 * &b1) * (&b1 * &c2 - &b2 * &c1))
         .expand();
-    let mut steer_controllability: [Atom; 5] = Default::default();
+    let mut out: [Atom; 5] = Default::default();
     let mut rebuilt = Atom::num(0);
-    for (j, c) in steer_controllability.iter_mut().enumerate() {
+    for (j, c) in out.iter_mut().enumerate() {
         *c = simplify(&power_coefficient(&resultant, &v, j), &[]);
         rebuilt += &*c * v.pow(j as i64);
     }
     if !(&resultant - rebuilt).expand().is_zero() {
         return Err("the steer controllability resultant has terms beyond v⁴".into());
     }
+    Ok(out)
+}
 
+/// The a_kj of det P = Σ a_kj sᵏ vʲ, checked to leave nothing over.
+fn coefficients(p: &[Atom; 4]) -> Result<[[Atom; 5]; 5], String> {
+    let s = symbols();
+    let (sv, v) = (Atom::var(s.s), Atom::var(s.v));
+    let det = (&p[0] * &p[3] - &p[1] * &p[2]).expand();
     let mut coefficients: [[Atom; 5]; 5] = Default::default();
-    let mut rebuilt = Atom::num(0);
     for (k, row) in coefficients.iter_mut().enumerate() {
         let in_s = power_coefficient(&det, &sv, k);
         for (j, c) in row.iter_mut().enumerate() {
@@ -133,14 +166,20 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
             if c.contains_symbol(s.s) || c.contains_symbol(s.v) {
                 return Err(format!("a_{k}{j} of (6.5) still holds s or v: {c}"));
             }
-            rebuilt += &*c * sv.pow(k as i64) * v.pow(j as i64);
         }
     }
-    let rest = (&det - rebuilt).expand();
+    let rest = (&det - in_s_and_v(&coefficients)).expand();
     if !rest.is_zero() {
         return Err(format!("(6.5) has terms beyond s⁴ or v⁴: {rest}"));
     }
+    Ok(coefficients)
+}
 
+/// v_c² = −a00 / a02 as numerator and denominator over g, in the
+/// intermediates: a0(v) must be even and linear in v² (det K2 ≡ 0).
+fn capsize(canonical: &Canonical, coefficients: &[[Atom; 5]; 5]) -> Result<(Atom, Atom), String> {
+    let s = symbols();
+    let g = Atom::var(s.g);
     let a0 = &coefficients[0];
     if !a0[1].is_zero() || !a0[3].is_zero() {
         return Err("a0(v) is not even in v".into());
@@ -155,28 +194,28 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
         let e = (substitute_entries(a, &canonical.entries) / &g).expand();
         simplify(&e, &[])
     };
-    let capsize_numerator = in_intermediates(&-(&a0[0]));
-    let capsize_denominator = in_intermediates(&a0[2]);
-    if capsize_denominator.contains_symbol(s.g) {
-        return Err(format!(
-            "a02 / g of (6.5) still holds g: {capsize_denominator}"
-        ));
+    let numerator = in_intermediates(&-(&a0[0]));
+    let denominator = in_intermediates(&a0[2]);
+    if denominator.contains_symbol(s.g) {
+        return Err(format!("a02 / g of (6.5) still holds g: {denominator}"));
     }
-    for a in coefficients.iter_mut().flatten() {
-        *a = simplify(a, &[]);
-    }
-    // A coefficient is evaluated in the intermediates only where its entry
-    // form cancels: where substituting the entries and expanding loses
-    // monomials that the same expansion with every coefficient made
-    // positive keeps (no monomial can vanish there, so each one lost
-    // cancelled exactly: m_T z_T S_A in a02), or where that form costs no
-    // more operations than the entry form with its entries written out.
-    // Elsewhere the entry form, cheaper from the entries computed once.
+    Ok((numerator, denominator))
+}
+
+/// The form the code evaluates each a_kj in. A coefficient is evaluated in
+/// the intermediates only where its entry form cancels: where substituting
+/// the entries and expanding loses monomials that the same expansion with
+/// every coefficient made positive keeps (no monomial can vanish there, so
+/// each one lost cancelled exactly: m_T z_T S_A in a02), or where that
+/// form costs no more operations than the entry form with its entries
+/// written out. Elsewhere the entry form, cheaper from the entries
+/// computed once.
+fn evaluated(canonical: &Canonical, coefficients: &[[Atom; 5]; 5]) -> [[Atom; 5]; 5] {
     let positive_entries = canonical
         .entries
         .clone()
         .map(|row| row.map(|e| absolute(&e)));
-    let evaluated = coefficients.clone().map(|row| {
+    coefficients.clone().map(|row| {
         row.map(|a| {
             let substituted = substitute_entries(&a, &canonical.entries);
             let expanded = substituted.expand();
@@ -190,14 +229,6 @@ pub fn derive(canonical: &Canonical) -> Result<Characteristic, String> {
                 a.clone()
             }
         })
-    });
-    Ok(Characteristic {
-        coefficients,
-        evaluated,
-        capsize_numerator,
-        capsize_denominator,
-        numerators,
-        steer_controllability,
     })
 }
 
@@ -271,4 +302,17 @@ fn over_w(e: &Atom) -> Atom {
     } else {
         plain
     }
+}
+
+/// Σ_kj `n[k][j]` sᵏ vʲ.
+pub fn numerator_polynomial(n: &[[Atom; 3]; 3]) -> Atom {
+    in_s_and_v(n)
+}
+
+/// Σ_j `r[j]` vʲ.
+pub fn controllability_polynomial(r: &[Atom; 5]) -> Atom {
+    let v = Atom::var(crate::model::symbols::symbols().v);
+    r.iter().enumerate().fold(Atom::num(0), |acc, (j, a)| {
+        acc + a * v.pow(Atom::num(j as i64))
+    })
 }

@@ -4,13 +4,15 @@
 //! computed from them ([`characteristic`]).
 
 pub mod characteristic;
+pub mod programs;
 pub mod simplify;
 
 use symbolica::atom::{Atom, AtomCore, Symbol};
 
 use crate::appendix_b::{constraints, elimination};
 use crate::bodies;
-use crate::model::intermediates::{self, INTERMEDIATES};
+use crate::model::definitions;
+use crate::model::intermediates::INTERMEDIATES;
 
 /// Everything the derivation produces, ready for the emitters.
 #[derive(Debug, Clone)]
@@ -22,9 +24,9 @@ pub struct Derivation {
     /// expansion in the parameters.
     pub evaluated: Vec<(Symbol, Atom)>,
     /// The entries of M, C1, K0, K2 as they come out of the elimination.
-    pub raw: elimination::Canonical,
+    pub raw: crate::canonical::Canonical,
     /// The same entries simplified to compact closed forms.
-    pub simplified: elimination::Canonical,
+    pub simplified: crate::canonical::Canonical,
     /// The characteristic polynomial (6.5) and the capsize speed.
     pub characteristic: characteristic::Characteristic,
     /// The rear-frame pitch θ_B to second order in φ and δ, from the
@@ -47,7 +49,7 @@ pub const EXPANDED: [&str; 1] = ["S_A"];
 /// rational parts cancelled, then simplified; every other definition as it
 /// is.
 fn evaluated(definitions: &[(Symbol, Atom)]) -> Vec<(Symbol, Atom)> {
-    let s = crate::tools::symbols::symbols();
+    let s = crate::model::symbols::symbols();
     definitions
         .iter()
         .map(|(sym, def)| {
@@ -60,7 +62,7 @@ fn evaluated(definitions: &[(Symbol, Atom)]) -> Vec<(Symbol, Atom)> {
             if !EXPANDED.contains(&name) {
                 return (*sym, def.clone());
             }
-            let expanded = intermediates::in_parameters(def, definitions)
+            let expanded = definitions::in_parameters(def, definitions)
                 .together()
                 .expand();
             (*sym, simplify::simplify(&expanded, &[]))
@@ -71,13 +73,13 @@ fn evaluated(definitions: &[(Symbol, Atom)]) -> Vec<(Symbol, Atom)> {
 /// Runs the whole derivation. Call on the symbolica worker
 /// ([`crate::tools::worker::sym`]).
 pub fn derive() -> Result<Derivation, String> {
-    let definitions = intermediates::definitions()?;
+    let definitions = definitions::definitions()?;
     let evaluated = evaluated(&definitions);
     let kinematics = constraints::derive()?;
     let equations = elimination::eliminate(&kinematics)?;
     let raw = elimination::collect(&equations)?;
     let rewrites = simplify::rewrites(&definitions);
-    let simplified = elimination::Canonical {
+    let simplified = crate::canonical::Canonical {
         entries: raw
             .entries
             .clone()

@@ -16,7 +16,7 @@
 
 use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 
-use crate::tools::symbols::symbols;
+use crate::model::symbols::symbols;
 
 /// The longest right-hand side a rewrite may have, in operations.
 const MAX_REWRITE_COST: usize = 6;

@@ -4,10 +4,10 @@ use symbolica::atom::Symbol;
 use symbolica::domains::integer::Integer;
 
 use super::expr::{Dialect, Prec};
-use crate::appendix_b::elimination::MATRICES;
+use crate::canonical::MATRICES;
 use crate::model::intermediates::INTERMEDIATES;
 use crate::model::parameters::PARAMETERS;
-use crate::tools::symbols::symbols;
+use crate::model::symbols::symbols;
 
 /// What a symbol stands for in the generated code.
 enum Named {

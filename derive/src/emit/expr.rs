@@ -5,11 +5,11 @@
 //! other node (a float, a fractional power, an unknown function) is an
 //! error, never something plausible.
 
-use symbolica::atom::{Atom, AtomView, Symbol};
+use symbolica::atom::{AddView, Atom, AtomView, MulView, Symbol};
 use symbolica::domains::integer::Integer;
 use symbolica::domains::rational::Rational;
 
-use crate::tools::symbols::symbols;
+use crate::model::symbols::symbols;
 
 /// Binding strength of a printed expression.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -124,55 +124,12 @@ fn rational(a: AtomView) -> Result<(bool, Integer, Integer), String> {
 }
 
 fn signed(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
-    let s = symbols();
-    let positive = |text: String, prec: Prec| Printed {
-        negative: false,
-        text,
-        prec,
-    };
     match a {
-        AtomView::Num(_) => {
-            let (negative, num, den) = rational(a)?;
-            let text = if den.is_one() {
-                dialect.integer(&num)
-            } else {
-                dialect.quotient(
-                    &dialect.integer(&num),
-                    Prec::Atom,
-                    &dialect.integer(&den),
-                    Prec::Atom,
-                )
-            };
-            let prec = if den.is_one() {
-                Prec::Atom
-            } else {
-                Prec::Product
-            };
-            Ok(Printed {
-                negative,
-                text,
-                prec,
-            })
-        }
+        AtomView::Num(_) => number(a, dialect),
         AtomView::Var(v) => Ok(positive(dialect.name(v.get_symbol())?, Prec::Atom)),
-        AtomView::Fun(f) => {
-            let lambda = Atom::var(s.lambda);
-            let name = if f.get_symbol() == Symbol::SIN {
-                "sin"
-            } else if f.get_symbol() == Symbol::COS {
-                "cos"
-            } else {
-                ""
-            };
-            if name.is_empty() || f.get_nargs() != 1 || f.iter().next() != Some(lambda.as_view()) {
-                return Err(format!(
-                    "cannot print `{a}`: the only functions supported are sin λ and cos λ"
-                ));
-            }
-            Ok(positive(dialect.trig_of_lambda(name), Prec::Atom))
-        }
-        AtomView::Pow(_) if crate::emit::program::root_of(a).is_some() => {
-            let base = crate::emit::program::root_of(a).unwrap_or(a);
+        AtomView::Fun(_) => function(a, dialect),
+        AtomView::Pow(_) if crate::program::root_of(a).is_some() => {
+            let base = crate::program::root_of(a).unwrap_or(a);
             let p = signed(base, dialect)?;
             let text = if p.negative {
                 format!("-{}", wrap(&p.text, p.prec, Prec::Product, dialect))
@@ -182,104 +139,163 @@ fn signed(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
             let prec = if p.negative { Prec::Sum } else { p.prec };
             Ok(positive(dialect.root(&text, prec), Prec::Atom))
         }
-        AtomView::Pow(p) => {
-            let (base, exp) = p.get_base_exp();
-            let n = i64::try_from(exp)
-                .map_err(|_| format!("cannot print `{a}`: only integer powers are supported"))?;
-            let (b, bp) = operand(base, Prec::Atom, dialect)?;
-            let up = if n.unsigned_abs() == 1 {
-                b
-            } else {
-                dialect.power(&b, bp, n.unsigned_abs())
-            };
-            if n > 0 {
-                Ok(positive(up, Prec::Atom))
-            } else {
-                let one = dialect.integer(&Integer::from(1));
-                Ok(positive(
-                    dialect.quotient(&one, Prec::Atom, &up, Prec::Atom),
-                    Prec::Product,
-                ))
-            }
-        }
-        AtomView::Mul(m) => {
-            // Factors above and below the fraction bar, each unwrapped with
-            // its precedence, so that a lone sum over a bar needs no
-            // parentheses where the dialect draws the bar (LaTeX).
-            let (mut negative, mut up, mut down) = (false, Vec::new(), Vec::new());
-            for f in m.iter() {
-                match f {
-                    AtomView::Num(_) => {
-                        let (neg, num, den) = rational(f)?;
-                        negative ^= neg;
-                        if !num.is_one() {
-                            up.insert(0, (dialect.integer(&num), Prec::Atom));
-                        }
-                        if !den.is_one() {
-                            down.insert(0, (dialect.integer(&den), Prec::Atom));
-                        }
-                    }
-                    AtomView::Pow(p) if i64::try_from(p.get_base_exp().1).is_ok_and(|n| n < 0) => {
-                        let (base, exp) = p.get_base_exp();
-                        let n = i64::try_from(exp).unwrap_or_default().unsigned_abs();
-                        if n == 1 {
-                            down.push(operand(base, Prec::Sum, dialect)?);
-                        } else {
-                            let (b, bp) = operand(base, Prec::Atom, dialect)?;
-                            down.push((dialect.power(&b, bp, n), Prec::Atom));
-                        }
-                    }
-                    _ => {
-                        // A factor's sign joins the product's: −a·(−b − c) is a·(b + c).
-                        let p = signed(f, dialect)?;
-                        negative ^= p.negative;
-                        up.push((p.text, p.prec));
-                    }
+        AtomView::Pow(_) => power(a, dialect),
+        AtomView::Mul(m) => product(m, dialect),
+        AtomView::Add(sum) => sum_of(sum, dialect),
+    }
+}
+
+/// `text`, not negated, of precedence `prec`.
+fn positive(text: String, prec: Prec) -> Printed {
+    Printed {
+        negative: false,
+        text,
+        prec,
+    }
+}
+
+/// A rational number: an integer, or a quotient of two.
+fn number(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
+    let (negative, num, den) = rational(a)?;
+    let (text, prec) = if den.is_one() {
+        (dialect.integer(&num), Prec::Atom)
+    } else {
+        let (n, d) = (dialect.integer(&num), dialect.integer(&den));
+        (
+            dialect.quotient(&n, Prec::Atom, &d, Prec::Atom),
+            Prec::Product,
+        )
+    };
+    Ok(Printed {
+        negative,
+        text,
+        prec,
+    })
+}
+
+/// sin λ or cos λ, the only functions the expressions hold.
+fn function(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
+    let AtomView::Fun(f) = a else {
+        return Err(format!("`{a}` is not a function"));
+    };
+    let lambda = Atom::var(symbols().lambda);
+    let name = if f.get_symbol() == Symbol::SIN {
+        "sin"
+    } else if f.get_symbol() == Symbol::COS {
+        "cos"
+    } else {
+        ""
+    };
+    if name.is_empty() || f.get_nargs() != 1 || f.iter().next() != Some(lambda.as_view()) {
+        return Err(format!(
+            "cannot print `{a}`: the only functions supported are sin λ and cos λ"
+        ));
+    }
+    Ok(positive(dialect.trig_of_lambda(name), Prec::Atom))
+}
+
+/// An integer power, a negative one as a quotient.
+fn power(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
+    let AtomView::Pow(p) = a else {
+        return Err(format!("`{a}` is not a power"));
+    };
+    let (base, exp) = p.get_base_exp();
+    let n = i64::try_from(exp)
+        .map_err(|_| format!("cannot print `{a}`: only integer powers are supported"))?;
+    let (b, bp) = operand(base, Prec::Atom, dialect)?;
+    let up = if n.unsigned_abs() == 1 {
+        b
+    } else {
+        dialect.power(&b, bp, n.unsigned_abs())
+    };
+    if n > 0 {
+        Ok(positive(up, Prec::Atom))
+    } else {
+        let one = dialect.integer(&Integer::from(1));
+        Ok(positive(
+            dialect.quotient(&one, Prec::Atom, &up, Prec::Atom),
+            Prec::Product,
+        ))
+    }
+}
+
+/// A product: factors above and below the fraction bar, each unwrapped
+/// with its precedence, so that a lone sum over a bar needs no
+/// parentheses where the dialect draws the bar (LaTeX).
+fn product(m: MulView, dialect: &dyn Dialect) -> Result<Printed, String> {
+    let (mut negative, mut up, mut down) = (false, Vec::new(), Vec::new());
+    for f in m.iter() {
+        match f {
+            AtomView::Num(_) => {
+                let (neg, num, den) = rational(f)?;
+                negative ^= neg;
+                if !num.is_one() {
+                    up.insert(0, (dialect.integer(&num), Prec::Atom));
+                }
+                if !den.is_one() {
+                    down.insert(0, (dialect.integer(&den), Prec::Atom));
                 }
             }
-            let text = if down.is_empty() {
-                joined(&up, dialect).0
-            } else {
-                let (num, num_prec) = joined(&up, dialect);
-                let (den, den_prec) = joined(&down, dialect);
-                dialect.quotient(&num, num_prec, &den, den_prec)
-            };
-            Ok(Printed {
-                negative,
-                text,
-                prec: Prec::Product,
-            })
-        }
-        AtomView::Add(sum) => {
-            // Positive terms first: `S_T - m_T z_T` rather than `-m_T z_T + S_T`.
-            let mut printed = sum
-                .iter()
-                .map(|t| signed(t, dialect))
-                .collect::<Result<Vec<_>, _>>()?;
-            printed.sort_by_key(|p| p.negative);
-            // −a − b prints as −(a + b).
-            let negative = printed.iter().all(|p| p.negative);
-            if negative {
-                for p in &mut printed {
-                    p.negative = false;
+            AtomView::Pow(p) if i64::try_from(p.get_base_exp().1).is_ok_and(|n| n < 0) => {
+                let (base, exp) = p.get_base_exp();
+                let n = i64::try_from(exp).unwrap_or_default().unsigned_abs();
+                if n == 1 {
+                    down.push(operand(base, Prec::Sum, dialect)?);
+                } else {
+                    let (b, bp) = operand(base, Prec::Atom, dialect)?;
+                    down.push((dialect.power(&b, bp, n), Prec::Atom));
                 }
             }
-            let mut text = String::new();
-            for (i, p) in printed.into_iter().enumerate() {
-                let (s, p) = (p.negative, wrap(&p.text, p.prec, Prec::Product, dialect));
-                text += match (i, s) {
-                    (0, false) => "",
-                    (0, true) => "-",
-                    (_, false) => " + ",
-                    (_, true) => " - ",
-                };
-                text += &p;
+            _ => {
+                // A factor's sign joins the product's: −a·(−b − c) is a·(b + c).
+                let p = signed(f, dialect)?;
+                negative ^= p.negative;
+                up.push((p.text, p.prec));
             }
-            Ok(Printed {
-                negative,
-                text,
-                prec: Prec::Sum,
-            })
         }
     }
+    let text = if down.is_empty() {
+        joined(&up, dialect).0
+    } else {
+        let (num, num_prec) = joined(&up, dialect);
+        let (den, den_prec) = joined(&down, dialect);
+        dialect.quotient(&num, num_prec, &den, den_prec)
+    };
+    Ok(Printed {
+        negative,
+        text,
+        prec: Prec::Product,
+    })
+}
+
+/// A sum, positive terms first (`S_T - m_T z_T` rather than
+/// `-m_T z_T + S_T`), and −a − b as −(a + b).
+fn sum_of(sum: AddView, dialect: &dyn Dialect) -> Result<Printed, String> {
+    let mut printed = sum
+        .iter()
+        .map(|t| signed(t, dialect))
+        .collect::<Result<Vec<_>, _>>()?;
+    printed.sort_by_key(|p| p.negative);
+    let negative = printed.iter().all(|p| p.negative);
+    if negative {
+        for p in &mut printed {
+            p.negative = false;
+        }
+    }
+    let mut text = String::new();
+    for (i, p) in printed.into_iter().enumerate() {
+        let (s, p) = (p.negative, wrap(&p.text, p.prec, Prec::Product, dialect));
+        text += match (i, s) {
+            (0, false) => "",
+            (0, true) => "-",
+            (_, false) => " + ",
+            (_, true) => " - ",
+        };
+        text += &p;
+    }
+    Ok(Printed {
+        negative,
+        text,
+        prec: Prec::Sum,
+    })
 }

@@ -6,28 +6,23 @@ pub mod expr;
 mod format;
 mod nonlinear;
 pub mod presentation;
-pub mod program;
 
 use serde::Serialize;
 use symbolica::atom::{Atom, AtomCore};
 use tera::{Context, Tera};
 
-use crate::appendix_b::elimination::MATRICES;
+use crate::canonical::MATRICES;
 use crate::closed_forms::Derivation;
+use crate::closed_forms::programs::Programs;
 use crate::model::intermediates::INTERMEDIATES;
 use crate::model::parameters::{PARAMETERS, Value};
+use crate::program::Program;
+use crate::tools::output::File;
 use dialects::{Code, Latex, Local};
 use expr::print;
 
 /// The command that regenerates every file, named in each header.
 pub const COMMAND: &str = "cargo run -p derive";
-
-/// One generated file: its path relative to the workspace root.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct File {
-    pub path: &'static str,
-    pub contents: String,
-}
 
 /// Each template and the file it renders.
 const TEMPLATES: [(&str, &str, &str); 8] = [
@@ -140,9 +135,12 @@ struct MatrixContext {
     entries: Vec<EntryContext>,
 }
 
-/// Renders every generated file from a finished derivation.
-/// Call on the symbolica worker.
-pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
+/// Renders every generated file from the finished derivations: the
+/// linear closed forms, their programs and the nonlinear equations. It
+/// prints what it is given and derives nothing. Call on the symbolica
+/// worker.
+pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
+    let d = &all.linear;
     let mut context = Context::new();
     context.insert("command", COMMAND);
     context.insert("version", &version()?);
@@ -151,14 +149,8 @@ pub fn render(d: &Derivation) -> Result<Vec<File>, String> {
     context.insert("matrices", &matrices(d)?);
     context.insert("characteristic", &characteristic(d)?);
     context.insert("control", &control(d)?);
-    context.insert("programs", &programs(d)?);
-    // After the linear programs: the symbols lowering creates are ordered
-    // by creation, and the linear files must not depend on the nonlinear
-    // derivation.
-    context.insert(
-        "nonlinear",
-        &nonlinear::context(&crate::nonlinear::derive()?)?,
-    );
+    context.insert("programs", &programs(&all.programs)?);
+    context.insert("nonlinear", &nonlinear::context(&all.nonlinear)?);
     context.insert(
         "forward",
         &entry(
@@ -408,7 +400,7 @@ struct ControlContext {
 
 fn control(d: &Derivation) -> Result<ControlContext, String> {
     let ch = &d.characteristic;
-    let syms = crate::tools::symbols::symbols();
+    let syms = crate::model::symbols::symbols();
     let wrap = |what: String| move |e: String| format!("{what}: {e}");
     let mut numerators = Vec::new();
     for (pair, n) in ch.numerators.iter().enumerate() {
@@ -446,7 +438,7 @@ fn control(d: &Derivation) -> Result<ControlContext, String> {
         .iter()
         .enumerate()
         .map(|(pair, (output, input, description))| {
-            let e = numerator_polynomial(&ch.numerators[pair]);
+            let e = crate::closed_forms::characteristic::numerator_polynomial(&ch.numerators[pair]);
             let shown = presentation::polynomial_in(&e, syms.s, 2)?;
             Ok(ControlDisplay {
                 description,
@@ -455,7 +447,8 @@ fn control(d: &Derivation) -> Result<ControlContext, String> {
             })
         })
         .collect::<Result<_, String>>()?;
-    let resultant = controllability_polynomial(&ch.steer_controllability);
+    let resultant =
+        crate::closed_forms::characteristic::controllability_polynomial(&ch.steer_controllability);
     let controllability_latex = latex_lines(
         r"R_\delta",
         &presentation::polynomial_in(&resultant, syms.v, 4)?,
@@ -472,31 +465,10 @@ fn control(d: &Derivation) -> Result<ControlContext, String> {
     })
 }
 
-/// Σ_kj `n[k][j]` sᵏ vʲ.
-pub fn numerator_polynomial(n: &[[Atom; 3]; 3]) -> Atom {
-    let syms = crate::tools::symbols::symbols();
-    let (s, v) = (Atom::var(syms.s), Atom::var(syms.v));
-    let mut out = Atom::num(0);
-    for (k, row) in n.iter().enumerate() {
-        for (j, a) in row.iter().enumerate() {
-            out += a * s.pow(Atom::num(k as i64)) * v.pow(Atom::num(j as i64));
-        }
-    }
-    out
-}
-
-/// Σ_j `r[j]` vʲ.
-pub fn controllability_polynomial(r: &[Atom; 5]) -> Atom {
-    let v = Atom::var(crate::tools::symbols::symbols().v);
-    r.iter().enumerate().fold(Atom::num(0), |acc, (j, a)| {
-        acc + a * v.pow(Atom::num(j as i64))
-    })
-}
-
 /// A Rust pattern over `canonical(p)` that binds the entries `uses` holds,
 /// so the generated code has no unused variables.
 fn bindings(uses: &[&Atom]) -> String {
-    let syms = crate::tools::symbols::symbols();
+    let syms = crate::model::symbols::symbols();
     let rows: Vec<String> = MATRICES
         .iter()
         .enumerate()
@@ -571,7 +543,7 @@ fn characteristic(d: &Derivation) -> Result<CharacteristicContext, String> {
     }
     let capsize = |e: String| format!("capsize speed: {e}");
     let part = |name: &str, a: &Atom| entry(name, String::new(), String::new(), "", a);
-    let syms = crate::tools::symbols::symbols();
+    let syms = crate::model::symbols::symbols();
     let mut entries = Vec::new();
     for (m, matrix) in MATRICES.iter().enumerate() {
         for k in 0..4 {
@@ -710,7 +682,7 @@ struct ProgramContext {
     /// Every group of outputs, row by row.
     groups_rust: Vec<Vec<Vec<String>>>,
     groups_c: Vec<Vec<Vec<String>>>,
-    operations: program::Operations,
+    operations: crate::program::Operations,
     /// The fields of the parameters it reads, in the order of Table 1.
     parameters: Vec<&'static str>,
 }
@@ -725,102 +697,18 @@ struct ProgramsContext {
     characteristic_gradient: ProgramContext,
 }
 
-/// The straight-line programs of `canonical()` (its outputs the 16
-/// entries, row-major) and `characteristic()` (the 25 a_kj, row-major).
-pub fn lowered(d: &Derivation) -> Result<(program::Program, program::Program), String> {
-    let syms = crate::tools::symbols::symbols();
-    let mut definitions: Vec<(symbolica::atom::Symbol, String, Atom)> = INTERMEDIATES
-        .iter()
-        .zip(&d.evaluated)
-        .map(|(q, (sym, code))| (*sym, q.field.to_string(), code.clone()))
-        .collect();
-    let mut entries = Vec::new();
-    for (m, matrix) in MATRICES.iter().enumerate() {
-        for k in 0..4 {
-            let e = &d.simplified.entries[m][k];
-            let sym = syms.entries[m][k];
-            // An entry equal to an earlier one is that one.
-            let earlier = entries
-                .iter()
-                .position(|(_, v): &(Atom, Atom)| v == e)
-                .map(|i| entries[i].0.clone());
-            entries.push((
-                if e.is_zero() {
-                    Atom::num(0)
-                } else {
-                    earlier.unwrap_or_else(|| Atom::var(sym))
-                },
-                e.clone(),
-            ));
-            definitions.push((sym, matrix.entry_name(k), e.clone()));
-        }
-    }
-    let canonical: Vec<Atom> = entries.into_iter().map(|(out, _)| out).collect();
-    let characteristic: Vec<Atom> = d
-        .characteristic
-        .evaluated
-        .iter()
-        .flatten()
-        .cloned()
-        .collect();
-    Ok((
-        program::Program::lower(&definitions, &canonical, &parameter_field)
-            .map_err(|e| format!("canonical(): {e}"))?,
-        program::Program::lower(&definitions, &characteristic, &parameter_field)
-            .map_err(|e| format!("characteristic(): {e}"))?,
-    ))
-}
-
-/// The gradients of [`lowered`]'s programs with respect to every
-/// parameter: outputs ∂/∂p of each output, p in the order of Table 1.
-pub fn gradients(
-    canonical: &program::Program,
-    characteristic: &program::Program,
-) -> Result<(program::Program, program::Program), String> {
-    let syms = crate::tools::symbols::symbols();
-    let wrt: Vec<(symbolica::atom::Symbol, String)> = syms
-        .parameters
-        .iter()
-        .zip(PARAMETERS.iter())
-        .map(|(s, q)| (*s, q.field.to_string()))
-        .collect();
-    Ok((
-        canonical
-            .gradient(&wrt, &parameter_field)
-            .map_err(|e| format!("canonical_gradient(): {e}"))?,
-        characteristic
-            .gradient(&wrt, &parameter_field)
-            .map_err(|e| format!("characteristic_gradient(): {e}"))?,
-    ))
-}
-
-/// The field of the parameter `s` (`m_r`), if it is one.
-pub(crate) fn parameter_field(s: symbolica::atom::Symbol) -> Option<String> {
-    crate::tools::symbols::symbols()
-        .parameters
-        .iter()
-        .position(|&p| p == s)
-        .map(|i| PARAMETERS[i].field.to_string())
-}
-
-fn programs(d: &Derivation) -> Result<ProgramsContext, String> {
-    let (canonical, characteristic) = lowered(d)?;
-    let (canonical_gradient, characteristic_gradient) = gradients(&canonical, &characteristic)?;
+fn programs(p: &Programs) -> Result<ProgramsContext, String> {
     Ok(ProgramsContext {
-        canonical: program_context(&canonical, 4, true)?,
-        characteristic: program_context(&characteristic, 5, true)?,
-        canonical_gradient: program_context(&canonical_gradient, 4, false)?,
-        characteristic_gradient: program_context(&characteristic_gradient, 5, false)?,
+        canonical: program_context(&p.canonical, 4, true)?,
+        characteristic: program_context(&p.characteristic, 5, true)?,
+        canonical_gradient: program_context(&p.canonical_gradient, 4, false)?,
+        characteristic_gradient: program_context(&p.characteristic_gradient, 5, false)?,
     })
 }
 
 /// What the templates print of `p`, its outputs `width` × `width` per
 /// group; the C lane form only where `lanes` (the batch functions).
-fn program_context(
-    p: &program::Program,
-    width: usize,
-    lanes: bool,
-) -> Result<ProgramContext, String> {
+fn program_context(p: &Program, width: usize, lanes: bool) -> Result<ProgramContext, String> {
     let names: std::collections::HashMap<_, _> = p
         .statements
         .iter()
@@ -841,7 +729,7 @@ fn program_context(
         names: &names,
         lanes: true,
     };
-    let syms = crate::tools::symbols::symbols();
+    let syms = crate::model::symbols::symbols();
     let statements = p
         .statements
         .iter()

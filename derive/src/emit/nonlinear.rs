@@ -9,9 +9,10 @@ use symbolica::atom::{AtomCore, Symbol};
 
 use super::dialects::{Code, LatexLocal, Local};
 use super::expr::print;
-use super::program::{Operations, Program, root_of};
+use crate::model::state::{STATE, StateField};
 use crate::nonlinear::Nonlinear;
 use crate::nonlinear::model::Inputs;
+use crate::program::{Operations, Program, root_of};
 
 #[derive(Serialize)]
 struct Line {
@@ -75,6 +76,8 @@ pub(super) struct NonlinearContext {
     derived: usize,
     /// Terms over all displayed definitions.
     terms: usize,
+    /// The state variables, in order.
+    fields: Vec<StateField>,
 }
 
 fn terms(e: &symbolica::atom::Atom) -> usize {
@@ -122,21 +125,12 @@ fn program(p: &Program, inputs: &Inputs) -> Result<NonlinearProgram, String> {
     .filter(|(_, s, c)| reads(*s) || reads(*c))
     .map(|(name, _, _)| name)
     .collect::<Vec<_>>();
-    let state_names = [
-        ("x_p", None),
-        ("y_p", None),
-        ("psi", Some(inputs.sin_psi)),
-        ("phi", Some(inputs.sin_phi)),
-        ("theta_b", Some(inputs.sin_theta_b)),
-        ("delta", Some(inputs.sin_delta)),
-        ("theta_r", None),
-        ("theta_f", None),
-    ];
-    let mut state: Vec<String> = state_names
+    // The configuration's names, as the programs read its angles.
+    let mut state: Vec<String> = STATE[..8]
         .iter()
-        .map(|(n, _)| {
-            if angles.contains(n) {
-                n.to_string()
+        .map(|f| {
+            if angles.contains(&f.field) {
+                f.field.to_string()
             } else {
                 "_".into()
             }
@@ -215,5 +209,6 @@ pub(super) fn context(nl: &Nonlinear) -> Result<NonlinearContext, String> {
         energy: program(&nl.energy, &inputs)?,
         quantities,
         derived,
+        fields: STATE.to_vec(),
     })
 }

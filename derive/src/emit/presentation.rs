@@ -32,7 +32,7 @@ use symbolica::domains::rational::Rational;
 use super::expr::Dialect;
 use crate::model::intermediates::INTERMEDIATES;
 use crate::model::parameters::PARAMETERS;
-use crate::tools::symbols::symbols;
+use crate::model::symbols::symbols;
 
 /// A presented expression.
 #[derive(Debug, Clone, PartialEq)]

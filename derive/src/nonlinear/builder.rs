@@ -14,9 +14,9 @@ use std::collections::HashMap;
 
 use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 
-use crate::bodies::vector::{Matrix, Vector};
-use crate::emit::program::root_of;
-use crate::tools::symbols::temporary;
+use crate::model::symbols::temporary;
+use crate::program::root_of;
+use crate::tools::vector::{Matrix, Vector};
 
 /// One named quantity.
 #[derive(Debug, Clone)]
@@ -176,7 +176,7 @@ impl Builder {
     }
 
     /// Every quantity as (symbol, code name, value), for
-    /// [`crate::emit::program::Program::lower`].
+    /// [`crate::program::Program::lower`].
     pub fn definitions(&self) -> Vec<(Symbol, String, Atom)> {
         self.quantities
             .iter()

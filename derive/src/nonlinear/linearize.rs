@@ -17,11 +17,11 @@ use symbolica::id::Replacement;
 
 use super::Nonlinear;
 use super::model::Inputs;
-use crate::appendix_b::elimination::{Canonical, Equations, collect_entries};
 use crate::bodies::in_paper_terms;
 use crate::bodies::series::Series;
-use crate::emit::program::{Program, root_of};
-use crate::tools::symbols;
+use crate::canonical::{Canonical, Equations, collect_entries};
+use crate::model::symbols;
+use crate::program::{Program, root_of};
 
 /// What linearizing the nonlinear equations gives.
 #[derive(Debug, Clone)]

@@ -11,7 +11,8 @@ pub mod model;
 use builder::Builder;
 use model::{Inputs, Model};
 
-use crate::emit::program::Program;
+use crate::model::symbols::parameter_field;
+use crate::program::Program;
 
 /// The derived nonlinear equations and the programs that evaluate them.
 #[derive(Debug)]
@@ -36,13 +37,8 @@ pub fn derive() -> Result<Nonlinear, String> {
     let model = model::build(&mut builder, &inputs)?;
     let definitions = builder.definitions();
     let lower = |what: &str, namespace: &str, outputs: Vec<symbolica::atom::Atom>| {
-        Program::lower_in(
-            namespace,
-            &definitions,
-            &outputs,
-            &crate::emit::parameter_field,
-        )
-        .map_err(|e| format!("{what}: {e}"))
+        Program::lower_in(namespace, &definitions, &outputs, &parameter_field)
+            .map_err(|e| format!("{what}: {e}"))
     };
     let mut contact = vec![model.residual.clone()];
     contact.extend(model.residual_gradient.iter().cloned());

@@ -34,8 +34,9 @@
 use symbolica::atom::{Atom, AtomCore, Symbol};
 
 use super::builder::Builder;
-use crate::bodies::vector::{self as vec, Matrix, Vector};
-use crate::tools::symbols::{self, expr};
+use crate::model::bodies::{BODIES, Inertia};
+use crate::model::symbols::{self, expr};
+use crate::tools::vector::{self as vec, Matrix, Vector};
 
 /// What the program computes, as expressions over its quantities.
 #[derive(Debug, Clone)]
@@ -268,58 +269,124 @@ fn wheel_in_a(
     symmetric(b, name, latex, &m)
 }
 
-fn frame_inertia(xx: &str, yy: &str, zz: &str, xz: &str) -> Result<Matrix, String> {
-    let z = || Atom::num(0);
-    Ok([
-        [expr(xx)?, z(), expr(xz)?],
-        [z(), expr(yy)?, z()],
-        [expr(xz)?, z(), expr(zz)?],
-    ])
+/// The orientations of the frames and the axes the bodies turn about, in
+/// A's axes.
+struct Orientations {
+    rear: Matrix,
+    front: Matrix,
+    steer_axis: Vector,
+    rear_axle: Vector,
+    front_axle: Vector,
 }
 
-/// Builds the program.
-pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
+/// The points the bodies are placed by, relative to P.
+struct Positions {
+    rear_centre: Vector,
+    steer_point: Vector,
+    frame_centre: Vector,
+    fork_centre: Vector,
+    front_centre: Vector,
+}
+
+/// The front contact point and the holonomic constraint z_Q = 0.
+struct Contact {
+    /// |â × ẑ| of the front axle.
+    upright: Atom,
+    /// From the front wheel's centre to its lowest point.
+    to_contact: Vector,
+    point: Vector,
+    heading: [Atom; 2],
+    /// ∂z_Q / ∂(φ, θ_B, δ).
+    gradient: [Atom; 3],
+}
+
+/// The dependent rates θ̇_B, ψ̇, θ̇_F: each one's coefficient per
+/// independent speed, and the rate itself.
+struct Dependent {
+    pitch: Vec<Atom>,
+    yaw: Vec<Atom>,
+    spin: Vec<Atom>,
+    pitch_rate: Atom,
+    yaw_rate: Atom,
+    spin_rate: Atom,
+}
+
+/// Each body's partial velocities and angular velocities with respect to
+/// the independent speeds, and its velocity and angular velocity.
+struct Motion {
+    v_ind: Vec<[Vector; 3]>,
+    w_ind: Vec<[Vector; 3]>,
+    velocity: Vec<Vector>,
+    omega: Vec<Vector>,
+}
+
+/// The orientations: R_B = R_x(φ) R_y(θ_B), R_H = R_B R_λ̂(δ).
+fn orientations(b: &mut Builder, inputs: &Inputs) -> Orientations {
     let var = Atom::var;
     let (sp, cp) = (var(inputs.sin_phi), var(inputs.cos_phi));
     let (st, ct) = (var(inputs.sin_theta_b), var(inputs.cos_theta_b));
     let (sd, cd) = (var(inputs.sin_delta), var(inputs.cos_delta));
     let (sl, cl) = (var(inputs.sin_lambda), var(inputs.cos_lambda));
-    let u = inputs.speeds.map(var);
-    let p = |name: &str| expr(name);
-    let (w, c, r_r, r_f, g) = (p("w")?, p("c")?, p("r_R")?, p("r_F")?, p("g")?);
-
-    // Orientations.
     let lean = rot_x(&sp, &cp);
     let rear = b.matrix("rb", "R^B", vec::mul(&lean, &rot_y(&st, &ct)));
-    let axis_b: Vector = [sl.clone(), Atom::num(0), cl.clone()];
+    let axis_b: Vector = [sl, Atom::num(0), cl];
     let steer = b.matrix("rs", r"R^{\lambda}", rot_axis(&axis_b, &sd, &cd));
     let front = b.matrix("rh", "R^H", vec::mul(&rear, &steer));
     let steer_axis = b.vector("lam", r"\hat\lambda", vec::apply(&rear, &axis_b));
-    let rear_axle = v(Atom::num(0), cp.clone(), sp.clone());
+    let rear_axle = v(Atom::num(0), cp, sp);
     let front_axle = vec::column(&front, 1);
-    let e_x = vec::unit(0);
-    let e_z = vec::unit(2);
+    Orientations {
+        rear,
+        front,
+        steer_axis,
+        rear_axle,
+        front_axle,
+    }
+}
 
-    // Positions relative to P.
+/// The mass centres and the steer axis's point on the ground, placed by
+/// the orientations: points of B turn about the rear wheel's centre,
+/// points of H about the steer axis's point (w + c, 0, 0) of the
+/// reference configuration.
+fn positions(b: &mut Builder, inputs: &Inputs, o: &Orientations) -> Result<Positions, String> {
+    let (sp, cp) = (Atom::var(inputs.sin_phi), Atom::var(inputs.cos_phi));
+    let (w, c, r_r) = (expr("w")?, expr("c")?, expr("r_R")?);
     let rear_centre = v(Atom::num(0), &r_r * &sp, -(&r_r * &cp));
     let rear_centre_ref = v(Atom::num(0), Atom::num(0), -&r_r);
     let in_rear = |b: &mut Builder, name: &str, latex: &str, p0: &Vector| {
-        let turned = vec::apply(&rear, &vec::sub(p0, &rear_centre_ref));
+        let turned = vec::apply(&o.rear, &vec::sub(p0, &rear_centre_ref));
         b.vector(name, latex, vec::add(&rear_centre, &turned))
     };
     let steer_ref = v(&w + &c, Atom::num(0), Atom::num(0));
     let steer_point = in_rear(b, "s", "S", &steer_ref);
-    let frame_centre = in_rear(b, "b", "B", &v(p("x_B")?, Atom::num(0), p("z_B")?));
+    let frame_centre = in_rear(b, "b", "B", &BODIES[1].centre()?);
     let in_front = |b: &mut Builder, name: &str, latex: &str, p0: &Vector| {
-        let turned = vec::apply(&front, &vec::sub(p0, &steer_ref));
+        let turned = vec::apply(&o.front, &vec::sub(p0, &steer_ref));
         b.vector(name, latex, vec::add(&steer_point, &turned))
     };
-    let fork_centre = in_front(b, "h", "H", &v(p("x_H")?, Atom::num(0), p("z_H")?));
-    let front_centre = in_front(b, "f", "F", &v(w.clone(), Atom::num(0), -&r_f));
-    // The front wheel's lowest point: the unit vector in its plane closest
-    // to straight down, ĝ = (ẑ − a_z â) / n with n = |â × ẑ| = √(a_x² + a_y²);
-    // its z component (1 − a_z²) / n is n itself, â being a unit vector.
-    let [ax, ay, az] = front_axle.clone();
+    let fork_centre = in_front(b, "h", "H", &BODIES[2].centre()?);
+    let front_centre = in_front(b, "f", "F", &BODIES[3].centre()?);
+    Ok(Positions {
+        rear_centre,
+        steer_point,
+        frame_centre,
+        fork_centre,
+        front_centre,
+    })
+}
+
+/// The front wheel's lowest point: the unit vector in its plane closest to
+/// straight down, ĝ = (ẑ − a_z â) / n with n = |â × ẑ| = √(a_x² + a_y²)
+/// (its z component (1 − a_z²) / n is n itself, â being a unit vector),
+/// and the holonomic constraint's slopes ∂z_Q / ∂(φ, θ_B, δ).
+fn front_contact(
+    b: &mut Builder,
+    inputs: &Inputs,
+    o: &Orientations,
+    front_centre: &Vector,
+) -> Result<Contact, String> {
+    let r_f = expr("r_F")?;
+    let [ax, ay, az] = o.front_axle.clone();
     let n = b.root("n_f", "n_F", ax.pow(Atom::num(2)) + ay.pow(Atom::num(2)));
     let inv_n = n.pow(Atom::num(-1));
     let down = b.vector(
@@ -328,14 +395,11 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
         v(-(&az * &ax * &inv_n), -(&az * &ay * &inv_n), n.clone()),
     );
     let to_contact = vec::scale(&r_f, &down);
-    let contact = b.vector("q", "Q", vec::add(&front_centre, &to_contact));
-    let residual = contact[2].clone();
+    let point = b.vector("q", "Q", vec::add(front_centre, &to_contact));
     let heading = [
         b.named("heading_x", r"h_{x}", &ay * &inv_n),
         b.named("heading_y", r"h_{y}", -(&ax * &inv_n)),
     ];
-
-    // The holonomic constraint's slopes ∂z_Q / ∂(φ, θ_B, δ).
     let seeds = inputs.angle_seeds();
     let mut gradient = Vec::new();
     for (seed, (tag, latex)) in seeds.iter().zip([
@@ -343,61 +407,78 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
         ("dtheta", r"\partial_{\theta_B}"),
         ("ddelta", r"\partial_\delta"),
     ]) {
-        let d = b.derivative(tag, latex, seed, std::slice::from_ref(&residual));
+        let d = b.derivative(tag, latex, seed, std::slice::from_ref(&point[2]));
         gradient.push(b.named(&format!("g_{tag}"), &format!("{latex} z_Q"), d[0].clone()));
     }
-    let residual_gradient: [Atom; 3] = [
-        gradient[0].clone(),
-        gradient[1].clone(),
-        gradient[2].clone(),
-    ];
+    Ok(Contact {
+        upright: n,
+        to_contact,
+        point,
+        heading,
+        gradient: [
+            gradient[0].clone(),
+            gradient[1].clone(),
+            gradient[2].clone(),
+        ],
+    })
+}
 
-    // Partial angular velocities with respect to the six rates.
+/// The partial angular velocities of R, B, H, F with respect to the six
+/// rates.
+fn angular_partials(o: &Orientations) -> [Partials; 4] {
     let mut w_b = zeros();
-    w_b[PSI] = e_z.clone();
-    w_b[PHI] = e_x.clone();
-    w_b[THETA_B] = rear_axle.clone();
+    w_b[PSI] = vec::unit(2);
+    w_b[PHI] = vec::unit(0);
+    w_b[THETA_B] = o.rear_axle.clone();
     let mut w_r = w_b.clone();
-    w_r[THETA_R] = rear_axle.clone();
+    w_r[THETA_R] = o.rear_axle.clone();
     let mut w_h = w_b.clone();
-    w_h[DELTA] = steer_axis.clone();
+    w_h[DELTA] = o.steer_axis.clone();
     let mut w_f = w_h.clone();
-    w_f[THETA_F] = front_axle.clone();
+    w_f[THETA_F] = o.front_axle.clone();
+    [w_r, w_b, w_h, w_f]
+}
 
-    // Partial velocities by v_Y = v_X + ω × (Y − X).
-    let partials =
-        |b: &mut Builder, name: &str, from: &Partials, omega: &Partials, lever: &Vector| {
-            let mut out = zeros();
-            for k in 0..6 {
-                let moved = vec::add(&from[k], &vec::cross(&omega[k], lever));
-                out[k] = b.vector(
-                    &format!("v{name}_{}", RATES[k]),
-                    &format!(r"v^{{{name}}}_{{{} #}}", RATES_LATEX[k]),
-                    moved,
-                );
-            }
-            out
-        };
-    let at_p = zeros();
-    let v_rc = partials(b, "R", &at_p, &w_r, &rear_centre);
-    let v_bc = partials(b, "B", &v_rc, &w_b, &vec::sub(&frame_centre, &rear_centre));
-    let v_s = partials(b, "S", &v_rc, &w_b, &vec::sub(&steer_point, &rear_centre));
-    let v_hc = partials(b, "H", &v_s, &w_h, &vec::sub(&fork_centre, &steer_point));
-    let v_fc = partials(b, "F", &v_s, &w_h, &vec::sub(&front_centre, &steer_point));
-    let v_q = partials(b, "Q", &v_fc, &w_f, &to_contact);
+/// The partial velocities of the point `lever` away from the one whose
+/// partial velocities are `from`, on a body with partial angular
+/// velocities `omega`: v_Y = v_X + ω × (Y − X).
+fn partials(
+    b: &mut Builder,
+    name: &str,
+    from: &Partials,
+    omega: &Partials,
+    lever: &Vector,
+) -> Partials {
+    let mut out = zeros();
+    for k in 0..6 {
+        let moved = vec::add(&from[k], &vec::cross(&omega[k], lever));
+        out[k] = b.vector(
+            &format!("v{name}_{}", RATES[k]),
+            &format!(r"v^{{{name}}}_{{{} #}}", RATES_LATEX[k]),
+            moved,
+        );
+    }
+    out
+}
 
-    // The constraints, solved for the dependent rates per independent one:
-    // θ̇_B from the holonomic constraint, ψ̇ and θ̇_F from the horizontal
-    // components of the front contact's velocity (Cramer's rule).
-    let inv_slope = residual_gradient[1].pow(Atom::num(-1));
-    let mut pitch_coefficient = Vec::new();
+/// The constraints solved for the dependent rates per independent one:
+/// θ̇_B from the holonomic constraint, ψ̇ and θ̇_F from the horizontal
+/// components of the front contact's velocity `v_q` (Cramer's rule).
+fn dependent_rates(
+    b: &mut Builder,
+    inputs: &Inputs,
+    slopes: &[Atom; 3],
+    v_q: &Partials,
+) -> Dependent {
+    let inv_slope = slopes[1].pow(Atom::num(-1));
+    let mut pitch = Vec::new();
     for &k in &INDEPENDENT {
         let slope = match k {
-            PHI => -(&residual_gradient[0] * &inv_slope),
-            DELTA => -(&residual_gradient[2] * &inv_slope),
+            PHI => -(&slopes[0] * &inv_slope),
+            DELTA => -(&slopes[2] * &inv_slope),
             _ => Atom::num(0),
         };
-        pitch_coefficient.push(b.named(
+        pitch.push(b.named(
             &format!("pitch_{}", RATES[k]),
             &format!(r"\Theta_{{{}}}", RATES_LATEX[k]),
             slope,
@@ -409,47 +490,58 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
         &v_q[PSI][0] * &v_q[THETA_F][1] - &v_q[PSI][1] * &v_q[THETA_F][0],
     );
     let inv_det = det.pow(Atom::num(-1));
-    let mut yaw_coefficient = Vec::new();
-    let mut spin_coefficient = Vec::new();
+    let (mut yaw, mut spin) = (Vec::new(), Vec::new());
     for (r, &k) in INDEPENDENT.iter().enumerate() {
-        let known = vec::add(&v_q[k], &vec::scale(&pitch_coefficient[r], &v_q[THETA_B]));
+        let known = vec::add(&v_q[k], &vec::scale(&pitch[r], &v_q[THETA_B]));
         let known = b.vector(
             &format!("vq_known_{}", RATES[k]),
             &format!(r"\bar v^Q_{{{} #}}", RATES_LATEX[k]),
             known,
         );
         let (a, f) = (&v_q[PSI], &v_q[THETA_F]);
-        yaw_coefficient.push(b.named(
+        yaw.push(b.named(
             &format!("yaw_{}", RATES[k]),
             &format!(r"\Psi_{{{}}}", RATES_LATEX[k]),
             (-(&known[0] * &f[1]) + &known[1] * &f[0]) * &inv_det,
         ));
-        spin_coefficient.push(b.named(
+        spin.push(b.named(
             &format!("spin_{}", RATES[k]),
             &format!(r"\Phi_{{{}}}", RATES_LATEX[k]),
             (-(&a[0] * &known[1]) + &a[1] * &known[0]) * &inv_det,
         ));
     }
-    let dependent_rate = |b: &mut Builder, name: &str, latex: &str, coefficients: &[Atom]| {
+    let u = inputs.speeds.map(Atom::var);
+    let mut rate = |name: &str, latex: &str, coefficients: &[Atom]| {
         let sum = coefficients
             .iter()
             .zip(&u)
             .fold(Atom::num(0), |acc, (k, x)| acc + k * x);
         b.named(name, latex, sum)
     };
-    let pitch_rate = dependent_rate(b, "theta_b_d", r"\dot\theta_B", &pitch_coefficient);
-    let yaw_rate = dependent_rate(b, "psi_d", r"\dot\psi", &yaw_coefficient);
-    let spin_rate = dependent_rate(b, "theta_f_d", r"\dot\theta_F", &spin_coefficient);
+    let pitch_rate = rate("theta_b_d", r"\dot\theta_B", &pitch);
+    let yaw_rate = rate("psi_d", r"\dot\psi", &yaw);
+    let spin_rate = rate("theta_f_d", r"\dot\theta_F", &spin);
+    Dependent {
+        pitch,
+        yaw,
+        spin,
+        pitch_rate,
+        yaw_rate,
+        spin_rate,
+    }
+}
 
-    // Partial velocities with respect to the independent speeds.
-    let independent = |b: &mut Builder, name: &str, latex: &str, all: &Partials| -> [Vector; 3] {
+impl Dependent {
+    /// The partial velocities with respect to the independent speeds, from
+    /// those with respect to all six rates.
+    fn independent(&self, b: &mut Builder, name: &str, latex: &str, all: &Partials) -> [Vector; 3] {
         std::array::from_fn(|r| {
             let k = INDEPENDENT[r];
             let mut x = all[k].clone();
             for (dep, coefficients) in [
-                (PSI, &yaw_coefficient),
-                (THETA_B, &pitch_coefficient),
-                (THETA_F, &spin_coefficient),
+                (PSI, &self.yaw),
+                (THETA_B, &self.pitch),
+                (THETA_F, &self.spin),
             ] {
                 x = vec::add(&x, &vec::scale(&coefficients[r], &all[dep]));
             }
@@ -459,178 +551,240 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
                 x,
             )
         })
-    };
-    let total = |b: &mut Builder, name: &str, latex: &str, partial: &[Vector; 3]| {
-        let sum = (0..3).fold(vec::zero(), |acc, r| {
-            vec::add(&acc, &vec::scale(&u[r], &partial[r]))
-        });
-        b.vector(name, latex, sum)
-    };
+    }
+}
 
-    let m = |s: &str| expr(s);
-    let bodies = [
-        Body {
-            name: "R",
-            latex: "R",
-            mass: m("m_R")?,
-            inertia: wheel_in_a(b, "i_r", "I^R", &m("I_Rxx")?, &m("I_Ryy")?, &rear_axle),
-            centre: rear_centre.clone(),
-        },
-        Body {
-            name: "B",
-            latex: "B",
-            mass: m("m_B")?,
-            inertia: {
-                let own = frame_inertia("I_Bxx", "I_Byy", "I_Bzz", "I_Bxz")?;
-                frame_in_a(b, "i_b", "I^B", &own, &rear)
-            },
-            centre: frame_centre.clone(),
-        },
-        Body {
-            name: "H",
-            latex: "H",
-            mass: m("m_H")?,
-            inertia: {
-                let own = frame_inertia("I_Hxx", "I_Hyy", "I_Hzz", "I_Hxz")?;
-                frame_in_a(b, "i_h", "I^H", &own, &front)
-            },
-            centre: fork_centre.clone(),
-        },
-        Body {
-            name: "F",
-            latex: "F",
-            mass: m("m_F")?,
-            inertia: wheel_in_a(b, "i_f", "I^F", &m("I_Fxx")?, &m("I_Fyy")?, &front_axle),
-            centre: front_centre.clone(),
-        },
+/// Σ_r u_r `partial[r]`, named.
+fn total(
+    b: &mut Builder,
+    inputs: &Inputs,
+    name: &str,
+    latex: &str,
+    partial: &[Vector; 3],
+) -> Vector {
+    let sum = (0..3).fold(vec::zero(), |acc, r| {
+        vec::add(&acc, &vec::scale(&Atom::var(inputs.speeds[r]), &partial[r]))
+    });
+    b.vector(name, latex, sum)
+}
+
+/// The bodies of the one table, their inertia turned into A's axes by
+/// their orientation (a wheel's by its axle alone).
+fn bodies(b: &mut Builder, o: &Orientations, p: &Positions) -> Result<Vec<Body>, String> {
+    let orientations = [&o.rear, &o.rear, &o.front, &o.front];
+    let axles = [&o.rear_axle, &o.rear_axle, &o.front_axle, &o.front_axle];
+    let centres = [
+        &p.rear_centre,
+        &p.frame_centre,
+        &p.fork_centre,
+        &p.front_centre,
     ];
-    let linear = [&v_rc, &v_bc, &v_hc, &v_fc];
-    let angular = [&w_r, &w_b, &w_h, &w_f];
-    let mut v_ind = Vec::new();
-    let mut w_ind = Vec::new();
-    let mut velocity = Vec::new();
-    let mut omega = Vec::new();
+    let mut bodies = Vec::with_capacity(4);
+    for (k, body) in BODIES.iter().enumerate() {
+        let (name, latex) = (
+            format!("i_{}", body.letter.to_lowercase()),
+            format!("I^{}", body.letter),
+        );
+        let inertia = match body.inertia {
+            Inertia::Wheel { xx, yy } => {
+                wheel_in_a(b, &name, &latex, &expr(xx)?, &expr(yy)?, axles[k])
+            }
+            Inertia::Frame { .. } => {
+                frame_in_a(b, &name, &latex, &body.inertia()?, orientations[k])
+            }
+        };
+        bodies.push(Body {
+            name: body.letter,
+            latex: body.letter,
+            mass: body.mass()?,
+            inertia,
+            centre: centres[k].clone(),
+        });
+    }
+    Ok(bodies)
+}
+
+/// Each body's motion from its partial velocities `linear` and angular
+/// velocities `angular` with respect to the six rates.
+fn motion(
+    b: &mut Builder,
+    inputs: &Inputs,
+    bodies: &[Body],
+    dependent: &Dependent,
+    linear: [&Partials; 4],
+    angular: &[Partials; 4],
+) -> Motion {
+    let mut m = Motion {
+        v_ind: Vec::new(),
+        w_ind: Vec::new(),
+        velocity: Vec::new(),
+        omega: Vec::new(),
+    };
     for (i, body) in bodies.iter().enumerate() {
         let vn = format!("vi{}", body.name);
         let wn = format!("wi{}", body.name);
-        let vi = independent(b, &vn, &format!("V^{}", body.latex), linear[i]);
-        let wi = independent(b, &wn, &format!("W^{}", body.latex), angular[i]);
-        velocity.push(total(
+        let vi = dependent.independent(b, &vn, &format!("V^{}", body.latex), linear[i]);
+        let wi = dependent.independent(b, &wn, &format!("W^{}", body.latex), &angular[i]);
+        let velocity = total(
             b,
+            inputs,
             &format!("vel{}", body.name),
             &format!("v^{}", body.latex),
             &vi,
-        ));
-        omega.push(total(
+        );
+        let omega = total(
             b,
+            inputs,
             &format!("omega{}", body.name),
             &format!(r"\omega^{}", body.latex),
             &wi,
-        ));
-        v_ind.push(vi);
-        w_ind.push(wi);
+        );
+        m.velocity.push(velocity);
+        m.omega.push(omega);
+        m.v_ind.push(vi);
+        m.w_ind.push(wi);
     }
+    m
+}
 
-    // The rear contact point moves with the wheel centre minus the turning
-    // of the lever P → centre: v_P = v_R + r_R (ω_L × ẑ_L), ω_L = ψ̇ ẑ + φ̇ x̂.
+/// The rear contact point's velocity in A's axes (it moves with the wheel
+/// centre minus the turning of the lever P → centre: v_P = v_R + r_R
+/// (ω_L × ẑ_L), ω_L = ψ̇ ẑ + φ̇ x̂), and ẋ_P, ẏ_P in the inertial axes.
+fn rear_contact(
+    b: &mut Builder,
+    inputs: &Inputs,
+    rear_velocity: &Vector,
+    yaw_rate: &Atom,
+) -> Result<(Vector, Atom, Atom), String> {
+    let var = Atom::var;
+    let (sp, cp) = (var(inputs.sin_phi), var(inputs.cos_phi));
+    let r_r = expr("r_R")?;
     let lean_rate_vector = v(var(inputs.speeds[0]), Atom::num(0), yaw_rate.clone());
-    let down_lean = v(Atom::num(0), -sp.clone(), cp.clone());
+    let down_lean = v(Atom::num(0), -sp, cp);
     let v_p = b.vector(
         "vp",
         "v^P",
         vec::add(
-            &velocity[0],
+            rear_velocity,
             &vec::scale(&r_r, &vec::cross(&lean_rate_vector, &down_lean)),
         ),
     );
     let (sy, cy) = (var(inputs.sin_psi), var(inputs.cos_psi));
     let x_p_d = b.named("x_p_d", r"\dot x_P", &cy * &v_p[0] - &sy * &v_p[1]);
     let y_p_d = b.named("y_p_d", r"\dot y_P", &sy * &v_p[0] + &cy * &v_p[1]);
-    let vq_independent = independent(b, "viQ", "V^Q", &v_q);
-    let front_contact_velocity = total(b, "velQ", "v^Q", &vq_independent);
+    Ok((v_p, x_p_d, y_p_d))
+}
 
-    // Accelerations with u̇ = 0: the chain rule in time on the A-frame
-    // components, plus ψ̇ ẑ × for the turning of A.
+/// Kane's equations and the energy: accelerations with u̇ = 0 (the chain
+/// rule in time on the A-frame components, plus ψ̇ ẑ × for the turning of
+/// A), M_rs = Σ m V_r·V_s + W_r·I W_s and
+/// F_r = Σ [m g V_r,z − m a⁰·V_r − (I α⁰ + ω × I ω)·W_r] + T_r.
+fn kinetics(
+    b: &mut Builder,
+    inputs: &Inputs,
+    bodies: &[Body],
+    m: &Motion,
+    dependent: &Dependent,
+) -> Result<Kinetics, String> {
+    let var = Atom::var;
+    let (sp, cp) = (var(inputs.sin_phi), var(inputs.cos_phi));
+    let (st, ct) = (var(inputs.sin_theta_b), var(inputs.cos_theta_b));
+    let (sd, cd) = (var(inputs.sin_delta), var(inputs.cos_delta));
+    let u = inputs.speeds.map(var);
+    let g = expr("g")?;
     let time_seeds: Vec<(Symbol, Atom)> = vec![
         (inputs.sin_phi, &cp * &u[0]),
         (inputs.cos_phi, -(&sp * &u[0])),
-        (inputs.sin_theta_b, &ct * &pitch_rate),
-        (inputs.cos_theta_b, -(&st * &pitch_rate)),
+        (inputs.sin_theta_b, &ct * &dependent.pitch_rate),
+        (inputs.cos_theta_b, -(&st * &dependent.pitch_rate)),
         (inputs.sin_delta, &cd * &u[1]),
         (inputs.cos_delta, -(&sd * &u[1])),
     ];
-    let yaw_vector = v(Atom::num(0), Atom::num(0), yaw_rate.clone());
+    let yaw_vector = v(Atom::num(0), Atom::num(0), dependent.yaw_rate.clone());
     let mut flat: Vec<Atom> = Vec::new();
     for i in 0..4 {
-        flat.extend(velocity[i].iter().cloned());
-        flat.extend(omega[i].iter().cloned());
+        flat.extend(m.velocity[i].iter().cloned());
+        flat.extend(m.omega[i].iter().cloned());
     }
     let rates_of = b.derivative("dt", r"\frac{d}{dt}", &time_seeds, &flat);
     let mut forcing: [Atom; 3] = Default::default();
     let mut mass: [[Atom; 3]; 3] = Default::default();
     let mut energy = Atom::num(0);
     for (i, body) in bodies.iter().enumerate() {
-        let dv = v(
-            rates_of[6 * i].clone(),
-            rates_of[6 * i + 1].clone(),
-            rates_of[6 * i + 2].clone(),
-        );
-        let dw = v(
-            rates_of[6 * i + 3].clone(),
-            rates_of[6 * i + 4].clone(),
-            rates_of[6 * i + 5].clone(),
-        );
+        let at = |k: usize| rates_of[6 * i + k].clone();
         let accel = b.vector(
             &format!("acc{}", body.name),
             &format!("a^{}", body.latex),
-            vec::add(&dv, &vec::cross(&yaw_vector, &velocity[i])),
+            vec::add(
+                &v(at(0), at(1), at(2)),
+                &vec::cross(&yaw_vector, &m.velocity[i]),
+            ),
         );
         let alpha = b.vector(
             &format!("alpha{}", body.name),
             &format!(r"\alpha^{}", body.latex),
-            vec::add(&dw, &vec::cross(&yaw_vector, &omega[i])),
+            vec::add(
+                &v(at(3), at(4), at(5)),
+                &vec::cross(&yaw_vector, &m.omega[i]),
+            ),
         );
+        let name = |what: &str| format!("{what}{}", body.name);
         let i_omega = body.inertia_times(
             b,
-            &format!("iw{}", body.name),
+            &name("iw"),
             &format!(r"\omega^{}", body.latex),
-            &omega[i],
+            &m.omega[i],
         );
-        let i_alpha = body.inertia_times(
-            b,
-            &format!("ia{}", body.name),
-            &format!(r"\alpha^{}", body.latex),
-            &alpha,
-        );
+        let i_alpha =
+            body.inertia_times(b, &name("ia"), &format!(r"\alpha^{}", body.latex), &alpha);
         let moment = b.vector(
-            &format!("hdot{}", body.name),
+            &name("hdot"),
             &format!(r"\dot H^{}", body.latex),
-            vec::add(&i_alpha, &vec::cross(&omega[i], &i_omega)),
+            vec::add(&i_alpha, &vec::cross(&m.omega[i], &i_omega)),
         );
         let mut i_w = Vec::new();
-        for r in 0..3 {
-            let k = INDEPENDENT[r];
+        for (r, &k) in INDEPENDENT.iter().enumerate() {
             let name = format!("iW{}_{}", body.name, RATES[k]);
             let latex = format!("W^{}_{{{}}}", body.latex, RATES_LATEX[k]);
-            i_w.push(body.inertia_times(b, &name, &latex, &w_ind[i][r]));
+            i_w.push(body.inertia_times(b, &name, &latex, &m.w_ind[i][r]));
         }
         for r in 0..3 {
-            let vr = &v_ind[i][r];
-            let wr = &w_ind[i][r];
+            let (vr, wr) = (&m.v_ind[i][r], &m.w_ind[i][r]);
             forcing[r] += &body.mass * &g * &vr[2]
                 - &body.mass * vec::dot(&accel, vr)
                 - vec::dot(&moment, wr);
             for s in r..3 {
-                mass[r][s] += &body.mass * vec::dot(vr, &v_ind[i][s]) + vec::dot(wr, &i_w[s]);
+                mass[r][s] += &body.mass * vec::dot(vr, &m.v_ind[i][s]) + vec::dot(wr, &i_w[s]);
             }
         }
-        energy += &body.mass * vec::dot(&velocity[i], &velocity[i]) / Atom::num(2)
-            + vec::dot(&omega[i], &i_omega) / Atom::num(2)
+        energy += &body.mass * vec::dot(&m.velocity[i], &m.velocity[i]) / Atom::num(2)
+            + vec::dot(&m.omega[i], &i_omega) / Atom::num(2)
             - &body.mass * &g * &body.centre[2];
     }
     for (r, t) in inputs.torques.iter().enumerate() {
         forcing[r] += var(*t);
     }
+    Ok(Kinetics {
+        mass,
+        forcing,
+        energy,
+    })
+}
+
+/// Kane's mass matrix (its upper triangle), forcing, and the energy.
+struct Kinetics {
+    mass: [[Atom; 3]; 3],
+    forcing: [Atom; 3],
+    energy: Atom,
+}
+
+/// The mass matrix, the forcing and the energy, named.
+fn named_outputs(b: &mut Builder, k: Kinetics) -> Kinetics {
+    let Kinetics {
+        mass,
+        forcing,
+        energy,
+    } = k;
     let mut named_mass: [[Atom; 3]; 3] = Default::default();
     for r in 0..3 {
         for s in r..3 {
@@ -651,16 +805,77 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
         )
     });
     let energy = b.named("energy", "E", energy);
-    Ok(Model {
-        residual,
-        residual_gradient,
-        front_point: [contact[0].clone(), contact[1].clone()],
-        front_heading: heading,
-        front_upright: n.clone(),
-        rates: [x_p_d, y_p_d, yaw_rate, pitch_rate, spin_rate],
+    Kinetics {
         mass: named_mass,
         forcing,
         energy,
+    }
+}
+
+/// Builds the program, step by step in the order of the module's
+/// description.
+pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
+    let o = orientations(b, inputs);
+    let p = positions(b, inputs, &o)?;
+    let contact = front_contact(b, inputs, &o, &p.front_centre)?;
+    let angular = angular_partials(&o);
+    let [w_r, w_b, w_h, _] = &angular;
+    let at_p = zeros();
+    let v_rc = partials(b, "R", &at_p, w_r, &p.rear_centre);
+    let v_bc = partials(
+        b,
+        "B",
+        &v_rc,
+        w_b,
+        &vec::sub(&p.frame_centre, &p.rear_centre),
+    );
+    let v_s = partials(
+        b,
+        "S",
+        &v_rc,
+        w_b,
+        &vec::sub(&p.steer_point, &p.rear_centre),
+    );
+    let v_hc = partials(b, "H", &v_s, w_h, &vec::sub(&p.fork_centre, &p.steer_point));
+    let v_fc = partials(
+        b,
+        "F",
+        &v_s,
+        w_h,
+        &vec::sub(&p.front_centre, &p.steer_point),
+    );
+    let v_q = partials(b, "Q", &v_fc, &angular[3], &contact.to_contact);
+    let dependent = dependent_rates(b, inputs, &contact.gradient, &v_q);
+    let bodies = bodies(b, &o, &p)?;
+    let m = motion(
+        b,
+        inputs,
+        &bodies,
+        &dependent,
+        [&v_rc, &v_bc, &v_hc, &v_fc],
+        &angular,
+    );
+    let (v_p, x_p_d, y_p_d) = rear_contact(b, inputs, &m.velocity[0], &dependent.yaw_rate)?;
+    let vq_independent = dependent.independent(b, "viQ", "V^Q", &v_q);
+    let front_contact_velocity = total(b, inputs, "velQ", "v^Q", &vq_independent);
+    let unnamed = kinetics(b, inputs, &bodies, &m, &dependent)?;
+    let kinetics = named_outputs(b, unnamed);
+    Ok(Model {
+        residual: contact.point[2].clone(),
+        residual_gradient: contact.gradient.clone(),
+        front_point: [contact.point[0].clone(), contact.point[1].clone()],
+        front_heading: contact.heading.clone(),
+        front_upright: contact.upright.clone(),
+        rates: [
+            x_p_d,
+            y_p_d,
+            dependent.yaw_rate.clone(),
+            dependent.pitch_rate.clone(),
+            dependent.spin_rate.clone(),
+        ],
+        mass: kinetics.mass,
+        forcing: kinetics.forcing,
+        energy: kinetics.energy,
         front_contact_velocity,
         rear_contact_velocity: v_p,
     })

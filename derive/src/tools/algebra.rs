@@ -3,7 +3,7 @@
 
 use symbolica::atom::{Atom, AtomCore, Symbol};
 
-use crate::tools::symbols::symbols;
+use crate::model::symbols::symbols;
 
 /// The chains (q, q̇, q̈) of the generalized coordinates that vary in time.
 /// Forward speed v and all parameters are constant.

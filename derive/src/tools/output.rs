@@ -7,7 +7,12 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::emit::File;
+/// One generated file: its path relative to the workspace root.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct File {
+    pub path: &'static str,
+    pub contents: String,
+}
 
 /// The workspace root, where the committed generated files live.
 pub fn workspace_root() -> PathBuf {

@@ -23,7 +23,7 @@ static WORKER: LazyLock<Mutex<mpsc::Sender<Job>>> = LazyLock::new(|| {
         .stack_size(WORKER_STACK_BYTES)
         .spawn(move || {
             // Create every symbol in a fixed order before any job runs.
-            crate::tools::symbols::symbols();
+            crate::model::symbols::symbols();
             for job in rx {
                 job();
             }

@@ -17,13 +17,14 @@ use std::time::Instant;
 use symbolica::atom::{Atom, AtomCore, Symbol};
 use symbolica::id::Replacement;
 
-use crate::appendix_b::elimination::MATRICES;
 use crate::appendix_b::{balances, constraints};
 use crate::bodies::{self, FirstPrinciples};
+use crate::canonical::MATRICES;
 use crate::closed_forms::Derivation;
 use crate::closed_forms::characteristic::{pencil, power_coefficient, substitute_entries};
-use crate::model::intermediates::in_parameters;
-use crate::tools::symbols::{self, expr};
+use crate::closed_forms::programs::Programs;
+use crate::model::definitions::in_parameters;
+use crate::model::symbols::{self, expr};
 
 /// Whether `a − b` is identically zero, once every intermediate quantity
 /// is written in the parameters.
@@ -202,13 +203,14 @@ pub fn run() -> Result<Report, String> {
     let paper = crate::closed_forms::derive()?;
     let appendix_b = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
-    let mut report = compare(&first, &paper)?;
+    let programs = Programs::of(&paper)?;
+    let mut report = compare(&first, &paper, &programs)?;
     let at = report
         .entries
         .iter()
         .position(|c| c.name.starts_with("LaTeX"))
         .unwrap_or(report.entries.len());
-    let gradients = gradients(&paper)?;
+    let gradients = gradients(&paper, &programs)?;
     report.entries.splice(at..at, gradients);
     let proof = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
@@ -228,30 +230,83 @@ pub fn run() -> Result<Report, String> {
 
 /// The comparisons of [`run`], on given results (the tests tamper with
 /// them to see each check fail).
-pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, String> {
-    let appendix_b = &paper.simplified;
+pub fn compare(
+    first: &FirstPrinciples,
+    paper: &Derivation,
+    programs: &Programs,
+) -> Result<Report, String> {
     let same = |a: &Atom, b: &Atom| identical(a, b, &paper.definitions);
-    let pair = |a: &Atom, b: &Atom, x: &str, y: &str| -> Result<(String, bool), String> {
-        Ok((format!("{x} = {y}"), same(a, b)?))
-    };
+    let transcribed = transcribed_entries()?;
+    let mut entries = entry_checks(first, paper, &same)?;
+    entries.extend(characteristic_checks(paper, &transcribed, &same)?);
+    entries.extend(control_checks(paper, &transcribed, &same)?);
+    entries.extend(program_checks(paper, programs, &transcribed, &same)?);
+    entries.extend(displayed(paper, &same)?);
+    let forward = expr(appendix_a::FORWARD_INERTIA)?;
+    entries.push(Check {
+        name: "(5.2) forward inertia".into(),
+        pairs: three_ways(
+            &first.canonical.forward_inertia,
+            &paper.simplified.forward_inertia,
+            &forward,
+            &same,
+        )?,
+    });
+    Ok(Report {
+        kinematics: kinematics_checks(first, &same)?,
+        entries,
+        nonlinear: Vec::new(),
+        pitch: paper.pitch.clone(),
+        seconds: Timing::default(),
+    })
+}
+
+/// Whether two expressions agree: [`identical`] over the derivation's
+/// definitions.
+type Same<'a> = dyn Fn(&Atom, &Atom) -> Result<bool, String> + 'a;
+
+/// The pair `x = y` and whether `a` and `b` agree.
+fn pair(same: &Same, a: &Atom, b: &Atom, x: &str, y: &str) -> Result<(String, bool), String> {
+    Ok((format!("{x} = {y}"), same(a, b)?))
+}
+
+/// The 16 entries of Appendix A as transcribed, `[matrix][2 row + col]`.
+fn transcribed_entries() -> Result<[[Atom; 4]; 4], String> {
+    let mut entries: [[Atom; 4]; 4] = Default::default();
+    for (m, row) in entries.iter_mut().enumerate() {
+        for (k, e) in row.iter_mut().enumerate() {
+            *e = expr(appendix_a::ENTRIES[m][k]).map_err(|e| {
+                format!(
+                    "({}) {}: {e}",
+                    MATRICES[m].equation(),
+                    MATRICES[m].entry_unicode(k)
+                )
+            })?;
+        }
+    }
+    Ok(entries)
+}
+
+/// The kinematics and balances of the first-principles route against
+/// Appendix B's (B.1)–(B.6), and the contact forces' work.
+fn kinematics_checks(first: &FirstPrinciples, same: &Same) -> Result<Vec<Check>, String> {
     let s = symbols::symbols();
     let kinematics = constraints::derive()?;
     let mut checks = Vec::new();
-
     // (B.4) as the paper states it, ẏ_P − v ψ = 0, solved for ẏ_P.
     let rear = crate::tools::algebra::solve_linear(&expr(constraints::REAR_CONTACT)?, s.y_p[1])?;
     checks.push(Check {
         name: "(B.4) ẏ_P".into(),
-        pairs: vec![pair(&first.rear_lateral_speed, &rear, FIRST, B)?],
+        pairs: vec![pair(same, &first.rear_lateral_speed, &rear, FIRST, B)?],
     });
     let front = expr(constraints::FRONT_CONTACT_POSITION)? - Atom::var(s.y_p[0]);
     checks.push(Check {
         name: "(B.5) y_Q − y_P".into(),
-        pairs: vec![pair(&first.front_contact_lateral, &front, FIRST, B)?],
+        pairs: vec![pair(same, &first.front_contact_lateral, &front, FIRST, B)?],
     });
     checks.push(Check {
         name: "(B.6) ψ̇".into(),
-        pairs: vec![pair(&first.yaw_rate, &kinematics.psi_d, FIRST, B)?],
+        pairs: vec![pair(same, &first.yaw_rate, &kinematics.psi_d, FIRST, B)?],
     });
     for (balance, derived) in [balances::LEAN, balances::YAW, balances::STEER]
         .iter()
@@ -259,70 +314,81 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
     {
         checks.push(Check {
             name: format!("({}) {} balance", balance.equation, balance.name),
-            pairs: vec![pair(derived, &balance.residual()?, FIRST, B)?],
+            pairs: vec![pair(same, derived, &balance.residual()?, FIRST, B)?],
         });
     }
+    let working = &first.working_contact_forces;
     checks.push(Check {
         name: "contact forces do no work".into(),
         pairs: vec![(
-            if first.working_contact_forces.is_empty() {
+            if working.is_empty() {
                 "none in the constrained equations".to_string()
             } else {
                 format!(
                     "constrained equations = {} (should be none)",
-                    first.working_contact_forces.join(", ")
+                    working.join(", ")
                 )
             },
-            first.working_contact_forces.is_empty(),
+            working.is_empty(),
         )],
     });
+    Ok(checks)
+}
 
+/// The 16 entries, three ways, and the intermediates the code computes
+/// from their expansion against their definitions.
+fn entry_checks(
+    first: &FirstPrinciples,
+    paper: &Derivation,
+    same: &Same,
+) -> Result<Vec<Check>, String> {
+    let transcribed = transcribed_entries()?;
     let mut entries = Vec::new();
     for (m, matrix) in MATRICES.iter().enumerate() {
-        for k in 0..4 {
-            let transcribed = expr(appendix_a::ENTRIES[m][k])
-                .map_err(|e| format!("({}) {}: {e}", matrix.equation(), matrix.entry_unicode(k)))?;
+        for (k, transcribed) in transcribed[m].iter().enumerate() {
             entries.push(Check {
                 name: matrix.entry_unicode(k),
                 pairs: three_ways(
                     &first.canonical.entries[m][k],
-                    &appendix_b.entries[m][k],
-                    &transcribed,
-                    &same,
+                    &paper.simplified.entries[m][k],
+                    transcribed,
+                    same,
                 )?,
             });
         }
     }
-    // The intermediates the code computes from their expansion.
     let quantities = crate::model::intermediates::INTERMEDIATES.iter();
     for (q, ((_, def), (_, code))) in quantities.zip(paper.definitions.iter().zip(&paper.evaluated))
     {
         if def != code {
             entries.push(Check {
                 name: format!("({}) {} as evaluated", q.equation, q.unicode),
-                pairs: vec![pair(code, def, B, "its definition")?],
+                pairs: vec![pair(same, code, def, B, "its definition")?],
             });
         }
     }
-    // The cancellation-free capsize speed against −a00 / a02 built from the
-    // transcribed Appendix A entries.
-    let mut transcribed_entries: [[Atom; 4]; 4] = Default::default();
-    for (m, row) in transcribed_entries.iter_mut().enumerate() {
-        for (k, e) in row.iter_mut().enumerate() {
-            *e = expr(appendix_a::ENTRIES[m][k])?;
-        }
-    }
+    Ok(entries)
+}
+
+/// The cancellation-free capsize speed against −a00 / a02 built from the
+/// transcribed entries, and every a_kj of (6.5) against the determinant.
+fn characteristic_checks(
+    paper: &Derivation,
+    transcribed: &[[Atom; 4]; 4],
+    same: &Same,
+) -> Result<Vec<Check>, String> {
     let ch = &paper.characteristic;
-    let a0 = |j: usize| substitute_entries(&ch.coefficients[0][j], &transcribed_entries);
-    entries.push(Check {
+    let a0 = |j: usize| substitute_entries(&ch.coefficients[0][j], transcribed);
+    let mut entries = vec![Check {
         name: "capsize v_c²".into(),
         pairs: vec![pair(
+            same,
             &(&ch.capsize_numerator / &ch.capsize_denominator),
             &(-a0(0) / a0(2)),
             B,
             &format!("−a00 / a02 of {A}"),
         )?],
-    });
+    }];
     for (k, (row, evaluated)) in ch.coefficients.iter().zip(&ch.evaluated).enumerate().rev() {
         for (j, (a, e)) in row.iter().zip(evaluated).enumerate() {
             if a.is_zero() {
@@ -331,49 +397,46 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
             entries.push(Check {
                 name: format!("(6.5) a_{k}{j}"),
                 pairs: vec![pair(
+                    same,
                     // The code's form, over the derived entries where it uses them.
-                    &substitute_entries(e, &appendix_b.entries),
-                    &substitute_entries(a, &transcribed_entries),
+                    &substitute_entries(e, &paper.simplified.entries),
+                    &substitute_entries(a, transcribed),
                     B,
                     &format!("det of {A}"),
                 )?],
             });
         }
     }
-    // The transfer-function numerators against adj(P) of the transcribed
-    // entries, and the controllability resultant against the Sylvester
-    // determinant of the lean row.
+    Ok(entries)
+}
+
+/// The transfer-function numerators against adj(P) of the transcribed
+/// entries, and the controllability resultant against the Sylvester
+/// determinant of the lean row.
+fn control_checks(
+    paper: &Derivation,
+    transcribed: &[[Atom; 4]; 4],
+    same: &Same,
+) -> Result<Vec<Check>, String> {
+    let ch = &paper.characteristic;
     let sv = Atom::var(symbols::symbols().s);
-    let p = pencil(|m, k| transcribed_entries[m][k].clone());
+    let p = pencil(|m, k| transcribed[m][k].clone());
     let adjugate = [p[3].clone(), -&p[1], -&p[2], p[0].clone()];
     let numerators_agree = ch
         .numerators
         .iter()
         .zip(&adjugate)
         .map(|(n, adj)| {
-            let derived =
-                substitute_entries(&crate::emit::numerator_polynomial(n), &transcribed_entries);
+            let derived = substitute_entries(
+                &crate::closed_forms::characteristic::numerator_polynomial(n),
+                transcribed,
+            );
             same(&derived, adj)
         })
         .collect::<Result<Vec<bool>, String>>()?;
-    entries.push(Check {
-        name: "transfer numerators".into(),
-        pairs: vec![(
-            format!("Appendix B = adj(M s² + v C1 s + g K0 + v² K2) of {A}"),
-            numerators_agree.iter().all(|&ok| ok),
-        )],
-    });
     let coefficient = |e: &Atom, k: usize| power_coefficient(&e.expand(), &sv, k);
-    let (a1, b1, c1) = (
-        coefficient(&p[0], 2),
-        coefficient(&p[0], 1),
-        coefficient(&p[0], 0),
-    );
-    let (a2, b2, c2) = (
-        coefficient(&p[1], 2),
-        coefficient(&p[1], 1),
-        coefficient(&p[1], 0),
-    );
+    let row = |e: &Atom| [2, 1, 0].map(|k| coefficient(e, k));
+    let ([a1, b1, c1], [a2, b2, c2]) = (row(&p[0]), row(&p[1]));
     let z = Atom::num(0);
     let sylvester = [
         [&a1, &b1, &c1, &z],
@@ -382,65 +445,69 @@ pub fn compare(first: &FirstPrinciples, paper: &Derivation) -> Result<Report, St
         [&z, &a2, &b2, &c2],
     ];
     let resultant = substitute_entries(
-        &crate::emit::controllability_polynomial(&ch.steer_controllability),
-        &transcribed_entries,
+        &crate::closed_forms::characteristic::controllability_polynomial(&ch.steer_controllability),
+        transcribed,
     );
-    entries.push(Check {
-        name: "steer controllability".into(),
-        pairs: vec![pair(
-            &resultant,
-            &determinant4(&sylvester),
-            B,
-            &format!("Sylvester resultant of the lean row of {A}"),
-        )?],
-    });
-    // The straight-line programs the code runs, every statement inlined,
-    // against the transcribed entries and the a_kj built from them.
-    let (canonical, characteristic) = crate::emit::lowered(paper)?;
-    let emitted = canonical
+    Ok(vec![
+        Check {
+            name: "transfer numerators".into(),
+            pairs: vec![(
+                format!("Appendix B = adj(M s² + v C1 s + g K0 + v² K2) of {A}"),
+                numerators_agree.iter().all(|&ok| ok),
+            )],
+        },
+        Check {
+            name: "steer controllability".into(),
+            pairs: vec![pair(
+                same,
+                &resultant,
+                &determinant4(&sylvester),
+                B,
+                &format!("Sylvester resultant of the lean row of {A}"),
+            )?],
+        },
+    ])
+}
+
+/// The straight-line programs the code runs, every statement inlined,
+/// against the transcribed entries and the a_kj built from them.
+fn program_checks(
+    paper: &Derivation,
+    programs: &Programs,
+    transcribed: &[[Atom; 4]; 4],
+    same: &Same,
+) -> Result<Vec<Check>, String> {
+    let all = |outcomes: Vec<bool>| outcomes.iter().all(|&ok| ok);
+    let canonical = programs
+        .canonical
         .inlined()
         .iter()
-        .zip(transcribed_entries.iter().flatten())
+        .zip(transcribed.iter().flatten())
         .map(|(code, a)| same(code, a))
         .collect::<Result<Vec<bool>, String>>()?;
-    entries.push(Check {
-        name: "canonical() code".into(),
-        pairs: vec![(
-            format!("the program, inlined = the 16 entries of {A}"),
-            emitted.iter().all(|&ok| ok),
-        )],
-    });
-    let emitted = characteristic
+    let characteristic = programs
+        .characteristic
         .inlined()
         .iter()
-        .zip(ch.coefficients.iter().flatten())
-        .map(|(code, a)| same(code, &substitute_entries(a, &transcribed_entries)))
+        .zip(paper.characteristic.coefficients.iter().flatten())
+        .map(|(code, a)| same(code, &substitute_entries(a, transcribed)))
         .collect::<Result<Vec<bool>, String>>()?;
-    entries.push(Check {
-        name: "characteristic() code".into(),
-        pairs: vec![(
-            format!("the program, inlined = the 25 a_kj of {A}"),
-            emitted.iter().all(|&ok| ok),
-        )],
-    });
-    entries.extend(displayed(paper, &same)?);
-    let transcribed = expr(appendix_a::FORWARD_INERTIA)?;
-    entries.push(Check {
-        name: "(5.2) forward inertia".into(),
-        pairs: three_ways(
-            &first.canonical.forward_inertia,
-            &appendix_b.forward_inertia,
-            &transcribed,
-            &same,
-        )?,
-    });
-    Ok(Report {
-        kinematics: checks,
-        entries,
-        nonlinear: Vec::new(),
-        pitch: paper.pitch.clone(),
-        seconds: Timing::default(),
-    })
+    Ok(vec![
+        Check {
+            name: "canonical() code".into(),
+            pairs: vec![(
+                format!("the program, inlined = the 16 entries of {A}"),
+                all(canonical),
+            )],
+        },
+        Check {
+            name: "characteristic() code".into(),
+            pairs: vec![(
+                format!("the program, inlined = the 25 a_kj of {A}"),
+                all(characteristic),
+            )],
+        },
+    ])
 }
 
 /// The linearized nonlinear equations against Appendix A's transcription
@@ -509,38 +576,33 @@ pub fn nonlinear_checks(
 /// of Appendix A's form in the parameters. The slowest proofs (about 1100
 /// identities, 13 s of the dev build), so [`compare`] leaves them to
 /// [`run`].
-pub fn gradients(paper: &Derivation) -> Result<Vec<Check>, String> {
+pub fn gradients(paper: &Derivation, programs: &Programs) -> Result<Vec<Check>, String> {
     let same = |a: &Atom, b: &Atom| identical(a, b, &paper.definitions);
-    let mut transcribed_entries: [[Atom; 4]; 4] = Default::default();
-    for (m, row) in transcribed_entries.iter_mut().enumerate() {
-        for (k, e) in row.iter_mut().enumerate() {
-            *e = expr(appendix_a::ENTRIES[m][k])?;
-        }
-    }
+    let transcribed_entries = transcribed_entries()?;
     let ch = &paper.characteristic;
-    let (canonical, characteristic) = crate::emit::lowered(paper)?;
     let mut entries = Vec::new();
-    let (canonical_gradient, characteristic_gradient) =
-        crate::emit::gradients(&canonical, &characteristic)?;
+    let (canonical_gradient, characteristic_gradient) = (
+        &programs.canonical_gradient,
+        &programs.characteristic_gradient,
+    );
     let parameters = &symbols::symbols().parameters;
-    let derivatives = |program: &crate::emit::program::Program,
-                       forms: &[Atom]|
-     -> Result<(usize, usize), String> {
-        let emitted = program.inlined();
-        let in_p: Vec<Atom> = forms
-            .iter()
-            .map(|f| in_parameters(f, &paper.definitions))
-            .collect();
-        let (mut agree, mut nonzero) = (0, 0);
-        for (j, p) in parameters.iter().enumerate() {
-            for (k, f) in in_p.iter().enumerate() {
-                let code = &emitted[j * forms.len() + k];
-                nonzero += usize::from(!code.is_zero());
-                agree += usize::from(same(code, &f.derivative(*p))?);
+    let derivatives =
+        |program: &crate::program::Program, forms: &[Atom]| -> Result<(usize, usize), String> {
+            let emitted = program.inlined();
+            let in_p: Vec<Atom> = forms
+                .iter()
+                .map(|f| in_parameters(f, &paper.definitions))
+                .collect();
+            let (mut agree, mut nonzero) = (0, 0);
+            for (j, p) in parameters.iter().enumerate() {
+                for (k, f) in in_p.iter().enumerate() {
+                    let code = &emitted[j * forms.len() + k];
+                    nonzero += usize::from(!code.is_zero());
+                    agree += usize::from(same(code, &f.derivative(*p))?);
+                }
             }
-        }
-        Ok((agree, nonzero))
-    };
+            Ok((agree, nonzero))
+        };
     let check = |name: &str, of: &str, program, forms: &[Atom]| -> Result<Check, String> {
         let (agree, nonzero) = derivatives(program, forms)?;
         let all = forms.len() * parameters.len();
@@ -556,7 +618,7 @@ pub fn gradients(paper: &Derivation) -> Result<Vec<Check>, String> {
     entries.push(check(
         "canonical_gradient() code",
         A,
-        &canonical_gradient,
+        canonical_gradient,
         &forms,
     )?);
     let forms: Vec<Atom> = ch
@@ -568,7 +630,7 @@ pub fn gradients(paper: &Derivation) -> Result<Vec<Check>, String> {
     entries.push(check(
         "characteristic_gradient() code",
         &format!("the a_kj of {A}"),
-        &characteristic_gradient,
+        characteristic_gradient,
         &forms,
     )?);
     Ok(entries)
@@ -617,10 +679,16 @@ fn displayed(
     let mut polynomials: Vec<(Atom, Symbol, usize)> = ch
         .numerators
         .iter()
-        .map(|n| (crate::emit::numerator_polynomial(n), syms.s, 2))
+        .map(|n| {
+            (
+                crate::closed_forms::characteristic::numerator_polynomial(n),
+                syms.s,
+                2,
+            )
+        })
         .collect();
     polynomials.push((
-        crate::emit::controllability_polynomial(&ch.steer_controllability),
+        crate::closed_forms::characteristic::controllability_polynomial(&ch.steer_controllability),
         syms.v,
         4,
     ));

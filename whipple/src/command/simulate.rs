@@ -89,14 +89,9 @@ impl Args {
 pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
     let bicycle = super::load(&args.file, &args.shared)?;
     let speed = args.speed.or(bicycle.speed).unwrap_or(DEFAULT_SPEED);
-    let theta_b = bicycle.pitch(args.lean, args.steer).ok_or_else(|| {
-        Failure::Input(format!(
-            "{}: no rear-frame pitch puts the front wheel on the ground at lean {} rad and steer {} rad: no bicycle can take this state",
-            args.file.display(),
-            args.lean,
-            args.steer
-        ))
-    })?;
+    let theta_b = bicycle
+        .pitch(args.lean, args.steer)
+        .map_err(|e| Failure::Input(format!("{}: {e}", args.file.display())))?;
     let start = State {
         phi: args.lean,
         delta: args.steer,

@@ -28,96 +28,12 @@ use crate::{Bicycle, tolerances};
 #[cfg(feature = "simulate")]
 mod simulate;
 
-/// The state of the nonlinear bicycle; see the [module](self) for the
-/// variables. Angles in radians, positions in metres, rates per second.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
-pub struct State {
-    pub x_p: f64,
-    pub y_p: f64,
-    pub psi: f64,
-    pub phi: f64,
-    pub theta_b: f64,
-    pub delta: f64,
-    pub theta_r: f64,
-    pub theta_f: f64,
-    pub phi_dot: f64,
-    pub delta_dot: f64,
-    pub theta_r_dot: f64,
-}
+/// The state of the nonlinear bicycle (generated in its one order with
+/// the equations): see the [module](self) for the variables.
+pub use whipple_generated::nonlinear::State;
 
 /// The state's field names, in the order of [`State::to_array`].
-pub const FIELDS: [&str; 11] = [
-    "x_p",
-    "y_p",
-    "psi",
-    "phi",
-    "theta_b",
-    "delta",
-    "theta_r",
-    "theta_f",
-    "phi_dot",
-    "delta_dot",
-    "theta_r_dot",
-];
-
-impl State {
-    /// The fields in the generated code's order (x_P, y_P, ψ, φ, θ_B, δ,
-    /// θ_R, θ_F, φ̇, δ̇, θ̇_R).
-    pub fn to_array(&self) -> [f64; 11] {
-        [
-            self.x_p,
-            self.y_p,
-            self.psi,
-            self.phi,
-            self.theta_b,
-            self.delta,
-            self.theta_r,
-            self.theta_f,
-            self.phi_dot,
-            self.delta_dot,
-            self.theta_r_dot,
-        ]
-    }
-
-    /// The inverse of [`State::to_array`].
-    pub fn from_array(a: [f64; 11]) -> State {
-        let [
-            x_p,
-            y_p,
-            psi,
-            phi,
-            theta_b,
-            delta,
-            theta_r,
-            theta_f,
-            phi_dot,
-            delta_dot,
-            theta_r_dot,
-        ] = a;
-        State {
-            x_p,
-            y_p,
-            psi,
-            phi,
-            theta_b,
-            delta,
-            theta_r,
-            theta_f,
-            phi_dot,
-            delta_dot,
-            theta_r_dot,
-        }
-    }
-
-    /// The first field that is NaN or infinite, if any.
-    pub fn non_finite(&self) -> Option<&'static str> {
-        FIELDS
-            .iter()
-            .zip(self.to_array())
-            .find(|(_, x)| !x.is_finite())
-            .map(|(name, _)| *name)
-    }
-}
+pub const FIELDS: [&str; 11] = State::FIELDS;
 
 /// How [`Bicycle::simulate`] integrates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -151,7 +67,7 @@ impl Default for Options {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Sample {
     pub t: f64,
-    #[serde(flatten)]
+    #[serde(flatten, with = "crate::json::state")]
     pub state: State,
     /// Forward speed v = −θ̇_R r_R.
     pub speed: f64,
@@ -198,6 +114,27 @@ pub const FALLING: f64 = std::f64::consts::FRAC_PI_6;
 /// and |∂z_Q/∂θ_B| in wheelbases (about w for an ordinary bicycle).
 pub const SINGULAR: f64 = 0.05;
 
+/// No rear-frame pitch puts the front wheel on the ground at this lean and
+/// steer (or the lean lays the bicycle down): no bicycle can take the
+/// state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoPitch {
+    pub phi: f64,
+    pub delta: f64,
+}
+
+impl std::fmt::Display for NoPitch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "no rear-frame pitch puts the front wheel on the ground at lean {} rad and steer {} rad: no bicycle can take this state",
+            self.phi, self.delta
+        )
+    }
+}
+
+impl std::error::Error for NoPitch {}
+
 /// A simulated trajectory.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
@@ -213,6 +150,7 @@ pub struct Trajectory {
 }
 
 /// Why a simulation could not start or finish.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq)]
 pub enum SimulationError {
     /// A field of the start, a torque, the duration or an option is NaN or
@@ -260,9 +198,15 @@ impl Bicycle {
     /// lean `phi` and steer `delta`, the solution nearest 0: Newton's
     /// method from 0, and where it stepped past a nearer root (a sign
     /// change of z_Q between 0 and its answer, looked for on
-    /// [`tolerances::PITCH_SCAN_STEPS`] points), that one. `None` where
-    /// there is none, or the lean lays the rear wheel down (|φ| ≥ π/2).
-    pub fn pitch(&self, phi: f64, delta: f64) -> Option<f64> {
+    /// [`tolerances::PITCH_SCAN_STEPS`] points), that one. There is none
+    /// where the lean lays the rear wheel down (|φ| ≥ π/2) or no pitch
+    /// reaches the ground.
+    pub fn pitch(&self, phi: f64, delta: f64) -> Result<f64, NoPitch> {
+        self.nearest_pitch(phi, delta).ok_or(NoPitch { phi, delta })
+    }
+
+    /// [`Bicycle::pitch`], `None` where there is none.
+    fn nearest_pitch(&self, phi: f64, delta: f64) -> Option<f64> {
         if !(phi.abs() < std::f64::consts::FRAC_PI_2 && delta.is_finite()) {
             return None;
         }

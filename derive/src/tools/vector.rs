@@ -3,8 +3,6 @@
 
 use symbolica::atom::Atom;
 
-use super::series::Series;
-
 pub type Vector = [Atom; 3];
 pub type Matrix = [[Atom; 3]; 3];
 
@@ -84,19 +82,20 @@ pub fn mat_scale(k: &Atom, m: &Matrix) -> Matrix {
 }
 
 /// Each component truncated at degree `order`.
-pub fn trunc(series: &Series, a: &Vector, order: u32) -> Result<Vector, String> {
-    Ok([
-        series.trunc(&a[0], order)?,
-        series.trunc(&a[1], order)?,
-        series.trunc(&a[2], order)?,
-    ])
+/// `f` of each component.
+pub fn try_map(a: &Vector, f: impl Fn(&Atom) -> Result<Atom, String>) -> Result<Vector, String> {
+    Ok([f(&a[0])?, f(&a[1])?, f(&a[2])?])
 }
 
-pub fn mat_trunc(series: &Series, m: &Matrix, order: u32) -> Result<Matrix, String> {
+/// `f` of each entry.
+pub fn try_map_matrix(
+    m: &Matrix,
+    f: impl Fn(&Atom) -> Result<Atom, String>,
+) -> Result<Matrix, String> {
     Ok([
-        trunc(series, &m[0], order)?,
-        trunc(series, &m[1], order)?,
-        trunc(series, &m[2], order)?,
+        try_map(&m[0], &f)?,
+        try_map(&m[1], &f)?,
+        try_map(&m[2], &f)?,
     ])
 }
 

@@ -21,7 +21,7 @@ use std::collections::{BTreeMap, HashSet};
 use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 use symbolica::id::Replacement;
 
-use crate::tools::symbols::temporary;
+use crate::model::symbols::temporary;
 
 /// One `let name = value;` of a program.
 #[derive(Debug, Clone)]

@@ -233,3 +233,12 @@ pub struct NonlinearSymbols {
     pub sin_psi: Symbol,
     pub cos_psi: Symbol,
 }
+
+/// The field of the parameter `s` (`m_r`), if it is one.
+pub fn parameter_field(s: symbolica::atom::Symbol) -> Option<String> {
+    symbols()
+        .parameters
+        .iter()
+        .position(|&p| p == s)
+        .map(|i| crate::model::parameters::PARAMETERS[i].field.to_string())
+}

@@ -1,0 +1,56 @@
+//! Appendix A's intermediate quantities as expressions: each definition
+//! parsed ([`definitions`]), and any expression written out in the
+//! parameters alone ([`in_parameters`]).
+
+use symbolica::atom::{Atom, AtomCore, Symbol};
+
+use crate::model::intermediates::{INTERMEDIATES, Intermediate};
+use crate::model::symbols::{expr, symbols};
+
+/// The intermediate quantities with their definitions parsed, in order.
+pub fn definitions() -> Result<Vec<(Symbol, Atom)>, String> {
+    let s = symbols();
+    INTERMEDIATES
+        .iter()
+        .zip(&s.intermediates)
+        .map(|(q, &sym)| {
+            expr(q.definition)
+                .map(|d| (sym, d))
+                .map_err(|e| named(q, e))
+        })
+        .collect()
+}
+
+/// An error about quantity `q`, named by its equation and symbol.
+fn named(q: &Intermediate, e: impl std::fmt::Display) -> String {
+    format!("({}) {}: {e}", q.equation, q.symbol)
+}
+
+/// Replaces every intermediate quantity in `e` by its definition,
+/// recursively, leaving an expression of the parameters only.
+pub fn in_parameters(e: &Atom, defs: &[(Symbol, Atom)]) -> Atom {
+    let mut out = e.clone();
+    // Later quantities depend on earlier ones only: substitute from the last.
+    for (sym, def) in defs.iter().rev() {
+        if out.contains_symbol(*sym) {
+            out = out.replace(Atom::var(*sym)).with(def.clone());
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::named;
+    use crate::model::intermediates::INTERMEDIATES;
+
+    #[test]
+    fn errors_name_the_equation_and_the_quantity() {
+        let q = &INTERMEDIATES[0];
+        assert_eq!(
+            named(q, "not an expression"),
+            format!("({}) {}: not an expression", q.equation, q.symbol)
+        );
+        assert!(!named(q, "x").contains('$'));
+    }
+}
