@@ -154,6 +154,14 @@ fn var(a: &Atom) -> Option<Symbol> {
 }
 
 impl Program {
+    /// The name each statement's symbol is printed as.
+    pub fn names(&self) -> std::collections::HashMap<Symbol, String> {
+        self.statements
+            .iter()
+            .map(|s| (s.symbol, s.name.clone()))
+            .collect()
+    }
+
     /// The program for `outputs`, given the quantities they are written in
     /// (`definitions`, in an order where each uses only earlier ones, with
     /// the names the code gives them). Parameters are named by

@@ -2,6 +2,7 @@
 
 #include "whipple.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -2611,6 +2612,16 @@ double whipple_capsize_speed_squared(const whipple_parameters *p)
     }
     numerator = p->g * q.s_a * (q.m_t * q.z_t * q.sin_lambda + q.s_a);
     return numerator / denominator;
+}
+
+int whipple_capsize_speed(const whipple_parameters *p, double *v)
+{
+    double v2 = whipple_capsize_speed_squared(p);
+    if (!(v2 > 0.0) || v2 > DBL_MAX) {
+        return 0; /* no capsize speed */
+    }
+    *v = sqrt(v2);
+    return 1;
 }
 
 /* Transfer-function numerators, n[2 o + i][k][j] (see whipple.h). */

@@ -40,9 +40,9 @@ extern "C" {
 
 /* The version of whipple-generated these closed forms come from. */
 #define WHIPPLE_VERSION_MAJOR 0
-#define WHIPPLE_VERSION_MINOR 1
+#define WHIPPLE_VERSION_MINOR 2
 #define WHIPPLE_VERSION_PATCH 0
-#define WHIPPLE_VERSION "0.1.0"
+#define WHIPPLE_VERSION "0.2.0"
 
 #if defined(_WIN32) || defined(__CYGWIN__)
 #if defined(WHIPPLE_BUILD_DLL)
@@ -258,6 +258,12 @@ WHIPPLE_API void whipple_characteristic_many(size_t n, const whipple_parameters 
  * positive when the bicycle has no capsize speed; NaN when a0 does not
  * depend on v (no gyroscopic effect), where there is none either. */
 WHIPPLE_API double whipple_capsize_speed_squared(const whipple_parameters *p);
+
+/* The capsize speed, where the capsize eigenvalue crosses zero: returns 1
+ * and sets *v to the square root of whipple_capsize_speed_squared where
+ * the bicycle has one; returns 0 and leaves *v alone where it has none
+ * (the square is not positive, or NaN). */
+WHIPPLE_API int whipple_capsize_speed(const whipple_parameters *p, double *v);
 
 /* The numerators of the transfer functions. With P(s, v) = M s^2 + v C1 s
  * + g K0 + v^2 K2, output o (0 lean phi, 1 steer delta) responds to input

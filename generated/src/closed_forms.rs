@@ -3057,6 +3057,16 @@ pub fn capsize_speed_squared(p: &Parameters) -> f64 {
     numerator / denominator
 }
 
+/// The capsize speed v_c, where the capsize eigenvalue crosses zero: the
+/// square root of [`capsize_speed_squared`], or `None` when the bicycle
+/// has no capsize speed (v_c² is not positive, or a0 does not depend on
+/// v at all).
+#[inline]
+pub fn capsize_speed(p: &Parameters) -> Option<f64> {
+    let v2 = capsize_speed_squared(p);
+    (v2 > 0.0 && v2.is_finite()).then(|| v2.sqrt())
+}
+
 /// The numerators of the transfer functions. With
 /// P(s, v) = M s² + v C1 s + g K0 + v² K2, the Laplace transform of output
 /// o (0 lean φ, 1 steer δ) for input torque i (0 lean T_φ, 1 steer T_δ)

@@ -373,6 +373,7 @@ impl fmt::Display for Parameter {
 }
 
 /// A name that is no parameter's.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct UnknownParameter(pub String);
 

@@ -13,7 +13,7 @@ use numpy::{
 };
 use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyString};
 use rayon::prelude::*;
 use whipple::files::{ErrorKind, ParameterError, Validation};
 use whipple::nonlinear::{Ending, Options, State};
@@ -473,12 +473,21 @@ impl Bicycle {
         Ok(d)
     }
 
-    /// The positive speeds where the steer torque alone loses
-    /// controllability; `None` when it controls at no speed.
-    fn uncontrollable_speeds(&self) -> Option<Vec<f64>> {
+    /// Where the steer torque alone loses control of the lean and steer,
+    /// as the command's JSON says it: `{"lost_at": [speeds]}` (the positive
+    /// speeds, increasing; empty where it controls at every speed), or
+    /// `"nowhere"` when it controls at no speed.
+    fn steer_controllability<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         match self.inner.steer_controllability() {
-            whipple::SteerControllability::LostAt(speeds) => Some(speeds),
-            _ => None,
+            whipple::SteerControllability::LostAt(speeds) => {
+                let d = PyDict::new(py);
+                d.set_item("lost_at", speeds)?;
+                Ok(d.into_any())
+            }
+            whipple::SteerControllability::Nowhere => Ok(PyString::new(py, "nowhere").into_any()),
+            other => Err(PyValueError::new_err(format!(
+                "steer controllability: {other:?} has no Python form yet"
+            ))),
         }
     }
 

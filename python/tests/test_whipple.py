@@ -249,6 +249,19 @@ def test_control_and_monte_carlo():
     assert r["magnitude_db"].shape == (50,) and r["phase_deg"].shape == (50,)
     with pytest.raises(ValueError, match="input"):
         bike.transfer_function("hub", "lean", 5.0)
+    # Where the steer torque loses control, the controllability matrix of
+    # (A, B_δ) is singular; at speeds between, it is not.
+    lost = bike.steer_controllability()["lost_at"]
+    assert lost and all(0 < v < 10 for v in lost), lost
+
+    def conditioning(v):
+        A, B = bike.state_space(v)
+        b = B[:, 1:]
+        s = np.linalg.svd(np.hstack([b, A @ b, A @ A @ b, A @ A @ A @ b]), compute_uv=False)
+        return s[-1] / s[0]
+
+    for v in lost:
+        assert conditioning(v) < 1e-6 * conditioning(v + 0.5), v
     with pytest.raises(ValueError, match="no parameter has an uncertainty"):
         bike.monte_carlo(100)  # the benchmark of the paper has none
     uncertainties = pytest.importorskip("uncertainties")
@@ -309,6 +322,7 @@ def test_the_command_and_the_package_agree_on_every_bundled_file():
         ranges = [(r["low"], r["high"] if r["high"] is not None else 1e6)
                   for r in report["stable_speeds"]]
         assert ranges == bike.stable_speeds(1e6), (path, ranges)
+        assert report["steer_controllability"] == bike.steer_controllability(), path
         warnings = [l for l in run.stderr.splitlines() if l.startswith("whipple: warning: ")]
         assert [w.removeprefix("whipple: warning: ") for w in warnings] == bike.warnings, path
         eig = bike.eigenvalues(np.linspace(0, 10, 11))

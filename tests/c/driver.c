@@ -1,7 +1,9 @@
 /* Test driver for the generated C: reads one bicycle per line (the 26
  * parameters in struct order) and prints M, C1, K0, K2 from
  * whipple_canonical, then the 16 per-entry functions, (5.2), the 25
- * characteristic coefficients a[k][j] and the capsize speed squared, all %.17g.
+ * characteristic coefficients a[k][j] and the capsize speed squared, all %.17g,
+ * then whether whipple_capsize_speed finds one (1 or 0) and what it gives
+ * (-1 where it leaves the speed alone).
  * With the argument "benchmark" it prints whipple_benchmark() and
  * whipple_benchmark_parameters() instead; with "validate", for each bicycle
  * read, the status of whipple_validate, a tab and its message; with
@@ -163,6 +165,8 @@ int main(int argc, char **argv)
                 printf("%.17g ", a[i][j]);
             }
         }
-        printf("%.17g\n", whipple_capsize_speed_squared(&p));
+        double vc = -1.0;
+        int has = whipple_capsize_speed(&p, &vc);
+        printf("%.17g %d %.17g\n", whipple_capsize_speed_squared(&p), has, vc);
     }
 }

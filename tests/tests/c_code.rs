@@ -97,6 +97,13 @@ fn c_matches_rust_on_random_bicycles() {
             c[58],
             closed_forms::capsize_speed_squared(p),
         ));
+        match closed_forms::capsize_speed(p) {
+            Some(v) => {
+                assert_eq!(c[59], 1.0, "C finds no capsize speed, Rust {v}");
+                worst = worst.max(relative_difference(c[60], v));
+            }
+            None => assert_eq!((c[59], c[60]), (0.0, -1.0), "C finds a capsize speed"),
+        }
     }
     println!(
         "C vs Rust on {} bicycles: max relative difference {worst:.3e}",

@@ -694,15 +694,51 @@ fn writing_files_reads_back_or_writes_nothing() {
     // Not what it claims to be: refused, nothing written.
     let mut other = b.parameters;
     other.c += 0.01;
-    let e = save(&target, &text, FileFormat::Text, &other).unwrap_err();
+    let e = save(&target, &text, FileFormat::Text, &other)
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("would not read back") && e.contains("nothing written"),
         "{e}"
     );
-    let e = save(&target, "w = oops\n", FileFormat::Text, &b.parameters).unwrap_err();
+    let e = save(&target, "w = oops\n", FileFormat::Text, &b.parameters)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("w: the value `oops` is not a number"), "{e}");
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     save(&target, &text, FileFormat::Text, &b.parameters).unwrap();
     assert_eq!(std::fs::read_to_string(&target).unwrap(), text);
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+}
+
+/// Errors that wrap another keep it as their source: the operating
+/// system's error behind a file that cannot be read or written.
+#[test]
+fn errors_keep_their_sources() {
+    use std::error::Error;
+    use whipple::files::{FileFormat, SaveError, save, to_string};
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("missing.txt");
+    let e = Bicycle::from_path(&missing).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Io);
+    let io = e.source().and_then(|s| s.downcast_ref::<std::io::Error>());
+    assert_eq!(
+        io.map(std::io::Error::kind),
+        Some(std::io::ErrorKind::NotFound)
+    );
+    // Errors of our own have none.
+    assert!(error("w = 1\n").source().is_none());
+
+    let b = Bicycle::benchmark();
+    let text = to_string(&b, FileFormat::Text);
+    let nowhere = dir.path().join("no such directory").join("out.txt");
+    let e = save(&nowhere, &text, FileFormat::Text, &b.parameters).unwrap_err();
+    assert!(matches!(e, SaveError::Write(_)), "{e}");
+    let write = e.source().expect("the write error");
+    assert!(write.to_string().contains("cannot write"), "{write}");
+    assert!(
+        write.source().is_some_and(|s| s.is::<std::io::Error>()),
+        "{write}"
+    );
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }

@@ -41,6 +41,7 @@ pub enum Output {
 }
 
 /// A name that is neither `lean` nor `steer`.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct UnknownChannel(pub String);
 
@@ -95,6 +96,7 @@ impl fmt::Display for Output {
 /// The mass matrix M is singular: the equations of motion do not give the
 /// accelerations (nothing resists lean or steer), so there is no state
 /// space.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SingularMass;
 

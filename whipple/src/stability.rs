@@ -166,8 +166,7 @@ pub(crate) fn eigenvalues_of(a: &[[f64; 5]; 5], v: f64) -> [Complex64; 4] {
 
 /// [`Bicycle::capsize_speed`] of `p`.
 fn capsize_speed_of(p: &Parameters) -> Option<f64> {
-    let v2 = closed_forms::capsize_speed_squared(p);
-    (v2 > 0.0 && v2.is_finite()).then(|| v2.sqrt())
+    closed_forms::capsize_speed(p)
 }
 
 /// [`Bicycle::stable_speeds`] of `p`, whose characteristic coefficients

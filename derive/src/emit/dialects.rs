@@ -231,6 +231,26 @@ pub struct Local<'a> {
     pub lanes: bool,
 }
 
+impl<'a> Local<'a> {
+    /// Rust over `names`.
+    pub fn rust(names: &'a std::collections::HashMap<Symbol, String>) -> Self {
+        Local {
+            code: Code::rust(""),
+            names,
+            lanes: false,
+        }
+    }
+
+    /// C over `names`, in lane form where `lanes`.
+    pub fn c(names: &'a std::collections::HashMap<Symbol, String>, lanes: bool) -> Self {
+        Local {
+            code: Code::c(""),
+            names,
+            lanes,
+        }
+    }
+}
+
 impl Dialect for Local<'_> {
     fn name(&self, s: Symbol) -> Result<String, String> {
         if let Some(n) = self.names.get(&s) {

@@ -709,26 +709,12 @@ fn programs(p: &Programs) -> Result<ProgramsContext, String> {
 /// What the templates print of `p`, its outputs `width` × `width` per
 /// group; the C lane form only where `lanes` (the batch functions).
 fn program_context(p: &Program, width: usize, lanes: bool) -> Result<ProgramContext, String> {
-    let names: std::collections::HashMap<_, _> = p
-        .statements
-        .iter()
-        .map(|s| (s.symbol, s.name.clone()))
-        .collect();
-    let rust = Local {
-        code: Code::rust(""),
-        names: &names,
-        lanes: false,
-    };
-    let c = Local {
-        code: Code::c(""),
-        names: &names,
-        lanes: false,
-    };
-    let c_lanes = Local {
-        code: Code::c(""),
-        names: &names,
-        lanes: true,
-    };
+    let names = p.names();
+    let (rust, c, c_lanes) = (
+        Local::rust(&names),
+        Local::c(&names, false),
+        Local::c(&names, true),
+    );
     let syms = crate::model::symbols::symbols();
     let statements = p
         .statements

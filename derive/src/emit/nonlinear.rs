@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use serde::Serialize;
 use symbolica::atom::{AtomCore, Symbol};
 
-use super::dialects::{Code, LatexLocal, Local};
+use super::dialects::{LatexLocal, Local};
 use super::expr::print;
 use crate::model::state::{STATE, StateField};
 use crate::nonlinear::Nonlinear;
@@ -89,24 +89,11 @@ fn terms(e: &symbolica::atom::Atom) -> usize {
 }
 
 fn program(p: &Program, inputs: &Inputs) -> Result<NonlinearProgram, String> {
-    let mut names: HashMap<Symbol, String> = p
-        .statements
-        .iter()
-        .map(|s| (s.symbol, s.name.clone()))
-        .collect();
+    let mut names = p.names();
     for (s, name, _) in inputs.names() {
         names.insert(s, name.to_string());
     }
-    let rust = Local {
-        code: Code::rust(""),
-        names: &names,
-        lanes: false,
-    };
-    let c = Local {
-        code: Code::c(""),
-        names: &names,
-        lanes: false,
-    };
+    let (rust, c) = (Local::rust(&names), Local::c(&names, false));
     let reads = |s: Symbol| {
         p.statements
             .iter()

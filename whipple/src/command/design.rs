@@ -182,7 +182,8 @@ fn write_file(
     } else {
         files::to_string(optimum, target)
     };
-    files::save(output, &text, target, &optimum.parameters).map_err(Failure::Input)
+    files::save(output, &text, target, &optimum.parameters)
+        .map_err(|e| Failure::Input(e.to_string()))
 }
 
 fn describe(ranges: &[SpeedRange]) -> String {

@@ -117,6 +117,7 @@ pub const SINGULAR: f64 = 0.05;
 /// No rear-frame pitch puts the front wheel on the ground at this lean and
 /// steer (or the lean lays the bicycle down): no bicycle can take the
 /// state.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NoPitch {
     pub phi: f64,

@@ -94,6 +94,62 @@ impl Bicycle {
         options: &Options,
         progress: &dyn Progress,
     ) -> Result<Trajectory, SimulationError> {
+        self.check_start(&start, &torques, duration, options)?;
+        let stopped = std::cell::Cell::new(None);
+        progress.start((duration * 1e3) as u64);
+        let rhs = Rhs {
+            p: &self.parameters,
+            torques,
+            stopped: &stopped,
+            progress,
+            told: 0,
+        };
+        // Integrated one output step beyond the end: ode_solvers 0.6
+        // interpolates its final point from stale coefficients (4e-7 off
+        // on y'' = −2500 y over 3 s, where the grid points before it are
+        // within 4e-12), so the samples kept are grid points from the
+        // interpolation inside a step only.
+        let last = (duration / options.step + 1e-9).floor();
+        let mut solver = Dop853::new(
+            rhs,
+            0.0,
+            (last + 1.0) * options.step,
+            options.step,
+            Vector::from(start.to_array()),
+            options.relative_tolerance,
+            options.absolute_tolerance,
+        );
+        let stats = solver
+            .integrate()
+            .map_err(|e| SimulationError::Integration(e.to_string()))?;
+        let samples = self.samples(solver.y_out(), last as usize + 1, options)?;
+        let ending = stopped.get().unwrap_or(Ending::Completed);
+        let max_residual = samples.iter().fold(0.0f64, |m, s| m.max(s.residual.abs()));
+        let e0 = self.energy(&start);
+        let energy_drift = samples
+            .iter()
+            .fold(0.0f64, |m, s| m.max(((s.energy - e0) / e0).abs()));
+        Ok(Trajectory {
+            samples,
+            ending,
+            max_residual,
+            energy_drift,
+            evaluations: stats.num_eval,
+            steps: stats.accepted_steps,
+        })
+    }
+
+    /// Refuses a simulation that cannot start: wheels without radius, a
+    /// non-finite field, torque, duration or step, a lean that lays the
+    /// bicycle down, a pitch off the ground, a start where the
+    /// constraints are singular.
+    fn check_start(
+        &self,
+        start: &State,
+        torques: &[f64; 3],
+        duration: f64,
+        options: &Options,
+    ) -> Result<(), SimulationError> {
         let p = &self.parameters;
         if !(p.r_r > 0.0 && p.r_f > 0.0) {
             return Err(SimulationError::Invalid(format!(
@@ -141,62 +197,33 @@ impl Bicycle {
                 start.phi, start.delta
             )));
         }
-        let stopped = std::cell::Cell::new(None);
-        progress.start((duration * 1e3) as u64);
-        let rhs = Rhs {
-            p: &self.parameters,
-            torques,
-            stopped: &stopped,
-            progress,
-            told: 0,
-        };
-        // Integrated one output step beyond the end: ode_solvers 0.6
-        // interpolates its final point from stale coefficients (4e-7 off
-        // on y'' = −2500 y over 3 s, where the grid points before it are
-        // within 4e-12), so the samples kept are grid points from the
-        // interpolation inside a step only.
-        let last = (duration / options.step + 1e-9).floor();
-        let mut solver = Dop853::new(
-            rhs,
-            0.0,
-            (last + 1.0) * options.step,
-            options.step,
-            Vector::from(start.to_array()),
-            options.relative_tolerance,
-            options.absolute_tolerance,
-        );
-        let stats = solver
-            .integrate()
-            .map_err(|e| SimulationError::Integration(e.to_string()))?;
-        let e0 = self.energy(&start);
-        let mut samples = Vec::with_capacity(solver.x_out().len());
-        let (mut max_residual, mut energy_drift) = (0.0f64, 0.0f64);
-        for (k, y) in solver.y_out().iter().enumerate().take(last as usize + 1) {
+        Ok(())
+    }
+
+    /// The first `n` output points `ys` of the integration as samples,
+    /// each checked against the pitch constraint.
+    fn samples(
+        &self,
+        ys: &[Vector],
+        n: usize,
+        options: &Options,
+    ) -> Result<Vec<Sample>, SimulationError> {
+        let mut samples = Vec::with_capacity(n);
+        for (k, y) in ys.iter().enumerate().take(n) {
             let t = k as f64 * options.step;
             let state = State::from_array((*y).into());
             let residual = self.front_contact_residual(&state);
-            let energy = self.energy(&state);
             if !within(residual, options.residual_limit) {
                 return Err(SimulationError::Drift { t, residual });
             }
-            max_residual = max_residual.max(residual.abs());
-            energy_drift = energy_drift.max(((energy - e0) / e0).abs());
             samples.push(Sample {
                 t,
                 speed: -state.theta_r_dot * self.parameters.r_r,
+                energy: self.energy(&state),
                 state,
-                energy,
                 residual,
             });
         }
-        let ending = stopped.get().unwrap_or(Ending::Completed);
-        Ok(Trajectory {
-            samples,
-            ending,
-            max_residual,
-            energy_drift,
-            evaluations: stats.num_eval,
-            steps: stats.accepted_steps,
-        })
+        Ok(samples)
     }
 }

@@ -31,7 +31,7 @@ impl Bode {
             .filter(|w| *w > 0.0 && w.is_finite())
             .fold((f64::INFINITY, 0.0f64), |(a, b), w| (a.min(w), b.max(w)));
         if !(w0.is_finite() && w1 > w0) {
-            return Err(PlotError("plot: no frequency range to draw".into()));
+            return Err(PlotError::new("plot: no frequency range to draw".into()));
         }
         Ok(Logarithmic::new(w0, w1))
     }

@@ -7,7 +7,7 @@
 //! resvg. Every figure has a title that names the bicycle, a grid, axes
 //! with ticks at round numbers labelled with as many digits as the step
 //! needs (every decade on a logarithmic axis), and its legend beside the
-//! plot, never over the data. [`write`] writes SVG or PNG by the file
+//! plot, never over the data. [`write()`] writes SVG or PNG by the file
 //! name's extension, through a temporary file renamed into place.
 
 mod axis;
@@ -18,6 +18,7 @@ mod tornado;
 
 use std::fmt;
 use std::path::Path;
+use std::sync::Arc;
 
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
@@ -54,20 +55,46 @@ const CURVE_COLOURS: [RGBColor; 6] = [
     RGBColor(0x33, 0x33, 0x33),
 ];
 
-/// Why a plot could not be made or written.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct PlotError(String);
+/// Why a plot could not be made or written: what went wrong, and the
+/// drawing library's, the rasterizer's or the operating system's error as
+/// the [`source`](std::error::Error::source) where one is behind it.
+#[non_exhaustive]
+#[derive(Debug, Clone)]
+pub struct PlotError {
+    message: String,
+    cause: Option<Arc<dyn std::error::Error + Send + Sync>>,
+}
 
-impl fmt::Display for PlotError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+impl PlotError {
+    /// An error of our own, with no error behind it.
+    fn new(message: String) -> Self {
+        PlotError {
+            message,
+            cause: None,
+        }
     }
 }
 
-impl std::error::Error for PlotError {}
+impl fmt::Display for PlotError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
 
-fn error(e: impl fmt::Display) -> PlotError {
-    PlotError(format!("plot: {e}"))
+impl std::error::Error for PlotError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.cause
+            .as_deref()
+            .map(|e| e as &(dyn std::error::Error + 'static))
+    }
+}
+
+/// A failure of the drawing library or the rasterizer, kept as the source.
+fn error(e: impl std::error::Error + Send + Sync + 'static) -> PlotError {
+    PlotError {
+        message: format!("plot: {e}"),
+        cause: Some(Arc::new(e)),
+    }
 }
 
 /// The file formats a figure is written in.
@@ -102,7 +129,7 @@ pub trait Drawing {
 /// half-written plot.
 pub fn write(figure: &impl Drawing, path: &Path) -> Result<(), PlotError> {
     let format = Format::of(path).ok_or_else(|| {
-        PlotError(format!(
+        PlotError::new(format!(
             "{}: a plot is written as .svg or .png, not as this",
             path.display()
         ))
@@ -112,7 +139,10 @@ pub fn write(figure: &impl Drawing, path: &Path) -> Result<(), PlotError> {
         Format::Png => png(&svg)?,
         Format::Svg => svg.into_bytes(),
     };
-    crate::files::write_atomically(path, &bytes).map_err(PlotError)
+    crate::files::write_atomically(path, &bytes).map_err(|e| PlotError {
+        message: e.to_string(),
+        cause: Some(Arc::new(e)),
+    })
 }
 
 /// Rasterizes an SVG figure to PNG at its size, with the system's fonts
@@ -124,7 +154,7 @@ pub fn png(svg: &str) -> Result<Vec<u8>, PlotError> {
     let tree = usvg::Tree::from_str(svg, &options).map_err(error)?;
     let size = tree.size().to_int_size();
     let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height())
-        .ok_or_else(|| PlotError("plot: empty image".into()))?;
+        .ok_or_else(|| PlotError::new("plot: empty image".into()))?;
     pixmap.fill(tiny_skia::Color::WHITE);
     resvg::render(
         &tree,

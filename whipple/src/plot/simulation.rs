@@ -43,7 +43,7 @@ impl Simulation {
 
     /// The time, rate and speed axes.
     fn axes(&self) -> Result<(Linear, Linear, Linear), PlotError> {
-        let none = |what: &str| PlotError(format!("plot: no finite {what} to draw"));
+        let none = |what: &str| PlotError::new(format!("plot: no finite {what} to draw"));
         let (t0, t1) =
             padded_range(self.samples.iter().map(|s| s.0), 1e-6).ok_or_else(|| none("samples"))?;
         let (r0, r1) = padded_range(self.samples.iter().flat_map(|s| [s.1, s.2]), 0.1)

@@ -43,7 +43,7 @@ impl Drawing for Tornado {
     fn svg(&self) -> Result<String, PlotError> {
         let n = self.rows.len();
         if n == 0 {
-            return Err(PlotError("plot: no parameters to draw".into()));
+            return Err(PlotError::new("plot: no parameters to draw".into()));
         }
         let axis = self.axis();
         let size = (SIZE.0, (120 + 26 * n as u32) * PX);
