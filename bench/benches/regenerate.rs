@@ -158,7 +158,7 @@ fn main() {
         .map(|(what, derive)| {
             let s = time_derive(derive, &["verify".as_ref()]);
             println!(
-                "\nderive verify ({what}; both derivations, four-body Kane's method, 24 exact checks): {s:.3} s (median of 5; target < 2 s)"
+                "\nderive verify ({what}; three derivations and every exact check): {s:.3} s (median of 5; target < 2 s)"
             );
             (*what, s)
         })
