@@ -171,22 +171,41 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
         tera.add_raw_template(name, text)
             .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
     }
-    TEMPLATES
-        .iter()
-        .map(|&(name, _, path)| {
-            let mut context = context.clone();
-            context.insert("template", &format!("templates/{name}"));
-            let contents = tera
-                .render(name, &context)
-                .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
-            let contents = if path.ends_with(".rs") {
-                format::rust(&contents).map_err(|e| format!("templates/{name}: {e}"))?
-            } else {
-                contents
-            };
-            Ok(File { path, contents })
-        })
-        .collect()
+    let mut rendered = Vec::with_capacity(TEMPLATES.len());
+    for (name, _, path) in TEMPLATES {
+        context.insert("template", &format!("templates/{name}"));
+        let contents = tera
+            .render(name, &context)
+            .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
+        rendered.push((name, path, contents));
+    }
+    // rustfmt runs as a process of its own for each Rust file: all at
+    // once, each waited for on a thread that does no symbolica work.
+    std::thread::scope(|scope| {
+        let jobs: Vec<_> = rendered
+            .into_iter()
+            .map(|(name, path, contents)| {
+                let job = if path.ends_with(".rs") {
+                    Ok(scope.spawn(move || format::rust(&contents)))
+                } else {
+                    Err(contents)
+                };
+                (name, path, job)
+            })
+            .collect();
+        jobs.into_iter()
+            .map(|(name, path, job)| {
+                let contents = match job {
+                    Err(contents) => contents,
+                    Ok(job) => job
+                        .join()
+                        .map_err(|_| format!("templates/{name}: the rustfmt thread panicked"))?
+                        .map_err(|e| format!("templates/{name}: {e}"))?,
+                };
+                Ok(File { path, contents })
+            })
+            .collect()
+    })
 }
 
 #[derive(Serialize)]
