@@ -164,16 +164,11 @@ pub(crate) fn eigenvalues_of(a: &[[f64; 5]; 5], v: f64) -> [Complex64; 4] {
     roots
 }
 
-/// [`Bicycle::capsize_speed`] of `p`.
-fn capsize_speed_of(p: &Parameters) -> Option<f64> {
-    closed_forms::capsize_speed(p)
-}
-
 /// [`Bicycle::stable_speeds`] of `p`, whose characteristic coefficients
 /// are `a`.
 fn stable_speeds_of(p: &Parameters, a: &[[f64; 5]; 5], v_max: f64) -> Vec<SpeedRange> {
     let mut cuts = vec![0.0];
-    cuts.extend(capsize_speed_of(p).filter(|&v| v < v_max));
+    cuts.extend(closed_forms::capsize_speed(p).filter(|&v| v < v_max));
     cuts.extend(hurwitz_roots_of(a).into_iter().filter(|&v| v < v_max));
     cuts.push(v_max);
     stable_intervals(cuts, |v| eigenvalues_of(a, v).iter().all(|z| z.re < 0.0))
@@ -240,7 +235,7 @@ impl Bicycle {
     /// The capsize speed: where a real root crosses zero, the positive
     /// root of a0(v) = 0, from its closed form.
     pub fn capsize_speed(&self) -> Option<f64> {
-        capsize_speed_of(&self.parameters)
+        closed_forms::capsize_speed(&self.parameters)
     }
 
     /// Every positive speed where a complex pair crosses the imaginary
