@@ -59,24 +59,36 @@ pub struct Operations {
 /// A product as (base, exponent) factors; numbers have exponent 1.
 type Factors = Vec<(Atom, i64)>;
 
-/// How often a pair of factors occurs together, the pair in order.
-type PairCounts = BTreeMap<(Atom, Atom), usize>;
+/// A factor of a product, as a view into it, and its exponent.
+type FactorView<'a> = (AtomView<'a>, i64);
 
-fn factors(a: AtomView) -> Factors {
-    let one = |f: AtomView| match f {
+/// How often a pair of factors occurs together, the pair in order.
+type PairCounts<'a> = BTreeMap<(AtomView<'a>, AtomView<'a>), usize>;
+
+/// The factors of a product (or lone power) as views into it, numbers
+/// with exponent 1.
+fn factor_views<'a>(a: AtomView<'a>) -> Vec<FactorView<'a>> {
+    let one = |f: AtomView<'a>| match f {
         AtomView::Pow(p) => {
             let (base, exp) = p.get_base_exp();
             match i64::try_from(exp) {
-                Ok(n) => (base.to_owned(), n),
-                Err(_) => (f.to_owned(), 1),
+                Ok(n) => (base, n),
+                Err(_) => (f, 1),
             }
         }
-        _ => (f.to_owned(), 1),
+        _ => (f, 1),
     };
     match a {
         AtomView::Mul(m) => m.iter().map(one).collect(),
         _ => vec![one(a)],
     }
+}
+
+fn factors(a: AtomView) -> Factors {
+    factor_views(a)
+        .into_iter()
+        .map(|(b, n)| (b.to_owned(), n))
+        .collect()
 }
 
 fn product(f: &Factors) -> Atom {
@@ -91,31 +103,61 @@ fn product(f: &Factors) -> Atom {
         })
 }
 
+/// A rewrite of one product's factors; returns whether it changed them.
+type Rewrite<'a> = dyn FnMut(&mut Factors) -> bool + 'a;
+
 /// `a` with every product (and lone power) rewritten by `f`, innermost
-/// first. Function arguments (sin λ, cos λ) are left alone.
-fn map_products(a: AtomView, f: &mut dyn FnMut(&mut Factors)) -> Atom {
+/// first, or `None` where `f` changed nothing (the expression is then not
+/// rebuilt: most rewrites touch few of a program's products). Function
+/// arguments (sin λ, cos λ) are left alone.
+fn map_products(a: AtomView, f: &mut Rewrite) -> Option<Atom> {
     match a {
-        AtomView::Add(s) => s
-            .iter()
-            .fold(Atom::num(0), |acc, t| acc + map_products(t, f)),
+        AtomView::Add(s) => {
+            let mapped: Vec<Option<Atom>> = s.iter().map(|t| map_products(t, f)).collect();
+            if mapped.iter().all(Option::is_none) {
+                return None;
+            }
+            Some(
+                s.iter()
+                    .zip(mapped)
+                    .fold(Atom::num(0), |acc, (t, m)| match m {
+                        Some(m) => acc + m,
+                        None => acc + t.to_owned(),
+                    }),
+            )
+        }
         AtomView::Pow(p) if root_of(a).is_some() => {
             let (base, exp) = p.get_base_exp();
-            map_products(base, f).pow(exp.to_owned())
+            map_products(base, f).map(|b| b.pow(exp.to_owned()))
         }
         AtomView::Mul(_) | AtomView::Pow(_) => {
+            let mut changed = false;
             let mut fs: Factors = factors(a)
                 .into_iter()
-                .map(|(b, n)| (map_products(b.as_view(), f), n))
+                .map(|(b, n)| match map_products(b.as_view(), f) {
+                    Some(m) => {
+                        changed = true;
+                        (m, n)
+                    }
+                    None => (b, n),
+                })
                 .collect();
-            f(&mut fs);
-            product(&fs)
+            changed |= f(&mut fs);
+            changed.then(|| product(&fs))
         }
-        _ => a.to_owned(),
+        _ => None,
     }
 }
 
-/// Every product of `a` (and lone power), as factors.
-fn visit_products(a: AtomView, f: &mut dyn FnMut(&Factors)) {
+/// `a` rewritten by [`map_products`] in place.
+fn rewrite_products(a: &mut Atom, f: &mut Rewrite) {
+    if let Some(m) = map_products(a.as_view(), f) {
+        *a = m;
+    }
+}
+
+/// Every product of `a` (and lone power), as factors (views into `a`).
+fn visit_products<'a>(a: AtomView<'a>, f: &mut dyn FnMut(&[FactorView<'a>])) {
     match a {
         AtomView::Add(s) => s.iter().for_each(|t| visit_products(t, f)),
         AtomView::Pow(_) if root_of(a).is_some() => {
@@ -124,9 +166,9 @@ fn visit_products(a: AtomView, f: &mut dyn FnMut(&Factors)) {
             }
         }
         AtomView::Mul(_) | AtomView::Pow(_) => {
-            let fs = factors(a);
+            let fs = factor_views(a);
             for (b, _) in &fs {
-                visit_products(b.as_view(), f);
+                visit_products(*b, f);
             }
             f(&fs);
         }
@@ -213,12 +255,12 @@ impl Program {
             .chain(self.outputs.iter())
     }
 
-    fn rewrite(&mut self, f: &mut dyn FnMut(&mut Factors)) {
+    fn rewrite(&mut self, f: &mut Rewrite) {
         for s in &mut self.statements {
-            s.value = map_products(s.value.as_view(), f);
+            rewrite_products(&mut s.value, f);
         }
         for o in &mut self.outputs {
-            *o = map_products(o.as_view(), f);
+            rewrite_products(o, f);
         }
     }
 
@@ -329,11 +371,11 @@ impl Program {
         for e in self.expressions() {
             visit_products(e.as_view(), &mut |fs| {
                 for (b, n) in fs {
-                    if *n < 0 && !is_number(b) {
-                        if var(b).is_none() {
+                    if *n < 0 && !matches!(b, AtomView::Num(_)) {
+                        if !matches!(b, AtomView::Var(_)) {
                             bad = Some(b.to_string());
-                        } else if !bases.contains(b) {
-                            bases.push(b.clone());
+                        } else if !bases.iter().any(|x| x.as_view() == *b) {
+                            bases.push(b.to_owned());
                         }
                     }
                 }
@@ -362,11 +404,11 @@ impl Program {
             };
             for (i, s) in self.statements.iter_mut().enumerate() {
                 if i != own {
-                    s.value = map_products(s.value.as_view(), &mut |fs| invert(fs, &b, &inv));
+                    rewrite_products(&mut s.value, &mut |fs| invert(fs, &b, &inv));
                 }
             }
             for o in &mut self.outputs {
-                *o = map_products(o.as_view(), &mut |fs| invert(fs, &b, &inv));
+                rewrite_products(o, &mut |fs| invert(fs, &b, &inv));
             }
         }
         Ok(())
@@ -394,7 +436,8 @@ impl Program {
             let mut used_with_d = false;
             for e in self.expressions() {
                 visit_products(e.as_view(), &mut |fs| {
-                    used_with_d |= has(fs, &q) && has(fs, &d);
+                    let has = |x: &Atom| fs.iter().any(|(b, n)| *b == x.as_view() && *n >= 1);
+                    used_with_d |= has(&q) && has(&d);
                 });
             }
             if !used_with_d {
@@ -409,11 +452,14 @@ impl Program {
             let qi = self.position(s.symbol).expect("still there");
             self.statements[qi].value = &num * &inv;
             self.rewrite(&mut |fs| {
+                let mut changed = false;
                 while has(fs, &q) && has(fs, &d) {
                     take(fs, &q);
                     take(fs, &d);
                     fs.push((num.clone(), 1));
+                    changed = true;
                 }
+                changed
             });
             // The rewrite also reached q's own definition: restore it.
             let qi = self.position(s.symbol).expect("still there");
@@ -431,26 +477,27 @@ impl Program {
             let mut counts = PairCounts::new();
             for e in self.expressions() {
                 visit_products(e.as_view(), &mut |fs| {
-                    let mut present: Vec<&Atom> = fs
+                    let mut present: Vec<AtomView> = fs
                         .iter()
                         .filter(|(b, n)| {
-                            *n >= 1 && matches!(b.as_view(), AtomView::Var(_) | AtomView::Fun(_))
+                            *n >= 1 && matches!(b, AtomView::Var(_) | AtomView::Fun(_))
                         })
-                        .map(|(b, _)| b)
+                        .map(|(b, _)| *b)
                         .collect();
                     present.sort();
                     present.dedup();
                     for i in 0..present.len() {
                         for j in i + 1..present.len() {
-                            *counts
-                                .entry((present[i].clone(), present[j].clone()))
-                                .or_insert(0) += 1;
+                            *counts.entry((present[i], present[j])).or_insert(0) += 1;
                         }
                     }
                 });
             }
-            let mut ranked: Vec<((Atom, Atom), usize)> =
-                counts.into_iter().filter(|(_, n)| *n >= 2).collect();
+            let mut ranked: Vec<((Atom, Atom), usize)> = counts
+                .into_iter()
+                .filter(|(_, n)| *n >= 2)
+                .map(|((a, b), n)| ((a.to_owned(), b.to_owned()), n))
+                .collect();
             if ranked.is_empty() {
                 return;
             }
@@ -485,21 +532,24 @@ impl Program {
             let temporaries: HashSet<Symbol> =
                 round.iter().filter_map(|(_, _, t)| var(t)).collect();
             let mut pair = |fs: &mut Factors| {
+                let mut changed = false;
                 for (a, b, t) in &round {
                     while has(fs, a) && has(fs, b) {
                         take(fs, a);
                         take(fs, b);
                         fs.push((t.clone(), 1));
+                        changed = true;
                     }
                 }
+                changed
             };
             for s in self.statements.iter_mut() {
                 if !temporaries.contains(&s.symbol) {
-                    s.value = map_products(s.value.as_view(), &mut pair);
+                    rewrite_products(&mut s.value, &mut pair);
                 }
             }
             for o in &mut self.outputs {
-                *o = map_products(o.as_view(), &mut pair);
+                rewrite_products(o, &mut pair);
             }
         }
     }
@@ -588,18 +638,27 @@ impl Program {
     }
 
     /// The outputs with every statement substituted: over the parameters
-    /// and sin λ, cos λ alone.
+    /// and sin λ, cos λ alone. Each statement is inlined once, in order,
+    /// over the inlined values of those before it.
     pub fn inlined(&self) -> Vec<Atom> {
-        let mut out = self.outputs.clone();
-        for s in self.statements.iter().rev() {
-            let x = Atom::var(s.symbol);
-            for o in &mut out {
-                if o.contains_symbol(s.symbol) {
-                    *o = o.replace(x.clone()).with(s.value.clone());
+        let mut values: std::collections::HashMap<Symbol, Atom> = std::collections::HashMap::new();
+        let substitute = |e: &Atom, values: &std::collections::HashMap<Symbol, Atom>| {
+            e.replace_map(|a, _, out| {
+                if let AtomView::Var(v) = a
+                    && let Some(value) = values.get(&v.get_symbol())
+                {
+                    **out = value.clone();
                 }
-            }
+            })
+        };
+        for s in &self.statements {
+            let value = substitute(&s.value, &values);
+            values.insert(s.symbol, value);
         }
-        out
+        self.outputs
+            .iter()
+            .map(|o| substitute(o, &values))
+            .collect()
     }
 
     /// The operations of every statement and output.
@@ -623,12 +682,15 @@ fn take(fs: &mut Factors, x: &Atom) {
     fs.retain(|(_, n)| *n != 0);
 }
 
-fn invert(fs: &mut Factors, base: &Atom, inv: &Atom) {
+fn invert(fs: &mut Factors, base: &Atom, inv: &Atom) -> bool {
+    let mut changed = false;
     for f in fs.iter_mut() {
         if f.0 == *base && f.1 < 0 {
             *f = (inv.clone(), -f.1);
+            changed = true;
         }
     }
+    changed
 }
 
 /// Whether a number prints with a minus sign.

@@ -193,9 +193,23 @@ fn the_identity_test_knows_trigonometry_and_nothing_more() {
             same("sin(lambda)", "cos(lambda)"),
             same("sin(lambda)^2", "1 + cos(lambda)^2"),
             same("m_T", "m_R + m_B + m_H"),
+            // The unit circle over a denominator, in higher powers, and a
+            // near miss.
+            same("sin(lambda)^2*m_R/w", "m_R/w - cos(lambda)^2*m_R/w"),
+            same("cos(lambda)^4", "1 - 2*sin(lambda)^2 + sin(lambda)^4"),
+            same(
+                "sin(lambda)^3/(r_R + r_F)",
+                "sin(lambda)*(1 - cos(lambda)^2)/(r_F + r_R)",
+            ),
+            same("cos(lambda)^4", "1 - sin(lambda)^2"),
         ]
     });
-    assert_eq!(verdicts, [true, true, true, false, false, false]);
+    assert_eq!(
+        verdicts,
+        [
+            true, true, true, false, false, false, true, true, true, false
+        ]
+    );
 }
 
 #[test]

@@ -2,7 +2,9 @@
 //! parsed ([`definitions`]), and any expression written out in the
 //! parameters alone ([`in_parameters`]).
 
-use symbolica::atom::{Atom, AtomCore, Symbol};
+use std::collections::HashMap;
+
+use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 
 use crate::model::intermediates::{INTERMEDIATES, Intermediate};
 use crate::model::symbols::{expr, symbols};
@@ -27,16 +29,26 @@ fn named(q: &Intermediate, e: impl std::fmt::Display) -> String {
 }
 
 /// Replaces every intermediate quantity in `e` by its definition,
-/// recursively, leaving an expression of the parameters only.
+/// recursively, leaving an expression of the parameters only. Each
+/// definition is written in the parameters once, in order (later
+/// quantities depend on earlier ones only), and `e` is then rewritten in
+/// one pass.
 pub fn in_parameters(e: &Atom, defs: &[(Symbol, Atom)]) -> Atom {
-    let mut out = e.clone();
-    // Later quantities depend on earlier ones only: substitute from the last.
-    for (sym, def) in defs.iter().rev() {
-        if out.contains_symbol(*sym) {
-            out = out.replace(Atom::var(*sym)).with(def.clone());
-        }
+    let mut values: HashMap<Symbol, Atom> = HashMap::with_capacity(defs.len());
+    let substitute = |e: &Atom, values: &HashMap<Symbol, Atom>| {
+        e.replace_map(|a, _, out| {
+            if let AtomView::Var(v) = a
+                && let Some(value) = values.get(&v.get_symbol())
+            {
+                **out = value.clone();
+            }
+        })
+    };
+    for (sym, def) in defs {
+        let value = substitute(def, &values);
+        values.insert(*sym, value);
     }
-    out
+    substitute(e, &values)
 }
 
 #[cfg(test)]

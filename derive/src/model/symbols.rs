@@ -133,7 +133,6 @@ pub fn symbols() -> &'static Symbols {
                 t_theta_r: named("T_thetaR"),
                 sin_spin: named("sin_theta"),
                 cos_spin: named("cos_theta"),
-                tan_half_lambda: named("tan_half_lambda"),
             },
             nonlinear: NonlinearSymbols {
                 sin_phi: named("sin_phi"),
@@ -214,9 +213,6 @@ pub struct BodySymbols {
     /// sin and cos of a wheel's spin angle, to show that it drops out.
     pub sin_spin: Symbol,
     pub cos_spin: Symbol,
-    /// t = tan(λ/2), for exact identity tests: sin λ = 2t/(1+t²),
-    /// cos λ = (1−t²)/(1+t²) make every expression rational.
-    pub tan_half_lambda: Symbol,
 }
 
 /// The symbols only the nonlinear equations ([`crate::nonlinear`]) use:

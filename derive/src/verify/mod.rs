@@ -4,20 +4,23 @@
 //! ([`crate::closed_forms::derive`]) are run, Appendix A is read from its transcription
 //! ([`appendix_a`]), and every pair that should be identical is
 //! compared exactly: the difference, with each intermediate quantity
-//! replaced by its definition and sin λ, cos λ by their rational forms in
-//! t = tan(λ/2), is brought over a common denominator and must be 0. That
-//! test is complete: a rational function is zero exactly when its
-//! numerator is, and the substitution turns sin² + cos² = 1 into an
-//! algebraic identity.
+//! replaced by its definition and sin λ, cos λ by two symbols s, c, is
+//! brought over a common denominator; its numerator, a polynomial,
+//! reduced modulo s² + c² = 1 (every c² by 1 − s²), must be 0. That test
+//! is complete: a rational function is zero exactly when its numerator
+//! is, and the reduced numerator A(s) + c B(s) vanishes on the unit
+//! circle exactly when A and B are zero polynomials (each s in (−1, 1)
+//! comes with both c and −c).
 
 pub mod appendix_a;
 
 use std::time::Instant;
 
-use symbolica::atom::{Atom, AtomCore, Symbol};
+use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 use symbolica::id::Replacement;
 
 use crate::appendix_b::{balances, constraints};
+use crate::bodies::series::reduce_unit_circle;
 use crate::bodies::{self, FirstPrinciples};
 use crate::canonical::MATRICES;
 use crate::closed_forms::Derivation;
@@ -29,21 +32,43 @@ use crate::model::symbols::{self, expr};
 /// Whether `a − b` is identically zero, once every intermediate quantity
 /// is written in the parameters.
 pub fn identical(a: &Atom, b: &Atom, definitions: &[(Symbol, Atom)]) -> Result<bool, String> {
-    let t = Atom::var(bodies::symbols().tan_half_lambda);
-    let one_plus = Atom::num(1) + t.pow(Atom::num(2));
-    let rational = [
-        (expr("sin(lambda)")?, Atom::num(2) * &t / &one_plus),
-        (
-            expr("cos(lambda)")?,
-            (Atom::num(1) - t.pow(Atom::num(2))) / &one_plus,
-        ),
+    let syms = bodies::symbols();
+    let (sin, cos) = (syms.sin_lambda, syms.cos_lambda);
+    let trig = [
+        (expr("sin(lambda)")?, Atom::var(sin)),
+        (expr("cos(lambda)")?, Atom::var(cos)),
     ];
-    let replacements: Vec<Replacement> = rational
+    let replacements: Vec<Replacement> = trig
         .iter()
         .map(|(from, to)| Replacement::new(from.to_pattern(), to.to_pattern()))
         .collect();
     let difference = in_parameters(&(a - b), definitions).replace_multiple(&replacements);
-    Ok(difference.together().expand().is_zero())
+    let difference = difference.together();
+    if difference.is_zero() {
+        return Ok(true);
+    }
+    let numerator = numerator(&difference).expand();
+    Ok(reduce_unit_circle(&numerator, sin, cos).is_zero())
+}
+
+/// The numerator of a quotient as `together()` writes it: the factors
+/// that are not a power with a negative exponent.
+fn numerator(quotient: &Atom) -> Atom {
+    let denominator = |f: AtomView| match f {
+        AtomView::Pow(p) => {
+            let (_, exp) = p.get_base_exp();
+            matches!(exp, AtomView::Num(_)) && exp.to_string().starts_with('-')
+        }
+        _ => false,
+    };
+    match quotient.as_view() {
+        AtomView::Mul(m) => m
+            .iter()
+            .filter(|f| !denominator(*f))
+            .fold(Atom::num(1), |acc, f| acc * f.to_owned()),
+        v if denominator(v) => Atom::num(1),
+        _ => quotient.clone(),
+    }
 }
 
 /// One comparison and its outcome.
@@ -573,67 +598,54 @@ pub fn nonlinear_checks(
 }
 
 /// The emitted gradients, each derivative inlined, against the derivative
-/// of Appendix A's form in the parameters. The slowest proofs (about 1100
-/// identities, 13 s of the dev build), so [`compare`] leaves them to
-/// [`run`].
+/// of the program they differentiate, inlined: `canonical()` and
+/// `characteristic()`, which [`compare`] proves equal to Appendix A
+/// (equal rational functions have equal derivatives, so together the two
+/// proofs give ∂/∂p of Appendix A). About 1100 identities, 306 of them
+/// not 0 = 0; [`compare`] leaves them to [`run`].
 pub fn gradients(paper: &Derivation, programs: &Programs) -> Result<Vec<Check>, String> {
     let same = |a: &Atom, b: &Atom| identical(a, b, &paper.definitions);
-    let transcribed_entries = transcribed_entries()?;
-    let ch = &paper.characteristic;
-    let mut entries = Vec::new();
-    let (canonical_gradient, characteristic_gradient) = (
-        &programs.canonical_gradient,
-        &programs.characteristic_gradient,
-    );
     let parameters = &symbols::symbols().parameters;
-    let derivatives =
-        |program: &crate::program::Program, forms: &[Atom]| -> Result<(usize, usize), String> {
-            let emitted = program.inlined();
-            let in_p: Vec<Atom> = forms
-                .iter()
-                .map(|f| in_parameters(f, &paper.definitions))
-                .collect();
-            let (mut agree, mut nonzero) = (0, 0);
-            for (j, p) in parameters.iter().enumerate() {
-                for (k, f) in in_p.iter().enumerate() {
-                    let code = &emitted[j * forms.len() + k];
-                    nonzero += usize::from(!code.is_zero());
-                    agree += usize::from(same(code, &f.derivative(*p))?);
-                }
+    let check = |name: &str,
+                 of: &str,
+                 gradient: &crate::program::Program,
+                 program: &crate::program::Program|
+     -> Result<Check, String> {
+        let emitted = gradient.inlined();
+        let forms = program.inlined();
+        let (mut agree, mut nonzero) = (0, 0);
+        for (j, p) in parameters.iter().enumerate() {
+            for (k, f) in forms.iter().enumerate() {
+                let code = &emitted[j * forms.len() + k];
+                nonzero += usize::from(!code.is_zero());
+                let d = f.derivative(*p);
+                // Two zeros (most pairs) need no proof.
+                agree += usize::from((code.is_zero() && d.is_zero()) || same(code, &d)?);
             }
-            Ok((agree, nonzero))
-        };
-    let check = |name: &str, of: &str, program, forms: &[Atom]| -> Result<Check, String> {
-        let (agree, nonzero) = derivatives(program, forms)?;
+        }
         let all = forms.len() * parameters.len();
         Ok(Check {
             name: name.into(),
             pairs: vec![(
-                format!("∂/∂p of the program = ∂/∂p of {of} ({nonzero} of {all} not 0)"),
-                agree == all,
+                format!("∂/∂p of the program = ∂/∂p of {of}, inlined ({nonzero} of {all} not 0)"),
+                agree == all && emitted.len() == all,
             )],
         })
     };
-    let forms: Vec<Atom> = transcribed_entries.iter().flatten().cloned().collect();
-    entries.push(check(
-        "canonical_gradient() code",
-        A,
-        canonical_gradient,
-        &forms,
-    )?);
-    let forms: Vec<Atom> = ch
-        .coefficients
-        .iter()
-        .flatten()
-        .map(|a| substitute_entries(a, &transcribed_entries))
-        .collect();
-    entries.push(check(
-        "characteristic_gradient() code",
-        &format!("the a_kj of {A}"),
-        characteristic_gradient,
-        &forms,
-    )?);
-    Ok(entries)
+    Ok(vec![
+        check(
+            "canonical_gradient() code",
+            "canonical()",
+            &programs.canonical_gradient,
+            &programs.canonical,
+        )?,
+        check(
+            "characteristic_gradient() code",
+            "characteristic()",
+            &programs.characteristic_gradient,
+            &programs.characteristic,
+        )?,
+    ])
 }
 
 /// The determinant of a 4 × 4 matrix of expressions (Laplace expansion
