@@ -3488,8 +3488,8 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double i_h_11 = p->i_hyy * whipple_sq(rh_12) + rh_11 * i_hxx_rh_11 + rh_13 * i_hzz_rh_13 + 2.0 * rh_13 * i_hxz_rh_11;
         const double i_h_12 = rh_12 * i_hyy_rh_22 + rh_13 * i_hxz_rh_21 + rh_21 * i_hxx_rh_11 + rh_23 * i_hzz_rh_13 + rh_23 * i_hxz_rh_11;
         const double i_h_13 = p->i_hyy * rh_12_rh_32 + rh_13 * i_hxz_rh_31 + rh_31 * i_hxx_rh_11 + rh_33 * i_hzz_rh_13 + rh_33 * i_hxz_rh_11;
-        const double i_h_22 = p->i_hxx * whipple_sq(rh_21) + rh_22 * i_hyy_rh_22 + rh_23 * i_hzz_rh_23 + 2.0 * rh_23 * i_hxz_rh_21;
-        const double i_h_23 = rh_21 * i_hxx_rh_31 + rh_23 * i_hxz_rh_31 + rh_32 * i_hyy_rh_22 + rh_33 * i_hzz_rh_23 + rh_33 * i_hxz_rh_21;
+        const double i_h_22 = p->i_hxx * whipple_sq(rh_21) + rh_22 * i_hyy_rh_22 + 2.0 * rh_23 * i_hxz_rh_21 + rh_23 * i_hzz_rh_23;
+        const double i_h_23 = rh_21 * i_hxx_rh_31 + rh_23 * i_hxz_rh_31 + rh_32 * i_hyy_rh_22 + rh_33 * i_hxz_rh_21 + rh_33 * i_hzz_rh_23;
         const double i_h_33 = p->i_hyy * whipple_sq(rh_32) + p->i_hzz * whipple_sq(rh_33) + rh_31 * i_hxx_rh_31 + 2.0 * rh_33 * i_hxz_rh_31;
         const double i_f_11 = p->i_fxx + p->i_fyy * whipple_sq(rh_12) - rh_12 * i_fxx_rh_12;
         const double i_f_12 = rh_12 * i_fyy_rh_22 - rh_22 * i_fxx_rh_12;
@@ -3569,7 +3569,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double m_f_vif_delta_x = p->m_f * vif_delta_x;
         const double vif_delta_y = f_x * yaw_delta + vf_theta_b_y * pitch_delta + vf_delta_y;
         const double m_f_vif_delta_y = p->m_f * vif_delta_y;
-        const double vif_delta_z = vf_delta_z + vf_theta_b_z * pitch_delta;
+        const double vif_delta_z = vf_theta_b_z * pitch_delta + vf_delta_z;
         const double m_f_vif_delta_z = p->m_f * vif_delta_z;
         const double vif_theta_r_x = vr_theta_r_x + vf_psi_x * yaw_theta_r;
         const double m_f_vif_theta_r_x = p->m_f * vif_theta_r_x;
@@ -3751,7 +3751,7 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
         const double dt_vq_known_phi_y = vq_theta_b_y * dt_pitch_phi + pitch_phi * dt_vq_theta_b_y + dt_vq_phi_y;
         const double dt_yaw_phi = dt_vq_theta_f_x * vq_known_phi_y_over_det + dt_vq_known_phi_y * vq_theta_f_x_over_det + vq_theta_f_y_vq_known_phi_x * dt_det_over_det_over_det - dt_vq_theta_f_y * vq_known_phi_x_over_det - dt_vq_known_phi_x * vq_theta_f_y_over_det - dt_det_over_det_over_det * vq_theta_f_x_vq_known_phi_y;
         const double dt_spin_phi = dt_vq_known_phi_x * vq_psi_y_over_det + vq_psi_x_vq_known_phi_y * dt_det_over_det_over_det + dt_vq_psi_y * vq_known_phi_x_over_det - dt_vq_known_phi_y * vq_psi_x_over_det - dt_det_over_det_over_det * vq_psi_y_vq_known_phi_x - dt_vq_psi_x * vq_known_phi_y_over_det;
-        const double dt_vq_known_delta_x = dt_vq_delta_x + vq_theta_b_x * dt_pitch_delta + pitch_delta * dt_vq_theta_b_x;
+        const double dt_vq_known_delta_x = vq_theta_b_x * dt_pitch_delta + pitch_delta * dt_vq_theta_b_x + dt_vq_delta_x;
         const double dt_vq_known_delta_y = dt_vq_delta_y + vq_theta_b_y * dt_pitch_delta + pitch_delta * dt_vq_theta_b_y;
         const double dt_yaw_delta = dt_vq_theta_f_x * vq_known_delta_y_over_det + vq_theta_f_y * vq_known_delta_x_dt_det_over_det_over_det + dt_vq_known_delta_y * vq_theta_f_x_over_det - dt_vq_theta_f_y * vq_known_delta_x_over_det - dt_vq_known_delta_x * vq_theta_f_y_over_det - vq_theta_f_x_vq_known_delta_y * dt_det_over_det_over_det;
         const double dt_spin_delta = dt_vq_known_delta_x * vq_psi_y_over_det + dt_det_over_det_over_det * vq_psi_x_vq_known_delta_y + dt_vq_psi_y * vq_known_delta_x_over_det - vq_psi_y * vq_known_delta_x_dt_det_over_det_over_det - dt_vq_known_delta_y * vq_psi_x_over_det - dt_vq_psi_x * vq_known_delta_y_over_det;
@@ -4256,7 +4256,7 @@ double whipple_energy(const whipple_parameters *p, const double state[11])
         const double vif_phi_z = vf_phi_z + vf_theta_b_z * pitch_phi;
         const double vif_delta_x = vf_psi_x * yaw_delta + vf_theta_b_x * pitch_delta + vf_delta_x;
         const double vif_delta_y = f_x * yaw_delta + vf_theta_b_y * pitch_delta + vf_delta_y;
-        const double vif_delta_z = vf_delta_z + vf_theta_b_z * pitch_delta;
+        const double vif_delta_z = vf_theta_b_z * pitch_delta + vf_delta_z;
         const double vif_theta_r_x = vr_theta_r_x + vf_psi_x * yaw_theta_r;
         const double vif_theta_r_y = f_x * yaw_theta_r;
         const double wif_phi_x = 1.0 + rh_12 * spin_phi;

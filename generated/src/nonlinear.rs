@@ -613,13 +613,13 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         + rh_33 * i_hxz_rh_11;
     let i_h_22 = p.i_hxx * rh_21.powi(2)
         + rh_22 * i_hyy_rh_22
-        + rh_23 * i_hzz_rh_23
-        + 2.0 * rh_23 * i_hxz_rh_21;
+        + 2.0 * rh_23 * i_hxz_rh_21
+        + rh_23 * i_hzz_rh_23;
     let i_h_23 = rh_21 * i_hxx_rh_31
         + rh_23 * i_hxz_rh_31
         + rh_32 * i_hyy_rh_22
-        + rh_33 * i_hzz_rh_23
-        + rh_33 * i_hxz_rh_21;
+        + rh_33 * i_hxz_rh_21
+        + rh_33 * i_hzz_rh_23;
     let i_h_33 = p.i_hyy * rh_32.powi(2)
         + p.i_hzz * rh_33.powi(2)
         + rh_31 * i_hxx_rh_31
@@ -702,7 +702,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
     let m_f_vif_delta_x = p.m_f * vif_delta_x;
     let vif_delta_y = f_x * yaw_delta + vf_theta_b_y * pitch_delta + vf_delta_y;
     let m_f_vif_delta_y = p.m_f * vif_delta_y;
-    let vif_delta_z = vf_delta_z + vf_theta_b_z * pitch_delta;
+    let vif_delta_z = vf_theta_b_z * pitch_delta + vf_delta_z;
     let m_f_vif_delta_z = p.m_f * vif_delta_z;
     let vif_theta_r_x = vr_theta_r_x + vf_psi_x * yaw_theta_r;
     let m_f_vif_theta_r_x = p.m_f * vif_theta_r_x;
@@ -1044,7 +1044,7 @@ pub fn dynamics(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) ->
         - dt_det_over_det_over_det * vq_psi_y_vq_known_phi_x
         - dt_vq_psi_x * vq_known_phi_y_over_det;
     let dt_vq_known_delta_x =
-        dt_vq_delta_x + vq_theta_b_x * dt_pitch_delta + pitch_delta * dt_vq_theta_b_x;
+        vq_theta_b_x * dt_pitch_delta + pitch_delta * dt_vq_theta_b_x + dt_vq_delta_x;
     let dt_vq_known_delta_y =
         dt_vq_delta_y + vq_theta_b_y * dt_pitch_delta + pitch_delta * dt_vq_theta_b_y;
     let dt_yaw_delta = dt_vq_theta_f_x * vq_known_delta_y_over_det
@@ -1853,7 +1853,7 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
     let vif_phi_z = vf_phi_z + vf_theta_b_z * pitch_phi;
     let vif_delta_x = vf_psi_x * yaw_delta + vf_theta_b_x * pitch_delta + vf_delta_x;
     let vif_delta_y = f_x * yaw_delta + vf_theta_b_y * pitch_delta + vf_delta_y;
-    let vif_delta_z = vf_delta_z + vf_theta_b_z * pitch_delta;
+    let vif_delta_z = vf_theta_b_z * pitch_delta + vf_delta_z;
     let vif_theta_r_x = vr_theta_r_x + vf_psi_x * yaw_theta_r;
     let vif_theta_r_y = f_x * yaw_theta_r;
     let wif_phi_x = 1.0 + rh_12 * spin_phi;
