@@ -1,332 +1,72 @@
 //! Speed of the generated code, each figure beside its anchor measured in
 //! the same run (this machine is shared: absolute times drift, ratios
-//! hold). Run: `cargo bench -p whipple-bench --bench perf`.
+//! hold). Run: `cargo bench -p whipple-bench --bench perf`, or name the
+//! sections to run: `cargo bench -p whipple-bench --bench perf -- canonical
+//! nonlinear` (the sections: canonical, c, analysis, sensitivity, control,
+//! nonlinear, study, atlas).
 
 use std::hint::black_box;
 use std::time::Instant;
 
-use nalgebra::{Matrix2, Matrix4};
 use rayon::prelude::*;
 use whipple::generated::ParameterLanes;
 use whipple::generated::lanes::LANES;
 use whipple::{Bicycle, Input, Output, Parameters, closed_forms};
+use whipple_bench::anchors::{
+    bisection_speeds, direct_response, dopri5_figure_4, faddeev_leverrier, nalgebra_eigenvalues,
+    state_matrix,
+};
+use whipple_bench::timing::{human, interleaved, per_call, ratio_row, row};
 use whipple_tests::{RandomBicycles, Space, appendix_a, careful};
 
-/// Median nanoseconds per call of `f` over the pool of inputs.
-fn per_call<T>(inputs: &[T], mut f: impl FnMut(&T)) -> f64 {
-    let mut samples = Vec::new();
-    for _ in 0..3 {
-        for x in inputs {
-            f(black_box(x));
-        }
-    }
-    for _ in 0..11 {
-        let start = Instant::now();
-        let mut n = 0usize;
-        while start.elapsed().as_millis() < 40 {
-            for x in inputs {
-                f(black_box(x));
-            }
-            n += inputs.len();
-        }
-        samples.push(start.elapsed().as_nanos() as f64 / n as f64);
-    }
-    samples.sort_by(f64::total_cmp);
-    samples[samples.len() / 2]
-}
-
-/// Nanoseconds per item of each case, measured in interleaved rounds (each
-/// case for about 5 ms per round, 41 rounds): the median of the first
-/// case's times, and for every case the median of its ratio to the first
-/// in the same round, so that the machine's drift cancels.
-fn interleaved(items: usize, cases: &mut [&mut dyn FnMut()]) -> (f64, Vec<f64>) {
-    let time = |f: &mut dyn FnMut()| {
-        let start = Instant::now();
-        let mut n = 0usize;
-        while start.elapsed().as_micros() < 5000 {
-            f();
-            n += items;
-        }
-        start.elapsed().as_nanos() as f64 / n as f64
-    };
-    for f in cases.iter_mut() {
-        time(&mut **f);
-    }
-    let mut base = Vec::new();
-    let mut ratios = vec![Vec::new(); cases.len()];
-    for _ in 0..41 {
-        let b = time(&mut *cases[0]);
-        base.push(b);
-        for (k, f) in cases.iter_mut().enumerate() {
-            ratios[k].push(if k == 0 { 1.0 } else { time(&mut **f) / b });
-        }
-    }
-    let median = |mut v: Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    (median(base), ratios.into_iter().map(median).collect())
-}
-
-/// A row whose ratio is a median of same-round ratios (see [`interleaved`]).
-fn ratio_row(what: &str, ratio: f64, anchor_name: &str, anchor: f64, target: &str) {
-    println!(
-        "{what:34} {:>10}   {anchor_name:42} {:>10}   ratio {ratio:6.3}x   target {target}",
-        human(ratio * anchor),
-        human(anchor),
-    );
-}
-
-/// The C rows: bench/c/canonical.c, compiled with the system's C compiler
-/// at -O2 beside whipple.c and the careful anchor in C, run on `pool`.
-fn c_rows(pool: &[Parameters]) -> Result<(), String> {
-    let root = whipple_tests::workspace_root();
-    let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
-    let data = dir.path().join("bicycles.bin");
-    let bytes: Vec<u8> = pool
-        .iter()
-        .flat_map(|p| p.to_array())
-        .flat_map(f64::to_ne_bytes)
-        .collect();
-    std::fs::write(&data, bytes).map_err(|e| e.to_string())?;
-    let exe = dir.path().join("canonical");
-    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
-    let built = std::process::Command::new(&cc)
-        .args(["-std=c99", "-O2", "-I"])
-        .arg(root.join("generated/c"))
-        .arg(root.join("bench/c/canonical.c"))
-        .arg(root.join("bench/c/careful.c"))
-        .arg(root.join("generated/c/whipple.c"))
-        .args(["-lm", "-o"])
-        .arg(&exe)
-        .status()
-        .map_err(|e| format!("{cc}: {e}"))?;
-    if !built.success() {
-        return Err(format!("{cc} failed"));
-    }
-    let out = std::process::Command::new(&exe)
-        .arg(&data)
-        .output()
-        .map_err(|e| e.to_string())?;
-    if !out.status.success() {
-        return Err(String::from_utf8_lossy(&out.stderr).into_owned());
-    }
-    let v: Vec<f64> = String::from_utf8_lossy(&out.stdout)
-        .split_whitespace()
-        .map(|x| x.parse().map_err(|_| format!("bad output `{x}`")))
-        .collect::<Result<_, _>>()?;
-    let [
-        anchor,
-        scalar,
-        s_lo,
-        s_hi,
-        many,
-        m_lo,
-        m_hi,
-        chunks,
-        c_lo,
-        c_hi,
-        worst,
-    ] = v[..]
-    else {
-        return Err("bad output".into());
-    };
-    ratio_row(
-        "C whipple_canonical (-O2)",
-        scalar,
-        "careful Appendix A in C (-O2)",
-        anchor,
-        "≤ 0.9x",
-    );
-    println!(
-        "  quartiles of the ratio {s_lo:.3}–{s_hi:.3}; largest relative difference {worst:.1e}"
-    );
-    ratio_row(
-        "C whipple_canonical_many / bicycle",
-        many,
-        "careful Appendix A in C (-O2)",
-        anchor,
-        "—",
-    );
-    println!("  quartiles {m_lo:.3}–{m_hi:.3}");
-    ratio_row(
-        "C whipple_canonical_chunks / bicycle",
-        chunks,
-        "careful Appendix A in C (-O2)",
-        anchor,
-        "—",
-    );
-    println!(
-        "  quartiles {c_lo:.3}–{c_hi:.3}; both batch paths equal whipple_canonical bit for bit (checked)"
-    );
-    Ok(())
-}
-
-fn row(what: &str, ours: f64, anchor_name: &str, anchor: f64, target: &str) {
-    println!(
-        "{what:34} {:>10}   {anchor_name:42} {:>10}   ratio {:6.3}x   target {target}",
-        human(ours),
-        human(anchor),
-        ours / anchor
-    );
-}
-
-fn human(ns: f64) -> String {
-    if ns < 1e3 {
-        format!("{ns:.1} ns")
-    } else if ns < 1e6 {
-        format!("{:.2} µs", ns / 1e3)
-    } else if ns < 1e9 {
-        format!("{:.2} ms", ns / 1e6)
-    } else {
-        format!("{:.2} s", ns / 1e9)
-    }
-}
-
-/// The 4×4 state matrix of (5.3) at speed v.
-fn state_matrix(p: &Parameters, v: f64) -> Matrix4<f64> {
-    let k = p.canonical();
-    let m_inv = k.m.try_inverse().expect("M is positive definite");
-    let stiffness = -m_inv * (k.k0 * p.g + k.k2 * (v * v));
-    let damping = -m_inv * (k.c1 * v);
-    let mut a = Matrix4::zeros();
-    a.fixed_view_mut::<2, 2>(0, 2)
-        .copy_from(&Matrix2::identity());
-    a.fixed_view_mut::<2, 2>(2, 0).copy_from(&stiffness);
-    a.fixed_view_mut::<2, 2>(2, 2).copy_from(&damping);
-    a
-}
-
-/// nalgebra's general eigen-solver (real Schur form) on the state matrix.
-fn nalgebra_eigenvalues(p: &Parameters, v: f64) -> [nalgebra::Complex<f64>; 4] {
-    let schur = nalgebra::linalg::Schur::try_new(state_matrix(p, v), 1e-15, 10_000)
-        .expect("Schur converges");
-    let z = schur.complex_eigenvalues();
-    [z[0], z[1], z[2], z[3]]
-}
-
-/// What a user without closed forms would do: bisect on the eigenvalues.
-fn bisection_speeds(p: &Parameters) -> (f64, f64) {
-    let bisect = |mut lo: f64, mut hi: f64, f: &dyn Fn(f64) -> f64| {
-        let below = f(lo) < 0.0;
-        while hi - lo > 1e-12 {
-            let mid = 0.5 * (lo + hi);
-            if (f(mid) < 0.0) == below {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
-        0.5 * (lo + hi)
-    };
-    // Weave: the real part of the complex pair; capsize: the real root nearest zero.
-    let weave = |v: f64| {
-        nalgebra_eigenvalues(p, v)
-            .iter()
-            .filter(|z| z.im.abs() > 1e-9)
-            .map(|z| z.re)
-            .fold(f64::NEG_INFINITY, f64::max)
-    };
-    let capsize = |v: f64| {
-        nalgebra_eigenvalues(p, v)
-            .iter()
-            .filter(|z| z.im.abs() <= 1e-9)
-            .map(|z| z.re)
-            .min_by(|a, b| a.abs().total_cmp(&b.abs()))
-            .unwrap_or(f64::NAN)
-    };
-    (bisect(1.0, 10.0, &weave), bisect(4.5, 10.0, &capsize))
-}
-
-/// ss→tf as a user without closed forms would: Faddeev–LeVerrier on the
-/// state matrix for det(sI − A) and adj(sI − A), times B (here the steer
-/// column), the lean row.
-fn faddeev_leverrier(p: &Parameters, v: f64) -> ([f64; 5], [f64; 4]) {
-    let a = state_matrix(p, v);
-    let m_inv = p
-        .canonical()
-        .m
-        .try_inverse()
-        .expect("M is positive definite");
-    let mut b = nalgebra::Vector4::zeros();
-    b[2] = m_inv[(0, 1)];
-    b[3] = m_inv[(1, 1)];
-    let mut c = [0.0; 5];
-    c[4] = 1.0;
-    let mut n = Matrix4::<f64>::identity();
-    let mut numerator = [0.0; 4];
-    numerator[3] = (n * b)[0];
-    for k in 1..=4 {
-        let an = a * n;
-        let ck = -an.trace() / k as f64;
-        c[4 - k] = ck;
-        n = an + Matrix4::identity() * ck;
-        if k < 4 {
-            numerator[3 - k] = (n * b)[0];
-        }
-    }
-    (c, numerator)
-}
-
-/// The frequency response by a complex 2 × 2 inverse of P(iω) at each ω.
-fn direct_response(p: &Parameters, v: f64, omegas: &[f64]) -> Vec<(f64, f64)> {
-    use nalgebra::Complex;
-    let k = p.canonical();
-    let c = |m: Matrix2<f64>, f: f64| m.map(|x| Complex::new(x * f, 0.0));
-    omegas
-        .iter()
-        .map(|&w| {
-            let s = Complex::new(0.0, w);
-            let pm = c(k.m, 1.0) * (s * s) + c(k.c1, v) * s + c(k.k0, p.g) + c(k.k2, v * v);
-            let g = pm.try_inverse().expect("regular")[(0, 1)];
-            (20.0 * g.norm().log10(), g.arg().to_degrees())
-        })
-        .collect()
-}
-
-/// Figure 4's run by ode_solvers' Dopri5 at the tolerances of `options`,
-/// sampled like [`Bicycle::simulate`]: the right-hand sides it needed.
-fn dopri5_figure_4(
-    p: &Parameters,
-    start: &[f64; 11],
-    options: &whipple::nonlinear::Options,
-) -> u32 {
-    use ode_solvers::{Dopri5, SVector, System};
-    struct Rhs<'a>(&'a Parameters);
-    impl System<f64, SVector<f64, 11>> for Rhs<'_> {
-        fn system(&self, _t: f64, y: &SVector<f64, 11>, dy: &mut SVector<f64, 11>) {
-            let s: [f64; 11] = (*y).into();
-            dy.copy_from_slice(&whipple::generated::nonlinear::state_rate(
-                self.0, &s, &[0.0; 3],
-            ));
-        }
-    }
-    let mut solver = Dopri5::new(
-        Rhs(p),
-        0.0,
-        5.0 + options.step,
-        options.step,
-        SVector::from(*start),
-        options.relative_tolerance,
-        options.absolute_tolerance,
-    );
-    let stats = solver.integrate().expect("Dopri5 runs");
-    black_box(solver.y_out().len());
-    stats.num_eval
-}
+/// The sections, in the order they run, and what each measures.
+const SECTIONS: [(&str, fn(&[Parameters])); 8] = [
+    ("canonical", canonical),
+    ("c", c),
+    ("analysis", analysis),
+    ("sensitivity", sensitivity),
+    ("control", control),
+    ("nonlinear", nonlinear),
+    ("study", study),
+    ("atlas", atlas_rows),
+];
 
 fn main() {
+    // cargo passes `--bench`; every other argument names a section.
+    let chosen: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with("--"))
+        .collect();
+    if let Some(unknown) = chosen
+        .iter()
+        .find(|a| !SECTIONS.iter().any(|(name, _)| name == a))
+    {
+        let names: Vec<&str> = SECTIONS.iter().map(|(name, _)| *name).collect();
+        eprintln!(
+            "unknown section `{unknown}`; the sections are {}",
+            names.join(", ")
+        );
+        std::process::exit(2);
+    }
     let pool: Vec<Parameters> = RandomBicycles::new(Space::Typical, 1).take(1024).collect();
     println!(
         "whipple benchmarks: {} cores, pool of {} typical bicycles\n",
         rayon::current_num_threads(),
         pool.len()
     );
+    for (name, section) in SECTIONS {
+        if chosen.is_empty() || chosen.iter().any(|c| c == name) {
+            section(&pool);
+        }
+    }
+}
 
+/// canonical() and the batch paths, and characteristic_chunks.
+fn canonical(pool: &[Parameters]) {
     // canonical(): against the careful anchor (the target) and the naive
     // transcription; the batch paths against the scalar one.
     let n = pool.len();
-    let lanes = ParameterLanes::chunks(&pool);
+    let lanes = ParameterLanes::chunks(pool);
     let mut chunk_out = Vec::new();
     closed_forms::canonical_chunks_into(&lanes, &mut chunk_out);
     let bit_for_bit = pool.iter().enumerate().all(|(b, p)| {
@@ -341,17 +81,17 @@ fn main() {
         n,
         &mut [
             &mut || {
-                for p in &pool {
+                for p in pool {
                     black_box(careful::canonical::<f64>(black_box(p)));
                 }
             },
             &mut || {
-                for p in &pool {
+                for p in pool {
                     black_box(closed_forms::canonical(black_box(p)));
                 }
             },
             &mut || {
-                for p in &pool {
+                for p in pool {
                     black_box(appendix_a::canonical(black_box(p)));
                 }
             },
@@ -360,13 +100,37 @@ fn main() {
                 black_box(&chunk_out);
             },
             &mut || {
-                sink[0] = closed_forms::canonical_many(black_box(&pool))[n - 1];
+                sink[0] = closed_forms::canonical_many(black_box(pool))[n - 1];
+            },
+            &mut || {
+                for p in pool {
+                    black_box(black_box(p).canonical());
+                }
+            },
+            &mut || {
+                for p in pool {
+                    black_box(careful::canonical_with_reciprocals::<f64>(black_box(p)));
+                }
             },
         ],
     );
     black_box(sink);
     ratio_row(
-        "canonical() for one bicycle",
+        "Parameters::canonical() (Canonical)",
+        r[5] / r[6],
+        "careful Appendix A, reciprocals once",
+        r[6] * careful_ns,
+        "≤ 0.9x",
+    );
+    ratio_row(
+        "Parameters::canonical() (Canonical)",
+        r[5],
+        "careful hand-written Appendix A (honest)",
+        careful_ns,
+        "≤ 0.9x",
+    );
+    ratio_row(
+        "closed_forms::canonical() (arrays)",
         r[1],
         "careful hand-written Appendix A (honest)",
         careful_ns,
@@ -406,7 +170,7 @@ fn main() {
         n,
         &mut [
             &mut || {
-                for p in &pool {
+                for p in pool {
                     black_box(closed_forms::characteristic(black_box(p)));
                 }
             },
@@ -423,10 +187,17 @@ fn main() {
         scalar_ns,
         "≤ 0.333x (≥ 3x)",
     );
-    if let Err(e) = c_rows(&pool) {
+}
+
+/// The C rows (needs a C compiler).
+fn c(pool: &[Parameters]) {
+    if let Err(e) = c_rows(pool) {
         println!("C rows skipped: {e}");
     }
+}
 
+/// Eigenvalues and the critical speeds.
+fn analysis(pool: &[Parameters]) {
     let bicycles: Vec<Bicycle> = pool.iter().copied().map(Bicycle::from).collect();
     let ours = per_call(&bicycles, |b| {
         black_box(b.eigenvalues(5.0));
@@ -463,7 +234,11 @@ fn main() {
         (v_w - b.weave_speed().unwrap()).abs(),
         (v_c - b.capsize_speed().unwrap()).abs()
     );
+}
 
+/// The speed gradients and design.
+fn sensitivity(_pool: &[Parameters]) {
+    let benchmark = [Bicycle::benchmark()];
     // Sensitivity: both speed gradients exactly, against central finite
     // differences over the 26 parameters with the critical-speed code.
     let fd_gradients = |b: &Bicycle| {
@@ -541,7 +316,11 @@ fn main() {
         "≤ 50 ms",
     );
     println!("  stable width: ascent {best:.4} m/s, grid {grid_best:.4} m/s");
+}
 
+/// Transfer functions and the frequency response.
+fn control(pool: &[Parameters]) {
+    let bicycles: Vec<Bicycle> = pool.iter().copied().map(Bicycle::from).collect();
     // Control: one transfer function, and a 1000-point frequency response.
     let ours = per_call(&bicycles, |b| {
         black_box(b.transfer_function(Input::Steer, Output::Lean, 5.0));
@@ -573,7 +352,10 @@ fn main() {
         anchor,
         "≤ 50 µs",
     );
+}
 
+/// The nonlinear state rate and Figure 4's simulation.
+fn nonlinear(pool: &[Parameters]) {
     // The nonlinear equations: one state rate at random large-angle states,
     // beside the linear model's rate (its state matrix from canonical()
     // times the state), and Figure 4's 5 s simulation beside the same run
@@ -667,7 +449,10 @@ fn main() {
         "  right-hand sides: {evaluations} (DOP853), {dopri5_evaluations} (Dopri5); tolerances {:e} relative, {:e} absolute",
         options.relative_tolerance, options.absolute_tolerance
     );
+}
 
+/// The parameter study on every core.
+fn study(_pool: &[Parameters]) {
     println!(
         "\nparameter study: stable speed ranges below 10 m/s of N random bicycles, on every core"
     );
@@ -716,7 +501,10 @@ fn main() {
         "  time per bicycle from N = 1e3 to 1e6 varies by {:.2}x",
         hi / lo
     );
+}
 
+/// The design atlas, memory flat in N.
+fn atlas_rows(_pool: &[Parameters]) {
     println!(
         "\ndesign atlas: N random bicycles generated and studied in chunks of {ATLAS_CHUNK} on every core (memory flat in N)"
     );
@@ -741,6 +529,91 @@ fn main() {
         "  time per bicycle from N = 1e5 to 1e7 varies by {:.2}x",
         hi / lo
     );
+}
+
+/// The C rows: bench/c/canonical.c, compiled with the system's C compiler
+/// at -O2 beside whipple.c and the careful anchor in C, run on `pool`.
+fn c_rows(pool: &[Parameters]) -> Result<(), String> {
+    let root = whipple_tests::workspace_root();
+    let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
+    let data = dir.path().join("bicycles.bin");
+    let bytes: Vec<u8> = pool
+        .iter()
+        .flat_map(|p| p.to_array())
+        .flat_map(f64::to_ne_bytes)
+        .collect();
+    std::fs::write(&data, bytes).map_err(|e| e.to_string())?;
+    let exe = dir.path().join("canonical");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let built = std::process::Command::new(&cc)
+        .args(["-std=c99", "-O2", "-I"])
+        .arg(root.join("generated/c"))
+        .arg(root.join("bench/c/canonical.c"))
+        .arg(root.join("bench/c/careful.c"))
+        .arg(root.join("generated/c/whipple.c"))
+        .args(["-lm", "-o"])
+        .arg(&exe)
+        .status()
+        .map_err(|e| format!("{cc}: {e}"))?;
+    if !built.success() {
+        return Err(format!("{cc} failed"));
+    }
+    let out = std::process::Command::new(&exe)
+        .arg(&data)
+        .output()
+        .map_err(|e| e.to_string())?;
+    if !out.status.success() {
+        return Err(String::from_utf8_lossy(&out.stderr).into_owned());
+    }
+    let v: Vec<f64> = String::from_utf8_lossy(&out.stdout)
+        .split_whitespace()
+        .map(|x| x.parse().map_err(|_| format!("bad output `{x}`")))
+        .collect::<Result<_, _>>()?;
+    let [
+        anchor,
+        scalar,
+        s_lo,
+        s_hi,
+        many,
+        m_lo,
+        m_hi,
+        chunks,
+        c_lo,
+        c_hi,
+        worst,
+    ] = v[..]
+    else {
+        return Err("bad output".into());
+    };
+    ratio_row(
+        "C whipple_canonical (-O2)",
+        scalar,
+        "careful Appendix A in C (-O2)",
+        anchor,
+        "≤ 0.9x",
+    );
+    println!(
+        "  quartiles of the ratio {s_lo:.3}–{s_hi:.3}; largest relative difference {worst:.1e}"
+    );
+    ratio_row(
+        "C whipple_canonical_many / bicycle",
+        many,
+        "careful Appendix A in C (-O2)",
+        anchor,
+        "—",
+    );
+    println!("  quartiles {m_lo:.3}–{m_hi:.3}");
+    ratio_row(
+        "C whipple_canonical_chunks / bicycle",
+        chunks,
+        "careful Appendix A in C (-O2)",
+        anchor,
+        "—",
+    );
+    println!(
+        "  quartiles {c_lo:.3}–{c_hi:.3}; both batch paths equal whipple_canonical bit for bit (checked)"
+    );
+    Ok(())
 }
 
 /// Bicycles per chunk of the atlas.

@@ -64,11 +64,9 @@ fn python(script: &str) -> Result<String, String> {
     Ok(String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
+/// The number under `key` of the JSON object a Python anchor prints.
 fn json_number(text: &str, key: &str) -> Option<f64> {
-    let rest = &text[text.find(&format!("\"{key}\""))? + key.len() + 2..];
-    let rest = rest.trim_start_matches([':', ' ']);
-    let end = rest.find([',', '}']).unwrap_or(rest.len());
-    rest[..end].trim().parse().ok()
+    serde_json::from_str::<serde_json::Value>(text).ok()?[key].as_f64()
 }
 
 /// The wall time a Python anchor prints on its last line.
@@ -100,11 +98,18 @@ fn time_derive(derive: &Path, args: &[&std::ffi::OsStr]) -> f64 {
 
 fn main() {
     println!("whipple whole-program benchmarks\n");
+    let binaries = derive_binaries();
+    let regenerate = regeneration(&binaries);
+    verification(&binaries, &regenerate);
+    bicycleparameters();
+    clean_build();
+}
 
-    // 1. Regeneration, build excluded: the binary `cargo run -p derive`
-    //    runs (dev profile, symbolica unoptimized for a quick first build)
-    //    and the fast path `cargo run --release -p derive`.
-    let binaries: Vec<(&str, PathBuf)> = [
+/// The derive binaries built: the one `cargo run -p derive` runs (dev
+/// profile, symbolica unoptimized for a quick first build) and the fast
+/// path `cargo run --release -p derive`.
+fn derive_binaries() -> Vec<(&'static str, PathBuf)> {
+    [
         ("dev profile, `cargo run -p derive`", "debug"),
         (
             "release profile, `cargo run --release -p derive`",
@@ -126,13 +131,17 @@ fn main() {
         }
         built
     })
-    .collect();
-    let regenerate: Vec<(&str, f64)> = binaries
+    .collect()
+}
+
+/// 1. Full regeneration, build excluded, against SymPy's same derivation.
+fn regeneration(binaries: &[(&'static str, PathBuf)]) -> Vec<(&'static str, f64)> {
+    let regenerate: Vec<(&'static str, f64)> = binaries
         .iter()
         .map(|(what, derive)| {
             let out = tempfile::tempdir().expect("a temporary directory");
             let s = time_derive(derive, &["--out-dir".as_ref(), out.path().as_os_str()]);
-            println!("derive ({what}): full regeneration in {s:.3} s (median of 5)");
+            println!("derive ({what}): full regeneration in {s:.3} s (median of 5; target ≤ 0.1 s in release)");
             (*what, s)
         })
         .collect();
@@ -143,22 +152,25 @@ fn main() {
             );
             for (what, d) in &regenerate {
                 println!(
-                    "  derive ({what}) is {:.0}x faster than SymPy (target ≥ 100x)",
+                    "  derive ({what}) is {:.0}x faster than SymPy (target ≥ 200x)",
                     sympy / d
                 );
             }
         }
         Err(e) => println!("SymPy not run ({e}); `pip install sympy` to measure the anchor"),
     }
+    regenerate
+}
 
-    // 2. The first-principles derivation and proof, against SymPy's own
-    //    Kane's-method bicycle.
+/// 2. The first-principles derivation and proof, against SymPy's own
+/// Kane's-method bicycle.
+fn verification(binaries: &[(&'static str, PathBuf)], regenerate: &[(&'static str, f64)]) {
     let verify: Vec<(&str, f64)> = binaries
         .iter()
         .map(|(what, derive)| {
             let s = time_derive(derive, &["verify".as_ref()]);
             println!(
-                "\nderive verify ({what}; three derivations and every exact check): {s:.3} s (median of 5; target < 2 s)"
+                "\nderive verify ({what}; three derivations and every exact check): {s:.3} s (median of 5; target ≤ 1 s in release, ≤ 5 s in the dev profile)"
             );
             (*what, s)
         })
@@ -204,8 +216,10 @@ fn main() {
         }
         Err(e) => println!("SymPy test_kane3 not run ({e}); `pip install sympy` to measure it"),
     }
+}
 
-    // 3. BicycleParameters on the same work.
+/// 3. BicycleParameters on the same work.
+fn bicycleparameters() {
     let p = Parameters::benchmark();
     let canonical = per_call(200_000, || {
         black_box(black_box(&p).canonical());
@@ -239,8 +253,10 @@ fn main() {
             "\nBicycleParameters not run ({e}); `pip install bicycleparameters` to compare"
         ),
     }
+}
 
-    // 4. A clean build of the crate users depend on, in a fresh target dir.
+/// 4. A clean build of the crate users depend on, in a fresh target dir.
+fn clean_build() {
     let fresh = tempfile::tempdir().expect("a temporary directory");
     let start = Instant::now();
     let status = Command::new(env!("CARGO"))

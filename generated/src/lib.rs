@@ -59,14 +59,18 @@ pub struct Canonical {
 }
 
 impl Parameters {
-    /// M, C1, K0 and K2 of this bicycle.
+    /// M, C1, K0 and K2 of this bicycle. Inlined into the caller's crate,
+    /// like the program it runs.
+    #[inline]
     pub fn canonical(&self) -> Canonical {
-        let [m, c1, k0, k2] = closed_forms::canonical(self).map(|e| Matrix2::from_row_slice(&e));
+        let [m, c1, k0, k2] =
+            closed_forms::canonical(self).map(|[a, b, c, d]| Matrix2::new(a, b, c, d));
         Canonical { m, c1, k0, k2 }
     }
 
     /// The inertia of the forward-speed equation (5.2),
     /// [r_R² m_T + I_Ryy + (r_R/r_F)² I_Fyy] θ̈_R = T_θR.
+    #[inline]
     pub fn forward_inertia(&self) -> f64 {
         closed_forms::forward_inertia(self)
     }

@@ -2,7 +2,9 @@
 //! intermediate quantity (A.1)–(A.19) computed once, sin λ and cos λ once,
 //! each formula as the paper prints it. This is the honest anchor for the
 //! speed of the generated `canonical()` (`appendix_a` is the naive
-//! transcription, in which each function recomputes what it needs).
+//! transcription, in which each function recomputes what it needs), and
+//! [`canonical_with_reciprocals`] the stricter one: the same with each
+//! division a multiplication by a reciprocal computed once.
 //!
 //! It is generic over the number type so that running it on [`Counted`]
 //! counts its operations: the figures reported beside the generated code's.
@@ -40,6 +42,22 @@ impl Real for f64 {
 /// `canonical()` returns them.
 #[inline]
 pub fn canonical<T: Real>(p: &Parameters) -> [[T; 4]; 4] {
+    transcription::<T, false>(p)
+}
+
+/// [`canonical`] as a careful programmer who also knows the cost of a
+/// division would write it: 1/w, 1/r_R, 1/r_F and 1/m_A computed once and
+/// multiplied by, and m_T x_T, m_T z_T (all the entries need) summed
+/// without dividing by m_T. The stricter anchor.
+#[inline]
+pub fn canonical_with_reciprocals<T: Real>(p: &Parameters) -> [[T; 4]; 4] {
+    transcription::<T, true>(p)
+}
+
+/// Appendix A, each quantity once; with `RECIPROCALS`, each division a
+/// multiplication by a reciprocal computed once.
+#[inline(always)]
+fn transcription<T: Real, const RECIPROCALS: bool>(p: &Parameters) -> [[T; 4]; 4] {
     let v = T::of;
     let (w, c) = (v(p.w), v(p.c));
     let (r_r, m_r, i_rxx, i_ryy) = (v(p.r_r), v(p.m_r), v(p.i_rxx), v(p.i_ryy));
@@ -50,11 +68,25 @@ pub fn canonical<T: Real>(p: &Parameters) -> [[T; 4]; 4] {
     let (r_f, m_f, i_fxx, i_fyy) = (v(p.r_f), v(p.m_f), v(p.i_fxx), v(p.i_fyy));
     let (s, co) = v(p.lambda).sin_cos();
     let two = v(2.0);
+    let one = v(1.0);
+    let (inv_w, inv_r_r, inv_r_f) = if RECIPROCALS {
+        (one / w, one / r_r, one / r_f)
+    } else {
+        (one, one, one)
+    };
+    // a / b, or a times the reciprocal of b computed once.
+    let over = |a: T, b: T, inv_b: T| if RECIPROCALS { a * inv_b } else { a / b };
 
-    // (A.1)–(A.3)
+    // (A.1)–(A.3), and m_T x_T, m_T z_T
     let m_t = m_r + m_b + m_h + m_f;
-    let x_t = (x_b * m_b + x_h * m_h + w * m_f) / m_t;
-    let z_t = (-r_r * m_r + z_b * m_b + z_h * m_h - r_f * m_f) / m_t;
+    let mx_t_sum = x_b * m_b + x_h * m_h + w * m_f;
+    let mz_t_sum = -r_r * m_r + z_b * m_b + z_h * m_h - r_f * m_f;
+    let (mx_t, mz_t) = if RECIPROCALS {
+        (mx_t_sum, mz_t_sum)
+    } else {
+        let (x_t, z_t) = (mx_t_sum / m_t, mz_t_sum / m_t);
+        (m_t * x_t, m_t * z_t)
+    };
     // (A.4), (A.5)
     let i_txx = i_rxx
         + i_bxx
@@ -70,8 +102,9 @@ pub fn canonical<T: Real>(p: &Parameters) -> [[T; 4]; 4] {
     let i_tzz = i_rzz + i_bzz + i_hzz + i_fzz + m_b * x_b * x_b + m_h * x_h * x_h + m_f * w * w;
     // (A.8), (A.9)
     let m_a = m_h + m_f;
-    let x_a = (x_h * m_h + w * m_f) / m_a;
-    let z_a = (z_h * m_h - r_f * m_f) / m_a;
+    let inv_m_a = if RECIPROCALS { one / m_a } else { one };
+    let x_a = over(x_h * m_h + w * m_f, m_a, inv_m_a);
+    let z_a = over(z_h * m_h - r_f * m_f, m_a, inv_m_a);
     // (A.10)–(A.12)
     let (dx_h, dz_h) = (x_h - x_a, z_h - z_a);
     let (dx_f, dz_f) = (w - x_a, -r_f - z_a);
@@ -84,11 +117,11 @@ pub fn canonical<T: Real>(p: &Parameters) -> [[T; 4]; 4] {
     let i_alx = -m_a * u_a * z_a + i_axx * s + i_axz * co;
     let i_alz = m_a * u_a * x_a + i_axz * s + i_azz * co;
     // (A.17)–(A.19)
-    let mu = c / w * co;
-    let s_r = i_ryy / r_r;
-    let s_f = i_fyy / r_f;
+    let mu = over(c, w, inv_w) * co;
+    let s_r = over(i_ryy, r_r, inv_r_r);
+    let s_f = over(i_fyy, r_f, inv_r_f);
     let s_t = s_r + s_f;
-    let s_a = m_a * u_a + mu * m_t * x_t;
+    let s_a = m_a * u_a + mu * mx_t;
 
     // (A.20), (A.22), (A.24), (A.26)
     let zero = v(0.0);
@@ -99,14 +132,18 @@ pub fn canonical<T: Real>(p: &Parameters) -> [[T; 4]; 4] {
         m_pd,
         i_all + two * mu * i_alz + mu * mu * i_tzz,
     ];
-    let mz_t = m_t * z_t;
     let k0 = [mz_t, -s_a, -s_a, -s_a * s];
-    let k2 = [zero, (s_t - mz_t) * co / w, zero, (s_a + s_f * s) * co / w];
+    let k2 = [
+        zero,
+        over((s_t - mz_t) * co, w, inv_w),
+        zero,
+        over((s_a + s_f * s) * co, w, inv_w),
+    ];
     let c1 = [
         zero,
-        mu * s_t + s_f * co + i_txz / w * co - mu * mz_t,
+        mu * s_t + s_f * co + over(i_txz, w, inv_w) * co - mu * mz_t,
         -(mu * s_t + s_f * co),
-        i_alz / w * co + mu * (s_a + i_tzz / w * co),
+        over(i_alz, w, inv_w) * co + mu * (s_a + over(i_tzz, w, inv_w) * co),
     ];
     [m, c1, k0, k2]
 }

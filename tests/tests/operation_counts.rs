@@ -85,6 +85,28 @@ fn canonical_does_less_than_the_careful_anchor() {
     assert!(multiplies < anchor.multiplies);
 }
 
+/// The two careful anchors compute the same matrices (to rounding), and
+/// the stricter one divides 4 times.
+#[test]
+fn the_careful_anchors_agree() {
+    use whipple_tests::{RandomBicycles, Space};
+    for space in [Space::Typical, Space::Extreme] {
+        for p in RandomBicycles::new(space, 7).take(2000) {
+            let (a, b) = (
+                careful::canonical::<f64>(&p),
+                careful::canonical_with_reciprocals::<f64>(&p),
+            );
+            let scale = a.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (x, y) in a.iter().flatten().zip(b.iter().flatten()) {
+                assert!((x - y).abs() <= 1e-12 * scale, "{x} vs {y} for {p:?}");
+            }
+        }
+    }
+    let (_, ops) =
+        Counted::count(|| careful::canonical_with_reciprocals::<Counted>(&Parameters::benchmark()));
+    assert_eq!(ops.divides, 4);
+}
+
 /// The nonlinear `dynamics` program spells the operations that
 /// `nonlinear::STATE_OPERATIONS` (and its doc comment) state.
 #[test]

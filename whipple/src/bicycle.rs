@@ -84,6 +84,7 @@ impl Bicycle {
     }
 
     /// M, C1, K0 and K2 of this bicycle, from the generated closed forms.
+    #[inline]
     pub fn canonical(&self) -> Canonical {
         self.parameters.canonical()
     }
