@@ -19,8 +19,11 @@ use whipple_bench::anchors::{
 use whipple_bench::timing::{human, interleaved, per_call, ratio_row, row};
 use whipple_tests::{RandomBicycles, Space, appendix_a, careful};
 
-/// The sections, in the order they run, and what each measures.
-const SECTIONS: [(&str, fn(&[Parameters])); 8] = [
+/// A section of the benchmark, run on the pool of typical bicycles.
+type Section = fn(&[Parameters]);
+
+/// The sections, in the order they run, by name.
+const SECTIONS: [(&str, Section); 8] = [
     ("canonical", canonical),
     ("c", c),
     ("analysis", analysis),
@@ -202,7 +205,7 @@ fn analysis(pool: &[Parameters]) {
     let ours = per_call(&bicycles, |b| {
         black_box(b.eigenvalues(5.0));
     });
-    let anchor = per_call(&pool, |p| {
+    let anchor = per_call(pool, |p| {
         black_box(nalgebra_eigenvalues(p, 5.0));
     });
     row(
@@ -325,7 +328,7 @@ fn control(pool: &[Parameters]) {
     let ours = per_call(&bicycles, |b| {
         black_box(b.transfer_function(Input::Steer, Output::Lean, 5.0));
     });
-    let anchor = per_call(&pool, |p| {
+    let anchor = per_call(pool, |p| {
         black_box(faddeev_leverrier(p, 5.0));
     });
     row(

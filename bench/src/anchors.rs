@@ -110,7 +110,7 @@ pub fn direct_response(p: &Parameters, v: f64, omegas: &[f64]) -> Vec<(f64, f64)
 }
 
 /// Figure 4's run by ode_solvers' Dopri5 at the tolerances of `options`,
-/// sampled like [`Bicycle::simulate`]: the right-hand sides it needed.
+/// sampled like [`whipple::Bicycle::simulate`]: the right-hand sides it needed.
 pub fn dopri5_figure_4(
     p: &Parameters,
     start: &[f64; 11],
