@@ -134,7 +134,7 @@ fn derive_binaries() -> Vec<(&'static str, PathBuf)> {
     .collect()
 }
 
-/// 1. Full regeneration, build excluded, against SymPy's same derivation.
+/// Section 1: full regeneration, build excluded, against SymPy's same derivation.
 fn regeneration(binaries: &[(&'static str, PathBuf)]) -> Vec<(&'static str, f64)> {
     let regenerate: Vec<(&'static str, f64)> = binaries
         .iter()
@@ -162,8 +162,8 @@ fn regeneration(binaries: &[(&'static str, PathBuf)]) -> Vec<(&'static str, f64)
     regenerate
 }
 
-/// 2. The first-principles derivation and proof, against SymPy's own
-/// Kane's-method bicycle.
+/// Section 2: the first-principles derivation and proof, against SymPy's
+/// own Kane's-method bicycle.
 fn verification(binaries: &[(&'static str, PathBuf)], regenerate: &[(&'static str, f64)]) {
     let verify: Vec<(&str, f64)> = binaries
         .iter()
@@ -218,7 +218,7 @@ fn verification(binaries: &[(&'static str, PathBuf)], regenerate: &[(&'static st
     }
 }
 
-/// 3. BicycleParameters on the same work.
+/// Section 3: BicycleParameters on the same work.
 fn bicycleparameters() {
     let p = Parameters::benchmark();
     let canonical = per_call(200_000, || {
@@ -255,7 +255,8 @@ fn bicycleparameters() {
     }
 }
 
-/// 4. A clean build of the crate users depend on, in a fresh target dir.
+/// Section 4: a clean build of the crate users depend on, in a fresh
+/// target dir.
 fn clean_build() {
     let fresh = tempfile::tempdir().expect("a temporary directory");
     let start = Instant::now();
