@@ -56,7 +56,8 @@ pub struct Derived {
 /// its own (the linear files then do not depend on it). Call on the
 /// symbolica worker.
 pub fn derive_all() -> Result<Derived, String> {
-    let linear = derive()?;
+    use tools::timing::phase;
+    let linear = phase("the linear closed forms (Appendix B)", derive)?;
     let programs = Programs::of(&linear)?;
     let nonlinear = nonlinear::derive()?;
     Ok(Derived {
@@ -68,5 +69,8 @@ pub fn derive_all() -> Result<Derived, String> {
 
 /// Derives and renders every generated file. Safe to call from any thread.
 pub fn generate() -> Result<Vec<File>, String> {
-    sym(|| emit::render(&derive_all()?))
+    sym(|| {
+        let derived = derive_all()?;
+        tools::timing::phase("render and format every file", || emit::render(&derived))
+    })
 }

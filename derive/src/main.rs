@@ -19,6 +19,9 @@ struct Cli {
     /// if there are any.
     #[arg(long)]
     check: bool,
+    /// Print the wall time of each phase of the regeneration to stderr.
+    #[arg(long)]
+    timings: bool,
     /// Write (or check) the generated tree under DIR instead of the
     /// workspace.
     #[arg(long, value_name = "DIR")]
@@ -31,7 +34,11 @@ enum Command {
     /// (Kane's method, no-slip constraints, contact forces eliminated) and
     /// prove exactly that both derivations and Appendix A agree, one line
     /// per entry. Exits 1 if any check differs, 2 if a derivation fails.
-    Verify,
+    Verify {
+        /// Print the wall time of each phase to stderr.
+        #[arg(long)]
+        timings: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -41,12 +48,23 @@ fn main() -> ExitCode {
         unsafe { std::env::set_var("SYMBOLICA_HIDE_BANNER", "1") };
     }
     let cli = Cli::parse();
-    if let Some(Command::Verify) = cli.command {
-        return verify();
+    if let Some(Command::Verify { timings }) = cli.command {
+        if timings {
+            derive::tools::timing::enable();
+        }
+        let code = verify();
+        if timings {
+            eprint!("{}", derive::tools::timing::report());
+        }
+        return code;
     }
     let root = cli
         .out_dir
         .unwrap_or_else(derive::tools::output::workspace_root);
+    if cli.timings {
+        derive::tools::timing::enable();
+    }
+    let start = std::time::Instant::now();
     let files = match derive::generate() {
         Ok(files) => files,
         Err(e) => {
@@ -54,6 +72,13 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if cli.timings {
+        eprintln!(
+            "{}{:>9.1} ms  in all, derived and rendered",
+            derive::tools::timing::report(),
+            start.elapsed().as_secs_f64() * 1e3
+        );
+    }
     if cli.check {
         let stale = derive::tools::output::stale(&root, &files);
         if stale.is_empty() {

@@ -16,7 +16,7 @@
 //!
 //! [`Program::operations`] counts what is left.
 
-use std::collections::{BTreeMap, HashSet};
+use std::collections::{BTreeMap, HashMap, HashSet};
 
 use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 use symbolica::id::Replacement;
@@ -62,9 +62,6 @@ type Factors = Vec<(Atom, i64)>;
 /// A factor of a product, as a view into it, and its exponent.
 type FactorView<'a> = (AtomView<'a>, i64);
 
-/// How often a pair of factors occurs together, the pair in order.
-type PairCounts<'a> = BTreeMap<(AtomView<'a>, AtomView<'a>), usize>;
-
 /// The factors of a product (or lone power) as views into it, numbers
 /// with exponent 1.
 fn factor_views<'a>(a: AtomView<'a>) -> Vec<FactorView<'a>> {
@@ -106,14 +103,19 @@ fn product(f: &Factors) -> Atom {
 /// A rewrite of one product's factors; returns whether it changed them.
 type Rewrite<'a> = dyn FnMut(&mut Factors) -> bool + 'a;
 
+/// Whether a [`Rewrite`] may change a product with these factors: the
+/// factors of the others are not copied out of the expression.
+type Applies<'a> = dyn Fn(&[FactorView]) -> bool + 'a;
+
 /// `a` with every product (and lone power) rewritten by `f`, innermost
 /// first, or `None` where `f` changed nothing (the expression is then not
-/// rebuilt: most rewrites touch few of a program's products). Function
-/// arguments (sin λ, cos λ) are left alone.
-fn map_products(a: AtomView, f: &mut Rewrite) -> Option<Atom> {
+/// rebuilt: most rewrites touch few of a program's products). `f` is
+/// called only on the products `applies` accepts. Function arguments
+/// (sin λ, cos λ) are left alone.
+fn map_products(a: AtomView, applies: &Applies, f: &mut Rewrite) -> Option<Atom> {
     match a {
         AtomView::Add(s) => {
-            let mapped: Vec<Option<Atom>> = s.iter().map(|t| map_products(t, f)).collect();
+            let mapped: Vec<Option<Atom>> = s.iter().map(|t| map_products(t, applies, f)).collect();
             if mapped.iter().all(Option::is_none) {
                 return None;
             }
@@ -128,31 +130,93 @@ fn map_products(a: AtomView, f: &mut Rewrite) -> Option<Atom> {
         }
         AtomView::Pow(p) if root_of(a).is_some() => {
             let (base, exp) = p.get_base_exp();
-            map_products(base, f).map(|b| b.pow(exp.to_owned()))
+            map_products(base, applies, f).map(|b| b.pow(exp.to_owned()))
         }
         AtomView::Mul(_) | AtomView::Pow(_) => {
-            let mut changed = false;
-            let mut fs: Factors = factors(a)
-                .into_iter()
-                .map(|(b, n)| match map_products(b.as_view(), f) {
-                    Some(m) => {
-                        changed = true;
-                        (m, n)
-                    }
-                    None => (b, n),
-                })
+            let views = factor_views(a);
+            let mapped: Vec<Option<Atom>> = views
+                .iter()
+                .map(|(b, _)| map_products(*b, applies, f))
                 .collect();
-            changed |= f(&mut fs);
-            changed.then(|| product(&fs))
+            let children = mapped.iter().any(Option::is_some);
+            if !children && !applies(&views) {
+                return None;
+            }
+            let mut fs: Factors = views
+                .iter()
+                .zip(mapped)
+                .map(|((b, n), m)| (m.unwrap_or_else(|| b.to_owned()), *n))
+                .collect();
+            let changed = f(&mut fs);
+            (children || changed).then(|| product(&fs))
         }
         _ => None,
     }
 }
 
-/// `a` rewritten by [`map_products`] in place.
-fn rewrite_products(a: &mut Atom, f: &mut Rewrite) {
-    if let Some(m) = map_products(a.as_view(), f) {
-        *a = m;
+/// `a` rewritten by [`map_products`] in place; whether it changed.
+fn rewrite_products(a: &mut Atom, applies: &Applies, f: &mut Rewrite) -> bool {
+    match map_products(a.as_view(), applies, f) {
+        Some(m) => {
+            *a = m;
+            true
+        }
+        None => false,
+    }
+}
+
+/// Whether `x` is among the factors at a positive power.
+fn has_view(fs: &[FactorView], x: &Atom) -> bool {
+    fs.iter().any(|(b, n)| *b == x.as_view() && *n >= 1)
+}
+
+/// How often each pair of factors occurs together in the products of one
+/// expression, the pair in order: the factors that are a symbol or a
+/// function (sin λ), at a positive power.
+type ExpressionPairs = Vec<((Atom, Atom), usize)>;
+
+fn expression_pairs(e: &Atom) -> ExpressionPairs {
+    let mut counts: BTreeMap<(AtomView, AtomView), usize> = BTreeMap::new();
+    visit_products(e.as_view(), &mut |fs| {
+        let mut present: Vec<AtomView> = fs
+            .iter()
+            .filter(|(b, n)| *n >= 1 && matches!(b, AtomView::Var(_) | AtomView::Fun(_)))
+            .map(|(b, _)| *b)
+            .collect();
+        present.sort();
+        present.dedup();
+        for i in 0..present.len() {
+            for j in i + 1..present.len() {
+                *counts.entry((present[i], present[j])).or_insert(0) += 1;
+            }
+        }
+    });
+    counts
+        .into_iter()
+        .map(|((a, b), n)| ((a.to_owned(), b.to_owned()), n))
+        .collect()
+}
+
+/// The pair counts of a whole program: the sum over its expressions.
+#[derive(Default)]
+struct PairCounts(HashMap<(Atom, Atom), usize>);
+
+impl PairCounts {
+    fn add(&mut self, pairs: &ExpressionPairs) {
+        for (pair, n) in pairs {
+            *self.0.entry(pair.clone()).or_insert(0) += n;
+        }
+    }
+
+    fn remove(&mut self, pairs: &ExpressionPairs) {
+        for (pair, n) in pairs {
+            if let Some(count) = self.0.get_mut(pair) {
+                *count -= n;
+                if *count == 0 {
+                    self.0.remove(pair);
+                }
+            }
+        }
     }
 }
 
@@ -237,14 +301,20 @@ impl Program {
             outputs: outputs.to_vec(),
             shared: Vec::new(),
         };
-        p.propagate_constants();
-        p.prune();
-        p.reciprocals(parameter_name)?;
-        p.fold_quotients(parameter_name);
-        p.prune();
-        p.share_products(parameter_name);
-        p.name_shared();
-        p.prune();
+        use crate::tools::timing::phase;
+        phase("  lowering: constants, reciprocals, quotients", || {
+            p.propagate_constants();
+            p.prune();
+            p.reciprocals(parameter_name)?;
+            p.fold_quotients(parameter_name);
+            p.prune();
+            Ok::<_, String>(())
+        })?;
+        phase("  lowering: shared products", || {
+            p.share_products(parameter_name);
+            p.name_shared();
+            p.prune();
+        });
         Ok(p)
     }
 
@@ -255,12 +325,12 @@ impl Program {
             .chain(self.outputs.iter())
     }
 
-    fn rewrite(&mut self, f: &mut Rewrite) {
+    fn rewrite(&mut self, applies: &Applies, f: &mut Rewrite) {
         for s in &mut self.statements {
-            rewrite_products(&mut s.value, f);
+            rewrite_products(&mut s.value, applies, f);
         }
         for o in &mut self.outputs {
-            rewrite_products(o, f);
+            rewrite_products(o, applies, f);
         }
     }
 
@@ -402,13 +472,15 @@ impl Program {
                     (inv, own)
                 }
             };
+            let divides_by =
+                |fs: &[FactorView]| fs.iter().any(|(x, n)| *n < 0 && *x == b.as_view());
             for (i, s) in self.statements.iter_mut().enumerate() {
                 if i != own {
-                    rewrite_products(&mut s.value, &mut |fs| invert(fs, &b, &inv));
+                    rewrite_products(&mut s.value, &divides_by, &mut |fs| invert(fs, &b, &inv));
                 }
             }
             for o in &mut self.outputs {
-                rewrite_products(o, &mut |fs| invert(fs, &b, &inv));
+                rewrite_products(o, &divides_by, &mut |fs| invert(fs, &b, &inv));
             }
         }
         Ok(())
@@ -436,8 +508,7 @@ impl Program {
             let mut used_with_d = false;
             for e in self.expressions() {
                 visit_products(e.as_view(), &mut |fs| {
-                    let has = |x: &Atom| fs.iter().any(|(b, n)| *b == x.as_view() && *n >= 1);
-                    used_with_d |= has(&q) && has(&d);
+                    used_with_d |= has_view(fs, &q) && has_view(fs, &d);
                 });
             }
             if !used_with_d {
@@ -451,7 +522,8 @@ impl Program {
             k += 1;
             let qi = self.position(s.symbol).expect("still there");
             self.statements[qi].value = &num * &inv;
-            self.rewrite(&mut |fs| {
+            let with_d = |fs: &[FactorView]| has_view(fs, &q) && has_view(fs, &d);
+            self.rewrite(&with_d, &mut |fs| {
                 let mut changed = false;
                 while has(fs, &q) && has(fs, &d) {
                     take(fs, &q);
@@ -473,39 +545,37 @@ impl Program {
     /// one taken before it in the round (taking one changes the counts of
     /// those only).
     fn share_products(&mut self, parameter_name: &dyn Fn(Symbol) -> Option<String>) {
+        // The pair counts of every expression, kept from round to round:
+        // only the expressions a round rewrites are counted again.
+        let mut counts = PairCounts::default();
+        let mut of_statement: HashMap<Symbol, ExpressionPairs> = HashMap::new();
+        for s in &self.statements {
+            let pairs = expression_pairs(&s.value);
+            counts.add(&pairs);
+            of_statement.insert(s.symbol, pairs);
+        }
+        let mut of_output: Vec<ExpressionPairs> =
+            self.outputs.iter().map(expression_pairs).collect();
+        for pairs in &of_output {
+            counts.add(pairs);
+        }
         loop {
-            let mut counts = PairCounts::new();
-            for e in self.expressions() {
-                visit_products(e.as_view(), &mut |fs| {
-                    let mut present: Vec<AtomView> = fs
-                        .iter()
-                        .filter(|(b, n)| {
-                            *n >= 1 && matches!(b, AtomView::Var(_) | AtomView::Fun(_))
-                        })
-                        .map(|(b, _)| *b)
-                        .collect();
-                    present.sort();
-                    present.dedup();
-                    for i in 0..present.len() {
-                        for j in i + 1..present.len() {
-                            *counts.entry((present[i], present[j])).or_insert(0) += 1;
-                        }
-                    }
-                });
-            }
-            let mut ranked: Vec<((Atom, Atom), usize)> = counts
-                .into_iter()
-                .filter(|(_, n)| *n >= 2)
-                .map(|((a, b), n)| ((a.to_owned(), b.to_owned()), n))
+            let mut ranked: Vec<(&(Atom, Atom), usize)> = counts
+                .0
+                .iter()
+                .filter(|(_, n)| **n >= 2)
+                .map(|(pair, n)| (pair, *n))
                 .collect();
             if ranked.is_empty() {
                 return;
             }
             // Most frequent first, ties in the order of the pairs.
-            ranked.sort_by(|x, y| y.1.cmp(&x.1).then(x.0.cmp(&y.0)));
+            ranked.sort_by(|x, y| y.1.cmp(&x.1).then(x.0.cmp(y.0)));
+            let ranked: Vec<(Atom, Atom)> =
+                ranked.into_iter().map(|(pair, _)| pair.clone()).collect();
             let mut used: HashSet<Atom> = HashSet::new();
             let mut round: Vec<(Atom, Atom, Atom)> = Vec::new();
-            for ((a, b), _) in ranked {
+            for (a, b) in ranked {
                 if used.contains(&a) || used.contains(&b) {
                     continue;
                 }
@@ -525,12 +595,21 @@ impl Program {
                     .flat_map(|x| x.get_all_symbols(false))
                     .collect();
                 let at = self.insertion_point(&deps);
-                let t = Atom::var(self.insert(at, name, &a * &b));
-                self.shared.extend(var(&t));
-                round.push((a, b, t));
+                let value = &a * &b;
+                let pairs = expression_pairs(&value);
+                counts.add(&pairs);
+                let t = self.insert(at, name, value);
+                of_statement.insert(t, pairs);
+                self.shared.push(t);
+                round.push((a, b, Atom::var(t)));
             }
             let temporaries: HashSet<Symbol> =
                 round.iter().filter_map(|(_, _, t)| var(t)).collect();
+            let shares = |fs: &[FactorView]| {
+                round
+                    .iter()
+                    .any(|(a, b, _)| has_view(fs, a) && has_view(fs, b))
+            };
             let mut pair = |fs: &mut Factors| {
                 let mut changed = false;
                 for (a, b, t) in &round {
@@ -544,12 +623,22 @@ impl Program {
                 changed
             };
             for s in self.statements.iter_mut() {
-                if !temporaries.contains(&s.symbol) {
-                    rewrite_products(&mut s.value, &mut pair);
+                if !temporaries.contains(&s.symbol)
+                    && rewrite_products(&mut s.value, &shares, &mut pair)
+                {
+                    let pairs = expression_pairs(&s.value);
+                    counts.add(&pairs);
+                    if let Some(old) = of_statement.insert(s.symbol, pairs) {
+                        counts.remove(&old);
+                    }
                 }
             }
-            for o in &mut self.outputs {
-                rewrite_products(o, &mut pair);
+            for (o, old) in self.outputs.iter_mut().zip(&mut of_output) {
+                if rewrite_products(o, &shares, &mut pair) {
+                    let pairs = expression_pairs(o);
+                    counts.add(&pairs);
+                    counts.remove(&std::mem::replace(old, pairs));
+                }
             }
         }
     }
@@ -609,30 +698,54 @@ impl Program {
             .iter()
             .map(|s| (s.symbol, s.name.clone(), s.value.clone()))
             .collect();
+        // The partial derivatives of each expression with respect to the
+        // statements it uses, once for every parameter.
+        let partials = |e: &Atom| -> Vec<(Symbol, Atom)> {
+            self.statements
+                .iter()
+                .filter(|t| e.contains_symbol(t.symbol))
+                .map(|t| (t.symbol, e.derivative(t.symbol)))
+                .collect()
+        };
+        let statement_partials: Vec<Vec<(Symbol, Atom)>> =
+            self.statements.iter().map(|s| partials(&s.value)).collect();
+        let output_partials: Vec<Vec<(Symbol, Atom)>> = self.outputs.iter().map(partials).collect();
         let mut outputs = Vec::new();
         for (p, p_name) in wrt {
             // d[statement] = its derivative's symbol, where not zero.
-            let mut d: Vec<(Symbol, Atom)> = Vec::new();
-            let chain = |e: &Atom, d: &[(Symbol, Atom)]| -> Atom {
-                let mut out = e.derivative(*p);
-                for (t, dt) in d {
-                    if e.contains_symbol(*t) {
-                        out += e.derivative(*t) * dt;
+            let mut d: std::collections::HashMap<Symbol, Atom> = std::collections::HashMap::new();
+            let chain = |e: &Atom,
+                         partials: &[(Symbol, Atom)],
+                         d: &std::collections::HashMap<Symbol, Atom>|
+             -> Atom {
+                let mut out = if e.contains_symbol(*p) {
+                    e.derivative(*p)
+                } else {
+                    Atom::num(0)
+                };
+                for (t, de_dt) in partials {
+                    if let Some(dt) = d.get(t) {
+                        out += de_dt * dt;
                     }
                 }
                 out
             };
-            for s in &self.statements {
-                let value = chain(&s.value, &d);
+            for (s, partials) in self.statements.iter().zip(&statement_partials) {
+                let value = chain(&s.value, partials, &d);
                 if value.is_zero() {
                     continue;
                 }
                 let name = format!("d_{}_d_{p_name}", s.name);
                 let symbol = temporary(&name);
                 definitions.push((symbol, name, value));
-                d.push((s.symbol, Atom::var(symbol)));
+                d.insert(s.symbol, Atom::var(symbol));
             }
-            outputs.extend(self.outputs.iter().map(|o| chain(o, &d)));
+            outputs.extend(
+                self.outputs
+                    .iter()
+                    .zip(&output_partials)
+                    .map(|(o, partials)| chain(o, partials, &d)),
+            );
         }
         Program::lower(&definitions, &outputs, parameter_name)
     }

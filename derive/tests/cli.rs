@@ -124,10 +124,25 @@ fn unwritable_out_dir_exits_2_and_names_the_path() {
 }
 
 #[test]
-fn output_is_free_of_the_banner() {
+fn output_is_free_of_the_banner_and_timings_go_to_stderr() {
     let (_guard, dir) = scratch("banner");
-    let o = derive(&["--out-dir", dir.to_str().unwrap()]);
+    let o = derive(&["--timings", "--out-dir", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
     assert!(!text(&o).contains("Symbolica"), "{}", text(&o));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    for phase in [
+        "the linear closed forms (Appendix B)",
+        "the gradients, derived and lowered",
+        "lowering the nonlinear programs",
+        "rustfmt, every Rust file at once",
+        "in all, derived and rendered",
+    ] {
+        assert!(
+            stderr.lines().any(|l| l.contains(" ms  ") && l.contains(phase)),
+            "{stderr}"
+        );
+    }
+    assert!(!String::from_utf8_lossy(&o.stdout).contains(" ms  "));
 }
 
 #[test]

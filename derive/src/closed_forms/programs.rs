@@ -29,8 +29,13 @@ pub struct Programs {
 impl Programs {
     /// Lowers the derivation's closed forms and their gradients.
     pub fn of(d: &Derivation) -> Result<Programs, String> {
-        let (canonical, characteristic) = lowered(d)?;
-        let (canonical_gradient, characteristic_gradient) = gradients(&canonical, &characteristic)?;
+        use crate::tools::timing::phase;
+        let (canonical, characteristic) =
+            phase("lowering canonical(), characteristic()", || lowered(d))?;
+        let (canonical_gradient, characteristic_gradient) =
+            phase("the gradients, derived and lowered", || {
+                gradients(&canonical, &characteristic)
+            })?;
         Ok(Programs {
             canonical,
             characteristic,

@@ -141,6 +141,7 @@ struct MatrixContext {
 /// worker.
 pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
     let d = &all.linear;
+    let start = std::time::Instant::now();
     let mut context = Context::new();
     context.insert("command", COMMAND);
     context.insert("version", &version()?);
@@ -166,6 +167,8 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
         &latex_lines(r"\theta_B", &presentation::expanded(&d.pitch)?)
             .map_err(|e| format!("the pitch θ_B: {e}"))?,
     );
+    crate::tools::timing::since("printing the expressions", start);
+    let start = std::time::Instant::now();
     let mut tera = Tera::default();
     for (name, text, _) in TEMPLATES {
         tera.add_raw_template(name, text)
@@ -179,9 +182,11 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
             .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
         rendered.push((name, path, contents));
     }
+    crate::tools::timing::since("the tera templates", start);
+    let start = std::time::Instant::now();
     // rustfmt runs as a process of its own for each Rust file: all at
     // once, each waited for on a thread that does no symbolica work.
-    std::thread::scope(|scope| {
+    let formatted = std::thread::scope(|scope| {
         let jobs: Vec<_> = rendered
             .into_iter()
             .map(|(name, path, contents)| {
@@ -205,7 +210,9 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
                 Ok(File { path, contents })
             })
             .collect()
-    })
+    });
+    crate::tools::timing::since("rustfmt, every Rust file at once", start);
+    formatted
 }
 
 #[derive(Serialize)]

@@ -29,26 +29,38 @@ fn named(q: &Intermediate, e: impl std::fmt::Display) -> String {
 }
 
 /// Replaces every intermediate quantity in `e` by its definition,
-/// recursively, leaving an expression of the parameters only. Each
-/// definition is written in the parameters once, in order (later
-/// quantities depend on earlier ones only), and `e` is then rewritten in
-/// one pass.
+/// recursively, leaving an expression of the parameters only.
 pub fn in_parameters(e: &Atom, defs: &[(Symbol, Atom)]) -> Atom {
-    let mut values: HashMap<Symbol, Atom> = HashMap::with_capacity(defs.len());
-    let substitute = |e: &Atom, values: &HashMap<Symbol, Atom>| {
+    InParameters::new(defs).of(e)
+}
+
+/// The definitions, each written in the parameters once, in order (later
+/// quantities depend on earlier ones only): rewrites any number of
+/// expressions in one pass each.
+#[derive(Debug, Clone)]
+pub struct InParameters(HashMap<Symbol, Atom>);
+
+impl InParameters {
+    pub fn new(defs: &[(Symbol, Atom)]) -> InParameters {
+        let mut values = InParameters(HashMap::with_capacity(defs.len()));
+        for (sym, def) in defs {
+            let value = values.of(def);
+            values.0.insert(*sym, value);
+        }
+        values
+    }
+
+    /// `e` with every quantity replaced by its definition in the
+    /// parameters.
+    pub fn of(&self, e: &Atom) -> Atom {
         e.replace_map(|a, _, out| {
             if let AtomView::Var(v) = a
-                && let Some(value) = values.get(&v.get_symbol())
+                && let Some(value) = self.0.get(&v.get_symbol())
             {
                 **out = value.clone();
             }
         })
-    };
-    for (sym, def) in defs {
-        let value = substitute(def, &values);
-        values.insert(*sym, value);
     }
-    substitute(e, &values)
 }
 
 #[cfg(test)]

@@ -34,7 +34,9 @@ pub struct Nonlinear {
 pub fn derive() -> Result<Nonlinear, String> {
     let inputs = Inputs::new();
     let mut builder = Builder::default();
-    let model = model::build(&mut builder, &inputs)?;
+    let model = crate::tools::timing::phase("the nonlinear equations (four bodies)", || {
+        model::build(&mut builder, &inputs)
+    })?;
     let definitions = builder.definitions();
     let lower = |what: &str, namespace: &str, outputs: Vec<symbolica::atom::Atom>| {
         Program::lower_in(namespace, &definitions, &outputs, &parameter_field)
@@ -51,10 +53,18 @@ pub fn derive() -> Result<Nonlinear, String> {
     state.extend(model.mass.iter().flatten().cloned());
     state.extend(model.forcing.iter().cloned());
     state.extend(contact.iter().cloned());
+    let (contact, state, energy) =
+        crate::tools::timing::phase("lowering the nonlinear programs", || {
+            Ok::<_, String>((
+                lower("the front contact", "nl_contact_", contact)?,
+                lower("the state rate", "nl_state_", state)?,
+                lower("the energy", "nl_energy_", vec![model.energy.clone()])?,
+            ))
+        })?;
     Ok(Nonlinear {
-        contact: lower("the front contact", "nl_contact_", contact)?,
-        state: lower("the state rate", "nl_state_", state)?,
-        energy: lower("the energy", "nl_energy_", vec![model.energy.clone()])?,
+        contact,
+        state,
+        energy,
         builder,
         model,
     })

@@ -5,5 +5,6 @@
 
 pub mod algebra;
 pub mod output;
+pub mod timing;
 pub mod vector;
 pub mod worker;

@@ -26,29 +26,61 @@ use crate::canonical::MATRICES;
 use crate::closed_forms::Derivation;
 use crate::closed_forms::characteristic::{pencil, power_coefficient, substitute_entries};
 use crate::closed_forms::programs::Programs;
-use crate::model::definitions::in_parameters;
+use crate::model::definitions::InParameters;
 use crate::model::symbols::{self, expr};
 
 /// Whether `a − b` is identically zero, once every intermediate quantity
 /// is written in the parameters.
 pub fn identical(a: &Atom, b: &Atom, definitions: &[(Symbol, Atom)]) -> Result<bool, String> {
-    let syms = bodies::symbols();
-    let (sin, cos) = (syms.sin_lambda, syms.cos_lambda);
-    let trig = [
-        (expr("sin(lambda)")?, Atom::var(sin)),
-        (expr("cos(lambda)")?, Atom::var(cos)),
-    ];
-    let replacements: Vec<Replacement> = trig
+    Identity::new(definitions)?.holds(a, b)
+}
+
+/// The exact identity test of [`identical`], its definitions written in
+/// the parameters once for any number of tests.
+pub struct Identity {
+    in_parameters: InParameters,
+    trig: Vec<Replacement>,
+    sin: Symbol,
+    cos: Symbol,
+}
+
+impl Identity {
+    pub fn new(definitions: &[(Symbol, Atom)]) -> Result<Identity, String> {
+        let syms = bodies::symbols();
+        let (sin, cos) = (syms.sin_lambda, syms.cos_lambda);
+        let trig = [
+            (expr("sin(lambda)")?, Atom::var(sin)),
+            (expr("cos(lambda)")?, Atom::var(cos)),
+        ]
         .iter()
         .map(|(from, to)| Replacement::new(from.to_pattern(), to.to_pattern()))
         .collect();
-    let difference = in_parameters(&(a - b), definitions).replace_multiple(&replacements);
-    let difference = difference.together();
-    if difference.is_zero() {
-        return Ok(true);
+        Ok(Identity {
+            in_parameters: InParameters::new(definitions),
+            trig,
+            sin,
+            cos,
+        })
     }
-    let numerator = numerator(&difference).expand();
-    Ok(reduce_unit_circle(&numerator, sin, cos).is_zero())
+
+    /// Whether `a − b` is identically zero.
+    pub fn holds(&self, a: &Atom, b: &Atom) -> Result<bool, String> {
+        // Equal as written (the normal form cancels them): nothing to do.
+        let difference = a - b;
+        if difference.is_zero() {
+            return Ok(true);
+        }
+        let difference = self
+            .in_parameters
+            .of(&difference)
+            .replace_multiple(&self.trig)
+            .together();
+        if difference.is_zero() {
+            return Ok(true);
+        }
+        let numerator = numerator(&difference).expand();
+        Ok(reduce_unit_circle(&numerator, self.sin, self.cos).is_zero())
+    }
 }
 
 /// The numerator of a quotient as `together()` writes it: the factors
@@ -235,15 +267,21 @@ pub fn run() -> Result<Report, String> {
         .iter()
         .position(|c| c.name.starts_with("LaTeX"))
         .unwrap_or(report.entries.len());
-    let gradients = gradients(&paper, &programs)?;
+    let gradients =
+        crate::tools::timing::phase("  proof: the gradients", || gradients(&paper, &programs))?;
     report.entries.splice(at..at, gradients);
     let proof = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let derived = crate::nonlinear::derive()?;
     let nonlinear = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
-    let linearized = crate::nonlinear::linearize::linearize(&derived)?;
-    report.nonlinear = nonlinear_checks(&linearized, &paper)?;
+    let linearized =
+        crate::tools::timing::phase("  proof: linearizing the nonlinear programs", || {
+            crate::nonlinear::linearize::linearize(&derived)
+        })?;
+    report.nonlinear = crate::tools::timing::phase("  proof: the nonlinear checks", || {
+        nonlinear_checks(&linearized, &paper)
+    })?;
     report.seconds = Timing {
         first_principles,
         appendix_b,
@@ -260,13 +298,24 @@ pub fn compare(
     paper: &Derivation,
     programs: &Programs,
 ) -> Result<Report, String> {
-    let same = |a: &Atom, b: &Atom| identical(a, b, &paper.definitions);
+    use crate::tools::timing::phase;
+    let identity = Identity::new(&paper.definitions)?;
+    let same = |a: &Atom, b: &Atom| identity.holds(a, b);
     let transcribed = transcribed_entries()?;
-    let mut entries = entry_checks(first, paper, &same)?;
-    entries.extend(characteristic_checks(paper, &transcribed, &same)?);
-    entries.extend(control_checks(paper, &transcribed, &same)?);
-    entries.extend(program_checks(paper, programs, &transcribed, &same)?);
-    entries.extend(displayed(paper, &same)?);
+    let mut entries = phase("  proof: the entries", || entry_checks(first, paper, &same))?;
+    entries.extend(phase("  proof: the characteristic polynomial", || {
+        characteristic_checks(paper, &transcribed, &same)
+    })?);
+    entries.extend(phase(
+        "  proof: transfer numerators, controllability",
+        || control_checks(paper, &transcribed, &same),
+    )?);
+    entries.extend(phase("  proof: the programs", || {
+        program_checks(paper, programs, &transcribed, &same)
+    })?);
+    entries.extend(phase("  proof: the LaTeX forms", || {
+        displayed(paper, &same)
+    })?);
     let forward = expr(appendix_a::FORWARD_INERTIA)?;
     entries.push(Check {
         name: "(5.2) forward inertia".into(),
@@ -544,7 +593,8 @@ pub fn nonlinear_checks(
     paper: &Derivation,
 ) -> Result<Vec<Check>, String> {
     const NL: &str = "nonlinear, linearized";
-    let same = |a: &Atom, b: &Atom| identical(a, b, &paper.definitions);
+    let identity = Identity::new(&paper.definitions)?;
+    let same = |a: &Atom, b: &Atom| identity.holds(a, b);
     let mut checks = vec![Check {
         name: "upright straight running".into(),
         pairs: vec![
@@ -604,15 +654,17 @@ pub fn nonlinear_checks(
 /// proofs give ∂/∂p of Appendix A). About 1100 identities, 306 of them
 /// not 0 = 0; [`compare`] leaves them to [`run`].
 pub fn gradients(paper: &Derivation, programs: &Programs) -> Result<Vec<Check>, String> {
-    let same = |a: &Atom, b: &Atom| identical(a, b, &paper.definitions);
+    let identity = Identity::new(&paper.definitions)?;
+    let same = |a: &Atom, b: &Atom| identity.holds(a, b);
     let parameters = &symbols::symbols().parameters;
     let check = |name: &str,
                  of: &str,
                  gradient: &crate::program::Program,
                  program: &crate::program::Program|
      -> Result<Check, String> {
-        let emitted = gradient.inlined();
-        let forms = program.inlined();
+        let (emitted, forms) = crate::tools::timing::phase("    gradients: inlining", || {
+            (gradient.inlined(), program.inlined())
+        });
         let (mut agree, mut nonzero) = (0, 0);
         for (j, p) in parameters.iter().enumerate() {
             for (k, f) in forms.iter().enumerate() {
