@@ -50,7 +50,11 @@ fn per_call(n: usize, mut f: impl FnMut()) -> f64 {
 }
 
 fn python(script: &str) -> Result<String, String> {
+    // A fixed hash seed: with some seeds SymPy's `simplify` takes another
+    // path and minutes longer (seen once, more than 15 minutes instead of
+    // 30 s), so the anchor is measured on the same path every run.
     let out = Command::new("python3")
+        .env("PYTHONHASHSEED", "0")
         .arg(root().join("bench/python").join(script))
         .output()
         .map_err(|e| format!("cannot run python3: {e}"))?;
