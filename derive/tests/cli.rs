@@ -138,7 +138,9 @@ fn output_is_free_of_the_banner_and_timings_go_to_stderr() {
         "in all, derived and rendered",
     ] {
         assert!(
-            stderr.lines().any(|l| l.contains(" ms  ") && l.contains(phase)),
+            stderr
+                .lines()
+                .any(|l| l.contains(" ms  ") && l.contains(phase)),
             "{stderr}"
         );
     }
