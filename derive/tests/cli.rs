@@ -45,12 +45,25 @@ const FILES: [&str; 6] = [
     "generated/tex/whipple.bib",
 ];
 
+/// One regeneration with `--timings --out-dir`, shared by the tests that
+/// read the tree (and copied by the one that edits it), under cargo's
+/// temporary directory for this crate's tests.
+fn tree() -> &'static (PathBuf, Output) {
+    static TREE: std::sync::OnceLock<(PathBuf, Output)> = std::sync::OnceLock::new();
+    TREE.get_or_init(|| {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("derive-cli-tree");
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir).expect("remove the last run's tree");
+        }
+        let o = derive(&["--timings", "--out-dir", dir.to_str().unwrap()]);
+        (dir, o)
+    })
+}
+
 #[test]
 fn out_dir_writes_the_tree_and_check_accepts_it() {
-    let (_guard, dir) = scratch("out");
-    let d = dir.to_str().unwrap();
-    let o = derive(&["--out-dir", d]);
-    assert!(o.status.success(), "{}", text(&o));
+    let (dir, o) = tree();
+    assert!(o.status.success(), "{}", text(o));
     for f in FILES {
         assert!(dir.join(f).is_file(), "{f} missing");
     }
@@ -62,7 +75,7 @@ fn out_dir_writes_the_tree_and_check_accepts_it() {
             "{f}: --out-dir output differs from the committed file"
         );
     }
-    let o = derive(&["--check", "--out-dir", d]);
+    let o = derive(&["--check", "--out-dir", dir.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o));
     // No temporary files are left behind.
     for sub in ["generated/src", "generated/c", "generated/tex"] {
@@ -76,11 +89,24 @@ fn out_dir_writes_the_tree_and_check_accepts_it() {
     }
 }
 
+/// A copy of the shared tree in `to`.
+fn copy_tree(to: &Path) {
+    let (from, o) = tree();
+    assert!(o.status.success(), "{}", text(o));
+    for sub in ["generated/src", "generated/c", "generated/tex"] {
+        std::fs::create_dir_all(to.join(sub)).unwrap();
+        for e in std::fs::read_dir(from.join(sub)).unwrap() {
+            let e = e.unwrap();
+            std::fs::copy(e.path(), to.join(sub).join(e.file_name())).unwrap();
+        }
+    }
+}
+
 #[test]
 fn check_lists_stale_files_and_exits_1_without_writing() {
     let (_guard, dir) = scratch("stale");
     let d = dir.to_str().unwrap();
-    assert!(derive(&["--out-dir", d]).status.success());
+    copy_tree(&dir);
     let edited = dir.join("generated/c/whipple.h");
     std::fs::write(&edited, "/* edited by hand */\n").unwrap();
     std::fs::remove_file(dir.join("generated/tex/whipple.tex")).unwrap();
@@ -125,10 +151,9 @@ fn unwritable_out_dir_exits_2_and_names_the_path() {
 
 #[test]
 fn output_is_free_of_the_banner_and_timings_go_to_stderr() {
-    let (_guard, dir) = scratch("banner");
-    let o = derive(&["--timings", "--out-dir", dir.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", text(&o));
-    assert!(!text(&o).contains("Symbolica"), "{}", text(&o));
+    let (_, o) = tree();
+    assert!(o.status.success(), "{}", text(o));
+    assert!(!text(o).contains("Symbolica"), "{}", text(o));
     let stderr = String::from_utf8_lossy(&o.stderr);
     for phase in [
         "the linear closed forms (Appendix B)",

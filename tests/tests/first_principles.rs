@@ -14,6 +14,34 @@ fn failing(report: &Report) -> Vec<String> {
     report.failures().iter().map(|c| c.name.clone()).collect()
 }
 
+/// The derivations the tamper tests start from: both routes and the
+/// programs, made once per test binary.
+struct Derived {
+    first: bodies::FirstPrinciples,
+    paper: derive::Derivation,
+    programs: Programs,
+}
+
+thread_local! {
+    // Every `sym` job runs on the one symbolica worker thread, so this is
+    // made once and shared by every test of the binary.
+    static DERIVED: std::cell::OnceCell<Derived> = const { std::cell::OnceCell::new() };
+}
+
+/// `f` on the shared derivations. Call on the symbolica worker.
+fn derived<R>(f: impl FnOnce(&Derived) -> R) -> R {
+    DERIVED.with(|d| {
+        f(d.get_or_init(|| {
+            let paper = derive::derive().expect("Appendix B");
+            Derived {
+                first: bodies::derive().expect("first principles"),
+                programs: Programs::of(&paper).expect("programs"),
+                paper,
+            }
+        }))
+    })
+}
+
 #[test]
 fn both_derivations_and_appendix_a_agree_exactly() {
     let report = sym(|| verify::run().expect("verify"));
@@ -39,7 +67,7 @@ fn both_derivations_and_appendix_a_agree_exactly() {
 #[test]
 fn a_wrong_nonlinear_program_is_caught_and_named() {
     let (entries, upright) = sym(|| {
-        let paper = derive::derive().expect("Appendix B");
+        let paper = derived(|d| d.paper.clone());
         let mut nl = derive::nonlinear::derive().expect("nonlinear");
         let xz = symbols::expr("I_Hxz").expect("I_Hxz");
         for s in &mut nl.state.statements {
@@ -87,11 +115,7 @@ fn a_wrong_body_is_caught_and_named() {
         bicycle.front_frame.inertia[0][2] = xz.clone();
         bicycle.front_frame.inertia[2][0] = xz;
         let first = bodies::derive_for(&bicycle).expect("first principles");
-        let paper = derive::derive().expect("Appendix B");
-        failing(
-            &verify::compare(&first, &paper, &Programs::of(&paper).expect("programs"))
-                .expect("compare"),
-        )
+        derived(|d| failing(&verify::compare(&first, &d.paper, &d.programs).expect("compare")))
     });
     assert_eq!(
         failures,
@@ -111,10 +135,13 @@ fn a_wrong_body_is_caught_and_named() {
 #[test]
 fn a_wrong_appendix_b_entry_is_caught_and_named() {
     let report = sym(|| {
-        let first = bodies::derive().expect("first principles");
-        let mut paper = derive::derive().expect("Appendix B");
-        paper.simplified.entries[1][2] = -&paper.simplified.entries[1][2];
-        verify::compare(&first, &paper, &Programs::of(&paper).expect("programs")).expect("compare")
+        derived(|d| {
+            let mut paper = d.paper.clone();
+            paper.simplified.entries[1][2] = -&paper.simplified.entries[1][2];
+            // The programs are lowered from the wrong entry too.
+            let programs = Programs::of(&paper).expect("programs");
+            verify::compare(&d.first, &paper, &programs).expect("compare")
+        })
     });
     // The code built from the wrong entry is caught too: its canonical()
     // no longer equals Appendix A (the characteristic() program computes
@@ -147,15 +174,15 @@ fn a_wrong_capsize_speed_is_caught() {
     // The cancellation-free v_c² with the m_T z_T S_A terms put back in
     // only one place (as a slip in the algebra would): caught.
     let failures = sym(|| {
-        let first = bodies::derive().expect("first principles");
-        let mut paper = derive::derive().expect("Appendix B");
-        let extra = symbols::expr("m_T*z_T*S_A*cos(lambda)/w").unwrap();
-        paper.characteristic.capsize_denominator =
-            &paper.characteristic.capsize_denominator + extra;
-        failing(
-            &verify::compare(&first, &paper, &Programs::of(&paper).expect("programs"))
-                .expect("compare"),
-        )
+        derived(|d| {
+            let mut paper = d.paper.clone();
+            let extra = symbols::expr("m_T*z_T*S_A*cos(lambda)/w").unwrap();
+            paper.characteristic.capsize_denominator =
+                &paper.characteristic.capsize_denominator + extra;
+            // The programs do not use v_c²: the shared ones are this
+            // derivation's.
+            failing(&verify::compare(&d.first, &paper, &d.programs).expect("compare"))
+        })
     });
     assert_eq!(failures, ["capsize v_c²"]);
 }
@@ -163,13 +190,11 @@ fn a_wrong_capsize_speed_is_caught() {
 #[test]
 fn a_wrong_balance_is_caught() {
     let failures = sym(|| {
-        let mut first = bodies::derive().expect("first principles");
-        first.balances[2] = &first.balances[2] + symbols::expr("c*F_Fy*cos(lambda)").unwrap();
-        let paper = derive::derive().expect("Appendix B");
-        failing(
-            &verify::compare(&first, &paper, &Programs::of(&paper).expect("programs"))
-                .expect("compare"),
-        )
+        derived(|d| {
+            let mut first = d.first.clone();
+            first.balances[2] = &first.balances[2] + symbols::expr("c*F_Fy*cos(lambda)").unwrap();
+            failing(&verify::compare(&first, &d.paper, &d.programs).expect("compare"))
+        })
     });
     assert_eq!(failures, ["(B.3) steer balance"]);
 }
@@ -215,14 +240,15 @@ fn the_identity_test_knows_trigonometry_and_nothing_more() {
 #[test]
 fn lateral_contact_forces_work_only_where_the_wheels_may_slip() {
     let (constrained, yaw, steer, lean) = sym(|| {
-        let first = bodies::derive().expect("first principles");
-        let f_fy = symbols::symbols().f_fy;
-        (
-            first.working_contact_forces.clone(),
-            first.balances[1].contains_symbol(f_fy),
-            first.balances[2].contains_symbol(f_fy),
-            first.balances[0].contains_symbol(f_fy),
-        )
+        derived(|d| {
+            let f_fy = symbols::symbols().f_fy;
+            (
+                d.first.working_contact_forces.clone(),
+                d.first.balances[1].contains_symbol(f_fy),
+                d.first.balances[2].contains_symbol(f_fy),
+                d.first.balances[0].contains_symbol(f_fy),
+            )
+        })
     });
     assert!(constrained.is_empty(), "{constrained:?}");
     assert!(yaw && steer, "F_Fy must enter (B.2) and (B.3)");
@@ -237,8 +263,7 @@ fn the_pitch_is_second_order_and_needs_trail() {
     // Leaning alone does not pitch the rear frame, and without trail the
     // front wheel's lowest point stays on the ground as it steers.
     let (phi_squared, zero_trail) = sym(|| {
-        let first = bodies::derive().expect("first principles");
-        let pitch = first.pitch.expand();
+        let pitch = derived(|d| d.first.pitch.expand());
         let phi2 = pitch.coefficient(symbols::expr("phi^2").unwrap().as_view());
         let no_trail = pitch
             .replace(symbols::expr("c").unwrap())
@@ -267,7 +292,7 @@ fn a_wheel_that_is_not_axisymmetric_is_refused() {
 fn a_wrong_display_is_caught() {
     use derive::emit::presentation::{Presented, expanded, signed_atom};
     let caught = sym(|| {
-        let paper = derive::derive().expect("Appendix B");
+        let paper = derived(|d| d.paper.clone());
         let m_dd = &paper.simplified.entries[0][3];
         let (negative, shown) = expanded(m_dd).expect("a presentation");
         let same = verify::identical(
