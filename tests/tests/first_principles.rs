@@ -169,6 +169,43 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
     );
 }
 
+/// The gradient proof fails, naming the program, when an emitted
+/// derivative is wrong: one output of `canonical_gradient()` negated, one
+/// statement of `characteristic_gradient()` off by r_F.
+#[test]
+fn a_wrong_gradient_program_is_caught_and_named() {
+    let failures = sym(|| {
+        derived(|d| {
+            let mut programs = d.programs.clone();
+            let outputs = &mut programs.canonical_gradient.outputs;
+            let k = outputs
+                .iter()
+                .position(|o| !o.is_zero())
+                .expect("a derivative that is not 0");
+            outputs[k] = -&outputs[k];
+            let statement = programs
+                .characteristic_gradient
+                .statements
+                .last_mut()
+                .expect("a statement");
+            statement.value = &statement.value + symbols::expr("r_F").unwrap();
+            verify::gradients(&d.paper, &programs)
+                .expect("the gradient proofs")
+                .into_iter()
+                .filter(|c| !c.agrees())
+                .map(|c| c.name)
+                .collect::<Vec<_>>()
+        })
+    });
+    assert_eq!(
+        failures,
+        [
+            "canonical_gradient() code",
+            "characteristic_gradient() code"
+        ]
+    );
+}
+
 #[test]
 fn a_wrong_capsize_speed_is_caught() {
     // The cancellation-free v_c² with the m_T z_T S_A terms put back in
