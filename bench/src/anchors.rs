@@ -5,21 +5,19 @@
 
 use std::hint::black_box;
 
-use nalgebra::{Matrix2, Matrix4};
-use whipple::Parameters;
+use nalgebra::{Matrix2, Matrix4, Matrix4x2};
+use whipple::{Bicycle, Parameters};
+
+/// The state space (A, B) of (5.3) at speed v, as the library gives it.
+fn state_space(p: &Parameters, v: f64) -> (Matrix4<f64>, Matrix4x2<f64>) {
+    Bicycle::from(*p)
+        .state_space(v)
+        .expect("M is positive definite")
+}
 
 /// The 4×4 state matrix of (5.3) at speed v.
 pub fn state_matrix(p: &Parameters, v: f64) -> Matrix4<f64> {
-    let k = p.canonical();
-    let m_inv = k.m.try_inverse().expect("M is positive definite");
-    let stiffness = -m_inv * (k.k0 * p.g + k.k2 * (v * v));
-    let damping = -m_inv * (k.c1 * v);
-    let mut a = Matrix4::zeros();
-    a.fixed_view_mut::<2, 2>(0, 2)
-        .copy_from(&Matrix2::identity());
-    a.fixed_view_mut::<2, 2>(2, 0).copy_from(&stiffness);
-    a.fixed_view_mut::<2, 2>(2, 2).copy_from(&damping);
-    a
+    state_space(p, v).0
 }
 
 /// nalgebra's general eigen-solver (real Schur form) on the state matrix.
@@ -67,15 +65,8 @@ pub fn bisection_speeds(p: &Parameters) -> (f64, f64) {
 /// state matrix for det(sI − A) and adj(sI − A), times B (here the steer
 /// column), the lean row.
 pub fn faddeev_leverrier(p: &Parameters, v: f64) -> ([f64; 5], [f64; 4]) {
-    let a = state_matrix(p, v);
-    let m_inv = p
-        .canonical()
-        .m
-        .try_inverse()
-        .expect("M is positive definite");
-    let mut b = nalgebra::Vector4::zeros();
-    b[2] = m_inv[(0, 1)];
-    b[3] = m_inv[(1, 1)];
+    let (a, input) = state_space(p, v);
+    let b = input.column(1);
     let mut c = [0.0; 5];
     c[4] = 1.0;
     let mut n = Matrix4::<f64>::identity();

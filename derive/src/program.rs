@@ -21,6 +21,7 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 use symbolica::id::Replacement;
 
+use crate::model::definitions::InParameters;
 use crate::model::symbols::temporary;
 
 /// One `let name = value;` of a program.
@@ -751,27 +752,10 @@ impl Program {
     }
 
     /// The outputs with every statement substituted: over the parameters
-    /// and sin λ, cos λ alone. Each statement is inlined once, in order,
-    /// over the inlined values of those before it.
+    /// and sin λ, cos λ alone.
     pub fn inlined(&self) -> Vec<Atom> {
-        let mut values: std::collections::HashMap<Symbol, Atom> = std::collections::HashMap::new();
-        let substitute = |e: &Atom, values: &std::collections::HashMap<Symbol, Atom>| {
-            e.replace_map(|a, _, out| {
-                if let AtomView::Var(v) = a
-                    && let Some(value) = values.get(&v.get_symbol())
-                {
-                    **out = value.clone();
-                }
-            })
-        };
-        for s in &self.statements {
-            let value = substitute(&s.value, &values);
-            values.insert(s.symbol, value);
-        }
-        self.outputs
-            .iter()
-            .map(|o| substitute(o, &values))
-            .collect()
+        let values = InParameters::new(self.statements.iter().map(|s| (s.symbol, &s.value)));
+        self.outputs.iter().map(|o| values.of(o)).collect()
     }
 
     /// The operations of every statement and output.

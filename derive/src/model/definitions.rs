@@ -31,21 +31,22 @@ fn named(q: &Intermediate, e: impl std::fmt::Display) -> String {
 /// Replaces every intermediate quantity in `e` by its definition,
 /// recursively, leaving an expression of the parameters only.
 pub fn in_parameters(e: &Atom, defs: &[(Symbol, Atom)]) -> Atom {
-    InParameters::new(defs).of(e)
+    InParameters::new(defs.iter().map(|(s, d)| (*s, d))).of(e)
 }
 
-/// The definitions, each written in the parameters once, in order (later
+/// The definitions (of Appendix A's quantities, or a program's
+/// statements), each written in the parameters once, in order (later
 /// quantities depend on earlier ones only): rewrites any number of
 /// expressions in one pass each.
 #[derive(Debug, Clone)]
 pub struct InParameters(HashMap<Symbol, Atom>);
 
 impl InParameters {
-    pub fn new(defs: &[(Symbol, Atom)]) -> InParameters {
-        let mut values = InParameters(HashMap::with_capacity(defs.len()));
+    pub fn new<'a>(defs: impl IntoIterator<Item = (Symbol, &'a Atom)>) -> InParameters {
+        let mut values = InParameters(HashMap::new());
         for (sym, def) in defs {
             let value = values.of(def);
-            values.0.insert(*sym, value);
+            values.0.insert(sym, value);
         }
         values
     }

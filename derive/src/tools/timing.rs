@@ -15,21 +15,14 @@ pub fn enable() {
 
 /// Runs `f`, recording its wall time under `name` when timings are on.
 pub fn phase<R>(name: &'static str, f: impl FnOnce() -> R) -> R {
-    if !ENABLED.load(Ordering::Relaxed) {
-        return f();
-    }
     let start = Instant::now();
     let r = f();
-    let elapsed = start.elapsed();
-    PHASES
-        .lock()
-        .unwrap_or_else(|e| e.into_inner())
-        .push((name, elapsed));
+    since(name, start);
     r
 }
 
-/// Records the wall time since `start` under `name` (for a phase that is
-/// not one closure).
+/// Records the wall time since `start` under `name` when timings are on
+/// (for a phase that is not one closure).
 pub fn since(name: &'static str, start: Instant) {
     if ENABLED.load(Ordering::Relaxed) {
         PHASES

@@ -56,7 +56,7 @@ impl Identity {
         .map(|(from, to)| Replacement::new(from.to_pattern(), to.to_pattern()))
         .collect();
         Ok(Identity {
-            in_parameters: InParameters::new(definitions),
+            in_parameters: InParameters::new(definitions.iter().map(|(s, d)| (*s, d))),
             trig,
             sin,
             cos,
