@@ -203,6 +203,7 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
         "characteristic() code",
         "canonical_gradient() code",
         "characteristic_gradient() code",
+        "skate wheels",
     ] {
         assert!(
             out.lines()
@@ -222,7 +223,7 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
             "{out}"
         );
     }
-    assert!(out.contains("all 61 checks agree exactly"), "{out}");
+    assert!(out.contains("all 62 checks agree exactly"), "{out}");
 }
 
 #[test]

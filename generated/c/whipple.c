@@ -2711,6 +2711,25 @@ void whipple_state_space(const whipple_parameters *p, double v, double a[16], do
 #define WHIPPLE_VALIDATION_RELATIVE 1e-12
 #define WHIPPLE_MEASUREMENT_NOISE_RELATIVE 0.05
 
+/* Whether wheel i (0 rear, 1 front) is a skate's: radius 0, no mass,
+ * I_yy = 0. */
+static int whipple_is_skate(const whipple_parameters *p, int i)
+{
+    return i == 0 ? p->r_r == 0 && p->m_r == 0 && p->i_ryy == 0
+                  : p->r_f == 0 && p->m_f == 0 && p->i_fyy == 0;
+}
+
+void whipple_evaluated(const whipple_parameters *p, whipple_parameters *out)
+{
+    *out = *p;
+    if (whipple_is_skate(p, 0)) {
+        out->r_r = 1;
+    }
+    if (whipple_is_skate(p, 1)) {
+        out->r_f = 1;
+    }
+}
+
 /* Room for any double as Rust prints it (1e308 has 309 digits). */
 #define WHIPPLE_NUMBER 340
 
@@ -2993,14 +3012,15 @@ int whipple_validate(const whipple_parameters *p, char *message, size_t size)
         if (p->r_r <= 0 || p->r_f <= 0) {
             for (i = 0; i < 2; i++) {
                 double r = i == 0 ? p->r_r : p->r_f;
-                if (r > 0) {
+                if (r > 0 || whipple_is_skate(p, i)) {
                     continue;
                 }
                 whipple_display(r, n);
                 sprintf(rule,
                         "the %s wheel radius must be positive, not %s: the equations divide "
-                        "by it (S = I_yy / r, the wheel's gyrostatic coefficient); a skate (as in "
-                        "the two-mass-skate bicycle) is the limit of a small radius with I_yy = 0",
+                        "by it (S = I_yy / r, the wheel's gyrostatic coefficient); only a skate "
+                        "(as in the two-mass-skate bicycle), a wheel with no mass and I_yy = 0, "
+                        "may have radius 0",
                         i == 0 ? "rear" : "front", n);
                 whipple_found(&f, 0, i == 0 ? "r_r" : "r_f", rule);
             }

@@ -175,7 +175,8 @@ WHIPPLE_API whipple_parameters whipple_benchmark(void);
 
 /* Checks the physical rules of a standing bicycle, with the rules and
  * messages of the Rust crate's Bicycle::validate: finite values; positive
- * wheelbase, gravity and wheel radii; masses not negative, with some mass;
+ * wheelbase, gravity and wheel radii (0 for a skate: no mass, I_yy = 0);
+ * masses not negative, with some mass;
  * |lambda| < pi/2; frame inertia tensors positive semidefinite whose
  * principal moments obey the triangle inequality (within 5 % measurement
  * noise: a warning); wheels with I_yy <= 2 I_xx; both frames' centres of
@@ -184,6 +185,14 @@ WHIPPLE_API whipple_parameters whipple_benchmark(void);
  * message unless it is NULL. The closed forms are meaningless for an
  * invalid bicycle (w = 0 gives inf). */
 WHIPPLE_API int whipple_validate(const whipple_parameters *p, char *message, size_t size);
+
+/* The parameters the closed forms are evaluated at (the Rust crate's
+ * Bicycle::evaluated): *p, except that a skate wheel (radius 0, no mass,
+ * I_yy = 0: the two-mass skate's, which whipple_validate accepts) is given
+ * radius 1. That moves no entry of M, C1, K0, K2 (derive verify proves
+ * them free of r when m = I_yy = 0), while at r = 0 the gyrostatic
+ * coefficient S = I_yy / r is 0/0: call the closed forms on *out. */
+WHIPPLE_API void whipple_evaluated(const whipple_parameters *p, whipple_parameters *out);
 
 /* Bicycle i of a chunk. */
 WHIPPLE_API void whipple_lane(const whipple_parameter_lanes *p, int i, whipple_parameters *out);

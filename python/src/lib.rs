@@ -254,6 +254,9 @@ impl Bicycle {
     /// (`"Benchmark"`), uncertainties kept, read by the same rules as a
     /// file: a front frame given with its parts (Rigid's handlebar G and
     /// fork S) is checked against them, with a warning where they disagree.
+    /// Or from one of its benchmark parameter sets or models
+    /// (`Meijaard2007ParameterSet`, `Meijaard2007WithFeedbackParameterSet`,
+    /// `Meijaard2007Model`, `Meijaard2007WithFeedbackModel`), gains kept.
     #[staticmethod]
     #[pyo3(signature = (bicycle, name = "Benchmark", validate = true))]
     fn from_bicycleparameters(
@@ -261,9 +264,31 @@ impl Bicycle {
         name: &str,
         validate: bool,
     ) -> PyResult<Bicycle> {
+        // A model (Meijaard2007Model, …WithFeedbackModel) holds its
+        // parameter set; a parameter set holds its values in `parameters`.
+        let bicycle = match bicycle.getattr("parameter_set") {
+            Ok(set) => set,
+            Err(_) => bicycle.clone(),
+        };
         let sets = bicycle.getattr("parameters").map_err(|_| {
-            PyValueError::new_err("expected a bicycleparameters.Bicycle (it has no `parameters`)")
+            PyValueError::new_err(
+                "expected a bicycleparameters.Bicycle, or one of its parameter sets or models \
+                 (it has no `parameters`)",
+            )
         })?;
+        if let Ok(values) = sets.cast::<PyDict>()
+            && values.contains("w")?
+        {
+            let kind = bicycle.getattr("parameterization")?.extract::<String>()?;
+            if !matches!(kind.as_str(), "Meijaard2007" | "Meijaard2007WithFeedback") {
+                return Err(PyValueError::new_err(format!(
+                    "a BicycleParameters `{kind}` parameter set: only the benchmark \
+                     parameterization (Meijaard2007, Meijaard2007WithFeedback) is read"
+                )));
+            }
+            let inner = bicycle_of(values, |_| true, validate)?;
+            return Ok(Bicycle { inner });
+        }
         let set = sets.get_item(name).map_err(|_| {
             PyValueError::new_err(format!(
                 "the BicycleParameters bicycle has no `{name}` parameter set (calculate it first)"
@@ -315,6 +340,31 @@ impl Bicycle {
     #[getter]
     fn speed(&self) -> Option<f64> {
         self.inner.speed
+    }
+
+    /// The state feedback gains the source gives, by BicycleParameters'
+    /// names (`kTphi_phi` … `kTdel_deld`), or `None`.
+    #[getter]
+    fn gains<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.inner.gains.map(|g| gain_dict(py, &g)).transpose()
+    }
+
+    /// The bicycle under the state feedback u = −K x on (φ, δ, φ̇, δ̇):
+    /// `gains` a dict of the eight gains in BicycleParameters' names, or
+    /// `None` for the source's own.
+    #[pyo3(signature = (gains = None))]
+    fn closed_loop(&self, gains: Option<&Bound<'_, PyDict>>) -> PyResult<ClosedLoop> {
+        let gains = match gains {
+            Some(d) => gains_of(d)?,
+            None => self.inner.gains.ok_or_else(|| {
+                PyValueError::new_err(
+                    "gains: the bicycle's source gives none; pass a dict of the eight gains",
+                )
+            })?,
+        };
+        Ok(ClosedLoop {
+            inner: self.inner.closed_loop(gains),
+        })
     }
 
     /// (M, C1, K0, K2), each a 2×2 array, rows (lean, steer).
@@ -630,6 +680,106 @@ impl Bicycle {
     }
 }
 
+/// The gains as a dict by BicycleParameters' names.
+fn gain_dict<'py>(py: Python<'py>, g: &whipple::Gains) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, v) in whipple::Gains::NAMES.iter().zip(g.to_array()) {
+        d.set_item(name, v)?;
+    }
+    Ok(d)
+}
+
+/// The eight gains of a dict, each a finite number, no other key.
+fn gains_of(d: &Bound<'_, PyDict>) -> PyResult<whipple::Gains> {
+    let mut k = [None; 8];
+    for (key, value) in d.iter() {
+        let name: String = key
+            .extract()
+            .map_err(|_| PyValueError::new_err(format!("{key}: a gain's name must be a string")))?;
+        let i = whipple::Gains::NAMES
+            .iter()
+            .position(|&n| n == name)
+            .ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "{name}: not a feedback gain; expected {}",
+                    whipple::Gains::NAMES.join(" ")
+                ))
+            })?;
+        let v: f64 = value.extract().map_err(|_| {
+            PyValueError::new_err(format!("{name}: expected a number, not {value}"))
+        })?;
+        k[i] = Some(finite(&name, v)?);
+    }
+    let mut values = [0.0; 8];
+    for (i, v) in k.iter().enumerate() {
+        values[i] = v.ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "{}: missing; state feedback takes all eight gains",
+                whipple::Gains::NAMES[i]
+            ))
+        })?;
+    }
+    Ok(whipple::Gains::new(values))
+}
+
+/// A bicycle under state feedback u = −K x (BicycleParameters'
+/// `Meijaard2007WithFeedbackModel`): `Bicycle.closed_loop(gains)`.
+#[pyclass(name = "ClosedLoop", module = "whipple", frozen)]
+struct ClosedLoop {
+    inner: whipple::ClosedLoop,
+}
+
+#[pymethods]
+impl ClosedLoop {
+    /// The gains, by BicycleParameters' names.
+    #[getter]
+    fn gains<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        gain_dict(py, &self.inner.gains)
+    }
+
+    /// The closed loop's eigenvalues at each speed: a complex array of
+    /// shape (n, 4), sorted as `Bicycle.eigenvalues`.
+    fn eigenvalues<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<numpy::Complex64>>> {
+        let v = self::speeds(speeds)?;
+        let rows: Vec<[whipple::Complex64; 4]> =
+            v.iter().map(|&v| self.inner.eigenvalues(v)).collect();
+        Ok(Array2::from_shape_fn((rows.len(), 4), |(i, j)| {
+            numpy::Complex64::new(rows[i][j].re, rows[i][j].im)
+        })
+        .into_pyarray(py))
+    }
+
+    /// The stable speed ranges below `v_max`, as (low, high) pairs.
+    #[pyo3(signature = (v_max = 10.0))]
+    fn stable_speeds(&self, v_max: f64) -> PyResult<Vec<(f64, f64)>> {
+        if !(v_max.is_finite() && v_max > 0.0) {
+            return Err(PyValueError::new_err("v_max: expected a finite speed > 0"));
+        }
+        Ok(self
+            .inner
+            .stable_speeds(v_max)
+            .into_iter()
+            .map(|r| (r.low, r.high))
+            .collect())
+    }
+
+    /// The closed loop's state space at speed v: (A − B K, B).
+    fn state_space<'py>(&self, py: Python<'py>, v: f64) -> PyResult<(Matrix<'py>, Matrix<'py>)> {
+        let (a, b) = self
+            .inner
+            .state_space(v)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok((
+            Array2::from_shape_fn((4, 4), |(i, j)| a[(i, j)]).into_pyarray(py),
+            Array2::from_shape_fn((4, 2), |(i, j)| b[(i, j)]).into_pyarray(py),
+        ))
+    }
+}
+
 /// M, C1, K0, K2 of every row of a (n, 26) array of parameter sets
 /// (columns in the order of `whipple.PARAMETER_NAMES`): an array of shape
 /// (n, 4, 2, 2), on every core, the GIL released. The rows are not
@@ -716,6 +866,7 @@ fn eigenvalues_many<'py>(
 #[pymodule]
 fn _whipple(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Bicycle>()?;
+    m.add_class::<ClosedLoop>()?;
     m.add_function(wrap_pyfunction!(canonical_many, m)?)?;
     m.add_function(wrap_pyfunction!(critical_speeds_many, m)?)?;
     m.add_function(wrap_pyfunction!(eigenvalues_many, m)?)?;

@@ -350,3 +350,87 @@ def test_bicycleparameters_objects_read_like_its_files():
         assert len(ours.warnings) == run.stderr.count("whipple: warning: "), (name, ours.warnings)
         if name == "Rigid":
             assert any("mH" in w and "m_G + m_S is 5.7, not" in w for w in ours.warnings), ours.warnings
+
+
+GAIN_NAMES = ["kTphi_phi", "kTphi_del", "kTphi_phid", "kTphi_deld",
+              "kTdel_phi", "kTdel_del", "kTdel_phid", "kTdel_deld"]
+
+
+def test_closed_loop_against_bicycleparameters_feedback_model():
+    """Meijaard2007WithFeedbackModel's eigenvalues of A - B K, on its
+    bicycles with random gains, at many speeds; the model and its parameter
+    set read directly, gains kept."""
+    pytest.importorskip("bicycleparameters")
+    from bicycleparameters.models import Meijaard2007WithFeedbackModel
+    from bicycleparameters.parameter_sets import Meijaard2007WithFeedbackParameterSet
+
+    data, names = bp_bicycles()
+    rng = np.random.default_rng(3)
+    speeds = np.linspace(0.0, 12.0, 25)
+    for name in names:
+        path = DATA / "bicycleparameters" / "app-data" / f"{name}Benchmark.txt"
+        values = dict(whipple.Bicycle.from_path(path, validate=False).parameters)
+        gains = dict(zip(GAIN_NAMES, rng.uniform(-50.0, 50.0, 8)))
+        values.update(gains)
+        values["v"] = 0.0
+        theirs = Meijaard2007WithFeedbackModel(Meijaard2007WithFeedbackParameterSet(values, True))
+        for source in (theirs, theirs.parameter_set):
+            ours = whipple.Bicycle.from_bicycleparameters(source, validate=False)
+            assert ours.gains == pytest.approx(gains, rel=0, abs=0), name
+        closed = ours.closed_loop()
+        assert closed.gains == ours.gains
+        our_eig = closed.eigenvalues(speeds)
+        for v, e1 in zip(speeds, our_eig):
+            e2, _ = theirs.calc_eigen(v=v)
+            key = lambda z: (round(z.real, 6), round(z.imag, 6))  # noqa: E731
+            e1 = sorted(e1, key=key)
+            e2 = sorted(np.asarray(e2, dtype=complex), key=key)
+            scale = max(1.0, max(abs(z) for z in e2))
+            for z1, z2 in zip(e1, e2):
+                assert abs(z1 - z2) <= 1e-10 * scale, (name, v, e1, e2)
+        a, b = closed.state_space(4.0)
+        ta, tb = theirs.form_state_space_matrices(v=4.0)
+        np.testing.assert_allclose(a, ta, rtol=1e-12, atol=1e-12 * np.abs(ta).max())
+        np.testing.assert_allclose(b, tb, rtol=1e-12, atol=1e-12 * np.abs(tb).max())
+    # Gains given by hand, and their errors.
+    bike = whipple.Bicycle.benchmark()
+    with pytest.raises(ValueError, match="gives none"):
+        bike.closed_loop()
+    with pytest.raises(ValueError, match="kTdel_deld: missing"):
+        bike.closed_loop({n: 0.0 for n in GAIN_NAMES[:7]})
+    with pytest.raises(ValueError, match="kTdel: not a feedback gain"):
+        bike.closed_loop({"kTdel": 1.0})
+    zero = bike.closed_loop({n: 0.0 for n in GAIN_NAMES})
+    np.testing.assert_allclose(zero.eigenvalues(speeds), bike.eigenvalues(speeds), rtol=0, atol=1e-11 * 30)
+    assert zero.stable_speeds(10.0) == pytest.approx(bike.stable_speeds(10.0), rel=1e-9)
+
+
+def test_the_two_mass_skate_against_bicycleparameters_with_tiny_wheels():
+    """BicycleParameters cannot take r = 0 (S = I_yy / r); with wheels of
+    1e-12 m (and no mass, I_yy = 0) its eigenvalues are the limit ours are."""
+    pytest.importorskip("bicycleparameters")
+    from bicycleparameters.models import Meijaard2007Model
+    from bicycleparameters.parameter_sets import Meijaard2007ParameterSet
+
+    path = DATA / "bicycleparameters" / "repository" / "TmsBenchmark.txt"
+    ours = whipple.Bicycle.from_path(path)
+    values = dict(ours.parameters)
+    values.update(rR=1e-12, rF=1e-12, v=0.0)
+    theirs = Meijaard2007Model(Meijaard2007ParameterSet(values, True))
+    for v, e1 in zip(np.linspace(0.0, 10.0, 21), ours.eigenvalues(np.linspace(0.0, 10.0, 21))):
+        e2, _ = theirs.calc_eigen(v=v)
+        e2 = np.sort_complex(np.asarray(e2, dtype=complex))
+        scale = max(1.0, max(abs(z) for z in e2))
+        assert np.abs(np.sort_complex(e1) - e2).max() <= 1e-10 * scale, (v, e1, e2)
+    # Their stability boundary, by bisection on their eigenvalues.
+    def worst(v):
+        return max(np.asarray(theirs.calc_eigen(v=v)[0], dtype=complex).real)
+
+    lo, hi = 1.0, 5.0
+    assert worst(lo) > 0 > worst(hi)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if worst(mid) > 0 else (lo, mid)
+    (low, high), = ours.stable_speeds(10.0)
+    assert low == pytest.approx(0.5 * (lo + hi), rel=1e-10) and high == 10.0
+    assert ours.speed_gradients() == {"weave": None, "capsize": None}

@@ -16,6 +16,7 @@ from ._whipple import (
     PARAMETER_NAMES,
     STATE_FIELDS,
     Bicycle,
+    ClosedLoop,
     __version__,
     canonical_many,
     critical_speeds_many,
@@ -24,6 +25,7 @@ from ._whipple import (
 
 __all__ = [
     "Bicycle",
+    "ClosedLoop",
     "PARAMETER_NAMES",
     "STATE_FIELDS",
     "__version__",

@@ -106,7 +106,7 @@ fn line_of(text: &str, needle: &str) -> usize {
 
 #[test]
 fn every_rule_is_enforced_with_file_line_parameter_and_rule() {
-    let cases: [(&str, &str, ErrorKind, &str, &str); 17] = [
+    let cases: [(&str, &str, ErrorKind, &str, &str); 18] = [
         (
             "mB = 85.0+/-0.1",
             "mB = -85.0",
@@ -127,6 +127,14 @@ fn every_rule_is_enforced_with_file_line_parameter_and_rule() {
             ErrorKind::Physical,
             "rR",
             "must be positive",
+        ),
+        // Radius 0 is a skate's only: this wheel has mass and I_yy.
+        (
+            "rR = 0.3+/-0.001",
+            "rR = 0",
+            ErrorKind::Physical,
+            "rR",
+            "only a skate",
         ),
         (
             "g = 9.81+/-0.01",
@@ -342,11 +350,8 @@ fn bicycleparameters_published_files() {
             "parameter-sets/benchmark-pistarideroptimized3ms.yml",
             Ok(&[]),
         ),
-        // The two-mass skate: wheels of radius 0, which S = I_yy / r cannot take.
-        (
-            "repository/TmsBenchmark.txt",
-            Err((Physical, "rR", "skate")),
-        ),
+        // The two-mass skate: wheels of radius 0 with no mass and I_yy = 0.
+        ("repository/TmsBenchmark.txt", Ok(&[])),
         (
             "repository/JasonBrowserBenchmark.txt",
             Err((Missing, "w", "rider")),

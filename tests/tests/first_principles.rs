@@ -48,9 +48,9 @@ fn both_derivations_and_appendix_a_agree_exactly() {
     print!("{}", report.render());
     assert_eq!(
         report.entries.len(),
-        36,
-        "16 entries, S_A, v_c², 8 a_kj, (5.2), numerators, resultant, the two programs of the code \
-         and their gradients, and 3 groups of LaTeX forms"
+        37,
+        "16 entries, S_A, v_c², 8 a_kj, (5.2), numerators, resultant, the skate wheels, the two \
+         programs of the code and their gradients, and 3 groups of LaTeX forms"
     );
     assert_eq!(report.kinematics.len(), 7);
     assert_eq!(
@@ -164,7 +164,7 @@ fn a_wrong_appendix_b_entry_is_caught_and_named() {
     let text = report.render();
     assert!(text.contains("DIFFER  C1_δφ"), "{text}");
     assert!(
-        text.contains("2 of 41 checks DIFFER: C1_δφ, canonical() code"),
+        text.contains("2 of 42 checks DIFFER: C1_δφ, canonical() code"),
         "{text}"
     );
 }
@@ -347,4 +347,22 @@ fn a_wrong_display_is_caught() {
         same && caught
     });
     assert!(caught);
+}
+
+#[test]
+fn a_radius_left_beside_a_skate_wheel_is_caught() {
+    // The skate proof holds on the derived program, and fails once one
+    // entry gains an r_F that neither m_F nor I_Fyy multiplies.
+    let (derived, tampered) = sym(|| {
+        derived(|d| {
+            let mut entries = d.programs.canonical.inlined();
+            let proved = verify::skate_wheels(&entries).expect("the proof");
+            entries[5] = &entries[5] + symbols::expr("r_F*m_B").unwrap();
+            let tampered = verify::skate_wheels(&entries).expect("the proof");
+            (proved, tampered)
+        })
+    });
+    assert!(derived.agrees(), "{derived:?}");
+    let outcomes: Vec<bool> = tampered.pairs.iter().map(|(_, ok)| *ok).collect();
+    assert_eq!(outcomes, [true, false], "{tampered:?}");
 }

@@ -480,3 +480,77 @@ fn unbounded_ranges_and_huge_speeds() {
         Some(v_w)
     );
 }
+
+/// The two-mass skate of Kooijman et al. (Science 2011), BicycleParameters'
+/// `TmsBenchmark.txt`: point masses, wheels of radius 0 with no mass and
+/// I_yy = 0. It is read as it is, its matrices are the limit r → 0 (the
+/// careful transcription of Appendix A at a radius so small that only
+/// S = I_yy / r = 0 is left of it), and its self-stable range is where the
+/// eigenvalues of that independent state matrix, from nalgebra's
+/// eigen-solver, all have negative real parts.
+#[test]
+fn the_two_mass_skate_is_read_and_its_self_stable_range_found() {
+    use nalgebra::{Matrix2, Matrix4};
+    let skate = Bicycle::from_path(data("bicycleparameters/repository/TmsBenchmark.txt"))
+        .expect("the skate reads");
+    let p = skate.parameters;
+    assert_eq!((p.r_r, p.r_f, p.i_ryy, p.i_fyy), (0.0, 0.0, 0.0, 0.0));
+    // Nothing moves with the radius the closed forms are evaluated at.
+    for r in [1e-3, 0.35, 7.0] {
+        let mut q = p;
+        (q.r_r, q.r_f) = (r, r);
+        assert_eq!(q.canonical(), skate.canonical(), "r = {r}");
+    }
+    let mut tiny = p;
+    (tiny.r_r, tiny.r_f) = (1e-200, 1e-200);
+    let k = whipple_tests::careful::canonical::<f64>(&tiny);
+    let [m, c1, k0, k2] = k.map(|e| Matrix2::new(e[0], e[1], e[2], e[3]));
+    let m_inv = m.try_inverse().expect("M is regular");
+    let worst = |v: f64| {
+        let mut a = Matrix4::zeros();
+        a.fixed_view_mut::<2, 2>(0, 2)
+            .copy_from(&Matrix2::identity());
+        a.fixed_view_mut::<2, 2>(2, 0)
+            .copy_from(&(-m_inv * (k0 * p.g + k2 * (v * v))));
+        a.fixed_view_mut::<2, 2>(2, 2).copy_from(&(-m_inv * c1 * v));
+        a.complex_eigenvalues()
+            .iter()
+            .map(|z| z.re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    // Bisect each change of stability on a fine scan of 0–20 m/s.
+    let mut edges = Vec::new();
+    let speeds: Vec<f64> = (0..=2000).map(|i| i as f64 * 0.01).collect();
+    for w in speeds.windows(2) {
+        let (mut lo, mut hi) = (w[0], w[1]);
+        if (worst(lo) < 0.0) != (worst(hi) < 0.0) {
+            let below = worst(lo) < 0.0;
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if (worst(mid) < 0.0) == below {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            edges.push(0.5 * (lo + hi));
+        }
+    }
+    let ranges = skate.stable_speeds(20.0);
+    println!("the two-mass skate: stable {ranges:?}, reference edges {edges:?}");
+    assert_eq!(ranges.len(), 1, "{ranges:?}");
+    assert_eq!(edges.len(), 1, "the reference's edges {edges:?}");
+    close(
+        ranges[0].low,
+        edges[0],
+        1e-9,
+        "the skate's lowest stable speed",
+    );
+    assert_eq!(ranges[0].high, 20.0);
+    assert!(worst(ranges[0].low + 0.5) < 0.0 && worst(19.99) < 0.0);
+    // No gyroscopic coefficient, and no derivative through S = I_yy / r.
+    assert!(matches!(
+        skate.weave_speed_gradient(),
+        Err(whipple::Undifferentiable::SkateWheel)
+    ));
+}

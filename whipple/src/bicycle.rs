@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::files::{self, ParameterError, ParameterWarning, Validation};
-use crate::{ByParameter, Canonical, Parameters};
+use crate::{ByParameter, Canonical, Gains, Parameters};
 
 /// A bicycle: the 26 benchmark parameters (Table 1 of Meijaard et al.
 /// 2007), optionally the standard uncertainty of each and a forward speed,
@@ -28,6 +28,9 @@ pub struct Bicycle {
     pub name: Option<String>,
     /// The file the parameters were read from.
     pub source: Option<PathBuf>,
+    /// State feedback gains the source gives (BicycleParameters'
+    /// `kTphi_phi` … `kTdel_deld`): see [`Bicycle::closed_loop`].
+    pub gains: Option<Gains>,
     /// What reading the file found but did not refuse: rules broken within
     /// measurement noise, or every broken rule under
     /// [`Validation::WarnOnly`]. Show them to the user.
@@ -83,11 +86,45 @@ impl Bicycle {
         })
     }
 
-    /// M, C1, K0 and K2 of this bicycle, from the generated closed forms.
+    /// M, C1, K0 and K2 of this bicycle, from the generated closed forms
+    /// (at [`Bicycle::evaluated`]).
     #[inline]
     pub fn canonical(&self) -> Canonical {
-        self.parameters.canonical()
+        self.evaluated().canonical()
     }
+
+    /// The parameters the closed forms are evaluated at: these, except
+    /// that a skate wheel (radius 0, no mass, I_yy = 0: the two-mass
+    /// skate's) is given radius 1. That moves no entry of M, C1, K0, K2:
+    /// with m = I_yy = 0 every appearance of a wheel's radius is
+    /// multiplied by m or divides I_yy (`derive verify` proves the 16
+    /// entries free of r), while at r = 0 the gyrostatic coefficient
+    /// S = I_yy / r would be 0/0; its limit, 0, is what radius 1 gives.
+    #[inline]
+    pub fn evaluated(&self) -> Parameters {
+        evaluated(&self.parameters)
+    }
+}
+
+/// [`Bicycle::evaluated`] of a parameter set.
+#[inline]
+pub(crate) fn evaluated(p: &Parameters) -> Parameters {
+    let mut p = *p;
+    if has_skate_wheel(&p) {
+        if files::is_skate(p.r_r, p.m_r, p.i_ryy) {
+            p.r_r = 1.0;
+        }
+        if files::is_skate(p.r_f, p.m_f, p.i_fyy) {
+            p.r_f = 1.0;
+        }
+    }
+    p
+}
+
+/// Whether either wheel is a skate's: radius 0, no mass, I_yy = 0.
+#[inline]
+pub(crate) fn has_skate_wheel(p: &Parameters) -> bool {
+    files::is_skate(p.r_r, p.m_r, p.i_ryy) || files::is_skate(p.r_f, p.m_f, p.i_fyy)
 }
 
 impl From<Parameters> for Bicycle {
@@ -101,6 +138,7 @@ impl From<Parameters> for Bicycle {
             speed_uncertainty: None,
             name: None,
             source: None,
+            gains: None,
             warnings: Vec::new(),
         }
     }

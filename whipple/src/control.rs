@@ -178,7 +178,7 @@ impl Bicycle {
     /// the derived closed forms: numerator `adj(P)[o][i]`, denominator det P.
     pub fn transfer_function(&self, input: Input, output: Output, v: f64) -> TransferFunction {
         let pair = 2 * output as usize + input as usize;
-        let n = closed_forms::transfer_numerators(&self.parameters)[pair];
+        let n = closed_forms::transfer_numerators(&self.evaluated())[pair];
         let mut numerator: Vec<f64> = n.iter().map(|row| horner(row, v)).collect();
         while numerator.len() > 1 && numerator.last() == Some(&0.0) {
             numerator.pop();
@@ -246,7 +246,7 @@ impl Bicycle {
     /// [`SteerControllability::Nowhere`] when the resultant vanishes
     /// identically.
     pub fn steer_controllability(&self) -> SteerControllability {
-        let r = closed_forms::steer_controllability(&self.parameters);
+        let r = closed_forms::steer_controllability(&self.evaluated());
         if r.iter().all(|&c| c == 0.0) {
             return SteerControllability::Nowhere;
         }
@@ -268,7 +268,7 @@ impl Bicycle {
     /// 0 where controllability is lost; none where M is singular.
     pub fn steer_controllability_conditioning(&self, v: f64) -> Result<f64, SingularMass> {
         let (a, b) = self.state_space(v)?;
-        let q = crate::Intermediates::new(&self.parameters);
+        let q = crate::Intermediates::new(&self.evaluated());
         let time = (q.i_txx / (q.m_t * self.parameters.g * q.z_t.abs())).sqrt();
         let a = a * time;
         let column = b.column(1) * (time * time);

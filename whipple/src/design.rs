@@ -296,6 +296,13 @@ pub fn optimize(
     objective: Objective,
 ) -> Result<Design, DesignError> {
     check_variables(variables)?;
+    if crate::bicycle::has_skate_wheel(start) {
+        return Err(DesignError::Objective(
+            "a wheel has radius 0 (a skate): the gradient in its I_yy, through S = I_yy / r, \
+             is unbounded; give it a small radius (1 mm) to design from"
+                .into(),
+        ));
+    }
     let mut narrowed = Vec::new();
     let mut used = Vec::with_capacity(variables.len());
     for v in variables {

@@ -39,6 +39,7 @@ mod bicycle;
 pub mod command;
 pub mod control;
 pub mod design;
+pub mod feedback;
 pub mod files;
 mod json;
 pub mod nonlinear;
@@ -56,6 +57,7 @@ pub use bicycle::Bicycle;
 pub use control::{
     FrequencyResponse, Input, Output, SingularMass, SteerControllability, TransferFunction,
 };
+pub use feedback::{ClosedLoop, Gains};
 pub use files::{ErrorKind, ParameterError, ParameterWarning, Validation};
 pub use progress::Progress;
 pub use sensitivity::{SpeedGradients, Undifferentiable};

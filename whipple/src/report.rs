@@ -21,8 +21,8 @@ use crate::design::{Bound, Design, Objective, Score};
 use crate::nonlinear::{Ending, Sample, State, Trajectory};
 use crate::sensitivity::{LINEAR_UNCERTAINTY_RELATIVE, MonteCarlo, Spread, Undifferentiable};
 use crate::{
-    Bicycle, ByParameter, Complex64, DoubleRoot, FrequencyResponse, Input, Output, Parameter,
-    Parameters, SpeedRange, SteerControllability, SweepPoint,
+    Bicycle, ByParameter, Complex64, DoubleRoot, FrequencyResponse, Gains, Input, Output,
+    Parameter, Parameters, SpeedRange, SteerControllability, SweepPoint,
 };
 
 /// Which bicycle a report is about: its name and the file it came from.
@@ -96,6 +96,44 @@ pub struct Analysis {
     /// At each speed of the sweep, when asked for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub transfer_zeros: Option<Vec<TransferZeros>>,
+    /// Under the bicycle's state feedback gains, when it has them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub closed_loop: Option<ClosedLoopAnalysis>,
+}
+
+/// The bicycle under state feedback u = −K x ([`crate::feedback`]): its
+/// stable speed ranges and its eigenvalues at each speed of the sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClosedLoopAnalysis {
+    /// Each gain by BicycleParameters' name (`kTphi_phi`, …).
+    pub gains: Gains,
+    /// Over all speeds.
+    pub stable_speeds: Vec<SpeedRange>,
+    pub sweep: Vec<ClosedLoopPoint>,
+}
+
+/// The closed loop's eigenvalues at one speed, sorted as the open loop's.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClosedLoopPoint {
+    pub speed: f64,
+    pub eigenvalues: Vec<[f64; 2]>,
+}
+
+impl ClosedLoopAnalysis {
+    pub fn new(bicycle: &Bicycle, gains: Gains, speeds: &[f64]) -> ClosedLoopAnalysis {
+        let closed = bicycle.closed_loop(gains);
+        ClosedLoopAnalysis {
+            gains,
+            stable_speeds: closed.stable_speeds(f64::INFINITY),
+            sweep: speeds
+                .iter()
+                .map(|&v| ClosedLoopPoint {
+                    speed: v,
+                    eigenvalues: pairs(&closed.eigenvalues(v)),
+                })
+                .collect(),
+        }
+    }
 }
 
 impl Analysis {
@@ -120,6 +158,9 @@ impl Analysis {
                     .map(|&v| TransferZeros::of(bicycle, v))
                     .collect()
             }),
+            closed_loop: bicycle
+                .gains
+                .map(|g| ClosedLoopAnalysis::new(bicycle, g, speeds)),
         }
     }
 }

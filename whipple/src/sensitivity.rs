@@ -38,6 +38,9 @@ pub enum Undifferentiable {
     /// An eigenvalue is (nearly) a multiple root of the characteristic
     /// polynomial at this speed.
     MultipleEigenvalue { condition: f64 },
+    /// A wheel is a skate's (radius 0, no mass, I_yy = 0): the equations
+    /// are the limit r → 0, in which ∂S/∂I_yy = 1/r is unbounded.
+    SkateWheel,
 }
 
 impl fmt::Display for Undifferentiable {
@@ -51,6 +54,10 @@ impl fmt::Display for Undifferentiable {
             Undifferentiable::MultipleEigenvalue { condition } => write!(
                 f,
                 "an eigenvalue is a multiple root here (condition {condition:.1e}): its derivative is unbounded"
+            ),
+            Undifferentiable::SkateWheel => write!(
+                f,
+                "a wheel has radius 0 (a skate): the derivative in its I_yy, through S = I_yy / r, is unbounded"
             ),
         }
     }
@@ -180,18 +187,24 @@ impl Coefficients {
 }
 
 impl Bicycle {
+    /// The coefficients and their gradients; none for a skate wheel.
+    fn coefficients(&self) -> Result<Coefficients, Undifferentiable> {
+        if crate::bicycle::has_skate_wheel(&self.parameters) {
+            return Err(Undifferentiable::SkateWheel);
+        }
+        Ok(Coefficients::of(&self.parameters))
+    }
+
     /// ∂v_c/∂p for every parameter (see the module documentation).
     pub fn capsize_speed_gradient(&self) -> Result<ByParameter<f64>, Undifferentiable> {
         let v_c = self.capsize_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
-        Coefficients::of(&self.parameters)
-            .capsize_gradient(v_c)
-            .map(ByParameter)
+        self.coefficients()?.capsize_gradient(v_c).map(ByParameter)
     }
 
     /// ∂v_w/∂p for every parameter, v_w the lowest weave speed.
     pub fn weave_speed_gradient(&self) -> Result<ByParameter<f64>, Undifferentiable> {
         let v_w = self.weave_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
-        Coefficients::of(&self.parameters)
+        self.coefficients()?
             .hurwitz_root_gradient(v_w)
             .map(ByParameter)
     }
@@ -201,7 +214,7 @@ impl Bicycle {
     pub fn speed_gradients(&self) -> Result<SpeedGradients, Undifferentiable> {
         let v_w = self.weave_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
         let v_c = self.capsize_speed().ok_or(Undifferentiable::NoSuchSpeed)?;
-        let c = Coefficients::of(&self.parameters);
+        let c = self.coefficients()?;
         Ok(SpeedGradients {
             weave: ByParameter(c.hurwitz_root_gradient(v_w)?),
             capsize: ByParameter(c.capsize_gradient(v_c)?),
@@ -214,7 +227,7 @@ impl Bicycle {
         &self,
         v: f64,
     ) -> Result<[ByParameter<Complex64>; 4], Undifferentiable> {
-        Coefficients::of(&self.parameters)
+        self.coefficients()?
             .eigenvalue_gradients(v)
             .map(|(_, g)| g.map(ByParameter))
     }

@@ -187,11 +187,18 @@ pub fn stable_speeds_many(bicycles: &[Parameters], v_max: f64) -> Vec<Vec<SpeedR
     bicycles
         .par_chunks(CHUNK)
         .flat_map_iter(|chunk| {
-            let a = closed_forms::characteristic_many(chunk);
+            // Skate wheels evaluated at radius 1, as Bicycle::evaluated.
+            let chunk: std::borrow::Cow<[Parameters]> =
+                if chunk.iter().any(crate::bicycle::has_skate_wheel) {
+                    chunk.iter().map(crate::bicycle::evaluated).collect()
+                } else {
+                    chunk.into()
+                };
+            let a = closed_forms::characteristic_many(&chunk);
             chunk
                 .iter()
                 .zip(a)
-                .map(move |(p, a)| stable_speeds_of(p, &a, v_max))
+                .map(|(p, a)| stable_speeds_of(p, &a, v_max))
                 .collect::<Vec<_>>()
         })
         .collect()
@@ -218,7 +225,7 @@ impl Bicycle {
     /// The coefficients [a0, a1, a2, a3, a4] of the characteristic
     /// polynomial (6.5) at forward speed `v`.
     pub fn characteristic_at(&self, v: f64) -> [f64; 5] {
-        closed_forms::characteristic(&self.parameters).map(|a| horner(&a, v))
+        closed_forms::characteristic(&self.evaluated()).map(|a| horner(&a, v))
     }
 
     /// The four eigenvalues at forward speed `v`, sorted by real part, then
@@ -229,13 +236,13 @@ impl Bicycle {
     /// 4 − k in v), which stay of order one however large v is: the
     /// coefficients of (6.5) themselves overflow near 1e77 m/s.
     pub fn eigenvalues(&self, v: f64) -> [Complex64; 4] {
-        eigenvalues_of(&closed_forms::characteristic(&self.parameters), v)
+        eigenvalues_of(&closed_forms::characteristic(&self.evaluated()), v)
     }
 
     /// The capsize speed: where a real root crosses zero, the positive
     /// root of a0(v) = 0, from its closed form.
     pub fn capsize_speed(&self) -> Option<f64> {
-        closed_forms::capsize_speed(&self.parameters)
+        closed_forms::capsize_speed(&self.evaluated())
     }
 
     /// Every positive speed where a complex pair crosses the imaginary
@@ -243,7 +250,7 @@ impl Bicycle {
     /// nearest the axis really are a complex pair (it also vanishes where
     /// two real roots are opposite, ±σ).
     pub fn weave_speeds(&self) -> Vec<f64> {
-        hurwitz_roots(&self.parameters)
+        hurwitz_roots(&self.evaluated())
             .into_iter()
             .filter(|&v| {
                 let roots = self.eigenvalues(v);
@@ -278,7 +285,7 @@ impl Bicycle {
     /// speed, and each change of two is located by bisection on the count
     /// and then refined by Newton's method on P = ∂P/∂s = 0.
     pub fn double_roots(&self) -> Vec<DoubleRoot> {
-        let a = in_speed(&self.parameters);
+        let a = in_speed(&self.evaluated());
         let points = self.double_root_scan(&a);
         let count = |v: f64| real_count(&self.eigenvalues(v));
         let counts: Vec<usize> = points.iter().map(|&v| count(v)).collect();
@@ -332,7 +339,7 @@ impl Bicycle {
         top = top.max(self.capsize_speed().unwrap_or(0.0));
         // Every root of the Hurwitz determinant, weave or not: a bound, so
         // no need to classify them as weave_speeds does.
-        top = hurwitz_roots(&self.parameters)
+        top = hurwitz_roots(&self.evaluated())
             .into_iter()
             .fold(top, f64::max);
         let top = 4.0 * top;
@@ -358,8 +365,8 @@ impl Bicycle {
     /// finite `v_max` ends there because the examined speeds do, not at a
     /// stability boundary; ask with `f64::INFINITY` to know where it ends.
     pub fn stable_speeds(&self, v_max: f64) -> Vec<SpeedRange> {
-        let a = closed_forms::characteristic(&self.parameters);
-        stable_speeds_of(&self.parameters, &a, v_max)
+        let p = self.evaluated();
+        stable_speeds_of(&p, &closed_forms::characteristic(&p), v_max)
     }
 
     /// The eigenvalues at `v` with their modes, by a rule that looks at
@@ -415,7 +422,10 @@ impl Bicycle {
 /// The maximal intervals between consecutive `cuts` (the first and last
 /// are the ends of the range) on which `stable` holds at the midpoint;
 /// neighbours that are both stable are joined.
-fn stable_intervals(mut cuts: Vec<f64>, stable: impl Fn(f64) -> bool) -> Vec<SpeedRange> {
+pub(crate) fn stable_intervals(
+    mut cuts: Vec<f64>,
+    stable: impl Fn(f64) -> bool,
+) -> Vec<SpeedRange> {
     cuts.sort_by(f64::total_cmp);
     cuts.dedup();
     let mut out: Vec<SpeedRange> = Vec::new();

@@ -1151,3 +1151,65 @@ fn rigid_is_read_and_its_front_frame_checked() {
         whipple::Bicycle::from_path(data("bicycleparameters/app-data/RigidBenchmark.txt")).unwrap();
     assert_eq!(b.warnings.len(), err.lines().count());
 }
+
+/// State feedback: `--gains FILE`, or gains in the parameter file; the
+/// closed loop in the report and the JSON; gains given twice, and a bad
+/// gains file, are errors that name the file and the key.
+#[test]
+fn analyze_closes_the_loop_with_gains() {
+    let gains = data("gains.txt");
+    let o = analyze(&[&data("benchmark.txt"), "--gains", &gains, "--speeds", "5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("closed loop    u = -K x"), "{text}");
+    assert!(text.contains("gains Tdel     kTdel_phi = -25,"), "{text}");
+    let v = json(&analyze(&[
+        &data("benchmark.txt"),
+        "--gains",
+        &gains,
+        "--speeds",
+        "5",
+        "--json",
+    ]));
+    let closed = &v["closed_loop"];
+    assert_eq!(closed["gains"]["kTdel_phid"], -6.0, "{closed}");
+    assert_eq!(
+        closed["sweep"][0]["eigenvalues"].as_array().unwrap().len(),
+        4
+    );
+    let low = closed["stable_speeds"][0]["low"].as_f64().unwrap();
+    assert!(low > 4.0 && low < 6.0, "{closed}");
+    assert!(
+        json(&analyze(&[&data("benchmark.txt"), "--json"]))
+            .get("closed_loop")
+            .is_none()
+    );
+
+    let dir = scratch();
+    let bench = std::fs::read_to_string(data("benchmark.txt")).unwrap();
+    let with = path(&dir, "with.txt");
+    std::fs::write(
+        &with,
+        format!("{bench}\n{}", std::fs::read_to_string(&gains).unwrap()),
+    )
+    .unwrap();
+    let with = with.to_str().unwrap();
+    let v = json(&analyze(&[with, "--speeds", "5", "--json"]));
+    assert_eq!(v["closed_loop"], *closed);
+    let o = analyze(&[with, "--gains", &gains]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("give them once") && stderr(&o).contains("with.txt"),
+        "{}",
+        stderr(&o)
+    );
+    let bad = path(&dir, "bad-gains.txt");
+    std::fs::write(&bad, "kTphi_phi = 1\nkTdel = 2\n").unwrap();
+    let o = analyze(&[&data("benchmark.txt"), "--gains", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert!(
+        e.contains("bad-gains.txt:2: kTdel: not a feedback gain"),
+        "{e}"
+    );
+}

@@ -566,7 +566,9 @@ fn program_checks(
         .zip(paper.characteristic.coefficients.iter().flatten())
         .map(|(code, a)| same(code, &substitute_entries(a, transcribed)))
         .collect::<Result<Vec<bool>, String>>()?;
+    let skate = skate_wheels(&programs.canonical.inlined())?;
     Ok(vec![
+        skate,
         Check {
             name: "canonical() code".into(),
             pairs: vec![(
@@ -582,6 +584,39 @@ fn program_checks(
             )],
         },
     ])
+}
+
+/// A wheel with no mass and no spin inertia (m = I_yy = 0, the two-mass
+/// skate's) leaves every entry independent of its radius: each r of
+/// Appendix A comes multiplied by m or divides I_yy (S = I_yy / r). So the
+/// analysis may evaluate such a wheel at any radius, and a skate, r = 0,
+/// where S = 0/0, is the limit r → 0 with S = 0.
+pub fn skate_wheels(entries: &[Atom]) -> Result<Check, String> {
+    let mut pairs = Vec::new();
+    for (wheel, r, m, i_yy) in [
+        ("rear", "r_R", "m_R", "I_Ryy"),
+        ("front", "r_F", "m_F", "I_Fyy"),
+    ] {
+        let [r, m, i_yy] = [r, m, i_yy].map(expr);
+        let (r, m, i_yy) = (r?, m?, i_yy?);
+        let free = entries.iter().all(|e| {
+            let e = e
+                .replace(m.clone())
+                .with(Atom::num(0))
+                .replace(i_yy.clone())
+                .with(Atom::num(0));
+            let r = r.as_view();
+            !(e.contains(r) && e.expand().contains(r))
+        });
+        pairs.push((
+            format!("{wheel} wheel with m = I_yy = 0: the 16 entries of the program are free of r"),
+            free,
+        ));
+    }
+    Ok(Check {
+        name: "skate wheels".into(),
+        pairs,
+    })
 }
 
 /// The linearized nonlinear equations against Appendix A's transcription

@@ -3,10 +3,10 @@
 //! them.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::plot::Eigenvalues;
-use crate::report::{Analysis, TransferZeros};
+use crate::report::{Analysis, ClosedLoopAnalysis, TransferZeros};
 use crate::{Bicycle, SteerControllability};
 
 use super::Failure;
@@ -28,6 +28,12 @@ pub struct Args {
     /// by default it fits the eigenvalues.
     #[arg(long, value_name = "LO:HI", value_parser = parse_limits, allow_hyphen_values = true)]
     ylim: Option<(f64, f64)>,
+    /// State feedback u = -K x on (phi, delta, phidot, deltadot): a file of
+    /// the eight gains in BicycleParameters' names (kTphi_phi = 0.5, ...,
+    /// kTdel_deld), text or YAML. The report adds the closed loop's stable
+    /// speeds and eigenvalues. A parameter file may carry the gains itself.
+    #[arg(long, value_name = "FILE")]
+    gains: Option<PathBuf>,
     #[command(flatten)]
     plot: Plot,
     #[command(flatten)]
@@ -39,11 +45,25 @@ fn parse_speeds(text: &str) -> Result<Grid, String> {
 }
 
 pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
-    let bicycles: Vec<Bicycle> = args
+    let mut bicycles: Vec<Bicycle> = args
         .files
         .iter()
         .map(|f| super::load(f, &args.shared))
         .collect::<Result<_, _>>()?;
+    if let Some(path) = &args.gains {
+        let gains = crate::files::read_gains(path).map_err(|e| Failure::Input(e.to_string()))?;
+        for b in &mut bicycles {
+            if b.gains.is_some() {
+                return Err(Failure::Input(format!(
+                    "{}: the file gives feedback gains of its own, and --gains {} gives others: \
+                     give them once",
+                    b.source.as_deref().unwrap_or(Path::new("?")).display(),
+                    path.display()
+                )));
+            }
+            b.gains = Some(gains);
+        }
+    }
     let speeds = args.speeds.linear();
     let reports: Vec<Analysis> = bicycles
         .iter()
@@ -136,6 +156,46 @@ fn write_report(a: &Analysis, out: &mut impl Write) -> std::io::Result<()> {
     }
     if let Some(zeros) = &a.transfer_zeros {
         write_zeros(zeros, out)?;
+    }
+    if let Some(closed) = &a.closed_loop {
+        write_closed_loop(closed, out)?;
+    }
+    Ok(())
+}
+
+fn write_closed_loop(c: &ClosedLoopAnalysis, out: &mut impl Write) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "\nclosed loop    u = -K x, x = (phi, delta, phidot, deltadot)"
+    )?;
+    let k = c.gains.to_array();
+    for (row, torque) in ["Tphi", "Tdel"].iter().enumerate() {
+        let names = &crate::Gains::NAMES[4 * row..4 * row + 4];
+        let line: Vec<String> = names
+            .iter()
+            .zip(&k[4 * row..4 * row + 4])
+            .map(|(n, v)| format!("{n} = {v}"))
+            .collect();
+        writeln!(out, "gains {torque}     {}", line.join(", "))?;
+    }
+    if c.stable_speeds.is_empty() {
+        writeln!(out, "stable         at no speed")?;
+    }
+    for r in &c.stable_speeds {
+        let ever = if r.is_bounded() {
+            ""
+        } else {
+            " (at every higher speed)"
+        };
+        writeln!(out, "stable         {r:.12}{ever}")?;
+    }
+    writeln!(out, "\n  v [m/s]  closed-loop eigenvalues [1/s]")?;
+    for s in &c.sweep {
+        let mut line = format!("{:9.3}", s.speed);
+        for &z in &s.eigenvalues {
+            line += &format!("  {:>20}", complex(z));
+        }
+        writeln!(out, "{}", line.trim_end())?;
     }
     Ok(())
 }

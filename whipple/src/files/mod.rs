@@ -25,7 +25,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::tolerances::{MEASUREMENT_NOISE_RELATIVE, VALIDATION_RELATIVE};
-use crate::{Bicycle, ByParameter, Parameters};
+use crate::{Bicycle, ByParameter, Gains, Parameters};
 
 mod parts;
 mod rules;
@@ -33,7 +33,7 @@ mod write;
 mod yaml;
 
 use parts::{FRONT_PARTS, PART_QUANTITIES, compare_front, extra_body, front_parts};
-pub(crate) use rules::check;
+pub(crate) use rules::{check, is_skate};
 #[cfg(feature = "cli")]
 pub(crate) use write::rewrite;
 #[cfg(feature = "plot")]
@@ -251,6 +251,18 @@ pub const MAX_YAML_DEPTH: usize = 8;
 /// [`MAX_FILE_BYTES`] are read, so a FIFO, a device or a huge file is an
 /// error, not a hang.
 pub(crate) fn read(path: &Path, validation: Validation) -> Result<Bicycle, ParameterError> {
+    let err = Errors {
+        file: Some(path),
+        validation,
+    };
+    let mut bicycle = entries_of(path, &err).and_then(|entries| assemble(entries, &err))?;
+    bicycle.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+    bicycle.source = Some(path.to_path_buf());
+    Ok(bicycle)
+}
+
+/// The `name = value` entries of a file, in either format.
+fn entries_of(path: &Path, err: &Errors) -> Result<Vec<Entry>, ParameterError> {
     let text = read_text(path).map_err(|(rule, cause)| ParameterError {
         kind: ErrorKind::Io,
         file: Some(path.to_path_buf()),
@@ -259,20 +271,35 @@ pub(crate) fn read(path: &Path, validation: Validation) -> Result<Bicycle, Param
         rule,
         cause: cause.map(Arc::new),
     })?;
-    let yaml = format_of(path, &text) == FileFormat::Yaml;
-    let err = Errors {
-        file: Some(path),
-        validation,
-    };
-    let mut bicycle = if yaml {
-        yaml_entries(without_bom(&text), &err)
+    if format_of(path, &text) == FileFormat::Yaml {
+        yaml_entries(without_bom(&text), err)
     } else {
-        text_entries(without_bom(&text), &err)
+        text_entries(without_bom(&text), err)
     }
-    .and_then(|entries| assemble(entries, &err))?;
-    bicycle.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
-    bicycle.source = Some(path.to_path_buf());
-    Ok(bicycle)
+}
+
+/// Reads a file that holds the eight state feedback gains alone
+/// (`kTphi_phi = 0.5`, one per line, or the same as YAML), as the
+/// command's `--gains FILE` does.
+pub fn read_gains(path: &Path) -> Result<Gains, ParameterError> {
+    let err = Errors::strict(Some(path));
+    let mut found: [Option<Entry>; 8] = Default::default();
+    for e in entries_of(path, &err)? {
+        let Some(i) = Gains::NAMES.iter().position(|&n| n == e.name) else {
+            let rule = format!(
+                "not a feedback gain; a gains file holds the eight gains {} alone",
+                Gains::NAMES.join(" ")
+            );
+            return Err(err.at(ErrorKind::Unknown, e.line, Some(&e.name), &rule));
+        };
+        if let Some(first) = &found[i] {
+            let rule = format!("given twice (first on line {})", first.line);
+            return Err(err.at(ErrorKind::Duplicate, e.line, Some(&e.name), &rule));
+        }
+        found[i] = Some(e);
+    }
+    gains(&found, &err)?
+        .ok_or_else(|| err.whole(ErrorKind::Missing, "the file holds no feedback gains"))
 }
 
 /// `text` without a leading UTF-8 byte order mark, which some editors on
@@ -425,6 +452,8 @@ struct Sorted {
     speed: Option<Entry>,
     /// The front frame's parts G and S.
     parts: Vec<Entry>,
+    /// State feedback gains, in the order of [`Gains::NAMES`].
+    gains: [Option<Entry>; 8],
 }
 
 fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError> {
@@ -442,9 +471,11 @@ fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError
         warnings.extend(compare_front(combined, &values, &lines, err));
     }
     warnings.extend(implied(&sorted.implied, &values, err)?);
+    let gains = gains(&sorted.gains, err)?;
     let speed = sorted.speed;
     Ok(Bicycle {
         uncertainties,
+        gains,
         speed: speed.as_ref().map(|e| e.value),
         speed_uncertainty: speed.and_then(|e| e.uncertainty),
         warnings,
@@ -461,10 +492,13 @@ fn sort(entries: Vec<Entry>, err: &Errors) -> Result<Sorted, ParameterError> {
         implied: Default::default(),
         speed: None,
         parts: Vec::new(),
+        gains: Default::default(),
     };
     for e in entries {
         let slot = if e.name == "v" {
             &mut sorted.speed
+        } else if let Some(i) = Gains::NAMES.iter().position(|&n| n == e.name) {
+            &mut sorted.gains[i]
         } else if let Some(i) = names.iter().position(|&n| n == e.name) {
             &mut sorted.found[i]
         } else if let Some(i) = IMPLIED.iter().position(|(n, ..)| *n == e.name) {
@@ -490,6 +524,37 @@ fn sort(entries: Vec<Entry>, err: &Errors) -> Result<Sorted, ParameterError> {
     Ok(sorted)
 }
 
+/// The state feedback gains, all eight or none; a gain is a controller's
+/// setting, not a measurement, and takes no uncertainty.
+fn gains(found: &[Option<Entry>; 8], err: &Errors) -> Result<Option<Gains>, ParameterError> {
+    let given: Vec<&Entry> = found.iter().flatten().collect();
+    if given.is_empty() {
+        return Ok(None);
+    }
+    if let Some(e) = given.iter().find(|e| e.uncertainty.is_some()) {
+        let rule = "a feedback gain is a controller's setting and takes no uncertainty";
+        return Err(err.at(ErrorKind::Physical, e.line, Some(&e.name), rule));
+    }
+    if let Some(i) = found.iter().position(Option::is_none) {
+        let rule = format!(
+            "missing: state feedback takes all eight gains ({}), and {} is given",
+            Gains::NAMES.join(" "),
+            given[0].name
+        );
+        return Err(ParameterError {
+            kind: ErrorKind::Missing,
+            file: err.file.map(Path::to_path_buf),
+            line: None,
+            parameter: Some(Gains::NAMES[i].to_string()),
+            rule,
+            cause: None,
+        });
+    }
+    Ok(Some(Gains::new(std::array::from_fn(|i| {
+        found[i].as_ref().map_or(0.0, |e| e.value)
+    }))))
+}
+
 /// Why a name that is no parameter's is refused: a body the model does
 /// not have, the principal parameterization, or an unknown name.
 fn refused(e: &Entry, err: &Errors) -> ParameterError {
@@ -508,9 +573,10 @@ fn refused(e: &Entry, err: &Errors) -> ParameterError {
         err.at(ErrorKind::Unsupported, e.line, Some(&e.name), rule)
     } else {
         let rule = format!(
-            "unknown parameter; expected one of {} (or v, or {})",
+            "unknown parameter; expected one of {} (or v, or {}, or the feedback gains {})",
             Parameters::BICYCLE_PARAMETERS_NAMES.join(" "),
-            IMPLIED.map(|(n, ..)| n).join(" ")
+            IMPLIED.map(|(n, ..)| n).join(" "),
+            Gains::NAMES.join(" ")
         );
         err.at(ErrorKind::Unknown, e.line, Some(&e.name), &rule)
     }

@@ -109,7 +109,8 @@ fn finite(p: &Parameters) -> Result<(), (&'static str, String)> {
     }
 }
 
-/// Wheelbase, gravity and wheel radii positive; masses not negative (a
+/// Wheelbase, gravity and wheel radii positive (a radius may be 0 for a
+/// skate: no mass, I_yy = 0); masses not negative (a
 /// massless fork has mass 0), with some mass in all.
 fn positive(p: &Parameters, out: &mut Vec<Finding>) {
     for (field, what, v) in [
@@ -123,17 +124,28 @@ fn positive(p: &Parameters, out: &mut Vec<Finding>) {
             ));
         }
     }
-    for (field, what, v) in [
-        ("r_r", "the rear wheel radius", p.r_r),
-        ("r_f", "the front wheel radius", p.r_f),
+    for (field, what, v, skate) in [
+        (
+            "r_r",
+            "the rear wheel radius",
+            p.r_r,
+            is_skate(p.r_r, p.m_r, p.i_ryy),
+        ),
+        (
+            "r_f",
+            "the front wheel radius",
+            p.r_f,
+            is_skate(p.r_f, p.m_f, p.i_fyy),
+        ),
     ] {
-        if v <= 0.0 {
+        if v <= 0.0 && !skate {
             out.push(Finding::broken(
                 field,
                 format!(
                     "{what} must be positive, not {v}: the equations divide by it \
-                     (S = I_yy / r, the wheel's gyrostatic coefficient); a skate (as in \
-                     the two-mass-skate bicycle) is the limit of a small radius with I_yy = 0"
+                     (S = I_yy / r, the wheel's gyrostatic coefficient); only a skate \
+                     (as in the two-mass-skate bicycle), a wheel with no mass and I_yy = 0, \
+                     may have radius 0"
                 ),
             ));
         }
@@ -157,6 +169,14 @@ fn positive(p: &Parameters, out: &mut Vec<Finding>) {
             "the bicycle has no mass: m_R + m_B + m_H + m_F must be positive".into(),
         ));
     }
+}
+
+/// A wheel of radius 0 with no mass and no spin inertia: the two-mass
+/// skate's knife edge. Its equations are the limit r → 0, which exists
+/// because nothing else of the wheel depends on r (see
+/// [`crate::Bicycle::evaluated`]).
+pub(crate) fn is_skate(r: f64, m: f64, i_yy: f64) -> bool {
+    r == 0.0 && m == 0.0 && i_yy == 0.0
 }
 
 fn steer_axis(p: &Parameters, out: &mut Vec<Finding>) {
@@ -250,7 +270,7 @@ fn wheel_inertias(p: &Parameters, out: &mut Vec<Finding>) {
 /// motion have no solution for the accelerations (a bicycle with no mass
 /// or inertia that resists lean or steer).
 fn mass_matrix(p: &Parameters, out: &mut Vec<Finding>) {
-    let m = p.canonical().m;
+    let m = crate::bicycle::evaluated(p).canonical().m;
     let (lean, det) = (m[(0, 0)], m.determinant());
     let scale = m[(0, 0)].abs() * m[(1, 1)].abs();
     if !(lean > 0.0 && det > VALIDATION_RELATIVE * scale) {

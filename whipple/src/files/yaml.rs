@@ -6,6 +6,11 @@ use saphyr_parser::{Event, Parser};
 use super::{Entry, ErrorKind, Errors, MAX_YAML_DEPTH, ParameterError, unquote};
 
 /// The top-level keys of BicycleParameters' nested YAML besides `values`.
+/// The names BicycleParameters gives the benchmark parameterization: its
+/// files' `benchmark`, and its parameter sets' class names (`to_yaml`
+/// writes `Meijaard2007`, or `Meijaard2007WithFeedback` with the gains).
+const BENCHMARK_NAMES: [&str; 3] = ["benchmark", "Meijaard2007", "Meijaard2007WithFeedback"];
+
 const METADATA_KEYS: [&str; 4] = ["parameterization", "parameters", "rider", "description"];
 
 pub(super) fn yaml_entries(text: &str, err: &Errors) -> Result<Vec<Entry>, ParameterError> {
@@ -30,14 +35,17 @@ pub(super) fn yaml_entries(text: &str, err: &Errors) -> Result<Vec<Entry>, Param
             if let Some((key, kind)) = top
                 .iter()
                 .find(|(key, _)| key_text(key) == Some("parameterization"))
-                && scalar_text(kind).as_deref() != Some("benchmark")
+                && !scalar_text(kind).is_some_and(|k| BENCHMARK_NAMES.contains(&k.as_str()))
             {
                 let kind = scalar_text(kind).unwrap_or_default();
                 return Err(err.at(
                     ErrorKind::Unsupported,
                     key.span.start.line(),
                     Some("parameterization"),
-                    &format!("`{kind}` is not supported: only the benchmark parameterization is"),
+                    &format!(
+                        "`{kind}` is not supported: only the benchmark parameterization is ({})",
+                        BENCHMARK_NAMES.map(|k| format!("`{k}`")).join(", ")
+                    ),
                 ));
             }
             if let Some((key, _)) = top.iter().find(|(key, _)| {

@@ -1,0 +1,184 @@
+//! Full state feedback, as BicycleParameters' `Meijaard2007WithFeedbackModel`
+//! has it: u = −K x on x = (φ, δ, φ̇, δ̇), u = (T_φ, T_δ), so that the
+//! closed loop is ẋ = (A − B K) x + B u.
+//!
+//! In the second-order form the gains add to the bicycle's own matrices:
+//! with K = [K_p K_d] (angles, rates), M q̈ + (v C1 + K_d) q̇ +
+//! (g K0 + v² K2 + K_p) q = u, and the characteristic polynomial is
+//! det(M s² + (v C1 + K_d) s + g K0 + v² K2 + K_p), a quartic in s whose
+//! coefficients are polynomials in v, from the derived closed forms of
+//! M, C1, K0 and K2. Its eigenvalues and stable speed ranges are found as
+//! the open loop's are ([`crate::stability`]), except that the gains break
+//! the parity in v of the Hurwitz determinant: every root of it, and of
+//! each coefficient, is a candidate boundary.
+
+use std::fmt;
+
+use nalgebra::{Matrix2x4, Matrix4, Matrix4x2};
+use serde::Serialize;
+
+use crate::Bicycle;
+use crate::control::SingularMass;
+use crate::poly::{Poly, horner};
+use crate::stability::{Complex64, SpeedRange, eigenvalues_of, stable_intervals};
+
+/// The eight gains of K, named as BicycleParameters names them:
+/// `kTphi_phi` is the lean torque's gain on the lean angle, `kTdel_deld`
+/// the steer torque's gain on the steer rate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(into = "GainsByName")]
+pub struct Gains {
+    /// Row 0: T_φ's gains on (φ, δ, φ̇, δ̇); row 1: T_δ's.
+    pub k: Matrix2x4<f64>,
+}
+
+impl Gains {
+    /// The gains' names in BicycleParameters, row by row.
+    pub const NAMES: [&'static str; 8] = [
+        "kTphi_phi",
+        "kTphi_del",
+        "kTphi_phid",
+        "kTphi_deld",
+        "kTdel_phi",
+        "kTdel_del",
+        "kTdel_phid",
+        "kTdel_deld",
+    ];
+
+    /// The gains in the order of [`Gains::NAMES`].
+    pub fn new(values: [f64; 8]) -> Gains {
+        Gains {
+            k: Matrix2x4::from_row_slice(&values),
+        }
+    }
+
+    /// The gains in the order of [`Gains::NAMES`].
+    pub fn to_array(&self) -> [f64; 8] {
+        std::array::from_fn(|i| self.k[(i / 4, i % 4)])
+    }
+
+    /// The gain named `name` (one of [`Gains::NAMES`]).
+    pub fn get(&self, name: &str) -> Option<f64> {
+        let i = Self::NAMES.iter().position(|&n| n == name)?;
+        Some(self.to_array()[i])
+    }
+}
+
+/// [`Gains`] as JSON: each gain by its name.
+#[derive(Serialize)]
+struct GainsByName(std::collections::BTreeMap<&'static str, f64>);
+
+impl From<Gains> for GainsByName {
+    fn from(g: Gains) -> Self {
+        GainsByName(Gains::NAMES.into_iter().zip(g.to_array()).collect())
+    }
+}
+
+impl fmt::Display for Gains {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let all: Vec<String> = Gains::NAMES
+            .iter()
+            .zip(self.to_array())
+            .map(|(n, v)| format!("{n} = {v}"))
+            .collect();
+        f.write_str(&all.join(", "))
+    }
+}
+
+/// A bicycle under the state feedback u = −K x: see the module
+/// documentation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClosedLoop {
+    pub bicycle: Bicycle,
+    pub gains: Gains,
+    /// a[k][j]: the coefficient of s^k v^j of the characteristic polynomial.
+    a: [[f64; 5]; 5],
+}
+
+impl Bicycle {
+    /// This bicycle under the state feedback u = −K x.
+    pub fn closed_loop(&self, gains: Gains) -> ClosedLoop {
+        ClosedLoop {
+            bicycle: self.clone(),
+            gains,
+            a: characteristic(self, &gains),
+        }
+    }
+}
+
+/// The coefficients a[k][j] of s^k v^j of det(M s² + (v C1 + K_d) s +
+/// g K0 + v² K2 + K_p).
+fn characteristic(bicycle: &Bicycle, gains: &Gains) -> [[f64; 5]; 5] {
+    let c = bicycle.canonical();
+    let g = bicycle.parameters.g;
+    // Entry (i, j) of the polynomial matrix as e[k][j]: coefficient of s^k v^j.
+    let entry = |i: usize, j: usize| -> [[f64; 3]; 3] {
+        let mut e = [[0.0; 3]; 3];
+        e[2][0] = c.m[(i, j)];
+        e[1][1] = c.c1[(i, j)];
+        e[1][0] = gains.k[(i, 2 + j)];
+        e[0][0] = g * c.k0[(i, j)] + gains.k[(i, j)];
+        e[0][2] = c.k2[(i, j)];
+        e
+    };
+    let product = |x: [[f64; 3]; 3], y: [[f64; 3]; 3], sign: f64, out: &mut [[f64; 5]; 5]| {
+        for (k1, xr) in x.iter().enumerate() {
+            for (j1, &xv) in xr.iter().enumerate() {
+                for (k2, yr) in y.iter().enumerate() {
+                    for (j2, &yv) in yr.iter().enumerate() {
+                        out[k1 + k2][j1 + j2] += sign * xv * yv;
+                    }
+                }
+            }
+        }
+    };
+    let mut a = [[0.0; 5]; 5];
+    product(entry(0, 0), entry(1, 1), 1.0, &mut a);
+    product(entry(0, 1), entry(1, 0), -1.0, &mut a);
+    a
+}
+
+impl ClosedLoop {
+    /// a[k][j], the coefficient of s^k v^j of the closed loop's
+    /// characteristic polynomial.
+    pub fn characteristic(&self) -> [[f64; 5]; 5] {
+        self.a
+    }
+
+    /// The coefficients [a0, …, a4] of the characteristic polynomial at
+    /// speed `v`.
+    pub fn characteristic_at(&self, v: f64) -> [f64; 5] {
+        self.a.map(|a| horner(&a, v))
+    }
+
+    /// The four eigenvalues at speed `v`, sorted and conjugated as
+    /// [`Bicycle::eigenvalues`] sorts them (the same quartic solver).
+    pub fn eigenvalues(&self, v: f64) -> [Complex64; 4] {
+        eigenvalues_of(&self.a, v)
+    }
+
+    /// The speed ranges in [0, `v_max`] where every eigenvalue has a
+    /// negative real part, as [`Bicycle::stable_speeds`] gives them.
+    pub fn stable_speeds(&self, v_max: f64) -> Vec<SpeedRange> {
+        let [a0, a1, a2, a3, a4] = [0, 1, 2, 3, 4].map(|k| Poly(self.a[k].to_vec()));
+        let h = Poly::product(1.0, &[&a3, &a2, &a1])
+            .add(&Poly::product(-1.0, &[&a4, &a1, &a1]))
+            .add(&Poly::product(-1.0, &[&a3, &a3, &a0]));
+        let mut cuts = vec![0.0, v_max];
+        for p in [&a0, &a1, &a2, &a3, &h] {
+            cuts.extend(
+                p.real_roots_in(0.0, p.root_bound())
+                    .into_iter()
+                    .filter(|&v| v > 0.0 && v < v_max),
+            );
+        }
+        stable_intervals(cuts, |v| self.eigenvalues(v).iter().all(|z| z.re < 0.0))
+    }
+
+    /// The closed loop's state space at speed `v`: (A − B K, B), with A
+    /// and B of [`Bicycle::state_space`].
+    pub fn state_space(&self, v: f64) -> Result<(Matrix4<f64>, Matrix4x2<f64>), SingularMass> {
+        let (a, b) = self.bicycle.state_space(v)?;
+        Ok((a - b * self.gains.k, b))
+    }
+}
