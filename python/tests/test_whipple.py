@@ -402,7 +402,7 @@ def test_closed_loop_against_bicycleparameters_feedback_model():
         bike.closed_loop({"kTdel": 1.0})
     zero = bike.closed_loop({n: 0.0 for n in GAIN_NAMES})
     np.testing.assert_allclose(zero.eigenvalues(speeds), bike.eigenvalues(speeds), rtol=0, atol=1e-11 * 30)
-    assert zero.stable_speeds(10.0) == pytest.approx(bike.stable_speeds(10.0), rel=1e-9)
+    np.testing.assert_allclose(zero.stable_speeds(10.0), bike.stable_speeds(10.0), rtol=1e-9)
 
 
 def test_the_two_mass_skate_against_bicycleparameters_with_tiny_wheels():
