@@ -28,6 +28,7 @@ pub mod closed_forms;
 pub mod emit;
 pub mod model;
 pub mod nonlinear;
+pub mod principal;
 pub mod program;
 pub mod tools;
 pub mod verify;
@@ -47,6 +48,8 @@ pub struct Derived {
     pub linear: Derivation,
     pub programs: Programs,
     pub nonlinear: Nonlinear,
+    /// Moore's principal parameterization, converted to the benchmark one.
+    pub principal: principal::Conversion,
 }
 
 /// Runs every derivation, in the one order that keeps the generated files
@@ -60,10 +63,13 @@ pub fn derive_all() -> Result<Derived, String> {
     let linear = phase("the linear closed forms (Appendix B)", derive)?;
     let programs = Programs::of(&linear)?;
     let nonlinear = nonlinear::derive()?;
+    // Last: the principal symbols are created here.
+    let principal = phase("the principal parameterization", principal::derive)?;
     Ok(Derived {
         linear,
         programs,
         nonlinear,
+        principal,
     })
 }
 

@@ -294,6 +294,56 @@ WHIPPLE_API void whipple_state_space(const whipple_parameters *p, double v, doub
 /* The inertia of the forward-speed equation (5.2), m_thetaR thetaR'' = T_thetaR. */
 WHIPPLE_API double whipple_forward_inertia(const whipple_parameters *p);
 
+/* Moore's principal parameterization (Moore & Hubbard 2019;
+ * BicycleParameters' Moore2019ParameterSet): a rigid rider P beside the
+ * bicycle frame D, each body's inertia m diag(k_aa^2, k_yy^2, k_bb^2) about
+ * principal axes whose a axis is turned from x by alpha about y. */
+typedef struct whipple_principal {
+    double w; /* wheelbase [m] */
+    double c; /* trail [m] */
+    double lambda; /* steer axis tilt (from the vertical) [rad] */
+    double g; /* gravity [N/kg] */
+    double r_r; /* rear wheel radius [m] */
+    double m_r; /* rear wheel mass [kg] */
+    double k_raa; /* rear wheel radius of gyration about a diameter [m] */
+    double k_ryy; /* rear wheel radius of gyration about its axle [m] */
+    double x_d; /* bicycle frame mass centre, x [m] */
+    double z_d; /* bicycle frame mass centre, z [m] */
+    double m_d; /* bicycle frame mass [kg] */
+    double k_daa; /* bicycle frame radius of gyration about its principal axis a [m] */
+    double k_dyy; /* bicycle frame radius of gyration about y [m] */
+    double k_dbb; /* bicycle frame radius of gyration about its principal axis b [m] */
+    double alpha_d; /* bicycle frame principal axis a from x, about y [rad] */
+    double x_p; /* rider mass centre, x [m] */
+    double z_p; /* rider mass centre, z [m] */
+    double m_p; /* rider mass [kg] */
+    double k_paa; /* rider radius of gyration about the principal axis a [m] */
+    double k_pyy; /* rider radius of gyration about y [m] */
+    double k_pbb; /* rider radius of gyration about the principal axis b [m] */
+    double alpha_p; /* rider principal axis a from x, about y [rad] */
+    double x_h; /* front frame mass centre, x [m] */
+    double z_h; /* front frame mass centre, z [m] */
+    double m_h; /* front frame mass [kg] */
+    double k_haa; /* front frame radius of gyration about its principal axis a [m] */
+    double k_hyy; /* front frame radius of gyration about y [m] */
+    double k_hbb; /* front frame radius of gyration about its principal axis b [m] */
+    double alpha_h; /* front frame principal axis a from x, about y [rad] */
+    double r_f; /* front wheel radius [m] */
+    double m_f; /* front wheel mass [kg] */
+    double k_faa; /* front wheel radius of gyration about a diameter [m] */
+    double k_fyy; /* front wheel radius of gyration about its axle [m] */
+} whipple_principal;
+
+/* The benchmark parameters of a bicycle given in the principal
+ * parameterization, derived (the Rust crate's Principal::to_benchmark). */
+WHIPPLE_API void whipple_principal_to_benchmark(const whipple_principal *p, whipple_parameters *out);
+
+/* The Jacobian of whipple_principal_to_benchmark: j[i][k] is the derivative
+ * of benchmark parameter i (in the order of whipple_parameters) with
+ * respect to principal parameter k (in the order of whipple_principal). */
+WHIPPLE_API void whipple_principal_jacobian(const whipple_principal *p,
+                                            double j[26][33]);
+
 /* The full nonlinear equations of motion (no small-angle truncation).
  * State, in this order: x_P, y_P, psi, phi, theta_B, delta, theta_R,
  * theta_F (rear contact point, yaw, lean, rear-frame pitch, steer, wheel

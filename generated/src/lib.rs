@@ -37,10 +37,12 @@ pub mod closed_forms;
 pub mod lanes;
 pub mod nonlinear;
 mod parameters;
+mod principal;
 
 pub use closed_forms::Intermediates;
 pub use nalgebra;
 pub use parameters::{ByParameter, Parameter, ParameterLanes, Parameters, UnknownParameter};
+pub use principal::Principal;
 
 use nalgebra::Matrix2;
 

@@ -254,9 +254,10 @@ impl Bicycle {
     /// (`"Benchmark"`), uncertainties kept, read by the same rules as a
     /// file: a front frame given with its parts (Rigid's handlebar G and
     /// fork S) is checked against them, with a warning where they disagree.
-    /// Or from one of its benchmark parameter sets or models
+    /// Or from one of its parameter sets or models: benchmark
     /// (`Meijaard2007ParameterSet`, `Meijaard2007WithFeedbackParameterSet`,
-    /// `Meijaard2007Model`, `Meijaard2007WithFeedbackModel`), gains kept.
+    /// `Meijaard2007Model`, `Meijaard2007WithFeedbackModel`, gains kept) or
+    /// principal (`Moore2019ParameterSet`, converted).
     #[staticmethod]
     #[pyo3(signature = (bicycle, name = "Benchmark", validate = true))]
     fn from_bicycleparameters(
@@ -280,10 +281,14 @@ impl Bicycle {
             && values.contains("w")?
         {
             let kind = bicycle.getattr("parameterization")?.extract::<String>()?;
-            if !matches!(kind.as_str(), "Meijaard2007" | "Meijaard2007WithFeedback") {
+            if !matches!(
+                kind.as_str(),
+                "Meijaard2007" | "Meijaard2007WithFeedback" | "Moore2019"
+            ) {
                 return Err(PyValueError::new_err(format!(
                     "a BicycleParameters `{kind}` parameter set: only the benchmark \
-                     parameterization (Meijaard2007, Meijaard2007WithFeedback) is read"
+                     (Meijaard2007, Meijaard2007WithFeedback) and principal (Moore2019) \
+                     parameterizations are read"
                 )));
             }
             let inner = bicycle_of(values, |_| true, validate)?;
@@ -340,6 +345,23 @@ impl Bicycle {
     #[getter]
     fn speed(&self) -> Option<f64> {
         self.inner.speed
+    }
+
+    /// The principal parameters (Moore 2019) the source gave, by
+    /// BicycleParameters' names, or `None` for a benchmark source.
+    #[getter]
+    fn principal<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(source) = &self.inner.principal else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        for (name, v) in whipple::Principal::BICYCLE_PARAMETERS_NAMES
+            .iter()
+            .zip(source.parameters.to_array())
+        {
+            d.set_item(name, v)?;
+        }
+        Ok(Some(d))
     }
 
     /// The state feedback gains the source gives, by BicycleParameters'

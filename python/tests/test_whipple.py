@@ -434,3 +434,35 @@ def test_the_two_mass_skate_against_bicycleparameters_with_tiny_wheels():
     (low, high), = ours.stable_speeds(10.0)
     assert low == pytest.approx(0.5 * (lo + hi), rel=1e-10) and high == 10.0
     assert ours.speed_gradients() == {"weave": None, "capsize": None}
+
+
+def test_principal_files_against_bicycleparameters():
+    """Both published principal files (Moore 2019), and a Moore2019ParameterSet
+    read directly: converted parameters against BicycleParameters'
+    conversion to 1e-12, eigenvalues against its Meijaard2007Model to 1e-10."""
+    pytest.importorskip("bicycleparameters")
+    import yaml
+    from bicycleparameters.models import Meijaard2007Model
+    from bicycleparameters.parameter_sets import Moore2019ParameterSet
+
+    speeds = np.linspace(0.0, 10.0, 21)
+    for name in ["principal-browserjason.yml", "principal-extendedoptf.yml"]:
+        path = DATA / "bicycleparameters" / "parameter-sets" / name
+        raw = yaml.safe_load(path.read_text())
+        values = raw.get("values", raw)
+        theirs = Moore2019ParameterSet(values).to_parameterization("Meijaard2007")
+        for ours in (
+            whipple.Bicycle.from_path(path, validate=False),
+            whipple.Bicycle.from_bicycleparameters(Moore2019ParameterSet(values), validate=False),
+        ):
+            assert ours.principal["kDaa"] == values["kDaa"]
+            for key, value in ours.parameters.items():
+                want = theirs.parameters[key]
+                scale = max(abs(want), max(abs(theirs.parameters[k]) for k in ("IBxx", "IBzz")) if key == "IBxz" else abs(want))
+                assert abs(value - want) <= 1e-12 * max(scale, 1e-300), (name, key, value, want)
+        model = Meijaard2007Model(theirs)
+        for v, e1 in zip(speeds, ours.eigenvalues(speeds)):
+            e2, _ = model.calc_eigen(v=v)
+            e2 = np.sort_complex(np.asarray(e2, dtype=complex))
+            scale = max(1.0, max(abs(z) for z in e2))
+            assert np.abs(np.sort_complex(e1) - e2).max() <= 1e-10 * scale, (name, v, e1, e2)

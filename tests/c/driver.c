@@ -11,7 +11,9 @@
  * and whipple_characteristic_many, their 16 + 25 numbers per line; with
  * "gradient", for each bicycle the 26 x 16 numbers of
  * whipple_canonical_gradient and the 26 x 25 of
- * whipple_characteristic_gradient. */
+ * whipple_characteristic_gradient; with "principal", sets of the 33
+ * principal parameters converted by whipple_principal_to_benchmark and
+ * whipple_principal_jacobian. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -106,6 +108,26 @@ int main(int argc, char **argv)
             whipple_characteristic_gradient(&p, g5);
             for (i = 0; i < 26 * 16; i++) printf("%.17g ", g4[i / 16][i / 4 % 4][i % 4]);
             for (i = 0; i < 26 * 25; i++) printf("%.17g%c", g5[i / 25][i / 5 % 5][i % 5], i == 26 * 25 - 1 ? '\n' : ' ');
+        }
+    }
+    if (argc > 1 && strcmp(argv[1], "principal") == 0) {
+        /* The 33 principal parameters in struct order, one set per line:
+         * the 26 benchmark parameters, then the 26 x 33 Jacobian. */
+        static double jac[26][33];
+        double v[33];
+        whipple_principal q;
+        if (sizeof q != sizeof v) return 2;
+        for (;;) {
+            for (i = 0; i < 33; i++) {
+                if (scanf("%lf", &v[i]) != 1) {
+                    return i == 0 ? 0 : 1;
+                }
+            }
+            memcpy(&q, v, sizeof q);
+            whipple_principal_to_benchmark(&q, &p);
+            whipple_principal_jacobian(&q, jac);
+            for (i = 0; i < 26; i++) printf("%.17g ", *f[i]);
+            for (i = 0; i < 26 * 33; i++) printf("%.17g%c", jac[i / 33][i % 33], i == 26 * 33 - 1 ? '\n' : ' ');
         }
     }
     if (argc > 1 && strcmp(argv[1], "nonlinear") == 0) {

@@ -3,6 +3,7 @@
 
 pub mod appendix_a;
 pub mod careful;
+pub mod principal;
 
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};

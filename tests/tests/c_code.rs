@@ -473,3 +473,38 @@ fn c_nonlinear_matches_rust() {
     }
     assert!(worst <= 1e-13, "C and Rust nonlinear differ by {worst:e}");
 }
+
+/// whipple_principal_to_benchmark and whipple_principal_jacobian compute
+/// what the Rust crate's Principal::to_benchmark and
+/// to_benchmark_jacobian do.
+#[test]
+fn c_principal_matches_rust() {
+    use whipple_generated::Principal;
+    let dir = scratch();
+    let exe = build_driver(&dir);
+    let sets: Vec<Principal> = whipple_tests::principal::RandomPrincipal::new(9)
+        .take(500)
+        .collect();
+    let mut input = String::new();
+    for p in &sets {
+        for v in p.to_array() {
+            input += &format!("{v:e} ");
+        }
+        input += "\n";
+    }
+    let lines = run_driver_on(&exe, &["principal"], input);
+    assert_eq!(lines.len(), sets.len());
+    let mut worst = 0.0f64;
+    for (p, line) in sets.iter().zip(lines) {
+        let c = numbers(&line);
+        let b = p.to_benchmark().to_array();
+        let j = p.to_benchmark_jacobian();
+        let rust = b.iter().chain(j.iter().flatten());
+        for (k, (x, y)) in c.iter().zip(rust).enumerate() {
+            let d = relative_difference(*x, *y);
+            worst = worst.max(d);
+            assert!(d <= TOLERANCE, "output {k}: C {x} vs Rust {y}");
+        }
+    }
+    println!("C vs Rust, principal conversion: max relative difference {worst:.3e}");
+}

@@ -364,13 +364,12 @@ fn bicycleparameters_published_files() {
             "repository/JasonBalanceassistv1Benchmark.txt",
             Err((Missing, "w", "rider")),
         ),
-        (
-            "parameter-sets/principal-browserjason.yml",
-            Err((Unsupported, "parameterization", "principal")),
-        ),
+        // Moore's principal parameterization, converted; Jason's frame D
+        // breaks the triangle inequality within noise, as Browser's B does.
+        ("parameter-sets/principal-browserjason.yml", Ok(&["kDyy"])),
         (
             "parameter-sets/principal-extendedoptf.yml",
-            Err((Unsupported, "alphaD", "principal")),
+            Err((Physical, "kHaa", "triangle inequality")),
         ),
         // Optimization results that no rigid body can have: I_Hyy = 0 with
         // I_Hxx, I_Hzz > 0, and a rear wheel with I_yy = 5 I_xx.

@@ -58,6 +58,11 @@ fn both_derivations_and_appendix_a_agree_exactly() {
         18,
         "upright straight running, the 16 entries and (5.2) from the nonlinear equations"
     );
+    assert_eq!(
+        report.principal.len(),
+        3,
+        "the principal conversion, its Jacobian, and the inertias' physics"
+    );
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));
 }
 
@@ -365,4 +370,40 @@ fn a_radius_left_beside_a_skate_wheel_is_caught() {
     assert!(derived.agrees(), "{derived:?}");
     let outcomes: Vec<bool> = tampered.pairs.iter().map(|(_, ok)| *ok).collect();
     assert_eq!(outcomes, [true, false], "{tampered:?}");
+}
+
+#[test]
+fn a_wrong_principal_conversion_is_caught_and_named() {
+    // One Jacobian entry off, and a rotated product of inertia with the
+    // wrong sign in the emitted conversion: each check names its program.
+    let failures = sym(|| {
+        let mut conversion = derive::principal::derive().expect("the conversion");
+        let k = conversion
+            .jacobian
+            .outputs
+            .iter()
+            .position(|o| !o.is_zero())
+            .expect("a derivative that is not 0");
+        conversion.jacobian.outputs[k] = &conversion.jacobian.outputs[k] * Atom::num(2);
+        let i_hxx = derive::model::parameters::PARAMETERS
+            .iter()
+            .position(|b| b.field == "i_hxx")
+            .expect("I_Hxx");
+        conversion.program.outputs[i_hxx] =
+            &conversion.program.outputs[i_hxx] + &conversion.program.outputs[i_hxx + 3];
+        verify::principal::checks(&conversion)
+            .expect("the checks")
+            .into_iter()
+            .filter(|c| !c.agrees())
+            .map(|c| c.name)
+            .collect::<Vec<_>>()
+    });
+    assert_eq!(
+        failures,
+        [
+            "principal: to_benchmark()",
+            "principal: Jacobian",
+            "principal: inertias"
+        ]
+    );
 }

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::files::{self, ParameterError, ParameterWarning, Validation};
+use crate::files::{self, ParameterError, ParameterWarning, PrincipalSource, Validation};
 use crate::{ByParameter, Canonical, Gains, Parameters};
 
 /// A bicycle: the 26 benchmark parameters (Table 1 of Meijaard et al.
@@ -31,6 +31,10 @@ pub struct Bicycle {
     /// State feedback gains the source gives (BicycleParameters'
     /// `kTphi_phi` … `kTdel_deld`): see [`Bicycle::closed_loop`].
     pub gains: Option<Gains>,
+    /// The principal parameters the source gave, if it was in Moore's
+    /// principal parameterization: [`Bicycle::parameters`] are their
+    /// conversion, and uncertainties propagate from these.
+    pub principal: Option<PrincipalSource>,
     /// What reading the file found but did not refuse: rules broken within
     /// measurement noise, or every broken rule under
     /// [`Validation::WarnOnly`]. Show them to the user.
@@ -139,6 +143,7 @@ impl From<Parameters> for Bicycle {
             name: None,
             source: None,
             gains: None,
+            principal: None,
             warnings: Vec::new(),
         }
     }

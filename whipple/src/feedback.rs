@@ -91,7 +91,7 @@ impl fmt::Display for Gains {
 pub struct ClosedLoop {
     pub bicycle: Bicycle,
     pub gains: Gains,
-    /// a[k][j]: the coefficient of s^k v^j of the characteristic polynomial.
+    /// `a[k][j]`: the coefficient of s^k v^j of the characteristic polynomial.
     a: [[f64; 5]; 5],
 }
 
@@ -106,7 +106,7 @@ impl Bicycle {
     }
 }
 
-/// The coefficients a[k][j] of s^k v^j of det(M s² + (v C1 + K_d) s +
+/// The coefficients `a[k][j]` of s^k v^j of det(M s² + (v C1 + K_d) s +
 /// g K0 + v² K2 + K_p).
 fn characteristic(bicycle: &Bicycle, gains: &Gains) -> [[f64; 5]; 5] {
     let c = bicycle.canonical();
@@ -139,7 +139,7 @@ fn characteristic(bicycle: &Bicycle, gains: &Gains) -> [[f64; 5]; 5] {
 }
 
 impl ClosedLoop {
-    /// a[k][j], the coefficient of s^k v^j of the closed loop's
+    /// `a[k][j]`, the coefficient of s^k v^j of the closed loop's
     /// characteristic polynomial.
     pub fn characteristic(&self) -> [[f64; 5]; 5] {
         self.a

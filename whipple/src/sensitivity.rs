@@ -262,6 +262,10 @@ impl Bicycle {
         if self.uncertainties.0.iter().all(Option::is_none) {
             return Err(UncertaintyError::NoUncertainties);
         }
+        if let Some(source) = &self.principal {
+            // Correlated through the conversion: from the principal ones.
+            return Ok(source.propagate(&gradient.0));
+        }
         Ok(self
             .uncertainties
             .iter()
@@ -419,14 +423,28 @@ impl Bicycle {
                 let mut acc = [Moments::default(); 2];
                 let n = CHUNK.min(samples - c * CHUNK);
                 for _ in 0..n {
-                    let mut x = base;
-                    for (x, s) in x.iter_mut().zip(&self.uncertainties.0) {
-                        if let Some(s) = s {
-                            let z: f64 = StandardNormal.sample(&mut rng);
-                            *x += s * z;
+                    let mut draw = |values: &mut [f64], sigmas: &[Option<f64>]| {
+                        for (x, s) in values.iter_mut().zip(sigmas) {
+                            if let Some(s) = s {
+                                let z: f64 = StandardNormal.sample(&mut rng);
+                                *x += s * z;
+                            }
                         }
-                    }
-                    let b = Bicycle::from(Parameters::from_array(x));
+                    };
+                    // A principal source is sampled as given, then converted.
+                    let parameters = match &self.principal {
+                        Some(source) => {
+                            let mut x = source.parameters.to_array();
+                            draw(&mut x, &source.uncertainties);
+                            crate::Principal::from_array(x).to_benchmark()
+                        }
+                        None => {
+                            let mut x = base;
+                            draw(&mut x, &self.uncertainties.0);
+                            Parameters::from_array(x)
+                        }
+                    };
+                    let b = Bicycle::from(parameters);
                     acc[0].add(b.weave_speed());
                     acc[1].add(b.capsize_speed());
                 }

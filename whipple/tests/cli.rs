@@ -476,9 +476,10 @@ fn warnings_go_to_stderr_and_no_validate_waives_the_rules() {
         assert!(stdout(&o).contains("weave speed"));
     }
     // What --no-validate cannot read does not suggest it.
-    let o = analyze(&[&data(
-        "bicycleparameters/parameter-sets/principal-browserjason.yml",
-    )]);
+    let dir = scratch();
+    let rider = path(&dir, "rider.txt");
+    std::fs::write(&rider, "xB = 0.3\nzB = -0.9\nmB = 85\nIBxx = 9.2\n").unwrap();
+    let o = analyze(&[rider.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(1));
     assert!(!stderr(&o).contains("--no-validate"), "{}", stderr(&o));
 }

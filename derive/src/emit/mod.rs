@@ -6,6 +6,7 @@ pub mod expr;
 mod format;
 mod nonlinear;
 pub mod presentation;
+mod principal;
 
 use serde::Serialize;
 use symbolica::atom::{Atom, AtomCore};
@@ -25,7 +26,7 @@ use expr::print;
 pub const COMMAND: &str = "cargo run -p derive";
 
 /// Each template and the file it renders.
-const TEMPLATES: [(&str, &str, &str); 8] = [
+const TEMPLATES: [(&str, &str, &str); 9] = [
     (
         "parameters.rs.tera",
         include_str!("../../../templates/parameters.rs.tera"),
@@ -35,6 +36,11 @@ const TEMPLATES: [(&str, &str, &str); 8] = [
         "closed_forms.rs.tera",
         include_str!("../../../templates/closed_forms.rs.tera"),
         "generated/src/closed_forms.rs",
+    ),
+    (
+        "principal.rs.tera",
+        include_str!("../../../templates/principal.rs.tera"),
+        "generated/src/principal.rs",
     ),
     (
         "nonlinear.rs.tera",
@@ -152,6 +158,7 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
     context.insert("control", &control(d)?);
     context.insert("programs", &programs(&all.programs)?);
     context.insert("nonlinear", &nonlinear::context(&all.nonlinear)?);
+    context.insert("principal", &principal::context(&all.principal)?);
     context.insert(
         "forward",
         &entry(

@@ -13,6 +13,7 @@
 //! comes with both c and −c).
 
 pub mod appendix_a;
+pub mod principal;
 
 use std::time::Instant;
 
@@ -129,6 +130,9 @@ pub struct Report {
     /// The nonlinear equations linearized about upright straight running,
     /// against Appendix A and Appendix B: the third route.
     pub nonlinear: Vec<Check>,
+    /// Moore's principal parameterization: the conversion to the
+    /// benchmark parameters and its Jacobian.
+    pub principal: Vec<Check>,
     /// θ_B to second order, from the front-contact condition, simplified
     /// as the LaTeX appendix prints it.
     pub pitch: Atom,
@@ -167,6 +171,7 @@ impl Report {
             .iter()
             .chain(&self.entries)
             .chain(&self.nonlinear)
+            .chain(&self.principal)
     }
 
     /// The checks that do not agree.
@@ -209,6 +214,12 @@ impl Report {
                 "\nThe nonlinear equations (the emitted programs), linearized exactly about upright straight running:\n",
             );
             for c in &self.nonlinear {
+                line(&mut out, c);
+            }
+        }
+        if !self.principal.is_empty() {
+            out.push_str("\nMoore's principal parameterization, converted to the benchmark one:\n");
+            for c in &self.principal {
                 line(&mut out, c);
             }
         }
@@ -282,6 +293,11 @@ pub fn run() -> Result<Report, String> {
     report.nonlinear = crate::tools::timing::phase("  proof: the nonlinear checks", || {
         nonlinear_checks(&linearized, &paper)
     })?;
+    let conversion = crate::principal::derive()?;
+    report.principal =
+        crate::tools::timing::phase("  proof: the principal parameterization", || {
+            principal::checks(&conversion)
+        })?;
     report.seconds = Timing {
         first_principles,
         appendix_b,
@@ -330,6 +346,7 @@ pub fn compare(
         kinematics: kinematics_checks(first, &same)?,
         entries,
         nonlinear: Vec::new(),
+        principal: Vec::new(),
         pitch: paper.pitch.clone(),
         seconds: Timing::default(),
     })

@@ -6,6 +6,11 @@
 //! * YAML, flat (`IBxx: 9.2`), or nested with the values under `values:`
 //!   next to `parameterization: benchmark`.
 //!
+//! A file in Moore's principal parameterization (`kDaa`, `alphaD`, `mP`,
+//! …; `parameterization: principal`) is converted to the benchmark one by
+//! the derived closed form ([`crate::Principal::to_benchmark`]), its
+//! uncertainties carried through the Jacobian ([`PrincipalSource`]).
+//!
 //! Names are BicycleParameters' (`w c lam g rR mR IRxx IRyy xB zB mB IBxx
 //! IByy IBzz IBxz xH zH mH IHxx IHyy IHzz IHxz rF mF IFxx IFyy`, and an
 //! optional speed `v`). YAML is read with saphyr, a YAML 1.2 parser that
@@ -28,11 +33,13 @@ use crate::tolerances::{MEASUREMENT_NOISE_RELATIVE, VALIDATION_RELATIVE};
 use crate::{Bicycle, ByParameter, Gains, Parameters};
 
 mod parts;
+mod principal;
 mod rules;
 mod write;
 mod yaml;
 
 use parts::{FRONT_PARTS, PART_QUANTITIES, compare_front, extra_body, front_parts};
+pub use principal::PrincipalSource;
 pub(crate) use rules::{check, is_skate};
 #[cfg(feature = "cli")]
 pub(crate) use write::rewrite;
@@ -457,6 +464,9 @@ struct Sorted {
 }
 
 fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError> {
+    if principal::is_principal(&entries) {
+        return principal::assemble(entries, err);
+    }
     let names = Parameters::BICYCLE_PARAMETERS_NAMES;
     let sorted = sort(entries, err)?;
     let (values, uncertainties, lines) = given(&sorted.found, err)?;
@@ -568,8 +578,8 @@ fn refused(e: &Entry, err: &Errors) -> ParameterError {
         );
         err.at(ErrorKind::Unsupported, e.line, Some(&e.name), &rule)
     } else if PRINCIPAL_ONLY.contains(&e.name.as_str()) {
-        let rule = "a parameter of BicycleParameters' principal parameterization, \
-                    which is not supported: only the benchmark parameterization is";
+        let rule = "a key of BicycleParameters' principal parameterization in a file of \
+                    benchmark parameters: give one parameterization or the other";
         err.at(ErrorKind::Unsupported, e.line, Some(&e.name), rule)
     } else {
         let rule = format!(

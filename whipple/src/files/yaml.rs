@@ -6,10 +6,17 @@ use saphyr_parser::{Event, Parser};
 use super::{Entry, ErrorKind, Errors, MAX_YAML_DEPTH, ParameterError, unquote};
 
 /// The top-level keys of BicycleParameters' nested YAML besides `values`.
-/// The names BicycleParameters gives the benchmark parameterization: its
-/// files' `benchmark`, and its parameter sets' class names (`to_yaml`
-/// writes `Meijaard2007`, or `Meijaard2007WithFeedback` with the gains).
-const BENCHMARK_NAMES: [&str; 3] = ["benchmark", "Meijaard2007", "Meijaard2007WithFeedback"];
+/// The parameterizations read, as BicycleParameters names them: its files'
+/// `benchmark` and `principal`, and its parameter sets' class names
+/// (`to_yaml` writes `Meijaard2007`, `Meijaard2007WithFeedback` with the
+/// gains, `Moore2019`). Which one a file is in, its keys say.
+const BENCHMARK_NAMES: [&str; 5] = [
+    "benchmark",
+    "Meijaard2007",
+    "Meijaard2007WithFeedback",
+    "principal",
+    "Moore2019",
+];
 
 const METADATA_KEYS: [&str; 4] = ["parameterization", "parameters", "rider", "description"];
 
@@ -30,6 +37,8 @@ pub(super) fn yaml_entries(text: &str, err: &Errors) -> Result<Vec<Entry>, Param
     };
     let top = err.mapping(root)?;
     let values = top.iter().find(|(key, _)| key_text(key) == Some("values"));
+    // What a nested file says it is: (line, principal or not).
+    let mut declared = None;
     let pairs = match values {
         Some((_, values)) => {
             if let Some((key, kind)) = top
@@ -43,10 +52,20 @@ pub(super) fn yaml_entries(text: &str, err: &Errors) -> Result<Vec<Entry>, Param
                     key.span.start.line(),
                     Some("parameterization"),
                     &format!(
-                        "`{kind}` is not supported: only the benchmark parameterization is ({})",
+                        "`{kind}` is not supported: only the benchmark and principal parameterizations are ({})",
                         BENCHMARK_NAMES.map(|k| format!("`{k}`")).join(", ")
                     ),
                 ));
+            }
+            if let Some((key, kind)) = top
+                .iter()
+                .find(|(key, _)| key_text(key) == Some("parameterization"))
+            {
+                let principal = matches!(
+                    scalar_text(kind).as_deref(),
+                    Some("principal" | "Moore2019")
+                );
+                declared = Some((key.span.start.line(), principal));
             }
             if let Some((key, _)) = top.iter().find(|(key, _)| {
                 key_text(key).is_none_or(|k| k != "values" && !METADATA_KEYS.contains(&k))
@@ -75,7 +94,27 @@ pub(super) fn yaml_entries(text: &str, err: &Errors) -> Result<Vec<Entry>, Param
             };
             err.entry(name, &value, line)
         })
-        .collect()
+        .collect::<Result<Vec<Entry>, ParameterError>>()
+        .and_then(|entries| match declared {
+            Some((line, principal)) if principal != super::principal::is_principal(&entries) => {
+                let (said, are) = if principal {
+                    ("principal", "the benchmark")
+                } else {
+                    ("benchmark", "the principal")
+                };
+                let rule = format!(
+                    "the file says its values are in the {said} parameterization, but they are \
+                     {are} parameters"
+                );
+                Err(err.at(
+                    ErrorKind::Unsupported,
+                    line,
+                    Some("parameterization"),
+                    &rule,
+                ))
+            }
+            _ => Ok(entries),
+        })
 }
 
 /// Refuses, before anything is built, what no parameter file needs and a
