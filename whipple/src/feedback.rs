@@ -9,8 +9,9 @@
 //! coefficients are polynomials in v, from the derived closed forms of
 //! M, C1, K0 and K2. Its eigenvalues and stable speed ranges are found as
 //! the open loop's are ([`crate::stability`]), except that the gains break
-//! the parity in v of the Hurwitz determinant: every root of it, and of
-//! each coefficient, is a candidate boundary.
+//! the parity in v of the Hurwitz determinant: every root of it, of its
+//! minors and of each coefficient is a candidate boundary
+//! ([`crate::linear`]).
 
 use std::fmt;
 
@@ -20,7 +21,7 @@ use serde::Serialize;
 use crate::Bicycle;
 use crate::control::SingularMass;
 use crate::poly::{Poly, horner};
-use crate::stability::{Complex64, SpeedRange, eigenvalues_of, stable_intervals};
+use crate::stability::{Complex64, SpeedRange, eigenvalues_of};
 
 /// The eight gains of K, named as BicycleParameters names them:
 /// `kTphi_phi` is the lean torque's gain on the lean angle, `kTdel_deld`
@@ -160,19 +161,10 @@ impl ClosedLoop {
     /// The speed ranges in [0, `v_max`] where every eigenvalue has a
     /// negative real part, as [`Bicycle::stable_speeds`] gives them.
     pub fn stable_speeds(&self, v_max: f64) -> Vec<SpeedRange> {
-        let [a0, a1, a2, a3, a4] = [0, 1, 2, 3, 4].map(|k| Poly(self.a[k].to_vec()));
-        let h = Poly::product(1.0, &[&a3, &a2, &a1])
-            .add(&Poly::product(-1.0, &[&a4, &a1, &a1]))
-            .add(&Poly::product(-1.0, &[&a3, &a3, &a0]));
-        let mut cuts = vec![0.0, v_max];
-        for p in [&a0, &a1, &a2, &a3, &h] {
-            cuts.extend(
-                p.real_roots_in(0.0, p.root_bound())
-                    .into_iter()
-                    .filter(|&v| v > 0.0 && v < v_max),
-            );
-        }
-        stable_intervals(cuts, |v| self.eigenvalues(v).iter().all(|z| z.re < 0.0))
+        let a: Vec<Poly> = self.a.iter().map(|row| Poly(row.to_vec())).collect();
+        crate::linear::stable_ranges(&a, v_max, |v| {
+            self.eigenvalues(v).iter().all(|z| z.re < 0.0)
+        })
     }
 
     /// The closed loop's state space at speed `v`: (A − B K, B), with A

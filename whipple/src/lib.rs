@@ -42,6 +42,7 @@ pub mod design;
 pub mod feedback;
 pub mod files;
 mod json;
+pub mod linear;
 pub mod nonlinear;
 #[cfg(feature = "plot")]
 pub mod plot;
@@ -59,6 +60,7 @@ pub use control::{
 };
 pub use feedback::{ClosedLoop, Gains};
 pub use files::{ErrorKind, ParameterError, ParameterWarning, Validation};
+pub use linear::LinearModel;
 pub use progress::Progress;
 pub use sensitivity::{SpeedGradients, Undifferentiable};
 pub use stability::{

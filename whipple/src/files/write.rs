@@ -15,15 +15,18 @@ use crate::{Bicycle, Parameter, Parameters};
 /// nested under `values:` with `parameterization: benchmark` (YAML
 /// values are plain numbers, as BicycleParameters writes them: the
 /// uncertainties are left out). Values print exactly (they read back as
-/// the same floats).
+/// the same floats). A bicycle converted from principal parameters is
+/// written without uncertainties: its benchmark ones are correlated, and a
+/// file holds independent ones.
 pub fn to_string(bicycle: &Bicycle, format: FileFormat) -> String {
+    let independent = bicycle.principal.is_none();
     let mut entries: Vec<(&str, f64, Option<f64>)> = Parameter::ALL
         .iter()
         .map(|&p| {
             (
                 p.file_name(),
                 bicycle.parameters[p],
-                bicycle.uncertainties[p],
+                bicycle.uncertainties[p].filter(|_| independent),
             )
         })
         .collect();

@@ -1,0 +1,172 @@
+//! Linear models of any order ([`whipple::LinearModel`]): the Whipple
+//! bicycle and its closed loop as the case n = 2 against the dedicated
+//! paths, and random models of three degrees of freedom against
+//! determinants and eigenvalues computed by nalgebra directly.
+
+use nalgebra::{Complex, DMatrix};
+use rand::rngs::SmallRng;
+use rand::{Rng, SeedableRng};
+use whipple::{Bicycle, Gains, LinearModel};
+use whipple_tests::{RandomBicycles, Space};
+
+#[test]
+fn the_whipple_bicycle_is_the_case_n_2() {
+    let mut rng = SmallRng::seed_from_u64(21);
+    for (n, p) in RandomBicycles::new(Space::Typical, 22)
+        .take(100)
+        .chain(RandomBicycles::new(Space::Extreme, 23).take(100))
+        .enumerate()
+    {
+        let bicycle = Bicycle::from(p);
+        let model = bicycle.linear_model();
+        let a = model.characteristic();
+        assert_eq!(a.len(), 5);
+        let want = whipple::closed_forms::characteristic(&p);
+        for k in 0..5 {
+            let scale = want[k].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for j in 0..5 {
+                assert!(
+                    (a[k][j] - want[k][j]).abs() <= 1e-12 * scale,
+                    "bicycle {n}: a[{k}][{j}]"
+                );
+            }
+            assert_eq!(a[k].len(), 5);
+        }
+        for v in [0.0, 1.5, 4.0, 9.0] {
+            let (got, want) = (model.eigenvalues(v).unwrap(), bicycle.eigenvalues(v));
+            let size = want.iter().fold(1.0f64, |m, z| m.max(z.norm()));
+            for (g, w) in got.iter().zip(&want) {
+                assert!(
+                    (g - w).norm() <= 1e-9 * size,
+                    "bicycle {n} at {v}: {got:?} vs {want:?}"
+                );
+            }
+        }
+        let (got, want) = (
+            model.stable_speeds(15.0).unwrap(),
+            bicycle.stable_speeds(15.0),
+        );
+        assert_eq!(got.len(), want.len(), "bicycle {n}: {got:?} vs {want:?}");
+        for (g, w) in got.iter().zip(&want) {
+            assert!(
+                (g.low - w.low).abs() <= 1e-9 * w.low.max(1.0),
+                "{got:?} vs {want:?}"
+            );
+            assert!(
+                (g.high - w.high).abs() <= 1e-9 * w.high.max(1.0),
+                "{got:?} vs {want:?}"
+            );
+        }
+        // The closed loop, the same way.
+        let gains = Gains::new(std::array::from_fn(|_| rng.random_range(-30.0..30.0)));
+        let closed = bicycle.closed_loop(gains);
+        let (got, want) = (
+            closed.linear_model().stable_speeds(15.0).unwrap(),
+            closed.stable_speeds(15.0),
+        );
+        assert_eq!(
+            got.len(),
+            want.len(),
+            "bicycle {n}, closed: {got:?} vs {want:?}"
+        );
+        for (g, w) in got.iter().zip(&want) {
+            assert!(
+                (g.low - w.low).abs() <= 1e-9 * w.low.max(1.0),
+                "{got:?} vs {want:?}"
+            );
+        }
+    }
+}
+
+fn random_matrix(rng: &mut SmallRng, n: usize, scale: f64) -> DMatrix<f64> {
+    DMatrix::from_fn(n, n, |_, _| scale * rng.random_range(-1.0..1.0))
+}
+
+/// A random symmetric positive definite matrix.
+fn positive(rng: &mut SmallRng, n: usize, scale: f64) -> DMatrix<f64> {
+    let l = random_matrix(rng, n, 1.0);
+    (&l * l.transpose() + DMatrix::identity(n, n) * 0.2) * scale
+}
+
+/// A random model of `n` degrees of freedom: M, C0 and Ks symmetric
+/// positive definite (stable at rest, most of the time), the
+/// speed-dependent terms anything, so that stability comes and goes.
+fn random_model(rng: &mut SmallRng, n: usize) -> LinearModel {
+    LinearModel {
+        m: positive(rng, n, 1.0),
+        c1: random_matrix(rng, n, 2.0),
+        c0: positive(rng, n, 0.5),
+        k0: random_matrix(rng, n, 0.3),
+        k2: random_matrix(rng, n, 0.3),
+        ks: positive(rng, n, 5.0),
+        g: 9.81,
+    }
+}
+
+#[test]
+fn three_degrees_of_freedom_against_nalgebra() {
+    let mut rng = SmallRng::seed_from_u64(24);
+    let mut stable_somewhere = 0;
+    for n in 0..300 {
+        let model = random_model(&mut rng, 3);
+        let a = model.characteristic();
+        assert_eq!(a.len(), 7);
+        // The polynomial is det P(s, v) at any s and v.
+        for _ in 0..4 {
+            let (s, v) = (
+                Complex::new(rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0)),
+                rng.random_range(0.0..10.0),
+            );
+            let p = DMatrix::from_fn(3, 3, |i, j| {
+                Complex::from(model.m[(i, j)]) * s * s
+                    + Complex::from(model.c1[(i, j)] * v + model.c0[(i, j)]) * s
+                    + Complex::from(
+                        model.g * model.k0[(i, j)] + v * v * model.k2[(i, j)] + model.ks[(i, j)],
+                    )
+            });
+            let want = p.determinant();
+            let got = a
+                .iter()
+                .enumerate()
+                .fold(Complex::new(0.0, 0.0), |acc, (k, row)| {
+                    let ak = row.iter().rev().fold(0.0, |x, &c| x * v + c);
+                    acc + Complex::from(ak) * s.powu(k as u32)
+                });
+            let size = p.iter().map(|z| z.norm()).sum::<f64>().powi(3);
+            assert!(
+                (got - want).norm() <= 1e-11 * size,
+                "model {n}: {got} vs {want}"
+            );
+        }
+        // Each eigenvalue is a root of det P(s, v).
+        for v in [0.0, 2.0, 7.0] {
+            let z = model.eigenvalues(v).unwrap();
+            assert_eq!(z.len(), 6);
+            let (state, _) = model.state_space(v).unwrap();
+            let mut want: Vec<Complex<f64>> = state.complex_eigenvalues().iter().copied().collect();
+            want.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+            assert_eq!(z, want);
+        }
+        // Stable ranges: stable inside, unstable just outside.
+        let ranges = model.stable_speeds(20.0).unwrap();
+        let stable = |v: f64| model.eigenvalues(v).unwrap().iter().all(|z| z.re < 0.0);
+        for r in &ranges {
+            stable_somewhere += 1;
+            assert!(stable(0.5 * (r.low + r.high)), "model {n}: {ranges:?}");
+            let eps = 1e-6 * r.high.max(1.0);
+            if r.low > 0.0 {
+                assert!(!stable(r.low - eps), "model {n}: stable below {}", r.low);
+            }
+            if r.high < 20.0 {
+                assert!(!stable(r.high + eps), "model {n}: stable above {}", r.high);
+            }
+        }
+        if ranges.is_empty() {
+            for v in [0.0, 0.5, 3.0, 8.0, 15.0] {
+                assert!(!stable(v), "model {n} stable at {v} but no range");
+            }
+        }
+    }
+    println!("random three-degree-of-freedom models: {stable_somewhere} stable ranges");
+    assert!(stable_somewhere > 10, "{stable_somewhere}");
+}

@@ -1,0 +1,273 @@
+//! Linear models of any number of degrees of freedom, in the canonical
+//! form of the benchmark extended by speed-independent damping and
+//! stiffness:
+//!
+//! M q̈ + (v C1 + C0) q̇ + (g K0 + v² K2 + Ks) q = f.
+//!
+//! The Whipple bicycle is the case n = 2, C0 = Ks = 0; state feedback on
+//! it adds the rate gains to C0 and the angle gains to Ks
+//! ([`crate::feedback`]); a rider's lean joint adds its damper and spring.
+//! The characteristic polynomial det(M s² + (v C1 + C0) s + g K0 + v² K2 +
+//! Ks) is formed exactly as a polynomial in s and v (Leibniz's formula on
+//! the polynomial entries); the eigenvalues at a speed are those of the
+//! state matrix, by nalgebra's Schur decomposition; a stable speed range
+//! ends where a real root crosses zero (a root of a_0(v)) or a complex
+//! pair crosses the imaginary axis (a root of the Hurwitz determinant
+//! Δ_{2n−1}(v)), and the roots of every Hurwitz minor and coefficient are
+//! candidate ends, each interval decided by the eigenvalues inside it.
+
+use nalgebra::DMatrix;
+
+use crate::control::SingularMass;
+use crate::poly::Poly;
+use crate::stability::{Complex64, SpeedRange, stable_intervals};
+
+/// A linear model: the matrices of the canonical form, each n × n, rows the
+/// equations and columns the coordinates, and gravity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearModel {
+    pub m: DMatrix<f64>,
+    /// Multiplied by v.
+    pub c1: DMatrix<f64>,
+    /// Damping independent of speed (joint dampers, rate gains).
+    pub c0: DMatrix<f64>,
+    /// Multiplied by g.
+    pub k0: DMatrix<f64>,
+    /// Multiplied by v².
+    pub k2: DMatrix<f64>,
+    /// Stiffness independent of speed and gravity (joint springs, angle
+    /// gains).
+    pub ks: DMatrix<f64>,
+    pub g: f64,
+}
+
+/// A polynomial in s and v: `c[k][j]` multiplies s^k v^j.
+type Poly2 = Vec<Vec<f64>>;
+
+fn poly2_mul(a: &Poly2, b: &Poly2) -> Poly2 {
+    if a.is_empty() || b.is_empty() {
+        return Vec::new();
+    }
+    let width = |p: &Poly2| p.iter().map(Vec::len).max().unwrap_or(0);
+    let (wa, wb) = (width(a), width(b));
+    let mut out = vec![vec![0.0; (wa + wb).saturating_sub(1).max(1)]; a.len() + b.len() - 1];
+    for (ka, ra) in a.iter().enumerate() {
+        for (ja, &x) in ra.iter().enumerate() {
+            if x == 0.0 {
+                continue;
+            }
+            for (kb, rb) in b.iter().enumerate() {
+                for (jb, &y) in rb.iter().enumerate() {
+                    out[ka + kb][ja + jb] += x * y;
+                }
+            }
+        }
+    }
+    out
+}
+
+fn poly2_add(a: &mut Poly2, b: &Poly2, sign: f64) {
+    if a.len() < b.len() {
+        a.resize(b.len(), Vec::new());
+    }
+    for (ra, rb) in a.iter_mut().zip(b) {
+        if ra.len() < rb.len() {
+            ra.resize(rb.len(), 0.0);
+        }
+        for (x, y) in ra.iter_mut().zip(rb) {
+            *x += sign * y;
+        }
+    }
+}
+
+/// The determinant of a square matrix of polynomials, by expansion along
+/// the first row (zeros skipped): for the n ≤ 4 of bicycle models.
+fn determinant<P: Clone>(
+    m: &[Vec<P>],
+    mul: &impl Fn(&P, &P) -> P,
+    add: &impl Fn(&mut P, &P, f64),
+    is_zero: &impl Fn(&P) -> bool,
+    one: &P,
+) -> P {
+    if m.is_empty() {
+        return one.clone();
+    }
+    let mut total = one.clone();
+    add(&mut total, one, -1.0);
+    for (j, entry) in m[0].iter().enumerate() {
+        if is_zero(entry) {
+            continue;
+        }
+        let minor: Vec<Vec<P>> = m[1..]
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .enumerate()
+                    .filter(|(c, _)| *c != j)
+                    .map(|(_, x)| x.clone())
+                    .collect()
+            })
+            .collect();
+        let term = mul(entry, &determinant(&minor, mul, add, is_zero, one));
+        add(&mut total, &term, if j % 2 == 0 { 1.0 } else { -1.0 });
+    }
+    total
+}
+
+impl LinearModel {
+    /// The number of coordinates n.
+    pub fn order(&self) -> usize {
+        self.m.nrows()
+    }
+
+    /// `a[k][j]`, the coefficient of s^k v^j of the characteristic
+    /// polynomial, k = 0..=2n, j = 0..=2n.
+    pub fn characteristic(&self) -> Vec<Vec<f64>> {
+        let n = self.order();
+        let entry = |i: usize, j: usize| -> Poly2 {
+            vec![
+                vec![
+                    self.g * self.k0[(i, j)] + self.ks[(i, j)],
+                    0.0,
+                    self.k2[(i, j)],
+                ],
+                vec![self.c0[(i, j)], self.c1[(i, j)]],
+                vec![self.m[(i, j)]],
+            ]
+        };
+        let p: Vec<Vec<Poly2>> = (0..n)
+            .map(|i| (0..n).map(|j| entry(i, j)).collect())
+            .collect();
+        let is_zero = |p: &Poly2| p.iter().flatten().all(|&x| x == 0.0);
+        let det = determinant(&p, &poly2_mul, &poly2_add, &is_zero, &vec![vec![1.0]]);
+        let size = 2 * n + 1;
+        let mut out = vec![vec![0.0; size]; size];
+        for (k, row) in det.iter().enumerate().take(size) {
+            for (j, &x) in row.iter().enumerate().take(size) {
+                out[k][j] = x;
+            }
+        }
+        out
+    }
+
+    /// The state space ẋ = A x + B f with x = (q, q̇): A = [0 I; −M⁻¹K
+    /// −M⁻¹C], B = [0; M⁻¹]. None where M is singular.
+    pub fn state_space(&self, v: f64) -> Result<(DMatrix<f64>, DMatrix<f64>), SingularMass> {
+        let n = self.order();
+        let m_inv = self.m.clone().try_inverse().ok_or(SingularMass)?;
+        let k = &self.k0 * self.g + &self.k2 * (v * v) + &self.ks;
+        let c = &self.c1 * v + &self.c0;
+        let mut a = DMatrix::zeros(2 * n, 2 * n);
+        a.view_mut((0, n), (n, n)).fill_with_identity();
+        a.view_mut((n, 0), (n, n)).copy_from(&(-&m_inv * k));
+        a.view_mut((n, n), (n, n)).copy_from(&(-&m_inv * c));
+        let mut b = DMatrix::zeros(2 * n, n);
+        b.view_mut((n, 0), (n, n)).copy_from(&m_inv);
+        Ok((a, b))
+    }
+
+    /// The 2n eigenvalues at speed `v`, sorted by real part, then
+    /// imaginary part: those of the state matrix. None where M is
+    /// singular.
+    pub fn eigenvalues(&self, v: f64) -> Result<Vec<Complex64>, SingularMass> {
+        let (a, _) = self.state_space(v)?;
+        let mut z: Vec<Complex64> = a.complex_eigenvalues().iter().copied().collect();
+        z.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+        Ok(z)
+    }
+
+    /// The speed ranges in [0, `v_max`] where every eigenvalue has a
+    /// negative real part.
+    pub fn stable_speeds(&self, v_max: f64) -> Result<Vec<SpeedRange>, SingularMass> {
+        self.state_space(0.0)?;
+        let a: Vec<Poly> = self.characteristic().into_iter().map(Poly).collect();
+        Ok(stable_ranges(&a, v_max, |v| {
+            self.eigenvalues(v)
+                .is_ok_and(|z| z.iter().all(|z| z.re < 0.0))
+        }))
+    }
+}
+
+/// The maximal speed ranges in [0, `v_max`] where `stable` holds, for a
+/// characteristic polynomial with coefficients `a` (ascending in s, each a
+/// polynomial in v): stability can change only at a root of a
+/// coefficient or of a Hurwitz minor, so those cut [0, `v_max`] and
+/// `stable` decides each piece.
+pub(crate) fn stable_ranges(
+    a: &[Poly],
+    v_max: f64,
+    stable: impl Fn(f64) -> bool,
+) -> Vec<SpeedRange> {
+    let mut cuts = vec![0.0, v_max];
+    for p in a.iter().cloned().chain(hurwitz_minors(a)) {
+        cuts.extend(
+            p.real_roots_in(0.0, p.root_bound())
+                .into_iter()
+                .filter(|&v| v > 0.0 && v < v_max),
+        );
+    }
+    stable_intervals(cuts, stable)
+}
+
+/// The leading principal minors Δ_1 … Δ_{N−1} of the Hurwitz matrix of the
+/// polynomial Σ a_k s^k of degree N (coefficients polynomials in v), each
+/// a polynomial in v.
+fn hurwitz_minors(a: &[Poly]) -> Vec<Poly> {
+    let degree = a.len() - 1;
+    // Hurwitz matrix H[i][j] = a_{N − (2j − i + 1)}, rows i, columns j
+    // (0-based: H[i][j] = a_{N−1−2j+i}), zero outside 0..=N.
+    let coefficient = |index: isize| -> Poly {
+        if index < 0 || index as usize > degree {
+            Poly(Vec::new())
+        } else {
+            a[index as usize].clone()
+        }
+    };
+    let n = degree as isize;
+    let is_zero = |p: &Poly| p.0.iter().all(|&x| x == 0.0);
+    let mul = |x: &Poly, y: &Poly| x.mul(y);
+    let add = |x: &mut Poly, y: &Poly, sign: f64| {
+        *x = x.add(&Poly(y.0.iter().map(|c| sign * c).collect()));
+    };
+    (1..degree)
+        .map(|size| {
+            let h: Vec<Vec<Poly>> = (0..size as isize)
+                .map(|i| {
+                    (0..size as isize)
+                        .map(|j| coefficient(n - 1 - 2 * j + i))
+                        .collect()
+                })
+                .collect();
+            determinant(&h, &mul, &add, &is_zero, &Poly(vec![1.0]))
+        })
+        .collect()
+}
+
+impl crate::Bicycle {
+    /// This bicycle as a [`LinearModel`]: n = 2, C0 = Ks = 0.
+    pub fn linear_model(&self) -> LinearModel {
+        let k = self.canonical();
+        let d = |m: &nalgebra::Matrix2<f64>| DMatrix::from_fn(2, 2, |i, j| m[(i, j)]);
+        LinearModel {
+            m: d(&k.m),
+            c1: d(&k.c1),
+            c0: DMatrix::zeros(2, 2),
+            k0: d(&k.k0),
+            k2: d(&k.k2),
+            ks: DMatrix::zeros(2, 2),
+            g: self.parameters.g,
+        }
+    }
+}
+
+impl crate::ClosedLoop {
+    /// The closed loop as a [`LinearModel`]: the rate gains K_d in C0, the
+    /// angle gains K_p in Ks.
+    pub fn linear_model(&self) -> LinearModel {
+        let mut model = self.bicycle.linear_model();
+        let k = &self.gains.k;
+        model.c0 = DMatrix::from_fn(2, 2, |i, j| k[(i, 2 + j)]);
+        model.ks = DMatrix::from_fn(2, 2, |i, j| k[(i, j)]);
+        model
+    }
+}
