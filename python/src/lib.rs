@@ -16,6 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use rayon::prelude::*;
 use whipple::files::{ErrorKind, ParameterError, Validation};
+use whipple::nalgebra::DMatrix;
 use whipple::nonlinear::{Ending, Options, State};
 use whipple::{Parameters, closed_forms};
 
@@ -387,6 +388,13 @@ impl Bicycle {
         Ok(ClosedLoop {
             inner: self.inner.closed_loop(gains),
         })
+    }
+
+    /// This bicycle as a `LinearModel` (n = 2, C0 = Ks = 0).
+    fn linear_model(&self) -> LinearModel {
+        LinearModel {
+            inner: self.inner.linear_model(),
+        }
     }
 
     /// (M, C1, K0, K2), each a 2×2 array, rows (lean, steer).
@@ -802,6 +810,149 @@ impl ClosedLoop {
     }
 }
 
+/// A 2-D array-like as a matrix, every entry finite.
+fn matrix(name: &str, value: &Bound<'_, PyAny>) -> PyResult<DMatrix<f64>> {
+    let bad = || PyValueError::new_err(format!("{name}: expected a square 2-D array of numbers"));
+    let array = value
+        .py()
+        .import("numpy")?
+        .getattr("asarray")?
+        .call1((value, "float64"))
+        .map_err(|_| bad())?;
+    let array = array.cast_into::<PyArray2<f64>>().map_err(|_| bad())?;
+    let a = array.readonly();
+    let a = a.as_array();
+    if let Some(x) = a.iter().find(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "{name}: {x} is not a finite number"
+        )));
+    }
+    Ok(DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)]))
+}
+
+/// An n × n matrix, or zeros where none is given.
+fn square(name: &str, value: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<DMatrix<f64>> {
+    let Some(value) = value else {
+        return Ok(DMatrix::zeros(n, n));
+    };
+    let m = matrix(name, value)?;
+    if m.shape() != (n, n) {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected shape ({n}, {n}), like m, not {:?}",
+            m.shape()
+        )));
+    }
+    Ok(m)
+}
+
+/// A linear model of any number n of degrees of freedom,
+/// M q'' + (v C1 + C0) q' + (g K0 + v² K2 + Ks) q = f (the crate's
+/// `LinearModel`): C0 and Ks are the damping and stiffness that do not
+/// depend on speed (joint dampers and springs, a controller's gains).
+#[pyclass(name = "LinearModel", module = "whipple", frozen)]
+struct LinearModel {
+    inner: whipple::LinearModel,
+}
+
+#[pymethods]
+impl LinearModel {
+    /// From n × n arrays; C0, K2 and Ks default to zeros.
+    #[new]
+    #[pyo3(signature = (m, c1, k0, g = 9.81, k2 = None, c0 = None, ks = None))]
+    fn new(
+        m: &Bound<'_, PyAny>,
+        c1: &Bound<'_, PyAny>,
+        k0: &Bound<'_, PyAny>,
+        g: f64,
+        k2: Option<&Bound<'_, PyAny>>,
+        c0: Option<&Bound<'_, PyAny>>,
+        ks: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<LinearModel> {
+        let m = matrix("m", m)?;
+        let n = m.nrows();
+        if m.ncols() != n || n == 0 {
+            return Err(PyValueError::new_err(format!(
+                "m: expected a square matrix, not of shape {:?}",
+                m.shape()
+            )));
+        }
+        let inner = whipple::LinearModel {
+            c1: square("c1", Some(c1), n)?,
+            k0: square("k0", Some(k0), n)?,
+            k2: square("k2", k2, n)?,
+            c0: square("c0", c0, n)?,
+            ks: square("ks", ks, n)?,
+            g: finite("g", g)?,
+            m,
+        };
+        inner
+            .state_space(0.0)
+            .map_err(|e| PyValueError::new_err(format!("m: {e}")))?;
+        Ok(LinearModel { inner })
+    }
+
+    /// The number of degrees of freedom n.
+    #[getter]
+    fn order(&self) -> usize {
+        self.inner.order()
+    }
+
+    /// a[k][j], the coefficient of s^k v^j of det(M s² + (v C1 + C0) s +
+    /// g K0 + v² K2 + Ks): an array of shape (2n + 1, 2n + 1).
+    fn characteristic<'py>(&self, py: Python<'py>) -> Matrix<'py> {
+        let a = self.inner.characteristic();
+        Array2::from_shape_fn((a.len(), a.len()), |(k, j)| a[k][j]).into_pyarray(py)
+    }
+
+    /// The 2n eigenvalues at each speed: a complex array of shape
+    /// (len(speeds), 2n), sorted by real part, then imaginary part.
+    fn eigenvalues<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<numpy::Complex64>>> {
+        let v = self::speeds(speeds)?;
+        let rows = v
+            .iter()
+            .map(|&v| self.inner.eigenvalues(v))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let width = 2 * self.inner.order();
+        Ok(Array2::from_shape_fn((rows.len(), width), |(i, j)| {
+            numpy::Complex64::new(rows[i][j].re, rows[i][j].im)
+        })
+        .into_pyarray(py))
+    }
+
+    /// The stable speed ranges below `v_max`, as (low, high) pairs.
+    #[pyo3(signature = (v_max = 10.0))]
+    fn stable_speeds(&self, v_max: f64) -> PyResult<Vec<(f64, f64)>> {
+        if !(v_max.is_finite() && v_max > 0.0) {
+            return Err(PyValueError::new_err("v_max: expected a finite speed > 0"));
+        }
+        Ok(self
+            .inner
+            .stable_speeds(v_max)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?
+            .into_iter()
+            .map(|r| (r.low, r.high))
+            .collect())
+    }
+
+    /// The state space x' = A x + B f at speed v, x = (q, q'): A (2n × 2n)
+    /// and B (2n × n).
+    fn state_space<'py>(&self, py: Python<'py>, v: f64) -> PyResult<(Matrix<'py>, Matrix<'py>)> {
+        let (a, b) = self
+            .inner
+            .state_space(v)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok((
+            Array2::from_shape_fn(a.shape(), |(i, j)| a[(i, j)]).into_pyarray(py),
+            Array2::from_shape_fn(b.shape(), |(i, j)| b[(i, j)]).into_pyarray(py),
+        ))
+    }
+}
+
 /// M, C1, K0, K2 of every row of a (n, 26) array of parameter sets
 /// (columns in the order of `whipple.PARAMETER_NAMES`): an array of shape
 /// (n, 4, 2, 2), on every core, the GIL released. The rows are not
@@ -889,6 +1040,7 @@ fn eigenvalues_many<'py>(
 fn _whipple(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Bicycle>()?;
     m.add_class::<ClosedLoop>()?;
+    m.add_class::<LinearModel>()?;
     m.add_function(wrap_pyfunction!(canonical_many, m)?)?;
     m.add_function(wrap_pyfunction!(critical_speeds_many, m)?)?;
     m.add_function(wrap_pyfunction!(eigenvalues_many, m)?)?;

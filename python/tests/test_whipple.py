@@ -466,3 +466,52 @@ def test_principal_files_against_bicycleparameters():
             e2 = np.sort_complex(np.asarray(e2, dtype=complex))
             scale = max(1.0, max(abs(z) for z in e2))
             assert np.abs(np.sort_complex(e1) - e2).max() <= 1e-10 * scale, (name, v, e1, e2)
+
+
+def test_linear_model_on_bicycleparameters_leaning_rider():
+    """A model of three degrees of freedom that whipple does not derive yet:
+    BicycleParameters' MooreRiderLean2012Model (its state matrices, numbers
+    only), reduced to (roll, steer, rider lean) and given to LinearModel as
+    M = I with M^-1 C and M^-1 K read off its A at two speeds. Eigenvalues
+    at other speeds against numpy's of its A, and the stable range's ends
+    where its eigenvalues cross."""
+    pytest.importorskip("bicycleparameters")
+    from bicycleparameters.models import MooreRiderLean2012Model
+    from bicycleparameters.parameter_dicts import mooreriderlean2012_browser_jason
+    from bicycleparameters.parameter_sets import MooreRiderLean2012ParameterSet
+
+    keep = [3, 5, 7, 8, 10, 11]  # q4, q7, q9, u4, u7, u9
+    for c9, k9 in [(0.0, 0.0), (50.0, 128.0)]:
+        values = dict(mooreriderlean2012_browser_jason, c9=c9, k9=k9)
+        theirs = MooreRiderLean2012Model(MooreRiderLean2012ParameterSet(values))
+
+        def reduced(v):
+            a, _ = theirs.form_state_space_matrices(v=v)
+            return a[np.ix_(keep, keep)]
+
+        a0, a1 = reduced(0.0), reduced(1.0)
+        np.testing.assert_allclose(a0[:3, 3:], np.eye(3), atol=1e-12)
+        model = whipple.LinearModel(
+            m=np.eye(3), c1=-(a1[3:, 3:] - a0[3:, 3:]), c0=-a0[3:, 3:],
+            k0=np.zeros((3, 3)), k2=-(a1[3:, :3] - a0[3:, :3]), ks=-a0[3:, :3])
+        assert model.order == 3 and model.characteristic().shape == (7, 7)
+        speeds = [0.5, 2.7, 4.9, 7.3, 11.0]
+        for v, ours in zip(speeds, model.eigenvalues(speeds)):
+            want = np.sort_complex(np.linalg.eigvals(reduced(v)))
+            scale = max(1.0, np.abs(want).max())
+            assert np.abs(np.sort_complex(ours) - want).max() <= 1e-9 * scale, (c9, v, ours, want)
+
+        def stable(v):
+            return np.linalg.eigvals(reduced(v)).real.max() < 0
+
+        ranges = model.stable_speeds(15.0)
+        for low, high in ranges:
+            assert stable(0.5 * (low + high)), (c9, ranges)
+            if low > 0:
+                assert not stable(low - 1e-6 * max(low, 1.0)), (c9, ranges)
+            if high < 15.0:
+                assert not stable(high + 1e-6 * max(high, 1.0)), (c9, ranges)
+        if not ranges:
+            assert not any(stable(v) for v in np.linspace(0.0, 15.0, 31)), c9
+        # The rider with no passive stiffness falls over at every speed.
+        assert (ranges == []) == (k9 == 0.0), (c9, ranges)

@@ -17,6 +17,7 @@ from ._whipple import (
     STATE_FIELDS,
     Bicycle,
     ClosedLoop,
+    LinearModel,
     __version__,
     canonical_many,
     critical_speeds_many,
@@ -26,6 +27,7 @@ from ._whipple import (
 __all__ = [
     "Bicycle",
     "ClosedLoop",
+    "LinearModel",
     "PARAMETER_NAMES",
     "STATE_FIELDS",
     "__version__",
