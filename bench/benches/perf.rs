@@ -216,6 +216,32 @@ fn analysis(pool: &[Parameters]) {
         "≤ 0.3 µs",
     );
 
+    // Models of any order: the Whipple as n = 2, and three degrees of
+    // freedom (the leaning rider's size) from the same bicycles with a
+    // third coordinate coupled to the first two.
+    let models: Vec<whipple::LinearModel> = bicycles.iter().map(Bicycle::linear_model).collect();
+    let general = per_call(&models, |m| {
+        black_box(m.eigenvalues(5.0).ok());
+    });
+    row(
+        "LinearModel::eigenvalues at one speed, n = 2",
+        general,
+        "Bicycle::eigenvalues (the closed-form quartic)",
+        ours,
+        "—",
+    );
+    let three: Vec<whipple::LinearModel> = models.iter().map(with_a_third_coordinate).collect();
+    let ours_three = per_call(&three, |m| {
+        black_box(m.eigenvalues(5.0).ok());
+    });
+    row(
+        "LinearModel::eigenvalues at one speed, n = 3",
+        ours_three,
+        "the same at n = 2",
+        general,
+        "≤ 2 µs (the leaning rider's)",
+    );
+
     let benchmark = [Bicycle::benchmark()];
     let ours = per_call(&benchmark, |b| {
         black_box((b.weave_speed(), b.capsize_speed()));
@@ -237,6 +263,29 @@ fn analysis(pool: &[Parameters]) {
         (v_w - b.weave_speed().unwrap()).abs(),
         (v_c - b.capsize_speed().unwrap()).abs()
     );
+}
+
+/// `m` with a third coordinate: a body of a tenth of the lean inertia on a
+/// spring and damper, coupled to lean and steer through its inertia.
+fn with_a_third_coordinate(m: &whipple::LinearModel) -> whipple::LinearModel {
+    let grow = |a: &nalgebra::DMatrix<f64>, corner: f64, coupling: f64| {
+        let mut out = nalgebra::DMatrix::zeros(3, 3);
+        out.view_mut((0, 0), (2, 2)).copy_from(a);
+        out[(2, 2)] = corner;
+        out[(0, 2)] = coupling;
+        out[(2, 0)] = coupling;
+        out
+    };
+    let lean = m.m[(0, 0)];
+    whipple::LinearModel {
+        m: grow(&m.m, 0.1 * lean, 0.05 * lean),
+        c1: grow(&m.c1, 0.0, 0.0),
+        c0: grow(&m.c0, 5.0, 0.0),
+        k0: grow(&m.k0, -0.1 * lean, 0.0),
+        k2: grow(&m.k2, 0.0, 0.0),
+        ks: grow(&m.ks, 20.0 * lean, 0.0),
+        g: m.g,
+    }
 }
 
 /// The speed gradients and design.
