@@ -962,7 +962,12 @@ fn canonical_many<'py>(
     py: Python<'py>,
     parameters: PyReadonlyArray2<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray4<f64>>> {
-    let rows = parameter_rows(&parameters)?;
+    // Skate wheels (radius 0, no mass, I_yy = 0) at their limit, as
+    // `Bicycle.canonical` has them.
+    let rows: Vec<Parameters> = parameter_rows(&parameters)?
+        .into_iter()
+        .map(|p| whipple::Bicycle::from(p).evaluated())
+        .collect();
     let n = rows.len();
     let out: Vec<[[f64; 4]; 4]> = py.detach(|| {
         let mut out = vec![[[0.0; 4]; 4]; n];

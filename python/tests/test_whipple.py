@@ -434,6 +434,12 @@ def test_the_two_mass_skate_against_bicycleparameters_with_tiny_wheels():
     (low, high), = ours.stable_speeds(10.0)
     assert low == pytest.approx(0.5 * (lo + hi), rel=1e-10) and high == 10.0
     assert ours.speed_gradients() == {"weave": None, "capsize": None}
+    # The batch functions take the skate's limit too.
+    row = np.array([[ours.parameters[n] for n in whipple.PARAMETER_NAMES]])
+    batch = whipple.canonical_many(row)[0]
+    for got, want in zip(batch, ours.canonical()):
+        np.testing.assert_array_equal(got, want)
+    assert np.isfinite(whipple.critical_speeds_many(row)[0, 0])
 
 
 def test_principal_files_against_bicycleparameters():
