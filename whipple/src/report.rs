@@ -35,6 +35,11 @@ pub struct Subject {
     /// Its parameters.
     #[serde(serialize_with = "crate::json::parameters")]
     pub parameters: Parameters,
+    /// The principal parameters (Moore 2019) the source gave, by
+    /// BicycleParameters' names, where it gave them: `parameters` are
+    /// their conversion.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub principal: Option<std::collections::BTreeMap<&'static str, f64>>,
 }
 
 impl Subject {
@@ -43,6 +48,12 @@ impl Subject {
             bicycle: bicycle.name.clone().unwrap_or_else(|| "bicycle".into()),
             file: bicycle.source.as_ref().map(|p| p.display().to_string()),
             parameters: bicycle.parameters,
+            principal: bicycle.principal.as_ref().map(|source| {
+                crate::Principal::BICYCLE_PARAMETERS_NAMES
+                    .into_iter()
+                    .zip(source.parameters.to_array())
+                    .collect()
+            }),
         }
     }
 }

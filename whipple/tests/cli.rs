@@ -1214,3 +1214,30 @@ fn analyze_closes_the_loop_with_gains() {
         "{e}"
     );
 }
+
+/// A principal file: the report says the parameters were converted, and
+/// the JSON carries what the file gave beside the benchmark parameters.
+#[test]
+fn analyze_a_principal_file() {
+    let file = data("bicycleparameters/parameter-sets/principal-browserjason.yml");
+    let o = analyze(&[&file, "--speeds", "5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("parameters     Moore's principal ones"),
+        "{}",
+        stdout(&o)
+    );
+    assert!(
+        stderr(&o).contains("kDyy"),
+        "the triangle-inequality warning: {}",
+        stderr(&o)
+    );
+    let v = json(&analyze(&[&file, "--speeds", "5", "--json"]));
+    assert_eq!(v["principal"]["kDaa"], 0.28587, "{}", v["principal"]);
+    assert_eq!(v["parameters"]["mB"], 9.86 + 83.5);
+    assert!(
+        json(&analyze(&[&data("benchmark.txt"), "--json"]))
+            .get("principal")
+            .is_none()
+    );
+}

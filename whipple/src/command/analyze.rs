@@ -107,6 +107,12 @@ fn write_report(a: &Analysis, out: &mut impl Write) -> std::io::Result<()> {
     let speed = |v: Option<f64>| v.map_or("none".into(), |v| format!("{v:.12} m/s"));
     let source = a.subject.file.as_deref().unwrap_or("built in");
     writeln!(out, "bicycle        {} ({source})", a.subject.bicycle)?;
+    if a.subject.principal.is_some() {
+        writeln!(
+            out,
+            "parameters     Moore's principal ones (Moore 2019), converted to the benchmark's"
+        )?;
+    }
     writeln!(out, "weave speed    v_w = {}", speed(a.weave_speed))?;
     for v in a.weave_speeds.iter().skip(1) {
         writeln!(
