@@ -105,7 +105,7 @@ pub fn spin_invariant(wheel: &Body) -> bool {
 
 /// The rotation by `angle` about the unit vector `axis`, Rodrigues'
 /// formula to second order: I + a K + a²/2 K².
-fn rotation(axis: &Vector, angle: &Atom) -> Matrix {
+pub(crate) fn rotation(axis: &Vector, angle: &Atom) -> Matrix {
     let k = vec::skew(axis);
     let k2 = vec::mul(&k, &k);
     vec::mat_add(

@@ -72,6 +72,23 @@ impl System {
     }
 }
 
+/// A body on a revolute joint of the rear frame B (a rider's upper body):
+/// its mass and inertia (in its own axes), its orientation and mass centre
+/// in the configuration, to second order, the joint's axis (fixed in B,
+/// in inertial axes), its coordinate with rate and acceleration, and the
+/// torque B applies to it about the axis (its reaction acts on B).
+#[derive(Debug, Clone)]
+pub struct Jointed {
+    pub mass: Atom,
+    pub inertia: vec::Matrix,
+    pub frame: vec::Matrix,
+    pub centre: Vector,
+    pub axis: Vector,
+    /// (q, q̇, q̈).
+    pub coordinate: [Symbol; 3],
+    pub torque: Atom,
+}
+
 /// What Kane's method gives for one system.
 #[derive(Debug, Clone)]
 pub struct Kane {
@@ -320,9 +337,25 @@ pub fn equations(
     series: &Series,
     system: System,
 ) -> Result<Kane, String> {
+    equations_with(bicycle, config, series, system, None)
+}
+
+/// [`equations`] with a fifth body on a joint of the rear frame: its joint
+/// rate is one more independent speed, after the system's own, and its
+/// equation comes last.
+pub fn equations_with(
+    bicycle: &Bicycle,
+    config: &Configuration,
+    series: &Series,
+    system: System,
+    jointed: Option<&Jointed>,
+) -> Result<Kane, String> {
     let m = crate::model::symbols::symbols();
     let s = symbols();
-    let speeds = system.speeds();
+    let mut speeds = system.speeds();
+    if let Some(j) = jointed {
+        speeds.independent.push((j.coordinate[1], j.coordinate[2]));
+    }
     let var = Atom::var;
 
     let free = velocities(config, series)?;
@@ -340,6 +373,9 @@ pub fn equations(
     match dependent.iter().find(|(x, _)| *x == m.psi[1]) {
         Some((_, yaw_rate)) => rates.push((m.psi[0], yaw_rate.clone())),
         None => rates.push((m.psi[0], var(m.psi[1]))),
+    }
+    if let Some(j) = jointed {
+        rates.push((j.coordinate[0], var(j.coordinate[1])));
     }
     rates.extend(speeds.independent.iter().map(|&(u, u_d)| (u, var(u_d))));
     // The wheels' inertia is taken in their carrier frame: it does not
@@ -361,9 +397,46 @@ pub fn equations(
         momentum_rates.push(series.vector(&d_dt_vector(&momentum, &rates), 1)?);
     }
 
+    // The jointed body: its velocity from its centre (the dependent speeds
+    // substituted as for the others), ω = ω_B + q̇ axis; its acceleration
+    // and rate of angular momentum; the joint torque on it, the reaction on
+    // B.
+    let jointed = match jointed {
+        None => None,
+        Some(j) => {
+            let position_rates = [
+                (m.phi[0], var(m.phi[1])),
+                (m.delta[0], var(m.delta[1])),
+                (m.psi[0], var(m.psi[1])),
+                (j.coordinate[0], var(j.coordinate[1])),
+            ];
+            let v_p: Vector = [var(s.x_p_d), var(m.y_p[1]), Atom::num(0)];
+            let free = vec::add(&v_p, &d_dt_vector(&j.centre, &position_rates));
+            let velocity = vec::map(&free, |e| {
+                series.trunc(&e.replace_multiple(&substitution), 2)
+            })?;
+            let angular = vec::map(
+                &vec::add(
+                    &motion.angular[1],
+                    &vec::scale(&var(j.coordinate[1]), &j.axis),
+                ),
+                |e| series.trunc(e, 2),
+            )?;
+            let acceleration = series.vector(&d_dt_vector(&velocity, &rates), 1)?;
+            let inertia = vec::mul(&vec::mul(&j.frame, &j.inertia), &vec::transpose(&j.frame));
+            let momentum = series.vector(&vec::apply(&inertia, &angular), 1)?;
+            let momentum_rate = series.vector(&d_dt_vector(&momentum, &rates), 1)?;
+            let moment = vec::scale(&j.torque, &j.axis);
+            Some((j, velocity, angular, acceleration, momentum_rate, moment))
+        }
+    };
+
     // F_r + F_r*: gravity at the centres of mass, the moments, the ground
     // forces at the contact points; minus m a · v_r and Ḣ · ω_r.
-    let moments = moments(config, system);
+    let mut moments = moments(config, system);
+    if let Some((_, _, _, _, _, moment)) = &jointed {
+        moments[1] = vec::sub(&moments[1], moment);
+    }
     let forces = [s.f_r.map(var), s.f_f.map(var)];
     let partial = |v: &Vector, u: Symbol| vec::map(v, |e| Ok(e.derivative(u)));
     let mut out = Vec::with_capacity(speeds.independent.len());
@@ -378,6 +451,12 @@ pub fn equations(
         }
         for (force, contact) in forces.iter().zip(&motion.contacts) {
             total += vec::dot(force, &partial(contact, u)?);
+        }
+        if let Some((j, velocity, angular, acceleration, momentum_rate, moment)) = &jointed {
+            let v_r = partial(velocity, u)?;
+            let w_r = partial(angular, u)?;
+            total += &j.mass * &bicycle.g * &v_r[2] + vec::dot(moment, &w_r);
+            total -= &j.mass * vec::dot(acceleration, &v_r) + vec::dot(momentum_rate, &w_r);
         }
         out.push(series.trunc(&total, 1)?);
     }

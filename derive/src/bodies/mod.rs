@@ -18,6 +18,7 @@
 
 pub mod geometry;
 pub mod kane;
+pub mod rider;
 pub mod series;
 
 use symbolica::atom::{Atom, AtomCore, Symbol};
@@ -36,6 +37,12 @@ pub(crate) fn symbols() -> &'static BodySymbols {
 
 /// The grading of [`mod@series`]: every small quantity with its degree.
 pub fn series() -> Series {
+    series_with(&[])
+}
+
+/// [`series`] with more small quantities of degree 1 (a rider's lean, its
+/// rates and torque).
+pub fn series_with(extra: &[Symbol]) -> Series {
     let m = symbols::symbols();
     let s = symbols();
     let mut weights: Vec<(Symbol, u32)> = [m.phi, m.delta, m.psi]
@@ -46,6 +53,7 @@ pub fn series() -> Series {
         .chain([m.t_phi, m.t_delta, m.t_bphi, m.t_hdelta, s.t_theta_r])
         .map(|x| (x, 1))
         .collect();
+    weights.extend(extra.iter().map(|&x| (x, 1)));
     weights.push((s.theta_b, 2));
     Series::new(weights, s.sin_lambda, s.cos_lambda)
 }
