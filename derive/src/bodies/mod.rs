@@ -40,7 +40,7 @@ pub fn series() -> Series {
     series_with(&[])
 }
 
-/// [`series`] with more small quantities of degree 1 (a rider's lean, its
+/// [`series()`] with more small quantities of degree 1 (a rider's lean, its
 /// rates and torque).
 pub fn series_with(extra: &[Symbol]) -> Series {
     let m = symbols::symbols();
