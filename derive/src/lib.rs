@@ -50,6 +50,9 @@ pub struct Derived {
     pub nonlinear: Nonlinear,
     /// Moore's principal parameterization, converted to the benchmark one.
     pub principal: principal::Conversion,
+    /// The leaning rider: its matrices from the five bodies, and their
+    /// program.
+    pub rider_lean: (bodies::rider::RiderModel, program::Program),
 }
 
 /// Runs every derivation, in the one order that keeps the generated files
@@ -65,11 +68,18 @@ pub fn derive_all() -> Result<Derived, String> {
     let nonlinear = nonlinear::derive()?;
     // Last: the principal symbols are created here.
     let principal = phase("the principal parameterization", principal::derive)?;
+    // Then the rider's.
+    let rider_lean = phase("the leaning rider, derived and lowered", || {
+        let model = bodies::rider::derive_for(&bodies::geometry::Bicycle::from_parameters()?)?;
+        let program = bodies::rider::program(&model)?;
+        Ok::<_, String>((model, program))
+    })?;
     Ok(Derived {
         linear,
         programs,
         nonlinear,
         principal,
+        rider_lean,
     })
 }
 

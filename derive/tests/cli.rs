@@ -125,7 +125,7 @@ fn check_lists_stale_files_and_exits_1_without_writing() {
     // Regenerating repairs exactly those two.
     let o = derive(&["--out-dir", d]);
     assert!(
-        text(&o).contains("2 of 9 generated files changed"),
+        text(&o).contains("2 of 10 generated files changed"),
         "{}",
         text(&o)
     );
@@ -223,7 +223,7 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
             "{out}"
         );
     }
-    assert!(out.contains("all 65 checks agree exactly"), "{out}");
+    assert!(out.contains("all 67 checks agree exactly"), "{out}");
 }
 
 #[test]

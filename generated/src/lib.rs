@@ -38,11 +38,13 @@ pub mod lanes;
 pub mod nonlinear;
 mod parameters;
 mod principal;
+mod rider_lean;
 
 pub use closed_forms::Intermediates;
 pub use nalgebra;
 pub use parameters::{ByParameter, Parameter, ParameterLanes, Parameters, UnknownParameter};
 pub use principal::Principal;
+pub use rider_lean::{RiderLean, RiderLeanCanonical};
 
 use nalgebra::Matrix2;
 

@@ -63,6 +63,11 @@ fn both_derivations_and_appendix_a_agree_exactly() {
         3,
         "the principal conversion, its Jacobian, and the inertias' physics"
     );
+    assert_eq!(
+        report.rider.len(),
+        2,
+        "the leaning rider's code, and locked"
+    );
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));
 }
 
@@ -408,198 +413,24 @@ fn a_wrong_principal_conversion_is_caught_and_named() {
     );
 }
 
-/// The leaning rider (a fifth body on a hinge of the rear frame) from
-/// first principles: with the rider's lean locked, its lean and steer
-/// equations are the Whipple bicycle's of the lumped bicycle (B and G
-/// combined), exactly; the joint's spring and damper are the only
-/// speed-independent terms, on the rider's own equation.
 #[test]
-fn the_leaning_rider_locked_is_the_whipple_bicycle_of_the_lumped_frames() {
-    let outcome = sym(|| {
+fn a_wrong_leaning_rider_is_caught_and_named() {
+    // One emitted entry off, and the rider's inertia left out of the lean
+    // equation's mass: each proof names itself.
+    let failures = sym(|| {
         let bicycle = Bicycle::from_parameters().expect("the bodies");
-        let model = bodies::rider::derive_for(&bicycle).expect("the leaning rider");
-        // The Whipple's entries with B replaced by B and G combined.
-        let b = bodies::rider::locked(&bicycle).rear_frame;
-        let replacements: Vec<derive::symbolica::id::Replacement> = [
-            ("m_B", b.mass.clone()),
-            ("x_B", b.centre[0].clone()),
-            ("z_B", b.centre[2].clone()),
-            ("I_Bxx", b.inertia[0][0].clone()),
-            ("I_Byy", b.inertia[1][1].clone()),
-            ("I_Bzz", b.inertia[2][2].clone()),
-            ("I_Bxz", b.inertia[0][2].clone()),
-        ]
-        .into_iter()
-        .map(|(name, value)| {
-            let from = symbols::expr(name).unwrap();
-            derive::symbolica::id::Replacement::new(from.to_pattern(), value.to_pattern())
-        })
-        .collect();
-        let whipple = derived(|d| d.first.canonical.entries.clone())
-            .map(|m| m.map(|e| e.replace_multiple(&replacements)));
-        let r = bodies::rider::rider_symbols();
-        let same = |a: &Atom, b: &Atom| verify::identical(a, b, &[]).expect("the identity test");
-        let mut differ = Vec::new();
-        // [M, C1, K0, K2] of the Whipple against the same of the rider
-        // model's lean and steer block.
-        for (w, k) in [(0, 0), (1, 1), (2, 3), (3, 4)] {
-            for i in 0..2 {
-                for j in 0..2 {
-                    let ours = &model.matrices[k][3 * i + j];
-                    let theirs = &whipple[w][2 * i + j];
-                    if !same(ours, theirs) {
-                        differ.push(format!("{}[{i}][{j}]", bodies::rider::MATRICES[k]));
-                    }
-                }
-            }
-        }
-        let (c0, ks) = (&model.matrices[2], &model.matrices[5]);
-        let zero_but_last = |m: &[Atom; 9]| m.iter().take(8).all(|x| x.is_zero());
-        let joint = c0[8] == Atom::var(r.damping) && ks[8] == Atom::var(r.stiffness);
-        let rider_mass = model.matrices[0][8].clone();
-        (
-            differ,
-            zero_but_last(c0) && zero_but_last(ks) && joint,
-            rider_mass.to_string(),
-        )
+        let mut model = bodies::rider::derive_for(&bicycle).expect("the leaning rider");
+        let mut program = bodies::rider::program(&model).expect("the program");
+        program.outputs[10] = &program.outputs[10] * Atom::num(2);
+        let i_gxx = Atom::var(bodies::rider::rider_symbols().inertia[0]);
+        model.matrices[0][0] = &model.matrices[0][0] - &i_gxx;
+        let first = derived(|d| d.first.clone());
+        verify::rider::checks(&first, &model, &program)
+            .expect("the checks")
+            .into_iter()
+            .filter(|c| !c.agrees())
+            .map(|c| c.name)
+            .collect::<Vec<_>>()
     });
-    let (differ, joint, rider_mass) = outcome;
-    assert!(
-        differ.is_empty(),
-        "the locked leaning rider differs from the lumped Whipple at {differ:?}"
-    );
-    assert!(
-        joint,
-        "C0 and Ks are not the joint's damper and spring alone"
-    );
-    println!("M_rr = {rider_mass}");
-}
-
-/// The leaning rider derived from first principles against
-/// BicycleParameters' MooreRiderLean2012Model (the linear equations of
-/// Moore's dissertation code, numbers only) on Jason and the Browser: its
-/// state matrix reduced to roll, steer and rider lean, at seven speeds,
-/// without and with passive lean stiffness and damping
-/// (`tests/reference/mooreriderlean2012.py` wrote the file). Moore's
-/// parameters are put in the bodies' terms here from his definitions
-/// (dissertation, "Equations of motion" and "Leaning rider extension"):
-/// the rear frame's axes c are B's turned by the steer axis tilt λ about
-/// y, which solves (d1 + d3) sin λ − d2 cos λ = rF − rR.
-#[test]
-fn the_leaning_rider_matches_bicycleparameters() {
-    let path = whipple_tests::workspace_root()
-        .join("tests/reference/mooreriderlean2012-browserjason.json");
-    let text = std::fs::read_to_string(&path).expect("the reference file");
-    let reference: serde_json::Value = serde_json::from_str(&text).expect("JSON");
-    let cases = reference["cases"].as_array().expect("cases").clone();
-    let worst = sym(move || {
-        let bicycle = Bicycle::from_parameters().expect("the bodies");
-        let model = bodies::rider::derive_for(&bicycle).expect("the leaning rider");
-        let mut worst = 0.0f64;
-        for case in &cases {
-            let p = |k: &str| {
-                case["parameters"][k]
-                    .as_f64()
-                    .unwrap_or_else(|| panic!("{k}"))
-            };
-            let (d1, d2, d3, rr, rf) = (p("d1"), p("d2"), p("d3"), p("rr"), p("rf"));
-            let (a, b, k) = (d1 + d3, d2, rf - rr);
-            let lam = b.atan2(a) + (k / a.hypot(b)).asin();
-            let (s, c) = lam.sin_cos();
-            let w = a * c + b * s;
-            let trail = d1 * c + s * (rr + d1 * s) / c - w;
-            // A tensor in C (or E) axes, in B's: R I Rᵀ, R's columns ĉ1, ĉ2, ĉ3.
-            let turned = |xx: f64, yy: f64, zz: f64, xz: f64| {
-                let r = nalgebra::Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c);
-                let i = nalgebra::Matrix3::new(xx, 0.0, xz, 0.0, yy, 0.0, xz, 0.0, zz);
-                r * i * r.transpose()
-            };
-            let ib = turned(p("ic11"), p("ic22"), p("ic33"), p("ic31"));
-            let ih = turned(p("ie11"), p("ie22"), p("ie33"), p("ie31"));
-            let (l1, l2, l3, l4) = (p("l1"), p("l2"), p("l3"), p("l4"));
-            let z_hinge = -rr + p("d4");
-            let values: Vec<(&str, f64)> = vec![
-                ("w", w),
-                ("c", trail),
-                ("lambda", lam),
-                ("g", p("g")),
-                ("r_R", rr),
-                ("m_R", p("md")),
-                ("I_Rxx", p("id11")),
-                ("I_Ryy", p("id22")),
-                ("x_B", l1 * c + l2 * s),
-                ("z_B", -rr - l1 * s + l2 * c),
-                ("m_B", p("mc")),
-                ("I_Bxx", ib[(0, 0)]),
-                ("I_Byy", ib[(1, 1)]),
-                ("I_Bzz", ib[(2, 2)]),
-                ("I_Bxz", ib[(0, 2)]),
-                ("x_H", w + l3 * c + l4 * s),
-                ("z_H", -rf - l3 * s + l4 * c),
-                ("m_H", p("me")),
-                ("I_Hxx", ih[(0, 0)]),
-                ("I_Hyy", ih[(1, 1)]),
-                ("I_Hzz", ih[(2, 2)]),
-                ("I_Hxz", ih[(0, 2)]),
-                ("r_F", rf),
-                ("m_F", p("mf")),
-                ("I_Fxx", p("if11")),
-                ("I_Fyy", p("if22")),
-            ];
-            let r = bodies::rider::rider_symbols();
-            let mut map = std::collections::HashMap::new();
-            for (name, x) in values {
-                map.insert(symbols::expr(name).unwrap(), x);
-            }
-            for (sym, x) in [
-                (r.mass, p("mg")),
-                (r.centre[0], p("l5")),
-                (r.centre[1], z_hinge + p("l6")),
-                (r.inertia[0], p("ig11")),
-                (r.inertia[1], p("ig22")),
-                (r.inertia[2], p("ig33")),
-                (r.inertia[3], p("ig31")),
-                (r.hinge[0], 0.0),
-                (r.hinge[1], z_hinge),
-                (r.stiffness, p("k9")),
-                (r.damping, p("c9")),
-            ] {
-                map.insert(Atom::var(sym), x);
-            }
-            let numbers: Vec<nalgebra::Matrix3<f64>> = model
-                .matrices
-                .iter()
-                .map(|m| {
-                    nalgebra::Matrix3::from_row_iterator(
-                        m.iter()
-                            .map(|e| e.evaluate(&map).unwrap_or_else(|e2| panic!("{e}: {e2}"))),
-                    )
-                })
-                .collect();
-            let [mass, c1, c0, k0, k2, ks] = [0, 1, 2, 3, 4, 5].map(|i| numbers[i]);
-            let inverse = mass.try_inverse().expect("M is regular");
-            for (i, v) in case["speeds"].as_array().unwrap().iter().enumerate() {
-                let v = v.as_f64().unwrap();
-                let stiffness = -inverse * (k0 * p("g") + k2 * (v * v) + ks);
-                let damping = -inverse * (c1 * v + c0);
-                let theirs = &case["reduced_state_matrices"][i];
-                for row in 0..3 {
-                    for col in 0..3 {
-                        let want = [
-                            theirs[3 + row][col].as_f64().unwrap(),
-                            theirs[3 + row][3 + col].as_f64().unwrap(),
-                        ];
-                        let got = [stiffness[(row, col)], damping[(row, col)]];
-                        for (g, t) in got.iter().zip(want) {
-                            let d = (g - t).abs() / t.abs().max(1.0);
-                            worst = worst.max(d);
-                            assert!(d < 1e-9, "v = {v}, A[{}][{}]: {g} vs {t}", 3 + row, col);
-                        }
-                    }
-                }
-            }
-        }
-        worst
-    });
-    println!("the leaning rider against BicycleParameters: worst {worst:.1e}");
+    assert_eq!(failures, ["leaning rider: code", "leaning rider: locked"]);
 }

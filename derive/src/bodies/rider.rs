@@ -267,3 +267,44 @@ pub fn without_rider_lean(e: &Atom) -> Atom {
         .collect();
     e.replace_multiple(&zero)
 }
+
+/// The rider's fields in the generated struct, in the order of
+/// [`RiderSymbols`]' quantities: mass, centre, inertia, hinge, joint.
+pub const FIELDS: [&str; 11] = [
+    "m_g", "x_g", "z_g", "i_gxx", "i_gyy", "i_gzz", "i_gxz", "x_j", "z_j", "k_r", "c_r",
+];
+
+/// The rider's quantities' symbols, in the order of [`FIELDS`].
+pub fn quantities() -> [Symbol; 11] {
+    let r = rider_symbols();
+    [
+        r.mass,
+        r.centre[0],
+        r.centre[1],
+        r.inertia[0],
+        r.inertia[1],
+        r.inertia[2],
+        r.inertia[3],
+        r.hinge[0],
+        r.hinge[1],
+        r.stiffness,
+        r.damping,
+    ]
+}
+
+/// The code's name of a parameter of the model: a field of Table 1's, or
+/// the rider's.
+pub fn field_name(s: Symbol) -> Option<String> {
+    table::parameter_field(s).or_else(|| {
+        quantities()
+            .iter()
+            .position(|&q| q == s)
+            .map(|i| FIELDS[i].to_string())
+    })
+}
+
+/// The 54 entries of [`RiderModel::matrices`] as one straight-line program.
+pub fn program(model: &RiderModel) -> Result<crate::program::Program, String> {
+    let outputs: Vec<Atom> = model.matrices.iter().flatten().cloned().collect();
+    crate::program::Program::lower_in("rider", &[], &outputs, &field_name)
+}

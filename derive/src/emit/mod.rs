@@ -7,6 +7,7 @@ mod format;
 mod nonlinear;
 pub mod presentation;
 mod principal;
+mod rider;
 
 use serde::Serialize;
 use symbolica::atom::{Atom, AtomCore};
@@ -26,7 +27,7 @@ use expr::print;
 pub const COMMAND: &str = "cargo run -p derive";
 
 /// Each template and the file it renders.
-const TEMPLATES: [(&str, &str, &str); 9] = [
+const TEMPLATES: [(&str, &str, &str); 10] = [
     (
         "parameters.rs.tera",
         include_str!("../../../templates/parameters.rs.tera"),
@@ -41,6 +42,11 @@ const TEMPLATES: [(&str, &str, &str); 9] = [
         "principal.rs.tera",
         include_str!("../../../templates/principal.rs.tera"),
         "generated/src/principal.rs",
+    ),
+    (
+        "rider_lean.rs.tera",
+        include_str!("../../../templates/rider_lean.rs.tera"),
+        "generated/src/rider_lean.rs",
     ),
     (
         "nonlinear.rs.tera",
@@ -159,6 +165,7 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
     context.insert("programs", &programs(&all.programs)?);
     context.insert("nonlinear", &nonlinear::context(&all.nonlinear)?);
     context.insert("principal", &principal::context(&all.principal)?);
+    context.insert("rider", &rider::context(&all.rider_lean.1)?);
     context.insert(
         "forward",
         &entry(

@@ -14,6 +14,7 @@
 
 pub mod appendix_a;
 pub mod principal;
+pub mod rider;
 
 use std::time::Instant;
 
@@ -133,6 +134,8 @@ pub struct Report {
     /// Moore's principal parameterization: the conversion to the
     /// benchmark parameters and its Jacobian.
     pub principal: Vec<Check>,
+    /// The leaning rider: its emitted program, and locked.
+    pub rider: Vec<Check>,
     /// θ_B to second order, from the front-contact condition, simplified
     /// as the LaTeX appendix prints it.
     pub pitch: Atom,
@@ -172,6 +175,7 @@ impl Report {
             .chain(&self.entries)
             .chain(&self.nonlinear)
             .chain(&self.principal)
+            .chain(&self.rider)
     }
 
     /// The checks that do not agree.
@@ -220,6 +224,12 @@ impl Report {
         if !self.principal.is_empty() {
             out.push_str("\nMoore's principal parameterization, converted to the benchmark one:\n");
             for c in &self.principal {
+                line(&mut out, c);
+            }
+        }
+        if !self.rider.is_empty() {
+            out.push_str("\nThe leaning rider (a fifth body on a hinge of the rear frame), from the bodies:\n");
+            for c in &self.rider {
                 line(&mut out, c);
             }
         }
@@ -298,6 +308,11 @@ pub fn run() -> Result<Report, String> {
         crate::tools::timing::phase("  proof: the principal parameterization", || {
             principal::checks(&conversion)
         })?;
+    report.rider = crate::tools::timing::phase("  proof: the leaning rider", || {
+        let model = bodies::rider::derive_for(&bodies::geometry::Bicycle::from_parameters()?)?;
+        let program = bodies::rider::program(&model)?;
+        rider::checks(&first, &model, &program)
+    })?;
     report.seconds = Timing {
         first_principles,
         appendix_b,
@@ -347,6 +362,7 @@ pub fn compare(
         entries,
         nonlinear: Vec::new(),
         principal: Vec::new(),
+        rider: Vec::new(),
         pitch: paper.pitch.clone(),
         seconds: Timing::default(),
     })
