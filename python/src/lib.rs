@@ -891,6 +891,27 @@ impl LinearModel {
         Ok(LinearModel { inner })
     }
 
+    /// The model of a parameter file: a leaning-rider set (BicycleParameters'
+    /// `MooreRiderLean2012`, n = 3, from the derived closed forms) or a
+    /// Whipple bicycle's (n = 2). `validate=False` turns the physical rules
+    /// into warnings.
+    #[staticmethod]
+    #[pyo3(signature = (path, validate = true))]
+    fn from_path(path: std::path::PathBuf, validate: bool) -> PyResult<LinearModel> {
+        if whipple::files::is_rider_lean_file(&path) {
+            let file = whipple::files::read_rider_lean(&path, validation(validate))
+                .map_err(parameter_error)?;
+            return Ok(LinearModel {
+                inner: whipple::LinearModel::from(&file.model),
+            });
+        }
+        let bicycle = whipple::Bicycle::from_path_with(&path, validation(validate))
+            .map_err(parameter_error)?;
+        Ok(LinearModel {
+            inner: bicycle.linear_model(),
+        })
+    }
+
     /// The number of degrees of freedom n.
     #[getter]
     fn order(&self) -> usize {

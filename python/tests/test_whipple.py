@@ -521,3 +521,26 @@ def test_linear_model_on_bicycleparameters_leaning_rider():
             assert not any(stable(v) for v in np.linspace(0.0, 15.0, 31)), c9
         # The rider with no passive stiffness falls over at every speed.
         assert (ranges == []) == (k9 == 0.0), (c9, ranges)
+
+
+def test_leaning_rider_file_from_path():
+    """BicycleParameters' leaning-rider set as its to_yaml writes it, through
+    the derived closed forms: against its MooreRiderLean2012Model's state
+    matrix eigenvalues."""
+    pytest.importorskip("bicycleparameters")
+    from bicycleparameters.models import MooreRiderLean2012Model
+    from bicycleparameters.parameter_dicts import mooreriderlean2012_browser_jason
+    from bicycleparameters.parameter_sets import MooreRiderLean2012ParameterSet
+
+    model = whipple.LinearModel.from_path(DATA / "mooreriderlean2012-browserjason.yml")
+    assert model.order == 3
+    values = dict(mooreriderlean2012_browser_jason, c9=50.0, k9=128.0)
+    theirs = MooreRiderLean2012Model(MooreRiderLean2012ParameterSet(values))
+    keep = [3, 5, 7, 8, 10, 11]
+    for v, ours in zip([0.5, 3.0, 6.0, 9.0], model.eigenvalues([0.5, 3.0, 6.0, 9.0])):
+        a, _ = theirs.form_state_space_matrices(v=v)
+        want = np.sort_complex(np.linalg.eigvals(a[np.ix_(keep, keep)]))
+        assert np.abs(np.sort_complex(ours) - want).max() <= 1e-10 * max(1.0, np.abs(want).max())
+    (low, high), = model.stable_speeds(10.0)
+    assert 4.80 < low < 4.81 and 6.89 < high < 6.90
+    assert whipple.LinearModel.from_path(DATA / "benchmark.txt").order == 2

@@ -4,75 +4,18 @@
 //! only), on its one published set, Jason on the Browser: its state matrix
 //! reduced to roll, steer and rider lean at seven speeds, without and with
 //! passive lean stiffness and damping (`tests/reference/mooreriderlean2012.py`
-//! wrote the file). Moore's parameters are put in the model's terms here
-//! from his definitions (dissertation, "Equations of motion" and "Leaning
-//! rider extension"): the rear frame's axes c are B's turned by the steer
-//! axis tilt λ about y, λ solving (d1 + d3) sin λ − d2 cos λ = rF − rR; the
-//! hinge is d4 below the rear wheel's centre, parallel to x; the upper
-//! body's axes are the reference axes.
+//! wrote the file), Moore's parameters put in the model's terms by the
+//! library's conversion (`whipple::files::rider_lean_from_moore2012`).
 
-use nalgebra::Matrix3;
 use whipple_generated::{Parameters, RiderLean};
 use whipple_tests::workspace_root;
 
-/// The model of one of the file's parameter sets.
+/// The model of one of the file's parameter sets, by the library's
+/// conversion of Moore's parameters.
 fn from_moore(p: &serde_json::Value) -> RiderLean {
-    let p = |k: &str| p[k].as_f64().unwrap_or_else(|| panic!("no {k}"));
-    let (d1, d2, d3, rr, rf) = (p("d1"), p("d2"), p("d3"), p("rr"), p("rf"));
-    let (a, b, k) = (d1 + d3, d2, rf - rr);
-    let lambda = b.atan2(a) + (k / a.hypot(b)).asin();
-    let (s, c) = lambda.sin_cos();
-    let w = a * c + b * s;
-    // A tensor in C (or E) axes, in B's: R I Rᵀ, R's columns ĉ1, ĉ2, ĉ3.
-    let turned = |xx: f64, yy: f64, zz: f64, xz: f64| {
-        let r = Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c);
-        r * Matrix3::new(xx, 0.0, xz, 0.0, yy, 0.0, xz, 0.0, zz) * r.transpose()
-    };
-    let ib = turned(p("ic11"), p("ic22"), p("ic33"), p("ic31"));
-    let ih = turned(p("ie11"), p("ie22"), p("ie33"), p("ie31"));
-    let (l1, l2, l3, l4) = (p("l1"), p("l2"), p("l3"), p("l4"));
-    let z_j = -rr + p("d4");
-    RiderLean {
-        bicycle: Parameters {
-            w,
-            c: d1 * c + s * (rr + d1 * s) / c - w,
-            lambda,
-            g: p("g"),
-            r_r: rr,
-            m_r: p("md"),
-            i_rxx: p("id11"),
-            i_ryy: p("id22"),
-            x_b: l1 * c + l2 * s,
-            z_b: -rr - l1 * s + l2 * c,
-            m_b: p("mc"),
-            i_bxx: ib[(0, 0)],
-            i_byy: ib[(1, 1)],
-            i_bzz: ib[(2, 2)],
-            i_bxz: ib[(0, 2)],
-            x_h: w + l3 * c + l4 * s,
-            z_h: -rf - l3 * s + l4 * c,
-            m_h: p("me"),
-            i_hxx: ih[(0, 0)],
-            i_hyy: ih[(1, 1)],
-            i_hzz: ih[(2, 2)],
-            i_hxz: ih[(0, 2)],
-            r_f: rf,
-            m_f: p("mf"),
-            i_fxx: p("if11"),
-            i_fyy: p("if22"),
-        },
-        m_g: p("mg"),
-        x_g: p("l5"),
-        z_g: z_j + p("l6"),
-        i_gxx: p("ig11"),
-        i_gyy: p("ig22"),
-        i_gzz: p("ig33"),
-        i_gxz: p("ig31"),
-        x_j: 0.0,
-        z_j,
-        k_r: p("k9"),
-        c_r: p("c9"),
-    }
+    let values =
+        whipple::files::RIDER_LEAN_NAMES.map(|k| p[k].as_f64().unwrap_or_else(|| panic!("no {k}")));
+    whipple::files::rider_lean_from_moore2012(&values).expect("a leaning-rider bicycle")
 }
 
 #[test]
@@ -159,5 +102,50 @@ fn locked_the_leaning_rider_is_the_whipple_of_the_lumped_frames() {
                 );
             }
         }
+    }
+}
+
+#[test]
+fn leaning_rider_files_are_read_and_analysed() {
+    use whipple::Validation;
+    let path = whipple_tests::data("mooreriderlean2012-browserjason.yml");
+    let file = whipple::files::read_rider_lean(&path, Validation::Strict)
+        .expect("BicycleParameters' to_yaml");
+    assert_eq!((file.model.k_r, file.model.c_r), (128.0, 50.0));
+    let model = whipple::LinearModel::from(&file.model);
+    let ranges = model.stable_speeds(f64::INFINITY).unwrap();
+    assert_eq!(ranges.len(), 1, "{ranges:?}");
+    // A Whipple reader refuses it, naming a key only it has.
+    let e = whipple::Bicycle::from_path(&path).unwrap_err();
+    assert_eq!(e.kind, whipple::ErrorKind::Unsupported, "{e}");
+    assert!(e.to_string().contains("leaning-rider"), "{e}");
+    // Bad sets: the key and the rule.
+    let text = std::fs::read_to_string(&path).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    for (from, to, key, rule) in [
+        ("  mg: 48.816\n", "  mg: -1\n", "mg", "must not be negative"),
+        ("  k9: 128.0\n", "", "k9", "missing"),
+        (
+            "  rr: 0.340958858855\n",
+            "  rr: 0.340958858855\n  IBxx: 1\n",
+            "IBxx",
+            "not a parameter",
+        ),
+        (
+            "  d2: 0.4338396131640938\n",
+            "  d2: 0.0\n  d3: 0.0\n",
+            "d3",
+            "given twice",
+        ),
+    ] {
+        assert!(text.contains(from), "{from}");
+        let bad = dir.path().join(format!("bad-{key}.yml"));
+        std::fs::write(&bad, text.replacen(from, to, 1)).unwrap();
+        let e = whipple::files::read_rider_lean(&bad, Validation::Strict).unwrap_err();
+        assert_eq!(e.parameter.as_deref(), Some(key), "{e}");
+        assert!(
+            e.to_string().contains(rule) && e.to_string().contains("bad-"),
+            "{e}"
+        );
     }
 }

@@ -68,6 +68,6 @@ pub use stability::{
 };
 pub use whipple_generated as generated;
 pub use whipple_generated::{
-    ByParameter, Canonical, Intermediates, Parameter, Parameters, Principal, UnknownParameter,
-    closed_forms, nalgebra,
+    ByParameter, Canonical, Intermediates, Parameter, Parameters, Principal, RiderLean,
+    RiderLeanCanonical, UnknownParameter, closed_forms, nalgebra,
 };

@@ -271,3 +271,20 @@ impl crate::ClosedLoop {
         model
     }
 }
+
+impl From<&crate::RiderLean> for LinearModel {
+    /// The leaning rider's closed forms (n = 3: lean, steer, rider lean).
+    fn from(r: &crate::RiderLean) -> Self {
+        let k = r.canonical();
+        let d = |m: &nalgebra::Matrix3<f64>| DMatrix::from_fn(3, 3, |i, j| m[(i, j)]);
+        LinearModel {
+            m: d(&k.m),
+            c1: d(&k.c1),
+            c0: d(&k.c0),
+            k0: d(&k.k0),
+            k2: d(&k.k2),
+            ks: d(&k.ks),
+            g: r.bicycle.g,
+        }
+    }
+}

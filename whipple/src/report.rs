@@ -112,6 +112,52 @@ pub struct Analysis {
     pub closed_loop: Option<ClosedLoopAnalysis>,
 }
 
+/// `whipple analyze` of a leaning-rider set (BicycleParameters'
+/// `MooreRiderLean2012`): its stable speed ranges and its six eigenvalues
+/// at each speed asked for, from the derived closed forms
+/// ([`crate::RiderLean`]) through [`crate::LinearModel`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RiderLeanAnalysis {
+    /// `MooreRiderLean2012`.
+    pub model: &'static str,
+    pub bicycle: String,
+    pub file: Option<String>,
+    /// The parameters as the file gave them, by BicycleParameters' names.
+    pub parameters: std::collections::BTreeMap<&'static str, f64>,
+    /// Over all speeds.
+    pub stable_speeds: Vec<SpeedRange>,
+    pub sweep: Vec<ClosedLoopPoint>,
+}
+
+impl RiderLeanAnalysis {
+    pub fn new(
+        file: &crate::files::RiderLeanFile,
+        speeds: &[f64],
+    ) -> Result<RiderLeanAnalysis, crate::SingularMass> {
+        let model = crate::LinearModel::from(&file.model);
+        let sweep = speeds
+            .iter()
+            .map(|&v| {
+                Ok(ClosedLoopPoint {
+                    speed: v,
+                    eigenvalues: pairs(&model.eigenvalues(v)?),
+                })
+            })
+            .collect::<Result<Vec<_>, crate::SingularMass>>()?;
+        Ok(RiderLeanAnalysis {
+            model: "MooreRiderLean2012",
+            bicycle: file.name.clone().unwrap_or_else(|| "bicycle".into()),
+            file: file.source.as_ref().map(|p| p.display().to_string()),
+            parameters: crate::files::RIDER_LEAN_NAMES
+                .into_iter()
+                .zip(file.values)
+                .collect(),
+            stable_speeds: model.stable_speeds(f64::INFINITY)?,
+            sweep,
+        })
+    }
+}
+
 /// The bicycle under state feedback u = −K x ([`crate::feedback`]): its
 /// stable speed ranges and its eigenvalues at each speed of the sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -1241,3 +1241,25 @@ fn analyze_a_principal_file() {
             .is_none()
     );
 }
+
+/// A leaning-rider set (BicycleParameters' MooreRiderLean2012, as its
+/// `to_yaml` writes it): stable speeds and six eigenvalues per speed; what
+/// the Whipple's options need is refused with the reason.
+#[test]
+fn analyze_a_leaning_rider_set() {
+    let file = data("mooreriderlean2012-browserjason.yml");
+    let v = json(&analyze(&[&file, "--speeds", "0:10:3", "--json"]));
+    assert_eq!(v["model"], "MooreRiderLean2012");
+    assert_eq!(v["parameters"]["k9"], 128.0);
+    assert_eq!(v["sweep"][1]["eigenvalues"].as_array().unwrap().len(), 6);
+    let low = v["stable_speeds"][0]["low"].as_f64().unwrap();
+    assert!((low - 4.8056).abs() < 1e-3, "{}", v["stable_speeds"]);
+    for extra in [["--plot", "f.svg"], ["--gains", "g.txt"]] {
+        let o = analyze(&[&file, extra[0], extra[1]]);
+        assert_eq!(o.status.code(), Some(1));
+        assert!(stderr(&o).contains("Whipple bicycles"), "{}", stderr(&o));
+    }
+    let o = analyze(&[&file, &data("benchmark.txt")]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("apart"), "{}", stderr(&o));
+}

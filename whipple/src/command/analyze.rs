@@ -45,6 +45,13 @@ fn parse_speeds(text: &str) -> Result<Grid, String> {
 }
 
 pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
+    if args
+        .files
+        .iter()
+        .any(|f| crate::files::is_rider_lean_file(f))
+    {
+        return rider_lean(args, out);
+    }
     let mut bicycles: Vec<Bicycle> = args
         .files
         .iter()
@@ -226,6 +233,78 @@ fn write_zeros(zeros: &[TransferZeros], out: &mut impl Write) -> std::io::Result
                 list.join("  ")
             };
             writeln!(out, "{:9.3}  {list}", z.speed)?;
+        }
+    }
+    Ok(())
+}
+
+/// `whipple analyze` of leaning-rider sets: every file must be one.
+fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
+    use crate::report::RiderLeanAnalysis;
+    if args.gains.is_some() || args.plot.plot.is_some() || args.zeros {
+        return Err(Failure::Input(
+            "a leaning-rider set (MooreRiderLean2012) is analysed for its stable speeds and \
+             eigenvalues only: --gains, --plot and --zeros are for Whipple bicycles"
+                .into(),
+        ));
+    }
+    let validation = if args.shared.no_validate {
+        crate::Validation::WarnOnly
+    } else {
+        crate::Validation::Strict
+    };
+    let speeds = args.speeds.linear();
+    let mut reports = Vec::new();
+    for f in &args.files {
+        if !crate::files::is_rider_lean_file(f) {
+            return Err(Failure::Input(format!(
+                "{}: not a leaning-rider set, and the others are: analyse the two kinds apart",
+                f.display()
+            )));
+        }
+        let file = crate::files::read_rider_lean(f, validation)
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        for w in &file.warnings {
+            eprintln!("whipple: warning: {w}");
+        }
+        let report = RiderLeanAnalysis::new(&file, &speeds)
+            .map_err(|e| Failure::Input(format!("{}: {e}", f.display())))?;
+        reports.push(report);
+    }
+    if args.shared.json {
+        return match &reports[..] {
+            [one] => super::print_json(out, one),
+            many => super::print_json(out, &many),
+        };
+    }
+    for (k, r) in reports.iter().enumerate() {
+        if k > 0 {
+            writeln!(out)?;
+        }
+        let source = r.file.as_deref().unwrap_or("built in");
+        writeln!(out, "bicycle        {} ({source})", r.bicycle)?;
+        writeln!(
+            out,
+            "model          leaning rider (MooreRiderLean2012): q = (lean, steer, rider lean)"
+        )?;
+        if r.stable_speeds.is_empty() {
+            writeln!(out, "stable         at no speed")?;
+        }
+        for s in &r.stable_speeds {
+            let ever = if s.is_bounded() {
+                ""
+            } else {
+                " (at every higher speed)"
+            };
+            writeln!(out, "stable         {s:.12}{ever}")?;
+        }
+        writeln!(out, "\n  v [m/s]  eigenvalues [1/s]")?;
+        for p in &r.sweep {
+            let mut line = format!("{:9.3}", p.speed);
+            for &z in &p.eigenvalues {
+                line += &format!("  {:>20}", complex(z));
+            }
+            writeln!(out, "{}", line.trim_end())?;
         }
     }
     Ok(())

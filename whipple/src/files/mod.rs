@@ -34,12 +34,17 @@ use crate::{Bicycle, ByParameter, Gains, Parameters};
 
 mod parts;
 mod principal;
+mod rider_lean;
 mod rules;
 mod write;
 mod yaml;
 
 use parts::{FRONT_PARTS, PART_QUANTITIES, compare_front, extra_body, front_parts};
 pub use principal::PrincipalSource;
+pub use rider_lean::{
+    NAMES as RIDER_LEAN_NAMES, RiderLeanFile, is_rider_lean_file, read_rider_lean,
+    to_model as rider_lean_from_moore2012,
+};
 pub(crate) use rules::{check, is_skate};
 #[cfg(feature = "cli")]
 pub(crate) use write::rewrite;
@@ -466,6 +471,15 @@ struct Sorted {
 fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, ParameterError> {
     if principal::is_principal(&entries) {
         return principal::assemble(entries, err);
+    }
+    if let Some(e) = entries
+        .iter()
+        .find(|e| rider_lean::is_rider_lean(std::slice::from_ref(e)))
+    {
+        let rule = "a parameter of BicycleParameters' leaning-rider set (MooreRiderLean2012): \
+                    that is a model of three degrees of freedom, not a Whipple bicycle; \
+                    `whipple analyze` reads it, and in Rust `files::read_rider_lean`";
+        return Err(err.at(ErrorKind::Unsupported, e.line, Some(&e.name), rule));
     }
     let names = Parameters::BICYCLE_PARAMETERS_NAMES;
     let sorted = sort(entries, err)?;

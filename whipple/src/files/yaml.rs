@@ -9,13 +9,15 @@ use super::{Entry, ErrorKind, Errors, MAX_YAML_DEPTH, ParameterError, unquote};
 /// The parameterizations read, as BicycleParameters names them: its files'
 /// `benchmark` and `principal`, and its parameter sets' class names
 /// (`to_yaml` writes `Meijaard2007`, `Meijaard2007WithFeedback` with the
-/// gains, `Moore2019`). Which one a file is in, its keys say.
-const BENCHMARK_NAMES: [&str; 5] = [
+/// gains, `Moore2019`, `MooreRiderLean2012`). Which one a file is in, its
+/// keys say, and they must agree.
+const BENCHMARK_NAMES: [&str; 6] = [
     "benchmark",
     "Meijaard2007",
     "Meijaard2007WithFeedback",
     "principal",
     "Moore2019",
+    "MooreRiderLean2012",
 ];
 
 const METADATA_KEYS: [&str; 4] = ["parameterization", "parameters", "rider", "description"];
@@ -52,7 +54,7 @@ pub(super) fn yaml_entries(text: &str, err: &Errors) -> Result<Vec<Entry>, Param
                     key.span.start.line(),
                     Some("parameterization"),
                     &format!(
-                        "`{kind}` is not supported: only the benchmark and principal parameterizations are ({})",
+                        "`{kind}` is not supported: only the benchmark, principal and leaning-rider parameterizations are ({})",
                         BENCHMARK_NAMES.map(|k| format!("`{k}`")).join(", ")
                     ),
                 ));
@@ -61,11 +63,12 @@ pub(super) fn yaml_entries(text: &str, err: &Errors) -> Result<Vec<Entry>, Param
                 .iter()
                 .find(|(key, _)| key_text(key) == Some("parameterization"))
             {
-                let principal = matches!(
-                    scalar_text(kind).as_deref(),
-                    Some("principal" | "Moore2019")
-                );
-                declared = Some((key.span.start.line(), principal));
+                let kind = match scalar_text(kind).as_deref() {
+                    Some("principal" | "Moore2019") => Declared::Principal,
+                    Some("MooreRiderLean2012") => Declared::RiderLean,
+                    _ => Declared::Benchmark,
+                };
+                declared = Some((key.span.start.line(), kind));
             }
             if let Some((key, _)) = top.iter().find(|(key, _)| {
                 key_text(key).is_none_or(|k| k != "values" && !METADATA_KEYS.contains(&k))
@@ -95,26 +98,45 @@ pub(super) fn yaml_entries(text: &str, err: &Errors) -> Result<Vec<Entry>, Param
             err.entry(name, &value, line)
         })
         .collect::<Result<Vec<Entry>, ParameterError>>()
-        .and_then(|entries| match declared {
-            Some((line, principal)) if principal != super::principal::is_principal(&entries) => {
-                let (said, are) = if principal {
-                    ("principal", "the benchmark")
-                } else {
-                    ("benchmark", "the principal")
-                };
-                let rule = format!(
-                    "the file says its values are in the {said} parameterization, but they are \
-                     {are} parameters"
-                );
-                Err(err.at(
-                    ErrorKind::Unsupported,
-                    line,
-                    Some("parameterization"),
-                    &rule,
-                ))
+        .and_then(|entries| {
+            let Some((line, said)) = declared else {
+                return Ok(entries);
+            };
+            let are = if super::principal::is_principal(&entries) {
+                Declared::Principal
+            } else if super::rider_lean::is_rider_lean(&entries) {
+                Declared::RiderLean
+            } else {
+                Declared::Benchmark
+            };
+            if said == are {
+                return Ok(entries);
             }
-            _ => Ok(entries),
+            let rule = format!(
+                "the file says its values are in the {} parameterization, but they are {} parameters",
+                said.name(),
+                are.name()
+            );
+            Err(err.at(ErrorKind::Unsupported, line, Some("parameterization"), &rule))
         })
+}
+
+/// What a nested file's `parameterization` says it is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Declared {
+    Benchmark,
+    Principal,
+    RiderLean,
+}
+
+impl Declared {
+    fn name(self) -> &'static str {
+        match self {
+            Declared::Benchmark => "benchmark",
+            Declared::Principal => "principal",
+            Declared::RiderLean => "leaning-rider (MooreRiderLean2012)",
+        }
+    }
 }
 
 /// Refuses, before anything is built, what no parameter file needs and a
