@@ -344,6 +344,30 @@ WHIPPLE_API void whipple_principal_to_benchmark(const whipple_principal *p, whip
 WHIPPLE_API void whipple_principal_jacobian(const whipple_principal *p,
                                             double j[26][33]);
 
+/* The Whipple bicycle with a leaning rider (the Rust crate's RiderLean):
+ * the bicycle without the rider's upper body G, and G on a hinge of the rear
+ * frame parallel to x through (x_j, 0, z_j), with a spring k_r and a damper
+ * c_r; positions in the reference configuration, as whipple_parameters'. */
+typedef struct whipple_rider_lean {
+    whipple_parameters bicycle;
+    double m_g;
+    double x_g;
+    double z_g;
+    double i_gxx;
+    double i_gyy;
+    double i_gzz;
+    double i_gxz;
+    double x_j;
+    double z_j;
+    double k_r;
+    double c_r;
+} whipple_rider_lean;
+
+/* Its linear equations in q = (lean, steer, rider lean),
+ * M q'' + (v C1 + C0) q' + (g K0 + v^2 K2 + Ks) q = (T_phi, T_delta, T_r),
+ * derived from the five bodies; each matrix 3 x 3, row-major. */
+WHIPPLE_API void whipple_rider_lean_canonical(const whipple_rider_lean *p, double m[9], double c1[9], double c0[9], double k0[9], double k2[9], double ks[9]);
+
 /* The full nonlinear equations of motion (no small-angle truncation).
  * State, in this order: x_P, y_P, psi, phi, theta_B, delta, theta_R,
  * theta_F (rear contact point, yaw, lean, rear-frame pitch, steer, wheel

@@ -13,7 +13,8 @@
  * whipple_canonical_gradient and the 26 x 25 of
  * whipple_characteristic_gradient; with "principal", sets of the 33
  * principal parameters converted by whipple_principal_to_benchmark and
- * whipple_principal_jacobian. */
+ * whipple_principal_jacobian; with "rider_lean", leaning-rider sets through
+ * whipple_rider_lean_canonical. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -128,6 +129,29 @@ int main(int argc, char **argv)
             whipple_principal_jacobian(&q, jac);
             for (i = 0; i < 26; i++) printf("%.17g ", *f[i]);
             for (i = 0; i < 26 * 33; i++) printf("%.17g%c", jac[i / 33][i % 33], i == 26 * 33 - 1 ? '\n' : ' ');
+        }
+    }
+    if (argc > 1 && strcmp(argv[1], "rider_lean") == 0) {
+        /* The 26 parameters, then the rider's 11 in struct order, one set
+         * per line: M, C1, C0, K0, K2, Ks, each 9 numbers row-major. */
+        whipple_rider_lean q;
+        double *g[11];
+        double out[6][9];
+        g[0] = &q.m_g; g[1] = &q.x_g; g[2] = &q.z_g; g[3] = &q.i_gxx; g[4] = &q.i_gyy;
+        g[5] = &q.i_gzz; g[6] = &q.i_gxz; g[7] = &q.x_j; g[8] = &q.z_j; g[9] = &q.k_r;
+        g[10] = &q.c_r;
+        for (;;) {
+            for (i = 0; i < 26; i++) {
+                if (scanf("%lf", f[i]) != 1) {
+                    return i == 0 ? 0 : 1;
+                }
+            }
+            q.bicycle = p;
+            for (i = 0; i < 11; i++) {
+                if (scanf("%lf", g[i]) != 1) return 1;
+            }
+            whipple_rider_lean_canonical(&q, out[0], out[1], out[2], out[3], out[4], out[5]);
+            for (i = 0; i < 54; i++) printf("%.17g%c", out[i / 9][i % 9], i == 53 ? '\n' : ' ');
         }
     }
     if (argc > 1 && strcmp(argv[1], "nonlinear") == 0) {

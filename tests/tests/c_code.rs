@@ -508,3 +508,72 @@ fn c_principal_matches_rust() {
     }
     println!("C vs Rust, principal conversion: max relative difference {worst:.3e}");
 }
+
+/// whipple_rider_lean_canonical computes what the Rust crate's
+/// RiderLean::canonical does, on random bicycles with random upper bodies.
+#[test]
+fn c_rider_lean_matches_rust() {
+    use rand::{Rng, SeedableRng};
+    use whipple_generated::RiderLean;
+    let dir = scratch();
+    let exe = build_driver(&dir);
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(31);
+    let models: Vec<RiderLean> = RandomBicycles::new(Space::Extreme, 32)
+        .take(500)
+        .map(|bicycle| {
+            let mut r = |lo: f64, hi: f64| rng.random_range(lo..hi);
+            RiderLean {
+                bicycle,
+                m_g: r(0.0, 100.0),
+                x_g: r(-0.5, 1.0),
+                z_g: r(-2.0, -0.5),
+                i_gxx: r(0.1, 5.0),
+                i_gyy: r(0.1, 5.0),
+                i_gzz: r(0.1, 5.0),
+                i_gxz: r(-0.5, 0.5),
+                x_j: r(-0.3, 0.3),
+                z_j: r(-1.2, -0.3),
+                k_r: r(0.0, 500.0),
+                c_r: r(0.0, 100.0),
+            }
+        })
+        .collect();
+    let mut input = String::new();
+    for m in &models {
+        let rider = [
+            m.m_g, m.x_g, m.z_g, m.i_gxx, m.i_gyy, m.i_gzz, m.i_gxz, m.x_j, m.z_j, m.k_r, m.c_r,
+        ];
+        for v in m.bicycle.to_array().iter().chain(&rider) {
+            input += &format!("{v:e} ");
+        }
+        input += "\n";
+    }
+    let lines = run_driver_on(&exe, &["rider_lean"], input);
+    assert_eq!(lines.len(), models.len());
+    let mut worst = 0.0f64;
+    for (m, line) in models.iter().zip(lines) {
+        let c = numbers(&line);
+        let k = m.canonical();
+        let rust = [k.m, k.c1, k.c0, k.k0, k.k2, k.ks];
+        for (i, matrix) in rust.iter().enumerate() {
+            // Row-major, against each matrix's largest entry (cancellation
+            // makes the small ones differ in their last digits).
+            let scale = matrix.iter().fold(1e-300f64, |s, x| s.max(x.abs()));
+            for r in 0..3 {
+                for col in 0..3 {
+                    let d = (c[9 * i + 3 * r + col] - matrix[(r, col)]).abs() / scale;
+                    worst = worst.max(d);
+                    assert!(
+                        d <= 1e-13,
+                        "matrix {i} ({r}, {col}): C {} vs Rust {}",
+                        c[9 * i + 3 * r + col],
+                        matrix[(r, col)]
+                    );
+                }
+            }
+        }
+    }
+    println!(
+        "C vs Rust, the leaning rider: max difference {worst:.3e} of each matrix's largest entry"
+    );
+}
