@@ -666,26 +666,41 @@ fn implied(
             }
             None => (0.0, "0".to_string()),
         };
-        let allowed = MEASUREMENT_NOISE_RELATIVE * expected.abs();
-        if (e.value - expected).abs() <= VALIDATION_RELATIVE * expected.abs() {
-            continue;
-        }
-        let rule = format!("{why}, so {name} must be {what}, not {}", e.value);
-        let finding = err.at(ErrorKind::Physical, e.line, Some(name), &rule);
-        if err.validation == Validation::WarnOnly || (e.value - expected).abs() <= allowed {
-            let mut w = ParameterWarning::from(finding);
-            if err.validation == Validation::Strict {
-                w.message += &format!(
-                    "; accepted as measurement noise (at most {} %), {name} is not used",
-                    MEASUREMENT_NOISE_RELATIVE * 100.0
-                );
-            }
-            warnings.push(w);
-        } else {
-            return Err(finding);
-        }
+        warnings.extend(implied_key(e, name, expected, &what, why, err)?);
     }
     Ok(warnings)
+}
+
+/// One implied key `e` (named `name`) against the value `expected` it must
+/// have (`what` says it, `why` says why): nothing where it has it, a
+/// warning within measurement noise (or under [`Validation::WarnOnly`]),
+/// an error beyond it.
+fn implied_key(
+    e: &Entry,
+    name: &str,
+    expected: f64,
+    what: &str,
+    why: &str,
+    err: &Errors,
+) -> Result<Option<ParameterWarning>, ParameterError> {
+    if (e.value - expected).abs() <= VALIDATION_RELATIVE * expected.abs() {
+        return Ok(None);
+    }
+    let rule = format!("{why}, so {name} must be {what}, not {}", e.value);
+    let finding = err.at(ErrorKind::Physical, e.line, Some(name), &rule);
+    let allowed = MEASUREMENT_NOISE_RELATIVE * expected.abs();
+    if err.validation == Validation::WarnOnly || (e.value - expected).abs() <= allowed {
+        let mut w = ParameterWarning::from(finding);
+        if err.validation == Validation::Strict {
+            w.message += &format!(
+                "; accepted as measurement noise (at most {} %), {name} is not used",
+                MEASUREMENT_NOISE_RELATIVE * 100.0
+            );
+        }
+        Ok(Some(w))
+    } else {
+        Err(finding)
+    }
 }
 
 /// Builds errors that name the file, and says how strictly to validate.

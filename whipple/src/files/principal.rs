@@ -299,24 +299,7 @@ fn implied_keys(
             }
             None => (0.0, "0".to_string()),
         };
-        if (e.value - expected).abs() <= VALIDATION_RELATIVE * expected.abs() {
-            continue;
-        }
-        let rule = format!("{why}, so {name} must be {what}, not {}", e.value);
-        let finding = err.at(ErrorKind::Physical, e.line, Some(name), &rule);
-        let allowed = MEASUREMENT_NOISE_RELATIVE * expected.abs();
-        if err.validation == Validation::WarnOnly || (e.value - expected).abs() <= allowed {
-            let mut w = ParameterWarning::from(finding);
-            if err.validation == Validation::Strict {
-                w.message += &format!(
-                    "; accepted as measurement noise (at most {} %), {name} is not used",
-                    MEASUREMENT_NOISE_RELATIVE * 100.0
-                );
-            }
-            warnings.push(w);
-        } else {
-            return Err(finding);
-        }
+        warnings.extend(super::implied_key(e, name, expected, &what, why, err)?);
     }
     Ok(warnings)
 }
