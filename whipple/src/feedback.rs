@@ -99,44 +99,17 @@ pub struct ClosedLoop {
 impl Bicycle {
     /// This bicycle under the state feedback u = −K x.
     pub fn closed_loop(&self, gains: Gains) -> ClosedLoop {
-        ClosedLoop {
+        let mut closed = ClosedLoop {
             bicycle: self.clone(),
             gains,
-            a: characteristic(self, &gains),
-        }
+            a: [[0.0; 5]; 5],
+        };
+        // det(M s² + (v C1 + K_d) s + g K0 + v² K2 + K_p), as any linear
+        // model's.
+        let a = closed.linear_model().characteristic();
+        closed.a = std::array::from_fn(|k| std::array::from_fn(|j| a[k][j]));
+        closed
     }
-}
-
-/// The coefficients `a[k][j]` of s^k v^j of det(M s² + (v C1 + K_d) s +
-/// g K0 + v² K2 + K_p).
-fn characteristic(bicycle: &Bicycle, gains: &Gains) -> [[f64; 5]; 5] {
-    let c = bicycle.canonical();
-    let g = bicycle.parameters.g;
-    // Entry (i, j) of the polynomial matrix as e[k][j]: coefficient of s^k v^j.
-    let entry = |i: usize, j: usize| -> [[f64; 3]; 3] {
-        let mut e = [[0.0; 3]; 3];
-        e[2][0] = c.m[(i, j)];
-        e[1][1] = c.c1[(i, j)];
-        e[1][0] = gains.k[(i, 2 + j)];
-        e[0][0] = g * c.k0[(i, j)] + gains.k[(i, j)];
-        e[0][2] = c.k2[(i, j)];
-        e
-    };
-    let product = |x: [[f64; 3]; 3], y: [[f64; 3]; 3], sign: f64, out: &mut [[f64; 5]; 5]| {
-        for (k1, xr) in x.iter().enumerate() {
-            for (j1, &xv) in xr.iter().enumerate() {
-                for (k2, yr) in y.iter().enumerate() {
-                    for (j2, &yv) in yr.iter().enumerate() {
-                        out[k1 + k2][j1 + j2] += sign * xv * yv;
-                    }
-                }
-            }
-        }
-    };
-    let mut a = [[0.0; 5]; 5];
-    product(entry(0, 0), entry(1, 1), 1.0, &mut a);
-    product(entry(0, 1), entry(1, 0), -1.0, &mut a);
-    a
 }
 
 impl ClosedLoop {
