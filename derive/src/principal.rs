@@ -242,7 +242,7 @@ pub fn principal_symbols() -> &'static PrincipalSymbols {
 }
 
 /// The symbol of the principal parameter `field`.
-fn p(field: &str) -> Result<Atom, String> {
+pub fn p(field: &str) -> Result<Atom, String> {
     PRINCIPAL
         .iter()
         .position(|q| q.field == field)

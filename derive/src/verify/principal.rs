@@ -14,7 +14,7 @@ use super::{Check, numerator};
 use crate::bodies::series::reduce_unit_circle;
 use crate::model::definitions::InParameters;
 use crate::model::parameters::PARAMETERS;
-use crate::principal::{ANGLES, Conversion, PRINCIPAL, principal_symbols};
+use crate::principal::{ANGLES, Conversion, PRINCIPAL, p, principal_symbols};
 
 /// Whether `e` is identically zero.
 fn vanishes(e: &Atom) -> bool {
@@ -39,14 +39,6 @@ fn benchmark_of(inlined: &[Atom], field: &str) -> Result<Atom, String> {
         .position(|b| b.field == field)
         .map(|i| inlined[i].clone())
         .ok_or_else(|| format!("no benchmark parameter `{field}`"))
-}
-
-fn principal(field: &str) -> Result<Atom, String> {
-    PRINCIPAL
-        .iter()
-        .position(|q| q.field == field)
-        .map(|i| Atom::var(principal_symbols().parameters[i]))
-        .ok_or_else(|| format!("no principal parameter `{field}`"))
 }
 
 /// ∂e/∂p_j, p_j of [`PRINCIPAL`]; an angle through its sine and cosine.
@@ -79,8 +71,8 @@ pub fn checks(conversion: &Conversion) -> Result<Vec<Check>, String> {
     // are checked on the conversion's own rotation through B (below).
     let moments =
         |body: &str, xx: &Atom, yy: &Atom, zz: &Atom, xz: &Atom| -> Result<bool, String> {
-            let m = principal(&format!("m_{body}"))?;
-            let [aa, y, bb] = ["aa", "yy", "bb"].map(|a| principal(&format!("k_{body}{a}")));
+            let m = p(&format!("m_{body}"))?;
+            let [aa, y, bb] = ["aa", "yy", "bb"].map(|a| p(&format!("k_{body}{a}")));
             let two = Atom::num(2);
             let (aa2, y2, bb2) = (aa?.pow(&two), y?.pow(&two), bb?.pow(&two));
             Ok(vanishes(&(xx + zz - &m * (&aa2 + &bb2)))
@@ -112,15 +104,14 @@ pub fn checks(conversion: &Conversion) -> Result<Vec<Check>, String> {
     for (body, other) in [("d", "p"), ("p", "d")] {
         // The body alone: the other's mass 0.
         let alone = |e: &Atom| -> Result<Atom, String> {
-            Ok(e.replace(principal(&format!("m_{other}"))?)
-                .with(Atom::num(0)))
+            Ok(e.replace(p(&format!("m_{other}"))?).with(Atom::num(0)))
         };
         let [xx, yy, zz, xz] = ["xx", "yy", "zz", "xz"].map(|a| b(a).and_then(|e| alone(&e)));
         rear &= moments(body, &xx?, &yy?, &zz?, &xz?)?;
         let (m, x, z) = (
-            principal(&format!("m_{body}"))?,
-            principal(&format!("x_{body}"))?,
-            principal(&format!("z_{body}"))?,
+            p(&format!("m_{body}"))?,
+            p(&format!("x_{body}"))?,
+            p(&format!("z_{body}"))?,
         );
         let [xx, yy, zz, xz] = ["xx", "yy", "zz", "xz"].map(|a| b(a).and_then(|e| alone(&e)));
         parts.push(about_origin(xx?, yy?, zz?, xz?, &m, &x, &z));
