@@ -135,17 +135,7 @@ fn write_report(a: &Analysis, out: &mut impl Write) -> std::io::Result<()> {
             d.speed, d.root, d.kind
         )?;
     }
-    if a.stable_speeds.is_empty() {
-        writeln!(out, "self-stable    at no speed")?;
-    }
-    for r in &a.stable_speeds {
-        let ever = if r.is_bounded() {
-            ""
-        } else {
-            " (at every higher speed)"
-        };
-        writeln!(out, "self-stable    {r:.12}{ever}")?;
-    }
+    write_ranges("self-stable    ", &a.stable_speeds, out)?;
     match &a.steer_controllability {
         SteerControllability::LostAt(speeds) if speeds.is_empty() => {
             writeln!(out, "steer torque   controls lean and steer at every speed")?
@@ -191,25 +181,9 @@ fn write_closed_loop(c: &ClosedLoopAnalysis, out: &mut impl Write) -> std::io::R
             .collect();
         writeln!(out, "gains {torque}     {}", line.join(", "))?;
     }
-    if c.stable_speeds.is_empty() {
-        writeln!(out, "stable         at no speed")?;
-    }
-    for r in &c.stable_speeds {
-        let ever = if r.is_bounded() {
-            ""
-        } else {
-            " (at every higher speed)"
-        };
-        writeln!(out, "stable         {r:.12}{ever}")?;
-    }
+    write_ranges("stable         ", &c.stable_speeds, out)?;
     writeln!(out, "\n  v [m/s]  closed-loop eigenvalues [1/s]")?;
-    for s in &c.sweep {
-        let mut line = format!("{:9.3}", s.speed);
-        for &z in &s.eigenvalues {
-            line += &format!("  {:>20}", complex(z));
-        }
-        writeln!(out, "{}", line.trim_end())?;
-    }
+    write_eigenvalue_rows(&c.sweep, out)?;
     Ok(())
 }
 
@@ -287,25 +261,44 @@ fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
             out,
             "model          leaning rider (MooreRiderLean2012): q = (lean, steer, rider lean)"
         )?;
-        if r.stable_speeds.is_empty() {
-            writeln!(out, "stable         at no speed")?;
-        }
-        for s in &r.stable_speeds {
-            let ever = if s.is_bounded() {
-                ""
-            } else {
-                " (at every higher speed)"
-            };
-            writeln!(out, "stable         {s:.12}{ever}")?;
-        }
+        write_ranges("stable         ", &r.stable_speeds, out)?;
         writeln!(out, "\n  v [m/s]  eigenvalues [1/s]")?;
-        for p in &r.sweep {
-            let mut line = format!("{:9.3}", p.speed);
-            for &z in &p.eigenvalues {
-                line += &format!("  {:>20}", complex(z));
-            }
-            writeln!(out, "{}", line.trim_end())?;
+        write_eigenvalue_rows(&r.sweep, out)?;
+    }
+    Ok(())
+}
+
+/// Stable speed ranges, one line each under `label`, or "at no speed".
+fn write_ranges(
+    label: &str,
+    ranges: &[crate::SpeedRange],
+    out: &mut impl Write,
+) -> std::io::Result<()> {
+    if ranges.is_empty() {
+        writeln!(out, "{label}at no speed")?;
+    }
+    for r in ranges {
+        let ever = if r.is_bounded() {
+            ""
+        } else {
+            " (at every higher speed)"
+        };
+        writeln!(out, "{label}{r:.12}{ever}")?;
+    }
+    Ok(())
+}
+
+/// A table row of eigenvalues per speed.
+fn write_eigenvalue_rows(
+    points: &[crate::report::ClosedLoopPoint],
+    out: &mut impl Write,
+) -> std::io::Result<()> {
+    for p in points {
+        let mut line = format!("{:9.3}", p.speed);
+        for &z in &p.eigenvalues {
+            line += &format!("  {:>20}", complex(z));
         }
+        writeln!(out, "{}", line.trim_end())?;
     }
     Ok(())
 }
