@@ -5,7 +5,9 @@
 //! The folders tell the story:
 //!
 //! * [`model`]: Table 1's parameters, Appendix A's intermediate
-//!   quantities (A.1)–(A.19), the four bodies, and the one symbol table;
+//!   quantities (A.1)–(A.19), and the one symbol table;
+//! * [`models`]: each model as data, its bodies, joints and wheels (the
+//!   Whipple bicycle, the leaning rider);
 //! * [`appendix_b`]: the paper's route, the balances (B.1)–(B.3) and
 //!   constraints (B.4)–(B.7) eliminated down to the canonical form (5.3);
 //! * [`closed_forms`]: what is emitted, the entries simplified and the
@@ -27,6 +29,7 @@ pub mod canonical;
 pub mod closed_forms;
 pub mod emit;
 pub mod model;
+pub mod models;
 pub mod nonlinear;
 pub mod principal;
 pub mod program;
@@ -50,9 +53,9 @@ pub struct Derived {
     pub nonlinear: Nonlinear,
     /// Moore's principal parameterization, converted to the benchmark one.
     pub principal: principal::Conversion,
-    /// The leaning rider: its matrices from the five bodies, and their
-    /// program.
-    pub rider_lean: (bodies::rider::RiderModel, program::Program),
+    /// The leaning rider ([`models::rider_lean`]): its matrices from the
+    /// five bodies, and their program.
+    pub rider_lean: (bodies::linear::LinearEquations, program::Program),
 }
 
 /// Runs every derivation, in the one order that keeps the generated files
@@ -70,8 +73,8 @@ pub fn derive_all() -> Result<Derived, String> {
     let principal = phase("the principal parameterization", principal::derive)?;
     // Then the rider's.
     let rider_lean = phase("the leaning rider, derived and lowered", || {
-        let model = bodies::rider::derive_for(&bodies::geometry::Bicycle::from_parameters()?)?;
-        let program = bodies::rider::program(&model)?;
+        let model = bodies::linear::derive(&models::rider_lean::MODEL)?;
+        let program = model.program("rider")?;
         Ok::<_, String>((model, program))
     })?;
     Ok(Derived {

@@ -6,6 +6,7 @@ use derive::bodies::{self, geometry::Bicycle};
 use derive::closed_forms::programs::Programs;
 use derive::model::definitions;
 use derive::model::symbols;
+use derive::models;
 use derive::sym;
 use derive::symbolica::atom::{Atom, AtomCore};
 use derive::verify::{self, Report};
@@ -418,11 +419,11 @@ fn a_wrong_leaning_rider_is_caught_and_named() {
     // One emitted entry off, and the rider's inertia left out of the lean
     // equation's mass: each proof names itself.
     let failures = sym(|| {
-        let bicycle = Bicycle::from_parameters().expect("the bodies");
-        let mut model = bodies::rider::derive_for(&bicycle).expect("the leaning rider");
-        let mut program = bodies::rider::program(&model).expect("the program");
+        let mut model =
+            bodies::linear::derive(&models::rider_lean::MODEL).expect("the leaning rider");
+        let mut program = model.program("rider").expect("the program");
         program.outputs[10] = &program.outputs[10] * Atom::num(2);
-        let i_gxx = Atom::var(bodies::rider::rider_symbols().inertia[0]);
+        let i_gxx = models::quantity("I_Gxx").expect("I_Gxx");
         model.matrices[0][0] = &model.matrices[0][0] - &i_gxx;
         let first = derived(|d| d.first.clone());
         verify::rider::checks(&first, &model, &program)
@@ -432,5 +433,120 @@ fn a_wrong_leaning_rider_is_caught_and_named() {
             .map(|c| c.name)
             .collect::<Vec<_>>()
     });
-    assert_eq!(failures, ["leaning rider: code", "leaning rider: locked"]);
+    assert_eq!(
+        failures,
+        [
+            "leaning-rider bicycle: code",
+            "leaning-rider bicycle: locked"
+        ]
+    );
+}
+
+/// A third model, as data only: the leaning rider and a load K hung on a
+/// hinge of the front frame (a spring, a damper, no torque of its own).
+/// Its linear equations come out of the same route, of order 4, and the
+/// proofs hold for it: locked, it is the Whipple bicycle with G lumped
+/// into B and K into H.
+const LOADED: models::Model = models::Model {
+    name: "loaded leaning-rider bicycle",
+    bodies: &[
+        models::whipple::BODIES[0],
+        models::whipple::BODIES[1],
+        models::whipple::BODIES[2],
+        models::whipple::BODIES[3],
+        models::rider_lean::UPPER_BODY,
+        models::Body {
+            letter: "K",
+            name: "handlebar load K",
+            mass: "m_K",
+            centre: ["x_K", "z_K"],
+            inertia: models::Inertia::Frame {
+                xx: "I_Kxx",
+                yy: "I_Kyy",
+                zz: "I_Kzz",
+                xz: "I_Kxz",
+            },
+        },
+    ],
+    joints: &[
+        models::whipple::JOINTS[0],
+        models::whipple::JOINTS[1],
+        models::whipple::JOINTS[2],
+        models::rider_lean::LEAN_JOINT,
+        models::Joint {
+            parent: "H",
+            child: "K",
+            axis: models::Axis::X,
+            through: ["x_L", "z_L"],
+            coordinate: "phi_K",
+            torque: None,
+            stiffness: Some("k_K"),
+            damping: Some("c_K"),
+        },
+    ],
+    wheels: &models::whipple::WHEELS,
+    base: "B",
+    lean_torque: "T_phi",
+};
+
+#[test]
+fn a_third_model_is_data() {
+    let (order, parameters, checks) = sym(|| {
+        let model = bodies::linear::derive(&LOADED).expect("the loaded bicycle");
+        let program = model.program("loaded").expect("the program");
+        let first = derived(|d| d.first.clone());
+        let checks = verify::rider::checks(&first, &model, &program).expect("the checks");
+        let parameters: Vec<String> = model.parameters.iter().map(|(_, f)| f.clone()).collect();
+        (model.order(), parameters, checks)
+    });
+    assert_eq!(order, 4);
+    assert_eq!(
+        parameters.join(" "),
+        "m_g x_g z_g i_gxx i_gyy i_gzz i_gxz x_j z_j k_r c_r \
+         m_k x_k z_k i_kxx i_kyy i_kzz i_kxz x_l z_l k_k c_k"
+    );
+    for c in &checks {
+        assert!(c.agrees(), "{} {:?}", c.name, c.pairs);
+    }
+    assert_eq!(
+        checks[1].pairs[0].0,
+        "lean and steer rows = the Whipple bicycle's with G, K lumped into B, H"
+    );
+}
+
+#[test]
+fn a_description_the_routes_cannot_take_is_refused_by_rule() {
+    const ON_A_WHEEL: models::Model = models::Model {
+        name: "bicycle with a body on its wheel",
+        joints: &[
+            models::whipple::JOINTS[0],
+            models::whipple::JOINTS[1],
+            models::whipple::JOINTS[2],
+            models::Joint {
+                parent: "R",
+                ..models::rider_lean::LEAN_JOINT
+            },
+        ],
+        ..models::rider_lean::MODEL
+    };
+    const NO_STEER: models::Model = models::Model {
+        name: "bicycle without a steer axis",
+        joints: &[
+            models::whipple::JOINTS[0],
+            models::Joint {
+                axis: models::Axis::Z,
+                ..models::whipple::JOINTS[1]
+            },
+            models::whipple::JOINTS[2],
+        ],
+        ..models::whipple::MODEL
+    };
+    let errors = sym(|| [&ON_A_WHEEL, &NO_STEER].map(|m| m.chassis().err().unwrap_or_default()));
+    assert_eq!(
+        errors,
+        [
+            "the bicycle with a body on its wheel: the joint of `G` must hang on the rear frame or the front frame",
+            "the bicycle without a steer axis: the front frame H must turn on the steer axis of the rear frame B"
+        ]
+    );
 }

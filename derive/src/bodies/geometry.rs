@@ -16,8 +16,8 @@ use symbolica::atom::{Atom, AtomCore};
 
 use super::series::{Series, reduce_unit_circle};
 use super::symbols;
-use crate::model::bodies::{self as model, BODIES};
 use crate::model::symbols::expr;
+use crate::models::{self, Model, quantity};
 use crate::tools::algebra::solve_linear;
 use crate::tools::vector::{self as vec, Matrix, Vector};
 
@@ -32,15 +32,17 @@ pub struct Body {
     pub inertia: Matrix,
 }
 
-/// The Whipple bicycle as four bodies and its geometry, from Table 1.
+/// The four bodies every model has and their geometry, from a model's
+/// description.
 #[derive(Debug, Clone)]
 pub struct Bicycle {
     pub rear_wheel: Body,
     pub rear_frame: Body,
     pub front_frame: Body,
     pub front_wheel: Body,
-    pub w: Atom,
-    pub c: Atom,
+    /// Where the steer axis passes in the reference configuration: it
+    /// meets the ground there, (w + c, 0, 0) for the benchmark's.
+    pub steer_point: Vector,
     pub r_r: Atom,
     pub r_f: Atom,
     pub g: Atom,
@@ -48,9 +50,15 @@ pub struct Bicycle {
 
 impl Bicycle {
     /// The benchmark bicycle's bodies, in the symbols of Table 1
-    /// ([`crate::model::bodies::BODIES`]).
+    /// ([`models::whipple`]).
     pub fn from_parameters() -> Result<Bicycle, String> {
-        let body = |b: &model::Body| -> Result<Body, String> {
+        Bicycle::from_model(&models::whipple::MODEL)
+    }
+
+    /// The four bodies of `model` (checked by [`Model::chassis`]).
+    pub fn from_model(model: &'static Model) -> Result<Bicycle, String> {
+        let chassis = model.chassis()?;
+        let body = |b: &models::Body| -> Result<Body, String> {
             Ok(Body {
                 name: b.name,
                 mass: b.mass()?,
@@ -58,16 +66,16 @@ impl Bicycle {
                 inertia: b.inertia()?,
             })
         };
-        let [rear_wheel, rear_frame, front_frame, front_wheel] = &BODIES;
+        let [rear_wheel, rear_frame, front_frame, front_wheel] = chassis.bodies;
+        let [x, z] = chassis.steer_point;
         Ok(Bicycle {
             rear_wheel: body(rear_wheel)?,
             rear_frame: body(rear_frame)?,
             front_frame: body(front_frame)?,
             front_wheel: body(front_wheel)?,
-            w: expr("w")?,
-            c: expr("c")?,
-            r_r: expr("r_R")?,
-            r_f: expr("r_F")?,
+            steer_point: [quantity(x)?, Atom::num(0), quantity(z)?],
+            r_r: quantity(chassis.radii[0])?,
+            r_f: quantity(chassis.radii[1])?,
             g: expr("g")?,
         })
     }
@@ -232,13 +240,13 @@ pub fn configuration(bicycle: &Bicycle, series: &Series) -> Result<Configuration
         };
         // The steer axis meets the ground at (w + c, 0, 0) in the reference
         // configuration; points of H turn with H about it.
-        let axis_ref: Vector = [&bicycle.w + &bicycle.c, Atom::num(0), Atom::num(0)];
-        let axis_point = in_rear_frame(&axis_ref)?;
+        let axis_ref = &bicycle.steer_point;
+        let axis_point = in_rear_frame(axis_ref)?;
         let in_front_frame = |p: &Vector| -> Result<Vector, String> {
             series.vector(
                 &vec::add(
                     &axis_point,
-                    &vec::apply(&front_frame, &vec::sub(p, &axis_ref)),
+                    &vec::apply(&front_frame, &vec::sub(p, axis_ref)),
                 ),
                 2,
             )

@@ -72,11 +72,12 @@ impl System {
     }
 }
 
-/// A body on a revolute joint of the rear frame B (a rider's upper body):
-/// its mass and inertia (in its own axes), its orientation and mass centre
-/// in the configuration, to second order, the joint's axis (fixed in B,
-/// in inertial axes), its coordinate with rate and acceleration, and the
-/// torque B applies to it about the axis (its reaction acts on B).
+/// A body on a revolute joint of the rear frame B or the front frame H (a
+/// rider's upper body): its mass and inertia (in its own axes), its
+/// orientation and mass centre in the configuration, to second order, the
+/// joint's axis (fixed in the parent, in inertial axes), its coordinate
+/// with rate and acceleration, and the torque the parent applies to it
+/// about the axis (its reaction acts on the parent).
 #[derive(Debug, Clone)]
 pub struct Jointed {
     pub mass: Atom,
@@ -87,6 +88,8 @@ pub struct Jointed {
     /// (q, q̇, q̈).
     pub coordinate: [Symbol; 3],
     pub torque: Atom,
+    /// The parent's index in R, B, H, F: 1 or 2.
+    pub parent: usize,
 }
 
 /// What Kane's method gives for one system.
@@ -337,23 +340,23 @@ pub fn equations(
     series: &Series,
     system: System,
 ) -> Result<Kane, String> {
-    equations_with(bicycle, config, series, system, None)
+    equations_with(bicycle, config, series, system, &[])
 }
 
-/// [`equations`] with a fifth body on a joint of the rear frame: its joint
-/// rate is one more independent speed, after the system's own, and its
-/// equation comes last.
+/// [`equations`] with more bodies on joints of the rear or front frame:
+/// each joint's rate is one more independent speed, after the system's own,
+/// and their equations come last, in order.
 pub fn equations_with(
     bicycle: &Bicycle,
     config: &Configuration,
     series: &Series,
     system: System,
-    jointed: Option<&Jointed>,
+    jointed: &[Jointed],
 ) -> Result<Kane, String> {
     let m = crate::model::symbols::symbols();
     let s = symbols();
     let mut speeds = system.speeds();
-    if let Some(j) = jointed {
+    for j in jointed {
         speeds.independent.push((j.coordinate[1], j.coordinate[2]));
     }
     let var = Atom::var;
@@ -374,7 +377,7 @@ pub fn equations_with(
         Some((_, yaw_rate)) => rates.push((m.psi[0], yaw_rate.clone())),
         None => rates.push((m.psi[0], var(m.psi[1]))),
     }
-    if let Some(j) = jointed {
+    for j in jointed {
         rates.push((j.coordinate[0], var(j.coordinate[1])));
     }
     rates.extend(speeds.independent.iter().map(|&(u, u_d)| (u, var(u_d))));
@@ -397,19 +400,23 @@ pub fn equations_with(
         momentum_rates.push(series.vector(&d_dt_vector(&momentum, &rates), 1)?);
     }
 
-    // The jointed body: its velocity from its centre (the dependent speeds
-    // substituted as for the others), ω = ω_B + q̇ axis; its acceleration
-    // and rate of angular momentum; the joint torque on it, the reaction on
-    // B.
-    let jointed = match jointed {
-        None => None,
-        Some(j) => {
-            let position_rates = [
-                (m.phi[0], var(m.phi[1])),
-                (m.delta[0], var(m.delta[1])),
-                (m.psi[0], var(m.psi[1])),
-                (j.coordinate[0], var(j.coordinate[1])),
-            ];
+    // The jointed bodies: each one's velocity from its centre (the
+    // dependent speeds substituted as for the others), ω = ω_parent + q̇
+    // axis; its acceleration and rate of angular momentum; the joint torque
+    // on it, the reaction on the parent.
+    let mut position_rates = vec![
+        (m.phi[0], var(m.phi[1])),
+        (m.delta[0], var(m.delta[1])),
+        (m.psi[0], var(m.psi[1])),
+    ];
+    position_rates.extend(
+        jointed
+            .iter()
+            .map(|j| (j.coordinate[0], var(j.coordinate[1]))),
+    );
+    let jointed = jointed
+        .iter()
+        .map(|j| {
             let v_p: Vector = [var(s.x_p_d), var(m.y_p[1]), Atom::num(0)];
             let free = vec::add(&v_p, &d_dt_vector(&j.centre, &position_rates));
             let velocity = vec::map(&free, |e| {
@@ -417,7 +424,7 @@ pub fn equations_with(
             })?;
             let angular = vec::map(
                 &vec::add(
-                    &motion.angular[1],
+                    &motion.angular[j.parent],
                     &vec::scale(&var(j.coordinate[1]), &j.axis),
                 ),
                 |e| series.trunc(e, 2),
@@ -427,15 +434,15 @@ pub fn equations_with(
             let momentum = series.vector(&vec::apply(&inertia, &angular), 1)?;
             let momentum_rate = series.vector(&d_dt_vector(&momentum, &rates), 1)?;
             let moment = vec::scale(&j.torque, &j.axis);
-            Some((j, velocity, angular, acceleration, momentum_rate, moment))
-        }
-    };
+            Ok((j, velocity, angular, acceleration, momentum_rate, moment))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
 
     // F_r + F_r*: gravity at the centres of mass, the moments, the ground
     // forces at the contact points; minus m a · v_r and Ḣ · ω_r.
     let mut moments = moments(config, system);
-    if let Some((_, _, _, _, _, moment)) = &jointed {
-        moments[1] = vec::sub(&moments[1], moment);
+    for (j, _, _, _, _, moment) in &jointed {
+        moments[j.parent] = vec::sub(&moments[j.parent], moment);
     }
     let forces = [s.f_r.map(var), s.f_f.map(var)];
     let partial = |v: &Vector, u: Symbol| vec::map(v, |e| Ok(e.derivative(u)));
@@ -452,7 +459,7 @@ pub fn equations_with(
         for (force, contact) in forces.iter().zip(&motion.contacts) {
             total += vec::dot(force, &partial(contact, u)?);
         }
-        if let Some((j, velocity, angular, acceleration, momentum_rate, moment)) = &jointed {
+        for (j, velocity, angular, acceleration, momentum_rate, moment) in &jointed {
             let v_r = partial(velocity, u)?;
             let w_r = partial(angular, u)?;
             total += &j.mass * &bicycle.g * &v_r[2] + vec::dot(moment, &w_r);

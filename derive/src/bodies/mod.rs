@@ -18,7 +18,7 @@
 
 pub mod geometry;
 pub mod kane;
-pub mod rider;
+pub mod linear;
 pub mod series;
 
 use symbolica::atom::{Atom, AtomCore, Symbol};

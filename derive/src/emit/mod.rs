@@ -165,7 +165,10 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
     context.insert("programs", &programs(&all.programs)?);
     context.insert("nonlinear", &nonlinear::context(&all.nonlinear)?);
     context.insert("principal", &principal::context(&all.principal)?);
-    context.insert("rider", &rider::context(&all.rider_lean.1)?);
+    context.insert(
+        "rider",
+        &rider::context(&all.rider_lean.0, &all.rider_lean.1)?,
+    );
     context.insert(
         "forward",
         &entry(

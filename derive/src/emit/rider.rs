@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use super::dialects::Local;
 use super::expr::print;
-use crate::bodies::rider::{FIELDS, MATRICES, quantities};
+use crate::bodies::linear::{LinearEquations, MATRICES};
 use crate::model::parameters::PARAMETERS;
 use crate::model::symbols::symbols;
 use crate::program::Program;
@@ -20,14 +20,14 @@ struct Statement {
 struct MatrixCode {
     name: &'static str,
     field: String,
-    /// Row-major, 9 entries.
+    /// Row-major, n × n entries.
     rust: Vec<String>,
     c: Vec<String>,
 }
 
 #[derive(Serialize)]
 pub struct Context {
-    rider_fields: Vec<&'static str>,
+    rider_fields: Vec<String>,
     statements: Vec<Statement>,
     matrices: Vec<MatrixCode>,
     operations: crate::program::Operations,
@@ -36,6 +36,7 @@ pub struct Context {
 /// How the code names every symbol: a statement by its name, Table 1's
 /// parameters as `b.w`, the rider's as `p.m_g`.
 fn names(
+    model: &LinearEquations,
     p: &Program,
     bicycle: &str,
     rider: &str,
@@ -44,14 +45,18 @@ fn names(
     for (s, q) in symbols().parameters.iter().zip(&PARAMETERS) {
         names.insert(*s, format!("{bicycle}{}", q.field));
     }
-    for (s, f) in quantities().iter().zip(FIELDS) {
+    for (s, f) in &model.parameters {
         names.insert(*s, format!("{rider}{f}"));
     }
     names
 }
 
-pub fn context(program: &Program) -> Result<Context, String> {
-    let (rust_names, c_names) = (names(program, "b.", "p."), names(program, "b->", "p->"));
+pub fn context(model: &LinearEquations, program: &Program) -> Result<Context, String> {
+    let n = model.order();
+    let (rust_names, c_names) = (
+        names(model, program, "b.", "p."),
+        names(model, program, "b->", "p->"),
+    );
     let (rust, c) = (Local::rust(&rust_names), Local::c(&c_names, false));
     let statements = program
         .statements
@@ -67,7 +72,7 @@ pub fn context(program: &Program) -> Result<Context, String> {
         .collect::<Result<Vec<_>, String>>()?;
     let matrices = MATRICES
         .iter()
-        .zip(program.outputs.chunks(9))
+        .zip(program.outputs.chunks(n * n))
         .map(|(name, entries)| {
             Ok(MatrixCode {
                 name,
@@ -84,7 +89,7 @@ pub fn context(program: &Program) -> Result<Context, String> {
         })
         .collect::<Result<Vec<_>, String>>()?;
     Ok(Context {
-        rider_fields: FIELDS.to_vec(),
+        rider_fields: model.parameters.iter().map(|(_, f)| f.clone()).collect(),
         statements,
         matrices,
         operations: program.operations(),

@@ -34,8 +34,9 @@
 use symbolica::atom::{Atom, AtomCore, Symbol};
 
 use super::builder::Builder;
-use crate::model::bodies::{BODIES, Inertia};
 use crate::model::symbols::{self, expr};
+use crate::models::Inertia;
+use crate::models::whipple::BODIES;
 use crate::tools::vector::{self as vec, Matrix, Vector};
 
 /// What the program computes, as expressions over its quantities.

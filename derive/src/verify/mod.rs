@@ -186,6 +186,11 @@ impl Report {
     /// The report as `derive verify` prints it.
     pub fn render(&self) -> String {
         let mut out = String::new();
+        let width = self
+            .checks()
+            .map(|c| c.name.chars().count())
+            .max()
+            .unwrap_or(0);
         let line = |out: &mut String, c: &Check| {
             let verdict = if c.agrees() { "agree " } else { "DIFFER" };
             let pairs: Vec<String> = c
@@ -201,7 +206,7 @@ impl Report {
                 .collect();
             out.push_str(&format!(
                 "  {verdict}  {} {}\n",
-                padded(&c.name, 26),
+                padded(&c.name, width),
                 pairs.join(", ")
             ));
         };
@@ -228,7 +233,9 @@ impl Report {
             }
         }
         if !self.rider.is_empty() {
-            out.push_str("\nThe leaning rider (a fifth body on a hinge of the rear frame), from the bodies:\n");
+            out.push_str(
+                "\nThe models with bodies beyond the four (the leaning rider: a fifth body on a hinge of the rear frame), from their descriptions:\n",
+            );
             for c in &self.rider {
                 line(&mut out, c);
             }
@@ -309,8 +316,8 @@ pub fn run() -> Result<Report, String> {
             principal::checks(&conversion)
         })?;
     report.rider = crate::tools::timing::phase("  proof: the leaning rider", || {
-        let model = bodies::rider::derive_for(&bodies::geometry::Bicycle::from_parameters()?)?;
-        let program = bodies::rider::program(&model)?;
+        let model = bodies::linear::derive(&crate::models::rider_lean::MODEL)?;
+        let program = model.program("rider")?;
         rider::checks(&first, &model, &program)
     })?;
     report.seconds = Timing {

@@ -1,86 +1,125 @@
-//! The leaning rider's proofs: the emitted program is the derivation, and
-//! with the rider's lean locked the model is the Whipple bicycle of the
-//! lumped rear frame (B and the upper body G combined), entry by entry; the
-//! joint's spring and damper are its only speed-independent terms.
+//! The proofs of a model with bodies beyond the four (the leaning rider):
+//! the emitted program is the derivation, and with the joints locked the
+//! model is the Whipple bicycle of the lumped frames (each parent and its
+//! jointed bodies combined), entry by entry; the joints' springs and dampers
+//! are its only speed-independent terms. Each check is named after the
+//! model it proves.
 
 use symbolica::atom::{Atom, AtomCore};
 use symbolica::id::Replacement;
 
 use super::{Check, Identity};
 use crate::bodies::FirstPrinciples;
-use crate::bodies::geometry::Bicycle;
-use crate::bodies::rider::{self, RiderModel};
-use crate::model::symbols::expr;
+use crate::bodies::linear::{self, LinearEquations};
+use crate::models::{CHASSIS, quantity};
 use crate::program::Program;
 
 /// The checks, on the first-principles Whipple `first`.
 pub fn checks(
     first: &FirstPrinciples,
-    model: &RiderModel,
+    model: &LinearEquations,
     program: &Program,
 ) -> Result<Vec<Check>, String> {
     let identity = Identity::new(&[])?;
     let same = |a: &Atom, b: &Atom| identity.holds(a, b);
+    let n = model.order();
     let code = program.inlined();
     let derived: Vec<&Atom> = model.matrices.iter().flatten().collect();
-    let mut emitted = true;
+    let mut emitted = code.len() == derived.len();
     for (a, b) in code.iter().zip(&derived) {
         emitted &= same(a, b)?;
     }
-    // The Whipple's entries with B replaced by B and G combined.
-    let b = rider::locked(&Bicycle::from_parameters()?).rear_frame;
-    let lumped = [
-        ("m_B", b.mass.clone()),
-        ("x_B", b.centre[0].clone()),
-        ("z_B", b.centre[2].clone()),
-        ("I_Bxx", b.inertia[0][0].clone()),
-        ("I_Byy", b.inertia[1][1].clone()),
-        ("I_Bzz", b.inertia[2][2].clone()),
-        ("I_Bxz", b.inertia[0][2].clone()),
-    ]
-    .into_iter()
-    .map(|(name, value)| {
-        Ok(Replacement::new(
-            expr(name)?.to_pattern(),
-            value.to_pattern(),
-        ))
-    })
-    .collect::<Result<Vec<_>, String>>()?;
+    // The Whipple's entries with each parent replaced by it and its
+    // jointed bodies combined.
+    let description = model.model;
+    let chassis = description.chassis()?;
+    let lumped = linear::locked(description)?;
+    let mut replacements = Vec::new();
+    let mut parents: Vec<usize> = chassis.extra().map(|e| e.parent).collect();
+    parents.dedup();
+    for parent in parents {
+        let names = chassis.bodies[parent].parameters();
+        let body = lumped.bodies()[parent];
+        let values = [
+            &body.mass,
+            &body.centre[0],
+            &body.centre[2],
+            &body.inertia[0][0],
+            &body.inertia[1][1],
+            &body.inertia[2][2],
+            &body.inertia[0][2],
+        ];
+        for (name, value) in names.iter().zip(values) {
+            replacements.push(Replacement::new(
+                quantity(name)?.to_pattern(),
+                value.to_pattern(),
+            ));
+        }
+    }
     let mut locked = true;
     // [M, C1, K0, K2] of the Whipple against the same of the lean and
     // steer block.
     for (w, k) in [(0, 0), (1, 1), (2, 3), (3, 4)] {
         for i in 0..2 {
             for j in 0..2 {
-                let whipple = first.canonical.entries[w][2 * i + j].replace_multiple(&lumped);
-                locked &= same(&model.matrices[k][3 * i + j], &whipple)?;
+                let whipple = first.canonical.entries[w][2 * i + j].replace_multiple(&replacements);
+                locked &= same(&model.matrices[k][n * i + j], &whipple)?;
             }
         }
     }
-    let r = rider::rider_symbols();
-    let (c0, ks) = (&model.matrices[2], &model.matrices[5]);
-    let only_the_joint = c0.iter().take(8).all(|x| x.is_zero())
-        && ks.iter().take(8).all(|x| x.is_zero())
-        && c0[8] == Atom::var(r.damping)
-        && ks[8] == Atom::var(r.stiffness);
+    // C0 and Ks: the joints' dampers and springs on the diagonal, nothing
+    // else.
+    let mut only_the_joints = true;
+    for (k, part) in [(2, "damping"), (5, "stiffness")] {
+        for i in 0..n {
+            for j in 0..n {
+                let joint = i.checked_sub(2).and_then(|e| chassis.extra().nth(e));
+                let expected = match joint {
+                    Some(e) if i == j => {
+                        let name = if part == "damping" {
+                            e.joint.damping
+                        } else {
+                            e.joint.stiffness
+                        };
+                        name.map_or(Ok(Atom::num(0)), quantity)?
+                    }
+                    _ => Atom::num(0),
+                };
+                only_the_joints &= model.matrices[k][n * i + j] == expected;
+            }
+        }
+    }
+    let bodies: Vec<&str> = chassis.extra().map(|e| e.body.letter).collect();
+    let name = description.name;
     Ok(vec![
         Check {
-            name: "leaning rider: code".into(),
+            name: format!("{name}: code"),
             pairs: vec![(
-                "the program, inlined = the 54 derived entries".into(),
+                format!(
+                    "the program, inlined = the {} derived entries",
+                    derived.len()
+                ),
                 emitted,
             )],
         },
         Check {
-            name: "leaning rider: locked".into(),
+            name: format!("{name}: locked"),
             pairs: vec![
                 (
-                    "lean and steer rows = the Whipple of B and G combined".into(),
+                    format!(
+                        "lean and steer rows = the Whipple bicycle's with {} lumped into {}",
+                        bodies.join(", "),
+                        chassis
+                            .extra()
+                            .map(|e| CHASSIS[e.parent])
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
                     locked,
                 ),
                 (
-                    "C0 = diag(0, 0, c_r), Ks = diag(0, 0, k_r)".into(),
-                    only_the_joint,
+                    "C0, Ks = the joints' dampers, springs on the diagonal".into(),
+                    only_the_joints,
                 ),
             ],
         },
