@@ -350,17 +350,17 @@ WHIPPLE_API void whipple_principal_jacobian(const whipple_principal *p,
  * c_r; positions in the reference configuration, as whipple_parameters'. */
 typedef struct whipple_rider_lean {
     whipple_parameters bicycle;
-    double m_g;
-    double x_g;
-    double z_g;
-    double i_gxx;
-    double i_gyy;
-    double i_gzz;
-    double i_gxz;
-    double x_j;
-    double z_j;
-    double k_r;
-    double c_r;
+    double m_g; /* m_G: upper body mass, kg */
+    double x_g; /* x_G: upper body mass centre, x, m */
+    double z_g; /* z_G: upper body mass centre, z, m */
+    double i_gxx; /* I_Gxx: upper body inertia about its mass centre, xx, kg m^2 */
+    double i_gyy; /* I_Gyy: upper body inertia about its mass centre, yy, kg m^2 */
+    double i_gzz; /* I_Gzz: upper body inertia about its mass centre, zz, kg m^2 */
+    double i_gxz; /* I_Gxz: upper body inertia about its mass centre, xz, kg m^2 */
+    double x_j; /* x_J: lean hinge point, x, m */
+    double z_j; /* z_J: lean hinge point, z, m */
+    double k_r; /* k_r: lean joint stiffness, N m/rad */
+    double c_r; /* c_r: lean joint damping, N m s/rad */
 } whipple_rider_lean;
 
 /* Its linear equations in q = (lean, steer, rider lean),

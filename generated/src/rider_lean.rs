@@ -23,27 +23,27 @@ use crate::Parameters;
 pub struct RiderLean {
     /// R, B (without G), H and F.
     pub bicycle: Parameters,
-    /// m_G: the upper body's mass, in kg.
+    /// m_G: upper body mass, in kg.
     pub m_g: f64,
-    /// x_G: its mass centre, x, in m.
+    /// x_G: upper body mass centre, x, in m.
     pub x_g: f64,
-    /// z_G: its mass centre, z, in m.
+    /// z_G: upper body mass centre, z, in m.
     pub z_g: f64,
-    /// I_Gxx: its inertia about its mass centre, in kg m^2.
+    /// I_Gxx: upper body inertia about its mass centre, xx, in kg m^2.
     pub i_gxx: f64,
-    /// I_Gyy, in kg m^2.
+    /// I_Gyy: upper body inertia about its mass centre, yy, in kg m^2.
     pub i_gyy: f64,
-    /// I_Gzz, in kg m^2.
+    /// I_Gzz: upper body inertia about its mass centre, zz, in kg m^2.
     pub i_gzz: f64,
-    /// I_Gxz, in kg m^2.
+    /// I_Gxz: upper body inertia about its mass centre, xz, in kg m^2.
     pub i_gxz: f64,
-    /// x_J: the hinge's point, x, in m (the hinge is parallel to x).
+    /// x_J: lean hinge point, x, in m.
     pub x_j: f64,
-    /// z_J: the hinge's point, z, in m.
+    /// z_J: lean hinge point, z, in m.
     pub z_j: f64,
-    /// k_r: the joint's stiffness, in N m/rad.
+    /// k_r: lean joint stiffness, in N m/rad.
     pub k_r: f64,
-    /// c_r: the joint's damping, in N m s/rad.
+    /// c_r: lean joint damping, in N m s/rad.
     pub c_r: f64,
 }
 

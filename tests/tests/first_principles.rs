@@ -66,8 +66,8 @@ fn both_derivations_and_appendix_a_agree_exactly() {
     );
     assert_eq!(
         report.rider.len(),
-        2,
-        "the leaning rider's code, and locked"
+        3,
+        "the leaning rider's code, locked, and its LaTeX forms"
     );
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));
 }
@@ -419,25 +419,44 @@ fn a_wrong_leaning_rider_is_caught_and_named() {
     // One emitted entry off, and the rider's inertia left out of the lean
     // equation's mass: each proof names itself.
     let failures = sym(|| {
-        let mut model =
-            bodies::linear::derive(&models::rider_lean::MODEL).expect("the leaning rider");
-        let mut program = model.program("rider").expect("the program");
-        program.outputs[10] = &program.outputs[10] * Atom::num(2);
+        let model = bodies::linear::derive(&models::rider_lean::MODEL).expect("the leaning rider");
+        let program = model.program("rider").expect("the program");
+        let (mut wrong_model, mut wrong_program) = (model.clone(), program.clone());
+        wrong_program.outputs[10] = &program.outputs[10] * Atom::num(2);
         let i_gxx = models::quantity("I_Gxx").expect("I_Gxx");
-        model.matrices[0][0] = &model.matrices[0][0] - &i_gxx;
+        wrong_model.matrices[0][0] = &model.matrices[0][0] - &i_gxx;
         let first = derived(|d| d.first.clone());
-        verify::rider::checks(&first, &model, &program)
+        let mut failures: Vec<String> = verify::rider::checks(&first, &wrong_model, &wrong_program)
             .expect("the checks")
             .into_iter()
             .filter(|c| !c.agrees())
             .map(|c| c.name)
-            .collect::<Vec<_>>()
+            .collect();
+        // The appendix showing M_φrφr without the upper body's I_Gxx, of
+        // the untampered model.
+        let mut forms = derive::emit::appendix::forms(&model).expect("the forms");
+        let last = forms
+            .entries
+            .iter_mut()
+            .find(|e| e.matrix == 0 && e.cells == [(2, 2)])
+            .expect("M_φrφr");
+        let shown = derive::emit::presentation::signed_atom(&last.shown) - &i_gxx;
+        last.shown = derive::emit::presentation::expanded(&shown).expect("a form");
+        failures.extend(
+            verify::rider::checks_with(&first, &model, &program, &forms)
+                .expect("the checks")
+                .into_iter()
+                .filter(|c| !c.agrees())
+                .map(|c| c.name),
+        );
+        failures
     });
     assert_eq!(
         failures,
         [
             "leaning-rider bicycle: code",
-            "leaning-rider bicycle: locked"
+            "leaning-rider bicycle: locked",
+            "leaning-rider bicycle: LaTeX"
         ]
     );
 }
@@ -487,6 +506,44 @@ const LOADED: models::Model = models::Model {
     wheels: &models::whipple::WHEELS,
     base: "B",
     lean_torque: "T_phi",
+    quantities: &LOADED_QUANTITIES,
+};
+
+const fn load(symbol: &'static str, latex: &'static str) -> models::Quantity {
+    models::Quantity {
+        symbol,
+        latex,
+        meaning: "the load's",
+        unit: "SI",
+    }
+}
+
+const LOADED_QUANTITIES: [models::Quantity; 22] = {
+    let rider = models::rider_lean::QUANTITIES;
+    [
+        rider[0],
+        rider[1],
+        rider[2],
+        rider[3],
+        rider[4],
+        rider[5],
+        rider[6],
+        rider[7],
+        rider[8],
+        rider[9],
+        rider[10],
+        load("m_K", "m_K"),
+        load("x_K", "x_K"),
+        load("z_K", "z_K"),
+        load("I_Kxx", "I_{Kxx}"),
+        load("I_Kyy", "I_{Kyy}"),
+        load("I_Kzz", "I_{Kzz}"),
+        load("I_Kxz", "I_{Kxz}"),
+        load("x_L", "x_L"),
+        load("z_L", "z_L"),
+        load("k_K", "k_K"),
+        load("c_K", "c_K"),
+    ]
 };
 
 #[test]
@@ -508,6 +565,7 @@ fn a_third_model_is_data() {
     for c in &checks {
         assert!(c.agrees(), "{} {:?}", c.name, c.pairs);
     }
+    assert_eq!(checks.len(), 3);
     assert_eq!(
         checks[1].pairs[0].0,
         "lean and steer rows = the Whipple bicycle's with G, K lumped into B, H"

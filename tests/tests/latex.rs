@@ -32,9 +32,14 @@ fn tex_available(class: Option<&str>) -> bool {
     ok
 }
 
-/// What lies between the BEGIN and END APPENDIX markers.
+/// What lies between the BEGIN and END APPENDIX markers of whipple.tex.
 fn block() -> String {
-    let text = std::fs::read_to_string(tex_dir().join("whipple.tex")).unwrap();
+    block_of("whipple.tex")
+}
+
+/// What lies between the BEGIN and END APPENDIX markers of `file`.
+fn block_of(file: &str) -> String {
+    let text = std::fs::read_to_string(tex_dir().join(file)).unwrap();
     let start = text.find("% BEGIN APPENDIX\n").expect("a BEGIN marker");
     let end = text.find("% END APPENDIX\n").expect("an END marker");
     text[start..end + "% END APPENDIX\n".len()].to_string()
@@ -96,24 +101,55 @@ fn problems(log: &str) -> Vec<String> {
     out
 }
 
-#[test]
-fn the_standalone_appendix_compiles_without_a_warning() {
-    if !tex_available(None) {
-        return;
-    }
+/// `file` compiled on its own: its log's problems and its page count.
+fn standalone(file: &str) -> (Vec<String>, u32) {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::copy(tex_dir().join("whipple.tex"), dir.path().join("main.tex")).unwrap();
+    std::fs::copy(tex_dir().join(file), dir.path().join("main.tex")).unwrap();
     let log = compile(dir.path());
-    let problems = problems(&log);
-    assert!(problems.is_empty(), "{}", problems.join("\n"));
     let pages = log
         .lines()
         .find_map(|l| l.strip_prefix("Output written on main.pdf ("))
         .and_then(|l| l.split(' ').next())
         .and_then(|n| n.parse::<u32>().ok())
         .expect("the page count");
+    (problems(&log), pages)
+}
+
+#[test]
+fn the_standalone_appendix_compiles_without_a_warning() {
+    if !tex_available(None) {
+        return;
+    }
+    let (problems, pages) = standalone("whipple.tex");
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
     println!("standalone: {pages} pages, no warnings");
     assert!(pages <= 4, "{pages} pages");
+}
+
+/// The leaning rider's appendix on its own: no warning, and the entries
+/// it shows in the paper's notation.
+#[test]
+fn the_leaning_riders_appendix_compiles_without_a_warning() {
+    if !tex_available(None) {
+        return;
+    }
+    let (problems, pages) = standalone("whipple-rider-lean.tex");
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+    println!("the leaning rider's appendix: {pages} pages, no warnings");
+    assert!(pages <= 3, "{pages} pages");
+    let text = std::fs::read_to_string(tex_dir().join("whipple-rider-lean.tex")).unwrap();
+    for form in [
+        r"m_{B'} &= m_B + {m_G}",
+        r"z_{GJ} &= {z_G} - {z_J}",
+        r"M_{\phi_{r}\phi_{r}} &= {I_{Gxx}} + {m_G} {z_{GJ}}^{2}",
+        r"C_{0\phi_{r}\phi_{r}} &= {c_r}",
+        r"K_{s\phi_{r}\phi_{r}} &= {k_r}",
+    ] {
+        assert!(text.contains(form), "{form}");
+    }
+    for label in text.split(r"\label{").skip(1) {
+        assert!(label.starts_with("whipple:rider-"), "{label}");
+    }
 }
 
 /// A host paper of `class` with its own equations, its own appendix and
@@ -240,8 +276,11 @@ fn the_pasted_appendix_compiles_without_a_warning_in_every_class() {
         ("elsarticle", "preprint,12pt"),
         ("elsarticle", "final,5p,twocolumn"),
     ];
+    // Both appendices pasted one after the other, as a paper on the
+    // leaning rider would: their labels, tables and equations side by side.
+    let both = block() + &block_of("whipple-rider-lean.tex");
     let (failures, skipped) =
-        problems_in_classes(&classes, &block(), |class| tex_available(Some(class)));
+        problems_in_classes(&classes, &both, |class| tex_available(Some(class)));
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     println!("skipped (not installed): {skipped:?}");
 }

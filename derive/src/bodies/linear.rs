@@ -19,7 +19,7 @@ use super::geometry::{self, Bicycle, Body};
 use super::kane::{self, Jointed, System};
 use super::{in_paper_terms, series_with};
 use crate::model::symbols::{self as table, named};
-use crate::models::{Axis, Chassis, Extra, Model, quantity};
+use crate::models::{Axis, Chassis, Extra, Model, Quantity, quantity};
 use crate::tools::vector::{self as vec, Matrix, Vector};
 
 /// The names of [`LinearEquations::matrices`], in order.
@@ -41,6 +41,8 @@ pub struct LinearEquations {
     /// The model's own parameters (beyond Table 1's), in the order of its
     /// description, each with its field name in the generated code.
     pub parameters: Vec<(Symbol, String)>,
+    /// Their descriptions, in the same order.
+    pub quantities: Vec<&'static Quantity>,
 }
 
 impl LinearEquations {
@@ -251,12 +253,29 @@ pub fn derive(model: &'static Model) -> Result<LinearEquations, String> {
         forces.push(s.torque);
     }
     let matrices = collect(model, &rows, &coordinates, &forces)?;
+    let quantities = parameters
+        .iter()
+        .map(|(s, _)| {
+            let name = s.get_stripped_name();
+            model
+                .quantities
+                .iter()
+                .find(|q| q.symbol == name)
+                .ok_or_else(|| {
+                    format!(
+                        "the {}: the parameter `{name}` is not described",
+                        model.name
+                    )
+                })
+        })
+        .collect::<Result<_, _>>()?;
     Ok(LinearEquations {
         model,
         coordinates,
         forces,
         matrices,
         parameters,
+        quantities,
     })
 }
 

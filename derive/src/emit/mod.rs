@@ -1,6 +1,7 @@
 //! Rendering the derivation as Rust, C and LaTeX through the tera
 //! templates in `templates/`.
 
+pub mod appendix;
 mod dialects;
 pub mod expr;
 mod format;
@@ -27,7 +28,7 @@ use expr::print;
 pub const COMMAND: &str = "cargo run -p derive";
 
 /// Each template and the file it renders.
-const TEMPLATES: [(&str, &str, &str); 10] = [
+const TEMPLATES: [(&str, &str, &str); 11] = [
     (
         "parameters.rs.tera",
         include_str!("../../../templates/parameters.rs.tera"),
@@ -72,6 +73,11 @@ const TEMPLATES: [(&str, &str, &str); 10] = [
         "whipple.tex.tera",
         include_str!("../../../templates/whipple.tex.tera"),
         "generated/tex/whipple.tex",
+    ),
+    (
+        "whipple-rider-lean.tex.tera",
+        include_str!("../../../templates/whipple-rider-lean.tex.tera"),
+        "generated/tex/whipple-rider-lean.tex",
     ),
     (
         "whipple.bib.tera",
@@ -169,6 +175,7 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
         "rider",
         &rider::context(&all.rider_lean.0, &all.rider_lean.1)?,
     );
+    context.insert("appendix", &appendix::context(&all.rider_lean.0)?);
     context.insert(
         "forward",
         &entry(
@@ -661,7 +668,7 @@ fn width(latex: &str) -> usize {
 
 /// The longest line of a display, in [`width`]'s characters: what fits a
 /// two-column page (about 240 pt) beside an equation number.
-const LINE: usize = 28;
+pub(crate) const LINE: usize = 28;
 
 /// `lhs = e` in LaTeX from its presentation form, as rows of an amsmath
 /// `align`: `lhs &= …` and then `&\quad {}+ …`, broken before a `+` or
@@ -680,7 +687,12 @@ fn latex_lines(lhs: &str, e: &presentation::Signed) -> Result<Vec<String>, Strin
 /// wider than `limit` ([`width`]) unless one term is: the first row starts
 /// with `first` (counted in its width), every further one with `next` and
 /// `{}` (so that its sign is binary).
-fn rows(first: String, next: &str, pieces: Vec<(bool, String)>, limit: usize) -> Vec<String> {
+pub(crate) fn rows(
+    first: String,
+    next: &str,
+    pieces: Vec<(bool, String)>,
+    limit: usize,
+) -> Vec<String> {
     let mut lines = vec![first];
     for (i, (negative, term)) in pieces.into_iter().enumerate() {
         let sign = match (i, negative) {

@@ -25,9 +25,20 @@ struct MatrixCode {
     c: Vec<String>,
 }
 
+/// A parameter of the model beyond Table 1's.
+#[derive(Serialize)]
+struct Field {
+    /// In the code (`m_g`).
+    name: String,
+    /// In the description (`m_G`).
+    symbol: &'static str,
+    meaning: &'static str,
+    unit: &'static str,
+}
+
 #[derive(Serialize)]
 pub struct Context {
-    rider_fields: Vec<String>,
+    rider_fields: Vec<Field>,
     statements: Vec<Statement>,
     matrices: Vec<MatrixCode>,
     operations: crate::program::Operations,
@@ -89,7 +100,17 @@ pub fn context(model: &LinearEquations, program: &Program) -> Result<Context, St
         })
         .collect::<Result<Vec<_>, String>>()?;
     Ok(Context {
-        rider_fields: model.parameters.iter().map(|(_, f)| f.clone()).collect(),
+        rider_fields: model
+            .parameters
+            .iter()
+            .zip(&model.quantities)
+            .map(|((_, name), q)| Field {
+                name: name.clone(),
+                symbol: q.symbol,
+                meaning: q.meaning,
+                unit: q.unit,
+            })
+            .collect(),
         statements,
         matrices,
         operations: program.operations(),

@@ -85,6 +85,20 @@ pub struct Wheel {
     pub radius: &'static str,
 }
 
+/// A parameter of a model beyond Table 1's, described for the generated
+/// code and the LaTeX appendix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Quantity {
+    /// Its symbol in the description (`m_G`).
+    pub symbol: &'static str,
+    /// How LaTeX writes it (`m_G`, `I_{Gxx}`).
+    pub latex: &'static str,
+    /// What it is (`upper body mass`).
+    pub meaning: &'static str,
+    /// Its SI unit, plain (`kg m^2`, `N m/rad`).
+    pub unit: &'static str,
+}
+
 /// A model: its bodies, joints and wheels. The rear frame is the base: it
 /// yaws, leans (the lean torque acts on it about the lean axis) and pitches
 /// as the front wheel's contact requires.
@@ -98,6 +112,9 @@ pub struct Model {
     /// The base body (the rear frame).
     pub base: &'static str,
     pub lean_torque: &'static str,
+    /// Its parameters beyond Table 1's, each described, in the order the
+    /// description meets them.
+    pub quantities: &'static [Quantity],
 }
 
 /// The letters of the bodies every model of these routes has: the rear

@@ -5,7 +5,7 @@
 //! torque T_r. B is the rear frame without the upper body.
 
 use super::whipple::{BODIES, JOINTS, WHEELS};
-use super::{Axis, Body, Inertia, Joint, Model};
+use super::{Axis, Body, Inertia, Joint, Model, Quantity};
 
 pub const UPPER_BODY: Body = Body {
     letter: "G",
@@ -38,4 +38,54 @@ pub const MODEL: Model = Model {
     wheels: &WHEELS,
     base: "B",
     lean_torque: "T_phi",
+    quantities: &QUANTITIES,
 };
+
+const fn q(
+    symbol: &'static str,
+    latex: &'static str,
+    meaning: &'static str,
+    unit: &'static str,
+) -> Quantity {
+    Quantity {
+        symbol,
+        latex,
+        meaning,
+        unit,
+    }
+}
+
+/// G's and the joint's parameters.
+pub const QUANTITIES: [Quantity; 11] = [
+    q("m_G", "m_G", "upper body mass", "kg"),
+    q("x_G", "x_G", "upper body mass centre, x", "m"),
+    q("z_G", "z_G", "upper body mass centre, z", "m"),
+    q(
+        "I_Gxx",
+        "I_{Gxx}",
+        "upper body inertia about its mass centre, xx",
+        "kg m^2",
+    ),
+    q(
+        "I_Gyy",
+        "I_{Gyy}",
+        "upper body inertia about its mass centre, yy",
+        "kg m^2",
+    ),
+    q(
+        "I_Gzz",
+        "I_{Gzz}",
+        "upper body inertia about its mass centre, zz",
+        "kg m^2",
+    ),
+    q(
+        "I_Gxz",
+        "I_{Gxz}",
+        "upper body inertia about its mass centre, xz",
+        "kg m^2",
+    ),
+    q("x_J", "x_J", "lean hinge point, x", "m"),
+    q("z_J", "z_J", "lean hinge point, z", "m"),
+    q("k_r", "k_r", "lean joint stiffness", "N m/rad"),
+    q("c_r", "c_r", "lean joint damping", "N m s/rad"),
+];

@@ -105,4 +105,5 @@ pub const MODEL: Model = Model {
     wheels: &WHEELS,
     base: "B",
     lean_torque: "T_phi",
+    quantities: &[],
 };

@@ -11,6 +11,7 @@ use symbolica::id::Replacement;
 use super::{Check, Identity};
 use crate::bodies::FirstPrinciples;
 use crate::bodies::linear::{self, LinearEquations};
+use crate::emit::appendix::Forms;
 use crate::models::{CHASSIS, quantity};
 use crate::program::Program;
 
@@ -19,6 +20,16 @@ pub fn checks(
     first: &FirstPrinciples,
     model: &LinearEquations,
     program: &Program,
+) -> Result<Vec<Check>, String> {
+    checks_with(first, model, program, &crate::emit::appendix::forms(model)?)
+}
+
+/// [`checks`] of the appendix's `forms` (the tests tamper with them).
+pub fn checks_with(
+    first: &FirstPrinciples,
+    model: &LinearEquations,
+    program: &Program,
+    forms: &Forms,
 ) -> Result<Vec<Check>, String> {
     let identity = Identity::new(&[])?;
     let same = |a: &Atom, b: &Atom| identity.holds(a, b);
@@ -89,6 +100,7 @@ pub fn checks(
             }
         }
     }
+    let (latex, count) = displayed(model, forms, &lumped, &same)?;
     let bodies: Vec<&str> = chassis.extra().map(|e| e.body.letter).collect();
     let name = description.name;
     Ok(vec![
@@ -123,5 +135,73 @@ pub fn checks(
                 ),
             ],
         },
+        Check {
+            name: format!("{name}: LaTeX"),
+            pairs: vec![(
+                format!(
+                    "displayed = derived ({count} forms: the lumped frames, the relative positions, the joints' rows and columns)"
+                ),
+                latex,
+            )],
+        },
     ])
+}
+
+/// The appendix's forms ([`crate::emit::appendix`]) against what they
+/// display: each definition as shown = as defined; the lumped frames'
+/// definitions, substituted, = the lumped bodies of `lumped`; each entry
+/// shown, the relative positions put back, = the derived entry; and every
+/// entry outside the lean and steer block that is not 0 is shown.
+fn displayed(
+    model: &LinearEquations,
+    forms: &Forms,
+    lumped: &crate::bodies::geometry::Bicycle,
+    same: &dyn Fn(&Atom, &Atom) -> Result<bool, String>,
+) -> Result<(bool, usize), String> {
+    use crate::emit::presentation::signed_atom;
+    let mut ok = true;
+    let mut count = 0;
+    for d in forms.lumped.iter().chain(&forms.relative) {
+        ok &= same(&signed_atom(&d.shown), &d.value)?;
+        count += 1;
+    }
+    let chassis = model.model.chassis()?;
+    let mut parents: Vec<usize> = chassis.extra().map(|e| e.parent).collect();
+    parents.dedup();
+    for (k, parent) in parents.into_iter().enumerate() {
+        let body = lumped.bodies()[parent];
+        let expected = [
+            &body.mass,
+            &body.centre[0],
+            &body.centre[2],
+            &body.inertia[0][0],
+            &body.inertia[1][1],
+            &body.inertia[2][2],
+            &body.inertia[0][2],
+        ];
+        let defined = forms.lumped.get(7 * k..7 * k + 7).unwrap_or_default();
+        ok &= defined.len() == 7;
+        for (d, e) in defined.iter().zip(expected) {
+            ok &= same(&forms.unlumped(&Atom::var(d.symbol)), e)?;
+        }
+    }
+    let n = model.order();
+    let mut shown = vec![vec![false; n * n]; 6];
+    for e in &forms.entries {
+        let value = forms.absolute(&signed_atom(&e.shown));
+        for &(i, j) in &e.cells {
+            ok &= same(&value, &model.matrices[e.matrix][n * i + j])?;
+            shown[e.matrix][n * i + j] = true;
+        }
+        count += 1;
+    }
+    for (k, matrix) in model.matrices.iter().enumerate() {
+        for i in 0..n {
+            for j in 0..n {
+                let outside = i >= 2 || j >= 2;
+                ok &= !outside || shown[k][n * i + j] || matrix[n * i + j].is_zero();
+            }
+        }
+    }
+    Ok((ok, count))
 }
