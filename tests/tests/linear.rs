@@ -107,6 +107,7 @@ fn random_model(rng: &mut SmallRng, n: usize) -> LinearModel {
 fn three_degrees_of_freedom_against_nalgebra() {
     let mut rng = SmallRng::seed_from_u64(24);
     let mut stable_somewhere = 0;
+    let mut worst = 0.0f64;
     for n in 0..300 {
         let model = random_model(&mut rng, 3);
         let a = model.characteristic();
@@ -138,14 +139,26 @@ fn three_degrees_of_freedom_against_nalgebra() {
                 "model {n}: {got} vs {want}"
             );
         }
-        // Each eigenvalue is a root of det P(s, v).
+        // The roots of the characteristic polynomial are the state
+        // matrix's eigenvalues (nalgebra's Schur decomposition), each
+        // matched to the nearest.
         for v in [0.0, 2.0, 7.0] {
             let z = model.eigenvalues(v).unwrap();
             assert_eq!(z.len(), 6);
-            let (state, _) = model.state_space(v).unwrap();
-            let mut want: Vec<Complex<f64>> = state.complex_eigenvalues().iter().copied().collect();
-            want.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
-            assert_eq!(z, want);
+            let want = model.state_eigenvalues(v).unwrap();
+            let size = want.iter().fold(1.0f64, |m, z| m.max(z.norm()));
+            let mut unused = want.clone();
+            for got in &z {
+                let (k, d) = unused
+                    .iter()
+                    .enumerate()
+                    .map(|(k, w)| (k, (got - w).norm()))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .unwrap();
+                worst = worst.max(d / size);
+                assert!(d <= 1e-9 * size, "model {n} at {v}: {z:?} vs {want:?}");
+                unused.remove(k);
+            }
         }
         // Stable ranges: stable inside, unstable just outside.
         let ranges = model.stable_speeds(20.0).unwrap();
@@ -167,6 +180,8 @@ fn three_degrees_of_freedom_against_nalgebra() {
             }
         }
     }
-    println!("random three-degree-of-freedom models: {stable_somewhere} stable ranges");
+    println!(
+        "random three-degree-of-freedom models: {stable_somewhere} stable ranges; roots vs the state matrix's eigenvalues: worst {worst:.1e} of the largest"
+    );
     assert!(stable_somewhere > 10, "{stable_somewhere}");
 }

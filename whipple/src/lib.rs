@@ -50,6 +50,7 @@ mod poly;
 pub mod progress;
 mod quartic;
 pub mod report;
+pub mod roots;
 pub mod sensitivity;
 pub mod stability;
 pub mod tolerances;

@@ -9,8 +9,11 @@
 //! ([`crate::feedback`]); a rider's lean joint adds its damper and spring.
 //! The characteristic polynomial det(M s² + (v C1 + C0) s + g K0 + v² K2 +
 //! Ks) is formed exactly as a polynomial in s and v (Leibniz's formula on
-//! the polynomial entries); the eigenvalues at a speed are those of the
-//! state matrix, by nalgebra's Schur decomposition; a stable speed range
+//! the polynomial entries); the eigenvalues at a speed are the roots of the
+//! characteristic polynomial at that speed ([`crate::roots`]: its balanced
+//! companion matrix by the double-shift QR iteration, for n ≤ 4), or those
+//! of the state matrix by nalgebra's Schur decomposition (for larger n, or
+//! should the iteration not converge); a stable speed range
 //! ends where a real root crosses zero (a root of a_0(v)) or a complex
 //! pair crosses the imaginary axis (a root of the Hurwitz determinant
 //! Δ_{2n−1}(v)), and the roots of every Hurwitz minor and coefficient are
@@ -114,6 +117,63 @@ fn determinant<P: Clone>(
     total
 }
 
+/// The product of two quadratics.
+fn mul2(a: &[f64; 3], b: &[f64; 3]) -> [f64; 5] {
+    [
+        a[0] * b[0],
+        a[0] * b[1] + a[1] * b[0],
+        a[0] * b[2] + a[1] * b[1] + a[2] * b[0],
+        a[1] * b[2] + a[2] * b[1],
+        a[2] * b[2],
+    ]
+}
+
+fn sub(a: [f64; 5], b: [f64; 5]) -> [f64; 5] {
+    std::array::from_fn(|k| a[k] - b[k])
+}
+
+/// A quadratic times a quartic.
+fn mul4(a: &[f64; 3], b: &[f64; 5]) -> [f64; 7] {
+    let mut out = [0.0; 7];
+    for (i, &x) in a.iter().enumerate() {
+        for (j, &y) in b.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
+/// The determinant of the rows `row..n` and the columns in `columns` (a bit
+/// mask) of `p`, whose entries are quadratics (ascending), as a polynomial
+/// of degree ≤ 8, by expansion along the first row.
+fn laplace(p: &[[[f64; 3]; 4]; 4], n: usize, row: usize, columns: u32) -> [f64; 9] {
+    let mut out = [0.0; 9];
+    if row == n {
+        out[0] = 1.0;
+        return out;
+    }
+    let mut sign = 1.0;
+    for j in 0..n {
+        if columns & (1 << j) == 0 {
+            continue;
+        }
+        let e = &p[row][j];
+        if e.iter().any(|&x| x != 0.0) {
+            let minor = laplace(p, n, row + 1, columns & !(1 << j));
+            let degree = 2 * (n - row - 1);
+            for (a, &x) in e.iter().enumerate() {
+                if x != 0.0 {
+                    for (b, &y) in minor.iter().enumerate().take(degree + 1) {
+                        out[a + b] += sign * x * y;
+                    }
+                }
+            }
+        }
+        sign = -sign;
+    }
+    out
+}
+
 impl LinearModel {
     /// The number of coordinates n.
     pub fn order(&self) -> usize {
@@ -166,14 +226,82 @@ impl LinearModel {
         Ok((a, b))
     }
 
+    /// The characteristic polynomial at speed `v`, ascending in s: its
+    /// 2n + 1 coefficients into `out`, for n ≤ 4 (Laplace's expansion on the
+    /// quadratic entries, on the stack); None for a larger n.
+    pub fn characteristic_at(&self, v: f64, out: &mut [f64; 9]) -> Option<usize> {
+        let n = self.order();
+        if n > 4 {
+            return None;
+        }
+        let mut p = [[[0.0; 3]; 4]; 4];
+        for (i, row) in p.iter_mut().enumerate().take(n) {
+            for (j, e) in row.iter_mut().enumerate().take(n) {
+                *e = [
+                    self.g * self.k0[(i, j)] + v * v * self.k2[(i, j)] + self.ks[(i, j)],
+                    v * self.c1[(i, j)] + self.c0[(i, j)],
+                    self.m[(i, j)],
+                ];
+            }
+        }
+        *out = match n {
+            2 => {
+                let d = sub(mul2(&p[0][0], &p[1][1]), mul2(&p[0][1], &p[1][0]));
+                let mut o = [0.0; 9];
+                o[..5].copy_from_slice(&d);
+                o
+            }
+            3 => {
+                // Along the first row, the 2 × 2 minors of the last two rows.
+                let minor =
+                    |a: usize, b: usize| sub(mul2(&p[1][a], &p[2][b]), mul2(&p[1][b], &p[2][a]));
+                let terms = [
+                    mul4(&p[0][0], &minor(1, 2)),
+                    mul4(&p[0][1], &minor(0, 2)),
+                    mul4(&p[0][2], &minor(0, 1)),
+                ];
+                let mut o = [0.0; 9];
+                for k in 0..7 {
+                    o[k] = terms[0][k] - terms[1][k] + terms[2][k];
+                }
+                o
+            }
+            _ => laplace(&p, n, 0, (1 << n) - 1),
+        };
+        Some(2 * n + 1)
+    }
+
     /// The 2n eigenvalues at speed `v`, sorted by real part, then
-    /// imaginary part: those of the state matrix. None where M is
+    /// imaginary part: the roots of the characteristic polynomial at `v`
+    /// (for n ≤ 4), else those of the state matrix. An error where M is
     /// singular.
     pub fn eigenvalues(&self, v: f64) -> Result<Vec<Complex64>, SingularMass> {
-        let (a, _) = self.state_space(v)?;
-        let mut z: Vec<Complex64> = a.complex_eigenvalues().iter().copied().collect();
+        let mut a = [0.0; 9];
+        let mut z = match self.characteristic_at(v, &mut a) {
+            Some(len) => {
+                let lead = a[len - 1];
+                if lead == 0.0 || !lead.is_finite() {
+                    return Err(SingularMass);
+                }
+                let mut roots = [Complex64::new(0.0, 0.0); crate::roots::MAX_DEGREE];
+                match crate::roots::roots(&a[..len], &mut roots) {
+                    Ok(d) => roots[..d].to_vec(),
+                    // The QR iteration did not converge: the general
+                    // eigen-solver answers instead.
+                    Err(_) => self.state_eigenvalues(v)?,
+                }
+            }
+            None => self.state_eigenvalues(v)?,
+        };
         z.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
         Ok(z)
+    }
+
+    /// The eigenvalues of the state matrix at `v` (nalgebra's Schur
+    /// decomposition), unsorted.
+    pub fn state_eigenvalues(&self, v: f64) -> Result<Vec<Complex64>, SingularMass> {
+        let (a, _) = self.state_space(v)?;
+        Ok(a.complex_eigenvalues().iter().copied().collect())
     }
 
     /// The speed ranges in [0, `v_max`] where every eigenvalue has a
