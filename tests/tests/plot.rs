@@ -352,3 +352,55 @@ fn figure_4_ticks_and_title() {
             .any(|(_, _, t)| t == "benchmark: Figure 4")
     );
 }
+
+/// The leaning rider's Figure 3 ([`whipple::plot::Locus::of_model`]): six
+/// root branches, each a continuous curve through that speed's
+/// eigenvalues, the ends of the stable range marked, and the axis holding
+/// every real part and positive imaginary part.
+#[test]
+fn the_leaning_riders_figure_3_follows_its_eigenvalues() {
+    use whipple::plot::{Colouring, Locus};
+    let path = data("mooreriderlean2012-browserjason.yml");
+    let file = whipple::files::read_rider_lean(&path, whipple::Validation::Strict).unwrap();
+    let model = whipple::LinearModel::from(&file.model);
+    let locus = Locus::of_model("Browser + Jason, leaning", &model, 0.0, 10.0).unwrap();
+    let branches: std::collections::BTreeSet<usize> = locus
+        .curves
+        .iter()
+        .map(|c| match c.colouring {
+            Colouring::Branch(b) => b,
+            Colouring::Mode(m) => panic!("a named mode {m} for a model of order 3"),
+        })
+        .collect();
+    assert_eq!(branches.len(), 6);
+    // Every point of a real-part curve is the real part of an eigenvalue
+    // at its speed, and the six at a speed are all drawn.
+    let at = |v: f64| -> Vec<f64> {
+        let mut re: Vec<f64> = locus
+            .curves
+            .iter()
+            .filter(|c| !c.imaginary)
+            .flat_map(|c| c.points.iter().filter(|p| p.0 == v).map(|p| p.1))
+            .collect();
+        re.sort_by(f64::total_cmp);
+        re
+    };
+    for k in [0, 100, 400, 800] {
+        let v = 10.0 * k as f64 / 800.0;
+        let mut want: Vec<f64> = model.eigenvalues(v).unwrap().iter().map(|z| z.re).collect();
+        want.sort_by(f64::total_cmp);
+        assert_eq!(at(v), want, "at {v}");
+    }
+    // Branches are continuous: no jump between neighbouring speeds larger
+    // than the eigenvalues move.
+    for c in &locus.curves {
+        for w in c.points.windows(2) {
+            assert!((w[1].1 - w[0].1).abs() < 1.5, "a jump at {}: {w:?}", w[0].0);
+        }
+    }
+    let figure = Eigenvalues::of(vec![locus]);
+    let svg = figure.svg().unwrap();
+    assert!(svg.contains("v = 4.806") && svg.contains("v = 6.893"));
+    let (_, (y0, y1)) = figure.axes();
+    assert!(y0 <= -24.0 && y1 >= 7.0, "{y0}..{y1}");
+}

@@ -1243,8 +1243,9 @@ fn analyze_a_principal_file() {
 }
 
 /// A leaning-rider set (BicycleParameters' MooreRiderLean2012, as its
-/// `to_yaml` writes it): stable speeds and six eigenvalues per speed; what
-/// the Whipple's options need is refused with the reason.
+/// `to_yaml` writes it): stable speeds, six eigenvalues per speed and its
+/// Figure 3 (the ends of the stable range marked); what the Whipple's
+/// options need is refused with the reason.
 #[test]
 fn analyze_a_leaning_rider_set() {
     let file = data("mooreriderlean2012-browserjason.yml");
@@ -1254,8 +1255,22 @@ fn analyze_a_leaning_rider_set() {
     assert_eq!(v["sweep"][1]["eigenvalues"].as_array().unwrap().len(), 6);
     let low = v["stable_speeds"][0]["low"].as_f64().unwrap();
     assert!((low - 4.8056).abs() < 1e-3, "{}", v["stable_speeds"]);
-    for extra in [["--plot", "f.svg"], ["--gains", "g.txt"]] {
-        let o = analyze(&[&file, extra[0], extra[1]]);
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("rider.svg");
+    let o = analyze(&[&file, "--plot", svg.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("v = 4.806") && text.contains("v = 6.893"),
+        "the range's ends"
+    );
+    assert!(text.contains("a colour per root") && text.contains("self-stable"));
+    for extra in [["--zeros", ""], ["--gains", "g.txt"]] {
+        let args: Vec<&str> = [file.as_str(), extra[0], extra[1]]
+            .into_iter()
+            .filter(|a| !a.is_empty())
+            .collect();
+        let o = analyze(&args);
         assert_eq!(o.status.code(), Some(1));
         assert!(stderr(&o).contains("Whipple bicycles"), "{}", stderr(&o));
     }

@@ -215,10 +215,10 @@ fn write_zeros(zeros: &[TransferZeros], out: &mut impl Write) -> std::io::Result
 /// `whipple analyze` of leaning-rider sets: every file must be one.
 fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
     use crate::report::RiderLeanAnalysis;
-    if args.gains.is_some() || args.plot.plot.is_some() || args.zeros {
+    if args.gains.is_some() || args.zeros {
         return Err(Failure::Input(
-            "a leaning-rider set (MooreRiderLean2012) is analysed for its stable speeds and \
-             eigenvalues only: --gains, --plot and --zeros are for Whipple bicycles"
+            "a leaning-rider set (MooreRiderLean2012) is analysed for its stable speeds, \
+             eigenvalues and Figure 3: --gains and --zeros are for Whipple bicycles"
                 .into(),
         ));
     }
@@ -229,6 +229,7 @@ fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
     };
     let speeds = args.speeds.linear();
     let mut reports = Vec::new();
+    let mut loci = Vec::new();
     for f in &args.files {
         if !crate::files::is_rider_lean_file(f) {
             return Err(Failure::Input(format!(
@@ -243,7 +244,22 @@ fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
         }
         let report = RiderLeanAnalysis::new(&file, &speeds)
             .map_err(|e| Failure::Input(format!("{}: {e}", f.display())))?;
+        if args.plot.plot.is_some() {
+            let (lo, hi) = (args.speeds.lo, args.speeds.hi.max(args.speeds.lo + 1e-6));
+            let model = crate::LinearModel::from(&file.model);
+            loci.push(
+                crate::plot::Locus::of_model(&report.bicycle, &model, lo, hi)
+                    .map_err(|e| Failure::Input(format!("{}: {e}", f.display())))?,
+            );
+        }
         reports.push(report);
+    }
+    if let Some(path) = &args.plot.plot {
+        let mut figure = Eigenvalues::of(loci);
+        if let Some((y0, y1)) = args.ylim {
+            figure = figure.with_ylim(y0, y1);
+        }
+        super::draw(&figure, path)?;
     }
     if args.shared.json {
         return match &reports[..] {
@@ -264,6 +280,9 @@ fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
         write_ranges("stable         ", &r.stable_speeds, out)?;
         writeln!(out, "\n  v [m/s]  eigenvalues [1/s]")?;
         write_eigenvalue_rows(&r.sweep, out)?;
+    }
+    if let Some(path) = &args.plot.plot {
+        writeln!(out, "\nplot written to {}", path.display())?;
     }
     Ok(())
 }

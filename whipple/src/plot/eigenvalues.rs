@@ -4,7 +4,10 @@
 //! range shaded; several are coloured by bicycle, each one's self-stable
 //! range a bar of its colour along the bottom. The weave, capsize and
 //! double-root speeds are marked, their labels stacked in rows above the
-//! plot where they would overprint.
+//! plot where they would overprint. A model of more degrees of freedom
+//! (the leaning rider, [`Locus::of_model`]) has its root branches
+//! coloured one colour each (its modes are not named) and the ends of its
+//! stable ranges marked.
 
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -14,7 +17,9 @@ use super::{
     Area, CURVE_COLOURS, Drawing, Key, Legend, PX, PlotError, SIZE, clip, error, figure, marker,
     mesh, text,
 };
-use crate::{Bicycle, DoubleRoot, DoubleRootKind, Mode, SpeedRange, SweepPoint};
+use crate::{
+    Bicycle, DoubleRoot, DoubleRootKind, LinearModel, Mode, SingularMass, SpeedRange, SweepPoint,
+};
 
 /// Points per curve: the sweep each locus is drawn from.
 const SAMPLES: usize = 801;
@@ -27,13 +32,40 @@ const MARGIN: u32 = 12;
 /// Width of the y label area, points.
 const Y_LABELS: u32 = 56;
 
+/// What colours a curve of one bicycle's Figure 3.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Colouring {
+    /// The Whipple bicycle's mode.
+    Mode(Mode),
+    /// A root branch of a model whose modes are not named.
+    Branch(usize),
+}
+
+/// One polyline of the figure: a root branch's real or imaginary part
+/// over a stretch of speeds with one colouring.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curve {
+    pub colouring: Colouring,
+    pub imaginary: bool,
+    /// (speed, value), in order of speed.
+    pub points: Vec<(f64, f64)>,
+}
+
 /// What Figure 3 shows of one bicycle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Locus {
     /// The bicycle's name, for the title and legend.
     pub name: String,
-    /// The eigenvalues, finely sampled, with their modes and branches.
+    /// The Whipple bicycle's eigenvalues, finely sampled, with their modes
+    /// and branches (empty for a model of more degrees of freedom).
     pub sweep: Vec<SweepPoint>,
+    /// The curves drawn.
+    pub curves: Vec<Curve>,
+    /// The speeds sampled.
+    pub speeds: (f64, f64),
+    /// Whether the ends of the stable ranges are marked (a model without
+    /// named weave and capsize speeds).
+    pub mark_range_ends: bool,
     pub weave_speed: Option<f64>,
     pub capsize_speed: Option<f64>,
     /// Where the number of real eigenvalues changes.
@@ -47,9 +79,13 @@ impl Locus {
     pub fn new(bicycle: &Bicycle, v_min: f64, v_max: f64) -> Locus {
         let step = (v_max - v_min) / (SAMPLES - 1) as f64;
         let speeds: Vec<f64> = (0..SAMPLES).map(|i| v_min + i as f64 * step).collect();
+        let sweep = bicycle.sweep(&speeds);
         Locus {
             name: bicycle.name.clone().unwrap_or_else(|| "bicycle".into()),
-            sweep: bicycle.sweep(&speeds),
+            curves: runs(&sweep),
+            sweep,
+            speeds: (v_min, v_max),
+            mark_range_ends: false,
             weave_speed: bicycle.weave_speed(),
             capsize_speed: bicycle.capsize_speed(),
             double_roots: bicycle.double_roots(),
@@ -66,6 +102,88 @@ impl Locus {
     }
 }
 
+impl Locus {
+    /// Samples the linear model `model` (of any order) on
+    /// `v_min..=v_max`: its eigenvalues, followed along continuous branches
+    /// (each speed's matched to the nearest of the speed before), and its
+    /// stable ranges.
+    pub fn of_model(
+        name: &str,
+        model: &LinearModel,
+        v_min: f64,
+        v_max: f64,
+    ) -> Result<Locus, SingularMass> {
+        let step = (v_max - v_min) / (SAMPLES - 1) as f64;
+        let mut branches: Vec<Vec<(f64, crate::Complex64)>> = Vec::new();
+        for i in 0..SAMPLES {
+            let v = v_min + i as f64 * step;
+            let mut z = model.eigenvalues(v)?;
+            if branches.is_empty() {
+                branches = z.iter().map(|&z| vec![(v, z)]).collect();
+                continue;
+            }
+            // Each branch takes the nearest eigenvalue still free.
+            for branch in &mut branches {
+                let last = branch.last().expect("a point").1;
+                let (k, _) = z
+                    .iter()
+                    .enumerate()
+                    .map(|(k, w)| (k, (w - last).norm()))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+                    .expect("as many eigenvalues as branches");
+                branch.push((v, z.swap_remove(k)));
+            }
+        }
+        let mut curves = Vec::new();
+        for (b, branch) in branches.iter().enumerate() {
+            for imaginary in [false, true] {
+                let mut points = Vec::new();
+                for &(v, z) in branch {
+                    let y = if imaginary { z.im } else { z.re };
+                    if (imaginary && z.im <= 0.0) || !y.is_finite() {
+                        if points.len() > 1 {
+                            curves.push(Curve {
+                                colouring: Colouring::Branch(b),
+                                imaginary,
+                                points: std::mem::take(&mut points),
+                            });
+                        }
+                        points.clear();
+                        continue;
+                    }
+                    points.push((v, y));
+                }
+                if points.len() > 1 {
+                    curves.push(Curve {
+                        colouring: Colouring::Branch(b),
+                        imaginary,
+                        points,
+                    });
+                }
+            }
+        }
+        Ok(Locus {
+            name: name.to_string(),
+            sweep: Vec::new(),
+            curves,
+            speeds: (v_min, v_max),
+            mark_range_ends: true,
+            weave_speed: None,
+            capsize_speed: None,
+            double_roots: Vec::new(),
+            stable_speeds: model
+                .stable_speeds(v_max)?
+                .into_iter()
+                .filter(|r| r.high > v_min)
+                .map(|r| SpeedRange {
+                    low: r.low.max(v_min),
+                    ..r
+                })
+                .collect(),
+        })
+    }
+}
+
 /// Figure 3: the eigenvalues of one or more bicycles against speed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Eigenvalues {
@@ -76,6 +194,11 @@ pub struct Eigenvalues {
 }
 
 impl Eigenvalues {
+    /// Figure 3 of the loci given.
+    pub fn of(loci: Vec<Locus>) -> Eigenvalues {
+        Eigenvalues { loci, ylim: None }
+    }
+
     /// Figure 3 of each of `bicycles` over `v_min..=v_max`.
     pub fn new(bicycles: &[&Bicycle], v_min: f64, v_max: f64) -> Eigenvalues {
         Eigenvalues {
@@ -107,10 +230,12 @@ impl Eigenvalues {
     }
 
     fn speed_axis(&self) -> Linear {
-        let points = self.loci.iter().flat_map(|l| &l.sweep);
-        let (lo, hi) = points.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(p.speed), b.max(p.speed))
-        });
+        let (lo, hi) = self
+            .loci
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), l| {
+                (a.min(l.speeds.0), b.max(l.speeds.1))
+            });
         if lo.is_finite() {
             Linear::new(lo, hi.max(lo + 1e-9), 10)
         } else {
@@ -124,12 +249,12 @@ impl Eigenvalues {
         if let Some((lo, hi)) = self.ylim {
             return Linear::new(lo, hi, 10);
         }
-        let values = self.loci.iter().flat_map(|l| &l.sweep).flat_map(|p| {
-            p.eigenvalues
-                .iter()
-                .flat_map(|z| [z.re, z.im.max(0.0)])
-                .filter(|x| x.is_finite())
-        });
+        let values = self
+            .loci
+            .iter()
+            .flat_map(|l| &l.curves)
+            .flat_map(|c| c.points.iter().map(|&(_, y)| y))
+            .filter(|x| x.is_finite());
         let (lo, hi) = values.fold((0.0f64, 0.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
         let pad = 0.05 * (hi - lo).max(1.0);
         Linear::rounded_out(lo - pad, hi + pad, 10)
@@ -150,6 +275,15 @@ impl Eigenvalues {
             for (name, v) in speeds {
                 if let Some(v) = v.filter(|v| (v0..=v1).contains(v)) {
                     marks.push(Mark::speed(v, name, colour, None));
+                }
+            }
+            if locus.mark_range_ends {
+                for r in &locus.stable_speeds {
+                    for end in [r.low, r.high] {
+                        if end > v0 && end < v1 {
+                            marks.push(Mark::speed(end, "v", colour, None));
+                        }
+                    }
                 }
             }
             for d in locus
@@ -221,23 +355,16 @@ fn mode_colour(m: Mode) -> RGBColor {
     }
 }
 
-/// One polyline of the figure: a root branch's real or imaginary part
-/// over a stretch of speeds with one mode.
-struct Run {
-    mode: Mode,
-    imaginary: bool,
-    points: Vec<(f64, f64)>,
-}
-
-/// The curves of `locus`: for each root branch, its real part and (where
-/// positive) its imaginary part, cut where the branch's mode changes.
-/// Where two roots merge, a new run starts where the old one ended.
-fn runs(locus: &Locus) -> Vec<Run> {
+/// The curves of a Whipple bicycle's `sweep`: for each root branch, its
+/// real part and (where positive) its imaginary part, cut where the
+/// branch's mode changes. Where two roots merge, a new run starts where the
+/// old one ended.
+fn runs(sweep: &[SweepPoint]) -> Vec<Curve> {
     let mut out = Vec::new();
     for branch in 0..4 {
         for imaginary in [false, true] {
-            let mut run: Option<Run> = None;
-            for point in &locus.sweep {
+            let mut run: Option<Curve> = None;
+            for point in sweep {
                 let Some(i) = point.branches.iter().position(|&b| b == branch) else {
                     continue;
                 };
@@ -249,16 +376,17 @@ fn runs(locus: &Locus) -> Vec<Run> {
                     continue;
                 }
                 let xy = (point.speed, y);
+                let colouring = Colouring::Mode(mode);
                 match &mut run {
-                    Some(r) if r.mode == mode => r.points.push(xy),
+                    Some(r) if r.colouring == colouring => r.points.push(xy),
                     _ => {
                         let joint = run.take().and_then(|r| {
                             let last = r.points.last().copied();
                             out.push(r);
                             last
                         });
-                        run = Some(Run {
-                            mode,
+                        run = Some(Curve {
+                            colouring,
                             imaginary,
                             points: joint.into_iter().chain([xy]).collect(),
                         });
@@ -301,11 +429,11 @@ impl Eigenvalues {
         let (y0, y1) = self.eigenvalue_axis().range();
         let several = self.loci.len() > 1;
         for (k, locus) in self.loci.iter().enumerate() {
-            for run in runs(locus) {
-                let colour = if several {
-                    CURVE_COLOURS[k % CURVE_COLOURS.len()]
-                } else {
-                    mode_colour(run.mode)
+            for run in &locus.curves {
+                let colour = match run.colouring {
+                    _ if several => CURVE_COLOURS[k % CURVE_COLOURS.len()],
+                    Colouring::Mode(m) => mode_colour(m),
+                    Colouring::Branch(b) => CURVE_COLOURS[b % CURVE_COLOURS.len()],
                 };
                 let style = colour.stroke_width(2 * PX);
                 for piece in clip(&run.points, y0, y1) {
@@ -386,15 +514,19 @@ impl Eigenvalues {
                 Mode::Castering,
                 Mode::Oscillatory,
             ];
-            for m in modes {
-                if self
-                    .loci
+            let shown = |c: Colouring| {
+                self.loci
                     .iter()
-                    .flat_map(|l| &l.sweep)
-                    .any(|p| p.modes.contains(&m))
-                {
+                    .flat_map(|l| &l.curves)
+                    .any(|r| r.colouring == c)
+            };
+            for m in modes {
+                if shown(Colouring::Mode(m)) {
                     legend.row(Key::Line(mode_colour(m)), &m.to_string())?;
                 }
+            }
+            if shown(Colouring::Branch(0)) {
+                legend.row(Key::Line(CURVE_COLOURS[0]), "a colour per root")?;
             }
         }
         legend.row(Key::Line(RGBColor(0x55, 0x55, 0x55)), "Re λ")?;

@@ -27,7 +27,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 pub use axis::{Linear, Logarithmic};
 pub use bode::Bode;
-pub use eigenvalues::{Eigenvalues, Locus};
+pub use eigenvalues::{Colouring, Curve, Eigenvalues, Locus};
 pub use simulation::Simulation;
 pub use tornado::Tornado;
 
