@@ -272,6 +272,17 @@ impl Bicycle {
             Ok(set) => set,
             Err(_) => bicycle.clone(),
         };
+        let kind = bicycle
+            .getattr("parameterization")
+            .ok()
+            .and_then(|k| k.extract::<String>().ok());
+        if kind.as_deref() == Some("MooreRiderLean2012") {
+            return Err(PyValueError::new_err(
+                "a BicycleParameters `MooreRiderLean2012` parameter set is the leaning-rider \
+                 model of three degrees of freedom, not a Whipple bicycle: read it with \
+                 whipple.LinearModel.from_bicycleparameters",
+            ));
+        }
         let sets = bicycle.getattr("parameters").map_err(|_| {
             PyValueError::new_err(
                 "expected a bicycleparameters.Bicycle, or one of its parameter sets or models \
@@ -912,10 +923,87 @@ impl LinearModel {
         })
     }
 
+    /// The model of a BicycleParameters object: a `MooreRiderLean2012`
+    /// parameter set or model (the leaning rider, n = 3, from the derived
+    /// closed forms), or anything `Bicycle.from_bicycleparameters` reads
+    /// (n = 2; a set with feedback gains gives its closed loop). Checked as
+    /// a file would be; `validate=False` turns the physical rules into
+    /// warnings.
+    #[staticmethod]
+    #[pyo3(signature = (bicycle, name = "Benchmark", validate = true))]
+    fn from_bicycleparameters(
+        bicycle: &Bound<'_, PyAny>,
+        name: &str,
+        validate: bool,
+    ) -> PyResult<LinearModel> {
+        let set = match bicycle.getattr("parameter_set") {
+            Ok(set) => set,
+            Err(_) => bicycle.clone(),
+        };
+        let kind = set
+            .getattr("parameterization")
+            .ok()
+            .and_then(|k| k.extract::<String>().ok());
+        if kind.as_deref() == Some("MooreRiderLean2012") {
+            let values = set.getattr("parameters")?;
+            let values = values.cast::<PyDict>().map_err(|_| {
+                PyValueError::new_err(
+                    "the MooreRiderLean2012 parameter set's `parameters` is not a dict",
+                )
+            })?;
+            let mut out = Vec::new();
+            for (key, value) in values.iter() {
+                let name: String = key.extract().map_err(|_| {
+                    PyValueError::new_err(format!("{key}: a parameter's name must be a string"))
+                })?;
+                let number: f64 = value.extract().map_err(|_| {
+                    PyValueError::new_err(format!("{name}: expected a number, not {value}"))
+                })?;
+                out.push((name, number));
+            }
+            let borrowed: Vec<(&str, f64, Option<f64>)> =
+                out.iter().map(|(n, v)| (n.as_str(), *v, None)).collect();
+            let file = whipple::files::rider_lean_from_values(&borrowed, validation(validate))
+                .map_err(parameter_error)?;
+            return Ok(LinearModel {
+                inner: whipple::LinearModel::from(&file.model),
+            });
+        }
+        // A set with feedback gains gives its closed loop.
+        let bicycle = Bicycle::from_bicycleparameters(bicycle, name, validate)?.inner;
+        let inner = match bicycle.gains {
+            Some(gains) => bicycle.closed_loop(gains).linear_model(),
+            None => bicycle.linear_model(),
+        };
+        Ok(LinearModel { inner })
+    }
+
     /// The number of degrees of freedom n.
     #[getter]
     fn order(&self) -> usize {
         self.inner.order()
+    }
+
+    /// The matrices M, C1, C0, K0, K2, Ks (each n × n) by name, and g.
+    #[getter]
+    fn matrices<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let m = &self.inner;
+        for (name, x) in [
+            ("M", &m.m),
+            ("C1", &m.c1),
+            ("C0", &m.c0),
+            ("K0", &m.k0),
+            ("K2", &m.k2),
+            ("Ks", &m.ks),
+        ] {
+            d.set_item(
+                name,
+                Array2::from_shape_fn(x.shape(), |(i, j)| x[(i, j)]).into_pyarray(py),
+            )?;
+        }
+        d.set_item("g", m.g)?;
+        Ok(d)
     }
 
     /// a[k][j], the coefficient of s^k v^j of det(M s² + (v C1 + C0) s +

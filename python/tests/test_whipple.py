@@ -544,3 +544,52 @@ def test_leaning_rider_file_from_path():
     (low, high), = model.stable_speeds(10.0)
     assert 4.80 < low < 4.81 and 6.89 < high < 6.90
     assert whipple.LinearModel.from_path(DATA / "benchmark.txt").order == 2
+
+
+def test_leaning_rider_from_bicycleparameters():
+    """BicycleParameters' MooreRiderLean2012 parameter sets and models, as
+    objects, through the derived closed forms: the published set and
+    perturbed ones of our making against its model's state-matrix
+    eigenvalues; the Whipple's reader says where the rider goes."""
+    pytest.importorskip("bicycleparameters")
+    from bicycleparameters.models import MooreRiderLean2012Model
+    from bicycleparameters.parameter_dicts import mooreriderlean2012_browser_jason
+    from bicycleparameters.parameter_sets import MooreRiderLean2012ParameterSet
+
+    rng = np.random.default_rng(7)
+    keep = [3, 5, 7, 8, 10, 11]
+    base = dict(mooreriderlean2012_browser_jason, c9=50.0, k9=128.0)
+    for trial in range(6):
+        values = dict(base)
+        if trial:
+            for key in ("mc", "md", "me", "mf", "mg", "l1", "l2", "l5", "l6", "d4", "k9", "c9"):
+                values[key] = base[key] * rng.uniform(0.8, 1.2)
+        pset = MooreRiderLean2012ParameterSet(values)
+        theirs = MooreRiderLean2012Model(pset)
+        for source in (pset, theirs):
+            ours = whipple.LinearModel.from_bicycleparameters(source)
+            assert ours.order == 3
+            speeds = [0.5, 3.0, 6.0, 9.0]
+            for v, z in zip(speeds, ours.eigenvalues(speeds)):
+                a, _ = theirs.form_state_space_matrices(v=v)
+                want = np.sort_complex(np.linalg.eigvals(a[np.ix_(keep, keep)]))
+                scale = max(1.0, np.abs(want).max())
+                assert np.abs(np.sort_complex(z) - want).max() <= 1e-10 * scale, (trial, v)
+    m = whipple.LinearModel.from_bicycleparameters(MooreRiderLean2012ParameterSet(base)).matrices
+    assert set(m) == {"M", "C1", "C0", "K0", "K2", "Ks", "g"}
+    np.testing.assert_allclose(m["M"], m["M"].T, rtol=1e-14)
+    assert m["C0"][2, 2] == 50.0 and m["Ks"][2, 2] == 128.0
+    with pytest.raises(ValueError, match="LinearModel.from_bicycleparameters"):
+        whipple.Bicycle.from_bicycleparameters(MooreRiderLean2012ParameterSet(base))
+    bad = dict(base, mg=-1.0)
+    with pytest.raises(ValueError, match="mg"):
+        whipple.LinearModel.from_bicycleparameters(MooreRiderLean2012ParameterSet(bad))
+    # The Whipple's kinds give their n = 2 model.
+    bench = whipple.LinearModel.from_bicycleparameters(whipple_bicycleparameters_benchmark())
+    assert bench.order == 2
+
+
+def whipple_bicycleparameters_benchmark():
+    from bicycleparameters.parameter_dicts import meijaard2007_browser_jason
+    from bicycleparameters.parameter_sets import Meijaard2007ParameterSet
+    return Meijaard2007ParameterSet(meijaard2007_browser_jason, True)

@@ -43,7 +43,7 @@ use parts::{FRONT_PARTS, PART_QUANTITIES, compare_front, extra_body, front_parts
 pub use principal::PrincipalSource;
 pub use rider_lean::{
     NAMES as RIDER_LEAN_NAMES, RiderLeanFile, is_rider_lean_file, read_rider_lean,
-    to_model as rider_lean_from_moore2012,
+    rider_lean_from_values, to_model as rider_lean_from_moore2012,
 };
 pub(crate) use rules::{check, is_skate};
 #[cfg(feature = "cli")]
@@ -365,6 +365,12 @@ pub fn from_values(
         file: None,
         validation,
     };
+    assemble(entries_of_values(values)?, &err)
+}
+
+/// (name, value, uncertainty) as the entries of a file without lines:
+/// every value finite, every uncertainty finite and ≥ 0.
+fn entries_of_values(values: &[(&str, f64, Option<f64>)]) -> Result<Vec<Entry>, ParameterError> {
     let mut entries = Vec::with_capacity(values.len());
     for &(name, value, uncertainty) in values {
         if !value.is_finite() {
@@ -394,7 +400,7 @@ pub fn from_values(
             line: 0,
         });
     }
-    assemble(entries, &err)
+    Ok(entries)
 }
 
 /// Parses a BicycleParameters YAML parameter set, flat (`IBxx: 9.2`) or

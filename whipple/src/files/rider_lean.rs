@@ -55,6 +55,21 @@ pub fn is_rider_lean_file(path: &Path) -> bool {
     entries_of(path, &Errors::strict(Some(path))).is_ok_and(|e| is_rider_lean(&e))
 }
 
+/// A leaning-rider set given as (name, value, uncertainty) in
+/// BicycleParameters' names (`c9`, `d1`, …, `rr`, optionally `v`; a
+/// `MooreRiderLean2012ParameterSet`'s `parameters`), read and checked as a
+/// file's lines would be. Errors name the parameter, not a line.
+pub fn rider_lean_from_values(
+    values: &[(&str, f64, Option<f64>)],
+    validation: Validation,
+) -> Result<RiderLeanFile, ParameterError> {
+    let err = Errors {
+        file: None,
+        validation,
+    };
+    assemble(super::entries_of_values(values)?, &err)
+}
+
 /// Reads a leaning-rider parameter file (text or YAML, flat or nested
 /// under `values:` with `parameterization: MooreRiderLean2012`).
 pub fn read_rider_lean(
