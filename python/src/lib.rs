@@ -1048,6 +1048,26 @@ impl LinearModel {
             .collect())
     }
 
+    /// The speeds below `v_max` where eigenvalues cross the imaginary axis,
+    /// as (speed, frequency, stabilizing): frequency ω of a pair crossing at
+    /// ±iω, 0 for a real root through 0; stabilizing where the root(s) go
+    /// into the left half-plane as the speed rises.
+    #[pyo3(signature = (v_max = 10.0))]
+    fn crossings(&self, v_max: f64) -> PyResult<Vec<(f64, f64, bool)>> {
+        if !(v_max > 0.0) || v_max.is_nan() {
+            return Err(PyValueError::new_err(
+                "v_max: expected a speed > 0 (math.inf for all)",
+            ));
+        }
+        Ok(self
+            .inner
+            .crossings(v_max)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?
+            .into_iter()
+            .map(|c| (c.speed, c.frequency, c.stabilizing))
+            .collect())
+    }
+
     /// The state space x' = A x + B f at speed v, x = (q, q'): A (2n × 2n)
     /// and B (2n × n).
     fn state_space<'py>(&self, py: Python<'py>, v: f64) -> PyResult<(Matrix<'py>, Matrix<'py>)> {

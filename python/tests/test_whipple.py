@@ -543,6 +543,9 @@ def test_leaning_rider_file_from_path():
         assert np.abs(np.sort_complex(ours) - want).max() <= 1e-10 * max(1.0, np.abs(want).max())
     (low, high), = model.stable_speeds(10.0)
     assert 4.80 < low < 4.81 and 6.89 < high < 6.90
+    (v1, w1, s1), (v2, w2, s2) = model.crossings(math.inf)
+    assert v1 == pytest.approx(low, rel=1e-12) and v2 == pytest.approx(high, rel=1e-12)
+    assert (s1, w2, s2) == (True, 0.0, False) and 2.38 < w1 < 2.39
     assert whipple.LinearModel.from_path(DATA / "benchmark.txt").order == 2
 
 

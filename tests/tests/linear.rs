@@ -185,3 +185,78 @@ fn three_degrees_of_freedom_against_nalgebra() {
     );
     assert!(stable_somewhere > 10, "{stable_somewhere}");
 }
+
+/// The number of eigenvalues with a positive real part changes at each
+/// crossing as the crossing says: by 2 for a pair, 1 for a real root, down
+/// where it is stabilizing.
+fn check_counts(model: &LinearModel, crossings: &[whipple::Crossing], what: &str) {
+    let unstable = |v: f64| {
+        model
+            .eigenvalues(v)
+            .unwrap()
+            .iter()
+            .filter(|z| z.re > 0.0)
+            .count()
+    };
+    for c in crossings {
+        let h = 1e-5 * c.speed.max(1.0);
+        let (before, after) = (unstable(c.speed - h), unstable(c.speed + h));
+        let step = if c.frequency > 0.0 { 2 } else { 1 };
+        let expected = if c.stabilizing {
+            before.checked_sub(step)
+        } else {
+            Some(before + step)
+        };
+        assert_eq!(Some(after), expected, "{what}: {c}");
+    }
+}
+
+/// The crossings of the imaginary axis are the Whipple bicycle's weave
+/// speed (a pair) and capsize speed (a real root) on random bicycles, and
+/// the leaning rider's stable range's ends; at each the count of unstable
+/// roots changes as the crossing says.
+#[test]
+fn crossings_are_the_weave_and_capsize_speeds() {
+    let mut checked = 0;
+    for (n, p) in RandomBicycles::new(Space::Typical, 31)
+        .take(200)
+        .enumerate()
+    {
+        let bicycle = Bicycle::from(p);
+        let (Some(v_w), Some(v_c)) = (bicycle.weave_speed(), bicycle.capsize_speed()) else {
+            continue;
+        };
+        if v_w >= 20.0 || v_c >= 20.0 {
+            continue;
+        }
+        let model = bicycle.linear_model();
+        let crossings = model.crossings(20.0).unwrap();
+        let found = |v: f64, pair: bool| {
+            crossings
+                .iter()
+                .any(|c| (c.frequency > 0.0) == pair && (c.speed - v).abs() <= 1e-8 * v.max(1.0))
+        };
+        assert!(found(v_w, true), "bicycle {n}: v_w {v_w} in {crossings:?}");
+        assert!(found(v_c, false), "bicycle {n}: v_c {v_c} in {crossings:?}");
+        check_counts(&model, &crossings, &format!("bicycle {n}"));
+        checked += 1;
+    }
+    assert!(checked > 100, "{checked}");
+    let path = whipple_tests::data("mooreriderlean2012-browserjason.yml");
+    let file = whipple::files::read_rider_lean(&path, whipple::Validation::Strict).unwrap();
+    let model = LinearModel::from(&file.model);
+    let crossings = model.crossings(10.0).unwrap();
+    let ranges = model.stable_speeds(10.0).unwrap();
+    check_counts(&model, &crossings, "the leaning rider");
+    let ends: Vec<f64> = ranges.iter().flat_map(|r| [r.low, r.high]).collect();
+    for end in ends {
+        assert!(
+            crossings.iter().any(|c| (c.speed - end).abs() < 1e-9),
+            "{end} in {crossings:?}"
+        );
+    }
+    println!("the leaning rider's crossings:");
+    for c in &crossings {
+        println!("  {c:.9}");
+    }
+}

@@ -61,7 +61,7 @@ pub use control::{
 };
 pub use feedback::{ClosedLoop, Gains};
 pub use files::{ErrorKind, ParameterError, ParameterWarning, Validation};
-pub use linear::LinearModel;
+pub use linear::{Crossing, LinearModel};
 pub use progress::Progress;
 pub use sensitivity::{SpeedGradients, Undifferentiable};
 pub use stability::{

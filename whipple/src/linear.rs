@@ -316,6 +316,91 @@ impl LinearModel {
     }
 }
 
+/// A speed where eigenvalues cross the imaginary axis: a real root through
+/// zero (a root of a_0(v), as the Whipple bicycle's capsize speed) or a
+/// complex pair through ±iω (a root of the Hurwitz determinant
+/// Δ_{2n−1}(v), as its weave speed).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Crossing {
+    /// m/s.
+    pub speed: f64,
+    /// ω in rad/s of the pair crossing at ±iω; 0 for a real root.
+    pub frequency: f64,
+    /// Whether the crossing root(s) go into the left half-plane as the
+    /// speed rises.
+    pub stabilizing: bool,
+}
+
+impl std::fmt::Display for Crossing {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let prec = f.precision().unwrap_or(6);
+        let what = if self.frequency > 0.0 {
+            format!("a pair crosses at ±{:.3}i", self.frequency)
+        } else {
+            "a real root crosses 0".to_string()
+        };
+        let way = if self.stabilizing {
+            "becoming stable"
+        } else {
+            "becoming unstable"
+        };
+        write!(f, "v = {:.prec$} m/s: {what}, {way}", self.speed)
+    }
+}
+
+impl LinearModel {
+    /// The speeds in (0, `v_max`) where eigenvalues cross the imaginary
+    /// axis, in order: the candidates (the roots of a_0(v) and of
+    /// Δ_{2n−1}(v)) each confirmed by the eigenvalues just below and above
+    /// it (a root of Δ_{2n−1} where no pair is on the axis, or where the
+    /// crossing root turns back, is no crossing).
+    pub fn crossings(&self, v_max: f64) -> Result<Vec<Crossing>, SingularMass> {
+        self.state_space(0.0)?;
+        let a: Vec<Poly> = self.characteristic().into_iter().map(Poly).collect();
+        let minors = hurwitz_minors(&a);
+        let last = minors.last().cloned().unwrap_or(Poly(Vec::new()));
+        let roots_of = |p: &Poly| -> Vec<f64> {
+            p.real_roots_in(0.0, p.root_bound())
+                .into_iter()
+                .filter(|&v| v > 0.0 && v < v_max)
+                .collect()
+        };
+        let mut out = Vec::new();
+        for (v, oscillatory) in roots_of(&a[0])
+            .into_iter()
+            .map(|v| (v, false))
+            .chain(roots_of(&last).into_iter().map(|v| (v, true)))
+        {
+            let h = 1e-6 * v.max(1.0);
+            // The root (or the pair's upper member) nearest the axis, below
+            // and above the candidate.
+            let nearest = |u: f64| -> Result<Option<Complex64>, SingularMass> {
+                Ok(self
+                    .eigenvalues(u)?
+                    .into_iter()
+                    .filter(|z| if oscillatory { z.im > 0.0 } else { z.im == 0.0 })
+                    .min_by(|x, y| x.re.abs().total_cmp(&y.re.abs())))
+            };
+            let (Some(below), Some(above), Some(at)) =
+                (nearest(v - h)?, nearest(v + h)?, nearest(v)?)
+            else {
+                continue;
+            };
+            let on_axis = at.re.abs() <= 1e-6 * at.norm().max(1.0);
+            if !on_axis || (below.re < 0.0) == (above.re < 0.0) {
+                continue;
+            }
+            out.push(Crossing {
+                speed: v,
+                frequency: if oscillatory { at.im } else { 0.0 },
+                stabilizing: above.re < 0.0,
+            });
+        }
+        out.sort_by(|x, y| x.speed.total_cmp(&y.speed));
+        Ok(out)
+    }
+}
+
 /// The maximal speed ranges in [0, `v_max`] where `stable` holds, for a
 /// characteristic polynomial with coefficients `a` (ascending in s, each a
 /// polynomial in v): stability can change only at a root of a

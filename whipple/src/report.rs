@@ -126,6 +126,8 @@ pub struct RiderLeanAnalysis {
     pub parameters: std::collections::BTreeMap<&'static str, f64>,
     /// Over all speeds.
     pub stable_speeds: Vec<SpeedRange>,
+    /// Where eigenvalues cross the imaginary axis, over all speeds.
+    pub crossings: Vec<crate::Crossing>,
     pub sweep: Vec<ClosedLoopPoint>,
 }
 
@@ -153,6 +155,7 @@ impl RiderLeanAnalysis {
                 .zip(file.values)
                 .collect(),
             stable_speeds: model.stable_speeds(f64::INFINITY)?,
+            crossings: model.crossings(f64::INFINITY)?,
             sweep,
         })
     }

@@ -278,6 +278,10 @@ fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
             "model          leaning rider (MooreRiderLean2012): q = (lean, steer, rider lean)"
         )?;
         write_ranges("stable         ", &r.stable_speeds, out)?;
+        for (k, c) in r.crossings.iter().enumerate() {
+            let label = if k == 0 { "crossings" } else { "" };
+            writeln!(out, "{label:<15}{c:.12}")?;
+        }
         writeln!(out, "\n  v [m/s]  eigenvalues [1/s]")?;
         write_eigenvalue_rows(&r.sweep, out)?;
     }
