@@ -1048,6 +1048,28 @@ impl LinearModel {
             .collect())
     }
 
+    /// The eigenvalues at speed v (shape (2n,), sorted as `eigenvalues`) and
+    /// their mode shapes (shape (2n, n), row k the null vector of P(s_k)
+    /// with its largest component 1).
+    fn mode_shapes<'py>(
+        &self,
+        py: Python<'py>,
+        v: f64,
+    ) -> PyResult<(
+        Bound<'py, numpy::PyArray1<numpy::Complex64>>,
+        Bound<'py, PyArray2<numpy::Complex64>>,
+    )> {
+        let shapes = self
+            .inner
+            .mode_shapes(finite("v", v)?)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let n = self.inner.order();
+        let c = |z: whipple::stability::Complex64| numpy::Complex64::new(z.re, z.im);
+        let values = numpy::ndarray::Array1::from_iter(shapes.iter().map(|(s, _)| c(*s)));
+        let q = Array2::from_shape_fn((shapes.len(), n), |(k, i)| c(shapes[k].1[i]));
+        Ok((values.into_pyarray(py), q.into_pyarray(py)))
+    }
+
     /// The speeds below `v_max` where eigenvalues cross the imaginary axis,
     /// as (speed, frequency, stabilizing): frequency ω of a pair crossing at
     /// ±iω, 0 for a real root through 0; stabilizing where the root(s) go

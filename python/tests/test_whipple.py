@@ -545,6 +545,10 @@ def test_leaning_rider_file_from_path():
     assert 4.80 < low < 4.81 and 6.89 < high < 6.90
     (v1, w1, s1), (v2, w2, s2) = model.crossings(math.inf)
     assert v1 == pytest.approx(low, rel=1e-12) and v2 == pytest.approx(high, rel=1e-12)
+    values, shapes = model.mode_shapes(5.0)
+    assert values.shape == (6,) and shapes.shape == (6, 3)
+    np.testing.assert_allclose(values, model.eigenvalues([5.0])[0], rtol=1e-14)
+    np.testing.assert_allclose(np.abs(shapes).max(axis=1), 1.0, rtol=1e-12)
     assert (s1, w2, s2) == (True, 0.0, False) and 2.38 < w1 < 2.39
     assert whipple.LinearModel.from_path(DATA / "benchmark.txt").order == 2
 

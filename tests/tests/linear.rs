@@ -260,3 +260,40 @@ fn crossings_are_the_weave_and_capsize_speeds() {
         println!("  {c:.9}");
     }
 }
+
+/// Each mode shape is a null vector of P(s) at its eigenvalue, its largest
+/// component 1: on random models of three degrees of freedom and the
+/// leaning rider.
+#[test]
+fn mode_shapes_are_null_vectors() {
+    let mut rng = SmallRng::seed_from_u64(41);
+    let path = whipple_tests::data("mooreriderlean2012-browserjason.yml");
+    let file = whipple::files::read_rider_lean(&path, whipple::Validation::Strict).unwrap();
+    let mut models: Vec<LinearModel> = (0..100).map(|_| random_model(&mut rng, 3)).collect();
+    models.push(LinearModel::from(&file.model));
+    let mut worst = 0.0f64;
+    for (n, model) in models.iter().enumerate() {
+        for v in [0.0, 3.0, 8.0] {
+            let shapes = model.mode_shapes(v).unwrap();
+            assert_eq!(shapes.len(), 6);
+            for (s, q) in &shapes {
+                let largest = q.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                assert!((largest - 1.0).abs() < 1e-12, "model {n}: {q:?}");
+                let p = DMatrix::from_fn(3, 3, |i, j| {
+                    s * s * model.m[(i, j)]
+                        + s * (v * model.c1[(i, j)] + model.c0[(i, j)])
+                        + Complex::from(
+                            model.g * model.k0[(i, j)]
+                                + v * v * model.k2[(i, j)]
+                                + model.ks[(i, j)],
+                        )
+                });
+                let residual = (&p * DMatrix::from_column_slice(3, 1, q)).norm();
+                let scale = p.norm();
+                worst = worst.max(residual / scale);
+                assert!(residual <= 1e-9 * scale, "model {n} at {v}: {s}");
+            }
+        }
+    }
+    println!("mode shapes: worst |P(s) q| / |P(s)| {worst:.1e}");
+}

@@ -297,6 +297,40 @@ impl LinearModel {
         Ok(z)
     }
 
+    /// Each eigenvalue at `v` (in the order of [`LinearModel::eigenvalues`])
+    /// with its mode shape: the null vector q of M s² + (v C1 + C0) s + g K0
+    /// + v² K2 + Ks at s (its right singular vector of the smallest singular
+    /// value), scaled so that its largest component is 1.
+    pub fn mode_shapes(&self, v: f64) -> Result<Vec<(Complex64, Vec<Complex64>)>, SingularMass> {
+        let n = self.order();
+        let c = &self.c1 * v + &self.c0;
+        let k = &self.k0 * self.g + &self.k2 * (v * v) + &self.ks;
+        self.eigenvalues(v)?
+            .into_iter()
+            .map(|s| {
+                let p = DMatrix::from_fn(n, n, |i, j| {
+                    s * s * self.m[(i, j)] + s * c[(i, j)] + Complex64::new(k[(i, j)], 0.0)
+                });
+                let svd = p.svd(false, true);
+                let v_t = svd.v_t.ok_or(SingularMass)?;
+                let smallest = (0..svd.singular_values.len())
+                    .min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b]))
+                    .ok_or(SingularMass)?;
+                let mut q: Vec<Complex64> = (0..n).map(|j| v_t[(smallest, j)].conj()).collect();
+                let largest = q
+                    .iter()
+                    .copied()
+                    .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+                    .filter(|z| z.norm() > 0.0)
+                    .ok_or(SingularMass)?;
+                for z in &mut q {
+                    *z /= largest;
+                }
+                Ok((s, q))
+            })
+            .collect()
+    }
+
     /// The eigenvalues of the state matrix at `v` (nalgebra's Schur
     /// decomposition), unsorted.
     pub fn state_eigenvalues(&self, v: f64) -> Result<Vec<Complex64>, SingularMass> {

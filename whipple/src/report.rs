@@ -140,9 +140,26 @@ impl RiderLeanAnalysis {
         let sweep = speeds
             .iter()
             .map(|&v| {
+                let shapes = model.mode_shapes(v)?;
+                let amplitudes: Vec<Vec<f64>> = shapes
+                    .iter()
+                    .map(|(_, q)| q.iter().map(|z| z.norm()).collect())
+                    .collect();
+                let dominant = amplitudes
+                    .iter()
+                    .map(|a| {
+                        let k = (0..a.len())
+                            .max_by(|&i, &j| a[i].total_cmp(&a[j]))
+                            .unwrap_or(0);
+                        RIDER_LEAN_COORDINATES[k]
+                    })
+                    .collect();
+                let z: Vec<Complex64> = shapes.iter().map(|(s, _)| *s).collect();
                 Ok(ClosedLoopPoint {
                     speed: v,
-                    eigenvalues: pairs(&model.eigenvalues(v)?),
+                    eigenvalues: pairs(&z),
+                    amplitudes: Some(amplitudes),
+                    dominant: Some(dominant),
                 })
             })
             .collect::<Result<Vec<_>, crate::SingularMass>>()?;
@@ -177,7 +194,17 @@ pub struct ClosedLoopAnalysis {
 pub struct ClosedLoopPoint {
     pub speed: f64,
     pub eigenvalues: Vec<[f64; 2]>,
+    /// For a model of more than two coordinates: each eigenvalue's mode
+    /// shape as the amplitudes |q_i| of its coordinates (the largest 1),
+    /// and the coordinate it moves most.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub amplitudes: Option<Vec<Vec<f64>>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dominant: Option<Vec<&'static str>>,
 }
+
+/// The leaning rider's coordinates, as its report names them.
+pub const RIDER_LEAN_COORDINATES: [&str; 3] = ["lean", "steer", "rider lean"];
 
 impl ClosedLoopAnalysis {
     pub fn new(bicycle: &Bicycle, gains: Gains, speeds: &[f64]) -> ClosedLoopAnalysis {
@@ -190,6 +217,8 @@ impl ClosedLoopAnalysis {
                 .map(|&v| ClosedLoopPoint {
                     speed: v,
                     eigenvalues: pairs(&closed.eigenvalues(v)),
+                    amplitudes: None,
+                    dominant: None,
                 })
                 .collect(),
         }

@@ -1253,6 +1253,10 @@ fn analyze_a_leaning_rider_set() {
     assert_eq!(v["model"], "MooreRiderLean2012");
     assert_eq!(v["parameters"]["k9"], 128.0);
     assert_eq!(v["sweep"][1]["eigenvalues"].as_array().unwrap().len(), 6);
+    assert_eq!(v["sweep"][1]["amplitudes"][0].as_array().unwrap().len(), 3);
+    assert_eq!(v["sweep"][0]["dominant"][0], "rider lean");
+    assert_eq!(v["crossings"][1]["frequency"], 0.0);
+    assert_eq!(v["crossings"][1]["stabilizing"], false);
     let low = v["stable_speeds"][0]["low"].as_f64().unwrap();
     assert!((low - 4.8056).abs() < 1e-3, "{}", v["stable_speeds"]);
     let dir = tempfile::tempdir().unwrap();

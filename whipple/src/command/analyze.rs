@@ -284,6 +284,17 @@ fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
         }
         writeln!(out, "\n  v [m/s]  eigenvalues [1/s]")?;
         write_eigenvalue_rows(&r.sweep, out)?;
+        writeln!(
+            out,
+            "\n  v [m/s]  the coordinate each eigenvalue's mode moves most (its mode shape's largest amplitude)"
+        )?;
+        for p in &r.sweep {
+            let mut line = format!("{:9.3}", p.speed);
+            for d in p.dominant.iter().flatten() {
+                line += &format!("  {d:>20}");
+            }
+            writeln!(out, "{line}")?;
+        }
     }
     if let Some(path) = &args.plot.plot {
         writeln!(out, "\nplot written to {}", path.display())?;
