@@ -856,6 +856,12 @@ fn square(name: &str, value: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<DM
     Ok(m)
 }
 
+/// The eigenvalues (2n,) and mode shapes (2n, n) of `LinearModel.mode_shapes`.
+type ModeShapes<'py> = (
+    Bound<'py, numpy::PyArray1<numpy::Complex64>>,
+    Bound<'py, PyArray2<numpy::Complex64>>,
+);
+
 /// A linear model of any number n of degrees of freedom,
 /// M q'' + (v C1 + C0) q' + (g K0 + v² K2 + Ks) q = f (the crate's
 /// `LinearModel`): C0 and Ks are the damping and stiffness that do not
@@ -1055,10 +1061,7 @@ impl LinearModel {
         &self,
         py: Python<'py>,
         v: f64,
-    ) -> PyResult<(
-        Bound<'py, numpy::PyArray1<numpy::Complex64>>,
-        Bound<'py, PyArray2<numpy::Complex64>>,
-    )> {
+    ) -> PyResult<ModeShapes<'py>> {
         let shapes = self
             .inner
             .mode_shapes(finite("v", v)?)
