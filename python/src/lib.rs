@@ -1079,7 +1079,7 @@ impl LinearModel {
     /// into the left half-plane as the speed rises.
     #[pyo3(signature = (v_max = 10.0))]
     fn crossings(&self, v_max: f64) -> PyResult<Vec<(f64, f64, bool)>> {
-        if !(v_max > 0.0) || v_max.is_nan() {
+        if v_max.is_nan() || v_max <= 0.0 {
             return Err(PyValueError::new_err(
                 "v_max: expected a speed > 0 (math.inf for all)",
             ));

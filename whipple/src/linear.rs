@@ -298,9 +298,10 @@ impl LinearModel {
     }
 
     /// Each eigenvalue at `v` (in the order of [`LinearModel::eigenvalues`])
-    /// with its mode shape: the null vector q of P(s) = M s² + (v C1 + C0) s
-    /// + g K0 + v² K2 + Ks (its right singular vector of the smallest
-    /// singular value), scaled so that its largest component is 1.
+    /// with its mode shape: the null vector q of P(s), which is
+    /// M s² + (v C1 + C0) s + g K0 + v² K2 + Ks (its right singular vector
+    /// of the smallest singular value), scaled so that its largest
+    /// component is 1.
     pub fn mode_shapes(&self, v: f64) -> Result<Vec<(Complex64, Vec<Complex64>)>, SingularMass> {
         let n = self.order();
         let c = &self.c1 * v + &self.c0;
