@@ -223,7 +223,7 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
             "{out}"
         );
     }
-    assert!(out.contains("all 68 checks agree exactly"), "{out}");
+    assert!(out.contains("all 69 checks agree exactly"), "{out}");
 }
 
 #[test]

@@ -66,8 +66,8 @@ fn both_derivations_and_appendix_a_agree_exactly() {
     );
     assert_eq!(
         report.rider.len(),
-        3,
-        "the leaning rider's code, locked, and its LaTeX forms"
+        4,
+        "the leaning rider's code, locked, its LaTeX forms and its nonlinear equations"
     );
     assert!(failing(&report).is_empty(), "{:?}", failing(&report));
 }
@@ -432,6 +432,11 @@ fn a_wrong_leaning_rider_is_caught_and_named() {
             .filter(|c| !c.agrees())
             .map(|c| c.name)
             .collect();
+        // The nonlinear equations, linearized, against the wrong M_φφ.
+        let nonlinear = verify::rider::nonlinear_check(&wrong_model).expect("the check");
+        if !nonlinear.agrees() {
+            failures.push(nonlinear.name);
+        }
         // The appendix showing M_φrφr without the upper body's I_Gxx, of
         // the untampered model.
         let mut forms = derive::emit::appendix::forms(&model).expect("the forms");
@@ -456,6 +461,7 @@ fn a_wrong_leaning_rider_is_caught_and_named() {
         [
             "leaning-rider bicycle: code",
             "leaning-rider bicycle: locked",
+            "leaning-rider bicycle: nonlinear",
             "leaning-rider bicycle: LaTeX"
         ]
     );

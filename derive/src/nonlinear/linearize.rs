@@ -36,11 +36,12 @@ pub struct Linearized {
     pub forward_rest: Atom,
 }
 
-/// The series grading: every small quantity of degree 1.
-fn series() -> Series {
+/// The series grading: every small quantity of degree 1 (and a rider's
+/// lean, its rates and torque).
+fn series(inputs: &Inputs) -> Series {
     let m = symbols::symbols();
     let b = &m.bodies;
-    let weights = [
+    let mut weights: Vec<(Symbol, u32)> = [
         m.phi[0],
         m.phi[1],
         m.phi[2],
@@ -56,6 +57,18 @@ fn series() -> Series {
     .into_iter()
     .map(|x| (x, 1))
     .collect();
+    if let Some(r) = &inputs.rider {
+        let named = crate::model::symbols::named;
+        let c = r.joint.coordinate;
+        for x in [
+            r.angle,
+            inputs.speeds[3],
+            named(&format!("{c}_dd")),
+            inputs.torques[3],
+        ] {
+            weights.push((x, 1));
+        }
+    }
     Series::new(weights, b.sin_lambda, b.cos_lambda)
 }
 
@@ -140,10 +153,9 @@ fn collect_divisors(a: AtomView, out: &mut Vec<(Symbol, i64)>) {
 }
 
 /// The outputs of `program` as first-order series about upright.
-fn evaluate(program: &Program) -> Result<(Series, Vec<Atom>), String> {
+fn evaluate(program: &Program, inputs: &Inputs) -> Result<(Series, Vec<Atom>), String> {
     let m = symbols::symbols();
     let b = &m.bodies;
-    let inputs = Inputs::new();
     let var = Atom::var;
     let mut values: HashMap<Symbol, Atom> = HashMap::new();
     for (s, v) in [
@@ -158,8 +170,12 @@ fn evaluate(program: &Program) -> Result<(Series, Vec<Atom>), String> {
     ] {
         values.insert(s, v);
     }
+    if let Some(r) = &inputs.rider {
+        values.insert(r.sin, var(r.angle));
+        values.insert(r.cos, Atom::num(1));
+    }
     let mut ev = Evaluation {
-        series: series(),
+        series: series(inputs),
         values,
         inverses: HashMap::new(),
     };
@@ -194,23 +210,12 @@ pub fn linearize(nonlinear: &Nonlinear) -> Result<Linearized, String> {
     let m = symbols::symbols();
     let b = &m.bodies;
     let var = Atom::var;
-
-    // θ_B to first order from z_Q = 0.
-    let (series, contact) = evaluate(&nonlinear.contact)?;
-    let residual = &contact[0];
-    let residual0 = series.part(residual, 0)?;
-    let slope = residual.coefficient(var(b.theta_b).as_view()).expand();
-    if slope.is_zero() {
-        return Err("the front contact height does not depend on the pitch at upright".into());
-    }
-    let pitch = (-(residual - &slope * var(b.theta_b)) / &slope)
-        .together()
-        .expand();
-    let pitch = series.part(&pitch, 1)?;
+    let inputs = Inputs::new();
+    let (pitch, residual0) = first_order_pitch(nonlinear, &inputs)?;
 
     // M u̇ − F, θ_B eliminated; the state program's outputs are the five
     // dependent rates, M row-major, then F.
-    let (series, state) = evaluate(&nonlinear.state)?;
+    let (series, state) = evaluate(&nonlinear.state, &inputs)?;
     let accelerations = [m.phi[2], m.delta[2], m.theta_r[1]];
     let mut equations = Vec::new();
     for r in 0..3 {
@@ -238,4 +243,57 @@ pub fn linearize(nonlinear: &Nonlinear) -> Result<Linearized, String> {
         pitch,
         forward_rest,
     })
+}
+
+/// The leaning rider's nonlinear programs linearized the same way: its
+/// lean, steer and rider equations M u̇ − F (in the paper's terms, θ_B
+/// eliminated), and the forward equation's rest beyond m_θR θ̈_R − T_θR.
+pub fn linearize_rider(nonlinear: &Nonlinear) -> Result<(Vec<Atom>, Atom), String> {
+    let m = symbols::symbols();
+    let b = &m.bodies;
+    let var = Atom::var;
+    let inputs = Inputs::with_rider()?;
+    let rider = inputs.rider.as_ref().ok_or("no rider")?;
+    let (pitch, _) = first_order_pitch(nonlinear, &inputs)?;
+    let (series, state) = evaluate(&nonlinear.state, &inputs)?;
+    let n = 4;
+    let named = crate::model::symbols::named;
+    let accelerations = [
+        m.phi[2],
+        m.delta[2],
+        m.theta_r[1],
+        named(&format!("{}_dd", rider.joint.coordinate)),
+    ];
+    let mut equations = Vec::new();
+    for r in 0..n {
+        let mut e = -&state[5 + n * n + r];
+        for (s, a) in accelerations.iter().enumerate() {
+            e += series.part(&state[5 + n * r + s], 0)? * var(*a);
+        }
+        let e = e.replace(var(b.theta_b)).with(pitch.clone());
+        equations.push(in_paper_terms(&series.trunc(&e, 1)?)?);
+    }
+    let forward = equations.remove(2);
+    let accel = var(m.theta_r[1]);
+    let forward_inertia = forward.coefficient(accel.as_view()).expand();
+    let forward_rest = (&forward - &forward_inertia * &accel + var(b.t_theta_r)).expand();
+    Ok((equations, forward_rest))
+}
+
+/// θ_B to first order from z_Q = 0 (of the contact program), and z_Q to
+/// zeroth order.
+fn first_order_pitch(nonlinear: &Nonlinear, inputs: &Inputs) -> Result<(Atom, Atom), String> {
+    let b = &symbols::symbols().bodies;
+    let var = Atom::var;
+    // θ_B to first order from z_Q = 0.
+    let (series, contact) = evaluate(&nonlinear.contact, inputs)?;
+    let residual = &contact[0];
+    let slope = residual.coefficient(var(b.theta_b).as_view()).expand();
+    if slope.is_zero() {
+        return Err("the front contact height does not depend on the pitch at upright".into());
+    }
+    let pitch = (-(residual - &slope * var(b.theta_b)) / &slope)
+        .together()
+        .expand();
+    Ok((series.part(&pitch, 1)?, series.part(residual, 0)?))
 }

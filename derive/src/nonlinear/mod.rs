@@ -32,14 +32,38 @@ pub struct Nonlinear {
 /// Derives the nonlinear equations and lowers them to programs. Call on
 /// the symbolica worker.
 pub fn derive() -> Result<Nonlinear, String> {
-    let inputs = Inputs::new();
+    derive_with(&Inputs::new(), "the nonlinear equations (four bodies)")
+}
+
+/// The leaning rider's nonlinear equations ([`Inputs::with_rider`]): the
+/// same programs with the upper body as a fifth body, u = (φ̇, δ̇, θ̇_R,
+/// φ̇_r). Call on the symbolica worker.
+pub fn derive_rider() -> Result<Nonlinear, String> {
+    derive_with(
+        &Inputs::with_rider()?,
+        "the nonlinear equations (the leaning rider)",
+    )
+}
+
+fn derive_with(inputs: &Inputs, phase: &'static str) -> Result<Nonlinear, String> {
     let mut builder = Builder::default();
-    let model = crate::tools::timing::phase("the nonlinear equations (four bodies)", || {
-        model::build(&mut builder, &inputs)
-    })?;
+    let model = crate::tools::timing::phase(phase, || model::build(&mut builder, inputs))?;
     let definitions = builder.definitions();
+    // A rider's own parameters are the description's symbols, named
+    // as they are (lowercase).
+    let field = |s: symbolica::atom::Symbol| {
+        parameter_field(s).or_else(|| {
+            inputs.rider.as_ref().and_then(|_| {
+                let name = s.get_stripped_name();
+                crate::models::rider_lean::QUANTITIES
+                    .iter()
+                    .any(|q| q.symbol == name)
+                    .then(|| name.to_lowercase())
+            })
+        })
+    };
     let lower = |what: &str, namespace: &str, outputs: Vec<symbolica::atom::Atom>| {
-        Program::lower_in(namespace, &definitions, &outputs, &parameter_field)
+        Program::lower_in(namespace, &definitions, &outputs, &field)
             .map_err(|e| format!("{what}: {e}"))
     };
     let mut contact = vec![model.residual.clone()];

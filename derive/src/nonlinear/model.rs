@@ -57,9 +57,10 @@ pub struct Model {
     pub front_upright: Atom,
     /// ẋ_P, ẏ_P, ψ̇, θ̇_B, θ̇_F.
     pub rates: [Atom; 5],
-    /// The mass matrix of u̇ = (φ̈, δ̈, θ̈_R), symmetric.
-    pub mass: [[Atom; 3]; 3],
-    pub forcing: [Atom; 3],
+    /// The mass matrix of u̇ = (φ̈, δ̈, θ̈_R, then a rider's φ̈_r),
+    /// symmetric.
+    pub mass: Vec<Vec<Atom>>,
+    pub forcing: Vec<Atom>,
     /// Kinetic plus gravitational potential energy, heights from the
     /// ground.
     pub energy: Atom,
@@ -70,15 +71,19 @@ pub struct Model {
     pub rear_contact_velocity: Vector,
 }
 
-/// The six rates in the order of the partial velocities.
-const RATES: [&str; 6] = ["psi", "phi", "theta_b", "delta", "theta_r", "theta_f"];
-const RATES_LATEX: [&str; 6] = [
+/// The rates in the order of the partial velocities: the six of the
+/// Whipple bicycle, then a rider's lean.
+const RATES: [&str; 7] = [
+    "psi", "phi", "theta_b", "delta", "theta_r", "theta_f", "phi_r",
+];
+const RATES_LATEX: [&str; 7] = [
     r"\psi",
     r"\phi",
     r"\theta_B",
     r"\delta",
     r"\theta_R",
     r"\theta_F",
+    r"\phi_r",
 ];
 /// Indices into [`RATES`].
 const PSI: usize = 0;
@@ -87,13 +92,13 @@ const THETA_B: usize = 2;
 const DELTA: usize = 3;
 const THETA_R: usize = 4;
 const THETA_F: usize = 5;
-/// The independent speeds among them.
-const INDEPENDENT: [usize; 3] = [PHI, DELTA, THETA_R];
+const PHI_R: usize = 6;
 
-type Partials = [Vector; 6];
+/// One vector per rate.
+type Partials = Vec<Vector>;
 
-fn zeros() -> Partials {
-    std::array::from_fn(|_| vec::zero())
+fn zeros(rates: usize) -> Partials {
+    (0..rates).map(|_| vec::zero()).collect()
 }
 
 fn v(x: Atom, y: Atom, z: Atom) -> Vector {
@@ -142,10 +147,69 @@ pub struct Inputs {
     pub cos_psi: Symbol,
     pub sin_lambda: Symbol,
     pub cos_lambda: Symbol,
-    /// φ̇, δ̇, θ̇_R.
-    pub speeds: [Symbol; 3],
-    /// T_φ, T_δ, T_θR.
-    pub torques: [Symbol; 3],
+    /// φ̇, δ̇, θ̇_R (and a rider's φ̇_r).
+    pub speeds: Vec<Symbol>,
+    /// T_φ, T_δ, T_θR (and a rider's T_r).
+    pub torques: Vec<Symbol>,
+    /// The rider's upper body on its lean hinge, if the model has one.
+    pub rider: Option<Rider>,
+}
+
+/// A rider's upper body G on a hinge of the rear frame along its x axis
+/// (the leaning rider): the inputs it adds and its description.
+pub struct Rider {
+    /// φ_r, sin φ_r, cos φ_r.
+    pub angle: Symbol,
+    pub sin: Symbol,
+    pub cos: Symbol,
+    pub body: &'static crate::models::Body,
+    pub joint: &'static crate::models::Joint,
+}
+
+impl Inputs {
+    /// The rates the partial velocities are taken with respect to.
+    fn rates(&self) -> usize {
+        if self.rider.is_some() { 7 } else { 6 }
+    }
+
+    /// The independent speeds among the rates.
+    fn independent(&self) -> Vec<usize> {
+        let mut out = vec![PHI, DELTA, THETA_R];
+        if self.rider.is_some() {
+            out.push(PHI_R);
+        }
+        out
+    }
+
+    /// The leaning rider's inputs: the Whipple bicycle's, and the rider's
+    /// lean φ_r (its sine, cosine and rate), torque T_r, and G with its
+    /// joint from the description ([`crate::models::rider_lean`]).
+    pub fn with_rider() -> Result<Inputs, String> {
+        let mut inputs = Inputs::new();
+        let model = &crate::models::rider_lean::MODEL;
+        let chassis = model.chassis()?;
+        let extra = chassis
+            .extra()
+            .next()
+            .ok_or("the leaning rider has no upper body")?;
+        let named = crate::model::symbols::named;
+        let c = extra.joint.coordinate;
+        inputs.speeds.push(named(&format!("{c}_d")));
+        inputs.torques.push(named(
+            extra
+                .joint
+                .torque
+                .ok_or("the rider's joint has no torque")?,
+        ));
+        inputs.rider = Some(Rider {
+            angle: named(c),
+            sin: named(&format!("sin_{c}")),
+            cos: named(&format!("cos_{c}")),
+            body: extra.body,
+            joint: extra.joint,
+        });
+        Ok(inputs)
+    }
 }
 
 impl Inputs {
@@ -164,14 +228,15 @@ impl Inputs {
             cos_psi: n.cos_psi,
             sin_lambda: b.sin_lambda,
             cos_lambda: b.cos_lambda,
-            speeds: [m.phi[1], m.delta[1], m.theta_r[0]],
-            torques: [m.t_phi, m.t_delta, b.t_theta_r],
+            speeds: vec![m.phi[1], m.delta[1], m.theta_r[0]],
+            torques: vec![m.t_phi, m.t_delta, b.t_theta_r],
+            rider: None,
         }
     }
 
     /// Each input symbol with its name in the generated code and in LaTeX.
     pub fn names(&self) -> Vec<(Symbol, &'static str, &'static str)> {
-        vec![
+        let mut out = vec![
             (self.sin_phi, "sin_phi", r"\sin\phi"),
             (self.cos_phi, "cos_phi", r"\cos\phi"),
             (self.sin_theta_b, "sin_theta_b", r"\sin\theta_B"),
@@ -188,7 +253,17 @@ impl Inputs {
             (self.torques[0], "t_phi", r"T_\phi"),
             (self.torques[1], "t_delta", r"T_\delta"),
             (self.torques[2], "t_theta_r", r"T_{\theta_R}"),
-        ]
+        ];
+        if let Some(r) = &self.rider {
+            out.extend([
+                (r.angle, "phi_r", r"\phi_r"),
+                (r.sin, "sin_phi_r", r"\sin\phi_r"),
+                (r.cos, "cos_phi_r", r"\cos\phi_r"),
+                (self.speeds[3], "phi_r_d", r"\dot\phi_r"),
+                (self.torques[3], "t_r", r"T_r"),
+            ]);
+        }
+        out
     }
 
     /// The seeds of ∂/∂φ, ∂/∂θ_B, ∂/∂δ.
@@ -278,6 +353,8 @@ struct Orientations {
     steer_axis: Vector,
     rear_axle: Vector,
     front_axle: Vector,
+    /// A rider's upper body, R_G = R_B R_x(φ_r), and its hinge, B's x axis.
+    rider: Option<(Matrix, Vector)>,
 }
 
 /// The points the bodies are placed by, relative to P.
@@ -287,6 +364,8 @@ struct Positions {
     frame_centre: Vector,
     fork_centre: Vector,
     front_centre: Vector,
+    /// A rider's hinge point J and G's mass centre.
+    rider: Option<(Vector, Vector)>,
 }
 
 /// The front contact point and the holonomic constraint z_Q = 0.
@@ -304,6 +383,8 @@ struct Contact {
 /// The dependent rates θ̇_B, ψ̇, θ̇_F: each one's coefficient per
 /// independent speed, and the rate itself.
 struct Dependent {
+    /// The independent speeds' indices among the rates.
+    independent: Vec<usize>,
     pitch: Vec<Atom>,
     yaw: Vec<Atom>,
     spin: Vec<Atom>,
@@ -315,8 +396,8 @@ struct Dependent {
 /// Each body's partial velocities and angular velocities with respect to
 /// the independent speeds, and its velocity and angular velocity.
 struct Motion {
-    v_ind: Vec<[Vector; 3]>,
-    w_ind: Vec<[Vector; 3]>,
+    v_ind: Vec<Vec<Vector>>,
+    w_ind: Vec<Vec<Vector>>,
     velocity: Vec<Vector>,
     omega: Vec<Vector>,
 }
@@ -336,12 +417,18 @@ fn orientations(b: &mut Builder, inputs: &Inputs) -> Orientations {
     let steer_axis = b.vector("lam", r"\hat\lambda", vec::apply(&rear, &axis_b));
     let rear_axle = v(Atom::num(0), cp, sp);
     let front_axle = vec::column(&front, 1);
+    let rider = inputs.rider.as_ref().map(|r| {
+        let (sr, cr) = (var(r.sin), var(r.cos));
+        let upper = b.matrix("rg", "R^G", vec::mul(&rear, &rot_x(&sr, &cr)));
+        (upper, vec::column(&rear, 0))
+    });
     Orientations {
         rear,
         front,
         steer_axis,
         rear_axle,
         front_axle,
+        rider,
     }
 }
 
@@ -367,12 +454,24 @@ fn positions(b: &mut Builder, inputs: &Inputs, o: &Orientations) -> Result<Posit
     };
     let fork_centre = in_front(b, "h", "H", &BODIES[2].centre()?);
     let front_centre = in_front(b, "f", "F", &BODIES[3].centre()?);
+    let rider = match (&inputs.rider, &o.rider) {
+        (Some(r), Some((upper, _))) => {
+            let q = crate::models::quantity;
+            let hinge_ref = v(q(r.joint.through[0])?, Atom::num(0), q(r.joint.through[1])?);
+            let hinge = in_rear(b, "j", "J", &hinge_ref);
+            let turned = vec::apply(upper, &vec::sub(&r.body.centre()?, &hinge_ref));
+            let centre = b.vector("g", "G", vec::add(&hinge, &turned));
+            Some((hinge, centre))
+        }
+        _ => None,
+    };
     Ok(Positions {
         rear_centre,
         steer_point,
         frame_centre,
         fork_centre,
         front_centre,
+        rider,
     })
 }
 
@@ -424,10 +523,10 @@ fn front_contact(
     })
 }
 
-/// The partial angular velocities of R, B, H, F with respect to the six
-/// rates.
-fn angular_partials(o: &Orientations) -> [Partials; 4] {
-    let mut w_b = zeros();
+/// The partial angular velocities of R, B, H, F (and a rider's G) with
+/// respect to the rates.
+fn angular_partials(o: &Orientations, rates: usize) -> Vec<Partials> {
+    let mut w_b = zeros(rates);
     w_b[PSI] = vec::unit(2);
     w_b[PHI] = vec::unit(0);
     w_b[THETA_B] = o.rear_axle.clone();
@@ -437,7 +536,13 @@ fn angular_partials(o: &Orientations) -> [Partials; 4] {
     w_h[DELTA] = o.steer_axis.clone();
     let mut w_f = w_h.clone();
     w_f[THETA_F] = o.front_axle.clone();
-    [w_r, w_b, w_h, w_f]
+    let mut out = vec![w_r, w_b.clone(), w_h, w_f];
+    if let Some((_, hinge_axis)) = &o.rider {
+        let mut w_g = w_b;
+        w_g[PHI_R] = hinge_axis.clone();
+        out.push(w_g);
+    }
+    out
 }
 
 /// The partial velocities of the point `lever` away from the one whose
@@ -450,8 +555,8 @@ fn partials(
     omega: &Partials,
     lever: &Vector,
 ) -> Partials {
-    let mut out = zeros();
-    for k in 0..6 {
+    let mut out = zeros(from.len());
+    for k in 0..from.len() {
         let moved = vec::add(&from[k], &vec::cross(&omega[k], lever));
         out[k] = b.vector(
             &format!("v{name}_{}", RATES[k]),
@@ -472,8 +577,9 @@ fn dependent_rates(
     v_q: &Partials,
 ) -> Dependent {
     let inv_slope = slopes[1].pow(Atom::num(-1));
+    let independent = inputs.independent();
     let mut pitch = Vec::new();
-    for &k in &INDEPENDENT {
+    for &k in &independent {
         let slope = match k {
             PHI => -(&slopes[0] * &inv_slope),
             DELTA => -(&slopes[2] * &inv_slope),
@@ -492,7 +598,7 @@ fn dependent_rates(
     );
     let inv_det = det.pow(Atom::num(-1));
     let (mut yaw, mut spin) = (Vec::new(), Vec::new());
-    for (r, &k) in INDEPENDENT.iter().enumerate() {
+    for (r, &k) in independent.iter().enumerate() {
         let known = vec::add(&v_q[k], &vec::scale(&pitch[r], &v_q[THETA_B]));
         let known = b.vector(
             &format!("vq_known_{}", RATES[k]),
@@ -511,7 +617,7 @@ fn dependent_rates(
             (-(&a[0] * &known[1]) + &a[1] * &known[0]) * &inv_det,
         ));
     }
-    let u = inputs.speeds.map(Atom::var);
+    let u: Vec<Atom> = inputs.speeds.iter().map(|&x| Atom::var(x)).collect();
     let mut rate = |name: &str, latex: &str, coefficients: &[Atom]| {
         let sum = coefficients
             .iter()
@@ -523,6 +629,7 @@ fn dependent_rates(
     let yaw_rate = rate("psi_d", r"\dot\psi", &yaw);
     let spin_rate = rate("theta_f_d", r"\dot\theta_F", &spin);
     Dependent {
+        independent,
         pitch,
         yaw,
         spin,
@@ -535,35 +642,31 @@ fn dependent_rates(
 impl Dependent {
     /// The partial velocities with respect to the independent speeds, from
     /// those with respect to all six rates.
-    fn independent(&self, b: &mut Builder, name: &str, latex: &str, all: &Partials) -> [Vector; 3] {
-        std::array::from_fn(|r| {
-            let k = INDEPENDENT[r];
-            let mut x = all[k].clone();
-            for (dep, coefficients) in [
-                (PSI, &self.yaw),
-                (THETA_B, &self.pitch),
-                (THETA_F, &self.spin),
-            ] {
-                x = vec::add(&x, &vec::scale(&coefficients[r], &all[dep]));
-            }
-            b.vector(
-                &format!("{name}_{}", RATES[k]),
-                &format!(r"{latex}_{{{} #}}", RATES_LATEX[k]),
-                x,
-            )
-        })
+    fn independent(&self, b: &mut Builder, name: &str, latex: &str, all: &Partials) -> Vec<Vector> {
+        (0..self.independent.len())
+            .map(|r| {
+                let k = self.independent[r];
+                let mut x = all[k].clone();
+                for (dep, coefficients) in [
+                    (PSI, &self.yaw),
+                    (THETA_B, &self.pitch),
+                    (THETA_F, &self.spin),
+                ] {
+                    x = vec::add(&x, &vec::scale(&coefficients[r], &all[dep]));
+                }
+                b.vector(
+                    &format!("{name}_{}", RATES[k]),
+                    &format!(r"{latex}_{{{} #}}", RATES_LATEX[k]),
+                    x,
+                )
+            })
+            .collect()
     }
 }
 
 /// Σ_r u_r `partial[r]`, named.
-fn total(
-    b: &mut Builder,
-    inputs: &Inputs,
-    name: &str,
-    latex: &str,
-    partial: &[Vector; 3],
-) -> Vector {
-    let sum = (0..3).fold(vec::zero(), |acc, r| {
+fn total(b: &mut Builder, inputs: &Inputs, name: &str, latex: &str, partial: &[Vector]) -> Vector {
+    let sum = (0..partial.len()).fold(vec::zero(), |acc, r| {
         vec::add(&acc, &vec::scale(&Atom::var(inputs.speeds[r]), &partial[r]))
     });
     b.vector(name, latex, sum)
@@ -571,7 +674,12 @@ fn total(
 
 /// The bodies of the one table, their inertia turned into A's axes by
 /// their orientation (a wheel's by its axle alone).
-fn bodies(b: &mut Builder, o: &Orientations, p: &Positions) -> Result<Vec<Body>, String> {
+fn bodies(
+    b: &mut Builder,
+    inputs: &Inputs,
+    o: &Orientations,
+    p: &Positions,
+) -> Result<Vec<Body>, String> {
     let orientations = [&o.rear, &o.rear, &o.front, &o.front];
     let axles = [&o.rear_axle, &o.rear_axle, &o.front_axle, &o.front_axle];
     let centres = [
@@ -580,7 +688,7 @@ fn bodies(b: &mut Builder, o: &Orientations, p: &Positions) -> Result<Vec<Body>,
         &p.fork_centre,
         &p.front_centre,
     ];
-    let mut bodies = Vec::with_capacity(4);
+    let mut bodies = Vec::with_capacity(5);
     for (k, body) in BODIES.iter().enumerate() {
         let (name, latex) = (
             format!("i_{}", body.letter.to_lowercase()),
@@ -602,6 +710,16 @@ fn bodies(b: &mut Builder, o: &Orientations, p: &Positions) -> Result<Vec<Body>,
             centre: centres[k].clone(),
         });
     }
+    if let (Some(r), Some((upper, _)), Some((_, centre))) = (&inputs.rider, &o.rider, &p.rider) {
+        let body = r.body;
+        bodies.push(Body {
+            name: body.letter,
+            latex: body.letter,
+            mass: body.mass()?,
+            inertia: frame_in_a(b, "i_g", "I^G", &body.inertia()?, upper),
+            centre: centre.clone(),
+        });
+    }
     Ok(bodies)
 }
 
@@ -612,8 +730,8 @@ fn motion(
     inputs: &Inputs,
     bodies: &[Body],
     dependent: &Dependent,
-    linear: [&Partials; 4],
-    angular: &[Partials; 4],
+    linear: &[&Partials],
+    angular: &[Partials],
 ) -> Motion {
     let mut m = Motion {
         v_ind: Vec::new(),
@@ -691,9 +809,10 @@ fn kinetics(
     let (sp, cp) = (var(inputs.sin_phi), var(inputs.cos_phi));
     let (st, ct) = (var(inputs.sin_theta_b), var(inputs.cos_theta_b));
     let (sd, cd) = (var(inputs.sin_delta), var(inputs.cos_delta));
-    let u = inputs.speeds.map(var);
+    let u: Vec<Atom> = inputs.speeds.iter().map(|&x| var(x)).collect();
+    let n = u.len();
     let g = expr("g")?;
-    let time_seeds: Vec<(Symbol, Atom)> = vec![
+    let mut time_seeds: Vec<(Symbol, Atom)> = vec![
         (inputs.sin_phi, &cp * &u[0]),
         (inputs.cos_phi, -(&sp * &u[0])),
         (inputs.sin_theta_b, &ct * &dependent.pitch_rate),
@@ -701,15 +820,20 @@ fn kinetics(
         (inputs.sin_delta, &cd * &u[1]),
         (inputs.cos_delta, -(&sd * &u[1])),
     ];
+    if let Some(r) = &inputs.rider {
+        let (sr, cr) = (var(r.sin), var(r.cos));
+        time_seeds.push((r.sin, &cr * &u[3]));
+        time_seeds.push((r.cos, -(&sr * &u[3])));
+    }
     let yaw_vector = v(Atom::num(0), Atom::num(0), dependent.yaw_rate.clone());
     let mut flat: Vec<Atom> = Vec::new();
-    for i in 0..4 {
+    for i in 0..bodies.len() {
         flat.extend(m.velocity[i].iter().cloned());
         flat.extend(m.omega[i].iter().cloned());
     }
     let rates_of = b.derivative("dt", r"\frac{d}{dt}", &time_seeds, &flat);
-    let mut forcing: [Atom; 3] = Default::default();
-    let mut mass: [[Atom; 3]; 3] = Default::default();
+    let mut forcing: Vec<Atom> = vec![Atom::num(0); n];
+    let mut mass: Vec<Vec<Atom>> = vec![vec![Atom::num(0); n]; n];
     let mut energy = Atom::num(0);
     for (i, body) in bodies.iter().enumerate() {
         let at = |k: usize| rates_of[6 * i + k].clone();
@@ -744,17 +868,17 @@ fn kinetics(
             vec::add(&i_alpha, &vec::cross(&m.omega[i], &i_omega)),
         );
         let mut i_w = Vec::new();
-        for (r, &k) in INDEPENDENT.iter().enumerate() {
+        for (r, &k) in dependent.independent.iter().enumerate() {
             let name = format!("iW{}_{}", body.name, RATES[k]);
             let latex = format!("W^{}_{{{}}}", body.latex, RATES_LATEX[k]);
             i_w.push(body.inertia_times(b, &name, &latex, &m.w_ind[i][r]));
         }
-        for r in 0..3 {
+        for r in 0..n {
             let (vr, wr) = (&m.v_ind[i][r], &m.w_ind[i][r]);
             forcing[r] += &body.mass * &g * &vr[2]
                 - &body.mass * vec::dot(&accel, vr)
                 - vec::dot(&moment, wr);
-            for s in r..3 {
+            for s in r..n {
                 mass[r][s] += &body.mass * vec::dot(vr, &m.v_ind[i][s]) + vec::dot(wr, &i_w[s]);
             }
         }
@@ -765,6 +889,16 @@ fn kinetics(
     for (r, t) in inputs.torques.iter().enumerate() {
         forcing[r] += var(*t);
     }
+    // The rider's joint: its spring and damper act between B and G, whose
+    // relative angular velocity is φ̇_r along the hinge; the spring's
+    // energy is k_r φ_r² / 2.
+    if let Some(r) = &inputs.rider {
+        let q = crate::models::quantity;
+        let optional = |name: Option<&str>| name.map_or(Ok(Atom::num(0)), q);
+        let (k, c) = (optional(r.joint.stiffness)?, optional(r.joint.damping)?);
+        forcing[3] -= &k * var(r.angle) + &c * &u[3];
+        energy += &k * var(r.angle).pow(Atom::num(2)) / Atom::num(2);
+    }
     Ok(Kinetics {
         mass,
         forcing,
@@ -774,8 +908,8 @@ fn kinetics(
 
 /// Kane's mass matrix (its upper triangle), forcing, and the energy.
 struct Kinetics {
-    mass: [[Atom; 3]; 3],
-    forcing: [Atom; 3],
+    mass: Vec<Vec<Atom>>,
+    forcing: Vec<Atom>,
     energy: Atom,
 }
 
@@ -786,9 +920,10 @@ fn named_outputs(b: &mut Builder, k: Kinetics) -> Kinetics {
         forcing,
         energy,
     } = k;
-    let mut named_mass: [[Atom; 3]; 3] = Default::default();
-    for r in 0..3 {
-        for s in r..3 {
+    let n = forcing.len();
+    let mut named_mass: Vec<Vec<Atom>> = vec![vec![Atom::num(0); n]; n];
+    for r in 0..n {
+        for s in r..n {
             let e = b.named(
                 &format!("m{}{}", r + 1, s + 1),
                 &format!("M_{{{}{}}}", r + 1, s + 1),
@@ -798,13 +933,15 @@ fn named_outputs(b: &mut Builder, k: Kinetics) -> Kinetics {
             named_mass[s][r] = e;
         }
     }
-    let forcing = [0, 1, 2].map(|r| {
-        b.named(
-            &format!("f{}", r + 1),
-            &format!("F_{{{}}}", r + 1),
-            forcing[r].clone(),
-        )
-    });
+    let forcing = (0..n)
+        .map(|r| {
+            b.named(
+                &format!("f{}", r + 1),
+                &format!("F_{{{}}}", r + 1),
+                forcing[r].clone(),
+            )
+        })
+        .collect();
     let energy = b.named("energy", "E", energy);
     Kinetics {
         mass: named_mass,
@@ -819,9 +956,10 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
     let o = orientations(b, inputs);
     let p = positions(b, inputs, &o)?;
     let contact = front_contact(b, inputs, &o, &p.front_centre)?;
-    let angular = angular_partials(&o);
-    let [w_r, w_b, w_h, _] = &angular;
-    let at_p = zeros();
+    let rates = inputs.rates();
+    let angular = angular_partials(&o, rates);
+    let (w_r, w_b, w_h) = (&angular[0], &angular[1], &angular[2]);
+    let at_p = zeros(rates);
     let v_rc = partials(b, "R", &at_p, w_r, &p.rear_centre);
     let v_bc = partials(
         b,
@@ -847,15 +985,25 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
     );
     let v_q = partials(b, "Q", &v_fc, &angular[3], &contact.to_contact);
     let dependent = dependent_rates(b, inputs, &contact.gradient, &v_q);
-    let bodies = bodies(b, &o, &p)?;
-    let m = motion(
-        b,
-        inputs,
-        &bodies,
-        &dependent,
-        [&v_rc, &v_bc, &v_hc, &v_fc],
-        &angular,
-    );
+    // A rider's G: from the rear wheel's centre to the hinge J on B, then
+    // to G's centre on G.
+    let v_gc = match &p.rider {
+        Some((hinge, centre)) => {
+            let v_j = partials(b, "J", &v_rc, w_b, &vec::sub(hinge, &p.rear_centre));
+            Some(partials(
+                b,
+                "G",
+                &v_j,
+                &angular[4],
+                &vec::sub(centre, hinge),
+            ))
+        }
+        None => None,
+    };
+    let bodies = bodies(b, inputs, &o, &p)?;
+    let mut linear = vec![&v_rc, &v_bc, &v_hc, &v_fc];
+    linear.extend(v_gc.as_ref());
+    let m = motion(b, inputs, &bodies, &dependent, &linear, &angular);
     let (v_p, x_p_d, y_p_d) = rear_contact(b, inputs, &m.velocity[0], &dependent.yaw_rate)?;
     let vq_independent = dependent.independent(b, "viQ", "V^Q", &v_q);
     let front_contact_velocity = total(b, inputs, "velQ", "v^Q", &vq_independent);

@@ -318,7 +318,9 @@ pub fn run() -> Result<Report, String> {
     report.rider = crate::tools::timing::phase("  proof: the leaning rider", || {
         let model = bodies::linear::derive(&crate::models::rider_lean::MODEL)?;
         let program = model.program("rider")?;
-        rider::checks(&first, &model, &program)
+        let mut checks = rider::checks(&first, &model, &program)?;
+        checks.push(rider::nonlinear_check(&model)?);
+        Ok::<_, String>(checks)
     })?;
     report.seconds = Timing {
         first_principles,

@@ -205,3 +205,44 @@ fn displayed(
     }
     Ok((ok, count))
 }
+
+/// The leaning rider's nonlinear equations (its emitted-form programs,
+/// [`crate::nonlinear::derive_rider`]), linearized exactly about upright
+/// straight running, against its linear closed forms: each of the lean,
+/// steer and rider equations, M q̈ + (v C1 + C0) q̇ + (g K0 + v² K2 + Ks) q
+/// − f, and the forward equation m_θR θ̈_R = T_θR alone.
+pub fn nonlinear_check(model: &LinearEquations) -> Result<Check, String> {
+    let identity = Identity::new(&[])?;
+    let nonlinear = crate::nonlinear::derive_rider()?;
+    let (rows, forward_rest) = crate::nonlinear::linearize::linearize_rider(&nonlinear)?;
+    let m = crate::model::symbols::symbols();
+    let (v, g) = (Atom::var(m.v), Atom::var(m.g));
+    let n = model.order();
+    let mut same = rows.len() == n;
+    for (i, row) in rows.iter().enumerate() {
+        let mut linear = model.forces[i].map_or(Atom::num(0), |f| -Atom::var(f));
+        for (j, [q, q_d, q_dd]) in model.coordinates.iter().enumerate() {
+            let k = n * i + j;
+            let e = |x: usize| &model.matrices[x][k];
+            linear += e(0) * Atom::var(*q_dd)
+                + (e(1) * &v + e(2)) * Atom::var(*q_d)
+                + (e(3) * &g + e(4) * v.pow(Atom::num(2)) + e(5)) * Atom::var(*q);
+        }
+        same &= identity.holds(&linear, row)?;
+    }
+    let name = model.model.name;
+    Ok(Check {
+        name: format!("{name}: nonlinear"),
+        pairs: vec![
+            (
+                "nonlinear, linearized = the linear closed forms (lean, steer and rider rows)"
+                    .into(),
+                same,
+            ),
+            (
+                format!("forward equation = m_θR θ̈_R − T_θR (rest {forward_rest})"),
+                forward_rest.is_zero(),
+            ),
+        ],
+    })
+}
