@@ -1054,14 +1054,26 @@ impl LinearModel {
             .collect())
     }
 
+    /// Figure 3 of the model on a matplotlib axis (a new figure's without
+    /// `ax`): each root a colour, the stable ranges shaded, the crossings
+    /// marked; needs matplotlib.
+    #[pyo3(signature = (speeds = None, ax = None))]
+    fn plot_eigenvalues<'py>(
+        slf: &Bound<'py, Self>,
+        speeds: Option<&Bound<'py, PyAny>>,
+        ax: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let helper = py
+            .import("whipple._plot")?
+            .getattr("plot_model_eigenvalues")?;
+        helper.call1((slf, speeds, ax))
+    }
+
     /// The eigenvalues at speed v (shape (2n,), sorted as `eigenvalues`) and
     /// their mode shapes (shape (2n, n), row k the null vector of P(s_k)
     /// with its largest component 1).
-    fn mode_shapes<'py>(
-        &self,
-        py: Python<'py>,
-        v: f64,
-    ) -> PyResult<ModeShapes<'py>> {
+    fn mode_shapes<'py>(&self, py: Python<'py>, v: f64) -> PyResult<ModeShapes<'py>> {
         let shapes = self
             .inner
             .mode_shapes(finite("v", v)?)

@@ -229,6 +229,31 @@ def test_plot_eigenvalues(tmp_path):
         fig.savefig(os.environ["WHIPPLE_KEEP_PLOTS"])
 
 
+def test_plot_model_eigenvalues(tmp_path):
+    """The leaning rider's Figure 3 from Python: six roots, each a
+    continuous curve, the crossings marked."""
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    model = whipple.LinearModel.from_path(DATA / "mooreriderlean2012-browserjason.yml")
+    fig, ax = plt.subplots()
+    speeds = np.linspace(0, 10, 401)
+    out = model.plot_eigenvalues(speeds, ax=ax)
+    assert out is ax
+    solid = [line for line in ax.lines if line.get_linestyle() == "-" and len(line.get_xdata()) == 401]
+    assert len(solid) == 6
+    for line in solid:
+        assert np.nanmax(np.abs(np.diff(line.get_ydata()))) < 1.5
+    labels = [t.get_text() for t in ax.texts]
+    assert labels == ["$v$ = 4.806", "$v$ = 6.893"]
+    path = tmp_path / "rider.png"
+    fig.savefig(path)
+    assert path.stat().st_size > 10_000
+    if os.environ.get("WHIPPLE_KEEP_PLOTS"):
+        fig.savefig(os.environ["WHIPPLE_KEEP_PLOTS"].replace(".png", "-rider.png"))
+
+
 def test_typing_files_ship():
     root = pathlib.Path(whipple.__file__).parent
     assert (root / "py.typed").exists()
