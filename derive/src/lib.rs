@@ -56,6 +56,8 @@ pub struct Derived {
     /// The leaning rider ([`models::rider_lean`]): its matrices from the
     /// five bodies, and their program.
     pub rider_lean: (bodies::linear::LinearEquations, program::Program),
+    /// The leaning rider's nonlinear equations.
+    pub rider_nonlinear: Nonlinear,
 }
 
 /// Runs every derivation, in the one order that keeps the generated files
@@ -77,12 +79,15 @@ pub fn derive_all() -> Result<Derived, String> {
         let program = model.program("rider")?;
         Ok::<_, String>((model, program))
     })?;
+    // Last: its nonlinear equations create their own symbols.
+    let rider_nonlinear = nonlinear::derive_rider()?;
     Ok(Derived {
         linear,
         programs,
         nonlinear,
         principal,
         rider_lean,
+        rider_nonlinear,
     })
 }
 

@@ -39,12 +39,16 @@ pub mod nonlinear;
 mod parameters;
 mod principal;
 mod rider_lean;
+mod rider_lean_nonlinear;
 
 pub use closed_forms::Intermediates;
 pub use nalgebra;
 pub use parameters::{ByParameter, Parameter, ParameterLanes, Parameters, UnknownParameter};
 pub use principal::Principal;
 pub use rider_lean::{RiderLean, RiderLeanCanonical};
+pub use rider_lean_nonlinear::{
+    RIDER_LEAN_STATE_LEN, RIDER_LEAN_STATE_OPERATIONS, RiderLeanDynamics, RiderLeanState,
+};
 
 use nalgebra::Matrix2;
 

@@ -149,3 +149,131 @@ fn leaning_rider_files_are_read_and_analysed() {
         );
     }
 }
+
+/// Upright straight running at speed `v` in the nonlinear state.
+fn upright(model: &RiderLean, v: f64) -> [f64; whipple_generated::RIDER_LEAN_STATE_LEN] {
+    let mut s = [0.0; whipple_generated::RIDER_LEAN_STATE_LEN];
+    s[11] = -v / model.bicycle.r_r;
+    s
+}
+
+/// The state with lean `phi`, steer `delta`, rider lean `phi_r` and the
+/// rates `rates` (φ̇, δ̇, φ̇_r) at speed `v`, its pitch on the constraint.
+fn state_at(
+    model: &RiderLean,
+    v: f64,
+    [phi, delta, phi_r]: [f64; 3],
+    rates: [f64; 3],
+) -> [f64; whipple_generated::RIDER_LEAN_STATE_LEN] {
+    let mut s = upright(model, v);
+    s[3] = phi;
+    s[5] = delta;
+    s[8] = phi_r;
+    s[4] = whipple_generated::nonlinear::pitch(&model.bicycle, phi, delta, 0.0).expect("a pitch");
+    s[9] = rates[0];
+    s[10] = rates[1];
+    s[12] = rates[2];
+    s
+}
+
+/// The emitted nonlinear equations, linearized numerically about upright
+/// straight running (central differences, the pitch kept on the
+/// constraint), are the linear closed forms' state matrix, on Jason on the
+/// Browser and perturbed bicycles; and upright straight running is an
+/// equilibrium.
+#[test]
+fn the_nonlinear_equations_linearize_to_the_closed_forms() {
+    let path = workspace_root().join("tests/reference/mooreriderlean2012-browserjason.json");
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let base = from_moore(&reference["cases"][1]["parameters"]);
+    let mut models = vec![base];
+    for (k, scale) in [0.7, 1.3].into_iter().enumerate() {
+        let mut m = base;
+        m.m_g *= scale;
+        m.z_g *= 2.0 - scale;
+        m.i_gxz += 0.3 * (k as f64 + 1.0);
+        m.k_r *= scale;
+        m.c_r *= 2.0 - scale;
+        models.push(m);
+    }
+    let mut worst = 0.0f64;
+    for model in &models {
+        for v in [1.0, 4.0, 7.5] {
+            let rate = model.state_rate(&upright(model, v), &[0.0; 4]);
+            assert!(rate[9..].iter().all(|x| x.abs() < 1e-12), "{rate:?}");
+            let linear = whipple::LinearModel::from(model);
+            let (a, _) = linear.state_space(v).unwrap();
+            // Columns: (φ, δ, φ_r, φ̇, δ̇, φ̇_r); rows: their rates.
+            let h = 1e-6;
+            for col in 0..6 {
+                let mut plus = [[0.0; 3]; 2];
+                plus[col / 3][col % 3] = h;
+                let mut minus = plus;
+                minus[col / 3][col % 3] = -h;
+                let f =
+                    |d: [[f64; 3]; 2]| model.state_rate(&state_at(model, v, d[0], d[1]), &[0.0; 4]);
+                let (up, down) = (f(plus), f(minus));
+                for (row, k) in [3, 5, 8, 9, 10, 12].into_iter().enumerate() {
+                    let numeric = (up[k] - down[k]) / (2.0 * h);
+                    let exact = a[(row, col)];
+                    let d = (numeric - exact).abs() / exact.abs().max(1.0);
+                    worst = worst.max(d);
+                    assert!(
+                        d < 1e-6,
+                        "v = {v}, row {row}, column {col}: {numeric} vs {exact}"
+                    );
+                }
+            }
+        }
+    }
+    println!("the leaning rider's nonlinear equations, linearized numerically: worst {worst:.1e}");
+}
+
+/// Without damping or torques the energy (kinetic, gravitational and the
+/// joint spring's) is conserved along a large-angle motion (RK4, a fine
+/// step, the pitch carried by its own rate).
+#[test]
+fn the_nonlinear_equations_conserve_energy() {
+    let path = workspace_root().join("tests/reference/mooreriderlean2012-browserjason.json");
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let mut model = from_moore(&reference["cases"][1]["parameters"]);
+    model.c_r = 0.0;
+    let mut s = state_at(&model, 5.0, [0.2, 0.05, -0.3], [0.4, -0.8, 1.0]);
+    let e0 = model.energy(&s);
+    let dt = 5e-4;
+    let add = |a: &[f64; 13], b: &[f64; 13], k: f64| -> [f64; 13] {
+        std::array::from_fn(|i| a[i] + k * b[i])
+    };
+    let mut drift = 0.0f64;
+    for _ in 0..2000 {
+        let f = |x: &[f64; 13]| model.state_rate(x, &[0.0; 4]);
+        let k1 = f(&s);
+        let k2 = f(&add(&s, &k1, dt / 2.0));
+        let k3 = f(&add(&s, &k2, dt / 2.0));
+        let k4 = f(&add(&s, &k3, dt));
+        s = std::array::from_fn(|i| s[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+        drift = drift.max(((model.energy(&s) - e0) / e0).abs());
+    }
+    println!(
+        "the leaning rider over 1 s: energy drift {drift:.1e}, lean {:.3} rad",
+        s[3]
+    );
+    assert!(s.iter().all(|x| x.is_finite()));
+    assert!(drift < 1e-8, "energy drift {drift:e}");
+    // And with the damper the energy falls.
+    model.c_r = 50.0;
+    let mut s2 = state_at(&model, 5.0, [0.2, 0.05, -0.3], [0.4, -0.8, 1.0]);
+    let e1 = model.energy(&s2);
+    for _ in 0..200 {
+        let f = |x: &[f64; 13]| model.state_rate(x, &[0.0; 4]);
+        let k1 = f(&s2);
+        let k2 = f(&add(&s2, &k1, dt / 2.0));
+        let k3 = f(&add(&s2, &k2, dt / 2.0));
+        let k4 = f(&add(&s2, &k3, dt));
+        s2 =
+            std::array::from_fn(|i| s2[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+    }
+    assert!(model.energy(&s2) < e1, "the damper dissipates");
+}

@@ -28,7 +28,7 @@ use expr::print;
 pub const COMMAND: &str = "cargo run -p derive";
 
 /// Each template and the file it renders.
-const TEMPLATES: [(&str, &str, &str); 11] = [
+const TEMPLATES: [(&str, &str, &str); 12] = [
     (
         "parameters.rs.tera",
         include_str!("../../../templates/parameters.rs.tera"),
@@ -48,6 +48,11 @@ const TEMPLATES: [(&str, &str, &str); 11] = [
         "rider_lean.rs.tera",
         include_str!("../../../templates/rider_lean.rs.tera"),
         "generated/src/rider_lean.rs",
+    ),
+    (
+        "rider_lean_nonlinear.rs.tera",
+        include_str!("../../../templates/rider_lean_nonlinear.rs.tera"),
+        "generated/src/rider_lean_nonlinear.rs",
     ),
     (
         "nonlinear.rs.tera",
@@ -176,6 +181,10 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
         &rider::context(&all.rider_lean.0, &all.rider_lean.1)?,
     );
     context.insert("appendix", &appendix::context(&all.rider_lean.0)?);
+    context.insert(
+        "rider_nonlinear",
+        &nonlinear::rider_context(&all.rider_nonlinear, &all.rider_lean.0)?,
+    );
     context.insert(
         "forward",
         &entry(

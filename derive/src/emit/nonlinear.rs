@@ -9,7 +9,7 @@ use symbolica::atom::{AtomCore, Symbol};
 
 use super::dialects::{LatexLocal, Local};
 use super::expr::print;
-use crate::model::state::{STATE, StateField};
+use crate::model::state::{RIDER_STATE, STATE, StateField};
 use crate::nonlinear::Nonlinear;
 use crate::nonlinear::model::Inputs;
 use crate::program::{Operations, Program, root_of};
@@ -89,11 +89,27 @@ fn terms(e: &symbolica::atom::Atom) -> usize {
 }
 
 fn program(p: &Program, inputs: &Inputs) -> Result<NonlinearProgram, String> {
+    program_in(p, inputs, &STATE[..8], &HashMap::new(), &HashMap::new())
+}
+
+/// [`program`] of a model whose configuration is `configuration` (its
+/// angles read by name), some symbols named apart in Rust and C (the
+/// leaning rider's parameters, `b.w` and `p.m_g`).
+fn program_in(
+    p: &Program,
+    inputs: &Inputs,
+    configuration: &[StateField],
+    rust_names: &HashMap<Symbol, String>,
+    c_names: &HashMap<Symbol, String>,
+) -> Result<NonlinearProgram, String> {
     let mut names = p.names();
     for (s, name, _) in inputs.names() {
         names.insert(s, name.to_string());
     }
-    let (rust, c) = (Local::rust(&names), Local::c(&names, false));
+    let (mut names_rust, mut names_c) = (names.clone(), names);
+    names_rust.extend(rust_names.iter().map(|(s, n)| (*s, n.clone())));
+    names_c.extend(c_names.iter().map(|(s, n)| (*s, n.clone())));
+    let (rust, c) = (Local::rust(&names_rust), Local::c(&names_c, false));
     let reads = |s: Symbol| {
         p.statements
             .iter()
@@ -101,36 +117,50 @@ fn program(p: &Program, inputs: &Inputs) -> Result<NonlinearProgram, String> {
             .chain(&p.outputs)
             .any(|e| e.contains_symbol(s))
     };
-    let angles = [
+    let mut angles = vec![
         ("phi", inputs.sin_phi, inputs.cos_phi),
         ("theta_b", inputs.sin_theta_b, inputs.cos_theta_b),
         ("delta", inputs.sin_delta, inputs.cos_delta),
         ("psi", inputs.sin_psi, inputs.cos_psi),
-        ("lambda", inputs.sin_lambda, inputs.cos_lambda),
-    ]
-    .into_iter()
-    .filter(|(_, s, c)| reads(*s) || reads(*c))
-    .map(|(name, _, _)| name)
-    .collect::<Vec<_>>();
-    // The configuration's names, as the programs read its angles.
-    let mut state: Vec<String> = STATE[..8]
+    ];
+    if let Some(r) = &inputs.rider {
+        angles.push(("phi_r", r.sin, r.cos));
+    }
+    angles.push(("lambda", inputs.sin_lambda, inputs.cos_lambda));
+    let angles = angles
+        .into_iter()
+        .filter(|(_, s, c)| reads(*s) || reads(*c))
+        .map(|(name, _, _)| name)
+        .collect::<Vec<_>>();
+    // The configuration's names, as the programs read its angles (and a
+    // rider's lean itself, which its spring reads).
+    let rider_angle = inputs.rider.as_ref().map(|r| r.angle);
+    let mut state: Vec<String> = configuration
         .iter()
         .map(|f| {
-            if angles.contains(&f.field) {
+            let read = angles.contains(&f.field)
+                || (f.field == "phi_r" && rider_angle.is_some_and(|s| reads(s)));
+            if read {
                 f.field.to_string()
             } else {
                 "_".into()
             }
         })
         .collect();
-    for (s, name) in inputs.speeds.iter().zip(["phi_d", "delta_d", "theta_r_d"]) {
-        state.push(if reads(*s) { name.into() } else { "_".into() });
+    let names_of = |s: Symbol| -> String {
+        inputs
+            .names()
+            .into_iter()
+            .find(|(x, _, _)| *x == s)
+            .map_or("_".to_string(), |(_, n, _)| n.to_string())
+    };
+    for s in &inputs.speeds {
+        state.push(if reads(*s) { names_of(*s) } else { "_".into() });
     }
     let torques: Vec<String> = inputs
         .torques
         .iter()
-        .zip(["t_phi", "t_delta", "t_theta_r"])
-        .map(|(s, name)| if reads(*s) { name.into() } else { "_".into() })
+        .map(|&s| if reads(s) { names_of(s) } else { "_".into() })
         .collect();
     let statements = p
         .statements
@@ -161,6 +191,45 @@ fn program(p: &Program, inputs: &Inputs) -> Result<NonlinearProgram, String> {
             .map(|o| print(o, &c))
             .collect::<Result<_, _>>()?,
         operations: p.operations(),
+    })
+}
+
+/// The leaning rider's programs for the templates: its state rate and
+/// energy, its parameters named `b.w` (the bicycle's) and `p.m_g` (the
+/// rider's) in Rust, `b->w` and `p->m_g` in C.
+#[derive(Serialize)]
+pub(super) struct RiderNonlinearContext {
+    state: NonlinearProgram,
+    energy: NonlinearProgram,
+    fields: Vec<StateField>,
+}
+
+pub(super) fn rider_context(
+    nl: &Nonlinear,
+    model: &crate::bodies::linear::LinearEquations,
+) -> Result<RiderNonlinearContext, String> {
+    let inputs = Inputs::with_rider()?;
+    let names = |bicycle: &str, rider: &str| {
+        let mut out: HashMap<Symbol, String> = HashMap::new();
+        let table = crate::model::symbols::symbols();
+        for (s, q) in table
+            .parameters
+            .iter()
+            .zip(&crate::model::parameters::PARAMETERS)
+        {
+            out.insert(*s, format!("{bicycle}{}", q.field));
+        }
+        for (s, f) in &model.parameters {
+            out.insert(*s, format!("{rider}{f}"));
+        }
+        out
+    };
+    let (rust, c) = (names("b.", "p."), names("b->", "p->"));
+    let configuration = &RIDER_STATE[..9];
+    Ok(RiderNonlinearContext {
+        state: program_in(&nl.state, &inputs, configuration, &rust, &c)?,
+        energy: program_in(&nl.energy, &inputs, configuration, &rust, &c)?,
+        fields: RIDER_STATE.to_vec(),
     })
 }
 

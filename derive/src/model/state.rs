@@ -21,6 +21,28 @@ const fn f(field: &'static str, unicode: &'static str, description: &'static str
     }
 }
 
+/// The leaning rider's state: the Whipple bicycle's configuration and the
+/// rider's lean φ_r, then the independent speeds (φ̇, δ̇, θ̇_R, φ̇_r).
+pub const RIDER_STATE: [StateField; 13] = [
+    STATE[0],
+    STATE[1],
+    STATE[2],
+    STATE[3],
+    STATE[4],
+    STATE[5],
+    STATE[6],
+    STATE[7],
+    f(
+        "phi_r",
+        "φ_r",
+        "the rider's upper body's lean relative to the rear frame, rad",
+    ),
+    STATE[8],
+    STATE[9],
+    STATE[10],
+    f("phi_r_dot", "φ̇_r", "the rider's lean rate, rad/s"),
+];
+
 /// The configuration (x_P, y_P, ψ, φ, θ_B, δ, θ_R, θ_F), then the
 /// independent speeds (φ̇, δ̇, θ̇_R).
 pub const STATE: [StateField; 11] = [

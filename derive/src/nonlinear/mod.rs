@@ -32,7 +32,11 @@ pub struct Nonlinear {
 /// Derives the nonlinear equations and lowers them to programs. Call on
 /// the symbolica worker.
 pub fn derive() -> Result<Nonlinear, String> {
-    derive_with(&Inputs::new(), "the nonlinear equations (four bodies)")
+    derive_with(
+        &Inputs::new(),
+        "the nonlinear equations (four bodies)",
+        "nl",
+    )
 }
 
 /// The leaning rider's nonlinear equations ([`Inputs::with_rider`]): the
@@ -42,10 +46,13 @@ pub fn derive_rider() -> Result<Nonlinear, String> {
     derive_with(
         &Inputs::with_rider()?,
         "the nonlinear equations (the leaning rider)",
+        "rl",
     )
 }
 
-fn derive_with(inputs: &Inputs, phase: &'static str) -> Result<Nonlinear, String> {
+/// The programs of `inputs`' model, their symbols in namespaces starting
+/// with `prefix`.
+fn derive_with(inputs: &Inputs, phase: &'static str, prefix: &str) -> Result<Nonlinear, String> {
     let mut builder = Builder::default();
     let model = crate::tools::timing::phase(phase, || model::build(&mut builder, inputs))?;
     let definitions = builder.definitions();
@@ -80,9 +87,13 @@ fn derive_with(inputs: &Inputs, phase: &'static str) -> Result<Nonlinear, String
     let (contact, state, energy) =
         crate::tools::timing::phase("lowering the nonlinear programs", || {
             Ok::<_, String>((
-                lower("the front contact", "nl_contact_", contact)?,
-                lower("the state rate", "nl_state_", state)?,
-                lower("the energy", "nl_energy_", vec![model.energy.clone()])?,
+                lower("the front contact", &format!("{prefix}_contact_"), contact)?,
+                lower("the state rate", &format!("{prefix}_state_"), state)?,
+                lower(
+                    "the energy",
+                    &format!("{prefix}_energy_"),
+                    vec![model.energy.clone()],
+                )?,
             ))
         })?;
     Ok(Nonlinear {
