@@ -406,6 +406,21 @@ WHIPPLE_API void whipple_state_rate(const whipple_parameters *p, const double st
 /* Kinetic plus gravitational potential energy, heights from the ground. */
 WHIPPLE_API double whipple_energy(const whipple_parameters *p, const double state[11]);
 
+/* The leaning rider's full nonlinear equations (the Rust crate's
+ * RiderLean::state_rate and energy). State, in this order: the Whipple
+ * bicycle's x_P, y_P, psi, phi, theta_B, delta, theta_R, theta_F, the
+ * rider's lean phi_r, then phi', delta', theta_R', phi_r'; torques (T_phi,
+ * T_delta, T_thetaR, T_r), T_r the rider's lean torque between the rear
+ * frame and the upper body (the joint's spring and damper act beside it).
+ * theta_B must satisfy the front contact constraint of p->bicycle
+ * (whipple_pitch). The energy includes the spring's k_r phi_r^2 / 2. */
+#define WHIPPLE_RIDER_LEAN_STATE_LEN 13
+
+WHIPPLE_API void whipple_rider_lean_state_rate(const whipple_rider_lean *p, const double state[13],
+                                               const double torques[4], double rate[13]);
+
+WHIPPLE_API double whipple_rider_lean_energy(const whipple_rider_lean *p, const double state[13]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -2221,6 +2221,7 @@ impl RiderLean {
 /// The solution x of the symmetric positive definite 4 × 4 system m x = f,
 /// by Cholesky's factorization m = L Lᵀ.
 #[inline]
+#[allow(clippy::needless_range_loop)]
 fn solve4(m: &[[f64; 4]; 4], f: &[f64; 4]) -> [f64; 4] {
     let mut l = [[0.0; 4]; 4];
     for i in 0..4 {

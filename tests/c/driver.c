@@ -14,7 +14,9 @@
  * whipple_characteristic_gradient; with "principal", sets of the 33
  * principal parameters converted by whipple_principal_to_benchmark and
  * whipple_principal_jacobian; with "rider_lean", leaning-rider sets through
- * whipple_rider_lean_canonical. */
+ * whipple_rider_lean_canonical; with "rider_nonlinear", leaning-rider sets,
+ * states and torques through whipple_rider_lean_state_rate and
+ * whipple_rider_lean_energy. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -152,6 +154,36 @@ int main(int argc, char **argv)
             }
             whipple_rider_lean_canonical(&q, out[0], out[1], out[2], out[3], out[4], out[5]);
             for (i = 0; i < 54; i++) printf("%.17g%c", out[i / 9][i % 9], i == 53 ? '\n' : ' ');
+        }
+    }
+    if (argc > 1 && strcmp(argv[1], "rider_nonlinear") == 0) {
+        /* Per line: the 26 parameters, the rider's 11, the 13 state
+         * variables, the 4 torques. Prints the 13 rates and the energy. */
+        whipple_rider_lean q;
+        double *g[11];
+        double state[13], torques[4], rate[13];
+        g[0] = &q.m_g; g[1] = &q.x_g; g[2] = &q.z_g; g[3] = &q.i_gxx; g[4] = &q.i_gyy;
+        g[5] = &q.i_gzz; g[6] = &q.i_gxz; g[7] = &q.x_j; g[8] = &q.z_j; g[9] = &q.k_r;
+        g[10] = &q.c_r;
+        for (;;) {
+            for (i = 0; i < 26; i++) {
+                if (scanf("%lf", f[i]) != 1) {
+                    return i == 0 ? 0 : 1;
+                }
+            }
+            q.bicycle = p;
+            for (i = 0; i < 11; i++) {
+                if (scanf("%lf", g[i]) != 1) return 1;
+            }
+            for (i = 0; i < 13; i++) {
+                if (scanf("%lf", &state[i]) != 1) return 1;
+            }
+            for (i = 0; i < 4; i++) {
+                if (scanf("%lf", &torques[i]) != 1) return 1;
+            }
+            whipple_rider_lean_state_rate(&q, state, torques, rate);
+            for (i = 0; i < 13; i++) printf("%.17g ", rate[i]);
+            printf("%.17g\n", whipple_rider_lean_energy(&q, state));
         }
     }
     if (argc > 1 && strcmp(argv[1], "nonlinear") == 0) {

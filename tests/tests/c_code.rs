@@ -577,3 +577,84 @@ fn c_rider_lean_matches_rust() {
         "C vs Rust, the leaning rider: max difference {worst:.3e} of each matrix's largest entry"
     );
 }
+
+/// whipple_rider_lean_state_rate and whipple_rider_lean_energy compute what
+/// the Rust crate's RiderLean::state_rate and energy do, at random
+/// large-angle states (the pitch on the constraint) of random leaning
+/// riders.
+#[test]
+fn c_rider_lean_nonlinear_matches_rust() {
+    use rand::{Rng, SeedableRng};
+    use whipple_generated::{RIDER_LEAN_STATE_LEN, RiderLean};
+    let dir = scratch();
+    let exe = build_driver(&dir);
+    let mut rng = rand::rngs::SmallRng::seed_from_u64(33);
+    let mut cases = Vec::new();
+    for bicycle in RandomBicycles::new(Space::Typical, 34).take(300) {
+        let mut r = |lo: f64, hi: f64| rng.random_range(lo..hi);
+        let model = RiderLean {
+            bicycle,
+            m_g: r(10.0, 60.0),
+            x_g: r(-0.2, 0.6),
+            z_g: r(-1.6, -0.9),
+            i_gxx: r(0.5, 3.0),
+            i_gyy: r(0.5, 3.0),
+            i_gzz: r(0.2, 1.5),
+            i_gxz: r(-0.3, 0.3),
+            x_j: r(-0.2, 0.3),
+            z_j: r(-1.0, -0.5),
+            k_r: r(0.0, 300.0),
+            c_r: r(0.0, 60.0),
+        };
+        let (phi, delta) = (r(-0.6, 0.6), r(-0.6, 0.6));
+        let Some(theta_b) = whipple_generated::nonlinear::pitch(&bicycle, phi, delta, 0.0) else {
+            continue;
+        };
+        let mut state = [0.0; RIDER_LEAN_STATE_LEN];
+        for (k, x) in state.iter_mut().enumerate() {
+            *x = r(-1.0, 1.0) * if k < 3 { 5.0 } else { 1.0 };
+        }
+        state[3] = phi;
+        state[4] = theta_b;
+        state[5] = delta;
+        state[11] = -r(1.0, 8.0) / bicycle.r_r;
+        let torques = [r(-5.0, 5.0), r(-5.0, 5.0), r(-5.0, 5.0), r(-5.0, 5.0)];
+        cases.push((model, state, torques));
+    }
+    let mut input = String::new();
+    for (m, state, torques) in &cases {
+        let rider = [
+            m.m_g, m.x_g, m.z_g, m.i_gxx, m.i_gyy, m.i_gzz, m.i_gxz, m.x_j, m.z_j, m.k_r, m.c_r,
+        ];
+        for v in m
+            .bicycle
+            .to_array()
+            .iter()
+            .chain(&rider)
+            .chain(state)
+            .chain(torques)
+        {
+            input += &format!("{v:e} ");
+        }
+        input += "\n";
+    }
+    let lines = run_driver_on(&exe, &["rider_nonlinear"], input);
+    assert_eq!(lines.len(), cases.len());
+    assert!(cases.len() > 200, "{}", cases.len());
+    let mut worst = 0.0f64;
+    for ((m, state, torques), line) in cases.iter().zip(lines) {
+        let c = numbers(&line);
+        let rust = m.state_rate(state, torques);
+        let scale = rust.iter().fold(1.0f64, |s, x| s.max(x.abs()));
+        for (k, (x, y)) in c.iter().zip(&rust).enumerate() {
+            let d = (x - y).abs() / scale;
+            worst = worst.max(d);
+            assert!(d <= 1e-11, "rate {k}: C {x} vs Rust {y}");
+        }
+        let e = m.energy(state);
+        let d = (c[13] - e).abs() / e.abs().max(1.0);
+        worst = worst.max(d);
+        assert!(d <= 1e-11, "energy: C {} vs Rust {e}", c[13]);
+    }
+    println!("C vs Rust, the leaning rider's nonlinear equations: max difference {worst:.3e}");
+}

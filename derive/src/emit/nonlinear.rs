@@ -29,6 +29,10 @@ struct NonlinearProgram {
     /// reads (`_` for the rest).
     state_pattern: String,
     torque_pattern: String,
+    /// The state's and the torques' names as the program reads them (`_`
+    /// for the rest), for the C unpacking.
+    state_names: Vec<String>,
+    torque_names: Vec<String>,
     statements: Vec<Line>,
     outputs_rust: Vec<String>,
     outputs_c: Vec<String>,
@@ -139,7 +143,7 @@ fn program_in(
         .iter()
         .map(|f| {
             let read = angles.contains(&f.field)
-                || (f.field == "phi_r" && rider_angle.is_some_and(|s| reads(s)));
+                || (f.field == "phi_r" && rider_angle.is_some_and(&reads));
             if read {
                 f.field.to_string()
             } else {
@@ -177,6 +181,8 @@ fn program_in(
     Ok(NonlinearProgram {
         state_pattern: format!("[{}]", state.join(", ")),
         torque_pattern: format!("[{}]", torques.join(", ")),
+        state_names: state,
+        torque_names: torques,
         angles,
         count: statements.len(),
         statements,
