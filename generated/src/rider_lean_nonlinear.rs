@@ -139,6 +139,19 @@ pub struct RiderLeanDynamics {
     pub front: FrontContact,
 }
 
+impl RiderLeanDynamics {
+    /// The state rate at `state` from these dynamics (of that state), as
+    /// [`RiderLean::state_rate`].
+    pub fn state_rate(&self, state: &[f64; RIDER_LEAN_STATE_LEN]) -> [f64; RIDER_LEAN_STATE_LEN] {
+        let [phi_dd, delta_dd, theta_r_dd, phi_r_dd] = solve4(&self.mass, &self.forcing);
+        let [x_p_d, y_p_d, psi_d, theta_b_d, theta_f_d] = self.rates;
+        [
+            x_p_d, y_p_d, psi_d, state[9], theta_b_d, state[10], state[11], theta_f_d, state[12],
+            phi_dd, delta_dd, theta_r_dd, phi_r_dd,
+        ]
+    }
+}
+
 /// The operations of [`RiderLean::dynamics`]' program: additions,
 /// multiplications, divisions and square roots (after five sines and
 /// cosines).
@@ -1705,13 +1718,7 @@ impl RiderLean {
         state: &[f64; RIDER_LEAN_STATE_LEN],
         torques: &[f64; 4],
     ) -> [f64; RIDER_LEAN_STATE_LEN] {
-        let d = self.dynamics(state, torques);
-        let [phi_dd, delta_dd, theta_r_dd, phi_r_dd] = solve4(&d.mass, &d.forcing);
-        let [x_p_d, y_p_d, psi_d, theta_b_d, theta_f_d] = d.rates;
-        [
-            x_p_d, y_p_d, psi_d, state[9], theta_b_d, state[10], state[11], theta_f_d, state[12],
-            phi_dd, delta_dd, theta_r_dd, phi_r_dd,
-        ]
+        self.dynamics(state, torques).state_rate(state)
     }
 
     /// Kinetic plus gravitational potential energy at `state`, heights from

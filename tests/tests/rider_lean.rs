@@ -277,3 +277,47 @@ fn the_nonlinear_equations_conserve_energy() {
     }
     assert!(model.energy(&s2) < e1, "the damper dissipates");
 }
+
+/// A small perturbation of upright straight running, simulated with the
+/// nonlinear equations (`whipple::nonlinear::simulate_rider_lean`), moves
+/// as the linear closed forms say (their state matrix's exponential),
+/// inside the stable range and outside it.
+#[test]
+fn a_small_simulated_motion_follows_the_linear_closed_forms() {
+    use whipple::nonlinear::{Options, RiderLeanState, simulate_rider_lean};
+    let path = whipple_tests::data("mooreriderlean2012-browserjason.yml");
+    let file = whipple::files::read_rider_lean(&path, whipple::Validation::Strict).unwrap();
+    let rider = file.model;
+    let linear = whipple::LinearModel::from(&rider);
+    for v in [5.5, 3.0] {
+        let eps = 1e-5;
+        let start = RiderLeanState {
+            phi_dot: eps,
+            phi_r_dot: -0.5 * eps,
+            theta_r_dot: -v / rider.bicycle.r_r,
+            ..RiderLeanState::default()
+        };
+        let options = Options {
+            step: 0.5,
+            ..Options::default()
+        };
+        let run = simulate_rider_lean(&rider, start, [0.0; 4], 2.0, &options, &()).unwrap();
+        assert_eq!(run.ending, whipple::nonlinear::Ending::Completed);
+        assert!(run.max_residual < 1e-12, "{}", run.max_residual);
+        let (a, _) = linear.state_space(v).unwrap();
+        let x0 = nalgebra::DVector::from_vec(vec![0.0, 0.0, 0.0, eps, 0.0, -0.5 * eps]);
+        for sample in &run.samples[1..] {
+            let x = (&a * sample.t).exp() * &x0;
+            let s = &sample.state;
+            let nonlinear = [s.phi, s.delta, s.phi_r, s.phi_dot, s.delta_dot, s.phi_r_dot];
+            let scale = x.amax().max(eps);
+            for (k, (n, l)) in nonlinear.iter().zip(x.iter()).enumerate() {
+                assert!(
+                    (n - l).abs() <= 1e-3 * scale,
+                    "v = {v}, t = {}, coordinate {k}: nonlinear {n} vs linear {l}",
+                    sample.t
+                );
+            }
+        }
+    }
+}

@@ -63,3 +63,22 @@ pub(crate) mod state {
         map.end()
     }
 }
+
+/// A leaning rider's state as a map of its fields.
+pub(crate) mod rider_state {
+    use serde::Serializer;
+    use serde::ser::SerializeMap;
+
+    use crate::nonlinear::RiderLeanState;
+
+    pub(crate) fn serialize<S: Serializer>(
+        state: &RiderLeanState,
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(RiderLeanState::FIELDS.len()))?;
+        for (name, value) in RiderLeanState::FIELDS.iter().zip(state.to_array()) {
+            map.serialize_entry(name, &value)?;
+        }
+        map.end()
+    }
+}

@@ -525,6 +525,36 @@ pub struct Torques {
     pub hub: f64,
 }
 
+/// The constant torques of a leaning rider's simulation, N m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RiderTorques {
+    /// T_φ on the rear frame.
+    pub lean: f64,
+    /// T_δ between the frames.
+    pub steer: f64,
+    /// T_θR at the rear hub.
+    pub hub: f64,
+    /// T_r between the rear frame and the rider's upper body.
+    pub rider: f64,
+}
+
+/// `whipple simulate` of a leaning-rider set: the start, the samples and
+/// how the run ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RiderSimulationReport {
+    /// `MooreRiderLean2012`.
+    pub model: &'static str,
+    pub bicycle: String,
+    pub file: Option<String>,
+    #[serde(with = "crate::json::rider_state")]
+    pub start: crate::nonlinear::RiderLeanState,
+    pub torques: RiderTorques,
+    pub samples: Vec<crate::nonlinear::RiderSample>,
+    pub ending: Ending,
+    pub energy_drift: f64,
+    pub max_residual: f64,
+}
+
 /// `whipple simulate`: the start, the samples and how the run ended.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimulationReport {

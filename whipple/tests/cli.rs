@@ -1282,3 +1282,53 @@ fn analyze_a_leaning_rider_set() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("apart"), "{}", stderr(&o));
 }
+
+/// `whipple simulate` of a leaning-rider set: the rider's nonlinear
+/// equations, the rider's lean in the table and the JSON, Figure 4; its
+/// options refused for a Whipple bicycle.
+#[test]
+fn simulate_a_leaning_rider_set() {
+    let file = data("mooreriderlean2012-browserjason.yml");
+    let o = whipple(&[
+        "simulate",
+        &file,
+        "--speed",
+        "5.5",
+        "--lean-rate",
+        "0.5",
+        "--rider-lean",
+        "0.05",
+        "--duration",
+        "4",
+        "--step",
+        "0.5",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["model"], "MooreRiderLean2012");
+    assert_eq!(v["ending"], "completed");
+    let samples = v["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 9);
+    assert_eq!(samples[0]["phi_r"], 0.05);
+    assert!(v["max_residual"].as_f64().unwrap() < 1e-9);
+    // Inside the stable range the lean rate dies away.
+    let last = samples.last().unwrap();
+    assert!(last["phi_dot"].as_f64().unwrap().abs() < 0.05, "{last}");
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("rider.png");
+    let o = whipple(&[
+        "simulate",
+        &file,
+        "--duration",
+        "1",
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("φ_r [rad]"));
+    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+    let o = whipple(&["simulate", &data("benchmark.txt"), "--rider-lean", "0.1"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("leaning-rider sets"), "{}", stderr(&o));
+}

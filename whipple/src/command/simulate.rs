@@ -48,6 +48,18 @@ pub struct Args {
     /// A constant rear hub torque T_θR, N m (negative drives forward).
     #[arg(long, value_name = "T", default_value = "0", value_parser = parse_finite, allow_hyphen_values = true)]
     hub_torque: f64,
+    /// A leaning-rider set only: the rider's lean φ_r relative to the rear
+    /// frame at the start, rad.
+    #[arg(long, value_name = "A", value_parser = parse_finite, allow_hyphen_values = true)]
+    rider_lean: Option<f64>,
+    /// A leaning-rider set only: the rider's lean rate φ̇_r at the start,
+    /// rad/s.
+    #[arg(long, value_name = "R", value_parser = parse_finite, allow_hyphen_values = true)]
+    rider_lean_rate: Option<f64>,
+    /// A leaning-rider set only: a constant lean torque T_r between the
+    /// rear frame and the rider's upper body, N m.
+    #[arg(long, value_name = "T", value_parser = parse_finite, allow_hyphen_values = true)]
+    rider_torque: Option<f64>,
     /// How long to simulate, s.
     #[arg(long, value_name = "T", default_value = "5", value_parser = parse_duration, allow_hyphen_values = true)]
     duration: f64,
@@ -87,6 +99,15 @@ impl Args {
 }
 
 pub fn run(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
+    if crate::files::is_rider_lean_file(&args.file) {
+        return rider_lean(args, out);
+    }
+    if args.rider_lean.is_some() || args.rider_lean_rate.is_some() || args.rider_torque.is_some() {
+        return Err(Failure::Input(format!(
+            "{}: --rider-lean, --rider-lean-rate and --rider-torque are for leaning-rider sets (MooreRiderLean2012); this is a Whipple bicycle",
+            args.file.display()
+        )));
+    }
     let bicycle = super::load(&args.file, &args.shared)?;
     let speed = args.speed.or(bicycle.speed).unwrap_or(DEFAULT_SPEED);
     let theta_b = bicycle
@@ -185,6 +206,148 @@ fn write_report(
             "{:8.3} {:13.6e} {:13.6e} {:13.6e} {:13.6e} {:13.6e} {:12.9}",
             sample.t, x.phi, x.delta, x.phi_dot, x.delta_dot, x.psi, sample.speed
         )?;
+    }
+    Ok(())
+}
+
+/// `whipple simulate` of a leaning-rider set: the rider's nonlinear
+/// equations ([`crate::nonlinear::simulate_rider_lean`]) from the start the
+/// options give, a table, JSON or Figure 4 (the lean and steer rates and
+/// the speed).
+fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
+    use crate::nonlinear::{RiderLeanState, simulate_rider_lean};
+    use crate::report::{RiderSimulationReport, RiderTorques};
+    let validation = if args.shared.no_validate {
+        crate::Validation::WarnOnly
+    } else {
+        crate::Validation::Strict
+    };
+    let file = crate::files::read_rider_lean(&args.file, validation)
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    for w in &file.warnings {
+        eprintln!("whipple: warning: {w}");
+    }
+    let rider = file.model;
+    let in_file = |e: String| Failure::Input(format!("{}: {e}", args.file.display()));
+    let speed = args.speed.or(file.speed).unwrap_or(DEFAULT_SPEED);
+    let bicycle = crate::Bicycle::from(rider.bicycle);
+    let theta_b = bicycle
+        .pitch(args.lean, args.steer)
+        .map_err(|e| in_file(e.to_string()))?;
+    let start = RiderLeanState {
+        phi: args.lean,
+        delta: args.steer,
+        theta_b,
+        phi_r: args.rider_lean.unwrap_or(0.0),
+        phi_dot: args.lean_rate,
+        delta_dot: args.steer_rate,
+        theta_r_dot: -speed / rider.bicycle.r_r,
+        phi_r_dot: args.rider_lean_rate.unwrap_or(0.0),
+        ..RiderLeanState::default()
+    };
+    let options = Options {
+        step: args.step,
+        ..Options::default()
+    };
+    let torques = RiderTorques {
+        lean: args.lean_torque,
+        steer: args.steer_torque,
+        hub: args.hub_torque,
+        rider: args.rider_torque.unwrap_or(0.0),
+    };
+    let bar = Bar::new("simulated time");
+    let run = simulate_rider_lean(
+        &rider,
+        start,
+        [torques.lean, torques.steer, torques.hub, torques.rider],
+        args.duration,
+        &options,
+        &bar,
+    )
+    .map_err(|e| in_file(e.to_string()))?;
+    drop(bar);
+    let name = file.name.clone().unwrap_or_else(|| "bicycle".into());
+    let report = RiderSimulationReport {
+        model: "MooreRiderLean2012",
+        bicycle: name.clone(),
+        file: file.source.as_ref().map(|p| p.display().to_string()),
+        start,
+        torques,
+        samples: run.samples.clone(),
+        ending: run.ending,
+        energy_drift: run.energy_drift,
+        max_residual: run.max_residual,
+    };
+    if let Some(path) = &args.plot.plot {
+        let figure = Simulation {
+            title: format!(
+                "{name}, leaning rider: v(0) = {speed} m/s, φ(0) = {} rad, φ_r(0) = {} rad, φ̇(0) = {} rad/s",
+                args.lean, start.phi_r, args.lean_rate
+            ),
+            samples: run
+                .samples
+                .iter()
+                .map(|s| (s.t, s.state.phi_dot, s.state.delta_dot, s.speed))
+                .collect(),
+        };
+        super::draw(&figure, path)?;
+    }
+    if args.shared.json {
+        return super::print_json(out, &report);
+    }
+    let source = report.file.as_deref().unwrap_or("built in");
+    writeln!(out, "bicycle        {} ({source})", report.bicycle)?;
+    writeln!(
+        out,
+        "model          leaning rider (MooreRiderLean2012): the full nonlinear equations"
+    )?;
+    writeln!(
+        out,
+        "start          v = {speed} m/s, φ = {} rad, δ = {} rad, θ_B = {:.6e} rad, φ_r = {} rad, φ̇ = {} rad/s, δ̇ = {} rad/s, φ̇_r = {} rad/s",
+        start.phi,
+        start.delta,
+        start.theta_b,
+        start.phi_r,
+        start.phi_dot,
+        start.delta_dot,
+        start.phi_r_dot
+    )?;
+    writeln!(
+        out,
+        "integrator     Dormand–Prince 8(5,3), {} steps, {} evaluations",
+        run.steps, run.evaluations
+    )?;
+    writeln!(
+        out,
+        "energy         change {:.2e} (relative; the joint's damper dissipates), front contact residual ≤ {:.2e} m",
+        run.energy_drift, run.max_residual
+    )?;
+    match run.ending {
+        Ending::Fell { t, lean } => writeln!(
+            out,
+            "fell over      at t = {t:.3} s, leaning {lean:.3} rad ({:.0}°); the run stops there",
+            lean.to_degrees()
+        )?,
+        Ending::Singular { t } => writeln!(
+            out,
+            "stopped        at t = {t:.3} s: the front wheel turned across the line of the contacts, where the equations are singular"
+        )?,
+        _ => {}
+    }
+    writeln!(
+        out,
+        "\n   t [s]       φ [rad]       δ [rad]     φ_r [rad]    φ̇ [rad/s]    δ̇ [rad/s]   φ̇_r [rad/s]      v [m/s]"
+    )?;
+    for sample in &run.samples {
+        let x = &sample.state;
+        writeln!(
+            out,
+            "{:8.3} {:13.6e} {:13.6e} {:13.6e} {:13.6e} {:13.6e} {:13.6e} {:12.9}",
+            sample.t, x.phi, x.delta, x.phi_r, x.phi_dot, x.delta_dot, x.phi_r_dot, sample.speed
+        )?;
+    }
+    if let Some(path) = &args.plot.plot {
+        writeln!(out, "\nplot written to {}", path.display())?;
     }
     Ok(())
 }

@@ -27,6 +27,13 @@ use crate::{Bicycle, tolerances};
 
 #[cfg(feature = "simulate")]
 mod simulate;
+#[cfg(feature = "simulate")]
+pub use simulate::simulate_rider_lean;
+
+/// The leaning rider's nonlinear state (generated with its equations):
+/// the Whipple bicycle's configuration, the rider's lean φ_r, then φ̇, δ̇,
+/// θ̇_R, φ̇_r.
+pub use whipple_generated::RiderLeanState;
 
 /// The state of the nonlinear bicycle (generated in its one order with
 /// the equations): see the [module](self) for the variables.
@@ -75,6 +82,34 @@ pub struct Sample {
     /// The front contact point's height below the ground, z_Q (0 on the
     /// constraint).
     pub residual: f64,
+}
+
+/// One output sample of a leaning rider's simulation
+/// ([`simulate_rider_lean`]). In JSON the state's fields stand beside `t`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RiderSample {
+    pub t: f64,
+    #[serde(flatten, with = "crate::json::rider_state")]
+    pub state: RiderLeanState,
+    /// Forward speed v = −θ̇_R r_R.
+    pub speed: f64,
+    /// Kinetic, gravitational and the joint spring's energy.
+    pub energy: f64,
+    /// The front contact point's height below the ground, z_Q.
+    pub residual: f64,
+}
+
+/// A leaning rider's simulated trajectory, as [`Trajectory`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RiderTrajectory {
+    pub samples: Vec<RiderSample>,
+    pub ending: Ending,
+    pub max_residual: f64,
+    /// The largest |E(t) − E(0)| / |E(0)|: 0 only without the joint's
+    /// damper and the torques' work.
+    pub energy_drift: f64,
+    pub evaluations: u32,
+    pub steps: u32,
 }
 
 /// How a simulation ended.
