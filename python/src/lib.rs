@@ -856,6 +856,276 @@ fn square(name: &str, value: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<DM
     Ok(m)
 }
 
+/// A leaning rider's nonlinear state from 13 floats in the order of
+/// `whipple.RIDER_LEAN_STATE_FIELDS`.
+fn rider_state(value: &Bound<'_, PyAny>) -> PyResult<[f64; 13]> {
+    let fields = "13 floats in the order of whipple.RIDER_LEAN_STATE_FIELDS";
+    let a: Vec<f64> = value
+        .extract()
+        .map_err(|_| PyValueError::new_err(format!("state: expected {fields}")))?;
+    let n = a.len();
+    let a: [f64; 13] = a
+        .try_into()
+        .map_err(|_| PyValueError::new_err(format!("state: expected {fields}, not {n}")))?;
+    if let Some(i) = a.iter().position(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "state: {} is not a finite number",
+            whipple::generated::RiderLeanState::FIELDS[i]
+        )));
+    }
+    Ok(a)
+}
+
+/// (T_φ, T_δ, T_θR, T_r), zeros by default.
+fn rider_torques(value: Option<&Bound<'_, PyAny>>) -> PyResult<[f64; 4]> {
+    let names = ["T_phi", "T_delta", "T_thetaR", "T_r"];
+    let Some(value) = value else {
+        return Ok([0.0; 4]);
+    };
+    let expected = || PyValueError::new_err("torques: expected (T_phi, T_delta, T_thetaR, T_r)");
+    let t: Vec<f64> = value.extract().map_err(|_| expected())?;
+    let t: [f64; 4] = t.try_into().map_err(|_| expected())?;
+    if let Some(i) = t.iter().position(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "torques: {} is not a finite number",
+            names[i]
+        )));
+    }
+    Ok(t)
+}
+
+/// The leaning-rider bicycle (BicycleParameters' `MooreRiderLean2012`):
+/// the Whipple bicycle and the rider's upper body on a lean hinge of the
+/// rear frame, from the derived closed forms (linear, `canonical`) and the
+/// derived nonlinear equations (`state_rate`, `energy`, `simulate`).
+#[pyclass(name = "RiderLean", module = "whipple", frozen)]
+struct RiderLean {
+    inner: whipple::RiderLean,
+    name: Option<String>,
+    /// BicycleParameters' names and values, as given.
+    values: Vec<(&'static str, f64)>,
+}
+
+impl RiderLean {
+    fn of(file: whipple::files::RiderLeanFile) -> RiderLean {
+        RiderLean {
+            inner: file.model,
+            name: file.name,
+            values: whipple::files::RIDER_LEAN_NAMES
+                .into_iter()
+                .zip(file.values)
+                .collect(),
+        }
+    }
+
+    fn linear(&self) -> whipple::LinearModel {
+        whipple::LinearModel::from(&self.inner)
+    }
+}
+
+#[pymethods]
+impl RiderLean {
+    /// A leaning-rider parameter file (BicycleParameters' `MooreRiderLean2012`
+    /// set, as its `to_yaml` writes it, or flat); `validate=False` turns the
+    /// physical rules into warnings.
+    #[staticmethod]
+    #[pyo3(signature = (path, validate = true))]
+    fn from_path(path: std::path::PathBuf, validate: bool) -> PyResult<RiderLean> {
+        let file = whipple::files::read_rider_lean(&path, validation(validate))
+            .map_err(parameter_error)?;
+        Ok(RiderLean::of(file))
+    }
+
+    /// A BicycleParameters `MooreRiderLean2012ParameterSet` or
+    /// `MooreRiderLean2012Model`, checked as a file would be.
+    #[staticmethod]
+    #[pyo3(signature = (bicycle, validate = true))]
+    fn from_bicycleparameters(bicycle: &Bound<'_, PyAny>, validate: bool) -> PyResult<RiderLean> {
+        let set = match bicycle.getattr("parameter_set") {
+            Ok(set) => set,
+            Err(_) => bicycle.clone(),
+        };
+        let kind = set
+            .getattr("parameterization")
+            .ok()
+            .and_then(|k| k.extract::<String>().ok());
+        if kind.as_deref() != Some("MooreRiderLean2012") {
+            return Err(PyValueError::new_err(format!(
+                "expected a BicycleParameters MooreRiderLean2012 parameter set or model, not {}",
+                kind.map_or("an object without a parameterization".into(), |k| format!(
+                    "a `{k}` one"
+                ))
+            )));
+        }
+        let values = set.getattr("parameters")?;
+        let values = values
+            .cast::<PyDict>()
+            .map_err(|_| PyValueError::new_err("the parameter set's `parameters` is not a dict"))?;
+        let mut out = Vec::new();
+        for (key, value) in values.iter() {
+            let name: String = key.extract().map_err(|_| {
+                PyValueError::new_err(format!("{key}: a parameter's name must be a string"))
+            })?;
+            let number: f64 = value.extract().map_err(|_| {
+                PyValueError::new_err(format!("{name}: expected a number, not {value}"))
+            })?;
+            out.push((name, number));
+        }
+        let borrowed: Vec<(&str, f64, Option<f64>)> =
+            out.iter().map(|(n, v)| (n.as_str(), *v, None)).collect();
+        let file = whipple::files::rider_lean_from_values(&borrowed, validation(validate))
+            .map_err(parameter_error)?;
+        Ok(RiderLean::of(file))
+    }
+
+    #[getter]
+    fn name(&self) -> Option<String> {
+        self.name.clone()
+    }
+
+    /// The parameters by BicycleParameters' names, as given.
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in &self.values {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    /// The derived closed forms M, C1, C0, K0, K2, Ks (each 3 × 3; rows the
+    /// lean, steer and rider equations, columns (φ, δ, φ_r)).
+    fn canonical<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let k = self.inner.canonical();
+        let d = PyDict::new(py);
+        for (name, m) in [
+            ("M", k.m),
+            ("C1", k.c1),
+            ("C0", k.c0),
+            ("K0", k.k0),
+            ("K2", k.k2),
+            ("Ks", k.ks),
+        ] {
+            d.set_item(
+                name,
+                Array2::from_shape_fn((3, 3), |(i, j)| m[(i, j)]).into_pyarray(py),
+            )?;
+        }
+        Ok(d)
+    }
+
+    /// The linear equations as a `LinearModel` (n = 3): eigenvalues,
+    /// stable speeds, crossings, mode shapes, Figure 3.
+    fn linear_model(&self) -> LinearModel {
+        LinearModel {
+            inner: self.linear(),
+        }
+    }
+
+    /// The rear-frame pitch θ_B that puts the front wheel on the ground at
+    /// lean `phi` and steer `delta` (rad); `None` where there is none.
+    fn pitch(&self, phi: f64, delta: f64) -> Option<f64> {
+        whipple::Bicycle::from(self.inner.bicycle)
+            .pitch(phi, delta)
+            .ok()
+    }
+
+    /// Upright straight running at speed v: the nonlinear state (13, in the
+    /// order of `whipple.RIDER_LEAN_STATE_FIELDS`).
+    fn upright<'py>(&self, py: Python<'py>, v: f64) -> Bound<'py, PyArray1<f64>> {
+        let mut s = [0.0; 13];
+        s[11] = -v / self.inner.bicycle.r_r;
+        Array1::from(s.to_vec()).into_pyarray(py)
+    }
+
+    /// The time derivative of the nonlinear state under the torques
+    /// (T_φ, T_δ, T_θR, T_r); the state's θ_B must satisfy the front
+    /// contact constraint (`pitch`).
+    #[pyo3(signature = (state, torques = None))]
+    fn state_rate<'py>(
+        &self,
+        py: Python<'py>,
+        state: &Bound<'py, PyAny>,
+        torques: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let rate = self
+            .inner
+            .state_rate(&rider_state(state)?, &rider_torques(torques)?);
+        Ok(Array1::from(rate.to_vec()).into_pyarray(py))
+    }
+
+    /// Kinetic, gravitational and the joint spring's energy of the state.
+    fn energy(&self, state: &Bound<'_, PyAny>) -> PyResult<f64> {
+        Ok(self.inner.energy(&rider_state(state)?))
+    }
+
+    /// Integrates the nonlinear equations from `start` for `duration` s
+    /// under constant torques: a dict of arrays, `t` (n,), `state` (n, 13),
+    /// `v`, `energy`, `residual` (n,), and `ending`, `ended_at`,
+    /// `energy_drift`, `max_residual`, as `Bicycle.simulate`.
+    #[pyo3(signature = (start, duration = 5.0, torques = None, step = 0.01))]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        start: &Bound<'py, PyAny>,
+        duration: f64,
+        torques: Option<&Bound<'py, PyAny>>,
+        step: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let s = whipple::generated::RiderLeanState::from_array(rider_state(start)?);
+        let t = rider_torques(torques)?;
+        let options = Options {
+            step,
+            ..Options::default()
+        };
+        let rider = &self.inner;
+        let run = py
+            .detach(|| {
+                whipple::nonlinear::simulate_rider_lean(rider, s, t, duration, &options, &())
+            })
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let n = run.samples.len();
+        let d = PyDict::new(py);
+        let column = |f: &dyn Fn(&whipple::nonlinear::RiderSample) -> f64| -> Vec<f64> {
+            run.samples.iter().map(f).collect()
+        };
+        d.set_item("t", Array1::from(column(&|s| s.t)).into_pyarray(py))?;
+        d.set_item(
+            "state",
+            Array2::from_shape_fn((n, 13), |(i, j)| run.samples[i].state.to_array()[j])
+                .into_pyarray(py),
+        )?;
+        d.set_item("v", Array1::from(column(&|s| s.speed)).into_pyarray(py))?;
+        d.set_item(
+            "energy",
+            Array1::from(column(&|s| s.energy)).into_pyarray(py),
+        )?;
+        d.set_item(
+            "residual",
+            Array1::from(column(&|s| s.residual)).into_pyarray(py),
+        )?;
+        let (ending, at) = match run.ending {
+            Ending::Fell { t, .. } => ("fell", Some(t)),
+            Ending::Singular { t } => ("singular", Some(t)),
+            _ => ("completed", None),
+        };
+        d.set_item("ending", ending)?;
+        d.set_item("ended_at", at)?;
+        d.set_item("energy_drift", run.energy_drift)?;
+        d.set_item("max_residual", run.max_residual)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "whipple.RiderLean({})",
+            self.name
+                .as_deref()
+                .map_or("unnamed".to_string(), |n| format!("{n:?}"))
+        )
+    }
+}
+
 /// The eigenvalues (2n,) and mode shapes (2n, n) of `LinearModel.mode_shapes`.
 type ModeShapes<'py> = (
     Bound<'py, numpy::PyArray1<numpy::Complex64>>,
@@ -1212,6 +1482,7 @@ fn _whipple(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Bicycle>()?;
     m.add_class::<ClosedLoop>()?;
     m.add_class::<LinearModel>()?;
+    m.add_class::<RiderLean>()?;
     m.add_function(wrap_pyfunction!(canonical_many, m)?)?;
     m.add_function(wrap_pyfunction!(critical_speeds_many, m)?)?;
     m.add_function(wrap_pyfunction!(eigenvalues_many, m)?)?;
@@ -1219,6 +1490,10 @@ fn _whipple(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add(
         "STATE_FIELDS",
         PyList::new(m.py(), whipple::nonlinear::FIELDS)?,
+    )?;
+    m.add(
+        "RIDER_LEAN_STATE_FIELDS",
+        PyList::new(m.py(), whipple::generated::RiderLeanState::FIELDS)?,
     )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

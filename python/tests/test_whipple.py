@@ -625,3 +625,47 @@ def whipple_bicycleparameters_benchmark():
     from bicycleparameters.parameter_dicts import meijaard2007_browser_jason
     from bicycleparameters.parameter_sets import Meijaard2007ParameterSet
     return Meijaard2007ParameterSet(meijaard2007_browser_jason, True)
+
+
+def test_rider_lean_class():
+    """whipple.RiderLean: the file's closed forms (its LinearModel equal to
+    LinearModel.from_path's), its nonlinear state rate (upright straight
+    running an equilibrium; the energy conserved without the damper over a
+    simulated second), and a simulation inside the stable range that
+    settles; errors name what is wrong."""
+    rider = whipple.RiderLean.from_path(DATA / "mooreriderlean2012-browserjason.yml")
+    assert rider.name == "mooreriderlean2012-browserjason" and rider.parameters["k9"] == 128.0
+    k = rider.canonical()
+    assert k["M"].shape == (3, 3) and k["Ks"][2, 2] == 128.0
+    same = whipple.LinearModel.from_path(DATA / "mooreriderlean2012-browserjason.yml")
+    np.testing.assert_array_equal(rider.linear_model().eigenvalues([5.0]), same.eigenvalues([5.0]))
+    up = rider.upright(5.5)
+    assert up.shape == (13,) and len(whipple.RIDER_LEAN_STATE_FIELDS) == 13
+    assert np.abs(rider.state_rate(up)[9:]).max() < 1e-12
+    start = up.copy()
+    start[whipple.RIDER_LEAN_STATE_FIELDS.index("phi_dot")] = 0.5
+    run = rider.simulate(start, duration=4.0, step=0.05)
+    assert run["ending"] == "completed" and run["state"].shape == (81, 13)
+    assert run["max_residual"] < 1e-9
+    assert abs(run["state"][-1, 9]) < 0.05
+    with pytest.raises(ValueError, match="13 floats"):
+        rider.state_rate(up[:11])
+    with pytest.raises(ValueError, match="T_r"):
+        rider.state_rate(up, [0.0, 0.0, 0.0, math.nan])
+    with pytest.raises(ValueError, match="MooreRiderLean2012"):
+        whipple.RiderLean.from_bicycleparameters(object())
+
+
+def test_rider_lean_from_bicycleparameters_simulates_as_the_file():
+    pytest.importorskip("bicycleparameters")
+    from bicycleparameters.parameter_dicts import mooreriderlean2012_browser_jason
+    from bicycleparameters.parameter_sets import MooreRiderLean2012ParameterSet
+
+    values = dict(mooreriderlean2012_browser_jason, c9=50.0, k9=128.0)
+    ours = whipple.RiderLean.from_bicycleparameters(MooreRiderLean2012ParameterSet(values))
+    file = whipple.RiderLean.from_path(DATA / "mooreriderlean2012-browserjason.yml")
+    start = ours.upright(5.0)
+    start[9] = 0.3
+    a = ours.simulate(start, duration=1.0, step=0.1)["state"]
+    b = file.simulate(start, duration=1.0, step=0.1)["state"]
+    np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)

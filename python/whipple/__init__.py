@@ -14,10 +14,12 @@ proven equal to the paper's Appendix A; the analysis is the Rust crate
 
 from ._whipple import (
     PARAMETER_NAMES,
+    RIDER_LEAN_STATE_FIELDS,
     STATE_FIELDS,
     Bicycle,
     ClosedLoop,
     LinearModel,
+    RiderLean,
     __version__,
     canonical_many,
     critical_speeds_many,
@@ -29,6 +31,8 @@ __all__ = [
     "ClosedLoop",
     "LinearModel",
     "PARAMETER_NAMES",
+    "RIDER_LEAN_STATE_FIELDS",
+    "RiderLean",
     "STATE_FIELDS",
     "__version__",
     "canonical_many",

@@ -12,9 +12,37 @@ __version__: str
 PARAMETER_NAMES: list[str]
 #: The nonlinear state's fields, the order of its arrays.
 STATE_FIELDS: list[str]
+RIDER_LEAN_STATE_FIELDS: list[str]
 
 _Speeds = Union[float, npt.ArrayLike]
 _Matrix = npt.NDArray[np.float64]
+
+class RiderLean:
+    """The leaning-rider bicycle (MooreRiderLean2012), derived: linear and nonlinear."""
+
+    @staticmethod
+    def from_path(path: Union[str, PathLike[str]], validate: bool = True) -> RiderLean: ...
+    @staticmethod
+    def from_bicycleparameters(bicycle: Any, validate: bool = True) -> RiderLean: ...
+    @property
+    def name(self) -> Optional[str]: ...
+    @property
+    def parameters(self) -> dict[str, float]: ...
+    def canonical(self) -> dict[str, _Matrix]: ...
+    def linear_model(self) -> LinearModel: ...
+    def pitch(self, phi: float, delta: float) -> Optional[float]: ...
+    def upright(self, v: float) -> npt.NDArray[np.float64]: ...
+    def state_rate(
+        self, state: npt.ArrayLike, torques: Optional[Sequence[float]] = None
+    ) -> npt.NDArray[np.float64]: ...
+    def energy(self, state: npt.ArrayLike) -> float: ...
+    def simulate(
+        self,
+        start: npt.ArrayLike,
+        duration: float = 5.0,
+        torques: Optional[Sequence[float]] = None,
+        step: float = 0.01,
+    ) -> dict[str, Any]: ...
 
 class LinearModel:
     """M q'' + (v C1 + C0) q' + (g K0 + v^2 K2 + Ks) q = f, any order n."""
