@@ -471,7 +471,8 @@ fn a_wrong_leaning_rider_is_caught_and_named() {
 /// hinge of the front frame (a spring, a damper, no torque of its own).
 /// Its linear equations come out of the same route, of order 4, and the
 /// proofs hold for it: locked, it is the Whipple bicycle with G lumped
-/// into B and K into H.
+/// into B and K into H; and its nonlinear equations, from the same
+/// description, linearize to its linear ones.
 const LOADED: models::Model = models::Model {
     name: "loaded leaning-rider bicycle",
     bodies: &[
@@ -558,7 +559,9 @@ fn a_third_model_is_data() {
         let model = bodies::linear::derive(&LOADED).expect("the loaded bicycle");
         let program = model.program("loaded").expect("the program");
         let first = derived(|d| d.first.clone());
-        let checks = verify::rider::checks(&first, &model, &program).expect("the checks");
+        let mut checks = verify::rider::checks(&first, &model, &program).expect("the checks");
+        // Its nonlinear equations too, from the same description.
+        checks.push(verify::rider::nonlinear_check(&model).expect("the nonlinear check"));
         let parameters: Vec<String> = model.parameters.iter().map(|(_, f)| f.clone()).collect();
         (model.order(), parameters, checks)
     });
@@ -571,7 +574,7 @@ fn a_third_model_is_data() {
     for c in &checks {
         assert!(c.agrees(), "{} {:?}", c.name, c.pairs);
     }
-    assert_eq!(checks.len(), 3);
+    assert_eq!(checks.len(), 4);
     assert_eq!(
         checks[1].pairs[0].0,
         "lean and steer rows = the Whipple bicycle's with G, K lumped into B, H"

@@ -127,8 +127,8 @@ fn program_in(
         ("delta", inputs.sin_delta, inputs.cos_delta),
         ("psi", inputs.sin_psi, inputs.cos_psi),
     ];
-    if let Some(r) = &inputs.rider {
-        angles.push(("phi_r", r.sin, r.cos));
+    for j in &inputs.jointed {
+        angles.push((j.joint.coordinate, j.sin, j.cos));
     }
     angles.push(("lambda", inputs.sin_lambda, inputs.cos_lambda));
     let angles = angles
@@ -137,13 +137,17 @@ fn program_in(
         .map(|(name, _, _)| name)
         .collect::<Vec<_>>();
     // The configuration's names, as the programs read its angles (and a
-    // rider's lean itself, which its spring reads).
-    let rider_angle = inputs.rider.as_ref().map(|r| r.angle);
+    // joint's angle itself, which its spring reads).
+    let joint_angle_read = |field: &str| {
+        inputs
+            .jointed
+            .iter()
+            .any(|j| j.joint.coordinate == field && reads(j.angle))
+    };
     let mut state: Vec<String> = configuration
         .iter()
         .map(|f| {
-            let read = angles.contains(&f.field)
-                || (f.field == "phi_r" && rider_angle.is_some_and(&reads));
+            let read = angles.contains(&f.field) || joint_angle_read(f.field);
             if read {
                 f.field.to_string()
             } else {
@@ -156,7 +160,7 @@ fn program_in(
             .names()
             .into_iter()
             .find(|(x, _, _)| *x == s)
-            .map_or("_".to_string(), |(_, n, _)| n.to_string())
+            .map_or("_".to_string(), |(_, n, _)| n)
     };
     for s in &inputs.speeds {
         state.push(if reads(*s) { names_of(*s) } else { "_".into() });

@@ -57,15 +57,13 @@ fn series(inputs: &Inputs) -> Series {
     .into_iter()
     .map(|x| (x, 1))
     .collect();
-    if let Some(r) = &inputs.rider {
-        let named = crate::model::symbols::named;
-        let c = r.joint.coordinate;
-        for x in [
-            r.angle,
-            inputs.speeds[3],
-            named(&format!("{c}_dd")),
-            inputs.torques[3],
-        ] {
+    let named = crate::model::symbols::named;
+    for j in &inputs.jointed {
+        let c = j.joint.coordinate;
+        for x in [j.angle, j.speed, named(&format!("{c}_dd"))]
+            .into_iter()
+            .chain(j.torque)
+        {
             weights.push((x, 1));
         }
     }
@@ -170,9 +168,9 @@ fn evaluate(program: &Program, inputs: &Inputs) -> Result<(Series, Vec<Atom>), S
     ] {
         values.insert(s, v);
     }
-    if let Some(r) = &inputs.rider {
-        values.insert(r.sin, var(r.angle));
-        values.insert(r.cos, Atom::num(1));
+    for j in &inputs.jointed {
+        values.insert(j.sin, var(j.angle));
+        values.insert(j.cos, Atom::num(1));
     }
     let mut ev = Evaluation {
         series: series(inputs),
@@ -245,25 +243,29 @@ pub fn linearize(nonlinear: &Nonlinear) -> Result<Linearized, String> {
     })
 }
 
-/// The leaning rider's nonlinear programs linearized the same way: its
-/// lean, steer and rider equations M u̇ − F (in the paper's terms, θ_B
-/// eliminated), and the forward equation's rest beyond m_θR θ̈_R − T_θR.
-pub fn linearize_rider(nonlinear: &Nonlinear) -> Result<(Vec<Atom>, Atom), String> {
+/// A model's nonlinear programs ([`super::derive_model`]) linearized the
+/// same way: its lean, steer and joints' equations M u̇ − F (in the paper's
+/// terms, θ_B eliminated), and the forward equation's rest beyond
+/// m_θR θ̈_R − T_θR.
+pub fn linearize_model(
+    nonlinear: &Nonlinear,
+    model: &'static crate::models::Model,
+) -> Result<(Vec<Atom>, Atom), String> {
     let m = symbols::symbols();
     let b = &m.bodies;
     let var = Atom::var;
-    let inputs = Inputs::with_rider()?;
-    let rider = inputs.rider.as_ref().ok_or("no rider")?;
+    let inputs = Inputs::with_model(model)?;
     let (pitch, _) = first_order_pitch(nonlinear, &inputs)?;
     let (series, state) = evaluate(&nonlinear.state, &inputs)?;
-    let n = 4;
+    let n = inputs.speeds.len();
     let named = crate::model::symbols::named;
-    let accelerations = [
-        m.phi[2],
-        m.delta[2],
-        m.theta_r[1],
-        named(&format!("{}_dd", rider.joint.coordinate)),
-    ];
+    let mut accelerations = vec![m.phi[2], m.delta[2], m.theta_r[1]];
+    accelerations.extend(
+        inputs
+            .jointed
+            .iter()
+            .map(|j| named(&format!("{}_dd", j.joint.coordinate))),
+    );
     let mut equations = Vec::new();
     for r in 0..n {
         let mut e = -&state[5 + n * n + r];

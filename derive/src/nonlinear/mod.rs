@@ -52,17 +52,32 @@ pub fn derive_rider() -> Result<Nonlinear, String> {
 
 /// The programs of `inputs`' model, their symbols in namespaces starting
 /// with `prefix`.
+/// The nonlinear equations of any model of [`crate::models`] (its bodies
+/// beyond the four on revolute joints of B or H), their symbols in
+/// namespaces starting with `prefix`. Call on the symbolica worker.
+pub fn derive_model(
+    model: &'static crate::models::Model,
+    prefix: &str,
+) -> Result<Nonlinear, String> {
+    derive_with(
+        &Inputs::with_model(model)?,
+        "the nonlinear equations (a model)",
+        prefix,
+    )
+}
+
 fn derive_with(inputs: &Inputs, phase: &'static str, prefix: &str) -> Result<Nonlinear, String> {
     let mut builder = Builder::default();
     let model = crate::tools::timing::phase(phase, || model::build(&mut builder, inputs))?;
     let definitions = builder.definitions();
-    // A rider's own parameters are the description's symbols, named
-    // as they are (lowercase).
+    // A model's own parameters are its description's symbols, named as
+    // they are (lowercase).
     let field = |s: symbolica::atom::Symbol| {
         parameter_field(s).or_else(|| {
-            inputs.rider.as_ref().and_then(|_| {
+            inputs.model.and_then(|model| {
                 let name = s.get_stripped_name();
-                crate::models::rider_lean::QUANTITIES
+                model
+                    .quantities
                     .iter()
                     .any(|q| q.symbol == name)
                     .then(|| name.to_lowercase())

@@ -72,18 +72,16 @@ pub struct Model {
 }
 
 /// The rates in the order of the partial velocities: the six of the
-/// Whipple bicycle, then a rider's lean.
-const RATES: [&str; 7] = [
-    "psi", "phi", "theta_b", "delta", "theta_r", "theta_f", "phi_r",
-];
-const RATES_LATEX: [&str; 7] = [
+/// Whipple bicycle, then each jointed body's joint angle
+/// ([`Inputs::rate_names`]).
+const RATES: [&str; 6] = ["psi", "phi", "theta_b", "delta", "theta_r", "theta_f"];
+const RATES_LATEX: [&str; 6] = [
     r"\psi",
     r"\phi",
     r"\theta_B",
     r"\delta",
     r"\theta_R",
     r"\theta_F",
-    r"\phi_r",
 ];
 /// Indices into [`RATES`].
 const PSI: usize = 0;
@@ -92,7 +90,6 @@ const THETA_B: usize = 2;
 const DELTA: usize = 3;
 const THETA_R: usize = 4;
 const THETA_F: usize = 5;
-const PHI_R: usize = 6;
 
 /// One vector per rate.
 type Partials = Vec<Vector>;
@@ -147,68 +144,103 @@ pub struct Inputs {
     pub cos_psi: Symbol,
     pub sin_lambda: Symbol,
     pub cos_lambda: Symbol,
-    /// φ̇, δ̇, θ̇_R (and a rider's φ̇_r).
+    /// φ̇, δ̇, θ̇_R, then each jointed body's joint rate.
     pub speeds: Vec<Symbol>,
-    /// T_φ, T_δ, T_θR (and a rider's T_r).
+    /// T_φ, T_δ, T_θR, then the joints' torques (of those that have one).
     pub torques: Vec<Symbol>,
-    /// The rider's upper body on its lean hinge, if the model has one.
-    pub rider: Option<Rider>,
+    /// The bodies beyond the four, each on a revolute joint of B or H, in
+    /// the order of the model's joints.
+    pub jointed: Vec<Jointed>,
+    /// The model's description, for one with bodies beyond the four.
+    pub model: Option<&'static crate::models::Model>,
 }
 
-/// A rider's upper body G on a hinge of the rear frame along its x axis
-/// (the leaning rider): the inputs it adds and its description.
-pub struct Rider {
-    /// φ_r, sin φ_r, cos φ_r.
+/// A body beyond the four on a revolute joint of the rear frame B or the
+/// front frame H (the leaning rider's upper body G): the inputs it adds
+/// and its description.
+pub struct Jointed {
+    /// The joint's angle q, sin q, cos q, and its rate.
     pub angle: Symbol,
     pub sin: Symbol,
     pub cos: Symbol,
+    pub speed: Symbol,
+    /// The joint's torque, if it has one.
+    pub torque: Option<Symbol>,
     pub body: &'static crate::models::Body,
     pub joint: &'static crate::models::Joint,
+    /// The parent's index in R, B, H, F (1 or 2).
+    pub parent: usize,
+}
+
+impl Jointed {
+    /// The joint's point's name in the program (`j` for (x_J, z_J)).
+    fn point_name(&self) -> String {
+        let x = self.joint.through[0];
+        match x.strip_prefix("x_") {
+            Some(rest) if !rest.is_empty() => rest.to_lowercase(),
+            _ => format!("j{}", self.body.letter.to_lowercase()),
+        }
+    }
 }
 
 impl Inputs {
     /// The rates the partial velocities are taken with respect to.
     fn rates(&self) -> usize {
-        if self.rider.is_some() { 7 } else { 6 }
+        6 + self.jointed.len()
+    }
+
+    /// Each rate's name in the program and in LaTeX.
+    fn rate_names(&self) -> Vec<(String, String)> {
+        let mut out: Vec<(String, String)> = RATES
+            .iter()
+            .zip(RATES_LATEX)
+            .map(|(n, l)| (n.to_string(), l.to_string()))
+            .collect();
+        for j in &self.jointed {
+            let c = j.joint.coordinate;
+            out.push((c.to_string(), crate::emit::appendix::coordinate_latex(c)));
+        }
+        out
     }
 
     /// The independent speeds among the rates.
     fn independent(&self) -> Vec<usize> {
         let mut out = vec![PHI, DELTA, THETA_R];
-        if self.rider.is_some() {
-            out.push(PHI_R);
-        }
+        out.extend((0..self.jointed.len()).map(|e| 6 + e));
         out
     }
 
-    /// The leaning rider's inputs: the Whipple bicycle's, and the rider's
-    /// lean φ_r (its sine, cosine and rate), torque T_r, and G with its
-    /// joint from the description ([`crate::models::rider_lean`]).
-    pub fn with_rider() -> Result<Inputs, String> {
+    /// The inputs of `model`: the Whipple bicycle's, and each body beyond
+    /// the four with its joint's angle (its sine, cosine and rate) and
+    /// torque, from the description.
+    pub fn with_model(model: &'static crate::models::Model) -> Result<Inputs, String> {
         let mut inputs = Inputs::new();
-        let model = &crate::models::rider_lean::MODEL;
+        inputs.model = Some(model);
         let chassis = model.chassis()?;
-        let extra = chassis
-            .extra()
-            .next()
-            .ok_or("the leaning rider has no upper body")?;
         let named = crate::model::symbols::named;
-        let c = extra.joint.coordinate;
-        inputs.speeds.push(named(&format!("{c}_d")));
-        inputs.torques.push(named(
-            extra
-                .joint
-                .torque
-                .ok_or("the rider's joint has no torque")?,
-        ));
-        inputs.rider = Some(Rider {
-            angle: named(c),
-            sin: named(&format!("sin_{c}")),
-            cos: named(&format!("cos_{c}")),
-            body: extra.body,
-            joint: extra.joint,
-        });
+        for extra in chassis.extra() {
+            let c = extra.joint.coordinate;
+            let speed = named(&format!("{c}_d"));
+            let torque = extra.joint.torque.map(named);
+            inputs.speeds.push(speed);
+            inputs.torques.extend(torque);
+            inputs.jointed.push(Jointed {
+                angle: named(c),
+                sin: named(&format!("sin_{c}")),
+                cos: named(&format!("cos_{c}")),
+                speed,
+                torque,
+                body: extra.body,
+                joint: extra.joint,
+                parent: extra.parent,
+            });
+        }
         Ok(inputs)
+    }
+
+    /// The leaning rider's inputs ([`crate::models::rider_lean`]).
+    pub fn with_rider() -> Result<Inputs, String> {
+        Inputs::with_model(&crate::models::rider_lean::MODEL)
     }
 }
 
@@ -230,13 +262,14 @@ impl Inputs {
             cos_lambda: b.cos_lambda,
             speeds: vec![m.phi[1], m.delta[1], m.theta_r[0]],
             torques: vec![m.t_phi, m.t_delta, b.t_theta_r],
-            rider: None,
+            jointed: Vec::new(),
+            model: None,
         }
     }
 
     /// Each input symbol with its name in the generated code and in LaTeX.
-    pub fn names(&self) -> Vec<(Symbol, &'static str, &'static str)> {
-        let mut out = vec![
+    pub fn names(&self) -> Vec<(Symbol, String, String)> {
+        let base = [
             (self.sin_phi, "sin_phi", r"\sin\phi"),
             (self.cos_phi, "cos_phi", r"\cos\phi"),
             (self.sin_theta_b, "sin_theta_b", r"\sin\theta_B"),
@@ -254,14 +287,21 @@ impl Inputs {
             (self.torques[1], "t_delta", r"T_\delta"),
             (self.torques[2], "t_theta_r", r"T_{\theta_R}"),
         ];
-        if let Some(r) = &self.rider {
-            out.extend([
-                (r.angle, "phi_r", r"\phi_r"),
-                (r.sin, "sin_phi_r", r"\sin\phi_r"),
-                (r.cos, "cos_phi_r", r"\cos\phi_r"),
-                (self.speeds[3], "phi_r_d", r"\dot\phi_r"),
-                (self.torques[3], "t_r", r"T_r"),
-            ]);
+        let mut out: Vec<(Symbol, String, String)> = base
+            .into_iter()
+            .map(|(s, n, l)| (s, n.to_string(), l.to_string()))
+            .collect();
+        for j in &self.jointed {
+            let c = j.joint.coordinate;
+            let l = crate::emit::appendix::coordinate_latex(c);
+            out.push((j.angle, c.to_string(), l.clone()));
+            out.push((j.sin, format!("sin_{c}"), format!(r"\sin{l}")));
+            out.push((j.cos, format!("cos_{c}"), format!(r"\cos{l}")));
+            out.push((j.speed, format!("{c}_d"), format!(r"\dot{{{l}}}")));
+            if let Some(t) = j.torque {
+                let name = t.get_stripped_name();
+                out.push((t, name.to_lowercase(), name.to_string()));
+            }
         }
         out
     }
@@ -353,8 +393,9 @@ struct Orientations {
     steer_axis: Vector,
     rear_axle: Vector,
     front_axle: Vector,
-    /// A rider's upper body, R_G = R_B R_x(φ_r), and its hinge, B's x axis.
-    rider: Option<(Matrix, Vector)>,
+    /// Each jointed body's orientation (its parent's turned about the
+    /// joint's axis by the joint's angle) and the joint's axis.
+    jointed: Vec<(Matrix, Vector)>,
 }
 
 /// The points the bodies are placed by, relative to P.
@@ -364,8 +405,8 @@ struct Positions {
     frame_centre: Vector,
     fork_centre: Vector,
     front_centre: Vector,
-    /// A rider's hinge point J and G's mass centre.
-    rider: Option<(Vector, Vector)>,
+    /// Each jointed body's joint point and mass centre.
+    jointed: Vec<(Vector, Vector)>,
 }
 
 /// The front contact point and the holonomic constraint z_Q = 0.
@@ -383,8 +424,10 @@ struct Contact {
 /// The dependent rates θ̇_B, ψ̇, θ̇_F: each one's coefficient per
 /// independent speed, and the rate itself.
 struct Dependent {
-    /// The independent speeds' indices among the rates.
+    /// The independent speeds' indices among the rates, and every rate's
+    /// names.
     independent: Vec<usize>,
+    names: Vec<(String, String)>,
     pitch: Vec<Atom>,
     yaw: Vec<Atom>,
     spin: Vec<Atom>,
@@ -417,18 +460,35 @@ fn orientations(b: &mut Builder, inputs: &Inputs) -> Orientations {
     let steer_axis = b.vector("lam", r"\hat\lambda", vec::apply(&rear, &axis_b));
     let rear_axle = v(Atom::num(0), cp, sp);
     let front_axle = vec::column(&front, 1);
-    let rider = inputs.rider.as_ref().map(|r| {
-        let (sr, cr) = (var(r.sin), var(r.cos));
-        let upper = b.matrix("rg", "R^G", vec::mul(&rear, &rot_x(&sr, &cr)));
-        (upper, vec::column(&rear, 0))
-    });
+    let jointed = inputs
+        .jointed
+        .iter()
+        .map(|j| {
+            let (s, c) = (var(j.sin), var(j.cos));
+            let parent = if j.parent == 1 { &rear } else { &front };
+            use crate::models::Axis;
+            let (turn, axis) = match j.joint.axis {
+                Axis::X => (rot_x(&s, &c), vec::column(parent, 0)),
+                Axis::Y => (rot_y(&s, &c), vec::column(parent, 1)),
+                Axis::Z => (rot_axis(&vec::unit(2), &s, &c), vec::column(parent, 2)),
+                Axis::Steer => (rot_axis(&axis_b, &s, &c), vec::apply(parent, &axis_b)),
+            };
+            let letter = j.body.letter;
+            let turned = b.matrix(
+                &format!("r{}", letter.to_lowercase()),
+                &format!("R^{letter}"),
+                vec::mul(parent, &turn),
+            );
+            (turned, axis)
+        })
+        .collect();
     Orientations {
         rear,
         front,
         steer_axis,
         rear_axle,
         front_axle,
-        rider,
+        jointed,
     }
 }
 
@@ -454,24 +514,29 @@ fn positions(b: &mut Builder, inputs: &Inputs, o: &Orientations) -> Result<Posit
     };
     let fork_centre = in_front(b, "h", "H", &BODIES[2].centre()?);
     let front_centre = in_front(b, "f", "F", &BODIES[3].centre()?);
-    let rider = match (&inputs.rider, &o.rider) {
-        (Some(r), Some((upper, _))) => {
-            let q = crate::models::quantity;
-            let hinge_ref = v(q(r.joint.through[0])?, Atom::num(0), q(r.joint.through[1])?);
-            let hinge = in_rear(b, "j", "J", &hinge_ref);
-            let turned = vec::apply(upper, &vec::sub(&r.body.centre()?, &hinge_ref));
-            let centre = b.vector("g", "G", vec::add(&hinge, &turned));
-            Some((hinge, centre))
-        }
-        _ => None,
-    };
+    let mut jointed = Vec::new();
+    for (j, (turned_frame, _)) in inputs.jointed.iter().zip(&o.jointed) {
+        let q = crate::models::quantity;
+        let hinge_ref = v(q(j.joint.through[0])?, Atom::num(0), q(j.joint.through[1])?);
+        let point = j.point_name();
+        let latex = point.to_uppercase();
+        let hinge = if j.parent == 1 {
+            in_rear(b, &point, &latex, &hinge_ref)
+        } else {
+            in_front(b, &point, &latex, &hinge_ref)
+        };
+        let turned = vec::apply(turned_frame, &vec::sub(&j.body.centre()?, &hinge_ref));
+        let letter = j.body.letter;
+        let centre = b.vector(&letter.to_lowercase(), letter, vec::add(&hinge, &turned));
+        jointed.push((hinge, centre));
+    }
     Ok(Positions {
         rear_centre,
         steer_point,
         frame_centre,
         fork_centre,
         front_centre,
-        rider,
+        jointed,
     })
 }
 
@@ -523,9 +588,9 @@ fn front_contact(
     })
 }
 
-/// The partial angular velocities of R, B, H, F (and a rider's G) with
-/// respect to the rates.
-fn angular_partials(o: &Orientations, rates: usize) -> Vec<Partials> {
+/// The partial angular velocities of R, B, H, F and the jointed bodies
+/// with respect to the rates.
+fn angular_partials(o: &Orientations, jointed: &[Jointed], rates: usize) -> Vec<Partials> {
     let mut w_b = zeros(rates);
     w_b[PSI] = vec::unit(2);
     w_b[PHI] = vec::unit(0);
@@ -536,11 +601,11 @@ fn angular_partials(o: &Orientations, rates: usize) -> Vec<Partials> {
     w_h[DELTA] = o.steer_axis.clone();
     let mut w_f = w_h.clone();
     w_f[THETA_F] = o.front_axle.clone();
-    let mut out = vec![w_r, w_b.clone(), w_h, w_f];
-    if let Some((_, hinge_axis)) = &o.rider {
-        let mut w_g = w_b;
-        w_g[PHI_R] = hinge_axis.clone();
-        out.push(w_g);
+    let mut out = vec![w_r, w_b, w_h, w_f];
+    for (e, ((_, axis), j)) in o.jointed.iter().zip(jointed).enumerate() {
+        let mut w = out[j.parent].clone();
+        w[6 + e] = axis.clone();
+        out.push(w);
     }
     out
 }
@@ -550,6 +615,7 @@ fn angular_partials(o: &Orientations, rates: usize) -> Vec<Partials> {
 /// velocities `omega`: v_Y = v_X + ω × (Y − X).
 fn partials(
     b: &mut Builder,
+    rates: &[(String, String)],
     name: &str,
     from: &Partials,
     omega: &Partials,
@@ -559,8 +625,8 @@ fn partials(
     for k in 0..from.len() {
         let moved = vec::add(&from[k], &vec::cross(&omega[k], lever));
         out[k] = b.vector(
-            &format!("v{name}_{}", RATES[k]),
-            &format!(r"v^{{{name}}}_{{{} #}}", RATES_LATEX[k]),
+            &format!("v{name}_{}", rates[k].0),
+            &format!(r"v^{{{name}}}_{{{} #}}", rates[k].1),
             moved,
         );
     }
@@ -578,6 +644,7 @@ fn dependent_rates(
 ) -> Dependent {
     let inv_slope = slopes[1].pow(Atom::num(-1));
     let independent = inputs.independent();
+    let names = inputs.rate_names();
     let mut pitch = Vec::new();
     for &k in &independent {
         let slope = match k {
@@ -586,8 +653,8 @@ fn dependent_rates(
             _ => Atom::num(0),
         };
         pitch.push(b.named(
-            &format!("pitch_{}", RATES[k]),
-            &format!(r"\Theta_{{{}}}", RATES_LATEX[k]),
+            &format!("pitch_{}", names[k].0),
+            &format!(r"\Theta_{{{}}}", names[k].1),
             slope,
         ));
     }
@@ -601,19 +668,19 @@ fn dependent_rates(
     for (r, &k) in independent.iter().enumerate() {
         let known = vec::add(&v_q[k], &vec::scale(&pitch[r], &v_q[THETA_B]));
         let known = b.vector(
-            &format!("vq_known_{}", RATES[k]),
-            &format!(r"\bar v^Q_{{{} #}}", RATES_LATEX[k]),
+            &format!("vq_known_{}", names[k].0),
+            &format!(r"\bar v^Q_{{{} #}}", names[k].1),
             known,
         );
         let (a, f) = (&v_q[PSI], &v_q[THETA_F]);
         yaw.push(b.named(
-            &format!("yaw_{}", RATES[k]),
-            &format!(r"\Psi_{{{}}}", RATES_LATEX[k]),
+            &format!("yaw_{}", names[k].0),
+            &format!(r"\Psi_{{{}}}", names[k].1),
             (-(&known[0] * &f[1]) + &known[1] * &f[0]) * &inv_det,
         ));
         spin.push(b.named(
-            &format!("spin_{}", RATES[k]),
-            &format!(r"\Phi_{{{}}}", RATES_LATEX[k]),
+            &format!("spin_{}", names[k].0),
+            &format!(r"\Phi_{{{}}}", names[k].1),
             (-(&a[0] * &known[1]) + &a[1] * &known[0]) * &inv_det,
         ));
     }
@@ -630,6 +697,7 @@ fn dependent_rates(
     let spin_rate = rate("theta_f_d", r"\dot\theta_F", &spin);
     Dependent {
         independent,
+        names,
         pitch,
         yaw,
         spin,
@@ -655,8 +723,8 @@ impl Dependent {
                     x = vec::add(&x, &vec::scale(&coefficients[r], &all[dep]));
                 }
                 b.vector(
-                    &format!("{name}_{}", RATES[k]),
-                    &format!(r"{latex}_{{{} #}}", RATES_LATEX[k]),
+                    &format!("{name}_{}", self.names[k].0),
+                    &format!(r"{latex}_{{{} #}}", self.names[k].1),
                     x,
                 )
             })
@@ -710,13 +778,17 @@ fn bodies(
             centre: centres[k].clone(),
         });
     }
-    if let (Some(r), Some((upper, _)), Some((_, centre))) = (&inputs.rider, &o.rider, &p.rider) {
-        let body = r.body;
+    for ((j, (frame, _)), (_, centre)) in inputs.jointed.iter().zip(&o.jointed).zip(&p.jointed) {
+        let body = j.body;
+        let (name, latex) = (
+            format!("i_{}", body.letter.to_lowercase()),
+            format!("I^{}", body.letter),
+        );
         bodies.push(Body {
             name: body.letter,
             latex: body.letter,
             mass: body.mass()?,
-            inertia: frame_in_a(b, "i_g", "I^G", &body.inertia()?, upper),
+            inertia: frame_in_a(b, &name, &latex, &body.inertia()?, frame),
             centre: centre.clone(),
         });
     }
@@ -820,10 +892,10 @@ fn kinetics(
         (inputs.sin_delta, &cd * &u[1]),
         (inputs.cos_delta, -(&sd * &u[1])),
     ];
-    if let Some(r) = &inputs.rider {
-        let (sr, cr) = (var(r.sin), var(r.cos));
-        time_seeds.push((r.sin, &cr * &u[3]));
-        time_seeds.push((r.cos, -(&sr * &u[3])));
+    for (e, j) in inputs.jointed.iter().enumerate() {
+        let (sj, cj) = (var(j.sin), var(j.cos));
+        time_seeds.push((j.sin, &cj * &u[3 + e]));
+        time_seeds.push((j.cos, -(&sj * &u[3 + e])));
     }
     let yaw_vector = v(Atom::num(0), Atom::num(0), dependent.yaw_rate.clone());
     let mut flat: Vec<Atom> = Vec::new();
@@ -869,8 +941,8 @@ fn kinetics(
         );
         let mut i_w = Vec::new();
         for (r, &k) in dependent.independent.iter().enumerate() {
-            let name = format!("iW{}_{}", body.name, RATES[k]);
-            let latex = format!("W^{}_{{{}}}", body.latex, RATES_LATEX[k]);
+            let name = format!("iW{}_{}", body.name, dependent.names[k].0);
+            let latex = format!("W^{}_{{{}}}", body.latex, dependent.names[k].1);
             i_w.push(body.inertia_times(b, &name, &latex, &m.w_ind[i][r]));
         }
         for r in 0..n {
@@ -886,18 +958,21 @@ fn kinetics(
             + vec::dot(&m.omega[i], &i_omega) / Atom::num(2)
             - &body.mass * &g * &body.centre[2];
     }
-    for (r, t) in inputs.torques.iter().enumerate() {
+    for (r, t) in inputs.torques.iter().take(3).enumerate() {
         forcing[r] += var(*t);
     }
-    // The rider's joint: its spring and damper act between B and G, whose
-    // relative angular velocity is φ̇_r along the hinge; the spring's
-    // energy is k_r φ_r² / 2.
-    if let Some(r) = &inputs.rider {
+    // Each joint's torque, spring and damper act between the parent and
+    // the child, whose relative angular velocity is the joint's rate along
+    // its axis; the spring's energy is k q² / 2.
+    for (e, j) in inputs.jointed.iter().enumerate() {
         let q = crate::models::quantity;
         let optional = |name: Option<&str>| name.map_or(Ok(Atom::num(0)), q);
-        let (k, c) = (optional(r.joint.stiffness)?, optional(r.joint.damping)?);
-        forcing[3] -= &k * var(r.angle) + &c * &u[3];
-        energy += &k * var(r.angle).pow(Atom::num(2)) / Atom::num(2);
+        let (k, c) = (optional(j.joint.stiffness)?, optional(j.joint.damping)?);
+        if let Some(t) = j.torque {
+            forcing[3 + e] += var(t);
+        }
+        forcing[3 + e] -= &k * var(j.angle) + &c * &u[3 + e];
+        energy += &k * var(j.angle).pow(Atom::num(2)) / Atom::num(2);
     }
     Ok(Kinetics {
         mass,
@@ -957,12 +1032,14 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
     let p = positions(b, inputs, &o)?;
     let contact = front_contact(b, inputs, &o, &p.front_centre)?;
     let rates = inputs.rates();
-    let angular = angular_partials(&o, rates);
+    let angular = angular_partials(&o, &inputs.jointed, rates);
+    let names = inputs.rate_names();
     let (w_r, w_b, w_h) = (&angular[0], &angular[1], &angular[2]);
     let at_p = zeros(rates);
-    let v_rc = partials(b, "R", &at_p, w_r, &p.rear_centre);
+    let v_rc = partials(b, &names, "R", &at_p, w_r, &p.rear_centre);
     let v_bc = partials(
         b,
+        &names,
         "B",
         &v_rc,
         w_b,
@@ -970,39 +1047,55 @@ pub fn build(b: &mut Builder, inputs: &Inputs) -> Result<Model, String> {
     );
     let v_s = partials(
         b,
+        &names,
         "S",
         &v_rc,
         w_b,
         &vec::sub(&p.steer_point, &p.rear_centre),
     );
-    let v_hc = partials(b, "H", &v_s, w_h, &vec::sub(&p.fork_centre, &p.steer_point));
+    let v_hc = partials(
+        b,
+        &names,
+        "H",
+        &v_s,
+        w_h,
+        &vec::sub(&p.fork_centre, &p.steer_point),
+    );
     let v_fc = partials(
         b,
+        &names,
         "F",
         &v_s,
         w_h,
         &vec::sub(&p.front_centre, &p.steer_point),
     );
-    let v_q = partials(b, "Q", &v_fc, &angular[3], &contact.to_contact);
+    let v_q = partials(b, &names, "Q", &v_fc, &angular[3], &contact.to_contact);
     let dependent = dependent_rates(b, inputs, &contact.gradient, &v_q);
-    // A rider's G: from the rear wheel's centre to the hinge J on B, then
-    // to G's centre on G.
-    let v_gc = match &p.rider {
-        Some((hinge, centre)) => {
-            let v_j = partials(b, "J", &v_rc, w_b, &vec::sub(hinge, &p.rear_centre));
-            Some(partials(
-                b,
-                "G",
-                &v_j,
-                &angular[4],
-                &vec::sub(centre, hinge),
-            ))
-        }
-        None => None,
-    };
+    // Each jointed body: from a point of its parent (the rear wheel's
+    // centre on B, the steer axis's point on H) to the joint's point, then
+    // to its mass centre on it.
+    let mut v_jointed = Vec::new();
+    for (e, (j, (hinge, centre))) in inputs.jointed.iter().zip(&p.jointed).enumerate() {
+        let (from, origin, w) = if j.parent == 1 {
+            (&v_rc, &p.rear_centre, w_b)
+        } else {
+            (&v_s, &p.steer_point, w_h)
+        };
+        let point = j.point_name().to_uppercase();
+        let v_j = partials(b, &names, &point, from, w, &vec::sub(hinge, origin));
+        let letter = j.body.letter;
+        v_jointed.push(partials(
+            b,
+            &names,
+            letter,
+            &v_j,
+            &angular[4 + e],
+            &vec::sub(centre, hinge),
+        ));
+    }
     let bodies = bodies(b, inputs, &o, &p)?;
     let mut linear = vec![&v_rc, &v_bc, &v_hc, &v_fc];
-    linear.extend(v_gc.as_ref());
+    linear.extend(v_jointed.iter());
     let m = motion(b, inputs, &bodies, &dependent, &linear, &angular);
     let (v_p, x_p_d, y_p_d) = rear_contact(b, inputs, &m.velocity[0], &dependent.yaw_rate)?;
     let vq_independent = dependent.independent(b, "viQ", "V^Q", &v_q);

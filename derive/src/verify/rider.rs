@@ -213,8 +213,9 @@ fn displayed(
 /// − f, and the forward equation m_θR θ̈_R = T_θR alone.
 pub fn nonlinear_check(model: &LinearEquations) -> Result<Check, String> {
     let identity = Identity::new(&[])?;
-    let nonlinear = crate::nonlinear::derive_rider()?;
-    let (rows, forward_rest) = crate::nonlinear::linearize::linearize_rider(&nonlinear)?;
+    let nonlinear = crate::nonlinear::derive_model(model.model, "check")?;
+    let (rows, forward_rest) =
+        crate::nonlinear::linearize::linearize_model(&nonlinear, model.model)?;
     let m = crate::model::symbols::symbols();
     let (v, g) = (Atom::var(m.v), Atom::var(m.g));
     let n = model.order();
@@ -235,7 +236,7 @@ pub fn nonlinear_check(model: &LinearEquations) -> Result<Check, String> {
         name: format!("{name}: nonlinear"),
         pairs: vec![
             (
-                "nonlinear, linearized = the linear closed forms (lean, steer and rider rows)"
+                "nonlinear, linearized = the linear closed forms (lean, steer and joints' rows)"
                     .into(),
                 same,
             ),
