@@ -125,7 +125,7 @@ fn check_lists_stale_files_and_exits_1_without_writing() {
     // Regenerating repairs exactly those two.
     let o = derive(&["--out-dir", d]);
     assert!(
-        text(&o).contains("2 of 11 generated files changed"),
+        text(&o).contains("2 of 12 generated files changed"),
         "{}",
         text(&o)
     );

@@ -20,7 +20,7 @@ use super::dialects::LatexLocal;
 use super::presentation::{self, Signed};
 use crate::bodies::linear::{LinearEquations, MATRICES};
 use crate::model::symbols::named;
-use crate::models::quantity;
+use crate::models::{coordinate_latex, quantity};
 
 /// A quantity the appendix defines: its symbol, LaTeX name and value
 /// (over the parameters and earlier definitions).
@@ -74,21 +74,6 @@ impl Forms {
                 .with(d.value.to_pattern());
         }
         out
-    }
-}
-
-/// The LaTeX of a coordinate: `phi_r` → `\phi_r`.
-pub fn coordinate_latex(name: &str) -> String {
-    let (base, rest) = name.split_once('_').unwrap_or((name, ""));
-    let greek = ["phi", "delta", "theta", "psi", "alpha", "beta", "gamma"];
-    let base = if greek.contains(&base) {
-        format!(r"\{base}")
-    } else {
-        base.to_string()
-    };
-    match rest {
-        "" => base,
-        r => format!("{base}_{{{r}}}"),
     }
 }
 

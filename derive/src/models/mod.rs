@@ -323,3 +323,18 @@ impl Body {
         out
     }
 }
+
+/// The LaTeX of a coordinate: `phi_r` → `\phi_r`.
+pub fn coordinate_latex(name: &str) -> String {
+    let (base, rest) = name.split_once('_').unwrap_or((name, ""));
+    let greek = ["phi", "delta", "theta", "psi", "alpha", "beta", "gamma"];
+    let base = if greek.contains(&base) {
+        format!(r"\{base}")
+    } else {
+        base.to_string()
+    };
+    match rest {
+        "" => base,
+        r => format!("{base}_{{{r}}}"),
+    }
+}

@@ -198,7 +198,7 @@ impl Inputs {
             .collect();
         for j in &self.jointed {
             let c = j.joint.coordinate;
-            out.push((c.to_string(), crate::emit::appendix::coordinate_latex(c)));
+            out.push((c.to_string(), crate::models::coordinate_latex(c)));
         }
         out
     }
@@ -293,7 +293,7 @@ impl Inputs {
             .collect();
         for j in &self.jointed {
             let c = j.joint.coordinate;
-            let l = crate::emit::appendix::coordinate_latex(c);
+            let l = crate::models::coordinate_latex(c);
             out.push((j.angle, c.to_string(), l.clone()));
             out.push((j.sin, format!("sin_{c}"), format!(r"\sin{l}")));
             out.push((j.cos, format!("cos_{c}"), format!(r"\cos{l}")));
