@@ -1,7 +1,7 @@
 //! The roots of a real polynomial of degree ≤ 8, for the characteristic
 //! polynomials of the linear models (degree 2n, n ≤ 4), without allocation:
 //!
-//! * degree 4: the quartic's closed form ([`crate::quartic`]);
+//! * degree 4: the quartic's closed form (the crate's `quartic`);
 //! * degree 6: a real quadratic factor by Bairstow's method (Newton's on
 //!   the remainder of the division by x² + u x + v, from u = v = 0 on the
 //!   polynomial scaled to roots of size 1), its two roots and the quartic
