@@ -678,36 +678,27 @@ impl Bicycle {
         let run = py
             .detach(|| bike.simulate(s, t, duration, &options))
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let n = run.samples.len();
-        let d = PyDict::new(py);
-        let column = |f: &dyn Fn(&whipple::nonlinear::Sample) -> f64| -> Vec<f64> {
-            run.samples.iter().map(f).collect()
-        };
-        d.set_item("t", Array1::from(column(&|s| s.t)).into_pyarray(py))?;
-        d.set_item(
-            "state",
-            Array2::from_shape_fn((n, 11), |(i, j)| run.samples[i].state.to_array()[j])
-                .into_pyarray(py),
-        )?;
-        d.set_item("v", Array1::from(column(&|s| s.speed)).into_pyarray(py))?;
-        d.set_item(
-            "energy",
-            Array1::from(column(&|s| s.energy)).into_pyarray(py),
-        )?;
-        d.set_item(
-            "residual",
-            Array1::from(column(&|s| s.residual)).into_pyarray(py),
-        )?;
-        let (ending, at) = match run.ending {
-            Ending::Fell { t, .. } => ("fell", Some(t)),
-            Ending::Singular { t } => ("singular", Some(t)),
-            _ => ("completed", None),
-        };
-        d.set_item("ending", ending)?;
-        d.set_item("ended_at", at)?;
-        d.set_item("energy_drift", run.energy_drift)?;
-        d.set_item("max_residual", run.max_residual)?;
-        Ok(d)
+        let samples: Vec<_> = run
+            .samples
+            .iter()
+            .map(|x| {
+                (
+                    x.t,
+                    x.state.to_array().to_vec(),
+                    x.speed,
+                    x.energy,
+                    x.residual,
+                )
+            })
+            .collect();
+        simulation_dict(
+            py,
+            &samples,
+            11,
+            run.ending,
+            run.energy_drift,
+            run.max_residual,
+        )
     }
 
     fn __repr__(&self) -> String {
@@ -854,6 +845,40 @@ fn square(name: &str, value: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<DM
         )));
     }
     Ok(m)
+}
+
+/// A simulation as `Bicycle.simulate` returns it: `t`, `state` (n, width),
+/// `v`, `energy`, `residual` arrays and the ending, from each sample's
+/// (t, state, speed, energy, residual).
+fn simulation_dict<'py>(
+    py: Python<'py>,
+    samples: &[(f64, Vec<f64>, f64, f64, f64)],
+    width: usize,
+    ending: Ending,
+    energy_drift: f64,
+    max_residual: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let column =
+        |k: usize| -> Vec<f64> { samples.iter().map(|s| [s.0, s.2, s.3, s.4][k]).collect() };
+    d.set_item("t", Array1::from(column(0)).into_pyarray(py))?;
+    d.set_item(
+        "state",
+        Array2::from_shape_fn((samples.len(), width), |(i, j)| samples[i].1[j]).into_pyarray(py),
+    )?;
+    d.set_item("v", Array1::from(column(1)).into_pyarray(py))?;
+    d.set_item("energy", Array1::from(column(2)).into_pyarray(py))?;
+    d.set_item("residual", Array1::from(column(3)).into_pyarray(py))?;
+    let (name, at) = match ending {
+        Ending::Fell { t, .. } => ("fell", Some(t)),
+        Ending::Singular { t } => ("singular", Some(t)),
+        _ => ("completed", None),
+    };
+    d.set_item("ending", name)?;
+    d.set_item("ended_at", at)?;
+    d.set_item("energy_drift", energy_drift)?;
+    d.set_item("max_residual", max_residual)?;
+    Ok(d)
 }
 
 /// A leaning rider's nonlinear state from 13 floats in the order of
@@ -1084,36 +1109,27 @@ impl RiderLean {
                 whipple::nonlinear::simulate_rider_lean(rider, s, t, duration, &options, &())
             })
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let n = run.samples.len();
-        let d = PyDict::new(py);
-        let column = |f: &dyn Fn(&whipple::nonlinear::RiderSample) -> f64| -> Vec<f64> {
-            run.samples.iter().map(f).collect()
-        };
-        d.set_item("t", Array1::from(column(&|s| s.t)).into_pyarray(py))?;
-        d.set_item(
-            "state",
-            Array2::from_shape_fn((n, 13), |(i, j)| run.samples[i].state.to_array()[j])
-                .into_pyarray(py),
-        )?;
-        d.set_item("v", Array1::from(column(&|s| s.speed)).into_pyarray(py))?;
-        d.set_item(
-            "energy",
-            Array1::from(column(&|s| s.energy)).into_pyarray(py),
-        )?;
-        d.set_item(
-            "residual",
-            Array1::from(column(&|s| s.residual)).into_pyarray(py),
-        )?;
-        let (ending, at) = match run.ending {
-            Ending::Fell { t, .. } => ("fell", Some(t)),
-            Ending::Singular { t } => ("singular", Some(t)),
-            _ => ("completed", None),
-        };
-        d.set_item("ending", ending)?;
-        d.set_item("ended_at", at)?;
-        d.set_item("energy_drift", run.energy_drift)?;
-        d.set_item("max_residual", run.max_residual)?;
-        Ok(d)
+        let samples: Vec<_> = run
+            .samples
+            .iter()
+            .map(|x| {
+                (
+                    x.t,
+                    x.state.to_array().to_vec(),
+                    x.speed,
+                    x.energy,
+                    x.residual,
+                )
+            })
+            .collect();
+        simulation_dict(
+            py,
+            &samples,
+            13,
+            run.ending,
+            run.energy_drift,
+            run.max_residual,
+        )
     }
 
     fn __repr__(&self) -> String {
@@ -1221,28 +1237,9 @@ impl LinearModel {
             .ok()
             .and_then(|k| k.extract::<String>().ok());
         if kind.as_deref() == Some("MooreRiderLean2012") {
-            let values = set.getattr("parameters")?;
-            let values = values.cast::<PyDict>().map_err(|_| {
-                PyValueError::new_err(
-                    "the MooreRiderLean2012 parameter set's `parameters` is not a dict",
-                )
-            })?;
-            let mut out = Vec::new();
-            for (key, value) in values.iter() {
-                let name: String = key.extract().map_err(|_| {
-                    PyValueError::new_err(format!("{key}: a parameter's name must be a string"))
-                })?;
-                let number: f64 = value.extract().map_err(|_| {
-                    PyValueError::new_err(format!("{name}: expected a number, not {value}"))
-                })?;
-                out.push((name, number));
-            }
-            let borrowed: Vec<(&str, f64, Option<f64>)> =
-                out.iter().map(|(n, v)| (n.as_str(), *v, None)).collect();
-            let file = whipple::files::rider_lean_from_values(&borrowed, validation(validate))
-                .map_err(parameter_error)?;
+            let rider = RiderLean::from_bicycleparameters(&set, validate)?;
             return Ok(LinearModel {
-                inner: whipple::LinearModel::from(&file.model),
+                inner: rider.linear(),
             });
         }
         // A set with feedback gains gives its closed loop.
