@@ -729,6 +729,36 @@ impl<'a> Errors<'a> {
         e
     }
 
+    /// The benchmark rules on `parameters` converted from another
+    /// parameterization: an error or warning names the benchmark
+    /// parameter and the file, and says where the parameters came from
+    /// (`rule_origin` after an error's rule, `warning_origin` after a
+    /// warning's message).
+    fn converted(
+        &self,
+        parameters: &Parameters,
+        rule_origin: &str,
+        warning_origin: &str,
+    ) -> Result<Vec<ParameterWarning>, ParameterError> {
+        let warnings = check(
+            parameters,
+            |i| (Parameters::BICYCLE_PARAMETERS_NAMES[i], None),
+            self.validation,
+        )
+        .map_err(|mut e| {
+            e.rule += rule_origin;
+            self.placed(e)
+        })?;
+        Ok(warnings
+            .into_iter()
+            .map(|mut w| {
+                w.file = self.file.map(Path::to_path_buf);
+                w.message += warning_origin;
+                w
+            })
+            .collect())
+    }
+
     /// An error about the whole file.
     fn whole(&self, kind: ErrorKind, rule: &str) -> ParameterError {
         ParameterError {

@@ -4,7 +4,7 @@
 //! ([`Principal::to_benchmark`]), their uncertainties carried through its
 //! Jacobian.
 
-use super::{Entry, ErrorKind, Errors, ParameterError, ParameterWarning, Validation, check};
+use super::{Entry, ErrorKind, Errors, ParameterError, ParameterWarning, Validation};
 use crate::tolerances::{MEASUREMENT_NOISE_RELATIVE, VALIDATION_RELATIVE};
 use crate::{Bicycle, ByParameter, Parameters, Principal};
 
@@ -175,21 +175,8 @@ pub(super) fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<Bicycle, Par
     let parameters = principal.to_benchmark();
     // The benchmark rules on the converted parameters: an error names the
     // benchmark parameter, and says where it came from.
-    let converted = check(
-        &parameters,
-        |i| (Parameters::BICYCLE_PARAMETERS_NAMES[i], None),
-        err.validation,
-    )
-    .map_err(|mut e| {
-        e.file = err.file.map(Path::to_path_buf);
-        e.rule += " (in the benchmark parameters converted from the principal ones)";
-        e
-    })?;
-    for mut w in converted {
-        w.file = err.file.map(Path::to_path_buf);
-        w.message += " (in the benchmark parameters converted from the principal ones)";
-        warnings.push(w);
-    }
+    let origin = " (in the benchmark parameters converted from the principal ones)";
+    warnings.extend(err.converted(&parameters, origin, origin)?);
     let source = PrincipalSource {
         parameters: principal,
         uncertainties,

@@ -16,7 +16,7 @@
 
 use std::path::Path;
 
-use super::{Entry, ErrorKind, Errors, ParameterError, Validation, check, entries_of};
+use super::{Entry, ErrorKind, Errors, ParameterError, Validation, entries_of};
 use crate::{Parameters, RiderLean};
 
 /// BicycleParameters' names of the leaning-rider parameters, in the order
@@ -176,21 +176,11 @@ fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<RiderLeanFile, Paramete
         }
     }
     // The bicycle without the upper body obeys the benchmark's rules.
-    let converted = check(
+    warnings.extend(err.converted(
         &model.bicycle,
-        |i| (Parameters::BICYCLE_PARAMETERS_NAMES[i], None),
-        err.validation,
-    )
-    .map_err(|mut e| {
-        e.file = err.file.map(Path::to_path_buf);
-        e.rule += " (in the benchmark parameters of the bicycle without the rider's upper body, from the leaning-rider set)";
-        e
-    })?;
-    for mut w in converted {
-        w.file = err.file.map(Path::to_path_buf);
-        w.message += " (in the benchmark parameters of the bicycle without the rider's upper body)";
-        warnings.push(w);
-    }
+        " (in the benchmark parameters of the bicycle without the rider's upper body, from the leaning-rider set)",
+        " (in the benchmark parameters of the bicycle without the rider's upper body)",
+    )?);
     Ok(RiderLeanFile {
         model,
         values,
