@@ -222,11 +222,6 @@ fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
                 .into(),
         ));
     }
-    let validation = if args.shared.no_validate {
-        crate::Validation::WarnOnly
-    } else {
-        crate::Validation::Strict
-    };
     let speeds = args.speeds.linear();
     let mut reports = Vec::new();
     let mut loci = Vec::new();
@@ -237,11 +232,7 @@ fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
                 f.display()
             )));
         }
-        let file = crate::files::read_rider_lean(f, validation)
-            .map_err(|e| Failure::Input(e.to_string()))?;
-        for w in &file.warnings {
-            eprintln!("whipple: warning: {w}");
-        }
+        let file = super::load_rider_lean(f, &args.shared)?;
         let report = RiderLeanAnalysis::new(&file, &speeds)
             .map_err(|e| Failure::Input(format!("{}: {e}", f.display())))?;
         if args.plot.plot.is_some() {

@@ -28,6 +28,18 @@ pub struct Shared {
     pub no_validate: bool,
 }
 
+impl Shared {
+    /// How strictly files are read: the physical rules waived under
+    /// `--no-validate`.
+    pub fn validation(&self) -> crate::Validation {
+        if self.no_validate {
+            crate::Validation::WarnOnly
+        } else {
+            crate::Validation::Strict
+        }
+    }
+}
+
 /// `--plot`, for the subcommands that draw.
 #[derive(clap::Args, Debug, Clone)]
 pub struct Plot {

@@ -19,7 +19,7 @@ use std::io::{self, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
-use crate::{Bicycle, ErrorKind, Validation};
+use crate::{Bicycle, ErrorKind};
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// What `whipple --help` says first.
@@ -119,12 +119,7 @@ impl From<io::Error> for Failure {
 /// `--no-validate`, and prints its warnings on stderr. A file refused for
 /// a physical rule says that `--no-validate` would read it.
 fn load(file: &Path, shared: &args::Shared) -> Result<Bicycle, Failure> {
-    let validation = if shared.no_validate {
-        Validation::WarnOnly
-    } else {
-        Validation::Strict
-    };
-    let bicycle = Bicycle::from_path_with(file, validation).map_err(|e| {
+    let bicycle = Bicycle::from_path_with(file, shared.validation()).map_err(|e| {
         let hint = if e.kind == ErrorKind::Physical {
             " (--no-validate reads it anyway, with the broken rule as a warning)"
         } else {
@@ -136,6 +131,20 @@ fn load(file: &Path, shared: &args::Shared) -> Result<Bicycle, Failure> {
         eprintln!("whipple: warning: {warning}");
     }
     Ok(bicycle)
+}
+
+/// Reads the leaning-rider set of `file`, as [`load`] a bicycle's, and
+/// prints its warnings on stderr.
+fn load_rider_lean(
+    file: &Path,
+    shared: &args::Shared,
+) -> Result<crate::files::RiderLeanFile, Failure> {
+    let rider = crate::files::read_rider_lean(file, shared.validation())
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    for w in &rider.warnings {
+        eprintln!("whipple: warning: {w}");
+    }
+    Ok(rider)
 }
 
 /// Prints `value` as one line of JSON.

@@ -183,18 +183,7 @@ fn write_report(
         "energy drift   {:.2e} (relative), front contact residual ≤ {:.2e} m",
         r.energy_drift, r.max_residual
     )?;
-    match r.ending {
-        Ending::Fell { t, lean } => writeln!(
-            out,
-            "fell over      at t = {t:.3} s, leaning {lean:.3} rad ({:.0}°); the run stops there",
-            lean.to_degrees()
-        )?,
-        Ending::Singular { t } => writeln!(
-            out,
-            "stopped        at t = {t:.3} s: the front wheel turned across the line of the contacts, where the equations are singular"
-        )?,
-        _ => {}
-    }
+    write_ending(r.ending, out)?;
     writeln!(
         out,
         "\n   t [s]       φ [rad]       δ [rad]    φ̇ [rad/s]    δ̇ [rad/s]       ψ [rad]      v [m/s]"
@@ -217,16 +206,7 @@ fn write_report(
 fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
     use crate::nonlinear::{RiderLeanState, simulate_rider_lean};
     use crate::report::{RiderSimulationReport, RiderTorques};
-    let validation = if args.shared.no_validate {
-        crate::Validation::WarnOnly
-    } else {
-        crate::Validation::Strict
-    };
-    let file = crate::files::read_rider_lean(&args.file, validation)
-        .map_err(|e| Failure::Input(e.to_string()))?;
-    for w in &file.warnings {
-        eprintln!("whipple: warning: {w}");
-    }
+    let file = super::load_rider_lean(&args.file, &args.shared)?;
     let rider = file.model;
     let in_file = |e: String| Failure::Input(format!("{}: {e}", args.file.display()));
     let speed = args.speed.or(file.speed).unwrap_or(DEFAULT_SPEED);
@@ -322,18 +302,7 @@ fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
         "energy         change {:.2e} (relative; the joint's damper dissipates), front contact residual ≤ {:.2e} m",
         run.energy_drift, run.max_residual
     )?;
-    match run.ending {
-        Ending::Fell { t, lean } => writeln!(
-            out,
-            "fell over      at t = {t:.3} s, leaning {lean:.3} rad ({:.0}°); the run stops there",
-            lean.to_degrees()
-        )?,
-        Ending::Singular { t } => writeln!(
-            out,
-            "stopped        at t = {t:.3} s: the front wheel turned across the line of the contacts, where the equations are singular"
-        )?,
-        _ => {}
-    }
+    write_ending(run.ending, out)?;
     writeln!(
         out,
         "\n   t [s]       φ [rad]       δ [rad]     φ_r [rad]    φ̇ [rad/s]    δ̇ [rad/s]   φ̇_r [rad/s]      v [m/s]"
@@ -350,4 +319,21 @@ fn rider_lean(args: &Args, out: &mut impl Write) -> Result<(), Failure> {
         writeln!(out, "\nplot written to {}", path.display())?;
     }
     Ok(())
+}
+
+/// The report's line for a run that stopped early (none for one that
+/// completed).
+fn write_ending(ending: Ending, out: &mut impl Write) -> std::io::Result<()> {
+    match ending {
+        Ending::Fell { t, lean } => writeln!(
+            out,
+            "fell over      at t = {t:.3} s, leaning {lean:.3} rad ({:.0}°); the run stops there",
+            lean.to_degrees()
+        ),
+        Ending::Singular { t } => writeln!(
+            out,
+            "stopped        at t = {t:.3} s: the front wheel turned across the line of the contacts, where the equations are singular"
+        ),
+        _ => Ok(()),
+    }
 }
