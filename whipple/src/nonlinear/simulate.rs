@@ -24,6 +24,8 @@ trait Model<const N: usize> {
     const LEAN_RATE: usize;
     /// The torques' names, for messages.
     const TORQUES: &'static [&'static str];
+    /// The state's field names, in its order.
+    const FIELDS: [&'static str; N];
 }
 
 /// The Whipple bicycle.
@@ -39,6 +41,7 @@ impl Model<11> for Whipple<'_> {
     }
     const LEAN_RATE: usize = 8;
     const TORQUES: &'static [&'static str] = &["T_phi", "T_delta", "T_thetaR"];
+    const FIELDS: [&'static str; 11] = State::FIELDS;
 }
 
 impl Model<RIDER_LEAN_STATE_LEN> for RiderLean {
@@ -55,6 +58,7 @@ impl Model<RIDER_LEAN_STATE_LEN> for RiderLean {
     }
     const LEAN_RATE: usize = 9;
     const TORQUES: &'static [&'static str] = &["T_phi", "T_delta", "T_thetaR", "T_r"];
+    const FIELDS: [&'static str; RIDER_LEAN_STATE_LEN] = RiderLeanState::FIELDS;
 }
 
 /// |x| ≤ limit, false for NaN.
@@ -268,13 +272,9 @@ fn check_start<M: Model<N>, const N: usize>(
         )));
     }
     if let Some(i) = start.iter().position(|x| !x.is_finite()) {
-        let field = if N == 11 {
-            State::FIELDS[i]
-        } else {
-            RiderLeanState::FIELDS.get(i).copied().unwrap_or("?")
-        };
         return Err(SimulationError::Invalid(format!(
-            "the start's {field} is not a finite number"
+            "the start's {} is not a finite number",
+            M::FIELDS[i]
         )));
     }
     if let Some(i) = torques.iter().position(|t| !t.is_finite()) {
