@@ -77,8 +77,9 @@ pub fn roots(a: &[f64], out: &mut [Complex64]) -> Result<usize, RootsError> {
     if let Some(z) = fast {
         let mut worst = 0.0f64;
         for (o, z) in out.iter_mut().zip(&z[..d]) {
-            *o = polish(a, *z);
-            worst = worst.max(backward_error(a, *o));
+            let (root, residual) = polish(a, *z);
+            *o = root;
+            worst = worst.max(relative(residual, a, root));
         }
         if worst <= FAST_PATH_BACKWARD_ERROR {
             return Ok(d);
@@ -99,7 +100,7 @@ pub fn roots(a: &[f64], out: &mut [Complex64]) -> Result<usize, RootsError> {
     hqr(&mut h, d, &mut wr, &mut wi)?;
     for k in 0..d {
         let z = Complex64::new(wr[k + 1], wi[k + 1]);
-        out[k] = polish(a, z);
+        out[k] = polish(a, z).0;
     }
     Ok(d)
 }
@@ -190,24 +191,33 @@ fn quadratic_roots(u: f64, v: f64) -> [Complex64; 2] {
     }
 }
 
-/// One Newton step z − p(z)/p'(z), kept only when it lowers |p|.
-fn polish(a: &[f64], z: Complex64) -> Complex64 {
+/// One Newton step z − p(z)/p'(z), kept only when it lowers |p|: the root
+/// kept and |p| there (for [`relative`], without evaluating p again).
+fn polish(a: &[f64], z: Complex64) -> (Complex64, f64) {
     let (p, dp) = horner(a, z);
     if dp.norm_sqr() == 0.0 || !p.is_finite() {
-        return z;
+        return (z, p.norm());
     }
     let next = z - p / dp;
     if !next.is_finite() {
-        return z;
+        return (z, p.norm());
     }
     let (q, _) = horner(a, next);
-    if q.norm_sqr() < p.norm_sqr() { next } else { z }
+    if q.norm_sqr() < p.norm_sqr() {
+        (next, q.norm())
+    } else {
+        (z, p.norm())
+    }
 }
 
 /// |p(z)| over Σ|a_k||z|^k: how far `a` must move for `z` to be its root,
 /// relatively.
 pub fn backward_error(a: &[f64], z: Complex64) -> f64 {
-    let (p, _) = horner(a, z);
+    relative(horner(a, z).0.norm(), a, z)
+}
+
+/// [`backward_error`] of `z` from the |p(z)| `residual` already known.
+fn relative(residual: f64, a: &[f64], z: Complex64) -> f64 {
     let r = z.norm();
     let mut scale = 0.0;
     let mut power = 1.0;
@@ -215,7 +225,7 @@ pub fn backward_error(a: &[f64], z: Complex64) -> f64 {
         scale += c.abs() * power;
         power *= r;
     }
-    if scale == 0.0 { 0.0 } else { p.norm() / scale }
+    if scale == 0.0 { 0.0 } else { residual / scale }
 }
 
 /// p(z) and p'(z).
