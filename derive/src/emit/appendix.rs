@@ -83,9 +83,7 @@ pub fn forms(model: &LinearEquations) -> Result<Forms, String> {
     let n = model.order();
     // The lumped frames.
     let mut lumped = Vec::new();
-    let mut parents: Vec<usize> = chassis.extra().map(|e| e.parent).collect();
-    parents.dedup();
-    for parent in parents {
+    for parent in chassis.parents() {
         let frame = chassis.bodies[parent];
         let letter = frame.letter;
         let members: Vec<_> = chassis.extra().filter(|e| e.parent == parent).collect();

@@ -266,6 +266,15 @@ impl Chassis {
     pub fn extra(&self) -> impl Iterator<Item = &Extra> {
         self.extra.iter().flatten()
     }
+
+    /// The frames that carry bodies beyond the four (indices in R, B, H, F),
+    /// each once, in order.
+    pub fn parents(&self) -> Vec<usize> {
+        let mut out: Vec<usize> = self.extra().map(|e| e.parent).collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
 }
 
 /// A quantity of a model as an expression: Table 1's symbols and

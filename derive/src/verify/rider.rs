@@ -46,9 +46,7 @@ pub fn checks_with(
     let chassis = description.chassis()?;
     let lumped = linear::locked(description)?;
     let mut replacements = Vec::new();
-    let mut parents: Vec<usize> = chassis.extra().map(|e| e.parent).collect();
-    parents.dedup();
-    for parent in parents {
+    for parent in chassis.parents() {
         let names = chassis.bodies[parent].parameters();
         let body = lumped.bodies()[parent];
         let values = [
@@ -166,9 +164,7 @@ fn displayed(
         count += 1;
     }
     let chassis = model.model.chassis()?;
-    let mut parents: Vec<usize> = chassis.extra().map(|e| e.parent).collect();
-    parents.dedup();
-    for (k, parent) in parents.into_iter().enumerate() {
+    for (k, parent) in chassis.parents().into_iter().enumerate() {
         let body = lumped.bodies()[parent];
         let expected = [
             &body.mass,
