@@ -58,6 +58,9 @@ pub struct Derived {
     pub rider_lean: (bodies::linear::LinearEquations, program::Program),
     /// The leaning rider's nonlinear equations.
     pub rider_nonlinear: Nonlinear,
+    /// The Whipple state rate's partial derivatives
+    /// ([`nonlinear::jacobian`]).
+    pub jacobian: program::Program,
 }
 
 /// Runs every derivation, in the one order that keeps the generated files
@@ -81,7 +84,10 @@ pub fn derive_all() -> Result<Derived, String> {
     })?;
     // Last: its nonlinear equations create their own symbols.
     let rider_nonlinear = nonlinear::derive_rider()?;
+    // After everything else, for the same reason.
+    let jacobian = nonlinear::jacobian(&nonlinear)?;
     Ok(Derived {
+        jacobian,
         linear,
         programs,
         nonlinear,

@@ -44,6 +44,21 @@ pub struct Program {
     namespace: String,
 }
 
+/// A direction to differentiate a program along ([`Program::differentiate`]):
+/// its name, for the derivatives' statements, and the rate of each input
+/// symbol that varies along it (a parameter p: (p, 1); an angle φ read
+/// as sin φ and cos φ: (sin φ, cos φ) and (cos φ, −sin φ)).
+#[derive(Debug, Clone)]
+pub struct Direction {
+    pub name: String,
+    pub seeds: Vec<(Symbol, Atom)>,
+}
+
+/// What [`Program::differentiate`] gives: the definitions (the program's
+/// statements, then the derivatives' as (symbol, name, value)) and, for
+/// each direction, the derivatives of the outputs asked for.
+pub type Derivatives = (Vec<(Symbol, String, Atom)>, Vec<Vec<Atom>>);
+
 /// Operation counts of a program, as the printed code does them.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize)]
 pub struct Operations {
@@ -247,6 +262,22 @@ pub(crate) fn root_of(a: AtomView) -> Option<AtomView> {
     let AtomView::Pow(p) = a else { return None };
     let (base, exp) = p.get_base_exp();
     (i64::try_from(exp).is_err() && exp == Atom::num((1, 2)).as_view()).then_some(base)
+}
+
+/// Whether `a` holds a square root anywhere.
+fn contains_root(a: AtomView) -> bool {
+    if root_of(a).is_some() {
+        return true;
+    }
+    match a {
+        AtomView::Add(s) => s.iter().any(contains_root),
+        AtomView::Mul(m) => m.iter().any(contains_root),
+        AtomView::Pow(p) => {
+            let (base, exp) = p.get_base_exp();
+            contains_root(base) || contains_root(exp)
+        }
+        _ => false,
+    }
 }
 
 fn is_number(a: &Atom) -> bool {
@@ -694,36 +725,78 @@ impl Program {
         wrt: &[(Symbol, String)],
         parameter_name: &dyn Fn(Symbol) -> Option<String>,
     ) -> Result<Program, String> {
+        let directions: Vec<Direction> = wrt
+            .iter()
+            .map(|(p, name)| Direction {
+                name: name.clone(),
+                seeds: vec![(*p, Atom::num(1))],
+            })
+            .collect();
+        let all: Vec<usize> = (0..self.outputs.len()).collect();
+        let (definitions, derivatives) = self.differentiate(&all, &directions, "")?;
+        let outputs: Vec<Atom> = derivatives.into_iter().flatten().collect();
+        Program::lower(&definitions, &outputs, parameter_name)
+    }
+
+    /// The derivatives of the outputs numbered `of` along each of
+    /// `directions`, by the chain rule through the statements (forward
+    /// mode, symbolically): the statements, with every derivative of one
+    /// that is not zero as a statement `d_{name}_d_{direction}` after
+    /// them, and for each direction the derivatives of `of`'s outputs. A
+    /// square root's derivative is its radicand's over twice the root
+    /// (d√x = dx / (2 √x)), a quotient by the root the lowering shares.
+    /// Fails where a root is not a statement of its own. The derivatives'
+    /// symbols are in `namespace`.
+    pub fn differentiate(
+        &self,
+        of: &[usize],
+        directions: &[Direction],
+        namespace: &str,
+    ) -> Result<Derivatives, String> {
         let mut definitions: Vec<(Symbol, String, Atom)> = self
             .statements
             .iter()
             .map(|s| (s.symbol, s.name.clone(), s.value.clone()))
             .collect();
+        let statements: HashSet<Symbol> = self.statements.iter().map(|s| s.symbol).collect();
+        let seeds: HashSet<Symbol> = directions
+            .iter()
+            .flat_map(|d| d.seeds.iter().map(|(x, _)| *x))
+            .collect();
         // The partial derivatives of each expression with respect to the
-        // statements it uses, once for every parameter.
-        let partials = |e: &Atom| -> Vec<(Symbol, Atom)> {
-            self.statements
-                .iter()
-                .filter(|t| e.contains_symbol(t.symbol))
-                .map(|t| (t.symbol, e.derivative(t.symbol)))
-                .collect()
+        // statements and seeds it uses, once for every direction.
+        let partials = |e: &Atom| -> Result<Vec<(Symbol, Atom)>, String> {
+            if contains_root(e.as_view()) {
+                return Err(format!(
+                    "a square root inside `{e}`: only a statement that is one root can be differentiated"
+                ));
+            }
+            let mut used: Vec<Symbol> = e
+                .get_all_symbols(false)
+                .into_iter()
+                .filter(|x| statements.contains(x) || seeds.contains(x))
+                .collect();
+            used.sort_by_key(|x| x.get_name().to_string());
+            Ok(used.into_iter().map(|x| (x, e.derivative(x))).collect())
         };
-        let statement_partials: Vec<Vec<(Symbol, Atom)>> =
-            self.statements.iter().map(|s| partials(&s.value)).collect();
-        let output_partials: Vec<Vec<(Symbol, Atom)>> = self.outputs.iter().map(partials).collect();
-        let mut outputs = Vec::new();
-        for (p, p_name) in wrt {
-            // d[statement] = its derivative's symbol, where not zero.
-            let mut d: std::collections::HashMap<Symbol, Atom> = std::collections::HashMap::new();
-            let chain = |e: &Atom,
-                         partials: &[(Symbol, Atom)],
-                         d: &std::collections::HashMap<Symbol, Atom>|
-             -> Atom {
-                let mut out = if e.contains_symbol(*p) {
-                    e.derivative(*p)
-                } else {
-                    Atom::num(0)
-                };
+        let statement_partials = self
+            .statements
+            .iter()
+            .map(|s| match root_of(s.value.as_view()) {
+                Some(radicand) => partials(&radicand.to_owned()),
+                None => partials(&s.value),
+            })
+            .collect::<Result<Vec<_>, String>>()?;
+        let output_partials = of
+            .iter()
+            .map(|&i| partials(&self.outputs[i]))
+            .collect::<Result<Vec<_>, String>>()?;
+        let mut derivatives = Vec::new();
+        for direction in directions {
+            // d[statement or seed] = its derivative, where not zero.
+            let mut d: HashMap<Symbol, Atom> = direction.seeds.iter().cloned().collect();
+            let chain = |partials: &[(Symbol, Atom)], d: &HashMap<Symbol, Atom>| -> Atom {
+                let mut out = Atom::num(0);
                 for (t, de_dt) in partials {
                     if let Some(dt) = d.get(t) {
                         out += de_dt * dt;
@@ -732,23 +805,67 @@ impl Program {
                 out
             };
             for (s, partials) in self.statements.iter().zip(&statement_partials) {
-                let value = chain(&s.value, partials, &d);
+                let mut value = chain(partials, &d);
                 if value.is_zero() {
                     continue;
                 }
-                let name = format!("d_{}_d_{p_name}", s.name);
-                let symbol = temporary(&name);
+                if root_of(s.value.as_view()).is_some() {
+                    value = value * Atom::var(s.symbol).pow(Atom::num(-1)) / Atom::num(2);
+                }
+                let name = format!("d_{}_d_{}", s.name, direction.name);
+                let symbol = temporary(&format!("{namespace}{name}"));
                 definitions.push((symbol, name, value));
                 d.insert(s.symbol, Atom::var(symbol));
             }
-            outputs.extend(
-                self.outputs
+            derivatives.push(
+                output_partials
                     .iter()
-                    .zip(&output_partials)
-                    .map(|(o, partials)| chain(o, partials, &d)),
+                    .map(|partials| chain(partials, &d))
+                    .collect(),
             );
         }
-        Program::lower(&definitions, &outputs, parameter_name)
+        Ok((definitions, derivatives))
+    }
+
+    /// The outputs with the input symbols of `values` given those values,
+    /// statement by statement (each expanded once its inputs are in).
+    pub fn evaluated(&self, values: &HashMap<Symbol, Atom>) -> Vec<Atom> {
+        let mut values = values.clone();
+        let substituted = |e: &Atom, values: &HashMap<Symbol, Atom>| -> Atom {
+            let reps: Vec<Replacement> = e
+                .get_all_symbols(false)
+                .into_iter()
+                .filter_map(|x| {
+                    values
+                        .get(&x)
+                        .map(|v| Replacement::new(Atom::var(x).to_pattern(), v.to_pattern()))
+                })
+                .collect();
+            if reps.is_empty() {
+                e.clone()
+            } else {
+                e.replace_multiple(&reps).expand()
+            }
+        };
+        for s in &self.statements {
+            let value = substituted(&s.value, &values);
+            values.insert(s.symbol, value);
+        }
+        self.outputs
+            .iter()
+            .map(|o| substituted(o, &values))
+            .collect()
+    }
+
+    /// The program whose outputs are those numbered `of`, on the same
+    /// statements (not pruned: lowering it again prunes).
+    pub fn select(&self, of: &[usize]) -> Program {
+        Program {
+            statements: self.statements.clone(),
+            outputs: of.iter().map(|&i| self.outputs[i].clone()).collect(),
+            shared: Vec::new(),
+            namespace: self.namespace.clone(),
+        }
     }
 
     /// The outputs with every statement substituted: over the parameters

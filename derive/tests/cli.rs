@@ -216,6 +216,7 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
         "upright straight running",
         "M_φφ (nonlinear)",
         "(5.2) (nonlinear)",
+        "∂F_δ/∂φ̇ (Jacobian)",
     ] {
         assert!(
             out.lines()
@@ -223,7 +224,7 @@ fn verify_prints_one_line_per_entry_and_exits_0() {
             "{out}"
         );
     }
-    assert!(out.contains("all 69 checks agree exactly"), "{out}");
+    assert!(out.contains("all 87 checks agree exactly"), "{out}");
 }
 
 #[test]

@@ -406,6 +406,15 @@ WHIPPLE_API void whipple_state_rate(const whipple_parameters *p, const double st
 /* Kinetic plus gravitational potential energy, heights from the ground. */
 WHIPPLE_API double whipple_energy(const whipple_parameters *p, const double state[11]);
 
+/* The Jacobian of the reduced state rate (phi', delta', phi'', delta'',
+ * theta_R'') with respect to the reduced state (phi, delta, phi', delta',
+ * theta_R'), row-major 5 x 5 (row i, column j: d rate_i / d state_j), at
+ * state under torques (held), theta_B following phi and delta on the front
+ * contact: the Rust crate's reduced_jacobian. The state's theta_B must
+ * satisfy the front contact constraint (whipple_pitch). */
+WHIPPLE_API void whipple_reduced_jacobian(const whipple_parameters *p, const double state[11],
+                                          const double torques[3], double jacobian[25]);
+
 /* The leaning rider's full nonlinear equations (the Rust crate's
  * RiderLean::state_rate and energy). State, in this order: the Whipple
  * bicycle's x_P, y_P, psi, phi, theta_B, delta, theta_R, theta_F, the

@@ -1913,3 +1913,14891 @@ pub fn energy(p: &Parameters, state: &[f64; STATE_LEN]) -> f64 {
         - p.g * p.m_f * f_z;
     energy
 }
+
+/// The order of the reduced state of [`reduced_jacobian`]: lean, steer,
+/// their rates and the rear wheel's rate (ψ, x_P, y_P, θ_R, θ_F are cyclic,
+/// θ_B follows from the front contact).
+pub const REDUCED_STATE: [&str; 5] = ["phi", "delta", "phi_dot", "delta_dot", "theta_r_dot"];
+
+/// M, F and their partial derivatives at a state, by [`partials`]: the
+/// state rate's program differentiated symbolically by `derive`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Partials {
+    /// M of M (φ̈, δ̈, θ̈_R) = F, as [`Dynamics::mass`].
+    pub mass: [[f64; 3]; 3],
+    /// F, as [`Dynamics::forcing`].
+    pub forcing: [f64; 3],
+    /// ∂z_Q/∂(φ, θ_B, δ), as [`FrontContact::slope`].
+    pub slope: [f64; 3],
+    /// ∂M/∂φ, ∂M/∂θ_B, ∂M/∂δ (M does not depend on the speeds).
+    pub mass_partials: [[[f64; 3]; 3]; 3],
+    /// ∂F/∂φ, ∂F/∂θ_B, ∂F/∂δ, ∂F/∂φ̇, ∂F/∂δ̇, ∂F/∂θ̇_R, each pitch and speed
+    /// held (the dependent rates inside F follow the speeds).
+    pub forcing_partials: [[f64; 3]; 6],
+}
+
+/// M, F and their partial derivatives at `state` under `torques`:
+/// 3323 statements, 7171 additions, 8087 multiplications,
+/// 3 divisions and 1 square root, after the sines and cosines.
+/// As for [`dynamics`], `state[4]` must be the pitch that satisfies the
+/// constraint. (The program is split into functions of at most
+/// 1200 statements: the ones its groups of outputs share, then one per
+/// group.)
+pub fn partials(p: &Parameters, state: &[f64; STATE_LEN], torques: &[f64; 3]) -> Partials {
+    let shared = partials_shared(p, state, torques);
+    let values = partials_values(p, &shared);
+    let phi = partials_phi(p, &shared);
+    let theta_b = partials_theta_b(p, &shared);
+    let delta = partials_delta(p, &shared);
+    let phi_d = partials_phi_d(p, &shared);
+    let delta_d = partials_delta_d(p, &shared);
+    let theta_r_d = partials_theta_r_d(p, &shared);
+    let m = |o: &[f64], k: usize| {
+        [
+            [o[k], o[k + 1], o[k + 2]],
+            [o[k + 3], o[k + 4], o[k + 5]],
+            [o[k + 6], o[k + 7], o[k + 8]],
+        ]
+    };
+    let v = |o: &[f64], k: usize| [o[k], o[k + 1], o[k + 2]];
+    Partials {
+        mass: m(&values, 0),
+        forcing: v(&values, 9),
+        slope: v(&values, 12),
+        mass_partials: [m(&phi, 0), m(&theta_b, 0), m(&delta, 0)],
+        forcing_partials: [
+            v(&phi, 9),
+            v(&theta_b, 9),
+            v(&delta, 9),
+            phi_d,
+            delta_d,
+            theta_r_d,
+        ],
+    }
+}
+
+/// The number of values [`partials_shared`] passes on.
+const PARTIALS_SHARED: usize = 730;
+
+/// The inputs and statements of [`partials`] that several of its groups
+/// of outputs need.
+fn partials_shared(
+    p: &Parameters,
+    state: &[f64; STATE_LEN],
+    torques: &[f64; 3],
+) -> [f64; PARTIALS_SHARED] {
+    let [
+        _,
+        _,
+        _,
+        phi,
+        theta_b,
+        delta,
+        _,
+        _,
+        phi_d,
+        delta_d,
+        theta_r_d,
+    ] = *state;
+    let [t_phi, t_delta, t_theta_r] = *torques;
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    let (sin_theta_b, cos_theta_b) = theta_b.sin_cos();
+    let (sin_delta, cos_delta) = delta.sin_cos();
+    let (sin_lambda, cos_lambda) = p.lambda.sin_cos();
+    let cos_phi_sin_delta = cos_phi * sin_delta;
+    let sin_phi_cos_delta = sin_phi * cos_delta;
+    let sin_phi_sin_delta = sin_phi * sin_delta;
+    let phi_d_sin_phi = phi_d * sin_phi;
+    let i_ryy_cos_phi = p.i_ryy * cos_phi;
+    let phi_d_cos_phi = phi_d * cos_phi;
+    let i_ryy_sin_phi = p.i_ryy * sin_phi;
+    let i_rxx_sin_phi = p.i_rxx * sin_phi;
+    let vr_phi_y = p.r_r * cos_phi;
+    let ddelta_rs_21 = cos_lambda * cos_delta;
+    let i_rxx_cos_phi = p.i_rxx * cos_phi;
+    let vr_phi_z = p.r_r * sin_phi;
+    let rs_21 = cos_lambda * sin_delta;
+    let d_sin_phi_cos_delta_d_phi = cos_phi * cos_delta;
+    let dtheta_rb_21 = sin_phi * cos_theta_b;
+    let rs_32 = sin_lambda * sin_delta;
+    let delta_d_cos_delta = delta_d * cos_delta;
+    let rb_33 = cos_phi * cos_theta_b;
+    let rb_21 = sin_phi * sin_theta_b;
+    let ddelta_rs_32 = sin_lambda * cos_delta;
+    let delta_d_sin_delta = delta_d * sin_delta;
+    let dphi_rb_21 = cos_phi * sin_theta_b;
+    let i_byy_sin_phi = p.i_byy * sin_phi;
+    let i_bzz_rb_33 = p.i_bzz * rb_33;
+    let sin_phi_cos_phi = sin_phi * cos_phi;
+    let r_r_sin_theta_b = p.r_r * sin_theta_b;
+    let sin_phi_rs_21 = sin_phi * rs_21;
+    let cos_phi_rs_21 = cos_phi * rs_21;
+    let i_bxz_cos_theta_b = p.i_bxz * cos_theta_b;
+    let cos_phi_r_r_cos_phi = cos_phi * vr_phi_y;
+    let i_bzz_sin_theta_b = p.i_bzz * sin_theta_b;
+    let cos_theta_b_rs_32 = cos_theta_b * rs_32;
+    let sin_theta_b_rs_32 = sin_theta_b * rs_32;
+    let dt_rs_21 = cos_lambda * delta_d_cos_delta;
+    let sin_phi_dt_rs_21 = sin_phi * dt_rs_21;
+    let cos_phi_dt_rs_21 = cos_phi * dt_rs_21;
+    let dt_rs_32 = sin_lambda * delta_d_cos_delta;
+    let sin_theta_b_dt_rs_32 = sin_theta_b * dt_rs_32;
+    let cos_theta_b_dt_rs_32 = cos_theta_b * dt_rs_32;
+    let sin_theta_b_phi_d_sin_phi = sin_theta_b * phi_d_sin_phi;
+    let cos_theta_b_phi_d_sin_phi = cos_theta_b * phi_d_sin_phi;
+    let cos_delta_phi_d_sin_phi = cos_delta * phi_d_sin_phi;
+    let sin_delta_phi_d_sin_phi = sin_delta * phi_d_sin_phi;
+    let i_bxx_cos_theta_b = p.i_bxx * cos_theta_b;
+    let sin_lambda_cos_lambda = sin_lambda * cos_lambda;
+    let cos_delta_sin_lambda_cos_lambda = cos_delta * sin_lambda_cos_lambda;
+    let ddelta_rs_13 = sin_delta * sin_lambda_cos_lambda;
+    let dt_ddelta_rs_13 = sin_lambda_cos_lambda * delta_d_cos_delta;
+    let sin_phi_delta_d_sin_delta = sin_phi * delta_d_sin_delta;
+    let d_sin_phi_delta_d_sin_delta_d_phi = cos_phi * delta_d_sin_delta;
+    let dt_ddelta_rs_23 = sin_lambda * delta_d_sin_delta;
+    let dt_rs_13 = delta_d_sin_delta * sin_lambda_cos_lambda;
+    let dt_ddelta_rs_12 = cos_lambda * delta_d_sin_delta;
+    let sin_phi_r_r_sin_phi = sin_phi * vr_phi_z;
+    let phi_d_r_r_sin_phi = phi_d * vr_phi_z;
+    let cos_theta_b_phi_d_cos_phi = cos_theta_b * phi_d_cos_phi;
+    let sin_theta_b_phi_d_cos_phi = sin_theta_b * phi_d_cos_phi;
+    let cos_delta_phi_d_cos_phi = cos_delta * phi_d_cos_phi;
+    let dt_vr_phi_z = p.r_r * phi_d_cos_phi;
+    let i_bxx_rb_21 = p.i_bxx * rb_21;
+    let i_bxz_rb_21 = p.i_bxz * rb_21;
+    let rb_23 = -dtheta_rb_21;
+    let r_r_rb_23 = p.r_r * rb_23;
+    let i_bzz_rb_23 = p.i_bzz * rb_23;
+    let rb_31 = -dphi_rb_21;
+    let i_bxx_rb_31 = p.i_bxx * rb_31;
+    let i_bxz_rb_31 = p.i_bxz * rb_31;
+    let r_r_rb_33 = p.r_r * rb_33;
+    let rs_11 = cos_delta + sin_lambda.powi(2) - sin_lambda * ddelta_rs_32;
+    let rs_12 = -rs_21;
+    let sin_theta_b_rs_12 = sin_theta_b * rs_12;
+    let cos_theta_b_rs_12 = cos_theta_b * rs_12;
+    let rs_13 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
+    let rs_21_phi_d_sin_phi = rs_21 * phi_d_sin_phi;
+    let rs_23 = -rs_32;
+    let sin_phi_rs_23 = sin_phi * rs_23;
+    let cos_phi_rs_23 = cos_phi * rs_23;
+    let rs_23_phi_d_sin_phi = rs_23 * phi_d_sin_phi;
+    let rs_31 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
+    let rs_33 = cos_delta + cos_lambda.powi(2) - cos_lambda * ddelta_rs_21;
+    let rh_11 = sin_theta_b * rs_31 + cos_theta_b * rs_11;
+    let c_rh_11 = p.c * rh_11;
+    let i_hxz_rh_11 = p.i_hxz * rh_11;
+    let i_hxx_rh_11 = p.i_hxx * rh_11;
+    let rh_12 = cos_theta_b_rs_12 + sin_theta_b_rs_32;
+    let i_hyy_rh_12 = p.i_hyy * rh_12;
+    let i_fyy_rh_12 = p.i_fyy * rh_12;
+    let i_fxx_rh_12 = p.i_fxx * rh_12;
+    let rh_13 = sin_theta_b * rs_33 + cos_theta_b * rs_13;
+    let i_hzz_rh_13 = p.i_hzz * rh_13;
+    let rh_21 = cos_phi_rs_21 + rb_21 * rs_11 + rb_23 * rs_31;
+    let i_hxx_rh_21 = p.i_hxx * rh_21;
+    let c_rh_21 = p.c * rh_21;
+    let i_hxz_rh_21 = p.i_hxz * rh_21;
+    let rh_22 = rb_21 * rs_12 + rb_23 * rs_32 + d_sin_phi_cos_delta_d_phi;
+    let i_fxx_rh_22 = p.i_fxx * rh_22;
+    let i_fyy_rh_22 = p.i_fyy * rh_22;
+    let i_hyy_rh_22 = p.i_hyy * rh_22;
+    let rh_23 = cos_phi_rs_23 + rb_21 * rs_13 + rb_23 * rs_33;
+    let i_hzz_rh_23 = p.i_hzz * rh_23;
+    let rh_31 = sin_phi_rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
+    let i_hxz_rh_31 = p.i_hxz * rh_31;
+    let i_hxx_rh_31 = p.i_hxx * rh_31;
+    let c_rh_31 = p.c * rh_31;
+    let rh_32 = sin_phi_cos_delta + rb_31 * rs_12 + rb_33 * rs_32;
+    let i_fyy_rh_32 = p.i_fyy * rh_32;
+    let i_hyy_rh_32 = p.i_hyy * rh_32;
+    let i_fxx_rh_32 = p.i_fxx * rh_32;
+    let rh_12_rh_32 = rh_12 * rh_32;
+    let rh_33 = sin_phi_rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
+    let i_hzz_rh_33 = p.i_hzz * rh_33;
+    let lam_x = sin_lambda * cos_theta_b + cos_lambda * sin_theta_b;
+    let lam_y = sin_lambda * rb_21 + cos_lambda * rb_23;
+    let lam_z = sin_lambda * rb_31 + cos_lambda * rb_33;
+    let s_x = p.w * cos_theta_b + p.c * cos_theta_b + r_r_sin_theta_b;
+    let cos_phi_s_x = cos_phi * s_x;
+    let s_x_phi_d_sin_phi = s_x * phi_d_sin_phi;
+    let s_x_phi_d_cos_phi = s_x * phi_d_cos_phi;
+    let lam_z_s_x = lam_z * s_x;
+    let lam_y_s_x = lam_y * s_x;
+    let s_y = p.w * rb_21 + p.c * rb_21 + r_r_rb_23 + vr_phi_z;
+    let sin_phi_s_y = sin_phi * s_y;
+    let s_y_phi_d_cos_phi = s_y * phi_d_cos_phi;
+    let lam_z_s_y = lam_z * s_y;
+    let lam_x_s_y = lam_x * s_y;
+    let s_z = p.w * rb_31 + p.c * rb_31 + r_r_rb_33 - vr_phi_y;
+    let cos_phi_s_z = cos_phi * s_z;
+    let s_z_phi_d_sin_phi = s_z * phi_d_sin_phi;
+    let lam_y_s_z = lam_y * s_z;
+    let lam_x_s_z = lam_x * s_z;
+    let b_x = p.x_b * cos_theta_b + p.z_b * sin_theta_b + r_r_sin_theta_b;
+    let vb_theta_b_y = sin_phi * b_x;
+    let d_vb_theta_b_y_d_phi = cos_phi * b_x;
+    let b_y = p.x_b * rb_21 + p.z_b * rb_23 + r_r_rb_23 + vr_phi_z;
+    let b_z = p.x_b * rb_31 + p.z_b * rb_33 + r_r_rb_33 - vr_phi_y;
+    let h_x = p.x_h * rh_11 + p.z_h * rh_13 + s_x - p.w * rh_11 - c_rh_11;
+    let vh_theta_b_y = sin_phi * h_x;
+    let d_vh_theta_b_y_d_phi = cos_phi * h_x;
+    let h_y = p.x_h * rh_21 + p.z_h * rh_23 + s_y - p.w * rh_21 - c_rh_21;
+    let h_z = p.x_h * rh_31 + p.z_h * rh_33 + s_z - p.w * rh_31 - c_rh_31;
+    let f_x = s_x - p.r_f * rh_13 - c_rh_11;
+    let vf_theta_b_y = sin_phi * f_x;
+    let d_vf_theta_b_y_d_phi = cos_phi * f_x;
+    let f_y = s_y - p.r_f * rh_23 - c_rh_21;
+    let f_z = s_z - p.r_f * rh_33 - c_rh_31;
+    let n_f = (rh_12.powi(2) + rh_22.powi(2)).sqrt();
+    let r_f_n_f = p.r_f * n_f;
+    let inv_n_f = 1.0 / n_f;
+    let rh_12_rh_32_over_n_f = inv_n_f * rh_12_rh_32;
+    let rh_12_over_n_f = rh_12 * inv_n_f;
+    let heading_x = rh_22 * inv_n_f;
+    let down_f_x = -rh_12_rh_32_over_n_f;
+    let r_f_down_f_x = p.r_f * down_f_x;
+    let down_f_y = -rh_32 * heading_x;
+    let r_f_down_f_y = p.r_f * down_f_y;
+    let dphi_rb_23 = -rb_33;
+    let dphi_rb_31 = rb_21;
+    let dphi_rb_33 = -dtheta_rb_21;
+    let dphi_rh_22 = rs_12 * dphi_rb_21 + rs_32 * dphi_rb_23 - sin_phi_cos_delta;
+    let dphi_rh_31 = cos_phi_rs_21 + rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33;
+    let dphi_rh_33 = cos_phi_rs_23 + rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33;
+    let dphi_s_z = p.w * dphi_rb_31 + p.c * dphi_rb_31 + p.r_r * dphi_rb_33 + vr_phi_z;
+    let dphi_f_z = dphi_s_z - p.c * dphi_rh_31 - p.r_f * dphi_rh_33;
+    let dphi_n_f = heading_x * dphi_rh_22;
+    let dphi_q_z = p.r_f * dphi_n_f + dphi_f_z;
+    let dtheta_rb_23 = rb_21;
+    let dtheta_rb_31 = -rb_33;
+    let dtheta_rb_33 = -dphi_rb_21;
+    let dtheta_rh_12 = cos_theta_b_rs_32 - sin_theta_b_rs_12;
+    let dtheta_rh_12_rh_12_over_n_f = dtheta_rh_12 * rh_12_over_n_f;
+    let dtheta_rh_22 = rs_12 * dtheta_rb_21 + rs_32 * dtheta_rb_23;
+    let dtheta_rh_31 = rs_11 * dtheta_rb_31 + rs_31 * dtheta_rb_33;
+    let dtheta_rh_33 = rs_13 * dtheta_rb_31 + rs_33 * dtheta_rb_33;
+    let dtheta_s_z = p.w * dtheta_rb_31 + p.c * dtheta_rb_31 + p.r_r * dtheta_rb_33;
+    let dtheta_f_z = dtheta_s_z - p.c * dtheta_rh_31 - p.r_f * dtheta_rh_33;
+    let dtheta_n_f = dtheta_rh_12_rh_12_over_n_f + heading_x * dtheta_rh_22;
+    let dtheta_q_z = p.r_f * dtheta_n_f + dtheta_f_z;
+    let inv_dtheta_q_z = 1.0 / dtheta_q_z;
+    let dphi_q_z_over_dtheta_q_z = dphi_q_z * inv_dtheta_q_z;
+    let ddelta_rs_11 = sin_lambda * rs_32 - sin_delta;
+    let ddelta_rs_12 = -ddelta_rs_21;
+    let ddelta_rs_23 = -ddelta_rs_32;
+    let ddelta_rs_31 = ddelta_rs_13;
+    let ddelta_rs_33 = cos_lambda * rs_21 - sin_delta;
+    let ddelta_rh_12 = sin_theta_b * ddelta_rs_32 + cos_theta_b * ddelta_rs_12;
+    let ddelta_rh_12_rh_12_over_n_f = ddelta_rh_12 * rh_12_over_n_f;
+    let ddelta_rh_22 = rb_21 * ddelta_rs_12 + rb_23 * ddelta_rs_32 - cos_phi_sin_delta;
+    let ddelta_rh_31 = sin_phi * ddelta_rs_21 + rb_31 * ddelta_rs_11 + rb_33 * ddelta_rs_31;
+    let ddelta_rh_33 = sin_phi * ddelta_rs_23 + rb_31 * ddelta_rs_13 + rb_33 * ddelta_rs_33;
+    let ddelta_f_z = -(p.c * ddelta_rh_31 + p.r_f * ddelta_rh_33);
+    let ddelta_n_f = ddelta_rh_12_rh_12_over_n_f + heading_x * ddelta_rh_22;
+    let ddelta_q_z = p.r_f * ddelta_n_f + ddelta_f_z;
+    let ddelta_q_z_over_dtheta_q_z = ddelta_q_z * inv_dtheta_q_z;
+    let vr_psi_x = -vr_phi_z;
+    let m_r_vr_phi_y = p.m_r * vr_phi_y;
+    let m_r_vr_phi_z = p.m_r * vr_phi_z;
+    let vr_theta_b_x = -(cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi);
+    let vr_theta_r_x = -(cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi);
+    let vb_psi_x = vr_psi_x + vr_phi_z - b_y;
+    let vb_phi_y = -b_z;
+    let vb_phi_z = b_y;
+    let vb_theta_b_x =
+        cos_phi * b_z + cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi + vr_theta_b_x - sin_phi * b_y;
+    let vb_theta_b_z = -d_vb_theta_b_y_d_phi;
+    let vs_psi_x = vr_psi_x + vr_phi_z - s_y;
+    let vs_phi_y = -s_z;
+    let vs_phi_z = s_y;
+    let vs_theta_b_x =
+        cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi + cos_phi_s_z + vr_theta_b_x - sin_phi_s_y;
+    let vs_theta_b_z = -cos_phi_s_x;
+    let vh_psi_x = s_y + vs_psi_x - h_y;
+    let vh_phi_y = s_z + vs_phi_y - h_z;
+    let vh_phi_z = h_y + vs_phi_z - s_y;
+    let vh_theta_b_x = cos_phi * h_z + sin_phi_s_y + vs_theta_b_x - sin_phi * h_y - cos_phi_s_z;
+    let vh_theta_b_z = cos_phi_s_x + vs_theta_b_z - d_vh_theta_b_y_d_phi;
+    let vh_delta_x = lam_z_s_y + lam_y * h_z - lam_y_s_z - lam_z * h_y;
+    let vh_delta_y = lam_x_s_z + lam_z * h_x - lam_z_s_x - lam_x * h_z;
+    let vh_delta_z = lam_x * h_y + lam_y_s_x - lam_y * h_x - lam_x_s_y;
+    let vf_psi_x = s_y + vs_psi_x - f_y;
+    let vf_phi_y = s_z + vs_phi_y - f_z;
+    let vf_phi_z = f_y + vs_phi_z - s_y;
+    let vf_theta_b_x = cos_phi * f_z + sin_phi_s_y + vs_theta_b_x - sin_phi * f_y - cos_phi_s_z;
+    let vf_theta_b_z = cos_phi_s_x + vs_theta_b_z - d_vf_theta_b_y_d_phi;
+    let vf_delta_x = lam_z_s_y + lam_y * f_z - lam_y_s_z - lam_z * f_y;
+    let vf_delta_y = lam_x_s_z + lam_z * f_x - lam_z_s_x - lam_x * f_z;
+    let vf_delta_z = lam_x * f_y + lam_y_s_x - lam_y * f_x - lam_x_s_y;
+    let vq_psi_x = vf_psi_x - r_f_down_f_y;
+    let vq_psi_y = f_x + r_f_down_f_x;
+    let vr_theta_r_x_vq_psi_y = vr_theta_r_x * vq_psi_y;
+    let vq_phi_y = vf_phi_y - r_f_n_f;
+    let vq_theta_b_x = cos_phi * r_f_n_f + vf_theta_b_x - sin_phi * r_f_down_f_y;
+    let vq_theta_b_y = sin_phi * r_f_down_f_x + vf_theta_b_y;
+    let vq_delta_x = lam_y * r_f_n_f + vf_delta_x - lam_z * r_f_down_f_y;
+    let vq_delta_y = lam_z * r_f_down_f_x + vf_delta_y - lam_x * r_f_n_f;
+    let vq_theta_f_x = rh_22 * r_f_n_f - rh_32 * r_f_down_f_y;
+    let vq_theta_f_y = rh_32 * r_f_down_f_x - rh_12 * r_f_n_f;
+    let vr_theta_r_x_vq_theta_f_y = vr_theta_r_x * vq_theta_f_y;
+    let pitch_phi = -dphi_q_z_over_dtheta_q_z;
+    let sin_phi_pitch_phi = sin_phi * pitch_phi;
+    let wir_phi_y = cos_phi * pitch_phi;
+    let pitch_phi_phi_d_sin_phi = pitch_phi * phi_d_sin_phi;
+    let pitch_phi_phi_d_cos_phi = pitch_phi * phi_d_cos_phi;
+    let pitch_delta = -ddelta_q_z_over_dtheta_q_z;
+    let sin_phi_pitch_delta = sin_phi * pitch_delta;
+    let wir_delta_y = cos_phi * pitch_delta;
+    let pitch_delta_phi_d_sin_phi = pitch_delta * phi_d_sin_phi;
+    let pitch_delta_phi_d_cos_phi = pitch_delta * phi_d_cos_phi;
+    let det = vq_psi_x * vq_theta_f_y - vq_psi_y * vq_theta_f_x;
+    let inv_det = 1.0 / det;
+    let vq_theta_f_y_over_det = vq_theta_f_y * inv_det;
+    let vq_theta_f_x_over_det = vq_theta_f_x * inv_det;
+    let vq_psi_y_over_det = vq_psi_y * inv_det;
+    let vq_psi_x_over_det = vq_psi_x * inv_det;
+    let vr_theta_r_x_over_det = vr_theta_r_x * inv_det;
+    let vq_known_phi_x = vq_theta_b_x * pitch_phi;
+    let vq_known_phi_x_over_det = vq_known_phi_x * inv_det;
+    let vq_psi_y_vq_known_phi_x = vq_psi_y * vq_known_phi_x;
+    let vq_theta_f_y_vq_known_phi_x = vq_theta_f_y * vq_known_phi_x;
+    let vq_known_phi_y = vq_phi_y + vq_theta_b_y * pitch_phi;
+    let vq_known_phi_y_over_det = vq_known_phi_y * inv_det;
+    let vq_theta_f_x_vq_known_phi_y = vq_theta_f_x * vq_known_phi_y;
+    let vq_psi_x_vq_known_phi_y = vq_psi_x * vq_known_phi_y;
+    let yaw_phi = inv_det * vq_theta_f_x_vq_known_phi_y - inv_det * vq_theta_f_y_vq_known_phi_x;
+    let spin_phi = inv_det * vq_psi_y_vq_known_phi_x - inv_det * vq_psi_x_vq_known_phi_y;
+    let vq_known_delta_x = vq_theta_b_x * pitch_delta + vq_delta_x;
+    let vq_known_delta_x_over_det = vq_known_delta_x * inv_det;
+    let vq_known_delta_y = vq_theta_b_y * pitch_delta + vq_delta_y;
+    let vq_known_delta_y_over_det = vq_known_delta_y * inv_det;
+    let vq_psi_x_vq_known_delta_y = vq_psi_x * vq_known_delta_y;
+    let vq_theta_f_x_vq_known_delta_y = vq_theta_f_x * vq_known_delta_y;
+    let yaw_delta =
+        inv_det * vq_theta_f_x_vq_known_delta_y - vq_theta_f_y * vq_known_delta_x_over_det;
+    let spin_delta = vq_psi_y * vq_known_delta_x_over_det - inv_det * vq_psi_x_vq_known_delta_y;
+    let yaw_theta_r = -inv_det * vr_theta_r_x_vq_theta_f_y;
+    let theta_r_d_yaw_theta_r = theta_r_d * yaw_theta_r;
+    let spin_theta_r = inv_det * vr_theta_r_x_vq_psi_y;
+    let theta_b_d = phi_d * pitch_phi + delta_d * pitch_delta;
+    let sin_theta_b_theta_b_d = sin_theta_b * theta_b_d;
+    let cos_theta_b_theta_b_d = cos_theta_b * theta_b_d;
+    let sin_phi_cos_theta_b_theta_b_d = sin_phi * cos_theta_b_theta_b_d;
+    let cos_phi_cos_theta_b_theta_b_d = cos_phi * cos_theta_b_theta_b_d;
+    let r_r_cos_theta_b_theta_b_d = p.r_r * cos_theta_b_theta_b_d;
+    let sin_phi_sin_theta_b_theta_b_d = sin_phi * sin_theta_b_theta_b_d;
+    let cos_phi_sin_theta_b_theta_b_d = cos_phi * sin_theta_b_theta_b_d;
+    let psi_d = phi_d * yaw_phi + delta_d * yaw_delta + theta_r_d_yaw_theta_r;
+    let phi_d_psi_d = phi_d * psi_d;
+    let i_r_22 = p.i_rxx + cos_phi * i_ryy_cos_phi - cos_phi * i_rxx_cos_phi;
+    let i_r_23 = p.i_ryy * sin_phi_cos_phi - p.i_rxx * sin_phi_cos_phi;
+    let i_r_33 = p.i_rxx + sin_phi * i_ryy_sin_phi - sin_phi * i_rxx_sin_phi;
+    let i_b_11 = 2.0 * sin_theta_b * i_bxz_cos_theta_b
+        + sin_theta_b * i_bzz_sin_theta_b
+        + cos_theta_b * i_bxx_cos_theta_b;
+    let i_b_12 = sin_theta_b * i_bzz_rb_23
+        + sin_theta_b * i_bxz_rb_21
+        + rb_21 * i_bxx_cos_theta_b
+        + rb_23 * i_bxz_cos_theta_b;
+    let i_b_13 = sin_theta_b * i_bxz_rb_31
+        + rb_31 * i_bxx_cos_theta_b
+        + rb_33 * i_bxz_cos_theta_b
+        + rb_33 * i_bzz_sin_theta_b;
+    let i_b_22 = p.i_byy * cos_phi.powi(2)
+        + rb_21 * i_bxx_rb_21
+        + rb_23 * i_bzz_rb_23
+        + 2.0 * rb_23 * i_bxz_rb_21;
+    let i_b_23 = p.i_byy * sin_phi_cos_phi
+        + rb_23 * i_bxz_rb_31
+        + rb_31 * i_bxx_rb_21
+        + rb_33 * i_bzz_rb_23
+        + rb_33 * i_bxz_rb_21;
+    let i_b_33 = sin_phi * i_byy_sin_phi
+        + rb_31 * i_bxx_rb_31
+        + rb_33 * i_bzz_rb_33
+        + 2.0 * rb_33 * i_bxz_rb_31;
+    let i_h_11 =
+        rh_11 * i_hxx_rh_11 + rh_12 * i_hyy_rh_12 + rh_13 * i_hzz_rh_13 + 2.0 * rh_13 * i_hxz_rh_11;
+    let i_h_12 = rh_12 * i_hyy_rh_22
+        + rh_13 * i_hxz_rh_21
+        + rh_21 * i_hxx_rh_11
+        + rh_23 * i_hzz_rh_13
+        + rh_23 * i_hxz_rh_11;
+    let i_h_13 = p.i_hyy * rh_12_rh_32
+        + rh_13 * i_hxz_rh_31
+        + rh_31 * i_hxx_rh_11
+        + rh_33 * i_hzz_rh_13
+        + rh_33 * i_hxz_rh_11;
+    let i_h_22 =
+        rh_21 * i_hxx_rh_21 + rh_22 * i_hyy_rh_22 + 2.0 * rh_23 * i_hxz_rh_21 + rh_23 * i_hzz_rh_23;
+    let i_h_23 = rh_21 * i_hxx_rh_31
+        + rh_23 * i_hxz_rh_31
+        + rh_32 * i_hyy_rh_22
+        + rh_33 * i_hxz_rh_21
+        + rh_33 * i_hzz_rh_23;
+    let i_h_33 =
+        rh_31 * i_hxx_rh_31 + rh_32 * i_hyy_rh_32 + 2.0 * rh_33 * i_hxz_rh_31 + rh_33 * i_hzz_rh_33;
+    let i_f_11 = p.i_fxx + rh_12 * i_fyy_rh_12 - rh_12 * i_fxx_rh_12;
+    let i_f_12 = rh_12 * i_fyy_rh_22 - rh_22 * i_fxx_rh_12;
+    let i_f_13 = p.i_fyy * rh_12_rh_32 - p.i_fxx * rh_12_rh_32;
+    let i_f_22 = p.i_fxx + rh_22 * i_fyy_rh_22 - rh_22 * i_fxx_rh_22;
+    let i_f_23 = rh_32 * i_fyy_rh_22 - rh_22 * i_fxx_rh_32;
+    let i_f_33 = p.i_fxx + rh_32 * i_fyy_rh_32 - rh_32 * i_fxx_rh_32;
+    let vir_phi_x = vr_psi_x * yaw_phi + vr_theta_b_x * pitch_phi;
+    let m_r_vir_phi_x = p.m_r * vir_phi_x;
+    let vir_delta_x = vr_psi_x * yaw_delta + vr_theta_b_x * pitch_delta;
+    let m_r_vir_delta_x = p.m_r * vir_delta_x;
+    let vir_theta_r_x = vr_psi_x * yaw_theta_r + vr_theta_r_x;
+    let m_r_vir_theta_r_x = p.m_r * vir_theta_r_x;
+    let wir_phi_z = sin_phi_pitch_phi + yaw_phi;
+    let wir_delta_z = yaw_delta + sin_phi_pitch_delta;
+    let wir_theta_r_z = sin_phi + yaw_theta_r;
+    let velr_x = phi_d * vir_phi_x + delta_d * vir_delta_x + theta_r_d * vir_theta_r_x;
+    let velr_y = phi_d * vr_phi_y;
+    let omegar_y = phi_d * wir_phi_y + delta_d * wir_delta_y + theta_r_d * cos_phi;
+    let omegar_z = phi_d * wir_phi_z + delta_d * wir_delta_z + theta_r_d * wir_theta_r_z;
+    let vib_phi_x = vb_psi_x * yaw_phi + vb_theta_b_x * pitch_phi;
+    let m_b_vib_phi_x = p.m_b * vib_phi_x;
+    let vib_phi_y = b_x * yaw_phi + vb_phi_y + vb_theta_b_y * pitch_phi;
+    let m_b_vib_phi_y = p.m_b * vib_phi_y;
+    let vib_phi_z = vb_phi_z + vb_theta_b_z * pitch_phi;
+    let m_b_vib_phi_z = p.m_b * vib_phi_z;
+    let vib_delta_x = vb_psi_x * yaw_delta + vb_theta_b_x * pitch_delta;
+    let m_b_vib_delta_x = p.m_b * vib_delta_x;
+    let vib_delta_y = b_x * yaw_delta + vb_theta_b_y * pitch_delta;
+    let m_b_vib_delta_y = p.m_b * vib_delta_y;
+    let vib_delta_z = vb_theta_b_z * pitch_delta;
+    let m_b_vib_delta_z = p.m_b * vib_delta_z;
+    let vib_theta_r_x = vr_theta_r_x + vb_psi_x * yaw_theta_r;
+    let m_b_vib_theta_r_x = p.m_b * vib_theta_r_x;
+    let vib_theta_r_y = b_x * yaw_theta_r;
+    let m_b_vib_theta_r_y = p.m_b * vib_theta_r_y;
+    let wib_phi_y = wir_phi_y;
+    let wib_phi_z = sin_phi_pitch_phi + yaw_phi;
+    let wib_delta_y = wir_delta_y;
+    let wib_delta_z = yaw_delta + sin_phi_pitch_delta;
+    let velb_x = phi_d * vib_phi_x + delta_d * vib_delta_x + theta_r_d * vib_theta_r_x;
+    let velb_y = phi_d * vib_phi_y + delta_d * vib_delta_y + theta_r_d * vib_theta_r_y;
+    let omegab_y = phi_d * wib_phi_y + delta_d * wib_delta_y;
+    let omegab_z = phi_d * wib_phi_z + delta_d * wib_delta_z + theta_r_d_yaw_theta_r;
+    let vih_phi_x = vh_psi_x * yaw_phi + vh_theta_b_x * pitch_phi;
+    let m_h_vih_phi_x = p.m_h * vih_phi_x;
+    let vih_phi_y = h_x * yaw_phi + vh_phi_y + vh_theta_b_y * pitch_phi;
+    let m_h_vih_phi_y = p.m_h * vih_phi_y;
+    let vih_phi_z = vh_phi_z + vh_theta_b_z * pitch_phi;
+    let m_h_vih_phi_z = p.m_h * vih_phi_z;
+    let vih_delta_x = vh_psi_x * yaw_delta + vh_theta_b_x * pitch_delta + vh_delta_x;
+    let m_h_vih_delta_x = p.m_h * vih_delta_x;
+    let vih_delta_y = h_x * yaw_delta + vh_theta_b_y * pitch_delta + vh_delta_y;
+    let m_h_vih_delta_y = p.m_h * vih_delta_y;
+    let vih_delta_z = vh_theta_b_z * pitch_delta + vh_delta_z;
+    let m_h_vih_delta_z = p.m_h * vih_delta_z;
+    let vih_theta_r_x = vr_theta_r_x + vh_psi_x * yaw_theta_r;
+    let m_h_vih_theta_r_x = p.m_h * vih_theta_r_x;
+    let vih_theta_r_y = h_x * yaw_theta_r;
+    let m_h_vih_theta_r_y = p.m_h * vih_theta_r_y;
+    let wih_phi_y = wir_phi_y;
+    let wih_phi_z = sin_phi_pitch_phi + yaw_phi;
+    let wih_delta_y = wir_delta_y + lam_y;
+    let wih_delta_z = yaw_delta + sin_phi_pitch_delta + lam_z;
+    let velh_x = phi_d * vih_phi_x + delta_d * vih_delta_x + theta_r_d * vih_theta_r_x;
+    let velh_y = phi_d * vih_phi_y + delta_d * vih_delta_y + theta_r_d * vih_theta_r_y;
+    let omegah_x = phi_d + delta_d * lam_x;
+    let omegah_y = phi_d * wih_phi_y + delta_d * wih_delta_y;
+    let omegah_z = phi_d * wih_phi_z + delta_d * wih_delta_z + theta_r_d_yaw_theta_r;
+    let vif_phi_x = vf_psi_x * yaw_phi + vf_theta_b_x * pitch_phi;
+    let m_f_vif_phi_x = p.m_f * vif_phi_x;
+    let vif_phi_y = f_x * yaw_phi + vf_phi_y + vf_theta_b_y * pitch_phi;
+    let m_f_vif_phi_y = p.m_f * vif_phi_y;
+    let vif_phi_z = vf_phi_z + vf_theta_b_z * pitch_phi;
+    let m_f_vif_phi_z = p.m_f * vif_phi_z;
+    let vif_delta_x = vf_psi_x * yaw_delta + vf_theta_b_x * pitch_delta + vf_delta_x;
+    let m_f_vif_delta_x = p.m_f * vif_delta_x;
+    let vif_delta_y = f_x * yaw_delta + vf_theta_b_y * pitch_delta + vf_delta_y;
+    let m_f_vif_delta_y = p.m_f * vif_delta_y;
+    let vif_delta_z = vf_theta_b_z * pitch_delta + vf_delta_z;
+    let m_f_vif_delta_z = p.m_f * vif_delta_z;
+    let vif_theta_r_x = vr_theta_r_x + vf_psi_x * yaw_theta_r;
+    let m_f_vif_theta_r_x = p.m_f * vif_theta_r_x;
+    let vif_theta_r_y = f_x * yaw_theta_r;
+    let m_f_vif_theta_r_y = p.m_f * vif_theta_r_y;
+    let wif_phi_x = 1.0 + rh_12 * spin_phi;
+    let wif_phi_y = wir_phi_y + rh_22 * spin_phi;
+    let wif_phi_z = sin_phi_pitch_phi + yaw_phi + rh_32 * spin_phi;
+    let wif_delta_x = rh_12 * spin_delta + lam_x;
+    let wif_delta_y = wir_delta_y + rh_22 * spin_delta + lam_y;
+    let wif_delta_z = yaw_delta + sin_phi_pitch_delta + rh_32 * spin_delta + lam_z;
+    let wif_theta_r_x = rh_12 * spin_theta_r;
+    let wif_theta_r_y = rh_22 * spin_theta_r;
+    let wif_theta_r_z = yaw_theta_r + rh_32 * spin_theta_r;
+    let velf_x = phi_d * vif_phi_x + delta_d * vif_delta_x + theta_r_d * vif_theta_r_x;
+    let velf_y = phi_d * vif_phi_y + delta_d * vif_delta_y + theta_r_d * vif_theta_r_y;
+    let omegaf_x = phi_d * wif_phi_x + delta_d * wif_delta_x + theta_r_d * wif_theta_r_x;
+    let omegaf_y = phi_d * wif_phi_y + delta_d * wif_delta_y + theta_r_d * wif_theta_r_y;
+    let omegaf_z = phi_d * wif_phi_z + delta_d * wif_delta_z + theta_r_d * wif_theta_r_z;
+    let dt_rb_21 = sin_theta_b_phi_d_cos_phi + sin_phi_cos_theta_b_theta_b_d;
+    let dt_rb_23 = sin_phi_sin_theta_b_theta_b_d - cos_theta_b_phi_d_cos_phi;
+    let r_r_dt_rb_23 = p.r_r * dt_rb_23;
+    let dt_rb_31 = sin_theta_b_phi_d_sin_phi - cos_phi_cos_theta_b_theta_b_d;
+    let dt_rb_33 = -(cos_theta_b_phi_d_sin_phi + cos_phi_sin_theta_b_theta_b_d);
+    let r_r_dt_rb_33 = p.r_r * dt_rb_33;
+    let dt_rs_11 = sin_lambda * dt_ddelta_rs_23 - delta_d_sin_delta;
+    let dt_rs_12 = -dt_rs_21;
+    let cos_theta_b_dt_rs_12 = cos_theta_b * dt_rs_12;
+    let sin_theta_b_dt_rs_12 = sin_theta_b * dt_rs_12;
+    let dt_rs_23 = -dt_rs_32;
+    let sin_phi_dt_rs_23 = sin_phi * dt_rs_23;
+    let cos_phi_dt_rs_23 = cos_phi * dt_rs_23;
+    let dt_rs_31 = dt_rs_13;
+    let dt_rs_33 = cos_lambda * dt_ddelta_rs_12 - delta_d_sin_delta;
+    let dt_rh_11 = sin_theta_b * dt_rs_31 + cos_theta_b * dt_rs_11 + rs_31 * cos_theta_b_theta_b_d
+        - rs_11 * sin_theta_b_theta_b_d;
+    let c_dt_rh_11 = p.c * dt_rh_11;
+    let dt_rh_12 = sin_theta_b_dt_rs_32 + cos_theta_b_dt_rs_12 + rs_32 * cos_theta_b_theta_b_d
+        - rs_12 * sin_theta_b_theta_b_d;
+    let dt_rh_12_over_n_f = dt_rh_12 * inv_n_f;
+    let dt_rh_13 = sin_theta_b * dt_rs_33 + cos_theta_b * dt_rs_13 + rs_33 * cos_theta_b_theta_b_d
+        - rs_13 * sin_theta_b_theta_b_d;
+    let dt_rh_21 = cos_phi_dt_rs_21
+        + rb_21 * dt_rs_11
+        + rb_23 * dt_rs_31
+        + rs_11 * dt_rb_21
+        + rs_31 * dt_rb_23
+        - rs_21_phi_d_sin_phi;
+    let c_dt_rh_21 = p.c * dt_rh_21;
+    let dt_rh_22 = rb_21 * dt_rs_12 + rb_23 * dt_rs_32 + rs_12 * dt_rb_21 + rs_32 * dt_rb_23
+        - cos_delta_phi_d_sin_phi
+        - d_sin_phi_delta_d_sin_delta_d_phi;
+    let dt_rh_22_over_n_f = dt_rh_22 * inv_n_f;
+    let dt_rh_23 = cos_phi_dt_rs_23
+        + rb_21 * dt_rs_13
+        + rb_23 * dt_rs_33
+        + rs_13 * dt_rb_21
+        + rs_33 * dt_rb_23
+        - rs_23_phi_d_sin_phi;
+    let dt_rh_31 = sin_phi_dt_rs_21
+        + rb_31 * dt_rs_11
+        + rb_33 * dt_rs_31
+        + rs_11 * dt_rb_31
+        + rs_21 * phi_d_cos_phi
+        + rs_31 * dt_rb_33;
+    let c_dt_rh_31 = p.c * dt_rh_31;
+    let dt_rh_32 = cos_delta_phi_d_cos_phi
+        + rb_31 * dt_rs_12
+        + rb_33 * dt_rs_32
+        + rs_12 * dt_rb_31
+        + rs_32 * dt_rb_33
+        - sin_phi_delta_d_sin_delta;
+    let dt_rh_33 = sin_phi_dt_rs_23
+        + rb_31 * dt_rs_13
+        + rb_33 * dt_rs_33
+        + rs_13 * dt_rb_31
+        + rs_23 * phi_d_cos_phi
+        + rs_33 * dt_rb_33;
+    let dt_lam_x = cos_lambda * cos_theta_b_theta_b_d - sin_lambda * sin_theta_b_theta_b_d;
+    let s_y_dt_lam_x = s_y * dt_lam_x;
+    let s_z_dt_lam_x = s_z * dt_lam_x;
+    let dt_lam_y = sin_lambda * dt_rb_21 + cos_lambda * dt_rb_23;
+    let s_z_dt_lam_y = s_z * dt_lam_y;
+    let s_x_dt_lam_y = s_x * dt_lam_y;
+    let dt_lam_z = sin_lambda * dt_rb_31 + cos_lambda * dt_rb_33;
+    let s_y_dt_lam_z = s_y * dt_lam_z;
+    let s_x_dt_lam_z = s_x * dt_lam_z;
+    let dt_s_x =
+        r_r_cos_theta_b_theta_b_d - p.w * sin_theta_b_theta_b_d - p.c * sin_theta_b_theta_b_d;
+    let sin_phi_dt_s_x = sin_phi * dt_s_x;
+    let cos_phi_dt_s_x = cos_phi * dt_s_x;
+    let lam_y_dt_s_x = lam_y * dt_s_x;
+    let lam_z_dt_s_x = lam_z * dt_s_x;
+    let dt_s_y = p.w * dt_rb_21 + p.c * dt_rb_21 + r_r_dt_rb_23 + dt_vr_phi_z;
+    let sin_phi_dt_s_y = sin_phi * dt_s_y;
+    let lam_z_dt_s_y = lam_z * dt_s_y;
+    let lam_x_dt_s_y = lam_x * dt_s_y;
+    let dt_s_z = p.w * dt_rb_31 + p.c * dt_rb_31 + phi_d_r_r_sin_phi + r_r_dt_rb_33;
+    let cos_phi_dt_s_z = cos_phi * dt_s_z;
+    let lam_y_dt_s_z = lam_y * dt_s_z;
+    let lam_x_dt_s_z = lam_x * dt_s_z;
+    let dt_b_x =
+        p.z_b * cos_theta_b_theta_b_d + r_r_cos_theta_b_theta_b_d - p.x_b * sin_theta_b_theta_b_d;
+    let sin_phi_dt_b_x = sin_phi * dt_b_x;
+    let cos_phi_dt_b_x = cos_phi * dt_b_x;
+    let dt_b_y = p.x_b * dt_rb_21 + p.z_b * dt_rb_23 + r_r_dt_rb_23 + dt_vr_phi_z;
+    let dt_b_z = p.x_b * dt_rb_31 + p.z_b * dt_rb_33 + phi_d_r_r_sin_phi + r_r_dt_rb_33;
+    let dt_h_x = p.x_h * dt_rh_11 + p.z_h * dt_rh_13 + dt_s_x - p.w * dt_rh_11 - c_dt_rh_11;
+    let sin_phi_dt_h_x = sin_phi * dt_h_x;
+    let cos_phi_dt_h_x = cos_phi * dt_h_x;
+    let dt_h_y = p.x_h * dt_rh_21 + p.z_h * dt_rh_23 + dt_s_y - p.w * dt_rh_21 - c_dt_rh_21;
+    let dt_h_z = p.x_h * dt_rh_31 + p.z_h * dt_rh_33 + dt_s_z - p.w * dt_rh_31 - c_dt_rh_31;
+    let dt_f_x = dt_s_x - p.r_f * dt_rh_13 - c_dt_rh_11;
+    let sin_phi_dt_f_x = sin_phi * dt_f_x;
+    let cos_phi_dt_f_x = cos_phi * dt_f_x;
+    let dt_f_y = dt_s_y - p.r_f * dt_rh_23 - c_dt_rh_21;
+    let dt_f_z = dt_s_z - p.r_f * dt_rh_33 - c_dt_rh_31;
+    let dt_n_f = dt_rh_12 * rh_12_over_n_f + heading_x * dt_rh_22;
+    let dt_n_f_over_n_f = dt_n_f * inv_n_f;
+    let r_f_dt_n_f = p.r_f * dt_n_f;
+    let dt_n_f_rh_22_over_n_f = heading_x * dt_n_f;
+    let dt_n_f_rh_22_over_n_f_over_n_f = inv_n_f * dt_n_f_rh_22_over_n_f;
+    let dt_down_f_x = dt_n_f_over_n_f * rh_12_rh_32_over_n_f
+        - rh_32 * dt_rh_12_over_n_f
+        - dt_rh_32 * rh_12_over_n_f;
+    let r_f_dt_down_f_x = p.r_f * dt_down_f_x;
+    let dt_down_f_y =
+        rh_32 * dt_n_f_rh_22_over_n_f_over_n_f - rh_32 * dt_rh_22_over_n_f - heading_x * dt_rh_32;
+    let r_f_dt_down_f_y = p.r_f * dt_down_f_y;
+    let dt_dphi_rb_21 = cos_phi_cos_theta_b_theta_b_d - sin_theta_b_phi_d_sin_phi;
+    let dt_dphi_rb_23 = cos_theta_b_phi_d_sin_phi + cos_phi_sin_theta_b_theta_b_d;
+    let dt_dphi_rb_31 = sin_theta_b_phi_d_cos_phi + sin_phi_cos_theta_b_theta_b_d;
+    let dt_dphi_rb_33 = sin_phi_sin_theta_b_theta_b_d - cos_theta_b_phi_d_cos_phi;
+    let dt_dphi_rh_22 = sin_phi_delta_d_sin_delta
+        + rs_12 * dt_dphi_rb_21
+        + rs_32 * dt_dphi_rb_23
+        + dphi_rb_21 * dt_rs_12
+        + dphi_rb_23 * dt_rs_32
+        - cos_delta_phi_d_cos_phi;
+    let dt_dphi_rh_31 = cos_phi_dt_rs_21
+        + rs_11 * dt_dphi_rb_31
+        + rs_31 * dt_dphi_rb_33
+        + dphi_rb_31 * dt_rs_11
+        + dphi_rb_33 * dt_rs_31
+        - rs_21_phi_d_sin_phi;
+    let dt_dphi_rh_33 = cos_phi_dt_rs_23
+        + rs_13 * dt_dphi_rb_31
+        + rs_33 * dt_dphi_rb_33
+        + dphi_rb_31 * dt_rs_13
+        + dphi_rb_33 * dt_rs_33
+        - rs_23_phi_d_sin_phi;
+    let dt_dphi_s_z =
+        p.w * dt_dphi_rb_31 + p.c * dt_dphi_rb_31 + p.r_r * dt_dphi_rb_33 + dt_vr_phi_z;
+    let dt_dphi_f_z = dt_dphi_s_z - p.c * dt_dphi_rh_31 - p.r_f * dt_dphi_rh_33;
+    let dt_dphi_n_f = heading_x * dt_dphi_rh_22 + dphi_rh_22 * dt_rh_22_over_n_f
+        - dphi_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
+    let dt_dphi_q_z = p.r_f * dt_dphi_n_f + dt_dphi_f_z;
+    let dt_dtheta_rb_21 = cos_theta_b_phi_d_cos_phi - sin_phi_sin_theta_b_theta_b_d;
+    let dt_dtheta_rb_23 = sin_theta_b_phi_d_cos_phi + sin_phi_cos_theta_b_theta_b_d;
+    let dt_dtheta_rb_31 = cos_theta_b_phi_d_sin_phi + cos_phi_sin_theta_b_theta_b_d;
+    let dt_dtheta_rb_33 = sin_theta_b_phi_d_sin_phi - cos_phi_cos_theta_b_theta_b_d;
+    let dt_dtheta_rh_12 = cos_theta_b_dt_rs_32
+        - sin_theta_b_dt_rs_12
+        - rs_12 * cos_theta_b_theta_b_d
+        - rs_32 * sin_theta_b_theta_b_d;
+    let dt_dtheta_rh_22 = rs_12 * dt_dtheta_rb_21
+        + rs_32 * dt_dtheta_rb_23
+        + dtheta_rb_21 * dt_rs_12
+        + dtheta_rb_23 * dt_rs_32;
+    let dt_dtheta_rh_31 = rs_11 * dt_dtheta_rb_31
+        + rs_31 * dt_dtheta_rb_33
+        + dtheta_rb_31 * dt_rs_11
+        + dtheta_rb_33 * dt_rs_31;
+    let dt_dtheta_rh_33 = rs_13 * dt_dtheta_rb_31
+        + rs_33 * dt_dtheta_rb_33
+        + dtheta_rb_31 * dt_rs_13
+        + dtheta_rb_33 * dt_rs_33;
+    let dt_dtheta_s_z = p.w * dt_dtheta_rb_31 + p.c * dt_dtheta_rb_31 + p.r_r * dt_dtheta_rb_33;
+    let dt_dtheta_f_z = dt_dtheta_s_z - p.c * dt_dtheta_rh_31 - p.r_f * dt_dtheta_rh_33;
+    let dt_dtheta_n_f = heading_x * dt_dtheta_rh_22
+        + dt_dtheta_rh_12 * rh_12_over_n_f
+        + dtheta_rh_12 * dt_rh_12_over_n_f
+        + dtheta_rh_22 * dt_rh_22_over_n_f
+        - dtheta_rh_12_rh_12_over_n_f * dt_n_f_over_n_f
+        - dtheta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
+    let dt_dtheta_q_z = p.r_f * dt_dtheta_n_f + dt_dtheta_f_z;
+    let dt_dtheta_q_z_over_dtheta_q_z = dt_dtheta_q_z * inv_dtheta_q_z;
+    let dt_ddelta_rs_11 = sin_lambda * dt_rs_32 - delta_d_cos_delta;
+    let dt_ddelta_rs_21 = -dt_ddelta_rs_12;
+    let dt_ddelta_rs_31 = dt_ddelta_rs_13;
+    let dt_ddelta_rs_32 = -dt_ddelta_rs_23;
+    let dt_ddelta_rs_33 = cos_lambda * dt_rs_21 - delta_d_cos_delta;
+    let dt_ddelta_rh_12 = sin_theta_b * dt_ddelta_rs_32
+        + cos_theta_b * dt_ddelta_rs_12
+        + ddelta_rs_32 * cos_theta_b_theta_b_d
+        - ddelta_rs_12 * sin_theta_b_theta_b_d;
+    let dt_ddelta_rh_22 = rb_21 * dt_ddelta_rs_12
+        + rb_23 * dt_ddelta_rs_32
+        + ddelta_rs_12 * dt_rb_21
+        + ddelta_rs_32 * dt_rb_23
+        + sin_delta_phi_d_sin_phi
+        - cos_phi * delta_d_cos_delta;
+    let dt_ddelta_rh_31 = sin_phi * dt_ddelta_rs_21
+        + rb_31 * dt_ddelta_rs_11
+        + rb_33 * dt_ddelta_rs_31
+        + ddelta_rs_11 * dt_rb_31
+        + ddelta_rs_21 * phi_d_cos_phi
+        + ddelta_rs_31 * dt_rb_33;
+    let dt_ddelta_rh_33 = sin_phi * dt_ddelta_rs_23
+        + rb_31 * dt_ddelta_rs_13
+        + rb_33 * dt_ddelta_rs_33
+        + ddelta_rs_13 * dt_rb_31
+        + ddelta_rs_23 * phi_d_cos_phi
+        + ddelta_rs_33 * dt_rb_33;
+    let dt_ddelta_f_z = -(p.c * dt_ddelta_rh_31 + p.r_f * dt_ddelta_rh_33);
+    let dt_ddelta_n_f = heading_x * dt_ddelta_rh_22
+        + dt_ddelta_rh_12 * rh_12_over_n_f
+        + ddelta_rh_12 * dt_rh_12_over_n_f
+        + ddelta_rh_22 * dt_rh_22_over_n_f
+        - ddelta_rh_12_rh_12_over_n_f * dt_n_f_over_n_f
+        - ddelta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
+    let dt_ddelta_q_z = p.r_f * dt_ddelta_n_f + dt_ddelta_f_z;
+    let dt_vr_psi_x = -dt_vr_phi_z;
+    let dt_vr_phi_y = -phi_d_r_r_sin_phi;
+    let dt_vb_psi_x = dt_vr_psi_x + dt_vr_phi_z - dt_b_y;
+    let dt_vb_phi_y = phi_d_r_r_sin_phi + dt_vr_phi_y - dt_b_z;
+    let dt_vb_phi_z = dt_b_y;
+    let dt_vb_theta_b_x =
+        cos_phi * dt_b_z - sin_phi * dt_b_y - b_y * phi_d_cos_phi - b_z * phi_d_sin_phi;
+    let dt_vb_theta_b_y = sin_phi_dt_b_x + b_x * phi_d_cos_phi;
+    let dt_vb_theta_b_z = b_x * phi_d_sin_phi - cos_phi_dt_b_x;
+    let dt_vs_psi_x = dt_vr_psi_x + dt_vr_phi_z - dt_s_y;
+    let dt_vs_phi_y = phi_d_r_r_sin_phi + dt_vr_phi_y - dt_s_z;
+    let dt_vs_phi_z = dt_s_y;
+    let dt_vs_theta_b_x = cos_phi_dt_s_z - s_z_phi_d_sin_phi - s_y_phi_d_cos_phi - sin_phi_dt_s_y;
+    let dt_vs_theta_b_y = s_x_phi_d_cos_phi + sin_phi_dt_s_x;
+    let dt_vs_theta_b_z = s_x_phi_d_sin_phi - cos_phi_dt_s_x;
+    let dt_vh_psi_x = dt_s_y + dt_vs_psi_x - dt_h_y;
+    let dt_vh_phi_y = dt_s_z + dt_vs_phi_y - dt_h_z;
+    let dt_vh_phi_z = dt_h_y + dt_vs_phi_z - dt_s_y;
+    let dt_vh_theta_b_x =
+        cos_phi * dt_h_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + sin_phi_dt_s_y + dt_vs_theta_b_x
+            - sin_phi * dt_h_y
+            - cos_phi_dt_s_z
+            - h_y * phi_d_cos_phi
+            - h_z * phi_d_sin_phi;
+    let dt_vh_theta_b_y =
+        sin_phi_dt_h_x + h_x * phi_d_cos_phi + dt_vs_theta_b_y - s_x_phi_d_cos_phi - sin_phi_dt_s_x;
+    let dt_vh_theta_b_z =
+        cos_phi_dt_s_x + h_x * phi_d_sin_phi + dt_vs_theta_b_z - cos_phi_dt_h_x - s_x_phi_d_sin_phi;
+    let dt_vh_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_h_z + h_z * dt_lam_y
+        - s_z_dt_lam_y
+        - lam_y_dt_s_z
+        - lam_z * dt_h_y
+        - h_y * dt_lam_z;
+    let dt_vh_delta_y = lam_x_dt_s_z + lam_z * dt_h_x + h_x * dt_lam_z + s_z_dt_lam_x
+        - s_x_dt_lam_z
+        - lam_x * dt_h_z
+        - h_z * dt_lam_x
+        - lam_z_dt_s_x;
+    let dt_vh_delta_z = lam_y_dt_s_x + s_x_dt_lam_y + lam_x * dt_h_y + h_y * dt_lam_x
+        - s_y_dt_lam_x
+        - lam_x_dt_s_y
+        - lam_y * dt_h_x
+        - h_x * dt_lam_y;
+    let dt_vf_psi_x = dt_s_y + dt_vs_psi_x - dt_f_y;
+    let dt_vf_phi_y = dt_s_z + dt_vs_phi_y - dt_f_z;
+    let dt_vf_phi_z = dt_f_y + dt_vs_phi_z - dt_s_y;
+    let dt_vf_theta_b_x =
+        cos_phi * dt_f_z + s_z_phi_d_sin_phi + s_y_phi_d_cos_phi + sin_phi_dt_s_y + dt_vs_theta_b_x
+            - sin_phi * dt_f_y
+            - cos_phi_dt_s_z
+            - f_y * phi_d_cos_phi
+            - f_z * phi_d_sin_phi;
+    let dt_vf_theta_b_y =
+        sin_phi_dt_f_x + f_x * phi_d_cos_phi + dt_vs_theta_b_y - s_x_phi_d_cos_phi - sin_phi_dt_s_x;
+    let dt_vf_theta_b_z =
+        cos_phi_dt_s_x + f_x * phi_d_sin_phi + dt_vs_theta_b_z - cos_phi_dt_f_x - s_x_phi_d_sin_phi;
+    let dt_vf_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_f_z + f_z * dt_lam_y
+        - s_z_dt_lam_y
+        - lam_y_dt_s_z
+        - lam_z * dt_f_y
+        - f_y * dt_lam_z;
+    let dt_vf_delta_y = lam_x_dt_s_z + lam_z * dt_f_x + f_x * dt_lam_z + s_z_dt_lam_x
+        - s_x_dt_lam_z
+        - lam_x * dt_f_z
+        - f_z * dt_lam_x
+        - lam_z_dt_s_x;
+    let dt_vf_delta_z = lam_y_dt_s_x + s_x_dt_lam_y + lam_x * dt_f_y + f_y * dt_lam_x
+        - s_y_dt_lam_x
+        - lam_x_dt_s_y
+        - lam_y * dt_f_x
+        - f_x * dt_lam_y;
+    let dt_vq_psi_x = dt_vf_psi_x - r_f_dt_down_f_y;
+    let dt_vq_psi_y = r_f_dt_down_f_x + dt_f_x;
+    let dt_vq_phi_y = dt_vf_phi_y - r_f_dt_n_f;
+    let dt_vq_theta_b_x = cos_phi * r_f_dt_n_f + dt_vf_theta_b_x
+        - sin_phi * r_f_dt_down_f_y
+        - phi_d_cos_phi * r_f_down_f_y
+        - r_f_n_f * phi_d_sin_phi;
+    let dt_vq_theta_b_y =
+        sin_phi * r_f_dt_down_f_x + phi_d_cos_phi * r_f_down_f_x + dt_vf_theta_b_y;
+    let dt_vq_delta_x = lam_y * r_f_dt_n_f + dt_lam_y * r_f_n_f + dt_vf_delta_x
+        - lam_z * r_f_dt_down_f_y
+        - dt_lam_z * r_f_down_f_y;
+    let dt_vq_delta_y = lam_z * r_f_dt_down_f_x + dt_lam_z * r_f_down_f_x + dt_vf_delta_y
+        - lam_x * r_f_dt_n_f
+        - dt_lam_x * r_f_n_f;
+    let dt_vq_theta_f_x =
+        rh_22 * r_f_dt_n_f + dt_rh_22 * r_f_n_f - rh_32 * r_f_dt_down_f_y - dt_rh_32 * r_f_down_f_y;
+    let dt_vq_theta_f_y =
+        rh_32 * r_f_dt_down_f_x + dt_rh_32 * r_f_down_f_x - rh_12 * r_f_dt_n_f - dt_rh_12 * r_f_n_f;
+    let dt_pitch_phi =
+        dphi_q_z_over_dtheta_q_z * dt_dtheta_q_z_over_dtheta_q_z - dt_dphi_q_z * inv_dtheta_q_z;
+    let sin_phi_dt_pitch_phi = sin_phi * dt_pitch_phi;
+    let cos_phi_dt_pitch_phi = cos_phi * dt_pitch_phi;
+    let dt_pitch_delta =
+        ddelta_q_z_over_dtheta_q_z * dt_dtheta_q_z_over_dtheta_q_z - dt_ddelta_q_z * inv_dtheta_q_z;
+    let sin_phi_dt_pitch_delta = sin_phi * dt_pitch_delta;
+    let cos_phi_dt_pitch_delta = cos_phi * dt_pitch_delta;
+    let dt_det = vq_psi_x * dt_vq_theta_f_y + vq_theta_f_y * dt_vq_psi_x
+        - vq_psi_y * dt_vq_theta_f_x
+        - vq_theta_f_x * dt_vq_psi_y;
+    let dt_det_over_det = dt_det * inv_det;
+    let dt_det_over_det_over_det = inv_det * dt_det_over_det;
+    let vq_known_delta_x_dt_det_over_det_over_det = vq_known_delta_x * dt_det_over_det_over_det;
+    let dt_vq_known_phi_x = vq_theta_b_x * dt_pitch_phi + pitch_phi * dt_vq_theta_b_x;
+    let dt_vq_known_phi_y = vq_theta_b_y * dt_pitch_phi + pitch_phi * dt_vq_theta_b_y + dt_vq_phi_y;
+    let dt_yaw_phi = dt_vq_theta_f_x * vq_known_phi_y_over_det
+        + dt_vq_known_phi_y * vq_theta_f_x_over_det
+        + vq_theta_f_y_vq_known_phi_x * dt_det_over_det_over_det
+        - dt_vq_theta_f_y * vq_known_phi_x_over_det
+        - dt_vq_known_phi_x * vq_theta_f_y_over_det
+        - dt_det_over_det_over_det * vq_theta_f_x_vq_known_phi_y;
+    let dt_spin_phi = dt_vq_known_phi_x * vq_psi_y_over_det
+        + vq_psi_x_vq_known_phi_y * dt_det_over_det_over_det
+        + dt_vq_psi_y * vq_known_phi_x_over_det
+        - dt_vq_known_phi_y * vq_psi_x_over_det
+        - dt_det_over_det_over_det * vq_psi_y_vq_known_phi_x
+        - dt_vq_psi_x * vq_known_phi_y_over_det;
+    let dt_vq_known_delta_x =
+        vq_theta_b_x * dt_pitch_delta + pitch_delta * dt_vq_theta_b_x + dt_vq_delta_x;
+    let dt_vq_known_delta_y =
+        dt_vq_delta_y + vq_theta_b_y * dt_pitch_delta + pitch_delta * dt_vq_theta_b_y;
+    let dt_yaw_delta = dt_vq_theta_f_x * vq_known_delta_y_over_det
+        + vq_theta_f_y * vq_known_delta_x_dt_det_over_det_over_det
+        + dt_vq_known_delta_y * vq_theta_f_x_over_det
+        - dt_vq_theta_f_y * vq_known_delta_x_over_det
+        - dt_vq_known_delta_x * vq_theta_f_y_over_det
+        - vq_theta_f_x_vq_known_delta_y * dt_det_over_det_over_det;
+    let dt_spin_delta = dt_vq_known_delta_x * vq_psi_y_over_det
+        + dt_det_over_det_over_det * vq_psi_x_vq_known_delta_y
+        + dt_vq_psi_y * vq_known_delta_x_over_det
+        - vq_psi_y * vq_known_delta_x_dt_det_over_det_over_det
+        - dt_vq_known_delta_y * vq_psi_x_over_det
+        - dt_vq_psi_x * vq_known_delta_y_over_det;
+    let dt_yaw_theta_r = dt_det_over_det_over_det * vr_theta_r_x_vq_theta_f_y
+        - dt_vq_theta_f_y * vr_theta_r_x_over_det;
+    let theta_r_d_dt_yaw_theta_r = theta_r_d * dt_yaw_theta_r;
+    let dt_spin_theta_r =
+        dt_vq_psi_y * vr_theta_r_x_over_det - vr_theta_r_x_vq_psi_y * dt_det_over_det_over_det;
+    let dt_vir_phi_x = yaw_phi * dt_vr_psi_x + vr_psi_x * dt_yaw_phi + vr_theta_b_x * dt_pitch_phi;
+    let dt_vir_delta_x =
+        yaw_delta * dt_vr_psi_x + vr_psi_x * dt_yaw_delta + vr_theta_b_x * dt_pitch_delta;
+    let dt_vir_theta_r_x = yaw_theta_r * dt_vr_psi_x + vr_psi_x * dt_yaw_theta_r;
+    let dt_wir_phi_y = cos_phi_dt_pitch_phi - pitch_phi_phi_d_sin_phi;
+    let dt_wir_phi_z = dt_yaw_phi + pitch_phi_phi_d_cos_phi + sin_phi_dt_pitch_phi;
+    let dt_wir_delta_y = cos_phi_dt_pitch_delta - pitch_delta_phi_d_sin_phi;
+    let dt_wir_delta_z = dt_yaw_delta + pitch_delta_phi_d_cos_phi + sin_phi_dt_pitch_delta;
+    let dt_wir_theta_r_z = dt_yaw_theta_r + phi_d_cos_phi;
+    let dt_velr_x = phi_d * dt_vir_phi_x + delta_d * dt_vir_delta_x + theta_r_d * dt_vir_theta_r_x;
+    let dt_velr_y = phi_d * dt_vr_phi_y;
+    let dt_velr_z = phi_d * dt_vr_phi_z;
+    let dt_omegar_y = phi_d * dt_wir_phi_y + delta_d * dt_wir_delta_y - theta_r_d * phi_d_sin_phi;
+    let dt_omegar_z =
+        phi_d * dt_wir_phi_z + delta_d * dt_wir_delta_z + theta_r_d * dt_wir_theta_r_z;
+    let dt_vib_phi_x = pitch_phi * dt_vb_theta_b_x
+        + yaw_phi * dt_vb_psi_x
+        + vb_psi_x * dt_yaw_phi
+        + vb_theta_b_x * dt_pitch_phi;
+    let dt_vib_phi_y = pitch_phi * dt_vb_theta_b_y
+        + yaw_phi * dt_b_x
+        + b_x * dt_yaw_phi
+        + dt_vb_phi_y
+        + vb_theta_b_y * dt_pitch_phi;
+    let dt_vib_phi_z = pitch_phi * dt_vb_theta_b_z + dt_vb_phi_z + vb_theta_b_z * dt_pitch_phi;
+    let dt_vib_delta_x = pitch_delta * dt_vb_theta_b_x
+        + yaw_delta * dt_vb_psi_x
+        + vb_psi_x * dt_yaw_delta
+        + vb_theta_b_x * dt_pitch_delta;
+    let dt_vib_delta_y = pitch_delta * dt_vb_theta_b_y
+        + yaw_delta * dt_b_x
+        + b_x * dt_yaw_delta
+        + vb_theta_b_y * dt_pitch_delta;
+    let dt_vib_delta_z = pitch_delta * dt_vb_theta_b_z + vb_theta_b_z * dt_pitch_delta;
+    let dt_vib_theta_r_x = yaw_theta_r * dt_vb_psi_x + vb_psi_x * dt_yaw_theta_r;
+    let dt_vib_theta_r_y = yaw_theta_r * dt_b_x + b_x * dt_yaw_theta_r;
+    let dt_wib_phi_y = cos_phi_dt_pitch_phi - pitch_phi_phi_d_sin_phi;
+    let dt_wib_phi_z = dt_yaw_phi + pitch_phi_phi_d_cos_phi + sin_phi_dt_pitch_phi;
+    let dt_wib_delta_y = cos_phi_dt_pitch_delta - pitch_delta_phi_d_sin_phi;
+    let dt_wib_delta_z = dt_yaw_delta + pitch_delta_phi_d_cos_phi + sin_phi_dt_pitch_delta;
+    let dt_velb_x = phi_d * dt_vib_phi_x + delta_d * dt_vib_delta_x + theta_r_d * dt_vib_theta_r_x;
+    let dt_velb_y = phi_d * dt_vib_phi_y + delta_d * dt_vib_delta_y + theta_r_d * dt_vib_theta_r_y;
+    let dt_velb_z = phi_d * dt_vib_phi_z + delta_d * dt_vib_delta_z;
+    let dt_omegab_y = phi_d * dt_wib_phi_y + delta_d * dt_wib_delta_y;
+    let dt_omegab_z = phi_d * dt_wib_phi_z + delta_d * dt_wib_delta_z + theta_r_d_dt_yaw_theta_r;
+    let dt_vih_phi_x = pitch_phi * dt_vh_theta_b_x
+        + yaw_phi * dt_vh_psi_x
+        + vh_psi_x * dt_yaw_phi
+        + vh_theta_b_x * dt_pitch_phi;
+    let dt_vih_phi_y = pitch_phi * dt_vh_theta_b_y
+        + yaw_phi * dt_h_x
+        + h_x * dt_yaw_phi
+        + dt_vh_phi_y
+        + vh_theta_b_y * dt_pitch_phi;
+    let dt_vih_phi_z = pitch_phi * dt_vh_theta_b_z + dt_vh_phi_z + vh_theta_b_z * dt_pitch_phi;
+    let dt_vih_delta_x = pitch_delta * dt_vh_theta_b_x
+        + yaw_delta * dt_vh_psi_x
+        + vh_psi_x * dt_yaw_delta
+        + dt_vh_delta_x
+        + vh_theta_b_x * dt_pitch_delta;
+    let dt_vih_delta_y = pitch_delta * dt_vh_theta_b_y
+        + yaw_delta * dt_h_x
+        + h_x * dt_yaw_delta
+        + dt_vh_delta_y
+        + vh_theta_b_y * dt_pitch_delta;
+    let dt_vih_delta_z =
+        pitch_delta * dt_vh_theta_b_z + dt_vh_delta_z + vh_theta_b_z * dt_pitch_delta;
+    let dt_vih_theta_r_x = yaw_theta_r * dt_vh_psi_x + vh_psi_x * dt_yaw_theta_r;
+    let dt_vih_theta_r_y = yaw_theta_r * dt_h_x + h_x * dt_yaw_theta_r;
+    let dt_wih_phi_y = cos_phi_dt_pitch_phi - pitch_phi_phi_d_sin_phi;
+    let dt_wih_phi_z = dt_yaw_phi + pitch_phi_phi_d_cos_phi + sin_phi_dt_pitch_phi;
+    let dt_wih_delta_y = cos_phi_dt_pitch_delta + dt_lam_y - pitch_delta_phi_d_sin_phi;
+    let dt_wih_delta_z =
+        dt_yaw_delta + pitch_delta_phi_d_cos_phi + sin_phi_dt_pitch_delta + dt_lam_z;
+    let dt_velh_x = phi_d * dt_vih_phi_x + delta_d * dt_vih_delta_x + theta_r_d * dt_vih_theta_r_x;
+    let dt_velh_y = phi_d * dt_vih_phi_y + delta_d * dt_vih_delta_y + theta_r_d * dt_vih_theta_r_y;
+    let dt_velh_z = phi_d * dt_vih_phi_z + delta_d * dt_vih_delta_z;
+    let dt_omegah_x = delta_d * dt_lam_x;
+    let dt_omegah_y = phi_d * dt_wih_phi_y + delta_d * dt_wih_delta_y;
+    let dt_omegah_z = phi_d * dt_wih_phi_z + delta_d * dt_wih_delta_z + theta_r_d_dt_yaw_theta_r;
+    let dt_vif_phi_x = pitch_phi * dt_vf_theta_b_x
+        + yaw_phi * dt_vf_psi_x
+        + vf_psi_x * dt_yaw_phi
+        + vf_theta_b_x * dt_pitch_phi;
+    let dt_vif_phi_y = pitch_phi * dt_vf_theta_b_y
+        + yaw_phi * dt_f_x
+        + f_x * dt_yaw_phi
+        + dt_vf_phi_y
+        + vf_theta_b_y * dt_pitch_phi;
+    let dt_vif_phi_z = pitch_phi * dt_vf_theta_b_z + dt_vf_phi_z + vf_theta_b_z * dt_pitch_phi;
+    let dt_vif_delta_x = pitch_delta * dt_vf_theta_b_x
+        + yaw_delta * dt_vf_psi_x
+        + vf_psi_x * dt_yaw_delta
+        + dt_vf_delta_x
+        + vf_theta_b_x * dt_pitch_delta;
+    let dt_vif_delta_y = pitch_delta * dt_vf_theta_b_y
+        + yaw_delta * dt_f_x
+        + f_x * dt_yaw_delta
+        + dt_vf_delta_y
+        + vf_theta_b_y * dt_pitch_delta;
+    let dt_vif_delta_z =
+        pitch_delta * dt_vf_theta_b_z + dt_vf_delta_z + vf_theta_b_z * dt_pitch_delta;
+    let dt_vif_theta_r_x = yaw_theta_r * dt_vf_psi_x + vf_psi_x * dt_yaw_theta_r;
+    let dt_vif_theta_r_y = yaw_theta_r * dt_f_x + f_x * dt_yaw_theta_r;
+    let dt_wif_phi_x = spin_phi * dt_rh_12 + rh_12 * dt_spin_phi;
+    let dt_wif_phi_y =
+        spin_phi * dt_rh_22 + cos_phi_dt_pitch_phi + rh_22 * dt_spin_phi - pitch_phi_phi_d_sin_phi;
+    let dt_wif_phi_z = dt_yaw_phi
+        + spin_phi * dt_rh_32
+        + pitch_phi_phi_d_cos_phi
+        + sin_phi_dt_pitch_phi
+        + rh_32 * dt_spin_phi;
+    let dt_wif_delta_x = spin_delta * dt_rh_12 + rh_12 * dt_spin_delta + dt_lam_x;
+    let dt_wif_delta_y =
+        spin_delta * dt_rh_22 + cos_phi_dt_pitch_delta + rh_22 * dt_spin_delta + dt_lam_y
+            - pitch_delta_phi_d_sin_phi;
+    let dt_wif_delta_z = dt_yaw_delta
+        + pitch_delta_phi_d_cos_phi
+        + spin_delta * dt_rh_32
+        + sin_phi_dt_pitch_delta
+        + rh_32 * dt_spin_delta
+        + dt_lam_z;
+    let dt_wif_theta_r_x = spin_theta_r * dt_rh_12 + rh_12 * dt_spin_theta_r;
+    let dt_wif_theta_r_y = spin_theta_r * dt_rh_22 + rh_22 * dt_spin_theta_r;
+    let dt_wif_theta_r_z = dt_yaw_theta_r + spin_theta_r * dt_rh_32 + rh_32 * dt_spin_theta_r;
+    let dt_velf_x = phi_d * dt_vif_phi_x + delta_d * dt_vif_delta_x + theta_r_d * dt_vif_theta_r_x;
+    let dt_velf_y = phi_d * dt_vif_phi_y + delta_d * dt_vif_delta_y + theta_r_d * dt_vif_theta_r_y;
+    let dt_velf_z = phi_d * dt_vif_phi_z + delta_d * dt_vif_delta_z;
+    let dt_omegaf_x =
+        phi_d * dt_wif_phi_x + delta_d * dt_wif_delta_x + theta_r_d * dt_wif_theta_r_x;
+    let dt_omegaf_y =
+        phi_d * dt_wif_phi_y + delta_d * dt_wif_delta_y + theta_r_d * dt_wif_theta_r_y;
+    let dt_omegaf_z =
+        phi_d * dt_wif_phi_z + delta_d * dt_wif_delta_z + theta_r_d * dt_wif_theta_r_z;
+    let accr_x = dt_velr_x - psi_d * velr_y;
+    let accr_y = dt_velr_y + psi_d * velr_x;
+    let alphar_y = dt_omegar_y + phi_d_psi_d;
+    let iwr_x = p.i_rxx * phi_d;
+    let iwr_y = i_r_22 * omegar_y + i_r_23 * omegar_z;
+    let iwr_z = i_r_23 * omegar_y + i_r_33 * omegar_z;
+    let iar_y = i_r_22 * alphar_y + i_r_23 * dt_omegar_z;
+    let iar_z = i_r_23 * alphar_y + i_r_33 * dt_omegar_z;
+    let hdotr_y = omegar_z * iwr_x + iar_y - phi_d * iwr_z;
+    let hdotr_z = phi_d * iwr_y + iar_z - omegar_y * iwr_x;
+    let iwr_phi_y = i_r_22 * wir_phi_y + i_r_23 * wir_phi_z;
+    let iwr_phi_z = i_r_23 * wir_phi_y + i_r_33 * wir_phi_z;
+    let iwr_delta_y = i_r_22 * wir_delta_y + i_r_23 * wir_delta_z;
+    let iwr_delta_z = i_r_23 * wir_delta_y + i_r_33 * wir_delta_z;
+    let iwr_theta_r_y = cos_phi * i_r_22 + i_r_23 * wir_theta_r_z;
+    let iwr_theta_r_z = cos_phi * i_r_23 + i_r_33 * wir_theta_r_z;
+    let accb_x = dt_velb_x - psi_d * velb_y;
+    let accb_y = psi_d * velb_x + dt_velb_y;
+    let alphab_x = -psi_d * omegab_y;
+    let alphab_y = dt_omegab_y + phi_d_psi_d;
+    let iwb_x = phi_d * i_b_11 + i_b_12 * omegab_y + i_b_13 * omegab_z;
+    let iwb_y = phi_d * i_b_12 + i_b_22 * omegab_y + i_b_23 * omegab_z;
+    let iwb_z = phi_d * i_b_13 + i_b_23 * omegab_y + i_b_33 * omegab_z;
+    let iab_y = i_b_12 * alphab_x + i_b_22 * alphab_y + i_b_23 * dt_omegab_z;
+    let iab_z = i_b_13 * alphab_x + i_b_23 * alphab_y + i_b_33 * dt_omegab_z;
+    let hdotb_y = omegab_z * iwb_x + iab_y - phi_d * iwb_z;
+    let hdotb_z = phi_d * iwb_y + iab_z - omegab_y * iwb_x;
+    let iwb_phi_y = i_b_12 + i_b_22 * wib_phi_y + i_b_23 * wib_phi_z;
+    let iwb_phi_z = i_b_13 + i_b_23 * wib_phi_y + i_b_33 * wib_phi_z;
+    let iwb_delta_y = i_b_22 * wib_delta_y + i_b_23 * wib_delta_z;
+    let iwb_delta_z = i_b_23 * wib_delta_y + i_b_33 * wib_delta_z;
+    let iwb_theta_r_y = yaw_theta_r * i_b_23;
+    let iwb_theta_r_z = yaw_theta_r * i_b_33;
+    let acch_x = dt_velh_x - psi_d * velh_y;
+    let acch_y = psi_d * velh_x + dt_velh_y;
+    let alphah_x = dt_omegah_x - psi_d * omegah_y;
+    let alphah_y = psi_d * omegah_x + dt_omegah_y;
+    let iwh_x = i_h_11 * omegah_x + i_h_12 * omegah_y + i_h_13 * omegah_z;
+    let iwh_y = i_h_12 * omegah_x + i_h_22 * omegah_y + i_h_23 * omegah_z;
+    let iwh_z = i_h_13 * omegah_x + i_h_23 * omegah_y + i_h_33 * omegah_z;
+    let iah_x = i_h_11 * alphah_x + i_h_12 * alphah_y + i_h_13 * dt_omegah_z;
+    let iah_y = i_h_12 * alphah_x + i_h_22 * alphah_y + i_h_23 * dt_omegah_z;
+    let iah_z = i_h_13 * alphah_x + i_h_23 * alphah_y + i_h_33 * dt_omegah_z;
+    let hdoth_x = omegah_y * iwh_z + iah_x - omegah_z * iwh_y;
+    let hdoth_y = omegah_z * iwh_x + iah_y - omegah_x * iwh_z;
+    let hdoth_z = omegah_x * iwh_y + iah_z - omegah_y * iwh_x;
+    let iwh_phi_y = i_h_12 + i_h_22 * wih_phi_y + i_h_23 * wih_phi_z;
+    let iwh_phi_z = i_h_13 + i_h_23 * wih_phi_y + i_h_33 * wih_phi_z;
+    let iwh_delta_x = i_h_12 * wih_delta_y + i_h_13 * wih_delta_z + lam_x * i_h_11;
+    let iwh_delta_y = i_h_22 * wih_delta_y + i_h_23 * wih_delta_z + lam_x * i_h_12;
+    let iwh_delta_z = i_h_23 * wih_delta_y + i_h_33 * wih_delta_z + lam_x * i_h_13;
+    let iwh_theta_r_x = yaw_theta_r * i_h_13;
+    let iwh_theta_r_y = yaw_theta_r * i_h_23;
+    let iwh_theta_r_z = yaw_theta_r * i_h_33;
+    let accf_x = dt_velf_x - psi_d * velf_y;
+    let accf_y = psi_d * velf_x + dt_velf_y;
+    let alphaf_x = dt_omegaf_x - psi_d * omegaf_y;
+    let alphaf_y = psi_d * omegaf_x + dt_omegaf_y;
+    let iwf_x = i_f_11 * omegaf_x + i_f_12 * omegaf_y + i_f_13 * omegaf_z;
+    let iwf_y = i_f_12 * omegaf_x + i_f_22 * omegaf_y + i_f_23 * omegaf_z;
+    let iwf_z = i_f_13 * omegaf_x + i_f_23 * omegaf_y + i_f_33 * omegaf_z;
+    let iaf_x = i_f_11 * alphaf_x + i_f_12 * alphaf_y + i_f_13 * dt_omegaf_z;
+    let iaf_y = i_f_12 * alphaf_x + i_f_22 * alphaf_y + i_f_23 * dt_omegaf_z;
+    let iaf_z = i_f_13 * alphaf_x + i_f_23 * alphaf_y + i_f_33 * dt_omegaf_z;
+    let hdotf_x = omegaf_y * iwf_z + iaf_x - omegaf_z * iwf_y;
+    let hdotf_y = omegaf_z * iwf_x + iaf_y - omegaf_x * iwf_z;
+    let hdotf_z = omegaf_x * iwf_y + iaf_z - omegaf_y * iwf_x;
+    let iwf_phi_x = i_f_11 * wif_phi_x + i_f_12 * wif_phi_y + i_f_13 * wif_phi_z;
+    let iwf_phi_y = i_f_12 * wif_phi_x + i_f_22 * wif_phi_y + i_f_23 * wif_phi_z;
+    let iwf_phi_z = i_f_13 * wif_phi_x + i_f_23 * wif_phi_y + i_f_33 * wif_phi_z;
+    let iwf_delta_x = i_f_11 * wif_delta_x + i_f_12 * wif_delta_y + i_f_13 * wif_delta_z;
+    let iwf_delta_y = i_f_12 * wif_delta_x + i_f_22 * wif_delta_y + i_f_23 * wif_delta_z;
+    let iwf_delta_z = i_f_13 * wif_delta_x + i_f_23 * wif_delta_y + i_f_33 * wif_delta_z;
+    let iwf_theta_r_x = i_f_11 * wif_theta_r_x + i_f_12 * wif_theta_r_y + i_f_13 * wif_theta_r_z;
+    let iwf_theta_r_y = i_f_12 * wif_theta_r_x + i_f_22 * wif_theta_r_y + i_f_23 * wif_theta_r_z;
+    let iwf_theta_r_z = i_f_13 * wif_theta_r_x + i_f_23 * wif_theta_r_y + i_f_33 * wif_theta_r_z;
+    [
+        sin_phi,
+        cos_phi,
+        sin_theta_b,
+        cos_theta_b,
+        sin_delta,
+        cos_delta,
+        sin_lambda,
+        cos_lambda,
+        phi_d,
+        delta_d,
+        theta_r_d,
+        t_phi,
+        t_delta,
+        t_theta_r,
+        cos_phi_sin_delta,
+        sin_phi_cos_delta,
+        sin_phi_sin_delta,
+        phi_d_sin_phi,
+        i_ryy_cos_phi,
+        phi_d_cos_phi,
+        i_ryy_sin_phi,
+        i_rxx_sin_phi,
+        vr_phi_y,
+        ddelta_rs_21,
+        i_rxx_cos_phi,
+        vr_phi_z,
+        rs_21,
+        d_sin_phi_cos_delta_d_phi,
+        dtheta_rb_21,
+        rs_32,
+        delta_d_cos_delta,
+        rb_33,
+        rb_21,
+        ddelta_rs_32,
+        delta_d_sin_delta,
+        dphi_rb_21,
+        i_byy_sin_phi,
+        i_bzz_rb_33,
+        sin_phi_cos_phi,
+        r_r_sin_theta_b,
+        sin_phi_rs_21,
+        cos_phi_rs_21,
+        i_bxz_cos_theta_b,
+        cos_phi_r_r_cos_phi,
+        i_bzz_sin_theta_b,
+        cos_theta_b_rs_32,
+        sin_theta_b_rs_32,
+        dt_rs_21,
+        sin_phi_dt_rs_21,
+        cos_phi_dt_rs_21,
+        dt_rs_32,
+        sin_theta_b_dt_rs_32,
+        cos_theta_b_dt_rs_32,
+        sin_theta_b_phi_d_sin_phi,
+        cos_theta_b_phi_d_sin_phi,
+        cos_delta_phi_d_sin_phi,
+        sin_delta_phi_d_sin_phi,
+        i_bxx_cos_theta_b,
+        sin_lambda_cos_lambda,
+        cos_delta_sin_lambda_cos_lambda,
+        ddelta_rs_13,
+        dt_ddelta_rs_13,
+        sin_phi_delta_d_sin_delta,
+        d_sin_phi_delta_d_sin_delta_d_phi,
+        dt_ddelta_rs_23,
+        dt_rs_13,
+        dt_ddelta_rs_12,
+        sin_phi_r_r_sin_phi,
+        phi_d_r_r_sin_phi,
+        cos_theta_b_phi_d_cos_phi,
+        sin_theta_b_phi_d_cos_phi,
+        cos_delta_phi_d_cos_phi,
+        dt_vr_phi_z,
+        i_bxx_rb_21,
+        i_bxz_rb_21,
+        rb_23,
+        r_r_rb_23,
+        i_bzz_rb_23,
+        rb_31,
+        i_bxx_rb_31,
+        i_bxz_rb_31,
+        r_r_rb_33,
+        rs_11,
+        rs_12,
+        sin_theta_b_rs_12,
+        cos_theta_b_rs_12,
+        rs_13,
+        rs_21_phi_d_sin_phi,
+        rs_23,
+        sin_phi_rs_23,
+        cos_phi_rs_23,
+        rs_23_phi_d_sin_phi,
+        rs_31,
+        rs_33,
+        rh_11,
+        c_rh_11,
+        i_hxz_rh_11,
+        i_hxx_rh_11,
+        rh_12,
+        i_hyy_rh_12,
+        i_fyy_rh_12,
+        i_fxx_rh_12,
+        rh_13,
+        i_hzz_rh_13,
+        rh_21,
+        i_hxx_rh_21,
+        c_rh_21,
+        i_hxz_rh_21,
+        rh_22,
+        i_fxx_rh_22,
+        i_fyy_rh_22,
+        i_hyy_rh_22,
+        rh_23,
+        i_hzz_rh_23,
+        rh_31,
+        i_hxz_rh_31,
+        i_hxx_rh_31,
+        c_rh_31,
+        rh_32,
+        i_fyy_rh_32,
+        i_hyy_rh_32,
+        i_fxx_rh_32,
+        rh_12_rh_32,
+        rh_33,
+        i_hzz_rh_33,
+        lam_x,
+        lam_y,
+        lam_z,
+        s_x,
+        cos_phi_s_x,
+        s_x_phi_d_sin_phi,
+        s_x_phi_d_cos_phi,
+        lam_z_s_x,
+        lam_y_s_x,
+        s_y,
+        sin_phi_s_y,
+        s_y_phi_d_cos_phi,
+        lam_z_s_y,
+        lam_x_s_y,
+        s_z,
+        cos_phi_s_z,
+        s_z_phi_d_sin_phi,
+        lam_y_s_z,
+        lam_x_s_z,
+        b_x,
+        vb_theta_b_y,
+        d_vb_theta_b_y_d_phi,
+        b_y,
+        b_z,
+        h_x,
+        vh_theta_b_y,
+        d_vh_theta_b_y_d_phi,
+        h_y,
+        h_z,
+        f_x,
+        vf_theta_b_y,
+        d_vf_theta_b_y_d_phi,
+        f_y,
+        f_z,
+        n_f,
+        r_f_n_f,
+        inv_n_f,
+        rh_12_rh_32_over_n_f,
+        rh_12_over_n_f,
+        heading_x,
+        down_f_x,
+        r_f_down_f_x,
+        down_f_y,
+        r_f_down_f_y,
+        dphi_rb_23,
+        dphi_rb_31,
+        dphi_rb_33,
+        dphi_rh_22,
+        dphi_rh_31,
+        dphi_rh_33,
+        dphi_s_z,
+        dphi_f_z,
+        dphi_n_f,
+        dphi_q_z,
+        dtheta_rb_23,
+        dtheta_rb_31,
+        dtheta_rb_33,
+        dtheta_rh_12,
+        dtheta_rh_12_rh_12_over_n_f,
+        dtheta_rh_22,
+        dtheta_rh_31,
+        dtheta_rh_33,
+        dtheta_s_z,
+        dtheta_f_z,
+        dtheta_n_f,
+        dtheta_q_z,
+        inv_dtheta_q_z,
+        dphi_q_z_over_dtheta_q_z,
+        ddelta_rs_11,
+        ddelta_rs_12,
+        ddelta_rs_23,
+        ddelta_rs_31,
+        ddelta_rs_33,
+        ddelta_rh_12,
+        ddelta_rh_12_rh_12_over_n_f,
+        ddelta_rh_22,
+        ddelta_rh_31,
+        ddelta_rh_33,
+        ddelta_f_z,
+        ddelta_n_f,
+        ddelta_q_z,
+        ddelta_q_z_over_dtheta_q_z,
+        vr_psi_x,
+        m_r_vr_phi_y,
+        m_r_vr_phi_z,
+        vr_theta_b_x,
+        vr_theta_r_x,
+        vb_psi_x,
+        vb_phi_y,
+        vb_phi_z,
+        vb_theta_b_x,
+        vb_theta_b_z,
+        vs_psi_x,
+        vs_phi_y,
+        vs_phi_z,
+        vs_theta_b_x,
+        vs_theta_b_z,
+        vh_psi_x,
+        vh_phi_y,
+        vh_phi_z,
+        vh_theta_b_x,
+        vh_theta_b_z,
+        vh_delta_x,
+        vh_delta_y,
+        vh_delta_z,
+        vf_psi_x,
+        vf_phi_y,
+        vf_phi_z,
+        vf_theta_b_x,
+        vf_theta_b_z,
+        vf_delta_x,
+        vf_delta_y,
+        vf_delta_z,
+        vq_psi_x,
+        vq_psi_y,
+        vr_theta_r_x_vq_psi_y,
+        vq_phi_y,
+        vq_theta_b_x,
+        vq_theta_b_y,
+        vq_delta_x,
+        vq_delta_y,
+        vq_theta_f_x,
+        vq_theta_f_y,
+        vr_theta_r_x_vq_theta_f_y,
+        pitch_phi,
+        sin_phi_pitch_phi,
+        wir_phi_y,
+        pitch_phi_phi_d_sin_phi,
+        pitch_phi_phi_d_cos_phi,
+        pitch_delta,
+        sin_phi_pitch_delta,
+        wir_delta_y,
+        pitch_delta_phi_d_sin_phi,
+        pitch_delta_phi_d_cos_phi,
+        det,
+        inv_det,
+        vq_theta_f_y_over_det,
+        vq_theta_f_x_over_det,
+        vq_psi_y_over_det,
+        vq_psi_x_over_det,
+        vr_theta_r_x_over_det,
+        vq_known_phi_x,
+        vq_known_phi_x_over_det,
+        vq_psi_y_vq_known_phi_x,
+        vq_theta_f_y_vq_known_phi_x,
+        vq_known_phi_y,
+        vq_known_phi_y_over_det,
+        vq_theta_f_x_vq_known_phi_y,
+        vq_psi_x_vq_known_phi_y,
+        yaw_phi,
+        spin_phi,
+        vq_known_delta_x,
+        vq_known_delta_x_over_det,
+        vq_known_delta_y,
+        vq_known_delta_y_over_det,
+        vq_psi_x_vq_known_delta_y,
+        vq_theta_f_x_vq_known_delta_y,
+        yaw_delta,
+        spin_delta,
+        yaw_theta_r,
+        theta_r_d_yaw_theta_r,
+        spin_theta_r,
+        theta_b_d,
+        sin_theta_b_theta_b_d,
+        cos_theta_b_theta_b_d,
+        sin_phi_cos_theta_b_theta_b_d,
+        cos_phi_cos_theta_b_theta_b_d,
+        r_r_cos_theta_b_theta_b_d,
+        sin_phi_sin_theta_b_theta_b_d,
+        cos_phi_sin_theta_b_theta_b_d,
+        psi_d,
+        phi_d_psi_d,
+        i_r_22,
+        i_r_23,
+        i_r_33,
+        i_b_11,
+        i_b_12,
+        i_b_13,
+        i_b_22,
+        i_b_23,
+        i_b_33,
+        i_h_11,
+        i_h_12,
+        i_h_13,
+        i_h_22,
+        i_h_23,
+        i_h_33,
+        i_f_11,
+        i_f_12,
+        i_f_13,
+        i_f_22,
+        i_f_23,
+        i_f_33,
+        vir_phi_x,
+        m_r_vir_phi_x,
+        vir_delta_x,
+        m_r_vir_delta_x,
+        vir_theta_r_x,
+        m_r_vir_theta_r_x,
+        wir_phi_z,
+        wir_delta_z,
+        wir_theta_r_z,
+        velr_x,
+        velr_y,
+        omegar_y,
+        omegar_z,
+        vib_phi_x,
+        m_b_vib_phi_x,
+        vib_phi_y,
+        m_b_vib_phi_y,
+        vib_phi_z,
+        m_b_vib_phi_z,
+        vib_delta_x,
+        m_b_vib_delta_x,
+        vib_delta_y,
+        m_b_vib_delta_y,
+        vib_delta_z,
+        m_b_vib_delta_z,
+        vib_theta_r_x,
+        m_b_vib_theta_r_x,
+        vib_theta_r_y,
+        m_b_vib_theta_r_y,
+        wib_phi_y,
+        wib_phi_z,
+        wib_delta_y,
+        wib_delta_z,
+        velb_x,
+        velb_y,
+        omegab_y,
+        omegab_z,
+        vih_phi_x,
+        m_h_vih_phi_x,
+        vih_phi_y,
+        m_h_vih_phi_y,
+        vih_phi_z,
+        m_h_vih_phi_z,
+        vih_delta_x,
+        m_h_vih_delta_x,
+        vih_delta_y,
+        m_h_vih_delta_y,
+        vih_delta_z,
+        m_h_vih_delta_z,
+        vih_theta_r_x,
+        m_h_vih_theta_r_x,
+        vih_theta_r_y,
+        m_h_vih_theta_r_y,
+        wih_phi_y,
+        wih_phi_z,
+        wih_delta_y,
+        wih_delta_z,
+        velh_x,
+        velh_y,
+        omegah_x,
+        omegah_y,
+        omegah_z,
+        vif_phi_x,
+        m_f_vif_phi_x,
+        vif_phi_y,
+        m_f_vif_phi_y,
+        vif_phi_z,
+        m_f_vif_phi_z,
+        vif_delta_x,
+        m_f_vif_delta_x,
+        vif_delta_y,
+        m_f_vif_delta_y,
+        vif_delta_z,
+        m_f_vif_delta_z,
+        vif_theta_r_x,
+        m_f_vif_theta_r_x,
+        vif_theta_r_y,
+        m_f_vif_theta_r_y,
+        wif_phi_x,
+        wif_phi_y,
+        wif_phi_z,
+        wif_delta_x,
+        wif_delta_y,
+        wif_delta_z,
+        wif_theta_r_x,
+        wif_theta_r_y,
+        wif_theta_r_z,
+        velf_x,
+        velf_y,
+        omegaf_x,
+        omegaf_y,
+        omegaf_z,
+        dt_rb_21,
+        dt_rb_23,
+        r_r_dt_rb_23,
+        dt_rb_31,
+        dt_rb_33,
+        r_r_dt_rb_33,
+        dt_rs_11,
+        dt_rs_12,
+        cos_theta_b_dt_rs_12,
+        sin_theta_b_dt_rs_12,
+        dt_rs_23,
+        sin_phi_dt_rs_23,
+        cos_phi_dt_rs_23,
+        dt_rs_31,
+        dt_rs_33,
+        dt_rh_11,
+        c_dt_rh_11,
+        dt_rh_12,
+        dt_rh_12_over_n_f,
+        dt_rh_13,
+        dt_rh_21,
+        c_dt_rh_21,
+        dt_rh_22,
+        dt_rh_22_over_n_f,
+        dt_rh_23,
+        dt_rh_31,
+        c_dt_rh_31,
+        dt_rh_32,
+        dt_rh_33,
+        dt_lam_x,
+        s_y_dt_lam_x,
+        s_z_dt_lam_x,
+        dt_lam_y,
+        s_z_dt_lam_y,
+        s_x_dt_lam_y,
+        dt_lam_z,
+        s_y_dt_lam_z,
+        s_x_dt_lam_z,
+        dt_s_x,
+        sin_phi_dt_s_x,
+        cos_phi_dt_s_x,
+        lam_y_dt_s_x,
+        lam_z_dt_s_x,
+        dt_s_y,
+        sin_phi_dt_s_y,
+        lam_z_dt_s_y,
+        lam_x_dt_s_y,
+        dt_s_z,
+        cos_phi_dt_s_z,
+        lam_y_dt_s_z,
+        lam_x_dt_s_z,
+        dt_b_x,
+        sin_phi_dt_b_x,
+        cos_phi_dt_b_x,
+        dt_b_y,
+        dt_b_z,
+        dt_h_x,
+        sin_phi_dt_h_x,
+        cos_phi_dt_h_x,
+        dt_h_y,
+        dt_h_z,
+        dt_f_x,
+        sin_phi_dt_f_x,
+        cos_phi_dt_f_x,
+        dt_f_y,
+        dt_f_z,
+        dt_n_f,
+        dt_n_f_over_n_f,
+        r_f_dt_n_f,
+        dt_n_f_rh_22_over_n_f,
+        dt_n_f_rh_22_over_n_f_over_n_f,
+        dt_down_f_x,
+        r_f_dt_down_f_x,
+        dt_down_f_y,
+        r_f_dt_down_f_y,
+        dt_dphi_rb_21,
+        dt_dphi_rb_23,
+        dt_dphi_rb_31,
+        dt_dphi_rb_33,
+        dt_dphi_rh_22,
+        dt_dphi_rh_31,
+        dt_dphi_rh_33,
+        dt_dphi_s_z,
+        dt_dphi_f_z,
+        dt_dphi_n_f,
+        dt_dphi_q_z,
+        dt_dtheta_rb_21,
+        dt_dtheta_rb_23,
+        dt_dtheta_rb_31,
+        dt_dtheta_rb_33,
+        dt_dtheta_rh_12,
+        dt_dtheta_rh_22,
+        dt_dtheta_rh_31,
+        dt_dtheta_rh_33,
+        dt_dtheta_s_z,
+        dt_dtheta_f_z,
+        dt_dtheta_n_f,
+        dt_dtheta_q_z,
+        dt_dtheta_q_z_over_dtheta_q_z,
+        dt_ddelta_rs_11,
+        dt_ddelta_rs_21,
+        dt_ddelta_rs_31,
+        dt_ddelta_rs_32,
+        dt_ddelta_rs_33,
+        dt_ddelta_rh_12,
+        dt_ddelta_rh_22,
+        dt_ddelta_rh_31,
+        dt_ddelta_rh_33,
+        dt_ddelta_f_z,
+        dt_ddelta_n_f,
+        dt_ddelta_q_z,
+        dt_vr_psi_x,
+        dt_vr_phi_y,
+        dt_vb_psi_x,
+        dt_vb_phi_y,
+        dt_vb_phi_z,
+        dt_vb_theta_b_x,
+        dt_vb_theta_b_y,
+        dt_vb_theta_b_z,
+        dt_vs_psi_x,
+        dt_vs_phi_y,
+        dt_vs_phi_z,
+        dt_vs_theta_b_x,
+        dt_vs_theta_b_y,
+        dt_vs_theta_b_z,
+        dt_vh_psi_x,
+        dt_vh_phi_y,
+        dt_vh_phi_z,
+        dt_vh_theta_b_x,
+        dt_vh_theta_b_y,
+        dt_vh_theta_b_z,
+        dt_vh_delta_x,
+        dt_vh_delta_y,
+        dt_vh_delta_z,
+        dt_vf_psi_x,
+        dt_vf_phi_y,
+        dt_vf_phi_z,
+        dt_vf_theta_b_x,
+        dt_vf_theta_b_y,
+        dt_vf_theta_b_z,
+        dt_vf_delta_x,
+        dt_vf_delta_y,
+        dt_vf_delta_z,
+        dt_vq_psi_x,
+        dt_vq_psi_y,
+        dt_vq_phi_y,
+        dt_vq_theta_b_x,
+        dt_vq_theta_b_y,
+        dt_vq_delta_x,
+        dt_vq_delta_y,
+        dt_vq_theta_f_x,
+        dt_vq_theta_f_y,
+        dt_pitch_phi,
+        sin_phi_dt_pitch_phi,
+        cos_phi_dt_pitch_phi,
+        dt_pitch_delta,
+        sin_phi_dt_pitch_delta,
+        cos_phi_dt_pitch_delta,
+        dt_det,
+        dt_det_over_det,
+        dt_det_over_det_over_det,
+        vq_known_delta_x_dt_det_over_det_over_det,
+        dt_vq_known_phi_x,
+        dt_vq_known_phi_y,
+        dt_yaw_phi,
+        dt_spin_phi,
+        dt_vq_known_delta_x,
+        dt_vq_known_delta_y,
+        dt_yaw_delta,
+        dt_spin_delta,
+        dt_yaw_theta_r,
+        theta_r_d_dt_yaw_theta_r,
+        dt_spin_theta_r,
+        dt_vir_phi_x,
+        dt_vir_delta_x,
+        dt_vir_theta_r_x,
+        dt_wir_phi_y,
+        dt_wir_phi_z,
+        dt_wir_delta_y,
+        dt_wir_delta_z,
+        dt_wir_theta_r_z,
+        dt_velr_x,
+        dt_velr_y,
+        dt_velr_z,
+        dt_omegar_y,
+        dt_omegar_z,
+        dt_vib_phi_x,
+        dt_vib_phi_y,
+        dt_vib_phi_z,
+        dt_vib_delta_x,
+        dt_vib_delta_y,
+        dt_vib_delta_z,
+        dt_vib_theta_r_x,
+        dt_vib_theta_r_y,
+        dt_wib_phi_y,
+        dt_wib_phi_z,
+        dt_wib_delta_y,
+        dt_wib_delta_z,
+        dt_velb_x,
+        dt_velb_y,
+        dt_velb_z,
+        dt_omegab_y,
+        dt_omegab_z,
+        dt_vih_phi_x,
+        dt_vih_phi_y,
+        dt_vih_phi_z,
+        dt_vih_delta_x,
+        dt_vih_delta_y,
+        dt_vih_delta_z,
+        dt_vih_theta_r_x,
+        dt_vih_theta_r_y,
+        dt_wih_phi_y,
+        dt_wih_phi_z,
+        dt_wih_delta_y,
+        dt_wih_delta_z,
+        dt_velh_x,
+        dt_velh_y,
+        dt_velh_z,
+        dt_omegah_x,
+        dt_omegah_y,
+        dt_omegah_z,
+        dt_vif_phi_x,
+        dt_vif_phi_y,
+        dt_vif_phi_z,
+        dt_vif_delta_x,
+        dt_vif_delta_y,
+        dt_vif_delta_z,
+        dt_vif_theta_r_x,
+        dt_vif_theta_r_y,
+        dt_wif_phi_x,
+        dt_wif_phi_y,
+        dt_wif_phi_z,
+        dt_wif_delta_x,
+        dt_wif_delta_y,
+        dt_wif_delta_z,
+        dt_wif_theta_r_x,
+        dt_wif_theta_r_y,
+        dt_wif_theta_r_z,
+        dt_velf_x,
+        dt_velf_y,
+        dt_velf_z,
+        dt_omegaf_x,
+        dt_omegaf_y,
+        dt_omegaf_z,
+        accr_x,
+        accr_y,
+        alphar_y,
+        iwr_x,
+        iwr_y,
+        iwr_z,
+        iar_y,
+        iar_z,
+        hdotr_y,
+        hdotr_z,
+        iwr_phi_y,
+        iwr_phi_z,
+        iwr_delta_y,
+        iwr_delta_z,
+        iwr_theta_r_y,
+        iwr_theta_r_z,
+        accb_x,
+        accb_y,
+        alphab_x,
+        alphab_y,
+        iwb_x,
+        iwb_y,
+        iwb_z,
+        iab_y,
+        iab_z,
+        hdotb_y,
+        hdotb_z,
+        iwb_phi_y,
+        iwb_phi_z,
+        iwb_delta_y,
+        iwb_delta_z,
+        iwb_theta_r_y,
+        iwb_theta_r_z,
+        acch_x,
+        acch_y,
+        alphah_x,
+        alphah_y,
+        iwh_x,
+        iwh_y,
+        iwh_z,
+        iah_x,
+        iah_y,
+        iah_z,
+        hdoth_x,
+        hdoth_y,
+        hdoth_z,
+        iwh_phi_y,
+        iwh_phi_z,
+        iwh_delta_x,
+        iwh_delta_y,
+        iwh_delta_z,
+        iwh_theta_r_x,
+        iwh_theta_r_y,
+        iwh_theta_r_z,
+        accf_x,
+        accf_y,
+        alphaf_x,
+        alphaf_y,
+        iwf_x,
+        iwf_y,
+        iwf_z,
+        iaf_x,
+        iaf_y,
+        iaf_z,
+        hdotf_x,
+        hdotf_y,
+        hdotf_z,
+        iwf_phi_x,
+        iwf_phi_y,
+        iwf_phi_z,
+        iwf_delta_x,
+        iwf_delta_y,
+        iwf_delta_z,
+        iwf_theta_r_x,
+        iwf_theta_r_y,
+        iwf_theta_r_z,
+    ]
+}
+
+/// The outputs of [`partials`]' group `values`.
+#[allow(unused_variables)]
+fn partials_values(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 15] {
+    let [
+        _,
+        cos_phi,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        t_phi,
+        t_delta,
+        t_theta_r,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        vr_phi_y,
+        _,
+        _,
+        vr_phi_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        lam_x,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dphi_q_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dtheta_q_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        ddelta_q_z,
+        _,
+        _,
+        m_r_vr_phi_y,
+        m_r_vr_phi_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        wir_phi_y,
+        _,
+        _,
+        _,
+        _,
+        wir_delta_y,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        yaw_theta_r,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        psi_d,
+        _,
+        _,
+        _,
+        _,
+        i_b_11,
+        i_b_12,
+        i_b_13,
+        _,
+        _,
+        _,
+        i_h_11,
+        i_h_12,
+        i_h_13,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        vir_phi_x,
+        m_r_vir_phi_x,
+        vir_delta_x,
+        m_r_vir_delta_x,
+        vir_theta_r_x,
+        m_r_vir_theta_r_x,
+        wir_phi_z,
+        wir_delta_z,
+        wir_theta_r_z,
+        _,
+        _,
+        omegar_y,
+        omegar_z,
+        vib_phi_x,
+        m_b_vib_phi_x,
+        vib_phi_y,
+        m_b_vib_phi_y,
+        vib_phi_z,
+        m_b_vib_phi_z,
+        vib_delta_x,
+        m_b_vib_delta_x,
+        vib_delta_y,
+        m_b_vib_delta_y,
+        vib_delta_z,
+        m_b_vib_delta_z,
+        vib_theta_r_x,
+        m_b_vib_theta_r_x,
+        vib_theta_r_y,
+        m_b_vib_theta_r_y,
+        wib_phi_y,
+        wib_phi_z,
+        wib_delta_y,
+        wib_delta_z,
+        _,
+        _,
+        omegab_y,
+        omegab_z,
+        vih_phi_x,
+        m_h_vih_phi_x,
+        vih_phi_y,
+        m_h_vih_phi_y,
+        vih_phi_z,
+        m_h_vih_phi_z,
+        vih_delta_x,
+        m_h_vih_delta_x,
+        vih_delta_y,
+        m_h_vih_delta_y,
+        vih_delta_z,
+        m_h_vih_delta_z,
+        vih_theta_r_x,
+        m_h_vih_theta_r_x,
+        vih_theta_r_y,
+        m_h_vih_theta_r_y,
+        wih_phi_y,
+        wih_phi_z,
+        wih_delta_y,
+        wih_delta_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        vif_phi_x,
+        m_f_vif_phi_x,
+        vif_phi_y,
+        m_f_vif_phi_y,
+        vif_phi_z,
+        m_f_vif_phi_z,
+        vif_delta_x,
+        m_f_vif_delta_x,
+        vif_delta_y,
+        m_f_vif_delta_y,
+        vif_delta_z,
+        m_f_vif_delta_z,
+        vif_theta_r_x,
+        m_f_vif_theta_r_x,
+        vif_theta_r_y,
+        m_f_vif_theta_r_y,
+        wif_phi_x,
+        wif_phi_y,
+        wif_phi_z,
+        wif_delta_x,
+        wif_delta_y,
+        wif_delta_z,
+        wif_theta_r_x,
+        wif_theta_r_y,
+        wif_theta_r_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velr_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velb_z,
+        _,
+        dt_omegab_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velh_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velf_z,
+        _,
+        _,
+        _,
+        accr_x,
+        accr_y,
+        _,
+        _,
+        iwr_y,
+        iwr_z,
+        _,
+        _,
+        hdotr_y,
+        hdotr_z,
+        iwr_phi_y,
+        iwr_phi_z,
+        iwr_delta_y,
+        iwr_delta_z,
+        iwr_theta_r_y,
+        iwr_theta_r_z,
+        accb_x,
+        accb_y,
+        alphab_x,
+        alphab_y,
+        _,
+        iwb_y,
+        iwb_z,
+        _,
+        _,
+        hdotb_y,
+        hdotb_z,
+        iwb_phi_y,
+        iwb_phi_z,
+        iwb_delta_y,
+        iwb_delta_z,
+        iwb_theta_r_y,
+        iwb_theta_r_z,
+        acch_x,
+        acch_y,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        hdoth_x,
+        hdoth_y,
+        hdoth_z,
+        iwh_phi_y,
+        iwh_phi_z,
+        iwh_delta_x,
+        iwh_delta_y,
+        iwh_delta_z,
+        iwh_theta_r_x,
+        iwh_theta_r_y,
+        iwh_theta_r_z,
+        accf_x,
+        accf_y,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        hdotf_x,
+        hdotf_y,
+        hdotf_z,
+        iwf_phi_x,
+        iwf_phi_y,
+        iwf_phi_z,
+        iwf_delta_x,
+        iwf_delta_y,
+        iwf_delta_z,
+        iwf_theta_r_x,
+        iwf_theta_r_y,
+        iwf_theta_r_z,
+    ] = *shared;
+    let alphar_x = -psi_d * omegar_y;
+    let iar_x = p.i_rxx * alphar_x;
+    let hdotr_x = omegar_y * iwr_z + iar_x - omegar_z * iwr_y;
+    let iab_x = i_b_11 * alphab_x + i_b_12 * alphab_y + i_b_13 * dt_omegab_z;
+    let hdotb_x = omegab_y * iwb_z + iab_x - omegab_z * iwb_y;
+    let iwb_phi_x = i_b_11 + i_b_12 * wib_phi_y + i_b_13 * wib_phi_z;
+    let iwb_delta_x = i_b_12 * wib_delta_y + i_b_13 * wib_delta_z;
+    let iwb_theta_r_x = yaw_theta_r * i_b_13;
+    let iwh_phi_x = i_h_11 + i_h_12 * wih_phi_y + i_h_13 * wih_phi_z;
+    let m11 = p.i_rxx
+        + vir_phi_x * m_r_vir_phi_x
+        + wir_phi_y * iwr_phi_y
+        + wir_phi_z * iwr_phi_z
+        + vib_phi_x * m_b_vib_phi_x
+        + vib_phi_y * m_b_vib_phi_y
+        + vib_phi_z * m_b_vib_phi_z
+        + wib_phi_y * iwb_phi_y
+        + wib_phi_z * iwb_phi_z
+        + vih_phi_x * m_h_vih_phi_x
+        + vih_phi_y * m_h_vih_phi_y
+        + vih_phi_z * m_h_vih_phi_z
+        + wih_phi_y * iwh_phi_y
+        + wih_phi_z * iwh_phi_z
+        + vif_phi_x * m_f_vif_phi_x
+        + vif_phi_y * m_f_vif_phi_y
+        + vif_phi_z * m_f_vif_phi_z
+        + wif_phi_x * iwf_phi_x
+        + wif_phi_y * iwf_phi_y
+        + wif_phi_z * iwf_phi_z
+        + iwb_phi_x
+        + iwh_phi_x
+        + vr_phi_y * m_r_vr_phi_y
+        + vr_phi_z * m_r_vr_phi_z;
+    let m12 = vir_delta_x * m_r_vir_phi_x
+        + wir_phi_y * iwr_delta_y
+        + wir_phi_z * iwr_delta_z
+        + vib_delta_x * m_b_vib_phi_x
+        + vib_delta_y * m_b_vib_phi_y
+        + vib_delta_z * m_b_vib_phi_z
+        + wib_phi_y * iwb_delta_y
+        + wib_phi_z * iwb_delta_z
+        + vih_delta_x * m_h_vih_phi_x
+        + vih_delta_y * m_h_vih_phi_y
+        + vih_delta_z * m_h_vih_phi_z
+        + wih_phi_y * iwh_delta_y
+        + wih_phi_z * iwh_delta_z
+        + vif_delta_x * m_f_vif_phi_x
+        + vif_delta_y * m_f_vif_phi_y
+        + vif_delta_z * m_f_vif_phi_z
+        + wif_phi_x * iwf_delta_x
+        + wif_phi_y * iwf_delta_y
+        + wif_phi_z * iwf_delta_z
+        + iwb_delta_x
+        + iwh_delta_x;
+    let m13 = vir_theta_r_x * m_r_vir_phi_x
+        + wir_phi_y * iwr_theta_r_y
+        + wir_phi_z * iwr_theta_r_z
+        + vib_theta_r_x * m_b_vib_phi_x
+        + vib_theta_r_y * m_b_vib_phi_y
+        + wib_phi_y * iwb_theta_r_y
+        + wib_phi_z * iwb_theta_r_z
+        + vih_theta_r_x * m_h_vih_phi_x
+        + vih_theta_r_y * m_h_vih_phi_y
+        + wih_phi_y * iwh_theta_r_y
+        + wih_phi_z * iwh_theta_r_z
+        + vif_theta_r_x * m_f_vif_phi_x
+        + vif_theta_r_y * m_f_vif_phi_y
+        + wif_phi_x * iwf_theta_r_x
+        + wif_phi_y * iwf_theta_r_y
+        + wif_phi_z * iwf_theta_r_z
+        + iwb_theta_r_x
+        + iwh_theta_r_x;
+    let m22 = vir_delta_x * m_r_vir_delta_x
+        + wir_delta_y * iwr_delta_y
+        + wir_delta_z * iwr_delta_z
+        + vib_delta_x * m_b_vib_delta_x
+        + vib_delta_y * m_b_vib_delta_y
+        + vib_delta_z * m_b_vib_delta_z
+        + wib_delta_y * iwb_delta_y
+        + wib_delta_z * iwb_delta_z
+        + vih_delta_x * m_h_vih_delta_x
+        + vih_delta_y * m_h_vih_delta_y
+        + vih_delta_z * m_h_vih_delta_z
+        + wih_delta_y * iwh_delta_y
+        + wih_delta_z * iwh_delta_z
+        + vif_delta_x * m_f_vif_delta_x
+        + vif_delta_y * m_f_vif_delta_y
+        + vif_delta_z * m_f_vif_delta_z
+        + wif_delta_x * iwf_delta_x
+        + wif_delta_y * iwf_delta_y
+        + wif_delta_z * iwf_delta_z
+        + lam_x * iwh_delta_x;
+    let m23 = vir_theta_r_x * m_r_vir_delta_x
+        + wir_delta_y * iwr_theta_r_y
+        + wir_delta_z * iwr_theta_r_z
+        + vib_theta_r_x * m_b_vib_delta_x
+        + vib_theta_r_y * m_b_vib_delta_y
+        + wib_delta_y * iwb_theta_r_y
+        + wib_delta_z * iwb_theta_r_z
+        + vih_theta_r_x * m_h_vih_delta_x
+        + vih_theta_r_y * m_h_vih_delta_y
+        + wih_delta_y * iwh_theta_r_y
+        + wih_delta_z * iwh_theta_r_z
+        + vif_theta_r_x * m_f_vif_delta_x
+        + vif_theta_r_y * m_f_vif_delta_y
+        + wif_delta_x * iwf_theta_r_x
+        + wif_delta_y * iwf_theta_r_y
+        + wif_delta_z * iwf_theta_r_z
+        + lam_x * iwh_theta_r_x;
+    let m33 = cos_phi * iwr_theta_r_y
+        + yaw_theta_r * iwb_theta_r_z
+        + yaw_theta_r * iwh_theta_r_z
+        + vir_theta_r_x * m_r_vir_theta_r_x
+        + wir_theta_r_z * iwr_theta_r_z
+        + vib_theta_r_x * m_b_vib_theta_r_x
+        + vib_theta_r_y * m_b_vib_theta_r_y
+        + vih_theta_r_x * m_h_vih_theta_r_x
+        + vih_theta_r_y * m_h_vih_theta_r_y
+        + vif_theta_r_x * m_f_vif_theta_r_x
+        + vif_theta_r_y * m_f_vif_theta_r_y
+        + wif_theta_r_x * iwf_theta_r_x
+        + wif_theta_r_y * iwf_theta_r_y
+        + wif_theta_r_z * iwf_theta_r_z;
+    let f1 = p.g * m_b_vib_phi_z
+        + p.g * m_h_vih_phi_z
+        + p.g * m_f_vif_phi_z
+        + p.g * m_r_vr_phi_z
+        + t_phi
+        - dt_velr_z * m_r_vr_phi_z
+        - dt_velb_z * m_b_vib_phi_z
+        - wir_phi_y * hdotr_y
+        - wir_phi_z * hdotr_z
+        - dt_velh_z * m_h_vih_phi_z
+        - wib_phi_y * hdotb_y
+        - wib_phi_z * hdotb_z
+        - dt_velf_z * m_f_vif_phi_z
+        - accr_x * m_r_vir_phi_x
+        - accr_y * m_r_vr_phi_y
+        - wih_phi_y * hdoth_y
+        - wih_phi_z * hdoth_z
+        - hdotr_x
+        - accb_x * m_b_vib_phi_x
+        - accb_y * m_b_vib_phi_y
+        - wif_phi_x * hdotf_x
+        - wif_phi_y * hdotf_y
+        - wif_phi_z * hdotf_z
+        - hdotb_x
+        - acch_x * m_h_vih_phi_x
+        - acch_y * m_h_vih_phi_y
+        - hdoth_x
+        - accf_x * m_f_vif_phi_x
+        - accf_y * m_f_vif_phi_y;
+    let f2 = p.g * m_b_vib_delta_z + p.g * m_h_vih_delta_z + p.g * m_f_vif_delta_z + t_delta
+        - dt_velb_z * m_b_vib_delta_z
+        - wir_delta_y * hdotr_y
+        - wir_delta_z * hdotr_z
+        - dt_velh_z * m_h_vih_delta_z
+        - wib_delta_y * hdotb_y
+        - wib_delta_z * hdotb_z
+        - dt_velf_z * m_f_vif_delta_z
+        - accr_x * m_r_vir_delta_x
+        - wih_delta_y * hdoth_y
+        - wih_delta_z * hdoth_z
+        - accb_x * m_b_vib_delta_x
+        - accb_y * m_b_vib_delta_y
+        - wif_delta_x * hdotf_x
+        - wif_delta_y * hdotf_y
+        - wif_delta_z * hdotf_z
+        - acch_x * m_h_vih_delta_x
+        - acch_y * m_h_vih_delta_y
+        - accf_x * m_f_vif_delta_x
+        - accf_y * m_f_vif_delta_y
+        - lam_x * hdoth_x;
+    let f3 = t_theta_r
+        - cos_phi * hdotr_y
+        - yaw_theta_r * hdotb_z
+        - yaw_theta_r * hdoth_z
+        - wir_theta_r_z * hdotr_z
+        - accr_x * m_r_vir_theta_r_x
+        - accb_x * m_b_vib_theta_r_x
+        - accb_y * m_b_vib_theta_r_y
+        - wif_theta_r_x * hdotf_x
+        - wif_theta_r_y * hdotf_y
+        - wif_theta_r_z * hdotf_z
+        - acch_x * m_h_vih_theta_r_x
+        - acch_y * m_h_vih_theta_r_y
+        - accf_x * m_f_vif_theta_r_x
+        - accf_y * m_f_vif_theta_r_y;
+    [
+        m11, m12, m13, m12, m22, m23, m13, m23, m33, f1, f2, f3, dphi_q_z, dtheta_q_z, ddelta_q_z,
+    ]
+}
+
+/// The outputs of [`partials`]' group `phi`.
+#[allow(unused_variables)]
+fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
+    let [
+        sin_phi,
+        cos_phi,
+        sin_theta_b,
+        cos_theta_b,
+        sin_delta,
+        cos_delta,
+        sin_lambda,
+        cos_lambda,
+        phi_d,
+        delta_d,
+        theta_r_d,
+        _,
+        _,
+        _,
+        _,
+        sin_phi_cos_delta,
+        sin_phi_sin_delta,
+        phi_d_sin_phi,
+        i_ryy_cos_phi,
+        phi_d_cos_phi,
+        i_ryy_sin_phi,
+        i_rxx_sin_phi,
+        vr_phi_y,
+        ddelta_rs_21,
+        i_rxx_cos_phi,
+        vr_phi_z,
+        rs_21,
+        d_sin_phi_cos_delta_d_phi,
+        dtheta_rb_21,
+        rs_32,
+        delta_d_cos_delta,
+        rb_33,
+        rb_21,
+        ddelta_rs_32,
+        _,
+        dphi_rb_21,
+        i_byy_sin_phi,
+        i_bzz_rb_33,
+        _,
+        _,
+        sin_phi_rs_21,
+        cos_phi_rs_21,
+        i_bxz_cos_theta_b,
+        _,
+        i_bzz_sin_theta_b,
+        _,
+        _,
+        _,
+        sin_phi_dt_rs_21,
+        cos_phi_dt_rs_21,
+        dt_rs_32,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        i_bxx_cos_theta_b,
+        _,
+        _,
+        ddelta_rs_13,
+        dt_ddelta_rs_13,
+        sin_phi_delta_d_sin_delta,
+        d_sin_phi_delta_d_sin_delta_d_phi,
+        dt_ddelta_rs_23,
+        dt_rs_13,
+        dt_ddelta_rs_12,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        i_bxx_rb_21,
+        i_bxz_rb_21,
+        rb_23,
+        _,
+        i_bzz_rb_23,
+        rb_31,
+        i_bxx_rb_31,
+        i_bxz_rb_31,
+        _,
+        rs_11,
+        rs_12,
+        _,
+        _,
+        rs_13,
+        _,
+        rs_23,
+        sin_phi_rs_23,
+        cos_phi_rs_23,
+        _,
+        rs_31,
+        rs_33,
+        _,
+        _,
+        i_hxz_rh_11,
+        i_hxx_rh_11,
+        rh_12,
+        _,
+        _,
+        i_fxx_rh_12,
+        rh_13,
+        i_hzz_rh_13,
+        rh_21,
+        i_hxx_rh_21,
+        _,
+        i_hxz_rh_21,
+        rh_22,
+        i_fxx_rh_22,
+        i_fyy_rh_22,
+        i_hyy_rh_22,
+        rh_23,
+        i_hzz_rh_23,
+        rh_31,
+        i_hxz_rh_31,
+        i_hxx_rh_31,
+        _,
+        rh_32,
+        i_fyy_rh_32,
+        i_hyy_rh_32,
+        i_fxx_rh_32,
+        rh_12_rh_32,
+        rh_33,
+        i_hzz_rh_33,
+        lam_x,
+        lam_y,
+        lam_z,
+        s_x,
+        _,
+        _,
+        _,
+        _,
+        _,
+        s_y,
+        _,
+        _,
+        _,
+        _,
+        s_z,
+        _,
+        _,
+        _,
+        _,
+        b_x,
+        vb_theta_b_y,
+        d_vb_theta_b_y_d_phi,
+        b_y,
+        b_z,
+        h_x,
+        vh_theta_b_y,
+        d_vh_theta_b_y_d_phi,
+        h_y,
+        h_z,
+        f_x,
+        vf_theta_b_y,
+        d_vf_theta_b_y_d_phi,
+        f_y,
+        f_z,
+        _,
+        r_f_n_f,
+        inv_n_f,
+        rh_12_rh_32_over_n_f,
+        rh_12_over_n_f,
+        heading_x,
+        _,
+        r_f_down_f_x,
+        _,
+        r_f_down_f_y,
+        _,
+        _,
+        _,
+        dphi_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dphi_q_z,
+        _,
+        _,
+        _,
+        dtheta_rh_12,
+        dtheta_rh_12_rh_12_over_n_f,
+        dtheta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        inv_dtheta_q_z,
+        dphi_q_z_over_dtheta_q_z,
+        ddelta_rs_11,
+        ddelta_rs_12,
+        ddelta_rs_23,
+        ddelta_rs_31,
+        ddelta_rs_33,
+        ddelta_rh_12,
+        ddelta_rh_12_rh_12_over_n_f,
+        ddelta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        ddelta_q_z,
+        ddelta_q_z_over_dtheta_q_z,
+        vr_psi_x,
+        m_r_vr_phi_y,
+        m_r_vr_phi_z,
+        vr_theta_b_x,
+        vr_theta_r_x,
+        vb_psi_x,
+        _,
+        _,
+        vb_theta_b_x,
+        vb_theta_b_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        vh_psi_x,
+        _,
+        _,
+        vh_theta_b_x,
+        vh_theta_b_z,
+        _,
+        _,
+        _,
+        vf_psi_x,
+        _,
+        _,
+        vf_theta_b_x,
+        vf_theta_b_z,
+        _,
+        _,
+        _,
+        vq_psi_x,
+        vq_psi_y,
+        vr_theta_r_x_vq_psi_y,
+        _,
+        vq_theta_b_x,
+        vq_theta_b_y,
+        _,
+        _,
+        vq_theta_f_x,
+        vq_theta_f_y,
+        vr_theta_r_x_vq_theta_f_y,
+        pitch_phi,
+        sin_phi_pitch_phi,
+        wir_phi_y,
+        _,
+        _,
+        pitch_delta,
+        sin_phi_pitch_delta,
+        wir_delta_y,
+        _,
+        _,
+        _,
+        inv_det,
+        vq_theta_f_y_over_det,
+        vq_theta_f_x_over_det,
+        vq_psi_y_over_det,
+        vq_psi_x_over_det,
+        vr_theta_r_x_over_det,
+        vq_known_phi_x,
+        vq_known_phi_x_over_det,
+        vq_psi_y_vq_known_phi_x,
+        vq_theta_f_y_vq_known_phi_x,
+        vq_known_phi_y,
+        vq_known_phi_y_over_det,
+        vq_theta_f_x_vq_known_phi_y,
+        vq_psi_x_vq_known_phi_y,
+        yaw_phi,
+        spin_phi,
+        vq_known_delta_x,
+        vq_known_delta_x_over_det,
+        vq_known_delta_y,
+        vq_known_delta_y_over_det,
+        vq_psi_x_vq_known_delta_y,
+        vq_theta_f_x_vq_known_delta_y,
+        yaw_delta,
+        spin_delta,
+        yaw_theta_r,
+        _,
+        spin_theta_r,
+        _,
+        _,
+        _,
+        sin_phi_cos_theta_b_theta_b_d,
+        cos_phi_cos_theta_b_theta_b_d,
+        _,
+        sin_phi_sin_theta_b_theta_b_d,
+        cos_phi_sin_theta_b_theta_b_d,
+        psi_d,
+        _,
+        i_r_22,
+        i_r_23,
+        i_r_33,
+        i_b_11,
+        i_b_12,
+        i_b_13,
+        i_b_22,
+        i_b_23,
+        i_b_33,
+        i_h_11,
+        i_h_12,
+        i_h_13,
+        i_h_22,
+        i_h_23,
+        i_h_33,
+        i_f_11,
+        i_f_12,
+        i_f_13,
+        i_f_22,
+        i_f_23,
+        i_f_33,
+        vir_phi_x,
+        m_r_vir_phi_x,
+        vir_delta_x,
+        m_r_vir_delta_x,
+        vir_theta_r_x,
+        m_r_vir_theta_r_x,
+        wir_phi_z,
+        wir_delta_z,
+        wir_theta_r_z,
+        velr_x,
+        velr_y,
+        omegar_y,
+        omegar_z,
+        vib_phi_x,
+        m_b_vib_phi_x,
+        vib_phi_y,
+        m_b_vib_phi_y,
+        vib_phi_z,
+        m_b_vib_phi_z,
+        vib_delta_x,
+        m_b_vib_delta_x,
+        vib_delta_y,
+        m_b_vib_delta_y,
+        vib_delta_z,
+        m_b_vib_delta_z,
+        vib_theta_r_x,
+        m_b_vib_theta_r_x,
+        vib_theta_r_y,
+        m_b_vib_theta_r_y,
+        wib_phi_y,
+        wib_phi_z,
+        wib_delta_y,
+        wib_delta_z,
+        velb_x,
+        velb_y,
+        omegab_y,
+        omegab_z,
+        vih_phi_x,
+        m_h_vih_phi_x,
+        vih_phi_y,
+        m_h_vih_phi_y,
+        vih_phi_z,
+        m_h_vih_phi_z,
+        vih_delta_x,
+        m_h_vih_delta_x,
+        vih_delta_y,
+        m_h_vih_delta_y,
+        vih_delta_z,
+        m_h_vih_delta_z,
+        vih_theta_r_x,
+        m_h_vih_theta_r_x,
+        vih_theta_r_y,
+        m_h_vih_theta_r_y,
+        wih_phi_y,
+        wih_phi_z,
+        wih_delta_y,
+        wih_delta_z,
+        velh_x,
+        velh_y,
+        omegah_x,
+        omegah_y,
+        omegah_z,
+        vif_phi_x,
+        m_f_vif_phi_x,
+        vif_phi_y,
+        m_f_vif_phi_y,
+        vif_phi_z,
+        m_f_vif_phi_z,
+        vif_delta_x,
+        m_f_vif_delta_x,
+        vif_delta_y,
+        m_f_vif_delta_y,
+        vif_delta_z,
+        m_f_vif_delta_z,
+        vif_theta_r_x,
+        m_f_vif_theta_r_x,
+        vif_theta_r_y,
+        m_f_vif_theta_r_y,
+        wif_phi_x,
+        wif_phi_y,
+        wif_phi_z,
+        wif_delta_x,
+        wif_delta_y,
+        wif_delta_z,
+        wif_theta_r_x,
+        wif_theta_r_y,
+        wif_theta_r_z,
+        velf_x,
+        velf_y,
+        omegaf_x,
+        omegaf_y,
+        omegaf_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_rs_11,
+        dt_rs_12,
+        _,
+        _,
+        _,
+        sin_phi_dt_rs_23,
+        cos_phi_dt_rs_23,
+        dt_rs_31,
+        dt_rs_33,
+        _,
+        _,
+        dt_rh_12,
+        dt_rh_12_over_n_f,
+        _,
+        _,
+        _,
+        dt_rh_22,
+        dt_rh_22_over_n_f,
+        _,
+        _,
+        _,
+        dt_rh_32,
+        _,
+        dt_lam_x,
+        _,
+        _,
+        dt_lam_y,
+        _,
+        _,
+        dt_lam_z,
+        _,
+        _,
+        dt_s_x,
+        sin_phi_dt_s_x,
+        cos_phi_dt_s_x,
+        _,
+        _,
+        dt_s_y,
+        _,
+        _,
+        _,
+        dt_s_z,
+        _,
+        _,
+        _,
+        dt_b_x,
+        sin_phi_dt_b_x,
+        cos_phi_dt_b_x,
+        dt_b_y,
+        dt_b_z,
+        dt_h_x,
+        sin_phi_dt_h_x,
+        cos_phi_dt_h_x,
+        dt_h_y,
+        dt_h_z,
+        dt_f_x,
+        sin_phi_dt_f_x,
+        cos_phi_dt_f_x,
+        dt_f_y,
+        dt_f_z,
+        dt_n_f,
+        dt_n_f_over_n_f,
+        r_f_dt_n_f,
+        dt_n_f_rh_22_over_n_f,
+        dt_n_f_rh_22_over_n_f_over_n_f,
+        _,
+        r_f_dt_down_f_x,
+        _,
+        r_f_dt_down_f_y,
+        _,
+        _,
+        _,
+        _,
+        dt_dphi_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_dphi_q_z,
+        _,
+        _,
+        _,
+        _,
+        dt_dtheta_rh_12,
+        dt_dtheta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_dtheta_q_z,
+        dt_dtheta_q_z_over_dtheta_q_z,
+        dt_ddelta_rs_11,
+        dt_ddelta_rs_21,
+        dt_ddelta_rs_31,
+        dt_ddelta_rs_32,
+        dt_ddelta_rs_33,
+        dt_ddelta_rh_12,
+        dt_ddelta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        dt_ddelta_q_z,
+        dt_vr_psi_x,
+        _,
+        dt_vb_psi_x,
+        _,
+        _,
+        dt_vb_theta_b_x,
+        dt_vb_theta_b_y,
+        dt_vb_theta_b_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vh_psi_x,
+        _,
+        _,
+        dt_vh_theta_b_x,
+        dt_vh_theta_b_y,
+        dt_vh_theta_b_z,
+        _,
+        _,
+        _,
+        dt_vf_psi_x,
+        _,
+        _,
+        dt_vf_theta_b_x,
+        dt_vf_theta_b_y,
+        dt_vf_theta_b_z,
+        _,
+        _,
+        _,
+        dt_vq_psi_x,
+        dt_vq_psi_y,
+        _,
+        dt_vq_theta_b_x,
+        dt_vq_theta_b_y,
+        _,
+        _,
+        dt_vq_theta_f_x,
+        dt_vq_theta_f_y,
+        dt_pitch_phi,
+        sin_phi_dt_pitch_phi,
+        cos_phi_dt_pitch_phi,
+        dt_pitch_delta,
+        sin_phi_dt_pitch_delta,
+        cos_phi_dt_pitch_delta,
+        dt_det,
+        dt_det_over_det,
+        dt_det_over_det_over_det,
+        vq_known_delta_x_dt_det_over_det_over_det,
+        dt_vq_known_phi_x,
+        dt_vq_known_phi_y,
+        dt_yaw_phi,
+        dt_spin_phi,
+        dt_vq_known_delta_x,
+        dt_vq_known_delta_y,
+        dt_yaw_delta,
+        dt_spin_delta,
+        dt_yaw_theta_r,
+        _,
+        dt_spin_theta_r,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velr_z,
+        _,
+        dt_omegar_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velb_z,
+        _,
+        dt_omegab_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velh_z,
+        _,
+        _,
+        dt_omegah_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velf_z,
+        _,
+        _,
+        dt_omegaf_z,
+        accr_x,
+        accr_y,
+        alphar_y,
+        iwr_x,
+        iwr_y,
+        iwr_z,
+        _,
+        _,
+        hdotr_y,
+        hdotr_z,
+        iwr_phi_y,
+        iwr_phi_z,
+        iwr_delta_y,
+        iwr_delta_z,
+        iwr_theta_r_y,
+        iwr_theta_r_z,
+        accb_x,
+        accb_y,
+        alphab_x,
+        alphab_y,
+        iwb_x,
+        iwb_y,
+        iwb_z,
+        _,
+        _,
+        hdotb_y,
+        hdotb_z,
+        iwb_phi_y,
+        iwb_phi_z,
+        iwb_delta_y,
+        iwb_delta_z,
+        iwb_theta_r_y,
+        iwb_theta_r_z,
+        acch_x,
+        acch_y,
+        alphah_x,
+        alphah_y,
+        iwh_x,
+        iwh_y,
+        iwh_z,
+        _,
+        _,
+        _,
+        _,
+        hdoth_y,
+        hdoth_z,
+        iwh_phi_y,
+        iwh_phi_z,
+        _,
+        iwh_delta_y,
+        iwh_delta_z,
+        _,
+        iwh_theta_r_y,
+        iwh_theta_r_z,
+        accf_x,
+        accf_y,
+        alphaf_x,
+        alphaf_y,
+        iwf_x,
+        iwf_y,
+        iwf_z,
+        _,
+        _,
+        _,
+        hdotf_x,
+        hdotf_y,
+        hdotf_z,
+        iwf_phi_x,
+        iwf_phi_y,
+        iwf_phi_z,
+        iwf_delta_x,
+        iwf_delta_y,
+        iwf_delta_z,
+        iwf_theta_r_x,
+        iwf_theta_r_y,
+        iwf_theta_r_z,
+    ] = *shared;
+    let cos_phi_i_byy_sin_phi = cos_phi * i_byy_sin_phi;
+    let d_dphi_rb_21_d_phi = -rb_21;
+    let d_dtheta_rb_21_d_phi = rb_33;
+    let d_rb_33_d_phi = -dtheta_rb_21;
+    let d_rb_21_d_phi = dphi_rb_21;
+    let d_sin_phi_cos_phi_d_phi = cos_phi.powi(2) - sin_phi.powi(2);
+    let d_vr_phi_y_d_phi = -vr_phi_z;
+    let d_cos_phi_r_r_cos_phi_d_phi = cos_phi * d_vr_phi_y_d_phi - sin_phi * vr_phi_y;
+    let d_phi_d_sin_phi_d_phi = phi_d_cos_phi;
+    let d_cos_theta_b_phi_d_sin_phi_d_phi = cos_theta_b * d_phi_d_sin_phi_d_phi;
+    let d_sin_theta_b_phi_d_sin_phi_d_phi = sin_theta_b * d_phi_d_sin_phi_d_phi;
+    let d_vr_phi_z_d_phi = vr_phi_y;
+    let d_sin_phi_r_r_sin_phi_d_phi = sin_phi * d_vr_phi_z_d_phi + cos_phi * vr_phi_z;
+    let d_phi_d_r_r_sin_phi_d_phi = phi_d * d_vr_phi_z_d_phi;
+    let d_phi_d_cos_phi_d_phi = -phi_d_sin_phi;
+    let d_cos_delta_phi_d_cos_phi_d_phi = cos_delta * d_phi_d_cos_phi_d_phi;
+    let d_cos_theta_b_phi_d_cos_phi_d_phi = cos_theta_b * d_phi_d_cos_phi_d_phi;
+    let d_sin_theta_b_phi_d_cos_phi_d_phi = sin_theta_b * d_phi_d_cos_phi_d_phi;
+    let d_dt_vr_phi_z_d_phi = p.r_r * d_phi_d_cos_phi_d_phi;
+    let d_i_bxx_rb_21_d_phi = p.i_bxx * d_rb_21_d_phi;
+    let d_i_bxz_rb_21_d_phi = p.i_bxz * d_rb_21_d_phi;
+    let d_rb_23_d_phi = -d_dtheta_rb_21_d_phi;
+    let d_r_r_rb_23_d_phi = p.r_r * d_rb_23_d_phi;
+    let d_i_bzz_rb_23_d_phi = p.i_bzz * d_rb_23_d_phi;
+    let d_rb_31_d_phi = -d_dphi_rb_21_d_phi;
+    let d_i_bxz_rb_31_d_phi = p.i_bxz * d_rb_31_d_phi;
+    let d_r_r_rb_33_d_phi = p.r_r * d_rb_33_d_phi;
+    let d_cos_phi_rs_21_d_phi = -sin_phi_rs_21;
+    let d_rs_21_phi_d_sin_phi_d_phi = rs_21 * d_phi_d_sin_phi_d_phi;
+    let d_cos_phi_rs_23_d_phi = -sin_phi_rs_23;
+    let d_rs_23_phi_d_sin_phi_d_phi = rs_23 * d_phi_d_sin_phi_d_phi;
+    let d_rh_21_d_phi = rs_11 * d_rb_21_d_phi + rs_31 * d_rb_23_d_phi + d_cos_phi_rs_21_d_phi;
+    let d_c_rh_21_d_phi = p.c * d_rh_21_d_phi;
+    let d_i_hxz_rh_21_d_phi = p.i_hxz * d_rh_21_d_phi;
+    let d_rh_22_d_phi = rs_12 * d_rb_21_d_phi + rs_32 * d_rb_23_d_phi - sin_phi_cos_delta;
+    let d_rh_22_d_phi_over_n_f = inv_n_f * d_rh_22_d_phi;
+    let d_i_fyy_rh_22_d_phi = p.i_fyy * d_rh_22_d_phi;
+    let d_i_hyy_rh_22_d_phi = p.i_hyy * d_rh_22_d_phi;
+    let d_rh_23_d_phi = rs_13 * d_rb_21_d_phi + rs_33 * d_rb_23_d_phi + d_cos_phi_rs_23_d_phi;
+    let d_i_hzz_rh_23_d_phi = p.i_hzz * d_rh_23_d_phi;
+    let d_rh_31_d_phi = cos_phi_rs_21 + rs_11 * d_rb_31_d_phi + rs_31 * d_rb_33_d_phi;
+    let d_i_hxz_rh_31_d_phi = p.i_hxz * d_rh_31_d_phi;
+    let d_i_hxx_rh_31_d_phi = p.i_hxx * d_rh_31_d_phi;
+    let d_c_rh_31_d_phi = p.c * d_rh_31_d_phi;
+    let d_rh_32_d_phi = rs_12 * d_rb_31_d_phi + rs_32 * d_rb_33_d_phi + d_sin_phi_cos_delta_d_phi;
+    let d_i_fxx_rh_32_d_phi = p.i_fxx * d_rh_32_d_phi;
+    let d_rh_12_rh_32_d_phi = rh_12 * d_rh_32_d_phi;
+    let d_rh_33_d_phi = cos_phi_rs_23 + rs_13 * d_rb_31_d_phi + rs_33 * d_rb_33_d_phi;
+    let d_lam_y_d_phi = sin_lambda * d_rb_21_d_phi + cos_lambda * d_rb_23_d_phi;
+    let d_lam_z_d_phi = sin_lambda * d_rb_31_d_phi + cos_lambda * d_rb_33_d_phi;
+    let d_cos_phi_s_x_d_phi = -sin_phi * s_x;
+    let d_s_x_phi_d_sin_phi_d_phi = s_x * d_phi_d_sin_phi_d_phi;
+    let d_s_x_phi_d_cos_phi_d_phi = s_x * d_phi_d_cos_phi_d_phi;
+    let d_lam_z_s_x_d_phi = s_x * d_lam_z_d_phi;
+    let d_lam_y_s_x_d_phi = s_x * d_lam_y_d_phi;
+    let d_s_y_d_phi = d_rb_21_d_phi * (p.w + p.c) + d_vr_phi_z_d_phi + d_r_r_rb_23_d_phi;
+    let d_sin_phi_s_y_d_phi = sin_phi * d_s_y_d_phi + cos_phi * s_y;
+    let d_s_y_phi_d_cos_phi_d_phi = s_y * d_phi_d_cos_phi_d_phi + phi_d_cos_phi * d_s_y_d_phi;
+    let d_lam_z_s_y_d_phi = lam_z * d_s_y_d_phi + s_y * d_lam_z_d_phi;
+    let d_lam_x_s_y_d_phi = lam_x * d_s_y_d_phi;
+    let d_s_z_d_phi = d_rb_31_d_phi * (p.w + p.c) + d_r_r_rb_33_d_phi - d_vr_phi_y_d_phi;
+    let d_cos_phi_s_z_d_phi = cos_phi * d_s_z_d_phi - sin_phi * s_z;
+    let d_s_z_phi_d_sin_phi_d_phi = s_z * d_phi_d_sin_phi_d_phi + phi_d_sin_phi * d_s_z_d_phi;
+    let d_lam_y_s_z_d_phi = lam_y * d_s_z_d_phi + s_z * d_lam_y_d_phi;
+    let d_lam_x_s_z_d_phi = lam_x * d_s_z_d_phi;
+    let d_b_y_d_phi =
+        p.x_b * d_rb_21_d_phi + p.z_b * d_rb_23_d_phi + d_vr_phi_z_d_phi + d_r_r_rb_23_d_phi;
+    let d_b_z_d_phi =
+        p.x_b * d_rb_31_d_phi + p.z_b * d_rb_33_d_phi + d_r_r_rb_33_d_phi - d_vr_phi_y_d_phi;
+    let d_h_y_d_phi =
+        p.z_h * d_rh_23_d_phi + d_rh_21_d_phi * (p.x_h - p.w) + d_s_y_d_phi - d_c_rh_21_d_phi;
+    let d_h_z_d_phi =
+        p.z_h * d_rh_33_d_phi + d_rh_31_d_phi * (p.x_h - p.w) + d_s_z_d_phi - d_c_rh_31_d_phi;
+    let d_f_y_d_phi = d_s_y_d_phi - p.r_f * d_rh_23_d_phi - d_c_rh_21_d_phi;
+    let d_f_z_d_phi = d_s_z_d_phi - p.r_f * d_rh_33_d_phi - d_c_rh_31_d_phi;
+    let d_n_f_d_phi = rh_22 * d_rh_22_d_phi_over_n_f;
+    let d_r_f_n_f_d_phi = p.r_f * d_n_f_d_phi;
+    let d_inv_n_f_d_phi = -inv_n_f.powi(2) * d_n_f_d_phi;
+    let d_rh_12_rh_32_over_n_f_d_phi =
+        inv_n_f * d_rh_12_rh_32_d_phi + rh_12_rh_32 * d_inv_n_f_d_phi;
+    let d_rh_12_over_n_f_d_phi = rh_12 * d_inv_n_f_d_phi;
+    let d_heading_x_d_phi = rh_22 * d_inv_n_f_d_phi + d_rh_22_d_phi_over_n_f;
+    let d_down_f_x_d_phi = -d_rh_12_rh_32_over_n_f_d_phi;
+    let d_r_f_down_f_x_d_phi = p.r_f * d_down_f_x_d_phi;
+    let d_down_f_y_d_phi = -(rh_32 * d_heading_x_d_phi + heading_x * d_rh_32_d_phi);
+    let d_r_f_down_f_y_d_phi = p.r_f * d_down_f_y_d_phi;
+    let d_dphi_rb_23_d_phi = -d_rb_33_d_phi;
+    let d_dphi_rb_31_d_phi = d_rb_21_d_phi;
+    let d_dphi_rb_33_d_phi = -d_dtheta_rb_21_d_phi;
+    let d_dphi_rh_22_d_phi =
+        rs_12 * d_dphi_rb_21_d_phi + rs_32 * d_dphi_rb_23_d_phi - d_sin_phi_cos_delta_d_phi;
+    let d_dphi_rh_31_d_phi =
+        rs_11 * d_dphi_rb_31_d_phi + rs_31 * d_dphi_rb_33_d_phi + d_cos_phi_rs_21_d_phi;
+    let d_dphi_rh_33_d_phi =
+        rs_13 * d_dphi_rb_31_d_phi + rs_33 * d_dphi_rb_33_d_phi + d_cos_phi_rs_23_d_phi;
+    let d_dphi_s_z_d_phi =
+        p.r_r * d_dphi_rb_33_d_phi + d_vr_phi_z_d_phi + d_dphi_rb_31_d_phi * (p.w + p.c);
+    let d_dphi_f_z_d_phi = d_dphi_s_z_d_phi - p.c * d_dphi_rh_31_d_phi - p.r_f * d_dphi_rh_33_d_phi;
+    let d_dphi_n_f_d_phi = heading_x * d_dphi_rh_22_d_phi + dphi_rh_22 * d_heading_x_d_phi;
+    let d_dphi_q_z_d_phi = p.r_f * d_dphi_n_f_d_phi + d_dphi_f_z_d_phi;
+    let d_dtheta_rb_23_d_phi = d_rb_21_d_phi;
+    let d_dtheta_rb_31_d_phi = -d_rb_33_d_phi;
+    let d_dtheta_rb_33_d_phi = -d_dphi_rb_21_d_phi;
+    let d_dtheta_rh_12_rh_12_over_n_f_d_phi = dtheta_rh_12 * d_rh_12_over_n_f_d_phi;
+    let d_dtheta_rh_22_d_phi = rs_12 * d_dtheta_rb_21_d_phi + rs_32 * d_dtheta_rb_23_d_phi;
+    let d_dtheta_rh_31_d_phi = rs_11 * d_dtheta_rb_31_d_phi + rs_31 * d_dtheta_rb_33_d_phi;
+    let d_dtheta_rh_33_d_phi = rs_13 * d_dtheta_rb_31_d_phi + rs_33 * d_dtheta_rb_33_d_phi;
+    let d_dtheta_s_z_d_phi = p.r_r * d_dtheta_rb_33_d_phi + d_dtheta_rb_31_d_phi * (p.w + p.c);
+    let d_dtheta_f_z_d_phi =
+        d_dtheta_s_z_d_phi - p.c * d_dtheta_rh_31_d_phi - p.r_f * d_dtheta_rh_33_d_phi;
+    let d_dtheta_n_f_d_phi = heading_x * d_dtheta_rh_22_d_phi
+        + dtheta_rh_22 * d_heading_x_d_phi
+        + d_dtheta_rh_12_rh_12_over_n_f_d_phi;
+    let d_dtheta_q_z_d_phi = p.r_f * d_dtheta_n_f_d_phi + d_dtheta_f_z_d_phi;
+    let d_inv_dtheta_q_z_d_phi = -inv_dtheta_q_z.powi(2) * d_dtheta_q_z_d_phi;
+    let d_dphi_q_z_over_dtheta_q_z_d_phi =
+        dphi_q_z * d_inv_dtheta_q_z_d_phi + inv_dtheta_q_z * d_dphi_q_z_d_phi;
+    let d_ddelta_rh_12_rh_12_over_n_f_d_phi = ddelta_rh_12 * d_rh_12_over_n_f_d_phi;
+    let d_ddelta_rh_22_d_phi =
+        sin_phi_sin_delta + ddelta_rs_12 * d_rb_21_d_phi + ddelta_rs_32 * d_rb_23_d_phi;
+    let d_ddelta_rh_31_d_phi =
+        cos_phi * ddelta_rs_21 + ddelta_rs_11 * d_rb_31_d_phi + ddelta_rs_31 * d_rb_33_d_phi;
+    let d_ddelta_rh_33_d_phi =
+        cos_phi * ddelta_rs_23 + ddelta_rs_13 * d_rb_31_d_phi + ddelta_rs_33 * d_rb_33_d_phi;
+    let d_ddelta_f_z_d_phi = -(p.c * d_ddelta_rh_31_d_phi + p.r_f * d_ddelta_rh_33_d_phi);
+    let d_ddelta_n_f_d_phi = d_ddelta_rh_12_rh_12_over_n_f_d_phi
+        + heading_x * d_ddelta_rh_22_d_phi
+        + ddelta_rh_22 * d_heading_x_d_phi;
+    let d_ddelta_q_z_d_phi = p.r_f * d_ddelta_n_f_d_phi + d_ddelta_f_z_d_phi;
+    let d_ddelta_q_z_over_dtheta_q_z_d_phi =
+        inv_dtheta_q_z * d_ddelta_q_z_d_phi + ddelta_q_z * d_inv_dtheta_q_z_d_phi;
+    let d_vr_psi_x_d_phi = -d_vr_phi_z_d_phi;
+    let d_m_r_vr_phi_y_d_phi = p.m_r * d_vr_phi_y_d_phi;
+    let d_m_r_vr_phi_z_d_phi = p.m_r * d_vr_phi_z_d_phi;
+    let d_vr_theta_b_x_d_phi = -(d_cos_phi_r_r_cos_phi_d_phi + d_sin_phi_r_r_sin_phi_d_phi);
+    let d_vr_theta_r_x_d_phi = -(d_cos_phi_r_r_cos_phi_d_phi + d_sin_phi_r_r_sin_phi_d_phi);
+    let d_vb_psi_x_d_phi = d_vr_psi_x_d_phi + d_vr_phi_z_d_phi - d_b_y_d_phi;
+    let d_vb_phi_y_d_phi = -d_b_z_d_phi;
+    let d_vb_phi_z_d_phi = d_b_y_d_phi;
+    let d_vb_theta_b_x_d_phi = cos_phi * d_b_z_d_phi
+        + d_vr_theta_b_x_d_phi
+        + d_cos_phi_r_r_cos_phi_d_phi
+        + d_sin_phi_r_r_sin_phi_d_phi
+        - sin_phi * b_z
+        - sin_phi * d_b_y_d_phi
+        - cos_phi * b_y;
+    let d_vb_theta_b_z_d_phi = vb_theta_b_y;
+    let d_vs_psi_x_d_phi = d_vr_psi_x_d_phi + d_vr_phi_z_d_phi - d_s_y_d_phi;
+    let d_vs_phi_y_d_phi = -d_s_z_d_phi;
+    let d_vs_phi_z_d_phi = d_s_y_d_phi;
+    let d_vs_theta_b_x_d_phi = d_vr_theta_b_x_d_phi
+        + d_cos_phi_r_r_cos_phi_d_phi
+        + d_sin_phi_r_r_sin_phi_d_phi
+        + d_cos_phi_s_z_d_phi
+        - d_sin_phi_s_y_d_phi;
+    let d_vs_theta_b_z_d_phi = -d_cos_phi_s_x_d_phi;
+    let d_vh_psi_x_d_phi = d_vs_psi_x_d_phi + d_s_y_d_phi - d_h_y_d_phi;
+    let d_vh_phi_y_d_phi = d_vs_phi_y_d_phi + d_s_z_d_phi - d_h_z_d_phi;
+    let d_vh_phi_z_d_phi = d_vs_phi_z_d_phi + d_h_y_d_phi - d_s_y_d_phi;
+    let d_vh_theta_b_x_d_phi = cos_phi * d_h_z_d_phi + d_vs_theta_b_x_d_phi + d_sin_phi_s_y_d_phi
+        - sin_phi * h_z
+        - sin_phi * d_h_y_d_phi
+        - cos_phi * h_y
+        - d_cos_phi_s_z_d_phi;
+    let d_vh_theta_b_z_d_phi = d_vs_theta_b_z_d_phi + d_cos_phi_s_x_d_phi + vh_theta_b_y;
+    let d_vh_delta_x_d_phi = lam_y * d_h_z_d_phi + h_z * d_lam_y_d_phi + d_lam_z_s_y_d_phi
+        - lam_z * d_h_y_d_phi
+        - h_y * d_lam_z_d_phi
+        - d_lam_y_s_z_d_phi;
+    let d_vh_delta_y_d_phi =
+        h_x * d_lam_z_d_phi + d_lam_x_s_z_d_phi - lam_x * d_h_z_d_phi - d_lam_z_s_x_d_phi;
+    let d_vh_delta_z_d_phi =
+        lam_x * d_h_y_d_phi + d_lam_y_s_x_d_phi - h_x * d_lam_y_d_phi - d_lam_x_s_y_d_phi;
+    let d_vf_psi_x_d_phi = d_vs_psi_x_d_phi + d_s_y_d_phi - d_f_y_d_phi;
+    let d_vf_phi_y_d_phi = d_vs_phi_y_d_phi + d_s_z_d_phi - d_f_z_d_phi;
+    let d_vf_phi_z_d_phi = d_vs_phi_z_d_phi + d_f_y_d_phi - d_s_y_d_phi;
+    let d_vf_theta_b_x_d_phi = cos_phi * d_f_z_d_phi + d_vs_theta_b_x_d_phi + d_sin_phi_s_y_d_phi
+        - sin_phi * f_z
+        - sin_phi * d_f_y_d_phi
+        - cos_phi * f_y
+        - d_cos_phi_s_z_d_phi;
+    let d_vf_theta_b_z_d_phi = d_vs_theta_b_z_d_phi + d_cos_phi_s_x_d_phi + vf_theta_b_y;
+    let d_vf_delta_x_d_phi = lam_y * d_f_z_d_phi + f_z * d_lam_y_d_phi + d_lam_z_s_y_d_phi
+        - lam_z * d_f_y_d_phi
+        - f_y * d_lam_z_d_phi
+        - d_lam_y_s_z_d_phi;
+    let d_vf_delta_y_d_phi =
+        f_x * d_lam_z_d_phi + d_lam_x_s_z_d_phi - lam_x * d_f_z_d_phi - d_lam_z_s_x_d_phi;
+    let d_vf_delta_z_d_phi =
+        lam_x * d_f_y_d_phi + d_lam_y_s_x_d_phi - f_x * d_lam_y_d_phi - d_lam_x_s_y_d_phi;
+    let d_vq_psi_x_d_phi = d_vf_psi_x_d_phi - d_r_f_down_f_y_d_phi;
+    let d_vq_psi_y_d_phi = d_r_f_down_f_x_d_phi;
+    let d_vr_theta_r_x_vq_psi_y_d_phi =
+        vq_psi_y * d_vr_theta_r_x_d_phi + vr_theta_r_x * d_vq_psi_y_d_phi;
+    let d_vq_phi_y_d_phi = d_vf_phi_y_d_phi - d_r_f_n_f_d_phi;
+    let d_vq_theta_b_x_d_phi = cos_phi * d_r_f_n_f_d_phi + d_vf_theta_b_x_d_phi
+        - sin_phi * r_f_n_f
+        - sin_phi * d_r_f_down_f_y_d_phi
+        - cos_phi * r_f_down_f_y;
+    let d_vq_theta_b_y_d_phi =
+        sin_phi * d_r_f_down_f_x_d_phi + cos_phi * r_f_down_f_x + d_vf_theta_b_y_d_phi;
+    let d_vq_delta_x_d_phi = d_vf_delta_x_d_phi + lam_y * d_r_f_n_f_d_phi + r_f_n_f * d_lam_y_d_phi
+        - r_f_down_f_y * d_lam_z_d_phi
+        - lam_z * d_r_f_down_f_y_d_phi;
+    let d_vq_delta_y_d_phi =
+        d_vf_delta_y_d_phi + lam_z * d_r_f_down_f_x_d_phi + r_f_down_f_x * d_lam_z_d_phi
+            - lam_x * d_r_f_n_f_d_phi;
+    let d_vq_theta_f_x_d_phi = rh_22 * d_r_f_n_f_d_phi + r_f_n_f * d_rh_22_d_phi
+        - r_f_down_f_y * d_rh_32_d_phi
+        - rh_32 * d_r_f_down_f_y_d_phi;
+    let d_vq_theta_f_y_d_phi =
+        rh_32 * d_r_f_down_f_x_d_phi + r_f_down_f_x * d_rh_32_d_phi - rh_12 * d_r_f_n_f_d_phi;
+    let d_vr_theta_r_x_vq_theta_f_y_d_phi =
+        vq_theta_f_y * d_vr_theta_r_x_d_phi + vr_theta_r_x * d_vq_theta_f_y_d_phi;
+    let d_pitch_phi_d_phi = -d_dphi_q_z_over_dtheta_q_z_d_phi;
+    let d_pitch_phi_phi_d_sin_phi_d_phi =
+        pitch_phi * d_phi_d_sin_phi_d_phi + phi_d_sin_phi * d_pitch_phi_d_phi;
+    let d_pitch_phi_phi_d_cos_phi_d_phi =
+        pitch_phi * d_phi_d_cos_phi_d_phi + phi_d_cos_phi * d_pitch_phi_d_phi;
+    let d_sin_phi_pitch_phi_d_phi = sin_phi * d_pitch_phi_d_phi + wir_phi_y;
+    let d_wir_phi_y_d_phi = cos_phi * d_pitch_phi_d_phi - sin_phi_pitch_phi;
+    let d_pitch_delta_d_phi = -d_ddelta_q_z_over_dtheta_q_z_d_phi;
+    let d_pitch_delta_phi_d_sin_phi_d_phi =
+        pitch_delta * d_phi_d_sin_phi_d_phi + phi_d_sin_phi * d_pitch_delta_d_phi;
+    let d_wir_delta_y_d_phi = cos_phi * d_pitch_delta_d_phi - sin_phi_pitch_delta;
+    let d_sin_phi_pitch_delta_d_phi = sin_phi * d_pitch_delta_d_phi + wir_delta_y;
+    let d_pitch_delta_phi_d_cos_phi_d_phi =
+        pitch_delta * d_phi_d_cos_phi_d_phi + phi_d_cos_phi * d_pitch_delta_d_phi;
+    let d_det_d_phi = vq_psi_x * d_vq_theta_f_y_d_phi + vq_theta_f_y * d_vq_psi_x_d_phi
+        - vq_psi_y * d_vq_theta_f_x_d_phi
+        - vq_theta_f_x * d_vq_psi_y_d_phi;
+    let d_inv_det_d_phi = -inv_det.powi(2) * d_det_d_phi;
+    let d_vq_theta_f_y_over_det_d_phi =
+        vq_theta_f_y * d_inv_det_d_phi + inv_det * d_vq_theta_f_y_d_phi;
+    let d_vq_theta_f_x_over_det_d_phi =
+        vq_theta_f_x * d_inv_det_d_phi + inv_det * d_vq_theta_f_x_d_phi;
+    let d_vq_psi_y_over_det_d_phi = vq_psi_y * d_inv_det_d_phi + inv_det * d_vq_psi_y_d_phi;
+    let d_vq_psi_x_over_det_d_phi = vq_psi_x * d_inv_det_d_phi + inv_det * d_vq_psi_x_d_phi;
+    let d_vr_theta_r_x_over_det_d_phi =
+        inv_det * d_vr_theta_r_x_d_phi + vr_theta_r_x * d_inv_det_d_phi;
+    let d_vq_known_phi_x_d_phi =
+        vq_theta_b_x * d_pitch_phi_d_phi + pitch_phi * d_vq_theta_b_x_d_phi;
+    let d_vq_known_phi_x_over_det_d_phi =
+        vq_known_phi_x * d_inv_det_d_phi + inv_det * d_vq_known_phi_x_d_phi;
+    let d_vq_psi_y_vq_known_phi_x_d_phi =
+        vq_psi_y * d_vq_known_phi_x_d_phi + vq_known_phi_x * d_vq_psi_y_d_phi;
+    let d_vq_theta_f_y_vq_known_phi_x_d_phi =
+        vq_theta_f_y * d_vq_known_phi_x_d_phi + vq_known_phi_x * d_vq_theta_f_y_d_phi;
+    let d_vq_known_phi_y_d_phi =
+        vq_theta_b_y * d_pitch_phi_d_phi + pitch_phi * d_vq_theta_b_y_d_phi + d_vq_phi_y_d_phi;
+    let d_vq_known_phi_y_over_det_d_phi =
+        vq_known_phi_y * d_inv_det_d_phi + inv_det * d_vq_known_phi_y_d_phi;
+    let d_vq_theta_f_x_vq_known_phi_y_d_phi =
+        vq_theta_f_x * d_vq_known_phi_y_d_phi + vq_known_phi_y * d_vq_theta_f_x_d_phi;
+    let d_vq_psi_x_vq_known_phi_y_d_phi =
+        vq_psi_x * d_vq_known_phi_y_d_phi + vq_known_phi_y * d_vq_psi_x_d_phi;
+    let d_yaw_phi_d_phi = d_inv_det_d_phi
+        * (vq_theta_f_x_vq_known_phi_y - vq_theta_f_y_vq_known_phi_x)
+        + inv_det * d_vq_theta_f_x_vq_known_phi_y_d_phi
+        - inv_det * d_vq_theta_f_y_vq_known_phi_x_d_phi;
+    let d_spin_phi_d_phi = d_inv_det_d_phi * (vq_psi_y_vq_known_phi_x - vq_psi_x_vq_known_phi_y)
+        + inv_det * d_vq_psi_y_vq_known_phi_x_d_phi
+        - inv_det * d_vq_psi_x_vq_known_phi_y_d_phi;
+    let d_vq_known_delta_x_d_phi = vq_theta_b_x * d_pitch_delta_d_phi
+        + pitch_delta * d_vq_theta_b_x_d_phi
+        + d_vq_delta_x_d_phi;
+    let d_vq_known_delta_x_over_det_d_phi =
+        vq_known_delta_x * d_inv_det_d_phi + inv_det * d_vq_known_delta_x_d_phi;
+    let d_vq_known_delta_y_d_phi = vq_theta_b_y * d_pitch_delta_d_phi
+        + pitch_delta * d_vq_theta_b_y_d_phi
+        + d_vq_delta_y_d_phi;
+    let d_vq_known_delta_y_over_det_d_phi =
+        vq_known_delta_y * d_inv_det_d_phi + inv_det * d_vq_known_delta_y_d_phi;
+    let d_vq_psi_x_vq_known_delta_y_d_phi =
+        vq_psi_x * d_vq_known_delta_y_d_phi + vq_known_delta_y * d_vq_psi_x_d_phi;
+    let d_vq_theta_f_x_vq_known_delta_y_d_phi =
+        vq_theta_f_x * d_vq_known_delta_y_d_phi + vq_known_delta_y * d_vq_theta_f_x_d_phi;
+    let d_yaw_delta_d_phi = inv_det * d_vq_theta_f_x_vq_known_delta_y_d_phi
+        + vq_theta_f_x_vq_known_delta_y * d_inv_det_d_phi
+        - vq_theta_f_y * d_vq_known_delta_x_over_det_d_phi
+        - vq_known_delta_x_over_det * d_vq_theta_f_y_d_phi;
+    let d_spin_delta_d_phi = vq_psi_y * d_vq_known_delta_x_over_det_d_phi
+        + vq_known_delta_x_over_det * d_vq_psi_y_d_phi
+        - vq_psi_x_vq_known_delta_y * d_inv_det_d_phi
+        - inv_det * d_vq_psi_x_vq_known_delta_y_d_phi;
+    let d_yaw_theta_r_d_phi = -(vr_theta_r_x_vq_theta_f_y * d_inv_det_d_phi
+        + inv_det * d_vr_theta_r_x_vq_theta_f_y_d_phi);
+    let d_theta_r_d_yaw_theta_r_d_phi = theta_r_d * d_yaw_theta_r_d_phi;
+    let d_spin_theta_r_d_phi =
+        inv_det * d_vr_theta_r_x_vq_psi_y_d_phi + vr_theta_r_x_vq_psi_y * d_inv_det_d_phi;
+    let d_theta_b_d_d_phi = phi_d * d_pitch_phi_d_phi + delta_d * d_pitch_delta_d_phi;
+    let d_cos_theta_b_theta_b_d_d_phi = cos_theta_b * d_theta_b_d_d_phi;
+    let d_sin_phi_cos_theta_b_theta_b_d_d_phi =
+        sin_phi * d_cos_theta_b_theta_b_d_d_phi + cos_phi_cos_theta_b_theta_b_d;
+    let d_cos_phi_cos_theta_b_theta_b_d_d_phi =
+        cos_phi * d_cos_theta_b_theta_b_d_d_phi - sin_phi_cos_theta_b_theta_b_d;
+    let d_r_r_cos_theta_b_theta_b_d_d_phi = p.r_r * d_cos_theta_b_theta_b_d_d_phi;
+    let d_sin_theta_b_theta_b_d_d_phi = sin_theta_b * d_theta_b_d_d_phi;
+    let d_cos_phi_sin_theta_b_theta_b_d_d_phi =
+        cos_phi * d_sin_theta_b_theta_b_d_d_phi - sin_phi_sin_theta_b_theta_b_d;
+    let d_sin_phi_sin_theta_b_theta_b_d_d_phi =
+        sin_phi * d_sin_theta_b_theta_b_d_d_phi + cos_phi_sin_theta_b_theta_b_d;
+    let d_psi_d_d_phi =
+        phi_d * d_yaw_phi_d_phi + delta_d * d_yaw_delta_d_phi + d_theta_r_d_yaw_theta_r_d_phi;
+    let d_phi_d_psi_d_d_phi = phi_d * d_psi_d_d_phi;
+    let d_i_r_22_d_phi = -sin_phi * (2.0 * i_ryy_cos_phi - 2.0 * i_rxx_cos_phi);
+    let d_i_r_23_d_phi = d_sin_phi_cos_phi_d_phi * (p.i_ryy - p.i_rxx);
+    let d_i_r_33_d_phi = cos_phi * (2.0 * i_ryy_sin_phi - 2.0 * i_rxx_sin_phi);
+    let d_i_b_12_d_phi = sin_theta_b * d_i_bxz_rb_21_d_phi
+        + sin_theta_b * d_i_bzz_rb_23_d_phi
+        + i_bxz_cos_theta_b * d_rb_23_d_phi
+        + i_bxx_cos_theta_b * d_rb_21_d_phi;
+    let d_i_b_13_d_phi = sin_theta_b * d_i_bxz_rb_31_d_phi
+        + d_rb_33_d_phi * (i_bxz_cos_theta_b + i_bzz_sin_theta_b)
+        + i_bxx_cos_theta_b * d_rb_31_d_phi;
+    let d_i_b_22_d_phi = rb_21 * d_i_bxx_rb_21_d_phi
+        + 2.0 * rb_23 * d_i_bxz_rb_21_d_phi
+        + rb_23 * d_i_bzz_rb_23_d_phi
+        + d_rb_23_d_phi * (i_bzz_rb_23 + 2.0 * i_bxz_rb_21)
+        + i_bxx_rb_21 * d_rb_21_d_phi
+        - 2.0 * cos_phi_i_byy_sin_phi;
+    let d_i_b_23_d_phi = p.i_byy * d_sin_phi_cos_phi_d_phi
+        + rb_23 * d_i_bxz_rb_31_d_phi
+        + rb_31 * d_i_bxx_rb_21_d_phi
+        + rb_33 * d_i_bxz_rb_21_d_phi
+        + rb_33 * d_i_bzz_rb_23_d_phi
+        + d_rb_33_d_phi * (i_bzz_rb_23 + i_bxz_rb_21)
+        + i_bxz_rb_31 * d_rb_23_d_phi
+        + i_bxx_rb_21 * d_rb_31_d_phi;
+    let d_i_b_33_d_phi = 2.0 * cos_phi_i_byy_sin_phi
+        + 2.0 * rb_33 * d_i_bxz_rb_31_d_phi
+        + d_rb_33_d_phi * (2.0 * i_bzz_rb_33 + 2.0 * i_bxz_rb_31)
+        + 2.0 * d_rb_31_d_phi * i_bxx_rb_31;
+    let d_i_h_12_d_phi = rh_12 * d_i_hyy_rh_22_d_phi
+        + rh_13 * d_i_hxz_rh_21_d_phi
+        + d_rh_23_d_phi * (i_hzz_rh_13 + i_hxz_rh_11)
+        + i_hxx_rh_11 * d_rh_21_d_phi;
+    let d_i_h_13_d_phi = p.i_hyy * d_rh_12_rh_32_d_phi
+        + rh_13 * d_i_hxz_rh_31_d_phi
+        + d_rh_33_d_phi * (i_hzz_rh_13 + i_hxz_rh_11)
+        + i_hxx_rh_11 * d_rh_31_d_phi;
+    let d_i_h_22_d_phi = rh_22 * d_i_hyy_rh_22_d_phi
+        + 2.0 * rh_23 * d_i_hxz_rh_21_d_phi
+        + rh_23 * d_i_hzz_rh_23_d_phi
+        + 2.0 * d_rh_21_d_phi * i_hxx_rh_21
+        + d_rh_23_d_phi * (2.0 * i_hxz_rh_21 + i_hzz_rh_23)
+        + i_hyy_rh_22 * d_rh_22_d_phi;
+    let d_i_h_23_d_phi = i_hxz_rh_31 * d_rh_23_d_phi
+        + rh_21 * d_i_hxx_rh_31_d_phi
+        + rh_23 * d_i_hxz_rh_31_d_phi
+        + rh_32 * d_i_hyy_rh_22_d_phi
+        + rh_33 * d_i_hxz_rh_21_d_phi
+        + rh_33 * d_i_hzz_rh_23_d_phi
+        + d_rh_33_d_phi * (i_hxz_rh_21 + i_hzz_rh_23)
+        + i_hyy_rh_22 * d_rh_32_d_phi
+        + i_hxx_rh_31 * d_rh_21_d_phi;
+    let d_i_h_33_d_phi = rh_31 * d_i_hxx_rh_31_d_phi
+        + 2.0 * rh_33 * d_i_hxz_rh_31_d_phi
+        + 2.0 * d_rh_32_d_phi * i_hyy_rh_32
+        + d_rh_33_d_phi * (2.0 * i_hxz_rh_31 + 2.0 * i_hzz_rh_33)
+        + i_hxx_rh_31 * d_rh_31_d_phi;
+    let d_i_f_12_d_phi = rh_12 * d_i_fyy_rh_22_d_phi - i_fxx_rh_12 * d_rh_22_d_phi;
+    let d_i_f_13_d_phi = d_rh_12_rh_32_d_phi * (p.i_fyy - p.i_fxx);
+    let d_i_f_22_d_phi =
+        rh_22 * d_i_fyy_rh_22_d_phi + d_rh_22_d_phi * (i_fyy_rh_22 - 2.0 * i_fxx_rh_22);
+    let d_i_f_23_d_phi = i_fyy_rh_22 * d_rh_32_d_phi + rh_32 * d_i_fyy_rh_22_d_phi
+        - i_fxx_rh_32 * d_rh_22_d_phi
+        - rh_22 * d_i_fxx_rh_32_d_phi;
+    let d_i_f_33_d_phi =
+        d_rh_32_d_phi * (2.0 * i_fyy_rh_32 - i_fxx_rh_32) - rh_32 * d_i_fxx_rh_32_d_phi;
+    let d_vir_phi_x_d_phi = pitch_phi * d_vr_theta_b_x_d_phi
+        + yaw_phi * d_vr_psi_x_d_phi
+        + vr_psi_x * d_yaw_phi_d_phi
+        + vr_theta_b_x * d_pitch_phi_d_phi;
+    let d_m_r_vir_phi_x_d_phi = p.m_r * d_vir_phi_x_d_phi;
+    let d_vir_delta_x_d_phi = pitch_delta * d_vr_theta_b_x_d_phi
+        + yaw_delta * d_vr_psi_x_d_phi
+        + vr_psi_x * d_yaw_delta_d_phi
+        + vr_theta_b_x * d_pitch_delta_d_phi;
+    let d_m_r_vir_delta_x_d_phi = p.m_r * d_vir_delta_x_d_phi;
+    let d_vir_theta_r_x_d_phi =
+        d_vr_theta_r_x_d_phi + yaw_theta_r * d_vr_psi_x_d_phi + vr_psi_x * d_yaw_theta_r_d_phi;
+    let d_m_r_vir_theta_r_x_d_phi = p.m_r * d_vir_theta_r_x_d_phi;
+    let d_wir_phi_z_d_phi = d_sin_phi_pitch_phi_d_phi + d_yaw_phi_d_phi;
+    let d_wir_delta_z_d_phi = d_sin_phi_pitch_delta_d_phi + d_yaw_delta_d_phi;
+    let d_wir_theta_r_z_d_phi = cos_phi + d_yaw_theta_r_d_phi;
+    let d_velr_x_d_phi = phi_d * d_vir_phi_x_d_phi
+        + delta_d * d_vir_delta_x_d_phi
+        + theta_r_d * d_vir_theta_r_x_d_phi;
+    let d_velr_y_d_phi = phi_d * d_vr_phi_y_d_phi;
+    let d_omegar_y_d_phi =
+        phi_d * d_wir_phi_y_d_phi + delta_d * d_wir_delta_y_d_phi - theta_r_d * sin_phi;
+    let d_omegar_z_d_phi = phi_d * d_wir_phi_z_d_phi
+        + delta_d * d_wir_delta_z_d_phi
+        + theta_r_d * d_wir_theta_r_z_d_phi;
+    let d_vib_phi_x_d_phi = pitch_phi * d_vb_theta_b_x_d_phi
+        + yaw_phi * d_vb_psi_x_d_phi
+        + vb_psi_x * d_yaw_phi_d_phi
+        + vb_theta_b_x * d_pitch_phi_d_phi;
+    let d_m_b_vib_phi_x_d_phi = p.m_b * d_vib_phi_x_d_phi;
+    let d_vib_phi_y_d_phi = pitch_phi * d_vb_theta_b_y_d_phi
+        + d_vb_phi_y_d_phi
+        + b_x * d_yaw_phi_d_phi
+        + vb_theta_b_y * d_pitch_phi_d_phi;
+    let d_m_b_vib_phi_y_d_phi = p.m_b * d_vib_phi_y_d_phi;
+    let d_vib_phi_z_d_phi =
+        pitch_phi * d_vb_theta_b_z_d_phi + d_vb_phi_z_d_phi + vb_theta_b_z * d_pitch_phi_d_phi;
+    let d_m_b_vib_phi_z_d_phi = p.m_b * d_vib_phi_z_d_phi;
+    let d_vib_delta_x_d_phi = pitch_delta * d_vb_theta_b_x_d_phi
+        + yaw_delta * d_vb_psi_x_d_phi
+        + vb_psi_x * d_yaw_delta_d_phi
+        + vb_theta_b_x * d_pitch_delta_d_phi;
+    let d_m_b_vib_delta_x_d_phi = p.m_b * d_vib_delta_x_d_phi;
+    let d_vib_delta_y_d_phi = pitch_delta * d_vb_theta_b_y_d_phi
+        + b_x * d_yaw_delta_d_phi
+        + vb_theta_b_y * d_pitch_delta_d_phi;
+    let d_m_b_vib_delta_y_d_phi = p.m_b * d_vib_delta_y_d_phi;
+    let d_vib_delta_z_d_phi =
+        pitch_delta * d_vb_theta_b_z_d_phi + vb_theta_b_z * d_pitch_delta_d_phi;
+    let d_m_b_vib_delta_z_d_phi = p.m_b * d_vib_delta_z_d_phi;
+    let d_vib_theta_r_x_d_phi =
+        d_vr_theta_r_x_d_phi + yaw_theta_r * d_vb_psi_x_d_phi + vb_psi_x * d_yaw_theta_r_d_phi;
+    let d_m_b_vib_theta_r_x_d_phi = p.m_b * d_vib_theta_r_x_d_phi;
+    let d_vib_theta_r_y_d_phi = b_x * d_yaw_theta_r_d_phi;
+    let d_m_b_vib_theta_r_y_d_phi = p.m_b * d_vib_theta_r_y_d_phi;
+    let d_wib_phi_y_d_phi = d_wir_phi_y_d_phi;
+    let d_wib_phi_z_d_phi = d_sin_phi_pitch_phi_d_phi + d_yaw_phi_d_phi;
+    let d_wib_delta_y_d_phi = d_wir_delta_y_d_phi;
+    let d_wib_delta_z_d_phi = d_sin_phi_pitch_delta_d_phi + d_yaw_delta_d_phi;
+    let d_velb_x_d_phi = phi_d * d_vib_phi_x_d_phi
+        + delta_d * d_vib_delta_x_d_phi
+        + theta_r_d * d_vib_theta_r_x_d_phi;
+    let d_velb_y_d_phi = phi_d * d_vib_phi_y_d_phi
+        + delta_d * d_vib_delta_y_d_phi
+        + theta_r_d * d_vib_theta_r_y_d_phi;
+    let d_omegab_y_d_phi = phi_d * d_wib_phi_y_d_phi + delta_d * d_wib_delta_y_d_phi;
+    let d_omegab_z_d_phi =
+        phi_d * d_wib_phi_z_d_phi + delta_d * d_wib_delta_z_d_phi + d_theta_r_d_yaw_theta_r_d_phi;
+    let d_vih_phi_x_d_phi = pitch_phi * d_vh_theta_b_x_d_phi
+        + yaw_phi * d_vh_psi_x_d_phi
+        + vh_psi_x * d_yaw_phi_d_phi
+        + vh_theta_b_x * d_pitch_phi_d_phi;
+    let d_m_h_vih_phi_x_d_phi = p.m_h * d_vih_phi_x_d_phi;
+    let d_vih_phi_y_d_phi = pitch_phi * d_vh_theta_b_y_d_phi
+        + d_vh_phi_y_d_phi
+        + h_x * d_yaw_phi_d_phi
+        + vh_theta_b_y * d_pitch_phi_d_phi;
+    let d_m_h_vih_phi_y_d_phi = p.m_h * d_vih_phi_y_d_phi;
+    let d_vih_phi_z_d_phi =
+        pitch_phi * d_vh_theta_b_z_d_phi + d_vh_phi_z_d_phi + vh_theta_b_z * d_pitch_phi_d_phi;
+    let d_m_h_vih_phi_z_d_phi = p.m_h * d_vih_phi_z_d_phi;
+    let d_vih_delta_x_d_phi = pitch_delta * d_vh_theta_b_x_d_phi
+        + yaw_delta * d_vh_psi_x_d_phi
+        + d_vh_delta_x_d_phi
+        + vh_psi_x * d_yaw_delta_d_phi
+        + vh_theta_b_x * d_pitch_delta_d_phi;
+    let d_m_h_vih_delta_x_d_phi = p.m_h * d_vih_delta_x_d_phi;
+    let d_vih_delta_y_d_phi = pitch_delta * d_vh_theta_b_y_d_phi
+        + d_vh_delta_y_d_phi
+        + h_x * d_yaw_delta_d_phi
+        + vh_theta_b_y * d_pitch_delta_d_phi;
+    let d_m_h_vih_delta_y_d_phi = p.m_h * d_vih_delta_y_d_phi;
+    let d_vih_delta_z_d_phi = pitch_delta * d_vh_theta_b_z_d_phi
+        + d_vh_delta_z_d_phi
+        + vh_theta_b_z * d_pitch_delta_d_phi;
+    let d_m_h_vih_delta_z_d_phi = p.m_h * d_vih_delta_z_d_phi;
+    let d_vih_theta_r_x_d_phi =
+        d_vr_theta_r_x_d_phi + yaw_theta_r * d_vh_psi_x_d_phi + vh_psi_x * d_yaw_theta_r_d_phi;
+    let d_m_h_vih_theta_r_x_d_phi = p.m_h * d_vih_theta_r_x_d_phi;
+    let d_vih_theta_r_y_d_phi = h_x * d_yaw_theta_r_d_phi;
+    let d_m_h_vih_theta_r_y_d_phi = p.m_h * d_vih_theta_r_y_d_phi;
+    let d_wih_phi_y_d_phi = d_wir_phi_y_d_phi;
+    let d_wih_phi_z_d_phi = d_sin_phi_pitch_phi_d_phi + d_yaw_phi_d_phi;
+    let d_wih_delta_y_d_phi = d_wir_delta_y_d_phi + d_lam_y_d_phi;
+    let d_wih_delta_z_d_phi = d_sin_phi_pitch_delta_d_phi + d_yaw_delta_d_phi + d_lam_z_d_phi;
+    let d_velh_x_d_phi = phi_d * d_vih_phi_x_d_phi
+        + delta_d * d_vih_delta_x_d_phi
+        + theta_r_d * d_vih_theta_r_x_d_phi;
+    let d_velh_y_d_phi = phi_d * d_vih_phi_y_d_phi
+        + delta_d * d_vih_delta_y_d_phi
+        + theta_r_d * d_vih_theta_r_y_d_phi;
+    let d_omegah_y_d_phi = phi_d * d_wih_phi_y_d_phi + delta_d * d_wih_delta_y_d_phi;
+    let d_omegah_z_d_phi =
+        phi_d * d_wih_phi_z_d_phi + delta_d * d_wih_delta_z_d_phi + d_theta_r_d_yaw_theta_r_d_phi;
+    let d_vif_phi_x_d_phi = pitch_phi * d_vf_theta_b_x_d_phi
+        + yaw_phi * d_vf_psi_x_d_phi
+        + vf_psi_x * d_yaw_phi_d_phi
+        + vf_theta_b_x * d_pitch_phi_d_phi;
+    let d_m_f_vif_phi_x_d_phi = p.m_f * d_vif_phi_x_d_phi;
+    let d_vif_phi_y_d_phi = pitch_phi * d_vf_theta_b_y_d_phi
+        + d_vf_phi_y_d_phi
+        + f_x * d_yaw_phi_d_phi
+        + vf_theta_b_y * d_pitch_phi_d_phi;
+    let d_m_f_vif_phi_y_d_phi = p.m_f * d_vif_phi_y_d_phi;
+    let d_vif_phi_z_d_phi =
+        pitch_phi * d_vf_theta_b_z_d_phi + d_vf_phi_z_d_phi + vf_theta_b_z * d_pitch_phi_d_phi;
+    let d_m_f_vif_phi_z_d_phi = p.m_f * d_vif_phi_z_d_phi;
+    let d_vif_delta_x_d_phi = pitch_delta * d_vf_theta_b_x_d_phi
+        + yaw_delta * d_vf_psi_x_d_phi
+        + d_vf_delta_x_d_phi
+        + vf_psi_x * d_yaw_delta_d_phi
+        + vf_theta_b_x * d_pitch_delta_d_phi;
+    let d_m_f_vif_delta_x_d_phi = p.m_f * d_vif_delta_x_d_phi;
+    let d_vif_delta_y_d_phi = pitch_delta * d_vf_theta_b_y_d_phi
+        + d_vf_delta_y_d_phi
+        + f_x * d_yaw_delta_d_phi
+        + vf_theta_b_y * d_pitch_delta_d_phi;
+    let d_m_f_vif_delta_y_d_phi = p.m_f * d_vif_delta_y_d_phi;
+    let d_vif_delta_z_d_phi = pitch_delta * d_vf_theta_b_z_d_phi
+        + d_vf_delta_z_d_phi
+        + vf_theta_b_z * d_pitch_delta_d_phi;
+    let d_m_f_vif_delta_z_d_phi = p.m_f * d_vif_delta_z_d_phi;
+    let d_vif_theta_r_x_d_phi =
+        d_vr_theta_r_x_d_phi + yaw_theta_r * d_vf_psi_x_d_phi + vf_psi_x * d_yaw_theta_r_d_phi;
+    let d_m_f_vif_theta_r_x_d_phi = p.m_f * d_vif_theta_r_x_d_phi;
+    let d_vif_theta_r_y_d_phi = f_x * d_yaw_theta_r_d_phi;
+    let d_m_f_vif_theta_r_y_d_phi = p.m_f * d_vif_theta_r_y_d_phi;
+    let d_wif_phi_x_d_phi = rh_12 * d_spin_phi_d_phi;
+    let d_wif_phi_y_d_phi = spin_phi * d_rh_22_d_phi + d_wir_phi_y_d_phi + rh_22 * d_spin_phi_d_phi;
+    let d_wif_phi_z_d_phi = spin_phi * d_rh_32_d_phi
+        + d_sin_phi_pitch_phi_d_phi
+        + d_yaw_phi_d_phi
+        + rh_32 * d_spin_phi_d_phi;
+    let d_wif_delta_x_d_phi = rh_12 * d_spin_delta_d_phi;
+    let d_wif_delta_y_d_phi = spin_delta * d_rh_22_d_phi
+        + d_wir_delta_y_d_phi
+        + rh_22 * d_spin_delta_d_phi
+        + d_lam_y_d_phi;
+    let d_wif_delta_z_d_phi = spin_delta * d_rh_32_d_phi
+        + d_sin_phi_pitch_delta_d_phi
+        + d_yaw_delta_d_phi
+        + rh_32 * d_spin_delta_d_phi
+        + d_lam_z_d_phi;
+    let d_wif_theta_r_x_d_phi = rh_12 * d_spin_theta_r_d_phi;
+    let d_wif_theta_r_y_d_phi = spin_theta_r * d_rh_22_d_phi + rh_22 * d_spin_theta_r_d_phi;
+    let d_wif_theta_r_z_d_phi =
+        spin_theta_r * d_rh_32_d_phi + d_yaw_theta_r_d_phi + rh_32 * d_spin_theta_r_d_phi;
+    let d_velf_x_d_phi = phi_d * d_vif_phi_x_d_phi
+        + delta_d * d_vif_delta_x_d_phi
+        + theta_r_d * d_vif_theta_r_x_d_phi;
+    let d_velf_y_d_phi = phi_d * d_vif_phi_y_d_phi
+        + delta_d * d_vif_delta_y_d_phi
+        + theta_r_d * d_vif_theta_r_y_d_phi;
+    let d_omegaf_x_d_phi = phi_d * d_wif_phi_x_d_phi
+        + delta_d * d_wif_delta_x_d_phi
+        + theta_r_d * d_wif_theta_r_x_d_phi;
+    let d_omegaf_y_d_phi = phi_d * d_wif_phi_y_d_phi
+        + delta_d * d_wif_delta_y_d_phi
+        + theta_r_d * d_wif_theta_r_y_d_phi;
+    let d_omegaf_z_d_phi = phi_d * d_wif_phi_z_d_phi
+        + delta_d * d_wif_delta_z_d_phi
+        + theta_r_d * d_wif_theta_r_z_d_phi;
+    let d_dt_rb_21_d_phi =
+        d_sin_phi_cos_theta_b_theta_b_d_d_phi + d_sin_theta_b_phi_d_cos_phi_d_phi;
+    let d_dt_rb_23_d_phi =
+        d_sin_phi_sin_theta_b_theta_b_d_d_phi - d_cos_theta_b_phi_d_cos_phi_d_phi;
+    let d_r_r_dt_rb_23_d_phi = p.r_r * d_dt_rb_23_d_phi;
+    let d_dt_rb_31_d_phi =
+        d_sin_theta_b_phi_d_sin_phi_d_phi - d_cos_phi_cos_theta_b_theta_b_d_d_phi;
+    let d_dt_rb_33_d_phi =
+        -(d_cos_phi_sin_theta_b_theta_b_d_d_phi + d_cos_theta_b_phi_d_sin_phi_d_phi);
+    let d_r_r_dt_rb_33_d_phi = p.r_r * d_dt_rb_33_d_phi;
+    let d_cos_phi_dt_rs_21_d_phi = -sin_phi_dt_rs_21;
+    let d_cos_phi_dt_rs_23_d_phi = -sin_phi_dt_rs_23;
+    let d_dt_rh_11_d_phi =
+        rs_31 * d_cos_theta_b_theta_b_d_d_phi - rs_11 * d_sin_theta_b_theta_b_d_d_phi;
+    let d_c_dt_rh_11_d_phi = p.c * d_dt_rh_11_d_phi;
+    let d_dt_rh_12_d_phi =
+        rs_32 * d_cos_theta_b_theta_b_d_d_phi - rs_12 * d_sin_theta_b_theta_b_d_d_phi;
+    let d_dt_rh_12_over_n_f_d_phi = dt_rh_12 * d_inv_n_f_d_phi + inv_n_f * d_dt_rh_12_d_phi;
+    let d_dt_rh_13_d_phi =
+        rs_33 * d_cos_theta_b_theta_b_d_d_phi - rs_13 * d_sin_theta_b_theta_b_d_d_phi;
+    let d_dt_rh_21_d_phi = rs_11 * d_dt_rb_21_d_phi
+        + dt_rs_11 * d_rb_21_d_phi
+        + rs_31 * d_dt_rb_23_d_phi
+        + dt_rs_31 * d_rb_23_d_phi
+        + d_cos_phi_dt_rs_21_d_phi
+        - d_rs_21_phi_d_sin_phi_d_phi;
+    let d_c_dt_rh_21_d_phi = p.c * d_dt_rh_21_d_phi;
+    let d_dt_rh_22_d_phi = sin_phi_delta_d_sin_delta
+        + rs_12 * d_dt_rb_21_d_phi
+        + dt_rs_12 * d_rb_21_d_phi
+        + rs_32 * d_dt_rb_23_d_phi
+        + dt_rs_32 * d_rb_23_d_phi
+        - cos_delta * d_phi_d_sin_phi_d_phi;
+    let d_dt_rh_22_over_n_f_d_phi = dt_rh_22 * d_inv_n_f_d_phi + inv_n_f * d_dt_rh_22_d_phi;
+    let d_dt_rh_23_d_phi = rs_13 * d_dt_rb_21_d_phi
+        + dt_rs_13 * d_rb_21_d_phi
+        + rs_33 * d_dt_rb_23_d_phi
+        + dt_rs_33 * d_rb_23_d_phi
+        + d_cos_phi_dt_rs_23_d_phi
+        - d_rs_23_phi_d_sin_phi_d_phi;
+    let d_dt_rh_31_d_phi = cos_phi_dt_rs_21
+        + rs_11 * d_dt_rb_31_d_phi
+        + dt_rs_11 * d_rb_31_d_phi
+        + rs_21 * d_phi_d_cos_phi_d_phi
+        + rs_31 * d_dt_rb_33_d_phi
+        + dt_rs_31 * d_rb_33_d_phi;
+    let d_c_dt_rh_31_d_phi = p.c * d_dt_rh_31_d_phi;
+    let d_dt_rh_32_d_phi = rs_12 * d_dt_rb_31_d_phi
+        + dt_rs_12 * d_rb_31_d_phi
+        + rs_32 * d_dt_rb_33_d_phi
+        + dt_rs_32 * d_rb_33_d_phi
+        + d_cos_delta_phi_d_cos_phi_d_phi
+        - d_sin_phi_delta_d_sin_delta_d_phi;
+    let d_dt_rh_33_d_phi = cos_phi_dt_rs_23
+        + rs_13 * d_dt_rb_31_d_phi
+        + dt_rs_13 * d_rb_31_d_phi
+        + rs_23 * d_phi_d_cos_phi_d_phi
+        + rs_33 * d_dt_rb_33_d_phi
+        + dt_rs_33 * d_rb_33_d_phi;
+    let d_dt_lam_x_d_phi =
+        cos_lambda * d_cos_theta_b_theta_b_d_d_phi - sin_lambda * d_sin_theta_b_theta_b_d_d_phi;
+    let d_s_y_dt_lam_x_d_phi = dt_lam_x * d_s_y_d_phi + s_y * d_dt_lam_x_d_phi;
+    let d_s_z_dt_lam_x_d_phi = dt_lam_x * d_s_z_d_phi + s_z * d_dt_lam_x_d_phi;
+    let d_dt_lam_y_d_phi = sin_lambda * d_dt_rb_21_d_phi + cos_lambda * d_dt_rb_23_d_phi;
+    let d_s_z_dt_lam_y_d_phi = dt_lam_y * d_s_z_d_phi + s_z * d_dt_lam_y_d_phi;
+    let d_s_x_dt_lam_y_d_phi = s_x * d_dt_lam_y_d_phi;
+    let d_dt_lam_z_d_phi = sin_lambda * d_dt_rb_31_d_phi + cos_lambda * d_dt_rb_33_d_phi;
+    let d_s_y_dt_lam_z_d_phi = dt_lam_z * d_s_y_d_phi + s_y * d_dt_lam_z_d_phi;
+    let d_s_x_dt_lam_z_d_phi = s_x * d_dt_lam_z_d_phi;
+    let d_dt_s_x_d_phi =
+        d_r_r_cos_theta_b_theta_b_d_d_phi - d_sin_theta_b_theta_b_d_d_phi * (p.w + p.c);
+    let d_cos_phi_dt_s_x_d_phi = cos_phi * d_dt_s_x_d_phi - sin_phi_dt_s_x;
+    let d_sin_phi_dt_s_x_d_phi = sin_phi * d_dt_s_x_d_phi + cos_phi_dt_s_x;
+    let d_lam_y_dt_s_x_d_phi = lam_y * d_dt_s_x_d_phi + dt_s_x * d_lam_y_d_phi;
+    let d_lam_z_dt_s_x_d_phi = lam_z * d_dt_s_x_d_phi + dt_s_x * d_lam_z_d_phi;
+    let d_dt_s_y_d_phi =
+        d_dt_vr_phi_z_d_phi + d_dt_rb_21_d_phi * (p.w + p.c) + d_r_r_dt_rb_23_d_phi;
+    let d_sin_phi_dt_s_y_d_phi = sin_phi * d_dt_s_y_d_phi + cos_phi * dt_s_y;
+    let d_lam_z_dt_s_y_d_phi = lam_z * d_dt_s_y_d_phi + dt_s_y * d_lam_z_d_phi;
+    let d_lam_x_dt_s_y_d_phi = lam_x * d_dt_s_y_d_phi;
+    let d_dt_s_z_d_phi =
+        d_phi_d_r_r_sin_phi_d_phi + d_dt_rb_31_d_phi * (p.w + p.c) + d_r_r_dt_rb_33_d_phi;
+    let d_cos_phi_dt_s_z_d_phi = cos_phi * d_dt_s_z_d_phi - sin_phi * dt_s_z;
+    let d_lam_y_dt_s_z_d_phi = lam_y * d_dt_s_z_d_phi + dt_s_z * d_lam_y_d_phi;
+    let d_lam_x_dt_s_z_d_phi = lam_x * d_dt_s_z_d_phi;
+    let d_dt_b_x_d_phi = p.z_b * d_cos_theta_b_theta_b_d_d_phi + d_r_r_cos_theta_b_theta_b_d_d_phi
+        - p.x_b * d_sin_theta_b_theta_b_d_d_phi;
+    let d_dt_b_y_d_phi = p.x_b * d_dt_rb_21_d_phi
+        + p.z_b * d_dt_rb_23_d_phi
+        + d_dt_vr_phi_z_d_phi
+        + d_r_r_dt_rb_23_d_phi;
+    let d_dt_b_z_d_phi = p.x_b * d_dt_rb_31_d_phi
+        + p.z_b * d_dt_rb_33_d_phi
+        + d_phi_d_r_r_sin_phi_d_phi
+        + d_r_r_dt_rb_33_d_phi;
+    let d_dt_h_x_d_phi =
+        p.z_h * d_dt_rh_13_d_phi + d_dt_rh_11_d_phi * (p.x_h - p.w) + d_dt_s_x_d_phi
+            - d_c_dt_rh_11_d_phi;
+    let d_dt_h_y_d_phi =
+        p.z_h * d_dt_rh_23_d_phi + d_dt_rh_21_d_phi * (p.x_h - p.w) + d_dt_s_y_d_phi
+            - d_c_dt_rh_21_d_phi;
+    let d_dt_h_z_d_phi =
+        p.z_h * d_dt_rh_33_d_phi + d_dt_s_z_d_phi + d_dt_rh_31_d_phi * (p.x_h - p.w)
+            - d_c_dt_rh_31_d_phi;
+    let d_dt_f_x_d_phi = d_dt_s_x_d_phi - p.r_f * d_dt_rh_13_d_phi - d_c_dt_rh_11_d_phi;
+    let d_dt_f_y_d_phi = d_dt_s_y_d_phi - p.r_f * d_dt_rh_23_d_phi - d_c_dt_rh_21_d_phi;
+    let d_dt_f_z_d_phi = d_dt_s_z_d_phi - p.r_f * d_dt_rh_33_d_phi - d_c_dt_rh_31_d_phi;
+    let d_dt_n_f_d_phi = dt_rh_12 * d_rh_12_over_n_f_d_phi
+        + dt_rh_22 * d_heading_x_d_phi
+        + heading_x * d_dt_rh_22_d_phi
+        + rh_12_over_n_f * d_dt_rh_12_d_phi;
+    let d_dt_n_f_over_n_f_d_phi = dt_n_f * d_inv_n_f_d_phi + inv_n_f * d_dt_n_f_d_phi;
+    let d_r_f_dt_n_f_d_phi = p.r_f * d_dt_n_f_d_phi;
+    let d_dt_n_f_rh_22_over_n_f_d_phi = dt_n_f * d_heading_x_d_phi + heading_x * d_dt_n_f_d_phi;
+    let d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi =
+        inv_n_f * d_dt_n_f_rh_22_over_n_f_d_phi + dt_n_f_rh_22_over_n_f * d_inv_n_f_d_phi;
+    let d_dt_down_f_x_d_phi = dt_n_f_over_n_f * d_rh_12_rh_32_over_n_f_d_phi
+        + rh_12_rh_32_over_n_f * d_dt_n_f_over_n_f_d_phi
+        - dt_rh_12_over_n_f * d_rh_32_d_phi
+        - rh_32 * d_dt_rh_12_over_n_f_d_phi
+        - dt_rh_32 * d_rh_12_over_n_f_d_phi
+        - rh_12_over_n_f * d_dt_rh_32_d_phi;
+    let d_r_f_dt_down_f_x_d_phi = p.r_f * d_dt_down_f_x_d_phi;
+    let d_dt_down_f_y_d_phi = rh_32 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi
+        + d_rh_32_d_phi * (dt_n_f_rh_22_over_n_f_over_n_f - dt_rh_22_over_n_f)
+        - rh_32 * d_dt_rh_22_over_n_f_d_phi
+        - dt_rh_32 * d_heading_x_d_phi
+        - heading_x * d_dt_rh_32_d_phi;
+    let d_r_f_dt_down_f_y_d_phi = p.r_f * d_dt_down_f_y_d_phi;
+    let d_dt_dphi_rb_21_d_phi =
+        d_cos_phi_cos_theta_b_theta_b_d_d_phi - d_sin_theta_b_phi_d_sin_phi_d_phi;
+    let d_dt_dphi_rb_23_d_phi =
+        d_cos_phi_sin_theta_b_theta_b_d_d_phi + d_cos_theta_b_phi_d_sin_phi_d_phi;
+    let d_dt_dphi_rb_31_d_phi =
+        d_sin_phi_cos_theta_b_theta_b_d_d_phi + d_sin_theta_b_phi_d_cos_phi_d_phi;
+    let d_dt_dphi_rb_33_d_phi =
+        d_sin_phi_sin_theta_b_theta_b_d_d_phi - d_cos_theta_b_phi_d_cos_phi_d_phi;
+    let d_dt_dphi_rh_22_d_phi = rs_12 * d_dt_dphi_rb_21_d_phi
+        + dt_rs_12 * d_dphi_rb_21_d_phi
+        + rs_32 * d_dt_dphi_rb_23_d_phi
+        + dt_rs_32 * d_dphi_rb_23_d_phi
+        + d_sin_phi_delta_d_sin_delta_d_phi
+        - d_cos_delta_phi_d_cos_phi_d_phi;
+    let d_dt_dphi_rh_31_d_phi = rs_11 * d_dt_dphi_rb_31_d_phi
+        + dt_rs_11 * d_dphi_rb_31_d_phi
+        + rs_31 * d_dt_dphi_rb_33_d_phi
+        + dt_rs_31 * d_dphi_rb_33_d_phi
+        + d_cos_phi_dt_rs_21_d_phi
+        - d_rs_21_phi_d_sin_phi_d_phi;
+    let d_dt_dphi_rh_33_d_phi = rs_13 * d_dt_dphi_rb_31_d_phi
+        + dt_rs_13 * d_dphi_rb_31_d_phi
+        + rs_33 * d_dt_dphi_rb_33_d_phi
+        + dt_rs_33 * d_dphi_rb_33_d_phi
+        + d_cos_phi_dt_rs_23_d_phi
+        - d_rs_23_phi_d_sin_phi_d_phi;
+    let d_dt_dphi_s_z_d_phi =
+        p.r_r * d_dt_dphi_rb_33_d_phi + d_dt_dphi_rb_31_d_phi * (p.w + p.c) + d_dt_vr_phi_z_d_phi;
+    let d_dt_dphi_f_z_d_phi =
+        d_dt_dphi_s_z_d_phi - p.c * d_dt_dphi_rh_31_d_phi - p.r_f * d_dt_dphi_rh_33_d_phi;
+    let d_dt_dphi_n_f_d_phi = heading_x * d_dt_dphi_rh_22_d_phi
+        + dt_dphi_rh_22 * d_heading_x_d_phi
+        + dphi_rh_22 * d_dt_rh_22_over_n_f_d_phi
+        + d_dphi_rh_22_d_phi * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
+        - dphi_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi;
+    let d_dt_dphi_q_z_d_phi = p.r_f * d_dt_dphi_n_f_d_phi + d_dt_dphi_f_z_d_phi;
+    let d_dt_dtheta_rb_21_d_phi =
+        d_cos_theta_b_phi_d_cos_phi_d_phi - d_sin_phi_sin_theta_b_theta_b_d_d_phi;
+    let d_dt_dtheta_rb_23_d_phi =
+        d_sin_phi_cos_theta_b_theta_b_d_d_phi + d_sin_theta_b_phi_d_cos_phi_d_phi;
+    let d_dt_dtheta_rb_31_d_phi =
+        d_cos_phi_sin_theta_b_theta_b_d_d_phi + d_cos_theta_b_phi_d_sin_phi_d_phi;
+    let d_dt_dtheta_rb_33_d_phi =
+        d_sin_theta_b_phi_d_sin_phi_d_phi - d_cos_phi_cos_theta_b_theta_b_d_d_phi;
+    let d_dt_dtheta_rh_12_d_phi =
+        -(rs_12 * d_cos_theta_b_theta_b_d_d_phi + rs_32 * d_sin_theta_b_theta_b_d_d_phi);
+    let d_dt_dtheta_rh_22_d_phi = rs_12 * d_dt_dtheta_rb_21_d_phi
+        + dt_rs_12 * d_dtheta_rb_21_d_phi
+        + rs_32 * d_dt_dtheta_rb_23_d_phi
+        + dt_rs_32 * d_dtheta_rb_23_d_phi;
+    let d_dt_dtheta_rh_31_d_phi = rs_11 * d_dt_dtheta_rb_31_d_phi
+        + dt_rs_11 * d_dtheta_rb_31_d_phi
+        + rs_31 * d_dt_dtheta_rb_33_d_phi
+        + dt_rs_31 * d_dtheta_rb_33_d_phi;
+    let d_dt_dtheta_rh_33_d_phi = rs_13 * d_dt_dtheta_rb_31_d_phi
+        + dt_rs_13 * d_dtheta_rb_31_d_phi
+        + rs_33 * d_dt_dtheta_rb_33_d_phi
+        + dt_rs_33 * d_dtheta_rb_33_d_phi;
+    let d_dt_dtheta_s_z_d_phi =
+        p.r_r * d_dt_dtheta_rb_33_d_phi + d_dt_dtheta_rb_31_d_phi * (p.w + p.c);
+    let d_dt_dtheta_f_z_d_phi =
+        d_dt_dtheta_s_z_d_phi - p.c * d_dt_dtheta_rh_31_d_phi - p.r_f * d_dt_dtheta_rh_33_d_phi;
+    let d_dt_dtheta_n_f_d_phi = heading_x * d_dt_dtheta_rh_22_d_phi
+        + dt_dtheta_rh_12 * d_rh_12_over_n_f_d_phi
+        + dt_dtheta_rh_22 * d_heading_x_d_phi
+        + dtheta_rh_12 * d_dt_rh_12_over_n_f_d_phi
+        + dtheta_rh_22 * d_dt_rh_22_over_n_f_d_phi
+        + rh_12_over_n_f * d_dt_dtheta_rh_12_d_phi
+        + d_dtheta_rh_22_d_phi * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
+        - dtheta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_phi
+        - dt_n_f_over_n_f * d_dtheta_rh_12_rh_12_over_n_f_d_phi
+        - dtheta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi;
+    let d_dt_dtheta_q_z_d_phi = p.r_f * d_dt_dtheta_n_f_d_phi + d_dt_dtheta_f_z_d_phi;
+    let d_dt_dtheta_q_z_over_dtheta_q_z_d_phi =
+        dt_dtheta_q_z * d_inv_dtheta_q_z_d_phi + inv_dtheta_q_z * d_dt_dtheta_q_z_d_phi;
+    let d_dt_ddelta_rh_12_d_phi =
+        ddelta_rs_32 * d_cos_theta_b_theta_b_d_d_phi - ddelta_rs_12 * d_sin_theta_b_theta_b_d_d_phi;
+    let d_dt_ddelta_rh_22_d_phi = sin_phi * delta_d_cos_delta
+        + sin_delta * d_phi_d_sin_phi_d_phi
+        + dt_ddelta_rs_12 * d_rb_21_d_phi
+        + ddelta_rs_12 * d_dt_rb_21_d_phi
+        + dt_ddelta_rs_32 * d_rb_23_d_phi
+        + ddelta_rs_32 * d_dt_rb_23_d_phi;
+    let d_dt_ddelta_rh_31_d_phi = cos_phi * dt_ddelta_rs_21
+        + dt_ddelta_rs_11 * d_rb_31_d_phi
+        + ddelta_rs_11 * d_dt_rb_31_d_phi
+        + dt_ddelta_rs_31 * d_rb_33_d_phi
+        + ddelta_rs_21 * d_phi_d_cos_phi_d_phi
+        + ddelta_rs_31 * d_dt_rb_33_d_phi;
+    let d_dt_ddelta_rh_33_d_phi = cos_phi * dt_ddelta_rs_23
+        + dt_ddelta_rs_13 * d_rb_31_d_phi
+        + ddelta_rs_13 * d_dt_rb_31_d_phi
+        + dt_ddelta_rs_33 * d_rb_33_d_phi
+        + ddelta_rs_23 * d_phi_d_cos_phi_d_phi
+        + ddelta_rs_33 * d_dt_rb_33_d_phi;
+    let d_dt_ddelta_f_z_d_phi = -(p.c * d_dt_ddelta_rh_31_d_phi + p.r_f * d_dt_ddelta_rh_33_d_phi);
+    let d_dt_ddelta_n_f_d_phi = d_ddelta_rh_22_d_phi
+        * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
+        + heading_x * d_dt_ddelta_rh_22_d_phi
+        + dt_ddelta_rh_12 * d_rh_12_over_n_f_d_phi
+        + dt_ddelta_rh_22 * d_heading_x_d_phi
+        + ddelta_rh_12 * d_dt_rh_12_over_n_f_d_phi
+        + ddelta_rh_22 * d_dt_rh_22_over_n_f_d_phi
+        + rh_12_over_n_f * d_dt_ddelta_rh_12_d_phi
+        - ddelta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_phi
+        - dt_n_f_over_n_f * d_ddelta_rh_12_rh_12_over_n_f_d_phi
+        - ddelta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi;
+    let d_dt_ddelta_q_z_d_phi = p.r_f * d_dt_ddelta_n_f_d_phi + d_dt_ddelta_f_z_d_phi;
+    let d_dt_vr_psi_x_d_phi = -d_dt_vr_phi_z_d_phi;
+    let d_dt_vr_phi_y_d_phi = -d_phi_d_r_r_sin_phi_d_phi;
+    let d_dt_vb_psi_x_d_phi = d_dt_vr_psi_x_d_phi + d_dt_vr_phi_z_d_phi - d_dt_b_y_d_phi;
+    let d_dt_vb_phi_y_d_phi = d_dt_vr_phi_y_d_phi + d_phi_d_r_r_sin_phi_d_phi - d_dt_b_z_d_phi;
+    let d_dt_vb_phi_z_d_phi = d_dt_b_y_d_phi;
+    let d_dt_vb_theta_b_x_d_phi = cos_phi * d_dt_b_z_d_phi
+        - sin_phi * d_dt_b_y_d_phi
+        - sin_phi * dt_b_z
+        - cos_phi * dt_b_y
+        - b_y * d_phi_d_cos_phi_d_phi
+        - b_z * d_phi_d_sin_phi_d_phi
+        - phi_d_cos_phi * d_b_y_d_phi
+        - phi_d_sin_phi * d_b_z_d_phi;
+    let d_dt_vb_theta_b_y_d_phi =
+        sin_phi * d_dt_b_x_d_phi + cos_phi_dt_b_x + b_x * d_phi_d_cos_phi_d_phi;
+    let d_dt_vb_theta_b_z_d_phi =
+        sin_phi_dt_b_x + b_x * d_phi_d_sin_phi_d_phi - cos_phi * d_dt_b_x_d_phi;
+    let d_dt_vs_psi_x_d_phi = d_dt_vr_psi_x_d_phi + d_dt_vr_phi_z_d_phi - d_dt_s_y_d_phi;
+    let d_dt_vs_phi_y_d_phi = d_dt_vr_phi_y_d_phi + d_phi_d_r_r_sin_phi_d_phi - d_dt_s_z_d_phi;
+    let d_dt_vs_phi_z_d_phi = d_dt_s_y_d_phi;
+    let d_dt_vs_theta_b_x_d_phi = d_cos_phi_dt_s_z_d_phi
+        - d_s_y_phi_d_cos_phi_d_phi
+        - d_s_z_phi_d_sin_phi_d_phi
+        - d_sin_phi_dt_s_y_d_phi;
+    let d_dt_vs_theta_b_y_d_phi = d_s_x_phi_d_cos_phi_d_phi + d_sin_phi_dt_s_x_d_phi;
+    let d_dt_vs_theta_b_z_d_phi = d_s_x_phi_d_sin_phi_d_phi - d_cos_phi_dt_s_x_d_phi;
+    let d_dt_vh_psi_x_d_phi = d_dt_vs_psi_x_d_phi + d_dt_s_y_d_phi - d_dt_h_y_d_phi;
+    let d_dt_vh_phi_y_d_phi = d_dt_s_z_d_phi + d_dt_vs_phi_y_d_phi - d_dt_h_z_d_phi;
+    let d_dt_vh_phi_z_d_phi = d_dt_h_y_d_phi + d_dt_vs_phi_z_d_phi - d_dt_s_y_d_phi;
+    let d_dt_vh_theta_b_x_d_phi = cos_phi * d_dt_h_z_d_phi
+        + d_dt_vs_theta_b_x_d_phi
+        + d_s_y_phi_d_cos_phi_d_phi
+        + d_s_z_phi_d_sin_phi_d_phi
+        + d_sin_phi_dt_s_y_d_phi
+        - sin_phi * d_dt_h_y_d_phi
+        - sin_phi * dt_h_z
+        - cos_phi * dt_h_y
+        - d_cos_phi_dt_s_z_d_phi
+        - h_y * d_phi_d_cos_phi_d_phi
+        - h_z * d_phi_d_sin_phi_d_phi
+        - phi_d_cos_phi * d_h_y_d_phi
+        - phi_d_sin_phi * d_h_z_d_phi;
+    let d_dt_vh_theta_b_y_d_phi = sin_phi * d_dt_h_x_d_phi
+        + cos_phi_dt_h_x
+        + d_dt_vs_theta_b_y_d_phi
+        + h_x * d_phi_d_cos_phi_d_phi
+        - d_s_x_phi_d_cos_phi_d_phi
+        - d_sin_phi_dt_s_x_d_phi;
+    let d_dt_vh_theta_b_z_d_phi = sin_phi_dt_h_x
+        + d_dt_vs_theta_b_z_d_phi
+        + h_x * d_phi_d_sin_phi_d_phi
+        + d_cos_phi_dt_s_x_d_phi
+        - cos_phi * d_dt_h_x_d_phi
+        - d_s_x_phi_d_sin_phi_d_phi;
+    let d_dt_vh_delta_x_d_phi = lam_y * d_dt_h_z_d_phi
+        + dt_lam_y * d_h_z_d_phi
+        + h_z * d_dt_lam_y_d_phi
+        + dt_h_z * d_lam_y_d_phi
+        + d_s_y_dt_lam_z_d_phi
+        + d_lam_z_dt_s_y_d_phi
+        - d_lam_y_dt_s_z_d_phi
+        - lam_z * d_dt_h_y_d_phi
+        - dt_lam_z * d_h_y_d_phi
+        - h_y * d_dt_lam_z_d_phi
+        - dt_h_y * d_lam_z_d_phi
+        - d_s_z_dt_lam_y_d_phi;
+    let d_dt_vh_delta_y_d_phi = d_lam_x_dt_s_z_d_phi
+        + lam_z * d_dt_h_x_d_phi
+        + h_x * d_dt_lam_z_d_phi
+        + dt_h_x * d_lam_z_d_phi
+        + d_s_z_dt_lam_x_d_phi
+        - lam_x * d_dt_h_z_d_phi
+        - dt_lam_x * d_h_z_d_phi
+        - h_z * d_dt_lam_x_d_phi
+        - d_s_x_dt_lam_z_d_phi
+        - d_lam_z_dt_s_x_d_phi;
+    let d_dt_vh_delta_z_d_phi = lam_x * d_dt_h_y_d_phi
+        + dt_lam_x * d_h_y_d_phi
+        + h_y * d_dt_lam_x_d_phi
+        + d_s_x_dt_lam_y_d_phi
+        + d_lam_y_dt_s_x_d_phi
+        - d_lam_x_dt_s_y_d_phi
+        - lam_y * d_dt_h_x_d_phi
+        - h_x * d_dt_lam_y_d_phi
+        - dt_h_x * d_lam_y_d_phi
+        - d_s_y_dt_lam_x_d_phi;
+    let d_dt_vf_psi_x_d_phi = d_dt_vs_psi_x_d_phi + d_dt_s_y_d_phi - d_dt_f_y_d_phi;
+    let d_dt_vf_phi_y_d_phi = d_dt_s_z_d_phi + d_dt_vs_phi_y_d_phi - d_dt_f_z_d_phi;
+    let d_dt_vf_phi_z_d_phi = d_dt_f_y_d_phi + d_dt_vs_phi_z_d_phi - d_dt_s_y_d_phi;
+    let d_dt_vf_theta_b_x_d_phi = cos_phi * d_dt_f_z_d_phi
+        + d_dt_vs_theta_b_x_d_phi
+        + d_s_y_phi_d_cos_phi_d_phi
+        + d_s_z_phi_d_sin_phi_d_phi
+        + d_sin_phi_dt_s_y_d_phi
+        - sin_phi * d_dt_f_y_d_phi
+        - sin_phi * dt_f_z
+        - cos_phi * dt_f_y
+        - d_cos_phi_dt_s_z_d_phi
+        - f_y * d_phi_d_cos_phi_d_phi
+        - f_z * d_phi_d_sin_phi_d_phi
+        - phi_d_cos_phi * d_f_y_d_phi
+        - phi_d_sin_phi * d_f_z_d_phi;
+    let d_dt_vf_theta_b_y_d_phi = sin_phi * d_dt_f_x_d_phi
+        + cos_phi_dt_f_x
+        + d_dt_vs_theta_b_y_d_phi
+        + f_x * d_phi_d_cos_phi_d_phi
+        - d_s_x_phi_d_cos_phi_d_phi
+        - d_sin_phi_dt_s_x_d_phi;
+    let d_dt_vf_theta_b_z_d_phi = sin_phi_dt_f_x
+        + d_dt_vs_theta_b_z_d_phi
+        + f_x * d_phi_d_sin_phi_d_phi
+        + d_cos_phi_dt_s_x_d_phi
+        - cos_phi * d_dt_f_x_d_phi
+        - d_s_x_phi_d_sin_phi_d_phi;
+    let d_dt_vf_delta_x_d_phi = lam_y * d_dt_f_z_d_phi
+        + dt_lam_y * d_f_z_d_phi
+        + f_z * d_dt_lam_y_d_phi
+        + dt_f_z * d_lam_y_d_phi
+        + d_s_y_dt_lam_z_d_phi
+        + d_lam_z_dt_s_y_d_phi
+        - d_lam_y_dt_s_z_d_phi
+        - lam_z * d_dt_f_y_d_phi
+        - dt_lam_z * d_f_y_d_phi
+        - f_y * d_dt_lam_z_d_phi
+        - dt_f_y * d_lam_z_d_phi
+        - d_s_z_dt_lam_y_d_phi;
+    let d_dt_vf_delta_y_d_phi = d_lam_x_dt_s_z_d_phi
+        + lam_z * d_dt_f_x_d_phi
+        + f_x * d_dt_lam_z_d_phi
+        + dt_f_x * d_lam_z_d_phi
+        + d_s_z_dt_lam_x_d_phi
+        - lam_x * d_dt_f_z_d_phi
+        - dt_lam_x * d_f_z_d_phi
+        - f_z * d_dt_lam_x_d_phi
+        - d_s_x_dt_lam_z_d_phi
+        - d_lam_z_dt_s_x_d_phi;
+    let d_dt_vf_delta_z_d_phi = lam_x * d_dt_f_y_d_phi
+        + dt_lam_x * d_f_y_d_phi
+        + f_y * d_dt_lam_x_d_phi
+        + d_s_x_dt_lam_y_d_phi
+        + d_lam_y_dt_s_x_d_phi
+        - d_lam_x_dt_s_y_d_phi
+        - lam_y * d_dt_f_x_d_phi
+        - f_x * d_dt_lam_y_d_phi
+        - dt_f_x * d_lam_y_d_phi
+        - d_s_y_dt_lam_x_d_phi;
+    let d_dt_vq_psi_x_d_phi = d_dt_vf_psi_x_d_phi - d_r_f_dt_down_f_y_d_phi;
+    let d_dt_vq_psi_y_d_phi = d_dt_f_x_d_phi + d_r_f_dt_down_f_x_d_phi;
+    let d_dt_vq_phi_y_d_phi = d_dt_vf_phi_y_d_phi - d_r_f_dt_n_f_d_phi;
+    let d_dt_vq_theta_b_x_d_phi = cos_phi * d_r_f_dt_n_f_d_phi + d_dt_vf_theta_b_x_d_phi
+        - sin_phi * d_r_f_dt_down_f_y_d_phi
+        - sin_phi * r_f_dt_n_f
+        - cos_phi * r_f_dt_down_f_y
+        - r_f_down_f_y * d_phi_d_cos_phi_d_phi
+        - phi_d_cos_phi * d_r_f_down_f_y_d_phi
+        - r_f_n_f * d_phi_d_sin_phi_d_phi
+        - phi_d_sin_phi * d_r_f_n_f_d_phi;
+    let d_dt_vq_theta_b_y_d_phi = sin_phi * d_r_f_dt_down_f_x_d_phi
+        + cos_phi * r_f_dt_down_f_x
+        + d_dt_vf_theta_b_y_d_phi
+        + phi_d_cos_phi * d_r_f_down_f_x_d_phi
+        + r_f_down_f_x * d_phi_d_cos_phi_d_phi;
+    let d_dt_vq_delta_x_d_phi = r_f_dt_n_f * d_lam_y_d_phi
+        + d_dt_vf_delta_x_d_phi
+        + lam_y * d_r_f_dt_n_f_d_phi
+        + dt_lam_y * d_r_f_n_f_d_phi
+        + r_f_n_f * d_dt_lam_y_d_phi
+        - r_f_down_f_y * d_dt_lam_z_d_phi
+        - r_f_dt_down_f_y * d_lam_z_d_phi
+        - lam_z * d_r_f_dt_down_f_y_d_phi
+        - dt_lam_z * d_r_f_down_f_y_d_phi;
+    let d_dt_vq_delta_y_d_phi = r_f_dt_down_f_x * d_lam_z_d_phi
+        + d_dt_vf_delta_y_d_phi
+        + lam_z * d_r_f_dt_down_f_x_d_phi
+        + dt_lam_z * d_r_f_down_f_x_d_phi
+        + r_f_down_f_x * d_dt_lam_z_d_phi
+        - lam_x * d_r_f_dt_n_f_d_phi
+        - dt_lam_x * d_r_f_n_f_d_phi
+        - r_f_n_f * d_dt_lam_x_d_phi;
+    let d_dt_vq_theta_f_x_d_phi = r_f_dt_n_f * d_rh_22_d_phi
+        + rh_22 * d_r_f_dt_n_f_d_phi
+        + dt_rh_22 * d_r_f_n_f_d_phi
+        + r_f_n_f * d_dt_rh_22_d_phi
+        - r_f_down_f_y * d_dt_rh_32_d_phi
+        - r_f_dt_down_f_y * d_rh_32_d_phi
+        - rh_32 * d_r_f_dt_down_f_y_d_phi
+        - dt_rh_32 * d_r_f_down_f_y_d_phi;
+    let d_dt_vq_theta_f_y_d_phi = r_f_dt_down_f_x * d_rh_32_d_phi
+        + rh_32 * d_r_f_dt_down_f_x_d_phi
+        + dt_rh_32 * d_r_f_down_f_x_d_phi
+        + r_f_down_f_x * d_dt_rh_32_d_phi
+        - rh_12 * d_r_f_dt_n_f_d_phi
+        - dt_rh_12 * d_r_f_n_f_d_phi
+        - r_f_n_f * d_dt_rh_12_d_phi;
+    let d_dt_pitch_phi_d_phi = dt_dtheta_q_z_over_dtheta_q_z * d_dphi_q_z_over_dtheta_q_z_d_phi
+        + dphi_q_z_over_dtheta_q_z * d_dt_dtheta_q_z_over_dtheta_q_z_d_phi
+        - dt_dphi_q_z * d_inv_dtheta_q_z_d_phi
+        - inv_dtheta_q_z * d_dt_dphi_q_z_d_phi;
+    let d_sin_phi_dt_pitch_phi_d_phi = sin_phi * d_dt_pitch_phi_d_phi + cos_phi_dt_pitch_phi;
+    let d_cos_phi_dt_pitch_phi_d_phi = cos_phi * d_dt_pitch_phi_d_phi - sin_phi_dt_pitch_phi;
+    let d_dt_pitch_delta_d_phi = ddelta_q_z_over_dtheta_q_z * d_dt_dtheta_q_z_over_dtheta_q_z_d_phi
+        + dt_dtheta_q_z_over_dtheta_q_z * d_ddelta_q_z_over_dtheta_q_z_d_phi
+        - inv_dtheta_q_z * d_dt_ddelta_q_z_d_phi
+        - dt_ddelta_q_z * d_inv_dtheta_q_z_d_phi;
+    let d_cos_phi_dt_pitch_delta_d_phi = cos_phi * d_dt_pitch_delta_d_phi - sin_phi_dt_pitch_delta;
+    let d_sin_phi_dt_pitch_delta_d_phi = sin_phi * d_dt_pitch_delta_d_phi + cos_phi_dt_pitch_delta;
+    let d_dt_det_d_phi = vq_psi_x * d_dt_vq_theta_f_y_d_phi
+        + dt_vq_theta_f_y * d_vq_psi_x_d_phi
+        + vq_theta_f_y * d_dt_vq_psi_x_d_phi
+        + dt_vq_psi_x * d_vq_theta_f_y_d_phi
+        - vq_psi_y * d_dt_vq_theta_f_x_d_phi
+        - dt_vq_theta_f_x * d_vq_psi_y_d_phi
+        - vq_theta_f_x * d_dt_vq_psi_y_d_phi
+        - dt_vq_psi_y * d_vq_theta_f_x_d_phi;
+    let d_dt_det_over_det_d_phi = dt_det * d_inv_det_d_phi + inv_det * d_dt_det_d_phi;
+    let d_dt_det_over_det_over_det_d_phi =
+        inv_det * d_dt_det_over_det_d_phi + dt_det_over_det * d_inv_det_d_phi;
+    let d_vq_known_delta_x_dt_det_over_det_over_det_d_phi = vq_known_delta_x
+        * d_dt_det_over_det_over_det_d_phi
+        + dt_det_over_det_over_det * d_vq_known_delta_x_d_phi;
+    let d_dt_vq_known_phi_x_d_phi = dt_pitch_phi * d_vq_theta_b_x_d_phi
+        + vq_theta_b_x * d_dt_pitch_phi_d_phi
+        + pitch_phi * d_dt_vq_theta_b_x_d_phi
+        + dt_vq_theta_b_x * d_pitch_phi_d_phi;
+    let d_dt_vq_known_phi_y_d_phi = dt_pitch_phi * d_vq_theta_b_y_d_phi
+        + vq_theta_b_y * d_dt_pitch_phi_d_phi
+        + pitch_phi * d_dt_vq_theta_b_y_d_phi
+        + d_dt_vq_phi_y_d_phi
+        + dt_vq_theta_b_y * d_pitch_phi_d_phi;
+    let d_dt_yaw_phi_d_phi = dt_vq_theta_f_x * d_vq_known_phi_y_over_det_d_phi
+        + dt_vq_known_phi_y * d_vq_theta_f_x_over_det_d_phi
+        + vq_theta_f_x_over_det * d_dt_vq_known_phi_y_d_phi
+        + d_dt_det_over_det_over_det_d_phi
+            * (vq_theta_f_y_vq_known_phi_x - vq_theta_f_x_vq_known_phi_y)
+        + vq_known_phi_y_over_det * d_dt_vq_theta_f_x_d_phi
+        + dt_det_over_det_over_det * d_vq_theta_f_y_vq_known_phi_x_d_phi
+        - dt_vq_theta_f_y * d_vq_known_phi_x_over_det_d_phi
+        - dt_vq_known_phi_x * d_vq_theta_f_y_over_det_d_phi
+        - vq_theta_f_y_over_det * d_dt_vq_known_phi_x_d_phi
+        - vq_known_phi_x_over_det * d_dt_vq_theta_f_y_d_phi
+        - dt_det_over_det_over_det * d_vq_theta_f_x_vq_known_phi_y_d_phi;
+    let d_dt_spin_phi_d_phi = dt_vq_known_phi_x * d_vq_psi_y_over_det_d_phi
+        + vq_psi_y_over_det * d_dt_vq_known_phi_x_d_phi
+        + d_dt_det_over_det_over_det_d_phi * (vq_psi_x_vq_known_phi_y - vq_psi_y_vq_known_phi_x)
+        + vq_known_phi_x_over_det * d_dt_vq_psi_y_d_phi
+        + dt_det_over_det_over_det * d_vq_psi_x_vq_known_phi_y_d_phi
+        + dt_vq_psi_y * d_vq_known_phi_x_over_det_d_phi
+        - dt_vq_known_phi_y * d_vq_psi_x_over_det_d_phi
+        - vq_psi_x_over_det * d_dt_vq_known_phi_y_d_phi
+        - vq_known_phi_y_over_det * d_dt_vq_psi_x_d_phi
+        - dt_det_over_det_over_det * d_vq_psi_y_vq_known_phi_x_d_phi
+        - dt_vq_psi_x * d_vq_known_phi_y_over_det_d_phi;
+    let d_dt_vq_known_delta_x_d_phi = vq_theta_b_x * d_dt_pitch_delta_d_phi
+        + dt_pitch_delta * d_vq_theta_b_x_d_phi
+        + pitch_delta * d_dt_vq_theta_b_x_d_phi
+        + d_dt_vq_delta_x_d_phi
+        + dt_vq_theta_b_x * d_pitch_delta_d_phi;
+    let d_dt_vq_known_delta_y_d_phi = dt_pitch_delta * d_vq_theta_b_y_d_phi
+        + vq_theta_b_y * d_dt_pitch_delta_d_phi
+        + pitch_delta * d_dt_vq_theta_b_y_d_phi
+        + d_dt_vq_delta_y_d_phi
+        + dt_vq_theta_b_y * d_pitch_delta_d_phi;
+    let d_dt_yaw_delta_d_phi = dt_vq_theta_f_x * d_vq_known_delta_y_over_det_d_phi
+        + vq_theta_f_y * d_vq_known_delta_x_dt_det_over_det_over_det_d_phi
+        + dt_vq_known_delta_y * d_vq_theta_f_x_over_det_d_phi
+        + vq_known_delta_x_dt_det_over_det_over_det * d_vq_theta_f_y_d_phi
+        + vq_theta_f_x_over_det * d_dt_vq_known_delta_y_d_phi
+        + vq_known_delta_y_over_det * d_dt_vq_theta_f_x_d_phi
+        - dt_vq_theta_f_y * d_vq_known_delta_x_over_det_d_phi
+        - dt_vq_known_delta_x * d_vq_theta_f_y_over_det_d_phi
+        - vq_known_delta_x_over_det * d_dt_vq_theta_f_y_d_phi
+        - vq_theta_f_y_over_det * d_dt_vq_known_delta_x_d_phi
+        - vq_theta_f_x_vq_known_delta_y * d_dt_det_over_det_over_det_d_phi
+        - dt_det_over_det_over_det * d_vq_theta_f_x_vq_known_delta_y_d_phi;
+    let d_dt_spin_delta_d_phi = vq_psi_x_vq_known_delta_y * d_dt_det_over_det_over_det_d_phi
+        + dt_vq_known_delta_x * d_vq_psi_y_over_det_d_phi
+        + vq_known_delta_x_over_det * d_dt_vq_psi_y_d_phi
+        + vq_psi_y_over_det * d_dt_vq_known_delta_x_d_phi
+        + dt_det_over_det_over_det * d_vq_psi_x_vq_known_delta_y_d_phi
+        + dt_vq_psi_y * d_vq_known_delta_x_over_det_d_phi
+        - vq_psi_y * d_vq_known_delta_x_dt_det_over_det_over_det_d_phi
+        - dt_vq_known_delta_y * d_vq_psi_x_over_det_d_phi
+        - vq_known_delta_x_dt_det_over_det_over_det * d_vq_psi_y_d_phi
+        - vq_psi_x_over_det * d_dt_vq_known_delta_y_d_phi
+        - vq_known_delta_y_over_det * d_dt_vq_psi_x_d_phi
+        - dt_vq_psi_x * d_vq_known_delta_y_over_det_d_phi;
+    let d_dt_yaw_theta_r_d_phi = vr_theta_r_x_vq_theta_f_y * d_dt_det_over_det_over_det_d_phi
+        + dt_det_over_det_over_det * d_vr_theta_r_x_vq_theta_f_y_d_phi
+        - dt_vq_theta_f_y * d_vr_theta_r_x_over_det_d_phi
+        - vr_theta_r_x_over_det * d_dt_vq_theta_f_y_d_phi;
+    let d_theta_r_d_dt_yaw_theta_r_d_phi = theta_r_d * d_dt_yaw_theta_r_d_phi;
+    let d_dt_spin_theta_r_d_phi = vr_theta_r_x_over_det * d_dt_vq_psi_y_d_phi
+        + dt_vq_psi_y * d_vr_theta_r_x_over_det_d_phi
+        - vr_theta_r_x_vq_psi_y * d_dt_det_over_det_over_det_d_phi
+        - dt_det_over_det_over_det * d_vr_theta_r_x_vq_psi_y_d_phi;
+    let d_dt_vir_phi_x_d_phi = dt_pitch_phi * d_vr_theta_b_x_d_phi
+        + dt_yaw_phi * d_vr_psi_x_d_phi
+        + yaw_phi * d_dt_vr_psi_x_d_phi
+        + dt_vr_psi_x * d_yaw_phi_d_phi
+        + vr_psi_x * d_dt_yaw_phi_d_phi
+        + vr_theta_b_x * d_dt_pitch_phi_d_phi;
+    let d_dt_vir_delta_x_d_phi = dt_pitch_delta * d_vr_theta_b_x_d_phi
+        + dt_yaw_delta * d_vr_psi_x_d_phi
+        + yaw_delta * d_dt_vr_psi_x_d_phi
+        + dt_vr_psi_x * d_yaw_delta_d_phi
+        + vr_psi_x * d_dt_yaw_delta_d_phi
+        + vr_theta_b_x * d_dt_pitch_delta_d_phi;
+    let d_dt_vir_theta_r_x_d_phi = dt_yaw_theta_r * d_vr_psi_x_d_phi
+        + yaw_theta_r * d_dt_vr_psi_x_d_phi
+        + dt_vr_psi_x * d_yaw_theta_r_d_phi
+        + vr_psi_x * d_dt_yaw_theta_r_d_phi;
+    let d_dt_wir_phi_y_d_phi = d_cos_phi_dt_pitch_phi_d_phi - d_pitch_phi_phi_d_sin_phi_d_phi;
+    let d_dt_wir_phi_z_d_phi =
+        d_pitch_phi_phi_d_cos_phi_d_phi + d_sin_phi_dt_pitch_phi_d_phi + d_dt_yaw_phi_d_phi;
+    let d_dt_wir_delta_y_d_phi = d_cos_phi_dt_pitch_delta_d_phi - d_pitch_delta_phi_d_sin_phi_d_phi;
+    let d_dt_wir_delta_z_d_phi =
+        d_pitch_delta_phi_d_cos_phi_d_phi + d_sin_phi_dt_pitch_delta_d_phi + d_dt_yaw_delta_d_phi;
+    let d_dt_wir_theta_r_z_d_phi = d_dt_yaw_theta_r_d_phi + d_phi_d_cos_phi_d_phi;
+    let d_dt_velr_x_d_phi = phi_d * d_dt_vir_phi_x_d_phi
+        + delta_d * d_dt_vir_delta_x_d_phi
+        + theta_r_d * d_dt_vir_theta_r_x_d_phi;
+    let d_dt_velr_y_d_phi = phi_d * d_dt_vr_phi_y_d_phi;
+    let d_dt_velr_z_d_phi = phi_d * d_dt_vr_phi_z_d_phi;
+    let d_dt_omegar_y_d_phi = phi_d * d_dt_wir_phi_y_d_phi + delta_d * d_dt_wir_delta_y_d_phi
+        - theta_r_d * d_phi_d_sin_phi_d_phi;
+    let d_dt_omegar_z_d_phi = phi_d * d_dt_wir_phi_z_d_phi
+        + delta_d * d_dt_wir_delta_z_d_phi
+        + theta_r_d * d_dt_wir_theta_r_z_d_phi;
+    let d_dt_vib_phi_x_d_phi = dt_pitch_phi * d_vb_theta_b_x_d_phi
+        + dt_yaw_phi * d_vb_psi_x_d_phi
+        + pitch_phi * d_dt_vb_theta_b_x_d_phi
+        + yaw_phi * d_dt_vb_psi_x_d_phi
+        + dt_vb_psi_x * d_yaw_phi_d_phi
+        + dt_vb_theta_b_x * d_pitch_phi_d_phi
+        + vb_psi_x * d_dt_yaw_phi_d_phi
+        + vb_theta_b_x * d_dt_pitch_phi_d_phi;
+    let d_dt_vib_phi_y_d_phi = dt_pitch_phi * d_vb_theta_b_y_d_phi
+        + pitch_phi * d_dt_vb_theta_b_y_d_phi
+        + yaw_phi * d_dt_b_x_d_phi
+        + d_dt_vb_phi_y_d_phi
+        + b_x * d_dt_yaw_phi_d_phi
+        + dt_b_x * d_yaw_phi_d_phi
+        + dt_vb_theta_b_y * d_pitch_phi_d_phi
+        + vb_theta_b_y * d_dt_pitch_phi_d_phi;
+    let d_dt_vib_phi_z_d_phi = dt_pitch_phi * d_vb_theta_b_z_d_phi
+        + pitch_phi * d_dt_vb_theta_b_z_d_phi
+        + d_dt_vb_phi_z_d_phi
+        + dt_vb_theta_b_z * d_pitch_phi_d_phi
+        + vb_theta_b_z * d_dt_pitch_phi_d_phi;
+    let d_dt_vib_delta_x_d_phi = dt_pitch_delta * d_vb_theta_b_x_d_phi
+        + dt_yaw_delta * d_vb_psi_x_d_phi
+        + pitch_delta * d_dt_vb_theta_b_x_d_phi
+        + yaw_delta * d_dt_vb_psi_x_d_phi
+        + dt_vb_psi_x * d_yaw_delta_d_phi
+        + dt_vb_theta_b_x * d_pitch_delta_d_phi
+        + vb_psi_x * d_dt_yaw_delta_d_phi
+        + vb_theta_b_x * d_dt_pitch_delta_d_phi;
+    let d_dt_vib_delta_y_d_phi = dt_pitch_delta * d_vb_theta_b_y_d_phi
+        + pitch_delta * d_dt_vb_theta_b_y_d_phi
+        + yaw_delta * d_dt_b_x_d_phi
+        + b_x * d_dt_yaw_delta_d_phi
+        + dt_b_x * d_yaw_delta_d_phi
+        + dt_vb_theta_b_y * d_pitch_delta_d_phi
+        + vb_theta_b_y * d_dt_pitch_delta_d_phi;
+    let d_dt_vib_delta_z_d_phi = dt_pitch_delta * d_vb_theta_b_z_d_phi
+        + pitch_delta * d_dt_vb_theta_b_z_d_phi
+        + dt_vb_theta_b_z * d_pitch_delta_d_phi
+        + vb_theta_b_z * d_dt_pitch_delta_d_phi;
+    let d_dt_vib_theta_r_x_d_phi = dt_yaw_theta_r * d_vb_psi_x_d_phi
+        + yaw_theta_r * d_dt_vb_psi_x_d_phi
+        + dt_vb_psi_x * d_yaw_theta_r_d_phi
+        + vb_psi_x * d_dt_yaw_theta_r_d_phi;
+    let d_dt_vib_theta_r_y_d_phi =
+        yaw_theta_r * d_dt_b_x_d_phi + b_x * d_dt_yaw_theta_r_d_phi + dt_b_x * d_yaw_theta_r_d_phi;
+    let d_dt_wib_phi_y_d_phi = d_cos_phi_dt_pitch_phi_d_phi - d_pitch_phi_phi_d_sin_phi_d_phi;
+    let d_dt_wib_phi_z_d_phi =
+        d_pitch_phi_phi_d_cos_phi_d_phi + d_sin_phi_dt_pitch_phi_d_phi + d_dt_yaw_phi_d_phi;
+    let d_dt_wib_delta_y_d_phi = d_cos_phi_dt_pitch_delta_d_phi - d_pitch_delta_phi_d_sin_phi_d_phi;
+    let d_dt_wib_delta_z_d_phi =
+        d_pitch_delta_phi_d_cos_phi_d_phi + d_sin_phi_dt_pitch_delta_d_phi + d_dt_yaw_delta_d_phi;
+    let d_dt_velb_x_d_phi = phi_d * d_dt_vib_phi_x_d_phi
+        + delta_d * d_dt_vib_delta_x_d_phi
+        + theta_r_d * d_dt_vib_theta_r_x_d_phi;
+    let d_dt_velb_y_d_phi = phi_d * d_dt_vib_phi_y_d_phi
+        + delta_d * d_dt_vib_delta_y_d_phi
+        + theta_r_d * d_dt_vib_theta_r_y_d_phi;
+    let d_dt_velb_z_d_phi = phi_d * d_dt_vib_phi_z_d_phi + delta_d * d_dt_vib_delta_z_d_phi;
+    let d_dt_omegab_y_d_phi = phi_d * d_dt_wib_phi_y_d_phi + delta_d * d_dt_wib_delta_y_d_phi;
+    let d_dt_omegab_z_d_phi = phi_d * d_dt_wib_phi_z_d_phi
+        + delta_d * d_dt_wib_delta_z_d_phi
+        + d_theta_r_d_dt_yaw_theta_r_d_phi;
+    let d_dt_vih_phi_x_d_phi = dt_pitch_phi * d_vh_theta_b_x_d_phi
+        + dt_yaw_phi * d_vh_psi_x_d_phi
+        + pitch_phi * d_dt_vh_theta_b_x_d_phi
+        + yaw_phi * d_dt_vh_psi_x_d_phi
+        + dt_vh_psi_x * d_yaw_phi_d_phi
+        + dt_vh_theta_b_x * d_pitch_phi_d_phi
+        + vh_psi_x * d_dt_yaw_phi_d_phi
+        + vh_theta_b_x * d_dt_pitch_phi_d_phi;
+    let d_dt_vih_phi_y_d_phi = dt_pitch_phi * d_vh_theta_b_y_d_phi
+        + pitch_phi * d_dt_vh_theta_b_y_d_phi
+        + yaw_phi * d_dt_h_x_d_phi
+        + d_dt_vh_phi_y_d_phi
+        + h_x * d_dt_yaw_phi_d_phi
+        + dt_h_x * d_yaw_phi_d_phi
+        + dt_vh_theta_b_y * d_pitch_phi_d_phi
+        + vh_theta_b_y * d_dt_pitch_phi_d_phi;
+    let d_dt_vih_phi_z_d_phi = dt_pitch_phi * d_vh_theta_b_z_d_phi
+        + pitch_phi * d_dt_vh_theta_b_z_d_phi
+        + d_dt_vh_phi_z_d_phi
+        + dt_vh_theta_b_z * d_pitch_phi_d_phi
+        + vh_theta_b_z * d_dt_pitch_phi_d_phi;
+    let d_dt_vih_delta_x_d_phi = dt_pitch_delta * d_vh_theta_b_x_d_phi
+        + dt_yaw_delta * d_vh_psi_x_d_phi
+        + pitch_delta * d_dt_vh_theta_b_x_d_phi
+        + yaw_delta * d_dt_vh_psi_x_d_phi
+        + d_dt_vh_delta_x_d_phi
+        + dt_vh_psi_x * d_yaw_delta_d_phi
+        + dt_vh_theta_b_x * d_pitch_delta_d_phi
+        + vh_psi_x * d_dt_yaw_delta_d_phi
+        + vh_theta_b_x * d_dt_pitch_delta_d_phi;
+    let d_dt_vih_delta_y_d_phi = dt_pitch_delta * d_vh_theta_b_y_d_phi
+        + pitch_delta * d_dt_vh_theta_b_y_d_phi
+        + yaw_delta * d_dt_h_x_d_phi
+        + d_dt_vh_delta_y_d_phi
+        + h_x * d_dt_yaw_delta_d_phi
+        + dt_h_x * d_yaw_delta_d_phi
+        + dt_vh_theta_b_y * d_pitch_delta_d_phi
+        + vh_theta_b_y * d_dt_pitch_delta_d_phi;
+    let d_dt_vih_delta_z_d_phi = dt_pitch_delta * d_vh_theta_b_z_d_phi
+        + pitch_delta * d_dt_vh_theta_b_z_d_phi
+        + d_dt_vh_delta_z_d_phi
+        + dt_vh_theta_b_z * d_pitch_delta_d_phi
+        + vh_theta_b_z * d_dt_pitch_delta_d_phi;
+    let d_dt_vih_theta_r_x_d_phi = dt_yaw_theta_r * d_vh_psi_x_d_phi
+        + yaw_theta_r * d_dt_vh_psi_x_d_phi
+        + dt_vh_psi_x * d_yaw_theta_r_d_phi
+        + vh_psi_x * d_dt_yaw_theta_r_d_phi;
+    let d_dt_vih_theta_r_y_d_phi =
+        yaw_theta_r * d_dt_h_x_d_phi + h_x * d_dt_yaw_theta_r_d_phi + dt_h_x * d_yaw_theta_r_d_phi;
+    let d_dt_wih_phi_y_d_phi = d_cos_phi_dt_pitch_phi_d_phi - d_pitch_phi_phi_d_sin_phi_d_phi;
+    let d_dt_wih_phi_z_d_phi =
+        d_pitch_phi_phi_d_cos_phi_d_phi + d_sin_phi_dt_pitch_phi_d_phi + d_dt_yaw_phi_d_phi;
+    let d_dt_wih_delta_y_d_phi =
+        d_cos_phi_dt_pitch_delta_d_phi + d_dt_lam_y_d_phi - d_pitch_delta_phi_d_sin_phi_d_phi;
+    let d_dt_wih_delta_z_d_phi = d_pitch_delta_phi_d_cos_phi_d_phi
+        + d_sin_phi_dt_pitch_delta_d_phi
+        + d_dt_yaw_delta_d_phi
+        + d_dt_lam_z_d_phi;
+    let d_dt_velh_x_d_phi = phi_d * d_dt_vih_phi_x_d_phi
+        + delta_d * d_dt_vih_delta_x_d_phi
+        + theta_r_d * d_dt_vih_theta_r_x_d_phi;
+    let d_dt_velh_y_d_phi = phi_d * d_dt_vih_phi_y_d_phi
+        + delta_d * d_dt_vih_delta_y_d_phi
+        + theta_r_d * d_dt_vih_theta_r_y_d_phi;
+    let d_dt_velh_z_d_phi = phi_d * d_dt_vih_phi_z_d_phi + delta_d * d_dt_vih_delta_z_d_phi;
+    let d_dt_omegah_x_d_phi = delta_d * d_dt_lam_x_d_phi;
+    let d_dt_omegah_y_d_phi = phi_d * d_dt_wih_phi_y_d_phi + delta_d * d_dt_wih_delta_y_d_phi;
+    let d_dt_omegah_z_d_phi = phi_d * d_dt_wih_phi_z_d_phi
+        + delta_d * d_dt_wih_delta_z_d_phi
+        + d_theta_r_d_dt_yaw_theta_r_d_phi;
+    let d_dt_vif_phi_x_d_phi = dt_pitch_phi * d_vf_theta_b_x_d_phi
+        + dt_yaw_phi * d_vf_psi_x_d_phi
+        + pitch_phi * d_dt_vf_theta_b_x_d_phi
+        + yaw_phi * d_dt_vf_psi_x_d_phi
+        + dt_vf_psi_x * d_yaw_phi_d_phi
+        + dt_vf_theta_b_x * d_pitch_phi_d_phi
+        + vf_psi_x * d_dt_yaw_phi_d_phi
+        + vf_theta_b_x * d_dt_pitch_phi_d_phi;
+    let d_dt_vif_phi_y_d_phi = dt_pitch_phi * d_vf_theta_b_y_d_phi
+        + pitch_phi * d_dt_vf_theta_b_y_d_phi
+        + yaw_phi * d_dt_f_x_d_phi
+        + d_dt_vf_phi_y_d_phi
+        + f_x * d_dt_yaw_phi_d_phi
+        + dt_f_x * d_yaw_phi_d_phi
+        + dt_vf_theta_b_y * d_pitch_phi_d_phi
+        + vf_theta_b_y * d_dt_pitch_phi_d_phi;
+    let d_dt_vif_phi_z_d_phi = dt_pitch_phi * d_vf_theta_b_z_d_phi
+        + pitch_phi * d_dt_vf_theta_b_z_d_phi
+        + d_dt_vf_phi_z_d_phi
+        + dt_vf_theta_b_z * d_pitch_phi_d_phi
+        + vf_theta_b_z * d_dt_pitch_phi_d_phi;
+    let d_dt_vif_delta_x_d_phi = dt_pitch_delta * d_vf_theta_b_x_d_phi
+        + dt_yaw_delta * d_vf_psi_x_d_phi
+        + pitch_delta * d_dt_vf_theta_b_x_d_phi
+        + yaw_delta * d_dt_vf_psi_x_d_phi
+        + d_dt_vf_delta_x_d_phi
+        + dt_vf_psi_x * d_yaw_delta_d_phi
+        + dt_vf_theta_b_x * d_pitch_delta_d_phi
+        + vf_psi_x * d_dt_yaw_delta_d_phi
+        + vf_theta_b_x * d_dt_pitch_delta_d_phi;
+    let d_dt_vif_delta_y_d_phi = dt_pitch_delta * d_vf_theta_b_y_d_phi
+        + pitch_delta * d_dt_vf_theta_b_y_d_phi
+        + yaw_delta * d_dt_f_x_d_phi
+        + d_dt_vf_delta_y_d_phi
+        + f_x * d_dt_yaw_delta_d_phi
+        + dt_f_x * d_yaw_delta_d_phi
+        + dt_vf_theta_b_y * d_pitch_delta_d_phi
+        + vf_theta_b_y * d_dt_pitch_delta_d_phi;
+    let d_dt_vif_delta_z_d_phi = dt_pitch_delta * d_vf_theta_b_z_d_phi
+        + pitch_delta * d_dt_vf_theta_b_z_d_phi
+        + d_dt_vf_delta_z_d_phi
+        + dt_vf_theta_b_z * d_pitch_delta_d_phi
+        + vf_theta_b_z * d_dt_pitch_delta_d_phi;
+    let d_dt_vif_theta_r_x_d_phi = dt_yaw_theta_r * d_vf_psi_x_d_phi
+        + yaw_theta_r * d_dt_vf_psi_x_d_phi
+        + dt_vf_psi_x * d_yaw_theta_r_d_phi
+        + vf_psi_x * d_dt_yaw_theta_r_d_phi;
+    let d_dt_vif_theta_r_y_d_phi =
+        yaw_theta_r * d_dt_f_x_d_phi + f_x * d_dt_yaw_theta_r_d_phi + dt_f_x * d_yaw_theta_r_d_phi;
+    let d_dt_wif_phi_x_d_phi =
+        spin_phi * d_dt_rh_12_d_phi + rh_12 * d_dt_spin_phi_d_phi + dt_rh_12 * d_spin_phi_d_phi;
+    let d_dt_wif_phi_y_d_phi = dt_spin_phi * d_rh_22_d_phi
+        + spin_phi * d_dt_rh_22_d_phi
+        + d_cos_phi_dt_pitch_phi_d_phi
+        + rh_22 * d_dt_spin_phi_d_phi
+        + dt_rh_22 * d_spin_phi_d_phi
+        - d_pitch_phi_phi_d_sin_phi_d_phi;
+    let d_dt_wif_phi_z_d_phi = dt_spin_phi * d_rh_32_d_phi
+        + spin_phi * d_dt_rh_32_d_phi
+        + d_pitch_phi_phi_d_cos_phi_d_phi
+        + d_sin_phi_dt_pitch_phi_d_phi
+        + d_dt_yaw_phi_d_phi
+        + rh_32 * d_dt_spin_phi_d_phi
+        + dt_rh_32 * d_spin_phi_d_phi;
+    let d_dt_wif_delta_x_d_phi = spin_delta * d_dt_rh_12_d_phi
+        + rh_12 * d_dt_spin_delta_d_phi
+        + dt_rh_12 * d_spin_delta_d_phi
+        + d_dt_lam_x_d_phi;
+    let d_dt_wif_delta_y_d_phi = dt_spin_delta * d_rh_22_d_phi
+        + spin_delta * d_dt_rh_22_d_phi
+        + d_cos_phi_dt_pitch_delta_d_phi
+        + rh_22 * d_dt_spin_delta_d_phi
+        + dt_rh_22 * d_spin_delta_d_phi
+        + d_dt_lam_y_d_phi
+        - d_pitch_delta_phi_d_sin_phi_d_phi;
+    let d_dt_wif_delta_z_d_phi = dt_spin_delta * d_rh_32_d_phi
+        + spin_delta * d_dt_rh_32_d_phi
+        + d_pitch_delta_phi_d_cos_phi_d_phi
+        + d_sin_phi_dt_pitch_delta_d_phi
+        + d_dt_yaw_delta_d_phi
+        + rh_32 * d_dt_spin_delta_d_phi
+        + dt_rh_32 * d_spin_delta_d_phi
+        + d_dt_lam_z_d_phi;
+    let d_dt_wif_theta_r_x_d_phi = spin_theta_r * d_dt_rh_12_d_phi
+        + rh_12 * d_dt_spin_theta_r_d_phi
+        + dt_rh_12 * d_spin_theta_r_d_phi;
+    let d_dt_wif_theta_r_y_d_phi = dt_spin_theta_r * d_rh_22_d_phi
+        + spin_theta_r * d_dt_rh_22_d_phi
+        + rh_22 * d_dt_spin_theta_r_d_phi
+        + dt_rh_22 * d_spin_theta_r_d_phi;
+    let d_dt_wif_theta_r_z_d_phi = dt_spin_theta_r * d_rh_32_d_phi
+        + spin_theta_r * d_dt_rh_32_d_phi
+        + d_dt_yaw_theta_r_d_phi
+        + rh_32 * d_dt_spin_theta_r_d_phi
+        + dt_rh_32 * d_spin_theta_r_d_phi;
+    let d_dt_velf_x_d_phi = phi_d * d_dt_vif_phi_x_d_phi
+        + delta_d * d_dt_vif_delta_x_d_phi
+        + theta_r_d * d_dt_vif_theta_r_x_d_phi;
+    let d_dt_velf_y_d_phi = phi_d * d_dt_vif_phi_y_d_phi
+        + delta_d * d_dt_vif_delta_y_d_phi
+        + theta_r_d * d_dt_vif_theta_r_y_d_phi;
+    let d_dt_velf_z_d_phi = phi_d * d_dt_vif_phi_z_d_phi + delta_d * d_dt_vif_delta_z_d_phi;
+    let d_dt_omegaf_x_d_phi = phi_d * d_dt_wif_phi_x_d_phi
+        + delta_d * d_dt_wif_delta_x_d_phi
+        + theta_r_d * d_dt_wif_theta_r_x_d_phi;
+    let d_dt_omegaf_y_d_phi = phi_d * d_dt_wif_phi_y_d_phi
+        + delta_d * d_dt_wif_delta_y_d_phi
+        + theta_r_d * d_dt_wif_theta_r_y_d_phi;
+    let d_dt_omegaf_z_d_phi = phi_d * d_dt_wif_phi_z_d_phi
+        + delta_d * d_dt_wif_delta_z_d_phi
+        + theta_r_d * d_dt_wif_theta_r_z_d_phi;
+    let d_accr_x_d_phi = d_dt_velr_x_d_phi - psi_d * d_velr_y_d_phi - velr_y * d_psi_d_d_phi;
+    let d_accr_y_d_phi = psi_d * d_velr_x_d_phi + velr_x * d_psi_d_d_phi + d_dt_velr_y_d_phi;
+    let d_alphar_x_d_phi = -(psi_d * d_omegar_y_d_phi + omegar_y * d_psi_d_d_phi);
+    let d_alphar_y_d_phi = d_phi_d_psi_d_d_phi + d_dt_omegar_y_d_phi;
+    let d_iwr_y_d_phi = i_r_22 * d_omegar_y_d_phi
+        + i_r_23 * d_omegar_z_d_phi
+        + omegar_y * d_i_r_22_d_phi
+        + omegar_z * d_i_r_23_d_phi;
+    let d_iwr_z_d_phi = i_r_23 * d_omegar_y_d_phi
+        + i_r_33 * d_omegar_z_d_phi
+        + omegar_y * d_i_r_23_d_phi
+        + omegar_z * d_i_r_33_d_phi;
+    let d_iar_x_d_phi = p.i_rxx * d_alphar_x_d_phi;
+    let d_iar_y_d_phi = dt_omegar_z * d_i_r_23_d_phi
+        + i_r_22 * d_alphar_y_d_phi
+        + i_r_23 * d_dt_omegar_z_d_phi
+        + alphar_y * d_i_r_22_d_phi;
+    let d_iar_z_d_phi = dt_omegar_z * d_i_r_33_d_phi
+        + i_r_23 * d_alphar_y_d_phi
+        + i_r_33 * d_dt_omegar_z_d_phi
+        + alphar_y * d_i_r_23_d_phi;
+    let d_hdotr_x_d_phi = omegar_y * d_iwr_z_d_phi + iwr_z * d_omegar_y_d_phi + d_iar_x_d_phi
+        - omegar_z * d_iwr_y_d_phi
+        - iwr_y * d_omegar_z_d_phi;
+    let d_hdotr_y_d_phi = iwr_x * d_omegar_z_d_phi + d_iar_y_d_phi - phi_d * d_iwr_z_d_phi;
+    let d_hdotr_z_d_phi = phi_d * d_iwr_y_d_phi + d_iar_z_d_phi - iwr_x * d_omegar_y_d_phi;
+    let d_iwr_phi_y_d_phi = i_r_22 * d_wir_phi_y_d_phi
+        + i_r_23 * d_wir_phi_z_d_phi
+        + wir_phi_y * d_i_r_22_d_phi
+        + wir_phi_z * d_i_r_23_d_phi;
+    let d_iwr_phi_z_d_phi = i_r_23 * d_wir_phi_y_d_phi
+        + i_r_33 * d_wir_phi_z_d_phi
+        + wir_phi_y * d_i_r_23_d_phi
+        + wir_phi_z * d_i_r_33_d_phi;
+    let d_iwr_delta_y_d_phi = i_r_22 * d_wir_delta_y_d_phi
+        + i_r_23 * d_wir_delta_z_d_phi
+        + wir_delta_y * d_i_r_22_d_phi
+        + wir_delta_z * d_i_r_23_d_phi;
+    let d_iwr_delta_z_d_phi = i_r_23 * d_wir_delta_y_d_phi
+        + i_r_33 * d_wir_delta_z_d_phi
+        + wir_delta_y * d_i_r_23_d_phi
+        + wir_delta_z * d_i_r_33_d_phi;
+    let d_iwr_theta_r_y_d_phi =
+        cos_phi * d_i_r_22_d_phi + i_r_23 * d_wir_theta_r_z_d_phi + wir_theta_r_z * d_i_r_23_d_phi
+            - sin_phi * i_r_22;
+    let d_iwr_theta_r_z_d_phi =
+        cos_phi * d_i_r_23_d_phi + i_r_33 * d_wir_theta_r_z_d_phi + wir_theta_r_z * d_i_r_33_d_phi
+            - sin_phi * i_r_23;
+    let d_accb_x_d_phi = d_dt_velb_x_d_phi - psi_d * d_velb_y_d_phi - velb_y * d_psi_d_d_phi;
+    let d_accb_y_d_phi = psi_d * d_velb_x_d_phi + velb_x * d_psi_d_d_phi + d_dt_velb_y_d_phi;
+    let d_alphab_x_d_phi = -(psi_d * d_omegab_y_d_phi + omegab_y * d_psi_d_d_phi);
+    let d_alphab_y_d_phi = d_phi_d_psi_d_d_phi + d_dt_omegab_y_d_phi;
+    let d_iwb_x_d_phi = i_b_12 * d_omegab_y_d_phi
+        + i_b_13 * d_omegab_z_d_phi
+        + omegab_y * d_i_b_12_d_phi
+        + omegab_z * d_i_b_13_d_phi;
+    let d_iwb_y_d_phi = phi_d * d_i_b_12_d_phi
+        + i_b_22 * d_omegab_y_d_phi
+        + i_b_23 * d_omegab_z_d_phi
+        + omegab_y * d_i_b_22_d_phi
+        + omegab_z * d_i_b_23_d_phi;
+    let d_iwb_z_d_phi = phi_d * d_i_b_13_d_phi
+        + i_b_23 * d_omegab_y_d_phi
+        + i_b_33 * d_omegab_z_d_phi
+        + omegab_y * d_i_b_23_d_phi
+        + omegab_z * d_i_b_33_d_phi;
+    let d_iab_x_d_phi = i_b_11 * d_alphab_x_d_phi
+        + i_b_12 * d_alphab_y_d_phi
+        + i_b_13 * d_dt_omegab_z_d_phi
+        + dt_omegab_z * d_i_b_13_d_phi
+        + alphab_y * d_i_b_12_d_phi;
+    let d_iab_y_d_phi = i_b_12 * d_alphab_x_d_phi
+        + i_b_22 * d_alphab_y_d_phi
+        + i_b_23 * d_dt_omegab_z_d_phi
+        + dt_omegab_z * d_i_b_23_d_phi
+        + alphab_x * d_i_b_12_d_phi
+        + alphab_y * d_i_b_22_d_phi;
+    let d_iab_z_d_phi = i_b_13 * d_alphab_x_d_phi
+        + i_b_23 * d_alphab_y_d_phi
+        + i_b_33 * d_dt_omegab_z_d_phi
+        + dt_omegab_z * d_i_b_33_d_phi
+        + alphab_x * d_i_b_13_d_phi
+        + alphab_y * d_i_b_23_d_phi;
+    let d_hdotb_x_d_phi = omegab_y * d_iwb_z_d_phi + iwb_z * d_omegab_y_d_phi + d_iab_x_d_phi
+        - omegab_z * d_iwb_y_d_phi
+        - iwb_y * d_omegab_z_d_phi;
+    let d_hdotb_y_d_phi =
+        omegab_z * d_iwb_x_d_phi + iwb_x * d_omegab_z_d_phi + d_iab_y_d_phi - phi_d * d_iwb_z_d_phi;
+    let d_hdotb_z_d_phi =
+        phi_d * d_iwb_y_d_phi + d_iab_z_d_phi - omegab_y * d_iwb_x_d_phi - iwb_x * d_omegab_y_d_phi;
+    let d_iwb_phi_x_d_phi = i_b_12 * d_wib_phi_y_d_phi
+        + i_b_13 * d_wib_phi_z_d_phi
+        + wib_phi_y * d_i_b_12_d_phi
+        + wib_phi_z * d_i_b_13_d_phi;
+    let d_iwb_phi_y_d_phi = i_b_22 * d_wib_phi_y_d_phi
+        + i_b_23 * d_wib_phi_z_d_phi
+        + wib_phi_y * d_i_b_22_d_phi
+        + wib_phi_z * d_i_b_23_d_phi
+        + d_i_b_12_d_phi;
+    let d_iwb_phi_z_d_phi = i_b_23 * d_wib_phi_y_d_phi
+        + i_b_33 * d_wib_phi_z_d_phi
+        + wib_phi_y * d_i_b_23_d_phi
+        + wib_phi_z * d_i_b_33_d_phi
+        + d_i_b_13_d_phi;
+    let d_iwb_delta_x_d_phi = i_b_12 * d_wib_delta_y_d_phi
+        + i_b_13 * d_wib_delta_z_d_phi
+        + wib_delta_y * d_i_b_12_d_phi
+        + wib_delta_z * d_i_b_13_d_phi;
+    let d_iwb_delta_y_d_phi = i_b_22 * d_wib_delta_y_d_phi
+        + i_b_23 * d_wib_delta_z_d_phi
+        + wib_delta_y * d_i_b_22_d_phi
+        + wib_delta_z * d_i_b_23_d_phi;
+    let d_iwb_delta_z_d_phi = i_b_23 * d_wib_delta_y_d_phi
+        + i_b_33 * d_wib_delta_z_d_phi
+        + wib_delta_y * d_i_b_23_d_phi
+        + wib_delta_z * d_i_b_33_d_phi;
+    let d_iwb_theta_r_x_d_phi = yaw_theta_r * d_i_b_13_d_phi + i_b_13 * d_yaw_theta_r_d_phi;
+    let d_iwb_theta_r_y_d_phi = yaw_theta_r * d_i_b_23_d_phi + i_b_23 * d_yaw_theta_r_d_phi;
+    let d_iwb_theta_r_z_d_phi = yaw_theta_r * d_i_b_33_d_phi + i_b_33 * d_yaw_theta_r_d_phi;
+    let d_acch_x_d_phi = d_dt_velh_x_d_phi - psi_d * d_velh_y_d_phi - velh_y * d_psi_d_d_phi;
+    let d_acch_y_d_phi = psi_d * d_velh_x_d_phi + velh_x * d_psi_d_d_phi + d_dt_velh_y_d_phi;
+    let d_alphah_x_d_phi =
+        d_dt_omegah_x_d_phi - psi_d * d_omegah_y_d_phi - omegah_y * d_psi_d_d_phi;
+    let d_alphah_y_d_phi = omegah_x * d_psi_d_d_phi + d_dt_omegah_y_d_phi;
+    let d_iwh_x_d_phi = i_h_12 * d_omegah_y_d_phi
+        + i_h_13 * d_omegah_z_d_phi
+        + omegah_y * d_i_h_12_d_phi
+        + omegah_z * d_i_h_13_d_phi;
+    let d_iwh_y_d_phi = i_h_22 * d_omegah_y_d_phi
+        + i_h_23 * d_omegah_z_d_phi
+        + omegah_x * d_i_h_12_d_phi
+        + omegah_y * d_i_h_22_d_phi
+        + omegah_z * d_i_h_23_d_phi;
+    let d_iwh_z_d_phi = i_h_23 * d_omegah_y_d_phi
+        + i_h_33 * d_omegah_z_d_phi
+        + omegah_x * d_i_h_13_d_phi
+        + omegah_y * d_i_h_23_d_phi
+        + omegah_z * d_i_h_33_d_phi;
+    let d_iah_x_d_phi = i_h_11 * d_alphah_x_d_phi
+        + i_h_12 * d_alphah_y_d_phi
+        + i_h_13 * d_dt_omegah_z_d_phi
+        + dt_omegah_z * d_i_h_13_d_phi
+        + alphah_y * d_i_h_12_d_phi;
+    let d_iah_y_d_phi = i_h_12 * d_alphah_x_d_phi
+        + i_h_22 * d_alphah_y_d_phi
+        + i_h_23 * d_dt_omegah_z_d_phi
+        + dt_omegah_z * d_i_h_23_d_phi
+        + alphah_x * d_i_h_12_d_phi
+        + alphah_y * d_i_h_22_d_phi;
+    let d_iah_z_d_phi = i_h_13 * d_alphah_x_d_phi
+        + i_h_23 * d_alphah_y_d_phi
+        + i_h_33 * d_dt_omegah_z_d_phi
+        + dt_omegah_z * d_i_h_33_d_phi
+        + alphah_x * d_i_h_13_d_phi
+        + alphah_y * d_i_h_23_d_phi;
+    let d_hdoth_x_d_phi = omegah_y * d_iwh_z_d_phi + iwh_z * d_omegah_y_d_phi + d_iah_x_d_phi
+        - omegah_z * d_iwh_y_d_phi
+        - iwh_y * d_omegah_z_d_phi;
+    let d_hdoth_y_d_phi = omegah_z * d_iwh_x_d_phi + iwh_x * d_omegah_z_d_phi + d_iah_y_d_phi
+        - omegah_x * d_iwh_z_d_phi;
+    let d_hdoth_z_d_phi = omegah_x * d_iwh_y_d_phi + d_iah_z_d_phi
+        - omegah_y * d_iwh_x_d_phi
+        - iwh_x * d_omegah_y_d_phi;
+    let d_iwh_phi_x_d_phi = i_h_12 * d_wih_phi_y_d_phi
+        + i_h_13 * d_wih_phi_z_d_phi
+        + wih_phi_y * d_i_h_12_d_phi
+        + wih_phi_z * d_i_h_13_d_phi;
+    let d_iwh_phi_y_d_phi = i_h_22 * d_wih_phi_y_d_phi
+        + i_h_23 * d_wih_phi_z_d_phi
+        + wih_phi_y * d_i_h_22_d_phi
+        + wih_phi_z * d_i_h_23_d_phi
+        + d_i_h_12_d_phi;
+    let d_iwh_phi_z_d_phi = i_h_23 * d_wih_phi_y_d_phi
+        + i_h_33 * d_wih_phi_z_d_phi
+        + wih_phi_y * d_i_h_23_d_phi
+        + wih_phi_z * d_i_h_33_d_phi
+        + d_i_h_13_d_phi;
+    let d_iwh_delta_x_d_phi = i_h_12 * d_wih_delta_y_d_phi
+        + i_h_13 * d_wih_delta_z_d_phi
+        + wih_delta_y * d_i_h_12_d_phi
+        + wih_delta_z * d_i_h_13_d_phi;
+    let d_iwh_delta_y_d_phi = i_h_22 * d_wih_delta_y_d_phi
+        + i_h_23 * d_wih_delta_z_d_phi
+        + wih_delta_y * d_i_h_22_d_phi
+        + wih_delta_z * d_i_h_23_d_phi
+        + lam_x * d_i_h_12_d_phi;
+    let d_iwh_delta_z_d_phi = i_h_23 * d_wih_delta_y_d_phi
+        + i_h_33 * d_wih_delta_z_d_phi
+        + wih_delta_y * d_i_h_23_d_phi
+        + wih_delta_z * d_i_h_33_d_phi
+        + lam_x * d_i_h_13_d_phi;
+    let d_iwh_theta_r_x_d_phi = yaw_theta_r * d_i_h_13_d_phi + i_h_13 * d_yaw_theta_r_d_phi;
+    let d_iwh_theta_r_y_d_phi = yaw_theta_r * d_i_h_23_d_phi + i_h_23 * d_yaw_theta_r_d_phi;
+    let d_iwh_theta_r_z_d_phi = yaw_theta_r * d_i_h_33_d_phi + i_h_33 * d_yaw_theta_r_d_phi;
+    let d_accf_x_d_phi = d_dt_velf_x_d_phi - psi_d * d_velf_y_d_phi - velf_y * d_psi_d_d_phi;
+    let d_accf_y_d_phi = psi_d * d_velf_x_d_phi + velf_x * d_psi_d_d_phi + d_dt_velf_y_d_phi;
+    let d_alphaf_x_d_phi =
+        d_dt_omegaf_x_d_phi - psi_d * d_omegaf_y_d_phi - omegaf_y * d_psi_d_d_phi;
+    let d_alphaf_y_d_phi =
+        psi_d * d_omegaf_x_d_phi + omegaf_x * d_psi_d_d_phi + d_dt_omegaf_y_d_phi;
+    let d_iwf_x_d_phi = i_f_11 * d_omegaf_x_d_phi
+        + i_f_12 * d_omegaf_y_d_phi
+        + i_f_13 * d_omegaf_z_d_phi
+        + omegaf_y * d_i_f_12_d_phi
+        + omegaf_z * d_i_f_13_d_phi;
+    let d_iwf_y_d_phi = i_f_12 * d_omegaf_x_d_phi
+        + i_f_22 * d_omegaf_y_d_phi
+        + i_f_23 * d_omegaf_z_d_phi
+        + omegaf_x * d_i_f_12_d_phi
+        + omegaf_y * d_i_f_22_d_phi
+        + omegaf_z * d_i_f_23_d_phi;
+    let d_iwf_z_d_phi = i_f_13 * d_omegaf_x_d_phi
+        + i_f_23 * d_omegaf_y_d_phi
+        + i_f_33 * d_omegaf_z_d_phi
+        + omegaf_x * d_i_f_13_d_phi
+        + omegaf_y * d_i_f_23_d_phi
+        + omegaf_z * d_i_f_33_d_phi;
+    let d_iaf_x_d_phi = i_f_11 * d_alphaf_x_d_phi
+        + i_f_12 * d_alphaf_y_d_phi
+        + i_f_13 * d_dt_omegaf_z_d_phi
+        + dt_omegaf_z * d_i_f_13_d_phi
+        + alphaf_y * d_i_f_12_d_phi;
+    let d_iaf_y_d_phi = i_f_12 * d_alphaf_x_d_phi
+        + i_f_22 * d_alphaf_y_d_phi
+        + i_f_23 * d_dt_omegaf_z_d_phi
+        + dt_omegaf_z * d_i_f_23_d_phi
+        + alphaf_x * d_i_f_12_d_phi
+        + alphaf_y * d_i_f_22_d_phi;
+    let d_iaf_z_d_phi = i_f_13 * d_alphaf_x_d_phi
+        + i_f_23 * d_alphaf_y_d_phi
+        + i_f_33 * d_dt_omegaf_z_d_phi
+        + dt_omegaf_z * d_i_f_33_d_phi
+        + alphaf_x * d_i_f_13_d_phi
+        + alphaf_y * d_i_f_23_d_phi;
+    let d_hdotf_x_d_phi = d_iaf_x_d_phi + omegaf_y * d_iwf_z_d_phi + iwf_z * d_omegaf_y_d_phi
+        - omegaf_z * d_iwf_y_d_phi
+        - iwf_y * d_omegaf_z_d_phi;
+    let d_hdotf_y_d_phi = d_iaf_y_d_phi + omegaf_z * d_iwf_x_d_phi + iwf_x * d_omegaf_z_d_phi
+        - omegaf_x * d_iwf_z_d_phi
+        - iwf_z * d_omegaf_x_d_phi;
+    let d_hdotf_z_d_phi = d_iaf_z_d_phi + omegaf_x * d_iwf_y_d_phi + iwf_y * d_omegaf_x_d_phi
+        - omegaf_y * d_iwf_x_d_phi
+        - iwf_x * d_omegaf_y_d_phi;
+    let d_iwf_phi_x_d_phi = i_f_11 * d_wif_phi_x_d_phi
+        + i_f_12 * d_wif_phi_y_d_phi
+        + i_f_13 * d_wif_phi_z_d_phi
+        + wif_phi_y * d_i_f_12_d_phi
+        + wif_phi_z * d_i_f_13_d_phi;
+    let d_iwf_phi_y_d_phi = i_f_12 * d_wif_phi_x_d_phi
+        + i_f_22 * d_wif_phi_y_d_phi
+        + i_f_23 * d_wif_phi_z_d_phi
+        + wif_phi_x * d_i_f_12_d_phi
+        + wif_phi_y * d_i_f_22_d_phi
+        + wif_phi_z * d_i_f_23_d_phi;
+    let d_iwf_phi_z_d_phi = i_f_13 * d_wif_phi_x_d_phi
+        + i_f_23 * d_wif_phi_y_d_phi
+        + i_f_33 * d_wif_phi_z_d_phi
+        + wif_phi_x * d_i_f_13_d_phi
+        + wif_phi_y * d_i_f_23_d_phi
+        + wif_phi_z * d_i_f_33_d_phi;
+    let d_iwf_delta_x_d_phi = i_f_11 * d_wif_delta_x_d_phi
+        + i_f_12 * d_wif_delta_y_d_phi
+        + i_f_13 * d_wif_delta_z_d_phi
+        + wif_delta_y * d_i_f_12_d_phi
+        + wif_delta_z * d_i_f_13_d_phi;
+    let d_iwf_delta_y_d_phi = i_f_12 * d_wif_delta_x_d_phi
+        + i_f_22 * d_wif_delta_y_d_phi
+        + i_f_23 * d_wif_delta_z_d_phi
+        + wif_delta_x * d_i_f_12_d_phi
+        + wif_delta_y * d_i_f_22_d_phi
+        + wif_delta_z * d_i_f_23_d_phi;
+    let d_iwf_delta_z_d_phi = i_f_13 * d_wif_delta_x_d_phi
+        + i_f_23 * d_wif_delta_y_d_phi
+        + i_f_33 * d_wif_delta_z_d_phi
+        + wif_delta_x * d_i_f_13_d_phi
+        + wif_delta_y * d_i_f_23_d_phi
+        + wif_delta_z * d_i_f_33_d_phi;
+    let d_iwf_theta_r_x_d_phi = i_f_11 * d_wif_theta_r_x_d_phi
+        + i_f_12 * d_wif_theta_r_y_d_phi
+        + i_f_13 * d_wif_theta_r_z_d_phi
+        + wif_theta_r_y * d_i_f_12_d_phi
+        + wif_theta_r_z * d_i_f_13_d_phi;
+    let d_iwf_theta_r_y_d_phi = i_f_12 * d_wif_theta_r_x_d_phi
+        + i_f_22 * d_wif_theta_r_y_d_phi
+        + i_f_23 * d_wif_theta_r_z_d_phi
+        + wif_theta_r_x * d_i_f_12_d_phi
+        + wif_theta_r_y * d_i_f_22_d_phi
+        + wif_theta_r_z * d_i_f_23_d_phi;
+    let d_iwf_theta_r_z_d_phi = i_f_13 * d_wif_theta_r_x_d_phi
+        + i_f_23 * d_wif_theta_r_y_d_phi
+        + i_f_33 * d_wif_theta_r_z_d_phi
+        + wif_theta_r_x * d_i_f_13_d_phi
+        + wif_theta_r_y * d_i_f_23_d_phi
+        + wif_theta_r_z * d_i_f_33_d_phi;
+    let d_m11_d_phi = m_b_vib_phi_z * d_vib_phi_z_d_phi
+        + m_h_vih_phi_z * d_vih_phi_z_d_phi
+        + m_f_vif_phi_z * d_vif_phi_z_d_phi
+        + m_r_vr_phi_y * d_vr_phi_y_d_phi
+        + vir_phi_x * d_m_r_vir_phi_x_d_phi
+        + wir_phi_y * d_iwr_phi_y_d_phi
+        + wir_phi_z * d_iwr_phi_z_d_phi
+        + vib_phi_x * d_m_b_vib_phi_x_d_phi
+        + vib_phi_y * d_m_b_vib_phi_y_d_phi
+        + vib_phi_z * d_m_b_vib_phi_z_d_phi
+        + wib_phi_y * d_iwb_phi_y_d_phi
+        + wib_phi_z * d_iwb_phi_z_d_phi
+        + vih_phi_x * d_m_h_vih_phi_x_d_phi
+        + vih_phi_y * d_m_h_vih_phi_y_d_phi
+        + vih_phi_z * d_m_h_vih_phi_z_d_phi
+        + wih_phi_y * d_iwh_phi_y_d_phi
+        + wih_phi_z * d_iwh_phi_z_d_phi
+        + vif_phi_x * d_m_f_vif_phi_x_d_phi
+        + iwr_phi_y * d_wir_phi_y_d_phi
+        + vif_phi_y * d_m_f_vif_phi_y_d_phi
+        + iwr_phi_z * d_wir_phi_z_d_phi
+        + vif_phi_z * d_m_f_vif_phi_z_d_phi
+        + wif_phi_x * d_iwf_phi_x_d_phi
+        + wif_phi_y * d_iwf_phi_y_d_phi
+        + wif_phi_z * d_iwf_phi_z_d_phi
+        + iwb_phi_y * d_wib_phi_y_d_phi
+        + iwb_phi_z * d_wib_phi_z_d_phi
+        + iwh_phi_y * d_wih_phi_y_d_phi
+        + iwh_phi_z * d_wih_phi_z_d_phi
+        + iwf_phi_x * d_wif_phi_x_d_phi
+        + iwf_phi_y * d_wif_phi_y_d_phi
+        + iwf_phi_z * d_wif_phi_z_d_phi
+        + m_r_vir_phi_x * d_vir_phi_x_d_phi
+        + m_b_vib_phi_x * d_vib_phi_x_d_phi
+        + m_h_vih_phi_x * d_vih_phi_x_d_phi
+        + m_f_vif_phi_x * d_vif_phi_x_d_phi
+        + d_iwb_phi_x_d_phi
+        + vr_phi_y * d_m_r_vr_phi_y_d_phi
+        + vr_phi_z * d_m_r_vr_phi_z_d_phi
+        + m_b_vib_phi_y * d_vib_phi_y_d_phi
+        + d_iwh_phi_x_d_phi
+        + m_h_vih_phi_y * d_vih_phi_y_d_phi
+        + m_f_vif_phi_y * d_vif_phi_y_d_phi
+        + m_r_vr_phi_z * d_vr_phi_z_d_phi;
+    let d_m12_d_phi = m_b_vib_phi_z * d_vib_delta_z_d_phi
+        + m_h_vih_phi_z * d_vih_delta_z_d_phi
+        + m_f_vif_phi_z * d_vif_delta_z_d_phi
+        + vir_delta_x * d_m_r_vir_phi_x_d_phi
+        + wir_phi_y * d_iwr_delta_y_d_phi
+        + wir_phi_z * d_iwr_delta_z_d_phi
+        + vib_delta_x * d_m_b_vib_phi_x_d_phi
+        + vib_delta_y * d_m_b_vib_phi_y_d_phi
+        + vib_delta_z * d_m_b_vib_phi_z_d_phi
+        + wib_phi_y * d_iwb_delta_y_d_phi
+        + wib_phi_z * d_iwb_delta_z_d_phi
+        + vih_delta_x * d_m_h_vih_phi_x_d_phi
+        + vih_delta_y * d_m_h_vih_phi_y_d_phi
+        + vih_delta_z * d_m_h_vih_phi_z_d_phi
+        + wih_phi_y * d_iwh_delta_y_d_phi
+        + wih_phi_z * d_iwh_delta_z_d_phi
+        + iwr_delta_y * d_wir_phi_y_d_phi
+        + vif_delta_x * d_m_f_vif_phi_x_d_phi
+        + iwr_delta_z * d_wir_phi_z_d_phi
+        + vif_delta_y * d_m_f_vif_phi_y_d_phi
+        + vif_delta_z * d_m_f_vif_phi_z_d_phi
+        + wif_phi_x * d_iwf_delta_x_d_phi
+        + wif_phi_y * d_iwf_delta_y_d_phi
+        + wif_phi_z * d_iwf_delta_z_d_phi
+        + iwb_delta_y * d_wib_phi_y_d_phi
+        + iwb_delta_z * d_wib_phi_z_d_phi
+        + iwh_delta_y * d_wih_phi_y_d_phi
+        + iwh_delta_z * d_wih_phi_z_d_phi
+        + iwf_delta_x * d_wif_phi_x_d_phi
+        + iwf_delta_y * d_wif_phi_y_d_phi
+        + iwf_delta_z * d_wif_phi_z_d_phi
+        + m_r_vir_phi_x * d_vir_delta_x_d_phi
+        + m_b_vib_phi_x * d_vib_delta_x_d_phi
+        + m_h_vih_phi_x * d_vih_delta_x_d_phi
+        + m_f_vif_phi_x * d_vif_delta_x_d_phi
+        + d_iwb_delta_x_d_phi
+        + m_b_vib_phi_y * d_vib_delta_y_d_phi
+        + m_h_vih_phi_y * d_vih_delta_y_d_phi
+        + m_f_vif_phi_y * d_vif_delta_y_d_phi
+        + d_iwh_delta_x_d_phi;
+    let d_m13_d_phi = vir_theta_r_x * d_m_r_vir_phi_x_d_phi
+        + wir_phi_y * d_iwr_theta_r_y_d_phi
+        + wir_phi_z * d_iwr_theta_r_z_d_phi
+        + vib_theta_r_x * d_m_b_vib_phi_x_d_phi
+        + vib_theta_r_y * d_m_b_vib_phi_y_d_phi
+        + wib_phi_y * d_iwb_theta_r_y_d_phi
+        + wib_phi_z * d_iwb_theta_r_z_d_phi
+        + vih_theta_r_x * d_m_h_vih_phi_x_d_phi
+        + vih_theta_r_y * d_m_h_vih_phi_y_d_phi
+        + wih_phi_y * d_iwh_theta_r_y_d_phi
+        + wih_phi_z * d_iwh_theta_r_z_d_phi
+        + iwr_theta_r_y * d_wir_phi_y_d_phi
+        + iwr_theta_r_z * d_wir_phi_z_d_phi
+        + vif_theta_r_x * d_m_f_vif_phi_x_d_phi
+        + vif_theta_r_y * d_m_f_vif_phi_y_d_phi
+        + wif_phi_x * d_iwf_theta_r_x_d_phi
+        + wif_phi_y * d_iwf_theta_r_y_d_phi
+        + wif_phi_z * d_iwf_theta_r_z_d_phi
+        + iwb_theta_r_y * d_wib_phi_y_d_phi
+        + iwb_theta_r_z * d_wib_phi_z_d_phi
+        + iwh_theta_r_y * d_wih_phi_y_d_phi
+        + iwh_theta_r_z * d_wih_phi_z_d_phi
+        + iwf_theta_r_x * d_wif_phi_x_d_phi
+        + iwf_theta_r_y * d_wif_phi_y_d_phi
+        + iwf_theta_r_z * d_wif_phi_z_d_phi
+        + m_r_vir_phi_x * d_vir_theta_r_x_d_phi
+        + m_b_vib_phi_x * d_vib_theta_r_x_d_phi
+        + m_h_vih_phi_x * d_vih_theta_r_x_d_phi
+        + m_f_vif_phi_x * d_vif_theta_r_x_d_phi
+        + d_iwb_theta_r_x_d_phi
+        + m_b_vib_phi_y * d_vib_theta_r_y_d_phi
+        + m_h_vih_phi_y * d_vih_theta_r_y_d_phi
+        + m_f_vif_phi_y * d_vif_theta_r_y_d_phi
+        + d_iwh_theta_r_x_d_phi;
+    let d_m22_d_phi = m_r_vir_delta_x * d_vir_delta_x_d_phi
+        + m_b_vib_delta_x * d_vib_delta_x_d_phi
+        + m_h_vih_delta_x * d_vih_delta_x_d_phi
+        + m_f_vif_delta_x * d_vif_delta_x_d_phi
+        + vir_delta_x * d_m_r_vir_delta_x_d_phi
+        + wir_delta_y * d_iwr_delta_y_d_phi
+        + wir_delta_z * d_iwr_delta_z_d_phi
+        + m_b_vib_delta_y * d_vib_delta_y_d_phi
+        + m_h_vih_delta_y * d_vih_delta_y_d_phi
+        + m_f_vif_delta_y * d_vif_delta_y_d_phi
+        + vib_delta_x * d_m_b_vib_delta_x_d_phi
+        + vib_delta_y * d_m_b_vib_delta_y_d_phi
+        + vib_delta_z * d_m_b_vib_delta_z_d_phi
+        + wib_delta_y * d_iwb_delta_y_d_phi
+        + wib_delta_z * d_iwb_delta_z_d_phi
+        + m_b_vib_delta_z * d_vib_delta_z_d_phi
+        + m_h_vih_delta_z * d_vih_delta_z_d_phi
+        + m_f_vif_delta_z * d_vif_delta_z_d_phi
+        + vih_delta_x * d_m_h_vih_delta_x_d_phi
+        + vih_delta_y * d_m_h_vih_delta_y_d_phi
+        + vih_delta_z * d_m_h_vih_delta_z_d_phi
+        + wih_delta_y * d_iwh_delta_y_d_phi
+        + wih_delta_z * d_iwh_delta_z_d_phi
+        + iwr_delta_y * d_wir_delta_y_d_phi
+        + vif_delta_x * d_m_f_vif_delta_x_d_phi
+        + iwr_delta_z * d_wir_delta_z_d_phi
+        + vif_delta_y * d_m_f_vif_delta_y_d_phi
+        + vif_delta_z * d_m_f_vif_delta_z_d_phi
+        + wif_delta_x * d_iwf_delta_x_d_phi
+        + wif_delta_y * d_iwf_delta_y_d_phi
+        + wif_delta_z * d_iwf_delta_z_d_phi
+        + iwb_delta_y * d_wib_delta_y_d_phi
+        + iwb_delta_z * d_wib_delta_z_d_phi
+        + iwh_delta_y * d_wih_delta_y_d_phi
+        + iwh_delta_z * d_wih_delta_z_d_phi
+        + lam_x * d_iwh_delta_x_d_phi
+        + iwf_delta_x * d_wif_delta_x_d_phi
+        + iwf_delta_y * d_wif_delta_y_d_phi
+        + iwf_delta_z * d_wif_delta_z_d_phi;
+    let d_m23_d_phi = m_r_vir_delta_x * d_vir_theta_r_x_d_phi
+        + m_b_vib_delta_x * d_vib_theta_r_x_d_phi
+        + m_h_vih_delta_x * d_vih_theta_r_x_d_phi
+        + m_f_vif_delta_x * d_vif_theta_r_x_d_phi
+        + vir_theta_r_x * d_m_r_vir_delta_x_d_phi
+        + wir_delta_y * d_iwr_theta_r_y_d_phi
+        + wir_delta_z * d_iwr_theta_r_z_d_phi
+        + m_b_vib_delta_y * d_vib_theta_r_y_d_phi
+        + m_h_vih_delta_y * d_vih_theta_r_y_d_phi
+        + m_f_vif_delta_y * d_vif_theta_r_y_d_phi
+        + vib_theta_r_x * d_m_b_vib_delta_x_d_phi
+        + vib_theta_r_y * d_m_b_vib_delta_y_d_phi
+        + wib_delta_y * d_iwb_theta_r_y_d_phi
+        + wib_delta_z * d_iwb_theta_r_z_d_phi
+        + vih_theta_r_x * d_m_h_vih_delta_x_d_phi
+        + vih_theta_r_y * d_m_h_vih_delta_y_d_phi
+        + wih_delta_y * d_iwh_theta_r_y_d_phi
+        + wih_delta_z * d_iwh_theta_r_z_d_phi
+        + iwr_theta_r_y * d_wir_delta_y_d_phi
+        + iwr_theta_r_z * d_wir_delta_z_d_phi
+        + vif_theta_r_x * d_m_f_vif_delta_x_d_phi
+        + vif_theta_r_y * d_m_f_vif_delta_y_d_phi
+        + wif_delta_x * d_iwf_theta_r_x_d_phi
+        + wif_delta_y * d_iwf_theta_r_y_d_phi
+        + wif_delta_z * d_iwf_theta_r_z_d_phi
+        + iwb_theta_r_y * d_wib_delta_y_d_phi
+        + iwb_theta_r_z * d_wib_delta_z_d_phi
+        + iwh_theta_r_y * d_wih_delta_y_d_phi
+        + iwh_theta_r_z * d_wih_delta_z_d_phi
+        + lam_x * d_iwh_theta_r_x_d_phi
+        + iwf_theta_r_x * d_wif_delta_x_d_phi
+        + iwf_theta_r_y * d_wif_delta_y_d_phi
+        + iwf_theta_r_z * d_wif_delta_z_d_phi;
+    let d_m33_d_phi = cos_phi * d_iwr_theta_r_y_d_phi
+        + yaw_theta_r * d_iwb_theta_r_z_d_phi
+        + yaw_theta_r * d_iwh_theta_r_z_d_phi
+        + vir_theta_r_x * d_m_r_vir_theta_r_x_d_phi
+        + wir_theta_r_z * d_iwr_theta_r_z_d_phi
+        + vib_theta_r_x * d_m_b_vib_theta_r_x_d_phi
+        + vib_theta_r_y * d_m_b_vib_theta_r_y_d_phi
+        + m_r_vir_theta_r_x * d_vir_theta_r_x_d_phi
+        + vih_theta_r_x * d_m_h_vih_theta_r_x_d_phi
+        + vih_theta_r_y * d_m_h_vih_theta_r_y_d_phi
+        + d_yaw_theta_r_d_phi * (iwb_theta_r_z + iwh_theta_r_z)
+        + m_b_vib_theta_r_x * d_vib_theta_r_x_d_phi
+        + m_h_vih_theta_r_x * d_vih_theta_r_x_d_phi
+        + m_f_vif_theta_r_x * d_vif_theta_r_x_d_phi
+        + iwr_theta_r_z * d_wir_theta_r_z_d_phi
+        + m_b_vib_theta_r_y * d_vib_theta_r_y_d_phi
+        + vif_theta_r_x * d_m_f_vif_theta_r_x_d_phi
+        + m_h_vih_theta_r_y * d_vih_theta_r_y_d_phi
+        + vif_theta_r_y * d_m_f_vif_theta_r_y_d_phi
+        + m_f_vif_theta_r_y * d_vif_theta_r_y_d_phi
+        + wif_theta_r_x * d_iwf_theta_r_x_d_phi
+        + wif_theta_r_y * d_iwf_theta_r_y_d_phi
+        + wif_theta_r_z * d_iwf_theta_r_z_d_phi
+        + iwf_theta_r_x * d_wif_theta_r_x_d_phi
+        + iwf_theta_r_y * d_wif_theta_r_y_d_phi
+        + iwf_theta_r_z * d_wif_theta_r_z_d_phi
+        - sin_phi * iwr_theta_r_y;
+    let d_f1_d_phi = d_m_r_vr_phi_z_d_phi * (p.g - dt_velr_z)
+        + d_m_b_vib_phi_z_d_phi * (p.g - dt_velb_z)
+        + d_m_h_vih_phi_z_d_phi * (p.g - dt_velh_z)
+        + d_m_f_vif_phi_z_d_phi * (p.g - dt_velf_z)
+        - m_b_vib_phi_z * d_dt_velb_z_d_phi
+        - m_h_vih_phi_z * d_dt_velh_z_d_phi
+        - m_f_vif_phi_z * d_dt_velf_z_d_phi
+        - m_r_vr_phi_y * d_accr_y_d_phi
+        - wir_phi_y * d_hdotr_y_d_phi
+        - wir_phi_z * d_hdotr_z_d_phi
+        - wib_phi_y * d_hdotb_y_d_phi
+        - wib_phi_z * d_hdotb_z_d_phi
+        - accr_x * d_m_r_vir_phi_x_d_phi
+        - accr_y * d_m_r_vr_phi_y_d_phi
+        - wih_phi_y * d_hdoth_y_d_phi
+        - wih_phi_z * d_hdoth_z_d_phi
+        - hdotr_y * d_wir_phi_y_d_phi
+        - hdotr_z * d_wir_phi_z_d_phi
+        - accb_x * d_m_b_vib_phi_x_d_phi
+        - accb_y * d_m_b_vib_phi_y_d_phi
+        - wif_phi_x * d_hdotf_x_d_phi
+        - wif_phi_y * d_hdotf_y_d_phi
+        - wif_phi_z * d_hdotf_z_d_phi
+        - hdotb_y * d_wib_phi_y_d_phi
+        - hdotb_z * d_wib_phi_z_d_phi
+        - acch_x * d_m_h_vih_phi_x_d_phi
+        - acch_y * d_m_h_vih_phi_y_d_phi
+        - hdoth_y * d_wih_phi_y_d_phi
+        - hdoth_z * d_wih_phi_z_d_phi
+        - accf_x * d_m_f_vif_phi_x_d_phi
+        - accf_y * d_m_f_vif_phi_y_d_phi
+        - hdotf_x * d_wif_phi_x_d_phi
+        - hdotf_y * d_wif_phi_y_d_phi
+        - hdotf_z * d_wif_phi_z_d_phi
+        - d_hdotr_x_d_phi
+        - m_r_vir_phi_x * d_accr_x_d_phi
+        - m_b_vib_phi_x * d_accb_x_d_phi
+        - m_h_vih_phi_x * d_acch_x_d_phi
+        - m_f_vif_phi_x * d_accf_x_d_phi
+        - d_hdotb_x_d_phi
+        - d_hdoth_x_d_phi
+        - m_b_vib_phi_y * d_accb_y_d_phi
+        - m_h_vih_phi_y * d_acch_y_d_phi
+        - m_f_vif_phi_y * d_accf_y_d_phi
+        - m_r_vr_phi_z * d_dt_velr_z_d_phi;
+    let d_f2_d_phi = d_m_b_vib_delta_z_d_phi * (p.g - dt_velb_z)
+        + d_m_h_vih_delta_z_d_phi * (p.g - dt_velh_z)
+        + d_m_f_vif_delta_z_d_phi * (p.g - dt_velf_z)
+        - m_r_vir_delta_x * d_accr_x_d_phi
+        - m_b_vib_delta_x * d_accb_x_d_phi
+        - m_h_vih_delta_x * d_acch_x_d_phi
+        - m_f_vif_delta_x * d_accf_x_d_phi
+        - wir_delta_y * d_hdotr_y_d_phi
+        - wir_delta_z * d_hdotr_z_d_phi
+        - m_b_vib_delta_y * d_accb_y_d_phi
+        - m_h_vih_delta_y * d_acch_y_d_phi
+        - m_f_vif_delta_y * d_accf_y_d_phi
+        - wib_delta_y * d_hdotb_y_d_phi
+        - wib_delta_z * d_hdotb_z_d_phi
+        - m_b_vib_delta_z * d_dt_velb_z_d_phi
+        - m_h_vih_delta_z * d_dt_velh_z_d_phi
+        - m_f_vif_delta_z * d_dt_velf_z_d_phi
+        - accr_x * d_m_r_vir_delta_x_d_phi
+        - wih_delta_y * d_hdoth_y_d_phi
+        - wih_delta_z * d_hdoth_z_d_phi
+        - hdotr_y * d_wir_delta_y_d_phi
+        - hdotr_z * d_wir_delta_z_d_phi
+        - accb_x * d_m_b_vib_delta_x_d_phi
+        - accb_y * d_m_b_vib_delta_y_d_phi
+        - wif_delta_x * d_hdotf_x_d_phi
+        - wif_delta_y * d_hdotf_y_d_phi
+        - wif_delta_z * d_hdotf_z_d_phi
+        - hdotb_y * d_wib_delta_y_d_phi
+        - hdotb_z * d_wib_delta_z_d_phi
+        - acch_x * d_m_h_vih_delta_x_d_phi
+        - acch_y * d_m_h_vih_delta_y_d_phi
+        - hdoth_y * d_wih_delta_y_d_phi
+        - hdoth_z * d_wih_delta_z_d_phi
+        - accf_x * d_m_f_vif_delta_x_d_phi
+        - accf_y * d_m_f_vif_delta_y_d_phi
+        - lam_x * d_hdoth_x_d_phi
+        - hdotf_x * d_wif_delta_x_d_phi
+        - hdotf_y * d_wif_delta_y_d_phi
+        - hdotf_z * d_wif_delta_z_d_phi;
+    let d_f3_d_phi = sin_phi * hdotr_y
+        - cos_phi * d_hdotr_y_d_phi
+        - yaw_theta_r * d_hdotb_z_d_phi
+        - yaw_theta_r * d_hdoth_z_d_phi
+        - wir_theta_r_z * d_hdotr_z_d_phi
+        - m_r_vir_theta_r_x * d_accr_x_d_phi
+        - accr_x * d_m_r_vir_theta_r_x_d_phi
+        - d_yaw_theta_r_d_phi * (hdotb_z + hdoth_z)
+        - m_b_vib_theta_r_x * d_accb_x_d_phi
+        - m_h_vih_theta_r_x * d_acch_x_d_phi
+        - m_f_vif_theta_r_x * d_accf_x_d_phi
+        - hdotr_z * d_wir_theta_r_z_d_phi
+        - m_b_vib_theta_r_y * d_accb_y_d_phi
+        - accb_x * d_m_b_vib_theta_r_x_d_phi
+        - m_h_vih_theta_r_y * d_acch_y_d_phi
+        - accb_y * d_m_b_vib_theta_r_y_d_phi
+        - m_f_vif_theta_r_y * d_accf_y_d_phi
+        - wif_theta_r_x * d_hdotf_x_d_phi
+        - wif_theta_r_y * d_hdotf_y_d_phi
+        - wif_theta_r_z * d_hdotf_z_d_phi
+        - acch_x * d_m_h_vih_theta_r_x_d_phi
+        - acch_y * d_m_h_vih_theta_r_y_d_phi
+        - accf_x * d_m_f_vif_theta_r_x_d_phi
+        - accf_y * d_m_f_vif_theta_r_y_d_phi
+        - hdotf_x * d_wif_theta_r_x_d_phi
+        - hdotf_y * d_wif_theta_r_y_d_phi
+        - hdotf_z * d_wif_theta_r_z_d_phi;
+    [
+        d_m11_d_phi,
+        d_m12_d_phi,
+        d_m13_d_phi,
+        d_m12_d_phi,
+        d_m22_d_phi,
+        d_m23_d_phi,
+        d_m13_d_phi,
+        d_m23_d_phi,
+        d_m33_d_phi,
+        d_f1_d_phi,
+        d_f2_d_phi,
+        d_f3_d_phi,
+    ]
+}
+
+/// The outputs of [`partials`]' group `theta_b`.
+#[allow(unused_variables)]
+fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
+    let [
+        sin_phi,
+        cos_phi,
+        sin_theta_b,
+        cos_theta_b,
+        _,
+        _,
+        sin_lambda,
+        cos_lambda,
+        phi_d,
+        delta_d,
+        theta_r_d,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        phi_d_sin_phi,
+        _,
+        phi_d_cos_phi,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dtheta_rb_21,
+        rs_32,
+        _,
+        rb_33,
+        rb_21,
+        ddelta_rs_32,
+        _,
+        dphi_rb_21,
+        _,
+        i_bzz_rb_33,
+        _,
+        _,
+        _,
+        _,
+        i_bxz_cos_theta_b,
+        _,
+        i_bzz_sin_theta_b,
+        cos_theta_b_rs_32,
+        sin_theta_b_rs_32,
+        _,
+        _,
+        _,
+        dt_rs_32,
+        sin_theta_b_dt_rs_32,
+        cos_theta_b_dt_rs_32,
+        sin_theta_b_phi_d_sin_phi,
+        cos_theta_b_phi_d_sin_phi,
+        _,
+        _,
+        i_bxx_cos_theta_b,
+        _,
+        _,
+        ddelta_rs_13,
+        dt_ddelta_rs_13,
+        _,
+        _,
+        _,
+        dt_rs_13,
+        dt_ddelta_rs_12,
+        _,
+        _,
+        cos_theta_b_phi_d_cos_phi,
+        sin_theta_b_phi_d_cos_phi,
+        _,
+        _,
+        i_bxx_rb_21,
+        i_bxz_rb_21,
+        rb_23,
+        _,
+        i_bzz_rb_23,
+        rb_31,
+        i_bxx_rb_31,
+        i_bxz_rb_31,
+        _,
+        rs_11,
+        rs_12,
+        sin_theta_b_rs_12,
+        cos_theta_b_rs_12,
+        rs_13,
+        _,
+        _,
+        _,
+        _,
+        _,
+        rs_31,
+        rs_33,
+        rh_11,
+        _,
+        i_hxz_rh_11,
+        i_hxx_rh_11,
+        rh_12,
+        i_hyy_rh_12,
+        i_fyy_rh_12,
+        i_fxx_rh_12,
+        rh_13,
+        i_hzz_rh_13,
+        rh_21,
+        i_hxx_rh_21,
+        _,
+        i_hxz_rh_21,
+        rh_22,
+        i_fxx_rh_22,
+        i_fyy_rh_22,
+        i_hyy_rh_22,
+        rh_23,
+        i_hzz_rh_23,
+        rh_31,
+        i_hxz_rh_31,
+        i_hxx_rh_31,
+        _,
+        rh_32,
+        i_fyy_rh_32,
+        i_hyy_rh_32,
+        i_fxx_rh_32,
+        rh_12_rh_32,
+        rh_33,
+        i_hzz_rh_33,
+        lam_x,
+        lam_y,
+        lam_z,
+        s_x,
+        _,
+        _,
+        _,
+        _,
+        _,
+        s_y,
+        _,
+        _,
+        _,
+        _,
+        s_z,
+        _,
+        _,
+        _,
+        _,
+        b_x,
+        vb_theta_b_y,
+        _,
+        _,
+        _,
+        h_x,
+        vh_theta_b_y,
+        _,
+        h_y,
+        h_z,
+        f_x,
+        vf_theta_b_y,
+        _,
+        f_y,
+        f_z,
+        _,
+        r_f_n_f,
+        inv_n_f,
+        rh_12_rh_32_over_n_f,
+        rh_12_over_n_f,
+        heading_x,
+        _,
+        r_f_down_f_x,
+        _,
+        r_f_down_f_y,
+        _,
+        _,
+        _,
+        dphi_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dphi_q_z,
+        _,
+        _,
+        _,
+        dtheta_rh_12,
+        dtheta_rh_12_rh_12_over_n_f,
+        dtheta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        inv_dtheta_q_z,
+        dphi_q_z_over_dtheta_q_z,
+        ddelta_rs_11,
+        ddelta_rs_12,
+        _,
+        ddelta_rs_31,
+        ddelta_rs_33,
+        ddelta_rh_12,
+        ddelta_rh_12_rh_12_over_n_f,
+        ddelta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        ddelta_q_z,
+        ddelta_q_z_over_dtheta_q_z,
+        vr_psi_x,
+        m_r_vr_phi_y,
+        _,
+        vr_theta_b_x,
+        vr_theta_r_x,
+        vb_psi_x,
+        _,
+        _,
+        vb_theta_b_x,
+        vb_theta_b_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        vh_psi_x,
+        _,
+        _,
+        vh_theta_b_x,
+        vh_theta_b_z,
+        _,
+        _,
+        _,
+        vf_psi_x,
+        _,
+        _,
+        vf_theta_b_x,
+        vf_theta_b_z,
+        _,
+        _,
+        _,
+        vq_psi_x,
+        vq_psi_y,
+        vr_theta_r_x_vq_psi_y,
+        _,
+        vq_theta_b_x,
+        vq_theta_b_y,
+        _,
+        _,
+        vq_theta_f_x,
+        vq_theta_f_y,
+        vr_theta_r_x_vq_theta_f_y,
+        pitch_phi,
+        _,
+        wir_phi_y,
+        _,
+        _,
+        pitch_delta,
+        _,
+        wir_delta_y,
+        _,
+        _,
+        _,
+        inv_det,
+        vq_theta_f_y_over_det,
+        vq_theta_f_x_over_det,
+        vq_psi_y_over_det,
+        vq_psi_x_over_det,
+        vr_theta_r_x_over_det,
+        vq_known_phi_x,
+        vq_known_phi_x_over_det,
+        vq_psi_y_vq_known_phi_x,
+        vq_theta_f_y_vq_known_phi_x,
+        vq_known_phi_y,
+        vq_known_phi_y_over_det,
+        vq_theta_f_x_vq_known_phi_y,
+        vq_psi_x_vq_known_phi_y,
+        yaw_phi,
+        spin_phi,
+        vq_known_delta_x,
+        vq_known_delta_x_over_det,
+        vq_known_delta_y,
+        vq_known_delta_y_over_det,
+        vq_psi_x_vq_known_delta_y,
+        vq_theta_f_x_vq_known_delta_y,
+        yaw_delta,
+        spin_delta,
+        yaw_theta_r,
+        _,
+        spin_theta_r,
+        _,
+        sin_theta_b_theta_b_d,
+        cos_theta_b_theta_b_d,
+        _,
+        _,
+        _,
+        _,
+        _,
+        psi_d,
+        _,
+        i_r_22,
+        i_r_23,
+        i_r_33,
+        i_b_11,
+        i_b_12,
+        i_b_13,
+        i_b_22,
+        i_b_23,
+        i_b_33,
+        i_h_11,
+        i_h_12,
+        i_h_13,
+        i_h_22,
+        i_h_23,
+        i_h_33,
+        i_f_11,
+        i_f_12,
+        i_f_13,
+        i_f_22,
+        i_f_23,
+        i_f_33,
+        vir_phi_x,
+        m_r_vir_phi_x,
+        vir_delta_x,
+        m_r_vir_delta_x,
+        vir_theta_r_x,
+        m_r_vir_theta_r_x,
+        wir_phi_z,
+        wir_delta_z,
+        wir_theta_r_z,
+        velr_x,
+        velr_y,
+        omegar_y,
+        omegar_z,
+        vib_phi_x,
+        m_b_vib_phi_x,
+        vib_phi_y,
+        m_b_vib_phi_y,
+        vib_phi_z,
+        m_b_vib_phi_z,
+        vib_delta_x,
+        m_b_vib_delta_x,
+        vib_delta_y,
+        m_b_vib_delta_y,
+        vib_delta_z,
+        m_b_vib_delta_z,
+        vib_theta_r_x,
+        m_b_vib_theta_r_x,
+        vib_theta_r_y,
+        m_b_vib_theta_r_y,
+        wib_phi_y,
+        wib_phi_z,
+        wib_delta_y,
+        wib_delta_z,
+        velb_x,
+        velb_y,
+        omegab_y,
+        omegab_z,
+        vih_phi_x,
+        m_h_vih_phi_x,
+        vih_phi_y,
+        m_h_vih_phi_y,
+        vih_phi_z,
+        m_h_vih_phi_z,
+        vih_delta_x,
+        m_h_vih_delta_x,
+        vih_delta_y,
+        m_h_vih_delta_y,
+        vih_delta_z,
+        m_h_vih_delta_z,
+        vih_theta_r_x,
+        m_h_vih_theta_r_x,
+        vih_theta_r_y,
+        m_h_vih_theta_r_y,
+        wih_phi_y,
+        wih_phi_z,
+        wih_delta_y,
+        wih_delta_z,
+        velh_x,
+        velh_y,
+        omegah_x,
+        omegah_y,
+        omegah_z,
+        vif_phi_x,
+        m_f_vif_phi_x,
+        vif_phi_y,
+        m_f_vif_phi_y,
+        vif_phi_z,
+        m_f_vif_phi_z,
+        vif_delta_x,
+        m_f_vif_delta_x,
+        vif_delta_y,
+        m_f_vif_delta_y,
+        vif_delta_z,
+        m_f_vif_delta_z,
+        vif_theta_r_x,
+        m_f_vif_theta_r_x,
+        vif_theta_r_y,
+        m_f_vif_theta_r_y,
+        wif_phi_x,
+        wif_phi_y,
+        wif_phi_z,
+        wif_delta_x,
+        wif_delta_y,
+        wif_delta_z,
+        wif_theta_r_x,
+        wif_theta_r_y,
+        wif_theta_r_z,
+        velf_x,
+        velf_y,
+        omegaf_x,
+        omegaf_y,
+        omegaf_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_rs_11,
+        dt_rs_12,
+        cos_theta_b_dt_rs_12,
+        sin_theta_b_dt_rs_12,
+        _,
+        _,
+        _,
+        dt_rs_31,
+        dt_rs_33,
+        _,
+        _,
+        dt_rh_12,
+        dt_rh_12_over_n_f,
+        _,
+        _,
+        _,
+        dt_rh_22,
+        dt_rh_22_over_n_f,
+        _,
+        _,
+        _,
+        dt_rh_32,
+        _,
+        dt_lam_x,
+        _,
+        _,
+        dt_lam_y,
+        _,
+        _,
+        dt_lam_z,
+        _,
+        _,
+        dt_s_x,
+        _,
+        _,
+        _,
+        _,
+        dt_s_y,
+        _,
+        _,
+        _,
+        dt_s_z,
+        _,
+        _,
+        _,
+        dt_b_x,
+        _,
+        _,
+        _,
+        _,
+        dt_h_x,
+        _,
+        _,
+        dt_h_y,
+        dt_h_z,
+        dt_f_x,
+        _,
+        _,
+        dt_f_y,
+        dt_f_z,
+        dt_n_f,
+        dt_n_f_over_n_f,
+        r_f_dt_n_f,
+        dt_n_f_rh_22_over_n_f,
+        dt_n_f_rh_22_over_n_f_over_n_f,
+        _,
+        r_f_dt_down_f_x,
+        _,
+        r_f_dt_down_f_y,
+        _,
+        _,
+        _,
+        _,
+        dt_dphi_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_dphi_q_z,
+        _,
+        _,
+        _,
+        _,
+        dt_dtheta_rh_12,
+        dt_dtheta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_dtheta_q_z,
+        dt_dtheta_q_z_over_dtheta_q_z,
+        dt_ddelta_rs_11,
+        _,
+        dt_ddelta_rs_31,
+        dt_ddelta_rs_32,
+        dt_ddelta_rs_33,
+        dt_ddelta_rh_12,
+        dt_ddelta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        dt_ddelta_q_z,
+        dt_vr_psi_x,
+        _,
+        dt_vb_psi_x,
+        _,
+        _,
+        dt_vb_theta_b_x,
+        dt_vb_theta_b_y,
+        dt_vb_theta_b_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vh_psi_x,
+        _,
+        _,
+        dt_vh_theta_b_x,
+        dt_vh_theta_b_y,
+        dt_vh_theta_b_z,
+        _,
+        _,
+        _,
+        dt_vf_psi_x,
+        _,
+        _,
+        dt_vf_theta_b_x,
+        dt_vf_theta_b_y,
+        dt_vf_theta_b_z,
+        _,
+        _,
+        _,
+        dt_vq_psi_x,
+        dt_vq_psi_y,
+        _,
+        dt_vq_theta_b_x,
+        dt_vq_theta_b_y,
+        _,
+        _,
+        dt_vq_theta_f_x,
+        dt_vq_theta_f_y,
+        dt_pitch_phi,
+        _,
+        _,
+        dt_pitch_delta,
+        _,
+        _,
+        dt_det,
+        dt_det_over_det,
+        dt_det_over_det_over_det,
+        vq_known_delta_x_dt_det_over_det_over_det,
+        dt_vq_known_phi_x,
+        dt_vq_known_phi_y,
+        dt_yaw_phi,
+        dt_spin_phi,
+        dt_vq_known_delta_x,
+        dt_vq_known_delta_y,
+        dt_yaw_delta,
+        dt_spin_delta,
+        dt_yaw_theta_r,
+        _,
+        dt_spin_theta_r,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velb_z,
+        _,
+        dt_omegab_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velh_z,
+        _,
+        _,
+        dt_omegah_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velf_z,
+        _,
+        _,
+        dt_omegaf_z,
+        accr_x,
+        _,
+        _,
+        iwr_x,
+        iwr_y,
+        iwr_z,
+        _,
+        _,
+        hdotr_y,
+        hdotr_z,
+        iwr_phi_y,
+        iwr_phi_z,
+        iwr_delta_y,
+        iwr_delta_z,
+        iwr_theta_r_y,
+        iwr_theta_r_z,
+        accb_x,
+        accb_y,
+        alphab_x,
+        alphab_y,
+        iwb_x,
+        iwb_y,
+        iwb_z,
+        _,
+        _,
+        hdotb_y,
+        hdotb_z,
+        iwb_phi_y,
+        iwb_phi_z,
+        iwb_delta_y,
+        iwb_delta_z,
+        iwb_theta_r_y,
+        iwb_theta_r_z,
+        acch_x,
+        acch_y,
+        alphah_x,
+        alphah_y,
+        iwh_x,
+        iwh_y,
+        iwh_z,
+        _,
+        _,
+        _,
+        hdoth_x,
+        hdoth_y,
+        hdoth_z,
+        iwh_phi_y,
+        iwh_phi_z,
+        iwh_delta_x,
+        iwh_delta_y,
+        iwh_delta_z,
+        iwh_theta_r_x,
+        iwh_theta_r_y,
+        iwh_theta_r_z,
+        accf_x,
+        accf_y,
+        alphaf_x,
+        alphaf_y,
+        iwf_x,
+        iwf_y,
+        iwf_z,
+        _,
+        _,
+        _,
+        hdotf_x,
+        hdotf_y,
+        hdotf_z,
+        iwf_phi_x,
+        iwf_phi_y,
+        iwf_phi_z,
+        iwf_delta_x,
+        iwf_delta_y,
+        iwf_delta_z,
+        iwf_theta_r_x,
+        iwf_theta_r_y,
+        iwf_theta_r_z,
+    ] = *shared;
+    let d_dphi_rb_21_d_theta_b = rb_33;
+    let d_dtheta_rb_21_d_theta_b = -rb_21;
+    let d_rb_33_d_theta_b = -dphi_rb_21;
+    let d_rb_21_d_theta_b = dtheta_rb_21;
+    let d_r_r_sin_theta_b_d_theta_b = p.r_r * cos_theta_b;
+    let d_i_bxz_cos_theta_b_d_theta_b = -p.i_bxz * sin_theta_b;
+    let d_i_bzz_sin_theta_b_d_theta_b = p.i_bzz * cos_theta_b;
+    let d_cos_theta_b_phi_d_sin_phi_d_theta_b = -sin_theta_b_phi_d_sin_phi;
+    let d_sin_theta_b_phi_d_sin_phi_d_theta_b = cos_theta_b_phi_d_sin_phi;
+    let d_i_bxx_cos_theta_b_d_theta_b = -p.i_bxx * sin_theta_b;
+    let d_cos_theta_b_phi_d_cos_phi_d_theta_b = -sin_theta_b_phi_d_cos_phi;
+    let d_sin_theta_b_phi_d_cos_phi_d_theta_b = cos_theta_b_phi_d_cos_phi;
+    let d_i_bxx_rb_21_d_theta_b = p.i_bxx * d_rb_21_d_theta_b;
+    let d_i_bxz_rb_21_d_theta_b = p.i_bxz * d_rb_21_d_theta_b;
+    let d_rb_23_d_theta_b = -d_dtheta_rb_21_d_theta_b;
+    let d_r_r_rb_23_d_theta_b = p.r_r * d_rb_23_d_theta_b;
+    let d_i_bzz_rb_23_d_theta_b = p.i_bzz * d_rb_23_d_theta_b;
+    let d_rb_31_d_theta_b = -d_dphi_rb_21_d_theta_b;
+    let d_i_bxz_rb_31_d_theta_b = p.i_bxz * d_rb_31_d_theta_b;
+    let d_r_r_rb_33_d_theta_b = p.r_r * d_rb_33_d_theta_b;
+    let d_rh_11_d_theta_b = cos_theta_b * rs_31 - sin_theta_b * rs_11;
+    let d_c_rh_11_d_theta_b = p.c * d_rh_11_d_theta_b;
+    let d_i_hxz_rh_11_d_theta_b = p.i_hxz * d_rh_11_d_theta_b;
+    let d_i_hxx_rh_11_d_theta_b = p.i_hxx * d_rh_11_d_theta_b;
+    let d_rh_12_d_theta_b = cos_theta_b_rs_32 - sin_theta_b_rs_12;
+    let d_i_fxx_rh_12_d_theta_b = p.i_fxx * d_rh_12_d_theta_b;
+    let d_rh_13_d_theta_b = cos_theta_b * rs_33 - sin_theta_b * rs_13;
+    let d_i_hzz_rh_13_d_theta_b = p.i_hzz * d_rh_13_d_theta_b;
+    let d_rh_21_d_theta_b = rs_11 * d_rb_21_d_theta_b + rs_31 * d_rb_23_d_theta_b;
+    let d_c_rh_21_d_theta_b = p.c * d_rh_21_d_theta_b;
+    let d_i_hxz_rh_21_d_theta_b = p.i_hxz * d_rh_21_d_theta_b;
+    let d_rh_22_d_theta_b = rs_12 * d_rb_21_d_theta_b + rs_32 * d_rb_23_d_theta_b;
+    let d_i_fyy_rh_22_d_theta_b = p.i_fyy * d_rh_22_d_theta_b;
+    let d_i_hyy_rh_22_d_theta_b = p.i_hyy * d_rh_22_d_theta_b;
+    let d_rh_23_d_theta_b = rs_13 * d_rb_21_d_theta_b + rs_33 * d_rb_23_d_theta_b;
+    let d_i_hzz_rh_23_d_theta_b = p.i_hzz * d_rh_23_d_theta_b;
+    let d_rh_31_d_theta_b = rs_11 * d_rb_31_d_theta_b + rs_31 * d_rb_33_d_theta_b;
+    let d_i_hxz_rh_31_d_theta_b = p.i_hxz * d_rh_31_d_theta_b;
+    let d_i_hxx_rh_31_d_theta_b = p.i_hxx * d_rh_31_d_theta_b;
+    let d_c_rh_31_d_theta_b = p.c * d_rh_31_d_theta_b;
+    let d_rh_32_d_theta_b = rs_12 * d_rb_31_d_theta_b + rs_32 * d_rb_33_d_theta_b;
+    let d_i_fxx_rh_32_d_theta_b = p.i_fxx * d_rh_32_d_theta_b;
+    let d_rh_12_rh_32_d_theta_b = rh_12 * d_rh_32_d_theta_b + rh_32 * d_rh_12_d_theta_b;
+    let d_rh_33_d_theta_b = rs_13 * d_rb_31_d_theta_b + rs_33 * d_rb_33_d_theta_b;
+    let d_lam_x_d_theta_b = cos_lambda * cos_theta_b - sin_lambda * sin_theta_b;
+    let d_lam_y_d_theta_b = sin_lambda * d_rb_21_d_theta_b + cos_lambda * d_rb_23_d_theta_b;
+    let d_lam_z_d_theta_b = sin_lambda * d_rb_31_d_theta_b + cos_lambda * d_rb_33_d_theta_b;
+    let d_s_x_d_theta_b = d_r_r_sin_theta_b_d_theta_b - sin_theta_b * (p.w + p.c);
+    let d_cos_phi_s_x_d_theta_b = cos_phi * d_s_x_d_theta_b;
+    let d_s_x_phi_d_sin_phi_d_theta_b = phi_d_sin_phi * d_s_x_d_theta_b;
+    let d_s_x_phi_d_cos_phi_d_theta_b = phi_d_cos_phi * d_s_x_d_theta_b;
+    let d_lam_z_s_x_d_theta_b = lam_z * d_s_x_d_theta_b + s_x * d_lam_z_d_theta_b;
+    let d_lam_y_s_x_d_theta_b = lam_y * d_s_x_d_theta_b + s_x * d_lam_y_d_theta_b;
+    let d_s_y_d_theta_b = d_rb_21_d_theta_b * (p.w + p.c) + d_r_r_rb_23_d_theta_b;
+    let d_sin_phi_s_y_d_theta_b = sin_phi * d_s_y_d_theta_b;
+    let d_s_y_phi_d_cos_phi_d_theta_b = phi_d_cos_phi * d_s_y_d_theta_b;
+    let d_lam_z_s_y_d_theta_b = lam_z * d_s_y_d_theta_b + s_y * d_lam_z_d_theta_b;
+    let d_lam_x_s_y_d_theta_b = lam_x * d_s_y_d_theta_b + s_y * d_lam_x_d_theta_b;
+    let d_s_z_d_theta_b = d_rb_31_d_theta_b * (p.w + p.c) + d_r_r_rb_33_d_theta_b;
+    let d_cos_phi_s_z_d_theta_b = cos_phi * d_s_z_d_theta_b;
+    let d_s_z_phi_d_sin_phi_d_theta_b = phi_d_sin_phi * d_s_z_d_theta_b;
+    let d_lam_y_s_z_d_theta_b = lam_y * d_s_z_d_theta_b + s_z * d_lam_y_d_theta_b;
+    let d_lam_x_s_z_d_theta_b = lam_x * d_s_z_d_theta_b + s_z * d_lam_x_d_theta_b;
+    let d_b_x_d_theta_b = p.z_b * cos_theta_b + d_r_r_sin_theta_b_d_theta_b - p.x_b * sin_theta_b;
+    let d_b_y_d_theta_b =
+        p.x_b * d_rb_21_d_theta_b + p.z_b * d_rb_23_d_theta_b + d_r_r_rb_23_d_theta_b;
+    let d_b_z_d_theta_b =
+        p.x_b * d_rb_31_d_theta_b + p.z_b * d_rb_33_d_theta_b + d_r_r_rb_33_d_theta_b;
+    let d_h_x_d_theta_b =
+        p.z_h * d_rh_13_d_theta_b + d_rh_11_d_theta_b * (p.x_h - p.w) + d_s_x_d_theta_b
+            - d_c_rh_11_d_theta_b;
+    let d_h_y_d_theta_b =
+        p.z_h * d_rh_23_d_theta_b + d_rh_21_d_theta_b * (p.x_h - p.w) + d_s_y_d_theta_b
+            - d_c_rh_21_d_theta_b;
+    let d_h_z_d_theta_b =
+        p.z_h * d_rh_33_d_theta_b + d_rh_31_d_theta_b * (p.x_h - p.w) + d_s_z_d_theta_b
+            - d_c_rh_31_d_theta_b;
+    let d_f_x_d_theta_b = d_s_x_d_theta_b - p.r_f * d_rh_13_d_theta_b - d_c_rh_11_d_theta_b;
+    let d_f_y_d_theta_b = d_s_y_d_theta_b - p.r_f * d_rh_23_d_theta_b - d_c_rh_21_d_theta_b;
+    let d_f_z_d_theta_b = d_s_z_d_theta_b - p.r_f * d_rh_33_d_theta_b - d_c_rh_31_d_theta_b;
+    let d_n_f_d_theta_b =
+        inv_n_f * (2.0 * rh_12 * d_rh_12_d_theta_b + 2.0 * rh_22 * d_rh_22_d_theta_b) / 2.0;
+    let d_r_f_n_f_d_theta_b = p.r_f * d_n_f_d_theta_b;
+    let d_inv_n_f_d_theta_b = -inv_n_f.powi(2) * d_n_f_d_theta_b;
+    let d_rh_12_rh_32_over_n_f_d_theta_b =
+        inv_n_f * d_rh_12_rh_32_d_theta_b + rh_12_rh_32 * d_inv_n_f_d_theta_b;
+    let d_rh_12_over_n_f_d_theta_b = rh_12 * d_inv_n_f_d_theta_b + inv_n_f * d_rh_12_d_theta_b;
+    let d_heading_x_d_theta_b = rh_22 * d_inv_n_f_d_theta_b + inv_n_f * d_rh_22_d_theta_b;
+    let d_down_f_x_d_theta_b = -d_rh_12_rh_32_over_n_f_d_theta_b;
+    let d_r_f_down_f_x_d_theta_b = p.r_f * d_down_f_x_d_theta_b;
+    let d_down_f_y_d_theta_b = -(rh_32 * d_heading_x_d_theta_b + heading_x * d_rh_32_d_theta_b);
+    let d_r_f_down_f_y_d_theta_b = p.r_f * d_down_f_y_d_theta_b;
+    let d_dphi_rb_23_d_theta_b = -d_rb_33_d_theta_b;
+    let d_dphi_rb_31_d_theta_b = d_rb_21_d_theta_b;
+    let d_dphi_rb_33_d_theta_b = -d_dtheta_rb_21_d_theta_b;
+    let d_dphi_rh_22_d_theta_b = rs_12 * d_dphi_rb_21_d_theta_b + rs_32 * d_dphi_rb_23_d_theta_b;
+    let d_dphi_rh_31_d_theta_b = rs_11 * d_dphi_rb_31_d_theta_b + rs_31 * d_dphi_rb_33_d_theta_b;
+    let d_dphi_rh_33_d_theta_b = rs_13 * d_dphi_rb_31_d_theta_b + rs_33 * d_dphi_rb_33_d_theta_b;
+    let d_dphi_s_z_d_theta_b =
+        p.r_r * d_dphi_rb_33_d_theta_b + d_dphi_rb_31_d_theta_b * (p.w + p.c);
+    let d_dphi_f_z_d_theta_b =
+        d_dphi_s_z_d_theta_b - p.c * d_dphi_rh_31_d_theta_b - p.r_f * d_dphi_rh_33_d_theta_b;
+    let d_dphi_n_f_d_theta_b =
+        heading_x * d_dphi_rh_22_d_theta_b + dphi_rh_22 * d_heading_x_d_theta_b;
+    let d_dphi_q_z_d_theta_b = p.r_f * d_dphi_n_f_d_theta_b + d_dphi_f_z_d_theta_b;
+    let d_dtheta_rb_23_d_theta_b = d_rb_21_d_theta_b;
+    let d_dtheta_rb_31_d_theta_b = -d_rb_33_d_theta_b;
+    let d_dtheta_rb_33_d_theta_b = -d_dphi_rb_21_d_theta_b;
+    let d_dtheta_rh_12_d_theta_b = -(cos_theta_b_rs_12 + sin_theta_b_rs_32);
+    let d_dtheta_rh_12_rh_12_over_n_f_d_theta_b =
+        dtheta_rh_12 * d_rh_12_over_n_f_d_theta_b + rh_12_over_n_f * d_dtheta_rh_12_d_theta_b;
+    let d_dtheta_rh_22_d_theta_b =
+        rs_12 * d_dtheta_rb_21_d_theta_b + rs_32 * d_dtheta_rb_23_d_theta_b;
+    let d_dtheta_rh_31_d_theta_b =
+        rs_11 * d_dtheta_rb_31_d_theta_b + rs_31 * d_dtheta_rb_33_d_theta_b;
+    let d_dtheta_rh_33_d_theta_b =
+        rs_13 * d_dtheta_rb_31_d_theta_b + rs_33 * d_dtheta_rb_33_d_theta_b;
+    let d_dtheta_s_z_d_theta_b =
+        p.r_r * d_dtheta_rb_33_d_theta_b + d_dtheta_rb_31_d_theta_b * (p.w + p.c);
+    let d_dtheta_f_z_d_theta_b =
+        d_dtheta_s_z_d_theta_b - p.c * d_dtheta_rh_31_d_theta_b - p.r_f * d_dtheta_rh_33_d_theta_b;
+    let d_dtheta_n_f_d_theta_b = d_dtheta_rh_12_rh_12_over_n_f_d_theta_b
+        + heading_x * d_dtheta_rh_22_d_theta_b
+        + dtheta_rh_22 * d_heading_x_d_theta_b;
+    let d_dtheta_q_z_d_theta_b = p.r_f * d_dtheta_n_f_d_theta_b + d_dtheta_f_z_d_theta_b;
+    let d_inv_dtheta_q_z_d_theta_b = -inv_dtheta_q_z.powi(2) * d_dtheta_q_z_d_theta_b;
+    let d_dphi_q_z_over_dtheta_q_z_d_theta_b =
+        dphi_q_z * d_inv_dtheta_q_z_d_theta_b + inv_dtheta_q_z * d_dphi_q_z_d_theta_b;
+    let d_ddelta_rh_12_d_theta_b = cos_theta_b * ddelta_rs_32 - sin_theta_b * ddelta_rs_12;
+    let d_ddelta_rh_12_rh_12_over_n_f_d_theta_b =
+        ddelta_rh_12 * d_rh_12_over_n_f_d_theta_b + rh_12_over_n_f * d_ddelta_rh_12_d_theta_b;
+    let d_ddelta_rh_22_d_theta_b =
+        ddelta_rs_12 * d_rb_21_d_theta_b + ddelta_rs_32 * d_rb_23_d_theta_b;
+    let d_ddelta_rh_31_d_theta_b =
+        ddelta_rs_11 * d_rb_31_d_theta_b + ddelta_rs_31 * d_rb_33_d_theta_b;
+    let d_ddelta_rh_33_d_theta_b =
+        ddelta_rs_13 * d_rb_31_d_theta_b + ddelta_rs_33 * d_rb_33_d_theta_b;
+    let d_ddelta_f_z_d_theta_b =
+        -(p.c * d_ddelta_rh_31_d_theta_b + p.r_f * d_ddelta_rh_33_d_theta_b);
+    let d_ddelta_n_f_d_theta_b = d_ddelta_rh_12_rh_12_over_n_f_d_theta_b
+        + heading_x * d_ddelta_rh_22_d_theta_b
+        + ddelta_rh_22 * d_heading_x_d_theta_b;
+    let d_ddelta_q_z_d_theta_b = p.r_f * d_ddelta_n_f_d_theta_b + d_ddelta_f_z_d_theta_b;
+    let d_ddelta_q_z_over_dtheta_q_z_d_theta_b =
+        inv_dtheta_q_z * d_ddelta_q_z_d_theta_b + ddelta_q_z * d_inv_dtheta_q_z_d_theta_b;
+    let d_vb_psi_x_d_theta_b = -d_b_y_d_theta_b;
+    let d_vb_phi_y_d_theta_b = -d_b_z_d_theta_b;
+    let d_vb_phi_z_d_theta_b = d_b_y_d_theta_b;
+    let d_vb_theta_b_x_d_theta_b = cos_phi * d_b_z_d_theta_b - sin_phi * d_b_y_d_theta_b;
+    let d_vb_theta_b_y_d_theta_b = sin_phi * d_b_x_d_theta_b;
+    let d_vb_theta_b_z_d_theta_b = -cos_phi * d_b_x_d_theta_b;
+    let d_vs_psi_x_d_theta_b = -d_s_y_d_theta_b;
+    let d_vs_phi_y_d_theta_b = -d_s_z_d_theta_b;
+    let d_vs_phi_z_d_theta_b = d_s_y_d_theta_b;
+    let d_vs_theta_b_x_d_theta_b = d_cos_phi_s_z_d_theta_b - d_sin_phi_s_y_d_theta_b;
+    let d_vs_theta_b_z_d_theta_b = -d_cos_phi_s_x_d_theta_b;
+    let d_vh_psi_x_d_theta_b = d_s_y_d_theta_b + d_vs_psi_x_d_theta_b - d_h_y_d_theta_b;
+    let d_vh_phi_y_d_theta_b = d_s_z_d_theta_b + d_vs_phi_y_d_theta_b - d_h_z_d_theta_b;
+    let d_vh_phi_z_d_theta_b = d_h_y_d_theta_b + d_vs_phi_z_d_theta_b - d_s_y_d_theta_b;
+    let d_vh_theta_b_x_d_theta_b =
+        cos_phi * d_h_z_d_theta_b + d_sin_phi_s_y_d_theta_b + d_vs_theta_b_x_d_theta_b
+            - sin_phi * d_h_y_d_theta_b
+            - d_cos_phi_s_z_d_theta_b;
+    let d_vh_theta_b_y_d_theta_b = sin_phi * d_h_x_d_theta_b;
+    let d_vh_theta_b_z_d_theta_b =
+        d_cos_phi_s_x_d_theta_b + d_vs_theta_b_z_d_theta_b - cos_phi * d_h_x_d_theta_b;
+    let d_vh_delta_x_d_theta_b =
+        d_lam_z_s_y_d_theta_b + lam_y * d_h_z_d_theta_b + h_z * d_lam_y_d_theta_b
+            - d_lam_y_s_z_d_theta_b
+            - lam_z * d_h_y_d_theta_b
+            - h_y * d_lam_z_d_theta_b;
+    let d_vh_delta_y_d_theta_b =
+        d_lam_x_s_z_d_theta_b + lam_z * d_h_x_d_theta_b + h_x * d_lam_z_d_theta_b
+            - d_lam_z_s_x_d_theta_b
+            - lam_x * d_h_z_d_theta_b
+            - h_z * d_lam_x_d_theta_b;
+    let d_vh_delta_z_d_theta_b =
+        d_lam_y_s_x_d_theta_b + lam_x * d_h_y_d_theta_b + h_y * d_lam_x_d_theta_b
+            - d_lam_x_s_y_d_theta_b
+            - lam_y * d_h_x_d_theta_b
+            - h_x * d_lam_y_d_theta_b;
+    let d_vf_psi_x_d_theta_b = d_s_y_d_theta_b + d_vs_psi_x_d_theta_b - d_f_y_d_theta_b;
+    let d_vf_phi_y_d_theta_b = d_s_z_d_theta_b + d_vs_phi_y_d_theta_b - d_f_z_d_theta_b;
+    let d_vf_phi_z_d_theta_b = d_f_y_d_theta_b + d_vs_phi_z_d_theta_b - d_s_y_d_theta_b;
+    let d_vf_theta_b_x_d_theta_b =
+        cos_phi * d_f_z_d_theta_b + d_sin_phi_s_y_d_theta_b + d_vs_theta_b_x_d_theta_b
+            - sin_phi * d_f_y_d_theta_b
+            - d_cos_phi_s_z_d_theta_b;
+    let d_vf_theta_b_y_d_theta_b = sin_phi * d_f_x_d_theta_b;
+    let d_vf_theta_b_z_d_theta_b =
+        d_cos_phi_s_x_d_theta_b + d_vs_theta_b_z_d_theta_b - cos_phi * d_f_x_d_theta_b;
+    let d_vf_delta_x_d_theta_b =
+        d_lam_z_s_y_d_theta_b + lam_y * d_f_z_d_theta_b + f_z * d_lam_y_d_theta_b
+            - d_lam_y_s_z_d_theta_b
+            - lam_z * d_f_y_d_theta_b
+            - f_y * d_lam_z_d_theta_b;
+    let d_vf_delta_y_d_theta_b =
+        d_lam_x_s_z_d_theta_b + lam_z * d_f_x_d_theta_b + f_x * d_lam_z_d_theta_b
+            - d_lam_z_s_x_d_theta_b
+            - lam_x * d_f_z_d_theta_b
+            - f_z * d_lam_x_d_theta_b;
+    let d_vf_delta_z_d_theta_b =
+        d_lam_y_s_x_d_theta_b + lam_x * d_f_y_d_theta_b + f_y * d_lam_x_d_theta_b
+            - d_lam_x_s_y_d_theta_b
+            - lam_y * d_f_x_d_theta_b
+            - f_x * d_lam_y_d_theta_b;
+    let d_vq_psi_x_d_theta_b = d_vf_psi_x_d_theta_b - d_r_f_down_f_y_d_theta_b;
+    let d_vq_psi_y_d_theta_b = d_f_x_d_theta_b + d_r_f_down_f_x_d_theta_b;
+    let d_vr_theta_r_x_vq_psi_y_d_theta_b = vr_theta_r_x * d_vq_psi_y_d_theta_b;
+    let d_vq_phi_y_d_theta_b = d_vf_phi_y_d_theta_b - d_r_f_n_f_d_theta_b;
+    let d_vq_theta_b_x_d_theta_b = cos_phi * d_r_f_n_f_d_theta_b + d_vf_theta_b_x_d_theta_b
+        - sin_phi * d_r_f_down_f_y_d_theta_b;
+    let d_vq_theta_b_y_d_theta_b = sin_phi * d_r_f_down_f_x_d_theta_b + d_vf_theta_b_y_d_theta_b;
+    let d_vq_delta_x_d_theta_b =
+        lam_y * d_r_f_n_f_d_theta_b + d_vf_delta_x_d_theta_b + r_f_n_f * d_lam_y_d_theta_b
+            - r_f_down_f_y * d_lam_z_d_theta_b
+            - lam_z * d_r_f_down_f_y_d_theta_b;
+    let d_vq_delta_y_d_theta_b = lam_z * d_r_f_down_f_x_d_theta_b
+        + d_vf_delta_y_d_theta_b
+        + r_f_down_f_x * d_lam_z_d_theta_b
+        - lam_x * d_r_f_n_f_d_theta_b
+        - r_f_n_f * d_lam_x_d_theta_b;
+    let d_vq_theta_f_x_d_theta_b = rh_22 * d_r_f_n_f_d_theta_b + r_f_n_f * d_rh_22_d_theta_b
+        - r_f_down_f_y * d_rh_32_d_theta_b
+        - rh_32 * d_r_f_down_f_y_d_theta_b;
+    let d_vq_theta_f_y_d_theta_b = rh_32 * d_r_f_down_f_x_d_theta_b
+        + r_f_down_f_x * d_rh_32_d_theta_b
+        - rh_12 * d_r_f_n_f_d_theta_b
+        - r_f_n_f * d_rh_12_d_theta_b;
+    let d_vr_theta_r_x_vq_theta_f_y_d_theta_b = vr_theta_r_x * d_vq_theta_f_y_d_theta_b;
+    let d_pitch_phi_d_theta_b = -d_dphi_q_z_over_dtheta_q_z_d_theta_b;
+    let d_pitch_phi_phi_d_sin_phi_d_theta_b = phi_d_sin_phi * d_pitch_phi_d_theta_b;
+    let d_pitch_phi_phi_d_cos_phi_d_theta_b = phi_d_cos_phi * d_pitch_phi_d_theta_b;
+    let d_sin_phi_pitch_phi_d_theta_b = sin_phi * d_pitch_phi_d_theta_b;
+    let d_wir_phi_y_d_theta_b = cos_phi * d_pitch_phi_d_theta_b;
+    let d_pitch_delta_d_theta_b = -d_ddelta_q_z_over_dtheta_q_z_d_theta_b;
+    let d_pitch_delta_phi_d_sin_phi_d_theta_b = phi_d_sin_phi * d_pitch_delta_d_theta_b;
+    let d_wir_delta_y_d_theta_b = cos_phi * d_pitch_delta_d_theta_b;
+    let d_sin_phi_pitch_delta_d_theta_b = sin_phi * d_pitch_delta_d_theta_b;
+    let d_pitch_delta_phi_d_cos_phi_d_theta_b = phi_d_cos_phi * d_pitch_delta_d_theta_b;
+    let d_det_d_theta_b = vq_psi_x * d_vq_theta_f_y_d_theta_b + vq_theta_f_y * d_vq_psi_x_d_theta_b
+        - vq_psi_y * d_vq_theta_f_x_d_theta_b
+        - vq_theta_f_x * d_vq_psi_y_d_theta_b;
+    let d_inv_det_d_theta_b = -inv_det.powi(2) * d_det_d_theta_b;
+    let d_vq_theta_f_y_over_det_d_theta_b =
+        vq_theta_f_y * d_inv_det_d_theta_b + inv_det * d_vq_theta_f_y_d_theta_b;
+    let d_vq_theta_f_x_over_det_d_theta_b =
+        vq_theta_f_x * d_inv_det_d_theta_b + inv_det * d_vq_theta_f_x_d_theta_b;
+    let d_vq_psi_y_over_det_d_theta_b =
+        vq_psi_y * d_inv_det_d_theta_b + inv_det * d_vq_psi_y_d_theta_b;
+    let d_vq_psi_x_over_det_d_theta_b =
+        vq_psi_x * d_inv_det_d_theta_b + inv_det * d_vq_psi_x_d_theta_b;
+    let d_vr_theta_r_x_over_det_d_theta_b = vr_theta_r_x * d_inv_det_d_theta_b;
+    let d_vq_known_phi_x_d_theta_b =
+        vq_theta_b_x * d_pitch_phi_d_theta_b + pitch_phi * d_vq_theta_b_x_d_theta_b;
+    let d_vq_known_phi_x_over_det_d_theta_b =
+        vq_known_phi_x * d_inv_det_d_theta_b + inv_det * d_vq_known_phi_x_d_theta_b;
+    let d_vq_psi_y_vq_known_phi_x_d_theta_b =
+        vq_psi_y * d_vq_known_phi_x_d_theta_b + vq_known_phi_x * d_vq_psi_y_d_theta_b;
+    let d_vq_theta_f_y_vq_known_phi_x_d_theta_b =
+        vq_theta_f_y * d_vq_known_phi_x_d_theta_b + vq_known_phi_x * d_vq_theta_f_y_d_theta_b;
+    let d_vq_known_phi_y_d_theta_b = vq_theta_b_y * d_pitch_phi_d_theta_b
+        + pitch_phi * d_vq_theta_b_y_d_theta_b
+        + d_vq_phi_y_d_theta_b;
+    let d_vq_known_phi_y_over_det_d_theta_b =
+        vq_known_phi_y * d_inv_det_d_theta_b + inv_det * d_vq_known_phi_y_d_theta_b;
+    let d_vq_theta_f_x_vq_known_phi_y_d_theta_b =
+        vq_theta_f_x * d_vq_known_phi_y_d_theta_b + vq_known_phi_y * d_vq_theta_f_x_d_theta_b;
+    let d_vq_psi_x_vq_known_phi_y_d_theta_b =
+        vq_psi_x * d_vq_known_phi_y_d_theta_b + vq_known_phi_y * d_vq_psi_x_d_theta_b;
+    let d_yaw_phi_d_theta_b = d_inv_det_d_theta_b
+        * (vq_theta_f_x_vq_known_phi_y - vq_theta_f_y_vq_known_phi_x)
+        + inv_det * d_vq_theta_f_x_vq_known_phi_y_d_theta_b
+        - inv_det * d_vq_theta_f_y_vq_known_phi_x_d_theta_b;
+    let d_spin_phi_d_theta_b = d_inv_det_d_theta_b
+        * (vq_psi_y_vq_known_phi_x - vq_psi_x_vq_known_phi_y)
+        + inv_det * d_vq_psi_y_vq_known_phi_x_d_theta_b
+        - inv_det * d_vq_psi_x_vq_known_phi_y_d_theta_b;
+    let d_vq_known_delta_x_d_theta_b = vq_theta_b_x * d_pitch_delta_d_theta_b
+        + pitch_delta * d_vq_theta_b_x_d_theta_b
+        + d_vq_delta_x_d_theta_b;
+    let d_vq_known_delta_x_over_det_d_theta_b =
+        vq_known_delta_x * d_inv_det_d_theta_b + inv_det * d_vq_known_delta_x_d_theta_b;
+    let d_vq_known_delta_y_d_theta_b = vq_theta_b_y * d_pitch_delta_d_theta_b
+        + pitch_delta * d_vq_theta_b_y_d_theta_b
+        + d_vq_delta_y_d_theta_b;
+    let d_vq_known_delta_y_over_det_d_theta_b =
+        vq_known_delta_y * d_inv_det_d_theta_b + inv_det * d_vq_known_delta_y_d_theta_b;
+    let d_vq_psi_x_vq_known_delta_y_d_theta_b =
+        vq_psi_x * d_vq_known_delta_y_d_theta_b + vq_known_delta_y * d_vq_psi_x_d_theta_b;
+    let d_vq_theta_f_x_vq_known_delta_y_d_theta_b =
+        vq_theta_f_x * d_vq_known_delta_y_d_theta_b + vq_known_delta_y * d_vq_theta_f_x_d_theta_b;
+    let d_yaw_delta_d_theta_b = inv_det * d_vq_theta_f_x_vq_known_delta_y_d_theta_b
+        + vq_theta_f_x_vq_known_delta_y * d_inv_det_d_theta_b
+        - vq_theta_f_y * d_vq_known_delta_x_over_det_d_theta_b
+        - vq_known_delta_x_over_det * d_vq_theta_f_y_d_theta_b;
+    let d_spin_delta_d_theta_b = vq_psi_y * d_vq_known_delta_x_over_det_d_theta_b
+        + vq_known_delta_x_over_det * d_vq_psi_y_d_theta_b
+        - vq_psi_x_vq_known_delta_y * d_inv_det_d_theta_b
+        - inv_det * d_vq_psi_x_vq_known_delta_y_d_theta_b;
+    let d_yaw_theta_r_d_theta_b = -(vr_theta_r_x_vq_theta_f_y * d_inv_det_d_theta_b
+        + inv_det * d_vr_theta_r_x_vq_theta_f_y_d_theta_b);
+    let d_theta_r_d_yaw_theta_r_d_theta_b = theta_r_d * d_yaw_theta_r_d_theta_b;
+    let d_spin_theta_r_d_theta_b =
+        inv_det * d_vr_theta_r_x_vq_psi_y_d_theta_b + vr_theta_r_x_vq_psi_y * d_inv_det_d_theta_b;
+    let d_theta_b_d_d_theta_b = phi_d * d_pitch_phi_d_theta_b + delta_d * d_pitch_delta_d_theta_b;
+    let d_cos_theta_b_theta_b_d_d_theta_b =
+        cos_theta_b * d_theta_b_d_d_theta_b - sin_theta_b_theta_b_d;
+    let d_sin_phi_cos_theta_b_theta_b_d_d_theta_b = sin_phi * d_cos_theta_b_theta_b_d_d_theta_b;
+    let d_cos_phi_cos_theta_b_theta_b_d_d_theta_b = cos_phi * d_cos_theta_b_theta_b_d_d_theta_b;
+    let d_r_r_cos_theta_b_theta_b_d_d_theta_b = p.r_r * d_cos_theta_b_theta_b_d_d_theta_b;
+    let d_sin_theta_b_theta_b_d_d_theta_b =
+        sin_theta_b * d_theta_b_d_d_theta_b + cos_theta_b_theta_b_d;
+    let d_cos_phi_sin_theta_b_theta_b_d_d_theta_b = cos_phi * d_sin_theta_b_theta_b_d_d_theta_b;
+    let d_sin_phi_sin_theta_b_theta_b_d_d_theta_b = sin_phi * d_sin_theta_b_theta_b_d_d_theta_b;
+    let d_psi_d_d_theta_b = phi_d * d_yaw_phi_d_theta_b
+        + delta_d * d_yaw_delta_d_theta_b
+        + d_theta_r_d_yaw_theta_r_d_theta_b;
+    let d_phi_d_psi_d_d_theta_b = phi_d * d_psi_d_d_theta_b;
+    let d_i_b_11_d_theta_b = 2.0 * sin_theta_b * d_i_bxz_cos_theta_b_d_theta_b
+        + sin_theta_b * d_i_bzz_sin_theta_b_d_theta_b
+        + cos_theta_b * d_i_bxx_cos_theta_b_d_theta_b
+        + cos_theta_b * (2.0 * i_bxz_cos_theta_b + i_bzz_sin_theta_b)
+        - sin_theta_b * i_bxx_cos_theta_b;
+    let d_i_b_12_d_theta_b = sin_theta_b * d_i_bxz_rb_21_d_theta_b
+        + sin_theta_b * d_i_bzz_rb_23_d_theta_b
+        + cos_theta_b * (i_bzz_rb_23 + i_bxz_rb_21)
+        + i_bxz_cos_theta_b * d_rb_23_d_theta_b
+        + rb_21 * d_i_bxx_cos_theta_b_d_theta_b
+        + rb_23 * d_i_bxz_cos_theta_b_d_theta_b
+        + i_bxx_cos_theta_b * d_rb_21_d_theta_b;
+    let d_i_b_13_d_theta_b = sin_theta_b * d_i_bxz_rb_31_d_theta_b
+        + cos_theta_b * i_bxz_rb_31
+        + d_rb_33_d_theta_b * (i_bxz_cos_theta_b + i_bzz_sin_theta_b)
+        + rb_31 * d_i_bxx_cos_theta_b_d_theta_b
+        + rb_33 * d_i_bxz_cos_theta_b_d_theta_b
+        + rb_33 * d_i_bzz_sin_theta_b_d_theta_b
+        + i_bxx_cos_theta_b * d_rb_31_d_theta_b;
+    let d_i_b_22_d_theta_b = d_rb_23_d_theta_b * (i_bzz_rb_23 + 2.0 * i_bxz_rb_21)
+        + rb_21 * d_i_bxx_rb_21_d_theta_b
+        + 2.0 * rb_23 * d_i_bxz_rb_21_d_theta_b
+        + rb_23 * d_i_bzz_rb_23_d_theta_b
+        + i_bxx_rb_21 * d_rb_21_d_theta_b;
+    let d_i_b_23_d_theta_b = d_rb_33_d_theta_b * (i_bzz_rb_23 + i_bxz_rb_21)
+        + rb_23 * d_i_bxz_rb_31_d_theta_b
+        + rb_31 * d_i_bxx_rb_21_d_theta_b
+        + rb_33 * d_i_bxz_rb_21_d_theta_b
+        + rb_33 * d_i_bzz_rb_23_d_theta_b
+        + i_bxz_rb_31 * d_rb_23_d_theta_b
+        + i_bxx_rb_21 * d_rb_31_d_theta_b;
+    let d_i_b_33_d_theta_b = d_rb_33_d_theta_b * (2.0 * i_bzz_rb_33 + 2.0 * i_bxz_rb_31)
+        + 2.0 * d_rb_31_d_theta_b * i_bxx_rb_31
+        + 2.0 * rb_33 * d_i_bxz_rb_31_d_theta_b;
+    let d_i_h_11_d_theta_b = 2.0 * d_rh_12_d_theta_b * i_hyy_rh_12
+        + d_rh_13_d_theta_b * (i_hzz_rh_13 + 2.0 * i_hxz_rh_11)
+        + rh_11 * d_i_hxx_rh_11_d_theta_b
+        + 2.0 * rh_13 * d_i_hxz_rh_11_d_theta_b
+        + rh_13 * d_i_hzz_rh_13_d_theta_b
+        + i_hxx_rh_11 * d_rh_11_d_theta_b;
+    let d_i_h_12_d_theta_b = d_rh_23_d_theta_b * (i_hzz_rh_13 + i_hxz_rh_11)
+        + rh_12 * d_i_hyy_rh_22_d_theta_b
+        + rh_13 * d_i_hxz_rh_21_d_theta_b
+        + rh_21 * d_i_hxx_rh_11_d_theta_b
+        + rh_23 * d_i_hxz_rh_11_d_theta_b
+        + rh_23 * d_i_hzz_rh_13_d_theta_b
+        + i_hxx_rh_11 * d_rh_21_d_theta_b
+        + i_hxz_rh_21 * d_rh_13_d_theta_b
+        + i_hyy_rh_22 * d_rh_12_d_theta_b;
+    let d_i_h_13_d_theta_b = p.i_hyy * d_rh_12_rh_32_d_theta_b
+        + i_hxz_rh_31 * d_rh_13_d_theta_b
+        + d_rh_33_d_theta_b * (i_hzz_rh_13 + i_hxz_rh_11)
+        + rh_13 * d_i_hxz_rh_31_d_theta_b
+        + rh_31 * d_i_hxx_rh_11_d_theta_b
+        + rh_33 * d_i_hxz_rh_11_d_theta_b
+        + rh_33 * d_i_hzz_rh_13_d_theta_b
+        + i_hxx_rh_11 * d_rh_31_d_theta_b;
+    let d_i_h_22_d_theta_b = 2.0 * d_rh_21_d_theta_b * i_hxx_rh_21
+        + d_rh_23_d_theta_b * (2.0 * i_hxz_rh_21 + i_hzz_rh_23)
+        + rh_22 * d_i_hyy_rh_22_d_theta_b
+        + 2.0 * rh_23 * d_i_hxz_rh_21_d_theta_b
+        + rh_23 * d_i_hzz_rh_23_d_theta_b
+        + i_hyy_rh_22 * d_rh_22_d_theta_b;
+    let d_i_h_23_d_theta_b = i_hxz_rh_31 * d_rh_23_d_theta_b
+        + d_rh_33_d_theta_b * (i_hxz_rh_21 + i_hzz_rh_23)
+        + rh_21 * d_i_hxx_rh_31_d_theta_b
+        + rh_23 * d_i_hxz_rh_31_d_theta_b
+        + rh_32 * d_i_hyy_rh_22_d_theta_b
+        + rh_33 * d_i_hxz_rh_21_d_theta_b
+        + rh_33 * d_i_hzz_rh_23_d_theta_b
+        + i_hyy_rh_22 * d_rh_32_d_theta_b
+        + i_hxx_rh_31 * d_rh_21_d_theta_b;
+    let d_i_h_33_d_theta_b = 2.0 * d_rh_32_d_theta_b * i_hyy_rh_32
+        + d_rh_33_d_theta_b * (2.0 * i_hxz_rh_31 + 2.0 * i_hzz_rh_33)
+        + rh_31 * d_i_hxx_rh_31_d_theta_b
+        + 2.0 * rh_33 * d_i_hxz_rh_31_d_theta_b
+        + i_hxx_rh_31 * d_rh_31_d_theta_b;
+    let d_i_f_11_d_theta_b =
+        d_rh_12_d_theta_b * (2.0 * i_fyy_rh_12 - i_fxx_rh_12) - rh_12 * d_i_fxx_rh_12_d_theta_b;
+    let d_i_f_12_d_theta_b = i_fyy_rh_22 * d_rh_12_d_theta_b + rh_12 * d_i_fyy_rh_22_d_theta_b
+        - i_fxx_rh_12 * d_rh_22_d_theta_b
+        - rh_22 * d_i_fxx_rh_12_d_theta_b;
+    let d_i_f_13_d_theta_b = d_rh_12_rh_32_d_theta_b * (p.i_fyy - p.i_fxx);
+    let d_i_f_22_d_theta_b =
+        d_rh_22_d_theta_b * (i_fyy_rh_22 - 2.0 * i_fxx_rh_22) + rh_22 * d_i_fyy_rh_22_d_theta_b;
+    let d_i_f_23_d_theta_b = i_fyy_rh_22 * d_rh_32_d_theta_b + rh_32 * d_i_fyy_rh_22_d_theta_b
+        - i_fxx_rh_32 * d_rh_22_d_theta_b
+        - rh_22 * d_i_fxx_rh_32_d_theta_b;
+    let d_i_f_33_d_theta_b =
+        d_rh_32_d_theta_b * (2.0 * i_fyy_rh_32 - i_fxx_rh_32) - rh_32 * d_i_fxx_rh_32_d_theta_b;
+    let d_vir_phi_x_d_theta_b =
+        vr_psi_x * d_yaw_phi_d_theta_b + vr_theta_b_x * d_pitch_phi_d_theta_b;
+    let d_m_r_vir_phi_x_d_theta_b = p.m_r * d_vir_phi_x_d_theta_b;
+    let d_vir_delta_x_d_theta_b =
+        vr_psi_x * d_yaw_delta_d_theta_b + vr_theta_b_x * d_pitch_delta_d_theta_b;
+    let d_m_r_vir_delta_x_d_theta_b = p.m_r * d_vir_delta_x_d_theta_b;
+    let d_vir_theta_r_x_d_theta_b = vr_psi_x * d_yaw_theta_r_d_theta_b;
+    let d_m_r_vir_theta_r_x_d_theta_b = p.m_r * d_vir_theta_r_x_d_theta_b;
+    let d_wir_phi_z_d_theta_b = d_sin_phi_pitch_phi_d_theta_b + d_yaw_phi_d_theta_b;
+    let d_wir_delta_z_d_theta_b = d_sin_phi_pitch_delta_d_theta_b + d_yaw_delta_d_theta_b;
+    let d_wir_theta_r_z_d_theta_b = d_yaw_theta_r_d_theta_b;
+    let d_velr_x_d_theta_b = phi_d * d_vir_phi_x_d_theta_b
+        + delta_d * d_vir_delta_x_d_theta_b
+        + theta_r_d * d_vir_theta_r_x_d_theta_b;
+    let d_omegar_y_d_theta_b = phi_d * d_wir_phi_y_d_theta_b + delta_d * d_wir_delta_y_d_theta_b;
+    let d_omegar_z_d_theta_b = phi_d * d_wir_phi_z_d_theta_b
+        + delta_d * d_wir_delta_z_d_theta_b
+        + theta_r_d * d_wir_theta_r_z_d_theta_b;
+    let d_vib_phi_x_d_theta_b = pitch_phi * d_vb_theta_b_x_d_theta_b
+        + yaw_phi * d_vb_psi_x_d_theta_b
+        + vb_psi_x * d_yaw_phi_d_theta_b
+        + vb_theta_b_x * d_pitch_phi_d_theta_b;
+    let d_m_b_vib_phi_x_d_theta_b = p.m_b * d_vib_phi_x_d_theta_b;
+    let d_vib_phi_y_d_theta_b = pitch_phi * d_vb_theta_b_y_d_theta_b
+        + yaw_phi * d_b_x_d_theta_b
+        + d_vb_phi_y_d_theta_b
+        + b_x * d_yaw_phi_d_theta_b
+        + vb_theta_b_y * d_pitch_phi_d_theta_b;
+    let d_m_b_vib_phi_y_d_theta_b = p.m_b * d_vib_phi_y_d_theta_b;
+    let d_vib_phi_z_d_theta_b = pitch_phi * d_vb_theta_b_z_d_theta_b
+        + d_vb_phi_z_d_theta_b
+        + vb_theta_b_z * d_pitch_phi_d_theta_b;
+    let d_m_b_vib_phi_z_d_theta_b = p.m_b * d_vib_phi_z_d_theta_b;
+    let d_vib_delta_x_d_theta_b = pitch_delta * d_vb_theta_b_x_d_theta_b
+        + yaw_delta * d_vb_psi_x_d_theta_b
+        + vb_psi_x * d_yaw_delta_d_theta_b
+        + vb_theta_b_x * d_pitch_delta_d_theta_b;
+    let d_m_b_vib_delta_x_d_theta_b = p.m_b * d_vib_delta_x_d_theta_b;
+    let d_vib_delta_y_d_theta_b = pitch_delta * d_vb_theta_b_y_d_theta_b
+        + yaw_delta * d_b_x_d_theta_b
+        + b_x * d_yaw_delta_d_theta_b
+        + vb_theta_b_y * d_pitch_delta_d_theta_b;
+    let d_m_b_vib_delta_y_d_theta_b = p.m_b * d_vib_delta_y_d_theta_b;
+    let d_vib_delta_z_d_theta_b =
+        pitch_delta * d_vb_theta_b_z_d_theta_b + vb_theta_b_z * d_pitch_delta_d_theta_b;
+    let d_m_b_vib_delta_z_d_theta_b = p.m_b * d_vib_delta_z_d_theta_b;
+    let d_vib_theta_r_x_d_theta_b =
+        yaw_theta_r * d_vb_psi_x_d_theta_b + vb_psi_x * d_yaw_theta_r_d_theta_b;
+    let d_m_b_vib_theta_r_x_d_theta_b = p.m_b * d_vib_theta_r_x_d_theta_b;
+    let d_vib_theta_r_y_d_theta_b = yaw_theta_r * d_b_x_d_theta_b + b_x * d_yaw_theta_r_d_theta_b;
+    let d_m_b_vib_theta_r_y_d_theta_b = p.m_b * d_vib_theta_r_y_d_theta_b;
+    let d_wib_phi_y_d_theta_b = d_wir_phi_y_d_theta_b;
+    let d_wib_phi_z_d_theta_b = d_sin_phi_pitch_phi_d_theta_b + d_yaw_phi_d_theta_b;
+    let d_wib_delta_y_d_theta_b = d_wir_delta_y_d_theta_b;
+    let d_wib_delta_z_d_theta_b = d_sin_phi_pitch_delta_d_theta_b + d_yaw_delta_d_theta_b;
+    let d_velb_x_d_theta_b = phi_d * d_vib_phi_x_d_theta_b
+        + delta_d * d_vib_delta_x_d_theta_b
+        + theta_r_d * d_vib_theta_r_x_d_theta_b;
+    let d_velb_y_d_theta_b = phi_d * d_vib_phi_y_d_theta_b
+        + delta_d * d_vib_delta_y_d_theta_b
+        + theta_r_d * d_vib_theta_r_y_d_theta_b;
+    let d_omegab_y_d_theta_b = phi_d * d_wib_phi_y_d_theta_b + delta_d * d_wib_delta_y_d_theta_b;
+    let d_omegab_z_d_theta_b = phi_d * d_wib_phi_z_d_theta_b
+        + delta_d * d_wib_delta_z_d_theta_b
+        + d_theta_r_d_yaw_theta_r_d_theta_b;
+    let d_vih_phi_x_d_theta_b = pitch_phi * d_vh_theta_b_x_d_theta_b
+        + yaw_phi * d_vh_psi_x_d_theta_b
+        + vh_psi_x * d_yaw_phi_d_theta_b
+        + vh_theta_b_x * d_pitch_phi_d_theta_b;
+    let d_m_h_vih_phi_x_d_theta_b = p.m_h * d_vih_phi_x_d_theta_b;
+    let d_vih_phi_y_d_theta_b = pitch_phi * d_vh_theta_b_y_d_theta_b
+        + yaw_phi * d_h_x_d_theta_b
+        + d_vh_phi_y_d_theta_b
+        + h_x * d_yaw_phi_d_theta_b
+        + vh_theta_b_y * d_pitch_phi_d_theta_b;
+    let d_m_h_vih_phi_y_d_theta_b = p.m_h * d_vih_phi_y_d_theta_b;
+    let d_vih_phi_z_d_theta_b = pitch_phi * d_vh_theta_b_z_d_theta_b
+        + d_vh_phi_z_d_theta_b
+        + vh_theta_b_z * d_pitch_phi_d_theta_b;
+    let d_m_h_vih_phi_z_d_theta_b = p.m_h * d_vih_phi_z_d_theta_b;
+    let d_vih_delta_x_d_theta_b = pitch_delta * d_vh_theta_b_x_d_theta_b
+        + yaw_delta * d_vh_psi_x_d_theta_b
+        + d_vh_delta_x_d_theta_b
+        + vh_psi_x * d_yaw_delta_d_theta_b
+        + vh_theta_b_x * d_pitch_delta_d_theta_b;
+    let d_m_h_vih_delta_x_d_theta_b = p.m_h * d_vih_delta_x_d_theta_b;
+    let d_vih_delta_y_d_theta_b = pitch_delta * d_vh_theta_b_y_d_theta_b
+        + yaw_delta * d_h_x_d_theta_b
+        + d_vh_delta_y_d_theta_b
+        + h_x * d_yaw_delta_d_theta_b
+        + vh_theta_b_y * d_pitch_delta_d_theta_b;
+    let d_m_h_vih_delta_y_d_theta_b = p.m_h * d_vih_delta_y_d_theta_b;
+    let d_vih_delta_z_d_theta_b = pitch_delta * d_vh_theta_b_z_d_theta_b
+        + d_vh_delta_z_d_theta_b
+        + vh_theta_b_z * d_pitch_delta_d_theta_b;
+    let d_m_h_vih_delta_z_d_theta_b = p.m_h * d_vih_delta_z_d_theta_b;
+    let d_vih_theta_r_x_d_theta_b =
+        yaw_theta_r * d_vh_psi_x_d_theta_b + vh_psi_x * d_yaw_theta_r_d_theta_b;
+    let d_m_h_vih_theta_r_x_d_theta_b = p.m_h * d_vih_theta_r_x_d_theta_b;
+    let d_vih_theta_r_y_d_theta_b = yaw_theta_r * d_h_x_d_theta_b + h_x * d_yaw_theta_r_d_theta_b;
+    let d_m_h_vih_theta_r_y_d_theta_b = p.m_h * d_vih_theta_r_y_d_theta_b;
+    let d_wih_phi_y_d_theta_b = d_wir_phi_y_d_theta_b;
+    let d_wih_phi_z_d_theta_b = d_sin_phi_pitch_phi_d_theta_b + d_yaw_phi_d_theta_b;
+    let d_wih_delta_y_d_theta_b = d_lam_y_d_theta_b + d_wir_delta_y_d_theta_b;
+    let d_wih_delta_z_d_theta_b =
+        d_lam_z_d_theta_b + d_sin_phi_pitch_delta_d_theta_b + d_yaw_delta_d_theta_b;
+    let d_velh_x_d_theta_b = phi_d * d_vih_phi_x_d_theta_b
+        + delta_d * d_vih_delta_x_d_theta_b
+        + theta_r_d * d_vih_theta_r_x_d_theta_b;
+    let d_velh_y_d_theta_b = phi_d * d_vih_phi_y_d_theta_b
+        + delta_d * d_vih_delta_y_d_theta_b
+        + theta_r_d * d_vih_theta_r_y_d_theta_b;
+    let d_omegah_x_d_theta_b = delta_d * d_lam_x_d_theta_b;
+    let d_omegah_y_d_theta_b = phi_d * d_wih_phi_y_d_theta_b + delta_d * d_wih_delta_y_d_theta_b;
+    let d_omegah_z_d_theta_b = phi_d * d_wih_phi_z_d_theta_b
+        + delta_d * d_wih_delta_z_d_theta_b
+        + d_theta_r_d_yaw_theta_r_d_theta_b;
+    let d_vif_phi_x_d_theta_b = pitch_phi * d_vf_theta_b_x_d_theta_b
+        + yaw_phi * d_vf_psi_x_d_theta_b
+        + vf_psi_x * d_yaw_phi_d_theta_b
+        + vf_theta_b_x * d_pitch_phi_d_theta_b;
+    let d_m_f_vif_phi_x_d_theta_b = p.m_f * d_vif_phi_x_d_theta_b;
+    let d_vif_phi_y_d_theta_b = pitch_phi * d_vf_theta_b_y_d_theta_b
+        + yaw_phi * d_f_x_d_theta_b
+        + d_vf_phi_y_d_theta_b
+        + f_x * d_yaw_phi_d_theta_b
+        + vf_theta_b_y * d_pitch_phi_d_theta_b;
+    let d_m_f_vif_phi_y_d_theta_b = p.m_f * d_vif_phi_y_d_theta_b;
+    let d_vif_phi_z_d_theta_b = pitch_phi * d_vf_theta_b_z_d_theta_b
+        + d_vf_phi_z_d_theta_b
+        + vf_theta_b_z * d_pitch_phi_d_theta_b;
+    let d_m_f_vif_phi_z_d_theta_b = p.m_f * d_vif_phi_z_d_theta_b;
+    let d_vif_delta_x_d_theta_b = pitch_delta * d_vf_theta_b_x_d_theta_b
+        + yaw_delta * d_vf_psi_x_d_theta_b
+        + d_vf_delta_x_d_theta_b
+        + vf_psi_x * d_yaw_delta_d_theta_b
+        + vf_theta_b_x * d_pitch_delta_d_theta_b;
+    let d_m_f_vif_delta_x_d_theta_b = p.m_f * d_vif_delta_x_d_theta_b;
+    let d_vif_delta_y_d_theta_b = pitch_delta * d_vf_theta_b_y_d_theta_b
+        + yaw_delta * d_f_x_d_theta_b
+        + d_vf_delta_y_d_theta_b
+        + f_x * d_yaw_delta_d_theta_b
+        + vf_theta_b_y * d_pitch_delta_d_theta_b;
+    let d_m_f_vif_delta_y_d_theta_b = p.m_f * d_vif_delta_y_d_theta_b;
+    let d_vif_delta_z_d_theta_b = pitch_delta * d_vf_theta_b_z_d_theta_b
+        + d_vf_delta_z_d_theta_b
+        + vf_theta_b_z * d_pitch_delta_d_theta_b;
+    let d_m_f_vif_delta_z_d_theta_b = p.m_f * d_vif_delta_z_d_theta_b;
+    let d_vif_theta_r_x_d_theta_b =
+        yaw_theta_r * d_vf_psi_x_d_theta_b + vf_psi_x * d_yaw_theta_r_d_theta_b;
+    let d_m_f_vif_theta_r_x_d_theta_b = p.m_f * d_vif_theta_r_x_d_theta_b;
+    let d_vif_theta_r_y_d_theta_b = yaw_theta_r * d_f_x_d_theta_b + f_x * d_yaw_theta_r_d_theta_b;
+    let d_m_f_vif_theta_r_y_d_theta_b = p.m_f * d_vif_theta_r_y_d_theta_b;
+    let d_wif_phi_x_d_theta_b = spin_phi * d_rh_12_d_theta_b + rh_12 * d_spin_phi_d_theta_b;
+    let d_wif_phi_y_d_theta_b =
+        spin_phi * d_rh_22_d_theta_b + rh_22 * d_spin_phi_d_theta_b + d_wir_phi_y_d_theta_b;
+    let d_wif_phi_z_d_theta_b = spin_phi * d_rh_32_d_theta_b
+        + rh_32 * d_spin_phi_d_theta_b
+        + d_sin_phi_pitch_phi_d_theta_b
+        + d_yaw_phi_d_theta_b;
+    let d_wif_delta_x_d_theta_b =
+        spin_delta * d_rh_12_d_theta_b + d_lam_x_d_theta_b + rh_12 * d_spin_delta_d_theta_b;
+    let d_wif_delta_y_d_theta_b = spin_delta * d_rh_22_d_theta_b
+        + d_lam_y_d_theta_b
+        + rh_22 * d_spin_delta_d_theta_b
+        + d_wir_delta_y_d_theta_b;
+    let d_wif_delta_z_d_theta_b = spin_delta * d_rh_32_d_theta_b
+        + d_lam_z_d_theta_b
+        + rh_32 * d_spin_delta_d_theta_b
+        + d_sin_phi_pitch_delta_d_theta_b
+        + d_yaw_delta_d_theta_b;
+    let d_wif_theta_r_x_d_theta_b =
+        spin_theta_r * d_rh_12_d_theta_b + rh_12 * d_spin_theta_r_d_theta_b;
+    let d_wif_theta_r_y_d_theta_b =
+        spin_theta_r * d_rh_22_d_theta_b + rh_22 * d_spin_theta_r_d_theta_b;
+    let d_wif_theta_r_z_d_theta_b = spin_theta_r * d_rh_32_d_theta_b
+        + rh_32 * d_spin_theta_r_d_theta_b
+        + d_yaw_theta_r_d_theta_b;
+    let d_velf_x_d_theta_b = phi_d * d_vif_phi_x_d_theta_b
+        + delta_d * d_vif_delta_x_d_theta_b
+        + theta_r_d * d_vif_theta_r_x_d_theta_b;
+    let d_velf_y_d_theta_b = phi_d * d_vif_phi_y_d_theta_b
+        + delta_d * d_vif_delta_y_d_theta_b
+        + theta_r_d * d_vif_theta_r_y_d_theta_b;
+    let d_omegaf_x_d_theta_b = phi_d * d_wif_phi_x_d_theta_b
+        + delta_d * d_wif_delta_x_d_theta_b
+        + theta_r_d * d_wif_theta_r_x_d_theta_b;
+    let d_omegaf_y_d_theta_b = phi_d * d_wif_phi_y_d_theta_b
+        + delta_d * d_wif_delta_y_d_theta_b
+        + theta_r_d * d_wif_theta_r_y_d_theta_b;
+    let d_omegaf_z_d_theta_b = phi_d * d_wif_phi_z_d_theta_b
+        + delta_d * d_wif_delta_z_d_theta_b
+        + theta_r_d * d_wif_theta_r_z_d_theta_b;
+    let d_dt_rb_21_d_theta_b =
+        d_sin_theta_b_phi_d_cos_phi_d_theta_b + d_sin_phi_cos_theta_b_theta_b_d_d_theta_b;
+    let d_dt_rb_23_d_theta_b =
+        d_sin_phi_sin_theta_b_theta_b_d_d_theta_b - d_cos_theta_b_phi_d_cos_phi_d_theta_b;
+    let d_r_r_dt_rb_23_d_theta_b = p.r_r * d_dt_rb_23_d_theta_b;
+    let d_dt_rb_31_d_theta_b =
+        d_sin_theta_b_phi_d_sin_phi_d_theta_b - d_cos_phi_cos_theta_b_theta_b_d_d_theta_b;
+    let d_dt_rb_33_d_theta_b =
+        -(d_cos_theta_b_phi_d_sin_phi_d_theta_b + d_cos_phi_sin_theta_b_theta_b_d_d_theta_b);
+    let d_r_r_dt_rb_33_d_theta_b = p.r_r * d_dt_rb_33_d_theta_b;
+    let d_dt_rh_11_d_theta_b = cos_theta_b * dt_rs_31 + rs_31 * d_cos_theta_b_theta_b_d_d_theta_b
+        - sin_theta_b * dt_rs_11
+        - rs_11 * d_sin_theta_b_theta_b_d_d_theta_b;
+    let d_c_dt_rh_11_d_theta_b = p.c * d_dt_rh_11_d_theta_b;
+    let d_dt_rh_12_d_theta_b = cos_theta_b_dt_rs_32 + rs_32 * d_cos_theta_b_theta_b_d_d_theta_b
+        - sin_theta_b_dt_rs_12
+        - rs_12 * d_sin_theta_b_theta_b_d_d_theta_b;
+    let d_dt_rh_12_over_n_f_d_theta_b =
+        dt_rh_12 * d_inv_n_f_d_theta_b + inv_n_f * d_dt_rh_12_d_theta_b;
+    let d_dt_rh_13_d_theta_b = cos_theta_b * dt_rs_33 + rs_33 * d_cos_theta_b_theta_b_d_d_theta_b
+        - sin_theta_b * dt_rs_13
+        - rs_13 * d_sin_theta_b_theta_b_d_d_theta_b;
+    let d_dt_rh_21_d_theta_b = rs_11 * d_dt_rb_21_d_theta_b
+        + dt_rs_11 * d_rb_21_d_theta_b
+        + rs_31 * d_dt_rb_23_d_theta_b
+        + dt_rs_31 * d_rb_23_d_theta_b;
+    let d_c_dt_rh_21_d_theta_b = p.c * d_dt_rh_21_d_theta_b;
+    let d_dt_rh_22_d_theta_b = rs_12 * d_dt_rb_21_d_theta_b
+        + dt_rs_12 * d_rb_21_d_theta_b
+        + rs_32 * d_dt_rb_23_d_theta_b
+        + dt_rs_32 * d_rb_23_d_theta_b;
+    let d_dt_rh_22_over_n_f_d_theta_b =
+        dt_rh_22 * d_inv_n_f_d_theta_b + inv_n_f * d_dt_rh_22_d_theta_b;
+    let d_dt_rh_23_d_theta_b = rs_13 * d_dt_rb_21_d_theta_b
+        + dt_rs_13 * d_rb_21_d_theta_b
+        + rs_33 * d_dt_rb_23_d_theta_b
+        + dt_rs_33 * d_rb_23_d_theta_b;
+    let d_dt_rh_31_d_theta_b = rs_11 * d_dt_rb_31_d_theta_b
+        + dt_rs_11 * d_rb_31_d_theta_b
+        + rs_31 * d_dt_rb_33_d_theta_b
+        + dt_rs_31 * d_rb_33_d_theta_b;
+    let d_c_dt_rh_31_d_theta_b = p.c * d_dt_rh_31_d_theta_b;
+    let d_dt_rh_32_d_theta_b = rs_12 * d_dt_rb_31_d_theta_b
+        + dt_rs_12 * d_rb_31_d_theta_b
+        + rs_32 * d_dt_rb_33_d_theta_b
+        + dt_rs_32 * d_rb_33_d_theta_b;
+    let d_dt_rh_33_d_theta_b = rs_13 * d_dt_rb_31_d_theta_b
+        + dt_rs_13 * d_rb_31_d_theta_b
+        + rs_33 * d_dt_rb_33_d_theta_b
+        + dt_rs_33 * d_rb_33_d_theta_b;
+    let d_dt_lam_x_d_theta_b = cos_lambda * d_cos_theta_b_theta_b_d_d_theta_b
+        - sin_lambda * d_sin_theta_b_theta_b_d_d_theta_b;
+    let d_s_y_dt_lam_x_d_theta_b = dt_lam_x * d_s_y_d_theta_b + s_y * d_dt_lam_x_d_theta_b;
+    let d_s_z_dt_lam_x_d_theta_b = dt_lam_x * d_s_z_d_theta_b + s_z * d_dt_lam_x_d_theta_b;
+    let d_dt_lam_y_d_theta_b =
+        sin_lambda * d_dt_rb_21_d_theta_b + cos_lambda * d_dt_rb_23_d_theta_b;
+    let d_s_z_dt_lam_y_d_theta_b = dt_lam_y * d_s_z_d_theta_b + s_z * d_dt_lam_y_d_theta_b;
+    let d_s_x_dt_lam_y_d_theta_b = dt_lam_y * d_s_x_d_theta_b + s_x * d_dt_lam_y_d_theta_b;
+    let d_dt_lam_z_d_theta_b =
+        sin_lambda * d_dt_rb_31_d_theta_b + cos_lambda * d_dt_rb_33_d_theta_b;
+    let d_s_y_dt_lam_z_d_theta_b = dt_lam_z * d_s_y_d_theta_b + s_y * d_dt_lam_z_d_theta_b;
+    let d_s_x_dt_lam_z_d_theta_b = s_x * d_dt_lam_z_d_theta_b + dt_lam_z * d_s_x_d_theta_b;
+    let d_dt_s_x_d_theta_b =
+        d_r_r_cos_theta_b_theta_b_d_d_theta_b - d_sin_theta_b_theta_b_d_d_theta_b * (p.w + p.c);
+    let d_cos_phi_dt_s_x_d_theta_b = cos_phi * d_dt_s_x_d_theta_b;
+    let d_sin_phi_dt_s_x_d_theta_b = sin_phi * d_dt_s_x_d_theta_b;
+    let d_lam_y_dt_s_x_d_theta_b = lam_y * d_dt_s_x_d_theta_b + dt_s_x * d_lam_y_d_theta_b;
+    let d_lam_z_dt_s_x_d_theta_b = lam_z * d_dt_s_x_d_theta_b + dt_s_x * d_lam_z_d_theta_b;
+    let d_dt_s_y_d_theta_b = d_dt_rb_21_d_theta_b * (p.w + p.c) + d_r_r_dt_rb_23_d_theta_b;
+    let d_sin_phi_dt_s_y_d_theta_b = sin_phi * d_dt_s_y_d_theta_b;
+    let d_lam_z_dt_s_y_d_theta_b = lam_z * d_dt_s_y_d_theta_b + dt_s_y * d_lam_z_d_theta_b;
+    let d_lam_x_dt_s_y_d_theta_b = lam_x * d_dt_s_y_d_theta_b + dt_s_y * d_lam_x_d_theta_b;
+    let d_dt_s_z_d_theta_b = d_dt_rb_31_d_theta_b * (p.w + p.c) + d_r_r_dt_rb_33_d_theta_b;
+    let d_cos_phi_dt_s_z_d_theta_b = cos_phi * d_dt_s_z_d_theta_b;
+    let d_lam_y_dt_s_z_d_theta_b = lam_y * d_dt_s_z_d_theta_b + dt_s_z * d_lam_y_d_theta_b;
+    let d_lam_x_dt_s_z_d_theta_b = lam_x * d_dt_s_z_d_theta_b + dt_s_z * d_lam_x_d_theta_b;
+    let d_dt_b_x_d_theta_b = p.z_b * d_cos_theta_b_theta_b_d_d_theta_b
+        + d_r_r_cos_theta_b_theta_b_d_d_theta_b
+        - p.x_b * d_sin_theta_b_theta_b_d_d_theta_b;
+    let d_dt_b_y_d_theta_b =
+        p.x_b * d_dt_rb_21_d_theta_b + p.z_b * d_dt_rb_23_d_theta_b + d_r_r_dt_rb_23_d_theta_b;
+    let d_dt_b_z_d_theta_b =
+        p.x_b * d_dt_rb_31_d_theta_b + p.z_b * d_dt_rb_33_d_theta_b + d_r_r_dt_rb_33_d_theta_b;
+    let d_dt_h_x_d_theta_b =
+        p.z_h * d_dt_rh_13_d_theta_b + d_dt_rh_11_d_theta_b * (p.x_h - p.w) + d_dt_s_x_d_theta_b
+            - d_c_dt_rh_11_d_theta_b;
+    let d_dt_h_y_d_theta_b =
+        p.z_h * d_dt_rh_23_d_theta_b + d_dt_rh_21_d_theta_b * (p.x_h - p.w) + d_dt_s_y_d_theta_b
+            - d_c_dt_rh_21_d_theta_b;
+    let d_dt_h_z_d_theta_b =
+        p.z_h * d_dt_rh_33_d_theta_b + d_dt_rh_31_d_theta_b * (p.x_h - p.w) + d_dt_s_z_d_theta_b
+            - d_c_dt_rh_31_d_theta_b;
+    let d_dt_f_x_d_theta_b =
+        d_dt_s_x_d_theta_b - p.r_f * d_dt_rh_13_d_theta_b - d_c_dt_rh_11_d_theta_b;
+    let d_dt_f_y_d_theta_b =
+        d_dt_s_y_d_theta_b - p.r_f * d_dt_rh_23_d_theta_b - d_c_dt_rh_21_d_theta_b;
+    let d_dt_f_z_d_theta_b =
+        d_dt_s_z_d_theta_b - p.r_f * d_dt_rh_33_d_theta_b - d_c_dt_rh_31_d_theta_b;
+    let d_dt_n_f_d_theta_b = dt_rh_12 * d_rh_12_over_n_f_d_theta_b
+        + dt_rh_22 * d_heading_x_d_theta_b
+        + heading_x * d_dt_rh_22_d_theta_b
+        + rh_12_over_n_f * d_dt_rh_12_d_theta_b;
+    let d_dt_n_f_over_n_f_d_theta_b = dt_n_f * d_inv_n_f_d_theta_b + inv_n_f * d_dt_n_f_d_theta_b;
+    let d_r_f_dt_n_f_d_theta_b = p.r_f * d_dt_n_f_d_theta_b;
+    let d_dt_n_f_rh_22_over_n_f_d_theta_b =
+        dt_n_f * d_heading_x_d_theta_b + heading_x * d_dt_n_f_d_theta_b;
+    let d_dt_n_f_rh_22_over_n_f_over_n_f_d_theta_b =
+        inv_n_f * d_dt_n_f_rh_22_over_n_f_d_theta_b + dt_n_f_rh_22_over_n_f * d_inv_n_f_d_theta_b;
+    let d_dt_down_f_x_d_theta_b = dt_n_f_over_n_f * d_rh_12_rh_32_over_n_f_d_theta_b
+        + rh_12_rh_32_over_n_f * d_dt_n_f_over_n_f_d_theta_b
+        - dt_rh_12_over_n_f * d_rh_32_d_theta_b
+        - rh_32 * d_dt_rh_12_over_n_f_d_theta_b
+        - dt_rh_32 * d_rh_12_over_n_f_d_theta_b
+        - rh_12_over_n_f * d_dt_rh_32_d_theta_b;
+    let d_r_f_dt_down_f_x_d_theta_b = p.r_f * d_dt_down_f_x_d_theta_b;
+    let d_dt_down_f_y_d_theta_b = d_rh_32_d_theta_b
+        * (dt_n_f_rh_22_over_n_f_over_n_f - dt_rh_22_over_n_f)
+        + rh_32 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_theta_b
+        - rh_32 * d_dt_rh_22_over_n_f_d_theta_b
+        - dt_rh_32 * d_heading_x_d_theta_b
+        - heading_x * d_dt_rh_32_d_theta_b;
+    let d_r_f_dt_down_f_y_d_theta_b = p.r_f * d_dt_down_f_y_d_theta_b;
+    let d_dt_dphi_rb_21_d_theta_b =
+        d_cos_phi_cos_theta_b_theta_b_d_d_theta_b - d_sin_theta_b_phi_d_sin_phi_d_theta_b;
+    let d_dt_dphi_rb_23_d_theta_b =
+        d_cos_theta_b_phi_d_sin_phi_d_theta_b + d_cos_phi_sin_theta_b_theta_b_d_d_theta_b;
+    let d_dt_dphi_rb_31_d_theta_b =
+        d_sin_theta_b_phi_d_cos_phi_d_theta_b + d_sin_phi_cos_theta_b_theta_b_d_d_theta_b;
+    let d_dt_dphi_rb_33_d_theta_b =
+        d_sin_phi_sin_theta_b_theta_b_d_d_theta_b - d_cos_theta_b_phi_d_cos_phi_d_theta_b;
+    let d_dt_dphi_rh_22_d_theta_b = rs_12 * d_dt_dphi_rb_21_d_theta_b
+        + dt_rs_12 * d_dphi_rb_21_d_theta_b
+        + rs_32 * d_dt_dphi_rb_23_d_theta_b
+        + dt_rs_32 * d_dphi_rb_23_d_theta_b;
+    let d_dt_dphi_rh_31_d_theta_b = rs_11 * d_dt_dphi_rb_31_d_theta_b
+        + dt_rs_11 * d_dphi_rb_31_d_theta_b
+        + rs_31 * d_dt_dphi_rb_33_d_theta_b
+        + dt_rs_31 * d_dphi_rb_33_d_theta_b;
+    let d_dt_dphi_rh_33_d_theta_b = rs_13 * d_dt_dphi_rb_31_d_theta_b
+        + dt_rs_13 * d_dphi_rb_31_d_theta_b
+        + rs_33 * d_dt_dphi_rb_33_d_theta_b
+        + dt_rs_33 * d_dphi_rb_33_d_theta_b;
+    let d_dt_dphi_s_z_d_theta_b =
+        p.r_r * d_dt_dphi_rb_33_d_theta_b + d_dt_dphi_rb_31_d_theta_b * (p.w + p.c);
+    let d_dt_dphi_f_z_d_theta_b = d_dt_dphi_s_z_d_theta_b
+        - p.c * d_dt_dphi_rh_31_d_theta_b
+        - p.r_f * d_dt_dphi_rh_33_d_theta_b;
+    let d_dt_dphi_n_f_d_theta_b = d_dphi_rh_22_d_theta_b
+        * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
+        + heading_x * d_dt_dphi_rh_22_d_theta_b
+        + dt_dphi_rh_22 * d_heading_x_d_theta_b
+        + dphi_rh_22 * d_dt_rh_22_over_n_f_d_theta_b
+        - dphi_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_theta_b;
+    let d_dt_dphi_q_z_d_theta_b = p.r_f * d_dt_dphi_n_f_d_theta_b + d_dt_dphi_f_z_d_theta_b;
+    let d_dt_dtheta_rb_21_d_theta_b =
+        d_cos_theta_b_phi_d_cos_phi_d_theta_b - d_sin_phi_sin_theta_b_theta_b_d_d_theta_b;
+    let d_dt_dtheta_rb_23_d_theta_b =
+        d_sin_theta_b_phi_d_cos_phi_d_theta_b + d_sin_phi_cos_theta_b_theta_b_d_d_theta_b;
+    let d_dt_dtheta_rb_31_d_theta_b =
+        d_cos_theta_b_phi_d_sin_phi_d_theta_b + d_cos_phi_sin_theta_b_theta_b_d_d_theta_b;
+    let d_dt_dtheta_rb_33_d_theta_b =
+        d_sin_theta_b_phi_d_sin_phi_d_theta_b - d_cos_phi_cos_theta_b_theta_b_d_d_theta_b;
+    let d_dt_dtheta_rh_12_d_theta_b = -(sin_theta_b_dt_rs_32
+        + cos_theta_b_dt_rs_12
+        + rs_12 * d_cos_theta_b_theta_b_d_d_theta_b
+        + rs_32 * d_sin_theta_b_theta_b_d_d_theta_b);
+    let d_dt_dtheta_rh_22_d_theta_b = rs_12 * d_dt_dtheta_rb_21_d_theta_b
+        + dt_rs_12 * d_dtheta_rb_21_d_theta_b
+        + rs_32 * d_dt_dtheta_rb_23_d_theta_b
+        + dt_rs_32 * d_dtheta_rb_23_d_theta_b;
+    let d_dt_dtheta_rh_31_d_theta_b = rs_11 * d_dt_dtheta_rb_31_d_theta_b
+        + dt_rs_11 * d_dtheta_rb_31_d_theta_b
+        + rs_31 * d_dt_dtheta_rb_33_d_theta_b
+        + dt_rs_31 * d_dtheta_rb_33_d_theta_b;
+    let d_dt_dtheta_rh_33_d_theta_b = rs_13 * d_dt_dtheta_rb_31_d_theta_b
+        + dt_rs_13 * d_dtheta_rb_31_d_theta_b
+        + rs_33 * d_dt_dtheta_rb_33_d_theta_b
+        + dt_rs_33 * d_dtheta_rb_33_d_theta_b;
+    let d_dt_dtheta_s_z_d_theta_b =
+        p.r_r * d_dt_dtheta_rb_33_d_theta_b + d_dt_dtheta_rb_31_d_theta_b * (p.w + p.c);
+    let d_dt_dtheta_f_z_d_theta_b = d_dt_dtheta_s_z_d_theta_b
+        - p.c * d_dt_dtheta_rh_31_d_theta_b
+        - p.r_f * d_dt_dtheta_rh_33_d_theta_b;
+    let d_dt_dtheta_n_f_d_theta_b = dt_rh_12_over_n_f * d_dtheta_rh_12_d_theta_b
+        + d_dtheta_rh_22_d_theta_b * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
+        + heading_x * d_dt_dtheta_rh_22_d_theta_b
+        + dt_dtheta_rh_12 * d_rh_12_over_n_f_d_theta_b
+        + dt_dtheta_rh_22 * d_heading_x_d_theta_b
+        + dtheta_rh_12 * d_dt_rh_12_over_n_f_d_theta_b
+        + dtheta_rh_22 * d_dt_rh_22_over_n_f_d_theta_b
+        + rh_12_over_n_f * d_dt_dtheta_rh_12_d_theta_b
+        - dtheta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_theta_b
+        - dt_n_f_over_n_f * d_dtheta_rh_12_rh_12_over_n_f_d_theta_b
+        - dtheta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_theta_b;
+    let d_dt_dtheta_q_z_d_theta_b = p.r_f * d_dt_dtheta_n_f_d_theta_b + d_dt_dtheta_f_z_d_theta_b;
+    let d_dt_dtheta_q_z_over_dtheta_q_z_d_theta_b =
+        dt_dtheta_q_z * d_inv_dtheta_q_z_d_theta_b + inv_dtheta_q_z * d_dt_dtheta_q_z_d_theta_b;
+    let d_dt_ddelta_rh_12_d_theta_b = cos_theta_b * dt_ddelta_rs_32
+        + ddelta_rs_32 * d_cos_theta_b_theta_b_d_d_theta_b
+        - sin_theta_b * dt_ddelta_rs_12
+        - ddelta_rs_12 * d_sin_theta_b_theta_b_d_d_theta_b;
+    let d_dt_ddelta_rh_22_d_theta_b = dt_ddelta_rs_12 * d_rb_21_d_theta_b
+        + ddelta_rs_12 * d_dt_rb_21_d_theta_b
+        + dt_ddelta_rs_32 * d_rb_23_d_theta_b
+        + ddelta_rs_32 * d_dt_rb_23_d_theta_b;
+    let d_dt_ddelta_rh_31_d_theta_b = dt_ddelta_rs_11 * d_rb_31_d_theta_b
+        + ddelta_rs_11 * d_dt_rb_31_d_theta_b
+        + dt_ddelta_rs_31 * d_rb_33_d_theta_b
+        + ddelta_rs_31 * d_dt_rb_33_d_theta_b;
+    let d_dt_ddelta_rh_33_d_theta_b = dt_ddelta_rs_13 * d_rb_31_d_theta_b
+        + ddelta_rs_13 * d_dt_rb_31_d_theta_b
+        + dt_ddelta_rs_33 * d_rb_33_d_theta_b
+        + ddelta_rs_33 * d_dt_rb_33_d_theta_b;
+    let d_dt_ddelta_f_z_d_theta_b =
+        -(p.c * d_dt_ddelta_rh_31_d_theta_b + p.r_f * d_dt_ddelta_rh_33_d_theta_b);
+    let d_dt_ddelta_n_f_d_theta_b = dt_rh_12_over_n_f * d_ddelta_rh_12_d_theta_b
+        + d_ddelta_rh_22_d_theta_b * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
+        + heading_x * d_dt_ddelta_rh_22_d_theta_b
+        + dt_ddelta_rh_12 * d_rh_12_over_n_f_d_theta_b
+        + dt_ddelta_rh_22 * d_heading_x_d_theta_b
+        + ddelta_rh_12 * d_dt_rh_12_over_n_f_d_theta_b
+        + ddelta_rh_22 * d_dt_rh_22_over_n_f_d_theta_b
+        + rh_12_over_n_f * d_dt_ddelta_rh_12_d_theta_b
+        - ddelta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_theta_b
+        - dt_n_f_over_n_f * d_ddelta_rh_12_rh_12_over_n_f_d_theta_b
+        - ddelta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_theta_b;
+    let d_dt_ddelta_q_z_d_theta_b = p.r_f * d_dt_ddelta_n_f_d_theta_b + d_dt_ddelta_f_z_d_theta_b;
+    let d_dt_vb_psi_x_d_theta_b = -d_dt_b_y_d_theta_b;
+    let d_dt_vb_phi_y_d_theta_b = -d_dt_b_z_d_theta_b;
+    let d_dt_vb_phi_z_d_theta_b = d_dt_b_y_d_theta_b;
+    let d_dt_vb_theta_b_x_d_theta_b = cos_phi * d_dt_b_z_d_theta_b
+        - sin_phi * d_dt_b_y_d_theta_b
+        - phi_d_cos_phi * d_b_y_d_theta_b
+        - phi_d_sin_phi * d_b_z_d_theta_b;
+    let d_dt_vb_theta_b_y_d_theta_b =
+        sin_phi * d_dt_b_x_d_theta_b + phi_d_cos_phi * d_b_x_d_theta_b;
+    let d_dt_vb_theta_b_z_d_theta_b =
+        phi_d_sin_phi * d_b_x_d_theta_b - cos_phi * d_dt_b_x_d_theta_b;
+    let d_dt_vs_psi_x_d_theta_b = -d_dt_s_y_d_theta_b;
+    let d_dt_vs_phi_y_d_theta_b = -d_dt_s_z_d_theta_b;
+    let d_dt_vs_phi_z_d_theta_b = d_dt_s_y_d_theta_b;
+    let d_dt_vs_theta_b_x_d_theta_b = d_cos_phi_dt_s_z_d_theta_b
+        - d_s_y_phi_d_cos_phi_d_theta_b
+        - d_s_z_phi_d_sin_phi_d_theta_b
+        - d_sin_phi_dt_s_y_d_theta_b;
+    let d_dt_vs_theta_b_y_d_theta_b = d_s_x_phi_d_cos_phi_d_theta_b + d_sin_phi_dt_s_x_d_theta_b;
+    let d_dt_vs_theta_b_z_d_theta_b = d_s_x_phi_d_sin_phi_d_theta_b - d_cos_phi_dt_s_x_d_theta_b;
+    let d_dt_vh_psi_x_d_theta_b = d_dt_s_y_d_theta_b + d_dt_vs_psi_x_d_theta_b - d_dt_h_y_d_theta_b;
+    let d_dt_vh_phi_y_d_theta_b = d_dt_s_z_d_theta_b + d_dt_vs_phi_y_d_theta_b - d_dt_h_z_d_theta_b;
+    let d_dt_vh_phi_z_d_theta_b = d_dt_h_y_d_theta_b + d_dt_vs_phi_z_d_theta_b - d_dt_s_y_d_theta_b;
+    let d_dt_vh_theta_b_x_d_theta_b = cos_phi * d_dt_h_z_d_theta_b
+        + d_s_y_phi_d_cos_phi_d_theta_b
+        + d_s_z_phi_d_sin_phi_d_theta_b
+        + d_sin_phi_dt_s_y_d_theta_b
+        + d_dt_vs_theta_b_x_d_theta_b
+        - sin_phi * d_dt_h_y_d_theta_b
+        - d_cos_phi_dt_s_z_d_theta_b
+        - phi_d_cos_phi * d_h_y_d_theta_b
+        - phi_d_sin_phi * d_h_z_d_theta_b;
+    let d_dt_vh_theta_b_y_d_theta_b = sin_phi * d_dt_h_x_d_theta_b
+        + d_dt_vs_theta_b_y_d_theta_b
+        + phi_d_cos_phi * d_h_x_d_theta_b
+        - d_s_x_phi_d_cos_phi_d_theta_b
+        - d_sin_phi_dt_s_x_d_theta_b;
+    let d_dt_vh_theta_b_z_d_theta_b =
+        d_cos_phi_dt_s_x_d_theta_b + d_dt_vs_theta_b_z_d_theta_b + phi_d_sin_phi * d_h_x_d_theta_b
+            - cos_phi * d_dt_h_x_d_theta_b
+            - d_s_x_phi_d_sin_phi_d_theta_b;
+    let d_dt_vh_delta_x_d_theta_b = d_s_y_dt_lam_z_d_theta_b
+        + d_lam_z_dt_s_y_d_theta_b
+        + lam_y * d_dt_h_z_d_theta_b
+        + dt_lam_y * d_h_z_d_theta_b
+        + h_z * d_dt_lam_y_d_theta_b
+        + dt_h_z * d_lam_y_d_theta_b
+        - d_s_z_dt_lam_y_d_theta_b
+        - d_lam_y_dt_s_z_d_theta_b
+        - lam_z * d_dt_h_y_d_theta_b
+        - dt_lam_z * d_h_y_d_theta_b
+        - h_y * d_dt_lam_z_d_theta_b
+        - dt_h_y * d_lam_z_d_theta_b;
+    let d_dt_vh_delta_y_d_theta_b = d_s_z_dt_lam_x_d_theta_b
+        + d_lam_x_dt_s_z_d_theta_b
+        + lam_z * d_dt_h_x_d_theta_b
+        + dt_lam_z * d_h_x_d_theta_b
+        + h_x * d_dt_lam_z_d_theta_b
+        + dt_h_x * d_lam_z_d_theta_b
+        - d_s_x_dt_lam_z_d_theta_b
+        - d_lam_z_dt_s_x_d_theta_b
+        - lam_x * d_dt_h_z_d_theta_b
+        - dt_lam_x * d_h_z_d_theta_b
+        - h_z * d_dt_lam_x_d_theta_b
+        - dt_h_z * d_lam_x_d_theta_b;
+    let d_dt_vh_delta_z_d_theta_b = d_s_x_dt_lam_y_d_theta_b
+        + d_lam_y_dt_s_x_d_theta_b
+        + lam_x * d_dt_h_y_d_theta_b
+        + dt_lam_x * d_h_y_d_theta_b
+        + h_y * d_dt_lam_x_d_theta_b
+        + dt_h_y * d_lam_x_d_theta_b
+        - d_s_y_dt_lam_x_d_theta_b
+        - d_lam_x_dt_s_y_d_theta_b
+        - lam_y * d_dt_h_x_d_theta_b
+        - dt_lam_y * d_h_x_d_theta_b
+        - h_x * d_dt_lam_y_d_theta_b
+        - dt_h_x * d_lam_y_d_theta_b;
+    let d_dt_vf_psi_x_d_theta_b = d_dt_s_y_d_theta_b + d_dt_vs_psi_x_d_theta_b - d_dt_f_y_d_theta_b;
+    let d_dt_vf_phi_y_d_theta_b = d_dt_s_z_d_theta_b + d_dt_vs_phi_y_d_theta_b - d_dt_f_z_d_theta_b;
+    let d_dt_vf_phi_z_d_theta_b = d_dt_f_y_d_theta_b + d_dt_vs_phi_z_d_theta_b - d_dt_s_y_d_theta_b;
+    let d_dt_vf_theta_b_x_d_theta_b = cos_phi * d_dt_f_z_d_theta_b
+        + d_s_y_phi_d_cos_phi_d_theta_b
+        + d_s_z_phi_d_sin_phi_d_theta_b
+        + d_sin_phi_dt_s_y_d_theta_b
+        + d_dt_vs_theta_b_x_d_theta_b
+        - sin_phi * d_dt_f_y_d_theta_b
+        - d_cos_phi_dt_s_z_d_theta_b
+        - phi_d_cos_phi * d_f_y_d_theta_b
+        - phi_d_sin_phi * d_f_z_d_theta_b;
+    let d_dt_vf_theta_b_y_d_theta_b = sin_phi * d_dt_f_x_d_theta_b
+        + d_dt_vs_theta_b_y_d_theta_b
+        + phi_d_cos_phi * d_f_x_d_theta_b
+        - d_s_x_phi_d_cos_phi_d_theta_b
+        - d_sin_phi_dt_s_x_d_theta_b;
+    let d_dt_vf_theta_b_z_d_theta_b =
+        d_cos_phi_dt_s_x_d_theta_b + d_dt_vs_theta_b_z_d_theta_b + phi_d_sin_phi * d_f_x_d_theta_b
+            - cos_phi * d_dt_f_x_d_theta_b
+            - d_s_x_phi_d_sin_phi_d_theta_b;
+    let d_dt_vf_delta_x_d_theta_b = d_s_y_dt_lam_z_d_theta_b
+        + d_lam_z_dt_s_y_d_theta_b
+        + lam_y * d_dt_f_z_d_theta_b
+        + dt_lam_y * d_f_z_d_theta_b
+        + f_z * d_dt_lam_y_d_theta_b
+        + dt_f_z * d_lam_y_d_theta_b
+        - d_s_z_dt_lam_y_d_theta_b
+        - d_lam_y_dt_s_z_d_theta_b
+        - lam_z * d_dt_f_y_d_theta_b
+        - dt_lam_z * d_f_y_d_theta_b
+        - f_y * d_dt_lam_z_d_theta_b
+        - dt_f_y * d_lam_z_d_theta_b;
+    let d_dt_vf_delta_y_d_theta_b = d_s_z_dt_lam_x_d_theta_b
+        + d_lam_x_dt_s_z_d_theta_b
+        + lam_z * d_dt_f_x_d_theta_b
+        + dt_lam_z * d_f_x_d_theta_b
+        + f_x * d_dt_lam_z_d_theta_b
+        + dt_f_x * d_lam_z_d_theta_b
+        - d_s_x_dt_lam_z_d_theta_b
+        - d_lam_z_dt_s_x_d_theta_b
+        - lam_x * d_dt_f_z_d_theta_b
+        - dt_lam_x * d_f_z_d_theta_b
+        - f_z * d_dt_lam_x_d_theta_b
+        - dt_f_z * d_lam_x_d_theta_b;
+    let d_dt_vf_delta_z_d_theta_b = d_s_x_dt_lam_y_d_theta_b
+        + d_lam_y_dt_s_x_d_theta_b
+        + lam_x * d_dt_f_y_d_theta_b
+        + dt_lam_x * d_f_y_d_theta_b
+        + f_y * d_dt_lam_x_d_theta_b
+        + dt_f_y * d_lam_x_d_theta_b
+        - d_s_y_dt_lam_x_d_theta_b
+        - d_lam_x_dt_s_y_d_theta_b
+        - lam_y * d_dt_f_x_d_theta_b
+        - dt_lam_y * d_f_x_d_theta_b
+        - f_x * d_dt_lam_y_d_theta_b
+        - dt_f_x * d_lam_y_d_theta_b;
+    let d_dt_vq_psi_x_d_theta_b = d_dt_vf_psi_x_d_theta_b - d_r_f_dt_down_f_y_d_theta_b;
+    let d_dt_vq_psi_y_d_theta_b = d_dt_f_x_d_theta_b + d_r_f_dt_down_f_x_d_theta_b;
+    let d_dt_vq_phi_y_d_theta_b = d_dt_vf_phi_y_d_theta_b - d_r_f_dt_n_f_d_theta_b;
+    let d_dt_vq_theta_b_x_d_theta_b = cos_phi * d_r_f_dt_n_f_d_theta_b
+        + d_dt_vf_theta_b_x_d_theta_b
+        - sin_phi * d_r_f_dt_down_f_y_d_theta_b
+        - phi_d_cos_phi * d_r_f_down_f_y_d_theta_b
+        - phi_d_sin_phi * d_r_f_n_f_d_theta_b;
+    let d_dt_vq_theta_b_y_d_theta_b = sin_phi * d_r_f_dt_down_f_x_d_theta_b
+        + phi_d_cos_phi * d_r_f_down_f_x_d_theta_b
+        + d_dt_vf_theta_b_y_d_theta_b;
+    let d_dt_vq_delta_x_d_theta_b = r_f_dt_n_f * d_lam_y_d_theta_b
+        + lam_y * d_r_f_dt_n_f_d_theta_b
+        + dt_lam_y * d_r_f_n_f_d_theta_b
+        + d_dt_vf_delta_x_d_theta_b
+        + r_f_n_f * d_dt_lam_y_d_theta_b
+        - r_f_down_f_y * d_dt_lam_z_d_theta_b
+        - r_f_dt_down_f_y * d_lam_z_d_theta_b
+        - lam_z * d_r_f_dt_down_f_y_d_theta_b
+        - dt_lam_z * d_r_f_down_f_y_d_theta_b;
+    let d_dt_vq_delta_y_d_theta_b = r_f_dt_down_f_x * d_lam_z_d_theta_b
+        + lam_z * d_r_f_dt_down_f_x_d_theta_b
+        + dt_lam_z * d_r_f_down_f_x_d_theta_b
+        + d_dt_vf_delta_y_d_theta_b
+        + r_f_down_f_x * d_dt_lam_z_d_theta_b
+        - r_f_dt_n_f * d_lam_x_d_theta_b
+        - lam_x * d_r_f_dt_n_f_d_theta_b
+        - dt_lam_x * d_r_f_n_f_d_theta_b
+        - r_f_n_f * d_dt_lam_x_d_theta_b;
+    let d_dt_vq_theta_f_x_d_theta_b = r_f_dt_n_f * d_rh_22_d_theta_b
+        + rh_22 * d_r_f_dt_n_f_d_theta_b
+        + dt_rh_22 * d_r_f_n_f_d_theta_b
+        + r_f_n_f * d_dt_rh_22_d_theta_b
+        - r_f_down_f_y * d_dt_rh_32_d_theta_b
+        - r_f_dt_down_f_y * d_rh_32_d_theta_b
+        - rh_32 * d_r_f_dt_down_f_y_d_theta_b
+        - dt_rh_32 * d_r_f_down_f_y_d_theta_b;
+    let d_dt_vq_theta_f_y_d_theta_b = r_f_dt_down_f_x * d_rh_32_d_theta_b
+        + rh_32 * d_r_f_dt_down_f_x_d_theta_b
+        + dt_rh_32 * d_r_f_down_f_x_d_theta_b
+        + r_f_down_f_x * d_dt_rh_32_d_theta_b
+        - r_f_dt_n_f * d_rh_12_d_theta_b
+        - rh_12 * d_r_f_dt_n_f_d_theta_b
+        - dt_rh_12 * d_r_f_n_f_d_theta_b
+        - r_f_n_f * d_dt_rh_12_d_theta_b;
+    let d_dt_pitch_phi_d_theta_b = dt_dtheta_q_z_over_dtheta_q_z
+        * d_dphi_q_z_over_dtheta_q_z_d_theta_b
+        + dphi_q_z_over_dtheta_q_z * d_dt_dtheta_q_z_over_dtheta_q_z_d_theta_b
+        - dt_dphi_q_z * d_inv_dtheta_q_z_d_theta_b
+        - inv_dtheta_q_z * d_dt_dphi_q_z_d_theta_b;
+    let d_sin_phi_dt_pitch_phi_d_theta_b = sin_phi * d_dt_pitch_phi_d_theta_b;
+    let d_cos_phi_dt_pitch_phi_d_theta_b = cos_phi * d_dt_pitch_phi_d_theta_b;
+    let d_dt_pitch_delta_d_theta_b = ddelta_q_z_over_dtheta_q_z
+        * d_dt_dtheta_q_z_over_dtheta_q_z_d_theta_b
+        + dt_dtheta_q_z_over_dtheta_q_z * d_ddelta_q_z_over_dtheta_q_z_d_theta_b
+        - inv_dtheta_q_z * d_dt_ddelta_q_z_d_theta_b
+        - dt_ddelta_q_z * d_inv_dtheta_q_z_d_theta_b;
+    let d_cos_phi_dt_pitch_delta_d_theta_b = cos_phi * d_dt_pitch_delta_d_theta_b;
+    let d_sin_phi_dt_pitch_delta_d_theta_b = sin_phi * d_dt_pitch_delta_d_theta_b;
+    let d_dt_det_d_theta_b = vq_psi_x * d_dt_vq_theta_f_y_d_theta_b
+        + dt_vq_theta_f_y * d_vq_psi_x_d_theta_b
+        + vq_theta_f_y * d_dt_vq_psi_x_d_theta_b
+        + dt_vq_psi_x * d_vq_theta_f_y_d_theta_b
+        - vq_psi_y * d_dt_vq_theta_f_x_d_theta_b
+        - dt_vq_theta_f_x * d_vq_psi_y_d_theta_b
+        - vq_theta_f_x * d_dt_vq_psi_y_d_theta_b
+        - dt_vq_psi_y * d_vq_theta_f_x_d_theta_b;
+    let d_dt_det_over_det_d_theta_b = dt_det * d_inv_det_d_theta_b + inv_det * d_dt_det_d_theta_b;
+    let d_dt_det_over_det_over_det_d_theta_b =
+        inv_det * d_dt_det_over_det_d_theta_b + dt_det_over_det * d_inv_det_d_theta_b;
+    let d_vq_known_delta_x_dt_det_over_det_over_det_d_theta_b = vq_known_delta_x
+        * d_dt_det_over_det_over_det_d_theta_b
+        + dt_det_over_det_over_det * d_vq_known_delta_x_d_theta_b;
+    let d_dt_vq_known_phi_x_d_theta_b = dt_pitch_phi * d_vq_theta_b_x_d_theta_b
+        + vq_theta_b_x * d_dt_pitch_phi_d_theta_b
+        + pitch_phi * d_dt_vq_theta_b_x_d_theta_b
+        + dt_vq_theta_b_x * d_pitch_phi_d_theta_b;
+    let d_dt_vq_known_phi_y_d_theta_b = dt_pitch_phi * d_vq_theta_b_y_d_theta_b
+        + vq_theta_b_y * d_dt_pitch_phi_d_theta_b
+        + pitch_phi * d_dt_vq_theta_b_y_d_theta_b
+        + d_dt_vq_phi_y_d_theta_b
+        + dt_vq_theta_b_y * d_pitch_phi_d_theta_b;
+    let d_dt_yaw_phi_d_theta_b = dt_vq_theta_f_x * d_vq_known_phi_y_over_det_d_theta_b
+        + dt_vq_known_phi_y * d_vq_theta_f_x_over_det_d_theta_b
+        + vq_theta_f_x_over_det * d_dt_vq_known_phi_y_d_theta_b
+        + vq_known_phi_y_over_det * d_dt_vq_theta_f_x_d_theta_b
+        + d_dt_det_over_det_over_det_d_theta_b
+            * (vq_theta_f_y_vq_known_phi_x - vq_theta_f_x_vq_known_phi_y)
+        + dt_det_over_det_over_det * d_vq_theta_f_y_vq_known_phi_x_d_theta_b
+        - dt_vq_theta_f_y * d_vq_known_phi_x_over_det_d_theta_b
+        - dt_vq_known_phi_x * d_vq_theta_f_y_over_det_d_theta_b
+        - vq_theta_f_y_over_det * d_dt_vq_known_phi_x_d_theta_b
+        - vq_known_phi_x_over_det * d_dt_vq_theta_f_y_d_theta_b
+        - dt_det_over_det_over_det * d_vq_theta_f_x_vq_known_phi_y_d_theta_b;
+    let d_dt_spin_phi_d_theta_b = dt_vq_known_phi_x * d_vq_psi_y_over_det_d_theta_b
+        + vq_psi_y_over_det * d_dt_vq_known_phi_x_d_theta_b
+        + vq_known_phi_x_over_det * d_dt_vq_psi_y_d_theta_b
+        + d_dt_det_over_det_over_det_d_theta_b
+            * (vq_psi_x_vq_known_phi_y - vq_psi_y_vq_known_phi_x)
+        + dt_det_over_det_over_det * d_vq_psi_x_vq_known_phi_y_d_theta_b
+        + dt_vq_psi_y * d_vq_known_phi_x_over_det_d_theta_b
+        - dt_vq_known_phi_y * d_vq_psi_x_over_det_d_theta_b
+        - vq_psi_x_over_det * d_dt_vq_known_phi_y_d_theta_b
+        - vq_known_phi_y_over_det * d_dt_vq_psi_x_d_theta_b
+        - dt_det_over_det_over_det * d_vq_psi_y_vq_known_phi_x_d_theta_b
+        - dt_vq_psi_x * d_vq_known_phi_y_over_det_d_theta_b;
+    let d_dt_vq_known_delta_x_d_theta_b = vq_theta_b_x * d_dt_pitch_delta_d_theta_b
+        + dt_pitch_delta * d_vq_theta_b_x_d_theta_b
+        + pitch_delta * d_dt_vq_theta_b_x_d_theta_b
+        + d_dt_vq_delta_x_d_theta_b
+        + dt_vq_theta_b_x * d_pitch_delta_d_theta_b;
+    let d_dt_vq_known_delta_y_d_theta_b = dt_pitch_delta * d_vq_theta_b_y_d_theta_b
+        + vq_theta_b_y * d_dt_pitch_delta_d_theta_b
+        + pitch_delta * d_dt_vq_theta_b_y_d_theta_b
+        + d_dt_vq_delta_y_d_theta_b
+        + dt_vq_theta_b_y * d_pitch_delta_d_theta_b;
+    let d_dt_yaw_delta_d_theta_b = dt_vq_theta_f_x * d_vq_known_delta_y_over_det_d_theta_b
+        + vq_theta_f_y * d_vq_known_delta_x_dt_det_over_det_over_det_d_theta_b
+        + dt_vq_known_delta_y * d_vq_theta_f_x_over_det_d_theta_b
+        + vq_known_delta_x_dt_det_over_det_over_det * d_vq_theta_f_y_d_theta_b
+        + vq_theta_f_x_over_det * d_dt_vq_known_delta_y_d_theta_b
+        + vq_known_delta_y_over_det * d_dt_vq_theta_f_x_d_theta_b
+        - dt_vq_theta_f_y * d_vq_known_delta_x_over_det_d_theta_b
+        - dt_vq_known_delta_x * d_vq_theta_f_y_over_det_d_theta_b
+        - vq_known_delta_x_over_det * d_dt_vq_theta_f_y_d_theta_b
+        - vq_theta_f_y_over_det * d_dt_vq_known_delta_x_d_theta_b
+        - vq_theta_f_x_vq_known_delta_y * d_dt_det_over_det_over_det_d_theta_b
+        - dt_det_over_det_over_det * d_vq_theta_f_x_vq_known_delta_y_d_theta_b;
+    let d_dt_spin_delta_d_theta_b = vq_psi_x_vq_known_delta_y
+        * d_dt_det_over_det_over_det_d_theta_b
+        + dt_vq_known_delta_x * d_vq_psi_y_over_det_d_theta_b
+        + vq_known_delta_x_over_det * d_dt_vq_psi_y_d_theta_b
+        + vq_psi_y_over_det * d_dt_vq_known_delta_x_d_theta_b
+        + dt_det_over_det_over_det * d_vq_psi_x_vq_known_delta_y_d_theta_b
+        + dt_vq_psi_y * d_vq_known_delta_x_over_det_d_theta_b
+        - vq_psi_y * d_vq_known_delta_x_dt_det_over_det_over_det_d_theta_b
+        - dt_vq_known_delta_y * d_vq_psi_x_over_det_d_theta_b
+        - vq_known_delta_x_dt_det_over_det_over_det * d_vq_psi_y_d_theta_b
+        - vq_psi_x_over_det * d_dt_vq_known_delta_y_d_theta_b
+        - vq_known_delta_y_over_det * d_dt_vq_psi_x_d_theta_b
+        - dt_vq_psi_x * d_vq_known_delta_y_over_det_d_theta_b;
+    let d_dt_yaw_theta_r_d_theta_b = vr_theta_r_x_vq_theta_f_y
+        * d_dt_det_over_det_over_det_d_theta_b
+        + dt_det_over_det_over_det * d_vr_theta_r_x_vq_theta_f_y_d_theta_b
+        - dt_vq_theta_f_y * d_vr_theta_r_x_over_det_d_theta_b
+        - vr_theta_r_x_over_det * d_dt_vq_theta_f_y_d_theta_b;
+    let d_theta_r_d_dt_yaw_theta_r_d_theta_b = theta_r_d * d_dt_yaw_theta_r_d_theta_b;
+    let d_dt_spin_theta_r_d_theta_b = vr_theta_r_x_over_det * d_dt_vq_psi_y_d_theta_b
+        + dt_vq_psi_y * d_vr_theta_r_x_over_det_d_theta_b
+        - vr_theta_r_x_vq_psi_y * d_dt_det_over_det_over_det_d_theta_b
+        - dt_det_over_det_over_det * d_vr_theta_r_x_vq_psi_y_d_theta_b;
+    let d_dt_vir_phi_x_d_theta_b = dt_vr_psi_x * d_yaw_phi_d_theta_b
+        + vr_psi_x * d_dt_yaw_phi_d_theta_b
+        + vr_theta_b_x * d_dt_pitch_phi_d_theta_b;
+    let d_dt_vir_delta_x_d_theta_b = dt_vr_psi_x * d_yaw_delta_d_theta_b
+        + vr_psi_x * d_dt_yaw_delta_d_theta_b
+        + vr_theta_b_x * d_dt_pitch_delta_d_theta_b;
+    let d_dt_vir_theta_r_x_d_theta_b =
+        dt_vr_psi_x * d_yaw_theta_r_d_theta_b + vr_psi_x * d_dt_yaw_theta_r_d_theta_b;
+    let d_dt_wir_phi_y_d_theta_b =
+        d_cos_phi_dt_pitch_phi_d_theta_b - d_pitch_phi_phi_d_sin_phi_d_theta_b;
+    let d_dt_wir_phi_z_d_theta_b = d_pitch_phi_phi_d_cos_phi_d_theta_b
+        + d_sin_phi_dt_pitch_phi_d_theta_b
+        + d_dt_yaw_phi_d_theta_b;
+    let d_dt_wir_delta_y_d_theta_b =
+        d_cos_phi_dt_pitch_delta_d_theta_b - d_pitch_delta_phi_d_sin_phi_d_theta_b;
+    let d_dt_wir_delta_z_d_theta_b = d_pitch_delta_phi_d_cos_phi_d_theta_b
+        + d_sin_phi_dt_pitch_delta_d_theta_b
+        + d_dt_yaw_delta_d_theta_b;
+    let d_dt_wir_theta_r_z_d_theta_b = d_dt_yaw_theta_r_d_theta_b;
+    let d_dt_velr_x_d_theta_b = phi_d * d_dt_vir_phi_x_d_theta_b
+        + delta_d * d_dt_vir_delta_x_d_theta_b
+        + theta_r_d * d_dt_vir_theta_r_x_d_theta_b;
+    let d_dt_omegar_y_d_theta_b =
+        phi_d * d_dt_wir_phi_y_d_theta_b + delta_d * d_dt_wir_delta_y_d_theta_b;
+    let d_dt_omegar_z_d_theta_b = phi_d * d_dt_wir_phi_z_d_theta_b
+        + delta_d * d_dt_wir_delta_z_d_theta_b
+        + theta_r_d * d_dt_wir_theta_r_z_d_theta_b;
+    let d_dt_vib_phi_x_d_theta_b = dt_pitch_phi * d_vb_theta_b_x_d_theta_b
+        + dt_yaw_phi * d_vb_psi_x_d_theta_b
+        + pitch_phi * d_dt_vb_theta_b_x_d_theta_b
+        + yaw_phi * d_dt_vb_psi_x_d_theta_b
+        + dt_vb_psi_x * d_yaw_phi_d_theta_b
+        + dt_vb_theta_b_x * d_pitch_phi_d_theta_b
+        + vb_psi_x * d_dt_yaw_phi_d_theta_b
+        + vb_theta_b_x * d_dt_pitch_phi_d_theta_b;
+    let d_dt_vib_phi_y_d_theta_b = dt_pitch_phi * d_vb_theta_b_y_d_theta_b
+        + dt_yaw_phi * d_b_x_d_theta_b
+        + pitch_phi * d_dt_vb_theta_b_y_d_theta_b
+        + yaw_phi * d_dt_b_x_d_theta_b
+        + b_x * d_dt_yaw_phi_d_theta_b
+        + dt_b_x * d_yaw_phi_d_theta_b
+        + d_dt_vb_phi_y_d_theta_b
+        + dt_vb_theta_b_y * d_pitch_phi_d_theta_b
+        + vb_theta_b_y * d_dt_pitch_phi_d_theta_b;
+    let d_dt_vib_phi_z_d_theta_b = dt_pitch_phi * d_vb_theta_b_z_d_theta_b
+        + pitch_phi * d_dt_vb_theta_b_z_d_theta_b
+        + d_dt_vb_phi_z_d_theta_b
+        + dt_vb_theta_b_z * d_pitch_phi_d_theta_b
+        + vb_theta_b_z * d_dt_pitch_phi_d_theta_b;
+    let d_dt_vib_delta_x_d_theta_b = dt_pitch_delta * d_vb_theta_b_x_d_theta_b
+        + dt_yaw_delta * d_vb_psi_x_d_theta_b
+        + pitch_delta * d_dt_vb_theta_b_x_d_theta_b
+        + yaw_delta * d_dt_vb_psi_x_d_theta_b
+        + dt_vb_psi_x * d_yaw_delta_d_theta_b
+        + dt_vb_theta_b_x * d_pitch_delta_d_theta_b
+        + vb_psi_x * d_dt_yaw_delta_d_theta_b
+        + vb_theta_b_x * d_dt_pitch_delta_d_theta_b;
+    let d_dt_vib_delta_y_d_theta_b = dt_pitch_delta * d_vb_theta_b_y_d_theta_b
+        + dt_yaw_delta * d_b_x_d_theta_b
+        + pitch_delta * d_dt_vb_theta_b_y_d_theta_b
+        + yaw_delta * d_dt_b_x_d_theta_b
+        + b_x * d_dt_yaw_delta_d_theta_b
+        + dt_b_x * d_yaw_delta_d_theta_b
+        + dt_vb_theta_b_y * d_pitch_delta_d_theta_b
+        + vb_theta_b_y * d_dt_pitch_delta_d_theta_b;
+    let d_dt_vib_delta_z_d_theta_b = dt_pitch_delta * d_vb_theta_b_z_d_theta_b
+        + pitch_delta * d_dt_vb_theta_b_z_d_theta_b
+        + dt_vb_theta_b_z * d_pitch_delta_d_theta_b
+        + vb_theta_b_z * d_dt_pitch_delta_d_theta_b;
+    let d_dt_vib_theta_r_x_d_theta_b = dt_yaw_theta_r * d_vb_psi_x_d_theta_b
+        + yaw_theta_r * d_dt_vb_psi_x_d_theta_b
+        + dt_vb_psi_x * d_yaw_theta_r_d_theta_b
+        + vb_psi_x * d_dt_yaw_theta_r_d_theta_b;
+    let d_dt_vib_theta_r_y_d_theta_b = dt_yaw_theta_r * d_b_x_d_theta_b
+        + yaw_theta_r * d_dt_b_x_d_theta_b
+        + b_x * d_dt_yaw_theta_r_d_theta_b
+        + dt_b_x * d_yaw_theta_r_d_theta_b;
+    let d_dt_wib_phi_y_d_theta_b =
+        d_cos_phi_dt_pitch_phi_d_theta_b - d_pitch_phi_phi_d_sin_phi_d_theta_b;
+    let d_dt_wib_phi_z_d_theta_b = d_pitch_phi_phi_d_cos_phi_d_theta_b
+        + d_sin_phi_dt_pitch_phi_d_theta_b
+        + d_dt_yaw_phi_d_theta_b;
+    let d_dt_wib_delta_y_d_theta_b =
+        d_cos_phi_dt_pitch_delta_d_theta_b - d_pitch_delta_phi_d_sin_phi_d_theta_b;
+    let d_dt_wib_delta_z_d_theta_b = d_pitch_delta_phi_d_cos_phi_d_theta_b
+        + d_sin_phi_dt_pitch_delta_d_theta_b
+        + d_dt_yaw_delta_d_theta_b;
+    let d_dt_velb_x_d_theta_b = phi_d * d_dt_vib_phi_x_d_theta_b
+        + delta_d * d_dt_vib_delta_x_d_theta_b
+        + theta_r_d * d_dt_vib_theta_r_x_d_theta_b;
+    let d_dt_velb_y_d_theta_b = phi_d * d_dt_vib_phi_y_d_theta_b
+        + delta_d * d_dt_vib_delta_y_d_theta_b
+        + theta_r_d * d_dt_vib_theta_r_y_d_theta_b;
+    let d_dt_velb_z_d_theta_b =
+        phi_d * d_dt_vib_phi_z_d_theta_b + delta_d * d_dt_vib_delta_z_d_theta_b;
+    let d_dt_omegab_y_d_theta_b =
+        phi_d * d_dt_wib_phi_y_d_theta_b + delta_d * d_dt_wib_delta_y_d_theta_b;
+    let d_dt_omegab_z_d_theta_b = phi_d * d_dt_wib_phi_z_d_theta_b
+        + delta_d * d_dt_wib_delta_z_d_theta_b
+        + d_theta_r_d_dt_yaw_theta_r_d_theta_b;
+    let d_dt_vih_phi_x_d_theta_b = dt_pitch_phi * d_vh_theta_b_x_d_theta_b
+        + dt_yaw_phi * d_vh_psi_x_d_theta_b
+        + pitch_phi * d_dt_vh_theta_b_x_d_theta_b
+        + yaw_phi * d_dt_vh_psi_x_d_theta_b
+        + dt_vh_psi_x * d_yaw_phi_d_theta_b
+        + dt_vh_theta_b_x * d_pitch_phi_d_theta_b
+        + vh_psi_x * d_dt_yaw_phi_d_theta_b
+        + vh_theta_b_x * d_dt_pitch_phi_d_theta_b;
+    let d_dt_vih_phi_y_d_theta_b = dt_pitch_phi * d_vh_theta_b_y_d_theta_b
+        + dt_yaw_phi * d_h_x_d_theta_b
+        + pitch_phi * d_dt_vh_theta_b_y_d_theta_b
+        + yaw_phi * d_dt_h_x_d_theta_b
+        + h_x * d_dt_yaw_phi_d_theta_b
+        + dt_h_x * d_yaw_phi_d_theta_b
+        + d_dt_vh_phi_y_d_theta_b
+        + dt_vh_theta_b_y * d_pitch_phi_d_theta_b
+        + vh_theta_b_y * d_dt_pitch_phi_d_theta_b;
+    let d_dt_vih_phi_z_d_theta_b = dt_pitch_phi * d_vh_theta_b_z_d_theta_b
+        + pitch_phi * d_dt_vh_theta_b_z_d_theta_b
+        + d_dt_vh_phi_z_d_theta_b
+        + dt_vh_theta_b_z * d_pitch_phi_d_theta_b
+        + vh_theta_b_z * d_dt_pitch_phi_d_theta_b;
+    let d_dt_vih_delta_x_d_theta_b = dt_pitch_delta * d_vh_theta_b_x_d_theta_b
+        + dt_yaw_delta * d_vh_psi_x_d_theta_b
+        + pitch_delta * d_dt_vh_theta_b_x_d_theta_b
+        + yaw_delta * d_dt_vh_psi_x_d_theta_b
+        + d_dt_vh_delta_x_d_theta_b
+        + dt_vh_psi_x * d_yaw_delta_d_theta_b
+        + dt_vh_theta_b_x * d_pitch_delta_d_theta_b
+        + vh_psi_x * d_dt_yaw_delta_d_theta_b
+        + vh_theta_b_x * d_dt_pitch_delta_d_theta_b;
+    let d_dt_vih_delta_y_d_theta_b = dt_pitch_delta * d_vh_theta_b_y_d_theta_b
+        + dt_yaw_delta * d_h_x_d_theta_b
+        + pitch_delta * d_dt_vh_theta_b_y_d_theta_b
+        + yaw_delta * d_dt_h_x_d_theta_b
+        + h_x * d_dt_yaw_delta_d_theta_b
+        + dt_h_x * d_yaw_delta_d_theta_b
+        + d_dt_vh_delta_y_d_theta_b
+        + dt_vh_theta_b_y * d_pitch_delta_d_theta_b
+        + vh_theta_b_y * d_dt_pitch_delta_d_theta_b;
+    let d_dt_vih_delta_z_d_theta_b = dt_pitch_delta * d_vh_theta_b_z_d_theta_b
+        + pitch_delta * d_dt_vh_theta_b_z_d_theta_b
+        + d_dt_vh_delta_z_d_theta_b
+        + dt_vh_theta_b_z * d_pitch_delta_d_theta_b
+        + vh_theta_b_z * d_dt_pitch_delta_d_theta_b;
+    let d_dt_vih_theta_r_x_d_theta_b = dt_yaw_theta_r * d_vh_psi_x_d_theta_b
+        + yaw_theta_r * d_dt_vh_psi_x_d_theta_b
+        + dt_vh_psi_x * d_yaw_theta_r_d_theta_b
+        + vh_psi_x * d_dt_yaw_theta_r_d_theta_b;
+    let d_dt_vih_theta_r_y_d_theta_b = dt_yaw_theta_r * d_h_x_d_theta_b
+        + yaw_theta_r * d_dt_h_x_d_theta_b
+        + h_x * d_dt_yaw_theta_r_d_theta_b
+        + dt_h_x * d_yaw_theta_r_d_theta_b;
+    let d_dt_wih_phi_y_d_theta_b =
+        d_cos_phi_dt_pitch_phi_d_theta_b - d_pitch_phi_phi_d_sin_phi_d_theta_b;
+    let d_dt_wih_phi_z_d_theta_b = d_pitch_phi_phi_d_cos_phi_d_theta_b
+        + d_sin_phi_dt_pitch_phi_d_theta_b
+        + d_dt_yaw_phi_d_theta_b;
+    let d_dt_wih_delta_y_d_theta_b = d_dt_lam_y_d_theta_b + d_cos_phi_dt_pitch_delta_d_theta_b
+        - d_pitch_delta_phi_d_sin_phi_d_theta_b;
+    let d_dt_wih_delta_z_d_theta_b = d_dt_lam_z_d_theta_b
+        + d_pitch_delta_phi_d_cos_phi_d_theta_b
+        + d_sin_phi_dt_pitch_delta_d_theta_b
+        + d_dt_yaw_delta_d_theta_b;
+    let d_dt_velh_x_d_theta_b = phi_d * d_dt_vih_phi_x_d_theta_b
+        + delta_d * d_dt_vih_delta_x_d_theta_b
+        + theta_r_d * d_dt_vih_theta_r_x_d_theta_b;
+    let d_dt_velh_y_d_theta_b = phi_d * d_dt_vih_phi_y_d_theta_b
+        + delta_d * d_dt_vih_delta_y_d_theta_b
+        + theta_r_d * d_dt_vih_theta_r_y_d_theta_b;
+    let d_dt_velh_z_d_theta_b =
+        phi_d * d_dt_vih_phi_z_d_theta_b + delta_d * d_dt_vih_delta_z_d_theta_b;
+    let d_dt_omegah_x_d_theta_b = delta_d * d_dt_lam_x_d_theta_b;
+    let d_dt_omegah_y_d_theta_b =
+        phi_d * d_dt_wih_phi_y_d_theta_b + delta_d * d_dt_wih_delta_y_d_theta_b;
+    let d_dt_omegah_z_d_theta_b = phi_d * d_dt_wih_phi_z_d_theta_b
+        + delta_d * d_dt_wih_delta_z_d_theta_b
+        + d_theta_r_d_dt_yaw_theta_r_d_theta_b;
+    let d_dt_vif_phi_x_d_theta_b = dt_pitch_phi * d_vf_theta_b_x_d_theta_b
+        + dt_yaw_phi * d_vf_psi_x_d_theta_b
+        + pitch_phi * d_dt_vf_theta_b_x_d_theta_b
+        + yaw_phi * d_dt_vf_psi_x_d_theta_b
+        + dt_vf_psi_x * d_yaw_phi_d_theta_b
+        + dt_vf_theta_b_x * d_pitch_phi_d_theta_b
+        + vf_psi_x * d_dt_yaw_phi_d_theta_b
+        + vf_theta_b_x * d_dt_pitch_phi_d_theta_b;
+    let d_dt_vif_phi_y_d_theta_b = dt_pitch_phi * d_vf_theta_b_y_d_theta_b
+        + dt_yaw_phi * d_f_x_d_theta_b
+        + pitch_phi * d_dt_vf_theta_b_y_d_theta_b
+        + yaw_phi * d_dt_f_x_d_theta_b
+        + f_x * d_dt_yaw_phi_d_theta_b
+        + dt_f_x * d_yaw_phi_d_theta_b
+        + d_dt_vf_phi_y_d_theta_b
+        + dt_vf_theta_b_y * d_pitch_phi_d_theta_b
+        + vf_theta_b_y * d_dt_pitch_phi_d_theta_b;
+    let d_dt_vif_phi_z_d_theta_b = dt_pitch_phi * d_vf_theta_b_z_d_theta_b
+        + pitch_phi * d_dt_vf_theta_b_z_d_theta_b
+        + d_dt_vf_phi_z_d_theta_b
+        + dt_vf_theta_b_z * d_pitch_phi_d_theta_b
+        + vf_theta_b_z * d_dt_pitch_phi_d_theta_b;
+    let d_dt_vif_delta_x_d_theta_b = dt_pitch_delta * d_vf_theta_b_x_d_theta_b
+        + dt_yaw_delta * d_vf_psi_x_d_theta_b
+        + pitch_delta * d_dt_vf_theta_b_x_d_theta_b
+        + yaw_delta * d_dt_vf_psi_x_d_theta_b
+        + d_dt_vf_delta_x_d_theta_b
+        + dt_vf_psi_x * d_yaw_delta_d_theta_b
+        + dt_vf_theta_b_x * d_pitch_delta_d_theta_b
+        + vf_psi_x * d_dt_yaw_delta_d_theta_b
+        + vf_theta_b_x * d_dt_pitch_delta_d_theta_b;
+    let d_dt_vif_delta_y_d_theta_b = dt_pitch_delta * d_vf_theta_b_y_d_theta_b
+        + dt_yaw_delta * d_f_x_d_theta_b
+        + pitch_delta * d_dt_vf_theta_b_y_d_theta_b
+        + yaw_delta * d_dt_f_x_d_theta_b
+        + f_x * d_dt_yaw_delta_d_theta_b
+        + dt_f_x * d_yaw_delta_d_theta_b
+        + d_dt_vf_delta_y_d_theta_b
+        + dt_vf_theta_b_y * d_pitch_delta_d_theta_b
+        + vf_theta_b_y * d_dt_pitch_delta_d_theta_b;
+    let d_dt_vif_delta_z_d_theta_b = dt_pitch_delta * d_vf_theta_b_z_d_theta_b
+        + pitch_delta * d_dt_vf_theta_b_z_d_theta_b
+        + d_dt_vf_delta_z_d_theta_b
+        + dt_vf_theta_b_z * d_pitch_delta_d_theta_b
+        + vf_theta_b_z * d_dt_pitch_delta_d_theta_b;
+    let d_dt_vif_theta_r_x_d_theta_b = dt_yaw_theta_r * d_vf_psi_x_d_theta_b
+        + yaw_theta_r * d_dt_vf_psi_x_d_theta_b
+        + dt_vf_psi_x * d_yaw_theta_r_d_theta_b
+        + vf_psi_x * d_dt_yaw_theta_r_d_theta_b;
+    let d_dt_vif_theta_r_y_d_theta_b = dt_yaw_theta_r * d_f_x_d_theta_b
+        + yaw_theta_r * d_dt_f_x_d_theta_b
+        + f_x * d_dt_yaw_theta_r_d_theta_b
+        + dt_f_x * d_yaw_theta_r_d_theta_b;
+    let d_dt_wif_phi_x_d_theta_b = dt_spin_phi * d_rh_12_d_theta_b
+        + spin_phi * d_dt_rh_12_d_theta_b
+        + rh_12 * d_dt_spin_phi_d_theta_b
+        + dt_rh_12 * d_spin_phi_d_theta_b;
+    let d_dt_wif_phi_y_d_theta_b = dt_spin_phi * d_rh_22_d_theta_b
+        + spin_phi * d_dt_rh_22_d_theta_b
+        + rh_22 * d_dt_spin_phi_d_theta_b
+        + dt_rh_22 * d_spin_phi_d_theta_b
+        + d_cos_phi_dt_pitch_phi_d_theta_b
+        - d_pitch_phi_phi_d_sin_phi_d_theta_b;
+    let d_dt_wif_phi_z_d_theta_b = dt_spin_phi * d_rh_32_d_theta_b
+        + spin_phi * d_dt_rh_32_d_theta_b
+        + rh_32 * d_dt_spin_phi_d_theta_b
+        + dt_rh_32 * d_spin_phi_d_theta_b
+        + d_pitch_phi_phi_d_cos_phi_d_theta_b
+        + d_sin_phi_dt_pitch_phi_d_theta_b
+        + d_dt_yaw_phi_d_theta_b;
+    let d_dt_wif_delta_x_d_theta_b = dt_spin_delta * d_rh_12_d_theta_b
+        + spin_delta * d_dt_rh_12_d_theta_b
+        + d_dt_lam_x_d_theta_b
+        + rh_12 * d_dt_spin_delta_d_theta_b
+        + dt_rh_12 * d_spin_delta_d_theta_b;
+    let d_dt_wif_delta_y_d_theta_b = dt_spin_delta * d_rh_22_d_theta_b
+        + spin_delta * d_dt_rh_22_d_theta_b
+        + d_dt_lam_y_d_theta_b
+        + rh_22 * d_dt_spin_delta_d_theta_b
+        + dt_rh_22 * d_spin_delta_d_theta_b
+        + d_cos_phi_dt_pitch_delta_d_theta_b
+        - d_pitch_delta_phi_d_sin_phi_d_theta_b;
+    let d_dt_wif_delta_z_d_theta_b = dt_spin_delta * d_rh_32_d_theta_b
+        + spin_delta * d_dt_rh_32_d_theta_b
+        + d_dt_lam_z_d_theta_b
+        + rh_32 * d_dt_spin_delta_d_theta_b
+        + dt_rh_32 * d_spin_delta_d_theta_b
+        + d_pitch_delta_phi_d_cos_phi_d_theta_b
+        + d_sin_phi_dt_pitch_delta_d_theta_b
+        + d_dt_yaw_delta_d_theta_b;
+    let d_dt_wif_theta_r_x_d_theta_b = dt_spin_theta_r * d_rh_12_d_theta_b
+        + spin_theta_r * d_dt_rh_12_d_theta_b
+        + rh_12 * d_dt_spin_theta_r_d_theta_b
+        + dt_rh_12 * d_spin_theta_r_d_theta_b;
+    let d_dt_wif_theta_r_y_d_theta_b = dt_spin_theta_r * d_rh_22_d_theta_b
+        + spin_theta_r * d_dt_rh_22_d_theta_b
+        + rh_22 * d_dt_spin_theta_r_d_theta_b
+        + dt_rh_22 * d_spin_theta_r_d_theta_b;
+    let d_dt_wif_theta_r_z_d_theta_b = dt_spin_theta_r * d_rh_32_d_theta_b
+        + spin_theta_r * d_dt_rh_32_d_theta_b
+        + rh_32 * d_dt_spin_theta_r_d_theta_b
+        + dt_rh_32 * d_spin_theta_r_d_theta_b
+        + d_dt_yaw_theta_r_d_theta_b;
+    let d_dt_velf_x_d_theta_b = phi_d * d_dt_vif_phi_x_d_theta_b
+        + delta_d * d_dt_vif_delta_x_d_theta_b
+        + theta_r_d * d_dt_vif_theta_r_x_d_theta_b;
+    let d_dt_velf_y_d_theta_b = phi_d * d_dt_vif_phi_y_d_theta_b
+        + delta_d * d_dt_vif_delta_y_d_theta_b
+        + theta_r_d * d_dt_vif_theta_r_y_d_theta_b;
+    let d_dt_velf_z_d_theta_b =
+        phi_d * d_dt_vif_phi_z_d_theta_b + delta_d * d_dt_vif_delta_z_d_theta_b;
+    let d_dt_omegaf_x_d_theta_b = phi_d * d_dt_wif_phi_x_d_theta_b
+        + delta_d * d_dt_wif_delta_x_d_theta_b
+        + theta_r_d * d_dt_wif_theta_r_x_d_theta_b;
+    let d_dt_omegaf_y_d_theta_b = phi_d * d_dt_wif_phi_y_d_theta_b
+        + delta_d * d_dt_wif_delta_y_d_theta_b
+        + theta_r_d * d_dt_wif_theta_r_y_d_theta_b;
+    let d_dt_omegaf_z_d_theta_b = phi_d * d_dt_wif_phi_z_d_theta_b
+        + delta_d * d_dt_wif_delta_z_d_theta_b
+        + theta_r_d * d_dt_wif_theta_r_z_d_theta_b;
+    let d_accr_x_d_theta_b = d_dt_velr_x_d_theta_b - velr_y * d_psi_d_d_theta_b;
+    let d_accr_y_d_theta_b = psi_d * d_velr_x_d_theta_b + velr_x * d_psi_d_d_theta_b;
+    let d_alphar_x_d_theta_b = -(psi_d * d_omegar_y_d_theta_b + omegar_y * d_psi_d_d_theta_b);
+    let d_alphar_y_d_theta_b = d_phi_d_psi_d_d_theta_b + d_dt_omegar_y_d_theta_b;
+    let d_iwr_y_d_theta_b = i_r_22 * d_omegar_y_d_theta_b + i_r_23 * d_omegar_z_d_theta_b;
+    let d_iwr_z_d_theta_b = i_r_23 * d_omegar_y_d_theta_b + i_r_33 * d_omegar_z_d_theta_b;
+    let d_iar_x_d_theta_b = p.i_rxx * d_alphar_x_d_theta_b;
+    let d_iar_y_d_theta_b = i_r_22 * d_alphar_y_d_theta_b + i_r_23 * d_dt_omegar_z_d_theta_b;
+    let d_iar_z_d_theta_b = i_r_23 * d_alphar_y_d_theta_b + i_r_33 * d_dt_omegar_z_d_theta_b;
+    let d_hdotr_x_d_theta_b =
+        d_iar_x_d_theta_b + omegar_y * d_iwr_z_d_theta_b + iwr_z * d_omegar_y_d_theta_b
+            - omegar_z * d_iwr_y_d_theta_b
+            - iwr_y * d_omegar_z_d_theta_b;
+    let d_hdotr_y_d_theta_b =
+        d_iar_y_d_theta_b + iwr_x * d_omegar_z_d_theta_b - phi_d * d_iwr_z_d_theta_b;
+    let d_hdotr_z_d_theta_b =
+        phi_d * d_iwr_y_d_theta_b + d_iar_z_d_theta_b - iwr_x * d_omegar_y_d_theta_b;
+    let d_iwr_phi_y_d_theta_b = i_r_22 * d_wir_phi_y_d_theta_b + i_r_23 * d_wir_phi_z_d_theta_b;
+    let d_iwr_phi_z_d_theta_b = i_r_23 * d_wir_phi_y_d_theta_b + i_r_33 * d_wir_phi_z_d_theta_b;
+    let d_iwr_delta_y_d_theta_b =
+        i_r_22 * d_wir_delta_y_d_theta_b + i_r_23 * d_wir_delta_z_d_theta_b;
+    let d_iwr_delta_z_d_theta_b =
+        i_r_23 * d_wir_delta_y_d_theta_b + i_r_33 * d_wir_delta_z_d_theta_b;
+    let d_iwr_theta_r_y_d_theta_b = i_r_23 * d_wir_theta_r_z_d_theta_b;
+    let d_iwr_theta_r_z_d_theta_b = i_r_33 * d_wir_theta_r_z_d_theta_b;
+    let d_accb_x_d_theta_b =
+        d_dt_velb_x_d_theta_b - psi_d * d_velb_y_d_theta_b - velb_y * d_psi_d_d_theta_b;
+    let d_accb_y_d_theta_b =
+        d_dt_velb_y_d_theta_b + psi_d * d_velb_x_d_theta_b + velb_x * d_psi_d_d_theta_b;
+    let d_alphab_x_d_theta_b = -(psi_d * d_omegab_y_d_theta_b + omegab_y * d_psi_d_d_theta_b);
+    let d_alphab_y_d_theta_b = d_dt_omegab_y_d_theta_b + d_phi_d_psi_d_d_theta_b;
+    let d_iwb_x_d_theta_b = phi_d * d_i_b_11_d_theta_b
+        + i_b_12 * d_omegab_y_d_theta_b
+        + i_b_13 * d_omegab_z_d_theta_b
+        + omegab_y * d_i_b_12_d_theta_b
+        + omegab_z * d_i_b_13_d_theta_b;
+    let d_iwb_y_d_theta_b = phi_d * d_i_b_12_d_theta_b
+        + i_b_22 * d_omegab_y_d_theta_b
+        + i_b_23 * d_omegab_z_d_theta_b
+        + omegab_y * d_i_b_22_d_theta_b
+        + omegab_z * d_i_b_23_d_theta_b;
+    let d_iwb_z_d_theta_b = phi_d * d_i_b_13_d_theta_b
+        + i_b_23 * d_omegab_y_d_theta_b
+        + i_b_33 * d_omegab_z_d_theta_b
+        + omegab_y * d_i_b_23_d_theta_b
+        + omegab_z * d_i_b_33_d_theta_b;
+    let d_iab_x_d_theta_b = i_b_11 * d_alphab_x_d_theta_b
+        + i_b_12 * d_alphab_y_d_theta_b
+        + i_b_13 * d_dt_omegab_z_d_theta_b
+        + dt_omegab_z * d_i_b_13_d_theta_b
+        + alphab_x * d_i_b_11_d_theta_b
+        + alphab_y * d_i_b_12_d_theta_b;
+    let d_iab_y_d_theta_b = i_b_12 * d_alphab_x_d_theta_b
+        + i_b_22 * d_alphab_y_d_theta_b
+        + i_b_23 * d_dt_omegab_z_d_theta_b
+        + dt_omegab_z * d_i_b_23_d_theta_b
+        + alphab_x * d_i_b_12_d_theta_b
+        + alphab_y * d_i_b_22_d_theta_b;
+    let d_iab_z_d_theta_b = i_b_13 * d_alphab_x_d_theta_b
+        + i_b_23 * d_alphab_y_d_theta_b
+        + i_b_33 * d_dt_omegab_z_d_theta_b
+        + dt_omegab_z * d_i_b_33_d_theta_b
+        + alphab_x * d_i_b_13_d_theta_b
+        + alphab_y * d_i_b_23_d_theta_b;
+    let d_hdotb_x_d_theta_b =
+        d_iab_x_d_theta_b + omegab_y * d_iwb_z_d_theta_b + iwb_z * d_omegab_y_d_theta_b
+            - omegab_z * d_iwb_y_d_theta_b
+            - iwb_y * d_omegab_z_d_theta_b;
+    let d_hdotb_y_d_theta_b =
+        d_iab_y_d_theta_b + omegab_z * d_iwb_x_d_theta_b + iwb_x * d_omegab_z_d_theta_b
+            - phi_d * d_iwb_z_d_theta_b;
+    let d_hdotb_z_d_theta_b = phi_d * d_iwb_y_d_theta_b + d_iab_z_d_theta_b
+        - omegab_y * d_iwb_x_d_theta_b
+        - iwb_x * d_omegab_y_d_theta_b;
+    let d_iwb_phi_x_d_theta_b = i_b_12 * d_wib_phi_y_d_theta_b
+        + i_b_13 * d_wib_phi_z_d_theta_b
+        + wib_phi_y * d_i_b_12_d_theta_b
+        + wib_phi_z * d_i_b_13_d_theta_b
+        + d_i_b_11_d_theta_b;
+    let d_iwb_phi_y_d_theta_b = i_b_22 * d_wib_phi_y_d_theta_b
+        + i_b_23 * d_wib_phi_z_d_theta_b
+        + wib_phi_y * d_i_b_22_d_theta_b
+        + wib_phi_z * d_i_b_23_d_theta_b
+        + d_i_b_12_d_theta_b;
+    let d_iwb_phi_z_d_theta_b = i_b_23 * d_wib_phi_y_d_theta_b
+        + i_b_33 * d_wib_phi_z_d_theta_b
+        + wib_phi_y * d_i_b_23_d_theta_b
+        + wib_phi_z * d_i_b_33_d_theta_b
+        + d_i_b_13_d_theta_b;
+    let d_iwb_delta_x_d_theta_b = i_b_12 * d_wib_delta_y_d_theta_b
+        + i_b_13 * d_wib_delta_z_d_theta_b
+        + wib_delta_y * d_i_b_12_d_theta_b
+        + wib_delta_z * d_i_b_13_d_theta_b;
+    let d_iwb_delta_y_d_theta_b = i_b_22 * d_wib_delta_y_d_theta_b
+        + i_b_23 * d_wib_delta_z_d_theta_b
+        + wib_delta_y * d_i_b_22_d_theta_b
+        + wib_delta_z * d_i_b_23_d_theta_b;
+    let d_iwb_delta_z_d_theta_b = i_b_23 * d_wib_delta_y_d_theta_b
+        + i_b_33 * d_wib_delta_z_d_theta_b
+        + wib_delta_y * d_i_b_23_d_theta_b
+        + wib_delta_z * d_i_b_33_d_theta_b;
+    let d_iwb_theta_r_x_d_theta_b =
+        yaw_theta_r * d_i_b_13_d_theta_b + i_b_13 * d_yaw_theta_r_d_theta_b;
+    let d_iwb_theta_r_y_d_theta_b =
+        yaw_theta_r * d_i_b_23_d_theta_b + i_b_23 * d_yaw_theta_r_d_theta_b;
+    let d_iwb_theta_r_z_d_theta_b =
+        yaw_theta_r * d_i_b_33_d_theta_b + i_b_33 * d_yaw_theta_r_d_theta_b;
+    let d_acch_x_d_theta_b =
+        d_dt_velh_x_d_theta_b - psi_d * d_velh_y_d_theta_b - velh_y * d_psi_d_d_theta_b;
+    let d_acch_y_d_theta_b =
+        d_dt_velh_y_d_theta_b + psi_d * d_velh_x_d_theta_b + velh_x * d_psi_d_d_theta_b;
+    let d_alphah_x_d_theta_b =
+        d_dt_omegah_x_d_theta_b - psi_d * d_omegah_y_d_theta_b - omegah_y * d_psi_d_d_theta_b;
+    let d_alphah_y_d_theta_b =
+        d_dt_omegah_y_d_theta_b + psi_d * d_omegah_x_d_theta_b + omegah_x * d_psi_d_d_theta_b;
+    let d_iwh_x_d_theta_b = i_h_11 * d_omegah_x_d_theta_b
+        + i_h_12 * d_omegah_y_d_theta_b
+        + i_h_13 * d_omegah_z_d_theta_b
+        + omegah_x * d_i_h_11_d_theta_b
+        + omegah_y * d_i_h_12_d_theta_b
+        + omegah_z * d_i_h_13_d_theta_b;
+    let d_iwh_y_d_theta_b = i_h_12 * d_omegah_x_d_theta_b
+        + i_h_22 * d_omegah_y_d_theta_b
+        + i_h_23 * d_omegah_z_d_theta_b
+        + omegah_x * d_i_h_12_d_theta_b
+        + omegah_y * d_i_h_22_d_theta_b
+        + omegah_z * d_i_h_23_d_theta_b;
+    let d_iwh_z_d_theta_b = i_h_13 * d_omegah_x_d_theta_b
+        + i_h_23 * d_omegah_y_d_theta_b
+        + i_h_33 * d_omegah_z_d_theta_b
+        + omegah_x * d_i_h_13_d_theta_b
+        + omegah_y * d_i_h_23_d_theta_b
+        + omegah_z * d_i_h_33_d_theta_b;
+    let d_iah_x_d_theta_b = i_h_11 * d_alphah_x_d_theta_b
+        + i_h_12 * d_alphah_y_d_theta_b
+        + i_h_13 * d_dt_omegah_z_d_theta_b
+        + dt_omegah_z * d_i_h_13_d_theta_b
+        + alphah_x * d_i_h_11_d_theta_b
+        + alphah_y * d_i_h_12_d_theta_b;
+    let d_iah_y_d_theta_b = i_h_12 * d_alphah_x_d_theta_b
+        + i_h_22 * d_alphah_y_d_theta_b
+        + i_h_23 * d_dt_omegah_z_d_theta_b
+        + dt_omegah_z * d_i_h_23_d_theta_b
+        + alphah_x * d_i_h_12_d_theta_b
+        + alphah_y * d_i_h_22_d_theta_b;
+    let d_iah_z_d_theta_b = i_h_13 * d_alphah_x_d_theta_b
+        + i_h_23 * d_alphah_y_d_theta_b
+        + i_h_33 * d_dt_omegah_z_d_theta_b
+        + dt_omegah_z * d_i_h_33_d_theta_b
+        + alphah_x * d_i_h_13_d_theta_b
+        + alphah_y * d_i_h_23_d_theta_b;
+    let d_hdoth_x_d_theta_b =
+        omegah_y * d_iwh_z_d_theta_b + d_iah_x_d_theta_b + iwh_z * d_omegah_y_d_theta_b
+            - omegah_z * d_iwh_y_d_theta_b
+            - iwh_y * d_omegah_z_d_theta_b;
+    let d_hdoth_y_d_theta_b =
+        omegah_z * d_iwh_x_d_theta_b + d_iah_y_d_theta_b + iwh_x * d_omegah_z_d_theta_b
+            - omegah_x * d_iwh_z_d_theta_b
+            - iwh_z * d_omegah_x_d_theta_b;
+    let d_hdoth_z_d_theta_b =
+        omegah_x * d_iwh_y_d_theta_b + d_iah_z_d_theta_b + iwh_y * d_omegah_x_d_theta_b
+            - omegah_y * d_iwh_x_d_theta_b
+            - iwh_x * d_omegah_y_d_theta_b;
+    let d_iwh_phi_x_d_theta_b = i_h_12 * d_wih_phi_y_d_theta_b
+        + i_h_13 * d_wih_phi_z_d_theta_b
+        + wih_phi_y * d_i_h_12_d_theta_b
+        + wih_phi_z * d_i_h_13_d_theta_b
+        + d_i_h_11_d_theta_b;
+    let d_iwh_phi_y_d_theta_b = i_h_22 * d_wih_phi_y_d_theta_b
+        + i_h_23 * d_wih_phi_z_d_theta_b
+        + wih_phi_y * d_i_h_22_d_theta_b
+        + wih_phi_z * d_i_h_23_d_theta_b
+        + d_i_h_12_d_theta_b;
+    let d_iwh_phi_z_d_theta_b = i_h_23 * d_wih_phi_y_d_theta_b
+        + i_h_33 * d_wih_phi_z_d_theta_b
+        + wih_phi_y * d_i_h_23_d_theta_b
+        + wih_phi_z * d_i_h_33_d_theta_b
+        + d_i_h_13_d_theta_b;
+    let d_iwh_delta_x_d_theta_b = i_h_11 * d_lam_x_d_theta_b
+        + i_h_12 * d_wih_delta_y_d_theta_b
+        + i_h_13 * d_wih_delta_z_d_theta_b
+        + wih_delta_y * d_i_h_12_d_theta_b
+        + wih_delta_z * d_i_h_13_d_theta_b
+        + lam_x * d_i_h_11_d_theta_b;
+    let d_iwh_delta_y_d_theta_b = i_h_12 * d_lam_x_d_theta_b
+        + i_h_22 * d_wih_delta_y_d_theta_b
+        + i_h_23 * d_wih_delta_z_d_theta_b
+        + wih_delta_y * d_i_h_22_d_theta_b
+        + wih_delta_z * d_i_h_23_d_theta_b
+        + lam_x * d_i_h_12_d_theta_b;
+    let d_iwh_delta_z_d_theta_b = i_h_13 * d_lam_x_d_theta_b
+        + i_h_23 * d_wih_delta_y_d_theta_b
+        + i_h_33 * d_wih_delta_z_d_theta_b
+        + wih_delta_y * d_i_h_23_d_theta_b
+        + wih_delta_z * d_i_h_33_d_theta_b
+        + lam_x * d_i_h_13_d_theta_b;
+    let d_iwh_theta_r_x_d_theta_b =
+        yaw_theta_r * d_i_h_13_d_theta_b + i_h_13 * d_yaw_theta_r_d_theta_b;
+    let d_iwh_theta_r_y_d_theta_b =
+        yaw_theta_r * d_i_h_23_d_theta_b + i_h_23 * d_yaw_theta_r_d_theta_b;
+    let d_iwh_theta_r_z_d_theta_b =
+        yaw_theta_r * d_i_h_33_d_theta_b + i_h_33 * d_yaw_theta_r_d_theta_b;
+    let d_accf_x_d_theta_b =
+        d_dt_velf_x_d_theta_b - psi_d * d_velf_y_d_theta_b - velf_y * d_psi_d_d_theta_b;
+    let d_accf_y_d_theta_b =
+        psi_d * d_velf_x_d_theta_b + d_dt_velf_y_d_theta_b + velf_x * d_psi_d_d_theta_b;
+    let d_alphaf_x_d_theta_b =
+        d_dt_omegaf_x_d_theta_b - psi_d * d_omegaf_y_d_theta_b - omegaf_y * d_psi_d_d_theta_b;
+    let d_alphaf_y_d_theta_b =
+        psi_d * d_omegaf_x_d_theta_b + d_dt_omegaf_y_d_theta_b + omegaf_x * d_psi_d_d_theta_b;
+    let d_iwf_x_d_theta_b = i_f_11 * d_omegaf_x_d_theta_b
+        + i_f_12 * d_omegaf_y_d_theta_b
+        + i_f_13 * d_omegaf_z_d_theta_b
+        + omegaf_x * d_i_f_11_d_theta_b
+        + omegaf_y * d_i_f_12_d_theta_b
+        + omegaf_z * d_i_f_13_d_theta_b;
+    let d_iwf_y_d_theta_b = i_f_12 * d_omegaf_x_d_theta_b
+        + i_f_22 * d_omegaf_y_d_theta_b
+        + i_f_23 * d_omegaf_z_d_theta_b
+        + omegaf_x * d_i_f_12_d_theta_b
+        + omegaf_y * d_i_f_22_d_theta_b
+        + omegaf_z * d_i_f_23_d_theta_b;
+    let d_iwf_z_d_theta_b = i_f_13 * d_omegaf_x_d_theta_b
+        + i_f_23 * d_omegaf_y_d_theta_b
+        + i_f_33 * d_omegaf_z_d_theta_b
+        + omegaf_x * d_i_f_13_d_theta_b
+        + omegaf_y * d_i_f_23_d_theta_b
+        + omegaf_z * d_i_f_33_d_theta_b;
+    let d_iaf_x_d_theta_b = i_f_11 * d_alphaf_x_d_theta_b
+        + i_f_12 * d_alphaf_y_d_theta_b
+        + i_f_13 * d_dt_omegaf_z_d_theta_b
+        + dt_omegaf_z * d_i_f_13_d_theta_b
+        + alphaf_x * d_i_f_11_d_theta_b
+        + alphaf_y * d_i_f_12_d_theta_b;
+    let d_iaf_y_d_theta_b = i_f_12 * d_alphaf_x_d_theta_b
+        + i_f_22 * d_alphaf_y_d_theta_b
+        + i_f_23 * d_dt_omegaf_z_d_theta_b
+        + dt_omegaf_z * d_i_f_23_d_theta_b
+        + alphaf_x * d_i_f_12_d_theta_b
+        + alphaf_y * d_i_f_22_d_theta_b;
+    let d_iaf_z_d_theta_b = i_f_13 * d_alphaf_x_d_theta_b
+        + i_f_23 * d_alphaf_y_d_theta_b
+        + i_f_33 * d_dt_omegaf_z_d_theta_b
+        + dt_omegaf_z * d_i_f_33_d_theta_b
+        + alphaf_x * d_i_f_13_d_theta_b
+        + alphaf_y * d_i_f_23_d_theta_b;
+    let d_hdotf_x_d_theta_b =
+        omegaf_y * d_iwf_z_d_theta_b + d_iaf_x_d_theta_b + iwf_z * d_omegaf_y_d_theta_b
+            - omegaf_z * d_iwf_y_d_theta_b
+            - iwf_y * d_omegaf_z_d_theta_b;
+    let d_hdotf_y_d_theta_b =
+        omegaf_z * d_iwf_x_d_theta_b + d_iaf_y_d_theta_b + iwf_x * d_omegaf_z_d_theta_b
+            - omegaf_x * d_iwf_z_d_theta_b
+            - iwf_z * d_omegaf_x_d_theta_b;
+    let d_hdotf_z_d_theta_b =
+        omegaf_x * d_iwf_y_d_theta_b + d_iaf_z_d_theta_b + iwf_y * d_omegaf_x_d_theta_b
+            - omegaf_y * d_iwf_x_d_theta_b
+            - iwf_x * d_omegaf_y_d_theta_b;
+    let d_iwf_phi_x_d_theta_b = i_f_11 * d_wif_phi_x_d_theta_b
+        + i_f_12 * d_wif_phi_y_d_theta_b
+        + i_f_13 * d_wif_phi_z_d_theta_b
+        + wif_phi_x * d_i_f_11_d_theta_b
+        + wif_phi_y * d_i_f_12_d_theta_b
+        + wif_phi_z * d_i_f_13_d_theta_b;
+    let d_iwf_phi_y_d_theta_b = i_f_12 * d_wif_phi_x_d_theta_b
+        + i_f_22 * d_wif_phi_y_d_theta_b
+        + i_f_23 * d_wif_phi_z_d_theta_b
+        + wif_phi_x * d_i_f_12_d_theta_b
+        + wif_phi_y * d_i_f_22_d_theta_b
+        + wif_phi_z * d_i_f_23_d_theta_b;
+    let d_iwf_phi_z_d_theta_b = i_f_13 * d_wif_phi_x_d_theta_b
+        + i_f_23 * d_wif_phi_y_d_theta_b
+        + i_f_33 * d_wif_phi_z_d_theta_b
+        + wif_phi_x * d_i_f_13_d_theta_b
+        + wif_phi_y * d_i_f_23_d_theta_b
+        + wif_phi_z * d_i_f_33_d_theta_b;
+    let d_iwf_delta_x_d_theta_b = i_f_11 * d_wif_delta_x_d_theta_b
+        + i_f_12 * d_wif_delta_y_d_theta_b
+        + i_f_13 * d_wif_delta_z_d_theta_b
+        + wif_delta_x * d_i_f_11_d_theta_b
+        + wif_delta_y * d_i_f_12_d_theta_b
+        + wif_delta_z * d_i_f_13_d_theta_b;
+    let d_iwf_delta_y_d_theta_b = i_f_12 * d_wif_delta_x_d_theta_b
+        + i_f_22 * d_wif_delta_y_d_theta_b
+        + i_f_23 * d_wif_delta_z_d_theta_b
+        + wif_delta_x * d_i_f_12_d_theta_b
+        + wif_delta_y * d_i_f_22_d_theta_b
+        + wif_delta_z * d_i_f_23_d_theta_b;
+    let d_iwf_delta_z_d_theta_b = i_f_13 * d_wif_delta_x_d_theta_b
+        + i_f_23 * d_wif_delta_y_d_theta_b
+        + i_f_33 * d_wif_delta_z_d_theta_b
+        + wif_delta_x * d_i_f_13_d_theta_b
+        + wif_delta_y * d_i_f_23_d_theta_b
+        + wif_delta_z * d_i_f_33_d_theta_b;
+    let d_iwf_theta_r_x_d_theta_b = i_f_11 * d_wif_theta_r_x_d_theta_b
+        + i_f_12 * d_wif_theta_r_y_d_theta_b
+        + i_f_13 * d_wif_theta_r_z_d_theta_b
+        + wif_theta_r_x * d_i_f_11_d_theta_b
+        + wif_theta_r_y * d_i_f_12_d_theta_b
+        + wif_theta_r_z * d_i_f_13_d_theta_b;
+    let d_iwf_theta_r_y_d_theta_b = i_f_12 * d_wif_theta_r_x_d_theta_b
+        + i_f_22 * d_wif_theta_r_y_d_theta_b
+        + i_f_23 * d_wif_theta_r_z_d_theta_b
+        + wif_theta_r_x * d_i_f_12_d_theta_b
+        + wif_theta_r_y * d_i_f_22_d_theta_b
+        + wif_theta_r_z * d_i_f_23_d_theta_b;
+    let d_iwf_theta_r_z_d_theta_b = i_f_13 * d_wif_theta_r_x_d_theta_b
+        + i_f_23 * d_wif_theta_r_y_d_theta_b
+        + i_f_33 * d_wif_theta_r_z_d_theta_b
+        + wif_theta_r_x * d_i_f_13_d_theta_b
+        + wif_theta_r_y * d_i_f_23_d_theta_b
+        + wif_theta_r_z * d_i_f_33_d_theta_b;
+    let d_m11_d_theta_b = m_b_vib_phi_z * d_vib_phi_z_d_theta_b
+        + m_h_vih_phi_z * d_vih_phi_z_d_theta_b
+        + m_f_vif_phi_z * d_vif_phi_z_d_theta_b
+        + vir_phi_x * d_m_r_vir_phi_x_d_theta_b
+        + wir_phi_y * d_iwr_phi_y_d_theta_b
+        + wir_phi_z * d_iwr_phi_z_d_theta_b
+        + vib_phi_x * d_m_b_vib_phi_x_d_theta_b
+        + vib_phi_y * d_m_b_vib_phi_y_d_theta_b
+        + vib_phi_z * d_m_b_vib_phi_z_d_theta_b
+        + wib_phi_y * d_iwb_phi_y_d_theta_b
+        + wib_phi_z * d_iwb_phi_z_d_theta_b
+        + vih_phi_x * d_m_h_vih_phi_x_d_theta_b
+        + vih_phi_y * d_m_h_vih_phi_y_d_theta_b
+        + d_iwb_phi_x_d_theta_b
+        + vih_phi_z * d_m_h_vih_phi_z_d_theta_b
+        + wih_phi_y * d_iwh_phi_y_d_theta_b
+        + wih_phi_z * d_iwh_phi_z_d_theta_b
+        + vif_phi_x * d_m_f_vif_phi_x_d_theta_b
+        + iwr_phi_y * d_wir_phi_y_d_theta_b
+        + vif_phi_y * d_m_f_vif_phi_y_d_theta_b
+        + iwr_phi_z * d_wir_phi_z_d_theta_b
+        + vif_phi_z * d_m_f_vif_phi_z_d_theta_b
+        + d_iwh_phi_x_d_theta_b
+        + wif_phi_x * d_iwf_phi_x_d_theta_b
+        + wif_phi_y * d_iwf_phi_y_d_theta_b
+        + wif_phi_z * d_iwf_phi_z_d_theta_b
+        + iwb_phi_y * d_wib_phi_y_d_theta_b
+        + iwb_phi_z * d_wib_phi_z_d_theta_b
+        + iwh_phi_y * d_wih_phi_y_d_theta_b
+        + iwh_phi_z * d_wih_phi_z_d_theta_b
+        + iwf_phi_x * d_wif_phi_x_d_theta_b
+        + iwf_phi_y * d_wif_phi_y_d_theta_b
+        + iwf_phi_z * d_wif_phi_z_d_theta_b
+        + m_r_vir_phi_x * d_vir_phi_x_d_theta_b
+        + m_b_vib_phi_x * d_vib_phi_x_d_theta_b
+        + m_h_vih_phi_x * d_vih_phi_x_d_theta_b
+        + m_f_vif_phi_x * d_vif_phi_x_d_theta_b
+        + m_b_vib_phi_y * d_vib_phi_y_d_theta_b
+        + m_h_vih_phi_y * d_vih_phi_y_d_theta_b
+        + m_f_vif_phi_y * d_vif_phi_y_d_theta_b;
+    let d_m12_d_theta_b = m_b_vib_phi_z * d_vib_delta_z_d_theta_b
+        + m_h_vih_phi_z * d_vih_delta_z_d_theta_b
+        + m_f_vif_phi_z * d_vif_delta_z_d_theta_b
+        + vir_delta_x * d_m_r_vir_phi_x_d_theta_b
+        + wir_phi_y * d_iwr_delta_y_d_theta_b
+        + wir_phi_z * d_iwr_delta_z_d_theta_b
+        + vib_delta_x * d_m_b_vib_phi_x_d_theta_b
+        + vib_delta_y * d_m_b_vib_phi_y_d_theta_b
+        + vib_delta_z * d_m_b_vib_phi_z_d_theta_b
+        + wib_phi_y * d_iwb_delta_y_d_theta_b
+        + wib_phi_z * d_iwb_delta_z_d_theta_b
+        + vih_delta_x * d_m_h_vih_phi_x_d_theta_b
+        + vih_delta_y * d_m_h_vih_phi_y_d_theta_b
+        + d_iwb_delta_x_d_theta_b
+        + vih_delta_z * d_m_h_vih_phi_z_d_theta_b
+        + wih_phi_y * d_iwh_delta_y_d_theta_b
+        + wih_phi_z * d_iwh_delta_z_d_theta_b
+        + iwr_delta_y * d_wir_phi_y_d_theta_b
+        + vif_delta_x * d_m_f_vif_phi_x_d_theta_b
+        + iwr_delta_z * d_wir_phi_z_d_theta_b
+        + vif_delta_y * d_m_f_vif_phi_y_d_theta_b
+        + vif_delta_z * d_m_f_vif_phi_z_d_theta_b
+        + wif_phi_x * d_iwf_delta_x_d_theta_b
+        + d_iwh_delta_x_d_theta_b
+        + wif_phi_y * d_iwf_delta_y_d_theta_b
+        + wif_phi_z * d_iwf_delta_z_d_theta_b
+        + iwb_delta_y * d_wib_phi_y_d_theta_b
+        + iwb_delta_z * d_wib_phi_z_d_theta_b
+        + iwh_delta_y * d_wih_phi_y_d_theta_b
+        + iwh_delta_z * d_wih_phi_z_d_theta_b
+        + iwf_delta_x * d_wif_phi_x_d_theta_b
+        + iwf_delta_y * d_wif_phi_y_d_theta_b
+        + iwf_delta_z * d_wif_phi_z_d_theta_b
+        + m_r_vir_phi_x * d_vir_delta_x_d_theta_b
+        + m_b_vib_phi_x * d_vib_delta_x_d_theta_b
+        + m_h_vih_phi_x * d_vih_delta_x_d_theta_b
+        + m_f_vif_phi_x * d_vif_delta_x_d_theta_b
+        + m_b_vib_phi_y * d_vib_delta_y_d_theta_b
+        + m_h_vih_phi_y * d_vih_delta_y_d_theta_b
+        + m_f_vif_phi_y * d_vif_delta_y_d_theta_b;
+    let d_m13_d_theta_b = vir_theta_r_x * d_m_r_vir_phi_x_d_theta_b
+        + wir_phi_y * d_iwr_theta_r_y_d_theta_b
+        + wir_phi_z * d_iwr_theta_r_z_d_theta_b
+        + vib_theta_r_x * d_m_b_vib_phi_x_d_theta_b
+        + vib_theta_r_y * d_m_b_vib_phi_y_d_theta_b
+        + wib_phi_y * d_iwb_theta_r_y_d_theta_b
+        + wib_phi_z * d_iwb_theta_r_z_d_theta_b
+        + vih_theta_r_x * d_m_h_vih_phi_x_d_theta_b
+        + vih_theta_r_y * d_m_h_vih_phi_y_d_theta_b
+        + d_iwb_theta_r_x_d_theta_b
+        + wih_phi_y * d_iwh_theta_r_y_d_theta_b
+        + wih_phi_z * d_iwh_theta_r_z_d_theta_b
+        + iwr_theta_r_y * d_wir_phi_y_d_theta_b
+        + iwr_theta_r_z * d_wir_phi_z_d_theta_b
+        + vif_theta_r_x * d_m_f_vif_phi_x_d_theta_b
+        + vif_theta_r_y * d_m_f_vif_phi_y_d_theta_b
+        + wif_phi_x * d_iwf_theta_r_x_d_theta_b
+        + wif_phi_y * d_iwf_theta_r_y_d_theta_b
+        + wif_phi_z * d_iwf_theta_r_z_d_theta_b
+        + d_iwh_theta_r_x_d_theta_b
+        + iwb_theta_r_y * d_wib_phi_y_d_theta_b
+        + iwb_theta_r_z * d_wib_phi_z_d_theta_b
+        + iwh_theta_r_y * d_wih_phi_y_d_theta_b
+        + iwh_theta_r_z * d_wih_phi_z_d_theta_b
+        + iwf_theta_r_x * d_wif_phi_x_d_theta_b
+        + iwf_theta_r_y * d_wif_phi_y_d_theta_b
+        + iwf_theta_r_z * d_wif_phi_z_d_theta_b
+        + m_r_vir_phi_x * d_vir_theta_r_x_d_theta_b
+        + m_b_vib_phi_x * d_vib_theta_r_x_d_theta_b
+        + m_h_vih_phi_x * d_vih_theta_r_x_d_theta_b
+        + m_f_vif_phi_x * d_vif_theta_r_x_d_theta_b
+        + m_b_vib_phi_y * d_vib_theta_r_y_d_theta_b
+        + m_h_vih_phi_y * d_vih_theta_r_y_d_theta_b
+        + m_f_vif_phi_y * d_vif_theta_r_y_d_theta_b;
+    let d_m22_d_theta_b = m_r_vir_delta_x * d_vir_delta_x_d_theta_b
+        + m_b_vib_delta_x * d_vib_delta_x_d_theta_b
+        + m_h_vih_delta_x * d_vih_delta_x_d_theta_b
+        + m_f_vif_delta_x * d_vif_delta_x_d_theta_b
+        + vir_delta_x * d_m_r_vir_delta_x_d_theta_b
+        + wir_delta_y * d_iwr_delta_y_d_theta_b
+        + wir_delta_z * d_iwr_delta_z_d_theta_b
+        + m_b_vib_delta_y * d_vib_delta_y_d_theta_b
+        + m_h_vih_delta_y * d_vih_delta_y_d_theta_b
+        + m_f_vif_delta_y * d_vif_delta_y_d_theta_b
+        + vib_delta_x * d_m_b_vib_delta_x_d_theta_b
+        + vib_delta_y * d_m_b_vib_delta_y_d_theta_b
+        + vib_delta_z * d_m_b_vib_delta_z_d_theta_b
+        + wib_delta_y * d_iwb_delta_y_d_theta_b
+        + wib_delta_z * d_iwb_delta_z_d_theta_b
+        + m_b_vib_delta_z * d_vib_delta_z_d_theta_b
+        + m_h_vih_delta_z * d_vih_delta_z_d_theta_b
+        + m_f_vif_delta_z * d_vif_delta_z_d_theta_b
+        + vih_delta_x * d_m_h_vih_delta_x_d_theta_b
+        + vih_delta_y * d_m_h_vih_delta_y_d_theta_b
+        + vih_delta_z * d_m_h_vih_delta_z_d_theta_b
+        + wih_delta_y * d_iwh_delta_y_d_theta_b
+        + wih_delta_z * d_iwh_delta_z_d_theta_b
+        + iwr_delta_y * d_wir_delta_y_d_theta_b
+        + vif_delta_x * d_m_f_vif_delta_x_d_theta_b
+        + iwr_delta_z * d_wir_delta_z_d_theta_b
+        + vif_delta_y * d_m_f_vif_delta_y_d_theta_b
+        + vif_delta_z * d_m_f_vif_delta_z_d_theta_b
+        + wif_delta_x * d_iwf_delta_x_d_theta_b
+        + wif_delta_y * d_iwf_delta_y_d_theta_b
+        + wif_delta_z * d_iwf_delta_z_d_theta_b
+        + iwb_delta_y * d_wib_delta_y_d_theta_b
+        + iwb_delta_z * d_wib_delta_z_d_theta_b
+        + iwh_delta_x * d_lam_x_d_theta_b
+        + iwh_delta_y * d_wih_delta_y_d_theta_b
+        + iwh_delta_z * d_wih_delta_z_d_theta_b
+        + lam_x * d_iwh_delta_x_d_theta_b
+        + iwf_delta_x * d_wif_delta_x_d_theta_b
+        + iwf_delta_y * d_wif_delta_y_d_theta_b
+        + iwf_delta_z * d_wif_delta_z_d_theta_b;
+    let d_m23_d_theta_b = m_r_vir_delta_x * d_vir_theta_r_x_d_theta_b
+        + m_b_vib_delta_x * d_vib_theta_r_x_d_theta_b
+        + m_h_vih_delta_x * d_vih_theta_r_x_d_theta_b
+        + m_f_vif_delta_x * d_vif_theta_r_x_d_theta_b
+        + vir_theta_r_x * d_m_r_vir_delta_x_d_theta_b
+        + wir_delta_y * d_iwr_theta_r_y_d_theta_b
+        + wir_delta_z * d_iwr_theta_r_z_d_theta_b
+        + m_b_vib_delta_y * d_vib_theta_r_y_d_theta_b
+        + m_h_vih_delta_y * d_vih_theta_r_y_d_theta_b
+        + m_f_vif_delta_y * d_vif_theta_r_y_d_theta_b
+        + vib_theta_r_x * d_m_b_vib_delta_x_d_theta_b
+        + vib_theta_r_y * d_m_b_vib_delta_y_d_theta_b
+        + wib_delta_y * d_iwb_theta_r_y_d_theta_b
+        + wib_delta_z * d_iwb_theta_r_z_d_theta_b
+        + vih_theta_r_x * d_m_h_vih_delta_x_d_theta_b
+        + vih_theta_r_y * d_m_h_vih_delta_y_d_theta_b
+        + wih_delta_y * d_iwh_theta_r_y_d_theta_b
+        + wih_delta_z * d_iwh_theta_r_z_d_theta_b
+        + iwr_theta_r_y * d_wir_delta_y_d_theta_b
+        + iwr_theta_r_z * d_wir_delta_z_d_theta_b
+        + vif_theta_r_x * d_m_f_vif_delta_x_d_theta_b
+        + vif_theta_r_y * d_m_f_vif_delta_y_d_theta_b
+        + wif_delta_x * d_iwf_theta_r_x_d_theta_b
+        + wif_delta_y * d_iwf_theta_r_y_d_theta_b
+        + wif_delta_z * d_iwf_theta_r_z_d_theta_b
+        + iwb_theta_r_y * d_wib_delta_y_d_theta_b
+        + iwb_theta_r_z * d_wib_delta_z_d_theta_b
+        + iwh_theta_r_x * d_lam_x_d_theta_b
+        + iwh_theta_r_y * d_wih_delta_y_d_theta_b
+        + iwh_theta_r_z * d_wih_delta_z_d_theta_b
+        + lam_x * d_iwh_theta_r_x_d_theta_b
+        + iwf_theta_r_x * d_wif_delta_x_d_theta_b
+        + iwf_theta_r_y * d_wif_delta_y_d_theta_b
+        + iwf_theta_r_z * d_wif_delta_z_d_theta_b;
+    let d_m33_d_theta_b = cos_phi * d_iwr_theta_r_y_d_theta_b
+        + yaw_theta_r * d_iwb_theta_r_z_d_theta_b
+        + yaw_theta_r * d_iwh_theta_r_z_d_theta_b
+        + vir_theta_r_x * d_m_r_vir_theta_r_x_d_theta_b
+        + wir_theta_r_z * d_iwr_theta_r_z_d_theta_b
+        + vib_theta_r_x * d_m_b_vib_theta_r_x_d_theta_b
+        + vib_theta_r_y * d_m_b_vib_theta_r_y_d_theta_b
+        + m_r_vir_theta_r_x * d_vir_theta_r_x_d_theta_b
+        + vih_theta_r_x * d_m_h_vih_theta_r_x_d_theta_b
+        + vih_theta_r_y * d_m_h_vih_theta_r_y_d_theta_b
+        + m_b_vib_theta_r_x * d_vib_theta_r_x_d_theta_b
+        + m_h_vih_theta_r_x * d_vih_theta_r_x_d_theta_b
+        + m_f_vif_theta_r_x * d_vif_theta_r_x_d_theta_b
+        + iwr_theta_r_z * d_wir_theta_r_z_d_theta_b
+        + m_b_vib_theta_r_y * d_vib_theta_r_y_d_theta_b
+        + vif_theta_r_x * d_m_f_vif_theta_r_x_d_theta_b
+        + m_h_vih_theta_r_y * d_vih_theta_r_y_d_theta_b
+        + vif_theta_r_y * d_m_f_vif_theta_r_y_d_theta_b
+        + m_f_vif_theta_r_y * d_vif_theta_r_y_d_theta_b
+        + wif_theta_r_x * d_iwf_theta_r_x_d_theta_b
+        + wif_theta_r_y * d_iwf_theta_r_y_d_theta_b
+        + wif_theta_r_z * d_iwf_theta_r_z_d_theta_b
+        + iwf_theta_r_x * d_wif_theta_r_x_d_theta_b
+        + iwf_theta_r_y * d_wif_theta_r_y_d_theta_b
+        + iwf_theta_r_z * d_wif_theta_r_z_d_theta_b
+        + d_yaw_theta_r_d_theta_b * (iwb_theta_r_z + iwh_theta_r_z);
+    let d_f1_d_theta_b = d_m_b_vib_phi_z_d_theta_b * (p.g - dt_velb_z)
+        + d_m_h_vih_phi_z_d_theta_b * (p.g - dt_velh_z)
+        + d_m_f_vif_phi_z_d_theta_b * (p.g - dt_velf_z)
+        - m_b_vib_phi_z * d_dt_velb_z_d_theta_b
+        - m_h_vih_phi_z * d_dt_velh_z_d_theta_b
+        - m_f_vif_phi_z * d_dt_velf_z_d_theta_b
+        - m_r_vr_phi_y * d_accr_y_d_theta_b
+        - wir_phi_y * d_hdotr_y_d_theta_b
+        - wir_phi_z * d_hdotr_z_d_theta_b
+        - d_hdotr_x_d_theta_b
+        - wib_phi_y * d_hdotb_y_d_theta_b
+        - wib_phi_z * d_hdotb_z_d_theta_b
+        - d_hdotb_x_d_theta_b
+        - accr_x * d_m_r_vir_phi_x_d_theta_b
+        - wih_phi_y * d_hdoth_y_d_theta_b
+        - wih_phi_z * d_hdoth_z_d_theta_b
+        - hdotr_y * d_wir_phi_y_d_theta_b
+        - hdotr_z * d_wir_phi_z_d_theta_b
+        - d_hdoth_x_d_theta_b
+        - accb_x * d_m_b_vib_phi_x_d_theta_b
+        - accb_y * d_m_b_vib_phi_y_d_theta_b
+        - wif_phi_x * d_hdotf_x_d_theta_b
+        - wif_phi_y * d_hdotf_y_d_theta_b
+        - wif_phi_z * d_hdotf_z_d_theta_b
+        - hdotb_y * d_wib_phi_y_d_theta_b
+        - hdotb_z * d_wib_phi_z_d_theta_b
+        - acch_x * d_m_h_vih_phi_x_d_theta_b
+        - acch_y * d_m_h_vih_phi_y_d_theta_b
+        - hdoth_y * d_wih_phi_y_d_theta_b
+        - hdoth_z * d_wih_phi_z_d_theta_b
+        - accf_x * d_m_f_vif_phi_x_d_theta_b
+        - accf_y * d_m_f_vif_phi_y_d_theta_b
+        - hdotf_x * d_wif_phi_x_d_theta_b
+        - hdotf_y * d_wif_phi_y_d_theta_b
+        - hdotf_z * d_wif_phi_z_d_theta_b
+        - m_r_vir_phi_x * d_accr_x_d_theta_b
+        - m_b_vib_phi_x * d_accb_x_d_theta_b
+        - m_h_vih_phi_x * d_acch_x_d_theta_b
+        - m_f_vif_phi_x * d_accf_x_d_theta_b
+        - m_b_vib_phi_y * d_accb_y_d_theta_b
+        - m_h_vih_phi_y * d_acch_y_d_theta_b
+        - m_f_vif_phi_y * d_accf_y_d_theta_b;
+    let d_f2_d_theta_b = d_m_b_vib_delta_z_d_theta_b * (p.g - dt_velb_z)
+        + d_m_h_vih_delta_z_d_theta_b * (p.g - dt_velh_z)
+        + d_m_f_vif_delta_z_d_theta_b * (p.g - dt_velf_z)
+        - m_r_vir_delta_x * d_accr_x_d_theta_b
+        - m_b_vib_delta_x * d_accb_x_d_theta_b
+        - m_h_vih_delta_x * d_acch_x_d_theta_b
+        - m_f_vif_delta_x * d_accf_x_d_theta_b
+        - wir_delta_y * d_hdotr_y_d_theta_b
+        - wir_delta_z * d_hdotr_z_d_theta_b
+        - m_b_vib_delta_y * d_accb_y_d_theta_b
+        - m_h_vih_delta_y * d_acch_y_d_theta_b
+        - m_f_vif_delta_y * d_accf_y_d_theta_b
+        - wib_delta_y * d_hdotb_y_d_theta_b
+        - wib_delta_z * d_hdotb_z_d_theta_b
+        - m_b_vib_delta_z * d_dt_velb_z_d_theta_b
+        - m_h_vih_delta_z * d_dt_velh_z_d_theta_b
+        - m_f_vif_delta_z * d_dt_velf_z_d_theta_b
+        - accr_x * d_m_r_vir_delta_x_d_theta_b
+        - wih_delta_y * d_hdoth_y_d_theta_b
+        - wih_delta_z * d_hdoth_z_d_theta_b
+        - hdotr_y * d_wir_delta_y_d_theta_b
+        - hdotr_z * d_wir_delta_z_d_theta_b
+        - accb_x * d_m_b_vib_delta_x_d_theta_b
+        - accb_y * d_m_b_vib_delta_y_d_theta_b
+        - wif_delta_x * d_hdotf_x_d_theta_b
+        - wif_delta_y * d_hdotf_y_d_theta_b
+        - wif_delta_z * d_hdotf_z_d_theta_b
+        - hdotb_y * d_wib_delta_y_d_theta_b
+        - hdotb_z * d_wib_delta_z_d_theta_b
+        - acch_x * d_m_h_vih_delta_x_d_theta_b
+        - acch_y * d_m_h_vih_delta_y_d_theta_b
+        - hdoth_x * d_lam_x_d_theta_b
+        - hdoth_y * d_wih_delta_y_d_theta_b
+        - hdoth_z * d_wih_delta_z_d_theta_b
+        - accf_x * d_m_f_vif_delta_x_d_theta_b
+        - accf_y * d_m_f_vif_delta_y_d_theta_b
+        - lam_x * d_hdoth_x_d_theta_b
+        - hdotf_x * d_wif_delta_x_d_theta_b
+        - hdotf_y * d_wif_delta_y_d_theta_b
+        - hdotf_z * d_wif_delta_z_d_theta_b;
+    let d_f3_d_theta_b = -(cos_phi * d_hdotr_y_d_theta_b
+        + yaw_theta_r * d_hdotb_z_d_theta_b
+        + yaw_theta_r * d_hdoth_z_d_theta_b
+        + wir_theta_r_z * d_hdotr_z_d_theta_b
+        + m_r_vir_theta_r_x * d_accr_x_d_theta_b
+        + accr_x * d_m_r_vir_theta_r_x_d_theta_b
+        + m_b_vib_theta_r_x * d_accb_x_d_theta_b
+        + m_h_vih_theta_r_x * d_acch_x_d_theta_b
+        + m_f_vif_theta_r_x * d_accf_x_d_theta_b
+        + hdotr_z * d_wir_theta_r_z_d_theta_b
+        + m_b_vib_theta_r_y * d_accb_y_d_theta_b
+        + accb_x * d_m_b_vib_theta_r_x_d_theta_b
+        + m_h_vih_theta_r_y * d_acch_y_d_theta_b
+        + accb_y * d_m_b_vib_theta_r_y_d_theta_b
+        + m_f_vif_theta_r_y * d_accf_y_d_theta_b
+        + wif_theta_r_x * d_hdotf_x_d_theta_b
+        + wif_theta_r_y * d_hdotf_y_d_theta_b
+        + wif_theta_r_z * d_hdotf_z_d_theta_b
+        + acch_x * d_m_h_vih_theta_r_x_d_theta_b
+        + acch_y * d_m_h_vih_theta_r_y_d_theta_b
+        + accf_x * d_m_f_vif_theta_r_x_d_theta_b
+        + accf_y * d_m_f_vif_theta_r_y_d_theta_b
+        + hdotf_x * d_wif_theta_r_x_d_theta_b
+        + hdotf_y * d_wif_theta_r_y_d_theta_b
+        + hdotf_z * d_wif_theta_r_z_d_theta_b
+        + d_yaw_theta_r_d_theta_b * (hdotb_z + hdoth_z));
+    [
+        d_m11_d_theta_b,
+        d_m12_d_theta_b,
+        d_m13_d_theta_b,
+        d_m12_d_theta_b,
+        d_m22_d_theta_b,
+        d_m23_d_theta_b,
+        d_m13_d_theta_b,
+        d_m23_d_theta_b,
+        d_m33_d_theta_b,
+        d_f1_d_theta_b,
+        d_f2_d_theta_b,
+        d_f3_d_theta_b,
+    ]
+}
+
+/// The outputs of [`partials`]' group `delta`.
+#[allow(unused_variables)]
+fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
+    let [
+        sin_phi,
+        cos_phi,
+        sin_theta_b,
+        cos_theta_b,
+        sin_delta,
+        cos_delta,
+        sin_lambda,
+        cos_lambda,
+        phi_d,
+        delta_d,
+        theta_r_d,
+        _,
+        _,
+        _,
+        cos_phi_sin_delta,
+        _,
+        sin_phi_sin_delta,
+        phi_d_sin_phi,
+        _,
+        phi_d_cos_phi,
+        _,
+        _,
+        _,
+        ddelta_rs_21,
+        _,
+        _,
+        rs_21,
+        d_sin_phi_cos_delta_d_phi,
+        dtheta_rb_21,
+        rs_32,
+        delta_d_cos_delta,
+        rb_33,
+        rb_21,
+        ddelta_rs_32,
+        delta_d_sin_delta,
+        dphi_rb_21,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        cos_delta_phi_d_sin_phi,
+        sin_delta_phi_d_sin_phi,
+        _,
+        sin_lambda_cos_lambda,
+        cos_delta_sin_lambda_cos_lambda,
+        ddelta_rs_13,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        rb_23,
+        _,
+        _,
+        rb_31,
+        _,
+        _,
+        _,
+        rs_11,
+        rs_12,
+        _,
+        _,
+        rs_13,
+        _,
+        _,
+        _,
+        _,
+        _,
+        rs_31,
+        rs_33,
+        rh_11,
+        _,
+        i_hxz_rh_11,
+        i_hxx_rh_11,
+        rh_12,
+        i_hyy_rh_12,
+        i_fyy_rh_12,
+        i_fxx_rh_12,
+        rh_13,
+        i_hzz_rh_13,
+        rh_21,
+        i_hxx_rh_21,
+        _,
+        i_hxz_rh_21,
+        rh_22,
+        i_fxx_rh_22,
+        i_fyy_rh_22,
+        i_hyy_rh_22,
+        rh_23,
+        i_hzz_rh_23,
+        rh_31,
+        i_hxz_rh_31,
+        i_hxx_rh_31,
+        _,
+        rh_32,
+        i_fyy_rh_32,
+        i_hyy_rh_32,
+        i_fxx_rh_32,
+        rh_12_rh_32,
+        rh_33,
+        i_hzz_rh_33,
+        lam_x,
+        lam_y,
+        lam_z,
+        s_x,
+        _,
+        _,
+        _,
+        _,
+        _,
+        s_y,
+        _,
+        _,
+        _,
+        _,
+        s_z,
+        _,
+        _,
+        _,
+        _,
+        b_x,
+        vb_theta_b_y,
+        _,
+        _,
+        _,
+        h_x,
+        vh_theta_b_y,
+        _,
+        h_y,
+        h_z,
+        f_x,
+        vf_theta_b_y,
+        _,
+        f_y,
+        f_z,
+        _,
+        r_f_n_f,
+        inv_n_f,
+        rh_12_rh_32_over_n_f,
+        rh_12_over_n_f,
+        heading_x,
+        _,
+        r_f_down_f_x,
+        _,
+        r_f_down_f_y,
+        dphi_rb_23,
+        dphi_rb_31,
+        dphi_rb_33,
+        dphi_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dphi_q_z,
+        dtheta_rb_23,
+        dtheta_rb_31,
+        dtheta_rb_33,
+        dtheta_rh_12,
+        dtheta_rh_12_rh_12_over_n_f,
+        dtheta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        inv_dtheta_q_z,
+        dphi_q_z_over_dtheta_q_z,
+        ddelta_rs_11,
+        ddelta_rs_12,
+        _,
+        ddelta_rs_31,
+        ddelta_rs_33,
+        ddelta_rh_12,
+        ddelta_rh_12_rh_12_over_n_f,
+        ddelta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        ddelta_q_z,
+        ddelta_q_z_over_dtheta_q_z,
+        vr_psi_x,
+        m_r_vr_phi_y,
+        _,
+        vr_theta_b_x,
+        vr_theta_r_x,
+        vb_psi_x,
+        _,
+        _,
+        vb_theta_b_x,
+        vb_theta_b_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        vh_psi_x,
+        _,
+        _,
+        vh_theta_b_x,
+        vh_theta_b_z,
+        _,
+        _,
+        _,
+        vf_psi_x,
+        _,
+        _,
+        vf_theta_b_x,
+        vf_theta_b_z,
+        _,
+        _,
+        _,
+        vq_psi_x,
+        vq_psi_y,
+        vr_theta_r_x_vq_psi_y,
+        _,
+        vq_theta_b_x,
+        vq_theta_b_y,
+        _,
+        _,
+        vq_theta_f_x,
+        vq_theta_f_y,
+        vr_theta_r_x_vq_theta_f_y,
+        pitch_phi,
+        _,
+        wir_phi_y,
+        _,
+        _,
+        pitch_delta,
+        _,
+        wir_delta_y,
+        _,
+        _,
+        _,
+        inv_det,
+        vq_theta_f_y_over_det,
+        vq_theta_f_x_over_det,
+        vq_psi_y_over_det,
+        vq_psi_x_over_det,
+        vr_theta_r_x_over_det,
+        vq_known_phi_x,
+        vq_known_phi_x_over_det,
+        vq_psi_y_vq_known_phi_x,
+        vq_theta_f_y_vq_known_phi_x,
+        vq_known_phi_y,
+        vq_known_phi_y_over_det,
+        vq_theta_f_x_vq_known_phi_y,
+        vq_psi_x_vq_known_phi_y,
+        yaw_phi,
+        spin_phi,
+        vq_known_delta_x,
+        vq_known_delta_x_over_det,
+        vq_known_delta_y,
+        vq_known_delta_y_over_det,
+        vq_psi_x_vq_known_delta_y,
+        vq_theta_f_x_vq_known_delta_y,
+        yaw_delta,
+        spin_delta,
+        yaw_theta_r,
+        _,
+        spin_theta_r,
+        _,
+        sin_theta_b_theta_b_d,
+        cos_theta_b_theta_b_d,
+        _,
+        _,
+        _,
+        _,
+        _,
+        psi_d,
+        _,
+        i_r_22,
+        i_r_23,
+        i_r_33,
+        i_b_11,
+        i_b_12,
+        i_b_13,
+        i_b_22,
+        i_b_23,
+        i_b_33,
+        i_h_11,
+        i_h_12,
+        i_h_13,
+        i_h_22,
+        i_h_23,
+        i_h_33,
+        i_f_11,
+        i_f_12,
+        i_f_13,
+        i_f_22,
+        i_f_23,
+        i_f_33,
+        vir_phi_x,
+        m_r_vir_phi_x,
+        vir_delta_x,
+        m_r_vir_delta_x,
+        vir_theta_r_x,
+        m_r_vir_theta_r_x,
+        wir_phi_z,
+        wir_delta_z,
+        wir_theta_r_z,
+        velr_x,
+        velr_y,
+        omegar_y,
+        omegar_z,
+        vib_phi_x,
+        m_b_vib_phi_x,
+        vib_phi_y,
+        m_b_vib_phi_y,
+        vib_phi_z,
+        m_b_vib_phi_z,
+        vib_delta_x,
+        m_b_vib_delta_x,
+        vib_delta_y,
+        m_b_vib_delta_y,
+        vib_delta_z,
+        m_b_vib_delta_z,
+        vib_theta_r_x,
+        m_b_vib_theta_r_x,
+        vib_theta_r_y,
+        m_b_vib_theta_r_y,
+        wib_phi_y,
+        wib_phi_z,
+        wib_delta_y,
+        wib_delta_z,
+        velb_x,
+        velb_y,
+        omegab_y,
+        omegab_z,
+        vih_phi_x,
+        m_h_vih_phi_x,
+        vih_phi_y,
+        m_h_vih_phi_y,
+        vih_phi_z,
+        m_h_vih_phi_z,
+        vih_delta_x,
+        m_h_vih_delta_x,
+        vih_delta_y,
+        m_h_vih_delta_y,
+        vih_delta_z,
+        m_h_vih_delta_z,
+        vih_theta_r_x,
+        m_h_vih_theta_r_x,
+        vih_theta_r_y,
+        m_h_vih_theta_r_y,
+        wih_phi_y,
+        wih_phi_z,
+        wih_delta_y,
+        wih_delta_z,
+        velh_x,
+        velh_y,
+        omegah_x,
+        omegah_y,
+        omegah_z,
+        vif_phi_x,
+        m_f_vif_phi_x,
+        vif_phi_y,
+        m_f_vif_phi_y,
+        vif_phi_z,
+        m_f_vif_phi_z,
+        vif_delta_x,
+        m_f_vif_delta_x,
+        vif_delta_y,
+        m_f_vif_delta_y,
+        vif_delta_z,
+        m_f_vif_delta_z,
+        vif_theta_r_x,
+        m_f_vif_theta_r_x,
+        vif_theta_r_y,
+        m_f_vif_theta_r_y,
+        wif_phi_x,
+        wif_phi_y,
+        wif_phi_z,
+        wif_delta_x,
+        wif_delta_y,
+        wif_delta_z,
+        wif_theta_r_x,
+        wif_theta_r_y,
+        wif_theta_r_z,
+        velf_x,
+        velf_y,
+        omegaf_x,
+        omegaf_y,
+        omegaf_z,
+        dt_rb_21,
+        dt_rb_23,
+        _,
+        dt_rb_31,
+        dt_rb_33,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_rh_12,
+        dt_rh_12_over_n_f,
+        _,
+        _,
+        _,
+        dt_rh_22,
+        dt_rh_22_over_n_f,
+        _,
+        _,
+        _,
+        dt_rh_32,
+        _,
+        dt_lam_x,
+        _,
+        _,
+        dt_lam_y,
+        _,
+        _,
+        dt_lam_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_b_x,
+        _,
+        _,
+        _,
+        _,
+        dt_h_x,
+        _,
+        _,
+        _,
+        _,
+        dt_f_x,
+        _,
+        _,
+        _,
+        _,
+        dt_n_f,
+        dt_n_f_over_n_f,
+        r_f_dt_n_f,
+        dt_n_f_rh_22_over_n_f,
+        dt_n_f_rh_22_over_n_f_over_n_f,
+        _,
+        r_f_dt_down_f_x,
+        _,
+        r_f_dt_down_f_y,
+        dt_dphi_rb_21,
+        dt_dphi_rb_23,
+        dt_dphi_rb_31,
+        dt_dphi_rb_33,
+        dt_dphi_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_dphi_q_z,
+        dt_dtheta_rb_21,
+        dt_dtheta_rb_23,
+        dt_dtheta_rb_31,
+        dt_dtheta_rb_33,
+        dt_dtheta_rh_12,
+        dt_dtheta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_dtheta_q_z,
+        dt_dtheta_q_z_over_dtheta_q_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_ddelta_rh_12,
+        dt_ddelta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        dt_ddelta_q_z,
+        dt_vr_psi_x,
+        _,
+        dt_vb_psi_x,
+        _,
+        _,
+        dt_vb_theta_b_x,
+        dt_vb_theta_b_y,
+        dt_vb_theta_b_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vh_psi_x,
+        _,
+        _,
+        dt_vh_theta_b_x,
+        dt_vh_theta_b_y,
+        dt_vh_theta_b_z,
+        _,
+        _,
+        _,
+        dt_vf_psi_x,
+        _,
+        _,
+        dt_vf_theta_b_x,
+        dt_vf_theta_b_y,
+        dt_vf_theta_b_z,
+        _,
+        _,
+        _,
+        dt_vq_psi_x,
+        dt_vq_psi_y,
+        _,
+        dt_vq_theta_b_x,
+        dt_vq_theta_b_y,
+        _,
+        _,
+        dt_vq_theta_f_x,
+        dt_vq_theta_f_y,
+        dt_pitch_phi,
+        _,
+        _,
+        dt_pitch_delta,
+        _,
+        _,
+        dt_det,
+        dt_det_over_det,
+        dt_det_over_det_over_det,
+        vq_known_delta_x_dt_det_over_det_over_det,
+        dt_vq_known_phi_x,
+        dt_vq_known_phi_y,
+        dt_yaw_phi,
+        dt_spin_phi,
+        dt_vq_known_delta_x,
+        dt_vq_known_delta_y,
+        dt_yaw_delta,
+        dt_spin_delta,
+        dt_yaw_theta_r,
+        _,
+        dt_spin_theta_r,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velb_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velh_z,
+        _,
+        _,
+        dt_omegah_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_velf_z,
+        _,
+        _,
+        dt_omegaf_z,
+        accr_x,
+        _,
+        _,
+        iwr_x,
+        iwr_y,
+        iwr_z,
+        _,
+        _,
+        hdotr_y,
+        hdotr_z,
+        iwr_phi_y,
+        iwr_phi_z,
+        iwr_delta_y,
+        iwr_delta_z,
+        iwr_theta_r_y,
+        iwr_theta_r_z,
+        accb_x,
+        accb_y,
+        _,
+        _,
+        iwb_x,
+        iwb_y,
+        iwb_z,
+        _,
+        _,
+        hdotb_y,
+        hdotb_z,
+        iwb_phi_y,
+        iwb_phi_z,
+        iwb_delta_y,
+        iwb_delta_z,
+        iwb_theta_r_y,
+        iwb_theta_r_z,
+        acch_x,
+        acch_y,
+        alphah_x,
+        alphah_y,
+        iwh_x,
+        iwh_y,
+        iwh_z,
+        _,
+        _,
+        _,
+        _,
+        hdoth_y,
+        hdoth_z,
+        iwh_phi_y,
+        iwh_phi_z,
+        _,
+        iwh_delta_y,
+        iwh_delta_z,
+        _,
+        iwh_theta_r_y,
+        iwh_theta_r_z,
+        accf_x,
+        accf_y,
+        alphaf_x,
+        alphaf_y,
+        iwf_x,
+        iwf_y,
+        iwf_z,
+        _,
+        _,
+        _,
+        hdotf_x,
+        hdotf_y,
+        hdotf_z,
+        iwf_phi_x,
+        iwf_phi_y,
+        iwf_phi_z,
+        iwf_delta_x,
+        iwf_delta_y,
+        iwf_delta_z,
+        iwf_theta_r_x,
+        iwf_theta_r_y,
+        iwf_theta_r_z,
+    ] = *shared;
+    let d_sin_phi_cos_delta_d_delta = -sin_phi_sin_delta;
+    let d_ddelta_rs_21_d_delta = -rs_21;
+    let d_rs_21_d_delta = ddelta_rs_21;
+    let d_ddelta_rs_32_d_delta = -rs_32;
+    let d_rs_32_d_delta = ddelta_rs_32;
+    let d_delta_d_cos_delta_d_delta = -delta_d_sin_delta;
+    let d_dt_rs_21_d_delta = cos_lambda * d_delta_d_cos_delta_d_delta;
+    let d_dt_rs_32_d_delta = sin_lambda * d_delta_d_cos_delta_d_delta;
+    let d_dt_ddelta_rs_13_d_delta = sin_lambda_cos_lambda * d_delta_d_cos_delta_d_delta;
+    let d_cos_delta_sin_lambda_cos_lambda_d_delta = -ddelta_rs_13;
+    let d_ddelta_rs_13_d_delta = cos_delta_sin_lambda_cos_lambda;
+    let d_delta_d_sin_delta_d_delta = delta_d_cos_delta;
+    let d_sin_phi_delta_d_sin_delta_d_delta = sin_phi * d_delta_d_sin_delta_d_delta;
+    let d_dt_ddelta_rs_23_d_delta = sin_lambda * d_delta_d_sin_delta_d_delta;
+    let d_dt_rs_13_d_delta = sin_lambda_cos_lambda * d_delta_d_sin_delta_d_delta;
+    let d_dt_ddelta_rs_12_d_delta = cos_lambda * d_delta_d_sin_delta_d_delta;
+    let d_cos_delta_phi_d_cos_phi_d_delta = -sin_delta * phi_d_cos_phi;
+    let d_rs_11_d_delta = -(sin_lambda * d_ddelta_rs_32_d_delta + sin_delta);
+    let d_rs_12_d_delta = -d_rs_21_d_delta;
+    let d_rs_13_d_delta = -d_cos_delta_sin_lambda_cos_lambda_d_delta;
+    let d_cos_phi_rs_21_d_delta = cos_phi * d_rs_21_d_delta;
+    let d_rs_21_phi_d_sin_phi_d_delta = phi_d_sin_phi * d_rs_21_d_delta;
+    let d_rs_23_d_delta = -d_rs_32_d_delta;
+    let d_cos_phi_rs_23_d_delta = cos_phi * d_rs_23_d_delta;
+    let d_rs_23_phi_d_sin_phi_d_delta = phi_d_sin_phi * d_rs_23_d_delta;
+    let d_rs_31_d_delta = -d_cos_delta_sin_lambda_cos_lambda_d_delta;
+    let d_rs_33_d_delta = -(cos_lambda * d_ddelta_rs_21_d_delta + sin_delta);
+    let d_rh_11_d_delta = sin_theta_b * d_rs_31_d_delta + cos_theta_b * d_rs_11_d_delta;
+    let d_c_rh_11_d_delta = p.c * d_rh_11_d_delta;
+    let d_i_hxz_rh_11_d_delta = p.i_hxz * d_rh_11_d_delta;
+    let d_i_hxx_rh_11_d_delta = p.i_hxx * d_rh_11_d_delta;
+    let d_rh_12_d_delta = sin_theta_b * d_rs_32_d_delta + cos_theta_b * d_rs_12_d_delta;
+    let d_i_fxx_rh_12_d_delta = p.i_fxx * d_rh_12_d_delta;
+    let d_rh_13_d_delta = sin_theta_b * d_rs_33_d_delta + cos_theta_b * d_rs_13_d_delta;
+    let d_i_hzz_rh_13_d_delta = p.i_hzz * d_rh_13_d_delta;
+    let d_rh_21_d_delta =
+        rb_21 * d_rs_11_d_delta + rb_23 * d_rs_31_d_delta + d_cos_phi_rs_21_d_delta;
+    let d_c_rh_21_d_delta = p.c * d_rh_21_d_delta;
+    let d_i_hxz_rh_21_d_delta = p.i_hxz * d_rh_21_d_delta;
+    let d_rh_22_d_delta = rb_21 * d_rs_12_d_delta + rb_23 * d_rs_32_d_delta - cos_phi_sin_delta;
+    let d_i_fyy_rh_22_d_delta = p.i_fyy * d_rh_22_d_delta;
+    let d_i_hyy_rh_22_d_delta = p.i_hyy * d_rh_22_d_delta;
+    let d_rh_23_d_delta =
+        rb_21 * d_rs_13_d_delta + rb_23 * d_rs_33_d_delta + d_cos_phi_rs_23_d_delta;
+    let d_i_hzz_rh_23_d_delta = p.i_hzz * d_rh_23_d_delta;
+    let d_rh_31_d_delta =
+        sin_phi * d_rs_21_d_delta + rb_31 * d_rs_11_d_delta + rb_33 * d_rs_31_d_delta;
+    let d_i_hxz_rh_31_d_delta = p.i_hxz * d_rh_31_d_delta;
+    let d_i_hxx_rh_31_d_delta = p.i_hxx * d_rh_31_d_delta;
+    let d_c_rh_31_d_delta = p.c * d_rh_31_d_delta;
+    let d_rh_32_d_delta =
+        rb_31 * d_rs_12_d_delta + rb_33 * d_rs_32_d_delta + d_sin_phi_cos_delta_d_delta;
+    let d_i_fxx_rh_32_d_delta = p.i_fxx * d_rh_32_d_delta;
+    let d_rh_12_rh_32_d_delta = rh_12 * d_rh_32_d_delta + rh_32 * d_rh_12_d_delta;
+    let d_rh_33_d_delta =
+        sin_phi * d_rs_23_d_delta + rb_31 * d_rs_13_d_delta + rb_33 * d_rs_33_d_delta;
+    let d_h_x_d_delta =
+        p.z_h * d_rh_13_d_delta + d_rh_11_d_delta * (p.x_h - p.w) - d_c_rh_11_d_delta;
+    let d_h_y_d_delta =
+        p.z_h * d_rh_23_d_delta + d_rh_21_d_delta * (p.x_h - p.w) - d_c_rh_21_d_delta;
+    let d_h_z_d_delta =
+        p.z_h * d_rh_33_d_delta + d_rh_31_d_delta * (p.x_h - p.w) - d_c_rh_31_d_delta;
+    let d_f_x_d_delta = -(p.r_f * d_rh_13_d_delta + d_c_rh_11_d_delta);
+    let d_f_y_d_delta = -(p.r_f * d_rh_23_d_delta + d_c_rh_21_d_delta);
+    let d_f_z_d_delta = -(p.r_f * d_rh_33_d_delta + d_c_rh_31_d_delta);
+    let d_n_f_d_delta =
+        inv_n_f * (2.0 * rh_12 * d_rh_12_d_delta + 2.0 * rh_22 * d_rh_22_d_delta) / 2.0;
+    let d_r_f_n_f_d_delta = p.r_f * d_n_f_d_delta;
+    let d_inv_n_f_d_delta = -inv_n_f.powi(2) * d_n_f_d_delta;
+    let d_rh_12_rh_32_over_n_f_d_delta =
+        inv_n_f * d_rh_12_rh_32_d_delta + rh_12_rh_32 * d_inv_n_f_d_delta;
+    let d_rh_12_over_n_f_d_delta = rh_12 * d_inv_n_f_d_delta + inv_n_f * d_rh_12_d_delta;
+    let d_heading_x_d_delta = rh_22 * d_inv_n_f_d_delta + inv_n_f * d_rh_22_d_delta;
+    let d_down_f_x_d_delta = -d_rh_12_rh_32_over_n_f_d_delta;
+    let d_r_f_down_f_x_d_delta = p.r_f * d_down_f_x_d_delta;
+    let d_down_f_y_d_delta = -(rh_32 * d_heading_x_d_delta + heading_x * d_rh_32_d_delta);
+    let d_r_f_down_f_y_d_delta = p.r_f * d_down_f_y_d_delta;
+    let d_dphi_rh_22_d_delta =
+        dphi_rb_21 * d_rs_12_d_delta + dphi_rb_23 * d_rs_32_d_delta - d_sin_phi_cos_delta_d_delta;
+    let d_dphi_rh_31_d_delta =
+        d_cos_phi_rs_21_d_delta + dphi_rb_31 * d_rs_11_d_delta + dphi_rb_33 * d_rs_31_d_delta;
+    let d_dphi_rh_33_d_delta =
+        d_cos_phi_rs_23_d_delta + dphi_rb_31 * d_rs_13_d_delta + dphi_rb_33 * d_rs_33_d_delta;
+    let d_dphi_f_z_d_delta = -(p.c * d_dphi_rh_31_d_delta + p.r_f * d_dphi_rh_33_d_delta);
+    let d_dphi_n_f_d_delta = heading_x * d_dphi_rh_22_d_delta + dphi_rh_22 * d_heading_x_d_delta;
+    let d_dphi_q_z_d_delta = p.r_f * d_dphi_n_f_d_delta + d_dphi_f_z_d_delta;
+    let d_dtheta_rh_12_d_delta = cos_theta_b * d_rs_32_d_delta - sin_theta_b * d_rs_12_d_delta;
+    let d_dtheta_rh_12_rh_12_over_n_f_d_delta =
+        dtheta_rh_12 * d_rh_12_over_n_f_d_delta + rh_12_over_n_f * d_dtheta_rh_12_d_delta;
+    let d_dtheta_rh_22_d_delta = dtheta_rb_21 * d_rs_12_d_delta + dtheta_rb_23 * d_rs_32_d_delta;
+    let d_dtheta_rh_31_d_delta = dtheta_rb_31 * d_rs_11_d_delta + dtheta_rb_33 * d_rs_31_d_delta;
+    let d_dtheta_rh_33_d_delta = dtheta_rb_31 * d_rs_13_d_delta + dtheta_rb_33 * d_rs_33_d_delta;
+    let d_dtheta_f_z_d_delta = -(p.c * d_dtheta_rh_31_d_delta + p.r_f * d_dtheta_rh_33_d_delta);
+    let d_dtheta_n_f_d_delta = heading_x * d_dtheta_rh_22_d_delta
+        + dtheta_rh_22 * d_heading_x_d_delta
+        + d_dtheta_rh_12_rh_12_over_n_f_d_delta;
+    let d_dtheta_q_z_d_delta = p.r_f * d_dtheta_n_f_d_delta + d_dtheta_f_z_d_delta;
+    let d_inv_dtheta_q_z_d_delta = -inv_dtheta_q_z.powi(2) * d_dtheta_q_z_d_delta;
+    let d_dphi_q_z_over_dtheta_q_z_d_delta =
+        dphi_q_z * d_inv_dtheta_q_z_d_delta + inv_dtheta_q_z * d_dphi_q_z_d_delta;
+    let d_ddelta_rs_11_d_delta = sin_lambda * d_rs_32_d_delta - cos_delta;
+    let d_ddelta_rs_12_d_delta = -d_ddelta_rs_21_d_delta;
+    let d_ddelta_rs_23_d_delta = -d_ddelta_rs_32_d_delta;
+    let d_ddelta_rs_31_d_delta = d_ddelta_rs_13_d_delta;
+    let d_ddelta_rs_33_d_delta = cos_lambda * d_rs_21_d_delta - cos_delta;
+    let d_ddelta_rh_12_d_delta =
+        sin_theta_b * d_ddelta_rs_32_d_delta + cos_theta_b * d_ddelta_rs_12_d_delta;
+    let d_ddelta_rh_12_rh_12_over_n_f_d_delta =
+        ddelta_rh_12 * d_rh_12_over_n_f_d_delta + rh_12_over_n_f * d_ddelta_rh_12_d_delta;
+    let d_ddelta_rh_22_d_delta =
+        rb_21 * d_ddelta_rs_12_d_delta + rb_23 * d_ddelta_rs_32_d_delta - d_sin_phi_cos_delta_d_phi;
+    let d_ddelta_rh_31_d_delta = sin_phi * d_ddelta_rs_21_d_delta
+        + rb_31 * d_ddelta_rs_11_d_delta
+        + rb_33 * d_ddelta_rs_31_d_delta;
+    let d_ddelta_rh_33_d_delta = sin_phi * d_ddelta_rs_23_d_delta
+        + rb_31 * d_ddelta_rs_13_d_delta
+        + rb_33 * d_ddelta_rs_33_d_delta;
+    let d_ddelta_f_z_d_delta = -(p.c * d_ddelta_rh_31_d_delta + p.r_f * d_ddelta_rh_33_d_delta);
+    let d_ddelta_n_f_d_delta = heading_x * d_ddelta_rh_22_d_delta
+        + ddelta_rh_22 * d_heading_x_d_delta
+        + d_ddelta_rh_12_rh_12_over_n_f_d_delta;
+    let d_ddelta_q_z_d_delta = p.r_f * d_ddelta_n_f_d_delta + d_ddelta_f_z_d_delta;
+    let d_ddelta_q_z_over_dtheta_q_z_d_delta =
+        inv_dtheta_q_z * d_ddelta_q_z_d_delta + ddelta_q_z * d_inv_dtheta_q_z_d_delta;
+    let d_vh_psi_x_d_delta = -d_h_y_d_delta;
+    let d_vh_phi_y_d_delta = -d_h_z_d_delta;
+    let d_vh_phi_z_d_delta = d_h_y_d_delta;
+    let d_vh_theta_b_x_d_delta = cos_phi * d_h_z_d_delta - sin_phi * d_h_y_d_delta;
+    let d_vh_theta_b_y_d_delta = sin_phi * d_h_x_d_delta;
+    let d_vh_theta_b_z_d_delta = -cos_phi * d_h_x_d_delta;
+    let d_vh_delta_x_d_delta = lam_y * d_h_z_d_delta - lam_z * d_h_y_d_delta;
+    let d_vh_delta_y_d_delta = lam_z * d_h_x_d_delta - lam_x * d_h_z_d_delta;
+    let d_vh_delta_z_d_delta = lam_x * d_h_y_d_delta - lam_y * d_h_x_d_delta;
+    let d_vf_psi_x_d_delta = -d_f_y_d_delta;
+    let d_vf_phi_y_d_delta = -d_f_z_d_delta;
+    let d_vf_phi_z_d_delta = d_f_y_d_delta;
+    let d_vf_theta_b_x_d_delta = cos_phi * d_f_z_d_delta - sin_phi * d_f_y_d_delta;
+    let d_vf_theta_b_y_d_delta = sin_phi * d_f_x_d_delta;
+    let d_vf_theta_b_z_d_delta = -cos_phi * d_f_x_d_delta;
+    let d_vf_delta_x_d_delta = lam_y * d_f_z_d_delta - lam_z * d_f_y_d_delta;
+    let d_vf_delta_y_d_delta = lam_z * d_f_x_d_delta - lam_x * d_f_z_d_delta;
+    let d_vf_delta_z_d_delta = lam_x * d_f_y_d_delta - lam_y * d_f_x_d_delta;
+    let d_vq_psi_x_d_delta = d_vf_psi_x_d_delta - d_r_f_down_f_y_d_delta;
+    let d_vq_psi_y_d_delta = d_f_x_d_delta + d_r_f_down_f_x_d_delta;
+    let d_vr_theta_r_x_vq_psi_y_d_delta = vr_theta_r_x * d_vq_psi_y_d_delta;
+    let d_vq_phi_y_d_delta = d_vf_phi_y_d_delta - d_r_f_n_f_d_delta;
+    let d_vq_theta_b_x_d_delta =
+        cos_phi * d_r_f_n_f_d_delta + d_vf_theta_b_x_d_delta - sin_phi * d_r_f_down_f_y_d_delta;
+    let d_vq_theta_b_y_d_delta = sin_phi * d_r_f_down_f_x_d_delta + d_vf_theta_b_y_d_delta;
+    let d_vq_delta_x_d_delta =
+        d_vf_delta_x_d_delta + lam_y * d_r_f_n_f_d_delta - lam_z * d_r_f_down_f_y_d_delta;
+    let d_vq_delta_y_d_delta =
+        d_vf_delta_y_d_delta + lam_z * d_r_f_down_f_x_d_delta - lam_x * d_r_f_n_f_d_delta;
+    let d_vq_theta_f_x_d_delta = rh_22 * d_r_f_n_f_d_delta + r_f_n_f * d_rh_22_d_delta
+        - r_f_down_f_y * d_rh_32_d_delta
+        - rh_32 * d_r_f_down_f_y_d_delta;
+    let d_vq_theta_f_y_d_delta = rh_32 * d_r_f_down_f_x_d_delta + r_f_down_f_x * d_rh_32_d_delta
+        - rh_12 * d_r_f_n_f_d_delta
+        - r_f_n_f * d_rh_12_d_delta;
+    let d_vr_theta_r_x_vq_theta_f_y_d_delta = vr_theta_r_x * d_vq_theta_f_y_d_delta;
+    let d_pitch_phi_d_delta = -d_dphi_q_z_over_dtheta_q_z_d_delta;
+    let d_pitch_phi_phi_d_sin_phi_d_delta = phi_d_sin_phi * d_pitch_phi_d_delta;
+    let d_pitch_phi_phi_d_cos_phi_d_delta = phi_d_cos_phi * d_pitch_phi_d_delta;
+    let d_sin_phi_pitch_phi_d_delta = sin_phi * d_pitch_phi_d_delta;
+    let d_wir_phi_y_d_delta = cos_phi * d_pitch_phi_d_delta;
+    let d_pitch_delta_d_delta = -d_ddelta_q_z_over_dtheta_q_z_d_delta;
+    let d_pitch_delta_phi_d_sin_phi_d_delta = phi_d_sin_phi * d_pitch_delta_d_delta;
+    let d_wir_delta_y_d_delta = cos_phi * d_pitch_delta_d_delta;
+    let d_sin_phi_pitch_delta_d_delta = sin_phi * d_pitch_delta_d_delta;
+    let d_pitch_delta_phi_d_cos_phi_d_delta = phi_d_cos_phi * d_pitch_delta_d_delta;
+    let d_det_d_delta = vq_psi_x * d_vq_theta_f_y_d_delta + vq_theta_f_y * d_vq_psi_x_d_delta
+        - vq_psi_y * d_vq_theta_f_x_d_delta
+        - vq_theta_f_x * d_vq_psi_y_d_delta;
+    let d_inv_det_d_delta = -inv_det.powi(2) * d_det_d_delta;
+    let d_vq_theta_f_y_over_det_d_delta =
+        vq_theta_f_y * d_inv_det_d_delta + inv_det * d_vq_theta_f_y_d_delta;
+    let d_vq_theta_f_x_over_det_d_delta =
+        vq_theta_f_x * d_inv_det_d_delta + inv_det * d_vq_theta_f_x_d_delta;
+    let d_vq_psi_y_over_det_d_delta = vq_psi_y * d_inv_det_d_delta + inv_det * d_vq_psi_y_d_delta;
+    let d_vq_psi_x_over_det_d_delta = vq_psi_x * d_inv_det_d_delta + inv_det * d_vq_psi_x_d_delta;
+    let d_vr_theta_r_x_over_det_d_delta = vr_theta_r_x * d_inv_det_d_delta;
+    let d_vq_known_phi_x_d_delta =
+        vq_theta_b_x * d_pitch_phi_d_delta + pitch_phi * d_vq_theta_b_x_d_delta;
+    let d_vq_known_phi_x_over_det_d_delta =
+        vq_known_phi_x * d_inv_det_d_delta + inv_det * d_vq_known_phi_x_d_delta;
+    let d_vq_psi_y_vq_known_phi_x_d_delta =
+        vq_psi_y * d_vq_known_phi_x_d_delta + vq_known_phi_x * d_vq_psi_y_d_delta;
+    let d_vq_theta_f_y_vq_known_phi_x_d_delta =
+        vq_theta_f_y * d_vq_known_phi_x_d_delta + vq_known_phi_x * d_vq_theta_f_y_d_delta;
+    let d_vq_known_phi_y_d_delta = vq_theta_b_y * d_pitch_phi_d_delta
+        + d_vq_phi_y_d_delta
+        + pitch_phi * d_vq_theta_b_y_d_delta;
+    let d_vq_known_phi_y_over_det_d_delta =
+        vq_known_phi_y * d_inv_det_d_delta + inv_det * d_vq_known_phi_y_d_delta;
+    let d_vq_theta_f_x_vq_known_phi_y_d_delta =
+        vq_theta_f_x * d_vq_known_phi_y_d_delta + vq_known_phi_y * d_vq_theta_f_x_d_delta;
+    let d_vq_psi_x_vq_known_phi_y_d_delta =
+        vq_psi_x * d_vq_known_phi_y_d_delta + vq_known_phi_y * d_vq_psi_x_d_delta;
+    let d_yaw_phi_d_delta = d_inv_det_d_delta
+        * (vq_theta_f_x_vq_known_phi_y - vq_theta_f_y_vq_known_phi_x)
+        + inv_det * d_vq_theta_f_x_vq_known_phi_y_d_delta
+        - inv_det * d_vq_theta_f_y_vq_known_phi_x_d_delta;
+    let d_spin_phi_d_delta = d_inv_det_d_delta
+        * (vq_psi_y_vq_known_phi_x - vq_psi_x_vq_known_phi_y)
+        + inv_det * d_vq_psi_y_vq_known_phi_x_d_delta
+        - inv_det * d_vq_psi_x_vq_known_phi_y_d_delta;
+    let d_vq_known_delta_x_d_delta = vq_theta_b_x * d_pitch_delta_d_delta
+        + pitch_delta * d_vq_theta_b_x_d_delta
+        + d_vq_delta_x_d_delta;
+    let d_vq_known_delta_x_over_det_d_delta =
+        vq_known_delta_x * d_inv_det_d_delta + inv_det * d_vq_known_delta_x_d_delta;
+    let d_vq_known_delta_y_d_delta = vq_theta_b_y * d_pitch_delta_d_delta
+        + pitch_delta * d_vq_theta_b_y_d_delta
+        + d_vq_delta_y_d_delta;
+    let d_vq_known_delta_y_over_det_d_delta =
+        vq_known_delta_y * d_inv_det_d_delta + inv_det * d_vq_known_delta_y_d_delta;
+    let d_vq_psi_x_vq_known_delta_y_d_delta =
+        vq_psi_x * d_vq_known_delta_y_d_delta + vq_known_delta_y * d_vq_psi_x_d_delta;
+    let d_vq_theta_f_x_vq_known_delta_y_d_delta =
+        vq_theta_f_x * d_vq_known_delta_y_d_delta + vq_known_delta_y * d_vq_theta_f_x_d_delta;
+    let d_yaw_delta_d_delta = inv_det * d_vq_theta_f_x_vq_known_delta_y_d_delta
+        + vq_theta_f_x_vq_known_delta_y * d_inv_det_d_delta
+        - vq_theta_f_y * d_vq_known_delta_x_over_det_d_delta
+        - vq_known_delta_x_over_det * d_vq_theta_f_y_d_delta;
+    let d_spin_delta_d_delta = vq_psi_y * d_vq_known_delta_x_over_det_d_delta
+        + vq_known_delta_x_over_det * d_vq_psi_y_d_delta
+        - vq_psi_x_vq_known_delta_y * d_inv_det_d_delta
+        - inv_det * d_vq_psi_x_vq_known_delta_y_d_delta;
+    let d_yaw_theta_r_d_delta = -(vr_theta_r_x_vq_theta_f_y * d_inv_det_d_delta
+        + inv_det * d_vr_theta_r_x_vq_theta_f_y_d_delta);
+    let d_theta_r_d_yaw_theta_r_d_delta = theta_r_d * d_yaw_theta_r_d_delta;
+    let d_spin_theta_r_d_delta =
+        inv_det * d_vr_theta_r_x_vq_psi_y_d_delta + vr_theta_r_x_vq_psi_y * d_inv_det_d_delta;
+    let d_theta_b_d_d_delta = phi_d * d_pitch_phi_d_delta + delta_d * d_pitch_delta_d_delta;
+    let d_cos_theta_b_theta_b_d_d_delta = cos_theta_b * d_theta_b_d_d_delta;
+    let d_sin_phi_cos_theta_b_theta_b_d_d_delta = sin_phi * d_cos_theta_b_theta_b_d_d_delta;
+    let d_cos_phi_cos_theta_b_theta_b_d_d_delta = cos_phi * d_cos_theta_b_theta_b_d_d_delta;
+    let d_r_r_cos_theta_b_theta_b_d_d_delta = p.r_r * d_cos_theta_b_theta_b_d_d_delta;
+    let d_sin_theta_b_theta_b_d_d_delta = sin_theta_b * d_theta_b_d_d_delta;
+    let d_cos_phi_sin_theta_b_theta_b_d_d_delta = cos_phi * d_sin_theta_b_theta_b_d_d_delta;
+    let d_sin_phi_sin_theta_b_theta_b_d_d_delta = sin_phi * d_sin_theta_b_theta_b_d_d_delta;
+    let d_psi_d_d_delta =
+        phi_d * d_yaw_phi_d_delta + delta_d * d_yaw_delta_d_delta + d_theta_r_d_yaw_theta_r_d_delta;
+    let d_phi_d_psi_d_d_delta = phi_d * d_psi_d_d_delta;
+    let d_i_h_11_d_delta = rh_11 * d_i_hxx_rh_11_d_delta
+        + 2.0 * rh_13 * d_i_hxz_rh_11_d_delta
+        + rh_13 * d_i_hzz_rh_13_d_delta
+        + 2.0 * d_rh_12_d_delta * i_hyy_rh_12
+        + d_rh_13_d_delta * (i_hzz_rh_13 + 2.0 * i_hxz_rh_11)
+        + i_hxx_rh_11 * d_rh_11_d_delta;
+    let d_i_h_12_d_delta = rh_12 * d_i_hyy_rh_22_d_delta
+        + rh_13 * d_i_hxz_rh_21_d_delta
+        + rh_21 * d_i_hxx_rh_11_d_delta
+        + rh_23 * d_i_hxz_rh_11_d_delta
+        + rh_23 * d_i_hzz_rh_13_d_delta
+        + d_rh_23_d_delta * (i_hzz_rh_13 + i_hxz_rh_11)
+        + i_hxx_rh_11 * d_rh_21_d_delta
+        + i_hxz_rh_21 * d_rh_13_d_delta
+        + i_hyy_rh_22 * d_rh_12_d_delta;
+    let d_i_h_13_d_delta = p.i_hyy * d_rh_12_rh_32_d_delta
+        + i_hxz_rh_31 * d_rh_13_d_delta
+        + rh_13 * d_i_hxz_rh_31_d_delta
+        + rh_31 * d_i_hxx_rh_11_d_delta
+        + rh_33 * d_i_hxz_rh_11_d_delta
+        + rh_33 * d_i_hzz_rh_13_d_delta
+        + d_rh_33_d_delta * (i_hzz_rh_13 + i_hxz_rh_11)
+        + i_hxx_rh_11 * d_rh_31_d_delta;
+    let d_i_h_22_d_delta = rh_22 * d_i_hyy_rh_22_d_delta
+        + 2.0 * rh_23 * d_i_hxz_rh_21_d_delta
+        + rh_23 * d_i_hzz_rh_23_d_delta
+        + 2.0 * d_rh_21_d_delta * i_hxx_rh_21
+        + d_rh_23_d_delta * (2.0 * i_hxz_rh_21 + i_hzz_rh_23)
+        + i_hyy_rh_22 * d_rh_22_d_delta;
+    let d_i_h_23_d_delta = i_hxz_rh_31 * d_rh_23_d_delta
+        + rh_21 * d_i_hxx_rh_31_d_delta
+        + rh_23 * d_i_hxz_rh_31_d_delta
+        + rh_32 * d_i_hyy_rh_22_d_delta
+        + rh_33 * d_i_hxz_rh_21_d_delta
+        + rh_33 * d_i_hzz_rh_23_d_delta
+        + d_rh_33_d_delta * (i_hxz_rh_21 + i_hzz_rh_23)
+        + i_hyy_rh_22 * d_rh_32_d_delta
+        + i_hxx_rh_31 * d_rh_21_d_delta;
+    let d_i_h_33_d_delta = rh_31 * d_i_hxx_rh_31_d_delta
+        + 2.0 * rh_33 * d_i_hxz_rh_31_d_delta
+        + 2.0 * d_rh_32_d_delta * i_hyy_rh_32
+        + d_rh_33_d_delta * (2.0 * i_hxz_rh_31 + 2.0 * i_hzz_rh_33)
+        + i_hxx_rh_31 * d_rh_31_d_delta;
+    let d_i_f_11_d_delta =
+        d_rh_12_d_delta * (2.0 * i_fyy_rh_12 - i_fxx_rh_12) - rh_12 * d_i_fxx_rh_12_d_delta;
+    let d_i_f_12_d_delta = i_fyy_rh_22 * d_rh_12_d_delta + rh_12 * d_i_fyy_rh_22_d_delta
+        - i_fxx_rh_12 * d_rh_22_d_delta
+        - rh_22 * d_i_fxx_rh_12_d_delta;
+    let d_i_f_13_d_delta = d_rh_12_rh_32_d_delta * (p.i_fyy - p.i_fxx);
+    let d_i_f_22_d_delta =
+        rh_22 * d_i_fyy_rh_22_d_delta + d_rh_22_d_delta * (i_fyy_rh_22 - 2.0 * i_fxx_rh_22);
+    let d_i_f_23_d_delta = i_fyy_rh_22 * d_rh_32_d_delta + rh_32 * d_i_fyy_rh_22_d_delta
+        - i_fxx_rh_32 * d_rh_22_d_delta
+        - rh_22 * d_i_fxx_rh_32_d_delta;
+    let d_i_f_33_d_delta =
+        d_rh_32_d_delta * (2.0 * i_fyy_rh_32 - i_fxx_rh_32) - rh_32 * d_i_fxx_rh_32_d_delta;
+    let d_vir_phi_x_d_delta = vr_psi_x * d_yaw_phi_d_delta + vr_theta_b_x * d_pitch_phi_d_delta;
+    let d_m_r_vir_phi_x_d_delta = p.m_r * d_vir_phi_x_d_delta;
+    let d_vir_delta_x_d_delta =
+        vr_psi_x * d_yaw_delta_d_delta + vr_theta_b_x * d_pitch_delta_d_delta;
+    let d_m_r_vir_delta_x_d_delta = p.m_r * d_vir_delta_x_d_delta;
+    let d_vir_theta_r_x_d_delta = vr_psi_x * d_yaw_theta_r_d_delta;
+    let d_m_r_vir_theta_r_x_d_delta = p.m_r * d_vir_theta_r_x_d_delta;
+    let d_wir_phi_z_d_delta = d_sin_phi_pitch_phi_d_delta + d_yaw_phi_d_delta;
+    let d_wir_delta_z_d_delta = d_sin_phi_pitch_delta_d_delta + d_yaw_delta_d_delta;
+    let d_wir_theta_r_z_d_delta = d_yaw_theta_r_d_delta;
+    let d_velr_x_d_delta = phi_d * d_vir_phi_x_d_delta
+        + delta_d * d_vir_delta_x_d_delta
+        + theta_r_d * d_vir_theta_r_x_d_delta;
+    let d_omegar_y_d_delta = phi_d * d_wir_phi_y_d_delta + delta_d * d_wir_delta_y_d_delta;
+    let d_omegar_z_d_delta = phi_d * d_wir_phi_z_d_delta
+        + delta_d * d_wir_delta_z_d_delta
+        + theta_r_d * d_wir_theta_r_z_d_delta;
+    let d_vib_phi_x_d_delta = vb_psi_x * d_yaw_phi_d_delta + vb_theta_b_x * d_pitch_phi_d_delta;
+    let d_m_b_vib_phi_x_d_delta = p.m_b * d_vib_phi_x_d_delta;
+    let d_vib_phi_y_d_delta = b_x * d_yaw_phi_d_delta + vb_theta_b_y * d_pitch_phi_d_delta;
+    let d_m_b_vib_phi_y_d_delta = p.m_b * d_vib_phi_y_d_delta;
+    let d_vib_phi_z_d_delta = vb_theta_b_z * d_pitch_phi_d_delta;
+    let d_m_b_vib_phi_z_d_delta = p.m_b * d_vib_phi_z_d_delta;
+    let d_vib_delta_x_d_delta =
+        vb_psi_x * d_yaw_delta_d_delta + vb_theta_b_x * d_pitch_delta_d_delta;
+    let d_m_b_vib_delta_x_d_delta = p.m_b * d_vib_delta_x_d_delta;
+    let d_vib_delta_y_d_delta = b_x * d_yaw_delta_d_delta + vb_theta_b_y * d_pitch_delta_d_delta;
+    let d_m_b_vib_delta_y_d_delta = p.m_b * d_vib_delta_y_d_delta;
+    let d_vib_delta_z_d_delta = vb_theta_b_z * d_pitch_delta_d_delta;
+    let d_m_b_vib_delta_z_d_delta = p.m_b * d_vib_delta_z_d_delta;
+    let d_vib_theta_r_x_d_delta = vb_psi_x * d_yaw_theta_r_d_delta;
+    let d_m_b_vib_theta_r_x_d_delta = p.m_b * d_vib_theta_r_x_d_delta;
+    let d_vib_theta_r_y_d_delta = b_x * d_yaw_theta_r_d_delta;
+    let d_m_b_vib_theta_r_y_d_delta = p.m_b * d_vib_theta_r_y_d_delta;
+    let d_wib_phi_y_d_delta = d_wir_phi_y_d_delta;
+    let d_wib_phi_z_d_delta = d_sin_phi_pitch_phi_d_delta + d_yaw_phi_d_delta;
+    let d_wib_delta_y_d_delta = d_wir_delta_y_d_delta;
+    let d_wib_delta_z_d_delta = d_sin_phi_pitch_delta_d_delta + d_yaw_delta_d_delta;
+    let d_velb_x_d_delta = phi_d * d_vib_phi_x_d_delta
+        + delta_d * d_vib_delta_x_d_delta
+        + theta_r_d * d_vib_theta_r_x_d_delta;
+    let d_velb_y_d_delta = phi_d * d_vib_phi_y_d_delta
+        + delta_d * d_vib_delta_y_d_delta
+        + theta_r_d * d_vib_theta_r_y_d_delta;
+    let d_omegab_y_d_delta = phi_d * d_wib_phi_y_d_delta + delta_d * d_wib_delta_y_d_delta;
+    let d_omegab_z_d_delta = phi_d * d_wib_phi_z_d_delta
+        + delta_d * d_wib_delta_z_d_delta
+        + d_theta_r_d_yaw_theta_r_d_delta;
+    let d_vih_phi_x_d_delta = pitch_phi * d_vh_theta_b_x_d_delta
+        + yaw_phi * d_vh_psi_x_d_delta
+        + vh_psi_x * d_yaw_phi_d_delta
+        + vh_theta_b_x * d_pitch_phi_d_delta;
+    let d_m_h_vih_phi_x_d_delta = p.m_h * d_vih_phi_x_d_delta;
+    let d_vih_phi_y_d_delta = pitch_phi * d_vh_theta_b_y_d_delta
+        + yaw_phi * d_h_x_d_delta
+        + h_x * d_yaw_phi_d_delta
+        + vh_theta_b_y * d_pitch_phi_d_delta
+        + d_vh_phi_y_d_delta;
+    let d_m_h_vih_phi_y_d_delta = p.m_h * d_vih_phi_y_d_delta;
+    let d_vih_phi_z_d_delta = pitch_phi * d_vh_theta_b_z_d_delta
+        + vh_theta_b_z * d_pitch_phi_d_delta
+        + d_vh_phi_z_d_delta;
+    let d_m_h_vih_phi_z_d_delta = p.m_h * d_vih_phi_z_d_delta;
+    let d_vih_delta_x_d_delta = pitch_delta * d_vh_theta_b_x_d_delta
+        + yaw_delta * d_vh_psi_x_d_delta
+        + vh_psi_x * d_yaw_delta_d_delta
+        + vh_theta_b_x * d_pitch_delta_d_delta
+        + d_vh_delta_x_d_delta;
+    let d_m_h_vih_delta_x_d_delta = p.m_h * d_vih_delta_x_d_delta;
+    let d_vih_delta_y_d_delta = pitch_delta * d_vh_theta_b_y_d_delta
+        + yaw_delta * d_h_x_d_delta
+        + h_x * d_yaw_delta_d_delta
+        + vh_theta_b_y * d_pitch_delta_d_delta
+        + d_vh_delta_y_d_delta;
+    let d_m_h_vih_delta_y_d_delta = p.m_h * d_vih_delta_y_d_delta;
+    let d_vih_delta_z_d_delta = pitch_delta * d_vh_theta_b_z_d_delta
+        + vh_theta_b_z * d_pitch_delta_d_delta
+        + d_vh_delta_z_d_delta;
+    let d_m_h_vih_delta_z_d_delta = p.m_h * d_vih_delta_z_d_delta;
+    let d_vih_theta_r_x_d_delta =
+        yaw_theta_r * d_vh_psi_x_d_delta + vh_psi_x * d_yaw_theta_r_d_delta;
+    let d_m_h_vih_theta_r_x_d_delta = p.m_h * d_vih_theta_r_x_d_delta;
+    let d_vih_theta_r_y_d_delta = yaw_theta_r * d_h_x_d_delta + h_x * d_yaw_theta_r_d_delta;
+    let d_m_h_vih_theta_r_y_d_delta = p.m_h * d_vih_theta_r_y_d_delta;
+    let d_wih_phi_y_d_delta = d_wir_phi_y_d_delta;
+    let d_wih_phi_z_d_delta = d_sin_phi_pitch_phi_d_delta + d_yaw_phi_d_delta;
+    let d_wih_delta_y_d_delta = d_wir_delta_y_d_delta;
+    let d_wih_delta_z_d_delta = d_sin_phi_pitch_delta_d_delta + d_yaw_delta_d_delta;
+    let d_velh_x_d_delta = phi_d * d_vih_phi_x_d_delta
+        + delta_d * d_vih_delta_x_d_delta
+        + theta_r_d * d_vih_theta_r_x_d_delta;
+    let d_velh_y_d_delta = phi_d * d_vih_phi_y_d_delta
+        + delta_d * d_vih_delta_y_d_delta
+        + theta_r_d * d_vih_theta_r_y_d_delta;
+    let d_omegah_y_d_delta = phi_d * d_wih_phi_y_d_delta + delta_d * d_wih_delta_y_d_delta;
+    let d_omegah_z_d_delta = phi_d * d_wih_phi_z_d_delta
+        + delta_d * d_wih_delta_z_d_delta
+        + d_theta_r_d_yaw_theta_r_d_delta;
+    let d_vif_phi_x_d_delta = pitch_phi * d_vf_theta_b_x_d_delta
+        + yaw_phi * d_vf_psi_x_d_delta
+        + vf_psi_x * d_yaw_phi_d_delta
+        + vf_theta_b_x * d_pitch_phi_d_delta;
+    let d_m_f_vif_phi_x_d_delta = p.m_f * d_vif_phi_x_d_delta;
+    let d_vif_phi_y_d_delta = d_vf_phi_y_d_delta
+        + pitch_phi * d_vf_theta_b_y_d_delta
+        + yaw_phi * d_f_x_d_delta
+        + f_x * d_yaw_phi_d_delta
+        + vf_theta_b_y * d_pitch_phi_d_delta;
+    let d_m_f_vif_phi_y_d_delta = p.m_f * d_vif_phi_y_d_delta;
+    let d_vif_phi_z_d_delta = d_vf_phi_z_d_delta
+        + pitch_phi * d_vf_theta_b_z_d_delta
+        + vf_theta_b_z * d_pitch_phi_d_delta;
+    let d_m_f_vif_phi_z_d_delta = p.m_f * d_vif_phi_z_d_delta;
+    let d_vif_delta_x_d_delta = d_vf_delta_x_d_delta
+        + pitch_delta * d_vf_theta_b_x_d_delta
+        + yaw_delta * d_vf_psi_x_d_delta
+        + vf_psi_x * d_yaw_delta_d_delta
+        + vf_theta_b_x * d_pitch_delta_d_delta;
+    let d_m_f_vif_delta_x_d_delta = p.m_f * d_vif_delta_x_d_delta;
+    let d_vif_delta_y_d_delta = d_vf_delta_y_d_delta
+        + pitch_delta * d_vf_theta_b_y_d_delta
+        + yaw_delta * d_f_x_d_delta
+        + f_x * d_yaw_delta_d_delta
+        + vf_theta_b_y * d_pitch_delta_d_delta;
+    let d_m_f_vif_delta_y_d_delta = p.m_f * d_vif_delta_y_d_delta;
+    let d_vif_delta_z_d_delta = d_vf_delta_z_d_delta
+        + pitch_delta * d_vf_theta_b_z_d_delta
+        + vf_theta_b_z * d_pitch_delta_d_delta;
+    let d_m_f_vif_delta_z_d_delta = p.m_f * d_vif_delta_z_d_delta;
+    let d_vif_theta_r_x_d_delta =
+        yaw_theta_r * d_vf_psi_x_d_delta + vf_psi_x * d_yaw_theta_r_d_delta;
+    let d_m_f_vif_theta_r_x_d_delta = p.m_f * d_vif_theta_r_x_d_delta;
+    let d_vif_theta_r_y_d_delta = yaw_theta_r * d_f_x_d_delta + f_x * d_yaw_theta_r_d_delta;
+    let d_m_f_vif_theta_r_y_d_delta = p.m_f * d_vif_theta_r_y_d_delta;
+    let d_wif_phi_x_d_delta = spin_phi * d_rh_12_d_delta + rh_12 * d_spin_phi_d_delta;
+    let d_wif_phi_y_d_delta =
+        spin_phi * d_rh_22_d_delta + d_wir_phi_y_d_delta + rh_22 * d_spin_phi_d_delta;
+    let d_wif_phi_z_d_delta = spin_phi * d_rh_32_d_delta
+        + d_sin_phi_pitch_phi_d_delta
+        + d_yaw_phi_d_delta
+        + rh_32 * d_spin_phi_d_delta;
+    let d_wif_delta_x_d_delta = spin_delta * d_rh_12_d_delta + rh_12 * d_spin_delta_d_delta;
+    let d_wif_delta_y_d_delta =
+        spin_delta * d_rh_22_d_delta + d_wir_delta_y_d_delta + rh_22 * d_spin_delta_d_delta;
+    let d_wif_delta_z_d_delta = spin_delta * d_rh_32_d_delta
+        + d_sin_phi_pitch_delta_d_delta
+        + d_yaw_delta_d_delta
+        + rh_32 * d_spin_delta_d_delta;
+    let d_wif_theta_r_x_d_delta = spin_theta_r * d_rh_12_d_delta + rh_12 * d_spin_theta_r_d_delta;
+    let d_wif_theta_r_y_d_delta = spin_theta_r * d_rh_22_d_delta + rh_22 * d_spin_theta_r_d_delta;
+    let d_wif_theta_r_z_d_delta =
+        spin_theta_r * d_rh_32_d_delta + d_yaw_theta_r_d_delta + rh_32 * d_spin_theta_r_d_delta;
+    let d_velf_x_d_delta = phi_d * d_vif_phi_x_d_delta
+        + delta_d * d_vif_delta_x_d_delta
+        + theta_r_d * d_vif_theta_r_x_d_delta;
+    let d_velf_y_d_delta = phi_d * d_vif_phi_y_d_delta
+        + delta_d * d_vif_delta_y_d_delta
+        + theta_r_d * d_vif_theta_r_y_d_delta;
+    let d_omegaf_x_d_delta = phi_d * d_wif_phi_x_d_delta
+        + delta_d * d_wif_delta_x_d_delta
+        + theta_r_d * d_wif_theta_r_x_d_delta;
+    let d_omegaf_y_d_delta = phi_d * d_wif_phi_y_d_delta
+        + delta_d * d_wif_delta_y_d_delta
+        + theta_r_d * d_wif_theta_r_y_d_delta;
+    let d_omegaf_z_d_delta = phi_d * d_wif_phi_z_d_delta
+        + delta_d * d_wif_delta_z_d_delta
+        + theta_r_d * d_wif_theta_r_z_d_delta;
+    let d_dt_rb_21_d_delta = d_sin_phi_cos_theta_b_theta_b_d_d_delta;
+    let d_dt_rb_23_d_delta = d_sin_phi_sin_theta_b_theta_b_d_d_delta;
+    let d_r_r_dt_rb_23_d_delta = p.r_r * d_dt_rb_23_d_delta;
+    let d_dt_rb_31_d_delta = -d_cos_phi_cos_theta_b_theta_b_d_d_delta;
+    let d_dt_rb_33_d_delta = -d_cos_phi_sin_theta_b_theta_b_d_d_delta;
+    let d_r_r_dt_rb_33_d_delta = p.r_r * d_dt_rb_33_d_delta;
+    let d_dt_rs_11_d_delta = sin_lambda * d_dt_ddelta_rs_23_d_delta - d_delta_d_sin_delta_d_delta;
+    let d_dt_rs_12_d_delta = -d_dt_rs_21_d_delta;
+    let d_cos_phi_dt_rs_21_d_delta = cos_phi * d_dt_rs_21_d_delta;
+    let d_dt_rs_23_d_delta = -d_dt_rs_32_d_delta;
+    let d_cos_phi_dt_rs_23_d_delta = cos_phi * d_dt_rs_23_d_delta;
+    let d_dt_rs_31_d_delta = d_dt_rs_13_d_delta;
+    let d_dt_rs_33_d_delta = cos_lambda * d_dt_ddelta_rs_12_d_delta - d_delta_d_sin_delta_d_delta;
+    let d_dt_rh_11_d_delta = sin_theta_b * d_dt_rs_31_d_delta
+        + cos_theta_b * d_dt_rs_11_d_delta
+        + rs_31 * d_cos_theta_b_theta_b_d_d_delta
+        + cos_theta_b_theta_b_d * d_rs_31_d_delta
+        - rs_11 * d_sin_theta_b_theta_b_d_d_delta
+        - sin_theta_b_theta_b_d * d_rs_11_d_delta;
+    let d_c_dt_rh_11_d_delta = p.c * d_dt_rh_11_d_delta;
+    let d_dt_rh_12_d_delta = sin_theta_b * d_dt_rs_32_d_delta
+        + cos_theta_b * d_dt_rs_12_d_delta
+        + rs_32 * d_cos_theta_b_theta_b_d_d_delta
+        + cos_theta_b_theta_b_d * d_rs_32_d_delta
+        - rs_12 * d_sin_theta_b_theta_b_d_d_delta
+        - sin_theta_b_theta_b_d * d_rs_12_d_delta;
+    let d_dt_rh_12_over_n_f_d_delta = dt_rh_12 * d_inv_n_f_d_delta + inv_n_f * d_dt_rh_12_d_delta;
+    let d_dt_rh_13_d_delta = sin_theta_b * d_dt_rs_33_d_delta
+        + cos_theta_b * d_dt_rs_13_d_delta
+        + rs_33 * d_cos_theta_b_theta_b_d_d_delta
+        + cos_theta_b_theta_b_d * d_rs_33_d_delta
+        - rs_13 * d_sin_theta_b_theta_b_d_d_delta
+        - sin_theta_b_theta_b_d * d_rs_13_d_delta;
+    let d_dt_rh_21_d_delta = rb_21 * d_dt_rs_11_d_delta
+        + rb_23 * d_dt_rs_31_d_delta
+        + dt_rb_21 * d_rs_11_d_delta
+        + dt_rb_23 * d_rs_31_d_delta
+        + rs_11 * d_dt_rb_21_d_delta
+        + rs_31 * d_dt_rb_23_d_delta
+        + d_cos_phi_dt_rs_21_d_delta
+        - d_rs_21_phi_d_sin_phi_d_delta;
+    let d_c_dt_rh_21_d_delta = p.c * d_dt_rh_21_d_delta;
+    let d_dt_rh_22_d_delta = rb_21 * d_dt_rs_12_d_delta
+        + rb_23 * d_dt_rs_32_d_delta
+        + dt_rb_21 * d_rs_12_d_delta
+        + dt_rb_23 * d_rs_32_d_delta
+        + rs_12 * d_dt_rb_21_d_delta
+        + rs_32 * d_dt_rb_23_d_delta
+        + sin_delta_phi_d_sin_phi
+        - cos_phi * d_delta_d_sin_delta_d_delta;
+    let d_dt_rh_22_over_n_f_d_delta = dt_rh_22 * d_inv_n_f_d_delta + inv_n_f * d_dt_rh_22_d_delta;
+    let d_dt_rh_23_d_delta = rb_21 * d_dt_rs_13_d_delta
+        + rb_23 * d_dt_rs_33_d_delta
+        + dt_rb_21 * d_rs_13_d_delta
+        + dt_rb_23 * d_rs_33_d_delta
+        + rs_13 * d_dt_rb_21_d_delta
+        + rs_33 * d_dt_rb_23_d_delta
+        + d_cos_phi_dt_rs_23_d_delta
+        - d_rs_23_phi_d_sin_phi_d_delta;
+    let d_dt_rh_31_d_delta = sin_phi * d_dt_rs_21_d_delta
+        + rb_31 * d_dt_rs_11_d_delta
+        + rb_33 * d_dt_rs_31_d_delta
+        + dt_rb_31 * d_rs_11_d_delta
+        + rs_11 * d_dt_rb_31_d_delta
+        + dt_rb_33 * d_rs_31_d_delta
+        + rs_31 * d_dt_rb_33_d_delta
+        + phi_d_cos_phi * d_rs_21_d_delta;
+    let d_c_dt_rh_31_d_delta = p.c * d_dt_rh_31_d_delta;
+    let d_dt_rh_32_d_delta = rb_31 * d_dt_rs_12_d_delta
+        + rb_33 * d_dt_rs_32_d_delta
+        + dt_rb_31 * d_rs_12_d_delta
+        + dt_rb_33 * d_rs_32_d_delta
+        + rs_12 * d_dt_rb_31_d_delta
+        + rs_32 * d_dt_rb_33_d_delta
+        + d_cos_delta_phi_d_cos_phi_d_delta
+        - d_sin_phi_delta_d_sin_delta_d_delta;
+    let d_dt_rh_33_d_delta = sin_phi * d_dt_rs_23_d_delta
+        + rb_31 * d_dt_rs_13_d_delta
+        + rb_33 * d_dt_rs_33_d_delta
+        + dt_rb_31 * d_rs_13_d_delta
+        + dt_rb_33 * d_rs_33_d_delta
+        + rs_13 * d_dt_rb_31_d_delta
+        + rs_33 * d_dt_rb_33_d_delta
+        + phi_d_cos_phi * d_rs_23_d_delta;
+    let d_dt_lam_x_d_delta =
+        cos_lambda * d_cos_theta_b_theta_b_d_d_delta - sin_lambda * d_sin_theta_b_theta_b_d_d_delta;
+    let d_s_y_dt_lam_x_d_delta = s_y * d_dt_lam_x_d_delta;
+    let d_s_z_dt_lam_x_d_delta = s_z * d_dt_lam_x_d_delta;
+    let d_dt_lam_y_d_delta = sin_lambda * d_dt_rb_21_d_delta + cos_lambda * d_dt_rb_23_d_delta;
+    let d_s_z_dt_lam_y_d_delta = s_z * d_dt_lam_y_d_delta;
+    let d_s_x_dt_lam_y_d_delta = s_x * d_dt_lam_y_d_delta;
+    let d_dt_lam_z_d_delta = sin_lambda * d_dt_rb_31_d_delta + cos_lambda * d_dt_rb_33_d_delta;
+    let d_s_y_dt_lam_z_d_delta = s_y * d_dt_lam_z_d_delta;
+    let d_s_x_dt_lam_z_d_delta = s_x * d_dt_lam_z_d_delta;
+    let d_dt_s_x_d_delta =
+        d_r_r_cos_theta_b_theta_b_d_d_delta - d_sin_theta_b_theta_b_d_d_delta * (p.w + p.c);
+    let d_cos_phi_dt_s_x_d_delta = cos_phi * d_dt_s_x_d_delta;
+    let d_sin_phi_dt_s_x_d_delta = sin_phi * d_dt_s_x_d_delta;
+    let d_lam_y_dt_s_x_d_delta = lam_y * d_dt_s_x_d_delta;
+    let d_lam_z_dt_s_x_d_delta = lam_z * d_dt_s_x_d_delta;
+    let d_dt_s_y_d_delta = d_dt_rb_21_d_delta * (p.w + p.c) + d_r_r_dt_rb_23_d_delta;
+    let d_sin_phi_dt_s_y_d_delta = sin_phi * d_dt_s_y_d_delta;
+    let d_lam_z_dt_s_y_d_delta = lam_z * d_dt_s_y_d_delta;
+    let d_lam_x_dt_s_y_d_delta = lam_x * d_dt_s_y_d_delta;
+    let d_dt_s_z_d_delta = d_dt_rb_31_d_delta * (p.w + p.c) + d_r_r_dt_rb_33_d_delta;
+    let d_cos_phi_dt_s_z_d_delta = cos_phi * d_dt_s_z_d_delta;
+    let d_lam_y_dt_s_z_d_delta = lam_y * d_dt_s_z_d_delta;
+    let d_lam_x_dt_s_z_d_delta = lam_x * d_dt_s_z_d_delta;
+    let d_dt_b_x_d_delta = p.z_b * d_cos_theta_b_theta_b_d_d_delta
+        + d_r_r_cos_theta_b_theta_b_d_d_delta
+        - p.x_b * d_sin_theta_b_theta_b_d_d_delta;
+    let d_dt_b_y_d_delta =
+        p.x_b * d_dt_rb_21_d_delta + p.z_b * d_dt_rb_23_d_delta + d_r_r_dt_rb_23_d_delta;
+    let d_dt_b_z_d_delta =
+        p.x_b * d_dt_rb_31_d_delta + p.z_b * d_dt_rb_33_d_delta + d_r_r_dt_rb_33_d_delta;
+    let d_dt_h_x_d_delta =
+        p.z_h * d_dt_rh_13_d_delta + d_dt_rh_11_d_delta * (p.x_h - p.w) + d_dt_s_x_d_delta
+            - d_c_dt_rh_11_d_delta;
+    let d_dt_h_y_d_delta =
+        p.z_h * d_dt_rh_23_d_delta + d_dt_rh_21_d_delta * (p.x_h - p.w) + d_dt_s_y_d_delta
+            - d_c_dt_rh_21_d_delta;
+    let d_dt_h_z_d_delta =
+        p.z_h * d_dt_rh_33_d_delta + d_dt_rh_31_d_delta * (p.x_h - p.w) + d_dt_s_z_d_delta
+            - d_c_dt_rh_31_d_delta;
+    let d_dt_f_x_d_delta = d_dt_s_x_d_delta - p.r_f * d_dt_rh_13_d_delta - d_c_dt_rh_11_d_delta;
+    let d_dt_f_y_d_delta = d_dt_s_y_d_delta - p.r_f * d_dt_rh_23_d_delta - d_c_dt_rh_21_d_delta;
+    let d_dt_f_z_d_delta = d_dt_s_z_d_delta - p.r_f * d_dt_rh_33_d_delta - d_c_dt_rh_31_d_delta;
+    let d_dt_n_f_d_delta = dt_rh_12 * d_rh_12_over_n_f_d_delta
+        + dt_rh_22 * d_heading_x_d_delta
+        + heading_x * d_dt_rh_22_d_delta
+        + rh_12_over_n_f * d_dt_rh_12_d_delta;
+    let d_dt_n_f_over_n_f_d_delta = dt_n_f * d_inv_n_f_d_delta + inv_n_f * d_dt_n_f_d_delta;
+    let d_r_f_dt_n_f_d_delta = p.r_f * d_dt_n_f_d_delta;
+    let d_dt_n_f_rh_22_over_n_f_d_delta =
+        dt_n_f * d_heading_x_d_delta + heading_x * d_dt_n_f_d_delta;
+    let d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta =
+        inv_n_f * d_dt_n_f_rh_22_over_n_f_d_delta + dt_n_f_rh_22_over_n_f * d_inv_n_f_d_delta;
+    let d_dt_down_f_x_d_delta = dt_n_f_over_n_f * d_rh_12_rh_32_over_n_f_d_delta
+        + rh_12_rh_32_over_n_f * d_dt_n_f_over_n_f_d_delta
+        - dt_rh_12_over_n_f * d_rh_32_d_delta
+        - rh_32 * d_dt_rh_12_over_n_f_d_delta
+        - dt_rh_32 * d_rh_12_over_n_f_d_delta
+        - rh_12_over_n_f * d_dt_rh_32_d_delta;
+    let d_r_f_dt_down_f_x_d_delta = p.r_f * d_dt_down_f_x_d_delta;
+    let d_dt_down_f_y_d_delta = rh_32 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta
+        + d_rh_32_d_delta * (dt_n_f_rh_22_over_n_f_over_n_f - dt_rh_22_over_n_f)
+        - rh_32 * d_dt_rh_22_over_n_f_d_delta
+        - dt_rh_32 * d_heading_x_d_delta
+        - heading_x * d_dt_rh_32_d_delta;
+    let d_r_f_dt_down_f_y_d_delta = p.r_f * d_dt_down_f_y_d_delta;
+    let d_dt_dphi_rb_21_d_delta = d_cos_phi_cos_theta_b_theta_b_d_d_delta;
+    let d_dt_dphi_rb_23_d_delta = d_cos_phi_sin_theta_b_theta_b_d_d_delta;
+    let d_dt_dphi_rb_31_d_delta = d_sin_phi_cos_theta_b_theta_b_d_d_delta;
+    let d_dt_dphi_rb_33_d_delta = d_sin_phi_sin_theta_b_theta_b_d_d_delta;
+    let d_dt_dphi_rh_22_d_delta = rs_12 * d_dt_dphi_rb_21_d_delta
+        + rs_32 * d_dt_dphi_rb_23_d_delta
+        + d_sin_phi_delta_d_sin_delta_d_delta
+        + dt_dphi_rb_21 * d_rs_12_d_delta
+        + dt_dphi_rb_23 * d_rs_32_d_delta
+        + dphi_rb_21 * d_dt_rs_12_d_delta
+        + dphi_rb_23 * d_dt_rs_32_d_delta
+        - d_cos_delta_phi_d_cos_phi_d_delta;
+    let d_dt_dphi_rh_31_d_delta = rs_11 * d_dt_dphi_rb_31_d_delta
+        + rs_31 * d_dt_dphi_rb_33_d_delta
+        + dt_dphi_rb_31 * d_rs_11_d_delta
+        + d_cos_phi_dt_rs_21_d_delta
+        + dt_dphi_rb_33 * d_rs_31_d_delta
+        + dphi_rb_31 * d_dt_rs_11_d_delta
+        + dphi_rb_33 * d_dt_rs_31_d_delta
+        - d_rs_21_phi_d_sin_phi_d_delta;
+    let d_dt_dphi_rh_33_d_delta = rs_13 * d_dt_dphi_rb_31_d_delta
+        + rs_33 * d_dt_dphi_rb_33_d_delta
+        + dt_dphi_rb_31 * d_rs_13_d_delta
+        + dt_dphi_rb_33 * d_rs_33_d_delta
+        + d_cos_phi_dt_rs_23_d_delta
+        + dphi_rb_31 * d_dt_rs_13_d_delta
+        + dphi_rb_33 * d_dt_rs_33_d_delta
+        - d_rs_23_phi_d_sin_phi_d_delta;
+    let d_dt_dphi_s_z_d_delta =
+        p.r_r * d_dt_dphi_rb_33_d_delta + d_dt_dphi_rb_31_d_delta * (p.w + p.c);
+    let d_dt_dphi_f_z_d_delta =
+        d_dt_dphi_s_z_d_delta - p.c * d_dt_dphi_rh_31_d_delta - p.r_f * d_dt_dphi_rh_33_d_delta;
+    let d_dt_dphi_n_f_d_delta = heading_x * d_dt_dphi_rh_22_d_delta
+        + dt_dphi_rh_22 * d_heading_x_d_delta
+        + dphi_rh_22 * d_dt_rh_22_over_n_f_d_delta
+        + d_dphi_rh_22_d_delta * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
+        - dphi_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta;
+    let d_dt_dphi_q_z_d_delta = p.r_f * d_dt_dphi_n_f_d_delta + d_dt_dphi_f_z_d_delta;
+    let d_dt_dtheta_rb_21_d_delta = -d_sin_phi_sin_theta_b_theta_b_d_d_delta;
+    let d_dt_dtheta_rb_23_d_delta = d_sin_phi_cos_theta_b_theta_b_d_d_delta;
+    let d_dt_dtheta_rb_31_d_delta = d_cos_phi_sin_theta_b_theta_b_d_d_delta;
+    let d_dt_dtheta_rb_33_d_delta = -d_cos_phi_cos_theta_b_theta_b_d_d_delta;
+    let d_dt_dtheta_rh_12_d_delta = cos_theta_b * d_dt_rs_32_d_delta
+        - sin_theta_b * d_dt_rs_12_d_delta
+        - rs_12 * d_cos_theta_b_theta_b_d_d_delta
+        - rs_32 * d_sin_theta_b_theta_b_d_d_delta
+        - sin_theta_b_theta_b_d * d_rs_32_d_delta
+        - cos_theta_b_theta_b_d * d_rs_12_d_delta;
+    let d_dt_dtheta_rh_22_d_delta = rs_12 * d_dt_dtheta_rb_21_d_delta
+        + rs_32 * d_dt_dtheta_rb_23_d_delta
+        + dt_dtheta_rb_21 * d_rs_12_d_delta
+        + dt_dtheta_rb_23 * d_rs_32_d_delta
+        + dtheta_rb_21 * d_dt_rs_12_d_delta
+        + dtheta_rb_23 * d_dt_rs_32_d_delta;
+    let d_dt_dtheta_rh_31_d_delta = rs_11 * d_dt_dtheta_rb_31_d_delta
+        + rs_31 * d_dt_dtheta_rb_33_d_delta
+        + dt_dtheta_rb_31 * d_rs_11_d_delta
+        + dt_dtheta_rb_33 * d_rs_31_d_delta
+        + dtheta_rb_31 * d_dt_rs_11_d_delta
+        + dtheta_rb_33 * d_dt_rs_31_d_delta;
+    let d_dt_dtheta_rh_33_d_delta = rs_13 * d_dt_dtheta_rb_31_d_delta
+        + rs_33 * d_dt_dtheta_rb_33_d_delta
+        + dt_dtheta_rb_31 * d_rs_13_d_delta
+        + dt_dtheta_rb_33 * d_rs_33_d_delta
+        + dtheta_rb_31 * d_dt_rs_13_d_delta
+        + dtheta_rb_33 * d_dt_rs_33_d_delta;
+    let d_dt_dtheta_s_z_d_delta =
+        p.r_r * d_dt_dtheta_rb_33_d_delta + d_dt_dtheta_rb_31_d_delta * (p.w + p.c);
+    let d_dt_dtheta_f_z_d_delta = d_dt_dtheta_s_z_d_delta
+        - p.c * d_dt_dtheta_rh_31_d_delta
+        - p.r_f * d_dt_dtheta_rh_33_d_delta;
+    let d_dt_dtheta_n_f_d_delta = dt_rh_12_over_n_f * d_dtheta_rh_12_d_delta
+        + heading_x * d_dt_dtheta_rh_22_d_delta
+        + dt_dtheta_rh_12 * d_rh_12_over_n_f_d_delta
+        + dt_dtheta_rh_22 * d_heading_x_d_delta
+        + dtheta_rh_12 * d_dt_rh_12_over_n_f_d_delta
+        + dtheta_rh_22 * d_dt_rh_22_over_n_f_d_delta
+        + d_dtheta_rh_22_d_delta * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
+        + rh_12_over_n_f * d_dt_dtheta_rh_12_d_delta
+        - dtheta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_delta
+        - dt_n_f_over_n_f * d_dtheta_rh_12_rh_12_over_n_f_d_delta
+        - dtheta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta;
+    let d_dt_dtheta_q_z_d_delta = p.r_f * d_dt_dtheta_n_f_d_delta + d_dt_dtheta_f_z_d_delta;
+    let d_dt_dtheta_q_z_over_dtheta_q_z_d_delta =
+        dt_dtheta_q_z * d_inv_dtheta_q_z_d_delta + inv_dtheta_q_z * d_dt_dtheta_q_z_d_delta;
+    let d_dt_ddelta_rs_11_d_delta = sin_lambda * d_dt_rs_32_d_delta - d_delta_d_cos_delta_d_delta;
+    let d_dt_ddelta_rs_21_d_delta = -d_dt_ddelta_rs_12_d_delta;
+    let d_dt_ddelta_rs_31_d_delta = d_dt_ddelta_rs_13_d_delta;
+    let d_dt_ddelta_rs_32_d_delta = -d_dt_ddelta_rs_23_d_delta;
+    let d_dt_ddelta_rs_33_d_delta = cos_lambda * d_dt_rs_21_d_delta - d_delta_d_cos_delta_d_delta;
+    let d_dt_ddelta_rh_12_d_delta = sin_theta_b * d_dt_ddelta_rs_32_d_delta
+        + cos_theta_b * d_dt_ddelta_rs_12_d_delta
+        + ddelta_rs_32 * d_cos_theta_b_theta_b_d_d_delta
+        + cos_theta_b_theta_b_d * d_ddelta_rs_32_d_delta
+        - sin_theta_b_theta_b_d * d_ddelta_rs_12_d_delta
+        - ddelta_rs_12 * d_sin_theta_b_theta_b_d_d_delta;
+    let d_dt_ddelta_rh_22_d_delta = cos_delta_phi_d_sin_phi
+        + rb_21 * d_dt_ddelta_rs_12_d_delta
+        + rb_23 * d_dt_ddelta_rs_32_d_delta
+        + dt_rb_21 * d_ddelta_rs_12_d_delta
+        + dt_rb_23 * d_ddelta_rs_32_d_delta
+        + ddelta_rs_12 * d_dt_rb_21_d_delta
+        + ddelta_rs_32 * d_dt_rb_23_d_delta
+        - cos_phi * d_delta_d_cos_delta_d_delta;
+    let d_dt_ddelta_rh_31_d_delta = sin_phi * d_dt_ddelta_rs_21_d_delta
+        + rb_31 * d_dt_ddelta_rs_11_d_delta
+        + rb_33 * d_dt_ddelta_rs_31_d_delta
+        + dt_rb_31 * d_ddelta_rs_11_d_delta
+        + dt_rb_33 * d_ddelta_rs_31_d_delta
+        + phi_d_cos_phi * d_ddelta_rs_21_d_delta
+        + ddelta_rs_11 * d_dt_rb_31_d_delta
+        + ddelta_rs_31 * d_dt_rb_33_d_delta;
+    let d_dt_ddelta_rh_33_d_delta = sin_phi * d_dt_ddelta_rs_23_d_delta
+        + rb_31 * d_dt_ddelta_rs_13_d_delta
+        + rb_33 * d_dt_ddelta_rs_33_d_delta
+        + dt_rb_31 * d_ddelta_rs_13_d_delta
+        + dt_rb_33 * d_ddelta_rs_33_d_delta
+        + phi_d_cos_phi * d_ddelta_rs_23_d_delta
+        + ddelta_rs_13 * d_dt_rb_31_d_delta
+        + ddelta_rs_33 * d_dt_rb_33_d_delta;
+    let d_dt_ddelta_f_z_d_delta =
+        -(p.c * d_dt_ddelta_rh_31_d_delta + p.r_f * d_dt_ddelta_rh_33_d_delta);
+    let d_dt_ddelta_n_f_d_delta = dt_rh_12_over_n_f * d_ddelta_rh_12_d_delta
+        + heading_x * d_dt_ddelta_rh_22_d_delta
+        + dt_ddelta_rh_12 * d_rh_12_over_n_f_d_delta
+        + dt_ddelta_rh_22 * d_heading_x_d_delta
+        + ddelta_rh_12 * d_dt_rh_12_over_n_f_d_delta
+        + ddelta_rh_22 * d_dt_rh_22_over_n_f_d_delta
+        + rh_12_over_n_f * d_dt_ddelta_rh_12_d_delta
+        + d_ddelta_rh_22_d_delta * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
+        - ddelta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_delta
+        - dt_n_f_over_n_f * d_ddelta_rh_12_rh_12_over_n_f_d_delta
+        - ddelta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta;
+    let d_dt_ddelta_q_z_d_delta = p.r_f * d_dt_ddelta_n_f_d_delta + d_dt_ddelta_f_z_d_delta;
+    let d_dt_vb_psi_x_d_delta = -d_dt_b_y_d_delta;
+    let d_dt_vb_phi_y_d_delta = -d_dt_b_z_d_delta;
+    let d_dt_vb_phi_z_d_delta = d_dt_b_y_d_delta;
+    let d_dt_vb_theta_b_x_d_delta = cos_phi * d_dt_b_z_d_delta - sin_phi * d_dt_b_y_d_delta;
+    let d_dt_vb_theta_b_y_d_delta = sin_phi * d_dt_b_x_d_delta;
+    let d_dt_vb_theta_b_z_d_delta = -cos_phi * d_dt_b_x_d_delta;
+    let d_dt_vs_psi_x_d_delta = -d_dt_s_y_d_delta;
+    let d_dt_vs_phi_y_d_delta = -d_dt_s_z_d_delta;
+    let d_dt_vs_phi_z_d_delta = d_dt_s_y_d_delta;
+    let d_dt_vs_theta_b_x_d_delta = d_cos_phi_dt_s_z_d_delta - d_sin_phi_dt_s_y_d_delta;
+    let d_dt_vs_theta_b_y_d_delta = d_sin_phi_dt_s_x_d_delta;
+    let d_dt_vs_theta_b_z_d_delta = -d_cos_phi_dt_s_x_d_delta;
+    let d_dt_vh_psi_x_d_delta = d_dt_vs_psi_x_d_delta + d_dt_s_y_d_delta - d_dt_h_y_d_delta;
+    let d_dt_vh_phi_y_d_delta = d_dt_vs_phi_y_d_delta + d_dt_s_z_d_delta - d_dt_h_z_d_delta;
+    let d_dt_vh_phi_z_d_delta = d_dt_vs_phi_z_d_delta + d_dt_h_y_d_delta - d_dt_s_y_d_delta;
+    let d_dt_vh_theta_b_x_d_delta =
+        cos_phi * d_dt_h_z_d_delta + d_dt_vs_theta_b_x_d_delta + d_sin_phi_dt_s_y_d_delta
+            - sin_phi * d_dt_h_y_d_delta
+            - phi_d_cos_phi * d_h_y_d_delta
+            - d_cos_phi_dt_s_z_d_delta
+            - phi_d_sin_phi * d_h_z_d_delta;
+    let d_dt_vh_theta_b_y_d_delta =
+        sin_phi * d_dt_h_x_d_delta + d_dt_vs_theta_b_y_d_delta + phi_d_cos_phi * d_h_x_d_delta
+            - d_sin_phi_dt_s_x_d_delta;
+    let d_dt_vh_theta_b_z_d_delta =
+        d_dt_vs_theta_b_z_d_delta + d_cos_phi_dt_s_x_d_delta + phi_d_sin_phi * d_h_x_d_delta
+            - cos_phi * d_dt_h_x_d_delta;
+    let d_dt_vh_delta_x_d_delta = lam_y * d_dt_h_z_d_delta
+        + dt_lam_y * d_h_z_d_delta
+        + h_z * d_dt_lam_y_d_delta
+        + d_s_y_dt_lam_z_d_delta
+        + d_lam_z_dt_s_y_d_delta
+        - lam_z * d_dt_h_y_d_delta
+        - dt_lam_z * d_h_y_d_delta
+        - h_y * d_dt_lam_z_d_delta
+        - d_s_z_dt_lam_y_d_delta
+        - d_lam_y_dt_s_z_d_delta;
+    let d_dt_vh_delta_y_d_delta = lam_z * d_dt_h_x_d_delta
+        + dt_lam_z * d_h_x_d_delta
+        + h_x * d_dt_lam_z_d_delta
+        + d_s_z_dt_lam_x_d_delta
+        + d_lam_x_dt_s_z_d_delta
+        - lam_x * d_dt_h_z_d_delta
+        - dt_lam_x * d_h_z_d_delta
+        - h_z * d_dt_lam_x_d_delta
+        - d_s_x_dt_lam_z_d_delta
+        - d_lam_z_dt_s_x_d_delta;
+    let d_dt_vh_delta_z_d_delta = lam_x * d_dt_h_y_d_delta
+        + dt_lam_x * d_h_y_d_delta
+        + h_y * d_dt_lam_x_d_delta
+        + d_s_x_dt_lam_y_d_delta
+        + d_lam_y_dt_s_x_d_delta
+        - lam_y * d_dt_h_x_d_delta
+        - dt_lam_y * d_h_x_d_delta
+        - h_x * d_dt_lam_y_d_delta
+        - d_s_y_dt_lam_x_d_delta
+        - d_lam_x_dt_s_y_d_delta;
+    let d_dt_vf_psi_x_d_delta = d_dt_vs_psi_x_d_delta + d_dt_s_y_d_delta - d_dt_f_y_d_delta;
+    let d_dt_vf_phi_y_d_delta = d_dt_vs_phi_y_d_delta + d_dt_s_z_d_delta - d_dt_f_z_d_delta;
+    let d_dt_vf_phi_z_d_delta = d_dt_vs_phi_z_d_delta + d_dt_f_y_d_delta - d_dt_s_y_d_delta;
+    let d_dt_vf_theta_b_x_d_delta =
+        cos_phi * d_dt_f_z_d_delta + d_dt_vs_theta_b_x_d_delta + d_sin_phi_dt_s_y_d_delta
+            - sin_phi * d_dt_f_y_d_delta
+            - phi_d_cos_phi * d_f_y_d_delta
+            - d_cos_phi_dt_s_z_d_delta
+            - phi_d_sin_phi * d_f_z_d_delta;
+    let d_dt_vf_theta_b_y_d_delta =
+        sin_phi * d_dt_f_x_d_delta + d_dt_vs_theta_b_y_d_delta + phi_d_cos_phi * d_f_x_d_delta
+            - d_sin_phi_dt_s_x_d_delta;
+    let d_dt_vf_theta_b_z_d_delta =
+        d_dt_vs_theta_b_z_d_delta + d_cos_phi_dt_s_x_d_delta + phi_d_sin_phi * d_f_x_d_delta
+            - cos_phi * d_dt_f_x_d_delta;
+    let d_dt_vf_delta_x_d_delta = lam_y * d_dt_f_z_d_delta
+        + dt_lam_y * d_f_z_d_delta
+        + f_z * d_dt_lam_y_d_delta
+        + d_s_y_dt_lam_z_d_delta
+        + d_lam_z_dt_s_y_d_delta
+        - lam_z * d_dt_f_y_d_delta
+        - dt_lam_z * d_f_y_d_delta
+        - f_y * d_dt_lam_z_d_delta
+        - d_s_z_dt_lam_y_d_delta
+        - d_lam_y_dt_s_z_d_delta;
+    let d_dt_vf_delta_y_d_delta = lam_z * d_dt_f_x_d_delta
+        + dt_lam_z * d_f_x_d_delta
+        + f_x * d_dt_lam_z_d_delta
+        + d_s_z_dt_lam_x_d_delta
+        + d_lam_x_dt_s_z_d_delta
+        - lam_x * d_dt_f_z_d_delta
+        - dt_lam_x * d_f_z_d_delta
+        - f_z * d_dt_lam_x_d_delta
+        - d_s_x_dt_lam_z_d_delta
+        - d_lam_z_dt_s_x_d_delta;
+    let d_dt_vf_delta_z_d_delta = lam_x * d_dt_f_y_d_delta
+        + dt_lam_x * d_f_y_d_delta
+        + f_y * d_dt_lam_x_d_delta
+        + d_s_x_dt_lam_y_d_delta
+        + d_lam_y_dt_s_x_d_delta
+        - lam_y * d_dt_f_x_d_delta
+        - dt_lam_y * d_f_x_d_delta
+        - f_x * d_dt_lam_y_d_delta
+        - d_s_y_dt_lam_x_d_delta
+        - d_lam_x_dt_s_y_d_delta;
+    let d_dt_vq_psi_x_d_delta = d_dt_vf_psi_x_d_delta - d_r_f_dt_down_f_y_d_delta;
+    let d_dt_vq_psi_y_d_delta = d_dt_f_x_d_delta + d_r_f_dt_down_f_x_d_delta;
+    let d_dt_vq_phi_y_d_delta = d_dt_vf_phi_y_d_delta - d_r_f_dt_n_f_d_delta;
+    let d_dt_vq_theta_b_x_d_delta = cos_phi * d_r_f_dt_n_f_d_delta + d_dt_vf_theta_b_x_d_delta
+        - sin_phi * d_r_f_dt_down_f_y_d_delta
+        - phi_d_cos_phi * d_r_f_down_f_y_d_delta
+        - phi_d_sin_phi * d_r_f_n_f_d_delta;
+    let d_dt_vq_theta_b_y_d_delta = sin_phi * d_r_f_dt_down_f_x_d_delta
+        + d_dt_vf_theta_b_y_d_delta
+        + phi_d_cos_phi * d_r_f_down_f_x_d_delta;
+    let d_dt_vq_delta_x_d_delta = d_dt_vf_delta_x_d_delta
+        + lam_y * d_r_f_dt_n_f_d_delta
+        + dt_lam_y * d_r_f_n_f_d_delta
+        + r_f_n_f * d_dt_lam_y_d_delta
+        - r_f_down_f_y * d_dt_lam_z_d_delta
+        - lam_z * d_r_f_dt_down_f_y_d_delta
+        - dt_lam_z * d_r_f_down_f_y_d_delta;
+    let d_dt_vq_delta_y_d_delta = d_dt_vf_delta_y_d_delta
+        + lam_z * d_r_f_dt_down_f_x_d_delta
+        + dt_lam_z * d_r_f_down_f_x_d_delta
+        + r_f_down_f_x * d_dt_lam_z_d_delta
+        - lam_x * d_r_f_dt_n_f_d_delta
+        - dt_lam_x * d_r_f_n_f_d_delta
+        - r_f_n_f * d_dt_lam_x_d_delta;
+    let d_dt_vq_theta_f_x_d_delta = r_f_dt_n_f * d_rh_22_d_delta
+        + rh_22 * d_r_f_dt_n_f_d_delta
+        + dt_rh_22 * d_r_f_n_f_d_delta
+        + r_f_n_f * d_dt_rh_22_d_delta
+        - r_f_down_f_y * d_dt_rh_32_d_delta
+        - r_f_dt_down_f_y * d_rh_32_d_delta
+        - rh_32 * d_r_f_dt_down_f_y_d_delta
+        - dt_rh_32 * d_r_f_down_f_y_d_delta;
+    let d_dt_vq_theta_f_y_d_delta = r_f_dt_down_f_x * d_rh_32_d_delta
+        + rh_32 * d_r_f_dt_down_f_x_d_delta
+        + dt_rh_32 * d_r_f_down_f_x_d_delta
+        + r_f_down_f_x * d_dt_rh_32_d_delta
+        - r_f_dt_n_f * d_rh_12_d_delta
+        - rh_12 * d_r_f_dt_n_f_d_delta
+        - dt_rh_12 * d_r_f_n_f_d_delta
+        - r_f_n_f * d_dt_rh_12_d_delta;
+    let d_dt_pitch_phi_d_delta = dt_dtheta_q_z_over_dtheta_q_z * d_dphi_q_z_over_dtheta_q_z_d_delta
+        + dphi_q_z_over_dtheta_q_z * d_dt_dtheta_q_z_over_dtheta_q_z_d_delta
+        - dt_dphi_q_z * d_inv_dtheta_q_z_d_delta
+        - inv_dtheta_q_z * d_dt_dphi_q_z_d_delta;
+    let d_sin_phi_dt_pitch_phi_d_delta = sin_phi * d_dt_pitch_phi_d_delta;
+    let d_cos_phi_dt_pitch_phi_d_delta = cos_phi * d_dt_pitch_phi_d_delta;
+    let d_dt_pitch_delta_d_delta = ddelta_q_z_over_dtheta_q_z
+        * d_dt_dtheta_q_z_over_dtheta_q_z_d_delta
+        + dt_dtheta_q_z_over_dtheta_q_z * d_ddelta_q_z_over_dtheta_q_z_d_delta
+        - inv_dtheta_q_z * d_dt_ddelta_q_z_d_delta
+        - dt_ddelta_q_z * d_inv_dtheta_q_z_d_delta;
+    let d_cos_phi_dt_pitch_delta_d_delta = cos_phi * d_dt_pitch_delta_d_delta;
+    let d_sin_phi_dt_pitch_delta_d_delta = sin_phi * d_dt_pitch_delta_d_delta;
+    let d_dt_det_d_delta = vq_psi_x * d_dt_vq_theta_f_y_d_delta
+        + dt_vq_theta_f_y * d_vq_psi_x_d_delta
+        + vq_theta_f_y * d_dt_vq_psi_x_d_delta
+        + dt_vq_psi_x * d_vq_theta_f_y_d_delta
+        - vq_psi_y * d_dt_vq_theta_f_x_d_delta
+        - dt_vq_theta_f_x * d_vq_psi_y_d_delta
+        - vq_theta_f_x * d_dt_vq_psi_y_d_delta
+        - dt_vq_psi_y * d_vq_theta_f_x_d_delta;
+    let d_dt_det_over_det_d_delta = dt_det * d_inv_det_d_delta + inv_det * d_dt_det_d_delta;
+    let d_dt_det_over_det_over_det_d_delta =
+        inv_det * d_dt_det_over_det_d_delta + dt_det_over_det * d_inv_det_d_delta;
+    let d_vq_known_delta_x_dt_det_over_det_over_det_d_delta = vq_known_delta_x
+        * d_dt_det_over_det_over_det_d_delta
+        + dt_det_over_det_over_det * d_vq_known_delta_x_d_delta;
+    let d_dt_vq_known_phi_x_d_delta = dt_pitch_phi * d_vq_theta_b_x_d_delta
+        + vq_theta_b_x * d_dt_pitch_phi_d_delta
+        + pitch_phi * d_dt_vq_theta_b_x_d_delta
+        + dt_vq_theta_b_x * d_pitch_phi_d_delta;
+    let d_dt_vq_known_phi_y_d_delta = dt_pitch_phi * d_vq_theta_b_y_d_delta
+        + vq_theta_b_y * d_dt_pitch_phi_d_delta
+        + pitch_phi * d_dt_vq_theta_b_y_d_delta
+        + d_dt_vq_phi_y_d_delta
+        + dt_vq_theta_b_y * d_pitch_phi_d_delta;
+    let d_dt_yaw_phi_d_delta = dt_vq_theta_f_x * d_vq_known_phi_y_over_det_d_delta
+        + dt_vq_known_phi_y * d_vq_theta_f_x_over_det_d_delta
+        + d_dt_det_over_det_over_det_d_delta
+            * (vq_theta_f_y_vq_known_phi_x - vq_theta_f_x_vq_known_phi_y)
+        + vq_theta_f_x_over_det * d_dt_vq_known_phi_y_d_delta
+        + vq_known_phi_y_over_det * d_dt_vq_theta_f_x_d_delta
+        + dt_det_over_det_over_det * d_vq_theta_f_y_vq_known_phi_x_d_delta
+        - dt_vq_theta_f_y * d_vq_known_phi_x_over_det_d_delta
+        - dt_vq_known_phi_x * d_vq_theta_f_y_over_det_d_delta
+        - vq_theta_f_y_over_det * d_dt_vq_known_phi_x_d_delta
+        - vq_known_phi_x_over_det * d_dt_vq_theta_f_y_d_delta
+        - dt_det_over_det_over_det * d_vq_theta_f_x_vq_known_phi_y_d_delta;
+    let d_dt_spin_phi_d_delta = dt_vq_known_phi_x * d_vq_psi_y_over_det_d_delta
+        + d_dt_det_over_det_over_det_d_delta * (vq_psi_x_vq_known_phi_y - vq_psi_y_vq_known_phi_x)
+        + vq_psi_y_over_det * d_dt_vq_known_phi_x_d_delta
+        + vq_known_phi_x_over_det * d_dt_vq_psi_y_d_delta
+        + dt_det_over_det_over_det * d_vq_psi_x_vq_known_phi_y_d_delta
+        + dt_vq_psi_y * d_vq_known_phi_x_over_det_d_delta
+        - dt_vq_known_phi_y * d_vq_psi_x_over_det_d_delta
+        - vq_psi_x_over_det * d_dt_vq_known_phi_y_d_delta
+        - vq_known_phi_y_over_det * d_dt_vq_psi_x_d_delta
+        - dt_det_over_det_over_det * d_vq_psi_y_vq_known_phi_x_d_delta
+        - dt_vq_psi_x * d_vq_known_phi_y_over_det_d_delta;
+    let d_dt_vq_known_delta_x_d_delta = vq_theta_b_x * d_dt_pitch_delta_d_delta
+        + dt_pitch_delta * d_vq_theta_b_x_d_delta
+        + pitch_delta * d_dt_vq_theta_b_x_d_delta
+        + d_dt_vq_delta_x_d_delta
+        + dt_vq_theta_b_x * d_pitch_delta_d_delta;
+    let d_dt_vq_known_delta_y_d_delta = dt_pitch_delta * d_vq_theta_b_y_d_delta
+        + vq_theta_b_y * d_dt_pitch_delta_d_delta
+        + pitch_delta * d_dt_vq_theta_b_y_d_delta
+        + d_dt_vq_delta_y_d_delta
+        + dt_vq_theta_b_y * d_pitch_delta_d_delta;
+    let d_dt_yaw_delta_d_delta = dt_vq_theta_f_x * d_vq_known_delta_y_over_det_d_delta
+        + vq_theta_f_y * d_vq_known_delta_x_dt_det_over_det_over_det_d_delta
+        + dt_vq_known_delta_y * d_vq_theta_f_x_over_det_d_delta
+        + vq_known_delta_x_dt_det_over_det_over_det * d_vq_theta_f_y_d_delta
+        + vq_theta_f_x_over_det * d_dt_vq_known_delta_y_d_delta
+        + vq_known_delta_y_over_det * d_dt_vq_theta_f_x_d_delta
+        - dt_vq_theta_f_y * d_vq_known_delta_x_over_det_d_delta
+        - dt_vq_known_delta_x * d_vq_theta_f_y_over_det_d_delta
+        - vq_known_delta_x_over_det * d_dt_vq_theta_f_y_d_delta
+        - vq_theta_f_y_over_det * d_dt_vq_known_delta_x_d_delta
+        - vq_theta_f_x_vq_known_delta_y * d_dt_det_over_det_over_det_d_delta
+        - dt_det_over_det_over_det * d_vq_theta_f_x_vq_known_delta_y_d_delta;
+    let d_dt_spin_delta_d_delta = vq_psi_x_vq_known_delta_y * d_dt_det_over_det_over_det_d_delta
+        + dt_vq_known_delta_x * d_vq_psi_y_over_det_d_delta
+        + vq_known_delta_x_over_det * d_dt_vq_psi_y_d_delta
+        + vq_psi_y_over_det * d_dt_vq_known_delta_x_d_delta
+        + dt_det_over_det_over_det * d_vq_psi_x_vq_known_delta_y_d_delta
+        + dt_vq_psi_y * d_vq_known_delta_x_over_det_d_delta
+        - vq_psi_y * d_vq_known_delta_x_dt_det_over_det_over_det_d_delta
+        - dt_vq_known_delta_y * d_vq_psi_x_over_det_d_delta
+        - vq_known_delta_x_dt_det_over_det_over_det * d_vq_psi_y_d_delta
+        - vq_psi_x_over_det * d_dt_vq_known_delta_y_d_delta
+        - vq_known_delta_y_over_det * d_dt_vq_psi_x_d_delta
+        - dt_vq_psi_x * d_vq_known_delta_y_over_det_d_delta;
+    let d_dt_yaw_theta_r_d_delta = vr_theta_r_x_vq_theta_f_y * d_dt_det_over_det_over_det_d_delta
+        + dt_det_over_det_over_det * d_vr_theta_r_x_vq_theta_f_y_d_delta
+        - dt_vq_theta_f_y * d_vr_theta_r_x_over_det_d_delta
+        - vr_theta_r_x_over_det * d_dt_vq_theta_f_y_d_delta;
+    let d_theta_r_d_dt_yaw_theta_r_d_delta = theta_r_d * d_dt_yaw_theta_r_d_delta;
+    let d_dt_spin_theta_r_d_delta = vr_theta_r_x_over_det * d_dt_vq_psi_y_d_delta
+        + dt_vq_psi_y * d_vr_theta_r_x_over_det_d_delta
+        - vr_theta_r_x_vq_psi_y * d_dt_det_over_det_over_det_d_delta
+        - dt_det_over_det_over_det * d_vr_theta_r_x_vq_psi_y_d_delta;
+    let d_dt_vir_phi_x_d_delta = dt_vr_psi_x * d_yaw_phi_d_delta
+        + vr_psi_x * d_dt_yaw_phi_d_delta
+        + vr_theta_b_x * d_dt_pitch_phi_d_delta;
+    let d_dt_vir_delta_x_d_delta = dt_vr_psi_x * d_yaw_delta_d_delta
+        + vr_psi_x * d_dt_yaw_delta_d_delta
+        + vr_theta_b_x * d_dt_pitch_delta_d_delta;
+    let d_dt_vir_theta_r_x_d_delta =
+        dt_vr_psi_x * d_yaw_theta_r_d_delta + vr_psi_x * d_dt_yaw_theta_r_d_delta;
+    let d_dt_wir_phi_y_d_delta = d_cos_phi_dt_pitch_phi_d_delta - d_pitch_phi_phi_d_sin_phi_d_delta;
+    let d_dt_wir_phi_z_d_delta =
+        d_pitch_phi_phi_d_cos_phi_d_delta + d_sin_phi_dt_pitch_phi_d_delta + d_dt_yaw_phi_d_delta;
+    let d_dt_wir_delta_y_d_delta =
+        d_cos_phi_dt_pitch_delta_d_delta - d_pitch_delta_phi_d_sin_phi_d_delta;
+    let d_dt_wir_delta_z_d_delta = d_pitch_delta_phi_d_cos_phi_d_delta
+        + d_sin_phi_dt_pitch_delta_d_delta
+        + d_dt_yaw_delta_d_delta;
+    let d_dt_wir_theta_r_z_d_delta = d_dt_yaw_theta_r_d_delta;
+    let d_dt_velr_x_d_delta = phi_d * d_dt_vir_phi_x_d_delta
+        + delta_d * d_dt_vir_delta_x_d_delta
+        + theta_r_d * d_dt_vir_theta_r_x_d_delta;
+    let d_dt_omegar_y_d_delta = phi_d * d_dt_wir_phi_y_d_delta + delta_d * d_dt_wir_delta_y_d_delta;
+    let d_dt_omegar_z_d_delta = phi_d * d_dt_wir_phi_z_d_delta
+        + delta_d * d_dt_wir_delta_z_d_delta
+        + theta_r_d * d_dt_wir_theta_r_z_d_delta;
+    let d_dt_vib_phi_x_d_delta = pitch_phi * d_dt_vb_theta_b_x_d_delta
+        + yaw_phi * d_dt_vb_psi_x_d_delta
+        + dt_vb_psi_x * d_yaw_phi_d_delta
+        + dt_vb_theta_b_x * d_pitch_phi_d_delta
+        + vb_psi_x * d_dt_yaw_phi_d_delta
+        + vb_theta_b_x * d_dt_pitch_phi_d_delta;
+    let d_dt_vib_phi_y_d_delta = pitch_phi * d_dt_vb_theta_b_y_d_delta
+        + yaw_phi * d_dt_b_x_d_delta
+        + d_dt_vb_phi_y_d_delta
+        + b_x * d_dt_yaw_phi_d_delta
+        + dt_b_x * d_yaw_phi_d_delta
+        + dt_vb_theta_b_y * d_pitch_phi_d_delta
+        + vb_theta_b_y * d_dt_pitch_phi_d_delta;
+    let d_dt_vib_phi_z_d_delta = pitch_phi * d_dt_vb_theta_b_z_d_delta
+        + d_dt_vb_phi_z_d_delta
+        + dt_vb_theta_b_z * d_pitch_phi_d_delta
+        + vb_theta_b_z * d_dt_pitch_phi_d_delta;
+    let d_dt_vib_delta_x_d_delta = pitch_delta * d_dt_vb_theta_b_x_d_delta
+        + yaw_delta * d_dt_vb_psi_x_d_delta
+        + dt_vb_psi_x * d_yaw_delta_d_delta
+        + dt_vb_theta_b_x * d_pitch_delta_d_delta
+        + vb_psi_x * d_dt_yaw_delta_d_delta
+        + vb_theta_b_x * d_dt_pitch_delta_d_delta;
+    let d_dt_vib_delta_y_d_delta = pitch_delta * d_dt_vb_theta_b_y_d_delta
+        + yaw_delta * d_dt_b_x_d_delta
+        + b_x * d_dt_yaw_delta_d_delta
+        + dt_b_x * d_yaw_delta_d_delta
+        + dt_vb_theta_b_y * d_pitch_delta_d_delta
+        + vb_theta_b_y * d_dt_pitch_delta_d_delta;
+    let d_dt_vib_delta_z_d_delta = pitch_delta * d_dt_vb_theta_b_z_d_delta
+        + dt_vb_theta_b_z * d_pitch_delta_d_delta
+        + vb_theta_b_z * d_dt_pitch_delta_d_delta;
+    let d_dt_vib_theta_r_x_d_delta = yaw_theta_r * d_dt_vb_psi_x_d_delta
+        + dt_vb_psi_x * d_yaw_theta_r_d_delta
+        + vb_psi_x * d_dt_yaw_theta_r_d_delta;
+    let d_dt_vib_theta_r_y_d_delta = yaw_theta_r * d_dt_b_x_d_delta
+        + b_x * d_dt_yaw_theta_r_d_delta
+        + dt_b_x * d_yaw_theta_r_d_delta;
+    let d_dt_wib_phi_y_d_delta = d_cos_phi_dt_pitch_phi_d_delta - d_pitch_phi_phi_d_sin_phi_d_delta;
+    let d_dt_wib_phi_z_d_delta =
+        d_pitch_phi_phi_d_cos_phi_d_delta + d_sin_phi_dt_pitch_phi_d_delta + d_dt_yaw_phi_d_delta;
+    let d_dt_wib_delta_y_d_delta =
+        d_cos_phi_dt_pitch_delta_d_delta - d_pitch_delta_phi_d_sin_phi_d_delta;
+    let d_dt_wib_delta_z_d_delta = d_pitch_delta_phi_d_cos_phi_d_delta
+        + d_sin_phi_dt_pitch_delta_d_delta
+        + d_dt_yaw_delta_d_delta;
+    let d_dt_velb_x_d_delta = phi_d * d_dt_vib_phi_x_d_delta
+        + delta_d * d_dt_vib_delta_x_d_delta
+        + theta_r_d * d_dt_vib_theta_r_x_d_delta;
+    let d_dt_velb_y_d_delta = phi_d * d_dt_vib_phi_y_d_delta
+        + delta_d * d_dt_vib_delta_y_d_delta
+        + theta_r_d * d_dt_vib_theta_r_y_d_delta;
+    let d_dt_velb_z_d_delta = phi_d * d_dt_vib_phi_z_d_delta + delta_d * d_dt_vib_delta_z_d_delta;
+    let d_dt_omegab_y_d_delta = phi_d * d_dt_wib_phi_y_d_delta + delta_d * d_dt_wib_delta_y_d_delta;
+    let d_dt_omegab_z_d_delta = phi_d * d_dt_wib_phi_z_d_delta
+        + delta_d * d_dt_wib_delta_z_d_delta
+        + d_theta_r_d_dt_yaw_theta_r_d_delta;
+    let d_dt_vih_phi_x_d_delta = dt_pitch_phi * d_vh_theta_b_x_d_delta
+        + dt_yaw_phi * d_vh_psi_x_d_delta
+        + pitch_phi * d_dt_vh_theta_b_x_d_delta
+        + yaw_phi * d_dt_vh_psi_x_d_delta
+        + dt_vh_psi_x * d_yaw_phi_d_delta
+        + dt_vh_theta_b_x * d_pitch_phi_d_delta
+        + vh_psi_x * d_dt_yaw_phi_d_delta
+        + vh_theta_b_x * d_dt_pitch_phi_d_delta;
+    let d_dt_vih_phi_y_d_delta = dt_pitch_phi * d_vh_theta_b_y_d_delta
+        + dt_yaw_phi * d_h_x_d_delta
+        + pitch_phi * d_dt_vh_theta_b_y_d_delta
+        + yaw_phi * d_dt_h_x_d_delta
+        + d_dt_vh_phi_y_d_delta
+        + h_x * d_dt_yaw_phi_d_delta
+        + dt_h_x * d_yaw_phi_d_delta
+        + dt_vh_theta_b_y * d_pitch_phi_d_delta
+        + vh_theta_b_y * d_dt_pitch_phi_d_delta;
+    let d_dt_vih_phi_z_d_delta = dt_pitch_phi * d_vh_theta_b_z_d_delta
+        + pitch_phi * d_dt_vh_theta_b_z_d_delta
+        + d_dt_vh_phi_z_d_delta
+        + dt_vh_theta_b_z * d_pitch_phi_d_delta
+        + vh_theta_b_z * d_dt_pitch_phi_d_delta;
+    let d_dt_vih_delta_x_d_delta = dt_pitch_delta * d_vh_theta_b_x_d_delta
+        + dt_yaw_delta * d_vh_psi_x_d_delta
+        + pitch_delta * d_dt_vh_theta_b_x_d_delta
+        + yaw_delta * d_dt_vh_psi_x_d_delta
+        + d_dt_vh_delta_x_d_delta
+        + dt_vh_psi_x * d_yaw_delta_d_delta
+        + dt_vh_theta_b_x * d_pitch_delta_d_delta
+        + vh_psi_x * d_dt_yaw_delta_d_delta
+        + vh_theta_b_x * d_dt_pitch_delta_d_delta;
+    let d_dt_vih_delta_y_d_delta = dt_pitch_delta * d_vh_theta_b_y_d_delta
+        + dt_yaw_delta * d_h_x_d_delta
+        + pitch_delta * d_dt_vh_theta_b_y_d_delta
+        + yaw_delta * d_dt_h_x_d_delta
+        + d_dt_vh_delta_y_d_delta
+        + h_x * d_dt_yaw_delta_d_delta
+        + dt_h_x * d_yaw_delta_d_delta
+        + dt_vh_theta_b_y * d_pitch_delta_d_delta
+        + vh_theta_b_y * d_dt_pitch_delta_d_delta;
+    let d_dt_vih_delta_z_d_delta = dt_pitch_delta * d_vh_theta_b_z_d_delta
+        + pitch_delta * d_dt_vh_theta_b_z_d_delta
+        + d_dt_vh_delta_z_d_delta
+        + dt_vh_theta_b_z * d_pitch_delta_d_delta
+        + vh_theta_b_z * d_dt_pitch_delta_d_delta;
+    let d_dt_vih_theta_r_x_d_delta = dt_yaw_theta_r * d_vh_psi_x_d_delta
+        + yaw_theta_r * d_dt_vh_psi_x_d_delta
+        + dt_vh_psi_x * d_yaw_theta_r_d_delta
+        + vh_psi_x * d_dt_yaw_theta_r_d_delta;
+    let d_dt_vih_theta_r_y_d_delta = dt_yaw_theta_r * d_h_x_d_delta
+        + yaw_theta_r * d_dt_h_x_d_delta
+        + h_x * d_dt_yaw_theta_r_d_delta
+        + dt_h_x * d_yaw_theta_r_d_delta;
+    let d_dt_wih_phi_y_d_delta = d_cos_phi_dt_pitch_phi_d_delta - d_pitch_phi_phi_d_sin_phi_d_delta;
+    let d_dt_wih_phi_z_d_delta =
+        d_pitch_phi_phi_d_cos_phi_d_delta + d_sin_phi_dt_pitch_phi_d_delta + d_dt_yaw_phi_d_delta;
+    let d_dt_wih_delta_y_d_delta =
+        d_cos_phi_dt_pitch_delta_d_delta + d_dt_lam_y_d_delta - d_pitch_delta_phi_d_sin_phi_d_delta;
+    let d_dt_wih_delta_z_d_delta = d_pitch_delta_phi_d_cos_phi_d_delta
+        + d_sin_phi_dt_pitch_delta_d_delta
+        + d_dt_yaw_delta_d_delta
+        + d_dt_lam_z_d_delta;
+    let d_dt_velh_x_d_delta = phi_d * d_dt_vih_phi_x_d_delta
+        + delta_d * d_dt_vih_delta_x_d_delta
+        + theta_r_d * d_dt_vih_theta_r_x_d_delta;
+    let d_dt_velh_y_d_delta = phi_d * d_dt_vih_phi_y_d_delta
+        + delta_d * d_dt_vih_delta_y_d_delta
+        + theta_r_d * d_dt_vih_theta_r_y_d_delta;
+    let d_dt_velh_z_d_delta = phi_d * d_dt_vih_phi_z_d_delta + delta_d * d_dt_vih_delta_z_d_delta;
+    let d_dt_omegah_x_d_delta = delta_d * d_dt_lam_x_d_delta;
+    let d_dt_omegah_y_d_delta = phi_d * d_dt_wih_phi_y_d_delta + delta_d * d_dt_wih_delta_y_d_delta;
+    let d_dt_omegah_z_d_delta = phi_d * d_dt_wih_phi_z_d_delta
+        + delta_d * d_dt_wih_delta_z_d_delta
+        + d_theta_r_d_dt_yaw_theta_r_d_delta;
+    let d_dt_vif_phi_x_d_delta = dt_pitch_phi * d_vf_theta_b_x_d_delta
+        + dt_yaw_phi * d_vf_psi_x_d_delta
+        + pitch_phi * d_dt_vf_theta_b_x_d_delta
+        + yaw_phi * d_dt_vf_psi_x_d_delta
+        + dt_vf_psi_x * d_yaw_phi_d_delta
+        + dt_vf_theta_b_x * d_pitch_phi_d_delta
+        + vf_psi_x * d_dt_yaw_phi_d_delta
+        + vf_theta_b_x * d_dt_pitch_phi_d_delta;
+    let d_dt_vif_phi_y_d_delta = dt_pitch_phi * d_vf_theta_b_y_d_delta
+        + dt_yaw_phi * d_f_x_d_delta
+        + pitch_phi * d_dt_vf_theta_b_y_d_delta
+        + yaw_phi * d_dt_f_x_d_delta
+        + d_dt_vf_phi_y_d_delta
+        + f_x * d_dt_yaw_phi_d_delta
+        + dt_f_x * d_yaw_phi_d_delta
+        + dt_vf_theta_b_y * d_pitch_phi_d_delta
+        + vf_theta_b_y * d_dt_pitch_phi_d_delta;
+    let d_dt_vif_phi_z_d_delta = dt_pitch_phi * d_vf_theta_b_z_d_delta
+        + pitch_phi * d_dt_vf_theta_b_z_d_delta
+        + d_dt_vf_phi_z_d_delta
+        + dt_vf_theta_b_z * d_pitch_phi_d_delta
+        + vf_theta_b_z * d_dt_pitch_phi_d_delta;
+    let d_dt_vif_delta_x_d_delta = dt_pitch_delta * d_vf_theta_b_x_d_delta
+        + dt_yaw_delta * d_vf_psi_x_d_delta
+        + pitch_delta * d_dt_vf_theta_b_x_d_delta
+        + yaw_delta * d_dt_vf_psi_x_d_delta
+        + d_dt_vf_delta_x_d_delta
+        + dt_vf_psi_x * d_yaw_delta_d_delta
+        + dt_vf_theta_b_x * d_pitch_delta_d_delta
+        + vf_psi_x * d_dt_yaw_delta_d_delta
+        + vf_theta_b_x * d_dt_pitch_delta_d_delta;
+    let d_dt_vif_delta_y_d_delta = dt_pitch_delta * d_vf_theta_b_y_d_delta
+        + dt_yaw_delta * d_f_x_d_delta
+        + pitch_delta * d_dt_vf_theta_b_y_d_delta
+        + yaw_delta * d_dt_f_x_d_delta
+        + d_dt_vf_delta_y_d_delta
+        + f_x * d_dt_yaw_delta_d_delta
+        + dt_f_x * d_yaw_delta_d_delta
+        + dt_vf_theta_b_y * d_pitch_delta_d_delta
+        + vf_theta_b_y * d_dt_pitch_delta_d_delta;
+    let d_dt_vif_delta_z_d_delta = dt_pitch_delta * d_vf_theta_b_z_d_delta
+        + pitch_delta * d_dt_vf_theta_b_z_d_delta
+        + d_dt_vf_delta_z_d_delta
+        + dt_vf_theta_b_z * d_pitch_delta_d_delta
+        + vf_theta_b_z * d_dt_pitch_delta_d_delta;
+    let d_dt_vif_theta_r_x_d_delta = dt_yaw_theta_r * d_vf_psi_x_d_delta
+        + yaw_theta_r * d_dt_vf_psi_x_d_delta
+        + dt_vf_psi_x * d_yaw_theta_r_d_delta
+        + vf_psi_x * d_dt_yaw_theta_r_d_delta;
+    let d_dt_vif_theta_r_y_d_delta = dt_yaw_theta_r * d_f_x_d_delta
+        + yaw_theta_r * d_dt_f_x_d_delta
+        + f_x * d_dt_yaw_theta_r_d_delta
+        + dt_f_x * d_yaw_theta_r_d_delta;
+    let d_dt_wif_phi_x_d_delta = dt_spin_phi * d_rh_12_d_delta
+        + spin_phi * d_dt_rh_12_d_delta
+        + rh_12 * d_dt_spin_phi_d_delta
+        + dt_rh_12 * d_spin_phi_d_delta;
+    let d_dt_wif_phi_y_d_delta = dt_spin_phi * d_rh_22_d_delta
+        + spin_phi * d_dt_rh_22_d_delta
+        + d_cos_phi_dt_pitch_phi_d_delta
+        + rh_22 * d_dt_spin_phi_d_delta
+        + dt_rh_22 * d_spin_phi_d_delta
+        - d_pitch_phi_phi_d_sin_phi_d_delta;
+    let d_dt_wif_phi_z_d_delta = dt_spin_phi * d_rh_32_d_delta
+        + spin_phi * d_dt_rh_32_d_delta
+        + d_pitch_phi_phi_d_cos_phi_d_delta
+        + d_sin_phi_dt_pitch_phi_d_delta
+        + d_dt_yaw_phi_d_delta
+        + rh_32 * d_dt_spin_phi_d_delta
+        + dt_rh_32 * d_spin_phi_d_delta;
+    let d_dt_wif_delta_x_d_delta = dt_spin_delta * d_rh_12_d_delta
+        + spin_delta * d_dt_rh_12_d_delta
+        + rh_12 * d_dt_spin_delta_d_delta
+        + dt_rh_12 * d_spin_delta_d_delta
+        + d_dt_lam_x_d_delta;
+    let d_dt_wif_delta_y_d_delta = dt_spin_delta * d_rh_22_d_delta
+        + spin_delta * d_dt_rh_22_d_delta
+        + d_cos_phi_dt_pitch_delta_d_delta
+        + rh_22 * d_dt_spin_delta_d_delta
+        + dt_rh_22 * d_spin_delta_d_delta
+        + d_dt_lam_y_d_delta
+        - d_pitch_delta_phi_d_sin_phi_d_delta;
+    let d_dt_wif_delta_z_d_delta = dt_spin_delta * d_rh_32_d_delta
+        + spin_delta * d_dt_rh_32_d_delta
+        + d_pitch_delta_phi_d_cos_phi_d_delta
+        + d_sin_phi_dt_pitch_delta_d_delta
+        + d_dt_yaw_delta_d_delta
+        + rh_32 * d_dt_spin_delta_d_delta
+        + dt_rh_32 * d_spin_delta_d_delta
+        + d_dt_lam_z_d_delta;
+    let d_dt_wif_theta_r_x_d_delta = dt_spin_theta_r * d_rh_12_d_delta
+        + spin_theta_r * d_dt_rh_12_d_delta
+        + rh_12 * d_dt_spin_theta_r_d_delta
+        + dt_rh_12 * d_spin_theta_r_d_delta;
+    let d_dt_wif_theta_r_y_d_delta = dt_spin_theta_r * d_rh_22_d_delta
+        + spin_theta_r * d_dt_rh_22_d_delta
+        + rh_22 * d_dt_spin_theta_r_d_delta
+        + dt_rh_22 * d_spin_theta_r_d_delta;
+    let d_dt_wif_theta_r_z_d_delta = dt_spin_theta_r * d_rh_32_d_delta
+        + spin_theta_r * d_dt_rh_32_d_delta
+        + d_dt_yaw_theta_r_d_delta
+        + rh_32 * d_dt_spin_theta_r_d_delta
+        + dt_rh_32 * d_spin_theta_r_d_delta;
+    let d_dt_velf_x_d_delta = phi_d * d_dt_vif_phi_x_d_delta
+        + delta_d * d_dt_vif_delta_x_d_delta
+        + theta_r_d * d_dt_vif_theta_r_x_d_delta;
+    let d_dt_velf_y_d_delta = phi_d * d_dt_vif_phi_y_d_delta
+        + delta_d * d_dt_vif_delta_y_d_delta
+        + theta_r_d * d_dt_vif_theta_r_y_d_delta;
+    let d_dt_velf_z_d_delta = phi_d * d_dt_vif_phi_z_d_delta + delta_d * d_dt_vif_delta_z_d_delta;
+    let d_dt_omegaf_x_d_delta = phi_d * d_dt_wif_phi_x_d_delta
+        + delta_d * d_dt_wif_delta_x_d_delta
+        + theta_r_d * d_dt_wif_theta_r_x_d_delta;
+    let d_dt_omegaf_y_d_delta = phi_d * d_dt_wif_phi_y_d_delta
+        + delta_d * d_dt_wif_delta_y_d_delta
+        + theta_r_d * d_dt_wif_theta_r_y_d_delta;
+    let d_dt_omegaf_z_d_delta = phi_d * d_dt_wif_phi_z_d_delta
+        + delta_d * d_dt_wif_delta_z_d_delta
+        + theta_r_d * d_dt_wif_theta_r_z_d_delta;
+    let d_accr_x_d_delta = d_dt_velr_x_d_delta - velr_y * d_psi_d_d_delta;
+    let d_accr_y_d_delta = psi_d * d_velr_x_d_delta + velr_x * d_psi_d_d_delta;
+    let d_alphar_x_d_delta = -(psi_d * d_omegar_y_d_delta + omegar_y * d_psi_d_d_delta);
+    let d_alphar_y_d_delta = d_phi_d_psi_d_d_delta + d_dt_omegar_y_d_delta;
+    let d_iwr_y_d_delta = i_r_22 * d_omegar_y_d_delta + i_r_23 * d_omegar_z_d_delta;
+    let d_iwr_z_d_delta = i_r_23 * d_omegar_y_d_delta + i_r_33 * d_omegar_z_d_delta;
+    let d_iar_x_d_delta = p.i_rxx * d_alphar_x_d_delta;
+    let d_iar_y_d_delta = i_r_22 * d_alphar_y_d_delta + i_r_23 * d_dt_omegar_z_d_delta;
+    let d_iar_z_d_delta = i_r_23 * d_alphar_y_d_delta + i_r_33 * d_dt_omegar_z_d_delta;
+    let d_hdotr_x_d_delta =
+        omegar_y * d_iwr_z_d_delta + iwr_z * d_omegar_y_d_delta + d_iar_x_d_delta
+            - omegar_z * d_iwr_y_d_delta
+            - iwr_y * d_omegar_z_d_delta;
+    let d_hdotr_y_d_delta = iwr_x * d_omegar_z_d_delta + d_iar_y_d_delta - phi_d * d_iwr_z_d_delta;
+    let d_hdotr_z_d_delta = phi_d * d_iwr_y_d_delta + d_iar_z_d_delta - iwr_x * d_omegar_y_d_delta;
+    let d_iwr_phi_y_d_delta = i_r_22 * d_wir_phi_y_d_delta + i_r_23 * d_wir_phi_z_d_delta;
+    let d_iwr_phi_z_d_delta = i_r_23 * d_wir_phi_y_d_delta + i_r_33 * d_wir_phi_z_d_delta;
+    let d_iwr_delta_y_d_delta = i_r_22 * d_wir_delta_y_d_delta + i_r_23 * d_wir_delta_z_d_delta;
+    let d_iwr_delta_z_d_delta = i_r_23 * d_wir_delta_y_d_delta + i_r_33 * d_wir_delta_z_d_delta;
+    let d_iwr_theta_r_y_d_delta = i_r_23 * d_wir_theta_r_z_d_delta;
+    let d_iwr_theta_r_z_d_delta = i_r_33 * d_wir_theta_r_z_d_delta;
+    let d_accb_x_d_delta =
+        d_dt_velb_x_d_delta - psi_d * d_velb_y_d_delta - velb_y * d_psi_d_d_delta;
+    let d_accb_y_d_delta =
+        psi_d * d_velb_x_d_delta + velb_x * d_psi_d_d_delta + d_dt_velb_y_d_delta;
+    let d_alphab_x_d_delta = -(psi_d * d_omegab_y_d_delta + omegab_y * d_psi_d_d_delta);
+    let d_alphab_y_d_delta = d_phi_d_psi_d_d_delta + d_dt_omegab_y_d_delta;
+    let d_iwb_x_d_delta = i_b_12 * d_omegab_y_d_delta + i_b_13 * d_omegab_z_d_delta;
+    let d_iwb_y_d_delta = i_b_22 * d_omegab_y_d_delta + i_b_23 * d_omegab_z_d_delta;
+    let d_iwb_z_d_delta = i_b_23 * d_omegab_y_d_delta + i_b_33 * d_omegab_z_d_delta;
+    let d_iab_x_d_delta =
+        i_b_11 * d_alphab_x_d_delta + i_b_12 * d_alphab_y_d_delta + i_b_13 * d_dt_omegab_z_d_delta;
+    let d_iab_y_d_delta =
+        i_b_12 * d_alphab_x_d_delta + i_b_22 * d_alphab_y_d_delta + i_b_23 * d_dt_omegab_z_d_delta;
+    let d_iab_z_d_delta =
+        i_b_13 * d_alphab_x_d_delta + i_b_23 * d_alphab_y_d_delta + i_b_33 * d_dt_omegab_z_d_delta;
+    let d_hdotb_x_d_delta =
+        omegab_y * d_iwb_z_d_delta + iwb_z * d_omegab_y_d_delta + d_iab_x_d_delta
+            - omegab_z * d_iwb_y_d_delta
+            - iwb_y * d_omegab_z_d_delta;
+    let d_hdotb_y_d_delta =
+        omegab_z * d_iwb_x_d_delta + iwb_x * d_omegab_z_d_delta + d_iab_y_d_delta
+            - phi_d * d_iwb_z_d_delta;
+    let d_hdotb_z_d_delta = phi_d * d_iwb_y_d_delta + d_iab_z_d_delta
+        - omegab_y * d_iwb_x_d_delta
+        - iwb_x * d_omegab_y_d_delta;
+    let d_iwb_phi_x_d_delta = i_b_12 * d_wib_phi_y_d_delta + i_b_13 * d_wib_phi_z_d_delta;
+    let d_iwb_phi_y_d_delta = i_b_22 * d_wib_phi_y_d_delta + i_b_23 * d_wib_phi_z_d_delta;
+    let d_iwb_phi_z_d_delta = i_b_23 * d_wib_phi_y_d_delta + i_b_33 * d_wib_phi_z_d_delta;
+    let d_iwb_delta_x_d_delta = i_b_12 * d_wib_delta_y_d_delta + i_b_13 * d_wib_delta_z_d_delta;
+    let d_iwb_delta_y_d_delta = i_b_22 * d_wib_delta_y_d_delta + i_b_23 * d_wib_delta_z_d_delta;
+    let d_iwb_delta_z_d_delta = i_b_23 * d_wib_delta_y_d_delta + i_b_33 * d_wib_delta_z_d_delta;
+    let d_iwb_theta_r_x_d_delta = i_b_13 * d_yaw_theta_r_d_delta;
+    let d_iwb_theta_r_y_d_delta = i_b_23 * d_yaw_theta_r_d_delta;
+    let d_iwb_theta_r_z_d_delta = i_b_33 * d_yaw_theta_r_d_delta;
+    let d_acch_x_d_delta =
+        d_dt_velh_x_d_delta - psi_d * d_velh_y_d_delta - velh_y * d_psi_d_d_delta;
+    let d_acch_y_d_delta =
+        psi_d * d_velh_x_d_delta + velh_x * d_psi_d_d_delta + d_dt_velh_y_d_delta;
+    let d_alphah_x_d_delta =
+        d_dt_omegah_x_d_delta - psi_d * d_omegah_y_d_delta - omegah_y * d_psi_d_d_delta;
+    let d_alphah_y_d_delta = omegah_x * d_psi_d_d_delta + d_dt_omegah_y_d_delta;
+    let d_iwh_x_d_delta = i_h_12 * d_omegah_y_d_delta
+        + i_h_13 * d_omegah_z_d_delta
+        + omegah_x * d_i_h_11_d_delta
+        + omegah_y * d_i_h_12_d_delta
+        + omegah_z * d_i_h_13_d_delta;
+    let d_iwh_y_d_delta = i_h_22 * d_omegah_y_d_delta
+        + i_h_23 * d_omegah_z_d_delta
+        + omegah_x * d_i_h_12_d_delta
+        + omegah_y * d_i_h_22_d_delta
+        + omegah_z * d_i_h_23_d_delta;
+    let d_iwh_z_d_delta = i_h_23 * d_omegah_y_d_delta
+        + i_h_33 * d_omegah_z_d_delta
+        + omegah_x * d_i_h_13_d_delta
+        + omegah_y * d_i_h_23_d_delta
+        + omegah_z * d_i_h_33_d_delta;
+    let d_iah_x_d_delta = i_h_11 * d_alphah_x_d_delta
+        + i_h_12 * d_alphah_y_d_delta
+        + i_h_13 * d_dt_omegah_z_d_delta
+        + dt_omegah_z * d_i_h_13_d_delta
+        + alphah_x * d_i_h_11_d_delta
+        + alphah_y * d_i_h_12_d_delta;
+    let d_iah_y_d_delta = i_h_12 * d_alphah_x_d_delta
+        + i_h_22 * d_alphah_y_d_delta
+        + i_h_23 * d_dt_omegah_z_d_delta
+        + dt_omegah_z * d_i_h_23_d_delta
+        + alphah_x * d_i_h_12_d_delta
+        + alphah_y * d_i_h_22_d_delta;
+    let d_iah_z_d_delta = i_h_13 * d_alphah_x_d_delta
+        + i_h_23 * d_alphah_y_d_delta
+        + i_h_33 * d_dt_omegah_z_d_delta
+        + dt_omegah_z * d_i_h_33_d_delta
+        + alphah_x * d_i_h_13_d_delta
+        + alphah_y * d_i_h_23_d_delta;
+    let d_hdoth_x_d_delta =
+        omegah_y * d_iwh_z_d_delta + iwh_z * d_omegah_y_d_delta + d_iah_x_d_delta
+            - omegah_z * d_iwh_y_d_delta
+            - iwh_y * d_omegah_z_d_delta;
+    let d_hdoth_y_d_delta =
+        omegah_z * d_iwh_x_d_delta + iwh_x * d_omegah_z_d_delta + d_iah_y_d_delta
+            - omegah_x * d_iwh_z_d_delta;
+    let d_hdoth_z_d_delta = omegah_x * d_iwh_y_d_delta + d_iah_z_d_delta
+        - omegah_y * d_iwh_x_d_delta
+        - iwh_x * d_omegah_y_d_delta;
+    let d_iwh_phi_x_d_delta = i_h_12 * d_wih_phi_y_d_delta
+        + i_h_13 * d_wih_phi_z_d_delta
+        + d_i_h_11_d_delta
+        + wih_phi_y * d_i_h_12_d_delta
+        + wih_phi_z * d_i_h_13_d_delta;
+    let d_iwh_phi_y_d_delta = i_h_22 * d_wih_phi_y_d_delta
+        + i_h_23 * d_wih_phi_z_d_delta
+        + d_i_h_12_d_delta
+        + wih_phi_y * d_i_h_22_d_delta
+        + wih_phi_z * d_i_h_23_d_delta;
+    let d_iwh_phi_z_d_delta = i_h_23 * d_wih_phi_y_d_delta
+        + i_h_33 * d_wih_phi_z_d_delta
+        + d_i_h_13_d_delta
+        + wih_phi_y * d_i_h_23_d_delta
+        + wih_phi_z * d_i_h_33_d_delta;
+    let d_iwh_delta_x_d_delta = i_h_12 * d_wih_delta_y_d_delta
+        + i_h_13 * d_wih_delta_z_d_delta
+        + wih_delta_y * d_i_h_12_d_delta
+        + wih_delta_z * d_i_h_13_d_delta
+        + lam_x * d_i_h_11_d_delta;
+    let d_iwh_delta_y_d_delta = i_h_22 * d_wih_delta_y_d_delta
+        + i_h_23 * d_wih_delta_z_d_delta
+        + wih_delta_y * d_i_h_22_d_delta
+        + wih_delta_z * d_i_h_23_d_delta
+        + lam_x * d_i_h_12_d_delta;
+    let d_iwh_delta_z_d_delta = i_h_23 * d_wih_delta_y_d_delta
+        + i_h_33 * d_wih_delta_z_d_delta
+        + wih_delta_y * d_i_h_23_d_delta
+        + wih_delta_z * d_i_h_33_d_delta
+        + lam_x * d_i_h_13_d_delta;
+    let d_iwh_theta_r_x_d_delta = yaw_theta_r * d_i_h_13_d_delta + i_h_13 * d_yaw_theta_r_d_delta;
+    let d_iwh_theta_r_y_d_delta = yaw_theta_r * d_i_h_23_d_delta + i_h_23 * d_yaw_theta_r_d_delta;
+    let d_iwh_theta_r_z_d_delta = yaw_theta_r * d_i_h_33_d_delta + i_h_33 * d_yaw_theta_r_d_delta;
+    let d_accf_x_d_delta =
+        d_dt_velf_x_d_delta - psi_d * d_velf_y_d_delta - velf_y * d_psi_d_d_delta;
+    let d_accf_y_d_delta =
+        psi_d * d_velf_x_d_delta + velf_x * d_psi_d_d_delta + d_dt_velf_y_d_delta;
+    let d_alphaf_x_d_delta =
+        d_dt_omegaf_x_d_delta - psi_d * d_omegaf_y_d_delta - omegaf_y * d_psi_d_d_delta;
+    let d_alphaf_y_d_delta =
+        psi_d * d_omegaf_x_d_delta + omegaf_x * d_psi_d_d_delta + d_dt_omegaf_y_d_delta;
+    let d_iwf_x_d_delta = i_f_11 * d_omegaf_x_d_delta
+        + i_f_12 * d_omegaf_y_d_delta
+        + i_f_13 * d_omegaf_z_d_delta
+        + omegaf_x * d_i_f_11_d_delta
+        + omegaf_y * d_i_f_12_d_delta
+        + omegaf_z * d_i_f_13_d_delta;
+    let d_iwf_y_d_delta = i_f_12 * d_omegaf_x_d_delta
+        + i_f_22 * d_omegaf_y_d_delta
+        + i_f_23 * d_omegaf_z_d_delta
+        + omegaf_x * d_i_f_12_d_delta
+        + omegaf_y * d_i_f_22_d_delta
+        + omegaf_z * d_i_f_23_d_delta;
+    let d_iwf_z_d_delta = i_f_13 * d_omegaf_x_d_delta
+        + i_f_23 * d_omegaf_y_d_delta
+        + i_f_33 * d_omegaf_z_d_delta
+        + omegaf_x * d_i_f_13_d_delta
+        + omegaf_y * d_i_f_23_d_delta
+        + omegaf_z * d_i_f_33_d_delta;
+    let d_iaf_x_d_delta = i_f_11 * d_alphaf_x_d_delta
+        + i_f_12 * d_alphaf_y_d_delta
+        + i_f_13 * d_dt_omegaf_z_d_delta
+        + dt_omegaf_z * d_i_f_13_d_delta
+        + alphaf_x * d_i_f_11_d_delta
+        + alphaf_y * d_i_f_12_d_delta;
+    let d_iaf_y_d_delta = i_f_12 * d_alphaf_x_d_delta
+        + i_f_22 * d_alphaf_y_d_delta
+        + i_f_23 * d_dt_omegaf_z_d_delta
+        + dt_omegaf_z * d_i_f_23_d_delta
+        + alphaf_x * d_i_f_12_d_delta
+        + alphaf_y * d_i_f_22_d_delta;
+    let d_iaf_z_d_delta = i_f_13 * d_alphaf_x_d_delta
+        + i_f_23 * d_alphaf_y_d_delta
+        + i_f_33 * d_dt_omegaf_z_d_delta
+        + dt_omegaf_z * d_i_f_33_d_delta
+        + alphaf_x * d_i_f_13_d_delta
+        + alphaf_y * d_i_f_23_d_delta;
+    let d_hdotf_x_d_delta =
+        omegaf_y * d_iwf_z_d_delta + iwf_z * d_omegaf_y_d_delta + d_iaf_x_d_delta
+            - omegaf_z * d_iwf_y_d_delta
+            - iwf_y * d_omegaf_z_d_delta;
+    let d_hdotf_y_d_delta =
+        omegaf_z * d_iwf_x_d_delta + iwf_x * d_omegaf_z_d_delta + d_iaf_y_d_delta
+            - omegaf_x * d_iwf_z_d_delta
+            - iwf_z * d_omegaf_x_d_delta;
+    let d_hdotf_z_d_delta =
+        omegaf_x * d_iwf_y_d_delta + iwf_y * d_omegaf_x_d_delta + d_iaf_z_d_delta
+            - omegaf_y * d_iwf_x_d_delta
+            - iwf_x * d_omegaf_y_d_delta;
+    let d_iwf_phi_x_d_delta = i_f_11 * d_wif_phi_x_d_delta
+        + i_f_12 * d_wif_phi_y_d_delta
+        + i_f_13 * d_wif_phi_z_d_delta
+        + wif_phi_x * d_i_f_11_d_delta
+        + wif_phi_y * d_i_f_12_d_delta
+        + wif_phi_z * d_i_f_13_d_delta;
+    let d_iwf_phi_y_d_delta = i_f_12 * d_wif_phi_x_d_delta
+        + i_f_22 * d_wif_phi_y_d_delta
+        + i_f_23 * d_wif_phi_z_d_delta
+        + wif_phi_x * d_i_f_12_d_delta
+        + wif_phi_y * d_i_f_22_d_delta
+        + wif_phi_z * d_i_f_23_d_delta;
+    let d_iwf_phi_z_d_delta = i_f_13 * d_wif_phi_x_d_delta
+        + i_f_23 * d_wif_phi_y_d_delta
+        + i_f_33 * d_wif_phi_z_d_delta
+        + wif_phi_x * d_i_f_13_d_delta
+        + wif_phi_y * d_i_f_23_d_delta
+        + wif_phi_z * d_i_f_33_d_delta;
+    let d_iwf_delta_x_d_delta = i_f_11 * d_wif_delta_x_d_delta
+        + i_f_12 * d_wif_delta_y_d_delta
+        + i_f_13 * d_wif_delta_z_d_delta
+        + wif_delta_x * d_i_f_11_d_delta
+        + wif_delta_y * d_i_f_12_d_delta
+        + wif_delta_z * d_i_f_13_d_delta;
+    let d_iwf_delta_y_d_delta = i_f_12 * d_wif_delta_x_d_delta
+        + i_f_22 * d_wif_delta_y_d_delta
+        + i_f_23 * d_wif_delta_z_d_delta
+        + wif_delta_x * d_i_f_12_d_delta
+        + wif_delta_y * d_i_f_22_d_delta
+        + wif_delta_z * d_i_f_23_d_delta;
+    let d_iwf_delta_z_d_delta = i_f_13 * d_wif_delta_x_d_delta
+        + i_f_23 * d_wif_delta_y_d_delta
+        + i_f_33 * d_wif_delta_z_d_delta
+        + wif_delta_x * d_i_f_13_d_delta
+        + wif_delta_y * d_i_f_23_d_delta
+        + wif_delta_z * d_i_f_33_d_delta;
+    let d_iwf_theta_r_x_d_delta = i_f_11 * d_wif_theta_r_x_d_delta
+        + i_f_12 * d_wif_theta_r_y_d_delta
+        + i_f_13 * d_wif_theta_r_z_d_delta
+        + wif_theta_r_x * d_i_f_11_d_delta
+        + wif_theta_r_y * d_i_f_12_d_delta
+        + wif_theta_r_z * d_i_f_13_d_delta;
+    let d_iwf_theta_r_y_d_delta = i_f_12 * d_wif_theta_r_x_d_delta
+        + i_f_22 * d_wif_theta_r_y_d_delta
+        + i_f_23 * d_wif_theta_r_z_d_delta
+        + wif_theta_r_x * d_i_f_12_d_delta
+        + wif_theta_r_y * d_i_f_22_d_delta
+        + wif_theta_r_z * d_i_f_23_d_delta;
+    let d_iwf_theta_r_z_d_delta = i_f_13 * d_wif_theta_r_x_d_delta
+        + i_f_23 * d_wif_theta_r_y_d_delta
+        + i_f_33 * d_wif_theta_r_z_d_delta
+        + wif_theta_r_x * d_i_f_13_d_delta
+        + wif_theta_r_y * d_i_f_23_d_delta
+        + wif_theta_r_z * d_i_f_33_d_delta;
+    let d_m11_d_delta = m_b_vib_phi_z * d_vib_phi_z_d_delta
+        + m_h_vih_phi_z * d_vih_phi_z_d_delta
+        + m_f_vif_phi_z * d_vif_phi_z_d_delta
+        + vir_phi_x * d_m_r_vir_phi_x_d_delta
+        + wir_phi_y * d_iwr_phi_y_d_delta
+        + wir_phi_z * d_iwr_phi_z_d_delta
+        + vib_phi_x * d_m_b_vib_phi_x_d_delta
+        + vib_phi_y * d_m_b_vib_phi_y_d_delta
+        + vib_phi_z * d_m_b_vib_phi_z_d_delta
+        + wib_phi_y * d_iwb_phi_y_d_delta
+        + wib_phi_z * d_iwb_phi_z_d_delta
+        + vih_phi_x * d_m_h_vih_phi_x_d_delta
+        + vih_phi_y * d_m_h_vih_phi_y_d_delta
+        + vih_phi_z * d_m_h_vih_phi_z_d_delta
+        + wih_phi_y * d_iwh_phi_y_d_delta
+        + wih_phi_z * d_iwh_phi_z_d_delta
+        + vif_phi_x * d_m_f_vif_phi_x_d_delta
+        + iwr_phi_y * d_wir_phi_y_d_delta
+        + vif_phi_y * d_m_f_vif_phi_y_d_delta
+        + iwr_phi_z * d_wir_phi_z_d_delta
+        + vif_phi_z * d_m_f_vif_phi_z_d_delta
+        + wif_phi_x * d_iwf_phi_x_d_delta
+        + wif_phi_y * d_iwf_phi_y_d_delta
+        + wif_phi_z * d_iwf_phi_z_d_delta
+        + iwb_phi_y * d_wib_phi_y_d_delta
+        + iwb_phi_z * d_wib_phi_z_d_delta
+        + iwh_phi_y * d_wih_phi_y_d_delta
+        + iwh_phi_z * d_wih_phi_z_d_delta
+        + iwf_phi_x * d_wif_phi_x_d_delta
+        + iwf_phi_y * d_wif_phi_y_d_delta
+        + iwf_phi_z * d_wif_phi_z_d_delta
+        + d_iwb_phi_x_d_delta
+        + d_iwh_phi_x_d_delta
+        + m_r_vir_phi_x * d_vir_phi_x_d_delta
+        + m_b_vib_phi_x * d_vib_phi_x_d_delta
+        + m_h_vih_phi_x * d_vih_phi_x_d_delta
+        + m_f_vif_phi_x * d_vif_phi_x_d_delta
+        + m_b_vib_phi_y * d_vib_phi_y_d_delta
+        + m_h_vih_phi_y * d_vih_phi_y_d_delta
+        + m_f_vif_phi_y * d_vif_phi_y_d_delta;
+    let d_m12_d_delta = m_b_vib_phi_z * d_vib_delta_z_d_delta
+        + m_h_vih_phi_z * d_vih_delta_z_d_delta
+        + m_f_vif_phi_z * d_vif_delta_z_d_delta
+        + vir_delta_x * d_m_r_vir_phi_x_d_delta
+        + wir_phi_y * d_iwr_delta_y_d_delta
+        + wir_phi_z * d_iwr_delta_z_d_delta
+        + vib_delta_x * d_m_b_vib_phi_x_d_delta
+        + vib_delta_y * d_m_b_vib_phi_y_d_delta
+        + vib_delta_z * d_m_b_vib_phi_z_d_delta
+        + wib_phi_y * d_iwb_delta_y_d_delta
+        + wib_phi_z * d_iwb_delta_z_d_delta
+        + vih_delta_x * d_m_h_vih_phi_x_d_delta
+        + vih_delta_y * d_m_h_vih_phi_y_d_delta
+        + vih_delta_z * d_m_h_vih_phi_z_d_delta
+        + wih_phi_y * d_iwh_delta_y_d_delta
+        + wih_phi_z * d_iwh_delta_z_d_delta
+        + iwr_delta_y * d_wir_phi_y_d_delta
+        + vif_delta_x * d_m_f_vif_phi_x_d_delta
+        + iwr_delta_z * d_wir_phi_z_d_delta
+        + vif_delta_y * d_m_f_vif_phi_y_d_delta
+        + vif_delta_z * d_m_f_vif_phi_z_d_delta
+        + wif_phi_x * d_iwf_delta_x_d_delta
+        + wif_phi_y * d_iwf_delta_y_d_delta
+        + wif_phi_z * d_iwf_delta_z_d_delta
+        + iwb_delta_y * d_wib_phi_y_d_delta
+        + iwb_delta_z * d_wib_phi_z_d_delta
+        + iwh_delta_y * d_wih_phi_y_d_delta
+        + iwh_delta_z * d_wih_phi_z_d_delta
+        + iwf_delta_x * d_wif_phi_x_d_delta
+        + iwf_delta_y * d_wif_phi_y_d_delta
+        + iwf_delta_z * d_wif_phi_z_d_delta
+        + d_iwb_delta_x_d_delta
+        + d_iwh_delta_x_d_delta
+        + m_r_vir_phi_x * d_vir_delta_x_d_delta
+        + m_b_vib_phi_x * d_vib_delta_x_d_delta
+        + m_h_vih_phi_x * d_vih_delta_x_d_delta
+        + m_f_vif_phi_x * d_vif_delta_x_d_delta
+        + m_b_vib_phi_y * d_vib_delta_y_d_delta
+        + m_h_vih_phi_y * d_vih_delta_y_d_delta
+        + m_f_vif_phi_y * d_vif_delta_y_d_delta;
+    let d_m13_d_delta = vir_theta_r_x * d_m_r_vir_phi_x_d_delta
+        + wir_phi_y * d_iwr_theta_r_y_d_delta
+        + wir_phi_z * d_iwr_theta_r_z_d_delta
+        + vib_theta_r_x * d_m_b_vib_phi_x_d_delta
+        + vib_theta_r_y * d_m_b_vib_phi_y_d_delta
+        + wib_phi_y * d_iwb_theta_r_y_d_delta
+        + wib_phi_z * d_iwb_theta_r_z_d_delta
+        + vih_theta_r_x * d_m_h_vih_phi_x_d_delta
+        + vih_theta_r_y * d_m_h_vih_phi_y_d_delta
+        + wih_phi_y * d_iwh_theta_r_y_d_delta
+        + wih_phi_z * d_iwh_theta_r_z_d_delta
+        + iwr_theta_r_y * d_wir_phi_y_d_delta
+        + iwr_theta_r_z * d_wir_phi_z_d_delta
+        + vif_theta_r_x * d_m_f_vif_phi_x_d_delta
+        + vif_theta_r_y * d_m_f_vif_phi_y_d_delta
+        + wif_phi_x * d_iwf_theta_r_x_d_delta
+        + wif_phi_y * d_iwf_theta_r_y_d_delta
+        + wif_phi_z * d_iwf_theta_r_z_d_delta
+        + iwb_theta_r_y * d_wib_phi_y_d_delta
+        + iwb_theta_r_z * d_wib_phi_z_d_delta
+        + iwh_theta_r_y * d_wih_phi_y_d_delta
+        + iwh_theta_r_z * d_wih_phi_z_d_delta
+        + iwf_theta_r_x * d_wif_phi_x_d_delta
+        + iwf_theta_r_y * d_wif_phi_y_d_delta
+        + iwf_theta_r_z * d_wif_phi_z_d_delta
+        + d_iwb_theta_r_x_d_delta
+        + d_iwh_theta_r_x_d_delta
+        + m_r_vir_phi_x * d_vir_theta_r_x_d_delta
+        + m_b_vib_phi_x * d_vib_theta_r_x_d_delta
+        + m_h_vih_phi_x * d_vih_theta_r_x_d_delta
+        + m_f_vif_phi_x * d_vif_theta_r_x_d_delta
+        + m_b_vib_phi_y * d_vib_theta_r_y_d_delta
+        + m_h_vih_phi_y * d_vih_theta_r_y_d_delta
+        + m_f_vif_phi_y * d_vif_theta_r_y_d_delta;
+    let d_m22_d_delta = m_r_vir_delta_x * d_vir_delta_x_d_delta
+        + m_b_vib_delta_x * d_vib_delta_x_d_delta
+        + m_h_vih_delta_x * d_vih_delta_x_d_delta
+        + m_f_vif_delta_x * d_vif_delta_x_d_delta
+        + vir_delta_x * d_m_r_vir_delta_x_d_delta
+        + wir_delta_y * d_iwr_delta_y_d_delta
+        + wir_delta_z * d_iwr_delta_z_d_delta
+        + m_b_vib_delta_y * d_vib_delta_y_d_delta
+        + m_h_vih_delta_y * d_vih_delta_y_d_delta
+        + m_f_vif_delta_y * d_vif_delta_y_d_delta
+        + vib_delta_x * d_m_b_vib_delta_x_d_delta
+        + vib_delta_y * d_m_b_vib_delta_y_d_delta
+        + vib_delta_z * d_m_b_vib_delta_z_d_delta
+        + wib_delta_y * d_iwb_delta_y_d_delta
+        + wib_delta_z * d_iwb_delta_z_d_delta
+        + m_b_vib_delta_z * d_vib_delta_z_d_delta
+        + m_h_vih_delta_z * d_vih_delta_z_d_delta
+        + m_f_vif_delta_z * d_vif_delta_z_d_delta
+        + vih_delta_x * d_m_h_vih_delta_x_d_delta
+        + vih_delta_y * d_m_h_vih_delta_y_d_delta
+        + vih_delta_z * d_m_h_vih_delta_z_d_delta
+        + wih_delta_y * d_iwh_delta_y_d_delta
+        + wih_delta_z * d_iwh_delta_z_d_delta
+        + iwr_delta_y * d_wir_delta_y_d_delta
+        + vif_delta_x * d_m_f_vif_delta_x_d_delta
+        + iwr_delta_z * d_wir_delta_z_d_delta
+        + vif_delta_y * d_m_f_vif_delta_y_d_delta
+        + vif_delta_z * d_m_f_vif_delta_z_d_delta
+        + wif_delta_x * d_iwf_delta_x_d_delta
+        + wif_delta_y * d_iwf_delta_y_d_delta
+        + wif_delta_z * d_iwf_delta_z_d_delta
+        + iwb_delta_y * d_wib_delta_y_d_delta
+        + iwb_delta_z * d_wib_delta_z_d_delta
+        + iwh_delta_y * d_wih_delta_y_d_delta
+        + iwh_delta_z * d_wih_delta_z_d_delta
+        + lam_x * d_iwh_delta_x_d_delta
+        + iwf_delta_x * d_wif_delta_x_d_delta
+        + iwf_delta_y * d_wif_delta_y_d_delta
+        + iwf_delta_z * d_wif_delta_z_d_delta;
+    let d_m23_d_delta = m_r_vir_delta_x * d_vir_theta_r_x_d_delta
+        + m_b_vib_delta_x * d_vib_theta_r_x_d_delta
+        + m_h_vih_delta_x * d_vih_theta_r_x_d_delta
+        + m_f_vif_delta_x * d_vif_theta_r_x_d_delta
+        + vir_theta_r_x * d_m_r_vir_delta_x_d_delta
+        + wir_delta_y * d_iwr_theta_r_y_d_delta
+        + wir_delta_z * d_iwr_theta_r_z_d_delta
+        + m_b_vib_delta_y * d_vib_theta_r_y_d_delta
+        + m_h_vih_delta_y * d_vih_theta_r_y_d_delta
+        + m_f_vif_delta_y * d_vif_theta_r_y_d_delta
+        + vib_theta_r_x * d_m_b_vib_delta_x_d_delta
+        + vib_theta_r_y * d_m_b_vib_delta_y_d_delta
+        + wib_delta_y * d_iwb_theta_r_y_d_delta
+        + wib_delta_z * d_iwb_theta_r_z_d_delta
+        + vih_theta_r_x * d_m_h_vih_delta_x_d_delta
+        + vih_theta_r_y * d_m_h_vih_delta_y_d_delta
+        + wih_delta_y * d_iwh_theta_r_y_d_delta
+        + wih_delta_z * d_iwh_theta_r_z_d_delta
+        + iwr_theta_r_y * d_wir_delta_y_d_delta
+        + iwr_theta_r_z * d_wir_delta_z_d_delta
+        + vif_theta_r_x * d_m_f_vif_delta_x_d_delta
+        + vif_theta_r_y * d_m_f_vif_delta_y_d_delta
+        + wif_delta_x * d_iwf_theta_r_x_d_delta
+        + wif_delta_y * d_iwf_theta_r_y_d_delta
+        + wif_delta_z * d_iwf_theta_r_z_d_delta
+        + iwb_theta_r_y * d_wib_delta_y_d_delta
+        + iwb_theta_r_z * d_wib_delta_z_d_delta
+        + iwh_theta_r_y * d_wih_delta_y_d_delta
+        + iwh_theta_r_z * d_wih_delta_z_d_delta
+        + lam_x * d_iwh_theta_r_x_d_delta
+        + iwf_theta_r_x * d_wif_delta_x_d_delta
+        + iwf_theta_r_y * d_wif_delta_y_d_delta
+        + iwf_theta_r_z * d_wif_delta_z_d_delta;
+    let d_m33_d_delta = cos_phi * d_iwr_theta_r_y_d_delta
+        + yaw_theta_r * d_iwb_theta_r_z_d_delta
+        + yaw_theta_r * d_iwh_theta_r_z_d_delta
+        + vir_theta_r_x * d_m_r_vir_theta_r_x_d_delta
+        + d_yaw_theta_r_d_delta * (iwb_theta_r_z + iwh_theta_r_z)
+        + wir_theta_r_z * d_iwr_theta_r_z_d_delta
+        + vib_theta_r_x * d_m_b_vib_theta_r_x_d_delta
+        + vib_theta_r_y * d_m_b_vib_theta_r_y_d_delta
+        + m_r_vir_theta_r_x * d_vir_theta_r_x_d_delta
+        + vih_theta_r_x * d_m_h_vih_theta_r_x_d_delta
+        + vih_theta_r_y * d_m_h_vih_theta_r_y_d_delta
+        + m_b_vib_theta_r_x * d_vib_theta_r_x_d_delta
+        + m_h_vih_theta_r_x * d_vih_theta_r_x_d_delta
+        + m_f_vif_theta_r_x * d_vif_theta_r_x_d_delta
+        + iwr_theta_r_z * d_wir_theta_r_z_d_delta
+        + m_b_vib_theta_r_y * d_vib_theta_r_y_d_delta
+        + vif_theta_r_x * d_m_f_vif_theta_r_x_d_delta
+        + m_h_vih_theta_r_y * d_vih_theta_r_y_d_delta
+        + vif_theta_r_y * d_m_f_vif_theta_r_y_d_delta
+        + m_f_vif_theta_r_y * d_vif_theta_r_y_d_delta
+        + wif_theta_r_x * d_iwf_theta_r_x_d_delta
+        + wif_theta_r_y * d_iwf_theta_r_y_d_delta
+        + wif_theta_r_z * d_iwf_theta_r_z_d_delta
+        + iwf_theta_r_x * d_wif_theta_r_x_d_delta
+        + iwf_theta_r_y * d_wif_theta_r_y_d_delta
+        + iwf_theta_r_z * d_wif_theta_r_z_d_delta;
+    let d_f1_d_delta = d_m_b_vib_phi_z_d_delta * (p.g - dt_velb_z)
+        + d_m_h_vih_phi_z_d_delta * (p.g - dt_velh_z)
+        + d_m_f_vif_phi_z_d_delta * (p.g - dt_velf_z)
+        - m_b_vib_phi_z * d_dt_velb_z_d_delta
+        - m_h_vih_phi_z * d_dt_velh_z_d_delta
+        - m_f_vif_phi_z * d_dt_velf_z_d_delta
+        - m_r_vr_phi_y * d_accr_y_d_delta
+        - wir_phi_y * d_hdotr_y_d_delta
+        - wir_phi_z * d_hdotr_z_d_delta
+        - wib_phi_y * d_hdotb_y_d_delta
+        - wib_phi_z * d_hdotb_z_d_delta
+        - accr_x * d_m_r_vir_phi_x_d_delta
+        - wih_phi_y * d_hdoth_y_d_delta
+        - wih_phi_z * d_hdoth_z_d_delta
+        - hdotr_y * d_wir_phi_y_d_delta
+        - hdotr_z * d_wir_phi_z_d_delta
+        - accb_x * d_m_b_vib_phi_x_d_delta
+        - accb_y * d_m_b_vib_phi_y_d_delta
+        - wif_phi_x * d_hdotf_x_d_delta
+        - wif_phi_y * d_hdotf_y_d_delta
+        - wif_phi_z * d_hdotf_z_d_delta
+        - hdotb_y * d_wib_phi_y_d_delta
+        - hdotb_z * d_wib_phi_z_d_delta
+        - acch_x * d_m_h_vih_phi_x_d_delta
+        - acch_y * d_m_h_vih_phi_y_d_delta
+        - hdoth_y * d_wih_phi_y_d_delta
+        - hdoth_z * d_wih_phi_z_d_delta
+        - accf_x * d_m_f_vif_phi_x_d_delta
+        - accf_y * d_m_f_vif_phi_y_d_delta
+        - d_hdotr_x_d_delta
+        - hdotf_x * d_wif_phi_x_d_delta
+        - hdotf_y * d_wif_phi_y_d_delta
+        - hdotf_z * d_wif_phi_z_d_delta
+        - d_hdotb_x_d_delta
+        - d_hdoth_x_d_delta
+        - m_r_vir_phi_x * d_accr_x_d_delta
+        - m_b_vib_phi_x * d_accb_x_d_delta
+        - m_h_vih_phi_x * d_acch_x_d_delta
+        - m_f_vif_phi_x * d_accf_x_d_delta
+        - m_b_vib_phi_y * d_accb_y_d_delta
+        - m_h_vih_phi_y * d_acch_y_d_delta
+        - m_f_vif_phi_y * d_accf_y_d_delta;
+    let d_f2_d_delta = d_m_b_vib_delta_z_d_delta * (p.g - dt_velb_z)
+        + d_m_h_vih_delta_z_d_delta * (p.g - dt_velh_z)
+        + d_m_f_vif_delta_z_d_delta * (p.g - dt_velf_z)
+        - m_r_vir_delta_x * d_accr_x_d_delta
+        - m_b_vib_delta_x * d_accb_x_d_delta
+        - m_h_vih_delta_x * d_acch_x_d_delta
+        - m_f_vif_delta_x * d_accf_x_d_delta
+        - wir_delta_y * d_hdotr_y_d_delta
+        - wir_delta_z * d_hdotr_z_d_delta
+        - m_b_vib_delta_y * d_accb_y_d_delta
+        - m_h_vih_delta_y * d_acch_y_d_delta
+        - m_f_vif_delta_y * d_accf_y_d_delta
+        - wib_delta_y * d_hdotb_y_d_delta
+        - wib_delta_z * d_hdotb_z_d_delta
+        - m_b_vib_delta_z * d_dt_velb_z_d_delta
+        - m_h_vih_delta_z * d_dt_velh_z_d_delta
+        - m_f_vif_delta_z * d_dt_velf_z_d_delta
+        - accr_x * d_m_r_vir_delta_x_d_delta
+        - wih_delta_y * d_hdoth_y_d_delta
+        - wih_delta_z * d_hdoth_z_d_delta
+        - hdotr_y * d_wir_delta_y_d_delta
+        - hdotr_z * d_wir_delta_z_d_delta
+        - accb_x * d_m_b_vib_delta_x_d_delta
+        - accb_y * d_m_b_vib_delta_y_d_delta
+        - wif_delta_x * d_hdotf_x_d_delta
+        - wif_delta_y * d_hdotf_y_d_delta
+        - wif_delta_z * d_hdotf_z_d_delta
+        - hdotb_y * d_wib_delta_y_d_delta
+        - hdotb_z * d_wib_delta_z_d_delta
+        - acch_x * d_m_h_vih_delta_x_d_delta
+        - acch_y * d_m_h_vih_delta_y_d_delta
+        - hdoth_y * d_wih_delta_y_d_delta
+        - hdoth_z * d_wih_delta_z_d_delta
+        - accf_x * d_m_f_vif_delta_x_d_delta
+        - accf_y * d_m_f_vif_delta_y_d_delta
+        - lam_x * d_hdoth_x_d_delta
+        - hdotf_x * d_wif_delta_x_d_delta
+        - hdotf_y * d_wif_delta_y_d_delta
+        - hdotf_z * d_wif_delta_z_d_delta;
+    let d_f3_d_delta = -(cos_phi * d_hdotr_y_d_delta
+        + yaw_theta_r * d_hdotb_z_d_delta
+        + yaw_theta_r * d_hdoth_z_d_delta
+        + d_yaw_theta_r_d_delta * (hdotb_z + hdoth_z)
+        + wir_theta_r_z * d_hdotr_z_d_delta
+        + m_r_vir_theta_r_x * d_accr_x_d_delta
+        + accr_x * d_m_r_vir_theta_r_x_d_delta
+        + m_b_vib_theta_r_x * d_accb_x_d_delta
+        + m_h_vih_theta_r_x * d_acch_x_d_delta
+        + m_f_vif_theta_r_x * d_accf_x_d_delta
+        + hdotr_z * d_wir_theta_r_z_d_delta
+        + m_b_vib_theta_r_y * d_accb_y_d_delta
+        + accb_x * d_m_b_vib_theta_r_x_d_delta
+        + m_h_vih_theta_r_y * d_acch_y_d_delta
+        + accb_y * d_m_b_vib_theta_r_y_d_delta
+        + m_f_vif_theta_r_y * d_accf_y_d_delta
+        + wif_theta_r_x * d_hdotf_x_d_delta
+        + wif_theta_r_y * d_hdotf_y_d_delta
+        + wif_theta_r_z * d_hdotf_z_d_delta
+        + acch_x * d_m_h_vih_theta_r_x_d_delta
+        + acch_y * d_m_h_vih_theta_r_y_d_delta
+        + accf_x * d_m_f_vif_theta_r_x_d_delta
+        + accf_y * d_m_f_vif_theta_r_y_d_delta
+        + hdotf_x * d_wif_theta_r_x_d_delta
+        + hdotf_y * d_wif_theta_r_y_d_delta
+        + hdotf_z * d_wif_theta_r_z_d_delta);
+    [
+        d_m11_d_delta,
+        d_m12_d_delta,
+        d_m13_d_delta,
+        d_m12_d_delta,
+        d_m22_d_delta,
+        d_m23_d_delta,
+        d_m13_d_delta,
+        d_m23_d_delta,
+        d_m33_d_delta,
+        d_f1_d_delta,
+        d_f2_d_delta,
+        d_f3_d_delta,
+    ]
+}
+
+/// The outputs of [`partials`]' group `phi_d`.
+#[allow(unused_variables)]
+fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
+    let [
+        sin_phi,
+        cos_phi,
+        sin_theta_b,
+        cos_theta_b,
+        sin_delta,
+        cos_delta,
+        sin_lambda,
+        cos_lambda,
+        phi_d,
+        delta_d,
+        theta_r_d,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        vr_phi_y,
+        ddelta_rs_21,
+        _,
+        vr_phi_z,
+        rs_21,
+        _,
+        _,
+        rs_32,
+        _,
+        _,
+        _,
+        ddelta_rs_32,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        ddelta_rs_13,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vr_phi_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        rs_11,
+        rs_12,
+        _,
+        _,
+        rs_13,
+        _,
+        rs_23,
+        _,
+        _,
+        _,
+        rs_31,
+        rs_33,
+        _,
+        _,
+        _,
+        _,
+        rh_12,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        rh_32,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        lam_x,
+        lam_y,
+        lam_z,
+        s_x,
+        _,
+        _,
+        _,
+        _,
+        _,
+        s_y,
+        _,
+        _,
+        _,
+        _,
+        s_z,
+        _,
+        _,
+        _,
+        _,
+        b_x,
+        vb_theta_b_y,
+        _,
+        b_y,
+        b_z,
+        h_x,
+        vh_theta_b_y,
+        _,
+        h_y,
+        h_z,
+        f_x,
+        vf_theta_b_y,
+        _,
+        f_y,
+        f_z,
+        _,
+        r_f_n_f,
+        inv_n_f,
+        rh_12_rh_32_over_n_f,
+        rh_12_over_n_f,
+        heading_x,
+        _,
+        r_f_down_f_x,
+        _,
+        r_f_down_f_y,
+        _,
+        _,
+        _,
+        dphi_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dtheta_rh_12,
+        dtheta_rh_12_rh_12_over_n_f,
+        dtheta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        inv_dtheta_q_z,
+        dphi_q_z_over_dtheta_q_z,
+        ddelta_rs_11,
+        ddelta_rs_12,
+        ddelta_rs_23,
+        ddelta_rs_31,
+        ddelta_rs_33,
+        ddelta_rh_12,
+        ddelta_rh_12_rh_12_over_n_f,
+        ddelta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        ddelta_q_z_over_dtheta_q_z,
+        vr_psi_x,
+        m_r_vr_phi_y,
+        m_r_vr_phi_z,
+        vr_theta_b_x,
+        _,
+        vb_psi_x,
+        _,
+        _,
+        vb_theta_b_x,
+        vb_theta_b_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        vh_psi_x,
+        _,
+        _,
+        vh_theta_b_x,
+        vh_theta_b_z,
+        _,
+        _,
+        _,
+        vf_psi_x,
+        _,
+        _,
+        vf_theta_b_x,
+        vf_theta_b_z,
+        _,
+        _,
+        _,
+        vq_psi_x,
+        vq_psi_y,
+        vr_theta_r_x_vq_psi_y,
+        _,
+        vq_theta_b_x,
+        vq_theta_b_y,
+        _,
+        _,
+        vq_theta_f_x,
+        vq_theta_f_y,
+        vr_theta_r_x_vq_theta_f_y,
+        pitch_phi,
+        _,
+        wir_phi_y,
+        _,
+        _,
+        pitch_delta,
+        _,
+        wir_delta_y,
+        _,
+        _,
+        _,
+        inv_det,
+        vq_theta_f_y_over_det,
+        vq_theta_f_x_over_det,
+        vq_psi_y_over_det,
+        vq_psi_x_over_det,
+        vr_theta_r_x_over_det,
+        _,
+        vq_known_phi_x_over_det,
+        vq_psi_y_vq_known_phi_x,
+        vq_theta_f_y_vq_known_phi_x,
+        _,
+        vq_known_phi_y_over_det,
+        vq_theta_f_x_vq_known_phi_y,
+        vq_psi_x_vq_known_phi_y,
+        yaw_phi,
+        spin_phi,
+        vq_known_delta_x,
+        vq_known_delta_x_over_det,
+        _,
+        vq_known_delta_y_over_det,
+        vq_psi_x_vq_known_delta_y,
+        vq_theta_f_x_vq_known_delta_y,
+        yaw_delta,
+        spin_delta,
+        yaw_theta_r,
+        _,
+        spin_theta_r,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        psi_d,
+        _,
+        i_r_22,
+        i_r_23,
+        i_r_33,
+        i_b_11,
+        i_b_12,
+        i_b_13,
+        i_b_22,
+        i_b_23,
+        i_b_33,
+        i_h_11,
+        i_h_12,
+        i_h_13,
+        i_h_22,
+        i_h_23,
+        i_h_33,
+        i_f_11,
+        i_f_12,
+        i_f_13,
+        i_f_22,
+        i_f_23,
+        i_f_33,
+        vir_phi_x,
+        m_r_vir_phi_x,
+        _,
+        m_r_vir_delta_x,
+        _,
+        m_r_vir_theta_r_x,
+        wir_phi_z,
+        wir_delta_z,
+        wir_theta_r_z,
+        velr_x,
+        velr_y,
+        omegar_y,
+        omegar_z,
+        vib_phi_x,
+        m_b_vib_phi_x,
+        vib_phi_y,
+        m_b_vib_phi_y,
+        _,
+        m_b_vib_phi_z,
+        _,
+        m_b_vib_delta_x,
+        _,
+        m_b_vib_delta_y,
+        _,
+        m_b_vib_delta_z,
+        _,
+        m_b_vib_theta_r_x,
+        _,
+        m_b_vib_theta_r_y,
+        wib_phi_y,
+        wib_phi_z,
+        wib_delta_y,
+        wib_delta_z,
+        velb_x,
+        velb_y,
+        omegab_y,
+        omegab_z,
+        vih_phi_x,
+        m_h_vih_phi_x,
+        vih_phi_y,
+        m_h_vih_phi_y,
+        _,
+        m_h_vih_phi_z,
+        _,
+        m_h_vih_delta_x,
+        _,
+        m_h_vih_delta_y,
+        _,
+        m_h_vih_delta_z,
+        _,
+        m_h_vih_theta_r_x,
+        _,
+        m_h_vih_theta_r_y,
+        wih_phi_y,
+        wih_phi_z,
+        wih_delta_y,
+        wih_delta_z,
+        velh_x,
+        velh_y,
+        omegah_x,
+        omegah_y,
+        omegah_z,
+        vif_phi_x,
+        m_f_vif_phi_x,
+        vif_phi_y,
+        m_f_vif_phi_y,
+        _,
+        m_f_vif_phi_z,
+        _,
+        m_f_vif_delta_x,
+        _,
+        m_f_vif_delta_y,
+        _,
+        m_f_vif_delta_z,
+        _,
+        m_f_vif_theta_r_x,
+        _,
+        m_f_vif_theta_r_y,
+        wif_phi_x,
+        wif_phi_y,
+        wif_phi_z,
+        wif_delta_x,
+        wif_delta_y,
+        wif_delta_z,
+        wif_theta_r_x,
+        wif_theta_r_y,
+        wif_theta_r_z,
+        velf_x,
+        velf_y,
+        omegaf_x,
+        omegaf_y,
+        omegaf_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vr_phi_y,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vir_phi_x,
+        _,
+        _,
+        dt_wir_phi_y,
+        dt_wir_phi_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vib_phi_x,
+        dt_vib_phi_y,
+        dt_vib_phi_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_wib_phi_y,
+        dt_wib_phi_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vih_phi_x,
+        dt_vih_phi_y,
+        dt_vih_phi_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_wih_phi_y,
+        dt_wih_phi_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vif_phi_x,
+        dt_vif_phi_y,
+        dt_vif_phi_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_wif_phi_x,
+        dt_wif_phi_y,
+        dt_wif_phi_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwr_x,
+        iwr_y,
+        iwr_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwb_x,
+        iwb_y,
+        iwb_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwh_x,
+        iwh_y,
+        iwh_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwf_x,
+        iwf_y,
+        iwf_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+    ] = *shared;
+    let d_phi_d_sin_phi_d_phi_d = sin_phi;
+    let d_cos_theta_b_phi_d_sin_phi_d_phi_d = cos_theta_b * d_phi_d_sin_phi_d_phi_d;
+    let d_sin_theta_b_phi_d_sin_phi_d_phi_d = sin_theta_b * d_phi_d_sin_phi_d_phi_d;
+    let d_phi_d_r_r_sin_phi_d_phi_d = vr_phi_z;
+    let d_phi_d_cos_phi_d_phi_d = cos_phi;
+    let d_cos_delta_phi_d_cos_phi_d_phi_d = cos_delta * d_phi_d_cos_phi_d_phi_d;
+    let d_cos_theta_b_phi_d_cos_phi_d_phi_d = cos_theta_b * d_phi_d_cos_phi_d_phi_d;
+    let d_sin_theta_b_phi_d_cos_phi_d_phi_d = sin_theta_b * d_phi_d_cos_phi_d_phi_d;
+    let d_dt_vr_phi_z_d_phi_d = p.r_r * d_phi_d_cos_phi_d_phi_d;
+    let d_rs_21_phi_d_sin_phi_d_phi_d = rs_21 * d_phi_d_sin_phi_d_phi_d;
+    let d_rs_23_phi_d_sin_phi_d_phi_d = rs_23 * d_phi_d_sin_phi_d_phi_d;
+    let d_s_x_phi_d_sin_phi_d_phi_d = s_x * d_phi_d_sin_phi_d_phi_d;
+    let d_s_x_phi_d_cos_phi_d_phi_d = s_x * d_phi_d_cos_phi_d_phi_d;
+    let d_s_y_phi_d_cos_phi_d_phi_d = s_y * d_phi_d_cos_phi_d_phi_d;
+    let d_s_z_phi_d_sin_phi_d_phi_d = s_z * d_phi_d_sin_phi_d_phi_d;
+    let d_pitch_phi_phi_d_sin_phi_d_phi_d = pitch_phi * d_phi_d_sin_phi_d_phi_d;
+    let d_pitch_phi_phi_d_cos_phi_d_phi_d = pitch_phi * d_phi_d_cos_phi_d_phi_d;
+    let d_pitch_delta_phi_d_sin_phi_d_phi_d = pitch_delta * d_phi_d_sin_phi_d_phi_d;
+    let d_pitch_delta_phi_d_cos_phi_d_phi_d = pitch_delta * d_phi_d_cos_phi_d_phi_d;
+    let d_theta_b_d_d_phi_d = pitch_phi;
+    let d_cos_theta_b_theta_b_d_d_phi_d = cos_theta_b * d_theta_b_d_d_phi_d;
+    let d_sin_phi_cos_theta_b_theta_b_d_d_phi_d = sin_phi * d_cos_theta_b_theta_b_d_d_phi_d;
+    let d_cos_phi_cos_theta_b_theta_b_d_d_phi_d = cos_phi * d_cos_theta_b_theta_b_d_d_phi_d;
+    let d_r_r_cos_theta_b_theta_b_d_d_phi_d = p.r_r * d_cos_theta_b_theta_b_d_d_phi_d;
+    let d_sin_theta_b_theta_b_d_d_phi_d = sin_theta_b * d_theta_b_d_d_phi_d;
+    let d_cos_phi_sin_theta_b_theta_b_d_d_phi_d = cos_phi * d_sin_theta_b_theta_b_d_d_phi_d;
+    let d_sin_phi_sin_theta_b_theta_b_d_d_phi_d = sin_phi * d_sin_theta_b_theta_b_d_d_phi_d;
+    let d_psi_d_d_phi_d = yaw_phi;
+    let d_phi_d_psi_d_d_phi_d = phi_d * d_psi_d_d_phi_d + psi_d;
+    let d_velr_x_d_phi_d = vir_phi_x;
+    let d_velr_y_d_phi_d = vr_phi_y;
+    let d_omegar_y_d_phi_d = wir_phi_y;
+    let d_omegar_z_d_phi_d = wir_phi_z;
+    let d_velb_x_d_phi_d = vib_phi_x;
+    let d_velb_y_d_phi_d = vib_phi_y;
+    let d_omegab_y_d_phi_d = wib_phi_y;
+    let d_omegab_z_d_phi_d = wib_phi_z;
+    let d_velh_x_d_phi_d = vih_phi_x;
+    let d_velh_y_d_phi_d = vih_phi_y;
+    let d_omegah_y_d_phi_d = wih_phi_y;
+    let d_omegah_z_d_phi_d = wih_phi_z;
+    let d_velf_x_d_phi_d = vif_phi_x;
+    let d_velf_y_d_phi_d = vif_phi_y;
+    let d_omegaf_x_d_phi_d = wif_phi_x;
+    let d_omegaf_y_d_phi_d = wif_phi_y;
+    let d_omegaf_z_d_phi_d = wif_phi_z;
+    let d_dt_rb_21_d_phi_d =
+        d_sin_phi_cos_theta_b_theta_b_d_d_phi_d + d_sin_theta_b_phi_d_cos_phi_d_phi_d;
+    let d_dt_rb_23_d_phi_d =
+        d_sin_phi_sin_theta_b_theta_b_d_d_phi_d - d_cos_theta_b_phi_d_cos_phi_d_phi_d;
+    let d_r_r_dt_rb_23_d_phi_d = p.r_r * d_dt_rb_23_d_phi_d;
+    let d_dt_rb_31_d_phi_d =
+        d_sin_theta_b_phi_d_sin_phi_d_phi_d - d_cos_phi_cos_theta_b_theta_b_d_d_phi_d;
+    let d_dt_rb_33_d_phi_d =
+        -(d_cos_phi_sin_theta_b_theta_b_d_d_phi_d + d_cos_theta_b_phi_d_sin_phi_d_phi_d);
+    let d_r_r_dt_rb_33_d_phi_d = p.r_r * d_dt_rb_33_d_phi_d;
+    let d_dt_rh_11_d_phi_d =
+        rs_31 * d_cos_theta_b_theta_b_d_d_phi_d - rs_11 * d_sin_theta_b_theta_b_d_d_phi_d;
+    let d_c_dt_rh_11_d_phi_d = p.c * d_dt_rh_11_d_phi_d;
+    let d_dt_rh_12_d_phi_d =
+        rs_32 * d_cos_theta_b_theta_b_d_d_phi_d - rs_12 * d_sin_theta_b_theta_b_d_d_phi_d;
+    let d_dt_rh_12_over_n_f_d_phi_d = inv_n_f * d_dt_rh_12_d_phi_d;
+    let d_dt_rh_13_d_phi_d =
+        rs_33 * d_cos_theta_b_theta_b_d_d_phi_d - rs_13 * d_sin_theta_b_theta_b_d_d_phi_d;
+    let d_dt_rh_21_d_phi_d =
+        rs_11 * d_dt_rb_21_d_phi_d + rs_31 * d_dt_rb_23_d_phi_d - d_rs_21_phi_d_sin_phi_d_phi_d;
+    let d_c_dt_rh_21_d_phi_d = p.c * d_dt_rh_21_d_phi_d;
+    let d_dt_rh_22_d_phi_d = rs_12 * d_dt_rb_21_d_phi_d + rs_32 * d_dt_rb_23_d_phi_d
+        - cos_delta * d_phi_d_sin_phi_d_phi_d;
+    let d_dt_rh_22_over_n_f_d_phi_d = inv_n_f * d_dt_rh_22_d_phi_d;
+    let d_dt_rh_23_d_phi_d =
+        rs_13 * d_dt_rb_21_d_phi_d + rs_33 * d_dt_rb_23_d_phi_d - d_rs_23_phi_d_sin_phi_d_phi_d;
+    let d_dt_rh_31_d_phi_d =
+        rs_11 * d_dt_rb_31_d_phi_d + rs_21 * d_phi_d_cos_phi_d_phi_d + rs_31 * d_dt_rb_33_d_phi_d;
+    let d_c_dt_rh_31_d_phi_d = p.c * d_dt_rh_31_d_phi_d;
+    let d_dt_rh_32_d_phi_d =
+        rs_12 * d_dt_rb_31_d_phi_d + rs_32 * d_dt_rb_33_d_phi_d + d_cos_delta_phi_d_cos_phi_d_phi_d;
+    let d_dt_rh_33_d_phi_d =
+        rs_13 * d_dt_rb_31_d_phi_d + rs_23 * d_phi_d_cos_phi_d_phi_d + rs_33 * d_dt_rb_33_d_phi_d;
+    let d_dt_lam_x_d_phi_d =
+        cos_lambda * d_cos_theta_b_theta_b_d_d_phi_d - sin_lambda * d_sin_theta_b_theta_b_d_d_phi_d;
+    let d_s_y_dt_lam_x_d_phi_d = s_y * d_dt_lam_x_d_phi_d;
+    let d_s_z_dt_lam_x_d_phi_d = s_z * d_dt_lam_x_d_phi_d;
+    let d_dt_lam_y_d_phi_d = sin_lambda * d_dt_rb_21_d_phi_d + cos_lambda * d_dt_rb_23_d_phi_d;
+    let d_s_z_dt_lam_y_d_phi_d = s_z * d_dt_lam_y_d_phi_d;
+    let d_s_x_dt_lam_y_d_phi_d = s_x * d_dt_lam_y_d_phi_d;
+    let d_dt_lam_z_d_phi_d = sin_lambda * d_dt_rb_31_d_phi_d + cos_lambda * d_dt_rb_33_d_phi_d;
+    let d_s_y_dt_lam_z_d_phi_d = s_y * d_dt_lam_z_d_phi_d;
+    let d_s_x_dt_lam_z_d_phi_d = s_x * d_dt_lam_z_d_phi_d;
+    let d_dt_s_x_d_phi_d =
+        d_r_r_cos_theta_b_theta_b_d_d_phi_d - d_sin_theta_b_theta_b_d_d_phi_d * (p.w + p.c);
+    let d_cos_phi_dt_s_x_d_phi_d = cos_phi * d_dt_s_x_d_phi_d;
+    let d_sin_phi_dt_s_x_d_phi_d = sin_phi * d_dt_s_x_d_phi_d;
+    let d_lam_y_dt_s_x_d_phi_d = lam_y * d_dt_s_x_d_phi_d;
+    let d_lam_z_dt_s_x_d_phi_d = lam_z * d_dt_s_x_d_phi_d;
+    let d_dt_s_y_d_phi_d =
+        d_dt_rb_21_d_phi_d * (p.w + p.c) + d_r_r_dt_rb_23_d_phi_d + d_dt_vr_phi_z_d_phi_d;
+    let d_sin_phi_dt_s_y_d_phi_d = sin_phi * d_dt_s_y_d_phi_d;
+    let d_lam_z_dt_s_y_d_phi_d = lam_z * d_dt_s_y_d_phi_d;
+    let d_lam_x_dt_s_y_d_phi_d = lam_x * d_dt_s_y_d_phi_d;
+    let d_dt_s_z_d_phi_d =
+        d_dt_rb_31_d_phi_d * (p.w + p.c) + d_r_r_dt_rb_33_d_phi_d + d_phi_d_r_r_sin_phi_d_phi_d;
+    let d_cos_phi_dt_s_z_d_phi_d = cos_phi * d_dt_s_z_d_phi_d;
+    let d_lam_y_dt_s_z_d_phi_d = lam_y * d_dt_s_z_d_phi_d;
+    let d_lam_x_dt_s_z_d_phi_d = lam_x * d_dt_s_z_d_phi_d;
+    let d_dt_b_x_d_phi_d = p.z_b * d_cos_theta_b_theta_b_d_d_phi_d
+        + d_r_r_cos_theta_b_theta_b_d_d_phi_d
+        - p.x_b * d_sin_theta_b_theta_b_d_d_phi_d;
+    let d_dt_b_y_d_phi_d = p.x_b * d_dt_rb_21_d_phi_d
+        + p.z_b * d_dt_rb_23_d_phi_d
+        + d_r_r_dt_rb_23_d_phi_d
+        + d_dt_vr_phi_z_d_phi_d;
+    let d_dt_b_z_d_phi_d = p.x_b * d_dt_rb_31_d_phi_d
+        + p.z_b * d_dt_rb_33_d_phi_d
+        + d_r_r_dt_rb_33_d_phi_d
+        + d_phi_d_r_r_sin_phi_d_phi_d;
+    let d_dt_h_x_d_phi_d =
+        p.z_h * d_dt_rh_13_d_phi_d + d_dt_rh_11_d_phi_d * (p.x_h - p.w) + d_dt_s_x_d_phi_d
+            - d_c_dt_rh_11_d_phi_d;
+    let d_dt_h_y_d_phi_d =
+        p.z_h * d_dt_rh_23_d_phi_d + d_dt_rh_21_d_phi_d * (p.x_h - p.w) + d_dt_s_y_d_phi_d
+            - d_c_dt_rh_21_d_phi_d;
+    let d_dt_h_z_d_phi_d =
+        p.z_h * d_dt_rh_33_d_phi_d + d_dt_rh_31_d_phi_d * (p.x_h - p.w) + d_dt_s_z_d_phi_d
+            - d_c_dt_rh_31_d_phi_d;
+    let d_dt_f_x_d_phi_d = d_dt_s_x_d_phi_d - p.r_f * d_dt_rh_13_d_phi_d - d_c_dt_rh_11_d_phi_d;
+    let d_dt_f_y_d_phi_d = d_dt_s_y_d_phi_d - p.r_f * d_dt_rh_23_d_phi_d - d_c_dt_rh_21_d_phi_d;
+    let d_dt_f_z_d_phi_d = d_dt_s_z_d_phi_d - p.r_f * d_dt_rh_33_d_phi_d - d_c_dt_rh_31_d_phi_d;
+    let d_dt_n_f_d_phi_d = heading_x * d_dt_rh_22_d_phi_d + rh_12_over_n_f * d_dt_rh_12_d_phi_d;
+    let d_dt_n_f_over_n_f_d_phi_d = inv_n_f * d_dt_n_f_d_phi_d;
+    let d_r_f_dt_n_f_d_phi_d = p.r_f * d_dt_n_f_d_phi_d;
+    let d_dt_n_f_rh_22_over_n_f_d_phi_d = heading_x * d_dt_n_f_d_phi_d;
+    let d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi_d = inv_n_f * d_dt_n_f_rh_22_over_n_f_d_phi_d;
+    let d_dt_down_f_x_d_phi_d = rh_12_rh_32_over_n_f * d_dt_n_f_over_n_f_d_phi_d
+        - rh_32 * d_dt_rh_12_over_n_f_d_phi_d
+        - rh_12_over_n_f * d_dt_rh_32_d_phi_d;
+    let d_r_f_dt_down_f_x_d_phi_d = p.r_f * d_dt_down_f_x_d_phi_d;
+    let d_dt_down_f_y_d_phi_d = rh_32 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi_d
+        - rh_32 * d_dt_rh_22_over_n_f_d_phi_d
+        - heading_x * d_dt_rh_32_d_phi_d;
+    let d_r_f_dt_down_f_y_d_phi_d = p.r_f * d_dt_down_f_y_d_phi_d;
+    let d_dt_dphi_rb_21_d_phi_d =
+        d_cos_phi_cos_theta_b_theta_b_d_d_phi_d - d_sin_theta_b_phi_d_sin_phi_d_phi_d;
+    let d_dt_dphi_rb_23_d_phi_d =
+        d_cos_phi_sin_theta_b_theta_b_d_d_phi_d + d_cos_theta_b_phi_d_sin_phi_d_phi_d;
+    let d_dt_dphi_rb_31_d_phi_d =
+        d_sin_phi_cos_theta_b_theta_b_d_d_phi_d + d_sin_theta_b_phi_d_cos_phi_d_phi_d;
+    let d_dt_dphi_rb_33_d_phi_d =
+        d_sin_phi_sin_theta_b_theta_b_d_d_phi_d - d_cos_theta_b_phi_d_cos_phi_d_phi_d;
+    let d_dt_dphi_rh_22_d_phi_d = rs_12 * d_dt_dphi_rb_21_d_phi_d + rs_32 * d_dt_dphi_rb_23_d_phi_d
+        - d_cos_delta_phi_d_cos_phi_d_phi_d;
+    let d_dt_dphi_rh_31_d_phi_d = rs_11 * d_dt_dphi_rb_31_d_phi_d + rs_31 * d_dt_dphi_rb_33_d_phi_d
+        - d_rs_21_phi_d_sin_phi_d_phi_d;
+    let d_dt_dphi_rh_33_d_phi_d = rs_13 * d_dt_dphi_rb_31_d_phi_d + rs_33 * d_dt_dphi_rb_33_d_phi_d
+        - d_rs_23_phi_d_sin_phi_d_phi_d;
+    let d_dt_dphi_s_z_d_phi_d = p.r_r * d_dt_dphi_rb_33_d_phi_d
+        + d_dt_dphi_rb_31_d_phi_d * (p.w + p.c)
+        + d_dt_vr_phi_z_d_phi_d;
+    let d_dt_dphi_f_z_d_phi_d =
+        d_dt_dphi_s_z_d_phi_d - p.c * d_dt_dphi_rh_31_d_phi_d - p.r_f * d_dt_dphi_rh_33_d_phi_d;
+    let d_dt_dphi_n_f_d_phi_d = heading_x * d_dt_dphi_rh_22_d_phi_d
+        + dphi_rh_22 * d_dt_rh_22_over_n_f_d_phi_d
+        - dphi_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi_d;
+    let d_dt_dphi_q_z_d_phi_d = p.r_f * d_dt_dphi_n_f_d_phi_d + d_dt_dphi_f_z_d_phi_d;
+    let d_dt_dtheta_rb_21_d_phi_d =
+        d_cos_theta_b_phi_d_cos_phi_d_phi_d - d_sin_phi_sin_theta_b_theta_b_d_d_phi_d;
+    let d_dt_dtheta_rb_23_d_phi_d =
+        d_sin_phi_cos_theta_b_theta_b_d_d_phi_d + d_sin_theta_b_phi_d_cos_phi_d_phi_d;
+    let d_dt_dtheta_rb_31_d_phi_d =
+        d_cos_phi_sin_theta_b_theta_b_d_d_phi_d + d_cos_theta_b_phi_d_sin_phi_d_phi_d;
+    let d_dt_dtheta_rb_33_d_phi_d =
+        d_sin_theta_b_phi_d_sin_phi_d_phi_d - d_cos_phi_cos_theta_b_theta_b_d_d_phi_d;
+    let d_dt_dtheta_rh_12_d_phi_d =
+        -(rs_12 * d_cos_theta_b_theta_b_d_d_phi_d + rs_32 * d_sin_theta_b_theta_b_d_d_phi_d);
+    let d_dt_dtheta_rh_22_d_phi_d =
+        rs_12 * d_dt_dtheta_rb_21_d_phi_d + rs_32 * d_dt_dtheta_rb_23_d_phi_d;
+    let d_dt_dtheta_rh_31_d_phi_d =
+        rs_11 * d_dt_dtheta_rb_31_d_phi_d + rs_31 * d_dt_dtheta_rb_33_d_phi_d;
+    let d_dt_dtheta_rh_33_d_phi_d =
+        rs_13 * d_dt_dtheta_rb_31_d_phi_d + rs_33 * d_dt_dtheta_rb_33_d_phi_d;
+    let d_dt_dtheta_s_z_d_phi_d =
+        p.r_r * d_dt_dtheta_rb_33_d_phi_d + d_dt_dtheta_rb_31_d_phi_d * (p.w + p.c);
+    let d_dt_dtheta_f_z_d_phi_d = d_dt_dtheta_s_z_d_phi_d
+        - p.c * d_dt_dtheta_rh_31_d_phi_d
+        - p.r_f * d_dt_dtheta_rh_33_d_phi_d;
+    let d_dt_dtheta_n_f_d_phi_d = heading_x * d_dt_dtheta_rh_22_d_phi_d
+        + dtheta_rh_12 * d_dt_rh_12_over_n_f_d_phi_d
+        + dtheta_rh_22 * d_dt_rh_22_over_n_f_d_phi_d
+        + rh_12_over_n_f * d_dt_dtheta_rh_12_d_phi_d
+        - dtheta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_phi_d
+        - dtheta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi_d;
+    let d_dt_dtheta_q_z_d_phi_d = p.r_f * d_dt_dtheta_n_f_d_phi_d + d_dt_dtheta_f_z_d_phi_d;
+    let d_dt_dtheta_q_z_over_dtheta_q_z_d_phi_d = inv_dtheta_q_z * d_dt_dtheta_q_z_d_phi_d;
+    let d_dt_ddelta_rh_12_d_phi_d = ddelta_rs_32 * d_cos_theta_b_theta_b_d_d_phi_d
+        - ddelta_rs_12 * d_sin_theta_b_theta_b_d_d_phi_d;
+    let d_dt_ddelta_rh_22_d_phi_d = sin_delta * d_phi_d_sin_phi_d_phi_d
+        + ddelta_rs_12 * d_dt_rb_21_d_phi_d
+        + ddelta_rs_32 * d_dt_rb_23_d_phi_d;
+    let d_dt_ddelta_rh_31_d_phi_d = ddelta_rs_11 * d_dt_rb_31_d_phi_d
+        + ddelta_rs_21 * d_phi_d_cos_phi_d_phi_d
+        + ddelta_rs_31 * d_dt_rb_33_d_phi_d;
+    let d_dt_ddelta_rh_33_d_phi_d = ddelta_rs_13 * d_dt_rb_31_d_phi_d
+        + ddelta_rs_23 * d_phi_d_cos_phi_d_phi_d
+        + ddelta_rs_33 * d_dt_rb_33_d_phi_d;
+    let d_dt_ddelta_f_z_d_phi_d =
+        -(p.c * d_dt_ddelta_rh_31_d_phi_d + p.r_f * d_dt_ddelta_rh_33_d_phi_d);
+    let d_dt_ddelta_n_f_d_phi_d = heading_x * d_dt_ddelta_rh_22_d_phi_d
+        + ddelta_rh_12 * d_dt_rh_12_over_n_f_d_phi_d
+        + ddelta_rh_22 * d_dt_rh_22_over_n_f_d_phi_d
+        + rh_12_over_n_f * d_dt_ddelta_rh_12_d_phi_d
+        - ddelta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_phi_d
+        - ddelta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi_d;
+    let d_dt_ddelta_q_z_d_phi_d = p.r_f * d_dt_ddelta_n_f_d_phi_d + d_dt_ddelta_f_z_d_phi_d;
+    let d_dt_vr_psi_x_d_phi_d = -d_dt_vr_phi_z_d_phi_d;
+    let d_dt_vr_phi_y_d_phi_d = -d_phi_d_r_r_sin_phi_d_phi_d;
+    let d_dt_vb_psi_x_d_phi_d = d_dt_vr_psi_x_d_phi_d + d_dt_vr_phi_z_d_phi_d - d_dt_b_y_d_phi_d;
+    let d_dt_vb_phi_y_d_phi_d =
+        d_dt_vr_phi_y_d_phi_d + d_phi_d_r_r_sin_phi_d_phi_d - d_dt_b_z_d_phi_d;
+    let d_dt_vb_phi_z_d_phi_d = d_dt_b_y_d_phi_d;
+    let d_dt_vb_theta_b_x_d_phi_d = cos_phi * d_dt_b_z_d_phi_d
+        - sin_phi * d_dt_b_y_d_phi_d
+        - b_y * d_phi_d_cos_phi_d_phi_d
+        - b_z * d_phi_d_sin_phi_d_phi_d;
+    let d_dt_vb_theta_b_y_d_phi_d = sin_phi * d_dt_b_x_d_phi_d + b_x * d_phi_d_cos_phi_d_phi_d;
+    let d_dt_vb_theta_b_z_d_phi_d = b_x * d_phi_d_sin_phi_d_phi_d - cos_phi * d_dt_b_x_d_phi_d;
+    let d_dt_vs_psi_x_d_phi_d = d_dt_vr_psi_x_d_phi_d + d_dt_vr_phi_z_d_phi_d - d_dt_s_y_d_phi_d;
+    let d_dt_vs_phi_y_d_phi_d =
+        d_dt_vr_phi_y_d_phi_d + d_phi_d_r_r_sin_phi_d_phi_d - d_dt_s_z_d_phi_d;
+    let d_dt_vs_phi_z_d_phi_d = d_dt_s_y_d_phi_d;
+    let d_dt_vs_theta_b_x_d_phi_d = d_cos_phi_dt_s_z_d_phi_d
+        - d_s_z_phi_d_sin_phi_d_phi_d
+        - d_sin_phi_dt_s_y_d_phi_d
+        - d_s_y_phi_d_cos_phi_d_phi_d;
+    let d_dt_vs_theta_b_y_d_phi_d = d_sin_phi_dt_s_x_d_phi_d + d_s_x_phi_d_cos_phi_d_phi_d;
+    let d_dt_vs_theta_b_z_d_phi_d = d_s_x_phi_d_sin_phi_d_phi_d - d_cos_phi_dt_s_x_d_phi_d;
+    let d_dt_vh_psi_x_d_phi_d = d_dt_s_y_d_phi_d + d_dt_vs_psi_x_d_phi_d - d_dt_h_y_d_phi_d;
+    let d_dt_vh_phi_y_d_phi_d = d_dt_s_z_d_phi_d + d_dt_vs_phi_y_d_phi_d - d_dt_h_z_d_phi_d;
+    let d_dt_vh_phi_z_d_phi_d = d_dt_h_y_d_phi_d + d_dt_vs_phi_z_d_phi_d - d_dt_s_y_d_phi_d;
+    let d_dt_vh_theta_b_x_d_phi_d = cos_phi * d_dt_h_z_d_phi_d
+        + d_s_z_phi_d_sin_phi_d_phi_d
+        + d_sin_phi_dt_s_y_d_phi_d
+        + d_dt_vs_theta_b_x_d_phi_d
+        + d_s_y_phi_d_cos_phi_d_phi_d
+        - sin_phi * d_dt_h_y_d_phi_d
+        - d_cos_phi_dt_s_z_d_phi_d
+        - h_y * d_phi_d_cos_phi_d_phi_d
+        - h_z * d_phi_d_sin_phi_d_phi_d;
+    let d_dt_vh_theta_b_y_d_phi_d =
+        sin_phi * d_dt_h_x_d_phi_d + d_dt_vs_theta_b_y_d_phi_d + h_x * d_phi_d_cos_phi_d_phi_d
+            - d_sin_phi_dt_s_x_d_phi_d
+            - d_s_x_phi_d_cos_phi_d_phi_d;
+    let d_dt_vh_theta_b_z_d_phi_d =
+        d_cos_phi_dt_s_x_d_phi_d + d_dt_vs_theta_b_z_d_phi_d + h_x * d_phi_d_sin_phi_d_phi_d
+            - cos_phi * d_dt_h_x_d_phi_d
+            - d_s_x_phi_d_sin_phi_d_phi_d;
+    let d_dt_vh_delta_x_d_phi_d = d_s_y_dt_lam_z_d_phi_d
+        + d_lam_z_dt_s_y_d_phi_d
+        + lam_y * d_dt_h_z_d_phi_d
+        + h_z * d_dt_lam_y_d_phi_d
+        - d_s_z_dt_lam_y_d_phi_d
+        - d_lam_y_dt_s_z_d_phi_d
+        - lam_z * d_dt_h_y_d_phi_d
+        - h_y * d_dt_lam_z_d_phi_d;
+    let d_dt_vh_delta_y_d_phi_d = d_s_z_dt_lam_x_d_phi_d
+        + d_lam_x_dt_s_z_d_phi_d
+        + lam_z * d_dt_h_x_d_phi_d
+        + h_x * d_dt_lam_z_d_phi_d
+        - d_s_x_dt_lam_z_d_phi_d
+        - d_lam_z_dt_s_x_d_phi_d
+        - lam_x * d_dt_h_z_d_phi_d
+        - h_z * d_dt_lam_x_d_phi_d;
+    let d_dt_vh_delta_z_d_phi_d = d_s_x_dt_lam_y_d_phi_d
+        + d_lam_y_dt_s_x_d_phi_d
+        + lam_x * d_dt_h_y_d_phi_d
+        + h_y * d_dt_lam_x_d_phi_d
+        - d_s_y_dt_lam_x_d_phi_d
+        - d_lam_x_dt_s_y_d_phi_d
+        - lam_y * d_dt_h_x_d_phi_d
+        - h_x * d_dt_lam_y_d_phi_d;
+    let d_dt_vf_psi_x_d_phi_d = d_dt_s_y_d_phi_d + d_dt_vs_psi_x_d_phi_d - d_dt_f_y_d_phi_d;
+    let d_dt_vf_phi_y_d_phi_d = d_dt_s_z_d_phi_d + d_dt_vs_phi_y_d_phi_d - d_dt_f_z_d_phi_d;
+    let d_dt_vf_phi_z_d_phi_d = d_dt_f_y_d_phi_d + d_dt_vs_phi_z_d_phi_d - d_dt_s_y_d_phi_d;
+    let d_dt_vf_theta_b_x_d_phi_d = cos_phi * d_dt_f_z_d_phi_d
+        + d_s_z_phi_d_sin_phi_d_phi_d
+        + d_sin_phi_dt_s_y_d_phi_d
+        + d_dt_vs_theta_b_x_d_phi_d
+        + d_s_y_phi_d_cos_phi_d_phi_d
+        - sin_phi * d_dt_f_y_d_phi_d
+        - d_cos_phi_dt_s_z_d_phi_d
+        - f_y * d_phi_d_cos_phi_d_phi_d
+        - f_z * d_phi_d_sin_phi_d_phi_d;
+    let d_dt_vf_theta_b_y_d_phi_d =
+        sin_phi * d_dt_f_x_d_phi_d + d_dt_vs_theta_b_y_d_phi_d + f_x * d_phi_d_cos_phi_d_phi_d
+            - d_sin_phi_dt_s_x_d_phi_d
+            - d_s_x_phi_d_cos_phi_d_phi_d;
+    let d_dt_vf_theta_b_z_d_phi_d =
+        d_cos_phi_dt_s_x_d_phi_d + d_dt_vs_theta_b_z_d_phi_d + f_x * d_phi_d_sin_phi_d_phi_d
+            - cos_phi * d_dt_f_x_d_phi_d
+            - d_s_x_phi_d_sin_phi_d_phi_d;
+    let d_dt_vf_delta_x_d_phi_d = d_s_y_dt_lam_z_d_phi_d
+        + d_lam_z_dt_s_y_d_phi_d
+        + lam_y * d_dt_f_z_d_phi_d
+        + f_z * d_dt_lam_y_d_phi_d
+        - d_s_z_dt_lam_y_d_phi_d
+        - d_lam_y_dt_s_z_d_phi_d
+        - lam_z * d_dt_f_y_d_phi_d
+        - f_y * d_dt_lam_z_d_phi_d;
+    let d_dt_vf_delta_y_d_phi_d = d_s_z_dt_lam_x_d_phi_d
+        + d_lam_x_dt_s_z_d_phi_d
+        + lam_z * d_dt_f_x_d_phi_d
+        + f_x * d_dt_lam_z_d_phi_d
+        - d_s_x_dt_lam_z_d_phi_d
+        - d_lam_z_dt_s_x_d_phi_d
+        - lam_x * d_dt_f_z_d_phi_d
+        - f_z * d_dt_lam_x_d_phi_d;
+    let d_dt_vf_delta_z_d_phi_d = d_s_x_dt_lam_y_d_phi_d
+        + d_lam_y_dt_s_x_d_phi_d
+        + lam_x * d_dt_f_y_d_phi_d
+        + f_y * d_dt_lam_x_d_phi_d
+        - d_s_y_dt_lam_x_d_phi_d
+        - d_lam_x_dt_s_y_d_phi_d
+        - lam_y * d_dt_f_x_d_phi_d
+        - f_x * d_dt_lam_y_d_phi_d;
+    let d_dt_vq_psi_x_d_phi_d = d_dt_vf_psi_x_d_phi_d - d_r_f_dt_down_f_y_d_phi_d;
+    let d_dt_vq_psi_y_d_phi_d = d_dt_f_x_d_phi_d + d_r_f_dt_down_f_x_d_phi_d;
+    let d_dt_vq_phi_y_d_phi_d = d_dt_vf_phi_y_d_phi_d - d_r_f_dt_n_f_d_phi_d;
+    let d_dt_vq_theta_b_x_d_phi_d = cos_phi * d_r_f_dt_n_f_d_phi_d + d_dt_vf_theta_b_x_d_phi_d
+        - sin_phi * d_r_f_dt_down_f_y_d_phi_d
+        - r_f_down_f_y * d_phi_d_cos_phi_d_phi_d
+        - r_f_n_f * d_phi_d_sin_phi_d_phi_d;
+    let d_dt_vq_theta_b_y_d_phi_d = sin_phi * d_r_f_dt_down_f_x_d_phi_d
+        + d_dt_vf_theta_b_y_d_phi_d
+        + r_f_down_f_x * d_phi_d_cos_phi_d_phi_d;
+    let d_dt_vq_delta_x_d_phi_d =
+        d_dt_vf_delta_x_d_phi_d + lam_y * d_r_f_dt_n_f_d_phi_d + r_f_n_f * d_dt_lam_y_d_phi_d
+            - r_f_down_f_y * d_dt_lam_z_d_phi_d
+            - lam_z * d_r_f_dt_down_f_y_d_phi_d;
+    let d_dt_vq_delta_y_d_phi_d = d_dt_vf_delta_y_d_phi_d
+        + lam_z * d_r_f_dt_down_f_x_d_phi_d
+        + r_f_down_f_x * d_dt_lam_z_d_phi_d
+        - lam_x * d_r_f_dt_n_f_d_phi_d
+        - r_f_n_f * d_dt_lam_x_d_phi_d;
+    let d_dt_vq_theta_f_x_d_phi_d = rh_22 * d_r_f_dt_n_f_d_phi_d + r_f_n_f * d_dt_rh_22_d_phi_d
+        - r_f_down_f_y * d_dt_rh_32_d_phi_d
+        - rh_32 * d_r_f_dt_down_f_y_d_phi_d;
+    let d_dt_vq_theta_f_y_d_phi_d = rh_32 * d_r_f_dt_down_f_x_d_phi_d
+        + r_f_down_f_x * d_dt_rh_32_d_phi_d
+        - rh_12 * d_r_f_dt_n_f_d_phi_d
+        - r_f_n_f * d_dt_rh_12_d_phi_d;
+    let d_dt_pitch_phi_d_phi_d = dphi_q_z_over_dtheta_q_z * d_dt_dtheta_q_z_over_dtheta_q_z_d_phi_d
+        - inv_dtheta_q_z * d_dt_dphi_q_z_d_phi_d;
+    let d_sin_phi_dt_pitch_phi_d_phi_d = sin_phi * d_dt_pitch_phi_d_phi_d;
+    let d_cos_phi_dt_pitch_phi_d_phi_d = cos_phi * d_dt_pitch_phi_d_phi_d;
+    let d_dt_pitch_delta_d_phi_d = ddelta_q_z_over_dtheta_q_z
+        * d_dt_dtheta_q_z_over_dtheta_q_z_d_phi_d
+        - inv_dtheta_q_z * d_dt_ddelta_q_z_d_phi_d;
+    let d_cos_phi_dt_pitch_delta_d_phi_d = cos_phi * d_dt_pitch_delta_d_phi_d;
+    let d_sin_phi_dt_pitch_delta_d_phi_d = sin_phi * d_dt_pitch_delta_d_phi_d;
+    let d_dt_det_d_phi_d = vq_psi_x * d_dt_vq_theta_f_y_d_phi_d
+        + vq_theta_f_y * d_dt_vq_psi_x_d_phi_d
+        - vq_psi_y * d_dt_vq_theta_f_x_d_phi_d
+        - vq_theta_f_x * d_dt_vq_psi_y_d_phi_d;
+    let d_dt_det_over_det_d_phi_d = inv_det * d_dt_det_d_phi_d;
+    let d_dt_det_over_det_over_det_d_phi_d = inv_det * d_dt_det_over_det_d_phi_d;
+    let d_vq_known_delta_x_dt_det_over_det_over_det_d_phi_d =
+        vq_known_delta_x * d_dt_det_over_det_over_det_d_phi_d;
+    let d_dt_vq_known_phi_x_d_phi_d =
+        vq_theta_b_x * d_dt_pitch_phi_d_phi_d + pitch_phi * d_dt_vq_theta_b_x_d_phi_d;
+    let d_dt_vq_known_phi_y_d_phi_d = vq_theta_b_y * d_dt_pitch_phi_d_phi_d
+        + pitch_phi * d_dt_vq_theta_b_y_d_phi_d
+        + d_dt_vq_phi_y_d_phi_d;
+    let d_dt_yaw_phi_d_phi_d = vq_theta_f_x_over_det * d_dt_vq_known_phi_y_d_phi_d
+        + vq_known_phi_y_over_det * d_dt_vq_theta_f_x_d_phi_d
+        + d_dt_det_over_det_over_det_d_phi_d
+            * (vq_theta_f_y_vq_known_phi_x - vq_theta_f_x_vq_known_phi_y)
+        - vq_theta_f_y_over_det * d_dt_vq_known_phi_x_d_phi_d
+        - vq_known_phi_x_over_det * d_dt_vq_theta_f_y_d_phi_d;
+    let d_dt_spin_phi_d_phi_d = vq_psi_y_over_det * d_dt_vq_known_phi_x_d_phi_d
+        + vq_known_phi_x_over_det * d_dt_vq_psi_y_d_phi_d
+        + d_dt_det_over_det_over_det_d_phi_d * (vq_psi_x_vq_known_phi_y - vq_psi_y_vq_known_phi_x)
+        - vq_psi_x_over_det * d_dt_vq_known_phi_y_d_phi_d
+        - vq_known_phi_y_over_det * d_dt_vq_psi_x_d_phi_d;
+    let d_dt_vq_known_delta_x_d_phi_d = vq_theta_b_x * d_dt_pitch_delta_d_phi_d
+        + pitch_delta * d_dt_vq_theta_b_x_d_phi_d
+        + d_dt_vq_delta_x_d_phi_d;
+    let d_dt_vq_known_delta_y_d_phi_d = vq_theta_b_y * d_dt_pitch_delta_d_phi_d
+        + pitch_delta * d_dt_vq_theta_b_y_d_phi_d
+        + d_dt_vq_delta_y_d_phi_d;
+    let d_dt_yaw_delta_d_phi_d = vq_theta_f_y * d_vq_known_delta_x_dt_det_over_det_over_det_d_phi_d
+        + vq_theta_f_x_over_det * d_dt_vq_known_delta_y_d_phi_d
+        + vq_known_delta_y_over_det * d_dt_vq_theta_f_x_d_phi_d
+        - vq_known_delta_x_over_det * d_dt_vq_theta_f_y_d_phi_d
+        - vq_theta_f_y_over_det * d_dt_vq_known_delta_x_d_phi_d
+        - vq_theta_f_x_vq_known_delta_y * d_dt_det_over_det_over_det_d_phi_d;
+    let d_dt_spin_delta_d_phi_d = vq_psi_x_vq_known_delta_y * d_dt_det_over_det_over_det_d_phi_d
+        + vq_known_delta_x_over_det * d_dt_vq_psi_y_d_phi_d
+        + vq_psi_y_over_det * d_dt_vq_known_delta_x_d_phi_d
+        - vq_psi_y * d_vq_known_delta_x_dt_det_over_det_over_det_d_phi_d
+        - vq_psi_x_over_det * d_dt_vq_known_delta_y_d_phi_d
+        - vq_known_delta_y_over_det * d_dt_vq_psi_x_d_phi_d;
+    let d_dt_yaw_theta_r_d_phi_d = vr_theta_r_x_vq_theta_f_y * d_dt_det_over_det_over_det_d_phi_d
+        - vr_theta_r_x_over_det * d_dt_vq_theta_f_y_d_phi_d;
+    let d_theta_r_d_dt_yaw_theta_r_d_phi_d = theta_r_d * d_dt_yaw_theta_r_d_phi_d;
+    let d_dt_spin_theta_r_d_phi_d = vr_theta_r_x_over_det * d_dt_vq_psi_y_d_phi_d
+        - vr_theta_r_x_vq_psi_y * d_dt_det_over_det_over_det_d_phi_d;
+    let d_dt_vir_phi_x_d_phi_d = yaw_phi * d_dt_vr_psi_x_d_phi_d
+        + vr_psi_x * d_dt_yaw_phi_d_phi_d
+        + vr_theta_b_x * d_dt_pitch_phi_d_phi_d;
+    let d_dt_vir_delta_x_d_phi_d = yaw_delta * d_dt_vr_psi_x_d_phi_d
+        + vr_psi_x * d_dt_yaw_delta_d_phi_d
+        + vr_theta_b_x * d_dt_pitch_delta_d_phi_d;
+    let d_dt_vir_theta_r_x_d_phi_d =
+        yaw_theta_r * d_dt_vr_psi_x_d_phi_d + vr_psi_x * d_dt_yaw_theta_r_d_phi_d;
+    let d_dt_wir_phi_y_d_phi_d = d_cos_phi_dt_pitch_phi_d_phi_d - d_pitch_phi_phi_d_sin_phi_d_phi_d;
+    let d_dt_wir_phi_z_d_phi_d =
+        d_pitch_phi_phi_d_cos_phi_d_phi_d + d_sin_phi_dt_pitch_phi_d_phi_d + d_dt_yaw_phi_d_phi_d;
+    let d_dt_wir_delta_y_d_phi_d =
+        d_cos_phi_dt_pitch_delta_d_phi_d - d_pitch_delta_phi_d_sin_phi_d_phi_d;
+    let d_dt_wir_delta_z_d_phi_d = d_pitch_delta_phi_d_cos_phi_d_phi_d
+        + d_sin_phi_dt_pitch_delta_d_phi_d
+        + d_dt_yaw_delta_d_phi_d;
+    let d_dt_wir_theta_r_z_d_phi_d = d_dt_yaw_theta_r_d_phi_d + d_phi_d_cos_phi_d_phi_d;
+    let d_dt_velr_x_d_phi_d = phi_d * d_dt_vir_phi_x_d_phi_d
+        + delta_d * d_dt_vir_delta_x_d_phi_d
+        + theta_r_d * d_dt_vir_theta_r_x_d_phi_d
+        + dt_vir_phi_x;
+    let d_dt_velr_y_d_phi_d = phi_d * d_dt_vr_phi_y_d_phi_d + dt_vr_phi_y;
+    let d_dt_velr_z_d_phi_d = phi_d * d_dt_vr_phi_z_d_phi_d + dt_vr_phi_z;
+    let d_dt_omegar_y_d_phi_d =
+        phi_d * d_dt_wir_phi_y_d_phi_d + delta_d * d_dt_wir_delta_y_d_phi_d + dt_wir_phi_y
+            - theta_r_d * d_phi_d_sin_phi_d_phi_d;
+    let d_dt_omegar_z_d_phi_d = phi_d * d_dt_wir_phi_z_d_phi_d
+        + delta_d * d_dt_wir_delta_z_d_phi_d
+        + theta_r_d * d_dt_wir_theta_r_z_d_phi_d
+        + dt_wir_phi_z;
+    let d_dt_vib_phi_x_d_phi_d = pitch_phi * d_dt_vb_theta_b_x_d_phi_d
+        + yaw_phi * d_dt_vb_psi_x_d_phi_d
+        + vb_psi_x * d_dt_yaw_phi_d_phi_d
+        + vb_theta_b_x * d_dt_pitch_phi_d_phi_d;
+    let d_dt_vib_phi_y_d_phi_d = pitch_phi * d_dt_vb_theta_b_y_d_phi_d
+        + yaw_phi * d_dt_b_x_d_phi_d
+        + d_dt_vb_phi_y_d_phi_d
+        + b_x * d_dt_yaw_phi_d_phi_d
+        + vb_theta_b_y * d_dt_pitch_phi_d_phi_d;
+    let d_dt_vib_phi_z_d_phi_d = pitch_phi * d_dt_vb_theta_b_z_d_phi_d
+        + d_dt_vb_phi_z_d_phi_d
+        + vb_theta_b_z * d_dt_pitch_phi_d_phi_d;
+    let d_dt_vib_delta_x_d_phi_d = pitch_delta * d_dt_vb_theta_b_x_d_phi_d
+        + yaw_delta * d_dt_vb_psi_x_d_phi_d
+        + vb_psi_x * d_dt_yaw_delta_d_phi_d
+        + vb_theta_b_x * d_dt_pitch_delta_d_phi_d;
+    let d_dt_vib_delta_y_d_phi_d = pitch_delta * d_dt_vb_theta_b_y_d_phi_d
+        + yaw_delta * d_dt_b_x_d_phi_d
+        + b_x * d_dt_yaw_delta_d_phi_d
+        + vb_theta_b_y * d_dt_pitch_delta_d_phi_d;
+    let d_dt_vib_delta_z_d_phi_d =
+        pitch_delta * d_dt_vb_theta_b_z_d_phi_d + vb_theta_b_z * d_dt_pitch_delta_d_phi_d;
+    let d_dt_vib_theta_r_x_d_phi_d =
+        yaw_theta_r * d_dt_vb_psi_x_d_phi_d + vb_psi_x * d_dt_yaw_theta_r_d_phi_d;
+    let d_dt_vib_theta_r_y_d_phi_d =
+        yaw_theta_r * d_dt_b_x_d_phi_d + b_x * d_dt_yaw_theta_r_d_phi_d;
+    let d_dt_wib_phi_y_d_phi_d = d_cos_phi_dt_pitch_phi_d_phi_d - d_pitch_phi_phi_d_sin_phi_d_phi_d;
+    let d_dt_wib_phi_z_d_phi_d =
+        d_pitch_phi_phi_d_cos_phi_d_phi_d + d_sin_phi_dt_pitch_phi_d_phi_d + d_dt_yaw_phi_d_phi_d;
+    let d_dt_wib_delta_y_d_phi_d =
+        d_cos_phi_dt_pitch_delta_d_phi_d - d_pitch_delta_phi_d_sin_phi_d_phi_d;
+    let d_dt_wib_delta_z_d_phi_d = d_pitch_delta_phi_d_cos_phi_d_phi_d
+        + d_sin_phi_dt_pitch_delta_d_phi_d
+        + d_dt_yaw_delta_d_phi_d;
+    let d_dt_velb_x_d_phi_d = phi_d * d_dt_vib_phi_x_d_phi_d
+        + delta_d * d_dt_vib_delta_x_d_phi_d
+        + theta_r_d * d_dt_vib_theta_r_x_d_phi_d
+        + dt_vib_phi_x;
+    let d_dt_velb_y_d_phi_d = phi_d * d_dt_vib_phi_y_d_phi_d
+        + delta_d * d_dt_vib_delta_y_d_phi_d
+        + theta_r_d * d_dt_vib_theta_r_y_d_phi_d
+        + dt_vib_phi_y;
+    let d_dt_velb_z_d_phi_d =
+        phi_d * d_dt_vib_phi_z_d_phi_d + delta_d * d_dt_vib_delta_z_d_phi_d + dt_vib_phi_z;
+    let d_dt_omegab_y_d_phi_d =
+        phi_d * d_dt_wib_phi_y_d_phi_d + delta_d * d_dt_wib_delta_y_d_phi_d + dt_wib_phi_y;
+    let d_dt_omegab_z_d_phi_d = phi_d * d_dt_wib_phi_z_d_phi_d
+        + delta_d * d_dt_wib_delta_z_d_phi_d
+        + dt_wib_phi_z
+        + d_theta_r_d_dt_yaw_theta_r_d_phi_d;
+    let d_dt_vih_phi_x_d_phi_d = pitch_phi * d_dt_vh_theta_b_x_d_phi_d
+        + yaw_phi * d_dt_vh_psi_x_d_phi_d
+        + vh_psi_x * d_dt_yaw_phi_d_phi_d
+        + vh_theta_b_x * d_dt_pitch_phi_d_phi_d;
+    let d_dt_vih_phi_y_d_phi_d = pitch_phi * d_dt_vh_theta_b_y_d_phi_d
+        + yaw_phi * d_dt_h_x_d_phi_d
+        + d_dt_vh_phi_y_d_phi_d
+        + h_x * d_dt_yaw_phi_d_phi_d
+        + vh_theta_b_y * d_dt_pitch_phi_d_phi_d;
+    let d_dt_vih_phi_z_d_phi_d = pitch_phi * d_dt_vh_theta_b_z_d_phi_d
+        + d_dt_vh_phi_z_d_phi_d
+        + vh_theta_b_z * d_dt_pitch_phi_d_phi_d;
+    let d_dt_vih_delta_x_d_phi_d = pitch_delta * d_dt_vh_theta_b_x_d_phi_d
+        + yaw_delta * d_dt_vh_psi_x_d_phi_d
+        + d_dt_vh_delta_x_d_phi_d
+        + vh_psi_x * d_dt_yaw_delta_d_phi_d
+        + vh_theta_b_x * d_dt_pitch_delta_d_phi_d;
+    let d_dt_vih_delta_y_d_phi_d = pitch_delta * d_dt_vh_theta_b_y_d_phi_d
+        + yaw_delta * d_dt_h_x_d_phi_d
+        + d_dt_vh_delta_y_d_phi_d
+        + h_x * d_dt_yaw_delta_d_phi_d
+        + vh_theta_b_y * d_dt_pitch_delta_d_phi_d;
+    let d_dt_vih_delta_z_d_phi_d = pitch_delta * d_dt_vh_theta_b_z_d_phi_d
+        + d_dt_vh_delta_z_d_phi_d
+        + vh_theta_b_z * d_dt_pitch_delta_d_phi_d;
+    let d_dt_vih_theta_r_x_d_phi_d =
+        yaw_theta_r * d_dt_vh_psi_x_d_phi_d + vh_psi_x * d_dt_yaw_theta_r_d_phi_d;
+    let d_dt_vih_theta_r_y_d_phi_d =
+        yaw_theta_r * d_dt_h_x_d_phi_d + h_x * d_dt_yaw_theta_r_d_phi_d;
+    let d_dt_wih_phi_y_d_phi_d = d_cos_phi_dt_pitch_phi_d_phi_d - d_pitch_phi_phi_d_sin_phi_d_phi_d;
+    let d_dt_wih_phi_z_d_phi_d =
+        d_pitch_phi_phi_d_cos_phi_d_phi_d + d_sin_phi_dt_pitch_phi_d_phi_d + d_dt_yaw_phi_d_phi_d;
+    let d_dt_wih_delta_y_d_phi_d =
+        d_dt_lam_y_d_phi_d + d_cos_phi_dt_pitch_delta_d_phi_d - d_pitch_delta_phi_d_sin_phi_d_phi_d;
+    let d_dt_wih_delta_z_d_phi_d = d_pitch_delta_phi_d_cos_phi_d_phi_d
+        + d_dt_lam_z_d_phi_d
+        + d_sin_phi_dt_pitch_delta_d_phi_d
+        + d_dt_yaw_delta_d_phi_d;
+    let d_dt_velh_x_d_phi_d = phi_d * d_dt_vih_phi_x_d_phi_d
+        + delta_d * d_dt_vih_delta_x_d_phi_d
+        + theta_r_d * d_dt_vih_theta_r_x_d_phi_d
+        + dt_vih_phi_x;
+    let d_dt_velh_y_d_phi_d = phi_d * d_dt_vih_phi_y_d_phi_d
+        + delta_d * d_dt_vih_delta_y_d_phi_d
+        + theta_r_d * d_dt_vih_theta_r_y_d_phi_d
+        + dt_vih_phi_y;
+    let d_dt_velh_z_d_phi_d =
+        phi_d * d_dt_vih_phi_z_d_phi_d + delta_d * d_dt_vih_delta_z_d_phi_d + dt_vih_phi_z;
+    let d_dt_omegah_x_d_phi_d = delta_d * d_dt_lam_x_d_phi_d;
+    let d_dt_omegah_y_d_phi_d =
+        phi_d * d_dt_wih_phi_y_d_phi_d + delta_d * d_dt_wih_delta_y_d_phi_d + dt_wih_phi_y;
+    let d_dt_omegah_z_d_phi_d = phi_d * d_dt_wih_phi_z_d_phi_d
+        + delta_d * d_dt_wih_delta_z_d_phi_d
+        + dt_wih_phi_z
+        + d_theta_r_d_dt_yaw_theta_r_d_phi_d;
+    let d_dt_vif_phi_x_d_phi_d = pitch_phi * d_dt_vf_theta_b_x_d_phi_d
+        + yaw_phi * d_dt_vf_psi_x_d_phi_d
+        + vf_psi_x * d_dt_yaw_phi_d_phi_d
+        + vf_theta_b_x * d_dt_pitch_phi_d_phi_d;
+    let d_dt_vif_phi_y_d_phi_d = pitch_phi * d_dt_vf_theta_b_y_d_phi_d
+        + yaw_phi * d_dt_f_x_d_phi_d
+        + d_dt_vf_phi_y_d_phi_d
+        + f_x * d_dt_yaw_phi_d_phi_d
+        + vf_theta_b_y * d_dt_pitch_phi_d_phi_d;
+    let d_dt_vif_phi_z_d_phi_d = pitch_phi * d_dt_vf_theta_b_z_d_phi_d
+        + d_dt_vf_phi_z_d_phi_d
+        + vf_theta_b_z * d_dt_pitch_phi_d_phi_d;
+    let d_dt_vif_delta_x_d_phi_d = pitch_delta * d_dt_vf_theta_b_x_d_phi_d
+        + yaw_delta * d_dt_vf_psi_x_d_phi_d
+        + d_dt_vf_delta_x_d_phi_d
+        + vf_psi_x * d_dt_yaw_delta_d_phi_d
+        + vf_theta_b_x * d_dt_pitch_delta_d_phi_d;
+    let d_dt_vif_delta_y_d_phi_d = pitch_delta * d_dt_vf_theta_b_y_d_phi_d
+        + yaw_delta * d_dt_f_x_d_phi_d
+        + d_dt_vf_delta_y_d_phi_d
+        + f_x * d_dt_yaw_delta_d_phi_d
+        + vf_theta_b_y * d_dt_pitch_delta_d_phi_d;
+    let d_dt_vif_delta_z_d_phi_d = pitch_delta * d_dt_vf_theta_b_z_d_phi_d
+        + d_dt_vf_delta_z_d_phi_d
+        + vf_theta_b_z * d_dt_pitch_delta_d_phi_d;
+    let d_dt_vif_theta_r_x_d_phi_d =
+        yaw_theta_r * d_dt_vf_psi_x_d_phi_d + vf_psi_x * d_dt_yaw_theta_r_d_phi_d;
+    let d_dt_vif_theta_r_y_d_phi_d =
+        yaw_theta_r * d_dt_f_x_d_phi_d + f_x * d_dt_yaw_theta_r_d_phi_d;
+    let d_dt_wif_phi_x_d_phi_d = spin_phi * d_dt_rh_12_d_phi_d + rh_12 * d_dt_spin_phi_d_phi_d;
+    let d_dt_wif_phi_y_d_phi_d = spin_phi * d_dt_rh_22_d_phi_d
+        + rh_22 * d_dt_spin_phi_d_phi_d
+        + d_cos_phi_dt_pitch_phi_d_phi_d
+        - d_pitch_phi_phi_d_sin_phi_d_phi_d;
+    let d_dt_wif_phi_z_d_phi_d = d_pitch_phi_phi_d_cos_phi_d_phi_d
+        + spin_phi * d_dt_rh_32_d_phi_d
+        + rh_32 * d_dt_spin_phi_d_phi_d
+        + d_sin_phi_dt_pitch_phi_d_phi_d
+        + d_dt_yaw_phi_d_phi_d;
+    let d_dt_wif_delta_x_d_phi_d =
+        spin_delta * d_dt_rh_12_d_phi_d + d_dt_lam_x_d_phi_d + rh_12 * d_dt_spin_delta_d_phi_d;
+    let d_dt_wif_delta_y_d_phi_d = spin_delta * d_dt_rh_22_d_phi_d
+        + d_dt_lam_y_d_phi_d
+        + rh_22 * d_dt_spin_delta_d_phi_d
+        + d_cos_phi_dt_pitch_delta_d_phi_d
+        - d_pitch_delta_phi_d_sin_phi_d_phi_d;
+    let d_dt_wif_delta_z_d_phi_d = d_pitch_delta_phi_d_cos_phi_d_phi_d
+        + spin_delta * d_dt_rh_32_d_phi_d
+        + d_dt_lam_z_d_phi_d
+        + rh_32 * d_dt_spin_delta_d_phi_d
+        + d_sin_phi_dt_pitch_delta_d_phi_d
+        + d_dt_yaw_delta_d_phi_d;
+    let d_dt_wif_theta_r_x_d_phi_d =
+        spin_theta_r * d_dt_rh_12_d_phi_d + rh_12 * d_dt_spin_theta_r_d_phi_d;
+    let d_dt_wif_theta_r_y_d_phi_d =
+        spin_theta_r * d_dt_rh_22_d_phi_d + rh_22 * d_dt_spin_theta_r_d_phi_d;
+    let d_dt_wif_theta_r_z_d_phi_d = spin_theta_r * d_dt_rh_32_d_phi_d
+        + rh_32 * d_dt_spin_theta_r_d_phi_d
+        + d_dt_yaw_theta_r_d_phi_d;
+    let d_dt_velf_x_d_phi_d = phi_d * d_dt_vif_phi_x_d_phi_d
+        + delta_d * d_dt_vif_delta_x_d_phi_d
+        + theta_r_d * d_dt_vif_theta_r_x_d_phi_d
+        + dt_vif_phi_x;
+    let d_dt_velf_y_d_phi_d = phi_d * d_dt_vif_phi_y_d_phi_d
+        + delta_d * d_dt_vif_delta_y_d_phi_d
+        + theta_r_d * d_dt_vif_theta_r_y_d_phi_d
+        + dt_vif_phi_y;
+    let d_dt_velf_z_d_phi_d =
+        phi_d * d_dt_vif_phi_z_d_phi_d + delta_d * d_dt_vif_delta_z_d_phi_d + dt_vif_phi_z;
+    let d_dt_omegaf_x_d_phi_d = phi_d * d_dt_wif_phi_x_d_phi_d
+        + delta_d * d_dt_wif_delta_x_d_phi_d
+        + theta_r_d * d_dt_wif_theta_r_x_d_phi_d
+        + dt_wif_phi_x;
+    let d_dt_omegaf_y_d_phi_d = phi_d * d_dt_wif_phi_y_d_phi_d
+        + delta_d * d_dt_wif_delta_y_d_phi_d
+        + theta_r_d * d_dt_wif_theta_r_y_d_phi_d
+        + dt_wif_phi_y;
+    let d_dt_omegaf_z_d_phi_d = phi_d * d_dt_wif_phi_z_d_phi_d
+        + delta_d * d_dt_wif_delta_z_d_phi_d
+        + theta_r_d * d_dt_wif_theta_r_z_d_phi_d
+        + dt_wif_phi_z;
+    let d_accr_x_d_phi_d =
+        d_dt_velr_x_d_phi_d - psi_d * d_velr_y_d_phi_d - velr_y * d_psi_d_d_phi_d;
+    let d_accr_y_d_phi_d =
+        psi_d * d_velr_x_d_phi_d + velr_x * d_psi_d_d_phi_d + d_dt_velr_y_d_phi_d;
+    let d_alphar_x_d_phi_d = -(psi_d * d_omegar_y_d_phi_d + omegar_y * d_psi_d_d_phi_d);
+    let d_alphar_y_d_phi_d = d_phi_d_psi_d_d_phi_d + d_dt_omegar_y_d_phi_d;
+    let d_iwr_x_d_phi_d = p.i_rxx;
+    let d_iwr_y_d_phi_d = i_r_22 * d_omegar_y_d_phi_d + i_r_23 * d_omegar_z_d_phi_d;
+    let d_iwr_z_d_phi_d = i_r_23 * d_omegar_y_d_phi_d + i_r_33 * d_omegar_z_d_phi_d;
+    let d_iar_x_d_phi_d = p.i_rxx * d_alphar_x_d_phi_d;
+    let d_iar_y_d_phi_d = i_r_22 * d_alphar_y_d_phi_d + i_r_23 * d_dt_omegar_z_d_phi_d;
+    let d_iar_z_d_phi_d = i_r_23 * d_alphar_y_d_phi_d + i_r_33 * d_dt_omegar_z_d_phi_d;
+    let d_hdotr_x_d_phi_d =
+        d_iar_x_d_phi_d + omegar_y * d_iwr_z_d_phi_d + iwr_z * d_omegar_y_d_phi_d
+            - omegar_z * d_iwr_y_d_phi_d
+            - iwr_y * d_omegar_z_d_phi_d;
+    let d_hdotr_y_d_phi_d =
+        d_iar_y_d_phi_d + omegar_z * d_iwr_x_d_phi_d + iwr_x * d_omegar_z_d_phi_d
+            - phi_d * d_iwr_z_d_phi_d
+            - iwr_z;
+    let d_hdotr_z_d_phi_d = phi_d * d_iwr_y_d_phi_d + d_iar_z_d_phi_d + iwr_y
+        - omegar_y * d_iwr_x_d_phi_d
+        - iwr_x * d_omegar_y_d_phi_d;
+    let d_accb_x_d_phi_d =
+        d_dt_velb_x_d_phi_d - psi_d * d_velb_y_d_phi_d - velb_y * d_psi_d_d_phi_d;
+    let d_accb_y_d_phi_d =
+        psi_d * d_velb_x_d_phi_d + velb_x * d_psi_d_d_phi_d + d_dt_velb_y_d_phi_d;
+    let d_alphab_x_d_phi_d = -(psi_d * d_omegab_y_d_phi_d + omegab_y * d_psi_d_d_phi_d);
+    let d_alphab_y_d_phi_d = d_phi_d_psi_d_d_phi_d + d_dt_omegab_y_d_phi_d;
+    let d_iwb_x_d_phi_d = i_b_11 + i_b_12 * d_omegab_y_d_phi_d + i_b_13 * d_omegab_z_d_phi_d;
+    let d_iwb_y_d_phi_d = i_b_12 + i_b_22 * d_omegab_y_d_phi_d + i_b_23 * d_omegab_z_d_phi_d;
+    let d_iwb_z_d_phi_d = i_b_13 + i_b_23 * d_omegab_y_d_phi_d + i_b_33 * d_omegab_z_d_phi_d;
+    let d_iab_x_d_phi_d =
+        i_b_11 * d_alphab_x_d_phi_d + i_b_12 * d_alphab_y_d_phi_d + i_b_13 * d_dt_omegab_z_d_phi_d;
+    let d_iab_y_d_phi_d =
+        i_b_12 * d_alphab_x_d_phi_d + i_b_22 * d_alphab_y_d_phi_d + i_b_23 * d_dt_omegab_z_d_phi_d;
+    let d_iab_z_d_phi_d =
+        i_b_13 * d_alphab_x_d_phi_d + i_b_23 * d_alphab_y_d_phi_d + i_b_33 * d_dt_omegab_z_d_phi_d;
+    let d_hdotb_x_d_phi_d =
+        d_iab_x_d_phi_d + omegab_y * d_iwb_z_d_phi_d + iwb_z * d_omegab_y_d_phi_d
+            - omegab_z * d_iwb_y_d_phi_d
+            - iwb_y * d_omegab_z_d_phi_d;
+    let d_hdotb_y_d_phi_d =
+        d_iab_y_d_phi_d + omegab_z * d_iwb_x_d_phi_d + iwb_x * d_omegab_z_d_phi_d
+            - phi_d * d_iwb_z_d_phi_d
+            - iwb_z;
+    let d_hdotb_z_d_phi_d = phi_d * d_iwb_y_d_phi_d + d_iab_z_d_phi_d + iwb_y
+        - omegab_y * d_iwb_x_d_phi_d
+        - iwb_x * d_omegab_y_d_phi_d;
+    let d_acch_x_d_phi_d =
+        d_dt_velh_x_d_phi_d - psi_d * d_velh_y_d_phi_d - velh_y * d_psi_d_d_phi_d;
+    let d_acch_y_d_phi_d =
+        psi_d * d_velh_x_d_phi_d + velh_x * d_psi_d_d_phi_d + d_dt_velh_y_d_phi_d;
+    let d_alphah_x_d_phi_d =
+        d_dt_omegah_x_d_phi_d - psi_d * d_omegah_y_d_phi_d - omegah_y * d_psi_d_d_phi_d;
+    let d_alphah_y_d_phi_d = psi_d + omegah_x * d_psi_d_d_phi_d + d_dt_omegah_y_d_phi_d;
+    let d_iwh_x_d_phi_d = i_h_11 + i_h_12 * d_omegah_y_d_phi_d + i_h_13 * d_omegah_z_d_phi_d;
+    let d_iwh_y_d_phi_d = i_h_12 + i_h_22 * d_omegah_y_d_phi_d + i_h_23 * d_omegah_z_d_phi_d;
+    let d_iwh_z_d_phi_d = i_h_13 + i_h_23 * d_omegah_y_d_phi_d + i_h_33 * d_omegah_z_d_phi_d;
+    let d_iah_x_d_phi_d =
+        i_h_11 * d_alphah_x_d_phi_d + i_h_12 * d_alphah_y_d_phi_d + i_h_13 * d_dt_omegah_z_d_phi_d;
+    let d_iah_y_d_phi_d =
+        i_h_12 * d_alphah_x_d_phi_d + i_h_22 * d_alphah_y_d_phi_d + i_h_23 * d_dt_omegah_z_d_phi_d;
+    let d_iah_z_d_phi_d =
+        i_h_13 * d_alphah_x_d_phi_d + i_h_23 * d_alphah_y_d_phi_d + i_h_33 * d_dt_omegah_z_d_phi_d;
+    let d_hdoth_x_d_phi_d =
+        d_iah_x_d_phi_d + omegah_y * d_iwh_z_d_phi_d + iwh_z * d_omegah_y_d_phi_d
+            - omegah_z * d_iwh_y_d_phi_d
+            - iwh_y * d_omegah_z_d_phi_d;
+    let d_hdoth_y_d_phi_d =
+        d_iah_y_d_phi_d + omegah_z * d_iwh_x_d_phi_d + iwh_x * d_omegah_z_d_phi_d
+            - omegah_x * d_iwh_z_d_phi_d
+            - iwh_z;
+    let d_hdoth_z_d_phi_d = d_iah_z_d_phi_d + omegah_x * d_iwh_y_d_phi_d + iwh_y
+        - omegah_y * d_iwh_x_d_phi_d
+        - iwh_x * d_omegah_y_d_phi_d;
+    let d_accf_x_d_phi_d =
+        d_dt_velf_x_d_phi_d - psi_d * d_velf_y_d_phi_d - velf_y * d_psi_d_d_phi_d;
+    let d_accf_y_d_phi_d =
+        d_dt_velf_y_d_phi_d + psi_d * d_velf_x_d_phi_d + velf_x * d_psi_d_d_phi_d;
+    let d_alphaf_x_d_phi_d =
+        d_dt_omegaf_x_d_phi_d - psi_d * d_omegaf_y_d_phi_d - omegaf_y * d_psi_d_d_phi_d;
+    let d_alphaf_y_d_phi_d =
+        d_dt_omegaf_y_d_phi_d + psi_d * d_omegaf_x_d_phi_d + omegaf_x * d_psi_d_d_phi_d;
+    let d_iwf_x_d_phi_d =
+        i_f_11 * d_omegaf_x_d_phi_d + i_f_12 * d_omegaf_y_d_phi_d + i_f_13 * d_omegaf_z_d_phi_d;
+    let d_iwf_y_d_phi_d =
+        i_f_12 * d_omegaf_x_d_phi_d + i_f_22 * d_omegaf_y_d_phi_d + i_f_23 * d_omegaf_z_d_phi_d;
+    let d_iwf_z_d_phi_d =
+        i_f_13 * d_omegaf_x_d_phi_d + i_f_23 * d_omegaf_y_d_phi_d + i_f_33 * d_omegaf_z_d_phi_d;
+    let d_iaf_x_d_phi_d =
+        i_f_11 * d_alphaf_x_d_phi_d + i_f_12 * d_alphaf_y_d_phi_d + i_f_13 * d_dt_omegaf_z_d_phi_d;
+    let d_iaf_y_d_phi_d =
+        i_f_12 * d_alphaf_x_d_phi_d + i_f_22 * d_alphaf_y_d_phi_d + i_f_23 * d_dt_omegaf_z_d_phi_d;
+    let d_iaf_z_d_phi_d =
+        i_f_13 * d_alphaf_x_d_phi_d + i_f_23 * d_alphaf_y_d_phi_d + i_f_33 * d_dt_omegaf_z_d_phi_d;
+    let d_hdotf_x_d_phi_d =
+        d_iaf_x_d_phi_d + omegaf_y * d_iwf_z_d_phi_d + iwf_z * d_omegaf_y_d_phi_d
+            - omegaf_z * d_iwf_y_d_phi_d
+            - iwf_y * d_omegaf_z_d_phi_d;
+    let d_hdotf_y_d_phi_d =
+        d_iaf_y_d_phi_d + omegaf_z * d_iwf_x_d_phi_d + iwf_x * d_omegaf_z_d_phi_d
+            - omegaf_x * d_iwf_z_d_phi_d
+            - iwf_z * d_omegaf_x_d_phi_d;
+    let d_hdotf_z_d_phi_d =
+        d_iaf_z_d_phi_d + omegaf_x * d_iwf_y_d_phi_d + iwf_y * d_omegaf_x_d_phi_d
+            - omegaf_y * d_iwf_x_d_phi_d
+            - iwf_x * d_omegaf_y_d_phi_d;
+    let d_f1_d_phi_d = -(m_b_vib_phi_z * d_dt_velb_z_d_phi_d
+        + m_h_vih_phi_z * d_dt_velh_z_d_phi_d
+        + m_f_vif_phi_z * d_dt_velf_z_d_phi_d
+        + d_hdotr_x_d_phi_d
+        + d_hdotb_x_d_phi_d
+        + d_hdoth_x_d_phi_d
+        + m_r_vr_phi_y * d_accr_y_d_phi_d
+        + wir_phi_y * d_hdotr_y_d_phi_d
+        + wir_phi_z * d_hdotr_z_d_phi_d
+        + wib_phi_y * d_hdotb_y_d_phi_d
+        + wib_phi_z * d_hdotb_z_d_phi_d
+        + wih_phi_y * d_hdoth_y_d_phi_d
+        + wih_phi_z * d_hdoth_z_d_phi_d
+        + wif_phi_x * d_hdotf_x_d_phi_d
+        + wif_phi_y * d_hdotf_y_d_phi_d
+        + wif_phi_z * d_hdotf_z_d_phi_d
+        + m_r_vir_phi_x * d_accr_x_d_phi_d
+        + m_b_vib_phi_x * d_accb_x_d_phi_d
+        + m_h_vih_phi_x * d_acch_x_d_phi_d
+        + m_f_vif_phi_x * d_accf_x_d_phi_d
+        + m_b_vib_phi_y * d_accb_y_d_phi_d
+        + m_h_vih_phi_y * d_acch_y_d_phi_d
+        + m_f_vif_phi_y * d_accf_y_d_phi_d
+        + m_r_vr_phi_z * d_dt_velr_z_d_phi_d);
+    let d_f2_d_phi_d = -(m_r_vir_delta_x * d_accr_x_d_phi_d
+        + m_b_vib_delta_x * d_accb_x_d_phi_d
+        + m_h_vih_delta_x * d_acch_x_d_phi_d
+        + m_f_vif_delta_x * d_accf_x_d_phi_d
+        + wir_delta_y * d_hdotr_y_d_phi_d
+        + wir_delta_z * d_hdotr_z_d_phi_d
+        + m_b_vib_delta_y * d_accb_y_d_phi_d
+        + m_h_vih_delta_y * d_acch_y_d_phi_d
+        + m_f_vif_delta_y * d_accf_y_d_phi_d
+        + wib_delta_y * d_hdotb_y_d_phi_d
+        + wib_delta_z * d_hdotb_z_d_phi_d
+        + m_b_vib_delta_z * d_dt_velb_z_d_phi_d
+        + m_h_vih_delta_z * d_dt_velh_z_d_phi_d
+        + m_f_vif_delta_z * d_dt_velf_z_d_phi_d
+        + wih_delta_y * d_hdoth_y_d_phi_d
+        + wih_delta_z * d_hdoth_z_d_phi_d
+        + wif_delta_x * d_hdotf_x_d_phi_d
+        + wif_delta_y * d_hdotf_y_d_phi_d
+        + wif_delta_z * d_hdotf_z_d_phi_d
+        + lam_x * d_hdoth_x_d_phi_d);
+    let d_f3_d_phi_d = -(cos_phi * d_hdotr_y_d_phi_d
+        + yaw_theta_r * d_hdotb_z_d_phi_d
+        + yaw_theta_r * d_hdoth_z_d_phi_d
+        + wir_theta_r_z * d_hdotr_z_d_phi_d
+        + m_r_vir_theta_r_x * d_accr_x_d_phi_d
+        + m_b_vib_theta_r_x * d_accb_x_d_phi_d
+        + m_h_vih_theta_r_x * d_acch_x_d_phi_d
+        + m_f_vif_theta_r_x * d_accf_x_d_phi_d
+        + m_b_vib_theta_r_y * d_accb_y_d_phi_d
+        + m_h_vih_theta_r_y * d_acch_y_d_phi_d
+        + m_f_vif_theta_r_y * d_accf_y_d_phi_d
+        + wif_theta_r_x * d_hdotf_x_d_phi_d
+        + wif_theta_r_y * d_hdotf_y_d_phi_d
+        + wif_theta_r_z * d_hdotf_z_d_phi_d);
+    [d_f1_d_phi_d, d_f2_d_phi_d, d_f3_d_phi_d]
+}
+
+/// The outputs of [`partials`]' group `delta_d`.
+#[allow(unused_variables)]
+fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
+    let [
+        sin_phi,
+        cos_phi,
+        sin_theta_b,
+        cos_theta_b,
+        sin_delta,
+        cos_delta,
+        sin_lambda,
+        cos_lambda,
+        phi_d,
+        delta_d,
+        theta_r_d,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dtheta_rb_21,
+        rs_32,
+        _,
+        rb_33,
+        rb_21,
+        ddelta_rs_32,
+        _,
+        dphi_rb_21,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        sin_lambda_cos_lambda,
+        _,
+        ddelta_rs_13,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        rb_23,
+        _,
+        _,
+        rb_31,
+        _,
+        _,
+        _,
+        rs_11,
+        rs_12,
+        _,
+        _,
+        rs_13,
+        _,
+        _,
+        _,
+        _,
+        _,
+        rs_31,
+        rs_33,
+        _,
+        _,
+        _,
+        _,
+        rh_12,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        rh_32,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        lam_x,
+        lam_y,
+        lam_z,
+        s_x,
+        _,
+        _,
+        _,
+        _,
+        _,
+        s_y,
+        _,
+        _,
+        _,
+        _,
+        s_z,
+        _,
+        _,
+        _,
+        _,
+        b_x,
+        vb_theta_b_y,
+        _,
+        _,
+        _,
+        h_x,
+        vh_theta_b_y,
+        _,
+        h_y,
+        h_z,
+        f_x,
+        vf_theta_b_y,
+        _,
+        f_y,
+        f_z,
+        _,
+        r_f_n_f,
+        inv_n_f,
+        rh_12_rh_32_over_n_f,
+        rh_12_over_n_f,
+        heading_x,
+        _,
+        r_f_down_f_x,
+        _,
+        r_f_down_f_y,
+        dphi_rb_23,
+        dphi_rb_31,
+        dphi_rb_33,
+        dphi_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dtheta_rb_23,
+        dtheta_rb_31,
+        dtheta_rb_33,
+        dtheta_rh_12,
+        dtheta_rh_12_rh_12_over_n_f,
+        dtheta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        inv_dtheta_q_z,
+        dphi_q_z_over_dtheta_q_z,
+        ddelta_rs_11,
+        ddelta_rs_12,
+        _,
+        ddelta_rs_31,
+        ddelta_rs_33,
+        ddelta_rh_12,
+        ddelta_rh_12_rh_12_over_n_f,
+        ddelta_rh_22,
+        _,
+        _,
+        _,
+        _,
+        _,
+        ddelta_q_z_over_dtheta_q_z,
+        vr_psi_x,
+        m_r_vr_phi_y,
+        _,
+        vr_theta_b_x,
+        _,
+        vb_psi_x,
+        _,
+        _,
+        vb_theta_b_x,
+        vb_theta_b_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        vh_psi_x,
+        _,
+        _,
+        vh_theta_b_x,
+        vh_theta_b_z,
+        _,
+        _,
+        _,
+        vf_psi_x,
+        _,
+        _,
+        vf_theta_b_x,
+        vf_theta_b_z,
+        _,
+        _,
+        _,
+        vq_psi_x,
+        vq_psi_y,
+        vr_theta_r_x_vq_psi_y,
+        _,
+        vq_theta_b_x,
+        vq_theta_b_y,
+        _,
+        _,
+        vq_theta_f_x,
+        vq_theta_f_y,
+        vr_theta_r_x_vq_theta_f_y,
+        pitch_phi,
+        _,
+        wir_phi_y,
+        _,
+        _,
+        pitch_delta,
+        _,
+        wir_delta_y,
+        _,
+        _,
+        _,
+        inv_det,
+        vq_theta_f_y_over_det,
+        vq_theta_f_x_over_det,
+        vq_psi_y_over_det,
+        vq_psi_x_over_det,
+        vr_theta_r_x_over_det,
+        _,
+        vq_known_phi_x_over_det,
+        vq_psi_y_vq_known_phi_x,
+        vq_theta_f_y_vq_known_phi_x,
+        _,
+        vq_known_phi_y_over_det,
+        vq_theta_f_x_vq_known_phi_y,
+        vq_psi_x_vq_known_phi_y,
+        yaw_phi,
+        spin_phi,
+        vq_known_delta_x,
+        vq_known_delta_x_over_det,
+        _,
+        vq_known_delta_y_over_det,
+        vq_psi_x_vq_known_delta_y,
+        vq_theta_f_x_vq_known_delta_y,
+        yaw_delta,
+        spin_delta,
+        yaw_theta_r,
+        _,
+        spin_theta_r,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        psi_d,
+        _,
+        i_r_22,
+        i_r_23,
+        i_r_33,
+        i_b_11,
+        i_b_12,
+        i_b_13,
+        i_b_22,
+        i_b_23,
+        i_b_33,
+        i_h_11,
+        i_h_12,
+        i_h_13,
+        i_h_22,
+        i_h_23,
+        i_h_33,
+        i_f_11,
+        i_f_12,
+        i_f_13,
+        i_f_22,
+        i_f_23,
+        i_f_33,
+        _,
+        m_r_vir_phi_x,
+        vir_delta_x,
+        m_r_vir_delta_x,
+        _,
+        m_r_vir_theta_r_x,
+        wir_phi_z,
+        wir_delta_z,
+        wir_theta_r_z,
+        velr_x,
+        velr_y,
+        omegar_y,
+        omegar_z,
+        _,
+        m_b_vib_phi_x,
+        _,
+        m_b_vib_phi_y,
+        _,
+        m_b_vib_phi_z,
+        vib_delta_x,
+        m_b_vib_delta_x,
+        vib_delta_y,
+        m_b_vib_delta_y,
+        _,
+        m_b_vib_delta_z,
+        _,
+        m_b_vib_theta_r_x,
+        _,
+        m_b_vib_theta_r_y,
+        wib_phi_y,
+        wib_phi_z,
+        wib_delta_y,
+        wib_delta_z,
+        velb_x,
+        velb_y,
+        omegab_y,
+        omegab_z,
+        _,
+        m_h_vih_phi_x,
+        _,
+        m_h_vih_phi_y,
+        _,
+        m_h_vih_phi_z,
+        vih_delta_x,
+        m_h_vih_delta_x,
+        vih_delta_y,
+        m_h_vih_delta_y,
+        _,
+        m_h_vih_delta_z,
+        _,
+        m_h_vih_theta_r_x,
+        _,
+        m_h_vih_theta_r_y,
+        wih_phi_y,
+        wih_phi_z,
+        wih_delta_y,
+        wih_delta_z,
+        velh_x,
+        velh_y,
+        omegah_x,
+        omegah_y,
+        omegah_z,
+        _,
+        m_f_vif_phi_x,
+        _,
+        m_f_vif_phi_y,
+        _,
+        m_f_vif_phi_z,
+        vif_delta_x,
+        m_f_vif_delta_x,
+        vif_delta_y,
+        m_f_vif_delta_y,
+        _,
+        m_f_vif_delta_z,
+        _,
+        m_f_vif_theta_r_x,
+        _,
+        m_f_vif_theta_r_y,
+        wif_phi_x,
+        wif_phi_y,
+        wif_phi_z,
+        wif_delta_x,
+        wif_delta_y,
+        wif_delta_z,
+        wif_theta_r_x,
+        wif_theta_r_y,
+        wif_theta_r_z,
+        velf_x,
+        velf_y,
+        omegaf_x,
+        omegaf_y,
+        omegaf_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_lam_x,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vir_delta_x,
+        _,
+        _,
+        _,
+        dt_wir_delta_y,
+        dt_wir_delta_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vib_delta_x,
+        dt_vib_delta_y,
+        dt_vib_delta_z,
+        _,
+        _,
+        _,
+        _,
+        dt_wib_delta_y,
+        dt_wib_delta_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vih_delta_x,
+        dt_vih_delta_y,
+        dt_vih_delta_z,
+        _,
+        _,
+        _,
+        _,
+        dt_wih_delta_y,
+        dt_wih_delta_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vif_delta_x,
+        dt_vif_delta_y,
+        dt_vif_delta_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_wif_delta_x,
+        dt_wif_delta_y,
+        dt_wif_delta_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwr_x,
+        iwr_y,
+        iwr_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwb_x,
+        iwb_y,
+        iwb_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwh_x,
+        iwh_y,
+        iwh_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwf_x,
+        iwf_y,
+        iwf_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+    ] = *shared;
+    let d_delta_d_cos_delta_d_delta_d = cos_delta;
+    let d_dt_rs_21_d_delta_d = cos_lambda * d_delta_d_cos_delta_d_delta_d;
+    let d_dt_rs_32_d_delta_d = sin_lambda * d_delta_d_cos_delta_d_delta_d;
+    let d_dt_ddelta_rs_13_d_delta_d = sin_lambda_cos_lambda * d_delta_d_cos_delta_d_delta_d;
+    let d_delta_d_sin_delta_d_delta_d = sin_delta;
+    let d_sin_phi_delta_d_sin_delta_d_delta_d = sin_phi * d_delta_d_sin_delta_d_delta_d;
+    let d_dt_ddelta_rs_23_d_delta_d = sin_lambda * d_delta_d_sin_delta_d_delta_d;
+    let d_dt_rs_13_d_delta_d = sin_lambda_cos_lambda * d_delta_d_sin_delta_d_delta_d;
+    let d_dt_ddelta_rs_12_d_delta_d = cos_lambda * d_delta_d_sin_delta_d_delta_d;
+    let d_theta_b_d_d_delta_d = pitch_delta;
+    let d_cos_theta_b_theta_b_d_d_delta_d = cos_theta_b * d_theta_b_d_d_delta_d;
+    let d_sin_phi_cos_theta_b_theta_b_d_d_delta_d = sin_phi * d_cos_theta_b_theta_b_d_d_delta_d;
+    let d_cos_phi_cos_theta_b_theta_b_d_d_delta_d = cos_phi * d_cos_theta_b_theta_b_d_d_delta_d;
+    let d_r_r_cos_theta_b_theta_b_d_d_delta_d = p.r_r * d_cos_theta_b_theta_b_d_d_delta_d;
+    let d_sin_theta_b_theta_b_d_d_delta_d = sin_theta_b * d_theta_b_d_d_delta_d;
+    let d_cos_phi_sin_theta_b_theta_b_d_d_delta_d = cos_phi * d_sin_theta_b_theta_b_d_d_delta_d;
+    let d_sin_phi_sin_theta_b_theta_b_d_d_delta_d = sin_phi * d_sin_theta_b_theta_b_d_d_delta_d;
+    let d_psi_d_d_delta_d = yaw_delta;
+    let d_phi_d_psi_d_d_delta_d = phi_d * d_psi_d_d_delta_d;
+    let d_velr_x_d_delta_d = vir_delta_x;
+    let d_omegar_y_d_delta_d = wir_delta_y;
+    let d_omegar_z_d_delta_d = wir_delta_z;
+    let d_velb_x_d_delta_d = vib_delta_x;
+    let d_velb_y_d_delta_d = vib_delta_y;
+    let d_omegab_y_d_delta_d = wib_delta_y;
+    let d_omegab_z_d_delta_d = wib_delta_z;
+    let d_velh_x_d_delta_d = vih_delta_x;
+    let d_velh_y_d_delta_d = vih_delta_y;
+    let d_omegah_x_d_delta_d = lam_x;
+    let d_omegah_y_d_delta_d = wih_delta_y;
+    let d_omegah_z_d_delta_d = wih_delta_z;
+    let d_velf_x_d_delta_d = vif_delta_x;
+    let d_velf_y_d_delta_d = vif_delta_y;
+    let d_omegaf_x_d_delta_d = wif_delta_x;
+    let d_omegaf_y_d_delta_d = wif_delta_y;
+    let d_omegaf_z_d_delta_d = wif_delta_z;
+    let d_dt_rb_21_d_delta_d = d_sin_phi_cos_theta_b_theta_b_d_d_delta_d;
+    let d_dt_rb_23_d_delta_d = d_sin_phi_sin_theta_b_theta_b_d_d_delta_d;
+    let d_r_r_dt_rb_23_d_delta_d = p.r_r * d_dt_rb_23_d_delta_d;
+    let d_dt_rb_31_d_delta_d = -d_cos_phi_cos_theta_b_theta_b_d_d_delta_d;
+    let d_dt_rb_33_d_delta_d = -d_cos_phi_sin_theta_b_theta_b_d_d_delta_d;
+    let d_r_r_dt_rb_33_d_delta_d = p.r_r * d_dt_rb_33_d_delta_d;
+    let d_dt_rs_11_d_delta_d =
+        sin_lambda * d_dt_ddelta_rs_23_d_delta_d - d_delta_d_sin_delta_d_delta_d;
+    let d_dt_rs_12_d_delta_d = -d_dt_rs_21_d_delta_d;
+    let d_cos_phi_dt_rs_21_d_delta_d = cos_phi * d_dt_rs_21_d_delta_d;
+    let d_dt_rs_23_d_delta_d = -d_dt_rs_32_d_delta_d;
+    let d_cos_phi_dt_rs_23_d_delta_d = cos_phi * d_dt_rs_23_d_delta_d;
+    let d_dt_rs_31_d_delta_d = d_dt_rs_13_d_delta_d;
+    let d_dt_rs_33_d_delta_d =
+        cos_lambda * d_dt_ddelta_rs_12_d_delta_d - d_delta_d_sin_delta_d_delta_d;
+    let d_dt_rh_11_d_delta_d = sin_theta_b * d_dt_rs_31_d_delta_d
+        + cos_theta_b * d_dt_rs_11_d_delta_d
+        + rs_31 * d_cos_theta_b_theta_b_d_d_delta_d
+        - rs_11 * d_sin_theta_b_theta_b_d_d_delta_d;
+    let d_c_dt_rh_11_d_delta_d = p.c * d_dt_rh_11_d_delta_d;
+    let d_dt_rh_12_d_delta_d = sin_theta_b * d_dt_rs_32_d_delta_d
+        + cos_theta_b * d_dt_rs_12_d_delta_d
+        + rs_32 * d_cos_theta_b_theta_b_d_d_delta_d
+        - rs_12 * d_sin_theta_b_theta_b_d_d_delta_d;
+    let d_dt_rh_12_over_n_f_d_delta_d = inv_n_f * d_dt_rh_12_d_delta_d;
+    let d_dt_rh_13_d_delta_d = sin_theta_b * d_dt_rs_33_d_delta_d
+        + cos_theta_b * d_dt_rs_13_d_delta_d
+        + rs_33 * d_cos_theta_b_theta_b_d_d_delta_d
+        - rs_13 * d_sin_theta_b_theta_b_d_d_delta_d;
+    let d_dt_rh_21_d_delta_d = d_cos_phi_dt_rs_21_d_delta_d
+        + rb_21 * d_dt_rs_11_d_delta_d
+        + rb_23 * d_dt_rs_31_d_delta_d
+        + rs_11 * d_dt_rb_21_d_delta_d
+        + rs_31 * d_dt_rb_23_d_delta_d;
+    let d_c_dt_rh_21_d_delta_d = p.c * d_dt_rh_21_d_delta_d;
+    let d_dt_rh_22_d_delta_d = rb_21 * d_dt_rs_12_d_delta_d
+        + rb_23 * d_dt_rs_32_d_delta_d
+        + rs_12 * d_dt_rb_21_d_delta_d
+        + rs_32 * d_dt_rb_23_d_delta_d
+        - cos_phi * d_delta_d_sin_delta_d_delta_d;
+    let d_dt_rh_22_over_n_f_d_delta_d = inv_n_f * d_dt_rh_22_d_delta_d;
+    let d_dt_rh_23_d_delta_d = d_cos_phi_dt_rs_23_d_delta_d
+        + rb_21 * d_dt_rs_13_d_delta_d
+        + rb_23 * d_dt_rs_33_d_delta_d
+        + rs_13 * d_dt_rb_21_d_delta_d
+        + rs_33 * d_dt_rb_23_d_delta_d;
+    let d_dt_rh_31_d_delta_d = sin_phi * d_dt_rs_21_d_delta_d
+        + rb_31 * d_dt_rs_11_d_delta_d
+        + rb_33 * d_dt_rs_31_d_delta_d
+        + rs_11 * d_dt_rb_31_d_delta_d
+        + rs_31 * d_dt_rb_33_d_delta_d;
+    let d_c_dt_rh_31_d_delta_d = p.c * d_dt_rh_31_d_delta_d;
+    let d_dt_rh_32_d_delta_d = rb_31 * d_dt_rs_12_d_delta_d
+        + rb_33 * d_dt_rs_32_d_delta_d
+        + rs_12 * d_dt_rb_31_d_delta_d
+        + rs_32 * d_dt_rb_33_d_delta_d
+        - d_sin_phi_delta_d_sin_delta_d_delta_d;
+    let d_dt_rh_33_d_delta_d = sin_phi * d_dt_rs_23_d_delta_d
+        + rb_31 * d_dt_rs_13_d_delta_d
+        + rb_33 * d_dt_rs_33_d_delta_d
+        + rs_13 * d_dt_rb_31_d_delta_d
+        + rs_33 * d_dt_rb_33_d_delta_d;
+    let d_dt_lam_x_d_delta_d = cos_lambda * d_cos_theta_b_theta_b_d_d_delta_d
+        - sin_lambda * d_sin_theta_b_theta_b_d_d_delta_d;
+    let d_s_y_dt_lam_x_d_delta_d = s_y * d_dt_lam_x_d_delta_d;
+    let d_s_z_dt_lam_x_d_delta_d = s_z * d_dt_lam_x_d_delta_d;
+    let d_dt_lam_y_d_delta_d =
+        sin_lambda * d_dt_rb_21_d_delta_d + cos_lambda * d_dt_rb_23_d_delta_d;
+    let d_s_z_dt_lam_y_d_delta_d = s_z * d_dt_lam_y_d_delta_d;
+    let d_s_x_dt_lam_y_d_delta_d = s_x * d_dt_lam_y_d_delta_d;
+    let d_dt_lam_z_d_delta_d =
+        sin_lambda * d_dt_rb_31_d_delta_d + cos_lambda * d_dt_rb_33_d_delta_d;
+    let d_s_y_dt_lam_z_d_delta_d = s_y * d_dt_lam_z_d_delta_d;
+    let d_s_x_dt_lam_z_d_delta_d = s_x * d_dt_lam_z_d_delta_d;
+    let d_dt_s_x_d_delta_d =
+        d_r_r_cos_theta_b_theta_b_d_d_delta_d - d_sin_theta_b_theta_b_d_d_delta_d * (p.w + p.c);
+    let d_cos_phi_dt_s_x_d_delta_d = cos_phi * d_dt_s_x_d_delta_d;
+    let d_sin_phi_dt_s_x_d_delta_d = sin_phi * d_dt_s_x_d_delta_d;
+    let d_lam_y_dt_s_x_d_delta_d = lam_y * d_dt_s_x_d_delta_d;
+    let d_lam_z_dt_s_x_d_delta_d = lam_z * d_dt_s_x_d_delta_d;
+    let d_dt_s_y_d_delta_d = d_dt_rb_21_d_delta_d * (p.w + p.c) + d_r_r_dt_rb_23_d_delta_d;
+    let d_sin_phi_dt_s_y_d_delta_d = sin_phi * d_dt_s_y_d_delta_d;
+    let d_lam_z_dt_s_y_d_delta_d = lam_z * d_dt_s_y_d_delta_d;
+    let d_lam_x_dt_s_y_d_delta_d = lam_x * d_dt_s_y_d_delta_d;
+    let d_dt_s_z_d_delta_d = d_dt_rb_31_d_delta_d * (p.w + p.c) + d_r_r_dt_rb_33_d_delta_d;
+    let d_cos_phi_dt_s_z_d_delta_d = cos_phi * d_dt_s_z_d_delta_d;
+    let d_lam_y_dt_s_z_d_delta_d = lam_y * d_dt_s_z_d_delta_d;
+    let d_lam_x_dt_s_z_d_delta_d = lam_x * d_dt_s_z_d_delta_d;
+    let d_dt_b_x_d_delta_d = p.z_b * d_cos_theta_b_theta_b_d_d_delta_d
+        + d_r_r_cos_theta_b_theta_b_d_d_delta_d
+        - p.x_b * d_sin_theta_b_theta_b_d_d_delta_d;
+    let d_dt_b_y_d_delta_d =
+        p.x_b * d_dt_rb_21_d_delta_d + p.z_b * d_dt_rb_23_d_delta_d + d_r_r_dt_rb_23_d_delta_d;
+    let d_dt_b_z_d_delta_d =
+        p.x_b * d_dt_rb_31_d_delta_d + p.z_b * d_dt_rb_33_d_delta_d + d_r_r_dt_rb_33_d_delta_d;
+    let d_dt_h_x_d_delta_d =
+        p.z_h * d_dt_rh_13_d_delta_d + d_dt_rh_11_d_delta_d * (p.x_h - p.w) + d_dt_s_x_d_delta_d
+            - d_c_dt_rh_11_d_delta_d;
+    let d_dt_h_y_d_delta_d =
+        p.z_h * d_dt_rh_23_d_delta_d + d_dt_rh_21_d_delta_d * (p.x_h - p.w) + d_dt_s_y_d_delta_d
+            - d_c_dt_rh_21_d_delta_d;
+    let d_dt_h_z_d_delta_d =
+        p.z_h * d_dt_rh_33_d_delta_d + d_dt_rh_31_d_delta_d * (p.x_h - p.w) + d_dt_s_z_d_delta_d
+            - d_c_dt_rh_31_d_delta_d;
+    let d_dt_f_x_d_delta_d =
+        d_dt_s_x_d_delta_d - p.r_f * d_dt_rh_13_d_delta_d - d_c_dt_rh_11_d_delta_d;
+    let d_dt_f_y_d_delta_d =
+        d_dt_s_y_d_delta_d - p.r_f * d_dt_rh_23_d_delta_d - d_c_dt_rh_21_d_delta_d;
+    let d_dt_f_z_d_delta_d =
+        d_dt_s_z_d_delta_d - p.r_f * d_dt_rh_33_d_delta_d - d_c_dt_rh_31_d_delta_d;
+    let d_dt_n_f_d_delta_d =
+        heading_x * d_dt_rh_22_d_delta_d + rh_12_over_n_f * d_dt_rh_12_d_delta_d;
+    let d_dt_n_f_over_n_f_d_delta_d = inv_n_f * d_dt_n_f_d_delta_d;
+    let d_r_f_dt_n_f_d_delta_d = p.r_f * d_dt_n_f_d_delta_d;
+    let d_dt_n_f_rh_22_over_n_f_d_delta_d = heading_x * d_dt_n_f_d_delta_d;
+    let d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta_d = inv_n_f * d_dt_n_f_rh_22_over_n_f_d_delta_d;
+    let d_dt_down_f_x_d_delta_d = rh_12_rh_32_over_n_f * d_dt_n_f_over_n_f_d_delta_d
+        - rh_32 * d_dt_rh_12_over_n_f_d_delta_d
+        - rh_12_over_n_f * d_dt_rh_32_d_delta_d;
+    let d_r_f_dt_down_f_x_d_delta_d = p.r_f * d_dt_down_f_x_d_delta_d;
+    let d_dt_down_f_y_d_delta_d = rh_32 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta_d
+        - rh_32 * d_dt_rh_22_over_n_f_d_delta_d
+        - heading_x * d_dt_rh_32_d_delta_d;
+    let d_r_f_dt_down_f_y_d_delta_d = p.r_f * d_dt_down_f_y_d_delta_d;
+    let d_dt_dphi_rb_21_d_delta_d = d_cos_phi_cos_theta_b_theta_b_d_d_delta_d;
+    let d_dt_dphi_rb_23_d_delta_d = d_cos_phi_sin_theta_b_theta_b_d_d_delta_d;
+    let d_dt_dphi_rb_31_d_delta_d = d_sin_phi_cos_theta_b_theta_b_d_d_delta_d;
+    let d_dt_dphi_rb_33_d_delta_d = d_sin_phi_sin_theta_b_theta_b_d_d_delta_d;
+    let d_dt_dphi_rh_22_d_delta_d = d_sin_phi_delta_d_sin_delta_d_delta_d
+        + rs_12 * d_dt_dphi_rb_21_d_delta_d
+        + rs_32 * d_dt_dphi_rb_23_d_delta_d
+        + dphi_rb_21 * d_dt_rs_12_d_delta_d
+        + dphi_rb_23 * d_dt_rs_32_d_delta_d;
+    let d_dt_dphi_rh_31_d_delta_d = d_cos_phi_dt_rs_21_d_delta_d
+        + rs_11 * d_dt_dphi_rb_31_d_delta_d
+        + rs_31 * d_dt_dphi_rb_33_d_delta_d
+        + dphi_rb_31 * d_dt_rs_11_d_delta_d
+        + dphi_rb_33 * d_dt_rs_31_d_delta_d;
+    let d_dt_dphi_rh_33_d_delta_d = d_cos_phi_dt_rs_23_d_delta_d
+        + rs_13 * d_dt_dphi_rb_31_d_delta_d
+        + rs_33 * d_dt_dphi_rb_33_d_delta_d
+        + dphi_rb_31 * d_dt_rs_13_d_delta_d
+        + dphi_rb_33 * d_dt_rs_33_d_delta_d;
+    let d_dt_dphi_s_z_d_delta_d =
+        p.r_r * d_dt_dphi_rb_33_d_delta_d + d_dt_dphi_rb_31_d_delta_d * (p.w + p.c);
+    let d_dt_dphi_f_z_d_delta_d = d_dt_dphi_s_z_d_delta_d
+        - p.c * d_dt_dphi_rh_31_d_delta_d
+        - p.r_f * d_dt_dphi_rh_33_d_delta_d;
+    let d_dt_dphi_n_f_d_delta_d = heading_x * d_dt_dphi_rh_22_d_delta_d
+        + dphi_rh_22 * d_dt_rh_22_over_n_f_d_delta_d
+        - dphi_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta_d;
+    let d_dt_dphi_q_z_d_delta_d = p.r_f * d_dt_dphi_n_f_d_delta_d + d_dt_dphi_f_z_d_delta_d;
+    let d_dt_dtheta_rb_21_d_delta_d = -d_sin_phi_sin_theta_b_theta_b_d_d_delta_d;
+    let d_dt_dtheta_rb_23_d_delta_d = d_sin_phi_cos_theta_b_theta_b_d_d_delta_d;
+    let d_dt_dtheta_rb_31_d_delta_d = d_cos_phi_sin_theta_b_theta_b_d_d_delta_d;
+    let d_dt_dtheta_rb_33_d_delta_d = -d_cos_phi_cos_theta_b_theta_b_d_d_delta_d;
+    let d_dt_dtheta_rh_12_d_delta_d = cos_theta_b * d_dt_rs_32_d_delta_d
+        - sin_theta_b * d_dt_rs_12_d_delta_d
+        - rs_12 * d_cos_theta_b_theta_b_d_d_delta_d
+        - rs_32 * d_sin_theta_b_theta_b_d_d_delta_d;
+    let d_dt_dtheta_rh_22_d_delta_d = rs_12 * d_dt_dtheta_rb_21_d_delta_d
+        + rs_32 * d_dt_dtheta_rb_23_d_delta_d
+        + dtheta_rb_21 * d_dt_rs_12_d_delta_d
+        + dtheta_rb_23 * d_dt_rs_32_d_delta_d;
+    let d_dt_dtheta_rh_31_d_delta_d = rs_11 * d_dt_dtheta_rb_31_d_delta_d
+        + rs_31 * d_dt_dtheta_rb_33_d_delta_d
+        + dtheta_rb_31 * d_dt_rs_11_d_delta_d
+        + dtheta_rb_33 * d_dt_rs_31_d_delta_d;
+    let d_dt_dtheta_rh_33_d_delta_d = rs_13 * d_dt_dtheta_rb_31_d_delta_d
+        + rs_33 * d_dt_dtheta_rb_33_d_delta_d
+        + dtheta_rb_31 * d_dt_rs_13_d_delta_d
+        + dtheta_rb_33 * d_dt_rs_33_d_delta_d;
+    let d_dt_dtheta_s_z_d_delta_d =
+        p.r_r * d_dt_dtheta_rb_33_d_delta_d + d_dt_dtheta_rb_31_d_delta_d * (p.w + p.c);
+    let d_dt_dtheta_f_z_d_delta_d = d_dt_dtheta_s_z_d_delta_d
+        - p.c * d_dt_dtheta_rh_31_d_delta_d
+        - p.r_f * d_dt_dtheta_rh_33_d_delta_d;
+    let d_dt_dtheta_n_f_d_delta_d = heading_x * d_dt_dtheta_rh_22_d_delta_d
+        + dtheta_rh_12 * d_dt_rh_12_over_n_f_d_delta_d
+        + dtheta_rh_22 * d_dt_rh_22_over_n_f_d_delta_d
+        + rh_12_over_n_f * d_dt_dtheta_rh_12_d_delta_d
+        - dtheta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_delta_d
+        - dtheta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta_d;
+    let d_dt_dtheta_q_z_d_delta_d = p.r_f * d_dt_dtheta_n_f_d_delta_d + d_dt_dtheta_f_z_d_delta_d;
+    let d_dt_dtheta_q_z_over_dtheta_q_z_d_delta_d = inv_dtheta_q_z * d_dt_dtheta_q_z_d_delta_d;
+    let d_dt_ddelta_rs_11_d_delta_d =
+        sin_lambda * d_dt_rs_32_d_delta_d - d_delta_d_cos_delta_d_delta_d;
+    let d_dt_ddelta_rs_21_d_delta_d = -d_dt_ddelta_rs_12_d_delta_d;
+    let d_dt_ddelta_rs_31_d_delta_d = d_dt_ddelta_rs_13_d_delta_d;
+    let d_dt_ddelta_rs_32_d_delta_d = -d_dt_ddelta_rs_23_d_delta_d;
+    let d_dt_ddelta_rs_33_d_delta_d =
+        cos_lambda * d_dt_rs_21_d_delta_d - d_delta_d_cos_delta_d_delta_d;
+    let d_dt_ddelta_rh_12_d_delta_d = sin_theta_b * d_dt_ddelta_rs_32_d_delta_d
+        + cos_theta_b * d_dt_ddelta_rs_12_d_delta_d
+        + ddelta_rs_32 * d_cos_theta_b_theta_b_d_d_delta_d
+        - ddelta_rs_12 * d_sin_theta_b_theta_b_d_d_delta_d;
+    let d_dt_ddelta_rh_22_d_delta_d = rb_21 * d_dt_ddelta_rs_12_d_delta_d
+        + rb_23 * d_dt_ddelta_rs_32_d_delta_d
+        + ddelta_rs_12 * d_dt_rb_21_d_delta_d
+        + ddelta_rs_32 * d_dt_rb_23_d_delta_d
+        - cos_phi * d_delta_d_cos_delta_d_delta_d;
+    let d_dt_ddelta_rh_31_d_delta_d = sin_phi * d_dt_ddelta_rs_21_d_delta_d
+        + rb_31 * d_dt_ddelta_rs_11_d_delta_d
+        + rb_33 * d_dt_ddelta_rs_31_d_delta_d
+        + ddelta_rs_11 * d_dt_rb_31_d_delta_d
+        + ddelta_rs_31 * d_dt_rb_33_d_delta_d;
+    let d_dt_ddelta_rh_33_d_delta_d = sin_phi * d_dt_ddelta_rs_23_d_delta_d
+        + rb_31 * d_dt_ddelta_rs_13_d_delta_d
+        + rb_33 * d_dt_ddelta_rs_33_d_delta_d
+        + ddelta_rs_13 * d_dt_rb_31_d_delta_d
+        + ddelta_rs_33 * d_dt_rb_33_d_delta_d;
+    let d_dt_ddelta_f_z_d_delta_d =
+        -(p.c * d_dt_ddelta_rh_31_d_delta_d + p.r_f * d_dt_ddelta_rh_33_d_delta_d);
+    let d_dt_ddelta_n_f_d_delta_d = heading_x * d_dt_ddelta_rh_22_d_delta_d
+        + ddelta_rh_12 * d_dt_rh_12_over_n_f_d_delta_d
+        + ddelta_rh_22 * d_dt_rh_22_over_n_f_d_delta_d
+        + rh_12_over_n_f * d_dt_ddelta_rh_12_d_delta_d
+        - ddelta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_delta_d
+        - ddelta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta_d;
+    let d_dt_ddelta_q_z_d_delta_d = p.r_f * d_dt_ddelta_n_f_d_delta_d + d_dt_ddelta_f_z_d_delta_d;
+    let d_dt_vb_psi_x_d_delta_d = -d_dt_b_y_d_delta_d;
+    let d_dt_vb_phi_y_d_delta_d = -d_dt_b_z_d_delta_d;
+    let d_dt_vb_phi_z_d_delta_d = d_dt_b_y_d_delta_d;
+    let d_dt_vb_theta_b_x_d_delta_d = cos_phi * d_dt_b_z_d_delta_d - sin_phi * d_dt_b_y_d_delta_d;
+    let d_dt_vb_theta_b_y_d_delta_d = sin_phi * d_dt_b_x_d_delta_d;
+    let d_dt_vb_theta_b_z_d_delta_d = -cos_phi * d_dt_b_x_d_delta_d;
+    let d_dt_vs_psi_x_d_delta_d = -d_dt_s_y_d_delta_d;
+    let d_dt_vs_phi_y_d_delta_d = -d_dt_s_z_d_delta_d;
+    let d_dt_vs_phi_z_d_delta_d = d_dt_s_y_d_delta_d;
+    let d_dt_vs_theta_b_x_d_delta_d = d_cos_phi_dt_s_z_d_delta_d - d_sin_phi_dt_s_y_d_delta_d;
+    let d_dt_vs_theta_b_y_d_delta_d = d_sin_phi_dt_s_x_d_delta_d;
+    let d_dt_vs_theta_b_z_d_delta_d = -d_cos_phi_dt_s_x_d_delta_d;
+    let d_dt_vh_psi_x_d_delta_d = d_dt_s_y_d_delta_d + d_dt_vs_psi_x_d_delta_d - d_dt_h_y_d_delta_d;
+    let d_dt_vh_phi_y_d_delta_d = d_dt_s_z_d_delta_d + d_dt_vs_phi_y_d_delta_d - d_dt_h_z_d_delta_d;
+    let d_dt_vh_phi_z_d_delta_d = d_dt_h_y_d_delta_d + d_dt_vs_phi_z_d_delta_d - d_dt_s_y_d_delta_d;
+    let d_dt_vh_theta_b_x_d_delta_d =
+        cos_phi * d_dt_h_z_d_delta_d + d_sin_phi_dt_s_y_d_delta_d + d_dt_vs_theta_b_x_d_delta_d
+            - sin_phi * d_dt_h_y_d_delta_d
+            - d_cos_phi_dt_s_z_d_delta_d;
+    let d_dt_vh_theta_b_y_d_delta_d =
+        sin_phi * d_dt_h_x_d_delta_d + d_dt_vs_theta_b_y_d_delta_d - d_sin_phi_dt_s_x_d_delta_d;
+    let d_dt_vh_theta_b_z_d_delta_d =
+        d_cos_phi_dt_s_x_d_delta_d + d_dt_vs_theta_b_z_d_delta_d - cos_phi * d_dt_h_x_d_delta_d;
+    let d_dt_vh_delta_x_d_delta_d = d_s_y_dt_lam_z_d_delta_d
+        + d_lam_z_dt_s_y_d_delta_d
+        + lam_y * d_dt_h_z_d_delta_d
+        + h_z * d_dt_lam_y_d_delta_d
+        - d_s_z_dt_lam_y_d_delta_d
+        - d_lam_y_dt_s_z_d_delta_d
+        - lam_z * d_dt_h_y_d_delta_d
+        - h_y * d_dt_lam_z_d_delta_d;
+    let d_dt_vh_delta_y_d_delta_d = d_s_z_dt_lam_x_d_delta_d
+        + d_lam_x_dt_s_z_d_delta_d
+        + lam_z * d_dt_h_x_d_delta_d
+        + h_x * d_dt_lam_z_d_delta_d
+        - d_s_x_dt_lam_z_d_delta_d
+        - d_lam_z_dt_s_x_d_delta_d
+        - lam_x * d_dt_h_z_d_delta_d
+        - h_z * d_dt_lam_x_d_delta_d;
+    let d_dt_vh_delta_z_d_delta_d = d_s_x_dt_lam_y_d_delta_d
+        + d_lam_y_dt_s_x_d_delta_d
+        + lam_x * d_dt_h_y_d_delta_d
+        + h_y * d_dt_lam_x_d_delta_d
+        - d_s_y_dt_lam_x_d_delta_d
+        - d_lam_x_dt_s_y_d_delta_d
+        - lam_y * d_dt_h_x_d_delta_d
+        - h_x * d_dt_lam_y_d_delta_d;
+    let d_dt_vf_psi_x_d_delta_d = d_dt_s_y_d_delta_d + d_dt_vs_psi_x_d_delta_d - d_dt_f_y_d_delta_d;
+    let d_dt_vf_phi_y_d_delta_d = d_dt_s_z_d_delta_d + d_dt_vs_phi_y_d_delta_d - d_dt_f_z_d_delta_d;
+    let d_dt_vf_phi_z_d_delta_d = d_dt_f_y_d_delta_d + d_dt_vs_phi_z_d_delta_d - d_dt_s_y_d_delta_d;
+    let d_dt_vf_theta_b_x_d_delta_d =
+        cos_phi * d_dt_f_z_d_delta_d + d_sin_phi_dt_s_y_d_delta_d + d_dt_vs_theta_b_x_d_delta_d
+            - sin_phi * d_dt_f_y_d_delta_d
+            - d_cos_phi_dt_s_z_d_delta_d;
+    let d_dt_vf_theta_b_y_d_delta_d =
+        sin_phi * d_dt_f_x_d_delta_d + d_dt_vs_theta_b_y_d_delta_d - d_sin_phi_dt_s_x_d_delta_d;
+    let d_dt_vf_theta_b_z_d_delta_d =
+        d_cos_phi_dt_s_x_d_delta_d + d_dt_vs_theta_b_z_d_delta_d - cos_phi * d_dt_f_x_d_delta_d;
+    let d_dt_vf_delta_x_d_delta_d = d_s_y_dt_lam_z_d_delta_d
+        + d_lam_z_dt_s_y_d_delta_d
+        + lam_y * d_dt_f_z_d_delta_d
+        + f_z * d_dt_lam_y_d_delta_d
+        - d_s_z_dt_lam_y_d_delta_d
+        - d_lam_y_dt_s_z_d_delta_d
+        - lam_z * d_dt_f_y_d_delta_d
+        - f_y * d_dt_lam_z_d_delta_d;
+    let d_dt_vf_delta_y_d_delta_d = d_s_z_dt_lam_x_d_delta_d
+        + d_lam_x_dt_s_z_d_delta_d
+        + lam_z * d_dt_f_x_d_delta_d
+        + f_x * d_dt_lam_z_d_delta_d
+        - d_s_x_dt_lam_z_d_delta_d
+        - d_lam_z_dt_s_x_d_delta_d
+        - lam_x * d_dt_f_z_d_delta_d
+        - f_z * d_dt_lam_x_d_delta_d;
+    let d_dt_vf_delta_z_d_delta_d = d_s_x_dt_lam_y_d_delta_d
+        + d_lam_y_dt_s_x_d_delta_d
+        + lam_x * d_dt_f_y_d_delta_d
+        + f_y * d_dt_lam_x_d_delta_d
+        - d_s_y_dt_lam_x_d_delta_d
+        - d_lam_x_dt_s_y_d_delta_d
+        - lam_y * d_dt_f_x_d_delta_d
+        - f_x * d_dt_lam_y_d_delta_d;
+    let d_dt_vq_psi_x_d_delta_d = d_dt_vf_psi_x_d_delta_d - d_r_f_dt_down_f_y_d_delta_d;
+    let d_dt_vq_psi_y_d_delta_d = d_dt_f_x_d_delta_d + d_r_f_dt_down_f_x_d_delta_d;
+    let d_dt_vq_phi_y_d_delta_d = d_dt_vf_phi_y_d_delta_d - d_r_f_dt_n_f_d_delta_d;
+    let d_dt_vq_theta_b_x_d_delta_d = cos_phi * d_r_f_dt_n_f_d_delta_d
+        + d_dt_vf_theta_b_x_d_delta_d
+        - sin_phi * d_r_f_dt_down_f_y_d_delta_d;
+    let d_dt_vq_theta_b_y_d_delta_d =
+        sin_phi * d_r_f_dt_down_f_x_d_delta_d + d_dt_vf_theta_b_y_d_delta_d;
+    let d_dt_vq_delta_x_d_delta_d =
+        lam_y * d_r_f_dt_n_f_d_delta_d + r_f_n_f * d_dt_lam_y_d_delta_d + d_dt_vf_delta_x_d_delta_d
+            - r_f_down_f_y * d_dt_lam_z_d_delta_d
+            - lam_z * d_r_f_dt_down_f_y_d_delta_d;
+    let d_dt_vq_delta_y_d_delta_d = lam_z * d_r_f_dt_down_f_x_d_delta_d
+        + d_dt_vf_delta_y_d_delta_d
+        + r_f_down_f_x * d_dt_lam_z_d_delta_d
+        - lam_x * d_r_f_dt_n_f_d_delta_d
+        - r_f_n_f * d_dt_lam_x_d_delta_d;
+    let d_dt_vq_theta_f_x_d_delta_d = rh_22 * d_r_f_dt_n_f_d_delta_d
+        + r_f_n_f * d_dt_rh_22_d_delta_d
+        - r_f_down_f_y * d_dt_rh_32_d_delta_d
+        - rh_32 * d_r_f_dt_down_f_y_d_delta_d;
+    let d_dt_vq_theta_f_y_d_delta_d = rh_32 * d_r_f_dt_down_f_x_d_delta_d
+        + r_f_down_f_x * d_dt_rh_32_d_delta_d
+        - rh_12 * d_r_f_dt_n_f_d_delta_d
+        - r_f_n_f * d_dt_rh_12_d_delta_d;
+    let d_dt_pitch_phi_d_delta_d = dphi_q_z_over_dtheta_q_z
+        * d_dt_dtheta_q_z_over_dtheta_q_z_d_delta_d
+        - inv_dtheta_q_z * d_dt_dphi_q_z_d_delta_d;
+    let d_sin_phi_dt_pitch_phi_d_delta_d = sin_phi * d_dt_pitch_phi_d_delta_d;
+    let d_cos_phi_dt_pitch_phi_d_delta_d = cos_phi * d_dt_pitch_phi_d_delta_d;
+    let d_dt_pitch_delta_d_delta_d = ddelta_q_z_over_dtheta_q_z
+        * d_dt_dtheta_q_z_over_dtheta_q_z_d_delta_d
+        - inv_dtheta_q_z * d_dt_ddelta_q_z_d_delta_d;
+    let d_cos_phi_dt_pitch_delta_d_delta_d = cos_phi * d_dt_pitch_delta_d_delta_d;
+    let d_sin_phi_dt_pitch_delta_d_delta_d = sin_phi * d_dt_pitch_delta_d_delta_d;
+    let d_dt_det_d_delta_d = vq_psi_x * d_dt_vq_theta_f_y_d_delta_d
+        + vq_theta_f_y * d_dt_vq_psi_x_d_delta_d
+        - vq_psi_y * d_dt_vq_theta_f_x_d_delta_d
+        - vq_theta_f_x * d_dt_vq_psi_y_d_delta_d;
+    let d_dt_det_over_det_d_delta_d = inv_det * d_dt_det_d_delta_d;
+    let d_dt_det_over_det_over_det_d_delta_d = inv_det * d_dt_det_over_det_d_delta_d;
+    let d_vq_known_delta_x_dt_det_over_det_over_det_d_delta_d =
+        vq_known_delta_x * d_dt_det_over_det_over_det_d_delta_d;
+    let d_dt_vq_known_phi_x_d_delta_d =
+        vq_theta_b_x * d_dt_pitch_phi_d_delta_d + pitch_phi * d_dt_vq_theta_b_x_d_delta_d;
+    let d_dt_vq_known_phi_y_d_delta_d = vq_theta_b_y * d_dt_pitch_phi_d_delta_d
+        + pitch_phi * d_dt_vq_theta_b_y_d_delta_d
+        + d_dt_vq_phi_y_d_delta_d;
+    let d_dt_yaw_phi_d_delta_d = vq_theta_f_x_over_det * d_dt_vq_known_phi_y_d_delta_d
+        + vq_known_phi_y_over_det * d_dt_vq_theta_f_x_d_delta_d
+        + d_dt_det_over_det_over_det_d_delta_d
+            * (vq_theta_f_y_vq_known_phi_x - vq_theta_f_x_vq_known_phi_y)
+        - vq_theta_f_y_over_det * d_dt_vq_known_phi_x_d_delta_d
+        - vq_known_phi_x_over_det * d_dt_vq_theta_f_y_d_delta_d;
+    let d_dt_spin_phi_d_delta_d = vq_psi_y_over_det * d_dt_vq_known_phi_x_d_delta_d
+        + vq_known_phi_x_over_det * d_dt_vq_psi_y_d_delta_d
+        + d_dt_det_over_det_over_det_d_delta_d
+            * (vq_psi_x_vq_known_phi_y - vq_psi_y_vq_known_phi_x)
+        - vq_psi_x_over_det * d_dt_vq_known_phi_y_d_delta_d
+        - vq_known_phi_y_over_det * d_dt_vq_psi_x_d_delta_d;
+    let d_dt_vq_known_delta_x_d_delta_d = vq_theta_b_x * d_dt_pitch_delta_d_delta_d
+        + pitch_delta * d_dt_vq_theta_b_x_d_delta_d
+        + d_dt_vq_delta_x_d_delta_d;
+    let d_dt_vq_known_delta_y_d_delta_d = vq_theta_b_y * d_dt_pitch_delta_d_delta_d
+        + pitch_delta * d_dt_vq_theta_b_y_d_delta_d
+        + d_dt_vq_delta_y_d_delta_d;
+    let d_dt_yaw_delta_d_delta_d = vq_theta_f_y
+        * d_vq_known_delta_x_dt_det_over_det_over_det_d_delta_d
+        + vq_theta_f_x_over_det * d_dt_vq_known_delta_y_d_delta_d
+        + vq_known_delta_y_over_det * d_dt_vq_theta_f_x_d_delta_d
+        - vq_known_delta_x_over_det * d_dt_vq_theta_f_y_d_delta_d
+        - vq_theta_f_y_over_det * d_dt_vq_known_delta_x_d_delta_d
+        - vq_theta_f_x_vq_known_delta_y * d_dt_det_over_det_over_det_d_delta_d;
+    let d_dt_spin_delta_d_delta_d = vq_psi_x_vq_known_delta_y
+        * d_dt_det_over_det_over_det_d_delta_d
+        + vq_known_delta_x_over_det * d_dt_vq_psi_y_d_delta_d
+        + vq_psi_y_over_det * d_dt_vq_known_delta_x_d_delta_d
+        - vq_psi_y * d_vq_known_delta_x_dt_det_over_det_over_det_d_delta_d
+        - vq_psi_x_over_det * d_dt_vq_known_delta_y_d_delta_d
+        - vq_known_delta_y_over_det * d_dt_vq_psi_x_d_delta_d;
+    let d_dt_yaw_theta_r_d_delta_d = vr_theta_r_x_vq_theta_f_y
+        * d_dt_det_over_det_over_det_d_delta_d
+        - vr_theta_r_x_over_det * d_dt_vq_theta_f_y_d_delta_d;
+    let d_theta_r_d_dt_yaw_theta_r_d_delta_d = theta_r_d * d_dt_yaw_theta_r_d_delta_d;
+    let d_dt_spin_theta_r_d_delta_d = vr_theta_r_x_over_det * d_dt_vq_psi_y_d_delta_d
+        - vr_theta_r_x_vq_psi_y * d_dt_det_over_det_over_det_d_delta_d;
+    let d_dt_vir_phi_x_d_delta_d =
+        vr_psi_x * d_dt_yaw_phi_d_delta_d + vr_theta_b_x * d_dt_pitch_phi_d_delta_d;
+    let d_dt_vir_delta_x_d_delta_d =
+        vr_psi_x * d_dt_yaw_delta_d_delta_d + vr_theta_b_x * d_dt_pitch_delta_d_delta_d;
+    let d_dt_vir_theta_r_x_d_delta_d = vr_psi_x * d_dt_yaw_theta_r_d_delta_d;
+    let d_dt_wir_phi_y_d_delta_d = d_cos_phi_dt_pitch_phi_d_delta_d;
+    let d_dt_wir_phi_z_d_delta_d = d_sin_phi_dt_pitch_phi_d_delta_d + d_dt_yaw_phi_d_delta_d;
+    let d_dt_wir_delta_y_d_delta_d = d_cos_phi_dt_pitch_delta_d_delta_d;
+    let d_dt_wir_delta_z_d_delta_d = d_dt_yaw_delta_d_delta_d + d_sin_phi_dt_pitch_delta_d_delta_d;
+    let d_dt_wir_theta_r_z_d_delta_d = d_dt_yaw_theta_r_d_delta_d;
+    let d_dt_velr_x_d_delta_d = phi_d * d_dt_vir_phi_x_d_delta_d
+        + delta_d * d_dt_vir_delta_x_d_delta_d
+        + theta_r_d * d_dt_vir_theta_r_x_d_delta_d
+        + dt_vir_delta_x;
+    let d_dt_omegar_y_d_delta_d =
+        phi_d * d_dt_wir_phi_y_d_delta_d + delta_d * d_dt_wir_delta_y_d_delta_d + dt_wir_delta_y;
+    let d_dt_omegar_z_d_delta_d = phi_d * d_dt_wir_phi_z_d_delta_d
+        + delta_d * d_dt_wir_delta_z_d_delta_d
+        + theta_r_d * d_dt_wir_theta_r_z_d_delta_d
+        + dt_wir_delta_z;
+    let d_dt_vib_phi_x_d_delta_d = pitch_phi * d_dt_vb_theta_b_x_d_delta_d
+        + yaw_phi * d_dt_vb_psi_x_d_delta_d
+        + vb_psi_x * d_dt_yaw_phi_d_delta_d
+        + vb_theta_b_x * d_dt_pitch_phi_d_delta_d;
+    let d_dt_vib_phi_y_d_delta_d = pitch_phi * d_dt_vb_theta_b_y_d_delta_d
+        + yaw_phi * d_dt_b_x_d_delta_d
+        + b_x * d_dt_yaw_phi_d_delta_d
+        + d_dt_vb_phi_y_d_delta_d
+        + vb_theta_b_y * d_dt_pitch_phi_d_delta_d;
+    let d_dt_vib_phi_z_d_delta_d = pitch_phi * d_dt_vb_theta_b_z_d_delta_d
+        + d_dt_vb_phi_z_d_delta_d
+        + vb_theta_b_z * d_dt_pitch_phi_d_delta_d;
+    let d_dt_vib_delta_x_d_delta_d = pitch_delta * d_dt_vb_theta_b_x_d_delta_d
+        + yaw_delta * d_dt_vb_psi_x_d_delta_d
+        + vb_psi_x * d_dt_yaw_delta_d_delta_d
+        + vb_theta_b_x * d_dt_pitch_delta_d_delta_d;
+    let d_dt_vib_delta_y_d_delta_d = pitch_delta * d_dt_vb_theta_b_y_d_delta_d
+        + yaw_delta * d_dt_b_x_d_delta_d
+        + b_x * d_dt_yaw_delta_d_delta_d
+        + vb_theta_b_y * d_dt_pitch_delta_d_delta_d;
+    let d_dt_vib_delta_z_d_delta_d =
+        pitch_delta * d_dt_vb_theta_b_z_d_delta_d + vb_theta_b_z * d_dt_pitch_delta_d_delta_d;
+    let d_dt_vib_theta_r_x_d_delta_d =
+        yaw_theta_r * d_dt_vb_psi_x_d_delta_d + vb_psi_x * d_dt_yaw_theta_r_d_delta_d;
+    let d_dt_vib_theta_r_y_d_delta_d =
+        yaw_theta_r * d_dt_b_x_d_delta_d + b_x * d_dt_yaw_theta_r_d_delta_d;
+    let d_dt_wib_phi_y_d_delta_d = d_cos_phi_dt_pitch_phi_d_delta_d;
+    let d_dt_wib_phi_z_d_delta_d = d_sin_phi_dt_pitch_phi_d_delta_d + d_dt_yaw_phi_d_delta_d;
+    let d_dt_wib_delta_y_d_delta_d = d_cos_phi_dt_pitch_delta_d_delta_d;
+    let d_dt_wib_delta_z_d_delta_d = d_dt_yaw_delta_d_delta_d + d_sin_phi_dt_pitch_delta_d_delta_d;
+    let d_dt_velb_x_d_delta_d = phi_d * d_dt_vib_phi_x_d_delta_d
+        + delta_d * d_dt_vib_delta_x_d_delta_d
+        + theta_r_d * d_dt_vib_theta_r_x_d_delta_d
+        + dt_vib_delta_x;
+    let d_dt_velb_y_d_delta_d = phi_d * d_dt_vib_phi_y_d_delta_d
+        + delta_d * d_dt_vib_delta_y_d_delta_d
+        + theta_r_d * d_dt_vib_theta_r_y_d_delta_d
+        + dt_vib_delta_y;
+    let d_dt_velb_z_d_delta_d =
+        phi_d * d_dt_vib_phi_z_d_delta_d + delta_d * d_dt_vib_delta_z_d_delta_d + dt_vib_delta_z;
+    let d_dt_omegab_y_d_delta_d =
+        phi_d * d_dt_wib_phi_y_d_delta_d + delta_d * d_dt_wib_delta_y_d_delta_d + dt_wib_delta_y;
+    let d_dt_omegab_z_d_delta_d = phi_d * d_dt_wib_phi_z_d_delta_d
+        + delta_d * d_dt_wib_delta_z_d_delta_d
+        + d_theta_r_d_dt_yaw_theta_r_d_delta_d
+        + dt_wib_delta_z;
+    let d_dt_vih_phi_x_d_delta_d = pitch_phi * d_dt_vh_theta_b_x_d_delta_d
+        + yaw_phi * d_dt_vh_psi_x_d_delta_d
+        + vh_psi_x * d_dt_yaw_phi_d_delta_d
+        + vh_theta_b_x * d_dt_pitch_phi_d_delta_d;
+    let d_dt_vih_phi_y_d_delta_d = pitch_phi * d_dt_vh_theta_b_y_d_delta_d
+        + yaw_phi * d_dt_h_x_d_delta_d
+        + h_x * d_dt_yaw_phi_d_delta_d
+        + d_dt_vh_phi_y_d_delta_d
+        + vh_theta_b_y * d_dt_pitch_phi_d_delta_d;
+    let d_dt_vih_phi_z_d_delta_d = pitch_phi * d_dt_vh_theta_b_z_d_delta_d
+        + d_dt_vh_phi_z_d_delta_d
+        + vh_theta_b_z * d_dt_pitch_phi_d_delta_d;
+    let d_dt_vih_delta_x_d_delta_d = pitch_delta * d_dt_vh_theta_b_x_d_delta_d
+        + yaw_delta * d_dt_vh_psi_x_d_delta_d
+        + d_dt_vh_delta_x_d_delta_d
+        + vh_psi_x * d_dt_yaw_delta_d_delta_d
+        + vh_theta_b_x * d_dt_pitch_delta_d_delta_d;
+    let d_dt_vih_delta_y_d_delta_d = pitch_delta * d_dt_vh_theta_b_y_d_delta_d
+        + yaw_delta * d_dt_h_x_d_delta_d
+        + h_x * d_dt_yaw_delta_d_delta_d
+        + d_dt_vh_delta_y_d_delta_d
+        + vh_theta_b_y * d_dt_pitch_delta_d_delta_d;
+    let d_dt_vih_delta_z_d_delta_d = pitch_delta * d_dt_vh_theta_b_z_d_delta_d
+        + d_dt_vh_delta_z_d_delta_d
+        + vh_theta_b_z * d_dt_pitch_delta_d_delta_d;
+    let d_dt_vih_theta_r_x_d_delta_d =
+        yaw_theta_r * d_dt_vh_psi_x_d_delta_d + vh_psi_x * d_dt_yaw_theta_r_d_delta_d;
+    let d_dt_vih_theta_r_y_d_delta_d =
+        yaw_theta_r * d_dt_h_x_d_delta_d + h_x * d_dt_yaw_theta_r_d_delta_d;
+    let d_dt_wih_phi_y_d_delta_d = d_cos_phi_dt_pitch_phi_d_delta_d;
+    let d_dt_wih_phi_z_d_delta_d = d_sin_phi_dt_pitch_phi_d_delta_d + d_dt_yaw_phi_d_delta_d;
+    let d_dt_wih_delta_y_d_delta_d = d_dt_lam_y_d_delta_d + d_cos_phi_dt_pitch_delta_d_delta_d;
+    let d_dt_wih_delta_z_d_delta_d =
+        d_dt_yaw_delta_d_delta_d + d_dt_lam_z_d_delta_d + d_sin_phi_dt_pitch_delta_d_delta_d;
+    let d_dt_velh_x_d_delta_d = phi_d * d_dt_vih_phi_x_d_delta_d
+        + delta_d * d_dt_vih_delta_x_d_delta_d
+        + theta_r_d * d_dt_vih_theta_r_x_d_delta_d
+        + dt_vih_delta_x;
+    let d_dt_velh_y_d_delta_d = phi_d * d_dt_vih_phi_y_d_delta_d
+        + delta_d * d_dt_vih_delta_y_d_delta_d
+        + theta_r_d * d_dt_vih_theta_r_y_d_delta_d
+        + dt_vih_delta_y;
+    let d_dt_velh_z_d_delta_d =
+        phi_d * d_dt_vih_phi_z_d_delta_d + delta_d * d_dt_vih_delta_z_d_delta_d + dt_vih_delta_z;
+    let d_dt_omegah_x_d_delta_d = delta_d * d_dt_lam_x_d_delta_d + dt_lam_x;
+    let d_dt_omegah_y_d_delta_d =
+        phi_d * d_dt_wih_phi_y_d_delta_d + delta_d * d_dt_wih_delta_y_d_delta_d + dt_wih_delta_y;
+    let d_dt_omegah_z_d_delta_d = phi_d * d_dt_wih_phi_z_d_delta_d
+        + delta_d * d_dt_wih_delta_z_d_delta_d
+        + d_theta_r_d_dt_yaw_theta_r_d_delta_d
+        + dt_wih_delta_z;
+    let d_dt_vif_phi_x_d_delta_d = pitch_phi * d_dt_vf_theta_b_x_d_delta_d
+        + yaw_phi * d_dt_vf_psi_x_d_delta_d
+        + vf_psi_x * d_dt_yaw_phi_d_delta_d
+        + vf_theta_b_x * d_dt_pitch_phi_d_delta_d;
+    let d_dt_vif_phi_y_d_delta_d = pitch_phi * d_dt_vf_theta_b_y_d_delta_d
+        + yaw_phi * d_dt_f_x_d_delta_d
+        + f_x * d_dt_yaw_phi_d_delta_d
+        + d_dt_vf_phi_y_d_delta_d
+        + vf_theta_b_y * d_dt_pitch_phi_d_delta_d;
+    let d_dt_vif_phi_z_d_delta_d = pitch_phi * d_dt_vf_theta_b_z_d_delta_d
+        + d_dt_vf_phi_z_d_delta_d
+        + vf_theta_b_z * d_dt_pitch_phi_d_delta_d;
+    let d_dt_vif_delta_x_d_delta_d = pitch_delta * d_dt_vf_theta_b_x_d_delta_d
+        + yaw_delta * d_dt_vf_psi_x_d_delta_d
+        + d_dt_vf_delta_x_d_delta_d
+        + vf_psi_x * d_dt_yaw_delta_d_delta_d
+        + vf_theta_b_x * d_dt_pitch_delta_d_delta_d;
+    let d_dt_vif_delta_y_d_delta_d = pitch_delta * d_dt_vf_theta_b_y_d_delta_d
+        + yaw_delta * d_dt_f_x_d_delta_d
+        + f_x * d_dt_yaw_delta_d_delta_d
+        + d_dt_vf_delta_y_d_delta_d
+        + vf_theta_b_y * d_dt_pitch_delta_d_delta_d;
+    let d_dt_vif_delta_z_d_delta_d = pitch_delta * d_dt_vf_theta_b_z_d_delta_d
+        + d_dt_vf_delta_z_d_delta_d
+        + vf_theta_b_z * d_dt_pitch_delta_d_delta_d;
+    let d_dt_vif_theta_r_x_d_delta_d =
+        yaw_theta_r * d_dt_vf_psi_x_d_delta_d + vf_psi_x * d_dt_yaw_theta_r_d_delta_d;
+    let d_dt_vif_theta_r_y_d_delta_d =
+        yaw_theta_r * d_dt_f_x_d_delta_d + f_x * d_dt_yaw_theta_r_d_delta_d;
+    let d_dt_wif_phi_x_d_delta_d =
+        spin_phi * d_dt_rh_12_d_delta_d + rh_12 * d_dt_spin_phi_d_delta_d;
+    let d_dt_wif_phi_y_d_delta_d = spin_phi * d_dt_rh_22_d_delta_d
+        + rh_22 * d_dt_spin_phi_d_delta_d
+        + d_cos_phi_dt_pitch_phi_d_delta_d;
+    let d_dt_wif_phi_z_d_delta_d = spin_phi * d_dt_rh_32_d_delta_d
+        + rh_32 * d_dt_spin_phi_d_delta_d
+        + d_sin_phi_dt_pitch_phi_d_delta_d
+        + d_dt_yaw_phi_d_delta_d;
+    let d_dt_wif_delta_x_d_delta_d = spin_delta * d_dt_rh_12_d_delta_d
+        + d_dt_lam_x_d_delta_d
+        + rh_12 * d_dt_spin_delta_d_delta_d;
+    let d_dt_wif_delta_y_d_delta_d = spin_delta * d_dt_rh_22_d_delta_d
+        + d_dt_lam_y_d_delta_d
+        + rh_22 * d_dt_spin_delta_d_delta_d
+        + d_cos_phi_dt_pitch_delta_d_delta_d;
+    let d_dt_wif_delta_z_d_delta_d = d_dt_yaw_delta_d_delta_d
+        + spin_delta * d_dt_rh_32_d_delta_d
+        + d_dt_lam_z_d_delta_d
+        + rh_32 * d_dt_spin_delta_d_delta_d
+        + d_sin_phi_dt_pitch_delta_d_delta_d;
+    let d_dt_wif_theta_r_x_d_delta_d =
+        spin_theta_r * d_dt_rh_12_d_delta_d + rh_12 * d_dt_spin_theta_r_d_delta_d;
+    let d_dt_wif_theta_r_y_d_delta_d =
+        spin_theta_r * d_dt_rh_22_d_delta_d + rh_22 * d_dt_spin_theta_r_d_delta_d;
+    let d_dt_wif_theta_r_z_d_delta_d = d_dt_yaw_theta_r_d_delta_d
+        + spin_theta_r * d_dt_rh_32_d_delta_d
+        + rh_32 * d_dt_spin_theta_r_d_delta_d;
+    let d_dt_velf_x_d_delta_d = phi_d * d_dt_vif_phi_x_d_delta_d
+        + delta_d * d_dt_vif_delta_x_d_delta_d
+        + theta_r_d * d_dt_vif_theta_r_x_d_delta_d
+        + dt_vif_delta_x;
+    let d_dt_velf_y_d_delta_d = phi_d * d_dt_vif_phi_y_d_delta_d
+        + delta_d * d_dt_vif_delta_y_d_delta_d
+        + theta_r_d * d_dt_vif_theta_r_y_d_delta_d
+        + dt_vif_delta_y;
+    let d_dt_velf_z_d_delta_d =
+        phi_d * d_dt_vif_phi_z_d_delta_d + delta_d * d_dt_vif_delta_z_d_delta_d + dt_vif_delta_z;
+    let d_dt_omegaf_x_d_delta_d = phi_d * d_dt_wif_phi_x_d_delta_d
+        + delta_d * d_dt_wif_delta_x_d_delta_d
+        + theta_r_d * d_dt_wif_theta_r_x_d_delta_d
+        + dt_wif_delta_x;
+    let d_dt_omegaf_y_d_delta_d = phi_d * d_dt_wif_phi_y_d_delta_d
+        + delta_d * d_dt_wif_delta_y_d_delta_d
+        + theta_r_d * d_dt_wif_theta_r_y_d_delta_d
+        + dt_wif_delta_y;
+    let d_dt_omegaf_z_d_delta_d = phi_d * d_dt_wif_phi_z_d_delta_d
+        + delta_d * d_dt_wif_delta_z_d_delta_d
+        + theta_r_d * d_dt_wif_theta_r_z_d_delta_d
+        + dt_wif_delta_z;
+    let d_accr_x_d_delta_d = d_dt_velr_x_d_delta_d - velr_y * d_psi_d_d_delta_d;
+    let d_accr_y_d_delta_d = psi_d * d_velr_x_d_delta_d + velr_x * d_psi_d_d_delta_d;
+    let d_alphar_x_d_delta_d = -(psi_d * d_omegar_y_d_delta_d + omegar_y * d_psi_d_d_delta_d);
+    let d_alphar_y_d_delta_d = d_dt_omegar_y_d_delta_d + d_phi_d_psi_d_d_delta_d;
+    let d_iwr_y_d_delta_d = i_r_22 * d_omegar_y_d_delta_d + i_r_23 * d_omegar_z_d_delta_d;
+    let d_iwr_z_d_delta_d = i_r_23 * d_omegar_y_d_delta_d + i_r_33 * d_omegar_z_d_delta_d;
+    let d_iar_x_d_delta_d = p.i_rxx * d_alphar_x_d_delta_d;
+    let d_iar_y_d_delta_d = i_r_22 * d_alphar_y_d_delta_d + i_r_23 * d_dt_omegar_z_d_delta_d;
+    let d_iar_z_d_delta_d = i_r_23 * d_alphar_y_d_delta_d + i_r_33 * d_dt_omegar_z_d_delta_d;
+    let d_hdotr_x_d_delta_d =
+        omegar_y * d_iwr_z_d_delta_d + d_iar_x_d_delta_d + iwr_z * d_omegar_y_d_delta_d
+            - omegar_z * d_iwr_y_d_delta_d
+            - iwr_y * d_omegar_z_d_delta_d;
+    let d_hdotr_y_d_delta_d =
+        d_iar_y_d_delta_d + iwr_x * d_omegar_z_d_delta_d - phi_d * d_iwr_z_d_delta_d;
+    let d_hdotr_z_d_delta_d =
+        phi_d * d_iwr_y_d_delta_d + d_iar_z_d_delta_d - iwr_x * d_omegar_y_d_delta_d;
+    let d_accb_x_d_delta_d =
+        d_dt_velb_x_d_delta_d - psi_d * d_velb_y_d_delta_d - velb_y * d_psi_d_d_delta_d;
+    let d_accb_y_d_delta_d =
+        psi_d * d_velb_x_d_delta_d + d_dt_velb_y_d_delta_d + velb_x * d_psi_d_d_delta_d;
+    let d_alphab_x_d_delta_d = -(psi_d * d_omegab_y_d_delta_d + omegab_y * d_psi_d_d_delta_d);
+    let d_alphab_y_d_delta_d = d_dt_omegab_y_d_delta_d + d_phi_d_psi_d_d_delta_d;
+    let d_iwb_x_d_delta_d = i_b_12 * d_omegab_y_d_delta_d + i_b_13 * d_omegab_z_d_delta_d;
+    let d_iwb_y_d_delta_d = i_b_22 * d_omegab_y_d_delta_d + i_b_23 * d_omegab_z_d_delta_d;
+    let d_iwb_z_d_delta_d = i_b_23 * d_omegab_y_d_delta_d + i_b_33 * d_omegab_z_d_delta_d;
+    let d_iab_x_d_delta_d = i_b_11 * d_alphab_x_d_delta_d
+        + i_b_12 * d_alphab_y_d_delta_d
+        + i_b_13 * d_dt_omegab_z_d_delta_d;
+    let d_iab_y_d_delta_d = i_b_12 * d_alphab_x_d_delta_d
+        + i_b_22 * d_alphab_y_d_delta_d
+        + i_b_23 * d_dt_omegab_z_d_delta_d;
+    let d_iab_z_d_delta_d = i_b_13 * d_alphab_x_d_delta_d
+        + i_b_23 * d_alphab_y_d_delta_d
+        + i_b_33 * d_dt_omegab_z_d_delta_d;
+    let d_hdotb_x_d_delta_d =
+        omegab_y * d_iwb_z_d_delta_d + d_iab_x_d_delta_d + iwb_z * d_omegab_y_d_delta_d
+            - omegab_z * d_iwb_y_d_delta_d
+            - iwb_y * d_omegab_z_d_delta_d;
+    let d_hdotb_y_d_delta_d =
+        omegab_z * d_iwb_x_d_delta_d + d_iab_y_d_delta_d + iwb_x * d_omegab_z_d_delta_d
+            - phi_d * d_iwb_z_d_delta_d;
+    let d_hdotb_z_d_delta_d = phi_d * d_iwb_y_d_delta_d + d_iab_z_d_delta_d
+        - omegab_y * d_iwb_x_d_delta_d
+        - iwb_x * d_omegab_y_d_delta_d;
+    let d_acch_x_d_delta_d =
+        d_dt_velh_x_d_delta_d - psi_d * d_velh_y_d_delta_d - velh_y * d_psi_d_d_delta_d;
+    let d_acch_y_d_delta_d =
+        psi_d * d_velh_x_d_delta_d + d_dt_velh_y_d_delta_d + velh_x * d_psi_d_d_delta_d;
+    let d_alphah_x_d_delta_d =
+        d_dt_omegah_x_d_delta_d - psi_d * d_omegah_y_d_delta_d - omegah_y * d_psi_d_d_delta_d;
+    let d_alphah_y_d_delta_d =
+        psi_d * d_omegah_x_d_delta_d + d_dt_omegah_y_d_delta_d + omegah_x * d_psi_d_d_delta_d;
+    let d_iwh_x_d_delta_d = i_h_11 * d_omegah_x_d_delta_d
+        + i_h_12 * d_omegah_y_d_delta_d
+        + i_h_13 * d_omegah_z_d_delta_d;
+    let d_iwh_y_d_delta_d = i_h_12 * d_omegah_x_d_delta_d
+        + i_h_22 * d_omegah_y_d_delta_d
+        + i_h_23 * d_omegah_z_d_delta_d;
+    let d_iwh_z_d_delta_d = i_h_13 * d_omegah_x_d_delta_d
+        + i_h_23 * d_omegah_y_d_delta_d
+        + i_h_33 * d_omegah_z_d_delta_d;
+    let d_iah_x_d_delta_d = i_h_11 * d_alphah_x_d_delta_d
+        + i_h_12 * d_alphah_y_d_delta_d
+        + i_h_13 * d_dt_omegah_z_d_delta_d;
+    let d_iah_y_d_delta_d = i_h_12 * d_alphah_x_d_delta_d
+        + i_h_22 * d_alphah_y_d_delta_d
+        + i_h_23 * d_dt_omegah_z_d_delta_d;
+    let d_iah_z_d_delta_d = i_h_13 * d_alphah_x_d_delta_d
+        + i_h_23 * d_alphah_y_d_delta_d
+        + i_h_33 * d_dt_omegah_z_d_delta_d;
+    let d_hdoth_x_d_delta_d =
+        omegah_y * d_iwh_z_d_delta_d + d_iah_x_d_delta_d + iwh_z * d_omegah_y_d_delta_d
+            - omegah_z * d_iwh_y_d_delta_d
+            - iwh_y * d_omegah_z_d_delta_d;
+    let d_hdoth_y_d_delta_d =
+        omegah_z * d_iwh_x_d_delta_d + d_iah_y_d_delta_d + iwh_x * d_omegah_z_d_delta_d
+            - omegah_x * d_iwh_z_d_delta_d
+            - iwh_z * d_omegah_x_d_delta_d;
+    let d_hdoth_z_d_delta_d =
+        omegah_x * d_iwh_y_d_delta_d + d_iah_z_d_delta_d + iwh_y * d_omegah_x_d_delta_d
+            - omegah_y * d_iwh_x_d_delta_d
+            - iwh_x * d_omegah_y_d_delta_d;
+    let d_accf_x_d_delta_d =
+        d_dt_velf_x_d_delta_d - psi_d * d_velf_y_d_delta_d - velf_y * d_psi_d_d_delta_d;
+    let d_accf_y_d_delta_d =
+        psi_d * d_velf_x_d_delta_d + d_dt_velf_y_d_delta_d + velf_x * d_psi_d_d_delta_d;
+    let d_alphaf_x_d_delta_d =
+        d_dt_omegaf_x_d_delta_d - psi_d * d_omegaf_y_d_delta_d - omegaf_y * d_psi_d_d_delta_d;
+    let d_alphaf_y_d_delta_d =
+        psi_d * d_omegaf_x_d_delta_d + d_dt_omegaf_y_d_delta_d + omegaf_x * d_psi_d_d_delta_d;
+    let d_iwf_x_d_delta_d = i_f_11 * d_omegaf_x_d_delta_d
+        + i_f_12 * d_omegaf_y_d_delta_d
+        + i_f_13 * d_omegaf_z_d_delta_d;
+    let d_iwf_y_d_delta_d = i_f_12 * d_omegaf_x_d_delta_d
+        + i_f_22 * d_omegaf_y_d_delta_d
+        + i_f_23 * d_omegaf_z_d_delta_d;
+    let d_iwf_z_d_delta_d = i_f_13 * d_omegaf_x_d_delta_d
+        + i_f_23 * d_omegaf_y_d_delta_d
+        + i_f_33 * d_omegaf_z_d_delta_d;
+    let d_iaf_x_d_delta_d = i_f_11 * d_alphaf_x_d_delta_d
+        + i_f_12 * d_alphaf_y_d_delta_d
+        + i_f_13 * d_dt_omegaf_z_d_delta_d;
+    let d_iaf_y_d_delta_d = i_f_12 * d_alphaf_x_d_delta_d
+        + i_f_22 * d_alphaf_y_d_delta_d
+        + i_f_23 * d_dt_omegaf_z_d_delta_d;
+    let d_iaf_z_d_delta_d = i_f_13 * d_alphaf_x_d_delta_d
+        + i_f_23 * d_alphaf_y_d_delta_d
+        + i_f_33 * d_dt_omegaf_z_d_delta_d;
+    let d_hdotf_x_d_delta_d =
+        omegaf_y * d_iwf_z_d_delta_d + d_iaf_x_d_delta_d + iwf_z * d_omegaf_y_d_delta_d
+            - omegaf_z * d_iwf_y_d_delta_d
+            - iwf_y * d_omegaf_z_d_delta_d;
+    let d_hdotf_y_d_delta_d =
+        omegaf_z * d_iwf_x_d_delta_d + d_iaf_y_d_delta_d + iwf_x * d_omegaf_z_d_delta_d
+            - omegaf_x * d_iwf_z_d_delta_d
+            - iwf_z * d_omegaf_x_d_delta_d;
+    let d_hdotf_z_d_delta_d =
+        omegaf_x * d_iwf_y_d_delta_d + d_iaf_z_d_delta_d + iwf_y * d_omegaf_x_d_delta_d
+            - omegaf_y * d_iwf_x_d_delta_d
+            - iwf_x * d_omegaf_y_d_delta_d;
+    let d_f1_d_delta_d = -(m_b_vib_phi_z * d_dt_velb_z_d_delta_d
+        + m_h_vih_phi_z * d_dt_velh_z_d_delta_d
+        + m_f_vif_phi_z * d_dt_velf_z_d_delta_d
+        + m_r_vr_phi_y * d_accr_y_d_delta_d
+        + wir_phi_y * d_hdotr_y_d_delta_d
+        + wir_phi_z * d_hdotr_z_d_delta_d
+        + wib_phi_y * d_hdotb_y_d_delta_d
+        + wib_phi_z * d_hdotb_z_d_delta_d
+        + d_hdotr_x_d_delta_d
+        + wih_phi_y * d_hdoth_y_d_delta_d
+        + wih_phi_z * d_hdoth_z_d_delta_d
+        + d_hdotb_x_d_delta_d
+        + wif_phi_x * d_hdotf_x_d_delta_d
+        + wif_phi_y * d_hdotf_y_d_delta_d
+        + wif_phi_z * d_hdotf_z_d_delta_d
+        + d_hdoth_x_d_delta_d
+        + m_r_vir_phi_x * d_accr_x_d_delta_d
+        + m_b_vib_phi_x * d_accb_x_d_delta_d
+        + m_h_vih_phi_x * d_acch_x_d_delta_d
+        + m_f_vif_phi_x * d_accf_x_d_delta_d
+        + m_b_vib_phi_y * d_accb_y_d_delta_d
+        + m_h_vih_phi_y * d_acch_y_d_delta_d
+        + m_f_vif_phi_y * d_accf_y_d_delta_d);
+    let d_f2_d_delta_d = -(m_r_vir_delta_x * d_accr_x_d_delta_d
+        + m_b_vib_delta_x * d_accb_x_d_delta_d
+        + m_h_vih_delta_x * d_acch_x_d_delta_d
+        + m_f_vif_delta_x * d_accf_x_d_delta_d
+        + wir_delta_y * d_hdotr_y_d_delta_d
+        + wir_delta_z * d_hdotr_z_d_delta_d
+        + m_b_vib_delta_y * d_accb_y_d_delta_d
+        + m_h_vih_delta_y * d_acch_y_d_delta_d
+        + m_f_vif_delta_y * d_accf_y_d_delta_d
+        + wib_delta_y * d_hdotb_y_d_delta_d
+        + wib_delta_z * d_hdotb_z_d_delta_d
+        + m_b_vib_delta_z * d_dt_velb_z_d_delta_d
+        + m_h_vih_delta_z * d_dt_velh_z_d_delta_d
+        + m_f_vif_delta_z * d_dt_velf_z_d_delta_d
+        + wih_delta_y * d_hdoth_y_d_delta_d
+        + wih_delta_z * d_hdoth_z_d_delta_d
+        + wif_delta_x * d_hdotf_x_d_delta_d
+        + wif_delta_y * d_hdotf_y_d_delta_d
+        + wif_delta_z * d_hdotf_z_d_delta_d
+        + lam_x * d_hdoth_x_d_delta_d);
+    let d_f3_d_delta_d = -(cos_phi * d_hdotr_y_d_delta_d
+        + yaw_theta_r * d_hdotb_z_d_delta_d
+        + yaw_theta_r * d_hdoth_z_d_delta_d
+        + wir_theta_r_z * d_hdotr_z_d_delta_d
+        + m_r_vir_theta_r_x * d_accr_x_d_delta_d
+        + m_b_vib_theta_r_x * d_accb_x_d_delta_d
+        + m_h_vih_theta_r_x * d_acch_x_d_delta_d
+        + m_f_vif_theta_r_x * d_accf_x_d_delta_d
+        + m_b_vib_theta_r_y * d_accb_y_d_delta_d
+        + m_h_vih_theta_r_y * d_acch_y_d_delta_d
+        + m_f_vif_theta_r_y * d_accf_y_d_delta_d
+        + wif_theta_r_x * d_hdotf_x_d_delta_d
+        + wif_theta_r_y * d_hdotf_y_d_delta_d
+        + wif_theta_r_z * d_hdotf_z_d_delta_d);
+    [d_f1_d_delta_d, d_f2_d_delta_d, d_f3_d_delta_d]
+}
+
+/// The outputs of [`partials`]' group `theta_r_d`.
+#[allow(unused_variables)]
+fn partials_theta_r_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
+    let [
+        _,
+        cos_phi,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        phi_d,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        phi_d_sin_phi,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        lam_x,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        m_r_vr_phi_y,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        wir_phi_y,
+        _,
+        _,
+        _,
+        _,
+        wir_delta_y,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        yaw_theta_r,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        psi_d,
+        _,
+        i_r_22,
+        i_r_23,
+        i_r_33,
+        i_b_11,
+        i_b_12,
+        i_b_13,
+        i_b_22,
+        i_b_23,
+        i_b_33,
+        i_h_11,
+        i_h_12,
+        i_h_13,
+        i_h_22,
+        i_h_23,
+        i_h_33,
+        i_f_11,
+        i_f_12,
+        i_f_13,
+        i_f_22,
+        i_f_23,
+        i_f_33,
+        _,
+        m_r_vir_phi_x,
+        _,
+        m_r_vir_delta_x,
+        vir_theta_r_x,
+        m_r_vir_theta_r_x,
+        wir_phi_z,
+        wir_delta_z,
+        wir_theta_r_z,
+        velr_x,
+        velr_y,
+        omegar_y,
+        omegar_z,
+        _,
+        m_b_vib_phi_x,
+        _,
+        m_b_vib_phi_y,
+        _,
+        _,
+        _,
+        m_b_vib_delta_x,
+        _,
+        m_b_vib_delta_y,
+        _,
+        _,
+        vib_theta_r_x,
+        m_b_vib_theta_r_x,
+        vib_theta_r_y,
+        m_b_vib_theta_r_y,
+        wib_phi_y,
+        wib_phi_z,
+        wib_delta_y,
+        wib_delta_z,
+        velb_x,
+        velb_y,
+        omegab_y,
+        omegab_z,
+        _,
+        m_h_vih_phi_x,
+        _,
+        m_h_vih_phi_y,
+        _,
+        _,
+        _,
+        m_h_vih_delta_x,
+        _,
+        m_h_vih_delta_y,
+        _,
+        _,
+        vih_theta_r_x,
+        m_h_vih_theta_r_x,
+        vih_theta_r_y,
+        m_h_vih_theta_r_y,
+        wih_phi_y,
+        wih_phi_z,
+        wih_delta_y,
+        wih_delta_z,
+        velh_x,
+        velh_y,
+        omegah_x,
+        omegah_y,
+        omegah_z,
+        _,
+        m_f_vif_phi_x,
+        _,
+        m_f_vif_phi_y,
+        _,
+        _,
+        _,
+        m_f_vif_delta_x,
+        _,
+        m_f_vif_delta_y,
+        _,
+        _,
+        vif_theta_r_x,
+        m_f_vif_theta_r_x,
+        vif_theta_r_y,
+        m_f_vif_theta_r_y,
+        wif_phi_x,
+        wif_phi_y,
+        wif_phi_z,
+        wif_delta_x,
+        wif_delta_y,
+        wif_delta_z,
+        wif_theta_r_x,
+        wif_theta_r_y,
+        wif_theta_r_z,
+        velf_x,
+        velf_y,
+        omegaf_x,
+        omegaf_y,
+        omegaf_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_yaw_theta_r,
+        _,
+        _,
+        _,
+        _,
+        dt_vir_theta_r_x,
+        _,
+        _,
+        _,
+        _,
+        dt_wir_theta_r_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vib_theta_r_x,
+        dt_vib_theta_r_y,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vih_theta_r_x,
+        dt_vih_theta_r_y,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_vif_theta_r_x,
+        dt_vif_theta_r_y,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        dt_wif_theta_r_x,
+        dt_wif_theta_r_y,
+        dt_wif_theta_r_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwr_x,
+        iwr_y,
+        iwr_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwb_x,
+        iwb_y,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwh_x,
+        iwh_y,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        iwf_x,
+        iwf_y,
+        iwf_z,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+        _,
+    ] = *shared;
+    let d_theta_r_d_yaw_theta_r_d_theta_r_d = yaw_theta_r;
+    let d_psi_d_d_theta_r_d = d_theta_r_d_yaw_theta_r_d_theta_r_d;
+    let d_phi_d_psi_d_d_theta_r_d = phi_d * d_psi_d_d_theta_r_d;
+    let d_velr_x_d_theta_r_d = vir_theta_r_x;
+    let d_omegar_y_d_theta_r_d = cos_phi;
+    let d_omegar_z_d_theta_r_d = wir_theta_r_z;
+    let d_velb_x_d_theta_r_d = vib_theta_r_x;
+    let d_velb_y_d_theta_r_d = vib_theta_r_y;
+    let d_omegab_z_d_theta_r_d = d_theta_r_d_yaw_theta_r_d_theta_r_d;
+    let d_velh_x_d_theta_r_d = vih_theta_r_x;
+    let d_velh_y_d_theta_r_d = vih_theta_r_y;
+    let d_omegah_z_d_theta_r_d = d_theta_r_d_yaw_theta_r_d_theta_r_d;
+    let d_velf_x_d_theta_r_d = vif_theta_r_x;
+    let d_velf_y_d_theta_r_d = vif_theta_r_y;
+    let d_omegaf_x_d_theta_r_d = wif_theta_r_x;
+    let d_omegaf_y_d_theta_r_d = wif_theta_r_y;
+    let d_omegaf_z_d_theta_r_d = wif_theta_r_z;
+    let d_theta_r_d_dt_yaw_theta_r_d_theta_r_d = dt_yaw_theta_r;
+    let d_dt_velr_x_d_theta_r_d = dt_vir_theta_r_x;
+    let d_dt_omegar_y_d_theta_r_d = -phi_d_sin_phi;
+    let d_dt_omegar_z_d_theta_r_d = dt_wir_theta_r_z;
+    let d_dt_velb_x_d_theta_r_d = dt_vib_theta_r_x;
+    let d_dt_velb_y_d_theta_r_d = dt_vib_theta_r_y;
+    let d_dt_omegab_z_d_theta_r_d = d_theta_r_d_dt_yaw_theta_r_d_theta_r_d;
+    let d_dt_velh_x_d_theta_r_d = dt_vih_theta_r_x;
+    let d_dt_velh_y_d_theta_r_d = dt_vih_theta_r_y;
+    let d_dt_omegah_z_d_theta_r_d = d_theta_r_d_dt_yaw_theta_r_d_theta_r_d;
+    let d_dt_velf_x_d_theta_r_d = dt_vif_theta_r_x;
+    let d_dt_velf_y_d_theta_r_d = dt_vif_theta_r_y;
+    let d_dt_omegaf_x_d_theta_r_d = dt_wif_theta_r_x;
+    let d_dt_omegaf_y_d_theta_r_d = dt_wif_theta_r_y;
+    let d_dt_omegaf_z_d_theta_r_d = dt_wif_theta_r_z;
+    let d_accr_x_d_theta_r_d = d_dt_velr_x_d_theta_r_d - velr_y * d_psi_d_d_theta_r_d;
+    let d_accr_y_d_theta_r_d = psi_d * d_velr_x_d_theta_r_d + velr_x * d_psi_d_d_theta_r_d;
+    let d_alphar_x_d_theta_r_d = -(psi_d * d_omegar_y_d_theta_r_d + omegar_y * d_psi_d_d_theta_r_d);
+    let d_alphar_y_d_theta_r_d = d_phi_d_psi_d_d_theta_r_d + d_dt_omegar_y_d_theta_r_d;
+    let d_iwr_y_d_theta_r_d = i_r_22 * d_omegar_y_d_theta_r_d + i_r_23 * d_omegar_z_d_theta_r_d;
+    let d_iwr_z_d_theta_r_d = i_r_23 * d_omegar_y_d_theta_r_d + i_r_33 * d_omegar_z_d_theta_r_d;
+    let d_iar_x_d_theta_r_d = p.i_rxx * d_alphar_x_d_theta_r_d;
+    let d_iar_y_d_theta_r_d = i_r_22 * d_alphar_y_d_theta_r_d + i_r_23 * d_dt_omegar_z_d_theta_r_d;
+    let d_iar_z_d_theta_r_d = i_r_23 * d_alphar_y_d_theta_r_d + i_r_33 * d_dt_omegar_z_d_theta_r_d;
+    let d_hdotr_x_d_theta_r_d =
+        omegar_y * d_iwr_z_d_theta_r_d + iwr_z * d_omegar_y_d_theta_r_d + d_iar_x_d_theta_r_d
+            - omegar_z * d_iwr_y_d_theta_r_d
+            - iwr_y * d_omegar_z_d_theta_r_d;
+    let d_hdotr_y_d_theta_r_d =
+        iwr_x * d_omegar_z_d_theta_r_d + d_iar_y_d_theta_r_d - phi_d * d_iwr_z_d_theta_r_d;
+    let d_hdotr_z_d_theta_r_d =
+        phi_d * d_iwr_y_d_theta_r_d + d_iar_z_d_theta_r_d - iwr_x * d_omegar_y_d_theta_r_d;
+    let d_accb_x_d_theta_r_d =
+        d_dt_velb_x_d_theta_r_d - psi_d * d_velb_y_d_theta_r_d - velb_y * d_psi_d_d_theta_r_d;
+    let d_accb_y_d_theta_r_d =
+        psi_d * d_velb_x_d_theta_r_d + velb_x * d_psi_d_d_theta_r_d + d_dt_velb_y_d_theta_r_d;
+    let d_alphab_x_d_theta_r_d = -omegab_y * d_psi_d_d_theta_r_d;
+    let d_alphab_y_d_theta_r_d = d_phi_d_psi_d_d_theta_r_d;
+    let d_iwb_x_d_theta_r_d = i_b_13 * d_omegab_z_d_theta_r_d;
+    let d_iwb_y_d_theta_r_d = i_b_23 * d_omegab_z_d_theta_r_d;
+    let d_iwb_z_d_theta_r_d = i_b_33 * d_omegab_z_d_theta_r_d;
+    let d_iab_x_d_theta_r_d = i_b_11 * d_alphab_x_d_theta_r_d
+        + i_b_12 * d_alphab_y_d_theta_r_d
+        + i_b_13 * d_dt_omegab_z_d_theta_r_d;
+    let d_iab_y_d_theta_r_d = i_b_12 * d_alphab_x_d_theta_r_d
+        + i_b_22 * d_alphab_y_d_theta_r_d
+        + i_b_23 * d_dt_omegab_z_d_theta_r_d;
+    let d_iab_z_d_theta_r_d = i_b_13 * d_alphab_x_d_theta_r_d
+        + i_b_23 * d_alphab_y_d_theta_r_d
+        + i_b_33 * d_dt_omegab_z_d_theta_r_d;
+    let d_hdotb_x_d_theta_r_d = omegab_y * d_iwb_z_d_theta_r_d + d_iab_x_d_theta_r_d
+        - omegab_z * d_iwb_y_d_theta_r_d
+        - iwb_y * d_omegab_z_d_theta_r_d;
+    let d_hdotb_y_d_theta_r_d =
+        omegab_z * d_iwb_x_d_theta_r_d + iwb_x * d_omegab_z_d_theta_r_d + d_iab_y_d_theta_r_d
+            - phi_d * d_iwb_z_d_theta_r_d;
+    let d_hdotb_z_d_theta_r_d =
+        phi_d * d_iwb_y_d_theta_r_d + d_iab_z_d_theta_r_d - omegab_y * d_iwb_x_d_theta_r_d;
+    let d_acch_x_d_theta_r_d =
+        d_dt_velh_x_d_theta_r_d - psi_d * d_velh_y_d_theta_r_d - velh_y * d_psi_d_d_theta_r_d;
+    let d_acch_y_d_theta_r_d =
+        psi_d * d_velh_x_d_theta_r_d + velh_x * d_psi_d_d_theta_r_d + d_dt_velh_y_d_theta_r_d;
+    let d_alphah_x_d_theta_r_d = -omegah_y * d_psi_d_d_theta_r_d;
+    let d_alphah_y_d_theta_r_d = omegah_x * d_psi_d_d_theta_r_d;
+    let d_iwh_x_d_theta_r_d = i_h_13 * d_omegah_z_d_theta_r_d;
+    let d_iwh_y_d_theta_r_d = i_h_23 * d_omegah_z_d_theta_r_d;
+    let d_iwh_z_d_theta_r_d = i_h_33 * d_omegah_z_d_theta_r_d;
+    let d_iah_x_d_theta_r_d = i_h_11 * d_alphah_x_d_theta_r_d
+        + i_h_12 * d_alphah_y_d_theta_r_d
+        + i_h_13 * d_dt_omegah_z_d_theta_r_d;
+    let d_iah_y_d_theta_r_d = i_h_12 * d_alphah_x_d_theta_r_d
+        + i_h_22 * d_alphah_y_d_theta_r_d
+        + i_h_23 * d_dt_omegah_z_d_theta_r_d;
+    let d_iah_z_d_theta_r_d = i_h_13 * d_alphah_x_d_theta_r_d
+        + i_h_23 * d_alphah_y_d_theta_r_d
+        + i_h_33 * d_dt_omegah_z_d_theta_r_d;
+    let d_hdoth_x_d_theta_r_d = omegah_y * d_iwh_z_d_theta_r_d + d_iah_x_d_theta_r_d
+        - omegah_z * d_iwh_y_d_theta_r_d
+        - iwh_y * d_omegah_z_d_theta_r_d;
+    let d_hdoth_y_d_theta_r_d =
+        omegah_z * d_iwh_x_d_theta_r_d + iwh_x * d_omegah_z_d_theta_r_d + d_iah_y_d_theta_r_d
+            - omegah_x * d_iwh_z_d_theta_r_d;
+    let d_hdoth_z_d_theta_r_d =
+        omegah_x * d_iwh_y_d_theta_r_d + d_iah_z_d_theta_r_d - omegah_y * d_iwh_x_d_theta_r_d;
+    let d_accf_x_d_theta_r_d =
+        d_dt_velf_x_d_theta_r_d - psi_d * d_velf_y_d_theta_r_d - velf_y * d_psi_d_d_theta_r_d;
+    let d_accf_y_d_theta_r_d =
+        psi_d * d_velf_x_d_theta_r_d + velf_x * d_psi_d_d_theta_r_d + d_dt_velf_y_d_theta_r_d;
+    let d_alphaf_x_d_theta_r_d =
+        d_dt_omegaf_x_d_theta_r_d - psi_d * d_omegaf_y_d_theta_r_d - omegaf_y * d_psi_d_d_theta_r_d;
+    let d_alphaf_y_d_theta_r_d =
+        psi_d * d_omegaf_x_d_theta_r_d + omegaf_x * d_psi_d_d_theta_r_d + d_dt_omegaf_y_d_theta_r_d;
+    let d_iwf_x_d_theta_r_d = i_f_11 * d_omegaf_x_d_theta_r_d
+        + i_f_12 * d_omegaf_y_d_theta_r_d
+        + i_f_13 * d_omegaf_z_d_theta_r_d;
+    let d_iwf_y_d_theta_r_d = i_f_12 * d_omegaf_x_d_theta_r_d
+        + i_f_22 * d_omegaf_y_d_theta_r_d
+        + i_f_23 * d_omegaf_z_d_theta_r_d;
+    let d_iwf_z_d_theta_r_d = i_f_13 * d_omegaf_x_d_theta_r_d
+        + i_f_23 * d_omegaf_y_d_theta_r_d
+        + i_f_33 * d_omegaf_z_d_theta_r_d;
+    let d_iaf_x_d_theta_r_d = i_f_11 * d_alphaf_x_d_theta_r_d
+        + i_f_12 * d_alphaf_y_d_theta_r_d
+        + i_f_13 * d_dt_omegaf_z_d_theta_r_d;
+    let d_iaf_y_d_theta_r_d = i_f_12 * d_alphaf_x_d_theta_r_d
+        + i_f_22 * d_alphaf_y_d_theta_r_d
+        + i_f_23 * d_dt_omegaf_z_d_theta_r_d;
+    let d_iaf_z_d_theta_r_d = i_f_13 * d_alphaf_x_d_theta_r_d
+        + i_f_23 * d_alphaf_y_d_theta_r_d
+        + i_f_33 * d_dt_omegaf_z_d_theta_r_d;
+    let d_hdotf_x_d_theta_r_d =
+        omegaf_y * d_iwf_z_d_theta_r_d + iwf_z * d_omegaf_y_d_theta_r_d + d_iaf_x_d_theta_r_d
+            - omegaf_z * d_iwf_y_d_theta_r_d
+            - iwf_y * d_omegaf_z_d_theta_r_d;
+    let d_hdotf_y_d_theta_r_d =
+        omegaf_z * d_iwf_x_d_theta_r_d + iwf_x * d_omegaf_z_d_theta_r_d + d_iaf_y_d_theta_r_d
+            - omegaf_x * d_iwf_z_d_theta_r_d
+            - iwf_z * d_omegaf_x_d_theta_r_d;
+    let d_hdotf_z_d_theta_r_d =
+        omegaf_x * d_iwf_y_d_theta_r_d + iwf_y * d_omegaf_x_d_theta_r_d + d_iaf_z_d_theta_r_d
+            - omegaf_y * d_iwf_x_d_theta_r_d
+            - iwf_x * d_omegaf_y_d_theta_r_d;
+    let d_f1_d_theta_r_d = -(m_r_vr_phi_y * d_accr_y_d_theta_r_d
+        + wir_phi_y * d_hdotr_y_d_theta_r_d
+        + wir_phi_z * d_hdotr_z_d_theta_r_d
+        + wib_phi_y * d_hdotb_y_d_theta_r_d
+        + wib_phi_z * d_hdotb_z_d_theta_r_d
+        + wih_phi_y * d_hdoth_y_d_theta_r_d
+        + wih_phi_z * d_hdoth_z_d_theta_r_d
+        + wif_phi_x * d_hdotf_x_d_theta_r_d
+        + wif_phi_y * d_hdotf_y_d_theta_r_d
+        + wif_phi_z * d_hdotf_z_d_theta_r_d
+        + d_hdotr_x_d_theta_r_d
+        + d_hdotb_x_d_theta_r_d
+        + d_hdoth_x_d_theta_r_d
+        + m_r_vir_phi_x * d_accr_x_d_theta_r_d
+        + m_b_vib_phi_x * d_accb_x_d_theta_r_d
+        + m_h_vih_phi_x * d_acch_x_d_theta_r_d
+        + m_f_vif_phi_x * d_accf_x_d_theta_r_d
+        + m_b_vib_phi_y * d_accb_y_d_theta_r_d
+        + m_h_vih_phi_y * d_acch_y_d_theta_r_d
+        + m_f_vif_phi_y * d_accf_y_d_theta_r_d);
+    let d_f2_d_theta_r_d = -(m_r_vir_delta_x * d_accr_x_d_theta_r_d
+        + m_b_vib_delta_x * d_accb_x_d_theta_r_d
+        + m_h_vih_delta_x * d_acch_x_d_theta_r_d
+        + m_f_vif_delta_x * d_accf_x_d_theta_r_d
+        + wir_delta_y * d_hdotr_y_d_theta_r_d
+        + wir_delta_z * d_hdotr_z_d_theta_r_d
+        + m_b_vib_delta_y * d_accb_y_d_theta_r_d
+        + m_h_vih_delta_y * d_acch_y_d_theta_r_d
+        + m_f_vif_delta_y * d_accf_y_d_theta_r_d
+        + wib_delta_y * d_hdotb_y_d_theta_r_d
+        + wib_delta_z * d_hdotb_z_d_theta_r_d
+        + wih_delta_y * d_hdoth_y_d_theta_r_d
+        + wih_delta_z * d_hdoth_z_d_theta_r_d
+        + wif_delta_x * d_hdotf_x_d_theta_r_d
+        + wif_delta_y * d_hdotf_y_d_theta_r_d
+        + wif_delta_z * d_hdotf_z_d_theta_r_d
+        + lam_x * d_hdoth_x_d_theta_r_d);
+    let d_f3_d_theta_r_d = -(cos_phi * d_hdotr_y_d_theta_r_d
+        + yaw_theta_r * d_hdotb_z_d_theta_r_d
+        + yaw_theta_r * d_hdoth_z_d_theta_r_d
+        + wir_theta_r_z * d_hdotr_z_d_theta_r_d
+        + m_r_vir_theta_r_x * d_accr_x_d_theta_r_d
+        + m_b_vib_theta_r_x * d_accb_x_d_theta_r_d
+        + m_h_vih_theta_r_x * d_acch_x_d_theta_r_d
+        + m_f_vif_theta_r_x * d_accf_x_d_theta_r_d
+        + m_b_vib_theta_r_y * d_accb_y_d_theta_r_d
+        + m_h_vih_theta_r_y * d_acch_y_d_theta_r_d
+        + m_f_vif_theta_r_y * d_accf_y_d_theta_r_d
+        + wif_theta_r_x * d_hdotf_x_d_theta_r_d
+        + wif_theta_r_y * d_hdotf_y_d_theta_r_d
+        + wif_theta_r_z * d_hdotf_z_d_theta_r_d);
+    [d_f1_d_theta_r_d, d_f2_d_theta_r_d, d_f3_d_theta_r_d]
+}
+
+/// The Jacobian of the reduced state rate (φ̇, δ̇, φ̈, δ̈, θ̈_R) with respect
+/// to the reduced state ([`REDUCED_STATE`]) at `state` under `torques`
+/// (held), θ_B following φ and δ on the front contact (dθ_B/dφ =
+/// −∂z_Q/∂φ / ∂z_Q/∂θ_B): row i, column j is ∂(rate i)/∂(state j).
+/// At upright straight running it is the linear state matrix A(v) of the
+/// closed forms beside a zero row and column for θ̇_R (`derive verify`
+/// proves it).
+pub fn reduced_jacobian(
+    p: &Parameters,
+    state: &[f64; STATE_LEN],
+    torques: &[f64; 3],
+) -> [[f64; 5]; 5] {
+    jacobian_of(&partials(p, state, torques))
+}
+
+/// [`reduced_jacobian`] from the [`partials`] at a state: the accelerations'
+/// derivatives M⁻¹ (∂F − ∂M M⁻¹ F).
+pub fn jacobian_of(d: &Partials) -> [[f64; 5]; 5] {
+    let acceleration = solve3(&d.mass, &d.forcing);
+    let mut j = [[0.0; 5]; 5];
+    j[0][2] = 1.0;
+    j[1][3] = 1.0;
+    for column in 0..5 {
+        // The partials along φ and δ with θ_B following, then the speeds'.
+        let (along, pitch) = match column {
+            0 => (0, -d.slope[0] / d.slope[1]),
+            1 => (2, -d.slope[2] / d.slope[1]),
+            _ => (column + 1, 0.0),
+        };
+        let mut rhs = d.forcing_partials[along];
+        if along < 3 {
+            for (i, r) in rhs.iter_mut().enumerate() {
+                *r += pitch * d.forcing_partials[1][i];
+                for (k, a) in acceleration.iter().enumerate() {
+                    *r -= (d.mass_partials[along][i][k] + pitch * d.mass_partials[1][i][k]) * a;
+                }
+            }
+        }
+        for (row, x) in j[2..].iter_mut().zip(solve3(&d.mass, &rhs)) {
+            row[column] = x;
+        }
+    }
+    j
+}

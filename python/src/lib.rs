@@ -701,6 +701,92 @@ impl Bicycle {
         )
     }
 
+    /// The steady turn at speed `v` (m/s) and lean `phi` (rad) on the
+    /// branch connected to straight running: a dict with `speed`, `lean`,
+    /// `steer`, `pitch`, `steer_torque`, `yaw_rate`, `radius`,
+    /// `front_radius`, `lateral_acceleration`, `eigenvalues` (a complex
+    /// array of shape (5,), one of them the family's zero) and `stable`.
+    /// Raises ValueError with the reason where there is none (the branch
+    /// folds or ends before `phi`, or a bad value).
+    ///
+    /// >>> import whipple
+    /// >>> turn = whipple.Bicycle.benchmark().steady_turn(5.0, 0.05)
+    /// >>> round(turn["steer_torque"], 6), turn["stable"]
+    /// (-0.045507, True)
+    fn steady_turn<'py>(&self, py: Python<'py>, v: f64, phi: f64) -> PyResult<Bound<'py, PyDict>> {
+        let turn = self
+            .inner
+            .steady_turn(v, phi)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        turn_dict(py, &turn)
+    }
+
+    /// The hands-free steady turns (no steer torque) at a lean (`lean`,
+    /// rad: over speeds 0.5–15 m/s) or at a speed (`speed`, m/s: over
+    /// leans 0.002–1.5 rad; each has a mirror image at the opposite lean
+    /// and steer), |steer| ≤ 1 rad: a list of dicts as `steady_turn`'s.
+    #[pyo3(signature = (*, lean = None, speed = None))]
+    fn hands_free_turns<'py>(
+        &self,
+        py: Python<'py>,
+        lean: Option<f64>,
+        speed: Option<f64>,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let bike = &self.inner;
+        let turns = match (lean, speed) {
+            (Some(phi), None) => py.detach(|| bike.hands_free_turns_at_lean(phi)),
+            (None, Some(v)) => py.detach(|| bike.hands_free_turns_at_speed(v)),
+            _ => {
+                return Err(PyValueError::new_err(
+                    "hands_free_turns: give either lean= (rad) or speed= (m/s)",
+                ));
+            }
+        }
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        turns.iter().map(|t| turn_dict(py, t)).collect()
+    }
+
+    /// The handling sweep: at each of `speeds` (m/s), the steady turns at
+    /// `points` leans evenly spaced over (0, `max_lean`] until the branch
+    /// from straight running folds or ends. A list of dicts, one per
+    /// speed: `speed`, arrays (n,) `lean`, `steer`, `steer_torque`,
+    /// `lateral_acceleration`, `radius`, `stable` (bool), and `end` (why
+    /// the sweep stopped short, or None).
+    #[pyo3(signature = (speeds, max_lean, points = 40))]
+    fn handling<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: &Bound<'py, PyAny>,
+        max_lean: f64,
+        points: usize,
+    ) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let speeds = self::speeds(speeds)?;
+        let bike = &self.inner;
+        let curves = py
+            .detach(|| bike.handling(&speeds, max_lean, points))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        curves
+            .iter()
+            .map(|c| {
+                let d = PyDict::new(py);
+                d.set_item("speed", c.speed)?;
+                let column = |f: fn(&whipple::SteadyTurn) -> f64| {
+                    Array1::from(c.turns.iter().map(f).collect::<Vec<_>>()).into_pyarray(py)
+                };
+                d.set_item("lean", column(|t| t.lean))?;
+                d.set_item("steer", column(|t| t.steer))?;
+                d.set_item("steer_torque", column(|t| t.steer_torque))?;
+                d.set_item("lateral_acceleration", column(|t| t.lateral_acceleration))?;
+                d.set_item("radius", column(|t| t.radius))?;
+                let stable =
+                    numpy::PyArray1::from_vec(py, c.turns.iter().map(|t| t.stable).collect());
+                d.set_item("stable", stable)?;
+                d.set_item("end", c.end.as_ref().map(|e| e.to_string()))?;
+                Ok(d)
+            })
+            .collect()
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "whipple.Bicycle({})",
@@ -845,6 +931,32 @@ fn square(name: &str, value: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<DM
         )));
     }
     Ok(m)
+}
+
+/// A steady turn as a dict with the command's JSON keys, the eigenvalues
+/// a complex array.
+fn turn_dict<'py>(py: Python<'py>, t: &whipple::SteadyTurn) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("speed", t.speed)?;
+    d.set_item("lean", t.lean)?;
+    d.set_item("steer", t.steer)?;
+    d.set_item("pitch", t.pitch)?;
+    d.set_item("steer_torque", t.steer_torque)?;
+    d.set_item("yaw_rate", t.yaw_rate)?;
+    d.set_item("radius", t.radius)?;
+    d.set_item("front_radius", t.front_radius)?;
+    d.set_item("lateral_acceleration", t.lateral_acceleration)?;
+    d.set_item(
+        "eigenvalues",
+        Array1::from_iter(
+            t.eigenvalues
+                .iter()
+                .map(|z| numpy::Complex64::new(z.re, z.im)),
+        )
+        .into_pyarray(py),
+    )?;
+    d.set_item("stable", t.stable)?;
+    Ok(d)
 }
 
 /// A simulation as `Bicycle.simulate` returns it: `t`, `state` (n, width),

@@ -669,3 +669,66 @@ def test_rider_lean_from_bicycleparameters_simulates_as_the_file():
     a = ours.simulate(start, duration=1.0, step=0.1)["state"]
     b = file.simulate(start, duration=1.0, step=0.1)["state"]
     np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
+
+
+def test_steady_turns_against_fsolve_and_the_command():
+    """A steady turn solved independently: scipy's fsolve on the state rate
+    (the steer and the steer torque that zero φ̈ and δ̈, the pitch by
+    Bicycle.pitch) from the package's answer perturbed; and the command's
+    JSON for the same turn."""
+    import json
+    import subprocess
+
+    optimize = pytest.importorskip("scipy.optimize")
+    bike = whipple.Bicycle.benchmark()
+    for v, phi in [(5.0, 0.2), (3.0, -0.3), (7.0, 0.5)]:
+        turn = bike.steady_turn(v, phi)
+
+        def residual(x):
+            delta, torque = x
+            state = bike.upright(v)
+            state[3], state[5] = phi, delta
+            state[4] = bike.pitch(phi, delta)
+            rate = bike.state_rate(state, [0.0, torque, 0.0])
+            return [rate[8], rate[9]]
+
+        delta, torque = optimize.fsolve(residual, [turn["steer"] * 1.05, turn["steer_torque"] + 0.1], xtol=1e-12)
+        assert delta == pytest.approx(turn["steer"], abs=1e-10)
+        assert torque == pytest.approx(turn["steer_torque"], abs=1e-9)
+        assert turn["eigenvalues"].shape == (5,)
+        assert min(abs(turn["eigenvalues"])) < 1e-9
+    command = whipple_command()
+    path = DATA / "benchmark.txt"
+    run = subprocess.run(
+        [command, "turn", str(path), "--speed", "5", "--lean", "0.2", "--json"],
+        capture_output=True, text=True,
+    )
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    turn = bike.steady_turn(5.0, 0.2)
+    for key in ["speed", "lean", "steer", "pitch", "steer_torque", "yaw_rate", "radius",
+                "front_radius", "lateral_acceleration", "stable"]:
+        assert report[key] == turn[key], key
+    assert [complex(*z) for z in report["eigenvalues"]] == list(turn["eigenvalues"])
+
+
+def test_hands_free_turns_and_the_handling_sweep():
+    bike = whipple.Bicycle.benchmark()
+    turns = bike.hands_free_turns(speed=5.0)
+    assert len(turns) >= 1
+    for t in turns:
+        assert abs(t["steer_torque"]) < 1e-10 and t["lean"] > 0
+    at_lean = bike.hands_free_turns(lean=turns[0]["lean"])
+    assert any(abs(t["speed"] - 5.0) < 1e-8 for t in at_lean), at_lean
+    with pytest.raises(ValueError, match="either lean"):
+        bike.hands_free_turns(lean=0.1, speed=5.0)
+    with pytest.raises(ValueError, match="lean"):
+        bike.hands_free_turns(lean=2.0)
+    curves = bike.handling(np.array([4.0, 5.0]), 0.3, points=12)
+    assert [c["speed"] for c in curves] == [4.0, 5.0]
+    for c in curves:
+        assert c["lean"].shape == c["steer_torque"].shape == c["stable"].shape == (12,)
+        assert c["stable"].dtype == bool and c["end"] is None
+        assert c["lean"][-1] == pytest.approx(0.3)
+    with pytest.raises(ValueError, match="folds"):
+        bike.steady_turn(1.0, 1.4)

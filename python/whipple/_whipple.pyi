@@ -43,6 +43,13 @@ class RiderLean:
         torques: Optional[Sequence[float]] = None,
         step: float = 0.01,
     ) -> dict[str, Any]: ...
+    def steady_turn(self, v: float, phi: float) -> dict[str, Any]: ...
+    def hands_free_turns(
+        self, *, lean: Optional[float] = None, speed: Optional[float] = None
+    ) -> list[dict[str, Any]]: ...
+    def handling(
+        self, speeds: npt.ArrayLike, max_lean: float, points: int = 40
+    ) -> list[dict[str, Any]]: ...
 
 class LinearModel:
     """M q'' + (v C1 + C0) q' + (g K0 + v^2 K2 + Ks) q = f, any order n."""

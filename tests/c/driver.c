@@ -189,9 +189,10 @@ int main(int argc, char **argv)
     if (argc > 1 && strcmp(argv[1], "nonlinear") == 0) {
         /* Per line: the 26 parameters, the 11 state variables, the 3
          * torques. Prints the 11 rates, the energy, the front contact's
-         * height and slopes, and the pitch at the state's lean and steer
-         * (NaN when whipple_pitch fails). */
-        double state[11], torques[3], rate[11], theta_b;
+         * height and slopes, the pitch at the state's lean and steer
+         * (NaN when whipple_pitch fails), and the reduced Jacobian's 25
+         * entries row by row. */
+        double state[11], torques[3], rate[11], theta_b, jacobian[25];
         whipple_front front;
         for (;;) {
             for (i = 0; i < 26; i++) {
@@ -209,8 +210,11 @@ int main(int argc, char **argv)
             front = whipple_front_contact(&p, state[3], state[4], state[5]);
             if (whipple_pitch(&p, state[3], state[5], 0.0, &theta_b) != 0) theta_b = NAN;
             for (i = 0; i < 11; i++) printf("%.17g ", rate[i]);
-            printf("%.17g %.17g %.17g %.17g %.17g %.17g\n", whipple_energy(&p, state), front.height,
+            printf("%.17g %.17g %.17g %.17g %.17g %.17g", whipple_energy(&p, state), front.height,
                    front.slope[0], front.slope[1], front.slope[2], theta_b);
+            whipple_reduced_jacobian(&p, state, torques, jacobian);
+            for (i = 0; i < 25; i++) printf(" %.17g", jacobian[i]);
+            printf("\n");
         }
     }
     if (argc > 1 && strcmp(argv[1], "validate") == 0) {

@@ -394,9 +394,11 @@ fn c_control_matches_rust() {
     assert!(worst <= 1e-12, "{worst:e}");
 }
 
-/// whipple_state_rate, whipple_energy, whipple_front_contact and
-/// whipple_pitch agree with the Rust closed forms to 1e-13 relative on
-/// random bicycles at random large-angle states with torques.
+/// whipple_state_rate, whipple_energy, whipple_front_contact,
+/// whipple_pitch and whipple_reduced_jacobian agree with the Rust closed
+/// forms to 1e-13 relative (the Jacobian's entries relative to their
+/// row's largest) on random bicycles at random large-angle states with
+/// torques.
 #[test]
 fn c_nonlinear_matches_rust() {
     use rand::{Rng, SeedableRng};
@@ -453,20 +455,26 @@ fn c_nonlinear_matches_rust() {
         let rate = eom::state_rate(p, state, torques);
         let front = eom::front_contact(p, state[3], state[4], state[5]);
         let theta_b = eom::pitch(p, state[3], state[5], 0.0).expect("pitch");
+        let jacobian = eom::reduced_jacobian(p, state, torques);
         let rust: Vec<f64> = rate
             .iter()
             .copied()
             .chain([eom::energy(p, state), front.height])
             .chain(front.slope)
             .chain([theta_b])
+            .chain(jacobian.iter().flatten().copied())
             .collect();
         assert_eq!(c.len(), rust.len());
         for (k, (a, b)) in c.iter().zip(&rust).enumerate() {
-            // The height is 0 to rounding: compare it absolutely.
-            let d = if k == 12 {
-                (a - b).abs() / p.w
-            } else {
-                relative_difference(*a, *b)
+            let d = match k {
+                // The height is 0 to rounding: compare it absolutely.
+                12 => (a - b).abs() / p.w,
+                k if k >= 17 => {
+                    let row = &jacobian[(k - 17) / 5];
+                    let scale = row.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    (a - b).abs() / scale.max(f64::MIN_POSITIVE)
+                }
+                _ => relative_difference(*a, *b),
             };
             worst = worst.max(d);
         }

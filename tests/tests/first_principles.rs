@@ -56,8 +56,9 @@ fn both_derivations_and_appendix_a_agree_exactly() {
     assert_eq!(report.kinematics.len(), 7);
     assert_eq!(
         report.nonlinear.len(),
-        18,
-        "upright straight running, the 16 entries and (5.2) from the nonlinear equations"
+        36,
+        "upright straight running, the 16 entries and (5.2) from the nonlinear equations; \
+         M, (5.2), the 8 partials of F and 5 groups of zeros from their Jacobian"
     );
     assert_eq!(
         report.principal.len(),
@@ -114,6 +115,53 @@ fn a_wrong_nonlinear_program_is_caught_and_named() {
         ]
     );
     assert_eq!(upright, ["upright straight running"]);
+}
+
+/// The Jacobian's proof fails, naming the entries, when the emitted
+/// program of the partials is wrong: I_Hxz with the wrong sign in its
+/// statements, a partial along φ̇ doubled, and the forward equation given
+/// a dependence on the lean.
+#[test]
+fn a_wrong_jacobian_program_is_caught_and_named() {
+    let (statements, outputs) = sym(|| {
+        let paper = derived(|d| d.paper.clone());
+        let nl = derive::nonlinear::derive().expect("nonlinear");
+        let program = derive::nonlinear::jacobian(&nl).expect("the Jacobian");
+        let failing = |program: &derive::program::Program| -> Vec<String> {
+            verify::jacobian::checks(program, &paper)
+                .expect("checks")
+                .into_iter()
+                .filter(|c| !c.agrees())
+                .map(|c| c.name)
+                .collect()
+        };
+        assert!(failing(&program).is_empty(), "{:?}", failing(&program));
+        let xz = symbols::expr("I_Hxz").expect("I_Hxz");
+        let mut tampered = program.clone();
+        for s in &mut tampered.statements {
+            s.value = s.value.replace(xz.clone()).with(-&xz);
+        }
+        let statements = failing(&tampered);
+        let mut tampered = program.clone();
+        // ∂F_δ/∂φ̇ (output 51 + 1) doubled; ∂F_θR/∂φ (24 + 2) given a term.
+        tampered.outputs[52] = &tampered.outputs[52] * Atom::num(2);
+        tampered.outputs[26] = &tampered.outputs[26] + symbols::expr("m_B").expect("m_B");
+        (statements, failing(&tampered))
+    });
+    assert_eq!(
+        statements,
+        [
+            "M_φδ (Jacobian)",
+            "M_δφ (Jacobian)",
+            "M_δδ (Jacobian)",
+            "∂F_φ/∂δ̇ (Jacobian)",
+            "∂F_δ/∂δ̇ (Jacobian)"
+        ]
+    );
+    assert_eq!(
+        outputs,
+        ["∂F_δ/∂φ̇ (Jacobian)", "∂F_θR/∂(φ, δ, φ̇, δ̇, θ̇_R) (Jacobian)"]
+    );
 }
 
 #[test]

@@ -17,6 +17,17 @@ pub(crate) fn finite_or_null<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::E
     }
 }
 
+/// An error as its message, or `null`.
+pub(crate) fn display_option<T: std::fmt::Display, S: Serializer>(
+    x: &Option<T>,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    match x {
+        Some(x) => s.collect_str(x),
+        None => s.serialize_none(),
+    }
+}
+
 /// Complex numbers as `[re, im]` pairs.
 pub(crate) fn complex_pairs<S: Serializer>(z: &[Complex64], s: S) -> Result<S::Ok, S::Error> {
     let mut seq = s.serialize_seq(Some(z.len()))?;

@@ -54,6 +54,7 @@ pub mod roots;
 pub mod sensitivity;
 pub mod stability;
 pub mod tolerances;
+pub mod turn;
 
 pub use bicycle::Bicycle;
 pub use control::{
@@ -67,6 +68,7 @@ pub use sensitivity::{SpeedGradients, Undifferentiable};
 pub use stability::{
     Complex64, DoubleRoot, DoubleRootKind, Mode, SpeedRange, SweepPoint, stable_speeds_many,
 };
+pub use turn::{HandlingCurve, HandsFreeAt, SteadyTurn, TurnError};
 pub use whipple_generated as generated;
 pub use whipple_generated::{
     ByParameter, Canonical, Intermediates, Parameter, Parameters, Principal, RiderLean,

@@ -174,7 +174,11 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
     context.insert("characteristic", &characteristic(d)?);
     context.insert("control", &control(d)?);
     context.insert("programs", &programs(&all.programs)?);
-    context.insert("nonlinear", &nonlinear::context(&all.nonlinear)?);
+    context.insert(
+        "nonlinear",
+        &nonlinear::context(&all.nonlinear, &all.jacobian)?,
+    );
+    context.insert("max_lets", &nonlinear::MAX_LETS);
     context.insert("principal", &principal::context(&all.principal)?);
     context.insert(
         "rider",

@@ -14,7 +14,7 @@ use crate::nonlinear::Nonlinear;
 use crate::nonlinear::model::Inputs;
 use crate::program::{Operations, Program, root_of};
 
-#[derive(Serialize)]
+#[derive(Serialize, Clone)]
 struct Line {
     name: String,
     rust: String,
@@ -69,11 +69,161 @@ fn rows(
     ))
 }
 
+/// The most `let` statements one generated Rust function may hold: rustc
+/// (1.95) overflows its stack writing the debug information of a function
+/// with about 3000 nested `let` scopes (a user's dev profile compiles our
+/// crate with it), so a longer program is split into functions
+/// ([`SplitProgram`]).
+pub const MAX_LETS: usize = 1200;
+
+/// A program in Rust functions of at most [`MAX_LETS`] statements: the
+/// statements that several groups of outputs need, in a function that
+/// returns them (and the inputs the groups read) as one array; then one
+/// function per group of outputs with the statements only it needs,
+/// reading the shared ones from that array.
+#[derive(Serialize)]
+struct SplitProgram {
+    angles: Vec<&'static str>,
+    state_pattern: String,
+    torque_pattern: String,
+    /// What the shared function returns, in order.
+    exported: Vec<String>,
+    shared: Vec<Line>,
+    groups: Vec<Group>,
+}
+
+#[derive(Serialize)]
+struct Group {
+    name: String,
+    /// The shared array destructured into what this group reads.
+    pattern: String,
+    statements: Vec<Line>,
+    outputs_rust: Vec<String>,
+}
+
+/// `p` split by the groups of outputs `groups` (name, range of outputs).
+fn split(
+    p: &Program,
+    printed: &NonlinearProgram,
+    inputs: &Inputs,
+    groups: &[(&str, std::ops::Range<usize>)],
+) -> Result<SplitProgram, String> {
+    let index: HashMap<Symbol, usize> = p
+        .statements
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (s.symbol, i))
+        .collect();
+    // Each statement's groups, as a bit mask: the groups of the outputs and
+    // statements that read it.
+    let mut needed = vec![0u32; p.statements.len()];
+    for (g, (_, range)) in groups.iter().enumerate() {
+        for o in &p.outputs[range.clone()] {
+            for x in o.get_all_symbols(false) {
+                if let Some(&i) = index.get(&x) {
+                    needed[i] |= 1 << g;
+                }
+            }
+        }
+    }
+    for i in (0..p.statements.len()).rev() {
+        for x in p.statements[i].value.get_all_symbols(false) {
+            if let Some(&j) = index.get(&x) {
+                needed[j] |= needed[i];
+            }
+        }
+    }
+    let shared: Vec<usize> = (0..p.statements.len())
+        .filter(|&i| needed[i].count_ones() > 1)
+        .collect();
+    // The inputs any statement or output reads, by their names in code:
+    // the angles' sines and cosines, the speeds and the torques.
+    let mut exported: Vec<String> = Vec::new();
+    for a in &printed.angles {
+        exported.push(format!("sin_{a}"));
+        exported.push(format!("cos_{a}"));
+    }
+    for n in printed.state_names.iter().chain(&printed.torque_names) {
+        if n != "_" && !inputs_angle(n, &printed.angles) {
+            exported.push(n.clone());
+        }
+    }
+    exported.extend(shared.iter().map(|&i| p.statements[i].name.clone()));
+    if shared.len() > MAX_LETS {
+        return Err(format!(
+            "{} statements shared by the groups of the program: more than one Rust function may hold ({MAX_LETS})",
+            shared.len()
+        ));
+    }
+    let names = p.names();
+    let mut out_groups = Vec::new();
+    for (g, (name, range)) in groups.iter().enumerate() {
+        let own: Vec<usize> = (0..p.statements.len())
+            .filter(|&i| needed[i] == 1 << g)
+            .collect();
+        if own.len() > MAX_LETS {
+            return Err(format!(
+                "{} statements in the group `{name}`: more than one Rust function may hold ({MAX_LETS})",
+                own.len()
+            ));
+        }
+        // What the group reads by name.
+        let mut reads: std::collections::HashSet<String> = std::collections::HashSet::new();
+        let mut read = |e: &symbolica::atom::Atom| {
+            for x in e.get_all_symbols(false) {
+                if let Some(n) = names.get(&x) {
+                    reads.insert(n.clone());
+                }
+                if let Some((_, n, _)) = inputs.names().into_iter().find(|(s, _, _)| *s == x) {
+                    reads.insert(n);
+                }
+            }
+        };
+        for &i in &own {
+            read(&p.statements[i].value);
+        }
+        for o in &p.outputs[range.clone()] {
+            read(o);
+        }
+        let pattern: Vec<&str> = exported
+            .iter()
+            .map(|n| if reads.contains(n) { n.as_str() } else { "_" })
+            .collect();
+        out_groups.push(Group {
+            name: name.to_string(),
+            pattern: format!("[{}]", pattern.join(", ")),
+            statements: own.iter().map(|&i| printed.statements[i].clone()).collect(),
+            outputs_rust: printed.outputs_rust[range.clone()].to_vec(),
+        });
+    }
+    Ok(SplitProgram {
+        angles: printed.angles.clone(),
+        state_pattern: printed.state_pattern.clone(),
+        torque_pattern: printed.torque_pattern.clone(),
+        exported,
+        shared: shared
+            .iter()
+            .map(|&i| printed.statements[i].clone())
+            .collect(),
+        groups: out_groups,
+    })
+}
+
+/// Whether the state field `name` is one of the angles the program reads
+/// by its sine and cosine only.
+fn inputs_angle(name: &str, angles: &[&str]) -> bool {
+    angles.contains(&name)
+}
+
 #[derive(Serialize)]
 pub(super) struct NonlinearContext {
     contact: NonlinearProgram,
     state: NonlinearProgram,
     energy: NonlinearProgram,
+    /// M, F and their partial derivatives (`nonlinear::jacobian`): in
+    /// one C function, and split into Rust functions.
+    jacobian: NonlinearProgram,
+    jacobian_rust: SplitProgram,
     /// The model's quantities defined by a formula, in order.
     quantities: Vec<LatexQuantity>,
     /// Quantities defined by the chain rule (time derivatives, slopes).
@@ -243,7 +393,7 @@ pub(super) fn rider_context(
     })
 }
 
-pub(super) fn context(nl: &Nonlinear) -> Result<NonlinearContext, String> {
+pub(super) fn context(nl: &Nonlinear, jacobian: &Program) -> Result<NonlinearContext, String> {
     let inputs = Inputs::new();
     let mut names: HashMap<Symbol, String> = nl
         .builder
@@ -273,6 +423,13 @@ pub(super) fn context(nl: &Nonlinear) -> Result<NonlinearContext, String> {
         contact: program(&nl.contact, &inputs)?,
         state: program(&nl.state, &inputs)?,
         energy: program(&nl.energy, &inputs)?,
+        jacobian_rust: split(
+            jacobian,
+            &program(jacobian, &inputs)?,
+            &inputs,
+            &crate::nonlinear::JACOBIAN_GROUPS,
+        )?,
+        jacobian: program(jacobian, &inputs)?,
         quantities,
         derived,
         fields: STATE.to_vec(),

@@ -11,8 +11,10 @@ pub mod model;
 use builder::Builder;
 use model::{Inputs, Model};
 
+use symbolica::atom::Atom;
+
 use crate::model::symbols::parameter_field;
-use crate::program::Program;
+use crate::program::{Direction, Program};
 
 /// The derived nonlinear equations and the programs that evaluate them.
 #[derive(Debug)]
@@ -117,5 +119,87 @@ fn derive_with(inputs: &Inputs, phase: &'static str, prefix: &str) -> Result<Non
         energy,
         builder,
         model,
+    })
+}
+
+/// The directions of [`jacobian`], as the generated code names them: the
+/// configuration's lean, pitch and steer, then the three independent
+/// speeds.
+pub const JACOBIAN_DIRECTIONS: [&str; 6] =
+    ["phi", "theta_b", "delta", "phi_d", "delta_d", "theta_r_d"];
+
+/// The groups of [`jacobian`]'s outputs, by name, and where they are: M,
+/// F and ∂z_Q (`values`), then the partials along each direction.
+pub const JACOBIAN_GROUPS: [(&str, std::ops::Range<usize>); 7] = [
+    ("values", 0..15),
+    ("phi", 15..27),
+    ("theta_b", 27..39),
+    ("delta", 39..51),
+    ("phi_d", 51..54),
+    ("delta_d", 54..57),
+    ("theta_r_d", 57..60),
+];
+
+/// Where the state program's outputs are: the five dependent rates, M
+/// row-major, F, then the contact's (z_Q, ∂z_Q/∂(φ, θ_B, δ), …).
+const MASS: std::ops::Range<usize> = 5..14;
+const FORCING: std::ops::Range<usize> = 14..17;
+const SLOPE: std::ops::Range<usize> = 18..21;
+
+/// The program of the state rate's partial derivatives, for the Jacobian
+/// of the reduced equations in (φ, δ, φ̇, δ̇, θ̇_R) and for steady turns:
+/// the Whipple state program (`nl.state`) differentiated symbolically
+/// along [`JACOBIAN_DIRECTIONS`] ([`Program::differentiate`]; φ, θ_B, δ
+/// read as their sines and cosines). Its outputs: M row-major (9), F (3),
+/// ∂z_Q/∂(φ, θ_B, δ) (3), then ∂M and ∂F (12) along φ, θ_B and δ, then
+/// ∂F (3) along φ̇, δ̇ and θ̇_R (M does not depend on the speeds: checked).
+/// Call on the symbolica worker.
+pub fn jacobian(nl: &Nonlinear) -> Result<Program, String> {
+    let inputs = Inputs::new();
+    let angle = |sin, cos| vec![(sin, Atom::var(cos)), (cos, -Atom::var(sin))];
+    let speed = |x| vec![(x, Atom::num(1))];
+    let seeds = [
+        angle(inputs.sin_phi, inputs.cos_phi),
+        angle(inputs.sin_theta_b, inputs.cos_theta_b),
+        angle(inputs.sin_delta, inputs.cos_delta),
+        speed(inputs.speeds[0]),
+        speed(inputs.speeds[1]),
+        speed(inputs.speeds[2]),
+    ];
+    let directions: Vec<Direction> = JACOBIAN_DIRECTIONS
+        .iter()
+        .zip(seeds)
+        .map(|(name, seeds)| Direction {
+            name: name.to_string(),
+            seeds,
+        })
+        .collect();
+    let of: Vec<usize> = MASS.chain(FORCING).collect();
+    let (definitions, derivatives) =
+        crate::tools::timing::phase("the state rate's Jacobian, differentiated", || {
+            nl.state.differentiate(&of, &directions, "nl_jacobian_")
+        })?;
+    let mut outputs: Vec<Atom> = of
+        .iter()
+        .copied()
+        .chain(SLOPE)
+        .map(|i| nl.state.outputs[i].clone())
+        .collect();
+    for (k, d) in derivatives.into_iter().enumerate() {
+        if k < 3 {
+            outputs.extend(d);
+        } else {
+            if let Some(i) = d[..MASS.len()].iter().position(|x| !x.is_zero()) {
+                return Err(format!(
+                    "the mass matrix depends on the speed {}: its entry {i} has derivative {}",
+                    JACOBIAN_DIRECTIONS[k], d[i]
+                ));
+            }
+            outputs.extend(d[MASS.len()..].iter().cloned());
+        }
+    }
+    crate::tools::timing::phase("lowering the Jacobian", || {
+        Program::lower_in("nl_jacobian_", &definitions, &outputs, &parameter_field)
+            .map_err(|e| format!("the state rate's Jacobian: {e}"))
     })
 }

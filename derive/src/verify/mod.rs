@@ -13,6 +13,7 @@
 //! comes with both c and −c).
 
 pub mod appendix_a;
+pub mod jacobian;
 pub mod principal;
 pub mod rider;
 
@@ -220,7 +221,7 @@ impl Report {
         }
         if !self.nonlinear.is_empty() {
             out.push_str(
-                "\nThe nonlinear equations (the emitted programs), linearized exactly about upright straight running:\n",
+                "\nThe nonlinear equations (the emitted programs), linearized exactly about upright straight running, and their Jacobian there:\n",
             );
             for c in &self.nonlinear {
                 line(&mut out, c);
@@ -310,6 +311,11 @@ pub fn run() -> Result<Report, String> {
     report.nonlinear = crate::tools::timing::phase("  proof: the nonlinear checks", || {
         nonlinear_checks(&linearized, &paper)
     })?;
+    let program = crate::nonlinear::jacobian(&derived)?;
+    report.nonlinear.extend(crate::tools::timing::phase(
+        "  proof: the Jacobian at upright",
+        || jacobian::checks(&program, &paper),
+    )?);
     let conversion = crate::principal::derive()?;
     report.principal =
         crate::tools::timing::phase("  proof: the principal parameterization", || {

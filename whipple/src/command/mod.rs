@@ -14,6 +14,7 @@ mod design;
 mod progress;
 mod sensitivity;
 mod simulate;
+mod turn;
 
 use std::io::{self, Write};
 use std::path::Path;
@@ -24,12 +25,13 @@ use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 /// What `whipple --help` says first.
 const ABOUT: &str = "The Whipple bicycle's dynamics from derived closed forms: stability, \
-                     frequency responses, sensitivities, design and nonlinear simulation.";
+                     frequency responses, sensitivities, design, nonlinear simulation and \
+                     steady turns.";
 
 /// What `whipple --help` says in full.
 const LONG_ABOUT: &str = "\
 The Whipple bicycle's dynamics from derived closed forms: stability, frequency responses, \
-sensitivities, design and nonlinear simulation.
+sensitivities, design, nonlinear simulation and steady turns.
 
 Every subcommand reads a bicycle from a parameter file in BicycleParameters' formats (text or \
 YAML, the benchmark parameterization of Meijaard et al. 2007) and checks it against the \
@@ -46,6 +48,8 @@ tornado chart
   design       the parameters, within bounds, that widen the self-stable range (or lower \
 the weave speed), written as a new parameter file
   simulate     the full nonlinear equations integrated from a start: a table, JSON or Figure 4
+  turn         steady turns: the steer torque that holds a lean at a speed, the hands-free \
+turns, their stability, a handling diagram
 
 Every subcommand prints a report, or JSON with --json; those that draw take --plot OUT.svg or \
 OUT.png. Exit codes: 0 success, 1 a bad file or an answer that does not exist, 2 a usage error.";
@@ -81,6 +85,11 @@ enum Command {
     /// given lean, steer and rates) under constant torques, and report the
     /// motion; draw the paper's Figure 4.
     Simulate(simulate::Args),
+    /// Find the steady turn at a speed and lean on the nonlinear
+    /// equations (steer, pitch, the steer torque that holds it, yaw rate,
+    /// radii, eigenvalues, stability), or the hands-free turns at a lean or
+    /// a speed; draw a handling diagram or the hands-free turns over speed.
+    Turn(turn::Args),
 }
 
 impl Command {
@@ -91,6 +100,7 @@ impl Command {
             Command::Sensitivity(_) => "sensitivity",
             Command::Design(_) => "design",
             Command::Simulate(_) => "simulate",
+            Command::Turn(_) => "turn",
         }
     }
 }
@@ -221,6 +231,7 @@ impl Command {
     fn check(&self) -> Result<(), String> {
         match self {
             Command::Simulate(args) => args.check(),
+            Command::Turn(args) => args.check(),
             _ => Ok(()),
         }
     }
@@ -240,6 +251,7 @@ pub fn main() -> ExitCode {
         Command::Sensitivity(args) => sensitivity::run(args, &mut out),
         Command::Design(args) => design::run(args, &mut out),
         Command::Simulate(args) => simulate::run(args, &mut out),
+        Command::Turn(args) => turn::run(args, &mut out),
     };
     match result.and_then(|()| out.flush().map_err(Failure::from)) {
         Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,

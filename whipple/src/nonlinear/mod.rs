@@ -56,6 +56,13 @@ pub struct Options {
     /// reach before it is refused: θ_B is integrated, not projected, so its
     /// drift is measured, not hidden.
     pub residual_limit: f64,
+    /// The longest internal step, s (infinite: as long as the error
+    /// tolerances allow). An explicit integrator on a smooth solution
+    /// lengthens its steps until a fast decaying mode (the benchmark's
+    /// castering mode, −14 s⁻¹) meets its stability limit, where the
+    /// solution jitters at about the tolerance over the step: a run that
+    /// must hold an equilibrium (a steady turn) to 1e-8 caps the step.
+    pub max_step: f64,
 }
 
 impl Default for Options {
@@ -65,6 +72,7 @@ impl Default for Options {
             relative_tolerance: 1e-12,
             absolute_tolerance: 1e-12,
             residual_limit: 1e-9,
+            max_step: f64::INFINITY,
         }
     }
 }

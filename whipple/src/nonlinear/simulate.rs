@@ -227,14 +227,25 @@ fn integrate<M: Model<N>, const N: usize>(
     // 4e-12), so the samples kept are grid points from the interpolation
     // inside a step only.
     let last = (duration / options.step + 1e-9).floor();
-    let mut solver = Dop853::new(
+    let end = (last + 1.0) * options.step;
+    // Dop853::new's settings, but for the longest step.
+    let mut solver = Dop853::from_param(
         rhs,
         0.0,
-        (last + 1.0) * options.step,
+        end,
         options.step,
         SVector::<f64, N>::from(start),
         options.relative_tolerance,
         options.absolute_tolerance,
+        0.9,
+        0.0,
+        0.333,
+        6.0,
+        options.max_step.min(end),
+        0.0,
+        100_000,
+        1000,
+        ode_solvers::dop_shared::OutputType::Dense,
     );
     let stats = solver
         .integrate()
@@ -292,6 +303,12 @@ fn check_start<M: Model<N>, const N: usize>(
         return Err(SimulationError::Invalid(format!(
             "the output step must be a positive number of seconds (got {})",
             options.step
+        )));
+    }
+    if options.max_step.is_nan() || options.max_step <= 0.0 {
+        return Err(SimulationError::Invalid(format!(
+            "the longest step must be a positive number of seconds or infinite (got {})",
+            options.max_step
         )));
     }
     let (phi, theta_b, delta) = (start[3], start[4], start[5]);

@@ -15,6 +15,7 @@ mod bode;
 mod eigenvalues;
 mod simulation;
 mod tornado;
+mod turns;
 
 use std::fmt;
 use std::path::Path;
@@ -30,6 +31,7 @@ pub use bode::Bode;
 pub use eigenvalues::{Colouring, Curve, Eigenvalues, Locus};
 pub use simulation::Simulation;
 pub use tornado::Tornado;
+pub use turns::{Handling, HandsFree};
 
 /// Pixels per point: plotters places every vertex on a whole pixel, so a
 /// figure is drawn at twice its nominal size to keep curves smooth.

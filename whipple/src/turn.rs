@@ -1,0 +1,650 @@
+//! Steady turns of the nonlinear Whipple bicycle: the equilibria at a
+//! constant lean, steer and speed, the steer torque that holds them, the
+//! hands-free ones, and their stability, from the derived equations and
+//! their derived Jacobian ([`whipple_generated::nonlinear::partials`]).
+//!
+//! A steady turn at forward speed v and lean φ has φ̇ = δ̇ = 0, φ̈ = δ̈ =
+//! θ̈_R = 0, θ̇_R = −v / r_R, T_φ = T_θR = 0, θ_B the front-contact root
+//! nearest 0 ([`Bicycle::pitch`]) and a constant steer torque T_δ. With
+//! the accelerations zero the equations M u̇ = F say F = 0; T_δ enters F's
+//! steer component only (with coefficient 1), so the steer δ is a root of
+//! the lean equation F_φ(φ, δ, θ_B(φ, δ), v) = 0 alone, T_δ = −F_δ at
+//! T_δ = 0 follows, and F_θR = 0 holds by itself (the tests check it).
+//!
+//! [`Bicycle::steady_turn`] takes the root on the branch connected to
+//! straight running: continuation in φ from (φ, δ) = (0, 0) at fixed v,
+//! Newton's method on the lean equation at each step with the derived
+//! derivative. Where that branch folds (dF_φ/dδ = 0: no turn of the
+//! branch leans further) or ends (no pitch, the front wheel across the
+//! path), it says so.
+//!
+//! The turn's stability: the eigenvalues of the Jacobian of the reduced
+//! equations in (φ, δ, φ̇, δ̇, θ̇_R) with T_δ held
+//! ([`whipple_generated::nonlinear::reduced_jacobian`]). One is zero (the
+//! turns form a family in the speed); the turn is stable when the other
+//! four have negative real parts.
+
+use nalgebra::{Complex, Matrix5};
+use serde::Serialize;
+use whipple_generated::nonlinear::{self as eom, Partials, STATE_LEN};
+
+use crate::Bicycle;
+
+/// A steady turn. In JSON the fields keep their names and the eigenvalues
+/// are `[re, im]` pairs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SteadyTurn {
+    /// Forward speed v = −θ̇_R r_R, m/s.
+    pub speed: f64,
+    /// Lean φ, rad.
+    pub lean: f64,
+    /// Steer δ, rad.
+    pub steer: f64,
+    /// Rear-frame pitch θ_B, rad.
+    pub pitch: f64,
+    /// The steer torque T_δ that holds the turn, N m.
+    pub steer_torque: f64,
+    /// ψ̇, rad/s (> 0: turning right).
+    pub yaw_rate: f64,
+    /// The radius of the rear contact's path, v / ψ̇, m, signed like ψ̇
+    /// (infinite for straight running: `null` in JSON).
+    #[serde(serialize_with = "crate::json::finite_or_null")]
+    pub radius: f64,
+    /// The radius of the front contact's path about the same centre, m,
+    /// signed like `radius`.
+    #[serde(serialize_with = "crate::json::finite_or_null")]
+    pub front_radius: f64,
+    /// v ψ̇, m/s².
+    pub lateral_acceleration: f64,
+    /// The five eigenvalues of the reduced Jacobian, 1/s, by decreasing
+    /// real part (then imaginary part); one of them is the family's zero.
+    #[serde(serialize_with = "crate::json::complex_pairs")]
+    pub eigenvalues: Vec<Complex<f64>>,
+    /// Whether the four eigenvalues beside the zero one all have negative
+    /// real parts.
+    pub stable: bool,
+}
+
+/// Why a steady turn could not be found.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq)]
+pub enum TurnError {
+    /// The speed or lean is out of range (v ≤ 0, |φ| ≥ π/2) or not finite.
+    Invalid(String),
+    /// The branch of turns connected to straight running at this speed
+    /// folds at lean `lean` (steer `steer`): no turn on it leans further.
+    Folds { speed: f64, lean: f64, steer: f64 },
+    /// The branch ends at lean `lean` (steer `steer`) for `reason`: no
+    /// pitch puts the front wheel on the ground, the front wheel turns
+    /// across the path, or Newton's method stops converging.
+    Ends {
+        speed: f64,
+        lean: f64,
+        steer: f64,
+        reason: String,
+    },
+}
+
+impl std::fmt::Display for TurnError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TurnError::Invalid(what) => write!(f, "{what}"),
+            TurnError::Folds { speed, lean, steer } => write!(
+                f,
+                "no steady turn: at {speed} m/s the turns connected to straight running lean at most {:.6} rad ({:.3}°, steer {:.6} rad), where their branch folds",
+                lean.abs(),
+                lean.abs().to_degrees(),
+                steer
+            ),
+            TurnError::Ends {
+                speed,
+                lean,
+                steer,
+                reason,
+            } => write!(
+                f,
+                "no steady turn: at {speed} m/s the turns connected to straight running end at lean {lean:.6} rad (steer {steer:.6} rad): {reason}"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for TurnError {}
+
+/// Newton's method on the lean equation stops when the step in δ is below
+/// this, relative to 1 + |δ|.
+pub const TURN_STEP_RELATIVE: f64 = 1e-13;
+
+/// Where rounding stops the steps shrinking, a step below this, relative
+/// to 1 + |δ|, is converged all the same.
+pub const TURN_FLOOR_RELATIVE: f64 = 1e-10;
+
+/// Newton steps allowed per continuation step.
+pub const TURN_MAX_ITERATIONS: usize = 12;
+
+/// The smallest continuation step in φ, rad, before the branch is said to
+/// fold or end.
+pub const TURN_MIN_STEP: f64 = 1e-7;
+
+/// The lean equation and what Newton's method needs of it at one point.
+#[derive(Debug, Clone, Copy)]
+struct Point {
+    phi: f64,
+    delta: f64,
+    theta_b: f64,
+    partials: Partials,
+}
+
+impl Point {
+    /// dθ_B/dφ and dθ_B/dδ on the front contact.
+    fn pitch_slopes(&self) -> (f64, f64) {
+        let s = self.partials.slope;
+        (-s[0] / s[1], -s[2] / s[1])
+    }
+
+    /// F_i's total derivatives along φ and δ, θ_B following.
+    fn total(&self, i: usize) -> (f64, f64) {
+        let (tp, td) = self.pitch_slopes();
+        let d = &self.partials.forcing_partials;
+        (d[0][i] + d[1][i] * tp, d[2][i] + d[1][i] * td)
+    }
+
+    /// F_φ (T = 0), the lean equation's residual.
+    fn lean(&self) -> f64 {
+        self.partials.forcing[0]
+    }
+}
+
+/// The reduced state's full state array at a configuration and speed.
+fn state_array(bike: &Bicycle, phi: f64, theta_b: f64, delta: f64, v: f64) -> [f64; STATE_LEN] {
+    let mut s = [0.0; STATE_LEN];
+    s[3] = phi;
+    s[4] = theta_b;
+    s[5] = delta;
+    s[10] = -v / bike.parameters.r_r;
+    s
+}
+
+impl Bicycle {
+    /// The lean equation's point at (φ, δ) and speed v, θ_B by Newton from
+    /// `guess`.
+    fn turn_point(&self, v: f64, phi: f64, delta: f64, guess: f64) -> Option<Point> {
+        let p = &self.parameters;
+        let theta_b = eom::pitch(p, phi, delta, guess)?;
+        let partials = eom::partials(p, &state_array(self, phi, theta_b, delta, v), &[0.0; 3]);
+        Some(Point {
+            phi,
+            delta,
+            theta_b,
+            partials,
+        })
+    }
+
+    /// Newton's method on the lean equation in δ at lean `phi` from
+    /// `delta`: the converged point, or `None`.
+    fn solve_lean(&self, v: f64, phi: f64, delta: f64, guess: f64) -> Option<Point> {
+        let mut point = self.turn_point(v, phi, delta, guess)?;
+        let mut last_step = f64::INFINITY;
+        for _ in 0..TURN_MAX_ITERATIONS {
+            let (_, slope) = point.total(0);
+            let step = point.lean() / slope;
+            if !step.is_finite() {
+                return None;
+            }
+            // Not contracting: at the rounding floor (accept), or
+            // diverging (give up here and let the continuation take a
+            // shorter step).
+            if step.abs() > 0.5 * last_step {
+                return (step.abs() <= TURN_FLOOR_RELATIVE * (1.0 + point.delta.abs()))
+                    .then_some(point);
+            }
+            last_step = step.abs();
+            point = self.turn_point(v, phi, point.delta - step, point.theta_b)?;
+            if step.abs() <= TURN_STEP_RELATIVE * (1.0 + point.delta.abs()) {
+                return Some(point);
+            }
+        }
+        None
+    }
+
+    /// The steady turn at forward speed `v` (m/s) and lean `phi` (rad) on
+    /// the branch connected to straight running (see the [module](crate::turn)).
+    pub fn steady_turn(&self, v: f64, phi: f64) -> Result<SteadyTurn, TurnError> {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(TurnError::Invalid(format!(
+                "the speed must be positive and finite, not {v}"
+            )));
+        }
+        if !(phi.is_finite() && phi.abs() < std::f64::consts::FRAC_PI_2) {
+            return Err(TurnError::Invalid(format!(
+                "the lean must be finite and within (−π/2, π/2), not {phi}"
+            )));
+        }
+        let point = self.turn_branch(v, phi)?;
+        self.turn_at(v, &point)
+    }
+
+    /// Continuation in φ from straight running to `target`.
+    fn turn_branch(&self, v: f64, target: f64) -> Result<Point, TurnError> {
+        let ends = |point: &Point, reason: &str| TurnError::Ends {
+            speed: v,
+            lean: point.phi,
+            steer: point.delta,
+            reason: reason.to_string(),
+        };
+        let mut at = self
+            .turn_point(v, 0.0, 0.0, 0.0)
+            .ok_or_else(|| TurnError::Ends {
+                speed: v,
+                lean: 0.0,
+                steer: 0.0,
+                reason: "no pitch puts the front wheel on the ground upright".into(),
+            })?;
+        let slope_of = |point: &Point| {
+            let (g_phi, g_delta) = point.total(0);
+            (-g_phi / g_delta, g_delta)
+        };
+        let (mut tangent, mut g_delta) = slope_of(&at);
+        if !tangent.is_finite() {
+            return Err(ends(
+                &at,
+                "the lean equation does not depend on the steer at this speed (g K0_φδ + v² K2_φδ = 0)",
+            ));
+        }
+        // The step in φ: the whole way first, halved where Newton fails or
+        // the branch turns, doubled after each success.
+        let mut step = target;
+        while at.phi != target {
+            let (phi, h) = if (target - at.phi).abs() <= step.abs() {
+                (target, target - at.phi)
+            } else {
+                (at.phi + step, step)
+            };
+            let predicted = at.delta + h * tangent;
+            let next = self
+                .solve_lean(v, phi, predicted, at.theta_b)
+                .filter(|p| (p.delta - predicted).abs() <= 0.25 * h.abs().max(0.01))
+                .filter(|p| p.delta.abs() < std::f64::consts::FRAC_PI_2);
+            let fold = TurnError::Folds {
+                speed: v,
+                lean: at.phi,
+                steer: at.delta,
+            };
+            match next {
+                Some(next) => {
+                    let (t, g) = slope_of(&next);
+                    if g.signum() != g_delta.signum() || !t.is_finite() {
+                        // dF_φ/dδ changed sign: the branch turned back
+                        // between the two leans. Shorter steps close in
+                        // on the fold; at the shortest, report it.
+                        step = 0.5 * h;
+                        if step.abs() < TURN_MIN_STEP {
+                            return Err(fold);
+                        }
+                        continue;
+                    }
+                    (at, tangent, g_delta) = (next, t, g);
+                    step = 2.0 * h;
+                }
+                None => {
+                    step = 0.5 * h;
+                    if step.abs() < TURN_MIN_STEP {
+                        // Near a fold the tangent grows without bound.
+                        if tangent.abs() > 1e3 {
+                            return Err(fold);
+                        }
+                        let reason = if self.pitch(at.phi + h, at.delta).is_ok() {
+                            "Newton's method on the lean equation stops converging"
+                        } else {
+                            "no pitch puts the front wheel on the ground beyond it"
+                        };
+                        return Err(ends(&at, reason));
+                    }
+                }
+            }
+        }
+        Ok(at)
+    }
+
+    /// Everything of the turn at a converged point of the lean equation,
+    /// its pitch the front-contact root nearest 0 ([`Bicycle::pitch`]; an
+    /// error where the branch's is another).
+    fn turn_at(&self, v: f64, point: &Point) -> Result<SteadyTurn, TurnError> {
+        let p = &self.parameters;
+        let pitch = self
+            .pitch(point.phi, point.delta)
+            .ok()
+            .filter(|t| (t - point.theta_b).abs() <= 1e-9)
+            .ok_or_else(|| TurnError::Ends {
+                speed: v,
+                lean: point.phi,
+                steer: point.delta,
+                reason: format!(
+                    "its pitch {} rad is not the front-contact root nearest 0",
+                    point.theta_b
+                ),
+            })?;
+        let state = state_array(self, point.phi, pitch, point.delta, v);
+        let free = eom::dynamics(p, &state, &[0.0; 3]);
+        let steer_torque = -free.forcing[1];
+        let yaw_rate = free.rates[2];
+        let radius = v / yaw_rate;
+        let [qx, qy] = free.front.point;
+        let front_radius = radius.signum() * qx.hypot(qy - radius);
+        let jacobian = eom::reduced_jacobian(p, &state, &[0.0, steer_torque, 0.0]);
+        let eigenvalues = eigenvalues5(&jacobian);
+        // The family's zero: the eigenvalue nearest 0.
+        let zero = eigenvalues
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.norm().total_cmp(&b.1.norm()))
+            .map(|(i, _)| i);
+        let stable = eigenvalues
+            .iter()
+            .enumerate()
+            .all(|(i, z)| Some(i) == zero || z.re < 0.0);
+        Ok(SteadyTurn {
+            speed: v,
+            lean: point.phi,
+            steer: point.delta,
+            pitch,
+            steer_torque,
+            yaw_rate,
+            radius,
+            front_radius,
+            lateral_acceleration: v * yaw_rate,
+            eigenvalues,
+            stable,
+        })
+    }
+}
+
+/// The eigenvalues of a 5 × 5 matrix (nalgebra's Schur decomposition), by
+/// decreasing real part, then imaginary part.
+fn eigenvalues5(j: &[[f64; 5]; 5]) -> Vec<Complex<f64>> {
+    let m = Matrix5::from_fn(|i, k| j[i][k]);
+    let mut out: Vec<Complex<f64>> = m.complex_eigenvalues().iter().copied().collect();
+    out.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
+    out
+}
+
+/// The speeds, m/s, over which [`Bicycle::hands_free_turns_at_lean`]
+/// looks for hands-free turns.
+pub const HANDS_FREE_SPEEDS: (f64, f64) = (0.5, 15.0);
+
+/// The largest |δ|, rad, of a hands-free turn looked for.
+pub const HANDS_FREE_STEER: f64 = 1.0;
+
+/// The leans, rad, over which [`Bicycle::hands_free_turns_at_speed`]
+/// looks (the turns at −φ are the mirror images of those at φ).
+pub const HANDS_FREE_LEANS: (f64, f64) = (0.002, 1.5);
+
+/// The grid the hands-free search lays over its rectangle: cells in the
+/// speed or lean, and in the steer.
+pub const HANDS_FREE_GRID: (usize, usize) = (58, 40);
+
+/// What a hands-free search holds fixed ([`Bicycle::hands_free_turns_on`]);
+/// it varies the other and the steer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HandsFreeAt {
+    /// At this lean (rad), over the speeds [`HANDS_FREE_SPEEDS`].
+    Lean(f64),
+    /// At this speed (m/s), over the leans [`HANDS_FREE_LEANS`].
+    Speed(f64),
+}
+
+/// What the hands-free search varies beside the steer.
+#[derive(Debug, Clone, Copy)]
+enum Unknown {
+    /// The speed, at a fixed lean.
+    Speed { phi: f64 },
+    /// The lean, at a fixed speed.
+    Lean { v: f64 },
+}
+
+impl Bicycle {
+    /// Every hands-free steady turn (T_δ = 0) at lean `phi` (rad, not 0)
+    /// with a speed in [`HANDS_FREE_SPEEDS`] and |δ| ≤ [`HANDS_FREE_STEER`],
+    /// by increasing speed. How: F_φ and F_δ (T = 0) on a grid of
+    /// [`HANDS_FREE_GRID`] cells over that rectangle, Newton's method in
+    /// (v, δ) with the derived Jacobian from every cell where both change
+    /// sign, solutions merged. A simple root is found when its cell shows
+    /// both sign changes: a root missed would need the zero curves of F_φ
+    /// and F_δ to cross within a cell without both changing sign on its
+    /// corners (a tangency, or two roots in one cell); the tests halve the
+    /// cells and find the same turns.
+    pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
+        self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
+    }
+
+    /// Every hands-free steady turn at speed `v` (m/s) with a lean in
+    /// [`HANDS_FREE_LEANS`] and |δ| ≤ [`HANDS_FREE_STEER`], by increasing
+    /// lean, found as [`Bicycle::hands_free_turns_at_lean`] finds them
+    /// over (φ, δ). Each has a mirror image at (−φ, −δ), not listed.
+    pub fn hands_free_turns_at_speed(&self, v: f64) -> Result<Vec<SteadyTurn>, TurnError> {
+        self.hands_free_turns_on(HandsFreeAt::Speed(v), HANDS_FREE_GRID)
+    }
+
+    /// The hands-free search of [`Bicycle::hands_free_turns_at_lean`] and
+    /// [`Bicycle::hands_free_turns_at_speed`] on a grid of `cells` (in the
+    /// speed or lean, and in the steer; each at least 1): a finer grid
+    /// than [`HANDS_FREE_GRID`] tells whether a turn was missed.
+    pub fn hands_free_turns_on(
+        &self,
+        at: HandsFreeAt,
+        cells: (usize, usize),
+    ) -> Result<Vec<SteadyTurn>, TurnError> {
+        if cells.0 == 0 || cells.1 == 0 {
+            return Err(TurnError::Invalid(format!(
+                "a grid needs at least one cell each way, not {cells:?}"
+            )));
+        }
+        let unknown = match at {
+            HandsFreeAt::Lean(phi) => {
+                if !(phi.is_finite() && phi != 0.0 && phi.abs() < std::f64::consts::FRAC_PI_2) {
+                    return Err(TurnError::Invalid(format!(
+                        "the lean must be finite, not 0 and within (−π/2, π/2), not {phi}"
+                    )));
+                }
+                Unknown::Speed { phi }
+            }
+            HandsFreeAt::Speed(v) => {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(TurnError::Invalid(format!(
+                        "the speed must be positive and finite, not {v}"
+                    )));
+                }
+                Unknown::Lean { v }
+            }
+        };
+        Ok(self.hands_free(unknown, cells))
+    }
+
+    /// The search of the two hands-free functions on a grid of `cells`.
+    fn hands_free(&self, unknown: Unknown, cells: (usize, usize)) -> Vec<SteadyTurn> {
+        let (lo, hi) = match unknown {
+            Unknown::Speed { .. } => HANDS_FREE_SPEEDS,
+            Unknown::Lean { .. } => HANDS_FREE_LEANS,
+        };
+        let (na, nd) = cells;
+        let a_at = |i: usize| lo + (hi - lo) * i as f64 / na as f64;
+        let d_at = |k: usize| -HANDS_FREE_STEER + 2.0 * HANDS_FREE_STEER * k as f64 / nd as f64;
+        // F_φ and F_δ at each node (None where no pitch reaches the ground).
+        let p = &self.parameters;
+        let mut grid: Vec<Option<[f64; 2]>> = Vec::with_capacity((na + 1) * (nd + 1));
+        for i in 0..=na {
+            let mut guess = 0.0;
+            for k in 0..=nd {
+                let (v, phi) = self.point_of(unknown, a_at(i));
+                let delta = d_at(k);
+                let node = eom::pitch(p, phi, delta, guess).map(|theta_b| {
+                    guess = theta_b;
+                    let d = eom::dynamics(p, &state_array(self, phi, theta_b, delta, v), &[0.0; 3]);
+                    [d.forcing[0], d.forcing[1]]
+                });
+                grid.push(node);
+            }
+        }
+        let node = |i: usize, k: usize| grid[i * (nd + 1) + k];
+        let mut found: Vec<(f64, Point)> = Vec::new();
+        for i in 0..na {
+            for k in 0..nd {
+                let corners = [
+                    node(i, k),
+                    node(i + 1, k),
+                    node(i, k + 1),
+                    node(i + 1, k + 1),
+                ];
+                let Some(corners) = corners.into_iter().collect::<Option<Vec<_>>>() else {
+                    continue;
+                };
+                let changes = |j: usize| {
+                    let positive = corners.iter().filter(|c| c[j] > 0.0).count();
+                    positive != 0 && positive != 4
+                };
+                if !(changes(0) && changes(1)) {
+                    continue;
+                }
+                let start = (0.5 * (a_at(i) + a_at(i + 1)), 0.5 * (d_at(k) + d_at(k + 1)));
+                let Some((a, point)) = self.hands_free_newton(unknown, start) else {
+                    continue;
+                };
+                let inside = (lo..=hi).contains(&a) && point.delta.abs() <= HANDS_FREE_STEER;
+                let scale = 1e-7 * (1.0 + a.abs());
+                if inside
+                    && !found.iter().any(|(b, q)| {
+                        (a - b).abs() <= scale && (point.delta - q.delta).abs() <= 1e-7
+                    })
+                {
+                    found.push((a, point));
+                }
+            }
+        }
+        found.sort_by(|x, y| x.0.total_cmp(&y.0));
+        // A turn whose pitch is not the root nearest 0 is another
+        // configuration (the front wheel under the frame): left out.
+        found
+            .iter()
+            .filter_map(|(a, point)| {
+                let (v, _) = self.point_of(unknown, *a);
+                self.turn_at(v, point).ok()
+            })
+            .collect()
+    }
+
+    /// (v, φ) of the search's unknown `a`.
+    fn point_of(&self, unknown: Unknown, a: f64) -> (f64, f64) {
+        match unknown {
+            Unknown::Speed { phi } => (a, phi),
+            Unknown::Lean { v } => (v, a),
+        }
+    }
+
+    /// Newton's method on F_φ = F_δ = 0 (T = 0) in (a, δ) from `start`.
+    fn hands_free_newton(&self, unknown: Unknown, start: (f64, f64)) -> Option<(f64, Point)> {
+        let (mut a, mut delta) = start;
+        let mut guess = 0.0;
+        let mut last = f64::INFINITY;
+        for _ in 0..4 * TURN_MAX_ITERATIONS {
+            let (v, phi) = self.point_of(unknown, a);
+            let point = self.turn_point(v, phi, delta, guess)?;
+            guess = point.theta_b;
+            let f = [point.partials.forcing[0], point.partials.forcing[1]];
+            let (lean_phi, lean_delta) = point.total(0);
+            let (steer_phi, steer_delta) = point.total(1);
+            let d = &point.partials.forcing_partials;
+            let (lean_a, steer_a) = match unknown {
+                // ∂/∂v = ∂/∂θ̇_R · dθ̇_R/dv.
+                Unknown::Speed { .. } => {
+                    let dv = -1.0 / self.parameters.r_r;
+                    (d[5][0] * dv, d[5][1] * dv)
+                }
+                Unknown::Lean { .. } => (lean_phi, steer_phi),
+            };
+            let det = lean_a * steer_delta - lean_delta * steer_a;
+            let da = (f[0] * steer_delta - lean_delta * f[1]) / det;
+            let dd = (lean_a * f[1] - steer_a * f[0]) / det;
+            if !(da.is_finite() && dd.is_finite()) {
+                return None;
+            }
+            let size = (da / (1.0 + a.abs()))
+                .abs()
+                .max((dd / (1.0 + delta.abs())).abs());
+            if size <= TURN_STEP_RELATIVE || (size > 0.5 * last && size <= TURN_FLOOR_RELATIVE) {
+                return Some((a, point));
+            }
+            // Damped: at most a tenth of the range in a, 0.2 rad in δ.
+            let damp = (0.2 / dd.abs()).min(1.5 / da.abs()).min(1.0);
+            a -= damp * da;
+            delta -= damp * dd;
+            last = size;
+            // Out of the domain (or NaN): no turn from here.
+            let inside = match unknown {
+                Unknown::Lean { .. } => a.abs() < std::f64::consts::FRAC_PI_2,
+                Unknown::Speed { .. } => a > 0.0,
+            };
+            if !inside {
+                return None;
+            }
+        }
+        None
+    }
+}
+
+/// One speed's steady turns over a sweep of leans, for a handling diagram.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HandlingCurve {
+    pub speed: f64,
+    /// The turns by increasing |lean|, as far as the branch goes.
+    pub turns: Vec<SteadyTurn>,
+    /// Why the sweep stopped short of the last lean (the branch folds or
+    /// ends there), if it did.
+    #[serde(serialize_with = "crate::json::display_option")]
+    pub end: Option<TurnError>,
+}
+
+impl Bicycle {
+    /// The handling sweep: at each speed of `speeds`, the steady turns at
+    /// `points` leans evenly spaced over (0, `max_lean`], until the branch
+    /// connected to straight running folds or ends.
+    pub fn handling(
+        &self,
+        speeds: &[f64],
+        max_lean: f64,
+        points: usize,
+    ) -> Result<Vec<HandlingCurve>, TurnError> {
+        if !(max_lean.is_finite()
+            && max_lean != 0.0
+            && max_lean.abs() < std::f64::consts::FRAC_PI_2)
+        {
+            return Err(TurnError::Invalid(format!(
+                "the largest lean must be finite, not 0 and within (−π/2, π/2), not {max_lean}"
+            )));
+        }
+        if points == 0 {
+            return Err(TurnError::Invalid("a sweep needs at least one lean".into()));
+        }
+        speeds
+            .iter()
+            .map(|&v| {
+                let mut turns = Vec::with_capacity(points);
+                let mut end = None;
+                for k in 1..=points {
+                    match self.steady_turn(v, max_lean * k as f64 / points as f64) {
+                        Ok(turn) => turns.push(turn),
+                        Err(e @ TurnError::Invalid(_)) => return Err(e),
+                        Err(e) => {
+                            end = Some(e);
+                            break;
+                        }
+                    }
+                }
+                Ok(HandlingCurve {
+                    speed: v,
+                    turns,
+                    end,
+                })
+            })
+            .collect()
+    }
+}
