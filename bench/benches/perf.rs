@@ -3,7 +3,7 @@
 //! hold). Run: `cargo bench -p whipple-bench --bench perf`, or name the
 //! sections to run: `cargo bench -p whipple-bench --bench perf -- canonical
 //! nonlinear` (the sections: canonical, c, analysis, sensitivity, control,
-//! nonlinear, study, atlas).
+//! nonlinear, turns, study, atlas).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -23,13 +23,14 @@ use whipple_tests::{RandomBicycles, Space, appendix_a, careful};
 type Section = fn(&[Parameters]);
 
 /// The sections, in the order they run, by name.
-const SECTIONS: [(&str, Section); 8] = [
+const SECTIONS: [(&str, Section); 9] = [
     ("canonical", canonical),
     ("c", c),
     ("analysis", analysis),
     ("sensitivity", sensitivity),
     ("control", control),
     ("nonlinear", nonlinear),
+    ("turns", turns),
     ("study", study),
     ("atlas", atlas_rows),
 ];
@@ -500,6 +501,92 @@ fn nonlinear(pool: &[Parameters]) {
     println!(
         "  right-hand sides: {evaluations} (DOP853), {dopri5_evaluations} (Dopri5); tolerances {:e} relative, {:e} absolute",
         options.relative_tolerance, options.absolute_tolerance
+    );
+}
+
+/// Steady turns: one turn with its eigenvalues (the benchmark bicycle at
+/// leans and speeds over the self-stable range and beyond, continued from
+/// straight running), the hands-free turns at one speed, and one reduced
+/// Jacobian, each beside the derived state rate (one evaluation), the
+/// unit their work is counted in.
+fn turns(_pool: &[Parameters]) {
+    use whipple::generated::nonlinear as eom;
+    let bike = Bicycle::benchmark();
+    let cases: Vec<(f64, f64)> = [3.0, 4.0, 5.0, 6.0, 7.0]
+        .iter()
+        .flat_map(|&v| [0.05, 0.2, 0.35].map(move |phi| (v, phi)))
+        .collect();
+    let states: Vec<[f64; 11]> = cases
+        .iter()
+        .map(|&(v, phi)| {
+            let t = bike.steady_turn(v, phi).expect("a turn");
+            let mut s = [0.0; 11];
+            s[3] = t.lean;
+            s[4] = t.pitch;
+            s[5] = t.steer;
+            s[10] = -v / bike.parameters.r_r;
+            s
+        })
+        .collect();
+    let mut sink = 0.0;
+    let mut rate_sink = 0.0;
+    let mut jacobian_sink = 0.0;
+    let (turn, ratios) = interleaved(
+        cases.len(),
+        &mut [
+            &mut || {
+                for &(v, phi) in &cases {
+                    sink += bike
+                        .steady_turn(black_box(v), black_box(phi))
+                        .unwrap()
+                        .steer;
+                }
+            },
+            &mut || {
+                for s in &states {
+                    rate_sink +=
+                        eom::state_rate(black_box(&bike.parameters), black_box(s), &[0.0; 3])[8];
+                }
+            },
+            &mut || {
+                for s in &states {
+                    jacobian_sink +=
+                        eom::reduced_jacobian(black_box(&bike.parameters), black_box(s), &[0.0; 3])
+                            [2][0];
+                }
+            },
+        ],
+    );
+    black_box((sink, rate_sink, jacobian_sink));
+    let rate = turn * ratios[1];
+    row(
+        "steady turn + eigenvalues",
+        turn,
+        "one state_rate() at the turns",
+        rate,
+        "≤ 20 µs",
+    );
+    row(
+        "reduced_jacobian() (derived)",
+        turn * ratios[2],
+        "one state_rate() at the turns",
+        rate,
+        "—",
+    );
+    let free = per_call(&[5.0], |&v| {
+        black_box(bike.hands_free_turns_at_speed(v).unwrap());
+    });
+    row(
+        "hands-free turns at 5 m/s",
+        free,
+        "one state_rate() at the turns",
+        rate,
+        "≤ 1 ms",
+    );
+    let (na, nd) = whipple::turn::HANDS_FREE_GRID;
+    println!(
+        "  the hands-free search: a grid of {} nodes (pitch and state rate at each), Newton from every cell where F_φ and F_δ both change sign",
+        (na + 1) * (nd + 1)
     );
 }
 

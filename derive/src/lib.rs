@@ -61,6 +61,8 @@ pub struct Derived {
     /// The Whipple state rate's partial derivatives
     /// ([`nonlinear::jacobian`]).
     pub jacobian: program::Program,
+    /// The equilibrium equations ([`nonlinear::equilibrium`]).
+    pub equilibrium: program::Program,
 }
 
 /// Runs every derivation, in the one order that keeps the generated files
@@ -86,8 +88,10 @@ pub fn derive_all() -> Result<Derived, String> {
     let rider_nonlinear = nonlinear::derive_rider()?;
     // After everything else, for the same reason.
     let jacobian = nonlinear::jacobian(&nonlinear)?;
+    let equilibrium = nonlinear::equilibrium(&nonlinear)?;
     Ok(Derived {
         jacobian,
+        equilibrium,
         linear,
         programs,
         nonlinear,

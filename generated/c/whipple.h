@@ -406,6 +406,14 @@ WHIPPLE_API void whipple_state_rate(const whipple_parameters *p, const double st
 /* Kinetic plus gravitational potential energy, heights from the ground. */
 WHIPPLE_API double whipple_energy(const whipple_parameters *p, const double state[11]);
 
+/* The equilibrium equations at state (its phi' and delta' not read: taken
+ * as 0, and no torques): out = (F_phi, F_delta, F_thetaR, psi'), F of
+ * M (phi'', delta'', theta_R'') = F. A steady turn has F_phi = F_thetaR = 0
+ * and is held by the steer torque T_delta = -F_delta: the Rust crate's
+ * equilibrium. */
+WHIPPLE_API void whipple_equilibrium(const whipple_parameters *p, const double state[11],
+                                     double out[4]);
+
 /* The Jacobian of the reduced state rate (phi', delta', phi'', delta'',
  * theta_R'') with respect to the reduced state (phi, delta, phi', delta',
  * theta_R'), row-major 5 x 5 (row i, column j: d rate_i / d state_j), at

@@ -51,6 +51,47 @@ def main():
     speeds_many = median_seconds(lambda: whipple.critical_speeds_many(rows[:100_000]), repeat=3)
     print(f"critical_speeds_many, 10^5 bicycles: {speeds_many:.3f} s")
 
+    turns(ours)
+
+
+def turns(bike):
+    """A steady turn (5 m/s, 0.2 rad) by Bicycle.steady_turn, beside
+    scipy's fsolve on the same derived equations (the steer and steer
+    torque that zero the accelerations of Bicycle.state_rate, the pitch by
+    Bicycle.pitch), started at the linear equations' answer; and the
+    hands-free turns at one speed."""
+    from scipy.optimize import fsolve
+
+    v, phi = 5.0, 0.2
+    turn = bike.steady_turn(v, phi)
+
+    def residual(x):
+        delta, torque = x
+        state = bike.upright(v)
+        state[3], state[5] = phi, delta
+        state[4] = bike.pitch(phi, delta)
+        rate = bike.state_rate(state, [0.0, torque, 0.0])
+        return [rate[8], rate[9]]
+
+    _, _, k0, k2 = bike.canonical()
+    k = bike.parameters["g"] * k0 + v * v * k2
+    start = [-k[0, 0] * phi / k[0, 1], 0.0]
+    start[1] = k[1, 0] * phi + k[1, 1] * start[0]
+
+    def solve():
+        return fsolve(residual, start, xtol=1e-12)
+
+    ours = median_seconds(lambda: bike.steady_turn(v, phi), number=2000)
+    theirs = median_seconds(solve, number=200)
+    delta, _ = solve()
+    assert abs(delta - turn["steer"]) < 1e-9, (delta, turn["steer"])
+    print(f"steady turn (5 m/s, 0.2 rad) with eigenvalues: whipple {ours * 1e6:.1f} us, "
+          f"scipy fsolve on the same equations (no eigenvalues) {theirs * 1e6:.0f} us: "
+          f"{theirs / ours:.0f}x faster")
+    free = median_seconds(lambda: bike.hands_free_turns(speed=5.0), number=50)
+    print(f"hands-free turns at 5 m/s: whipple {free * 1e3:.2f} ms (target <= 1 ms), "
+          f"{len(bike.hands_free_turns(speed=5.0))} found")
+
 
 if __name__ == "__main__":
     main()

@@ -190,9 +190,9 @@ int main(int argc, char **argv)
         /* Per line: the 26 parameters, the 11 state variables, the 3
          * torques. Prints the 11 rates, the energy, the front contact's
          * height and slopes, the pitch at the state's lean and steer
-         * (NaN when whipple_pitch fails), and the reduced Jacobian's 25
-         * entries row by row. */
-        double state[11], torques[3], rate[11], theta_b, jacobian[25];
+         * (NaN when whipple_pitch fails), the reduced Jacobian's 25
+         * entries row by row, and the equilibrium equations' 4 outputs. */
+        double state[11], torques[3], rate[11], theta_b, jacobian[25], equilibrium[4];
         whipple_front front;
         for (;;) {
             for (i = 0; i < 26; i++) {
@@ -214,6 +214,8 @@ int main(int argc, char **argv)
                    front.slope[0], front.slope[1], front.slope[2], theta_b);
             whipple_reduced_jacobian(&p, state, torques, jacobian);
             for (i = 0; i < 25; i++) printf(" %.17g", jacobian[i]);
+            whipple_equilibrium(&p, state, equilibrium);
+            for (i = 0; i < 4; i++) printf(" %.17g", equilibrium[i]);
             printf("\n");
         }
     }

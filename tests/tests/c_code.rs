@@ -395,7 +395,7 @@ fn c_control_matches_rust() {
 }
 
 /// whipple_state_rate, whipple_energy, whipple_front_contact,
-/// whipple_pitch and whipple_reduced_jacobian agree with the Rust closed
+/// whipple_pitch, whipple_reduced_jacobian and whipple_equilibrium agree with the Rust closed
 /// forms to 1e-13 relative (the Jacobian's entries relative to their
 /// row's largest) on random bicycles at random large-angle states with
 /// torques.
@@ -463,12 +463,14 @@ fn c_nonlinear_matches_rust() {
             .chain(front.slope)
             .chain([theta_b])
             .chain(jacobian.iter().flatten().copied())
+            .chain(eom::equilibrium(p, state))
             .collect();
         assert_eq!(c.len(), rust.len());
         for (k, (a, b)) in c.iter().zip(&rust).enumerate() {
             let d = match k {
                 // The height is 0 to rounding: compare it absolutely.
                 12 => (a - b).abs() / p.w,
+                k if k >= 42 => relative_difference(*a, *b),
                 k if k >= 17 => {
                     let row = &jacobian[(k - 17) / 5];
                     let scale = row.iter().fold(0.0f64, |m, x| m.max(x.abs()));

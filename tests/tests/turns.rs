@@ -42,9 +42,11 @@ fn a_turn_is_an_equilibrium_of_the_state_rate() {
         (2.0, 0.2),
     ] {
         let t = bike.steady_turn(v, phi).expect("a turn");
+        // Zero to rounding: the torques behind them are some 100 N m
+        // (m_B g z_B), resolved to 1e-13 of that.
         let a = accelerations(&bike, &t);
         for (name, x) in ["φ̈", "δ̈", "θ̈_R"].iter().zip(a) {
-            assert!(x.abs() < 1e-11, "v {v}, φ {phi}: {name} = {x:e}");
+            assert!(x.abs() < 1e-10, "v {v}, φ {phi}: {name} = {x:e}");
         }
         // The lean is kept, the pitch is the root nearest 0, the front
         // wheel is on the ground.
@@ -303,19 +305,26 @@ fn same_turns(a: &[SteadyTurn], b: &[SteadyTurn], what: &str) {
 }
 
 #[test]
-fn a_grid_twice_as_fine_finds_the_same_hands_free_turns() {
+fn a_grid_three_times_as_fine_finds_the_same_hands_free_turns() {
     use whipple::HandsFreeAt;
     use whipple::turn::HANDS_FREE_GRID;
     let (na, nd) = HANDS_FREE_GRID;
-    let fine = (2 * na, 2 * nd);
+    let fine = (3 * na, 3 * nd);
     let mut bicycles = vec![Bicycle::benchmark()];
     bicycles.extend(
         RandomBicycles::new(Space::Typical, 29)
-            .take(3)
+            .take(15)
             .map(Bicycle::from),
     );
     for (k, bike) in bicycles.iter().enumerate() {
-        for at in [HandsFreeAt::Speed(5.0), HandsFreeAt::Lean(0.3)] {
+        for at in [
+            HandsFreeAt::Speed(3.0),
+            HandsFreeAt::Speed(5.0),
+            HandsFreeAt::Speed(7.0),
+            HandsFreeAt::Lean(0.1),
+            HandsFreeAt::Lean(0.3),
+            HandsFreeAt::Lean(0.8),
+        ] {
             let coarse = bike.hands_free_turns_on(at, HANDS_FREE_GRID).unwrap();
             let finer = bike.hands_free_turns_on(at, fine).unwrap();
             same_turns(&coarse, &finer, &format!("bicycle {k} at {at:?}"));
@@ -350,4 +359,39 @@ fn random_bicycles_turn_or_say_why() {
         }
     }
     assert!(found >= 60, "{found} turns");
+}
+
+#[test]
+fn the_equilibrium_equations_are_the_state_programs_at_rest() {
+    let mut rng = SmallRng::seed_from_u64(31);
+    let mut checked = 0;
+    for p in RandomBicycles::new(Space::Extreme, 32).take(100) {
+        let (phi, delta) = (rng.random_range(-1.2..1.2), rng.random_range(-1.2..1.2));
+        let Some(theta_b) = eom::pitch(&p, phi, delta, 0.0) else {
+            continue;
+        };
+        let mut s = [0.0; eom::STATE_LEN];
+        s[3] = phi;
+        s[4] = theta_b;
+        s[5] = delta;
+        s[10] = rng.random_range(-40.0..40.0);
+        let d = eom::dynamics(&p, &s, &[0.0; 3]);
+        let e = eom::equilibrium(&p, &s);
+        let expected = [d.forcing[0], d.forcing[1], d.forcing[2], d.rates[2]];
+        let scale = 1.0 + d.forcing.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (k, (a, b)) in e.iter().zip(expected).enumerate() {
+            let tol = if k == 3 {
+                1e-12 * (1.0 + b.abs())
+            } else {
+                1e-12 * scale
+            };
+            assert!((a - b).abs() <= tol, "output {k}: {a} vs {b}");
+        }
+        // The lateral rates are not read.
+        s[8] = 1.0;
+        s[9] = -2.0;
+        assert_eq!(eom::equilibrium(&p, &s), e);
+        checked += 1;
+    }
+    assert!(checked >= 50, "{checked}");
 }

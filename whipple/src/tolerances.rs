@@ -101,8 +101,17 @@ pub const DESIGN_SPEEDS: usize = 40;
 
 /// Points on the way from 0 to Newton's pitch at which
 /// [`crate::Bicycle::pitch`] looks for a sign change of the front contact's
-/// height (a root nearer 0 that Newton stepped past).
+/// height (a root nearer 0 that Newton stepped past): ⌈|θ_B| /
+/// [`PITCH_SCAN_SPACING`]⌉ of them, at least 1 and at most this many.
 pub const PITCH_SCAN_STEPS: usize = 64;
+
+/// The widest spacing of those points, rad: 64 points over the half
+/// radian of the largest pitch of an ordinary bicycle. A pitch of a few
+/// milliradians (a bicycle in a turn) is checked at a few points, not 64:
+/// two roots of the front contact's height that close together would be
+/// a front wheel touching the ground tangentially, where the constraint
+/// does not fix the pitch anyway.
+pub const PITCH_SCAN_SPACING: f64 = 0.008;
 
 /// How many values across a design variable's bounds are checked against
 /// the physical rules before the bounds are narrowed to the valid ones.

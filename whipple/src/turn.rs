@@ -23,6 +23,17 @@
 //! ([`whipple_generated::nonlinear::reduced_jacobian`]). One is zero (the
 //! turns form a family in the speed); the turn is stable when the other
 //! four have negative real parts.
+//!
+//! ```
+//! use whipple::Bicycle;
+//! let bike = Bicycle::benchmark();
+//! let turn = bike.steady_turn(5.0, 0.05).unwrap();
+//! assert!(turn.stable && turn.steer_torque < 0.0);
+//! let free = bike.hands_free_turns_at_speed(5.0).unwrap();
+//! assert_eq!(free.len(), 2);
+//! let sweep = bike.handling(&[4.0, 5.0], 0.3, 12).unwrap();
+//! assert_eq!(sweep[1].turns.len(), 12);
+//! ```
 
 use nalgebra::{Complex, Matrix5};
 use serde::Serialize;
@@ -119,6 +130,10 @@ pub const TURN_STEP_RELATIVE: f64 = 1e-13;
 /// to 1 + |δ|, is converged all the same.
 pub const TURN_FLOOR_RELATIVE: f64 = 1e-10;
 
+/// Where the continuation's steps give up and the tangent |dδ/dφ| exceeds
+/// this, the branch folds there (rather than ends).
+pub const TURN_FOLD_TANGENT: f64 = 100.0;
+
 /// Newton steps allowed per continuation step.
 pub const TURN_MAX_ITERATIONS: usize = 12;
 
@@ -155,6 +170,22 @@ impl Point {
     }
 }
 
+/// The branch's point and steer torque at a value of a search's unknown,
+/// continued from a point of the branch.
+type BranchAt<'a> = dyn Fn(f64, &Solved) -> Option<(Solved, f64)> + 'a;
+
+/// A solution of the lean equation on the branch, with the total
+/// derivatives of F_φ along φ and δ from the partials of its Newton step's
+/// start (for the next tangent and the fold test).
+#[derive(Debug, Clone, Copy)]
+struct Solved {
+    phi: f64,
+    delta: f64,
+    theta_b: f64,
+    g_phi: f64,
+    g_delta: f64,
+}
+
 /// The reduced state's full state array at a configuration and speed.
 fn state_array(bike: &Bicycle, phi: f64, theta_b: f64, delta: f64, v: f64) -> [f64; STATE_LEN] {
     let mut s = [0.0; STATE_LEN];
@@ -180,14 +211,44 @@ impl Bicycle {
         })
     }
 
-    /// Newton's method on the lean equation in δ at lean `phi` from
-    /// `delta`: the converged point, or `None`.
-    fn solve_lean(&self, v: f64, phi: f64, delta: f64, guess: f64) -> Option<Point> {
-        let mut point = self.turn_point(v, phi, delta, guess)?;
-        let mut last_step = f64::INFINITY;
+    /// F_φ (T = 0) at (φ, δ) and speed v, θ_B by Newton from `guess`: the
+    /// equilibrium equations alone.
+    fn lean_residual(&self, v: f64, phi: f64, delta: f64, guess: f64) -> Option<(f64, f64)> {
+        let p = &self.parameters;
+        let theta_b = eom::pitch(p, phi, delta, guess)?;
+        let f = eom::equilibrium(p, &state_array(self, phi, theta_b, delta, v));
+        Some((f[0], theta_b))
+    }
+
+    /// The lean equation solved in δ at lean `phi` from `delta`: one
+    /// Newton step with the derived derivative (the partials at the start,
+    /// which also give the tangent dδ/dφ there), then secant steps on the
+    /// state program (superlinear, a third of a Newton step's work). The
+    /// converged point with the start's total derivatives, or `None`.
+    fn solve_lean(&self, v: f64, phi: f64, delta: f64, guess: f64) -> Option<Solved> {
+        let start = self.turn_point(v, phi, delta, guess)?;
+        let (g_phi, g_delta) = start.total(0);
+        let (mut d0, mut f0) = (start.delta, start.lean());
+        let mut d1 = d0 - f0 / g_delta;
+        let mut theta_b = start.theta_b;
+        let mut last_step = (d1 - d0).abs();
+        if !d1.is_finite() {
+            return None;
+        }
         for _ in 0..TURN_MAX_ITERATIONS {
-            let (_, slope) = point.total(0);
-            let step = point.lean() / slope;
+            let (f1, t) = self.lean_residual(v, phi, d1, theta_b)?;
+            theta_b = t;
+            let step = f1 * (d1 - d0) / (f1 - f0);
+            // d1 is within |step| of the root.
+            if f1 == 0.0 || step.abs() <= TURN_STEP_RELATIVE * (1.0 + d1.abs()) {
+                return Some(Solved {
+                    phi,
+                    delta: d1,
+                    theta_b,
+                    g_phi,
+                    g_delta,
+                });
+            }
             if !step.is_finite() {
                 return None;
             }
@@ -195,14 +256,17 @@ impl Bicycle {
             // diverging (give up here and let the continuation take a
             // shorter step).
             if step.abs() > 0.5 * last_step {
-                return (step.abs() <= TURN_FLOOR_RELATIVE * (1.0 + point.delta.abs()))
-                    .then_some(point);
+                return (step.abs() <= TURN_FLOOR_RELATIVE * (1.0 + d1.abs())).then_some(Solved {
+                    phi,
+                    delta: d1,
+                    theta_b,
+                    g_phi,
+                    g_delta,
+                });
             }
+            (d0, f0) = (d1, f1);
+            d1 -= step;
             last_step = step.abs();
-            point = self.turn_point(v, phi, point.delta - step, point.theta_b)?;
-            if step.abs() <= TURN_STEP_RELATIVE * (1.0 + point.delta.abs()) {
-                return Some(point);
-            }
         }
         None
     }
@@ -225,35 +289,49 @@ impl Bicycle {
     }
 
     /// Continuation in φ from straight running to `target`.
-    fn turn_branch(&self, v: f64, target: f64) -> Result<Point, TurnError> {
-        let ends = |point: &Point, reason: &str| TurnError::Ends {
+    fn turn_branch(&self, v: f64, target: f64) -> Result<Solved, TurnError> {
+        self.continue_branch(v, self.upright_point(v)?, target)
+    }
+
+    /// Straight running at speed v as a point of the branch: θ_B = 0 and,
+    /// to first order, F_φ = −(g K0 + v² K2)_φ· q (the closed forms).
+    fn upright_point(&self, v: f64) -> Result<Solved, TurnError> {
+        let c = self.parameters.canonical();
+        let g = self.parameters.g;
+        let upright = |j: usize| -(g * c.k0[(0, j)] + v * v * c.k2[(0, j)]);
+        let at = Solved {
+            phi: 0.0,
+            delta: 0.0,
+            theta_b: 0.0,
+            g_phi: upright(0),
+            g_delta: upright(1),
+        };
+        if (at.g_phi / at.g_delta).is_finite() {
+            Ok(at)
+        } else {
+            Err(TurnError::Ends {
+                speed: v,
+                lean: 0.0,
+                steer: 0.0,
+                reason: "the lean equation does not depend on the steer at this speed (g K0_φδ + v² K2_φδ = 0)".into(),
+            })
+        }
+    }
+
+    /// Continuation in φ along the branch from `at` to `target`.
+    fn continue_branch(&self, v: f64, at: Solved, target: f64) -> Result<Solved, TurnError> {
+        let ends = |point: &Solved, reason: &str| TurnError::Ends {
             speed: v,
             lean: point.phi,
             steer: point.delta,
             reason: reason.to_string(),
         };
-        let mut at = self
-            .turn_point(v, 0.0, 0.0, 0.0)
-            .ok_or_else(|| TurnError::Ends {
-                speed: v,
-                lean: 0.0,
-                steer: 0.0,
-                reason: "no pitch puts the front wheel on the ground upright".into(),
-            })?;
-        let slope_of = |point: &Point| {
-            let (g_phi, g_delta) = point.total(0);
-            (-g_phi / g_delta, g_delta)
-        };
+        let mut at = at;
+        let slope_of = |point: &Solved| (-point.g_phi / point.g_delta, point.g_delta);
         let (mut tangent, mut g_delta) = slope_of(&at);
-        if !tangent.is_finite() {
-            return Err(ends(
-                &at,
-                "the lean equation does not depend on the steer at this speed (g K0_φδ + v² K2_φδ = 0)",
-            ));
-        }
         // The step in φ: the whole way first, halved where Newton fails or
         // the branch turns, doubled after each success.
-        let mut step = target;
+        let mut step = target - at.phi;
         while at.phi != target {
             let (phi, h) = if (target - at.phi).abs() <= step.abs() {
                 (target, target - at.phi)
@@ -289,8 +367,10 @@ impl Bicycle {
                 None => {
                     step = 0.5 * h;
                     if step.abs() < TURN_MIN_STEP {
-                        // Near a fold the tangent grows without bound.
-                        if tangent.abs() > 1e3 {
+                        // Near a fold the tangent grows without bound (as
+                        // 1/√ of the distance to it: about 10³ where the
+                        // steps give up).
+                        if tangent.abs() > TURN_FOLD_TANGENT {
                             return Err(fold);
                         }
                         let reason = if self.pitch(at.phi + h, at.delta).is_ok() {
@@ -309,7 +389,7 @@ impl Bicycle {
     /// Everything of the turn at a converged point of the lean equation,
     /// its pitch the front-contact root nearest 0 ([`Bicycle::pitch`]; an
     /// error where the branch's is another).
-    fn turn_at(&self, v: f64, point: &Point) -> Result<SteadyTurn, TurnError> {
+    fn turn_at(&self, v: f64, point: &Solved) -> Result<SteadyTurn, TurnError> {
         let p = &self.parameters;
         let pitch = self
             .pitch(point.phi, point.delta)
@@ -325,11 +405,10 @@ impl Bicycle {
                 ),
             })?;
         let state = state_array(self, point.phi, pitch, point.delta, v);
-        let free = eom::dynamics(p, &state, &[0.0; 3]);
-        let steer_torque = -free.forcing[1];
-        let yaw_rate = free.rates[2];
+        let [_, steer, _, yaw_rate] = eom::equilibrium(p, &state);
+        let steer_torque = -steer;
         let radius = v / yaw_rate;
-        let [qx, qy] = free.front.point;
+        let [qx, qy] = eom::front_contact(p, point.phi, pitch, point.delta).point;
         let front_radius = radius.signum() * qx.hypot(qy - radius);
         let jacobian = eom::reduced_jacobian(p, &state, &[0.0, steer_torque, 0.0]);
         let eigenvalues = eigenvalues5(&jacobian);
@@ -359,6 +438,53 @@ impl Bicycle {
     }
 }
 
+/// Where two bilinear interpolants cross, as [`bilinear_root`] finds it.
+enum Crossing {
+    /// At (s, t), within a cell of the cell.
+    Near(f64, f64),
+    /// Farther away.
+    Far,
+    /// Newton's method did not converge.
+    Unknown,
+}
+
+/// The common root (s, t) of the bilinear interpolants of two functions
+/// over a unit cell, from their values at the corners (0, 0), (1, 0),
+/// (0, 1), (1, 1), by Newton's method from the centre.
+fn bilinear_root(corners: &[[f64; 2]]) -> Crossing {
+    let at = |j: usize, s: f64, t: f64| {
+        let c = |k: usize| corners[k][j];
+        let value = c(0) * (1.0 - s) * (1.0 - t)
+            + c(1) * s * (1.0 - t)
+            + c(2) * (1.0 - s) * t
+            + c(3) * s * t;
+        let ds = (c(1) - c(0)) * (1.0 - t) + (c(3) - c(2)) * t;
+        let dt = (c(2) - c(0)) * (1.0 - s) + (c(3) - c(1)) * s;
+        (value, ds, dt)
+    };
+    let (mut s, mut t) = (0.5, 0.5);
+    for _ in 0..30 {
+        let (f, fs, ft) = at(0, s, t);
+        let (g, gs, gt) = at(1, s, t);
+        let det = fs * gt - ft * gs;
+        let (ds, dt) = ((f * gt - ft * g) / det, (fs * g - gs * f) / det);
+        if !(ds.is_finite() && dt.is_finite()) {
+            return Crossing::Unknown;
+        }
+        s -= ds;
+        t -= dt;
+        if ds.abs().max(dt.abs()) < 1e-12 {
+            let near = |x: f64| (-1.0..=2.0).contains(&x);
+            return if near(s) && near(t) {
+                Crossing::Near(s, t)
+            } else {
+                Crossing::Far
+            };
+        }
+    }
+    Crossing::Unknown
+}
+
 /// The eigenvalues of a 5 × 5 matrix (nalgebra's Schur decomposition), by
 /// decreasing real part, then imaginary part.
 fn eigenvalues5(j: &[[f64; 5]; 5]) -> Vec<Complex<f64>> {
@@ -381,7 +507,7 @@ pub const HANDS_FREE_LEANS: (f64, f64) = (0.002, 1.5);
 
 /// The grid the hands-free search lays over its rectangle: cells in the
 /// speed or lean, and in the steer.
-pub const HANDS_FREE_GRID: (usize, usize) = (58, 40);
+pub const HANDS_FREE_GRID: (usize, usize) = (29, 20);
 
 /// What a hands-free search holds fixed ([`Bicycle::hands_free_turns_on`]);
 /// it varies the other and the steer.
@@ -405,14 +531,24 @@ enum Unknown {
 impl Bicycle {
     /// Every hands-free steady turn (T_δ = 0) at lean `phi` (rad, not 0)
     /// with a speed in [`HANDS_FREE_SPEEDS`] and |δ| ≤ [`HANDS_FREE_STEER`],
-    /// by increasing speed. How: F_φ and F_δ (T = 0) on a grid of
-    /// [`HANDS_FREE_GRID`] cells over that rectangle, Newton's method in
-    /// (v, δ) with the derived Jacobian from every cell where both change
-    /// sign, solutions merged. A simple root is found when its cell shows
-    /// both sign changes: a root missed would need the zero curves of F_φ
-    /// and F_δ to cross within a cell without both changing sign on its
-    /// corners (a tangency, or two roots in one cell); the tests halve the
-    /// cells and find the same turns.
+    /// by increasing speed. How, in two searches whose turns are merged:
+    ///
+    /// 1. On the branch connected to straight running (where the capsize
+    ///    family starts, at small lean and steer): T_δ along it at
+    ///    [`HANDS_FREE_GRID`]`.0 + 1` speeds, each sign change refined by
+    ///    regula falsi (Illinois) on the continuation.
+    /// 2. Everywhere else: F_φ and F_δ (T = 0) on a grid of
+    ///    [`HANDS_FREE_GRID`] cells over the rectangle, Newton's method in
+    ///    (v, δ) with the derived Jacobian from every cell where both change
+    ///    sign and their bilinear interpolants cross near it.
+    ///
+    /// A simple root is found when its cell shows both sign changes; a
+    /// root missed would need the zero curves of F_φ and F_δ to cross
+    /// within a cell without both changing sign on its corners (a
+    /// near-tangency, or two roots in one cell), which is where the capsize
+    /// family's turns lie, hence the first search. The tests run a grid
+    /// three times as fine on 16 bicycles at three speeds and three leans
+    /// and find the same turns.
     pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
         self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
     }
@@ -479,14 +615,17 @@ impl Bicycle {
                 let delta = d_at(k);
                 let node = eom::pitch(p, phi, delta, guess).map(|theta_b| {
                     guess = theta_b;
-                    let d = eom::dynamics(p, &state_array(self, phi, theta_b, delta, v), &[0.0; 3]);
-                    [d.forcing[0], d.forcing[1]]
+                    let f = eom::equilibrium(p, &state_array(self, phi, theta_b, delta, v));
+                    [f[0], f[1]]
                 });
                 grid.push(node);
             }
         }
         let node = |i: usize, k: usize| grid[i * (nd + 1) + k];
-        let mut found: Vec<(f64, Point)> = Vec::new();
+        // The branch connected to straight running first: its turns near
+        // the capsize bifurcation (small lean and steer) have F_φ's and
+        // F_δ's zero curves nearly parallel, which a grid resolves poorly.
+        let mut found: Vec<(f64, Solved)> = self.connected_hands_free(unknown, (lo, hi), na);
         for i in 0..na {
             for k in 0..nd {
                 let corners = [
@@ -505,8 +644,41 @@ impl Bicycle {
                 if !(changes(0) && changes(1)) {
                     continue;
                 }
-                let start = (0.5 * (a_at(i) + a_at(i + 1)), 0.5 * (d_at(k) + d_at(k + 1)));
-                let Some((a, point)) = self.hands_free_newton(unknown, start) else {
+                // A turn already found in this cell: Newton would find it
+                // again.
+                let within = |(b, q): &(f64, Solved)| {
+                    (a_at(i)..=a_at(i + 1)).contains(b)
+                        && (d_at(k)..=d_at(k + 1)).contains(&q.delta)
+                };
+                if found.iter().any(within) {
+                    continue;
+                }
+                // Where the bilinear interpolants of F_φ and F_δ over the
+                // cell cross: Newton starts there, and is not run where
+                // they cross only far from the cell (from the centre where
+                // their crossing is not found).
+                let (s, t) = match bilinear_root(&corners) {
+                    Crossing::Near(s, t) => (s, t),
+                    Crossing::Far => continue,
+                    Crossing::Unknown => (0.5, 0.5),
+                };
+                let start = (
+                    a_at(i) + s * (a_at(i + 1) - a_at(i)),
+                    d_at(k) + t * (d_at(k + 1) - d_at(k)),
+                );
+                // Newton may leave the cell (a turn near a corner shows
+                // both sign changes on no cell of its own), not the domain
+                // widened by a cell.
+                let (ca, cd) = (a_at(1) - a_at(0), d_at(1) - d_at(0));
+                // The crossing is within half a cell of a turn found from
+                // a neighbouring cell: that turn.
+                if found.iter().any(|(b, q)| {
+                    (b - start.0).abs() <= 0.5 * ca && (q.delta - start.1).abs() <= 0.5 * cd
+                }) {
+                    continue;
+                }
+                let bounds = [(lo - ca, hi + ca), (d_at(0) - cd, d_at(nd) + cd)];
+                let Some((a, point)) = self.hands_free_newton(unknown, start, bounds) else {
                     continue;
                 };
                 let inside = (lo..=hi).contains(&a) && point.delta.abs() <= HANDS_FREE_STEER;
@@ -516,7 +688,16 @@ impl Bicycle {
                         (a - b).abs() <= scale && (point.delta - q.delta).abs() <= 1e-7
                     })
                 {
-                    found.push((a, point));
+                    found.push((
+                        a,
+                        Solved {
+                            phi: point.phi,
+                            delta: point.delta,
+                            theta_b: point.theta_b,
+                            g_phi: 0.0,
+                            g_delta: 0.0,
+                        },
+                    ));
                 }
             }
         }
@@ -525,11 +706,107 @@ impl Bicycle {
         // configuration (the front wheel under the frame): left out.
         found
             .iter()
-            .filter_map(|(a, point)| {
+            .filter_map(|(a, solved)| {
                 let (v, _) = self.point_of(unknown, *a);
-                self.turn_at(v, point).ok()
+                self.turn_at(v, solved).ok()
             })
             .collect()
+    }
+
+    /// The hands-free turns on the branch connected to straight running:
+    /// T_δ = −F_δ along it at `n` + 1 values of the unknown over `range`
+    /// (at a fixed speed by continuation in the lean, up to where the
+    /// branch folds or ends; at a fixed lean by a continuation from
+    /// straight running at each speed), its sign changes refined by
+    /// regula falsi (Illinois).
+    fn connected_hands_free(
+        &self,
+        unknown: Unknown,
+        (lo, hi): (f64, f64),
+        n: usize,
+    ) -> Vec<(f64, Solved)> {
+        let torque = |v: f64, s: &Solved| {
+            -eom::equilibrium(
+                &self.parameters,
+                &state_array(self, s.phi, s.theta_b, s.delta, v),
+            )[1]
+        };
+        // The branch's point at the unknown's value `a`, from `from` (a
+        // point of the branch at the same speed, for the lean's
+        // continuation).
+        let at = |a: f64, from: &Solved| -> Option<(Solved, f64)> {
+            let (v, phi) = self.point_of(unknown, a);
+            let s = match unknown {
+                Unknown::Lean { .. } => self.continue_branch(v, *from, phi),
+                Unknown::Speed { .. } => self.turn_branch(v, phi),
+            }
+            .ok()?;
+            Some((s, torque(v, &s)))
+        };
+        let (v0, _) = self.point_of(unknown, lo);
+        let Ok(mut from) = self.upright_point(v0) else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        let mut previous: Option<(f64, Solved, f64)> = None;
+        for i in 0..=n {
+            let a = lo + (hi - lo) * i as f64 / n as f64;
+            let Some((s, t)) = at(a, &from) else {
+                if matches!(unknown, Unknown::Lean { .. }) {
+                    // The branch folds or ends: no further along it.
+                    break;
+                }
+                previous = None;
+                continue;
+            };
+            if let Some((a0, s0, t0)) = previous
+                && t0.signum() != t.signum()
+                && let Some(root) = self.illinois(&at, (a0, s0, t0), (a, t))
+            {
+                out.push(root);
+            }
+            previous = Some((a, s, t));
+            from = s;
+        }
+        out.retain(|(_, s)| s.delta.abs() <= HANDS_FREE_STEER);
+        out
+    }
+
+    /// Regula falsi (Illinois) on T_δ between `left` and `right`, points
+    /// of the branch; `None` where a point between cannot be had.
+    fn illinois(
+        &self,
+        at: &BranchAt,
+        left: (f64, Solved, f64),
+        right: (f64, f64),
+    ) -> Option<(f64, Solved)> {
+        let (mut a0, mut s0, mut t0) = left;
+        let (mut a1, mut t1) = right;
+        let mut side = 0;
+        for _ in 0..100 {
+            let a = (a0 * t1 - a1 * t0) / (t1 - t0);
+            let (s, t) = at(a, &s0)?;
+            if t == 0.0 || (a1 - a0).abs() <= 1e-13 * (1.0 + a.abs()) {
+                return Some((a, s));
+            }
+            if t.signum() == t0.signum() {
+                (a0, s0, t0) = (a, s, t);
+                if side == -1 {
+                    t1 *= 0.5;
+                }
+                side = -1;
+            } else {
+                (a1, t1) = (a, t);
+                if side == 1 {
+                    t0 *= 0.5;
+                }
+                side = 1;
+            }
+            if (a1 - a0).abs() <= 1e-13 * (1.0 + a.abs()) {
+                return Some((a, s));
+            }
+        }
+        None
     }
 
     /// (v, φ) of the search's unknown `a`.
@@ -540,30 +817,57 @@ impl Bicycle {
         }
     }
 
-    /// Newton's method on F_φ = F_δ = 0 (T = 0) in (a, δ) from `start`.
-    fn hands_free_newton(&self, unknown: Unknown, start: (f64, f64)) -> Option<(f64, Point)> {
+    /// Newton's method on F_φ = F_δ = 0 (T = 0) in (a, δ) from `start`,
+    /// within `bounds`: the derived
+    /// Jacobian at the start, kept while the steps shrink at least
+    /// fourfold (each step then costs one evaluation of the equilibrium
+    /// equations) and evaluated again where they do not.
+    fn hands_free_newton(
+        &self,
+        unknown: Unknown,
+        start: (f64, f64),
+        bounds: [(f64, f64); 2],
+    ) -> Option<(f64, Point)> {
         let (mut a, mut delta) = start;
         let mut guess = 0.0;
         let mut last = f64::INFINITY;
-        for _ in 0..4 * TURN_MAX_ITERATIONS {
+        let mut jacobian: Option<[f64; 4]> = None;
+        for _ in 0..2 * TURN_MAX_ITERATIONS {
             let (v, phi) = self.point_of(unknown, a);
-            let point = self.turn_point(v, phi, delta, guess)?;
-            guess = point.theta_b;
-            let f = [point.partials.forcing[0], point.partials.forcing[1]];
-            let (lean_phi, lean_delta) = point.total(0);
-            let (steer_phi, steer_delta) = point.total(1);
-            let d = &point.partials.forcing_partials;
-            let (lean_a, steer_a) = match unknown {
-                // ∂/∂v = ∂/∂θ̇_R · dθ̇_R/dv.
-                Unknown::Speed { .. } => {
-                    let dv = -1.0 / self.parameters.r_r;
-                    (d[5][0] * dv, d[5][1] * dv)
+            let (f, theta_b) = match jacobian {
+                Some(_) => {
+                    let theta_b = eom::pitch(&self.parameters, phi, delta, guess)?;
+                    let f = eom::equilibrium(
+                        &self.parameters,
+                        &state_array(self, phi, theta_b, delta, v),
+                    );
+                    ([f[0], f[1]], theta_b)
                 }
-                Unknown::Lean { .. } => (lean_phi, steer_phi),
+                None => {
+                    let point = self.turn_point(v, phi, delta, guess)?;
+                    let (lean_phi, lean_delta) = point.total(0);
+                    let (steer_phi, steer_delta) = point.total(1);
+                    let d = &point.partials.forcing_partials;
+                    let (lean_a, steer_a) = match unknown {
+                        // ∂/∂v = ∂/∂θ̇_R · dθ̇_R/dv.
+                        Unknown::Speed { .. } => {
+                            let dv = -1.0 / self.parameters.r_r;
+                            (d[5][0] * dv, d[5][1] * dv)
+                        }
+                        Unknown::Lean { .. } => (lean_phi, steer_phi),
+                    };
+                    jacobian = Some([lean_a, lean_delta, steer_a, steer_delta]);
+                    (
+                        [point.partials.forcing[0], point.partials.forcing[1]],
+                        point.theta_b,
+                    )
+                }
             };
-            let det = lean_a * steer_delta - lean_delta * steer_a;
-            let da = (f[0] * steer_delta - lean_delta * f[1]) / det;
-            let dd = (lean_a * f[1] - steer_a * f[0]) / det;
+            guess = theta_b;
+            let [la, ld, sa, sd] = jacobian.expect("evaluated");
+            let det = la * sd - ld * sa;
+            let da = (f[0] * sd - ld * f[1]) / det;
+            let dd = (la * f[1] - sa * f[0]) / det;
             if !(da.is_finite() && dd.is_finite()) {
                 return None;
             }
@@ -571,19 +875,23 @@ impl Bicycle {
                 .abs()
                 .max((dd / (1.0 + delta.abs())).abs());
             if size <= TURN_STEP_RELATIVE || (size > 0.5 * last && size <= TURN_FLOOR_RELATIVE) {
-                return Some((a, point));
+                let (v, phi) = self.point_of(unknown, a);
+                return self
+                    .turn_point(v, phi, delta, guess)
+                    .map(|point| (a, point));
+            }
+            if size > 0.25 * last {
+                // Slow: the Jacobian at the next point.
+                jacobian = None;
             }
             // Damped: at most a tenth of the range in a, 0.2 rad in δ.
             let damp = (0.2 / dd.abs()).min(1.5 / da.abs()).min(1.0);
             a -= damp * da;
             delta -= damp * dd;
             last = size;
-            // Out of the domain (or NaN): no turn from here.
-            let inside = match unknown {
-                Unknown::Lean { .. } => a.abs() < std::f64::consts::FRAC_PI_2,
-                Unknown::Speed { .. } => a > 0.0,
-            };
-            if !inside {
+            // Out of the domain: no turn from here.
+            let inside = |x: f64, (lo, hi): (f64, f64)| (lo..=hi).contains(&x);
+            if !(inside(a, bounds[0]) && inside(delta, bounds[1])) {
                 return None;
             }
         }

@@ -354,7 +354,14 @@ fn help_and_version() {
         assert!(stdout(&o).contains("Usage: whipple"), "{args:?}");
     }
     let top = stdout(&whipple(&["--help"]));
-    for sub in ["analyze", "bode", "sensitivity", "design", "simulate"] {
+    for sub in [
+        "analyze",
+        "bode",
+        "sensitivity",
+        "design",
+        "simulate",
+        "turn",
+    ] {
         assert!(top.contains(&format!("  {sub}")), "{top}");
         let help = stdout(&whipple(&[sub, "--help"]));
         for flag in ["--json", "--no-validate"] {
@@ -1331,4 +1338,138 @@ fn simulate_a_leaning_rider_set() {
     let o = whipple(&["simulate", &data("benchmark.txt"), "--rider-lean", "0.1"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("leaning-rider sets"), "{}", stderr(&o));
+}
+
+/// `whipple turn ARGS` on the benchmark bicycle.
+fn turn(args: &[&str]) -> Output {
+    let file = data("benchmark.txt");
+    let mut all = vec!["turn", file.as_str()];
+    all.extend_from_slice(args);
+    whipple(&all)
+}
+
+#[test]
+fn turn_json_report_and_plots() {
+    let keys = [
+        "speed",
+        "lean",
+        "steer",
+        "pitch",
+        "steer_torque",
+        "yaw_rate",
+        "radius",
+        "front_radius",
+        "lateral_acceleration",
+        "eigenvalues",
+        "stable",
+    ];
+    let v = json(&turn(&["--speed", "5", "--lean", "0.2", "--json"]));
+    let object = v.as_object().expect("an object");
+    assert_eq!(object.keys().collect::<Vec<_>>().len(), keys.len(), "{v}");
+    for k in keys {
+        assert!(object.contains_key(k), "{k}: {v}");
+    }
+    assert_eq!(v["speed"], 5.0);
+    assert_eq!(v["lean"], 0.2);
+    let eigenvalues = v["eigenvalues"].as_array().expect("pairs");
+    assert_eq!(eigenvalues.len(), 5);
+    assert!(eigenvalues.iter().all(|z| z.as_array().unwrap().len() == 2));
+    // In degrees, the same turn.
+    let d = json(&turn(&[
+        "--speed",
+        "5",
+        "--lean",
+        "11.459155902616464deg",
+        "--json",
+    ]));
+    assert!((d["steer"].as_f64().unwrap() - v["steer"].as_f64().unwrap()).abs() < 1e-12);
+    // The report.
+    let text = stdout(&turn(&["--speed", "5", "--lean", "0.2"]));
+    for line in [
+        "steer torque",
+        "yaw rate",
+        "radius",
+        "eigenvalues",
+        "stable",
+    ] {
+        assert!(text.contains(line), "{text}");
+    }
+    // Hands-free: arrays, at a lean and at a speed.
+    for args in [
+        ["--hands-free", "--lean", "0.4", "--json"],
+        ["--hands-free", "--speed", "5", "--json"],
+    ] {
+        let v = json(&turn(&args));
+        let turns = v.as_array().expect("an array");
+        assert!(!turns.is_empty(), "{args:?}");
+        for t in turns {
+            assert!(t["steer_torque"].as_f64().unwrap().abs() < 1e-10, "{t}");
+        }
+    }
+    let dir = scratch();
+    let handling = path(&dir, "handling.svg");
+    let o = turn(&[
+        "--speed",
+        "4",
+        "--speed",
+        "6",
+        "--lean",
+        "0.3",
+        "--plot",
+        handling.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(&handling).expect("the plot");
+    for label in [
+        "steer torque",
+        "lateral acceleration",
+        "v = 4 m/s",
+        "unstable",
+    ] {
+        assert!(svg.contains(label), "{label}");
+    }
+    let free = path(&dir, "hands-free.png");
+    let o = turn(&[
+        "--hands-free",
+        "--speed",
+        "5",
+        "--plot",
+        free.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read(&free).unwrap().starts_with(b"\x89PNG"));
+}
+
+#[test]
+fn turn_refuses_bad_values_and_says_why_there_is_no_turn() {
+    for (args, says) in [
+        (vec!["--speed", "0", "--lean", "0.1"], "speed > 0"),
+        (vec!["--speed=-1", "--lean", "0.1"], "speed > 0"),
+        (vec!["--speed", "nan", "--lean", "0.1"], "finite"),
+        (vec!["--speed", "5", "--lean", "1.6"], "within (−π/2, π/2)"),
+        (
+            vec!["--speed", "5", "--lean", "90deg"],
+            "within (−π/2, π/2)",
+        ),
+        (vec!["--speed", "5", "--lean", "inf"], "finite"),
+        (vec!["--speed", "5"], "needs --speed V and --lean PHI"),
+        (vec!["--lean", "0.1"], "needs --speed V and --lean PHI"),
+        (vec!["--hands-free"], "either --lean PHI"),
+        (vec!["--hands-free", "--lean", "0"], "must not be 0"),
+        (
+            vec!["--hands-free", "--lean", "0.1", "--speed", "5"],
+            "either --lean PHI",
+        ),
+    ] {
+        let o = turn(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+    // No turn: exit 1 with where the branch folds.
+    let o = turn(&["--speed", "1", "--lean", "1.4"]);
+    assert_eq!(o.status.code(), Some(1));
+    let e = stderr(&o);
+    assert!(e.contains("no steady turn") && e.contains("folds"), "{e}");
+    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
 }

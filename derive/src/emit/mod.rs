@@ -176,7 +176,7 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
     context.insert("programs", &programs(&all.programs)?);
     context.insert(
         "nonlinear",
-        &nonlinear::context(&all.nonlinear, &all.jacobian)?,
+        &nonlinear::context(&all.nonlinear, &all.jacobian, &all.equilibrium)?,
     );
     context.insert("max_lets", &nonlinear::MAX_LETS);
     context.insert("principal", &principal::context(&all.principal)?);

@@ -224,6 +224,8 @@ pub(super) struct NonlinearContext {
     /// one C function, and split into Rust functions.
     jacobian: NonlinearProgram,
     jacobian_rust: SplitProgram,
+    /// The equilibrium equations (`nonlinear::equilibrium`).
+    equilibrium: NonlinearProgram,
     /// The model's quantities defined by a formula, in order.
     quantities: Vec<LatexQuantity>,
     /// Quantities defined by the chain rule (time derivatives, slopes).
@@ -393,7 +395,11 @@ pub(super) fn rider_context(
     })
 }
 
-pub(super) fn context(nl: &Nonlinear, jacobian: &Program) -> Result<NonlinearContext, String> {
+pub(super) fn context(
+    nl: &Nonlinear,
+    jacobian: &Program,
+    equilibrium: &Program,
+) -> Result<NonlinearContext, String> {
     let inputs = Inputs::new();
     let mut names: HashMap<Symbol, String> = nl
         .builder
@@ -430,6 +436,7 @@ pub(super) fn context(nl: &Nonlinear, jacobian: &Program) -> Result<NonlinearCon
             &crate::nonlinear::JACOBIAN_GROUPS,
         )?,
         jacobian: program(jacobian, &inputs)?,
+        equilibrium: program(equilibrium, &inputs)?,
         quantities,
         derived,
         fields: STATE.to_vec(),

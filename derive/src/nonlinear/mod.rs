@@ -203,3 +203,32 @@ pub fn jacobian(nl: &Nonlinear) -> Result<Program, String> {
             .map_err(|e| format!("the state rate's Jacobian: {e}"))
     })
 }
+
+/// The equilibrium equations: the Whipple state program at φ̇ = δ̇ = 0 and
+/// no torques (a steady turn's speeds), constants propagated and lowered
+/// again. Outputs: F (3), then ψ̇. A steady turn has F_φ = 0, T_δ = −F_δ,
+/// and F_θR = 0. Call on the symbolica worker.
+pub fn equilibrium(nl: &Nonlinear) -> Result<Program, String> {
+    use symbolica::atom::AtomCore;
+    use symbolica::id::Replacement;
+    let inputs = Inputs::new();
+    let zero: Vec<Replacement> = [inputs.speeds[0], inputs.speeds[1]]
+        .iter()
+        .chain(&inputs.torques)
+        .map(|s| Replacement::new(Atom::var(*s).to_pattern(), Atom::num(0).to_pattern()))
+        .collect();
+    let definitions: Vec<(symbolica::atom::Symbol, String, Atom)> = nl
+        .state
+        .statements
+        .iter()
+        .map(|s| (s.symbol, s.name.clone(), s.value.replace_multiple(&zero)))
+        .collect();
+    let outputs: Vec<Atom> = FORCING
+        .chain([2])
+        .map(|i| nl.state.outputs[i].replace_multiple(&zero))
+        .collect();
+    crate::tools::timing::phase("lowering the equilibrium equations", || {
+        Program::lower_in("nl_equilibrium_", &definitions, &outputs, &parameter_field)
+            .map_err(|e| format!("the equilibrium equations: {e}"))
+    })
+}

@@ -167,7 +167,7 @@ fn hands_free(
         }
         let capsize = bicycle.capsize_speed();
         let figure = plot::HandsFree {
-            title: format!("{name}: hands-free steady turns"),
+            title: format!("{name}: hands-free steady turns, leans 1° to 85°, steer within ±1 rad"),
             turns: all,
             capsize,
         };

@@ -242,7 +242,8 @@ impl Bicycle {
     /// lean `phi` and steer `delta`, the solution nearest 0: Newton's
     /// method from 0, and where it stepped past a nearer root (a sign
     /// change of z_Q between 0 and its answer, looked for on
-    /// [`tolerances::PITCH_SCAN_STEPS`] points), that one. There is none
+    /// ⌈|θ_B| / [`tolerances::PITCH_SCAN_SPACING`]⌉ points, at most
+    /// [`tolerances::PITCH_SCAN_STEPS`]), that one. There is none
     /// where the lean lays the rear wheel down (|φ| ≥ π/2) or no pitch
     /// reaches the ground.
     pub fn pitch(&self, phi: f64, delta: f64) -> Result<f64, NoPitch> {
@@ -259,7 +260,8 @@ impl Bicycle {
         // Newton from 0 can step past a root nearer 0: the first sign change
         // of z_Q on the way from 0 to θ brackets the nearest.
         let z = |t: f64| eom::front_contact(p, phi, t, delta).height;
-        let steps = tolerances::PITCH_SCAN_STEPS;
+        let steps = ((theta.abs() / tolerances::PITCH_SCAN_SPACING).ceil() as usize)
+            .clamp(1, tolerances::PITCH_SCAN_STEPS);
         let (mut a, mut za) = (0.0, z(0.0));
         for k in 1..=steps {
             let b = theta * k as f64 / steps as f64;
