@@ -41,9 +41,38 @@ fn cc(args: &[&str]) {
     compile("cc", &all);
 }
 
+/// The C driver, built once for every test of this binary (compiling the
+/// generated C at -O2 takes about ten seconds).
+fn driver() -> &'static Path {
+    static DRIVER: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    DRIVER.get_or_init(|| {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("c_code");
+        std::fs::create_dir_all(&dir).expect("a directory for the driver");
+        build_driver(&dir)
+    })
+}
+
+/// The generated C compiled to an object with the strict flags, once.
+fn object() -> &'static Path {
+    static OBJECT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    OBJECT.get_or_init(|| {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("c_code");
+        std::fs::create_dir_all(&dir).expect("a directory for the object");
+        let obj = dir.join("whipple.o");
+        let c = workspace_root().join("generated/c");
+        cc(&[
+            "-c",
+            c.join("whipple.c").to_str().unwrap(),
+            "-o",
+            obj.to_str().unwrap(),
+        ]);
+        obj
+    })
+}
+
 /// The C driver, built in `dir`.
-fn build_driver(dir: &TempDir) -> PathBuf {
-    let exe = dir.path().join("driver");
+fn build_driver(dir: &Path) -> PathBuf {
+    let exe = dir.join("driver");
     let root = workspace_root();
     let c = root.join("generated/c");
     cc(&[
@@ -67,8 +96,7 @@ fn numbers(text: &str) -> Vec<f64> {
 
 #[test]
 fn c_matches_rust_on_random_bicycles() {
-    let dir = scratch();
-    let exe = build_driver(&dir);
+    let exe = driver();
     let bicycles: Vec<Parameters> = RandomBicycles::new(Space::Typical, 1)
         .take(BICYCLES / 2)
         .chain(RandomBicycles::new(Space::Extreme, 2).take(BICYCLES / 2))
@@ -114,8 +142,7 @@ fn c_matches_rust_on_random_bicycles() {
 
 #[test]
 fn c_batch_is_one_at_a_time_bit_for_bit() {
-    let dir = scratch();
-    let exe = build_driver(&dir);
+    let exe = driver();
     let bicycles = batch_bicycles();
     let one = run_driver(&exe, &[], &bicycles);
     let batch = run_driver(&exe, &["batch"], &bicycles);
@@ -134,8 +161,7 @@ fn c_batch_is_one_at_a_time_bit_for_bit() {
 
 #[test]
 fn c_gradients_match_rust() {
-    let dir = scratch();
-    let exe = build_driver(&dir);
+    let exe = driver();
     let bicycles: Vec<Parameters> = RandomBicycles::new(Space::Typical, 13)
         .take(200)
         .chain(RandomBicycles::new(Space::Extreme, 14).take(200))
@@ -173,8 +199,7 @@ fn c_gradients_match_rust() {
 
 #[test]
 fn c_benchmark_is_table_1() {
-    let dir = scratch();
-    let exe = build_driver(&dir);
+    let exe = driver();
     let out = Command::new(&exe).arg("benchmark").output().unwrap();
     assert!(out.status.success());
     let lines: Vec<Vec<f64>> = std::str::from_utf8(&out.stdout)
@@ -228,8 +253,7 @@ fn run_driver_on(exe: &Path, args: &[&str], input: String) -> Vec<String> {
 #[test]
 fn c_validation_matches_rust() {
     use whipple::Bicycle;
-    let dir = scratch();
-    let exe = build_driver(&dir);
+    let exe = driver();
     let b = Parameters::benchmark();
     let mut cases: Vec<Parameters> = vec![b];
     let mut edit = |f: &dyn Fn(&mut Parameters)| {
@@ -293,13 +317,7 @@ fn header_works_from_cplusplus() {
     let dir = dir.path();
     let root = workspace_root();
     let c = root.join("generated/c");
-    let obj = dir.join("whipple.o");
-    cc(&[
-        "-c",
-        c.join("whipple.c").to_str().unwrap(),
-        "-o",
-        obj.to_str().unwrap(),
-    ]);
+    let obj = object();
     let exe = dir.join("cxx");
     compile(
         "c++",
@@ -323,16 +341,7 @@ fn header_works_from_cplusplus() {
 
 #[test]
 fn every_exported_symbol_is_prefixed() {
-    let dir = scratch();
-    let dir = dir.path();
-    let obj = dir.join("whipple.o");
-    let c = workspace_root().join("generated/c");
-    cc(&[
-        "-c",
-        c.join("whipple.c").to_str().unwrap(),
-        "-o",
-        obj.to_str().unwrap(),
-    ]);
+    let obj = object();
     let out = Command::new("nm")
         .args(["-g", "--defined-only"])
         .arg(&obj)
@@ -358,8 +367,7 @@ fn every_exported_symbol_is_prefixed() {
 #[test]
 fn c_control_matches_rust() {
     use whipple::Bicycle;
-    let dir = scratch();
-    let exe = build_driver(&dir);
+    let exe = driver();
     let bicycles: Vec<Parameters> = RandomBicycles::new(Space::Extreme, 9)
         .take(300)
         .chain([Parameters::benchmark()])
@@ -403,8 +411,7 @@ fn c_control_matches_rust() {
 fn c_nonlinear_matches_rust() {
     use rand::{Rng, SeedableRng};
     use whipple_generated::nonlinear as eom;
-    let dir = scratch();
-    let exe = build_driver(&dir);
+    let exe = driver();
     let mut rng = rand::rngs::SmallRng::seed_from_u64(51);
     let mut cases = Vec::new();
     for p in RandomBicycles::new(Space::Typical, 52)
@@ -490,8 +497,7 @@ fn c_nonlinear_matches_rust() {
 #[test]
 fn c_principal_matches_rust() {
     use whipple_generated::Principal;
-    let dir = scratch();
-    let exe = build_driver(&dir);
+    let exe = driver();
     let sets: Vec<Principal> = whipple_tests::principal::RandomPrincipal::new(9)
         .take(500)
         .collect();
@@ -525,8 +531,7 @@ fn c_principal_matches_rust() {
 fn c_rider_lean_matches_rust() {
     use rand::{Rng, SeedableRng};
     use whipple_generated::RiderLean;
-    let dir = scratch();
-    let exe = build_driver(&dir);
+    let exe = driver();
     let mut rng = rand::rngs::SmallRng::seed_from_u64(31);
     let models: Vec<RiderLean> = RandomBicycles::new(Space::Extreme, 32)
         .take(500)
@@ -596,8 +601,7 @@ fn c_rider_lean_matches_rust() {
 fn c_rider_lean_nonlinear_matches_rust() {
     use rand::{Rng, SeedableRng};
     use whipple_generated::{RIDER_LEAN_STATE_LEN, RiderLean};
-    let dir = scratch();
-    let exe = build_driver(&dir);
+    let exe = driver();
     let mut rng = rand::rngs::SmallRng::seed_from_u64(33);
     let mut cases = Vec::new();
     for bicycle in RandomBicycles::new(Space::Typical, 34).take(300) {
