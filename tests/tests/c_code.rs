@@ -102,7 +102,7 @@ fn c_matches_rust_on_random_bicycles() {
         .chain(RandomBicycles::new(Space::Extreme, 2).take(BICYCLES / 2))
         .chain([Parameters::benchmark()])
         .collect();
-    let lines = run_driver(&exe, &[], &bicycles);
+    let lines = run_driver(exe, &[], &bicycles);
     assert_eq!(lines.len(), bicycles.len());
     let mut worst = 0.0f64;
     for (p, line) in bicycles.iter().zip(lines) {
@@ -144,8 +144,8 @@ fn c_matches_rust_on_random_bicycles() {
 fn c_batch_is_one_at_a_time_bit_for_bit() {
     let exe = driver();
     let bicycles = batch_bicycles();
-    let one = run_driver(&exe, &[], &bicycles);
-    let batch = run_driver(&exe, &["batch"], &bicycles);
+    let one = run_driver(exe, &[], &bicycles);
+    let batch = run_driver(exe, &["batch"], &bicycles);
     assert_eq!(batch.len(), bicycles.len());
     for (k, (one, batch)) in one.iter().zip(&batch).enumerate() {
         let (one, batch) = (numbers(one), numbers(batch));
@@ -167,7 +167,7 @@ fn c_gradients_match_rust() {
         .chain(RandomBicycles::new(Space::Extreme, 14).take(200))
         .chain([Parameters::benchmark()])
         .collect();
-    let lines = run_driver(&exe, &["gradient"], &bicycles);
+    let lines = run_driver(exe, &["gradient"], &bicycles);
     assert_eq!(lines.len(), bicycles.len());
     let mut worst = 0.0f64;
     for (p, line) in bicycles.iter().zip(lines) {
@@ -200,7 +200,7 @@ fn c_gradients_match_rust() {
 #[test]
 fn c_benchmark_is_table_1() {
     let exe = driver();
-    let out = Command::new(&exe).arg("benchmark").output().unwrap();
+    let out = Command::new(exe).arg("benchmark").output().unwrap();
     assert!(out.status.success());
     let lines: Vec<Vec<f64>> = std::str::from_utf8(&out.stdout)
         .unwrap()
@@ -290,7 +290,7 @@ fn c_validation_matches_rust() {
         (p.i_hxx, p.i_hyy, p.i_hzz, p.i_hxz) = (0.0, 0.0, 0.0, 0.0);
     });
     cases.extend(RandomBicycles::new(Space::Extreme, 5).take(500));
-    let lines = run_driver(&exe, &["validate"], &cases);
+    let lines = run_driver(exe, &["validate"], &cases);
     assert_eq!(lines.len(), cases.len());
     let mut seen = [0usize; 3];
     for (p, line) in cases.iter().zip(&lines) {
@@ -344,7 +344,7 @@ fn every_exported_symbol_is_prefixed() {
     let obj = object();
     let out = Command::new("nm")
         .args(["-g", "--defined-only"])
-        .arg(&obj)
+        .arg(obj)
         .output()
         .unwrap();
     assert!(out.status.success());
@@ -372,7 +372,7 @@ fn c_control_matches_rust() {
         .take(300)
         .chain([Parameters::benchmark()])
         .collect();
-    let lines = run_driver(&exe, &["control"], &bicycles);
+    let lines = run_driver(exe, &["control"], &bicycles);
     assert_eq!(lines.len(), bicycles.len());
     let mut worst = 0.0f64;
     for (p, line) in bicycles.iter().zip(&lines) {
@@ -452,7 +452,7 @@ fn c_nonlinear_matches_rust() {
         }
         input += "\n";
     }
-    let lines: Vec<Vec<f64>> = run_driver_on(&exe, &["nonlinear"], input)
+    let lines: Vec<Vec<f64>> = run_driver_on(exe, &["nonlinear"], input)
         .iter()
         .map(|l| numbers(l))
         .collect();
@@ -508,7 +508,7 @@ fn c_principal_matches_rust() {
         }
         input += "\n";
     }
-    let lines = run_driver_on(&exe, &["principal"], input);
+    let lines = run_driver_on(exe, &["principal"], input);
     assert_eq!(lines.len(), sets.len());
     let mut worst = 0.0f64;
     for (p, line) in sets.iter().zip(lines) {
@@ -563,7 +563,7 @@ fn c_rider_lean_matches_rust() {
         }
         input += "\n";
     }
-    let lines = run_driver_on(&exe, &["rider_lean"], input);
+    let lines = run_driver_on(exe, &["rider_lean"], input);
     assert_eq!(lines.len(), models.len());
     let mut worst = 0.0f64;
     for (m, line) in models.iter().zip(lines) {
@@ -652,7 +652,7 @@ fn c_rider_lean_nonlinear_matches_rust() {
         }
         input += "\n";
     }
-    let lines = run_driver_on(&exe, &["rider_nonlinear"], input);
+    let lines = run_driver_on(exe, &["rider_nonlinear"], input);
     assert_eq!(lines.len(), cases.len());
     assert!(cases.len() > 200, "{}", cases.len());
     let mut worst = 0.0f64;
