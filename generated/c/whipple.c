@@ -4384,13 +4384,29 @@ int whipple_pitch(const whipple_parameters *p, double phi, double delta, double 
     return 1;
 }
 
+/* x of m x = f by Cramer's rule, as the Rust solve3 (m is not const:
+ * C99 does not convert double (*)[3] to const double (*)[3]). */
+static void whipple_solve3(double m[3][3], const double f[3], double x[3])
+{
+    const double c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
+    const double c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
+    const double c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
+    const double c11 = m[0][0] * m[2][2] - m[0][2] * m[2][0];
+    const double c12 = m[0][1] * m[2][0] - m[0][0] * m[2][1];
+    const double c22 = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    const double inv = 1.0 / (m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02);
+    x[0] = (c00 * f[0] + c01 * f[1] + c02 * f[2]) * inv;
+    x[1] = (c01 * f[0] + c11 * f[1] + c12 * f[2]) * inv;
+    x[2] = (c02 * f[0] + c12 * f[1] + c22 * f[2]) * inv;
+}
+
 void whipple_state_rate(const whipple_parameters *p, const double state[11],
                         const double torques[3], double rate[11])
 {
     const double psi = state[2], phi = state[3], theta_b = state[4], delta = state[5];
     const double phi_d = state[8], delta_d = state[9], theta_r_d = state[10];
     const double t_phi = torques[0], t_delta = torques[1], t_theta_r = torques[2];
-    double m[3][3], f[3], front[9], c00, c01, c02, c11, c12, c22, inv;
+    double m[3][3], f[3], front[9];
     const double sin_phi = sin(phi), cos_phi = cos(phi);
     const double sin_theta_b = sin(theta_b), cos_theta_b = cos(theta_b);
     const double sin_delta = sin(delta), cos_delta = cos(delta);
@@ -5139,20 +5155,11 @@ void whipple_state_rate(const whipple_parameters *p, const double state[11],
     (void)t_phi;
     (void)t_delta;
     (void)t_theta_r;
-    /* M (phi'', delta'', theta_R'') = F by Cramer's rule, as the Rust solve3. */
-    c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
-    c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
-    c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
-    c11 = m[0][0] * m[2][2] - m[0][2] * m[2][0];
-    c12 = m[0][1] * m[2][0] - m[0][0] * m[2][1];
-    c22 = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    inv = 1.0 / (m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02);
     rate[3] = state[8];
     rate[5] = state[9];
     rate[6] = state[10];
-    rate[8] = (c00 * f[0] + c01 * f[1] + c02 * f[2]) * inv;
-    rate[9] = (c01 * f[0] + c11 * f[1] + c12 * f[2]) * inv;
-    rate[10] = (c02 * f[0] + c12 * f[1] + c22 * f[2]) * inv;
+    /* M (phi'', delta'', theta_R'') = F. */
+    whipple_solve3(m, f, &rate[8]);
 }
 
 double whipple_energy(const whipple_parameters *p, const double state[11])
@@ -5819,22 +5826,6 @@ void whipple_equilibrium(const whipple_parameters *p, const double state[11], do
         out[2] = f3;
         out[3] = psi_d;
     }
-}
-
-/* x of m x = f by Cramer's rule, as the Rust solve3 (m is not const:
- * C99 does not convert double (*)[3] to const double (*)[3]). */
-static void whipple_solve3(double m[3][3], const double f[3], double x[3])
-{
-    const double c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
-    const double c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
-    const double c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
-    const double c11 = m[0][0] * m[2][2] - m[0][2] * m[2][0];
-    const double c12 = m[0][1] * m[2][0] - m[0][0] * m[2][1];
-    const double c22 = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    const double inv = 1.0 / (m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02);
-    x[0] = (c00 * f[0] + c01 * f[1] + c02 * f[2]) * inv;
-    x[1] = (c01 * f[0] + c11 * f[1] + c12 * f[2]) * inv;
-    x[2] = (c02 * f[0] + c12 * f[1] + c22 * f[2]) * inv;
 }
 
 /* M, F and their partial derivatives (3323 statements), then the Jacobian

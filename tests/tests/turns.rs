@@ -94,31 +94,26 @@ fn the_steer_torque_enters_the_steer_equation_alone_with_coefficient_one() {
     }
 }
 
-/// The reduced state rate (φ̇, δ̇, φ̈, δ̈, θ̈_R) at (φ, δ, φ̇, δ̇, θ̇_R), θ_B
-/// on the ground.
-fn reduced_rate(p: &Parameters, x: [f64; 5], torques: &[f64; 3]) -> [f64; 5] {
-    let theta_b = eom::pitch(p, x[0], x[1], 0.0).expect("a pitch");
+/// The full state of the reduced one (φ, δ, φ̇, δ̇, θ̇_R), θ_B on the ground.
+fn full_state(p: &Parameters, x: [f64; 5]) -> [f64; eom::STATE_LEN] {
     let mut s = [0.0; eom::STATE_LEN];
     s[3] = x[0];
-    s[4] = theta_b;
+    s[4] = eom::pitch(p, x[0], x[1], 0.0).expect("a pitch");
     s[5] = x[1];
     s[8] = x[2];
     s[9] = x[3];
     s[10] = x[4];
-    let r = eom::state_rate(p, &s, torques);
+    s
+}
+
+/// The reduced state rate (φ̇, δ̇, φ̈, δ̈, θ̈_R) at (φ, δ, φ̇, δ̇, θ̇_R).
+fn reduced_rate(p: &Parameters, x: [f64; 5], torques: &[f64; 3]) -> [f64; 5] {
+    let r = eom::state_rate(p, &full_state(p, x), torques);
     [r[3], r[5], r[8], r[9], r[10]]
 }
 
 fn check_jacobian(p: &Parameters, x: [f64; 5], torques: &[f64; 3], what: &str) {
-    let theta_b = eom::pitch(p, x[0], x[1], 0.0).expect("a pitch");
-    let mut s = [0.0; eom::STATE_LEN];
-    s[3] = x[0];
-    s[4] = theta_b;
-    s[5] = x[1];
-    s[8] = x[2];
-    s[9] = x[3];
-    s[10] = x[4];
-    let j = eom::reduced_jacobian(p, &s, torques);
+    let j = eom::reduced_jacobian(p, &full_state(p, x), torques);
     for col in 0..5 {
         let h = 1e-6 * (1.0 + x[col].abs());
         let (mut up, mut down) = (x, x);

@@ -211,19 +211,20 @@ impl Bicycle {
         })
     }
 
-    /// F_φ (T = 0) at (φ, δ) and speed v, θ_B by Newton from `guess`: the
-    /// equilibrium equations alone.
-    fn lean_residual(&self, v: f64, phi: f64, delta: f64, guess: f64) -> Option<(f64, f64)> {
+    /// The equilibrium equations (F_φ, F_δ, F_θR, ψ̇ at T = 0) at (φ, δ)
+    /// and speed v, with θ_B by Newton from `guess`.
+    fn equilibrium_at(&self, v: f64, phi: f64, delta: f64, guess: f64) -> Option<([f64; 4], f64)> {
         let p = &self.parameters;
         let theta_b = eom::pitch(p, phi, delta, guess)?;
         let f = eom::equilibrium(p, &state_array(self, phi, theta_b, delta, v));
-        Some((f[0], theta_b))
+        Some((f, theta_b))
     }
 
     /// The lean equation solved in δ at lean `phi` from `delta`: one
     /// Newton step with the derived derivative (the partials at the start,
     /// which also give the tangent dδ/dφ there), then secant steps on the
-    /// state program (superlinear, a third of a Newton step's work). The
+    /// equilibrium equations (superlinear, a tenth of a Newton step's
+    /// work). The
     /// converged point with the start's total derivatives, or `None`.
     fn solve_lean(&self, v: f64, phi: f64, delta: f64, guess: f64) -> Option<Solved> {
         let start = self.turn_point(v, phi, delta, guess)?;
@@ -236,18 +237,19 @@ impl Bicycle {
             return None;
         }
         for _ in 0..TURN_MAX_ITERATIONS {
-            let (f1, t) = self.lean_residual(v, phi, d1, theta_b)?;
+            let ([f1, ..], t) = self.equilibrium_at(v, phi, d1, theta_b)?;
             theta_b = t;
+            let solved = Solved {
+                phi,
+                delta: d1,
+                theta_b,
+                g_phi,
+                g_delta,
+            };
             let step = f1 * (d1 - d0) / (f1 - f0);
             // d1 is within |step| of the root.
             if f1 == 0.0 || step.abs() <= TURN_STEP_RELATIVE * (1.0 + d1.abs()) {
-                return Some(Solved {
-                    phi,
-                    delta: d1,
-                    theta_b,
-                    g_phi,
-                    g_delta,
-                });
+                return Some(solved);
             }
             if !step.is_finite() {
                 return None;
@@ -256,13 +258,7 @@ impl Bicycle {
             // diverging (give up here and let the continuation take a
             // shorter step).
             if step.abs() > 0.5 * last_step {
-                return (step.abs() <= TURN_FLOOR_RELATIVE * (1.0 + d1.abs())).then_some(Solved {
-                    phi,
-                    delta: d1,
-                    theta_b,
-                    g_phi,
-                    g_delta,
-                });
+                return (step.abs() <= TURN_FLOOR_RELATIVE * (1.0 + d1.abs())).then_some(solved);
             }
             (d0, f0) = (d1, f1);
             d1 -= step;
@@ -606,18 +602,18 @@ impl Bicycle {
         let a_at = |i: usize| lo + (hi - lo) * i as f64 / na as f64;
         let d_at = |k: usize| -HANDS_FREE_STEER + 2.0 * HANDS_FREE_STEER * k as f64 / nd as f64;
         // F_φ and F_δ at each node (None where no pitch reaches the ground).
-        let p = &self.parameters;
         let mut grid: Vec<Option<[f64; 2]>> = Vec::with_capacity((na + 1) * (nd + 1));
         for i in 0..=na {
             let mut guess = 0.0;
             for k in 0..=nd {
                 let (v, phi) = self.point_of(unknown, a_at(i));
                 let delta = d_at(k);
-                let node = eom::pitch(p, phi, delta, guess).map(|theta_b| {
-                    guess = theta_b;
-                    let f = eom::equilibrium(p, &state_array(self, phi, theta_b, delta, v));
-                    [f[0], f[1]]
-                });
+                let node = self
+                    .equilibrium_at(v, phi, delta, guess)
+                    .map(|(f, theta_b)| {
+                        guess = theta_b;
+                        [f[0], f[1]]
+                    });
                 grid.push(node);
             }
         }
@@ -836,11 +832,7 @@ impl Bicycle {
             let (v, phi) = self.point_of(unknown, a);
             let (f, theta_b) = match jacobian {
                 Some(_) => {
-                    let theta_b = eom::pitch(&self.parameters, phi, delta, guess)?;
-                    let f = eom::equilibrium(
-                        &self.parameters,
-                        &state_array(self, phi, theta_b, delta, v),
-                    );
+                    let (f, theta_b) = self.equilibrium_at(v, phi, delta, guess)?;
                     ([f[0], f[1]], theta_b)
                 }
                 None => {

@@ -144,7 +144,8 @@ fn split(
         exported.push(format!("cos_{a}"));
     }
     for n in printed.state_names.iter().chain(&printed.torque_names) {
-        if n != "_" && !inputs_angle(n, &printed.angles) {
+        // An angle is read by its sine and cosine only.
+        if n != "_" && !printed.angles.contains(&n.as_str()) {
             exported.push(n.clone());
         }
     }
@@ -155,7 +156,11 @@ fn split(
             shared.len()
         ));
     }
-    let names = p.names();
+    // Statements and inputs by the names the code gives them.
+    let mut names = p.names();
+    for (s, n, _) in inputs.names() {
+        names.insert(s, n);
+    }
     let mut out_groups = Vec::new();
     for (g, (name, range)) in groups.iter().enumerate() {
         let own: Vec<usize> = (0..p.statements.len())
@@ -173,9 +178,6 @@ fn split(
             for x in e.get_all_symbols(false) {
                 if let Some(n) = names.get(&x) {
                     reads.insert(n.clone());
-                }
-                if let Some((_, n, _)) = inputs.names().into_iter().find(|(s, _, _)| *s == x) {
-                    reads.insert(n);
                 }
             }
         };
@@ -207,12 +209,6 @@ fn split(
             .collect(),
         groups: out_groups,
     })
-}
-
-/// Whether the state field `name` is one of the angles the program reads
-/// by its sine and cosine only.
-fn inputs_angle(name: &str, angles: &[&str]) -> bool {
-    angles.contains(&name)
 }
 
 #[derive(Serialize)]
