@@ -3,7 +3,7 @@
 //! hold). Run: `cargo bench -p whipple-bench --bench perf`, or name the
 //! sections to run: `cargo bench -p whipple-bench --bench perf -- canonical
 //! nonlinear` (the sections: canonical, c, analysis, sensitivity, control,
-//! nonlinear, turns, study, atlas).
+//! nonlinear, turns, capi, study, atlas).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -23,7 +23,7 @@ use whipple_tests::{RandomBicycles, Space, appendix_a, careful};
 type Section = fn(&[Parameters]);
 
 /// The sections, in the order they run, by name.
-const SECTIONS: [(&str, Section); 9] = [
+const SECTIONS: [(&str, Section); 10] = [
     ("canonical", canonical),
     ("c", c),
     ("analysis", analysis),
@@ -31,6 +31,7 @@ const SECTIONS: [(&str, Section); 9] = [
     ("control", control),
     ("nonlinear", nonlinear),
     ("turns", turns),
+    ("capi", capi),
     ("study", study),
     ("atlas", atlas_rows),
 ];
@@ -63,6 +64,123 @@ fn main() {
             section(&pool);
         }
     }
+}
+
+/// The C interface (`whipple-capi`) per call beside the Rust call it
+/// wraps: the extern "C" functions called through their C ABI (not
+/// inlined: they are another crate's, without LTO, as a C program links
+/// them), with their checks, panic guard and thread-local message.
+fn capi(pool: &[Parameters]) {
+    use whipple_capi::*;
+    let bicycles: Vec<Bicycle> = pool.iter().copied().map(Bicycle::from).collect();
+    let bikes: Vec<*mut whipple_bike> = pool
+        .iter()
+        .map(|p| {
+            let mut b = std::ptr::null_mut();
+            let status = unsafe {
+                whipple_bike_from_parameters(
+                    p.to_array().as_ptr(),
+                    WHIPPLE_BIKE_WARN_ONLY,
+                    &mut b,
+                    std::ptr::null_mut(),
+                    0,
+                )
+            };
+            assert_eq!(status, WHIPPLE_BIKE_OK);
+            b
+        })
+        .collect();
+    let speeds: Vec<f64> = (0..=10).map(f64::from).collect();
+    let (mut re, mut im) = ([0.0; 44], [0.0; 44]);
+    let rust = per_call(&bicycles, |b| {
+        for &v in &speeds {
+            black_box(b.eigenvalues(v));
+        }
+    });
+    let c = per_call(&bikes, |&b| {
+        black_box(unsafe {
+            whipple_bike_eigenvalues(b, speeds.as_ptr(), 11, re.as_mut_ptr(), im.as_mut_ptr(), 44)
+        });
+    });
+    row(
+        "C: eigenvalues at 11 speeds",
+        c,
+        "Bicycle::eigenvalues at the 11 speeds",
+        rust,
+        "—",
+    );
+    let mut v = 0.0;
+    let rust = per_call(&bicycles, |b| {
+        black_box(b.weave_speed());
+    });
+    let c = per_call(&bikes, |&b| {
+        black_box(unsafe { whipple_bike_weave_speed(b, &mut v) });
+    });
+    row("C: weave speed", c, "Bicycle::weave_speed", rust, "—");
+    let mut ranges = [whipple_speed_range::default(); 8];
+    let mut count = 0;
+    let rust = per_call(&bicycles, |b| {
+        black_box(b.stable_speeds(f64::INFINITY));
+    });
+    let c = per_call(&bikes, |&b| {
+        black_box(unsafe {
+            whipple_bike_stable_speeds(b, f64::INFINITY, ranges.as_mut_ptr(), 8, &mut count)
+        });
+    });
+    row(
+        "C: stable speeds up to infinity",
+        c,
+        "Bicycle::stable_speeds(inf)",
+        rust,
+        "—",
+    );
+    let benchmark = [Bicycle::benchmark()];
+    let mut bike = std::ptr::null_mut();
+    assert_eq!(
+        unsafe { whipple_bike_benchmark(&mut bike) },
+        WHIPPLE_BIKE_OK
+    );
+    let mut turn = whipple_steady_turn::default();
+    let rust = per_call(&benchmark, |b| {
+        black_box(b.steady_turn(5.0, 0.2).ok());
+    });
+    let c = per_call(&[bike], |&b| {
+        black_box(unsafe { whipple_bike_steady_turn(b, 5.0, 0.2, &mut turn) });
+    });
+    row(
+        "C: steady turn (benchmark, 5 m/s, 0.2)",
+        c,
+        "Bicycle::steady_turn",
+        rust,
+        "—",
+    );
+    let created = per_call(pool, |p| {
+        let mut b = std::ptr::null_mut();
+        unsafe {
+            whipple_bike_from_parameters(
+                p.to_array().as_ptr(),
+                WHIPPLE_BIKE_WARN_ONLY,
+                &mut b,
+                std::ptr::null_mut(),
+                0,
+            );
+            whipple_bike_free(b);
+        }
+    });
+    let validated = per_call(&bicycles, |b| {
+        black_box(b.validate().ok());
+    });
+    row(
+        "C: from_parameters + free",
+        created,
+        "Bicycle::validate",
+        validated,
+        "—",
+    );
+    for b in bikes.into_iter().chain([bike]) {
+        unsafe { whipple_bike_free(b) };
+    }
+    println!();
 }
 
 /// canonical() and the batch paths, and characteristic_chunks.

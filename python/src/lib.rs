@@ -70,6 +70,48 @@ fn speeds(value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     Ok(v)
 }
 
+/// [`speeds`], and whether `value` was one number (the results then drop
+/// the speed axis: `eigenvalues(5.0)` has shape (4,)).
+fn speed_grid(value: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, bool)> {
+    Ok((speeds(value)?, value.extract::<f64>().is_ok()))
+}
+
+/// Eigenvalues per speed as numpy: shape (n, width), or (width,) for one
+/// speed given as a number.
+fn eigenvalue_array<'py>(
+    py: Python<'py>,
+    rows: &[Vec<whipple::Complex64>],
+    width: usize,
+    scalar: bool,
+) -> Bound<'py, PyAny> {
+    let at = |i: usize, j: usize| numpy::Complex64::new(rows[i][j].re, rows[i][j].im);
+    if scalar && rows.len() == 1 {
+        Array1::from_shape_fn(width, |j| at(0, j))
+            .into_pyarray(py)
+            .into_any()
+    } else {
+        Array2::from_shape_fn((rows.len(), width), |(i, j)| at(i, j))
+            .into_pyarray(py)
+            .into_any()
+    }
+}
+
+/// `v_max` of `stable_speeds`: a speed > 0, `math.inf` included.
+fn v_max(v: f64) -> PyResult<f64> {
+    if v.is_nan() || v <= 0.0 {
+        return Err(PyValueError::new_err(format!(
+            "v_max = {v}: expected a speed > 0 (math.inf for ranges that never end)"
+        )));
+    }
+    Ok(v)
+}
+
+/// Speed ranges as (low, high) pairs, `high` `math.inf` for one that never
+/// ends.
+fn range_pairs(ranges: Vec<whipple::SpeedRange>) -> Vec<(f64, f64)> {
+    ranges.into_iter().map(|r| (r.low, r.high)).collect()
+}
+
 /// The bicycle of the entries of `d` whose name `keep` accepts, read by
 /// the crate's reader ([`whipple::files::from_values`]): a value is a
 /// number or an `uncertainties` ufloat (nominal value and standard
@@ -234,6 +276,11 @@ impl Bicycle {
 
     /// Reads a BicycleParameters text or YAML file. `validate=False`
     /// turns the physical rules into warnings.
+    ///
+    /// >>> import whipple
+    /// >>> bike = whipple.Bicycle.from_path("whipple/tests/data/browser.yml")
+    /// >>> bike.name, round(bike.weave_speed, 3)
+    /// ('browser', ...)
     #[staticmethod]
     #[pyo3(signature = (path, validate = true))]
     fn from_path(path: std::path::PathBuf, validate: bool) -> PyResult<Bicycle> {
@@ -402,6 +449,10 @@ impl Bicycle {
     }
 
     /// This bicycle as a `LinearModel` (n = 2, C0 = Ks = 0).
+    ///
+    /// >>> import whipple
+    /// >>> whipple.Bicycle.benchmark().linear_model().order
+    /// 2
     fn linear_model(&self) -> LinearModel {
         LinearModel {
             inner: self.inner.linear_model(),
@@ -409,6 +460,11 @@ impl Bicycle {
     }
 
     /// (M, C1, K0, K2), each a 2×2 array, rows (lean, steer).
+    ///
+    /// >>> import whipple
+    /// >>> M, C1, K0, K2 = whipple.Bicycle.benchmark().canonical()
+    /// >>> round(float(M[0, 0]), 5), round(float(K2[0, 1]), 7)
+    /// (80.81722, 76.5973459)
     fn canonical<'py>(
         &self,
         py: Python<'py>,
@@ -422,27 +478,40 @@ impl Bicycle {
         )
     }
 
-    /// The eigenvalues at each speed: a complex array of shape (n, 4), in
-    /// the crate's order.
+    /// The eigenvalues at each speed: a complex array of shape (n, 4) for
+    /// an array of n speeds, (4,) for one speed given as a number, in the
+    /// crate's order.
+    ///
+    /// >>> import whipple
+    /// >>> bike = whipple.Bicycle.benchmark()
+    /// >>> bike.eigenvalues(5.0).shape, bike.eigenvalues([1.0, 5.0]).shape
+    /// ((4,), (2, 4))
     fn eigenvalues<'py>(
         &self,
         py: Python<'py>,
         speeds: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray2<numpy::Complex64>>> {
-        let v = self::speeds(speeds)?;
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, scalar) = speed_grid(speeds)?;
         let bike = &self.inner;
-        let rows: Vec<[whipple::Complex64; 4]> =
-            py.detach(|| v.iter().map(|&v| bike.eigenvalues(v)).collect());
-        Ok(Array2::from_shape_fn((rows.len(), 4), |(i, j)| {
-            numpy::Complex64::new(rows[i][j].re, rows[i][j].im)
-        })
-        .into_pyarray(py))
+        let rows: Vec<Vec<whipple::Complex64>> =
+            py.detach(|| v.iter().map(|&v| bike.eigenvalues(v).to_vec()).collect());
+        Ok(eigenvalue_array(py, &rows, 4, scalar))
     }
 
     /// The mode of each eigenvalue at each speed (`"weave"`, `"capsize"`,
-    /// `"castering"`, `"oscillatory"`), in the order of `eigenvalues`.
-    fn modes(&self, speeds: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<String>>> {
-        Ok(self::speeds(speeds)?
+    /// `"castering"`, `"oscillatory"`), in the order of `eigenvalues`: a
+    /// numpy string array of the same shape.
+    ///
+    /// >>> import whipple
+    /// >>> whipple.Bicycle.benchmark().modes(5.0).tolist()
+    /// ['castering', 'weave', 'weave', 'capsize']
+    fn modes<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, scalar) = speed_grid(speeds)?;
+        let names: Vec<Vec<String>> = v
             .iter()
             .map(|&v| {
                 self.inner
@@ -451,38 +520,54 @@ impl Bicycle {
                     .map(|(_, m)| mode_name(*m))
                     .collect()
             })
-            .collect())
+            .collect();
+        let numpy = py.import("numpy")?;
+        if scalar {
+            numpy.getattr("array")?.call1((names[0].clone(),))
+        } else {
+            numpy.getattr("array")?.call1((names, "<U11"))
+        }
     }
 
     /// The weave speed v_w (m/s), `None` where there is none.
     #[getter]
+    ///
+    /// >>> import whipple
+    /// >>> round(whipple.Bicycle.benchmark().weave_speed, 6)
+    /// 4.292383
     fn weave_speed(&self) -> Option<f64> {
         self.inner.weave_speed()
     }
 
     /// The capsize speed v_c (m/s), `None` where there is none.
     #[getter]
+    ///
+    /// >>> import whipple
+    /// >>> round(whipple.Bicycle.benchmark().capsize_speed, 6)
+    /// 6.024262
     fn capsize_speed(&self) -> Option<f64> {
         self.inner.capsize_speed()
     }
 
     /// The self-stable speed ranges below `v_max`, as (low, high) pairs;
-    /// `high` is `v_max` where the range goes on.
+    /// `high` is `v_max` where the range goes on. `v_max` may be
+    /// `math.inf`: a range that never ends then has `high` `math.inf`.
+    ///
+    /// >>> import math, whipple
+    /// >>> [(round(lo, 6), round(hi, 6)) for lo, hi in whipple.Bicycle.benchmark().stable_speeds(math.inf)]
+    /// [(4.292383, 6.024262)]
     #[pyo3(signature = (v_max = 10.0))]
     fn stable_speeds(&self, v_max: f64) -> PyResult<Vec<(f64, f64)>> {
-        if !(v_max.is_finite() && v_max > 0.0) {
-            return Err(PyValueError::new_err("v_max: expected a finite speed > 0"));
-        }
-        Ok(self
-            .inner
-            .stable_speeds(v_max)
-            .into_iter()
-            .map(|r| (r.low, r.high))
-            .collect())
+        Ok(range_pairs(self.inner.stable_speeds(self::v_max(v_max)?)))
     }
 
     /// The state space x' = A x + B u at speed v, x = (φ, δ, φ̇, δ̇),
     /// u = (T_φ, T_δ): A (4×4) and B (4×2).
+    ///
+    /// >>> import whipple
+    /// >>> A, B = whipple.Bicycle.benchmark().state_space(5.0)
+    /// >>> A.shape, B.shape
+    /// ((4, 4), (4, 2))
     fn state_space<'py>(&self, py: Python<'py>, v: f64) -> PyResult<(Matrix<'py>, Matrix<'py>)> {
         let (a, b) = self
             .inner
@@ -497,6 +582,11 @@ impl Bicycle {
     /// ∂v_w/∂p and ∂v_c/∂p for every parameter (BicycleParameters' names),
     /// exact: `{"weave": {...}, "capsize": {...}}`, a speed `None` where it
     /// does not exist or has no derivative.
+    ///
+    /// >>> import whipple
+    /// >>> g = whipple.Bicycle.benchmark().speed_gradients()
+    /// >>> round(g["weave"]["w"], 6)  # m/s per m of wheelbase
+    /// -0.477603
     fn speed_gradients<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         let weave = self.inner.weave_speed_gradient().ok();
@@ -626,12 +716,21 @@ impl Bicycle {
 
     /// The rear-frame pitch θ_B that puts the front wheel on the ground at
     /// lean `phi` and steer `delta` (rad); `None` where there is none.
+    ///
+    /// >>> import whipple
+    /// >>> round(whipple.Bicycle.benchmark().pitch(0.1, 0.2), 6)
+    /// -0.001822
     fn pitch(&self, phi: f64, delta: f64) -> Option<f64> {
         self.inner.pitch(phi, delta).ok()
     }
 
     /// Upright straight running at speed v: the nonlinear state, an array
     /// in the order of `whipple.STATE_FIELDS`.
+    ///
+    /// >>> import whipple
+    /// >>> s = whipple.Bicycle.benchmark().upright(5.0)
+    /// >>> s.shape, round(float(s[10]), 4)  # theta_r_dot = -v / rR
+    /// ((11,), -16.6667)
     fn upright<'py>(&self, py: Python<'py>, v: f64) -> Bound<'py, PyArray1<f64>> {
         Array1::from(self.inner.upright(v).to_array().to_vec()).into_pyarray(py)
     }
@@ -651,6 +750,11 @@ impl Bicycle {
     }
 
     /// Kinetic plus gravitational potential energy of the nonlinear state.
+    ///
+    /// >>> import whipple
+    /// >>> bike = whipple.Bicycle.benchmark()
+    /// >>> round(bike.energy(bike.upright(5.0)), 3)
+    /// 2014.358
     fn energy(&self, state: &Bound<'_, PyAny>) -> PyResult<f64> {
         Ok(self.inner.energy(&self::state(state)?))
     }
@@ -659,6 +763,12 @@ impl Bicycle {
     /// under constant torques: a dict of arrays, `t` (n,), `state` (n, 11),
     /// `v`, `energy`, `residual` (n,), and `ending` ("completed", "fell",
     /// "singular"), `ended_at`, `energy_drift`, `max_residual`.
+    ///
+    /// >>> import whipple
+    /// >>> bike = whipple.Bicycle.benchmark()
+    /// >>> run = bike.simulate(bike.upright(5.0), duration=1.0)
+    /// >>> run["ending"], run["state"].shape
+    /// ('completed', (101, 11))
     #[pyo3(signature = (start, duration = 5.0, torques = None, step = 0.01))]
     fn simulate<'py>(
         &self,
@@ -725,6 +835,11 @@ impl Bicycle {
     /// rad: over speeds 0.5–15 m/s) or at a speed (`speed`, m/s: over
     /// leans 0.002–1.5 rad; each has a mirror image at the opposite lean
     /// and steer), |steer| ≤ 1 rad: a list of dicts as `steady_turn`'s.
+    ///
+    /// >>> import whipple
+    /// >>> turns = whipple.Bicycle.benchmark().hands_free_turns(lean=0.3)
+    /// >>> [round(t["speed"], 3) for t in turns]
+    /// [1.981, 2.606, 5.711]
     #[pyo3(signature = (*, lean = None, speed = None))]
     fn hands_free_turns<'py>(
         &self,
@@ -856,33 +971,25 @@ impl ClosedLoop {
     }
 
     /// The closed loop's eigenvalues at each speed: a complex array of
-    /// shape (n, 4), sorted as `Bicycle.eigenvalues`.
+    /// shape (n, 4), or (4,) for one speed, sorted as `Bicycle.eigenvalues`.
     fn eigenvalues<'py>(
         &self,
         py: Python<'py>,
         speeds: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray2<numpy::Complex64>>> {
-        let v = self::speeds(speeds)?;
-        let rows: Vec<[whipple::Complex64; 4]> =
-            v.iter().map(|&v| self.inner.eigenvalues(v)).collect();
-        Ok(Array2::from_shape_fn((rows.len(), 4), |(i, j)| {
-            numpy::Complex64::new(rows[i][j].re, rows[i][j].im)
-        })
-        .into_pyarray(py))
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, scalar) = speed_grid(speeds)?;
+        let rows: Vec<Vec<whipple::Complex64>> = v
+            .iter()
+            .map(|&v| self.inner.eigenvalues(v).to_vec())
+            .collect();
+        Ok(eigenvalue_array(py, &rows, 4, scalar))
     }
 
-    /// The stable speed ranges below `v_max`, as (low, high) pairs.
+    /// The stable speed ranges below `v_max` (`math.inf` allowed), as
+    /// (low, high) pairs.
     #[pyo3(signature = (v_max = 10.0))]
     fn stable_speeds(&self, v_max: f64) -> PyResult<Vec<(f64, f64)>> {
-        if !(v_max.is_finite() && v_max > 0.0) {
-            return Err(PyValueError::new_err("v_max: expected a finite speed > 0"));
-        }
-        Ok(self
-            .inner
-            .stable_speeds(v_max)
-            .into_iter()
-            .map(|r| (r.low, r.high))
-            .collect())
+        Ok(range_pairs(self.inner.stable_speeds(self::v_max(v_max)?)))
     }
 
     /// The closed loop's state space at speed v: (A − B K, B).
@@ -1065,6 +1172,11 @@ impl RiderLean {
     /// A leaning-rider parameter file (BicycleParameters' `MooreRiderLean2012`
     /// set, as its `to_yaml` writes it, or flat); `validate=False` turns the
     /// physical rules into warnings.
+    ///
+    /// >>> import whipple
+    /// >>> rider = whipple.RiderLean.from_path("whipple/tests/data/mooreriderlean2012-browserjason.yml")
+    /// >>> rider.linear_model().order
+    /// 3
     #[staticmethod]
     #[pyo3(signature = (path, validate = true))]
     fn from_path(path: std::path::PathBuf, validate: bool) -> PyResult<RiderLean> {
@@ -1399,38 +1511,31 @@ impl LinearModel {
     }
 
     /// The 2n eigenvalues at each speed: a complex array of shape
-    /// (len(speeds), 2n), sorted by real part, then imaginary part.
+    /// (len(speeds), 2n), or (2n,) for one speed given as a number, sorted
+    /// by real part, then imaginary part.
     fn eigenvalues<'py>(
         &self,
         py: Python<'py>,
         speeds: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyArray2<numpy::Complex64>>> {
-        let v = self::speeds(speeds)?;
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (v, scalar) = speed_grid(speeds)?;
         let rows = v
             .iter()
             .map(|&v| self.inner.eigenvalues(v))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let width = 2 * self.inner.order();
-        Ok(Array2::from_shape_fn((rows.len(), width), |(i, j)| {
-            numpy::Complex64::new(rows[i][j].re, rows[i][j].im)
-        })
-        .into_pyarray(py))
+        Ok(eigenvalue_array(py, &rows, 2 * self.inner.order(), scalar))
     }
 
-    /// The stable speed ranges below `v_max`, as (low, high) pairs.
+    /// The stable speed ranges below `v_max` (`math.inf` allowed: a range
+    /// that never ends has `high` `math.inf`), as (low, high) pairs.
     #[pyo3(signature = (v_max = 10.0))]
     fn stable_speeds(&self, v_max: f64) -> PyResult<Vec<(f64, f64)>> {
-        if !(v_max.is_finite() && v_max > 0.0) {
-            return Err(PyValueError::new_err("v_max: expected a finite speed > 0"));
-        }
-        Ok(self
-            .inner
-            .stable_speeds(v_max)
-            .map_err(|e| PyValueError::new_err(e.to_string()))?
-            .into_iter()
-            .map(|r| (r.low, r.high))
-            .collect())
+        Ok(range_pairs(
+            self.inner
+                .stable_speeds(self::v_max(v_max)?)
+                .map_err(|e| PyValueError::new_err(e.to_string()))?,
+        ))
     }
 
     /// Figure 3 of the model on a matplotlib axis (a new figure's without
@@ -1468,6 +1573,11 @@ impl LinearModel {
     /// as (speed, frequency, stabilizing): frequency ω of a pair crossing at
     /// ±iω, 0 for a real root through 0; stabilizing where the root(s) go
     /// into the left half-plane as the speed rises.
+    ///
+    /// >>> import whipple
+    /// >>> model = whipple.Bicycle.benchmark().linear_model()
+    /// >>> [(round(v, 6), stabilizing) for v, _, stabilizing in model.crossings(10.0)]
+    /// [(4.292383, True), (6.024262, False)]
     #[pyo3(signature = (v_max = 10.0))]
     fn crossings(&self, v_max: f64) -> PyResult<Vec<(f64, f64, bool)>> {
         if v_max.is_nan() || v_max <= 0.0 {
@@ -1502,6 +1612,12 @@ impl LinearModel {
 /// (columns in the order of `whipple.PARAMETER_NAMES`): an array of shape
 /// (n, 4, 2, 2), on every core, the GIL released. The rows are not
 /// checked against the physical rules (only for finite values).
+///
+/// >>> import numpy as np, whipple
+/// >>> p = whipple.Bicycle.benchmark().parameters
+/// >>> rows = np.array([[p[n] for n in whipple.PARAMETER_NAMES]] * 3)
+/// >>> whipple.canonical_many(rows).shape
+/// (3, 4, 2, 2)
 #[pyfunction]
 fn canonical_many<'py>(
     py: Python<'py>,
@@ -1542,6 +1658,12 @@ fn canonical_many<'py>(
 /// The weave and capsize speeds of every row of a (n, 26) array: an array
 /// of shape (n, 2), NaN where a speed does not exist; on every core, the
 /// GIL released.
+///
+/// >>> import numpy as np, whipple
+/// >>> p = whipple.Bicycle.benchmark().parameters
+/// >>> rows = np.array([[p[n] for n in whipple.PARAMETER_NAMES]])
+/// >>> np.round(whipple.critical_speeds_many(rows), 6)
+/// array([[4.292383, 6.024262]])
 #[pyfunction]
 fn critical_speeds_many<'py>(
     py: Python<'py>,
@@ -1564,6 +1686,12 @@ fn critical_speeds_many<'py>(
 
 /// The eigenvalues of every row at every speed: (n, m, 4) complex, on every
 /// core, the GIL released.
+///
+/// >>> import numpy as np, whipple
+/// >>> p = whipple.Bicycle.benchmark().parameters
+/// >>> rows = np.array([[p[n] for n in whipple.PARAMETER_NAMES]])
+/// >>> whipple.eigenvalues_many(rows, np.array([1.0, 5.0])).shape
+/// (1, 2, 4)
 #[pyfunction]
 fn eigenvalues_many<'py>(
     py: Python<'py>,

@@ -41,6 +41,9 @@ def test_weave_speed_of_the_benchmark():
     assert abs(bike.weave_speed - 4.29238253634110) < 1e-12
     assert abs(bike.capsize_speed - 6.02426201538837) < 1e-12
     assert bike.stable_speeds(10.0) == [(bike.weave_speed, bike.capsize_speed)]
+    assert bike.stable_speeds(math.inf) == [(bike.weave_speed, bike.capsize_speed)]
+    with pytest.raises(ValueError, match="v_max"):
+        bike.stable_speeds(float("nan"))
 
 
 def test_parameters_round_trip_in_bicycleparameters_names():
@@ -65,13 +68,24 @@ def test_canonical_shapes_and_the_paper():
 def test_eigenvalues_shapes_and_dtypes():
     bike = whipple.Bicycle.benchmark()
     one = bike.eigenvalues(5.0)
-    assert one.shape == (1, 4) and one.dtype == np.complex128
+    assert one.shape == (4,) and one.dtype == np.complex128
+    assert bike.eigenvalues(np.float64(5.0)).shape == (4,)
+    assert bike.eigenvalues([5.0]).shape == (1, 4)
     many = bike.eigenvalues(np.linspace(0, 10, 11))
     assert many.shape == (11, 4)
-    np.testing.assert_array_equal(many[5], one[0])
+    np.testing.assert_array_equal(many[5], one)
     modes = bike.modes([1.0, 5.0])
-    assert len(modes) == 2 and all(len(m) == 4 for m in modes)
+    assert isinstance(modes, np.ndarray) and modes.shape == (2, 4)
+    assert modes.dtype.kind == "U"
     assert "weave" in modes[1]
+    np.testing.assert_array_equal(bike.modes(5.0), modes[1])
+    model = bike.linear_model()
+    assert model.eigenvalues(5.0).shape == (4,)
+    np.testing.assert_allclose(model.eigenvalues(5.0), one, rtol=1e-12)
+    names = ["kTphi_phi", "kTphi_del", "kTphi_phid", "kTphi_deld",
+             "kTdel_phi", "kTdel_del", "kTdel_phid", "kTdel_deld"]
+    open_loop = bike.closed_loop({n: 0.0 for n in names})
+    np.testing.assert_allclose(open_loop.eigenvalues(5.0), one, rtol=1e-12)
     with pytest.raises(ValueError, match="speeds"):
         bike.eigenvalues(np.zeros((2, 2)))
     with pytest.raises(ValueError, match="speeds"):

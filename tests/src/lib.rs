@@ -141,6 +141,38 @@ pub fn have(program: &str) -> bool {
         .is_ok_and(|o| o.status.success())
 }
 
+/// Whether `program` is there; when it is not, CI fails and a developer's
+/// machine skips with a note.
+pub fn available(program: &str, package: &str) -> bool {
+    if have(program) {
+        return true;
+    }
+    assert!(
+        std::env::var_os("CI").is_none(),
+        "{program} is missing, and CI is set: install {package}"
+    );
+    println!("SKIPPED: {program} is not installed (apt-get install {package})");
+    false
+}
+
+/// Runs `program` in `dir` and returns its standard output, failing with
+/// all of its output if it does not succeed.
+pub fn run_ok(program: &str, args: &[&str], dir: &std::path::Path) -> String {
+    let out = std::process::Command::new(program)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {program}: {e}"));
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{program} {}\n{stdout}{}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
+
 /// |a − b| relative to the larger magnitude; 0 when both are 0.
 pub fn relative_difference(a: f64, b: f64) -> f64 {
     let scale = a.abs().max(b.abs());

@@ -1,43 +1,10 @@
-//! The C header where people use it: Python through ctypes and GNU Octave
-//! through a MEX gateway (`examples/`), each built from the generated C and
-//! checked against (6.1)–(6.4) of the paper by the example itself.
+//! The C header where people use it: Python through ctypes
+//! (`examples/python/whipple_ctypes.py`) and the guide's C program, each
+//! built from the generated C and checked against (6.1)–(6.4) of the paper.
+//! The Octave MEX gateway, which links the analysis too, is tested with the
+//! C interface (`capi/tests/consumers.rs`).
 
-use std::path::Path;
-use std::process::Command;
-
-use whipple_tests::{have, workspace_root};
-
-/// Whether `program` is there; when it is not, CI fails and a developer's
-/// machine skips with a note.
-fn available(program: &str, package: &str) -> bool {
-    if have(program) {
-        return true;
-    }
-    assert!(
-        std::env::var_os("CI").is_none(),
-        "{program} is missing, and CI is set: install {package}"
-    );
-    println!("SKIPPED: {program} is not installed (apt-get install {package})");
-    false
-}
-
-/// Runs `program` and returns its standard output, failing with all of its
-/// output if it does not succeed.
-fn run(program: &str, args: &[&str], dir: &Path) -> String {
-    let out = Command::new(program)
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run {program}: {e}"));
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(
-        out.status.success(),
-        "{program} {}\n{stdout}{}",
-        args.join(" "),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
-}
+use whipple_tests::{available, run_ok as run, workspace_root};
 
 /// The largest difference from (6.1)–(6.4) the example printed.
 fn reported_difference(out: &str) -> f64 {
@@ -77,52 +44,6 @@ fn python_ctypes_reproduces_the_paper() {
     let out = run(
         "python3",
         &[script.to_str().unwrap(), lib.to_str().unwrap()],
-        dir.path(),
-    );
-    println!("{out}");
-    assert!(reported_difference(&out) <= 1e-13, "{out}");
-    assert!(
-        out.contains("w = 0: 2 w: the wheelbase must be positive, not 0"),
-        "{out}"
-    );
-}
-
-#[test]
-fn octave_mex_reproduces_the_paper() {
-    if !available("mkoctfile", "octave liboctave-dev") {
-        return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    let root = workspace_root();
-    let c = root.join("generated/c");
-    let include = format!("-I{}", c.display());
-    run(
-        "mkoctfile",
-        &[
-            "--mex",
-            &include,
-            "-o",
-            "whipple_mex",
-            root.join("examples/octave/whipple_mex.c").to_str().unwrap(),
-            c.join("whipple.c").to_str().unwrap(),
-        ],
-        dir.path(),
-    );
-    std::fs::copy(
-        root.join("examples/octave/check_benchmark.m"),
-        dir.path().join("check_benchmark.m"),
-    )
-    .unwrap();
-    let out = run(
-        "octave",
-        &[
-            "--no-gui",
-            "--no-window-system",
-            "--quiet",
-            "--no-init-file",
-            "--eval",
-            "check_benchmark",
-        ],
         dir.path(),
     );
     println!("{out}");

@@ -333,10 +333,18 @@ impl LinearModel {
     }
 
     /// The eigenvalues of the state matrix at `v` (nalgebra's Schur
-    /// decomposition), unsorted.
+    /// decomposition), unsorted. An error also where M⁻¹ overflows (a state
+    /// matrix entry that is not finite) or the iteration does not converge
+    /// in [`crate::tolerances::SCHUR_MAX_ITERATIONS`].
     pub fn state_eigenvalues(&self, v: f64) -> Result<Vec<Complex64>, SingularMass> {
         let (a, _) = self.state_space(v)?;
-        Ok(a.complex_eigenvalues().iter().copied().collect())
+        if !a.iter().all(|x| x.is_finite()) {
+            return Err(SingularMass);
+        }
+        let schur =
+            nalgebra::Schur::try_new(a, f64::EPSILON, crate::tolerances::SCHUR_MAX_ITERATIONS)
+                .ok_or(SingularMass)?;
+        Ok(schur.complex_eigenvalues().iter().copied().collect())
     }
 
     /// The speed ranges in [0, `v_max`] where every eigenvalue has a

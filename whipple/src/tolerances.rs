@@ -47,6 +47,12 @@ pub const DOUBLE_ROOT_SCAN_FROM: f64 = 1e-3;
 /// which closes it to one ulp within 64 steps, so every root is resolved.
 pub const POLY_ROOT_MAX_ITERATIONS: usize = 200;
 
+/// The most QR sweeps nalgebra's Schur decomposition may take for the
+/// eigenvalues of a state matrix or a turn's Jacobian (a few per
+/// eigenvalue is usual); beyond it the eigenvalues are an error, not a
+/// hang.
+pub const SCHUR_MAX_ITERATIONS: usize = 10_000;
+
 /// Newton's method on the resolvent cubic of the quartic: steps taken.
 pub const CUBIC_NEWTON_STEPS: usize = 3;
 

@@ -407,7 +407,13 @@ impl Bicycle {
         let [qx, qy] = eom::front_contact(p, point.phi, pitch, point.delta).point;
         let front_radius = radius.signum() * qx.hypot(qy - radius);
         let jacobian = eom::reduced_jacobian(p, &state, &[0.0, steer_torque, 0.0]);
-        let eigenvalues = eigenvalues5(&jacobian);
+        let eigenvalues = eigenvalues5(&jacobian).ok_or_else(|| TurnError::Ends {
+            speed: v,
+            lean: point.phi,
+            steer: point.delta,
+            reason: "the eigenvalues of its Jacobian cannot be computed (an entry is not finite)"
+                .into(),
+        })?;
         // The family's zero: the eigenvalue nearest 0.
         let zero = eigenvalues
             .iter()
@@ -482,12 +488,19 @@ fn bilinear_root(corners: &[[f64; 2]]) -> Crossing {
 }
 
 /// The eigenvalues of a 5 × 5 matrix (nalgebra's Schur decomposition), by
-/// decreasing real part, then imaginary part.
-fn eigenvalues5(j: &[[f64; 5]; 5]) -> Vec<Complex<f64>> {
+/// decreasing real part, then imaginary part; `None` where an entry is not
+/// finite or the iteration does not converge (nalgebra's own
+/// `complex_eigenvalues` iterates without bound and never returns on a
+/// matrix with a NaN).
+fn eigenvalues5(j: &[[f64; 5]; 5]) -> Option<Vec<Complex<f64>>> {
     let m = Matrix5::from_fn(|i, k| j[i][k]);
-    let mut out: Vec<Complex<f64>> = m.complex_eigenvalues().iter().copied().collect();
+    if !m.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let schur = nalgebra::Schur::try_new(m, f64::EPSILON, crate::tolerances::SCHUR_MAX_ITERATIONS)?;
+    let mut out: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
     out.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
-    out
+    Some(out)
 }
 
 /// The speeds, m/s, over which [`Bicycle::hands_free_turns_at_lean`]

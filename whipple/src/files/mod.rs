@@ -403,6 +403,75 @@ fn entries_of_values(values: &[(&str, f64, Option<f64>)]) -> Result<Vec<Entry>, 
     Ok(entries)
 }
 
+/// A parameter set of either model the reader knows: a Whipple bicycle
+/// (benchmark or principal parameterization) or a leaning-rider set
+/// (MooreRiderLean2012), told apart by its names.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParameterSet {
+    Whipple(Box<Bicycle>),
+    RiderLean(Box<RiderLeanFile>),
+}
+
+/// Reads a parameter file of either model ([`ParameterSet`]): a
+/// leaning-rider set when a name only that set has is in it, otherwise a
+/// Whipple bicycle, as [`Bicycle::from_path_with`] and
+/// [`read_rider_lean`] read them.
+pub fn read_set(path: &Path, validation: Validation) -> Result<ParameterSet, ParameterError> {
+    let err = Errors {
+        file: Some(path),
+        validation,
+    };
+    let set = set_of(entries_of(path, &err)?, &err)?;
+    let name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+    Ok(match set {
+        ParameterSet::Whipple(mut b) => {
+            b.name = name;
+            b.source = Some(path.to_path_buf());
+            ParameterSet::Whipple(b)
+        }
+        ParameterSet::RiderLean(mut r) => {
+            r.name = name;
+            r.source = Some(path.to_path_buf());
+            ParameterSet::RiderLean(r)
+        }
+    })
+}
+
+/// A parameter file's text in `format`, of either model, read as
+/// [`read_set`] reads a file (at most [`MAX_FILE_BYTES`]); `file` only
+/// names the source in errors.
+pub fn parse_set(
+    text: &str,
+    format: FileFormat,
+    file: Option<&Path>,
+    validation: Validation,
+) -> Result<ParameterSet, ParameterError> {
+    let err = Errors { file, validation };
+    if text.len() as u64 > MAX_FILE_BYTES {
+        return Err(err.whole(
+            ErrorKind::Io,
+            &format!(
+                "larger than {} KiB: not a parameter file",
+                MAX_FILE_BYTES / 1024
+            ),
+        ));
+    }
+    let text = without_bom(text);
+    let entries = match format {
+        FileFormat::Yaml => yaml_entries(text, &err)?,
+        FileFormat::Text => text_entries(text, &err)?,
+    };
+    set_of(entries, &err)
+}
+
+fn set_of(entries: Vec<Entry>, err: &Errors) -> Result<ParameterSet, ParameterError> {
+    if rider_lean::is_rider_lean(&entries) {
+        rider_lean::assemble(entries, err).map(|r| ParameterSet::RiderLean(Box::new(r)))
+    } else {
+        assemble(entries, err).map(|b| ParameterSet::Whipple(Box::new(b)))
+    }
+}
+
 /// Parses a BicycleParameters YAML parameter set, flat (`IBxx: 9.2`) or
 /// nested (`values:` beside `parameterization: benchmark` and the
 /// metadata keys `parameters`, `rider`, `description`), and validates it

@@ -86,7 +86,7 @@ pub fn read_rider_lean(
     Ok(file)
 }
 
-fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<RiderLeanFile, ParameterError> {
+pub(super) fn assemble(entries: Vec<Entry>, err: &Errors) -> Result<RiderLeanFile, ParameterError> {
     let mut found: [Option<Entry>; 36] = std::array::from_fn(|_| None);
     let mut speed: Option<Entry> = None;
     for e in entries {
