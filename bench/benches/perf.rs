@@ -92,64 +92,112 @@ fn capi(pool: &[Parameters]) {
         .collect();
     let speeds: Vec<f64> = (0..=10).map(f64::from).collect();
     let (mut re, mut im) = ([0.0; 44], [0.0; 44]);
-    let rust = per_call(&bicycles, |b| {
-        for &v in &speeds {
-            black_box(b.eigenvalues(v));
-        }
-    });
-    let c = per_call(&bikes, |&b| {
-        black_box(unsafe {
-            whipple_bike_eigenvalues(b, speeds.as_ptr(), 11, re.as_mut_ptr(), im.as_mut_ptr(), 44)
-        });
-    });
-    row(
+    let n = pool.len();
+    // Each pair in interleaved rounds: the Rust call first (the anchor),
+    // then the C one, their ratio the median of same-round ratios.
+    let (rust, r) = interleaved(
+        n,
+        &mut [
+            &mut || {
+                for b in &bicycles {
+                    for &v in &speeds {
+                        black_box(b.eigenvalues(v));
+                    }
+                }
+            },
+            &mut || {
+                for &b in &bikes {
+                    black_box(unsafe {
+                        whipple_bike_eigenvalues(
+                            b,
+                            speeds.as_ptr(),
+                            11,
+                            re.as_mut_ptr(),
+                            im.as_mut_ptr(),
+                            44,
+                        )
+                    });
+                }
+            },
+        ],
+    );
+    ratio_row(
         "C: eigenvalues at 11 speeds",
-        c,
+        r[1],
         "Bicycle::eigenvalues at the 11 speeds",
         rust,
         "—",
     );
     let mut v = 0.0;
-    let rust = per_call(&bicycles, |b| {
-        black_box(b.weave_speed());
-    });
-    let c = per_call(&bikes, |&b| {
-        black_box(unsafe { whipple_bike_weave_speed(b, &mut v) });
-    });
-    row("C: weave speed", c, "Bicycle::weave_speed", rust, "—");
+    let (rust, r) = interleaved(
+        n,
+        &mut [
+            &mut || {
+                for b in &bicycles {
+                    black_box(b.weave_speed());
+                }
+            },
+            &mut || {
+                for &b in &bikes {
+                    black_box(unsafe { whipple_bike_weave_speed(b, &mut v) });
+                }
+            },
+        ],
+    );
+    ratio_row("C: weave speed", r[1], "Bicycle::weave_speed", rust, "—");
     let mut ranges = [whipple_speed_range::default(); 8];
     let mut count = 0;
-    let rust = per_call(&bicycles, |b| {
-        black_box(b.stable_speeds(f64::INFINITY));
-    });
-    let c = per_call(&bikes, |&b| {
-        black_box(unsafe {
-            whipple_bike_stable_speeds(b, f64::INFINITY, ranges.as_mut_ptr(), 8, &mut count)
-        });
-    });
-    row(
+    let (rust, r) = interleaved(
+        n,
+        &mut [
+            &mut || {
+                for b in &bicycles {
+                    black_box(b.stable_speeds(f64::INFINITY));
+                }
+            },
+            &mut || {
+                for &b in &bikes {
+                    black_box(unsafe {
+                        whipple_bike_stable_speeds(
+                            b,
+                            f64::INFINITY,
+                            ranges.as_mut_ptr(),
+                            8,
+                            &mut count,
+                        )
+                    });
+                }
+            },
+        ],
+    );
+    ratio_row(
         "C: stable speeds up to infinity",
-        c,
+        r[1],
         "Bicycle::stable_speeds(inf)",
         rust,
         "—",
     );
-    let benchmark = [Bicycle::benchmark()];
+    let benchmark = Bicycle::benchmark();
     let mut bike = std::ptr::null_mut();
     assert_eq!(
         unsafe { whipple_bike_benchmark(&mut bike) },
         WHIPPLE_BIKE_OK
     );
     let mut turn = whipple_steady_turn::default();
-    let rust = per_call(&benchmark, |b| {
-        black_box(b.steady_turn(5.0, 0.2).ok());
-    });
-    let c = per_call(&[bike], |&b| {
-        black_box(unsafe { whipple_bike_steady_turn(b, 5.0, 0.2, &mut turn) });
-    });
-    row(
+    let (rust, r) = interleaved(
+        1,
+        &mut [
+            &mut || {
+                black_box(benchmark.steady_turn(5.0, 0.2).ok());
+            },
+            &mut || {
+                black_box(unsafe { whipple_bike_steady_turn(bike, 5.0, 0.2, &mut turn) });
+            },
+        ],
+    );
+    ratio_row(
         "C: steady turn (benchmark, 5 m/s, 0.2)",
-        c,
+        r[1],
         "Bicycle::steady_turn",
         rust,
         "—",

@@ -760,23 +760,39 @@ pub unsafe extern "C" fn whipple_bike_eigenvalues(
         let re = unsafe { output(re, needed, "re") }?;
         // SAFETY: as the caller promises.
         let im = unsafe { output(im, needed, "im") }?;
+        finite_speeds(speeds)?;
         for (k, &v) in speeds.iter().enumerate() {
-            finite(&format!("speeds[{k}]"), v)?;
-        }
-        let linear = matches!(b.model, Model::RiderLean(..)).then(|| b.linear());
-        for (k, &v) in speeds.iter().enumerate() {
-            let z: Vec<Complex64> = match (&b.model, &linear) {
-                (Model::Whipple(bicycle), _) => bicycle.eigenvalues(v).to_vec(),
-                (_, Some(l)) => l.eigenvalues(v).map_err(numerical)?,
-                _ => unreachable!("the rider's linear model is built above"),
-            };
-            for (j, z) in z.iter().enumerate() {
-                re[k * width + j] = z.re;
-                im[k * width + j] = z.im;
+            let row = k * width..(k + 1) * width;
+            match &b.model {
+                Model::Whipple(bicycle) => {
+                    write_roots(&bicycle.eigenvalues(v), &mut re[row.clone()], &mut im[row])
+                }
+                Model::RiderLean(_, l) => {
+                    write_roots(
+                        &l.eigenvalues(v).map_err(numerical)?,
+                        &mut re[row.clone()],
+                        &mut im[row],
+                    );
+                }
             }
         }
         Ok(WHIPPLE_BIKE_OK)
     })
+}
+
+/// Every speed finite, or an error naming the first that is not.
+fn finite_speeds(speeds: &[f64]) -> Result<(), Failure> {
+    match speeds.iter().position(|v| !v.is_finite()) {
+        Some(k) => finite(&format!("speeds[{k}]"), speeds[k]).map(|_| ()),
+        None => Ok(()),
+    }
+}
+
+fn write_roots(z: &[Complex64], re: &mut [f64], im: &mut [f64]) {
+    for ((z, r), i) in z.iter().zip(re).zip(im) {
+        *r = z.re;
+        *i = z.im;
+    }
 }
 
 fn numerical(e: impl std::fmt::Display) -> Failure {
@@ -831,8 +847,8 @@ pub unsafe extern "C" fn whipple_bike_modes(
                 output(modes, needed, "modes")?,
             )
         };
+        finite_speeds(speeds)?;
         for (k, &v) in speeds.iter().enumerate() {
-            finite(&format!("speeds[{k}]"), v)?;
             for (j, (z, m)) in bicycle.modes(v).into_iter().enumerate() {
                 re[4 * k + j] = z.re;
                 im[4 * k + j] = z.im;

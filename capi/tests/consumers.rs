@@ -231,3 +231,53 @@ fn octave_mex_gives_the_closed_forms_and_the_analysis() {
         "{out}"
     );
 }
+
+/// The program of the guide's page on the analysis in C, compiled as its
+/// build line says (C99, and here warnings as errors) and run: it prints
+/// what the page says it prints.
+#[test]
+fn the_guides_c_program_prints_what_the_guide_says() {
+    if !available("cc", "gcc") {
+        return;
+    }
+    let root = workspace_root();
+    let page = std::fs::read_to_string(root.join("docs/c-analysis.md")).unwrap();
+    let program = page
+        .split("```c\n")
+        .nth(1)
+        .and_then(|rest| rest.split("```").next())
+        .expect("a C example");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("example.c"), program).unwrap();
+    let include = format!("-I{}", root.join("capi/include").display());
+    let lib = library("a");
+    run(
+        "cc",
+        &[
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            &include,
+            "example.c",
+            lib.to_str().unwrap(),
+            "-lpthread",
+            "-ldl",
+            "-lm",
+            "-o",
+            "example",
+        ],
+        dir.path(),
+    );
+    let out = run("./example", &[], dir.path());
+    // The page states the output across two lines of prose.
+    let stated = page
+        .split("prints `")
+        .nth(1)
+        .and_then(|rest| rest.split('`').next())
+        .expect("the page says what it prints")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert_eq!(out.trim(), stated);
+}

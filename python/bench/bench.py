@@ -45,10 +45,16 @@ def main():
     rng = np.random.default_rng(0)
     base = np.array(list(ours.parameters.values()))
     rows = base * rng.uniform(0.9, 1.1, size=(1_000_000, 26))
-    many = median_seconds(lambda: whipple.canonical_many(rows), repeat=5)
+    many = median_seconds(lambda: whipple.canonical_many(rows, validate=False), repeat=5)
     print(f"canonical_many, 10^6 bicycles: {many:.3f} s (target <= 1 s; "
-          f"{os.cpu_count()} cores), numpy in and out")
-    speeds_many = median_seconds(lambda: whipple.critical_speeds_many(rows[:100_000]), repeat=3)
+          f"{os.cpu_count()} cores), numpy in and out, validate=False")
+    # The checked path, on rows that obey the rules (the frames' inertia
+    # varied together, so the triangle inequalities hold).
+    valid = base * rng.uniform(0.9, 1.1, size=(1_000_000, 1))
+    checked = median_seconds(lambda: whipple.canonical_many(valid), repeat=5)
+    print(f"canonical_many, 10^6 bicycles, validated: {checked:.3f} s")
+    speeds_many = median_seconds(
+        lambda: whipple.critical_speeds_many(rows[:100_000], validate=False), repeat=3)
     print(f"critical_speeds_many, 10^5 bicycles: {speeds_many:.3f} s")
 
     turns(ours)

@@ -151,7 +151,11 @@ fn bicycle_of(
 }
 
 /// The 26 columns of a (n, 26) array as parameter sets, every value finite.
-fn parameter_rows(array: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Parameters>> {
+fn parameter_rows(
+    py: Python<'_>,
+    array: &PyReadonlyArray2<'_, f64>,
+    validate: bool,
+) -> PyResult<Vec<Parameters>> {
     let a = array.as_array();
     if a.ncols() != 26 {
         return Err(PyValueError::new_err(format!(
@@ -159,7 +163,8 @@ fn parameter_rows(array: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Parameters>
             a.ncols()
         )));
     }
-    a.rows()
+    let rows = a
+        .rows()
         .into_iter()
         .enumerate()
         .map(|(i, row)| {
@@ -175,7 +180,20 @@ fn parameter_rows(array: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<Parameters>
             }
             Ok(Parameters::from_array(x))
         })
-        .collect()
+        .collect::<PyResult<Vec<Parameters>>>()?;
+    if validate {
+        // The physical rules of `from_dict`, on every core; the first row
+        // that breaks one is the error.
+        let broken = py.detach(|| {
+            rows.par_iter().enumerate().find_map_first(|(i, p)| {
+                whipple::Bicycle::from(*p).validate().err().map(|e| (i, e))
+            })
+        });
+        if let Some((i, e)) = broken {
+            return Err(PyValueError::new_err(format!("row {i}: {e}")));
+        }
+    }
+    Ok(rows)
 }
 
 /// A state from a sequence of 11 floats in the order of
@@ -702,16 +720,52 @@ impl Bicycle {
     }
 
     /// Figure 3: the eigenvalues against speed on a matplotlib axis (a new
-    /// figure's without `ax`); needs matplotlib.
-    #[pyo3(signature = (speeds = None, ax = None))]
+    /// figure's without `ax`), coloured by mode, the self-stable range
+    /// shaded, every v_w, v_c and v_d marked, the legend off the data;
+    /// `ylim=(-10, 10)` for the paper's range. Returns the axis; needs
+    /// matplotlib.
+    #[pyo3(signature = (speeds = None, ax = None, ylim = None))]
     fn plot_eigenvalues<'py>(
         slf: &Bound<'py, Self>,
         speeds: Option<&Bound<'py, PyAny>>,
         ax: Option<&Bound<'py, PyAny>>,
+        ylim: Option<(f64, f64)>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let py = slf.py();
         let helper = py.import("whipple._plot")?.getattr("plot_eigenvalues")?;
-        helper.call1((slf, speeds, ax))
+        helper.call1((slf, speeds, ax, ylim))
+    }
+
+    /// The Bode diagram from `input` to `output` at speed `v` on two
+    /// matplotlib axes (magnitude in dB, phase in degrees, against ω in
+    /// rad/s on a log axis), as `whipple bode` draws it. Returns the two
+    /// axes; needs matplotlib.
+    #[pyo3(signature = (input, output, v, omegas = None, axes = None))]
+    fn plot_bode<'py>(
+        slf: &Bound<'py, Self>,
+        input: &str,
+        output: &str,
+        v: f64,
+        omegas: Option<&Bound<'py, PyAny>>,
+        axes: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let helper = py.import("whipple._plot")?.getattr("plot_bode")?;
+        helper.call1((slf, input, output, v, omegas, axes))
+    }
+
+    /// The tornado chart of `whipple sensitivity --plot` on a matplotlib
+    /// axis: the change of v_w and v_c for a +1 % change of each
+    /// parameter, the largest at the top. Returns the axis; needs
+    /// matplotlib.
+    #[pyo3(signature = (ax = None))]
+    fn plot_tornado<'py>(
+        slf: &Bound<'py, Self>,
+        ax: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let helper = py.import("whipple._plot")?.getattr("plot_tornado")?;
+        helper.call1((slf, ax))
     }
 
     /// The rear-frame pitch θ_B that puts the front wheel on the ground at
@@ -900,6 +954,176 @@ impl Bicycle {
                 Ok(d)
             })
             .collect()
+    }
+
+    /// The speeds where two eigenvalues coincide on the real axis and the
+    /// number of real eigenvalues changes by two, in order: a list of
+    /// (speed m/s, root 1/s, kind), kind `"merge"` (two real roots merge
+    /// into a complex pair: the paper's v_d) or `"split"`.
+    ///
+    /// >>> import whipple
+    /// >>> [(round(v, 6), round(s, 6), kind) for v, s, kind in whipple.Bicycle.benchmark().double_roots()]
+    /// [(0.684283, 3.782904, 'merge')]
+    fn double_roots(&self) -> Vec<(f64, f64, String)> {
+        self.inner
+            .double_roots()
+            .iter()
+            .map(|d| {
+                let kind = match d.kind {
+                    whipple::DoubleRootKind::Merge => "merge",
+                    _ => "split",
+                };
+                (d.speed, d.root, kind.to_string())
+            })
+            .collect()
+    }
+
+    /// The zeros of the transfer function from `input` (`"lean"` or
+    /// `"steer"` torque) to `output` (`"lean"` or `"steer"` angle) at speed
+    /// `v`: a complex array, sorted by real part.
+    ///
+    /// >>> import whipple
+    /// >>> z = whipple.Bicycle.benchmark().transfer_zeros("steer", "lean", 5.0)
+    /// >>> z.shape, bool((z.imag == 0).all())
+    /// ((2,), True)
+    fn transfer_zeros<'py>(
+        &self,
+        py: Python<'py>,
+        input: &str,
+        output: &str,
+        v: f64,
+    ) -> PyResult<Bound<'py, PyArray1<numpy::Complex64>>> {
+        let (i, o) = channels(input, output)?;
+        let zeros = self.inner.zeros(i, o, finite("v", v)?);
+        Ok(
+            Array1::from_iter(zeros.iter().map(|z| numpy::Complex64::new(z.re, z.im)))
+                .into_pyarray(py),
+        )
+    }
+
+    /// Design for self-stability, as `whipple design`: the parameters in
+    /// `vary` (a dict of BicycleParameters' names to (low, high) bounds),
+    /// the others held, that maximize `objective`: `"width"` (of the
+    /// self-stable range up to `v_max`), `"weave"` (the lowest weave speed)
+    /// or `"target"` (the distance from `target` m/s to the nearer end of
+    /// its stable range). A dict: `bicycle` (the optimum, a `Bicycle`),
+    /// `before` and `after` (the objective, m/s, or the stability margin,
+    /// 1/s, where no range is stable: `measures` says which),
+    /// `active` ((name, "lower" or "upper") of the variables on a bound),
+    /// `narrowed` (bounds narrowed to valid bicycles, with the rule),
+    /// `clamped`, `iterations`, `converged`. Raises ValueError with the
+    /// reason for bad bounds or an objective undefined at the start.
+    ///
+    /// >>> import whipple
+    /// >>> d = whipple.Bicycle.benchmark().design({"c": (0.02, 0.12), "lam": (0.2, 0.5)})
+    /// >>> d["after"] > d["before"], d["converged"]
+    /// (True, True)
+    #[pyo3(signature = (vary, objective = "width", v_max = 10.0, target = None))]
+    fn design<'py>(
+        &self,
+        py: Python<'py>,
+        vary: &Bound<'py, PyDict>,
+        objective: &str,
+        v_max: f64,
+        target: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use whipple::design::{Bound as Side, Objective, Score, Variable, optimize};
+        let mut variables = Vec::new();
+        for (key, value) in vary.iter() {
+            let name: String = key.extract().map_err(|_| {
+                PyValueError::new_err(format!("vary: {key} is not a parameter name"))
+            })?;
+            let parameter: whipple::Parameter = name.parse().map_err(|_| {
+                PyValueError::new_err(format!(
+                    "vary: {name} is not a parameter; expected one of {}",
+                    NAMES.join(" ")
+                ))
+            })?;
+            let (low, high): (f64, f64) = value.extract().map_err(|_| {
+                PyValueError::new_err(format!("vary: {name}: expected bounds (low, high)"))
+            })?;
+            variables.push(Variable {
+                parameter,
+                low,
+                high,
+            });
+        }
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                Err(PyValueError::new_err(format!(
+                    "{name} = {v}: expected a finite speed > 0 (m/s)"
+                )))
+            }
+        };
+        let objective = match (objective, target) {
+            ("width", None) => Objective::Width {
+                v_max: positive("v_max", v_max)?,
+            },
+            ("weave", None) => Objective::Weave,
+            ("target", Some(v)) => Objective::Target(positive("target", v)?),
+            ("target", None) => {
+                return Err(PyValueError::new_err(
+                    "objective \"target\" needs target=V, the speed in m/s",
+                ));
+            }
+            ("width" | "weave", Some(_)) => {
+                return Err(PyValueError::new_err("target= is for objective=\"target\""));
+            }
+            (other, _) => {
+                return Err(PyValueError::new_err(format!(
+                    "objective {other:?}: expected \"width\", \"weave\" or \"target\""
+                )));
+            }
+        };
+        let start = self.inner.parameters;
+        let design = py
+            .detach(|| optimize(&start, &variables, objective))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let score = |s: Score| match s {
+            Score::Margin(x) => (x, "margin"),
+            other => (other.value(), "objective"),
+        };
+        let d = PyDict::new(py);
+        let mut optimum = whipple::Bicycle::from(design.optimum);
+        optimum.name = Some(format!(
+            "{}-optimized",
+            self.inner.name.as_deref().unwrap_or("bicycle")
+        ));
+        d.set_item("bicycle", Bicycle { inner: optimum })?;
+        let (before, measures_before) = score(design.before);
+        let (after, measures_after) = score(design.after);
+        d.set_item("before", before)?;
+        d.set_item("after", after)?;
+        d.set_item("measures", (measures_before, measures_after))?;
+        let active: Vec<(&str, &str)> = design
+            .active
+            .iter()
+            .map(|(p, side)| {
+                let side = match side {
+                    Side::Lower => "lower",
+                    _ => "upper",
+                };
+                (p.file_name(), side)
+            })
+            .collect();
+        d.set_item("active", active)?;
+        let narrowed = PyList::empty(py);
+        for n in &design.narrowed {
+            let e = PyDict::new(py);
+            e.set_item("parameter", n.parameter.file_name())?;
+            e.set_item("asked", n.asked)?;
+            e.set_item("used", n.used)?;
+            e.set_item("rule", &n.rule)?;
+            narrowed.append(e)?;
+        }
+        d.set_item("narrowed", narrowed)?;
+        let clamped: Vec<&str> = design.clamped.iter().map(|p| p.file_name()).collect();
+        d.set_item("clamped", clamped)?;
+        d.set_item("iterations", design.iterations)?;
+        d.set_item("converged", design.converged)?;
+        Ok(d)
     }
 
     fn __repr__(&self) -> String {
@@ -1610,8 +1834,10 @@ impl LinearModel {
 
 /// M, C1, K0, K2 of every row of a (n, 26) array of parameter sets
 /// (columns in the order of `whipple.PARAMETER_NAMES`): an array of shape
-/// (n, 4, 2, 2), on every core, the GIL released. The rows are not
-/// checked against the physical rules (only for finite values).
+/// (n, 4, 2, 2), on every core, the GIL released. Every row is checked
+/// against the physical rules as `Bicycle.from_dict` checks a bicycle (a
+/// ValueError names the row, the parameter and the rule);
+/// `validate=False` checks only that the values are finite.
 ///
 /// >>> import numpy as np, whipple
 /// >>> p = whipple.Bicycle.benchmark().parameters
@@ -1619,13 +1845,15 @@ impl LinearModel {
 /// >>> whipple.canonical_many(rows).shape
 /// (3, 4, 2, 2)
 #[pyfunction]
+#[pyo3(signature = (parameters, validate = true))]
 fn canonical_many<'py>(
     py: Python<'py>,
     parameters: PyReadonlyArray2<'py, f64>,
+    validate: bool,
 ) -> PyResult<Bound<'py, PyArray4<f64>>> {
     // Skate wheels (radius 0, no mass, I_yy = 0) at their limit, as
     // `Bicycle.canonical` has them.
-    let rows: Vec<Parameters> = parameter_rows(&parameters)?
+    let rows: Vec<Parameters> = parameter_rows(py, &parameters, validate)?
         .into_iter()
         .map(|p| whipple::Bicycle::from(p).evaluated())
         .collect();
@@ -1657,7 +1885,7 @@ fn canonical_many<'py>(
 
 /// The weave and capsize speeds of every row of a (n, 26) array: an array
 /// of shape (n, 2), NaN where a speed does not exist; on every core, the
-/// GIL released.
+/// GIL released; the rows checked as `canonical_many` checks them.
 ///
 /// >>> import numpy as np, whipple
 /// >>> p = whipple.Bicycle.benchmark().parameters
@@ -1665,11 +1893,13 @@ fn canonical_many<'py>(
 /// >>> np.round(whipple.critical_speeds_many(rows), 6)
 /// array([[4.292383, 6.024262]])
 #[pyfunction]
+#[pyo3(signature = (parameters, validate = true))]
 fn critical_speeds_many<'py>(
     py: Python<'py>,
     parameters: PyReadonlyArray2<'py, f64>,
+    validate: bool,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let rows = parameter_rows(&parameters)?;
+    let rows = parameter_rows(py, &parameters, validate)?;
     let out: Vec<[f64; 2]> = py.detach(|| {
         rows.par_iter()
             .map(|p| {
@@ -1685,7 +1915,8 @@ fn critical_speeds_many<'py>(
 }
 
 /// The eigenvalues of every row at every speed: (n, m, 4) complex, on every
-/// core, the GIL released.
+/// core, the GIL released; the rows checked as `canonical_many` checks
+/// them.
 ///
 /// >>> import numpy as np, whipple
 /// >>> p = whipple.Bicycle.benchmark().parameters
@@ -1693,12 +1924,14 @@ fn critical_speeds_many<'py>(
 /// >>> whipple.eigenvalues_many(rows, np.array([1.0, 5.0])).shape
 /// (1, 2, 4)
 #[pyfunction]
+#[pyo3(signature = (parameters, speeds, validate = true))]
 fn eigenvalues_many<'py>(
     py: Python<'py>,
     parameters: PyReadonlyArray2<'py, f64>,
     speeds: PyReadonlyArray1<'py, f64>,
+    validate: bool,
 ) -> PyResult<Bound<'py, PyArray3<numpy::Complex64>>> {
-    let rows = parameter_rows(&parameters)?;
+    let rows = parameter_rows(py, &parameters, validate)?;
     let v = speeds.as_array().to_vec();
     let out: Vec<Vec<[whipple::Complex64; 4]>> = py.detach(|| {
         rows.par_iter()

@@ -171,20 +171,22 @@ def test_canonical_many_matches_one_at_a_time():
     rng = np.random.default_rng(1)
     base = np.array(list(whipple.Bicycle.benchmark().parameters.values()))
     rows = base * rng.uniform(0.9, 1.1, size=(1001, 26))
-    out = whipple.canonical_many(rows)
+    # Some rows break a triangle inequality by more than the noise: the
+    # closed forms are compared on all of them, unchecked.
+    out = whipple.canonical_many(rows, validate=False)
     assert out.shape == (1001, 4, 2, 2) and out.dtype == np.float64
     for i in (0, 7, 8, 500, 1000):
         bike = whipple.Bicycle.from_dict(dict(zip(whipple.PARAMETER_NAMES, rows[i])), validate=False)
         for m, a in enumerate(bike.canonical()):
             np.testing.assert_array_equal(out[i, m], a)
-    speeds = whipple.critical_speeds_many(rows[:50])
+    speeds = whipple.critical_speeds_many(rows[:50], validate=False)
     assert speeds.shape == (50, 2)
     for i in range(50):
         bike = whipple.Bicycle.from_dict(dict(zip(whipple.PARAMETER_NAMES, rows[i])), validate=False)
         w, c = bike.weave_speed, bike.capsize_speed
         assert (w is None and np.isnan(speeds[i, 0])) or speeds[i, 0] == w
         assert (c is None and np.isnan(speeds[i, 1])) or speeds[i, 1] == c
-    eig = whipple.eigenvalues_many(rows[:3], np.array([1.0, 5.0]))
+    eig = whipple.eigenvalues_many(rows[:3], np.array([1.0, 5.0]), validate=False)
     assert eig.shape == (3, 2, 4) and eig.dtype == np.complex128
 
 
@@ -198,6 +200,15 @@ def test_batch_shape_and_value_errors():
     with pytest.raises(TypeError):
         whipple.canonical_many(np.zeros(26))
     assert whipple.canonical_many(np.zeros((0, 26))).shape == (0, 4, 2, 2)
+    # The physical rules, as from_dict applies them, naming the row.
+    bad = np.tile(np.array(list(whipple.Bicycle.benchmark().parameters.values())), (3, 1))
+    bad[2, 0] = 0.0
+    for f in (whipple.canonical_many, whipple.critical_speeds_many):
+        with pytest.raises(ValueError, match="row 2: w: the wheelbase must be positive, not 0"):
+            f(bad)
+    with pytest.raises(ValueError, match="row 2: w: "):
+        whipple.eigenvalues_many(bad, np.array([1.0]))
+    assert np.isinf(whipple.canonical_many(bad, validate=False)[2]).any()
 
 
 def test_nonlinear_figure_4():
@@ -746,3 +757,88 @@ def test_hands_free_turns_and_the_handling_sweep():
         assert c["lean"][-1] == pytest.approx(0.3)
     with pytest.raises(ValueError, match="folds"):
         bike.steady_turn(1.0, 1.4)
+
+
+def test_design_double_roots_and_zeros_agree_with_the_command(tmp_path):
+    """What the command's design, analyze and bode report, the package
+    gives: the same optimum, the same v_d, the same transfer zeros."""
+    import json
+    import subprocess
+
+    command = whipple_command()
+    path = DATA / "benchmark.txt"
+    bike = whipple.Bicycle.from_path(path)
+    run = subprocess.run(
+        [command, "design", str(path), "--vary", "c=0.02:0.12", "--vary", "lam=0.2:0.5",
+         "--json", "--output", str(tmp_path / "optimized.txt")],
+        capture_output=True, text=True,
+    )
+    assert run.returncode == 0, run.stderr
+    report = json.loads(run.stdout)
+    design = bike.design({"c": (0.02, 0.12), "lam": (0.2, 0.5)})
+    assert design["before"] == report["before"]["value"]
+    assert design["after"] == report["after"]["value"]
+    assert design["measures"] == (report["before"]["measures"], report["after"]["measures"])
+    assert design["iterations"] == report["iterations"] and design["converged"] == report["converged"]
+    for v in report["variables"]:
+        assert design["bicycle"].parameters[v["parameter"]] == v["optimum"]
+        assert ((v["parameter"], v["active"]) in design["active"]) == (v["active"] is not None)
+    width = sum(hi - lo for lo, hi in design["bicycle"].stable_speeds(10.0))
+    assert abs(width - design["after"]) < 1e-9
+    with pytest.raises(ValueError, match="not a parameter"):
+        bike.design({"trail": (0.0, 0.1)})
+    with pytest.raises(ValueError, match="target"):
+        bike.design({"c": (0.0, 0.1)}, objective="target")
+    target = bike.design({"c": (0.02, 0.12)}, objective="target", target=5.0)
+    assert target["after"] >= target["before"]
+
+    run = subprocess.run([command, "analyze", str(path), "--json"], capture_output=True, text=True)
+    want = [(d["speed"], d["root"], d["kind"]) for d in json.loads(run.stdout)["double_roots"]]
+    assert bike.double_roots() == want
+
+    run = subprocess.run([command, "bode", str(path), "--speed", "5", "--json"],
+                         capture_output=True, text=True)
+    curve = json.loads(run.stdout)["curves"][0]
+    zeros = bike.transfer_zeros("steer", "lean", 5.0)
+    np.testing.assert_array_equal(zeros, [complex(*z) for z in curve["zeros"]])
+    # And independently: the roots of the numerator.
+    numerator, _ = bike.transfer_function("steer", "lean", 5.0)
+    np.testing.assert_allclose(np.sort(np.roots(numerator[::-1]).real), zeros.real, rtol=1e-10)
+
+
+def test_the_commands_figures_on_matplotlib(tmp_path):
+    """Bode, Figure 4 and the tornado chart on matplotlib axes, each
+    returned; Figure 3 with the paper's range and every v_d marked."""
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    bike = whipple.Bicycle.from_path(DATA / "benchmark.txt")
+    fig, ax = plt.subplots(layout="constrained")
+    assert bike.plot_eigenvalues(np.linspace(0, 10, 201), ax=ax, ylim=(-10, 10)) is ax
+    assert ax.get_ylim() == (-10, 10)
+    labels = [t.get_text() for t in ax.texts]
+    assert {"$v_w$", "$v_c$", "$v_d$"} <= set(labels), labels
+    assert ax.get_legend() is not None
+    fig.savefig(tmp_path / "figure3.png")
+
+    fig, axes = plt.subplots(2, 1, sharex=True)
+    magnitude, phase = bike.plot_bode("steer", "lean", 5.0, axes=axes)
+    assert magnitude is axes[0] and phase is axes[1] and magnitude.get_xscale() == "log"
+    fig.savefig(tmp_path / "bode.png")
+
+    start = bike.upright(4.6)
+    start[whipple.STATE_FIELDS.index("phi_dot")] = 0.5
+    run = bike.simulate(start, duration=5.0)
+    left, right = whipple.plot_simulation(run)
+    assert len(left.get_lines()) == 2 and len(right.get_lines()) == 1
+    left.figure.savefig(tmp_path / "figure4.png")
+
+    ax = bike.plot_tornado()
+    assert len(ax.patches) >= 2 * 20
+    ax.figure.savefig(tmp_path / "tornado.png")
+    for name in ("figure3", "bode", "figure4", "tornado"):
+        assert (tmp_path / f"{name}.png").stat().st_size > 10_000, name
+        if os.environ.get("WHIPPLE_KEEP_PLOTS"):
+            keep = pathlib.Path(os.environ["WHIPPLE_KEEP_PLOTS"]).parent
+            (keep / f"{name}.png").write_bytes((tmp_path / f"{name}.png").read_bytes())

@@ -25,6 +25,7 @@ from ._whipple import (
     critical_speeds_many,
     eigenvalues_many,
 )
+from ._plot import plot_simulation
 
 __all__ = [
     "Bicycle",
@@ -38,4 +39,5 @@ __all__ = [
     "canonical_many",
     "critical_speeds_many",
     "eigenvalues_many",
+    "plot_simulation",
 ]
