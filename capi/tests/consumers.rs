@@ -220,6 +220,26 @@ fn octave_mex_gives_the_closed_forms_and_the_analysis() {
         out.contains("w = 0: whipple_mex: w: the wheelbase must be positive, not 0"),
         "{out}"
     );
+    // The guide's five lines, verbatim, then what they computed.
+    let page = std::fs::read_to_string(root.join("docs/c-analysis.md")).unwrap();
+    let guide = page
+        .split("```matlab\n")
+        .nth(1)
+        .and_then(|rest| rest.split("```").next())
+        .expect("an Octave example in docs/c-analysis.md");
+    std::fs::write(
+        dir.path().join("guide_example.m"),
+        format!(
+            "{guide}printf('%.12f %.12f %d %d %.12f %.12f\\n', v_w, v_c, rows(lambda), columns(lambda), ranges(1, 1), ranges(1, 2));\n"
+        ),
+    )
+    .unwrap();
+    let out = octave("guide_example");
+    assert_eq!(
+        out.trim(),
+        "4.292382536341 6.024262015388 11 4 4.292382536341 6.024262015388",
+        "{out}"
+    );
     let bad = bad_file(dir.path());
     let read = format!(
         "try, whipple_mex('read', '{}'), catch err, disp(err.message), end",

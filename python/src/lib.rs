@@ -323,7 +323,10 @@ impl Bicycle {
     /// Or from one of its parameter sets or models: benchmark
     /// (`Meijaard2007ParameterSet`, `Meijaard2007WithFeedbackParameterSet`,
     /// `Meijaard2007Model`, `Meijaard2007WithFeedbackModel`, gains kept) or
-    /// principal (`Moore2019ParameterSet`, converted).
+    /// principal (`Moore2019ParameterSet`, converted). A `Bicycle` with a
+    /// rider added (`add_rider`: the rider's rigid body, from Yeadon or
+    /// its parameter file, lumped into the rear frame) is read with the
+    /// rider, and named after both (`JasonBrowser`).
     #[staticmethod]
     #[pyo3(signature = (bicycle, name = "Benchmark", validate = true))]
     fn from_bicycleparameters(
@@ -380,12 +383,25 @@ impl Bicycle {
             PyValueError::new_err(format!("the `{name}` parameter set is not a dict"))
         })?;
         let mut inner = bicycle_of(&set, |_| true, validate)?;
-        if let Some(n) = bicycle
-            .getattr("bicycleName")
-            .ok()
-            .and_then(|n| n.extract::<String>().ok())
-        {
-            inner.name = Some(n);
+        let text = |attribute: &str| {
+            bicycle
+                .getattr(attribute)
+                .ok()
+                .and_then(|n| n.extract::<String>().ok())
+        };
+        if let Some(n) = text("bicycleName") {
+            // A rider added with `add_rider` is in the Benchmark set (the
+            // bicycle's rear frame and the rider as one body): the name
+            // says so, as BicycleParameters' rider files are named.
+            let rider = bicycle
+                .getattr("hasRider")
+                .ok()
+                .and_then(|h| h.extract::<bool>().ok())
+                .unwrap_or(false);
+            inner.name = Some(match text("riderName").filter(|_| rider) {
+                Some(r) => format!("{r}{n}"),
+                None => n,
+            });
         }
         Ok(Bicycle { inner })
     }
@@ -752,6 +768,38 @@ impl Bicycle {
         let py = slf.py();
         let helper = py.import("whipple._plot")?.getattr("plot_bode")?;
         helper.call1((slf, input, output, v, omegas, axes))
+    }
+
+    /// The handling diagram of `whipple turn --plot` on a matplotlib axis:
+    /// steer torque against lateral acceleration of the steady turns at
+    /// each of `speeds`, leans up to `max_lean`, stable solid, unstable
+    /// dashed. Returns the axis; needs matplotlib.
+    #[pyo3(signature = (speeds = vec![3.0, 5.0, 7.0], max_lean = 0.6, points = 40, ax = None))]
+    fn plot_handling<'py>(
+        slf: &Bound<'py, Self>,
+        speeds: Vec<f64>,
+        max_lean: f64,
+        points: usize,
+        ax: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let helper = py.import("whipple._plot")?.getattr("plot_handling")?;
+        helper.call1((slf, speeds, max_lean, points, ax))
+    }
+
+    /// The hands-free steady turns against speed on a matplotlib axis, as
+    /// `whipple turn --hands-free --plot` draws them: lean and steer of the
+    /// turns at each of `leans` (rad; default 0.05–1.2), stable filled,
+    /// unstable open. Returns the axis; needs matplotlib.
+    #[pyo3(signature = (leans = None, ax = None))]
+    fn plot_hands_free<'py>(
+        slf: &Bound<'py, Self>,
+        leans: Option<&Bound<'py, PyAny>>,
+        ax: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let helper = py.import("whipple._plot")?.getattr("plot_hands_free")?;
+        helper.call1((slf, leans, ax))
     }
 
     /// The tornado chart of `whipple sensitivity --plot` on a matplotlib

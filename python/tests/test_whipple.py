@@ -837,8 +837,43 @@ def test_the_commands_figures_on_matplotlib(tmp_path):
     ax = bike.plot_tornado()
     assert len(ax.patches) >= 2 * 20
     ax.figure.savefig(tmp_path / "tornado.png")
-    for name in ("figure3", "bode", "figure4", "tornado"):
+    ax = bike.plot_handling(speeds=[3.0, 5.0], max_lean=0.4, points=12)
+    assert len(ax.get_lines()) == 2 * 2 + 1
+    ax.figure.savefig(tmp_path / "handling.png")
+    ax = bike.plot_hands_free(leans=np.linspace(0.1, 0.6, 6))
+    assert sum(len(line.get_xdata()) for line in ax.get_lines()) >= 2 * 6
+    ax.figure.savefig(tmp_path / "hands-free.png")
+    for name in ("figure3", "bode", "figure4", "tornado", "handling", "hands-free"):
         assert (tmp_path / f"{name}.png").stat().st_size > 10_000, name
         if os.environ.get("WHIPPLE_KEEP_PLOTS"):
             keep = pathlib.Path(os.environ["WHIPPLE_KEEP_PLOTS"]).parent
             (keep / f"{name}.png").write_bytes((tmp_path / f"{name}.png").read_bytes())
+
+
+def test_a_bicycleparameters_bicycle_with_a_rider_added(tmp_path, capsys):
+    """BicycleParameters' `add_rider` lumps the rider into the rear frame of
+    the Benchmark set; from_bicycleparameters reads the bicycle with its
+    rider, and its eigenvalues are BicycleParameters' own."""
+    bp = pytest.importorskip("bicycleparameters")
+    repository = DATA / "bicycleparameters" / "repository"
+    for folder, name in (("bicycles/Browser/Parameters", "BrowserBenchmark.txt"),
+                         ("riders/Jason/Parameters", "JasonBrowserBenchmark.txt")):
+        (tmp_path / folder).mkdir(parents=True)
+        (tmp_path / folder / name).write_bytes((repository / name).read_bytes())
+    bicycle = bp.Bicycle("Browser", pathToData=str(tmp_path))
+    alone = whipple.Bicycle.from_bicycleparameters(bicycle)
+    bicycle.add_rider("Jason")
+    ours = whipple.Bicycle.from_bicycleparameters(bicycle)
+    assert ours.name == "JasonBrowser" and alone.name == "Browser"
+    # The rider's 72 kg went into the rear frame.
+    assert ours.parameters["mB"] == pytest.approx(alone.parameters["mB"] + 72.0, abs=1e-12)
+    for v in (1.0, 4.0, 7.0):
+        theirs = np.sort_complex(np.asarray(bicycle.eig([v])[0][0], dtype=complex))
+        np.testing.assert_allclose(np.sort_complex(ours.eigenvalues(v)), theirs, rtol=1e-9, atol=1e-9)
+    # The same as the file BicycleParameters' own rider sets would give: the
+    # lumped set in its text format, read by the reader.
+    lumped = bicycle.parameters["Benchmark"]
+    path = tmp_path / "lumped.txt"
+    path.write_text("".join(f"{k} = {nominal(v)}\n" for k, v in lumped.items()))
+    from_file = whipple.Bicycle.from_path(path)
+    assert from_file.weave_speed == pytest.approx(ours.weave_speed, rel=1e-12)

@@ -179,6 +179,64 @@ def plot_tornado(bicycle, ax=None):
     return ax
 
 
+def plot_handling(bicycle, speeds=(3.0, 5.0, 7.0), max_lean=0.6, points=40, ax=None):
+    """The handling diagram of `whipple turn --plot`: the steer torque of
+    steady turns against their lateral acceleration, one curve per speed,
+    stable turns solid and unstable dashed; a sweep that stops short (its
+    branch folds or ends) says where in the legend. Returns the axis."""
+    plt = _pyplot("plot_handling")
+    if ax is None:
+        _, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, curve in enumerate(bicycle.handling(list(speeds), max_lean, points)):
+        colour = colours[k % len(colours)]
+        a, t = curve["lateral_acceleration"], curve["steer_torque"]
+        stable = np.asarray(curve["stable"], dtype=bool)
+        # The dashed part reaches the last stable turn, so the curve is
+        # unbroken where the stability changes.
+        dashed = ~stable
+        dashed[1:] |= ~stable[:-1]
+        dashed[:-1] |= ~stable[1:]
+        label = f"v = {curve['speed']:g} m/s" + (" (ends early)" if curve["end"] else "")
+        ax.plot(a, np.where(stable, t, np.nan), "-", color=colour, label=label)
+        ax.plot(a, np.where(dashed, t, np.nan), "--", color=colour)
+    ax.axhline(0.0, color="black", linewidth=0.6)
+    ax.set_xlabel("lateral acceleration $v \\dot\\psi$ [m/s$^2$]")
+    ax.set_ylabel("steer torque $T_\\delta$ [N m]")
+    ax.set_title("steady turns: stable solid, unstable dashed")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    return ax
+
+
+def plot_hands_free(bicycle, leans=None, ax=None):
+    """The hands-free steady turns (T_delta = 0) against speed, in the
+    manner of Basu-Mandal, Chatterjee and Papadopoulos (2007), as
+    `whipple turn --hands-free --plot`: lean and steer against speed, each
+    turn at the leans asked (default 0.05-1.2 rad), stable ones filled,
+    unstable open. Returns the axis."""
+    plt = _pyplot("plot_hands_free")
+    if leans is None:
+        leans = np.linspace(0.05, 1.2, 24)
+    if ax is None:
+        _, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
+    for key, colour, name in (("lean", "tab:blue", "lean $\\phi$"), ("steer", "tab:red", "steer $\\delta$")):
+        for stable, fill in ((True, colour), (False, "none")):
+            v, y = [], []
+            for phi in leans:
+                for t in bicycle.hands_free_turns(lean=float(phi)):
+                    if t["stable"] == stable:
+                        v.append(t["speed"])
+                        y.append(t[key])
+            label = f"{name}, {'stable' if stable else 'unstable'}"
+            ax.plot(v, y, "o", markerfacecolor=fill, markeredgecolor=colour, linestyle="none",
+                    label=label if v else None)
+    ax.set_xlabel("forward speed $v$ [m/s]")
+    ax.set_ylabel("angle [rad]")
+    ax.set_title("hands-free steady turns ($T_\\delta$ = 0)")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    return ax
+
+
 def _branches(eig):
     """The eigenvalues of each speed (rows) reordered so that each column
     follows one root continuously: each root takes the nearest of the next
