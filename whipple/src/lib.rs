@@ -42,6 +42,8 @@ pub mod design;
 pub mod feedback;
 pub mod files;
 mod json;
+#[cfg(feature = "cli")]
+pub mod lab;
 pub mod linear;
 pub mod nonlinear;
 #[cfg(feature = "plot")]

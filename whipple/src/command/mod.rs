@@ -11,6 +11,7 @@ mod analyze;
 mod args;
 mod bode;
 mod design;
+mod lab;
 mod progress;
 mod sensitivity;
 mod simulate;
@@ -90,6 +91,10 @@ enum Command {
     /// radii, eigenvalues, stability), or the hands-free turns at a lean or
     /// a speed; draw a handling diagram or the hands-free turns over speed.
     Turn(turn::Args),
+    /// Serve the bicycle on a local web page: pick or load a bicycle, edit
+    /// its parameters with sliders, and watch Figure 3, its geometry, the
+    /// nonlinear run, the handling diagram and the tornado chart follow.
+    Lab(lab::Args),
 }
 
 impl Command {
@@ -101,6 +106,7 @@ impl Command {
             Command::Design(_) => "design",
             Command::Simulate(_) => "simulate",
             Command::Turn(_) => "turn",
+            Command::Lab(_) => "lab",
         }
     }
 }
@@ -252,6 +258,7 @@ pub fn main() -> ExitCode {
         Command::Design(args) => design::run(args, &mut out),
         Command::Simulate(args) => simulate::run(args, &mut out),
         Command::Turn(args) => turn::run(args, &mut out),
+        Command::Lab(args) => lab::run(args, &mut out),
     };
     match result.and_then(|()| out.flush().map_err(Failure::from)) {
         Ok(()) | Err(Failure::ClosedPipe) => ExitCode::SUCCESS,
