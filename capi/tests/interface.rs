@@ -560,3 +560,66 @@ fn an_overflowing_bicycle_gets_an_error_not_a_hang() {
     );
     assert!(last_error().contains("not finite"), "{}", last_error());
 }
+
+/// Found by fuzzing in CI: a parameter set accepted with warnings whose
+/// values span 1e-312 to 1e209 made the companion matrix's balancing sweep
+/// forever (its norms overflow), inside the crossings' eigenvalues. The
+/// calls finish, whatever they answer.
+#[test]
+fn absurd_magnitudes_end_in_an_answer_not_a_hang() {
+    let values: [f64; 26] = [
+        1.02,
+        -2.7948032752797226e-169,
+        -8.680073953425737e+209,
+        4.667309452335846e-62,
+        -1.4860397380586418e-267,
+        -1.48603973805866e-267,
+        -1.48603973805866e-267,
+        -2.5054973844872143e-127,
+        -2.498441053749824e-127,
+        -1.486039738060264e-267,
+        -1.48603973805866e-267,
+        -1.48603973805866e-267,
+        -1.48603973805866e-267,
+        -1.48603973805866e-267,
+        -1.48603973805866e-267,
+        1.9083913518774166e-60,
+        3.158087758546e-312,
+        -2.0842400758771972e+182,
+        -1.4860398764819275e-267,
+        -1.48603973805866e-267,
+        -1.48603973805866e-267,
+        -4.495598314955387e-270,
+        -1.48603973805866e-267,
+        -1.48603973805866e-267,
+        -1.48603973805866e-267,
+        1.35436478917e-312,
+    ];
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut b = ptr::null_mut();
+        let status = unsafe {
+            whipple_bike_from_parameters(
+                values.as_ptr(),
+                WHIPPLE_BIKE_WARN_ONLY,
+                &mut b,
+                ptr::null_mut(),
+                0,
+            )
+        };
+        assert_eq!(status, WHIPPLE_BIKE_OK);
+        let b = Bike(b);
+        let mut crossings = [whipple_crossing::default(); 64];
+        let mut count = 0;
+        let status =
+            unsafe { whipple_bike_crossings(b.0, 0.1, crossings.as_mut_ptr(), 64, &mut count) };
+        tx.send(status).unwrap();
+    });
+    let status = rx
+        .recv_timeout(std::time::Duration::from_secs(20))
+        .expect("whipple_bike_crossings returned");
+    assert!(
+        [WHIPPLE_BIKE_OK, WHIPPLE_BIKE_ERROR_NUMERICAL].contains(&status),
+        "{status}"
+    );
+}

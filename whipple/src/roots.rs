@@ -240,12 +240,17 @@ fn horner(a: &[f64], z: Complex64) -> (Complex64, Complex64) {
 }
 
 /// Balances the upper Hessenberg `a` (n × n) by a diagonal similarity of
-/// powers of 2, so that rows and columns have comparable norms.
+/// powers of 2, so that rows and columns have comparable norms. At most
+/// [`crate::tolerances::BALANCE_MAX_SWEEPS`] sweeps: balancing only helps
+/// the accuracy (any diagonal similarity keeps the eigenvalues), and on a
+/// matrix whose norms overflow or underflow the sweeps need not settle.
 fn balance(a: &mut Square, n: usize) {
     const RADIX: f64 = 2.0;
     let sqrdx = RADIX * RADIX;
     let mut done = false;
-    while !done {
+    let mut sweeps = 0;
+    while !done && sweeps < crate::tolerances::BALANCE_MAX_SWEEPS {
+        sweeps += 1;
         done = true;
         for i in 1..=n {
             let (mut r, mut c) = (0.0, 0.0);
@@ -255,7 +260,8 @@ fn balance(a: &mut Square, n: usize) {
                     r += a[(i, j)].abs();
                 }
             }
-            if c == 0.0 || r == 0.0 {
+            // Norms that are 0, or that overflowed: nothing to balance.
+            if c == 0.0 || r == 0.0 || !(c.is_finite() && r.is_finite()) {
                 continue;
             }
             let s = c + r;

@@ -47,6 +47,13 @@ pub const DOUBLE_ROOT_SCAN_FROM: f64 = 1e-3;
 /// which closes it to one ulp within 64 steps, so every root is resolved.
 pub const POLY_ROOT_MAX_ITERATIONS: usize = 200;
 
+/// The most balancing sweeps before the QR iteration on a companion
+/// matrix (two or three are usual); balancing only improves accuracy, so
+/// stopping early changes no eigenvalue, and a matrix whose norms
+/// overflow (a parameter set accepted with warnings, 1e209 kg m²) need
+/// not settle.
+pub const BALANCE_MAX_SWEEPS: usize = 64;
+
 /// The most QR sweeps nalgebra's Schur decomposition may take for the
 /// eigenvalues of a state matrix or a turn's Jacobian (a few per
 /// eigenvalue is usual); beyond it the eigenvalues are an error, not a
