@@ -64,19 +64,42 @@ fn the_analysis_crate_carries_no_computer_algebra() {
 
 /// The library without its default features leaves out the command and
 /// its dependencies: the Python extension and library users need none of
-/// clap, plotters, resvg, the ODE solver or the progress bars.
+/// clap, plotters, resvg, the ODE solver, the progress bars or the lab's
+/// web server.
 #[test]
 fn the_library_leaves_out_the_command() {
     let lean = tree("whipple", &["--no-default-features"]);
-    for banned in ["clap", "plotters", "resvg", "ode_solvers", "indicatif"] {
+    for banned in [
+        "clap",
+        "plotters",
+        "resvg",
+        "ode_solvers",
+        "indicatif",
+        "axum",
+        "tokio",
+    ] {
         assert!(
             !depends_on(&lean, banned),
             "whipple without default features depends on {banned}:\n{lean}"
         );
     }
     let full = tree("whipple", &[]);
-    for wanted in ["clap", "plotters", "resvg", "ode_solvers"] {
+    for wanted in ["clap", "plotters", "resvg", "ode_solvers", "axum", "tokio"] {
         assert!(depends_on(&full, wanted), "the command needs {wanted}");
+    }
+}
+
+/// The C interface builds on the analysis and the simulation alone: a C
+/// program linking it carries no command, plots or web server.
+#[test]
+fn the_c_interface_leaves_out_the_command() {
+    let capi = tree("whipple-capi", &[]);
+    assert!(depends_on(&capi, "ode_solvers"), "{capi}");
+    for banned in ["clap", "plotters", "resvg", "indicatif", "axum", "tokio"] {
+        assert!(
+            !depends_on(&capi, banned),
+            "whipple-capi depends on {banned}:\n{capi}"
+        );
     }
 }
 
