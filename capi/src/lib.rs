@@ -31,6 +31,7 @@
 #![allow(non_camel_case_types)]
 #![deny(unsafe_op_in_unsafe_fn)]
 
+use std::borrow::Cow;
 use std::cell::RefCell;
 use std::ffi::{CStr, c_char, c_int};
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -255,9 +256,9 @@ fn guard(body: impl FnOnce() -> Result<c_int, Failure>) -> c_int {
 /// `buffer` is null or writable for `length` bytes.
 unsafe fn copy_message(message: &str, buffer: *mut c_char, length: usize) -> usize {
     let message = if message.contains('\0') {
-        std::borrow::Cow::Owned(message.replace('\0', "\\0"))
+        Cow::Owned(message.replace('\0', "\\0"))
     } else {
-        std::borrow::Cow::Borrowed(message)
+        Cow::Borrowed(message)
     };
     if !buffer.is_null() && length > 0 {
         let mut n = message.len().min(length - 1);
@@ -377,10 +378,10 @@ impl whipple_bike {
         }
     }
 
-    fn linear(&self) -> LinearModel {
+    fn linear(&self) -> Cow<'_, LinearModel> {
         match &self.model {
-            Model::Whipple(b) => b.linear_model(),
-            Model::RiderLean(_, l) => (**l).clone(),
+            Model::Whipple(b) => Cow::Owned(b.linear_model()),
+            Model::RiderLean(_, l) => Cow::Borrowed(&**l),
         }
     }
 
@@ -400,10 +401,10 @@ impl whipple_bike {
 
     /// The Whipple bicycle the model rides: the rider's bicycle for the
     /// leaning rider.
-    fn bicycle(&self) -> Bicycle {
+    fn bicycle(&self) -> Cow<'_, Bicycle> {
         match &self.model {
-            Model::Whipple(b) => (**b).clone(),
-            Model::RiderLean(r, _) => Bicycle::from(r.model.bicycle),
+            Model::Whipple(b) => Cow::Borrowed(&**b),
+            Model::RiderLean(r, _) => Cow::Owned(Bicycle::from(r.model.bicycle)),
         }
     }
 }
@@ -606,18 +607,7 @@ pub unsafe extern "C" fn whipple_bike_from_values(
                 let name = unsafe { string(name, &format!("names[{k}]")) }?;
                 given.push((name, value, None));
             }
-            let validation = validation(flags)?;
-            let rider = given.iter().any(|(n, ..)| {
-                files::RIDER_LEAN_NAMES.contains(n)
-                    && !Parameters::BICYCLE_PARAMETERS_NAMES.contains(n)
-            });
-            if rider {
-                files::rider_lean_from_values(&given, validation)
-                    .map(|r| ParameterSet::RiderLean(Box::new(r)))
-            } else {
-                files::from_values(&given, validation).map(|b| ParameterSet::Whipple(Box::new(b)))
-            }
-            .map_err(parameters_failure)
+            files::set_from_values(&given, validation(flags)?).map_err(parameters_failure)
         })();
         // SAFETY: as the caller promises.
         unsafe { read_result(result, out, message, message_length) }

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use whipple_tests::{available, data, run_ok as run, workspace_root};
+use whipple_tests::{available, data, reported_difference, run_ok as run, workspace_root};
 
 /// The library cargo built beside this test (`deps/`): `a` static, `so`
 /// shared.
@@ -145,15 +145,6 @@ fn python_ctypes_gets_the_analysis() {
         stderr.contains("IBxx") && !stderr.contains("Traceback"),
         "{stderr}"
     );
-}
-
-/// The largest difference from (6.1)–(6.4) the example printed.
-fn reported_difference(out: &str) -> f64 {
-    let line = out
-        .lines()
-        .find(|l| l.starts_with("largest difference from (6.1)-(6.4):"))
-        .unwrap_or_else(|| panic!("no difference reported:\n{out}"));
-    line.rsplit(' ').next().unwrap().parse().unwrap()
 }
 
 #[test]

@@ -43,6 +43,25 @@ fn benchmark() -> Bike {
     Bike(b)
 }
 
+/// A constructor's outcome: the bike, or its status and the message it
+/// wrote; a success leaves no message, a failure `*out` NULL.
+fn constructed(
+    status: c_int,
+    b: *mut whipple_bike,
+    message: &[c_char],
+) -> Result<Bike, (c_int, String)> {
+    let text = unsafe { std::ffi::CStr::from_ptr(message.as_ptr()) }
+        .to_string_lossy()
+        .into_owned();
+    if status == WHIPPLE_BIKE_OK {
+        assert!(!b.is_null() && text.is_empty(), "{text}");
+        Ok(Bike(b))
+    } else {
+        assert!(b.is_null(), "a failed constructor leaves *out NULL");
+        Err((status, text))
+    }
+}
+
 fn from_parameters(p: &Parameters) -> Result<Bike, (c_int, String)> {
     let mut b = ptr::null_mut();
     let mut message = vec![0 as c_char; 512];
@@ -55,16 +74,7 @@ fn from_parameters(p: &Parameters) -> Result<Bike, (c_int, String)> {
             message.len(),
         )
     };
-    let text = unsafe { std::ffi::CStr::from_ptr(message.as_ptr()) }
-        .to_string_lossy()
-        .into_owned();
-    if status == WHIPPLE_BIKE_OK {
-        assert!(!b.is_null() && text.is_empty());
-        Ok(Bike(b))
-    } else {
-        assert!(b.is_null(), "a failed constructor leaves *out NULL");
-        Err((status, text))
-    }
+    constructed(status, b, &message)
 }
 
 fn read(path: &std::path::Path) -> Result<Bike, (c_int, String)> {
@@ -80,15 +90,7 @@ fn read(path: &std::path::Path) -> Result<Bike, (c_int, String)> {
             message.len(),
         )
     };
-    let text = unsafe { std::ffi::CStr::from_ptr(message.as_ptr()) }
-        .to_string_lossy()
-        .into_owned();
-    if status == WHIPPLE_BIKE_OK {
-        Ok(Bike(b))
-    } else {
-        assert!(b.is_null());
-        Err((status, text))
-    }
+    constructed(status, b, &message)
 }
 
 fn eigenvalues(b: &Bike, speeds: &[f64], width: usize) -> (Vec<f64>, Vec<f64>) {

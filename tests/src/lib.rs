@@ -173,6 +173,16 @@ pub fn run_ok(program: &str, args: &[&str], dir: &std::path::Path) -> String {
     stdout
 }
 
+/// The largest difference from (6.1)–(6.4) an example (the ctypes script,
+/// the MEX gateway's check) printed.
+pub fn reported_difference(out: &str) -> f64 {
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("largest difference from (6.1)-(6.4):"))
+        .unwrap_or_else(|| panic!("no difference reported:\n{out}"));
+    line.rsplit(' ').next().unwrap().parse().unwrap()
+}
+
 /// |a − b| relative to the larger magnitude; 0 when both are 0.
 pub fn relative_difference(a: f64, b: f64) -> f64 {
     let scale = a.abs().max(b.abs());

@@ -4,16 +4,7 @@
 //! The Octave MEX gateway, which links the analysis too, is tested with the
 //! C interface (`capi/tests/consumers.rs`).
 
-use whipple_tests::{available, run_ok as run, workspace_root};
-
-/// The largest difference from (6.1)–(6.4) the example printed.
-fn reported_difference(out: &str) -> f64 {
-    let line = out
-        .lines()
-        .find(|l| l.starts_with("largest difference from (6.1)-(6.4):"))
-        .unwrap_or_else(|| panic!("no difference reported:\n{out}"));
-    line.rsplit(' ').next().unwrap().parse().unwrap()
-}
+use whipple_tests::{available, reported_difference, run_ok as run, workspace_root};
 
 #[test]
 fn python_ctypes_reproduces_the_paper() {

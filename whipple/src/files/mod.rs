@@ -464,6 +464,20 @@ pub fn parse_set(
     set_of(entries, &err)
 }
 
+/// A parameter set of either model given as (name, value, uncertainty),
+/// told apart by its names as [`read_set`] tells a file's: a leaning-rider
+/// set ([`rider_lean_from_values`]) or a Whipple bicycle ([`from_values`]).
+pub fn set_from_values(
+    values: &[(&str, f64, Option<f64>)],
+    validation: Validation,
+) -> Result<ParameterSet, ParameterError> {
+    let err = Errors {
+        file: None,
+        validation,
+    };
+    set_of(entries_of_values(values)?, &err)
+}
+
 fn set_of(entries: Vec<Entry>, err: &Errors) -> Result<ParameterSet, ParameterError> {
     if rider_lean::is_rider_lean(&entries) {
         rider_lean::assemble(entries, err).map(|r| ParameterSet::RiderLean(Box::new(r)))
