@@ -4364,11 +4364,20 @@ int whipple_pitch(const whipple_parameters *p, double phi, double delta, double 
                   double *theta_b)
 {
     double theta = guess;
-    int i;
+    double nearest = INFINITY;
+    int i, stalled = 0;
     for (i = 0; i < 50; i++) {
         const whipple_front front = whipple_front_contact(p, phi, theta, delta);
         const double step = front.height / front.slope[1];
         if (!isfinite(step)) {
+            return 1;
+        }
+        /* 8 iterations in a row no nearer the ground: no pitch reaches it
+         * (the Rust PITCH_STALL). */
+        if (fabs(front.height) < nearest) {
+            nearest = fabs(front.height);
+            stalled = 0;
+        } else if (++stalled == 8) {
             return 1;
         }
         theta -= step;

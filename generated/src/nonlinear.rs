@@ -127,6 +127,12 @@ pub const STATE_OPERATIONS: [usize; 4] = [1081, 1314, 3, 1];
 /// Newton's iterations for the pitch before it gives up.
 pub const PITCH_ITERATIONS: usize = 50;
 
+/// Newton's iterations for the pitch in a row that bring the front wheel
+/// no nearer the ground than the nearest so far, before it gives up: where
+/// no pitch reaches the ground the iteration wanders without converging,
+/// and this ends it long before [`PITCH_ITERATIONS`].
+pub const PITCH_STALL: usize = 8;
+
 /// The front wheel's contact with the ground at a configuration, in the
 /// yaw frame with the rear contact point P as origin.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -257,15 +263,25 @@ pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> Fron
 /// The rear-frame pitch θ_B that puts the front wheel on the ground at
 /// lean `phi` and steer `delta`, by Newton's method on
 /// [`front_contact`] from `guess`; `None` when it does not converge to
-/// |Δθ_B| ≤ 1e-14 (1 + |θ_B|) within [`PITCH_ITERATIONS`] (no such pitch, or
-/// a non-finite input).
+/// |Δθ_B| ≤ 1e-14 (1 + |θ_B|) within [`PITCH_ITERATIONS`], or when
+/// [`PITCH_STALL`] iterations in a row bring the wheel no nearer the ground
+/// (no such pitch, or a non-finite input).
 pub fn pitch(p: &Parameters, phi: f64, delta: f64, guess: f64) -> Option<f64> {
     let mut theta = guess;
+    let (mut nearest, mut stalled) = (f64::INFINITY, 0);
     for _ in 0..PITCH_ITERATIONS {
         let contact = front_contact(p, phi, theta, delta);
         let step = contact.height / contact.slope[1];
         if !step.is_finite() {
             return None;
+        }
+        if contact.height.abs() < nearest {
+            (nearest, stalled) = (contact.height.abs(), 0);
+        } else {
+            stalled += 1;
+            if stalled == PITCH_STALL {
+                return None;
+            }
         }
         theta -= step;
         if step.abs() <= 1e-14 * (1.0 + theta.abs()) {

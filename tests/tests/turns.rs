@@ -286,6 +286,27 @@ fn hands_free_turns_are_equilibria_without_torque_and_none_is_missed() {
     }
 }
 
+#[test]
+fn just_below_the_capsize_speed_its_family_of_hands_free_turns_is_found() {
+    // The hands-free turns that branch from straight running at v_c lean
+    // little just below it, where F_φ's and F_δ's zero curves are nearly
+    // parallel: one of them, found on the branch connected to straight
+    // running, and the same as the continuation's turn at its lean.
+    let bike = Bicycle::benchmark();
+    let vc = bike.capsize_speed().expect("a capsize speed");
+    for v in [vc - 0.1, vc - 0.024, vc - 0.005] {
+        let turns = bike.hands_free_turns_at_speed(v).expect("a search");
+        let small: Vec<_> = turns.iter().filter(|t| t.lean < 0.2).collect();
+        assert_eq!(small.len(), 1, "v {v}: {turns:#?}");
+        let on_branch = bike.steady_turn(v, small[0].lean).expect("a turn");
+        assert!(
+            (on_branch.steer - small[0].steer).abs() < 1e-9 && on_branch.steer_torque.abs() < 1e-10,
+            "v {v}: {on_branch:?} vs {:?}",
+            small[0]
+        );
+    }
+}
+
 /// The turns of two searches agree: the same count, each within 1e-7.
 fn same_turns(a: &[SteadyTurn], b: &[SteadyTurn], what: &str) {
     assert_eq!(a.len(), b.len(), "{what}: {a:#?} vs {b:#?}");

@@ -141,10 +141,15 @@ pub const TURN_MAX_ITERATIONS: usize = 12;
 /// fold or end.
 pub const TURN_MIN_STEP: f64 = 1e-7;
 
+/// The smallest continuation step in φ, rad, of the hands-free search's
+/// scan along the branch connected to straight running: where its steps
+/// give up (a fold within this of its last point), the scan ends; the
+/// turns beyond are the grid's.
+pub const HANDS_FREE_MIN_STEP: f64 = 1e-4;
+
 /// The lean equation and what Newton's method needs of it at one point.
 #[derive(Debug, Clone, Copy)]
 struct Point {
-    phi: f64,
     delta: f64,
     theta_b: f64,
     partials: Partials,
@@ -173,6 +178,16 @@ impl Point {
 /// The branch's point and steer torque at a value of a search's unknown,
 /// continued from a point of the branch.
 type BranchAt<'a> = dyn Fn(f64, &Solved) -> Option<(Solved, f64)> + 'a;
+
+/// Where a continuation's steps take dF_φ/dφ and dF_φ/dδ from.
+#[derive(Debug, Clone, Copy)]
+enum Slopes {
+    /// The derived partials at each step's start (a Newton step).
+    Derived,
+    /// The last step's secant slope and chord (no partials: the
+    /// hands-free scan, which only needs the branch's points).
+    Secant,
+}
 
 /// A solution of the lean equation on the branch, with the total
 /// derivatives of F_φ along φ and δ from the partials of its Newton step's
@@ -204,7 +219,6 @@ impl Bicycle {
         let theta_b = eom::pitch(p, phi, delta, guess)?;
         let partials = eom::partials(p, &state_array(self, phi, theta_b, delta, v), &[0.0; 3]);
         Some(Point {
-            phi,
             delta,
             theta_b,
             partials,
@@ -228,13 +242,61 @@ impl Bicycle {
     /// converged point with the start's total derivatives, or `None`.
     fn solve_lean(&self, v: f64, phi: f64, delta: f64, guess: f64) -> Option<Solved> {
         let start = self.turn_point(v, phi, delta, guess)?;
-        let (g_phi, g_delta) = start.total(0);
-        let (mut d0, mut f0) = (start.delta, start.lean());
+        let slopes = start.total(0);
+        self.secant_lean(v, phi, (start.delta, start.lean()), start.theta_b, slopes)
+            .map(|(solved, _)| solved)
+    }
+
+    /// The lean equation solved in δ at lean `phi` from `delta` without
+    /// the partials: a quasi-Newton step with the slopes of `from`, a
+    /// nearby point of the branch, then secant steps. The point carries
+    /// the last secant slope as dF_φ/dδ and the chord from `from` as its
+    /// tangent.
+    fn secant_from(&self, v: f64, from: &Solved, phi: f64, delta: f64) -> Option<Solved> {
+        let ([lean, ..], theta_b) = self.equilibrium_at(v, phi, delta, from.theta_b)?;
+        let slopes = (from.g_phi, from.g_delta);
+        let (mut solved, g_delta) = self.secant_lean(v, phi, (delta, lean), theta_b, slopes)?;
+        let chord = (solved.delta - from.delta) / (phi - from.phi);
+        solved.g_delta = g_delta;
+        solved.g_phi = if chord.is_finite() {
+            -chord * g_delta
+        } else {
+            from.g_phi
+        };
+        Some(solved)
+    }
+
+    /// The lean equation solved in δ at lean `phi` from δ = `delta` where
+    /// F_φ is `lean`, with `slopes` (dF_φ/dφ, dF_φ/dδ) for the first
+    /// step (a Newton step where they are the derived ones at the start,
+    /// else a quasi-Newton step), then secant steps. The point (carrying
+    /// `slopes`) and the last secant slope.
+    fn secant_lean(
+        &self,
+        v: f64,
+        phi: f64,
+        (delta, lean): (f64, f64),
+        guess: f64,
+        (g_phi, g_delta): (f64, f64),
+    ) -> Option<(Solved, f64)> {
+        let (mut d0, mut f0) = (delta, lean);
         let mut d1 = d0 - f0 / g_delta;
-        let mut theta_b = start.theta_b;
+        let mut theta_b = guess;
         let mut last_step = (d1 - d0).abs();
         if !d1.is_finite() {
             return None;
+        }
+        if d1 == d0 {
+            // The start is the root to rounding (a secant step from it
+            // would divide 0 by 0).
+            let solved = Solved {
+                phi,
+                delta: d0,
+                theta_b,
+                g_phi,
+                g_delta,
+            };
+            return Some((solved, g_delta));
         }
         for _ in 0..TURN_MAX_ITERATIONS {
             let ([f1, ..], t) = self.equilibrium_at(v, phi, d1, theta_b)?;
@@ -247,18 +309,23 @@ impl Bicycle {
                 g_delta,
             };
             let step = f1 * (d1 - d0) / (f1 - f0);
+            let slope = (f1 - f0) / (d1 - d0);
             // d1 is within |step| of the root.
             if f1 == 0.0 || step.abs() <= TURN_STEP_RELATIVE * (1.0 + d1.abs()) {
-                return Some(solved);
+                return Some((solved, slope));
             }
             if !step.is_finite() {
-                return None;
+                // F_φ the same at two points: at the rounding floor where
+                // they are that close (accept), else no root from here.
+                let floor = (d1 - d0).abs() <= TURN_FLOOR_RELATIVE * (1.0 + d1.abs());
+                return floor.then_some((solved, g_delta));
             }
             // Not contracting: at the rounding floor (accept), or
             // diverging (give up here and let the continuation take a
             // shorter step).
             if step.abs() > 0.5 * last_step {
-                return (step.abs() <= TURN_FLOOR_RELATIVE * (1.0 + d1.abs())).then_some(solved);
+                return (step.abs() <= TURN_FLOOR_RELATIVE * (1.0 + d1.abs()))
+                    .then_some((solved, slope));
             }
             (d0, f0) = (d1, f1);
             d1 -= step;
@@ -286,7 +353,12 @@ impl Bicycle {
 
     /// Continuation in φ from straight running to `target`.
     fn turn_branch(&self, v: f64, target: f64) -> Result<Solved, TurnError> {
-        self.continue_branch(v, self.upright_point(v)?, target)
+        self.continue_branch(
+            v,
+            self.upright_point(v)?,
+            target,
+            (TURN_MIN_STEP, Slopes::Derived),
+        )
     }
 
     /// Straight running at speed v as a point of the branch: θ_B = 0 and,
@@ -314,8 +386,16 @@ impl Bicycle {
         }
     }
 
-    /// Continuation in φ along the branch from `at` to `target`.
-    fn continue_branch(&self, v: f64, at: Solved, target: f64) -> Result<Solved, TurnError> {
+    /// Continuation in φ along the branch from `at` to `target`, its
+    /// steps halved down to `min_step` before it says the branch folds or
+    /// ends.
+    fn continue_branch(
+        &self,
+        v: f64,
+        at: Solved,
+        target: f64,
+        (min_step, slopes): (f64, Slopes),
+    ) -> Result<Solved, TurnError> {
         let ends = |point: &Solved, reason: &str| TurnError::Ends {
             speed: v,
             lean: point.phi,
@@ -335,8 +415,11 @@ impl Bicycle {
                 (at.phi + step, step)
             };
             let predicted = at.delta + h * tangent;
-            let next = self
-                .solve_lean(v, phi, predicted, at.theta_b)
+            let next = match slopes {
+                Slopes::Derived => self.solve_lean(v, phi, predicted, at.theta_b),
+                Slopes::Secant => self.secant_from(v, &at, phi, predicted),
+            };
+            let next = next
                 .filter(|p| (p.delta - predicted).abs() <= 0.25 * h.abs().max(0.01))
                 .filter(|p| p.delta.abs() < std::f64::consts::FRAC_PI_2);
             let fold = TurnError::Folds {
@@ -352,7 +435,7 @@ impl Bicycle {
                         // between the two leans. Shorter steps close in
                         // on the fold; at the shortest, report it.
                         step = 0.5 * h;
-                        if step.abs() < TURN_MIN_STEP {
+                        if step.abs() < min_step {
                             return Err(fold);
                         }
                         continue;
@@ -362,7 +445,7 @@ impl Bicycle {
                 }
                 None => {
                     step = 0.5 * h;
-                    if step.abs() < TURN_MIN_STEP {
+                    if step.abs() < min_step {
                         // Near a fold the tangent grows without bound (as
                         // 1/√ of the distance to it: about 10³ where the
                         // steps give up).
@@ -545,11 +628,14 @@ impl Bicycle {
     /// 1. On the branch connected to straight running (where the capsize
     ///    family starts, at small lean and steer): T_δ along it at
     ///    [`HANDS_FREE_GRID`]`.0 + 1` speeds, each sign change refined by
-    ///    regula falsi (Illinois) on the continuation.
+    ///    regula falsi (Illinois) on the continuation (at a fixed speed its
+    ///    steps are secant steps on the equilibrium equations, without the
+    ///    partials, and it ends within [`HANDS_FREE_MIN_STEP`] of a fold).
     /// 2. Everywhere else: F_φ and F_δ (T = 0) on a grid of
     ///    [`HANDS_FREE_GRID`] cells over the rectangle, Newton's method in
-    ///    (v, δ) with the derived Jacobian from every cell where both change
-    ///    sign and their bilinear interpolants cross near it.
+    ///    (v, δ) from every cell where both change sign and their bilinear
+    ///    interpolants cross near it, stopped where it closes in on a turn
+    ///    already found.
     ///
     /// A simple root is found when its cell shows both sign changes; a
     /// root missed would need the zero curves of F_φ and F_δ to cross
@@ -614,27 +700,35 @@ impl Bicycle {
         let (na, nd) = cells;
         let a_at = |i: usize| lo + (hi - lo) * i as f64 / na as f64;
         let d_at = |k: usize| -HANDS_FREE_STEER + 2.0 * HANDS_FREE_STEER * k as f64 / nd as f64;
-        // F_φ and F_δ at each node (None where no pitch reaches the ground).
-        let mut grid: Vec<Option<[f64; 2]>> = Vec::with_capacity((na + 1) * (nd + 1));
-        for i in 0..=na {
+        // F_φ and F_δ at each node (None where no pitch reaches the ground),
+        // a row of the grid at each value of the unknown.
+        let row = |i: usize| -> Vec<Option<[f64; 2]>> {
+            let (v, phi) = self.point_of(unknown, a_at(i));
             let mut guess = 0.0;
-            for k in 0..=nd {
-                let (v, phi) = self.point_of(unknown, a_at(i));
-                let delta = d_at(k);
-                let node = self
-                    .equilibrium_at(v, phi, delta, guess)
-                    .map(|(f, theta_b)| {
-                        guess = theta_b;
-                        [f[0], f[1]]
-                    });
-                grid.push(node);
-            }
-        }
-        let node = |i: usize, k: usize| grid[i * (nd + 1) + k];
-        // The branch connected to straight running first: its turns near
-        // the capsize bifurcation (small lean and steer) have F_φ's and
-        // F_δ's zero curves nearly parallel, which a grid resolves poorly.
-        let mut found: Vec<(f64, Solved)> = self.connected_hands_free(unknown, (lo, hi), na);
+            (0..=nd)
+                .map(|k| {
+                    self.equilibrium_at(v, phi, d_at(k), guess)
+                        .map(|(f, theta_b)| {
+                            guess = theta_b;
+                            [f[0], f[1]]
+                        })
+                })
+                .collect()
+        };
+        // The branch connected to straight running beside the grid (the
+        // two are independent: on two threads where there are two): its
+        // turns near the capsize bifurcation (small lean and steer) have
+        // F_φ's and F_δ's zero curves nearly parallel, which a grid
+        // resolves poorly.
+        let (connected, grid) = rayon::join(
+            || self.connected_hands_free(unknown, (lo, hi), na),
+            || {
+                use rayon::prelude::*;
+                (0..=na).into_par_iter().map(row).collect::<Vec<_>>()
+            },
+        );
+        let node = |i: usize, k: usize| grid[i][k];
+        let mut found: Vec<(f64, Solved)> = connected;
         for i in 0..na {
             for k in 0..nd {
                 let corners = [
@@ -666,19 +760,13 @@ impl Bicycle {
                 // cell cross: Newton starts there, and is not run where
                 // they cross only far from the cell (from the centre where
                 // their crossing is not found).
+                let (ca, cd) = (a_at(i + 1) - a_at(i), d_at(k + 1) - d_at(k));
                 let (s, t) = match bilinear_root(&corners) {
                     Crossing::Near(s, t) => (s, t),
                     Crossing::Far => continue,
                     Crossing::Unknown => (0.5, 0.5),
                 };
-                let start = (
-                    a_at(i) + s * (a_at(i + 1) - a_at(i)),
-                    d_at(k) + t * (d_at(k + 1) - d_at(k)),
-                );
-                // Newton may leave the cell (a turn near a corner shows
-                // both sign changes on no cell of its own), not the domain
-                // widened by a cell.
-                let (ca, cd) = (a_at(1) - a_at(0), d_at(1) - d_at(0));
+                let start = (a_at(i) + s * ca, d_at(k) + t * cd);
                 // The crossing is within half a cell of a turn found from
                 // a neighbouring cell: that turn.
                 if found.iter().any(|(b, q)| {
@@ -686,8 +774,14 @@ impl Bicycle {
                 }) {
                     continue;
                 }
+                // Newton may leave the cell (a turn near a corner shows
+                // both sign changes on no cell of its own), not the domain
+                // widened by a cell.
                 let bounds = [(lo - ca, hi + ca), (d_at(0) - cd, d_at(nd) + cd)];
-                let Some((a, point)) = self.hands_free_newton(unknown, start, bounds) else {
+                let near = [1e-3 * ca, 1e-3 * cd];
+                let Some((a, point)) =
+                    self.hands_free_newton(unknown, start, bounds, (&found, near))
+                else {
                     continue;
                 };
                 let inside = (lo..=hi).contains(&a) && point.delta.abs() <= HANDS_FREE_STEER;
@@ -697,16 +791,7 @@ impl Bicycle {
                         (a - b).abs() <= scale && (point.delta - q.delta).abs() <= 1e-7
                     })
                 {
-                    found.push((
-                        a,
-                        Solved {
-                            phi: point.phi,
-                            delta: point.delta,
-                            theta_b: point.theta_b,
-                            g_phi: 0.0,
-                            g_delta: 0.0,
-                        },
-                    ));
+                    found.push((a, point));
                 }
             }
         }
@@ -746,11 +831,33 @@ impl Bicycle {
         let at = |a: f64, from: &Solved| -> Option<(Solved, f64)> {
             let (v, phi) = self.point_of(unknown, a);
             let s = match unknown {
-                Unknown::Lean { .. } => self.continue_branch(v, *from, phi),
+                Unknown::Lean { .. } => {
+                    self.continue_branch(v, *from, phi, (HANDS_FREE_MIN_STEP, Slopes::Secant))
+                }
                 Unknown::Speed { .. } => self.turn_branch(v, phi),
             }
             .ok()?;
             Some((s, torque(v, &s)))
+        };
+        // A point of the branch within one scan step of `from`, for
+        // regula falsi: at a fixed speed, secant steps on the equilibrium
+        // equations alone from the prediction along the branch; the
+        // continuation where they do not converge near it, and always at
+        // a fixed lean (a point at another speed may lie on another
+        // branch).
+        let near = |a: f64, from: &Solved| -> Option<(Solved, f64)> {
+            if matches!(unknown, Unknown::Speed { .. }) {
+                return at(a, from);
+            }
+            let (v, phi) = self.point_of(unknown, a);
+            let predicted = from.delta - (phi - from.phi) * from.g_phi / from.g_delta;
+            let quick = self
+                .secant_from(v, from, phi, predicted)
+                .filter(|s| (s.delta - predicted).abs() <= 0.25 * (phi - from.phi).abs().max(0.01));
+            match quick {
+                Some(s) => Some((s, torque(v, &s))),
+                None => at(a, from),
+            }
         };
         let (v0, _) = self.point_of(unknown, lo);
         let Ok(mut from) = self.upright_point(v0) else {
@@ -770,7 +877,7 @@ impl Bicycle {
             };
             if let Some((a0, s0, t0)) = previous
                 && t0.signum() != t.signum()
-                && let Some(root) = self.illinois(&at, (a0, s0, t0), (a, t))
+                && let Some(root) = self.illinois(&near, (a0, s0, t0), (a, t))
             {
                 out.push(root);
             }
@@ -827,16 +934,19 @@ impl Bicycle {
     }
 
     /// Newton's method on F_φ = F_δ = 0 (T = 0) in (a, δ) from `start`,
-    /// within `bounds`: the derived
-    /// Jacobian at the start, kept while the steps shrink at least
-    /// fourfold (each step then costs one evaluation of the equilibrium
-    /// equations) and evaluated again where they do not.
+    /// within `bounds`: the derived Jacobian at the start, kept while the
+    /// steps shrink at least twofold (each step then costs one evaluation
+    /// of the equilibrium equations) and evaluated again where they do
+    /// not. The root, or `None` where there is none from here or where the
+    /// steps, shrinking, come within `near` (in a and δ) of a turn `known`
+    /// (converging on it).
     fn hands_free_newton(
         &self,
         unknown: Unknown,
         start: (f64, f64),
         bounds: [(f64, f64); 2],
-    ) -> Option<(f64, Point)> {
+        (known, near): (&[(f64, Solved)], [f64; 2]),
+    ) -> Option<(f64, Solved)> {
         let (mut a, mut delta) = start;
         let mut guess = 0.0;
         let mut last = f64::INFINITY;
@@ -880,23 +990,36 @@ impl Bicycle {
                 .abs()
                 .max((dd / (1.0 + delta.abs())).abs());
             if size <= TURN_STEP_RELATIVE || (size > 0.5 * last && size <= TURN_FLOOR_RELATIVE) {
-                let (v, phi) = self.point_of(unknown, a);
-                return self
-                    .turn_point(v, phi, delta, guess)
-                    .map(|point| (a, point));
+                let (_, phi) = self.point_of(unknown, a);
+                let solved = Solved {
+                    phi,
+                    delta,
+                    theta_b,
+                    g_phi: 0.0,
+                    g_delta: 0.0,
+                };
+                return Some((a, solved));
             }
-            if size > 0.25 * last {
-                // Slow: the Jacobian at the next point.
+            if size > 0.5 * last {
+                // Slow: the derived Jacobian at the next point.
                 jacobian = None;
             }
             // Damped: at most a tenth of the range in a, 0.2 rad in δ.
             let damp = (0.2 / dd.abs()).min(1.5 / da.abs()).min(1.0);
             a -= damp * da;
             delta -= damp * dd;
+            let shrinking = size < last;
             last = size;
             // Out of the domain: no turn from here.
             let inside = |x: f64, (lo, hi): (f64, f64)| (lo..=hi).contains(&x);
             if !(inside(a, bounds[0]) && inside(delta, bounds[1])) {
+                return None;
+            }
+            if shrinking
+                && known
+                    .iter()
+                    .any(|(b, q)| (a - b).abs() <= near[0] && (delta - q.delta).abs() <= near[1])
+            {
                 return None;
             }
         }
