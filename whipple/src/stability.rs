@@ -515,15 +515,32 @@ fn label(roots: &[Complex64; 4]) -> [Mode; 4] {
 /// For each new root, the index of the old root it continues: the
 /// assignment with the least total distance (4! = 24 candidates).
 fn match_roots(old: &[Complex64; 4], new: &[Complex64; 4]) -> [usize; 4] {
+    // Each distance once (16, not 96 across the candidates).
+    let distance: [[f64; 4]; 4] =
+        std::array::from_fn(|i| std::array::from_fn(|j| (new[i] - old[j]).norm()));
     let mut best = ([0, 1, 2, 3], f64::INFINITY);
-    let mut perm = [0, 1, 2, 3];
-    permutations(&mut perm, 0, &mut |p| {
-        let cost: f64 = (0..4).map(|i| (new[i] - old[p[i]]).norm()).sum();
+    for p in all_permutations() {
+        let cost: f64 = (0..4).map(|i| distance[i][p[i]]).sum();
         if cost < best.1 {
             best = (*p, cost);
         }
-    });
+    }
     best.0
+}
+
+/// The 24 permutations of 0..4, in the order [`permutations`] visits them
+/// (the first of equal assignments wins).
+fn all_permutations() -> &'static [[usize; 4]; 24] {
+    static ALL: std::sync::OnceLock<[[usize; 4]; 24]> = std::sync::OnceLock::new();
+    ALL.get_or_init(|| {
+        let mut all = [[0; 4]; 24];
+        let mut n = 0;
+        permutations(&mut [0, 1, 2, 3], 0, &mut |p| {
+            all[n] = *p;
+            n += 1;
+        });
+        all
+    })
 }
 
 fn permutations(p: &mut [usize; 4], k: usize, visit: &mut impl FnMut(&[usize; 4])) {
