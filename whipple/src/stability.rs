@@ -399,8 +399,10 @@ impl Bicycle {
     /// only, and do depend on the speeds given.
     pub fn sweep(&self, speeds: &[f64]) -> Vec<SweepPoint> {
         let mut out: Vec<SweepPoint> = Vec::with_capacity(speeds.len());
+        // The characteristic coefficients once, for every speed.
+        let a = closed_forms::characteristic(&self.evaluated());
         for &speed in speeds {
-            let eigenvalues = self.eigenvalues(speed);
+            let eigenvalues = eigenvalues_of(&a, speed);
             let mut branches = [0, 1, 2, 3];
             if let Some(prev) = out.last() {
                 let matched = match_roots(&prev.eigenvalues, &eigenvalues);
@@ -515,9 +517,12 @@ fn label(roots: &[Complex64; 4]) -> [Mode; 4] {
 /// For each new root, the index of the old root it continues: the
 /// assignment with the least total distance (4! = 24 candidates).
 fn match_roots(old: &[Complex64; 4], new: &[Complex64; 4]) -> [usize; 4] {
-    // Each distance once (16, not 96 across the candidates).
+    // Each distance once (16, not 96 across the candidates), as the root
+    // of the squared modulus: `norm`'s hypot guards against overflow past
+    // 1e154, which no eigenvalue nears, at several times the cost (a tenth
+    // of the lab's analysis was in it).
     let distance: [[f64; 4]; 4] =
-        std::array::from_fn(|i| std::array::from_fn(|j| (new[i] - old[j]).norm()));
+        std::array::from_fn(|i| std::array::from_fn(|j| (new[i] - old[j]).norm_sqr().sqrt()));
     let mut best = ([0, 1, 2, 3], f64::INFINITY);
     for p in all_permutations() {
         let cost: f64 = (0..4).map(|i| distance[i][p[i]]).sum();

@@ -156,6 +156,74 @@ fn the_analysis_is_the_commands() {
     assert_eq!(report["double_roots"], want["double_roots"]);
 }
 
+/// The columns the page asks for carry the points form's eigenvalues (to
+/// single precision) and modes, for both models, in less than half the
+/// bytes.
+#[test]
+fn the_sweep_in_columns_is_the_points_form_smaller() {
+    let (_, _, body) = request("GET", "/api/bicycles", b"");
+    let sets: Vec<Value> = serde_json::from_slice(&body).unwrap();
+    let rider = sets
+        .iter()
+        .find(|s| s["model"] == "rider-lean")
+        .expect("a leaning-rider set")
+        .clone();
+    for (set, order) in [(benchmark_set(), 4), (rider, 6)] {
+        let speeds = json!({ "from": 0.0, "to": 10.0, "count": 1001 });
+        let points = request(
+            "POST",
+            "/api/analyze",
+            json!({ "bicycle": set, "speeds": speeds })
+                .to_string()
+                .as_bytes(),
+        )
+        .2;
+        let compact = request(
+            "POST",
+            "/api/analyze",
+            json!({ "bicycle": set, "speeds": speeds, "sweep": "columns" })
+                .to_string()
+                .as_bytes(),
+        )
+        .2;
+        assert!(
+            compact.len() * 2 < points.len(),
+            "{} bytes in columns, {} as points",
+            compact.len(),
+            points.len()
+        );
+        let points: Value = serde_json::from_slice(&points).unwrap();
+        let compact: Value = serde_json::from_slice(&compact).unwrap();
+        assert_eq!(compact["report"]["sweep"], json!([]));
+        assert_eq!(
+            compact["report"]["stable_speeds"],
+            points["report"]["stable_speeds"]
+        );
+        let c = &compact["columns"];
+        assert_eq!(c["order"], order);
+        let sweep = points["report"]["sweep"].as_array().unwrap();
+        assert_eq!(c["speeds"].as_array().unwrap().len(), sweep.len());
+        for (i, p) in sweep.iter().enumerate() {
+            let close = |a: &Value, b: &Value| {
+                let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+                // Rounding to single precision and printing the shortest
+                // decimal that reads back each move at most half an ulp.
+                let ulp = f64::from(f32::EPSILON) * b.abs().max(1e-30);
+                assert!((a - b).abs() <= ulp, "{a} {b}");
+            };
+            close(&c["speeds"][i], &p["speed"]);
+            for k in 0..order {
+                close(&c["re"][i * order + k], &p["eigenvalues"][k][0]);
+                close(&c["im"][i * order + k], &p["eigenvalues"][k][1]);
+                if order == 4 {
+                    let m = c["modes"][i * order + k].as_u64().unwrap() as usize;
+                    assert_eq!(c["mode_names"][m], p["modes"][k]);
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn bad_sets_name_the_parameter_and_the_rule() {
     let mut set = benchmark_set();

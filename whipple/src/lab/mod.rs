@@ -7,7 +7,7 @@
 //! |---|---|---|
 //! | `GET /api/bicycles` | — | the bundled bicycles: name, model, parameters, uncertainties, units |
 //! | `POST /api/parse` | `{text, name}` | a parameter file's set, or its error (file, line, parameter, rule) |
-//! | `POST /api/analyze` | `{bicycle, speeds: {from, to, count}}` | `whipple analyze --json` of the set, and its geometry |
+//! | `POST /api/analyze` | `{bicycle, speeds: {from, to, count}, sweep}` | `whipple analyze --json` of the set, and its geometry; with `sweep: "columns"` the sweep as columns (see [`Columns`]) |
 //! | `POST /api/simulate` | `{bicycle, speed, lean, steer, lean_rate, steer_rate, duration, step}` | `whipple simulate --json` |
 //! | `POST /api/handling` | `{bicycle, speeds, max_lean, points}` | the steady turns of each speed's sweep |
 //! | `POST /api/sensitivity` | `{bicycle}` | `whipple sensitivity --json` |
@@ -36,8 +36,10 @@ use serde_json::{Value, json};
 
 use crate::files::{self, FileFormat, ParameterError, ParameterSet, Validation};
 use crate::nonlinear::Options;
-use crate::report::{Analysis, RiderLeanAnalysis, Sensitivity, SimulationReport, Torques};
-use crate::{Bicycle, Parameters};
+use crate::report::{
+    Analysis, ClosedLoopPoint, RiderLeanAnalysis, Sensitivity, SimulationReport, Torques,
+};
+use crate::{Bicycle, Mode, Parameters, SweepPoint};
 
 mod bundled;
 
@@ -342,6 +344,100 @@ struct Speeds {
 struct AnalyzeRequest {
     bicycle: Set,
     speeds: Speeds,
+    #[serde(default)]
+    sweep: SweepForm,
+}
+
+/// How `/api/analyze` carries the eigenvalues against speed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum SweepForm {
+    /// The command's form: the report's `sweep`, an object per speed.
+    #[default]
+    Points,
+    /// [`Columns`] beside the report, whose `sweep` is then empty.
+    Columns,
+}
+
+/// A sweep in the form a plot needs, about a third of the command's in
+/// size: the speeds, and at each speed (speed by speed, `order` to a speed)
+/// each eigenvalue's real and imaginary parts, in single precision (seven
+/// significant digits: a figure's resolution many times over; the
+/// critical speeds and ranges stay in the report at full precision); for
+/// the Whipple each eigenvalue's mode as an index into `mode_names`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Columns {
+    pub order: usize,
+    pub speeds: Vec<f32>,
+    pub re: Vec<f32>,
+    pub im: Vec<f32>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modes: Option<Vec<u8>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mode_names: Option<Vec<String>>,
+}
+
+/// Every mode, in the order of [`Columns::mode_names`].
+const MODES: [Mode; 4] = [
+    Mode::Weave,
+    Mode::Capsize,
+    Mode::Castering,
+    Mode::Oscillatory,
+];
+
+/// A mode's index in [`MODES`] (a match, so a new mode cannot be missed).
+fn mode_index(mode: Mode) -> u8 {
+    match mode {
+        Mode::Weave => 0,
+        Mode::Capsize => 1,
+        Mode::Castering => 2,
+        Mode::Oscillatory => 3,
+    }
+}
+
+impl Columns {
+    /// The columns of eigenvalues given as `(speed, [re, im] pairs)`;
+    /// `order` is the number of pairs at each speed.
+    fn new<'a>(
+        order: usize,
+        points: impl ExactSizeIterator<Item = (f64, &'a [[f64; 2]])>,
+    ) -> Columns {
+        let n = points.len();
+        let mut columns = Columns {
+            order,
+            speeds: Vec::with_capacity(n),
+            re: Vec::with_capacity(n * order),
+            im: Vec::with_capacity(n * order),
+            modes: None,
+            mode_names: None,
+        };
+        for (speed, eigenvalues) in points {
+            columns.speeds.push(speed as f32);
+            for &[re, im] in eigenvalues {
+                columns.re.push(re as f32);
+                columns.im.push(im as f32);
+            }
+        }
+        columns
+    }
+
+    /// The Whipple's sweep, with its modes.
+    fn of_sweep(sweep: &[SweepPoint]) -> Columns {
+        let pairs: Vec<[[f64; 2]; 4]> = sweep
+            .iter()
+            .map(|p| p.eigenvalues.map(|z| [z.re, z.im]))
+            .collect();
+        let mut columns = Columns::new(4, sweep.iter().zip(&pairs).map(|(p, e)| (p.speed, &e[..])));
+        columns.modes = Some(sweep.iter().flat_map(|p| p.modes).map(mode_index).collect());
+        columns.mode_names = Some(MODES.iter().map(Mode::to_string).collect());
+        columns
+    }
+
+    /// The leaning rider's sweep (its eigenvalues alone).
+    fn of_points(sweep: &[ClosedLoopPoint]) -> Columns {
+        let order = sweep.first().map_or(0, |p| p.eigenvalues.len());
+        Columns::new(order, sweep.iter().map(|p| (p.speed, &p.eigenvalues[..])))
+    }
 }
 
 /// The speed grid of a request: `count` evenly spaced speeds from `from`
@@ -371,10 +467,14 @@ fn grid(s: &Speeds) -> Result<Vec<f64>, Response> {
 enum Analyzed {
     Whipple {
         report: Box<Analysis>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        columns: Option<Columns>,
         geometry: Value,
     },
     RiderLean {
         report: RiderLeanAnalysis,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        columns: Option<Columns>,
         crossings: Vec<crate::Crossing>,
         geometry: Value,
     },
@@ -383,18 +483,29 @@ enum Analyzed {
 async fn analyze(Json(request): Json<AnalyzeRequest>) -> Response {
     blocking(move || {
         let speeds = grid(&request.speeds)?;
+        let columns = request.sweep == SweepForm::Columns;
         Ok(match read(&request.bicycle)? {
-            ParameterSet::Whipple(b) => Analyzed::Whipple {
-                report: Box::new(Analysis::new(&b, &speeds, false)),
-                geometry: geometry(&b.parameters),
-            },
+            ParameterSet::Whipple(b) => {
+                let mut report = Box::new(Analysis::new(&b, &speeds, false));
+                let columns =
+                    columns.then(|| Columns::of_sweep(&std::mem::take(&mut report.sweep)));
+                Analyzed::Whipple {
+                    report,
+                    columns,
+                    geometry: geometry(&b.parameters),
+                }
+            }
             ParameterSet::RiderLean(r) => {
-                let report = RiderLeanAnalysis::new(&r, &speeds).map_err(|e| bad(e.to_string()))?;
+                let mut report =
+                    RiderLeanAnalysis::new(&r, &speeds).map_err(|e| bad(e.to_string()))?;
+                let columns =
+                    columns.then(|| Columns::of_points(&std::mem::take(&mut report.sweep)));
                 let crossings = crate::LinearModel::from(&r.model)
                     .crossings(request.speeds.to)
                     .map_err(|e| bad(e.to_string()))?;
                 Analyzed::RiderLean {
                     report,
+                    columns,
                     crossings,
                     geometry: geometry(&r.model.bicycle),
                 }
@@ -557,4 +668,16 @@ async fn file(Json(r): Json<BicycleRequest>) -> Response {
         })
     })
     .await
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_mode_indexes_its_own_name() {
+        for (i, &mode) in MODES.iter().enumerate() {
+            assert_eq!(usize::from(mode_index(mode)), i, "{mode}");
+        }
+    }
 }

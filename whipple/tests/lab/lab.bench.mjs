@@ -4,8 +4,10 @@
 //   WHIPPLE_BIN=path/to/release/whipple node whipple/tests/lab/lab.bench.mjs
 //
 // 1. The API call alone: POST /api/analyze of the benchmark at 1001
-//    speeds from Node on loopback, beside GET /style.css (the server's
-//    floor: routing and one small static answer).
+//    speeds from Node on loopback, in the columns the page asks for and
+//    in the command's points, beside GET /style.css (the server's floor:
+//    routing and one small static answer) and a refused POST (a POST's
+//    floor: Node's client sends a body).
 // 2. A parameter change to a redrawn Figure 3 (1001 speeds) in headless
 //    Chromium: a slider's input event to the next frame after the figure
 //    is drawn, beside the drawing alone.
@@ -18,29 +20,44 @@ const quantile = (xs, q) => { const s = [...xs].sort((a, b) => a - b); return s[
 
 const lab = await startLab();
 const bicycles = await (await fetch(`${lab.url}api/bicycles`)).json();
-const body = JSON.stringify({ bicycle: bicycles[0], speeds: { from: 0, to: 10, count: 1001 } });
+const request = { bicycle: bicycles[0], speeds: { from: 0, to: 10, count: 1001 } };
+const columns = JSON.stringify({ ...request, sweep: "columns" });
+const points = JSON.stringify(request);
 /// One analysis: resolves with the server's own time for it (its
 /// Server-Timing header: the analysis and its JSON), having read the whole
 /// answer (not parsed: the client's JSON parsing is not the server's).
-const analyze = async () => {
+const analyze = async (body = columns) => {
   const r = await fetch(`${lab.url}api/analyze`, { method: "POST", headers: { "Content-Type": "application/json" }, body });
   if (!r.ok) throw new Error(`status ${r.status}`);
-  await r.arrayBuffer();
-  return Number(/dur=([0-9.]+)/.exec(r.headers.get("server-timing"))[1]);
+  const bytes = (await r.arrayBuffer()).byteLength;
+  return { server: Number(/dur=([0-9.]+)/.exec(r.headers.get("server-timing"))[1]), bytes };
 };
 const time = async (f) => { const t = performance.now(); await f(); return performance.now() - t; };
 
 // 1. The API call.
-for (let i = 0; i < 20; i++) await analyze();
-const api = [], server = [], floor = [];
+for (let i = 0; i < 20; i++) { await analyze(columns); await analyze(points); }
+const api = { columns: [], points: [] }, server = { columns: [], points: [] }, bytes = {}, floor = [], postFloor = [];
 for (let i = 0; i < 200; i++) {
-  const t = performance.now();
-  server.push(await analyze());
-  api.push(performance.now() - t);
+  for (const [form, body] of [["columns", columns], ["points", points]]) {
+    const t = performance.now();
+    const answer = await analyze(body);
+    api[form].push(performance.now() - t);
+    server[form].push(answer.server);
+    bytes[form] = answer.bytes;
+  }
   floor.push(await time(async () => (await fetch(`${lab.url}style.css`)).text()));
+  postFloor.push(await time(async () => {
+    const r = await fetch(`${lab.url}api/analyze`, { method: "POST", headers: { "Content-Type": "application/json" }, body: "{}" });
+    if (r.ok) throw new Error("an empty analysis request was accepted");
+    await r.arrayBuffer();
+  }));
 }
-console.log(`API: /api/analyze, 1001 speeds, round trip   ${median(api).toFixed(2)} ms   anchor GET /style.css ${median(floor).toFixed(2)} ms   ratio ${(median(api) / median(floor)).toFixed(1)}x   target ≤ 2 ms`);
-console.log(`API: the server's work (analysis and JSON, Server-Timing)   ${median(server).toFixed(2)} ms`);
+for (const form of ["columns", "points"]) {
+  const note = form === "columns" ? "(the page's)" : "(the command's)";
+  console.log(`API: /api/analyze, 1001 speeds, sweep as ${form} ${note}, ${(bytes[form] / 1000).toFixed(0)} kB   round trip ${median(api[form]).toFixed(2)} ms   server's work (Server-Timing) ${median(server[form]).toFixed(2)} ms`);
+}
+console.log(`API: anchor GET /style.css ${median(floor).toFixed(2)} ms   ratio (columns) ${(median(api.columns) / median(floor)).toFixed(1)}x   target ≤ 2 ms`);
+console.log(`API: a POST's floor, /api/analyze refusing "{}" (Node's client sending a body, the server's routing and refusal) ${median(postFloor).toFixed(2)} ms`);
 
 // 2. A parameter change to a redrawn Figure 3.
 const chrome = await browser();

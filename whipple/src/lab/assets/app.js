@@ -122,7 +122,7 @@ async function analyze() {
   state.pending = false;
   const started = performance.now();
   try {
-    const answer = await api("/api/analyze", { bicycle: bicycle(), speeds: SPEEDS });
+    const answer = withPoints(await api("/api/analyze", { bicycle: bicycle(), speeds: SPEEDS, sweep: "columns" }));
     $("analysis-error").textContent = "";
     markBad(null);
     state.lastReport = answer;
@@ -138,6 +138,24 @@ async function analyze() {
     state.inFlight = false;
     if (state.pending) analyze();
   }
+}
+
+/// The report's sweep, an object per speed as `whipple analyze --json` has
+/// it, from the columns the page asks for (a third of the size to carry).
+function withPoints(answer) {
+  const c = answer.columns;
+  if (!c) return answer;
+  const w = c.order;
+  answer.report.sweep = c.speeds.map((speed, i) => {
+    const eigenvalues = [], modes = [];
+    for (let k = i * w; k < (i + 1) * w; k++) {
+      eigenvalues.push([c.re[k] ?? NaN, c.im[k] ?? NaN]);
+      if (c.modes) modes.push(c.mode_names[c.modes[k]]);
+    }
+    return c.modes ? { speed, eigenvalues, modes } : { speed, eigenvalues };
+  });
+  delete answer.columns;
+  return answer;
 }
 
 function showSummary(answer) {
