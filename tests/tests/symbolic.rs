@@ -71,6 +71,73 @@ fn a_wrong_transcription_is_caught() {
     assert!(caught);
 }
 
+/// The proof's quicker identity test (a Laurent polynomial's expansion
+/// where every denominator is a variable or a sum of variables) gives the
+/// `together()` test's verdict, on both sides of each route: identities
+/// and non-identities with such denominators, with sin² λ + cos² λ = 1
+/// needed, and with denominators it leaves to `together()`.
+#[test]
+fn the_quick_identity_test_agrees_with_together() {
+    // (a, b, a = b, whether the quick route applies)
+    let cases = [
+        ("m_H/(m_H + m_F) + m_F/(m_H + m_F)", "1", true, true),
+        ("m_H/(m_H + m_F)", "1", false, true),
+        (
+            "(m_H + m_F)^(-2)*(m_H^2 + 2*m_H*m_F + m_F^2)/w",
+            "1/w",
+            true,
+            true,
+        ),
+        (
+            "(sin(lambda)^2 + cos(lambda)^2)/(r_F*(m_H + m_F))",
+            "1/(r_F*(m_H + m_F))",
+            true,
+            true,
+        ),
+        ("sin(lambda)^2/r_F", "1/r_F", false, true),
+        ("(1/w + m_R)^2*w^2", "1 + 2*m_R*w + m_R^2*w^2", true, true),
+        ("(1/w + m_R)^2*w", "1 + 2*m_R*w + m_R^2*w^2", false, true),
+        // Left to together(): sums that share a variable, a coefficient
+        // in a sum, a function.
+        (
+            "1/(m_H + m_F) + 1/(m_F + m_R)",
+            "(m_H + 2*m_F + m_R)/((m_H + m_F)*(m_F + m_R))",
+            true,
+            false,
+        ),
+        ("(m_H^2 - m_F^2)/(m_H - m_F)", "m_H + m_F", true, false),
+        ("(m_H^2 - m_F^2)/(m_H - m_F)", "m_H - m_F", false, false),
+        ("sqrt(w)*(1 + m_R)", "sqrt(w) + sqrt(w)*m_R", true, false),
+    ];
+    let verdicts = sym(move || {
+        let identity = derive::verify::Identity::new(&[]).expect("no definitions");
+        cases.map(|(a, b, want, applies)| {
+            let (a, b) = (
+                symbols::expr(a).expect("parse"),
+                symbols::expr(b).expect("parse"),
+            );
+            let route = identity.laurent_route(&a, &b);
+            let quick = identity.holds_quickly(&a, &b).expect("quick test");
+            let careful = identity.holds(&a, &b).expect("together test");
+            let want_route = applies.then_some(want);
+            (
+                a.to_string(),
+                b.to_string(),
+                route,
+                want_route,
+                quick,
+                careful,
+                want,
+            )
+        })
+    });
+    for (a, b, route, want_route, quick, careful, want) in verdicts {
+        assert_eq!(careful, want, "together(): {a} = {b}");
+        assert_eq!(route, want_route, "the Laurent route: {a} = {b}");
+        assert_eq!(quick, want, "the quick test: {a} = {b}");
+    }
+}
+
 #[test]
 fn structural_zeros_and_symmetric_pairs_are_exact() {
     let (zeros, pairs) = sym(|| {

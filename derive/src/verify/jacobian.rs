@@ -45,7 +45,7 @@ fn at_upright(program: &Program) -> Result<Vec<Atom>, String> {
 pub fn checks(program: &Program, paper: &Derivation) -> Result<Vec<Check>, String> {
     let o = at_upright(program)?;
     let identity = Identity::new(&paper.definitions)?;
-    let same = |a: &Atom, b: &Atom| identity.holds(a, b);
+    let same = |a: &Atom, b: &Atom| identity.holds_quickly(a, b);
     let entry = |m: usize, k: usize| expr(appendix_a::ENTRIES[m][k]);
     let (g, v) = (Atom::var(symbols::symbols().g), expr("v")?);
     const J: &str = "Jacobian at upright";

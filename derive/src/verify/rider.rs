@@ -32,7 +32,7 @@ pub fn checks_with(
     forms: &Forms,
 ) -> Result<Vec<Check>, String> {
     let identity = Identity::new(&[])?;
-    let same = |a: &Atom, b: &Atom| identity.holds(a, b);
+    let same = |a: &Atom, b: &Atom| identity.holds_quickly(a, b);
     let n = model.order();
     let code = program.inlined();
     let derived: Vec<&Atom> = model.matrices.iter().flatten().collect();
@@ -225,7 +225,7 @@ pub fn nonlinear_check(model: &LinearEquations) -> Result<Check, String> {
                 + (e(1) * &v + e(2)) * Atom::var(*q_d)
                 + (e(3) * &g + e(4) * v.pow(Atom::num(2)) + e(5)) * Atom::var(*q);
         }
-        same &= identity.holds(&linear, row)?;
+        same &= identity.holds_quickly(&linear, row)?;
     }
     let name = model.model.name;
     Ok(Check {
