@@ -72,25 +72,40 @@ impl Identity {
 
     /// Whether `a − b` is identically zero.
     pub fn holds(&self, a: &Atom, b: &Atom) -> Result<bool, String> {
-        // Equal as written (the normal form cancels them): nothing to do.
+        Ok(self
+            .difference(a, b)
+            .is_none_or(|d| self.vanishes_over_common_denominator(&d)))
+    }
+
+    /// `a − b` in the parameters, sin λ and cos λ as two symbols; `None`
+    /// where it is zero as written (the normal form cancels them).
+    fn difference(&self, a: &Atom, b: &Atom) -> Option<Atom> {
         let difference = a - b;
+        (!difference.is_zero()).then(|| {
+            self.in_parameters
+                .of(&difference)
+                .replace_multiple(&self.trig)
+        })
+    }
+
+    /// The test of [`Identity::holds`] on a [`Identity::difference`]:
+    /// over a common denominator, its numerator reduced on the unit circle.
+    fn vanishes_over_common_denominator(&self, difference: &Atom) -> bool {
+        let difference = difference.together();
         if difference.is_zero() {
-            return Ok(true);
-        }
-        let difference = self
-            .in_parameters
-            .of(&difference)
-            .replace_multiple(&self.trig)
-            .together();
-        if difference.is_zero() {
-            return Ok(true);
+            return true;
         }
         let numerator = numerator(&difference).expand();
-        Ok(reduce_unit_circle(&numerator, self.sin, self.cos).is_zero())
+        reduce_unit_circle(&numerator, self.sin, self.cos).is_zero()
     }
-}
 
-impl Identity {
+    /// The Laurent route of [`Identity::holds_quickly`] on a
+    /// [`Identity::difference`]; `None` where it does not apply.
+    fn vanishes_as_laurent(&self, difference: &Atom) -> Option<bool> {
+        let normal = laurent_normal_form(difference)?;
+        Some(reduce_unit_circle(&normal, self.sin, self.cos).is_zero())
+    }
+
     /// The test of [`Identity::holds`], by a quicker route where it
     /// applies: when every denominator of `a − b` is a variable or a sum
     /// of variables (the gradients' are `w`, `r_F`, `m_H + m_F`), each
@@ -102,10 +117,9 @@ impl Identity {
     /// does not apply, and wherever it does not give zero, `holds`
     /// decides.
     pub fn holds_quickly(&self, a: &Atom, b: &Atom) -> Result<bool, String> {
-        if self.laurent_route(a, b) == Some(true) {
-            return Ok(true);
-        }
-        self.holds(a, b)
+        Ok(self.difference(a, b).is_none_or(|d| {
+            self.vanishes_as_laurent(&d) == Some(true) || self.vanishes_over_common_denominator(&d)
+        }))
     }
 
     /// The quicker route of [`Identity::holds_quickly`] alone: whether `a
@@ -113,16 +127,10 @@ impl Identity {
     /// way: the Laurent expansion and the unit-circle reduction are normal
     /// forms), `None` where it does not.
     pub fn laurent_route(&self, a: &Atom, b: &Atom) -> Option<bool> {
-        let difference = a - b;
-        if difference.is_zero() {
-            return Some(true);
+        match self.difference(a, b) {
+            None => Some(true),
+            Some(d) => self.vanishes_as_laurent(&d),
         }
-        let difference = self
-            .in_parameters
-            .of(&difference)
-            .replace_multiple(&self.trig);
-        let normal = laurent_normal_form(&difference)?;
-        Some(reduce_unit_circle(&normal, self.sin, self.cos).is_zero())
     }
 }
 

@@ -398,9 +398,9 @@ fn mode_index(mode: Mode) -> u8 {
 impl Columns {
     /// The columns of eigenvalues given as `(speed, [re, im] pairs)`;
     /// `order` is the number of pairs at each speed.
-    fn new<'a>(
+    fn new<E: IntoIterator<Item = [f64; 2]>>(
         order: usize,
-        points: impl ExactSizeIterator<Item = (f64, &'a [[f64; 2]])>,
+        points: impl ExactSizeIterator<Item = (f64, E)>,
     ) -> Columns {
         let n = points.len();
         let mut columns = Columns {
@@ -413,7 +413,7 @@ impl Columns {
         };
         for (speed, eigenvalues) in points {
             columns.speeds.push(speed as f32);
-            for &[re, im] in eigenvalues {
+            for [re, im] in eigenvalues {
                 columns.re.push(re as f32);
                 columns.im.push(im as f32);
             }
@@ -423,11 +423,12 @@ impl Columns {
 
     /// The Whipple's sweep, with its modes.
     fn of_sweep(sweep: &[SweepPoint]) -> Columns {
-        let pairs: Vec<[[f64; 2]; 4]> = sweep
-            .iter()
-            .map(|p| p.eigenvalues.map(|z| [z.re, z.im]))
-            .collect();
-        let mut columns = Columns::new(4, sweep.iter().zip(&pairs).map(|(p, e)| (p.speed, &e[..])));
+        let mut columns = Columns::new(
+            4,
+            sweep
+                .iter()
+                .map(|p| (p.speed, p.eigenvalues.map(|z| [z.re, z.im]))),
+        );
         columns.modes = Some(sweep.iter().flat_map(|p| p.modes).map(mode_index).collect());
         columns.mode_names = Some(MODES.iter().map(Mode::to_string).collect());
         columns
@@ -436,7 +437,12 @@ impl Columns {
     /// The leaning rider's sweep (its eigenvalues alone).
     fn of_points(sweep: &[ClosedLoopPoint]) -> Columns {
         let order = sweep.first().map_or(0, |p| p.eigenvalues.len());
-        Columns::new(order, sweep.iter().map(|p| (p.speed, &p.eigenvalues[..])))
+        Columns::new(
+            order,
+            sweep
+                .iter()
+                .map(|p| (p.speed, p.eigenvalues.iter().copied())),
+        )
     }
 }
 
