@@ -868,6 +868,15 @@ impl Program {
         }
     }
 
+    /// The program of the outputs numbered `of` alone: the same
+    /// statements, those they do not need dropped (each statement kept
+    /// as it is, so it computes what it computes in `self`).
+    pub fn pruned(&self, of: &[usize]) -> Program {
+        let mut p = self.select(of);
+        p.prune();
+        p
+    }
+
     /// The outputs with every statement substituted: over the parameters
     /// and sin λ, cos λ alone.
     pub fn inlined(&self) -> Vec<Atom> {

@@ -4363,32 +4363,80 @@ whipple_front whipple_front_contact(const whipple_parameters *p, double phi, dou
 int whipple_pitch(const whipple_parameters *p, double phi, double delta, double guess,
                   double *theta_b)
 {
+    /* The contact's statements that the height and its slope in theta_b
+     * need: those that do not read theta_b once, the others at each step. */
+    const double sin_phi = sin(phi), cos_phi = cos(phi);
+    const double sin_delta = sin(delta), cos_delta = cos(delta);
+    const double sin_lambda = sin(p->lambda), cos_lambda = cos(p->lambda);
+    const double rs_21 = cos_lambda * sin_delta;
+    const double ddelta_rs_32 = sin_lambda * cos_delta;
+    const double ddelta_rs_21 = cos_lambda * cos_delta;
+    const double rs_32 = sin_lambda * sin_delta;
+    const double sin_lambda_cos_lambda = sin_lambda * cos_lambda;
+    const double cos_delta_sin_lambda_cos_lambda = cos_delta * sin_lambda_cos_lambda;
+    const double rs_11 = cos_delta + whipple_sq(sin_lambda) - sin_lambda * ddelta_rs_32;
+    const double rs_12 = -rs_21;
+    const double rs_13 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
+    const double rs_23 = -rs_32;
+    const double rs_31 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
+    const double rs_33 = cos_delta + whipple_sq(cos_lambda) - cos_lambda * ddelta_rs_21;
     double theta = guess;
     double nearest = INFINITY;
-    int i, stalled = 0;
-    for (i = 0; i < 50; i++) {
-        const whipple_front front = whipple_front_contact(p, phi, theta, delta);
-        const double step = front.height / front.slope[1];
-        if (!isfinite(step)) {
-            return 1;
-        }
-        /* 8 iterations in a row no nearer the ground: no pitch reaches it
-         * (the Rust PITCH_STALL). */
-        if (fabs(front.height) < nearest) {
-            nearest = fabs(front.height);
-            stalled = 0;
-        } else if (++stalled == 8) {
-            return 1;
-        }
-        theta -= step;
-        if (fabs(step) <= 1e-14 * (1.0 + fabs(theta))) {
-            if (fabs(whipple_front_contact(p, phi, theta, delta).height) >
-                1e-12 * (p->r_r + p->r_f + p->w)) {
+    int i, stalled = 0, converged = 0;
+    for (i = 0; i <= 50; i++) {
+        const double sin_theta_b = sin(theta), cos_theta_b = cos(theta);
+        const double dphi_rb_21 = cos_phi * sin_theta_b;
+        const double dtheta_rb_21 = sin_phi * cos_theta_b;
+        const double rb_33 = cos_phi * cos_theta_b;
+        const double rb_21 = sin_phi * sin_theta_b;
+        const double rb_23 = -dtheta_rb_21;
+        const double rb_31 = -dphi_rb_21;
+        const double rh_12 = sin_theta_b * rs_32 + cos_theta_b * rs_12;
+        const double rh_22 = cos_phi * cos_delta + rb_21 * rs_12 + rb_23 * rs_32;
+        const double rh_31 = sin_phi * rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
+        const double rh_33 = sin_phi * rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
+        const double s_z = p->w * rb_31 + p->c * rb_31 + p->r_r * rb_33 - p->r_r * cos_phi;
+        const double f_z = s_z - p->c * rh_31 - p->r_f * rh_33;
+        const double n_f = sqrt(whipple_sq(rh_12) + whipple_sq(rh_22));
+        const double inv_n_f = 1.0 / n_f;
+        const double rh_12_over_n_f = rh_12 * inv_n_f;
+        const double heading_x = rh_22 * inv_n_f;
+        const double q_z = p->r_f * n_f + f_z;
+        const double dtheta_rb_23 = rb_21;
+        const double dtheta_rb_31 = -rb_33;
+        const double dtheta_rb_33 = -dphi_rb_21;
+        const double dtheta_rh_12 = cos_theta_b * rs_32 - sin_theta_b * rs_12;
+        const double dtheta_rh_22 = rs_12 * dtheta_rb_21 + rs_32 * dtheta_rb_23;
+        const double dtheta_rh_31 = rs_11 * dtheta_rb_31 + rs_31 * dtheta_rb_33;
+        const double dtheta_rh_33 = rs_13 * dtheta_rb_31 + rs_33 * dtheta_rb_33;
+        const double dtheta_s_z = p->w * dtheta_rb_31 + p->c * dtheta_rb_31 + p->r_r * dtheta_rb_33;
+        const double dtheta_f_z = dtheta_s_z - p->c * dtheta_rh_31 - p->r_f * dtheta_rh_33;
+        const double dtheta_n_f = heading_x * dtheta_rh_22 + dtheta_rh_12 * rh_12_over_n_f;
+        const double dtheta_q_z = p->r_f * dtheta_n_f + dtheta_f_z;
+        const double height = q_z;
+        const double slope = dtheta_q_z;
+        double step;
+        if (converged) {
+            if (fabs(height) > 1e-12 * (p->r_r + p->r_f + p->w)) {
                 return 1;
             }
             *theta_b = theta;
             return 0;
         }
+        step = height / slope;
+        if (!isfinite(step)) {
+            return 1;
+        }
+        /* 8 iterations in a row no nearer the ground: no pitch reaches it
+         * (the Rust PITCH_STALL). */
+        if (fabs(height) < nearest) {
+            nearest = fabs(height);
+            stalled = 0;
+        } else if (++stalled == 8) {
+            return 1;
+        }
+        theta -= step;
+        converged = fabs(step) <= 1e-14 * (1.0 + fabs(theta));
     }
     return 1;
 }

@@ -261,33 +261,82 @@ pub fn front_contact(p: &Parameters, phi: f64, theta_b: f64, delta: f64) -> Fron
 }
 
 /// The rear-frame pitch θ_B that puts the front wheel on the ground at
-/// lean `phi` and steer `delta`, by Newton's method on
+/// lean `phi` and steer `delta`, by Newton's method on the height of
 /// [`front_contact`] from `guess`; `None` when it does not converge to
 /// |Δθ_B| ≤ 1e-14 (1 + |θ_B|) within [`PITCH_ITERATIONS`], or when
 /// [`PITCH_STALL`] iterations in a row bring the wheel no nearer the ground
-/// (no such pitch, or a non-finite input).
+/// (no such pitch, or a non-finite input). The height and its slope in θ_B
+/// are the contact's own statements, those two outputs need:
+/// 12 that do not read θ_B, computed once, and 28 at each step.
 pub fn pitch(p: &Parameters, phi: f64, delta: f64, guess: f64) -> Option<f64> {
-    let mut theta = guess;
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    let (sin_delta, cos_delta) = delta.sin_cos();
+    let (sin_lambda, cos_lambda) = p.lambda.sin_cos();
+    let rs_21 = cos_lambda * sin_delta;
+    let ddelta_rs_32 = sin_lambda * cos_delta;
+    let ddelta_rs_21 = cos_lambda * cos_delta;
+    let rs_32 = sin_lambda * sin_delta;
+    let sin_lambda_cos_lambda = sin_lambda * cos_lambda;
+    let cos_delta_sin_lambda_cos_lambda = cos_delta * sin_lambda_cos_lambda;
+    let rs_11 = cos_delta + sin_lambda.powi(2) - sin_lambda * ddelta_rs_32;
+    let rs_12 = -rs_21;
+    let rs_13 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
+    let rs_23 = -rs_32;
+    let rs_31 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
+    let rs_33 = cos_delta + cos_lambda.powi(2) - cos_lambda * ddelta_rs_21;
+    let mut theta_b = guess;
     let (mut nearest, mut stalled) = (f64::INFINITY, 0);
-    for _ in 0..PITCH_ITERATIONS {
-        let contact = front_contact(p, phi, theta, delta);
-        let step = contact.height / contact.slope[1];
+    // The last step was within the tolerance: the height at θ_B decides.
+    let mut converged = false;
+    for _ in 0..=PITCH_ITERATIONS {
+        let (sin_theta_b, cos_theta_b) = theta_b.sin_cos();
+        let dphi_rb_21 = cos_phi * sin_theta_b;
+        let dtheta_rb_21 = sin_phi * cos_theta_b;
+        let rb_33 = cos_phi * cos_theta_b;
+        let rb_21 = sin_phi * sin_theta_b;
+        let rb_23 = -dtheta_rb_21;
+        let rb_31 = -dphi_rb_21;
+        let rh_12 = sin_theta_b * rs_32 + cos_theta_b * rs_12;
+        let rh_22 = cos_phi * cos_delta + rb_21 * rs_12 + rb_23 * rs_32;
+        let rh_31 = sin_phi * rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
+        let rh_33 = sin_phi * rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
+        let s_z = p.w * rb_31 + p.c * rb_31 + p.r_r * rb_33 - p.r_r * cos_phi;
+        let f_z = s_z - p.c * rh_31 - p.r_f * rh_33;
+        let n_f = (rh_12.powi(2) + rh_22.powi(2)).sqrt();
+        let inv_n_f = 1.0 / n_f;
+        let rh_12_over_n_f = rh_12 * inv_n_f;
+        let heading_x = rh_22 * inv_n_f;
+        let q_z = p.r_f * n_f + f_z;
+        let dtheta_rb_23 = rb_21;
+        let dtheta_rb_31 = -rb_33;
+        let dtheta_rb_33 = -dphi_rb_21;
+        let dtheta_rh_12 = cos_theta_b * rs_32 - sin_theta_b * rs_12;
+        let dtheta_rh_22 = rs_12 * dtheta_rb_21 + rs_32 * dtheta_rb_23;
+        let dtheta_rh_31 = rs_11 * dtheta_rb_31 + rs_31 * dtheta_rb_33;
+        let dtheta_rh_33 = rs_13 * dtheta_rb_31 + rs_33 * dtheta_rb_33;
+        let dtheta_s_z = p.w * dtheta_rb_31 + p.c * dtheta_rb_31 + p.r_r * dtheta_rb_33;
+        let dtheta_f_z = dtheta_s_z - p.c * dtheta_rh_31 - p.r_f * dtheta_rh_33;
+        let dtheta_n_f = heading_x * dtheta_rh_22 + dtheta_rh_12 * rh_12_over_n_f;
+        let dtheta_q_z = p.r_f * dtheta_n_f + dtheta_f_z;
+        let height = q_z;
+        if converged {
+            return (height.abs() <= 1e-12 * (p.r_r + p.r_f + p.w)).then_some(theta_b);
+        }
+        let slope = dtheta_q_z;
+        let step = height / slope;
         if !step.is_finite() {
             return None;
         }
-        if contact.height.abs() < nearest {
-            (nearest, stalled) = (contact.height.abs(), 0);
+        if height.abs() < nearest {
+            (nearest, stalled) = (height.abs(), 0);
         } else {
             stalled += 1;
             if stalled == PITCH_STALL {
                 return None;
             }
         }
-        theta -= step;
-        if step.abs() <= 1e-14 * (1.0 + theta.abs()) {
-            let z = front_contact(p, phi, theta, delta).height;
-            return (z.abs() <= 1e-12 * (p.r_r + p.r_f + p.w)).then_some(theta);
-        }
+        theta_b -= step;
+        converged = step.abs() <= 1e-14 * (1.0 + theta_b.abs());
     }
     None
 }

@@ -570,6 +570,23 @@ fn bilinear_root(corners: &[[f64; 2]]) -> Crossing {
     Crossing::Unknown
 }
 
+/// The Jacobian of the bilinear interpolants of `corners` (as
+/// [`bilinear_root`]'s) at (s, t) clamped to the cell, in a cell of
+/// size `ca` by `cd`: ∂/∂a and ∂/∂δ of the first function, then of the
+/// second.
+fn bilinear_jacobian(corners: &[[f64; 2]], (s, t): (f64, f64), (ca, cd): (f64, f64)) -> [f64; 4] {
+    let (s, t) = (s.clamp(0.0, 1.0), t.clamp(0.0, 1.0));
+    let slopes = |j: usize| {
+        let c = |k: usize| corners[k][j];
+        (
+            ((c(1) - c(0)) * (1.0 - t) + (c(3) - c(2)) * t) / ca,
+            ((c(2) - c(0)) * (1.0 - s) + (c(3) - c(1)) * s) / cd,
+        )
+    };
+    let ((la, ld), (sa, sd)) = (slopes(0), slopes(1));
+    [la, ld, sa, sd]
+}
+
 /// The eigenvalues of a 5 × 5 matrix (nalgebra's Schur decomposition), by
 /// decreasing real part, then imaginary part; `None` where an entry is not
 /// finite or the iteration does not converge (nalgebra's own
@@ -585,6 +602,10 @@ fn eigenvalues5(j: &[[f64; 5]; 5]) -> Option<Vec<Complex<f64>>> {
     out.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
     Some(out)
 }
+
+/// The relative step below which the hands-free search's Newton runs
+/// leave the grid cell's bilinear Jacobian for the derived one.
+pub const HANDS_FREE_COARSE_STEP: f64 = 1e-4;
 
 /// The speeds, m/s, over which [`Bicycle::hands_free_turns_at_lean`]
 /// looks for hands-free turns.
@@ -611,6 +632,17 @@ pub enum HandsFreeAt {
     Speed(f64),
 }
 
+/// How a Newton run of the hands-free search ended.
+enum Newton {
+    /// At a root: the unknown's value and the point.
+    Root(f64, Solved),
+    /// Closing in on a turn found before.
+    Known,
+    /// Out of the domain, where no pitch reaches the ground, with steps not
+    /// finite, or not converging.
+    Failed,
+}
+
 /// What the hands-free search varies beside the steer.
 #[derive(Debug, Clone, Copy)]
 enum Unknown {
@@ -634,16 +666,21 @@ impl Bicycle {
     /// 2. Everywhere else: F_φ and F_δ (T = 0) on a grid of
     ///    [`HANDS_FREE_GRID`] cells over the rectangle, Newton's method in
     ///    (v, δ) from every cell where both change sign and their bilinear
-    ///    interpolants cross near it, stopped where it closes in on a turn
+    ///    interpolants cross near it (the cell's bilinear slopes first,
+    ///    the derived Jacobian within [`HANDS_FREE_COARSE_STEP`] of the
+    ///    root or where they fail), stopped where it closes in on a turn
     ///    already found.
     ///
     /// A simple root is found when its cell shows both sign changes; a
     /// root missed would need the zero curves of F_φ and F_δ to cross
     /// within a cell without both changing sign on its corners (a
     /// near-tangency, or two roots in one cell), which is where the capsize
-    /// family's turns lie, hence the first search. The tests run a grid
-    /// three times as fine on 16 bicycles at three speeds and three leans
-    /// and find the same turns.
+    /// family's turns lie, hence the first search; or Newton's method from
+    /// a cell ending on another turn than the cell's own. The tests run a
+    /// grid three times as fine on 16 bicycles at three speeds and three
+    /// leans and find the same turns; on 121 bicycles at 7 searches each
+    /// (the `hands_free_completeness` example of `whipple-bench`) a grid
+    /// four times as fine finds 1.6 % more.
     pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
         self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
     }
@@ -766,6 +803,7 @@ impl Bicycle {
                     Crossing::Far => continue,
                     Crossing::Unknown => (0.5, 0.5),
                 };
+                let coarse = bilinear_jacobian(&corners, (s, t), (ca, cd));
                 let start = (a_at(i) + s * ca, d_at(k) + t * cd);
                 // The crossing is within half a cell of a turn found from
                 // a neighbouring cell: that turn.
@@ -779,20 +817,30 @@ impl Bicycle {
                 // widened by a cell.
                 let bounds = [(lo - ca, hi + ca), (d_at(0) - cd, d_at(nd) + cd)];
                 let near = [1e-3 * ca, 1e-3 * cd];
-                let Some((a, point)) =
-                    self.hands_free_newton(unknown, start, bounds, (&found, near))
-                else {
-                    continue;
+                // A turn not found before, within the domain.
+                let new = |(a, point): &(f64, Solved)| {
+                    let inside = (lo..=hi).contains(a) && point.delta.abs() <= HANDS_FREE_STEER;
+                    let scale = 1e-7 * (1.0 + a.abs());
+                    inside
+                        && !found.iter().any(|(b, q)| {
+                            (a - b).abs() <= scale && (point.delta - q.delta).abs() <= 1e-7
+                        })
                 };
-                let inside = (lo..=hi).contains(&a) && point.delta.abs() <= HANDS_FREE_STEER;
-                let scale = 1e-7 * (1.0 + a.abs());
-                if inside
-                    && !found.iter().any(|(b, q)| {
-                        (a - b).abs() <= scale && (point.delta - q.delta).abs() <= 1e-7
-                    })
+                // From the cell's own slopes first; where those fail, from
+                // the derived ones (the two take other paths).
+                let known = (found.as_slice(), near);
+                let turn = match self.hands_free_newton(unknown, start, bounds, known, Some(coarse))
                 {
-                    found.push((a, point));
-                }
+                    Newton::Root(a, point) => Some((a, point)),
+                    Newton::Known => None,
+                    Newton::Failed => {
+                        match self.hands_free_newton(unknown, start, bounds, known, None) {
+                            Newton::Root(a, point) => Some((a, point)),
+                            Newton::Known | Newton::Failed => None,
+                        }
+                    }
+                };
+                found.extend(turn.filter(new));
             }
         }
         found.sort_by(|x, y| x.0.total_cmp(&y.0));
@@ -937,29 +985,44 @@ impl Bicycle {
     /// within `bounds`: the derived Jacobian at the start, kept while the
     /// steps shrink at least twofold (each step then costs one evaluation
     /// of the equilibrium equations) and evaluated again where they do
-    /// not. The root, or `None` where there is none from here or where the
-    /// steps, shrinking, come within `near` (in a and δ) of a turn `known`
-    /// (converging on it).
+    /// not. The root, [`Newton::Known`] where the steps, shrinking, come
+    /// within `near` (in a and δ) of a turn `known` (converging on it), or
+    /// [`Newton::Failed`].
+    ///
+    /// With a `coarse` Jacobian (the grid cell's bilinear one) the first
+    /// steps take it instead, until a step is within
+    /// [`HANDS_FREE_COARSE_STEP`] or shrinks less than twofold (then the
+    /// derived one takes over where the steps are); where they leave the
+    /// domain or are not finite, the search starts again from `start` with
+    /// the derived Jacobian, so that the coarse steps can only save work.
     fn hands_free_newton(
         &self,
         unknown: Unknown,
         start: (f64, f64),
         bounds: [(f64, f64); 2],
         (known, near): (&[(f64, Solved)], [f64; 2]),
-    ) -> Option<(f64, Solved)> {
+        coarse: Option<[f64; 4]>,
+    ) -> Newton {
+        let again = || self.hands_free_newton(unknown, start, bounds, (known, near), None);
+        let failed = |coarse: bool| if coarse { again() } else { Newton::Failed };
         let (mut a, mut delta) = start;
         let mut guess = 0.0;
         let mut last = f64::INFINITY;
-        let mut jacobian: Option<[f64; 4]> = None;
+        let mut jacobian: Option<[f64; 4]> = coarse;
+        let mut is_coarse = coarse.is_some();
         for _ in 0..2 * TURN_MAX_ITERATIONS {
             let (v, phi) = self.point_of(unknown, a);
             let (f, theta_b) = match jacobian {
                 Some(_) => {
-                    let (f, theta_b) = self.equilibrium_at(v, phi, delta, guess)?;
+                    let Some((f, theta_b)) = self.equilibrium_at(v, phi, delta, guess) else {
+                        return failed(is_coarse);
+                    };
                     ([f[0], f[1]], theta_b)
                 }
                 None => {
-                    let point = self.turn_point(v, phi, delta, guess)?;
+                    let Some(point) = self.turn_point(v, phi, delta, guess) else {
+                        return Newton::Failed;
+                    };
                     let (lean_phi, lean_delta) = point.total(0);
                     let (steer_phi, steer_delta) = point.total(1);
                     let d = &point.partials.forcing_partials;
@@ -984,11 +1047,16 @@ impl Bicycle {
             let da = (f[0] * sd - ld * f[1]) / det;
             let dd = (la * f[1] - sa * f[0]) / det;
             if !(da.is_finite() && dd.is_finite()) {
-                return None;
+                return failed(is_coarse);
             }
             let size = (da / (1.0 + a.abs()))
                 .abs()
                 .max((dd / (1.0 + delta.abs())).abs());
+            if is_coarse && size > 0.5 * last {
+                // Slow: the derived Jacobian here, without this step.
+                (jacobian, is_coarse, last) = (None, false, f64::INFINITY);
+                continue;
+            }
             if size <= TURN_STEP_RELATIVE || (size > 0.5 * last && size <= TURN_FLOOR_RELATIVE) {
                 let (_, phi) = self.point_of(unknown, a);
                 let solved = Solved {
@@ -998,10 +1066,11 @@ impl Bicycle {
                     g_phi: 0.0,
                     g_delta: 0.0,
                 };
-                return Some((a, solved));
+                return Newton::Root(a, solved);
             }
-            if size > 0.5 * last {
-                // Slow: the derived Jacobian at the next point.
+            if size > 0.5 * last || (is_coarse && size <= HANDS_FREE_COARSE_STEP) {
+                // Slow, or near enough for the coarse one: the derived
+                // Jacobian at the next point.
                 jacobian = None;
             }
             // Damped: at most a tenth of the range in a, 0.2 rad in δ.
@@ -1010,20 +1079,28 @@ impl Bicycle {
             delta -= damp * dd;
             let shrinking = size < last;
             last = size;
+            let was_coarse = is_coarse;
+            is_coarse &= jacobian.is_some();
             // Out of the domain: no turn from here.
             let inside = |x: f64, (lo, hi): (f64, f64)| (lo..=hi).contains(&x);
             if !(inside(a, bounds[0]) && inside(delta, bounds[1])) {
-                return None;
+                return failed(was_coarse);
             }
+            // Straight running (φ = δ = 0) is a root of the equations at
+            // every speed, below the leans looked at: no turn.
+            let upright = matches!(unknown, Unknown::Lean { .. })
+                && a.abs() < 0.5 * HANDS_FREE_LEANS.0
+                && delta.abs() < HANDS_FREE_LEANS.0;
             if shrinking
-                && known
-                    .iter()
-                    .any(|(b, q)| (a - b).abs() <= near[0] && (delta - q.delta).abs() <= near[1])
+                && (upright
+                    || known.iter().any(|(b, q)| {
+                        (a - b).abs() <= near[0] && (delta - q.delta).abs() <= near[1]
+                    }))
             {
-                return None;
+                return Newton::Known;
             }
         }
-        None
+        failed(is_coarse)
     }
 }
 

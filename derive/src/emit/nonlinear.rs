@@ -40,6 +40,46 @@ struct NonlinearProgram {
     count: usize,
 }
 
+/// The pitch's program ([`Nonlinear::pitch`]): the front contact's
+/// height and its slope in θ_B, its statements parted into those that do
+/// not read θ_B (computed once for a pitch) and those that do (at each
+/// Newton step, after one sine and cosine).
+#[derive(Serialize)]
+struct PitchProgram {
+    /// The angles besides θ_B the program reads.
+    angles: Vec<&'static str>,
+    fixed: Vec<Line>,
+    stepped: Vec<Line>,
+    outputs_rust: Vec<String>,
+    outputs_c: Vec<String>,
+}
+
+/// [`PitchProgram`] of `p`, whose outputs are the height and the slope.
+fn pitch_program(p: &Program, inputs: &Inputs) -> Result<PitchProgram, String> {
+    let printed = program(p, inputs)?;
+    let mut reads_pitch: Vec<Symbol> = vec![inputs.sin_theta_b, inputs.cos_theta_b];
+    let (mut fixed, mut stepped) = (Vec::new(), Vec::new());
+    for (s, line) in p.statements.iter().zip(printed.statements) {
+        if reads_pitch.iter().any(|&x| s.value.contains_symbol(x)) {
+            reads_pitch.push(s.symbol);
+            stepped.push(line);
+        } else {
+            fixed.push(line);
+        }
+    }
+    Ok(PitchProgram {
+        angles: printed
+            .angles
+            .into_iter()
+            .filter(|a| *a != "theta_b")
+            .collect(),
+        fixed,
+        stepped,
+        outputs_rust: printed.outputs_rust,
+        outputs_c: printed.outputs_c,
+    })
+}
+
 #[derive(Serialize)]
 struct LatexQuantity {
     latex: String,
@@ -214,6 +254,7 @@ fn split(
 #[derive(Serialize)]
 pub(super) struct NonlinearContext {
     contact: NonlinearProgram,
+    pitch: PitchProgram,
     state: NonlinearProgram,
     energy: NonlinearProgram,
     /// M, F and their partial derivatives (`nonlinear::jacobian`): in
@@ -423,6 +464,7 @@ pub(super) fn context(
     Ok(NonlinearContext {
         terms: quantities.iter().map(|q| q.terms).sum(),
         contact: program(&nl.contact, &inputs)?,
+        pitch: pitch_program(&nl.pitch, &inputs)?,
         state: program(&nl.state, &inputs)?,
         energy: program(&nl.energy, &inputs)?,
         jacobian_rust: split(

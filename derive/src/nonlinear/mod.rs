@@ -24,6 +24,9 @@ pub struct Nonlinear {
     /// z_Q, ∂z_Q/∂(φ, θ_B, δ), Q_x, Q_y, the front heading h_x, h_y and
     /// the cosine of the front wheel's tilt.
     pub contact: Program,
+    /// The contact program pruned to z_Q and ∂z_Q/∂θ_B: what the pitch's
+    /// Newton steps need.
+    pub pitch: Program,
     /// ẋ_P, ẏ_P, ψ̇, θ̇_B, θ̇_F, then M row-major (all nine), then F, then
     /// the contact program's outputs.
     pub state: Program,
@@ -114,6 +117,7 @@ fn derive_with(inputs: &Inputs, phase: &'static str, prefix: &str) -> Result<Non
             ))
         })?;
     Ok(Nonlinear {
+        pitch: contact.pruned(&[0, 2]),
         contact,
         state,
         energy,

@@ -1,0 +1,91 @@
+//! How complete the hands-free search is on bicycles beyond the tests':
+//! the benchmark, 60 typical and 60 extreme random bicycles, each searched
+//! at four speeds and three leans on the default grid and on one `FINE`
+//! times as fine each way (4 unless set), the turns of each listed and the
+//! ones only one of them finds counted.
+//!
+//!     cargo run --release -p whipple-bench --example hands_free_completeness
+//!
+//! Takes about 15 s on two cores. A finer grid finds no fewer turns unless
+//! the coarse one's Newton runs reach a turn from a cell that the fine
+//! grid resolves into cells without both sign changes.
+
+use whipple::turn::HANDS_FREE_GRID;
+use whipple::{Bicycle, HandsFreeAt};
+use whipple_tests::{RandomBicycles, Space};
+
+/// Each turn of a search as (speed, lean, steer).
+fn turns(bike: &Bicycle, at: HandsFreeAt, cells: (usize, usize)) -> Vec<[f64; 3]> {
+    match bike.hands_free_turns_on(at, cells) {
+        Ok(turns) => turns.iter().map(|t| [t.speed, t.lean, t.steer]).collect(),
+        Err(e) => {
+            println!("  {at:?}: {e}");
+            Vec::new()
+        }
+    }
+}
+
+fn main() {
+    let fine: usize = match std::env::var("FINE") {
+        Ok(text) => match text.parse() {
+            Ok(n) if n >= 1 => n,
+            _ => {
+                eprintln!("FINE: a whole number at least 1, not {text:?}");
+                std::process::exit(2);
+            }
+        },
+        Err(_) => 4,
+    };
+    let mut bikes = vec![Bicycle::benchmark()];
+    bikes.extend(
+        RandomBicycles::new(Space::Typical, 11)
+            .take(60)
+            .map(Bicycle::from),
+    );
+    bikes.extend(
+        RandomBicycles::new(Space::Extreme, 12)
+            .take(60)
+            .map(Bicycle::from),
+    );
+    let (na, nd) = HANDS_FREE_GRID;
+    let (mut coarse_count, mut fine_count, mut missed, mut extra) = (0, 0, 0, 0);
+    let same = |x: &[f64; 3], y: &[f64; 3]| x.iter().zip(y).all(|(a, b)| (a - b).abs() < 1e-7);
+    for (k, bike) in bikes.iter().enumerate() {
+        for at in [
+            HandsFreeAt::Speed(2.0),
+            HandsFreeAt::Speed(4.0),
+            HandsFreeAt::Speed(6.0),
+            HandsFreeAt::Speed(9.0),
+            HandsFreeAt::Lean(0.05),
+            HandsFreeAt::Lean(0.3),
+            HandsFreeAt::Lean(0.9),
+        ] {
+            let coarse = turns(bike, at, HANDS_FREE_GRID);
+            let finer = turns(bike, at, (fine * na, fine * nd));
+            coarse_count += coarse.len();
+            fine_count += finer.len();
+            for t in &finer {
+                if !coarse.iter().any(|c| same(c, t)) {
+                    missed += 1;
+                    println!(
+                        "bicycle {k} at {at:?}: only the finer grid finds v {:.6}, φ {:.6}, δ {:.6}",
+                        t[0], t[1], t[2]
+                    );
+                }
+            }
+            for t in &coarse {
+                if !finer.iter().any(|c| same(c, t)) {
+                    extra += 1;
+                    println!(
+                        "bicycle {k} at {at:?}: only the default grid finds v {:.6}, φ {:.6}, δ {:.6}",
+                        t[0], t[1], t[2]
+                    );
+                }
+            }
+        }
+    }
+    println!(
+        "{} bicycles × 7 searches: the default grid {na} × {nd} finds {coarse_count} turns, one {fine} times as fine {fine_count}; {missed} only the finer finds, {extra} only the default",
+        bikes.len()
+    );
+}
