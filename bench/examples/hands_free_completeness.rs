@@ -50,6 +50,14 @@ fn main() {
     let (na, nd) = HANDS_FREE_GRID;
     let (mut coarse_count, mut fine_count, mut missed, mut extra) = (0, 0, 0, 0);
     let same = |x: &[f64; 3], y: &[f64; 3]| x.iter().zip(y).all(|(a, b)| (a - b).abs() < 1e-7);
+    // The turns of `these` that `others` lacks.
+    let only = |these: &[[f64; 3]], others: &[[f64; 3]]| -> Vec<[f64; 3]> {
+        these
+            .iter()
+            .filter(|t| !others.iter().any(|c| same(c, t)))
+            .copied()
+            .collect()
+    };
     for (k, bike) in bikes.iter().enumerate() {
         for at in [
             HandsFreeAt::Speed(2.0),
@@ -64,20 +72,14 @@ fn main() {
             let finer = turns(bike, at, (fine * na, fine * nd));
             coarse_count += coarse.len();
             fine_count += finer.len();
-            for t in &finer {
-                if !coarse.iter().any(|c| same(c, t)) {
-                    missed += 1;
+            for (which, lacking, count) in [
+                ("finer", only(&finer, &coarse), &mut missed),
+                ("default", only(&coarse, &finer), &mut extra),
+            ] {
+                *count += lacking.len();
+                for t in lacking {
                     println!(
-                        "bicycle {k} at {at:?}: only the finer grid finds v {:.6}, φ {:.6}, δ {:.6}",
-                        t[0], t[1], t[2]
-                    );
-                }
-            }
-            for t in &coarse {
-                if !finer.iter().any(|c| same(c, t)) {
-                    extra += 1;
-                    println!(
-                        "bicycle {k} at {at:?}: only the default grid finds v {:.6}, φ {:.6}, δ {:.6}",
+                        "bicycle {k} at {at:?}: only the {which} grid finds v {:.6}, φ {:.6}, δ {:.6}",
                         t[0], t[1], t[2]
                     );
                 }

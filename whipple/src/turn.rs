@@ -537,16 +537,7 @@ enum Crossing {
 /// over a unit cell, from their values at the corners (0, 0), (1, 0),
 /// (0, 1), (1, 1), by Newton's method from the centre.
 fn bilinear_root(corners: &[[f64; 2]]) -> Crossing {
-    let at = |j: usize, s: f64, t: f64| {
-        let c = |k: usize| corners[k][j];
-        let value = c(0) * (1.0 - s) * (1.0 - t)
-            + c(1) * s * (1.0 - t)
-            + c(2) * (1.0 - s) * t
-            + c(3) * s * t;
-        let ds = (c(1) - c(0)) * (1.0 - t) + (c(3) - c(2)) * t;
-        let dt = (c(2) - c(0)) * (1.0 - s) + (c(3) - c(1)) * s;
-        (value, ds, dt)
-    };
+    let at = |j: usize, s: f64, t: f64| bilinear(corners, j, (s, t));
     let (mut s, mut t) = (0.5, 0.5);
     for _ in 0..30 {
         let (f, fs, ft) = at(0, s, t);
@@ -575,16 +566,21 @@ fn bilinear_root(corners: &[[f64; 2]]) -> Crossing {
 /// size `ca` by `cd`: ∂/∂a and ∂/∂δ of the first function, then of the
 /// second.
 fn bilinear_jacobian(corners: &[[f64; 2]], (s, t): (f64, f64), (ca, cd): (f64, f64)) -> [f64; 4] {
-    let (s, t) = (s.clamp(0.0, 1.0), t.clamp(0.0, 1.0));
-    let slopes = |j: usize| {
-        let c = |k: usize| corners[k][j];
-        (
-            ((c(1) - c(0)) * (1.0 - t) + (c(3) - c(2)) * t) / ca,
-            ((c(2) - c(0)) * (1.0 - s) + (c(3) - c(1)) * s) / cd,
-        )
-    };
-    let ((la, ld), (sa, sd)) = (slopes(0), slopes(1));
-    [la, ld, sa, sd]
+    let at = (s.clamp(0.0, 1.0), t.clamp(0.0, 1.0));
+    let ((_, la, ld), (_, sa, sd)) = (bilinear(corners, 0, at), bilinear(corners, 1, at));
+    [la / ca, ld / cd, sa / ca, sd / cd]
+}
+
+/// The bilinear interpolant of the `j`th function over a unit cell (its
+/// values at the corners as [`bilinear_root`] takes them) at (s, t): its
+/// value and its slopes in s and t.
+fn bilinear(corners: &[[f64; 2]], j: usize, (s, t): (f64, f64)) -> (f64, f64, f64) {
+    let c = |k: usize| corners[k][j];
+    let value =
+        c(0) * (1.0 - s) * (1.0 - t) + c(1) * s * (1.0 - t) + c(2) * (1.0 - s) * t + c(3) * s * t;
+    let ds = (c(1) - c(0)) * (1.0 - t) + (c(3) - c(2)) * t;
+    let dt = (c(2) - c(0)) * (1.0 - s) + (c(3) - c(1)) * s;
+    (value, ds, dt)
 }
 
 /// The eigenvalues of a 5 × 5 matrix (nalgebra's Schur decomposition), by
@@ -992,9 +988,9 @@ impl Bicycle {
     /// With a `coarse` Jacobian (the grid cell's bilinear one) the first
     /// steps take it instead, until a step is within
     /// [`HANDS_FREE_COARSE_STEP`] or shrinks less than twofold (then the
-    /// derived one takes over where the steps are); where they leave the
-    /// domain or are not finite, the search starts again from `start` with
-    /// the derived Jacobian, so that the coarse steps can only save work.
+    /// derived one takes over where the steps are). Where such a run
+    /// fails, the search runs again from `start` with the derived Jacobian
+    /// alone.
     fn hands_free_newton(
         &self,
         unknown: Unknown,
@@ -1003,8 +999,6 @@ impl Bicycle {
         (known, near): (&[(f64, Solved)], [f64; 2]),
         coarse: Option<[f64; 4]>,
     ) -> Newton {
-        let again = || self.hands_free_newton(unknown, start, bounds, (known, near), None);
-        let failed = |coarse: bool| if coarse { again() } else { Newton::Failed };
         let (mut a, mut delta) = start;
         let mut guess = 0.0;
         let mut last = f64::INFINITY;
@@ -1015,7 +1009,7 @@ impl Bicycle {
             let (f, theta_b) = match jacobian {
                 Some(_) => {
                     let Some((f, theta_b)) = self.equilibrium_at(v, phi, delta, guess) else {
-                        return failed(is_coarse);
+                        return Newton::Failed;
                     };
                     ([f[0], f[1]], theta_b)
                 }
@@ -1047,7 +1041,7 @@ impl Bicycle {
             let da = (f[0] * sd - ld * f[1]) / det;
             let dd = (la * f[1] - sa * f[0]) / det;
             if !(da.is_finite() && dd.is_finite()) {
-                return failed(is_coarse);
+                return Newton::Failed;
             }
             let size = (da / (1.0 + a.abs()))
                 .abs()
@@ -1079,12 +1073,11 @@ impl Bicycle {
             delta -= damp * dd;
             let shrinking = size < last;
             last = size;
-            let was_coarse = is_coarse;
             is_coarse &= jacobian.is_some();
             // Out of the domain: no turn from here.
             let inside = |x: f64, (lo, hi): (f64, f64)| (lo..=hi).contains(&x);
             if !(inside(a, bounds[0]) && inside(delta, bounds[1])) {
-                return failed(was_coarse);
+                return Newton::Failed;
             }
             // Straight running (φ = δ = 0) is a root of the equations at
             // every speed, below the leans looked at: no turn.
@@ -1100,7 +1093,7 @@ impl Bicycle {
                 return Newton::Known;
             }
         }
-        failed(is_coarse)
+        Newton::Failed
     }
 }
 
