@@ -348,6 +348,39 @@ fn a_grid_three_times_as_fine_finds_the_same_hands_free_turns() {
     }
 }
 
+/// Where the zero curves of F_φ and F_δ are nearly tangent they cross
+/// twice close together, often in one cell: the searches of the
+/// `hands_free_completeness` example of `whipple-bench` that missed the
+/// second turn of such a pair before the deflated runs, against a grid
+/// four times as fine.
+#[test]
+fn the_second_turn_of_a_close_pair_is_found() {
+    use whipple::HandsFreeAt;
+    use whipple::turn::HANDS_FREE_GRID;
+    let (na, nd) = HANDS_FREE_GRID;
+    let typical: Vec<Bicycle> = RandomBicycles::new(Space::Typical, 11)
+        .take(60)
+        .map(Bicycle::from)
+        .collect();
+    let extreme: Vec<Bicycle> = RandomBicycles::new(Space::Extreme, 12)
+        .take(54)
+        .map(Bicycle::from)
+        .collect();
+    for (what, bike, at) in [
+        ("typical 20", &typical[20], HandsFreeAt::Lean(0.9)),
+        ("typical 22", &typical[22], HandsFreeAt::Lean(0.9)),
+        ("typical 28", &typical[28], HandsFreeAt::Speed(4.0)),
+        ("typical 30", &typical[30], HandsFreeAt::Speed(2.0)),
+        ("typical 30", &typical[30], HandsFreeAt::Lean(0.3)),
+        ("typical 55", &typical[55], HandsFreeAt::Speed(2.0)),
+        ("extreme 53", &extreme[53], HandsFreeAt::Speed(4.0)),
+    ] {
+        let turns = bike.hands_free_turns_on(at, HANDS_FREE_GRID).unwrap();
+        let finer = bike.hands_free_turns_on(at, (4 * na, 4 * nd)).unwrap();
+        same_turns(&turns, &finer, &format!("{what} at {at:?}"));
+    }
+}
+
 #[test]
 fn random_bicycles_turn_or_say_why() {
     let mut found = 0;

@@ -618,6 +618,45 @@ pub const HANDS_FREE_LEANS: (f64, f64) = (0.002, 1.5);
 /// speed or lean, and in the steer.
 pub const HANDS_FREE_GRID: (usize, usize) = (29, 20);
 
+/// How many cells beyond its own a Newton run of the hands-free search
+/// may go.
+pub const HANDS_FREE_REACH: usize = 4;
+
+/// How many further turns the hands-free search looks for, by deflation,
+/// from the start of a Newton run that found a turn.
+pub const HANDS_FREE_DEFLATIONS: usize = 2;
+
+/// The turns a hands-free Newton run deflates (Farrell, Birkisson and
+/// Funke 2015: F divided by a factor that grows without bound at each
+/// one, so the run cannot converge there), with the grid cell's sides
+/// that measure distances to them.
+struct Deflation<'a> {
+    roots: &'a [(f64, Solved)],
+    cell: [f64; 2],
+}
+
+impl Deflation<'_> {
+    /// The factor τ by which deflation stretches Newton's step `step` of F
+    /// at (a, δ): with η = Π (1/ρᵢ² + 1), ρᵢ the distance in cells to
+    /// root i, the step of η F is −(J + F ∇ηᵀ/η)⁻¹ F = τ · step with
+    /// τ = 1 / (1 − ∇η·step / η) (Sherman–Morrison).
+    fn factor(&self, (a, delta): (f64, f64), step: (f64, f64)) -> f64 {
+        let [ca, cd] = self.cell;
+        let slope: f64 = self
+            .roots
+            .iter()
+            .map(|(b, q)| {
+                let (x, y) = ((a - b) / ca, (delta - q.delta) / cd);
+                let rho2 = x * x + y * y;
+                // ∇ ln(1/ρ² + 1) · step, in (a, δ).
+                let eta = 1.0 / rho2 + 1.0;
+                -2.0 / (rho2 * rho2) * (x * step.0 / ca + y * step.1 / cd) / eta
+            })
+            .sum();
+        1.0 / (1.0 - slope)
+    }
+}
+
 /// What a hands-free search holds fixed ([`Bicycle::hands_free_turns_on`]);
 /// it varies the other and the steer.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -664,19 +703,27 @@ impl Bicycle {
     ///    (v, δ) from every cell where both change sign and their bilinear
     ///    interpolants cross near it (the cell's bilinear slopes first,
     ///    the derived Jacobian within [`HANDS_FREE_COARSE_STEP`] of the
-    ///    root or where they fail), stopped where it closes in on a turn
-    ///    already found.
+    ///    root or where they fail; at most [`HANDS_FREE_REACH`] cells
+    ///    away), stopped where it closes in on a turn already found; from
+    ///    the start of each run that finds a turn, up to
+    ///    [`HANDS_FREE_DEFLATIONS`] more runs with the turns found
+    ///    deflated, for a second crossing of nearly tangent zero curves.
     ///
     /// A simple root is found when its cell shows both sign changes; a
     /// root missed would need the zero curves of F_φ and F_δ to cross
     /// within a cell without both changing sign on its corners (a
     /// near-tangency, or two roots in one cell), which is where the capsize
-    /// family's turns lie, hence the first search; or Newton's method from
-    /// a cell ending on another turn than the cell's own. The tests run a
-    /// grid three times as fine on 16 bicycles at three speeds and three
-    /// leans and find the same turns; on 121 bicycles at 7 searches each
-    /// (the `hands_free_completeness` example of `whipple-bench`) a grid
-    /// four times as fine finds 1.6 % more.
+    /// family's turns lie, hence the first search, and where deflation
+    /// looks for the second root of a pair; or Newton's method from a cell
+    /// ending on another turn than the cell's own. The tests run a grid
+    /// three times as fine on 16 bicycles at three speeds and three leans
+    /// and find the same turns; on 121 bicycles at 7 searches each (the
+    /// `hands_free_completeness` example of `whipple-bench`) grids four
+    /// and eight times as fine find 806 turns, this one 802. The four it
+    /// misses: one where F_φ changes sign twice along a cell's side, and
+    /// three within a fraction of a cell of where the front wheel stops
+    /// reaching the ground (leans above 1.1 rad), whose cells have a corner
+    /// with no pitch and are not searched.
     pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
         self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
     }
@@ -801,20 +848,25 @@ impl Bicycle {
                 };
                 let coarse = bilinear_jacobian(&corners, (s, t), (ca, cd));
                 let start = (a_at(i) + s * ca, d_at(k) + t * cd);
-                // The crossing is within half a cell of a turn found from
-                // a neighbouring cell: that turn.
-                if found.iter().any(|(b, q)| {
-                    (b - start.0).abs() <= 0.5 * ca && (q.delta - start.1).abs() <= 0.5 * cd
-                }) {
-                    continue;
-                }
                 // Newton may leave the cell (a turn near a corner shows
                 // both sign changes on no cell of its own), not the domain
-                // widened by a cell.
-                let bounds = [(lo - ca, hi + ca), (d_at(0) - cd, d_at(nd) + cd)];
+                // widened by a cell, nor go further than
+                // HANDS_FREE_REACH cells (a run that does is wandering
+                // towards a turn that its own cell finds).
+                let reach = HANDS_FREE_REACH as f64;
+                let bounds = [
+                    (
+                        (lo - ca).max(a_at(i) - reach * ca),
+                        (hi + ca).min(a_at(i + 1) + reach * ca),
+                    ),
+                    (
+                        (d_at(0) - cd).max(d_at(k) - reach * cd),
+                        (d_at(nd) + cd).min(d_at(k + 1) + reach * cd),
+                    ),
+                ];
                 let near = [1e-3 * ca, 1e-3 * cd];
                 // A turn not found before, within the domain.
-                let new = |(a, point): &(f64, Solved)| {
+                let is_new = |found: &[(f64, Solved)], (a, point): &(f64, Solved)| {
                     let inside = (lo..=hi).contains(a) && point.delta.abs() <= HANDS_FREE_STEER;
                     let scale = 1e-7 * (1.0 + a.abs());
                     inside
@@ -824,19 +876,39 @@ impl Bicycle {
                 };
                 // From the cell's own slopes first; where those fail, from
                 // the derived ones (the two take other paths).
-                let known = (found.as_slice(), near);
-                let turn = match self.hands_free_newton(unknown, start, bounds, known, Some(coarse))
-                {
-                    Newton::Root(a, point) => Some((a, point)),
-                    Newton::Known => None,
-                    Newton::Failed => {
-                        match self.hands_free_newton(unknown, start, bounds, known, None) {
+                let run = |found: &[(f64, Solved)], deflated: bool| {
+                    let known = (found, near);
+                    let deflation = Deflation {
+                        roots: if deflated { found } else { &[] },
+                        cell: [ca, cd],
+                    };
+                    let newton = |coarse| {
+                        self.hands_free_newton(unknown, start, bounds, known, &deflation, coarse)
+                    };
+                    match newton(Some(coarse)) {
+                        Newton::Root(a, point) => Some((a, point)),
+                        Newton::Known => None,
+                        Newton::Failed => match newton(None) {
                             Newton::Root(a, point) => Some((a, point)),
                             Newton::Known | Newton::Failed => None,
-                        }
+                        },
                     }
+                    .filter(|turn| is_new(found, turn))
                 };
-                found.extend(turn.filter(new));
+                let Some(turn) = run(&found, false) else {
+                    continue;
+                };
+                found.push(turn);
+                // A turn's zero curves may cross again near it (two turns
+                // in a cell, or in neighbouring cells, where the two
+                // curves are nearly tangent): Newton again from the same
+                // start, with the turns found deflated.
+                for _ in 0..HANDS_FREE_DEFLATIONS {
+                    let Some(turn) = run(&found, true) else {
+                        break;
+                    };
+                    found.push(turn);
+                }
             }
         }
         found.sort_by(|x, y| x.0.total_cmp(&y.0));
@@ -979,9 +1051,11 @@ impl Bicycle {
 
     /// Newton's method on F_φ = F_δ = 0 (T = 0) in (a, δ) from `start`,
     /// within `bounds`: the derived Jacobian at the start, kept while the
-    /// steps shrink at least twofold (each step then costs one evaluation
+    /// steps shrink at least fourfold (each step then costs one evaluation
     /// of the equilibrium equations) and evaluated again where they do
-    /// not. The root, [`Newton::Known`] where the steps, shrinking, come
+    /// not (a Jacobian kept while the steps shrink by less, say 0.46 each,
+    /// converges too slowly to end within the iterations). Each step is
+    /// the `deflation`'s stretch of Newton's step. The root, [`Newton::Known`] where the steps, shrinking, come
     /// within `near` (in a and δ) of a turn `known` (converging on it), or
     /// [`Newton::Failed`].
     ///
@@ -997,6 +1071,7 @@ impl Bicycle {
         start: (f64, f64),
         bounds: [(f64, f64); 2],
         (known, near): (&[(f64, Solved)], [f64; 2]),
+        deflation: &Deflation,
         coarse: Option<[f64; 4]>,
     ) -> Newton {
         let (mut a, mut delta) = start;
@@ -1038,8 +1113,9 @@ impl Bicycle {
             guess = theta_b;
             let [la, ld, sa, sd] = jacobian.expect("evaluated");
             let det = la * sd - ld * sa;
-            let da = (f[0] * sd - ld * f[1]) / det;
-            let dd = (la * f[1] - sa * f[0]) / det;
+            let (da, dd) = ((f[0] * sd - ld * f[1]) / det, (la * f[1] - sa * f[0]) / det);
+            let tau = deflation.factor((a, delta), (-da, -dd));
+            let (da, dd) = (tau * da, tau * dd);
             if !(da.is_finite() && dd.is_finite()) {
                 return Newton::Failed;
             }
@@ -1062,7 +1138,12 @@ impl Bicycle {
                 };
                 return Newton::Root(a, solved);
             }
-            if size > 0.5 * last || (is_coarse && size <= HANDS_FREE_COARSE_STEP) {
+            let renew = if is_coarse {
+                size <= HANDS_FREE_COARSE_STEP
+            } else {
+                size > 0.25 * last
+            };
+            if renew {
                 // Slow, or near enough for the coarse one: the derived
                 // Jacobian at the next point.
                 jacobian = None;
