@@ -2,7 +2,9 @@
 //! the benchmark, 60 typical and 60 extreme random bicycles, each searched
 //! at four speeds and three leans on the default grid and on one `FINE`
 //! times as fine each way (4 unless set), the turns of each listed and the
-//! ones only one of them finds counted.
+//! ones only one of them finds counted. With `SECOND` set, a second set:
+//! 120 other random bicycles at 3, 5, 7 and 12 m/s and leans 0.1, 0.6 and
+//! 1.2 rad.
 //!
 //!     cargo run --release -p whipple-bench --example hands_free_completeness
 //!
@@ -36,14 +38,17 @@ fn main() {
         },
         Err(_) => 4,
     };
+    // The second set: other bicycles, speeds and leans.
+    let second = std::env::var_os("SECOND").is_some();
+    let (s1, s2) = if second { (13, 14) } else { (11, 12) };
     let mut bikes = vec![Bicycle::benchmark()];
     bikes.extend(
-        RandomBicycles::new(Space::Typical, 11)
+        RandomBicycles::new(Space::Typical, s1)
             .take(60)
             .map(Bicycle::from),
     );
     bikes.extend(
-        RandomBicycles::new(Space::Extreme, 12)
+        RandomBicycles::new(Space::Extreme, s2)
             .take(60)
             .map(Bicycle::from),
     );
@@ -59,15 +64,28 @@ fn main() {
             .collect()
     };
     for (k, bike) in bikes.iter().enumerate() {
-        for at in [
-            HandsFreeAt::Speed(2.0),
-            HandsFreeAt::Speed(4.0),
-            HandsFreeAt::Speed(6.0),
-            HandsFreeAt::Speed(9.0),
-            HandsFreeAt::Lean(0.05),
-            HandsFreeAt::Lean(0.3),
-            HandsFreeAt::Lean(0.9),
-        ] {
+        let searches = if second {
+            [
+                HandsFreeAt::Speed(3.0),
+                HandsFreeAt::Speed(5.0),
+                HandsFreeAt::Speed(7.0),
+                HandsFreeAt::Speed(12.0),
+                HandsFreeAt::Lean(0.1),
+                HandsFreeAt::Lean(0.6),
+                HandsFreeAt::Lean(1.2),
+            ]
+        } else {
+            [
+                HandsFreeAt::Speed(2.0),
+                HandsFreeAt::Speed(4.0),
+                HandsFreeAt::Speed(6.0),
+                HandsFreeAt::Speed(9.0),
+                HandsFreeAt::Lean(0.05),
+                HandsFreeAt::Lean(0.3),
+                HandsFreeAt::Lean(0.9),
+            ]
+        };
+        for at in searches {
             let coarse = turns(bike, at, HANDS_FREE_GRID);
             let finer = turns(bike, at, (fine * na, fine * nd));
             coarse_count += coarse.len();

@@ -723,7 +723,10 @@ impl Bicycle {
     /// misses: one where F_φ changes sign twice along a cell's side, and
     /// three within a fraction of a cell of where the front wheel stops
     /// reaching the ground (leans above 1.1 rad), whose cells have a corner
-    /// with no pitch and are not searched.
+    /// with no pitch and are not searched. On a second set of 121 bicycles
+    /// (other speeds and leans) it finds 807 of the 818 turns a grid eight
+    /// times as fine finds, 9 of the 11 missed at leans of 1.2 rad and
+    /// more.
     pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
         self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
     }
