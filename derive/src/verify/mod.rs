@@ -14,7 +14,9 @@
 //! sum of variables, [`Identity::holds_quickly`] tries a Laurent
 //! polynomial's expansion first (the gradients, the leaning rider, the
 //! Jacobian and the nonlinear checks: 0.8 s less of the dev-profile
-//! `verify`).
+//! `verify`). The gradients' proof takes that normal form of the programs
+//! statement by statement, each shared statement expanded once
+//! ([`gradients`]: 1.0 s less again).
 
 pub mod appendix_a;
 pub mod jacobian;
@@ -35,6 +37,7 @@ use crate::closed_forms::characteristic::{pencil, power_coefficient, substitute_
 use crate::closed_forms::programs::Programs;
 use crate::model::definitions::InParameters;
 use crate::model::symbols::{self, expr};
+use crate::program::Program;
 
 /// Whether `a − b` is identically zero, once every intermediate quantity
 /// is written in the parameters.
@@ -852,40 +855,39 @@ pub fn nonlinear_checks(
     Ok(checks)
 }
 
-/// The emitted gradients, each derivative inlined, against the derivative
-/// of the program they differentiate, inlined: `canonical()` and
-/// `characteristic()`, which [`compare`] proves equal to Appendix A
-/// (equal rational functions have equal derivatives, so together the two
-/// proofs give ∂/∂p of Appendix A). About 1100 identities, 306 of them
-/// not 0 = 0; [`compare`] leaves them to [`run`].
+/// The emitted gradients against the derivatives of the programs they
+/// differentiate: `canonical()` and `characteristic()`, which [`compare`]
+/// proves equal to Appendix A (equal rational functions have equal
+/// derivatives, so together the two proofs give ∂/∂p of Appendix A).
+/// About 1100 identities, 306 of them not 0 = 0; [`compare`] leaves them
+/// to [`run`].
+///
+/// Both sides are brought to the Laurent normal form of
+/// [`Identity::holds_quickly`] statement by statement
+/// ([`Program::evaluated`] after renaming each sum in a denominator),
+/// so that what the programs share is expanded once, not once in each of
+/// the 306 inlined derivatives; the derivatives are taken of the
+/// normal forms of the differentiated program's outputs, by the chain
+/// rule through the renaming. Where that route does not apply (another
+/// denominator, or a difference that is not zero there), each pair is
+/// inlined and decided by [`Identity::holds_quickly`].
 pub fn gradients(paper: &Derivation, programs: &Programs) -> Result<Vec<Check>, String> {
     let identity = Identity::new(&paper.definitions)?;
-    let same = |a: &Atom, b: &Atom| identity.holds_quickly(a, b);
     let parameters = &symbols::symbols().parameters;
-    let check = |name: &str,
-                 of: &str,
-                 gradient: &crate::program::Program,
-                 program: &crate::program::Program|
-     -> Result<Check, String> {
-        let (emitted, forms) = crate::tools::timing::phase("    gradients: inlining", || {
-            (gradient.inlined(), program.inlined())
+    let check = |name: &str, of: &str, gradient: &Program, program: &Program| {
+        let shared = crate::tools::timing::phase("    gradients: shared normal forms", || {
+            identity.gradient_by_statements(gradient, program, parameters)
         });
-        let (mut agree, mut nonzero) = (0, 0);
-        for (j, p) in parameters.iter().enumerate() {
-            for (k, f) in forms.iter().enumerate() {
-                let code = &emitted[j * forms.len() + k];
-                nonzero += usize::from(!code.is_zero());
-                let d = f.derivative(*p);
-                // Two zeros (most pairs) need no proof.
-                agree += usize::from((code.is_zero() && d.is_zero()) || same(code, &d)?);
-            }
-        }
-        let all = forms.len() * parameters.len();
-        Ok(Check {
+        let (agree, nonzero) = match shared {
+            Some(counts) => counts,
+            None => identity.gradient_inlined(gradient, program, parameters)?,
+        };
+        let all = program.outputs.len() * parameters.len();
+        Ok::<_, String>(Check {
             name: name.into(),
             pairs: vec![(
                 format!("∂/∂p of the program = ∂/∂p of {of}, inlined ({nonzero} of {all} not 0)"),
-                agree == all && emitted.len() == all,
+                agree == all && gradient.outputs.len() == all,
             )],
         })
     };
@@ -903,6 +905,135 @@ pub fn gradients(paper: &Derivation, programs: &Programs) -> Result<Vec<Check>, 
             &programs.characteristic,
         )?,
     ])
+}
+
+impl Identity {
+    /// The gradient proof of [`gradients`] by the shared Laurent normal
+    /// forms: (pairs that agree, derivatives emitted not 0), or `None`
+    /// where the route does not apply or a pair is not shown zero by it
+    /// (then [`Identity::gradient_inlined`] decides every pair).
+    fn gradient_by_statements(
+        &self,
+        gradient: &Program,
+        program: &Program,
+        parameters: &[Symbol],
+    ) -> Option<(usize, usize)> {
+        let n = program.outputs.len();
+        if gradient.outputs.len() != n * parameters.len() {
+            return None;
+        }
+        // The sums of variables in denominators, over both programs
+        // inlined; each renamed by its last variable, as
+        // `laurent_normal_form` does.
+        let mut sums: Vec<Vec<Symbol>> = Vec::new();
+        for e in gradient.inlined().iter().chain(&program.inlined()) {
+            let e = e.replace_multiple(&self.trig);
+            collect_denominators(e.as_view(), &mut sums)?;
+        }
+        let all: Vec<Symbol> = sums.iter().flatten().copied().collect();
+        let mut distinct = all.clone();
+        distinct.sort();
+        distinct.dedup();
+        if distinct.len() != all.len() {
+            return None;
+        }
+        let mut renaming = std::collections::HashMap::new();
+        // For each parameter, the renamed sum σ it belongs to, if any.
+        let mut sigma_of = std::collections::HashMap::new();
+        for (i, vars) in sums.iter().enumerate() {
+            let (last, rest) = vars.split_last().expect("a sum has terms");
+            let sigma = symbols::named(&format!("verify_sum_{i}"));
+            let value = rest
+                .iter()
+                .fold(Atom::var(sigma), |acc, v| acc - Atom::var(*v));
+            renaming.insert(*last, value);
+            for v in vars {
+                sigma_of.insert(*v, sigma);
+            }
+        }
+        // An output free of the statements and the renamed variables is
+        // as written, not expanded: the comparison below expands where
+        // the two sides differ as written.
+        let laurent = |e: Atom| -> Option<Atom> {
+            let mut left = Vec::new();
+            collect_denominators(e.replace_multiple(&self.trig).as_view(), &mut left)?;
+            left.is_empty().then_some(e)
+        };
+        let code: Vec<Atom> = gradient
+            .evaluated(&renaming)
+            .into_iter()
+            .map(laurent)
+            .collect::<Option<_>>()?;
+        let forms: Vec<Atom> = program
+            .evaluated(&renaming)
+            .into_iter()
+            .map(laurent)
+            .collect::<Option<_>>()?;
+        let (mut agree, mut nonzero) = (0, 0);
+        for (j, p) in parameters.iter().enumerate() {
+            for (k, f) in forms.iter().enumerate() {
+                let emitted = &code[j * n + k];
+                nonzero += usize::from(!emitted.is_zero());
+                // ∂/∂p with the other parameters fixed, in the renamed
+                // variables: p itself where it was kept, and its sum σ
+                // (p = σ − …, the one eliminated, moves σ alone).
+                let d = {
+                    let along = |x: Symbol| {
+                        if f.contains_symbol(x) {
+                            f.derivative(x)
+                        } else {
+                            Atom::num(0)
+                        }
+                    };
+                    match (renaming.contains_key(p), sigma_of.get(p)) {
+                        (true, Some(sigma)) => along(*sigma),
+                        (false, Some(sigma)) => along(*p) + along(*sigma),
+                        (_, None) => along(*p),
+                    }
+                };
+                // Equal as written (every pair here): equal.
+                if *emitted != d {
+                    let difference = (emitted - &d)
+                        .expand()
+                        .replace_multiple(&self.trig)
+                        .expand();
+                    if !reduce_unit_circle(&difference, self.sin, self.cos).is_zero() {
+                        return None;
+                    }
+                }
+                agree += 1;
+            }
+        }
+        Some((agree, nonzero))
+    }
+
+    /// The gradient proof of [`gradients`] pair by pair: each derivative
+    /// inlined against the derivative of the inlined program output,
+    /// by [`Identity::holds_quickly`].
+    fn gradient_inlined(
+        &self,
+        gradient: &Program,
+        program: &Program,
+        parameters: &[Symbol],
+    ) -> Result<(usize, usize), String> {
+        let (emitted, forms) = crate::tools::timing::phase("    gradients: inlining", || {
+            (gradient.inlined(), program.inlined())
+        });
+        let (mut agree, mut nonzero) = (0, 0);
+        for (j, p) in parameters.iter().enumerate() {
+            for (k, f) in forms.iter().enumerate() {
+                let Some(code) = emitted.get(j * forms.len() + k) else {
+                    continue;
+                };
+                nonzero += usize::from(!code.is_zero());
+                let d = f.derivative(*p);
+                // Two zeros (most pairs) need no proof.
+                agree +=
+                    usize::from((code.is_zero() && d.is_zero()) || self.holds_quickly(code, &d)?);
+            }
+        }
+        Ok((agree, nonzero))
+    }
 }
 
 /// The determinant of a 4 × 4 matrix of expressions (Laplace expansion
