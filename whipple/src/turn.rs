@@ -707,7 +707,9 @@ impl Bicycle {
     ///    away), stopped where it closes in on a turn already found; from
     ///    the start of each run that finds a turn, up to
     ///    [`HANDS_FREE_DEFLATIONS`] more runs with the turns found
-    ///    deflated, for a second crossing of nearly tangent zero curves.
+    ///    deflated, for a second crossing of nearly tangent zero curves;
+    ///    the cells with a corner where no pitch reaches the ground and
+    ///    another where one does searched the same way on their quarters.
     ///
     /// A simple root is found when its cell shows both sign changes; a
     /// root missed would need the zero curves of F_φ and F_δ to cross
@@ -718,15 +720,13 @@ impl Bicycle {
     /// ending on another turn than the cell's own. The tests run a grid
     /// three times as fine on 16 bicycles at three speeds and three leans
     /// and find the same turns; on 121 bicycles at 7 searches each (the
-    /// `hands_free_completeness` example of `whipple-bench`) grids four
-    /// and eight times as fine find 806 turns, this one 802. The four it
-    /// misses: one where F_φ changes sign twice along a cell's side, and
-    /// three within a fraction of a cell of where the front wheel stops
-    /// reaching the ground (leans above 1.1 rad), whose cells have a corner
-    /// with no pitch and are not searched. On a second set of 121 bicycles
-    /// (other speeds and leans) it finds 807 of the 818 turns a grid eight
-    /// times as fine finds, 9 of the 11 missed at leans of 1.2 rad and
-    /// more.
+    /// `hands_free_completeness` example of `whipple-bench`) this grid
+    /// finds 804 of the 808 turns that one eight times as fine finds, and
+    /// on a second set (other bicycles, speeds and leans) 809 of 818. The
+    /// misses: F_φ changing sign twice along a cell's side, clusters of
+    /// three turns in a cell, and turns at leans of 1.2 rad and more where
+    /// F_φ and F_δ vary within a fraction of a cell, or beside the edge
+    /// where no pitch reaches the ground, within a fraction of a quarter.
     pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
         self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
     }
@@ -811,6 +811,7 @@ impl Bicycle {
             },
         );
         let node = |i: usize, k: usize| grid[i][k];
+        let domain = [(lo, hi), (-HANDS_FREE_STEER, HANDS_FREE_STEER)];
         let mut found: Vec<(f64, Solved)> = connected;
         for i in 0..na {
             for k in 0..nd {
@@ -820,97 +821,12 @@ impl Bicycle {
                     node(i, k + 1),
                     node(i + 1, k + 1),
                 ];
-                let Some(corners) = corners.into_iter().collect::<Option<Vec<_>>>() else {
-                    continue;
-                };
-                let changes = |j: usize| {
-                    let positive = corners.iter().filter(|c| c[j] > 0.0).count();
-                    positive != 0 && positive != 4
-                };
-                if !(changes(0) && changes(1)) {
-                    continue;
-                }
-                // A turn already found in this cell: Newton would find it
-                // again.
-                let within = |(b, q): &(f64, Solved)| {
-                    (a_at(i)..=a_at(i + 1)).contains(b)
-                        && (d_at(k)..=d_at(k + 1)).contains(&q.delta)
-                };
-                if found.iter().any(within) {
-                    continue;
-                }
-                // Where the bilinear interpolants of F_φ and F_δ over the
-                // cell cross: Newton starts there, and is not run where
-                // they cross only far from the cell (from the centre where
-                // their crossing is not found).
-                let (ca, cd) = (a_at(i + 1) - a_at(i), d_at(k + 1) - d_at(k));
-                let (s, t) = match bilinear_root(&corners) {
-                    Crossing::Near(s, t) => (s, t),
-                    Crossing::Far => continue,
-                    Crossing::Unknown => (0.5, 0.5),
-                };
-                let coarse = bilinear_jacobian(&corners, (s, t), (ca, cd));
-                let start = (a_at(i) + s * ca, d_at(k) + t * cd);
-                // Newton may leave the cell (a turn near a corner shows
-                // both sign changes on no cell of its own), not the domain
-                // widened by a cell, nor go further than
-                // HANDS_FREE_REACH cells (a run that does is wandering
-                // towards a turn that its own cell finds).
-                let reach = HANDS_FREE_REACH as f64;
-                let bounds = [
-                    (
-                        (lo - ca).max(a_at(i) - reach * ca),
-                        (hi + ca).min(a_at(i + 1) + reach * ca),
-                    ),
-                    (
-                        (d_at(0) - cd).max(d_at(k) - reach * cd),
-                        (d_at(nd) + cd).min(d_at(k + 1) + reach * cd),
-                    ),
-                ];
-                let near = [1e-3 * ca, 1e-3 * cd];
-                // A turn not found before, within the domain.
-                let is_new = |found: &[(f64, Solved)], (a, point): &(f64, Solved)| {
-                    let inside = (lo..=hi).contains(a) && point.delta.abs() <= HANDS_FREE_STEER;
-                    let scale = 1e-7 * (1.0 + a.abs());
-                    inside
-                        && !found.iter().any(|(b, q)| {
-                            (a - b).abs() <= scale && (point.delta - q.delta).abs() <= 1e-7
-                        })
-                };
-                // From the cell's own slopes first; where those fail, from
-                // the derived ones (the two take other paths).
-                let run = |found: &[(f64, Solved)], deflated: bool| {
-                    let known = (found, near);
-                    let deflation = Deflation {
-                        roots: if deflated { found } else { &[] },
-                        cell: [ca, cd],
-                    };
-                    let newton = |coarse| {
-                        self.hands_free_newton(unknown, start, bounds, known, &deflation, coarse)
-                    };
-                    match newton(Some(coarse)) {
-                        Newton::Root(a, point) => Some((a, point)),
-                        Newton::Known => None,
-                        Newton::Failed => match newton(None) {
-                            Newton::Root(a, point) => Some((a, point)),
-                            Newton::Known | Newton::Failed => None,
-                        },
-                    }
-                    .filter(|turn| is_new(found, turn))
-                };
-                let Some(turn) = run(&found, false) else {
-                    continue;
-                };
-                found.push(turn);
-                // A turn's zero curves may cross again near it (two turns
-                // in a cell, or in neighbouring cells, where the two
-                // curves are nearly tangent): Newton again from the same
-                // start, with the turns found deflated.
-                for _ in 0..HANDS_FREE_DEFLATIONS {
-                    let Some(turn) = run(&found, true) else {
-                        break;
-                    };
-                    found.push(turn);
+                let origin = (a_at(i), d_at(k));
+                let size = (a_at(i + 1) - a_at(i), d_at(k + 1) - d_at(k));
+                // Cells with a corner where no pitch reaches the ground are
+                // not searched.
+                if let Some(corners) = corners.into_iter().collect::<Option<Vec<_>>>() {
+                    self.search_cell(unknown, &corners, origin, size, domain, &mut found);
                 }
             }
         }
@@ -924,6 +840,105 @@ impl Bicycle {
                 self.turn_at(v, solved).ok()
             })
             .collect()
+    }
+
+    /// Newton's method in (a, δ) from the grid cell at `origin` (its
+    /// lowest a and δ) of `size` whose F_φ, F_δ at the four corners are
+    /// `corners` (by a, then δ), where both change sign; the turns it
+    /// finds within `domain` that are not in `found` are added to it.
+    fn search_cell(
+        &self,
+        unknown: Unknown,
+        corners: &[[f64; 2]],
+        (a0, d0): (f64, f64),
+        (ca, cd): (f64, f64),
+        [(lo, hi), (d_lo, d_hi)]: [(f64, f64); 2],
+        found: &mut Vec<(f64, Solved)>,
+    ) {
+        let changes = |j: usize| {
+            let positive = corners.iter().filter(|c| c[j] > 0.0).count();
+            positive != 0 && positive != 4
+        };
+        if !(changes(0) && changes(1)) {
+            return;
+        }
+        // A turn already found in this cell: Newton would find it again.
+        let within = |(b, q): &(f64, Solved)| {
+            (a0..=a0 + ca).contains(b) && (d0..=d0 + cd).contains(&q.delta)
+        };
+        if found.iter().any(within) {
+            return;
+        }
+        // Where the bilinear interpolants of F_φ and F_δ over the cell
+        // cross: Newton starts there, and is not run where they cross only
+        // far from the cell (from the centre where their crossing is not
+        // found).
+        let (s, t) = match bilinear_root(corners) {
+            Crossing::Near(s, t) => (s, t),
+            Crossing::Far => return,
+            Crossing::Unknown => (0.5, 0.5),
+        };
+        let coarse = bilinear_jacobian(corners, (s, t), (ca, cd));
+        let start = (a0 + s * ca, d0 + t * cd);
+        // Newton may leave the cell (a turn near a corner shows both sign
+        // changes on no cell of its own), not the domain widened by a
+        // cell, nor go further than HANDS_FREE_REACH cells (a run that
+        // does is wandering towards a turn that its own cell finds).
+        let reach = HANDS_FREE_REACH as f64;
+        let bounds = [
+            (
+                (lo - ca).max(a0 - reach * ca),
+                (hi + ca).min(a0 + (1.0 + reach) * ca),
+            ),
+            (
+                (d_lo - cd).max(d0 - reach * cd),
+                (d_hi + cd).min(d0 + (1.0 + reach) * cd),
+            ),
+        ];
+        let near = [1e-3 * ca, 1e-3 * cd];
+        // A turn not found before, within the domain.
+        let is_new = |found: &[(f64, Solved)], (a, point): &(f64, Solved)| {
+            let inside = (lo..=hi).contains(a) && (d_lo..=d_hi).contains(&point.delta);
+            let scale = 1e-7 * (1.0 + a.abs());
+            inside
+                && !found
+                    .iter()
+                    .any(|(b, q)| (a - b).abs() <= scale && (point.delta - q.delta).abs() <= 1e-7)
+        };
+        // From the cell's own slopes first; where those fail, from the
+        // derived ones (the two take other paths).
+        let run = |found: &[(f64, Solved)], deflated: bool| {
+            let known = (found, near);
+            let deflation = Deflation {
+                roots: if deflated { found } else { &[] },
+                cell: [ca, cd],
+            };
+            let newton =
+                |coarse| self.hands_free_newton(unknown, start, bounds, known, &deflation, coarse);
+            match newton(Some(coarse)) {
+                Newton::Root(a, point) => Some((a, point)),
+                Newton::Known => None,
+                Newton::Failed => match newton(None) {
+                    Newton::Root(a, point) => Some((a, point)),
+                    Newton::Known | Newton::Failed => None,
+                },
+            }
+            .filter(|turn| is_new(found, turn))
+        };
+        let Some(turn) = run(found, false) else {
+            return;
+        };
+        found.push(turn);
+        // A turn's zero curves may cross again near it (two turns in a
+        // cell, or in neighbouring cells, where the two curves are nearly
+        // tangent): Newton again from the same start, with the turns found
+        // deflated.
+        for _ in 0..HANDS_FREE_DEFLATIONS {
+            let Some(turn) = run(found, true) else {
+                break;
+            };
+            found.push(turn);
+        }
     }
 
     /// The hands-free turns on the branch connected to straight running:
