@@ -148,24 +148,9 @@ impl Identity {
 fn laurent_normal_form(e: &Atom) -> Option<Atom> {
     let mut sums: Vec<Vec<Symbol>> = Vec::new();
     collect_denominators(e.as_view(), &mut sums)?;
-    let all: Vec<Symbol> = sums.iter().flatten().copied().collect();
-    let mut distinct = all.clone();
-    distinct.sort();
-    distinct.dedup();
-    if distinct.len() != all.len() {
-        return None;
-    }
-    let values: Vec<(Symbol, Atom)> = sums
-        .iter()
-        .enumerate()
-        .map(|(i, vars)| {
-            let (last, rest) = vars.split_last().expect("a sum has terms");
-            let sigma = symbols::named(&format!("verify_sum_{i}"));
-            let value = rest
-                .iter()
-                .fold(Atom::var(sigma), |acc, v| acc - Atom::var(*v));
-            (*last, value)
-        })
+    let values: Vec<(Symbol, Atom)> = renamed_sums(&sums)?
+        .into_iter()
+        .map(|(last, _, value)| (last, value))
         .collect();
     let renamed = InParameters::new(values.iter().map(|(s, v)| (*s, v))).of(e);
     // Every denominator is now a variable: `expand()` merges the powers
@@ -173,6 +158,33 @@ fn laurent_normal_form(e: &Atom) -> Option<Atom> {
     let mut left = Vec::new();
     collect_denominators(renamed.as_view(), &mut left)?;
     left.is_empty().then(|| renamed.expand())
+}
+
+/// The renaming of [`laurent_normal_form`] for the sums `sums` (each as
+/// its variables): for each, its last variable, the symbol σ of its own,
+/// and the last variable's value `σ − y − …`. `None` where two sums share
+/// a variable (the renaming would not be invertible).
+fn renamed_sums(sums: &[Vec<Symbol>]) -> Option<Vec<(Symbol, Symbol, Atom)>> {
+    let all: Vec<Symbol> = sums.iter().flatten().copied().collect();
+    let mut distinct = all.clone();
+    distinct.sort();
+    distinct.dedup();
+    if distinct.len() != all.len() {
+        return None;
+    }
+    Some(
+        sums.iter()
+            .enumerate()
+            .map(|(i, vars)| {
+                let (last, rest) = vars.split_last().expect("a sum has terms");
+                let sigma = symbols::named(&format!("verify_sum_{i}"));
+                let value = rest
+                    .iter()
+                    .fold(Atom::var(sigma), |acc, v| acc - Atom::var(*v));
+                (*last, sigma, value)
+            })
+            .collect(),
+    )
 }
 
 /// The sums of variables raised to a negative power in `e`, each once,
@@ -930,23 +942,11 @@ impl Identity {
             let e = e.replace_multiple(&self.trig);
             collect_denominators(e.as_view(), &mut sums)?;
         }
-        let all: Vec<Symbol> = sums.iter().flatten().copied().collect();
-        let mut distinct = all.clone();
-        distinct.sort();
-        distinct.dedup();
-        if distinct.len() != all.len() {
-            return None;
-        }
         let mut renaming = std::collections::HashMap::new();
         // For each parameter, the renamed sum σ it belongs to, if any.
         let mut sigma_of = std::collections::HashMap::new();
-        for (i, vars) in sums.iter().enumerate() {
-            let (last, rest) = vars.split_last().expect("a sum has terms");
-            let sigma = symbols::named(&format!("verify_sum_{i}"));
-            let value = rest
-                .iter()
-                .fold(Atom::var(sigma), |acc, v| acc - Atom::var(*v));
-            renaming.insert(*last, value);
+        for ((last, sigma, value), vars) in renamed_sums(&sums)?.into_iter().zip(&sums) {
+            renaming.insert(last, value);
             for v in vars {
                 sigma_of.insert(*v, sigma);
             }
