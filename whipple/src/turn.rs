@@ -707,9 +707,7 @@ impl Bicycle {
     ///    away), stopped where it closes in on a turn already found; from
     ///    the start of each run that finds a turn, up to
     ///    [`HANDS_FREE_DEFLATIONS`] more runs with the turns found
-    ///    deflated, for a second crossing of nearly tangent zero curves;
-    ///    the cells with a corner where no pitch reaches the ground and
-    ///    another where one does searched the same way on their quarters.
+    ///    deflated, for a second crossing of nearly tangent zero curves.
     ///
     /// A simple root is found when its cell shows both sign changes; a
     /// root missed would need the zero curves of F_φ and F_δ to cross
@@ -721,12 +719,14 @@ impl Bicycle {
     /// three times as fine on 16 bicycles at three speeds and three leans
     /// and find the same turns; on 121 bicycles at 7 searches each (the
     /// `hands_free_completeness` example of `whipple-bench`) this grid
-    /// finds 804 of the 808 turns that one eight times as fine finds, and
-    /// on a second set (other bicycles, speeds and leans) 809 of 818. The
-    /// misses: F_φ changing sign twice along a cell's side, clusters of
-    /// three turns in a cell, and turns at leans of 1.2 rad and more where
-    /// F_φ and F_δ vary within a fraction of a cell, or beside the edge
-    /// where no pitch reaches the ground, within a fraction of a quarter.
+    /// finds 802 of the 806 turns that grids four and eight times as fine
+    /// find, and on a second set (other bicycles, speeds and leans) 807 of
+    /// the 818 that one eight times as fine finds. The misses: F_φ
+    /// changing sign twice along a cell's side, clusters of three turns in
+    /// a cell, turns at leans of 1.2 rad and more where F_φ and F_δ vary
+    /// within a fraction of a cell, and turns beside the edge where no
+    /// pitch reaches the ground (cells with a corner without a pitch are
+    /// not searched).
     pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
         self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
     }
@@ -1073,8 +1073,9 @@ impl Bicycle {
     /// of the equilibrium equations) and evaluated again where they do
     /// not (a Jacobian kept while the steps shrink by less, say 0.46 each,
     /// converges too slowly to end within the iterations). Each step is
-    /// the `deflation`'s stretch of Newton's step. The root, [`Newton::Known`] where the steps, shrinking, come
-    /// within `near` (in a and δ) of a turn `known` (converging on it), or
+    /// the `deflation`'s stretch of Newton's step. The root,
+    /// [`Newton::Known`] where the steps, shrinking, come within `near`
+    /// (in a and δ) of a turn `known` (converging on it), or
     /// [`Newton::Failed`].
     ///
     /// With a `coarse` Jacobian (the grid cell's bilinear one) the first
