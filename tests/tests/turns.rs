@@ -381,6 +381,41 @@ fn the_second_turn_of_a_close_pair_is_found() {
     }
 }
 
+/// Turns the grid's corners do not show: beside the edge where no pitch
+/// reaches the ground (cells with a corner without one, split), and
+/// where F_φ changes sign twice between two nodes (cells where both
+/// functions come nearer zero than their curvature bends them, split):
+/// the searches of the `hands_free_completeness` example of
+/// `whipple-bench` that missed one before the cells were split, against
+/// grids four and eight times as fine.
+#[test]
+fn turns_beside_the_edge_and_between_nodes_are_found() {
+    use whipple::HandsFreeAt;
+    use whipple::turn::HANDS_FREE_GRID;
+    let (na, nd) = HANDS_FREE_GRID;
+    let extreme: Vec<Bicycle> = RandomBicycles::new(Space::Extreme, 12)
+        .take(52)
+        .map(Bicycle::from)
+        .collect();
+    let typical: Vec<Bicycle> = RandomBicycles::new(Space::Typical, 13)
+        .take(47)
+        .map(Bicycle::from)
+        .collect();
+    for (what, bike, at, fine) in [
+        ("extreme 20", &extreme[20], HandsFreeAt::Lean(0.9), 4),
+        ("extreme 22", &extreme[22], HandsFreeAt::Speed(6.0), 4),
+        ("extreme 51", &extreme[51], HandsFreeAt::Speed(4.0), 4),
+        ("typical 25", &typical[25], HandsFreeAt::Lean(1.2), 8),
+        ("typical 46", &typical[46], HandsFreeAt::Lean(1.2), 8),
+    ] {
+        let turns = bike.hands_free_turns_on(at, HANDS_FREE_GRID).unwrap();
+        let finer = bike
+            .hands_free_turns_on(at, (fine * na, fine * nd))
+            .unwrap();
+        same_turns(&turns, &finer, &format!("{what} at {at:?}"));
+    }
+}
+
 #[test]
 fn random_bicycles_turn_or_say_why() {
     let mut found = 0;

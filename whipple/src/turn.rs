@@ -600,7 +600,8 @@ fn eigenvalues5(j: &[[f64; 5]; 5]) -> Option<Vec<Complex<f64>>> {
 }
 
 /// The relative step below which the hands-free search's Newton runs
-/// leave the grid cell's bilinear Jacobian for the derived one.
+/// leave the grid cell's bilinear Jacobian for one by differences
+/// at the point.
 pub const HANDS_FREE_COARSE_STEP: f64 = 1e-4;
 
 /// The speeds, m/s, over which [`Bicycle::hands_free_turns_at_lean`]
@@ -625,6 +626,243 @@ pub const HANDS_FREE_REACH: usize = 4;
 /// How many further turns the hands-free search looks for, by deflation,
 /// from the start of a Newton run that found a turn.
 pub const HANDS_FREE_DEFLATIONS: usize = 2;
+
+/// How many times the hands-free search halves a grid cell (each way)
+/// where a corner has no pitch (beside the edge of the region where the
+/// front wheel reaches the ground) or where both zero curves may pass
+/// through it without both functions changing sign on its corners.
+pub const HANDS_FREE_DEPTH: usize = 1;
+
+/// F_φ, F_δ (T = 0) and the pitch at a node of the hands-free search;
+/// `None` where no pitch reaches the ground.
+type Node = Option<([f64; 2], f64)>;
+
+/// A cell of the hands-free search: its lowest corner and its side in
+/// steps of the [`Lattice`], and how many times the grid's cell was halved
+/// to make it.
+#[derive(Debug, Clone, Copy)]
+struct Cell {
+    low: (usize, usize),
+    side: usize,
+    level: usize,
+}
+
+impl Cell {
+    /// Its corners by a, then δ.
+    fn corners(&self) -> [(usize, usize); 4] {
+        let ((i, k), s) = (self.low, self.side);
+        [(i, k), (i + s, k), (i, k + s), (i + s, k + s)]
+    }
+
+    /// Its highest corner.
+    fn high(&self) -> (usize, usize) {
+        (self.low.0 + self.side, self.low.1 + self.side)
+    }
+
+    /// Its four quarters, by a, then δ.
+    fn quarters(&self) -> [Cell; 4] {
+        let ((i, k), h) = (self.low, self.side / 2);
+        [(0, 0), (1, 0), (0, 1), (1, 1)].map(|(x, y)| Cell {
+            low: (i + x * h, k + y * h),
+            side: h,
+            level: self.level + 1,
+        })
+    }
+
+    /// The nodes its quarters add: the middles of its sides, its centre.
+    fn new_nodes(&self) -> [(usize, usize); 5] {
+        let ((i, k), h) = (self.low, self.side / 2);
+        [(h, 0), (0, h), (h, h), (2 * h, h), (h, 2 * h)].map(|(x, y)| (i + x, k + y))
+    }
+}
+
+/// The nodes of the hands-free search: the grid's, on a lattice
+/// 2^[`HANDS_FREE_DEPTH`] times as fine, and those of the split cells.
+struct Lattice {
+    /// The grid's cells in the unknown and in the steer.
+    cells: (usize, usize),
+    /// Lattice steps per grid cell.
+    scale: usize,
+    /// The unknown's range.
+    range: (f64, f64),
+    /// By a, then δ; the outer `None` where a node is not evaluated.
+    nodes: Vec<Option<Node>>,
+    /// By grid cell ([`Lattice::cells`]' order): whether
+    /// [`Lattice::may_hide_turn`], once the grid's nodes are in
+    /// ([`Lattice::mark`]).
+    hiding: Vec<bool>,
+    /// By grid node (by a, then δ): F_φ's and F_δ's second differences
+    /// along a and δ ([`Lattice::second_difference`]).
+    second_differences: Vec<[[f64; 2]; 2]>,
+}
+
+impl Lattice {
+    fn new(cells: (usize, usize), range: (f64, f64)) -> Lattice {
+        let scale = 1 << HANDS_FREE_DEPTH;
+        let len = (cells.0 * scale + 1) * (cells.1 * scale + 1);
+        Lattice {
+            cells,
+            scale,
+            range,
+            nodes: vec![None; len],
+            hiding: Vec::new(),
+            second_differences: Vec::new(),
+        }
+    }
+
+    /// Marks the grid cells that [`Lattice::may_hide_turn`], from the
+    /// grid's nodes.
+    fn mark(&mut self) {
+        let ((na, nd), scale) = (self.cells, self.scale);
+        self.second_differences = (0..=nd)
+            .flat_map(|k| (0..=na).map(move |i| (i * scale, k * scale)))
+            .map(|at| {
+                [0, 1].map(|j| [(1, 0), (0, 1)].map(|along| self.second_difference(at, along, j)))
+            })
+            .collect();
+        self.hiding = self
+            .cells()
+            .iter()
+            .map(|cell| self.corners(cell).is_some() && self.may_hide_turn(cell))
+            .collect();
+    }
+
+    /// The unknown at lattice column `i`.
+    fn a(&self, i: usize) -> f64 {
+        let (lo, hi) = self.range;
+        lo + (hi - lo) * i as f64 / (self.cells.0 * self.scale) as f64
+    }
+
+    /// The steer at lattice row `k`.
+    fn delta(&self, k: usize) -> f64 {
+        let steps = (self.cells.1 * self.scale) as f64;
+        -HANDS_FREE_STEER + 2.0 * HANDS_FREE_STEER * k as f64 / steps
+    }
+
+    fn index(&self, (i, k): (usize, usize)) -> usize {
+        i + k * (self.cells.0 * self.scale + 1)
+    }
+
+    fn set(&mut self, at: (usize, usize), node: Node) {
+        let index = self.index(at);
+        self.nodes[index] = Some(node);
+    }
+
+    /// The node's values, `None` where it has none (or is not evaluated).
+    fn node(&self, at: (usize, usize)) -> Node {
+        self.nodes[self.index(at)].flatten()
+    }
+
+    /// The grid's cells, by a, then δ.
+    fn cells(&self) -> Vec<Cell> {
+        let (na, nd) = self.cells;
+        (0..na)
+            .flat_map(|i| (0..nd).map(move |k| (i, k)))
+            .map(|(i, k)| Cell {
+                low: (i * self.scale, k * self.scale),
+                side: self.scale,
+                level: 0,
+            })
+            .collect()
+    }
+
+    /// The index of grid cell `cell` in [`Lattice::cells`]' order.
+    fn grid_index(&self, cell: &Cell) -> usize {
+        let (i, k) = (cell.low.0 / self.scale, cell.low.1 / self.scale);
+        i * self.cells.1 + k
+    }
+
+    /// The cell's four corners where each has values.
+    fn corners(&self, cell: &Cell) -> Option<[([f64; 2], f64); 4]> {
+        let [a, b, c, d] = cell.corners().map(|n| self.node(n));
+        Some([a?, b?, c?, d?])
+    }
+
+    /// A pitch to start the new nodes of `cell` from: a corner's.
+    fn guess(&self, cell: &Cell) -> f64 {
+        cell.corners()
+            .iter()
+            .find_map(|&n| self.node(n).map(|(_, theta_b)| theta_b))
+            .unwrap_or(0.0)
+    }
+
+    /// Whether the search splits `cell` into quarters: below
+    /// [`HANDS_FREE_DEPTH`], where some but not all of its corners have a
+    /// pitch, and (a grid cell) where [`Lattice::may_hide_turn`].
+    fn splits(&self, cell: &Cell) -> bool {
+        if cell.level >= HANDS_FREE_DEPTH {
+            return false;
+        }
+        let values = cell.corners().map(|n| self.node(n));
+        match values.iter().filter(|v| v.is_some()).count() {
+            0 => false,
+            4 => cell.level == 0 && self.hiding[self.grid_index(cell)],
+            _ => true,
+        }
+    }
+
+    /// Whether both F_φ and F_δ may vanish in grid cell `cell` without
+    /// both changing sign on its corners: each of them changes sign there
+    /// or comes nearer zero at a corner than its curvature bends it
+    /// between corners, and not both change sign.
+    fn may_hide_turn(&self, cell: &Cell) -> bool {
+        let values = cell
+            .corners()
+            .map(|n| self.node(n).map(|(f, _)| f).unwrap_or_default());
+        let changes = |j: usize| {
+            let positive = values.iter().filter(|f| f[j] > 0.0).count();
+            positive != 0 && positive != 4
+        };
+        let (first, second) = (changes(0), changes(1));
+        !(first && second)
+            && (first || self.bends_to_zero(cell, &values, 0))
+            && (second || self.bends_to_zero(cell, &values, 1))
+    }
+
+    /// Whether F_j, of one sign on the corners of grid cell `cell`
+    /// (`values`), comes nearer zero at one than its curvature bends it
+    /// between them: the largest second difference at the corners towards
+    /// zero, in each direction, over 8 (a bilinear interpolant's error on
+    /// a quadratic).
+    fn bends_to_zero(&self, cell: &Cell, values: &[[f64; 2]; 4], j: usize) -> bool {
+        let sign = values[0][j].signum();
+        let nearest = values
+            .iter()
+            .map(|f| sign * f[j])
+            .fold(f64::INFINITY, f64::min);
+        let bend = |along: usize| {
+            cell.corners()
+                .iter()
+                .map(|&(i, k)| {
+                    let node = i / self.scale + k / self.scale * (self.cells.0 + 1);
+                    sign * self.second_differences[node][j][along]
+                })
+                .fold(0.0, f64::max)
+        };
+        nearest < (bend(0) + bend(1)) / 8.0
+    }
+
+    /// F_j's second difference at grid node `at` along `along` ((1, 0):
+    /// the unknown, (0, 1): the steer) over the grid's neighbours; 0 at
+    /// the grid's border or beside a node without values.
+    fn second_difference(&self, at: (usize, usize), along: (usize, usize), j: usize) -> f64 {
+        let (i, k) = at;
+        let (di, dk) = (along.0 * self.scale, along.1 * self.scale);
+        let border = (i < di || i + di > self.cells.0 * self.scale)
+            || (k < dk || k + dk > self.cells.1 * self.scale);
+        if border {
+            return 0.0;
+        }
+        match (
+            self.node((i - di, k - dk)),
+            self.node(at),
+            self.node((i + di, k + dk)),
+        ) {
+            (Some((l, _)), Some((c, _)), Some((r, _))) => l[j] - 2.0 * c[j] + r[j],
+            _ => 0.0,
+        }
+    }
+}
 
 /// The turns a hands-free Newton run deflates (Farrell, Birkisson and
 /// Funke 2015: F divided by a factor that grows without bound at each
@@ -699,34 +937,41 @@ impl Bicycle {
     ///    steps are secant steps on the equilibrium equations, without the
     ///    partials, and it ends within [`HANDS_FREE_MIN_STEP`] of a fold).
     /// 2. Everywhere else: F_φ and F_δ (T = 0) on a grid of
-    ///    [`HANDS_FREE_GRID`] cells over the rectangle, Newton's method in
-    ///    (v, δ) from every cell where both change sign and their bilinear
-    ///    interpolants cross near it (the cell's bilinear slopes first,
-    ///    the derived Jacobian within [`HANDS_FREE_COARSE_STEP`] of the
-    ///    root or where they fail; at most [`HANDS_FREE_REACH`] cells
-    ///    away), stopped where it closes in on a turn already found; from
-    ///    the start of each run that finds a turn, up to
-    ///    [`HANDS_FREE_DEFLATIONS`] more runs with the turns found
-    ///    deflated, for a second crossing of nearly tangent zero curves.
+    ///    [`HANDS_FREE_GRID`] cells over the rectangle, its cells split
+    ///    into quarters ([`HANDS_FREE_DEPTH`] times over) where a corner
+    ///    has no pitch (beside the edge where the front wheel leaves the
+    ///    ground), and once where both functions come nearer zero on the
+    ///    corners than their curvature bends them between corners (the
+    ///    largest second difference over 8) and not both change sign
+    ///    there; Newton's method in (v, δ) from every cell (or quarter)
+    ///    where both change sign and their bilinear interpolants cross
+    ///    near it (the cell's bilinear slopes first, slopes by differences
+    ///    within [`HANDS_FREE_COARSE_STEP`] of the root or where they
+    ///    fail; at most [`HANDS_FREE_REACH`] cells away), stopped where it
+    ///    closes in on a turn already found; from the start of each run
+    ///    that finds a turn, up to [`HANDS_FREE_DEFLATIONS`] more runs
+    ///    with the turns found deflated, for a second crossing of nearly
+    ///    tangent zero curves.
     ///
     /// A simple root is found when its cell shows both sign changes; a
     /// root missed would need the zero curves of F_φ and F_δ to cross
     /// within a cell without both changing sign on its corners (a
     /// near-tangency, or two roots in one cell), which is where the capsize
-    /// family's turns lie, hence the first search, and where deflation
-    /// looks for the second root of a pair; or Newton's method from a cell
-    /// ending on another turn than the cell's own. The tests run a grid
-    /// three times as fine on 16 bicycles at three speeds and three leans
-    /// and find the same turns; on 121 bicycles at 7 searches each (the
-    /// `hands_free_completeness` example of `whipple-bench`) this grid
-    /// finds 802 of the 806 turns that grids four and eight times as fine
-    /// find, and on a second set (other bicycles, speeds and leans) 807 of
-    /// the 818 that one eight times as fine finds. The misses: F_φ
-    /// changing sign twice along a cell's side, clusters of three turns in
-    /// a cell, turns at leans of 1.2 rad and more where F_φ and F_δ vary
-    /// within a fraction of a cell, and turns beside the edge where no
-    /// pitch reaches the ground (cells with a corner without a pitch are
-    /// not searched).
+    /// family's turns lie, hence the first search, where deflation looks
+    /// for the second root of a pair, and what the curvature test splits
+    /// cells for; or Newton's method from a cell ending on another turn
+    /// than the cell's own. The tests run a grid three times as fine on 16
+    /// bicycles at three speeds and three leans and find the same turns;
+    /// on 121 bicycles at 7 searches each (the `hands_free_completeness`
+    /// example of `whipple-bench`) this grid finds 805 of the 806 turns
+    /// that a grid four times as fine finds (805 of 808 for one eight
+    /// times as fine), and on a second set (other bicycles, speeds and
+    /// leans) 814 of the 818 that one eight times as fine finds; none
+    /// that the finer grids do not find. The misses: five at leans of
+    /// 1.33–1.50 rad within a fraction of a quarter of where no pitch
+    /// reaches the ground (the finer grids' quarters lie nearer it), one
+    /// at 1.26 rad where F_φ and F_δ vary within a fraction of a cell, and
+    /// one of a cluster of three turns in a cell.
     pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
         self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
     }
@@ -776,24 +1021,25 @@ impl Bicycle {
 
     /// The search of the two hands-free functions on a grid of `cells`.
     fn hands_free(&self, unknown: Unknown, cells: (usize, usize)) -> Vec<SteadyTurn> {
+        use rayon::prelude::*;
         let (lo, hi) = match unknown {
             Unknown::Speed { .. } => HANDS_FREE_SPEEDS,
             Unknown::Lean { .. } => HANDS_FREE_LEANS,
         };
+        let lattice = Lattice::new(cells, (lo, hi));
         let (na, nd) = cells;
-        let a_at = |i: usize| lo + (hi - lo) * i as f64 / na as f64;
-        let d_at = |k: usize| -HANDS_FREE_STEER + 2.0 * HANDS_FREE_STEER * k as f64 / nd as f64;
-        // F_φ and F_δ at each node (None where no pitch reaches the ground),
-        // a row of the grid at each value of the unknown.
-        let row = |i: usize| -> Vec<Option<[f64; 2]>> {
-            let (v, phi) = self.point_of(unknown, a_at(i));
+        // F_φ and F_δ at each node of the grid (None where no pitch reaches
+        // the ground), a row of the grid at each value of the unknown.
+        let row = |i: usize| -> Vec<Node> {
+            let (v, phi) = self.point_of(unknown, lattice.a(i * lattice.scale));
             let mut guess = 0.0;
             (0..=nd)
                 .map(|k| {
-                    self.equilibrium_at(v, phi, d_at(k), guess)
+                    let delta = lattice.delta(k * lattice.scale);
+                    self.equilibrium_at(v, phi, delta, guess)
                         .map(|(f, theta_b)| {
                             guess = theta_b;
-                            [f[0], f[1]]
+                            ([f[0], f[1]], theta_b)
                         })
                 })
                 .collect()
@@ -805,30 +1051,46 @@ impl Bicycle {
         // resolves poorly.
         let (connected, grid) = rayon::join(
             || self.connected_hands_free(unknown, (lo, hi), na),
-            || {
-                use rayon::prelude::*;
-                (0..=na).into_par_iter().map(row).collect::<Vec<_>>()
-            },
+            || (0..=na).into_par_iter().map(row).collect::<Vec<_>>(),
         );
-        let node = |i: usize, k: usize| grid[i][k];
+        let mut lattice = lattice;
+        for (i, row) in grid.into_iter().enumerate() {
+            for (k, node) in row.into_iter().enumerate() {
+                lattice.set((i * lattice.scale, k * lattice.scale), node);
+            }
+        }
+        lattice.mark();
+        // The cells split, level by level: their new nodes evaluated
+        // together (in parallel), each once.
+        let mut level: Vec<Cell> = lattice.cells();
+        for _ in 0..HANDS_FREE_DEPTH {
+            let split: Vec<Cell> = level.into_iter().filter(|c| lattice.splits(c)).collect();
+            let mut wanted: Vec<((usize, usize), f64)> = split
+                .iter()
+                .flat_map(|c| {
+                    let guess = lattice.guess(c);
+                    c.new_nodes().map(move |n| (n, guess))
+                })
+                .collect();
+            wanted.sort_by_key(|(n, _)| *n);
+            wanted.dedup_by_key(|(n, _)| *n);
+            let values: Vec<Node> = wanted
+                .par_iter()
+                .map(|&((i, k), guess)| {
+                    let (v, phi) = self.point_of(unknown, lattice.a(i));
+                    self.equilibrium_at(v, phi, lattice.delta(k), guess)
+                        .map(|(f, theta_b)| ([f[0], f[1]], theta_b))
+                })
+                .collect();
+            for ((n, _), value) in wanted.into_iter().zip(values) {
+                lattice.set(n, value);
+            }
+            level = split.iter().flat_map(Cell::quarters).collect();
+        }
         let domain = [(lo, hi), (-HANDS_FREE_STEER, HANDS_FREE_STEER)];
         let mut found: Vec<(f64, Solved)> = connected;
-        for i in 0..na {
-            for k in 0..nd {
-                let corners = [
-                    node(i, k),
-                    node(i + 1, k),
-                    node(i, k + 1),
-                    node(i + 1, k + 1),
-                ];
-                let origin = (a_at(i), d_at(k));
-                let size = (a_at(i + 1) - a_at(i), d_at(k + 1) - d_at(k));
-                // Cells with a corner where no pitch reaches the ground are
-                // not searched.
-                if let Some(corners) = corners.into_iter().collect::<Option<Vec<_>>>() {
-                    self.search_cell(unknown, &corners, origin, size, domain, &mut found);
-                }
-            }
+        for cell in lattice.cells() {
+            self.search_tree(unknown, &lattice, cell, domain, &mut found);
         }
         found.sort_by(|x, y| x.0.total_cmp(&y.0));
         // A turn whose pitch is not the root nearest 0 is another
@@ -840,6 +1102,32 @@ impl Bicycle {
                 self.turn_at(v, solved).ok()
             })
             .collect()
+    }
+
+    /// The search in `cell` of the `lattice`: in its quarters where it is
+    /// split, else where its four corners have values.
+    fn search_tree(
+        &self,
+        unknown: Unknown,
+        lattice: &Lattice,
+        cell: Cell,
+        domain: [(f64, f64); 2],
+        found: &mut Vec<(f64, Solved)>,
+    ) {
+        if lattice.splits(&cell) {
+            for quarter in cell.quarters() {
+                self.search_tree(unknown, lattice, quarter, domain, found);
+            }
+            return;
+        }
+        let Some(corners) = lattice.corners(&cell) else {
+            return;
+        };
+        let ((a0, d0), (a1, d1)) = (cell.low, cell.high());
+        let origin = (lattice.a(a0), lattice.delta(d0));
+        let size = (lattice.a(a1) - origin.0, lattice.delta(d1) - origin.1);
+        let corners = corners.map(|(f, _)| f);
+        self.search_cell(unknown, &corners, origin, size, domain, found);
     }
 
     /// Newton's method in (a, δ) from the grid cell at `origin` (its
@@ -1067,23 +1355,82 @@ impl Bicycle {
         }
     }
 
+    /// F_φ, F_δ (T = 0) at (a, δ), the pitch there (from `guess`) and
+    /// their Jacobian in (a, δ) by forward differences (a step of
+    /// √ε-relative in each, backward where forward leaves the ground):
+    /// three evaluations of the equilibrium equations, a third of the
+    /// work of the derived partials. `None` where a point has no pitch.
+    fn differenced(
+        &self,
+        unknown: Unknown,
+        (a, delta): (f64, f64),
+        guess: f64,
+    ) -> Option<([f64; 2], f64, [f64; 4])> {
+        let at = |a: f64, delta: f64, guess: f64| {
+            let (v, phi) = self.point_of(unknown, a);
+            self.equilibrium_at(v, phi, delta, guess)
+        };
+        let (f, theta_b) = at(a, delta, guess)?;
+        let slope = |h: f64, shifted: &dyn Fn(f64) -> Option<([f64; 4], f64)>| {
+            [h, -h]
+                .into_iter()
+                .find_map(|h| shifted(h).map(|(g, _)| [(g[0] - f[0]) / h, (g[1] - f[1]) / h]))
+        };
+        let step = |x: f64| 1.5e-8 * (1.0 + x.abs());
+        let along_a = slope(step(a), &|h| at(a + h, delta, theta_b))?;
+        let along_delta = slope(step(delta), &|h| at(a, delta + h, theta_b))?;
+        Some((
+            [f[0], f[1]],
+            theta_b,
+            [along_a[0], along_delta[0], along_a[1], along_delta[1]],
+        ))
+    }
+
+    /// As [`Bicycle::differenced`], the Jacobian from the derived
+    /// partials ([`whipple_generated::nonlinear::partials`]).
+    fn derived_slopes(
+        &self,
+        unknown: Unknown,
+        (a, delta): (f64, f64),
+        guess: f64,
+    ) -> Option<([f64; 2], f64, [f64; 4])> {
+        let (v, phi) = self.point_of(unknown, a);
+        let point = self.turn_point(v, phi, delta, guess)?;
+        let (lean_phi, lean_delta) = point.total(0);
+        let (steer_phi, steer_delta) = point.total(1);
+        let d = &point.partials.forcing_partials;
+        let (lean_a, steer_a) = match unknown {
+            // ∂/∂v = ∂/∂θ̇_R · dθ̇_R/dv.
+            Unknown::Speed { .. } => {
+                let dv = -1.0 / self.parameters.r_r;
+                (d[5][0] * dv, d[5][1] * dv)
+            }
+            Unknown::Lean { .. } => (lean_phi, steer_phi),
+        };
+        Some((
+            [point.partials.forcing[0], point.partials.forcing[1]],
+            point.theta_b,
+            [lean_a, lean_delta, steer_a, steer_delta],
+        ))
+    }
+
     /// Newton's method on F_φ = F_δ = 0 (T = 0) in (a, δ) from `start`,
-    /// within `bounds`: the derived Jacobian at the start, kept while the
-    /// steps shrink at least fourfold (each step then costs one evaluation
-    /// of the equilibrium equations) and evaluated again where they do
-    /// not (a Jacobian kept while the steps shrink by less, say 0.46 each,
-    /// converges too slowly to end within the iterations). Each step is
-    /// the `deflation`'s stretch of Newton's step. The root,
-    /// [`Newton::Known`] where the steps, shrinking, come within `near`
-    /// (in a and δ) of a turn `known` (converging on it), or
-    /// [`Newton::Failed`].
+    /// within `bounds`: the Jacobian by forward differences at the start
+    /// ([`Bicycle::differenced`]; the derived partials where a difference
+    /// step has no pitch), kept while the steps shrink at least fourfold
+    /// (each step then costs one evaluation of the equilibrium equations)
+    /// and evaluated again where they do not (a Jacobian kept while the
+    /// steps shrink by less, say 0.46 each, converges too slowly to end
+    /// within the iterations). Each step is the `deflation`'s stretch of
+    /// Newton's step. The root, [`Newton::Known`] where the steps,
+    /// shrinking, come within `near` (in a and δ) of a turn `known`
+    /// (converging on it), or [`Newton::Failed`].
     ///
     /// With a `coarse` Jacobian (the grid cell's bilinear one) the first
     /// steps take it instead, until a step is within
     /// [`HANDS_FREE_COARSE_STEP`] or shrinks less than twofold (then the
-    /// derived one takes over where the steps are). Where such a run
-    /// fails, the search runs again from `start` with the derived Jacobian
-    /// alone.
+    /// differences take over where the steps are). Where such a run
+    /// fails, the search runs again from `start` without it.
     fn hands_free_newton(
         &self,
         unknown: Unknown,
@@ -1108,25 +1455,14 @@ impl Bicycle {
                     ([f[0], f[1]], theta_b)
                 }
                 None => {
-                    let Some(point) = self.turn_point(v, phi, delta, guess) else {
+                    let Some((f, theta_b, slopes)) = self
+                        .differenced(unknown, (a, delta), guess)
+                        .or_else(|| self.derived_slopes(unknown, (a, delta), guess))
+                    else {
                         return Newton::Failed;
                     };
-                    let (lean_phi, lean_delta) = point.total(0);
-                    let (steer_phi, steer_delta) = point.total(1);
-                    let d = &point.partials.forcing_partials;
-                    let (lean_a, steer_a) = match unknown {
-                        // ∂/∂v = ∂/∂θ̇_R · dθ̇_R/dv.
-                        Unknown::Speed { .. } => {
-                            let dv = -1.0 / self.parameters.r_r;
-                            (d[5][0] * dv, d[5][1] * dv)
-                        }
-                        Unknown::Lean { .. } => (lean_phi, steer_phi),
-                    };
-                    jacobian = Some([lean_a, lean_delta, steer_a, steer_delta]);
-                    (
-                        [point.partials.forcing[0], point.partials.forcing[1]],
-                        point.theta_b,
-                    )
+                    jacobian = Some(slopes);
+                    (f, theta_b)
                 }
             };
             guess = theta_b;
@@ -1142,7 +1478,7 @@ impl Bicycle {
                 .abs()
                 .max((dd / (1.0 + delta.abs())).abs());
             if is_coarse && size > 0.5 * last {
-                // Slow: the derived Jacobian here, without this step.
+                // Slow: a Jacobian by differences here, without this step.
                 (jacobian, is_coarse, last) = (None, false, f64::INFINITY);
                 continue;
             }
@@ -1163,8 +1499,8 @@ impl Bicycle {
                 size > 0.25 * last
             };
             if renew {
-                // Slow, or near enough for the coarse one: the derived
-                // Jacobian at the next point.
+                // Slow, or near enough for the coarse one: a Jacobian at
+                // the next point.
                 jacobian = None;
             }
             // Damped: at most a tenth of the range in a, 0.2 rad in δ.
