@@ -382,9 +382,10 @@ fn the_second_turn_of_a_close_pair_is_found() {
 }
 
 /// Turns the grid's corners do not show: beside the edge where no pitch
-/// reaches the ground (cells with a corner without one, split), and
-/// where F_φ changes sign twice between two nodes (cells where both
-/// functions come nearer zero than their curvature bends them, split):
+/// reaches the ground (cells with a corner without one, split twice
+/// over), and where F_φ changes sign twice between two nodes (cells where
+/// both functions come nearer zero than their curvature bends them,
+/// split once):
 /// the searches of the `hands_free_completeness` example of
 /// `whipple-bench` that missed one before the cells were split, against
 /// grids four and eight times as fine.
@@ -404,9 +405,11 @@ fn turns_beside_the_edge_and_between_nodes_are_found() {
     for (what, bike, at, fine) in [
         ("extreme 20", &extreme[20], HandsFreeAt::Lean(0.9), 4),
         ("extreme 22", &extreme[22], HandsFreeAt::Speed(6.0), 4),
+        ("extreme 32", &extreme[32], HandsFreeAt::Speed(6.0), 4),
         ("extreme 51", &extreme[51], HandsFreeAt::Speed(4.0), 4),
         ("typical 25", &typical[25], HandsFreeAt::Lean(1.2), 8),
         ("typical 46", &typical[46], HandsFreeAt::Lean(1.2), 8),
+        ("typical 39", &typical[39], HandsFreeAt::Speed(12.0), 8),
     ] {
         let turns = bike.hands_free_turns_on(at, HANDS_FREE_GRID).unwrap();
         let finer = bike

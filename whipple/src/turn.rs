@@ -561,6 +561,88 @@ fn bilinear_root(corners: &[[f64; 2]]) -> Crossing {
     Crossing::Unknown
 }
 
+/// A cell of the hands-free search where Newton's method runs: its
+/// lowest corner and size in (a, δ), where the run starts (where the
+/// bilinear interpolants of F_φ and F_δ over it cross), their Jacobian
+/// there, and the bounds the run keeps within.
+struct CellRun {
+    origin: (f64, f64),
+    size: (f64, f64),
+    start: (f64, f64),
+    coarse: [f64; 4],
+    bounds: [(f64, f64); 2],
+}
+
+impl CellRun {
+    /// Whether `turn` lies in the cell.
+    fn contains(&self, (b, q): &(f64, Solved)) -> bool {
+        let ((a0, d0), (ca, cd)) = (self.origin, self.size);
+        (a0..=a0 + ca).contains(b) && (d0..=d0 + cd).contains(&q.delta)
+    }
+}
+
+/// The Newton run of the grid cell at `origin` (its lowest a and δ) of
+/// `size` whose F_φ, F_δ at the four corners are `corners` (by a, then
+/// δ): `None` unless both change sign there and their bilinear
+/// interpolants cross near it.
+fn cell_run(
+    corners: &[[f64; 2]; 4],
+    (a0, d0): (f64, f64),
+    (ca, cd): (f64, f64),
+    [(lo, hi), (d_lo, d_hi)]: [(f64, f64); 2],
+) -> Option<CellRun> {
+    let changes = |j: usize| {
+        let positive = corners.iter().filter(|c| c[j] > 0.0).count();
+        positive != 0 && positive != 4
+    };
+    if !(changes(0) && changes(1)) {
+        return None;
+    }
+    // Where the bilinear interpolants of F_φ and F_δ over the cell cross:
+    // Newton starts there, and is not run where they cross only far from
+    // the cell (from the centre where their crossing is not found).
+    let (s, t) = match bilinear_root(corners) {
+        Crossing::Near(s, t) => (s, t),
+        Crossing::Far => return None,
+        Crossing::Unknown => (0.5, 0.5),
+    };
+    // Newton may leave the cell (a turn near a corner shows both sign
+    // changes on no cell of its own), not the domain widened by a cell,
+    // nor go further than HANDS_FREE_REACH cells (a run that does is
+    // wandering towards a turn that its own cell finds).
+    let reach = HANDS_FREE_REACH as f64;
+    Some(CellRun {
+        origin: (a0, d0),
+        size: (ca, cd),
+        start: (a0 + s * ca, d0 + t * cd),
+        coarse: bilinear_jacobian(corners, (s, t), (ca, cd)),
+        bounds: [
+            (
+                (lo - ca).max(a0 - reach * ca),
+                (hi + ca).min(a0 + (1.0 + reach) * ca),
+            ),
+            (
+                (d_lo - cd).max(d0 - reach * cd),
+                (d_hi + cd).min(d0 + (1.0 + reach) * cd),
+            ),
+        ],
+    })
+}
+
+/// Whether `turn` lies within `domain` and is not one of `found`.
+fn is_new(
+    [(lo, hi), (d_lo, d_hi)]: [(f64, f64); 2],
+    found: &[(f64, Solved)],
+    (a, point): &(f64, Solved),
+) -> bool {
+    let inside = (lo..=hi).contains(a) && (d_lo..=d_hi).contains(&point.delta);
+    let scale = 1e-7 * (1.0 + a.abs());
+    inside
+        && !found
+            .iter()
+            .any(|(b, q)| (a - b).abs() <= scale && (point.delta - q.delta).abs() <= 1e-7)
+}
+
 /// The Jacobian of the bilinear interpolants of `corners` (as
 /// [`bilinear_root`]'s) at (s, t) clamped to the cell, in a cell of
 /// size `ca` by `cd`: ∂/∂a and ∂/∂δ of the first function, then of the
@@ -629,9 +711,11 @@ pub const HANDS_FREE_DEFLATIONS: usize = 2;
 
 /// How many times the hands-free search halves a grid cell (each way)
 /// where a corner has no pitch (beside the edge of the region where the
-/// front wheel reaches the ground) or where both zero curves may pass
-/// through it without both functions changing sign on its corners.
-pub const HANDS_FREE_DEPTH: usize = 1;
+/// front wheel reaches the ground), its halves where they do again, and
+/// so on. Cells where both zero curves may pass without both functions
+/// changing sign on their corners (both come nearer zero there than their
+/// curvature bends them between corners) are halved once.
+pub const HANDS_FREE_DEPTH: usize = 2;
 
 /// F_φ, F_δ (T = 0) and the pitch at a node of the hands-free search;
 /// `None` where no pitch reaches the ground.
@@ -947,11 +1031,12 @@ impl Bicycle {
     ///    where both change sign and their bilinear interpolants cross
     ///    near it (the cell's bilinear slopes first, slopes by differences
     ///    within [`HANDS_FREE_COARSE_STEP`] of the root or where they
-    ///    fail; at most [`HANDS_FREE_REACH`] cells away), stopped where it
-    ///    closes in on a turn already found; from the start of each run
-    ///    that finds a turn, up to [`HANDS_FREE_DEFLATIONS`] more runs
-    ///    with the turns found deflated, for a second crossing of nearly
-    ///    tangent zero curves.
+    ///    fail; at most [`HANDS_FREE_REACH`] cells away), these runs all
+    ///    at once (in parallel) and their turns taken in the cells' order;
+    ///    from the start of each run that finds a new turn, up to
+    ///    [`HANDS_FREE_DEFLATIONS`] more runs with the turns found
+    ///    deflated (stopped where they close in on one), for a second
+    ///    crossing of nearly tangent zero curves.
     ///
     /// A simple root is found when its cell shows both sign changes; a
     /// root missed would need the zero curves of F_φ and F_δ to cross
@@ -963,15 +1048,14 @@ impl Bicycle {
     /// than the cell's own. The tests run a grid three times as fine on 16
     /// bicycles at three speeds and three leans and find the same turns;
     /// on 121 bicycles at 7 searches each (the `hands_free_completeness`
-    /// example of `whipple-bench`) this grid finds 805 of the 806 turns
-    /// that a grid four times as fine finds (805 of 808 for one eight
-    /// times as fine), and on a second set (other bicycles, speeds and
-    /// leans) 814 of the 818 that one eight times as fine finds; none
-    /// that the finer grids do not find. The misses: five at leans of
-    /// 1.33–1.50 rad within a fraction of a quarter of where no pitch
-    /// reaches the ground (the finer grids' quarters lie nearer it), one
-    /// at 1.26 rad where F_φ and F_δ vary within a fraction of a cell, and
-    /// one of a cluster of three turns in a cell.
+    /// example of `whipple-bench`) this grid finds 806 of the 808 turns
+    /// that grids four and eight times as fine find, and on a second set
+    /// (other bicycles, speeds and leans) 816 of the 818 that one eight
+    /// times as fine finds; none that the finer grids do not find. The
+    /// misses: two at leans of 1.33 and 1.47 rad beside the edge where no
+    /// pitch reaches the ground, one at 1.26 rad where F_φ and F_δ vary
+    /// within a fraction of a cell, and one of a cluster of three turns
+    /// in a cell.
     pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
         self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
     }
@@ -1088,9 +1172,37 @@ impl Bicycle {
             level = split.iter().flat_map(Cell::quarters).collect();
         }
         let domain = [(lo, hi), (-HANDS_FREE_STEER, HANDS_FREE_STEER)];
-        let mut found: Vec<(f64, Solved)> = connected;
+        let mut runs = Vec::new();
         for cell in lattice.cells() {
-            self.search_tree(unknown, &lattice, cell, domain, &mut found);
+            self.cell_runs(&lattice, cell, domain, &mut runs);
+        }
+        // The first run from each cell, all at once (in parallel), then
+        // taken in the cells' order: a cell's turn is new unless an earlier
+        // cell's run (or the branch) found it.
+        let first: Vec<Option<(f64, Solved)>> = runs
+            .par_iter()
+            .map(|run| self.run_from(unknown, run, &[], false, domain))
+            .collect();
+        let mut found: Vec<(f64, Solved)> = connected;
+        for (run, turn) in runs.iter().zip(first) {
+            // A turn already found in this cell: its run finds it again.
+            if found.iter().any(|turn| run.contains(turn)) {
+                continue;
+            }
+            let Some(turn) = turn.filter(|turn| is_new(domain, &found, turn)) else {
+                continue;
+            };
+            found.push(turn);
+            // A turn's zero curves may cross again near it (two turns in
+            // a cell, or in neighbouring cells, where the two curves are
+            // nearly tangent): Newton again from the same start, with the
+            // turns found deflated.
+            for _ in 0..HANDS_FREE_DEFLATIONS {
+                let Some(turn) = self.run_from(unknown, run, &found, true, domain) else {
+                    break;
+                };
+                found.push(turn);
+            }
         }
         found.sort_by(|x, y| x.0.total_cmp(&y.0));
         // A turn whose pitch is not the root nearest 0 is another
@@ -1104,19 +1216,19 @@ impl Bicycle {
             .collect()
     }
 
-    /// The search in `cell` of the `lattice`: in its quarters where it is
-    /// split, else where its four corners have values.
-    fn search_tree(
+    /// The cells of `cell` of the `lattice` where Newton's method runs
+    /// ([`Bicycle::cell_run`]), added to `runs`: its quarters' where it
+    /// is split, else its own where its four corners have values.
+    fn cell_runs(
         &self,
-        unknown: Unknown,
         lattice: &Lattice,
         cell: Cell,
         domain: [(f64, f64); 2],
-        found: &mut Vec<(f64, Solved)>,
+        runs: &mut Vec<CellRun>,
     ) {
         if lattice.splits(&cell) {
             for quarter in cell.quarters() {
-                self.search_tree(unknown, lattice, quarter, domain, found);
+                self.cell_runs(lattice, quarter, domain, runs);
             }
             return;
         }
@@ -1126,107 +1238,40 @@ impl Bicycle {
         let ((a0, d0), (a1, d1)) = (cell.low, cell.high());
         let origin = (lattice.a(a0), lattice.delta(d0));
         let size = (lattice.a(a1) - origin.0, lattice.delta(d1) - origin.1);
-        let corners = corners.map(|(f, _)| f);
-        self.search_cell(unknown, &corners, origin, size, domain, found);
+        runs.extend(cell_run(&corners.map(|(f, _)| f), origin, size, domain));
     }
 
-    /// Newton's method in (a, δ) from the grid cell at `origin` (its
-    /// lowest a and δ) of `size` whose F_φ, F_δ at the four corners are
-    /// `corners` (by a, then δ), where both change sign; the turns it
-    /// finds within `domain` that are not in `found` are added to it.
-    fn search_cell(
+    /// A Newton run of the hands-free search from `cell`, with the turns
+    /// `found` deflated where `deflated` (and stopped where it closes in
+    /// on one of them): from the cell's own slopes first, and where those
+    /// fail, from the point's (the two take other paths). The turn, if it
+    /// is one not `found` within `domain`.
+    fn run_from(
         &self,
         unknown: Unknown,
-        corners: &[[f64; 2]],
-        (a0, d0): (f64, f64),
-        (ca, cd): (f64, f64),
-        [(lo, hi), (d_lo, d_hi)]: [(f64, f64); 2],
-        found: &mut Vec<(f64, Solved)>,
-    ) {
-        let changes = |j: usize| {
-            let positive = corners.iter().filter(|c| c[j] > 0.0).count();
-            positive != 0 && positive != 4
+        cell: &CellRun,
+        found: &[(f64, Solved)],
+        deflated: bool,
+        domain: [(f64, f64); 2],
+    ) -> Option<(f64, Solved)> {
+        let (ca, cd) = cell.size;
+        let known = (found, [1e-3 * ca, 1e-3 * cd]);
+        let deflation = Deflation {
+            roots: if deflated { found } else { &[] },
+            cell: [ca, cd],
         };
-        if !(changes(0) && changes(1)) {
-            return;
-        }
-        // A turn already found in this cell: Newton would find it again.
-        let within = |(b, q): &(f64, Solved)| {
-            (a0..=a0 + ca).contains(b) && (d0..=d0 + cd).contains(&q.delta)
+        let newton = |coarse| {
+            self.hands_free_newton(unknown, cell.start, cell.bounds, known, &deflation, coarse)
         };
-        if found.iter().any(within) {
-            return;
-        }
-        // Where the bilinear interpolants of F_φ and F_δ over the cell
-        // cross: Newton starts there, and is not run where they cross only
-        // far from the cell (from the centre where their crossing is not
-        // found).
-        let (s, t) = match bilinear_root(corners) {
-            Crossing::Near(s, t) => (s, t),
-            Crossing::Far => return,
-            Crossing::Unknown => (0.5, 0.5),
-        };
-        let coarse = bilinear_jacobian(corners, (s, t), (ca, cd));
-        let start = (a0 + s * ca, d0 + t * cd);
-        // Newton may leave the cell (a turn near a corner shows both sign
-        // changes on no cell of its own), not the domain widened by a
-        // cell, nor go further than HANDS_FREE_REACH cells (a run that
-        // does is wandering towards a turn that its own cell finds).
-        let reach = HANDS_FREE_REACH as f64;
-        let bounds = [
-            (
-                (lo - ca).max(a0 - reach * ca),
-                (hi + ca).min(a0 + (1.0 + reach) * ca),
-            ),
-            (
-                (d_lo - cd).max(d0 - reach * cd),
-                (d_hi + cd).min(d0 + (1.0 + reach) * cd),
-            ),
-        ];
-        let near = [1e-3 * ca, 1e-3 * cd];
-        // A turn not found before, within the domain.
-        let is_new = |found: &[(f64, Solved)], (a, point): &(f64, Solved)| {
-            let inside = (lo..=hi).contains(a) && (d_lo..=d_hi).contains(&point.delta);
-            let scale = 1e-7 * (1.0 + a.abs());
-            inside
-                && !found
-                    .iter()
-                    .any(|(b, q)| (a - b).abs() <= scale && (point.delta - q.delta).abs() <= 1e-7)
-        };
-        // From the cell's own slopes first; where those fail, from the
-        // derived ones (the two take other paths).
-        let run = |found: &[(f64, Solved)], deflated: bool| {
-            let known = (found, near);
-            let deflation = Deflation {
-                roots: if deflated { found } else { &[] },
-                cell: [ca, cd],
-            };
-            let newton =
-                |coarse| self.hands_free_newton(unknown, start, bounds, known, &deflation, coarse);
-            match newton(Some(coarse)) {
+        match newton(Some(cell.coarse)) {
+            Newton::Root(a, point) => Some((a, point)),
+            Newton::Known => None,
+            Newton::Failed => match newton(None) {
                 Newton::Root(a, point) => Some((a, point)),
-                Newton::Known => None,
-                Newton::Failed => match newton(None) {
-                    Newton::Root(a, point) => Some((a, point)),
-                    Newton::Known | Newton::Failed => None,
-                },
-            }
-            .filter(|turn| is_new(found, turn))
-        };
-        let Some(turn) = run(found, false) else {
-            return;
-        };
-        found.push(turn);
-        // A turn's zero curves may cross again near it (two turns in a
-        // cell, or in neighbouring cells, where the two curves are nearly
-        // tangent): Newton again from the same start, with the turns found
-        // deflated.
-        for _ in 0..HANDS_FREE_DEFLATIONS {
-            let Some(turn) = run(found, true) else {
-                break;
-            };
-            found.push(turn);
+                Newton::Known | Newton::Failed => None,
+            },
         }
+        .filter(|turn| is_new(domain, found, turn))
     }
 
     /// The hands-free turns on the branch connected to straight running:
