@@ -8,7 +8,7 @@
 //!
 //!     cargo run --release -p whipple-bench --example hands_free_completeness
 //!
-//! Takes about 15 s on two cores. A finer grid finds no fewer turns unless
+//! Takes about 10 s on two cores (30 s with `FINE=8`). A finer grid finds no fewer turns unless
 //! the coarse one's Newton runs reach a turn from a cell that the fine
 //! grid resolves into cells without both sign changes.
 
@@ -63,28 +63,29 @@ fn main() {
             .copied()
             .collect()
     };
+    // The searches of each bicycle.
+    let searches = if second {
+        [
+            HandsFreeAt::Speed(3.0),
+            HandsFreeAt::Speed(5.0),
+            HandsFreeAt::Speed(7.0),
+            HandsFreeAt::Speed(12.0),
+            HandsFreeAt::Lean(0.1),
+            HandsFreeAt::Lean(0.6),
+            HandsFreeAt::Lean(1.2),
+        ]
+    } else {
+        [
+            HandsFreeAt::Speed(2.0),
+            HandsFreeAt::Speed(4.0),
+            HandsFreeAt::Speed(6.0),
+            HandsFreeAt::Speed(9.0),
+            HandsFreeAt::Lean(0.05),
+            HandsFreeAt::Lean(0.3),
+            HandsFreeAt::Lean(0.9),
+        ]
+    };
     for (k, bike) in bikes.iter().enumerate() {
-        let searches = if second {
-            [
-                HandsFreeAt::Speed(3.0),
-                HandsFreeAt::Speed(5.0),
-                HandsFreeAt::Speed(7.0),
-                HandsFreeAt::Speed(12.0),
-                HandsFreeAt::Lean(0.1),
-                HandsFreeAt::Lean(0.6),
-                HandsFreeAt::Lean(1.2),
-            ]
-        } else {
-            [
-                HandsFreeAt::Speed(2.0),
-                HandsFreeAt::Speed(4.0),
-                HandsFreeAt::Speed(6.0),
-                HandsFreeAt::Speed(9.0),
-                HandsFreeAt::Lean(0.05),
-                HandsFreeAt::Lean(0.3),
-                HandsFreeAt::Lean(0.9),
-            ]
-        };
         for at in searches {
             let coarse = turns(bike, at, HANDS_FREE_GRID);
             let finer = turns(bike, at, (fine * na, fine * nd));
