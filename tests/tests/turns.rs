@@ -383,9 +383,9 @@ fn the_second_turn_of_a_close_pair_is_found() {
 
 /// Turns the grid's corners do not show: beside the edge where no pitch
 /// reaches the ground (cells with a corner without one, split twice
-/// over), and where F_φ changes sign twice between two nodes (cells where
-/// both functions come nearer zero than their curvature bends them,
-/// split once):
+/// over), where F_φ changes sign twice between two nodes, and two or three
+/// turns in one cell (cells where each function changes sign or comes
+/// nearer zero than its curvature bends it, searched in quarters too):
 /// the searches of the `hands_free_completeness` example of
 /// `whipple-bench` that missed one before the cells were split, against
 /// grids four and eight times as fine.
@@ -410,6 +410,8 @@ fn turns_beside_the_edge_and_between_nodes_are_found() {
         ("typical 25", &typical[25], HandsFreeAt::Lean(1.2), 8),
         ("typical 46", &typical[46], HandsFreeAt::Lean(1.2), 8),
         ("typical 39", &typical[39], HandsFreeAt::Speed(12.0), 8),
+        ("typical 5", &typical[5], HandsFreeAt::Speed(12.0), 8),
+        ("typical 36", &typical[36], HandsFreeAt::Speed(3.0), 8),
     ] {
         let turns = bike.hands_free_turns_on(at, HANDS_FREE_GRID).unwrap();
         let finer = bike

@@ -712,9 +712,9 @@ pub const HANDS_FREE_DEFLATIONS: usize = 2;
 /// How many times the hands-free search halves a grid cell (each way)
 /// where a corner has no pitch (beside the edge of the region where the
 /// front wheel reaches the ground), its halves where they do again, and
-/// so on. Cells where both zero curves may pass without both functions
-/// changing sign on their corners (both come nearer zero there than their
-/// curvature bends them between corners) are halved once.
+/// so on. Cells whose corners may not resolve their turns (each of F_φ
+/// and F_δ changes sign there or comes nearer zero than its curvature
+/// bends it between corners) are halved once, and searched whole too.
 pub const HANDS_FREE_DEPTH: usize = 2;
 
 /// F_φ, F_δ (T = 0) and the pitch at a node of the hands-free search;
@@ -885,10 +885,10 @@ impl Lattice {
         }
     }
 
-    /// Whether both F_φ and F_δ may vanish in grid cell `cell` without
-    /// both changing sign on its corners: each of them changes sign there
-    /// or comes nearer zero at a corner than its curvature bends it
-    /// between corners, and not both change sign.
+    /// Whether the corners of grid cell `cell` may not resolve the turns
+    /// in it (none shown, or more than one where one is): each of F_φ and
+    /// F_δ changes sign there or comes nearer zero at a corner than its
+    /// curvature bends it between corners.
     fn may_hide_turn(&self, cell: &Cell) -> bool {
         let values = cell
             .corners()
@@ -898,8 +898,7 @@ impl Lattice {
             positive != 0 && positive != 4
         };
         let (first, second) = (changes(0), changes(1));
-        !(first && second)
-            && (first || self.bends_to_zero(cell, &values, 0))
+        (first || self.bends_to_zero(cell, &values, 0))
             && (second || self.bends_to_zero(cell, &values, 1))
     }
 
@@ -1024,15 +1023,16 @@ impl Bicycle {
     ///    [`HANDS_FREE_GRID`] cells over the rectangle, its cells split
     ///    into quarters ([`HANDS_FREE_DEPTH`] times over) where a corner
     ///    has no pitch (beside the edge where the front wheel leaves the
-    ///    ground), and once where both functions come nearer zero on the
-    ///    corners than their curvature bends them between corners (the
-    ///    largest second difference over 8) and not both change sign
-    ///    there; Newton's method in (v, δ) from every cell (or quarter)
-    ///    where both change sign and their bilinear interpolants cross
-    ///    near it (the cell's bilinear slopes first, slopes by differences
-    ///    within [`HANDS_FREE_COARSE_STEP`] of the root or where they
-    ///    fail; at most [`HANDS_FREE_REACH`] cells away), these runs all
-    ///    at once (in parallel) and their turns taken in the cells' order;
+    ///    ground), and once (the cell searched whole too) where each
+    ///    function changes sign on the corners or comes nearer zero there
+    ///    than its curvature bends it between corners (the largest second
+    ///    difference over 8); Newton's method in (v, δ) from every cell
+    ///    (or quarter) where both change sign and their bilinear
+    ///    interpolants cross near it (the cell's bilinear slopes first,
+    ///    slopes by differences within [`HANDS_FREE_COARSE_STEP`] of the
+    ///    root or where they fail; at most [`HANDS_FREE_REACH`] cells
+    ///    away), these runs all at once (in parallel) and their turns
+    ///    taken in the cells' order;
     ///    from the start of each run that finds a new turn, up to
     ///    [`HANDS_FREE_DEFLATIONS`] more runs with the turns found
     ///    deflated (stopped where they close in on one), for a second
@@ -1043,19 +1043,18 @@ impl Bicycle {
     /// within a cell without both changing sign on its corners (a
     /// near-tangency, or two roots in one cell), which is where the capsize
     /// family's turns lie, hence the first search, where deflation looks
-    /// for the second root of a pair, and what the curvature test splits
-    /// cells for; or Newton's method from a cell ending on another turn
-    /// than the cell's own. The tests run a grid three times as fine on 16
+    /// for the second root of a pair, and what the quarters are searched
+    /// for; or Newton's method from a cell ending on another turn than
+    /// the cell's own. The tests run a grid three times as fine on 16
     /// bicycles at three speeds and three leans and find the same turns;
     /// on 121 bicycles at 7 searches each (the `hands_free_completeness`
     /// example of `whipple-bench`) this grid finds 806 of the 808 turns
     /// that grids four and eight times as fine find, and on a second set
-    /// (other bicycles, speeds and leans) 816 of the 818 that one eight
-    /// times as fine finds; none that the finer grids do not find. The
-    /// misses: two at leans of 1.33 and 1.47 rad beside the edge where no
-    /// pitch reaches the ground, one at 1.26 rad where F_φ and F_δ vary
-    /// within a fraction of a cell, and one of a cluster of three turns
-    /// in a cell.
+    /// (other bicycles, speeds and leans) all 818 that one eight times as
+    /// fine finds; none that the finer grids do not find. The two missed
+    /// lie at leans of 1.33 and 1.47 rad beside the edge where no pitch
+    /// reaches the ground, each in a sixteenth of a cell with one corner
+    /// that has a pitch.
     pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
         self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
     }
@@ -1217,8 +1216,8 @@ impl Bicycle {
     }
 
     /// The cells of `cell` of the `lattice` where Newton's method runs
-    /// ([`Bicycle::cell_run`]), added to `runs`: its quarters' where it
-    /// is split, else its own where its four corners have values.
+    /// ([`cell_run`]), added to `runs`: its own where its four corners
+    /// have values, then its quarters' where it is split.
     fn cell_runs(
         &self,
         lattice: &Lattice,
@@ -1226,19 +1225,17 @@ impl Bicycle {
         domain: [(f64, f64); 2],
         runs: &mut Vec<CellRun>,
     ) {
+        if let Some(corners) = lattice.corners(&cell) {
+            let ((a0, d0), (a1, d1)) = (cell.low, cell.high());
+            let origin = (lattice.a(a0), lattice.delta(d0));
+            let size = (lattice.a(a1) - origin.0, lattice.delta(d1) - origin.1);
+            runs.extend(cell_run(&corners.map(|(f, _)| f), origin, size, domain));
+        }
         if lattice.splits(&cell) {
             for quarter in cell.quarters() {
                 self.cell_runs(lattice, quarter, domain, runs);
             }
-            return;
         }
-        let Some(corners) = lattice.corners(&cell) else {
-            return;
-        };
-        let ((a0, d0), (a1, d1)) = (cell.low, cell.high());
-        let origin = (lattice.a(a0), lattice.delta(d0));
-        let size = (lattice.a(a1) - origin.0, lattice.delta(d1) - origin.1);
-        runs.extend(cell_run(&corners.map(|(f, _)| f), origin, size, domain));
     }
 
     /// A Newton run of the hands-free search from `cell`, with the turns
