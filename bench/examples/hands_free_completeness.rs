@@ -4,7 +4,9 @@
 //! times as fine each way (4 unless set), the turns of each listed and the
 //! ones only one of them finds counted. With `SECOND` set, a second set:
 //! 120 other random bicycles at 3, 5, 7 and 12 m/s and leans 0.1, 0.6 and
-//! 1.2 rad.
+//! 1.2 rad; with `THIRD`, a third, chosen after the search was tuned on
+//! the other two: 120 more at 2.5, 8, 10.5 and 14 m/s and leans 0.2, 0.75
+//! and 1.4 rad.
 //!
 //!     cargo run --release -p whipple-bench --example hands_free_completeness
 //!
@@ -38,9 +40,14 @@ fn main() {
         },
         Err(_) => 4,
     };
-    // The second set: other bicycles, speeds and leans.
-    let second = std::env::var_os("SECOND").is_some();
-    let (s1, s2) = if second { (13, 14) } else { (11, 12) };
+    // The second and third sets: other bicycles, speeds and leans.
+    let third = std::env::var_os("THIRD").is_some();
+    let second = !third && std::env::var_os("SECOND").is_some();
+    let (s1, s2) = match (second, third) {
+        (_, true) => (15, 16),
+        (true, _) => (13, 14),
+        _ => (11, 12),
+    };
     let mut bikes = vec![Bicycle::benchmark()];
     bikes.extend(
         RandomBicycles::new(Space::Typical, s1)
@@ -64,7 +71,17 @@ fn main() {
             .collect()
     };
     // The searches of each bicycle.
-    let searches = if second {
+    let searches = if third {
+        [
+            HandsFreeAt::Speed(2.5),
+            HandsFreeAt::Speed(8.0),
+            HandsFreeAt::Speed(10.5),
+            HandsFreeAt::Speed(14.0),
+            HandsFreeAt::Lean(0.2),
+            HandsFreeAt::Lean(0.75),
+            HandsFreeAt::Lean(1.4),
+        ]
+    } else if second {
         [
             HandsFreeAt::Speed(3.0),
             HandsFreeAt::Speed(5.0),

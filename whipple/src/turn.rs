@@ -1054,7 +1054,9 @@ impl Bicycle {
     /// fine finds; none that the finer grids do not find. The two missed
     /// lie at leans of 1.33 and 1.47 rad beside the edge where no pitch
     /// reaches the ground, each in a sixteenth of a cell with one corner
-    /// that has a pitch.
+    /// that has a pitch. On a third set, drawn after the search was
+    /// settled, it finds 727 of 742 (11 of the 15 missed at a lean of
+    /// 1.4 rad, none below 0.97 rad).
     pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
         self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
     }
