@@ -591,11 +591,7 @@ fn cell_run(
     (ca, cd): (f64, f64),
     [(lo, hi), (d_lo, d_hi)]: [(f64, f64); 2],
 ) -> Option<CellRun> {
-    let changes = |j: usize| {
-        let positive = corners.iter().filter(|c| c[j] > 0.0).count();
-        positive != 0 && positive != 4
-    };
-    if !(changes(0) && changes(1)) {
+    if !(changes_sign(corners, 0) && changes_sign(corners, 1)) {
         return None;
     }
     // Where the bilinear interpolants of F_φ and F_δ over the cell cross:
@@ -627,6 +623,13 @@ fn cell_run(
             ),
         ],
     })
+}
+
+/// Whether the `j`th function (F_φ, F_δ) changes sign on a cell's
+/// `corners`.
+fn changes_sign(corners: &[[f64; 2]; 4], j: usize) -> bool {
+    let positive = corners.iter().filter(|c| c[j] > 0.0).count();
+    positive != 0 && positive != 4
 }
 
 /// Whether `turn` lies within `domain` and is not one of `found`.
@@ -775,9 +778,6 @@ struct Lattice {
     /// [`Lattice::may_hide_turn`], once the grid's nodes are in
     /// ([`Lattice::mark`]).
     hiding: Vec<bool>,
-    /// By grid node (by a, then δ): F_φ's and F_δ's second differences
-    /// along a and δ ([`Lattice::second_difference`]).
-    second_differences: Vec<[[f64; 2]; 2]>,
 }
 
 impl Lattice {
@@ -790,7 +790,6 @@ impl Lattice {
             range,
             nodes: vec![None; len],
             hiding: Vec::new(),
-            second_differences: Vec::new(),
         }
     }
 
@@ -798,7 +797,9 @@ impl Lattice {
     /// grid's nodes.
     fn mark(&mut self) {
         let ((na, nd), scale) = (self.cells, self.scale);
-        self.second_differences = (0..=nd)
+        // By grid node (by a, then δ): F_φ's and F_δ's second differences
+        // along a and δ.
+        let second: Vec<[[f64; 2]; 2]> = (0..=nd)
             .flat_map(|k| (0..=na).map(move |i| (i * scale, k * scale)))
             .map(|at| {
                 [0, 1].map(|j| [(1, 0), (0, 1)].map(|along| self.second_difference(at, along, j)))
@@ -807,7 +808,10 @@ impl Lattice {
         self.hiding = self
             .cells()
             .iter()
-            .map(|cell| self.corners(cell).is_some() && self.may_hide_turn(cell))
+            .map(|cell| {
+                self.corners(cell)
+                    .is_some_and(|c| self.may_hide_turn(cell, &c.map(|(f, _)| f), &second))
+            })
             .collect();
     }
 
@@ -885,21 +889,13 @@ impl Lattice {
         }
     }
 
-    /// Whether the corners of grid cell `cell` may not resolve the turns
-    /// in it (none shown, or more than one where one is): each of F_φ and
-    /// F_δ changes sign there or comes nearer zero at a corner than its
-    /// curvature bends it between corners.
-    fn may_hide_turn(&self, cell: &Cell) -> bool {
-        let values = cell
-            .corners()
-            .map(|n| self.node(n).map(|(f, _)| f).unwrap_or_default());
-        let changes = |j: usize| {
-            let positive = values.iter().filter(|f| f[j] > 0.0).count();
-            positive != 0 && positive != 4
-        };
-        let (first, second) = (changes(0), changes(1));
-        (first || self.bends_to_zero(cell, &values, 0))
-            && (second || self.bends_to_zero(cell, &values, 1))
+    /// Whether the corners of grid cell `cell` (their F_φ, F_δ `values`)
+    /// may not resolve the turns in it (none shown, or more than one where
+    /// one is): each of F_φ and F_δ changes sign there or comes nearer zero
+    /// at a corner than its curvature bends it between corners (`second`,
+    /// as [`Lattice::mark`] has them).
+    fn may_hide_turn(&self, cell: &Cell, values: &[[f64; 2]; 4], second: &[[[f64; 2]; 2]]) -> bool {
+        (0..2).all(|j| changes_sign(values, j) || self.bends_to_zero(cell, values, second, j))
     }
 
     /// Whether F_j, of one sign on the corners of grid cell `cell`
@@ -907,7 +903,13 @@ impl Lattice {
     /// between them: the largest second difference at the corners towards
     /// zero, in each direction, over 8 (a bilinear interpolant's error on
     /// a quadratic).
-    fn bends_to_zero(&self, cell: &Cell, values: &[[f64; 2]; 4], j: usize) -> bool {
+    fn bends_to_zero(
+        &self,
+        cell: &Cell,
+        values: &[[f64; 2]; 4],
+        second: &[[[f64; 2]; 2]],
+        j: usize,
+    ) -> bool {
         let sign = values[0][j].signum();
         let nearest = values
             .iter()
@@ -918,7 +920,7 @@ impl Lattice {
                 .iter()
                 .map(|&(i, k)| {
                     let node = i / self.scale + k / self.scale * (self.cells.0 + 1);
-                    sign * self.second_differences[node][j][along]
+                    sign * second[node][j][along]
                 })
                 .fold(0.0, f64::max)
         };
@@ -1116,16 +1118,15 @@ impl Bicycle {
         // F_φ and F_δ at each node of the grid (None where no pitch reaches
         // the ground), a row of the grid at each value of the unknown.
         let row = |i: usize| -> Vec<Node> {
-            let (v, phi) = self.point_of(unknown, lattice.a(i * lattice.scale));
+            let a = lattice.a(i * lattice.scale);
             let mut guess = 0.0;
             (0..=nd)
                 .map(|k| {
-                    let delta = lattice.delta(k * lattice.scale);
-                    self.equilibrium_at(v, phi, delta, guess)
-                        .map(|(f, theta_b)| {
-                            guess = theta_b;
-                            ([f[0], f[1]], theta_b)
-                        })
+                    let node = self.node_at(unknown, (a, lattice.delta(k * lattice.scale)), guess);
+                    if let Some((_, theta_b)) = node {
+                        guess = theta_b;
+                    }
+                    node
                 })
                 .collect()
         };
@@ -1162,9 +1163,7 @@ impl Bicycle {
             let values: Vec<Node> = wanted
                 .par_iter()
                 .map(|&((i, k), guess)| {
-                    let (v, phi) = self.point_of(unknown, lattice.a(i));
-                    self.equilibrium_at(v, phi, lattice.delta(k), guess)
-                        .map(|(f, theta_b)| ([f[0], f[1]], theta_b))
+                    self.node_at(unknown, (lattice.a(i), lattice.delta(k)), guess)
                 })
                 .collect();
             for ((n, _), value) in wanted.into_iter().zip(values) {
@@ -1399,6 +1398,14 @@ impl Bicycle {
         }
     }
 
+    /// F_φ, F_δ (T = 0) and the pitch (from `guess`) at (a, δ): a node
+    /// of the hands-free search.
+    fn node_at(&self, unknown: Unknown, (a, delta): (f64, f64), guess: f64) -> Node {
+        let (v, phi) = self.point_of(unknown, a);
+        self.equilibrium_at(v, phi, delta, guess)
+            .map(|(f, theta_b)| ([f[0], f[1]], theta_b))
+    }
+
     /// F_φ, F_δ (T = 0) at (a, δ), the pitch there (from `guess`) and
     /// their Jacobian in (a, δ) by forward differences (a step of
     /// √ε-relative in each, backward where forward leaves the ground):
@@ -1410,21 +1417,19 @@ impl Bicycle {
         (a, delta): (f64, f64),
         guess: f64,
     ) -> Option<([f64; 2], f64, [f64; 4])> {
-        let at = |a: f64, delta: f64, guess: f64| {
-            let (v, phi) = self.point_of(unknown, a);
-            self.equilibrium_at(v, phi, delta, guess)
-        };
-        let (f, theta_b) = at(a, delta, guess)?;
-        let slope = |h: f64, shifted: &dyn Fn(f64) -> Option<([f64; 4], f64)>| {
+        let (f, theta_b) = self.node_at(unknown, (a, delta), guess)?;
+        let slope = |h: f64, shifted: &dyn Fn(f64) -> Node| {
             [h, -h]
                 .into_iter()
                 .find_map(|h| shifted(h).map(|(g, _)| [(g[0] - f[0]) / h, (g[1] - f[1]) / h]))
         };
         let step = |x: f64| 1.5e-8 * (1.0 + x.abs());
-        let along_a = slope(step(a), &|h| at(a + h, delta, theta_b))?;
-        let along_delta = slope(step(delta), &|h| at(a, delta + h, theta_b))?;
+        let along_a = slope(step(a), &|h| self.node_at(unknown, (a + h, delta), theta_b))?;
+        let along_delta = slope(step(delta), &|h| {
+            self.node_at(unknown, (a, delta + h), theta_b)
+        })?;
         Some((
-            [f[0], f[1]],
+            f,
             theta_b,
             [along_a[0], along_delta[0], along_a[1], along_delta[1]],
         ))
