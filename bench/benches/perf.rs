@@ -749,6 +749,17 @@ fn turns(_pool: &[Parameters]) {
         rate,
         "≤ 1 ms",
     );
+    let at = whipple::HandsFreeAt::Speed(5.0);
+    let proof = per_call(&[at], |&at| {
+        black_box(bike.prove_hands_free_turns(at).unwrap());
+    });
+    row(
+        "hands-free proof at 5 m/s",
+        proof,
+        "the hands-free search at 5 m/s",
+        free,
+        "—",
+    );
     let (na, nd) = whipple::turn::HANDS_FREE_GRID;
     println!(
         "  the hands-free search: a grid of {} nodes (pitch and state rate at each), Newton from every cell where F_φ and F_δ both change sign",

@@ -10,7 +10,13 @@
 //!
 //!     cargo run --release -p whipple-bench --example hands_free_completeness
 //!
-//! Takes about 10 s on two cores (30 s with `FINE=8`). A finer grid finds no fewer turns unless
+//! With `PROVE=N`, the searches of the first N bicycles (the benchmark
+//! first; `PROVE_SKIP=K` to start at bicycle K) are checked by the interval proof
+//! (`Bicycle::prove_hands_free_turns`) instead of a finer grid: how many
+//! proofs are complete, and the turns only the proof or only the search
+//! finds.
+//!
+//! Takes about 10 s on two cores (30 s with `FINE=8`; a proof takes 0.2–10 s). A finer grid finds no fewer turns unless
 //! the coarse one's Newton runs reach a turn from a cell that the fine
 //! grid resolves into cells without both sign changes.
 
@@ -27,6 +33,49 @@ fn turns(bike: &Bicycle, at: HandsFreeAt, cells: (usize, usize)) -> Vec<[f64; 3]
             Vec::new()
         }
     }
+}
+
+/// The searches of `bike` at `at` checked by the proof: whether it is
+/// complete, and how many turns only it (or only the search) finds.
+fn prove(k: usize, bike: &Bicycle, at: HandsFreeAt) -> (bool, usize, usize, usize) {
+    let turns = match bike.hands_free_turns_on(at, HANDS_FREE_GRID) {
+        Ok(turns) => turns,
+        Err(e) => {
+            println!("  bicycle {k} at {at:?}: {e}");
+            Vec::new()
+        }
+    };
+    let proof = match bike.prove_hands_free_turns(at) {
+        Ok(proof) => proof,
+        Err(e) => {
+            println!("  bicycle {k} at {at:?}: no proof: {e}");
+            return (false, 0, 0, 0);
+        }
+    };
+    let missed = proof
+        .enclosures
+        .iter()
+        .filter(|e| !turns.iter().any(|t| e.holds(t, at)))
+        .count();
+    let extra = turns
+        .iter()
+        .filter(|t| proof.covers(t, at))
+        .filter(|t| !proof.enclosures.iter().any(|e| e.holds(t, at)))
+        .count();
+    if !proof.complete() || missed + extra > 0 {
+        println!(
+            "bicycle {k} at {at:?}: {} enclosures, {} turns found, {missed} only the proof finds, {extra} only the search, {} boxes unresolved and {} singular of {}",
+            proof.enclosures.len(),
+            turns.len(),
+            proof.unresolved.len(),
+            proof.singular.len(),
+            proof.boxes
+        );
+        for e in proof.unresolved.iter().chain(&proof.singular).take(3) {
+            println!("    unresolved {e:?}");
+        }
+    }
+    (proof.complete(), proof.enclosures.len(), missed, extra)
 }
 
 fn main() {
@@ -102,6 +151,33 @@ fn main() {
             HandsFreeAt::Lean(0.9),
         ]
     };
+    if let Ok(text) = std::env::var("PROVE") {
+        let Ok(n) = text.parse::<usize>() else {
+            eprintln!("PROVE: a whole number, not {text:?}");
+            std::process::exit(2);
+        };
+        // `PROVE_SKIP=K`: from bicycle K on (61: the extreme ones).
+        let skip: usize = std::env::var("PROVE_SKIP")
+            .ok()
+            .and_then(|t| t.parse().ok())
+            .unwrap_or(0);
+        let start = std::time::Instant::now();
+        let (mut complete, mut proofs, mut enclosed, mut missed, mut extra) = (0, 0, 0, 0, 0);
+        for (k, bike) in bikes.iter().enumerate().take(n).skip(skip) {
+            for at in searches {
+                let (c, e, m, x) = prove(k, bike, at);
+                proofs += 1;
+                complete += usize::from(c);
+                (enclosed, missed, extra) = (enclosed + e, missed + m, extra + x);
+            }
+        }
+        println!(
+            "{proofs} proofs ({} bicycles × 7 searches) in {:.0} s: {complete} complete; {enclosed} turns enclosed, {missed} of them missed by the search, {extra} turns of the search in no enclosure",
+            n.min(bikes.len()).saturating_sub(skip),
+            start.elapsed().as_secs_f64()
+        );
+        return;
+    }
     for (k, bike) in bikes.iter().enumerate() {
         for at in searches {
             let coarse = turns(bike, at, HANDS_FREE_GRID);

@@ -158,6 +158,28 @@ typedef struct {
   int stable;
 } whipple_steady_turn;
 
+// What `whipple_bike_prove_hands_free_turns` established.
+typedef struct {
+  // 1 when every box was excluded or resolved.
+  int complete;
+  // 1 when each enclosure holds exactly one of the search's turns and
+  // each turn (with |θ_B| ≤ `pitch_bound`) lies in exactly one.
+  int agrees;
+  // Boxes proven to hold exactly one turn each.
+  size_t enclosures;
+  // Boxes neither excluded nor resolved (at a singularity of the
+  // equations, or left when the proof's box budget ran out).
+  size_t unresolved;
+  // The search's turns.
+  size_t turns;
+  // Boxes examined.
+  size_t boxes;
+  // The largest |θ_B| covered, rad.
+  double pitch_bound;
+  // The smallest turn radius covered, m.
+  double radius_bound;
+} whipple_hands_free_proof;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -374,6 +396,19 @@ int whipple_bike_hands_free_turns(const whipple_bike *bike,
                                   whipple_steady_turn *turns,
                                   size_t capacity,
                                   size_t *count);
+
+// The interval proof of a Whipple bike's hands-free turns (`whipple turn
+// --hands-free --prove`), into `*proof`: at lean `phi` (rad) over the
+// speeds 0.5–15 m/s when `phi` ≠ 0, else at speed `v` (m/s) over the
+// leans 0.002–1.2 rad; |δ| ≤ 1 rad, |θ_B| ≤ 0.5 rad, radii of at least
+// a tenth of the wheelbase. Seconds.
+//
+// # Safety
+// `bike` is a live bike; `proof` is writable.
+int whipple_bike_prove_hands_free_turns(const whipple_bike *bike,
+                                        double phi,
+                                        double v,
+                                        whipple_hands_free_proof *proof);
 
 // The rear-frame pitch θ_B (rad) that puts the front wheel on the ground
 // at lean `phi` and steer `delta`, into `*pitch` (the leaning rider's: of

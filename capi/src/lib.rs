@@ -189,6 +189,30 @@ pub struct whipple_steady_turn {
     pub stable: c_int,
 }
 
+/// What `whipple_bike_prove_hands_free_turns` established.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct whipple_hands_free_proof {
+    /// 1 when every box was excluded or resolved.
+    pub complete: c_int,
+    /// 1 when each enclosure holds exactly one of the search's turns and
+    /// each turn (with |θ_B| ≤ `pitch_bound`) lies in exactly one.
+    pub agrees: c_int,
+    /// Boxes proven to hold exactly one turn each.
+    pub enclosures: usize,
+    /// Boxes neither excluded nor resolved (at a singularity of the
+    /// equations, or left when the proof's box budget ran out).
+    pub unresolved: usize,
+    /// The search's turns.
+    pub turns: usize,
+    /// Boxes examined.
+    pub boxes: usize,
+    /// The largest |θ_B| covered, rad.
+    pub pitch_bound: f64,
+    /// The smallest turn radius covered, m.
+    pub radius_bound: f64,
+}
+
 /// Why a call failed: its status and message.
 struct Failure {
     code: c_int,
@@ -1149,6 +1173,54 @@ pub unsafe extern "C" fn whipple_bike_hands_free_turns(
             })?;
         let items: Vec<whipple_steady_turn> = found.iter().map(turn_of).collect();
         list(&items, turns, capacity, count)
+    })
+}
+
+/// The interval proof of a Whipple bike's hands-free turns (`whipple turn
+/// --hands-free --prove`), into `*proof`: at lean `phi` (rad) over the
+/// speeds 0.5–15 m/s when `phi` ≠ 0, else at speed `v` (m/s) over the
+/// leans 0.002–1.2 rad; |δ| ≤ 1 rad, |θ_B| ≤ 0.5 rad, radii of at least
+/// a tenth of the wheelbase. Seconds.
+///
+/// # Safety
+/// `bike` is a live bike; `proof` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn whipple_bike_prove_hands_free_turns(
+    bike: *const whipple_bike,
+    phi: f64,
+    v: f64,
+    proof: *mut whipple_hands_free_proof,
+) -> c_int {
+    guard(|| {
+        // SAFETY: as the caller promises.
+        let b = unsafe { bike_ref(bike) }?;
+        // SAFETY: as the caller promises.
+        let out = unsafe { slot(proof, "proof") }?;
+        let bicycle = b.whipple("hands-free proofs")?;
+        let at = if phi != 0.0 {
+            whipple::HandsFreeAt::Lean(phi)
+        } else {
+            whipple::HandsFreeAt::Speed(v)
+        };
+        let fail = |e: whipple::TurnError| match e {
+            whipple::TurnError::Invalid(_) => argument(e.to_string()),
+            e => numerical(e),
+        };
+        let turns = bicycle
+            .hands_free_turns_on(at, whipple::turn::HANDS_FREE_GRID)
+            .map_err(fail)?;
+        let found = bicycle.prove_hands_free_turns(at).map_err(fail)?;
+        *out = whipple_hands_free_proof {
+            complete: c_int::from(found.complete()),
+            agrees: c_int::from(found.accounts_for(&turns, at).is_ok()),
+            enclosures: found.enclosures.len(),
+            unresolved: found.unresolved.len() + found.singular.len(),
+            turns: turns.len(),
+            boxes: found.boxes,
+            pitch_bound: found.domain.pitch[1],
+            radius_bound: found.radius_bound,
+        };
+        Ok(WHIPPLE_BIKE_OK)
     })
 }
 

@@ -430,6 +430,27 @@ fn turns_gradients_and_a_simulation_match_the_library() {
         unsafe { whipple_bike_steady_turn(b.0, -1.0, 0.2, &mut turn) },
         WHIPPLE_BIKE_ERROR_ARGUMENT
     );
+    // The proof of the hands-free turns at a lean, as the library's.
+    let mut proof = whipple_hands_free_proof::default();
+    assert_eq!(
+        unsafe { whipple_bike_prove_hands_free_turns(b.0, 0.3, 0.0, &mut proof) },
+        WHIPPLE_BIKE_OK
+    );
+    let at = whipple::HandsFreeAt::Lean(0.3);
+    let want = bicycle.prove_hands_free_turns(at).unwrap();
+    assert_eq!((proof.complete, proof.agrees), (1, 1), "{proof:?}");
+    assert_eq!(
+        (proof.enclosures, proof.turns, proof.boxes),
+        (
+            want.enclosures.len(),
+            bicycle.hands_free_turns_at_lean(0.3).unwrap().len(),
+            want.boxes
+        )
+    );
+    assert_eq!(
+        unsafe { whipple_bike_prove_hands_free_turns(b.0, 1.4, 0.0, &mut proof) },
+        WHIPPLE_BIKE_ERROR_ARGUMENT
+    );
     let (mut w, mut c) = ([0.0; 26], [0.0; 26]);
     assert_eq!(
         unsafe { whipple_bike_speed_gradients(b.0, w.as_mut_ptr(), c.as_mut_ptr()) },

@@ -38,6 +38,7 @@ pub mod lanes;
 pub mod nonlinear;
 mod parameters;
 mod principal;
+mod real;
 mod rider_lean;
 mod rider_lean_nonlinear;
 
@@ -45,6 +46,7 @@ pub use closed_forms::Intermediates;
 pub use nalgebra;
 pub use parameters::{ByParameter, Parameter, ParameterLanes, Parameters, UnknownParameter};
 pub use principal::Principal;
+pub use real::Real;
 pub use rider_lean::{RiderLean, RiderLeanCanonical};
 pub use rider_lean_nonlinear::{
     RIDER_LEAN_STATE_LEN, RIDER_LEAN_STATE_OPERATIONS, RiderLeanDynamics, RiderLeanState,

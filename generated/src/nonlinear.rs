@@ -13,7 +13,7 @@
 //! rear and front frame, rear hub. Axes and signs are the paper's: x
 //! forward, y right, z down; forward rolling has θ̇_R < 0.
 
-use crate::Parameters;
+use crate::{Parameters, Real};
 
 /// The number of state variables.
 pub const STATE_LEN: usize = 11;
@@ -16876,40 +16876,46 @@ pub fn jacobian_of(d: &Partials) -> [[f64; 5]; 5] {
 /// (T_δ enters F_δ alone, with coefficient 1). Returns
 /// [F_φ, F_δ, F_θR, ψ̇].
 pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
+    equilibrium_in(p, state)
+}
+
+/// [`equilibrium`] in any [`Real`] number type: the hands-free proof
+/// evaluates it over boxes of states in interval arithmetic.
+pub fn equilibrium_in<T: Real>(p: &Parameters, state: &[T; STATE_LEN]) -> [T; 4] {
     let [_, _, _, phi, theta_b, delta, _, _, _, _, theta_r_d] = *state;
     let (sin_phi, cos_phi) = phi.sin_cos();
     let (sin_theta_b, cos_theta_b) = theta_b.sin_cos();
     let (sin_delta, cos_delta) = delta.sin_cos();
-    let (sin_lambda, cos_lambda) = p.lambda.sin_cos();
+    let (sin_lambda, cos_lambda) = T::from(p.lambda).sin_cos();
     let sin_phi_cos_delta = sin_phi * cos_delta;
     let dphi_rb_21 = cos_phi * sin_theta_b;
     let dtheta_rb_21 = sin_phi * cos_theta_b;
     let rb_33 = cos_phi * cos_theta_b;
     let rb_21 = sin_phi * sin_theta_b;
     let sin_phi_cos_phi = sin_phi * cos_phi;
-    let r_r_sin_theta_b = p.r_r * sin_theta_b;
+    let r_r_sin_theta_b = T::from(p.r_r) * sin_theta_b;
     let ddelta_rs_21 = cos_lambda * cos_delta;
     let rs_21 = cos_lambda * sin_delta;
     let ddelta_rs_32 = sin_lambda * cos_delta;
-    let i_bxz_cos_theta_b = p.i_bxz * cos_theta_b;
-    let vr_phi_y = p.r_r * cos_phi;
+    let i_bxz_cos_theta_b = T::from(p.i_bxz) * cos_theta_b;
+    let vr_phi_y = T::from(p.r_r) * cos_phi;
     let cos_phi_r_r_cos_phi = cos_phi * vr_phi_y;
-    let i_bzz_sin_theta_b = p.i_bzz * sin_theta_b;
+    let i_bzz_sin_theta_b = T::from(p.i_bzz) * sin_theta_b;
     let rs_32 = sin_lambda * sin_delta;
-    let i_bxx_cos_theta_b = p.i_bxx * cos_theta_b;
+    let i_bxx_cos_theta_b = T::from(p.i_bxx) * cos_theta_b;
     let sin_lambda_cos_lambda = sin_lambda * cos_lambda;
     let cos_delta_sin_lambda_cos_lambda = cos_delta * sin_lambda_cos_lambda;
     let ddelta_rs_13 = sin_delta * sin_lambda_cos_lambda;
-    let vr_phi_z = p.r_r * sin_phi;
+    let vr_phi_z = T::from(p.r_r) * sin_phi;
     let sin_phi_r_r_sin_phi = sin_phi * vr_phi_z;
-    let i_bxx_rb_21 = p.i_bxx * rb_21;
-    let i_bxz_rb_21 = p.i_bxz * rb_21;
+    let i_bxx_rb_21 = T::from(p.i_bxx) * rb_21;
+    let i_bxz_rb_21 = T::from(p.i_bxz) * rb_21;
     let rb_23 = -dtheta_rb_21;
-    let r_r_rb_23 = p.r_r * rb_23;
-    let i_bzz_rb_23 = p.i_bzz * rb_23;
+    let r_r_rb_23 = T::from(p.r_r) * rb_23;
+    let i_bzz_rb_23 = T::from(p.i_bzz) * rb_23;
     let rb_31 = -dphi_rb_21;
-    let i_bxz_rb_31 = p.i_bxz * rb_31;
-    let r_r_rb_33 = p.r_r * rb_33;
+    let i_bxz_rb_31 = T::from(p.i_bxz) * rb_31;
+    let r_r_rb_33 = T::from(p.r_r) * rb_33;
     let rs_11 = cos_delta + sin_lambda.powi(2) - sin_lambda * ddelta_rs_32;
     let rs_12 = -rs_21;
     let rs_13 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
@@ -16919,73 +16925,79 @@ pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
     let rs_31 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
     let rs_33 = cos_delta + cos_lambda.powi(2) - cos_lambda * ddelta_rs_21;
     let rh_11 = sin_theta_b * rs_31 + cos_theta_b * rs_11;
-    let c_rh_11 = p.c * rh_11;
-    let i_hxz_rh_11 = p.i_hxz * rh_11;
-    let i_hxx_rh_11 = p.i_hxx * rh_11;
+    let c_rh_11 = T::from(p.c) * rh_11;
+    let i_hxz_rh_11 = T::from(p.i_hxz) * rh_11;
+    let i_hxx_rh_11 = T::from(p.i_hxx) * rh_11;
     let rh_12 = sin_theta_b * rs_32 + cos_theta_b * rs_12;
-    let i_fxx_rh_12 = p.i_fxx * rh_12;
+    let i_fxx_rh_12 = T::from(p.i_fxx) * rh_12;
     let rh_13 = sin_theta_b * rs_33 + cos_theta_b * rs_13;
-    let i_hzz_rh_13 = p.i_hzz * rh_13;
+    let i_hzz_rh_13 = T::from(p.i_hzz) * rh_13;
     let rh_21 = cos_phi_rs_21 + rb_21 * rs_11 + rb_23 * rs_31;
-    let c_rh_21 = p.c * rh_21;
-    let i_hxz_rh_21 = p.i_hxz * rh_21;
+    let c_rh_21 = T::from(p.c) * rh_21;
+    let i_hxz_rh_21 = T::from(p.i_hxz) * rh_21;
     let rh_22 = cos_phi * cos_delta + rb_21 * rs_12 + rb_23 * rs_32;
-    let i_fyy_rh_22 = p.i_fyy * rh_22;
-    let i_hyy_rh_22 = p.i_hyy * rh_22;
+    let i_fyy_rh_22 = T::from(p.i_fyy) * rh_22;
+    let i_hyy_rh_22 = T::from(p.i_hyy) * rh_22;
     let rh_23 = cos_phi_rs_23 + rb_21 * rs_13 + rb_23 * rs_33;
-    let i_hzz_rh_23 = p.i_hzz * rh_23;
+    let i_hzz_rh_23 = T::from(p.i_hzz) * rh_23;
     let rh_31 = sin_phi * rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
-    let i_hxz_rh_31 = p.i_hxz * rh_31;
-    let i_hxx_rh_31 = p.i_hxx * rh_31;
-    let c_rh_31 = p.c * rh_31;
+    let i_hxz_rh_31 = T::from(p.i_hxz) * rh_31;
+    let i_hxx_rh_31 = T::from(p.i_hxx) * rh_31;
+    let c_rh_31 = T::from(p.c) * rh_31;
     let rh_32 = sin_phi_cos_delta + rb_31 * rs_12 + rb_33 * rs_32;
-    let i_fxx_rh_32 = p.i_fxx * rh_32;
+    let i_fxx_rh_32 = T::from(p.i_fxx) * rh_32;
     let rh_12_rh_32 = rh_12 * rh_32;
     let rh_33 = sin_phi * rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
     let lam_x = sin_lambda * cos_theta_b + cos_lambda * sin_theta_b;
     let lam_y = sin_lambda * rb_21 + cos_lambda * rb_23;
     let lam_z = sin_lambda * rb_31 + cos_lambda * rb_33;
-    let s_x = p.w * cos_theta_b + p.c * cos_theta_b + r_r_sin_theta_b;
+    let s_x = T::from(p.w) * cos_theta_b + T::from(p.c) * cos_theta_b + r_r_sin_theta_b;
     let cos_phi_s_x = cos_phi * s_x;
     let lam_z_s_x = lam_z * s_x;
     let lam_y_s_x = lam_y * s_x;
-    let s_y = p.w * rb_21 + p.c * rb_21 + r_r_rb_23 + vr_phi_z;
+    let s_y = T::from(p.w) * rb_21 + T::from(p.c) * rb_21 + r_r_rb_23 + vr_phi_z;
     let sin_phi_s_y = sin_phi * s_y;
     let lam_z_s_y = lam_z * s_y;
     let lam_x_s_y = lam_x * s_y;
-    let s_z = p.w * rb_31 + p.c * rb_31 + r_r_rb_33 - vr_phi_y;
+    let s_z = T::from(p.w) * rb_31 + T::from(p.c) * rb_31 + r_r_rb_33 - vr_phi_y;
     let cos_phi_s_z = cos_phi * s_z;
     let lam_y_s_z = lam_y * s_z;
     let lam_x_s_z = lam_x * s_z;
-    let b_x = p.x_b * cos_theta_b + p.z_b * sin_theta_b + r_r_sin_theta_b;
-    let b_y = p.x_b * rb_21 + p.z_b * rb_23 + r_r_rb_23 + vr_phi_z;
-    let b_z = p.x_b * rb_31 + p.z_b * rb_33 + r_r_rb_33 - vr_phi_y;
-    let h_x = p.x_h * rh_11 + p.z_h * rh_13 + s_x - p.w * rh_11 - c_rh_11;
-    let h_y = p.x_h * rh_21 + p.z_h * rh_23 + s_y - p.w * rh_21 - c_rh_21;
-    let h_z = p.x_h * rh_31 + p.z_h * rh_33 + s_z - p.w * rh_31 - c_rh_31;
-    let f_x = s_x - p.r_f * rh_13 - c_rh_11;
-    let f_y = s_y - p.r_f * rh_23 - c_rh_21;
-    let f_z = s_z - p.r_f * rh_33 - c_rh_31;
+    let b_x = T::from(p.x_b) * cos_theta_b + T::from(p.z_b) * sin_theta_b + r_r_sin_theta_b;
+    let b_y = T::from(p.x_b) * rb_21 + T::from(p.z_b) * rb_23 + r_r_rb_23 + vr_phi_z;
+    let b_z = T::from(p.x_b) * rb_31 + T::from(p.z_b) * rb_33 + r_r_rb_33 - vr_phi_y;
+    let h_x =
+        T::from(p.x_h) * rh_11 + T::from(p.z_h) * rh_13 + s_x - T::from(p.w) * rh_11 - c_rh_11;
+    let h_y =
+        T::from(p.x_h) * rh_21 + T::from(p.z_h) * rh_23 + s_y - T::from(p.w) * rh_21 - c_rh_21;
+    let h_z =
+        T::from(p.x_h) * rh_31 + T::from(p.z_h) * rh_33 + s_z - T::from(p.w) * rh_31 - c_rh_31;
+    let f_x = s_x - T::from(p.r_f) * rh_13 - c_rh_11;
+    let f_y = s_y - T::from(p.r_f) * rh_23 - c_rh_21;
+    let f_z = s_z - T::from(p.r_f) * rh_33 - c_rh_31;
     let n_f = (rh_12.powi(2) + rh_22.powi(2)).sqrt();
-    let r_f_n_f = p.r_f * n_f;
-    let inv_n_f = 1.0 / n_f;
+    let r_f_n_f = T::from(p.r_f) * n_f;
+    let inv_n_f = T::from(1.0) / n_f;
     let rh_12_rh_32_over_n_f = inv_n_f * rh_12_rh_32;
     let rh_12_over_n_f = rh_12 * inv_n_f;
     let heading_x = rh_22 * inv_n_f;
     let down_f_x = -rh_12_rh_32_over_n_f;
-    let r_f_down_f_x = p.r_f * down_f_x;
+    let r_f_down_f_x = T::from(p.r_f) * down_f_x;
     let down_f_y = -rh_32 * heading_x;
-    let r_f_down_f_y = p.r_f * down_f_y;
+    let r_f_down_f_y = T::from(p.r_f) * down_f_y;
     let dphi_rb_23 = -rb_33;
     let dphi_rb_31 = rb_21;
     let dphi_rb_33 = -dtheta_rb_21;
     let dphi_rh_22 = rs_12 * dphi_rb_21 + rs_32 * dphi_rb_23 - sin_phi_cos_delta;
     let dphi_rh_31 = cos_phi_rs_21 + rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33;
     let dphi_rh_33 = cos_phi_rs_23 + rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33;
-    let dphi_s_z = p.w * dphi_rb_31 + p.c * dphi_rb_31 + p.r_r * dphi_rb_33 + vr_phi_z;
-    let dphi_f_z = dphi_s_z - p.c * dphi_rh_31 - p.r_f * dphi_rh_33;
+    let dphi_s_z = T::from(p.w) * dphi_rb_31
+        + T::from(p.c) * dphi_rb_31
+        + T::from(p.r_r) * dphi_rb_33
+        + vr_phi_z;
+    let dphi_f_z = dphi_s_z - T::from(p.c) * dphi_rh_31 - T::from(p.r_f) * dphi_rh_33;
     let dphi_n_f = heading_x * dphi_rh_22;
-    let dphi_q_z = p.r_f * dphi_n_f + dphi_f_z;
+    let dphi_q_z = T::from(p.r_f) * dphi_n_f + dphi_f_z;
     let dtheta_rb_23 = rb_21;
     let dtheta_rb_31 = -rb_33;
     let dtheta_rb_33 = -dphi_rb_21;
@@ -16994,11 +17006,12 @@ pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
     let dtheta_rh_22 = rs_12 * dtheta_rb_21 + rs_32 * dtheta_rb_23;
     let dtheta_rh_31 = rs_11 * dtheta_rb_31 + rs_31 * dtheta_rb_33;
     let dtheta_rh_33 = rs_13 * dtheta_rb_31 + rs_33 * dtheta_rb_33;
-    let dtheta_s_z = p.w * dtheta_rb_31 + p.c * dtheta_rb_31 + p.r_r * dtheta_rb_33;
-    let dtheta_f_z = dtheta_s_z - p.c * dtheta_rh_31 - p.r_f * dtheta_rh_33;
+    let dtheta_s_z =
+        T::from(p.w) * dtheta_rb_31 + T::from(p.c) * dtheta_rb_31 + T::from(p.r_r) * dtheta_rb_33;
+    let dtheta_f_z = dtheta_s_z - T::from(p.c) * dtheta_rh_31 - T::from(p.r_f) * dtheta_rh_33;
     let dtheta_n_f = dtheta_rh_12_rh_12_over_n_f + heading_x * dtheta_rh_22;
-    let dtheta_q_z = p.r_f * dtheta_n_f + dtheta_f_z;
-    let inv_dtheta_q_z = 1.0 / dtheta_q_z;
+    let dtheta_q_z = T::from(p.r_f) * dtheta_n_f + dtheta_f_z;
+    let inv_dtheta_q_z = T::from(1.0) / dtheta_q_z;
     let dphi_q_z_over_dtheta_q_z = dphi_q_z * inv_dtheta_q_z;
     let ddelta_rs_11 = sin_lambda * rs_32 - sin_delta;
     let ddelta_rs_12 = -ddelta_rs_21;
@@ -17010,13 +17023,13 @@ pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
     let ddelta_rh_22 = rb_21 * ddelta_rs_12 + rb_23 * ddelta_rs_32 - cos_phi * sin_delta;
     let ddelta_rh_31 = sin_phi * ddelta_rs_21 + rb_31 * ddelta_rs_11 + rb_33 * ddelta_rs_31;
     let ddelta_rh_33 = sin_phi * ddelta_rs_23 + rb_31 * ddelta_rs_13 + rb_33 * ddelta_rs_33;
-    let ddelta_f_z = -(p.c * ddelta_rh_31 + p.r_f * ddelta_rh_33);
+    let ddelta_f_z = -(T::from(p.c) * ddelta_rh_31 + T::from(p.r_f) * ddelta_rh_33);
     let ddelta_n_f = ddelta_rh_12_rh_12_over_n_f + heading_x * ddelta_rh_22;
-    let ddelta_q_z = p.r_f * ddelta_n_f + ddelta_f_z;
+    let ddelta_q_z = T::from(p.r_f) * ddelta_n_f + ddelta_f_z;
     let ddelta_q_z_over_dtheta_q_z = ddelta_q_z * inv_dtheta_q_z;
     let vr_psi_x = -vr_phi_z;
-    let m_r_vr_phi_y = p.m_r * vr_phi_y;
-    let m_r_vr_phi_z = p.m_r * vr_phi_z;
+    let m_r_vr_phi_y = T::from(p.m_r) * vr_phi_y;
+    let m_r_vr_phi_z = T::from(p.m_r) * vr_phi_z;
     let vr_theta_b_x = -(cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi);
     let vr_theta_r_x = -(cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi);
     let vb_psi_x = vr_psi_x + vr_phi_z - b_y;
@@ -17068,7 +17081,7 @@ pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
     let wir_delta_y = cos_phi * pitch_delta;
     let sin_phi_pitch_delta = sin_phi * pitch_delta;
     let det = vq_psi_x * vq_theta_f_y - vq_psi_y * vq_theta_f_x;
-    let inv_det = 1.0 / det;
+    let inv_det = T::from(1.0) / det;
     let vq_known_phi_x = vq_theta_b_x * pitch_phi;
     let vq_psi_y_vq_known_phi_x = vq_psi_y * vq_known_phi_x;
     let vq_theta_f_y_vq_known_phi_x = vq_theta_f_y * vq_known_phi_x;
@@ -17089,19 +17102,21 @@ pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
     let theta_r_d_yaw_theta_r = theta_r_d * yaw_theta_r;
     let spin_theta_r = inv_det * vr_theta_r_x_vq_psi_y;
     let psi_d = theta_r_d_yaw_theta_r;
-    let i_r_22 = p.i_rxx + p.i_ryy * cos_phi.powi(2) - p.i_rxx * cos_phi.powi(2);
-    let i_r_23 = p.i_ryy * sin_phi_cos_phi - p.i_rxx * sin_phi_cos_phi;
-    let i_r_33 = p.i_rxx + p.i_ryy * sin_phi.powi(2) - p.i_rxx * sin_phi.powi(2);
+    let i_r_22 =
+        T::from(p.i_rxx) + T::from(p.i_ryy) * cos_phi.powi(2) - T::from(p.i_rxx) * cos_phi.powi(2);
+    let i_r_23 = T::from(p.i_ryy) * sin_phi_cos_phi - T::from(p.i_rxx) * sin_phi_cos_phi;
+    let i_r_33 =
+        T::from(p.i_rxx) + T::from(p.i_ryy) * sin_phi.powi(2) - T::from(p.i_rxx) * sin_phi.powi(2);
     let i_b_13 = sin_theta_b * i_bxz_rb_31
         + rb_31 * i_bxx_cos_theta_b
         + rb_33 * i_bxz_cos_theta_b
         + rb_33 * i_bzz_sin_theta_b;
-    let i_b_23 = p.i_byy * sin_phi_cos_phi
+    let i_b_23 = T::from(p.i_byy) * sin_phi_cos_phi
         + rb_23 * i_bxz_rb_31
         + rb_31 * i_bxx_rb_21
         + rb_33 * i_bzz_rb_23
         + rb_33 * i_bxz_rb_21;
-    let i_h_13 = p.i_hyy * rh_12_rh_32
+    let i_h_13 = T::from(p.i_hyy) * rh_12_rh_32
         + rh_13 * i_hxz_rh_31
         + rh_31 * i_hxx_rh_11
         + rh_33 * i_hzz_rh_13
@@ -17111,76 +17126,76 @@ pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
         + rh_32 * i_hyy_rh_22
         + rh_33 * i_hxz_rh_21
         + rh_33 * i_hzz_rh_23;
-    let i_f_11 = p.i_fxx + p.i_fyy * rh_12.powi(2) - rh_12 * i_fxx_rh_12;
+    let i_f_11 = T::from(p.i_fxx) + T::from(p.i_fyy) * rh_12.powi(2) - rh_12 * i_fxx_rh_12;
     let i_f_12 = rh_12 * i_fyy_rh_22 - rh_22 * i_fxx_rh_12;
-    let i_f_13 = p.i_fyy * rh_12_rh_32 - p.i_fxx * rh_12_rh_32;
-    let i_f_22 = p.i_fxx + rh_22 * i_fyy_rh_22 - p.i_fxx * rh_22.powi(2);
+    let i_f_13 = T::from(p.i_fyy) * rh_12_rh_32 - T::from(p.i_fxx) * rh_12_rh_32;
+    let i_f_22 = T::from(p.i_fxx) + rh_22 * i_fyy_rh_22 - T::from(p.i_fxx) * rh_22.powi(2);
     let i_f_23 = rh_32 * i_fyy_rh_22 - rh_22 * i_fxx_rh_32;
-    let i_f_33 = p.i_fxx + p.i_fyy * rh_32.powi(2) - rh_32 * i_fxx_rh_32;
+    let i_f_33 = T::from(p.i_fxx) + T::from(p.i_fyy) * rh_32.powi(2) - rh_32 * i_fxx_rh_32;
     let vir_theta_r_x = vr_psi_x * yaw_theta_r + vr_theta_r_x;
     let wir_theta_r_z = sin_phi + yaw_theta_r;
     let velr_x = theta_r_d * vir_theta_r_x;
     let omegar_y = theta_r_d * cos_phi;
     let omegar_z = theta_r_d * wir_theta_r_z;
     let vib_phi_x = vb_psi_x * yaw_phi + vb_theta_b_x * pitch_phi;
-    let m_b_vib_phi_x = p.m_b * vib_phi_x;
+    let m_b_vib_phi_x = T::from(p.m_b) * vib_phi_x;
     let vib_phi_y = b_x * yaw_phi + vb_phi_y + vb_theta_b_y * pitch_phi;
-    let m_b_vib_phi_y = p.m_b * vib_phi_y;
+    let m_b_vib_phi_y = T::from(p.m_b) * vib_phi_y;
     let vib_phi_z = vb_phi_z + vb_theta_b_z * pitch_phi;
-    let m_b_vib_phi_z = p.m_b * vib_phi_z;
+    let m_b_vib_phi_z = T::from(p.m_b) * vib_phi_z;
     let vib_delta_x = vb_psi_x * yaw_delta + vb_theta_b_x * pitch_delta;
-    let m_b_vib_delta_x = p.m_b * vib_delta_x;
+    let m_b_vib_delta_x = T::from(p.m_b) * vib_delta_x;
     let vib_delta_y = b_x * yaw_delta + vb_theta_b_y * pitch_delta;
-    let m_b_vib_delta_y = p.m_b * vib_delta_y;
+    let m_b_vib_delta_y = T::from(p.m_b) * vib_delta_y;
     let vib_delta_z = vb_theta_b_z * pitch_delta;
-    let m_b_vib_delta_z = p.m_b * vib_delta_z;
+    let m_b_vib_delta_z = T::from(p.m_b) * vib_delta_z;
     let vib_theta_r_x = vr_theta_r_x + vb_psi_x * yaw_theta_r;
-    let m_b_vib_theta_r_x = p.m_b * vib_theta_r_x;
+    let m_b_vib_theta_r_x = T::from(p.m_b) * vib_theta_r_x;
     let vib_theta_r_y = b_x * yaw_theta_r;
-    let m_b_vib_theta_r_y = p.m_b * vib_theta_r_y;
+    let m_b_vib_theta_r_y = T::from(p.m_b) * vib_theta_r_y;
     let wib_phi_y = wir_phi_y;
     let wib_delta_y = wir_delta_y;
     let velb_x = theta_r_d * vib_theta_r_x;
     let velb_y = theta_r_d * vib_theta_r_y;
     let omegab_z = theta_r_d_yaw_theta_r;
     let vih_phi_x = vh_psi_x * yaw_phi + vh_theta_b_x * pitch_phi;
-    let m_h_vih_phi_x = p.m_h * vih_phi_x;
+    let m_h_vih_phi_x = T::from(p.m_h) * vih_phi_x;
     let vih_phi_y = h_x * yaw_phi + vh_phi_y + vh_theta_b_y * pitch_phi;
-    let m_h_vih_phi_y = p.m_h * vih_phi_y;
+    let m_h_vih_phi_y = T::from(p.m_h) * vih_phi_y;
     let vih_phi_z = vh_phi_z + vh_theta_b_z * pitch_phi;
-    let m_h_vih_phi_z = p.m_h * vih_phi_z;
+    let m_h_vih_phi_z = T::from(p.m_h) * vih_phi_z;
     let vih_delta_x = vh_psi_x * yaw_delta + vh_theta_b_x * pitch_delta + vh_delta_x;
-    let m_h_vih_delta_x = p.m_h * vih_delta_x;
+    let m_h_vih_delta_x = T::from(p.m_h) * vih_delta_x;
     let vih_delta_y = h_x * yaw_delta + vh_theta_b_y * pitch_delta + vh_delta_y;
-    let m_h_vih_delta_y = p.m_h * vih_delta_y;
+    let m_h_vih_delta_y = T::from(p.m_h) * vih_delta_y;
     let vih_delta_z = vh_theta_b_z * pitch_delta + vh_delta_z;
-    let m_h_vih_delta_z = p.m_h * vih_delta_z;
+    let m_h_vih_delta_z = T::from(p.m_h) * vih_delta_z;
     let vih_theta_r_x = vr_theta_r_x + vh_psi_x * yaw_theta_r;
-    let m_h_vih_theta_r_x = p.m_h * vih_theta_r_x;
+    let m_h_vih_theta_r_x = T::from(p.m_h) * vih_theta_r_x;
     let vih_theta_r_y = h_x * yaw_theta_r;
-    let m_h_vih_theta_r_y = p.m_h * vih_theta_r_y;
+    let m_h_vih_theta_r_y = T::from(p.m_h) * vih_theta_r_y;
     let wih_phi_y = wir_phi_y;
     let wih_delta_y = wir_delta_y + lam_y;
     let velh_x = theta_r_d * vih_theta_r_x;
     let velh_y = theta_r_d * vih_theta_r_y;
     let omegah_z = theta_r_d_yaw_theta_r;
     let vif_phi_x = vf_psi_x * yaw_phi + vf_theta_b_x * pitch_phi;
-    let m_f_vif_phi_x = p.m_f * vif_phi_x;
+    let m_f_vif_phi_x = T::from(p.m_f) * vif_phi_x;
     let vif_phi_y = f_x * yaw_phi + vf_phi_y + vf_theta_b_y * pitch_phi;
-    let m_f_vif_phi_y = p.m_f * vif_phi_y;
+    let m_f_vif_phi_y = T::from(p.m_f) * vif_phi_y;
     let vif_phi_z = vf_phi_z + vf_theta_b_z * pitch_phi;
-    let m_f_vif_phi_z = p.m_f * vif_phi_z;
+    let m_f_vif_phi_z = T::from(p.m_f) * vif_phi_z;
     let vif_delta_x = vf_psi_x * yaw_delta + vf_theta_b_x * pitch_delta + vf_delta_x;
-    let m_f_vif_delta_x = p.m_f * vif_delta_x;
+    let m_f_vif_delta_x = T::from(p.m_f) * vif_delta_x;
     let vif_delta_y = f_x * yaw_delta + vf_theta_b_y * pitch_delta + vf_delta_y;
-    let m_f_vif_delta_y = p.m_f * vif_delta_y;
+    let m_f_vif_delta_y = T::from(p.m_f) * vif_delta_y;
     let vif_delta_z = vf_theta_b_z * pitch_delta + vf_delta_z;
-    let m_f_vif_delta_z = p.m_f * vif_delta_z;
+    let m_f_vif_delta_z = T::from(p.m_f) * vif_delta_z;
     let vif_theta_r_x = vr_theta_r_x + vf_psi_x * yaw_theta_r;
-    let m_f_vif_theta_r_x = p.m_f * vif_theta_r_x;
+    let m_f_vif_theta_r_x = T::from(p.m_f) * vif_theta_r_x;
     let vif_theta_r_y = f_x * yaw_theta_r;
-    let m_f_vif_theta_r_y = p.m_f * vif_theta_r_y;
-    let wif_phi_x = 1.0 + rh_12 * spin_phi;
+    let m_f_vif_theta_r_y = T::from(p.m_f) * vif_theta_r_y;
+    let wif_phi_x = T::from(1.0) + rh_12 * spin_phi;
     let wif_phi_y = wir_phi_y + rh_22 * spin_phi;
     let wif_phi_z = sin_phi_pitch_phi + yaw_phi + rh_32 * spin_phi;
     let wif_delta_x = rh_12 * spin_delta + lam_x;
@@ -17198,7 +17213,7 @@ pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
     let alphar_x = -psi_d * omegar_y;
     let iwr_y = i_r_22 * omegar_y + i_r_23 * omegar_z;
     let iwr_z = i_r_23 * omegar_y + i_r_33 * omegar_z;
-    let iar_x = p.i_rxx * alphar_x;
+    let iar_x = T::from(p.i_rxx) * alphar_x;
     let hdotr_x = omegar_y * iwr_z + iar_x - omegar_z * iwr_y;
     let accb_x = -psi_d * velb_y;
     let accb_y = psi_d * velb_x;
@@ -17225,7 +17240,10 @@ pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
     let hdotf_x = omegaf_y * iwf_z + iaf_x - omegaf_z * iwf_y;
     let hdotf_y = omegaf_z * iwf_x + iaf_y - omegaf_x * iwf_z;
     let hdotf_z = omegaf_x * iwf_y + iaf_z - omegaf_y * iwf_x;
-    let f1 = p.g * m_b_vib_phi_z + p.g * m_h_vih_phi_z + p.g * m_f_vif_phi_z + p.g * m_r_vr_phi_z
+    let f1 = T::from(p.g) * m_b_vib_phi_z
+        + T::from(p.g) * m_h_vih_phi_z
+        + T::from(p.g) * m_f_vif_phi_z
+        + T::from(p.g) * m_r_vr_phi_z
         - wib_phi_y * hdotb_y
         - accr_y * m_r_vr_phi_y
         - wih_phi_y * hdoth_y
@@ -17241,7 +17259,9 @@ pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
         - hdoth_x
         - accf_x * m_f_vif_phi_x
         - accf_y * m_f_vif_phi_y;
-    let f2 = p.g * m_b_vib_delta_z + p.g * m_h_vih_delta_z + p.g * m_f_vif_delta_z
+    let f2 = T::from(p.g) * m_b_vib_delta_z
+        + T::from(p.g) * m_h_vih_delta_z
+        + T::from(p.g) * m_f_vif_delta_z
         - wib_delta_y * hdotb_y
         - wih_delta_y * hdoth_y
         - accb_x * m_b_vib_delta_x
@@ -17264,4 +17284,58 @@ pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
         + accf_x * m_f_vif_theta_r_x
         + accf_y * m_f_vif_theta_r_y);
     [f1, f2, f3, psi_d]
+}
+
+/// The front contact's height above the ground and its slope in θ_B at
+/// lean `phi`, pitch `theta_b` and steer `delta` (what [`pitch`] steps
+/// on), in any [`Real`] number type: the hands-free proof encloses the
+/// pitch with it.
+pub fn contact_height_in<T: Real>(p: &Parameters, phi: T, theta_b: T, delta: T) -> [T; 2] {
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    let (sin_theta_b, cos_theta_b) = theta_b.sin_cos();
+    let (sin_delta, cos_delta) = delta.sin_cos();
+    let (sin_lambda, cos_lambda) = T::from(p.lambda).sin_cos();
+    let rs_21 = cos_lambda * sin_delta;
+    let ddelta_rs_32 = sin_lambda * cos_delta;
+    let dphi_rb_21 = cos_phi * sin_theta_b;
+    let dtheta_rb_21 = sin_phi * cos_theta_b;
+    let ddelta_rs_21 = cos_lambda * cos_delta;
+    let rs_32 = sin_lambda * sin_delta;
+    let rb_33 = cos_phi * cos_theta_b;
+    let rb_21 = sin_phi * sin_theta_b;
+    let sin_lambda_cos_lambda = sin_lambda * cos_lambda;
+    let cos_delta_sin_lambda_cos_lambda = cos_delta * sin_lambda_cos_lambda;
+    let rb_23 = -dtheta_rb_21;
+    let rb_31 = -dphi_rb_21;
+    let rs_11 = cos_delta + sin_lambda.powi(2) - sin_lambda * ddelta_rs_32;
+    let rs_12 = -rs_21;
+    let rs_13 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
+    let rs_23 = -rs_32;
+    let rs_31 = sin_lambda_cos_lambda - cos_delta_sin_lambda_cos_lambda;
+    let rs_33 = cos_delta + cos_lambda.powi(2) - cos_lambda * ddelta_rs_21;
+    let rh_12 = sin_theta_b * rs_32 + cos_theta_b * rs_12;
+    let rh_22 = cos_phi * cos_delta + rb_21 * rs_12 + rb_23 * rs_32;
+    let rh_31 = sin_phi * rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
+    let rh_33 = sin_phi * rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
+    let s_z = T::from(p.w) * rb_31 + T::from(p.c) * rb_31 + T::from(p.r_r) * rb_33
+        - T::from(p.r_r) * cos_phi;
+    let f_z = s_z - T::from(p.c) * rh_31 - T::from(p.r_f) * rh_33;
+    let n_f = (rh_12.powi(2) + rh_22.powi(2)).sqrt();
+    let inv_n_f = T::from(1.0) / n_f;
+    let rh_12_over_n_f = rh_12 * inv_n_f;
+    let heading_x = rh_22 * inv_n_f;
+    let q_z = T::from(p.r_f) * n_f + f_z;
+    let dtheta_rb_23 = rb_21;
+    let dtheta_rb_31 = -rb_33;
+    let dtheta_rb_33 = -dphi_rb_21;
+    let dtheta_rh_12 = cos_theta_b * rs_32 - sin_theta_b * rs_12;
+    let dtheta_rh_22 = rs_12 * dtheta_rb_21 + rs_32 * dtheta_rb_23;
+    let dtheta_rh_31 = rs_11 * dtheta_rb_31 + rs_31 * dtheta_rb_33;
+    let dtheta_rh_33 = rs_13 * dtheta_rb_31 + rs_33 * dtheta_rb_33;
+    let dtheta_s_z =
+        T::from(p.w) * dtheta_rb_31 + T::from(p.c) * dtheta_rb_31 + T::from(p.r_r) * dtheta_rb_33;
+    let dtheta_f_z = dtheta_s_z - T::from(p.c) * dtheta_rh_31 - T::from(p.r_f) * dtheta_rh_33;
+    let dtheta_n_f = heading_x * dtheta_rh_22 + dtheta_rh_12 * rh_12_over_n_f;
+    let dtheta_q_z = T::from(p.r_f) * dtheta_n_f + dtheta_f_z;
+    [q_z, dtheta_q_z]
 }

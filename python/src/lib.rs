@@ -963,6 +963,74 @@ impl Bicycle {
         turns.iter().map(|t| turn_dict(py, t)).collect()
     }
 
+    /// The proof of `whipple turn --hands-free --prove`: branch and bound
+    /// in interval arithmetic on the derived equations over the search's
+    /// domain (lean= or speed=, as `hands_free_turns`; leans up to 1.2 rad
+    /// at a speed), pitches within ±0.5 rad and radii of at least a tenth
+    /// of the wheelbase; seconds. A dict: `turns` (the search's, as
+    /// `hands_free_turns`), `complete` (every box excluded or resolved),
+    /// `disagreement` (None when each enclosure holds exactly one of the
+    /// turns and each turn in the domain lies in one, else what does not
+    /// match), `enclosures`, `unresolved` and `singular` (lists of boxes:
+    /// dicts of `unknown`, `steer`, `pitch`, each a (lo, hi) pair; the
+    /// unknown is the speed at a lean, the lean at a speed), `boxes`,
+    /// `domain` (a box) and `radius_bound` (m).
+    #[pyo3(signature = (*, lean = None, speed = None))]
+    fn prove_hands_free_turns<'py>(
+        &self,
+        py: Python<'py>,
+        lean: Option<f64>,
+        speed: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let at = match (lean, speed) {
+            (Some(phi), None) => whipple::HandsFreeAt::Lean(phi),
+            (None, Some(v)) => whipple::HandsFreeAt::Speed(v),
+            _ => {
+                return Err(PyValueError::new_err(
+                    "prove_hands_free_turns: give either lean= (rad) or speed= (m/s)",
+                ));
+            }
+        };
+        let bike = &self.inner;
+        let (turns, proof) = py
+            .detach(|| {
+                let turns = bike.hands_free_turns_on(at, whipple::turn::HANDS_FREE_GRID)?;
+                Ok::<_, whipple::TurnError>((turns, bike.prove_hands_free_turns(at)?))
+            })
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let boxes = |list: &[whipple::proof::ProofBox]| -> PyResult<Vec<Bound<'py, PyDict>>> {
+            list.iter()
+                .map(|b| {
+                    let d = PyDict::new(py);
+                    d.set_item("unknown", (b.unknown[0], b.unknown[1]))?;
+                    d.set_item("steer", (b.steer[0], b.steer[1]))?;
+                    d.set_item("pitch", (b.pitch[0], b.pitch[1]))?;
+                    Ok(d)
+                })
+                .collect()
+        };
+        let d = PyDict::new(py);
+        d.set_item(
+            "turns",
+            turns
+                .iter()
+                .map(|t| turn_dict(py, t))
+                .collect::<PyResult<Vec<_>>>()?,
+        )?;
+        d.set_item("complete", proof.complete())?;
+        d.set_item("disagreement", proof.accounts_for(&turns, at).err())?;
+        d.set_item("enclosures", boxes(&proof.enclosures)?)?;
+        d.set_item("unresolved", boxes(&proof.unresolved)?)?;
+        d.set_item("singular", boxes(&proof.singular)?)?;
+        d.set_item("boxes", proof.boxes)?;
+        d.set_item(
+            "domain",
+            boxes(std::slice::from_ref(&proof.domain))?.remove(0),
+        )?;
+        d.set_item("radius_bound", proof.radius_bound)?;
+        Ok(d)
+    }
+
     /// The handling sweep: at each of `speeds` (m/s), the steady turns at
     /// `points` leans evenly spaced over (0, `max_lean`] until the branch
     /// from straight running folds or ends. A list of dicts, one per

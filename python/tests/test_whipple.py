@@ -749,6 +749,15 @@ def test_hands_free_turns_and_the_handling_sweep():
         bike.hands_free_turns(lean=0.1, speed=5.0)
     with pytest.raises(ValueError, match="lean"):
         bike.hands_free_turns(lean=2.0)
+    proof = bike.prove_hands_free_turns(speed=5.0)
+    assert proof["complete"] and proof["disagreement"] is None, proof
+    assert len(proof["enclosures"]) == len(proof["turns"]) == len(turns)
+    for box, t in zip(proof["enclosures"], proof["turns"]):
+        lo, hi = box["unknown"]
+        assert lo <= t["lean"] <= hi and box["steer"][0] <= t["steer"] <= box["steer"][1]
+    assert proof["domain"]["unknown"] == (0.002, 1.0)
+    with pytest.raises(ValueError, match="covers leans up to"):
+        bike.prove_hands_free_turns(lean=1.3)
     curves = bike.handling(np.array([4.0, 5.0]), 0.3, points=12)
     assert [c["speed"] for c in curves] == [4.0, 5.0]
     for c in curves:

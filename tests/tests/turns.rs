@@ -484,3 +484,42 @@ fn the_equilibrium_equations_are_the_state_programs_at_rest() {
     }
     assert!(checked >= 50, "{checked}");
 }
+
+/// The interval proof (`Bicycle::prove_hands_free_turns`) and the search
+/// agree: on the benchmark and two random bicycles at a lean of 0.3 rad
+/// (a few seconds each in the test profile; the proofs at a speed, and
+/// 121 bicycles, are the `hands_free_completeness` example's, `PROVE=…`),
+/// every box of the domain is excluded or resolved, each enclosure holds
+/// exactly one of the search's turns and each turn lies in one; and a
+/// turn left out of the list is caught.
+#[test]
+fn the_interval_proof_finds_exactly_the_searchs_hands_free_turns() {
+    use whipple::HandsFreeAt;
+    let mut bicycles = vec![Bicycle::benchmark()];
+    bicycles.extend(
+        RandomBicycles::new(Space::Typical, 31)
+            .skip(2)
+            .take(2)
+            .map(Bicycle::from),
+    );
+    let mut enclosed = 0;
+    for (k, bike) in bicycles.iter().enumerate() {
+        {
+            let at = HandsFreeAt::Lean(0.3);
+            let turns = bike
+                .hands_free_turns_on(at, whipple::turn::HANDS_FREE_GRID)
+                .expect("a search");
+            let proof = bike.prove_hands_free_turns(at).expect("a proof");
+            let what = format!("bicycle {k} at {at:?}");
+            assert!(proof.complete(), "{what}: {proof:?}");
+            assert_eq!(proof.accounts_for(&turns, at), Ok(()), "{what}");
+            let covered = turns.iter().filter(|t| proof.covers(t, at)).count();
+            assert_eq!(proof.enclosures.len(), covered, "{what}");
+            if let Some((_, fewer)) = turns.split_first() {
+                assert!(proof.accounts_for(fewer, at).is_err(), "{what}");
+            }
+            enclosed += proof.enclosures.len();
+        }
+    }
+    assert!(enclosed >= 5, "{enclosed} turns enclosed in all");
+}

@@ -41,6 +41,7 @@ pub mod control;
 pub mod design;
 pub mod feedback;
 pub mod files;
+pub mod interval;
 mod json;
 #[cfg(feature = "cli")]
 pub mod lab;
@@ -50,6 +51,7 @@ pub mod nonlinear;
 pub mod plot;
 mod poly;
 pub mod progress;
+pub mod proof;
 mod quartic;
 pub mod report;
 pub mod roots;

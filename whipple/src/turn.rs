@@ -1058,7 +1058,9 @@ impl Bicycle {
     /// reaches the ground, each in a sixteenth of a cell with one corner
     /// that has a pitch. On a third set, drawn after the search was
     /// settled, it finds 727 of 742 (11 of the 15 missed at a lean of
-    /// 1.4 rad, none below 0.97 rad).
+    /// 1.4 rad, none below 0.97 rad). [`Bicycle::prove_hands_free_turns`]
+    /// proves, at leans up to [`crate::proof::PROOF_LEAN`], that the
+    /// turns found are all there are (or lists where it could not).
     pub fn hands_free_turns_at_lean(&self, phi: f64) -> Result<Vec<SteadyTurn>, TurnError> {
         self.hands_free_turns_on(HandsFreeAt::Lean(phi), HANDS_FREE_GRID)
     }

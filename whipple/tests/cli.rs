@@ -1406,6 +1406,33 @@ fn turn_json_report_and_plots() {
             assert!(t["steer_torque"].as_f64().unwrap().abs() < 1e-10, "{t}");
         }
     }
+    // The proof beside the search: its enclosures are the search's turns.
+    let v = json(&turn(&[
+        "--hands-free",
+        "--lean",
+        "0.3",
+        "--prove",
+        "--json",
+    ]));
+    let (turns, proof) = (v["turns"].as_array().expect("turns"), &v["proof"]);
+    assert_eq!(proof["complete"], true, "{proof}");
+    assert!(proof["disagreement"].is_null(), "{proof}");
+    assert_eq!(proof["enclosures"].as_array().unwrap().len(), turns.len());
+    assert!(!turns.is_empty());
+    let o = turn(&["--hands-free", "--lean", "0.3", "--prove"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("proof          complete:"),
+        "{}",
+        stdout(&o)
+    );
+    let o = turn(&["--hands-free", "--lean", "1.2", "--prove"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("covers leans up to 1"),
+        "{}",
+        stderr(&o)
+    );
     let dir = scratch();
     let handling = path(&dir, "handling.svg");
     let o = turn(&[
@@ -1455,6 +1482,10 @@ fn turn_refuses_bad_values_and_says_why_there_is_no_turn() {
         (vec!["--speed", "5"], "needs --speed V and --lean PHI"),
         (vec!["--lean", "0.1"], "needs --speed V and --lean PHI"),
         (vec!["--hands-free"], "either --lean PHI"),
+        (
+            vec!["--speed", "5", "--lean", "0.1", "--prove"],
+            "it needs --hands-free",
+        ),
         (vec!["--hands-free", "--lean", "0"], "must not be 0"),
         (
             vec!["--hands-free", "--lean", "0.1", "--speed", "5"],

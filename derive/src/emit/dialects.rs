@@ -59,6 +59,9 @@ pub struct Code {
     pub parameters: &'static str,
     /// How intermediate quantities are reached (`q.`, `q->`, or locals).
     pub intermediates: &'static str,
+    /// Rust generic over the number type `T` (`whipple_generated::Real`):
+    /// parameters and numbers converted, `T::from(p.c)`, `T::from(2.0)`.
+    pub generic: bool,
 }
 
 impl Code {
@@ -67,6 +70,7 @@ impl Code {
             c: false,
             parameters: "p.",
             intermediates,
+            generic: false,
         }
     }
 
@@ -75,6 +79,7 @@ impl Code {
             c: true,
             parameters: "p->",
             intermediates,
+            generic: false,
         }
     }
 }
@@ -82,6 +87,7 @@ impl Code {
 impl Dialect for Code {
     fn name(&self, s: Symbol) -> Result<String, String> {
         Ok(match lookup(s)? {
+            Named::Parameter(i) if self.generic => format!("T::from(p.{})", PARAMETERS[i].field),
             Named::Parameter(i) => format!("{}{}", self.parameters, PARAMETERS[i].field),
             Named::Intermediate(i) => format!("{}{}", self.intermediates, INTERMEDIATES[i].field),
             // Rust binds entries to locals; C keeps them in the four arrays.
@@ -101,7 +107,11 @@ impl Dialect for Code {
     }
 
     fn integer(&self, n: &Integer) -> String {
-        format!("{n}.0")
+        if self.generic {
+            format!("T::from({n}.0)")
+        } else {
+            format!("{n}.0")
+        }
     }
 
     fn product(&self, factors: &[String]) -> String {
@@ -236,6 +246,19 @@ impl<'a> Local<'a> {
     pub fn rust(names: &'a std::collections::HashMap<Symbol, String>) -> Self {
         Local {
             code: Code::rust(""),
+            names,
+            lanes: false,
+        }
+    }
+
+    /// Rust generic over the number type `T` ([`Code::generic`]) over
+    /// `names`.
+    pub fn generic(names: &'a std::collections::HashMap<Symbol, String>) -> Self {
+        Local {
+            code: Code {
+                generic: true,
+                ..Code::rust("")
+            },
             names,
             lanes: false,
         }

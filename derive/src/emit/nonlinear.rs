@@ -40,6 +40,47 @@ struct NonlinearProgram {
     count: usize,
 }
 
+/// A program in Rust generic over the number type `T`
+/// (`whipple_generated::Real`; [`Local::generic`]): its angles, as
+/// [`NonlinearProgram::angles`], its statements (`name = value`) and its
+/// outputs. The hands-free proof evaluates the equilibrium equations and
+/// the front contact's height so, in interval arithmetic.
+#[derive(Serialize)]
+struct GenericProgram {
+    angles: Vec<&'static str>,
+    statements: Vec<(String, String)>,
+    outputs: Vec<String>,
+}
+
+/// [`GenericProgram`] of `p`, which reads `angles`.
+fn generic_program(
+    p: &Program,
+    inputs: &Inputs,
+    angles: Vec<&'static str>,
+) -> Result<GenericProgram, String> {
+    let mut names = p.names();
+    for (s, name, _) in inputs.names() {
+        names.insert(s, name.to_string());
+    }
+    let rust = Local::generic(&names);
+    Ok(GenericProgram {
+        angles,
+        statements: p
+            .statements
+            .iter()
+            .map(|s| {
+                let value = print(&s.value, &rust).map_err(|e| format!("{}: {e}", s.name))?;
+                Ok((s.name.clone(), value))
+            })
+            .collect::<Result<_, String>>()?,
+        outputs: p
+            .outputs
+            .iter()
+            .map(|o| print(o, &rust))
+            .collect::<Result<_, _>>()?,
+    })
+}
+
 /// The pitch's program ([`Nonlinear::pitch`]): the front contact's
 /// height and its slope in θ_B, its statements parted into those that do
 /// not read θ_B (computed once for a pitch) and those that do (at each
@@ -263,6 +304,11 @@ pub(super) struct NonlinearContext {
     jacobian_rust: SplitProgram,
     /// The equilibrium equations (`nonlinear::equilibrium`).
     equilibrium: NonlinearProgram,
+    /// The same, generic over the number type (`equilibrium_in`).
+    equilibrium_generic: GenericProgram,
+    /// The front contact's height and its slope in θ_B, generic over the
+    /// number type (`contact_height_in`).
+    height_generic: GenericProgram,
     /// The model's quantities defined by a formula, in order.
     quantities: Vec<LatexQuantity>,
     /// Quantities defined by the chain rule (time derivatives, slopes).
@@ -461,10 +507,15 @@ pub(super) fn context(
             terms: terms(&q.value),
         });
     }
+    let equilibrium_printed = program(equilibrium, &inputs)?;
+    let pitch = pitch_program(&nl.pitch, &inputs)?;
+    let mut height_angles = pitch.angles.clone();
+    height_angles.insert(1, "theta_b");
     Ok(NonlinearContext {
         terms: quantities.iter().map(|q| q.terms).sum(),
         contact: program(&nl.contact, &inputs)?,
-        pitch: pitch_program(&nl.pitch, &inputs)?,
+        height_generic: generic_program(&nl.pitch, &inputs, height_angles)?,
+        pitch,
         state: program(&nl.state, &inputs)?,
         energy: program(&nl.energy, &inputs)?,
         jacobian_rust: split(
@@ -474,7 +525,12 @@ pub(super) fn context(
             &crate::nonlinear::JACOBIAN_GROUPS,
         )?,
         jacobian: program(jacobian, &inputs)?,
-        equilibrium: program(equilibrium, &inputs)?,
+        equilibrium_generic: generic_program(
+            equilibrium,
+            &inputs,
+            equilibrium_printed.angles.clone(),
+        )?,
+        equilibrium: equilibrium_printed,
         quantities,
         derived,
         fields: STATE.to_vec(),

@@ -6,7 +6,8 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use crate::turn::{HANDS_FREE_LEANS, SteadyTurn};
+use crate::proof::HandsFreeProof;
+use crate::turn::{HANDS_FREE_LEANS, HandsFreeAt, SteadyTurn};
 use crate::{Bicycle, plot};
 
 use super::Failure;
@@ -30,6 +31,11 @@ pub struct Args {
     /// a mirror image at the opposite lean and steer).
     #[arg(long)]
     hands_free: bool,
+    /// With --hands-free: prove, by interval arithmetic on the derived
+    /// equations, that the turns listed are all those with |pitch| ≤ 0.5
+    /// rad (seconds); exit 1 when the proof is incomplete or disagrees.
+    #[arg(long)]
+    prove: bool,
     /// The handling diagram's leans per speed.
     #[arg(long, value_name = "N", default_value_t = 40, value_parser = parse_points)]
     points: usize,
@@ -73,6 +79,9 @@ fn parse_lean(text: &str) -> Result<f64, String> {
 impl Args {
     /// The options that are wrong only together.
     pub fn check(&self) -> Result<(), String> {
+        if self.prove && !self.hands_free {
+            return Err("--prove proves the hands-free turns: it needs --hands-free".into());
+        }
         match (self.hands_free, self.speeds.len(), self.lean) {
             (true, 0, Some(0.0)) => Err("a hands-free turn leans: --lean must not be 0".into()),
             (true, 0, Some(_)) | (true, 1, None) => Ok(()),
@@ -136,9 +145,10 @@ fn hands_free(
     name: &str,
     out: &mut impl Write,
 ) -> Result<(), Failure> {
-    let (turns, at) = match (args.lean, args.speeds.first()) {
+    let (turns, at, search) = match (args.lean, args.speeds.first()) {
         (Some(lean), _) => (
             bicycle.hands_free_turns_at_lean(lean),
+            HandsFreeAt::Lean(lean),
             format!(
                 "lean {lean} rad ({:.3}°), speeds 0.5–15 m/s",
                 lean.to_degrees()
@@ -146,6 +156,7 @@ fn hands_free(
         ),
         (None, Some(&v)) => (
             bicycle.hands_free_turns_at_speed(v),
+            HandsFreeAt::Speed(v),
             format!(
                 "speed {v} m/s, leans {}–{} rad",
                 HANDS_FREE_LEANS.0, HANDS_FREE_LEANS.1
@@ -154,6 +165,15 @@ fn hands_free(
         (None, None) => unreachable!("checked"),
     };
     let turns = turns.map_err(|e| Failure::Input(e.to_string()))?;
+    let proof = if args.prove {
+        let proof = bicycle
+            .prove_hands_free_turns(at)
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        let agrees = proof.accounts_for(&turns, at);
+        Some((proof, agrees))
+    } else {
+        None
+    };
     if let Some(path) = &args.plot.plot {
         // Over speed: the hands-free turns at leans from 1° to 85°.
         let mut all = Vec::new();
@@ -174,21 +194,132 @@ fn hands_free(
         super::draw(&figure, path)?;
     }
     if args.shared.json {
-        return super::print_json(out, &turns);
+        match &proof {
+            None => super::print_json(out, &turns)?,
+            Some((proof, agrees)) => super::print_json(
+                out,
+                &ProvenTurns {
+                    turns: &turns,
+                    proof: ProofReport::of(proof, agrees),
+                },
+            )?,
+        }
+    } else {
+        writeln!(out, "bicycle        {name}")?;
+        writeln!(out, "hands-free     {search}: {} turn(s)", turns.len())?;
+        for turn in &turns {
+            writeln!(out)?;
+            write_turn(out, turn)?;
+        }
+        if let Some((proof, agrees)) = &proof {
+            writeln!(out)?;
+            write_proof(out, at, &turns, proof, agrees)?;
+        }
+        if let Some(path) = &args.plot.plot {
+            writeln!(out, "\nplot written to {}", path.display())?;
+        }
     }
-    writeln!(out, "bicycle        {name}")?;
-    writeln!(out, "hands-free     {at}: {} turn(s)", turns.len())?;
-    for turn in &turns {
-        writeln!(out)?;
-        write_turn(out, turn)?;
-    }
-    if let Some(path) = &args.plot.plot {
-        writeln!(out, "\nplot written to {}", path.display())?;
+    if let Some((proof, agrees)) = &proof {
+        if !proof.complete() {
+            return Err(Failure::Input(format!(
+                "the proof is incomplete: {} box(es) unresolved, {} at a singularity",
+                proof.unresolved.len(),
+                proof.singular.len()
+            )));
+        }
+        if let Err(e) = agrees {
+            return Err(Failure::Input(format!(
+                "the proof and the search disagree: {e}"
+            )));
+        }
     }
     if turns.is_empty() {
         return Err(Failure::Input(format!(
-            "no hands-free steady turn at {at} with |steer| ≤ 1 rad"
+            "no hands-free steady turn at {search} with |steer| ≤ 1 rad"
         )));
+    }
+    Ok(())
+}
+
+/// `--hands-free --prove --json`: the turns and what the proof found.
+#[derive(serde::Serialize)]
+struct ProvenTurns<'a> {
+    turns: &'a [SteadyTurn],
+    proof: ProofReport<'a>,
+}
+
+#[derive(serde::Serialize)]
+struct ProofReport<'a> {
+    /// Every box excluded or resolved.
+    complete: bool,
+    /// The search's turns are the enclosures' (each alone in one); `null`
+    /// when they are, else what does not match.
+    disagreement: Option<&'a str>,
+    #[serde(flatten)]
+    proof: &'a HandsFreeProof,
+}
+
+impl<'a> ProofReport<'a> {
+    fn of(proof: &'a HandsFreeProof, agrees: &'a Result<(), String>) -> Self {
+        ProofReport {
+            complete: proof.complete(),
+            disagreement: agrees.as_ref().err().map(String::as_str),
+            proof,
+        }
+    }
+}
+
+fn write_proof(
+    out: &mut impl Write,
+    at: HandsFreeAt,
+    turns: &[SteadyTurn],
+    proof: &HandsFreeProof,
+    agrees: &Result<(), String>,
+) -> Result<(), Failure> {
+    let boxes = format!(
+        "{} boxes, {} enclosure(s) of one turn each",
+        proof.boxes,
+        proof.enclosures.len()
+    );
+    match (proof.complete(), agrees) {
+        (true, Ok(())) => writeln!(
+            out,
+            "proof          complete: these are all the hands-free turns with {} {:?}, steer {:?} rad, pitch {:?} rad and radius ≥ {:.4} m ({boxes})",
+            match at {
+                HandsFreeAt::Lean(_) => "speed (m/s)",
+                HandsFreeAt::Speed(_) => "lean (rad)",
+            },
+            proof.domain.unknown,
+            proof.domain.steer,
+            proof.domain.pitch,
+            proof.radius_bound
+        )?,
+        (true, Err(e)) => writeln!(
+            out,
+            "proof          complete, but the search disagrees: {e} ({boxes})"
+        )?,
+        (false, _) => {
+            writeln!(
+                out,
+                "proof          INCOMPLETE: {} box(es) unresolved, {} at a singularity of the equations ({boxes}); the first:",
+                proof.unresolved.len(),
+                proof.singular.len()
+            )?;
+            for b in proof.unresolved.iter().chain(&proof.singular).take(5) {
+                writeln!(
+                    out,
+                    "               unknown {:?}, steer {:?}, pitch {:?}",
+                    b.unknown, b.steer, b.pitch
+                )?;
+            }
+        }
+    }
+    let outside = turns.iter().filter(|t| !proof.covers(t, at)).count();
+    if outside > 0 {
+        writeln!(
+            out,
+            "               {outside} turn(s) listed lie outside it"
+        )?;
     }
     Ok(())
 }

@@ -1,0 +1,522 @@
+//! A proof that the hands-free search missed no turn: branch and bound in
+//! interval arithmetic ([`crate::interval`]) on the derived equilibrium
+//! equations.
+//!
+//! A hands-free turn at a fixed speed is a root (φ, δ, θ_B) of three
+//! equations: F_φ = 0 and F_δ = 0 (the lean and steer equations at
+//! T = 0, [`whipple_generated::nonlinear::equilibrium_in`]) and h = 0,
+//! the front wheel on the ground
+//! ([`whipple_generated::nonlinear::contact_height_in`]); at a fixed lean
+//! the unknowns are (v, δ, θ_B). The proof covers the search's rectangle
+//! (at leans up to [`PROOF_LEAN`]), the pitches |θ_B| ≤ [`PROOF_PITCH`]
+//! and the radii |R| ≥ [`PROOF_RADIUS`] wheelbases with boxes. A box is
+//!
+//! - **excluded** when one of the three equations cannot vanish on it
+//!   (the interval value, or its mean-value form G(x̂) + J(X)(X − x̂),
+//!   leaves out zero), or when it turns tighter than that radius
+//!   everywhere;
+//! - **proven to hold exactly one root** when the Krawczyk operator
+//!   K(X) = x̂ − Y G(x̂) + (I − Y J(X))(X − x̂), Y the inverse of J at the
+//!   midpoint, lies inside X (and emptied when K(X) misses X: no root);
+//! - otherwise cut in two across the unknown whose interval moves the
+//!   preconditioned equations the most, after shrinking it to X ∩ K(X).
+//!
+//! A box too small to cut ([`PROOF_MIN_WIDTH`] of the domain each way)
+//! gets a last try: a wider box around it and its Newton point, which
+//! encloses a root at its side. Boxes that still resolve nothing, boxes
+//! at a singularity of the equations ([`PROOF_SINGULAR_WIDTH`]) and those
+//! left when [`PROOF_MAX_BOXES`] have been examined make the proof
+//! incomplete, and it lists them. When none is left the roots in the
+//! domain are exactly the enclosures, one in each; every turn the search
+//! lists there should then lie in one, each enclosure hold one
+//! ([`HandsFreeProof::accounts_for`]).
+
+use rayon::prelude::*;
+use serde::Serialize;
+use whipple_generated::nonlinear::{STATE_LEN, contact_height_in, equilibrium_in};
+use whipple_generated::{Parameters, Real};
+
+use crate::interval::{Dual, Interval, UNKNOWNS};
+use crate::turn::{HANDS_FREE_LEANS, HANDS_FREE_SPEEDS, HANDS_FREE_STEER, HandsFreeAt};
+use crate::{Bicycle, SteadyTurn, TurnError};
+
+/// The largest lean, rad, the proof covers (the search goes on to
+/// [`HANDS_FREE_LEANS`]`.1`): beyond it the pitch of the turns grows, and
+/// on some bicycles from about 1.13 rad the equations have singularities
+/// on the ground (the yaw rate unbounded: the rear contact's path turning
+/// about a point) that a proof by boxes cannot resolve (on the benchmark
+/// and 30 random bicycles at 6 m/s, 0 of 31 proofs to 1.0 rad met one, 4
+/// of 31 to 1.2 rad).
+pub const PROOF_LEAN: f64 = 1.0;
+
+/// The largest |θ_B|, rad, of the turns the proof covers (the search
+/// itself takes whatever pitch puts the front wheel on the ground).
+pub const PROOF_PITCH: f64 = 0.5;
+
+/// The tightest turns the proof covers: a radius |R| of the rear contact's
+/// path of this many wheelbases.
+pub const PROOF_RADIUS: f64 = 0.1;
+
+/// The smallest box the proof cuts, as a fraction of its domain each way.
+pub const PROOF_MIN_WIDTH: f64 = 1e-8;
+
+/// The smallest box the proof cuts where the equations are unbounded (a
+/// singularity, which a finer box does not resolve), as a fraction of
+/// its domain each way.
+pub const PROOF_SINGULAR_WIDTH: f64 = 1e-4;
+
+/// The most boxes one proof examines before it leaves the rest unresolved.
+pub const PROOF_MAX_BOXES: usize = 400_000;
+
+/// How many boxes are examined at once (in parallel).
+const WAVE: usize = 256;
+
+/// A box of the proof: the unknown (speed at a fixed lean, lean at a fixed
+/// speed), the steer δ and the pitch θ_B, each as `[lo, hi]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ProofBox {
+    pub unknown: [f64; 2],
+    pub steer: [f64; 2],
+    pub pitch: [f64; 2],
+}
+
+impl ProofBox {
+    fn of(x: [Interval; UNKNOWNS]) -> Self {
+        let pair = |i: Interval| [i.lo, i.hi];
+        ProofBox {
+            unknown: pair(x[0]),
+            steer: pair(x[1]),
+            pitch: pair(x[2]),
+        }
+    }
+
+    /// Whether the turn lies in it (its speed or lean, steer and pitch).
+    pub fn holds(&self, turn: &SteadyTurn, at: HandsFreeAt) -> bool {
+        let u = match at {
+            HandsFreeAt::Lean(_) => turn.speed,
+            HandsFreeAt::Speed(_) => turn.lean,
+        };
+        let within = |r: [f64; 2], x: f64| r[0] <= x && x <= r[1];
+        within(self.unknown, u) && within(self.steer, turn.steer) && within(self.pitch, turn.pitch)
+    }
+}
+
+/// What a proof established ([`Bicycle::prove_hands_free_turns`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HandsFreeProof {
+    /// Boxes that each hold exactly one hands-free turn.
+    pub enclosures: Vec<ProofBox>,
+    /// Boxes the proof could neither exclude nor resolve.
+    pub unresolved: Vec<ProofBox>,
+    /// Boxes at a singularity of the equations (one unbounded there),
+    /// [`PROOF_SINGULAR_WIDTH`] of the domain wide: not resolved either.
+    pub singular: Vec<ProofBox>,
+    /// How many boxes it examined.
+    pub boxes: usize,
+    /// The box it covers (unknown, steer, pitch).
+    pub domain: ProofBox,
+    /// The smallest |R| it covers, m ([`PROOF_RADIUS`] wheelbases).
+    pub radius_bound: f64,
+}
+
+impl HandsFreeProof {
+    /// Whether every box was excluded or resolved: the enclosures are then
+    /// all the turns in the domain.
+    pub fn complete(&self) -> bool {
+        self.unresolved.is_empty() && self.singular.is_empty()
+    }
+
+    /// Whether `turn` lies where the proof looked: in its domain, with a
+    /// radius of at least [`HandsFreeProof::radius_bound`].
+    pub fn covers(&self, turn: &SteadyTurn, at: HandsFreeAt) -> bool {
+        self.domain.holds(turn, at) && turn.radius.abs() >= self.radius_bound
+    }
+
+    /// How the search's `turns` and the enclosures match: `Ok` when each
+    /// enclosure holds exactly one of them and each turn lies in exactly
+    /// one enclosure; otherwise what does not match. A turn outside
+    /// [`HandsFreeProof::domain`] or with a radius below
+    /// [`HandsFreeProof::radius_bound`] is outside the proof and not
+    /// counted.
+    pub fn accounts_for(&self, turns: &[SteadyTurn], at: HandsFreeAt) -> Result<(), String> {
+        let mut problems = Vec::new();
+        for (i, e) in self.enclosures.iter().enumerate() {
+            let n = turns.iter().filter(|t| e.holds(t, at)).count();
+            if n != 1 {
+                problems.push(format!(
+                    "enclosure {} (unknown {:?}, steer {:?}) holds {n} of the search's turns",
+                    i + 1,
+                    e.unknown,
+                    e.steer
+                ));
+            }
+        }
+        for t in turns.iter().filter(|t| self.covers(t, at)) {
+            let n = self.enclosures.iter().filter(|e| e.holds(t, at)).count();
+            if n != 1 {
+                problems.push(format!(
+                    "the turn at lean {} rad, steer {} rad, {} m/s lies in {n} enclosures",
+                    t.lean, t.steer, t.speed
+                ));
+            }
+        }
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(problems.join("; "))
+        }
+    }
+}
+
+/// What one box came to.
+enum Outcome {
+    Excluded,
+    /// Exactly one root in the box, and it lies in the second (K(X)).
+    Proven([Interval; UNKNOWNS], [Interval; UNKNOWNS]),
+    Cut([[Interval; UNKNOWNS]; 2]),
+    Unresolved([Interval; UNKNOWNS]),
+    Singular([Interval; UNKNOWNS]),
+}
+
+/// The three equations at (u, δ, θ_B), F_φ, F_δ and the front contact's
+/// height h, and the yaw rate ψ̇.
+fn residual<T: Real>(p: &Parameters, at: HandsFreeAt, x: [T; UNKNOWNS]) -> ([T; UNKNOWNS], T) {
+    let [u, delta, theta_b] = x;
+    let (phi, speed) = match at {
+        HandsFreeAt::Lean(phi) => (T::from(phi), u),
+        HandsFreeAt::Speed(v) => (u, T::from(v)),
+    };
+    let mut state = [T::from(0.0); STATE_LEN];
+    state[3] = phi;
+    state[4] = theta_b;
+    state[5] = delta;
+    state[10] = -(speed / T::from(p.r_r));
+    let [h, _] = contact_height_in(p, phi, theta_b, delta);
+    let [f_phi, f_delta, _, yaw_rate] = equilibrium_in(p, &state);
+    ([f_phi, f_delta, h], yaw_rate)
+}
+
+/// The duals of the unknowns over box `x`.
+fn duals(x: [Interval; UNKNOWNS]) -> [Dual; UNKNOWNS] {
+    std::array::from_fn(|i| Dual::unknown(i, x[i]))
+}
+
+/// Whether an equation's mean-value form over a box, g(x̂) + ∇g (X − x̂),
+/// leaves out zero: `at_mid` g(x̂), `slope` ∇g over the box, `offset`
+/// X − x̂.
+fn mean_value_excludes(
+    at_mid: Interval,
+    slope: &[Interval; UNKNOWNS],
+    offset: &[Interval; UNKNOWNS],
+) -> bool {
+    let e = (0..UNKNOWNS).fold(at_mid, |e, j| e + slope[j] * offset[j]);
+    !e.may_hold_zero()
+}
+
+/// What Krawczyk's operator K(X) said of a box X.
+enum Krawczyk {
+    /// Some equation cannot vanish on X, or K(X) misses X: no root.
+    Empty,
+    /// An equation is unbounded on X: X holds (or its rounding reaches) a
+    /// singularity of the equations, where a denominator of the derived
+    /// program vanishes (the front contact's constraints do not determine
+    /// the yaw rate and the wheel's spin there, or the front wheel lies
+    /// flat).
+    Singular,
+    /// K(X) lies inside X: exactly one root, in K(X).
+    Unique([Interval; UNKNOWNS]),
+    /// Neither: the roots in X lie in `next` = X ∩ K(X); `newton` is
+    /// x̂ − Y G(x̂), `smear` how much each unknown's interval moves the
+    /// preconditioned equations.
+    Open {
+        next: [Interval; UNKNOWNS],
+        newton: Option<[f64; UNKNOWNS]>,
+        smear: [f64; UNKNOWNS],
+    },
+}
+
+/// The box's exclusion tests, then K(X) = x̂ − Y G(x̂) + (I − Y J(X))(X − x̂)
+/// with Y = J(x̂)⁻¹ (J at the midpoints of its intervals over X).
+fn krawczyk(p: &Parameters, at: HandsFreeAt, x: [Interval; UNKNOWNS]) -> Krawczyk {
+    let mid: [f64; UNKNOWNS] = x.map(Interval::mid);
+    let mid_i = mid.map(Interval::point);
+    let offset: [Interval; UNKNOWNS] = std::array::from_fn(|j| x[j] - mid_i[j]);
+    // The front wheel's height first: its program is a tenth of the rest.
+    let lean = |u: Dual| match at {
+        HandsFreeAt::Lean(phi) => Dual::from(phi),
+        HandsFreeAt::Speed(_) => u,
+    };
+    let d = duals(x);
+    let [h, _] = contact_height_in(p, lean(d[0]), d[2], d[1]);
+    let [h_mid, _] = contact_height_in(p, lean(Dual::constant(mid_i[0])).value, mid_i[2], mid_i[1]);
+    if !h.value.may_hold_zero() || mean_value_excludes(h_mid, &h.slope, &offset) {
+        return Krawczyk::Empty;
+    }
+    let (g, yaw_rate) = residual(p, at, d);
+    if g.iter().any(|c| !c.value.may_hold_zero()) {
+        return Krawczyk::Empty;
+    }
+    // Out of scope: every point of X turns tighter than PROOF_RADIUS
+    // wheelbases (which also keeps the proof away from the singularity
+    // where the yaw rate is unbounded).
+    let speed = match at {
+        HandsFreeAt::Lean(_) => x[0].hi,
+        HandsFreeAt::Speed(v) => v,
+    };
+    let slowest_yaw = yaw_rate.value.lo.abs().min(yaw_rate.value.hi.abs());
+    if !yaw_rate.value.may_hold_zero() && slowest_yaw * PROOF_RADIUS * p.w > speed {
+        return Krawczyk::Empty;
+    }
+    if g.iter()
+        .any(|c| !(c.value.lo.is_finite() && c.value.hi.is_finite()))
+    {
+        return Krawczyk::Singular;
+    }
+    let (g_mid, _) = residual(p, at, mid_i);
+    let slopes: [[Interval; UNKNOWNS]; UNKNOWNS] = g.map(|c| c.slope);
+    if (0..UNKNOWNS).any(|i| mean_value_excludes(g_mid[i], &slopes[i], &offset)) {
+        return Krawczyk::Empty;
+    }
+    let j_mid = nalgebra::Matrix3::from_fn(|i, j| slopes[i][j].mid());
+    let Some(y) = j_mid
+        .try_inverse()
+        .filter(|y| y.iter().all(|e| e.is_finite()))
+    else {
+        return Krawczyk::Open {
+            next: x,
+            newton: None,
+            smear: x.map(Interval::width),
+        };
+    };
+    let yi = |i: usize, l: usize| Interval::point(y[(i, l)]);
+    let (mut next, mut k) = (x, x);
+    let mut smear = [0.0; UNKNOWNS];
+    let mut newton = mid;
+    for i in 0..UNKNOWNS {
+        let mut ki = mid_i[i];
+        for (l, gl) in g_mid.iter().enumerate() {
+            ki = ki - yi(i, l) * *gl;
+            newton[i] -= y[(i, l)] * gl.mid();
+        }
+        for j in 0..UNKNOWNS {
+            let yj = (0..UNKNOWNS).fold(Interval::point(0.0), |a, l| a + yi(i, l) * slopes[l][j]);
+            let identity = Interval::point(if i == j { 1.0 } else { 0.0 });
+            ki = ki + (identity - yj) * offset[j];
+            smear[j] += yj.magnitude() * x[j].width();
+        }
+        k[i] = ki;
+        match ki.meet(x[i]) {
+            Some(m) => next[i] = m,
+            None => return Krawczyk::Empty,
+        }
+    }
+    if (0..UNKNOWNS).all(|i| k[i].inside(x[i])) {
+        return Krawczyk::Unique(k);
+    }
+    Krawczyk::Open {
+        next,
+        newton: Some(newton),
+        smear,
+    }
+}
+
+/// One box's step of the proof, over `domain`.
+fn examine(
+    p: &Parameters,
+    at: HandsFreeAt,
+    domain: &[Interval; UNKNOWNS],
+    x: [Interval; UNKNOWNS],
+) -> Outcome {
+    let (next, newton, smear) = match krawczyk(p, at, x) {
+        Krawczyk::Empty => return Outcome::Excluded,
+        Krawczyk::Singular
+            if (0..UNKNOWNS).all(|j| x[j].width() <= PROOF_SINGULAR_WIDTH * domain[j].width()) =>
+        {
+            return Outcome::Singular(x);
+        }
+        Krawczyk::Singular => (x, None, x.map(Interval::width)),
+        Krawczyk::Unique(k) => return Outcome::Proven(x, k),
+        Krawczyk::Open {
+            next,
+            newton,
+            smear,
+        } => (next, newton, smear),
+    };
+    // Cut across the unknown that moves the equations most, among those
+    // still wider than the smallest width.
+    let wide = |j: usize| next[j].width() > PROOF_MIN_WIDTH * domain[j].width();
+    let cut = (0..UNKNOWNS).filter(|&j| wide(j)).max_by(|&a, &b| {
+        let s = |j: usize| {
+            if smear[j].is_finite() {
+                smear[j]
+            } else {
+                f64::MAX
+            }
+        };
+        s(a).total_cmp(&s(b))
+    });
+    if let Some(j) = cut {
+        let (a, b) = next[j].halves();
+        let (mut low, mut high) = (next, next);
+        low[j] = a;
+        high[j] = b;
+        return Outcome::Cut([low, high]);
+    }
+    // Too small to cut: a root close to the box's side (K(X) sticks out of
+    // X) may still be enclosed by a wider box that holds X and the Newton
+    // point ("epsilon inflation"); one root in it is the most X holds.
+    if let Some(n) = newton {
+        // Wider each try: the Newton point's own rounding may exceed X.
+        for factor in [2.0, 20.0, 200.0] {
+            let inflated: [Interval; UNKNOWNS] = std::array::from_fn(|i| {
+                let r = factor * next[i].width().max((n[i] - next[i].mid()).abs());
+                Interval::new((n[i] - r).min(next[i].lo), (n[i] + r).max(next[i].hi))
+            });
+            if let Krawczyk::Unique(k) = krawczyk(p, at, inflated) {
+                // Its one root is X's only possible one: none in X (or the
+                // domain) when it lies outside the domain.
+                if (0..UNKNOWNS).any(|i| k[i].meet(domain[i]).is_none()) {
+                    return Outcome::Excluded;
+                }
+                return Outcome::Proven(inflated, k);
+            }
+        }
+    }
+    Outcome::Unresolved(next)
+}
+
+impl Bicycle {
+    /// Proves which hands-free turns there are where
+    /// [`Bicycle::hands_free_turns_on`] looks (the speeds
+    /// [`HANDS_FREE_SPEEDS`] at a lean, the leans [`HANDS_FREE_LEANS`]
+    /// at a speed; |δ| ≤ [`HANDS_FREE_STEER`]), at leans up to
+    /// [`PROOF_LEAN`], with |θ_B| ≤ [`PROOF_PITCH`] and a radius of at
+    /// least [`PROOF_RADIUS`] wheelbases, by branch and bound in interval
+    /// arithmetic (the module [`crate::proof`]). About a second, not the
+    /// search's milliseconds: a check of the search, not a replacement.
+    /// A lean beyond [`PROOF_LEAN`] is refused.
+    pub fn prove_hands_free_turns(&self, at: HandsFreeAt) -> Result<HandsFreeProof, TurnError> {
+        let unknown = match at {
+            HandsFreeAt::Lean(phi) => {
+                if !(phi.is_finite() && phi != 0.0 && phi.abs() <= PROOF_LEAN) {
+                    return Err(TurnError::Invalid(format!(
+                        "the proof covers leans up to {PROOF_LEAN} rad, not 0 or {phi}"
+                    )));
+                }
+                HANDS_FREE_SPEEDS
+            }
+            HandsFreeAt::Speed(v) => {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(TurnError::Invalid(format!(
+                        "the speed must be positive and finite, not {v}"
+                    )));
+                }
+                (HANDS_FREE_LEANS.0, PROOF_LEAN)
+            }
+        };
+        let domain = [
+            Interval::new(unknown.0, unknown.1),
+            Interval::new(-HANDS_FREE_STEER, HANDS_FREE_STEER),
+            Interval::new(-PROOF_PITCH, PROOF_PITCH),
+        ];
+        Ok(self.prove_on(at, domain))
+    }
+
+    /// The proof over `domain` (unknown, steer, pitch).
+    pub fn prove_on(&self, at: HandsFreeAt, domain: [Interval; UNKNOWNS]) -> HandsFreeProof {
+        let p = &self.parameters;
+        let mut proof = HandsFreeProof {
+            enclosures: Vec::new(),
+            unresolved: Vec::new(),
+            singular: Vec::new(),
+            boxes: 0,
+            domain: ProofBox::of(domain),
+            radius_bound: PROOF_RADIUS * p.w,
+        };
+        // Breadth first, a wave of boxes at a time: the boxes left when
+        // [`PROOF_MAX_BOXES`] is reached are spread over the domain.
+        let mut queue = std::collections::VecDeque::from([domain]);
+        let mut proven: Vec<([Interval; UNKNOWNS], [Interval; UNKNOWNS])> = Vec::new();
+        while !queue.is_empty() {
+            if proof.boxes >= PROOF_MAX_BOXES {
+                proof.unresolved.extend(queue.drain(..).map(ProofBox::of));
+                break;
+            }
+            let wave: Vec<_> = queue.drain(..queue.len().min(WAVE)).collect();
+            proof.boxes += wave.len();
+            let outcomes: Vec<Outcome> = wave
+                .into_par_iter()
+                .map(|x| examine(p, at, &domain, x))
+                .collect();
+            for o in outcomes {
+                match o {
+                    Outcome::Excluded => {}
+                    Outcome::Proven(x, k) => proven.push((x, k)),
+                    Outcome::Unresolved(x) => proof.unresolved.push(ProofBox::of(x)),
+                    Outcome::Singular(x) => proof.singular.push(ProofBox::of(x)),
+                    Outcome::Cut(halves) => queue.extend(halves),
+                }
+            }
+        }
+        // An inflated box may reach into a neighbour that encloses the same
+        // root: where one box's K lies in another box, whose root is
+        // unique, the two roots are one.
+        let within = |k: &[Interval; UNKNOWNS], x: &[Interval; UNKNOWNS]| {
+            (0..UNKNOWNS).all(|i| x[i].lo <= k[i].lo && k[i].hi <= x[i].hi)
+        };
+        for (i, (x, k)) in proven.iter().enumerate() {
+            if !proven[..i]
+                .iter()
+                .any(|(x2, k2)| within(k, x2) || within(k2, x))
+            {
+                proof.enclosures.push(ProofBox::of(*x));
+            }
+        }
+        let order = |a: &ProofBox, b: &ProofBox| {
+            a.unknown[0]
+                .total_cmp(&b.unknown[0])
+                .then(a.steer[0].total_cmp(&b.steer[0]))
+        };
+        proof.enclosures.sort_by(order);
+        proof.unresolved.sort_by(order);
+        proof.singular.sort_by(order);
+        proof
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Over a small box around each of the benchmark's hands-free turns at
+    /// 5 m/s the proof encloses exactly that turn; over one beside them it
+    /// proves there is none.
+    #[test]
+    fn the_proof_encloses_the_benchmarks_turns_and_excludes_their_absence() {
+        let bike = Bicycle::benchmark();
+        let at = HandsFreeAt::Speed(5.0);
+        let turns = bike.hands_free_turns_at_speed(5.0).unwrap();
+        assert!(!turns.is_empty());
+        for t in &turns {
+            let domain = [
+                Interval::new(t.lean - 0.02, t.lean + 0.03),
+                Interval::new(t.steer - 0.03, t.steer + 0.02),
+                Interval::new(t.pitch - 0.01, t.pitch + 0.01),
+            ];
+            let proof = bike.prove_on(at, domain);
+            assert!(proof.complete(), "{proof:?}");
+            assert_eq!(proof.enclosures.len(), 1, "{proof:?}");
+            assert!(proof.accounts_for(std::slice::from_ref(t), at).is_ok());
+            assert!(proof.accounts_for(&[], at).is_err());
+        }
+        let empty = bike.prove_on(
+            at,
+            [
+                Interval::new(0.1, 0.3),
+                Interval::new(-0.5, -0.3),
+                Interval::new(-0.05, 0.05),
+            ],
+        );
+        assert!(empty.complete() && empty.enclosures.is_empty(), "{empty:?}");
+    }
+}
