@@ -170,6 +170,10 @@ fn main() {
                 complete += usize::from(c);
                 (enclosed, missed, extra) = (enclosed + e, missed + m, extra + x);
             }
+            eprintln!(
+                "  after bicycle {k}: {complete} of {proofs} proofs complete, {:.0} s",
+                start.elapsed().as_secs_f64()
+            );
         }
         println!(
             "{proofs} proofs ({} bicycles × 7 searches) in {:.0} s: {complete} complete; {enclosed} turns enclosed, {missed} of them missed by the search, {extra} turns of the search in no enclosure",

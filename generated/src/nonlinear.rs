@@ -16876,12 +16876,18 @@ pub fn jacobian_of(d: &Partials) -> [[f64; 5]; 5] {
 /// (T_δ enters F_δ alone, with coefficient 1). Returns
 /// [F_φ, F_δ, F_θR, ψ̇].
 pub fn equilibrium(p: &Parameters, state: &[f64; STATE_LEN]) -> [f64; 4] {
-    equilibrium_in(p, state)
+    let [f_phi, f_delta, f_theta_r, psi_d, ..] = equilibrium_in(p, state);
+    [f_phi, f_delta, f_theta_r, psi_d]
 }
 
 /// [`equilibrium`] in any [`Real`] number type: the hands-free proof
-/// evaluates it over boxes of states in interval arithmetic.
-pub fn equilibrium_in<T: Real>(p: &Parameters, state: &[T; STATE_LEN]) -> [T; 4] {
+/// evaluates it over boxes of states in interval arithmetic. Returns
+/// [F_φ, F_δ, F_θR, ψ̇, Δ, v^R_θR,x, v^Q_θF,y]: after [`equilibrium`]'s
+/// four, three of its statements, the determinant Δ of Cramer's rule for
+/// ψ̇ and θ̇_F and the two velocity partials whose product over Δ is the
+/// yaw rate per rear wheel rate, so that the radius of the rear contact's
+/// path, R = r_R Δ / (v^R_θR,x v^Q_θF,y), can be bounded where ψ̇ cannot.
+pub fn equilibrium_in<T: Real>(p: &Parameters, state: &[T; STATE_LEN]) -> [T; 7] {
     let [_, _, _, phi, theta_b, delta, _, _, _, _, theta_r_d] = *state;
     let (sin_phi, cos_phi) = phi.sin_cos();
     let (sin_theta_b, cos_theta_b) = theta_b.sin_cos();
@@ -17283,7 +17289,7 @@ pub fn equilibrium_in<T: Real>(p: &Parameters, state: &[T; STATE_LEN]) -> [T; 4]
         + acch_y * m_h_vih_theta_r_y
         + accf_x * m_f_vif_theta_r_x
         + accf_y * m_f_vif_theta_r_y);
-    [f1, f2, f3, psi_d]
+    [f1, f2, f3, psi_d, det, vr_theta_r_x, vq_theta_f_y]
 }
 
 /// The front contact's height above the ground and its slope in θ_B at

@@ -41,12 +41,11 @@ use crate::turn::{HANDS_FREE_LEANS, HANDS_FREE_SPEEDS, HANDS_FREE_STEER, HandsFr
 use crate::{Bicycle, SteadyTurn, TurnError};
 
 /// The largest lean, rad, the proof covers (the search goes on to
-/// [`HANDS_FREE_LEANS`]`.1`): beyond it the pitch of the turns grows, and
-/// on some bicycles from about 1.13 rad the equations have singularities
-/// on the ground (the yaw rate unbounded: the rear contact's path turning
-/// about a point) that a proof by boxes cannot resolve (on the benchmark
-/// and 30 random bicycles at 6 m/s, 0 of 31 proofs to 1.0 rad met one, 4
-/// of 31 to 1.2 rad).
+/// [`HANDS_FREE_LEANS`]`.1`). Beyond it the proof slows and may run out
+/// of boxes: at 4 m/s on the benchmark, four typical and four extreme
+/// random bicycles, all nine proofs to 1.0 rad are complete (0.5–10 s),
+/// to 1.2 rad seven (1–24 s, two extreme ones out of boxes), to 1.5 rad
+/// the benchmark's alone (9 s). [`Bicycle::prove_on`] takes any domain.
 pub const PROOF_LEAN: f64 = 1.0;
 
 /// The largest |θ_B|, rad, of the turns the proof covers (the search
@@ -179,7 +178,7 @@ enum Outcome {
 }
 
 /// The three equations at (u, δ, θ_B), F_φ, F_δ and the front contact's
-/// height h, and the yaw rate ψ̇.
+/// height h, and the radius R of the rear contact's path.
 fn residual<T: Real>(p: &Parameters, at: HandsFreeAt, x: [T; UNKNOWNS]) -> ([T; UNKNOWNS], T) {
     let [u, delta, theta_b] = x;
     let (phi, speed) = match at {
@@ -192,8 +191,8 @@ fn residual<T: Real>(p: &Parameters, at: HandsFreeAt, x: [T; UNKNOWNS]) -> ([T; 
     state[5] = delta;
     state[10] = -(speed / T::from(p.r_r));
     let [h, _] = contact_height_in(p, phi, theta_b, delta);
-    let [f_phi, f_delta, _, yaw_rate] = equilibrium_in(p, &state);
-    ([f_phi, f_delta, h], yaw_rate)
+    let [f_phi, f_delta, _, _, det, rear, front] = equilibrium_in(p, &state);
+    ([f_phi, f_delta, h], T::from(p.r_r) * det / (rear * front))
 }
 
 /// The duals of the unknowns over box `x`.
@@ -252,19 +251,14 @@ fn krawczyk(p: &Parameters, at: HandsFreeAt, x: [Interval; UNKNOWNS]) -> Krawczy
     if !h.value.may_hold_zero() || mean_value_excludes(h_mid, &h.slope, &offset) {
         return Krawczyk::Empty;
     }
-    let (g, yaw_rate) = residual(p, at, d);
+    let (g, radius) = residual(p, at, d);
     if g.iter().any(|c| !c.value.may_hold_zero()) {
         return Krawczyk::Empty;
     }
     // Out of scope: every point of X turns tighter than PROOF_RADIUS
     // wheelbases (which also keeps the proof away from the singularity
-    // where the yaw rate is unbounded).
-    let speed = match at {
-        HandsFreeAt::Lean(_) => x[0].hi,
-        HandsFreeAt::Speed(v) => v,
-    };
-    let slowest_yaw = yaw_rate.value.lo.abs().min(yaw_rate.value.hi.abs());
-    if !yaw_rate.value.may_hold_zero() && slowest_yaw * PROOF_RADIUS * p.w > speed {
+    // where the yaw rate is unbounded, R = 0).
+    if radius.value.magnitude() < PROOF_RADIUS * p.w {
         return Krawczyk::Empty;
     }
     if g.iter()
@@ -422,7 +416,10 @@ impl Bicycle {
         Ok(self.prove_on(at, domain))
     }
 
-    /// The proof over `domain` (unknown, steer, pitch).
+    /// The proof of [`Bicycle::prove_hands_free_turns`] over `domain`
+    /// (the unknown, steer and pitch intervals), which may be any box:
+    /// larger leans or pitches than the default's (slower, and more often
+    /// incomplete), or a small box around a turn.
     pub fn prove_on(&self, at: HandsFreeAt, domain: [Interval; UNKNOWNS]) -> HandsFreeProof {
         let p = &self.parameters;
         let mut proof = HandsFreeProof {
@@ -518,5 +515,23 @@ mod tests {
             ],
         );
         assert!(empty.complete() && empty.enclosures.is_empty(), "{empty:?}");
+    }
+
+    /// The radius the proof bounds, r_R Δ / (v^R_θR,x v^Q_θF,y), is the
+    /// turns' own v / ψ̇, and its interval over a box holds it.
+    #[test]
+    fn the_radius_from_the_determinant_is_the_turns_radius() {
+        let bike = Bicycle::benchmark();
+        let p = &bike.parameters;
+        for v in [3.0, 5.0] {
+            let at = HandsFreeAt::Speed(v);
+            for t in bike.hands_free_turns_at_speed(v).unwrap() {
+                let (_, r) = residual(p, at, [t.lean, t.steer, t.pitch]);
+                assert!((r - t.radius).abs() < 1e-9 * t.radius.abs(), "{r} {t:?}");
+                let x = [t.lean, t.steer, t.pitch].map(|c| Interval::new(c - 1e-3, c + 1e-3));
+                let (_, enclosed) = residual(p, at, x);
+                assert!(enclosed.holds(t.radius), "{enclosed:?} {t:?}");
+            }
+        }
     }
 }

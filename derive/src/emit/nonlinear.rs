@@ -52,11 +52,20 @@ struct GenericProgram {
     outputs: Vec<String>,
 }
 
-/// [`GenericProgram`] of `p`, which reads `angles`.
+/// What the hands-free proof reads of the generic equilibrium equations
+/// beside their outputs: the determinant Δ of Cramer's rule for ψ̇ and
+/// θ̇_F, and the two velocity partials whose product over Δ is the yaw
+/// rate per rear wheel rate, so that the radius of the rear contact's
+/// path, r_R Δ / (v^R_θR,x v^Q_θF,y), stays bounded where ψ̇ does not.
+pub const EQUILIBRIUM_EXTRAS: [&str; 3] = ["det", "vr_theta_r_x", "vq_theta_f_y"];
+
+/// [`GenericProgram`] of `p`, which reads `angles`, its outputs followed
+/// by the statements named `extras`.
 fn generic_program(
     p: &Program,
     inputs: &Inputs,
     angles: Vec<&'static str>,
+    extras: &[&str],
 ) -> Result<GenericProgram, String> {
     let mut names = p.names();
     for (s, name, _) in inputs.names() {
@@ -77,6 +86,13 @@ fn generic_program(
             .outputs
             .iter()
             .map(|o| print(o, &rust))
+            .chain(extras.iter().map(|&name| {
+                p.statements
+                    .iter()
+                    .find(|s| s.name == name)
+                    .map(|s| s.name.clone())
+                    .ok_or_else(|| format!("the program has no statement `{name}`"))
+            }))
             .collect::<Result<_, _>>()?,
     })
 }
@@ -514,7 +530,7 @@ pub(super) fn context(
     Ok(NonlinearContext {
         terms: quantities.iter().map(|q| q.terms).sum(),
         contact: program(&nl.contact, &inputs)?,
-        height_generic: generic_program(&nl.pitch, &inputs, height_angles)?,
+        height_generic: generic_program(&nl.pitch, &inputs, height_angles, &[])?,
         pitch,
         state: program(&nl.state, &inputs)?,
         energy: program(&nl.energy, &inputs)?,
@@ -529,7 +545,9 @@ pub(super) fn context(
             equilibrium,
             &inputs,
             equilibrium_printed.angles.clone(),
-        )?,
+            &EQUILIBRIUM_EXTRAS,
+        )
+        .map_err(|e| format!("the generic equilibrium equations: {e}"))?,
         equilibrium: equilibrium_printed,
         quantities,
         derived,
