@@ -813,6 +813,14 @@ fn numerical(e: impl std::fmt::Display) -> Failure {
     fail(WHIPPLE_BIKE_ERROR_NUMERICAL, e.to_string())
 }
 
+/// A steady turn's error: a bad argument, or numerics that found none.
+fn turn_failure(e: whipple::TurnError) -> Failure {
+    match e {
+        whipple::TurnError::Invalid(_) => argument(e.to_string()),
+        e => numerical(e),
+    }
+}
+
 fn mode_code(m: Mode) -> c_int {
     match m {
         Mode::Weave => WHIPPLE_BIKE_MODE_WEAVE,
@@ -1133,14 +1141,8 @@ pub unsafe extern "C" fn whipple_bike_steady_turn(
         let bicycle = unsafe { bike_ref(bike) }?.whipple("steady turns")?;
         // SAFETY: as the caller promises.
         let out = unsafe { slot(turn, "turn") }?;
-        match bicycle.steady_turn(v, phi) {
-            Ok(t) => {
-                *out = turn_of(&t);
-                Ok(WHIPPLE_BIKE_OK)
-            }
-            Err(e @ whipple::TurnError::Invalid(_)) => Err(argument(e.to_string())),
-            Err(e) => Err(numerical(e)),
-        }
+        *out = turn_of(&bicycle.steady_turn(v, phi).map_err(turn_failure)?);
+        Ok(WHIPPLE_BIKE_OK)
     })
 }
 
@@ -1167,10 +1169,7 @@ pub unsafe extern "C" fn whipple_bike_hands_free_turns(
         let found = b
             .whipple("hands-free turns")?
             .hands_free_turns_at_lean(phi)
-            .map_err(|e| match e {
-                whipple::TurnError::Invalid(_) => argument(e.to_string()),
-                e => numerical(e),
-            })?;
+            .map_err(turn_failure)?;
         let items: Vec<whipple_steady_turn> = found.iter().map(turn_of).collect();
         list(&items, turns, capacity, count)
     })
@@ -1202,14 +1201,10 @@ pub unsafe extern "C" fn whipple_bike_prove_hands_free_turns(
         } else {
             whipple::HandsFreeAt::Speed(v)
         };
-        let fail = |e: whipple::TurnError| match e {
-            whipple::TurnError::Invalid(_) => argument(e.to_string()),
-            e => numerical(e),
-        };
         let turns = bicycle
             .hands_free_turns_on(at, whipple::turn::HANDS_FREE_GRID)
-            .map_err(fail)?;
-        let found = bicycle.prove_hands_free_turns(at).map_err(fail)?;
+            .map_err(turn_failure)?;
+        let found = bicycle.prove_hands_free_turns(at).map_err(turn_failure)?;
         *out = whipple_hands_free_proof {
             complete: c_int::from(found.complete()),
             agrees: c_int::from(found.accounts_for(&turns, at).is_ok()),

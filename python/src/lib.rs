@@ -950,16 +950,10 @@ impl Bicycle {
         speed: Option<f64>,
     ) -> PyResult<Vec<Bound<'py, PyDict>>> {
         let bike = &self.inner;
-        let turns = match (lean, speed) {
-            (Some(phi), None) => py.detach(|| bike.hands_free_turns_at_lean(phi)),
-            (None, Some(v)) => py.detach(|| bike.hands_free_turns_at_speed(v)),
-            _ => {
-                return Err(PyValueError::new_err(
-                    "hands_free_turns: give either lean= (rad) or speed= (m/s)",
-                ));
-            }
-        }
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let at = hands_free_at("hands_free_turns", lean, speed)?;
+        let turns = py
+            .detach(|| bike.hands_free_turns_on(at, whipple::turn::HANDS_FREE_GRID))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         turns.iter().map(|t| turn_dict(py, t)).collect()
     }
 
@@ -982,15 +976,7 @@ impl Bicycle {
         lean: Option<f64>,
         speed: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let at = match (lean, speed) {
-            (Some(phi), None) => whipple::HandsFreeAt::Lean(phi),
-            (None, Some(v)) => whipple::HandsFreeAt::Speed(v),
-            _ => {
-                return Err(PyValueError::new_err(
-                    "prove_hands_free_turns: give either lean= (rad) or speed= (m/s)",
-                ));
-            }
-        };
+        let at = hands_free_at("prove_hands_free_turns", lean, speed)?;
         let bike = &self.inner;
         let (turns, proof) = py
             .detach(|| {
@@ -1382,6 +1368,22 @@ fn square(name: &str, value: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<DM
 
 /// A steady turn as a dict with the command's JSON keys, the eigenvalues
 /// a complex array.
+/// A hands-free method's `lean=` or `speed=` (exactly one): what it holds
+/// fixed.
+fn hands_free_at(
+    method: &str,
+    lean: Option<f64>,
+    speed: Option<f64>,
+) -> PyResult<whipple::HandsFreeAt> {
+    match (lean, speed) {
+        (Some(phi), None) => Ok(whipple::HandsFreeAt::Lean(phi)),
+        (None, Some(v)) => Ok(whipple::HandsFreeAt::Speed(v)),
+        _ => Err(PyValueError::new_err(format!(
+            "{method}: give either lean= (rad) or speed= (m/s)"
+        ))),
+    }
+}
+
 fn turn_dict<'py>(py: Python<'py>, t: &whipple::SteadyTurn) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("speed", t.speed)?;

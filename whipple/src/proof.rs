@@ -177,22 +177,33 @@ enum Outcome {
     Singular([Interval; UNKNOWNS]),
 }
 
-/// The three equations at (u, δ, θ_B), F_φ, F_δ and the front contact's
-/// height h, and the radius R of the rear contact's path.
-fn residual<T: Real>(p: &Parameters, at: HandsFreeAt, x: [T; UNKNOWNS]) -> ([T; UNKNOWNS], T) {
-    let [u, delta, theta_b] = x;
-    let (phi, speed) = match at {
+/// The lean φ and the speed v at unknown `u`: one of them is `u`, the
+/// other fixed by `at`.
+fn lean_and_speed<T: Real>(at: HandsFreeAt, u: T) -> (T, T) {
+    match at {
         HandsFreeAt::Lean(phi) => (T::from(phi), u),
         HandsFreeAt::Speed(v) => (u, T::from(v)),
-    };
+    }
+}
+
+/// The front contact's height h at (u, δ, θ_B).
+fn height<T: Real>(p: &Parameters, at: HandsFreeAt, x: [T; UNKNOWNS]) -> T {
+    let (phi, _) = lean_and_speed(at, x[0]);
+    contact_height_in(p, phi, x[2], x[1])[0]
+}
+
+/// The lean and steer equations F_φ, F_δ at (u, δ, θ_B), and the radius
+/// R of the rear contact's path.
+fn lean_and_steer<T: Real>(p: &Parameters, at: HandsFreeAt, x: [T; UNKNOWNS]) -> ([T; 2], T) {
+    let [u, delta, theta_b] = x;
+    let (phi, speed) = lean_and_speed(at, u);
     let mut state = [T::from(0.0); STATE_LEN];
     state[3] = phi;
     state[4] = theta_b;
     state[5] = delta;
     state[10] = -(speed / T::from(p.r_r));
-    let [h, _] = contact_height_in(p, phi, theta_b, delta);
     let [f_phi, f_delta, _, _, det, rear, front] = equilibrium_in(p, &state);
-    ([f_phi, f_delta, h], T::from(p.r_r) * det / (rear * front))
+    ([f_phi, f_delta], T::from(p.r_r) * det / (rear * front))
 }
 
 /// The duals of the unknowns over box `x`.
@@ -241,17 +252,13 @@ fn krawczyk(p: &Parameters, at: HandsFreeAt, x: [Interval; UNKNOWNS]) -> Krawczy
     let mid_i = mid.map(Interval::point);
     let offset: [Interval; UNKNOWNS] = std::array::from_fn(|j| x[j] - mid_i[j]);
     // The front wheel's height first: its program is a tenth of the rest.
-    let lean = |u: Dual| match at {
-        HandsFreeAt::Lean(phi) => Dual::from(phi),
-        HandsFreeAt::Speed(_) => u,
-    };
     let d = duals(x);
-    let [h, _] = contact_height_in(p, lean(d[0]), d[2], d[1]);
-    let [h_mid, _] = contact_height_in(p, lean(Dual::constant(mid_i[0])).value, mid_i[2], mid_i[1]);
+    let (h, h_mid) = (height(p, at, d), height(p, at, mid_i));
     if !h.value.may_hold_zero() || mean_value_excludes(h_mid, &h.slope, &offset) {
         return Krawczyk::Empty;
     }
-    let (g, radius) = residual(p, at, d);
+    let ([f_phi, f_delta], radius) = lean_and_steer(p, at, d);
+    let g = [f_phi, f_delta, h];
     if g.iter().any(|c| !c.value.may_hold_zero()) {
         return Krawczyk::Empty;
     }
@@ -266,7 +273,8 @@ fn krawczyk(p: &Parameters, at: HandsFreeAt, x: [Interval; UNKNOWNS]) -> Krawczy
     {
         return Krawczyk::Singular;
     }
-    let (g_mid, _) = residual(p, at, mid_i);
+    let ([f_phi_mid, f_delta_mid], _) = lean_and_steer(p, at, mid_i);
+    let g_mid = [f_phi_mid, f_delta_mid, h_mid];
     let slopes: [[Interval; UNKNOWNS]; UNKNOWNS] = g.map(|c| c.slope);
     if (0..UNKNOWNS).any(|i| mean_value_excludes(g_mid[i], &slopes[i], &offset)) {
         return Krawczyk::Empty;
@@ -390,23 +398,15 @@ impl Bicycle {
     /// search's milliseconds: a check of the search, not a replacement.
     /// A lean beyond [`PROOF_LEAN`] is refused.
     pub fn prove_hands_free_turns(&self, at: HandsFreeAt) -> Result<HandsFreeProof, TurnError> {
+        at.check()?;
         let unknown = match at {
-            HandsFreeAt::Lean(phi) => {
-                if !(phi.is_finite() && phi != 0.0 && phi.abs() <= PROOF_LEAN) {
-                    return Err(TurnError::Invalid(format!(
-                        "the proof covers leans up to {PROOF_LEAN} rad, not 0 or {phi}"
-                    )));
-                }
-                HANDS_FREE_SPEEDS
+            HandsFreeAt::Lean(phi) if phi.abs() > PROOF_LEAN => {
+                return Err(TurnError::Invalid(format!(
+                    "the proof covers leans up to {PROOF_LEAN} rad, not {phi}"
+                )));
             }
-            HandsFreeAt::Speed(v) => {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(TurnError::Invalid(format!(
-                        "the speed must be positive and finite, not {v}"
-                    )));
-                }
-                (HANDS_FREE_LEANS.0, PROOF_LEAN)
-            }
+            HandsFreeAt::Lean(_) => HANDS_FREE_SPEEDS,
+            HandsFreeAt::Speed(_) => (HANDS_FREE_LEANS.0, PROOF_LEAN),
         };
         let domain = [
             Interval::new(unknown.0, unknown.1),
@@ -526,10 +526,10 @@ mod tests {
         for v in [3.0, 5.0] {
             let at = HandsFreeAt::Speed(v);
             for t in bike.hands_free_turns_at_speed(v).unwrap() {
-                let (_, r) = residual(p, at, [t.lean, t.steer, t.pitch]);
+                let (_, r) = lean_and_steer(p, at, [t.lean, t.steer, t.pitch]);
                 assert!((r - t.radius).abs() < 1e-9 * t.radius.abs(), "{r} {t:?}");
                 let x = [t.lean, t.steer, t.pitch].map(|c| Interval::new(c - 1e-3, c + 1e-3));
-                let (_, enclosed) = residual(p, at, x);
+                let (_, enclosed) = lean_and_steer(p, at, x);
                 assert!(enclosed.holds(t.radius), "{enclosed:?} {t:?}");
             }
         }

@@ -990,6 +990,26 @@ pub enum HandsFreeAt {
     Speed(f64),
 }
 
+impl HandsFreeAt {
+    /// `Ok` for a lean that is finite, not 0 and within (−π/2, π/2), or
+    /// a speed that is positive and finite.
+    pub fn check(self) -> Result<(), TurnError> {
+        match self {
+            HandsFreeAt::Lean(phi)
+                if !(phi.is_finite() && phi != 0.0 && phi.abs() < std::f64::consts::FRAC_PI_2) =>
+            {
+                Err(TurnError::Invalid(format!(
+                    "the lean must be finite, not 0 and within (−π/2, π/2), not {phi}"
+                )))
+            }
+            HandsFreeAt::Speed(v) if !(v.is_finite() && v > 0.0) => Err(TurnError::Invalid(
+                format!("the speed must be positive and finite, not {v}"),
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
 /// How a Newton run of the hands-free search ended.
 enum Newton {
     /// At a root: the unknown's value and the point.
@@ -1087,23 +1107,10 @@ impl Bicycle {
                 "a grid needs at least one cell each way, not {cells:?}"
             )));
         }
+        at.check()?;
         let unknown = match at {
-            HandsFreeAt::Lean(phi) => {
-                if !(phi.is_finite() && phi != 0.0 && phi.abs() < std::f64::consts::FRAC_PI_2) {
-                    return Err(TurnError::Invalid(format!(
-                        "the lean must be finite, not 0 and within (−π/2, π/2), not {phi}"
-                    )));
-                }
-                Unknown::Speed { phi }
-            }
-            HandsFreeAt::Speed(v) => {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(TurnError::Invalid(format!(
-                        "the speed must be positive and finite, not {v}"
-                    )));
-                }
-                Unknown::Lean { v }
-            }
+            HandsFreeAt::Lean(phi) => Unknown::Speed { phi },
+            HandsFreeAt::Speed(v) => Unknown::Lean { v },
         };
         Ok(self.hands_free(unknown, cells))
     }
