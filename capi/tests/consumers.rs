@@ -7,7 +7,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use whipple_tests::{available, data, reported_difference, run_ok as run, workspace_root};
+use whipple_tests::{
+    available, data, generated_c_object, reported_difference, run_ok as run, workspace_root,
+};
 
 /// The library cargo built beside this test (`deps/`): `a` static, `so`
 /// shared.
@@ -158,6 +160,9 @@ fn octave_mex_gives_the_closed_forms_and_the_analysis() {
     let include = format!("-I{}", c.display());
     let analysis = format!("-I{}", root.join("capi/include").display());
     let lib = library("a");
+    // The generated C as the workspace's C tests share it (-O2,
+    // position-independent, the strict flags): mkoctfile links it.
+    let object = generated_c_object(Path::new(env!("CARGO_TARGET_TMPDIR")));
     run(
         "mkoctfile",
         &[
@@ -167,7 +172,7 @@ fn octave_mex_gives_the_closed_forms_and_the_analysis() {
             "-o",
             "whipple_mex",
             root.join("examples/octave/whipple_mex.c").to_str().unwrap(),
-            c.join("whipple.c").to_str().unwrap(),
+            object.to_str().unwrap(),
             lib.to_str().unwrap(),
         ],
         dir.path(),

@@ -207,3 +207,52 @@ pub fn batch_bicycles() -> Vec<Parameters> {
     }
     bicycles
 }
+
+/// What the generated C must compile cleanly under, beside its
+/// optimization.
+pub const STRICT_C: [&str; 5] = ["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror"];
+
+/// The generated C (`generated/c/whipple.c`) compiled once, as an object
+/// at -O2 with position-independent code and [`STRICT_C`], for every test
+/// of the workspace that links it (the C driver, the ctypes library, the
+/// MEX gateway, the C++ check): compiling it takes about 16 s. The object
+/// lies in `dir` (a test's `CARGO_TARGET_TMPDIR`, the same for every
+/// package), named by a hash of the source, the header, the flags and the
+/// compiler's version, so it is compiled again when any of them changes;
+/// it is written under a temporary name and renamed into place, so no
+/// test sees half an object.
+pub fn generated_c_object(dir: &std::path::Path) -> std::path::PathBuf {
+    use std::hash::{Hash, Hasher};
+    static OBJECT: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+    OBJECT
+        .get_or_init(|| {
+            let c = workspace_root().join("generated/c");
+            let source = c.join("whipple.c");
+            let flags: Vec<&str> = STRICT_C.iter().copied().chain(["-O2", "-fPIC"]).collect();
+            let mut hasher = std::hash::DefaultHasher::new();
+            for file in [&source, &c.join("whipple.h")] {
+                std::fs::read(file)
+                    .unwrap_or_else(|e| panic!("cannot read {}: {e}", file.display()))
+                    .hash(&mut hasher);
+            }
+            flags.hash(&mut hasher);
+            run_ok("cc", &["--version"], &workspace_root()).hash(&mut hasher);
+            std::fs::create_dir_all(dir)
+                .unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
+            let object = dir.join(format!("whipple-c-{:016x}.o", hasher.finish()));
+            if !object.exists() {
+                let partial = dir.join(format!("whipple-c-{}.o.partial", std::process::id()));
+                let mut args = flags.clone();
+                args.extend([
+                    "-c",
+                    source.to_str().expect("a UTF-8 path"),
+                    "-o",
+                    partial.to_str().expect("a UTF-8 path"),
+                ]);
+                run_ok("cc", &args, dir);
+                std::fs::rename(&partial, &object).expect("the object renamed into place");
+            }
+            object
+        })
+        .clone()
+}

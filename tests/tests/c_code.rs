@@ -6,12 +6,13 @@ use std::process::{Command, Stdio};
 use tempfile::TempDir;
 
 use whipple_generated::{Parameters, closed_forms};
-use whipple_tests::{RandomBicycles, Space, batch_bicycles, relative_difference, workspace_root};
+use whipple_tests::{
+    RandomBicycles, STRICT_C, Space, batch_bicycles, generated_c_object, relative_difference,
+    workspace_root,
+};
 
 const TOLERANCE: f64 = 1e-14;
 
-/// What the generated C must compile cleanly under.
-const STRICT: [&str; 5] = ["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror"];
 const BICYCLES: usize = 10_000;
 
 /// A fresh scratch directory, removed when it is dropped.
@@ -37,55 +38,37 @@ fn compile(program: &str, args: &[&str]) {
 
 /// `cc` with the strict flags in front of `args`.
 fn cc(args: &[&str]) {
-    let all: Vec<&str> = STRICT.iter().chain(args).copied().collect();
+    let all: Vec<&str> = STRICT_C.iter().chain(args).copied().collect();
     compile("cc", &all);
 }
 
-/// The C driver, built once for every test of this binary (compiling the
-/// generated C at -O2 takes about ten seconds).
+/// The C driver, built once for every test of this binary, linked with
+/// the shared object of the generated C.
 fn driver() -> &'static Path {
     static DRIVER: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     DRIVER.get_or_init(|| {
         let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("c_code");
         std::fs::create_dir_all(&dir).expect("a directory for the driver");
-        build_driver(&dir)
-    })
-}
-
-/// The generated C compiled to an object with the strict flags, once.
-fn object() -> &'static Path {
-    static OBJECT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
-    OBJECT.get_or_init(|| {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("c_code");
-        std::fs::create_dir_all(&dir).expect("a directory for the object");
-        let obj = dir.join("whipple.o");
-        let c = workspace_root().join("generated/c");
+        let exe = dir.join("driver");
+        let root = workspace_root();
         cc(&[
-            "-c",
-            c.join("whipple.c").to_str().unwrap(),
+            "-O2",
+            "-I",
+            root.join("generated/c").to_str().unwrap(),
+            root.join("tests/c/driver.c").to_str().unwrap(),
+            object().to_str().unwrap(),
+            "-lm",
             "-o",
-            obj.to_str().unwrap(),
+            exe.to_str().unwrap(),
         ]);
-        obj
+        exe
     })
 }
 
-/// The C driver, built in `dir`.
-fn build_driver(dir: &Path) -> PathBuf {
-    let exe = dir.join("driver");
-    let root = workspace_root();
-    let c = root.join("generated/c");
-    cc(&[
-        "-O2",
-        "-I",
-        c.to_str().unwrap(),
-        c.join("whipple.c").to_str().unwrap(),
-        root.join("tests/c/driver.c").to_str().unwrap(),
-        "-lm",
-        "-o",
-        exe.to_str().unwrap(),
-    ]);
-    exe
+/// The generated C compiled with the strict flags at -O2, shared with the
+/// workspace's other C tests.
+fn object() -> PathBuf {
+    generated_c_object(Path::new(env!("CARGO_TARGET_TMPDIR")))
 }
 
 fn numbers(text: &str) -> Vec<f64> {

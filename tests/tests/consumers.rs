@@ -4,7 +4,11 @@
 //! The Octave MEX gateway, which links the analysis too, is tested with the
 //! C interface (`capi/tests/consumers.rs`).
 
-use whipple_tests::{available, reported_difference, run_ok as run, workspace_root};
+use std::path::Path;
+
+use whipple_tests::{
+    available, generated_c_object, reported_difference, run_ok as run, workspace_root,
+};
 
 #[test]
 fn python_ctypes_reproduces_the_paper() {
@@ -14,19 +18,16 @@ fn python_ctypes_reproduces_the_paper() {
     let dir = tempfile::tempdir().unwrap();
     let root = workspace_root();
     let lib = dir.path().join("libwhipple.so");
+    // The shared object of the generated C (-O2, position-independent,
+    // the strict flags), linked as a shared library.
+    let object = generated_c_object(Path::new(env!("CARGO_TARGET_TMPDIR")));
     run(
         "cc",
         &[
-            "-O2",
             "-shared",
-            "-fPIC",
-            "-std=c99",
-            "-Wall",
-            "-Wextra",
-            "-Werror",
             "-o",
             lib.to_str().unwrap(),
-            root.join("generated/c/whipple.c").to_str().unwrap(),
+            object.to_str().unwrap(),
             "-lm",
         ],
         dir.path(),

@@ -208,61 +208,78 @@ fn unplaced(problem: &str) -> String {
         .to_string()
 }
 
+/// A document class and its options.
+type Class<'a> = (&'a str, &'a str);
+
+/// `block` pasted into `class` (with and without hyperref), each host
+/// compiled bare and with the block: the problems the block causes beyond
+/// the class's own.
+fn problems_in_class(class: &str, options: &str, block: &str) -> Vec<String> {
+    let mut failures = Vec::new();
+    for hyperref in [false, true] {
+        // What the class says of the host alone (elsarticle's footline is
+        // 2.6 pt too wide whatever the paper) is not the block's doing.
+        let bare = tempfile::tempdir().unwrap();
+        std::fs::write(
+            bare.path().join("main.tex"),
+            host(class, options, hyperref, ""),
+        )
+        .unwrap();
+        let baseline: Vec<String> = problems(&compile(bare.path()))
+            .iter()
+            .map(|p| unplaced(p))
+            .collect();
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("main.tex"),
+            host(class, options, hyperref, block),
+        )
+        .unwrap();
+        let log = compile(dir.path());
+        let found: Vec<String> = problems(&log)
+            .into_iter()
+            .filter(|p| !baseline.contains(&unplaced(p)))
+            .collect();
+        println!(
+            "{class}[{options}] {}: {} problems of its own, {} of the block",
+            if hyperref {
+                "with hyperref"
+            } else {
+                "without hyperref"
+            },
+            baseline.len(),
+            found.len()
+        );
+        for p in found {
+            failures.push(format!("{class}[{options}] hyperref={hyperref}: {p}"));
+        }
+    }
+    failures
+}
+
 /// Compiles `block` pasted into each class (with and without hyperref)
 /// and returns the problems it causes beyond the class's own, and the
 /// classes skipped because `available` says they are missing (the rest
-/// are compiled still).
+/// are compiled still). The classes are compiled side by side, one
+/// thread each (pdflatex runs are independent); their problems are
+/// reported in the order of `classes`.
 fn problems_in_classes(
     classes: &[(&str, &str)],
     block: &str,
     available: impl Fn(&str) -> bool,
 ) -> (Vec<String>, Vec<String>) {
-    let mut failures = Vec::new();
-    let mut skipped = Vec::new();
-    for &(class, options) in classes {
-        if !available(class) {
-            skipped.push(class.to_string());
-            continue;
-        }
-        for hyperref in [false, true] {
-            // What the class says of the host alone (elsarticle's footline is
-            // 2.6 pt too wide whatever the paper) is not the block's doing.
-            let bare = tempfile::tempdir().unwrap();
-            std::fs::write(
-                bare.path().join("main.tex"),
-                host(class, options, hyperref, ""),
-            )
-            .unwrap();
-            let baseline: Vec<String> = problems(&compile(bare.path()))
-                .iter()
-                .map(|p| unplaced(p))
-                .collect();
-            let dir = tempfile::tempdir().unwrap();
-            std::fs::write(
-                dir.path().join("main.tex"),
-                host(class, options, hyperref, block),
-            )
-            .unwrap();
-            let log = compile(dir.path());
-            let found: Vec<String> = problems(&log)
-                .into_iter()
-                .filter(|p| !baseline.contains(&unplaced(p)))
-                .collect();
-            println!(
-                "{class}[{options}] {}: {} problems of its own, {} of the block",
-                if hyperref {
-                    "with hyperref"
-                } else {
-                    "without hyperref"
-                },
-                baseline.len(),
-                found.len()
-            );
-            for p in found {
-                failures.push(format!("{class}[{options}] hyperref={hyperref}: {p}"));
-            }
-        }
-    }
+    let (present, missing): (Vec<Class>, Vec<Class>) =
+        classes.iter().partition(|(class, _)| available(class));
+    let skipped = missing.iter().map(|(class, _)| class.to_string()).collect();
+    let failures = std::thread::scope(|scope| {
+        let runs: Vec<_> = present
+            .iter()
+            .map(|&(class, options)| scope.spawn(move || problems_in_class(class, options, block)))
+            .collect();
+        runs.into_iter()
+            .flat_map(|run| run.join().expect("a class's compilation panicked"))
+            .collect()
+    });
     (failures, skipped)
 }
 
