@@ -286,6 +286,38 @@ fn hands_free_turns_are_equilibria_without_torque_and_none_is_missed() {
     }
 }
 
+/// At leans near 1.4 rad, Newton runs of the search on two extreme
+/// bicycles once stalled beside poles of the equations and were listed as
+/// turns (at 1.5–3.9 m/s, steers 0.12–0.50 rad) though their steer
+/// torques were 1–9 N m: every turn listed is hands-free, and the state
+/// rate at it, without torque, is still.
+#[test]
+fn every_listed_hands_free_turn_is_hands_free_at_large_leans() {
+    let extreme: Vec<Bicycle> = RandomBicycles::new(Space::Extreme, 16)
+        .take(21)
+        .map(Bicycle::from)
+        .collect();
+    for (k, bike) in [(72, &extreme[11]), (81, &extreme[20])] {
+        let p = &bike.parameters;
+        // A moment the bicycle's weight makes over its wheelbase.
+        let weight = (p.m_r + p.m_b + p.m_h + p.m_f) * p.g * p.w;
+        let turns = bike.hands_free_turns_at_lean(1.4).expect("a search");
+        for t in &turns {
+            assert!(
+                t.steer_torque.abs() <= 1e-9 * weight,
+                "bicycle {k}: T_δ {} N m at {t:?}",
+                t.steer_torque
+            );
+            let rate = bike.state_rate(&state_of(bike, t), [0.0; 3]);
+            let a = [rate.phi_dot, rate.delta_dot, rate.theta_r_dot];
+            assert!(
+                a.iter().all(|x| x.abs() < 1e-8),
+                "bicycle {k}: {a:?} at {t:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn just_below_the_capsize_speed_its_family_of_hands_free_turns_is_found() {
     // The hands-free turns that branch from straight running at v_c lean

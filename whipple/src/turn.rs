@@ -720,6 +720,17 @@ pub const HANDS_FREE_DEFLATIONS: usize = 2;
 /// bends it between corners) are halved once, and searched whole too.
 pub const HANDS_FREE_DEPTH: usize = 2;
 
+/// How nearly F_φ and F_δ (T = 0) must cancel at a hands-free turn: each
+/// to this fraction of the larger of its two parts. At a fixed lean and
+/// pitch the equilibrium equations are F = G(δ, θ_B) + v² V(δ, θ_B)
+/// exactly (every rate of a steady turn is proportional to v, and the
+/// equations are quadratic in the rates); at a turn G and v² V cancel.
+/// The turns the search finds cancel to 10⁻⁹ or better (on the 363
+/// bicycles × 7 searches of the completeness example); the points where a
+/// Newton run's steps stall without a turn (beside a pole of the
+/// equations, at leans near 1.4 rad), to 10⁻¹ or worse.
+pub const HANDS_FREE_RESIDUAL: f64 = 1e-6;
+
 /// F_φ, F_δ (T = 0) and the pitch at a node of the hands-free search;
 /// `None` where no pitch reaches the ground.
 type Node = Option<([f64; 2], f64)>;
@@ -1216,13 +1227,38 @@ impl Bicycle {
         found.sort_by(|x, y| x.0.total_cmp(&y.0));
         // A turn whose pitch is not the root nearest 0 is another
         // configuration (the front wheel under the frame): left out.
+        // Only points where F_φ and F_δ cancel to [`HANDS_FREE_RESIDUAL`]
+        // of their parts are turns (the Newton runs check their roots;
+        // this checks the branch's too).
         found
             .iter()
+            .filter(|(a, solved)| {
+                let (v, _) = self.point_of(unknown, *a);
+                self.hands_free_residual(v, solved) <= HANDS_FREE_RESIDUAL
+            })
             .filter_map(|(a, solved)| {
                 let (v, _) = self.point_of(unknown, *a);
                 self.turn_at(v, solved).ok()
             })
             .collect()
+    }
+
+    /// How far from hands-free the point `solved` at speed `v` is: the
+    /// larger of |F_φ| and |F_δ| (T = 0), each relative to the larger of
+    /// its two parts G (F at v = 0) and v² V (the rest), which cancel at a
+    /// turn (see [`HANDS_FREE_RESIDUAL`]).
+    fn hands_free_residual(&self, v: f64, solved: &Solved) -> f64 {
+        let p = &self.parameters;
+        let at = |v| {
+            eom::equilibrium(
+                p,
+                &state_array(self, solved.phi, solved.theta_b, solved.delta, v),
+            )
+        };
+        let (g, f) = (at(0.0), at(v));
+        (0..2)
+            .map(|i| f[i].abs() / g[i].abs().max((f[i] - g[i]).abs()))
+            .fold(0.0, f64::max)
     }
 
     /// The cells of `cell` of the `lattice` where Newton's method runs
@@ -1549,6 +1585,12 @@ impl Bicycle {
                     g_phi: 0.0,
                     g_delta: 0.0,
                 };
+                // Steps that shrank where F does not vanish (beside a pole
+                // of the equations, where the slopes are large): no turn.
+                let (v, _) = self.point_of(unknown, a);
+                if self.hands_free_residual(v, &solved) > HANDS_FREE_RESIDUAL {
+                    return Newton::Failed;
+                }
                 return Newton::Root(a, solved);
             }
             let renew = if is_coarse {
