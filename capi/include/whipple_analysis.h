@@ -400,7 +400,7 @@ int whipple_bike_hands_free_turns(const whipple_bike *bike,
 // The interval proof of a Whipple bike's hands-free turns (`whipple turn
 // --hands-free --prove`), into `*proof`: at lean `phi` (rad) over the
 // speeds 0.5–15 m/s when `phi` ≠ 0, else at speed `v` (m/s) over the
-// leans 0.002–1.2 rad; |δ| ≤ 1 rad, |θ_B| ≤ 0.5 rad, radii of at least
+// leans 0.002–1.0 rad; |δ| ≤ 1 rad, |θ_B| ≤ 0.5 rad, radii of at least
 // a tenth of the wheelbase. Seconds.
 //
 // # Safety

@@ -448,7 +448,7 @@ fn turns_gradients_and_a_simulation_match_the_library() {
         )
     );
     assert_eq!(
-        unsafe { whipple_bike_prove_hands_free_turns(b.0, 1.4, 0.0, &mut proof) },
+        unsafe { whipple_bike_prove_hands_free_turns(b.0, 1.6, 0.0, &mut proof) },
         WHIPPLE_BIKE_ERROR_ARGUMENT
     );
     let (mut w, mut c) = ([0.0; 26], [0.0; 26]);

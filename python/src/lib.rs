@@ -959,7 +959,7 @@ impl Bicycle {
 
     /// The proof of `whipple turn --hands-free --prove`: branch and bound
     /// in interval arithmetic on the derived equations over the search's
-    /// domain (lean= or speed=, as `hands_free_turns`; leans up to 1.2 rad
+    /// domain (lean= or speed=, as `hands_free_turns`; leans up to 1.0 rad
     /// at a speed), pitches within ±0.5 rad and radii of at least a tenth
     /// of the wheelbase; seconds. A dict: `turns` (the search's, as
     /// `hands_free_turns`), `complete` (every box excluded or resolved),

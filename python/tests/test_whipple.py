@@ -756,8 +756,10 @@ def test_hands_free_turns_and_the_handling_sweep():
         lo, hi = box["unknown"]
         assert lo <= t["lean"] <= hi and box["steer"][0] <= t["steer"] <= box["steer"][1]
     assert proof["domain"]["unknown"] == (0.002, 1.0)
-    with pytest.raises(ValueError, match="covers leans up to"):
-        bike.prove_hands_free_turns(lean=1.3)
+    # At a fixed lean the proof takes the search's leans: one turn at 1.3 rad.
+    proof = bike.prove_hands_free_turns(lean=1.3)
+    assert proof["complete"] and proof["disagreement"] is None, proof
+    assert len(proof["enclosures"]) == len(proof["turns"]) == 1
     curves = bike.handling(np.array([4.0, 5.0]), 0.3, points=12)
     assert [c["speed"] for c in curves] == [4.0, 5.0]
     for c in curves:

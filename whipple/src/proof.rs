@@ -8,7 +8,7 @@
 //! the front wheel on the ground
 //! ([`whipple_generated::nonlinear::contact_height_in`]); at a fixed lean
 //! the unknowns are (v, δ, θ_B). The proof covers the search's rectangle
-//! (at leans up to [`PROOF_LEAN`]), the pitches |θ_B| ≤ [`PROOF_PITCH`]
+//! (at a fixed speed, leans up to [`PROOF_LEAN`]), the pitches |θ_B| ≤ [`PROOF_PITCH`]
 //! and the radii |R| ≥ [`PROOF_RADIUS`] wheelbases with boxes. A box is
 //!
 //! - **excluded** when one of the three equations cannot vanish on it
@@ -40,8 +40,9 @@ use crate::interval::{Dual, Interval, UNKNOWNS};
 use crate::turn::{HANDS_FREE_LEANS, HANDS_FREE_SPEEDS, HANDS_FREE_STEER, HandsFreeAt};
 use crate::{Bicycle, SteadyTurn, TurnError};
 
-/// The largest lean, rad, the proof covers (the search goes on to
-/// [`HANDS_FREE_LEANS`]`.1`). Beyond it the proof slows and may run out
+/// The largest lean, rad, the proof at a fixed speed covers (the search
+/// goes on to [`HANDS_FREE_LEANS`]`.1`; at a fixed lean the proof takes
+/// any lean the search does). Beyond it the proof slows and may run out
 /// of boxes: at 4 m/s on the benchmark, four typical and four extreme
 /// random bicycles, all nine proofs to 1.0 rad are complete (0.5–10 s),
 /// to 1.2 rad seven (1–24 s, two extreme ones out of boxes), to 1.5 rad
@@ -329,14 +330,29 @@ fn examine(
     domain: &[Interval; UNKNOWNS],
     x: [Interval; UNKNOWNS],
 ) -> Outcome {
+    // At a fixed lean the equations' poles lie in the steer and pitch
+    // alone (F = G + v² V with G and V functions of them, the test
+    // `the_equilibrium_equations_are_quadratic_in_the_speed`): a box where
+    // an equation is unbounded is cut across those two, and is singular
+    // when they are narrow, whatever its speeds.
+    let first = match at {
+        HandsFreeAt::Lean(_) => 1,
+        HandsFreeAt::Speed(_) => 0,
+    };
     let (next, newton, smear) = match krawczyk(p, at, x) {
         Krawczyk::Empty => return Outcome::Excluded,
         Krawczyk::Singular
-            if (0..UNKNOWNS).all(|j| x[j].width() <= PROOF_SINGULAR_WIDTH * domain[j].width()) =>
+            if (first..UNKNOWNS)
+                .all(|j| x[j].width() <= PROOF_SINGULAR_WIDTH * domain[j].width()) =>
         {
             return Outcome::Singular(x);
         }
-        Krawczyk::Singular => (x, None, x.map(Interval::width)),
+        Krawczyk::Singular => {
+            let mut smear: [f64; UNKNOWNS] =
+                std::array::from_fn(|j| x[j].width() / domain[j].width());
+            smear[..first].fill(0.0);
+            (x, None, smear)
+        }
         Krawczyk::Unique(k) => return Outcome::Proven(x, k),
         Krawczyk::Open {
             next,
@@ -391,20 +407,15 @@ impl Bicycle {
     /// Proves which hands-free turns there are where
     /// [`Bicycle::hands_free_turns_on`] looks (the speeds
     /// [`HANDS_FREE_SPEEDS`] at a lean, the leans [`HANDS_FREE_LEANS`]
-    /// at a speed; |δ| ≤ [`HANDS_FREE_STEER`]), at leans up to
-    /// [`PROOF_LEAN`], with |θ_B| ≤ [`PROOF_PITCH`] and a radius of at
-    /// least [`PROOF_RADIUS`] wheelbases, by branch and bound in interval
-    /// arithmetic (the module [`crate::proof`]). About a second, not the
-    /// search's milliseconds: a check of the search, not a replacement.
-    /// A lean beyond [`PROOF_LEAN`] is refused.
+    /// up to [`PROOF_LEAN`] at a speed; |δ| ≤ [`HANDS_FREE_STEER`]), with
+    /// |θ_B| ≤ [`PROOF_PITCH`] and a radius of at least [`PROOF_RADIUS`]
+    /// wheelbases, by branch and bound in interval arithmetic (the module
+    /// [`crate::proof`]). About a second, not the search's milliseconds
+    /// (up to 15 s where it runs out of boxes): a check of the search,
+    /// not a replacement.
     pub fn prove_hands_free_turns(&self, at: HandsFreeAt) -> Result<HandsFreeProof, TurnError> {
         at.check()?;
         let unknown = match at {
-            HandsFreeAt::Lean(phi) if phi.abs() > PROOF_LEAN => {
-                return Err(TurnError::Invalid(format!(
-                    "the proof covers leans up to {PROOF_LEAN} rad, not {phi}"
-                )));
-            }
             HandsFreeAt::Lean(_) => HANDS_FREE_SPEEDS,
             HandsFreeAt::Speed(_) => (HANDS_FREE_LEANS.0, PROOF_LEAN),
         };
@@ -484,6 +495,114 @@ impl Bicycle {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Which powers of θ̇_R a value of a program holds (bit n: θ̇_R to the
+    /// n-th), `None` where it is not a polynomial in θ̇_R (a division by
+    /// one, or the sine of one): the exact structure of a straight-line
+    /// program, tracked through its statements.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    struct Powers(Option<u32>);
+
+    impl Powers {
+        const CONSTANT: Powers = Powers(Some(1));
+    }
+
+    impl From<f64> for Powers {
+        fn from(_: f64) -> Self {
+            Powers::CONSTANT
+        }
+    }
+
+    impl std::ops::Add for Powers {
+        type Output = Powers;
+        fn add(self, o: Powers) -> Powers {
+            Powers(self.0.zip(o.0).map(|(a, b)| a | b))
+        }
+    }
+
+    impl std::ops::Sub for Powers {
+        type Output = Powers;
+        fn sub(self, o: Powers) -> Powers {
+            Powers(self.0.zip(o.0).map(|(a, b)| a | b))
+        }
+    }
+
+    impl std::ops::Neg for Powers {
+        type Output = Powers;
+        fn neg(self) -> Powers {
+            self
+        }
+    }
+
+    impl std::ops::Mul for Powers {
+        type Output = Powers;
+        fn mul(self, o: Powers) -> Powers {
+            let (Some(a), Some(b)) = (self.0, o.0) else {
+                return Powers(None);
+            };
+            let mut out = 0u32;
+            for n in (0..32).filter(|n| a & (1 << n) != 0) {
+                if (b << n) >> n != b {
+                    return Powers(None);
+                }
+                out |= b << n;
+            }
+            Powers(Some(out))
+        }
+    }
+
+    impl std::ops::Div for Powers {
+        type Output = Powers;
+        fn div(self, o: Powers) -> Powers {
+            if o == Powers::CONSTANT {
+                self
+            } else {
+                Powers(None)
+            }
+        }
+    }
+
+    impl Real for Powers {
+        fn sin_cos(self) -> (Powers, Powers) {
+            let p = if self == Powers::CONSTANT {
+                self
+            } else {
+                Powers(None)
+            };
+            (p, p)
+        }
+        fn sqrt(self) -> Powers {
+            if self == Powers::CONSTANT {
+                self
+            } else {
+                Powers(None)
+            }
+        }
+        fn powi(self, n: i32) -> Powers {
+            if n < 0 {
+                return Powers::CONSTANT / self;
+            }
+            (0..n).fold(Powers::CONSTANT, |a, _| a * self)
+        }
+    }
+
+    /// The equilibrium program's F_φ and F_δ hold θ̇_R (∝ v) to the powers
+    /// 0 and 2 only, whatever the bicycle: F = G + v² V, as the search's
+    /// residual (`HANDS_FREE_RESIDUAL`) and the proof's cuts at a fixed
+    /// lean take it; ψ̇ holds it to the first power.
+    #[test]
+    fn the_equilibrium_equations_are_quadratic_in_the_speed() {
+        let mut state = [Powers::CONSTANT; STATE_LEN];
+        state[10] = Powers(Some(0b10));
+        let out = equilibrium_in(&Parameters::benchmark(), &state);
+        assert_eq!(out[0], Powers(Some(0b101)), "F_φ: {:?}", out[0]);
+        assert_eq!(out[1], Powers(Some(0b101)), "F_δ: {:?}", out[1]);
+        assert_eq!(out[3], Powers(Some(0b10)), "ψ̇: {:?}", out[3]);
+        // And the type sees what is not so: a rate under a sine.
+        let (s, _) = state[10].sin_cos();
+        assert_eq!(s * state[10], Powers(None));
+        assert_eq!((state[10] + Powers::CONSTANT).powi(2), Powers(Some(0b111)));
+    }
 
     /// Over a small box around each of the benchmark's hands-free turns at
     /// 5 m/s the proof encloses exactly that turn; over one beside them it

@@ -1426,12 +1426,16 @@ fn turn_json_report_and_plots() {
         "{}",
         stdout(&o)
     );
-    let o = turn(&["--hands-free", "--lean", "1.2", "--prove"]);
-    assert_eq!(o.status.code(), Some(1));
+    // At a fixed lean the proof takes the search's leans: at 1.3 rad the
+    // benchmark has one hands-free turn (12.5 m/s), and the proof that
+    // it is the only one completes.
+    let o = turn(&["--hands-free", "--lean", "1.3", "--prove"]);
+    assert!(o.status.success(), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("covers leans up to 1"),
+        stdout(&o).contains("proof          complete:")
+            && stdout(&o).contains("1 enclosure(s) of one turn each"),
         "{}",
-        stderr(&o)
+        stdout(&o)
     );
     let dir = scratch();
     let handling = path(&dir, "handling.svg");
