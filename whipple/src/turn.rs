@@ -1234,7 +1234,7 @@ impl Bicycle {
             .iter()
             .filter(|(a, solved)| {
                 let (v, _) = self.point_of(unknown, *a);
-                self.hands_free_residual(v, solved) <= HANDS_FREE_RESIDUAL
+                self.is_hands_free(v, solved)
             })
             .filter_map(|(a, solved)| {
                 let (v, _) = self.point_of(unknown, *a);
@@ -1243,11 +1243,11 @@ impl Bicycle {
             .collect()
     }
 
-    /// How far from hands-free the point `solved` at speed `v` is: the
-    /// larger of |F_φ| and |F_δ| (T = 0), each relative to the larger of
+    /// Whether the point `solved` at speed `v` is hands-free: |F_φ| and
+    /// |F_δ| (T = 0) each within [`HANDS_FREE_RESIDUAL`] of the larger of
     /// its two parts G (F at v = 0) and v² V (the rest), which cancel at a
-    /// turn (see [`HANDS_FREE_RESIDUAL`]).
-    fn hands_free_residual(&self, v: f64, solved: &Solved) -> f64 {
+    /// turn. Not where an equation is not finite.
+    fn is_hands_free(&self, v: f64, solved: &Solved) -> bool {
         let p = &self.parameters;
         let at = |v| {
             eom::equilibrium(
@@ -1256,9 +1256,7 @@ impl Bicycle {
             )
         };
         let (g, f) = (at(0.0), at(v));
-        (0..2)
-            .map(|i| f[i].abs() / g[i].abs().max((f[i] - g[i]).abs()))
-            .fold(0.0, f64::max)
+        (0..2).all(|i| f[i].abs() <= HANDS_FREE_RESIDUAL * g[i].abs().max((f[i] - g[i]).abs()))
     }
 
     /// The cells of `cell` of the `lattice` where Newton's method runs
@@ -1588,7 +1586,7 @@ impl Bicycle {
                 // Steps that shrank where F does not vanish (beside a pole
                 // of the equations, where the slopes are large): no turn.
                 let (v, _) = self.point_of(unknown, a);
-                if self.hands_free_residual(v, &solved) > HANDS_FREE_RESIDUAL {
+                if !self.is_hands_free(v, &solved) {
                     return Newton::Failed;
                 }
                 return Newton::Root(a, solved);
