@@ -348,8 +348,7 @@ fn examine(
             return Outcome::Singular(x);
         }
         Krawczyk::Singular => {
-            let mut smear: [f64; UNKNOWNS] =
-                std::array::from_fn(|j| x[j].width() / domain[j].width());
+            let mut smear = x.map(Interval::width);
             smear[..first].fill(0.0);
             (x, None, smear)
         }
