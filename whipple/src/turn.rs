@@ -1227,15 +1227,8 @@ impl Bicycle {
         found.sort_by(|x, y| x.0.total_cmp(&y.0));
         // A turn whose pitch is not the root nearest 0 is another
         // configuration (the front wheel under the frame): left out.
-        // Only points where F_φ and F_δ cancel to [`HANDS_FREE_RESIDUAL`]
-        // of their parts are turns (the Newton runs check their roots;
-        // this checks the branch's too).
         found
             .iter()
-            .filter(|(a, solved)| {
-                let (v, _) = self.point_of(unknown, *a);
-                self.is_hands_free(v, solved)
-            })
             .filter_map(|(a, solved)| {
                 let (v, _) = self.point_of(unknown, *a);
                 self.turn_at(v, solved).ok()
@@ -1392,7 +1385,11 @@ impl Bicycle {
             previous = Some((a, s, t));
             from = s;
         }
-        out.retain(|(_, s)| s.delta.abs() <= HANDS_FREE_STEER);
+        // A sign change of T_δ across a pole is no turn: only points where
+        // F_φ and F_δ cancel (as the Newton runs check theirs).
+        out.retain(|(a, s)| {
+            s.delta.abs() <= HANDS_FREE_STEER && self.is_hands_free(self.point_of(unknown, *a).0, s)
+        });
         out
     }
 
