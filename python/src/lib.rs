@@ -1366,8 +1366,6 @@ fn square(name: &str, value: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<DM
     Ok(m)
 }
 
-/// A steady turn as a dict with the command's JSON keys, the eigenvalues
-/// a complex array.
 /// A hands-free method's `lean=` or `speed=` (exactly one): what it holds
 /// fixed.
 fn hands_free_at(
@@ -1384,6 +1382,8 @@ fn hands_free_at(
     }
 }
 
+/// A steady turn as a dict with the command's JSON keys, the eigenvalues
+/// a complex array.
 fn turn_dict<'py>(py: Python<'py>, t: &whipple::SteadyTurn) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("speed", t.speed)?;
