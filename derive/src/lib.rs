@@ -65,6 +65,17 @@ pub struct Derived {
     pub equilibrium: program::Program,
 }
 
+/// The derivations the first generated files print (the linear closed
+/// forms, their programs, the principal parameterization), with the
+/// nonlinear equations, which are derived between them ([`derive_all`]).
+#[derive(Debug)]
+pub struct First {
+    pub linear: Derivation,
+    pub programs: Programs,
+    pub nonlinear: Nonlinear,
+    pub principal: principal::Conversion,
+}
+
 /// Runs every derivation, in the one order that keeps the generated files
 /// reproducible: lowering a program creates symbols, and symbolica orders
 /// the terms of an expression by the creation of their symbols, so the
@@ -72,12 +83,28 @@ pub struct Derived {
 /// its own (the linear files then do not depend on it). Call on the
 /// symbolica worker.
 pub fn derive_all() -> Result<Derived, String> {
+    derive_rest(derive_first()?)
+}
+
+/// The first part of [`derive_all`].
+pub fn derive_first() -> Result<First, String> {
     use tools::timing::phase;
     let linear = phase("the linear closed forms (Appendix B)", derive)?;
     let programs = Programs::of(&linear)?;
     let nonlinear = nonlinear::derive()?;
     // Last: the principal symbols are created here.
     let principal = phase("the principal parameterization", principal::derive)?;
+    Ok(First {
+        linear,
+        programs,
+        nonlinear,
+        principal,
+    })
+}
+
+/// The rest of [`derive_all`], after `first`.
+pub fn derive_rest(first: First) -> Result<Derived, String> {
+    use tools::timing::phase;
     // Then the rider's.
     let rider_lean = phase("the leaning rider, derived and lowered", || {
         let model = bodies::linear::derive(&models::rider_lean::MODEL)?;
@@ -87,8 +114,14 @@ pub fn derive_all() -> Result<Derived, String> {
     // Last: its nonlinear equations create their own symbols.
     let rider_nonlinear = nonlinear::derive_rider()?;
     // After everything else, for the same reason.
-    let jacobian = nonlinear::jacobian(&nonlinear)?;
-    let equilibrium = nonlinear::equilibrium(&nonlinear)?;
+    let jacobian = nonlinear::jacobian(&first.nonlinear)?;
+    let equilibrium = nonlinear::equilibrium(&first.nonlinear)?;
+    let First {
+        linear,
+        programs,
+        nonlinear,
+        principal,
+    } = first;
     Ok(Derived {
         jacobian,
         equilibrium,
@@ -102,9 +135,20 @@ pub fn derive_all() -> Result<Derived, String> {
 }
 
 /// Derives and renders every generated file. Safe to call from any thread.
+///
+/// Three things overlap, on two cores: the templates are parsed while the
+/// first derivations run, and the first files are rendered and formatted
+/// (rustfmt) while the rest is derived. The symbolica work stays on its
+/// one worker.
 pub fn generate() -> Result<Vec<File>, String> {
     sym(|| {
-        let derived = derive_all()?;
-        tools::timing::phase("render and format every file", || emit::render(&derived))
+        let templates = std::thread::spawn(emit::templates);
+        let first = derive_first()?;
+        let tera = templates
+            .join()
+            .map_err(|_| "the thread parsing the templates panicked".to_string())??;
+        let rendering = emit::start(&first, std::sync::Arc::new(tera))?;
+        let derived = derive_rest(first)?;
+        rendering.finish(&derived)
     })
 }

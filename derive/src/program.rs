@@ -24,6 +24,14 @@ use symbolica::id::Replacement;
 use crate::model::definitions::InParameters;
 use crate::model::symbols::temporary;
 
+/// An expression of a program: a statement's value, by its symbol, or an
+/// output, by its index.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Expression {
+    Statement(Symbol),
+    Output(usize),
+}
+
 /// One `let name = value;` of a program.
 #[derive(Debug, Clone)]
 pub struct Statement {
@@ -105,15 +113,13 @@ fn factors(a: AtomView) -> Factors {
 }
 
 fn product(f: &Factors) -> Atom {
-    f.iter()
-        .filter(|(_, n)| *n != 0)
-        .fold(Atom::num(1), |acc, (b, n)| {
-            if *n == 1 {
-                acc * b
-            } else {
-                acc * b.pow(Atom::num(*n))
-            }
-        })
+    Atom::mul_many(f.iter().filter(|(_, n)| *n != 0).map(|(b, n)| {
+        if *n == 1 {
+            b.clone()
+        } else {
+            b.pow(Atom::num(*n))
+        }
+    }))
 }
 
 /// A rewrite of one product's factors; returns whether it changed them.
@@ -135,14 +141,13 @@ fn map_products(a: AtomView, applies: &Applies, f: &mut Rewrite) -> Option<Atom>
             if mapped.iter().all(Option::is_none) {
                 return None;
             }
-            Some(
-                s.iter()
-                    .zip(mapped)
-                    .fold(Atom::num(0), |acc, (t, m)| match m {
-                        Some(m) => acc + m,
-                        None => acc + t.to_owned(),
-                    }),
-            )
+            // One n-way merge, not a sum rebuilt term by term.
+            Some(Atom::add_many(s.iter().zip(&mapped).map(
+                |(t, m)| match m {
+                    Some(m) => m.as_view(),
+                    None => t,
+                },
+            )))
         }
         AtomView::Pow(p) if root_of(a).is_some() => {
             let (base, exp) = p.get_base_exp();
@@ -280,6 +285,21 @@ fn contains_root(a: AtomView) -> bool {
     }
 }
 
+/// Whether `a` holds any of `symbols` (as a variable).
+fn mentions(a: AtomView, symbols: &HashSet<Symbol>) -> bool {
+    match a {
+        AtomView::Var(v) => symbols.contains(&v.get_symbol()),
+        AtomView::Add(s) => s.iter().any(|t| mentions(t, symbols)),
+        AtomView::Mul(m) => m.iter().any(|f| mentions(f, symbols)),
+        AtomView::Fun(f) => f.iter().any(|x| mentions(x, symbols)),
+        AtomView::Pow(p) => {
+            let (base, exp) = p.get_base_exp();
+            mentions(base, symbols) || mentions(exp, symbols)
+        }
+        AtomView::Num(_) => false,
+    }
+}
+
 fn is_number(a: &Atom) -> bool {
     matches!(a.as_view(), AtomView::Num(_))
 }
@@ -335,17 +355,17 @@ impl Program {
         };
         use crate::tools::timing::phase;
         phase("  lowering: constants, reciprocals, quotients", || {
-            p.propagate_constants();
-            p.prune();
-            p.reciprocals(parameter_name)?;
-            p.fold_quotients(parameter_name);
-            p.prune();
+            phase("   constants", || p.propagate_constants());
+            phase("   prune", || p.prune());
+            phase("   reciprocals", || p.reciprocals(parameter_name))?;
+            phase("   quotients", || p.fold_quotients(parameter_name));
+            phase("   prune", || p.prune());
             Ok::<_, String>(())
         })?;
         phase("  lowering: shared products", || {
-            p.share_products(parameter_name);
-            p.name_shared();
-            p.prune();
+            phase("   share", || p.share_products(parameter_name));
+            phase("   name_shared", || p.name_shared());
+            phase("   prune", || p.prune());
         });
         Ok(p)
     }
@@ -355,15 +375,6 @@ impl Program {
             .iter()
             .map(|s| &s.value)
             .chain(self.outputs.iter())
-    }
-
-    fn rewrite(&mut self, applies: &Applies, f: &mut Rewrite) {
-        for s in &mut self.statements {
-            rewrite_products(&mut s.value, applies, f);
-        }
-        for o in &mut self.outputs {
-            rewrite_products(o, applies, f);
-        }
     }
 
     fn position(&self, sym: Symbol) -> Option<usize> {
@@ -386,11 +397,18 @@ impl Program {
                 .iter()
                 .map(|c| Replacement::new(Atom::var(c.symbol).to_pattern(), c.value.to_pattern()))
                 .collect();
-            for t in &mut self.statements {
-                t.value = t.value.replace_multiple(&replacements);
-            }
-            for o in &mut self.outputs {
-                *o = o.replace_multiple(&replacements);
+            let symbols: HashSet<Symbol> = constants.iter().map(|c| c.symbol).collect();
+            self.replace_in_all(&symbols, &replacements);
+        }
+    }
+
+    /// Every expression with `replacements` (of the `symbols`) made, the
+    /// expressions that hold none of them left as they are (no rebuilding).
+    fn replace_in_all(&mut self, symbols: &HashSet<Symbol>, replacements: &[Replacement]) {
+        let values = self.statements.iter_mut().map(|s| &mut s.value);
+        for e in values.chain(self.outputs.iter_mut()) {
+            if mentions(e.as_view(), symbols) {
+                *e = e.replace_multiple(replacements);
             }
         }
     }
@@ -520,27 +538,39 @@ impl Program {
 
     /// q = N · inv_D used only as D · q: compute N instead.
     fn fold_quotients(&mut self, parameter_name: &dyn Fn(Symbol) -> Option<String>) {
+        // The statements that are 1 / d, by their symbol: d.
+        let reciprocal = |value: &Atom| match factor_views(value.as_view()).as_slice() {
+            [(d @ AtomView::Var(_), -1)] => Some(d.to_owned()),
+            _ => None,
+        };
+        let mut reciprocals: HashMap<Symbol, Atom> = self
+            .statements
+            .iter()
+            .filter_map(|s| Some((s.symbol, reciprocal(&s.value)?)))
+            .collect();
+        let mut users = self.users();
+        let mut positions = self.positions();
         let mut k = 0;
         while k < self.statements.len() {
-            let s = self.statements[k].clone();
             k += 1;
-            let fs = factors(s.value.as_view());
-            let Some((inv, d)) = fs.iter().find_map(|(b, n)| {
-                let sym = var(b)?;
-                let i = self.position(sym)?;
-                let def = factors(self.statements[i].value.as_view());
-                match def.as_slice() {
-                    [(d, -1)] if *n == 1 && var(d).is_some() => Some((b.clone(), d.clone())),
-                    _ => None,
-                }
-            }) else {
+            let Some((inv, d)) = factor_views(self.statements[k - 1].value.as_view())
+                .iter()
+                .find_map(|(b, n)| {
+                    let AtomView::Var(v) = b else { return None };
+                    let d = reciprocals.get(&v.get_symbol())?;
+                    (*n == 1).then(|| (b.to_owned(), d.clone()))
+                })
+            else {
                 continue;
             };
+            let s = self.statements[k - 1].clone();
+            let fs = factors(s.value.as_view());
             let q = Atom::var(s.symbol);
+            let with_d = |fs: &[FactorView]| has_view(fs, &q) && has_view(fs, &d);
             let mut used_with_d = false;
-            for e in self.expressions() {
-                visit_products(e.as_view(), &mut |fs| {
-                    used_with_d |= has_view(fs, &q) && has_view(fs, &d);
+            for &e in users.get(&s.symbol).into_iter().flatten() {
+                visit_products(self.expression(e, &positions).as_view(), &mut |fs| {
+                    used_with_d |= with_d(fs);
                 });
             }
             if !used_with_d {
@@ -549,25 +579,82 @@ impl Program {
             let numerator: Factors = fs.iter().filter(|(b, _)| *b != inv).cloned().collect();
             let d_name = self.name_of(&d, parameter_name);
             let at = k - 1;
-            let num =
-                Atom::var(self.insert(at, format!("{d_name}_{}", s.name), product(&numerator)));
+            let numerator = product(&numerator);
+            let numerator_of = reciprocal(&numerator);
+            let num_symbol = self.insert(at, format!("{d_name}_{}", s.name), numerator);
+            if let Some(d) = numerator_of {
+                reciprocals.insert(num_symbol, d);
+            }
+            positions = self.positions();
+            for x in self.statements[at].value.get_all_symbols(false) {
+                users
+                    .entry(x)
+                    .or_default()
+                    .push(Expression::Statement(num_symbol));
+            }
+            let num = Atom::var(num_symbol);
             k += 1;
-            let qi = self.position(s.symbol).expect("still there");
+            let qi = positions[&s.symbol];
             self.statements[qi].value = &num * &inv;
-            let with_d = |fs: &[FactorView]| has_view(fs, &q) && has_view(fs, &d);
-            self.rewrite(&with_d, &mut |fs| {
-                let mut changed = false;
-                while has(fs, &q) && has(fs, &d) {
-                    take(fs, &q);
-                    take(fs, &d);
-                    fs.push((num.clone(), 1));
-                    changed = true;
+            let mut rewritten = vec![Expression::Statement(s.symbol)];
+            for &e in users.get(&s.symbol).into_iter().flatten() {
+                let changed =
+                    rewrite_products(self.expression_mut(e, &positions), &with_d, &mut |fs| {
+                        let mut changed = false;
+                        while has(fs, &q) && has(fs, &d) {
+                            take(fs, &q);
+                            take(fs, &d);
+                            fs.push((num.clone(), 1));
+                            changed = true;
+                        }
+                        changed
+                    });
+                if changed {
+                    rewritten.push(e);
                 }
-                changed
-            });
+            }
+            users.entry(num_symbol).or_default().extend(rewritten);
             // The rewrite also reached q's own definition: restore it.
-            let qi = self.position(s.symbol).expect("still there");
             self.statements[qi].value = &num * &inv;
+        }
+    }
+
+    /// Each statement's index, by its symbol.
+    fn positions(&self) -> HashMap<Symbol, usize> {
+        self.statements
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.symbol, i))
+            .collect()
+    }
+
+    /// The expressions that mention each symbol, by the symbol.
+    fn users(&self) -> HashMap<Symbol, Vec<Expression>> {
+        let mut users: HashMap<Symbol, Vec<Expression>> = HashMap::new();
+        let statements = self
+            .statements
+            .iter()
+            .map(|s| (Expression::Statement(s.symbol), &s.value));
+        let outputs = (0..).map(Expression::Output).zip(&self.outputs);
+        for (e, value) in statements.chain(outputs) {
+            for x in value.get_all_symbols(false) {
+                users.entry(x).or_default().push(e);
+            }
+        }
+        users
+    }
+
+    fn expression(&self, e: Expression, positions: &HashMap<Symbol, usize>) -> &Atom {
+        match e {
+            Expression::Statement(s) => &self.statements[positions[&s]].value,
+            Expression::Output(i) => &self.outputs[i],
+        }
+    }
+
+    fn expression_mut(&mut self, e: Expression, positions: &HashMap<Symbol, usize>) -> &mut Atom {
+        match e {
+            Expression::Statement(s) => &mut self.statements[positions[&s]].value,
+            Expression::Output(i) => &mut self.outputs[i],
         }
     }
 
@@ -654,8 +741,14 @@ impl Program {
                 }
                 changed
             };
+            // Only an expression that holds one of the round's pairs can
+            // change: its kept counts say which do, without walking it.
+            let taken: HashSet<(&Atom, &Atom)> = round.iter().map(|(a, b, _)| (a, b)).collect();
+            let holds =
+                |pairs: &ExpressionPairs| pairs.iter().any(|((a, b), _)| taken.contains(&(a, b)));
             for s in self.statements.iter_mut() {
                 if !temporaries.contains(&s.symbol)
+                    && of_statement.get(&s.symbol).is_none_or(&holds)
                     && rewrite_products(&mut s.value, &shares, &mut pair)
                 {
                     let pairs = expression_pairs(&s.value);
@@ -666,7 +759,7 @@ impl Program {
                 }
             }
             for (o, old) in self.outputs.iter_mut().zip(&mut of_output) {
-                if rewrite_products(o, &shares, &mut pair) {
+                if holds(old) && rewrite_products(o, &shares, &mut pair) {
                     let pairs = expression_pairs(o);
                     counts.add(&pairs);
                     counts.remove(&std::mem::replace(old, pairs));
@@ -706,12 +799,8 @@ impl Program {
                 Replacement::new(Atom::var(*t).to_pattern(), Atom::var(*named).to_pattern())
             })
             .collect();
-        for u in &mut self.statements {
-            u.value = u.value.replace_multiple(&replacements);
-        }
-        for o in &mut self.outputs {
-            *o = o.replace_multiple(&replacements);
-        }
+        let symbols: HashSet<Symbol> = renames.iter().map(|(t, _)| *t).collect();
+        self.replace_in_all(&symbols, &replacements);
     }
 
     /// The program of the derivatives of every output with respect to each

@@ -159,7 +159,8 @@ fn output_is_free_of_the_banner_and_timings_go_to_stderr() {
         "the linear closed forms (Appendix B)",
         "the gradients, derived and lowered",
         "lowering the nonlinear programs",
-        "rustfmt, every Rust file at once",
+        "rendering and formatting the first files (beside)",
+        "rendering and formatting the other files",
         "in all, derived and rendered",
     ] {
         assert!(

@@ -10,6 +10,9 @@ pub mod presentation;
 mod principal;
 mod rider;
 
+use std::sync::Arc;
+use std::thread::JoinHandle;
+
 use serde::Serialize;
 use symbolica::atom::{Atom, AtomCore};
 use tera::{Context, Tera};
@@ -27,67 +30,89 @@ use expr::print;
 /// The command that regenerates every file, named in each header.
 pub const COMMAND: &str = "cargo run -p derive";
 
-/// Each template and the file it renders.
-const TEMPLATES: [(&str, &str, &str); 12] = [
+/// When a template can be rendered: with the first derivations (the linear
+/// closed forms, their programs, the principal parameterization), or only
+/// once the rest (the nonlinear equations' programs, the leaning rider)
+/// is derived.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    First,
+    Rest,
+}
+
+/// Each template, the file it renders and when it can be rendered.
+const TEMPLATES: [(&str, &str, &str, Stage); 12] = [
     (
         "parameters.rs.tera",
         include_str!("../../../templates/parameters.rs.tera"),
         "generated/src/parameters.rs",
+        Stage::First,
     ),
     (
         "closed_forms.rs.tera",
         include_str!("../../../templates/closed_forms.rs.tera"),
         "generated/src/closed_forms.rs",
+        Stage::First,
     ),
     (
         "principal.rs.tera",
         include_str!("../../../templates/principal.rs.tera"),
         "generated/src/principal.rs",
+        Stage::First,
     ),
     (
         "rider_lean.rs.tera",
         include_str!("../../../templates/rider_lean.rs.tera"),
         "generated/src/rider_lean.rs",
+        Stage::Rest,
     ),
     (
         "rider_lean_nonlinear.rs.tera",
         include_str!("../../../templates/rider_lean_nonlinear.rs.tera"),
         "generated/src/rider_lean_nonlinear.rs",
+        Stage::Rest,
     ),
     (
         "nonlinear.rs.tera",
         include_str!("../../../templates/nonlinear.rs.tera"),
         "generated/src/nonlinear.rs",
+        Stage::Rest,
     ),
     (
         "whipple-nonlinear.tex.tera",
         include_str!("../../../templates/whipple-nonlinear.tex.tera"),
         "generated/tex/whipple-nonlinear.tex",
+        Stage::Rest,
     ),
     (
         "whipple.h.tera",
         include_str!("../../../templates/whipple.h.tera"),
         "generated/c/whipple.h",
+        Stage::Rest,
     ),
     (
         "whipple.c.tera",
         include_str!("../../../templates/whipple.c.tera"),
         "generated/c/whipple.c",
+        Stage::Rest,
     ),
     (
         "whipple.tex.tera",
         include_str!("../../../templates/whipple.tex.tera"),
         "generated/tex/whipple.tex",
+        Stage::First,
     ),
     (
         "whipple-rider-lean.tex.tera",
         include_str!("../../../templates/whipple-rider-lean.tex.tera"),
         "generated/tex/whipple-rider-lean.tex",
+        Stage::Rest,
     ),
     (
         "whipple.bib.tera",
         include_str!("../../../templates/whipple.bib.tera"),
         "generated/tex/whipple.bib",
+        Stage::First,
     ),
 ];
 
@@ -158,12 +183,31 @@ struct MatrixContext {
     entries: Vec<EntryContext>,
 }
 
-/// Renders every generated file from the finished derivations: the
-/// linear closed forms, their programs and the nonlinear equations. It
-/// prints what it is given and derives nothing. Call on the symbolica
-/// worker.
-pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
-    let d = &all.linear;
+/// Every template, parsed. Needs no symbolica, so it can run on any
+/// thread (regeneration parses them while the derivation runs).
+pub fn templates() -> Result<Tera, String> {
+    let mut tera = Tera::default();
+    for (name, text, _, _) in TEMPLATES {
+        tera.add_raw_template(name, text)
+            .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
+    }
+    Ok(tera)
+}
+
+/// The first files being rendered and formatted on a thread of their own
+/// while the rest is derived ([`start`]); [`Rendering::finish`] renders
+/// the rest and returns every file.
+pub struct Rendering {
+    tera: Arc<Tera>,
+    first: JoinHandle<Result<(Context, Vec<File>), String>>,
+}
+
+/// Prints what the first files need (the linear closed forms, their
+/// programs, the principal parameterization) and starts rendering and
+/// formatting those files on another thread. Prints and derives nothing
+/// else. Call on the symbolica worker.
+pub fn start(first: &crate::First, tera: Arc<Tera>) -> Result<Rendering, String> {
+    let d = &first.linear;
     let start = std::time::Instant::now();
     let mut context = Context::new();
     context.insert("command", COMMAND);
@@ -173,22 +217,8 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
     context.insert("matrices", &matrices(d)?);
     context.insert("characteristic", &characteristic(d)?);
     context.insert("control", &control(d)?);
-    context.insert("programs", &programs(&all.programs)?);
-    context.insert(
-        "nonlinear",
-        &nonlinear::context(&all.nonlinear, &all.jacobian, &all.equilibrium)?,
-    );
-    context.insert("max_lets", &nonlinear::MAX_LETS);
-    context.insert("principal", &principal::context(&all.principal)?);
-    context.insert(
-        "rider",
-        &rider::context(&all.rider_lean.0, &all.rider_lean.1)?,
-    );
-    context.insert("appendix", &appendix::context(&all.rider_lean.0)?);
-    context.insert(
-        "rider_nonlinear",
-        &nonlinear::rider_context(&all.rider_nonlinear, &all.rider_lean.0)?,
-    );
+    context.insert("programs", &programs(&first.programs)?);
+    context.insert("principal", &principal::context(&first.principal)?);
     context.insert(
         "forward",
         &entry(
@@ -204,52 +234,88 @@ pub fn render(all: &crate::Derived) -> Result<Vec<File>, String> {
         &latex_lines(r"\theta_B", &presentation::expanded(&d.pitch)?)
             .map_err(|e| format!("the pitch θ_B: {e}"))?,
     );
-    crate::tools::timing::since("printing the expressions", start);
-    let start = std::time::Instant::now();
-    let mut tera = Tera::default();
-    for (name, text, _) in TEMPLATES {
-        tera.add_raw_template(name, text)
-            .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
+    crate::tools::timing::since("printing the first files' expressions", start);
+    let shared = Arc::clone(&tera);
+    let first = std::thread::spawn(move || {
+        let start = std::time::Instant::now();
+        let files = render_stage(&shared, &context, Stage::First)?;
+        crate::tools::timing::since("rendering and formatting the first files (beside)", start);
+        Ok((context, files))
+    });
+    Ok(Rendering { tera, first })
+}
+
+impl Rendering {
+    /// Prints what the rest of the files need, renders and formats them,
+    /// and returns every file, in the order of the templates. Call on the
+    /// symbolica worker.
+    pub fn finish(self, all: &crate::Derived) -> Result<Vec<File>, String> {
+        let start = std::time::Instant::now();
+        let mut rest = Context::new();
+        rest.insert(
+            "nonlinear",
+            &nonlinear::context(&all.nonlinear, &all.jacobian, &all.equilibrium)?,
+        );
+        rest.insert("max_lets", &nonlinear::MAX_LETS);
+        rest.insert(
+            "rider",
+            &rider::context(&all.rider_lean.0, &all.rider_lean.1)?,
+        );
+        rest.insert("appendix", &appendix::context(&all.rider_lean.0)?);
+        rest.insert(
+            "rider_nonlinear",
+            &nonlinear::rider_context(&all.rider_nonlinear, &all.rider_lean.0)?,
+        );
+        crate::tools::timing::since("printing the other files' expressions", start);
+        let start = std::time::Instant::now();
+        let (mut context, mut files) = self
+            .first
+            .join()
+            .map_err(|_| "the thread rendering the first files panicked".to_string())??;
+        crate::tools::timing::since("waiting for the first files", start);
+        let start = std::time::Instant::now();
+        context.extend(rest);
+        files.extend(render_stage(&self.tera, &context, Stage::Rest)?);
+        crate::tools::timing::since("rendering and formatting the other files", start);
+        // The files in the order of their templates.
+        let order = |f: &File| TEMPLATES.iter().position(|(_, _, path, _)| *path == f.path);
+        files.sort_by_key(order);
+        // Dropping the context (every expression, printed) takes a few
+        // milliseconds: not on the way out.
+        std::thread::spawn(move || drop(context));
+        Ok(files)
     }
-    let mut rendered = Vec::with_capacity(TEMPLATES.len());
-    for (name, _, path) in TEMPLATES {
-        context.insert("template", &format!("templates/{name}"));
-        let contents = tera
-            .render(name, &context)
-            .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
-        rendered.push((name, path, contents));
-    }
-    crate::tools::timing::since("the tera templates", start);
-    let start = std::time::Instant::now();
-    // rustfmt runs as a process of its own for each Rust file: all at
-    // once, each waited for on a thread that does no symbolica work.
-    let formatted = std::thread::scope(|scope| {
-        let jobs: Vec<_> = rendered
-            .into_iter()
-            .map(|(name, path, contents)| {
-                let job = if path.ends_with(".rs") {
-                    Ok(scope.spawn(move || format::rust(&contents)))
-                } else {
-                    Err(contents)
-                };
-                (name, path, job)
+}
+
+/// The templates of `stage` rendered and, the Rust ones, formatted by
+/// rustfmt: each on a thread of its own (none does symbolica work).
+fn render_stage(tera: &Tera, context: &Context, stage: Stage) -> Result<Vec<File>, String> {
+    std::thread::scope(|scope| {
+        let jobs: Vec<_> = TEMPLATES
+            .iter()
+            .filter(|(_, _, _, s)| *s == stage)
+            .map(|&(name, _, path, _)| {
+                let job = scope.spawn(move || {
+                    let contents = tera
+                        .render(name, context)
+                        .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
+                    let contents = if path.ends_with(".rs") {
+                        format::rust(&contents).map_err(|e| format!("templates/{name}: {e}"))?
+                    } else {
+                        contents
+                    };
+                    Ok(File { path, contents })
+                });
+                (name, job)
             })
             .collect();
         jobs.into_iter()
-            .map(|(name, path, job)| {
-                let contents = match job {
-                    Err(contents) => contents,
-                    Ok(job) => job
-                        .join()
-                        .map_err(|_| format!("templates/{name}: the rustfmt thread panicked"))?
-                        .map_err(|e| format!("templates/{name}: {e}"))?,
-                };
-                Ok(File { path, contents })
+            .map(|(name, job)| {
+                job.join()
+                    .map_err(|_| format!("templates/{name}: the rendering thread panicked"))?
             })
             .collect()
-    });
-    crate::tools::timing::since("rustfmt, every Rust file at once", start);
-    formatted
+    })
 }
 
 #[derive(Serialize)]
@@ -840,4 +906,19 @@ fn program_context(p: &Program, width: usize, lanes: bool) -> Result<ProgramCont
             .map(|(q, _)| q.field)
             .collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    /// Each generated file's header names the template it came from.
+    #[test]
+    fn each_template_names_itself_in_its_header() {
+        for (name, text, _, _) in super::TEMPLATES {
+            let header = text.lines().next().unwrap_or_default();
+            assert!(
+                header.contains(&format!("from templates/{name}.")),
+                "templates/{name}: {header}"
+            );
+        }
+    }
 }
