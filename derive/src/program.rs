@@ -355,17 +355,17 @@ impl Program {
         };
         use crate::tools::timing::phase;
         phase("  lowering: constants, reciprocals, quotients", || {
-            phase("   constants", || p.propagate_constants());
-            phase("   prune", || p.prune());
-            phase("   reciprocals", || p.reciprocals(parameter_name))?;
-            phase("   quotients", || p.fold_quotients(parameter_name));
-            phase("   prune", || p.prune());
+            phase("    constants propagated", || p.propagate_constants());
+            phase("    unused statements dropped", || p.prune());
+            phase("    reciprocals", || p.reciprocals(parameter_name))?;
+            phase("    quotients folded", || p.fold_quotients(parameter_name));
+            phase("    unused statements dropped", || p.prune());
             Ok::<_, String>(())
         })?;
         phase("  lowering: shared products", || {
-            phase("   share", || p.share_products(parameter_name));
-            phase("   name_shared", || p.name_shared());
-            phase("   prune", || p.prune());
+            phase("    pairs shared", || p.share_products(parameter_name));
+            phase("    shared pairs named", || p.name_shared());
+            phase("    unused statements dropped", || p.prune());
         });
         Ok(p)
     }
@@ -596,6 +596,8 @@ impl Program {
             k += 1;
             let qi = positions[&s.symbol];
             self.statements[qi].value = &num * &inv;
+            // q's own definition now uses num, and so does each user of q
+            // the rewrite changes (q's definition is not among them).
             let mut rewritten = vec![Expression::Statement(s.symbol)];
             for &e in users.get(&s.symbol).into_iter().flatten() {
                 let changed =
@@ -614,8 +616,6 @@ impl Program {
                 }
             }
             users.entry(num_symbol).or_default().extend(rewritten);
-            // The rewrite also reached q's own definition: restore it.
-            self.statements[qi].value = &num * &inv;
         }
     }
 
