@@ -65,9 +65,10 @@ pub struct Derived {
     pub equilibrium: program::Program,
 }
 
-/// The derivations the first generated files print (the linear closed
-/// forms, their programs, the principal parameterization), with the
-/// nonlinear equations, which are derived between them ([`derive_all`]).
+/// The Whipple's linear derivations, which the first generated files
+/// print (the linear closed forms, their programs, the principal
+/// parameterization), with its nonlinear equations, which are derived
+/// between them ([`derive_all`]).
 #[derive(Debug)]
 pub struct First {
     pub linear: Derivation,
@@ -76,14 +77,25 @@ pub struct First {
     pub principal: principal::Conversion,
 }
 
+/// The leaning rider's derivations ([`models::rider_lean`]).
+#[derive(Debug)]
+pub struct Rider {
+    /// Its matrices from the five bodies, and their program.
+    pub linear: (bodies::linear::LinearEquations, program::Program),
+    pub nonlinear: Nonlinear,
+}
+
 /// Runs every derivation, in the one order that keeps the generated files
 /// reproducible: lowering a program creates symbols, and symbolica orders
 /// the terms of an expression by the creation of their symbols, so the
 /// linear programs are lowered before the nonlinear derivation creates
-/// its own (the linear files then do not depend on it). Call on the
+/// its own (the linear files then do not depend on it). The order is
+/// [`derive_first`], [`derive_rider`], [`derive_last`]. Call on the
 /// symbolica worker.
 pub fn derive_all() -> Result<Derived, String> {
-    derive_rest(derive_first()?)
+    let first = derive_first()?;
+    let rider = derive_rider()?;
+    derive_last(first, rider)
 }
 
 /// The first part of [`derive_all`].
@@ -102,18 +114,21 @@ pub fn derive_first() -> Result<First, String> {
     })
 }
 
-/// The rest of [`derive_all`], after `first`.
-pub fn derive_rest(first: First) -> Result<Derived, String> {
-    use tools::timing::phase;
-    // Then the rider's.
-    let rider_lean = phase("the leaning rider, derived and lowered", || {
+/// The leaning rider, after [`derive_first`].
+pub fn derive_rider() -> Result<Rider, String> {
+    let linear = tools::timing::phase("the leaning rider, derived and lowered", || {
         let model = bodies::linear::derive(&models::rider_lean::MODEL)?;
         let program = model.program("rider")?;
         Ok::<_, String>((model, program))
     })?;
     // Last: its nonlinear equations create their own symbols.
-    let rider_nonlinear = nonlinear::derive_rider()?;
-    // After everything else, for the same reason.
+    let nonlinear = nonlinear::derive_rider()?;
+    Ok(Rider { linear, nonlinear })
+}
+
+/// The Whipple's Jacobian and equilibrium programs, after everything else
+/// for the same reason, and every derivation together.
+pub fn derive_last(first: First, rider: Rider) -> Result<Derived, String> {
     let jacobian = nonlinear::jacobian(&first.nonlinear)?;
     let equilibrium = nonlinear::equilibrium(&first.nonlinear)?;
     let First {
@@ -129,17 +144,17 @@ pub fn derive_rest(first: First) -> Result<Derived, String> {
         programs,
         nonlinear,
         principal,
-        rider_lean,
-        rider_nonlinear,
+        rider_lean: rider.linear,
+        rider_nonlinear: rider.nonlinear,
     })
 }
 
 /// Derives and renders every generated file. Safe to call from any thread.
 ///
-/// Three things overlap, on two cores: the templates are parsed while the
-/// first derivations run, and the first files are rendered and formatted
-/// (rustfmt) while the rest is derived. The symbolica work stays on its
-/// one worker.
+/// The symbolica work stays on its one worker; the rest overlaps it, on
+/// two cores. The templates are parsed while the first derivations run,
+/// and each stage of files is rendered and formatted (rustfmt) while the
+/// next is derived.
 pub fn generate() -> Result<Vec<File>, String> {
     sym(|| {
         let templates = std::thread::spawn(emit::templates);
@@ -147,8 +162,10 @@ pub fn generate() -> Result<Vec<File>, String> {
         let tera = templates
             .join()
             .map_err(|_| "the thread parsing the templates panicked".to_string())??;
-        let rendering = emit::start(&first, std::sync::Arc::new(tera))?;
-        let derived = derive_rest(first)?;
-        rendering.finish(&derived)
+        let mut rendering = emit::Rendering::new(tera);
+        rendering.linear(&first)?;
+        let rider = derive_rider()?;
+        rendering.rider(&rider)?;
+        rendering.finish(&derive_last(first, rider)?)
     })
 }

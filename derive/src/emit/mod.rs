@@ -30,14 +30,31 @@ use expr::print;
 /// The command that regenerates every file, named in each header.
 pub const COMMAND: &str = "cargo run -p derive";
 
-/// When a template can be rendered: with the first derivations (the linear
-/// closed forms, their programs, the principal parameterization), or only
-/// once the rest (the nonlinear equations' programs, the leaning rider)
-/// is derived.
+/// When a template can be rendered, in the order of the derivations
+/// ([`crate::derive_all`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Stage {
-    First,
-    Rest,
+    /// After the Whipple's linear closed forms, their programs and the
+    /// principal parameterization.
+    Linear,
+    /// After the leaning rider's linear and nonlinear equations.
+    Rider,
+    /// After the Whipple's Jacobian and equilibrium programs: its
+    /// nonlinear files, the C (which holds every model) and the rider's
+    /// appendix (whose printing creates symbols).
+    Last,
+}
+
+impl Stage {
+    /// The `--timings` line of its rendering, which runs beside the
+    /// derivation for all but the last.
+    fn phase(self) -> &'static str {
+        match self {
+            Stage::Linear => "rendering and formatting the linear files (beside)",
+            Stage::Rider => "rendering and formatting the rider's files (beside)",
+            Stage::Last => "rendering and formatting the last files",
+        }
+    }
 }
 
 /// Each template, the file it renders and when it can be rendered.
@@ -46,73 +63,73 @@ const TEMPLATES: [(&str, &str, &str, Stage); 12] = [
         "parameters.rs.tera",
         include_str!("../../../templates/parameters.rs.tera"),
         "generated/src/parameters.rs",
-        Stage::First,
+        Stage::Linear,
     ),
     (
         "closed_forms.rs.tera",
         include_str!("../../../templates/closed_forms.rs.tera"),
         "generated/src/closed_forms.rs",
-        Stage::First,
+        Stage::Linear,
     ),
     (
         "principal.rs.tera",
         include_str!("../../../templates/principal.rs.tera"),
         "generated/src/principal.rs",
-        Stage::First,
+        Stage::Linear,
     ),
     (
         "rider_lean.rs.tera",
         include_str!("../../../templates/rider_lean.rs.tera"),
         "generated/src/rider_lean.rs",
-        Stage::Rest,
+        Stage::Rider,
     ),
     (
         "rider_lean_nonlinear.rs.tera",
         include_str!("../../../templates/rider_lean_nonlinear.rs.tera"),
         "generated/src/rider_lean_nonlinear.rs",
-        Stage::Rest,
+        Stage::Rider,
     ),
     (
         "nonlinear.rs.tera",
         include_str!("../../../templates/nonlinear.rs.tera"),
         "generated/src/nonlinear.rs",
-        Stage::Rest,
+        Stage::Last,
     ),
     (
         "whipple-nonlinear.tex.tera",
         include_str!("../../../templates/whipple-nonlinear.tex.tera"),
         "generated/tex/whipple-nonlinear.tex",
-        Stage::Rest,
+        Stage::Last,
     ),
     (
         "whipple.h.tera",
         include_str!("../../../templates/whipple.h.tera"),
         "generated/c/whipple.h",
-        Stage::Rest,
+        Stage::Last,
     ),
     (
         "whipple.c.tera",
         include_str!("../../../templates/whipple.c.tera"),
         "generated/c/whipple.c",
-        Stage::Rest,
+        Stage::Last,
     ),
     (
         "whipple.tex.tera",
         include_str!("../../../templates/whipple.tex.tera"),
         "generated/tex/whipple.tex",
-        Stage::First,
+        Stage::Linear,
     ),
     (
         "whipple-rider-lean.tex.tera",
         include_str!("../../../templates/whipple-rider-lean.tex.tera"),
         "generated/tex/whipple-rider-lean.tex",
-        Stage::Rest,
+        Stage::Last,
     ),
     (
         "whipple.bib.tera",
         include_str!("../../../templates/whipple.bib.tera"),
         "generated/tex/whipple.bib",
-        Stage::First,
+        Stage::Linear,
     ),
 ];
 
@@ -194,89 +211,124 @@ pub fn templates() -> Result<Tera, String> {
     Ok(tera)
 }
 
-/// The first files being rendered and formatted on a thread of their own
-/// while the rest is derived ([`start`]); [`Rendering::finish`] renders
-/// the rest and returns every file.
+/// The generated files being rendered and formatted, each stage on a
+/// thread of its own as soon as its derivations are done, while the
+/// worker derives the next: [`Rendering::linear`], [`Rendering::rider`],
+/// then [`Rendering::finish`], which renders the last files and returns
+/// every file.
 pub struct Rendering {
     tera: Arc<Tera>,
-    first: JoinHandle<Result<(Context, Vec<File>), String>>,
+    /// Each stage begun: its context and its files, once done.
+    begun: Vec<JoinHandle<Result<Rendered, String>>>,
 }
 
-/// Prints what the first files need (the linear closed forms, their
-/// programs, the principal parameterization) and starts rendering and
-/// formatting those files on another thread. Prints and derives nothing
-/// else. Call on the symbolica worker.
-pub fn start(first: &crate::First, tera: Arc<Tera>) -> Result<Rendering, String> {
-    let d = &first.linear;
-    let start = std::time::Instant::now();
-    let mut context = Context::new();
-    context.insert("command", COMMAND);
-    context.insert("version", &version()?);
-    context.insert("parameters", &parameters());
-    context.insert("intermediates", &intermediates(d)?);
-    context.insert("matrices", &matrices(d)?);
-    context.insert("characteristic", &characteristic(d)?);
-    context.insert("control", &control(d)?);
-    context.insert("programs", &programs(&first.programs)?);
-    context.insert("principal", &principal::context(&first.principal)?);
-    context.insert(
-        "forward",
-        &entry(
-            "forward_inertia",
-            "m_θR".into(),
-            r"m_{\theta_R}".into(),
-            "5.2",
-            &d.simplified.forward_inertia,
-        )?,
-    );
-    context.insert(
-        "pitch",
-        &latex_lines(r"\theta_B", &presentation::expanded(&d.pitch)?)
-            .map_err(|e| format!("the pitch θ_B: {e}"))?,
-    );
-    crate::tools::timing::since("printing the first files' expressions", start);
-    let shared = Arc::clone(&tera);
-    let first = std::thread::spawn(move || {
-        let start = std::time::Instant::now();
-        let files = render_stage(&shared, &context, Stage::First)?;
-        crate::tools::timing::since("rendering and formatting the first files (beside)", start);
-        Ok((context, files))
-    });
-    Ok(Rendering { tera, first })
-}
+/// A stage's context, given back for the last stage, and its files.
+type Rendered = (Context, Vec<File>);
 
 impl Rendering {
-    /// Prints what the rest of the files need, renders and formats them,
-    /// and returns every file, in the order of the templates. Call on the
-    /// symbolica worker.
+    pub fn new(tera: Tera) -> Rendering {
+        Rendering {
+            tera: Arc::new(tera),
+            begun: Vec::new(),
+        }
+    }
+
+    /// Renders and formats `stage`'s templates with `context` on another
+    /// thread.
+    fn begin(&mut self, stage: Stage, context: Context) {
+        let tera = Arc::clone(&self.tera);
+        self.begun.push(std::thread::spawn(move || {
+            let start = std::time::Instant::now();
+            let files = render_stage(&tera, &context, stage)?;
+            crate::tools::timing::since(stage.phase(), start);
+            Ok((context, files))
+        }));
+    }
+
+    /// Prints what the Whipple's linear files need (its closed forms,
+    /// their programs, the principal parameterization) and begins
+    /// rendering them. Call on the symbolica worker.
+    pub fn linear(&mut self, first: &crate::First) -> Result<(), String> {
+        let d = &first.linear;
+        let start = std::time::Instant::now();
+        let mut context = Context::new();
+        context.insert("command", COMMAND);
+        context.insert("version", &version()?);
+        context.insert("parameters", &parameters());
+        context.insert("intermediates", &intermediates(d)?);
+        context.insert("matrices", &matrices(d)?);
+        context.insert("characteristic", &characteristic(d)?);
+        context.insert("control", &control(d)?);
+        context.insert("programs", &programs(&first.programs)?);
+        context.insert("principal", &principal::context(&first.principal)?);
+        context.insert(
+            "forward",
+            &entry(
+                "forward_inertia",
+                "m_θR".into(),
+                r"m_{\theta_R}".into(),
+                "5.2",
+                &d.simplified.forward_inertia,
+            )?,
+        );
+        context.insert(
+            "pitch",
+            &latex_lines(r"\theta_B", &presentation::expanded(&d.pitch)?)
+                .map_err(|e| format!("the pitch θ_B: {e}"))?,
+        );
+        crate::tools::timing::since("printing the linear files' expressions", start);
+        self.begin(Stage::Linear, context);
+        Ok(())
+    }
+
+    /// Prints what the leaning rider's Rust files need and begins
+    /// rendering them. Call on the symbolica worker.
+    pub fn rider(&mut self, rider: &crate::Rider) -> Result<(), String> {
+        let (model, program) = &rider.linear;
+        let start = std::time::Instant::now();
+        let mut context = Context::new();
+        context.insert("command", COMMAND);
+        context.insert("rider", &rider::context(model, program)?);
+        context.insert(
+            "rider_nonlinear",
+            &nonlinear::rider_context(&rider.nonlinear, model)?,
+        );
+        crate::tools::timing::since("printing the rider's files' expressions", start);
+        self.begin(Stage::Rider, context);
+        Ok(())
+    }
+
+    /// Prints what the last files need (the Whipple's nonlinear equations
+    /// and their programs, the rider's appendix; the C and its header hold
+    /// every model), renders and formats them, and returns every file, in the order of
+    /// the templates. Call on the symbolica worker.
     pub fn finish(self, all: &crate::Derived) -> Result<Vec<File>, String> {
         let start = std::time::Instant::now();
-        let mut rest = Context::new();
-        rest.insert(
+        let mut last = Context::new();
+        last.insert(
             "nonlinear",
             &nonlinear::context(&all.nonlinear, &all.jacobian, &all.equilibrium)?,
         );
-        rest.insert("max_lets", &nonlinear::MAX_LETS);
-        rest.insert(
-            "rider",
-            &rider::context(&all.rider_lean.0, &all.rider_lean.1)?,
-        );
-        rest.insert("appendix", &appendix::context(&all.rider_lean.0)?);
-        rest.insert(
-            "rider_nonlinear",
-            &nonlinear::rider_context(&all.rider_nonlinear, &all.rider_lean.0)?,
-        );
-        crate::tools::timing::since("printing the other files' expressions", start);
+        last.insert("max_lets", &nonlinear::MAX_LETS);
+        // The rider's LaTeX appendix creates symbols as it prints: only
+        // after the Jacobian's, whose order they would change.
+        last.insert("appendix", &appendix::context(&all.rider_lean.0)?);
+        crate::tools::timing::since("printing the last files' expressions", start);
         let start = std::time::Instant::now();
-        let (mut context, mut files) = self
-            .first
-            .join()
-            .map_err(|_| "the thread rendering the first files panicked".to_string())??;
-        crate::tools::timing::since("waiting for the first files", start);
+        let mut context = Context::new();
+        let mut files = Vec::with_capacity(TEMPLATES.len());
+        for stage in self.begun {
+            let (c, f) = stage
+                .join()
+                .map_err(|_| "a thread rendering generated files panicked".to_string())??;
+            context.extend(c);
+            files.extend(f);
+        }
+        crate::tools::timing::since("waiting for the files rendered beside", start);
         let start = std::time::Instant::now();
-        context.extend(rest);
-        files.extend(render_stage(&self.tera, &context, Stage::Rest)?);
-        crate::tools::timing::since("rendering and formatting the other files", start);
+        context.extend(last);
+        files.extend(render_stage(&self.tera, &context, Stage::Last)?);
+        crate::tools::timing::since(Stage::Last.phase(), start);
         // The files in the order of their templates.
         let order = |f: &File| TEMPLATES.iter().position(|(_, _, path, _)| *path == f.path);
         files.sort_by_key(order);
