@@ -226,6 +226,7 @@ pub struct Rendering {
 type Rendered = (Context, Vec<File>);
 
 impl Rendering {
+    /// Nothing begun yet, with the templates parsed ([`templates`]).
     pub fn new(tera: Tera) -> Rendering {
         Rendering {
             tera: Arc::new(tera),
@@ -300,8 +301,8 @@ impl Rendering {
 
     /// Prints what the last files need (the Whipple's nonlinear equations
     /// and their programs, the rider's appendix; the C and its header hold
-    /// every model), renders and formats them, and returns every file, in the order of
-    /// the templates. Call on the symbolica worker.
+    /// every model), renders and formats them, and returns every file, in
+    /// the order of the templates. Call on the symbolica worker.
     pub fn finish(self, all: &crate::Derived) -> Result<Vec<File>, String> {
         let start = std::time::Instant::now();
         let mut last = Context::new();
