@@ -2,6 +2,12 @@
 //! `cargo run -p derive -- verify`: proves them equal to a first-principles
 //! derivation and to Appendix A.
 
+/// mimalloc rather than the system's allocator: symbolica allocates and
+/// frees an atom for nearly every step, and regeneration takes about a
+/// tenth less time (BENCHMARKS.md, "Regeneration").
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use std::path::PathBuf;
 use std::process::ExitCode;
 

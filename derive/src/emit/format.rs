@@ -1,8 +1,16 @@
-//! Formatting of the generated Rust with rustfmt, as rust-analyzer's
-//! codegen does: the committed files read like written code, and
-//! `cargo fmt --check` (which formats them too) agrees with `derive`
-//! by construction, because both run the same rustfmt with the same
-//! edition and the workspace's (default) configuration.
+//! Formatting of the generated Rust as rustfmt formats it, as
+//! rust-analyzer's codegen does: the committed files read like written
+//! code, and `cargo fmt --check` (which formats them too) agrees with
+//! `derive`, because the layout is rustfmt's, with the same edition and the
+//! workspace's (default) configuration.
+//!
+//! The straight-line statements (`let name = expr;`, most of each file)
+//! are laid out by [`super::layout`], rustfmt's own rules for them
+//! written out. rustfmt formats the rest, each run of such statements
+//! replaced by one placeholder statement, and the runs are put back in its
+//! output at the placeholders' indents. The few statements that
+//! [`super::layout`] finds it cannot lay out as rustfmt would are
+//! formatted by rustfmt, all of them in one more process.
 //!
 //! rustfmt's output is fixed by its style edition, so regeneration is
 //! byte-identical wherever the toolchain's rustfmt is of the same style
@@ -13,102 +21,139 @@ use std::io::Write;
 use std::process::{Command, Stdio};
 use std::sync::OnceLock;
 
+use super::layout;
+
 /// The edition of the crate the Rust is generated into (`whipple-generated`).
 const EDITION: &str = "2024";
 
-/// The size of the pieces a large file is formatted in, in bytes.
-const PIECE: usize = 160_000;
+/// What a run of statements laid out here leaves in the file rustfmt
+/// formats: a statement (a path expression) that rustfmt keeps as it is.
+const HOLE: &str = "__laid_out_by_derive__;";
 
-/// `source` formatted by rustfmt (the one named by `$RUSTFMT`, else the
-/// toolchain's). An error names what went wrong: rustfmt missing, or the
-/// rendered Rust not parsing (with rustfmt's message).
-///
-/// A large file is cut at top-level items into pieces of about [`PIECE`]
-/// bytes, each formatted by a process of its own at the same time: rustfmt
-/// lays out each item on its own, so the pieces joined by the blank line
-/// they were cut at are the file formatted whole (the freshness test and
-/// `cargo fmt --check` both hold the committed files to that).
+/// `source` formatted as rustfmt (the one named by `$RUSTFMT`, else the
+/// toolchain's) formats it. An error names what went wrong: rustfmt
+/// missing, or the rendered Rust not parsing (with rustfmt's message).
 pub fn rust(source: &str) -> Result<String, String> {
-    rust_in_pieces(source, PIECE)
+    let (hollow, runs) = hollow(source);
+    let formatted = rust_whole(&hollow)?;
+    fill(&formatted, &runs)
 }
 
-/// [`rust`] with pieces of about `size` bytes.
-fn rust_in_pieces(source: &str, size: usize) -> Result<String, String> {
-    let pieces = pieces(source, size);
-    if let [whole] = pieces.as_slice() {
-        return rust_whole(whole);
-    }
-    let formatted: Vec<String> = std::thread::scope(|scope| {
-        let jobs: Vec<_> = pieces
-            .iter()
-            .map(|piece| scope.spawn(move || rust_whole(piece)))
-            .collect();
-        jobs.into_iter()
-            .map(|job| {
-                job.join()
-                    .map_err(|_| "a rustfmt thread panicked".to_string())?
-            })
-            .collect::<Result<_, String>>()
-    })?;
-    Ok(formatted.join("\n"))
-}
-
-/// `source` cut into pieces of about `size` bytes, each a run of whole
-/// top-level items: cut only before a line at the start of a function (or
-/// the comments and attributes above it) that follows a blank line, where
-/// every brace opened before is closed.
-fn pieces(source: &str, size: usize) -> Vec<&str> {
-    let mut pieces = Vec::new();
-    let mut start = 0;
-    let mut depth = 0i64;
-    let mut blank_before = false;
-    // The start of the comments and attributes above the current line.
-    let mut item_start: Option<usize> = None;
-    let mut offset = 0;
+/// `source` with each run of consecutive statements that [`layout`]
+/// takes replaced by one [`HOLE`] statement, and the runs in order.
+/// (Consecutive statements are in one block, so a run has one indent.)
+fn hollow(source: &str) -> (String, Vec<Vec<layout::Line<'_>>>) {
+    let mut out = String::with_capacity(source.len() / 4);
+    let mut runs: Vec<Vec<layout::Line>> = Vec::new();
+    let mut in_run = false;
     for line in source.split_inclusive('\n') {
-        let text = line.trim_end();
-        let preamble = text.starts_with("///") || text.starts_with("#[");
-        if depth == 0 && item_start.is_none() && blank_before && preamble {
-            item_start = Some(offset);
-        }
-        let function = text.starts_with("fn ") || text.starts_with("pub fn ");
-        if depth == 0 && function {
-            let at = item_start.unwrap_or(offset);
-            if (item_start.is_some() || blank_before) && at - start >= size {
-                pieces.push(&source[start..at]);
-                start = at;
+        let text = line.strip_suffix('\n').unwrap_or(line);
+        match layout::Line::parse(text) {
+            Some(s) if in_run => runs.last_mut().expect("a run is open").push(s),
+            Some(s) => {
+                let indent = text.len() - text.trim_start().len();
+                out.push_str(&text[..indent]);
+                out.push_str(HOLE);
+                out.push('\n');
+                runs.push(vec![s]);
+                in_run = true;
+            }
+            None => {
+                out.push_str(line);
+                in_run = false;
             }
         }
-        if !preamble {
-            item_start = None;
-        }
-        depth += braces(text);
-        blank_before = text.is_empty();
-        offset += line.len();
     }
-    pieces.push(&source[start..]);
-    pieces
+    (out, runs)
 }
 
-/// The braces a line opens less those it closes, outside strings and
-/// `//` comments.
-fn braces(line: &str) -> i64 {
-    let mut depth = 0;
-    let mut in_string = false;
-    let mut chars = line.chars().peekable();
-    while let Some(c) = chars.next() {
-        match c {
-            '\\' if in_string => {
-                chars.next();
+/// rustfmt's output for the hollowed source, with each run of statements
+/// put back where its placeholder is, laid out at the placeholder's
+/// indent (by rustfmt, in one more process, where [`layout`] cannot).
+fn fill(formatted: &str, runs: &[Vec<layout::Line>]) -> Result<String, String> {
+    enum Piece<'a> {
+        Text(&'a str),
+        Laid(String),
+        Left(usize),
+    }
+    let mut pieces = Vec::new();
+    let mut left = Vec::new();
+    let mut next = runs.iter();
+    for line in formatted.split_inclusive('\n') {
+        let text = line.trim_end_matches('\n');
+        if text.trim_start() != HOLE {
+            pieces.push(Piece::Text(line));
+            continue;
+        }
+        let run = next.next().ok_or("rustfmt added a statement")?;
+        let indent = text.len() - text.trim_start().len();
+        let mut laid = String::new();
+        for s in run {
+            match s.lay_out(indent) {
+                Ok(text) => laid += &text,
+                Err(layout::Unsupported) => {
+                    pieces.push(Piece::Laid(std::mem::take(&mut laid)));
+                    pieces.push(Piece::Left(left.len()));
+                    left.push((indent, s));
+                }
             }
-            '"' => in_string = !in_string,
-            '/' if !in_string && chars.peek() == Some(&'/') => break,
-            '{' if !in_string => depth += 1,
-            '}' if !in_string => depth -= 1,
-            _ => {}
+        }
+        pieces.push(Piece::Laid(laid));
+    }
+    if next.next().is_some() {
+        return Err("rustfmt dropped a statement".to_string());
+    }
+    let by_rustfmt = rustfmt_statements(&left)?;
+    let mut out = String::with_capacity(formatted.len() * 4);
+    for piece in &pieces {
+        match piece {
+            Piece::Text(t) => out.push_str(t),
+            Piece::Laid(t) => out.push_str(t),
+            Piece::Left(i) => out.push_str(&by_rustfmt[*i]),
         }
     }
-    depth
+    Ok(out)
+}
+
+/// Each statement formatted by rustfmt at its indent (a multiple of 4),
+/// all in one process: each in a function of its own, in nested blocks as
+/// deep as its indent.
+fn rustfmt_statements(statements: &[(usize, &layout::Line)]) -> Result<Vec<String>, String> {
+    if statements.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut source = String::new();
+    for (indent, s) in statements {
+        let depth = indent / 4;
+        source += "fn f() {\n";
+        source += &"{\n".repeat(depth.saturating_sub(1));
+        source += &s.source();
+        source.push('\n');
+        source += &"}\n".repeat(depth.saturating_sub(1));
+        source += "}\n\n";
+    }
+    let formatted = rust_whole(&source)?;
+    let mut out = Vec::with_capacity(statements.len());
+    let mut lines = formatted.lines();
+    for (indent, _) in statements {
+        let inner = (indent / 4).saturating_sub(1);
+        let mut body: Vec<&str> = Vec::new();
+        for line in lines.by_ref() {
+            if line == "}" {
+                break;
+            }
+            if !line.is_empty() {
+                body.push(line);
+            }
+        }
+        // Drop `fn f() {` and the blocks' own lines.
+        let end = body.len().saturating_sub(inner);
+        let statement = body
+            .get(1 + inner..end)
+            .ok_or("rustfmt's statements did not come back")?;
+        out.push(statement.iter().map(|l| format!("{l}\n")).collect());
+    }
+    Ok(out)
 }
 
 /// The rustfmt to run: `$RUSTFMT`, else the toolchain's own binary, as
@@ -175,6 +220,8 @@ fn rust_whole(source: &str) -> Result<String, String> {
 
 #[cfg(test)]
 mod tests {
+    use super::layout::Line;
+
     #[test]
     fn comments_survive_and_code_is_formatted() {
         let source = "// @generated by x. Do not edit.\n\n//! Docs.\n/// f.\npub fn f(p:&P)->f64{\n    // (A.1)\n    let a=p.x*2.0;\n    a\n}\n";
@@ -185,32 +232,157 @@ mod tests {
         );
     }
 
-    /// Functions with doc comments, attributes, a `//` comment, braces in
-    /// strings and comments, a body at column 0 and blank lines between
-    /// items, none between two of them.
-    const ITEMS: &str = "// @generated by x. Do not edit.\n\n//! Docs.\nuse std::f64;\n\n/// f.\npub fn f(p:&P)->f64{\nlet a=p.x*2.0; // }\na\n}\n\n\n#[inline]\nfn g()->&'static str{\n    \"{ not a brace \\\" }\"\n}\n// between\nfn h() {}\n\n/// k.\n/// More.\n#[must_use]\npub fn k(x:f64)->f64{x+1.0}\n";
-
+    /// Statements laid out by `layout`, left to rustfmt before (`as`, a
+    /// long method chain, spacing rustfmt changes) and after (a method
+    /// call too wide for what is left of its line, 18 blocks deep), beside
+    /// other code: the file as rustfmt formats it whole.
     #[test]
-    fn cut_only_between_whole_items() {
-        let pieces = super::pieces(ITEMS, 1);
-        assert_eq!(pieces.len(), 4, "{pieces:?}");
-        assert!(pieces[1].starts_with("/// f."), "{pieces:?}");
-        assert!(pieces[2].starts_with("#[inline]\nfn g()"), "{pieces:?}");
-        assert!(pieces[3].starts_with("/// k."), "{pieces:?}");
-        assert_eq!(pieces.concat(), ITEMS);
-        assert_eq!(super::pieces(ITEMS, usize::MAX), [ITEMS]);
-    }
-
-    #[test]
-    fn formatting_in_pieces_is_formatting_whole() {
-        let whole = super::rust_whole(ITEMS).unwrap();
-        assert_eq!(super::rust_in_pieces(ITEMS, 1).unwrap(), whole);
-        assert!(whole.contains("}\n\n#[inline]\nfn g()"), "{whole}");
+    fn statements_laid_out_and_left_are_rustfmts() {
+        let terms = |op: &str| {
+            (0..8)
+                .map(|i| format!("term_number_{i} * factor_{i}"))
+                .collect::<Vec<_>>()
+                .join(op)
+        };
+        let items: Vec<String> = (0..14).map(|i| format!("long_item_{i}")).collect();
+        let deep = 18;
+        let source = format!(
+            "fn f(p: &P) -> f64 {{\n    let a = {};\n    let b = a.first(1.0).second(2.0).third(3.0).fourth(4.0).fifth(5.0).sixth(6.0);\n    let c = a+b;\n    let d = b as f64 * a;\n    if a > b {{\n        let e = {};\n        let [{}] = *state;\n        return e;\n    }}\n    let [x, y] = p.pair;\n    {}let h = long_name.powi(2) * other_name.powi(3) + a;\n{}    let g = c - d;\n    g\n}}\n",
+            terms(" + "),
+            terms(" - "),
+            items.join(", "),
+            "{\n".repeat(deep),
+            "}\n".repeat(deep),
+        );
+        let (hollow, runs) = super::hollow(&source);
+        assert_eq!(runs.iter().map(Vec::len).collect::<Vec<_>>(), [1, 2, 1, 1]);
+        assert!(super::rust_whole(&hollow).unwrap().contains(super::HOLE));
+        let whole = super::rust_whole(&source).unwrap();
+        assert_eq!(super::rust(&source).unwrap(), whole);
+        // The deep statement is rustfmt's own (laid out here it cannot be).
+        let h = "let h = long_name.powi(2) * other_name.powi(3) + a;";
+        let h = Line::parse(h).unwrap();
+        assert!(h.lay_out(4 * (deep + 1)).is_err());
     }
 
     #[test]
     fn rust_that_does_not_parse_is_an_error() {
         let e = super::rust("pub fn f( {").unwrap_err();
         assert!(e.contains("rustfmt refused"), "{e}");
+    }
+
+    /// A small deterministic generator (xorshift), so the random
+    /// statements are the same on every run.
+    struct Rng(u64);
+
+    impl Rng {
+        fn below(&mut self, n: usize) -> usize {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 % n as u64) as usize
+        }
+
+        fn name(&mut self) -> String {
+            let len = 1 + self.below(28);
+            let letters = b"abcdefghijklmnopqrstuvwxyz_0123456789";
+            let mut name = String::from("v");
+            for _ in 1..len {
+                name.push(letters[self.below(letters.len())] as char);
+            }
+            name
+        }
+
+        fn atom(&mut self) -> String {
+            let name = self.name();
+            match self.below(9) {
+                0 => format!("p.{name}"),
+                1 => format!("{name}.powi(2)"),
+                2 => "2.0".to_string(),
+                3 => format!("T::from(p.{})", &name[..name.len().min(12)]),
+                4 => format!("shared[{}]", self.below(2000)),
+                5 => format!("{name}.sqrt()"),
+                _ => name,
+            }
+        }
+
+        /// An expression of binding strength at least `at_least` (0: a
+        /// sum, 1: a product, 2: an operand of unary minus).
+        fn expr(&mut self, depth: usize, at_least: u8) -> String {
+            if depth == 0 {
+                return self.atom();
+            }
+            let (text, strength) = match self.below(8) {
+                0..=2 => {
+                    let mut s = self.expr(depth - 1, 1);
+                    for _ in 0..1 + self.below(9) {
+                        let op = if self.below(2) == 0 { "+" } else { "-" };
+                        s = format!("{s} {op} {}", self.expr(depth - 1, 1));
+                    }
+                    (s, 0)
+                }
+                3 | 4 => {
+                    let mut s = self.expr(depth - 1, 2);
+                    for _ in 0..1 + self.below(4) {
+                        let op = if self.below(3) == 0 { "/" } else { "*" };
+                        s = format!("{s} {op} {}", self.expr(depth - 1, 2));
+                    }
+                    (s, 1)
+                }
+                5 => (format!("-{}", self.expr(depth - 1, 2)), 2),
+                6 => (format!("({})", self.expr(depth - 1, 0)), 2),
+                _ => (self.atom(), 2),
+            };
+            if strength < at_least {
+                format!("({text})")
+            } else {
+                text
+            }
+        }
+    }
+
+    /// Random statements, short and long, shallow and deeply nested, at
+    /// four indents, laid out here and by rustfmt: the same, and most of
+    /// them laid out here.
+    #[test]
+    fn random_statements_are_laid_out_as_rustfmt_lays_them_out() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut lines = Vec::new();
+        for i in 0..700 {
+            let indent = 4 * (1 + rng.below(4));
+            let line = if i % 50 == 49 {
+                let items: Vec<String> = (0..8 + rng.below(40)).map(|_| rng.name()).collect();
+                format!(
+                    "let [{}] = *{};",
+                    items.join(", "),
+                    rng.name().chars().take(12).collect::<String>()
+                )
+            } else {
+                let (name, depth) = (rng.name(), 1 + rng.below(4));
+                format!("let {name} = {};", rng.expr(depth, 0))
+            };
+            lines.push((indent, line));
+        }
+        let parsed: Vec<(usize, Line)> = lines
+            .iter()
+            .filter_map(|(indent, line)| Some((*indent, Line::parse(line)?)))
+            .collect();
+        let taken: Vec<(usize, &Line)> = parsed.iter().map(|(i, l)| (*i, l)).collect();
+        let by_rustfmt = super::rustfmt_statements(&taken).unwrap();
+        let (mut laid, mut multiline) = (0, 0);
+        for ((indent, line), expected) in taken.iter().zip(&by_rustfmt) {
+            if let Ok(ours) = line.lay_out(*indent) {
+                assert_eq!(&ours, expected, "{}", line.source());
+                laid += 1;
+                multiline += usize::from(ours.trim_end().contains('\n'));
+            }
+        }
+        assert!(parsed.len() > 600, "{} of 700 parsed", parsed.len());
+        assert!(
+            laid * 10 >= parsed.len() * 9,
+            "{laid} of {} laid out",
+            parsed.len()
+        );
+        assert!(multiline > 200, "only {multiline} over several lines");
     }
 }

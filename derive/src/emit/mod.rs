@@ -5,6 +5,7 @@ pub mod appendix;
 mod dialects;
 pub mod expr;
 mod format;
+mod layout;
 mod nonlinear;
 pub mod presentation;
 mod principal;
@@ -340,8 +341,8 @@ impl Rendering {
     }
 }
 
-/// The templates of `stage` rendered and, the Rust ones, formatted by
-/// rustfmt: each on a thread of its own (none does symbolica work).
+/// The templates of `stage` rendered and, the Rust ones, formatted as
+/// rustfmt formats them: each on a thread of its own (none does symbolica work).
 fn render_stage(tera: &Tera, context: &Context, stage: Stage) -> Result<Vec<File>, String> {
     std::thread::scope(|scope| {
         let jobs: Vec<_> = TEMPLATES
