@@ -16,7 +16,12 @@
 //!
 //! [`Program::operations`] counts what is left.
 
-use std::collections::{BTreeMap, HashMap, HashSet};
+use std::collections::BTreeMap;
+
+// foldhash's hasher: the maps here are keyed by atoms and symbols and hit
+// for every factor of every product, where SipHash's cost showed; nothing
+// depends on their order.
+use foldhash::{HashMap, HashSet};
 
 use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 use symbolica::id::Replacement;
@@ -415,7 +420,7 @@ impl Program {
 
     /// Drops the statements no output needs.
     fn prune(&mut self) {
-        let mut needed: HashSet<Symbol> = HashSet::new();
+        let mut needed: HashSet<Symbol> = HashSet::default();
         for o in &self.outputs {
             needed.extend(o.get_all_symbols(false));
         }
@@ -630,7 +635,7 @@ impl Program {
 
     /// The expressions that mention each symbol, by the symbol.
     fn users(&self) -> HashMap<Symbol, Vec<Expression>> {
-        let mut users: HashMap<Symbol, Vec<Expression>> = HashMap::new();
+        let mut users: HashMap<Symbol, Vec<Expression>> = HashMap::default();
         let statements = self
             .statements
             .iter()
@@ -667,7 +672,7 @@ impl Program {
         // The pair counts of every expression, kept from round to round:
         // only the expressions a round rewrites are counted again.
         let mut counts = PairCounts::default();
-        let mut of_statement: HashMap<Symbol, ExpressionPairs> = HashMap::new();
+        let mut of_statement: HashMap<Symbol, ExpressionPairs> = HashMap::default();
         for s in &self.statements {
             let pairs = expression_pairs(&s.value);
             counts.add(&pairs);
@@ -692,7 +697,7 @@ impl Program {
             ranked.sort_by(|x, y| y.1.cmp(&x.1).then(x.0.cmp(y.0)));
             let ranked: Vec<(Atom, Atom)> =
                 ranked.into_iter().map(|(pair, _)| pair.clone()).collect();
-            let mut used: HashSet<Atom> = HashSet::new();
+            let mut used: HashSet<Atom> = HashSet::default();
             let mut round: Vec<(Atom, Atom, Atom)> = Vec::new();
             for (a, b) in ranked {
                 if used.contains(&a) || used.contains(&b) {
@@ -918,9 +923,9 @@ impl Program {
 
     /// The outputs with the input symbols of `values` given those values,
     /// statement by statement (each expanded once its inputs are in).
-    pub fn evaluated(&self, values: &HashMap<Symbol, Atom>) -> Vec<Atom> {
+    pub fn evaluated(&self, values: &std::collections::HashMap<Symbol, Atom>) -> Vec<Atom> {
         let mut values = values.clone();
-        let substituted = |e: &Atom, values: &HashMap<Symbol, Atom>| -> Atom {
+        let substituted = |e: &Atom, values: &std::collections::HashMap<Symbol, Atom>| -> Atom {
             let reps: Vec<Replacement> = e
                 .get_all_symbols(false)
                 .into_iter()

@@ -524,6 +524,7 @@ pub(super) fn context(
         });
     }
     let equilibrium_printed = program(equilibrium, &inputs)?;
+    let jacobian_printed = program(jacobian, &inputs)?;
     let pitch = pitch_program(&nl.pitch, &inputs)?;
     let mut height_angles = pitch.angles.clone();
     height_angles.insert(1, "theta_b");
@@ -536,11 +537,11 @@ pub(super) fn context(
         energy: program(&nl.energy, &inputs)?,
         jacobian_rust: split(
             jacobian,
-            &program(jacobian, &inputs)?,
+            &jacobian_printed,
             &inputs,
             &crate::nonlinear::JACOBIAN_GROUPS,
         )?,
-        jacobian: program(jacobian, &inputs)?,
+        jacobian: jacobian_printed,
         equilibrium_generic: generic_program(
             equilibrium,
             &inputs,
