@@ -394,9 +394,18 @@ pub fn equations_with(
     for (i, body) in bicycle.bodies().into_iter().enumerate() {
         let a = d_dt_vector(&motion.centres[i], &rates);
         accelerations.push(series.vector(&a, 1)?);
-        let r = frames[i];
-        let inertia = vec::mul(&vec::mul(r, &body.inertia), &vec::transpose(r));
-        let momentum = series.vector(&vec::apply(&inertia, &motion.angular[i]), 1)?;
+        // To first order. Degrees add in a product and are never negative
+        // (and the reduction of cos² λ touches no small quantity), so a
+        // factor's terms above first order only make terms above it: the
+        // factors are cut to first order before they are multiplied out,
+        // which is the same result, for far fewer terms.
+        let r = series.matrix(frames[i], 1)?;
+        let inertia = series.matrix(
+            &vec::mul(&vec::mul(&r, &body.inertia), &vec::transpose(&r)),
+            1,
+        )?;
+        let angular = series.vector(&motion.angular[i], 1)?;
+        let momentum = series.vector(&vec::apply(&inertia, &angular), 1)?;
         momentum_rates.push(series.vector(&d_dt_vector(&momentum, &rates), 1)?);
     }
 
@@ -430,8 +439,11 @@ pub fn equations_with(
                 |e| series.trunc(e, 2),
             )?;
             let acceleration = series.vector(&d_dt_vector(&velocity, &rates), 1)?;
-            let inertia = vec::mul(&vec::mul(&j.frame, &j.inertia), &vec::transpose(&j.frame));
-            let momentum = series.vector(&vec::apply(&inertia, &angular), 1)?;
+            // To first order, as for the four bodies.
+            let frame = series.matrix(&j.frame, 1)?;
+            let inertia = vec::mul(&vec::mul(&frame, &j.inertia), &vec::transpose(&frame));
+            let inertia = series.matrix(&inertia, 1)?;
+            let momentum = series.vector(&vec::apply(&inertia, &series.vector(&angular, 1)?), 1)?;
             let momentum_rate = series.vector(&d_dt_vector(&momentum, &rates), 1)?;
             let moment = vec::scale(&j.torque, &j.axis);
             Ok((j, velocity, angular, acceleration, momentum_rate, moment))
