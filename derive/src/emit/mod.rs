@@ -342,26 +342,31 @@ impl Rendering {
 }
 
 /// The templates of `stage` rendered and, the Rust ones, formatted as
-/// rustfmt formats them: each on a thread of its own (none does symbolica work).
+/// rustfmt formats them (none does symbolica work). The last stage's each
+/// on a thread of its own, the worker being done; a stage beside the
+/// worker's derivations one after another, on one thread, so that the
+/// worker keeps a core to itself.
 fn render_stage(tera: &Tera, context: &Context, stage: Stage) -> Result<Vec<File>, String> {
+    let render = |name: &str, path: &'static str| -> Result<File, String> {
+        let contents = tera
+            .render(name, context)
+            .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
+        let contents = if path.ends_with(".rs") {
+            format::rust(&contents).map_err(|e| format!("templates/{name}: {e}"))?
+        } else {
+            contents
+        };
+        Ok(File { path, contents })
+    };
+    let templates = TEMPLATES.iter().filter(|(_, _, _, s)| *s == stage);
+    if stage != Stage::Last {
+        return templates
+            .map(|&(name, _, path, _)| render(name, path))
+            .collect();
+    }
     std::thread::scope(|scope| {
-        let jobs: Vec<_> = TEMPLATES
-            .iter()
-            .filter(|(_, _, _, s)| *s == stage)
-            .map(|&(name, _, path, _)| {
-                let job = scope.spawn(move || {
-                    let contents = tera
-                        .render(name, context)
-                        .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
-                    let contents = if path.ends_with(".rs") {
-                        format::rust(&contents).map_err(|e| format!("templates/{name}: {e}"))?
-                    } else {
-                        contents
-                    };
-                    Ok(File { path, contents })
-                });
-                (name, job)
-            })
+        let jobs: Vec<_> = templates
+            .map(|&(name, _, path, _)| (name, scope.spawn(move || render(name, path))))
             .collect();
         jobs.into_iter()
             .map(|(name, job)| {
