@@ -15,7 +15,7 @@ use super::geometry::{Bicycle, Configuration, heading};
 use super::series::Series;
 use super::symbols;
 use crate::tools::algebra::chain_rule;
-use crate::tools::vector::{self as vec, Vector};
+use crate::tools::vector::{self as vec, Matrix, Vector};
 
 /// Which no-slip constraints hold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -103,6 +103,24 @@ pub struct Kane {
     /// The velocities of the wheels' material contact points (rear, front)
     /// once the constraints hold, to second order.
     pub contact_velocities: [Vector; 2],
+}
+
+/// A body's angular momentum about its centre, in inertial axes, to first
+/// order: R I Rᵀ ω, its inertia `inertia` given in the frame `frame` (R).
+/// Degrees add in a product and are never negative (and the reduction of
+/// cos² λ touches no small quantity), so a factor's terms above first
+/// order only make terms above it: the factors are cut to first order
+/// before they are multiplied out, which is the same result, for far
+/// fewer terms.
+fn angular_momentum(
+    series: &Series,
+    frame: &Matrix,
+    inertia: &Matrix,
+    angular: &Vector,
+) -> Result<Vector, String> {
+    let r = series.matrix(frame, 1)?;
+    let inertia = series.matrix(&vec::mul(&vec::mul(&r, inertia), &vec::transpose(&r)), 1)?;
+    series.vector(&vec::apply(&inertia, &series.vector(angular, 1)?), 1)
 }
 
 fn d_dt_vector(a: &Vector, rates: &[(Symbol, Atom)]) -> Vector {
@@ -394,18 +412,7 @@ pub fn equations_with(
     for (i, body) in bicycle.bodies().into_iter().enumerate() {
         let a = d_dt_vector(&motion.centres[i], &rates);
         accelerations.push(series.vector(&a, 1)?);
-        // To first order. Degrees add in a product and are never negative
-        // (and the reduction of cos² λ touches no small quantity), so a
-        // factor's terms above first order only make terms above it: the
-        // factors are cut to first order before they are multiplied out,
-        // which is the same result, for far fewer terms.
-        let r = series.matrix(frames[i], 1)?;
-        let inertia = series.matrix(
-            &vec::mul(&vec::mul(&r, &body.inertia), &vec::transpose(&r)),
-            1,
-        )?;
-        let angular = series.vector(&motion.angular[i], 1)?;
-        let momentum = series.vector(&vec::apply(&inertia, &angular), 1)?;
+        let momentum = angular_momentum(series, frames[i], &body.inertia, &motion.angular[i])?;
         momentum_rates.push(series.vector(&d_dt_vector(&momentum, &rates), 1)?);
     }
 
@@ -439,11 +446,7 @@ pub fn equations_with(
                 |e| series.trunc(e, 2),
             )?;
             let acceleration = series.vector(&d_dt_vector(&velocity, &rates), 1)?;
-            // To first order, as for the four bodies.
-            let frame = series.matrix(&j.frame, 1)?;
-            let inertia = vec::mul(&vec::mul(&frame, &j.inertia), &vec::transpose(&frame));
-            let inertia = series.matrix(&inertia, 1)?;
-            let momentum = series.vector(&vec::apply(&inertia, &series.vector(&angular, 1)?), 1)?;
+            let momentum = angular_momentum(series, &j.frame, &j.inertia, &angular)?;
             let momentum_rate = series.vector(&d_dt_vector(&momentum, &rates), 1)?;
             let moment = vec::scale(&j.torque, &j.axis);
             Ok((j, velocity, angular, acceleration, momentum_rate, moment))

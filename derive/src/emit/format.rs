@@ -51,8 +51,7 @@ fn hollow(source: &str) -> (String, Vec<Vec<layout::Line<'_>>>) {
         match layout::Line::parse(text) {
             Some(s) if in_run => runs.last_mut().expect("a run is open").push(s),
             Some(s) => {
-                let indent = text.len() - text.trim_start().len();
-                out.push_str(&text[..indent]);
+                out.push_str(&text[..indent_of(text)]);
                 out.push_str(HOLE);
                 out.push('\n');
                 runs.push(vec![s]);
@@ -65,6 +64,11 @@ fn hollow(source: &str) -> (String, Vec<Vec<layout::Line<'_>>>) {
         }
     }
     (out, runs)
+}
+
+/// The spaces `line` starts with.
+fn indent_of(line: &str) -> usize {
+    line.len() - line.trim_start().len()
 }
 
 /// rustfmt's output for the hollowed source, with each run of statements
@@ -86,7 +90,7 @@ fn fill(formatted: &str, runs: &[Vec<layout::Line>]) -> Result<String, String> {
             continue;
         }
         let run = next.next().ok_or("rustfmt added a statement")?;
-        let indent = text.len() - text.trim_start().len();
+        let indent = indent_of(text);
         let mut laid = String::new();
         for s in run {
             match s.lay_out(indent) {
@@ -220,6 +224,9 @@ fn rust_whole(source: &str) -> Result<String, String> {
 
 #[cfg(test)]
 mod tests {
+    use rand::rngs::SmallRng;
+    use rand::{Rng as _, SeedableRng};
+
     use super::layout::Line;
 
     #[test]
@@ -271,16 +278,12 @@ mod tests {
         assert!(e.contains("rustfmt refused"), "{e}");
     }
 
-    /// A small deterministic generator (xorshift), so the random
-    /// statements are the same on every run.
-    struct Rng(u64);
+    /// Random statements from a fixed seed, the same on every run.
+    struct Rng(SmallRng);
 
     impl Rng {
         fn below(&mut self, n: usize) -> usize {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 % n as u64) as usize
+            self.0.random_range(0..n)
         }
 
         fn name(&mut self) -> String {
@@ -346,7 +349,7 @@ mod tests {
     /// them laid out here.
     #[test]
     fn random_statements_are_laid_out_as_rustfmt_lays_them_out() {
-        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut rng = Rng(SmallRng::seed_from_u64(0x9e37_79b9_7f4a_7c15));
         let mut lines = Vec::new();
         for i in 0..700 {
             let indent = 4 * (1 + rng.below(4));

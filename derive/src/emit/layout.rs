@@ -189,10 +189,10 @@ impl<'a> Line<'a> {
     /// The statement laid out as rustfmt does at `indent` spaces, each
     /// line ending in a newline, or [`Unsupported`].
     pub fn lay_out(&self, indent: usize) -> Result<String, Unsupported> {
-        let pad = " ".repeat(indent);
         match self {
             Line::Let { name, expr } => Ok(format!("{}\n", statement(indent, name, expr)?)),
             Line::Pattern { items, rhs } => {
+                let pad = " ".repeat(indent);
                 let mut out = format!("{pad}let [\n");
                 for item in items {
                     out += &format!("{pad}    {item},\n");
@@ -262,12 +262,13 @@ fn choose_rhs(node: &Node, shape: Shape) -> Laid {
     {
         return Ok(Some(format!(" {o}")));
     }
-    let next = Shape::indented(shape.block + TAB, shape.alignment).sub_width(shape.rhs_overhead());
-    let Some(next_shape) = next else {
+    // The expression on the next line, one block in.
+    let next_line = Shape::indented(shape.block + TAB, shape.alignment);
+    let Some(next_shape) = next_line.sub_width(shape.rhs_overhead()) else {
         return Err(Unsupported);
     };
     let new = rewrite(node, next_shape)?;
-    let new_indent = Shape::indented(shape.block + TAB, shape.alignment).indent_newline();
+    let new_indent = next_line.indent_newline();
     Ok(match (orig, new) {
         (Some(o), Some(n)) if !fits(&n, next_shape) => Some(format!(" {o}")),
         (Some(o), Some(n)) if prefer_next_line(&o, &n) => Some(format!("{new_indent}{n}")),
