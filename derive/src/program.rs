@@ -16,14 +16,13 @@
 //!
 //! [`Program::operations`] counts what is left.
 
-use std::collections::BTreeMap;
-
 // foldhash's hasher: the maps here are keyed by atoms and symbols and hit
 // for every factor of every product, where SipHash's cost showed; nothing
 // depends on their order.
 use foldhash::{HashMap, HashSet};
 
 use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
+use symbolica::domains::rational::Rational;
 use symbolica::id::Replacement;
 
 use crate::model::definitions::InParameters;
@@ -196,50 +195,94 @@ fn has_view(fs: &[FactorView], x: &Atom) -> bool {
     fs.iter().any(|(b, n)| *b == x.as_view() && *n >= 1)
 }
 
-/// How often each pair of factors occurs together in the products of one
-/// expression, the pair in order: the factors that are a symbol or a
-/// function (sin λ), at a positive power.
-type ExpressionPairs = Vec<((Atom, Atom), usize)>;
+/// The factors a shared product can be made of (a symbol, or a function:
+/// sin λ), numbered as they are first met, so that the pair counts are
+/// keyed by two numbers rather than two atoms.
+#[derive(Default)]
+struct FactorIds {
+    symbols: HashMap<Symbol, u32>,
+    functions: HashMap<Atom, u32>,
+    atoms: Vec<Atom>,
+}
 
-fn expression_pairs(e: &Atom) -> ExpressionPairs {
-    let mut counts: BTreeMap<(AtomView, AtomView), usize> = BTreeMap::new();
+impl FactorIds {
+    fn id(&mut self, a: AtomView) -> u32 {
+        let next = self.atoms.len() as u32;
+        let id = match a {
+            AtomView::Var(v) => *self.symbols.entry(v.get_symbol()).or_insert(next),
+            _ => *self.functions.entry(a.to_owned()).or_insert(next),
+        };
+        if id == next {
+            self.atoms.push(a.to_owned());
+        }
+        id
+    }
+
+    fn atom(&self, id: u32) -> &Atom {
+        &self.atoms[id as usize]
+    }
+}
+
+/// Two factors by their [`FactorIds`] numbers, the first the smaller atom.
+type Pair = (u32, u32);
+
+/// How often each pair of factors occurs together in the products of one
+/// expression: the factors that are a symbol or a function (sin λ), at a
+/// positive power.
+type ExpressionPairs = Vec<(Pair, usize)>;
+
+fn expression_pairs(e: &Atom, ids: &mut FactorIds) -> ExpressionPairs {
+    let mut pairs: Vec<Pair> = Vec::new();
+    let mut present: Vec<AtomView> = Vec::new();
     visit_products(e.as_view(), &mut |fs| {
-        let mut present: Vec<AtomView> = fs
-            .iter()
-            .filter(|(b, n)| *n >= 1 && matches!(b, AtomView::Var(_) | AtomView::Fun(_)))
-            .map(|(b, _)| *b)
-            .collect();
+        present.clear();
+        present.extend(
+            fs.iter()
+                .filter(|(b, n)| *n >= 1 && matches!(b, AtomView::Var(_) | AtomView::Fun(_)))
+                .map(|(b, _)| *b),
+        );
         present.sort();
         present.dedup();
-        for i in 0..present.len() {
-            for j in i + 1..present.len() {
-                *counts.entry((present[i], present[j])).or_insert(0) += 1;
+        let numbered: Vec<u32> = present.iter().map(|f| ids.id(*f)).collect();
+        for i in 0..numbered.len() {
+            for j in i + 1..numbered.len() {
+                pairs.push((numbered[i], numbered[j]));
             }
         }
     });
-    counts
-        .into_iter()
-        .map(|((a, b), n)| ((a.to_owned(), b.to_owned()), n))
-        .collect()
+    pairs.sort_unstable();
+    let mut counted: ExpressionPairs = Vec::new();
+    for pair in pairs {
+        match counted.last_mut() {
+            Some((last, n)) if *last == pair => *n += 1,
+            _ => counted.push((pair, 1)),
+        }
+    }
+    counted
 }
 
-/// The pair counts of a whole program: the sum over its expressions.
+/// The pair counts of a whole program (the sum over its expressions), and
+/// the expressions that have held each pair (some may hold it no more).
 #[derive(Default)]
-struct PairCounts(HashMap<(Atom, Atom), usize>);
+struct PairCounts {
+    counts: HashMap<Pair, usize>,
+    holders: HashMap<Pair, Vec<Expression>>,
+}
 
 impl PairCounts {
-    fn add(&mut self, pairs: &ExpressionPairs) {
+    fn add(&mut self, pairs: &ExpressionPairs, holder: Expression) {
         for (pair, n) in pairs {
-            *self.0.entry(pair.clone()).or_insert(0) += n;
+            *self.counts.entry(*pair).or_insert(0) += n;
+            self.holders.entry(*pair).or_default().push(holder);
         }
     }
 
     fn remove(&mut self, pairs: &ExpressionPairs) {
         for (pair, n) in pairs {
-            if let Some(count) = self.0.get_mut(pair) {
+            if let Some(count) = self.counts.get_mut(pair) {
                 *count -= n;
                 if *count == 0 {
-                    self.0.remove(pair);
+                    self.counts.remove(pair);
                 }
             }
         }
@@ -305,8 +348,23 @@ fn mentions(a: AtomView, symbols: &HashSet<Symbol>) -> bool {
     }
 }
 
-fn is_number(a: &Atom) -> bool {
-    matches!(a.as_view(), AtomView::Num(_))
+/// Adds the symbols `a` holds as variables to `out` (what
+/// `get_all_symbols(false)` lists, without the list).
+fn symbols_into(a: AtomView, out: &mut HashSet<Symbol>) {
+    match a {
+        AtomView::Var(v) => {
+            out.insert(v.get_symbol());
+        }
+        AtomView::Add(s) => s.iter().for_each(|t| symbols_into(t, out)),
+        AtomView::Mul(m) => m.iter().for_each(|f| symbols_into(f, out)),
+        AtomView::Fun(f) => f.iter().for_each(|x| symbols_into(x, out)),
+        AtomView::Pow(p) => {
+            let (base, exp) = p.get_base_exp();
+            symbols_into(base, out);
+            symbols_into(exp, out);
+        }
+        AtomView::Num(_) => {}
+    }
 }
 
 fn var(a: &Atom) -> Option<Symbol> {
@@ -422,11 +480,11 @@ impl Program {
     fn prune(&mut self) {
         let mut needed: HashSet<Symbol> = HashSet::default();
         for o in &self.outputs {
-            needed.extend(o.get_all_symbols(false));
+            symbols_into(o.as_view(), &mut needed);
         }
         for s in self.statements.iter().rev() {
             if needed.contains(&s.symbol) {
-                needed.extend(s.value.get_all_symbols(false));
+                symbols_into(s.value.as_view(), &mut needed);
             }
         }
         self.statements.retain(|s| needed.contains(&s.symbol));
@@ -511,32 +569,48 @@ impl Program {
                 "cannot lower a division by `{b}`: only quantities and parameters can be divided by"
             ));
         }
+        // Each base's reciprocal, by the base: its symbol, and the
+        // statement that is the reciprocal (left as it is).
+        let mut reciprocals: HashMap<Atom, (Atom, Symbol)> = HashMap::default();
         for b in bases {
             let sym = var(&b).expect("checked");
             let reciprocal = b.pow(Atom::num(-1));
             // A program lowered before (a gradient's) has its reciprocals.
-            let (inv, own) = match self.statements.iter().position(|s| s.value == reciprocal) {
-                Some(i) => (Atom::var(self.statements[i].symbol), i),
+            let own = match self.statements.iter().find(|s| s.value == reciprocal) {
+                Some(s) => s.symbol,
                 None => {
                     let at = self.insertion_point(&[sym]);
                     let name = format!("inv_{}", self.name_of(&b, parameter_name));
-                    let inv = Atom::var(self.insert(at, name, reciprocal));
-                    let own = self
-                        .position(var(&inv).expect("a symbol"))
-                        .expect("inserted");
-                    (inv, own)
+                    self.insert(at, name, reciprocal)
                 }
             };
-            let divides_by =
-                |fs: &[FactorView]| fs.iter().any(|(x, n)| *n < 0 && *x == b.as_view());
-            for (i, s) in self.statements.iter_mut().enumerate() {
-                if i != own {
-                    rewrite_products(&mut s.value, &divides_by, &mut |fs| invert(fs, &b, &inv));
+            reciprocals.insert(b, (Atom::var(own), own));
+        }
+        // Every division by a base replaced in one walk of each expression
+        // (a product's factors are the same whichever base goes first).
+        let divides = |fs: &[FactorView]| {
+            fs.iter()
+                .any(|(x, n)| *n < 0 && reciprocals.contains_key(&x.to_owned()))
+        };
+        let invert_all = |fs: &mut Factors, own: Option<Symbol>| {
+            let mut changed = false;
+            for f in fs.iter_mut() {
+                if f.1 < 0
+                    && let Some((inv, of)) = reciprocals.get(&f.0)
+                    && own != Some(*of)
+                {
+                    *f = (inv.clone(), -f.1);
+                    changed = true;
                 }
             }
-            for o in &mut self.outputs {
-                rewrite_products(o, &divides_by, &mut |fs| invert(fs, &b, &inv));
-            }
+            changed
+        };
+        for s in self.statements.iter_mut() {
+            let own = Some(s.symbol);
+            rewrite_products(&mut s.value, &divides, &mut |fs| invert_all(fs, own));
+        }
+        for o in &mut self.outputs {
+            rewrite_products(o, &divides, &mut |fs| invert_all(fs, None));
         }
         Ok(())
     }
@@ -671,40 +745,46 @@ impl Program {
     fn share_products(&mut self, parameter_name: &dyn Fn(Symbol) -> Option<String>) {
         // The pair counts of every expression, kept from round to round:
         // only the expressions a round rewrites are counted again.
+        let mut ids = FactorIds::default();
         let mut counts = PairCounts::default();
         let mut of_statement: HashMap<Symbol, ExpressionPairs> = HashMap::default();
         for s in &self.statements {
-            let pairs = expression_pairs(&s.value);
-            counts.add(&pairs);
+            let pairs = expression_pairs(&s.value, &mut ids);
+            counts.add(&pairs, Expression::Statement(s.symbol));
             of_statement.insert(s.symbol, pairs);
         }
-        let mut of_output: Vec<ExpressionPairs> =
-            self.outputs.iter().map(expression_pairs).collect();
-        for pairs in &of_output {
-            counts.add(pairs);
+        let mut of_output: Vec<ExpressionPairs> = Vec::with_capacity(self.outputs.len());
+        for (i, o) in self.outputs.iter().enumerate() {
+            let pairs = expression_pairs(o, &mut ids);
+            counts.add(&pairs, Expression::Output(i));
+            of_output.push(pairs);
         }
         loop {
-            let mut ranked: Vec<(&(Atom, Atom), usize)> = counts
-                .0
+            let mut ranked: Vec<(Pair, usize)> = counts
+                .counts
                 .iter()
                 .filter(|(_, n)| **n >= 2)
-                .map(|(pair, n)| (pair, *n))
+                .map(|(pair, n)| (*pair, *n))
                 .collect();
             if ranked.is_empty() {
                 return;
             }
-            // Most frequent first, ties in the order of the pairs.
-            ranked.sort_by(|x, y| y.1.cmp(&x.1).then(x.0.cmp(y.0)));
-            let ranked: Vec<(Atom, Atom)> =
-                ranked.into_iter().map(|(pair, _)| pair.clone()).collect();
-            let mut used: HashSet<Atom> = HashSet::default();
+            // Most frequent first, ties in the order of the pairs' atoms.
+            ranked.sort_by(|x, y| {
+                let atoms = |(a, b): Pair| (ids.atom(a), ids.atom(b));
+                y.1.cmp(&x.1).then_with(|| atoms(x.0).cmp(&atoms(y.0)))
+            });
+            let mut used: HashSet<u32> = HashSet::default();
             let mut round: Vec<(Atom, Atom, Atom)> = Vec::new();
-            for (a, b) in ranked {
+            let mut taken: HashSet<Pair> = HashSet::default();
+            for ((a, b), _) in ranked {
                 if used.contains(&a) || used.contains(&b) {
                     continue;
                 }
-                used.insert(a.clone());
-                used.insert(b.clone());
+                used.insert(a);
+                used.insert(b);
+                taken.insert((a, b));
+                let (a, b) = (ids.atom(a).clone(), ids.atom(b).clone());
                 let (na, nb) = (
                     self.name_of(&a, parameter_name),
                     self.name_of(&b, parameter_name),
@@ -720,9 +800,9 @@ impl Program {
                     .collect();
                 let at = self.insertion_point(&deps);
                 let value = &a * &b;
-                let pairs = expression_pairs(&value);
-                counts.add(&pairs);
+                let pairs = expression_pairs(&value, &mut ids);
                 let t = self.insert(at, name, value);
+                counts.add(&pairs, Expression::Statement(t));
                 of_statement.insert(t, pairs);
                 self.shared.push(t);
                 round.push((a, b, Atom::var(t)));
@@ -747,26 +827,41 @@ impl Program {
                 changed
             };
             // Only an expression that holds one of the round's pairs can
-            // change: its kept counts say which do, without walking it.
-            let taken: HashSet<(&Atom, &Atom)> = round.iter().map(|(a, b, _)| (a, b)).collect();
-            let holds =
-                |pairs: &ExpressionPairs| pairs.iter().any(|((a, b), _)| taken.contains(&(a, b)));
+            // change: the holders of the pairs say which may, and their
+            // kept counts which do, without walking the others.
+            let holds = |pairs: &ExpressionPairs| pairs.iter().any(|(p, _)| taken.contains(p));
+            let mut statements: HashSet<Symbol> = HashSet::default();
+            let mut outputs: Vec<usize> = Vec::new();
+            for p in &taken {
+                for e in counts.holders.get(p).into_iter().flatten() {
+                    match *e {
+                        Expression::Statement(s) => {
+                            statements.insert(s);
+                        }
+                        Expression::Output(i) => outputs.push(i),
+                    }
+                }
+            }
+            outputs.sort_unstable();
+            outputs.dedup();
             for s in self.statements.iter_mut() {
-                if !temporaries.contains(&s.symbol)
+                if statements.contains(&s.symbol)
+                    && !temporaries.contains(&s.symbol)
                     && of_statement.get(&s.symbol).is_none_or(&holds)
                     && rewrite_products(&mut s.value, &shares, &mut pair)
                 {
-                    let pairs = expression_pairs(&s.value);
-                    counts.add(&pairs);
+                    let pairs = expression_pairs(&s.value, &mut ids);
+                    counts.add(&pairs, Expression::Statement(s.symbol));
                     if let Some(old) = of_statement.insert(s.symbol, pairs) {
                         counts.remove(&old);
                     }
                 }
             }
-            for (o, old) in self.outputs.iter_mut().zip(&mut of_output) {
+            for i in outputs {
+                let (o, old) = (&mut self.outputs[i], &mut of_output[i]);
                 if holds(old) && rewrite_products(o, &shares, &mut pair) {
-                    let pairs = expression_pairs(o);
-                    counts.add(&pairs);
+                    let pairs = expression_pairs(o, &mut ids);
+                    counts.add(&pairs, Expression::Output(i));
                     counts.remove(&std::mem::replace(old, pairs));
                 }
             }
@@ -779,11 +874,14 @@ impl Program {
     fn name_shared(&mut self) {
         // (the shared product, the quantity that is exactly it)
         let mut renames: Vec<(Symbol, Symbol)> = Vec::new();
+        let shared: HashSet<Symbol> = self.shared.iter().copied().collect();
+        let present: HashSet<Symbol> = self.statements.iter().map(|s| s.symbol).collect();
+        let mut renamed: HashSet<Symbol> = HashSet::default();
         for s in &self.statements {
             if let Some(t) = var(&s.value)
-                && self.shared.contains(&t)
-                && self.position(t).is_some()
-                && !renames.iter().any(|(x, _)| *x == t)
+                && shared.contains(&t)
+                && present.contains(&t)
+                && renamed.insert(t)
             {
                 renames.push((t, s.symbol));
             }
@@ -870,7 +968,7 @@ impl Program {
                 .into_iter()
                 .filter(|x| statements.contains(x) || seeds.contains(x))
                 .collect();
-            used.sort_by_key(|x| x.get_name().to_string());
+            used.sort_by_cached_key(|x| x.get_name().to_string());
             Ok(used.into_iter().map(|x| (x, e.derivative(x))).collect())
         };
         let statement_partials = self
@@ -889,14 +987,17 @@ impl Program {
         for direction in directions {
             // d[statement or seed] = its derivative, where not zero.
             let mut d: HashMap<Symbol, Atom> = direction.seeds.iter().cloned().collect();
+            // One n-way merge of the terms, not a sum rebuilt term by term.
             let chain = |partials: &[(Symbol, Atom)], d: &HashMap<Symbol, Atom>| -> Atom {
-                let mut out = Atom::num(0);
-                for (t, de_dt) in partials {
-                    if let Some(dt) = d.get(t) {
-                        out += de_dt * dt;
-                    }
+                let mut terms: Vec<Atom> = partials
+                    .iter()
+                    .filter_map(|(t, de_dt)| Some(de_dt * d.get(t)?))
+                    .collect();
+                match terms.len() {
+                    0 => Atom::num(0),
+                    1 => terms.pop().expect("one term"),
+                    _ => Atom::add_many(&terms),
                 }
-                out
             };
             for (s, partials) in self.statements.iter().zip(&statement_partials) {
                 let mut value = chain(partials, &d);
@@ -999,21 +1100,13 @@ fn take(fs: &mut Factors, x: &Atom) {
     fs.retain(|(_, n)| *n != 0);
 }
 
-fn invert(fs: &mut Factors, base: &Atom, inv: &Atom) -> bool {
-    let mut changed = false;
-    for f in fs.iter_mut() {
-        if f.0 == *base && f.1 < 0 {
-            *f = (inv.clone(), -f.1);
-            changed = true;
-        }
-    }
-    changed
-}
-
 /// Whether a number prints with a minus sign.
 fn negative(a: AtomView) -> bool {
     match a {
-        AtomView::Num(_) => a.to_string().starts_with('-'),
+        AtomView::Num(_) => match Rational::try_from(a) {
+            Ok(r) => r.is_negative(),
+            Err(_) => a.to_string().starts_with('-'),
+        },
         AtomView::Mul(m) => m
             .iter()
             .any(|f| matches!(f, AtomView::Num(_)) && negative(f)),
@@ -1056,12 +1149,11 @@ fn count_term(a: AtomView, ops: &mut Operations) {
     match a {
         AtomView::Add(_) => count(a, ops),
         AtomView::Mul(_) | AtomView::Pow(_) => {
-            let fs = factors(a);
             let mut n = 0usize;
-            for (b, e) in &fs {
-                if is_number(b) {
-                    let t = b.to_string();
-                    if t != "1" && t != "-1" {
+            for (b, e) in &factor_views(a) {
+                if let AtomView::Num(_) = b {
+                    let unit = Rational::try_from(*b).is_ok_and(|r| r.abs().is_one());
+                    if !unit {
                         n += 1;
                     }
                     continue;
@@ -1079,7 +1171,7 @@ fn count_term(a: AtomView, ops: &mut Operations) {
                         ops.multiplies += (-*e - 1) as usize;
                     }
                 }
-                count(b.as_view(), ops);
+                count(*b, ops);
             }
             ops.multiplies += n.saturating_sub(1);
         }

@@ -34,17 +34,115 @@ const HOLE: &str = "__laid_out_by_derive__;";
 /// toolchain's) formats it. An error names what went wrong: rustfmt
 /// missing, or the rendered Rust not parsing (with rustfmt's message).
 pub fn rust(source: &str) -> Result<String, String> {
-    let (hollow, runs) = hollow(source);
+    let (hollow, runs, _) = hollow(source);
     let formatted = rust_whole(&hollow)?;
-    fill(&formatted, &runs)
+    fill(&formatted, &runs, &[])
+}
+
+/// [`rust`] for several sources with one rustfmt process (its start-up,
+/// about 12 ms, once): each formatted as [`rust`] formats it.
+pub fn rust_many(sources: &[&str]) -> Result<Vec<String>, String> {
+    if sources.len() < 2 {
+        return sources.iter().map(|s| rust(s)).collect();
+    }
+    let hollowed: Vec<_> = sources.iter().map(|s| hollow(s)).collect();
+    let wholes: Vec<&str> = hollowed.iter().map(|(h, _, _)| h.as_str()).collect();
+    let formatted = rust_files(&wholes)?;
+    formatted
+        .iter()
+        .zip(&hollowed)
+        .map(|(f, (_, runs, _))| fill(f, runs, &[]))
+        .collect()
+}
+
+/// Each source formatted by rustfmt, all in one process: written to files
+/// of a directory of their own (removed after), which rustfmt formats in
+/// place, as it formats the same text read from its input.
+fn rust_files(sources: &[&str]) -> Result<Vec<String>, String> {
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("whipple-derive-{}-{n}", std::process::id()));
+    let in_dir = || -> Result<Vec<String>, String> {
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let paths: Vec<std::path::PathBuf> = (0..sources.len())
+            .map(|i| dir.join(format!("f{i}.rs")))
+            .collect();
+        for (path, source) in paths.iter().zip(sources) {
+            std::fs::write(path, source)
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        }
+        let rustfmt = rustfmt();
+        let out = Command::new(rustfmt)
+            .args(["--edition", EDITION, "--quiet"])
+            .args(&paths)
+            .current_dir(crate::tools::output::workspace_root())
+            .stdin(Stdio::null())
+            .output()
+            .map_err(|e| {
+                format!(
+                    "cannot run {}: {e} (install it with `rustup component add rustfmt`)",
+                    rustfmt.to_string_lossy()
+                )
+            })?;
+        if !out.status.success() {
+            return Err(format!(
+                "rustfmt refused the rendered Rust ({}): {}",
+                out.status,
+                String::from_utf8_lossy(&out.stderr).trim()
+            ));
+        }
+        paths
+            .iter()
+            .map(|path| {
+                std::fs::read_to_string(path)
+                    .map_err(|e| format!("cannot read {}: {e}", path.display()))
+            })
+            .collect()
+    };
+    let result = in_dir();
+    let _ = std::fs::remove_dir_all(&dir);
+    result
+}
+
+/// [`rust`], the runs laid out on this thread while rustfmt formats the
+/// rest: each at the indent it has in `source`, which is the indent
+/// rustfmt gives its placeholder wherever the template indents as
+/// rustfmt does (a run whose placeholder rustfmt indents otherwise is
+/// laid out again, so the result is [`rust`]'s either way). For when a
+/// core is free, as at the end of regeneration.
+pub fn rust_overlapped(source: &str) -> Result<String, String> {
+    let (hollow, runs, indents) = hollow(source);
+    std::thread::scope(|scope| {
+        let formatted = scope.spawn(|| rust_whole(&hollow));
+        let guessed: Vec<LaidRun> = runs
+            .iter()
+            .zip(indents)
+            .map(|(run, indent)| (indent, lay_out_run(run, indent)))
+            .collect();
+        let formatted = formatted
+            .join()
+            .map_err(|_| "the thread running rustfmt panicked".to_string())??;
+        fill(&formatted, &runs, &guessed)
+    })
+}
+
+/// A run's statements laid out at an indent: the indent, and each
+/// statement's text (or why [`layout`] cannot lay it out).
+type LaidRun = (usize, Vec<Result<String, layout::Unsupported>>);
+
+fn lay_out_run(run: &[layout::Line], indent: usize) -> Vec<Result<String, layout::Unsupported>> {
+    run.iter().map(|s| s.lay_out(indent)).collect()
 }
 
 /// `source` with each run of consecutive statements that [`layout`]
-/// takes replaced by one [`HOLE`] statement, and the runs in order.
-/// (Consecutive statements are in one block, so a run has one indent.)
-fn hollow(source: &str) -> (String, Vec<Vec<layout::Line<'_>>>) {
+/// takes replaced by one [`HOLE`] statement, the runs in order, and each
+/// run's indent in `source`. (Consecutive statements are in one block, so
+/// a run has one indent.)
+fn hollow(source: &str) -> (String, Vec<Vec<layout::Line<'_>>>, Vec<usize>) {
     let mut out = String::with_capacity(source.len() / 4);
     let mut runs: Vec<Vec<layout::Line>> = Vec::new();
+    let mut indents: Vec<usize> = Vec::new();
     let mut in_run = false;
     for line in source.split_inclusive('\n') {
         let text = line.strip_suffix('\n').unwrap_or(line);
@@ -55,6 +153,7 @@ fn hollow(source: &str) -> (String, Vec<Vec<layout::Line<'_>>>) {
                 out.push_str(HOLE);
                 out.push('\n');
                 runs.push(vec![s]);
+                indents.push(indent_of(text));
                 in_run = true;
             }
             None => {
@@ -63,7 +162,7 @@ fn hollow(source: &str) -> (String, Vec<Vec<layout::Line<'_>>>) {
             }
         }
     }
-    (out, runs)
+    (out, runs, indents)
 }
 
 /// The spaces `line` starts with.
@@ -74,7 +173,13 @@ fn indent_of(line: &str) -> usize {
 /// rustfmt's output for the hollowed source, with each run of statements
 /// put back where its placeholder is, laid out at the placeholder's
 /// indent (by rustfmt, in one more process, where [`layout`] cannot).
-fn fill(formatted: &str, runs: &[Vec<layout::Line>]) -> Result<String, String> {
+/// `guessed` holds runs already laid out, by the run's number, each
+/// used where its indent is the placeholder's.
+fn fill(
+    formatted: &str,
+    runs: &[Vec<layout::Line>],
+    guessed: &[LaidRun],
+) -> Result<String, String> {
     enum Piece<'a> {
         Text(&'a str),
         Laid(String),
@@ -82,19 +187,27 @@ fn fill(formatted: &str, runs: &[Vec<layout::Line>]) -> Result<String, String> {
     }
     let mut pieces = Vec::new();
     let mut left = Vec::new();
-    let mut next = runs.iter();
+    let mut next = runs.iter().enumerate();
     for line in formatted.split_inclusive('\n') {
         let text = line.trim_end_matches('\n');
         if text.trim_start() != HOLE {
             pieces.push(Piece::Text(line));
             continue;
         }
-        let run = next.next().ok_or("rustfmt added a statement")?;
+        let (k, run) = next.next().ok_or("rustfmt added a statement")?;
         let indent = indent_of(text);
+        let fresh;
+        let statements = match guessed.get(k) {
+            Some((at, laid)) if *at == indent => laid,
+            _ => {
+                fresh = lay_out_run(run, indent);
+                &fresh
+            }
+        };
         let mut laid = String::new();
-        for s in run {
-            match s.lay_out(indent) {
-                Ok(text) => laid += &text,
+        for (s, statement) in run.iter().zip(statements) {
+            match statement {
+                Ok(text) => laid += text,
                 Err(layout::Unsupported) => {
                     pieces.push(Piece::Laid(std::mem::take(&mut laid)));
                     pieces.push(Piece::Left(left.len()));
@@ -160,15 +273,24 @@ fn rustfmt_statements(statements: &[(usize, &layout::Line)]) -> Result<Vec<Strin
     Ok(out)
 }
 
-/// The rustfmt to run: `$RUSTFMT`, else the toolchain's own binary, as
-/// `rustup which rustfmt` names it in the workspace (the one the rustup
-/// proxy `rustfmt` would start, without the proxy's start-up on every
-/// file), else `rustfmt` from the path.
+/// The rustfmt to run: `$RUSTFMT`, else the toolchain's own binary (the
+/// one the rustup proxy `rustfmt` would start, without the proxy's
+/// start-up on every file): beside `$CARGO`, the toolchain's cargo, which
+/// cargo names for the programs it runs (`cargo run -p derive`), else as
+/// `rustup which rustfmt` names it in the workspace (a process of its
+/// own, about 15 ms), else `rustfmt` from the path.
 fn rustfmt() -> &'static OsString {
     static RUSTFMT: OnceLock<OsString> = OnceLock::new();
     RUSTFMT.get_or_init(|| {
         if let Some(named) = std::env::var_os("RUSTFMT") {
             return named;
+        }
+        let beside_cargo = std::env::var_os("CARGO")
+            .map(std::path::PathBuf::from)
+            .and_then(|cargo| Some(cargo.parent()?.join("rustfmt")))
+            .filter(|path| path.is_file());
+        if let Some(path) = beside_cargo {
+            return path.into_os_string();
         }
         Command::new("rustup")
             .args(["which", "rustfmt"])
@@ -261,7 +383,7 @@ mod tests {
             "{\n".repeat(deep),
             "}\n".repeat(deep),
         );
-        let (hollow, runs) = super::hollow(&source);
+        let (hollow, runs, _) = super::hollow(&source);
         assert_eq!(runs.iter().map(Vec::len).collect::<Vec<_>>(), [1, 2, 1, 1]);
         assert!(super::rust_whole(&hollow).unwrap().contains(super::HOLE));
         let whole = super::rust_whole(&source).unwrap();
@@ -270,6 +392,22 @@ mod tests {
         let h = "let h = long_name.powi(2) * other_name.powi(3) + a;";
         let h = Line::parse(h).unwrap();
         assert!(h.lay_out(4 * (deep + 1)).is_err());
+    }
+
+    /// One rustfmt process for several sources, and the layout beside
+    /// rustfmt (a run indented as rustfmt indents it, and one not), give
+    /// what formatting each alone gives.
+    #[test]
+    fn many_and_overlapped_are_rust() {
+        let a =
+            "//! A.\npub fn f(p:&P)->f64{\n    let a=p.x*2.0;\n    let b = a + p.y;\n    b\n}\n";
+        let b = "//! B.\npub fn g(p:&P)->f64{\n  let c = p.x - p.y;\n        let d = c * c;\n    if c > 0.0 {\n    let e = d + 1.0;\n    return e;\n    }\n    d\n}\n";
+        let each: Vec<String> = [a, b].iter().map(|s| super::rust(s).unwrap()).collect();
+        assert_eq!(super::rust_many(&[a, b]).unwrap(), each);
+        assert_eq!(super::rust_overlapped(a).unwrap(), each[0]);
+        assert_eq!(super::rust_overlapped(b).unwrap(), each[1]);
+        let e = super::rust_many(&[a, "pub fn f( {"]).unwrap_err();
+        assert!(e.contains("rustfmt refused"), "{e}");
     }
 
     #[test]

@@ -352,7 +352,13 @@ fn render_stage(tera: &Tera, context: &Context, stage: Stage) -> Result<Vec<File
             .render(name, context)
             .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
         let contents = if path.ends_with(".rs") {
-            format::rust(&contents).map_err(|e| format!("templates/{name}: {e}"))?
+            // At the end a core is free for the layout beside rustfmt.
+            let formatted = if stage == Stage::Last {
+                format::rust_overlapped(&contents)
+            } else {
+                format::rust(&contents)
+            };
+            formatted.map_err(|e| format!("templates/{name}: {e}"))?
         } else {
             contents
         };
@@ -360,9 +366,27 @@ fn render_stage(tera: &Tera, context: &Context, stage: Stage) -> Result<Vec<File
     };
     let templates = TEMPLATES.iter().filter(|(_, _, _, s)| *s == stage);
     if stage != Stage::Last {
-        return templates
-            .map(|&(name, _, path, _)| render(name, path))
-            .collect();
+        // Rendered one after another, the Rust files formatted by one
+        // rustfmt process.
+        let rendered = templates
+            .map(|&(name, _, path, _)| {
+                let contents = tera
+                    .render(name, context)
+                    .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
+                Ok(File { path, contents })
+            })
+            .collect::<Result<Vec<File>, String>>()?;
+        let (rust, other): (Vec<File>, Vec<File>) =
+            rendered.into_iter().partition(|f| f.path.ends_with(".rs"));
+        let sources: Vec<&str> = rust.iter().map(|f| f.contents.as_str()).collect();
+        let names: Vec<&str> = rust.iter().map(|f| f.path).collect();
+        let formatted = format::rust_many(&sources)
+            .map_err(|e| format!("{} (rendered from templates/): {e}", names.join(", ")))?;
+        let rust = rust.iter().zip(formatted).map(|(f, contents)| File {
+            path: f.path,
+            contents,
+        });
+        return Ok(rust.chain(other).collect());
     }
     std::thread::scope(|scope| {
         let jobs: Vec<_> = templates
