@@ -90,12 +90,13 @@ pub struct Rider {
 /// the terms of an expression by the creation of their symbols, so the
 /// linear programs are lowered before the nonlinear derivation creates
 /// its own (the linear files then do not depend on it). The order is
-/// [`derive_first`], [`derive_rider`], [`derive_last`]. Call on the
+/// [`derive_first`], [`derive_turns`], [`derive_rider`]. Call on the
 /// symbolica worker.
 pub fn derive_all() -> Result<Derived, String> {
     let first = derive_first()?;
+    let turns = derive_turns(&first.nonlinear)?;
     let rider = derive_rider()?;
-    derive_last(first, rider)
+    Ok(assemble(first, turns, rider))
 }
 
 /// The first part of [`derive_all`].
@@ -114,7 +115,25 @@ pub fn derive_first() -> Result<First, String> {
     })
 }
 
-/// The leaning rider, after [`derive_first`].
+/// The Whipple's Jacobian and equilibrium programs
+/// ([`nonlinear::jacobian`], [`nonlinear::equilibrium`]), after
+/// [`derive_first`].
+#[derive(Debug)]
+pub struct Turns {
+    pub jacobian: program::Program,
+    pub equilibrium: program::Program,
+}
+
+/// The second part of [`derive_all`], from the Whipple's nonlinear
+/// equations.
+pub fn derive_turns(nonlinear: &Nonlinear) -> Result<Turns, String> {
+    Ok(Turns {
+        jacobian: nonlinear::jacobian(nonlinear)?,
+        equilibrium: nonlinear::equilibrium(nonlinear)?,
+    })
+}
+
+/// The leaning rider, last.
 pub fn derive_rider() -> Result<Rider, String> {
     let linear = tools::timing::phase("the leaning rider, derived and lowered", || {
         let model = bodies::linear::derive(&models::rider_lean::MODEL)?;
@@ -126,27 +145,24 @@ pub fn derive_rider() -> Result<Rider, String> {
     Ok(Rider { linear, nonlinear })
 }
 
-/// The Whipple's Jacobian and equilibrium programs, after everything else
-/// for the same reason, and every derivation together.
-pub fn derive_last(first: First, rider: Rider) -> Result<Derived, String> {
-    let jacobian = nonlinear::jacobian(&first.nonlinear)?;
-    let equilibrium = nonlinear::equilibrium(&first.nonlinear)?;
+/// Every derivation together.
+pub fn assemble(first: First, turns: Turns, rider: Rider) -> Derived {
     let First {
         linear,
         programs,
         nonlinear,
         principal,
     } = first;
-    Ok(Derived {
-        jacobian,
-        equilibrium,
+    Derived {
+        jacobian: turns.jacobian,
+        equilibrium: turns.equilibrium,
         linear,
         programs,
         nonlinear,
         principal,
         rider_lean: rider.linear,
         rider_nonlinear: rider.nonlinear,
-    })
+    }
 }
 
 /// Derives and renders every generated file. Safe to call from any thread.
@@ -164,8 +180,9 @@ pub fn generate() -> Result<Vec<File>, String> {
             .map_err(|_| "the thread parsing the templates panicked".to_string())??;
         let mut rendering = emit::Rendering::new(tera);
         rendering.linear(&first)?;
+        let turns = derive_turns(&first.nonlinear)?;
+        rendering.nonlinear(&first.nonlinear, &turns)?;
         let rider = derive_rider()?;
-        rendering.rider(&rider)?;
-        rendering.finish(&derive_last(first, rider)?)
+        rendering.finish(&assemble(first, turns, rider))
     })
 }

@@ -13,7 +13,6 @@
 //! the conversion is derived, after every other derivation, so that the
 //! other generated files do not depend on them.
 
-use std::collections::HashMap;
 use std::sync::OnceLock;
 
 use symbolica::atom::{Atom, AtomCore, Symbol};
@@ -446,7 +445,7 @@ pub fn name_of(s: Symbol) -> Option<String> {
 
 /// How the generated code spells every principal symbol: `p.k_daa` (or
 /// `p->k_daa`), `sin_alpha_d`, beside a program's own statements.
-pub fn code_names(program: &Program, c: bool) -> HashMap<Symbol, String> {
+pub fn code_names(program: &Program, c: bool) -> crate::program::Names {
     let syms = principal_symbols();
     let access = if c { "p->" } else { "p." };
     let mut names = program.names();

@@ -28,6 +28,10 @@ use symbolica::id::Replacement;
 use crate::model::definitions::InParameters;
 use crate::model::symbols::temporary;
 
+/// The name each symbol is printed as (foldhash's map: the printer looks
+/// up every symbol it prints).
+pub type Names = HashMap<Symbol, String>;
+
 /// An expression of a program: a statement's value, by its symbol, or an
 /// output, by its index.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -348,23 +352,28 @@ fn mentions(a: AtomView, symbols: &HashSet<Symbol>) -> bool {
     }
 }
 
-/// Adds the symbols `a` holds as variables to `out` (what
-/// `get_all_symbols(false)` lists, without the list).
-fn symbols_into(a: AtomView, out: &mut HashSet<Symbol>) {
+/// Calls `f` on each symbol `a` holds as a variable, as often as it
+/// occurs (what `get_all_symbols(false)` lists, without the list).
+pub(crate) fn for_each_symbol(a: AtomView, f: &mut impl FnMut(Symbol)) {
     match a {
-        AtomView::Var(v) => {
-            out.insert(v.get_symbol());
-        }
-        AtomView::Add(s) => s.iter().for_each(|t| symbols_into(t, out)),
-        AtomView::Mul(m) => m.iter().for_each(|f| symbols_into(f, out)),
-        AtomView::Fun(f) => f.iter().for_each(|x| symbols_into(x, out)),
+        AtomView::Var(v) => f(v.get_symbol()),
+        AtomView::Add(s) => s.iter().for_each(|t| for_each_symbol(t, f)),
+        AtomView::Mul(m) => m.iter().for_each(|x| for_each_symbol(x, f)),
+        AtomView::Fun(g) => g.iter().for_each(|x| for_each_symbol(x, f)),
         AtomView::Pow(p) => {
             let (base, exp) = p.get_base_exp();
-            symbols_into(base, out);
-            symbols_into(exp, out);
+            for_each_symbol(base, f);
+            for_each_symbol(exp, f);
         }
         AtomView::Num(_) => {}
     }
+}
+
+/// Adds the symbols `a` holds as variables to `out`.
+fn symbols_into(a: AtomView, out: &mut HashSet<Symbol>) {
+    for_each_symbol(a, &mut |s| {
+        out.insert(s);
+    });
 }
 
 fn var(a: &Atom) -> Option<Symbol> {
@@ -376,7 +385,7 @@ fn var(a: &Atom) -> Option<Symbol> {
 
 impl Program {
     /// The name each statement's symbol is printed as.
-    pub fn names(&self) -> std::collections::HashMap<Symbol, String> {
+    pub fn names(&self) -> Names {
         self.statements
             .iter()
             .map(|s| (s.symbol, s.name.clone()))

@@ -160,7 +160,7 @@ fn output_is_free_of_the_banner_and_timings_go_to_stderr() {
         "the gradients, derived and lowered",
         "lowering the nonlinear programs",
         "rendering and formatting the linear files (beside)",
-        "rendering and formatting the rider's files (beside)",
+        "rendering and formatting the nonlinear files (beside)",
         "rendering and formatting the last files",
         "in all, derived and rendered",
     ] {

@@ -2163,13 +2163,13 @@ fn partials_shared(
     let i_hxx_rh_21 = p.i_hxx * rh_21;
     let c_rh_21 = p.c * rh_21;
     let i_hxz_rh_21 = p.i_hxz * rh_21;
-    let rh_22 = rb_21 * rs_12 + rb_23 * rs_32 + d_sin_phi_cos_delta_d_phi;
+    let rh_22 = d_sin_phi_cos_delta_d_phi + rb_21 * rs_12 + rb_23 * rs_32;
     let i_fxx_rh_22 = p.i_fxx * rh_22;
     let i_fyy_rh_22 = p.i_fyy * rh_22;
     let i_hyy_rh_22 = p.i_hyy * rh_22;
     let rh_23 = cos_phi_rs_23 + rb_21 * rs_13 + rb_23 * rs_33;
     let i_hzz_rh_23 = p.i_hzz * rh_23;
-    let rh_31 = sin_phi_rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
+    let rh_31 = rb_31 * rs_11 + rb_33 * rs_31 + sin_phi_rs_21;
     let i_hxz_rh_31 = p.i_hxz * rh_31;
     let i_hxx_rh_31 = p.i_hxx * rh_31;
     let c_rh_31 = p.c * rh_31;
@@ -2178,7 +2178,7 @@ fn partials_shared(
     let i_hyy_rh_32 = p.i_hyy * rh_32;
     let i_fxx_rh_32 = p.i_fxx * rh_32;
     let rh_12_rh_32 = rh_12 * rh_32;
-    let rh_33 = sin_phi_rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
+    let rh_33 = rb_31 * rs_13 + rb_33 * rs_33 + sin_phi_rs_23;
     let i_hzz_rh_33 = p.i_hzz * rh_33;
     let lam_x = sin_lambda * cos_theta_b + cos_lambda * sin_theta_b;
     let lam_y = sin_lambda * rb_21 + cos_lambda * rb_23;
@@ -2519,7 +2519,7 @@ fn partials_shared(
     let dt_rh_11 = sin_theta_b * dt_rs_31 + cos_theta_b * dt_rs_11 + rs_31 * cos_theta_b_theta_b_d
         - rs_11 * sin_theta_b_theta_b_d;
     let c_dt_rh_11 = p.c * dt_rh_11;
-    let dt_rh_12 = sin_theta_b_dt_rs_32 + cos_theta_b_dt_rs_12 + rs_32 * cos_theta_b_theta_b_d
+    let dt_rh_12 = rs_32 * cos_theta_b_theta_b_d + sin_theta_b_dt_rs_32 + cos_theta_b_dt_rs_12
         - rs_12 * sin_theta_b_theta_b_d;
     let dt_rh_12_over_n_f = dt_rh_12 * inv_n_f;
     let dt_rh_13 = sin_theta_b * dt_rs_33 + cos_theta_b * dt_rs_13 + rs_33 * cos_theta_b_theta_b_d
@@ -2532,8 +2532,8 @@ fn partials_shared(
         - rs_21_phi_d_sin_phi;
     let c_dt_rh_21 = p.c * dt_rh_21;
     let dt_rh_22 = rb_21 * dt_rs_12 + rb_23 * dt_rs_32 + rs_12 * dt_rb_21 + rs_32 * dt_rb_23
-        - cos_delta_phi_d_sin_phi
-        - d_sin_phi_delta_d_sin_delta_d_phi;
+        - d_sin_phi_delta_d_sin_delta_d_phi
+        - cos_delta_phi_d_sin_phi;
     let dt_rh_22_over_n_f = dt_rh_22 * inv_n_f;
     let dt_rh_23 = cos_phi_dt_rs_23
         + rb_21 * dt_rs_13
@@ -2541,12 +2541,12 @@ fn partials_shared(
         + rs_13 * dt_rb_21
         + rs_33 * dt_rb_23
         - rs_23_phi_d_sin_phi;
-    let dt_rh_31 = sin_phi_dt_rs_21
-        + rb_31 * dt_rs_11
+    let dt_rh_31 = rb_31 * dt_rs_11
         + rb_33 * dt_rs_31
         + rs_11 * dt_rb_31
         + rs_21 * phi_d_cos_phi
-        + rs_31 * dt_rb_33;
+        + rs_31 * dt_rb_33
+        + sin_phi_dt_rs_21;
     let c_dt_rh_31 = p.c * dt_rh_31;
     let dt_rh_32 = cos_delta_phi_d_cos_phi
         + rb_31 * dt_rs_12
@@ -2554,12 +2554,12 @@ fn partials_shared(
         + rs_12 * dt_rb_31
         + rs_32 * dt_rb_33
         - sin_phi_delta_d_sin_delta;
-    let dt_rh_33 = sin_phi_dt_rs_23
-        + rb_31 * dt_rs_13
+    let dt_rh_33 = rb_31 * dt_rs_13
         + rb_33 * dt_rs_33
         + rs_13 * dt_rb_31
         + rs_23 * phi_d_cos_phi
-        + rs_33 * dt_rb_33;
+        + rs_33 * dt_rb_33
+        + sin_phi_dt_rs_23;
     let dt_lam_x = cos_lambda * cos_theta_b_theta_b_d - sin_lambda * sin_theta_b_theta_b_d;
     let s_y_dt_lam_x = s_y * dt_lam_x;
     let s_z_dt_lam_x = s_z * dt_lam_x;
@@ -2644,9 +2644,9 @@ fn partials_shared(
     let dt_dtheta_rb_31 = cos_theta_b_phi_d_sin_phi + cos_phi_sin_theta_b_theta_b_d;
     let dt_dtheta_rb_33 = sin_theta_b_phi_d_sin_phi - cos_phi_cos_theta_b_theta_b_d;
     let dt_dtheta_rh_12 = cos_theta_b_dt_rs_32
-        - sin_theta_b_dt_rs_12
         - rs_12 * cos_theta_b_theta_b_d
-        - rs_32 * sin_theta_b_theta_b_d;
+        - rs_32 * sin_theta_b_theta_b_d
+        - sin_theta_b_dt_rs_12;
     let dt_dtheta_rh_22 = rs_12 * dt_dtheta_rb_21
         + rs_32 * dt_dtheta_rb_23
         + dtheta_rb_21 * dt_rs_12
@@ -2680,9 +2680,9 @@ fn partials_shared(
         - ddelta_rs_12 * sin_theta_b_theta_b_d;
     let dt_ddelta_rh_22 = rb_21 * dt_ddelta_rs_12
         + rb_23 * dt_ddelta_rs_32
+        + sin_delta_phi_d_sin_phi
         + ddelta_rs_12 * dt_rb_21
         + ddelta_rs_32 * dt_rb_23
-        + sin_delta_phi_d_sin_phi
         - cos_phi * delta_d_cos_delta;
     let dt_ddelta_rh_31 = sin_phi * dt_ddelta_rs_21
         + rb_31 * dt_ddelta_rs_11
@@ -2711,7 +2711,7 @@ fn partials_shared(
     let dt_vb_phi_z = dt_b_y;
     let dt_vb_theta_b_x =
         cos_phi * dt_b_z - sin_phi * dt_b_y - b_y * phi_d_cos_phi - b_z * phi_d_sin_phi;
-    let dt_vb_theta_b_y = sin_phi_dt_b_x + b_x * phi_d_cos_phi;
+    let dt_vb_theta_b_y = b_x * phi_d_cos_phi + sin_phi_dt_b_x;
     let dt_vb_theta_b_z = b_x * phi_d_sin_phi - cos_phi_dt_b_x;
     let dt_vs_psi_x = dt_vr_psi_x + dt_vr_phi_z - dt_s_y;
     let dt_vs_phi_y = phi_d_r_r_sin_phi + dt_vr_phi_y - dt_s_z;
@@ -2729,9 +2729,9 @@ fn partials_shared(
             - h_y * phi_d_cos_phi
             - h_z * phi_d_sin_phi;
     let dt_vh_theta_b_y =
-        sin_phi_dt_h_x + h_x * phi_d_cos_phi + dt_vs_theta_b_y - s_x_phi_d_cos_phi - sin_phi_dt_s_x;
+        h_x * phi_d_cos_phi + dt_vs_theta_b_y + sin_phi_dt_h_x - s_x_phi_d_cos_phi - sin_phi_dt_s_x;
     let dt_vh_theta_b_z =
-        cos_phi_dt_s_x + h_x * phi_d_sin_phi + dt_vs_theta_b_z - cos_phi_dt_h_x - s_x_phi_d_sin_phi;
+        cos_phi_dt_s_x + h_x * phi_d_sin_phi + dt_vs_theta_b_z - s_x_phi_d_sin_phi - cos_phi_dt_h_x;
     let dt_vh_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_h_z + h_z * dt_lam_y
         - s_z_dt_lam_y
         - lam_y_dt_s_z
@@ -2757,9 +2757,9 @@ fn partials_shared(
             - f_y * phi_d_cos_phi
             - f_z * phi_d_sin_phi;
     let dt_vf_theta_b_y =
-        sin_phi_dt_f_x + f_x * phi_d_cos_phi + dt_vs_theta_b_y - s_x_phi_d_cos_phi - sin_phi_dt_s_x;
+        f_x * phi_d_cos_phi + dt_vs_theta_b_y + sin_phi_dt_f_x - s_x_phi_d_cos_phi - sin_phi_dt_s_x;
     let dt_vf_theta_b_z =
-        cos_phi_dt_s_x + f_x * phi_d_sin_phi + dt_vs_theta_b_z - cos_phi_dt_f_x - s_x_phi_d_sin_phi;
+        cos_phi_dt_s_x + f_x * phi_d_sin_phi + dt_vs_theta_b_z - s_x_phi_d_sin_phi - cos_phi_dt_f_x;
     let dt_vf_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_f_z + f_z * dt_lam_y
         - s_z_dt_lam_y
         - lam_y_dt_s_z
@@ -5481,20 +5481,20 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
     let d_rs_21_phi_d_sin_phi_d_phi = rs_21 * d_phi_d_sin_phi_d_phi;
     let d_cos_phi_rs_23_d_phi = -sin_phi_rs_23;
     let d_rs_23_phi_d_sin_phi_d_phi = rs_23 * d_phi_d_sin_phi_d_phi;
-    let d_rh_21_d_phi = rs_11 * d_rb_21_d_phi + rs_31 * d_rb_23_d_phi + d_cos_phi_rs_21_d_phi;
+    let d_rh_21_d_phi = d_cos_phi_rs_21_d_phi + rs_11 * d_rb_21_d_phi + rs_31 * d_rb_23_d_phi;
     let d_c_rh_21_d_phi = p.c * d_rh_21_d_phi;
     let d_i_hxz_rh_21_d_phi = p.i_hxz * d_rh_21_d_phi;
     let d_rh_22_d_phi = rs_12 * d_rb_21_d_phi + rs_32 * d_rb_23_d_phi - sin_phi_cos_delta;
     let d_rh_22_d_phi_over_n_f = inv_n_f * d_rh_22_d_phi;
     let d_i_fyy_rh_22_d_phi = p.i_fyy * d_rh_22_d_phi;
     let d_i_hyy_rh_22_d_phi = p.i_hyy * d_rh_22_d_phi;
-    let d_rh_23_d_phi = rs_13 * d_rb_21_d_phi + rs_33 * d_rb_23_d_phi + d_cos_phi_rs_23_d_phi;
+    let d_rh_23_d_phi = d_cos_phi_rs_23_d_phi + rs_13 * d_rb_21_d_phi + rs_33 * d_rb_23_d_phi;
     let d_i_hzz_rh_23_d_phi = p.i_hzz * d_rh_23_d_phi;
     let d_rh_31_d_phi = cos_phi_rs_21 + rs_11 * d_rb_31_d_phi + rs_31 * d_rb_33_d_phi;
     let d_i_hxz_rh_31_d_phi = p.i_hxz * d_rh_31_d_phi;
     let d_i_hxx_rh_31_d_phi = p.i_hxx * d_rh_31_d_phi;
     let d_c_rh_31_d_phi = p.c * d_rh_31_d_phi;
-    let d_rh_32_d_phi = rs_12 * d_rb_31_d_phi + rs_32 * d_rb_33_d_phi + d_sin_phi_cos_delta_d_phi;
+    let d_rh_32_d_phi = d_sin_phi_cos_delta_d_phi + rs_12 * d_rb_31_d_phi + rs_32 * d_rb_33_d_phi;
     let d_i_fxx_rh_32_d_phi = p.i_fxx * d_rh_32_d_phi;
     let d_rh_12_rh_32_d_phi = rh_12 * d_rh_32_d_phi;
     let d_rh_33_d_phi = cos_phi_rs_23 + rs_13 * d_rb_31_d_phi + rs_33 * d_rb_33_d_phi;
@@ -5542,9 +5542,9 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
     let d_dphi_rh_22_d_phi =
         rs_12 * d_dphi_rb_21_d_phi + rs_32 * d_dphi_rb_23_d_phi - d_sin_phi_cos_delta_d_phi;
     let d_dphi_rh_31_d_phi =
-        rs_11 * d_dphi_rb_31_d_phi + rs_31 * d_dphi_rb_33_d_phi + d_cos_phi_rs_21_d_phi;
+        d_cos_phi_rs_21_d_phi + rs_11 * d_dphi_rb_31_d_phi + rs_31 * d_dphi_rb_33_d_phi;
     let d_dphi_rh_33_d_phi =
-        rs_13 * d_dphi_rb_31_d_phi + rs_33 * d_dphi_rb_33_d_phi + d_cos_phi_rs_23_d_phi;
+        d_cos_phi_rs_23_d_phi + rs_13 * d_dphi_rb_31_d_phi + rs_33 * d_dphi_rb_33_d_phi;
     let d_dphi_s_z_d_phi =
         p.r_r * d_dphi_rb_33_d_phi + d_vr_phi_z_d_phi + d_dphi_rb_31_d_phi * (p.w + p.c);
     let d_dphi_f_z_d_phi = d_dphi_s_z_d_phi - p.c * d_dphi_rh_31_d_phi - p.r_f * d_dphi_rh_33_d_phi;
@@ -5561,22 +5561,22 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
     let d_dtheta_f_z_d_phi =
         d_dtheta_s_z_d_phi - p.c * d_dtheta_rh_31_d_phi - p.r_f * d_dtheta_rh_33_d_phi;
     let d_dtheta_n_f_d_phi = heading_x * d_dtheta_rh_22_d_phi
-        + dtheta_rh_22 * d_heading_x_d_phi
-        + d_dtheta_rh_12_rh_12_over_n_f_d_phi;
+        + d_dtheta_rh_12_rh_12_over_n_f_d_phi
+        + dtheta_rh_22 * d_heading_x_d_phi;
     let d_dtheta_q_z_d_phi = p.r_f * d_dtheta_n_f_d_phi + d_dtheta_f_z_d_phi;
     let d_inv_dtheta_q_z_d_phi = -inv_dtheta_q_z.powi(2) * d_dtheta_q_z_d_phi;
     let d_dphi_q_z_over_dtheta_q_z_d_phi =
         dphi_q_z * d_inv_dtheta_q_z_d_phi + inv_dtheta_q_z * d_dphi_q_z_d_phi;
     let d_ddelta_rh_12_rh_12_over_n_f_d_phi = ddelta_rh_12 * d_rh_12_over_n_f_d_phi;
     let d_ddelta_rh_22_d_phi =
-        sin_phi_sin_delta + ddelta_rs_12 * d_rb_21_d_phi + ddelta_rs_32 * d_rb_23_d_phi;
+        ddelta_rs_12 * d_rb_21_d_phi + sin_phi_sin_delta + ddelta_rs_32 * d_rb_23_d_phi;
     let d_ddelta_rh_31_d_phi =
         cos_phi * ddelta_rs_21 + ddelta_rs_11 * d_rb_31_d_phi + ddelta_rs_31 * d_rb_33_d_phi;
     let d_ddelta_rh_33_d_phi =
         cos_phi * ddelta_rs_23 + ddelta_rs_13 * d_rb_31_d_phi + ddelta_rs_33 * d_rb_33_d_phi;
     let d_ddelta_f_z_d_phi = -(p.c * d_ddelta_rh_31_d_phi + p.r_f * d_ddelta_rh_33_d_phi);
-    let d_ddelta_n_f_d_phi = d_ddelta_rh_12_rh_12_over_n_f_d_phi
-        + heading_x * d_ddelta_rh_22_d_phi
+    let d_ddelta_n_f_d_phi = heading_x * d_ddelta_rh_22_d_phi
+        + d_ddelta_rh_12_rh_12_over_n_f_d_phi
         + ddelta_rh_22 * d_heading_x_d_phi;
     let d_ddelta_q_z_d_phi = p.r_f * d_ddelta_n_f_d_phi + d_ddelta_f_z_d_phi;
     let d_ddelta_q_z_over_dtheta_q_z_d_phi =
@@ -5586,76 +5586,76 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
     let d_m_r_vr_phi_z_d_phi = p.m_r * d_vr_phi_z_d_phi;
     let d_vr_theta_b_x_d_phi = -(d_cos_phi_r_r_cos_phi_d_phi + d_sin_phi_r_r_sin_phi_d_phi);
     let d_vr_theta_r_x_d_phi = -(d_cos_phi_r_r_cos_phi_d_phi + d_sin_phi_r_r_sin_phi_d_phi);
-    let d_vb_psi_x_d_phi = d_vr_psi_x_d_phi + d_vr_phi_z_d_phi - d_b_y_d_phi;
+    let d_vb_psi_x_d_phi = d_vr_phi_z_d_phi + d_vr_psi_x_d_phi - d_b_y_d_phi;
     let d_vb_phi_y_d_phi = -d_b_z_d_phi;
     let d_vb_phi_z_d_phi = d_b_y_d_phi;
     let d_vb_theta_b_x_d_phi = cos_phi * d_b_z_d_phi
-        + d_vr_theta_b_x_d_phi
         + d_cos_phi_r_r_cos_phi_d_phi
         + d_sin_phi_r_r_sin_phi_d_phi
-        - sin_phi * b_z
+        + d_vr_theta_b_x_d_phi
         - sin_phi * d_b_y_d_phi
+        - sin_phi * b_z
         - cos_phi * b_y;
     let d_vb_theta_b_z_d_phi = vb_theta_b_y;
-    let d_vs_psi_x_d_phi = d_vr_psi_x_d_phi + d_vr_phi_z_d_phi - d_s_y_d_phi;
+    let d_vs_psi_x_d_phi = d_vr_phi_z_d_phi + d_vr_psi_x_d_phi - d_s_y_d_phi;
     let d_vs_phi_y_d_phi = -d_s_z_d_phi;
     let d_vs_phi_z_d_phi = d_s_y_d_phi;
-    let d_vs_theta_b_x_d_phi = d_vr_theta_b_x_d_phi
-        + d_cos_phi_r_r_cos_phi_d_phi
+    let d_vs_theta_b_x_d_phi = d_cos_phi_r_r_cos_phi_d_phi
         + d_sin_phi_r_r_sin_phi_d_phi
         + d_cos_phi_s_z_d_phi
+        + d_vr_theta_b_x_d_phi
         - d_sin_phi_s_y_d_phi;
     let d_vs_theta_b_z_d_phi = -d_cos_phi_s_x_d_phi;
-    let d_vh_psi_x_d_phi = d_vs_psi_x_d_phi + d_s_y_d_phi - d_h_y_d_phi;
-    let d_vh_phi_y_d_phi = d_vs_phi_y_d_phi + d_s_z_d_phi - d_h_z_d_phi;
-    let d_vh_phi_z_d_phi = d_vs_phi_z_d_phi + d_h_y_d_phi - d_s_y_d_phi;
-    let d_vh_theta_b_x_d_phi = cos_phi * d_h_z_d_phi + d_vs_theta_b_x_d_phi + d_sin_phi_s_y_d_phi
-        - sin_phi * h_z
+    let d_vh_psi_x_d_phi = d_s_y_d_phi + d_vs_psi_x_d_phi - d_h_y_d_phi;
+    let d_vh_phi_y_d_phi = d_s_z_d_phi + d_vs_phi_y_d_phi - d_h_z_d_phi;
+    let d_vh_phi_z_d_phi = d_h_y_d_phi + d_vs_phi_z_d_phi - d_s_y_d_phi;
+    let d_vh_theta_b_x_d_phi = cos_phi * d_h_z_d_phi + d_sin_phi_s_y_d_phi + d_vs_theta_b_x_d_phi
         - sin_phi * d_h_y_d_phi
+        - sin_phi * h_z
         - cos_phi * h_y
         - d_cos_phi_s_z_d_phi;
-    let d_vh_theta_b_z_d_phi = d_vs_theta_b_z_d_phi + d_cos_phi_s_x_d_phi + vh_theta_b_y;
-    let d_vh_delta_x_d_phi = lam_y * d_h_z_d_phi + h_z * d_lam_y_d_phi + d_lam_z_s_y_d_phi
+    let d_vh_theta_b_z_d_phi = d_cos_phi_s_x_d_phi + d_vs_theta_b_z_d_phi + vh_theta_b_y;
+    let d_vh_delta_x_d_phi = d_lam_z_s_y_d_phi + lam_y * d_h_z_d_phi + h_z * d_lam_y_d_phi
+        - d_lam_y_s_z_d_phi
         - lam_z * d_h_y_d_phi
-        - h_y * d_lam_z_d_phi
-        - d_lam_y_s_z_d_phi;
+        - h_y * d_lam_z_d_phi;
     let d_vh_delta_y_d_phi =
-        h_x * d_lam_z_d_phi + d_lam_x_s_z_d_phi - lam_x * d_h_z_d_phi - d_lam_z_s_x_d_phi;
+        d_lam_x_s_z_d_phi + h_x * d_lam_z_d_phi - d_lam_z_s_x_d_phi - lam_x * d_h_z_d_phi;
     let d_vh_delta_z_d_phi =
-        lam_x * d_h_y_d_phi + d_lam_y_s_x_d_phi - h_x * d_lam_y_d_phi - d_lam_x_s_y_d_phi;
-    let d_vf_psi_x_d_phi = d_vs_psi_x_d_phi + d_s_y_d_phi - d_f_y_d_phi;
-    let d_vf_phi_y_d_phi = d_vs_phi_y_d_phi + d_s_z_d_phi - d_f_z_d_phi;
-    let d_vf_phi_z_d_phi = d_vs_phi_z_d_phi + d_f_y_d_phi - d_s_y_d_phi;
-    let d_vf_theta_b_x_d_phi = cos_phi * d_f_z_d_phi + d_vs_theta_b_x_d_phi + d_sin_phi_s_y_d_phi
-        - sin_phi * f_z
+        d_lam_y_s_x_d_phi + lam_x * d_h_y_d_phi - d_lam_x_s_y_d_phi - h_x * d_lam_y_d_phi;
+    let d_vf_psi_x_d_phi = d_s_y_d_phi + d_vs_psi_x_d_phi - d_f_y_d_phi;
+    let d_vf_phi_y_d_phi = d_s_z_d_phi + d_vs_phi_y_d_phi - d_f_z_d_phi;
+    let d_vf_phi_z_d_phi = d_f_y_d_phi + d_vs_phi_z_d_phi - d_s_y_d_phi;
+    let d_vf_theta_b_x_d_phi = cos_phi * d_f_z_d_phi + d_sin_phi_s_y_d_phi + d_vs_theta_b_x_d_phi
         - sin_phi * d_f_y_d_phi
+        - sin_phi * f_z
         - cos_phi * f_y
         - d_cos_phi_s_z_d_phi;
-    let d_vf_theta_b_z_d_phi = d_vs_theta_b_z_d_phi + d_cos_phi_s_x_d_phi + vf_theta_b_y;
-    let d_vf_delta_x_d_phi = lam_y * d_f_z_d_phi + f_z * d_lam_y_d_phi + d_lam_z_s_y_d_phi
+    let d_vf_theta_b_z_d_phi = d_cos_phi_s_x_d_phi + d_vs_theta_b_z_d_phi + vf_theta_b_y;
+    let d_vf_delta_x_d_phi = d_lam_z_s_y_d_phi + lam_y * d_f_z_d_phi + f_z * d_lam_y_d_phi
+        - d_lam_y_s_z_d_phi
         - lam_z * d_f_y_d_phi
-        - f_y * d_lam_z_d_phi
-        - d_lam_y_s_z_d_phi;
+        - f_y * d_lam_z_d_phi;
     let d_vf_delta_y_d_phi =
-        f_x * d_lam_z_d_phi + d_lam_x_s_z_d_phi - lam_x * d_f_z_d_phi - d_lam_z_s_x_d_phi;
+        d_lam_x_s_z_d_phi + f_x * d_lam_z_d_phi - d_lam_z_s_x_d_phi - lam_x * d_f_z_d_phi;
     let d_vf_delta_z_d_phi =
-        lam_x * d_f_y_d_phi + d_lam_y_s_x_d_phi - f_x * d_lam_y_d_phi - d_lam_x_s_y_d_phi;
+        d_lam_y_s_x_d_phi + lam_x * d_f_y_d_phi - d_lam_x_s_y_d_phi - f_x * d_lam_y_d_phi;
     let d_vq_psi_x_d_phi = d_vf_psi_x_d_phi - d_r_f_down_f_y_d_phi;
     let d_vq_psi_y_d_phi = d_r_f_down_f_x_d_phi;
     let d_vr_theta_r_x_vq_psi_y_d_phi =
         vq_psi_y * d_vr_theta_r_x_d_phi + vr_theta_r_x * d_vq_psi_y_d_phi;
     let d_vq_phi_y_d_phi = d_vf_phi_y_d_phi - d_r_f_n_f_d_phi;
     let d_vq_theta_b_x_d_phi = cos_phi * d_r_f_n_f_d_phi + d_vf_theta_b_x_d_phi
-        - sin_phi * r_f_n_f
         - sin_phi * d_r_f_down_f_y_d_phi
+        - sin_phi * r_f_n_f
         - cos_phi * r_f_down_f_y;
     let d_vq_theta_b_y_d_phi =
         sin_phi * d_r_f_down_f_x_d_phi + cos_phi * r_f_down_f_x + d_vf_theta_b_y_d_phi;
-    let d_vq_delta_x_d_phi = d_vf_delta_x_d_phi + lam_y * d_r_f_n_f_d_phi + r_f_n_f * d_lam_y_d_phi
+    let d_vq_delta_x_d_phi = lam_y * d_r_f_n_f_d_phi + r_f_n_f * d_lam_y_d_phi + d_vf_delta_x_d_phi
         - r_f_down_f_y * d_lam_z_d_phi
         - lam_z * d_r_f_down_f_y_d_phi;
     let d_vq_delta_y_d_phi =
-        d_vf_delta_y_d_phi + lam_z * d_r_f_down_f_x_d_phi + r_f_down_f_x * d_lam_z_d_phi
+        lam_z * d_r_f_down_f_x_d_phi + r_f_down_f_x * d_lam_z_d_phi + d_vf_delta_y_d_phi
             - lam_x * d_r_f_n_f_d_phi;
     let d_vq_theta_f_x_d_phi = rh_22 * d_r_f_n_f_d_phi + r_f_n_f * d_rh_22_d_phi
         - r_f_down_f_y * d_rh_32_d_phi
@@ -5765,56 +5765,56 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
     let d_i_b_13_d_phi = sin_theta_b * d_i_bxz_rb_31_d_phi
         + d_rb_33_d_phi * (i_bxz_cos_theta_b + i_bzz_sin_theta_b)
         + i_bxx_cos_theta_b * d_rb_31_d_phi;
-    let d_i_b_22_d_phi = rb_21 * d_i_bxx_rb_21_d_phi
+    let d_i_b_22_d_phi = d_rb_23_d_phi * (i_bzz_rb_23 + 2.0 * i_bxz_rb_21)
+        + rb_21 * d_i_bxx_rb_21_d_phi
         + 2.0 * rb_23 * d_i_bxz_rb_21_d_phi
         + rb_23 * d_i_bzz_rb_23_d_phi
-        + d_rb_23_d_phi * (i_bzz_rb_23 + 2.0 * i_bxz_rb_21)
         + i_bxx_rb_21 * d_rb_21_d_phi
         - 2.0 * cos_phi_i_byy_sin_phi;
     let d_i_b_23_d_phi = p.i_byy * d_sin_phi_cos_phi_d_phi
+        + d_rb_33_d_phi * (i_bzz_rb_23 + i_bxz_rb_21)
         + rb_23 * d_i_bxz_rb_31_d_phi
         + rb_31 * d_i_bxx_rb_21_d_phi
         + rb_33 * d_i_bxz_rb_21_d_phi
         + rb_33 * d_i_bzz_rb_23_d_phi
-        + d_rb_33_d_phi * (i_bzz_rb_23 + i_bxz_rb_21)
         + i_bxz_rb_31 * d_rb_23_d_phi
         + i_bxx_rb_21 * d_rb_31_d_phi;
-    let d_i_b_33_d_phi = 2.0 * cos_phi_i_byy_sin_phi
+    let d_i_b_33_d_phi = d_rb_33_d_phi * (2.0 * i_bzz_rb_33 + 2.0 * i_bxz_rb_31)
+        + 2.0 * d_rb_31_d_phi * i_bxx_rb_31
         + 2.0 * rb_33 * d_i_bxz_rb_31_d_phi
-        + d_rb_33_d_phi * (2.0 * i_bzz_rb_33 + 2.0 * i_bxz_rb_31)
-        + 2.0 * d_rb_31_d_phi * i_bxx_rb_31;
-    let d_i_h_12_d_phi = rh_12 * d_i_hyy_rh_22_d_phi
+        + 2.0 * cos_phi_i_byy_sin_phi;
+    let d_i_h_12_d_phi = d_rh_23_d_phi * (i_hzz_rh_13 + i_hxz_rh_11)
+        + rh_12 * d_i_hyy_rh_22_d_phi
         + rh_13 * d_i_hxz_rh_21_d_phi
-        + d_rh_23_d_phi * (i_hzz_rh_13 + i_hxz_rh_11)
         + i_hxx_rh_11 * d_rh_21_d_phi;
     let d_i_h_13_d_phi = p.i_hyy * d_rh_12_rh_32_d_phi
-        + rh_13 * d_i_hxz_rh_31_d_phi
         + d_rh_33_d_phi * (i_hzz_rh_13 + i_hxz_rh_11)
+        + rh_13 * d_i_hxz_rh_31_d_phi
         + i_hxx_rh_11 * d_rh_31_d_phi;
-    let d_i_h_22_d_phi = rh_22 * d_i_hyy_rh_22_d_phi
+    let d_i_h_22_d_phi = 2.0 * d_rh_21_d_phi * i_hxx_rh_21
+        + d_rh_23_d_phi * (2.0 * i_hxz_rh_21 + i_hzz_rh_23)
+        + rh_22 * d_i_hyy_rh_22_d_phi
         + 2.0 * rh_23 * d_i_hxz_rh_21_d_phi
         + rh_23 * d_i_hzz_rh_23_d_phi
-        + 2.0 * d_rh_21_d_phi * i_hxx_rh_21
-        + d_rh_23_d_phi * (2.0 * i_hxz_rh_21 + i_hzz_rh_23)
         + i_hyy_rh_22 * d_rh_22_d_phi;
     let d_i_h_23_d_phi = i_hxz_rh_31 * d_rh_23_d_phi
+        + d_rh_33_d_phi * (i_hxz_rh_21 + i_hzz_rh_23)
         + rh_21 * d_i_hxx_rh_31_d_phi
         + rh_23 * d_i_hxz_rh_31_d_phi
         + rh_32 * d_i_hyy_rh_22_d_phi
         + rh_33 * d_i_hxz_rh_21_d_phi
         + rh_33 * d_i_hzz_rh_23_d_phi
-        + d_rh_33_d_phi * (i_hxz_rh_21 + i_hzz_rh_23)
         + i_hyy_rh_22 * d_rh_32_d_phi
         + i_hxx_rh_31 * d_rh_21_d_phi;
-    let d_i_h_33_d_phi = rh_31 * d_i_hxx_rh_31_d_phi
-        + 2.0 * rh_33 * d_i_hxz_rh_31_d_phi
-        + 2.0 * d_rh_32_d_phi * i_hyy_rh_32
+    let d_i_h_33_d_phi = 2.0 * d_rh_32_d_phi * i_hyy_rh_32
         + d_rh_33_d_phi * (2.0 * i_hxz_rh_31 + 2.0 * i_hzz_rh_33)
+        + rh_31 * d_i_hxx_rh_31_d_phi
+        + 2.0 * rh_33 * d_i_hxz_rh_31_d_phi
         + i_hxx_rh_31 * d_rh_31_d_phi;
     let d_i_f_12_d_phi = rh_12 * d_i_fyy_rh_22_d_phi - i_fxx_rh_12 * d_rh_22_d_phi;
     let d_i_f_13_d_phi = d_rh_12_rh_32_d_phi * (p.i_fyy - p.i_fxx);
     let d_i_f_22_d_phi =
-        rh_22 * d_i_fyy_rh_22_d_phi + d_rh_22_d_phi * (i_fyy_rh_22 - 2.0 * i_fxx_rh_22);
+        d_rh_22_d_phi * (i_fyy_rh_22 - 2.0 * i_fxx_rh_22) + rh_22 * d_i_fyy_rh_22_d_phi;
     let d_i_f_23_d_phi = i_fyy_rh_22 * d_rh_32_d_phi + rh_32 * d_i_fyy_rh_22_d_phi
         - i_fxx_rh_32 * d_rh_22_d_phi
         - rh_22 * d_i_fxx_rh_32_d_phi;
@@ -5831,7 +5831,7 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + vr_theta_b_x * d_pitch_delta_d_phi;
     let d_m_r_vir_delta_x_d_phi = p.m_r * d_vir_delta_x_d_phi;
     let d_vir_theta_r_x_d_phi =
-        d_vr_theta_r_x_d_phi + yaw_theta_r * d_vr_psi_x_d_phi + vr_psi_x * d_yaw_theta_r_d_phi;
+        yaw_theta_r * d_vr_psi_x_d_phi + d_vr_theta_r_x_d_phi + vr_psi_x * d_yaw_theta_r_d_phi;
     let d_m_r_vir_theta_r_x_d_phi = p.m_r * d_vir_theta_r_x_d_phi;
     let d_wir_phi_z_d_phi = d_sin_phi_pitch_phi_d_phi + d_yaw_phi_d_phi;
     let d_wir_delta_z_d_phi = d_sin_phi_pitch_delta_d_phi + d_yaw_delta_d_phi;
@@ -5851,8 +5851,8 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + vb_theta_b_x * d_pitch_phi_d_phi;
     let d_m_b_vib_phi_x_d_phi = p.m_b * d_vib_phi_x_d_phi;
     let d_vib_phi_y_d_phi = pitch_phi * d_vb_theta_b_y_d_phi
-        + d_vb_phi_y_d_phi
         + b_x * d_yaw_phi_d_phi
+        + d_vb_phi_y_d_phi
         + vb_theta_b_y * d_pitch_phi_d_phi;
     let d_m_b_vib_phi_y_d_phi = p.m_b * d_vib_phi_y_d_phi;
     let d_vib_phi_z_d_phi =
@@ -5871,7 +5871,7 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         pitch_delta * d_vb_theta_b_z_d_phi + vb_theta_b_z * d_pitch_delta_d_phi;
     let d_m_b_vib_delta_z_d_phi = p.m_b * d_vib_delta_z_d_phi;
     let d_vib_theta_r_x_d_phi =
-        d_vr_theta_r_x_d_phi + yaw_theta_r * d_vb_psi_x_d_phi + vb_psi_x * d_yaw_theta_r_d_phi;
+        yaw_theta_r * d_vb_psi_x_d_phi + d_vr_theta_r_x_d_phi + vb_psi_x * d_yaw_theta_r_d_phi;
     let d_m_b_vib_theta_r_x_d_phi = p.m_b * d_vib_theta_r_x_d_phi;
     let d_vib_theta_r_y_d_phi = b_x * d_yaw_theta_r_d_phi;
     let d_m_b_vib_theta_r_y_d_phi = p.m_b * d_vib_theta_r_y_d_phi;
@@ -5894,8 +5894,8 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + vh_theta_b_x * d_pitch_phi_d_phi;
     let d_m_h_vih_phi_x_d_phi = p.m_h * d_vih_phi_x_d_phi;
     let d_vih_phi_y_d_phi = pitch_phi * d_vh_theta_b_y_d_phi
-        + d_vh_phi_y_d_phi
         + h_x * d_yaw_phi_d_phi
+        + d_vh_phi_y_d_phi
         + vh_theta_b_y * d_pitch_phi_d_phi;
     let d_m_h_vih_phi_y_d_phi = p.m_h * d_vih_phi_y_d_phi;
     let d_vih_phi_z_d_phi =
@@ -5908,8 +5908,8 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + vh_theta_b_x * d_pitch_delta_d_phi;
     let d_m_h_vih_delta_x_d_phi = p.m_h * d_vih_delta_x_d_phi;
     let d_vih_delta_y_d_phi = pitch_delta * d_vh_theta_b_y_d_phi
-        + d_vh_delta_y_d_phi
         + h_x * d_yaw_delta_d_phi
+        + d_vh_delta_y_d_phi
         + vh_theta_b_y * d_pitch_delta_d_phi;
     let d_m_h_vih_delta_y_d_phi = p.m_h * d_vih_delta_y_d_phi;
     let d_vih_delta_z_d_phi = pitch_delta * d_vh_theta_b_z_d_phi
@@ -5917,7 +5917,7 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + vh_theta_b_z * d_pitch_delta_d_phi;
     let d_m_h_vih_delta_z_d_phi = p.m_h * d_vih_delta_z_d_phi;
     let d_vih_theta_r_x_d_phi =
-        d_vr_theta_r_x_d_phi + yaw_theta_r * d_vh_psi_x_d_phi + vh_psi_x * d_yaw_theta_r_d_phi;
+        yaw_theta_r * d_vh_psi_x_d_phi + d_vr_theta_r_x_d_phi + vh_psi_x * d_yaw_theta_r_d_phi;
     let d_m_h_vih_theta_r_x_d_phi = p.m_h * d_vih_theta_r_x_d_phi;
     let d_vih_theta_r_y_d_phi = h_x * d_yaw_theta_r_d_phi;
     let d_m_h_vih_theta_r_y_d_phi = p.m_h * d_vih_theta_r_y_d_phi;
@@ -5940,8 +5940,8 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + vf_theta_b_x * d_pitch_phi_d_phi;
     let d_m_f_vif_phi_x_d_phi = p.m_f * d_vif_phi_x_d_phi;
     let d_vif_phi_y_d_phi = pitch_phi * d_vf_theta_b_y_d_phi
-        + d_vf_phi_y_d_phi
         + f_x * d_yaw_phi_d_phi
+        + d_vf_phi_y_d_phi
         + vf_theta_b_y * d_pitch_phi_d_phi;
     let d_m_f_vif_phi_y_d_phi = p.m_f * d_vif_phi_y_d_phi;
     let d_vif_phi_z_d_phi =
@@ -5954,8 +5954,8 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + vf_theta_b_x * d_pitch_delta_d_phi;
     let d_m_f_vif_delta_x_d_phi = p.m_f * d_vif_delta_x_d_phi;
     let d_vif_delta_y_d_phi = pitch_delta * d_vf_theta_b_y_d_phi
-        + d_vf_delta_y_d_phi
         + f_x * d_yaw_delta_d_phi
+        + d_vf_delta_y_d_phi
         + vf_theta_b_y * d_pitch_delta_d_phi;
     let d_m_f_vif_delta_y_d_phi = p.m_f * d_vif_delta_y_d_phi;
     let d_vif_delta_z_d_phi = pitch_delta * d_vf_theta_b_z_d_phi
@@ -5963,26 +5963,26 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + vf_theta_b_z * d_pitch_delta_d_phi;
     let d_m_f_vif_delta_z_d_phi = p.m_f * d_vif_delta_z_d_phi;
     let d_vif_theta_r_x_d_phi =
-        d_vr_theta_r_x_d_phi + yaw_theta_r * d_vf_psi_x_d_phi + vf_psi_x * d_yaw_theta_r_d_phi;
+        yaw_theta_r * d_vf_psi_x_d_phi + d_vr_theta_r_x_d_phi + vf_psi_x * d_yaw_theta_r_d_phi;
     let d_m_f_vif_theta_r_x_d_phi = p.m_f * d_vif_theta_r_x_d_phi;
     let d_vif_theta_r_y_d_phi = f_x * d_yaw_theta_r_d_phi;
     let d_m_f_vif_theta_r_y_d_phi = p.m_f * d_vif_theta_r_y_d_phi;
     let d_wif_phi_x_d_phi = rh_12 * d_spin_phi_d_phi;
-    let d_wif_phi_y_d_phi = spin_phi * d_rh_22_d_phi + d_wir_phi_y_d_phi + rh_22 * d_spin_phi_d_phi;
-    let d_wif_phi_z_d_phi = spin_phi * d_rh_32_d_phi
-        + d_sin_phi_pitch_phi_d_phi
+    let d_wif_phi_y_d_phi = d_wir_phi_y_d_phi + spin_phi * d_rh_22_d_phi + rh_22 * d_spin_phi_d_phi;
+    let d_wif_phi_z_d_phi = d_sin_phi_pitch_phi_d_phi
+        + spin_phi * d_rh_32_d_phi
         + d_yaw_phi_d_phi
         + rh_32 * d_spin_phi_d_phi;
     let d_wif_delta_x_d_phi = rh_12 * d_spin_delta_d_phi;
-    let d_wif_delta_y_d_phi = spin_delta * d_rh_22_d_phi
-        + d_wir_delta_y_d_phi
-        + rh_22 * d_spin_delta_d_phi
-        + d_lam_y_d_phi;
-    let d_wif_delta_z_d_phi = spin_delta * d_rh_32_d_phi
-        + d_sin_phi_pitch_delta_d_phi
+    let d_wif_delta_y_d_phi = d_wir_delta_y_d_phi
+        + spin_delta * d_rh_22_d_phi
+        + d_lam_y_d_phi
+        + rh_22 * d_spin_delta_d_phi;
+    let d_wif_delta_z_d_phi = d_sin_phi_pitch_delta_d_phi
+        + spin_delta * d_rh_32_d_phi
         + d_yaw_delta_d_phi
-        + rh_32 * d_spin_delta_d_phi
-        + d_lam_z_d_phi;
+        + d_lam_z_d_phi
+        + rh_32 * d_spin_delta_d_phi;
     let d_wif_theta_r_x_d_phi = rh_12 * d_spin_theta_r_d_phi;
     let d_wif_theta_r_y_d_phi = spin_theta_r * d_rh_22_d_phi + rh_22 * d_spin_theta_r_d_phi;
     let d_wif_theta_r_z_d_phi =
@@ -6049,11 +6049,11 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + rs_31 * d_dt_rb_33_d_phi
         + dt_rs_31 * d_rb_33_d_phi;
     let d_c_dt_rh_31_d_phi = p.c * d_dt_rh_31_d_phi;
-    let d_dt_rh_32_d_phi = rs_12 * d_dt_rb_31_d_phi
+    let d_dt_rh_32_d_phi = d_cos_delta_phi_d_cos_phi_d_phi
+        + rs_12 * d_dt_rb_31_d_phi
         + dt_rs_12 * d_rb_31_d_phi
         + rs_32 * d_dt_rb_33_d_phi
         + dt_rs_32 * d_rb_33_d_phi
-        + d_cos_delta_phi_d_cos_phi_d_phi
         - d_sin_phi_delta_d_sin_delta_d_phi;
     let d_dt_rh_33_d_phi = cos_phi_dt_rs_23
         + rs_13 * d_dt_rb_31_d_phi
@@ -6104,7 +6104,7 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         p.z_h * d_dt_rh_23_d_phi + d_dt_rh_21_d_phi * (p.x_h - p.w) + d_dt_s_y_d_phi
             - d_c_dt_rh_21_d_phi;
     let d_dt_h_z_d_phi =
-        p.z_h * d_dt_rh_33_d_phi + d_dt_s_z_d_phi + d_dt_rh_31_d_phi * (p.x_h - p.w)
+        p.z_h * d_dt_rh_33_d_phi + d_dt_rh_31_d_phi * (p.x_h - p.w) + d_dt_s_z_d_phi
             - d_c_dt_rh_31_d_phi;
     let d_dt_f_x_d_phi = d_dt_s_x_d_phi - p.r_f * d_dt_rh_13_d_phi - d_c_dt_rh_11_d_phi;
     let d_dt_f_y_d_phi = d_dt_s_y_d_phi - p.r_f * d_dt_rh_23_d_phi - d_c_dt_rh_21_d_phi;
@@ -6125,8 +6125,8 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         - dt_rh_32 * d_rh_12_over_n_f_d_phi
         - rh_12_over_n_f * d_dt_rh_32_d_phi;
     let d_r_f_dt_down_f_x_d_phi = p.r_f * d_dt_down_f_x_d_phi;
-    let d_dt_down_f_y_d_phi = rh_32 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi
-        + d_rh_32_d_phi * (dt_n_f_rh_22_over_n_f_over_n_f - dt_rh_22_over_n_f)
+    let d_dt_down_f_y_d_phi = d_rh_32_d_phi * (dt_n_f_rh_22_over_n_f_over_n_f - dt_rh_22_over_n_f)
+        + rh_32 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi
         - rh_32 * d_dt_rh_22_over_n_f_d_phi
         - dt_rh_32 * d_heading_x_d_phi
         - heading_x * d_dt_rh_32_d_phi;
@@ -6139,11 +6139,11 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         d_sin_phi_cos_theta_b_theta_b_d_d_phi + d_sin_theta_b_phi_d_cos_phi_d_phi;
     let d_dt_dphi_rb_33_d_phi =
         d_sin_phi_sin_theta_b_theta_b_d_d_phi - d_cos_theta_b_phi_d_cos_phi_d_phi;
-    let d_dt_dphi_rh_22_d_phi = rs_12 * d_dt_dphi_rb_21_d_phi
+    let d_dt_dphi_rh_22_d_phi = d_sin_phi_delta_d_sin_delta_d_phi
+        + rs_12 * d_dt_dphi_rb_21_d_phi
         + dt_rs_12 * d_dphi_rb_21_d_phi
         + rs_32 * d_dt_dphi_rb_23_d_phi
         + dt_rs_32 * d_dphi_rb_23_d_phi
-        + d_sin_phi_delta_d_sin_delta_d_phi
         - d_cos_delta_phi_d_cos_phi_d_phi;
     let d_dt_dphi_rh_31_d_phi = rs_11 * d_dt_dphi_rb_31_d_phi
         + dt_rs_11 * d_dphi_rb_31_d_phi
@@ -6158,13 +6158,13 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + d_cos_phi_dt_rs_23_d_phi
         - d_rs_23_phi_d_sin_phi_d_phi;
     let d_dt_dphi_s_z_d_phi =
-        p.r_r * d_dt_dphi_rb_33_d_phi + d_dt_dphi_rb_31_d_phi * (p.w + p.c) + d_dt_vr_phi_z_d_phi;
+        p.r_r * d_dt_dphi_rb_33_d_phi + d_dt_vr_phi_z_d_phi + d_dt_dphi_rb_31_d_phi * (p.w + p.c);
     let d_dt_dphi_f_z_d_phi =
         d_dt_dphi_s_z_d_phi - p.c * d_dt_dphi_rh_31_d_phi - p.r_f * d_dt_dphi_rh_33_d_phi;
     let d_dt_dphi_n_f_d_phi = heading_x * d_dt_dphi_rh_22_d_phi
         + dt_dphi_rh_22 * d_heading_x_d_phi
-        + dphi_rh_22 * d_dt_rh_22_over_n_f_d_phi
         + d_dphi_rh_22_d_phi * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
+        + dphi_rh_22 * d_dt_rh_22_over_n_f_d_phi
         - dphi_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi;
     let d_dt_dphi_q_z_d_phi = p.r_f * d_dt_dphi_n_f_d_phi + d_dt_dphi_f_z_d_phi;
     let d_dt_dtheta_rb_21_d_phi =
@@ -6196,10 +6196,10 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
     let d_dt_dtheta_n_f_d_phi = heading_x * d_dt_dtheta_rh_22_d_phi
         + dt_dtheta_rh_12 * d_rh_12_over_n_f_d_phi
         + dt_dtheta_rh_22 * d_heading_x_d_phi
+        + d_dtheta_rh_22_d_phi * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
         + dtheta_rh_12 * d_dt_rh_12_over_n_f_d_phi
         + dtheta_rh_22 * d_dt_rh_22_over_n_f_d_phi
         + rh_12_over_n_f * d_dt_dtheta_rh_12_d_phi
-        + d_dtheta_rh_22_d_phi * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
         - dtheta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_phi
         - dt_n_f_over_n_f * d_dtheta_rh_12_rh_12_over_n_f_d_phi
         - dtheta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_phi;
@@ -6227,9 +6227,8 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + ddelta_rs_23 * d_phi_d_cos_phi_d_phi
         + ddelta_rs_33 * d_dt_rb_33_d_phi;
     let d_dt_ddelta_f_z_d_phi = -(p.c * d_dt_ddelta_rh_31_d_phi + p.r_f * d_dt_ddelta_rh_33_d_phi);
-    let d_dt_ddelta_n_f_d_phi = d_ddelta_rh_22_d_phi
-        * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
-        + heading_x * d_dt_ddelta_rh_22_d_phi
+    let d_dt_ddelta_n_f_d_phi = heading_x * d_dt_ddelta_rh_22_d_phi
+        + d_ddelta_rh_22_d_phi * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
         + dt_ddelta_rh_12 * d_rh_12_over_n_f_d_phi
         + dt_ddelta_rh_22 * d_heading_x_d_phi
         + ddelta_rh_12 * d_dt_rh_12_over_n_f_d_phi
@@ -6245,17 +6244,17 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
     let d_dt_vb_phi_y_d_phi = d_dt_vr_phi_y_d_phi + d_phi_d_r_r_sin_phi_d_phi - d_dt_b_z_d_phi;
     let d_dt_vb_phi_z_d_phi = d_dt_b_y_d_phi;
     let d_dt_vb_theta_b_x_d_phi = cos_phi * d_dt_b_z_d_phi
-        - sin_phi * d_dt_b_y_d_phi
         - sin_phi * dt_b_z
+        - sin_phi * d_dt_b_y_d_phi
         - cos_phi * dt_b_y
         - b_y * d_phi_d_cos_phi_d_phi
         - b_z * d_phi_d_sin_phi_d_phi
         - phi_d_cos_phi * d_b_y_d_phi
         - phi_d_sin_phi * d_b_z_d_phi;
     let d_dt_vb_theta_b_y_d_phi =
-        sin_phi * d_dt_b_x_d_phi + cos_phi_dt_b_x + b_x * d_phi_d_cos_phi_d_phi;
+        sin_phi * d_dt_b_x_d_phi + b_x * d_phi_d_cos_phi_d_phi + cos_phi_dt_b_x;
     let d_dt_vb_theta_b_z_d_phi =
-        sin_phi_dt_b_x + b_x * d_phi_d_sin_phi_d_phi - cos_phi * d_dt_b_x_d_phi;
+        b_x * d_phi_d_sin_phi_d_phi + sin_phi_dt_b_x - cos_phi * d_dt_b_x_d_phi;
     let d_dt_vs_psi_x_d_phi = d_dt_vr_psi_x_d_phi + d_dt_vr_phi_z_d_phi - d_dt_s_y_d_phi;
     let d_dt_vs_phi_y_d_phi = d_dt_vr_phi_y_d_phi + d_phi_d_r_r_sin_phi_d_phi - d_dt_s_z_d_phi;
     let d_dt_vs_phi_z_d_phi = d_dt_s_y_d_phi;
@@ -6266,31 +6265,31 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
     let d_dt_vs_theta_b_y_d_phi = d_s_x_phi_d_cos_phi_d_phi + d_sin_phi_dt_s_x_d_phi;
     let d_dt_vs_theta_b_z_d_phi = d_s_x_phi_d_sin_phi_d_phi - d_cos_phi_dt_s_x_d_phi;
     let d_dt_vh_psi_x_d_phi = d_dt_vs_psi_x_d_phi + d_dt_s_y_d_phi - d_dt_h_y_d_phi;
-    let d_dt_vh_phi_y_d_phi = d_dt_s_z_d_phi + d_dt_vs_phi_y_d_phi - d_dt_h_z_d_phi;
-    let d_dt_vh_phi_z_d_phi = d_dt_h_y_d_phi + d_dt_vs_phi_z_d_phi - d_dt_s_y_d_phi;
+    let d_dt_vh_phi_y_d_phi = d_dt_vs_phi_y_d_phi + d_dt_s_z_d_phi - d_dt_h_z_d_phi;
+    let d_dt_vh_phi_z_d_phi = d_dt_vs_phi_z_d_phi + d_dt_h_y_d_phi - d_dt_s_y_d_phi;
     let d_dt_vh_theta_b_x_d_phi = cos_phi * d_dt_h_z_d_phi
         + d_dt_vs_theta_b_x_d_phi
         + d_s_y_phi_d_cos_phi_d_phi
         + d_s_z_phi_d_sin_phi_d_phi
         + d_sin_phi_dt_s_y_d_phi
-        - sin_phi * d_dt_h_y_d_phi
         - sin_phi * dt_h_z
+        - sin_phi * d_dt_h_y_d_phi
         - cos_phi * dt_h_y
-        - d_cos_phi_dt_s_z_d_phi
         - h_y * d_phi_d_cos_phi_d_phi
         - h_z * d_phi_d_sin_phi_d_phi
         - phi_d_cos_phi * d_h_y_d_phi
+        - d_cos_phi_dt_s_z_d_phi
         - phi_d_sin_phi * d_h_z_d_phi;
     let d_dt_vh_theta_b_y_d_phi = sin_phi * d_dt_h_x_d_phi
-        + cos_phi_dt_h_x
         + d_dt_vs_theta_b_y_d_phi
         + h_x * d_phi_d_cos_phi_d_phi
+        + cos_phi_dt_h_x
         - d_s_x_phi_d_cos_phi_d_phi
         - d_sin_phi_dt_s_x_d_phi;
-    let d_dt_vh_theta_b_z_d_phi = sin_phi_dt_h_x
-        + d_dt_vs_theta_b_z_d_phi
+    let d_dt_vh_theta_b_z_d_phi = d_dt_vs_theta_b_z_d_phi
         + h_x * d_phi_d_sin_phi_d_phi
         + d_cos_phi_dt_s_x_d_phi
+        + sin_phi_dt_h_x
         - cos_phi * d_dt_h_x_d_phi
         - d_s_x_phi_d_sin_phi_d_phi;
     let d_dt_vh_delta_x_d_phi = lam_y * d_dt_h_z_d_phi
@@ -6299,17 +6298,17 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + dt_h_z * d_lam_y_d_phi
         + d_s_y_dt_lam_z_d_phi
         + d_lam_z_dt_s_y_d_phi
-        - d_lam_y_dt_s_z_d_phi
         - lam_z * d_dt_h_y_d_phi
         - dt_lam_z * d_h_y_d_phi
         - h_y * d_dt_lam_z_d_phi
         - dt_h_y * d_lam_z_d_phi
-        - d_s_z_dt_lam_y_d_phi;
-    let d_dt_vh_delta_y_d_phi = d_lam_x_dt_s_z_d_phi
-        + lam_z * d_dt_h_x_d_phi
+        - d_s_z_dt_lam_y_d_phi
+        - d_lam_y_dt_s_z_d_phi;
+    let d_dt_vh_delta_y_d_phi = lam_z * d_dt_h_x_d_phi
         + h_x * d_dt_lam_z_d_phi
         + dt_h_x * d_lam_z_d_phi
         + d_s_z_dt_lam_x_d_phi
+        + d_lam_x_dt_s_z_d_phi
         - lam_x * d_dt_h_z_d_phi
         - dt_lam_x * d_h_z_d_phi
         - h_z * d_dt_lam_x_d_phi
@@ -6320,37 +6319,37 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + h_y * d_dt_lam_x_d_phi
         + d_s_x_dt_lam_y_d_phi
         + d_lam_y_dt_s_x_d_phi
-        - d_lam_x_dt_s_y_d_phi
         - lam_y * d_dt_h_x_d_phi
         - h_x * d_dt_lam_y_d_phi
         - dt_h_x * d_lam_y_d_phi
-        - d_s_y_dt_lam_x_d_phi;
+        - d_s_y_dt_lam_x_d_phi
+        - d_lam_x_dt_s_y_d_phi;
     let d_dt_vf_psi_x_d_phi = d_dt_vs_psi_x_d_phi + d_dt_s_y_d_phi - d_dt_f_y_d_phi;
-    let d_dt_vf_phi_y_d_phi = d_dt_s_z_d_phi + d_dt_vs_phi_y_d_phi - d_dt_f_z_d_phi;
-    let d_dt_vf_phi_z_d_phi = d_dt_f_y_d_phi + d_dt_vs_phi_z_d_phi - d_dt_s_y_d_phi;
+    let d_dt_vf_phi_y_d_phi = d_dt_vs_phi_y_d_phi + d_dt_s_z_d_phi - d_dt_f_z_d_phi;
+    let d_dt_vf_phi_z_d_phi = d_dt_vs_phi_z_d_phi + d_dt_f_y_d_phi - d_dt_s_y_d_phi;
     let d_dt_vf_theta_b_x_d_phi = cos_phi * d_dt_f_z_d_phi
         + d_dt_vs_theta_b_x_d_phi
         + d_s_y_phi_d_cos_phi_d_phi
         + d_s_z_phi_d_sin_phi_d_phi
         + d_sin_phi_dt_s_y_d_phi
-        - sin_phi * d_dt_f_y_d_phi
         - sin_phi * dt_f_z
+        - sin_phi * d_dt_f_y_d_phi
         - cos_phi * dt_f_y
-        - d_cos_phi_dt_s_z_d_phi
         - f_y * d_phi_d_cos_phi_d_phi
         - f_z * d_phi_d_sin_phi_d_phi
         - phi_d_cos_phi * d_f_y_d_phi
+        - d_cos_phi_dt_s_z_d_phi
         - phi_d_sin_phi * d_f_z_d_phi;
     let d_dt_vf_theta_b_y_d_phi = sin_phi * d_dt_f_x_d_phi
-        + cos_phi_dt_f_x
         + d_dt_vs_theta_b_y_d_phi
         + f_x * d_phi_d_cos_phi_d_phi
+        + cos_phi_dt_f_x
         - d_s_x_phi_d_cos_phi_d_phi
         - d_sin_phi_dt_s_x_d_phi;
-    let d_dt_vf_theta_b_z_d_phi = sin_phi_dt_f_x
-        + d_dt_vs_theta_b_z_d_phi
+    let d_dt_vf_theta_b_z_d_phi = d_dt_vs_theta_b_z_d_phi
         + f_x * d_phi_d_sin_phi_d_phi
         + d_cos_phi_dt_s_x_d_phi
+        + sin_phi_dt_f_x
         - cos_phi * d_dt_f_x_d_phi
         - d_s_x_phi_d_sin_phi_d_phi;
     let d_dt_vf_delta_x_d_phi = lam_y * d_dt_f_z_d_phi
@@ -6359,17 +6358,17 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + dt_f_z * d_lam_y_d_phi
         + d_s_y_dt_lam_z_d_phi
         + d_lam_z_dt_s_y_d_phi
-        - d_lam_y_dt_s_z_d_phi
         - lam_z * d_dt_f_y_d_phi
         - dt_lam_z * d_f_y_d_phi
         - f_y * d_dt_lam_z_d_phi
         - dt_f_y * d_lam_z_d_phi
-        - d_s_z_dt_lam_y_d_phi;
-    let d_dt_vf_delta_y_d_phi = d_lam_x_dt_s_z_d_phi
-        + lam_z * d_dt_f_x_d_phi
+        - d_s_z_dt_lam_y_d_phi
+        - d_lam_y_dt_s_z_d_phi;
+    let d_dt_vf_delta_y_d_phi = lam_z * d_dt_f_x_d_phi
         + f_x * d_dt_lam_z_d_phi
         + dt_f_x * d_lam_z_d_phi
         + d_s_z_dt_lam_x_d_phi
+        + d_lam_x_dt_s_z_d_phi
         - lam_x * d_dt_f_z_d_phi
         - dt_lam_x * d_f_z_d_phi
         - f_z * d_dt_lam_x_d_phi
@@ -6380,17 +6379,17 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + f_y * d_dt_lam_x_d_phi
         + d_s_x_dt_lam_y_d_phi
         + d_lam_y_dt_s_x_d_phi
-        - d_lam_x_dt_s_y_d_phi
         - lam_y * d_dt_f_x_d_phi
         - f_x * d_dt_lam_y_d_phi
         - dt_f_x * d_lam_y_d_phi
-        - d_s_y_dt_lam_x_d_phi;
+        - d_s_y_dt_lam_x_d_phi
+        - d_lam_x_dt_s_y_d_phi;
     let d_dt_vq_psi_x_d_phi = d_dt_vf_psi_x_d_phi - d_r_f_dt_down_f_y_d_phi;
     let d_dt_vq_psi_y_d_phi = d_dt_f_x_d_phi + d_r_f_dt_down_f_x_d_phi;
     let d_dt_vq_phi_y_d_phi = d_dt_vf_phi_y_d_phi - d_r_f_dt_n_f_d_phi;
     let d_dt_vq_theta_b_x_d_phi = cos_phi * d_r_f_dt_n_f_d_phi + d_dt_vf_theta_b_x_d_phi
-        - sin_phi * d_r_f_dt_down_f_y_d_phi
         - sin_phi * r_f_dt_n_f
+        - sin_phi * d_r_f_dt_down_f_y_d_phi
         - cos_phi * r_f_dt_down_f_y
         - r_f_down_f_y * d_phi_d_cos_phi_d_phi
         - phi_d_cos_phi * d_r_f_down_f_y_d_phi
@@ -6401,8 +6400,8 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + d_dt_vf_theta_b_y_d_phi
         + phi_d_cos_phi * d_r_f_down_f_x_d_phi
         + r_f_down_f_x * d_phi_d_cos_phi_d_phi;
-    let d_dt_vq_delta_x_d_phi = r_f_dt_n_f * d_lam_y_d_phi
-        + d_dt_vf_delta_x_d_phi
+    let d_dt_vq_delta_x_d_phi = d_dt_vf_delta_x_d_phi
+        + r_f_dt_n_f * d_lam_y_d_phi
         + lam_y * d_r_f_dt_n_f_d_phi
         + dt_lam_y * d_r_f_n_f_d_phi
         + r_f_n_f * d_dt_lam_y_d_phi
@@ -6410,8 +6409,8 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         - r_f_dt_down_f_y * d_lam_z_d_phi
         - lam_z * d_r_f_dt_down_f_y_d_phi
         - dt_lam_z * d_r_f_down_f_y_d_phi;
-    let d_dt_vq_delta_y_d_phi = r_f_dt_down_f_x * d_lam_z_d_phi
-        + d_dt_vf_delta_y_d_phi
+    let d_dt_vq_delta_y_d_phi = d_dt_vf_delta_y_d_phi
+        + r_f_dt_down_f_x * d_lam_z_d_phi
         + lam_z * d_r_f_dt_down_f_x_d_phi
         + dt_lam_z * d_r_f_down_f_x_d_phi
         + r_f_down_f_x * d_dt_lam_z_d_phi
@@ -6470,9 +6469,9 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + dt_vq_theta_b_y * d_pitch_phi_d_phi;
     let d_dt_yaw_phi_d_phi = dt_vq_theta_f_x * d_vq_known_phi_y_over_det_d_phi
         + dt_vq_known_phi_y * d_vq_theta_f_x_over_det_d_phi
-        + vq_theta_f_x_over_det * d_dt_vq_known_phi_y_d_phi
         + d_dt_det_over_det_over_det_d_phi
             * (vq_theta_f_y_vq_known_phi_x - vq_theta_f_x_vq_known_phi_y)
+        + vq_theta_f_x_over_det * d_dt_vq_known_phi_y_d_phi
         + vq_known_phi_y_over_det * d_dt_vq_theta_f_x_d_phi
         + dt_det_over_det_over_det * d_vq_theta_f_y_vq_known_phi_x_d_phi
         - dt_vq_theta_f_y * d_vq_known_phi_x_over_det_d_phi
@@ -6481,8 +6480,8 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         - vq_known_phi_x_over_det * d_dt_vq_theta_f_y_d_phi
         - dt_det_over_det_over_det * d_vq_theta_f_x_vq_known_phi_y_d_phi;
     let d_dt_spin_phi_d_phi = dt_vq_known_phi_x * d_vq_psi_y_over_det_d_phi
-        + vq_psi_y_over_det * d_dt_vq_known_phi_x_d_phi
         + d_dt_det_over_det_over_det_d_phi * (vq_psi_x_vq_known_phi_y - vq_psi_y_vq_known_phi_x)
+        + vq_psi_y_over_det * d_dt_vq_known_phi_x_d_phi
         + vq_known_phi_x_over_det * d_dt_vq_psi_y_d_phi
         + dt_det_over_det_over_det * d_vq_psi_x_vq_known_phi_y_d_phi
         + dt_vq_psi_y * d_vq_known_phi_x_over_det_d_phi
@@ -6576,16 +6575,16 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + vb_psi_x * d_dt_yaw_phi_d_phi
         + vb_theta_b_x * d_dt_pitch_phi_d_phi;
     let d_dt_vib_phi_y_d_phi = dt_pitch_phi * d_vb_theta_b_y_d_phi
+        + d_dt_vb_phi_y_d_phi
         + pitch_phi * d_dt_vb_theta_b_y_d_phi
         + yaw_phi * d_dt_b_x_d_phi
-        + d_dt_vb_phi_y_d_phi
         + b_x * d_dt_yaw_phi_d_phi
         + dt_b_x * d_yaw_phi_d_phi
         + dt_vb_theta_b_y * d_pitch_phi_d_phi
         + vb_theta_b_y * d_dt_pitch_phi_d_phi;
     let d_dt_vib_phi_z_d_phi = dt_pitch_phi * d_vb_theta_b_z_d_phi
-        + pitch_phi * d_dt_vb_theta_b_z_d_phi
         + d_dt_vb_phi_z_d_phi
+        + pitch_phi * d_dt_vb_theta_b_z_d_phi
         + dt_vb_theta_b_z * d_pitch_phi_d_phi
         + vb_theta_b_z * d_dt_pitch_phi_d_phi;
     let d_dt_vib_delta_x_d_phi = dt_pitch_delta * d_vb_theta_b_x_d_phi
@@ -6640,8 +6639,8 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + vh_theta_b_x * d_dt_pitch_phi_d_phi;
     let d_dt_vih_phi_y_d_phi = dt_pitch_phi * d_vh_theta_b_y_d_phi
         + pitch_phi * d_dt_vh_theta_b_y_d_phi
-        + yaw_phi * d_dt_h_x_d_phi
         + d_dt_vh_phi_y_d_phi
+        + yaw_phi * d_dt_h_x_d_phi
         + h_x * d_dt_yaw_phi_d_phi
         + dt_h_x * d_yaw_phi_d_phi
         + dt_vh_theta_b_y * d_pitch_phi_d_phi
@@ -6654,16 +6653,16 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
     let d_dt_vih_delta_x_d_phi = dt_pitch_delta * d_vh_theta_b_x_d_phi
         + dt_yaw_delta * d_vh_psi_x_d_phi
         + pitch_delta * d_dt_vh_theta_b_x_d_phi
-        + yaw_delta * d_dt_vh_psi_x_d_phi
         + d_dt_vh_delta_x_d_phi
+        + yaw_delta * d_dt_vh_psi_x_d_phi
         + dt_vh_psi_x * d_yaw_delta_d_phi
         + dt_vh_theta_b_x * d_pitch_delta_d_phi
         + vh_psi_x * d_dt_yaw_delta_d_phi
         + vh_theta_b_x * d_dt_pitch_delta_d_phi;
     let d_dt_vih_delta_y_d_phi = dt_pitch_delta * d_vh_theta_b_y_d_phi
         + pitch_delta * d_dt_vh_theta_b_y_d_phi
-        + yaw_delta * d_dt_h_x_d_phi
         + d_dt_vh_delta_y_d_phi
+        + yaw_delta * d_dt_h_x_d_phi
         + h_x * d_dt_yaw_delta_d_phi
         + dt_h_x * d_yaw_delta_d_phi
         + dt_vh_theta_b_y * d_pitch_delta_d_phi
@@ -6757,9 +6756,9 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + rh_22 * d_dt_spin_phi_d_phi
         + dt_rh_22 * d_spin_phi_d_phi
         - d_pitch_phi_phi_d_sin_phi_d_phi;
-    let d_dt_wif_phi_z_d_phi = dt_spin_phi * d_rh_32_d_phi
+    let d_dt_wif_phi_z_d_phi = d_pitch_phi_phi_d_cos_phi_d_phi
+        + dt_spin_phi * d_rh_32_d_phi
         + spin_phi * d_dt_rh_32_d_phi
-        + d_pitch_phi_phi_d_cos_phi_d_phi
         + d_sin_phi_dt_pitch_phi_d_phi
         + d_dt_yaw_phi_d_phi
         + rh_32 * d_dt_spin_phi_d_phi
@@ -6775,9 +6774,9 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + dt_rh_22 * d_spin_delta_d_phi
         + d_dt_lam_y_d_phi
         - d_pitch_delta_phi_d_sin_phi_d_phi;
-    let d_dt_wif_delta_z_d_phi = dt_spin_delta * d_rh_32_d_phi
+    let d_dt_wif_delta_z_d_phi = d_pitch_delta_phi_d_cos_phi_d_phi
+        + dt_spin_delta * d_rh_32_d_phi
         + spin_delta * d_dt_rh_32_d_phi
-        + d_pitch_delta_phi_d_cos_phi_d_phi
         + d_sin_phi_dt_pitch_delta_d_phi
         + d_dt_yaw_delta_d_phi
         + rh_32 * d_dt_spin_delta_d_phi
@@ -6907,14 +6906,14 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + wib_phi_z * d_i_b_13_d_phi;
     let d_iwb_phi_y_d_phi = i_b_22 * d_wib_phi_y_d_phi
         + i_b_23 * d_wib_phi_z_d_phi
+        + d_i_b_12_d_phi
         + wib_phi_y * d_i_b_22_d_phi
-        + wib_phi_z * d_i_b_23_d_phi
-        + d_i_b_12_d_phi;
+        + wib_phi_z * d_i_b_23_d_phi;
     let d_iwb_phi_z_d_phi = i_b_23 * d_wib_phi_y_d_phi
         + i_b_33 * d_wib_phi_z_d_phi
+        + d_i_b_13_d_phi
         + wib_phi_y * d_i_b_23_d_phi
-        + wib_phi_z * d_i_b_33_d_phi
-        + d_i_b_13_d_phi;
+        + wib_phi_z * d_i_b_33_d_phi;
     let d_iwb_delta_x_d_phi = i_b_12 * d_wib_delta_y_d_phi
         + i_b_13 * d_wib_delta_z_d_phi
         + wib_delta_y * d_i_b_12_d_phi
@@ -6980,14 +6979,14 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + wih_phi_z * d_i_h_13_d_phi;
     let d_iwh_phi_y_d_phi = i_h_22 * d_wih_phi_y_d_phi
         + i_h_23 * d_wih_phi_z_d_phi
+        + d_i_h_12_d_phi
         + wih_phi_y * d_i_h_22_d_phi
-        + wih_phi_z * d_i_h_23_d_phi
-        + d_i_h_12_d_phi;
+        + wih_phi_z * d_i_h_23_d_phi;
     let d_iwh_phi_z_d_phi = i_h_23 * d_wih_phi_y_d_phi
         + i_h_33 * d_wih_phi_z_d_phi
+        + d_i_h_13_d_phi
         + wih_phi_y * d_i_h_23_d_phi
-        + wih_phi_z * d_i_h_33_d_phi
-        + d_i_h_13_d_phi;
+        + wih_phi_z * d_i_h_33_d_phi;
     let d_iwh_delta_x_d_phi = i_h_12 * d_wih_delta_y_d_phi
         + i_h_13 * d_wih_delta_z_d_phi
         + wih_delta_y * d_i_h_12_d_phi
@@ -7045,13 +7044,13 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + dt_omegaf_z * d_i_f_33_d_phi
         + alphaf_x * d_i_f_13_d_phi
         + alphaf_y * d_i_f_23_d_phi;
-    let d_hdotf_x_d_phi = d_iaf_x_d_phi + omegaf_y * d_iwf_z_d_phi + iwf_z * d_omegaf_y_d_phi
+    let d_hdotf_x_d_phi = omegaf_y * d_iwf_z_d_phi + iwf_z * d_omegaf_y_d_phi + d_iaf_x_d_phi
         - omegaf_z * d_iwf_y_d_phi
         - iwf_y * d_omegaf_z_d_phi;
-    let d_hdotf_y_d_phi = d_iaf_y_d_phi + omegaf_z * d_iwf_x_d_phi + iwf_x * d_omegaf_z_d_phi
+    let d_hdotf_y_d_phi = omegaf_z * d_iwf_x_d_phi + iwf_x * d_omegaf_z_d_phi + d_iaf_y_d_phi
         - omegaf_x * d_iwf_z_d_phi
         - iwf_z * d_omegaf_x_d_phi;
-    let d_hdotf_z_d_phi = d_iaf_z_d_phi + omegaf_x * d_iwf_y_d_phi + iwf_y * d_omegaf_x_d_phi
+    let d_hdotf_z_d_phi = omegaf_x * d_iwf_y_d_phi + iwf_y * d_omegaf_x_d_phi + d_iaf_z_d_phi
         - omegaf_y * d_iwf_x_d_phi
         - iwf_x * d_omegaf_y_d_phi;
     let d_iwf_phi_x_d_phi = i_f_11 * d_wif_phi_x_d_phi
@@ -7136,16 +7135,16 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + iwh_phi_z * d_wih_phi_z_d_phi
         + iwf_phi_x * d_wif_phi_x_d_phi
         + iwf_phi_y * d_wif_phi_y_d_phi
+        + d_iwb_phi_x_d_phi
         + iwf_phi_z * d_wif_phi_z_d_phi
+        + d_iwh_phi_x_d_phi
         + m_r_vir_phi_x * d_vir_phi_x_d_phi
         + m_b_vib_phi_x * d_vib_phi_x_d_phi
         + m_h_vih_phi_x * d_vih_phi_x_d_phi
         + m_f_vif_phi_x * d_vif_phi_x_d_phi
-        + d_iwb_phi_x_d_phi
         + vr_phi_y * d_m_r_vr_phi_y_d_phi
         + vr_phi_z * d_m_r_vr_phi_z_d_phi
         + m_b_vib_phi_y * d_vib_phi_y_d_phi
-        + d_iwh_phi_x_d_phi
         + m_h_vih_phi_y * d_vih_phi_y_d_phi
         + m_f_vif_phi_y * d_vif_phi_y_d_phi
         + m_r_vr_phi_z * d_vr_phi_z_d_phi;
@@ -7179,16 +7178,16 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + iwh_delta_z * d_wih_phi_z_d_phi
         + iwf_delta_x * d_wif_phi_x_d_phi
         + iwf_delta_y * d_wif_phi_y_d_phi
+        + d_iwb_delta_x_d_phi
         + iwf_delta_z * d_wif_phi_z_d_phi
+        + d_iwh_delta_x_d_phi
         + m_r_vir_phi_x * d_vir_delta_x_d_phi
         + m_b_vib_phi_x * d_vib_delta_x_d_phi
         + m_h_vih_phi_x * d_vih_delta_x_d_phi
         + m_f_vif_phi_x * d_vif_delta_x_d_phi
-        + d_iwb_delta_x_d_phi
         + m_b_vib_phi_y * d_vib_delta_y_d_phi
         + m_h_vih_phi_y * d_vih_delta_y_d_phi
-        + m_f_vif_phi_y * d_vif_delta_y_d_phi
-        + d_iwh_delta_x_d_phi;
+        + m_f_vif_phi_y * d_vif_delta_y_d_phi;
     let d_m13_d_phi = vir_theta_r_x * d_m_r_vir_phi_x_d_phi
         + wir_phi_y * d_iwr_theta_r_y_d_phi
         + wir_phi_z * d_iwr_theta_r_z_d_phi
@@ -7213,16 +7212,16 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + iwh_theta_r_z * d_wih_phi_z_d_phi
         + iwf_theta_r_x * d_wif_phi_x_d_phi
         + iwf_theta_r_y * d_wif_phi_y_d_phi
+        + d_iwb_theta_r_x_d_phi
         + iwf_theta_r_z * d_wif_phi_z_d_phi
+        + d_iwh_theta_r_x_d_phi
         + m_r_vir_phi_x * d_vir_theta_r_x_d_phi
         + m_b_vib_phi_x * d_vib_theta_r_x_d_phi
         + m_h_vih_phi_x * d_vih_theta_r_x_d_phi
         + m_f_vif_phi_x * d_vif_theta_r_x_d_phi
-        + d_iwb_theta_r_x_d_phi
         + m_b_vib_phi_y * d_vib_theta_r_y_d_phi
         + m_h_vih_phi_y * d_vih_theta_r_y_d_phi
-        + m_f_vif_phi_y * d_vif_theta_r_y_d_phi
-        + d_iwh_theta_r_x_d_phi;
+        + m_f_vif_phi_y * d_vif_theta_r_y_d_phi;
     let d_m22_d_phi = m_r_vir_delta_x * d_vir_delta_x_d_phi
         + m_b_vib_delta_x * d_vib_delta_x_d_phi
         + m_h_vih_delta_x * d_vih_delta_x_d_phi
@@ -7298,6 +7297,7 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
     let d_m33_d_phi = cos_phi * d_iwr_theta_r_y_d_phi
         + yaw_theta_r * d_iwb_theta_r_z_d_phi
         + yaw_theta_r * d_iwh_theta_r_z_d_phi
+        + d_yaw_theta_r_d_phi * (iwb_theta_r_z + iwh_theta_r_z)
         + vir_theta_r_x * d_m_r_vir_theta_r_x_d_phi
         + wir_theta_r_z * d_iwr_theta_r_z_d_phi
         + vib_theta_r_x * d_m_b_vib_theta_r_x_d_phi
@@ -7305,7 +7305,6 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + m_r_vir_theta_r_x * d_vir_theta_r_x_d_phi
         + vih_theta_r_x * d_m_h_vih_theta_r_x_d_phi
         + vih_theta_r_y * d_m_h_vih_theta_r_y_d_phi
-        + d_yaw_theta_r_d_phi * (iwb_theta_r_z + iwh_theta_r_z)
         + m_b_vib_theta_r_x * d_vib_theta_r_x_d_phi
         + m_h_vih_theta_r_x * d_vih_theta_r_x_d_phi
         + m_f_vif_theta_r_x * d_vif_theta_r_x_d_phi
@@ -7322,10 +7321,10 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         + iwf_theta_r_y * d_wif_theta_r_y_d_phi
         + iwf_theta_r_z * d_wif_theta_r_z_d_phi
         - sin_phi * iwr_theta_r_y;
-    let d_f1_d_phi = d_m_r_vr_phi_z_d_phi * (p.g - dt_velr_z)
-        + d_m_b_vib_phi_z_d_phi * (p.g - dt_velb_z)
+    let d_f1_d_phi = d_m_b_vib_phi_z_d_phi * (p.g - dt_velb_z)
         + d_m_h_vih_phi_z_d_phi * (p.g - dt_velh_z)
         + d_m_f_vif_phi_z_d_phi * (p.g - dt_velf_z)
+        + d_m_r_vr_phi_z_d_phi * (p.g - dt_velr_z)
         - m_b_vib_phi_z * d_dt_velb_z_d_phi
         - m_h_vih_phi_z * d_dt_velh_z_d_phi
         - m_f_vif_phi_z * d_dt_velf_z_d_phi
@@ -7351,18 +7350,18 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         - acch_y * d_m_h_vih_phi_y_d_phi
         - hdoth_y * d_wih_phi_y_d_phi
         - hdoth_z * d_wih_phi_z_d_phi
+        - d_hdotr_x_d_phi
         - accf_x * d_m_f_vif_phi_x_d_phi
         - accf_y * d_m_f_vif_phi_y_d_phi
         - hdotf_x * d_wif_phi_x_d_phi
         - hdotf_y * d_wif_phi_y_d_phi
+        - d_hdotb_x_d_phi
         - hdotf_z * d_wif_phi_z_d_phi
-        - d_hdotr_x_d_phi
+        - d_hdoth_x_d_phi
         - m_r_vir_phi_x * d_accr_x_d_phi
         - m_b_vib_phi_x * d_accb_x_d_phi
         - m_h_vih_phi_x * d_acch_x_d_phi
         - m_f_vif_phi_x * d_accf_x_d_phi
-        - d_hdotb_x_d_phi
-        - d_hdoth_x_d_phi
         - m_b_vib_phi_y * d_accb_y_d_phi
         - m_h_vih_phi_y * d_acch_y_d_phi
         - m_f_vif_phi_y * d_accf_y_d_phi
@@ -7410,10 +7409,10 @@ fn partials_phi(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] {
         - cos_phi * d_hdotr_y_d_phi
         - yaw_theta_r * d_hdotb_z_d_phi
         - yaw_theta_r * d_hdoth_z_d_phi
+        - d_yaw_theta_r_d_phi * (hdotb_z + hdoth_z)
         - wir_theta_r_z * d_hdotr_z_d_phi
         - m_r_vir_theta_r_x * d_accr_x_d_phi
         - accr_x * d_m_r_vir_theta_r_x_d_phi
-        - d_yaw_theta_r_d_phi * (hdotb_z + hdoth_z)
         - m_b_vib_theta_r_x * d_accb_x_d_phi
         - m_h_vih_theta_r_x * d_acch_x_d_phi
         - m_f_vif_theta_r_x * d_accf_x_d_phi
@@ -8253,10 +8252,10 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
     let d_b_z_d_theta_b =
         p.x_b * d_rb_31_d_theta_b + p.z_b * d_rb_33_d_theta_b + d_r_r_rb_33_d_theta_b;
     let d_h_x_d_theta_b =
-        p.z_h * d_rh_13_d_theta_b + d_rh_11_d_theta_b * (p.x_h - p.w) + d_s_x_d_theta_b
+        p.z_h * d_rh_13_d_theta_b + d_s_x_d_theta_b + d_rh_11_d_theta_b * (p.x_h - p.w)
             - d_c_rh_11_d_theta_b;
     let d_h_y_d_theta_b =
-        p.z_h * d_rh_23_d_theta_b + d_rh_21_d_theta_b * (p.x_h - p.w) + d_s_y_d_theta_b
+        p.z_h * d_rh_23_d_theta_b + d_s_y_d_theta_b + d_rh_21_d_theta_b * (p.x_h - p.w)
             - d_c_rh_21_d_theta_b;
     let d_h_z_d_theta_b =
         p.z_h * d_rh_33_d_theta_b + d_rh_31_d_theta_b * (p.x_h - p.w) + d_s_z_d_theta_b
@@ -8398,11 +8397,11 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         - sin_phi * d_r_f_down_f_y_d_theta_b;
     let d_vq_theta_b_y_d_theta_b = sin_phi * d_r_f_down_f_x_d_theta_b + d_vf_theta_b_y_d_theta_b;
     let d_vq_delta_x_d_theta_b =
-        lam_y * d_r_f_n_f_d_theta_b + d_vf_delta_x_d_theta_b + r_f_n_f * d_lam_y_d_theta_b
+        d_vf_delta_x_d_theta_b + lam_y * d_r_f_n_f_d_theta_b + r_f_n_f * d_lam_y_d_theta_b
             - r_f_down_f_y * d_lam_z_d_theta_b
             - lam_z * d_r_f_down_f_y_d_theta_b;
-    let d_vq_delta_y_d_theta_b = lam_z * d_r_f_down_f_x_d_theta_b
-        + d_vf_delta_y_d_theta_b
+    let d_vq_delta_y_d_theta_b = d_vf_delta_y_d_theta_b
+        + lam_z * d_r_f_down_f_x_d_theta_b
         + r_f_down_f_x * d_lam_z_d_theta_b
         - lam_x * d_r_f_n_f_d_theta_b
         - r_f_n_f * d_lam_x_d_theta_b;
@@ -8517,32 +8516,32 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + i_bxx_cos_theta_b * d_rb_21_d_theta_b;
     let d_i_b_13_d_theta_b = sin_theta_b * d_i_bxz_rb_31_d_theta_b
         + cos_theta_b * i_bxz_rb_31
-        + d_rb_33_d_theta_b * (i_bxz_cos_theta_b + i_bzz_sin_theta_b)
         + rb_31 * d_i_bxx_cos_theta_b_d_theta_b
         + rb_33 * d_i_bxz_cos_theta_b_d_theta_b
         + rb_33 * d_i_bzz_sin_theta_b_d_theta_b
-        + i_bxx_cos_theta_b * d_rb_31_d_theta_b;
-    let d_i_b_22_d_theta_b = d_rb_23_d_theta_b * (i_bzz_rb_23 + 2.0 * i_bxz_rb_21)
-        + rb_21 * d_i_bxx_rb_21_d_theta_b
+        + i_bxx_cos_theta_b * d_rb_31_d_theta_b
+        + d_rb_33_d_theta_b * (i_bxz_cos_theta_b + i_bzz_sin_theta_b);
+    let d_i_b_22_d_theta_b = rb_21 * d_i_bxx_rb_21_d_theta_b
         + 2.0 * rb_23 * d_i_bxz_rb_21_d_theta_b
         + rb_23 * d_i_bzz_rb_23_d_theta_b
+        + d_rb_23_d_theta_b * (i_bzz_rb_23 + 2.0 * i_bxz_rb_21)
         + i_bxx_rb_21 * d_rb_21_d_theta_b;
-    let d_i_b_23_d_theta_b = d_rb_33_d_theta_b * (i_bzz_rb_23 + i_bxz_rb_21)
-        + rb_23 * d_i_bxz_rb_31_d_theta_b
+    let d_i_b_23_d_theta_b = rb_23 * d_i_bxz_rb_31_d_theta_b
         + rb_31 * d_i_bxx_rb_21_d_theta_b
         + rb_33 * d_i_bxz_rb_21_d_theta_b
         + rb_33 * d_i_bzz_rb_23_d_theta_b
+        + d_rb_33_d_theta_b * (i_bzz_rb_23 + i_bxz_rb_21)
         + i_bxz_rb_31 * d_rb_23_d_theta_b
         + i_bxx_rb_21 * d_rb_31_d_theta_b;
-    let d_i_b_33_d_theta_b = d_rb_33_d_theta_b * (2.0 * i_bzz_rb_33 + 2.0 * i_bxz_rb_31)
-        + 2.0 * d_rb_31_d_theta_b * i_bxx_rb_31
-        + 2.0 * rb_33 * d_i_bxz_rb_31_d_theta_b;
-    let d_i_h_11_d_theta_b = 2.0 * d_rh_12_d_theta_b * i_hyy_rh_12
-        + d_rh_13_d_theta_b * (i_hzz_rh_13 + 2.0 * i_hxz_rh_11)
-        + rh_11 * d_i_hxx_rh_11_d_theta_b
+    let d_i_b_33_d_theta_b = 2.0 * rb_33 * d_i_bxz_rb_31_d_theta_b
+        + d_rb_33_d_theta_b * (2.0 * i_bzz_rb_33 + 2.0 * i_bxz_rb_31)
+        + 2.0 * d_rb_31_d_theta_b * i_bxx_rb_31;
+    let d_i_h_11_d_theta_b = rh_11 * d_i_hxx_rh_11_d_theta_b
         + 2.0 * rh_13 * d_i_hxz_rh_11_d_theta_b
         + rh_13 * d_i_hzz_rh_13_d_theta_b
-        + i_hxx_rh_11 * d_rh_11_d_theta_b;
+        + i_hxx_rh_11 * d_rh_11_d_theta_b
+        + 2.0 * d_rh_12_d_theta_b * i_hyy_rh_12
+        + d_rh_13_d_theta_b * (i_hzz_rh_13 + 2.0 * i_hxz_rh_11);
     let d_i_h_12_d_theta_b = d_rh_23_d_theta_b * (i_hzz_rh_13 + i_hxz_rh_11)
         + rh_12 * d_i_hyy_rh_22_d_theta_b
         + rh_13 * d_i_hxz_rh_21_d_theta_b
@@ -8553,21 +8552,21 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + i_hxz_rh_21 * d_rh_13_d_theta_b
         + i_hyy_rh_22 * d_rh_12_d_theta_b;
     let d_i_h_13_d_theta_b = p.i_hyy * d_rh_12_rh_32_d_theta_b
-        + i_hxz_rh_31 * d_rh_13_d_theta_b
         + d_rh_33_d_theta_b * (i_hzz_rh_13 + i_hxz_rh_11)
+        + i_hxz_rh_31 * d_rh_13_d_theta_b
         + rh_13 * d_i_hxz_rh_31_d_theta_b
         + rh_31 * d_i_hxx_rh_11_d_theta_b
         + rh_33 * d_i_hxz_rh_11_d_theta_b
         + rh_33 * d_i_hzz_rh_13_d_theta_b
         + i_hxx_rh_11 * d_rh_31_d_theta_b;
-    let d_i_h_22_d_theta_b = 2.0 * d_rh_21_d_theta_b * i_hxx_rh_21
-        + d_rh_23_d_theta_b * (2.0 * i_hxz_rh_21 + i_hzz_rh_23)
+    let d_i_h_22_d_theta_b = d_rh_23_d_theta_b * (2.0 * i_hxz_rh_21 + i_hzz_rh_23)
         + rh_22 * d_i_hyy_rh_22_d_theta_b
         + 2.0 * rh_23 * d_i_hxz_rh_21_d_theta_b
         + rh_23 * d_i_hzz_rh_23_d_theta_b
-        + i_hyy_rh_22 * d_rh_22_d_theta_b;
-    let d_i_h_23_d_theta_b = i_hxz_rh_31 * d_rh_23_d_theta_b
-        + d_rh_33_d_theta_b * (i_hxz_rh_21 + i_hzz_rh_23)
+        + i_hyy_rh_22 * d_rh_22_d_theta_b
+        + 2.0 * d_rh_21_d_theta_b * i_hxx_rh_21;
+    let d_i_h_23_d_theta_b = d_rh_33_d_theta_b * (i_hxz_rh_21 + i_hzz_rh_23)
+        + i_hxz_rh_31 * d_rh_23_d_theta_b
         + rh_21 * d_i_hxx_rh_31_d_theta_b
         + rh_23 * d_i_hxz_rh_31_d_theta_b
         + rh_32 * d_i_hyy_rh_22_d_theta_b
@@ -8748,21 +8747,21 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
     let d_m_f_vif_theta_r_y_d_theta_b = p.m_f * d_vif_theta_r_y_d_theta_b;
     let d_wif_phi_x_d_theta_b = spin_phi * d_rh_12_d_theta_b + rh_12 * d_spin_phi_d_theta_b;
     let d_wif_phi_y_d_theta_b =
-        spin_phi * d_rh_22_d_theta_b + rh_22 * d_spin_phi_d_theta_b + d_wir_phi_y_d_theta_b;
+        spin_phi * d_rh_22_d_theta_b + d_wir_phi_y_d_theta_b + rh_22 * d_spin_phi_d_theta_b;
     let d_wif_phi_z_d_theta_b = spin_phi * d_rh_32_d_theta_b
-        + rh_32 * d_spin_phi_d_theta_b
         + d_sin_phi_pitch_phi_d_theta_b
-        + d_yaw_phi_d_theta_b;
+        + d_yaw_phi_d_theta_b
+        + rh_32 * d_spin_phi_d_theta_b;
     let d_wif_delta_x_d_theta_b =
-        spin_delta * d_rh_12_d_theta_b + d_lam_x_d_theta_b + rh_12 * d_spin_delta_d_theta_b;
-    let d_wif_delta_y_d_theta_b = spin_delta * d_rh_22_d_theta_b
-        + d_lam_y_d_theta_b
-        + rh_22 * d_spin_delta_d_theta_b
-        + d_wir_delta_y_d_theta_b;
-    let d_wif_delta_z_d_theta_b = spin_delta * d_rh_32_d_theta_b
-        + d_lam_z_d_theta_b
-        + rh_32 * d_spin_delta_d_theta_b
+        d_lam_x_d_theta_b + spin_delta * d_rh_12_d_theta_b + rh_12 * d_spin_delta_d_theta_b;
+    let d_wif_delta_y_d_theta_b = d_lam_y_d_theta_b
+        + spin_delta * d_rh_22_d_theta_b
+        + d_wir_delta_y_d_theta_b
+        + rh_22 * d_spin_delta_d_theta_b;
+    let d_wif_delta_z_d_theta_b = d_lam_z_d_theta_b
+        + spin_delta * d_rh_32_d_theta_b
         + d_sin_phi_pitch_delta_d_theta_b
+        + rh_32 * d_spin_delta_d_theta_b
         + d_yaw_delta_d_theta_b;
     let d_wif_theta_r_x_d_theta_b =
         spin_theta_r * d_rh_12_d_theta_b + rh_12 * d_spin_theta_r_d_theta_b;
@@ -8787,22 +8786,22 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + delta_d * d_wif_delta_z_d_theta_b
         + theta_r_d * d_wif_theta_r_z_d_theta_b;
     let d_dt_rb_21_d_theta_b =
-        d_sin_theta_b_phi_d_cos_phi_d_theta_b + d_sin_phi_cos_theta_b_theta_b_d_d_theta_b;
+        d_sin_phi_cos_theta_b_theta_b_d_d_theta_b + d_sin_theta_b_phi_d_cos_phi_d_theta_b;
     let d_dt_rb_23_d_theta_b =
         d_sin_phi_sin_theta_b_theta_b_d_d_theta_b - d_cos_theta_b_phi_d_cos_phi_d_theta_b;
     let d_r_r_dt_rb_23_d_theta_b = p.r_r * d_dt_rb_23_d_theta_b;
     let d_dt_rb_31_d_theta_b =
         d_sin_theta_b_phi_d_sin_phi_d_theta_b - d_cos_phi_cos_theta_b_theta_b_d_d_theta_b;
     let d_dt_rb_33_d_theta_b =
-        -(d_cos_theta_b_phi_d_sin_phi_d_theta_b + d_cos_phi_sin_theta_b_theta_b_d_d_theta_b);
+        -(d_cos_phi_sin_theta_b_theta_b_d_d_theta_b + d_cos_theta_b_phi_d_sin_phi_d_theta_b);
     let d_r_r_dt_rb_33_d_theta_b = p.r_r * d_dt_rb_33_d_theta_b;
     let d_dt_rh_11_d_theta_b = cos_theta_b * dt_rs_31 + rs_31 * d_cos_theta_b_theta_b_d_d_theta_b
         - sin_theta_b * dt_rs_11
         - rs_11 * d_sin_theta_b_theta_b_d_d_theta_b;
     let d_c_dt_rh_11_d_theta_b = p.c * d_dt_rh_11_d_theta_b;
-    let d_dt_rh_12_d_theta_b = cos_theta_b_dt_rs_32 + rs_32 * d_cos_theta_b_theta_b_d_d_theta_b
-        - sin_theta_b_dt_rs_12
-        - rs_12 * d_sin_theta_b_theta_b_d_d_theta_b;
+    let d_dt_rh_12_d_theta_b = rs_32 * d_cos_theta_b_theta_b_d_d_theta_b + cos_theta_b_dt_rs_32
+        - rs_12 * d_sin_theta_b_theta_b_d_d_theta_b
+        - sin_theta_b_dt_rs_12;
     let d_dt_rh_12_over_n_f_d_theta_b =
         dt_rh_12 * d_inv_n_f_d_theta_b + inv_n_f * d_dt_rh_12_d_theta_b;
     let d_dt_rh_13_d_theta_b = cos_theta_b * dt_rs_33 + rs_33 * d_cos_theta_b_theta_b_d_d_theta_b
@@ -8911,9 +8910,9 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
     let d_dt_dphi_rb_21_d_theta_b =
         d_cos_phi_cos_theta_b_theta_b_d_d_theta_b - d_sin_theta_b_phi_d_sin_phi_d_theta_b;
     let d_dt_dphi_rb_23_d_theta_b =
-        d_cos_theta_b_phi_d_sin_phi_d_theta_b + d_cos_phi_sin_theta_b_theta_b_d_d_theta_b;
+        d_cos_phi_sin_theta_b_theta_b_d_d_theta_b + d_cos_theta_b_phi_d_sin_phi_d_theta_b;
     let d_dt_dphi_rb_31_d_theta_b =
-        d_sin_theta_b_phi_d_cos_phi_d_theta_b + d_sin_phi_cos_theta_b_theta_b_d_d_theta_b;
+        d_sin_phi_cos_theta_b_theta_b_d_d_theta_b + d_sin_theta_b_phi_d_cos_phi_d_theta_b;
     let d_dt_dphi_rb_33_d_theta_b =
         d_sin_phi_sin_theta_b_theta_b_d_d_theta_b - d_cos_theta_b_phi_d_cos_phi_d_theta_b;
     let d_dt_dphi_rh_22_d_theta_b = rs_12 * d_dt_dphi_rb_21_d_theta_b
@@ -8943,15 +8942,15 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
     let d_dt_dtheta_rb_21_d_theta_b =
         d_cos_theta_b_phi_d_cos_phi_d_theta_b - d_sin_phi_sin_theta_b_theta_b_d_d_theta_b;
     let d_dt_dtheta_rb_23_d_theta_b =
-        d_sin_theta_b_phi_d_cos_phi_d_theta_b + d_sin_phi_cos_theta_b_theta_b_d_d_theta_b;
+        d_sin_phi_cos_theta_b_theta_b_d_d_theta_b + d_sin_theta_b_phi_d_cos_phi_d_theta_b;
     let d_dt_dtheta_rb_31_d_theta_b =
-        d_cos_theta_b_phi_d_sin_phi_d_theta_b + d_cos_phi_sin_theta_b_theta_b_d_d_theta_b;
+        d_cos_phi_sin_theta_b_theta_b_d_d_theta_b + d_cos_theta_b_phi_d_sin_phi_d_theta_b;
     let d_dt_dtheta_rb_33_d_theta_b =
         d_sin_theta_b_phi_d_sin_phi_d_theta_b - d_cos_phi_cos_theta_b_theta_b_d_d_theta_b;
-    let d_dt_dtheta_rh_12_d_theta_b = -(sin_theta_b_dt_rs_32
-        + cos_theta_b_dt_rs_12
-        + rs_12 * d_cos_theta_b_theta_b_d_d_theta_b
-        + rs_32 * d_sin_theta_b_theta_b_d_d_theta_b);
+    let d_dt_dtheta_rh_12_d_theta_b = -(rs_12 * d_cos_theta_b_theta_b_d_d_theta_b
+        + rs_32 * d_sin_theta_b_theta_b_d_d_theta_b
+        + sin_theta_b_dt_rs_32
+        + cos_theta_b_dt_rs_12);
     let d_dt_dtheta_rh_22_d_theta_b = rs_12 * d_dt_dtheta_rb_21_d_theta_b
         + dt_rs_12 * d_dtheta_rb_21_d_theta_b
         + rs_32 * d_dt_dtheta_rb_23_d_theta_b
@@ -9156,21 +9155,21 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         - phi_d_cos_phi * d_r_f_down_f_y_d_theta_b
         - phi_d_sin_phi * d_r_f_n_f_d_theta_b;
     let d_dt_vq_theta_b_y_d_theta_b = sin_phi * d_r_f_dt_down_f_x_d_theta_b
-        + phi_d_cos_phi * d_r_f_down_f_x_d_theta_b
-        + d_dt_vf_theta_b_y_d_theta_b;
+        + d_dt_vf_theta_b_y_d_theta_b
+        + phi_d_cos_phi * d_r_f_down_f_x_d_theta_b;
     let d_dt_vq_delta_x_d_theta_b = r_f_dt_n_f * d_lam_y_d_theta_b
+        + d_dt_vf_delta_x_d_theta_b
         + lam_y * d_r_f_dt_n_f_d_theta_b
         + dt_lam_y * d_r_f_n_f_d_theta_b
-        + d_dt_vf_delta_x_d_theta_b
         + r_f_n_f * d_dt_lam_y_d_theta_b
         - r_f_down_f_y * d_dt_lam_z_d_theta_b
         - r_f_dt_down_f_y * d_lam_z_d_theta_b
         - lam_z * d_r_f_dt_down_f_y_d_theta_b
         - dt_lam_z * d_r_f_down_f_y_d_theta_b;
     let d_dt_vq_delta_y_d_theta_b = r_f_dt_down_f_x * d_lam_z_d_theta_b
+        + d_dt_vf_delta_y_d_theta_b
         + lam_z * d_r_f_dt_down_f_x_d_theta_b
         + dt_lam_z * d_r_f_down_f_x_d_theta_b
-        + d_dt_vf_delta_y_d_theta_b
         + r_f_down_f_x * d_dt_lam_z_d_theta_b
         - r_f_dt_n_f * d_lam_x_d_theta_b
         - lam_x * d_r_f_dt_n_f_d_theta_b
@@ -9337,9 +9336,9 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + dt_yaw_phi * d_b_x_d_theta_b
         + pitch_phi * d_dt_vb_theta_b_y_d_theta_b
         + yaw_phi * d_dt_b_x_d_theta_b
+        + d_dt_vb_phi_y_d_theta_b
         + b_x * d_dt_yaw_phi_d_theta_b
         + dt_b_x * d_yaw_phi_d_theta_b
-        + d_dt_vb_phi_y_d_theta_b
         + dt_vb_theta_b_y * d_pitch_phi_d_theta_b
         + vb_theta_b_y * d_dt_pitch_phi_d_theta_b;
     let d_dt_vib_phi_z_d_theta_b = dt_pitch_phi * d_vb_theta_b_z_d_theta_b
@@ -9410,9 +9409,9 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + dt_yaw_phi * d_h_x_d_theta_b
         + pitch_phi * d_dt_vh_theta_b_y_d_theta_b
         + yaw_phi * d_dt_h_x_d_theta_b
+        + d_dt_vh_phi_y_d_theta_b
         + h_x * d_dt_yaw_phi_d_theta_b
         + dt_h_x * d_yaw_phi_d_theta_b
-        + d_dt_vh_phi_y_d_theta_b
         + dt_vh_theta_b_y * d_pitch_phi_d_theta_b
         + vh_theta_b_y * d_dt_pitch_phi_d_theta_b;
     let d_dt_vih_phi_z_d_theta_b = dt_pitch_phi * d_vh_theta_b_z_d_theta_b
@@ -9433,9 +9432,9 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + dt_yaw_delta * d_h_x_d_theta_b
         + pitch_delta * d_dt_vh_theta_b_y_d_theta_b
         + yaw_delta * d_dt_h_x_d_theta_b
+        + d_dt_vh_delta_y_d_theta_b
         + h_x * d_dt_yaw_delta_d_theta_b
         + dt_h_x * d_yaw_delta_d_theta_b
-        + d_dt_vh_delta_y_d_theta_b
         + dt_vh_theta_b_y * d_pitch_delta_d_theta_b
         + vh_theta_b_y * d_dt_pitch_delta_d_theta_b;
     let d_dt_vih_delta_z_d_theta_b = dt_pitch_delta * d_vh_theta_b_z_d_theta_b
@@ -9488,9 +9487,9 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + dt_yaw_phi * d_f_x_d_theta_b
         + pitch_phi * d_dt_vf_theta_b_y_d_theta_b
         + yaw_phi * d_dt_f_x_d_theta_b
+        + d_dt_vf_phi_y_d_theta_b
         + f_x * d_dt_yaw_phi_d_theta_b
         + dt_f_x * d_yaw_phi_d_theta_b
-        + d_dt_vf_phi_y_d_theta_b
         + dt_vf_theta_b_y * d_pitch_phi_d_theta_b
         + vf_theta_b_y * d_dt_pitch_phi_d_theta_b;
     let d_dt_vif_phi_z_d_theta_b = dt_pitch_phi * d_vf_theta_b_z_d_theta_b
@@ -9511,9 +9510,9 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + dt_yaw_delta * d_f_x_d_theta_b
         + pitch_delta * d_dt_vf_theta_b_y_d_theta_b
         + yaw_delta * d_dt_f_x_d_theta_b
+        + d_dt_vf_delta_y_d_theta_b
         + f_x * d_dt_yaw_delta_d_theta_b
         + dt_f_x * d_yaw_delta_d_theta_b
-        + d_dt_vf_delta_y_d_theta_b
         + dt_vf_theta_b_y * d_pitch_delta_d_theta_b
         + vf_theta_b_y * d_dt_pitch_delta_d_theta_b;
     let d_dt_vif_delta_z_d_theta_b = dt_pitch_delta * d_vf_theta_b_z_d_theta_b
@@ -9541,9 +9540,9 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         - d_pitch_phi_phi_d_sin_phi_d_theta_b;
     let d_dt_wif_phi_z_d_theta_b = dt_spin_phi * d_rh_32_d_theta_b
         + spin_phi * d_dt_rh_32_d_theta_b
+        + d_pitch_phi_phi_d_cos_phi_d_theta_b
         + rh_32 * d_dt_spin_phi_d_theta_b
         + dt_rh_32 * d_spin_phi_d_theta_b
-        + d_pitch_phi_phi_d_cos_phi_d_theta_b
         + d_sin_phi_dt_pitch_phi_d_theta_b
         + d_dt_yaw_phi_d_theta_b;
     let d_dt_wif_delta_x_d_theta_b = dt_spin_delta * d_rh_12_d_theta_b
@@ -9561,9 +9560,9 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
     let d_dt_wif_delta_z_d_theta_b = dt_spin_delta * d_rh_32_d_theta_b
         + spin_delta * d_dt_rh_32_d_theta_b
         + d_dt_lam_z_d_theta_b
+        + d_pitch_delta_phi_d_cos_phi_d_theta_b
         + rh_32 * d_dt_spin_delta_d_theta_b
         + dt_rh_32 * d_spin_delta_d_theta_b
-        + d_pitch_delta_phi_d_cos_phi_d_theta_b
         + d_sin_phi_dt_pitch_delta_d_theta_b
         + d_dt_yaw_delta_d_theta_b;
     let d_dt_wif_theta_r_x_d_theta_b = dt_spin_theta_r * d_rh_12_d_theta_b
@@ -9624,9 +9623,9 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
     let d_accb_x_d_theta_b =
         d_dt_velb_x_d_theta_b - psi_d * d_velb_y_d_theta_b - velb_y * d_psi_d_d_theta_b;
     let d_accb_y_d_theta_b =
-        d_dt_velb_y_d_theta_b + psi_d * d_velb_x_d_theta_b + velb_x * d_psi_d_d_theta_b;
+        psi_d * d_velb_x_d_theta_b + velb_x * d_psi_d_d_theta_b + d_dt_velb_y_d_theta_b;
     let d_alphab_x_d_theta_b = -(psi_d * d_omegab_y_d_theta_b + omegab_y * d_psi_d_d_theta_b);
-    let d_alphab_y_d_theta_b = d_dt_omegab_y_d_theta_b + d_phi_d_psi_d_d_theta_b;
+    let d_alphab_y_d_theta_b = d_phi_d_psi_d_d_theta_b + d_dt_omegab_y_d_theta_b;
     let d_iwb_x_d_theta_b = phi_d * d_i_b_11_d_theta_b
         + i_b_12 * d_omegab_y_d_theta_b
         + i_b_13 * d_omegab_z_d_theta_b
@@ -9706,11 +9705,11 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
     let d_acch_x_d_theta_b =
         d_dt_velh_x_d_theta_b - psi_d * d_velh_y_d_theta_b - velh_y * d_psi_d_d_theta_b;
     let d_acch_y_d_theta_b =
-        d_dt_velh_y_d_theta_b + psi_d * d_velh_x_d_theta_b + velh_x * d_psi_d_d_theta_b;
+        psi_d * d_velh_x_d_theta_b + velh_x * d_psi_d_d_theta_b + d_dt_velh_y_d_theta_b;
     let d_alphah_x_d_theta_b =
         d_dt_omegah_x_d_theta_b - psi_d * d_omegah_y_d_theta_b - omegah_y * d_psi_d_d_theta_b;
     let d_alphah_y_d_theta_b =
-        d_dt_omegah_y_d_theta_b + psi_d * d_omegah_x_d_theta_b + omegah_x * d_psi_d_d_theta_b;
+        psi_d * d_omegah_x_d_theta_b + omegah_x * d_psi_d_d_theta_b + d_dt_omegah_y_d_theta_b;
     let d_iwh_x_d_theta_b = i_h_11 * d_omegah_x_d_theta_b
         + i_h_12 * d_omegah_y_d_theta_b
         + i_h_13 * d_omegah_z_d_theta_b
@@ -9748,15 +9747,15 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + alphah_x * d_i_h_13_d_theta_b
         + alphah_y * d_i_h_23_d_theta_b;
     let d_hdoth_x_d_theta_b =
-        omegah_y * d_iwh_z_d_theta_b + d_iah_x_d_theta_b + iwh_z * d_omegah_y_d_theta_b
+        d_iah_x_d_theta_b + omegah_y * d_iwh_z_d_theta_b + iwh_z * d_omegah_y_d_theta_b
             - omegah_z * d_iwh_y_d_theta_b
             - iwh_y * d_omegah_z_d_theta_b;
     let d_hdoth_y_d_theta_b =
-        omegah_z * d_iwh_x_d_theta_b + d_iah_y_d_theta_b + iwh_x * d_omegah_z_d_theta_b
+        d_iah_y_d_theta_b + omegah_z * d_iwh_x_d_theta_b + iwh_x * d_omegah_z_d_theta_b
             - omegah_x * d_iwh_z_d_theta_b
             - iwh_z * d_omegah_x_d_theta_b;
     let d_hdoth_z_d_theta_b =
-        omegah_x * d_iwh_y_d_theta_b + d_iah_z_d_theta_b + iwh_y * d_omegah_x_d_theta_b
+        d_iah_z_d_theta_b + omegah_x * d_iwh_y_d_theta_b + iwh_y * d_omegah_x_d_theta_b
             - omegah_y * d_iwh_x_d_theta_b
             - iwh_x * d_omegah_y_d_theta_b;
     let d_iwh_phi_x_d_theta_b = i_h_12 * d_wih_phi_y_d_theta_b
@@ -9801,11 +9800,11 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
     let d_accf_x_d_theta_b =
         d_dt_velf_x_d_theta_b - psi_d * d_velf_y_d_theta_b - velf_y * d_psi_d_d_theta_b;
     let d_accf_y_d_theta_b =
-        psi_d * d_velf_x_d_theta_b + d_dt_velf_y_d_theta_b + velf_x * d_psi_d_d_theta_b;
+        psi_d * d_velf_x_d_theta_b + velf_x * d_psi_d_d_theta_b + d_dt_velf_y_d_theta_b;
     let d_alphaf_x_d_theta_b =
         d_dt_omegaf_x_d_theta_b - psi_d * d_omegaf_y_d_theta_b - omegaf_y * d_psi_d_d_theta_b;
     let d_alphaf_y_d_theta_b =
-        psi_d * d_omegaf_x_d_theta_b + d_dt_omegaf_y_d_theta_b + omegaf_x * d_psi_d_d_theta_b;
+        psi_d * d_omegaf_x_d_theta_b + omegaf_x * d_psi_d_d_theta_b + d_dt_omegaf_y_d_theta_b;
     let d_iwf_x_d_theta_b = i_f_11 * d_omegaf_x_d_theta_b
         + i_f_12 * d_omegaf_y_d_theta_b
         + i_f_13 * d_omegaf_z_d_theta_b
@@ -9843,15 +9842,15 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + alphaf_x * d_i_f_13_d_theta_b
         + alphaf_y * d_i_f_23_d_theta_b;
     let d_hdotf_x_d_theta_b =
-        omegaf_y * d_iwf_z_d_theta_b + d_iaf_x_d_theta_b + iwf_z * d_omegaf_y_d_theta_b
+        d_iaf_x_d_theta_b + omegaf_y * d_iwf_z_d_theta_b + iwf_z * d_omegaf_y_d_theta_b
             - omegaf_z * d_iwf_y_d_theta_b
             - iwf_y * d_omegaf_z_d_theta_b;
     let d_hdotf_y_d_theta_b =
-        omegaf_z * d_iwf_x_d_theta_b + d_iaf_y_d_theta_b + iwf_x * d_omegaf_z_d_theta_b
+        d_iaf_y_d_theta_b + omegaf_z * d_iwf_x_d_theta_b + iwf_x * d_omegaf_z_d_theta_b
             - omegaf_x * d_iwf_z_d_theta_b
             - iwf_z * d_omegaf_x_d_theta_b;
     let d_hdotf_z_d_theta_b =
-        omegaf_x * d_iwf_y_d_theta_b + d_iaf_z_d_theta_b + iwf_y * d_omegaf_x_d_theta_b
+        d_iaf_z_d_theta_b + omegaf_x * d_iwf_y_d_theta_b + iwf_y * d_omegaf_x_d_theta_b
             - omegaf_y * d_iwf_x_d_theta_b
             - iwf_x * d_omegaf_y_d_theta_b;
     let d_iwf_phi_x_d_theta_b = i_f_11 * d_wif_phi_x_d_theta_b
@@ -9911,6 +9910,8 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
     let d_m11_d_theta_b = m_b_vib_phi_z * d_vib_phi_z_d_theta_b
         + m_h_vih_phi_z * d_vih_phi_z_d_theta_b
         + m_f_vif_phi_z * d_vif_phi_z_d_theta_b
+        + d_iwb_phi_x_d_theta_b
+        + d_iwh_phi_x_d_theta_b
         + vir_phi_x * d_m_r_vir_phi_x_d_theta_b
         + wir_phi_y * d_iwr_phi_y_d_theta_b
         + wir_phi_z * d_iwr_phi_z_d_theta_b
@@ -9921,7 +9922,6 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + wib_phi_z * d_iwb_phi_z_d_theta_b
         + vih_phi_x * d_m_h_vih_phi_x_d_theta_b
         + vih_phi_y * d_m_h_vih_phi_y_d_theta_b
-        + d_iwb_phi_x_d_theta_b
         + vih_phi_z * d_m_h_vih_phi_z_d_theta_b
         + wih_phi_y * d_iwh_phi_y_d_theta_b
         + wih_phi_z * d_iwh_phi_z_d_theta_b
@@ -9930,7 +9930,6 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + vif_phi_y * d_m_f_vif_phi_y_d_theta_b
         + iwr_phi_z * d_wir_phi_z_d_theta_b
         + vif_phi_z * d_m_f_vif_phi_z_d_theta_b
-        + d_iwh_phi_x_d_theta_b
         + wif_phi_x * d_iwf_phi_x_d_theta_b
         + wif_phi_y * d_iwf_phi_y_d_theta_b
         + wif_phi_z * d_iwf_phi_z_d_theta_b
@@ -9951,7 +9950,9 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
     let d_m12_d_theta_b = m_b_vib_phi_z * d_vib_delta_z_d_theta_b
         + m_h_vih_phi_z * d_vih_delta_z_d_theta_b
         + m_f_vif_phi_z * d_vif_delta_z_d_theta_b
+        + d_iwb_delta_x_d_theta_b
         + vir_delta_x * d_m_r_vir_phi_x_d_theta_b
+        + d_iwh_delta_x_d_theta_b
         + wir_phi_y * d_iwr_delta_y_d_theta_b
         + wir_phi_z * d_iwr_delta_z_d_theta_b
         + vib_delta_x * d_m_b_vib_phi_x_d_theta_b
@@ -9961,7 +9962,6 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + wib_phi_z * d_iwb_delta_z_d_theta_b
         + vih_delta_x * d_m_h_vih_phi_x_d_theta_b
         + vih_delta_y * d_m_h_vih_phi_y_d_theta_b
-        + d_iwb_delta_x_d_theta_b
         + vih_delta_z * d_m_h_vih_phi_z_d_theta_b
         + wih_phi_y * d_iwh_delta_y_d_theta_b
         + wih_phi_z * d_iwh_delta_z_d_theta_b
@@ -9971,7 +9971,6 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + vif_delta_y * d_m_f_vif_phi_y_d_theta_b
         + vif_delta_z * d_m_f_vif_phi_z_d_theta_b
         + wif_phi_x * d_iwf_delta_x_d_theta_b
-        + d_iwh_delta_x_d_theta_b
         + wif_phi_y * d_iwf_delta_y_d_theta_b
         + wif_phi_z * d_iwf_delta_z_d_theta_b
         + iwb_delta_y * d_wib_phi_y_d_theta_b
@@ -9988,16 +9987,17 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + m_b_vib_phi_y * d_vib_delta_y_d_theta_b
         + m_h_vih_phi_y * d_vih_delta_y_d_theta_b
         + m_f_vif_phi_y * d_vif_delta_y_d_theta_b;
-    let d_m13_d_theta_b = vir_theta_r_x * d_m_r_vir_phi_x_d_theta_b
+    let d_m13_d_theta_b = d_iwb_theta_r_x_d_theta_b
+        + vir_theta_r_x * d_m_r_vir_phi_x_d_theta_b
         + wir_phi_y * d_iwr_theta_r_y_d_theta_b
         + wir_phi_z * d_iwr_theta_r_z_d_theta_b
+        + d_iwh_theta_r_x_d_theta_b
         + vib_theta_r_x * d_m_b_vib_phi_x_d_theta_b
         + vib_theta_r_y * d_m_b_vib_phi_y_d_theta_b
         + wib_phi_y * d_iwb_theta_r_y_d_theta_b
         + wib_phi_z * d_iwb_theta_r_z_d_theta_b
         + vih_theta_r_x * d_m_h_vih_phi_x_d_theta_b
         + vih_theta_r_y * d_m_h_vih_phi_y_d_theta_b
-        + d_iwb_theta_r_x_d_theta_b
         + wih_phi_y * d_iwh_theta_r_y_d_theta_b
         + wih_phi_z * d_iwh_theta_r_z_d_theta_b
         + iwr_theta_r_y * d_wir_phi_y_d_theta_b
@@ -10007,7 +10007,6 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + wif_phi_x * d_iwf_theta_r_x_d_theta_b
         + wif_phi_y * d_iwf_theta_r_y_d_theta_b
         + wif_phi_z * d_iwf_theta_r_z_d_theta_b
-        + d_iwh_theta_r_x_d_theta_b
         + iwb_theta_r_y * d_wib_phi_y_d_theta_b
         + iwb_theta_r_z * d_wib_phi_z_d_theta_b
         + iwh_theta_r_y * d_wih_phi_y_d_theta_b
@@ -10118,29 +10117,29 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         + wif_theta_r_x * d_iwf_theta_r_x_d_theta_b
         + wif_theta_r_y * d_iwf_theta_r_y_d_theta_b
         + wif_theta_r_z * d_iwf_theta_r_z_d_theta_b
+        + d_yaw_theta_r_d_theta_b * (iwb_theta_r_z + iwh_theta_r_z)
         + iwf_theta_r_x * d_wif_theta_r_x_d_theta_b
         + iwf_theta_r_y * d_wif_theta_r_y_d_theta_b
-        + iwf_theta_r_z * d_wif_theta_r_z_d_theta_b
-        + d_yaw_theta_r_d_theta_b * (iwb_theta_r_z + iwh_theta_r_z);
-    let d_f1_d_theta_b = d_m_b_vib_phi_z_d_theta_b * (p.g - dt_velb_z)
+        + iwf_theta_r_z * d_wif_theta_r_z_d_theta_b;
+    let d_f1_d_theta_b = d_m_f_vif_phi_z_d_theta_b * (p.g - dt_velf_z)
+        + d_m_b_vib_phi_z_d_theta_b * (p.g - dt_velb_z)
         + d_m_h_vih_phi_z_d_theta_b * (p.g - dt_velh_z)
-        + d_m_f_vif_phi_z_d_theta_b * (p.g - dt_velf_z)
+        - d_hdotr_x_d_theta_b
         - m_b_vib_phi_z * d_dt_velb_z_d_theta_b
         - m_h_vih_phi_z * d_dt_velh_z_d_theta_b
         - m_f_vif_phi_z * d_dt_velf_z_d_theta_b
+        - d_hdotb_x_d_theta_b
+        - d_hdoth_x_d_theta_b
         - m_r_vr_phi_y * d_accr_y_d_theta_b
         - wir_phi_y * d_hdotr_y_d_theta_b
         - wir_phi_z * d_hdotr_z_d_theta_b
-        - d_hdotr_x_d_theta_b
         - wib_phi_y * d_hdotb_y_d_theta_b
         - wib_phi_z * d_hdotb_z_d_theta_b
-        - d_hdotb_x_d_theta_b
         - accr_x * d_m_r_vir_phi_x_d_theta_b
         - wih_phi_y * d_hdoth_y_d_theta_b
         - wih_phi_z * d_hdoth_z_d_theta_b
         - hdotr_y * d_wir_phi_y_d_theta_b
         - hdotr_z * d_wir_phi_z_d_theta_b
-        - d_hdoth_x_d_theta_b
         - accb_x * d_m_b_vib_phi_x_d_theta_b
         - accb_y * d_m_b_vib_phi_y_d_theta_b
         - wif_phi_x * d_hdotf_x_d_theta_b
@@ -10164,9 +10163,9 @@ fn partials_theta_b(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12
         - m_b_vib_phi_y * d_accb_y_d_theta_b
         - m_h_vih_phi_y * d_acch_y_d_theta_b
         - m_f_vif_phi_y * d_accf_y_d_theta_b;
-    let d_f2_d_theta_b = d_m_b_vib_delta_z_d_theta_b * (p.g - dt_velb_z)
+    let d_f2_d_theta_b = d_m_f_vif_delta_z_d_theta_b * (p.g - dt_velf_z)
+        + d_m_b_vib_delta_z_d_theta_b * (p.g - dt_velb_z)
         + d_m_h_vih_delta_z_d_theta_b * (p.g - dt_velh_z)
-        + d_m_f_vif_delta_z_d_theta_b * (p.g - dt_velf_z)
         - m_r_vir_delta_x * d_accr_x_d_theta_b
         - m_b_vib_delta_x * d_accb_x_d_theta_b
         - m_h_vih_delta_x * d_acch_x_d_theta_b
@@ -11017,14 +11016,14 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_rh_13_d_delta = sin_theta_b * d_rs_33_d_delta + cos_theta_b * d_rs_13_d_delta;
     let d_i_hzz_rh_13_d_delta = p.i_hzz * d_rh_13_d_delta;
     let d_rh_21_d_delta =
-        rb_21 * d_rs_11_d_delta + rb_23 * d_rs_31_d_delta + d_cos_phi_rs_21_d_delta;
+        d_cos_phi_rs_21_d_delta + rb_21 * d_rs_11_d_delta + rb_23 * d_rs_31_d_delta;
     let d_c_rh_21_d_delta = p.c * d_rh_21_d_delta;
     let d_i_hxz_rh_21_d_delta = p.i_hxz * d_rh_21_d_delta;
     let d_rh_22_d_delta = rb_21 * d_rs_12_d_delta + rb_23 * d_rs_32_d_delta - cos_phi_sin_delta;
     let d_i_fyy_rh_22_d_delta = p.i_fyy * d_rh_22_d_delta;
     let d_i_hyy_rh_22_d_delta = p.i_hyy * d_rh_22_d_delta;
     let d_rh_23_d_delta =
-        rb_21 * d_rs_13_d_delta + rb_23 * d_rs_33_d_delta + d_cos_phi_rs_23_d_delta;
+        d_cos_phi_rs_23_d_delta + rb_21 * d_rs_13_d_delta + rb_23 * d_rs_33_d_delta;
     let d_i_hzz_rh_23_d_delta = p.i_hzz * d_rh_23_d_delta;
     let d_rh_31_d_delta =
         sin_phi * d_rs_21_d_delta + rb_31 * d_rs_11_d_delta + rb_33 * d_rs_31_d_delta;
@@ -11032,7 +11031,7 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_i_hxx_rh_31_d_delta = p.i_hxx * d_rh_31_d_delta;
     let d_c_rh_31_d_delta = p.c * d_rh_31_d_delta;
     let d_rh_32_d_delta =
-        rb_31 * d_rs_12_d_delta + rb_33 * d_rs_32_d_delta + d_sin_phi_cos_delta_d_delta;
+        d_sin_phi_cos_delta_d_delta + rb_31 * d_rs_12_d_delta + rb_33 * d_rs_32_d_delta;
     let d_i_fxx_rh_32_d_delta = p.i_fxx * d_rh_32_d_delta;
     let d_rh_12_rh_32_d_delta = rh_12 * d_rh_32_d_delta + rh_32 * d_rh_12_d_delta;
     let d_rh_33_d_delta =
@@ -11074,9 +11073,9 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_dtheta_rh_31_d_delta = dtheta_rb_31 * d_rs_11_d_delta + dtheta_rb_33 * d_rs_31_d_delta;
     let d_dtheta_rh_33_d_delta = dtheta_rb_31 * d_rs_13_d_delta + dtheta_rb_33 * d_rs_33_d_delta;
     let d_dtheta_f_z_d_delta = -(p.c * d_dtheta_rh_31_d_delta + p.r_f * d_dtheta_rh_33_d_delta);
-    let d_dtheta_n_f_d_delta = heading_x * d_dtheta_rh_22_d_delta
-        + dtheta_rh_22 * d_heading_x_d_delta
-        + d_dtheta_rh_12_rh_12_over_n_f_d_delta;
+    let d_dtheta_n_f_d_delta = d_dtheta_rh_12_rh_12_over_n_f_d_delta
+        + heading_x * d_dtheta_rh_22_d_delta
+        + dtheta_rh_22 * d_heading_x_d_delta;
     let d_dtheta_q_z_d_delta = p.r_f * d_dtheta_n_f_d_delta + d_dtheta_f_z_d_delta;
     let d_inv_dtheta_q_z_d_delta = -inv_dtheta_q_z.powi(2) * d_dtheta_q_z_d_delta;
     let d_dphi_q_z_over_dtheta_q_z_d_delta =
@@ -11100,8 +11099,8 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + rb_33 * d_ddelta_rs_33_d_delta;
     let d_ddelta_f_z_d_delta = -(p.c * d_ddelta_rh_31_d_delta + p.r_f * d_ddelta_rh_33_d_delta);
     let d_ddelta_n_f_d_delta = heading_x * d_ddelta_rh_22_d_delta
-        + ddelta_rh_22 * d_heading_x_d_delta
-        + d_ddelta_rh_12_rh_12_over_n_f_d_delta;
+        + d_ddelta_rh_12_rh_12_over_n_f_d_delta
+        + ddelta_rh_22 * d_heading_x_d_delta;
     let d_ddelta_q_z_d_delta = p.r_f * d_ddelta_n_f_d_delta + d_ddelta_f_z_d_delta;
     let d_ddelta_q_z_over_dtheta_q_z_d_delta =
         inv_dtheta_q_z * d_ddelta_q_z_d_delta + ddelta_q_z * d_inv_dtheta_q_z_d_delta;
@@ -11131,9 +11130,9 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         cos_phi * d_r_f_n_f_d_delta + d_vf_theta_b_x_d_delta - sin_phi * d_r_f_down_f_y_d_delta;
     let d_vq_theta_b_y_d_delta = sin_phi * d_r_f_down_f_x_d_delta + d_vf_theta_b_y_d_delta;
     let d_vq_delta_x_d_delta =
-        d_vf_delta_x_d_delta + lam_y * d_r_f_n_f_d_delta - lam_z * d_r_f_down_f_y_d_delta;
+        lam_y * d_r_f_n_f_d_delta + d_vf_delta_x_d_delta - lam_z * d_r_f_down_f_y_d_delta;
     let d_vq_delta_y_d_delta =
-        d_vf_delta_y_d_delta + lam_z * d_r_f_down_f_x_d_delta - lam_x * d_r_f_n_f_d_delta;
+        lam_z * d_r_f_down_f_x_d_delta + d_vf_delta_y_d_delta - lam_x * d_r_f_n_f_d_delta;
     let d_vq_theta_f_x_d_delta = rh_22 * d_r_f_n_f_d_delta + r_f_n_f * d_rh_22_d_delta
         - r_f_down_f_y * d_rh_32_d_delta
         - rh_32 * d_r_f_down_f_y_d_delta;
@@ -11171,21 +11170,19 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_vq_theta_f_y_vq_known_phi_x_d_delta =
         vq_theta_f_y * d_vq_known_phi_x_d_delta + vq_known_phi_x * d_vq_theta_f_y_d_delta;
     let d_vq_known_phi_y_d_delta = vq_theta_b_y * d_pitch_phi_d_delta
-        + d_vq_phi_y_d_delta
-        + pitch_phi * d_vq_theta_b_y_d_delta;
+        + pitch_phi * d_vq_theta_b_y_d_delta
+        + d_vq_phi_y_d_delta;
     let d_vq_known_phi_y_over_det_d_delta =
         vq_known_phi_y * d_inv_det_d_delta + inv_det * d_vq_known_phi_y_d_delta;
     let d_vq_theta_f_x_vq_known_phi_y_d_delta =
         vq_theta_f_x * d_vq_known_phi_y_d_delta + vq_known_phi_y * d_vq_theta_f_x_d_delta;
     let d_vq_psi_x_vq_known_phi_y_d_delta =
         vq_psi_x * d_vq_known_phi_y_d_delta + vq_known_phi_y * d_vq_psi_x_d_delta;
-    let d_yaw_phi_d_delta = d_inv_det_d_delta
-        * (vq_theta_f_x_vq_known_phi_y - vq_theta_f_y_vq_known_phi_x)
-        + inv_det * d_vq_theta_f_x_vq_known_phi_y_d_delta
+    let d_yaw_phi_d_delta = inv_det * d_vq_theta_f_x_vq_known_phi_y_d_delta
+        + d_inv_det_d_delta * (vq_theta_f_x_vq_known_phi_y - vq_theta_f_y_vq_known_phi_x)
         - inv_det * d_vq_theta_f_y_vq_known_phi_x_d_delta;
-    let d_spin_phi_d_delta = d_inv_det_d_delta
-        * (vq_psi_y_vq_known_phi_x - vq_psi_x_vq_known_phi_y)
-        + inv_det * d_vq_psi_y_vq_known_phi_x_d_delta
+    let d_spin_phi_d_delta = inv_det * d_vq_psi_y_vq_known_phi_x_d_delta
+        + d_inv_det_d_delta * (vq_psi_y_vq_known_phi_x - vq_psi_x_vq_known_phi_y)
         - inv_det * d_vq_psi_x_vq_known_phi_y_d_delta;
     let d_vq_known_delta_x_d_delta = vq_theta_b_x * d_pitch_delta_d_delta
         + pitch_delta * d_vq_theta_b_x_d_delta
@@ -11225,48 +11222,48 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_psi_d_d_delta =
         phi_d * d_yaw_phi_d_delta + delta_d * d_yaw_delta_d_delta + d_theta_r_d_yaw_theta_r_d_delta;
     let d_phi_d_psi_d_d_delta = phi_d * d_psi_d_d_delta;
-    let d_i_h_11_d_delta = rh_11 * d_i_hxx_rh_11_d_delta
+    let d_i_h_11_d_delta = 2.0 * d_rh_12_d_delta * i_hyy_rh_12
+        + d_rh_13_d_delta * (i_hzz_rh_13 + 2.0 * i_hxz_rh_11)
+        + rh_11 * d_i_hxx_rh_11_d_delta
         + 2.0 * rh_13 * d_i_hxz_rh_11_d_delta
         + rh_13 * d_i_hzz_rh_13_d_delta
-        + 2.0 * d_rh_12_d_delta * i_hyy_rh_12
-        + d_rh_13_d_delta * (i_hzz_rh_13 + 2.0 * i_hxz_rh_11)
         + i_hxx_rh_11 * d_rh_11_d_delta;
-    let d_i_h_12_d_delta = rh_12 * d_i_hyy_rh_22_d_delta
+    let d_i_h_12_d_delta = d_rh_23_d_delta * (i_hzz_rh_13 + i_hxz_rh_11)
+        + rh_12 * d_i_hyy_rh_22_d_delta
         + rh_13 * d_i_hxz_rh_21_d_delta
         + rh_21 * d_i_hxx_rh_11_d_delta
         + rh_23 * d_i_hxz_rh_11_d_delta
         + rh_23 * d_i_hzz_rh_13_d_delta
-        + d_rh_23_d_delta * (i_hzz_rh_13 + i_hxz_rh_11)
         + i_hxx_rh_11 * d_rh_21_d_delta
         + i_hxz_rh_21 * d_rh_13_d_delta
         + i_hyy_rh_22 * d_rh_12_d_delta;
     let d_i_h_13_d_delta = p.i_hyy * d_rh_12_rh_32_d_delta
         + i_hxz_rh_31 * d_rh_13_d_delta
+        + d_rh_33_d_delta * (i_hzz_rh_13 + i_hxz_rh_11)
         + rh_13 * d_i_hxz_rh_31_d_delta
         + rh_31 * d_i_hxx_rh_11_d_delta
         + rh_33 * d_i_hxz_rh_11_d_delta
         + rh_33 * d_i_hzz_rh_13_d_delta
-        + d_rh_33_d_delta * (i_hzz_rh_13 + i_hxz_rh_11)
         + i_hxx_rh_11 * d_rh_31_d_delta;
-    let d_i_h_22_d_delta = rh_22 * d_i_hyy_rh_22_d_delta
+    let d_i_h_22_d_delta = 2.0 * d_rh_21_d_delta * i_hxx_rh_21
+        + d_rh_23_d_delta * (2.0 * i_hxz_rh_21 + i_hzz_rh_23)
+        + rh_22 * d_i_hyy_rh_22_d_delta
         + 2.0 * rh_23 * d_i_hxz_rh_21_d_delta
         + rh_23 * d_i_hzz_rh_23_d_delta
-        + 2.0 * d_rh_21_d_delta * i_hxx_rh_21
-        + d_rh_23_d_delta * (2.0 * i_hxz_rh_21 + i_hzz_rh_23)
         + i_hyy_rh_22 * d_rh_22_d_delta;
     let d_i_h_23_d_delta = i_hxz_rh_31 * d_rh_23_d_delta
+        + d_rh_33_d_delta * (i_hxz_rh_21 + i_hzz_rh_23)
         + rh_21 * d_i_hxx_rh_31_d_delta
         + rh_23 * d_i_hxz_rh_31_d_delta
         + rh_32 * d_i_hyy_rh_22_d_delta
         + rh_33 * d_i_hxz_rh_21_d_delta
         + rh_33 * d_i_hzz_rh_23_d_delta
-        + d_rh_33_d_delta * (i_hxz_rh_21 + i_hzz_rh_23)
         + i_hyy_rh_22 * d_rh_32_d_delta
         + i_hxx_rh_31 * d_rh_21_d_delta;
-    let d_i_h_33_d_delta = rh_31 * d_i_hxx_rh_31_d_delta
-        + 2.0 * rh_33 * d_i_hxz_rh_31_d_delta
-        + 2.0 * d_rh_32_d_delta * i_hyy_rh_32
+    let d_i_h_33_d_delta = 2.0 * d_rh_32_d_delta * i_hyy_rh_32
         + d_rh_33_d_delta * (2.0 * i_hxz_rh_31 + 2.0 * i_hzz_rh_33)
+        + rh_31 * d_i_hxx_rh_31_d_delta
+        + 2.0 * rh_33 * d_i_hxz_rh_31_d_delta
         + i_hxx_rh_31 * d_rh_31_d_delta;
     let d_i_f_11_d_delta =
         d_rh_12_d_delta * (2.0 * i_fyy_rh_12 - i_fxx_rh_12) - rh_12 * d_i_fxx_rh_12_d_delta;
@@ -11275,7 +11272,7 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         - rh_22 * d_i_fxx_rh_12_d_delta;
     let d_i_f_13_d_delta = d_rh_12_rh_32_d_delta * (p.i_fyy - p.i_fxx);
     let d_i_f_22_d_delta =
-        rh_22 * d_i_fyy_rh_22_d_delta + d_rh_22_d_delta * (i_fyy_rh_22 - 2.0 * i_fxx_rh_22);
+        d_rh_22_d_delta * (i_fyy_rh_22 - 2.0 * i_fxx_rh_22) + rh_22 * d_i_fyy_rh_22_d_delta;
     let d_i_f_23_d_delta = i_fyy_rh_22 * d_rh_32_d_delta + rh_32 * d_i_fyy_rh_22_d_delta
         - i_fxx_rh_32 * d_rh_22_d_delta
         - rh_22 * d_i_fxx_rh_32_d_delta;
@@ -11337,28 +11334,28 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_vih_phi_y_d_delta = pitch_phi * d_vh_theta_b_y_d_delta
         + yaw_phi * d_h_x_d_delta
         + h_x * d_yaw_phi_d_delta
-        + vh_theta_b_y * d_pitch_phi_d_delta
-        + d_vh_phi_y_d_delta;
+        + d_vh_phi_y_d_delta
+        + vh_theta_b_y * d_pitch_phi_d_delta;
     let d_m_h_vih_phi_y_d_delta = p.m_h * d_vih_phi_y_d_delta;
     let d_vih_phi_z_d_delta = pitch_phi * d_vh_theta_b_z_d_delta
-        + vh_theta_b_z * d_pitch_phi_d_delta
-        + d_vh_phi_z_d_delta;
+        + d_vh_phi_z_d_delta
+        + vh_theta_b_z * d_pitch_phi_d_delta;
     let d_m_h_vih_phi_z_d_delta = p.m_h * d_vih_phi_z_d_delta;
     let d_vih_delta_x_d_delta = pitch_delta * d_vh_theta_b_x_d_delta
         + yaw_delta * d_vh_psi_x_d_delta
+        + d_vh_delta_x_d_delta
         + vh_psi_x * d_yaw_delta_d_delta
-        + vh_theta_b_x * d_pitch_delta_d_delta
-        + d_vh_delta_x_d_delta;
+        + vh_theta_b_x * d_pitch_delta_d_delta;
     let d_m_h_vih_delta_x_d_delta = p.m_h * d_vih_delta_x_d_delta;
     let d_vih_delta_y_d_delta = pitch_delta * d_vh_theta_b_y_d_delta
         + yaw_delta * d_h_x_d_delta
         + h_x * d_yaw_delta_d_delta
-        + vh_theta_b_y * d_pitch_delta_d_delta
-        + d_vh_delta_y_d_delta;
+        + d_vh_delta_y_d_delta
+        + vh_theta_b_y * d_pitch_delta_d_delta;
     let d_m_h_vih_delta_y_d_delta = p.m_h * d_vih_delta_y_d_delta;
     let d_vih_delta_z_d_delta = pitch_delta * d_vh_theta_b_z_d_delta
-        + vh_theta_b_z * d_pitch_delta_d_delta
-        + d_vh_delta_z_d_delta;
+        + d_vh_delta_z_d_delta
+        + vh_theta_b_z * d_pitch_delta_d_delta;
     let d_m_h_vih_delta_z_d_delta = p.m_h * d_vih_delta_z_d_delta;
     let d_vih_theta_r_x_d_delta =
         yaw_theta_r * d_vh_psi_x_d_delta + vh_psi_x * d_yaw_theta_r_d_delta;
@@ -11384,30 +11381,30 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + vf_psi_x * d_yaw_phi_d_delta
         + vf_theta_b_x * d_pitch_phi_d_delta;
     let d_m_f_vif_phi_x_d_delta = p.m_f * d_vif_phi_x_d_delta;
-    let d_vif_phi_y_d_delta = d_vf_phi_y_d_delta
-        + pitch_phi * d_vf_theta_b_y_d_delta
+    let d_vif_phi_y_d_delta = pitch_phi * d_vf_theta_b_y_d_delta
         + yaw_phi * d_f_x_d_delta
         + f_x * d_yaw_phi_d_delta
+        + d_vf_phi_y_d_delta
         + vf_theta_b_y * d_pitch_phi_d_delta;
     let d_m_f_vif_phi_y_d_delta = p.m_f * d_vif_phi_y_d_delta;
-    let d_vif_phi_z_d_delta = d_vf_phi_z_d_delta
-        + pitch_phi * d_vf_theta_b_z_d_delta
+    let d_vif_phi_z_d_delta = pitch_phi * d_vf_theta_b_z_d_delta
+        + d_vf_phi_z_d_delta
         + vf_theta_b_z * d_pitch_phi_d_delta;
     let d_m_f_vif_phi_z_d_delta = p.m_f * d_vif_phi_z_d_delta;
-    let d_vif_delta_x_d_delta = d_vf_delta_x_d_delta
-        + pitch_delta * d_vf_theta_b_x_d_delta
+    let d_vif_delta_x_d_delta = pitch_delta * d_vf_theta_b_x_d_delta
         + yaw_delta * d_vf_psi_x_d_delta
+        + d_vf_delta_x_d_delta
         + vf_psi_x * d_yaw_delta_d_delta
         + vf_theta_b_x * d_pitch_delta_d_delta;
     let d_m_f_vif_delta_x_d_delta = p.m_f * d_vif_delta_x_d_delta;
-    let d_vif_delta_y_d_delta = d_vf_delta_y_d_delta
-        + pitch_delta * d_vf_theta_b_y_d_delta
+    let d_vif_delta_y_d_delta = pitch_delta * d_vf_theta_b_y_d_delta
         + yaw_delta * d_f_x_d_delta
         + f_x * d_yaw_delta_d_delta
+        + d_vf_delta_y_d_delta
         + vf_theta_b_y * d_pitch_delta_d_delta;
     let d_m_f_vif_delta_y_d_delta = p.m_f * d_vif_delta_y_d_delta;
-    let d_vif_delta_z_d_delta = d_vf_delta_z_d_delta
-        + pitch_delta * d_vf_theta_b_z_d_delta
+    let d_vif_delta_z_d_delta = pitch_delta * d_vf_theta_b_z_d_delta
+        + d_vf_delta_z_d_delta
         + vf_theta_b_z * d_pitch_delta_d_delta;
     let d_m_f_vif_delta_z_d_delta = p.m_f * d_vif_delta_z_d_delta;
     let d_vif_theta_r_x_d_delta =
@@ -11417,22 +11414,22 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_m_f_vif_theta_r_y_d_delta = p.m_f * d_vif_theta_r_y_d_delta;
     let d_wif_phi_x_d_delta = spin_phi * d_rh_12_d_delta + rh_12 * d_spin_phi_d_delta;
     let d_wif_phi_y_d_delta =
-        spin_phi * d_rh_22_d_delta + d_wir_phi_y_d_delta + rh_22 * d_spin_phi_d_delta;
+        spin_phi * d_rh_22_d_delta + rh_22 * d_spin_phi_d_delta + d_wir_phi_y_d_delta;
     let d_wif_phi_z_d_delta = spin_phi * d_rh_32_d_delta
+        + rh_32 * d_spin_phi_d_delta
         + d_sin_phi_pitch_phi_d_delta
-        + d_yaw_phi_d_delta
-        + rh_32 * d_spin_phi_d_delta;
+        + d_yaw_phi_d_delta;
     let d_wif_delta_x_d_delta = spin_delta * d_rh_12_d_delta + rh_12 * d_spin_delta_d_delta;
     let d_wif_delta_y_d_delta =
-        spin_delta * d_rh_22_d_delta + d_wir_delta_y_d_delta + rh_22 * d_spin_delta_d_delta;
+        spin_delta * d_rh_22_d_delta + rh_22 * d_spin_delta_d_delta + d_wir_delta_y_d_delta;
     let d_wif_delta_z_d_delta = spin_delta * d_rh_32_d_delta
+        + rh_32 * d_spin_delta_d_delta
         + d_sin_phi_pitch_delta_d_delta
-        + d_yaw_delta_d_delta
-        + rh_32 * d_spin_delta_d_delta;
+        + d_yaw_delta_d_delta;
     let d_wif_theta_r_x_d_delta = spin_theta_r * d_rh_12_d_delta + rh_12 * d_spin_theta_r_d_delta;
     let d_wif_theta_r_y_d_delta = spin_theta_r * d_rh_22_d_delta + rh_22 * d_spin_theta_r_d_delta;
     let d_wif_theta_r_z_d_delta =
-        spin_theta_r * d_rh_32_d_delta + d_yaw_theta_r_d_delta + rh_32 * d_spin_theta_r_d_delta;
+        d_yaw_theta_r_d_delta + spin_theta_r * d_rh_32_d_delta + rh_32 * d_spin_theta_r_d_delta;
     let d_velf_x_d_delta = phi_d * d_vif_phi_x_d_delta
         + delta_d * d_vif_delta_x_d_delta
         + theta_r_d * d_vif_theta_r_x_d_delta;
@@ -11481,13 +11478,13 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + cos_theta_b_theta_b_d * d_rs_33_d_delta
         - rs_13 * d_sin_theta_b_theta_b_d_d_delta
         - sin_theta_b_theta_b_d * d_rs_13_d_delta;
-    let d_dt_rh_21_d_delta = rb_21 * d_dt_rs_11_d_delta
+    let d_dt_rh_21_d_delta = d_cos_phi_dt_rs_21_d_delta
+        + rb_21 * d_dt_rs_11_d_delta
         + rb_23 * d_dt_rs_31_d_delta
         + dt_rb_21 * d_rs_11_d_delta
         + dt_rb_23 * d_rs_31_d_delta
         + rs_11 * d_dt_rb_21_d_delta
         + rs_31 * d_dt_rb_23_d_delta
-        + d_cos_phi_dt_rs_21_d_delta
         - d_rs_21_phi_d_sin_phi_d_delta;
     let d_c_dt_rh_21_d_delta = p.c * d_dt_rh_21_d_delta;
     let d_dt_rh_22_d_delta = rb_21 * d_dt_rs_12_d_delta
@@ -11499,13 +11496,13 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + sin_delta_phi_d_sin_phi
         - cos_phi * d_delta_d_sin_delta_d_delta;
     let d_dt_rh_22_over_n_f_d_delta = dt_rh_22 * d_inv_n_f_d_delta + inv_n_f * d_dt_rh_22_d_delta;
-    let d_dt_rh_23_d_delta = rb_21 * d_dt_rs_13_d_delta
+    let d_dt_rh_23_d_delta = d_cos_phi_dt_rs_23_d_delta
+        + rb_21 * d_dt_rs_13_d_delta
         + rb_23 * d_dt_rs_33_d_delta
         + dt_rb_21 * d_rs_13_d_delta
         + dt_rb_23 * d_rs_33_d_delta
         + rs_13 * d_dt_rb_21_d_delta
         + rs_33 * d_dt_rb_23_d_delta
-        + d_cos_phi_dt_rs_23_d_delta
         - d_rs_23_phi_d_sin_phi_d_delta;
     let d_dt_rh_31_d_delta = sin_phi * d_dt_rs_21_d_delta
         + rb_31 * d_dt_rs_11_d_delta
@@ -11516,13 +11513,13 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + rs_31 * d_dt_rb_33_d_delta
         + phi_d_cos_phi * d_rs_21_d_delta;
     let d_c_dt_rh_31_d_delta = p.c * d_dt_rh_31_d_delta;
-    let d_dt_rh_32_d_delta = rb_31 * d_dt_rs_12_d_delta
+    let d_dt_rh_32_d_delta = d_cos_delta_phi_d_cos_phi_d_delta
+        + rb_31 * d_dt_rs_12_d_delta
         + rb_33 * d_dt_rs_32_d_delta
         + dt_rb_31 * d_rs_12_d_delta
         + dt_rb_33 * d_rs_32_d_delta
         + rs_12 * d_dt_rb_31_d_delta
         + rs_32 * d_dt_rb_33_d_delta
-        + d_cos_delta_phi_d_cos_phi_d_delta
         - d_sin_phi_delta_d_sin_delta_d_delta;
     let d_dt_rh_33_d_delta = sin_phi * d_dt_rs_23_d_delta
         + rb_31 * d_dt_rs_13_d_delta
@@ -11592,8 +11589,9 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         - dt_rh_32 * d_rh_12_over_n_f_d_delta
         - rh_12_over_n_f * d_dt_rh_32_d_delta;
     let d_r_f_dt_down_f_x_d_delta = p.r_f * d_dt_down_f_x_d_delta;
-    let d_dt_down_f_y_d_delta = rh_32 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta
-        + d_rh_32_d_delta * (dt_n_f_rh_22_over_n_f_over_n_f - dt_rh_22_over_n_f)
+    let d_dt_down_f_y_d_delta = d_rh_32_d_delta
+        * (dt_n_f_rh_22_over_n_f_over_n_f - dt_rh_22_over_n_f)
+        + rh_32 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta
         - rh_32 * d_dt_rh_22_over_n_f_d_delta
         - dt_rh_32 * d_heading_x_d_delta
         - heading_x * d_dt_rh_32_d_delta;
@@ -11602,27 +11600,27 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_dt_dphi_rb_23_d_delta = d_cos_phi_sin_theta_b_theta_b_d_d_delta;
     let d_dt_dphi_rb_31_d_delta = d_sin_phi_cos_theta_b_theta_b_d_d_delta;
     let d_dt_dphi_rb_33_d_delta = d_sin_phi_sin_theta_b_theta_b_d_d_delta;
-    let d_dt_dphi_rh_22_d_delta = rs_12 * d_dt_dphi_rb_21_d_delta
+    let d_dt_dphi_rh_22_d_delta = d_sin_phi_delta_d_sin_delta_d_delta
+        + rs_12 * d_dt_dphi_rb_21_d_delta
         + rs_32 * d_dt_dphi_rb_23_d_delta
-        + d_sin_phi_delta_d_sin_delta_d_delta
         + dt_dphi_rb_21 * d_rs_12_d_delta
         + dt_dphi_rb_23 * d_rs_32_d_delta
         + dphi_rb_21 * d_dt_rs_12_d_delta
         + dphi_rb_23 * d_dt_rs_32_d_delta
         - d_cos_delta_phi_d_cos_phi_d_delta;
-    let d_dt_dphi_rh_31_d_delta = rs_11 * d_dt_dphi_rb_31_d_delta
+    let d_dt_dphi_rh_31_d_delta = d_cos_phi_dt_rs_21_d_delta
+        + rs_11 * d_dt_dphi_rb_31_d_delta
         + rs_31 * d_dt_dphi_rb_33_d_delta
         + dt_dphi_rb_31 * d_rs_11_d_delta
-        + d_cos_phi_dt_rs_21_d_delta
         + dt_dphi_rb_33 * d_rs_31_d_delta
         + dphi_rb_31 * d_dt_rs_11_d_delta
         + dphi_rb_33 * d_dt_rs_31_d_delta
         - d_rs_21_phi_d_sin_phi_d_delta;
-    let d_dt_dphi_rh_33_d_delta = rs_13 * d_dt_dphi_rb_31_d_delta
+    let d_dt_dphi_rh_33_d_delta = d_cos_phi_dt_rs_23_d_delta
+        + rs_13 * d_dt_dphi_rb_31_d_delta
         + rs_33 * d_dt_dphi_rb_33_d_delta
         + dt_dphi_rb_31 * d_rs_13_d_delta
         + dt_dphi_rb_33 * d_rs_33_d_delta
-        + d_cos_phi_dt_rs_23_d_delta
         + dphi_rb_31 * d_dt_rs_13_d_delta
         + dphi_rb_33 * d_dt_rs_33_d_delta
         - d_rs_23_phi_d_sin_phi_d_delta;
@@ -11630,10 +11628,11 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         p.r_r * d_dt_dphi_rb_33_d_delta + d_dt_dphi_rb_31_d_delta * (p.w + p.c);
     let d_dt_dphi_f_z_d_delta =
         d_dt_dphi_s_z_d_delta - p.c * d_dt_dphi_rh_31_d_delta - p.r_f * d_dt_dphi_rh_33_d_delta;
-    let d_dt_dphi_n_f_d_delta = heading_x * d_dt_dphi_rh_22_d_delta
+    let d_dt_dphi_n_f_d_delta = d_dphi_rh_22_d_delta
+        * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
+        + heading_x * d_dt_dphi_rh_22_d_delta
         + dt_dphi_rh_22 * d_heading_x_d_delta
         + dphi_rh_22 * d_dt_rh_22_over_n_f_d_delta
-        + d_dphi_rh_22_d_delta * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
         - dphi_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta;
     let d_dt_dphi_q_z_d_delta = p.r_f * d_dt_dphi_n_f_d_delta + d_dt_dphi_f_z_d_delta;
     let d_dt_dtheta_rb_21_d_delta = -d_sin_phi_sin_theta_b_theta_b_d_d_delta;
@@ -11670,12 +11669,12 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         - p.c * d_dt_dtheta_rh_31_d_delta
         - p.r_f * d_dt_dtheta_rh_33_d_delta;
     let d_dt_dtheta_n_f_d_delta = dt_rh_12_over_n_f * d_dtheta_rh_12_d_delta
+        + d_dtheta_rh_22_d_delta * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
         + heading_x * d_dt_dtheta_rh_22_d_delta
         + dt_dtheta_rh_12 * d_rh_12_over_n_f_d_delta
         + dt_dtheta_rh_22 * d_heading_x_d_delta
         + dtheta_rh_12 * d_dt_rh_12_over_n_f_d_delta
         + dtheta_rh_22 * d_dt_rh_22_over_n_f_d_delta
-        + d_dtheta_rh_22_d_delta * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
         + rh_12_over_n_f * d_dt_dtheta_rh_12_d_delta
         - dtheta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_delta
         - dt_n_f_over_n_f * d_dtheta_rh_12_rh_12_over_n_f_d_delta
@@ -11694,11 +11693,11 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + cos_theta_b_theta_b_d * d_ddelta_rs_32_d_delta
         - sin_theta_b_theta_b_d * d_ddelta_rs_12_d_delta
         - ddelta_rs_12 * d_sin_theta_b_theta_b_d_d_delta;
-    let d_dt_ddelta_rh_22_d_delta = cos_delta_phi_d_sin_phi
-        + rb_21 * d_dt_ddelta_rs_12_d_delta
+    let d_dt_ddelta_rh_22_d_delta = rb_21 * d_dt_ddelta_rs_12_d_delta
         + rb_23 * d_dt_ddelta_rs_32_d_delta
         + dt_rb_21 * d_ddelta_rs_12_d_delta
         + dt_rb_23 * d_ddelta_rs_32_d_delta
+        + cos_delta_phi_d_sin_phi
         + ddelta_rs_12 * d_dt_rb_21_d_delta
         + ddelta_rs_32 * d_dt_rb_23_d_delta
         - cos_phi * d_delta_d_cos_delta_d_delta;
@@ -11722,12 +11721,12 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         -(p.c * d_dt_ddelta_rh_31_d_delta + p.r_f * d_dt_ddelta_rh_33_d_delta);
     let d_dt_ddelta_n_f_d_delta = dt_rh_12_over_n_f * d_ddelta_rh_12_d_delta
         + heading_x * d_dt_ddelta_rh_22_d_delta
+        + d_ddelta_rh_22_d_delta * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
         + dt_ddelta_rh_12 * d_rh_12_over_n_f_d_delta
         + dt_ddelta_rh_22 * d_heading_x_d_delta
         + ddelta_rh_12 * d_dt_rh_12_over_n_f_d_delta
         + ddelta_rh_22 * d_dt_rh_22_over_n_f_d_delta
         + rh_12_over_n_f * d_dt_ddelta_rh_12_d_delta
-        + d_ddelta_rh_22_d_delta * (dt_rh_22_over_n_f - dt_n_f_rh_22_over_n_f_over_n_f)
         - ddelta_rh_12_rh_12_over_n_f * d_dt_n_f_over_n_f_d_delta
         - dt_n_f_over_n_f * d_ddelta_rh_12_rh_12_over_n_f_d_delta
         - ddelta_rh_22 * d_dt_n_f_rh_22_over_n_f_over_n_f_d_delta;
@@ -11744,96 +11743,96 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_dt_vs_theta_b_x_d_delta = d_cos_phi_dt_s_z_d_delta - d_sin_phi_dt_s_y_d_delta;
     let d_dt_vs_theta_b_y_d_delta = d_sin_phi_dt_s_x_d_delta;
     let d_dt_vs_theta_b_z_d_delta = -d_cos_phi_dt_s_x_d_delta;
-    let d_dt_vh_psi_x_d_delta = d_dt_vs_psi_x_d_delta + d_dt_s_y_d_delta - d_dt_h_y_d_delta;
-    let d_dt_vh_phi_y_d_delta = d_dt_vs_phi_y_d_delta + d_dt_s_z_d_delta - d_dt_h_z_d_delta;
-    let d_dt_vh_phi_z_d_delta = d_dt_vs_phi_z_d_delta + d_dt_h_y_d_delta - d_dt_s_y_d_delta;
+    let d_dt_vh_psi_x_d_delta = d_dt_s_y_d_delta + d_dt_vs_psi_x_d_delta - d_dt_h_y_d_delta;
+    let d_dt_vh_phi_y_d_delta = d_dt_s_z_d_delta + d_dt_vs_phi_y_d_delta - d_dt_h_z_d_delta;
+    let d_dt_vh_phi_z_d_delta = d_dt_h_y_d_delta + d_dt_vs_phi_z_d_delta - d_dt_s_y_d_delta;
     let d_dt_vh_theta_b_x_d_delta =
-        cos_phi * d_dt_h_z_d_delta + d_dt_vs_theta_b_x_d_delta + d_sin_phi_dt_s_y_d_delta
+        cos_phi * d_dt_h_z_d_delta + d_sin_phi_dt_s_y_d_delta + d_dt_vs_theta_b_x_d_delta
             - sin_phi * d_dt_h_y_d_delta
-            - phi_d_cos_phi * d_h_y_d_delta
             - d_cos_phi_dt_s_z_d_delta
+            - phi_d_cos_phi * d_h_y_d_delta
             - phi_d_sin_phi * d_h_z_d_delta;
     let d_dt_vh_theta_b_y_d_delta =
-        sin_phi * d_dt_h_x_d_delta + d_dt_vs_theta_b_y_d_delta + phi_d_cos_phi * d_h_x_d_delta
+        sin_phi * d_dt_h_x_d_delta + phi_d_cos_phi * d_h_x_d_delta + d_dt_vs_theta_b_y_d_delta
             - d_sin_phi_dt_s_x_d_delta;
     let d_dt_vh_theta_b_z_d_delta =
-        d_dt_vs_theta_b_z_d_delta + d_cos_phi_dt_s_x_d_delta + phi_d_sin_phi * d_h_x_d_delta
+        d_cos_phi_dt_s_x_d_delta + phi_d_sin_phi * d_h_x_d_delta + d_dt_vs_theta_b_z_d_delta
             - cos_phi * d_dt_h_x_d_delta;
-    let d_dt_vh_delta_x_d_delta = lam_y * d_dt_h_z_d_delta
+    let d_dt_vh_delta_x_d_delta = d_s_y_dt_lam_z_d_delta
+        + lam_y * d_dt_h_z_d_delta
         + dt_lam_y * d_h_z_d_delta
-        + h_z * d_dt_lam_y_d_delta
-        + d_s_y_dt_lam_z_d_delta
         + d_lam_z_dt_s_y_d_delta
+        + h_z * d_dt_lam_y_d_delta
+        - d_s_z_dt_lam_y_d_delta
         - lam_z * d_dt_h_y_d_delta
         - dt_lam_z * d_h_y_d_delta
-        - h_y * d_dt_lam_z_d_delta
-        - d_s_z_dt_lam_y_d_delta
-        - d_lam_y_dt_s_z_d_delta;
-    let d_dt_vh_delta_y_d_delta = lam_z * d_dt_h_x_d_delta
+        - d_lam_y_dt_s_z_d_delta
+        - h_y * d_dt_lam_z_d_delta;
+    let d_dt_vh_delta_y_d_delta = d_s_z_dt_lam_x_d_delta
+        + lam_z * d_dt_h_x_d_delta
         + dt_lam_z * d_h_x_d_delta
-        + h_x * d_dt_lam_z_d_delta
-        + d_s_z_dt_lam_x_d_delta
         + d_lam_x_dt_s_z_d_delta
+        + h_x * d_dt_lam_z_d_delta
+        - d_s_x_dt_lam_z_d_delta
+        - d_lam_z_dt_s_x_d_delta
         - lam_x * d_dt_h_z_d_delta
         - dt_lam_x * d_h_z_d_delta
-        - h_z * d_dt_lam_x_d_delta
-        - d_s_x_dt_lam_z_d_delta
-        - d_lam_z_dt_s_x_d_delta;
-    let d_dt_vh_delta_z_d_delta = lam_x * d_dt_h_y_d_delta
+        - h_z * d_dt_lam_x_d_delta;
+    let d_dt_vh_delta_z_d_delta = d_s_x_dt_lam_y_d_delta
+        + d_lam_y_dt_s_x_d_delta
+        + lam_x * d_dt_h_y_d_delta
         + dt_lam_x * d_h_y_d_delta
         + h_y * d_dt_lam_x_d_delta
-        + d_s_x_dt_lam_y_d_delta
-        + d_lam_y_dt_s_x_d_delta
+        - d_s_y_dt_lam_x_d_delta
         - lam_y * d_dt_h_x_d_delta
         - dt_lam_y * d_h_x_d_delta
-        - h_x * d_dt_lam_y_d_delta
-        - d_s_y_dt_lam_x_d_delta
-        - d_lam_x_dt_s_y_d_delta;
-    let d_dt_vf_psi_x_d_delta = d_dt_vs_psi_x_d_delta + d_dt_s_y_d_delta - d_dt_f_y_d_delta;
-    let d_dt_vf_phi_y_d_delta = d_dt_vs_phi_y_d_delta + d_dt_s_z_d_delta - d_dt_f_z_d_delta;
-    let d_dt_vf_phi_z_d_delta = d_dt_vs_phi_z_d_delta + d_dt_f_y_d_delta - d_dt_s_y_d_delta;
+        - d_lam_x_dt_s_y_d_delta
+        - h_x * d_dt_lam_y_d_delta;
+    let d_dt_vf_psi_x_d_delta = d_dt_s_y_d_delta + d_dt_vs_psi_x_d_delta - d_dt_f_y_d_delta;
+    let d_dt_vf_phi_y_d_delta = d_dt_s_z_d_delta + d_dt_vs_phi_y_d_delta - d_dt_f_z_d_delta;
+    let d_dt_vf_phi_z_d_delta = d_dt_f_y_d_delta + d_dt_vs_phi_z_d_delta - d_dt_s_y_d_delta;
     let d_dt_vf_theta_b_x_d_delta =
-        cos_phi * d_dt_f_z_d_delta + d_dt_vs_theta_b_x_d_delta + d_sin_phi_dt_s_y_d_delta
+        cos_phi * d_dt_f_z_d_delta + d_sin_phi_dt_s_y_d_delta + d_dt_vs_theta_b_x_d_delta
             - sin_phi * d_dt_f_y_d_delta
-            - phi_d_cos_phi * d_f_y_d_delta
             - d_cos_phi_dt_s_z_d_delta
+            - phi_d_cos_phi * d_f_y_d_delta
             - phi_d_sin_phi * d_f_z_d_delta;
     let d_dt_vf_theta_b_y_d_delta =
-        sin_phi * d_dt_f_x_d_delta + d_dt_vs_theta_b_y_d_delta + phi_d_cos_phi * d_f_x_d_delta
+        sin_phi * d_dt_f_x_d_delta + phi_d_cos_phi * d_f_x_d_delta + d_dt_vs_theta_b_y_d_delta
             - d_sin_phi_dt_s_x_d_delta;
     let d_dt_vf_theta_b_z_d_delta =
-        d_dt_vs_theta_b_z_d_delta + d_cos_phi_dt_s_x_d_delta + phi_d_sin_phi * d_f_x_d_delta
+        d_cos_phi_dt_s_x_d_delta + phi_d_sin_phi * d_f_x_d_delta + d_dt_vs_theta_b_z_d_delta
             - cos_phi * d_dt_f_x_d_delta;
-    let d_dt_vf_delta_x_d_delta = lam_y * d_dt_f_z_d_delta
+    let d_dt_vf_delta_x_d_delta = d_s_y_dt_lam_z_d_delta
+        + lam_y * d_dt_f_z_d_delta
         + dt_lam_y * d_f_z_d_delta
-        + f_z * d_dt_lam_y_d_delta
-        + d_s_y_dt_lam_z_d_delta
         + d_lam_z_dt_s_y_d_delta
+        + f_z * d_dt_lam_y_d_delta
+        - d_s_z_dt_lam_y_d_delta
         - lam_z * d_dt_f_y_d_delta
         - dt_lam_z * d_f_y_d_delta
-        - f_y * d_dt_lam_z_d_delta
-        - d_s_z_dt_lam_y_d_delta
-        - d_lam_y_dt_s_z_d_delta;
-    let d_dt_vf_delta_y_d_delta = lam_z * d_dt_f_x_d_delta
+        - d_lam_y_dt_s_z_d_delta
+        - f_y * d_dt_lam_z_d_delta;
+    let d_dt_vf_delta_y_d_delta = d_s_z_dt_lam_x_d_delta
+        + lam_z * d_dt_f_x_d_delta
         + dt_lam_z * d_f_x_d_delta
-        + f_x * d_dt_lam_z_d_delta
-        + d_s_z_dt_lam_x_d_delta
         + d_lam_x_dt_s_z_d_delta
+        + f_x * d_dt_lam_z_d_delta
+        - d_s_x_dt_lam_z_d_delta
+        - d_lam_z_dt_s_x_d_delta
         - lam_x * d_dt_f_z_d_delta
         - dt_lam_x * d_f_z_d_delta
-        - f_z * d_dt_lam_x_d_delta
-        - d_s_x_dt_lam_z_d_delta
-        - d_lam_z_dt_s_x_d_delta;
-    let d_dt_vf_delta_z_d_delta = lam_x * d_dt_f_y_d_delta
+        - f_z * d_dt_lam_x_d_delta;
+    let d_dt_vf_delta_z_d_delta = d_s_x_dt_lam_y_d_delta
+        + d_lam_y_dt_s_x_d_delta
+        + lam_x * d_dt_f_y_d_delta
         + dt_lam_x * d_f_y_d_delta
         + f_y * d_dt_lam_x_d_delta
-        + d_s_x_dt_lam_y_d_delta
-        + d_lam_y_dt_s_x_d_delta
+        - d_s_y_dt_lam_x_d_delta
         - lam_y * d_dt_f_x_d_delta
         - dt_lam_y * d_f_x_d_delta
-        - f_x * d_dt_lam_y_d_delta
-        - d_s_y_dt_lam_x_d_delta
-        - d_lam_x_dt_s_y_d_delta;
+        - d_lam_x_dt_s_y_d_delta
+        - f_x * d_dt_lam_y_d_delta;
     let d_dt_vq_psi_x_d_delta = d_dt_vf_psi_x_d_delta - d_r_f_dt_down_f_y_d_delta;
     let d_dt_vq_psi_y_d_delta = d_dt_f_x_d_delta + d_r_f_dt_down_f_x_d_delta;
     let d_dt_vq_phi_y_d_delta = d_dt_vf_phi_y_d_delta - d_r_f_dt_n_f_d_delta;
@@ -11842,19 +11841,19 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         - phi_d_cos_phi * d_r_f_down_f_y_d_delta
         - phi_d_sin_phi * d_r_f_n_f_d_delta;
     let d_dt_vq_theta_b_y_d_delta = sin_phi * d_r_f_dt_down_f_x_d_delta
-        + d_dt_vf_theta_b_y_d_delta
-        + phi_d_cos_phi * d_r_f_down_f_x_d_delta;
-    let d_dt_vq_delta_x_d_delta = d_dt_vf_delta_x_d_delta
-        + lam_y * d_r_f_dt_n_f_d_delta
+        + phi_d_cos_phi * d_r_f_down_f_x_d_delta
+        + d_dt_vf_theta_b_y_d_delta;
+    let d_dt_vq_delta_x_d_delta = lam_y * d_r_f_dt_n_f_d_delta
         + dt_lam_y * d_r_f_n_f_d_delta
         + r_f_n_f * d_dt_lam_y_d_delta
+        + d_dt_vf_delta_x_d_delta
         - r_f_down_f_y * d_dt_lam_z_d_delta
         - lam_z * d_r_f_dt_down_f_y_d_delta
         - dt_lam_z * d_r_f_down_f_y_d_delta;
-    let d_dt_vq_delta_y_d_delta = d_dt_vf_delta_y_d_delta
-        + lam_z * d_r_f_dt_down_f_x_d_delta
+    let d_dt_vq_delta_y_d_delta = lam_z * d_r_f_dt_down_f_x_d_delta
         + dt_lam_z * d_r_f_down_f_x_d_delta
         + r_f_down_f_x * d_dt_lam_z_d_delta
+        + d_dt_vf_delta_y_d_delta
         - lam_x * d_r_f_dt_n_f_d_delta
         - dt_lam_x * d_r_f_n_f_d_delta
         - r_f_n_f * d_dt_lam_x_d_delta;
@@ -11908,8 +11907,8 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_dt_vq_known_phi_y_d_delta = dt_pitch_phi * d_vq_theta_b_y_d_delta
         + vq_theta_b_y * d_dt_pitch_phi_d_delta
         + pitch_phi * d_dt_vq_theta_b_y_d_delta
-        + d_dt_vq_phi_y_d_delta
-        + dt_vq_theta_b_y * d_pitch_phi_d_delta;
+        + dt_vq_theta_b_y * d_pitch_phi_d_delta
+        + d_dt_vq_phi_y_d_delta;
     let d_dt_yaw_phi_d_delta = dt_vq_theta_f_x * d_vq_known_phi_y_over_det_d_delta
         + dt_vq_known_phi_y * d_vq_theta_f_x_over_det_d_delta
         + d_dt_det_over_det_over_det_d_delta
@@ -11933,15 +11932,15 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         - vq_known_phi_y_over_det * d_dt_vq_psi_x_d_delta
         - dt_det_over_det_over_det * d_vq_psi_y_vq_known_phi_x_d_delta
         - dt_vq_psi_x * d_vq_known_phi_y_over_det_d_delta;
-    let d_dt_vq_known_delta_x_d_delta = vq_theta_b_x * d_dt_pitch_delta_d_delta
+    let d_dt_vq_known_delta_x_d_delta = d_dt_vq_delta_x_d_delta
+        + vq_theta_b_x * d_dt_pitch_delta_d_delta
         + dt_pitch_delta * d_vq_theta_b_x_d_delta
         + pitch_delta * d_dt_vq_theta_b_x_d_delta
-        + d_dt_vq_delta_x_d_delta
         + dt_vq_theta_b_x * d_pitch_delta_d_delta;
-    let d_dt_vq_known_delta_y_d_delta = dt_pitch_delta * d_vq_theta_b_y_d_delta
+    let d_dt_vq_known_delta_y_d_delta = d_dt_vq_delta_y_d_delta
+        + dt_pitch_delta * d_vq_theta_b_y_d_delta
         + vq_theta_b_y * d_dt_pitch_delta_d_delta
         + pitch_delta * d_dt_vq_theta_b_y_d_delta
-        + d_dt_vq_delta_y_d_delta
         + dt_vq_theta_b_y * d_pitch_delta_d_delta;
     let d_dt_yaw_delta_d_delta = dt_vq_theta_f_x * d_vq_known_delta_y_over_det_d_delta
         + vq_theta_f_y * d_vq_known_delta_x_dt_det_over_det_over_det_d_delta
@@ -11986,12 +11985,12 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         dt_vr_psi_x * d_yaw_theta_r_d_delta + vr_psi_x * d_dt_yaw_theta_r_d_delta;
     let d_dt_wir_phi_y_d_delta = d_cos_phi_dt_pitch_phi_d_delta - d_pitch_phi_phi_d_sin_phi_d_delta;
     let d_dt_wir_phi_z_d_delta =
-        d_pitch_phi_phi_d_cos_phi_d_delta + d_sin_phi_dt_pitch_phi_d_delta + d_dt_yaw_phi_d_delta;
+        d_sin_phi_dt_pitch_phi_d_delta + d_dt_yaw_phi_d_delta + d_pitch_phi_phi_d_cos_phi_d_delta;
     let d_dt_wir_delta_y_d_delta =
         d_cos_phi_dt_pitch_delta_d_delta - d_pitch_delta_phi_d_sin_phi_d_delta;
-    let d_dt_wir_delta_z_d_delta = d_pitch_delta_phi_d_cos_phi_d_delta
-        + d_sin_phi_dt_pitch_delta_d_delta
-        + d_dt_yaw_delta_d_delta;
+    let d_dt_wir_delta_z_d_delta = d_sin_phi_dt_pitch_delta_d_delta
+        + d_dt_yaw_delta_d_delta
+        + d_pitch_delta_phi_d_cos_phi_d_delta;
     let d_dt_wir_theta_r_z_d_delta = d_dt_yaw_theta_r_d_delta;
     let d_dt_velr_x_d_delta = phi_d * d_dt_vir_phi_x_d_delta
         + delta_d * d_dt_vir_delta_x_d_delta
@@ -12008,9 +12007,9 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + vb_theta_b_x * d_dt_pitch_phi_d_delta;
     let d_dt_vib_phi_y_d_delta = pitch_phi * d_dt_vb_theta_b_y_d_delta
         + yaw_phi * d_dt_b_x_d_delta
-        + d_dt_vb_phi_y_d_delta
         + b_x * d_dt_yaw_phi_d_delta
         + dt_b_x * d_yaw_phi_d_delta
+        + d_dt_vb_phi_y_d_delta
         + dt_vb_theta_b_y * d_pitch_phi_d_delta
         + vb_theta_b_y * d_dt_pitch_phi_d_delta;
     let d_dt_vib_phi_z_d_delta = pitch_phi * d_dt_vb_theta_b_z_d_delta
@@ -12040,12 +12039,12 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + dt_b_x * d_yaw_theta_r_d_delta;
     let d_dt_wib_phi_y_d_delta = d_cos_phi_dt_pitch_phi_d_delta - d_pitch_phi_phi_d_sin_phi_d_delta;
     let d_dt_wib_phi_z_d_delta =
-        d_pitch_phi_phi_d_cos_phi_d_delta + d_sin_phi_dt_pitch_phi_d_delta + d_dt_yaw_phi_d_delta;
+        d_sin_phi_dt_pitch_phi_d_delta + d_dt_yaw_phi_d_delta + d_pitch_phi_phi_d_cos_phi_d_delta;
     let d_dt_wib_delta_y_d_delta =
         d_cos_phi_dt_pitch_delta_d_delta - d_pitch_delta_phi_d_sin_phi_d_delta;
-    let d_dt_wib_delta_z_d_delta = d_pitch_delta_phi_d_cos_phi_d_delta
-        + d_sin_phi_dt_pitch_delta_d_delta
-        + d_dt_yaw_delta_d_delta;
+    let d_dt_wib_delta_z_d_delta = d_sin_phi_dt_pitch_delta_d_delta
+        + d_dt_yaw_delta_d_delta
+        + d_pitch_delta_phi_d_cos_phi_d_delta;
     let d_dt_velb_x_d_delta = phi_d * d_dt_vib_phi_x_d_delta
         + delta_d * d_dt_vib_delta_x_d_delta
         + theta_r_d * d_dt_vib_theta_r_x_d_delta;
@@ -12069,9 +12068,9 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + dt_yaw_phi * d_h_x_d_delta
         + pitch_phi * d_dt_vh_theta_b_y_d_delta
         + yaw_phi * d_dt_h_x_d_delta
-        + d_dt_vh_phi_y_d_delta
         + h_x * d_dt_yaw_phi_d_delta
         + dt_h_x * d_yaw_phi_d_delta
+        + d_dt_vh_phi_y_d_delta
         + dt_vh_theta_b_y * d_pitch_phi_d_delta
         + vh_theta_b_y * d_dt_pitch_phi_d_delta;
     let d_dt_vih_phi_z_d_delta = dt_pitch_phi * d_vh_theta_b_z_d_delta
@@ -12083,24 +12082,24 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + dt_yaw_delta * d_vh_psi_x_d_delta
         + pitch_delta * d_dt_vh_theta_b_x_d_delta
         + yaw_delta * d_dt_vh_psi_x_d_delta
-        + d_dt_vh_delta_x_d_delta
         + dt_vh_psi_x * d_yaw_delta_d_delta
         + dt_vh_theta_b_x * d_pitch_delta_d_delta
         + vh_psi_x * d_dt_yaw_delta_d_delta
+        + d_dt_vh_delta_x_d_delta
         + vh_theta_b_x * d_dt_pitch_delta_d_delta;
     let d_dt_vih_delta_y_d_delta = dt_pitch_delta * d_vh_theta_b_y_d_delta
         + dt_yaw_delta * d_h_x_d_delta
         + pitch_delta * d_dt_vh_theta_b_y_d_delta
         + yaw_delta * d_dt_h_x_d_delta
-        + d_dt_vh_delta_y_d_delta
         + h_x * d_dt_yaw_delta_d_delta
         + dt_h_x * d_yaw_delta_d_delta
         + dt_vh_theta_b_y * d_pitch_delta_d_delta
+        + d_dt_vh_delta_y_d_delta
         + vh_theta_b_y * d_dt_pitch_delta_d_delta;
     let d_dt_vih_delta_z_d_delta = dt_pitch_delta * d_vh_theta_b_z_d_delta
         + pitch_delta * d_dt_vh_theta_b_z_d_delta
-        + d_dt_vh_delta_z_d_delta
         + dt_vh_theta_b_z * d_pitch_delta_d_delta
+        + d_dt_vh_delta_z_d_delta
         + vh_theta_b_z * d_dt_pitch_delta_d_delta;
     let d_dt_vih_theta_r_x_d_delta = dt_yaw_theta_r * d_vh_psi_x_d_delta
         + yaw_theta_r * d_dt_vh_psi_x_d_delta
@@ -12112,13 +12111,13 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + dt_h_x * d_yaw_theta_r_d_delta;
     let d_dt_wih_phi_y_d_delta = d_cos_phi_dt_pitch_phi_d_delta - d_pitch_phi_phi_d_sin_phi_d_delta;
     let d_dt_wih_phi_z_d_delta =
-        d_pitch_phi_phi_d_cos_phi_d_delta + d_sin_phi_dt_pitch_phi_d_delta + d_dt_yaw_phi_d_delta;
+        d_sin_phi_dt_pitch_phi_d_delta + d_dt_yaw_phi_d_delta + d_pitch_phi_phi_d_cos_phi_d_delta;
     let d_dt_wih_delta_y_d_delta =
         d_cos_phi_dt_pitch_delta_d_delta + d_dt_lam_y_d_delta - d_pitch_delta_phi_d_sin_phi_d_delta;
-    let d_dt_wih_delta_z_d_delta = d_pitch_delta_phi_d_cos_phi_d_delta
-        + d_sin_phi_dt_pitch_delta_d_delta
+    let d_dt_wih_delta_z_d_delta = d_sin_phi_dt_pitch_delta_d_delta
         + d_dt_yaw_delta_d_delta
-        + d_dt_lam_z_d_delta;
+        + d_dt_lam_z_d_delta
+        + d_pitch_delta_phi_d_cos_phi_d_delta;
     let d_dt_velh_x_d_delta = phi_d * d_dt_vih_phi_x_d_delta
         + delta_d * d_dt_vih_delta_x_d_delta
         + theta_r_d * d_dt_vih_theta_r_x_d_delta;
@@ -12143,9 +12142,9 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + dt_yaw_phi * d_f_x_d_delta
         + pitch_phi * d_dt_vf_theta_b_y_d_delta
         + yaw_phi * d_dt_f_x_d_delta
-        + d_dt_vf_phi_y_d_delta
         + f_x * d_dt_yaw_phi_d_delta
         + dt_f_x * d_yaw_phi_d_delta
+        + d_dt_vf_phi_y_d_delta
         + dt_vf_theta_b_y * d_pitch_phi_d_delta
         + vf_theta_b_y * d_dt_pitch_phi_d_delta;
     let d_dt_vif_phi_z_d_delta = dt_pitch_phi * d_vf_theta_b_z_d_delta
@@ -12157,24 +12156,24 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + dt_yaw_delta * d_vf_psi_x_d_delta
         + pitch_delta * d_dt_vf_theta_b_x_d_delta
         + yaw_delta * d_dt_vf_psi_x_d_delta
-        + d_dt_vf_delta_x_d_delta
         + dt_vf_psi_x * d_yaw_delta_d_delta
         + dt_vf_theta_b_x * d_pitch_delta_d_delta
         + vf_psi_x * d_dt_yaw_delta_d_delta
+        + d_dt_vf_delta_x_d_delta
         + vf_theta_b_x * d_dt_pitch_delta_d_delta;
     let d_dt_vif_delta_y_d_delta = dt_pitch_delta * d_vf_theta_b_y_d_delta
         + dt_yaw_delta * d_f_x_d_delta
         + pitch_delta * d_dt_vf_theta_b_y_d_delta
         + yaw_delta * d_dt_f_x_d_delta
-        + d_dt_vf_delta_y_d_delta
         + f_x * d_dt_yaw_delta_d_delta
         + dt_f_x * d_yaw_delta_d_delta
         + dt_vf_theta_b_y * d_pitch_delta_d_delta
+        + d_dt_vf_delta_y_d_delta
         + vf_theta_b_y * d_dt_pitch_delta_d_delta;
     let d_dt_vif_delta_z_d_delta = dt_pitch_delta * d_vf_theta_b_z_d_delta
         + pitch_delta * d_dt_vf_theta_b_z_d_delta
-        + d_dt_vf_delta_z_d_delta
         + dt_vf_theta_b_z * d_pitch_delta_d_delta
+        + d_dt_vf_delta_z_d_delta
         + vf_theta_b_z * d_dt_pitch_delta_d_delta;
     let d_dt_vif_theta_r_x_d_delta = dt_yaw_theta_r * d_vf_psi_x_d_delta
         + yaw_theta_r * d_dt_vf_psi_x_d_delta
@@ -12188,39 +12187,39 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + spin_phi * d_dt_rh_12_d_delta
         + rh_12 * d_dt_spin_phi_d_delta
         + dt_rh_12 * d_spin_phi_d_delta;
-    let d_dt_wif_phi_y_d_delta = dt_spin_phi * d_rh_22_d_delta
+    let d_dt_wif_phi_y_d_delta = d_cos_phi_dt_pitch_phi_d_delta
+        + dt_spin_phi * d_rh_22_d_delta
         + spin_phi * d_dt_rh_22_d_delta
-        + d_cos_phi_dt_pitch_phi_d_delta
         + rh_22 * d_dt_spin_phi_d_delta
         + dt_rh_22 * d_spin_phi_d_delta
         - d_pitch_phi_phi_d_sin_phi_d_delta;
-    let d_dt_wif_phi_z_d_delta = dt_spin_phi * d_rh_32_d_delta
-        + spin_phi * d_dt_rh_32_d_delta
-        + d_pitch_phi_phi_d_cos_phi_d_delta
-        + d_sin_phi_dt_pitch_phi_d_delta
+    let d_dt_wif_phi_z_d_delta = d_sin_phi_dt_pitch_phi_d_delta
+        + dt_spin_phi * d_rh_32_d_delta
         + d_dt_yaw_phi_d_delta
+        + spin_phi * d_dt_rh_32_d_delta
         + rh_32 * d_dt_spin_phi_d_delta
-        + dt_rh_32 * d_spin_phi_d_delta;
+        + dt_rh_32 * d_spin_phi_d_delta
+        + d_pitch_phi_phi_d_cos_phi_d_delta;
     let d_dt_wif_delta_x_d_delta = dt_spin_delta * d_rh_12_d_delta
         + spin_delta * d_dt_rh_12_d_delta
+        + d_dt_lam_x_d_delta
         + rh_12 * d_dt_spin_delta_d_delta
-        + dt_rh_12 * d_spin_delta_d_delta
-        + d_dt_lam_x_d_delta;
-    let d_dt_wif_delta_y_d_delta = dt_spin_delta * d_rh_22_d_delta
+        + dt_rh_12 * d_spin_delta_d_delta;
+    let d_dt_wif_delta_y_d_delta = d_cos_phi_dt_pitch_delta_d_delta
+        + dt_spin_delta * d_rh_22_d_delta
         + spin_delta * d_dt_rh_22_d_delta
-        + d_cos_phi_dt_pitch_delta_d_delta
+        + d_dt_lam_y_d_delta
         + rh_22 * d_dt_spin_delta_d_delta
         + dt_rh_22 * d_spin_delta_d_delta
-        + d_dt_lam_y_d_delta
         - d_pitch_delta_phi_d_sin_phi_d_delta;
-    let d_dt_wif_delta_z_d_delta = dt_spin_delta * d_rh_32_d_delta
-        + spin_delta * d_dt_rh_32_d_delta
-        + d_pitch_delta_phi_d_cos_phi_d_delta
-        + d_sin_phi_dt_pitch_delta_d_delta
+    let d_dt_wif_delta_z_d_delta = d_sin_phi_dt_pitch_delta_d_delta
+        + dt_spin_delta * d_rh_32_d_delta
         + d_dt_yaw_delta_d_delta
+        + spin_delta * d_dt_rh_32_d_delta
+        + d_dt_lam_z_d_delta
         + rh_32 * d_dt_spin_delta_d_delta
         + dt_rh_32 * d_spin_delta_d_delta
-        + d_dt_lam_z_d_delta;
+        + d_pitch_delta_phi_d_cos_phi_d_delta;
     let d_dt_wif_theta_r_x_d_delta = dt_spin_theta_r * d_rh_12_d_delta
         + spin_theta_r * d_dt_rh_12_d_delta
         + rh_12 * d_dt_spin_theta_r_d_delta
@@ -12230,8 +12229,8 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + rh_22 * d_dt_spin_theta_r_d_delta
         + dt_rh_22 * d_spin_theta_r_d_delta;
     let d_dt_wif_theta_r_z_d_delta = dt_spin_theta_r * d_rh_32_d_delta
-        + spin_theta_r * d_dt_rh_32_d_delta
         + d_dt_yaw_theta_r_d_delta
+        + spin_theta_r * d_dt_rh_32_d_delta
         + rh_32 * d_dt_spin_theta_r_d_delta
         + dt_rh_32 * d_spin_theta_r_d_delta;
     let d_dt_velf_x_d_delta = phi_d * d_dt_vif_phi_x_d_delta
@@ -12274,7 +12273,7 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_accb_x_d_delta =
         d_dt_velb_x_d_delta - psi_d * d_velb_y_d_delta - velb_y * d_psi_d_d_delta;
     let d_accb_y_d_delta =
-        psi_d * d_velb_x_d_delta + velb_x * d_psi_d_d_delta + d_dt_velb_y_d_delta;
+        psi_d * d_velb_x_d_delta + d_dt_velb_y_d_delta + velb_x * d_psi_d_d_delta;
     let d_alphab_x_d_delta = -(psi_d * d_omegab_y_d_delta + omegab_y * d_psi_d_d_delta);
     let d_alphab_y_d_delta = d_phi_d_psi_d_d_delta + d_dt_omegab_y_d_delta;
     let d_iwb_x_d_delta = i_b_12 * d_omegab_y_d_delta + i_b_13 * d_omegab_z_d_delta;
@@ -12308,10 +12307,10 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_acch_x_d_delta =
         d_dt_velh_x_d_delta - psi_d * d_velh_y_d_delta - velh_y * d_psi_d_d_delta;
     let d_acch_y_d_delta =
-        psi_d * d_velh_x_d_delta + velh_x * d_psi_d_d_delta + d_dt_velh_y_d_delta;
+        psi_d * d_velh_x_d_delta + d_dt_velh_y_d_delta + velh_x * d_psi_d_d_delta;
     let d_alphah_x_d_delta =
         d_dt_omegah_x_d_delta - psi_d * d_omegah_y_d_delta - omegah_y * d_psi_d_d_delta;
-    let d_alphah_y_d_delta = omegah_x * d_psi_d_d_delta + d_dt_omegah_y_d_delta;
+    let d_alphah_y_d_delta = d_dt_omegah_y_d_delta + omegah_x * d_psi_d_d_delta;
     let d_iwh_x_d_delta = i_h_12 * d_omegah_y_d_delta
         + i_h_13 * d_omegah_z_d_delta
         + omegah_x * d_i_h_11_d_delta
@@ -12355,19 +12354,19 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_hdoth_z_d_delta = omegah_x * d_iwh_y_d_delta + d_iah_z_d_delta
         - omegah_y * d_iwh_x_d_delta
         - iwh_x * d_omegah_y_d_delta;
-    let d_iwh_phi_x_d_delta = i_h_12 * d_wih_phi_y_d_delta
+    let d_iwh_phi_x_d_delta = d_i_h_11_d_delta
+        + i_h_12 * d_wih_phi_y_d_delta
         + i_h_13 * d_wih_phi_z_d_delta
-        + d_i_h_11_d_delta
         + wih_phi_y * d_i_h_12_d_delta
         + wih_phi_z * d_i_h_13_d_delta;
-    let d_iwh_phi_y_d_delta = i_h_22 * d_wih_phi_y_d_delta
+    let d_iwh_phi_y_d_delta = d_i_h_12_d_delta
+        + i_h_22 * d_wih_phi_y_d_delta
         + i_h_23 * d_wih_phi_z_d_delta
-        + d_i_h_12_d_delta
         + wih_phi_y * d_i_h_22_d_delta
         + wih_phi_z * d_i_h_23_d_delta;
-    let d_iwh_phi_z_d_delta = i_h_23 * d_wih_phi_y_d_delta
+    let d_iwh_phi_z_d_delta = d_i_h_13_d_delta
+        + i_h_23 * d_wih_phi_y_d_delta
         + i_h_33 * d_wih_phi_z_d_delta
-        + d_i_h_13_d_delta
         + wih_phi_y * d_i_h_23_d_delta
         + wih_phi_z * d_i_h_33_d_delta;
     let d_iwh_delta_x_d_delta = i_h_12 * d_wih_delta_y_d_delta
@@ -12391,11 +12390,11 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
     let d_accf_x_d_delta =
         d_dt_velf_x_d_delta - psi_d * d_velf_y_d_delta - velf_y * d_psi_d_d_delta;
     let d_accf_y_d_delta =
-        psi_d * d_velf_x_d_delta + velf_x * d_psi_d_d_delta + d_dt_velf_y_d_delta;
+        psi_d * d_velf_x_d_delta + d_dt_velf_y_d_delta + velf_x * d_psi_d_d_delta;
     let d_alphaf_x_d_delta =
         d_dt_omegaf_x_d_delta - psi_d * d_omegaf_y_d_delta - omegaf_y * d_psi_d_d_delta;
     let d_alphaf_y_d_delta =
-        psi_d * d_omegaf_x_d_delta + omegaf_x * d_psi_d_d_delta + d_dt_omegaf_y_d_delta;
+        psi_d * d_omegaf_x_d_delta + d_dt_omegaf_y_d_delta + omegaf_x * d_psi_d_d_delta;
     let d_iwf_x_d_delta = i_f_11 * d_omegaf_x_d_delta
         + i_f_12 * d_omegaf_y_d_delta
         + i_f_13 * d_omegaf_z_d_delta
@@ -12524,13 +12523,13 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + wif_phi_z * d_iwf_phi_z_d_delta
         + iwb_phi_y * d_wib_phi_y_d_delta
         + iwb_phi_z * d_wib_phi_z_d_delta
+        + d_iwb_phi_x_d_delta
         + iwh_phi_y * d_wih_phi_y_d_delta
         + iwh_phi_z * d_wih_phi_z_d_delta
+        + d_iwh_phi_x_d_delta
         + iwf_phi_x * d_wif_phi_x_d_delta
         + iwf_phi_y * d_wif_phi_y_d_delta
         + iwf_phi_z * d_wif_phi_z_d_delta
-        + d_iwb_phi_x_d_delta
-        + d_iwh_phi_x_d_delta
         + m_r_vir_phi_x * d_vir_phi_x_d_delta
         + m_b_vib_phi_x * d_vib_phi_x_d_delta
         + m_h_vih_phi_x * d_vih_phi_x_d_delta
@@ -12564,13 +12563,13 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + wif_phi_z * d_iwf_delta_z_d_delta
         + iwb_delta_y * d_wib_phi_y_d_delta
         + iwb_delta_z * d_wib_phi_z_d_delta
+        + d_iwb_delta_x_d_delta
         + iwh_delta_y * d_wih_phi_y_d_delta
         + iwh_delta_z * d_wih_phi_z_d_delta
+        + d_iwh_delta_x_d_delta
         + iwf_delta_x * d_wif_phi_x_d_delta
         + iwf_delta_y * d_wif_phi_y_d_delta
         + iwf_delta_z * d_wif_phi_z_d_delta
-        + d_iwb_delta_x_d_delta
-        + d_iwh_delta_x_d_delta
         + m_r_vir_phi_x * d_vir_delta_x_d_delta
         + m_b_vib_phi_x * d_vib_delta_x_d_delta
         + m_h_vih_phi_x * d_vih_delta_x_d_delta
@@ -12598,13 +12597,13 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + wif_phi_z * d_iwf_theta_r_z_d_delta
         + iwb_theta_r_y * d_wib_phi_y_d_delta
         + iwb_theta_r_z * d_wib_phi_z_d_delta
+        + d_iwb_theta_r_x_d_delta
         + iwh_theta_r_y * d_wih_phi_y_d_delta
         + iwh_theta_r_z * d_wih_phi_z_d_delta
+        + d_iwh_theta_r_x_d_delta
         + iwf_theta_r_x * d_wif_phi_x_d_delta
         + iwf_theta_r_y * d_wif_phi_y_d_delta
         + iwf_theta_r_z * d_wif_phi_z_d_delta
-        + d_iwb_theta_r_x_d_delta
-        + d_iwh_theta_r_x_d_delta
         + m_r_vir_phi_x * d_vir_theta_r_x_d_delta
         + m_b_vib_phi_x * d_vib_theta_r_x_d_delta
         + m_h_vih_phi_x * d_vih_theta_r_x_d_delta
@@ -12685,10 +12684,10 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         + iwf_theta_r_y * d_wif_delta_y_d_delta
         + iwf_theta_r_z * d_wif_delta_z_d_delta;
     let d_m33_d_delta = cos_phi * d_iwr_theta_r_y_d_delta
+        + d_yaw_theta_r_d_delta * (iwb_theta_r_z + iwh_theta_r_z)
         + yaw_theta_r * d_iwb_theta_r_z_d_delta
         + yaw_theta_r * d_iwh_theta_r_z_d_delta
         + vir_theta_r_x * d_m_r_vir_theta_r_x_d_delta
-        + d_yaw_theta_r_d_delta * (iwb_theta_r_z + iwh_theta_r_z)
         + wir_theta_r_z * d_iwr_theta_r_z_d_delta
         + vib_theta_r_x * d_m_b_vib_theta_r_x_d_delta
         + vib_theta_r_y * d_m_b_vib_theta_r_y_d_delta
@@ -12726,6 +12725,7 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         - wih_phi_z * d_hdoth_z_d_delta
         - hdotr_y * d_wir_phi_y_d_delta
         - hdotr_z * d_wir_phi_z_d_delta
+        - d_hdotr_x_d_delta
         - accb_x * d_m_b_vib_phi_x_d_delta
         - accb_y * d_m_b_vib_phi_y_d_delta
         - wif_phi_x * d_hdotf_x_d_delta
@@ -12733,18 +12733,17 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         - wif_phi_z * d_hdotf_z_d_delta
         - hdotb_y * d_wib_phi_y_d_delta
         - hdotb_z * d_wib_phi_z_d_delta
+        - d_hdotb_x_d_delta
         - acch_x * d_m_h_vih_phi_x_d_delta
         - acch_y * d_m_h_vih_phi_y_d_delta
         - hdoth_y * d_wih_phi_y_d_delta
         - hdoth_z * d_wih_phi_z_d_delta
+        - d_hdoth_x_d_delta
         - accf_x * d_m_f_vif_phi_x_d_delta
         - accf_y * d_m_f_vif_phi_y_d_delta
-        - d_hdotr_x_d_delta
         - hdotf_x * d_wif_phi_x_d_delta
         - hdotf_y * d_wif_phi_y_d_delta
         - hdotf_z * d_wif_phi_z_d_delta
-        - d_hdotb_x_d_delta
-        - d_hdoth_x_d_delta
         - m_r_vir_phi_x * d_accr_x_d_delta
         - m_b_vib_phi_x * d_accb_x_d_delta
         - m_h_vih_phi_x * d_acch_x_d_delta
@@ -12792,9 +12791,9 @@ fn partials_delta(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 12] 
         - hdotf_y * d_wif_delta_y_d_delta
         - hdotf_z * d_wif_delta_z_d_delta;
     let d_f3_d_delta = -(cos_phi * d_hdotr_y_d_delta
+        + d_yaw_theta_r_d_delta * (hdotb_z + hdoth_z)
         + yaw_theta_r * d_hdotb_z_d_delta
         + yaw_theta_r * d_hdoth_z_d_delta
-        + d_yaw_theta_r_d_delta * (hdotb_z + hdoth_z)
         + wir_theta_r_z * d_hdotr_z_d_delta
         + m_r_vir_theta_r_x * d_accr_x_d_delta
         + accr_x * d_m_r_vir_theta_r_x_d_delta
@@ -13615,14 +13614,14 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_omegaf_y_d_phi_d = wif_phi_y;
     let d_omegaf_z_d_phi_d = wif_phi_z;
     let d_dt_rb_21_d_phi_d =
-        d_sin_phi_cos_theta_b_theta_b_d_d_phi_d + d_sin_theta_b_phi_d_cos_phi_d_phi_d;
+        d_sin_theta_b_phi_d_cos_phi_d_phi_d + d_sin_phi_cos_theta_b_theta_b_d_d_phi_d;
     let d_dt_rb_23_d_phi_d =
         d_sin_phi_sin_theta_b_theta_b_d_d_phi_d - d_cos_theta_b_phi_d_cos_phi_d_phi_d;
     let d_r_r_dt_rb_23_d_phi_d = p.r_r * d_dt_rb_23_d_phi_d;
     let d_dt_rb_31_d_phi_d =
         d_sin_theta_b_phi_d_sin_phi_d_phi_d - d_cos_phi_cos_theta_b_theta_b_d_d_phi_d;
     let d_dt_rb_33_d_phi_d =
-        -(d_cos_phi_sin_theta_b_theta_b_d_d_phi_d + d_cos_theta_b_phi_d_sin_phi_d_phi_d);
+        -(d_cos_theta_b_phi_d_sin_phi_d_phi_d + d_cos_phi_sin_theta_b_theta_b_d_d_phi_d);
     let d_r_r_dt_rb_33_d_phi_d = p.r_r * d_dt_rb_33_d_phi_d;
     let d_dt_rh_11_d_phi_d =
         rs_31 * d_cos_theta_b_theta_b_d_d_phi_d - rs_11 * d_sin_theta_b_theta_b_d_d_phi_d;
@@ -13664,12 +13663,12 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_lam_y_dt_s_x_d_phi_d = lam_y * d_dt_s_x_d_phi_d;
     let d_lam_z_dt_s_x_d_phi_d = lam_z * d_dt_s_x_d_phi_d;
     let d_dt_s_y_d_phi_d =
-        d_dt_rb_21_d_phi_d * (p.w + p.c) + d_r_r_dt_rb_23_d_phi_d + d_dt_vr_phi_z_d_phi_d;
+        d_dt_vr_phi_z_d_phi_d + d_dt_rb_21_d_phi_d * (p.w + p.c) + d_r_r_dt_rb_23_d_phi_d;
     let d_sin_phi_dt_s_y_d_phi_d = sin_phi * d_dt_s_y_d_phi_d;
     let d_lam_z_dt_s_y_d_phi_d = lam_z * d_dt_s_y_d_phi_d;
     let d_lam_x_dt_s_y_d_phi_d = lam_x * d_dt_s_y_d_phi_d;
     let d_dt_s_z_d_phi_d =
-        d_dt_rb_31_d_phi_d * (p.w + p.c) + d_r_r_dt_rb_33_d_phi_d + d_phi_d_r_r_sin_phi_d_phi_d;
+        d_phi_d_r_r_sin_phi_d_phi_d + d_dt_rb_31_d_phi_d * (p.w + p.c) + d_r_r_dt_rb_33_d_phi_d;
     let d_cos_phi_dt_s_z_d_phi_d = cos_phi * d_dt_s_z_d_phi_d;
     let d_lam_y_dt_s_z_d_phi_d = lam_y * d_dt_s_z_d_phi_d;
     let d_lam_x_dt_s_z_d_phi_d = lam_x * d_dt_s_z_d_phi_d;
@@ -13678,17 +13677,17 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
         - p.x_b * d_sin_theta_b_theta_b_d_d_phi_d;
     let d_dt_b_y_d_phi_d = p.x_b * d_dt_rb_21_d_phi_d
         + p.z_b * d_dt_rb_23_d_phi_d
-        + d_r_r_dt_rb_23_d_phi_d
-        + d_dt_vr_phi_z_d_phi_d;
+        + d_dt_vr_phi_z_d_phi_d
+        + d_r_r_dt_rb_23_d_phi_d;
     let d_dt_b_z_d_phi_d = p.x_b * d_dt_rb_31_d_phi_d
         + p.z_b * d_dt_rb_33_d_phi_d
-        + d_r_r_dt_rb_33_d_phi_d
-        + d_phi_d_r_r_sin_phi_d_phi_d;
+        + d_phi_d_r_r_sin_phi_d_phi_d
+        + d_r_r_dt_rb_33_d_phi_d;
     let d_dt_h_x_d_phi_d =
-        p.z_h * d_dt_rh_13_d_phi_d + d_dt_rh_11_d_phi_d * (p.x_h - p.w) + d_dt_s_x_d_phi_d
+        p.z_h * d_dt_rh_13_d_phi_d + d_dt_s_x_d_phi_d + d_dt_rh_11_d_phi_d * (p.x_h - p.w)
             - d_c_dt_rh_11_d_phi_d;
     let d_dt_h_y_d_phi_d =
-        p.z_h * d_dt_rh_23_d_phi_d + d_dt_rh_21_d_phi_d * (p.x_h - p.w) + d_dt_s_y_d_phi_d
+        p.z_h * d_dt_rh_23_d_phi_d + d_dt_s_y_d_phi_d + d_dt_rh_21_d_phi_d * (p.x_h - p.w)
             - d_c_dt_rh_21_d_phi_d;
     let d_dt_h_z_d_phi_d =
         p.z_h * d_dt_rh_33_d_phi_d + d_dt_rh_31_d_phi_d * (p.x_h - p.w) + d_dt_s_z_d_phi_d
@@ -13712,9 +13711,9 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_dt_dphi_rb_21_d_phi_d =
         d_cos_phi_cos_theta_b_theta_b_d_d_phi_d - d_sin_theta_b_phi_d_sin_phi_d_phi_d;
     let d_dt_dphi_rb_23_d_phi_d =
-        d_cos_phi_sin_theta_b_theta_b_d_d_phi_d + d_cos_theta_b_phi_d_sin_phi_d_phi_d;
+        d_cos_theta_b_phi_d_sin_phi_d_phi_d + d_cos_phi_sin_theta_b_theta_b_d_d_phi_d;
     let d_dt_dphi_rb_31_d_phi_d =
-        d_sin_phi_cos_theta_b_theta_b_d_d_phi_d + d_sin_theta_b_phi_d_cos_phi_d_phi_d;
+        d_sin_theta_b_phi_d_cos_phi_d_phi_d + d_sin_phi_cos_theta_b_theta_b_d_d_phi_d;
     let d_dt_dphi_rb_33_d_phi_d =
         d_sin_phi_sin_theta_b_theta_b_d_d_phi_d - d_cos_theta_b_phi_d_cos_phi_d_phi_d;
     let d_dt_dphi_rh_22_d_phi_d = rs_12 * d_dt_dphi_rb_21_d_phi_d + rs_32 * d_dt_dphi_rb_23_d_phi_d
@@ -13735,9 +13734,9 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_dt_dtheta_rb_21_d_phi_d =
         d_cos_theta_b_phi_d_cos_phi_d_phi_d - d_sin_phi_sin_theta_b_theta_b_d_d_phi_d;
     let d_dt_dtheta_rb_23_d_phi_d =
-        d_sin_phi_cos_theta_b_theta_b_d_d_phi_d + d_sin_theta_b_phi_d_cos_phi_d_phi_d;
+        d_sin_theta_b_phi_d_cos_phi_d_phi_d + d_sin_phi_cos_theta_b_theta_b_d_d_phi_d;
     let d_dt_dtheta_rb_31_d_phi_d =
-        d_cos_phi_sin_theta_b_theta_b_d_d_phi_d + d_cos_theta_b_phi_d_sin_phi_d_phi_d;
+        d_cos_theta_b_phi_d_sin_phi_d_phi_d + d_cos_phi_sin_theta_b_theta_b_d_d_phi_d;
     let d_dt_dtheta_rb_33_d_phi_d =
         d_sin_theta_b_phi_d_sin_phi_d_phi_d - d_cos_phi_cos_theta_b_theta_b_d_d_phi_d;
     let d_dt_dtheta_rh_12_d_phi_d =
@@ -13798,19 +13797,19 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
         d_dt_vr_phi_y_d_phi_d + d_phi_d_r_r_sin_phi_d_phi_d - d_dt_s_z_d_phi_d;
     let d_dt_vs_phi_z_d_phi_d = d_dt_s_y_d_phi_d;
     let d_dt_vs_theta_b_x_d_phi_d = d_cos_phi_dt_s_z_d_phi_d
-        - d_s_z_phi_d_sin_phi_d_phi_d
         - d_sin_phi_dt_s_y_d_phi_d
-        - d_s_y_phi_d_cos_phi_d_phi_d;
+        - d_s_y_phi_d_cos_phi_d_phi_d
+        - d_s_z_phi_d_sin_phi_d_phi_d;
     let d_dt_vs_theta_b_y_d_phi_d = d_sin_phi_dt_s_x_d_phi_d + d_s_x_phi_d_cos_phi_d_phi_d;
     let d_dt_vs_theta_b_z_d_phi_d = d_s_x_phi_d_sin_phi_d_phi_d - d_cos_phi_dt_s_x_d_phi_d;
     let d_dt_vh_psi_x_d_phi_d = d_dt_s_y_d_phi_d + d_dt_vs_psi_x_d_phi_d - d_dt_h_y_d_phi_d;
     let d_dt_vh_phi_y_d_phi_d = d_dt_s_z_d_phi_d + d_dt_vs_phi_y_d_phi_d - d_dt_h_z_d_phi_d;
     let d_dt_vh_phi_z_d_phi_d = d_dt_h_y_d_phi_d + d_dt_vs_phi_z_d_phi_d - d_dt_s_y_d_phi_d;
     let d_dt_vh_theta_b_x_d_phi_d = cos_phi * d_dt_h_z_d_phi_d
-        + d_s_z_phi_d_sin_phi_d_phi_d
         + d_sin_phi_dt_s_y_d_phi_d
         + d_dt_vs_theta_b_x_d_phi_d
         + d_s_y_phi_d_cos_phi_d_phi_d
+        + d_s_z_phi_d_sin_phi_d_phi_d
         - sin_phi * d_dt_h_y_d_phi_d
         - d_cos_phi_dt_s_z_d_phi_d
         - h_y * d_phi_d_cos_phi_d_phi_d
@@ -13851,10 +13850,10 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_dt_vf_phi_y_d_phi_d = d_dt_s_z_d_phi_d + d_dt_vs_phi_y_d_phi_d - d_dt_f_z_d_phi_d;
     let d_dt_vf_phi_z_d_phi_d = d_dt_f_y_d_phi_d + d_dt_vs_phi_z_d_phi_d - d_dt_s_y_d_phi_d;
     let d_dt_vf_theta_b_x_d_phi_d = cos_phi * d_dt_f_z_d_phi_d
-        + d_s_z_phi_d_sin_phi_d_phi_d
         + d_sin_phi_dt_s_y_d_phi_d
         + d_dt_vs_theta_b_x_d_phi_d
         + d_s_y_phi_d_cos_phi_d_phi_d
+        + d_s_z_phi_d_sin_phi_d_phi_d
         - sin_phi * d_dt_f_y_d_phi_d
         - d_cos_phi_dt_s_z_d_phi_d
         - f_y * d_phi_d_cos_phi_d_phi_d
@@ -13983,12 +13982,12 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
         yaw_theta_r * d_dt_vr_psi_x_d_phi_d + vr_psi_x * d_dt_yaw_theta_r_d_phi_d;
     let d_dt_wir_phi_y_d_phi_d = d_cos_phi_dt_pitch_phi_d_phi_d - d_pitch_phi_phi_d_sin_phi_d_phi_d;
     let d_dt_wir_phi_z_d_phi_d =
-        d_pitch_phi_phi_d_cos_phi_d_phi_d + d_sin_phi_dt_pitch_phi_d_phi_d + d_dt_yaw_phi_d_phi_d;
+        d_sin_phi_dt_pitch_phi_d_phi_d + d_dt_yaw_phi_d_phi_d + d_pitch_phi_phi_d_cos_phi_d_phi_d;
     let d_dt_wir_delta_y_d_phi_d =
         d_cos_phi_dt_pitch_delta_d_phi_d - d_pitch_delta_phi_d_sin_phi_d_phi_d;
-    let d_dt_wir_delta_z_d_phi_d = d_pitch_delta_phi_d_cos_phi_d_phi_d
-        + d_sin_phi_dt_pitch_delta_d_phi_d
-        + d_dt_yaw_delta_d_phi_d;
+    let d_dt_wir_delta_z_d_phi_d = d_sin_phi_dt_pitch_delta_d_phi_d
+        + d_dt_yaw_delta_d_phi_d
+        + d_pitch_delta_phi_d_cos_phi_d_phi_d;
     let d_dt_wir_theta_r_z_d_phi_d = d_dt_yaw_theta_r_d_phi_d + d_phi_d_cos_phi_d_phi_d;
     let d_dt_velr_x_d_phi_d = phi_d * d_dt_vir_phi_x_d_phi_d
         + delta_d * d_dt_vir_delta_x_d_phi_d
@@ -14031,12 +14030,12 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
         yaw_theta_r * d_dt_b_x_d_phi_d + b_x * d_dt_yaw_theta_r_d_phi_d;
     let d_dt_wib_phi_y_d_phi_d = d_cos_phi_dt_pitch_phi_d_phi_d - d_pitch_phi_phi_d_sin_phi_d_phi_d;
     let d_dt_wib_phi_z_d_phi_d =
-        d_pitch_phi_phi_d_cos_phi_d_phi_d + d_sin_phi_dt_pitch_phi_d_phi_d + d_dt_yaw_phi_d_phi_d;
+        d_sin_phi_dt_pitch_phi_d_phi_d + d_dt_yaw_phi_d_phi_d + d_pitch_phi_phi_d_cos_phi_d_phi_d;
     let d_dt_wib_delta_y_d_phi_d =
         d_cos_phi_dt_pitch_delta_d_phi_d - d_pitch_delta_phi_d_sin_phi_d_phi_d;
-    let d_dt_wib_delta_z_d_phi_d = d_pitch_delta_phi_d_cos_phi_d_phi_d
-        + d_sin_phi_dt_pitch_delta_d_phi_d
-        + d_dt_yaw_delta_d_phi_d;
+    let d_dt_wib_delta_z_d_phi_d = d_sin_phi_dt_pitch_delta_d_phi_d
+        + d_dt_yaw_delta_d_phi_d
+        + d_pitch_delta_phi_d_cos_phi_d_phi_d;
     let d_dt_velb_x_d_phi_d = phi_d * d_dt_vib_phi_x_d_phi_d
         + delta_d * d_dt_vib_delta_x_d_phi_d
         + theta_r_d * d_dt_vib_theta_r_x_d_phi_d
@@ -14084,13 +14083,13 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
         yaw_theta_r * d_dt_h_x_d_phi_d + h_x * d_dt_yaw_theta_r_d_phi_d;
     let d_dt_wih_phi_y_d_phi_d = d_cos_phi_dt_pitch_phi_d_phi_d - d_pitch_phi_phi_d_sin_phi_d_phi_d;
     let d_dt_wih_phi_z_d_phi_d =
-        d_pitch_phi_phi_d_cos_phi_d_phi_d + d_sin_phi_dt_pitch_phi_d_phi_d + d_dt_yaw_phi_d_phi_d;
+        d_sin_phi_dt_pitch_phi_d_phi_d + d_dt_yaw_phi_d_phi_d + d_pitch_phi_phi_d_cos_phi_d_phi_d;
     let d_dt_wih_delta_y_d_phi_d =
         d_dt_lam_y_d_phi_d + d_cos_phi_dt_pitch_delta_d_phi_d - d_pitch_delta_phi_d_sin_phi_d_phi_d;
-    let d_dt_wih_delta_z_d_phi_d = d_pitch_delta_phi_d_cos_phi_d_phi_d
-        + d_dt_lam_z_d_phi_d
+    let d_dt_wih_delta_z_d_phi_d = d_dt_lam_z_d_phi_d
         + d_sin_phi_dt_pitch_delta_d_phi_d
-        + d_dt_yaw_delta_d_phi_d;
+        + d_dt_yaw_delta_d_phi_d
+        + d_pitch_delta_phi_d_cos_phi_d_phi_d;
     let d_dt_velh_x_d_phi_d = phi_d * d_dt_vih_phi_x_d_phi_d
         + delta_d * d_dt_vih_delta_x_d_phi_d
         + theta_r_d * d_dt_vih_theta_r_x_d_phi_d
@@ -14139,34 +14138,34 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
         yaw_theta_r * d_dt_f_x_d_phi_d + f_x * d_dt_yaw_theta_r_d_phi_d;
     let d_dt_wif_phi_x_d_phi_d = spin_phi * d_dt_rh_12_d_phi_d + rh_12 * d_dt_spin_phi_d_phi_d;
     let d_dt_wif_phi_y_d_phi_d = spin_phi * d_dt_rh_22_d_phi_d
-        + rh_22 * d_dt_spin_phi_d_phi_d
         + d_cos_phi_dt_pitch_phi_d_phi_d
+        + rh_22 * d_dt_spin_phi_d_phi_d
         - d_pitch_phi_phi_d_sin_phi_d_phi_d;
-    let d_dt_wif_phi_z_d_phi_d = d_pitch_phi_phi_d_cos_phi_d_phi_d
-        + spin_phi * d_dt_rh_32_d_phi_d
-        + rh_32 * d_dt_spin_phi_d_phi_d
+    let d_dt_wif_phi_z_d_phi_d = spin_phi * d_dt_rh_32_d_phi_d
         + d_sin_phi_dt_pitch_phi_d_phi_d
-        + d_dt_yaw_phi_d_phi_d;
+        + d_dt_yaw_phi_d_phi_d
+        + rh_32 * d_dt_spin_phi_d_phi_d
+        + d_pitch_phi_phi_d_cos_phi_d_phi_d;
     let d_dt_wif_delta_x_d_phi_d =
-        spin_delta * d_dt_rh_12_d_phi_d + d_dt_lam_x_d_phi_d + rh_12 * d_dt_spin_delta_d_phi_d;
-    let d_dt_wif_delta_y_d_phi_d = spin_delta * d_dt_rh_22_d_phi_d
-        + d_dt_lam_y_d_phi_d
-        + rh_22 * d_dt_spin_delta_d_phi_d
+        d_dt_lam_x_d_phi_d + spin_delta * d_dt_rh_12_d_phi_d + rh_12 * d_dt_spin_delta_d_phi_d;
+    let d_dt_wif_delta_y_d_phi_d = d_dt_lam_y_d_phi_d
+        + spin_delta * d_dt_rh_22_d_phi_d
         + d_cos_phi_dt_pitch_delta_d_phi_d
+        + rh_22 * d_dt_spin_delta_d_phi_d
         - d_pitch_delta_phi_d_sin_phi_d_phi_d;
-    let d_dt_wif_delta_z_d_phi_d = d_pitch_delta_phi_d_cos_phi_d_phi_d
+    let d_dt_wif_delta_z_d_phi_d = d_dt_lam_z_d_phi_d
         + spin_delta * d_dt_rh_32_d_phi_d
-        + d_dt_lam_z_d_phi_d
-        + rh_32 * d_dt_spin_delta_d_phi_d
         + d_sin_phi_dt_pitch_delta_d_phi_d
-        + d_dt_yaw_delta_d_phi_d;
+        + d_dt_yaw_delta_d_phi_d
+        + rh_32 * d_dt_spin_delta_d_phi_d
+        + d_pitch_delta_phi_d_cos_phi_d_phi_d;
     let d_dt_wif_theta_r_x_d_phi_d =
         spin_theta_r * d_dt_rh_12_d_phi_d + rh_12 * d_dt_spin_theta_r_d_phi_d;
     let d_dt_wif_theta_r_y_d_phi_d =
         spin_theta_r * d_dt_rh_22_d_phi_d + rh_22 * d_dt_spin_theta_r_d_phi_d;
     let d_dt_wif_theta_r_z_d_phi_d = spin_theta_r * d_dt_rh_32_d_phi_d
-        + rh_32 * d_dt_spin_theta_r_d_phi_d
-        + d_dt_yaw_theta_r_d_phi_d;
+        + d_dt_yaw_theta_r_d_phi_d
+        + rh_32 * d_dt_spin_theta_r_d_phi_d;
     let d_dt_velf_x_d_phi_d = phi_d * d_dt_vif_phi_x_d_phi_d
         + delta_d * d_dt_vif_delta_x_d_phi_d
         + theta_r_d * d_dt_vif_theta_r_x_d_phi_d
@@ -14194,7 +14193,7 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_accr_y_d_phi_d =
         psi_d * d_velr_x_d_phi_d + velr_x * d_psi_d_d_phi_d + d_dt_velr_y_d_phi_d;
     let d_alphar_x_d_phi_d = -(psi_d * d_omegar_y_d_phi_d + omegar_y * d_psi_d_d_phi_d);
-    let d_alphar_y_d_phi_d = d_phi_d_psi_d_d_phi_d + d_dt_omegar_y_d_phi_d;
+    let d_alphar_y_d_phi_d = d_dt_omegar_y_d_phi_d + d_phi_d_psi_d_d_phi_d;
     let d_iwr_x_d_phi_d = p.i_rxx;
     let d_iwr_y_d_phi_d = i_r_22 * d_omegar_y_d_phi_d + i_r_23 * d_omegar_z_d_phi_d;
     let d_iwr_z_d_phi_d = i_r_23 * d_omegar_y_d_phi_d + i_r_33 * d_omegar_z_d_phi_d;
@@ -14202,14 +14201,14 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_iar_y_d_phi_d = i_r_22 * d_alphar_y_d_phi_d + i_r_23 * d_dt_omegar_z_d_phi_d;
     let d_iar_z_d_phi_d = i_r_23 * d_alphar_y_d_phi_d + i_r_33 * d_dt_omegar_z_d_phi_d;
     let d_hdotr_x_d_phi_d =
-        d_iar_x_d_phi_d + omegar_y * d_iwr_z_d_phi_d + iwr_z * d_omegar_y_d_phi_d
+        omegar_y * d_iwr_z_d_phi_d + iwr_z * d_omegar_y_d_phi_d + d_iar_x_d_phi_d
             - omegar_z * d_iwr_y_d_phi_d
             - iwr_y * d_omegar_z_d_phi_d;
     let d_hdotr_y_d_phi_d =
-        d_iar_y_d_phi_d + omegar_z * d_iwr_x_d_phi_d + iwr_x * d_omegar_z_d_phi_d
+        omegar_z * d_iwr_x_d_phi_d + iwr_x * d_omegar_z_d_phi_d + d_iar_y_d_phi_d
             - phi_d * d_iwr_z_d_phi_d
             - iwr_z;
-    let d_hdotr_z_d_phi_d = phi_d * d_iwr_y_d_phi_d + d_iar_z_d_phi_d + iwr_y
+    let d_hdotr_z_d_phi_d = phi_d * d_iwr_y_d_phi_d + iwr_y + d_iar_z_d_phi_d
         - omegar_y * d_iwr_x_d_phi_d
         - iwr_x * d_omegar_y_d_phi_d;
     let d_accb_x_d_phi_d =
@@ -14217,7 +14216,7 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_accb_y_d_phi_d =
         psi_d * d_velb_x_d_phi_d + velb_x * d_psi_d_d_phi_d + d_dt_velb_y_d_phi_d;
     let d_alphab_x_d_phi_d = -(psi_d * d_omegab_y_d_phi_d + omegab_y * d_psi_d_d_phi_d);
-    let d_alphab_y_d_phi_d = d_phi_d_psi_d_d_phi_d + d_dt_omegab_y_d_phi_d;
+    let d_alphab_y_d_phi_d = d_dt_omegab_y_d_phi_d + d_phi_d_psi_d_d_phi_d;
     let d_iwb_x_d_phi_d = i_b_11 + i_b_12 * d_omegab_y_d_phi_d + i_b_13 * d_omegab_z_d_phi_d;
     let d_iwb_y_d_phi_d = i_b_12 + i_b_22 * d_omegab_y_d_phi_d + i_b_23 * d_omegab_z_d_phi_d;
     let d_iwb_z_d_phi_d = i_b_13 + i_b_23 * d_omegab_y_d_phi_d + i_b_33 * d_omegab_z_d_phi_d;
@@ -14228,14 +14227,14 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_iab_z_d_phi_d =
         i_b_13 * d_alphab_x_d_phi_d + i_b_23 * d_alphab_y_d_phi_d + i_b_33 * d_dt_omegab_z_d_phi_d;
     let d_hdotb_x_d_phi_d =
-        d_iab_x_d_phi_d + omegab_y * d_iwb_z_d_phi_d + iwb_z * d_omegab_y_d_phi_d
+        omegab_y * d_iwb_z_d_phi_d + iwb_z * d_omegab_y_d_phi_d + d_iab_x_d_phi_d
             - omegab_z * d_iwb_y_d_phi_d
             - iwb_y * d_omegab_z_d_phi_d;
     let d_hdotb_y_d_phi_d =
-        d_iab_y_d_phi_d + omegab_z * d_iwb_x_d_phi_d + iwb_x * d_omegab_z_d_phi_d
+        omegab_z * d_iwb_x_d_phi_d + iwb_x * d_omegab_z_d_phi_d + d_iab_y_d_phi_d
             - phi_d * d_iwb_z_d_phi_d
             - iwb_z;
-    let d_hdotb_z_d_phi_d = phi_d * d_iwb_y_d_phi_d + d_iab_z_d_phi_d + iwb_y
+    let d_hdotb_z_d_phi_d = phi_d * d_iwb_y_d_phi_d + iwb_y + d_iab_z_d_phi_d
         - omegab_y * d_iwb_x_d_phi_d
         - iwb_x * d_omegab_y_d_phi_d;
     let d_acch_x_d_phi_d =
@@ -14255,24 +14254,24 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_iah_z_d_phi_d =
         i_h_13 * d_alphah_x_d_phi_d + i_h_23 * d_alphah_y_d_phi_d + i_h_33 * d_dt_omegah_z_d_phi_d;
     let d_hdoth_x_d_phi_d =
-        d_iah_x_d_phi_d + omegah_y * d_iwh_z_d_phi_d + iwh_z * d_omegah_y_d_phi_d
+        omegah_y * d_iwh_z_d_phi_d + iwh_z * d_omegah_y_d_phi_d + d_iah_x_d_phi_d
             - omegah_z * d_iwh_y_d_phi_d
             - iwh_y * d_omegah_z_d_phi_d;
     let d_hdoth_y_d_phi_d =
-        d_iah_y_d_phi_d + omegah_z * d_iwh_x_d_phi_d + iwh_x * d_omegah_z_d_phi_d
+        omegah_z * d_iwh_x_d_phi_d + iwh_x * d_omegah_z_d_phi_d + d_iah_y_d_phi_d
             - omegah_x * d_iwh_z_d_phi_d
             - iwh_z;
-    let d_hdoth_z_d_phi_d = d_iah_z_d_phi_d + omegah_x * d_iwh_y_d_phi_d + iwh_y
+    let d_hdoth_z_d_phi_d = omegah_x * d_iwh_y_d_phi_d + iwh_y + d_iah_z_d_phi_d
         - omegah_y * d_iwh_x_d_phi_d
         - iwh_x * d_omegah_y_d_phi_d;
     let d_accf_x_d_phi_d =
         d_dt_velf_x_d_phi_d - psi_d * d_velf_y_d_phi_d - velf_y * d_psi_d_d_phi_d;
     let d_accf_y_d_phi_d =
-        d_dt_velf_y_d_phi_d + psi_d * d_velf_x_d_phi_d + velf_x * d_psi_d_d_phi_d;
+        psi_d * d_velf_x_d_phi_d + velf_x * d_psi_d_d_phi_d + d_dt_velf_y_d_phi_d;
     let d_alphaf_x_d_phi_d =
         d_dt_omegaf_x_d_phi_d - psi_d * d_omegaf_y_d_phi_d - omegaf_y * d_psi_d_d_phi_d;
     let d_alphaf_y_d_phi_d =
-        d_dt_omegaf_y_d_phi_d + psi_d * d_omegaf_x_d_phi_d + omegaf_x * d_psi_d_d_phi_d;
+        psi_d * d_omegaf_x_d_phi_d + omegaf_x * d_psi_d_d_phi_d + d_dt_omegaf_y_d_phi_d;
     let d_iwf_x_d_phi_d =
         i_f_11 * d_omegaf_x_d_phi_d + i_f_12 * d_omegaf_y_d_phi_d + i_f_13 * d_omegaf_z_d_phi_d;
     let d_iwf_y_d_phi_d =
@@ -14286,11 +14285,11 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_iaf_z_d_phi_d =
         i_f_13 * d_alphaf_x_d_phi_d + i_f_23 * d_alphaf_y_d_phi_d + i_f_33 * d_dt_omegaf_z_d_phi_d;
     let d_hdotf_x_d_phi_d =
-        d_iaf_x_d_phi_d + omegaf_y * d_iwf_z_d_phi_d + iwf_z * d_omegaf_y_d_phi_d
+        omegaf_y * d_iwf_z_d_phi_d + iwf_z * d_omegaf_y_d_phi_d + d_iaf_x_d_phi_d
             - omegaf_z * d_iwf_y_d_phi_d
             - iwf_y * d_omegaf_z_d_phi_d;
     let d_hdotf_y_d_phi_d =
-        d_iaf_y_d_phi_d + omegaf_z * d_iwf_x_d_phi_d + iwf_x * d_omegaf_z_d_phi_d
+        omegaf_z * d_iwf_x_d_phi_d + iwf_x * d_omegaf_z_d_phi_d + d_iaf_y_d_phi_d
             - omegaf_x * d_iwf_z_d_phi_d
             - iwf_z * d_omegaf_x_d_phi_d;
     let d_hdotf_z_d_phi_d =
@@ -14300,9 +14299,6 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
     let d_f1_d_phi_d = -(m_b_vib_phi_z * d_dt_velb_z_d_phi_d
         + m_h_vih_phi_z * d_dt_velh_z_d_phi_d
         + m_f_vif_phi_z * d_dt_velf_z_d_phi_d
-        + d_hdotr_x_d_phi_d
-        + d_hdotb_x_d_phi_d
-        + d_hdoth_x_d_phi_d
         + m_r_vr_phi_y * d_accr_y_d_phi_d
         + wir_phi_y * d_hdotr_y_d_phi_d
         + wir_phi_z * d_hdotr_z_d_phi_d
@@ -14317,9 +14313,12 @@ fn partials_phi_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3] {
         + m_b_vib_phi_x * d_accb_x_d_phi_d
         + m_h_vih_phi_x * d_acch_x_d_phi_d
         + m_f_vif_phi_x * d_accf_x_d_phi_d
+        + d_hdotr_x_d_phi_d
+        + d_hdotb_x_d_phi_d
         + m_b_vib_phi_y * d_accb_y_d_phi_d
         + m_h_vih_phi_y * d_acch_y_d_phi_d
         + m_f_vif_phi_y * d_accf_y_d_phi_d
+        + d_hdoth_x_d_phi_d
         + m_r_vr_phi_z * d_dt_velr_z_d_phi_d);
     let d_f2_d_phi_d = -(m_r_vir_delta_x * d_accr_x_d_phi_d
         + m_b_vib_delta_x * d_accb_x_d_phi_d
@@ -15440,7 +15439,7 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
     let d_dt_vq_theta_b_y_d_delta_d =
         sin_phi * d_r_f_dt_down_f_x_d_delta_d + d_dt_vf_theta_b_y_d_delta_d;
     let d_dt_vq_delta_x_d_delta_d =
-        lam_y * d_r_f_dt_n_f_d_delta_d + r_f_n_f * d_dt_lam_y_d_delta_d + d_dt_vf_delta_x_d_delta_d
+        lam_y * d_r_f_dt_n_f_d_delta_d + d_dt_vf_delta_x_d_delta_d + r_f_n_f * d_dt_lam_y_d_delta_d
             - r_f_down_f_y * d_dt_lam_z_d_delta_d
             - lam_z * d_r_f_dt_down_f_y_d_delta_d;
     let d_dt_vq_delta_y_d_delta_d = lam_z * d_r_f_dt_down_f_x_d_delta_d
@@ -15525,7 +15524,7 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
     let d_dt_wir_phi_y_d_delta_d = d_cos_phi_dt_pitch_phi_d_delta_d;
     let d_dt_wir_phi_z_d_delta_d = d_sin_phi_dt_pitch_phi_d_delta_d + d_dt_yaw_phi_d_delta_d;
     let d_dt_wir_delta_y_d_delta_d = d_cos_phi_dt_pitch_delta_d_delta_d;
-    let d_dt_wir_delta_z_d_delta_d = d_dt_yaw_delta_d_delta_d + d_sin_phi_dt_pitch_delta_d_delta_d;
+    let d_dt_wir_delta_z_d_delta_d = d_sin_phi_dt_pitch_delta_d_delta_d + d_dt_yaw_delta_d_delta_d;
     let d_dt_wir_theta_r_z_d_delta_d = d_dt_yaw_theta_r_d_delta_d;
     let d_dt_velr_x_d_delta_d = phi_d * d_dt_vir_phi_x_d_delta_d
         + delta_d * d_dt_vir_delta_x_d_delta_d
@@ -15543,8 +15542,8 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
         + vb_theta_b_x * d_dt_pitch_phi_d_delta_d;
     let d_dt_vib_phi_y_d_delta_d = pitch_phi * d_dt_vb_theta_b_y_d_delta_d
         + yaw_phi * d_dt_b_x_d_delta_d
-        + b_x * d_dt_yaw_phi_d_delta_d
         + d_dt_vb_phi_y_d_delta_d
+        + b_x * d_dt_yaw_phi_d_delta_d
         + vb_theta_b_y * d_dt_pitch_phi_d_delta_d;
     let d_dt_vib_phi_z_d_delta_d = pitch_phi * d_dt_vb_theta_b_z_d_delta_d
         + d_dt_vb_phi_z_d_delta_d
@@ -15566,7 +15565,7 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
     let d_dt_wib_phi_y_d_delta_d = d_cos_phi_dt_pitch_phi_d_delta_d;
     let d_dt_wib_phi_z_d_delta_d = d_sin_phi_dt_pitch_phi_d_delta_d + d_dt_yaw_phi_d_delta_d;
     let d_dt_wib_delta_y_d_delta_d = d_cos_phi_dt_pitch_delta_d_delta_d;
-    let d_dt_wib_delta_z_d_delta_d = d_dt_yaw_delta_d_delta_d + d_sin_phi_dt_pitch_delta_d_delta_d;
+    let d_dt_wib_delta_z_d_delta_d = d_sin_phi_dt_pitch_delta_d_delta_d + d_dt_yaw_delta_d_delta_d;
     let d_dt_velb_x_d_delta_d = phi_d * d_dt_vib_phi_x_d_delta_d
         + delta_d * d_dt_vib_delta_x_d_delta_d
         + theta_r_d * d_dt_vib_theta_r_x_d_delta_d
@@ -15581,16 +15580,16 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
         phi_d * d_dt_wib_phi_y_d_delta_d + delta_d * d_dt_wib_delta_y_d_delta_d + dt_wib_delta_y;
     let d_dt_omegab_z_d_delta_d = phi_d * d_dt_wib_phi_z_d_delta_d
         + delta_d * d_dt_wib_delta_z_d_delta_d
-        + d_theta_r_d_dt_yaw_theta_r_d_delta_d
-        + dt_wib_delta_z;
+        + dt_wib_delta_z
+        + d_theta_r_d_dt_yaw_theta_r_d_delta_d;
     let d_dt_vih_phi_x_d_delta_d = pitch_phi * d_dt_vh_theta_b_x_d_delta_d
         + yaw_phi * d_dt_vh_psi_x_d_delta_d
         + vh_psi_x * d_dt_yaw_phi_d_delta_d
         + vh_theta_b_x * d_dt_pitch_phi_d_delta_d;
     let d_dt_vih_phi_y_d_delta_d = pitch_phi * d_dt_vh_theta_b_y_d_delta_d
         + yaw_phi * d_dt_h_x_d_delta_d
-        + h_x * d_dt_yaw_phi_d_delta_d
         + d_dt_vh_phi_y_d_delta_d
+        + h_x * d_dt_yaw_phi_d_delta_d
         + vh_theta_b_y * d_dt_pitch_phi_d_delta_d;
     let d_dt_vih_phi_z_d_delta_d = pitch_phi * d_dt_vh_theta_b_z_d_delta_d
         + d_dt_vh_phi_z_d_delta_d
@@ -15616,7 +15615,7 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
     let d_dt_wih_phi_z_d_delta_d = d_sin_phi_dt_pitch_phi_d_delta_d + d_dt_yaw_phi_d_delta_d;
     let d_dt_wih_delta_y_d_delta_d = d_dt_lam_y_d_delta_d + d_cos_phi_dt_pitch_delta_d_delta_d;
     let d_dt_wih_delta_z_d_delta_d =
-        d_dt_yaw_delta_d_delta_d + d_dt_lam_z_d_delta_d + d_sin_phi_dt_pitch_delta_d_delta_d;
+        d_dt_lam_z_d_delta_d + d_sin_phi_dt_pitch_delta_d_delta_d + d_dt_yaw_delta_d_delta_d;
     let d_dt_velh_x_d_delta_d = phi_d * d_dt_vih_phi_x_d_delta_d
         + delta_d * d_dt_vih_delta_x_d_delta_d
         + theta_r_d * d_dt_vih_theta_r_x_d_delta_d
@@ -15632,8 +15631,8 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
         phi_d * d_dt_wih_phi_y_d_delta_d + delta_d * d_dt_wih_delta_y_d_delta_d + dt_wih_delta_y;
     let d_dt_omegah_z_d_delta_d = phi_d * d_dt_wih_phi_z_d_delta_d
         + delta_d * d_dt_wih_delta_z_d_delta_d
-        + d_theta_r_d_dt_yaw_theta_r_d_delta_d
-        + dt_wih_delta_z;
+        + dt_wih_delta_z
+        + d_theta_r_d_dt_yaw_theta_r_d_delta_d;
     let d_dt_vif_phi_x_d_delta_d = pitch_phi * d_dt_vf_theta_b_x_d_delta_d
         + yaw_phi * d_dt_vf_psi_x_d_delta_d
         + vf_psi_x * d_dt_yaw_phi_d_delta_d
@@ -15679,18 +15678,18 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
         + d_dt_lam_y_d_delta_d
         + rh_22 * d_dt_spin_delta_d_delta_d
         + d_cos_phi_dt_pitch_delta_d_delta_d;
-    let d_dt_wif_delta_z_d_delta_d = d_dt_yaw_delta_d_delta_d
-        + spin_delta * d_dt_rh_32_d_delta_d
+    let d_dt_wif_delta_z_d_delta_d = spin_delta * d_dt_rh_32_d_delta_d
         + d_dt_lam_z_d_delta_d
         + rh_32 * d_dt_spin_delta_d_delta_d
-        + d_sin_phi_dt_pitch_delta_d_delta_d;
+        + d_sin_phi_dt_pitch_delta_d_delta_d
+        + d_dt_yaw_delta_d_delta_d;
     let d_dt_wif_theta_r_x_d_delta_d =
         spin_theta_r * d_dt_rh_12_d_delta_d + rh_12 * d_dt_spin_theta_r_d_delta_d;
     let d_dt_wif_theta_r_y_d_delta_d =
         spin_theta_r * d_dt_rh_22_d_delta_d + rh_22 * d_dt_spin_theta_r_d_delta_d;
-    let d_dt_wif_theta_r_z_d_delta_d = d_dt_yaw_theta_r_d_delta_d
-        + spin_theta_r * d_dt_rh_32_d_delta_d
-        + rh_32 * d_dt_spin_theta_r_d_delta_d;
+    let d_dt_wif_theta_r_z_d_delta_d = spin_theta_r * d_dt_rh_32_d_delta_d
+        + rh_32 * d_dt_spin_theta_r_d_delta_d
+        + d_dt_yaw_theta_r_d_delta_d;
     let d_dt_velf_x_d_delta_d = phi_d * d_dt_vif_phi_x_d_delta_d
         + delta_d * d_dt_vif_delta_x_d_delta_d
         + theta_r_d * d_dt_vif_theta_r_x_d_delta_d
@@ -15716,14 +15715,14 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
     let d_accr_x_d_delta_d = d_dt_velr_x_d_delta_d - velr_y * d_psi_d_d_delta_d;
     let d_accr_y_d_delta_d = psi_d * d_velr_x_d_delta_d + velr_x * d_psi_d_d_delta_d;
     let d_alphar_x_d_delta_d = -(psi_d * d_omegar_y_d_delta_d + omegar_y * d_psi_d_d_delta_d);
-    let d_alphar_y_d_delta_d = d_dt_omegar_y_d_delta_d + d_phi_d_psi_d_d_delta_d;
+    let d_alphar_y_d_delta_d = d_phi_d_psi_d_d_delta_d + d_dt_omegar_y_d_delta_d;
     let d_iwr_y_d_delta_d = i_r_22 * d_omegar_y_d_delta_d + i_r_23 * d_omegar_z_d_delta_d;
     let d_iwr_z_d_delta_d = i_r_23 * d_omegar_y_d_delta_d + i_r_33 * d_omegar_z_d_delta_d;
     let d_iar_x_d_delta_d = p.i_rxx * d_alphar_x_d_delta_d;
     let d_iar_y_d_delta_d = i_r_22 * d_alphar_y_d_delta_d + i_r_23 * d_dt_omegar_z_d_delta_d;
     let d_iar_z_d_delta_d = i_r_23 * d_alphar_y_d_delta_d + i_r_33 * d_dt_omegar_z_d_delta_d;
     let d_hdotr_x_d_delta_d =
-        omegar_y * d_iwr_z_d_delta_d + d_iar_x_d_delta_d + iwr_z * d_omegar_y_d_delta_d
+        d_iar_x_d_delta_d + omegar_y * d_iwr_z_d_delta_d + iwr_z * d_omegar_y_d_delta_d
             - omegar_z * d_iwr_y_d_delta_d
             - iwr_y * d_omegar_z_d_delta_d;
     let d_hdotr_y_d_delta_d =
@@ -15733,9 +15732,9 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
     let d_accb_x_d_delta_d =
         d_dt_velb_x_d_delta_d - psi_d * d_velb_y_d_delta_d - velb_y * d_psi_d_d_delta_d;
     let d_accb_y_d_delta_d =
-        psi_d * d_velb_x_d_delta_d + d_dt_velb_y_d_delta_d + velb_x * d_psi_d_d_delta_d;
+        psi_d * d_velb_x_d_delta_d + velb_x * d_psi_d_d_delta_d + d_dt_velb_y_d_delta_d;
     let d_alphab_x_d_delta_d = -(psi_d * d_omegab_y_d_delta_d + omegab_y * d_psi_d_d_delta_d);
-    let d_alphab_y_d_delta_d = d_dt_omegab_y_d_delta_d + d_phi_d_psi_d_d_delta_d;
+    let d_alphab_y_d_delta_d = d_phi_d_psi_d_d_delta_d + d_dt_omegab_y_d_delta_d;
     let d_iwb_x_d_delta_d = i_b_12 * d_omegab_y_d_delta_d + i_b_13 * d_omegab_z_d_delta_d;
     let d_iwb_y_d_delta_d = i_b_22 * d_omegab_y_d_delta_d + i_b_23 * d_omegab_z_d_delta_d;
     let d_iwb_z_d_delta_d = i_b_23 * d_omegab_y_d_delta_d + i_b_33 * d_omegab_z_d_delta_d;
@@ -15749,11 +15748,11 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
         + i_b_23 * d_alphab_y_d_delta_d
         + i_b_33 * d_dt_omegab_z_d_delta_d;
     let d_hdotb_x_d_delta_d =
-        omegab_y * d_iwb_z_d_delta_d + d_iab_x_d_delta_d + iwb_z * d_omegab_y_d_delta_d
+        d_iab_x_d_delta_d + omegab_y * d_iwb_z_d_delta_d + iwb_z * d_omegab_y_d_delta_d
             - omegab_z * d_iwb_y_d_delta_d
             - iwb_y * d_omegab_z_d_delta_d;
     let d_hdotb_y_d_delta_d =
-        omegab_z * d_iwb_x_d_delta_d + d_iab_y_d_delta_d + iwb_x * d_omegab_z_d_delta_d
+        d_iab_y_d_delta_d + omegab_z * d_iwb_x_d_delta_d + iwb_x * d_omegab_z_d_delta_d
             - phi_d * d_iwb_z_d_delta_d;
     let d_hdotb_z_d_delta_d = phi_d * d_iwb_y_d_delta_d + d_iab_z_d_delta_d
         - omegab_y * d_iwb_x_d_delta_d
@@ -15761,11 +15760,11 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
     let d_acch_x_d_delta_d =
         d_dt_velh_x_d_delta_d - psi_d * d_velh_y_d_delta_d - velh_y * d_psi_d_d_delta_d;
     let d_acch_y_d_delta_d =
-        psi_d * d_velh_x_d_delta_d + d_dt_velh_y_d_delta_d + velh_x * d_psi_d_d_delta_d;
+        psi_d * d_velh_x_d_delta_d + velh_x * d_psi_d_d_delta_d + d_dt_velh_y_d_delta_d;
     let d_alphah_x_d_delta_d =
         d_dt_omegah_x_d_delta_d - psi_d * d_omegah_y_d_delta_d - omegah_y * d_psi_d_d_delta_d;
     let d_alphah_y_d_delta_d =
-        psi_d * d_omegah_x_d_delta_d + d_dt_omegah_y_d_delta_d + omegah_x * d_psi_d_d_delta_d;
+        psi_d * d_omegah_x_d_delta_d + omegah_x * d_psi_d_d_delta_d + d_dt_omegah_y_d_delta_d;
     let d_iwh_x_d_delta_d = i_h_11 * d_omegah_x_d_delta_d
         + i_h_12 * d_omegah_y_d_delta_d
         + i_h_13 * d_omegah_z_d_delta_d;
@@ -15785,25 +15784,25 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
         + i_h_23 * d_alphah_y_d_delta_d
         + i_h_33 * d_dt_omegah_z_d_delta_d;
     let d_hdoth_x_d_delta_d =
-        omegah_y * d_iwh_z_d_delta_d + d_iah_x_d_delta_d + iwh_z * d_omegah_y_d_delta_d
+        d_iah_x_d_delta_d + omegah_y * d_iwh_z_d_delta_d + iwh_z * d_omegah_y_d_delta_d
             - omegah_z * d_iwh_y_d_delta_d
             - iwh_y * d_omegah_z_d_delta_d;
     let d_hdoth_y_d_delta_d =
-        omegah_z * d_iwh_x_d_delta_d + d_iah_y_d_delta_d + iwh_x * d_omegah_z_d_delta_d
+        d_iah_y_d_delta_d + omegah_z * d_iwh_x_d_delta_d + iwh_x * d_omegah_z_d_delta_d
             - omegah_x * d_iwh_z_d_delta_d
             - iwh_z * d_omegah_x_d_delta_d;
     let d_hdoth_z_d_delta_d =
-        omegah_x * d_iwh_y_d_delta_d + d_iah_z_d_delta_d + iwh_y * d_omegah_x_d_delta_d
+        d_iah_z_d_delta_d + omegah_x * d_iwh_y_d_delta_d + iwh_y * d_omegah_x_d_delta_d
             - omegah_y * d_iwh_x_d_delta_d
             - iwh_x * d_omegah_y_d_delta_d;
     let d_accf_x_d_delta_d =
         d_dt_velf_x_d_delta_d - psi_d * d_velf_y_d_delta_d - velf_y * d_psi_d_d_delta_d;
     let d_accf_y_d_delta_d =
-        psi_d * d_velf_x_d_delta_d + d_dt_velf_y_d_delta_d + velf_x * d_psi_d_d_delta_d;
+        d_dt_velf_y_d_delta_d + psi_d * d_velf_x_d_delta_d + velf_x * d_psi_d_d_delta_d;
     let d_alphaf_x_d_delta_d =
         d_dt_omegaf_x_d_delta_d - psi_d * d_omegaf_y_d_delta_d - omegaf_y * d_psi_d_d_delta_d;
     let d_alphaf_y_d_delta_d =
-        psi_d * d_omegaf_x_d_delta_d + d_dt_omegaf_y_d_delta_d + omegaf_x * d_psi_d_d_delta_d;
+        d_dt_omegaf_y_d_delta_d + psi_d * d_omegaf_x_d_delta_d + omegaf_x * d_psi_d_d_delta_d;
     let d_iwf_x_d_delta_d = i_f_11 * d_omegaf_x_d_delta_d
         + i_f_12 * d_omegaf_y_d_delta_d
         + i_f_13 * d_omegaf_z_d_delta_d;
@@ -15823,33 +15822,33 @@ fn partials_delta_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 3]
         + i_f_23 * d_alphaf_y_d_delta_d
         + i_f_33 * d_dt_omegaf_z_d_delta_d;
     let d_hdotf_x_d_delta_d =
-        omegaf_y * d_iwf_z_d_delta_d + d_iaf_x_d_delta_d + iwf_z * d_omegaf_y_d_delta_d
+        d_iaf_x_d_delta_d + omegaf_y * d_iwf_z_d_delta_d + iwf_z * d_omegaf_y_d_delta_d
             - omegaf_z * d_iwf_y_d_delta_d
             - iwf_y * d_omegaf_z_d_delta_d;
     let d_hdotf_y_d_delta_d =
-        omegaf_z * d_iwf_x_d_delta_d + d_iaf_y_d_delta_d + iwf_x * d_omegaf_z_d_delta_d
+        d_iaf_y_d_delta_d + omegaf_z * d_iwf_x_d_delta_d + iwf_x * d_omegaf_z_d_delta_d
             - omegaf_x * d_iwf_z_d_delta_d
             - iwf_z * d_omegaf_x_d_delta_d;
     let d_hdotf_z_d_delta_d =
-        omegaf_x * d_iwf_y_d_delta_d + d_iaf_z_d_delta_d + iwf_y * d_omegaf_x_d_delta_d
+        d_iaf_z_d_delta_d + omegaf_x * d_iwf_y_d_delta_d + iwf_y * d_omegaf_x_d_delta_d
             - omegaf_y * d_iwf_x_d_delta_d
             - iwf_x * d_omegaf_y_d_delta_d;
     let d_f1_d_delta_d = -(m_b_vib_phi_z * d_dt_velb_z_d_delta_d
         + m_h_vih_phi_z * d_dt_velh_z_d_delta_d
         + m_f_vif_phi_z * d_dt_velf_z_d_delta_d
+        + d_hdotr_x_d_delta_d
+        + d_hdotb_x_d_delta_d
         + m_r_vr_phi_y * d_accr_y_d_delta_d
         + wir_phi_y * d_hdotr_y_d_delta_d
         + wir_phi_z * d_hdotr_z_d_delta_d
+        + d_hdoth_x_d_delta_d
         + wib_phi_y * d_hdotb_y_d_delta_d
         + wib_phi_z * d_hdotb_z_d_delta_d
-        + d_hdotr_x_d_delta_d
         + wih_phi_y * d_hdoth_y_d_delta_d
         + wih_phi_z * d_hdoth_z_d_delta_d
-        + d_hdotb_x_d_delta_d
         + wif_phi_x * d_hdotf_x_d_delta_d
         + wif_phi_y * d_hdotf_y_d_delta_d
         + wif_phi_z * d_hdotf_z_d_delta_d
-        + d_hdoth_x_d_delta_d
         + m_r_vir_phi_x * d_accr_x_d_delta_d
         + m_b_vib_phi_x * d_accb_x_d_delta_d
         + m_h_vih_phi_x * d_acch_x_d_delta_d
@@ -16733,11 +16732,11 @@ fn partials_theta_r_d(p: &Parameters, shared: &[f64; PARTIALS_SHARED]) -> [f64; 
     let d_accf_x_d_theta_r_d =
         d_dt_velf_x_d_theta_r_d - psi_d * d_velf_y_d_theta_r_d - velf_y * d_psi_d_d_theta_r_d;
     let d_accf_y_d_theta_r_d =
-        psi_d * d_velf_x_d_theta_r_d + velf_x * d_psi_d_d_theta_r_d + d_dt_velf_y_d_theta_r_d;
+        psi_d * d_velf_x_d_theta_r_d + d_dt_velf_y_d_theta_r_d + velf_x * d_psi_d_d_theta_r_d;
     let d_alphaf_x_d_theta_r_d =
         d_dt_omegaf_x_d_theta_r_d - psi_d * d_omegaf_y_d_theta_r_d - omegaf_y * d_psi_d_d_theta_r_d;
     let d_alphaf_y_d_theta_r_d =
-        psi_d * d_omegaf_x_d_theta_r_d + omegaf_x * d_psi_d_d_theta_r_d + d_dt_omegaf_y_d_theta_r_d;
+        psi_d * d_omegaf_x_d_theta_r_d + d_dt_omegaf_y_d_theta_r_d + omegaf_x * d_psi_d_d_theta_r_d;
     let d_iwf_x_d_theta_r_d = i_f_11 * d_omegaf_x_d_theta_r_d
         + i_f_12 * d_omegaf_y_d_theta_r_d
         + i_f_13 * d_omegaf_z_d_theta_r_d;

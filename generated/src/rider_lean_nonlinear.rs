@@ -262,19 +262,19 @@ impl RiderLean {
         let i_fxx_rh_12 = b.i_fxx * rh_12;
         let rh_13 = sin_theta_b * rs_33 + cos_theta_b * rs_13;
         let i_hzz_rh_13 = b.i_hzz * rh_13;
-        let rh_21 = cos_phi_rs_21 + rb_21 * rs_11 + rb_23 * rs_31;
+        let rh_21 = rb_21 * rs_11 + rb_23 * rs_31 + cos_phi_rs_21;
         let c_rh_21 = b.c * rh_21;
         let i_hxz_rh_21 = b.i_hxz * rh_21;
         let rh_22 = cos_phi * cos_delta + rb_21 * rs_12 + rb_23 * rs_32;
         let i_fyy_rh_22 = b.i_fyy * rh_22;
         let i_hyy_rh_22 = b.i_hyy * rh_22;
-        let rh_23 = cos_phi_rs_23 + rb_21 * rs_13 + rb_23 * rs_33;
+        let rh_23 = rb_21 * rs_13 + rb_23 * rs_33 + cos_phi_rs_23;
         let i_hzz_rh_23 = b.i_hzz * rh_23;
         let rh_31 = sin_phi * rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
         let i_hxz_rh_31 = b.i_hxz * rh_31;
         let i_hxx_rh_31 = b.i_hxx * rh_31;
         let c_rh_31 = b.c * rh_31;
-        let rh_32 = sin_phi_cos_delta + rb_31 * rs_12 + rb_33 * rs_32;
+        let rh_32 = rb_31 * rs_12 + rb_33 * rs_32 + sin_phi_cos_delta;
         let i_fxx_rh_32 = b.i_fxx * rh_32;
         let rh_12_rh_32 = rh_12 * rh_32;
         let rh_33 = sin_phi * rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
@@ -300,7 +300,7 @@ impl RiderLean {
         let s_x_phi_d_cos_phi = s_x * phi_d_cos_phi;
         let lam_z_s_x = lam_z * s_x;
         let lam_y_s_x = lam_y * s_x;
-        let s_y = b.w * rb_21 + b.c * rb_21 + vr_phi_z + r_r_rb_23;
+        let s_y = b.w * rb_21 + b.c * rb_21 + r_r_rb_23 + vr_phi_z;
         let sin_phi_s_y = sin_phi * s_y;
         let s_y_phi_d_cos_phi = s_y * phi_d_cos_phi;
         let lam_z_s_y = lam_z * s_y;
@@ -311,7 +311,7 @@ impl RiderLean {
         let lam_y_s_z = lam_y * s_z;
         let lam_x_s_z = lam_x * s_z;
         let b_x = b.x_b * cos_theta_b + b.z_b * sin_theta_b + r_r_sin_theta_b;
-        let b_y = b.x_b * rb_21 + b.z_b * rb_23 + vr_phi_z + r_r_rb_23;
+        let b_y = b.x_b * rb_21 + b.z_b * rb_23 + r_r_rb_23 + vr_phi_z;
         let b_z = b.x_b * rb_31 + b.z_b * rb_33 + r_r_rb_33 - vr_phi_y;
         let h_x = b.x_h * rh_11 + b.z_h * rh_13 + s_x - b.w * rh_11 - c_rh_11;
         let h_y = b.x_h * rh_21 + b.z_h * rh_23 + s_y - b.w * rh_21 - c_rh_21;
@@ -323,15 +323,15 @@ impl RiderLean {
         let cos_phi_j_x = cos_phi * j_x;
         let j_x_phi_d_sin_phi = j_x * phi_d_sin_phi;
         let j_x_phi_d_cos_phi = j_x * phi_d_cos_phi;
-        let j_y = rb_23 * p.z_j + rb_21_x_j + vr_phi_z + r_r_rb_23;
+        let j_y = rb_21_x_j + r_r_rb_23 + rb_23 * p.z_j + vr_phi_z;
         let sin_phi_j_y = sin_phi * j_y;
         let j_y_phi_d_cos_phi = j_y * phi_d_cos_phi;
-        let j_z = rb_33 * p.z_j + rb_31_x_j + r_r_rb_33 - vr_phi_y;
+        let j_z = rb_31_x_j + rb_33 * p.z_j + r_r_rb_33 - vr_phi_y;
         let cos_phi_j_z = cos_phi * j_z;
         let j_z_phi_d_sin_phi = j_z * phi_d_sin_phi;
         let g_x = cos_theta_b * p.x_g + p.z_g * rg_13 + j_x - p.z_j * rg_13 - cos_theta_b_x_j;
-        let g_y = p.z_g * rg_23 + rb_21 * p.x_g + j_y - p.z_j * rg_23 - rb_21_x_j;
-        let g_z = p.z_g * rg_33 + rb_31 * p.x_g + j_z - p.z_j * rg_33 - rb_31_x_j;
+        let g_y = p.z_g * rg_23 + j_y + rb_21 * p.x_g - p.z_j * rg_23 - rb_21_x_j;
+        let g_z = p.z_g * rg_33 + j_z + rb_31 * p.x_g - p.z_j * rg_33 - rb_31_x_j;
         let n_f = (rh_12.powi(2) + rh_22.powi(2)).sqrt();
         let r_f_n_f = b.r_f * n_f;
         let inv_n_f = 1.0 / n_f;
@@ -344,14 +344,14 @@ impl RiderLean {
         let r_f_down_f_y = b.r_f * down_f_y;
         let q_x = r_f_down_f_x + f_x;
         let q_y = r_f_down_f_y + f_y;
-        let q_z = r_f_n_f + f_z;
+        let q_z = f_z + r_f_n_f;
         let heading_y = -rh_12_over_n_f;
         let dphi_rb_23 = -rb_33;
         let dphi_rb_31 = rb_21;
         let dphi_rb_33 = -dtheta_rb_21;
         let dphi_rh_22 = rs_12 * dphi_rb_21 + rs_32 * dphi_rb_23 - sin_phi_cos_delta;
-        let dphi_rh_31 = cos_phi_rs_21 + rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33;
-        let dphi_rh_33 = cos_phi_rs_23 + rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33;
+        let dphi_rh_31 = rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33 + cos_phi_rs_21;
+        let dphi_rh_33 = rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33 + cos_phi_rs_23;
         let dphi_s_z = b.w * dphi_rb_31 + b.c * dphi_rb_31 + b.r_r * dphi_rb_33 + vr_phi_z;
         let dphi_f_z = dphi_s_z - b.c * dphi_rh_31 - b.r_f * dphi_rh_33;
         let dphi_n_f = heading_x * dphi_rh_22;
@@ -366,7 +366,7 @@ impl RiderLean {
         let dtheta_rh_33 = rs_13 * dtheta_rb_31 + rs_33 * dtheta_rb_33;
         let dtheta_s_z = b.w * dtheta_rb_31 + b.c * dtheta_rb_31 + b.r_r * dtheta_rb_33;
         let dtheta_f_z = dtheta_s_z - b.c * dtheta_rh_31 - b.r_f * dtheta_rh_33;
-        let dtheta_n_f = heading_x * dtheta_rh_22 + dtheta_rh_12_rh_12_over_n_f;
+        let dtheta_n_f = dtheta_rh_12_rh_12_over_n_f + heading_x * dtheta_rh_22;
         let dtheta_q_z = b.r_f * dtheta_n_f + dtheta_f_z;
         let inv_dtheta_q_z = 1.0 / dtheta_q_z;
         let dphi_q_z_over_dtheta_q_z = dphi_q_z * inv_dtheta_q_z;
@@ -381,7 +381,7 @@ impl RiderLean {
         let ddelta_rh_31 = sin_phi * ddelta_rs_21 + rb_31 * ddelta_rs_11 + rb_33 * ddelta_rs_31;
         let ddelta_rh_33 = sin_phi * ddelta_rs_23 + rb_31 * ddelta_rs_13 + rb_33 * ddelta_rs_33;
         let ddelta_f_z = -(b.c * ddelta_rh_31 + b.r_f * ddelta_rh_33);
-        let ddelta_n_f = heading_x * ddelta_rh_22 + ddelta_rh_12_rh_12_over_n_f;
+        let ddelta_n_f = ddelta_rh_12_rh_12_over_n_f + heading_x * ddelta_rh_22;
         let ddelta_q_z = b.r_f * ddelta_n_f + ddelta_f_z;
         let ddelta_q_z_over_dtheta_q_z = ddelta_q_z * inv_dtheta_q_z;
         let vr_psi_x = -vr_phi_z;
@@ -392,7 +392,7 @@ impl RiderLean {
         let vb_psi_x = vr_psi_x + vr_phi_z - b_y;
         let vb_phi_y = -b_z;
         let vb_phi_z = b_y;
-        let vb_theta_b_x = cos_phi * b_z + vr_theta_b_x + cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi
+        let vb_theta_b_x = cos_phi * b_z + cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi + vr_theta_b_x
             - sin_phi * b_y;
         let vb_theta_b_y = sin_phi * b_x;
         let vb_theta_b_z = -cos_phi * b_x;
@@ -400,7 +400,7 @@ impl RiderLean {
         let vs_phi_y = -s_z;
         let vs_phi_z = s_y;
         let vs_theta_b_x =
-            cos_phi_s_z + vr_theta_b_x + cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi - sin_phi_s_y;
+            cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi + cos_phi_s_z + vr_theta_b_x - sin_phi_s_y;
         let vs_theta_b_z = -cos_phi_s_x;
         let vh_psi_x = s_y + vs_psi_x - h_y;
         let vh_phi_y = s_z + vs_phi_y - h_z;
@@ -408,7 +408,7 @@ impl RiderLean {
         let vh_theta_b_x = cos_phi * h_z + sin_phi_s_y + vs_theta_b_x - sin_phi * h_y - cos_phi_s_z;
         let vh_theta_b_y = sin_phi * h_x;
         let vh_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * h_x;
-        let vh_delta_x = lam_y * h_z + lam_z_s_y - lam_z * h_y - lam_y_s_z;
+        let vh_delta_x = lam_z_s_y + lam_y * h_z - lam_y_s_z - lam_z * h_y;
         let vh_delta_y = lam_x_s_z + lam_z * h_x - lam_z_s_x - lam_x * h_z;
         let vh_delta_z = lam_y_s_x + lam_x * h_y - lam_x_s_y - lam_y * h_x;
         let vf_psi_x = s_y + vs_psi_x - f_y;
@@ -417,7 +417,7 @@ impl RiderLean {
         let vf_theta_b_x = cos_phi * f_z + sin_phi_s_y + vs_theta_b_x - sin_phi * f_y - cos_phi_s_z;
         let vf_theta_b_y = sin_phi * f_x;
         let vf_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * f_x;
-        let vf_delta_x = lam_y * f_z + lam_z_s_y - lam_z * f_y - lam_y_s_z;
+        let vf_delta_x = lam_z_s_y + lam_y * f_z - lam_y_s_z - lam_z * f_y;
         let vf_delta_y = lam_x_s_z + lam_z * f_x - lam_z_s_x - lam_x * f_z;
         let vf_delta_z = lam_y_s_x + lam_x * f_y - lam_x_s_y - lam_y * f_x;
         let vq_psi_x = vf_psi_x - r_f_down_f_y;
@@ -486,14 +486,14 @@ impl RiderLean {
         let vj_phi_y = -j_z;
         let vj_phi_z = j_y;
         let vj_theta_b_x =
-            cos_phi_j_z + vr_theta_b_x + cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi - sin_phi_j_y;
+            cos_phi_r_r_cos_phi + sin_phi_r_r_sin_phi + cos_phi_j_z + vr_theta_b_x - sin_phi_j_y;
         let vj_theta_b_z = -cos_phi_j_x;
         let vg_psi_x = j_y + vj_psi_x - g_y;
         let vg_phi_y = j_z + vj_phi_y - g_z;
         let vg_phi_z = g_y + vj_phi_z - j_y;
-        let vg_theta_b_x = cos_phi * g_z + sin_phi_j_y + vj_theta_b_x - sin_phi * g_y - cos_phi_j_z;
+        let vg_theta_b_x = cos_phi * g_z + vj_theta_b_x + sin_phi_j_y - sin_phi * g_y - cos_phi_j_z;
         let vg_theta_b_y = sin_phi * g_x;
-        let vg_theta_b_z = cos_phi_j_x + vj_theta_b_z - cos_phi * g_x;
+        let vg_theta_b_z = vj_theta_b_z + cos_phi_j_x - cos_phi * g_x;
         let vg_phi_r_x = rb_21 * g_z + rb_31 * j_y - rb_21 * j_z - rb_31 * g_y;
         let m_g_vg_phi_r_x = p.m_g * vg_phi_r_x;
         let vg_phi_r_y = cos_theta_b * j_z + rb_31 * g_x - cos_theta_b * g_z - rb_31 * j_x;
@@ -566,23 +566,23 @@ impl RiderLean {
             + cos_theta_b.powi(2) * p.i_gxx;
         let i_g_12 = cos_theta_b * i_gxz_rg_23
             + cos_theta_b * rb_21_i_gxx
-            + rb_21 * i_gxz_rg_13
             + rg_22 * i_gyy_rg_12
-            + rg_23 * i_gzz_rg_13;
+            + rg_23 * i_gzz_rg_13
+            + rb_21 * i_gxz_rg_13;
         let i_g_13 = cos_theta_b * rb_31_i_gxx
             + cos_theta_b * i_gxz_rg_33
-            + rb_31 * i_gxz_rg_13
             + rg_32 * i_gyy_rg_12
-            + rg_33 * i_gzz_rg_13;
-        let i_g_22 = 2.0 * rb_21 * i_gxz_rg_23
-            + rb_21 * rb_21_i_gxx
-            + rg_22 * i_gyy_rg_22
-            + rg_23 * i_gzz_rg_23;
-        let i_g_23 = rb_21 * rb_31_i_gxx
+            + rg_33 * i_gzz_rg_13
+            + rb_31 * i_gxz_rg_13;
+        let i_g_22 = rg_22 * i_gyy_rg_22
+            + rg_23 * i_gzz_rg_23
+            + 2.0 * rb_21 * i_gxz_rg_23
+            + rb_21 * rb_21_i_gxx;
+        let i_g_23 = rg_32 * i_gyy_rg_22
+            + rg_33 * i_gzz_rg_23
+            + rb_21 * rb_31_i_gxx
             + rb_21 * i_gxz_rg_33
-            + rb_31 * i_gxz_rg_23
-            + rg_32 * i_gyy_rg_22
-            + rg_33 * i_gzz_rg_23;
+            + rb_31 * i_gxz_rg_23;
         let i_g_33 = p.i_gyy * rg_32.powi(2)
             + p.i_gzz * rg_33.powi(2)
             + rb_31 * rb_31_i_gxx
@@ -643,7 +643,7 @@ impl RiderLean {
         let wih_phi_y = wir_phi_y;
         let wih_phi_z = yaw_phi + sin_phi_pitch_phi;
         let wih_delta_y = wir_delta_y + lam_y;
-        let wih_delta_z = yaw_delta + lam_z + sin_phi_pitch_delta;
+        let wih_delta_z = yaw_delta + sin_phi_pitch_delta + lam_z;
         let velh_x = phi_d * vih_phi_x + delta_d * vih_delta_x + theta_r_d * vih_theta_r_x;
         let velh_y = phi_d * vih_phi_y + delta_d * vih_delta_y + theta_r_d * vih_theta_r_y;
         let omegah_x = phi_d + delta_d * lam_x;
@@ -667,10 +667,10 @@ impl RiderLean {
         let m_f_vif_theta_r_y = b.m_f * vif_theta_r_y;
         let wif_phi_x = 1.0 + rh_12 * spin_phi;
         let wif_phi_y = wir_phi_y + rh_22 * spin_phi;
-        let wif_phi_z = yaw_phi + rh_32 * spin_phi + sin_phi_pitch_phi;
+        let wif_phi_z = yaw_phi + sin_phi_pitch_phi + rh_32 * spin_phi;
         let wif_delta_x = rh_12 * spin_delta + lam_x;
         let wif_delta_y = wir_delta_y + rh_22 * spin_delta + lam_y;
-        let wif_delta_z = yaw_delta + rh_32 * spin_delta + lam_z + sin_phi_pitch_delta;
+        let wif_delta_z = yaw_delta + sin_phi_pitch_delta + rh_32 * spin_delta + lam_z;
         let wif_theta_r_x = rh_12 * spin_theta_r;
         let wif_theta_r_y = rh_22 * spin_theta_r;
         let wif_theta_r_z = yaw_theta_r + rh_32 * spin_theta_r;
@@ -715,13 +715,13 @@ impl RiderLean {
         let vp_y = velr_y - dt_vr_phi_z;
         let x_p_d = cos_psi * vp_x - sin_psi * vp_y;
         let y_p_d = sin_psi * vp_x + cos_psi * vp_y;
-        let dt_rb_21 = sin_phi_cos_theta_b_theta_b_d + sin_theta_b_phi_d_cos_phi;
+        let dt_rb_21 = sin_theta_b_phi_d_cos_phi + sin_phi_cos_theta_b_theta_b_d;
         let dt_rb_21_x_j = dt_rb_21 * p.x_j;
         let dt_rb_23 = sin_phi_sin_theta_b_theta_b_d - cos_theta_b_phi_d_cos_phi;
         let r_r_dt_rb_23 = b.r_r * dt_rb_23;
         let dt_rb_31 = sin_theta_b_phi_d_sin_phi - cos_phi_cos_theta_b_theta_b_d;
         let dt_rb_31_x_j = dt_rb_31 * p.x_j;
-        let dt_rb_33 = -(cos_phi_sin_theta_b_theta_b_d + cos_theta_b_phi_d_sin_phi);
+        let dt_rb_33 = -(cos_theta_b_phi_d_sin_phi + cos_phi_sin_theta_b_theta_b_d);
         let r_r_dt_rb_33 = b.r_r * dt_rb_33;
         let dt_rs_11 = sin_lambda * dt_ddelta_rs_23 - delta_d_sin_delta;
         let dt_rs_12 = -dt_rs_21;
@@ -741,22 +741,22 @@ impl RiderLean {
         let dt_rh_13 =
             sin_theta_b * dt_rs_33 + cos_theta_b * dt_rs_13 + rs_33 * cos_theta_b_theta_b_d
                 - rs_13 * sin_theta_b_theta_b_d;
-        let dt_rh_21 = cos_phi_dt_rs_21
-            + rb_21 * dt_rs_11
+        let dt_rh_21 = rb_21 * dt_rs_11
             + rb_23 * dt_rs_31
             + rs_11 * dt_rb_21
             + rs_31 * dt_rb_23
+            + cos_phi_dt_rs_21
             - rs_21_phi_d_sin_phi;
         let c_dt_rh_21 = b.c * dt_rh_21;
         let dt_rh_22 = rb_21 * dt_rs_12 + rb_23 * dt_rs_32 + rs_12 * dt_rb_21 + rs_32 * dt_rb_23
             - cos_phi * delta_d_sin_delta
             - cos_delta * phi_d_sin_phi;
         let dt_rh_22_over_n_f = dt_rh_22 * inv_n_f;
-        let dt_rh_23 = cos_phi_dt_rs_23
-            + rb_21 * dt_rs_13
+        let dt_rh_23 = rb_21 * dt_rs_13
             + rb_23 * dt_rs_33
             + rs_13 * dt_rb_21
             + rs_33 * dt_rb_23
+            + cos_phi_dt_rs_23
             - rs_23_phi_d_sin_phi;
         let dt_rh_31 = sin_phi * dt_rs_21
             + rb_31 * dt_rs_11
@@ -765,11 +765,11 @@ impl RiderLean {
             + rs_21 * phi_d_cos_phi
             + rs_31 * dt_rb_33;
         let c_dt_rh_31 = b.c * dt_rh_31;
-        let dt_rh_32 = cos_delta_phi_d_cos_phi
-            + rb_31 * dt_rs_12
+        let dt_rh_32 = rb_31 * dt_rs_12
             + rb_33 * dt_rs_32
             + rs_12 * dt_rb_31
             + rs_32 * dt_rb_33
+            + cos_delta_phi_d_cos_phi
             - sin_phi_delta_d_sin_delta;
         let dt_rh_33 = sin_phi * dt_rs_23
             + rb_31 * dt_rs_13
@@ -787,31 +787,31 @@ impl RiderLean {
         let s_y_dt_lam_z = s_y * dt_lam_z;
         let s_x_dt_lam_z = s_x * dt_lam_z;
         let dt_rg_13 = cos_phi_r * cos_theta_b_theta_b_d - sin_theta_b * phi_r_d_sin_phi_r;
-        let dt_rg_23 = dt_rb_23 * cos_phi_r + sin_phi_r * phi_d_sin_phi
+        let dt_rg_23 = sin_phi_r * phi_d_sin_phi + dt_rb_23 * cos_phi_r
             - cos_phi * phi_r_d_cos_phi_r
             - rb_23 * phi_r_d_sin_phi_r;
         let dt_rg_33 = dt_rb_33 * cos_phi_r
             - sin_phi * phi_r_d_cos_phi_r
-            - rb_33 * phi_r_d_sin_phi_r
-            - sin_phi_r * phi_d_cos_phi;
+            - sin_phi_r * phi_d_cos_phi
+            - rb_33 * phi_r_d_sin_phi_r;
         let dt_s_x =
             r_r_cos_theta_b_theta_b_d - b.w * sin_theta_b_theta_b_d - b.c * sin_theta_b_theta_b_d;
         let cos_phi_dt_s_x = cos_phi * dt_s_x;
         let sin_phi_dt_s_x = sin_phi * dt_s_x;
         let lam_y_dt_s_x = lam_y * dt_s_x;
         let lam_z_dt_s_x = lam_z * dt_s_x;
-        let dt_s_y = b.w * dt_rb_21 + b.c * dt_rb_21 + dt_vr_phi_z + r_r_dt_rb_23;
+        let dt_s_y = b.w * dt_rb_21 + b.c * dt_rb_21 + r_r_dt_rb_23 + dt_vr_phi_z;
         let sin_phi_dt_s_y = sin_phi * dt_s_y;
         let lam_z_dt_s_y = lam_z * dt_s_y;
         let lam_x_dt_s_y = lam_x * dt_s_y;
-        let dt_s_z = b.w * dt_rb_31 + b.c * dt_rb_31 + r_r_dt_rb_33 + phi_d_r_r_sin_phi;
+        let dt_s_z = b.w * dt_rb_31 + b.c * dt_rb_31 + phi_d_r_r_sin_phi + r_r_dt_rb_33;
         let cos_phi_dt_s_z = cos_phi * dt_s_z;
         let lam_y_dt_s_z = lam_y * dt_s_z;
         let lam_x_dt_s_z = lam_x * dt_s_z;
         let dt_b_x = b.z_b * cos_theta_b_theta_b_d + r_r_cos_theta_b_theta_b_d
             - b.x_b * sin_theta_b_theta_b_d;
-        let dt_b_y = b.x_b * dt_rb_21 + b.z_b * dt_rb_23 + dt_vr_phi_z + r_r_dt_rb_23;
-        let dt_b_z = b.x_b * dt_rb_31 + b.z_b * dt_rb_33 + r_r_dt_rb_33 + phi_d_r_r_sin_phi;
+        let dt_b_y = b.x_b * dt_rb_21 + b.z_b * dt_rb_23 + r_r_dt_rb_23 + dt_vr_phi_z;
+        let dt_b_z = b.x_b * dt_rb_31 + b.z_b * dt_rb_33 + phi_d_r_r_sin_phi + r_r_dt_rb_33;
         let dt_h_x = b.x_h * dt_rh_11 + b.z_h * dt_rh_13 + dt_s_x - b.w * dt_rh_11 - c_dt_rh_11;
         let dt_h_y = b.x_h * dt_rh_21 + b.z_h * dt_rh_23 + dt_s_y - b.w * dt_rh_21 - c_dt_rh_21;
         let dt_h_z = b.x_h * dt_rh_31 + b.z_h * dt_rh_33 + dt_s_z - b.w * dt_rh_31 - c_dt_rh_31;
@@ -819,12 +819,12 @@ impl RiderLean {
         let dt_f_y = dt_s_y - b.r_f * dt_rh_23 - c_dt_rh_21;
         let dt_f_z = dt_s_z - b.r_f * dt_rh_33 - c_dt_rh_31;
         let dt_j_x =
-            r_r_cos_theta_b_theta_b_d + p.z_j * cos_theta_b_theta_b_d - x_j_sin_theta_b_theta_b_d;
+            p.z_j * cos_theta_b_theta_b_d + r_r_cos_theta_b_theta_b_d - x_j_sin_theta_b_theta_b_d;
         let cos_phi_dt_j_x = cos_phi * dt_j_x;
         let sin_phi_dt_j_x = sin_phi * dt_j_x;
-        let dt_j_y = dt_rb_21_x_j + dt_rb_23 * p.z_j + dt_vr_phi_z + r_r_dt_rb_23;
+        let dt_j_y = dt_rb_21_x_j + dt_rb_23 * p.z_j + r_r_dt_rb_23 + dt_vr_phi_z;
         let sin_phi_dt_j_y = sin_phi * dt_j_y;
-        let dt_j_z = r_r_dt_rb_33 + dt_rb_33 * p.z_j + dt_rb_31_x_j + phi_d_r_r_sin_phi;
+        let dt_j_z = dt_rb_31_x_j + phi_d_r_r_sin_phi + dt_rb_33 * p.z_j + r_r_dt_rb_33;
         let cos_phi_dt_j_z = cos_phi * dt_j_z;
         let dt_g_x = p.z_g * dt_rg_13 + x_j_sin_theta_b_theta_b_d + dt_j_x
             - p.x_g * sin_theta_b_theta_b_d
@@ -845,26 +845,26 @@ impl RiderLean {
             - heading_x * dt_rh_32;
         let r_f_dt_down_f_y = b.r_f * dt_down_f_y;
         let dt_dphi_rb_21 = cos_phi_cos_theta_b_theta_b_d - sin_theta_b_phi_d_sin_phi;
-        let dt_dphi_rb_23 = cos_phi_sin_theta_b_theta_b_d + cos_theta_b_phi_d_sin_phi;
-        let dt_dphi_rb_31 = sin_phi_cos_theta_b_theta_b_d + sin_theta_b_phi_d_cos_phi;
+        let dt_dphi_rb_23 = cos_theta_b_phi_d_sin_phi + cos_phi_sin_theta_b_theta_b_d;
+        let dt_dphi_rb_31 = sin_theta_b_phi_d_cos_phi + sin_phi_cos_theta_b_theta_b_d;
         let dt_dphi_rb_33 = sin_phi_sin_theta_b_theta_b_d - cos_theta_b_phi_d_cos_phi;
-        let dt_dphi_rh_22 = sin_phi_delta_d_sin_delta
-            + rs_12 * dt_dphi_rb_21
+        let dt_dphi_rh_22 = rs_12 * dt_dphi_rb_21
             + rs_32 * dt_dphi_rb_23
             + dphi_rb_21 * dt_rs_12
             + dphi_rb_23 * dt_rs_32
+            + sin_phi_delta_d_sin_delta
             - cos_delta_phi_d_cos_phi;
-        let dt_dphi_rh_31 = cos_phi_dt_rs_21
-            + rs_11 * dt_dphi_rb_31
+        let dt_dphi_rh_31 = rs_11 * dt_dphi_rb_31
             + rs_31 * dt_dphi_rb_33
             + dphi_rb_31 * dt_rs_11
             + dphi_rb_33 * dt_rs_31
+            + cos_phi_dt_rs_21
             - rs_21_phi_d_sin_phi;
-        let dt_dphi_rh_33 = cos_phi_dt_rs_23
-            + rs_13 * dt_dphi_rb_31
+        let dt_dphi_rh_33 = rs_13 * dt_dphi_rb_31
             + rs_33 * dt_dphi_rb_33
             + dphi_rb_31 * dt_rs_13
             + dphi_rb_33 * dt_rs_33
+            + cos_phi_dt_rs_23
             - rs_23_phi_d_sin_phi;
         let dt_dphi_s_z =
             b.w * dt_dphi_rb_31 + b.c * dt_dphi_rb_31 + b.r_r * dt_dphi_rb_33 + dt_vr_phi_z;
@@ -873,8 +873,8 @@ impl RiderLean {
             - dphi_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
         let dt_dphi_q_z = b.r_f * dt_dphi_n_f + dt_dphi_f_z;
         let dt_dtheta_rb_21 = cos_theta_b_phi_d_cos_phi - sin_phi_sin_theta_b_theta_b_d;
-        let dt_dtheta_rb_23 = sin_phi_cos_theta_b_theta_b_d + sin_theta_b_phi_d_cos_phi;
-        let dt_dtheta_rb_31 = cos_phi_sin_theta_b_theta_b_d + cos_theta_b_phi_d_sin_phi;
+        let dt_dtheta_rb_23 = sin_theta_b_phi_d_cos_phi + sin_phi_cos_theta_b_theta_b_d;
+        let dt_dtheta_rb_31 = cos_theta_b_phi_d_sin_phi + cos_phi_sin_theta_b_theta_b_d;
         let dt_dtheta_rb_33 = sin_theta_b_phi_d_sin_phi - cos_phi_cos_theta_b_theta_b_d;
         let dt_dtheta_rh_12 = cos_theta_b * dt_rs_32
             - sin_theta_b * dt_rs_12
@@ -934,8 +934,8 @@ impl RiderLean {
             + dt_ddelta_rh_12 * rh_12_over_n_f
             + ddelta_rh_12 * dt_rh_12_over_n_f
             + ddelta_rh_22 * dt_rh_22_over_n_f
-            - ddelta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f
-            - ddelta_rh_12_rh_12_over_n_f * dt_n_f_over_n_f;
+            - ddelta_rh_12_rh_12_over_n_f * dt_n_f_over_n_f
+            - ddelta_rh_22 * dt_n_f_rh_22_over_n_f_over_n_f;
         let dt_ddelta_q_z = b.r_f * dt_ddelta_n_f + dt_ddelta_f_z;
         let dt_vr_psi_x = -dt_vr_phi_z;
         let dt_vr_phi_y = -phi_d_r_r_sin_phi;
@@ -962,30 +962,30 @@ impl RiderLean {
             + sin_phi_dt_s_y
             + dt_vs_theta_b_x
             - sin_phi * dt_h_y
-            - cos_phi_dt_s_z
             - h_y * phi_d_cos_phi
-            - h_z * phi_d_sin_phi;
+            - h_z * phi_d_sin_phi
+            - cos_phi_dt_s_z;
         let dt_vh_theta_b_y = sin_phi * dt_h_x + h_x * phi_d_cos_phi + dt_vs_theta_b_y
             - s_x_phi_d_cos_phi
             - sin_phi_dt_s_x;
-        let dt_vh_theta_b_z = cos_phi_dt_s_x + h_x * phi_d_sin_phi + dt_vs_theta_b_z
+        let dt_vh_theta_b_z = h_x * phi_d_sin_phi + cos_phi_dt_s_x + dt_vs_theta_b_z
             - cos_phi * dt_h_x
             - s_x_phi_d_sin_phi;
-        let dt_vh_delta_x = lam_y * dt_h_z + h_z * dt_lam_y + lam_z_dt_s_y + s_y_dt_lam_z
-            - lam_z * dt_h_y
-            - h_y * dt_lam_z
+        let dt_vh_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_h_z + h_z * dt_lam_y
             - s_z_dt_lam_y
-            - lam_y_dt_s_z;
-        let dt_vh_delta_y = s_z_dt_lam_x + lam_z * dt_h_x + h_x * dt_lam_z + lam_x_dt_s_z
+            - lam_y_dt_s_z
+            - lam_z * dt_h_y
+            - h_y * dt_lam_z;
+        let dt_vh_delta_y = s_z_dt_lam_x + lam_x_dt_s_z + lam_z * dt_h_x + h_x * dt_lam_z
             - lam_z_dt_s_x
+            - s_x_dt_lam_z
             - lam_x * dt_h_z
-            - h_z * dt_lam_x
-            - s_x_dt_lam_z;
-        let dt_vh_delta_z = lam_y_dt_s_x + lam_x * dt_h_y + h_y * dt_lam_x + s_x_dt_lam_y
+            - h_z * dt_lam_x;
+        let dt_vh_delta_z = lam_y_dt_s_x + s_x_dt_lam_y + lam_x * dt_h_y + h_y * dt_lam_x
             - s_y_dt_lam_x
+            - lam_x_dt_s_y
             - lam_y * dt_h_x
-            - h_x * dt_lam_y
-            - lam_x_dt_s_y;
+            - h_x * dt_lam_y;
         let dt_vf_psi_x = dt_s_y + dt_vs_psi_x - dt_f_y;
         let dt_vf_phi_y = dt_s_z + dt_vs_phi_y - dt_f_z;
         let dt_vf_phi_z = dt_f_y + dt_vs_phi_z - dt_s_y;
@@ -995,39 +995,39 @@ impl RiderLean {
             + sin_phi_dt_s_y
             + dt_vs_theta_b_x
             - sin_phi * dt_f_y
-            - cos_phi_dt_s_z
             - f_y * phi_d_cos_phi
-            - f_z * phi_d_sin_phi;
+            - f_z * phi_d_sin_phi
+            - cos_phi_dt_s_z;
         let dt_vf_theta_b_y = sin_phi * dt_f_x + f_x * phi_d_cos_phi + dt_vs_theta_b_y
             - s_x_phi_d_cos_phi
             - sin_phi_dt_s_x;
-        let dt_vf_theta_b_z = cos_phi_dt_s_x + f_x * phi_d_sin_phi + dt_vs_theta_b_z
+        let dt_vf_theta_b_z = f_x * phi_d_sin_phi + cos_phi_dt_s_x + dt_vs_theta_b_z
             - cos_phi * dt_f_x
             - s_x_phi_d_sin_phi;
-        let dt_vf_delta_x = lam_y * dt_f_z + f_z * dt_lam_y + lam_z_dt_s_y + s_y_dt_lam_z
-            - lam_z * dt_f_y
-            - f_y * dt_lam_z
+        let dt_vf_delta_x = lam_z_dt_s_y + s_y_dt_lam_z + lam_y * dt_f_z + f_z * dt_lam_y
             - s_z_dt_lam_y
-            - lam_y_dt_s_z;
-        let dt_vf_delta_y = s_z_dt_lam_x + lam_z * dt_f_x + f_x * dt_lam_z + lam_x_dt_s_z
+            - lam_y_dt_s_z
+            - lam_z * dt_f_y
+            - f_y * dt_lam_z;
+        let dt_vf_delta_y = s_z_dt_lam_x + lam_x_dt_s_z + lam_z * dt_f_x + f_x * dt_lam_z
             - lam_z_dt_s_x
+            - s_x_dt_lam_z
             - lam_x * dt_f_z
-            - f_z * dt_lam_x
-            - s_x_dt_lam_z;
-        let dt_vf_delta_z = lam_y_dt_s_x + lam_x * dt_f_y + f_y * dt_lam_x + s_x_dt_lam_y
+            - f_z * dt_lam_x;
+        let dt_vf_delta_z = lam_y_dt_s_x + s_x_dt_lam_y + lam_x * dt_f_y + f_y * dt_lam_x
             - s_y_dt_lam_x
+            - lam_x_dt_s_y
             - lam_y * dt_f_x
-            - f_x * dt_lam_y
-            - lam_x_dt_s_y;
+            - f_x * dt_lam_y;
         let dt_vq_psi_x = dt_vf_psi_x - r_f_dt_down_f_y;
-        let dt_vq_psi_y = dt_f_x + r_f_dt_down_f_x;
+        let dt_vq_psi_y = r_f_dt_down_f_x + dt_f_x;
         let dt_vq_phi_y = dt_vf_phi_y - r_f_dt_n_f;
         let dt_vq_theta_b_x = cos_phi * r_f_dt_n_f + dt_vf_theta_b_x
             - sin_phi * r_f_dt_down_f_y
             - phi_d_cos_phi * r_f_down_f_y
             - r_f_n_f * phi_d_sin_phi;
         let dt_vq_theta_b_y =
-            sin_phi * r_f_dt_down_f_x + phi_d_cos_phi * r_f_down_f_x + dt_vf_theta_b_y;
+            sin_phi * r_f_dt_down_f_x + dt_vf_theta_b_y + phi_d_cos_phi * r_f_down_f_x;
         let dt_vq_delta_x = lam_y * r_f_dt_n_f + dt_lam_y * r_f_n_f + dt_vf_delta_x
             - lam_z * r_f_dt_down_f_y
             - dt_lam_z * r_f_down_f_y;
@@ -1097,8 +1097,8 @@ impl RiderLean {
             cos_phi_dt_j_z - j_y_phi_d_cos_phi - j_z_phi_d_sin_phi - sin_phi_dt_j_y;
         let dt_vj_theta_b_y = j_x_phi_d_cos_phi + sin_phi_dt_j_x;
         let dt_vj_theta_b_z = j_x_phi_d_sin_phi - cos_phi_dt_j_x;
-        let dt_vg_psi_x = dt_vj_psi_x + dt_j_y - dt_g_y;
-        let dt_vg_phi_y = dt_vj_phi_y + dt_j_z - dt_g_z;
+        let dt_vg_psi_x = dt_j_y + dt_vj_psi_x - dt_g_y;
+        let dt_vg_phi_y = dt_j_z + dt_vj_phi_y - dt_g_z;
         let dt_vg_phi_z = dt_g_y + dt_vj_phi_z - dt_j_y;
         let dt_vg_theta_b_x = cos_phi * dt_g_z
             + dt_vj_theta_b_x
@@ -1106,13 +1106,13 @@ impl RiderLean {
             + j_z_phi_d_sin_phi
             + sin_phi_dt_j_y
             - sin_phi * dt_g_y
-            - cos_phi_dt_j_z
             - g_y * phi_d_cos_phi
-            - g_z * phi_d_sin_phi;
-        let dt_vg_theta_b_y = sin_phi * dt_g_x + dt_vj_theta_b_y + g_x * phi_d_cos_phi
+            - g_z * phi_d_sin_phi
+            - cos_phi_dt_j_z;
+        let dt_vg_theta_b_y = sin_phi * dt_g_x + g_x * phi_d_cos_phi + dt_vj_theta_b_y
             - j_x_phi_d_cos_phi
             - sin_phi_dt_j_x;
-        let dt_vg_theta_b_z = dt_vj_theta_b_z + cos_phi_dt_j_x + g_x * phi_d_sin_phi
+        let dt_vg_theta_b_z = g_x * phi_d_sin_phi + dt_vj_theta_b_z + cos_phi_dt_j_x
             - cos_phi * dt_g_x
             - j_x_phi_d_sin_phi;
         let dt_vg_phi_r_x = rb_21 * dt_g_z + dt_rb_21 * g_z + rb_31 * dt_j_y + dt_rb_31 * j_y
@@ -1121,17 +1121,17 @@ impl RiderLean {
             - rb_31 * dt_g_y
             - dt_rb_31 * g_y;
         let dt_vg_phi_r_y =
-            cos_theta_b * dt_j_z + rb_31 * dt_g_x + dt_rb_31 * g_x + g_z * sin_theta_b_theta_b_d
+            cos_theta_b * dt_j_z + g_z * sin_theta_b_theta_b_d + rb_31 * dt_g_x + dt_rb_31 * g_x
                 - cos_theta_b * dt_g_z
+                - j_z * sin_theta_b_theta_b_d
                 - rb_31 * dt_j_x
-                - dt_rb_31 * j_x
-                - j_z * sin_theta_b_theta_b_d;
+                - dt_rb_31 * j_x;
         let dt_vg_phi_r_z =
-            cos_theta_b * dt_g_y + rb_21 * dt_j_x + dt_rb_21 * j_x + j_y * sin_theta_b_theta_b_d
+            cos_theta_b * dt_g_y + j_y * sin_theta_b_theta_b_d + rb_21 * dt_j_x + dt_rb_21 * j_x
                 - cos_theta_b * dt_j_y
+                - g_y * sin_theta_b_theta_b_d
                 - rb_21 * dt_g_x
-                - dt_rb_21 * g_x
-                - g_y * sin_theta_b_theta_b_d;
+                - dt_rb_21 * g_x;
         let dt_vir_phi_x =
             yaw_phi * dt_vr_psi_x + vr_psi_x * dt_yaw_phi + vr_theta_b_x * dt_pitch_phi;
         let dt_vir_delta_x =
@@ -1209,9 +1209,9 @@ impl RiderLean {
         let dt_vih_theta_r_y = yaw_theta_r * dt_h_x + h_x * dt_yaw_theta_r;
         let dt_wih_phi_y = cos_phi_dt_pitch_phi - pitch_phi_phi_d_sin_phi;
         let dt_wih_phi_z = dt_yaw_phi + pitch_phi_phi_d_cos_phi + sin_phi_dt_pitch_phi;
-        let dt_wih_delta_y = dt_lam_y + cos_phi_dt_pitch_delta - pitch_delta_phi_d_sin_phi;
+        let dt_wih_delta_y = cos_phi_dt_pitch_delta + dt_lam_y - pitch_delta_phi_d_sin_phi;
         let dt_wih_delta_z =
-            dt_yaw_delta + dt_lam_z + pitch_delta_phi_d_cos_phi + sin_phi_dt_pitch_delta;
+            dt_yaw_delta + pitch_delta_phi_d_cos_phi + sin_phi_dt_pitch_delta + dt_lam_z;
         let dt_velh_x =
             phi_d * dt_vih_phi_x + delta_d * dt_vih_delta_x + theta_r_d * dt_vih_theta_r_x;
         let dt_velh_y =
@@ -1246,23 +1246,23 @@ impl RiderLean {
         let dt_vif_theta_r_x = yaw_theta_r * dt_vf_psi_x + vf_psi_x * dt_yaw_theta_r;
         let dt_vif_theta_r_y = yaw_theta_r * dt_f_x + f_x * dt_yaw_theta_r;
         let dt_wif_phi_x = spin_phi * dt_rh_12 + rh_12 * dt_spin_phi;
-        let dt_wif_phi_y = spin_phi * dt_rh_22 + rh_22 * dt_spin_phi + cos_phi_dt_pitch_phi
+        let dt_wif_phi_y = spin_phi * dt_rh_22 + cos_phi_dt_pitch_phi + rh_22 * dt_spin_phi
             - pitch_phi_phi_d_sin_phi;
         let dt_wif_phi_z = dt_yaw_phi
             + spin_phi * dt_rh_32
-            + rh_32 * dt_spin_phi
             + pitch_phi_phi_d_cos_phi
-            + sin_phi_dt_pitch_phi;
+            + sin_phi_dt_pitch_phi
+            + rh_32 * dt_spin_phi;
         let dt_wif_delta_x = spin_delta * dt_rh_12 + rh_12 * dt_spin_delta + dt_lam_x;
         let dt_wif_delta_y =
-            spin_delta * dt_rh_22 + rh_22 * dt_spin_delta + dt_lam_y + cos_phi_dt_pitch_delta
+            spin_delta * dt_rh_22 + rh_22 * dt_spin_delta + cos_phi_dt_pitch_delta + dt_lam_y
                 - pitch_delta_phi_d_sin_phi;
         let dt_wif_delta_z = dt_yaw_delta
             + spin_delta * dt_rh_32
-            + rh_32 * dt_spin_delta
-            + dt_lam_z
             + pitch_delta_phi_d_cos_phi
-            + sin_phi_dt_pitch_delta;
+            + sin_phi_dt_pitch_delta
+            + rh_32 * dt_spin_delta
+            + dt_lam_z;
         let dt_wif_theta_r_x = spin_theta_r * dt_rh_12 + rh_12 * dt_spin_theta_r;
         let dt_wif_theta_r_y = spin_theta_r * dt_rh_22 + rh_22 * dt_spin_theta_r;
         let dt_wif_theta_r_z = dt_yaw_theta_r + spin_theta_r * dt_rh_32 + rh_32 * dt_spin_theta_r;
@@ -1283,10 +1283,10 @@ impl RiderLean {
             + yaw_phi * dt_vg_psi_x;
         let dt_vig_phi_y = dt_pitch_phi * vg_theta_b_y
             + dt_yaw_phi * g_x
-            + dt_vg_phi_y
             + pitch_phi * dt_vg_theta_b_y
-            + yaw_phi * dt_g_x;
-        let dt_vig_phi_z = dt_pitch_phi * vg_theta_b_z + dt_vg_phi_z + pitch_phi * dt_vg_theta_b_z;
+            + yaw_phi * dt_g_x
+            + dt_vg_phi_y;
+        let dt_vig_phi_z = dt_pitch_phi * vg_theta_b_z + pitch_phi * dt_vg_theta_b_z + dt_vg_phi_z;
         let dt_vig_delta_x = dt_pitch_delta * vg_theta_b_x
             + dt_yaw_delta * vg_psi_x
             + pitch_delta * dt_vg_theta_b_x
@@ -1415,9 +1415,9 @@ impl RiderLean {
         let iag_x = i_g_11 * alphag_x + i_g_12 * alphag_y + i_g_13 * dt_omegag_z;
         let iag_y = i_g_12 * alphag_x + i_g_22 * alphag_y + i_g_23 * dt_omegag_z;
         let iag_z = i_g_13 * alphag_x + i_g_23 * alphag_y + i_g_33 * dt_omegag_z;
-        let hdotg_x = iag_x + omegag_y * iwg_z - omegag_z * iwg_y;
-        let hdotg_y = iag_y + omegag_z * iwg_x - omegag_x * iwg_z;
-        let hdotg_z = iag_z + omegag_x * iwg_y - omegag_y * iwg_x;
+        let hdotg_x = omegag_y * iwg_z + iag_x - omegag_z * iwg_y;
+        let hdotg_y = omegag_z * iwg_x + iag_y - omegag_x * iwg_z;
+        let hdotg_z = omegag_x * iwg_y + iag_z - omegag_y * iwg_x;
         let iwg_phi_x = i_g_11 + i_g_12 * wig_phi_y + i_g_13 * wig_phi_z;
         let iwg_phi_y = i_g_12 + i_g_22 * wig_phi_y + i_g_23 * wig_phi_z;
         let iwg_phi_z = i_g_13 + i_g_23 * wig_phi_y + i_g_33 * wig_phi_z;
@@ -1431,7 +1431,6 @@ impl RiderLean {
         let iwg_phi_r_y = cos_theta_b * i_g_12 + rb_21 * i_g_22 + rb_31 * i_g_23;
         let iwg_phi_r_z = cos_theta_b * i_g_13 + rb_21 * i_g_23 + rb_31 * i_g_33;
         let m11 = b.i_rxx
-            + iwg_phi_x
             + vir_phi_x * m_r_vir_phi_x
             + wir_phi_y * iwr_phi_y
             + wir_phi_z * iwr_phi_z
@@ -1452,16 +1451,16 @@ impl RiderLean {
             + wif_phi_y * iwf_phi_y
             + wif_phi_z * iwf_phi_z
             + iwb_phi_x
-            + iwh_phi_x
-            + vr_phi_y * m_r_vr_phi_y
-            + vr_phi_z * m_r_vr_phi_z
             + vig_phi_x * m_g_vig_phi_x
             + vig_phi_y * m_g_vig_phi_y
             + vig_phi_z * m_g_vig_phi_z
+            + iwh_phi_x
             + wig_phi_y * iwg_phi_y
-            + wig_phi_z * iwg_phi_z;
-        let m12 = iwg_delta_x
-            + vir_delta_x * m_r_vir_phi_x
+            + wig_phi_z * iwg_phi_z
+            + iwg_phi_x
+            + vr_phi_y * m_r_vr_phi_y
+            + vr_phi_z * m_r_vr_phi_z;
+        let m12 = vir_delta_x * m_r_vir_phi_x
             + wir_phi_y * iwr_delta_y
             + wir_phi_z * iwr_delta_z
             + vib_delta_x * m_b_vib_phi_x
@@ -1481,15 +1480,15 @@ impl RiderLean {
             + wif_phi_y * iwf_delta_y
             + wif_phi_z * iwf_delta_z
             + iwb_delta_x
-            + iwh_delta_x
             + vig_delta_x * m_g_vig_phi_x
             + vig_delta_y * m_g_vig_phi_y
             + vig_delta_z * m_g_vig_phi_z
             + wig_phi_y * iwg_delta_y
-            + wig_phi_z * iwg_delta_z;
+            + iwh_delta_x
+            + wig_phi_z * iwg_delta_z
+            + iwg_delta_x;
         let m13 = vir_theta_r_x * m_r_vir_phi_x
             + wir_phi_y * iwr_theta_r_y
-            + iwg_theta_r_x
             + wir_phi_z * iwr_theta_r_z
             + vib_theta_r_x * m_b_vib_phi_x
             + vib_theta_r_y * m_b_vib_phi_y
@@ -1505,17 +1504,18 @@ impl RiderLean {
             + wif_phi_y * iwf_theta_r_y
             + wif_phi_z * iwf_theta_r_z
             + iwb_theta_r_x
-            + iwh_theta_r_x
             + vig_theta_r_x * m_g_vig_phi_x
             + vig_theta_r_y * m_g_vig_phi_y
             + wig_phi_y * iwg_theta_r_y
-            + wig_phi_z * iwg_theta_r_z;
-        let m14 = iwg_phi_r_x
-            + vig_phi_x * m_g_vg_phi_r_x
+            + wig_phi_z * iwg_theta_r_z
+            + iwh_theta_r_x
+            + iwg_theta_r_x;
+        let m14 = vig_phi_x * m_g_vg_phi_r_x
             + vig_phi_y * m_g_vg_phi_r_y
             + vig_phi_z * m_g_vg_phi_r_z
             + wig_phi_y * iwg_phi_r_y
-            + wig_phi_z * iwg_phi_r_z;
+            + wig_phi_z * iwg_phi_r_z
+            + iwg_phi_r_x;
         let m22 = vir_delta_x * m_r_vir_delta_x
             + wir_delta_y * iwr_delta_y
             + wir_delta_z * iwr_delta_z
@@ -1535,12 +1535,12 @@ impl RiderLean {
             + wif_delta_x * iwf_delta_x
             + wif_delta_y * iwf_delta_y
             + wif_delta_z * iwf_delta_z
-            + lam_x * iwh_delta_x
             + vig_delta_x * m_g_vig_delta_x
             + vig_delta_y * m_g_vig_delta_y
             + vig_delta_z * m_g_vig_delta_z
             + wig_delta_y * iwg_delta_y
-            + wig_delta_z * iwg_delta_z;
+            + wig_delta_z * iwg_delta_z
+            + lam_x * iwh_delta_x;
         let m23 = vir_theta_r_x * m_r_vir_delta_x
             + wir_delta_y * iwr_theta_r_y
             + wir_delta_z * iwr_theta_r_z
@@ -1557,20 +1557,20 @@ impl RiderLean {
             + wif_delta_x * iwf_theta_r_x
             + wif_delta_y * iwf_theta_r_y
             + wif_delta_z * iwf_theta_r_z
-            + lam_x * iwh_theta_r_x
             + vig_theta_r_x * m_g_vig_delta_x
             + vig_theta_r_y * m_g_vig_delta_y
             + wig_delta_y * iwg_theta_r_y
-            + wig_delta_z * iwg_theta_r_z;
+            + wig_delta_z * iwg_theta_r_z
+            + lam_x * iwh_theta_r_x;
         let m24 = vig_delta_x * m_g_vg_phi_r_x
             + vig_delta_y * m_g_vg_phi_r_y
             + vig_delta_z * m_g_vg_phi_r_z
             + wig_delta_y * iwg_phi_r_y
             + wig_delta_z * iwg_phi_r_z;
         let m33 = cos_phi * iwr_theta_r_y
-            + yaw_theta_r * iwg_theta_r_z
             + yaw_theta_r * iwb_theta_r_z
             + yaw_theta_r * iwh_theta_r_z
+            + yaw_theta_r * iwg_theta_r_z
             + vir_theta_r_x * m_r_vir_theta_r_x
             + wir_theta_r_z * iwr_theta_r_z
             + vib_theta_r_x * m_b_vib_theta_r_x
@@ -1588,11 +1588,11 @@ impl RiderLean {
             + vig_theta_r_x * m_g_vg_phi_r_x
             + vig_theta_r_y * m_g_vg_phi_r_y;
         let m44 = cos_theta_b * iwg_phi_r_x
-            + rb_21 * iwg_phi_r_y
-            + rb_31 * iwg_phi_r_z
             + vg_phi_r_x * m_g_vg_phi_r_x
             + vg_phi_r_y * m_g_vg_phi_r_y
-            + vg_phi_r_z * m_g_vg_phi_r_z;
+            + vg_phi_r_z * m_g_vg_phi_r_z
+            + rb_21 * iwg_phi_r_y
+            + rb_31 * iwg_phi_r_z;
         let f1 = b.g * m_r_vr_phi_z
             + b.g * m_b_vib_phi_z
             + b.g * m_h_vih_phi_z
@@ -1600,11 +1600,7 @@ impl RiderLean {
             + b.g * m_g_vig_phi_z
             + t_phi
             - dt_velr_z * m_r_vr_phi_z
-            - dt_velg_z * m_g_vig_phi_z
-            - accg_x * m_g_vig_phi_x
-            - accg_y * m_g_vig_phi_y
             - dt_velb_z * m_b_vib_phi_z
-            - hdotg_x
             - wir_phi_y * hdotr_y
             - wir_phi_z * hdotr_z
             - dt_velh_z * m_h_vih_phi_z
@@ -1625,18 +1621,19 @@ impl RiderLean {
             - acch_x * m_h_vih_phi_x
             - acch_y * m_h_vih_phi_y
             - hdoth_x
+            - wig_phi_y * hdotg_y
+            - wig_phi_z * hdotg_z
             - accf_x * m_f_vif_phi_x
             - accf_y * m_f_vif_phi_y
-            - wig_phi_y * hdotg_y
-            - wig_phi_z * hdotg_z;
-        let f2 = b.g * m_g_vig_delta_z
-            + b.g * m_b_vib_delta_z
+            - dt_velg_z * m_g_vig_phi_z
+            - accg_x * m_g_vig_phi_x
+            - accg_y * m_g_vig_phi_y
+            - hdotg_x;
+        let f2 = b.g * m_b_vib_delta_z
             + b.g * m_h_vih_delta_z
             + b.g * m_f_vif_delta_z
+            + b.g * m_g_vig_delta_z
             + t_delta
-            - dt_velg_z * m_g_vig_delta_z
-            - accg_x * m_g_vig_delta_x
-            - accg_y * m_g_vig_delta_y
             - dt_velb_z * m_b_vib_delta_z
             - wir_delta_y * hdotr_y
             - wir_delta_z * hdotr_z
@@ -1654,18 +1651,19 @@ impl RiderLean {
             - wif_delta_z * hdotf_z
             - acch_x * m_h_vih_delta_x
             - acch_y * m_h_vih_delta_y
+            - wig_delta_y * hdotg_y
+            - wig_delta_z * hdotg_z
             - accf_x * m_f_vif_delta_x
             - accf_y * m_f_vif_delta_y
             - lam_x * hdoth_x
-            - wig_delta_y * hdotg_y
-            - wig_delta_z * hdotg_z;
+            - dt_velg_z * m_g_vig_delta_z
+            - accg_x * m_g_vig_delta_x
+            - accg_y * m_g_vig_delta_y;
         let f3 = t_theta_r
             - cos_phi * hdotr_y
-            - yaw_theta_r * hdotg_z
             - yaw_theta_r * hdotb_z
             - yaw_theta_r * hdoth_z
-            - accg_x * m_g_vig_theta_r_x
-            - accg_y * m_g_vig_theta_r_y
+            - yaw_theta_r * hdotg_z
             - wir_theta_r_z * hdotr_z
             - accr_x * m_r_vir_theta_r_x
             - accb_x * m_b_vib_theta_r_x
@@ -1676,16 +1674,18 @@ impl RiderLean {
             - acch_x * m_h_vih_theta_r_x
             - acch_y * m_h_vih_theta_r_y
             - accf_x * m_f_vif_theta_r_x
-            - accf_y * m_f_vif_theta_r_y;
+            - accf_y * m_f_vif_theta_r_y
+            - accg_x * m_g_vig_theta_r_x
+            - accg_y * m_g_vig_theta_r_y;
         let f4 = b.g * m_g_vg_phi_r_z + t_r
             - cos_theta_b * hdotg_x
+            - phi_r_d * p.c_r
+            - rb_21 * hdotg_y
+            - rb_31 * hdotg_z
             - dt_velg_z * m_g_vg_phi_r_z
             - accg_x * m_g_vg_phi_r_x
             - accg_y * m_g_vg_phi_r_y
-            - phi_r * p.k_r
-            - phi_r_d * p.c_r
-            - rb_21 * hdotg_y
-            - rb_31 * hdotg_z;
+            - phi_r * p.k_r;
         let o = [
             x_p_d, y_p_d, psi_d, theta_b_d, theta_f_d, m11, m12, m13, m14, m12, m22, m23, m24, m13,
             m23, m33, m34, m14, m24, m34, m44, f1, f2, f3, f4, q_z, dphi_q_z, dtheta_q_z,
@@ -1799,19 +1799,19 @@ impl RiderLean {
         let i_fxx_rh_12 = b.i_fxx * rh_12;
         let rh_13 = sin_theta_b * rs_33 + cos_theta_b * rs_13;
         let i_hzz_rh_13 = b.i_hzz * rh_13;
-        let rh_21 = rb_21 * rs_11 + rb_23 * rs_31 + cos_phi_rs_21;
+        let rh_21 = cos_phi_rs_21 + rb_21 * rs_11 + rb_23 * rs_31;
         let c_rh_21 = b.c * rh_21;
         let i_hxz_rh_21 = b.i_hxz * rh_21;
         let rh_22 = cos_phi * cos_delta + rb_21 * rs_12 + rb_23 * rs_32;
         let i_fxx_rh_22 = b.i_fxx * rh_22;
         let i_hyy_rh_22 = b.i_hyy * rh_22;
-        let rh_23 = rb_21 * rs_13 + rb_23 * rs_33 + cos_phi_rs_23;
+        let rh_23 = cos_phi_rs_23 + rb_21 * rs_13 + rb_23 * rs_33;
         let i_hzz_rh_23 = b.i_hzz * rh_23;
         let rh_31 = sin_phi * rs_21 + rb_31 * rs_11 + rb_33 * rs_31;
         let i_hxz_rh_31 = b.i_hxz * rh_31;
         let i_hxx_rh_31 = b.i_hxx * rh_31;
         let c_rh_31 = b.c * rh_31;
-        let rh_32 = rb_31 * rs_12 + rb_33 * rs_32 + sin_phi_cos_delta;
+        let rh_32 = sin_phi_cos_delta + rb_31 * rs_12 + rb_33 * rs_32;
         let i_fyy_rh_32 = b.i_fyy * rh_32;
         let rh_12_rh_32 = rh_12 * rh_32;
         let rh_33 = sin_phi * rs_23 + rb_31 * rs_13 + rb_33 * rs_33;
@@ -1859,8 +1859,8 @@ impl RiderLean {
         let j_z = rb_31_x_j + r_r_rb_33 + rb_33 * p.z_j - vr_phi_y;
         let cos_phi_j_z = cos_phi * j_z;
         let g_x = cos_theta_b * p.x_g + p.z_g * rg_13 + j_x - p.z_j * rg_13 - cos_theta_b_x_j;
-        let g_y = p.z_g * rg_23 + rb_21 * p.x_g + j_y - p.z_j * rg_23 - rb_21_x_j;
-        let g_z = p.z_g * rg_33 + rb_31 * p.x_g + j_z - rb_31_x_j - p.z_j * rg_33;
+        let g_y = p.z_g * rg_23 + j_y + rb_21 * p.x_g - p.z_j * rg_23 - rb_21_x_j;
+        let g_z = p.z_g * rg_33 + j_z + rb_31 * p.x_g - rb_31_x_j - p.z_j * rg_33;
         let n_f = (rh_12.powi(2) + rh_22.powi(2)).sqrt();
         let r_f_n_f = b.r_f * n_f;
         let inv_n_f = 1.0 / n_f;
@@ -1874,8 +1874,8 @@ impl RiderLean {
         let dphi_rb_31 = rb_21;
         let dphi_rb_33 = -dtheta_rb_21;
         let dphi_rh_22 = rs_12 * dphi_rb_21 + rs_32 * dphi_rb_23 - sin_phi_cos_delta;
-        let dphi_rh_31 = rs_11 * dphi_rb_31 + cos_phi_rs_21 + rs_31 * dphi_rb_33;
-        let dphi_rh_33 = rs_13 * dphi_rb_31 + cos_phi_rs_23 + rs_33 * dphi_rb_33;
+        let dphi_rh_31 = cos_phi_rs_21 + rs_11 * dphi_rb_31 + rs_31 * dphi_rb_33;
+        let dphi_rh_33 = cos_phi_rs_23 + rs_13 * dphi_rb_31 + rs_33 * dphi_rb_33;
         let dphi_s_z = b.w * dphi_rb_31 + b.c * dphi_rb_31 + b.r_r * dphi_rb_33 + vr_phi_z;
         let dphi_f_z = dphi_s_z - b.c * dphi_rh_31 - b.r_f * dphi_rh_33;
         let dphi_n_f = dphi_rh_22 * rh_22_over_n_f;
@@ -1928,7 +1928,7 @@ impl RiderLean {
         let vh_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * h_x;
         let vh_delta_x = lam_z_s_y + lam_y * h_z - lam_y_s_z - lam_z * h_y;
         let vh_delta_y = lam_x_s_z + lam_z * h_x - lam_z_s_x - lam_x * h_z;
-        let vh_delta_z = lam_y_s_x + lam_x * h_y - lam_x_s_y - lam_y * h_x;
+        let vh_delta_z = lam_x * h_y + lam_y_s_x - lam_y * h_x - lam_x_s_y;
         let vf_psi_x = s_y + vs_psi_x - f_y;
         let vf_phi_y = s_z + vs_phi_y - f_z;
         let vf_phi_z = f_y + vs_phi_z - s_y;
@@ -1937,9 +1937,9 @@ impl RiderLean {
         let vf_theta_b_z = cos_phi_s_x + vs_theta_b_z - cos_phi * f_x;
         let vf_delta_x = lam_z_s_y + lam_y * f_z - lam_y_s_z - lam_z * f_y;
         let vf_delta_y = lam_x_s_z + lam_z * f_x - lam_z_s_x - lam_x * f_z;
-        let vf_delta_z = lam_y_s_x + lam_x * f_y - lam_x_s_y - lam_y * f_x;
+        let vf_delta_z = lam_x * f_y + lam_y_s_x - lam_y * f_x - lam_x_s_y;
         let vq_psi_x = vf_psi_x - r_f_down_f_y;
-        let vq_psi_y = r_f_down_f_x + f_x;
+        let vq_psi_y = f_x + r_f_down_f_x;
         let vq_phi_y = vf_phi_y - r_f_n_f;
         let vq_theta_b_x = cos_phi * r_f_n_f + vf_theta_b_x - sin_phi * r_f_down_f_y;
         let vq_theta_b_y = sin_phi * r_f_down_f_x + vf_theta_b_y;
@@ -2004,13 +2004,13 @@ impl RiderLean {
             + rb_33 * i_bxz_cos_theta_b;
         let i_b_22 = b.i_byy * cos_phi.powi(2)
             + rb_21 * i_bxx_rb_21
-            + 2.0 * rb_23 * i_bxz_rb_21
-            + rb_23 * i_bzz_rb_23;
+            + rb_23 * i_bzz_rb_23
+            + 2.0 * rb_23 * i_bxz_rb_21;
         let i_b_23 = b.i_byy * sin_phi_cos_phi
             + rb_23 * i_bxz_rb_31
             + rb_31 * i_bxx_rb_21
-            + rb_33 * i_bxz_rb_21
-            + rb_33 * i_bzz_rb_23;
+            + rb_33 * i_bzz_rb_23
+            + rb_33 * i_bxz_rb_21;
         let i_b_33 = b.i_bxx * rb_31.powi(2)
             + b.i_byy * sin_phi.powi(2)
             + b.i_bzz * rb_33.powi(2)
@@ -2031,13 +2031,13 @@ impl RiderLean {
             + rh_33 * i_hxz_rh_11;
         let i_h_22 = b.i_hxx * rh_21.powi(2)
             + rh_22 * i_hyy_rh_22
-            + 2.0 * rh_23 * i_hxz_rh_21
-            + rh_23 * i_hzz_rh_23;
+            + rh_23 * i_hzz_rh_23
+            + 2.0 * rh_23 * i_hxz_rh_21;
         let i_h_23 = rh_21 * i_hxx_rh_31
             + rh_23 * i_hxz_rh_31
             + rh_32 * i_hyy_rh_22
-            + rh_33 * i_hxz_rh_21
-            + rh_33 * i_hzz_rh_23;
+            + rh_33 * i_hzz_rh_23
+            + rh_33 * i_hxz_rh_21;
         let i_h_33 = b.i_hyy * rh_32.powi(2)
             + b.i_hzz * rh_33.powi(2)
             + rh_31 * i_hxx_rh_31
@@ -2048,38 +2048,38 @@ impl RiderLean {
         let i_f_22 = b.i_fxx + b.i_fyy * rh_22.powi(2) - rh_22 * i_fxx_rh_22;
         let i_f_23 = rh_22 * i_fyy_rh_32 - rh_32 * i_fxx_rh_22;
         let i_f_33 = b.i_fxx + rh_32 * i_fyy_rh_32 - b.i_fxx * rh_32.powi(2);
-        let i_g_11 = 2.0 * cos_theta_b * i_gxz_rg_13
-            + cos_theta_b * cos_theta_b_i_gxx
+        let i_g_11 = cos_theta_b * cos_theta_b_i_gxx
+            + 2.0 * cos_theta_b * i_gxz_rg_13
             + rg_12 * i_gyy_rg_12
             + rg_13 * i_gzz_rg_13;
         let i_g_12 = cos_theta_b * i_gxz_rg_23
-            + rb_21 * i_gxz_rg_13
-            + rb_21 * cos_theta_b_i_gxx
             + rg_22 * i_gyy_rg_12
-            + rg_23 * i_gzz_rg_13;
-        let i_g_13 = cos_theta_b * rb_31_i_gxx
-            + cos_theta_b * i_gxz_rg_33
-            + rb_31 * i_gxz_rg_13
+            + rg_23 * i_gzz_rg_13
+            + rb_21 * cos_theta_b_i_gxx
+            + rb_21 * i_gxz_rg_13;
+        let i_g_13 = cos_theta_b * i_gxz_rg_33
+            + cos_theta_b * rb_31_i_gxx
             + rg_32 * i_gyy_rg_12
-            + rg_33 * i_gzz_rg_13;
-        let i_g_22 = 2.0 * rb_21 * i_gxz_rg_23
-            + rg_22 * i_gyy_rg_22
+            + rg_33 * i_gzz_rg_13
+            + rb_31 * i_gxz_rg_13;
+        let i_g_22 = rg_22 * i_gyy_rg_22
             + rg_23 * i_gzz_rg_23
+            + 2.0 * rb_21 * i_gxz_rg_23
             + rb_21.powi(2) * p.i_gxx;
-        let i_g_23 = rb_21 * rb_31_i_gxx
+        let i_g_23 = rg_32 * i_gyy_rg_22
+            + rg_33 * i_gzz_rg_23
             + rb_21 * i_gxz_rg_33
-            + rb_31 * i_gxz_rg_23
-            + rg_32 * i_gyy_rg_22
-            + rg_33 * i_gzz_rg_23;
+            + rb_21 * rb_31_i_gxx
+            + rb_31 * i_gxz_rg_23;
         let i_g_33 = p.i_gyy * rg_32.powi(2)
             + p.i_gzz * rg_33.powi(2)
-            + rb_31 * rb_31_i_gxx
-            + 2.0 * rb_31 * i_gxz_rg_33;
+            + 2.0 * rb_31 * i_gxz_rg_33
+            + rb_31 * rb_31_i_gxx;
         let vir_phi_x = vr_psi_x * yaw_phi + vr_theta_b_x * pitch_phi;
         let vir_delta_x = vr_psi_x * yaw_delta + vr_theta_b_x * pitch_delta;
         let vir_theta_r_x = vr_psi_x * yaw_theta_r + vr_theta_r_x;
         let wir_phi_z = yaw_phi + sin_phi_pitch_phi;
-        let wir_delta_z = yaw_delta + sin_phi_pitch_delta;
+        let wir_delta_z = sin_phi_pitch_delta + yaw_delta;
         let wir_theta_r_z = sin_phi + yaw_theta_r;
         let velr_x = phi_d * vir_phi_x + delta_d * vir_delta_x + theta_r_d * vir_theta_r_x;
         let velr_y = phi_d * vr_phi_y;
@@ -2097,7 +2097,7 @@ impl RiderLean {
         let wib_phi_y = wir_phi_y;
         let wib_phi_z = yaw_phi + sin_phi_pitch_phi;
         let wib_delta_y = wir_delta_y;
-        let wib_delta_z = yaw_delta + sin_phi_pitch_delta;
+        let wib_delta_z = sin_phi_pitch_delta + yaw_delta;
         let velb_x = phi_d * vib_phi_x + delta_d * vib_delta_x + theta_r_d * vib_theta_r_x;
         let velb_y = phi_d * vib_phi_y + delta_d * vib_delta_y + theta_r_d * vib_theta_r_y;
         let velb_z = phi_d * vib_phi_z + delta_d * vib_delta_z;
@@ -2114,7 +2114,7 @@ impl RiderLean {
         let wih_phi_y = wir_phi_y;
         let wih_phi_z = yaw_phi + sin_phi_pitch_phi;
         let wih_delta_y = wir_delta_y + lam_y;
-        let wih_delta_z = yaw_delta + sin_phi_pitch_delta + lam_z;
+        let wih_delta_z = sin_phi_pitch_delta + yaw_delta + lam_z;
         let velh_x = phi_d * vih_phi_x + delta_d * vih_delta_x + theta_r_d * vih_theta_r_x;
         let velh_y = phi_d * vih_phi_y + delta_d * vih_delta_y + theta_r_d * vih_theta_r_y;
         let velh_z = phi_d * vih_phi_z + delta_d * vih_delta_z;
@@ -2131,10 +2131,10 @@ impl RiderLean {
         let vif_theta_r_y = f_x * yaw_theta_r;
         let wif_phi_x = 1.0 + rh_12 * spin_phi;
         let wif_phi_y = wir_phi_y + rh_22 * spin_phi;
-        let wif_phi_z = yaw_phi + sin_phi_pitch_phi + rh_32 * spin_phi;
+        let wif_phi_z = yaw_phi + rh_32 * spin_phi + sin_phi_pitch_phi;
         let wif_delta_x = rh_12 * spin_delta + lam_x;
         let wif_delta_y = wir_delta_y + rh_22 * spin_delta + lam_y;
-        let wif_delta_z = yaw_delta + sin_phi_pitch_delta + rh_32 * spin_delta + lam_z;
+        let wif_delta_z = sin_phi_pitch_delta + yaw_delta + rh_32 * spin_delta + lam_z;
         let wif_theta_r_x = rh_12 * spin_theta_r;
         let wif_theta_r_y = rh_22 * spin_theta_r;
         let wif_theta_r_z = yaw_theta_r + rh_32 * spin_theta_r;
@@ -2155,7 +2155,7 @@ impl RiderLean {
         let wig_phi_y = wir_phi_y;
         let wig_phi_z = yaw_phi + sin_phi_pitch_phi;
         let wig_delta_y = wir_delta_y;
-        let wig_delta_z = yaw_delta + sin_phi_pitch_delta;
+        let wig_delta_z = sin_phi_pitch_delta + yaw_delta;
         let velg_x = phi_d * vig_phi_x
             + delta_d * vig_delta_x
             + theta_r_d * vig_theta_r_x
@@ -2168,7 +2168,7 @@ impl RiderLean {
         let omegag_x = phi_d + cos_theta_b * phi_r_d;
         let omegag_y = phi_d * wig_phi_y + delta_d * wig_delta_y + rb_21 * phi_r_d;
         let omegag_z =
-            phi_d * wig_phi_z + delta_d * wig_delta_z + theta_r_d_yaw_theta_r + rb_31 * phi_r_d;
+            phi_d * wig_phi_z + delta_d * wig_delta_z + rb_31 * phi_r_d + theta_r_d_yaw_theta_r;
         let iwr_x = b.i_rxx * phi_d;
         let iwr_y = i_r_22 * omegar_y + i_r_23 * omegar_z;
         let iwr_z = i_r_23 * omegar_y + i_r_33 * omegar_z;
@@ -2199,6 +2199,9 @@ impl RiderLean {
             + b.m_f * velf_z.powi(2) / 2.0
             + phi_d * iwr_x / 2.0
             + phi_d * iwb_x / 2.0
+            + p.m_g * velg_x.powi(2) / 2.0
+            + p.m_g * velg_y.powi(2) / 2.0
+            + p.m_g * velg_z.powi(2) / 2.0
             + omegar_y * iwr_y / 2.0
             + omegar_z * iwr_z / 2.0
             + omegab_y * iwb_y / 2.0
@@ -2206,9 +2209,6 @@ impl RiderLean {
             + omegah_x * iwh_x / 2.0
             + omegah_y * iwh_y / 2.0
             + omegah_z * iwh_z / 2.0
-            + p.m_g * velg_x.powi(2) / 2.0
-            + p.m_g * velg_y.powi(2) / 2.0
-            + p.m_g * velg_z.powi(2) / 2.0
             + omegaf_x * iwf_x / 2.0
             + omegaf_y * iwf_y / 2.0
             + omegaf_z * iwf_z / 2.0

@@ -10,8 +10,6 @@
 //! columns are displayed in the jointed bodies' mass centres relative to
 //! their hinges (z_GJ = z_G − z_J), where they are short.
 
-use std::collections::HashMap;
-
 use serde::Serialize;
 use symbolica::atom::{Atom, AtomCore, Symbol};
 use symbolica::id::Replacement;
@@ -210,8 +208,8 @@ pub fn forms(model: &LinearEquations) -> Result<Forms, String> {
 }
 
 /// The names the appendix's LaTeX gives the model's own symbols.
-pub fn latex_names(model: &LinearEquations, forms: &Forms) -> HashMap<Symbol, String> {
-    let mut names: HashMap<Symbol, String> = model
+pub fn latex_names(model: &LinearEquations, forms: &Forms) -> crate::program::Names {
+    let mut names: crate::program::Names = model
         .parameters
         .iter()
         .zip(&model.quantities)

@@ -237,13 +237,13 @@ fn ungroup(s: &str) -> &str {
 /// loop over the bicycles of a chunk.
 pub struct Local<'a> {
     pub code: Code,
-    pub names: &'a std::collections::HashMap<Symbol, String>,
+    pub names: &'a crate::program::Names,
     pub lanes: bool,
 }
 
 impl<'a> Local<'a> {
     /// Rust over `names`.
-    pub fn rust(names: &'a std::collections::HashMap<Symbol, String>) -> Self {
+    pub fn rust(names: &'a crate::program::Names) -> Self {
         Local {
             code: Code::rust(""),
             names,
@@ -253,7 +253,7 @@ impl<'a> Local<'a> {
 
     /// Rust generic over the number type `T` ([`Code::generic`]) over
     /// `names`.
-    pub fn generic(names: &'a std::collections::HashMap<Symbol, String>) -> Self {
+    pub fn generic(names: &'a crate::program::Names) -> Self {
         Local {
             code: Code {
                 generic: true,
@@ -265,7 +265,7 @@ impl<'a> Local<'a> {
     }
 
     /// C over `names`, in lane form where `lanes`.
-    pub fn c(names: &'a std::collections::HashMap<Symbol, String>, lanes: bool) -> Self {
+    pub fn c(names: &'a crate::program::Names, lanes: bool) -> Self {
         Local {
             code: Code::c(""),
             names,
@@ -318,7 +318,7 @@ impl Dialect for Local<'_> {
 /// intermediate quantities): those by their LaTeX names, the rest as
 /// [`Latex`] spells it.
 pub struct LatexLocal<'a> {
-    pub names: &'a std::collections::HashMap<Symbol, String>,
+    pub names: &'a crate::program::Names,
 }
 
 impl Dialect for LatexLocal<'_> {

@@ -50,7 +50,7 @@ struct Printed {
 pub fn print(e: &Atom, dialect: &dyn Dialect) -> Result<String, String> {
     let p = signed(e.as_view(), dialect)?;
     Ok(if p.negative {
-        format!("-{}", wrap(&p.text, p.prec, Prec::Product, dialect))
+        format!("-{}", wrap(p.text, p.prec, Prec::Product, dialect))
     } else {
         p.text
     })
@@ -78,24 +78,24 @@ pub fn terms(e: &Atom, dialect: &dyn Dialect) -> Result<Vec<(bool, String)>, Str
         .collect()
 }
 
-fn wrap(text: &str, prec: Prec, at_least: Prec, dialect: &dyn Dialect) -> String {
+fn wrap(text: String, prec: Prec, at_least: Prec, dialect: &dyn Dialect) -> String {
     if prec < at_least {
-        dialect.group(text)
+        dialect.group(&text)
     } else {
-        text.to_string()
+        text
     }
 }
 
 /// The product of `factors` (1 when there are none), with its precedence;
 /// a lone factor keeps its own.
-fn joined(factors: &[(String, Prec)], dialect: &dyn Dialect) -> (String, Prec) {
-    match factors {
-        [] => (dialect.integer(&Integer::from(1)), Prec::Atom),
-        [(text, prec)] => (text.clone(), *prec),
+fn joined(mut factors: Vec<(String, Prec)>, dialect: &dyn Dialect) -> (String, Prec) {
+    match factors.len() {
+        0 => (dialect.integer(&Integer::from(1)), Prec::Atom),
+        1 => factors.pop().expect("one factor"),
         _ => {
             let wrapped: Vec<String> = factors
-                .iter()
-                .map(|(t, p)| wrap(t, *p, Prec::Product, dialect))
+                .into_iter()
+                .map(|(t, p)| wrap(t, p, Prec::Product, dialect))
                 .collect();
             (dialect.product(&wrapped), Prec::Product)
         }
@@ -106,7 +106,7 @@ fn joined(factors: &[(String, Prec)], dialect: &dyn Dialect) -> (String, Prec) {
 fn operand(a: AtomView, at_least: Prec, dialect: &dyn Dialect) -> Result<(String, Prec), String> {
     let p = signed(a, dialect)?;
     if p.negative {
-        let inner = wrap(&p.text, p.prec, Prec::Product, dialect);
+        let inner = wrap(p.text, p.prec, Prec::Product, dialect);
         return Ok((dialect.group(&format!("-{inner}")), Prec::Atom));
     }
     if p.prec < at_least {
@@ -132,7 +132,7 @@ fn signed(a: AtomView, dialect: &dyn Dialect) -> Result<Printed, String> {
             let base = crate::program::root_of(a).unwrap_or(a);
             let p = signed(base, dialect)?;
             let text = if p.negative {
-                format!("-{}", wrap(&p.text, p.prec, Prec::Product, dialect))
+                format!("-{}", wrap(p.text, p.prec, Prec::Product, dialect))
             } else {
                 p.text
             };
@@ -255,10 +255,10 @@ fn product(m: MulView, dialect: &dyn Dialect) -> Result<Printed, String> {
         }
     }
     let text = if down.is_empty() {
-        joined(&up, dialect).0
+        joined(up, dialect).0
     } else {
-        let (num, num_prec) = joined(&up, dialect);
-        let (den, den_prec) = joined(&down, dialect);
+        let (num, num_prec) = joined(up, dialect);
+        let (den, den_prec) = joined(down, dialect);
         dialect.quotient(&num, num_prec, &den, den_prec)
     };
     Ok(Printed {
@@ -282,9 +282,9 @@ fn sum_of(sum: AddView, dialect: &dyn Dialect) -> Result<Printed, String> {
             p.negative = false;
         }
     }
-    let mut text = String::new();
+    let mut text = String::with_capacity(printed.iter().map(|p| p.text.len() + 3).sum());
     for (i, p) in printed.into_iter().enumerate() {
-        let (s, p) = (p.negative, wrap(&p.text, p.prec, Prec::Product, dialect));
+        let (s, p) = (p.negative, wrap(p.text, p.prec, Prec::Product, dialect));
         text += match (i, s) {
             (0, false) => "",
             (0, true) => "-",

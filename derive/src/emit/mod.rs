@@ -38,11 +38,12 @@ enum Stage {
     /// After the Whipple's linear closed forms, their programs and the
     /// principal parameterization.
     Linear,
-    /// After the leaning rider's linear and nonlinear equations.
-    Rider,
     /// After the Whipple's Jacobian and equilibrium programs: its
-    /// nonlinear files, the C (which holds every model) and the rider's
-    /// appendix (whose printing creates symbols).
+    /// nonlinear files.
+    Nonlinear,
+    /// After the leaning rider's linear and nonlinear equations: its
+    /// files, its appendix (whose printing creates symbols) and the C
+    /// (which holds every model).
     Last,
 }
 
@@ -52,7 +53,7 @@ impl Stage {
     fn phase(self) -> &'static str {
         match self {
             Stage::Linear => "rendering and formatting the linear files (beside)",
-            Stage::Rider => "rendering and formatting the rider's files (beside)",
+            Stage::Nonlinear => "rendering and formatting the nonlinear files (beside)",
             Stage::Last => "rendering and formatting the last files",
         }
     }
@@ -82,25 +83,25 @@ const TEMPLATES: [(&str, &str, &str, Stage); 12] = [
         "rider_lean.rs.tera",
         include_str!("../../../templates/rider_lean.rs.tera"),
         "generated/src/rider_lean.rs",
-        Stage::Rider,
+        Stage::Last,
     ),
     (
         "rider_lean_nonlinear.rs.tera",
         include_str!("../../../templates/rider_lean_nonlinear.rs.tera"),
         "generated/src/rider_lean_nonlinear.rs",
-        Stage::Rider,
+        Stage::Last,
     ),
     (
         "nonlinear.rs.tera",
         include_str!("../../../templates/nonlinear.rs.tera"),
         "generated/src/nonlinear.rs",
-        Stage::Last,
+        Stage::Nonlinear,
     ),
     (
         "whipple-nonlinear.tex.tera",
         include_str!("../../../templates/whipple-nonlinear.tex.tera"),
         "generated/tex/whipple-nonlinear.tex",
-        Stage::Last,
+        Stage::Nonlinear,
     ),
     (
         "whipple.h.tera",
@@ -214,7 +215,7 @@ pub fn templates() -> Result<Tera, String> {
 
 /// The generated files being rendered and formatted, each stage on a
 /// thread of its own as soon as its derivations are done, while the
-/// worker derives the next: [`Rendering::linear`], [`Rendering::rider`],
+/// worker derives the next: [`Rendering::linear`], [`Rendering::nonlinear`],
 /// then [`Rendering::finish`], which renders the last files and returns
 /// every file.
 pub struct Rendering {
@@ -283,38 +284,43 @@ impl Rendering {
         Ok(())
     }
 
-    /// Prints what the leaning rider's Rust files need and begins
-    /// rendering them. Call on the symbolica worker.
-    pub fn rider(&mut self, rider: &crate::Rider) -> Result<(), String> {
-        let (model, program) = &rider.linear;
+    /// Prints what the Whipple's nonlinear files need (its nonlinear
+    /// equations and their programs) and begins rendering them. Call on
+    /// the symbolica worker.
+    pub fn nonlinear(
+        &mut self,
+        nl: &crate::nonlinear::Nonlinear,
+        turns: &crate::Turns,
+    ) -> Result<(), String> {
         let start = std::time::Instant::now();
         let mut context = Context::new();
         context.insert("command", COMMAND);
-        context.insert("rider", &rider::context(model, program)?);
         context.insert(
-            "rider_nonlinear",
-            &nonlinear::rider_context(&rider.nonlinear, model)?,
+            "nonlinear",
+            &nonlinear::context(nl, &turns.jacobian, &turns.equilibrium)?,
         );
-        crate::tools::timing::since("printing the rider's files' expressions", start);
-        self.begin(Stage::Rider, context);
+        context.insert("max_lets", &nonlinear::MAX_LETS);
+        crate::tools::timing::since("printing the nonlinear files' expressions", start);
+        self.begin(Stage::Nonlinear, context);
         Ok(())
     }
 
-    /// Prints what the last files need (the Whipple's nonlinear equations
-    /// and their programs, the rider's appendix; the C and its header hold
-    /// every model), renders and formats them, and returns every file, in
-    /// the order of the templates. Call on the symbolica worker.
+    /// Prints what the last files need (the leaning rider's linear and
+    /// nonlinear equations, its appendix; the C and its header hold every
+    /// model), renders and formats them, and returns every file, in the
+    /// order of the templates. Call on the symbolica worker.
     pub fn finish(self, all: &crate::Derived) -> Result<Vec<File>, String> {
         let start = std::time::Instant::now();
         let mut last = Context::new();
+        let (model, program) = &all.rider_lean;
+        last.insert("rider", &rider::context(model, program)?);
         last.insert(
-            "nonlinear",
-            &nonlinear::context(&all.nonlinear, &all.jacobian, &all.equilibrium)?,
+            "rider_nonlinear",
+            &nonlinear::rider_context(&all.rider_nonlinear, model)?,
         );
-        last.insert("max_lets", &nonlinear::MAX_LETS);
-        // The rider's LaTeX appendix creates symbols as it prints: only
-        // after the Jacobian's, whose order they would change.
-        last.insert("appendix", &appendix::context(&all.rider_lean.0)?);
+        // The rider's LaTeX appendix creates symbols as it prints: after
+        // every derivation, whose order they would change.
+        last.insert("appendix", &appendix::context(model)?);
         crate::tools::timing::since("printing the last files' expressions", start);
         let start = std::time::Instant::now();
         let mut context = Context::new();

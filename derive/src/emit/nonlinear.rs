@@ -12,7 +12,7 @@ use super::expr::print;
 use crate::model::state::{RIDER_STATE, STATE, StateField};
 use crate::nonlinear::Nonlinear;
 use crate::nonlinear::model::Inputs;
-use crate::program::{Operations, Program, root_of};
+use crate::program::{Operations, Program, for_each_symbol, root_of};
 
 #[derive(Serialize, Clone)]
 struct Line {
@@ -205,7 +205,7 @@ fn split(
     inputs: &Inputs,
     groups: &[(&str, std::ops::Range<usize>)],
 ) -> Result<SplitProgram, String> {
-    let index: HashMap<Symbol, usize> = p
+    let index: foldhash::HashMap<Symbol, usize> = p
         .statements
         .iter()
         .enumerate()
@@ -216,19 +216,20 @@ fn split(
     let mut needed = vec![0u32; p.statements.len()];
     for (g, (_, range)) in groups.iter().enumerate() {
         for o in &p.outputs[range.clone()] {
-            for x in o.get_all_symbols(false) {
+            for_each_symbol(o.as_view(), &mut |x| {
                 if let Some(&i) = index.get(&x) {
                     needed[i] |= 1 << g;
                 }
-            }
+            });
         }
     }
     for i in (0..p.statements.len()).rev() {
-        for x in p.statements[i].value.get_all_symbols(false) {
+        let of_i = needed[i];
+        for_each_symbol(p.statements[i].value.as_view(), &mut |x| {
             if let Some(&j) = index.get(&x) {
-                needed[j] |= needed[i];
+                needed[j] |= of_i;
             }
-        }
+        });
     }
     let shared: Vec<usize> = (0..p.statements.len())
         .filter(|&i| needed[i].count_ones() > 1)
@@ -270,13 +271,13 @@ fn split(
             ));
         }
         // What the group reads by name.
-        let mut reads: std::collections::HashSet<String> = std::collections::HashSet::new();
+        let mut reads: foldhash::HashSet<&str> = foldhash::HashSet::default();
         let mut read = |e: &symbolica::atom::Atom| {
-            for x in e.get_all_symbols(false) {
+            for_each_symbol(e.as_view(), &mut |x| {
                 if let Some(n) = names.get(&x) {
-                    reads.insert(n.clone());
+                    reads.insert(n.as_str());
                 }
-            }
+            });
         };
         for &i in &own {
             read(&p.statements[i].value);
@@ -286,7 +287,13 @@ fn split(
         }
         let pattern: Vec<&str> = exported
             .iter()
-            .map(|n| if reads.contains(n) { n.as_str() } else { "_" })
+            .map(|n| {
+                if reads.contains(n.as_str()) {
+                    n.as_str()
+                } else {
+                    "_"
+                }
+            })
             .collect();
         out_groups.push(Group {
             name: name.to_string(),
@@ -500,7 +507,7 @@ pub(super) fn context(
     equilibrium: &Program,
 ) -> Result<NonlinearContext, String> {
     let inputs = Inputs::new();
-    let mut names: HashMap<Symbol, String> = nl
+    let mut names: crate::program::Names = nl
         .builder
         .quantities
         .iter()

@@ -51,7 +51,7 @@ fn names(
     p: &Program,
     bicycle: &str,
     rider: &str,
-) -> std::collections::HashMap<symbolica::atom::Symbol, String> {
+) -> crate::program::Names {
     let mut names = p.names();
     for (s, q) in symbols().parameters.iter().zip(&PARAMETERS) {
         names.insert(*s, format!("{bicycle}{}", q.field));
