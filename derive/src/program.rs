@@ -21,7 +21,7 @@
 // depends on their order.
 use foldhash::{HashMap, HashSet};
 
-use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
+use symbolica::atom::{Atom, AtomCore, AtomOrView, AtomView, FunctionBuilder, Symbol};
 use symbolica::domains::rational::Rational;
 use symbolica::id::Replacement;
 
@@ -337,18 +337,45 @@ fn contains_root(a: AtomView) -> bool {
     }
 }
 
-/// Whether `a` holds any of `symbols` (as a variable).
-fn mentions(a: AtomView, symbols: &HashSet<Symbol>) -> bool {
+/// `a` with each symbol of `by` replaced by its atom, or `None` where it
+/// holds none of them (only the parts that change are rebuilt, each
+/// normalized as symbolica normalizes the whole).
+fn substitute(a: AtomView, by: &HashMap<Symbol, Atom>) -> Option<Atom> {
+    // The parts of a node, and whether any changed.
+    fn parts<'a>(
+        views: impl Iterator<Item = AtomView<'a>>,
+        by: &HashMap<Symbol, Atom>,
+    ) -> Option<Vec<AtomOrView<'a>>> {
+        let mut changed = false;
+        let parts: Vec<AtomOrView> = views
+            .map(|v| match substitute(v, by) {
+                Some(x) => {
+                    changed = true;
+                    AtomOrView::Atom(x)
+                }
+                None => AtomOrView::View(v),
+            })
+            .collect();
+        changed.then_some(parts)
+    }
     match a {
-        AtomView::Var(v) => symbols.contains(&v.get_symbol()),
-        AtomView::Add(s) => s.iter().any(|t| mentions(t, symbols)),
-        AtomView::Mul(m) => m.iter().any(|f| mentions(f, symbols)),
-        AtomView::Fun(f) => f.iter().any(|x| mentions(x, symbols)),
+        AtomView::Var(v) => by.get(&v.get_symbol()).cloned(),
+        AtomView::Num(_) => None,
+        AtomView::Add(s) => parts(s.iter(), by).map(Atom::add_many),
+        AtomView::Mul(m) => parts(m.iter(), by).map(Atom::mul_many),
         AtomView::Pow(p) => {
             let (base, exp) = p.get_base_exp();
-            mentions(base, symbols) || mentions(exp, symbols)
+            let (b, e) = (substitute(base, by), substitute(exp, by));
+            if b.is_none() && e.is_none() {
+                return None;
+            }
+            let b = b.unwrap_or_else(|| base.to_owned());
+            Some(b.pow(e.unwrap_or_else(|| exp.to_owned())))
         }
-        AtomView::Num(_) => false,
+        AtomView::Fun(f) => {
+            let args = parts(f.iter(), by)?;
+            Some(FunctionBuilder::new(f.get_symbol()).add_args(args).finish())
+        }
     }
 }
 
@@ -384,6 +411,15 @@ fn var(a: &Atom) -> Option<Symbol> {
 }
 
 impl Program {
+    /// Every symbol the statements and outputs read.
+    pub fn reads(&self) -> HashSet<Symbol> {
+        let mut read = HashSet::default();
+        for e in self.expressions() {
+            symbols_into(e.as_view(), &mut read);
+        }
+        read
+    }
+
     /// The name each statement's symbol is printed as.
     pub fn names(&self) -> Names {
         self.statements
@@ -465,22 +501,19 @@ impl Program {
             if constants.is_empty() {
                 return;
             }
-            let replacements: Vec<Replacement> = constants
-                .iter()
-                .map(|c| Replacement::new(Atom::var(c.symbol).to_pattern(), c.value.to_pattern()))
-                .collect();
-            let symbols: HashSet<Symbol> = constants.iter().map(|c| c.symbol).collect();
-            self.replace_in_all(&symbols, &replacements);
+            let by: HashMap<Symbol, Atom> =
+                constants.into_iter().map(|c| (c.symbol, c.value)).collect();
+            self.replace_in_all(&by);
         }
     }
 
-    /// Every expression with `replacements` (of the `symbols`) made, the
+    /// Every expression with each symbol of `by` replaced by its atom, the
     /// expressions that hold none of them left as they are (no rebuilding).
-    fn replace_in_all(&mut self, symbols: &HashSet<Symbol>, replacements: &[Replacement]) {
+    fn replace_in_all(&mut self, by: &HashMap<Symbol, Atom>) {
         let values = self.statements.iter_mut().map(|s| &mut s.value);
         for e in values.chain(self.outputs.iter_mut()) {
-            if mentions(e.as_view(), symbols) {
-                *e = e.replace_multiple(replacements);
+            if let Some(replaced) = substitute(e.as_view(), by) {
+                *e = replaced;
             }
         }
     }
@@ -905,14 +938,11 @@ impl Program {
             let value = self.statements[ti].value.clone();
             self.statements[ti] = Statement { value, ..statement };
         }
-        let replacements: Vec<Replacement> = renames
+        let by: HashMap<Symbol, Atom> = renames
             .iter()
-            .map(|(t, named)| {
-                Replacement::new(Atom::var(*t).to_pattern(), Atom::var(*named).to_pattern())
-            })
+            .map(|(t, named)| (*t, Atom::var(*named)))
             .collect();
-        let symbols: HashSet<Symbol> = renames.iter().map(|(t, _)| *t).collect();
-        self.replace_in_all(&symbols, &replacements);
+        self.replace_in_all(&by);
     }
 
     /// The program of the derivatives of every output with respect to each

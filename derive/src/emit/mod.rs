@@ -982,18 +982,15 @@ fn program_context(p: &Program, width: usize, lanes: bool) -> Result<ProgramCont
         groups_rust,
         groups_c,
         operations: p.operations(),
-        parameters: PARAMETERS
-            .iter()
-            .zip(&syms.parameters)
-            .filter(|(_, sym)| {
-                p.statements
-                    .iter()
-                    .map(|s| &s.value)
-                    .chain(&p.outputs)
-                    .any(|e| e.contains_symbol(**sym))
-            })
-            .map(|(q, _)| q.field)
-            .collect(),
+        parameters: {
+            let reads = p.reads();
+            PARAMETERS
+                .iter()
+                .zip(&syms.parameters)
+                .filter(|(_, sym)| reads.contains(*sym))
+                .map(|(q, _)| q.field)
+                .collect()
+        },
     })
 }
 

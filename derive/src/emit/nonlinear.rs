@@ -372,13 +372,8 @@ fn program_in(
     names_rust.extend(rust_names.iter().map(|(s, n)| (*s, n.clone())));
     names_c.extend(c_names.iter().map(|(s, n)| (*s, n.clone())));
     let (rust, c) = (Local::rust(&names_rust), Local::c(&names_c, false));
-    let reads = |s: Symbol| {
-        p.statements
-            .iter()
-            .map(|x| &x.value)
-            .chain(&p.outputs)
-            .any(|e| e.contains_symbol(s))
-    };
+    let read = p.reads();
+    let reads = |s: Symbol| read.contains(&s);
     let mut angles = vec![
         ("phi", inputs.sin_phi, inputs.cos_phi),
         ("theta_b", inputs.sin_theta_b, inputs.cos_theta_b),
