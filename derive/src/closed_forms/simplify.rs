@@ -110,7 +110,7 @@ fn compact(e: &Atom) -> Atom {
     if expanded.is_zero() {
         return expanded;
     }
-    let factored = expanded.together().factor();
+    let factored = expanded.factor();
     let horner = expanded.collect_horner::<Symbol>(None);
     [expanded, factored, horner]
         .into_iter()
