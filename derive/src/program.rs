@@ -163,14 +163,24 @@ fn map_products(a: AtomView, applies: &Applies, f: &mut Rewrite) -> Option<Atom>
         }
         AtomView::Mul(_) | AtomView::Pow(_) => {
             let views = factor_views(a);
-            let mapped: Vec<Option<Atom>> = views
+            // Only a sum, product or power among the factors holds products
+            // (most products are of symbols and numbers alone).
+            let compound = views
                 .iter()
-                .map(|(b, _)| map_products(*b, applies, f))
-                .collect();
+                .any(|(b, _)| matches!(b, AtomView::Add(_) | AtomView::Mul(_) | AtomView::Pow(_)));
+            let mapped: Vec<Option<Atom>> = if compound {
+                views
+                    .iter()
+                    .map(|(b, _)| map_products(*b, applies, f))
+                    .collect()
+            } else {
+                Vec::new()
+            };
             let children = mapped.iter().any(Option::is_some);
             if !children && !applies(&views) {
                 return None;
             }
+            let mapped = mapped.into_iter().chain(std::iter::repeat_with(|| None));
             let mut fs: Factors = views
                 .iter()
                 .zip(mapped)
