@@ -621,9 +621,9 @@ impl Program {
                 "cannot lower a division by `{b}`: only quantities and parameters can be divided by"
             ));
         }
-        // Each base's reciprocal, by the base: its symbol, and the
-        // statement that is the reciprocal (left as it is).
-        let mut reciprocals: HashMap<Atom, (Atom, Symbol)> = HashMap::default();
+        // The statement that is each base's reciprocal (left as it is),
+        // by the base (a symbol: checked above).
+        let mut reciprocals: HashMap<Symbol, Symbol> = HashMap::default();
         for b in bases {
             let sym = var(&b).expect("checked");
             let reciprocal = b.pow(Atom::num(-1));
@@ -636,22 +636,23 @@ impl Program {
                     self.insert(at, name, reciprocal)
                 }
             };
-            reciprocals.insert(b, (Atom::var(own), own));
+            reciprocals.insert(sym, own);
         }
         // Every division by a base replaced in one walk of each expression
         // (a product's factors are the same whichever base goes first).
         let divides = |fs: &[FactorView]| {
-            fs.iter()
-                .any(|(x, n)| *n < 0 && reciprocals.contains_key(&x.to_owned()))
+            fs.iter().any(|(x, n)| {
+                *n < 0 && matches!(x, AtomView::Var(v) if reciprocals.contains_key(&v.get_symbol()))
+            })
         };
         let invert_all = |fs: &mut Factors, own: Option<Symbol>| {
             let mut changed = false;
             for f in fs.iter_mut() {
                 if f.1 < 0
-                    && let Some((inv, of)) = reciprocals.get(&f.0)
-                    && own != Some(*of)
+                    && let Some(inv) = var(&f.0).and_then(|b| reciprocals.get(&b))
+                    && own != Some(*inv)
                 {
-                    *f = (inv.clone(), -f.1);
+                    *f = (Atom::var(*inv), -f.1);
                     changed = true;
                 }
             }

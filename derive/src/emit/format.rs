@@ -79,18 +79,9 @@ fn rust_files(sources: &[&str]) -> Result<Vec<String>, String> {
             .current_dir(crate::tools::output::workspace_root())
             .stdin(Stdio::null())
             .output()
-            .map_err(|e| {
-                format!(
-                    "cannot run {}: {e} (install it with `rustup component add rustfmt`)",
-                    rustfmt.to_string_lossy()
-                )
-            })?;
+            .map_err(|e| cannot_run(rustfmt, &e))?;
         if !out.status.success() {
-            return Err(format!(
-                "rustfmt refused the rendered Rust ({}): {}",
-                out.status,
-                String::from_utf8_lossy(&out.stderr).trim()
-            ));
+            return Err(refused(&out));
         }
         paths
             .iter()
@@ -149,11 +140,12 @@ fn hollow(source: &str) -> (String, Vec<Vec<layout::Line<'_>>>, Vec<usize>) {
         match layout::Line::parse(text) {
             Some(s) if in_run => runs.last_mut().expect("a run is open").push(s),
             Some(s) => {
-                out.push_str(&text[..indent_of(text)]);
+                let indent = indent_of(text);
+                out.push_str(&text[..indent]);
                 out.push_str(HOLE);
                 out.push('\n');
                 runs.push(vec![s]);
-                indents.push(indent_of(text));
+                indents.push(indent);
                 in_run = true;
             }
             None => {
@@ -317,12 +309,7 @@ fn rust_whole(source: &str) -> Result<String, String> {
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .map_err(|e| {
-            format!(
-                "cannot run {}: {e} (install it with `rustup component add rustfmt`)",
-                rustfmt.to_string_lossy()
-            )
-        })?;
+        .map_err(|e| cannot_run(rustfmt, &e))?;
     let mut stdin = child.stdin.take().expect("stdin is piped");
     let input = source.to_string();
     // Write on another thread, so a large file cannot fill both pipes.
@@ -335,13 +322,26 @@ fn rust_whole(source: &str) -> Result<String, String> {
         .map_err(|_| "rustfmt's input thread panicked".to_string())?
         .map_err(|e| format!("cannot write to rustfmt: {e}"))?;
     if !out.status.success() {
-        return Err(format!(
-            "rustfmt refused the rendered Rust ({}): {}",
-            out.status,
-            String::from_utf8_lossy(&out.stderr).trim()
-        ));
+        return Err(refused(&out));
     }
     String::from_utf8(out.stdout).map_err(|e| format!("rustfmt wrote invalid UTF-8: {e}"))
+}
+
+/// Why rustfmt could not be started.
+fn cannot_run(rustfmt: &OsString, e: &std::io::Error) -> String {
+    format!(
+        "cannot run {}: {e} (install it with `rustup component add rustfmt`)",
+        rustfmt.to_string_lossy()
+    )
+}
+
+/// What rustfmt said when it would not format the rendered Rust.
+fn refused(out: &std::process::Output) -> String {
+    format!(
+        "rustfmt refused the rendered Rust ({}): {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr).trim()
+    )
 }
 
 #[cfg(test)]

@@ -357,17 +357,6 @@ fn render_stage(tera: &Tera, context: &Context, stage: Stage) -> Result<Vec<File
         let contents = tera
             .render(name, context)
             .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
-        let contents = if path.ends_with(".rs") {
-            // At the end a core is free for the layout beside rustfmt.
-            let formatted = if stage == Stage::Last {
-                format::rust_overlapped(&contents)
-            } else {
-                format::rust(&contents)
-            };
-            formatted.map_err(|e| format!("templates/{name}: {e}"))?
-        } else {
-            contents
-        };
         Ok(File { path, contents })
     };
     let templates = TEMPLATES.iter().filter(|(_, _, _, s)| *s == stage);
@@ -375,12 +364,7 @@ fn render_stage(tera: &Tera, context: &Context, stage: Stage) -> Result<Vec<File
         // Rendered one after another, the Rust files formatted by one
         // rustfmt process.
         let rendered = templates
-            .map(|&(name, _, path, _)| {
-                let contents = tera
-                    .render(name, context)
-                    .map_err(|e| format!("templates/{name}: {}", describe(&e)))?;
-                Ok(File { path, contents })
-            })
+            .map(|&(name, _, path, _)| render(name, path))
             .collect::<Result<Vec<File>, String>>()?;
         let (rust, other): (Vec<File>, Vec<File>) =
             rendered.into_iter().partition(|f| f.path.ends_with(".rs"));
@@ -394,9 +378,18 @@ fn render_stage(tera: &Tera, context: &Context, stage: Stage) -> Result<Vec<File
         });
         return Ok(rust.chain(other).collect());
     }
+    // At the end a core is free for the layout beside rustfmt.
+    let render_last = |name: &str, path: &'static str| -> Result<File, String> {
+        let mut file = render(name, path)?;
+        if path.ends_with(".rs") {
+            file.contents = format::rust_overlapped(&file.contents)
+                .map_err(|e| format!("templates/{name}: {e}"))?;
+        }
+        Ok(file)
+    };
     std::thread::scope(|scope| {
         let jobs: Vec<_> = templates
-            .map(|&(name, _, path, _)| (name, scope.spawn(move || render(name, path))))
+            .map(|&(name, _, path, _)| (name, scope.spawn(move || render_last(name, path))))
             .collect();
         jobs.into_iter()
             .map(|(name, job)| {
